@@ -1,0 +1,11 @@
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json REQUIRED)
+
+add_executable(spinshear
+  spinshear/main.cpp
+  spinshear/simulate_command.cpp
+  spinshear/summary_output.cpp
+)
+target_link_libraries(spinshear PRIVATE spinshear_engine CLI11::CLI11 nlohmann_json::nlohmann_json
+  spinshear_warnings)
+set_target_properties(spinshear PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

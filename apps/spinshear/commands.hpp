@@ -1,0 +1,9 @@
+#pragma once
+// The spinshear subcommands: each registers its options and a callback on the CLI11 app.
+#include <CLI/CLI.hpp>
+
+namespace spinshear::apps {
+
+void add_simulate_command(CLI::App& app);
+
+}  // namespace spinshear::apps

@@ -1,0 +1,99 @@
+#include "summary_output.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+namespace spinshear::apps {
+
+using engine::Observable;
+
+namespace {
+nlohmann::json estimate_json(const engine::BlockEstimate& e) {
+  return {{"mean", e.mean}, {"stderr", e.standard_error}, {"blocks", e.blocks},
+          {"block_length", e.block_length}, {"converged", e.converged}};
+}
+
+// Bagnold normalisation (§6): stresses by m γ̇², power by m γ̇³, temperatures by (a γ̇)².
+double bagnold_scale(std::string_view unit, double gamma_dot) {
+  if (unit == "m/t^2") return 1.0 / (gamma_dot * gamma_dot);
+  if (unit == "m/t^3") return 1.0 / (gamma_dot * gamma_dot * gamma_dot);
+  if (unit == "a^2/t^2") return 1.0 / (gamma_dot * gamma_dot);
+  if (unit == "1/t") return 1.0 / gamma_dot;
+  return 1.0;
+}
+}  // namespace
+
+nlohmann::json summary_json(const engine::Scene& scene, const engine::Summary& summary,
+                            const RunFacts& facts) {
+  nlohmann::json j;
+  j["N"] = scene.particle_count();
+  j["nu"] = scene.realised_nu();
+  j["nu_requested"] = scene.nu;
+  j["mu"] = scene.mu;
+  j["gamma_dot"] = scene.gamma_dot;
+  j["tau"] = scene.tau;
+  j["box"] = scene.box;
+  j["dt"] = scene.dt;
+  j["seed"] = scene.seed;
+  j["friction"] = engine::to_string(scene.friction);
+  j["steps"] = facts.steps;
+  j["wall_seconds"] = facts.wall_seconds;
+  j["particle_steps_per_second"] = facts.particle_steps_per_second;
+  j["neighbour_builds"] = facts.neighbour_builds;
+  j["samples"] = summary.samples;
+  for (std::size_t k = 0; k < engine::kObservableCount; ++k) {
+    const auto o = static_cast<Observable>(k);
+    j[std::string(engine::name(o))] = estimate_json(summary[o]);
+  }
+  j["g0"] = estimate_json(summary.g0);
+  j["g0"]["fit_width"] = summary.g0_fit_width;
+  j["max_overlap"] = summary.max_overlap;
+  j["profile_deviation"] = summary.profile_deviation;
+  if (scene.gamma_dot > 0) {
+    j["r"] = estimate_json(summary[Observable::R]);
+    j["r"]["mean"] = summary[Observable::R].mean / scene.gamma_dot;
+    j["r"]["stderr"] = summary[Observable::R].standard_error / scene.gamma_dot;
+  }
+  return j;
+}
+
+void print_summary_table(std::ostream& out, const engine::Scene& scene,
+                         const engine::Summary& summary, const RunFacts& facts) {
+  char line[256];
+  std::snprintf(line, sizeof line, "N = %llu, nu = %.4f, mu = %g, gamma_dot = %g, tau = %g, L = %g, dt = %g\n",
+                static_cast<unsigned long long>(scene.particle_count()), scene.realised_nu(), scene.mu,
+                scene.gamma_dot, scene.tau, scene.box, scene.dt);
+  out << line;
+  std::snprintf(line, sizeof line, "%llu steps in %.2f s: %.3g particle-steps/s; %llu samples\n\n",
+                static_cast<unsigned long long>(facts.steps), facts.wall_seconds,
+                facts.particle_steps_per_second, static_cast<unsigned long long>(summary.samples));
+  out << line;
+  const bool bagnold = scene.gamma_dot > 0;
+  std::snprintf(line, sizeof line, "%-26s %14s %11s %7s %-8s %14s\n", "observable", "mean", "stderr",
+                "blocks", "unit", bagnold ? "Bagnold" : "");
+  out << line;
+  auto row = [&](std::string_view name, std::string_view unit, const engine::BlockEstimate& e) {
+    std::string normalised;
+    if (bagnold) {
+      char buffer[32];
+      std::snprintf(buffer, sizeof buffer, "%14.5g", e.mean * bagnold_scale(unit, scene.gamma_dot));
+      normalised = buffer;
+    }
+    std::snprintf(line, sizeof line, "%-26.*s %14.6g %11.3g %7llu %-8.*s %s%s\n",
+                  static_cast<int>(name.size()), name.data(), e.mean, e.standard_error,
+                  static_cast<unsigned long long>(e.blocks), static_cast<int>(unit.size()),
+                  unit.data(), normalised.c_str(), e.converged ? "" : "  (window short)");
+    out << line;
+  };
+  for (std::size_t k = 0; k < engine::kObservableCount; ++k) {
+    const auto o = static_cast<Observable>(k);
+    row(engine::name(o), engine::unit(o), summary[o]);
+  }
+  row("g0", "1", summary.g0);
+  std::snprintf(line, sizeof line, "\nmax overlap %.3g a; shear profile deviation %.3g (rms of (v_x - affine) / (gamma_dot L / 2))\n",
+                summary.max_overlap, summary.profile_deviation);
+  out << line;
+}
+
+}  // namespace spinshear::apps

@@ -1,0 +1,23 @@
+#pragma once
+// Summaries of one run as JSON (machine-readable) or as a readable table.
+#include <nlohmann/json.hpp>
+
+#include <ostream>
+
+#include "spinshear/engine/measurement.hpp"
+
+namespace spinshear::apps {
+
+struct RunFacts {
+  std::uint64_t steps = 0;          ///< steps run by this process
+  double wall_seconds = 0;
+  double particle_steps_per_second = 0;
+  std::uint64_t neighbour_builds = 0;
+};
+
+nlohmann::json summary_json(const engine::Scene& scene, const engine::Summary& summary,
+                            const RunFacts& facts);
+void print_summary_table(std::ostream& out, const engine::Scene& scene,
+                         const engine::Summary& summary, const RunFacts& facts);
+
+}  // namespace spinshear::apps

@@ -1,0 +1,11 @@
+add_library(spinshear_engine
+  src/scene.cpp
+  src/statistics.cpp
+  src/initial_state.cpp
+  src/neighbour_list.cpp
+  src/simulation.cpp
+  src/measurement.cpp
+  src/protocol.cpp
+)
+target_include_directories(spinshear_engine PUBLIC include)
+target_link_libraries(spinshear_engine PUBLIC Eigen3::Eigen PRIVATE spinshear_warnings)

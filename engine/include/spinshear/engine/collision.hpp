@@ -1,0 +1,32 @@
+#pragma once
+// Collision records of physics.md §7, handed by the engine to an abstract sink so the
+// engine is tested without a database and the store without physics.
+#include <cstdint>
+
+namespace spinshear::engine {
+
+/// Relative contact kinematics of a pair: unit normal k (from i to j) and the normal and
+/// tangential components of ξ = (c_i − c_j) + a (ω_i + ω_j) t, t = ẑ × k.
+struct ContactKinematics {
+  double kx = 0, ky = 0;
+  double xi_n = 0, xi_t = 0;
+};
+
+struct CollisionRecord {
+  std::uint32_t i = 0, j = 0;     ///< particle indices, i < j
+  std::uint64_t first_step = 0;   ///< first overlapping step
+  std::uint64_t last_step = 0;    ///< last overlapping step
+  ContactKinematics pre;          ///< at first_step, as that step's force evaluation sees it
+  ContactKinematics post;         ///< at last_step + 1, the first step with l = 0 again
+  double max_overlap = 0;         ///< max over the collision of l = 2a − |d|
+  std::uint32_t interference = 0; ///< n_int: max distinct other particles touching i or j
+  bool complete = true;           ///< false: the run ended during the collision (no post)
+};
+
+class CollisionSink {
+ public:
+  virtual ~CollisionSink() = default;
+  virtual void on_collision(const CollisionRecord& record) = 0;
+};
+
+}  // namespace spinshear::engine

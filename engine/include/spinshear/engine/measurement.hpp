@@ -1,0 +1,99 @@
+#pragma once
+// Observers of physics.md §6 over the measurement window: per-sample observables, their
+// block averages, g(r) with its contact value g0, and profiles across y.
+#include <array>
+#include <cstdint>
+#include <string_view>
+#include <vector>
+
+#include "spinshear/engine/simulation.hpp"
+#include "spinshear/engine/statistics.hpp"
+
+namespace spinshear::engine {
+
+/// Every sampled observable, in the order of `Sample::values`.
+enum class Observable : std::size_t {
+  sigma_xx_kinetic, sigma_xy_kinetic, sigma_yx_kinetic, sigma_yy_kinetic,
+  sigma_xx_contact, sigma_xy_contact, sigma_yx_contact, sigma_yy_contact,
+  sigma_plus, sigma_minus,
+  sigma_plus_kinetic, sigma_plus_contact, sigma_minus_kinetic, sigma_minus_contact,
+  pressure, pressure_kinetic, pressure_contact,
+  T_t, T_r, omega_mean, R, Phi, dissipation, Z,
+  energy_balance_residual,   ///< Φ − D: zero in a steady state
+  spin_balance_residual,     ///< σ_− + n I τ̃ / 2: zero in a steady state
+  count
+};
+inline constexpr std::size_t kObservableCount = static_cast<std::size_t>(Observable::count);
+std::string_view name(Observable o);
+/// The unit in reduced units (a = m = t_col = 1), e.g. "m/t^2" for a 2D stress.
+std::string_view unit(Observable o);
+
+struct Sample {
+  std::uint64_t step = 0;
+  double time = 0, strain = 0;
+  std::array<double, kObservableCount> values{};
+  double max_overlap = 0;
+  double operator[](Observable o) const { return values[static_cast<std::size_t>(o)]; }
+};
+
+/// One sample from the state after a measured step and that step's contact sums.
+Sample take_sample(const Simulation& simulation, const ContactSums& sums);
+
+struct MeasurementOptions {
+  double gr_range = 4.0;      ///< g(r) up to this distance [a]
+  double gr_bin_width = 0.01; ///< [a]
+  double g0_fit_width = 0.1;  ///< w: g0 from a linear fit over [2a, 2a + w]
+  double profile_bin_width = 5.0;  ///< [a], bins across y
+};
+
+struct ProfileBin {
+  double y_centre = 0, velocity_x = 0, omega = 0, nu = 0;
+  double affine_velocity_x = 0;  ///< γ̇ (y − L/2)
+};
+
+struct Summary {
+  std::array<BlockEstimate, kObservableCount> observables{};
+  BlockEstimate g0;
+  double g0_fit_width = 0;
+  std::uint64_t samples = 0, gr_samples = 0;
+  double max_overlap = 0;  ///< largest overlap seen at any sample [a]
+  std::vector<ProfileBin> profile;
+  /// rms over bins of (v_x(y) − γ̇ (y − L/2)) / (γ̇ L / 2): deviation from uniform shear.
+  double profile_deviation = 0;
+  std::vector<double> gr_r, gr_g;  ///< bin centres and g(r)
+  const BlockEstimate& operator[](Observable o) const {
+    return observables[static_cast<std::size_t>(o)];
+  }
+};
+
+class Measurement {
+ public:
+  Measurement(const Simulation& simulation, const MeasurementOptions& options = {});
+
+  void add(const Sample& sample, const Simulation& simulation);
+  /// Accumulates g(r) and the per-sample contact value g0 (costs one pair search).
+  void add_pair_distribution(const Simulation& simulation);
+  Summary summary() const;
+
+  const std::vector<std::uint64_t>& gr_counts() const { return gr_counts_; }
+  const MeasurementOptions& options() const { return options_; }
+  /// Contact value of one g(r) histogram by an unweighted linear fit over [2a, 2a + w];
+  /// linear in the counts, so the mean of per-sample values is the value of the mean g(r).
+  static double contact_value(const std::vector<double>& g, double bin_width, double fit_width);
+
+  // Exact state for checkpoints.
+  std::array<OnlineBlocking, kObservableCount> blocking;
+  OnlineBlocking g0_blocking;
+  std::vector<std::uint64_t> gr_counts_;
+  std::uint64_t gr_samples_ = 0, samples_ = 0;
+  double max_overlap_ = 0;
+  std::vector<double> profile_vx_, profile_omega_, profile_count_;
+
+ private:
+  MeasurementOptions options_;
+  double length_, gamma_dot_;
+  std::size_t particle_count_;
+  std::vector<double> normalise(const std::vector<std::uint64_t>& counts, std::uint64_t samples) const;
+};
+
+}  // namespace spinshear::engine

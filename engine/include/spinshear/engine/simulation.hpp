@@ -1,0 +1,137 @@
+#pragma once
+// The DEM core: Lees–Edwards box, contact law of physics.md §2, body torque of §4 and
+// velocity Verlet of §5. A scene's effect set selects a specialised step at compile time,
+// so an effect that is off costs no branch and no arithmetic in the hot loop.
+#include <array>
+#include <cstdint>
+#include <unordered_map>
+#include <vector>
+
+#include "spinshear/engine/box.hpp"
+#include "spinshear/engine/collision.hpp"
+#include "spinshear/engine/initial_state.hpp"
+#include "spinshear/engine/neighbour_list.hpp"
+#include "spinshear/engine/particles.hpp"
+#include "spinshear/engine/scene.hpp"
+
+namespace spinshear::engine {
+
+/// Sums over contacts of one measuring force evaluation (physics.md §6).
+struct ContactSums {
+  /// Σ_pairs F_i^{α→β} (x_j^α − x_j^β), row j, column i; divide by A for σ^(c)_ji.
+  std::array<std::array<double, 2>, 2> stress_sum{};
+  double friction_power_sum = 0;  ///< Σ |f| |ξ_t|
+  double potential_energy = 0;    ///< Σ κ l² / 2
+  double max_overlap = 0;
+  std::uint64_t contacts = 0;
+};
+
+struct NumericalOptions {
+  double skin = 0.3;  ///< Verlet skin [a]
+};
+
+/// The exact engine state: restoring it continues bit for bit.
+struct EngineState {
+  std::uint64_t step = 0;
+  Particles particles;
+  std::vector<std::uint32_t> pair_first, pair_second;
+  std::vector<double> peculiar_dx, peculiar_dy;
+  double max_peculiar_sq = 0;
+  std::uint64_t list_build_step = 0, list_builds = 0;
+};
+
+class Simulation {
+ public:
+  explicit Simulation(const Scene& scene, const NumericalOptions& options = {});
+
+  const Scene& scene() const { return scene_; }
+  const EffectSet& effects() const { return effects_; }
+  const LeesEdwardsBox& box() const { return box_; }
+  const Particles& particles() const { return particles_; }
+  const NeighbourList& neighbour_list() const { return list_; }
+  const PlacementReport& placement() const { return placement_; }
+  std::uint64_t step_count() const { return step_; }
+  double offset() const { return box_.offset(step_); }
+  std::size_t size() const { return particles_.size(); }
+
+  /// Advances by `steps` plain steps.
+  void advance(std::uint64_t steps);
+  /// Advances one step whose force evaluation also sums the contact stress and friction
+  /// power: the same forces the integrator uses.
+  const ContactSums& advance_measured();
+  const ContactSums& last_contact_sums() const { return sums_; }
+
+  /// Collision tracking (physics.md §7) from the next step on; pairs already touching are
+  /// not recorded. `sink` must outlive the tracking.
+  void start_tracking(CollisionSink* sink);
+  /// Ends tracking; collisions still going are handed over with complete = false.
+  void stop_tracking();
+  bool tracking() const { return sink_ != nullptr; }
+
+  /// Recomputes the contact forces for the current state without stepping (diagnostics and
+  /// tests): velocities as they are now.
+  ContactSums evaluate_forces_now();
+
+  double kinetic_energy() const;     ///< translational + rotational, lab frame
+  double potential_energy() const;   ///< elastic energy of the current overlaps
+  std::array<double, 2> momentum() const;
+
+  EngineState save_state() const;
+  /// Restores a state saved from a simulation of the same scene; throws on a mismatch.
+  void restore_state(const EngineState& state);
+  /// Replaces the state for tests: positions and velocities set by hand.
+  void set_particles(const Particles& particles);
+
+ private:
+  template <class Kind, bool Measure, bool Track>
+  void step_impl();
+  template <class Kind, bool Measure, bool Track>
+  void evaluate_forces();
+  template <class Kind>
+  void kick_drift();
+  template <class Kind>
+  void kick();
+  template <int FrictionMode, bool Torque, bool Shear>
+  void install_kernels();
+  void select_kernels();
+  void rebuild_list();
+
+  struct ActiveCollision {
+    std::uint32_t i, j;
+    std::uint64_t first_step;
+    ContactKinematics pre;
+    double max_overlap;
+    std::uint32_t interference;
+    bool ignored;  ///< already touching when tracking began
+  };
+  std::int32_t open_collision(const ActiveCollision& collision);
+  void close_collision(std::int32_t slot, const ContactKinematics& post, bool complete);
+  void count_interference();
+
+  Scene scene_;
+  EffectSet effects_;
+  NumericalOptions options_;
+  LeesEdwardsBox box_;
+  Particles particles_;
+  NeighbourList list_;
+  PlacementReport placement_;
+  std::uint64_t step_ = 0;
+  ContactSums sums_;
+
+  using StepFunction = void (Simulation::*)();
+  using ForceFunction = void (Simulation::*)();
+  StepFunction plain_step_ = nullptr, measured_step_ = nullptr;
+  ForceFunction measured_forces_ = nullptr;
+
+  // Collision tracking: a slot per open collision, linked from the pair list.
+  CollisionSink* sink_ = nullptr;
+  std::vector<std::int32_t> pair_slot_;
+  std::vector<ActiveCollision> slots_;
+  std::vector<std::int32_t> free_slots_;
+  static constexpr std::uint32_t kMaxContacts = 16;
+  std::vector<std::uint8_t> contact_count_;
+  std::vector<std::uint32_t> contact_partner_;
+  std::vector<std::uint32_t> touching_pairs_;
+};
+
+}  // namespace spinshear::engine

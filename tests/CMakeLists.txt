@@ -1,0 +1,5 @@
+foreach(component engine schema runner analysis apps)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${component}/CMakeLists.txt)
+    add_subdirectory(${component})
+  endif()
+endforeach()
