@@ -1,0 +1,10 @@
+# spinshear_analysis: theory (Lun, Kanatani), reference curves, fits and g(r) helpers.
+# Pure functions, no database (physics.md §6, §8, §9, §10).
+add_library(spinshear_analysis
+  src/theory.cpp
+  src/reference_curves.cpp
+)
+target_include_directories(spinshear_analysis PUBLIC include)
+target_link_libraries(spinshear_analysis
+  PUBLIC spinshear_engine
+  PRIVATE spinshear_warnings)
