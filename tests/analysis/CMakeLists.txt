@@ -8,6 +8,7 @@ add_executable(analysis_tests
   fits_test.cpp
   pair_distribution_test.cpp
   block_average_test.cpp
+  effective_roughness_test.cpp
 )
 target_link_libraries(analysis_tests PRIVATE spinshear_analysis spinshear_engine GSL::gsl GTest::gtest_main
   spinshear_warnings)

@@ -1,0 +1,60 @@
+#pragma once
+// Effective roughness β_eff of one (ν, μ) series (physics.md §9): the β at which Lun's
+// theory fits the measured σ_+ and σ_− of all runs best, with its width Δβ.
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "spinshear/analysis/theory.hpp"
+
+namespace spinshear::analysis {
+
+/// One run of the series: the measured inputs of Lun's theory and the measured stresses.
+struct ShearRunStresses {
+  LunInputs theory_inputs;            ///< measured T_t, T_r, g0, ν, ρ (its beta is ignored)
+  double gamma_dot = 0.0;             ///< shear rate γ̇
+  double mismatch = 0.0;              ///< R = γ̇/2 + ⟨ω⟩ (§4)
+  double sigma_plus_measured = 0.0;   ///< σ_+^sim
+  double sigma_minus_measured = 0.0;  ///< σ_−^sim
+};
+
+struct EffectiveRoughnessOptions {
+  std::size_t scan_points = 201;  ///< bracketing scan of C(β) on an even grid over [−1, 1]
+  double beta_tolerance = 1e-12;  ///< absolute tolerance on β of the local polish (NLopt LN_BOBYQA)
+  double curvature_step = 0.01;   ///< spacing of the 5 samples of C used to fit the parabola
+  /// Runs with |R/γ̇| ≤ this count as R = 0 and are left out of the σ_− term (§9).
+  double zero_mismatch_tolerance = 0.0;
+};
+
+enum class EffectiveRoughnessStatus {
+  interior_minimum,        ///< β_eff inside (−1, 1) with positive curvature: Δβ is meaningful
+  minimum_at_lower_bound,  ///< C is smallest at β = −1: the theory wants β < −1, Δβ is only indicative
+  minimum_at_upper_bound,  ///< C is smallest at β = +1: the theory wants β > 1, Δβ is only indicative
+  no_curvature             ///< the fitted α ≤ 0: C is flat or concave, Δβ is infinite
+};
+
+struct EffectiveRoughness {
+  double beta_eff = 0.0;    ///< argmin of C over [−1, 1]
+  double delta_beta = 0.0;  ///< sqrt(C_min/α): C(β_eff ± Δβ) ≈ 2 C_min
+  double C_min = 0.0;       ///< C(β_eff)
+  double alpha = 0.0;       ///< curvature of C ≈ α (β − β_eff)² + C_min
+  std::size_t runs_used = 0;          ///< runs contributing the σ_+ term
+  std::size_t sigma_minus_terms = 0;  ///< runs contributing the σ_− term (R ≠ 0, σ_−^sim ≠ 0)
+  EffectiveRoughnessStatus status = EffectiveRoughnessStatus::interior_minimum;
+  std::string message;  ///< what was left out and why, and any boundary or curvature remark
+};
+
+/// C(β) = Σ_i [(σ_+^th(R_i; β) − σ_+^sim)² / σ_+^sim² + (σ_−^th(R_i; β) − σ_−^sim)² / σ_−^sim²]
+/// over the usable runs (§9); the σ_− term is left out where R_i = 0 (or σ_−^sim = 0).
+/// Throws std::invalid_argument when no run is usable (σ_+^sim = 0 or not finite).
+double roughness_misfit(const std::vector<ShearRunStresses>& runs, double beta,
+                        const EffectiveRoughnessOptions& options = {});
+
+/// Minimises C(β) over [−1, 1]: bracketing scan, then NLopt LN_BOBYQA inside the bracket;
+/// α from a least-squares parabola through 5 samples of C around β_eff; Δβ = sqrt(C_min/α)
+/// (0 when C_min = 0). Throws std::invalid_argument when no run is usable or an input of
+/// Lun's theory is outside its range.
+EffectiveRoughness fit_effective_roughness(const std::vector<ShearRunStresses>& runs,
+                                           const EffectiveRoughnessOptions& options = {});
+
+}  // namespace spinshear::analysis
