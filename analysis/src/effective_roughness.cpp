@@ -1,11 +1,10 @@
 #include "spinshear/analysis/effective_roughness.hpp"
 
-#include <nlopt.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <exception>
 #include <limits>
+#include <nlopt.hpp>
 #include <stdexcept>
 #include <string>
 
@@ -33,7 +32,8 @@ void append(std::string& message, const std::string& text) {
   message += text;
 }
 
-Selection select_terms(const std::vector<ShearRunStresses>& runs, const EffectiveRoughnessOptions& options) {
+Selection select_terms(const std::vector<ShearRunStresses>& runs,
+                       const EffectiveRoughnessOptions& options) {
   Selection s;
   s.terms.resize(runs.size());
   std::size_t skipped_sigma_plus = 0, zero_mismatch = 0, zero_sigma_minus = 0;
@@ -44,7 +44,8 @@ Selection select_terms(const std::vector<ShearRunStresses>& runs, const Effectiv
     try {
       validate(probe);
     } catch (const std::invalid_argument& error) {
-      throw std::invalid_argument("effective roughness: run " + std::to_string(i) + ": " + error.what());
+      throw std::invalid_argument("effective roughness: run " + std::to_string(i) + ": " +
+                                  error.what());
     }
     if (!std::isfinite(run.gamma_dot) || !std::isfinite(run.mismatch)) {
       throw std::invalid_argument("effective roughness: run " + std::to_string(i) +
@@ -56,7 +57,8 @@ Selection select_terms(const std::vector<ShearRunStresses>& runs, const Effectiv
     }
     s.terms[i].sigma_plus = true;
     ++s.sigma_plus_terms;
-    const double scaled_mismatch = run.gamma_dot != 0.0 ? std::abs(run.mismatch / run.gamma_dot) : std::abs(run.mismatch);
+    const double scaled_mismatch =
+        run.gamma_dot != 0.0 ? std::abs(run.mismatch / run.gamma_dot) : std::abs(run.mismatch);
     if (run.mismatch == 0.0 || scaled_mismatch <= options.zero_mismatch_tolerance) {
       ++zero_mismatch;
     } else if (!std::isfinite(run.sigma_minus_measured) || run.sigma_minus_measured == 0.0) {
@@ -67,16 +69,21 @@ Selection select_terms(const std::vector<ShearRunStresses>& runs, const Effectiv
     }
   }
   if (s.sigma_plus_terms == 0) {
-    throw std::invalid_argument("effective roughness: no usable run among " + std::to_string(runs.size()) +
-                                " (each needs a finite, non-zero measured sigma_plus to normalise C(beta))");
+    throw std::invalid_argument(
+        "effective roughness: no usable run among " + std::to_string(runs.size()) +
+        " (each needs a finite, non-zero measured sigma_plus to normalise C(beta))");
   }
   if (skipped_sigma_plus > 0) {
-    append(s.message, std::to_string(skipped_sigma_plus) + " run(s) left out: sigma_plus_measured zero or not finite");
+    append(s.message, std::to_string(skipped_sigma_plus) +
+                          " run(s) left out: sigma_plus_measured zero or not finite");
   }
-  if (zero_mismatch > 0) append(s.message, std::to_string(zero_mismatch) + " run(s) with R = 0 left out of the sigma_minus term");
+  if (zero_mismatch > 0)
+    append(s.message,
+           std::to_string(zero_mismatch) + " run(s) with R = 0 left out of the sigma_minus term");
   if (zero_sigma_minus > 0) {
     append(s.message, std::to_string(zero_sigma_minus) +
-                          " run(s) with sigma_minus_measured zero or not finite left out of the sigma_minus term");
+                          " run(s) with sigma_minus_measured zero or not finite left out of the "
+                          "sigma_minus term");
   }
   return s;
 }
@@ -90,7 +97,8 @@ double misfit(const std::vector<ShearRunStresses>& runs, const Selection& select
     const ShearRunStresses& run = runs[i];
     LunInputs inputs = run.theory_inputs;
     inputs.beta = beta;
-    const double plus_residual = (sigma_plus(inputs, run.gamma_dot) - run.sigma_plus_measured) / run.sigma_plus_measured;
+    const double plus_residual =
+        (sigma_plus(inputs, run.gamma_dot) - run.sigma_plus_measured) / run.sigma_plus_measured;
     c += plus_residual * plus_residual;
     if (terms.sigma_minus) {
       const double minus_residual =
@@ -102,8 +110,10 @@ double misfit(const std::vector<ShearRunStresses>& runs, const Selection& select
 }
 
 void validate_options(const EffectiveRoughnessOptions& options) {
-  if (options.scan_points < 3) throw std::invalid_argument("effective roughness: scan_points must be >= 3");
-  if (!(options.beta_tolerance > 0.0)) throw std::invalid_argument("effective roughness: beta_tolerance must be > 0");
+  if (options.scan_points < 3)
+    throw std::invalid_argument("effective roughness: scan_points must be >= 3");
+  if (!(options.beta_tolerance > 0.0))
+    throw std::invalid_argument("effective roughness: beta_tolerance must be > 0");
   if (!(options.curvature_step > 0.0 && options.curvature_step <= 0.5)) {
     throw std::invalid_argument("effective roughness: curvature_step must be in (0, 0.5]");
   }
@@ -121,7 +131,8 @@ struct PolishState {
   std::exception_ptr error;
 };
 
-double polish_objective(const std::vector<double>& x, std::vector<double>& /*gradient*/, void* data) {
+double polish_objective(const std::vector<double>& x, std::vector<double>& /*gradient*/,
+                        void* data) {
   auto* state = static_cast<PolishState*>(data);
   try {
     const double c = misfit(*state->runs, *state->selection, x[0]);
@@ -138,9 +149,11 @@ double polish_objective(const std::vector<double>& x, std::vector<double>& /*gra
 
 }  // namespace
 
-double roughness_misfit(const std::vector<ShearRunStresses>& runs, double beta, const EffectiveRoughnessOptions& options) {
+double roughness_misfit(const std::vector<ShearRunStresses>& runs, double beta,
+                        const EffectiveRoughnessOptions& options) {
   validate_options(options);
-  if (!(beta >= -1.0 && beta <= 1.0)) throw std::invalid_argument("roughness_misfit: beta must be in [-1, 1]");
+  if (!(beta >= -1.0 && beta <= 1.0))
+    throw std::invalid_argument("roughness_misfit: beta must be in [-1, 1]");
   const Selection selection = select_terms(runs, options);
   return misfit(runs, selection, beta);
 }
@@ -157,7 +170,9 @@ EffectiveRoughness fit_effective_roughness(const std::vector<ShearRunStresses>& 
   // 1. Bracketing scan: C is one-dimensional and cheap, so an even grid avoids local minima.
   const std::size_t m = options.scan_points;
   const double spacing = 2.0 / static_cast<double>(m - 1);
-  auto grid = [&](std::size_t k) { return k + 1 == m ? 1.0 : -1.0 + spacing * static_cast<double>(k); };
+  auto grid = [&](std::size_t k) {
+    return k + 1 == m ? 1.0 : -1.0 + spacing * static_cast<double>(k);
+  };
   std::size_t best = 0;
   double best_misfit = std::numeric_limits<double>::infinity();
   for (std::size_t k = 0; k < m; ++k) {
@@ -202,8 +217,9 @@ EffectiveRoughness fit_effective_roughness(const std::vector<ShearRunStresses>& 
     const double beta = std::min(1.0, first + h * k);
     samples.push_back({beta - result.beta_eff, misfit(runs, selection, beta), 1.0});
   }
-  const LinearFit parabola =
-      fit_linear_model(samples, {[](double) { return 1.0; }, [](double d) { return d; }, [](double d) { return d * d; }});
+  const LinearFit parabola = fit_linear_model(
+      samples,
+      {[](double) { return 1.0; }, [](double d) { return d; }, [](double d) { return d * d; }});
   result.alpha = parabola.coefficients[2];
 
   // 4. Δβ solves C(β_eff ± Δβ) = 2 C_min for the parabola: Δβ = sqrt(C_min/α).
@@ -216,10 +232,12 @@ EffectiveRoughness fit_effective_roughness(const std::vector<ShearRunStresses>& 
     result.delta_beta = result.C_min > 0.0 ? std::sqrt(result.C_min / result.alpha) : 0.0;
     if (result.beta_eff <= -1.0 + boundary_distance) {
       result.status = EffectiveRoughnessStatus::minimum_at_lower_bound;
-      append(result.message, "minimum at beta = -1: the theory would need beta < -1; delta_beta only indicative");
+      append(result.message,
+             "minimum at beta = -1: the theory would need beta < -1; delta_beta only indicative");
     } else if (result.beta_eff >= 1.0 - boundary_distance) {
       result.status = EffectiveRoughnessStatus::minimum_at_upper_bound;
-      append(result.message, "minimum at beta = +1: the theory would need beta > 1; delta_beta only indicative");
+      append(result.message,
+             "minimum at beta = +1: the theory would need beta > 1; delta_beta only indicative");
     }
   }
   return result;

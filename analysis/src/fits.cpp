@@ -40,7 +40,9 @@ class GslErrorsAsReturnCodes {
   gsl_error_handler_t* previous_;
 };
 
-bool error_bar_present(double error) { return std::isfinite(error) && error > 0.0; }
+bool error_bar_present(double error) {
+  return std::isfinite(error) && error > 0.0;
+}
 
 void append_note(std::string& note, const std::string& text) {
   if (!note.empty()) note += "; ";
@@ -59,23 +61,26 @@ double LinearFit::reduced_chi_squared() const {
 
 double LinearFit::covariance_at(std::size_t i, std::size_t j) const {
   const std::size_t p = coefficients.size();
-  if (i >= p || j >= p) throw std::out_of_range("LinearFit::covariance_at: index outside the parameter count");
+  if (i >= p || j >= p)
+    throw std::out_of_range("LinearFit::covariance_at: index outside the parameter count");
   return covariance[i * p + j];
 }
 
-LinearFit fit_linear_model(const std::vector<MeasuredPoint>& points, const std::vector<BasisFunction>& basis,
-                           ErrorScaling scaling) {
+LinearFit fit_linear_model(const std::vector<MeasuredPoint>& points,
+                           const std::vector<BasisFunction>& basis, ErrorScaling scaling) {
   const std::size_t n = points.size();
   const std::size_t p = basis.size();
-  if (p == 0) throw std::invalid_argument("fit_linear_model: at least one basis function is needed");
+  if (p == 0)
+    throw std::invalid_argument("fit_linear_model: at least one basis function is needed");
   if (n < p) {
-    throw std::invalid_argument("fit_linear_model: " + std::to_string(n) + " points cannot determine " +
-                                std::to_string(p) + " parameters");
+    throw std::invalid_argument("fit_linear_model: " + std::to_string(n) +
+                                " points cannot determine " + std::to_string(p) + " parameters");
   }
   bool all_errors_present = true;
   for (std::size_t i = 0; i < n; ++i) {
     if (!std::isfinite(points[i].x) || !std::isfinite(points[i].value)) {
-      throw std::invalid_argument("fit_linear_model: point " + std::to_string(i) + " has a non-finite x or value");
+      throw std::invalid_argument("fit_linear_model: point " + std::to_string(i) +
+                                  " has a non-finite x or value");
     }
     if (!error_bar_present(points[i].error)) all_errors_present = false;
   }
@@ -84,7 +89,9 @@ LinearFit fit_linear_model(const std::vector<MeasuredPoint>& points, const std::
   result.weighted = all_errors_present;
   result.degrees_of_freedom = n - p;
   if (!all_errors_present) {
-    append_note(result.note, "some error bars are zero or missing: unweighted fit, errors from the residual scatter");
+    append_note(
+        result.note,
+        "some error bars are zero or missing: unweighted fit, errors from the residual scatter");
   }
 
   const GslErrorsAsReturnCodes gsl_errors;
@@ -94,7 +101,8 @@ LinearFit fit_linear_model(const std::vector<MeasuredPoint>& points, const std::
   Vector coefficients(gsl_vector_alloc(p));
   Matrix covariance(gsl_matrix_alloc(p, p));
   Workspace workspace(gsl_multifit_linear_alloc(n, p));
-  if (!design || !weights || !values || !coefficients || !covariance || !workspace) throw std::bad_alloc();
+  if (!design || !weights || !values || !coefficients || !covariance || !workspace)
+    throw std::bad_alloc();
 
   for (std::size_t i = 0; i < n; ++i) {
     for (std::size_t k = 0; k < p; ++k) {
@@ -113,15 +121,17 @@ LinearFit fit_linear_model(const std::vector<MeasuredPoint>& points, const std::
 
   double chi_squared = 0.0;
   std::size_t rank = 0;
-  const int status = gsl_multifit_wlinear_tsvd(design.get(), weights.get(), values.get(), kRankTolerance,
-                                               coefficients.get(), covariance.get(), &chi_squared, &rank,
-                                               workspace.get());
+  const int status = gsl_multifit_wlinear_tsvd(design.get(), weights.get(), values.get(),
+                                               kRankTolerance, coefficients.get(), covariance.get(),
+                                               &chi_squared, &rank, workspace.get());
   if (status != GSL_SUCCESS) {
-    throw std::runtime_error(std::string("fit_linear_model: GSL least squares failed: ") + gsl_strerror(status));
+    throw std::runtime_error(std::string("fit_linear_model: GSL least squares failed: ") +
+                             gsl_strerror(status));
   }
   if (rank < p) {
-    throw std::invalid_argument("fit_linear_model: the design is rank deficient (rank " + std::to_string(rank) +
-                                " < " + std::to_string(p) + " parameters); the x values do not separate the basis");
+    throw std::invalid_argument("fit_linear_model: the design is rank deficient (rank " +
+                                std::to_string(rank) + " < " + std::to_string(p) +
+                                " parameters); the x values do not separate the basis");
   }
   result.chi_squared = chi_squared;
 
@@ -148,15 +158,18 @@ LinearFit fit_linear_model(const std::vector<MeasuredPoint>& points, const std::
   result.covariance.resize(p * p);
   for (std::size_t k = 0; k < p; ++k) {
     result.coefficients[k] = gsl_vector_get(coefficients.get(), k);
-    for (std::size_t l = 0; l < p; ++l) result.covariance[k * p + l] = scale * gsl_matrix_get(covariance.get(), k, l);
+    for (std::size_t l = 0; l < p; ++l)
+      result.covariance[k * p + l] = scale * gsl_matrix_get(covariance.get(), k, l);
     result.standard_errors[k] = std::sqrt(result.covariance[k * p + k]);
   }
   return result;
 }
 
-ConstantPlusSquareFit fit_constant_plus_square(const std::vector<MeasuredPoint>& points, ErrorScaling scaling) {
+ConstantPlusSquareFit fit_constant_plus_square(const std::vector<MeasuredPoint>& points,
+                                               ErrorScaling scaling) {
   ConstantPlusSquareFit out;
-  out.fit = fit_linear_model(points, {[](double) { return 1.0; }, [](double x) { return x * x; }}, scaling);
+  out.fit = fit_linear_model(points, {[](double) { return 1.0; }, [](double x) { return x * x; }},
+                             scaling);
   out.A = out.fit.coefficients[0];
   out.A_error = out.fit.standard_errors[0];
   out.B = out.fit.coefficients[1];
@@ -174,7 +187,8 @@ ProportionalFit fit_proportional(const std::vector<MeasuredPoint>& points, Error
 
 StraightLineFit fit_straight_line(const std::vector<MeasuredPoint>& points, ErrorScaling scaling) {
   StraightLineFit out;
-  out.fit = fit_linear_model(points, {[](double) { return 1.0; }, [](double x) { return x; }}, scaling);
+  out.fit =
+      fit_linear_model(points, {[](double) { return 1.0; }, [](double x) { return x; }}, scaling);
   out.intercept = out.fit.coefficients[0];
   out.intercept_error = out.fit.standard_errors[0];
   out.slope = out.fit.coefficients[1];
@@ -183,14 +197,14 @@ StraightLineFit fit_straight_line(const std::vector<MeasuredPoint>& points, Erro
 }
 
 // §10: Φ̃ = A + B r².
-ConstantPlusSquareFit fit_dissipation_vs_mismatch(const std::vector<MeasuredPoint>& dissipation_points,
-                                                  ErrorScaling scaling) {
+ConstantPlusSquareFit fit_dissipation_vs_mismatch(
+    const std::vector<MeasuredPoint>& dissipation_points, ErrorScaling scaling) {
   return fit_constant_plus_square(dissipation_points, scaling);
 }
 
 // §10: σ̃_+ = A_+ + B_+ r².
-ConstantPlusSquareFit fit_sigma_plus_vs_mismatch(const std::vector<MeasuredPoint>& sigma_plus_points,
-                                                 ErrorScaling scaling) {
+ConstantPlusSquareFit fit_sigma_plus_vs_mismatch(
+    const std::vector<MeasuredPoint>& sigma_plus_points, ErrorScaling scaling) {
   return fit_constant_plus_square(sigma_plus_points, scaling);
 }
 

@@ -21,8 +21,10 @@ Eigen::Matrix2d simple_shear_mismatch_tensor(double mismatch) {
 }
 
 // §10: ω̂² = d/(2(d + 2)) E:E + ½ R:R.
-double omega_hat_from_invariants(int d, double strain_rate_contraction, double mismatch_contraction) {
-  if (d < 1) throw std::invalid_argument("omega_hat: dimension must be >= 1, got " + std::to_string(d));
+double omega_hat_from_invariants(int d, double strain_rate_contraction,
+                                 double mismatch_contraction) {
+  if (d < 1)
+    throw std::invalid_argument("omega_hat: dimension must be >= 1, got " + std::to_string(d));
   if (!(strain_rate_contraction >= 0.0) || !(mismatch_contraction >= 0.0)) {
     throw std::invalid_argument("omega_hat: E:E and R:R are sums of squares and must be >= 0");
   }
@@ -44,7 +46,8 @@ double omega_hat(const Eigen::MatrixXd& strain_rate, const Eigen::MatrixXd& spin
     throw std::invalid_argument("omega_hat: the spin mismatch R must be antisymmetric");
   }
   // E_ji E_ji and R_ji R_ji are the squared Frobenius norms.
-  return omega_hat_from_invariants(static_cast<int>(d), strain_rate.squaredNorm(), spin_mismatch.squaredNorm());
+  return omega_hat_from_invariants(static_cast<int>(d), strain_rate.squaredNorm(),
+                                   spin_mismatch.squaredNorm());
 }
 
 // §10, 2D simple shear: E:E = 2 (γ̇/2)² = γ̇²/2, R:R = 2 R², d/(2(d+2)) = 1/4, so
@@ -54,9 +57,13 @@ double omega_hat(double gamma_dot, double mismatch) {
 }
 
 // §10: Φ_K = (2d)^½ μ p_c ω̂.
-double kanatani_dissipation(int d, double friction_coefficient, double contact_pressure, double omega_hat_value) {
-  if (d < 1) throw std::invalid_argument("kanatani_dissipation: dimension must be >= 1, got " + std::to_string(d));
-  return std::sqrt(2.0 * static_cast<double>(d)) * friction_coefficient * contact_pressure * omega_hat_value;
+double kanatani_dissipation(int d, double friction_coefficient, double contact_pressure,
+                            double omega_hat_value) {
+  if (d < 1)
+    throw std::invalid_argument("kanatani_dissipation: dimension must be >= 1, got " +
+                                std::to_string(d));
+  return std::sqrt(2.0 * static_cast<double>(d)) * friction_coefficient * contact_pressure *
+         omega_hat_value;
 }
 
 // §10: Φ̃ = A + B r² is homogeneous of degree 3 in (γ̇, R) once multiplied by γ̇³; Kanatani's

@@ -19,7 +19,8 @@ void validate(const WaltonBraunModel& m) {
   if (!(m.sticking_roughness >= -1.0 && m.sticking_roughness <= 1.0)) {
     throw std::invalid_argument("Walton-Braun: sticking roughness beta0 must be in [-1, 1]");
   }
-  if (!(m.K > 0.0) || !std::isfinite(m.K)) throw std::invalid_argument("Walton-Braun: K must be > 0");
+  if (!(m.K > 0.0) || !std::isfinite(m.K))
+    throw std::invalid_argument("Walton-Braun: K must be > 0");
 }
 
 void validate_impact_angle(double impact_angle, const char* where) {
@@ -31,9 +32,10 @@ void validate_impact_angle(double impact_angle, const char* where) {
 
 void validate_spin_ratio(double spin_ratio) {
   if (!(std::abs(spin_ratio) < 1.0)) {
-    throw std::invalid_argument("spin model: |spin ratio| = |2 a w / c| must be < 1 (the map from contact to "
-                                "impact angle is then one-to-one), got " +
-                                std::to_string(spin_ratio));
+    throw std::invalid_argument(
+        "spin model: |spin ratio| = |2 a w / c| must be < 1 (the map from contact to "
+        "impact angle is then one-to-one), got " +
+        std::to_string(spin_ratio));
   }
 }
 
@@ -95,7 +97,8 @@ double spin_model_signed_impact_angle_density(double signed_impact_angle, double
   const double one_plus_t2 = 1.0 + t * t;
   const double tan_angle = std::tan(signed_impact_angle);
   const double inverse_cos2_angle = 1.0 + tan_angle * tan_angle;  // 1 / cos²ϑ
-  const double value = inverse_cos2_angle / (2.0 * one_plus_t2 * (std::sqrt(one_plus_t2) - spin_ratio * t));
+  const double value =
+      inverse_cos2_angle / (2.0 * one_plus_t2 * (std::sqrt(one_plus_t2) - spin_ratio * t));
   // At |ϑ| = π/2 the density tends to 0; guard the 0·∞ of the floating-point tan there.
   return std::isfinite(value) ? value : 0.0;
 }

@@ -17,7 +17,8 @@ namespace {
 // One (ν, μ) series: γ̇ = 1e-3 and r = R/γ̇ ∈ {0, −0.1, −0.2, −0.35, −0.5}, with temperatures
 // that change from run to run as they do in the simulations. Stresses from Lun's theory at
 // `beta`, multiplied by (1 + relative_noise · N(0, 1)).
-std::vector<sa::ShearRunStresses> synthetic_series(double beta, double relative_noise, std::uint64_t seed) {
+std::vector<sa::ShearRunStresses> synthetic_series(double beta, double relative_noise,
+                                                   std::uint64_t seed) {
   spinshear::engine::Random random(seed, 21);
   std::vector<sa::ShearRunStresses> runs;
   const double gamma_dot = 1e-3;
@@ -32,8 +33,10 @@ std::vector<sa::ShearRunStresses> synthetic_series(double beta, double relative_
     run.mismatch = r * gamma_dot;
     sa::LunInputs truth = run.theory_inputs;
     truth.beta = beta;
-    run.sigma_plus_measured = sa::sigma_plus(truth, gamma_dot) * (1.0 + relative_noise * random.normal());
-    run.sigma_minus_measured = sa::sigma_minus(truth, run.mismatch) * (1.0 + relative_noise * random.normal());
+    run.sigma_plus_measured =
+        sa::sigma_plus(truth, gamma_dot) * (1.0 + relative_noise * random.normal());
+    run.sigma_minus_measured =
+        sa::sigma_minus(truth, run.mismatch) * (1.0 + relative_noise * random.normal());
     runs.push_back(run);
   }
   return runs;
@@ -71,14 +74,16 @@ TEST(EffectiveRoughness, RecoversTheRoughnessOfNoiseFreeStresses) {
 
 TEST(EffectiveRoughness, RecoversTheRoughnessOfNoisyStressesWithinItsWidth) {
   for (const double beta : {-0.3, 0.4}) {
-    const sa::EffectiveRoughness fit = sa::fit_effective_roughness(synthetic_series(beta, 0.01, 42));
+    const sa::EffectiveRoughness fit =
+        sa::fit_effective_roughness(synthetic_series(beta, 0.01, 42));
     EXPECT_EQ(fit.status, sa::EffectiveRoughnessStatus::interior_minimum);
     EXPECT_GT(fit.C_min, 0.0);
     EXPECT_GT(fit.delta_beta, 0.0);
     EXPECT_LT(fit.delta_beta, 0.1);
     EXPECT_NEAR(fit.beta_eff, beta, 3.0 * fit.delta_beta) << "beta " << beta;
     // Δβ is where the parabola doubles C: check it against C itself.
-    const double c_at_width = sa::roughness_misfit(synthetic_series(beta, 0.01, 42), fit.beta_eff + fit.delta_beta);
+    const double c_at_width =
+        sa::roughness_misfit(synthetic_series(beta, 0.01, 42), fit.beta_eff + fit.delta_beta);
     EXPECT_NEAR(c_at_width, 2.0 * fit.C_min, 0.1 * fit.C_min);
   }
 }
@@ -100,7 +105,8 @@ TEST(EffectiveRoughness, FlagsAMinimumAtTheLowerBound) {
   // (−(1 + β)/0.5 − 1)² grows from β = −1, so the minimum is at the bound with C = 4 · 1.
   std::vector<sa::ShearRunStresses> runs = synthetic_series(-1.0, 0.0, 1);
   const std::vector<sa::ShearRunStresses> reference = synthetic_series(-0.5, 0.0, 1);
-  for (std::size_t i = 0; i < runs.size(); ++i) runs[i].sigma_minus_measured = -reference[i].sigma_minus_measured;
+  for (std::size_t i = 0; i < runs.size(); ++i)
+    runs[i].sigma_minus_measured = -reference[i].sigma_minus_measured;
   const sa::EffectiveRoughness fit = sa::fit_effective_roughness(runs);
   EXPECT_EQ(fit.status, sa::EffectiveRoughnessStatus::minimum_at_lower_bound);
   EXPECT_NEAR(fit.beta_eff, -1.0, 1e-9);

@@ -1,9 +1,9 @@
 // Weighted linear least squares and the fits of physics.md §10.
 #include "spinshear/analysis/fits.hpp"
 
-#include <Eigen/Dense>
 #include <gtest/gtest.h>
 
+#include <Eigen/Dense>
 #include <cmath>
 #include <stdexcept>
 #include <vector>
@@ -29,7 +29,8 @@ TEST(LinearFit, StraightLineThroughThreePointsByHand) {
   EXPECT_NEAR(line.fit.covariance_at(0, 1), 0.0, 1e-15);
 
   // Requested scaling multiplies the covariance by χ²/dof = 2/3.
-  const sa::StraightLineFit scaled = sa::fit_straight_line(points, sa::ErrorScaling::reduced_chi_squared);
+  const sa::StraightLineFit scaled =
+      sa::fit_straight_line(points, sa::ErrorScaling::reduced_chi_squared);
   EXPECT_TRUE(scaled.fit.errors_scaled);
   EXPECT_NEAR(scaled.slope_error, 0.5 / std::sqrt(2.0) * std::sqrt(2.0 / 3.0), 1e-14);
 }
@@ -97,8 +98,10 @@ TEST(LinearFit, ScalingByReducedChiSquaredRepairsOverstatedErrors) {
     points.push_back({x, 0.5 + 2.0 * x + 0.01 * random.normal(), 0.1});
   }
   const sa::StraightLineFit raw = sa::fit_straight_line(points);
-  const sa::StraightLineFit scaled = sa::fit_straight_line(points, sa::ErrorScaling::reduced_chi_squared);
-  EXPECT_NEAR(scaled.slope_error, raw.slope_error * std::sqrt(raw.fit.reduced_chi_squared()), 1e-14);
+  const sa::StraightLineFit scaled =
+      sa::fit_straight_line(points, sa::ErrorScaling::reduced_chi_squared);
+  EXPECT_NEAR(scaled.slope_error, raw.slope_error * std::sqrt(raw.fit.reduced_chi_squared()),
+              1e-14);
   EXPECT_LT(raw.fit.reduced_chi_squared(), 0.03);  // ≈ 0.01
   EXPECT_NEAR(scaled.slope, 2.0, 3.0 * scaled.slope_error);
   EXPECT_LT(scaled.slope_error, 0.2 * raw.slope_error);
@@ -106,8 +109,8 @@ TEST(LinearFit, ScalingByReducedChiSquaredRepairsOverstatedErrors) {
 
 TEST(LinearFit, MissingErrorBarsFallBackToAnUnweightedFit) {
   // x = 0..4, y = 1, 3, 4, 8, 9 (one error bar missing). Unweighted line:
-  // x̄ = 2, ȳ = 5, Sxx = 10, Sxy = (−2)(−4) + (−1)(−2) + 0 + 1·3 + 2·4 = 21 ⇒ slope 2.1, intercept 0.8;
-  // residuals 0.2, 0.1, −1.0, 0.9, −0.2 ⇒ RSS = 1.9, s² = RSS/3, se(slope) = √(s²/Sxx).
+  // x̄ = 2, ȳ = 5, Sxx = 10, Sxy = (−2)(−4) + (−1)(−2) + 0 + 1·3 + 2·4 = 21 ⇒ slope 2.1, intercept
+  // 0.8; residuals 0.2, 0.1, −1.0, 0.9, −0.2 ⇒ RSS = 1.9, s² = RSS/3, se(slope) = √(s²/Sxx).
   const std::vector<sa::MeasuredPoint> points{
       {0.0, 1.0, 0.1}, {1.0, 3.0, 0.1}, {2.0, 4.0, 0.0}, {3.0, 8.0, 0.1}, {4.0, 9.0, 0.1}};
   const sa::StraightLineFit line = sa::fit_straight_line(points);
@@ -123,7 +126,8 @@ TEST(LinearFit, MissingErrorBarsFallBackToAnUnweightedFit) {
 TEST(LinearFit, RejectsUnderdeterminedAndDegenerateFits) {
   EXPECT_THROW(sa::fit_straight_line({{1.0, 2.0, 0.1}}), std::invalid_argument);
   // All x equal: intercept and slope cannot be told apart.
-  EXPECT_THROW(sa::fit_straight_line({{1.0, 2.0, 0.1}, {1.0, 2.1, 0.1}, {1.0, 1.9, 0.1}}), std::invalid_argument);
+  EXPECT_THROW(sa::fit_straight_line({{1.0, 2.0, 0.1}, {1.0, 2.1, 0.1}, {1.0, 1.9, 0.1}}),
+               std::invalid_argument);
   EXPECT_THROW(sa::fit_straight_line({{0.0, NAN, 0.1}, {1.0, 2.1, 0.1}}), std::invalid_argument);
 }
 

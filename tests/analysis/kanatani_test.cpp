@@ -29,8 +29,9 @@ TEST(Kanatani, GeneralFormReducesToTwoDimensionalSimpleShear) {
   const double general = sa::omega_hat(Eigen::MatrixXd(e), Eigen::MatrixXd(r));
   EXPECT_NEAR(general, std::sqrt(gamma_dot * gamma_dot / 8.0 + mismatch * mismatch), 1e-17);
   EXPECT_NEAR(general, sa::omega_hat(gamma_dot, mismatch), 1e-17);
-  EXPECT_NEAR(sa::omega_hat_from_invariants(2, gamma_dot * gamma_dot / 2.0, 2.0 * mismatch * mismatch), general,
-              1e-17);
+  EXPECT_NEAR(
+      sa::omega_hat_from_invariants(2, gamma_dot * gamma_dot / 2.0, 2.0 * mismatch * mismatch),
+      general, 1e-17);
 }
 
 TEST(Kanatani, GeneralFormInThreeDimensionsByHand) {
@@ -49,7 +50,8 @@ TEST(Kanatani, OmegaHatRejectsTensorsOfTheWrongSymmetry) {
   EXPECT_THROW(sa::omega_hat(e, Eigen::MatrixXd::Zero(2, 2)), std::invalid_argument);
   Eigen::MatrixXd r = Eigen::MatrixXd::Identity(2, 2);  // not antisymmetric
   EXPECT_THROW(sa::omega_hat(Eigen::MatrixXd::Zero(2, 2), r), std::invalid_argument);
-  EXPECT_THROW(sa::omega_hat(Eigen::MatrixXd::Zero(2, 2), Eigen::MatrixXd::Zero(3, 3)), std::invalid_argument);
+  EXPECT_THROW(sa::omega_hat(Eigen::MatrixXd::Zero(2, 2), Eigen::MatrixXd::Zero(3, 3)),
+               std::invalid_argument);
 }
 
 TEST(Kanatani, DissipationByHand) {

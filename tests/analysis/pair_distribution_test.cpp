@@ -22,7 +22,8 @@ struct IdealGasHistograms {
   std::vector<double> contact;  // [2, 2.1), bin width 0.02
 };
 
-IdealGasHistograms sample_ideal_gas(std::size_t particles, double box_side, int samples, std::uint64_t seed) {
+IdealGasHistograms sample_ideal_gas(std::size_t particles, double box_side, int samples,
+                                    std::uint64_t seed) {
   IdealGasHistograms h;
   h.coarse.assign(static_cast<std::size_t>(0.5 * box_side / 0.5), 0.0);
   h.contact.assign(5, 0.0);
@@ -41,7 +42,8 @@ IdealGasHistograms sample_ideal_gas(std::size_t particles, double box_side, int 
         dy -= box_side * std::round(dy / box_side);
         const double r = std::sqrt(dx * dx + dy * dy);
         if (r < 0.5 * box_side) h.coarse[static_cast<std::size_t>(r / 0.5)] += 1.0;
-        if (r >= 2.0 && r < 2.1) h.contact[std::min<std::size_t>(4, static_cast<std::size_t>((r - 2.0) / 0.02))] += 1.0;
+        if (r >= 2.0 && r < 2.1)
+          h.contact[std::min<std::size_t>(4, static_cast<std::size_t>((r - 2.0) / 0.02))] += 1.0;
       }
     }
   }
@@ -68,11 +70,15 @@ TEST(PairDistribution, NormalisationByHand) {
 
 TEST(PairDistribution, RejectsHistogramsBeyondHalfTheBox) {
   // L = 10: the minimum image is valid up to r = 5.
-  EXPECT_NO_THROW(sa::normalise_pair_distribution(std::vector<double>(10, 1.0), 0.0, 0.5, 1, 10, 100.0));
-  EXPECT_THROW(sa::normalise_pair_distribution(std::vector<double>(11, 1.0), 0.0, 0.5, 1, 10, 100.0),
+  EXPECT_NO_THROW(
+      sa::normalise_pair_distribution(std::vector<double>(10, 1.0), 0.0, 0.5, 1, 10, 100.0));
+  EXPECT_THROW(
+      sa::normalise_pair_distribution(std::vector<double>(11, 1.0), 0.0, 0.5, 1, 10, 100.0),
+      std::invalid_argument);
+  EXPECT_THROW(sa::normalise_pair_distribution({1.0}, 0.0, 0.5, 0, 10, 100.0),
                std::invalid_argument);
-  EXPECT_THROW(sa::normalise_pair_distribution({1.0}, 0.0, 0.5, 0, 10, 100.0), std::invalid_argument);
-  EXPECT_THROW(sa::normalise_pair_distribution({-1.0}, 0.0, 0.5, 1, 10, 100.0), std::invalid_argument);
+  EXPECT_THROW(sa::normalise_pair_distribution({-1.0}, 0.0, 0.5, 1, 10, 100.0),
+               std::invalid_argument);
 }
 
 TEST(PairDistribution, IdealGasIsOneWithinItsNoise) {
@@ -80,7 +86,8 @@ TEST(PairDistribution, IdealGasIsOneWithinItsNoise) {
   const double box_side = 40.0;
   const int coarse_samples = 20;
   const IdealGasHistograms h = sample_ideal_gas(particles, box_side, coarse_samples, 77);
-  const auto bins = sa::normalise_pair_distribution(h.coarse, 0.0, 0.5, coarse_samples, particles, box_side * box_side);
+  const auto bins = sa::normalise_pair_distribution(h.coarse, 0.0, 0.5, coarse_samples, particles,
+                                                    box_side * box_side);
   ASSERT_EQ(bins.size(), 40u);
   double chi_squared = 0.0;
   for (const auto& bin : bins) {
@@ -97,7 +104,8 @@ TEST(PairDistribution, IdealGasContactValueIsOne) {
   const double box_side = 40.0;
   const int samples = 150;
   const IdealGasHistograms h = sample_ideal_gas(particles, box_side, samples, 78);
-  const auto bins = sa::normalise_pair_distribution(h.contact, 2.0, 0.02, samples, particles, box_side * box_side);
+  const auto bins = sa::normalise_pair_distribution(h.contact, 2.0, 0.02, samples, particles,
+                                                    box_side * box_side);
   const sa::ContactValue contact = sa::contact_value(bins);
   EXPECT_DOUBLE_EQ(contact.fit_window, 0.1);
   EXPECT_EQ(contact.bins_used, 5u);

@@ -24,10 +24,13 @@ double integrate(const std::function<double(double)>& f, double lo, double hi) {
   gsl_error_handler_t* previous = gsl_set_error_handler_off();
   gsl_integration_workspace* workspace = gsl_integration_workspace_alloc(1000);
   gsl_function g;
-  g.function = [](double x, void* params) { return (*static_cast<const std::function<double(double)>*>(params))(x); };
+  g.function = [](double x, void* params) {
+    return (*static_cast<const std::function<double(double)>*>(params))(x);
+  };
   g.params = const_cast<std::function<double(double)>*>(&f);
   double result = 0.0, error = 0.0;
-  const int status = gsl_integration_qags(&g, lo, hi, 1e-13, 1e-11, 1000, workspace, &result, &error);
+  const int status =
+      gsl_integration_qags(&g, lo, hi, 1e-13, 1e-11, 1000, workspace, &result, &error);
   gsl_integration_workspace_free(workspace);
   gsl_set_error_handler(previous);
   EXPECT_EQ(status, GSL_SUCCESS) << gsl_strerror(status);
@@ -50,7 +53,8 @@ TEST(WaltonBraun, RoughnessIsContinuousAndSlidingAboveTheStickingAngle) {
   const double sticking_angle = std::atan(1.8);
   EXPECT_DOUBLE_EQ(sa::walton_braun_roughness(0.0, model), 0.0);
   EXPECT_DOUBLE_EQ(sa::walton_braun_roughness(0.5, model), 0.0);
-  EXPECT_NEAR(sa::walton_braun_roughness(sticking_angle, model), 0.0, 1e-14);  // the two branches meet
+  EXPECT_NEAR(sa::walton_braun_roughness(sticking_angle, model), 0.0,
+              1e-14);  // the two branches meet
   // ϑ = 1.3: −1 + 3 · 0.3 · 2 · cot 1.3 = −1 + 1.8 · 0.2776156 = −0.5002918.
   EXPECT_NEAR(sa::walton_braun_roughness(1.3, model), -1.0 + 1.8 / std::tan(1.3), 1e-14);
   EXPECT_NEAR(sa::walton_braun_roughness(1.3, model), -0.5002918, 1e-7);
@@ -72,8 +76,9 @@ TEST(ImpactAngleDensity, RandomCollisionsWithoutSpinAreNormalised) {
 
 TEST(ImpactAngleDensity, SpinModelIsNormalised) {
   for (const double spin_ratio : {0.0, 0.5, -0.5, 0.9}) {
-    const double total =
-        integrate([spin_ratio](double t) { return sa::spin_model_impact_angle_density(t, spin_ratio); }, 0.0, kHalfPi);
+    const double total = integrate(
+        [spin_ratio](double t) { return sa::spin_model_impact_angle_density(t, spin_ratio); }, 0.0,
+        kHalfPi);
     EXPECT_NEAR(total, 1.0, 1e-9) << "spin ratio " << spin_ratio;
   }
 }
@@ -91,8 +96,8 @@ TEST(ImpactAngleDensity, PrintedSpinModelFormulaIsNotNormalised) {
     const double t = std::tan(angle);  // tan Θ = tan ϑ at ς = 0
     return 1.0 / (2.0 * (1.0 + t * t) * std::sqrt(1.0 + t * t) * std::cos(angle));
   };
-  const double printed_total =
-      integrate([&](double a) { return printed_signed(a) + printed_signed(-a); }, 0.0, kHalfPi - 1e-12);
+  const double printed_total = integrate(
+      [&](double a) { return printed_signed(a) + printed_signed(-a); }, 0.0, kHalfPi - 1e-12);
   EXPECT_NEAR(printed_total, std::numbers::pi / 4.0, 1e-9);
 }
 
@@ -101,7 +106,8 @@ TEST(ImpactAngleDensity, ContactAngleInvertsTheSpinModelMap) {
   for (const double spin_ratio : {-0.6, 0.0, 0.5}) {
     for (const double angle : {-1.4, -0.5, 0.0, 0.2, 1.1}) {
       const double t = sa::spin_model_tan_contact_angle(angle, spin_ratio);
-      EXPECT_NEAR(t - spin_ratio * std::sqrt(1.0 + t * t), std::tan(angle), 1e-12) << spin_ratio << " " << angle;
+      EXPECT_NEAR(t - spin_ratio * std::sqrt(1.0 + t * t), std::tan(angle), 1e-12)
+          << spin_ratio << " " << angle;
     }
   }
   EXPECT_THROW(sa::spin_model_tan_contact_angle(0.1, 1.0), std::invalid_argument);
@@ -125,8 +131,8 @@ TEST(ImpactAngleDensity, SpinModelMatchesSampledCollisions) {
   const double width = kHalfPi / bins;
   for (int k = 0; k < bins; ++k) {
     const double probability = integrate(
-        [spin_ratio](double t) { return sa::spin_model_impact_angle_density(t, spin_ratio); }, k * width,
-        (k + 1) * width);
+        [spin_ratio](double t) { return sa::spin_model_impact_angle_density(t, spin_ratio); },
+        k * width, (k + 1) * width);
     const double expected = samples * probability;
     const double sigma = std::sqrt(expected * (1.0 - probability));
     EXPECT_NEAR(counts[static_cast<std::size_t>(k)], expected, 4.0 * sigma) << "bin " << k;

@@ -57,8 +57,8 @@ TEST(LunTheory, SimpleShearStressesByHand) {
   const double mu_k = 0.01 / std::sqrt(kPi) * (41.0 / 36.0) / 3.5;
   // ρ a (T_t/π)^½ = (0.5/π) · 0.01/√π.
   const double flux = 0.5 / kPi * 0.01 / std::sqrt(kPi);
-  // X_c = 2²/(2 + 2) · g0 ν · [(4η1 + 2η2) flux + (2η1 + 2η2) μ_k] = 1 · 1 · [(13/3) flux + (7/3) μ_k];
-  // σ^(c)_ji = X_c E_ji with E_yx = γ̇/2 ⇒ σ_+^(c) = X_c γ̇/2.
+  // X_c = 2²/(2 + 2) · g0 ν · [(4η1 + 2η2) flux + (2η1 + 2η2) μ_k] = 1 · 1 · [(13/3) flux + (7/3)
+  // μ_k]; σ^(c)_ji = X_c E_ji with E_yx = γ̇/2 ⇒ σ_+^(c) = X_c γ̇/2.
   const double x_c = (13.0 / 3.0) * flux + (7.0 / 3.0) * mu_k;
   // σ_− = 2² g0 ν flux η2 R = 4 · 1 · flux · (1/6) · R.
   const double expected_sigma_minus = 4.0 * flux / 6.0 * mismatch;
@@ -83,7 +83,8 @@ TEST(LunTheory, ElasticSmoothDisksGiveTheEnskogViscosity) {
   in.g0 = 1.6;
   in.rho = in.nu / kPi;
   const double mu0 = std::sqrt(in.T_t / kPi) / 4.0;
-  const double enskog = mu0 * (1.0 / in.g0 + 2.0 * in.nu + (1.0 + 8.0 / kPi) * in.nu * in.nu * in.g0);
+  const double enskog =
+      mu0 * (1.0 / in.g0 + 2.0 * in.nu + (1.0 + 8.0 / kPi) * in.nu * in.nu * in.g0);
   const double total = sa::shear_viscosity_kinetic(in) + sa::shear_viscosity_collisional(in);
   EXPECT_NEAR(total / enskog, 1.0, 1e-13);
 }
@@ -107,8 +108,8 @@ TEST(LunTheory, SmoothInelasticSpheresGiveLun1984) {
   const double nug = in.nu * in.g0;
   const double lun1984 =
       rho_p * 2.0 * std::sqrt(in.T_t) *
-      (5.0 * std::sqrt(kPi) / 96.0 * (1.0 + 1.6 * eta * nug) * (1.0 + 1.6 * eta * (3.0 * eta - 2.0) * nug) /
-           (eta * (2.0 - eta) * in.g0) +
+      (5.0 * std::sqrt(kPi) / 96.0 * (1.0 + 1.6 * eta * nug) *
+           (1.0 + 1.6 * eta * (3.0 * eta - 2.0) * nug) / (eta * (2.0 - eta) * in.g0) +
        8.0 / (5.0 * std::sqrt(kPi)) * eta * in.nu * nug);
   const double total = sa::shear_viscosity_kinetic(in) + sa::shear_viscosity_collisional(in);
   EXPECT_NEAR(total / lun1984, 1.0, 1e-13);
@@ -120,7 +121,8 @@ TEST(LunTheory, SigmaMinusIsProportionalToMismatchAndRoughness) {
   EXPECT_EQ(sa::sigma_minus(in, -3e-4), 0.0);
   in.beta = 1.0;  // perfectly rough: η2 = 1/3, twice the β = 0 value
   EXPECT_NEAR(sa::sigma_minus(in, -3e-4), 2.0 * sa::sigma_minus(reference_inputs(), -3e-4), 1e-20);
-  EXPECT_NEAR(sa::sigma_minus(reference_inputs(), -6e-4), 2.0 * sa::sigma_minus(reference_inputs(), -3e-4), 1e-20);
+  EXPECT_NEAR(sa::sigma_minus(reference_inputs(), -6e-4),
+              2.0 * sa::sigma_minus(reference_inputs(), -3e-4), 1e-20);
 }
 
 TEST(LunTheory, RejectsInputsOutsideTheTheory) {
@@ -147,7 +149,8 @@ TEST(LunTheory, VolumeFractionFromNumberDensity) {
 }
 
 TEST(LunTheory, LowDensityContactValueUsesTheCorrectedCoefficient) {
-  // 8/3 − 2√3/π = 2.666666667 − 2 · 1.732050808 / 3.141592654 = 2.666666667 − 1.102657791 = 1.564008876.
+  // 8/3 − 2√3/π = 2.666666667 − 2 · 1.732050808 / 3.141592654 = 2.666666667 − 1.102657791
+  // = 1.564008876.
   EXPECT_NEAR(sa::low_density_contact_slope(), 1.564008876, 1e-9);
   EXPECT_NEAR(sa::low_density_contact_value(0.1), 1.1564008876, 1e-9);
   // Independent checks: hard-disk virials give 2 (B3/B2²) = 2 (4/3 − √3/π), and Henderson's

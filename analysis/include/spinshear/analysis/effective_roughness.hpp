@@ -28,16 +28,18 @@ struct EffectiveRoughnessOptions {
 
 enum class EffectiveRoughnessStatus {
   interior_minimum,        ///< β_eff inside (−1, 1) with positive curvature: Δβ is meaningful
-  minimum_at_lower_bound,  ///< C is smallest at β = −1: the theory wants β < −1, Δβ is only indicative
-  minimum_at_upper_bound,  ///< C is smallest at β = +1: the theory wants β > 1, Δβ is only indicative
+  minimum_at_lower_bound,  ///< C is smallest at β = −1: the theory wants β < −1, Δβ is only
+                           ///< indicative
+  minimum_at_upper_bound,  ///< C is smallest at β = +1: the theory wants β > 1, Δβ is only
+                           ///< indicative
   no_curvature             ///< the fitted α ≤ 0: C is flat or concave, Δβ is infinite
 };
 
 struct EffectiveRoughness {
-  double beta_eff = 0.0;    ///< argmin of C over [−1, 1]
-  double delta_beta = 0.0;  ///< sqrt(C_min/α): C(β_eff ± Δβ) ≈ 2 C_min
-  double C_min = 0.0;       ///< C(β_eff)
-  double alpha = 0.0;       ///< curvature of C ≈ α (β − β_eff)² + C_min
+  double beta_eff = 0.0;              ///< argmin of C over [−1, 1]
+  double delta_beta = 0.0;            ///< sqrt(C_min/α): C(β_eff ± Δβ) ≈ 2 C_min
+  double C_min = 0.0;                 ///< C(β_eff)
+  double alpha = 0.0;                 ///< curvature of C ≈ α (β − β_eff)² + C_min
   std::size_t runs_used = 0;          ///< runs contributing the σ_+ term
   std::size_t sigma_minus_terms = 0;  ///< runs contributing the σ_− term (R ≠ 0, σ_−^sim ≠ 0)
   EffectiveRoughnessStatus status = EffectiveRoughnessStatus::interior_minimum;

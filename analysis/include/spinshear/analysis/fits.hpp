@@ -19,7 +19,7 @@ struct MeasuredPoint {
 
 /// How the reported parameter errors are scaled.
 enum class ErrorScaling {
-  none,                ///< errors from the covariance (X^T W X)^-1: the error bars are taken as true
+  none,  ///< errors from the covariance (X^T W X)^-1: the error bars are taken as true
   reduced_chi_squared  ///< covariance multiplied by χ²/dof (error bars known only up to a factor)
 };
 
@@ -51,7 +51,8 @@ using BasisFunction = std::function<double(double)>;
 /// With zero degrees of freedom, errors that need χ²/dof are NaN (explained in `note`).
 /// Throws std::invalid_argument for fewer points than parameters, non-finite values or a
 /// rank-deficient design (e.g. all x equal in a straight-line fit).
-LinearFit fit_linear_model(const std::vector<MeasuredPoint>& points, const std::vector<BasisFunction>& basis,
+LinearFit fit_linear_model(const std::vector<MeasuredPoint>& points,
+                           const std::vector<BasisFunction>& basis,
                            ErrorScaling scaling = ErrorScaling::none);
 
 /// value ≈ A + B x².
@@ -68,7 +69,8 @@ struct ProportionalFit {
   double slope = 0.0, slope_error = 0.0;
   LinearFit fit;
 };
-ProportionalFit fit_proportional(const std::vector<MeasuredPoint>& points, ErrorScaling scaling = ErrorScaling::none);
+ProportionalFit fit_proportional(const std::vector<MeasuredPoint>& points,
+                                 ErrorScaling scaling = ErrorScaling::none);
 
 /// value ≈ intercept + slope · x.
 struct StraightLineFit {
@@ -76,14 +78,16 @@ struct StraightLineFit {
   double slope = 0.0, slope_error = 0.0;
   LinearFit fit;
 };
-StraightLineFit fit_straight_line(const std::vector<MeasuredPoint>& points, ErrorScaling scaling = ErrorScaling::none);
+StraightLineFit fit_straight_line(const std::vector<MeasuredPoint>& points,
+                                  ErrorScaling scaling = ErrorScaling::none);
 
 /// §10: Bagnold dissipation Φ̃(r) ≈ A + B r², points x = r = R/γ̇, value = Φ̃.
-ConstantPlusSquareFit fit_dissipation_vs_mismatch(const std::vector<MeasuredPoint>& dissipation_points,
-                                                  ErrorScaling scaling = ErrorScaling::none);
+ConstantPlusSquareFit fit_dissipation_vs_mismatch(
+    const std::vector<MeasuredPoint>& dissipation_points,
+    ErrorScaling scaling = ErrorScaling::none);
 /// §10: direct fit σ̃_+(r) ≈ A_+ + B_+ r² (A = A_+, B = B_+ in the result).
-ConstantPlusSquareFit fit_sigma_plus_vs_mismatch(const std::vector<MeasuredPoint>& sigma_plus_points,
-                                                 ErrorScaling scaling = ErrorScaling::none);
+ConstantPlusSquareFit fit_sigma_plus_vs_mismatch(
+    const std::vector<MeasuredPoint>& sigma_plus_points, ErrorScaling scaling = ErrorScaling::none);
 /// §10: direct fit σ̃_−(r) ≈ A_− r (slope = A_− in the result).
 ProportionalFit fit_sigma_minus_vs_mismatch(const std::vector<MeasuredPoint>& sigma_minus_points,
                                             ErrorScaling scaling = ErrorScaling::none);

@@ -15,12 +15,14 @@ Eigen::Matrix2d simple_shear_mismatch_tensor(double mismatch);
 /// E must be square and symmetric, R square and antisymmetric, of the same size.
 double omega_hat(const Eigen::MatrixXd& strain_rate, const Eigen::MatrixXd& spin_mismatch);
 /// The same from the invariants E:E = E_ji E_ji and R:R = R_ji R_ji.
-double omega_hat_from_invariants(int d, double strain_rate_contraction, double mismatch_contraction);
+double omega_hat_from_invariants(int d, double strain_rate_contraction,
+                                 double mismatch_contraction);
 /// 2D simple shear: ω̂ = (γ̇²/8 + R²)^½ (§10).
 double omega_hat(double gamma_dot, double mismatch);
 
 /// Φ_K = (2d)^½ μ p_c ω̂ with p_c the measured contact pressure (§10).
-double kanatani_dissipation(int d, double friction_coefficient, double contact_pressure, double omega_hat_value);
+double kanatani_dissipation(int d, double friction_coefficient, double contact_pressure,
+                            double omega_hat_value);
 
 /// Bagnold stresses from Kanatani's decomposition of Φ̃ = A + B r² (§10):
 /// σ̃_+ = A + (B/3) r², σ̃_− = (B/3) r (so that σ̃_+ + 2 σ̃_− r = Φ̃).

@@ -27,9 +27,11 @@ struct PairDistributionBin {
 /// bars sqrt(count)/(samples · expected); an empty bin gets the error of one count, so
 /// that every error bar is positive. Valid for r + dr ≤ L/2 = √A/2 (minimum image in the
 /// square box of §1); beyond that, or for inconsistent inputs, std::invalid_argument.
-std::vector<PairDistributionBin> normalise_pair_distribution(const std::vector<double>& pair_counts, double r_min,
-                                                             double bin_width, std::uint64_t samples,
-                                                             std::uint64_t particle_count, double box_area);
+std::vector<PairDistributionBin> normalise_pair_distribution(const std::vector<double>& pair_counts,
+                                                             double r_min, double bin_width,
+                                                             std::uint64_t samples,
+                                                             std::uint64_t particle_count,
+                                                             double box_area);
 
 /// Contact value g0 = lim g(r), r → 2a⁺ (§6).
 struct ContactValue {
@@ -37,7 +39,7 @@ struct ContactValue {
   double g0_error = 0.0;
   double fit_window = 0.0;  ///< w: the fit used the bins inside [2a, 2a + w]
   std::size_t bins_used = 0;
-  StraightLineFit fit;      ///< g ≈ intercept + slope (r − 2a); intercept = g0
+  StraightLineFit fit;  ///< g ≈ intercept + slope (r − 2a); intercept = g0
 };
 
 /// Weighted straight-line fit of g(r) over the bins lying inside [2a, 2a + w] (bin centres

@@ -18,7 +18,8 @@
 //    (§9 writes this term WITHOUT the factor 2, so the collisional shear viscosity is
 //    μ_c = X_c/2; this is what reproduces Lun et al. 1984 in d = 3 and the Enskog
 //    viscosity of elastic smooth disks in d = 2, see tests/analysis/theory_test.cpp);
-//  * antisymmetric: σ^(c)_[ji] = 2^d g0 ν ρ a (T_t/π)^½ η2 R_ji  ⇒ σ_− = 2^d g0 ν ρ a (T_t/π)^½ η2 R
+//  * antisymmetric: σ^(c)_[ji] = 2^d g0 ν ρ a (T_t/π)^½ η2 R_ji  ⇒ σ_− = 2^d g0 ν ρ a (T_t/π)^½ η2
+//  R
 //    (σ_− has the sign of R: a clockwise torque τ̃ > 0 gives R < 0 and σ_− = −n I τ̃/2 < 0).
 
 namespace spinshear::analysis {
