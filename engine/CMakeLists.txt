@@ -6,6 +6,7 @@ add_library(spinshear_engine
   src/simulation.cpp
   src/measurement.cpp
   src/protocol.cpp
+  src/checkpoint.cpp
 )
 target_include_directories(spinshear_engine PUBLIC include)
 target_link_libraries(spinshear_engine PUBLIC Eigen3::Eigen PRIVATE spinshear_warnings)

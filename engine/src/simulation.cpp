@@ -319,7 +319,7 @@ void Simulation::rebuild_list() {
   }
 }
 
-std::int32_t Simulation::open_collision(const ActiveCollision& collision) {
+std::int32_t Simulation::open_collision(const OpenCollision& collision) {
   if (!free_slots_.empty()) {
     const std::int32_t slot = free_slots_.back();
     free_slots_.pop_back();
@@ -331,7 +331,7 @@ std::int32_t Simulation::open_collision(const ActiveCollision& collision) {
 }
 
 void Simulation::close_collision(std::int32_t slot, const ContactKinematics& post, bool complete) {
-  const ActiveCollision& c = slots_[static_cast<std::size_t>(slot)];
+  const OpenCollision& c = slots_[static_cast<std::size_t>(slot)];
   if (!c.ignored && sink_ != nullptr) {
     CollisionRecord record;
     record.i = c.i;
@@ -430,8 +430,13 @@ std::array<double, 2> Simulation::momentum() const {
 }
 
 EngineState Simulation::save_state() const {
-  if (sink_ != nullptr) throw std::logic_error("save_state while tracking collisions is not supported");
   EngineState state;
+  state.tracking = sink_ != nullptr;
+  if (state.tracking) {
+    state.pair_slot = pair_slot_;
+    state.open_collisions = slots_;
+    state.free_slots = free_slots_;
+  }
   state.step = step_;
   state.particles = particles_;
   state.pair_first = list_.first;
@@ -444,7 +449,14 @@ EngineState Simulation::save_state() const {
   return state;
 }
 
-void Simulation::restore_state(const EngineState& state) {
+void Simulation::restore_state(const EngineState& state, CollisionSink* sink) {
+  if (state.tracking && sink == nullptr)
+    throw std::invalid_argument("engine state was saved while tracking collisions: a collision sink is needed");
+  if (state.tracking && state.pair_slot.size() != state.pair_first.size())
+    throw std::invalid_argument("engine state has a collision slot table of the wrong size");
+  for (std::int32_t slot : state.pair_slot)
+    if (slot >= static_cast<std::int32_t>(state.open_collisions.size()))
+      throw std::invalid_argument("engine state has a collision slot out of range");
   const std::size_t n = particles_.size();
   if (state.particles.size() != n || state.peculiar_dx.size() != n ||
       state.pair_first.size() != state.pair_second.size())
@@ -463,6 +475,16 @@ void Simulation::restore_state(const EngineState& state) {
   list_.max_peculiar_sq_ = state.max_peculiar_sq;
   list_.build_step_ = state.list_build_step;
   list_.builds_ = state.list_builds;
+  sink_ = state.tracking ? sink : nullptr;
+  effects_.track_collisions = state.tracking;
+  pair_slot_ = state.pair_slot;
+  slots_ = state.open_collisions;
+  free_slots_ = state.free_slots;
+  if (state.tracking) {
+    contact_count_.assign(n, 0);
+    contact_partner_.assign(n * kMaxContacts, 0);
+  }
+  select_kernels();
 }
 
 void Simulation::set_particles(const Particles& particles) {

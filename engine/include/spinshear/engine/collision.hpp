@@ -23,6 +23,16 @@ struct CollisionRecord {
   bool complete = true;           ///< false: the run ended during the collision (no post)
 };
 
+/// A collision in progress, as the engine tracks it (part of the exact state).
+struct OpenCollision {
+  std::uint32_t i = 0, j = 0;
+  std::uint64_t first_step = 0;
+  ContactKinematics pre;
+  double max_overlap = 0;
+  std::uint32_t interference = 0;
+  bool ignored = false;  ///< already touching when tracking began: never recorded
+};
+
 class CollisionSink {
  public:
   virtual ~CollisionSink() = default;

@@ -10,14 +10,15 @@
 namespace spinshear::engine {
 
 struct PlacementReport {
-  std::uint64_t sweeps = 0;         ///< hard-disk Monte Carlo sweeps used
+  std::uint64_t inflation_iterations = 0;  ///< FIRE iterations of the soft inflation (0: none needed)
+  std::uint64_t monte_carlo_sweeps = 0;    ///< hard-disk Monte Carlo sweeps
   double lattice_min_distance = 0;  ///< nearest distance of the starting lattice
   double min_distance = 0;          ///< nearest pair distance of the final placement
 };
 
-/// Places N disks without overlap: the densest hexagon-like lattice that fits the box with
-/// random vacancies, then hard-disk Monte Carlo that melts it and, where the lattice is too
-/// tight, grows the radius to a (a Lubachevsky–Stillinger-like compression).
+/// Places N disks without overlap: the widest-spaced hexagon-like lattice that fits the box,
+/// with random vacancies; where it is too tight for radius a, a soft inflation (FIRE) at
+/// 1.003 a opens it; then hard-disk Monte Carlo at radius a melts it.
 /// Throws SceneError when no placement is found.
 PlacementReport place_disks(const Scene& scene, Particles& particles);
 

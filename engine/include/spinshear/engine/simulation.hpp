@@ -38,6 +38,11 @@ struct EngineState {
   std::vector<double> peculiar_dx, peculiar_dy;
   double max_peculiar_sq = 0;
   std::uint64_t list_build_step = 0, list_builds = 0;
+  // Collision tracking (empty when off).
+  bool tracking = false;
+  std::vector<std::int32_t> pair_slot;
+  std::vector<OpenCollision> open_collisions;
+  std::vector<std::int32_t> free_slots;
 };
 
 class Simulation {
@@ -78,7 +83,8 @@ class Simulation {
 
   EngineState save_state() const;
   /// Restores a state saved from a simulation of the same scene; throws on a mismatch.
-  void restore_state(const EngineState& state);
+  /// A state saved while tracking needs the sink that receives the remaining collisions.
+  void restore_state(const EngineState& state, CollisionSink* sink = nullptr);
   /// Replaces the state for tests: positions and velocities set by hand.
   void set_particles(const Particles& particles);
 
@@ -96,15 +102,7 @@ class Simulation {
   void select_kernels();
   void rebuild_list();
 
-  struct ActiveCollision {
-    std::uint32_t i, j;
-    std::uint64_t first_step;
-    ContactKinematics pre;
-    double max_overlap;
-    std::uint32_t interference;
-    bool ignored;  ///< already touching when tracking began
-  };
-  std::int32_t open_collision(const ActiveCollision& collision);
+  std::int32_t open_collision(const OpenCollision& collision);
   void close_collision(std::int32_t slot, const ContactKinematics& post, bool complete);
   void count_interference();
 
@@ -126,7 +124,7 @@ class Simulation {
   // Collision tracking: a slot per open collision, linked from the pair list.
   CollisionSink* sink_ = nullptr;
   std::vector<std::int32_t> pair_slot_;
-  std::vector<ActiveCollision> slots_;
+  std::vector<OpenCollision> slots_;
   std::vector<std::int32_t> free_slots_;
   static constexpr std::uint32_t kMaxContacts = 16;
   std::vector<std::uint8_t> contact_count_;

@@ -1,0 +1,13 @@
+add_executable(engine_tests
+  box_test.cpp
+  scene_test.cpp
+  initial_state_test.cpp
+  forces_test.cpp
+  binary_collision_test.cpp
+  conservation_test.cpp
+  steady_state_test.cpp
+  determinism_test.cpp
+  statistics_test.cpp
+)
+target_link_libraries(engine_tests PRIVATE spinshear_engine GTest::gtest_main quadmath spinshear_warnings)
+gtest_discover_tests(engine_tests DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,74 @@
+// Same scene and seed: bitwise-identical trajectories and summaries, also after a restore.
+#include <gtest/gtest.h>
+
+#include <cstring>
+
+#include "spinshear/engine/protocol.hpp"
+
+namespace spinshear::engine {
+namespace {
+
+Scene scene() {
+  Scene s;
+  s.nu = 0.7;
+  s.box = 16.0;
+  s.mu = 0.3;
+  s.gamma_dot = 5e-3;
+  s.tau = 1e-5;
+  s.seed = 42;
+  return s;
+}
+
+bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
+}
+
+bool same_state(const Particles& a, const Particles& b) {
+  return same_bits(a.x, b.x) && same_bits(a.y, b.y) && same_bits(a.vx, b.vx) && same_bits(a.vy, b.vy) &&
+         same_bits(a.omega, b.omega) && same_bits(a.fx, b.fx) && same_bits(a.torque, b.torque);
+}
+
+Summary run_once() {
+  Simulation sim(scene());
+  Measurement m(sim);
+  RunProtocol protocol;
+  protocol.warmup_steps = 2000;
+  protocol.measure_steps = 6000;
+  protocol.sample_interval = 10;
+  run_protocol(sim, m, protocol);
+  return m.summary();
+}
+
+TEST(Determinism, TwoRunsGiveBitwiseIdenticalSummaries) {
+  const Summary a = run_once(), b = run_once();
+  for (std::size_t k = 0; k < kObservableCount; ++k) {
+    EXPECT_EQ(std::memcmp(&a.observables[k].mean, &b.observables[k].mean, sizeof(double)), 0);
+    EXPECT_EQ(std::memcmp(&a.observables[k].standard_error, &b.observables[k].standard_error, sizeof(double)), 0);
+  }
+  EXPECT_TRUE(same_bits(a.gr_g, b.gr_g));
+  EXPECT_EQ(a.g0.mean, b.g0.mean);
+}
+
+TEST(Determinism, RestoredStateContinuesBitForBit) {
+  Simulation original(scene());
+  original.advance(3000);
+  const EngineState saved = original.save_state();
+  original.advance(3000);
+
+  Simulation restored(scene());
+  restored.restore_state(saved);
+  restored.advance(3000);
+  EXPECT_EQ(restored.step_count(), original.step_count());
+  EXPECT_TRUE(same_state(original.particles(), restored.particles()));
+}
+
+TEST(Determinism, RestoreRejectsAnotherScene) {
+  Simulation a(scene());
+  Scene other = scene();
+  other.box = 20.0;
+  Simulation b(other);
+  EXPECT_THROW(b.restore_state(a.save_state()), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace spinshear::engine
