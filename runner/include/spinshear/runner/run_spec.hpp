@@ -1,0 +1,41 @@
+#pragma once
+// A run's full specification and its identity: a hash of the canonical parameters, so the
+// same run is recognised wherever and whenever it is asked for (design.md, runner).
+#include <cstdint>
+#include <string>
+
+#include "spinshear/engine/protocol.hpp"
+#include "spinshear/engine/scene.hpp"
+
+namespace spinshear::runner {
+
+/// What a run writes beyond its summary. Each one is an effect: off costs nothing.
+struct Recording {
+  bool collisions = false;  ///< every collision of the window (physics.md §7)
+  bool samples = false;     ///< the observables' time series
+  bool pair_distribution = true;  ///< g(r) histogram (needed for g0)
+};
+
+/// How the torque was given: τ̃ itself or τ̃/γ̇² (physics.md §4). Both are stored.
+enum class TorqueForm { tau, tau_scaled };
+
+struct RunSpec {
+  engine::Scene scene;            ///< scene.tau is always τ̃ itself
+  TorqueForm torque_form = TorqueForm::tau;
+  std::uint64_t replica = 0;
+  engine::RunProtocol protocol;
+  Recording record;
+
+  /// τ̃/γ̇² (NaN when γ̇ = 0).
+  double tau_scaled() const;
+  /// One "key=value" line per parameter, sorted, doubles with 17 significant digits: the
+  /// run's identity. Anything that changes the results is in it; nothing else is.
+  std::string canonical() const;
+  /// 16 hex digits of a 64-bit FNV-1a hash of canonical().
+  std::string id() const;
+};
+
+/// Throws engine::SceneError naming the parameter and its allowed range.
+void validate(const RunSpec& spec);
+
+}  // namespace spinshear::runner
