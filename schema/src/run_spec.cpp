@@ -1,11 +1,11 @@
-#include "spinshear/runner/run_spec.hpp"
+#include "spinshear/schema/run_spec.hpp"
 
 #include <cmath>
 #include <cstdio>
 #include <limits>
 #include <map>
 
-namespace spinshear::runner {
+namespace spinshear::schema {
 
 double RunSpec::tau_scaled() const {
   if (scene.gamma_dot <= 0.0) return std::numeric_limits<double>::quiet_NaN();
@@ -67,4 +67,4 @@ void validate(const RunSpec& spec) {
     throw engine::SceneError("overlap_limit", "overlap_limit must be in (0, 1) [a]");
 }
 
-}  // namespace spinshear::runner
+}  // namespace spinshear::schema

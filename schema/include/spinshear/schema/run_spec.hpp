@@ -1,13 +1,14 @@
 #pragma once
 // A run's full specification and its identity: a hash of the canonical parameters, so the
-// same run is recognised wherever and whenever it is asked for (design.md, runner).
+// same run is recognised wherever and whenever it is asked for. It lives in the schema
+// because the store must refuse a file that belongs to another run (design.md).
 #include <cstdint>
 #include <string>
 
 #include "spinshear/engine/protocol.hpp"
 #include "spinshear/engine/scene.hpp"
 
-namespace spinshear::runner {
+namespace spinshear::schema {
 
 /// What a run writes beyond its summary. Each one is an effect: off costs nothing.
 struct Recording {
@@ -38,4 +39,4 @@ struct RunSpec {
 /// Throws engine::SceneError naming the parameter and its allowed range.
 void validate(const RunSpec& spec);
 
-}  // namespace spinshear::runner
+}  // namespace spinshear::schema
