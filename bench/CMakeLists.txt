@@ -1,2 +1,5 @@
 add_executable(engine_bench engine_bench.cpp)
 target_link_libraries(engine_bench PRIVATE spinshear_engine benchmark::benchmark spinshear_warnings)
+
+add_executable(compare_lammps compare_lammps.cpp)
+target_link_libraries(compare_lammps PRIVATE spinshear_engine spinshear_warnings)
