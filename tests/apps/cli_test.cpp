@@ -1,0 +1,88 @@
+// End-to-end tests of the spinshear executable: what a user types and sees.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace {
+
+struct Result {
+  int exit_code;
+  std::string output;  // stdout and stderr
+  std::string out;     // stdout only
+};
+
+Result run(const std::string& arguments, bool merge_stderr = true) {
+  const std::string command =
+      std::string(SPINSHEAR_BINARY) + " " + arguments + (merge_stderr ? " 2>&1" : " 2>/dev/null");
+  FILE* pipe = popen(command.c_str(), "r");
+  std::string text;
+  std::array<char, 4096> buffer{};
+  while (std::size_t n = std::fread(buffer.data(), 1, buffer.size(), pipe)) text.append(buffer.data(), n);
+  const int status = pclose(pipe);
+  const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return {code, text, text};
+}
+
+struct BadOption {
+  const char* arguments;
+  const char* option;  // the option the message must name
+  const char* range;   // the allowed range the message must state
+};
+
+class SimulateRejects : public ::testing::TestWithParam<BadOption> {};
+
+TEST_P(SimulateRejects, WithAMessageNamingTheOptionAndItsRange) {
+  const Result r = run(std::string("simulate --quiet ") + GetParam().arguments);
+  EXPECT_NE(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find(GetParam().option), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find(GetParam().range), std::string::npos) << r.output;
+  EXPECT_EQ(r.output.find("terminate called"), std::string::npos) << r.output;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Section1, SimulateRejects,
+    ::testing::Values(BadOption{"--nu 0.95", "--nu", "(0, 0.9069)"},
+                      BadOption{"--nu 0", "--nu", "(0, 0.9069)"},
+                      BadOption{"--mu -0.1", "--mu", ">= 0"},
+                      BadOption{"--gamma-dot -1e-3", "--gamma-dot", ">= 0"},
+                      BadOption{"--dt 0.3", "--dt", "(0, 0.2)"},
+                      BadOption{"--box 5", "--box", ">= 8"},
+                      BadOption{"--friction static", "--friction", "'capped' or 'sign'"},
+                      BadOption{"--gamma-dot 0", "--warmup", "give it as a time"},
+                      BadOption{"--tau 1e-6 --tau-scaled 1", "--tau", "excludes"},
+                      BadOption{"--nu abc", "--nu", "Could not convert"}));
+
+TEST(Simulate, JsonSummaryHasEveryRequiredField) {
+  const Result r = run("simulate --quiet --json --nu 0.6 --box 12 --gamma-dot 0.02 --warmup-strain 0.5 "
+                       "--measure-strain 1 --sample-every 10",
+                       false);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto j = nlohmann::json::parse(r.out);
+  for (const char* key : {"N", "nu", "steps", "wall_seconds", "particle_steps_per_second"})
+    EXPECT_TRUE(j.contains(key)) << key;
+  for (const char* key : {"sigma_plus", "sigma_minus", "sigma_plus_kinetic", "sigma_plus_contact",
+                          "pressure", "pressure_contact", "T_t", "T_r", "R", "Phi", "dissipation", "Z",
+                          "g0"}) {
+    ASSERT_TRUE(j.contains(key)) << key;
+    EXPECT_TRUE(j[key]["mean"].is_number()) << key;
+    EXPECT_TRUE(j[key]["stderr"].is_number()) << key;
+  }
+  EXPECT_EQ(j["N"].get<int>(), 28);  // round(0.6 · 144 / π)
+  EXPECT_GT(j["sigma_plus"]["mean"].get<double>(), 0.0);
+  EXPECT_GT(j["steps"].get<int>(), 0);
+}
+
+TEST(Simulate, TableShowsBagnoldValuesAndProgressGoesToStderr) {
+  const Result quiet_stdout = run("simulate --box 12 --gamma-dot 0.005 --warmup-strain 0.1 --measure-strain 0.2", false);
+  ASSERT_EQ(quiet_stdout.exit_code, 0);
+  EXPECT_NE(quiet_stdout.out.find("Bagnold"), std::string::npos);
+  EXPECT_EQ(quiet_stdout.out.find("ETA"), std::string::npos) << "progress must not go to stdout";
+  const Result both = run("simulate --box 12 --gamma-dot 0.005 --warmup-strain 0.1 --measure-strain 0.2");
+  EXPECT_NE(both.output.find("ETA"), std::string::npos) << "progress goes to stderr";
+}
+
+}  // namespace
