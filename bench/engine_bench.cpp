@@ -23,9 +23,9 @@ Scene reference_scene() {
   return s;
 }
 
-void run_scene(benchmark::State& state, const Scene& scene) {
+void run_scene(benchmark::State& state, const Scene& scene, std::uint64_t warmup = 2000) {
   Simulation sim(scene);
-  sim.advance(2000);  // leave the lattice start behind
+  sim.advance(warmup);  // leave the lattice start behind
   for (auto _ : state) sim.advance(100);
   const double particle_steps = static_cast<double>(state.iterations()) * 100.0 * static_cast<double>(sim.size());
   state.counters["N"] = static_cast<double>(sim.size());
@@ -34,6 +34,9 @@ void run_scene(benchmark::State& state, const Scene& scene) {
 }
 
 void BM_Reference(benchmark::State& state) { run_scene(state, reference_scene()); }
+// After a strain of 1 the memory order of the particles no longer follows space: the cost
+// of a well-mixed state, as in a long run.
+void BM_ReferenceAfterStrain1(benchmark::State& state) { run_scene(state, reference_scene(), 100000); }
 void BM_NoFriction(benchmark::State& state) {
   Scene s = reference_scene();
   s.mu = 0.0;
@@ -63,6 +66,7 @@ void BM_Size(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK(BM_Reference)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ReferenceAfterStrain1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_NoFriction)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_NoShear)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_WithTorque)->Unit(benchmark::kMillisecond);
