@@ -8,6 +8,7 @@ add_executable(engine_tests
   steady_state_test.cpp
   determinism_test.cpp
   statistics_test.cpp
+  hard_cases_test.cpp
 )
 target_link_libraries(engine_tests PRIVATE spinshear_engine GTest::gtest_main quadmath spinshear_warnings)
 gtest_discover_tests(engine_tests DISCOVERY_TIMEOUT 60)
