@@ -14,6 +14,7 @@
 #include <sstream>
 #include <string>
 
+#include "reference_scene.hpp"
 #include "spinshear/engine/simulation.hpp"
 
 namespace {
@@ -58,14 +59,7 @@ int main(int argc, char** argv) {
   const std::string lmp = argc > 3 ? argv[3] : "lmp";
   std::system(("mkdir -p " + dir).c_str());
 
-  Scene s;
-  s.nu = 0.7;
-  s.mu = 0.3;
-  s.gamma_dot = 1e-3;
-  s.tau = 0.0;
-  s.box = 200.0;
-  s.dt = 0.01;
-  s.seed = 2011;
+  const Scene s = spinshear::bench::reference_scene(2011);
   Simulation sim(s);
   std::fprintf(stderr, "warming up 20000 steps from the lattice start ...\n");
   sim.advance(20000);

@@ -5,23 +5,14 @@
 
 #include <cmath>
 
+#include "reference_scene.hpp"
 #include "spinshear/engine/simulation.hpp"
 
 namespace {
 using spinshear::engine::Scene;
 using spinshear::engine::Simulation;
 
-Scene reference_scene() {
-  Scene s;
-  s.nu = 0.7;
-  s.mu = 0.3;
-  s.gamma_dot = 1e-3;
-  s.tau = 0.0;
-  s.box = 200.0;
-  s.dt = 0.01;
-  s.seed = 7;
-  return s;
-}
+using spinshear::bench::reference_scene;
 
 void run_scene(benchmark::State& state, const Scene& scene, std::uint64_t warmup = 2000) {
   Simulation sim(scene);

@@ -65,41 +65,47 @@ std::vector<double> scene_fingerprint(const Scene& s) {
           static_cast<double>(s.particle_count())};
 }
 
-void put_blocking(Writer& w, const OnlineBlocking& b) { w.put(b.levels()); }
-void get_blocking(Reader& r, OnlineBlocking& b) { r.get(b.mutable_levels()); }
+void transfer(Writer& w, const auto& value) { w.put(value); }
+void transfer(Reader& r, auto& value) { r.get(value); }
+
+// The one list of what a checkpoint holds, in order, for writing and for reading alike.
+template <class Archive, class State, class Meas>
+void transfer_all(Archive& archive, State& s, Meas& m) {
+  transfer(archive, s.step);
+  for (auto* field : {&s.particles.x, &s.particles.y, &s.particles.vx, &s.particles.vy,
+                      &s.particles.omega, &s.particles.fx, &s.particles.fy, &s.particles.torque})
+    transfer(archive, *field);
+  transfer(archive, s.pair_first);
+  transfer(archive, s.pair_second);
+  transfer(archive, s.peculiar_dx);
+  transfer(archive, s.peculiar_dy);
+  transfer(archive, s.max_peculiar_sq);
+  transfer(archive, s.list_build_step);
+  transfer(archive, s.list_builds);
+  transfer(archive, s.tracking);
+  transfer(archive, s.pair_slot);
+  transfer(archive, s.open_collisions);
+  transfer(archive, s.free_slots);
+  for (auto& blocking : m.blocking) transfer(archive, blocking.levels_);
+  transfer(archive, m.g0_blocking.levels_);
+  transfer(archive, m.gr_counts_);
+  transfer(archive, m.gr_samples_);
+  transfer(archive, m.samples_);
+  transfer(archive, m.max_overlap_);
+  transfer(archive, m.profile_vx_);
+  transfer(archive, m.profile_omega_);
+  transfer(archive, m.profile_count_);
+}
 
 }  // namespace
 
 std::vector<std::uint8_t> save_checkpoint(const Simulation& simulation, const Measurement& measurement) {
-  const EngineState s = simulation.save_state();
+  const EngineState state = simulation.save_state();
   Writer w;
   for (char c : kMagic) w.put(c);
   w.put(kFormatVersion);
   w.put(scene_fingerprint(simulation.scene()));
-  w.put(s.step);
-  for (const auto* field : {&s.particles.x, &s.particles.y, &s.particles.vx, &s.particles.vy,
-                            &s.particles.omega, &s.particles.fx, &s.particles.fy, &s.particles.torque})
-    w.put(*field);
-  w.put(s.pair_first);
-  w.put(s.pair_second);
-  w.put(s.peculiar_dx);
-  w.put(s.peculiar_dy);
-  w.put(s.max_peculiar_sq);
-  w.put(s.list_build_step);
-  w.put(s.list_builds);
-  w.put(static_cast<std::uint8_t>(s.tracking));
-  w.put(s.pair_slot);
-  w.put(s.open_collisions);
-  w.put(s.free_slots);
-  for (const auto& b : measurement.blocking) put_blocking(w, b);
-  put_blocking(w, measurement.g0_blocking);
-  w.put(measurement.gr_counts_);
-  w.put(measurement.gr_samples_);
-  w.put(measurement.samples_);
-  w.put(measurement.max_overlap_);
-  w.put(measurement.profile_vx_);
-  w.put(measurement.profile_omega_);
-  w.put(measurement.profile_count_);
+  transfer_all(w, state, measurement);
   return std::move(w.bytes);
 }
 
@@ -121,45 +127,19 @@ void restore_checkpoint(const std::vector<std::uint8_t>& bytes, Simulation& simu
       std::memcmp(fingerprint.data(), expected.data(), expected.size() * sizeof(double)) != 0)
     throw CheckpointError("checkpoint belongs to another scene");
 
-  EngineState s;
-  r.get(s.step);
-  for (auto* field : {&s.particles.x, &s.particles.y, &s.particles.vx, &s.particles.vy,
-                      &s.particles.omega, &s.particles.fx, &s.particles.fy, &s.particles.torque})
-    r.get(*field);
-  r.get(s.pair_first);
-  r.get(s.pair_second);
-  r.get(s.peculiar_dx);
-  r.get(s.peculiar_dy);
-  r.get(s.max_peculiar_sq);
-  r.get(s.list_build_step);
-  r.get(s.list_builds);
-  std::uint8_t tracking = 0;
-  r.get(tracking);
-  s.tracking = tracking != 0;
-  r.get(s.pair_slot);
-  r.get(s.open_collisions);
-  r.get(s.free_slots);
-
-  Measurement m = measurement;
-  for (auto& b : m.blocking) get_blocking(r, b);
-  get_blocking(r, m.g0_blocking);
-  r.get(m.gr_counts_);
-  r.get(m.gr_samples_);
-  r.get(m.samples_);
-  r.get(m.max_overlap_);
-  r.get(m.profile_vx_);
-  r.get(m.profile_omega_);
-  r.get(m.profile_count_);
+  EngineState state;
+  Measurement restored = measurement;
+  transfer_all(r, state, restored);
   if (!r.at_end()) throw CheckpointError("checkpoint has trailing bytes");
-  if (m.gr_counts_.size() != measurement.gr_counts_.size() ||
-      m.profile_vx_.size() != measurement.profile_vx_.size())
+  if (restored.gr_counts_.size() != measurement.gr_counts_.size() ||
+      restored.profile_vx_.size() != measurement.profile_vx_.size())
     throw CheckpointError("checkpoint was written with other measurement options");
   try {
-    simulation.restore_state(s, s.tracking ? sink : nullptr);
+    simulation.restore_state(state, state.tracking ? sink : nullptr);
   } catch (const std::invalid_argument& e) {
     throw CheckpointError(std::string("checkpoint does not fit this simulation: ") + e.what());
   }
-  measurement = std::move(m);
+  measurement = std::move(restored);
 }
 
 }  // namespace spinshear::engine

@@ -21,22 +21,11 @@ inline BruteForces brute_force(const engine::Simulation& sim) {
   const double m_star = 1.0 / (2.0 * (1.0 + 1.0 / 0.5));
   for (std::size_t i = 0; i < n; ++i)
     for (std::size_t j = i + 1; j < n; ++j) {
-      // Try every image of j (3 rows × 3 columns) and keep the nearest.
+      // Try every image of j (3 rows × 5 columns: the offset can push a row two boxes
+      // over) and keep the nearest.
       double best = 1e300, bdx = 0, bdy = 0, bdv = 0;
       for (int sy = -1; sy <= 1; ++sy)
-        for (int sx = -1; sx <= 1; ++sx) {
-          const double dx = p.x[j] + sy * delta + sx * L - p.x[i];
-          const double dy = p.y[j] + sy * L - p.y[i];
-          if (dx * dx + dy * dy < best) {
-            best = dx * dx + dy * dy;
-            bdx = dx;
-            bdy = dy;
-            bdv = sy * u;
-          }
-        }
-      // Images two columns away are needed when the offset pushes the row far.
-      for (int sy = -1; sy <= 1; sy += 2)
-        for (int sx = -2; sx <= 2; sx += 4) {
+        for (int sx = -2; sx <= 2; ++sx) {
           const double dx = p.x[j] + sy * delta + sx * L - p.x[i];
           const double dy = p.y[j] + sy * L - p.y[i];
           if (dx * dx + dy * dy < best) {

@@ -29,17 +29,14 @@ class OnlineBlocking {
   BlockEstimate estimate() const;
   std::uint64_t count() const { return levels_.empty() ? 0 : levels_[0].count; }
 
-  /// Standard error estimated at each level (block length 2^k), with its own uncertainty.
+  /// Sums of the block means at one level (block length 2^k) and the half-filled block.
   struct Level {
     double sum = 0.0, sum_sq = 0.0;
     std::uint64_t count = 0;
     double pending = 0.0;
     bool has_pending = false;
   };
-  const std::vector<Level>& levels() const { return levels_; }
-  std::vector<Level>& mutable_levels() { return levels_; }
-
- private:
+  /// The blocking levels: the exact state (checkpoints copy it).
   std::vector<Level> levels_;
 };
 
