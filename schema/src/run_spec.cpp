@@ -39,6 +39,12 @@ std::string RunSpec::canonical() const {
   p["overlap_limit"] = exact(protocol.overlap_limit);
   p["record_collisions"] = record.collisions ? "1" : "0";
   p["record_samples"] = record.samples ? "1" : "0";
+  p["profile_bin_width"] = exact(measurement.profile_bin_width);
+  if (record.pair_distribution) {
+    p["gr_range"] = exact(measurement.gr_range);
+    p["gr_bin_width"] = exact(measurement.gr_bin_width);
+    p["g0_fit_width"] = exact(measurement.g0_fit_width);
+  }
   std::string text;
   for (const auto& [key, value] : p) text += key + "=" + value + "\n";
   return text;
@@ -65,6 +71,17 @@ void validate(const RunSpec& spec) {
                                             std::to_string(spec.protocol.sample_interval) + " steps)");
   if (!(spec.protocol.overlap_limit > 0.0 && spec.protocol.overlap_limit < 1.0))
     throw engine::SceneError("overlap_limit", "overlap_limit must be in (0, 1) [a]");
+  if (spec.replica > static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max()))
+    throw engine::SceneError("replica", "replica must be < 2^63");
+  const engine::MeasurementOptions& m = spec.measurement;
+  if (!(m.profile_bin_width > 0.0 && m.profile_bin_width <= spec.scene.box))
+    throw engine::SceneError("profile_bin_width", "profile_bin_width must be in (0, L] [a]");
+  if (spec.record.pair_distribution) {
+    if (!(m.gr_bin_width > 0.0 && m.gr_range > 2.0 * engine::kRadius + m.gr_bin_width))
+      throw engine::SceneError("gr_bin_width", "g(r) needs gr_bin_width > 0 [a] and gr_range > 2a + gr_bin_width");
+    if (!(m.g0_fit_width >= m.gr_bin_width && m.g0_fit_width < m.gr_range - 2.0 * engine::kRadius))
+      throw engine::SceneError("g0_fit_width", "g0_fit_width must be in [gr_bin_width, gr_range - 2a) [a]");
+  }
 }
 
 }  // namespace spinshear::schema

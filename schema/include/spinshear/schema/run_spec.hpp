@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <string>
 
+#include "spinshear/engine/measurement.hpp"
 #include "spinshear/engine/protocol.hpp"
 #include "spinshear/engine/scene.hpp"
 
@@ -26,6 +27,9 @@ struct RunSpec {
   std::uint64_t replica = 0;
   engine::RunProtocol protocol;
   Recording record;
+  /// g(r) binning, g0 fit width and profile bins: they change g0 and the profiles, so they are
+  /// part of the identity (the g(r) ones only when g(r) is recorded).
+  engine::MeasurementOptions measurement;
 
   /// τ̃/γ̇² (NaN when γ̇ = 0).
   double tau_scaled() const;

@@ -1,0 +1,74 @@
+#pragma once
+// Runs one scene into a store, resumably: the one function behind `spinshear simulate --db` and
+// the campaign runner's `spinshear run-one`. Rerunning the same call after a crash (even
+// SIGKILL) resumes from the last checkpoint, and the finished store is identical to that of an
+// uninterrupted run; rerunning a complete run does nothing and returns its stored summary.
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <string>
+
+#include "spinshear/engine/measurement.hpp"
+#include "spinshear/schema/run_spec.hpp"
+#include "spinshear/schema/store.hpp"
+
+namespace spinshear::schema {
+
+struct RunProgress {
+  std::uint64_t step = 0;         ///< the simulation's step count
+  std::uint64_t total_steps = 0;  ///< warm-up + window
+  std::uint64_t first_step = 0;   ///< where this session started (resumed from)
+};
+
+struct ExecuteOptions {
+  /// Checkpoint at least every this many steps (0: only by wall clock); the checkpoint is
+  /// taken at the next sample boundary.
+  std::uint64_t checkpoint_every_steps = 0;
+  /// ... and at least every this many wall-clock seconds (0: never by wall clock).
+  double checkpoint_seconds = 600.0;
+  /// ... and whenever this many records wait in memory, which bounds the memory a long
+  /// interval needs (each collision record is about 100 bytes).
+  std::size_t max_buffered_records = std::size_t{1} << 18;
+  StoreOptions store;
+  std::function<void(const RunProgress&)> on_progress;  ///< about every 1000 steps
+  std::function<void(const std::string&)> on_notice;    ///< "resuming from step ..." etc.
+  /// Polled at sample boundaries: true saves a checkpoint and returns (status interrupted).
+  std::function<bool()> stop_requested;
+};
+
+enum class RunOutcome {
+  completed,         ///< ran to the end in this call
+  already_complete,  ///< the store held the complete run: nothing was run
+  interrupted,       ///< stop_requested: a checkpoint was saved, call again to continue
+};
+
+struct RunResult {
+  RunOutcome outcome = RunOutcome::completed;
+  std::string run_id;
+  engine::Summary summary;              ///< not set when interrupted
+  std::uint64_t particles = 0;
+  std::uint64_t steps = 0;              ///< the run's step count at return
+  std::uint64_t resumed_from_step = 0;  ///< 0 for a fresh start
+  std::uint64_t session_steps = 0;      ///< steps simulated by this call
+  double session_seconds = 0;           ///< wall clock of this call
+  double wall_seconds = 0;              ///< of all sessions (as stored)
+  double particle_steps_per_second = 0; ///< of this call (of the stored run when already complete)
+  std::uint64_t neighbour_builds = 0;
+  std::uint64_t collisions = 0;         ///< collision rows of the run in the store
+  std::uint64_t samples = 0;            ///< sample rows of the run in the store
+  std::uint64_t checkpoints = 0;        ///< checkpoints written by this call
+};
+
+/// Runs `spec` into the store at `path` (created when missing) or resumes it there. Throws
+/// engine::SceneError for an invalid spec (before touching the file), StoreError naming the file
+/// for a file that is not a store, a store of a newer version, one that holds another run, or a
+/// write that fails (full disk, permissions); engine::InstabilityError when the run becomes
+/// unstable. After a failure the run is marked failed and what was committed stays intact.
+RunResult execute_run(const RunSpec& spec, const std::filesystem::path& path,
+                      const ExecuteOptions& options = {});
+
+/// The same run without a store (summary only). Recording collisions or samples needs a store:
+/// asking for them throws engine::SceneError with key "record".
+RunResult simulate(const RunSpec& spec, const ExecuteOptions& options = {});
+
+}  // namespace spinshear::schema

@@ -1,0 +1,116 @@
+#pragma once
+// One run in a store: its row in `runs`, its records, checkpoints and summary. The writer
+// commits the records that arrived since the last commit together with the checkpoint that
+// follows them, in one transaction, so a killed run resumes from its last checkpoint and loses
+// or duplicates nothing (design.md, store principles).
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "spinshear/engine/collision.hpp"
+#include "spinshear/engine/measurement.hpp"
+#include "spinshear/schema/run_spec.hpp"
+#include "spinshear/schema/store.hpp"
+
+namespace spinshear::schema {
+
+/// The records of a run between two commits; the engine's collision sink.
+class RecordBuffer final : public engine::CollisionSink {
+ public:
+  void on_collision(const engine::CollisionRecord& record) override { collisions_.push_back(record); }
+  void add(const engine::Sample& sample) { samples_.push_back(sample); }
+  const std::vector<engine::CollisionRecord>& collisions() const { return collisions_; }
+  const std::vector<engine::Sample>& samples() const { return samples_; }
+  std::size_t records() const { return collisions_.size() + samples_.size(); }
+  std::size_t bytes() const;
+  void clear();
+
+ private:
+  std::vector<engine::CollisionRecord> collisions_;
+  std::vector<engine::Sample> samples_;
+};
+
+/// Who writes: stored in runs.code_version and runs.host for the latest session.
+struct Session {
+  std::string code_version;  ///< default: this build's version (project version + git commit)
+  std::string host;          ///< default: gethostname()
+};
+Session this_session();
+/// Now as ISO 8601 UTC, e.g. "2026-12-14T03:40:57Z".
+std::string utc_now();
+
+/// A run's row of the `runs` table (the bookkeeping part).
+struct StoredRun {
+  std::int64_t run = 0;  ///< the row's key inside this file
+  std::string run_id, canonical, status, error, code_version, host, started_at, finished_at;
+  std::uint64_t particles = 0, steps = 0, sessions = 0, neighbour_builds = 0;
+  double wall_seconds = 0, particle_steps_per_second = 0;
+  bool complete() const { return status == "complete"; }
+};
+std::vector<StoredRun> stored_runs(Store& store);
+
+struct StoredCheckpoint {
+  std::uint64_t step = 0;
+  std::int64_t last_collision_id = 0;
+  std::uint64_t samples = 0;
+  std::string saved_at;
+  std::vector<std::uint8_t> engine_state;
+};
+
+/// What each commit records about the work done so far.
+struct Progress {
+  std::uint64_t steps = 0;         ///< the simulation's step count
+  double wall_seconds = 0;         ///< of all sessions, up to this commit
+  std::uint64_t neighbour_builds = 0;
+};
+
+class RunWriter {
+ public:
+  /// Opens `spec`'s run in `store`: registers it (status running) when the file holds no run,
+  /// or takes it up for another session. Throws StoreError naming the file when it holds
+  /// another run (listing the parameters that differ) or more than one run. A complete run is
+  /// not touched: stored().complete() tells, and nothing may be written then.
+  RunWriter(Store& store, const RunSpec& spec, const Session& session = this_session());
+
+  const StoredRun& stored() const { return stored_; }
+  std::int64_t run() const { return stored_.run; }
+
+  /// The latest checkpoint, if any.
+  std::optional<StoredCheckpoint> checkpoint();
+  /// Deletes records written after `checkpoint` (all of them when there is none), so that
+  /// resuming from it re-creates them exactly once.
+  void discard_after(const std::optional<StoredCheckpoint>& checkpoint);
+
+  /// Writes the buffer and the checkpoint `engine_state` taken at `progress.steps` in one
+  /// transaction, then clears the buffer. `status` is 'running' or 'interrupted'.
+  void commit_checkpoint(RecordBuffer& buffer, const std::vector<std::uint8_t>& engine_state,
+                         const Progress& progress, const std::string& status = "running");
+  /// Writes the last records, the summary, g(r) and profiles, marks the run complete and drops
+  /// its checkpoint, in one transaction.
+  void commit_completion(RecordBuffer& buffer, const engine::Measurement& measurement,
+                         const Progress& progress);
+  /// Marks the run failed with `error` (best effort: a full disk may prevent even that).
+  void mark_failed(const std::string& error) noexcept;
+
+  std::uint64_t collisions_written() const { return collisions_written_; }
+  std::uint64_t samples_written() const { return samples_written_; }
+  std::uint64_t commits() const { return commits_; }
+
+ private:
+  void append(const RecordBuffer& buffer);
+  void update_run(const Progress& progress, const std::string& status);
+
+  Store& store_;
+  StoredRun stored_;
+  std::uint64_t particles_ = 0;
+  Statement insert_collision_, insert_sample_, update_run_;
+  std::int64_t last_collision_id_ = 0;
+  std::uint64_t samples_ = 0;
+  std::uint64_t collisions_written_ = 0, samples_written_ = 0, commits_ = 0;
+};
+
+/// The summary of a complete run as stored: observables, g0, profiles and g(r).
+engine::Summary load_summary(Store& store, std::int64_t run);
+
+}  // namespace spinshear::schema

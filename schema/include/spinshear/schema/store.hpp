@@ -1,0 +1,142 @@
+#pragma once
+// The SQLite store (design.md, store principles): one module opens, creates, migrates, writes
+// and reads a spinshear store. Opening checks that the file is a spinshear store of a version
+// this build knows, migrates an older one in one transaction and refuses anything else before
+// writing a single byte, so a file that is not ours is left exactly as it was.
+#include <cstdint>
+#include <filesystem>
+#include <span>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+struct sqlite3;
+struct sqlite3_stmt;
+
+namespace spinshear::schema {
+
+/// PRAGMA application_id of every spinshear store ("SPSH").
+inline constexpr std::int32_t kApplicationId = 0x53505348;
+
+/// Every failure of a store: the message names the file, says what went wrong and what to do.
+class StoreError : public std::runtime_error {
+ public:
+  /// what() is "<path>: <reason>".
+  StoreError(std::filesystem::path path, const std::string& reason);
+  const std::filesystem::path& path() const noexcept { return path_; }
+  const std::string& reason() const noexcept { return reason_; }
+
+ private:
+  std::filesystem::path path_;
+  std::string reason_;
+};
+
+/// One schema version: the SQL that turns a store of version - 1 into one of `version`.
+struct Migration {
+  int version = 0;
+  std::string name;  ///< e.g. "0001_initial.sql"
+  std::string_view sql;
+};
+
+/// The migrations embedded at build time from schema/sql/NNNN_name.sql, in version order.
+const std::vector<Migration>& migrations();
+/// The schema version this build writes: the last migration's version.
+int current_schema_version();
+
+struct StoreOptions {
+  bool read_only = false;     ///< open for reading only (never creates or migrates)
+  bool create = true;         ///< create the file when it does not exist
+  /// Size limit in pages of 4096 bytes (PRAGMA max_page_count); 0: none. A write beyond it
+  /// fails like a full disk.
+  std::uint64_t max_page_count = 0;
+  int busy_timeout_ms = 10000;  ///< how long to wait for another writer's lock
+};
+
+class Store;
+
+/// A prepared statement. Parameters are 1-based like SQLite's; columns 0-based.
+class Statement {
+ public:
+  Statement() = default;
+  Statement(Store& store, std::string_view sql);
+  Statement(Statement&& other) noexcept;
+  Statement& operator=(Statement&& other) noexcept;
+  Statement(const Statement&) = delete;
+  Statement& operator=(const Statement&) = delete;
+  ~Statement();
+
+  Statement& bind(int index, double value);  ///< NaN is stored as NULL
+  Statement& bind(int index, std::int64_t value);
+  Statement& bind(int index, std::string_view value);
+  Statement& bind(int index, std::span<const std::uint8_t> blob);
+  Statement& bind_null(int index);
+  /// Steps once: true when a row is ready, false when done. Throws StoreError.
+  bool step();
+  /// Steps to the end (for statements without rows) and resets.
+  void run();
+  void reset();
+
+  int columns() const;
+  std::string column_name(int column) const;
+  bool is_null(int column) const;
+  double column_double(int column) const;  ///< NULL reads as NaN
+  std::int64_t column_int(int column) const;
+  std::string column_text(int column) const;
+  std::vector<std::uint8_t> column_blob(int column) const;
+
+ private:
+  Store* store_ = nullptr;
+  sqlite3_stmt* statement_ = nullptr;
+};
+
+class Store {
+ public:
+  /// Opens (or creates) the store at `path` with this build's schema.
+  explicit Store(const std::filesystem::path& path, const StoreOptions& options = {});
+  /// The same with another list of migrations (tests of the migration mechanism).
+  Store(const std::filesystem::path& path, const StoreOptions& options,
+        const std::vector<Migration>& migrations);
+  Store(const Store&) = delete;
+  Store& operator=(const Store&) = delete;
+  ~Store();
+
+  const std::filesystem::path& path() const { return path_; }
+  int schema_version() const { return version_; }
+  bool read_only() const { return options_.read_only; }
+  sqlite3* handle() const { return db_; }
+
+  /// Runs one or more SQL statements that return no rows.
+  void execute(std::string_view sql);
+  Statement prepare(std::string_view sql) { return Statement(*this, sql); }
+  /// Number of rows `sql` (a SELECT) returns.
+  std::int64_t count(std::string_view sql);
+  /// Throws StoreError for SQLite result `code`, with `doing` ("cannot write collisions") and
+  /// a hint for the user (full disk, permissions, locks).
+  [[noreturn]] void fail(int code, const std::string& doing) const;
+
+ private:
+  void open(const std::vector<Migration>& migrations);
+  void migrate(const std::vector<Migration>& migrations, int from);
+
+  std::filesystem::path path_;
+  StoreOptions options_;
+  sqlite3* db_ = nullptr;
+  int version_ = 0;
+};
+
+/// BEGIN IMMEDIATE ... COMMIT; rolls back when destroyed uncommitted (an exception).
+class Transaction {
+ public:
+  explicit Transaction(Store& store);
+  Transaction(const Transaction&) = delete;
+  Transaction& operator=(const Transaction&) = delete;
+  ~Transaction();
+  void commit();
+
+ private:
+  Store& store_;
+  bool open_ = false;
+};
+
+}  // namespace spinshear::schema

@@ -1,0 +1,178 @@
+#include "spinshear/schema/execute_run.hpp"
+
+#include <chrono>
+
+#include "spinshear/engine/checkpoint.hpp"
+#include "spinshear/engine/protocol.hpp"
+#include "spinshear/schema/run_store.hpp"
+
+namespace spinshear::schema {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+// Only what is recorded is computed: no g(r) evaluations unless g(r) is recorded.
+engine::RunProtocol protocol_of(const RunSpec& spec) {
+  engine::RunProtocol protocol = spec.protocol;
+  if (!spec.record.pair_distribution) protocol.gr_interval = 0;
+  return protocol;
+}
+
+engine::RunHooks progress_hooks(const ExecuteOptions& options, std::uint64_t total,
+                                std::uint64_t first_step) {
+  engine::RunHooks hooks;
+  hooks.progress_interval = 1000;
+  if (options.on_progress)
+    hooks.on_progress = [on_progress = options.on_progress, total, first_step](std::uint64_t step) {
+      on_progress({step, total, first_step});
+    };
+  return hooks;
+}
+
+void finish_result(RunResult& result, const engine::Simulation& sim, std::uint64_t first_step,
+                   Clock::time_point start) {
+  result.particles = sim.size();
+  result.steps = sim.step_count();
+  result.session_steps = result.steps - first_step;
+  result.session_seconds = seconds_since(start);
+  result.particle_steps_per_second =
+      result.session_seconds > 0 ? static_cast<double>(result.session_steps) *
+                                       static_cast<double>(result.particles) / result.session_seconds
+                                 : 0.0;
+  result.neighbour_builds = sim.neighbour_list().builds();
+}
+
+}  // namespace
+
+RunResult simulate(const RunSpec& spec, const ExecuteOptions& options) {
+  validate(spec);
+  if (spec.record.collisions || spec.record.samples)
+    throw engine::SceneError("record", "recording collisions or samples needs a store to write "
+                                       "them to: give --db FILE");
+  const auto start = Clock::now();
+  engine::Simulation sim(spec.scene);
+  engine::Measurement measurement(sim, spec.measurement);
+  const engine::RunProtocol protocol = protocol_of(spec);
+  engine::run_protocol(sim, measurement, protocol, progress_hooks(options, protocol.total_steps(), 0));
+  RunResult result;
+  result.run_id = spec.id();
+  result.summary = measurement.summary();
+  finish_result(result, sim, 0, start);
+  result.wall_seconds = result.session_seconds;
+  return result;
+}
+
+RunResult execute_run(const RunSpec& spec, const std::filesystem::path& path,
+                      const ExecuteOptions& options) {
+  validate(spec);  // before the file is touched
+  const auto start = Clock::now();
+  auto notice = [&options](const std::string& text) {
+    if (options.on_notice) options.on_notice(text);
+  };
+  Store store(path, options.store);
+  RunWriter writer(store, spec);
+  RunResult result;
+  result.run_id = spec.id();
+  auto count_rows = [&](const char* table) {
+    Statement s = store.prepare(std::string("SELECT count(*) FROM ") + table + " WHERE run = ?");
+    s.bind(1, writer.run());
+    return s.step() ? static_cast<std::uint64_t>(s.column_int(0)) : 0;
+  };
+
+  if (writer.stored().complete()) {
+    const StoredRun& stored = writer.stored();
+    result.outcome = RunOutcome::already_complete;
+    result.summary = load_summary(store, stored.run);
+    result.particles = stored.particles;
+    result.steps = stored.steps;
+    result.wall_seconds = stored.wall_seconds;
+    result.particle_steps_per_second = stored.particle_steps_per_second;
+    result.neighbour_builds = stored.neighbour_builds;
+    result.collisions = count_rows("collisions");
+    result.samples = count_rows("samples");
+    result.session_seconds = seconds_since(start);
+    notice(path.string() + " already holds the complete run " + result.run_id +
+           " (finished " + stored.finished_at + "): nothing to run");
+    return result;
+  }
+
+  engine::Simulation sim(spec.scene);
+  engine::Measurement measurement(sim, spec.measurement);
+  RecordBuffer buffer;
+  const std::optional<StoredCheckpoint> checkpoint = writer.checkpoint();
+  writer.discard_after(checkpoint);
+  if (checkpoint) {
+    try {
+      engine::restore_checkpoint(checkpoint->engine_state, sim, measurement, &buffer);
+    } catch (const engine::CheckpointError& e) {
+      throw StoreError(path, "cannot resume from the checkpoint at step " +
+                                 std::to_string(checkpoint->step) + ": " + e.what() +
+                                 "; delete the file to start the run over");
+    }
+    result.resumed_from_step = checkpoint->step;
+    notice("resuming run " + result.run_id + " in " + path.string() + " from its checkpoint at step " +
+           std::to_string(checkpoint->step) + " (saved " + checkpoint->saved_at + ")");
+  }
+
+  const engine::RunProtocol protocol = protocol_of(spec);
+  const double committed_seconds = writer.stored().wall_seconds;
+  const std::uint64_t first_step = sim.step_count();
+  std::uint64_t last_checkpoint_step = first_step;
+  auto last_checkpoint_time = Clock::now();
+  bool stop = false;
+  engine::RunHooks hooks = progress_hooks(options, protocol.total_steps(), first_step);
+  if (spec.record.collisions) hooks.collisions = &buffer;
+  if (spec.record.samples) hooks.on_sample = [&buffer](const engine::Sample& s) { buffer.add(s); };
+  hooks.should_pause = [&](std::uint64_t step) {
+    if (options.stop_requested && options.stop_requested()) {
+      stop = true;
+      return true;
+    }
+    return (options.checkpoint_every_steps > 0 &&
+            step - last_checkpoint_step >= options.checkpoint_every_steps) ||
+           buffer.records() >= options.max_buffered_records ||
+           (options.checkpoint_seconds > 0 &&
+            seconds_since(last_checkpoint_time) >= options.checkpoint_seconds);
+  };
+  auto progress = [&] {
+    return Progress{sim.step_count(), committed_seconds + seconds_since(start),
+                    sim.neighbour_list().builds()};
+  };
+
+  try {
+    for (;;) {
+      if (engine::run_protocol(sim, measurement, protocol, hooks)) {
+        writer.commit_completion(buffer, measurement, progress());
+        result.outcome = RunOutcome::completed;
+        result.summary = measurement.summary();
+        break;
+      }
+      writer.commit_checkpoint(buffer, engine::save_checkpoint(sim, measurement), progress(),
+                               stop ? "interrupted" : "running");
+      last_checkpoint_step = sim.step_count();
+      last_checkpoint_time = Clock::now();
+      if (stop) {
+        result.outcome = RunOutcome::interrupted;
+        notice("stopped at step " + std::to_string(sim.step_count()) + " with a checkpoint in " +
+               path.string() + ": run the same command again to continue");
+        break;
+      }
+    }
+  } catch (const std::exception& e) {
+    writer.mark_failed(e.what());
+    throw;
+  }
+  finish_result(result, sim, first_step, start);
+  result.wall_seconds = progress().wall_seconds;
+  result.collisions = count_rows("collisions");
+  result.samples = count_rows("samples");
+  result.checkpoints = writer.commits() - (result.outcome == RunOutcome::completed ? 1 : 0);
+  return result;
+}
+
+}  // namespace spinshear::schema

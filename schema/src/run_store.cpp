@@ -1,0 +1,461 @@
+#include "spinshear/schema/run_store.hpp"
+
+#include <sqlite3.h>
+#include <unistd.h>
+
+#include <cmath>
+#include <ctime>
+#include <limits>
+#include <map>
+#include <sstream>
+
+#ifndef SPINSHEAR_CODE_VERSION
+#define SPINSHEAR_CODE_VERSION "unknown"
+#endif
+
+namespace spinshear::schema {
+
+using engine::Observable;
+
+std::size_t RecordBuffer::bytes() const {
+  return collisions_.size() * sizeof(engine::CollisionRecord) +
+         samples_.size() * sizeof(engine::Sample);
+}
+
+void RecordBuffer::clear() {
+  collisions_.clear();
+  samples_.clear();
+}
+
+Session this_session() {
+  Session s;
+  s.code_version = SPINSHEAR_CODE_VERSION;
+  char host[256] = {};
+  s.host = gethostname(host, sizeof host - 1) == 0 ? host : "unknown";
+  return s;
+}
+
+std::string utc_now() {
+  const std::time_t now = std::time(nullptr);
+  std::tm utc{};
+  gmtime_r(&now, &utc);
+  char text[32];
+  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &utc);
+  return text;
+}
+
+namespace {
+
+std::int64_t as_int(std::uint64_t value, const Store& store, const char* what) {
+  if (value > static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max()))
+    throw StoreError(store.path(), std::string(what) + " " + std::to_string(value) +
+                                       " does not fit SQLite's 64-bit signed INTEGER");
+  return static_cast<std::int64_t>(value);
+}
+
+std::map<std::string, std::string> parse_canonical(const std::string& text) {
+  std::map<std::string, std::string> p;
+  std::istringstream lines(text);
+  for (std::string line; std::getline(lines, line);) {
+    const auto eq = line.find('=');
+    if (eq != std::string::npos) p[line.substr(0, eq)] = line.substr(eq + 1);
+  }
+  return p;
+}
+
+// "mu (stored 0.29999999999999999, now 0.5), box (...)": what makes two runs different.
+std::string differences(const std::string& stored, const std::string& now) {
+  const auto a = parse_canonical(stored), b = parse_canonical(now);
+  std::map<std::string, std::pair<std::string, std::string>> diff;
+  for (const auto& [key, value] : a) {
+    auto it = b.find(key);
+    const std::string other = it == b.end() ? "(none)" : it->second;
+    if (other != value) diff[key] = {value, other};
+  }
+  for (const auto& [key, value] : b)
+    if (!a.contains(key)) diff[key] = {"(none)", value};
+  std::string text;
+  int listed = 0;
+  for (const auto& [key, values] : diff) {
+    if (listed++ == 6) {
+      text += ", ...";
+      break;
+    }
+    if (!text.empty()) text += ", ";
+    text += key + " (stored " + values.first + ", now " + values.second + ")";
+  }
+  return text.empty() ? "its identity hash" : text;
+}
+
+std::string sample_insert_sql() {
+  std::string columns = "run, step, time, strain, max_overlap";
+  std::string values = "?, ?, ?, ?, ?";
+  for (std::size_t k = 0; k < engine::kObservableCount; ++k) {
+    columns += ", ";
+    columns += engine::name(static_cast<Observable>(k));
+    values += ", ?";
+  }
+  return "INSERT INTO samples (" + columns + ") VALUES (" + values + ")";
+}
+
+constexpr const char* kInsertCollision =
+    "INSERT INTO collisions (run, i, j, first_step, last_step, pre_kx, pre_ky, pre_xi_n, "
+    "pre_xi_t, post_kx, post_ky, post_xi_n, post_xi_t, max_overlap, interference, complete, "
+    "theta) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)";
+
+constexpr const char* kUpdateRun =
+    "UPDATE runs SET status = ?2, steps = ?3, wall_seconds = ?4, particle_steps_per_second = ?5, "
+    "neighbour_builds = ?6 WHERE run = ?1";
+
+// Binds the parameters of a statement in order: put(a)(b)(c).
+struct Binder {
+  Statement& statement;
+  int index = 0;
+  template <class T>
+  Binder& operator()(const T& value) {
+    statement.bind(++index, value);
+    return *this;
+  }
+};
+
+}  // namespace
+
+std::vector<StoredRun> stored_runs(Store& store) {
+  Statement s = store.prepare(
+      "SELECT run, run_id, canonical, status, coalesce(error, ''), code_version, host, "
+      "started_at, coalesce(finished_at, ''), N, steps, sessions, wall_seconds, "
+      "coalesce(particle_steps_per_second, 0), coalesce(neighbour_builds, 0) FROM runs ORDER BY run");
+  std::vector<StoredRun> runs;
+  while (s.step()) {
+    StoredRun r;
+    r.run = s.column_int(0);
+    r.run_id = s.column_text(1);
+    r.canonical = s.column_text(2);
+    r.status = s.column_text(3);
+    r.error = s.column_text(4);
+    r.code_version = s.column_text(5);
+    r.host = s.column_text(6);
+    r.started_at = s.column_text(7);
+    r.finished_at = s.column_text(8);
+    r.particles = static_cast<std::uint64_t>(s.column_int(9));
+    r.steps = static_cast<std::uint64_t>(s.column_int(10));
+    r.sessions = static_cast<std::uint64_t>(s.column_int(11));
+    r.wall_seconds = s.column_double(12);
+    r.particle_steps_per_second = s.column_double(13);
+    r.neighbour_builds = static_cast<std::uint64_t>(s.column_int(14));
+    runs.push_back(std::move(r));
+  }
+  return runs;
+}
+
+RunWriter::RunWriter(Store& store, const RunSpec& spec, const Session& session)
+    : store_(store), particles_(spec.scene.particle_count()) {
+  const std::string id = spec.id(), canonical = spec.canonical();
+  {
+    Transaction transaction(store_);
+    const std::vector<StoredRun> runs = stored_runs(store_);
+    if (runs.size() > 1)
+      throw StoreError(store_.path(), "holds " + std::to_string(runs.size()) +
+                                          " runs (a merged campaign database?): a run is written "
+                                          "into a file of its own; use another file");
+    if (runs.size() == 1 && (runs[0].run_id != id || runs[0].canonical != canonical))
+      throw StoreError(store_.path(),
+                       "holds another run (" + runs[0].run_id + ", " + runs[0].status +
+                           "), which differs from this one (" + id + ") in " +
+                           differences(runs[0].canonical, canonical) +
+                           ": use another file, or delete this one to start over");
+    if (runs.empty()) {
+      const engine::Scene& scene = spec.scene;
+      Statement insert = store_.prepare(
+          "INSERT INTO runs (run_id, canonical, N, nu, nu_requested, mu, gamma_dot, tau, "
+          "tau_scaled, torque_given_as, box, dt, seed, replica, friction_rule, velocity_noise, "
+          "warmup_steps, measure_steps, sample_interval, gr_interval, overlap_limit, gr_range, "
+          "gr_bin_width, g0_fit_width, profile_bin_width, record_collisions, record_samples, "
+          "record_gr, status, code_version, host, started_at, sessions, steps, wall_seconds) "
+          "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, "
+          "?, ?, 'running', ?, ?, ?, 1, 0, 0)");
+      const bool gr = spec.record.pair_distribution && spec.protocol.gr_interval > 0;
+      Binder put{insert};
+      put(std::string_view(id))(std::string_view(canonical));
+      put(as_int(scene.particle_count(), store_, "N"));
+      put(scene.realised_nu())(scene.nu)(scene.mu);
+      put(scene.gamma_dot)(scene.tau)(spec.tau_scaled());
+      put(std::string_view(spec.torque_form == TorqueForm::tau ? "tau" : "tau_scaled"));
+      put(scene.box)(scene.dt);
+      put(std::string_view(std::to_string(scene.seed)));
+      put(as_int(spec.replica, store_, "replica"));
+      put(std::string_view(engine::to_string(scene.friction)));
+      put(scene.effective_velocity_noise());
+      put(as_int(spec.protocol.warmup_steps, store_, "warmup_steps"));
+      put(as_int(spec.protocol.measure_steps, store_, "measure_steps"));
+      put(as_int(spec.protocol.sample_interval, store_, "sample_interval"));
+      put(as_int(gr ? spec.protocol.gr_interval : 0, store_, "gr_interval"));
+      put(spec.protocol.overlap_limit);
+      // The g(r) range the measurement really uses: at most L/3 (engine::Measurement).
+      put(std::min(spec.measurement.gr_range, scene.box / 3.0 * (1.0 - 1e-9)));
+      put(spec.measurement.gr_bin_width)(spec.measurement.g0_fit_width);
+      put(spec.measurement.profile_bin_width);
+      put(std::int64_t{spec.record.collisions});
+      put(std::int64_t{spec.record.samples});
+      put(std::int64_t{gr});
+      put(std::string_view(session.code_version));
+      put(std::string_view(session.host));
+      put(std::string_view(utc_now()));
+      insert.run();
+    } else if (!runs[0].complete()) {
+      Statement update = store_.prepare(
+          "UPDATE runs SET sessions = sessions + 1, status = 'running', error = NULL, "
+          "code_version = ?2, host = ?3 WHERE run = ?1");
+      update.bind(1, runs[0].run)
+          .bind(2, std::string_view(session.code_version))
+          .bind(3, std::string_view(session.host));
+      update.run();
+    }
+    if (runs.empty() || !runs[0].complete()) transaction.commit();
+    stored_ = stored_runs(store_).front();
+  }
+  if (stored_.complete()) return;
+  insert_collision_ = store_.prepare(kInsertCollision);
+  insert_sample_ = store_.prepare(sample_insert_sql());
+  update_run_ = store_.prepare(kUpdateRun);
+}
+
+std::optional<StoredCheckpoint> RunWriter::checkpoint() {
+  Statement s = store_.prepare(
+      "SELECT step, last_collision_id, samples, saved_at, engine_state FROM checkpoints "
+      "WHERE run = ?");
+  s.bind(1, run());
+  if (!s.step()) return std::nullopt;
+  StoredCheckpoint c;
+  c.step = static_cast<std::uint64_t>(s.column_int(0));
+  c.last_collision_id = s.column_int(1);
+  c.samples = static_cast<std::uint64_t>(s.column_int(2));
+  c.saved_at = s.column_text(3);
+  c.engine_state = s.column_blob(4);
+  return c;
+}
+
+void RunWriter::discard_after(const std::optional<StoredCheckpoint>& checkpoint) {
+  Transaction transaction(store_);
+  Statement collisions = store_.prepare("DELETE FROM collisions WHERE run = ?1 AND collision_id > ?2");
+  collisions.bind(1, run()).bind(2, checkpoint ? checkpoint->last_collision_id : std::int64_t{0});
+  collisions.run();
+  Statement samples = store_.prepare("DELETE FROM samples WHERE run = ?1 AND step > ?2");
+  samples.bind(1, run()).bind(2, checkpoint ? as_int(checkpoint->step, store_, "step") : -1);
+  samples.run();
+  transaction.commit();
+  last_collision_id_ = checkpoint ? checkpoint->last_collision_id : 0;
+  samples_ = checkpoint ? checkpoint->samples : 0;
+}
+
+void RunWriter::append(const RecordBuffer& buffer) {
+  for (const engine::CollisionRecord& c : buffer.collisions()) {
+    Statement& s = insert_collision_;
+    s.bind(1, run()).bind(2, std::int64_t{c.i}).bind(3, std::int64_t{c.j});
+    s.bind(4, as_int(c.first_step, store_, "step")).bind(5, as_int(c.last_step, store_, "step"));
+    s.bind(6, c.pre.kx).bind(7, c.pre.ky).bind(8, c.pre.xi_n).bind(9, c.pre.xi_t);
+    if (c.complete) {
+      s.bind(10, c.post.kx).bind(11, c.post.ky).bind(12, c.post.xi_n).bind(13, c.post.xi_t);
+    } else {
+      s.bind_null(10).bind_null(11).bind_null(12).bind_null(13);
+    }
+    s.bind(14, c.max_overlap).bind(15, std::int64_t{c.interference});
+    s.bind(16, std::int64_t{c.complete});
+    // ϑ = atan(|ξ_t| / ξ_n) ∈ [0, π/2] (physics.md §7), undefined (NULL) when ξ_n ≤ 0.
+    if (c.pre.xi_n > 0.0) {
+      s.bind(17, std::atan(std::abs(c.pre.xi_t) / c.pre.xi_n));
+    } else {
+      s.bind_null(17);
+    }
+    s.run();
+  }
+  if (!buffer.collisions().empty()) last_collision_id_ = sqlite3_last_insert_rowid(store_.handle());
+  for (const engine::Sample& sample : buffer.samples()) {
+    Statement& s = insert_sample_;
+    s.bind(1, run()).bind(2, as_int(sample.step, store_, "step"));
+    s.bind(3, sample.time).bind(4, sample.strain).bind(5, sample.max_overlap);
+    for (std::size_t k = 0; k < engine::kObservableCount; ++k)
+      s.bind(static_cast<int>(6 + k), sample.values[k]);
+    s.run();
+  }
+  samples_ += buffer.samples().size();
+}
+
+void RunWriter::update_run(const Progress& progress, const std::string& status) {
+  Statement& s = update_run_;
+  s.bind(1, run()).bind(2, std::string_view(status));
+  s.bind(3, as_int(progress.steps, store_, "step")).bind(4, progress.wall_seconds);
+  const double rate = progress.wall_seconds > 0
+                          ? static_cast<double>(progress.steps) * static_cast<double>(particles_) /
+                                progress.wall_seconds
+                          : std::numeric_limits<double>::quiet_NaN();
+  s.bind(5, rate).bind(6, as_int(progress.neighbour_builds, store_, "neighbour_builds"));
+  s.run();
+}
+
+void RunWriter::commit_checkpoint(RecordBuffer& buffer, const std::vector<std::uint8_t>& engine_state,
+                                  const Progress& progress, const std::string& status) {
+  const std::int64_t last_collision_id = last_collision_id_;
+  const std::uint64_t samples = samples_;
+  try {
+    Transaction transaction(store_);
+    append(buffer);
+    Statement s = store_.prepare(
+        "INSERT OR REPLACE INTO checkpoints (run, step, saved_at, last_collision_id, samples, "
+        "engine_state) VALUES (?, ?, ?, ?, ?, ?)");
+    s.bind(1, run()).bind(2, as_int(progress.steps, store_, "step"));
+    s.bind(3, std::string_view(utc_now())).bind(4, last_collision_id_);
+    s.bind(5, as_int(samples_, store_, "samples")).bind(6, std::span<const std::uint8_t>(engine_state));
+    s.run();
+    update_run(progress, status);
+    transaction.commit();
+  } catch (const StoreError& e) {
+    last_collision_id_ = last_collision_id;  // the transaction was rolled back
+    samples_ = samples;
+    throw StoreError(store_.path(), "cannot save the checkpoint at step " +
+                                        std::to_string(progress.steps) + ": " + e.reason());
+  }
+  collisions_written_ += buffer.collisions().size();
+  samples_written_ += buffer.samples().size();
+  ++commits_;
+  buffer.clear();
+}
+
+void RunWriter::commit_completion(RecordBuffer& buffer, const engine::Measurement& measurement,
+                                  const Progress& progress) {
+  const engine::Summary summary = measurement.summary();
+  const std::int64_t last_collision_id = last_collision_id_;
+  const std::uint64_t samples = samples_;
+  try {
+    Transaction transaction(store_);
+    append(buffer);
+    Statement insert = store_.prepare(
+        "INSERT OR REPLACE INTO summaries (run, observable, unit, mean, stderr, samples, blocks, "
+        "block_length, correlation_time, converged) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+    auto put = [&](std::string_view name, std::string_view unit, const engine::BlockEstimate& e) {
+      insert.bind(1, run()).bind(2, name).bind(3, unit).bind(4, e.mean).bind(5, e.standard_error);
+      insert.bind(6, as_int(e.samples, store_, "samples")).bind(7, as_int(e.blocks, store_, "blocks"));
+      insert.bind(8, as_int(e.block_length, store_, "block_length")).bind(9, e.correlation_time);
+      insert.bind(10, std::int64_t{e.converged});
+      insert.run();
+    };
+    for (std::size_t k = 0; k < engine::kObservableCount; ++k) {
+      const auto o = static_cast<Observable>(k);
+      put(engine::name(o), engine::unit(o), summary[o]);
+    }
+    if (summary.gr_samples > 0) put("g0", "1", summary.g0);
+
+    Statement results = store_.prepare(
+        "INSERT OR REPLACE INTO run_results (run, samples, gr_samples, max_overlap, "
+        "profile_deviation, collisions) VALUES (?, ?, ?, ?, ?, "
+        "(SELECT count(*) FROM collisions WHERE run = ?1))");
+    results.bind(1, run()).bind(2, as_int(summary.samples, store_, "samples"));
+    results.bind(3, as_int(summary.gr_samples, store_, "gr_samples"));
+    results.bind(4, summary.max_overlap).bind(5, summary.profile_deviation);
+    results.run();
+
+    Statement gr = store_.prepare(
+        "INSERT OR REPLACE INTO pair_distribution (run, bin, r, count, g) VALUES (?, ?, ?, ?, ?)");
+    for (std::size_t b = 0; b < summary.gr_g.size(); ++b) {
+      gr.bind(1, run()).bind(2, static_cast<std::int64_t>(b)).bind(3, summary.gr_r[b]);
+      gr.bind(4, as_int(measurement.gr_counts()[b], store_, "count")).bind(5, summary.gr_g[b]);
+      gr.run();
+    }
+    Statement profile = store_.prepare(
+        "INSERT OR REPLACE INTO profiles (run, bin, y, velocity_x, affine_velocity_x, omega, nu) "
+        "VALUES (?, ?, ?, ?, ?, ?, ?)");
+    for (std::size_t b = 0; b < summary.profile.size(); ++b) {
+      const engine::ProfileBin& bin = summary.profile[b];
+      profile.bind(1, run()).bind(2, static_cast<std::int64_t>(b)).bind(3, bin.y_centre);
+      profile.bind(4, bin.velocity_x).bind(5, bin.affine_velocity_x).bind(6, bin.omega);
+      profile.bind(7, bin.nu);
+      profile.run();
+    }
+    Statement drop = store_.prepare("DELETE FROM checkpoints WHERE run = ?");
+    drop.bind(1, run());
+    drop.run();
+    update_run(progress, "complete");
+    Statement finished = store_.prepare(
+        "UPDATE runs SET finished_at = ?2, error = NULL WHERE run = ?1");
+    finished.bind(1, run()).bind(2, std::string_view(utc_now()));
+    finished.run();
+    transaction.commit();
+  } catch (const StoreError& e) {
+    last_collision_id_ = last_collision_id;
+    samples_ = samples;
+    throw StoreError(store_.path(), "cannot save the results of the finished run: " + e.reason());
+  }
+  collisions_written_ += buffer.collisions().size();
+  samples_written_ += buffer.samples().size();
+  ++commits_;
+  buffer.clear();
+  stored_.status = "complete";
+}
+
+void RunWriter::mark_failed(const std::string& error) noexcept {
+  try {
+    Statement s = store_.prepare("UPDATE runs SET status = 'failed', error = ?2 WHERE run = ?1");
+    s.bind(1, run()).bind(2, std::string_view(error));
+    s.run();
+  } catch (...) {
+    // The store cannot take even this (full disk): the error itself still reaches the user.
+  }
+}
+
+engine::Summary load_summary(Store& store, std::int64_t run) {
+  engine::Summary summary;
+  std::map<std::string, engine::BlockEstimate> estimates;
+  Statement s = store.prepare(
+      "SELECT observable, mean, stderr, samples, blocks, block_length, correlation_time, "
+      "converged FROM summaries WHERE run = ?");
+  s.bind(1, run);
+  while (s.step()) {
+    engine::BlockEstimate e;
+    e.mean = s.column_double(1);
+    e.standard_error = s.column_double(2);
+    e.samples = static_cast<std::uint64_t>(s.column_int(3));
+    e.blocks = static_cast<std::uint64_t>(s.column_int(4));
+    e.block_length = static_cast<std::uint64_t>(s.column_int(5));
+    e.correlation_time = s.column_double(6);
+    e.converged = s.column_int(7) != 0;
+    estimates[s.column_text(0)] = e;
+  }
+  for (std::size_t k = 0; k < engine::kObservableCount; ++k) {
+    const std::string name(engine::name(static_cast<Observable>(k)));
+    auto it = estimates.find(name);
+    if (it == estimates.end())
+      throw StoreError(store.path(), "run " + std::to_string(run) + " has no stored summary of " +
+                                         name + ": is the run complete?");
+    summary.observables[k] = it->second;
+  }
+  if (auto it = estimates.find("g0"); it != estimates.end()) summary.g0 = it->second;
+
+  Statement results = store.prepare(
+      "SELECT x.samples, x.gr_samples, x.max_overlap, x.profile_deviation, r.g0_fit_width "
+      "FROM run_results AS x JOIN runs AS r ON r.run = x.run WHERE x.run = ?");
+  results.bind(1, run);
+  if (!results.step())
+    throw StoreError(store.path(), "run " + std::to_string(run) + " has no stored results");
+  summary.samples = static_cast<std::uint64_t>(results.column_int(0));
+  summary.gr_samples = static_cast<std::uint64_t>(results.column_int(1));
+  summary.max_overlap = results.column_double(2);
+  summary.profile_deviation = results.column_double(3);
+  summary.g0_fit_width = results.column_double(4);
+
+  Statement profile = store.prepare(
+      "SELECT y, velocity_x, affine_velocity_x, omega, nu FROM profiles WHERE run = ? ORDER BY bin");
+  profile.bind(1, run);
+  while (profile.step())
+    summary.profile.push_back({profile.column_double(0), profile.column_double(1),
+                               profile.column_double(3), profile.column_double(4),
+                               profile.column_double(2)});
+  Statement gr = store.prepare("SELECT r, g FROM pair_distribution WHERE run = ? ORDER BY bin");
+  gr.bind(1, run);
+  while (gr.step()) {
+    summary.gr_r.push_back(gr.column_double(0));
+    summary.gr_g.push_back(gr.column_double(1));
+  }
+  return summary;
+}
+
+}  // namespace spinshear::schema

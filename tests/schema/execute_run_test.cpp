@@ -1,0 +1,272 @@
+// execute_run: a run goes into a store completely, only what is recorded is computed, and an
+// interrupted run resumes to exactly the store an uninterrupted run writes.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "spinshear/engine/protocol.hpp"
+#include "spinshear/schema/execute_run.hpp"
+#include "spinshear/schema/run_store.hpp"
+#include "test_support.hpp"
+
+namespace spinshear::schema {
+namespace {
+
+using testing::dump;
+using testing::scalar;
+using testing::TempDir;
+
+void expect_same_summary(const engine::Summary& a, const engine::Summary& b) {
+  for (std::size_t k = 0; k < engine::kObservableCount; ++k) {
+    const std::string name(engine::name(static_cast<engine::Observable>(k)));
+    EXPECT_EQ(a.observables[k].mean, b.observables[k].mean) << name;
+    EXPECT_EQ(a.observables[k].standard_error, b.observables[k].standard_error) << name;
+    EXPECT_EQ(a.observables[k].blocks, b.observables[k].blocks) << name;
+    EXPECT_EQ(a.observables[k].block_length, b.observables[k].block_length) << name;
+    EXPECT_EQ(a.observables[k].converged, b.observables[k].converged) << name;
+  }
+  EXPECT_EQ(a.g0.mean, b.g0.mean);
+  EXPECT_EQ(a.g0.standard_error, b.g0.standard_error);
+  EXPECT_EQ(a.samples, b.samples);
+  EXPECT_EQ(a.gr_samples, b.gr_samples);
+  EXPECT_EQ(a.max_overlap, b.max_overlap);
+  EXPECT_EQ(a.profile_deviation, b.profile_deviation);
+  EXPECT_EQ(a.gr_g, b.gr_g);
+  ASSERT_EQ(a.profile.size(), b.profile.size());
+  for (std::size_t k = 0; k < a.profile.size(); ++k) {
+    EXPECT_EQ(a.profile[k].velocity_x, b.profile[k].velocity_x);
+    EXPECT_EQ(a.profile[k].omega, b.profile[k].omega);
+    EXPECT_EQ(a.profile[k].nu, b.profile[k].nu);
+  }
+}
+
+TEST(ExecuteRun, WritesTheWholeRun) {
+  TempDir dir;
+  const auto file = dir / "run.sqlite";
+  RunSpec spec = testing::small_spec();
+  spec.scene.tau = 2e-4;
+  spec.torque_form = TorqueForm::tau_scaled;
+  const RunResult result = execute_run(spec, file);
+  ASSERT_EQ(result.outcome, RunOutcome::completed);
+  EXPECT_EQ(result.run_id, spec.id());
+  const std::uint64_t total = spec.protocol.total_steps();
+  EXPECT_EQ(result.steps, total);
+
+  // The run's row: parameters as given and as realised, and its bookkeeping.
+  const auto row = dump(file,
+                        "SELECT run_id, canonical, N, nu_requested, mu, tau, torque_given_as, seed, "
+                        "status, steps, sessions, record_collisions, record_samples, record_gr, "
+                        "finished_at IS NOT NULL, code_version <> '', host <> '', "
+                        "particle_steps_per_second > 0 FROM runs");
+  ASSERT_EQ(row.size(), 1u);
+  char expected[512];
+  std::snprintf(expected, sizeof expected, "%s|%s|89|%a|%a|%a|tau_scaled|11|complete|%llu|1|1|1|1|1|1|1|1",
+                spec.id().c_str(), spec.canonical().c_str(), spec.scene.nu, spec.scene.mu,
+                spec.scene.tau, static_cast<unsigned long long>(total));
+  EXPECT_EQ(row[0], expected);
+  EXPECT_DOUBLE_EQ(std::stod(scalar(file, "SELECT printf('%.17g', nu) FROM runs")),
+                   spec.scene.realised_nu());
+  EXPECT_DOUBLE_EQ(std::stod(scalar(file, "SELECT printf('%.17g', tau_scaled) FROM runs")), 2.0);
+
+  // The summary reads back exactly.
+  Store store(file);
+  expect_same_summary(load_summary(store, 1), result.summary);
+  EXPECT_EQ(scalar(file, "SELECT count(*) FROM summaries"), std::to_string(engine::kObservableCount + 1));
+
+  // Every sample of the window, in order, with the engine's values.
+  const std::uint64_t samples = spec.protocol.measure_steps / spec.protocol.sample_interval;
+  EXPECT_EQ(result.samples, samples);
+  EXPECT_EQ(scalar(file, "SELECT count(*), min(step), max(step) FROM samples"),
+            std::to_string(samples) + "|" +
+                std::to_string(spec.protocol.warmup_steps + spec.protocol.sample_interval) + "|" +
+                std::to_string(total));
+  EXPECT_DOUBLE_EQ(std::stod(scalar(file, "SELECT printf('%.17g', avg(sigma_plus)) FROM samples")),
+                   std::stod(scalar(file, "SELECT printf('%.17g', mean) FROM summaries WHERE observable = 'sigma_plus'")));
+
+  // Every collision started in the window (after the configuration at its first step, in which
+  // touching pairs are not new, up to its last), i < j, complete ones with a post state.
+  EXPECT_GT(result.collisions, 100u);
+  EXPECT_EQ(scalar(file, "SELECT count(*) FROM collisions"), std::to_string(result.collisions));
+  EXPECT_EQ(scalar(file, "SELECT collisions FROM run_results"), std::to_string(result.collisions));
+  EXPECT_EQ(scalar(file, "SELECT count(*) FROM collisions WHERE first_step <= " +
+                             std::to_string(spec.protocol.warmup_steps) + " OR first_step > " +
+                             std::to_string(total) + " OR i >= j OR last_step < first_step"),
+            "0");
+  EXPECT_EQ(scalar(file, "SELECT count(*) FROM collisions WHERE complete = 1 AND post_xi_t IS NULL"), "0");
+  EXPECT_EQ(scalar(file, "SELECT count(*) FROM collisions WHERE complete = 0 AND post_xi_t IS NOT NULL"), "0");
+  EXPECT_EQ(scalar(file, "SELECT count(*) > 0 FROM collisions WHERE interference > 0"), "1");
+
+  // g(r) and profiles; no checkpoint is left behind.
+  EXPECT_EQ(scalar(file, "SELECT count(*) FROM pair_distribution"), std::to_string(result.summary.gr_g.size()));
+  EXPECT_EQ(scalar(file, "SELECT count(*) FROM profiles"), std::to_string(result.summary.profile.size()));
+  EXPECT_EQ(scalar(file, "SELECT count(*) FROM checkpoints"), "0");
+}
+
+TEST(ExecuteRun, StoresOnlyWhatIsRecorded) {
+  TempDir dir;
+  const auto file = dir / "run.sqlite";
+  RunSpec spec = testing::small_spec(0.3);
+  spec.record = {false, false, false};
+  const RunResult result = execute_run(spec, file);
+  EXPECT_EQ(result.outcome, RunOutcome::completed);
+  EXPECT_EQ(result.summary.gr_samples, 0u);
+  EXPECT_EQ(scalar(file, "SELECT count(*) FROM collisions"), "0");
+  EXPECT_EQ(scalar(file, "SELECT count(*) FROM samples"), "0");
+  EXPECT_EQ(scalar(file, "SELECT count(*) FROM pair_distribution"), "0");
+  EXPECT_EQ(scalar(file, "SELECT count(*) FROM summaries WHERE observable = 'g0'"), "0");
+  EXPECT_EQ(scalar(file, "SELECT record_collisions, record_samples, record_gr, gr_interval FROM runs"), "0|0|0|0");
+  EXPECT_EQ(scalar(file, "SELECT count(*) FROM summaries"), std::to_string(engine::kObservableCount));
+}
+
+TEST(ExecuteRun, RecordingChangesNoResult) {
+  // Turning an output on must never change the trajectory: the same summary with and without
+  // a store and collision recording.
+  TempDir dir;
+  RunSpec recorded = testing::small_spec(0.5);
+  RunSpec plain = recorded;
+  plain.record.collisions = plain.record.samples = false;
+  const RunResult a = execute_run(recorded, dir / "run.sqlite");
+  const RunResult b = simulate(plain);
+  expect_same_summary(a.summary, b.summary);
+  EXPECT_EQ(a.neighbour_builds, b.neighbour_builds);
+}
+
+TEST(ExecuteRun, RerunningACompleteRunReadsItBackAndChangesNothing) {
+  TempDir dir;
+  const auto file = dir / "run.sqlite";
+  const RunSpec spec = testing::small_spec(0.5);
+  const RunResult first = execute_run(spec, file);
+  const auto before = dump(file, "SELECT * FROM runs");
+  const auto results = testing::results_of(file);
+  std::vector<std::string> notices;
+  ExecuteOptions options;
+  options.on_notice = [&notices](const std::string& n) { notices.push_back(n); };
+  const RunResult second = execute_run(spec, file, options);
+  EXPECT_EQ(second.outcome, RunOutcome::already_complete);
+  EXPECT_EQ(second.steps, first.steps);
+  EXPECT_EQ(second.collisions, first.collisions);
+  expect_same_summary(second.summary, first.summary);
+  EXPECT_EQ(dump(file, "SELECT * FROM runs"), before);
+  EXPECT_EQ(testing::results_of(file), results);
+  ASSERT_EQ(notices.size(), 1u);
+  EXPECT_NE(notices[0].find("already holds the complete run"), std::string::npos);
+}
+
+TEST(ExecuteRun, ResumesAfterEveryInterruptionToTheUninterruptedStore) {
+  TempDir dir;
+  const RunSpec spec = testing::small_spec(1.0);
+  const auto reference = dir / "reference.sqlite";
+  ExecuteOptions once;  // no checkpoint at all
+  once.checkpoint_seconds = 0;
+  execute_run(spec, reference, once);
+
+  const auto file = dir / "interrupted.sqlite";
+  ExecuteOptions options;
+  options.checkpoint_every_steps = 300;
+  // Stops after 40 to 89 samples each time: in the warm-up, near the window start and inside it.
+  int polls = 0, sessions = 0;
+  options.stop_requested = [&] { return ++polls == 40 + (sessions * 17) % 50; };
+  std::uint64_t last_step = 0;
+  for (;;) {
+    polls = 0;
+    const RunResult r = execute_run(spec, file, options);
+    ++sessions;
+    if (r.outcome == RunOutcome::completed) break;
+    ASSERT_EQ(r.outcome, RunOutcome::interrupted);
+    EXPECT_GT(r.steps, last_step);
+    EXPECT_EQ(r.resumed_from_step, last_step);
+    last_step = r.steps;
+    EXPECT_EQ(scalar(file, "SELECT status, steps FROM runs"), "interrupted|" + std::to_string(r.steps));
+    EXPECT_EQ(scalar(file, "SELECT step FROM checkpoints"), std::to_string(r.steps));
+    ASSERT_LT(sessions, 50);
+  }
+  EXPECT_GT(sessions, 5);
+  EXPECT_EQ(scalar(file, "SELECT sessions FROM runs"), std::to_string(sessions));
+  EXPECT_EQ(testing::results_of(file), testing::results_of(reference));
+}
+
+TEST(ExecuteRun, RecordsAfterTheCheckpointAreDiscardedOnResume) {
+  TempDir dir;
+  const RunSpec spec = testing::small_spec(0.6);
+  const auto reference = dir / "reference.sqlite";
+  execute_run(spec, reference);
+
+  const auto file = dir / "run.sqlite";
+  ExecuteOptions options;
+  int polls = 0;
+  options.stop_requested = [&polls] { return ++polls == 400; };
+  ASSERT_EQ(execute_run(spec, file, options).outcome, RunOutcome::interrupted);
+  // Rows a writer might have left after its checkpoint: resuming must not keep them.
+  testing::raw_execute(file,
+                       "INSERT INTO collisions (run, i, j, first_step, last_step, pre_kx, pre_ky, "
+                       "pre_xi_n, pre_xi_t, max_overlap, interference, complete) "
+                       "VALUES (1, 0, 1, 999999, 999999, 1, 0, 1, 0, 0.1, 0, 0);"
+                       "INSERT INTO samples (run, step, time, strain, max_overlap) "
+                       "VALUES (1, 999999, 0, 0, 0);");
+  EXPECT_EQ(execute_run(spec, file).outcome, RunOutcome::completed);
+  EXPECT_EQ(testing::results_of(file), testing::results_of(reference));
+}
+
+TEST(ExecuteRun, RefusesAStoreOfAnotherRunAndNamesTheDifference) {
+  TempDir dir;
+  const auto file = dir / "run.sqlite";
+  const RunSpec first = testing::small_spec(0.3);
+  execute_run(first, file);
+  const auto before = testing::results_of(file);
+  RunSpec other = first;
+  other.scene.mu = 0.5;
+  try {
+    execute_run(other, file);
+    FAIL() << "expected a StoreError";
+  } catch (const StoreError& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find(file.string()), std::string::npos) << message;
+    EXPECT_NE(message.find("holds another run"), std::string::npos) << message;
+    EXPECT_NE(message.find("mu (stored 0.29999999999999999, now 0.5)"), std::string::npos) << message;
+  }
+  EXPECT_EQ(testing::results_of(file), before);
+}
+
+TEST(ExecuteRun, AnInvalidRunDoesNotCreateTheFile) {
+  TempDir dir;
+  const auto file = dir / "run.sqlite";
+  RunSpec spec = testing::small_spec();
+  spec.scene.nu = 0.95;
+  EXPECT_THROW(execute_run(spec, file), engine::SceneError);
+  EXPECT_FALSE(std::filesystem::exists(file));
+}
+
+TEST(ExecuteRun, WithoutAStoreCollisionsAndSamplesCannotBeRecorded) {
+  RunSpec spec = testing::small_spec(0.2);
+  try {
+    simulate(spec);
+    FAIL() << "expected a SceneError";
+  } catch (const engine::SceneError& e) {
+    EXPECT_EQ(e.key(), "record");
+    EXPECT_NE(std::string(e.what()).find("--db"), std::string::npos);
+  }
+}
+
+TEST(ExecuteRun, AnUnstableRunIsMarkedFailedWithItsReason) {
+  TempDir dir;
+  const auto file = dir / "run.sqlite";
+  RunSpec spec = testing::small_spec(0.2);
+  spec.protocol.overlap_limit = 1e-4;  // any real contact exceeds it
+  EXPECT_THROW(execute_run(spec, file), engine::InstabilityError);
+  EXPECT_EQ(scalar(file, "SELECT status FROM runs"), "failed");
+  EXPECT_NE(scalar(file, "SELECT error FROM runs").find("unstable"), std::string::npos);
+}
+
+TEST(RunSpecIdentity, MeasurementOptionsArePartOfIt) {
+  RunSpec a = testing::small_spec();
+  RunSpec b = a;
+  b.measurement.g0_fit_width = 0.2;
+  EXPECT_NE(a.id(), b.id());
+  a.record.pair_distribution = b.record.pair_distribution = false;
+  EXPECT_EQ(a.id(), b.id()) << "g(r) options do not matter when g(r) is off";
+  b.measurement.profile_bin_width = 2.0;
+  EXPECT_NE(a.id(), b.id());
+}
+
+}  // namespace
+}  // namespace spinshear::schema

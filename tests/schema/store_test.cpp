@@ -1,0 +1,248 @@
+// The store as a file: creation, identification, versions, migrations, and files that are not
+// ours, which must be refused with a clear message and left exactly as they were.
+#include <gtest/gtest.h>
+
+#include <set>
+
+#include "spinshear/engine/measurement.hpp"
+#include "spinshear/schema/execute_run.hpp"
+#include "spinshear/schema/store.hpp"
+#include "test_support.hpp"
+
+namespace spinshear::schema {
+namespace {
+
+using testing::dump;
+using testing::scalar;
+using testing::TempDir;
+
+std::string message_of(const std::function<void()>& action) {
+  try {
+    action();
+  } catch (const StoreError& e) {
+    return e.what();
+  }
+  ADD_FAILURE() << "expected a StoreError";
+  return "";
+}
+
+TEST(Store, CreatesAVersionedWalStoreWithEveryTableAndView) {
+  TempDir dir;
+  const auto file = dir / "new.sqlite";
+  {
+    Store store(file);
+    EXPECT_EQ(store.schema_version(), current_schema_version());
+  }
+  EXPECT_EQ(scalar(file, "PRAGMA user_version"), std::to_string(current_schema_version()));
+  EXPECT_EQ(scalar(file, "PRAGMA application_id"), std::to_string(kApplicationId));
+  EXPECT_EQ(scalar(file, "PRAGMA journal_mode"), "wal");
+  std::set<std::string> objects;
+  for (const auto& row : dump(file, "SELECT type || ' ' || name FROM sqlite_schema")) objects.insert(row);
+  for (const char* table : {"runs", "summaries", "run_results", "samples", "collisions",
+                            "pair_distribution", "profiles", "checkpoints"})
+    EXPECT_TRUE(objects.contains(std::string("table ") + table)) << table;
+  for (const char* view : {"collisions_derived", "summaries_bagnold", "runs_bagnold"})
+    EXPECT_TRUE(objects.contains(std::string("view ") + view)) << view;
+  for (const char* index : {"collisions_by_run", "collisions_by_theta"})
+    EXPECT_TRUE(objects.contains(std::string("index ") + index)) << index;
+}
+
+TEST(Store, ReopeningAStoreChangesNothing) {
+  TempDir dir;
+  const auto file = dir / "store.sqlite";
+  { Store store(file); }
+  const auto before = dump(file, "SELECT sql FROM sqlite_schema ORDER BY name");
+  {
+    Store store(file);
+    EXPECT_EQ(store.schema_version(), current_schema_version());
+  }
+  EXPECT_EQ(dump(file, "SELECT sql FROM sqlite_schema ORDER BY name"), before);
+}
+
+TEST(Store, EmbeddedMigrationsAreTheSqlFilesInOrder) {
+  std::vector<std::filesystem::path> files;
+  for (const auto& entry : std::filesystem::directory_iterator(SPINSHEAR_SQL_DIR))
+    if (entry.path().extension() == ".sql") files.push_back(entry.path());
+  std::sort(files.begin(), files.end());
+  ASSERT_EQ(migrations().size(), files.size());
+  for (std::size_t k = 0; k < files.size(); ++k) {
+    EXPECT_EQ(migrations()[k].version, static_cast<int>(k) + 1);
+    EXPECT_EQ(migrations()[k].name, files[k].filename().string());
+    EXPECT_EQ(std::string(migrations()[k].sql), testing::read_file(files[k])) << files[k];
+  }
+  EXPECT_EQ(current_schema_version(), static_cast<int>(files.size()));
+}
+
+TEST(Store, SamplesHaveOneColumnPerEngineObservableInOrder) {
+  TempDir dir;
+  const auto file = dir / "store.sqlite";
+  { Store store(file); }
+  const auto columns = dump(file, "SELECT name FROM pragma_table_info('samples') ORDER BY cid");
+  ASSERT_EQ(columns.size(), 5 + engine::kObservableCount);
+  EXPECT_EQ(columns[0], "run");
+  EXPECT_EQ(columns[1], "step");
+  for (std::size_t k = 0; k < engine::kObservableCount; ++k)
+    EXPECT_EQ(columns[5 + k], engine::name(static_cast<engine::Observable>(k)));
+}
+
+TEST(Store, MathFunctionsOfTheCookbookAreAvailable) {
+  // docs/schema.md uses sqrt() and atan(): SQLite's optional math functions (Debian enables
+  // them). The store itself never needs them: theta is computed at insert.
+  TempDir dir;
+  const auto file = dir / "store.sqlite";
+  { Store store(file); }
+  EXPECT_EQ(scalar(file, "SELECT sqrt(4.0), atan(1.0) * 4 = pi()"), "0x1p+1|1");
+}
+
+TEST(Store, RefusesAFileThatIsNotSQLiteAndLeavesItUntouched) {
+  TempDir dir;
+  const auto file = dir / "notes.sqlite";
+  const std::string text = "These are my notes, not a database.\n";
+  testing::write_file(file, text);
+  const std::string message = message_of([&] { Store store(file); });
+  EXPECT_NE(message.find(file.string()), std::string::npos) << message;
+  EXPECT_NE(message.find("not an SQLite database"), std::string::npos) << message;
+  EXPECT_EQ(testing::read_file(file), text);
+  EXPECT_FALSE(std::filesystem::exists(file.string() + "-wal"));
+}
+
+TEST(Store, RefusesAnotherApplicationsDatabaseAndLeavesItUntouched) {
+  TempDir dir;
+  const auto file = dir / "other.sqlite";
+  testing::raw_execute(file, "CREATE TABLE accounts (name TEXT); INSERT INTO accounts VALUES ('x')");
+  const std::string message = message_of([&] { Store store(file); });
+  EXPECT_NE(message.find(file.string()), std::string::npos) << message;
+  EXPECT_NE(message.find("not a spinshear store"), std::string::npos) << message;
+  EXPECT_EQ(scalar(file, "SELECT name FROM accounts"), "x");
+  EXPECT_EQ(scalar(file, "PRAGMA journal_mode"), "delete");
+  EXPECT_EQ(scalar(file, "SELECT count(*) FROM sqlite_schema"), "1");
+}
+
+TEST(Store, RefusesAStoreOfANewerVersionAndLeavesItIntact) {
+  TempDir dir;
+  const auto file = dir / "future.sqlite";
+  RunSpec spec = testing::small_spec(0.2);
+  execute_run(spec, file);
+  const auto before = testing::results_of(file);
+  const int future = current_schema_version() + 1;
+  testing::raw_execute(file, "PRAGMA user_version = " + std::to_string(future));
+  const std::string message = message_of([&] { Store store(file); });
+  EXPECT_NE(message.find(file.string()), std::string::npos) << message;
+  EXPECT_NE(message.find("newer spinshear"), std::string::npos) << message;
+  EXPECT_NE(message.find("version " + std::to_string(future)), std::string::npos) << message;
+  EXPECT_EQ(scalar(file, "PRAGMA user_version"), std::to_string(future));
+  EXPECT_EQ(testing::results_of(file), before);
+  // execute_run reports the same, and still changes nothing.
+  EXPECT_THROW(execute_run(spec, file), StoreError);
+  EXPECT_EQ(testing::results_of(file), before);
+}
+
+TEST(Store, RefusesAFolderAndAMissingFolderByName) {
+  TempDir dir;
+  std::string message = message_of([&] { Store store(dir.path()); });
+  EXPECT_NE(message.find("is a folder"), std::string::npos) << message;
+  const auto nowhere = dir / "missing" / "run.sqlite";
+  message = message_of([&] { Store store(nowhere); });
+  EXPECT_NE(message.find(nowhere.string()), std::string::npos) << message;
+  EXPECT_NE(message.find("does not exist"), std::string::npos) << message;
+  EXPECT_FALSE(std::filesystem::exists(nowhere));
+}
+
+TEST(Store, ReadOnlyOpeningNeitherCreatesNorWrites) {
+  TempDir dir;
+  const auto file = dir / "absent.sqlite";
+  StoreOptions read_only;
+  read_only.read_only = true;
+  EXPECT_THROW(Store(file, read_only), StoreError);
+  EXPECT_FALSE(std::filesystem::exists(file));
+  { Store store(file); }
+  Store store(file, read_only);
+  EXPECT_EQ(store.schema_version(), current_schema_version());
+  EXPECT_THROW(store.execute("DELETE FROM runs"), StoreError);
+}
+
+// The migration mechanism, with a schema history of its own.
+const Migration kV1{1, "0001_first.sql", "CREATE TABLE notes (text TEXT NOT NULL);"};
+const Migration kV2{2, "0002_second.sql",
+                    "ALTER TABLE notes ADD COLUMN author TEXT; UPDATE notes SET author = 'old';"};
+const Migration kBroken{2, "0002_broken.sql",
+                        "ALTER TABLE notes ADD COLUMN author TEXT; SELECT * FROM no_such_table;"};
+
+TEST(Migrations, UpgradeAnOlderStoreAndKeepItsData) {
+  TempDir dir;
+  const auto file = dir / "old.sqlite";
+  {
+    Store store(file, {}, {kV1});
+    EXPECT_EQ(store.schema_version(), 1);
+    store.execute("INSERT INTO notes VALUES ('written last year')");
+  }
+  {
+    Store store(file, {}, {kV1, kV2});
+    EXPECT_EQ(store.schema_version(), 2);
+  }
+  EXPECT_EQ(scalar(file, "PRAGMA user_version"), "2");
+  EXPECT_EQ(scalar(file, "SELECT text, author FROM notes"), "written last year|old");
+}
+
+TEST(Migrations, AFailingMigrationChangesNothing) {
+  TempDir dir;
+  const auto file = dir / "old.sqlite";
+  {
+    Store store(file, {}, {kV1});
+    store.execute("INSERT INTO notes VALUES ('keep me')");
+  }
+  const std::string message = message_of([&] { Store store(file, {}, {kV1, kBroken}); });
+  EXPECT_NE(message.find("0002_broken.sql"), std::string::npos) << message;
+  EXPECT_NE(message.find("nothing was changed"), std::string::npos) << message;
+  EXPECT_EQ(scalar(file, "PRAGMA user_version"), "1");
+  EXPECT_EQ(dump(file, "SELECT name FROM pragma_table_info('notes')"), std::vector<std::string>{"text"});
+  EXPECT_EQ(scalar(file, "SELECT text FROM notes"), "keep me");
+}
+
+TEST(Migrations, MustBeNumberedWithoutGaps) {
+  TempDir dir;
+  const Migration v3{3, "0003_third.sql", "SELECT 1;"};
+  EXPECT_THROW(Store(dir / "x.sqlite", {}, {kV1, v3}), std::logic_error);
+  EXPECT_FALSE(std::filesystem::exists(dir / "x.sqlite"));
+}
+
+TEST(Store, ASizeLimitFailsLikeAFullDiskAndKeepsWhatWasCommitted) {
+  TempDir dir;
+  const auto file = dir / "small.sqlite";
+  const auto reference_file = dir / "reference.sqlite";
+  RunSpec spec = testing::small_spec(1.0);
+  execute_run(spec, reference_file);
+
+  // First session: stopped after its first checkpoint.
+  ExecuteOptions first;
+  first.checkpoint_every_steps = 400;
+  int polls = 0;
+  first.stop_requested = [&polls] { return ++polls > 300; };
+  ASSERT_EQ(execute_run(spec, file, first).outcome, RunOutcome::interrupted);
+  const auto collisions_before = dump(file, "SELECT * FROM collisions ORDER BY collision_id");
+  const auto samples_before = dump(file, "SELECT * FROM samples ORDER BY step");
+  ASSERT_FALSE(collisions_before.empty());
+
+  // Second session: the file may not grow.
+  ExecuteOptions limited;
+  limited.checkpoint_every_steps = 400;
+  limited.store.max_page_count = std::stoull(scalar(file, "PRAGMA page_count"));
+  const std::string message = message_of([&] { execute_run(spec, file, limited); });
+  EXPECT_NE(message.find(file.string()), std::string::npos) << message;
+  EXPECT_NE(message.find("full"), std::string::npos) << message;
+  // What was committed is still there and readable; the run is marked failed.
+  const auto collisions_after = dump(file, "SELECT * FROM collisions ORDER BY collision_id");
+  ASSERT_GE(collisions_after.size(), collisions_before.size());
+  EXPECT_TRUE(std::equal(collisions_before.begin(), collisions_before.end(), collisions_after.begin()));
+  const auto samples_after = dump(file, "SELECT * FROM samples ORDER BY step");
+  EXPECT_TRUE(std::equal(samples_before.begin(), samples_before.end(), samples_after.begin()));
+  EXPECT_EQ(scalar(file, "SELECT status FROM runs"), "failed");
+  EXPECT_NE(scalar(file, "SELECT error FROM runs").find("full"), std::string::npos);
+
+  // With space again, the same call finishes the run as if nothing had happened.
+  EXPECT_EQ(execute_run(spec, file).outcome, RunOutcome::completed);
+  EXPECT_EQ(testing::results_of(file), testing::results_of(reference_file));
+}
+
+}  // namespace
+}  // namespace spinshear::schema
