@@ -1,0 +1,9 @@
+find_package(tomlplusplus REQUIRED)
+
+add_library(spinshear_runner
+  src/campaign.cpp
+  src/cost.cpp
+)
+target_include_directories(spinshear_runner PUBLIC include)
+target_link_libraries(spinshear_runner PUBLIC spinshear_schema PRIVATE tomlplusplus::tomlplusplus
+  spinshear_warnings)

@@ -1,0 +1,82 @@
+#pragma once
+// Campaign files (docs/campaigns.md): a TOML file that names a grid of scenes, validated as a
+// whole and expanded into one schema::RunSpec per run before anything runs.
+#include <cstdint>
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "spinshear/schema/run_spec.hpp"
+
+namespace spinshear::runner {
+
+/// One problem in a campaign file: where it is, which key, and what is allowed there.
+struct Diagnostic {
+  std::string file;
+  std::uint32_t line = 0;  ///< 1-based; 0 when the problem has no place in the file
+  std::string key;         ///< dotted path of the key, e.g. "grid.nu" or "override[2].set.box"
+  std::string message;     ///< what is wrong and what is allowed
+
+  /// "file:line: key: message" (the line is left out when it is 0, the key when empty).
+  std::string to_string() const;
+};
+
+/// Thrown by load_campaign / parse_campaign with every problem found in the file, not just the
+/// first; what() is one to_string() line per diagnostic.
+class CampaignError : public std::runtime_error {
+ public:
+  explicit CampaignError(std::vector<Diagnostic> diagnostics);
+  const std::vector<Diagnostic>& diagnostics() const noexcept { return diagnostics_; }
+
+ private:
+  std::vector<Diagnostic> diagnostics_;
+};
+
+/// One expanded run: the canonical specification plus what the campaign says about running it
+/// (which does not change results and so is not part of the run's identity).
+struct PlannedRun {
+  schema::RunSpec spec;
+  double checkpoint_seconds = 600.0;   ///< wall-clock seconds between checkpoints
+  std::string grid;                    ///< name of the grid block that produced the run
+  std::vector<std::size_t> overrides;  ///< 1-based indices of the [[override]] blocks applied
+
+  std::string id() const { return spec.id(); }
+  std::uint64_t particle_count() const { return spec.scene.particle_count(); }
+  std::uint64_t steps() const { return spec.protocol.total_steps(); }
+  /// N × steps, the unit of cost (a double: campaigns reach 1e14).
+  double particle_steps() const;
+};
+
+struct Campaign {
+  std::string file;  ///< as given to the loader, used in messages
+  std::string name;
+  std::string description;
+  std::uint64_t seed = 0;
+  std::uint64_t replicas = 1;
+  std::vector<std::string> grids;  ///< names of the grid blocks, in file order
+  /// Unique by id, ordered by grid block, then ν, μ, γ̇, τ̃, replica (not by the file's axis
+  /// order, so reordering the file changes neither the runs nor their order).
+  std::vector<PlannedRun> runs;
+  std::vector<std::string> warnings;  ///< e.g. dense ν, duplicate grid points
+
+  double particle_steps() const;
+};
+
+/// Reads, validates and expands a campaign file. Throws CampaignError listing every problem.
+Campaign load_campaign(const std::filesystem::path& file);
+/// The same for text in memory; `file` is only used in messages.
+Campaign parse_campaign(std::string_view text, const std::string& file);
+
+/// The seed of every run of replica `replica`: derived from the campaign seed and the replica
+/// only, so renaming the campaign or reordering its grid changes no run's seed (or id).
+/// splitmix64(splitmix64(campaign_seed) + replica).
+std::uint64_t run_seed(std::uint64_t campaign_seed, std::uint64_t replica);
+
+/// Edit distance (insertions, deletions, substitutions), used for "did you mean" suggestions.
+std::size_t levenshtein(std::string_view a, std::string_view b);
+/// The candidate nearest to `name` when it is plausibly a typo of it, else "".
+std::string nearest_name(std::string_view name, const std::vector<std::string>& candidates);
+
+}  // namespace spinshear::runner
