@@ -5,5 +5,6 @@
 namespace spinshear::apps {
 
 void add_simulate_command(CLI::App& app);
+void add_plan_command(CLI::App& app);
 
 }  // namespace spinshear::apps

@@ -1,0 +1,254 @@
+// spinshear plan: reads, validates and expands a campaign file and prints its runs with their
+// cost, estimated from the engine's speed measured on this machine. Runs nothing.
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+
+#include "commands.hpp"
+#include "spinshear/runner/campaign.hpp"
+#include "spinshear/runner/cost.hpp"
+
+namespace spinshear::apps {
+
+namespace {
+
+struct PlanOptions {
+  std::string file;
+  bool json = false;
+  bool summary = false;
+  double calibration_seconds = 0.5;
+  std::optional<double> rate;
+};
+
+std::string duration_text(double seconds) {
+  char buffer[32];
+  if (seconds < 120.0)
+    std::snprintf(buffer, sizeof buffer, "%.2g s", seconds);
+  else if (seconds < 7200.0)
+    std::snprintf(buffer, sizeof buffer, "%.3g min", seconds / 60.0);
+  else if (seconds < 2.0 * 86400.0)
+    std::snprintf(buffer, sizeof buffer, "%.3g h", seconds / 3600.0);
+  else
+    std::snprintf(buffer, sizeof buffer, "%.3g d", seconds / 86400.0);
+  return buffer;
+}
+
+const char* form_name(schema::TorqueForm form) {
+  return form == schema::TorqueForm::tau ? "tau" : "tau_scaled";
+}
+
+struct GridTotals {
+  std::size_t runs = 0;
+  double particle_steps = 0, seconds = 0;
+};
+
+std::map<std::string, GridTotals> totals_by_grid(const runner::Campaign& c,
+                                                 const runner::CostModel& cost) {
+  std::map<std::string, GridTotals> totals;
+  for (const auto& run : c.runs) {
+    auto& t = totals[run.grid];
+    ++t.runs;
+    t.particle_steps += run.particle_steps();
+    t.seconds += cost.seconds(run);
+  }
+  return totals;
+}
+
+nlohmann::json plan_json(const runner::Campaign& c, const runner::CostModel& cost) {
+  nlohmann::json out;
+  out["campaign"] = {{"name", c.name}, {"file", c.file},         {"description", c.description},
+                     {"seed", c.seed}, {"replicas", c.replicas}, {"grids", c.grids}};
+  nlohmann::json runs = nlohmann::json::array();
+  for (const auto& run : c.runs) {
+    const auto& s = run.spec.scene;
+    const auto& p = run.spec.protocol;
+    const double tau_scaled = run.spec.tau_scaled();
+    runs.push_back(
+        {{"id", run.id()},
+         {"grid", run.grid},
+         {"replica", run.spec.replica},
+         {"seed", s.seed},
+         {"nu", s.nu},
+         {"nu_realised", s.realised_nu()},
+         {"mu", s.mu},
+         {"gamma_dot", s.gamma_dot},
+         {"tau", s.tau},
+         {"tau_scaled", std::isfinite(tau_scaled) ? nlohmann::json(tau_scaled) : nullptr},
+         {"torque_form", form_name(run.spec.torque_form)},
+         {"box", s.box},
+         {"dt", s.dt},
+         {"friction", engine::to_string(s.friction)},
+         {"particles", run.particle_count()},
+         {"warmup_steps", p.warmup_steps},
+         {"measure_steps", p.measure_steps},
+         {"steps", run.steps()},
+         {"sample_interval", p.sample_interval},
+         {"gr_interval", p.gr_interval},
+         {"overlap_limit", p.overlap_limit},
+         {"record",
+          {{"collisions", run.spec.record.collisions},
+           {"samples", run.spec.record.samples},
+           {"gr", run.spec.record.pair_distribution}}},
+         {"checkpoint_seconds", run.checkpoint_seconds},
+         {"overrides", run.overrides},
+         {"particle_steps", run.particle_steps()},
+         {"estimated_seconds", cost.seconds(run)}});
+  }
+  out["runs"] = std::move(runs);
+  nlohmann::json grids = nlohmann::json::array();
+  const auto totals = totals_by_grid(c, cost);
+  for (const auto& name : c.grids) {
+    auto it = totals.find(name);
+    if (it == totals.end()) continue;
+    grids.push_back({{"name", name},
+                     {"runs", it->second.runs},
+                     {"particle_steps", it->second.particle_steps},
+                     {"estimated_core_hours", it->second.seconds / 3600.0}});
+  }
+  out["grids"] = std::move(grids);
+  const double seconds = cost.seconds(c);
+  out["totals"] = {{"runs", c.runs.size()},
+                   {"particle_steps", c.particle_steps()},
+                   {"estimated_seconds", seconds},
+                   {"estimated_core_hours", seconds / 3600.0}};
+  nlohmann::json measurements = nlohmann::json::array();
+  for (const auto& m : cost.measurements()) {
+    if (cost.is_fixed()) {
+      measurements.push_back({{"particle_steps_per_second", m.particle_steps_per_second}});
+      continue;
+    }
+    measurements.push_back({{"nu", m.nu},
+                            {"box", m.box},
+                            {"particles", m.particles},
+                            {"steps", m.steps},
+                            {"seconds", m.seconds},
+                            {"particle_steps_per_second", m.particle_steps_per_second},
+                            {"tracked_collisions", m.tracked_collisions}});
+  }
+  out["cost_estimate"] = {
+      {"method", cost.is_fixed() ? "N x steps / the given speed (--rate)"
+                                 : "N x steps / the engine speed measured on this machine, "
+                                   "linear in nu between the measured densities; store writes "
+                                   "not included"},
+      {"measurements", measurements}};
+  out["warnings"] = c.warnings;
+  for (const auto& w : cost.warnings()) out["warnings"].push_back(w);
+  return out;
+}
+
+void print_plan(std::ostream& out, const runner::Campaign& c, const runner::CostModel& cost,
+                bool summary) {
+  char line[320];
+  out << "campaign " << c.name << " (" << c.file << "): " << c.runs.size() << " runs, seed "
+      << c.seed << ", " << c.replicas << (c.replicas == 1 ? " replica" : " replicas") << "\n";
+  if (!c.description.empty()) out << "  " << c.description << "\n";
+  if (!summary) {
+    std::snprintf(line, sizeof line,
+                  "\n%-16s %-14s %3s %6s %5s %9s %11s %9s %6s %7s %10s %10s %10s\n", "id", "grid",
+                  "rep", "nu", "mu", "gamma_dot", "tau", "tau/gd^2", "L", "N", "steps",
+                  "part-steps", "est. cost");
+    out << line;
+    for (const auto& run : c.runs) {
+      const auto& s = run.spec.scene;
+      const double ts = run.spec.tau_scaled();
+      char scaled[24];
+      if (std::isfinite(ts))
+        std::snprintf(scaled, sizeof scaled, "%.4g", ts);
+      else
+        std::snprintf(scaled, sizeof scaled, "-");
+      std::snprintf(
+          line, sizeof line,
+          "%-16s %-14.14s %3llu %6.4g %5.3g %9.3g %11.4g %9s %6.4g %7llu %10llu %10.3g %10s\n",
+          run.id().c_str(), run.grid.c_str(), static_cast<unsigned long long>(run.spec.replica),
+          s.nu, s.mu, s.gamma_dot, s.tau, scaled, s.box,
+          static_cast<unsigned long long>(run.particle_count()),
+          static_cast<unsigned long long>(run.steps()), run.particle_steps(),
+          duration_text(cost.seconds(run)).c_str());
+      out << line;
+    }
+  }
+  out << "\n";
+  std::snprintf(line, sizeof line, "%-22s %6s %16s %18s\n", "grid", "runs", "particle-steps",
+                "est. core-hours");
+  out << line;
+  const auto totals = totals_by_grid(c, cost);
+  for (const auto& name : c.grids) {
+    auto it = totals.find(name);
+    if (it == totals.end()) continue;
+    std::snprintf(line, sizeof line, "%-22.22s %6zu %16.3g %18.3g\n", name.c_str(), it->second.runs,
+                  it->second.particle_steps, it->second.seconds / 3600.0);
+    out << line;
+  }
+  const double seconds = cost.seconds(c);
+  std::snprintf(line, sizeof line, "%-22s %6zu %16.3g %18.3g  (%s on one core)\n", "total",
+                c.runs.size(), c.particle_steps(), seconds / 3600.0,
+                duration_text(seconds).c_str());
+  out << line << "\n";
+  if (cost.is_fixed()) {
+    std::snprintf(line, sizeof line,
+                  "cost is an estimate: N x steps / %.3g particle-steps/s (the given --rate)\n",
+                  cost.measurements().front().particle_steps_per_second);
+    out << line;
+  } else {
+    out << "cost is an estimate: N x steps / the engine speed measured on this machine (linear in "
+           "nu between\nthe measured densities; store writes not included):\n";
+    for (const auto& m : cost.measurements()) {
+      std::snprintf(
+          line, sizeof line, "  nu = %-6.4g %.3g particle-steps/s  (L = %g, N = %llu, %.2g s%s)\n",
+          m.nu, m.particle_steps_per_second, m.box, static_cast<unsigned long long>(m.particles),
+          m.seconds, m.tracked_collisions ? ", collisions tracked" : "");
+      out << line;
+    }
+  }
+}
+
+void run_plan(const PlanOptions& o) {
+  runner::Campaign campaign;
+  try {
+    campaign = runner::load_campaign(o.file);
+  } catch (const runner::CampaignError& e) {
+    for (const auto& d : e.diagnostics()) std::cerr << d.to_string() << "\n";
+    const std::size_t n = e.diagnostics().size();
+    std::cerr << "spinshear plan: " << n << (n == 1 ? " error" : " errors") << " in " << o.file
+              << "; nothing planned\n";
+    throw CLI::RuntimeError(2);
+  }
+  if (o.rate && !(*o.rate > 0.0))
+    throw CLI::ValidationError("--rate", "must be > 0 particle-steps/s");
+  const runner::CostModel cost =
+      o.rate ? runner::CostModel::fixed(*o.rate)
+             : runner::calibrate(campaign, runner::CalibrationOptions{o.calibration_seconds});
+  if (o.json) {
+    std::cout << plan_json(campaign, cost).dump(2) << "\n";
+    return;
+  }
+  print_plan(std::cout, campaign, cost, o.summary);
+  for (const auto& w : campaign.warnings) std::cerr << "spinshear plan: warning: " << w << "\n";
+  for (const auto& w : cost.warnings()) std::cerr << "spinshear plan: warning: " << w << "\n";
+}
+
+}  // namespace
+
+void add_plan_command(CLI::App& app) {
+  auto options = std::make_shared<PlanOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "plan",
+      "Validate a campaign file and list its runs with their estimated cost (runs nothing)");
+  cmd->add_option("file", options->file, "campaign file (TOML, see docs/campaigns.md)")->required();
+  cmd->add_flag("--json", options->json, "print the plan as one JSON object");
+  cmd->add_flag("--summary", options->summary, "only the totals per grid block, not every run");
+  cmd->add_option("--calibration-seconds", options->calibration_seconds,
+                  "wall-clock budget of the speed calibration")
+      ->capture_default_str()
+      ->check(CLI::Range(0.01, 60.0));
+  cmd->add_option("--rate", options->rate,
+                  "engine speed [particle-steps/s] to use instead of calibrating");
+  cmd->callback([options]() { run_plan(*options); });
+}
+
+}  // namespace spinshear::apps
