@@ -1,0 +1,16 @@
+find_package(nlohmann_json REQUIRED)
+add_executable(runner_tests
+  campaign_test.cpp
+  validation_test.cpp
+  identity_test.cpp
+  cost_test.cpp
+  shipped_campaigns_test.cpp
+  plan_command_test.cpp
+)
+target_link_libraries(runner_tests PRIVATE spinshear_runner GTest::gtest_main
+  nlohmann_json::nlohmann_json spinshear_warnings)
+target_compile_definitions(runner_tests PRIVATE
+  SPINSHEAR_CAMPAIGNS_DIR="${PROJECT_SOURCE_DIR}/campaigns"
+  SPINSHEAR_BINARY="$<TARGET_FILE:spinshear>")
+add_dependencies(runner_tests spinshear)
+gtest_discover_tests(runner_tests TEST_PREFIX "runner." DISCOVERY_TIMEOUT 60)
