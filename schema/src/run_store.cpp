@@ -3,6 +3,7 @@
 #include <sqlite3.h>
 #include <unistd.h>
 
+#include <charconv>
 #include <cmath>
 #include <ctime>
 #include <limits>
@@ -63,7 +64,18 @@ std::map<std::string, std::string> parse_canonical(const std::string& text) {
   return p;
 }
 
-// "mu (stored 0.29999999999999999, now 0.5), box (...)": what makes two runs different.
+// A canonical value as a user would type it: numbers in their shortest exact form.
+std::string readable(const std::string& value) {
+  double number = 0;
+  const char* end = value.data() + value.size();
+  const auto parsed = std::from_chars(value.data(), end, number);
+  if (parsed.ec != std::errc() || parsed.ptr != end) return value;
+  char text[32];
+  const auto printed = std::to_chars(text, text + sizeof text, number);
+  return std::string(text, printed.ptr);
+}
+
+// "mu (stored 0.3, now 0.5), box (...)": what makes two runs different.
 std::string differences(const std::string& stored, const std::string& now) {
   const auto a = parse_canonical(stored), b = parse_canonical(now);
   std::map<std::string, std::pair<std::string, std::string>> diff;
@@ -82,7 +94,7 @@ std::string differences(const std::string& stored, const std::string& now) {
       break;
     }
     if (!text.empty()) text += ", ";
-    text += key + " (stored " + values.first + ", now " + values.second + ")";
+    text += key + " (stored " + readable(values.first) + ", now " + readable(values.second) + ")";
   }
   return text.empty() ? "its identity hash" : text;
 }

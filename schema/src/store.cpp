@@ -1,6 +1,7 @@
 #include "spinshear/schema/store.hpp"
 
 #include <sqlite3.h>
+#include <unistd.h>
 
 #include <cerrno>
 #include <cmath>
@@ -48,6 +49,11 @@ std::string hint(int code, int system_errno) {
       system_errno == EFBIG)
     return "; the disk, the quota or the store's size limit is full: free space and run the same "
            "command again (what was committed before is intact)";
+  if (code == SQLITE_IOERR_WRITE || code == SQLITE_IOERR_FSYNC || code == SQLITE_IOERR_TRUNCATE ||
+      code == SQLITE_IOERR_SHMSIZE)
+    return "; writing failed: the disk, the quota or the file-size limit (ulimit -f) is full, or the "
+           "disk is failing: free space and run the same command again (what was committed before "
+           "is intact)";
   if (primary == SQLITE_CANTOPEN || primary == SQLITE_READONLY || primary == SQLITE_PERM ||
       system_errno == EACCES || system_errno == EROFS || system_errno == EPERM)
     return "; check that the folder exists and that you may create files in it (SQLite writes "
@@ -252,6 +258,15 @@ void Store::open(const std::vector<Migration>& list) {
       throw StoreError(path_, "the folder " + parent.string() + " does not exist: create it first");
   }
 
+  if (!options_.read_only) {
+    // SQLite creates the store's -wal and -shm files beside it: the folder must be writable.
+    const fs::path parent = path_.has_parent_path() ? path_.parent_path() : fs::path(".");
+    if (access(parent.c_str(), W_OK) != 0)
+      throw StoreError(path_, "cannot write here: the folder " + parent.string() +
+                                  " is read-only for this user (a store needs to create its -wal "
+                                  "and -shm files beside it): make it writable or choose another "
+                                  "folder");
+  }
   const int flags = (options_.read_only ? SQLITE_OPEN_READONLY
                                         : SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE) |
                     SQLITE_OPEN_EXRESCODE;
@@ -270,6 +285,9 @@ void Store::open(const std::vector<Migration>& list) {
     if (code == SQLITE_OK) code = sqlite3_step(statement);
     if (code != SQLITE_ROW) {
       sqlite3_finalize(statement);
+      if ((code & 0xff) == SQLITE_NOTADB)
+        throw StoreError(path_, "is not an SQLite database (or it is damaged): spinshear leaves "
+                                "it untouched; choose another file");
       fail(code, "cannot read it");
     }
     const std::int64_t value = sqlite3_column_int64(statement, 0);

@@ -222,7 +222,7 @@ TEST(ExecuteRun, RefusesAStoreOfAnotherRunAndNamesTheDifference) {
     const std::string message = e.what();
     EXPECT_NE(message.find(file.string()), std::string::npos) << message;
     EXPECT_NE(message.find("holds another run"), std::string::npos) << message;
-    EXPECT_NE(message.find("mu (stored 0.29999999999999999, now 0.5)"), std::string::npos) << message;
+    EXPECT_NE(message.find("mu (stored 0.3, now 0.5)"), std::string::npos) << message;
   }
   EXPECT_EQ(testing::results_of(file), before);
 }
