@@ -1,0 +1,167 @@
+// The derived quantities of the store: theta and beta of each collision (NULL where undefined,
+// never NaN), Bagnold-normalised summaries, and the indexes the usual queries use.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "spinshear/schema/execute_run.hpp"
+#include "spinshear/schema/run_store.hpp"
+#include "test_support.hpp"
+
+namespace spinshear::schema {
+namespace {
+
+using testing::dump;
+using testing::scalar;
+using testing::TempDir;
+
+engine::CollisionRecord collision(std::uint32_t i, std::uint64_t first, double xi_n, double xi_t,
+                                  double post_xi_t, bool complete = true) {
+  engine::CollisionRecord r;
+  r.i = i;
+  r.j = i + 1;
+  r.first_step = first;
+  r.last_step = first + 10;
+  r.pre = {1.0, 0.0, xi_n, xi_t};
+  r.post = {0.0, 1.0, -xi_n, post_xi_t};
+  r.max_overlap = 0.01;
+  r.interference = i;
+  r.complete = complete;
+  return r;
+}
+
+double number(const std::string& text) { return text == "NULL" ? NAN : std::stod(text); }
+
+TEST(Views, ThetaAndBetaAreDefinedOrNullNeverNaN) {
+  TempDir dir;
+  const auto file = dir / "synthetic.sqlite";
+  {
+    Store store(file);
+    RunWriter writer(store, testing::small_spec());
+    RecordBuffer buffer;
+    buffer.on_collision(collision(0, 100, 1.0, 1.0, -0.5));     // ϑ = π/4, β = 0.5
+    buffer.on_collision(collision(2, 101, 2.0, -1.0, 0.25));    // ϑ = atan(1/2), β = 0.25
+    buffer.on_collision(collision(4, 102, 1.0, 0.0, 0.3));      // ξ_t = 0: ϑ = 0, β undefined
+    buffer.on_collision(collision(6, 103, -0.5, 0.2, 0.1));     // ξ_n < 0: ϑ undefined
+    buffer.on_collision(collision(8, 104, 0.0, 0.2, 0.1));      // ξ_n = 0: ϑ undefined
+    buffer.on_collision(collision(10, 105, 1.0, 3.0, 1.0, false));  // incomplete: β undefined
+    writer.commit_checkpoint(buffer, {1, 2, 3}, {105, 1.0, 1});
+  }
+  const auto rows = dump(file,
+                         "SELECT i, theta, theta_undefined, beta, post_xi_t, contact_steps "
+                         "FROM collisions_derived ORDER BY collision_id");
+  ASSERT_EQ(rows.size(), 6u);
+  auto field = [&](std::size_t row, int column) {
+    std::vector<std::string> parts;
+    std::string part;
+    std::istringstream in(rows[row]);
+    while (std::getline(in, part, '|')) parts.push_back(part);
+    return parts.at(static_cast<std::size_t>(column));
+  };
+  const double pi = std::numbers::pi;
+  EXPECT_DOUBLE_EQ(number(field(0, 1)), pi / 4);
+  EXPECT_EQ(field(0, 2), "0");
+  EXPECT_DOUBLE_EQ(number(field(0, 3)), 0.5);
+  EXPECT_DOUBLE_EQ(number(field(1, 1)), std::atan(0.5));
+  EXPECT_DOUBLE_EQ(number(field(1, 3)), 0.25);
+  EXPECT_DOUBLE_EQ(number(field(2, 1)), 0.0);
+  EXPECT_EQ(field(2, 3), "NULL");
+  EXPECT_EQ(field(3, 1), "NULL");
+  EXPECT_EQ(field(3, 2), "1");
+  EXPECT_EQ(field(4, 1), "NULL");
+  EXPECT_EQ(field(4, 2), "1");
+  EXPECT_EQ(field(5, 3), "NULL");
+  EXPECT_EQ(field(5, 4), "NULL") << "an incomplete collision has no post state";
+  EXPECT_EQ(field(0, 5), "11");
+}
+
+TEST(Views, StoredThetaIsSQLitesAtanOfTheRawValuesOnARealRun) {
+  TempDir dir;
+  const auto file = dir / "run.sqlite";
+  execute_run(testing::small_spec(), file);
+  EXPECT_GT(std::stoi(scalar(file, "SELECT count(*) FROM collisions")), 100);
+  EXPECT_EQ(scalar(file,
+                   "SELECT count(*) FROM collisions WHERE pre_xi_n > 0 AND "
+                   "abs(theta - atan(abs(pre_xi_t) / pre_xi_n)) > 1e-15"),
+            "0");
+  EXPECT_EQ(scalar(file, "SELECT count(*) FROM collisions_derived WHERE typeof(theta) NOT IN ('real', 'null') "
+                         "OR theta < 0 OR theta > pi() / 2 OR (theta IS NULL) <> (theta_undefined = 1)"),
+            "0");
+  EXPECT_EQ(scalar(file, "SELECT count(*) FROM collisions_derived WHERE typeof(beta) NOT IN ('real', 'null') "
+                         "OR (beta IS NULL) <> (complete = 0 OR pre_xi_t = 0)"),
+            "0");
+  // A binary collision (no other contact) of frictional disks only slows the sliding down:
+  // beta in [-1, 0], up to the turn of the normal during the contact (physics.md §7). With
+  // interference anything goes, and the sign convention shows.
+  EXPECT_GT(std::stoi(scalar(file, "SELECT count(*) FROM collisions_derived WHERE interference = 0 AND beta IS NOT NULL")), 20);
+  EXPECT_EQ(scalar(file, "SELECT count(*) FROM collisions_derived WHERE interference = 0 AND (beta < -1 OR beta > 0.1)"), "0");
+}
+
+TEST(Views, BagnoldUnitsDivideByTheRightPowerOfTheShearRate) {
+  TempDir dir;
+  const auto file = dir / "run.sqlite";
+  RunSpec spec = testing::small_spec(0.5);
+  spec.scene.tau = 1e-4;
+  const RunResult result = execute_run(spec, file);
+  const double g = spec.scene.gamma_dot;
+  const auto row = dump(file,
+                        "SELECT sigma_plus_tilde, sigma_minus_tilde, p_tilde, Phi_tilde, D_tilde, "
+                        "T_t_tilde, T_r_tilde, r, g0, Z, sigma_plus_tilde_stderr, g0_fit_width, "
+                        "max_overlap FROM runs_bagnold");
+  ASSERT_EQ(row.size(), 1u);
+  std::vector<double> v;
+  std::istringstream in(row[0]);
+  for (std::string part; std::getline(in, part, '|');) v.push_back(number(part));
+  const auto& s = result.summary;
+  using O = engine::Observable;
+  EXPECT_DOUBLE_EQ(v[0], s[O::sigma_plus].mean / (g * g));
+  EXPECT_DOUBLE_EQ(v[1], s[O::sigma_minus].mean / (g * g));
+  EXPECT_DOUBLE_EQ(v[2], s[O::pressure].mean / (g * g));
+  EXPECT_DOUBLE_EQ(v[3], s[O::Phi].mean / (g * g * g));
+  EXPECT_DOUBLE_EQ(v[4], s[O::dissipation].mean / (g * g * g));
+  EXPECT_DOUBLE_EQ(v[5], s[O::T_t].mean / (g * g));
+  EXPECT_DOUBLE_EQ(v[6], s[O::T_r].mean / (g * g));
+  EXPECT_DOUBLE_EQ(v[7], s[O::R].mean / g);
+  EXPECT_LT(v[7], 0.0) << "a positive torque gives r < 0 (physics.md §4)";
+  EXPECT_DOUBLE_EQ(v[8], s.g0.mean);
+  EXPECT_DOUBLE_EQ(v[9], s[O::Z].mean);
+  EXPECT_DOUBLE_EQ(v[10], s[O::sigma_plus].standard_error / (g * g));
+  EXPECT_DOUBLE_EQ(v[11], spec.measurement.g0_fit_width);
+  EXPECT_DOUBLE_EQ(v[12], s.max_overlap);
+}
+
+TEST(Views, WithoutShearTheBagnoldValuesAreNull) {
+  TempDir dir;
+  const auto file = dir / "still.sqlite";
+  RunSpec spec = testing::small_spec();
+  spec.scene.gamma_dot = 0.0;
+  spec.protocol.warmup_steps = 500;
+  spec.protocol.measure_steps = 1000;
+  execute_run(spec, file);
+  EXPECT_EQ(scalar(file, "SELECT b.tau_scaled, b.sigma_plus_tilde, b.r FROM runs_bagnold AS b"),
+            "NULL|NULL|NULL");
+  EXPECT_EQ(scalar(file, "SELECT count(*) FROM summaries_bagnold WHERE mean_tilde IS NOT NULL"), "0");
+  EXPECT_GT(std::stoi(scalar(file, "SELECT count(*) FROM summaries_bagnold WHERE mean IS NOT NULL")), 0);
+}
+
+TEST(Views, TheUsualQueriesUseTheIndexes) {
+  TempDir dir;
+  const auto file = dir / "run.sqlite";
+  { Store store(file); }
+  const auto plan = [&](const std::string& sql) {
+    std::string text;
+    for (const auto& row : dump(file, "EXPLAIN QUERY PLAN " + sql)) text += row + "\n";
+    return text;
+  };
+  EXPECT_NE(plan("SELECT count(*) FROM collisions WHERE run = 1 AND theta BETWEEN 0.1 AND 0.2")
+                .find("collisions_by_theta"),
+            std::string::npos);
+  EXPECT_NE(plan("SELECT * FROM collisions WHERE run = 1 AND first_step > 1000").find("collisions_by_run"),
+            std::string::npos);
+  EXPECT_NE(plan("SELECT * FROM samples WHERE run = 1 AND step > 1000").find("PRIMARY KEY"),
+            std::string::npos);
+}
+
+}  // namespace
+}  // namespace spinshear::schema
