@@ -149,7 +149,7 @@ void print_plan(std::ostream& out, const runner::Campaign& c, const runner::Cost
   if (!c.description.empty()) out << "  " << c.description << "\n";
   if (!summary) {
     std::snprintf(line, sizeof line,
-                  "\n%-16s %-14s %3s %6s %5s %9s %11s %9s %6s %7s %10s %10s %10s\n", "id", "grid",
+                  "\n%-16s %-16s %3s %6s %5s %9s %11s %9s %6s %7s %10s %10s %10s\n", "id", "grid",
                   "rep", "nu", "mu", "gamma_dot", "tau", "tau/gd^2", "L", "N", "steps",
                   "part-steps", "est. cost");
     out << line;
@@ -163,7 +163,7 @@ void print_plan(std::ostream& out, const runner::Campaign& c, const runner::Cost
         std::snprintf(scaled, sizeof scaled, "-");
       std::snprintf(
           line, sizeof line,
-          "%-16s %-14.14s %3llu %6.4g %5.3g %9.3g %11.4g %9s %6.4g %7llu %10llu %10.3g %10s\n",
+          "%-16s %-16.16s %3llu %6.4g %5.3g %9.3g %11.4g %9s %6.4g %7llu %10llu %10.3g %10s\n",
           run.id().c_str(), run.grid.c_str(), static_cast<unsigned long long>(run.spec.replica),
           s.nu, s.mu, s.gamma_dot, s.tau, scaled, s.box,
           static_cast<unsigned long long>(run.particle_count()),
@@ -198,10 +198,11 @@ void print_plan(std::ostream& out, const runner::Campaign& c, const runner::Cost
     out << "cost is an estimate: N x steps / the engine speed measured on this machine (linear in "
            "nu between\nthe measured densities; store writes not included):\n";
     for (const auto& m : cost.measurements()) {
-      std::snprintf(
-          line, sizeof line, "  nu = %-6.4g %.3g particle-steps/s  (L = %g, N = %llu, %.2g s%s)\n",
-          m.nu, m.particle_steps_per_second, m.box, static_cast<unsigned long long>(m.particles),
-          m.seconds, m.tracked_collisions ? ", collisions tracked" : "");
+      std::snprintf(line, sizeof line,
+                    "  nu = %-6.4g %.3g particle-steps/s  (L = %.4g, N = %llu, %.2g s%s)\n", m.nu,
+                    m.particle_steps_per_second, m.box,
+                    static_cast<unsigned long long>(m.particles), m.seconds,
+                    m.tracked_collisions ? ", collisions tracked" : "");
       out << line;
     }
   }
