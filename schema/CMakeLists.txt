@@ -27,6 +27,7 @@ add_library(spinshear_schema
   src/store.cpp
   src/run_store.cpp
   src/execute_run.cpp
+  src/merge.cpp
   ${embedded_sql}
 )
 target_include_directories(spinshear_schema

@@ -7,6 +7,7 @@ add_executable(schema_tests
   execute_run_test.cpp
   cli_store_test.cpp
   views_test.cpp
+  merge_test.cpp
 )
 target_link_libraries(schema_tests PRIVATE spinshear_schema SQLite::SQLite3 GTest::gtest_main
   spinshear_warnings)

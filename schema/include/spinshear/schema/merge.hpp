@@ -1,0 +1,24 @@
+#pragma once
+// Merging run stores into one campaign database for SQL users (design.md: one file per run
+// while running, `merge` builds one database). A run's rows get a new `run` key in the
+// campaign; its run_id stays its identity, so merging the same file twice adds nothing.
+#include <cstdint>
+#include <filesystem>
+
+#include "spinshear/schema/store.hpp"
+
+namespace spinshear::schema {
+
+struct MergeReport {
+  std::uint64_t merged = 0;              ///< runs copied into the campaign
+  std::uint64_t already_present = 0;     ///< runs whose run_id the campaign already holds
+  std::uint64_t not_complete = 0;        ///< runs left out because they are not complete
+};
+
+/// Copies every complete run of the store at `run_file` (with its summaries, results, samples,
+/// collisions, g(r) and profiles) into `campaign`, in one transaction. The run file is opened
+/// like any store first (so an older one is migrated, a foreign one refused). Throws
+/// StoreError naming the file that fails.
+MergeReport merge_store(Store& campaign, const std::filesystem::path& run_file);
+
+}  // namespace spinshear::schema

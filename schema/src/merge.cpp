@@ -1,0 +1,92 @@
+#include "spinshear/schema/merge.hpp"
+
+#include <string>
+#include <vector>
+
+namespace spinshear::schema {
+
+namespace {
+
+// The columns of `table` in the campaign except the keys that merging renumbers.
+std::string copied_columns(Store& store, const std::string& table) {
+  Statement s = store.prepare("SELECT name FROM main.pragma_table_info(?) ORDER BY cid");
+  s.bind(1, std::string_view(table));
+  std::string columns;
+  while (s.step()) {
+    const std::string name = s.column_text(0);
+    if (name == "run" || name == "collision_id") continue;
+    columns += (columns.empty() ? "" : ", ") + ("\"" + name + "\"");
+  }
+  return columns;
+}
+
+// Tables of run data in the order of their foreign keys; checkpoints are never merged (only
+// complete runs are, and they have none).
+constexpr const char* kRunTables[] = {"summaries", "run_results", "samples", "collisions",
+                                      "pair_distribution", "profiles"};
+
+}  // namespace
+
+MergeReport merge_store(Store& campaign, const std::filesystem::path& run_file) {
+  std::error_code error;
+  if (std::filesystem::equivalent(campaign.path(), run_file, error))
+    throw StoreError(run_file, "cannot merge a store into itself");
+  { Store source(run_file); }  // identifies, and migrates an older version
+  if (Store check(run_file, {.read_only = true}); check.schema_version() != campaign.schema_version())
+    throw StoreError(run_file, "has schema version " + std::to_string(check.schema_version()) +
+                                   ", the campaign " + std::to_string(campaign.schema_version()));
+
+  Statement attach = campaign.prepare("ATTACH DATABASE ? AS source");
+  attach.bind(1, std::string_view(run_file.string()));
+  attach.run();
+  MergeReport report;
+  try {
+    Transaction transaction(campaign);
+    Statement runs = campaign.prepare("SELECT run, run_id, status FROM source.runs ORDER BY run");
+    Statement present = campaign.prepare("SELECT 1 FROM main.runs WHERE run_id = ?");
+    const std::string run_columns = copied_columns(campaign, "runs");
+    Statement copy_run = campaign.prepare("INSERT INTO main.runs (" + run_columns + ") SELECT " +
+                                          run_columns + " FROM source.runs WHERE run = ?");
+    std::vector<Statement> copy_rows;
+    for (const char* table : kRunTables) {
+      const std::string columns = copied_columns(campaign, table);
+      const std::string order = std::string(table) == "collisions" ? " ORDER BY collision_id" : "";
+      copy_rows.push_back(campaign.prepare(std::string("INSERT INTO main.") + table + " (run, " +
+                                           columns + ") SELECT ?1, " + columns + " FROM source." +
+                                           table + " WHERE run = ?2" + order));
+    }
+    while (runs.step()) {
+      const std::int64_t source_run = runs.column_int(0);
+      present.bind(1, std::string_view(runs.column_text(1)));
+      const bool known = present.step();
+      present.reset();
+      if (known) {
+        ++report.already_present;
+        continue;
+      }
+      if (runs.column_text(2) != "complete") {
+        ++report.not_complete;
+        continue;
+      }
+      copy_run.bind(1, source_run);
+      copy_run.run();
+      Statement key = campaign.prepare("SELECT last_insert_rowid()");
+      key.step();
+      const std::int64_t campaign_run = key.column_int(0);
+      for (Statement& copy : copy_rows) {
+        copy.bind(1, campaign_run).bind(2, source_run);
+        copy.run();
+      }
+      ++report.merged;
+    }
+    runs = Statement();
+    transaction.commit();
+  } catch (const StoreError& e) {
+    campaign.execute("DETACH DATABASE source");
+    throw StoreError(campaign.path(), "cannot merge " + run_file.string() + ": " + e.reason());
+  }
+  campaign.execute("DETACH DATABASE source");
+  return report;
+}
+
+}  // namespace spinshear::schema
