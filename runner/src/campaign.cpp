@@ -391,7 +391,6 @@ class Parser {
   bool have_campaign_ = false, have_seed_ = false;
   Settings scene_;
   Origin scene_origin_{1, "scene"};
-  bool scene_valid_ = true;
   std::vector<GridBlock> grids_;
   std::vector<Override> overrides_;
   // Validation errors of expanded runs, folded by (line, key, message).
@@ -901,10 +900,15 @@ void Parser::expand() {
       } else if (*scene_fields[a]) {
         values[a] = {{(*scene_fields[a])->value, (*scene_fields[a])->origin}};
       } else {
+        complete = false;
+        // A [scene] value that failed to read has its own error already.
+        const std::string scene_key = std::string("scene.") + names[a];
+        if (std::any_of(diagnostics_.begin(), diagnostics_.end(),
+                        [&](const Diagnostic& d) { return d.key == scene_key; }))
+          continue;
         error(block.origin, std::string("no '") + names[a] + "' axis here and no " + names[a] +
                                 " in [scene]: every run needs one (" + kDoubleKeys[a].allowed +
                                 ")");
-        complete = false;
       }
     }
     if (const Axis* axis = block.axis("tau")) {
@@ -984,9 +988,7 @@ Campaign Parser::run(std::string_view text) {
     } else if (key == "scene") {
       if (const auto* t = table(node, at, "[scene] with the defaults of every run")) {
         scene_origin_ = {line_of(node), "scene"};
-        const std::size_t errors = diagnostics_.size();
         scene_ = read_settings(*t, "scene", false);
-        scene_valid_ = diagnostics_.size() == errors;
       }
     } else if (key == "grid") {
       grid_node = &node;
@@ -1043,7 +1045,9 @@ Campaign Parser::run(std::string_view text) {
   if (campaign_.name.empty()) {
     campaign_.name = std::filesystem::path(file_).stem().string();
   }
-  if (scene_valid_) {
+  // Expanded even when [scene] had errors: a key that failed to read keeps its default, and
+  // the runs' range errors are worth reporting in the same round.
+  {
     expand();
     const bool grids_valid =
         std::all_of(grids_.begin(), grids_.end(), [](const GridBlock& g) { return g.valid; });

@@ -82,18 +82,12 @@ TEST(PlanCommand, ABrokenFileExitsNonZeroWithFileLineKeyAndRange) {
   EXPECT_EQ(r.exit_code, 2) << r.output;
   EXPECT_TRUE(contains(r.output, path.string() + ":4: scene.boxx: unknown key")) << r.output;
   EXPECT_TRUE(contains(r.output, "did you mean 'box'?")) << r.output;
-  EXPECT_TRUE(contains(r.output, "1 error in ")) << r.output;
+  // The range error of the expanded run comes in the same round as the key error.
+  EXPECT_TRUE(contains(r.output, path.string() + ":5: scene.dt: dt must be in (0, 0.2)"))
+      << r.output;
+  EXPECT_TRUE(contains(r.output, "2 errors in ")) << r.output;
   EXPECT_FALSE(contains(r.output, "terminate called")) << r.output;
-
-  {
-    std::ofstream out(path);
-    out << "[campaign]\nseed = 1\n[scene]\nbox = 30\ndt = 0.5\n"
-           "[grid]\nnu = [0.3]\nmu = [0.3]\ngamma_dot = [1e-2]\n";
-  }
-  const Result range = run("plan " + path.string());
-  EXPECT_EQ(range.exit_code, 2) << range.output;
-  EXPECT_TRUE(contains(range.output, path.string() + ":5: scene.dt: dt must be in (0, 0.2)"))
-      << range.output;
+  EXPECT_FALSE(contains(r.output, "est. core-hours")) << "nothing is planned: " << r.output;
   std::filesystem::remove(path);
 }
 
