@@ -8,6 +8,7 @@ add_executable(schema_tests
   cli_store_test.cpp
   views_test.cpp
   merge_test.cpp
+  cookbook_test.cpp
 )
 target_link_libraries(schema_tests PRIVATE spinshear_schema SQLite::SQLite3 GTest::gtest_main
   spinshear_warnings)
