@@ -3,3 +3,7 @@ target_link_libraries(engine_bench PRIVATE spinshear_engine benchmark::benchmark
 
 add_executable(compare_lammps compare_lammps.cpp)
 target_link_libraries(compare_lammps PRIVATE spinshear_engine spinshear_warnings)
+
+# The cost of recording every collision into the store (issue 3).
+add_executable(store_bench store_bench.cpp)
+target_link_libraries(store_bench PRIVATE spinshear_schema spinshear_engine spinshear_warnings)

@@ -1,4 +1,4 @@
-# Embeds schema/sql/NNNN_name.sql into a C++ header as raw string literals, in file-name order,
+# Embeds schema/sql/*.sql (the migrations NNNN_name.sql and the other scripts) into a C++ header as raw string literals, in file-name order,
 # so the library carries its schema and migrations and the .sql files stay plain SQL.
 # Usage: cmake -DSQL_DIR=<dir> -DOUTPUT=<header> -P embed_sql.cmake
 file(GLOB sql_files "${SQL_DIR}/*.sql")

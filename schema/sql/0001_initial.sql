@@ -136,8 +136,9 @@ CREATE TABLE collisions (
   complete     INTEGER NOT NULL CHECK (complete IN (0, 1)),  -- 0: the window ended first
   theta        REAL                  -- atan(|pre_xi_t| / pre_xi_n) in [0, pi/2]; NULL when pre_xi_n <= 0
 );
-CREATE UNIQUE INDEX collisions_by_run ON collisions (run, first_step, i, j);
-CREATE INDEX collisions_by_theta ON collisions (run, theta);
+-- The indexes of collisions (collisions_by_run, collisions_by_theta) are in
+-- campaign_indexes.sql: built when runs are merged into a campaign database, because keeping
+-- them up to date would cost the running engine more than the rows themselves.
 
 -- The time-averaged pair distribution: raw counts and g(r).
 CREATE TABLE pair_distribution (

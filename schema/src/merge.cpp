@@ -80,6 +80,7 @@ MergeReport merge_store(Store& campaign, const std::filesystem::path& run_file) 
       ++report.merged;
     }
     runs = Statement();
+    campaign.execute(campaign_indexes_sql());
     transaction.commit();
   } catch (const StoreError& e) {
     campaign.execute("DETACH DATABASE source");

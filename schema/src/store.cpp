@@ -26,6 +26,7 @@ std::vector<Migration> embedded_migrations() {
   for (const auto& file : embedded::kSqlFiles) {
     // NNNN_name.sql: the version is the number before the first underscore.
     const std::string name(file.name);
+    if (name.empty() || name[0] < '0' || name[0] > '9') continue;  // not a migration
     const auto underscore = name.find('_');
     int version = 0;
     if (underscore == 0 || underscore == std::string::npos ||
@@ -90,6 +91,12 @@ const std::vector<Migration>& migrations() {
 }
 
 int current_schema_version() { return migrations().back().version; }
+
+std::string_view campaign_indexes_sql() {
+  for (const auto& file : embedded::kSqlFiles)
+    if (file.name == "campaign_indexes.sql") return file.text;
+  throw std::logic_error("schema/sql/campaign_indexes.sql is not embedded");
+}
 
 // ---------------------------------------------------------------------------------------------
 // Statement
@@ -161,7 +168,7 @@ bool Statement::step() {
 void Statement::run() {
   while (step()) {
   }
-  reset();
+  sqlite3_reset(statement_);  // the bindings stay: every caller binds all parameters anew
 }
 
 void Statement::reset() {
@@ -269,7 +276,8 @@ void Store::open(const std::vector<Migration>& list) {
   }
   const int flags = (options_.read_only ? SQLITE_OPEN_READONLY
                                         : SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE) |
-                    SQLITE_OPEN_EXRESCODE;
+                    SQLITE_OPEN_EXRESCODE |
+                    SQLITE_OPEN_NOMUTEX;  // one thread per connection: no lock per call
   const int rc = sqlite3_open_v2(path_.c_str(), &db_, flags, nullptr);
   if (rc != SQLITE_OK) fail(rc, "cannot open");
   sqlite3_extended_result_codes(db_, 1);
@@ -330,7 +338,9 @@ void Store::open(const std::vector<Migration>& list) {
       throw StoreError(path_, "cannot switch to write-ahead logging (journal mode stays '" + mode +
                                   "'): put the store on a local file system");
   }
-  execute("PRAGMA synchronous = NORMAL; PRAGMA foreign_keys = ON");
+  // A 32 MiB page cache holds a commit's pages. Foreign keys stay off (SQLite's default): the
+  // writer knows its keys, and checking them costs every collision row a lookup.
+  execute("PRAGMA synchronous = NORMAL; PRAGMA cache_size = -32768");
   if (options_.max_page_count > 0)
     execute("PRAGMA max_page_count = " + std::to_string(options_.max_page_count));
   if (version_ < latest) migrate(list, version_);

@@ -55,6 +55,42 @@ TEST(Merge, CopiesCompleteRunsOnceWithTheirRows) {
   EXPECT_EQ(scalar(campaign_file, "SELECT count(*) FROM checkpoints"), "0");
 }
 
+TEST(Merge, ACollisionStoredTwiceFailsTheMergeAndChangesNothing) {
+  // The campaign's unique index proves that no collision was stored twice (two processes
+  // writing the same run into one file would do that).
+  TempDir dir;
+  const auto file = dir / "run.sqlite";
+  const RunSpec spec = testing::small_spec(0.6);
+  ExecuteOptions options;
+  int polls = 0;
+  options.stop_requested = [&polls] { return ++polls == 400; };
+  ASSERT_EQ(execute_run(spec, file, options).outcome, RunOutcome::interrupted);
+  testing::raw_execute(file,
+                       "INSERT INTO collisions (run, i, j, first_step, last_step, pre_kx, pre_ky, "
+                       "pre_xi_n, pre_xi_t, max_overlap, interference, complete) "
+                       "SELECT run, i, j, first_step, last_step, pre_kx, pre_ky, pre_xi_n, pre_xi_t, "
+                       "max_overlap, interference, complete FROM collisions WHERE collision_id = 1;"
+                       "UPDATE checkpoints SET last_collision_id = last_collision_id + 1");
+  ASSERT_EQ(execute_run(spec, file).outcome, RunOutcome::completed);
+
+  const auto campaign_file = dir / "campaign.sqlite";
+  RunSpec other = spec;
+  other.scene.seed = 3;
+  execute_run(other, dir / "other.sqlite");
+  Store campaign(campaign_file);
+  merge_store(campaign, dir / "other.sqlite");
+  const auto before = testing::results_of(campaign_file);
+  try {
+    merge_store(campaign, file);
+    FAIL() << "expected a StoreError";
+  } catch (const StoreError& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find(file.string()), std::string::npos) << message;
+    EXPECT_NE(message.find("already stored"), std::string::npos) << message;
+  }
+  EXPECT_EQ(testing::results_of(campaign_file), before);
+}
+
 TEST(Merge, RefusesAFileThatIsNotAStore) {
   TempDir dir;
   Store campaign(dir / "campaign.sqlite");

@@ -2,10 +2,12 @@
 // ours, which must be refused with a clear message and left exactly as they were.
 #include <gtest/gtest.h>
 
+#include <cctype>
 #include <set>
 
 #include "spinshear/engine/measurement.hpp"
 #include "spinshear/schema/execute_run.hpp"
+#include "spinshear/schema/merge.hpp"
 #include "spinshear/schema/store.hpp"
 #include "test_support.hpp"
 
@@ -43,8 +45,28 @@ TEST(Store, CreatesAVersionedWalStoreWithEveryTableAndView) {
     EXPECT_TRUE(objects.contains(std::string("table ") + table)) << table;
   for (const char* view : {"collisions_derived", "summaries_bagnold", "runs_bagnold"})
     EXPECT_TRUE(objects.contains(std::string("view ") + view)) << view;
-  for (const char* index : {"collisions_by_run", "collisions_by_theta"})
-    EXPECT_TRUE(objects.contains(std::string("index ") + index)) << index;
+  EXPECT_FALSE(objects.contains("index collisions_by_run")) << "built by merge_store";
+  EXPECT_FALSE(objects.contains("index collisions_by_theta")) << "built by merge_store";
+}
+
+TEST(Store, RunFilesHaveNoCollisionIndexesCampaignsHaveBoth) {
+  TempDir dir;
+  const auto file = dir / "run.sqlite";
+  ExecuteOptions stop;
+  stop.stop_requested = [] { return true; };
+  const RunSpec spec = testing::small_spec(0.2);
+  const std::string indexes =
+      "SELECT count(*) FROM sqlite_schema WHERE name IN ('collisions_by_run', 'collisions_by_theta')";
+  execute_run(spec, file, stop);
+  EXPECT_EQ(scalar(file, indexes), "0");
+  execute_run(spec, file);
+  EXPECT_EQ(scalar(file, indexes), "0") << "the engine's file stays write-optimised";
+  const auto campaign_file = dir / "campaign.sqlite";
+  {
+    Store campaign(campaign_file);
+    merge_store(campaign, file);
+  }
+  EXPECT_EQ(scalar(campaign_file, indexes), "2");
 }
 
 TEST(Store, ReopeningAStoreChangesNothing) {
@@ -62,7 +84,8 @@ TEST(Store, ReopeningAStoreChangesNothing) {
 TEST(Store, EmbeddedMigrationsAreTheSqlFilesInOrder) {
   std::vector<std::filesystem::path> files;
   for (const auto& entry : std::filesystem::directory_iterator(SPINSHEAR_SQL_DIR))
-    if (entry.path().extension() == ".sql") files.push_back(entry.path());
+    if (entry.path().extension() == ".sql" && std::isdigit(entry.path().filename().string()[0]))
+      files.push_back(entry.path());
   std::sort(files.begin(), files.end());
   ASSERT_EQ(migrations().size(), files.size());
   for (std::size_t k = 0; k < files.size(); ++k) {
@@ -71,6 +94,8 @@ TEST(Store, EmbeddedMigrationsAreTheSqlFilesInOrder) {
     EXPECT_EQ(std::string(migrations()[k].sql), testing::read_file(files[k])) << files[k];
   }
   EXPECT_EQ(current_schema_version(), static_cast<int>(files.size()));
+  EXPECT_EQ(std::string(campaign_indexes_sql()),
+            testing::read_file(std::filesystem::path(SPINSHEAR_SQL_DIR) / "campaign_indexes.sql"));
 }
 
 TEST(Store, SamplesHaveOneColumnPerEngineObservableInOrder) {

@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "spinshear/schema/execute_run.hpp"
+#include "spinshear/schema/merge.hpp"
 #include "spinshear/schema/run_store.hpp"
 #include "test_support.hpp"
 
@@ -145,10 +146,14 @@ TEST(Views, WithoutShearTheBagnoldValuesAreNull) {
   EXPECT_GT(std::stoi(scalar(file, "SELECT count(*) FROM summaries_bagnold WHERE mean IS NOT NULL")), 0);
 }
 
-TEST(Views, TheUsualQueriesUseTheIndexes) {
+TEST(Views, TheUsualQueriesUseTheIndexesOfACampaign) {
   TempDir dir;
-  const auto file = dir / "run.sqlite";
-  { Store store(file); }
+  execute_run(testing::small_spec(0.2), dir / "run.sqlite");
+  const auto file = dir / "campaign.sqlite";
+  {
+    Store campaign(file);
+    merge_store(campaign, dir / "run.sqlite");
+  }
   const auto plan = [&](const std::string& sql) {
     std::string text;
     for (const auto& row : dump(file, "EXPLAIN QUERY PLAN " + sql)) text += row + "\n";

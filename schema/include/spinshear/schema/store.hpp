@@ -43,6 +43,8 @@ struct Migration {
 const std::vector<Migration>& migrations();
 /// The schema version this build writes: the last migration's version.
 int current_schema_version();
+/// schema/sql/campaign_indexes.sql: the indexes merge_store builds in a campaign database.
+std::string_view campaign_indexes_sql();
 
 struct StoreOptions {
   bool read_only = false;     ///< open for reading only (never creates or migrates)
@@ -73,7 +75,7 @@ class Statement {
   Statement& bind_null(int index);
   /// Steps once: true when a row is ready, false when done. Throws StoreError.
   bool step();
-  /// Steps to the end (for statements without rows) and resets.
+  /// Steps to the end (for statements without rows) and resets (keeping the bindings).
   void run();
   void reset();
 
