@@ -1,5 +1,6 @@
-# spinshear_analysis: theory (Lun, Kanatani), reference curves, fits and g(r) helpers.
-# Pure functions, no database (physics.md §6, §8, §9, §10).
+# spinshear_analysis: theory (Lun, Kanatani), reference curves, fits and g(r) helpers (pure
+# functions, physics.md §6, §8, §9, §10), and the read side of the stores: runs, summaries, g0
+# and collision statistics by SQL.
 find_package(GSL REQUIRED)
 find_package(NLopt REQUIRED)
 
@@ -10,8 +11,10 @@ add_library(spinshear_analysis
   src/fits.cpp
   src/effective_roughness.cpp
   src/pair_distribution.cpp
+  src/campaign.cpp
+  src/collision_statistics.cpp
 )
 target_include_directories(spinshear_analysis PUBLIC include)
 target_link_libraries(spinshear_analysis
-  PUBLIC spinshear_engine
+  PUBLIC spinshear_engine spinshear_schema
   PRIVATE GSL::gsl NLopt::nlopt spinshear_warnings)

@@ -1,5 +1,8 @@
-# GoogleTest suite of the analysis library (theory, reference curves, fits, g(r), β_eff).
+# GoogleTest suite of the analysis library (theory, reference curves, fits, g(r), β_eff) and of
+# its read side: collision statistics by SQL, figure tables, and the `spinshear tables` and
+# `spinshear fit` commands on small real stores (subprocesses of the built binary).
 find_package(GSL REQUIRED)  # the tests integrate densities with GSL's QAGS
+find_package(nlohmann_json REQUIRED)
 
 add_executable(analysis_tests
   theory_test.cpp
@@ -9,7 +12,13 @@ add_executable(analysis_tests
   pair_distribution_test.cpp
   block_average_test.cpp
   effective_roughness_test.cpp
+  collision_statistics_test.cpp
 )
-target_link_libraries(analysis_tests PRIVATE spinshear_analysis spinshear_engine GSL::gsl GTest::gtest_main
-  spinshear_warnings)
-gtest_discover_tests(analysis_tests)
+target_link_libraries(analysis_tests PRIVATE spinshear_analysis spinshear_schema spinshear_engine GSL::gsl
+  nlohmann_json::nlohmann_json GTest::gtest_main spinshear_warnings)
+target_compile_definitions(analysis_tests PRIVATE
+  SPINSHEAR_BINARY="$<TARGET_FILE:spinshear>"
+  SPINSHEAR_ANALYSIS_DOC="${PROJECT_SOURCE_DIR}/docs/analysis.md")
+add_dependencies(analysis_tests spinshear)
+# The prefix lets `ctest -R analysis` select this suite.
+gtest_discover_tests(analysis_tests TEST_PREFIX "analysis." DISCOVERY_TIMEOUT 60)

@@ -1,0 +1,113 @@
+#pragma once
+// The read side of the stores (design.md: analysis uses the schema, read side only). Loads every
+// complete run of one or more run stores or merged campaign databases (same schema, one or many
+// runs per file) through SQL, without re-simulating anything: the run's parameters, its block
+// averages (raw and in Bagnold units, from the view summaries_bagnold), g0 refitted from the
+// pair_distribution table, and the per-run sums of its collision statistics (physics.md §6–8).
+#include <cmath>
+#include <cstdint>
+#include <filesystem>
+#include <functional>
+#include <limits>
+#include <map>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "spinshear/analysis/pair_distribution.hpp"
+
+namespace spinshear::schema {
+class Store;
+}
+
+namespace spinshear::analysis {
+
+/// A mean with its error bar (one standard error). NaN mean: not available.
+struct Estimate {
+  double mean = std::numeric_limits<double>::quiet_NaN();
+  double error = std::numeric_limits<double>::quiet_NaN();
+  bool available() const { return std::isfinite(mean); }
+};
+
+/// One row of summaries_bagnold: a block-average estimate, raw and in Bagnold units (§6).
+struct SummaryValue {
+  std::string unit;  ///< engine::unit(Observable), e.g. "m/t^2"
+  Estimate raw;
+  Estimate bagnold;  ///< NaN when γ̇ = 0
+  std::uint64_t blocks = 0;
+  bool converged = false;
+};
+
+/// Sums of one impact-angle bin of one run (or of pooled runs): enough to pool runs exactly.
+struct AngleBinSums {
+  std::uint64_t angle_count = 0;  ///< collisions with a defined ϑ in the bin (any completeness)
+  std::uint64_t roughness_count = 0;  ///< of those, complete ones with ξ_t ≠ 0 (β defined)
+  double roughness_mean = 0.0;        ///< mean of β over roughness_count
+  double roughness_m2 = 0.0;          ///< Σ (β − mean)² over roughness_count
+};
+/// Pools two bins exactly (Chan et al.'s parallel variance update).
+AngleBinSums combine(const AngleBinSums& a, const AngleBinSums& b);
+
+/// What a run's collisions table holds (physics.md §7), reduced per run by SQL.
+struct RunCollisions {
+  std::uint64_t total = 0;               ///< rows
+  std::uint64_t undefined_angle = 0;     ///< pre_xi_n ≤ 0: ϑ undefined (theta IS NULL)
+  std::uint64_t incomplete = 0;          ///< the window ended first: no post state, no β
+  std::vector<AngleBinSums> angle_bins;  ///< equal bins over [0, π/2]
+  std::map<std::int64_t, std::uint64_t> interference;  ///< n_int → collisions
+};
+
+/// One run of a store: parameters, bookkeeping and results.
+struct RunRecord {
+  std::filesystem::path file;
+  std::int64_t run = 0;  ///< runs.run: the key inside `file`
+  std::string run_id;    ///< runs.run_id: the run's identity, unique across files
+  std::uint64_t particles = 0;
+  double nu = 0, nu_requested = 0, mu = 0, gamma_dot = 0, tau = 0;
+  double tau_scaled = std::numeric_limits<double>::quiet_NaN();  ///< NaN when γ̇ = 0
+  double box = 0, dt = 0;
+  std::uint64_t replica = 0;
+  std::string friction_rule, status;
+  bool record_collisions = false, record_gr = false;
+  double g0_fit_width = 0, gr_bin_width = 0;
+  std::uint64_t samples = 0, gr_samples = 0;
+  double max_overlap = 0, profile_deviation = 0;
+
+  std::map<std::string, SummaryValue, std::less<>> summaries;  ///< by observable name
+  /// g0 refitted from the pair_distribution rows with analysis::contact_value (weighted line over
+  /// [2a, 2a + w], Poisson errors), when the run recorded g(r).
+  std::optional<ContactValue> g0_pair_distribution;
+  std::string g0_pair_distribution_note;    ///< why it is missing, when it is
+  std::optional<RunCollisions> collisions;  ///< when the run recorded collisions (and asked for)
+
+  const SummaryValue* summary(std::string_view observable) const;
+  /// The raw estimate of `observable`, or an unavailable one.
+  Estimate raw(std::string_view observable) const;
+  /// The Bagnold-normalised estimate of `observable` (summaries_bagnold), or an unavailable one.
+  Estimate bagnold(std::string_view observable) const;
+};
+
+struct LoadOptions {
+  std::size_t theta_bins = 30;  ///< impact-angle bins over [0, π/2]
+  bool collisions = true;       ///< read the collision statistics (one SQL pass per run)
+};
+
+struct Campaign {
+  std::vector<std::filesystem::path> files;
+  std::vector<RunRecord> runs;       ///< complete runs, in file order then run key
+  std::vector<std::string> notices;  ///< runs left out (not complete, duplicates) and why
+  std::size_t theta_bins = 0;
+};
+
+/// Opens every file read-only and loads its complete runs. A run id met twice (the same run in
+/// two files) is loaded once, with a notice. Throws schema::StoreError naming the file when it is
+/// not a spinshear store, and std::invalid_argument when no file is given or theta_bins is 0.
+Campaign load_campaign(const std::vector<std::filesystem::path>& files,
+                       const LoadOptions& options = {});
+
+/// The collision statistics of one run by SQL over collisions / collisions_derived: counts, β
+/// moments per ϑ bin (two passes, so the variance does not cancel) and the n_int histogram.
+RunCollisions read_run_collisions(schema::Store& store, std::int64_t run, std::size_t theta_bins);
+
+}  // namespace spinshear::analysis

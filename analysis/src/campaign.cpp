@@ -1,0 +1,253 @@
+#include "spinshear/analysis/campaign.hpp"
+
+#include <algorithm>
+#include <numbers>
+#include <set>
+#include <stdexcept>
+
+#include "spinshear/schema/store.hpp"
+
+namespace spinshear::analysis {
+
+namespace {
+
+using schema::Statement;
+using schema::Store;
+
+Estimate estimate_of(const Statement& s, int mean_column, int error_column) {
+  Estimate e;
+  e.mean = s.column_double(mean_column);
+  e.error = s.column_double(error_column);
+  return e;
+}
+
+void read_summaries(Store& store, RunRecord& record) {
+  Statement s = store.prepare(
+      "SELECT observable, unit, mean, stderr, mean_tilde, stderr_tilde, blocks, converged "
+      "FROM summaries_bagnold WHERE run = ?1");
+  s.bind(1, record.run);
+  while (s.step()) {
+    SummaryValue value;
+    value.unit = s.column_text(1);
+    value.raw = estimate_of(s, 2, 3);
+    value.bagnold = estimate_of(s, 4, 5);
+    value.blocks = static_cast<std::uint64_t>(s.column_int(6));
+    value.converged = s.column_int(7) != 0;
+    record.summaries.emplace(s.column_text(0), value);
+  }
+}
+
+void read_run_results(Store& store, RunRecord& record) {
+  Statement s = store.prepare(
+      "SELECT samples, gr_samples, max_overlap, profile_deviation FROM run_results WHERE run = ?1");
+  s.bind(1, record.run);
+  if (!s.step()) return;
+  record.samples = static_cast<std::uint64_t>(s.column_int(0));
+  record.gr_samples = static_cast<std::uint64_t>(s.column_int(1));
+  record.max_overlap = s.column_double(2);
+  record.profile_deviation = s.column_double(3);
+}
+
+// §6: g0 again, from the stored pair counts, by the weighted straight-line fit of
+// analysis::contact_value over [2a, 2a + w] with w the run's own g0_fit_width.
+void read_pair_distribution(Store& store, RunRecord& record) {
+  if (!record.record_gr || record.gr_samples == 0) {
+    record.g0_pair_distribution_note = "the run recorded no g(r)";
+    return;
+  }
+  Statement s =
+      store.prepare("SELECT bin, r, count FROM pair_distribution WHERE run = ?1 ORDER BY bin");
+  s.bind(1, record.run);
+  std::vector<double> counts;
+  double r_min = 0.0;
+  bool first = true;
+  while (s.step()) {
+    const std::int64_t bin = s.column_int(0);
+    if (bin < 0)
+      throw std::runtime_error("pair_distribution: negative bin in " + record.file.string());
+    if (first) {
+      r_min = s.column_double(1) - record.gr_bin_width * (0.5 + static_cast<double>(bin));
+      first = false;
+    }
+    if (counts.size() <= static_cast<std::size_t>(bin))
+      counts.resize(static_cast<std::size_t>(bin) + 1, 0.0);
+    counts[static_cast<std::size_t>(bin)] = static_cast<double>(s.column_int(2));
+  }
+  if (counts.empty()) {
+    record.g0_pair_distribution_note = "the pair_distribution table has no rows for the run";
+    return;
+  }
+  try {
+    const auto bins =
+        normalise_pair_distribution(counts, std::max(0.0, r_min), record.gr_bin_width,
+                                    record.gr_samples, record.particles, record.box * record.box);
+    record.g0_pair_distribution = contact_value(bins, 1.0, record.g0_fit_width);
+  } catch (const std::invalid_argument& error) {
+    record.g0_pair_distribution_note = error.what();
+  }
+}
+
+}  // namespace
+
+AngleBinSums combine(const AngleBinSums& a, const AngleBinSums& b) {
+  AngleBinSums c;
+  c.angle_count = a.angle_count + b.angle_count;
+  c.roughness_count = a.roughness_count + b.roughness_count;
+  if (c.roughness_count == 0) return c;
+  const double na = static_cast<double>(a.roughness_count);
+  const double nb = static_cast<double>(b.roughness_count);
+  const double n = na + nb;
+  const double delta = b.roughness_mean - a.roughness_mean;
+  c.roughness_mean = a.roughness_mean + delta * nb / n;
+  c.roughness_m2 = a.roughness_m2 + b.roughness_m2 + delta * delta * na * nb / n;
+  return c;
+}
+
+const SummaryValue* RunRecord::summary(std::string_view observable) const {
+  const auto it = summaries.find(observable);
+  return it == summaries.end() ? nullptr : &it->second;
+}
+
+Estimate RunRecord::raw(std::string_view observable) const {
+  const SummaryValue* value = summary(observable);
+  return value ? value->raw : Estimate{};
+}
+
+Estimate RunRecord::bagnold(std::string_view observable) const {
+  const SummaryValue* value = summary(observable);
+  return value ? value->bagnold : Estimate{};
+}
+
+// §7–8 by SQL. ϑ ∈ [0, π/2] goes to bin floor(ϑ / w), w = (π/2)/bins (ϑ = π/2 into the last);
+// theta is NULL where pre_xi_n ≤ 0 and beta (collisions_derived) where the collision is not
+// complete or ξ_t = 0. The β moments take two passes over the rows: the bin means first, then
+// Σ (β − mean)², so that the variance does not cancel in a sum of squares.
+RunCollisions read_run_collisions(Store& store, std::int64_t run, std::size_t theta_bins) {
+  if (theta_bins == 0) throw std::invalid_argument("impact-angle statistics need at least one bin");
+  RunCollisions c;
+  c.angle_bins.resize(theta_bins);
+  const double scale = static_cast<double>(theta_bins) / (0.5 * std::numbers::pi);
+  const auto last = static_cast<std::int64_t>(theta_bins) - 1;
+
+  Statement totals = store.prepare(
+      "SELECT count(*), coalesce(sum(theta IS NULL), 0), coalesce(sum(complete = 0), 0) "
+      "FROM collisions WHERE run = ?1");
+  totals.bind(1, run);
+  if (totals.step()) {
+    c.total = static_cast<std::uint64_t>(totals.column_int(0));
+    c.undefined_angle = static_cast<std::uint64_t>(totals.column_int(1));
+    c.incomplete = static_cast<std::uint64_t>(totals.column_int(2));
+  }
+
+  Statement angles = store.prepare(
+      "SELECT min(CAST(theta * ?2 AS INTEGER), ?3) AS bin, count(*) FROM collisions "
+      "WHERE run = ?1 AND theta IS NOT NULL GROUP BY bin");
+  angles.bind(1, run).bind(2, scale).bind(3, last);
+  while (angles.step()) {
+    const std::int64_t bin = angles.column_int(0);
+    if (bin < 0 || bin > last)
+      throw std::runtime_error("collisions: theta outside [0, pi/2] in run " + std::to_string(run));
+    c.angle_bins[static_cast<std::size_t>(bin)].angle_count =
+        static_cast<std::uint64_t>(angles.column_int(1));
+  }
+
+  Statement roughness = store.prepare(
+      "WITH b AS (SELECT min(CAST(theta * ?2 AS INTEGER), ?3) AS bin, beta FROM collisions_derived "
+      "           WHERE run = ?1 AND theta IS NOT NULL AND beta IS NOT NULL), "
+      "     m AS (SELECT bin, count(*) AS n, avg(beta) AS mean FROM b GROUP BY bin) "
+      "SELECT m.bin, m.n, m.mean, sum((b.beta - m.mean) * (b.beta - m.mean)) "
+      "FROM b JOIN m ON m.bin = b.bin GROUP BY m.bin");
+  roughness.bind(1, run).bind(2, scale).bind(3, last);
+  while (roughness.step()) {
+    const auto bin = static_cast<std::size_t>(roughness.column_int(0));
+    AngleBinSums& sums = c.angle_bins.at(bin);
+    sums.roughness_count = static_cast<std::uint64_t>(roughness.column_int(1));
+    sums.roughness_mean = roughness.column_double(2);
+    sums.roughness_m2 = roughness.column_double(3);
+  }
+
+  Statement interference = store.prepare(
+      "SELECT interference, count(*) FROM collisions WHERE run = ?1 GROUP BY interference");
+  interference.bind(1, run);
+  while (interference.step())
+    c.interference[interference.column_int(0)] =
+        static_cast<std::uint64_t>(interference.column_int(1));
+  return c;
+}
+
+Campaign load_campaign(const std::vector<std::filesystem::path>& files,
+                       const LoadOptions& options) {
+  if (files.empty()) throw std::invalid_argument("no store given: name one or more store files");
+  if (options.theta_bins == 0) throw std::invalid_argument("theta bins must be >= 1");
+  Campaign campaign;
+  campaign.files = files;
+  campaign.theta_bins = options.theta_bins;
+  std::set<std::string> seen;
+  for (const auto& file : files) {
+    if (!std::filesystem::exists(file))
+      throw schema::StoreError(file,
+                               "no such file: give the path of a run store or campaign database");
+    schema::StoreOptions store_options;
+    store_options.read_only = true;
+    store_options.create = false;
+    Store store(file, store_options);
+    Statement runs = store.prepare(
+        "SELECT run, run_id, N, nu, nu_requested, mu, gamma_dot, tau, tau_scaled, box, dt, "
+        "replica, "
+        "friction_rule, status, record_collisions, record_gr, g0_fit_width, gr_bin_width "
+        "FROM runs ORDER BY run");
+    std::vector<RunRecord> here;
+    std::size_t not_complete = 0;
+    std::string not_complete_ids;
+    while (runs.step()) {
+      RunRecord r;
+      r.file = file;
+      r.run = runs.column_int(0);
+      r.run_id = runs.column_text(1);
+      r.particles = static_cast<std::uint64_t>(runs.column_int(2));
+      r.nu = runs.column_double(3);
+      r.nu_requested = runs.column_double(4);
+      r.mu = runs.column_double(5);
+      r.gamma_dot = runs.column_double(6);
+      r.tau = runs.column_double(7);
+      r.tau_scaled = runs.column_double(8);
+      r.box = runs.column_double(9);
+      r.dt = runs.column_double(10);
+      r.replica = static_cast<std::uint64_t>(runs.column_int(11));
+      r.friction_rule = runs.column_text(12);
+      r.status = runs.column_text(13);
+      r.record_collisions = runs.column_int(14) != 0;
+      r.record_gr = runs.column_int(15) != 0;
+      r.g0_fit_width = runs.column_double(16);
+      r.gr_bin_width = runs.column_double(17);
+      if (r.status != "complete") {
+        ++not_complete;
+        not_complete_ids +=
+            (not_complete_ids.empty() ? "" : ", ") + r.run_id + " (" + r.status + ")";
+        continue;
+      }
+      if (!seen.insert(r.run_id).second) {
+        campaign.notices.push_back(file.string() + ": run " + r.run_id +
+                                   " was already loaded from an earlier file; using that copy");
+        continue;
+      }
+      here.push_back(std::move(r));
+    }
+    if (not_complete > 0) {
+      campaign.notices.push_back(file.string() + ": " + std::to_string(not_complete) +
+                                 " run(s) not complete, left out: " + not_complete_ids +
+                                 " (finish them, e.g. rerun the same command, to include them)");
+    }
+    for (RunRecord& r : here) {
+      read_summaries(store, r);
+      read_run_results(store, r);
+      read_pair_distribution(store, r);
+      if (options.collisions && r.record_collisions)
+        r.collisions = read_run_collisions(store, r.run, options.theta_bins);
+      campaign.runs.push_back(std::move(r));
+    }
+  }
+  return campaign;
+}
+
+}  // namespace spinshear::analysis

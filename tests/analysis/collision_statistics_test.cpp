@@ -1,0 +1,250 @@
+// Collision statistics of physics.md §8 by SQL: synthetic rows with hand-computed answers, exact
+// pooling, and a real executed run checked against a direct computation from its rows.
+#include "spinshear/analysis/collision_statistics.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <map>
+#include <numbers>
+#include <numeric>
+
+#include "spinshear/analysis/campaign.hpp"
+#include "spinshear/schema/store.hpp"
+#include "store_fixture.hpp"
+
+namespace sa = spinshear::analysis;
+namespace schema = spinshear::schema;
+using sa::testing::TempDir;
+
+namespace {
+
+constexpr double kDegree = std::numbers::pi / 180.0;
+
+struct SyntheticCollision {
+  double theta_degrees;  // of the pre state; NaN: xi_n <= 0
+  double beta;           // NaN: incomplete (no post state)
+  int interference;
+  bool zero_tangential = false;  // xi_t = 0: theta = 0, beta undefined
+};
+
+// Writes collisions with known ϑ and β: ξ_n = 1, ξ_t = tan ϑ, ξ̌_t = −β ξ_t.
+void insert_collisions(schema::Store& store, std::int64_t run,
+                       const std::vector<SyntheticCollision>& rows) {
+  schema::Statement insert = store.prepare(
+      "INSERT INTO collisions (run, i, j, first_step, last_step, pre_kx, pre_ky, pre_xi_n, "
+      "pre_xi_t, "
+      "post_kx, post_ky, post_xi_n, post_xi_t, max_overlap, interference, complete, theta) "
+      "VALUES (?1, 0, 1, ?2, ?2 + 10, 1, 0, ?3, ?4, ?5, ?6, ?7, ?8, 0.01, ?9, ?10, ?11)");
+  std::int64_t step = 100;
+  for (const SyntheticCollision& c : rows) {
+    const bool angle = std::isfinite(c.theta_degrees);
+    const double xi_n = angle ? 1.0 : -0.5;
+    const double xi_t =
+        c.zero_tangential ? 0.0 : (angle ? std::tan(c.theta_degrees * kDegree) : 0.3);
+    const bool complete = std::isfinite(c.beta) || c.zero_tangential;
+    insert.bind(1, run).bind(2, step++).bind(3, xi_n).bind(4, xi_t);
+    if (complete) {
+      insert.bind(5, 1.0).bind(6, 0.0).bind(7, -xi_n).bind(
+          8, c.zero_tangential ? 0.1 : -c.beta * xi_t);
+    } else {
+      insert.bind_null(5).bind_null(6).bind_null(7).bind_null(8);
+    }
+    insert.bind(9, std::int64_t{c.interference}).bind(10, std::int64_t{complete ? 1 : 0});
+    if (angle)
+      insert.bind(11, std::atan(std::abs(xi_t) / xi_n));
+    else
+      insert.bind_null(11);
+    insert.run();
+  }
+}
+
+const std::vector<SyntheticCollision> kRows = {
+    // bin 0 of 3 ([0°, 30°)): β 0.2 and 0.4, one incomplete, one with ξ_t = 0
+    {10, 0.2, 0},
+    {10, 0.4, 1},
+    {12, NAN, 1},
+    {0, NAN, 2, true},
+    // bin 1 ([30°, 60°)): β −0.5, −0.1, 0
+    {45, -0.5, 1},
+    {45, -0.1, 3},
+    {50, 0.0, 1},
+    // bin 2 ([60°, 90°]): β −0.9
+    {80, -0.9, 0},
+    // ξ_n ≤ 0: no ϑ
+    {NAN, -0.3, 2}};
+
+}  // namespace
+
+TEST(CollisionStatistics, SyntheticRowsGiveTheHandComputedBins) {
+  TempDir dir;
+  const auto file = dir / "synthetic.sqlite";
+  {
+    schema::Store store(file);
+    const auto run = sa::testing::insert_synthetic_run(store, "synthetic-1", 0.7, 0.3, 1e-2, 0.0);
+    insert_collisions(store, run, kRows);
+  }
+  const sa::Campaign campaign = sa::load_campaign({file}, {3, true});
+  ASSERT_EQ(campaign.runs.size(), 1u);
+  ASSERT_TRUE(campaign.runs[0].collisions.has_value());
+  const sa::RunCollisions& c = *campaign.runs[0].collisions;
+  EXPECT_EQ(c.total, 9u);
+  EXPECT_EQ(c.undefined_angle, 1u);
+  EXPECT_EQ(c.incomplete, 1u);
+  ASSERT_EQ(c.angle_bins.size(), 3u);
+  EXPECT_EQ(c.angle_bins[0].angle_count, 4u);
+  EXPECT_EQ(c.angle_bins[0].roughness_count, 2u);  // incomplete and ξ_t = 0 have no β
+  EXPECT_EQ(c.angle_bins[1].angle_count, 3u);
+  EXPECT_EQ(c.angle_bins[2].angle_count, 1u);
+
+  const sa::ImpactAngleStatistics s = sa::impact_angle_statistics({&c});
+  const double w = 0.5 * std::numbers::pi / 3.0;
+  EXPECT_EQ(s.with_angle, 8u);
+  EXPECT_EQ(s.roughness_samples, 6u);
+  EXPECT_NEAR(s.bins[0].roughness_mean, 0.3, 1e-14);
+  EXPECT_NEAR(s.bins[0].roughness_std, std::sqrt(0.02), 1e-14);
+  EXPECT_NEAR(s.bins[0].roughness_mean_error, std::sqrt(0.02 / 2.0), 1e-14);
+  EXPECT_NEAR(s.bins[1].roughness_mean, -0.2, 1e-14);
+  EXPECT_NEAR(s.bins[1].roughness_std, std::sqrt(0.07), 1e-14);
+  EXPECT_NEAR(s.bins[2].roughness_mean, -0.9, 1e-14);
+  EXPECT_TRUE(std::isnan(s.bins[2].roughness_std));  // one sample has no spread
+  EXPECT_NEAR(s.bins[0].density, 4.0 / (8.0 * w), 1e-14);
+  EXPECT_NEAR(s.bins[1].density, 3.0 / (8.0 * w), 1e-14);
+  EXPECT_NEAR(s.bins[2].density_error, 1.0 / (8.0 * w), 1e-14);
+  double integral = 0.0;
+  for (const auto& bin : s.bins) integral += bin.density * w;
+  EXPECT_NEAR(integral, 1.0, 1e-14);
+  // β̄ = Σ β̄_b P_b w = (4·0.3 + 3·(−0.2) + 1·(−0.9)) / 8.
+  EXPECT_NEAR(s.mean_roughness, -0.0375, 1e-14);
+  EXPECT_NEAR(s.mean_roughness_error,
+              std::sqrt(std::pow(4.0 / 8.0, 2) * 0.02 / 2.0 + std::pow(3.0 / 8.0, 2) * 0.07 / 3.0),
+              1e-14);
+
+  const sa::InterferenceDistribution d = sa::interference_distribution({&c});
+  ASSERT_EQ(d.bins.size(), 4u);  // n_int 0 … 3
+  EXPECT_EQ(d.collisions, 9u);
+  EXPECT_NEAR(d.bins[1].probability, 4.0 / 9.0, 1e-15);
+  EXPECT_NEAR(d.bins[1].probability_error, std::sqrt(4.0 / 9.0 * 5.0 / 9.0 / 9.0), 1e-15);
+  double total = 0.0;
+  for (const auto& bin : d.bins) total += bin.probability;
+  EXPECT_NEAR(total, 1.0, 1e-15);
+  EXPECT_NEAR(d.mean, (0 * 2 + 1 * 4 + 2 * 2 + 3 * 1) / 9.0, 1e-15);
+}
+
+TEST(CollisionStatistics, PoolingRunsEqualsOneRunWithAllCollisions) {
+  TempDir dir;
+  const auto file = dir / "two.sqlite";
+  const auto together = dir / "one.sqlite";
+  const std::vector<SyntheticCollision> first(kRows.begin(), kRows.begin() + 5);
+  const std::vector<SyntheticCollision> second(kRows.begin() + 5, kRows.end());
+  {
+    schema::Store store(file);
+    insert_collisions(store, sa::testing::insert_synthetic_run(store, "a", 0.7, 0.3, 1e-2, 0.0),
+                      first);
+    insert_collisions(store, sa::testing::insert_synthetic_run(store, "b", 0.7, 0.3, 1e-2, 0.0),
+                      second);
+    schema::Store one(together);
+    insert_collisions(one, sa::testing::insert_synthetic_run(one, "c", 0.7, 0.3, 1e-2, 0.0), kRows);
+  }
+  const sa::Campaign two = sa::load_campaign({file}, {3, true});
+  const sa::Campaign one = sa::load_campaign({together}, {3, true});
+  ASSERT_EQ(two.runs.size(), 2u);
+  const auto pooled =
+      sa::impact_angle_statistics({&*two.runs[0].collisions, &*two.runs[1].collisions});
+  const auto direct = sa::impact_angle_statistics({&*one.runs[0].collisions});
+  ASSERT_EQ(pooled.bins.size(), direct.bins.size());
+  for (std::size_t b = 0; b < pooled.bins.size(); ++b) {
+    EXPECT_EQ(pooled.bins[b].collisions, direct.bins[b].collisions);
+    EXPECT_NEAR(pooled.bins[b].roughness_mean, direct.bins[b].roughness_mean, 1e-14);
+    if (direct.bins[b].roughness_samples > 1) {
+      EXPECT_NEAR(pooled.bins[b].roughness_std, direct.bins[b].roughness_std, 1e-14);
+    }
+  }
+  EXPECT_NEAR(pooled.mean_roughness, direct.mean_roughness, 1e-14);
+  EXPECT_EQ(pooled.undefined_angle, 1u);
+}
+
+TEST(CollisionStatistics, RunsWithDifferentBinningsAreRefused) {
+  sa::RunCollisions a, b;
+  a.angle_bins.resize(3);
+  b.angle_bins.resize(4);
+  EXPECT_THROW(sa::impact_angle_statistics({&a, &b}), std::invalid_argument);
+}
+
+// A real run: the SQL reduction equals a direct computation from the raw rows, with ϑ and β
+// derived here from pre_xi_n, pre_xi_t and post_xi_t (not from the theta column or the view).
+TEST(CollisionStatistics, RealRunMatchesDirectComputationFromTheRows) {
+  TempDir dir;
+  const auto file = dir / "run.sqlite";
+  schema::ExecuteOptions options;
+  options.checkpoint_seconds = 0;
+  schema::execute_run(sa::testing::tiny_spec(0.7, 0.3, 1e-2, 6.0), file, options);
+
+  const std::size_t bins = 18;
+  const sa::Campaign campaign = sa::load_campaign({file}, {bins, true});
+  ASSERT_EQ(campaign.runs.size(), 1u);
+  const sa::RunCollisions& c = campaign.runs[0].collisions.value();
+  ASSERT_GT(c.total, 500u);
+
+  std::vector<std::vector<double>> betas(bins);
+  std::vector<std::uint64_t> angles(bins, 0);
+  std::map<std::int64_t, std::uint64_t> interference;
+  std::uint64_t rows = 0, undefined = 0;
+  {
+    schema::Store store(file, {.read_only = true});
+    schema::Statement s = store.prepare(
+        "SELECT pre_xi_n, pre_xi_t, post_xi_t, complete, interference FROM collisions");
+    while (s.step()) {
+      ++rows;
+      ++interference[s.column_int(4)];
+      const double xi_n = s.column_double(0), xi_t = s.column_double(1);
+      if (!(xi_n > 0.0)) {
+        ++undefined;
+        continue;
+      }
+      const double theta = std::atan(std::abs(xi_t) / xi_n);
+      const auto bin = std::min<std::size_t>(
+          static_cast<std::size_t>(theta / (0.5 * std::numbers::pi / static_cast<double>(bins))),
+          bins - 1);
+      ++angles[bin];
+      if (s.column_int(3) == 1 && xi_t != 0.0) betas[bin].push_back(-s.column_double(2) / xi_t);
+    }
+  }
+  EXPECT_EQ(c.total, rows);
+  EXPECT_EQ(c.undefined_angle, undefined);
+  const auto stats = sa::impact_angle_statistics({&c});
+  for (std::size_t b = 0; b < bins; ++b) {
+    SCOPED_TRACE("bin " + std::to_string(b));
+    EXPECT_EQ(c.angle_bins[b].angle_count, angles[b]);
+    ASSERT_EQ(c.angle_bins[b].roughness_count, betas[b].size());
+    if (betas[b].size() < 2) continue;
+    const double n = static_cast<double>(betas[b].size());
+    const double mean = std::accumulate(betas[b].begin(), betas[b].end(), 0.0) / n;
+    double m2 = 0.0;
+    for (double x : betas[b]) m2 += (x - mean) * (x - mean);
+    const double scale = std::max(1.0, std::abs(mean));
+    EXPECT_NEAR(stats.bins[b].roughness_mean, mean, 1e-12 * scale);
+    EXPECT_NEAR(stats.bins[b].roughness_std, std::sqrt(m2 / (n - 1.0)),
+                1e-9 * std::sqrt(m2 / (n - 1.0)));
+  }
+  // P(ϑ) integrates to 1 and P(n_int) sums to 1.
+  double integral = 0.0;
+  for (const auto& bin : stats.bins) integral += bin.density * (bin.theta_upper - bin.theta_lower);
+  EXPECT_NEAR(integral, 1.0, 1e-12);
+  const auto d = sa::interference_distribution({&c});
+  double total = 0.0;
+  for (const auto& bin : d.bins) {
+    total += bin.probability;
+    const auto it = interference.find(bin.interference);
+    EXPECT_EQ(bin.collisions, it == interference.end() ? 0u : it->second);
+  }
+  EXPECT_NEAR(total, 1.0, 1e-12);
+  EXPECT_GT(d.mean, 0.0);
+  // g0 refitted from the pair_distribution rows agrees with the engine's g0 within their errors.
+  const auto& run = campaign.runs[0];
+  ASSERT_TRUE(run.g0_pair_distribution.has_value()) << run.g0_pair_distribution_note;
+  const sa::Estimate g0 = run.raw("g0");
+  ASSERT_TRUE(g0.available());
+  EXPECT_NEAR(run.g0_pair_distribution->g0, g0.mean,
+              4.0 * std::hypot(run.g0_pair_distribution->g0_error, g0.error));
+}
