@@ -1,6 +1,6 @@
 # spinshear_analysis: theory (Lun, Kanatani), reference curves, fits and g(r) helpers (pure
-# functions, physics.md §6, §8, §9, §10), and the read side of the stores: runs, summaries, g0
-# and collision statistics by SQL.
+# functions, physics.md §6, §8, §9, §10), and the read side of the stores: collision statistics,
+# the study's series analyses, the figure tables of §11 and their gnuplot pictures.
 find_package(GSL REQUIRED)
 find_package(NLopt REQUIRED)
 
@@ -13,6 +13,10 @@ add_library(spinshear_analysis
   src/pair_distribution.cpp
   src/campaign.cpp
   src/collision_statistics.cpp
+  src/run_points.cpp
+  src/series_analysis.cpp
+  src/figures.cpp
+  src/plots.cpp
 )
 target_include_directories(spinshear_analysis PUBLIC include)
 target_link_libraries(spinshear_analysis

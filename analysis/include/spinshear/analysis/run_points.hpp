@@ -1,0 +1,69 @@
+#pragma once
+// Parameter points and (ν, μ) series: how runs are matched to the study's figures. Replicas of
+// one parameter point (same requested ν, μ, γ̇, τ̃, box, Δt, friction rule; they differ only in
+// seed and replica number) are averaged; a series is every point of one requested (ν, μ).
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "spinshear/analysis/campaign.hpp"
+#include "spinshear/analysis/theory.hpp"
+
+namespace spinshear::analysis {
+
+struct RunPoint {
+  double nu_requested = 0, nu = 0, mu = 0, gamma_dot = 0, tau = 0, box = 0, dt = 0;
+  double tau_scaled = std::numeric_limits<double>::quiet_NaN();
+  std::string friction_rule;
+  std::vector<const RunRecord*> runs;  ///< the replicas
+
+  /// Replica average of a summary: mean of the replicas' means, error sqrt(Σ σ_i²)/n, over the
+  /// replicas that have it (unavailable when none has; error NaN when one lacks its error).
+  Estimate raw(std::string_view observable) const;
+  Estimate bagnold(std::string_view observable) const;
+  /// g0 refitted from the pair_distribution rows (replica average as above).
+  Estimate g0_pair_distribution() const;
+  /// The collision statistics of the replicas that recorded collisions.
+  std::vector<const RunCollisions*> collisions() const;
+  std::vector<std::string> run_ids() const;
+  bool sheared() const { return gamma_dot > 0.0; }
+  bool torqued() const { return tau != 0.0; }
+};
+
+struct MatchOptions {
+  /// |ν_requested − ν_figure| ≤ this matches (requested ν is exact; realised ν differs by
+  /// rounding N, so figures select on runs.nu_requested).
+  double nu_tolerance = 0.005;
+  double mu_tolerance = 1e-6;
+};
+
+/// |value − wanted| ≤ tolerance.
+bool matches(double value, double wanted, double tolerance);
+
+/// Groups replicas into parameter points, sorted by (ν_requested, μ, γ̇, τ̃, box).
+std::vector<RunPoint> group_replicas(const std::vector<RunRecord>& runs);
+
+/// All points of one requested (ν, μ), in the order of group_replicas.
+struct Series {
+  double nu_requested = 0, mu = 0;
+  std::vector<const RunPoint*> points;
+  std::vector<std::string> run_ids() const;
+};
+/// Series by (ν_requested, μ) within the tolerances, sorted by (ν, μ).
+std::vector<Series> group_series(const std::vector<RunPoint>& points,
+                                 const MatchOptions& options = {});
+
+/// The inputs of Lun's theory (§9) measured in one point: T_t, T_r, g0 (summaries), the realised
+/// ν and ρ = m n = ν/π (a = m = 1), with roughness `beta`, e = 1, K = 1/2, d = 2. nullopt, with the
+/// reason in `why`, when the point lacks one of them (g0 needs g(r) to be recorded).
+std::optional<LunInputs> lun_inputs(const RunPoint& point, double beta, std::string* why = nullptr);
+
+/// Lun's simple-shear stresses of a sheared point in Bagnold units (divided by m γ̇²): σ̃_+^(k),
+/// σ̃_+^(c), σ̃_+ at the point's γ̇ and σ̃_− at its measured mismatch R (§9, docs/engine.md:
+/// σ_+^(c) = X_c γ̇/2). nullopt when lun_inputs is, or γ̇ = 0.
+std::optional<LunStresses> lun_bagnold_stresses(const RunPoint& point, double beta,
+                                                std::string* why = nullptr);
+
+}  // namespace spinshear::analysis

@@ -1,0 +1,184 @@
+#include "spinshear/analysis/run_points.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <tuple>
+
+namespace spinshear::analysis {
+
+namespace {
+
+bool same(double a, double b) {
+  if (std::isnan(a) && std::isnan(b)) return true;
+  return std::abs(a - b) <= 1e-9 * std::max({1.0, std::abs(a), std::abs(b)});
+}
+
+bool same_point(const RunPoint& p, const RunRecord& r) {
+  return same(p.nu_requested, r.nu_requested) && same(p.mu, r.mu) &&
+         same(p.gamma_dot, r.gamma_dot) && same(p.tau, r.tau) && same(p.box, r.box) &&
+         same(p.dt, r.dt) && p.friction_rule == r.friction_rule;
+}
+
+template <class Get>
+Estimate replica_average(const std::vector<const RunRecord*>& runs, Get get) {
+  double sum = 0.0, variance = 0.0;
+  std::size_t n = 0;
+  for (const RunRecord* r : runs) {
+    const Estimate e = get(*r);
+    if (!e.available()) continue;
+    sum += e.mean;
+    variance += e.error * e.error;  // NaN propagates: an error missing in one replica
+    ++n;
+  }
+  Estimate average;
+  if (n == 0) return average;
+  const double count = static_cast<double>(n);
+  average.mean = sum / count;
+  average.error = std::sqrt(variance) / count;
+  return average;
+}
+
+}  // namespace
+
+Estimate RunPoint::raw(std::string_view observable) const {
+  return replica_average(runs, [&](const RunRecord& r) { return r.raw(observable); });
+}
+
+Estimate RunPoint::bagnold(std::string_view observable) const {
+  return replica_average(runs, [&](const RunRecord& r) { return r.bagnold(observable); });
+}
+
+Estimate RunPoint::g0_pair_distribution() const {
+  return replica_average(runs, [](const RunRecord& r) {
+    Estimate e;
+    if (r.g0_pair_distribution) {
+      e.mean = r.g0_pair_distribution->g0;
+      e.error = r.g0_pair_distribution->g0_error;
+    }
+    return e;
+  });
+}
+
+std::vector<const RunCollisions*> RunPoint::collisions() const {
+  std::vector<const RunCollisions*> c;
+  for (const RunRecord* r : runs)
+    if (r->collisions) c.push_back(&*r->collisions);
+  return c;
+}
+
+std::vector<std::string> RunPoint::run_ids() const {
+  std::vector<std::string> ids;
+  for (const RunRecord* r : runs) ids.push_back(r->run_id);
+  return ids;
+}
+
+std::vector<std::string> Series::run_ids() const {
+  std::vector<std::string> ids;
+  for (const RunPoint* p : points)
+    for (auto& id : p->run_ids()) ids.push_back(std::move(id));
+  return ids;
+}
+
+bool matches(double value, double wanted, double tolerance) {
+  return std::abs(value - wanted) <= tolerance;
+}
+
+std::vector<RunPoint> group_replicas(const std::vector<RunRecord>& runs) {
+  std::vector<RunPoint> points;
+  for (const RunRecord& r : runs) {
+    auto it = std::find_if(points.begin(), points.end(),
+                           [&](const RunPoint& p) { return same_point(p, r); });
+    if (it == points.end()) {
+      RunPoint p;
+      p.nu_requested = r.nu_requested;
+      p.mu = r.mu;
+      p.gamma_dot = r.gamma_dot;
+      p.tau = r.tau;
+      p.tau_scaled = r.tau_scaled;
+      p.box = r.box;
+      p.dt = r.dt;
+      p.friction_rule = r.friction_rule;
+      points.push_back(p);
+      it = points.end() - 1;
+    }
+    it->runs.push_back(&r);
+  }
+  for (RunPoint& p : points) {
+    double nu = 0.0;
+    for (const RunRecord* r : p.runs) nu += r->nu;
+    p.nu = nu / static_cast<double>(p.runs.size());
+  }
+  std::sort(points.begin(), points.end(), [](const RunPoint& a, const RunPoint& b) {
+    return std::tie(a.nu_requested, a.mu, a.gamma_dot, a.tau, a.box) <
+           std::tie(b.nu_requested, b.mu, b.gamma_dot, b.tau, b.box);
+  });
+  return points;
+}
+
+std::vector<Series> group_series(const std::vector<RunPoint>& points, const MatchOptions& options) {
+  std::vector<Series> series;
+  for (const RunPoint& p : points) {
+    auto it = std::find_if(series.begin(), series.end(), [&](const Series& s) {
+      return matches(p.nu_requested, s.nu_requested, options.nu_tolerance) &&
+             matches(p.mu, s.mu, options.mu_tolerance);
+    });
+    if (it == series.end()) {
+      series.push_back(Series{p.nu_requested, p.mu, {}});
+      it = series.end() - 1;
+    }
+    it->points.push_back(&p);
+  }
+  std::sort(series.begin(), series.end(), [](const Series& a, const Series& b) {
+    return std::tie(a.nu_requested, a.mu) < std::tie(b.nu_requested, b.mu);
+  });
+  return series;
+}
+
+std::optional<LunInputs> lun_inputs(const RunPoint& point, double beta, std::string* why) {
+  const Estimate T_t = point.raw("T_t"), T_r = point.raw("T_r"), g0 = point.raw("g0");
+  auto fail = [&](const std::string& reason) -> std::optional<LunInputs> {
+    if (why) *why = reason;
+    return std::nullopt;
+  };
+  if (!g0.available()) return fail("no g0 (the run recorded no g(r))");
+  if (!T_t.available() || !(T_t.mean > 0.0)) return fail("no positive T_t");
+  if (!T_r.available()) return fail("no T_r");
+  if (!std::isfinite(beta)) return fail("no roughness beta");
+  LunInputs in;
+  in.d = 2;
+  in.e = 1.0;  // Hooke contacts without damping (§2)
+  in.K = 0.5;
+  in.beta = beta;
+  in.nu = point.nu;
+  in.g0 = g0.mean;
+  in.T_t = T_t.mean;
+  in.T_r = std::max(0.0, T_r.mean);
+  in.rho = point.nu / std::numbers::pi;  // ρ = m n, n = N/L² = ν/(π a²)
+  in.a = 1.0;
+  return in;
+}
+
+std::optional<LunStresses> lun_bagnold_stresses(const RunPoint& point, double beta,
+                                                std::string* why) {
+  if (!point.sheared()) {
+    if (why) *why = "gamma_dot = 0: no Bagnold normalisation";
+    return std::nullopt;
+  }
+  const auto inputs = lun_inputs(point, beta, why);
+  if (!inputs) return std::nullopt;
+  const Estimate R = point.raw("R");
+  if (!R.available()) {
+    if (why) *why = "no measured R";
+    return std::nullopt;
+  }
+  LunStresses s = lun_simple_shear_stresses(*inputs, point.gamma_dot, R.mean);
+  const double scale = 1.0 / (point.gamma_dot * point.gamma_dot);
+  s.sigma_plus_kinetic *= scale;
+  s.sigma_plus_collisional *= scale;
+  s.sigma_plus *= scale;
+  s.sigma_minus *= scale;
+  return s;
+}
+
+}  // namespace spinshear::analysis

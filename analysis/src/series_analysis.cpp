@@ -1,0 +1,158 @@
+#include "spinshear/analysis/series_analysis.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+
+namespace spinshear::analysis {
+
+namespace {
+
+void append(std::string& note, const std::string& text) {
+  if (!note.empty()) note += "; ";
+  note += text;
+}
+
+}  // namespace
+
+std::vector<std::string> SeriesAnalysis::run_ids() const {
+  std::vector<std::string> ids;
+  for (const RunPoint* p : points)
+    for (auto& id : p->run_ids()) ids.push_back(std::move(id));
+  return ids;
+}
+
+double SeriesAnalysis::r_min() const {
+  double r = std::numeric_limits<double>::quiet_NaN();
+  for (const RunPoint* p : sheared) {
+    const double x = p->bagnold("R").mean;
+    if (std::isfinite(x) && !(x >= r)) r = x;
+  }
+  return r;
+}
+
+double SeriesAnalysis::r_max() const {
+  double r = std::numeric_limits<double>::quiet_NaN();
+  for (const RunPoint* p : sheared) {
+    const double x = p->bagnold("R").mean;
+    if (std::isfinite(x) && !(x <= r)) r = x;
+  }
+  return r;
+}
+
+std::vector<MeasuredPoint> bagnold_points(const std::vector<const RunPoint*>& points,
+                                          std::string_view observable) {
+  std::vector<MeasuredPoint> measured;
+  for (const RunPoint* p : points) {
+    const Estimate r = p->bagnold("R"), value = p->bagnold(observable);
+    if (!r.available() || !value.available()) continue;
+    measured.push_back({r.mean, value.mean, value.error});
+  }
+  return measured;
+}
+
+std::vector<ShearRunStresses> roughness_inputs(const std::vector<const RunPoint*>& points,
+                                               std::size_t* left_out) {
+  std::vector<ShearRunStresses> runs;
+  std::size_t skipped = 0;
+  for (const RunPoint* p : points) {
+    const auto inputs = lun_inputs(*p, 0.0);
+    const Estimate R = p->raw("R"), sp = p->raw("sigma_plus"), sm = p->raw("sigma_minus");
+    if (!p->sheared() || !inputs || !R.available() || !sp.available() || !sm.available()) {
+      ++skipped;
+      continue;
+    }
+    ShearRunStresses run;
+    run.theory_inputs = *inputs;
+    run.gamma_dot = p->gamma_dot;
+    // §9 leaves the runs with R = 0 out of the σ_− term: those are the runs without torque,
+    // whose measured R and σ_− are zero within their error bars (relative misfits of pure
+    // noise would otherwise dominate C).
+    run.mismatch = p->torqued() ? R.mean : 0.0;
+    run.sigma_plus_measured = sp.mean;
+    run.sigma_minus_measured = sm.mean;
+    runs.push_back(run);
+  }
+  if (left_out) *left_out = skipped;
+  return runs;
+}
+
+SeriesAnalysis analyse_series(const Series& series) {
+  SeriesAnalysis a;
+  a.nu_requested = series.nu_requested;
+  a.mu = series.mu;
+  a.points = series.points;
+  double nu = 0.0;
+  for (const RunPoint* p : series.points) {
+    nu += p->nu;
+    if (p->sheared()) a.sheared.push_back(p);
+  }
+  a.nu = series.points.empty() ? std::numeric_limits<double>::quiet_NaN()
+                               : nu / static_cast<double>(series.points.size());
+
+  // §8: every collision of every run of (ν, μ) counts once.
+  std::vector<const RunCollisions*> collisions;
+  for (const RunPoint* p : series.points)
+    for (const RunRecord* r : p->runs)
+      if (r->collisions) {
+        collisions.push_back(&*r->collisions);
+        a.collision_run_ids.push_back(r->run_id);
+      }
+  if (!collisions.empty()) a.angles = impact_angle_statistics(collisions);
+
+  // §9: β_eff ± Δβ.
+  std::size_t left_out = 0;
+  const std::vector<ShearRunStresses> runs = roughness_inputs(a.sheared, &left_out);
+  if (runs.empty()) {
+    a.roughness_note = a.sheared.empty()
+                           ? "no sheared run"
+                           : "no sheared run with T_t, T_r, g0 and stresses (g0 needs g(r))";
+  } else {
+    try {
+      a.roughness = fit_effective_roughness(runs);
+      if (left_out > 0)
+        append(a.roughness->message,
+               std::to_string(left_out) + " point(s) without g0 or stresses left out");
+    } catch (const std::invalid_argument& error) {
+      a.roughness_note = error.what();
+    }
+  }
+
+  // §10: the fits in Bagnold units against r.
+  const auto phi = bagnold_points(a.sheared, "Phi");
+  const auto plus = bagnold_points(a.sheared, "sigma_plus");
+  const auto minus = bagnold_points(a.sheared, "sigma_minus");
+  auto attempt = [&](const char* what, auto fit) {
+    try {
+      fit();
+    } catch (const std::invalid_argument& error) {
+      append(a.fit_note, std::string(what) + ": " + error.what());
+    }
+  };
+  if (phi.size() < 2) {
+    append(a.fit_note,
+           "Phi~ = A + B r^2 needs 2 sheared points, found " + std::to_string(phi.size()));
+  } else {
+    attempt("Phi~ fit", [&] {
+      a.dissipation = fit_dissipation_vs_mismatch(phi);
+      a.kanatani = kanatani_coefficients(*a.dissipation);
+    });
+  }
+  if (plus.size() < 2) {
+    append(a.fit_note,
+           "sigma~_+ = A_+ + B_+ r^2 needs 2 sheared points, found " + std::to_string(plus.size()));
+  } else {
+    attempt("sigma~_+ fit", [&] { a.sigma_plus = fit_sigma_plus_vs_mismatch(plus); });
+  }
+  const bool any_torque = std::any_of(a.sheared.begin(), a.sheared.end(),
+                                      [](const RunPoint* p) { return p->torqued(); });
+  if (minus.empty() || !any_torque) {
+    append(a.fit_note, "sigma~_- = A_- r needs a sheared point with torque (r != 0)");
+  } else {
+    attempt("sigma~_- fit", [&] { a.sigma_minus = fit_sigma_minus_vs_mismatch(minus); });
+  }
+  return a;
+}
+
+}  // namespace spinshear::analysis

@@ -1,0 +1,211 @@
+// Figure tables from hand-made campaigns: figure 6's theory against Lun's formulas written out
+// by hand for d = 2, the skip messages of figures whose runs are missing, and the CSV format.
+#include "spinshear/analysis/figures.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "store_fixture.hpp"
+
+namespace sa = spinshear::analysis;
+
+namespace {
+
+// One summary in raw and Bagnold units (γ̇^power scaling).
+void put(sa::RunRecord& r, const std::string& name, double mean, double error, int bagnold_power) {
+  sa::SummaryValue v;
+  v.raw = {mean, error};
+  const double scale = std::pow(r.gamma_dot, -bagnold_power);
+  v.bagnold = {mean * scale, error * scale};
+  v.blocks = 32;
+  v.converged = true;
+  r.summaries[name] = v;
+}
+
+// A measured run at (ν, μ, γ̇, τ̃) with the given temperatures, g0, R and stresses.
+sa::RunRecord run(const std::string& id, double nu, double mu, double gamma_dot, double tau,
+                  double T_t, double T_r, double g0, double R, double sigma_plus,
+                  double sigma_minus) {
+  sa::RunRecord r;
+  r.run_id = id;
+  r.file = "memory";
+  r.particles = 89;
+  r.nu = nu;
+  r.nu_requested = nu;
+  r.mu = mu;
+  r.gamma_dot = gamma_dot;
+  r.tau = tau;
+  r.tau_scaled = tau / (gamma_dot * gamma_dot);
+  r.box = 20;
+  r.dt = 0.01;
+  r.friction_rule = "capped";
+  r.status = "complete";
+  put(r, "T_t", T_t, 0.02 * T_t, 2);
+  put(r, "T_r", T_r, 0.02 * T_r, 2);
+  put(r, "g0", g0, 0.05, 0);
+  put(r, "R", R, 0.02 * gamma_dot, 1);
+  put(r, "sigma_plus", sigma_plus, 0.03 * sigma_plus, 2);
+  put(r, "sigma_plus_contact", 0.9 * sigma_plus, 0.03 * sigma_plus, 2);
+  put(r, "sigma_plus_kinetic", 0.1 * sigma_plus, 0.003 * sigma_plus, 2);
+  put(r, "sigma_minus", sigma_minus, 0.03 * std::abs(sigma_minus) + 1e-9, 2);
+  put(r, "pressure", 3 * sigma_plus, 0.1 * sigma_plus, 2);
+  put(r, "pressure_contact", 2.8 * sigma_plus, 0.1 * sigma_plus, 2);
+  put(r, "Phi", sigma_plus * gamma_dot + 2 * sigma_minus * R, 0.03 * sigma_plus * gamma_dot, 3);
+  put(r, "dissipation", sigma_plus * gamma_dot + 2 * sigma_minus * R, 0.03 * sigma_plus * gamma_dot,
+      3);
+  return r;
+}
+
+// Collisions whose every ϑ bin has mean β = `beta`: then β̄ = beta exactly.
+sa::RunCollisions collisions_with_mean_roughness(double beta) {
+  sa::RunCollisions c;
+  c.angle_bins.resize(6);
+  for (std::size_t b = 0; b < 6; ++b) {
+    c.angle_bins[b] = {100 + 10 * b, 90 + 10 * b, beta,
+                       0.04 * (90.0 + 10.0 * static_cast<double>(b))};
+    c.total += c.angle_bins[b].angle_count;
+    c.incomplete += c.angle_bins[b].angle_count - c.angle_bins[b].roughness_count;
+  }
+  c.interference = {{0, 300}, {1, 500}, {2, 60}};
+  return c;
+}
+
+// Lun's theory for d = 2, e = 1 (η1 = 1), K = 1/2 (so 2K = 1 and η2 = (1 + β)/6), written out:
+//   N = 1/2 + (ν g0/4)(2 + 4η2 − 2η2²) − η2² T_r ν g0 / T_t,
+//   D = 4 − 3η2 − η2² + 2 η2² T_r / T_t,
+//   μ_k = 2 √(π T_t) ρ / (ν g0) · N/D,  σ_+^(k) = μ_k γ̇,
+//   σ_+^(c) = (γ̇/2) g0 ν [(4 + 2η2) ρ √(T_t/π) + (2 + 2η2) μ_k],
+//   σ_− = 4 g0 ν ρ √(T_t/π) η2 R,  ρ = ν/π.
+struct HandLun {
+  double plus_kinetic, plus_contact, minus;
+};
+HandLun hand_lun(double beta, double nu, double g0, double T_t, double T_r, double gamma_dot,
+                 double R) {
+  const double rho = nu / std::numbers::pi;
+  const double h2 = (1.0 + beta) / 6.0;
+  const double N =
+      0.5 + nu * g0 / 4.0 * (2.0 + 4.0 * h2 - 2.0 * h2 * h2) - h2 * h2 * T_r * nu * g0 / T_t;
+  const double D = 4.0 - 3.0 * h2 - h2 * h2 + 2.0 * h2 * h2 * T_r / T_t;
+  const double mu_k = 2.0 * std::sqrt(std::numbers::pi * T_t) * rho / (nu * g0) * N / D;
+  const double root = std::sqrt(T_t / std::numbers::pi);
+  return {mu_k * gamma_dot,
+          0.5 * gamma_dot * g0 * nu * ((4.0 + 2.0 * h2) * rho * root + (2.0 + 2.0 * h2) * mu_k),
+          4.0 * g0 * nu * rho * root * h2 * R};
+}
+
+}  // namespace
+
+TEST(FigureSix, TheoryColumnsMatchLunByHand) {
+  sa::Campaign campaign;
+  const double gamma_dot = 1e-3;
+  // Three torques at ν = 0.7, μ = 0.3 with temperatures and g0 that vary from run to run.
+  campaign.runs.push_back(run("r0", 0.7, 0.3, gamma_dot, 0.0, 7e-6, 2.0e-6, 6.5, 0.0, 6.0e-6, 0.0));
+  campaign.runs.push_back(
+      run("r1", 0.7, 0.3, gamma_dot, 6e-6, 7.4e-6, 2.6e-6, 6.3, -2.5e-4, 5.8e-6, -2.2e-7));
+  campaign.runs.push_back(
+      run("r2", 0.7, 0.3, gamma_dot, 1.2e-5, 8.1e-6, 3.3e-6, 6.1, -5.0e-4, 5.9e-6, -4.5e-7));
+  const double beta_bar = 0.15;
+  for (auto& r : campaign.runs) {
+    r.record_collisions = true;
+    r.collisions = collisions_with_mean_roughness(beta_bar);
+  }
+  const sa::Study study = sa::make_study(campaign);
+  const sa::Figure f = sa::figure6(study);
+  ASSERT_TRUE(f.skipped.empty()) << f.skipped;
+  ASSERT_EQ(f.tables.size(), 1u);
+  const sa::Table& t = f.tables[0];
+  ASSERT_EQ(t.rows().size(), 3u);
+  EXPECT_EQ(t.run_ids, (std::vector<std::string>{"r0", "r1", "r2"}));
+  for (std::size_t row = 0; row < 3; ++row) {
+    SCOPED_TRACE("row " + std::to_string(row));
+    const sa::RunRecord& r = campaign.runs[row];  // points sort by τ̃, as pushed
+    const double T_t = r.raw("T_t").mean, T_r = r.raw("T_r").mean, g0 = r.raw("g0").mean;
+    const double R = r.raw("R").mean;
+    EXPECT_NEAR(t.number(row, "beta_bar"), beta_bar, 1e-14);
+    const HandLun bar = hand_lun(beta_bar, 0.7, g0, T_t, T_r, gamma_dot, R);
+    const double b = 1.0 / (gamma_dot * gamma_dot);
+    EXPECT_NEAR(t.number(row, "lun_sigma_plus_kinetic_beta_bar"), bar.plus_kinetic * b,
+                1e-12 * bar.plus_kinetic * b);
+    EXPECT_NEAR(t.number(row, "lun_sigma_plus_contact_beta_bar"), bar.plus_contact * b,
+                1e-12 * bar.plus_contact * b);
+    EXPECT_NEAR(t.number(row, "lun_minus_sigma_minus_beta_bar"), -bar.minus * b,
+                1e-12 * std::abs(bar.minus) * b + 1e-15);
+    const double beta_eff = t.number(row, "beta_eff");
+    ASSERT_TRUE(std::isfinite(beta_eff));
+    const HandLun eff = hand_lun(beta_eff, 0.7, g0, T_t, T_r, gamma_dot, R);
+    EXPECT_NEAR(t.number(row, "lun_sigma_plus_contact_beta_eff"), eff.plus_contact * b,
+                1e-12 * eff.plus_contact * b);
+    EXPECT_NEAR(t.number(row, "lun_sigma_plus_kinetic_beta_eff"), eff.plus_kinetic * b,
+                1e-12 * eff.plus_kinetic * b);
+    // The measured columns are the Bagnold values with the signs of the figure.
+    EXPECT_NEAR(t.number(row, "minus_r"), -R / gamma_dot, 1e-12);
+    EXPECT_NEAR(t.number(row, "minus_sigma_minus_tilde"), -r.raw("sigma_minus").mean * b, 1e-9);
+    EXPECT_NEAR(t.number(row, "sigma_plus_contact_tilde"), 0.9 * r.raw("sigma_plus").mean * b,
+                1e-9);
+  }
+  // The run without torque has R = 0: Lun's σ_− vanishes there.
+  EXPECT_EQ(t.number(0, "lun_minus_sigma_minus_beta_bar"), 0.0);
+  // Figures 7 and 8 need ν = 0.8: skipped, with what they need.
+  EXPECT_NE(sa::figure7(study).skipped.find("nu = 0.8"), std::string::npos);
+}
+
+TEST(Figures, SkippedFiguresSayWhichParametersTheyNeed) {
+  sa::Campaign campaign;
+  campaign.runs.push_back(run("only", 0.5, 0.3, 1e-3, 0.0, 5e-6, 1e-6, 3.0, 0.0, 2e-6, 0.0));
+  campaign.runs[0].record_collisions = true;
+  campaign.runs[0].collisions = collisions_with_mean_roughness(0.1);
+  const sa::Study study = sa::make_study(campaign);
+  const auto figures = sa::build_figures(study);
+  ASSERT_EQ(figures.size(), 8u);
+  EXPECT_EQ(figures[0].skipped,
+            "figure 1 needs runs at mu = 0.3, nu = 0.7 and gamma_dot in {0.5,1,2}e-3; found none");
+  EXPECT_NE(figures[2].skipped.find("figure 3 needs runs without torque (tau = 0) with recorded "
+                                    "collisions at nu in {0.1, 0.7, 0.8}"),
+            std::string::npos);
+  EXPECT_NE(figures[5].skipped.find(
+                "figure 6 needs sheared runs at nu in {0.1, 0.7} and mu in {0.3, 0.8}"),
+            std::string::npos);
+  EXPECT_NE(figures[6].skipped.find("figure 7 needs sheared runs at nu = 0.8 and mu in {0.3, 0.8}"),
+            std::string::npos);
+  EXPECT_NE(figures[7].skipped.find("figure 8 needs sheared runs at nu = 0.8"), std::string::npos);
+  // Figures 2, 4 and 5 are fed by a single untorqued run with collisions and g0.
+  for (int k : {1, 3, 4}) EXPECT_TRUE(figures[k].skipped.empty()) << figures[k].skipped;
+  EXPECT_TRUE(figures[0].tables.empty());
+  // β̄ = 0.1 exactly, and the low-density g0 uses the corrected coefficient.
+  const sa::Table& five = figures[4].tables.at(0);
+  EXPECT_NEAR(five.number(0, "beta_bar"), 0.1, 1e-14);
+  const sa::Table& g0 = figures[1].tables.at(0);
+  EXPECT_NEAR(g0.number(0, "g0_low_density"),
+              1.0 + 0.5 * (8.0 / 3.0 - 2.0 * std::sqrt(3.0) / std::numbers::pi), 1e-14);
+
+  // One shear rate at ν = 0.7, μ = 0.3 is not a collapse: the message says what was found.
+  campaign.runs.push_back(run("one-rate", 0.7, 0.3, 1e-2, 0.0, 5e-4, 1e-4, 6.0, 0.0, 6e-4, 0.0));
+  const sa::Study with_one_rate = sa::make_study(campaign);
+  EXPECT_NE(sa::figure1(with_one_rate).skipped.find("found gamma_dot = {0.01} only"),
+            std::string::npos);
+}
+
+TEST(Figures, CsvHasCommentsUnitsAndEmptyMissingCells) {
+  sa::Table t("example", "an example table");
+  t.column("nu", "1", "area fraction")
+      .column_with_error("p_tilde", "1", "pressure")
+      .column("label", "-", "text");
+  t.row().set("nu", 0.7).set("p_tilde", sa::Estimate{12.5, 0.25}).set("label", std::string("a, b"));
+  t.row().set("nu", 0.8).set("p_tilde", sa::Estimate{});
+  t.run_ids = {"abc", "def"};
+  t.notes = {"something is missing"};
+  const std::string text = sa::csv_text(t, {"campaign.sqlite"});
+  EXPECT_EQ(text,
+            "# spinshear example: an example table\n"
+            "# source: campaign.sqlite\n"
+            "# runs (2): abc def\n"
+            "# note: something is missing\n"
+            "# columns: name [unit]; *_err is the standard error of the column before it; empty = "
+            "not available (docs/analysis.md)\n"
+            "nu [1],p_tilde [1],p_tilde_err [1],label [-]\n"
+            "0.7,12.5,0.25,\"a, b\"\n"
+            "0.8,,,\n");
+  EXPECT_THROW(t.set("no_such_column", 1.0), std::out_of_range);
+}
