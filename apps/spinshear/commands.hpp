@@ -6,5 +6,7 @@ namespace spinshear::apps {
 
 void add_simulate_command(CLI::App& app);
 void add_plan_command(CLI::App& app);
+void add_tables_command(CLI::App& app);
+void add_fit_command(CLI::App& app);
 
 }  // namespace spinshear::apps

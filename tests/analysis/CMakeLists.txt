@@ -14,6 +14,7 @@ add_executable(analysis_tests
   effective_roughness_test.cpp
   collision_statistics_test.cpp
   figures_test.cpp
+  tables_cli_test.cpp
 )
 target_link_libraries(analysis_tests PRIVATE spinshear_analysis spinshear_schema spinshear_engine GSL::gsl
   nlohmann_json::nlohmann_json GTest::gtest_main spinshear_warnings)

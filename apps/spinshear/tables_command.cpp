@@ -1,0 +1,130 @@
+// spinshear tables: the eight figures of physics.md §11 as CSV tables (and, with --plot, as PNG
+// pictures drawn by gnuplot) from one or more run stores or merged campaign databases, by SQL
+// alone. Written files on stdout; skipped figures, partial figures and notices on stderr.
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "commands.hpp"
+#include "spinshear/analysis/campaign.hpp"
+#include "spinshear/analysis/figures.hpp"
+#include "spinshear/analysis/plots.hpp"
+
+namespace spinshear::apps {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct TablesOptions {
+  std::vector<std::string> stores;
+  std::string out = "tables";
+  bool plot = false;
+  std::size_t theta_bins = 30;
+  double nu_tolerance = 0.005;
+  double spin_ratio = 0.5;
+  double nu_jamming = 0.84;
+};
+
+void run_tables(const TablesOptions& o) {
+  analysis::LoadOptions load;
+  load.theta_bins = o.theta_bins;
+  const std::vector<fs::path> files(o.stores.begin(), o.stores.end());
+  const analysis::Campaign campaign = analysis::load_campaign(files, load);
+  for (const auto& notice : campaign.notices)
+    std::cerr << "spinshear tables: note: " << notice << "\n";
+  if (campaign.runs.empty())
+    throw std::runtime_error(
+        "no complete run in the store(s) given: nothing to tabulate (run or "
+        "finish the campaign first)");
+
+  analysis::FigureOptions options;
+  options.match.nu_tolerance = o.nu_tolerance;
+  options.spin_ratio = o.spin_ratio;
+  options.nu_jamming = o.nu_jamming;
+  const analysis::Study study = analysis::make_study(campaign, options);
+
+  const fs::path out = o.out;
+  std::error_code ec;
+  fs::create_directories(out, ec);
+  if (ec)
+    throw std::runtime_error("cannot create the output folder " + out.string() + ": " +
+                             ec.message());
+
+  auto report = [&](const analysis::Table& table) {
+    const fs::path path = analysis::write_csv(table, out, campaign.files);
+    std::cout << "wrote " << path.string() << " (" << table.rows().size() << " rows, "
+              << table.run_ids.size() << " runs)\n";
+  };
+  std::cerr << "spinshear tables: " << campaign.runs.size() << " complete run(s) in "
+            << campaign.files.size() << " file(s): " << study.points.size()
+            << " parameter point(s), " << study.series.size() << " (nu, mu) series\n";
+  report(analysis::runs_table(study));
+
+  const std::vector<analysis::Figure> figures = analysis::build_figures(study);
+  std::size_t written = 0;
+  for (const auto& figure : figures) {
+    if (!figure.skipped.empty()) {
+      std::cerr << "spinshear tables: skipped figure " << figure.number << ": " << figure.skipped
+                << "\n";
+      continue;
+    }
+    ++written;
+    for (const auto& note : figure.notes)
+      std::cerr << "spinshear tables: figure " << figure.number << ": " << note << "\n";
+    for (const auto& table : figure.tables) report(table);
+  }
+  std::cerr << "spinshear tables: " << written << " of " << figures.size() << " figures written to "
+            << out.string() << "\n";
+
+  if (!o.plot) return;
+  const auto gnuplot = analysis::detect_gnuplot();
+  if (!gnuplot) {
+    std::cerr << "spinshear tables: --plot: gnuplot (with a png or pngcairo terminal) is not "
+                 "installed, so no picture was drawn; the tables are written. To get the pictures: "
+                 "apt-get install gnuplot-nox, then run this command again\n";
+    return;
+  }
+  for (const auto& figure : figures) {
+    if (!figure.skipped.empty()) continue;
+    const fs::path png = analysis::plot_figure(figure, out, *gnuplot);
+    std::cout << "wrote " << png.string() << "\n";
+  }
+}
+
+}  // namespace
+
+void add_tables_command(CLI::App& app) {
+  auto o = std::make_shared<TablesOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "tables",
+      "Write the study's eight figures (physics.md §11) as CSV tables from run stores or campaign "
+      "databases, without re-simulating; --plot also draws them with gnuplot");
+  cmd->add_option("DB", o->stores, "run store(s) or merged campaign database(s) (SQLite)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--out", o->out, "folder for the tables (created when missing)")
+      ->capture_default_str();
+  cmd->add_flag("--plot", o->plot,
+                "also draw each figure as figureN.png with gnuplot (pngcairo or png)");
+  cmd->add_option("--theta-bins", o->theta_bins, "impact-angle bins over [0, pi/2] (figure 4)")
+      ->capture_default_str()
+      ->check(CLI::Range(std::size_t{1}, std::size_t{3600}));
+  cmd->add_option("--nu-tolerance", o->nu_tolerance,
+                  "runs match a figure's nu when |nu_requested - nu| <= this")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 0.1));
+  cmd->add_option("--spin-ratio", o->spin_ratio,
+                  "spin model's sigma = 2 a w / c for P(theta), in (-1, 1)")
+      ->capture_default_str()
+      ->check(CLI::Range(-0.999, 0.999));
+  cmd->add_option("--nu-jamming", o->nu_jamming, "nu_J of figure 2")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0, 0.9069));
+  cmd->callback([o]() { run_tables(*o); });
+}
+
+}  // namespace spinshear::apps

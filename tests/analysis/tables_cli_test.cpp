@@ -1,0 +1,296 @@
+// `spinshear tables` and `spinshear fit` on small real stores: tiny runs executed into run stores
+// and merged into a campaign database that feeds all eight figures, and a one-run store that
+// feeds only some, so that the others are skipped with their messages.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "spinshear/analysis/plots.hpp"
+#include "store_fixture.hpp"
+
+namespace sa = spinshear::analysis;
+namespace fs = std::filesystem;
+using sa::testing::Csv;
+using sa::testing::read_csv;
+using sa::testing::run_spinshear;
+using sa::testing::TempDir;
+
+namespace {
+
+class TablesCommand : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new TempDir();
+    std::vector<spinshear::schema::RunSpec> specs;
+    // ν = 0.7, μ = 0.3: a torque sweep at two shear rates (figures 1–6).
+    for (double tau_scaled : {0.0, 6.0, 12.0})
+      specs.push_back(sa::testing::tiny_spec(0.7, 0.3, 1e-2, tau_scaled));
+    for (double tau_scaled : {0.0, 6.0})
+      specs.push_back(sa::testing::tiny_spec(0.7, 0.3, 5e-3, tau_scaled));
+    // ν = 0.8, μ = 0.3: a torque sweep (figures 3, 7, 8).
+    for (double tau_scaled : {0.0, 20.0, 40.0})
+      specs.push_back(sa::testing::tiny_spec(0.8, 0.3, 5e-3, tau_scaled, 1.0));
+    campaign_ = new fs::path(dir_->path() / "campaign.sqlite");
+    run_files_ =
+        new std::vector<fs::path>(sa::testing::build_campaign(specs, dir_->path(), *campaign_));
+    // One untorqued run at ν = 0.5: feeds figures 2, 4 and 5 only.
+    sparse_ = new fs::path(dir_->path() / "sparse.sqlite");
+    fs::create_directories(dir_->path() / "sparse-runs");
+    sa::testing::build_campaign({sa::testing::tiny_spec(0.5, 0.3, 1e-2, 0.0)},
+                                dir_->path() / "sparse-runs", *sparse_);
+  }
+  static void TearDownTestSuite() {
+    delete run_files_;
+    delete campaign_;
+    delete sparse_;
+    delete dir_;
+  }
+  static TempDir* dir_;
+  static fs::path* campaign_;
+  static fs::path* sparse_;
+  static std::vector<fs::path>* run_files_;
+};
+TempDir* TablesCommand::dir_ = nullptr;
+fs::path* TablesCommand::campaign_ = nullptr;
+fs::path* TablesCommand::sparse_ = nullptr;
+std::vector<fs::path>* TablesCommand::run_files_ = nullptr;
+
+const std::vector<std::string> kAllTables = {
+    "runs",    "figure1", "figure2_g0",        "figure2_jamming",
+    "figure3", "figure4", "figure4_reference", "figure5",
+    "figure6", "figure7", "figure8",           "figure8_coefficients"};
+
+// Every column of every table is documented in docs/analysis.md as `name`.
+void expect_documented(const Csv& csv, const std::string& table) {
+  static const std::string doc = sa::testing::read_text(SPINSHEAR_ANALYSIS_DOC);
+  ASSERT_FALSE(doc.empty()) << "docs/analysis.md is missing";
+  EXPECT_NE(doc.find("`" + table + ".csv`"), std::string::npos) << table << " is not documented";
+  for (const auto& header : csv.header) {
+    const auto bracket = header.find(" [");
+    ASSERT_NE(bracket, std::string::npos) << table << ": header " << header << " has no [unit]";
+    EXPECT_EQ(header.back(), ']') << header;
+    const std::string name = header.substr(0, bracket);
+    EXPECT_NE(doc.find("`" + name + "`"), std::string::npos)
+        << table << ": column " << name << " undocumented";
+  }
+}
+
+// No cell is NaN or infinite text; these columns are filled in every row.
+void expect_filled(const Csv& csv, const std::string& table,
+                   const std::vector<std::string>& columns) {
+  ASSERT_FALSE(csv.rows.empty()) << table << " has no rows";
+  for (std::size_t r = 0; r < csv.rows.size(); ++r) {
+    ASSERT_EQ(csv.rows[r].size(), csv.header.size()) << table << " row " << r;
+    for (const auto& cell : csv.rows[r]) {
+      EXPECT_EQ(cell.find("nan"), std::string::npos) << table << " row " << r;
+      EXPECT_EQ(cell.find("inf"), std::string::npos) << table << " row " << r;
+    }
+    for (const auto& c : columns) {
+      const double x = csv.number(r, c);
+      EXPECT_TRUE(std::isfinite(x)) << table << " row " << r << " column " << c << " is empty";
+    }
+  }
+}
+
+}  // namespace
+
+TEST_F(TablesCommand, WritesEveryFigureOfARichCampaignWithDocumentedColumns) {
+  const fs::path out = dir_->path() / "tables";
+  const auto result = run_spinshear(
+      {"tables", campaign_->string(), "--out", out.string(), "--theta-bins", "9"}, dir_->path());
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  EXPECT_EQ(result.err.find("skipped"), std::string::npos) << result.err;
+  EXPECT_NE(result.err.find("8 of 8 figures written"), std::string::npos) << result.err;
+  // Partial figures say which panels are missing (no runs at μ = 0.8 or ν = 0.1 here).
+  EXPECT_NE(result.err.find("figure 6: no sheared runs at nu = 0.1, mu = 0.3"), std::string::npos)
+      << result.err;
+
+  std::map<std::string, Csv> tables;
+  for (const auto& name : kAllTables) {
+    const fs::path file = out / (name + ".csv");
+    ASSERT_TRUE(fs::exists(file)) << name << " missing; stderr:\n" << result.err;
+    EXPECT_NE(result.out.find(file.string()), std::string::npos);
+    tables[name] = read_csv(file);
+    expect_documented(tables[name], name);
+    // The comment lines name the source and the runs that fed the table.
+    const auto& comments = tables[name].comments;
+    ASSERT_GE(comments.size(), 3u);
+    EXPECT_EQ(comments[1], "source: " + campaign_->string());
+    EXPECT_EQ(comments[2].rfind("runs (", 0), 0u) << comments[2];
+  }
+  // Which runs fed each figure.
+  EXPECT_NE(tables["runs"].comments[2].find("runs (8)"), std::string::npos);
+  EXPECT_NE(tables["figure1"].comments[2].find("runs (5)"), std::string::npos);
+  EXPECT_NE(tables["figure7"].comments[2].find("runs (3)"), std::string::npos);
+
+  expect_filled(tables["runs"], "runs",
+                {"nu", "mu", "gamma_dot", "r", "r_err", "sigma_plus_tilde", "sigma_plus_tilde_err",
+                 "sigma_minus_tilde", "p_tilde", "Phi_tilde", "T_t", "T_t_err", "T_r", "g0",
+                 "g0_err", "g0_gr", "beta_bar", "beta_bar_err", "collisions"});
+  expect_filled(tables["figure1"], "figure1",
+                {"gamma_dot", "r", "r_err", "sigma_plus_tilde", "sigma_plus_tilde_err",
+                 "sigma_minus_tilde", "sigma_minus_tilde_err"});
+  EXPECT_EQ(tables["figure1"].rows.size(), 5u);
+  expect_filled(tables["figure2_g0"], "figure2_g0",
+                {"nu", "g0", "g0_err", "g0_gr", "g0_low_density"});
+  EXPECT_EQ(tables["figure2_g0"].rows.size(), 3u);  // the three untorqued points
+  expect_filled(tables["figure2_jamming"], "figure2_jamming",
+                {"delta_nu", "side", "p_tilde", "p_tilde_err", "g0"});
+  expect_filled(tables["figure3"], "figure3", {"n_int", "collisions", "P", "P_err"});
+  expect_filled(tables["figure4"], "figure4",
+                {"theta", "collisions", "P_theta", "P_theta_err", "beta_walton_braun", "P_no_spin",
+                 "P_spin_model"});
+  EXPECT_EQ(tables["figure4"].rows.size(), 2u * 9u);  // two (ν, μ) series, nine bins
+  expect_filled(tables["figure4_reference"], "figure4_reference",
+                {"theta", "beta_walton_braun", "P_spin_model"});
+  expect_filled(tables["figure5"], "figure5",
+                {"beta_bar", "beta_bar_err", "beta_eff", "delta_beta", "C_min"});
+  expect_filled(tables["figure6"], "figure6",
+                {"minus_r", "sigma_plus_contact_tilde", "sigma_plus_kinetic_tilde",
+                 "minus_sigma_minus_tilde", "beta_eff", "lun_sigma_plus_contact_beta_eff",
+                 "lun_sigma_plus_kinetic_beta_eff", "lun_minus_sigma_minus_beta_eff"});
+  expect_filled(tables["figure7"], "figure7",
+                {"minus_r", "Phi_tilde", "Phi_tilde_err", "Phi_fit", "Phi_fit_err", "Phi_K_tilde",
+                 "Phi_K_tilde_err"});
+  expect_filled(tables["figure8"], "figure8",
+                {"sigma_plus_tilde", "minus_sigma_minus_tilde", "fit_sigma_plus",
+                 "fit_minus_sigma_minus", "kanatani_sigma_plus", "kanatani_minus_sigma_minus"});
+  expect_filled(tables["figure8_coefficients"], "figure8_coefficients",
+                {"A", "A_err", "B", "B_err", "A_plus", "A_plus_err", "B_plus", "A_minus",
+                 "A_minus_err", "kanatani_A_plus", "kanatani_B_plus", "kanatani_A_minus"});
+
+  // P(n_int) sums to 1 per (ν, μ); P(ϑ) integrates to 1 per (ν, μ).
+  std::map<std::pair<double, double>, double> p_sum, theta_integral;
+  const Csv& three = tables["figure3"];
+  for (std::size_t r = 0; r < three.rows.size(); ++r)
+    p_sum[{three.number(r, "nu_requested"), three.number(r, "mu")}] += three.number(r, "P");
+  EXPECT_EQ(p_sum.size(), 2u);
+  for (const auto& [key, sum] : p_sum) EXPECT_NEAR(sum, 1.0, 1e-8);
+  const Csv& four = tables["figure4"];
+  for (std::size_t r = 0; r < four.rows.size(); ++r)
+    theta_integral[{four.number(r, "nu_requested"), four.number(r, "mu")}] +=
+        four.number(r, "P_theta") * (four.number(r, "theta_upper") - four.number(r, "theta_lower"));
+  for (const auto& [key, integral] : theta_integral) EXPECT_NEAR(integral, 1.0, 1e-8);
+
+  // Kanatani's coefficients are those of the Φ̃ fit: A_+ = A, B_+ = A_− = B/3.
+  const Csv& c = tables["figure8_coefficients"];
+  ASSERT_EQ(c.rows.size(), 1u);
+  EXPECT_NEAR(c.number(0, "kanatani_A_plus"), c.number(0, "A"), 1e-8 * std::abs(c.number(0, "A")));
+  EXPECT_NEAR(c.number(0, "kanatani_B_plus"), c.number(0, "B") / 3.0,
+              1e-8 * std::abs(c.number(0, "B")));
+  EXPECT_NEAR(c.number(0, "kanatani_A_minus"), c.number(0, "B") / 3.0,
+              1e-8 * std::abs(c.number(0, "B")));
+
+  // The same tables from the run files given one by one (no merged database).
+  std::vector<std::string> arguments{"tables"};
+  for (const auto& f : *run_files_) arguments.push_back(f.string());
+  const fs::path separate = dir_->path() / "tables-separate";
+  arguments.insert(arguments.end(), {"--out", separate.string(), "--theta-bins", "9"});
+  const auto from_files = run_spinshear(arguments, dir_->path());
+  ASSERT_EQ(from_files.exit_code, 0) << from_files.err;
+  const Csv five_merged = tables["figure5"], five_files = read_csv(separate / "figure5.csv");
+  EXPECT_EQ(five_files.rows, five_merged.rows);
+}
+
+TEST_F(TablesCommand, SkipsTheFiguresAStoreCannotFeedAndSaysWhatTheyNeed) {
+  const fs::path out = dir_->path() / "tables-sparse";
+  const auto result =
+      run_spinshear({"tables", sparse_->string(), "--out", out.string()}, dir_->path());
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  EXPECT_NE(result.err.find(
+                "skipped figure 1: figure 1 needs runs at mu = 0.3, nu = 0.7 and gamma_dot in "
+                "{0.5,1,2}e-3; found none"),
+            std::string::npos)
+      << result.err;
+  EXPECT_NE(result.err.find("skipped figure 3: figure 3 needs runs without torque"),
+            std::string::npos);
+  EXPECT_NE(
+      result.err.find("skipped figure 6: figure 6 needs sheared runs at nu in {0.1, 0.7} and mu in "
+                      "{0.3, 0.8}"),
+      std::string::npos);
+  EXPECT_NE(result.err.find("skipped figure 7: figure 7 needs sheared runs at nu = 0.8"),
+            std::string::npos);
+  EXPECT_NE(result.err.find("skipped figure 8: figure 8 needs sheared runs at nu = 0.8"),
+            std::string::npos);
+  EXPECT_NE(result.err.find("3 of 8 figures written"), std::string::npos) << result.err;
+  for (const char* written :
+       {"runs", "figure2_g0", "figure2_jamming", "figure4", "figure4_reference", "figure5"})
+    EXPECT_TRUE(fs::exists(out / (std::string(written) + ".csv"))) << written;
+  for (const char* skipped :
+       {"figure1", "figure3", "figure6", "figure7", "figure8", "figure8_coefficients"})
+    EXPECT_FALSE(fs::exists(out / (std::string(skipped) + ".csv"))) << skipped;
+  expect_filled(read_csv(out / "figure5.csv"), "figure5", {"beta_bar", "beta_eff"});
+}
+
+TEST_F(TablesCommand, PlotsWithGnuplotAndSaysHowToGetItWithout) {
+  ASSERT_TRUE(sa::detect_gnuplot().has_value())
+      << "gnuplot is a dependency of the project (scripts/setup.sh installs gnuplot-nox)";
+  const fs::path out = dir_->path() / "tables-plot";
+  const auto result =
+      run_spinshear({"tables", campaign_->string(), "--out", out.string(), "--plot"}, dir_->path());
+  ASSERT_EQ(result.exit_code, 0) << result.err;
+  for (int k = 1; k <= 8; ++k) {
+    const fs::path png = out / ("figure" + std::to_string(k) + ".png");
+    ASSERT_TRUE(fs::exists(png)) << png << "\n" << result.err;
+    const std::string bytes = sa::testing::read_text(png);
+    ASSERT_GT(bytes.size(), 1000u);
+    EXPECT_EQ(bytes.substr(1, 3), "PNG");
+    EXPECT_TRUE(fs::exists(out / ("figure" + std::to_string(k) + ".gp")));
+  }
+
+  // Without gnuplot on PATH the tables are still written and the message says what to install.
+  const fs::path bare = dir_->path() / "tables-no-gnuplot";
+  const auto without =
+      run_spinshear({"tables", campaign_->string(), "--out", bare.string(), "--plot"}, dir_->path(),
+                    std::string("/nonexistent"));
+  ASSERT_EQ(without.exit_code, 0) << without.err;
+  EXPECT_NE(without.err.find("apt-get install gnuplot-nox"), std::string::npos) << without.err;
+  EXPECT_TRUE(fs::exists(bare / "figure8.csv"));
+  EXPECT_FALSE(fs::exists(bare / "figure1.png"));
+}
+
+TEST_F(TablesCommand, FitReportsEverySeriesAsJsonAndAsATable) {
+  const auto json_run = run_spinshear({"fit", campaign_->string(), "--json"}, dir_->path());
+  ASSERT_EQ(json_run.exit_code, 0) << json_run.err;
+  const auto j = nlohmann::json::parse(json_run.out);
+  EXPECT_EQ(j["runs"], 8);
+  ASSERT_EQ(j["series"].size(), 2u);
+  for (const auto& s : j["series"]) {
+    SCOPED_TRACE(s.dump());
+    EXPECT_TRUE(s["beta_bar"]["value"].is_number());
+    EXPECT_TRUE(s["beta_bar"]["error"].is_number());
+    EXPECT_TRUE(s["beta_eff"]["value"].is_number());
+    EXPECT_GE(s["beta_eff"]["value"].get<double>(), -1.0);
+    EXPECT_LE(s["beta_eff"]["value"].get<double>(), 1.0);
+    EXPECT_TRUE(s["dissipation"]["A"].is_number());
+    EXPECT_TRUE(s["dissipation"]["B_error"].is_number());
+    EXPECT_TRUE(s["sigma_plus"]["A_plus"].is_number());
+    EXPECT_TRUE(s["sigma_minus"]["A_minus"].is_number());
+    EXPECT_NEAR(s["kanatani"]["A_minus"].get<double>(), s["dissipation"]["B"].get<double>() / 3.0,
+                1e-9);
+    // Φ̃ = σ̃_+ + 2 σ̃_− r exactly per run, so the fits are consistent: B ≈ B_+ + 2 A_−.
+    const double B = s["dissipation"]["B"], B_plus = s["sigma_plus"]["B_plus"],
+                 A_minus = s["sigma_minus"]["A_minus"];
+    EXPECT_NEAR(B, B_plus + 2.0 * A_minus,
+                0.25 * std::abs(B) + 5.0 * s["dissipation"]["B_error"].get<double>());
+  }
+  EXPECT_NEAR(j["series"][0]["nu_requested"].get<double>(), 0.7, 1e-12);
+  EXPECT_EQ(j["series"][0]["points"], 5);
+  EXPECT_EQ(j["series"][1]["points"], 3);
+
+  const auto table = run_spinshear({"fit", campaign_->string()}, dir_->path());
+  ASSERT_EQ(table.exit_code, 0) << table.err;
+  for (const char* text : {"nu = 0.7, mu = 0.3", "nu = 0.8, mu = 0.3", "beta_bar", "beta_eff",
+                           "Phi~ = A + B r^2", "A_+", "B_+", "A_-", "Kanatani", "(B/3)"})
+    EXPECT_NE(table.out.find(text), std::string::npos) << text << " missing from\n" << table.out;
+
+  // A file that is not a store is an error naming the file.
+  const fs::path junk = dir_->path() / "junk.sqlite";
+  { std::ofstream(junk) << "not a database"; }
+  const auto bad = run_spinshear({"fit", junk.string()}, dir_->path());
+  EXPECT_NE(bad.exit_code, 0);
+  EXPECT_NE(bad.err.find(junk.string()), std::string::npos) << bad.err;
+}
