@@ -49,6 +49,21 @@ void BM_SignFriction(benchmark::State& state) {
   s.friction = spinshear::engine::FrictionRule::sign;
   run_scene(state, s);
 }
+// Collision tracking with a sink that only counts: the engine's share of recording.
+struct CountingSink : spinshear::engine::CollisionSink {
+  std::uint64_t collisions = 0;
+  void on_collision(const spinshear::engine::CollisionRecord&) override { ++collisions; }
+};
+void BM_TrackingCollisions(benchmark::State& state) {
+  Simulation sim(reference_scene());
+  sim.advance(2000);
+  CountingSink sink;
+  sim.start_tracking(&sink);
+  for (auto _ : state) sim.advance(100);
+  state.counters["particle_steps_per_s"] = benchmark::Counter(
+      static_cast<double>(state.iterations()) * 100.0 * static_cast<double>(sim.size()), benchmark::Counter::kIsRate);
+  state.counters["collisions_per_step"] = static_cast<double>(sink.collisions) / (static_cast<double>(state.iterations()) * 100.0);
+}
 void BM_Size(benchmark::State& state) {
   Scene s = reference_scene();
   s.box = std::sqrt(static_cast<double>(state.range(0)) * M_PI / s.nu);
@@ -62,5 +77,6 @@ BENCHMARK(BM_NoFriction)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_NoShear)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_WithTorque)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SignFriction)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_TrackingCollisions)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Size)->Arg(1000)->Arg(3000)->Arg(10000)->Arg(30000)->Arg(100000)->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();

@@ -10,3 +10,5 @@ add_library(spinshear_engine
 )
 target_include_directories(spinshear_engine PUBLIC include)
 target_link_libraries(spinshear_engine PUBLIC Eigen3::Eigen PRIVATE spinshear_warnings)
+# `omp simd` reductions vectorise the integrator loops; no OpenMP runtime, no threads.
+target_compile_options(spinshear_engine PRIVATE -fopenmp-simd)

@@ -115,6 +115,7 @@ void Simulation::kick_drift() {
   const double gamma_dot = box_.gamma_dot();
   const double image_velocity = box_.image_velocity();
   const double next_offset = K::shear ? box_.offset(step_ + 1) : 0.0;
+  const double tau = scene_.tau;
   double* __restrict x = particles_.x.data();
   double* __restrict y = particles_.y.data();
   double* __restrict vx = particles_.vx.data();
@@ -125,33 +126,39 @@ void Simulation::kick_drift() {
   const double* __restrict torque = particles_.torque.data();
   double* __restrict px = list_.peculiar_dx.data();
   double* __restrict py = list_.peculiar_dy.data();
+  // Kick and drift in one branch-free loop that the compiler vectorises ...
   double max_sq = list_.max_peculiar_sq_;
+#pragma omp simd reduction(max : max_sq)
   for (std::size_t i = 0; i < n; ++i) {
     vx[i] += fx[i] * (half_dt / kMass);
     vy[i] += fy[i] * (half_dt / kMass);
     if constexpr (K::friction) omega[i] += torque[i] * (half_dt / kInertia);
-    if constexpr (K::torque) omega[i] -= scene_.tau * half_dt;  // body torque −I τ̃ ẑ (§4)
-    const double y_old = y[i];
-    x[i] += vx[i] * dt;
-    y[i] += vy[i] * dt;
-    if constexpr (K::shear) px[i] += (vx[i] - gamma_dot * (y_old - half_length)) * dt;
+    if constexpr (K::torque) omega[i] -= tau * half_dt;  // body torque −I τ̃ ẑ (§4)
+    if constexpr (K::shear) px[i] += (vx[i] - gamma_dot * (y[i] - half_length)) * dt;
     else px[i] += vx[i] * dt;
     py[i] += vy[i] * dt;
-    max_sq = std::max(max_sq, px[i] * px[i] + py[i] * py[i]);
-    if (y[i] >= length) {
+    x[i] += vx[i] * dt;
+    y[i] += vy[i] * dt;
+    const double p_sq = px[i] * px[i] + py[i] * py[i];
+    max_sq = p_sq > max_sq ? p_sq : max_sq;
+  }
+  // ... and the rare re-entries through the boundaries in a second pass whose branches are
+  // almost never taken: through y = L, y − L, x − Δ, c_x − γ̇L; through y = 0 the reverse.
+  for (std::size_t i = 0; i < n; ++i) {
+    if (y[i] >= length) [[unlikely]] {
       y[i] = wrap_into(y[i], length);
       if constexpr (K::shear) {
         x[i] -= next_offset;
         vx[i] -= image_velocity;
       }
-    } else if (y[i] < 0.0) {
+    } else if (y[i] < 0.0) [[unlikely]] {
       y[i] = wrap_into(y[i], length);
       if constexpr (K::shear) {
         x[i] += next_offset;
         vx[i] += image_velocity;
       }
     }
-    x[i] = wrap_into(x[i], length);
+    if (x[i] >= length || x[i] < 0.0) [[unlikely]] x[i] = wrap_into(x[i], length);
   }
   list_.max_peculiar_sq_ = max_sq;
 }
@@ -166,11 +173,13 @@ void Simulation::kick() {
   const double* __restrict fx = particles_.fx.data();
   const double* __restrict fy = particles_.fy.data();
   const double* __restrict torque = particles_.torque.data();
+  const double tau = scene_.tau;
+#pragma omp simd
   for (std::size_t i = 0; i < n; ++i) {
     vx[i] += fx[i] * (half_dt / kMass);
     vy[i] += fy[i] * (half_dt / kMass);
     if constexpr (K::friction) omega[i] += torque[i] * (half_dt / kInertia);
-    if constexpr (K::torque) omega[i] -= scene_.tau * half_dt;
+    if constexpr (K::torque) omega[i] -= tau * half_dt;
   }
 }
 
