@@ -350,6 +350,8 @@ void figure5_script(Script& s, const Figure& f) {
   s.line("set title 'Mean and effective roughness' font ',14'");
   s.line("set xlabel 'ν'");
   s.line("set ylabel 'β'");
+  // β_eff lies in [−1, 1]; a Δβ that is only indicative (minimum on a bound) may be huge.
+  s.line("set yrange [-1.5:1.5]");
   s.line("set key top right");
   std::vector<std::string> e;
   int k = 0;
