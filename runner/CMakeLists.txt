@@ -3,6 +3,12 @@ find_package(tomlplusplus REQUIRED)
 add_library(spinshear_runner
   src/campaign.cpp
   src/cost.cpp
+  src/campaign_dir.cpp
+  src/subprocess.cpp
+  src/run_one.cpp
+  src/local_backend.cpp
+  src/slurm_backend.cpp
+  src/merge_runs.cpp
 )
 target_include_directories(spinshear_runner PUBLIC include)
 target_link_libraries(spinshear_runner PUBLIC spinshear_schema PRIVATE tomlplusplus::tomlplusplus

@@ -1,0 +1,157 @@
+#pragma once
+// The folder of a campaign's runs (docs/slurm.md): one sub-folder per run, named by the run's
+// id, with its store, its canonical parameters and the lock of the process running it, so the
+// folder explains itself and two runners on one folder never run the same run twice.
+//
+//   DIR/README.txt                 what the folder is (written once)
+//   DIR/campaign.toml              copy of the campaign file last run into DIR (for `status DIR`)
+//   DIR/campaign.sqlite            every complete run, merged (`spinshear merge DIR`)
+//   DIR/runs/<id>/run.sqlite       the run's store (schema::execute_run)
+//   DIR/runs/<id>/spec.txt         RunSpec::canonical(): the parameters the id is the hash of
+//   DIR/runs/<id>/lock             locked (fcntl, open file description) while a process runs it
+//   DIR/runs/<id>/log.txt          stderr of every session of the run
+//   DIR/runs/<id>/failed.txt       why the last attempt failed, when it did
+//   DIR/slurm/<n>/                 one Slurm submission: scripts, task output, job ids
+#include <sys/types.h>
+
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "spinshear/runner/campaign.hpp"
+
+namespace spinshear::runner {
+
+/// A failure of the runner (folders, locks, processes, the scheduler); what() says what went
+/// wrong, names the file or command and what to do.
+class RunnerError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+/// The default folder of a campaign file: `<file without its extension>.runs` beside it
+/// (campaigns/demo.toml -> campaigns/demo.runs). The campaign's name is not used: renaming a
+/// campaign must not move (and so rerun) its runs.
+std::filesystem::path default_dir(const std::filesystem::path& campaign_file);
+
+class CampaignDir {
+ public:
+  explicit CampaignDir(std::filesystem::path root);
+
+  const std::filesystem::path& root() const { return root_; }
+  std::filesystem::path runs() const { return root_ / "runs"; }
+  std::filesystem::path run_dir(const std::string& id) const { return runs() / id; }
+  std::filesystem::path store(const std::string& id) const { return run_dir(id) / "run.sqlite"; }
+  std::filesystem::path spec_file(const std::string& id) const { return run_dir(id) / "spec.txt"; }
+  std::filesystem::path lock_file(const std::string& id) const { return run_dir(id) / "lock"; }
+  std::filesystem::path log_file(const std::string& id) const { return run_dir(id) / "log.txt"; }
+  std::filesystem::path failure_file(const std::string& id) const {
+    return run_dir(id) / "failed.txt";
+  }
+  std::filesystem::path campaign_db() const { return root_ / "campaign.sqlite"; }
+  std::filesystem::path campaign_copy() const { return root_ / "campaign.toml"; }
+  std::filesystem::path slurm() const { return root_ / "slurm"; }
+
+  /// Creates DIR and DIR/runs and writes DIR/README.txt when missing. Throws RunnerError
+  /// naming the folder when it cannot be created or written.
+  void create() const;
+  /// Creates DIR/runs/<id> and writes its spec.txt (when missing or different).
+  void prepare_run(const PlannedRun& run) const;
+  /// Copies the campaign file to DIR/campaign.toml (so `status DIR` knows every run).
+  void remember_campaign(const std::filesystem::path& campaign_file) const;
+  /// The ids of the run folders present in DIR/runs, sorted.
+  std::vector<std::string> run_ids() const;
+
+ private:
+  std::filesystem::path root_;
+};
+
+/// What `status X` and `merge X` mean by X: a campaign file (then the folder is `dir_option`
+/// or the file's default folder) or a campaign folder (then the campaign is its campaign.toml
+/// copy when there is one). Throws RunnerError when X does not exist.
+struct Target {
+  CampaignDir dir;
+  std::optional<std::filesystem::path> campaign_file;
+};
+Target resolve_target(const std::filesystem::path& dir_or_file,
+                      const std::filesystem::path& dir_option = {});
+
+/// An exclusive lock on a file, held until destroyed or until the process ends in any way
+/// (SIGKILL included: the kernel releases it). It is an fcntl lock of the open file description
+/// (F_OFD_SETLK), so it also excludes other descriptors of the same process and works on NFS.
+class RunLock {
+ public:
+  /// Takes the lock on `file` (created when missing) without waiting; nullopt when another
+  /// process (or descriptor) holds it. Throws RunnerError when the file cannot be opened.
+  static std::optional<RunLock> try_acquire(const std::filesystem::path& file);
+  /// Waits for the lock.
+  static RunLock acquire(const std::filesystem::path& file);
+  RunLock(RunLock&& other) noexcept;
+  RunLock& operator=(RunLock&& other) noexcept;
+  RunLock(const RunLock&) = delete;
+  RunLock& operator=(const RunLock&) = delete;
+  ~RunLock();
+
+  /// Writes "pid <pid> on <host> since <UTC>" into the lock file, for lock_holder().
+  void describe_holder() const;
+
+ private:
+  explicit RunLock(int fd) : fd_(fd) {}
+  int fd_ = -1;
+};
+
+/// Who holds the lock on `file`, without taking it: the holder's description ("pid 123 on
+/// node1 since 2026-01-01T00:00:00Z", or "another process" when it wrote none); nullopt when
+/// nobody holds it or the file does not exist.
+std::optional<std::string> lock_holder(const std::filesystem::path& file);
+
+/// Where a run stands, as its folder tells (store, lock, failure file).
+enum class RunState {
+  never_started,  ///< no store
+  interrupted,    ///< a store that is not complete and nobody runs it: resumes from its checkpoint
+  running,        ///< a process holds its lock
+  failed,         ///< the last attempt failed (the store says failed, or failed.txt)
+  complete,
+};
+const char* to_string(RunState state);
+
+struct RunStatus {
+  std::string id;
+  RunState state = RunState::never_started;
+  std::uint64_t steps = 0;        ///< committed steps (last checkpoint, or the total when complete)
+  std::uint64_t total_steps = 0;  ///< warm-up + window
+  std::uint64_t particles = 0;
+  std::uint64_t sessions = 0;     ///< processes that worked on the run (store's `sessions`)
+  bool checkpoint = false;        ///< the store holds a checkpoint to resume from
+  double wall_seconds = 0;        ///< of the committed work of all sessions
+  std::string error;              ///< why it failed
+  std::string holder;             ///< who runs it
+  std::string finished_at;
+
+  /// Why the run is in its state, in words: "never started", "interrupted at step 4000 of
+  /// 11000; resumes from its checkpoint", "failed: ...", "running: pid 12 on host since ...".
+  std::string reason() const;
+  bool done() const { return state == RunState::complete; }
+};
+
+/// Reads the state of one run from DIR (the store is opened read-only; a store that cannot be
+/// read counts as failed, with the store's message).
+RunStatus inspect_run(const CampaignDir& dir, const PlannedRun& run);
+/// The same for a run folder without its campaign (total_steps from the store).
+RunStatus inspect_run(const CampaignDir& dir, const std::string& id);
+
+/// Writes `text` to `file` through a temporary file and a rename, so readers see the old or the
+/// new content, never a part. Throws RunnerError.
+void write_file_atomically(const std::filesystem::path& file, const std::string& text);
+std::string read_file(const std::filesystem::path& file);
+
+/// Number of CPUs this process may run on (sched_getaffinity), at least 1.
+std::size_t available_cpus();
+
+/// "12 s", "3.4 min", "2.1 h".
+std::string duration_text(double seconds);
+
+}  // namespace spinshear::runner

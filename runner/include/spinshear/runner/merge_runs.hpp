@@ -1,0 +1,31 @@
+#pragma once
+// One campaign database from the runs of a campaign folder: every complete run of
+// DIR/runs/<id>/run.sqlite, merged by schema::merge_store (idempotent by run_id).
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "spinshear/runner/campaign_dir.hpp"
+
+namespace spinshear::runner {
+
+struct FolderMergeReport {
+  std::filesystem::path database;
+  std::uint64_t merged = 0;           ///< runs copied now
+  std::uint64_t already_present = 0;  ///< runs the database held before
+  std::uint64_t not_complete = 0;     ///< stores whose run is not complete (left out)
+  std::uint64_t running = 0;          ///< runs a process holds (left out)
+  std::uint64_t without_store = 0;    ///< run folders without a store (never started)
+  std::vector<std::pair<std::string, std::string>> errors;  ///< (id, message) of stores that failed
+  std::uint64_t runs_in_database = 0; ///< complete runs the database holds afterwards
+};
+
+/// Merges every complete run of `dir` into `database` (created when missing), in the order of
+/// the run ids, under an exclusive lock on `<database>.lock` so that concurrent merges queue.
+/// A store that cannot be merged is reported in `errors` and the others are merged anyway.
+/// Throws schema::StoreError when the database itself cannot be opened or written.
+FolderMergeReport merge_runs(const CampaignDir& dir, const std::filesystem::path& database);
+
+}  // namespace spinshear::runner

@@ -1,0 +1,69 @@
+#pragma once
+// The Slurm backend: one job array whose task K runs `spinshear run-one` for the K-th pending
+// run, and a merge job that depends on it (afterany), submitted with sbatch. Each submission
+// keeps its scripts, task output and job ids in DIR/slurm/<n>/, and `status` reads the
+// scheduler's view of its tasks (squeue) beside the stores' (docs/slurm.md).
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "spinshear/runner/campaign.hpp"
+#include "spinshear/runner/campaign_dir.hpp"
+
+namespace spinshear::runner {
+
+struct SlurmOptions {
+  std::vector<std::string> sbatch_args;  ///< passed through as #SBATCH lines (--partition=...)
+  std::size_t max_parallel = 50;         ///< array throttle %M; 0: no limit
+  std::filesystem::path executable;      ///< spinshear on the compute nodes; empty: this one
+  bool merge_job = true;                 ///< submit `spinshear merge DIR` after the array
+  std::string sbatch = "sbatch";
+};
+
+/// One submission's files and jobs.
+struct SlurmSubmission {
+  std::filesystem::path folder;        ///< DIR/slurm/<n>
+  std::vector<std::string> run_ids;    ///< run of array index K is run_ids[K]
+  std::string array_script, merge_script;
+  std::string array_job, merge_job;    ///< job ids (empty before submission)
+};
+
+/// The scripts of a submission of `run_ids` (written to `folder` by submit_slurm); printed by
+/// `run --backend slurm --dry-run`.
+SlurmSubmission slurm_scripts(const Campaign& campaign, const CampaignDir& dir,
+                              const std::vector<std::string>& run_ids, const SlurmOptions& options,
+                              const std::filesystem::path& folder);
+/// The next free DIR/slurm/<n> (not created).
+std::filesystem::path next_submission_folder(const CampaignDir& dir);
+
+/// Writes the scripts into a new DIR/slurm/<n>, copies the campaign file beside them (the tasks
+/// read that copy, so editing the file after submitting changes no task), submits the array
+/// with `sbatch --parsable` and the merge job with `--dependency=afterany:<array job>`, and
+/// records the job ids in the folder and in DIR/slurm/submissions.txt. Throws RunnerError with
+/// sbatch's message when sbatch fails.
+SlurmSubmission submit_slurm(const Campaign& campaign, const std::filesystem::path& campaign_file,
+                             const CampaignDir& dir, const std::vector<std::string>& run_ids,
+                             const SlurmOptions& options);
+
+/// What the scheduler says about one run's latest task.
+struct SchedulerTask {
+  std::string job;      ///< "<array job>_<index>"
+  std::string state;    ///< PENDING, RUNNING, COMPLETED, FAILED, TIMEOUT, ... or "unknown"
+  std::string reason;   ///< squeue's reason (Resources, Priority, Dependency, NonZeroExitCode)
+};
+
+struct SchedulerView {
+  std::map<std::string, SchedulerTask> tasks;  ///< by run id, of the latest submission of each
+  std::vector<std::string> merge_jobs;         ///< "job STATE" of the merge jobs
+  std::vector<std::string> problems;           ///< squeue failures, forgotten jobs
+  bool any_submission = false;
+};
+
+/// Reads DIR/slurm/submissions.txt and asks squeue (`squeue -h -r -t all -j JOBS`) about
+/// their jobs. Never throws: what cannot be learnt is listed in `problems`.
+SchedulerView scheduler_view(const CampaignDir& dir);
+
+}  // namespace spinshear::runner

@@ -1,0 +1,357 @@
+#include "spinshear/runner/campaign_dir.hpp"
+
+#include <fcntl.h>
+#include <sched.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <system_error>
+
+#include "spinshear/schema/run_store.hpp"
+#include "spinshear/schema/store.hpp"
+
+namespace spinshear::runner {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string errno_text(int error) { return std::strerror(error); }
+
+constexpr const char* kReadme =
+    "This folder holds the runs of a spinshear campaign (`spinshear run CAMPAIGN.toml`).\n"
+    "\n"
+    "  campaign.toml            copy of the campaign file last run into this folder\n"
+    "  campaign.sqlite          every complete run, merged into one database (`spinshear merge`)\n"
+    "  runs/<id>/run.sqlite     one run's store; <id> is the hash of its parameters\n"
+    "  runs/<id>/spec.txt       the parameters <id> is the hash of (RunSpec::canonical)\n"
+    "  runs/<id>/lock           locked while a process runs the run\n"
+    "  runs/<id>/log.txt        what every session of the run printed\n"
+    "  runs/<id>/failed.txt     why the last attempt failed, when it did\n"
+    "  slurm/<n>/               one Slurm submission: scripts, task output, job ids\n"
+    "\n"
+    "`spinshear status <this folder>` lists every run's state and why it is pending;\n"
+    "`spinshear run CAMPAIGN.toml` again runs what is missing and repeats nothing.\n"
+    "See docs/slurm.md and docs/campaigns.md of spinshear.\n";
+
+}  // namespace
+
+fs::path default_dir(const fs::path& campaign_file) {
+  fs::path dir = campaign_file;
+  dir.replace_extension(".runs");
+  return dir;
+}
+
+CampaignDir::CampaignDir(fs::path root) : root_(std::move(root)) {}
+
+void CampaignDir::create() const {
+  std::error_code ec;
+  fs::create_directories(runs(), ec);
+  if (ec)
+    throw RunnerError("cannot create the campaign folder " + runs().string() + ": " +
+                      ec.message() + " (choose another folder with --dir)");
+  const fs::path readme = root_ / "README.txt";
+  if (!fs::exists(readme)) write_file_atomically(readme, kReadme);
+}
+
+void CampaignDir::prepare_run(const PlannedRun& run) const {
+  const std::string id = run.id();
+  std::error_code ec;
+  fs::create_directories(run_dir(id), ec);
+  if (ec)
+    throw RunnerError("cannot create the run folder " + run_dir(id).string() + ": " + ec.message());
+  const std::string canonical = run.spec.canonical();
+  const fs::path spec = spec_file(id);
+  if (!fs::exists(spec) || read_file(spec) != canonical) write_file_atomically(spec, canonical);
+}
+
+void CampaignDir::remember_campaign(const fs::path& campaign_file) const {
+  const std::string text = read_file(campaign_file);
+  const fs::path copy = campaign_copy();
+  std::error_code ec;
+  if (fs::equivalent(campaign_file, copy, ec)) return;
+  if (fs::exists(copy) && read_file(copy) == text) return;
+  write_file_atomically(copy, text);
+}
+
+std::vector<std::string> CampaignDir::run_ids() const {
+  std::vector<std::string> ids;
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(runs(), ec))
+    if (entry.is_directory()) ids.push_back(entry.path().filename().string());
+  std::sort(ids.begin(), ids.end());
+  return ids;
+}
+
+Target resolve_target(const fs::path& dir_or_file, const fs::path& dir_option) {
+  std::error_code ec;
+  if (fs::is_directory(dir_or_file, ec)) {
+    if (!dir_option.empty())
+      throw RunnerError("give a campaign folder or --dir, not both (" + dir_or_file.string() +
+                        ", --dir " + dir_option.string() + ")");
+    CampaignDir dir(dir_or_file);
+    std::optional<fs::path> file;
+    if (fs::exists(dir.campaign_copy())) file = dir.campaign_copy();
+    return {dir, file};
+  }
+  if (fs::is_regular_file(dir_or_file, ec))
+    return {CampaignDir(dir_option.empty() ? default_dir(dir_or_file) : dir_option), dir_or_file};
+  throw RunnerError(dir_or_file.string() +
+                    " does not exist: give a campaign file (CAMPAIGN.toml) or its folder "
+                    "(by default CAMPAIGN.runs beside the file)");
+}
+
+// ---------------------------------------------------------------------------------------------
+// RunLock
+
+namespace {
+
+int open_lock_file(const fs::path& file) {
+  const int fd = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd < 0)
+    throw RunnerError("cannot open the lock file " + file.string() + ": " + errno_text(errno));
+  return fd;
+}
+
+struct flock whole_file(short type) {
+  struct flock lock {};
+  lock.l_type = type;
+  lock.l_whence = SEEK_SET;
+  lock.l_start = 0;
+  lock.l_len = 0;
+  lock.l_pid = 0;  // must be 0 for open file description locks
+  return lock;
+}
+
+}  // namespace
+
+std::optional<RunLock> RunLock::try_acquire(const fs::path& file) {
+  const int fd = open_lock_file(file);
+  struct flock lock = whole_file(F_WRLCK);
+  if (::fcntl(fd, F_OFD_SETLK, &lock) == 0) return RunLock(fd);
+  const int error = errno;
+  ::close(fd);
+  if (error == EACCES || error == EAGAIN) return std::nullopt;
+  throw RunnerError("cannot lock " + file.string() + ": " + errno_text(error));
+}
+
+RunLock RunLock::acquire(const fs::path& file) {
+  const int fd = open_lock_file(file);
+  struct flock lock = whole_file(F_WRLCK);
+  while (::fcntl(fd, F_OFD_SETLKW, &lock) != 0) {
+    if (errno == EINTR) continue;
+    const int error = errno;
+    ::close(fd);
+    throw RunnerError("cannot lock " + file.string() + ": " + errno_text(error));
+  }
+  return RunLock(fd);
+}
+
+RunLock::RunLock(RunLock&& other) noexcept : fd_(other.fd_) { other.fd_ = -1; }
+
+RunLock& RunLock::operator=(RunLock&& other) noexcept {
+  if (this != &other) {
+    if (fd_ >= 0) ::close(fd_);
+    fd_ = other.fd_;
+    other.fd_ = -1;
+  }
+  return *this;
+}
+
+RunLock::~RunLock() {
+  if (fd_ >= 0) ::close(fd_);  // closing the only descriptor releases the lock
+}
+
+void RunLock::describe_holder() const {
+  char host[256] = {};
+  if (gethostname(host, sizeof host - 1) != 0) std::snprintf(host, sizeof host, "unknown");
+  const std::string text = "pid " + std::to_string(::getpid()) + " on " + host + " since " +
+                           schema::utc_now() + "\n";
+  if (::ftruncate(fd_, 0) != 0) return;  // best effort: the lock itself is what matters
+  [[maybe_unused]] const auto written = ::pwrite(fd_, text.data(), text.size(), 0);
+}
+
+std::optional<std::string> lock_holder(const fs::path& file) {
+  const int fd = ::open(file.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return std::nullopt;
+  struct flock lock = whole_file(F_WRLCK);
+  const int result = ::fcntl(fd, F_OFD_GETLK, &lock);
+  std::optional<std::string> holder;
+  if (result == 0 && lock.l_type != F_UNLCK) {
+    char text[512] = {};
+    const auto n = ::pread(fd, text, sizeof text - 1, 0);
+    std::string description = n > 0 ? std::string(text, static_cast<std::size_t>(n)) : "";
+    while (!description.empty() && (description.back() == '\n' || description.back() == '\r'))
+      description.pop_back();
+    holder = description.empty() ? "another process" : description;
+  }
+  ::close(fd);
+  return holder;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Run states
+
+const char* to_string(RunState state) {
+  switch (state) {
+    case RunState::never_started: return "pending";
+    case RunState::interrupted: return "pending";
+    case RunState::running: return "running";
+    case RunState::failed: return "failed";
+    case RunState::complete: return "done";
+  }
+  return "?";
+}
+
+std::string RunStatus::reason() const {
+  switch (state) {
+    case RunState::never_started: return "never started";
+    case RunState::interrupted:
+      if (checkpoint)
+        return "interrupted at step " + std::to_string(steps) + " of " +
+               std::to_string(total_steps) + "; resumes from its checkpoint";
+      return "interrupted before its first checkpoint; starts over";
+    case RunState::running: return "running: " + holder;
+    case RunState::failed: return "failed: " + error;
+    case RunState::complete: return "complete" + (finished_at.empty() ? "" : " " + finished_at);
+  }
+  return "";
+}
+
+namespace {
+
+RunStatus inspect(const CampaignDir& dir, const std::string& id, std::uint64_t total_steps) {
+  RunStatus status;
+  status.id = id;
+  status.total_steps = total_steps;
+  const fs::path store_path = dir.store(id);
+  const std::optional<std::string> holder = lock_holder(dir.lock_file(id));
+  std::string store_error;
+  bool have_store = false;
+  std::string stored_status;
+  if (fs::exists(store_path)) {
+    try {
+      schema::Store store(store_path, {.read_only = true, .create = false});
+      schema::Statement s = store.prepare(
+          "SELECT status, coalesce(error, ''), steps, sessions, wall_seconds, N, "
+          "warmup_steps + measure_steps, coalesce(finished_at, ''), "
+          "(SELECT count(*) FROM checkpoints) FROM runs");
+      if (s.step()) {
+        have_store = true;
+        stored_status = s.column_text(0);
+        status.error = s.column_text(1);
+        status.steps = static_cast<std::uint64_t>(s.column_int(2));
+        status.sessions = static_cast<std::uint64_t>(s.column_int(3));
+        status.wall_seconds = s.column_double(4);
+        status.particles = static_cast<std::uint64_t>(s.column_int(5));
+        if (status.total_steps == 0) status.total_steps = static_cast<std::uint64_t>(s.column_int(6));
+        status.finished_at = s.column_text(7);
+        status.checkpoint = s.column_int(8) > 0;
+      }
+    } catch (const std::exception& e) {
+      store_error = e.what();
+    }
+  }
+  if (holder) {
+    status.state = RunState::running;
+    status.holder = *holder;
+    return status;
+  }
+  if (have_store && stored_status == "complete") {
+    status.state = RunState::complete;
+    status.error.clear();
+    return status;
+  }
+  if (have_store && stored_status == "failed") {
+    status.state = RunState::failed;
+    if (status.error.empty()) status.error = "(no message stored)";
+    return status;
+  }
+  if (fs::exists(dir.failure_file(id))) {
+    status.state = RunState::failed;
+    status.error = read_file(dir.failure_file(id));
+    while (!status.error.empty() && status.error.back() == '\n') status.error.pop_back();
+    return status;
+  }
+  if (!store_error.empty()) {
+    status.state = RunState::failed;
+    status.error = "its store cannot be read: " + store_error;
+    return status;
+  }
+  status.error.clear();
+  status.state = fs::exists(store_path) ? RunState::interrupted : RunState::never_started;
+  return status;
+}
+
+}  // namespace
+
+RunStatus inspect_run(const CampaignDir& dir, const PlannedRun& run) {
+  RunStatus status = inspect(dir, run.id(), run.steps());
+  if (status.particles == 0) status.particles = run.particle_count();
+  return status;
+}
+
+RunStatus inspect_run(const CampaignDir& dir, const std::string& id) { return inspect(dir, id, 0); }
+
+// ---------------------------------------------------------------------------------------------
+// Files and small helpers
+
+void write_file_atomically(const fs::path& file, const std::string& text) {
+  std::string name = ".";
+  name.append(file.filename().string()).append(".tmp").append(std::to_string(::getpid()));
+  const fs::path temporary = file.parent_path() / name;
+  {
+    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
+    out << text;
+    out.flush();
+    if (!out)
+      throw RunnerError("cannot write " + temporary.string() + ": " + errno_text(errno) +
+                        " (is the folder writable, the disk full?)");
+  }
+  std::error_code ec;
+  fs::rename(temporary, file, ec);
+  if (ec) {
+    fs::remove(temporary, ec);
+    throw RunnerError("cannot write " + file.string() + ": " + ec.message());
+  }
+}
+
+std::string read_file(const fs::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw RunnerError("cannot read " + file.string() + ": " + errno_text(errno));
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+std::size_t available_cpus() {
+  cpu_set_t set;
+  CPU_ZERO(&set);
+  if (sched_getaffinity(0, sizeof set, &set) == 0) {
+    const int count = CPU_COUNT(&set);
+    if (count > 0) return static_cast<std::size_t>(count);
+  }
+  const long online = sysconf(_SC_NPROCESSORS_ONLN);
+  return online > 0 ? static_cast<std::size_t>(online) : 1;
+}
+
+std::string duration_text(double seconds) {
+  char text[32];
+  if (seconds < 0) seconds = 0;
+  if (seconds < 100.0)
+    std::snprintf(text, sizeof text, "%.1f s", seconds);
+  else if (seconds < 6000.0)
+    std::snprintf(text, sizeof text, "%.1f min", seconds / 60.0);
+  else if (seconds < 2.0 * 86400.0)
+    std::snprintf(text, sizeof text, "%.1f h", seconds / 3600.0);
+  else
+    std::snprintf(text, sizeof text, "%.1f d", seconds / 86400.0);
+  return text;
+}
+
+}  // namespace spinshear::runner

@@ -1,0 +1,319 @@
+#include "spinshear/runner/local_backend.hpp"
+
+#include <poll.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <cstring>
+#include <deque>
+#include <fstream>
+#include <sstream>
+
+#include "spinshear/runner/subprocess.hpp"
+#include "spinshear/schema/run_store.hpp"
+
+namespace spinshear::runner {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_between(Clock::time_point a, Clock::time_point b) {
+  return std::chrono::duration<double>(b - a).count();
+}
+
+struct Child {
+  pid_t pid = -1;
+  int fd = -1;
+  std::size_t index = 0;
+  std::string pending;  // a partial line from the pipe
+  std::uint64_t step = 0, first_step = 0, total_steps = 0;
+  Clock::time_point started;
+};
+
+// The last non-empty line of a run's log, for a child that died without a stored message.
+std::string last_log_line(const fs::path& log) {
+  std::ifstream in(log);
+  std::string line, last;
+  while (std::getline(in, line))
+    if (!line.empty() && line.rfind("== ", 0) != 0) last = line;
+  return last;
+}
+
+// "progress STEP TOTAL FIRST" lines of `run-one --machine-progress`.
+void parse_lines(Child& child) {
+  std::size_t end;
+  while ((end = child.pending.find('\n')) != std::string::npos) {
+    std::istringstream line(child.pending.substr(0, end));
+    child.pending.erase(0, end + 1);
+    std::string word;
+    line >> word;
+    if (word != "progress") continue;
+    std::uint64_t step = 0, total = 0, first = 0;
+    if (line >> step >> total >> first) {
+      child.step = step;
+      child.total_steps = total;
+      child.first_step = first;
+    }
+  }
+}
+
+// Reads what the child wrote; false at the end of its output.
+bool drain(Child& child) {
+  char buffer[4096];
+  for (;;) {
+    const ssize_t n = ::read(child.fd, buffer, sizeof buffer);
+    if (n > 0) {
+      child.pending.append(buffer, static_cast<std::size_t>(n));
+      continue;
+    }
+    if (n < 0 && errno == EINTR) continue;
+    parse_lines(child);
+    return n < 0 && (errno == EAGAIN || errno == EWOULDBLOCK);
+  }
+}
+
+}  // namespace
+
+LocalReport run_local(const Campaign& campaign, const CampaignDir& dir, const LocalOptions& options) {
+  const auto start = Clock::now();
+  LocalReport report;
+  report.total = campaign.runs.size();
+  const std::size_t jobs = options.jobs > 0 ? options.jobs : available_cpus();
+  const fs::path executable =
+      options.executable.empty() ? current_executable() : options.executable;
+  const fs::path campaign_file = fs::absolute(
+      options.campaign_file.empty() ? fs::path(campaign.file) : options.campaign_file);
+  auto emit = [&](LocalEvent::Kind kind, const PlannedRun& run, std::string message = "",
+                  std::uint64_t from_step = 0, double seconds = 0) {
+    if (options.on_event) options.on_event({kind, &run, std::move(message), from_step, seconds});
+  };
+
+  // Work in particle-steps, for the ETA: what is left of every run not complete, and what
+  // this call has done so far.
+  std::vector<std::uint64_t> committed(campaign.runs.size(), 0);
+  std::deque<std::size_t> queue;
+  std::vector<std::size_t> waiting;
+  for (std::size_t i = 0; i < campaign.runs.size(); ++i) {
+    const PlannedRun& run = campaign.runs[i];
+    const RunStatus status = inspect_run(dir, run);
+    committed[i] = status.steps;
+    if (status.state == RunState::complete) {
+      ++report.already_complete;
+    } else if (status.state == RunState::failed && !options.retry_failed) {
+      ++report.skipped_failed;
+      report.failures.emplace_back(run.id(), status.error);
+    } else if (status.state == RunState::running) {
+      waiting.push_back(i);
+      emit(LocalEvent::Kind::waiting, run, status.holder);
+    } else {
+      queue.push_back(i);
+    }
+  }
+
+  double session_particle_steps = 0;  // of children that have ended
+  std::vector<Child> children;
+  bool stopping = false;
+  auto last_progress = Clock::now();
+  auto last_poll = Clock::now();
+
+  auto spawn_child = [&](std::size_t index) {
+    const PlannedRun& run = campaign.runs[index];
+    const std::string id = run.id();
+    dir.prepare_run(run);
+    {
+      std::ofstream log(dir.log_file(id), std::ios::app);
+      log << "== " << schema::utc_now() << " spinshear run (pid " << ::getpid()
+          << ") starts run-one of run " << id << "\n";
+    }
+    const std::vector<std::string> argv = {executable.string(), "run-one", campaign_file.string(),
+                                           "--dir", fs::absolute(dir.root()).string(), "--run", id,
+                                           "--machine-progress"};
+    const SpawnedProcess process = spawn_process(argv, dir.log_file(id));
+    Child child;
+    child.pid = process.pid;
+    child.fd = process.stdout_fd;
+    child.index = index;
+    child.step = child.first_step = committed[index];
+    child.total_steps = run.steps();
+    child.started = Clock::now();
+    children.push_back(std::move(child));
+    emit(LocalEvent::Kind::started, run, "", committed[index]);
+  };
+
+  auto ended = [&](Child& child, int wait_status) {
+    const PlannedRun& run = campaign.runs[child.index];
+    const std::string id = run.id();
+    const double seconds = seconds_between(child.started, Clock::now());
+    const int code = WIFEXITED(wait_status) ? WEXITSTATUS(wait_status) : -1;
+    const RunStatus status = inspect_run(dir, run);
+    session_particle_steps += static_cast<double>(run.particle_count()) *
+                              static_cast<double>(status.steps > child.first_step
+                                                      ? status.steps - child.first_step
+                                                      : 0);
+    committed[child.index] = status.steps;
+    if (code == 0 && status.state == RunState::complete) {
+      ++report.completed;
+      emit(LocalEvent::Kind::completed, run, "", child.first_step, seconds);
+    } else if (code == kRunOneLocked) {
+      waiting.push_back(child.index);
+      emit(LocalEvent::Kind::waiting, run, status.holder.empty() ? "another process" : status.holder);
+    } else if (code == kRunOneInterrupted ||
+               (stopping && WIFSIGNALED(wait_status) &&
+                (WTERMSIG(wait_status) == SIGTERM || WTERMSIG(wait_status) == SIGINT))) {
+      ++report.interrupted;
+      emit(LocalEvent::Kind::interrupted, run, status.reason(), child.first_step, seconds);
+    } else {
+      std::string message;
+      if (status.state == RunState::failed) {
+        message = status.error;
+      } else {
+        // The child died without marking its run (a crash, a kill, a usage error): say how,
+        // and keep it visible to `status` until the next attempt.
+        const std::string last = last_log_line(dir.log_file(id));
+        message = "spinshear run-one " + describe_wait_status(wait_status) +
+                  (last.empty() ? "" : " after printing: " + last) + " (log: " +
+                  dir.log_file(id).string() + ")";
+        if (!lock_holder(dir.lock_file(id))) {
+          try {
+            write_file_atomically(dir.failure_file(id), message + "\n");
+          } catch (const RunnerError&) {
+          }
+        }
+      }
+      ++report.failed;
+      report.failures.emplace_back(id, message);
+      emit(LocalEvent::Kind::failed, run, message, child.first_step, seconds);
+    }
+  };
+
+  auto look_at_waiting = [&] {
+    std::vector<std::size_t> still;
+    for (const std::size_t index : waiting) {
+      const PlannedRun& run = campaign.runs[index];
+      const RunStatus status = inspect_run(dir, run);
+      committed[index] = status.steps;
+      if (status.state == RunState::running) {
+        still.push_back(index);
+      } else if (status.state == RunState::complete) {
+        ++report.completed;
+        emit(LocalEvent::Kind::done_elsewhere, run);
+      } else if (status.state == RunState::failed) {
+        ++report.failed;
+        report.failures.emplace_back(run.id(), status.error);
+        emit(LocalEvent::Kind::failed_elsewhere, run, status.error);
+      } else {
+        queue.push_front(index);  // its process ended without finishing: resume it here
+      }
+    }
+    waiting = std::move(still);
+  };
+
+  auto progress = [&] {
+    LocalProgress p;
+    p.total = report.total;
+    p.complete = report.already_complete + report.completed;
+    p.failed = report.failed;
+    p.waiting = waiting.size();
+    p.queued = queue.size();
+    const auto now = Clock::now();
+    p.elapsed_seconds = seconds_between(start, now);
+    double done = session_particle_steps, remaining = 0;
+    for (const Child& child : children) {
+      const PlannedRun& run = campaign.runs[child.index];
+      p.running.push_back({&run, child.step, child.first_step, child.total_steps,
+                           seconds_between(child.started, now)});
+      done += static_cast<double>(run.particle_count()) *
+              static_cast<double>(child.step - std::min(child.step, child.first_step));
+      remaining += static_cast<double>(run.particle_count()) *
+                   static_cast<double>(child.total_steps - std::min(child.step, child.total_steps));
+    }
+    for (const std::size_t index : queue) {
+      const PlannedRun& run = campaign.runs[index];
+      remaining += static_cast<double>(run.particle_count()) *
+                   static_cast<double>(run.steps() - std::min(committed[index], run.steps()));
+    }
+    for (const std::size_t index : waiting) {
+      const PlannedRun& run = campaign.runs[index];
+      remaining += static_cast<double>(run.particle_count()) *
+                   static_cast<double>(run.steps() - std::min(committed[index], run.steps()));
+    }
+    if (done > 0 && p.elapsed_seconds > 0) p.eta_seconds = remaining / (done / p.elapsed_seconds);
+    if (options.on_progress) options.on_progress(p);
+  };
+
+  while (!queue.empty() || !children.empty() || !waiting.empty()) {
+    if (!stopping && options.stop_requested && options.stop_requested()) {
+      stopping = true;
+      report.stopped = true;
+      for (const Child& child : children) ::kill(child.pid, SIGTERM);
+      report.interrupted += queue.size() + waiting.size();
+      queue.clear();
+      waiting.clear();
+    }
+    while (!stopping && children.size() < jobs && !queue.empty()) {
+      const std::size_t index = queue.front();
+      queue.pop_front();
+      const RunStatus status = inspect_run(dir, campaign.runs[index]);
+      if (status.state == RunState::running) {  // taken by another process meanwhile
+        waiting.push_back(index);
+        emit(LocalEvent::Kind::waiting, campaign.runs[index], status.holder);
+        continue;
+      }
+      if (status.state == RunState::complete) {
+        ++report.completed;
+        emit(LocalEvent::Kind::done_elsewhere, campaign.runs[index]);
+        continue;
+      }
+      committed[index] = status.steps;
+      spawn_child(index);
+    }
+
+    std::vector<pollfd> fds;
+    for (const Child& child : children)
+      if (child.fd >= 0) fds.push_back({child.fd, POLLIN, 0});
+    const int timeout_ms = 100;
+    if (::poll(fds.data(), fds.size(), timeout_ms) < 0 && errno != EINTR)
+      throw RunnerError(std::string("poll failed: ") + std::strerror(errno));
+
+    for (auto it = children.begin(); it != children.end();) {
+      Child& child = *it;
+      if (child.fd >= 0 && !drain(child)) {
+        ::close(child.fd);
+        child.fd = -1;
+      }
+      int wait_status = 0;
+      const pid_t done = ::waitpid(child.pid, &wait_status, WNOHANG);
+      if (done == child.pid) {
+        if (child.fd >= 0) {
+          drain(child);
+          ::close(child.fd);
+        }
+        ended(child, wait_status);
+        it = children.erase(it);
+      } else {
+        ++it;
+      }
+    }
+
+    const auto now = Clock::now();
+    if (!waiting.empty() && seconds_between(last_poll, now) >= options.poll_seconds) {
+      last_poll = now;
+      if (!stopping) look_at_waiting();
+    }
+    if (seconds_between(last_progress, now) >= options.progress_seconds) {
+      last_progress = now;
+      progress();
+    }
+  }
+  report.seconds = seconds_between(start, Clock::now());
+  return report;
+}
+
+}  // namespace spinshear::runner

@@ -1,0 +1,57 @@
+#include "spinshear/runner/merge_runs.hpp"
+
+#include "spinshear/schema/merge.hpp"
+#include "spinshear/schema/store.hpp"
+
+namespace spinshear::runner {
+
+namespace fs = std::filesystem;
+
+FolderMergeReport merge_runs(const CampaignDir& dir, const fs::path& database) {
+  FolderMergeReport report;
+  report.database = database;
+  if (!fs::is_directory(dir.runs()))
+    throw RunnerError(dir.root().string() + " is not a campaign folder (it has no runs/ folder; "
+                      "`spinshear run CAMPAIGN.toml --dir " + dir.root().string() +
+                      "` makes one)");
+  if (!database.parent_path().empty()) {
+    std::error_code ec;
+    fs::create_directories(database.parent_path(), ec);
+  }
+  const RunLock lock = RunLock::acquire(fs::path(database.string() + ".lock"));
+  schema::Store campaign(database);
+  schema::Statement present = campaign.prepare("SELECT 1 FROM runs WHERE run_id = ?");
+  for (const std::string& id : dir.run_ids()) {
+    const fs::path store = dir.store(id);
+    // A run folder is named by its run's id: a run the database holds needs no look at its
+    // store (which stays untouched).
+    present.bind(1, std::string_view(id));
+    const bool known = present.step();
+    present.reset();
+    if (known) {
+      ++report.already_present;
+      continue;
+    }
+    if (!fs::exists(store)) {
+      ++report.without_store;
+      continue;
+    }
+    if (lock_holder(dir.lock_file(id))) {
+      ++report.running;
+      continue;
+    }
+    try {
+      const schema::MergeReport merged = schema::merge_store(campaign, store);
+      report.merged += merged.merged;
+      report.already_present += merged.already_present;
+      report.not_complete += merged.not_complete;
+    } catch (const schema::StoreError& e) {
+      report.errors.emplace_back(id, e.what());
+    }
+  }
+  report.runs_in_database =
+      static_cast<std::uint64_t>(campaign.count("SELECT 1 FROM runs WHERE status = 'complete'"));
+  return report;
+}
+
+}  // namespace spinshear::runner

@@ -1,0 +1,115 @@
+#include "spinshear/runner/run_one.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <system_error>
+
+#include "spinshear/engine/scene.hpp"
+#include "spinshear/schema/store.hpp"
+
+namespace spinshear::runner {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// execute_run marks a run failed when the engine fails while stepping; a scene that validates
+// but cannot be set up (e.g. no placement without overlap) fails before that and would stay
+// 'running' in its store, which reads as "interrupted". Mark it here, keeping a message that
+// execute_run already stored.
+void mark_failed(const fs::path& store_path, const std::string& id, const std::string& message) {
+  if (!fs::exists(store_path)) return;
+  try {
+    schema::Store store(store_path, {.create = false});
+    schema::Statement update = store.prepare(
+        "UPDATE runs SET status = 'failed', error = ?2 "
+        "WHERE run_id = ?1 AND status IN ('running', 'interrupted')");
+    update.bind(1, std::string_view(id)).bind(2, std::string_view(message));
+    update.run();
+  } catch (const std::exception&) {
+    // A store that cannot be written (full disk, not a store) keeps its state; failed.txt
+    // carries the message.
+  }
+}
+
+std::string number(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.6g", value);
+  return text;
+}
+
+}  // namespace
+
+std::string describe(const PlannedRun& run) {
+  const auto& s = run.spec.scene;
+  std::string text = "nu = " + number(s.nu) + ", mu = " + number(s.mu) +
+                     ", gamma_dot = " + number(s.gamma_dot);
+  const double scaled = run.spec.tau_scaled();
+  if (run.spec.torque_form == schema::TorqueForm::tau_scaled && std::isfinite(scaled))
+    text += ", tau/gamma_dot^2 = " + number(scaled);
+  else
+    text += ", tau = " + number(s.tau);
+  text += ", L = " + number(s.box) + ", replica " + std::to_string(run.spec.replica);
+  return text;
+}
+
+const PlannedRun& find_run(const Campaign& campaign, const std::string& id) {
+  for (const auto& run : campaign.runs)
+    if (run.id() == id) return run;
+  throw RunnerError("campaign " + campaign.file + " has no run " + id + " (it has " +
+                    std::to_string(campaign.runs.size()) +
+                    " runs; `spinshear plan " + campaign.file +
+                    "` lists their ids; was the file changed since the run was listed?)");
+}
+
+const PlannedRun& find_run(const Campaign& campaign, std::size_t index) {
+  if (index >= campaign.runs.size())
+    throw RunnerError("campaign " + campaign.file + " has " + std::to_string(campaign.runs.size()) +
+                      " runs, numbered 0 to " + std::to_string(campaign.runs.size() - 1) +
+                      " in the order of `spinshear plan`; there is no run " +
+                      std::to_string(index));
+  return campaign.runs[index];
+}
+
+RunOneResult run_one(const CampaignDir& dir, const PlannedRun& run, schema::ExecuteOptions options) {
+  RunOneResult result;
+  result.id = run.id();
+  dir.prepare_run(run);
+  std::optional<RunLock> lock = RunLock::try_acquire(dir.lock_file(result.id));
+  if (!lock) {
+    result.outcome = RunOneOutcome::locked;
+    result.message = lock_holder(dir.lock_file(result.id)).value_or("another process");
+    return result;
+  }
+  lock->describe_holder();
+  std::error_code ec;
+  fs::remove(dir.failure_file(result.id), ec);
+  if (options.checkpoint_every_steps == 0) options.checkpoint_seconds = run.checkpoint_seconds;
+
+  const fs::path store = dir.store(result.id);
+  try {
+    result.run = schema::execute_run(run.spec, store, options);
+    switch (result.run.outcome) {
+      case schema::RunOutcome::completed: result.outcome = RunOneOutcome::completed; break;
+      case schema::RunOutcome::already_complete:
+        result.outcome = RunOneOutcome::already_complete;
+        break;
+      case schema::RunOutcome::interrupted: result.outcome = RunOneOutcome::interrupted; break;
+    }
+    return result;
+  } catch (const engine::SceneError& e) {
+    result.message = "invalid " + e.key() + ": " + e.what();
+  } catch (const std::exception& e) {
+    result.message = e.what();
+  }
+  result.outcome = RunOneOutcome::failed;
+  mark_failed(store, result.id, result.message);
+  try {
+    write_file_atomically(dir.failure_file(result.id), result.message + "\n");
+  } catch (const RunnerError&) {
+    // The message is still returned (and printed to the run's log by run-one).
+  }
+  return result;
+}
+
+}  // namespace spinshear::runner

@@ -1,0 +1,242 @@
+#include "spinshear/runner/slurm_backend.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cctype>
+#include <cerrno>
+#include <cstring>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "spinshear/runner/subprocess.hpp"
+#include "spinshear/schema/run_store.hpp"
+
+namespace spinshear::runner {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string job_name(const Campaign& campaign) {
+  std::string name = "spinshear-";
+  for (char c : campaign.name)
+    name += (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.') ? c : '_';
+  return name;
+}
+
+std::string trim(std::string text) {
+  while (!text.empty() && std::isspace(static_cast<unsigned char>(text.back()))) text.pop_back();
+  std::size_t start = 0;
+  while (start < text.size() && std::isspace(static_cast<unsigned char>(text[start]))) ++start;
+  return text.substr(start);
+}
+
+// `sbatch --parsable` prints "JOBID" or "JOBID;CLUSTER".
+std::string parsable_job_id(const std::string& out) {
+  std::string id = trim(out);
+  id = id.substr(0, id.find(';'));
+  if (id.empty() || id.find_first_not_of("0123456789") != std::string::npos) return "";
+  return id;
+}
+
+std::string submit(const SlurmOptions& options, const std::vector<std::string>& extra,
+                   const fs::path& script, const std::string& what) {
+  std::vector<std::string> argv = {options.sbatch, "--parsable"};
+  argv.insert(argv.end(), extra.begin(), extra.end());
+  argv.push_back(script.string());
+  const CommandResult r = run_command(
+      argv, "is Slurm's client (sbatch) installed and on PATH? (on this machine: "
+            "scripts/slurm-local.sh start, then the export it prints)");
+  const std::string id = parsable_job_id(r.out);
+  if (r.exit_code != 0 || id.empty())
+    throw RunnerError("sbatch refused the " + what + " (" + shell_command(argv) + ", exit " +
+                      std::to_string(r.exit_code) + "): " + trim(r.err + r.out) +
+                      "; the script is " + script.string());
+  return id;
+}
+
+void append_line(const fs::path& file, const std::string& line) {
+  const int fd = ::open(file.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
+  if (fd < 0) throw RunnerError("cannot write " + file.string() + ": " + std::strerror(errno));
+  const std::string text = line + "\n";
+  const auto written = ::write(fd, text.data(), text.size());
+  ::close(fd);
+  if (written != static_cast<ssize_t>(text.size()))
+    throw RunnerError("cannot write " + file.string() + ": " + std::strerror(errno));
+}
+
+}  // namespace
+
+fs::path next_submission_folder(const CampaignDir& dir) {
+  for (unsigned n = 1;; ++n) {
+    const fs::path folder = dir.slurm() / std::to_string(n);
+    if (!fs::exists(folder)) return folder;
+  }
+}
+
+SlurmSubmission slurm_scripts(const Campaign& campaign, const CampaignDir& dir,
+                              const std::vector<std::string>& run_ids, const SlurmOptions& options,
+                              const fs::path& folder) {
+  if (run_ids.empty()) throw RunnerError("no runs to submit");
+  SlurmSubmission s;
+  s.folder = fs::absolute(folder);
+  s.run_ids = run_ids;
+  const fs::path executable = options.executable.empty() ? current_executable() : options.executable;
+  const std::string root = fs::absolute(dir.root()).string();
+  const std::string copy = (s.folder / "campaign.toml").string();
+  std::ostringstream a;
+  a << "#!/bin/bash\n"
+    << "# spinshear campaign '" << campaign.name << "' (" << campaign.file << "): " << run_ids.size()
+    << (run_ids.size() == 1 ? " run" : " runs") << ", one array task each.\n"
+    << "# Written by `spinshear run --backend slurm`. Task K runs the K-th run below with\n"
+    << "# `spinshear run-one`, which resumes its run from its checkpoint and does nothing for a\n"
+    << "# run that is complete: resubmitting repeats no finished work (docs/slurm.md).\n"
+    << "#SBATCH --job-name=" << job_name(campaign) << "\n"
+    << "#SBATCH --array=0-" << run_ids.size() - 1;
+  if (options.max_parallel > 0) a << "%" << options.max_parallel;
+  a << "\n"
+    << "#SBATCH --ntasks=1\n"
+    << "#SBATCH --cpus-per-task=1\n"
+    << "#SBATCH --output=" << (s.folder / "task-%a.out").string() << "\n"
+    << "#SBATCH --open-mode=append\n";
+  for (const auto& arg : options.sbatch_args) a << "#SBATCH " << arg << "\n";
+  a << "set -euo pipefail\n"
+    << "runs=(\n";
+  for (const auto& id : run_ids) a << "  " << id << "\n";
+  a << ")\n"
+    << "exec " << shell_command({executable.string(), "run-one", copy, "--dir", root}) << " --run "
+    << "\"${runs[$SLURM_ARRAY_TASK_ID]}\"\n";
+  s.array_script = a.str();
+
+  std::ostringstream m;
+  m << "#!/bin/bash\n"
+    << "# Merges every complete run of " << root << " into its campaign.sqlite once the array\n"
+    << "# job has ended (submitted with --dependency=afterany:<array job>).\n"
+    << "#SBATCH --job-name=" << job_name(campaign) << "-merge\n"
+    << "#SBATCH --ntasks=1\n"
+    << "#SBATCH --cpus-per-task=1\n"
+    << "#SBATCH --output=" << (s.folder / "merge.out").string() << "\n"
+    << "#SBATCH --open-mode=append\n";
+  for (const auto& arg : options.sbatch_args) m << "#SBATCH " << arg << "\n";
+  m << "set -euo pipefail\n"
+    << "exec " << shell_command({executable.string(), "merge", root}) << "\n";
+  s.merge_script = m.str();
+  return s;
+}
+
+SlurmSubmission submit_slurm(const Campaign& campaign, const fs::path& campaign_file,
+                             const CampaignDir& dir, const std::vector<std::string>& run_ids,
+                             const SlurmOptions& options) {
+  std::error_code ec;
+  fs::create_directories(dir.slurm(), ec);
+  // A new numbered folder: mkdir fails when a concurrent submission took the number.
+  fs::path folder;
+  for (unsigned n = 1;; ++n) {
+    folder = dir.slurm() / std::to_string(n);
+    if (fs::create_directory(folder, ec)) break;
+    if (ec) throw RunnerError("cannot create " + folder.string() + ": " + ec.message());
+  }
+  SlurmSubmission s = slurm_scripts(campaign, dir, run_ids, options, folder);
+  write_file_atomically(s.folder / "campaign.toml", read_file(campaign_file));
+  std::string index;
+  for (std::size_t k = 0; k < run_ids.size(); ++k)
+    index += std::to_string(k) + " " + run_ids[k] + "\n";
+  write_file_atomically(s.folder / "runs.txt", index);
+  write_file_atomically(s.folder / "array.sh", s.array_script);
+  write_file_atomically(s.folder / "merge.sh", s.merge_script);
+  fs::permissions(s.folder / "array.sh", fs::perms::owner_exec | fs::perms::group_exec,
+                  fs::perm_options::add, ec);
+  fs::permissions(s.folder / "merge.sh", fs::perms::owner_exec | fs::perms::group_exec,
+                  fs::perm_options::add, ec);
+
+  s.array_job = submit(options, {}, s.folder / "array.sh", "job array");
+  write_file_atomically(s.folder / "array_job", s.array_job + "\n");
+  if (options.merge_job) {
+    s.merge_job = submit(options, {"--dependency=afterany:" + s.array_job}, s.folder / "merge.sh",
+                         "merge job");
+    write_file_atomically(s.folder / "merge_job", s.merge_job + "\n");
+  }
+  append_line(dir.slurm() / "submissions.txt",
+              s.folder.filename().string() + " " + s.array_job + " " +
+                  (s.merge_job.empty() ? "-" : s.merge_job) + " " + schema::utc_now());
+  return s;
+}
+
+SchedulerView scheduler_view(const CampaignDir& dir) {
+  SchedulerView view;
+  std::ifstream submissions(dir.slurm() / "submissions.txt");
+  if (!submissions) return view;
+  // run id -> (array job, index) of its latest submission
+  std::map<std::string, std::pair<std::string, std::string>> latest;
+  std::vector<std::string> jobs, merge_jobs;
+  for (std::string line; std::getline(submissions, line);) {
+    std::istringstream words(line);
+    std::string folder, array_job, merge_job;
+    if (!(words >> folder >> array_job >> merge_job)) continue;
+    view.any_submission = true;
+    jobs.push_back(array_job);
+    if (merge_job != "-") merge_jobs.push_back(merge_job);
+    std::ifstream runs(dir.slurm() / folder / "runs.txt");
+    std::string index, id;
+    while (runs >> index >> id) latest[id] = {array_job, index};
+  }
+  if (!view.any_submission) return view;
+  std::string list;
+  for (const auto& job : jobs) list += (list.empty() ? "" : ",") + job;
+  for (const auto& job : merge_jobs) list += "," + job;
+  // state of (array job, index); index "N/A" for a job that is not an array
+  std::map<std::pair<std::string, std::string>, std::pair<std::string, std::string>> states;
+  try {
+    const CommandResult r = run_command(
+        {"squeue", "-h", "-r", "-t", "all", "-j", list, "-o", "%F|%K|%T|%r"},
+        "is Slurm's client (squeue) on PATH?");
+    if (r.exit_code != 0) {
+      view.problems.push_back("squeue -j " + list + " failed: " + trim(r.err) +
+                              (r.err.find("Invalid job id") != std::string::npos
+                                   ? " (Slurm forgets finished jobs after MinJobAge, 300 s by "
+                                     "default; the stores still say how every run ended)"
+                                   : ""));
+    } else {
+      std::istringstream lines(r.out);
+      for (std::string line; std::getline(lines, line);) {
+        std::vector<std::string> fields;
+        std::istringstream parts(line);
+        for (std::string field; std::getline(parts, field, '|');) fields.push_back(field);
+        if (fields.size() < 4) continue;
+        states[{fields[0], fields[1]}] = {fields[2], fields[3]};
+      }
+    }
+  } catch (const RunnerError& e) {
+    view.problems.push_back(e.what());
+  }
+  std::set<std::string> forgotten;
+  for (const auto& [id, task] : latest) {
+    SchedulerTask t;
+    t.job = task.first + "_" + task.second;
+    auto it = states.find(task);
+    if (it != states.end()) {
+      t.state = it->second.first;
+      t.reason = it->second.second == "None" ? "" : it->second.second;
+    } else {
+      t.state = "unknown";
+      forgotten.insert(task.first);
+    }
+    view.tasks[id] = t;
+  }
+  if (view.problems.empty() && !forgotten.empty()) {
+    std::string text;
+    for (const auto& job : forgotten) text += (text.empty() ? "" : ", ") + job;
+    view.problems.push_back("the scheduler no longer knows some tasks of job " + text +
+                            " (finished more than MinJobAge ago, or cancelled)");
+  }
+  for (const auto& job : merge_jobs) {
+    auto it = states.find({job, "N/A"});
+    view.merge_jobs.push_back(job + " " + (it != states.end() ? it->second.first : "unknown"));
+  }
+  return view;
+}
+
+}  // namespace spinshear::runner
