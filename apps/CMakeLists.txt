@@ -5,6 +5,10 @@ add_executable(spinshear
   spinshear/main.cpp
   spinshear/simulate_command.cpp
   spinshear/plan_command.cpp
+  spinshear/run_command.cpp
+  spinshear/run_one_command.cpp
+  spinshear/status_command.cpp
+  spinshear/merge_command.cpp
   spinshear/tables_command.cpp
   spinshear/fit_command.cpp
   spinshear/summary_output.cpp

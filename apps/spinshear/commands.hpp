@@ -6,6 +6,10 @@ namespace spinshear::apps {
 
 void add_simulate_command(CLI::App& app);
 void add_plan_command(CLI::App& app);
+void add_run_command(CLI::App& app);
+void add_run_one_command(CLI::App& app);
+void add_status_command(CLI::App& app);
+void add_merge_command(CLI::App& app);
 void add_tables_command(CLI::App& app);
 void add_fit_command(CLI::App& app);
 

@@ -13,6 +13,10 @@ int main(int argc, char** argv) {
   app.set_version_flag("--version", "spinshear 0.1.0");
   spinshear::apps::add_simulate_command(app);
   spinshear::apps::add_plan_command(app);
+  spinshear::apps::add_run_command(app);
+  spinshear::apps::add_run_one_command(app);
+  spinshear::apps::add_status_command(app);
+  spinshear::apps::add_merge_command(app);
   spinshear::apps::add_tables_command(app);
   spinshear::apps::add_fit_command(app);
   try {

@@ -1,0 +1,54 @@
+// spinshear merge: one campaign database with every complete run of a campaign folder, in the
+// schema of a run store; idempotent (a run already merged is not copied again).
+#include <iostream>
+#include <memory>
+#include <string>
+
+#include "commands.hpp"
+#include "spinshear/runner/campaign_dir.hpp"
+#include "spinshear/runner/merge_runs.hpp"
+
+namespace spinshear::apps {
+
+namespace {
+
+struct MergeOptions {
+  std::string target;
+  std::string dir;
+  std::string out;
+};
+
+void run_merge(const MergeOptions& o) {
+  const runner::Target target = runner::resolve_target(o.target, o.dir);
+  const std::filesystem::path out = o.out.empty() ? target.dir.campaign_db() : std::filesystem::path(o.out);
+  const runner::FolderMergeReport r = runner::merge_runs(target.dir, out);
+  std::cout << "merged " << r.merged << (r.merged == 1 ? " run" : " runs") << " into "
+            << out.string() << " (" << r.already_present << " there already";
+  if (r.not_complete) std::cout << "; " << r.not_complete << " not complete, left out";
+  if (r.running) std::cout << "; " << r.running << " running, left out";
+  if (r.without_store) std::cout << "; " << r.without_store << " never started";
+  std::cout << "): it holds " << r.runs_in_database << " complete "
+            << (r.runs_in_database == 1 ? "run" : "runs") << "\n";
+  for (const auto& [id, message] : r.errors)
+    std::cerr << "spinshear merge: run " << id << " not merged: " << message << "\n";
+  if (!r.errors.empty()) throw CLI::RuntimeError(1);
+}
+
+}  // namespace
+
+void add_merge_command(CLI::App& app) {
+  auto options = std::make_shared<MergeOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "merge",
+      "Merge every complete run of a campaign folder into one database (default "
+      "DIR/campaign.sqlite, same schema as a run store); running it again adds only new runs");
+  cmd->add_option("target", options->target,
+                  "the campaign's folder, or its campaign file (then the folder is --dir or the "
+                  "default beside it)")
+      ->required();
+  cmd->add_option("--dir", options->dir, "the campaign's folder, with a campaign file as target");
+  cmd->add_option("--out", options->out, "the database to write (default: DIR/campaign.sqlite)");
+  cmd->callback([options]() { run_merge(*options); });
+}
+
+}  // namespace spinshear::apps

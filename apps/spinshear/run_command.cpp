@@ -1,0 +1,359 @@
+// spinshear run: every pending run of a campaign, on this machine (a pool of run-one child
+// processes) or on Slurm (a job array of run-one tasks). Finished runs are skipped, interrupted
+// ones resume from their checkpoints, failed ones are reported and the others go on; the
+// complete runs are merged into DIR/campaign.sqlite at the end (docs/slurm.md).
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "commands.hpp"
+#include "spinshear/runner/campaign.hpp"
+#include "spinshear/runner/campaign_dir.hpp"
+#include "spinshear/runner/local_backend.hpp"
+#include "spinshear/runner/merge_runs.hpp"
+#include "spinshear/runner/run_one.hpp"
+#include "spinshear/runner/slurm_backend.hpp"
+#include "spinshear/runner/subprocess.hpp"
+
+namespace spinshear::apps {
+
+namespace {
+
+struct RunOptions {
+  std::string file;
+  std::string dir;
+  std::size_t jobs = 0;
+  std::string backend = "local";
+  bool dry_run = false;
+  bool skip_failed = false;
+  bool quiet = false;
+  double progress_seconds = 5.0;
+  std::size_t max_parallel = 50;
+  std::vector<std::string> sbatch_args;
+  bool no_merge_job = false;
+  std::string executable;
+};
+
+runner::Campaign load_or_exit(const std::string& file) {
+  try {
+    return runner::load_campaign(file);
+  } catch (const runner::CampaignError& e) {
+    for (const auto& d : e.diagnostics()) std::cerr << d.to_string() << "\n";
+    const std::size_t n = e.diagnostics().size();
+    std::cerr << "spinshear run: " << n << (n == 1 ? " error" : " errors") << " in " << file
+              << "; nothing run\n";
+    throw CLI::RuntimeError(2);
+  }
+}
+
+std::string strain_text(const runner::PlannedRun& run, std::uint64_t step) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.3g",
+                run.spec.scene.gamma_dot * run.spec.scene.dt * static_cast<double>(step));
+  return text;
+}
+
+std::string rate_text(double steps_per_second) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.2g steps/s", steps_per_second);
+  return text;
+}
+
+// What the runs of the campaign are waiting for, in one line.
+struct Census {
+  std::size_t complete = 0, never_started = 0, interrupted = 0, failed = 0, running = 0;
+  std::string line(std::size_t total) const {
+    std::string text = std::to_string(total) + (total == 1 ? " run" : " runs") + ": " +
+                       std::to_string(complete) + " complete";
+    if (never_started) text += ", " + std::to_string(never_started) + " never started";
+    if (interrupted) text += ", " + std::to_string(interrupted) + " interrupted (to resume)";
+    if (failed) text += ", " + std::to_string(failed) + " failed before";
+    if (running) text += ", " + std::to_string(running) + " being run by another process";
+    return text;
+  }
+};
+
+Census census(const std::vector<runner::RunStatus>& statuses) {
+  Census c;
+  for (const auto& s : statuses) {
+    switch (s.state) {
+      case runner::RunState::complete: ++c.complete; break;
+      case runner::RunState::never_started: ++c.never_started; break;
+      case runner::RunState::interrupted: ++c.interrupted; break;
+      case runner::RunState::failed: ++c.failed; break;
+      case runner::RunState::running: ++c.running; break;
+    }
+  }
+  return c;
+}
+
+std::string what_would_happen(const runner::RunStatus& s, bool skip_failed) {
+  switch (s.state) {
+    case runner::RunState::complete: return "skip: complete";
+    case runner::RunState::never_started: return "run: never started";
+    case runner::RunState::interrupted: return "resume: " + s.reason();
+    case runner::RunState::failed:
+      return (skip_failed ? "skip (--skip-failed): " : "retry: ") + s.reason();
+    case runner::RunState::running: return "wait for it: " + s.reason();
+  }
+  return "";
+}
+
+void print_merge(const runner::FolderMergeReport& m, std::size_t campaign_runs) {
+  std::cerr << "spinshear run: " << m.database.string() << " holds " << m.runs_in_database
+            << " complete " << (m.runs_in_database == 1 ? "run" : "runs");
+  if (m.merged > 0) std::cerr << " (" << m.merged << " merged now)";
+  if (m.runs_in_database != campaign_runs)
+    std::cerr << "; the campaign has " << campaign_runs;
+  std::cerr << "\n";
+  for (const auto& [id, message] : m.errors)
+    std::cerr << "spinshear run: cannot merge run " << id << ": " << message << "\n";
+}
+
+int run_locally(const RunOptions& o, const runner::Campaign& campaign, const runner::CampaignDir& dir,
+                const std::vector<runner::RunStatus>& statuses) {
+  const Census before = census(statuses);
+  const std::size_t total = campaign.runs.size();
+  const std::size_t to_run = total - before.complete - (o.skip_failed ? before.failed : 0);
+  const std::size_t jobs = o.jobs > 0 ? o.jobs : runner::available_cpus();
+  if (o.dry_run) {
+    std::cout << "campaign " << campaign.name << " (" << campaign.file << ") in "
+              << dir.root().string() << ": " << before.line(total) << "\n";
+    for (std::size_t i = 0; i < total; ++i)
+      std::cout << campaign.runs[i].id() << "  " << what_would_happen(statuses[i], o.skip_failed)
+                << "  (" << runner::describe(campaign.runs[i]) << ")\n";
+    std::cout << "would run " << to_run << (to_run == 1 ? " run" : " runs") << ", " << jobs
+              << " at a time, each as: spinshear run-one "
+              << runner::shell_quote(o.file) << " --dir " << runner::shell_quote(dir.root().string())
+              << " --run ID\n";
+    return 0;
+  }
+  dir.create();
+  dir.remember_campaign(o.file);
+  if (to_run == 0) {
+    std::cerr << "spinshear run: campaign " << campaign.name << ": all " << total
+              << (total == 1 ? " run is" : " runs are") << " complete in " << dir.root().string()
+              << (o.skip_failed && before.failed ? " or failed (--skip-failed)" : "")
+              << "; nothing to run\n";
+    const auto merged = runner::merge_runs(dir, dir.campaign_db());
+    print_merge(merged, total);
+    return before.failed > 0 || !merged.errors.empty() ? 1 : 0;
+  }
+  if (!o.quiet)
+    std::cerr << "spinshear run: campaign " << campaign.name << " in " << dir.root().string()
+              << ": " << before.line(total) << "; running " << to_run << ", "
+              << std::min(jobs, to_run) << " at a time\n";
+
+  runner::LocalOptions options;
+  options.jobs = jobs;
+  options.retry_failed = !o.skip_failed;
+  options.progress_seconds = o.progress_seconds;
+  if (!o.executable.empty()) options.executable = o.executable;
+  options.campaign_file = o.file;
+  runner::StopOnSignals signals;
+  options.stop_requested = [] { return runner::StopOnSignals::requested(); };
+  const bool quiet = o.quiet;
+  options.on_event = [quiet](const runner::LocalEvent& e) {
+    using Kind = runner::LocalEvent::Kind;
+    const std::string id = e.run->id();
+    switch (e.kind) {
+      case Kind::started:
+        if (quiet) return;
+        std::cerr << "run " << id << " ("
+                  << runner::describe(*e.run) << "): "
+                  << (e.from_step > 0 ? "resuming from step " + std::to_string(e.from_step) +
+                                            " (strain " + strain_text(*e.run, e.from_step) + ")"
+                                      : std::string("started"))
+                  << "\n";
+        return;
+      case Kind::completed:
+        if (quiet) return;
+        std::cerr << "run " << id << ": complete in " << runner::duration_text(e.seconds) << "\n";
+        return;
+      case Kind::failed:
+        std::cerr << "run " << id << " (" << runner::describe(*e.run) << "): FAILED after "
+                  << runner::duration_text(e.seconds) << ": " << e.message << "\n";
+        return;
+      case Kind::interrupted:
+        std::cerr << "run " << id << ": stopped; " << e.message << "\n";
+        return;
+      case Kind::waiting:
+        if (quiet) return;
+        std::cerr << "run " << id << " is being run by " << e.message << ": waiting for it\n";
+        return;
+      case Kind::done_elsewhere:
+        if (quiet) return;
+        std::cerr << "run " << id << ": completed by another process\n";
+        return;
+      case Kind::failed_elsewhere:
+        std::cerr << "run " << id << " (" << runner::describe(*e.run)
+                  << "): FAILED in another process: " << e.message << "\n";
+        return;
+    }
+  };
+  options.on_progress = [quiet](const runner::LocalProgress& p) {
+    if (quiet) return;
+    std::string line = "[" + runner::duration_text(p.elapsed_seconds) + "] " +
+                       std::to_string(p.complete) + "/" + std::to_string(p.total) + " done";
+    if (p.failed) line += ", " + std::to_string(p.failed) + " failed";
+    line += ", " + std::to_string(p.running.size()) + " running";
+    if (p.queued) line += ", " + std::to_string(p.queued) + " queued";
+    if (p.waiting) line += ", " + std::to_string(p.waiting) + " held by other processes";
+    for (std::size_t k = 0; k < p.running.size(); ++k) {
+      const auto& r = p.running[k];
+      line += (k == 0 ? ": " : "; ") + r.run->id() + " strain " + strain_text(*r.run, r.step) +
+              "/" + strain_text(*r.run, r.total_steps) + " at " + rate_text(r.steps_per_second());
+    }
+    line += "; ETA " + (p.eta_seconds >= 0 ? runner::duration_text(p.eta_seconds) : std::string("?"));
+    std::cerr << line << "\n";
+  };
+
+  const runner::LocalReport report = runner::run_local(campaign, dir, options);
+  const auto merged = runner::merge_runs(dir, dir.campaign_db());
+  std::cerr << "spinshear run: campaign " << campaign.name << ": "
+            << report.already_complete + report.completed << " of " << total
+            << " runs complete (" << report.completed << " now, " << report.already_complete
+            << " before)";
+  if (report.failed) std::cerr << ", " << report.failed << " failed";
+  if (report.skipped_failed) std::cerr << ", " << report.skipped_failed << " failed before and skipped";
+  if (report.interrupted) std::cerr << ", " << report.interrupted << " interrupted";
+  std::cerr << " in " << runner::duration_text(report.seconds) << "\n";
+  print_merge(merged, total);
+  if (!report.failures.empty()) {
+    std::cerr << "failed runs (`spinshear status " << dir.root().string()
+              << "` shows every run; fix the campaign and run again: complete runs are not "
+                 "repeated):\n";
+    for (const auto& [id, message] : report.failures)
+      std::cerr << "  " << id << ": " << message << "\n";
+  }
+  if (report.stopped)
+    std::cerr << "spinshear run: stopped by a signal; the interrupted runs keep their "
+                 "checkpoints: run the same command again to continue\n";
+  if (report.stopped) return 128 + runner::StopOnSignals::signal();
+  return report.all_complete() && merged.errors.empty() ? 0 : 1;
+}
+
+int run_on_slurm(const RunOptions& o, const runner::Campaign& campaign, const runner::CampaignDir& dir,
+                 const std::vector<runner::RunStatus>& statuses) {
+  const Census before = census(statuses);
+  std::vector<std::string> ids;
+  for (std::size_t i = 0; i < campaign.runs.size(); ++i) {
+    const auto state = statuses[i].state;
+    if (state == runner::RunState::complete || state == runner::RunState::running) continue;
+    if (state == runner::RunState::failed && o.skip_failed) continue;
+    ids.push_back(campaign.runs[i].id());
+  }
+  const std::size_t total = campaign.runs.size();
+  std::cerr << "spinshear run: campaign " << campaign.name << " in " << dir.root().string() << ": "
+            << before.line(total) << "\n";
+  if (ids.empty()) {
+    std::cerr << "spinshear run: nothing to submit"
+              << (before.running ? " (the runs not complete are being run by other processes)" : "")
+              << "\n";
+    return before.complete == total ? 0 : 1;
+  }
+  runner::SlurmOptions options;
+  options.sbatch_args = o.sbatch_args;
+  options.max_parallel = o.max_parallel;
+  options.merge_job = !o.no_merge_job;
+  if (!o.executable.empty()) options.executable = o.executable;
+  if (o.dry_run) {
+    const auto folder = runner::next_submission_folder(dir);
+    const auto s = runner::slurm_scripts(campaign, dir, ids, options, folder);
+    std::cout << "# " << (s.folder / "array.sh").string() << "\n" << s.array_script << "\n";
+    if (options.merge_job)
+      std::cout << "# " << (s.folder / "merge.sh").string() << "\n" << s.merge_script << "\n";
+    std::cout << "# submitted (without --dry-run) as\n"
+              << "sbatch --parsable " << (s.folder / "array.sh").string() << "\n";
+    if (options.merge_job)
+      std::cout << "sbatch --parsable --dependency=afterany:<array job> "
+                << (s.folder / "merge.sh").string() << "\n";
+    return 0;
+  }
+  dir.create();
+  dir.remember_campaign(o.file);
+  const auto s = runner::submit_slurm(campaign, o.file, dir, ids, options);
+  std::cerr << "spinshear run: submitted job array " << s.array_job << " (" << ids.size()
+            << (ids.size() == 1 ? " task" : " tasks");
+  if (options.max_parallel > 0) std::cerr << ", at most " << options.max_parallel << " at a time";
+  std::cerr << ")";
+  if (!s.merge_job.empty())
+    std::cerr << " and merge job " << s.merge_job << " after it (into "
+              << dir.campaign_db().string() << ")";
+  std::cerr << "; scripts and task output in " << s.folder.string() << "\n"
+            << "follow it with: spinshear status " << runner::shell_quote(dir.root().string())
+            << "\n";
+  std::cout << s.array_job << "\n";
+  return 0;
+}
+
+void run_run(const RunOptions& o) {
+  if (o.backend != "local" && o.backend != "slurm")
+    throw CLI::ValidationError("--backend", "must be local or slurm, got '" + o.backend + "'");
+  if (o.backend == "slurm" && o.jobs > 0)
+    throw CLI::ValidationError("--jobs", "is for the local backend; with --backend slurm, "
+                                         "--max-parallel limits the tasks running at a time");
+  if (o.backend == "local" && (!o.sbatch_args.empty() || o.no_merge_job))
+    throw CLI::ValidationError("--sbatch-arg", "--sbatch-arg and --no-merge-job need --backend slurm");
+  const runner::Campaign campaign = load_or_exit(o.file);
+  if (!o.quiet)
+    for (const auto& w : campaign.warnings) std::cerr << "spinshear run: warning: " << w << "\n";
+  const runner::CampaignDir dir(o.dir.empty() ? runner::default_dir(o.file) : std::filesystem::path(o.dir));
+  std::vector<runner::RunStatus> statuses;
+  for (const auto& run : campaign.runs) statuses.push_back(runner::inspect_run(dir, run));
+  const int code = o.backend == "local" ? run_locally(o, campaign, dir, statuses)
+                                        : run_on_slurm(o, campaign, dir, statuses);
+  if (code != 0) throw CLI::RuntimeError(code);
+}
+
+}  // namespace
+
+void add_run_command(CLI::App& app) {
+  auto options = std::make_shared<RunOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "run",
+      "Run every pending run of a campaign: skips complete runs, resumes interrupted ones from "
+      "their checkpoints, goes on past failures, then merges the complete runs into "
+      "DIR/campaign.sqlite (exit status 0 only when every run is complete)");
+  cmd->add_option("file", options->file, "campaign file (TOML, see docs/campaigns.md)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--dir", options->dir,
+                  "the campaign's folder (default: the file's name with .runs instead of .toml, "
+                  "beside it; see docs/slurm.md)");
+  cmd->add_option("--backend", options->backend,
+                  "local: child processes on this machine; slurm: an sbatch job array")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"local", "slurm"}));
+  cmd->add_option("--jobs,-j", options->jobs,
+                  "local: runs at a time (default: the CPUs this process may use)")
+      ->check(CLI::Range(std::size_t{1}, std::size_t{4096}));
+  cmd->add_flag("--dry-run", options->dry_run,
+                "say what would run (local) or print the job scripts (slurm); runs and submits "
+                "nothing");
+  cmd->add_flag("--skip-failed", options->skip_failed,
+                "do not retry the runs whose last attempt failed (they are retried by default)");
+  cmd->add_flag("--quiet,-q", options->quiet, "print only failures and the final summary");
+  cmd->add_option("--progress-seconds", options->progress_seconds,
+                  "local: seconds between progress lines on stderr")
+      ->capture_default_str()
+      ->check(CLI::Range(0.1, 3600.0));
+  cmd->add_option("--max-parallel", options->max_parallel,
+                  "slurm: array tasks running at a time (the %M of --array=0-K%M; 0: no limit)")
+      ->capture_default_str();
+  cmd->add_option("--sbatch-arg", options->sbatch_args,
+                  "slurm: an sbatch option for the array and the merge job, e.g. "
+                  "--sbatch-arg=--partition=short --sbatch-arg=--time=02:00:00 (repeatable)")
+      ->allow_extra_args(false);
+  cmd->add_flag("--no-merge-job", options->no_merge_job,
+                "slurm: do not submit the merge job; run `spinshear merge DIR` yourself");
+  cmd->add_option("--spinshear", options->executable,
+                  "the spinshear executable the children or tasks run (default: this one)");
+  cmd->callback([options]() { run_run(*options); });
+}
+
+}  // namespace spinshear::apps

@@ -1,0 +1,168 @@
+// spinshear run-one: exactly one run of a campaign, in the campaign's folder, under the run's
+// lock; resumes it from its checkpoint. Started by `spinshear run` (local backend, one child
+// process per run) and by the Slurm job array's tasks; usable by hand.
+#include <signal.h>
+
+#include <chrono>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "commands.hpp"
+#include "spinshear/runner/campaign.hpp"
+#include "spinshear/runner/campaign_dir.hpp"
+#include "spinshear/runner/local_backend.hpp"
+#include "spinshear/runner/run_one.hpp"
+#include "spinshear/runner/subprocess.hpp"
+
+namespace spinshear::apps {
+
+namespace {
+
+struct RunOneOptions {
+  std::string file;
+  std::string dir;
+  std::string run;
+  std::optional<std::size_t> index;
+  bool machine_progress = false;
+  bool quiet = false;
+  double progress_seconds = 10.0;
+};
+
+runner::Campaign load_or_exit(const std::string& file, const char* command) {
+  try {
+    return runner::load_campaign(file);
+  } catch (const runner::CampaignError& e) {
+    for (const auto& d : e.diagnostics()) std::cerr << d.to_string() << "\n";
+    std::cerr << "spinshear " << command << ": " << e.diagnostics().size()
+              << (e.diagnostics().size() == 1 ? " error" : " errors") << " in " << file
+              << "; nothing run\n";
+    throw CLI::RuntimeError(runner::kRunOneUsage);
+  }
+}
+
+void run_run_one(const RunOneOptions& o) {
+  const runner::Campaign campaign = load_or_exit(o.file, "run-one");
+  const runner::PlannedRun* planned = nullptr;
+  try {
+    planned = o.index ? &runner::find_run(campaign, *o.index) : &runner::find_run(campaign, o.run);
+  } catch (const runner::RunnerError& e) {
+    std::cerr << "spinshear run-one: " << e.what() << "\n";
+    throw CLI::RuntimeError(runner::kRunOneUsage);
+  }
+  const runner::CampaignDir dir(o.dir.empty() ? runner::default_dir(o.file) : std::filesystem::path(o.dir));
+  dir.create();
+  const std::string id = planned->id();
+  const double strain_per_step = planned->spec.scene.gamma_dot * planned->spec.scene.dt;
+  if (!o.quiet)
+    std::cerr << "spinshear run-one: run " << id << " of campaign " << campaign.name << " ("
+              << runner::describe(*planned) << ") in " << dir.run_dir(id).string() << "\n";
+
+  // With --machine-progress the parent reads stdout; should it die, the run goes on (and the
+  // lock keeps other runners off it) instead of ending on SIGPIPE.
+  if (o.machine_progress) ::signal(SIGPIPE, SIG_IGN);
+  using Clock = std::chrono::steady_clock;
+  auto last = Clock::now() - std::chrono::hours(1);
+  const auto started = Clock::now();
+  schema::ExecuteOptions options;
+  options.on_notice = [&o](const std::string& text) {
+    if (!o.quiet) std::cerr << "spinshear run-one: " << text << "\n";
+  };
+  options.on_progress = [&](const schema::RunProgress& p) {
+    const auto now = Clock::now();
+    if (o.machine_progress) {
+      if (p.step < p.total_steps && now - last < std::chrono::milliseconds(400)) return;
+      last = now;
+      std::printf("progress %llu %llu %llu\n", static_cast<unsigned long long>(p.step),
+                  static_cast<unsigned long long>(p.total_steps),
+                  static_cast<unsigned long long>(p.first_step));
+      std::fflush(stdout);
+      return;
+    }
+    if (o.quiet || (p.step < p.total_steps &&
+                    std::chrono::duration<double>(now - last).count() < o.progress_seconds))
+      return;
+    last = now;
+    const double seconds = std::chrono::duration<double>(now - started).count();
+    const double rate = seconds > 0 ? static_cast<double>(p.step - p.first_step) / seconds : 0.0;
+    std::fprintf(stderr, "run %s: step %llu/%llu (%.1f%%), strain %.4g, %.3g steps/s, ETA %s\n",
+                 id.c_str(), static_cast<unsigned long long>(p.step),
+                 static_cast<unsigned long long>(p.total_steps),
+                 100.0 * static_cast<double>(p.step) /
+                     static_cast<double>(std::max<std::uint64_t>(p.total_steps, 1)),
+                 strain_per_step * static_cast<double>(p.step), rate,
+                 rate > 0 ? runner::duration_text(static_cast<double>(p.total_steps - p.step) / rate).c_str()
+                          : "?");
+  };
+  runner::StopOnSignals signals;
+  options.stop_requested = [] { return runner::StopOnSignals::requested(); };
+
+  const runner::RunOneResult r = runner::run_one(dir, *planned, options);
+  switch (r.outcome) {
+    case runner::RunOneOutcome::completed:
+      std::cerr << "spinshear run-one: run " << id << " complete: " << r.run.steps << " steps, "
+                << r.run.session_steps << " in this session ("
+                << runner::duration_text(r.run.session_seconds) << ", "
+                << r.run.particle_steps_per_second << " particle-steps/s"
+                << (r.run.resumed_from_step > 0
+                        ? ", resumed from step " + std::to_string(r.run.resumed_from_step)
+                        : std::string())
+                << "); " << r.run.collisions << " collisions, " << r.run.samples
+                << " samples in " << dir.store(id).string() << "\n";
+      return;
+    case runner::RunOneOutcome::already_complete:
+      std::cerr << "spinshear run-one: run " << id << " was complete already in "
+                << dir.store(id).string() << ": nothing to run\n";
+      return;
+    case runner::RunOneOutcome::interrupted:
+      std::cerr << "spinshear run-one: run " << id << " stopped by a signal at step " << r.run.steps
+                << " with a checkpoint in " << dir.store(id).string()
+                << ": run it again to continue\n";
+      throw CLI::RuntimeError(runner::kRunOneInterrupted);
+    case runner::RunOneOutcome::locked:
+      std::cerr << "spinshear run-one: run " << id << " is being run by " << r.message
+                << "; nothing done here\n";
+      throw CLI::RuntimeError(runner::kRunOneLocked);
+    case runner::RunOneOutcome::failed:
+      std::cerr << "spinshear run-one: run " << id << " failed: " << r.message << "\n";
+      throw CLI::RuntimeError(runner::kRunOneFailed);
+  }
+}
+
+}  // namespace
+
+void add_run_one_command(CLI::App& app) {
+  auto options = std::make_shared<RunOneOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "run-one",
+      "Run exactly one run of a campaign in its folder (resumes it from its checkpoint); what "
+      "`spinshear run` and the Slurm array tasks start for each run");
+  cmd->add_option("file", options->file, "campaign file (TOML, see docs/campaigns.md)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  auto* run = cmd->add_option("--run", options->run, "the run's id (as `spinshear plan` lists it)");
+  auto* index = cmd->add_option("--index", options->index,
+                                "the run's position in the campaign, 0-based, in the order of "
+                                "`spinshear plan`");
+  run->excludes(index);
+  cmd->add_option("--dir", options->dir,
+                  "the campaign's folder (default: the file's name with .runs instead of .toml, "
+                  "beside it)");
+  cmd->add_flag("--quiet", options->quiet, "print only the outcome and errors");
+  cmd->add_option("--progress-seconds", options->progress_seconds,
+                  "seconds between progress lines on stderr")
+      ->capture_default_str()
+      ->check(CLI::Range(0.1, 86400.0));
+  cmd->add_flag("--machine-progress", options->machine_progress,
+                "print 'progress STEP TOTAL FIRST' lines on stdout (for spinshear run)")
+      ->group("");
+  cmd->callback([options]() {
+    if (options->run.empty() && !options->index)
+      throw CLI::RequiredError("--run ID or --index K");
+    run_run_one(*options);
+  });
+}
+
+}  // namespace spinshear::apps

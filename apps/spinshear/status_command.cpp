@@ -1,0 +1,248 @@
+// spinshear status: where every run of a campaign stands and why: done, running (its lock is
+// held), failed with its message, interrupted at step S, never started; with the scheduler's
+// view of each run's task when the campaign went to Slurm.
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "commands.hpp"
+#include "spinshear/runner/campaign.hpp"
+#include "spinshear/runner/campaign_dir.hpp"
+#include "spinshear/runner/run_one.hpp"
+#include "spinshear/runner/slurm_backend.hpp"
+#include "spinshear/schema/store.hpp"
+
+namespace spinshear::apps {
+
+namespace {
+
+struct StatusOptions {
+  std::string target;
+  std::string dir;
+  bool json = false;
+};
+
+struct Row {
+  const runner::PlannedRun* run = nullptr;  // null for a run folder the campaign does not have
+  runner::RunStatus status;
+  std::optional<runner::SchedulerTask> task;
+};
+
+std::string short_number(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.3g", value);
+  return text;
+}
+
+double strain_of(const Row& row, std::uint64_t step) {
+  if (!row.run) return NAN;
+  return row.run->spec.scene.gamma_dot * row.run->spec.scene.dt * static_cast<double>(step);
+}
+
+std::uint64_t merged_runs(const std::filesystem::path& database) {
+  if (!std::filesystem::exists(database)) return 0;
+  try {
+    schema::Store store(database, {.read_only = true, .create = false});
+    return static_cast<std::uint64_t>(store.count("SELECT 1 FROM runs WHERE status = 'complete'"));
+  } catch (const std::exception&) {
+    return 0;
+  }
+}
+
+void run_status(const StatusOptions& o) {
+  const runner::Target target = runner::resolve_target(o.target, o.dir);
+  const runner::CampaignDir& dir = target.dir;
+  std::optional<runner::Campaign> campaign;
+  std::vector<std::string> notes;
+  if (target.campaign_file) {
+    try {
+      campaign = runner::load_campaign(*target.campaign_file);
+    } catch (const runner::CampaignError& e) {
+      if (target.campaign_file == dir.campaign_copy()) {
+        notes.push_back(dir.campaign_copy().string() +
+                        " does not load any more; listing the run folders only");
+      } else {
+        for (const auto& d : e.diagnostics()) std::cerr << d.to_string() << "\n";
+        std::cerr << "spinshear status: " << e.diagnostics().size() << " errors in "
+                  << target.campaign_file->string() << "\n";
+        throw CLI::RuntimeError(2);
+      }
+    }
+  } else {
+    notes.push_back("no campaign file known for " + dir.root().string() +
+                    ": listing its run folders only (give the campaign file to see the runs "
+                    "that never started)");
+  }
+  if (!std::filesystem::is_directory(dir.runs()) && campaign)
+    notes.push_back(dir.root().string() + " does not exist yet: nothing has run (`spinshear run " +
+                    target.campaign_file->string() + "` starts it)");
+
+  std::vector<Row> rows;
+  std::set<std::string> known;
+  if (campaign) {
+    for (const auto& run : campaign->runs) {
+      rows.push_back({&run, runner::inspect_run(dir, run), std::nullopt});
+      known.insert(run.id());
+    }
+  }
+  std::size_t others = 0;
+  for (const auto& id : dir.run_ids()) {
+    if (known.contains(id)) continue;
+    rows.push_back({nullptr, runner::inspect_run(dir, id), std::nullopt});
+    ++others;
+  }
+  const runner::SchedulerView scheduler = runner::scheduler_view(dir);
+  for (auto& row : rows) {
+    auto it = scheduler.tasks.find(row.status.id);
+    if (it != scheduler.tasks.end()) row.task = it->second;
+  }
+
+  std::size_t done = 0, running = 0, failed = 0, interrupted = 0, never = 0;
+  double steps_done = 0, steps_total = 0, wall = 0;
+  for (const auto& row : rows) {
+    const auto& s = row.status;
+    switch (s.state) {
+      case runner::RunState::complete: ++done; break;
+      case runner::RunState::running: ++running; break;
+      case runner::RunState::failed: ++failed; break;
+      case runner::RunState::interrupted: ++interrupted; break;
+      case runner::RunState::never_started: ++never; break;
+    }
+    const double weight = static_cast<double>(s.particles);
+    steps_done += weight * static_cast<double>(std::min(s.steps, s.total_steps));
+    steps_total += weight * static_cast<double>(s.total_steps);
+    wall += s.wall_seconds;
+  }
+  const double percent = steps_total > 0 ? 100.0 * steps_done / steps_total : 0.0;
+  const std::uint64_t merged = merged_runs(dir.campaign_db());
+
+  if (o.json) {
+    nlohmann::json out;
+    out["dir"] = dir.root().string();
+    if (campaign) out["campaign"] = {{"name", campaign->name}, {"file", campaign->file}};
+    out["runs"] = nlohmann::json::array();
+    for (const auto& row : rows) {
+      const auto& s = row.status;
+      nlohmann::json j = {{"id", s.id},
+                          {"state", runner::to_string(s.state)},
+                          {"reason", s.reason()},
+                          {"steps", s.steps},
+                          {"total_steps", s.total_steps},
+                          {"sessions", s.sessions},
+                          {"wall_seconds", s.wall_seconds},
+                          {"in_campaign", row.run != nullptr}};
+      if (s.state == runner::RunState::failed) j["error"] = s.error;
+      if (s.state == runner::RunState::running) j["holder"] = s.holder;
+      if (row.run) {
+        const auto& scene = row.run->spec.scene;
+        j["strain"] = strain_of(row, s.steps);
+        j["nu"] = scene.nu;
+        j["mu"] = scene.mu;
+        j["gamma_dot"] = scene.gamma_dot;
+        j["tau"] = scene.tau;
+        const double scaled = row.run->spec.tau_scaled();
+        j["tau_scaled"] = std::isfinite(scaled) ? nlohmann::json(scaled) : nlohmann::json(nullptr);
+        j["box"] = scene.box;
+        j["replica"] = row.run->spec.replica;
+      }
+      if (row.task)
+        j["scheduler"] = {{"job", row.task->job}, {"state", row.task->state}, {"reason", row.task->reason}};
+      out["runs"].push_back(std::move(j));
+    }
+    out["summary"] = {{"runs", rows.size()},   {"done", done},       {"running", running},
+                      {"failed", failed},      {"interrupted", interrupted},
+                      {"never_started", never}, {"percent_done", percent},
+                      {"wall_seconds", wall},  {"merged_runs", merged}};
+    if (scheduler.any_submission)
+      out["scheduler"] = {{"merge_jobs", scheduler.merge_jobs}, {"problems", scheduler.problems}};
+    out["notes"] = notes;
+    std::cout << out.dump(2) << "\n";
+    return;
+  }
+
+  if (campaign)
+    std::cout << "campaign " << campaign->name << " (" << campaign->file << ") in "
+              << dir.root().string() << "\n";
+  else
+    std::cout << "campaign folder " << dir.root().string() << "\n";
+  for (const auto& note : notes) std::cout << "note: " << note << "\n";
+  const bool with_scheduler = scheduler.any_submission;
+  char line[512];
+  std::snprintf(line, sizeof line, "\n%-16s  %-7s  %-19s %5s  %-11s  %8s  %4s  %-6s %-5s %-9s %-8s  %s%s\n",
+                "id", "state", "steps", "done", "strain", "wall", "sess", "nu", "mu", "gamma_dot",
+                "tau/gd^2", with_scheduler ? "scheduler             " : "", "why");
+  std::cout << line;
+  for (const auto& row : rows) {
+    const auto& s = row.status;
+    const std::string steps = std::to_string(s.steps) + "/" + std::to_string(s.total_steps);
+    const double fraction =
+        s.total_steps > 0 ? 100.0 * static_cast<double>(s.steps) / static_cast<double>(s.total_steps) : 0.0;
+    std::string strain = "-", nu = "-", mu = "-", gamma_dot = "-", tau = "-";
+    if (row.run) {
+      const auto& scene = row.run->spec.scene;
+      strain = short_number(strain_of(row, s.steps)) + "/" + short_number(strain_of(row, s.total_steps));
+      nu = short_number(scene.nu);
+      mu = short_number(scene.mu);
+      gamma_dot = short_number(scene.gamma_dot);
+      // The torque as the campaigns give it: tau~/gamma_dot^2, or tau~ itself when gamma_dot = 0.
+      const double scaled = row.run->spec.tau_scaled();
+      tau = std::isfinite(scaled) ? short_number(scaled) : "tau=" + short_number(scene.tau);
+    }
+    std::string task;
+    if (with_scheduler) {
+      task = row.task ? row.task->job + " " + row.task->state +
+                            (row.task->reason.empty() ? "" : " (" + row.task->reason + ")")
+                      : std::string("-");
+      task.resize(std::max<std::size_t>(task.size(), 22), ' ');
+      task += ' ';
+    }
+    const std::string wall_text = s.wall_seconds > 0 ? runner::duration_text(s.wall_seconds) : "-";
+    std::snprintf(line, sizeof line, "%-16s  %-7s  %-19s %4.0f%%  %-11s  %8s  %4llu  %-6s %-5s %-9s %-8s  ",
+                  s.id.c_str(), runner::to_string(s.state), steps.c_str(), fraction, strain.c_str(),
+                  wall_text.c_str(), static_cast<unsigned long long>(s.sessions), nu.c_str(),
+                  mu.c_str(), gamma_dot.c_str(), tau.c_str());
+    std::cout << line << task << s.reason() << (row.run || !campaign ? "" : " (not in this campaign)")
+              << "\n";
+  }
+  std::cout << "\n" << rows.size() << (rows.size() == 1 ? " run: " : " runs: ") << done << " done, "
+            << running << " running, " << failed << " failed, " << interrupted + never
+            << " pending (" << interrupted << " interrupted, " << never << " never started); "
+            << short_number(percent) << "% of the particle-steps done; "
+            << runner::duration_text(wall) << " of wall clock in the stores";
+  if (others > 0 && campaign)
+    std::cout << "; " << others << " of them not in the campaign";
+  std::cout << "\n";
+  std::cout << "merged: " << dir.campaign_db().string() << " holds " << merged << " complete "
+            << (merged == 1 ? "run" : "runs")
+            << (std::filesystem::exists(dir.campaign_db()) ? "" : " (not written yet: `spinshear merge`)")
+            << "\n";
+  if (with_scheduler) {
+    for (const auto& job : scheduler.merge_jobs) std::cout << "slurm merge job " << job << "\n";
+    for (const auto& problem : scheduler.problems) std::cout << "slurm: " << problem << "\n";
+  }
+}
+
+}  // namespace
+
+void add_status_command(CLI::App& app) {
+  auto options = std::make_shared<StatusOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "status",
+      "Every run's state (done, running, failed with its message, interrupted at step S, never "
+      "started), its progress and wall time, the scheduler's view on Slurm, and a summary");
+  cmd->add_option("target", options->target,
+                  "the campaign's folder, or its campaign file (then the folder is --dir or the "
+                  "default beside it)")
+      ->required();
+  cmd->add_option("--dir", options->dir, "the campaign's folder, with a campaign file as target");
+  cmd->add_flag("--json", options->json, "print the status as one JSON object");
+  cmd->callback([options]() { run_status(*options); });
+}
+
+}  // namespace spinshear::apps
