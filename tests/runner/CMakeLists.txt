@@ -6,6 +6,8 @@ add_executable(runner_tests
   cost_test.cpp
   shipped_campaigns_test.cpp
   plan_command_test.cpp
+  campaign_dir_test.cpp
+  run_command_test.cpp
 )
 target_link_libraries(runner_tests PRIVATE spinshear_runner GTest::gtest_main
   nlohmann_json::nlohmann_json spinshear_warnings)
@@ -14,3 +16,10 @@ target_compile_definitions(runner_tests PRIVATE
   SPINSHEAR_BINARY="$<TARGET_FILE:spinshear>")
 add_dependencies(runner_tests spinshear)
 gtest_discover_tests(runner_tests TEST_PREFIX "runner." DISCOVERY_TIMEOUT 60)
+
+# The Slurm backend against a real one-node Slurm started by scripts/slurm-local.sh (as root).
+add_test(NAME runner.SlurmBackend.RealClusterRunsTheArrayAndMerges
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_backend_test.sh $<TARGET_FILE:spinshear>
+          ${PROJECT_SOURCE_DIR})
+set_tests_properties(runner.SlurmBackend.RealClusterRunsTheArrayAndMerges PROPERTIES
+  TIMEOUT 300 RESOURCE_LOCK slurm_ports)

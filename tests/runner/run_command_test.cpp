@@ -1,0 +1,429 @@
+// spinshear run, run-one, status and merge end to end, with small real campaigns: the folder
+// layout, reruns that repeat nothing, failures that stop nothing else, a SIGKILL of the whole
+// runner, two runners on one folder, and what status says about every state.
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "run_support.hpp"
+#include "spinshear/runner/campaign.hpp"
+#include "spinshear/runner/campaign_dir.hpp"
+#include "spinshear/runner/run_one.hpp"
+
+namespace spinshear::runner {
+namespace {
+
+using namespace testing;
+
+// Three quick runs (about 0.1 s each).
+const std::string kQuickGrid =
+    "[[grid]]\nnu = [0.5, 0.7]\nmu = 0.3\ngamma_dot = 1e-2\ntau_scaled = 0.0\n\n"
+    "[[grid]]\nname = \"spun\"\nnu = 0.7\nmu = 0.3\ngamma_dot = 1e-2\ntau_scaled = 5.0\n";
+
+// A scene that validates (nu < 0.9069, box >= 8) but cannot be placed.
+const std::string kImpossibleGrid =
+    "[[grid]]\nname = \"impossible\"\nnu = 0.85\nmu = 0.3\ngamma_dot = 1e-2\n\n"
+    "[[override]]\nwhere = { grid = \"impossible\" }\nset = { box = 8 }\n";
+
+std::int64_t mtime_ns(const fs::path& file) {
+  struct stat st {};
+  stat(file.c_str(), &st);
+  return static_cast<std::int64_t>(st.st_mtim.tv_sec) * 1000000000 + st.st_mtim.tv_nsec;
+}
+
+nlohmann::json status_json(const fs::path& target, const fs::path& scratch) {
+  const Cli r = spinshear("status " + target.string() + " --json", scratch);
+  EXPECT_EQ(r.exit_code, 0) << r.all();
+  return nlohmann::json::parse(r.out);
+}
+
+std::map<std::string, nlohmann::json> runs_by_id(const nlohmann::json& status) {
+  std::map<std::string, nlohmann::json> runs;
+  for (const auto& run : status["runs"]) runs[run["id"].get<std::string>()] = run;
+  return runs;
+}
+
+TEST(RunCommand, RunsEveryRunIntoAFolderThatExplainsItselfThenRepeatsNothing) {
+  TempDir tmp;
+  const fs::path file = tmp / "quick.toml";
+  write_text(file, campaign_text("quick", 2.0, kQuickGrid));
+  const Campaign campaign = load_campaign(file);
+  ASSERT_EQ(campaign.runs.size(), 3u);
+
+  const Cli first = spinshear("run " + file.string() + " --jobs 2", tmp.path());
+  ASSERT_EQ(first.exit_code, 0) << first.all();
+  const CampaignDir dir(tmp / "quick.runs");  // the default folder beside the file
+  EXPECT_TRUE(fs::exists(dir.root() / "README.txt"));
+  EXPECT_EQ(read_text(dir.campaign_copy()), read_text(file));
+  std::map<std::string, std::int64_t> mtimes;
+  for (const auto& run : campaign.runs) {
+    const std::string id = run.id();
+    EXPECT_EQ(read_text(dir.spec_file(id)), run.spec.canonical()) << id;
+    const StoreRow row = store_row(dir.store(id));
+    EXPECT_EQ(row.status, "complete") << id;
+    EXPECT_EQ(row.sessions, 1) << id;
+    EXPECT_EQ(static_cast<std::uint64_t>(row.steps), run.steps()) << id;
+    EXPECT_TRUE(contains(first.err, "run " + id)) << first.err;
+    mtimes[id] = mtime_ns(dir.store(id));
+  }
+  EXPECT_EQ(table_rows(dir.campaign_db(), "runs", {}).size(), 3u);
+  EXPECT_TRUE(contains(first.err, "3 of 3 runs complete")) << first.err;
+
+  // Again, and with the campaign renamed and its lists and blocks reordered: the same runs.
+  const Cli second = spinshear("run " + file.string(), tmp.path());
+  EXPECT_EQ(second.exit_code, 0) << second.all();
+  EXPECT_TRUE(contains(second.err, "all 3 runs are complete")) << second.err;
+  EXPECT_TRUE(contains(second.err, "nothing to run")) << second.err;
+  const fs::path renamed = tmp / "renamed.toml";
+  write_text(renamed,
+             campaign_text("another-name", 2.0,
+                           "[[grid]]\nname = \"spun\"\nnu = 0.7\nmu = 0.3\ngamma_dot = 1e-2\n"
+                           "tau_scaled = 5.0\n\n[[grid]]\nnu = [0.7, 0.5]\nmu = 0.3\n"
+                           "gamma_dot = 1e-2\ntau_scaled = 0.0\n"));
+  const Cli third = spinshear("run " + renamed.string() + " --dir " + dir.root().string(), tmp.path());
+  EXPECT_EQ(third.exit_code, 0) << third.all();
+  EXPECT_TRUE(contains(third.err, "nothing to run")) << third.err;
+  for (const auto& run : campaign.runs) {
+    EXPECT_EQ(store_row(dir.store(run.id())).sessions, 1) << run.id();
+    EXPECT_EQ(mtime_ns(dir.store(run.id())), mtimes[run.id()]) << run.id();
+  }
+}
+
+TEST(RunCommand, AFailedRunStopsNoOtherAndStatusSaysWhy) {
+  TempDir tmp;
+  const fs::path file = tmp / "failing.toml";
+  write_text(file, campaign_text("failing", 1.0,
+                                 "[[grid]]\nnu = [0.5, 0.7]\nmu = 0.3\ngamma_dot = 1e-2\n\n" +
+                                     kImpossibleGrid));
+  const Campaign campaign = load_campaign(file);
+  ASSERT_EQ(campaign.runs.size(), 3u);
+  const std::string bad = campaign.runs[2].id();
+  ASSERT_EQ(campaign.runs[2].grid, "impossible");
+
+  const Cli r = spinshear("run " + file.string() + " --jobs 2", tmp.path());
+  EXPECT_EQ(r.exit_code, 1) << r.all();
+  EXPECT_TRUE(contains(r.err, "FAILED")) << r.err;
+  EXPECT_TRUE(contains(r.err, "could not place")) << r.err;
+  const CampaignDir dir(tmp / "failing.runs");
+  for (std::size_t k = 0; k < 2; ++k)
+    EXPECT_EQ(store_row(dir.store(campaign.runs[k].id())).status, "complete");
+  const StoreRow failed = store_row(dir.store(bad));
+  EXPECT_EQ(failed.status, "failed");
+  EXPECT_TRUE(contains(failed.error, "could not place")) << failed.error;
+  EXPECT_TRUE(contains(read_text(dir.failure_file(bad)), "could not place"));
+  EXPECT_EQ(table_rows(dir.campaign_db(), "runs").size(), 2u);
+
+  const auto status = runs_by_id(status_json(dir.root(), tmp.path()));
+  EXPECT_EQ(status.at(bad)["state"], "failed");
+  EXPECT_TRUE(contains(status.at(bad)["reason"].get<std::string>(), "failed: invalid nu: could not place"))
+      << status.at(bad);
+  const Cli text = spinshear("status " + file.string(), tmp.path());
+  EXPECT_EQ(text.exit_code, 0);
+  EXPECT_TRUE(contains(text.out, bad + "  failed")) << text.out;
+  EXPECT_TRUE(contains(text.out, "3 runs: 2 done, 0 running, 1 failed, 0 pending")) << text.out;
+
+  // --skip-failed leaves it alone; a plain run tries it again (a second session), the others
+  // stay as they are.
+  const Cli skipped = spinshear("run " + file.string() + " --skip-failed", tmp.path());
+  EXPECT_EQ(skipped.exit_code, 1) << skipped.all();
+  EXPECT_TRUE(contains(skipped.err, "nothing to run")) << skipped.err;
+  EXPECT_EQ(store_row(dir.store(bad)).sessions, 1);
+  const Cli retried = spinshear("run " + file.string(), tmp.path());
+  EXPECT_EQ(retried.exit_code, 1) << retried.all();
+  EXPECT_EQ(store_row(dir.store(bad)).sessions, 2);
+  for (std::size_t k = 0; k < 2; ++k)
+    EXPECT_EQ(store_row(dir.store(campaign.runs[k].id())).sessions, 1);
+}
+
+TEST(RunCommand, AfterASigkillOfTheWholeRunnerNothingFinishedIsRedoneAndTheMergeIsTheSame) {
+  TempDir tmp;
+  const fs::path file = tmp / "killed.toml";
+  // Two short runs (nu = 0.5) and two that take several seconds (nu = 0.7), two at a time.
+  write_text(file, campaign_text("killed", 1.0,
+                                 "[[grid]]\nnu = [0.5, 0.7]\nmu = 0.3\ngamma_dot = 1e-2\n"
+                                 "tau_scaled = [0.0, 5.0]\n\n"
+                                 "[[override]]\nwhere = { nu = 0.7 }\n"
+                                 "set = { measure_strain = 40.0, box = 16.0 }\n"));
+  const Campaign campaign = load_campaign(file);
+  ASSERT_EQ(campaign.runs.size(), 4u);
+  const CampaignDir dir(tmp / "killed.runs");
+  auto complete = [&] {
+    std::size_t n = 0;
+    for (const auto& run : campaign.runs) n += store_row(dir.store(run.id())).status == "complete";
+    return n;
+  };
+  auto midway = [&] {  // started, checkpointed, not complete
+    std::size_t n = 0;
+    for (const auto& run : campaign.runs) {
+      const StoreRow row = store_row(dir.store(run.id()));
+      n += row.status != "complete" && row.steps > 0;
+    }
+    return n;
+  };
+  {
+    Background runner({"run", file.string(), "--jobs", "2"}, tmp.path(), "killed");
+    ASSERT_TRUE(wait_until([&] { return complete() >= 1 && midway() >= 1; }, 60))
+        << runner.err();
+    runner.kill_group(SIGKILL);
+    EXPECT_EQ(runner.wait(), 128 + SIGKILL);
+  }
+  std::map<std::string, std::int64_t> done_before;
+  std::set<std::string> interrupted;
+  const auto status = runs_by_id(status_json(file, tmp.path()));
+  for (const auto& run : campaign.runs) {
+    const StoreRow row = store_row(dir.store(run.id()));
+    if (row.status == "complete") {
+      done_before[run.id()] = mtime_ns(dir.store(run.id()));
+      EXPECT_EQ(status.at(run.id())["state"], "done");
+    } else if (row.steps > 0) {
+      interrupted.insert(run.id());
+      EXPECT_EQ(status.at(run.id())["state"], "pending");
+      EXPECT_TRUE(contains(status.at(run.id())["reason"].get<std::string>(),
+                           "interrupted at step " + std::to_string(row.steps)))
+          << status.at(run.id());
+    }
+  }
+  ASSERT_FALSE(done_before.empty());
+  ASSERT_FALSE(interrupted.empty());
+
+  const Cli resumed = spinshear("run " + file.string() + " --jobs 2", tmp.path());
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.all();
+  EXPECT_TRUE(contains(resumed.err, "resuming from step")) << resumed.err;
+  for (const auto& run : campaign.runs) {
+    const StoreRow row = store_row(dir.store(run.id()));
+    EXPECT_EQ(row.status, "complete") << run.id();
+    if (done_before.contains(run.id())) {
+      EXPECT_EQ(row.sessions, 1) << run.id();
+      EXPECT_EQ(mtime_ns(dir.store(run.id())), done_before[run.id()]) << run.id();
+    }
+    if (interrupted.contains(run.id())) {
+      EXPECT_EQ(row.sessions, 2) << run.id();
+    }
+  }
+
+  // The same campaign without interruption, in another folder: the same merged database.
+  const fs::path reference = tmp / "reference.runs";
+  const Cli whole = spinshear("run " + file.string() + " --jobs 2 --dir " + reference.string(),
+                              tmp.path());
+  ASSERT_EQ(whole.exit_code, 0) << whole.all();
+  const CampaignDir other(reference);
+  const std::vector<std::string> bookkeeping = {
+      "status", "code_version", "host", "started_at", "finished_at", "sessions",
+      "wall_seconds", "particle_steps_per_second", "neighbour_builds"};
+  EXPECT_EQ(table_rows(dir.campaign_db(), "runs", bookkeeping),
+            table_rows(other.campaign_db(), "runs", bookkeeping));
+  for (const char* table : {"collisions", "samples", "summaries", "run_results",
+                            "pair_distribution", "profiles"}) {
+    const auto a = table_rows(dir.campaign_db(), table);
+    const auto b = table_rows(other.campaign_db(), table);
+    EXPECT_FALSE(a.empty()) << table;
+    EXPECT_EQ(a.size(), b.size()) << table;
+    EXPECT_TRUE(a == b) << table << " differs between the resumed and the uninterrupted campaign";
+  }
+}
+
+TEST(RunCommand, TwoRunnersOnOneFolderRunEveryRunExactlyOnce) {
+  TempDir tmp;
+  const fs::path file = tmp / "shared.toml";
+  write_text(file, campaign_text("shared", 8.0,
+                                 "[[grid]]\nnu = [0.5, 0.6]\nmu = [0.3, 0.8]\ngamma_dot = 1e-2\n"));
+  const Campaign campaign = load_campaign(file);
+  ASSERT_EQ(campaign.runs.size(), 4u);
+  Background a({"run", file.string(), "--jobs", "1"}, tmp.path(), "a");
+  Background b({"run", file.string(), "--jobs", "1"}, tmp.path(), "b");
+  EXPECT_EQ(a.wait(), 0) << a.err();
+  EXPECT_EQ(b.wait(), 0) << b.err();
+  const CampaignDir dir(tmp / "shared.runs");
+  for (const auto& run : campaign.runs) {
+    const StoreRow row = store_row(dir.store(run.id()));
+    EXPECT_EQ(row.status, "complete") << run.id();
+    EXPECT_EQ(row.sessions, 1) << run.id() << "\n" << a.err() << "\n" << b.err();
+  }
+  // Both merged at their end, the second one adding what the first could not see yet.
+  EXPECT_EQ(table_rows(dir.campaign_db(), "runs").size(), 4u);
+  for (const std::string& err : {a.err(), b.err()})
+    EXPECT_TRUE(contains(err, "4 of 4 runs complete") || contains(err, "all 4 runs are complete"))
+        << err;
+}
+
+TEST(RunCommand, ASigtermStopsTheChildrenAtACheckpointAndTheNextRunResumes) {
+  TempDir tmp;
+  const fs::path file = tmp / "stopped.toml";
+  write_text(file, campaign_text("stopped", 40.0, "[[grid]]\nnu = 0.7\nmu = 0.3\ngamma_dot = 1e-2\n"));
+  const Campaign campaign = load_campaign(file);
+  const CampaignDir dir(tmp / "stopped.runs");
+  const std::string id = campaign.runs.at(0).id();
+  Background runner({"run", file.string()}, tmp.path(), "stopped");
+  ASSERT_TRUE(wait_until([&] { return store_row(dir.store(id)).steps > 0; }, 30)) << runner.err();
+  runner.kill_leader(SIGTERM);
+  EXPECT_EQ(runner.wait(), 128 + SIGTERM) << runner.err();
+  EXPECT_TRUE(contains(runner.err(), "stopped by a signal")) << runner.err();
+  const StoreRow row = store_row(dir.store(id));
+  EXPECT_EQ(row.status, "interrupted");
+  EXPECT_GT(row.steps, 0);
+  EXPECT_LT(static_cast<std::uint64_t>(row.steps), campaign.runs[0].steps());
+  const auto status = runs_by_id(status_json(dir.root(), tmp.path()));
+  EXPECT_EQ(status.at(id)["reason"], "interrupted at step " + std::to_string(row.steps) + " of " +
+                                         std::to_string(campaign.runs[0].steps()) +
+                                         "; resumes from its checkpoint");
+  // --dry-run says so, and runs nothing.
+  const Cli dry = spinshear("run " + file.string() + " --dry-run", tmp.path());
+  EXPECT_EQ(dry.exit_code, 0) << dry.all();
+  EXPECT_TRUE(contains(dry.out, id + "  resume: interrupted at step " + std::to_string(row.steps)))
+      << dry.out;
+  EXPECT_EQ(store_row(dir.store(id)).steps, row.steps);
+}
+
+TEST(StatusCommand, SaysWhyEveryRunIsPending) {
+  TempDir tmp;
+  const fs::path file = tmp / "states.toml";
+  write_text(file, campaign_text("states", 2.0,
+                                 "[[grid]]\nnu = [0.4, 0.5, 0.6, 0.7]\nmu = 0.3\ngamma_dot = 1e-2\n"));
+  const Campaign campaign = load_campaign(file);
+  ASSERT_EQ(campaign.runs.size(), 4u);
+  const CampaignDir dir(tmp / "states.runs");
+  dir.create();
+  const std::string never = campaign.runs[0].id(), interrupted = campaign.runs[1].id(),
+                    running = campaign.runs[2].id(), done = campaign.runs[3].id();
+  // Interrupted: stopped at the first sample boundary, with a checkpoint.
+  schema::ExecuteOptions stop_at_once;
+  stop_at_once.stop_requested = [] { return true; };
+  const RunOneResult stopped = run_one(dir, campaign.runs[1], stop_at_once);
+  ASSERT_EQ(stopped.outcome, RunOneOutcome::interrupted) << stopped.message;
+  // Complete: by run-one, by index.
+  const Cli one = spinshear("run-one " + file.string() + " --index 3", tmp.path());
+  ASSERT_EQ(one.exit_code, 0) << one.all();
+  // Running: this process holds the run's lock.
+  dir.prepare_run(campaign.runs[2]);
+  auto lock = RunLock::try_acquire(dir.lock_file(running));
+  ASSERT_TRUE(lock.has_value());
+  lock->describe_holder();
+
+  const auto status = runs_by_id(status_json(file, tmp.path()));
+  EXPECT_EQ(status.at(never)["state"], "pending");
+  EXPECT_EQ(status.at(never)["reason"], "never started");
+  EXPECT_EQ(status.at(interrupted)["state"], "pending");
+  EXPECT_EQ(status.at(interrupted)["reason"],
+            "interrupted at step " + std::to_string(stopped.run.steps) + " of " +
+                std::to_string(campaign.runs[1].steps()) + "; resumes from its checkpoint");
+  EXPECT_EQ(status.at(running)["state"], "running");
+  EXPECT_TRUE(contains(status.at(running)["reason"].get<std::string>(),
+                       "running: pid " + std::to_string(getpid()) + " on "))
+      << status.at(running);
+  EXPECT_EQ(status.at(done)["state"], "done");
+  EXPECT_EQ(status.at(done)["steps"], campaign.runs[3].steps());
+  EXPECT_EQ(status.at(done)["sessions"], 1);
+  EXPECT_GT(status.at(done)["wall_seconds"].get<double>(), 0.0);
+
+  const Cli text = spinshear("status " + file.string(), tmp.path());
+  EXPECT_EQ(text.exit_code, 0) << text.all();
+  EXPECT_TRUE(contains(text.out, "campaign states")) << text.out;
+  EXPECT_TRUE(contains(text.out, "never started")) << text.out;
+  EXPECT_TRUE(contains(text.out, "4 runs: 1 done, 1 running, 0 failed, 2 pending (1 interrupted, 1 never started)"))
+      << text.out;
+
+  // A run another process holds is not run: run-one says who holds it.
+  const Cli locked = spinshear("run-one " + file.string() + " --run " + running, tmp.path());
+  EXPECT_EQ(locked.exit_code, 75) << locked.all();
+  EXPECT_TRUE(contains(locked.err, "is being run by pid " + std::to_string(getpid()))) << locked.err;
+  EXPECT_FALSE(fs::exists(dir.store(running)));
+}
+
+TEST(MergeCommand, MergesEveryCompleteRunOnceWhereverAsked) {
+  TempDir tmp;
+  const fs::path file = tmp / "merged.toml";
+  write_text(file, campaign_text("merged", 1.0, "[[grid]]\nnu = [0.5, 0.6, 0.7]\nmu = 0.3\ngamma_dot = 1e-2\n"));
+  const Campaign campaign = load_campaign(file);
+  const CampaignDir dir(tmp / "merged.runs");
+  for (std::size_t k = 0; k < 2; ++k) {
+    const Cli one = spinshear("run-one " + file.string() + " --index " + std::to_string(k), tmp.path());
+    ASSERT_EQ(one.exit_code, 0) << one.all();
+  }
+  const fs::path out = tmp / "elsewhere" / "all.sqlite";
+  const Cli first = spinshear("merge " + dir.root().string() + " --out " + out.string(), tmp.path());
+  ASSERT_EQ(first.exit_code, 0) << first.all();
+  EXPECT_TRUE(contains(first.out, "merged 2 runs")) << first.out;
+  const auto collisions = table_rows(out, "collisions");
+  const auto samples = table_rows(out, "samples");
+  EXPECT_FALSE(collisions.empty());
+  // Again: nothing new. Then the third run, merged through the campaign file's default folder.
+  const Cli again = spinshear("merge " + dir.root().string() + " --out " + out.string(), tmp.path());
+  EXPECT_EQ(again.exit_code, 0) << again.all();
+  EXPECT_TRUE(contains(again.out, "merged 0 runs")) << again.out;
+  EXPECT_TRUE(contains(again.out, "2 there already")) << again.out;
+  EXPECT_EQ(table_rows(out, "collisions"), collisions);
+  EXPECT_EQ(table_rows(out, "samples"), samples);
+  ASSERT_EQ(spinshear("run-one " + file.string() + " --run " + campaign.runs[2].id(), tmp.path()).exit_code, 0);
+  const Cli third = spinshear("merge " + file.string() + " --out " + out.string(), tmp.path());
+  EXPECT_TRUE(contains(third.out, "merged 1 run into")) << third.out;
+  EXPECT_TRUE(contains(third.out, "it holds 3 complete runs")) << third.out;
+  // The one run's rows are those of its own store.
+  EXPECT_EQ(table_rows(dir.store(campaign.runs[2].id()), "collisions").size() + collisions.size(),
+            table_rows(out, "collisions").size());
+}
+
+TEST(CampaignCommands, ErrorsNameTheProblemAndExitNonZero) {
+  TempDir tmp;
+  const fs::path file = tmp / "broken.toml";
+  write_text(file, "[campaign]\nseed = 1\n[scene]\nboxx = 30\n[grid]\nnu = 0.5\nmu = 0.3\ngamma_dot = 1e-2\n");
+  const Cli broken = spinshear("run " + file.string(), tmp.path());
+  EXPECT_EQ(broken.exit_code, 2);
+  EXPECT_TRUE(contains(broken.err, "broken.toml:4: scene.boxx: unknown key")) << broken.err;
+  EXPECT_TRUE(contains(broken.err, "nothing run")) << broken.err;
+  EXPECT_FALSE(fs::exists(tmp / "broken.runs"));
+
+  const fs::path good = tmp / "good.toml";
+  write_text(good, campaign_text("good", 1.0, "[[grid]]\nnu = 0.5\nmu = 0.3\ngamma_dot = 1e-2\n"));
+  const Cli unknown = spinshear("run-one " + good.string() + " --run 0123456789abcdef", tmp.path());
+  EXPECT_EQ(unknown.exit_code, 2);
+  EXPECT_TRUE(contains(unknown.err, "has no run 0123456789abcdef")) << unknown.err;
+  EXPECT_TRUE(contains(unknown.err, "spinshear plan")) << unknown.err;
+  const Cli index = spinshear("run-one " + good.string() + " --index 7", tmp.path());
+  EXPECT_EQ(index.exit_code, 2);
+  EXPECT_TRUE(contains(index.err, "has 1 runs, numbered 0 to 0")) << index.err;
+  const Cli neither = spinshear("run-one " + good.string(), tmp.path());
+  EXPECT_NE(neither.exit_code, 0);
+  EXPECT_TRUE(contains(neither.all(), "--run ID or --index K")) << neither.all();
+
+  const Cli missing = spinshear("status " + (tmp / "nowhere").string(), tmp.path());
+  EXPECT_EQ(missing.exit_code, 1);
+  EXPECT_TRUE(contains(missing.err, "does not exist: give a campaign file")) << missing.err;
+  const Cli not_folder = spinshear("merge " + tmp.path().string(), tmp.path());
+  EXPECT_EQ(not_folder.exit_code, 1);
+  EXPECT_TRUE(contains(not_folder.err, "is not a campaign folder")) << not_folder.err;
+  const Cli jobs = spinshear("run " + good.string() + " --backend slurm --jobs 2", tmp.path());
+  EXPECT_NE(jobs.exit_code, 0);
+  EXPECT_TRUE(contains(jobs.all(), "--max-parallel")) << jobs.all();
+  const Cli backend = spinshear("run " + good.string() + " --backend pbs", tmp.path());
+  EXPECT_NE(backend.exit_code, 0);
+  EXPECT_TRUE(contains(backend.all(), "--backend")) << backend.all();
+}
+
+TEST(SlurmBackend, DryRunPrintsTheArrayAndMergeScriptsAndSubmitsNothing) {
+  TempDir tmp;
+  const fs::path file = tmp / "cluster.toml";
+  write_text(file, campaign_text("cluster", 1.0, kQuickGrid));
+  const Campaign campaign = load_campaign(file);
+  const Cli r = spinshear("run " + file.string() +
+                              " --backend slurm --dry-run --max-parallel 2"
+                              " --sbatch-arg=--partition=short --sbatch-arg=--time=00:30:00",
+                          tmp.path());
+  ASSERT_EQ(r.exit_code, 0) << r.all();
+  const fs::path root = fs::absolute(tmp / "cluster.runs");
+  EXPECT_TRUE(contains(r.out, "#SBATCH --array=0-2%2")) << r.out;
+  EXPECT_TRUE(contains(r.out, "#SBATCH --partition=short")) << r.out;
+  EXPECT_TRUE(contains(r.out, "#SBATCH --time=00:30:00")) << r.out;
+  EXPECT_TRUE(contains(r.out, "#SBATCH --output=" + (root / "slurm/1/task-%a.out").string())) << r.out;
+  for (const auto& run : campaign.runs) EXPECT_TRUE(contains(r.out, "  " + run.id() + "\n")) << r.out;
+  EXPECT_TRUE(contains(r.out, "run-one " + (root / "slurm/1/campaign.toml").string() + " --dir " +
+                                  root.string() + " --run \"${runs[$SLURM_ARRAY_TASK_ID]}\""))
+      << r.out;
+  EXPECT_TRUE(contains(r.out, "merge " + root.string())) << r.out;
+  EXPECT_TRUE(contains(r.out, "sbatch --parsable --dependency=afterany:<array job>")) << r.out;
+  EXPECT_FALSE(fs::exists(root));
+}
+
+}  // namespace
+}  // namespace spinshear::runner

@@ -1,0 +1,141 @@
+#!/usr/bin/env bash
+# The Slurm backend against a real one-node Slurm on localhost (scripts/slurm-local.sh, started
+# here in a temporary state folder and stopped at the end, also on failure): a campaign of two
+# runs and one that cannot be placed goes to Slurm as a job array plus a merge job; the test
+# waits for the scheduler, then checks the tasks' states, the merged database, what
+# `spinshear status` shows, and that a resubmission sends only the run that is not complete.
+#   slurm_backend_test.sh SPINSHEAR_BINARY REPOSITORY
+set -euo pipefail
+bin=$1
+repo=$2
+if [[ $(id -u) -ne 0 ]]; then
+  echo "FAIL: this test runs a local Slurm cluster (slurmctld, slurmd) and must run as root" >&2
+  exit 1
+fi
+started=$(date +%s)
+work=$(mktemp -d /tmp/spinshear-slurm-test-XXXXXX)
+chmod 755 "$work"
+state=$work/slurm-state
+cleanup() {
+  "$repo/scripts/slurm-local.sh" stop "$state" >/dev/null 2>&1 || true
+  rm -rf "$work"
+}
+trap cleanup EXIT
+
+fail() {
+  echo "FAIL: $*" >&2
+  for f in "$work"/camp.runs/slurm/*/*.out "$state"/slurmctld.log; do
+    [[ -f $f ]] && { echo "--- $f" >&2; tail -n 20 "$f" >&2; }
+  done
+  exit 1
+}
+
+eval "$("$repo/scripts/slurm-local.sh" start "$state")"
+[[ -n ${SLURM_CONF:-} ]] || fail "slurm-local.sh did not print SLURM_CONF"
+
+cat >"$work/camp.toml" <<'TOML'
+[campaign]
+name = "slurm-test"
+seed = 9
+
+[scene]
+box = 16.0
+dt = 0.01
+warmup_strain = 0.5
+measure_strain = 2.0
+sample_interval = 20
+record = { collisions = true, samples = true, gr = true }
+checkpoint_seconds = 0.5
+
+[[grid]]
+nu = [0.5, 0.7]
+mu = 0.3
+gamma_dot = 1e-2
+
+[[grid]]
+name = "impossible"
+nu = 0.85
+mu = 0.3
+gamma_dot = 1e-2
+
+[[override]]
+where = { grid = "impossible" }
+set = { box = 8 }
+TOML
+dir=$work/camp.runs
+
+# Wait until the scheduler has none of these jobs left to run (timeout in seconds).
+wait_for_jobs() {
+  local jobs=$1 timeout=$2
+  for ((i = 0; i < timeout * 2; ++i)); do
+    local left
+    left=$(squeue -h -r -j "$jobs" -t pending,running,configuring,completing,suspended 2>/dev/null | wc -l)
+    [[ $left -eq 0 ]] && return 0
+    sleep 0.5
+  done
+  fail "jobs $jobs still in the queue after $timeout s: $(squeue -h -r -t all -j "$jobs")"
+}
+
+# 1. Submit: three tasks, at most two at a time, and the merge job after them.
+job=$("$bin" run "$work/camp.toml" --backend slurm --max-parallel 2 --sbatch-arg=--time=00:05:00 \
+  2>"$work/submit.err") || fail "submission failed: $(cat "$work/submit.err")"
+[[ $job =~ ^[0-9]+$ ]] || fail "run --backend slurm printed '$job', not a job id"
+merge_job=$(cat "$dir/slurm/1/merge_job")
+grep -q "#SBATCH --array=0-2%2" "$dir/slurm/1/array.sh" || fail "no throttled array in array.sh"
+grep -q "#SBATCH --time=00:05:00" "$dir/slurm/1/array.sh" || fail "--sbatch-arg not passed through"
+grep -q "submitted job array $job (3 tasks, at most 2 at a time) and merge job $merge_job" \
+  "$work/submit.err" || fail "submission message: $(cat "$work/submit.err")"
+grep -q "^1 $job $merge_job " "$dir/slurm/submissions.txt" || fail "job ids not recorded"
+wait_for_jobs "$job,$merge_job" 120
+
+# 2. The scheduler's view: the two runs completed, the impossible one failed.
+states=$(squeue -h -r -t all -j "$job" -o '%K %T' | sort)
+[[ $(grep -c COMPLETED <<<"$states") -eq 2 ]] || fail "tasks: $states"
+[[ $(grep -c FAILED <<<"$states") -eq 1 ]] || fail "tasks: $states"
+[[ $(squeue -h -t all -j "$merge_job" -o '%T') == COMPLETED ]] || fail "merge job did not complete"
+
+# 3. The merged database holds the two complete runs with every row of their stores.
+complete=$(sqlite3 "$dir/campaign.sqlite" "SELECT count(*) FROM runs WHERE status = 'complete'")
+[[ $complete -eq 2 ]] || fail "campaign.sqlite holds $complete complete runs, not 2"
+merged_samples=$(sqlite3 "$dir/campaign.sqlite" "SELECT count(*) FROM samples")
+merged_collisions=$(sqlite3 "$dir/campaign.sqlite" "SELECT count(*) FROM collisions")
+store_samples=0
+store_collisions=0
+for store in "$dir"/runs/*/run.sqlite; do
+  [[ $(sqlite3 "$store" "SELECT status FROM runs") == complete ]] || continue
+  store_samples=$((store_samples + $(sqlite3 "$store" "SELECT count(*) FROM samples")))
+  store_collisions=$((store_collisions + $(sqlite3 "$store" "SELECT count(*) FROM collisions")))
+done
+((merged_samples > 0 && merged_samples == store_samples)) ||
+  fail "samples: merged $merged_samples, stores $store_samples"
+((merged_collisions > 0 && merged_collisions == store_collisions)) ||
+  fail "collisions: merged $merged_collisions, stores $store_collisions"
+
+# 4. status shows the scheduler's view beside the stores', and why the failed run failed.
+"$bin" status "$dir" >"$work/status.txt" || fail "status failed"
+[[ $(grep -c "done .*${job}_[0-9] COMPLETED" "$work/status.txt") -eq 2 ]] || fail "status: $(cat "$work/status.txt")"
+grep -q "failed .*${job}_[0-9] FAILED (NonZeroExitCode) *failed: invalid nu: could not place" \
+  "$work/status.txt" || fail "status: $(cat "$work/status.txt")"
+grep -q "3 runs: 2 done, 0 running, 1 failed, 0 pending" "$work/status.txt" ||
+  fail "status summary: $(cat "$work/status.txt")"
+grep -q "slurm merge job $merge_job COMPLETED" "$work/status.txt" || fail "status: no merge job"
+
+# 5. Resubmitting sends only the run that is not complete (and --skip-failed sends nothing).
+if "$bin" run "$work/camp.toml" --backend slurm --skip-failed 2>"$work/skip.err"; then
+  fail "a campaign with a failed run exited 0 with --skip-failed"
+fi
+grep -q "nothing to submit" "$work/skip.err" || fail "skip: $(cat "$work/skip.err")"
+job2=$("$bin" run "$work/camp.toml" --backend slurm 2>"$work/submit2.err") ||
+  fail "second submission: $(cat "$work/submit2.err")"
+grep -q "#SBATCH --array=0-0%50" "$dir/slurm/2/array.sh" || fail "second array: $(cat "$dir/slurm/2/array.sh")"
+[[ $(wc -l <"$dir/slurm/2/runs.txt") -eq 1 ]] || fail "second submission runs: $(cat "$dir/slurm/2/runs.txt")"
+wait_for_jobs "$job2,$(cat "$dir/slurm/2/merge_job")" 120
+failed_id=$(awk '{print $2}' "$dir/slurm/2/runs.txt")
+[[ $(sqlite3 "$dir/runs/$failed_id/run.sqlite" "SELECT sessions FROM runs") -eq 2 ]] ||
+  fail "the failed run was not tried a second time"
+for store in "$dir"/runs/*/run.sqlite; do
+  [[ $(sqlite3 "$store" "SELECT status FROM runs") == complete ]] || continue
+  [[ $(sqlite3 "$store" "SELECT sessions FROM runs") -eq 1 ]] || fail "$store was run again"
+done
+
+echo "PASS: Slurm backend, job arrays $job and $job2, in $(($(date +%s) - started)) s"
