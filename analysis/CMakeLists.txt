@@ -16,6 +16,7 @@ add_library(spinshear_analysis
   src/run_points.cpp
   src/series_analysis.cpp
   src/figures.cpp
+  src/cost_report.cpp
   src/plots.cpp
 )
 target_include_directories(spinshear_analysis PUBLIC include)

@@ -194,7 +194,8 @@ Campaign load_campaign(const std::vector<std::filesystem::path>& files,
     Statement runs = store.prepare(
         "SELECT run, run_id, N, nu, nu_requested, mu, gamma_dot, tau, tau_scaled, box, dt, "
         "replica, "
-        "friction_rule, status, record_collisions, record_gr, g0_fit_width, gr_bin_width "
+        "friction_rule, status, record_collisions, record_gr, g0_fit_width, gr_bin_width, "
+        "warmup_steps, measure_steps, sample_interval, steps, wall_seconds "
         "FROM runs ORDER BY run");
     std::vector<RunRecord> here;
     std::size_t not_complete = 0;
@@ -220,6 +221,11 @@ Campaign load_campaign(const std::vector<std::filesystem::path>& files,
       r.record_gr = runs.column_int(15) != 0;
       r.g0_fit_width = runs.column_double(16);
       r.gr_bin_width = runs.column_double(17);
+      r.warmup_steps = static_cast<std::uint64_t>(runs.column_int(18));
+      r.measure_steps = static_cast<std::uint64_t>(runs.column_int(19));
+      r.sample_interval = static_cast<std::uint64_t>(runs.column_int(20));
+      r.steps = static_cast<std::uint64_t>(runs.column_int(21));
+      r.wall_seconds = runs.column_double(22);
       if (r.status != "complete") {
         ++not_complete;
         not_complete_ids +=

@@ -12,5 +12,6 @@ void add_status_command(CLI::App& app);
 void add_merge_command(CLI::App& app);
 void add_tables_command(CLI::App& app);
 void add_fit_command(CLI::App& app);
+void add_report_command(CLI::App& app);
 
 }  // namespace spinshear::apps

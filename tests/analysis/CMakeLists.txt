@@ -15,6 +15,7 @@ add_executable(analysis_tests
   collision_statistics_test.cpp
   figures_test.cpp
   tables_cli_test.cpp
+  cost_report_test.cpp
 )
 target_link_libraries(analysis_tests PRIVATE spinshear_analysis spinshear_schema spinshear_engine GSL::gsl
   nlohmann_json::nlohmann_json GTest::gtest_main spinshear_warnings)

@@ -71,6 +71,9 @@ struct RunRecord {
   std::string friction_rule, status;
   bool record_collisions = false, record_gr = false;
   double g0_fit_width = 0, gr_bin_width = 0;
+  std::uint64_t warmup_steps = 0, measure_steps = 0, sample_interval = 0;
+  std::uint64_t steps = 0;   ///< steps run (warm-up + window for a complete run)
+  double wall_seconds = 0;   ///< wall clock of all the run's sessions
   std::uint64_t samples = 0, gr_samples = 0;
   double max_overlap = 0, profile_deviation = 0;
 

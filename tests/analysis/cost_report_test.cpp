@@ -1,0 +1,124 @@
+// The accuracy-versus-cost report on a small real campaign that varies Δt and the friction rule
+// around a baseline: series, references, relative errors, recommendations, and the CLI.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "spinshear/analysis/cost_report.hpp"
+#include "store_fixture.hpp"
+
+namespace spinshear::analysis {
+namespace {
+
+using testing::TempDir;
+
+class CostReportTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    folder_ = new TempDir();
+    std::vector<schema::RunSpec> specs;
+    schema::RunSpec baseline = testing::tiny_spec(0.6, 0.3, 1e-2, 2.0, 1.0);
+    specs.push_back(baseline);  // dt = 0.01, capped
+    schema::RunSpec fine = baseline;
+    fine.scene.dt = 0.005;
+    fine.protocol.warmup_steps *= 2;
+    fine.protocol.measure_steps *= 2;
+    fine.protocol.sample_interval *= 2;  // the same sampling time
+    specs.push_back(fine);
+    schema::RunSpec coarse = baseline;
+    coarse.scene.dt = 0.02;
+    coarse.protocol.warmup_steps /= 2;
+    coarse.protocol.measure_steps /= 2;
+    coarse.protocol.sample_interval /= 2;
+    specs.push_back(coarse);
+    schema::RunSpec sign = baseline;
+    sign.scene.friction = engine::FrictionRule::sign;
+    specs.push_back(sign);
+    testing::build_campaign(specs, folder_->path(), *folder_ / "campaign.sqlite");
+  }
+  static void TearDownTestSuite() { delete folder_; }
+  static TempDir* folder_;
+};
+TempDir* CostReportTest::folder_ = nullptr;
+
+TEST_F(CostReportTest, SortsRunsIntoKnobSeriesAgainstTheirMostAccurateSetting) {
+  const Campaign campaign = load_campaign({*folder_ / "campaign.sqlite"});
+  ASSERT_EQ(campaign.runs.size(), 4u);
+  const CostReport report = cost_report(campaign);
+  ASSERT_EQ(report.series.size(), 2u);  // dt and friction vary; box, window, sampling do not
+  const CostSeries* dt = nullptr;
+  const CostSeries* friction = nullptr;
+  for (const auto& s : report.series) {
+    if (s.knob == Knob::time_step) dt = &s;
+    if (s.knob == Knob::friction) friction = &s;
+  }
+  ASSERT_NE(dt, nullptr);
+  ASSERT_NE(friction, nullptr);
+  ASSERT_EQ(dt->points.size(), 3u);
+  EXPECT_DOUBLE_EQ(dt->points.back().value, 0.005);  // the reference: the smallest Δt
+  EXPECT_TRUE(dt->points.back().reference);
+  EXPECT_DOUBLE_EQ(dt->points.front().value, 0.02);
+  ASSERT_EQ(friction->points.size(), 2u);
+  EXPECT_EQ(friction->points.back().value_text, "capped");
+
+  for (const auto& s : report.series)
+    for (const CostPoint& p : s.points) {
+      ASSERT_TRUE(p.sigma_plus.relative_error.available());
+      if (p.reference) {
+        EXPECT_EQ(p.sigma_plus.relative_error.mean, 0.0);
+      } else {
+        // By hand: |x − x_ref| / |x_ref| from the stored Bagnold values.
+        const CostPoint& ref = s.points.back();
+        const double expected = std::abs(p.sigma_plus.value.mean - ref.sigma_plus.value.mean) /
+                                std::abs(ref.sigma_plus.value.mean);
+        EXPECT_DOUBLE_EQ(p.sigma_plus.relative_error.mean, expected);
+        EXPECT_GT(p.sigma_plus.relative_error.error, 0.0);
+      }
+      EXPECT_GT(p.wall_seconds, 0.0);
+      EXPECT_GT(p.particle_steps, 0.0);
+      EXPECT_TRUE(p.energy_balance.available());
+      EXPECT_TRUE(p.beta_bar.value.available());
+    }
+  // The particle-steps double when Δt halves over the same strain.
+  EXPECT_NEAR(dt->points[2].particle_steps / dt->points[1].particle_steps, 2.0, 1e-9);
+  // Every recommendation names a choice within its tolerance, or none.
+  ASSERT_EQ(report.recommendations.size(), 4u);
+  for (const auto& r : report.recommendations)
+    if (r.choice != nullptr) {
+      EXPECT_LE(r.choice->sigma_plus.relative_error.mean, r.tolerance);
+    }
+  const std::string markdown = cost_markdown(report, "test machine");
+  EXPECT_NE(markdown.find("### Recommendations"), std::string::npos);
+  EXPECT_NE(markdown.find("test machine"), std::string::npos);
+  EXPECT_EQ(markdown.find("nan"), std::string::npos);
+}
+
+TEST_F(CostReportTest, CommandWritesTheTableAndTheMarkdown) {
+  const auto out = *folder_ / "report";
+  const auto md = *folder_ / "accuracy.md";
+  const auto r = testing::run_spinshear({"report", "cost", (*folder_ / "campaign.sqlite").string(), "--out",
+                                         out.string(), "--markdown", md.string(), "--plot"},
+                                        folder_->path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("Recommendations"), std::string::npos);
+  EXPECT_TRUE(std::filesystem::exists(out / "cost.csv"));
+  EXPECT_TRUE(std::filesystem::exists(md));
+  EXPECT_TRUE(std::filesystem::exists(out / "cost_error_vs_seconds.png")) << r.err;
+  const auto table = testing::read_csv(out / "cost.csv");
+  EXPECT_EQ(table.rows.size(), 5u);  // 3 dt points + 2 friction points (the baseline in both)
+}
+
+TEST(CostReport, ACampaignWithoutKnobSeriesIsAClearError) {
+  TempDir folder;
+  testing::build_campaign({testing::tiny_spec(0.5, 0.3, 1e-2, 0.0, 0.5)}, folder.path(), folder / "c.sqlite");
+  const Campaign campaign = load_campaign({folder / "c.sqlite"});
+  try {
+    cost_report(campaign);
+    FAIL() << "one run has nothing to compare";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("accuracy.toml"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace spinshear::analysis
