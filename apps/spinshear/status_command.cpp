@@ -134,6 +134,7 @@ void run_status(const StatusOptions& o) {
                           {"reason", s.reason()},
                           {"steps", s.steps},
                           {"total_steps", s.total_steps},
+                          {"steps_live", s.live},
                           {"sessions", s.sessions},
                           {"wall_seconds", s.wall_seconds},
                           {"in_campaign", row.run != nullptr}};

@@ -152,12 +152,15 @@ RunLock RunLock::acquire(const fs::path& file) {
   return RunLock(fd);
 }
 
-RunLock::RunLock(RunLock&& other) noexcept : fd_(other.fd_) { other.fd_ = -1; }
+RunLock::RunLock(RunLock&& other) noexcept : fd_(other.fd_), since_(std::move(other.since_)) {
+  other.fd_ = -1;
+}
 
 RunLock& RunLock::operator=(RunLock&& other) noexcept {
   if (this != &other) {
     if (fd_ >= 0) ::close(fd_);
     fd_ = other.fd_;
+    since_ = std::move(other.since_);
     other.fd_ = -1;
   }
   return *this;
@@ -167,31 +170,46 @@ RunLock::~RunLock() {
   if (fd_ >= 0) ::close(fd_);  // closing the only descriptor releases the lock
 }
 
-void RunLock::describe_holder() const {
-  char host[256] = {};
-  if (gethostname(host, sizeof host - 1) != 0) std::snprintf(host, sizeof host, "unknown");
-  const std::string text = "pid " + std::to_string(::getpid()) + " on " + host + " since " +
-                           schema::utc_now() + "\n";
-  if (::ftruncate(fd_, 0) != 0) return;  // best effort: the lock itself is what matters
+void RunLock::describe_holder(std::optional<std::uint64_t> step) {
+  if (since_.empty()) {
+    char host[256] = {};
+    if (gethostname(host, sizeof host - 1) != 0) std::snprintf(host, sizeof host, "unknown");
+    since_ = "pid " + std::to_string(::getpid()) + " on " + host + " since " + schema::utc_now();
+  }
+  std::string text = since_ + "\n";
+  if (step) text += "step " + std::to_string(*step) + "\n";
+  // Best effort: the lock itself is what matters. Readers may see a torn line and ignore it.
+  if (::ftruncate(fd_, 0) != 0) return;
   [[maybe_unused]] const auto written = ::pwrite(fd_, text.data(), text.size(), 0);
 }
 
-std::optional<std::string> lock_holder(const fs::path& file) {
+std::optional<LockHolder> lock_holder_info(const fs::path& file) {
   const int fd = ::open(file.c_str(), O_RDONLY | O_CLOEXEC);
   if (fd < 0) return std::nullopt;
   struct flock lock = whole_file(F_WRLCK);
   const int result = ::fcntl(fd, F_OFD_GETLK, &lock);
-  std::optional<std::string> holder;
+  std::optional<LockHolder> holder;
   if (result == 0 && lock.l_type != F_UNLCK) {
     char text[512] = {};
     const auto n = ::pread(fd, text, sizeof text - 1, 0);
-    std::string description = n > 0 ? std::string(text, static_cast<std::size_t>(n)) : "";
-    while (!description.empty() && (description.back() == '\n' || description.back() == '\r'))
-      description.pop_back();
-    holder = description.empty() ? "another process" : description;
+    std::istringstream lines(n > 0 ? std::string(text, static_cast<std::size_t>(n)) : "");
+    LockHolder h;
+    std::getline(lines, h.description);
+    for (std::string line; std::getline(lines, line);) {
+      unsigned long long step = 0;
+      if (std::sscanf(line.c_str(), "step %llu", &step) == 1) h.step = step;
+    }
+    if (h.description.empty()) h.description = "another process";
+    holder = std::move(h);
   }
   ::close(fd);
   return holder;
+}
+
+std::optional<std::string> lock_holder(const fs::path& file) {
+  auto info = lock_holder_info(file);
+  if (!info) return std::nullopt;
+  return info->description;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -230,7 +248,7 @@ RunStatus inspect(const CampaignDir& dir, const std::string& id, std::uint64_t t
   status.id = id;
   status.total_steps = total_steps;
   const fs::path store_path = dir.store(id);
-  const std::optional<std::string> holder = lock_holder(dir.lock_file(id));
+  const std::optional<LockHolder> holder = lock_holder_info(dir.lock_file(id));
   std::string store_error;
   bool have_store = false;
   std::string stored_status;
@@ -259,7 +277,11 @@ RunStatus inspect(const CampaignDir& dir, const std::string& id, std::uint64_t t
   }
   if (holder) {
     status.state = RunState::running;
-    status.holder = *holder;
+    status.holder = holder->description;
+    if (holder->step && *holder->step > status.steps) {
+      status.steps = *holder->step;
+      status.live = true;
+    }
     return status;
   }
   if (have_store && stored_status == "complete") {

@@ -1,5 +1,6 @@
 #include "spinshear/runner/run_one.hpp"
 
+#include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <system_error>
@@ -85,6 +86,16 @@ RunOneResult run_one(const CampaignDir& dir, const PlannedRun& run, schema::Exec
   std::error_code ec;
   fs::remove(dir.failure_file(result.id), ec);
   if (options.checkpoint_every_steps == 0) options.checkpoint_seconds = run.checkpoint_seconds;
+  // The step reached, about once a second, into the lock file: status shows it between checkpoints.
+  auto last_report = std::chrono::steady_clock::now();
+  options.on_progress = [&lock, &last_report, user = options.on_progress](const schema::RunProgress& p) {
+    const auto now = std::chrono::steady_clock::now();
+    if (now - last_report >= std::chrono::seconds(1)) {
+      last_report = now;
+      lock->describe_holder(p.step);
+    }
+    if (user) user(p);
+  };
 
   const fs::path store = dir.store(result.id);
   try {

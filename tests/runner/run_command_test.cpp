@@ -299,7 +299,7 @@ TEST(StatusCommand, SaysWhyEveryRunIsPending) {
   dir.prepare_run(campaign.runs[2]);
   auto lock = RunLock::try_acquire(dir.lock_file(running));
   ASSERT_TRUE(lock.has_value());
-  lock->describe_holder();
+  lock->describe_holder(1234);  // as run-one does, about once a second
 
   const auto status = runs_by_id(status_json(file, tmp.path()));
   EXPECT_EQ(status.at(never)["state"], "pending");
@@ -309,6 +309,8 @@ TEST(StatusCommand, SaysWhyEveryRunIsPending) {
             "interrupted at step " + std::to_string(stopped.run.steps) + " of " +
                 std::to_string(campaign.runs[1].steps()) + "; resumes from its checkpoint");
   EXPECT_EQ(status.at(running)["state"], "running");
+  EXPECT_EQ(status.at(running)["steps"], 1234);
+  EXPECT_EQ(status.at(running)["steps_live"], true);
   EXPECT_TRUE(contains(status.at(running)["reason"].get<std::string>(),
                        "running: pid " + std::to_string(getpid()) + " on "))
       << status.at(running);

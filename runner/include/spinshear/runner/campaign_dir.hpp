@@ -95,18 +95,27 @@ class RunLock {
   RunLock& operator=(const RunLock&) = delete;
   ~RunLock();
 
-  /// Writes "pid <pid> on <host> since <UTC>" into the lock file, for lock_holder().
-  void describe_holder() const;
+  /// Writes "pid <pid> on <host> since <UTC>" into the lock file, for lock_holder(), and the
+  /// step the run has reached (a second line "step S"), so that status shows a running run's
+  /// progress between its checkpoints.
+  void describe_holder(std::optional<std::uint64_t> step = std::nullopt);
 
  private:
   explicit RunLock(int fd) : fd_(fd) {}
   int fd_ = -1;
+  std::string since_;
 };
 
 /// Who holds the lock on `file`, without taking it: the holder's description ("pid 123 on
 /// node1 since 2026-01-01T00:00:00Z", or "another process" when it wrote none); nullopt when
 /// nobody holds it or the file does not exist.
 std::optional<std::string> lock_holder(const std::filesystem::path& file);
+
+struct LockHolder {
+  std::string description;            ///< as lock_holder() gives it
+  std::optional<std::uint64_t> step;  ///< the step the holder last wrote
+};
+std::optional<LockHolder> lock_holder_info(const std::filesystem::path& file);
 
 /// Where a run stands, as its folder tells (store, lock, failure file).
 enum class RunState {
@@ -121,7 +130,9 @@ const char* to_string(RunState state);
 struct RunStatus {
   std::string id;
   RunState state = RunState::never_started;
-  std::uint64_t steps = 0;        ///< committed steps (last checkpoint, or the total when complete)
+  std::uint64_t steps = 0;        ///< committed steps (last checkpoint, or the total when complete);
+                                  ///< of a running run, the step its process last reported
+  bool live = false;              ///< steps is a running process's report, not committed
   std::uint64_t total_steps = 0;  ///< warm-up + window
   std::uint64_t particles = 0;
   std::uint64_t sessions = 0;     ///< processes that worked on the run (store's `sessions`)
