@@ -1,13 +1,22 @@
 #!/usr/bin/env bash
-# The README's demo command: sets up, builds and runs a small sheared, torqued scene.
+# The README's demo command: sets up, builds, and runs the demo campaign (8 small runs of
+# campaigns/demo.toml, as many at a time as cores) into runs/demo/, then writes the study's
+# figure tables from the merged database. Running it again repeats no run.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh
 scripts/build.sh release
 bin=build/release/bin/spinshear
-echo "== one sheared frictional scene without torque (nu = 0.7, mu = 0.3, L = 30 a)" >&2
-"$bin" simulate --nu 0.7 --mu 0.3 --gamma-dot 1e-2 --box 30 --warmup-strain 2 --measure-strain 10
+dir=runs/demo
+echo "== the demo campaign: its runs and what they cost" >&2
+"$bin" plan campaigns/demo.toml --summary --calibration-seconds 0.2
 echo >&2
-echo "== the same scene with a torque tau/gamma_dot^2 = 5 driving the spin (JSON)" >&2
-"$bin" simulate --nu 0.7 --mu 0.3 --gamma-dot 1e-2 --tau-scaled 5 --box 30 --warmup-strain 2 \
-  --measure-strain 10 --json --quiet
+echo "== running it into $dir (a second demo.sh runs nothing: every run is complete)" >&2
+"$bin" run campaigns/demo.toml --dir "$dir"
+echo >&2
+echo "== where every run stands" >&2
+"$bin" status "$dir"
+echo >&2
+echo "== the figures' tables from the merged database $dir/campaign.sqlite" >&2
+"$bin" tables "$dir/campaign.sqlite" --out "$dir/tables"
+ls "$dir/tables"
