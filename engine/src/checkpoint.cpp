@@ -45,7 +45,7 @@ class Reader {
     get(size);
     if (size > (bytes_.size() - offset_) / sizeof(T)) throw CheckpointError("checkpoint is truncated or corrupt");
     values.resize(size);
-    std::memcpy(values.data(), bytes_.data() + offset_, size * sizeof(T));
+    if (size > 0) std::memcpy(values.data(), bytes_.data() + offset_, size * sizeof(T));
     offset_ += size * sizeof(T);
   }
   bool at_end() const { return offset_ == bytes_.size(); }

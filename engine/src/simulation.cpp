@@ -205,10 +205,13 @@ void Simulation::evaluate_forces() {
   if constexpr (K::friction) std::fill(torque, torque + n, 0.0);
 
   ContactSums sums;
-  if constexpr (Track) {
-    std::fill(contact_count_.begin(), contact_count_.end(), 0);
-    touching_pairs_.clear();
-  }
+  // Track only: the open collision of each pair, and the pairs whose collision begins or ends
+  // this step, handled after the loop so that the loop itself makes no call.
+  std::int32_t* __restrict slot_of = pair_slot_.data();
+  OpenCollision* __restrict open_slots = slots_.data();
+  if constexpr (Track) collision_events_.resize(list_.pair_count());
+  std::uint32_t* __restrict events = collision_events_.data();
+  std::size_t event_count = 0;
   const std::uint32_t* __restrict first = list_.first.data();
   const std::uint32_t* __restrict second = list_.second.data();
   const std::size_t pairs = list_.pair_count();
@@ -233,17 +236,9 @@ void Simulation::evaluate_forces() {
     dx -= length * std::rint(dx * inverse_length);
     const double distance_sq = dx * dx + dy * dy;
     if (distance_sq >= kContactDistance * kContactDistance) {
+      // First step with l = 0 again: the collision ends (handled after the loop).
       if constexpr (Track) {
-        if (pair_slot_[p] >= 0) {
-          // First step with l = 0 again: the post-collisional state (§7).
-          const double inverse_distance = 1.0 / std::sqrt(distance_sq);
-          const double kx = dx * inverse_distance, ky = dy * inverse_distance;
-          const double dvx = vx[j] - vx[i] + (K::shear ? image_dvx : 0.0), dvy = vy[j] - vy[i];
-          ContactKinematics post{kx, ky, -(dvx * kx + dvy * ky),
-                                 (dvx * ky - dvy * kx) + kRadius * (omega[i] + omega[j])};
-          close_collision(pair_slot_[p], post, true);
-          pair_slot_[p] = -1;
-        }
+        if (slot_of[p] >= 0) events[event_count++] = static_cast<std::uint32_t>(p);
       }
       continue;
     }
@@ -255,23 +250,18 @@ void Simulation::evaluate_forces() {
     double force_x = normal_force * kx;                // on j; −force on i
     double force_y = normal_force * ky;
     double xi_t = 0.0, friction = 0.0;
-    if constexpr (K::friction || Track) {
+    if constexpr (K::friction) {
       const double dvx = vx[j] - vx[i] + (K::shear ? image_dvx : 0.0), dvy = vy[j] - vy[i];
       // ξ_t = (c_i − c_j)·t + a (ω_i + ω_j), t = (−k_y, k_x)
       xi_t = (dvx * ky - dvy * kx) + kRadius * (omega[i] + omega[j]);
-      if constexpr (Track) {
-        if (pair_slot_[p] < 0) {
-          pair_slot_[p] = open_collision(
-              {i, j, step_, {kx, ky, -(dvx * kx + dvy * ky), xi_t}, overlap, 0, false});
-        } else {
-          auto& open = slots_[static_cast<std::size_t>(pair_slot_[p])];
-          open.max_overlap = std::max(open.max_overlap, overlap);
-        }
-        if (contact_count_[i] < kMaxContacts)
-          contact_partner_[i * kMaxContacts + contact_count_[i]++] = j;
-        if (contact_count_[j] < kMaxContacts)
-          contact_partner_[j * kMaxContacts + contact_count_[j]++] = i;
-        touching_pairs_.push_back(static_cast<std::uint32_t>(p));
+    }
+    if constexpr (Track) {
+      const std::int32_t slot = slot_of[p];
+      if (slot < 0) {
+        events[event_count++] = static_cast<std::uint32_t>(p);  // a collision begins
+      } else {
+        double& deepest = open_slots[slot].max_overlap;
+        deepest = std::max(deepest, overlap);
       }
     }
     if constexpr (K::friction) {
@@ -306,7 +296,10 @@ void Simulation::evaluate_forces() {
       if constexpr (K::friction) sums.friction_power_sum += std::abs(friction) * std::abs(xi_t);
     }
   }
-  if constexpr (Track) count_interference();
+  if constexpr (Track) {
+    handle_collision_events(event_count);
+    update_interference();
+  }
   if constexpr (Measure) sums_ = sums;
 }
 
@@ -357,19 +350,94 @@ void Simulation::close_collision(std::int32_t slot, const ContactKinematics& pos
   free_slots_.push_back(slot);
 }
 
-// n_int (§7): distinct other particles touching i or j at this step, |N(i) ∪ N(j)| − 2.
-void Simulation::count_interference() {
-  for (std::uint32_t p : touching_pairs_) {
-    auto& open = slots_[static_cast<std::size_t>(pair_slot_[p])];
-    const std::uint32_t i = list_.first[p], j = list_.second[p];
-    const std::uint32_t zi = contact_count_[i], zj = contact_count_[j];
-    std::uint32_t common = 0;
-    for (std::uint32_t a = 0; a < zi; ++a)
-      for (std::uint32_t b = 0; b < zj; ++b)
-        common += contact_partner_[i * kMaxContacts + a] == contact_partner_[j * kMaxContacts + b];
-    const std::uint32_t others = (zi - 1) + (zj - 1) - common;
-    open.interference = std::max(open.interference, others);
+// Opens and closes the collisions found by the force loop, in pair order (§7). The kinematics
+// are recomputed exactly as the loop computed them: positions and velocities are unchanged.
+void Simulation::handle_collision_events(std::size_t count) {
+  const double delta = box_.offset(step_);
+  const Particles& p = particles_;
+  for (std::size_t e = 0; e < count; ++e) {
+    const std::uint32_t pair = collision_events_[e];
+    const std::uint32_t i = list_.first[pair], j = list_.second[pair];
+    const Separation s = box_.minimum_image(p.x[j] - p.x[i], p.y[j] - p.y[i], delta);
+    const double distance = std::sqrt(s.dx * s.dx + s.dy * s.dy);
+    const double kx = s.dx / distance, ky = s.dy / distance;
+    const double dvx = p.vx[j] - p.vx[i] + s.dvx, dvy = p.vy[j] - p.vy[i];
+    const ContactKinematics kinematics{kx, ky, -(dvx * kx + dvy * ky),
+                                       (dvx * ky - dvy * kx) + kRadius * (p.omega[i] + p.omega[j])};
+    std::int32_t& slot = pair_slot_[pair];
+    if (slot >= 0) {
+      remove_contact(i, j);
+      close_collision(slot, kinematics, true);
+      slot = -1;
+    } else {
+      slot = open_collision({i, j, step_, kinematics, kContactDistance - distance, 0, false});
+      add_contact(i, j, slot);
+    }
   }
+}
+
+// The contacts of each particle, kept up to date at the opening and closing of collisions.
+void Simulation::add_contact(std::uint32_t i, std::uint32_t j, std::int32_t slot) {
+  for (auto [a, b] : {std::pair{i, j}, std::pair{j, i}}) {
+    std::uint8_t& count = contact_count_[a];
+    if (count < kMaxContacts) {
+      contact_partner_[a * kMaxContacts + count] = b;
+      contact_slot_[a * kMaxContacts + count] = slot;
+      ++count;
+    }
+    mark_changed(a);
+  }
+}
+
+void Simulation::remove_contact(std::uint32_t i, std::uint32_t j) {
+  for (auto [a, b] : {std::pair{i, j}, std::pair{j, i}}) {
+    std::uint8_t& count = contact_count_[a];
+    for (std::uint32_t k = 0; k < count; ++k)
+      if (contact_partner_[a * kMaxContacts + k] == b) {
+        --count;
+        contact_partner_[a * kMaxContacts + k] = contact_partner_[a * kMaxContacts + count];
+        contact_slot_[a * kMaxContacts + k] = contact_slot_[a * kMaxContacts + count];
+        break;
+      }
+    mark_changed(a);
+  }
+}
+
+void Simulation::mark_changed(std::uint32_t particle) {
+  if (!contacts_changed_[particle]) {
+    contacts_changed_[particle] = 1;
+    changed_particles_.push_back(particle);
+  }
+}
+
+// n_int (§7): distinct other particles touching i or j at a step, |N(i) ∪ N(j)| − 2,
+// maximised over the collision. It can only change at a step where a contact of i or j opened
+// or closed, so only the contacts of the particles whose contacts changed are recounted.
+void Simulation::update_interference() {
+  for (std::uint32_t i : changed_particles_) {
+    const std::uint32_t zi = contact_count_[i];
+    for (std::uint32_t k = 0; k < zi; ++k) {
+      const std::uint32_t j = contact_partner_[i * kMaxContacts + k];
+      const std::uint32_t zj = contact_count_[j];
+      std::uint32_t common = 0;
+      for (std::uint32_t a = 0; a < zi; ++a)
+        for (std::uint32_t b = 0; b < zj; ++b)
+          common += contact_partner_[i * kMaxContacts + a] == contact_partner_[j * kMaxContacts + b];
+      auto& open = slots_[static_cast<std::size_t>(contact_slot_[i * kMaxContacts + k])];
+      open.interference = std::max(open.interference, (zi - 1) + (zj - 1) - common);
+    }
+    contacts_changed_[i] = 0;
+  }
+  changed_particles_.clear();
+}
+
+void Simulation::reset_contacts() {
+  const std::size_t n = particles_.size();
+  contact_count_.assign(n, 0);
+  contact_partner_.assign(n * kMaxContacts, 0);
+  contact_slot_.assign(n * kMaxContacts, -1);
+  contacts_changed_.assign(n, 0);
+  changed_particles_.clear();
 }
 
 void Simulation::start_tracking(CollisionSink* sink) {
@@ -377,9 +445,7 @@ void Simulation::start_tracking(CollisionSink* sink) {
   if (sink_ != nullptr) stop_tracking();
   sink_ = sink;
   effects_.track_collisions = true;
-  const std::size_t n = particles_.size();
-  contact_count_.assign(n, 0);
-  contact_partner_.assign(n * kMaxContacts, 0);
+  reset_contacts();
   slots_.clear();
   free_slots_.clear();
   pair_slot_.assign(list_.pair_count(), -1);
@@ -389,9 +455,12 @@ void Simulation::start_tracking(CollisionSink* sink) {
     const std::uint32_t i = list_.first[p], j = list_.second[p];
     const Separation s = box_.minimum_image(particles_.x[j] - particles_.x[i],
                                             particles_.y[j] - particles_.y[i], delta);
-    if (s.dx * s.dx + s.dy * s.dy < kContactDistance * kContactDistance)
+    if (s.dx * s.dx + s.dy * s.dy < kContactDistance * kContactDistance) {
       pair_slot_[p] = open_collision({i, j, step_, {}, 0.0, 0, true});
+      add_contact(i, j, pair_slot_[p]);
+    }
   }
+  update_interference();
   select_kernels();
 }
 
@@ -402,6 +471,10 @@ void Simulation::stop_tracking() {
   pair_slot_.clear();
   slots_.clear();
   free_slots_.clear();
+  for (auto* field : {&contact_partner_, &changed_particles_}) field->clear();
+  contact_count_.clear();
+  contact_slot_.clear();
+  contacts_changed_.clear();
   sink_ = nullptr;
   effects_.track_collisions = false;
   select_kernels();
@@ -490,8 +563,12 @@ void Simulation::restore_state(const EngineState& state, CollisionSink* sink) {
   slots_ = state.open_collisions;
   free_slots_ = state.free_slots;
   if (state.tracking) {
-    contact_count_.assign(n, 0);
-    contact_partner_.assign(n * kMaxContacts, 0);
+    // The contacts are exactly the open collisions: rebuild them (n_int is order-free).
+    reset_contacts();
+    for (std::size_t p = 0; p < pair_slot_.size(); ++p)
+      if (pair_slot_[p] >= 0) add_contact(list_.first[p], list_.second[p], pair_slot_[p]);
+    for (std::uint32_t particle : changed_particles_) contacts_changed_[particle] = 0;
+    changed_particles_.clear();
   }
   select_kernels();
 }

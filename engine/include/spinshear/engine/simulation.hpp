@@ -104,7 +104,12 @@ class Simulation {
 
   std::int32_t open_collision(const OpenCollision& collision);
   void close_collision(std::int32_t slot, const ContactKinematics& post, bool complete);
-  void count_interference();
+  void add_contact(std::uint32_t i, std::uint32_t j, std::int32_t slot);
+  void remove_contact(std::uint32_t i, std::uint32_t j);
+  void mark_changed(std::uint32_t particle);
+  void update_interference();
+  void handle_collision_events(std::size_t count);
+  void reset_contacts();
 
   Scene scene_;
   EffectSet effects_;
@@ -127,9 +132,12 @@ class Simulation {
   std::vector<OpenCollision> slots_;
   std::vector<std::int32_t> free_slots_;
   static constexpr std::uint32_t kMaxContacts = 16;
-  std::vector<std::uint8_t> contact_count_;
-  std::vector<std::uint32_t> contact_partner_;
-  std::vector<std::uint32_t> touching_pairs_;
+  std::vector<std::uint8_t> contact_count_;     ///< contacts of each particle
+  std::vector<std::uint32_t> contact_partner_;  ///< kMaxContacts partners per particle
+  std::vector<std::int32_t> contact_slot_;      ///< the open collision of each contact
+  std::vector<std::uint8_t> contacts_changed_;  ///< contacts opened or closed this step
+  std::vector<std::uint32_t> changed_particles_;
+  std::vector<std::uint32_t> collision_events_;  ///< pairs whose collision begins or ends
 };
 
 }  // namespace spinshear::engine
