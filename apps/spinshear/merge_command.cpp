@@ -20,7 +20,8 @@ struct MergeOptions {
 
 void run_merge(const MergeOptions& o) {
   const runner::Target target = runner::resolve_target(o.target, o.dir);
-  const std::filesystem::path out = o.out.empty() ? target.dir.campaign_db() : std::filesystem::path(o.out);
+  const std::filesystem::path out =
+      o.out.empty() ? target.dir.campaign_db() : std::filesystem::path(o.out);
   const runner::FolderMergeReport r = runner::merge_runs(target.dir, out);
   std::cout << "merged " << r.merged << (r.merged == 1 ? " run" : " runs") << " into "
             << out.string() << " (" << r.already_present << " there already";

@@ -81,11 +81,21 @@ Census census(const std::vector<runner::RunStatus>& statuses) {
   Census c;
   for (const auto& s : statuses) {
     switch (s.state) {
-      case runner::RunState::complete: ++c.complete; break;
-      case runner::RunState::never_started: ++c.never_started; break;
-      case runner::RunState::interrupted: ++c.interrupted; break;
-      case runner::RunState::failed: ++c.failed; break;
-      case runner::RunState::running: ++c.running; break;
+      case runner::RunState::complete:
+        ++c.complete;
+        break;
+      case runner::RunState::never_started:
+        ++c.never_started;
+        break;
+      case runner::RunState::interrupted:
+        ++c.interrupted;
+        break;
+      case runner::RunState::failed:
+        ++c.failed;
+        break;
+      case runner::RunState::running:
+        ++c.running;
+        break;
     }
   }
   return c;
@@ -93,12 +103,16 @@ Census census(const std::vector<runner::RunStatus>& statuses) {
 
 std::string what_would_happen(const runner::RunStatus& s, bool skip_failed) {
   switch (s.state) {
-    case runner::RunState::complete: return "skip: complete";
-    case runner::RunState::never_started: return "run: never started";
-    case runner::RunState::interrupted: return "resume: " + s.reason();
+    case runner::RunState::complete:
+      return "skip: complete";
+    case runner::RunState::never_started:
+      return "run: never started";
+    case runner::RunState::interrupted:
+      return "resume: " + s.reason();
     case runner::RunState::failed:
       return (skip_failed ? "skip (--skip-failed): " : "retry: ") + s.reason();
-    case runner::RunState::running: return "wait for it: " + s.reason();
+    case runner::RunState::running:
+      return "wait for it: " + s.reason();
   }
   return "";
 }
@@ -107,15 +121,14 @@ void print_merge(const runner::FolderMergeReport& m, std::size_t campaign_runs) 
   std::cerr << "spinshear run: " << m.database.string() << " holds " << m.runs_in_database
             << " complete " << (m.runs_in_database == 1 ? "run" : "runs");
   if (m.merged > 0) std::cerr << " (" << m.merged << " merged now)";
-  if (m.runs_in_database != campaign_runs)
-    std::cerr << "; the campaign has " << campaign_runs;
+  if (m.runs_in_database != campaign_runs) std::cerr << "; the campaign has " << campaign_runs;
   std::cerr << "\n";
   for (const auto& [id, message] : m.errors)
     std::cerr << "spinshear run: cannot merge run " << id << ": " << message << "\n";
 }
 
-int run_locally(const RunOptions& o, const runner::Campaign& campaign, const runner::CampaignDir& dir,
-                const std::vector<runner::RunStatus>& statuses) {
+int run_locally(const RunOptions& o, const runner::Campaign& campaign,
+                const runner::CampaignDir& dir, const std::vector<runner::RunStatus>& statuses) {
   const Census before = census(statuses);
   const std::size_t total = campaign.runs.size();
   const std::size_t to_run = total - before.complete - (o.skip_failed ? before.failed : 0);
@@ -127,9 +140,8 @@ int run_locally(const RunOptions& o, const runner::Campaign& campaign, const run
       std::cout << campaign.runs[i].id() << "  " << what_would_happen(statuses[i], o.skip_failed)
                 << "  (" << runner::describe(campaign.runs[i]) << ")\n";
     std::cout << "would run " << to_run << (to_run == 1 ? " run" : " runs") << ", " << jobs
-              << " at a time, each as: spinshear run-one "
-              << runner::shell_quote(o.file) << " --dir " << runner::shell_quote(dir.root().string())
-              << " --run ID\n";
+              << " at a time, each as: spinshear run-one " << runner::shell_quote(o.file)
+              << " --dir " << runner::shell_quote(dir.root().string()) << " --run ID\n";
     return 0;
   }
   dir.create();
@@ -163,8 +175,7 @@ int run_locally(const RunOptions& o, const runner::Campaign& campaign, const run
     switch (e.kind) {
       case Kind::started:
         if (quiet) return;
-        std::cerr << "run " << id << " ("
-                  << runner::describe(*e.run) << "): "
+        std::cerr << "run " << id << " (" << runner::describe(*e.run) << "): "
                   << (e.from_step > 0 ? "resuming from step " + std::to_string(e.from_step) +
                                             " (strain " + strain_text(*e.run, e.from_step) + ")"
                                       : std::string("started"))
@@ -208,18 +219,19 @@ int run_locally(const RunOptions& o, const runner::Campaign& campaign, const run
       line += (k == 0 ? ": " : "; ") + r.run->id() + " strain " + strain_text(*r.run, r.step) +
               "/" + strain_text(*r.run, r.total_steps) + " at " + rate_text(r.steps_per_second());
     }
-    line += "; ETA " + (p.eta_seconds >= 0 ? runner::duration_text(p.eta_seconds) : std::string("?"));
+    line +=
+        "; ETA " + (p.eta_seconds >= 0 ? runner::duration_text(p.eta_seconds) : std::string("?"));
     std::cerr << line << "\n";
   };
 
   const runner::LocalReport report = runner::run_local(campaign, dir, options);
   const auto merged = runner::merge_runs(dir, dir.campaign_db());
   std::cerr << "spinshear run: campaign " << campaign.name << ": "
-            << report.already_complete + report.completed << " of " << total
-            << " runs complete (" << report.completed << " now, " << report.already_complete
-            << " before)";
+            << report.already_complete + report.completed << " of " << total << " runs complete ("
+            << report.completed << " now, " << report.already_complete << " before)";
   if (report.failed) std::cerr << ", " << report.failed << " failed";
-  if (report.skipped_failed) std::cerr << ", " << report.skipped_failed << " failed before and skipped";
+  if (report.skipped_failed)
+    std::cerr << ", " << report.skipped_failed << " failed before and skipped";
   if (report.interrupted) std::cerr << ", " << report.interrupted << " interrupted";
   std::cerr << " in " << runner::duration_text(report.seconds) << "\n";
   print_merge(merged, total);
@@ -237,8 +249,8 @@ int run_locally(const RunOptions& o, const runner::Campaign& campaign, const run
   return report.all_complete() && merged.errors.empty() ? 0 : 1;
 }
 
-int run_on_slurm(const RunOptions& o, const runner::Campaign& campaign, const runner::CampaignDir& dir,
-                 const std::vector<runner::RunStatus>& statuses) {
+int run_on_slurm(const RunOptions& o, const runner::Campaign& campaign,
+                 const runner::CampaignDir& dir, const std::vector<runner::RunStatus>& statuses) {
   const Census before = census(statuses);
   std::vector<std::string> ids;
   for (std::size_t i = 0; i < campaign.runs.size(); ++i) {
@@ -295,14 +307,17 @@ void run_run(const RunOptions& o) {
   if (o.backend != "local" && o.backend != "slurm")
     throw CLI::ValidationError("--backend", "must be local or slurm, got '" + o.backend + "'");
   if (o.backend == "slurm" && o.jobs > 0)
-    throw CLI::ValidationError("--jobs", "is for the local backend; with --backend slurm, "
-                                         "--max-parallel limits the tasks running at a time");
+    throw CLI::ValidationError("--jobs",
+                               "is for the local backend; with --backend slurm, "
+                               "--max-parallel limits the tasks running at a time");
   if (o.backend == "local" && (!o.sbatch_args.empty() || o.no_merge_job))
-    throw CLI::ValidationError("--sbatch-arg", "--sbatch-arg and --no-merge-job need --backend slurm");
+    throw CLI::ValidationError("--sbatch-arg",
+                               "--sbatch-arg and --no-merge-job need --backend slurm");
   const runner::Campaign campaign = load_or_exit(o.file);
   if (!o.quiet)
     for (const auto& w : campaign.warnings) std::cerr << "spinshear run: warning: " << w << "\n";
-  const runner::CampaignDir dir(o.dir.empty() ? runner::default_dir(o.file) : std::filesystem::path(o.dir));
+  const runner::CampaignDir dir(o.dir.empty() ? runner::default_dir(o.file)
+                                              : std::filesystem::path(o.dir));
   std::vector<runner::RunStatus> statuses;
   for (const auto& run : campaign.runs) statuses.push_back(runner::inspect_run(dir, run));
   const int code = o.backend == "local" ? run_locally(o, campaign, dir, statuses)

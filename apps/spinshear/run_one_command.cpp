@@ -52,7 +52,8 @@ void run_run_one(const RunOneOptions& o) {
     std::cerr << "spinshear run-one: " << e.what() << "\n";
     throw CLI::RuntimeError(runner::kRunOneUsage);
   }
-  const runner::CampaignDir dir(o.dir.empty() ? runner::default_dir(o.file) : std::filesystem::path(o.dir));
+  const runner::CampaignDir dir(o.dir.empty() ? runner::default_dir(o.file)
+                                              : std::filesystem::path(o.dir));
   dir.create();
   const std::string id = planned->id();
   const double strain_per_step = planned->spec.scene.gamma_dot * planned->spec.scene.dt;
@@ -87,14 +88,14 @@ void run_run_one(const RunOneOptions& o) {
     last = now;
     const double seconds = std::chrono::duration<double>(now - started).count();
     const double rate = seconds > 0 ? static_cast<double>(p.step - p.first_step) / seconds : 0.0;
-    std::fprintf(stderr, "run %s: step %llu/%llu (%.1f%%), strain %.4g, %.3g steps/s, ETA %s\n",
-                 id.c_str(), static_cast<unsigned long long>(p.step),
-                 static_cast<unsigned long long>(p.total_steps),
-                 100.0 * static_cast<double>(p.step) /
-                     static_cast<double>(std::max<std::uint64_t>(p.total_steps, 1)),
-                 strain_per_step * static_cast<double>(p.step), rate,
-                 rate > 0 ? runner::duration_text(static_cast<double>(p.total_steps - p.step) / rate).c_str()
-                          : "?");
+    std::fprintf(
+        stderr, "run %s: step %llu/%llu (%.1f%%), strain %.4g, %.3g steps/s, ETA %s\n", id.c_str(),
+        static_cast<unsigned long long>(p.step), static_cast<unsigned long long>(p.total_steps),
+        100.0 * static_cast<double>(p.step) /
+            static_cast<double>(std::max<std::uint64_t>(p.total_steps, 1)),
+        strain_per_step * static_cast<double>(p.step), rate,
+        rate > 0 ? runner::duration_text(static_cast<double>(p.total_steps - p.step) / rate).c_str()
+                 : "?");
   };
   runner::StopOnSignals signals;
   options.stop_requested = [] { return runner::StopOnSignals::requested(); };
@@ -109,8 +110,8 @@ void run_run_one(const RunOneOptions& o) {
                 << (r.run.resumed_from_step > 0
                         ? ", resumed from step " + std::to_string(r.run.resumed_from_step)
                         : std::string())
-                << "); " << r.run.collisions << " collisions, " << r.run.samples
-                << " samples in " << dir.store(id).string() << "\n";
+                << "); " << r.run.collisions << " collisions, " << r.run.samples << " samples in "
+                << dir.store(id).string() << "\n";
       return;
     case runner::RunOneOutcome::already_complete:
       std::cerr << "spinshear run-one: run " << id << " was complete already in "
@@ -159,8 +160,7 @@ void add_run_one_command(CLI::App& app) {
                 "print 'progress STEP TOTAL FIRST' lines on stdout (for spinshear run)")
       ->group("");
   cmd->callback([options]() {
-    if (options->run.empty() && !options->index)
-      throw CLI::RequiredError("--run ID or --index K");
+    if (options->run.empty() && !options->index) throw CLI::RequiredError("--run ID or --index K");
     run_run_one(*options);
   });
 }

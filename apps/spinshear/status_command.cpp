@@ -108,11 +108,21 @@ void run_status(const StatusOptions& o) {
   for (const auto& row : rows) {
     const auto& s = row.status;
     switch (s.state) {
-      case runner::RunState::complete: ++done; break;
-      case runner::RunState::running: ++running; break;
-      case runner::RunState::failed: ++failed; break;
-      case runner::RunState::interrupted: ++interrupted; break;
-      case runner::RunState::never_started: ++never; break;
+      case runner::RunState::complete:
+        ++done;
+        break;
+      case runner::RunState::running:
+        ++running;
+        break;
+      case runner::RunState::failed:
+        ++failed;
+        break;
+      case runner::RunState::interrupted:
+        ++interrupted;
+        break;
+      case runner::RunState::never_started:
+        ++never;
+        break;
     }
     const double weight = static_cast<double>(s.particles);
     steps_done += weight * static_cast<double>(std::min(s.steps, s.total_steps));
@@ -153,13 +163,15 @@ void run_status(const StatusOptions& o) {
         j["replica"] = row.run->spec.replica;
       }
       if (row.task)
-        j["scheduler"] = {{"job", row.task->job}, {"state", row.task->state}, {"reason", row.task->reason}};
+        j["scheduler"] = {
+            {"job", row.task->job}, {"state", row.task->state}, {"reason", row.task->reason}};
       out["runs"].push_back(std::move(j));
     }
-    out["summary"] = {{"runs", rows.size()},   {"done", done},       {"running", running},
-                      {"failed", failed},      {"interrupted", interrupted},
-                      {"never_started", never}, {"percent_done", percent},
-                      {"wall_seconds", wall},  {"merged_runs", merged}};
+    out["summary"] = {{"runs", rows.size()},        {"done", done},
+                      {"running", running},         {"failed", failed},
+                      {"interrupted", interrupted}, {"never_started", never},
+                      {"percent_done", percent},    {"wall_seconds", wall},
+                      {"merged_runs", merged}};
     if (scheduler.any_submission)
       out["scheduler"] = {{"merge_jobs", scheduler.merge_jobs}, {"problems", scheduler.problems}};
     out["notes"] = notes;
@@ -175,19 +187,22 @@ void run_status(const StatusOptions& o) {
   for (const auto& note : notes) std::cout << "note: " << note << "\n";
   const bool with_scheduler = scheduler.any_submission;
   char line[512];
-  std::snprintf(line, sizeof line, "\n%-16s  %-7s  %-19s %5s  %-11s  %8s  %4s  %-6s %-5s %-9s %-8s  %s%s\n",
-                "id", "state", "steps", "done", "strain", "wall", "sess", "nu", "mu", "gamma_dot",
+  std::snprintf(line, sizeof line,
+                "\n%-16s  %-7s  %-19s %5s  %-11s  %8s  %4s  %-6s %-5s %-9s %-8s  %s%s\n", "id",
+                "state", "steps", "done", "strain", "wall", "sess", "nu", "mu", "gamma_dot",
                 "tau/gd^2", with_scheduler ? "scheduler             " : "", "why");
   std::cout << line;
   for (const auto& row : rows) {
     const auto& s = row.status;
     const std::string steps = std::to_string(s.steps) + "/" + std::to_string(s.total_steps);
-    const double fraction =
-        s.total_steps > 0 ? 100.0 * static_cast<double>(s.steps) / static_cast<double>(s.total_steps) : 0.0;
+    const double fraction = s.total_steps > 0 ? 100.0 * static_cast<double>(s.steps) /
+                                                    static_cast<double>(s.total_steps)
+                                              : 0.0;
     std::string strain = "-", nu = "-", mu = "-", gamma_dot = "-", tau = "-";
     if (row.run) {
       const auto& scene = row.run->spec.scene;
-      strain = short_number(strain_of(row, s.steps)) + "/" + short_number(strain_of(row, s.total_steps));
+      strain =
+          short_number(strain_of(row, s.steps)) + "/" + short_number(strain_of(row, s.total_steps));
       nu = short_number(scene.nu);
       mu = short_number(scene.mu);
       gamma_dot = short_number(scene.gamma_dot);
@@ -204,24 +219,27 @@ void run_status(const StatusOptions& o) {
       task += ' ';
     }
     const std::string wall_text = s.wall_seconds > 0 ? runner::duration_text(s.wall_seconds) : "-";
-    std::snprintf(line, sizeof line, "%-16s  %-7s  %-19s %4.0f%%  %-11s  %8s  %4llu  %-6s %-5s %-9s %-8s  ",
+    std::snprintf(line, sizeof line,
+                  "%-16s  %-7s  %-19s %4.0f%%  %-11s  %8s  %4llu  %-6s %-5s %-9s %-8s  ",
                   s.id.c_str(), runner::to_string(s.state), steps.c_str(), fraction, strain.c_str(),
                   wall_text.c_str(), static_cast<unsigned long long>(s.sessions), nu.c_str(),
                   mu.c_str(), gamma_dot.c_str(), tau.c_str());
-    std::cout << line << task << s.reason() << (row.run || !campaign ? "" : " (not in this campaign)")
-              << "\n";
+    std::cout << line << task << s.reason()
+              << (row.run || !campaign ? "" : " (not in this campaign)") << "\n";
   }
-  std::cout << "\n" << rows.size() << (rows.size() == 1 ? " run: " : " runs: ") << done << " done, "
+  std::cout << "\n"
+            << rows.size() << (rows.size() == 1 ? " run: " : " runs: ") << done << " done, "
             << running << " running, " << failed << " failed, " << interrupted + never
             << " pending (" << interrupted << " interrupted, " << never << " never started); "
             << short_number(percent) << "% of the particle-steps done; "
             << runner::duration_text(wall) << " of wall clock in the stores";
-  if (others > 0 && campaign)
-    std::cout << "; " << others << " of them not in the campaign";
+  if (others > 0 && campaign) std::cout << "; " << others << " of them not in the campaign";
   std::cout << "\n";
   std::cout << "merged: " << dir.campaign_db().string() << " holds " << merged << " complete "
             << (merged == 1 ? "run" : "runs")
-            << (std::filesystem::exists(dir.campaign_db()) ? "" : " (not written yet: `spinshear merge`)")
+            << (std::filesystem::exists(dir.campaign_db())
+                    ? ""
+                    : " (not written yet: `spinshear merge`)")
             << "\n";
   if (with_scheduler) {
     for (const auto& job : scheduler.merge_jobs) std::cout << "slurm merge job " << job << "\n";

@@ -21,7 +21,9 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string errno_text(int error) { return std::strerror(error); }
+std::string errno_text(int error) {
+  return std::strerror(error);
+}
 
 constexpr const char* kReadme =
     "This folder holds the runs of a spinshear campaign (`spinshear run CAMPAIGN.toml`).\n"
@@ -53,8 +55,8 @@ void CampaignDir::create() const {
   std::error_code ec;
   fs::create_directories(runs(), ec);
   if (ec)
-    throw RunnerError("cannot create the campaign folder " + runs().string() + ": " +
-                      ec.message() + " (choose another folder with --dir)");
+    throw RunnerError("cannot create the campaign folder " + runs().string() + ": " + ec.message() +
+                      " (choose another folder with --dir)");
   const fs::path readme = root_ / "README.txt";
   if (!fs::exists(readme)) write_file_atomically(readme, kReadme);
 }
@@ -217,26 +219,35 @@ std::optional<std::string> lock_holder(const fs::path& file) {
 
 const char* to_string(RunState state) {
   switch (state) {
-    case RunState::never_started: return "pending";
-    case RunState::interrupted: return "pending";
-    case RunState::running: return "running";
-    case RunState::failed: return "failed";
-    case RunState::complete: return "done";
+    case RunState::never_started:
+      return "pending";
+    case RunState::interrupted:
+      return "pending";
+    case RunState::running:
+      return "running";
+    case RunState::failed:
+      return "failed";
+    case RunState::complete:
+      return "done";
   }
   return "?";
 }
 
 std::string RunStatus::reason() const {
   switch (state) {
-    case RunState::never_started: return "never started";
+    case RunState::never_started:
+      return "never started";
     case RunState::interrupted:
       if (checkpoint)
         return "interrupted at step " + std::to_string(steps) + " of " +
                std::to_string(total_steps) + "; resumes from its checkpoint";
       return "interrupted before its first checkpoint; starts over";
-    case RunState::running: return "running: " + holder;
-    case RunState::failed: return "failed: " + error;
-    case RunState::complete: return "complete" + (finished_at.empty() ? "" : " " + finished_at);
+    case RunState::running:
+      return "running: " + holder;
+    case RunState::failed:
+      return "failed: " + error;
+    case RunState::complete:
+      return "complete" + (finished_at.empty() ? "" : " " + finished_at);
   }
   return "";
 }
@@ -267,7 +278,8 @@ RunStatus inspect(const CampaignDir& dir, const std::string& id, std::uint64_t t
         status.sessions = static_cast<std::uint64_t>(s.column_int(3));
         status.wall_seconds = s.column_double(4);
         status.particles = static_cast<std::uint64_t>(s.column_int(5));
-        if (status.total_steps == 0) status.total_steps = static_cast<std::uint64_t>(s.column_int(6));
+        if (status.total_steps == 0)
+          status.total_steps = static_cast<std::uint64_t>(s.column_int(6));
         status.finished_at = s.column_text(7);
         status.checkpoint = s.column_int(8) > 0;
       }
@@ -318,7 +330,9 @@ RunStatus inspect_run(const CampaignDir& dir, const PlannedRun& run) {
   return status;
 }
 
-RunStatus inspect_run(const CampaignDir& dir, const std::string& id) { return inspect(dir, id, 0); }
+RunStatus inspect_run(const CampaignDir& dir, const std::string& id) {
+  return inspect(dir, id, 0);
+}
 
 // ---------------------------------------------------------------------------------------------
 // Files and small helpers

@@ -81,15 +81,16 @@ bool drain(Child& child) {
 
 }  // namespace
 
-LocalReport run_local(const Campaign& campaign, const CampaignDir& dir, const LocalOptions& options) {
+LocalReport run_local(const Campaign& campaign, const CampaignDir& dir,
+                      const LocalOptions& options) {
   const auto start = Clock::now();
   LocalReport report;
   report.total = campaign.runs.size();
   const std::size_t jobs = options.jobs > 0 ? options.jobs : available_cpus();
   const fs::path executable =
       options.executable.empty() ? current_executable() : options.executable;
-  const fs::path campaign_file = fs::absolute(
-      options.campaign_file.empty() ? fs::path(campaign.file) : options.campaign_file);
+  const fs::path campaign_file =
+      fs::absolute(options.campaign_file.empty() ? fs::path(campaign.file) : options.campaign_file);
   auto emit = [&](LocalEvent::Kind kind, const PlannedRun& run, std::string message = "",
                   std::uint64_t from_step = 0, double seconds = 0) {
     if (options.on_event) options.on_event({kind, &run, std::move(message), from_step, seconds});
@@ -132,8 +133,13 @@ LocalReport run_local(const Campaign& campaign, const CampaignDir& dir, const Lo
       log << "== " << schema::utc_now() << " spinshear run (pid " << ::getpid()
           << ") starts run-one of run " << id << "\n";
     }
-    const std::vector<std::string> argv = {executable.string(), "run-one", campaign_file.string(),
-                                           "--dir", fs::absolute(dir.root()).string(), "--run", id,
+    const std::vector<std::string> argv = {executable.string(),
+                                           "run-one",
+                                           campaign_file.string(),
+                                           "--dir",
+                                           fs::absolute(dir.root()).string(),
+                                           "--run",
+                                           id,
                                            "--machine-progress"};
     const SpawnedProcess process = spawn_process(argv, dir.log_file(id));
     Child child;
@@ -153,17 +159,17 @@ LocalReport run_local(const Campaign& campaign, const CampaignDir& dir, const Lo
     const double seconds = seconds_between(child.started, Clock::now());
     const int code = WIFEXITED(wait_status) ? WEXITSTATUS(wait_status) : -1;
     const RunStatus status = inspect_run(dir, run);
-    session_particle_steps += static_cast<double>(run.particle_count()) *
-                              static_cast<double>(status.steps > child.first_step
-                                                      ? status.steps - child.first_step
-                                                      : 0);
+    session_particle_steps +=
+        static_cast<double>(run.particle_count()) *
+        static_cast<double>(status.steps > child.first_step ? status.steps - child.first_step : 0);
     committed[child.index] = status.steps;
     if (code == 0 && status.state == RunState::complete) {
       ++report.completed;
       emit(LocalEvent::Kind::completed, run, "", child.first_step, seconds);
     } else if (code == kRunOneLocked) {
       waiting.push_back(child.index);
-      emit(LocalEvent::Kind::waiting, run, status.holder.empty() ? "another process" : status.holder);
+      emit(LocalEvent::Kind::waiting, run,
+           status.holder.empty() ? "another process" : status.holder);
     } else if (code == kRunOneInterrupted ||
                (stopping && WIFSIGNALED(wait_status) &&
                 (WTERMSIG(wait_status) == SIGTERM || WTERMSIG(wait_status) == SIGINT))) {
@@ -178,8 +184,8 @@ LocalReport run_local(const Campaign& campaign, const CampaignDir& dir, const Lo
         // and keep it visible to `status` until the next attempt.
         const std::string last = last_log_line(dir.log_file(id));
         message = "spinshear run-one " + describe_wait_status(wait_status) +
-                  (last.empty() ? "" : " after printing: " + last) + " (log: " +
-                  dir.log_file(id).string() + ")";
+                  (last.empty() ? "" : " after printing: " + last) +
+                  " (log: " + dir.log_file(id).string() + ")";
         if (!lock_holder(dir.lock_file(id))) {
           try {
             write_file_atomically(dir.failure_file(id), message + "\n");

@@ -11,9 +11,10 @@ FolderMergeReport merge_runs(const CampaignDir& dir, const fs::path& database) {
   FolderMergeReport report;
   report.database = database;
   if (!fs::is_directory(dir.runs()))
-    throw RunnerError(dir.root().string() + " is not a campaign folder (it has no runs/ folder; "
-                      "`spinshear run CAMPAIGN.toml --dir " + dir.root().string() +
-                      "` makes one)");
+    throw RunnerError(dir.root().string() +
+                      " is not a campaign folder (it has no runs/ folder; "
+                      "`spinshear run CAMPAIGN.toml --dir " +
+                      dir.root().string() + "` makes one)");
   if (!database.parent_path().empty()) {
     std::error_code ec;
     fs::create_directories(database.parent_path(), ec);

@@ -43,8 +43,8 @@ std::string number(double value) {
 
 std::string describe(const PlannedRun& run) {
   const auto& s = run.spec.scene;
-  std::string text = "nu = " + number(s.nu) + ", mu = " + number(s.mu) +
-                     ", gamma_dot = " + number(s.gamma_dot);
+  std::string text =
+      "nu = " + number(s.nu) + ", mu = " + number(s.mu) + ", gamma_dot = " + number(s.gamma_dot);
   const double scaled = run.spec.tau_scaled();
   if (run.spec.torque_form == schema::TorqueForm::tau_scaled && std::isfinite(scaled))
     text += ", tau/gamma_dot^2 = " + number(scaled);
@@ -58,8 +58,8 @@ const PlannedRun& find_run(const Campaign& campaign, const std::string& id) {
   for (const auto& run : campaign.runs)
     if (run.id() == id) return run;
   throw RunnerError("campaign " + campaign.file + " has no run " + id + " (it has " +
-                    std::to_string(campaign.runs.size()) +
-                    " runs; `spinshear plan " + campaign.file +
+                    std::to_string(campaign.runs.size()) + " runs; `spinshear plan " +
+                    campaign.file +
                     "` lists their ids; was the file changed since the run was listed?)");
 }
 
@@ -72,7 +72,8 @@ const PlannedRun& find_run(const Campaign& campaign, std::size_t index) {
   return campaign.runs[index];
 }
 
-RunOneResult run_one(const CampaignDir& dir, const PlannedRun& run, schema::ExecuteOptions options) {
+RunOneResult run_one(const CampaignDir& dir, const PlannedRun& run,
+                     schema::ExecuteOptions options) {
   RunOneResult result;
   result.id = run.id();
   dir.prepare_run(run);
@@ -88,7 +89,8 @@ RunOneResult run_one(const CampaignDir& dir, const PlannedRun& run, schema::Exec
   if (options.checkpoint_every_steps == 0) options.checkpoint_seconds = run.checkpoint_seconds;
   // The step reached, about once a second, into the lock file: status shows it between checkpoints.
   auto last_report = std::chrono::steady_clock::now();
-  options.on_progress = [&lock, &last_report, user = options.on_progress](const schema::RunProgress& p) {
+  options.on_progress = [&lock, &last_report,
+                         user = options.on_progress](const schema::RunProgress& p) {
     const auto now = std::chrono::steady_clock::now();
     if (now - last_report >= std::chrono::seconds(1)) {
       last_report = now;
@@ -101,11 +103,15 @@ RunOneResult run_one(const CampaignDir& dir, const PlannedRun& run, schema::Exec
   try {
     result.run = schema::execute_run(run.spec, store, options);
     switch (result.run.outcome) {
-      case schema::RunOutcome::completed: result.outcome = RunOneOutcome::completed; break;
+      case schema::RunOutcome::completed:
+        result.outcome = RunOneOutcome::completed;
+        break;
       case schema::RunOutcome::already_complete:
         result.outcome = RunOneOutcome::already_complete;
         break;
-      case schema::RunOutcome::interrupted: result.outcome = RunOneOutcome::interrupted; break;
+      case schema::RunOutcome::interrupted:
+        result.outcome = RunOneOutcome::interrupted;
+        break;
     }
     return result;
   } catch (const engine::SceneError& e) {

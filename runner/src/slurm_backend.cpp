@@ -23,7 +23,8 @@ namespace {
 std::string job_name(const Campaign& campaign) {
   std::string name = "spinshear-";
   for (char c : campaign.name)
-    name += (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.') ? c : '_';
+    name +=
+        (std::isalnum(static_cast<unsigned char>(c)) || c == '-' || c == '_' || c == '.') ? c : '_';
   return name;
 }
 
@@ -47,9 +48,10 @@ std::string submit(const SlurmOptions& options, const std::vector<std::string>& 
   std::vector<std::string> argv = {options.sbatch, "--parsable"};
   argv.insert(argv.end(), extra.begin(), extra.end());
   argv.push_back(script.string());
-  const CommandResult r = run_command(
-      argv, "is Slurm's client (sbatch) installed and on PATH? (on this machine: "
-            "scripts/slurm-local.sh start, then the export it prints)");
+  const CommandResult r =
+      run_command(argv,
+                  "is Slurm's client (sbatch) installed and on PATH? (on this machine: "
+                  "scripts/slurm-local.sh start, then the export it prints)");
   const std::string id = parsable_job_id(r.out);
   if (r.exit_code != 0 || id.empty())
     throw RunnerError("sbatch refused the " + what + " (" + shell_command(argv) + ", exit " +
@@ -84,13 +86,15 @@ SlurmSubmission slurm_scripts(const Campaign& campaign, const CampaignDir& dir,
   SlurmSubmission s;
   s.folder = fs::absolute(folder);
   s.run_ids = run_ids;
-  const fs::path executable = options.executable.empty() ? current_executable() : options.executable;
+  const fs::path executable =
+      options.executable.empty() ? current_executable() : options.executable;
   const std::string root = fs::absolute(dir.root()).string();
   const std::string copy = (s.folder / "campaign.toml").string();
   std::ostringstream a;
   a << "#!/bin/bash\n"
-    << "# spinshear campaign '" << campaign.name << "' (" << campaign.file << "): " << run_ids.size()
-    << (run_ids.size() == 1 ? " run" : " runs") << ", one array task each.\n"
+    << "# spinshear campaign '" << campaign.name << "' (" << campaign.file
+    << "): " << run_ids.size() << (run_ids.size() == 1 ? " run" : " runs")
+    << ", one array task each.\n"
     << "# Written by `spinshear run --backend slurm`. Task K runs the K-th run below with\n"
     << "# `spinshear run-one`, which resumes its run from its checkpoint and does nothing for a\n"
     << "# run that is complete: resubmitting repeats no finished work (docs/slurm.md).\n"
@@ -159,9 +163,9 @@ SlurmSubmission submit_slurm(const Campaign& campaign, const fs::path& campaign_
                          "merge job");
     write_file_atomically(s.folder / "merge_job", s.merge_job + "\n");
   }
-  append_line(dir.slurm() / "submissions.txt",
-              s.folder.filename().string() + " " + s.array_job + " " +
-                  (s.merge_job.empty() ? "-" : s.merge_job) + " " + schema::utc_now());
+  append_line(dir.slurm() / "submissions.txt", s.folder.filename().string() + " " + s.array_job +
+                                                   " " + (s.merge_job.empty() ? "-" : s.merge_job) +
+                                                   " " + schema::utc_now());
   return s;
 }
 
@@ -190,9 +194,9 @@ SchedulerView scheduler_view(const CampaignDir& dir) {
   // state of (array job, index); index "N/A" for a job that is not an array
   std::map<std::pair<std::string, std::string>, std::pair<std::string, std::string>> states;
   try {
-    const CommandResult r = run_command(
-        {"squeue", "-h", "-r", "-t", "all", "-j", list, "-o", "%F|%K|%T|%r"},
-        "is Slurm's client (squeue) on PATH?");
+    const CommandResult r =
+        run_command({"squeue", "-h", "-r", "-t", "all", "-j", list, "-o", "%F|%K|%T|%r"},
+                    "is Slurm's client (squeue) on PATH?");
     if (r.exit_code != 0) {
       view.problems.push_back("squeue -j " + list + " failed: " + trim(r.err) +
                               (r.err.find("Invalid job id") != std::string::npos

@@ -52,11 +52,10 @@ class FileActions {
 pid_t spawn(const std::vector<std::string>& argv, FileActions& actions) {
   pid_t pid = -1;
   std::vector<char*> arguments = c_arguments(argv);
-  const int error = argv[0].find('/') == std::string::npos
-                        ? posix_spawnp(&pid, argv[0].c_str(), actions.get(), nullptr,
-                                       arguments.data(), environ)
-                        : posix_spawn(&pid, argv[0].c_str(), actions.get(), nullptr,
-                                      arguments.data(), environ);
+  const int error =
+      argv[0].find('/') == std::string::npos
+          ? posix_spawnp(&pid, argv[0].c_str(), actions.get(), nullptr, arguments.data(), environ)
+          : posix_spawn(&pid, argv[0].c_str(), actions.get(), nullptr, arguments.data(), environ);
   if (error != 0) {
     errno = error;
     return -1;
@@ -217,7 +216,11 @@ StopOnSignals::~StopOnSignals() {
   sigaction(SIGTERM, &previous_term_, nullptr);
 }
 
-bool StopOnSignals::requested() { return stop_signal != 0; }
-int StopOnSignals::signal() { return stop_signal; }
+bool StopOnSignals::requested() {
+  return stop_signal != 0;
+}
+int StopOnSignals::signal() {
+  return stop_signal;
+}
 
 }  // namespace spinshear::runner

@@ -1,12 +1,13 @@
 // The campaign folder's parts without running anything: its paths, the run lock, the targets
 // of status and merge, the Slurm scripts, and the small helpers of the backends.
+#include "spinshear/runner/campaign_dir.hpp"
+
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include "campaign_text.hpp"
 #include "run_support.hpp"
-#include "spinshear/runner/campaign_dir.hpp"
 #include "spinshear/runner/run_one.hpp"
 #include "spinshear/runner/slurm_backend.hpp"
 #include "spinshear/runner/subprocess.hpp"
@@ -115,7 +116,8 @@ TEST(FindRun, ByIdAndByIndexWithMessagesThatSayWhatThereIs) {
   } catch (const RunnerError& e) {
     EXPECT_TRUE(contains(e.what(), "pair.toml has 2 runs, numbered 0 to 1")) << e.what();
   }
-  EXPECT_EQ(describe(c.runs[0]), "nu = 0.5, mu = 0.3, gamma_dot = 0.01, tau = 0, L = 16, replica 0");
+  EXPECT_EQ(describe(c.runs[0]),
+            "nu = 0.5, mu = 0.3, gamma_dot = 0.01, tau = 0, L = 16, replica 0");
 }
 
 TEST(SlurmScripts, OneArrayTaskPerRunWithThrottleAndPassedThroughOptions) {
@@ -132,8 +134,10 @@ TEST(SlurmScripts, OneArrayTaskPerRunWithThrottleAndPassedThroughOptions) {
   EXPECT_TRUE(contains(s.array_script, "#SBATCH --array=0-1\n")) << s.array_script;
   EXPECT_TRUE(contains(s.array_script, "#SBATCH --account=granular\n")) << s.array_script;
   EXPECT_TRUE(contains(s.array_script, "#SBATCH --job-name=spinshear-pair\n")) << s.array_script;
-  EXPECT_TRUE(contains(s.array_script, "runs=(\n  " + ids[0] + "\n  " + ids[1] + "\n)")) << s.array_script;
-  EXPECT_TRUE(contains(s.array_script, "exec /opt/spinshear/bin/spinshear run-one ")) << s.array_script;
+  EXPECT_TRUE(contains(s.array_script, "runs=(\n  " + ids[0] + "\n  " + ids[1] + "\n)"))
+      << s.array_script;
+  EXPECT_TRUE(contains(s.array_script, "exec /opt/spinshear/bin/spinshear run-one "))
+      << s.array_script;
   EXPECT_TRUE(contains(s.merge_script, "exec /opt/spinshear/bin/spinshear merge " +
                                            std::filesystem::absolute(dir.root()).string()))
       << s.merge_script;
@@ -161,7 +165,8 @@ TEST(Subprocess, CommandsTheirOutputAndHowTheyEnded) {
     EXPECT_TRUE(contains(e.what(), "install it")) << e.what();
   }
   EXPECT_EQ(describe_wait_status(3 << 8), "exited with status 3");
-  EXPECT_TRUE(contains(describe_wait_status(SIGKILL), "killed by signal 9")) << describe_wait_status(SIGKILL);
+  EXPECT_TRUE(contains(describe_wait_status(SIGKILL), "killed by signal 9"))
+      << describe_wait_status(SIGKILL);
   EXPECT_EQ(shell_quote("plain/path-1.toml"), "plain/path-1.toml");
   EXPECT_EQ(shell_quote("it's here"), "'it'\\''s here'");
   EXPECT_EQ(duration_text(12.34), "12.3 s");

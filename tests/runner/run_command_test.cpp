@@ -82,7 +82,8 @@ TEST(RunCommand, RunsEveryRunIntoAFolderThatExplainsItselfThenRepeatsNothing) {
                            "[[grid]]\nname = \"spun\"\nnu = 0.7\nmu = 0.3\ngamma_dot = 1e-2\n"
                            "tau_scaled = 5.0\n\n[[grid]]\nnu = [0.7, 0.5]\nmu = 0.3\n"
                            "gamma_dot = 1e-2\ntau_scaled = 0.0\n"));
-  const Cli third = spinshear("run " + renamed.string() + " --dir " + dir.root().string(), tmp.path());
+  const Cli third =
+      spinshear("run " + renamed.string() + " --dir " + dir.root().string(), tmp.path());
   EXPECT_EQ(third.exit_code, 0) << third.all();
   EXPECT_TRUE(contains(third.err, "nothing to run")) << third.err;
   for (const auto& run : campaign.runs) {
@@ -117,7 +118,8 @@ TEST(RunCommand, AFailedRunStopsNoOtherAndStatusSaysWhy) {
 
   const auto status = runs_by_id(status_json(dir.root(), tmp.path()));
   EXPECT_EQ(status.at(bad)["state"], "failed");
-  EXPECT_TRUE(contains(status.at(bad)["reason"].get<std::string>(), "failed: invalid nu: could not place"))
+  EXPECT_TRUE(
+      contains(status.at(bad)["reason"].get<std::string>(), "failed: invalid nu: could not place"))
       << status.at(bad);
   const Cli text = spinshear("status " + file.string(), tmp.path());
   EXPECT_EQ(text.exit_code, 0);
@@ -164,8 +166,7 @@ TEST(RunCommand, AfterASigkillOfTheWholeRunnerNothingFinishedIsRedoneAndTheMerge
   };
   {
     Background runner({"run", file.string(), "--jobs", "2"}, tmp.path(), "killed");
-    ASSERT_TRUE(wait_until([&] { return complete() >= 1 && midway() >= 1; }, 60))
-        << runner.err();
+    ASSERT_TRUE(wait_until([&] { return complete() >= 1 && midway() >= 1; }, 60)) << runner.err();
     runner.kill_group(SIGKILL);
     EXPECT_EQ(runner.wait(), 128 + SIGKILL);
   }
@@ -205,17 +206,18 @@ TEST(RunCommand, AfterASigkillOfTheWholeRunnerNothingFinishedIsRedoneAndTheMerge
 
   // The same campaign without interruption, in another folder: the same merged database.
   const fs::path reference = tmp / "reference.runs";
-  const Cli whole = spinshear("run " + file.string() + " --jobs 2 --dir " + reference.string(),
-                              tmp.path());
+  const Cli whole =
+      spinshear("run " + file.string() + " --jobs 2 --dir " + reference.string(), tmp.path());
   ASSERT_EQ(whole.exit_code, 0) << whole.all();
   const CampaignDir other(reference);
   const std::vector<std::string> bookkeeping = {
-      "status", "code_version", "host", "started_at", "finished_at", "sessions",
-      "wall_seconds", "particle_steps_per_second", "neighbour_builds"};
+      "status",          "code_version", "host",         "started_at",
+      "finished_at",     "sessions",     "wall_seconds", "particle_steps_per_second",
+      "neighbour_builds"};
   EXPECT_EQ(table_rows(dir.campaign_db(), "runs", bookkeeping),
             table_rows(other.campaign_db(), "runs", bookkeeping));
-  for (const char* table : {"collisions", "samples", "summaries", "run_results",
-                            "pair_distribution", "profiles"}) {
+  for (const char* table :
+       {"collisions", "samples", "summaries", "run_results", "pair_distribution", "profiles"}) {
     const auto a = table_rows(dir.campaign_db(), table);
     const auto b = table_rows(other.campaign_db(), table);
     EXPECT_FALSE(a.empty()) << table;
@@ -251,7 +253,8 @@ TEST(RunCommand, TwoRunnersOnOneFolderRunEveryRunExactlyOnce) {
 TEST(RunCommand, ASigtermStopsTheChildrenAtACheckpointAndTheNextRunResumes) {
   TempDir tmp;
   const fs::path file = tmp / "stopped.toml";
-  write_text(file, campaign_text("stopped", 40.0, "[[grid]]\nnu = 0.7\nmu = 0.3\ngamma_dot = 1e-2\n"));
+  write_text(file,
+             campaign_text("stopped", 40.0, "[[grid]]\nnu = 0.7\nmu = 0.3\ngamma_dot = 1e-2\n"));
   const Campaign campaign = load_campaign(file);
   const CampaignDir dir(tmp / "stopped.runs");
   const std::string id = campaign.runs.at(0).id();
@@ -279,8 +282,9 @@ TEST(RunCommand, ASigtermStopsTheChildrenAtACheckpointAndTheNextRunResumes) {
 TEST(StatusCommand, SaysWhyEveryRunIsPending) {
   TempDir tmp;
   const fs::path file = tmp / "states.toml";
-  write_text(file, campaign_text("states", 2.0,
-                                 "[[grid]]\nnu = [0.4, 0.5, 0.6, 0.7]\nmu = 0.3\ngamma_dot = 1e-2\n"));
+  write_text(file,
+             campaign_text("states", 2.0,
+                           "[[grid]]\nnu = [0.4, 0.5, 0.6, 0.7]\nmu = 0.3\ngamma_dot = 1e-2\n"));
   const Campaign campaign = load_campaign(file);
   ASSERT_EQ(campaign.runs.size(), 4u);
   const CampaignDir dir(tmp / "states.runs");
@@ -323,41 +327,49 @@ TEST(StatusCommand, SaysWhyEveryRunIsPending) {
   EXPECT_EQ(text.exit_code, 0) << text.all();
   EXPECT_TRUE(contains(text.out, "campaign states")) << text.out;
   EXPECT_TRUE(contains(text.out, "never started")) << text.out;
-  EXPECT_TRUE(contains(text.out, "4 runs: 1 done, 1 running, 0 failed, 2 pending (1 interrupted, 1 never started)"))
+  EXPECT_TRUE(contains(
+      text.out, "4 runs: 1 done, 1 running, 0 failed, 2 pending (1 interrupted, 1 never started)"))
       << text.out;
 
   // A run another process holds is not run: run-one says who holds it.
   const Cli locked = spinshear("run-one " + file.string() + " --run " + running, tmp.path());
   EXPECT_EQ(locked.exit_code, 75) << locked.all();
-  EXPECT_TRUE(contains(locked.err, "is being run by pid " + std::to_string(getpid()))) << locked.err;
+  EXPECT_TRUE(contains(locked.err, "is being run by pid " + std::to_string(getpid())))
+      << locked.err;
   EXPECT_FALSE(fs::exists(dir.store(running)));
 }
 
 TEST(MergeCommand, MergesEveryCompleteRunOnceWhereverAsked) {
   TempDir tmp;
   const fs::path file = tmp / "merged.toml";
-  write_text(file, campaign_text("merged", 1.0, "[[grid]]\nnu = [0.5, 0.6, 0.7]\nmu = 0.3\ngamma_dot = 1e-2\n"));
+  write_text(file, campaign_text("merged", 1.0,
+                                 "[[grid]]\nnu = [0.5, 0.6, 0.7]\nmu = 0.3\ngamma_dot = 1e-2\n"));
   const Campaign campaign = load_campaign(file);
   const CampaignDir dir(tmp / "merged.runs");
   for (std::size_t k = 0; k < 2; ++k) {
-    const Cli one = spinshear("run-one " + file.string() + " --index " + std::to_string(k), tmp.path());
+    const Cli one =
+        spinshear("run-one " + file.string() + " --index " + std::to_string(k), tmp.path());
     ASSERT_EQ(one.exit_code, 0) << one.all();
   }
   const fs::path out = tmp / "elsewhere" / "all.sqlite";
-  const Cli first = spinshear("merge " + dir.root().string() + " --out " + out.string(), tmp.path());
+  const Cli first =
+      spinshear("merge " + dir.root().string() + " --out " + out.string(), tmp.path());
   ASSERT_EQ(first.exit_code, 0) << first.all();
   EXPECT_TRUE(contains(first.out, "merged 2 runs")) << first.out;
   const auto collisions = table_rows(out, "collisions");
   const auto samples = table_rows(out, "samples");
   EXPECT_FALSE(collisions.empty());
   // Again: nothing new. Then the third run, merged through the campaign file's default folder.
-  const Cli again = spinshear("merge " + dir.root().string() + " --out " + out.string(), tmp.path());
+  const Cli again =
+      spinshear("merge " + dir.root().string() + " --out " + out.string(), tmp.path());
   EXPECT_EQ(again.exit_code, 0) << again.all();
   EXPECT_TRUE(contains(again.out, "merged 0 runs")) << again.out;
   EXPECT_TRUE(contains(again.out, "2 there already")) << again.out;
   EXPECT_EQ(table_rows(out, "collisions"), collisions);
   EXPECT_EQ(table_rows(out, "samples"), samples);
-  ASSERT_EQ(spinshear("run-one " + file.string() + " --run " + campaign.runs[2].id(), tmp.path()).exit_code, 0);
+  ASSERT_EQ(spinshear("run-one " + file.string() + " --run " + campaign.runs[2].id(), tmp.path())
+                .exit_code,
+            0);
   const Cli third = spinshear("merge " + file.string() + " --out " + out.string(), tmp.path());
   EXPECT_TRUE(contains(third.out, "merged 1 run into")) << third.out;
   EXPECT_TRUE(contains(third.out, "it holds 3 complete runs")) << third.out;
@@ -369,7 +381,9 @@ TEST(MergeCommand, MergesEveryCompleteRunOnceWhereverAsked) {
 TEST(CampaignCommands, ErrorsNameTheProblemAndExitNonZero) {
   TempDir tmp;
   const fs::path file = tmp / "broken.toml";
-  write_text(file, "[campaign]\nseed = 1\n[scene]\nboxx = 30\n[grid]\nnu = 0.5\nmu = 0.3\ngamma_dot = 1e-2\n");
+  write_text(
+      file,
+      "[campaign]\nseed = 1\n[scene]\nboxx = 30\n[grid]\nnu = 0.5\nmu = 0.3\ngamma_dot = 1e-2\n");
   const Cli broken = spinshear("run " + file.string(), tmp.path());
   EXPECT_EQ(broken.exit_code, 2);
   EXPECT_TRUE(contains(broken.err, "broken.toml:4: scene.boxx: unknown key")) << broken.err;
@@ -417,8 +431,10 @@ TEST(SlurmBackend, DryRunPrintsTheArrayAndMergeScriptsAndSubmitsNothing) {
   EXPECT_TRUE(contains(r.out, "#SBATCH --array=0-2%2")) << r.out;
   EXPECT_TRUE(contains(r.out, "#SBATCH --partition=short")) << r.out;
   EXPECT_TRUE(contains(r.out, "#SBATCH --time=00:30:00")) << r.out;
-  EXPECT_TRUE(contains(r.out, "#SBATCH --output=" + (root / "slurm/1/task-%a.out").string())) << r.out;
-  for (const auto& run : campaign.runs) EXPECT_TRUE(contains(r.out, "  " + run.id() + "\n")) << r.out;
+  EXPECT_TRUE(contains(r.out, "#SBATCH --output=" + (root / "slurm/1/task-%a.out").string()))
+      << r.out;
+  for (const auto& run : campaign.runs)
+    EXPECT_TRUE(contains(r.out, "  " + run.id() + "\n")) << r.out;
   EXPECT_TRUE(contains(r.out, "run-one " + (root / "slurm/1/campaign.toml").string() + " --dir " +
                                   root.string() + " --run \"${runs[$SLURM_ARRAY_TASK_ID]}\""))
       << r.out;

@@ -87,8 +87,8 @@ inline Cli spinshear(const std::string& arguments, const fs::path& scratch) {
   static int counter = 0;
   const fs::path out = scratch / ("cli-" + std::to_string(++counter) + ".out");
   const fs::path err = scratch / ("cli-" + std::to_string(counter) + ".err");
-  const std::string command = std::string(SPINSHEAR_BINARY) + " " + arguments + " >" +
-                              out.string() + " 2>" + err.string();
+  const std::string command =
+      std::string(SPINSHEAR_BINARY) + " " + arguments + " >" + out.string() + " 2>" + err.string();
   const int status = std::system(command.c_str());
   Cli r;
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
@@ -184,7 +184,8 @@ inline StoreRow store_row(const fs::path& store) {
   if (!fs::exists(store)) return r;
   try {
     schema::Store s(store, {.read_only = true, .create = false});
-    schema::Statement q = s.prepare("SELECT status, coalesce(error, ''), steps, sessions FROM runs");
+    schema::Statement q =
+        s.prepare("SELECT status, coalesce(error, ''), steps, sessions FROM runs");
     if (q.step()) {
       r.exists = true;
       r.status = q.column_text(0);

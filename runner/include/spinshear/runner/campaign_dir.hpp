@@ -130,16 +130,16 @@ const char* to_string(RunState state);
 struct RunStatus {
   std::string id;
   RunState state = RunState::never_started;
-  std::uint64_t steps = 0;        ///< committed steps (last checkpoint, or the total when complete);
-                                  ///< of a running run, the step its process last reported
-  bool live = false;              ///< steps is a running process's report, not committed
+  std::uint64_t steps = 0;  ///< committed steps (last checkpoint, or the total when complete);
+                            ///< of a running run, the step its process last reported
+  bool live = false;        ///< steps is a running process's report, not committed
   std::uint64_t total_steps = 0;  ///< warm-up + window
   std::uint64_t particles = 0;
-  std::uint64_t sessions = 0;     ///< processes that worked on the run (store's `sessions`)
-  bool checkpoint = false;        ///< the store holds a checkpoint to resume from
-  double wall_seconds = 0;        ///< of the committed work of all sessions
-  std::string error;              ///< why it failed
-  std::string holder;             ///< who runs it
+  std::uint64_t sessions = 0;  ///< processes that worked on the run (store's `sessions`)
+  bool checkpoint = false;     ///< the store holds a checkpoint to resume from
+  double wall_seconds = 0;     ///< of the committed work of all sessions
+  std::string error;           ///< why it failed
+  std::string holder;          ///< who runs it
   std::string finished_at;
 
   /// Why the run is in its state, in words: "never started", "interrupted at step 4000 of

@@ -17,13 +17,13 @@ namespace spinshear::runner {
 /// What happened to one run, as it happens.
 struct LocalEvent {
   enum class Kind {
-    started,          ///< a child started the run (from_step > 0: resuming)
-    completed,        ///< the child finished it
-    failed,           ///< the child failed (message), or died (message says how)
-    interrupted,      ///< stopped on request with a checkpoint
-    waiting,          ///< another process runs it (message: who); waited for
-    done_elsewhere,   ///< ... and it finished there
-    failed_elsewhere, ///< ... and it failed there (message)
+    started,           ///< a child started the run (from_step > 0: resuming)
+    completed,         ///< the child finished it
+    failed,            ///< the child failed (message), or died (message says how)
+    interrupted,       ///< stopped on request with a checkpoint
+    waiting,           ///< another process runs it (message: who); waited for
+    done_elsewhere,    ///< ... and it finished there
+    failed_elsewhere,  ///< ... and it failed there (message)
   };
   Kind kind = Kind::started;
   const PlannedRun* run = nullptr;
@@ -37,27 +37,29 @@ struct RunningRun {
   const PlannedRun* run = nullptr;
   std::uint64_t step = 0, first_step = 0, total_steps = 0;
   double seconds = 0;  ///< since the child started
-  double steps_per_second() const { return seconds > 0 ? static_cast<double>(step - first_step) / seconds : 0; }
+  double steps_per_second() const {
+    return seconds > 0 ? static_cast<double>(step - first_step) / seconds : 0;
+  }
 };
 
 struct LocalProgress {
-  std::size_t total = 0;      ///< runs of the campaign
-  std::size_t complete = 0;   ///< complete now (before this call or since)
-  std::size_t failed = 0;     ///< failed in this call
-  std::size_t waiting = 0;    ///< held by other processes
-  std::size_t queued = 0;     ///< not started yet
+  std::size_t total = 0;     ///< runs of the campaign
+  std::size_t complete = 0;  ///< complete now (before this call or since)
+  std::size_t failed = 0;    ///< failed in this call
+  std::size_t waiting = 0;   ///< held by other processes
+  std::size_t queued = 0;    ///< not started yet
   std::vector<RunningRun> running;
   double elapsed_seconds = 0;
-  double eta_seconds = -1;    ///< < 0 while unknown
+  double eta_seconds = -1;  ///< < 0 while unknown
 };
 
 struct LocalOptions {
-  std::size_t jobs = 0;                ///< processes at a time; 0: available_cpus()
-  std::filesystem::path executable;    ///< the spinshear binary; empty: this one
-  std::filesystem::path campaign_file; ///< given to run-one; empty: the campaign's own file
-  bool retry_failed = true;            ///< run again the runs whose last attempt failed
-  double progress_seconds = 2.0;       ///< between on_progress calls
-  double poll_seconds = 0.5;           ///< between looks at runs held by other processes
+  std::size_t jobs = 0;                  ///< processes at a time; 0: available_cpus()
+  std::filesystem::path executable;      ///< the spinshear binary; empty: this one
+  std::filesystem::path campaign_file;   ///< given to run-one; empty: the campaign's own file
+  bool retry_failed = true;              ///< run again the runs whose last attempt failed
+  double progress_seconds = 2.0;         ///< between on_progress calls
+  double poll_seconds = 0.5;             ///< between looks at runs held by other processes
   std::function<bool()> stop_requested;  ///< true: SIGTERM the children (they checkpoint), stop
   std::function<void(const LocalEvent&)> on_event;
   std::function<void(const LocalProgress&)> on_progress;
@@ -80,7 +82,8 @@ struct LocalReport {
 /// child `spinshear run-one` process whose stderr goes to the run's log.txt. Returns when every
 /// run is complete or failed (or stop_requested). Throws RunnerError when a child cannot be
 /// started.
-LocalReport run_local(const Campaign& campaign, const CampaignDir& dir, const LocalOptions& options);
+LocalReport run_local(const Campaign& campaign, const CampaignDir& dir,
+                      const LocalOptions& options);
 
 /// Exit codes of `spinshear run-one`.
 inline constexpr int kRunOneFailed = 1;

@@ -19,7 +19,7 @@ struct FolderMergeReport {
   std::uint64_t running = 0;          ///< runs a process holds (left out)
   std::uint64_t without_store = 0;    ///< run folders without a store (never started)
   std::vector<std::pair<std::string, std::string>> errors;  ///< (id, message) of stores that failed
-  std::uint64_t runs_in_database = 0; ///< complete runs the database holds afterwards
+  std::uint64_t runs_in_database = 0;  ///< complete runs the database holds afterwards
 };
 
 /// Merges every complete run of `dir` into `database` (created when missing), in the order of

@@ -22,7 +22,7 @@ enum class RunOneOutcome {
 struct RunOneResult {
   RunOneOutcome outcome = RunOneOutcome::completed;
   std::string id;
-  std::string message;  ///< the failure, or who holds the lock
+  std::string message;    ///< the failure, or who holds the lock
   schema::RunResult run;  ///< set when the run completed, was complete or was interrupted
 };
 

@@ -25,10 +25,10 @@ struct SlurmOptions {
 
 /// One submission's files and jobs.
 struct SlurmSubmission {
-  std::filesystem::path folder;        ///< DIR/slurm/<n>
-  std::vector<std::string> run_ids;    ///< run of array index K is run_ids[K]
+  std::filesystem::path folder;      ///< DIR/slurm/<n>
+  std::vector<std::string> run_ids;  ///< run of array index K is run_ids[K]
   std::string array_script, merge_script;
-  std::string array_job, merge_job;    ///< job ids (empty before submission)
+  std::string array_job, merge_job;  ///< job ids (empty before submission)
 };
 
 /// The scripts of a submission of `run_ids` (written to `folder` by submit_slurm); printed by
@@ -50,9 +50,9 @@ SlurmSubmission submit_slurm(const Campaign& campaign, const std::filesystem::pa
 
 /// What the scheduler says about one run's latest task.
 struct SchedulerTask {
-  std::string job;      ///< "<array job>_<index>"
-  std::string state;    ///< PENDING, RUNNING, COMPLETED, FAILED, TIMEOUT, ... or "unknown"
-  std::string reason;   ///< squeue's reason (Resources, Priority, Dependency, NonZeroExitCode)
+  std::string job;     ///< "<array job>_<index>"
+  std::string state;   ///< PENDING, RUNNING, COMPLETED, FAILED, TIMEOUT, ... or "unknown"
+  std::string reason;  ///< squeue's reason (Resources, Priority, Dependency, NonZeroExitCode)
 };
 
 struct SchedulerView {

@@ -54,7 +54,8 @@ class StopOnSignals {
   static int signal();  ///< the signal that asked, 0 when none
 
  private:
-  struct sigaction previous_int_ {}, previous_term_ {};
+  struct sigaction previous_int_ {
+  }, previous_term_{};
 };
 
 }  // namespace spinshear::runner
