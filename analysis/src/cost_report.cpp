@@ -33,7 +33,7 @@ const char* unit(Knob knob, const RunRecord& run) {
     case Knob::time_step: return "t_col";
     case Knob::box: return "a";
     case Knob::window: return run.gamma_dot > 0 ? "strain" : "t_col";
-    case Knob::sampling: return "t_col";
+    case Knob::sampling: return "steps";
     case Knob::friction: return "rule";
   }
   return "";
@@ -47,7 +47,8 @@ double knob_value(Knob knob, const RunRecord& r) {
       const double time = static_cast<double>(r.measure_steps) * r.dt;
       return r.gamma_dot > 0 ? time * r.gamma_dot : time;
     }
-    case Knob::sampling: return static_cast<double>(r.sample_interval) * r.dt;
+    // In steps, as campaign files give it: a Δt series then keeps its sample_interval.
+    case Knob::sampling: return static_cast<double>(r.sample_interval);
     case Knob::friction: return r.friction_rule == "capped" ? 0.0 : 1.0;
   }
   return 0;
@@ -294,9 +295,14 @@ std::filesystem::path plot_cost(const CostReport& report, const std::filesystem:
   const std::filesystem::path png = directory / "cost_error_vs_seconds.png";
   const std::filesystem::path script = directory / "cost_error_vs_seconds.gp";
   std::ofstream gp(script);
-  gp << "set terminal " << gnuplot->terminal << " size 1000,700\nset output '" << png.string() << "'\n"
-     << "set logscale xy\nset xlabel 'wall seconds'\nset ylabel 'relative error of sigma~_+'\n"
-     << "set key outside right\nset grid\nset title 'What accuracy costs: error of sigma~_+ vs time (reference runs not drawn)'\n";
+  std::string states;
+  for (const CostSeries& s : report.series)
+    if (states.find(s.state) == std::string::npos) states += (states.empty() ? "" : "; ") + s.state;
+  gp << "set terminal " << gnuplot->terminal << " noenhanced size 1000,700\nset output '" << png.string() << "'\n"
+     << "set logscale xy\nset xlabel 'wall seconds of the run'\nset ylabel 'relative error of sigma+ (Bagnold)'\n"
+     << "set yrange [1e-4:1]\nset key below\nset grid\n"
+     << "set title \"What accuracy costs: each knob against its most accurate setting (not drawn)\\n" << states
+     << "\"\n";
   std::ostringstream plots, data;
   int index = 0;
   for (const CostSeries& s : report.series) {
@@ -312,7 +318,8 @@ std::filesystem::path plot_cost(const CostReport& report, const std::filesystem:
     if (points == 0) continue;
     data << "$d" << index << " << EOD\n" << block.str() << "EOD\n";
     plots << (index ? ", " : "plot ") << "$d" << index << " using 1:2:3 with yerrorlines title '" << name(s.knob)
-          << " (" << s.state << ")', $d" << index << " using 1:2:4 with labels offset 1,1 notitle";
+          << (report.series.size() > 5 ? " (" + s.state + ")" : std::string()) << "', $d" << index
+          << " using 1:2:4 with labels offset 1.5,0.8 notitle";
     ++index;
   }
   if (index == 0) throw std::runtime_error("no comparable point to plot");

@@ -23,13 +23,11 @@ class CostReportTest : public ::testing::Test {
     fine.scene.dt = 0.005;
     fine.protocol.warmup_steps *= 2;
     fine.protocol.measure_steps *= 2;
-    fine.protocol.sample_interval *= 2;  // the same sampling time
     specs.push_back(fine);
     schema::RunSpec coarse = baseline;
     coarse.scene.dt = 0.02;
     coarse.protocol.warmup_steps /= 2;
     coarse.protocol.measure_steps /= 2;
-    coarse.protocol.sample_interval /= 2;
     specs.push_back(coarse);
     schema::RunSpec sign = baseline;
     sign.scene.friction = engine::FrictionRule::sign;
