@@ -14,8 +14,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-// execute_run marks a run failed when the engine fails while stepping; a scene that validates
-// but cannot be set up (e.g. no placement without overlap) fails before that and would stay
+// execute_run marks a run failed when the scene cannot be set up or the engine fails while
+// stepping; a checkpoint that cannot be restored is refused without that mark and would stay
 // 'running' in its store, which reads as "interrupted". Mark it here, keeping a message that
 // execute_run already stored.
 void mark_failed(const fs::path& store_path, const std::string& id, const std::string& message) {

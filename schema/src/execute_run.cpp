@@ -1,6 +1,7 @@
 #include "spinshear/schema/execute_run.hpp"
 
 #include <chrono>
+#include <optional>
 
 #include "spinshear/engine/checkpoint.hpp"
 #include "spinshear/engine/protocol.hpp"
@@ -55,7 +56,15 @@ RunResult simulate(const RunSpec& spec, const ExecuteOptions& options) {
     throw engine::SceneError("record", "recording collisions or samples needs a store to write "
                                        "them to: give --db FILE");
   const auto start = Clock::now();
-  engine::Simulation sim(spec.scene);
+  // Placing the disks can fail (a packing too dense for its box): the run is then failed too.
+  std::optional<engine::Simulation> simulation;
+  try {
+    simulation.emplace(spec.scene);
+  } catch (const std::exception& e) {
+    writer.mark_failed(e.what());
+    throw;
+  }
+  engine::Simulation& sim = *simulation;
   engine::Measurement measurement(sim, spec.measurement);
   const engine::RunProtocol protocol = protocol_of(spec);
   engine::run_protocol(sim, measurement, protocol, progress_hooks(options, protocol.total_steps(), 0));
@@ -101,7 +110,15 @@ RunResult execute_run(const RunSpec& spec, const std::filesystem::path& path,
     return result;
   }
 
-  engine::Simulation sim(spec.scene);
+  // Placing the disks can fail (a packing too dense for its box): the run is then failed too.
+  std::optional<engine::Simulation> simulation;
+  try {
+    simulation.emplace(spec.scene);
+  } catch (const std::exception& e) {
+    writer.mark_failed(e.what());
+    throw;
+  }
+  engine::Simulation& sim = *simulation;
   engine::Measurement measurement(sim, spec.measurement);
   RecordBuffer buffer;
   const std::optional<StoredCheckpoint> checkpoint = writer.checkpoint();
