@@ -56,15 +56,7 @@ RunResult simulate(const RunSpec& spec, const ExecuteOptions& options) {
     throw engine::SceneError("record", "recording collisions or samples needs a store to write "
                                        "them to: give --db FILE");
   const auto start = Clock::now();
-  // Placing the disks can fail (a packing too dense for its box): the run is then failed too.
-  std::optional<engine::Simulation> simulation;
-  try {
-    simulation.emplace(spec.scene);
-  } catch (const std::exception& e) {
-    writer.mark_failed(e.what());
-    throw;
-  }
-  engine::Simulation& sim = *simulation;
+  engine::Simulation sim(spec.scene);
   engine::Measurement measurement(sim, spec.measurement);
   const engine::RunProtocol protocol = protocol_of(spec);
   engine::run_protocol(sim, measurement, protocol, progress_hooks(options, protocol.total_steps(), 0));
