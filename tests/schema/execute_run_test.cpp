@@ -270,3 +270,37 @@ TEST(RunSpecIdentity, MeasurementOptionsArePartOfIt) {
 
 }  // namespace
 }  // namespace spinshear::schema
+
+namespace spinshear::schema {
+namespace {
+
+// A time step at the edge of stability with a violent shear: the run is stopped as unstable,
+// and nothing non-finite reaches the store — not in the samples, not in the collisions (those
+// closed between the last check and the failure are dropped with the uncommitted buffer).
+TEST(ExecuteRun, AnUnstableRunWritesNothingNonFinite) {
+  TempDir dir;
+  const auto file = dir / "run.sqlite";
+  RunSpec spec = testing::small_spec(5.0);
+  spec.scene.nu = 0.7;
+  spec.scene.gamma_dot = 0.03;  // unstable after about 470 steps at this Δt
+  spec.scene.dt = 0.19;
+  spec.protocol.warmup_steps = 0;
+  spec.protocol.measure_steps = 4000;
+  spec.protocol.sample_interval = 10;
+  ExecuteOptions options;
+  options.checkpoint_every_steps = 20;  // commit often, so rows exist before the failure
+  EXPECT_THROW(execute_run(spec, file, options), engine::InstabilityError);
+  EXPECT_EQ(scalar(file, "SELECT status FROM runs"), "failed");
+  EXPECT_NE(scalar(file, "SELECT count(*) FROM samples"), "0") << "rows were committed before the failure";
+  // SQLite keeps a NaN as NULL and an infinity as ±Inf: neither may be in a measured column.
+  EXPECT_EQ(scalar(file, "SELECT count(*) FROM samples WHERE sigma_plus IS NULL OR T_t IS NULL "
+                         "OR abs(sigma_plus) > 1e300 OR abs(Phi) > 1e300 OR max_overlap IS NULL"),
+            "0");
+  EXPECT_EQ(scalar(file, "SELECT count(*) FROM collisions WHERE abs(pre_xi_n) > 1e300 OR "
+                         "abs(pre_xi_t) > 1e300 OR abs(coalesce(post_xi_t, 0)) > 1e300 OR "
+                         "max_overlap > 1e300"),
+            "0");
+}
+
+}  // namespace
+}  // namespace spinshear::schema
