@@ -106,6 +106,9 @@ RunResult execute_run(const RunSpec& spec, const std::filesystem::path& path,
   std::optional<engine::Simulation> simulation;
   try {
     simulation.emplace(spec.scene);
+  } catch (const engine::SceneError& e) {
+    writer.mark_failed("invalid " + e.key() + ": " + e.what());  // as the CLI says it
+    throw;
   } catch (const std::exception& e) {
     writer.mark_failed(e.what());
     throw;
