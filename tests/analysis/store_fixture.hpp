@@ -4,6 +4,8 @@
 // SQL, CSV parsing and subprocesses of the spinshear binary.
 #include <fcntl.h>
 #include <gtest/gtest.h>
+
+#include "../support/temp_dir.hpp"
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -27,24 +29,10 @@ namespace spinshear::analysis::testing {
 
 namespace fs = std::filesystem;
 
-class TempDir {
+/// A temporary folder named spinshear-analysis-XXXXXX (tests/support/temp_dir.hpp).
+class TempDir : public test_support::TempDir {
  public:
-  TempDir() {
-    std::string pattern = (fs::temp_directory_path() / "spinshear-analysis-XXXXXX").string();
-    if (mkdtemp(pattern.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
-    path_ = pattern;
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  const fs::path& path() const { return path_; }
-  fs::path operator/(const std::string& name) const { return path_ / name; }
-
- private:
-  fs::path path_;
+  TempDir() : test_support::TempDir("spinshear-analysis") {}
 };
 
 /// A tiny sheared frictional run (L = 20) that records everything: collisions, samples, g(r).

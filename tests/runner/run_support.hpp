@@ -4,6 +4,8 @@
 // reads of stores and merged databases.
 #include <fcntl.h>
 #include <gtest/gtest.h>
+
+#include "../support/temp_dir.hpp"
 #include <signal.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -29,25 +31,10 @@ namespace spinshear::runner::testing {
 
 namespace fs = std::filesystem;
 
-class TempDir {
+/// A temporary folder named spinshear-runner-XXXXXX (tests/support/temp_dir.hpp).
+class TempDir : public test_support::TempDir {
  public:
-  TempDir() {
-    std::string pattern = (fs::temp_directory_path() / "spinshear-runner-XXXXXX").string();
-    if (mkdtemp(pattern.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
-    path_ = pattern;
-    chmod(path_.c_str(), 0755);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  const fs::path& path() const { return path_; }
-  fs::path operator/(const std::string& name) const { return path_ / name; }
-
- private:
-  fs::path path_;
+  TempDir() : test_support::TempDir("spinshear-runner") {}
 };
 
 inline void write_text(const fs::path& file, const std::string& text) {

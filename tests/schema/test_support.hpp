@@ -4,6 +4,8 @@
 #include <fcntl.h>
 #include <grp.h>
 #include <gtest/gtest.h>
+
+#include "../support/temp_dir.hpp"
 #include <signal.h>
 #include <sqlite3.h>
 #include <sys/resource.h>
@@ -29,28 +31,10 @@ namespace spinshear::schema::testing {
 namespace fs = std::filesystem;
 
 /// A fresh folder under the system's temporary folder, removed (writable again) at the end.
-class TempDir {
+/// A temporary folder named spinshear-schema-XXXXXX (tests/support/temp_dir.hpp).
+class TempDir : public test_support::TempDir {
  public:
-  TempDir() {
-    std::string pattern = (fs::temp_directory_path() / "spinshear-schema-XXXXXX").string();
-    if (mkdtemp(pattern.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
-    path_ = pattern;
-    chmod(path_.c_str(), 0755);  // subprocesses without privileges must reach the files
-  }
-  ~TempDir() {
-    std::error_code ec;
-    for (auto& entry : fs::recursive_directory_iterator(path_, ec))
-      fs::permissions(entry.path(), fs::perms::owner_all, fs::perm_options::add, ec);
-    fs::permissions(path_, fs::perms::owner_all, fs::perm_options::add, ec);
-    fs::remove_all(path_, ec);
-  }
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
-  const fs::path& path() const { return path_; }
-  fs::path operator/(const std::string& name) const { return path_ / name; }
-
- private:
-  fs::path path_;
+  TempDir() : test_support::TempDir("spinshear-schema") {}
 };
 
 /// A small, fast, sheared frictional scene (N = 89) that collides a lot.
