@@ -205,13 +205,16 @@ void Simulation::evaluate_forces() {
   if constexpr (K::friction) std::fill(torque, torque + n, 0.0);
 
   ContactSums sums;
-  // Track only: the open collision of each pair, and the pairs whose collision begins or ends
-  // this step, handled after the loop so that the loop itself makes no call.
-  std::int32_t* __restrict slot_of = pair_slot_.data();
-  OpenCollision* __restrict open_slots = slots_.data();
-  if constexpr (Track) collision_events_.resize(list_.pair_count());
-  std::uint32_t* __restrict events = collision_events_.data();
-  std::size_t event_count = 0;
+  // Track only: the loop notes the pairs in contact and their overlaps, two sequential stores
+  // for about one pair in a hundred at ν = 0.7; the open collisions are looked up after it, in
+  // a loop of independent loads, so that no cache miss stalls the force loop.
+  if constexpr (Track) {
+    touching_pairs_.resize(list_.pair_count());
+    touching_overlaps_.resize(list_.pair_count());
+  }
+  std::uint32_t* __restrict touching = touching_pairs_.data();
+  double* __restrict touching_overlap = touching_overlaps_.data();
+  std::size_t touching_count = 0;
   const std::uint32_t* __restrict first = list_.first.data();
   const std::uint32_t* __restrict second = list_.second.data();
   const std::size_t pairs = list_.pair_count();
@@ -236,11 +239,7 @@ void Simulation::evaluate_forces() {
     dx -= length * std::rint(dx * inverse_length);
     const double distance_sq = dx * dx + dy * dy;
     if (distance_sq >= kContactDistance * kContactDistance) {
-      // First step with l = 0 again: the collision ends (handled after the loop).
-      if constexpr (Track) {
-        if (slot_of[p] >= 0) events[event_count++] = static_cast<std::uint32_t>(p);
-      }
-      continue;
+      continue;  // with tracking, an open collision not seen in contact below has ended
     }
     const double distance = std::sqrt(distance_sq);
     const double inverse_distance = 1.0 / distance;
@@ -256,13 +255,8 @@ void Simulation::evaluate_forces() {
       xi_t = (dvx * ky - dvy * kx) + kRadius * (omega[i] + omega[j]);
     }
     if constexpr (Track) {
-      const std::int32_t slot = slot_of[p];
-      if (slot < 0) {
-        events[event_count++] = static_cast<std::uint32_t>(p);  // a collision begins
-      } else {
-        double& deepest = open_slots[slot].max_overlap;
-        deepest = std::max(deepest, overlap);
-      }
+      touching[touching_count] = static_cast<std::uint32_t>(p);
+      touching_overlap[touching_count++] = overlap;
     }
     if constexpr (K::friction) {
       // Kinetic Coulomb friction f = sign(ξ_t) μ κ l; capped so that one step's impulse
@@ -297,7 +291,7 @@ void Simulation::evaluate_forces() {
     }
   }
   if constexpr (Track) {
-    handle_collision_events(event_count);
+    handle_collision_events(find_collision_events(touching_count));
     update_interference();
   }
   if constexpr (Measure) sums_ = sums;
@@ -308,28 +302,71 @@ void Simulation::rebuild_list() {
     list_.build(particles_, box_, box_.offset(step_), step_);
     return;
   }
-  // Carry open collisions over to the new pair indices.
-  std::unordered_map<std::uint64_t, std::int32_t> open;
-  for (std::size_t p = 0; p < pair_slot_.size(); ++p)
-    if (pair_slot_[p] >= 0) open.emplace(pair_key(list_.first[p], list_.second[p]), pair_slot_[p]);
+  // Carry the open collisions over to the new pair indices. Only pairs whose first particle
+  // has a contact can hold one; those few are looked up among the open collisions.
+  std::vector<std::pair<std::uint64_t, std::int32_t>> open;
+  for (std::size_t slot = 0; slot < slots_.size(); ++slot)
+    if (slot_pair_[slot] != kNoPair)
+      open.emplace_back(pair_key(slots_[slot].i, slots_[slot].j), static_cast<std::int32_t>(slot));
+  std::sort(open.begin(), open.end());
   list_.build(particles_, box_, box_.offset(step_), step_);
   pair_slot_.assign(list_.pair_count(), -1);
-  if (open.empty()) return;
-  for (std::size_t p = 0; p < pair_slot_.size(); ++p) {
-    auto it = open.find(pair_key(list_.first[p], list_.second[p]));
-    if (it != open.end()) pair_slot_[p] = it->second;
+  std::size_t carried = 0;
+  for (std::size_t p = 0; p < pair_slot_.size() && carried < open.size(); ++p) {
+    if (contact_count_[list_.first[p]] == 0) continue;
+    const std::uint64_t key = pair_key(list_.first[p], list_.second[p]);
+    const auto it = std::lower_bound(open.begin(), open.end(), std::pair{key, std::int32_t{-1}});
+    if (it == open.end() || it->first != key) continue;
+    pair_slot_[p] = it->second;
+    slot_pair_[static_cast<std::size_t>(it->second)] = static_cast<std::uint32_t>(p);
+    ++carried;
   }
+  // The list holds every pair closer than 2a + skin, so a touching pair cannot be dropped.
+  if (carried != open.size())
+    throw std::logic_error("neighbour-list rebuild lost an open collision");
 }
 
-std::int32_t Simulation::open_collision(const OpenCollision& collision) {
+std::int32_t Simulation::open_collision(const OpenCollision& collision, std::uint32_t pair) {
+  std::int32_t slot;
   if (!free_slots_.empty()) {
-    const std::int32_t slot = free_slots_.back();
+    slot = free_slots_.back();
     free_slots_.pop_back();
     slots_[static_cast<std::size_t>(slot)] = collision;
-    return slot;
+  } else {
+    slot = static_cast<std::int32_t>(slots_.size());
+    slots_.push_back(collision);
+    slot_pair_.push_back(kNoPair);
+    slot_seen_.push_back(0);
   }
-  slots_.push_back(collision);
-  return static_cast<std::int32_t>(slots_.size() - 1);
+  slot_pair_[static_cast<std::size_t>(slot)] = pair;
+  slot_seen_[static_cast<std::size_t>(slot)] = step_;
+  return slot;
+}
+
+// The collisions that begin or end at this step (§7), in pair order, from the pairs the force
+// loop found touching: a touching pair without an open collision begins one; an open collision
+// whose pair was not touching has reached its first step with l = 0 again, and ends.
+std::size_t Simulation::find_collision_events(std::size_t touching_count) {
+  collision_events_.resize(list_.pair_count());
+  const std::uint64_t now = step_;
+  std::size_t count = 0;
+  for (std::size_t k = 0; k < touching_count; ++k) {
+    const std::uint32_t pair = touching_pairs_[k];
+    const std::int32_t slot = pair_slot_[pair];
+    if (slot < 0) {
+      collision_events_[count++] = pair;
+    } else {
+      slot_seen_[static_cast<std::size_t>(slot)] = now;
+      double& deepest = slots_[static_cast<std::size_t>(slot)].max_overlap;
+      deepest = std::max(deepest, touching_overlaps_[k]);
+    }
+  }
+  const std::size_t begun = count;
+  for (std::size_t slot = 0; slot < slots_.size(); ++slot)
+    if (slot_pair_[slot] != kNoPair && slot_seen_[slot] != now) collision_events_[count++] = slot_pair_[slot];
+  if (count > begun)
+    std::sort(collision_events_.begin(), collision_events_.begin() + static_cast<std::ptrdiff_t>(count));
+  return count;
 }
 
 void Simulation::close_collision(std::int32_t slot, const ContactKinematics& post, bool complete) {
@@ -347,6 +384,7 @@ void Simulation::close_collision(std::int32_t slot, const ContactKinematics& pos
     record.complete = complete;
     sink_->on_collision(record);
   }
+  slot_pair_[static_cast<std::size_t>(slot)] = kNoPair;
   free_slots_.push_back(slot);
 }
 
@@ -370,7 +408,7 @@ void Simulation::handle_collision_events(std::size_t count) {
       close_collision(slot, kinematics, true);
       slot = -1;
     } else {
-      slot = open_collision({i, j, step_, kinematics, kContactDistance - distance, 0, false});
+      slot = open_collision({i, j, step_, kinematics, kContactDistance - distance, 0, false}, pair);
       add_contact(i, j, slot);
     }
   }
@@ -447,6 +485,8 @@ void Simulation::start_tracking(CollisionSink* sink) {
   effects_.track_collisions = true;
   reset_contacts();
   slots_.clear();
+  slot_pair_.clear();
+  slot_seen_.clear();
   free_slots_.clear();
   pair_slot_.assign(list_.pair_count(), -1);
   // Pairs touching now began before tracking: follow them to their end without a record.
@@ -456,7 +496,7 @@ void Simulation::start_tracking(CollisionSink* sink) {
     const Separation s = box_.minimum_image(particles_.x[j] - particles_.x[i],
                                             particles_.y[j] - particles_.y[i], delta);
     if (s.dx * s.dx + s.dy * s.dy < kContactDistance * kContactDistance) {
-      pair_slot_[p] = open_collision({i, j, step_, {}, 0.0, 0, true});
+      pair_slot_[p] = open_collision({i, j, step_, {}, 0.0, 0, true}, static_cast<std::uint32_t>(p));
       add_contact(i, j, pair_slot_[p]);
     }
   }
@@ -470,6 +510,8 @@ void Simulation::stop_tracking() {
     if (pair_slot_[p] >= 0) close_collision(pair_slot_[p], {}, false);
   pair_slot_.clear();
   slots_.clear();
+  slot_pair_.clear();
+  slot_seen_.clear();
   free_slots_.clear();
   for (auto* field : {&contact_partner_, &changed_particles_}) field->clear();
   contact_count_.clear();
@@ -562,6 +604,10 @@ void Simulation::restore_state(const EngineState& state, CollisionSink* sink) {
   pair_slot_ = state.pair_slot;
   slots_ = state.open_collisions;
   free_slots_ = state.free_slots;
+  slot_pair_.assign(slots_.size(), kNoPair);
+  slot_seen_.assign(slots_.size(), step_);
+  for (std::size_t p = 0; p < pair_slot_.size(); ++p)
+    if (pair_slot_[p] >= 0) slot_pair_[static_cast<std::size_t>(pair_slot_[p])] = static_cast<std::uint32_t>(p);
   if (state.tracking) {
     // The contacts are exactly the open collisions: rebuild them (n_int is order-free).
     reset_contacts();

@@ -1,7 +1,9 @@
 // Collision tracking (physics.md §7) against a brute-force bookkeeping of every step's contacts:
-// first and last steps, and the interference number n_int of every collision.
+// first and last steps, maximum overlap and the interference number n_int of every collision,
+// across many rebuilds of the neighbour list.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <map>
 #include <set>
 
@@ -31,6 +33,7 @@ TEST(Tracking, FirstLastStepsAndInterferenceMatchABruteForceBookkeeping) {
   struct Expected {
     std::uint64_t first_step;
     std::uint32_t interference = 0;
+    double max_overlap = 0;
   };
   using Pair = std::pair<std::uint32_t, std::uint32_t>;
   std::set<Pair> touching;
@@ -38,7 +41,10 @@ TEST(Tracking, FirstLastStepsAndInterferenceMatchABruteForceBookkeeping) {
   for (const auto& pair : testing::brute_pairs(sim, 2.0)) touching.insert(pair);
   std::map<Pair, Expected> open;
   std::vector<std::pair<Pair, Expected>> finished;
+  const std::uint64_t builds_before = sim.neighbour_list().builds();
+  std::uint64_t builds_with_open_collisions = 0;
   for (int step = 0; step < 3000; ++step) {
+    const std::uint64_t builds = sim.neighbour_list().builds();
     sim.advance(1);
     std::set<Pair> now;
     std::map<std::uint32_t, std::set<std::uint32_t>> neighbours;
@@ -62,8 +68,13 @@ TEST(Tracking, FirstLastStepsAndInterferenceMatchABruteForceBookkeeping) {
         others.erase(pair.first);
         others.erase(pair.second);
         it->second.interference = std::max<std::uint32_t>(it->second.interference, static_cast<std::uint32_t>(others.size()));
+        const auto& p = sim.particles();
+        const auto d = sim.box().minimum_image(p.x[pair.second] - p.x[pair.first],
+                                               p.y[pair.second] - p.y[pair.first], sim.offset());
+        it->second.max_overlap = std::max(it->second.max_overlap, 2.0 - std::sqrt(d.dx * d.dx + d.dy * d.dy));
       }
     }
+    if (sim.neighbour_list().builds() != builds && !open.empty()) ++builds_with_open_collisions;
     touching = now;
   }
   sim.stop_tracking();
@@ -78,12 +89,20 @@ TEST(Tracking, FirstLastStepsAndInterferenceMatchABruteForceBookkeeping) {
     EXPECT_TRUE(it->second->complete);
     EXPECT_EQ(it->second->interference, expected.interference)
         << pair.first << "," << pair.second << " from step " << expected.first_step;
+    EXPECT_NEAR(it->second->max_overlap, expected.max_overlap, 1e-12)
+        << pair.first << "," << pair.second << " from step " << expected.first_step;
     ++complete;
     with_interference += expected.interference > 0;
   }
   EXPECT_EQ(recorder.records.size(), finished.size() + open.size());
   EXPECT_GT(complete, 100u);
   EXPECT_GT(with_interference, 20u) << "the test needs multi-contact collisions";
+  // Open collisions are carried over every rebuild of the pair list.
+  EXPECT_GT(sim.neighbour_list().builds() - builds_before, 20u);
+  EXPECT_GT(builds_with_open_collisions, 20u);
+  // Records arrive in the order the collisions ended.
+  for (std::size_t k = 1; k < recorder.records.size(); ++k)
+    EXPECT_LE(recorder.records[k - 1].last_step, recorder.records[k].last_step);
 }
 
 }  // namespace

@@ -4,7 +4,6 @@
 // so an effect that is off costs no branch and no arithmetic in the hot loop.
 #include <array>
 #include <cstdint>
-#include <unordered_map>
 #include <vector>
 
 #include "spinshear/engine/box.hpp"
@@ -102,7 +101,8 @@ class Simulation {
   void select_kernels();
   void rebuild_list();
 
-  std::int32_t open_collision(const OpenCollision& collision);
+  std::int32_t open_collision(const OpenCollision& collision, std::uint32_t pair);
+  std::size_t find_collision_events(std::size_t touching_count);
   void close_collision(std::int32_t slot, const ContactKinematics& post, bool complete);
   void add_contact(std::uint32_t i, std::uint32_t j, std::int32_t slot);
   void remove_contact(std::uint32_t i, std::uint32_t j);
@@ -131,6 +131,9 @@ class Simulation {
   std::vector<std::int32_t> pair_slot_;
   std::vector<OpenCollision> slots_;
   std::vector<std::int32_t> free_slots_;
+  static constexpr std::uint32_t kNoPair = ~std::uint32_t{0};
+  std::vector<std::uint32_t> slot_pair_;  ///< pair index of each open slot; kNoPair when free
+  std::vector<std::uint64_t> slot_seen_;  ///< last step at which the slot's pair touched
   static constexpr std::uint32_t kMaxContacts = 16;
   std::vector<std::uint8_t> contact_count_;     ///< contacts of each particle
   std::vector<std::uint32_t> contact_partner_;  ///< kMaxContacts partners per particle
@@ -138,6 +141,8 @@ class Simulation {
   std::vector<std::uint8_t> contacts_changed_;  ///< contacts opened or closed this step
   std::vector<std::uint32_t> changed_particles_;
   std::vector<std::uint32_t> collision_events_;  ///< pairs whose collision begins or ends
+  std::vector<std::uint32_t> touching_pairs_;    ///< pairs in contact at this step's forces
+  std::vector<double> touching_overlaps_;        ///< and their overlaps l
 };
 
 }  // namespace spinshear::engine
