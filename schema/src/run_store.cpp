@@ -110,10 +110,23 @@ std::string sample_insert_sql() {
   return "INSERT INTO samples (" + columns + ") VALUES (" + values + ")";
 }
 
-constexpr const char* kInsertCollision =
-    "INSERT INTO collisions (run, i, j, first_step, last_step, pre_kx, pre_ky, pre_xi_n, "
-    "pre_xi_t, post_kx, post_ky, post_xi_n, post_xi_t, max_overlap, interference, complete, "
-    "theta) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)";
+constexpr int kCollisionColumns = 17;
+// Rows per INSERT statement: one statement of 32 rows costs SQLite about a fifth less than 32
+// single-row statements (callgrind), and 32 x 17 parameters stay far below its limit.
+constexpr std::size_t kCollisionsPerInsert = 32;
+
+std::string collision_insert_sql(std::size_t rows) {
+  std::string sql =
+      "INSERT INTO collisions (run, i, j, first_step, last_step, pre_kx, pre_ky, pre_xi_n, "
+      "pre_xi_t, post_kx, post_ky, post_xi_n, post_xi_t, max_overlap, interference, complete, "
+      "theta) VALUES ";
+  for (std::size_t r = 0; r < rows; ++r) {
+    sql += r == 0 ? "(" : ", (";
+    for (int c = 0; c < kCollisionColumns; ++c) sql.append(c == 0 ? "?" : ", ?");
+    sql += ")";
+  }
+  return sql;
+}
 
 constexpr const char* kUpdateRun =
     "UPDATE runs SET status = ?2, steps = ?3, wall_seconds = ?4, particle_steps_per_second = ?5, "
@@ -227,7 +240,8 @@ RunWriter::RunWriter(Store& store, const RunSpec& spec, const Session& session)
     stored_ = stored_runs(store_).front();
   }
   if (stored_.complete()) return;
-  insert_collision_ = store_.prepare(kInsertCollision);
+  insert_collision_ = store_.prepare(collision_insert_sql(1));
+  insert_collisions_ = store_.prepare(collision_insert_sql(kCollisionsPerInsert));
   insert_sample_ = store_.prepare(sample_insert_sql());
   update_run_ = store_.prepare(kUpdateRun);
 }
@@ -260,26 +274,39 @@ void RunWriter::discard_after(const std::optional<StoredCheckpoint>& checkpoint)
   samples_ = checkpoint ? checkpoint->samples : 0;
 }
 
+// One collision's parameters base + 1 ... base + 17 of an INSERT.
+void RunWriter::bind_collision(Statement& s, int base, const engine::CollisionRecord& c) {
+  s.bind(base + 1, run()).bind(base + 2, std::int64_t{c.i}).bind(base + 3, std::int64_t{c.j});
+  s.bind(base + 4, as_int(c.first_step, store_, "step")).bind(base + 5, as_int(c.last_step, store_, "step"));
+  s.bind(base + 6, c.pre.kx).bind(base + 7, c.pre.ky).bind(base + 8, c.pre.xi_n).bind(base + 9, c.pre.xi_t);
+  if (c.complete) {
+    s.bind(base + 10, c.post.kx).bind(base + 11, c.post.ky).bind(base + 12, c.post.xi_n);
+    s.bind(base + 13, c.post.xi_t);
+  } else {
+    s.bind_null(base + 10).bind_null(base + 11).bind_null(base + 12).bind_null(base + 13);
+  }
+  s.bind(base + 14, c.max_overlap).bind(base + 15, std::int64_t{c.interference});
+  s.bind(base + 16, std::int64_t{c.complete});
+  // ϑ = atan(|ξ_t| / ξ_n) ∈ [0, π/2] (physics.md §7), undefined (NULL) when ξ_n ≤ 0.
+  if (c.pre.xi_n > 0.0) {
+    s.bind(base + 17, std::atan(std::abs(c.pre.xi_t) / c.pre.xi_n));
+  } else {
+    s.bind_null(base + 17);
+  }
+}
+
 void RunWriter::append(const RecordBuffer& buffer) {
-  for (const engine::CollisionRecord& c : buffer.collisions()) {
-    Statement& s = insert_collision_;
-    s.bind(1, run()).bind(2, std::int64_t{c.i}).bind(3, std::int64_t{c.j});
-    s.bind(4, as_int(c.first_step, store_, "step")).bind(5, as_int(c.last_step, store_, "step"));
-    s.bind(6, c.pre.kx).bind(7, c.pre.ky).bind(8, c.pre.xi_n).bind(9, c.pre.xi_t);
-    if (c.complete) {
-      s.bind(10, c.post.kx).bind(11, c.post.ky).bind(12, c.post.xi_n).bind(13, c.post.xi_t);
-    } else {
-      s.bind_null(10).bind_null(11).bind_null(12).bind_null(13);
-    }
-    s.bind(14, c.max_overlap).bind(15, std::int64_t{c.interference});
-    s.bind(16, std::int64_t{c.complete});
-    // ϑ = atan(|ξ_t| / ξ_n) ∈ [0, π/2] (physics.md §7), undefined (NULL) when ξ_n ≤ 0.
-    if (c.pre.xi_n > 0.0) {
-      s.bind(17, std::atan(std::abs(c.pre.xi_t) / c.pre.xi_n));
-    } else {
-      s.bind_null(17);
-    }
-    s.run();
+  // In engine order (collision_id follows it): full statements of 32 rows, then one by one.
+  const std::vector<engine::CollisionRecord>& collisions = buffer.collisions();
+  std::size_t next = 0;
+  for (; next + kCollisionsPerInsert <= collisions.size(); next += kCollisionsPerInsert) {
+    for (std::size_t r = 0; r < kCollisionsPerInsert; ++r)
+      bind_collision(insert_collisions_, static_cast<int>(r) * kCollisionColumns, collisions[next + r]);
+    insert_collisions_.run();
+  }
+  for (; next < collisions.size(); ++next) {
+    bind_collision(insert_collision_, 0, collisions[next]);
+    insert_collision_.run();
   }
   if (!buffer.collisions().empty()) last_collision_id_ = sqlite3_last_insert_rowid(store_.handle());
   for (const engine::Sample& sample : buffer.samples()) {

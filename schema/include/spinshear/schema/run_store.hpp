@@ -99,12 +99,13 @@ class RunWriter {
 
  private:
   void append(const RecordBuffer& buffer);
+  void bind_collision(Statement& s, int base, const engine::CollisionRecord& c);
   void update_run(const Progress& progress, const std::string& status);
 
   Store& store_;
   StoredRun stored_;
   std::uint64_t particles_ = 0;
-  Statement insert_collision_, insert_sample_, update_run_;
+  Statement insert_collision_, insert_collisions_, insert_sample_, update_run_;
   std::int64_t last_collision_id_ = 0;
   std::uint64_t samples_ = 0;
   std::uint64_t collisions_written_ = 0, samples_written_ = 0, commits_ = 0;
