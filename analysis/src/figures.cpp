@@ -59,6 +59,17 @@ void add_run_ids(Table& table, const RunPoint& point) {
   add_run_ids(table, point.run_ids());
 }
 
+// The key of every figure's rows: which (ν, μ) a row belongs to.
+void key_columns(Table& t, const char* nu_description) {
+  t.column("nu_requested", "1", "area fraction asked for");
+  t.column("nu", "1", nu_description);
+  t.column("mu", "1", "friction coefficient");
+}
+
+Table& key_cells(Table& t, double nu_requested, double nu, double mu) {
+  return t.set("nu_requested", nu_requested).set("nu", nu).set("mu", mu);
+}
+
 // The parameter columns every point table starts with.
 void point_columns(Table& t) {
   t.column("nu_requested", "1", "area fraction asked for (runs.nu_requested): the matching key");
@@ -70,9 +81,7 @@ void point_columns(Table& t) {
 }
 
 void point_cells(Table& t, const RunPoint& p) {
-  t.set("nu_requested", p.nu_requested)
-      .set("nu", p.nu)
-      .set("mu", p.mu)
+  key_cells(t, p.nu_requested, p.nu, p.mu)
       .set("gamma_dot", p.gamma_dot)
       .set("tau_scaled", p.sheared() ? Cell{p.tau / (p.gamma_dot * p.gamma_dot)} : Cell{})
       .set("replicas", count_cell(p.runs.size()));
@@ -212,9 +221,7 @@ Table runs_table(const Study& study) {
   Table t("runs", "every complete run: parameters and results with their standard errors");
   t.column("run_id", "-", "runs.run_id: the run's identity (hash of its canonical parameters)");
   t.column("file", "-", "the store file the run was read from");
-  t.column("nu_requested", "1", "area fraction asked for");
-  t.column("nu", "1", "realised area fraction");
-  t.column("mu", "1", "friction coefficient");
+  key_columns(t, "realised area fraction");
   t.column("gamma_dot", "1/t", "shear rate");
   t.column("tau", "1/t^2", "external torque tau~");
   t.column("tau_scaled", "1", "tau~ / gamma_dot^2");
@@ -373,19 +380,14 @@ Figure figure2(const Study& study) {
       "seed paper prints 8/3 - sqrt(3)/pi), for elastic frictionless disks at equilibrium";
 
   Table g("figure2_g0", "g0 vs nu at R = 0 (tau = 0) with the low-density line");
-  g.column("nu_requested", "1", "area fraction asked for");
-  g.column("nu", "1", "realised area fraction");
-  g.column("mu", "1", "friction coefficient");
+  key_columns(g, "realised area fraction");
   g.column("gamma_dot", "1/t", "shear rate (0: unsheared equilibrium)");
   g.column("replicas", "1", "runs averaged into the row");
   g.column_with_error("g0", "1", "contact value of g(r) (summaries)");
   g.column_with_error("g0_gr", "1", "contact value refitted from the pair_distribution table");
   g.column("g0_low_density", "1", "1 + nu (8/3 - 2 sqrt(3)/pi) at the realised nu");
   for (const RunPoint* p : untorqued) {
-    g.row()
-        .set("nu_requested", p->nu_requested)
-        .set("nu", p->nu)
-        .set("mu", p->mu)
+    key_cells(g.row(), p->nu_requested, p->nu, p->mu)
         .set("gamma_dot", p->gamma_dot)
         .set("replicas", count_cell(p->runs.size()))
         .set("g0", p->raw("g0"))
@@ -398,9 +400,7 @@ Figure figure2(const Study& study) {
 
   const double nu_j = study.options.nu_jamming;
   Table j("figure2_jamming", "p~ and g0 vs |nu - nu_J| at R = 0, nu_J = " + short_text(nu_j));
-  j.column("nu_requested", "1", "area fraction asked for");
-  j.column("nu", "1", "realised area fraction");
-  j.column("mu", "1", "friction coefficient");
+  key_columns(j, "realised area fraction");
   j.column("gamma_dot", "1/t", "shear rate");
   j.column("replicas", "1", "runs averaged into the row");
   j.column("delta_nu", "1", "|nu - nu_J| at the realised nu");
@@ -412,10 +412,7 @@ Figure figure2(const Study& study) {
   for (const RunPoint* p : untorqued) {
     if (!p->sheared()) continue;
     const double delta = std::abs(p->nu - nu_j);
-    j.row()
-        .set("nu_requested", p->nu_requested)
-        .set("nu", p->nu)
-        .set("mu", p->mu)
+    key_cells(j.row(), p->nu_requested, p->nu, p->mu)
         .set("gamma_dot", p->gamma_dot)
         .set("replicas", count_cell(p->runs.size()))
         .set("delta_nu", delta)
@@ -442,9 +439,7 @@ Figure figure3(const Study& study) {
   f.number = 3;
   f.title = "P(n_int): interference-number distribution at R = 0";
   Table t("figure3", f.title);
-  t.column("nu_requested", "1", "area fraction asked for");
-  t.column("nu", "1", "realised area fraction (mean over the runs)");
-  t.column("mu", "1", "friction coefficient");
+  key_columns(t, "realised area fraction (mean over the runs)");
   t.column("n_int", "1", "interference number");
   t.column("collisions", "1", "collisions with this n_int");
   t.column_with_error("P", "1", "probability of n_int (binomial error)");
@@ -473,10 +468,7 @@ Figure figure3(const Study& study) {
     }
     nu /= static_cast<double>(collisions.size());
     for (const InterferenceBin& bin : d.bins) {
-      t.row()
-          .set("nu_requested", a->nu_requested)
-          .set("nu", nu)
-          .set("mu", a->mu)
+      key_cells(t.row(), a->nu_requested, nu, a->mu)
           .set("n_int", bin.interference)
           .set("collisions", static_cast<std::int64_t>(bin.collisions))
           .set("P", Estimate{bin.probability, bin.probability_error});
@@ -504,9 +496,7 @@ Figure figure4(const Study& study) {
   f.title = "beta(theta), Delta beta(theta) and P(theta) per (nu, mu) with the reference curves";
   const double spin_ratio = study.options.spin_ratio;
   Table t("figure4", f.title);
-  t.column("nu_requested", "1", "area fraction asked for");
-  t.column("nu", "1", "realised area fraction (mean over the series)");
-  t.column("mu", "1", "friction coefficient");
+  key_columns(t, "realised area fraction (mean over the series)");
   t.column("theta_lower", "rad", "lower edge of the impact-angle bin");
   t.column("theta_upper", "rad", "upper edge");
   t.column("theta", "rad", "bin centre");
@@ -526,10 +516,7 @@ Figure figure4(const Study& study) {
       mus.push_back(a.mu);
     const WaltonBraunModel wb{a.mu, 1.0, 0.0, 0.5};
     for (const ImpactAngleBin& bin : a.angles->bins) {
-      t.row()
-          .set("nu_requested", a.nu_requested)
-          .set("nu", a.nu)
-          .set("mu", a.mu)
+      key_cells(t.row(), a.nu_requested, a.nu, a.mu)
           .set("theta_lower", bin.theta_lower)
           .set("theta_upper", bin.theta_upper)
           .set("theta", bin.theta)
@@ -599,9 +586,7 @@ Figure figure5(const Study& study) {
   f.number = 5;
   f.title = "beta_bar and beta_eff +- Delta beta per (nu, mu)";
   Table t("figure5", f.title);
-  t.column("nu_requested", "1", "area fraction asked for");
-  t.column("nu", "1", "realised area fraction (mean over the series)");
-  t.column("mu", "1", "friction coefficient");
+  key_columns(t, "realised area fraction (mean over the series)");
   t.column("points", "1", "parameter points of the series (replicas averaged)");
   t.column("collisions", "1", "collisions pooled for beta_bar");
   t.column_with_error("beta_bar", "1", "integral of beta(theta) P(theta) dtheta");
@@ -613,10 +598,7 @@ Figure figure5(const Study& study) {
   t.column("beta_eff_status", "-", "interior, lower_bound, upper_bound or no_curvature");
   for (const SeriesAnalysis& a : study.analyses) {
     if (!a.angles && !a.roughness) continue;
-    t.row()
-        .set("nu_requested", a.nu_requested)
-        .set("nu", a.nu)
-        .set("mu", a.mu)
+    key_cells(t.row(), a.nu_requested, a.nu, a.mu)
         .set("points", count_cell(a.points.size()));
     if (a.angles) {
       t.set("collisions", static_cast<std::int64_t>(a.angles->collisions))
@@ -820,9 +802,7 @@ Figure figure8(const Study& study) {
 
   Table c("figure8_coefficients",
           "coefficients of figure 8: direct fits and Kanatani's prediction from Phi~ = A + B r^2");
-  c.column("nu_requested", "1", "area fraction asked for");
-  c.column("nu", "1", "realised area fraction (mean over the series)");
-  c.column("mu", "1", "friction coefficient");
+  key_columns(c, "realised area fraction (mean over the series)");
   c.column("points", "1", "sheared points fitted");
   c.column_with_error("A", "1", "Phi~ = A + B r^2");
   c.column_with_error("B", "1", "Phi~ = A + B r^2");
@@ -864,10 +844,7 @@ Figure figure8(const Study& study) {
       }
       add_run_ids(t, *p);
     }
-    c.row()
-        .set("nu_requested", a->nu_requested)
-        .set("nu", a->nu)
-        .set("mu", a->mu)
+    key_cells(c.row(), a->nu_requested, a->nu, a->mu)
         .set("points", count_cell(a->sheared.size()));
     if (a->dissipation) {
       c.set("A", Estimate{a->dissipation->A, a->dissipation->A_error})
