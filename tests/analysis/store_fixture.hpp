@@ -5,7 +5,6 @@
 #include <fcntl.h>
 #include <gtest/gtest.h>
 
-#include "../support/temp_dir.hpp"
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -19,6 +18,8 @@
 #include <string>
 #include <vector>
 
+#include "../support/process.hpp"
+#include "../support/temp_dir.hpp"
 #include "spinshear/engine/protocol.hpp"
 #include "spinshear/schema/execute_run.hpp"
 #include "spinshear/schema/merge.hpp"
@@ -163,51 +164,17 @@ inline Csv read_csv(const fs::path& file) {
   return csv;
 }
 
-inline std::string read_text(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-// ---------------------------------------------------------------------------------------------
-// Subprocesses of the spinshear binary (SPINSHEAR_BINARY, from CMake)
-
-struct ProcessResult {
-  int exit_code = -1;
-  std::string out, err;
-};
+// Subprocesses of the spinshear binary and text files: tests/support/process.hpp.
+using test_support::ProcessOptions;
+using test_support::ProcessResult;
+using test_support::read_text;
 
 /// Runs spinshear with `arguments`; with `path_variable`, PATH is set to it in the child.
-inline ProcessResult run_spinshear(const std::vector<std::string>& arguments,
-                                   const fs::path& folder,
+inline ProcessResult run_spinshear(const std::vector<std::string>& arguments, const fs::path& folder,
                                    const std::optional<std::string>& path_variable = std::nullopt) {
-  static int counter = 0;
-  const fs::path out = folder / ("stdout-" + std::to_string(counter));
-  const fs::path err = folder / ("stderr-" + std::to_string(counter++));
-  const pid_t pid = fork();
-  if (pid < 0) throw std::runtime_error("fork failed");
-  if (pid == 0) {
-    const int o = open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    const int e = open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    dup2(o, 1);
-    dup2(e, 2);
-    if (path_variable) setenv("PATH", path_variable->c_str(), 1);
-    std::string binary = SPINSHEAR_BINARY;
-    std::vector<std::string> copy = arguments;
-    std::vector<char*> argv{binary.data()};
-    for (auto& a : copy) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    execv(binary.c_str(), argv.data());
-    _exit(127);
-  }
-  int status = 0;
-  waitpid(pid, &status, 0);
-  ProcessResult r;
-  r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  r.out = read_text(out);
-  r.err = read_text(err);
-  return r;
+  ProcessOptions options;
+  options.path_variable = path_variable;
+  return test_support::run_spinshear(arguments, folder, options);
 }
 
 }  // namespace spinshear::analysis::testing

@@ -4,8 +4,6 @@
 // reads of stores and merged databases.
 #include <fcntl.h>
 #include <gtest/gtest.h>
-
-#include "../support/temp_dir.hpp"
 #include <signal.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
@@ -24,6 +22,8 @@
 #include <thread>
 #include <vector>
 
+#include "../support/process.hpp"
+#include "../support/temp_dir.hpp"
 #include "campaign_text.hpp"
 #include "spinshear/schema/store.hpp"
 
@@ -37,17 +37,8 @@ class TempDir : public test_support::TempDir {
   TempDir() : test_support::TempDir("spinshear-runner") {}
 };
 
-inline void write_text(const fs::path& file, const std::string& text) {
-  std::ofstream out(file);
-  out << text;
-}
-
-inline std::string read_text(const fs::path& file) {
-  std::ifstream in(file);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
+using test_support::read_text;
+using test_support::write_text;
 
 /// A small campaign: L = 16-20, gamma_dot = 1e-2, strain windows, checkpoints every 0.2 s.
 /// `grid` is the [[grid]] part and anything after it.

@@ -143,7 +143,7 @@ TEST(CliStore, BadFilesAreRefusedByNameAndLeftIntact) {
   TempDir dir;
   const std::vector<BadFile> cases = {
       {"not-sqlite.sqlite",
-       [](const auto& f) { testing::write_file(f, "a spreadsheet, perhaps\n1,2,3\n"); },
+       [](const auto& f) { testing::write_text(f, "a spreadsheet, perhaps\n1,2,3\n"); },
        "not an SQLite database"},
       {"other-app.sqlite",
        [](const auto& f) { testing::raw_execute(f, "CREATE TABLE t (x); INSERT INTO t VALUES (42)"); },
@@ -166,13 +166,13 @@ TEST(CliStore, BadFilesAreRefusedByNameAndLeftIntact) {
     SCOPED_TRACE(c.name);
     const auto file = dir / c.name;
     c.make(file);
-    const std::string bytes = testing::read_file(file);
+    const std::string bytes = testing::read_text(file);
     const ProcessResult r = run_spinshear(short_run(file), dir.path());
     EXPECT_NE(r.exit_code, 0) << describe(r);
     EXPECT_NE(r.err.find(file.string()), std::string::npos) << describe(r);
     EXPECT_NE(r.err.find(c.message), std::string::npos) << describe(r);
     EXPECT_EQ(r.err.find("terminate called"), std::string::npos) << describe(r);
-    EXPECT_EQ(testing::read_file(file), bytes) << "the file must be left exactly as it was";
+    EXPECT_EQ(testing::read_text(file), bytes) << "the file must be left exactly as it was";
   }
   // The other run's collisions are still there and readable.
   EXPECT_GT(std::stoi(scalar(dir / "other-run.sqlite", "SELECT count(*) FROM collisions")), 0);

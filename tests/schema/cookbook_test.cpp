@@ -83,7 +83,7 @@ class Cookbook : public ::testing::Test {
   }
   static std::filesystem::path campaign() { return *dir_ / "campaign.sqlite"; }
   static std::filesystem::path run_file() { return *dir_ / "a.sqlite"; }
-  static std::vector<std::string> blocks() { return sql_blocks(testing::read_file(SPINSHEAR_SCHEMA_DOC)); }
+  static std::vector<std::string> blocks() { return sql_blocks(testing::read_text(SPINSHEAR_SCHEMA_DOC)); }
   static const std::string& block_with(const std::string& marker) {
     static const std::vector<std::string> all = blocks();
     for (const auto& b : all)

@@ -94,7 +94,7 @@ TEST(Merge, ACollisionStoredTwiceFailsTheMergeAndChangesNothing) {
 TEST(Merge, RefusesAFileThatIsNotAStore) {
   TempDir dir;
   Store campaign(dir / "campaign.sqlite");
-  testing::write_file(dir / "junk.sqlite", "junk");
+  testing::write_text(dir / "junk.sqlite", "junk");
   try {
     merge_store(campaign, dir / "junk.sqlite");
     FAIL() << "expected a StoreError";

@@ -91,11 +91,11 @@ TEST(Store, EmbeddedMigrationsAreTheSqlFilesInOrder) {
   for (std::size_t k = 0; k < files.size(); ++k) {
     EXPECT_EQ(migrations()[k].version, static_cast<int>(k) + 1);
     EXPECT_EQ(migrations()[k].name, files[k].filename().string());
-    EXPECT_EQ(std::string(migrations()[k].sql), testing::read_file(files[k])) << files[k];
+    EXPECT_EQ(std::string(migrations()[k].sql), testing::read_text(files[k])) << files[k];
   }
   EXPECT_EQ(current_schema_version(), static_cast<int>(files.size()));
   EXPECT_EQ(std::string(campaign_indexes_sql()),
-            testing::read_file(std::filesystem::path(SPINSHEAR_SQL_DIR) / "campaign_indexes.sql"));
+            testing::read_text(std::filesystem::path(SPINSHEAR_SQL_DIR) / "campaign_indexes.sql"));
 }
 
 TEST(Store, SamplesHaveOneColumnPerEngineObservableInOrder) {
@@ -123,11 +123,11 @@ TEST(Store, RefusesAFileThatIsNotSQLiteAndLeavesItUntouched) {
   TempDir dir;
   const auto file = dir / "notes.sqlite";
   const std::string text = "These are my notes, not a database.\n";
-  testing::write_file(file, text);
+  testing::write_text(file, text);
   const std::string message = message_of([&] { Store store(file); });
   EXPECT_NE(message.find(file.string()), std::string::npos) << message;
   EXPECT_NE(message.find("not an SQLite database"), std::string::npos) << message;
-  EXPECT_EQ(testing::read_file(file), text);
+  EXPECT_EQ(testing::read_text(file), text);
   EXPECT_FALSE(std::filesystem::exists(file.string() + "-wal"));
 }
 

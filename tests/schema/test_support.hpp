@@ -1,17 +1,10 @@
 #pragma once
-// Helpers of the store tests: temporary folders, small real runs, exact table dumps and
-// subprocesses of the spinshear binary.
-#include <fcntl.h>
-#include <grp.h>
+// Helpers of the store tests: small real runs and exact table dumps; temporary folders and
+// subprocesses of the spinshear binary come from tests/support.
 #include <gtest/gtest.h>
 
-#include "../support/temp_dir.hpp"
-#include <signal.h>
 #include <sqlite3.h>
-#include <sys/resource.h>
 #include <sys/stat.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <cstdio>
 #include <cstdlib>
@@ -22,6 +15,8 @@
 #include <string>
 #include <vector>
 
+#include "../support/process.hpp"
+#include "../support/temp_dir.hpp"
 #include "spinshear/schema/execute_run.hpp"
 #include "spinshear/schema/run_spec.hpp"
 #include "spinshear/schema/store.hpp"
@@ -30,7 +25,6 @@ namespace spinshear::schema::testing {
 
 namespace fs = std::filesystem;
 
-/// A fresh folder under the system's temporary folder, removed (writable again) at the end.
 /// A temporary folder named spinshear-schema-XXXXXX (tests/support/temp_dir.hpp).
 class TempDir : public test_support::TempDir {
  public:
@@ -122,18 +116,6 @@ inline std::vector<std::string> results_of(const fs::path& file) {
   return all;
 }
 
-inline std::string read_file(const fs::path& file) {
-  std::ifstream in(file, std::ios::binary);
-  std::ostringstream text;
-  text << in.rdbuf();
-  return text.str();
-}
-
-inline void write_file(const fs::path& file, const std::string& text) {
-  std::ofstream out(file, std::ios::binary);
-  out << text;
-}
-
 /// Runs a statement on the file with a plain SQLite connection (to set up odd files).
 inline void raw_execute(const fs::path& file, const std::string& sql) {
   sqlite3* db = nullptr;
@@ -147,85 +129,12 @@ inline void raw_execute(const fs::path& file, const std::string& sql) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Subprocesses of the spinshear binary
-
-struct ProcessOptions {
-  std::optional<rlim_t> file_size_limit;  ///< RLIMIT_FSIZE in bytes (SIGXFSZ ignored)
-  bool drop_privileges = false;           ///< run as nobody (when we are root)
-};
-
-struct ProcessResult {
-  int exit_code = -1;  ///< -1 when killed by a signal
-  int signal = 0;
-  std::string out, err;
-};
-
-class Process {
- public:
-  Process(const std::vector<std::string>& arguments, const fs::path& folder,
-          const ProcessOptions& options = {})
-      : out_(folder / ("out-" + std::to_string(counter()++))), err_(out_.string() + ".err") {
-    pid_ = fork();
-    if (pid_ < 0) throw std::runtime_error("fork failed");
-    if (pid_ == 0) {
-      const int out = open(out_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      const int err = open(err_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      dup2(out, 1);
-      dup2(err, 2);
-      if (options.file_size_limit) {
-        signal(SIGXFSZ, SIG_IGN);  // a write beyond the limit fails with EFBIG instead
-        rlimit limit{*options.file_size_limit, *options.file_size_limit};
-        setrlimit(RLIMIT_FSIZE, &limit);
-      }
-      if (options.drop_privileges && geteuid() == 0) {
-        if (setgroups(0, nullptr) != 0 || setgid(65534) != 0 || setuid(65534) != 0) _exit(120);
-      }
-      std::vector<char*> argv;
-      std::string binary = SPINSHEAR_BINARY;
-      argv.push_back(binary.data());
-      std::vector<std::string> copy = arguments;
-      for (auto& a : copy) argv.push_back(a.data());
-      argv.push_back(nullptr);
-      execv(binary.c_str(), argv.data());
-      _exit(127);
-    }
-  }
-  Process(const Process&) = delete;
-  Process& operator=(const Process&) = delete;
-  ~Process() {
-    if (pid_ > 0 && !waited_) {
-      kill(pid_, SIGKILL);
-      wait();
-    }
-  }
-  pid_t pid() const { return pid_; }
-  void signal_it(int signal) { kill(pid_, signal); }
-  ProcessResult wait() {
-    int status = 0;
-    waitpid(pid_, &status, 0);
-    waited_ = true;
-    ProcessResult r;
-    if (WIFEXITED(status)) r.exit_code = WEXITSTATUS(status);
-    if (WIFSIGNALED(status)) r.signal = WTERMSIG(status);
-    r.out = read_file(out_);
-    r.err = read_file(err_);
-    return r;
-  }
-
- private:
-  static int& counter() {
-    static int n = 0;
-    return n;
-  }
-  fs::path out_, err_;
-  pid_t pid_ = -1;
-  bool waited_ = false;
-};
-
-inline ProcessResult run_spinshear(const std::vector<std::string>& arguments, const fs::path& folder,
-                                   const ProcessOptions& options = {}) {
-  Process p(arguments, folder, options);
-  return p.wait();
-}
+// Subprocesses of the spinshear binary and text files: tests/support/process.hpp.
+using test_support::Process;
+using test_support::ProcessOptions;
+using test_support::ProcessResult;
+using test_support::read_text;
+using test_support::run_spinshear;
+using test_support::write_text;
 
 }  // namespace spinshear::schema::testing

@@ -1,0 +1,116 @@
+#pragma once
+// Subprocesses of the spinshear binary (SPINSHEAR_BINARY, from CMake) for the test suites that
+// run it as a user would: stdout and stderr into files, optional limits, and text files.
+#include <fcntl.h>
+#include <grp.h>
+#include <signal.h>
+#include <sys/resource.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace spinshear::test_support {
+
+inline std::string read_text(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  std::ostringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+inline void write_text(const std::filesystem::path& file, const std::string& text) {
+  std::ofstream out(file, std::ios::binary);
+  out << text;
+}
+
+struct ProcessOptions {
+  std::optional<rlim_t> file_size_limit;    ///< RLIMIT_FSIZE in bytes (SIGXFSZ ignored)
+  bool drop_privileges = false;             ///< run as nobody (when we are root)
+  std::optional<std::string> path_variable; ///< PATH in the child
+};
+
+struct ProcessResult {
+  int exit_code = -1;  ///< -1 when killed by a signal
+  int signal = 0;
+  std::string out, err;
+};
+
+/// spinshear ARGUMENTS started now; stdout and stderr go to files in `folder`.
+class Process {
+ public:
+  Process(const std::vector<std::string>& arguments, const std::filesystem::path& folder,
+          const ProcessOptions& options = {})
+      : out_(folder / ("out-" + std::to_string(counter()++))), err_(out_.string() + ".err") {
+    pid_ = fork();
+    if (pid_ < 0) throw std::runtime_error("fork failed");
+    if (pid_ == 0) {
+      const int out = open(out_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      const int err = open(err_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+      dup2(out, 1);
+      dup2(err, 2);
+      if (options.file_size_limit) {
+        ::signal(SIGXFSZ, SIG_IGN);  // a write beyond the limit fails with EFBIG instead
+        rlimit limit{*options.file_size_limit, *options.file_size_limit};
+        setrlimit(RLIMIT_FSIZE, &limit);
+      }
+      if (options.drop_privileges && geteuid() == 0) {
+        if (setgroups(0, nullptr) != 0 || setgid(65534) != 0 || setuid(65534) != 0) _exit(120);
+      }
+      if (options.path_variable) setenv("PATH", options.path_variable->c_str(), 1);
+      std::string binary = SPINSHEAR_BINARY;
+      std::vector<std::string> copy = arguments;
+      std::vector<char*> argv{binary.data()};
+      for (auto& a : copy) argv.push_back(a.data());
+      argv.push_back(nullptr);
+      execv(binary.c_str(), argv.data());
+      _exit(127);
+    }
+  }
+  Process(const Process&) = delete;
+  Process& operator=(const Process&) = delete;
+  ~Process() {
+    if (pid_ > 0 && !waited_) {
+      kill(pid_, SIGKILL);
+      wait();
+    }
+  }
+  pid_t pid() const { return pid_; }
+  void signal_it(int signal) { kill(pid_, signal); }
+  ProcessResult wait() {
+    int status = 0;
+    waitpid(pid_, &status, 0);
+    waited_ = true;
+    ProcessResult r;
+    if (WIFEXITED(status)) r.exit_code = WEXITSTATUS(status);
+    if (WIFSIGNALED(status)) r.signal = WTERMSIG(status);
+    r.out = read_text(out_);
+    r.err = read_text(err_);
+    return r;
+  }
+
+ private:
+  static int& counter() {
+    static int n = 0;
+    return n;
+  }
+  std::filesystem::path out_, err_;
+  pid_t pid_ = -1;
+  bool waited_ = false;
+};
+
+/// Runs spinshear ARGUMENTS to its end.
+inline ProcessResult run_spinshear(const std::vector<std::string>& arguments,
+                                   const std::filesystem::path& folder, const ProcessOptions& options = {}) {
+  Process p(arguments, folder, options);
+  return p.wait();
+}
+
+}  // namespace spinshear::test_support
