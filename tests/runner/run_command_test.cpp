@@ -170,13 +170,22 @@ TEST(RunCommand, AfterASigkillOfTheWholeRunnerNothingFinishedIsRedoneAndTheMerge
     runner.kill_group(SIGKILL);
     EXPECT_EQ(runner.wait(), 128 + SIGKILL);
   }
-  std::map<std::string, std::int64_t> done_before;
+  // What a finished run holds, to the bit. (Not the file's mtime: a run killed between its
+  // last commit and closing the file leaves a WAL, and the next open moves those committed
+  // pages into the main file, which changes the mtime but no row.)
+  auto content = [](const fs::path& store) {
+    std::vector<std::string> rows;
+    for (const char* table : {"runs", "summaries", "collisions", "samples"})
+      for (std::string& row : table_rows(store, table)) rows.push_back(table + ("|" + row));
+    return rows;
+  };
+  std::map<std::string, std::vector<std::string>> done_before;
   std::set<std::string> interrupted;
   const auto status = runs_by_id(status_json(file, tmp.path()));
   for (const auto& run : campaign.runs) {
     const StoreRow row = store_row(dir.store(run.id()));
     if (row.status == "complete") {
-      done_before[run.id()] = mtime_ns(dir.store(run.id()));
+      done_before[run.id()] = content(dir.store(run.id()));
       EXPECT_EQ(status.at(run.id())["state"], "done");
     } else if (row.steps > 0) {
       interrupted.insert(run.id());
@@ -197,7 +206,7 @@ TEST(RunCommand, AfterASigkillOfTheWholeRunnerNothingFinishedIsRedoneAndTheMerge
     EXPECT_EQ(row.status, "complete") << run.id();
     if (done_before.contains(run.id())) {
       EXPECT_EQ(row.sessions, 1) << run.id();
-      EXPECT_EQ(mtime_ns(dir.store(run.id())), done_before[run.id()]) << run.id();
+      EXPECT_EQ(content(dir.store(run.id())), done_before[run.id()]) << run.id();
     }
     if (interrupted.contains(run.id())) {
       EXPECT_EQ(row.sessions, 2) << run.id();
