@@ -168,13 +168,6 @@ inline Csv read_csv(const fs::path& file) {
 using test_support::ProcessOptions;
 using test_support::ProcessResult;
 using test_support::read_text;
-
-/// Runs spinshear with `arguments`; with `path_variable`, PATH is set to it in the child.
-inline ProcessResult run_spinshear(const std::vector<std::string>& arguments, const fs::path& folder,
-                                   const std::optional<std::string>& path_variable = std::nullopt) {
-  ProcessOptions options;
-  options.path_variable = path_variable;
-  return test_support::run_spinshear(arguments, folder, options);
-}
+using test_support::run_spinshear;
 
 }  // namespace spinshear::analysis::testing

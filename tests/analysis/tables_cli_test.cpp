@@ -15,6 +15,7 @@ namespace sa = spinshear::analysis;
 namespace fs = std::filesystem;
 using sa::testing::Csv;
 using sa::testing::read_csv;
+using sa::testing::ProcessOptions;
 using sa::testing::run_spinshear;
 using sa::testing::TempDir;
 
@@ -243,9 +244,10 @@ TEST_F(TablesCommand, PlotsWithGnuplotAndSaysHowToGetItWithout) {
 
   // Without gnuplot on PATH the tables are still written and the message says what to install.
   const fs::path bare = dir_->path() / "tables-no-gnuplot";
+  ProcessOptions no_gnuplot;
+  no_gnuplot.path_variable = "/nonexistent";
   const auto without =
-      run_spinshear({"tables", campaign_->string(), "--out", bare.string(), "--plot"}, dir_->path(),
-                    std::string("/nonexistent"));
+      run_spinshear({"tables", campaign_->string(), "--out", bare.string(), "--plot"}, dir_->path(), no_gnuplot);
   ASSERT_EQ(without.exit_code, 0) << without.err;
   EXPECT_NE(without.err.find("apt-get install gnuplot-nox"), std::string::npos) << without.err;
   EXPECT_TRUE(fs::exists(bare / "figure8.csv"));

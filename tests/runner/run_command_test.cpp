@@ -165,10 +165,10 @@ TEST(RunCommand, AfterASigkillOfTheWholeRunnerNothingFinishedIsRedoneAndTheMerge
     return n;
   };
   {
-    Background runner({"run", file.string(), "--jobs", "2"}, tmp.path(), "killed");
+    Process runner({"run", file.string(), "--jobs", "2"}, tmp.path(), own_group());
     ASSERT_TRUE(wait_until([&] { return complete() >= 1 && midway() >= 1; }, 60)) << runner.err();
     runner.kill_group(SIGKILL);
-    EXPECT_EQ(runner.wait(), 128 + SIGKILL);
+    EXPECT_EQ(runner.wait().signal, SIGKILL);
   }
   // What a finished run holds, to the bit. (Not the file's mtime: a run killed between its
   // last commit and closing the file leaves a WAL, and the next open moves those committed
@@ -242,10 +242,11 @@ TEST(RunCommand, TwoRunnersOnOneFolderRunEveryRunExactlyOnce) {
                                  "[[grid]]\nnu = [0.5, 0.6]\nmu = [0.3, 0.8]\ngamma_dot = 1e-2\n"));
   const Campaign campaign = load_campaign(file);
   ASSERT_EQ(campaign.runs.size(), 4u);
-  Background a({"run", file.string(), "--jobs", "1"}, tmp.path(), "a");
-  Background b({"run", file.string(), "--jobs", "1"}, tmp.path(), "b");
-  EXPECT_EQ(a.wait(), 0) << a.err();
-  EXPECT_EQ(b.wait(), 0) << b.err();
+  Process a({"run", file.string(), "--jobs", "1"}, tmp.path(), own_group());
+  Process b({"run", file.string(), "--jobs", "1"}, tmp.path(), own_group());
+  const auto a_result = a.wait(), b_result = b.wait();
+  EXPECT_EQ(a_result.exit_code, 0) << a_result.err;
+  EXPECT_EQ(b_result.exit_code, 0) << b_result.err;
   const CampaignDir dir(tmp / "shared.runs");
   for (const auto& run : campaign.runs) {
     const StoreRow row = store_row(dir.store(run.id()));
@@ -267,11 +268,12 @@ TEST(RunCommand, ASigtermStopsTheChildrenAtACheckpointAndTheNextRunResumes) {
   const Campaign campaign = load_campaign(file);
   const CampaignDir dir(tmp / "stopped.runs");
   const std::string id = campaign.runs.at(0).id();
-  Background runner({"run", file.string()}, tmp.path(), "stopped");
+  Process runner({"run", file.string()}, tmp.path(), own_group());
   ASSERT_TRUE(wait_until([&] { return store_row(dir.store(id)).steps > 0; }, 30)) << runner.err();
-  runner.kill_leader(SIGTERM);
-  EXPECT_EQ(runner.wait(), 128 + SIGTERM) << runner.err();
-  EXPECT_TRUE(contains(runner.err(), "stopped by a signal")) << runner.err();
+  runner.signal_it(SIGTERM);
+  const auto stopped = runner.wait();
+  EXPECT_EQ(stopped.exit_code, 128 + SIGTERM) << stopped.err;
+  EXPECT_TRUE(contains(stopped.err, "stopped by a signal")) << stopped.err;
   const StoreRow row = store_row(dir.store(id));
   EXPECT_EQ(row.status, "interrupted");
   EXPECT_GT(row.steps, 0);

@@ -75,70 +75,16 @@ inline Cli spinshear(const std::string& arguments, const fs::path& scratch) {
   return r;
 }
 
-/// spinshear in a process group of its own (so that a signal to -pid reaches its children),
-/// stdout and stderr into files.
-class Background {
- public:
-  Background(const std::vector<std::string>& arguments, const fs::path& scratch,
-             const std::string& tag)
-      : out_(scratch / (tag + ".out")), err_(scratch / (tag + ".err")) {
-    std::vector<std::string> argv = {SPINSHEAR_BINARY};
-    argv.insert(argv.end(), arguments.begin(), arguments.end());
-    pid_ = fork();
-    if (pid_ == 0) {
-      setpgid(0, 0);
-      const int out = ::open(out_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      const int err = ::open(err_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-      dup2(out, 1);
-      dup2(err, 2);
-      std::vector<char*> c;
-      for (auto& a : argv) c.push_back(a.data());
-      c.push_back(nullptr);
-      execv(c[0], c.data());
-      _exit(127);
-    }
-    setpgid(pid_, pid_);
-  }
-  ~Background() {
-    if (pid_ > 0 && !reaped_) {
-      ::kill(-pid_, SIGKILL);
-      wait();
-    }
-  }
-  Background(const Background&) = delete;
-  Background& operator=(const Background&) = delete;
+// spinshear in the background: tests/support/process.hpp.
+using test_support::Process;
+using test_support::ProcessOptions;
 
-  pid_t pid() const { return pid_; }
-  void kill_group(int signal) { ::kill(-pid_, signal); }
-  void kill_leader(int signal) { ::kill(pid_, signal); }
-  /// Waits for the leader; its exit code (128 + signal when killed).
-  int wait() {
-    int status = 0;
-    waitpid(pid_, &status, 0);
-    reaped_ = true;
-    return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-  }
-  bool running() {
-    int status = 0;
-    if (reaped_) return false;
-    const pid_t r = waitpid(pid_, &status, WNOHANG);
-    if (r == pid_) {
-      reaped_ = true;
-      code_ = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-      return false;
-    }
-    return true;
-  }
-  int code() const { return code_; }
-  std::string out() const { return read_text(out_); }
-  std::string err() const { return read_text(err_); }
-
- private:
-  fs::path out_, err_;
-  pid_t pid_ = -1;
-  bool reaped_ = false;
-  int code_ = -1;
-};
+/// spinshear in a process group of its own, so that a signal to the group reaches its children.
+inline ProcessOptions own_group() {
+  ProcessOptions options;
+  options.own_process_group = true;
+  return options;
+}
 
 /// Polls `condition` every 20 ms for at most `seconds`.
 inline bool wait_until(const std::function<bool()>& condition, double seconds) {

@@ -35,6 +35,7 @@ struct ProcessOptions {
   std::optional<rlim_t> file_size_limit;    ///< RLIMIT_FSIZE in bytes (SIGXFSZ ignored)
   bool drop_privileges = false;             ///< run as nobody (when we are root)
   std::optional<std::string> path_variable; ///< PATH in the child
+  bool own_process_group = false;           ///< a group of its own: kill_group reaches its children
 };
 
 struct ProcessResult {
@@ -51,6 +52,11 @@ class Process {
       : out_(folder / ("out-" + std::to_string(counter()++))), err_(out_.string() + ".err") {
     pid_ = fork();
     if (pid_ < 0) throw std::runtime_error("fork failed");
+    if (options.own_process_group) {
+      if (pid_ == 0) setpgid(0, 0);
+      else setpgid(pid_, pid_);  // both sides, so that neither races the other
+      group_ = true;
+    }
     if (pid_ == 0) {
       const int out = open(out_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
       const int err = open(err_.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
@@ -78,12 +84,16 @@ class Process {
   Process& operator=(const Process&) = delete;
   ~Process() {
     if (pid_ > 0 && !waited_) {
-      kill(pid_, SIGKILL);
+      kill(group_ ? -pid_ : pid_, SIGKILL);
       wait();
     }
   }
   pid_t pid() const { return pid_; }
   void signal_it(int signal) { kill(pid_, signal); }
+  /// The whole process group (needs own_process_group).
+  void kill_group(int signal) { kill(-pid_, signal); }
+  /// What the process has written to stderr so far.
+  std::string err() const { return read_text(err_); }
   ProcessResult wait() {
     int status = 0;
     waitpid(pid_, &status, 0);
@@ -103,6 +113,7 @@ class Process {
   }
   std::filesystem::path out_, err_;
   pid_t pid_ = -1;
+  bool group_ = false;
   bool waited_ = false;
 };
 
