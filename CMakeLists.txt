@@ -14,6 +14,8 @@ add_library(spinshear_warnings INTERFACE)
 target_compile_options(spinshear_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
   -Wno-sign-conversion $<$<BOOL:${SPINSHEAR_WERROR}>:-Werror>)
 
+include(cmake/version.cmake)
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
 # The libraries in data-flow order (design.md), then the executable.

@@ -14,6 +14,6 @@ add_executable(spinshear
   spinshear/report_command.cpp
   spinshear/summary_output.cpp
 )
-target_link_libraries(spinshear PRIVATE spinshear_engine spinshear_schema spinshear_runner spinshear_analysis CLI11::CLI11 nlohmann_json::nlohmann_json
+target_link_libraries(spinshear PRIVATE spinshear_engine spinshear_schema spinshear_runner spinshear_analysis spinshear_version CLI11::CLI11 nlohmann_json::nlohmann_json
   spinshear_warnings)
 set_target_properties(spinshear PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)

@@ -13,15 +13,6 @@ add_custom_command(
   COMMENT "Embedding schema/sql/*.sql"
   VERBATIM)
 
-# The code version stored with every run: project version and the commit configured from.
-execute_process(COMMAND git rev-parse --short=12 HEAD
-                WORKING_DIRECTORY ${PROJECT_SOURCE_DIR}
-                OUTPUT_VARIABLE spinshear_commit OUTPUT_STRIP_TRAILING_WHITESPACE
-                ERROR_QUIET)
-if(NOT spinshear_commit)
-  set(spinshear_commit "unknown")
-endif()
-
 add_library(spinshear_schema
   src/run_spec.cpp
   src/store.cpp
@@ -33,6 +24,5 @@ add_library(spinshear_schema
 target_include_directories(spinshear_schema
   PUBLIC include
   PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(spinshear_schema PUBLIC spinshear_engine PRIVATE SQLite::SQLite3 spinshear_warnings)
-set_source_files_properties(src/run_store.cpp PROPERTIES COMPILE_DEFINITIONS
-  "SPINSHEAR_CODE_VERSION=\"${PROJECT_VERSION}+g${spinshear_commit}\"")
+target_link_libraries(spinshear_schema PUBLIC spinshear_engine PRIVATE SQLite::SQLite3 spinshear_version
+  spinshear_warnings)

@@ -13,6 +13,7 @@
 #include "spinshear/analysis/kanatani.hpp"
 #include "spinshear/analysis/reference_curves.hpp"
 #include "spinshear/analysis/theory.hpp"
+#include "spinshear/version.hpp"
 
 namespace spinshear::analysis {
 
@@ -884,6 +885,7 @@ std::vector<Figure> build_figures(const Study& study) {
 std::string csv_text(const Table& table, const std::vector<std::filesystem::path>& sources) {
   std::ostringstream out;
   out << "# spinshear " << table.name() << ": " << table.title() << "\n";
+  out << "# code_version: " << code_version() << "\n";
   std::vector<std::string> files;
   for (const auto& s : sources) files.push_back(s.string());
   out << "# source: " << join(files, ", ") << "\n";

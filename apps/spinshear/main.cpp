@@ -3,14 +3,16 @@
 
 #include <exception>
 #include <iostream>
+#include <string>
 
 #include "commands.hpp"
 #include "spinshear/engine/scene.hpp"
+#include "spinshear/version.hpp"
 
 int main(int argc, char** argv) {
   CLI::App app{"spinshear: sheared, torqued 2D frictional disks and their micropolar constitutive laws"};
   app.require_subcommand(1);
-  app.set_version_flag("--version", "spinshear 0.1.0");
+  app.set_version_flag("--version", std::string("spinshear ") + spinshear::code_version());
   spinshear::apps::add_simulate_command(app);
   spinshear::apps::add_plan_command(app);
   spinshear::apps::add_run_command(app);

@@ -10,9 +10,7 @@
 #include <map>
 #include <sstream>
 
-#ifndef SPINSHEAR_CODE_VERSION
-#define SPINSHEAR_CODE_VERSION "unknown"
-#endif
+#include "spinshear/version.hpp"
 
 namespace spinshear::schema {
 
@@ -30,7 +28,7 @@ void RecordBuffer::clear() {
 
 Session this_session() {
   Session s;
-  s.code_version = SPINSHEAR_CODE_VERSION;
+  s.code_version = spinshear::code_version();
   char host[256] = {};
   s.host = gethostname(host, sizeof host - 1) == 0 ? host : "unknown";
   return s;

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "spinshear/version.hpp"
 #include "store_fixture.hpp"
 
 namespace sa = spinshear::analysis;
@@ -199,7 +200,10 @@ TEST(Figures, CsvHasCommentsUnitsAndEmptyMissingCells) {
   const std::string text = sa::csv_text(t, {"campaign.sqlite"});
   EXPECT_EQ(text,
             "# spinshear example: an example table\n"
-            "# source: campaign.sqlite\n"
+            "# code_version: " +
+                std::string(spinshear::code_version()) +
+                "\n"
+                "# source: campaign.sqlite\n"
             "# runs (2): abc def\n"
             "# note: something is missing\n"
             "# columns: name [unit]; *_err is the standard error of the column before it; empty = "

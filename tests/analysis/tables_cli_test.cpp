@@ -9,6 +9,7 @@
 #include <set>
 
 #include "spinshear/analysis/plots.hpp"
+#include "spinshear/version.hpp"
 #include "store_fixture.hpp"
 
 namespace sa = spinshear::analysis;
@@ -116,16 +117,17 @@ TEST_F(TablesCommand, WritesEveryFigureOfARichCampaignWithDocumentedColumns) {
     EXPECT_NE(result.out.find(file.string()), std::string::npos);
     tables[name] = read_csv(file);
     expect_documented(tables[name], name);
-    // The comment lines name the source and the runs that fed the table.
+    // The comment lines name the code version, the source and the runs that fed the table.
     const auto& comments = tables[name].comments;
-    ASSERT_GE(comments.size(), 3u);
-    EXPECT_EQ(comments[1], "source: " + campaign_->string());
-    EXPECT_EQ(comments[2].rfind("runs (", 0), 0u) << comments[2];
+    ASSERT_GE(comments.size(), 4u);
+    EXPECT_EQ(comments[1], std::string("code_version: ") + spinshear::code_version());
+    EXPECT_EQ(comments[2], "source: " + campaign_->string());
+    EXPECT_EQ(comments[3].rfind("runs (", 0), 0u) << comments[3];
   }
   // Which runs fed each figure.
-  EXPECT_NE(tables["runs"].comments[2].find("runs (8)"), std::string::npos);
-  EXPECT_NE(tables["figure1"].comments[2].find("runs (5)"), std::string::npos);
-  EXPECT_NE(tables["figure7"].comments[2].find("runs (3)"), std::string::npos);
+  EXPECT_NE(tables["runs"].comments[3].find("runs (8)"), std::string::npos);
+  EXPECT_NE(tables["figure1"].comments[3].find("runs (5)"), std::string::npos);
+  EXPECT_NE(tables["figure7"].comments[3].find("runs (3)"), std::string::npos);
 
   expect_filled(tables["runs"], "runs",
                 {"nu", "mu", "gamma_dot", "r", "r_err", "sigma_plus_tilde", "sigma_plus_tilde_err",

@@ -1,0 +1,7 @@
+# What a user gets: the code version a result cites, the installed tree, the Debian package and
+# the setup script without root. Shell tests of the built binary and of the install rules; the
+# prefix lets `ctest -R package` select them.
+add_test(NAME package.VersionNamesTheCommitInStoresAndCsv
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/version_test.sh $<TARGET_FILE:spinshear>
+          ${PROJECT_VERSION} ${PROJECT_SOURCE_DIR})
+set_tests_properties(package.VersionNamesTheCommitInStoresAndCsv PROPERTIES TIMEOUT 120)
