@@ -1,6 +1,8 @@
 cmake_minimum_required(VERSION 3.25)
 project(spinshear VERSION 0.1.0 LANGUAGES CXX)
 
+include(GNUInstallDirs)
+
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
@@ -24,6 +26,8 @@ foreach(component engine schema runner analysis apps)
     add_subdirectory(${component})
   endif()
 endforeach()
+
+include(cmake/install.cmake)
 
 if(SPINSHEAR_BUILD_TESTS)
   enable_testing()

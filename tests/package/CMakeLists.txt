@@ -5,3 +5,7 @@ add_test(NAME package.VersionNamesTheCommitInStoresAndCsv
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/version_test.sh $<TARGET_FILE:spinshear>
           ${PROJECT_VERSION} ${PROJECT_SOURCE_DIR})
 set_tests_properties(package.VersionNamesTheCommitInStoresAndCsv PROPERTIES TIMEOUT 120)
+
+add_test(NAME package.InstalledCopyRunsACampaignOutsideTheClone
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(package.InstalledCopyRunsACampaignOutsideTheClone PROPERTIES TIMEOUT 180)
