@@ -18,3 +18,38 @@ target_link_libraries(spinshear PRIVATE spinshear_engine spinshear_schema spinsh
   spinshear_warnings)
 set_target_properties(spinshear PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 install(TARGETS spinshear RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# `spinshear help TOPIC`: excerpts of the docs embedded at build time (cmake/help_topics.cmake).
+set(help_topics_source ${CMAKE_CURRENT_BINARY_DIR}/generated/help_topics.cpp)
+add_custom_command(
+  OUTPUT ${help_topics_source}
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DOUTPUT=${help_topics_source}
+          -P ${PROJECT_SOURCE_DIR}/cmake/embed_help.cmake
+  DEPENDS ${PROJECT_SOURCE_DIR}/cmake/embed_help.cmake ${PROJECT_SOURCE_DIR}/cmake/help_topics.cmake
+          ${PROJECT_SOURCE_DIR}/docs/campaigns.md ${PROJECT_SOURCE_DIR}/docs/schema.md
+          ${PROJECT_SOURCE_DIR}/docs/analysis.md
+  COMMENT "Embedding the help topics from docs/"
+  VERBATIM)
+target_sources(spinshear PRIVATE spinshear/help_command.cpp ${help_topics_source})
+target_include_directories(spinshear PRIVATE spinshear)
+
+# The man pages, made by help2man from the --help texts of the built program (all targets), and
+# installed into share/man/man1.
+option(SPINSHEAR_MAN_PAGES "Generate the man pages with help2man" ON)
+if(SPINSHEAR_MAN_PAGES)
+  find_program(HELP2MAN help2man)
+  if(NOT HELP2MAN)
+    message(FATAL_ERROR "help2man not found: install Debian's help2man (scripts/setup.sh does) "
+                        "or configure with -DSPINSHEAR_MAN_PAGES=OFF")
+  endif()
+  set(man_dir ${CMAKE_CURRENT_BINARY_DIR}/man)
+  add_custom_command(
+    OUTPUT ${man_dir}/spinshear.1.gz
+    COMMAND ${CMAKE_COMMAND} -DBINARY=$<TARGET_FILE:spinshear> -DHELP2MAN=${HELP2MAN}
+            -DOUTPUT_DIR=${man_dir} -P ${PROJECT_SOURCE_DIR}/cmake/man_pages.cmake
+    DEPENDS spinshear ${PROJECT_SOURCE_DIR}/cmake/man_pages.cmake
+    COMMENT "Man pages from spinshear --help (help2man)"
+    VERBATIM)
+  add_custom_target(spinshear_man_pages ALL DEPENDS ${man_dir}/spinshear.1.gz)
+  install(DIRECTORY ${man_dir}/ DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+endif()

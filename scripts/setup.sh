@@ -9,6 +9,7 @@ packages=(
   libtomlplusplus-dev libcli11-dev libfmt-dev nlohmann-json3-dev
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   gnuplot-nox
+  help2man                        # the man pages, from the --help texts
   slurmctld slurmd slurm-client   # the one-node Slurm of the backend tests (scripts/slurm-local.sh)
 )
 

@@ -6,11 +6,13 @@
 #include <string>
 
 #include "commands.hpp"
+#include "help.hpp"
 #include "spinshear/engine/scene.hpp"
 #include "spinshear/version.hpp"
 
 int main(int argc, char** argv) {
-  CLI::App app{"spinshear: sheared, torqued 2D frictional disks and their micropolar constitutive laws"};
+  CLI::App app{"spinshear: sheared, torqued 2D frictional disks and their micropolar constitutive laws",
+               "spinshear"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("spinshear ") + spinshear::code_version());
   spinshear::apps::add_simulate_command(app);
@@ -22,6 +24,7 @@ int main(int argc, char** argv) {
   spinshear::apps::add_tables_command(app);
   spinshear::apps::add_fit_command(app);
   spinshear::apps::add_report_command(app);
+  spinshear::apps::add_help_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -9,3 +9,8 @@ set_tests_properties(package.VersionNamesTheCommitInStoresAndCsv PROPERTIES TIME
 add_test(NAME package.InstalledCopyRunsACampaignOutsideTheClone
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(package.InstalledCopyRunsACampaignOutsideTheClone PROPERTIES TIMEOUT 180)
+
+add_test(NAME package.HelpTopicsAndManPagesShowTheDocsAndTheHelp
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/help_test.sh $<TARGET_FILE:spinshear>
+          ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/apps/man)
+set_tests_properties(package.HelpTopicsAndManPagesShowTheDocsAndTheHelp PROPERTIES TIMEOUT 120)

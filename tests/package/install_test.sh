@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # `cmake --install` into a temporary prefix, then the installed copy on its own: the files of
-# the install (executable, every ready campaign, the docs, the man pages), no path into the
+# the install (executable, every ready campaign, the docs, the man pages that `man` finds), no path into the
 # source or build tree inside the executable, and a campaign run end to end (run, status,
 # tables) by the installed binary in a folder outside the clone, its stores and CSV tables
 # naming the installed binary's version. The campaign is tests/package/tiny.toml (two runs,
@@ -29,6 +29,12 @@ for doc in "$src"/docs/*; do
   cmp -s "$doc" "$prefix/share/doc/spinshear/docs/$(basename "$doc")" ||
     fail "docs/$(basename "$doc") not installed in share/doc/spinshear/docs"
 done
+for page in "$build"/apps/man/*.1.gz; do
+  cmp -s "$page" "$prefix/share/man/man1/$(basename "$page")" ||
+    fail "man page $(basename "$page") not installed in share/man/man1"
+done
+MANWIDTH=100 man -M "$prefix/share/man" spinshear-simulate 2>/dev/null | grep -q -- "--gamma-dot" ||
+  fail "man -M PREFIX/share/man spinshear-simulate does not show the page"
 echo "installed: $(cd "$prefix" && find . -type f | sort | tr '\n' ' ')"
 
 # Nothing in the executable points back into the clone or the build folder.
