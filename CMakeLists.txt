@@ -28,6 +28,7 @@ foreach(component engine schema runner analysis apps)
 endforeach()
 
 include(cmake/install.cmake)
+include(cmake/package.cmake)
 
 if(SPINSHEAR_BUILD_TESTS)
   enable_testing()

@@ -14,3 +14,15 @@ add_test(NAME package.HelpTopicsAndManPagesShowTheDocsAndTheHelp
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/help_test.sh $<TARGET_FILE:spinshear>
           ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/apps/man)
 set_tests_properties(package.HelpTopicsAndManPagesShowTheDocsAndTheHelp PROPERTIES TIMEOUT 120)
+
+# The Debian package needs dpkg-deb and dpkg-shlibdeps (Debian's dpkg-dev, in build-essential).
+find_program(DPKG_SHLIBDEPS dpkg-shlibdeps)
+find_program(DPKG_DEB dpkg-deb)
+if(DPKG_SHLIBDEPS AND DPKG_DEB)
+  add_test(NAME package.DebianPackageDeclaresItsLibrariesAndRuns
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/deb_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_VERSION})
+  set_tests_properties(package.DebianPackageDeclaresItsLibrariesAndRuns PROPERTIES TIMEOUT 300)
+else()
+  message(WARNING "dpkg-deb or dpkg-shlibdeps not found: the Debian package test is not part "
+                  "of this build's suite (not a Debian system?)")
+endif()
