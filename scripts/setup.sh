@@ -1,6 +1,10 @@
 #!/usr/bin/env bash
 # Installs every build and run dependency of spinshear from Debian's packages.
-# Idempotent: when everything is present it only checks and returns.
+# Idempotent: when everything is present it only checks and returns (as any user).
+# Not root and something missing: with sudo that needs no password it installs through sudo;
+# otherwise it names the missing packages to ask an administrator for and exits 1 without
+# touching anything (README, "Without root").
+#   scripts/setup.sh [EXTRA_PACKAGE...]   also require these packages
 set -euo pipefail
 
 packages=(
@@ -11,6 +15,7 @@ packages=(
   gnuplot-nox
   help2man                        # the man pages, from the --help texts
   slurmctld slurmd slurm-client   # the one-node Slurm of the backend tests (scripts/slurm-local.sh)
+  "$@"
 )
 
 missing=()
@@ -23,9 +28,26 @@ if ((${#missing[@]} == 0)); then
   exit 0
 fi
 
-echo "setup: installing ${missing[*]}" >&2
 sudo_cmd=()
-[[ $(id -u) -ne 0 ]] && sudo_cmd=(sudo)
+if [[ $(id -u) -ne 0 ]]; then
+  if command -v sudo >/dev/null && sudo -n true 2>/dev/null; then
+    sudo_cmd=(sudo)
+  else
+    cat >&2 <<ADVICE
+setup: you are not root, and spinshear needs Debian packages that are not installed
+(${#missing[@]} of ${#packages[@]}):
+    ${missing[*]}
+Ask an administrator to install them (nothing else needs root):
+    apt-get install --no-install-recommends ${missing[*]}
+or, if you may use sudo:  sudo $0${*:+ $*}
+Once they are installed, scripts/build.sh, scripts/demo.sh and scripts/test.sh run as you
+(the Slurm backend test starts daemons and needs root: scripts/test.sh -E slurm skips it).
+ADVICE
+    exit 1
+  fi
+fi
+
+echo "setup: installing ${missing[*]}" >&2
 export DEBIAN_FRONTEND=noninteractive
 apt_opts=(-y -q -o DPkg::Lock::Timeout=600 --no-install-recommends)
 "${sudo_cmd[@]}" apt-get -o DPkg::Lock::Timeout=600 update -q

@@ -26,3 +26,7 @@ else()
   message(WARNING "dpkg-deb or dpkg-shlibdeps not found: the Debian package test is not part "
                   "of this build's suite (not a Debian system?)")
 endif()
+
+add_test(NAME package.SetupWithoutRootChecksOrAdvises
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/setup_test.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(package.SetupWithoutRootChecksOrAdvises PROPERTIES TIMEOUT 60)
