@@ -51,7 +51,7 @@ owner_of() {
   local real candidate
   real=$(readlink -f "$1")
   for candidate in "$1" "$real" "/usr$1" "${1#/usr}" "/usr$real" "${real#/usr}"; do
-    dpkg-query -S "$candidate" 2>/dev/null | head -1 | cut -d: -f1 && return 0
+    dpkg-query -S "$candidate" 2>/dev/null | awk -F: 'NR == 1 {print $1}' && return 0
   done
   return 1
 }

@@ -33,8 +33,10 @@ for page in "$build"/apps/man/*.1.gz; do
   cmp -s "$page" "$prefix/share/man/man1/$(basename "$page")" ||
     fail "man page $(basename "$page") not installed in share/man/man1"
 done
-MANWIDTH=100 man -M "$prefix/share/man" spinshear-simulate 2>/dev/null | grep -q -- "--gamma-dot" ||
-  fail "man -M PREFIX/share/man spinshear-simulate does not show the page"
+# (Into a file: `man | grep -q` fails under pipefail when grep stops reading early.)
+MANWIDTH=100 man -M "$prefix/share/man" spinshear-simulate >"$work/man.txt" 2>&1 ||
+  fail "man -M PREFIX/share/man spinshear-simulate failed: $(head -3 "$work/man.txt")"
+grep -q -- "--gamma-dot" "$work/man.txt" || fail "man -M PREFIX/share/man spinshear-simulate shows no options"
 echo "installed: $(cd "$prefix" && find . -type f | sort | tr '\n' ' ')"
 
 # Nothing in the executable points back into the clone or the build folder.
