@@ -6,6 +6,11 @@
 set(SPINSHEAR_PACKAGE_MAINTAINER "spinshear maintainers <maintainers@spinshear.invalid>"
     CACHE STRING "Maintainer field of the Debian package")
 
+# cpack (and the install target) package what is built and never start a build themselves:
+# the package test runs cpack inside ctest, where a rebuild would relink binaries that other
+# tests are running. Build first (scripts/build.sh), then cpack.
+set(CMAKE_SKIP_INSTALL_ALL_DEPENDENCY TRUE)
+
 set(CPACK_GENERATOR DEB)
 set(CPACK_PACKAGE_NAME spinshear)
 set(CPACK_PACKAGE_VERSION ${PROJECT_VERSION})
