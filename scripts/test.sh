@@ -1,5 +1,7 @@
 #!/usr/bin/env bash
-# The README's test command: sets up, builds (warnings as errors) and runs the whole suite.
+# The README's test command: sets up, builds (warnings as errors) and runs the whole suite,
+# including tests/package: the version in stores and tables, the install into a temporary
+# prefix, the Debian package and setup.sh without root (ctest -R package, ~20 s).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh
