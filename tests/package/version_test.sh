@@ -13,8 +13,12 @@ fail() { echo "FAIL: $*" >&2; exit 1; }
 work=$(mktemp -d /tmp/spinshear-version-test-XXXXXX)
 trap 'rm -rf "$work"' EXIT
 
-described=$(git -C "$src" describe --always --dirty --abbrev=12 --exclude='*')
-expected="$project_version+g$described"
+if git -C "$src" rev-parse --git-dir >/dev/null 2>&1; then
+  described=$(git -C "$src" --no-optional-locks describe --always --dirty --abbrev=12 --exclude='*')
+  expected="$project_version+g$described"
+else
+  expected="$project_version+nogit"  # built from a tree without git (a source tarball)
+fi
 printed=$("$bin" --version)
 [[ $printed == "spinshear $expected" ]] ||
   fail "--version printed '$printed', the tree is 'spinshear $expected' (rebuild after a commit or an edit)"
