@@ -1,6 +1,8 @@
 cmake_minimum_required(VERSION 3.25)
 project(spinshear VERSION 0.1.0 LANGUAGES CXX)
 
+include(GNUInstallDirs)
+
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
@@ -14,6 +16,8 @@ add_library(spinshear_warnings INTERFACE)
 target_compile_options(spinshear_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
   -Wno-sign-conversion $<$<BOOL:${SPINSHEAR_WERROR}>:-Werror>)
 
+include(cmake/version.cmake)
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 
 # The libraries in data-flow order (design.md), then the executable.
@@ -22,6 +26,9 @@ foreach(component engine schema runner analysis apps)
     add_subdirectory(${component})
   endif()
 endforeach()
+
+include(cmake/install.cmake)
+include(cmake/package.cmake)
 
 if(SPINSHEAR_BUILD_TESTS)
   enable_testing()
