@@ -433,7 +433,9 @@ void RunWriter::commit_completion(RecordBuffer& buffer, const engine::Measuremen
 
 void RunWriter::mark_failed(const std::string& error) noexcept {
   try {
-    Statement s = store_.prepare("UPDATE runs SET status = 'failed', error = ?2 WHERE run = ?1");
+    // Never downgrade a run another session completed (issue: two simulate on one store).
+    Statement s = store_.prepare(
+        "UPDATE runs SET status = 'failed', error = ?2 WHERE run = ?1 AND status <> 'complete'");
     s.bind(1, run()).bind(2, std::string_view(error));
     s.run();
   } catch (...) {

@@ -1,6 +1,8 @@
 #include "spinshear/schema/store.hpp"
 
+#include <fcntl.h>
 #include <sqlite3.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -8,7 +10,10 @@
 #include <cstdio>
 #include <cstring>
 #include <limits>
+#include <map>
+#include <mutex>
 #include <stdexcept>
+#include <utility>
 
 #include "spinshear/schema/embedded_sql.hpp"
 
@@ -79,7 +84,107 @@ std::string head(std::string_view sql) {
   return text;
 }
 
+// ---------------------------------------------------------------------------------------------
+// The writer's lock: an open-file-description lock on one byte of the store file far beyond
+// SQLite's own lock bytes (at 1 GiB), so it neither meets SQLite's locks nor leaves a file of
+// its own behind, and it dies with the process. OFD locks carry no pid, and SQLite's unlock
+// clears every POSIX lock of the process on the file, so the writer's pid is told by a second
+// OFD lock on the byte kWriterPidBase + pid, which F_OFD_GETLK over the range reports.
+constexpr off_t kWriterByte = off_t{1} << 62;
+constexpr off_t kWriterPidBase = kWriterByte + 4096;
+constexpr off_t kPidRange = off_t{1} << 32;
+
+struct flock one_byte(short type, off_t start, off_t length = 1) {
+  struct flock lock {};
+  lock.l_type = type;
+  lock.l_whence = SEEK_SET;
+  lock.l_start = start;
+  lock.l_len = length;
+  lock.l_pid = 0;  // must be 0 for open file description locks
+  return lock;
+}
+
+// Writers of one process share one lock per file: two Store objects of one process may write
+// the same store (SQLite serialises them), and closing a second descriptor of the file would
+// drop SQLite's POSIX locks of this process.
+struct HeldLock {
+  int fd = -1;
+  int users = 0;
+};
+using FileKey = std::pair<std::uint64_t, std::uint64_t>;  // device, inode
+
+std::mutex& held_mutex() {
+  static std::mutex m;
+  return m;
+}
+std::map<FileKey, HeldLock>& held_locks() {
+  static std::map<FileKey, HeldLock> held;
+  return held;
+}
+
+std::optional<FileKey> key_of(const fs::path& path) {
+  struct stat info {};
+  if (::stat(path.c_str(), &info) != 0) return std::nullopt;
+  return FileKey{static_cast<std::uint64_t>(info.st_dev), static_cast<std::uint64_t>(info.st_ino)};
+}
+
+// "process 1234" from the pid lock beside the writer's lock, or "another process".
+std::string writer_of(int fd) {
+  struct flock probe = one_byte(F_WRLCK, kWriterPidBase, kPidRange);
+  if (::fcntl(fd, F_OFD_GETLK, &probe) == 0 && probe.l_type != F_UNLCK &&
+      probe.l_start > kWriterPidBase)
+    return "process " + std::to_string(probe.l_start - kWriterPidBase);
+  return "another process";
+}
+
+// The store's path as an SQLite URI (for immutable=1): reserved characters percent-encoded.
+std::string file_uri(const fs::path& path) {
+  const std::string absolute = fs::absolute(path).string();
+  std::string uri = "file:";
+  for (const unsigned char c : absolute) {
+    if (c == '%' || c == '?' || c == '#' || c < 0x20 || c >= 0x7f) {
+      char code[4];
+      std::snprintf(code, sizeof code, "%%%02X", c);
+      uri += code;
+    } else {
+      uri += static_cast<char>(c);
+    }
+  }
+  return uri + "?immutable=1";
+}
+
+fs::path folder_of(const fs::path& path) {
+  return path.has_parent_path() ? path.parent_path() : fs::path(".");
+}
+
 }  // namespace
+
+StoreOptions options_for_archive(const fs::path& path, StoreOptions options) {
+  std::error_code error;
+  if (!options.read_only && fs::is_regular_file(path, error) &&
+      access(folder_of(path).c_str(), W_OK) != 0) {
+    options.read_only = true;
+    options.create = false;
+  }
+  return options;
+}
+
+std::optional<std::string> store_writer(const fs::path& path) {
+  const std::optional<FileKey> key = key_of(path);
+  if (!key) return std::nullopt;
+  {
+    // Never open (and close) a second descriptor of a file this process writes: see HeldLock.
+    const std::lock_guard guard(held_mutex());
+    if (held_locks().contains(*key)) return std::nullopt;
+  }
+  const int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return std::nullopt;
+  struct flock probe = one_byte(F_WRLCK, kWriterByte);
+  std::optional<std::string> holder;
+  if (::fcntl(fd, F_OFD_GETLK, &probe) == 0 && probe.l_type != F_UNLCK) holder = writer_of(fd);
+  ::close(fd);
+  return holder;
+}
 
 const std::vector<Migration>& migrations() {
   static const std::vector<Migration> list = [] {
@@ -214,16 +319,88 @@ Store::Store(const fs::path& path, const StoreOptions& options,
     : path_(path), options_(options) {
   check_sequence(list);
   if (list.empty()) throw std::logic_error("a store needs at least one migration");
+  std::error_code error;
+  const bool existed = fs::exists(path_, error);
   try {
     open(list);
   } catch (...) {
     sqlite3_close_v2(db_);
     db_ = nullptr;
+    release_lock();
+    // A store refused on creation leaves nothing behind (the lock kept others out of it).
+    if (!existed && !options_.read_only) {
+      for (const char* suffix : {"", "-wal", "-shm", "-journal"})
+        fs::remove(path_.string() + suffix, error);
+    }
     throw;
   }
 }
 
-Store::~Store() { sqlite3_close_v2(db_); }
+Store::~Store() {
+  leave_wal_mode();
+  sqlite3_close_v2(db_);
+  release_lock();
+}
+
+void Store::lock_for_writing() {
+  if (const std::optional<FileKey> key = key_of(path_)) {
+    const std::lock_guard guard(held_mutex());
+    if (auto held = held_locks().find(*key); held != held_locks().end()) {
+      ++held->second.users;
+      std::tie(device_, inode_) = *key;
+      locked_ = true;
+      return;
+    }
+  }
+  const int fd = ::open(path_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd < 0) {
+    const int error = errno;
+    throw StoreError(path_, std::string("cannot open it for writing: ") + std::strerror(error) +
+                                hint(SQLITE_CANTOPEN, error));
+  }
+  struct stat info {};
+  ::fstat(fd, &info);
+  struct flock lock = one_byte(F_WRLCK, kWriterByte);
+  if (::fcntl(fd, F_OFD_SETLK, &lock) != 0) {
+    const int error = errno;
+    const std::string holder = writer_of(fd);
+    ::close(fd);
+    if (error == EAGAIN || error == EACCES)
+      throw StoreLockedError(path_, "the store is being written by " + holder +
+                                        ": a store has one writer at a time; wait for it to "
+                                        "finish or use another file");
+    throw StoreError(path_, std::string("cannot lock it for writing: ") + std::strerror(error));
+  }
+  struct flock pid = one_byte(F_RDLCK, kWriterPidBase + ::getpid());
+  ::fcntl(fd, F_OFD_SETLK, &pid);  // only names the writer: the lock above is the guard
+  const FileKey key{static_cast<std::uint64_t>(info.st_dev),
+                    static_cast<std::uint64_t>(info.st_ino)};
+  const std::lock_guard guard(held_mutex());
+  held_locks()[key] = HeldLock{fd, 1};
+  std::tie(device_, inode_) = key;
+  locked_ = true;
+}
+
+void Store::release_lock() noexcept {
+  if (!locked_) return;
+  locked_ = false;
+  const std::lock_guard guard(held_mutex());
+  auto held = held_locks().find({device_, inode_});
+  if (held == held_locks().end()) return;
+  if (--held->second.users > 0) return;
+  ::close(held->second.fd);  // after sqlite3_close: see HeldLock
+  held_locks().erase(held);
+}
+
+void Store::leave_wal_mode() noexcept {
+  // A store closed cleanly goes back to a rollback journal: it then reads from a read-only
+  // folder or medium, where WAL would need its -shm file. It fails harmlessly while another
+  // connection has the store open (that one leaves WAL when it closes); the next writer
+  // switches to WAL again.
+  if (db_ == nullptr || options_.read_only || !locked_ || sqlite3_get_autocommit(db_) == 0) return;
+  sqlite3_busy_timeout(db_, 0);
+  sqlite3_exec(db_, "PRAGMA journal_mode = DELETE", nullptr, nullptr, nullptr);
+}
 
 void Store::fail(int code, const std::string& doing) const {
   std::string message = doing + ": ";
@@ -257,28 +434,43 @@ void Store::open(const std::vector<Migration>& list) {
   const bool exists = fs::exists(path_, error);
   if (exists && fs::is_directory(path_, error))
     throw StoreError(path_, "is a folder, not a store file: give the path of a file");
+  if (exists && !fs::is_regular_file(path_, error))
+    throw StoreError(path_, "is not a regular file (a device, a pipe or a socket): a store is a "
+                            "file of its own; give the path of a file");
+  const fs::path parent = folder_of(path_);
   if (!exists) {
     if (options_.read_only || !options_.create)
       throw StoreError(path_, "no such store: the file does not exist");
-    const fs::path parent = path_.has_parent_path() ? path_.parent_path() : fs::path(".");
     if (!fs::is_directory(parent, error))
       throw StoreError(path_, "the folder " + parent.string() + " does not exist: create it first");
   }
 
+  const bool folder_writable = access(parent.c_str(), W_OK) == 0;
   if (!options_.read_only) {
     // SQLite creates the store's -wal and -shm files beside it: the folder must be writable.
-    const fs::path parent = path_.has_parent_path() ? path_.parent_path() : fs::path(".");
-    if (access(parent.c_str(), W_OK) != 0)
+    if (!folder_writable)
       throw StoreError(path_, "cannot write here: the folder " + parent.string() +
                                   " is read-only for this user (a store needs to create its -wal "
                                   "and -shm files beside it): make it writable or choose another "
                                   "folder");
+    lock_for_writing();  // before SQLite writes a byte
   }
+  // A reader in a folder it cannot write (an archive, a read-only medium) cannot create the
+  // -shm file a WAL store needs: nobody can write the store there either, so it is read as
+  // immutable. A -wal file left by a writer that did not close holds rows the file lacks.
+  const bool immutable = options_.read_only && !folder_writable && !store_writer(path_);
+  if (immutable && fs::exists(path_.string() + "-wal", error) &&
+      fs::file_size(path_.string() + "-wal", error) > 0)
+    throw StoreError(path_, "was not closed cleanly (its -wal file holds rows the store has not "
+                            "taken in yet) and its folder " + parent.string() +
+                            " is read-only for this user: copy the store with its -wal file to a "
+                            "writable folder and open it there once");
   const int flags = (options_.read_only ? SQLITE_OPEN_READONLY
                                         : SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE) |
-                    SQLITE_OPEN_EXRESCODE |
+                    SQLITE_OPEN_EXRESCODE | (immutable ? SQLITE_OPEN_URI : 0) |
                     SQLITE_OPEN_NOMUTEX;  // one thread per connection: no lock per call
-  const int rc = sqlite3_open_v2(path_.c_str(), &db_, flags, nullptr);
+  const int rc = sqlite3_open_v2(immutable ? file_uri(path_).c_str() : path_.c_str(), &db_, flags,
+                                 nullptr);
   if (rc != SQLITE_OK) fail(rc, "cannot open");
   sqlite3_extended_result_codes(db_, 1);
   sqlite3_busy_timeout(db_, options_.busy_timeout_ms);
@@ -374,7 +566,8 @@ void Store::migrate(const std::vector<Migration>& list, int from) {
 // Transaction
 
 Transaction::Transaction(Store& store) : store_(store) {
-  store_.execute("BEGIN IMMEDIATE");
+  // A read-only store reads in one snapshot; a writer takes the write lock up front.
+  store_.execute(store_.read_only() ? "BEGIN" : "BEGIN IMMEDIATE");
   open_ = true;
 }
 

@@ -167,12 +167,26 @@ TEST(CliStore, BadFilesAreRefusedByNameAndLeftIntact) {
     const auto file = dir / c.name;
     c.make(file);
     const std::string bytes = testing::read_text(file);
+    bool ours = false;
+    try {
+      ours = scalar(file, "PRAGMA application_id") == std::to_string(kApplicationId);
+    } catch (const std::runtime_error&) {
+      // not an SQLite file at all
+    }
+    const auto rows = ours ? testing::results_of(file) : std::vector<std::string>{};
     const ProcessResult r = run_spinshear(short_run(file), dir.path());
     EXPECT_NE(r.exit_code, 0) << describe(r);
     EXPECT_NE(r.err.find(file.string()), std::string::npos) << describe(r);
     EXPECT_NE(r.err.find(c.message), std::string::npos) << describe(r);
     EXPECT_EQ(r.err.find("terminate called"), std::string::npos) << describe(r);
-    EXPECT_EQ(testing::read_text(file), bytes) << "the file must be left exactly as it was";
+    if (ours && c.message != std::string("newer spinshear")) {
+      // A store of ours is opened in WAL mode and leaves it at close, which rewrites two
+      // header bytes and its change counter: every row stays as it was.
+      EXPECT_EQ(testing::results_of(file), rows);
+      EXPECT_EQ(scalar(file, "PRAGMA integrity_check"), "ok");
+    } else {
+      EXPECT_EQ(testing::read_text(file), bytes) << "the file must be left exactly as it was";
+    }
   }
   // The other run's collisions are still there and readable.
   EXPECT_GT(std::stoi(scalar(dir / "other-run.sqlite", "SELECT count(*) FROM collisions")), 0);
@@ -199,17 +213,70 @@ TEST(CliStore, AReadOnlyFolderIsAClearErrorAndItsStoreStaysIntact) {
   EXPECT_NE(r.err.find("folder"), std::string::npos) << describe(r);
   EXPECT_FALSE(std::filesystem::exists(fresh));
 
+  // The complete run is read back from the archive, as tables and fit read it.
+  const ProcessResult again = run_spinshear(short_run(existing), dir.path(), unprivileged);
+  EXPECT_EQ(again.exit_code, 0) << describe(again);
+  EXPECT_NE(again.out.find("stored earlier; nothing was run"), std::string::npos) << describe(again);
+  const auto tables = dir / "tables";  // where the unprivileged user may write the tables
+  std::filesystem::create_directory(tables);
+  std::filesystem::permissions(tables, std::filesystem::perms::all);
+  for (const std::vector<std::string>& reader :
+       {std::vector<std::string>{"tables", existing.string(), "--out", tables.string()},
+        std::vector<std::string>{"fit", existing.string()}}) {
+    SCOPED_TRACE(reader.front());
+    const ProcessResult read = run_spinshear(reader, dir.path(), unprivileged);
+    EXPECT_EQ(read.exit_code, 0) << describe(read);
+    EXPECT_EQ(read.err.find("readonly"), std::string::npos) << describe(read);
+  }
   auto other_run = short_run(existing);
   other_run.insert(other_run.end(), {"--seed", "2"});
-  for (const auto& arguments : {short_run(existing), other_run}) {
-    const ProcessResult again = run_spinshear(arguments, dir.path(), unprivileged);
-    EXPECT_NE(again.exit_code, 0) << describe(again);
-    EXPECT_NE(again.err.find(existing.string()), std::string::npos) << describe(again);
-    EXPECT_TRUE(again.err.find("read-only") != std::string::npos ||
-                again.err.find("folder") != std::string::npos)
-        << describe(again);
-  }
+  const ProcessResult other = run_spinshear(other_run, dir.path(), unprivileged);
+  EXPECT_NE(other.exit_code, 0) << describe(other);
+  EXPECT_NE(other.err.find(existing.string()), std::string::npos) << describe(other);
+  EXPECT_NE(other.err.find("holds another run"), std::string::npos) << describe(other);
+  EXPECT_EQ(std::filesystem::directory_iterator(folder)->path(), existing) << "no -wal, no -shm";
   EXPECT_EQ(testing::results_of(existing), stored);
+}
+
+TEST(CliStore, TwoSimulateOnOneStoreTheSecondIsRefusedAndTheFirstCompletes) {
+  // The scenario in a small box: the second process used to fail on a UNIQUE
+  // constraint after the first had finished and mark the complete run failed.
+  TempDir dir;
+  const auto file = dir / "x.sqlite";
+  testing::Process first(long_run(file, "5000"), dir.path());
+  const auto deadline = Clock::now() + std::chrono::seconds(60);
+  while (!store_writer(file) && Clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  ASSERT_TRUE(store_writer(file).has_value()) << "the first simulate never opened its store";
+  const ProcessResult second = run_spinshear(long_run(file, "5000"), dir.path());
+  const ProcessResult done = first.wait();
+  ASSERT_EQ(done.exit_code, 0) << describe(done);
+  EXPECT_EQ(second.exit_code, 1) << describe(second);
+  EXPECT_NE(second.err.find(file.string() + ": the store is being written by process " +
+                            std::to_string(first.pid())),
+            std::string::npos)
+      << describe(second);
+  EXPECT_EQ(scalar(file, "SELECT status || '|' || sessions FROM runs"), "complete|1");
+  // A rerun finds the run complete: nothing is simulated again.
+  const ProcessResult rerun = run_spinshear(long_run(file, "5000"), dir.path());
+  EXPECT_EQ(rerun.exit_code, 0) << describe(rerun);
+  EXPECT_NE(rerun.err.find("already holds the complete run"), std::string::npos) << describe(rerun);
+}
+
+TEST(CliStore, ADeviceIsNotARegularFileAndARefusedRunLeavesNoFile) {
+  TempDir dir;
+  const ProcessResult null = run_spinshear(short_run("/dev/null"), dir.path());
+  EXPECT_NE(null.exit_code, 0) << describe(null);
+  EXPECT_NE(null.err.find("/dev/null: is not a regular file"), std::string::npos) << describe(null);
+  EXPECT_EQ(null.err.find("full"), std::string::npos) << describe(null);
+  // A scene that cannot be placed is stored as failed, with no -wal or -shm beside it.
+  const auto file = dir / "dense.sqlite";
+  auto dense = short_run(file);
+  dense.insert(dense.end(), {"--nu", "0.89"});
+  const ProcessResult refused = run_spinshear(dense, dir.path());
+  EXPECT_NE(refused.exit_code, 0) << describe(refused);
+  for (const char* suffix : {"-wal", "-shm", "-journal"})
+    EXPECT_FALSE(std::filesystem::exists(file.string() + suffix)) << suffix << describe(refused);
 }
 
 TEST(CliStore, AFullDiskStopsTheRunWithACleanErrorAndTheRerunCompletesIt) {

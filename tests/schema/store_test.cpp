@@ -2,12 +2,17 @@
 // ours, which must be refused with a clear message and left exactly as they were.
 #include <gtest/gtest.h>
 
+#include <grp.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <cctype>
 #include <set>
 
 #include "spinshear/engine/measurement.hpp"
 #include "spinshear/schema/execute_run.hpp"
 #include "spinshear/schema/merge.hpp"
+#include "spinshear/schema/run_store.hpp"
 #include "spinshear/schema/store.hpp"
 #include "test_support.hpp"
 
@@ -37,7 +42,10 @@ TEST(Store, CreatesAVersionedWalStoreWithEveryTableAndView) {
   }
   EXPECT_EQ(scalar(file, "PRAGMA user_version"), std::to_string(current_schema_version()));
   EXPECT_EQ(scalar(file, "PRAGMA application_id"), std::to_string(kApplicationId));
-  EXPECT_EQ(scalar(file, "PRAGMA journal_mode"), "wal");
+  // Closed cleanly, the store leaves WAL mode: it then reads from a read-only folder.
+  EXPECT_EQ(scalar(file, "PRAGMA journal_mode"), "delete");
+  EXPECT_FALSE(std::filesystem::exists(file.string() + "-wal"));
+  EXPECT_FALSE(std::filesystem::exists(file.string() + "-shm"));
   std::set<std::string> objects;
   for (const auto& row : dump(file, "SELECT type || ' ' || name FROM sqlite_schema")) objects.insert(row);
   for (const char* table : {"runs", "summaries", "run_results", "samples", "collisions",
@@ -187,11 +195,157 @@ TEST(Store, ReadOnlyOpeningNeitherCreatesNorWrites) {
 }
 
 // The migration mechanism, with a schema history of its own.
+const Migration kBrokenFirst{1, "0001_broken.sql", "CREATE TABLE notes (x); SELECT * FROM nowhere;"};
 const Migration kV1{1, "0001_first.sql", "CREATE TABLE notes (text TEXT NOT NULL);"};
-const Migration kV2{2, "0002_second.sql",
-                    "ALTER TABLE notes ADD COLUMN author TEXT; UPDATE notes SET author = 'old';"};
 const Migration kBroken{2, "0002_broken.sql",
                         "ALTER TABLE notes ADD COLUMN author TEXT; SELECT * FROM no_such_table;"};
+const Migration kV2{2, "0002_second.sql",
+                    "ALTER TABLE notes ADD COLUMN author TEXT; UPDATE notes SET author = 'old';"};
+
+// A child process that opens `file` for writing, says so through a pipe and waits to be killed.
+class WriterProcess {
+ public:
+  explicit WriterProcess(const std::filesystem::path& file) {
+    int ready[2];
+    if (pipe(ready) != 0) throw std::runtime_error("pipe failed");
+    pid_ = fork();
+    if (pid_ == 0) {
+      close(ready[0]);
+      try {
+        Store store(file);
+        store.execute("CREATE TABLE note (x); INSERT INTO note VALUES (1)");
+        [[maybe_unused]] const auto n = write(ready[1], "y", 1);
+        pause();
+      } catch (...) {
+        _exit(3);
+      }
+      _exit(0);
+    }
+    close(ready[1]);
+    char byte = 0;
+    const auto n = read(ready[0], &byte, 1);
+    close(ready[0]);
+    if (n != 1) throw std::runtime_error("the writer process could not open the store");
+  }
+  ~WriterProcess() { stop(); }
+  pid_t pid() const { return pid_; }
+  void stop() {
+    if (pid_ <= 0) return;
+    kill(pid_, SIGKILL);
+    waitpid(pid_, nullptr, 0);
+    pid_ = -1;
+  }
+
+ private:
+  pid_t pid_ = -1;
+};
+
+TEST(StoreLock, AWriterKeepsOtherProcessesWritersOutAndIsNamedByItsPid) {
+  TempDir dir;
+  const auto file = dir / "busy.sqlite";
+  WriterProcess writer(file);
+  const std::string holder = "process " + std::to_string(writer.pid());
+  EXPECT_EQ(store_writer(file), holder);
+  try {
+    Store second(file);
+    ADD_FAILURE() << "a second writer must be refused";
+  } catch (const StoreLockedError& e) {
+    const std::string message = e.what();
+    EXPECT_NE(message.find(file.string()), std::string::npos) << message;
+    EXPECT_NE(message.find("is being written by " + holder), std::string::npos) << message;
+  }
+  {
+    // Readers are not kept out: they see what the writer committed.
+    Store reader(file, {.read_only = true});
+    EXPECT_EQ(reader.count("SELECT 1 FROM note"), 1);
+  }
+  writer.stop();  // a killed writer's lock dies with it
+  EXPECT_EQ(store_writer(file), std::nullopt);
+  Store after(file);
+  EXPECT_EQ(after.count("SELECT 1 FROM note"), 1);
+}
+
+TEST(StoreLock, WritersOfOneProcessShareTheLock) {
+  TempDir dir;
+  const auto file = dir / "shared.sqlite";
+  Store first(file);
+  {
+    Store second(file);
+    second.execute("CREATE TABLE note (x)");
+  }
+  first.execute("INSERT INTO note VALUES (1)");  // still open, still locked for this process
+  EXPECT_EQ(store_writer(file), std::nullopt) << "this process's own lock is no other writer";
+}
+
+TEST(StoreLock, ACompleteRunIsNeverMarkedFailed) {
+  // The two simulate on one store, in one process: a writer that took the run up while
+  // it was running fails after another session completed it.
+  TempDir dir;
+  const auto file = dir / "run.sqlite";
+  const RunSpec spec = testing::small_spec(0.2);
+  Store store(file);
+  RunWriter late(store, spec);
+  ASSERT_EQ(execute_run(spec, file).outcome, RunOutcome::completed);
+  late.mark_failed("UNIQUE constraint failed: samples.run, samples.step");
+  EXPECT_EQ(scalar(file, "SELECT status || '|' || coalesce(error, '') FROM runs"), "complete|");
+}
+
+TEST(Store, RefusesADeviceAsNotARegularFile) {
+  const std::string message = message_of([] { Store store("/dev/null"); });
+  EXPECT_NE(message.find("/dev/null: is not a regular file"), std::string::npos) << message;
+  EXPECT_EQ(message.find("full"), std::string::npos) << message;
+}
+
+TEST(Store, ARefusedNewStoreLeavesNoFileBehind) {
+  TempDir dir;
+  const auto file = dir / "new.sqlite";
+  const std::string message = message_of([&] { Store store(file, {}, {kBrokenFirst}); });
+  EXPECT_NE(message.find("nothing was changed"), std::string::npos) << message;
+  for (const char* suffix : {"", "-wal", "-shm", "-journal"})
+    EXPECT_FALSE(std::filesystem::exists(file.string() + suffix)) << suffix;
+}
+
+TEST(Store, ACompleteStoreReadsFromAFolderNoOneMayWrite) {
+  TempDir dir;
+  const auto folder = dir / "archive";
+  std::filesystem::create_directory(folder);
+  const auto file = folder / "run.sqlite";
+  ASSERT_EQ(execute_run(testing::small_spec(0.2), file).outcome, RunOutcome::completed);
+  std::filesystem::permissions(folder, std::filesystem::perms::owner_write,
+                               std::filesystem::perm_options::remove);
+  // Even a WAL store left without its -wal file reads as immutable there.
+  for (const bool wal : {false, true}) {
+    SCOPED_TRACE(wal ? "WAL header" : "rollback journal");
+    if (wal) {
+      std::filesystem::permissions(folder, std::filesystem::perms::owner_write,
+                                   std::filesystem::perm_options::add);
+      testing::raw_execute(file, "PRAGMA journal_mode = WAL");
+      std::filesystem::permissions(folder, std::filesystem::perms::owner_write,
+                                   std::filesystem::perm_options::remove);
+    }
+    if (geteuid() == 0) {
+      // Root writes anywhere: read as nobody in a child process.
+      const pid_t child = fork();
+      if (child == 0) {
+        if (setgroups(0, nullptr) != 0 || setgid(65534) != 0 || setuid(65534) != 0) _exit(120);
+        try {
+          Store store(file, {.read_only = true, .create = false});
+          _exit(store.count("SELECT 1 FROM runs WHERE status = 'complete'") == 1 ? 0 : 4);
+        } catch (...) {
+          _exit(5);
+        }
+      }
+      int status = 0;
+      waitpid(child, &status, 0);
+      EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << status;
+    } else {
+      Store store(file, {.read_only = true, .create = false});
+      EXPECT_EQ(store.count("SELECT 1 FROM runs WHERE status = 'complete'"), 1);
+    }
+  }
+  std::filesystem::permissions(folder, std::filesystem::perms::owner_write,
+                               std::filesystem::perm_options::add);
+}
 
 TEST(Migrations, UpgradeAnOlderStoreAndKeepItsData) {
   TempDir dir;

@@ -5,6 +5,7 @@
 // writing a single byte, so a file that is not ours is left exactly as it was.
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <span>
 #include <stdexcept>
 #include <string>
@@ -32,6 +33,12 @@ class StoreError : public std::runtime_error {
   std::string reason_;
 };
 
+/// The store is open for writing in another process: a store has one writer at a time.
+class StoreLockedError : public StoreError {
+ public:
+  using StoreError::StoreError;
+};
+
 /// One schema version: the SQL that turns a store of version - 1 into one of `version`.
 struct Migration {
   int version = 0;
@@ -54,6 +61,15 @@ struct StoreOptions {
   std::uint64_t max_page_count = 0;
   int busy_timeout_ms = 10000;  ///< how long to wait for another writer's lock
 };
+
+/// `options`, or read-only ones when `path` is a store in a folder this user cannot write (an
+/// archive): a writer that finds its run complete there only reads it back; any write fails
+/// naming the folder.
+StoreOptions options_for_archive(const std::filesystem::path& path, StoreOptions options);
+
+/// Who holds the writer's lock of the store at `path` ("process 1234"), or nothing when no
+/// other process has it open for writing.
+std::optional<std::string> store_writer(const std::filesystem::path& path);
 
 class Store;
 
@@ -94,7 +110,10 @@ class Statement {
 
 class Store {
  public:
-  /// Opens (or creates) the store at `path` with this build's schema.
+  /// Opens (or creates) the store at `path` with this build's schema. Opened for writing, the
+  /// store is locked against writers of other processes until it closes (StoreLockedError
+  /// names the holder); closed cleanly it leaves WAL mode, so that it reads from a read-only
+  /// folder, where a reader opens it as immutable.
   explicit Store(const std::filesystem::path& path, const StoreOptions& options = {});
   /// The same with another list of migrations (tests of the migration mechanism).
   Store(const std::filesystem::path& path, const StoreOptions& options,
@@ -121,13 +140,19 @@ class Store {
   void open(const std::vector<Migration>& migrations);
   void migrate(const std::vector<Migration>& migrations, int from);
 
+  void lock_for_writing();
+  void release_lock() noexcept;
+  void leave_wal_mode() noexcept;
+
   std::filesystem::path path_;
   StoreOptions options_;
   sqlite3* db_ = nullptr;
   int version_ = 0;
+  bool locked_ = false;  ///< this object holds a share of the process's writer lock
+  std::uint64_t device_ = 0, inode_ = 0;
 };
 
-/// BEGIN IMMEDIATE ... COMMIT; rolls back when destroyed uncommitted (an exception).
+/// BEGIN IMMEDIATE ... COMMIT (BEGIN on a read-only store); rolls back when destroyed uncommitted (an exception).
 class Transaction {
  public:
   explicit Transaction(Store& store);
