@@ -1,5 +1,7 @@
 #include "spinshear/runner/merge_runs.hpp"
 
+#include <algorithm>
+
 #include "spinshear/schema/merge.hpp"
 #include "spinshear/schema/store.hpp"
 
@@ -15,12 +17,23 @@ FolderMergeReport merge_runs(const CampaignDir& dir, const fs::path& database) {
                       " is not a campaign folder (it has no runs/ folder; "
                       "`spinshear run CAMPAIGN.toml --dir " +
                       dir.root().string() + "` makes one)");
+  // A run's folder belongs to its run: a database there would be taken for (or replace) the
+  // run's store.
+  std::error_code same;
+  const fs::path runs = fs::weakly_canonical(dir.runs(), same);
+  const fs::path target = fs::weakly_canonical(fs::absolute(database), same);
+  if (std::mismatch(runs.begin(), runs.end(), target.begin(), target.end()).first == runs.end())
+    throw RunnerError("cannot merge into " + database.string() + ": it is inside the campaign's " +
+                      dir.runs().string() +
+                      " folder, where each run keeps its own store; merge into a file of its "
+                      "own (by default " + dir.campaign_db().string() + ")");
   if (!database.parent_path().empty()) {
     std::error_code ec;
     fs::create_directories(database.parent_path(), ec);
   }
   const RunLock lock = RunLock::acquire(fs::path(database.string() + ".lock"));
   schema::Store campaign(database);
+  schema::check_merge_target(campaign);
   schema::Statement present = campaign.prepare("SELECT 1 FROM runs WHERE run_id = ?");
   for (const std::string& id : dir.run_ids()) {
     const fs::path store = dir.store(id);

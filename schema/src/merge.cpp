@@ -27,7 +27,28 @@ constexpr const char* kRunTables[] = {"summaries", "run_results", "samples", "co
 
 }  // namespace
 
+void check_merge_target(Store& campaign) {
+  const std::int64_t unfinished =
+      campaign.count("SELECT 1 FROM runs WHERE status <> 'complete'") +
+      campaign.count("SELECT 1 FROM checkpoints");
+  if (unfinished > 0)
+    throw StoreError(campaign.path(),
+                     "holds a run that is not complete: it is a run's own store, not a campaign "
+                     "database; merge into a file of its own (by default DIR/campaign.sqlite), "
+                     "nothing was written");
+  const bool runs = campaign.count("SELECT 1 FROM runs LIMIT 1") > 0;
+  const bool indexed =
+      campaign.count("SELECT 1 FROM sqlite_schema WHERE type = 'index' AND "
+                     "name = 'collisions_by_run'") > 0;
+  if (runs && !indexed)
+    throw StoreError(campaign.path(),
+                     "is a run's own store (it holds a run but not the indexes merge builds), not "
+                     "a campaign database; merge into a file of its own (by default "
+                     "DIR/campaign.sqlite), nothing was written");
+}
+
 MergeReport merge_store(Store& campaign, const std::filesystem::path& run_file) {
+  check_merge_target(campaign);
   std::error_code error;
   if (std::filesystem::equivalent(campaign.path(), run_file, error))
     throw StoreError(run_file, "cannot merge a store into itself");

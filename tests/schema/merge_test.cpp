@@ -1,6 +1,9 @@
 // merge_store: run files into one campaign database, each run once, rows unchanged.
 #include <gtest/gtest.h>
 
+#include <chrono>
+#include <thread>
+
 #include "spinshear/schema/execute_run.hpp"
 #include "spinshear/schema/merge.hpp"
 #include "test_support.hpp"
@@ -10,6 +13,7 @@ namespace {
 
 using testing::dump;
 using testing::scalar;
+using testing::ProcessResult;
 using testing::TempDir;
 
 TEST(Merge, CopiesCompleteRunsOnceWithTheirRows) {
@@ -103,6 +107,102 @@ TEST(Merge, RefusesAFileThatIsNotAStore) {
   }
   EXPECT_THROW(merge_store(campaign, dir / "campaign.sqlite"), StoreError);
   EXPECT_EQ(scalar(dir / "campaign.sqlite", "SELECT count(*) FROM runs"), "0");
+}
+
+TEST(Merge, RefusesARunStoreOrAStoreWithAnUnfinishedRunAsItsTarget) {
+  TempDir dir;
+  RunSpec complete = testing::small_spec(0.3), unfinished = complete, other = complete;
+  unfinished.scene.mu = 0.6;
+  other.scene.seed = 99;
+  execute_run(complete, dir / "complete.sqlite");
+  execute_run(other, dir / "other.sqlite");
+  ExecuteOptions stop_early;
+  stop_early.stop_requested = [] { return true; };
+  execute_run(unfinished, dir / "unfinished.sqlite", stop_early);
+  const auto complete_rows = testing::results_of(dir / "complete.sqlite");
+  const auto unfinished_rows = testing::results_of(dir / "unfinished.sqlite");
+  for (const auto& [target, reason] :
+       {std::pair{dir / "unfinished.sqlite", "holds a run that is not complete"},
+        std::pair{dir / "complete.sqlite", "is a run's own store"}}) {
+    SCOPED_TRACE(target.string());
+    try {
+      Store campaign(target);
+      merge_store(campaign, dir / "other.sqlite");
+      ADD_FAILURE() << "expected a StoreError";
+    } catch (const StoreError& e) {
+      const std::string message = e.what();
+      EXPECT_NE(message.find(target.string() + ": " + reason), std::string::npos) << message;
+    }
+  }
+  EXPECT_EQ(testing::results_of(dir / "complete.sqlite"), complete_rows);
+  EXPECT_EQ(testing::results_of(dir / "unfinished.sqlite"), unfinished_rows);
+  // The unfinished run still resumes and completes in its own store.
+  EXPECT_EQ(execute_run(unfinished, dir / "unfinished.sqlite").outcome, RunOutcome::completed);
+  // A campaign database (it has the indexes) takes runs again and again.
+  Store campaign(dir / "campaign.sqlite");
+  EXPECT_EQ(merge_store(campaign, dir / "complete.sqlite").merged, 1u);
+  EXPECT_EQ(merge_store(campaign, dir / "other.sqlite").merged, 1u);
+}
+
+TEST(MergeCommand, AfterASigkillOfACampaignTheInterruptedRunsStoreIsNoTarget) {
+  // The scenario: merge --out DIR/runs/<an interrupted run>/run.sqlite was accepted,
+  // and from then on that run failed on every attempt ("holds 3 runs").
+  TempDir dir;
+  const auto file = dir / "c.toml";
+  testing::write_text(file,
+                      "[campaign]\nname = \"c\"\nseed = 5\n\n[scene]\nbox = 18.0\n"
+                      "warmup_strain = 0.5\nmeasure_strain = 30\nsample_interval = 20\n"
+                      "record = { collisions = true, samples = true, gr = true }\n"
+                      "checkpoint_seconds = 0.05\n\n[[grid]]\nnu = [0.5, 0.6]\nmu = 0.3\n"
+                      "gamma_dot = 1e-2\n");
+  const auto runs = dir / "c.runs" / "runs";
+  ASSERT_EQ(testing::run_spinshear({"run-one", file.string(), "--index", "0"}, dir.path()).exit_code, 0);
+  std::filesystem::path interrupted;
+  {
+    testing::Process one({"run-one", file.string(), "--index", "1"}, dir.path());
+    const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    while (interrupted.empty() && std::chrono::steady_clock::now() < deadline) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+      std::error_code ec;
+      for (const auto& entry : std::filesystem::directory_iterator(runs, ec)) {
+        const auto store = entry.path() / "run.sqlite";
+        if (!std::filesystem::exists(store)) continue;
+        try {
+          if (scalar(store, "SELECT count(*) FROM checkpoints") == "1") interrupted = store;
+        } catch (const std::runtime_error&) {
+          // not readable yet
+        }
+      }
+    }
+    one.signal_it(SIGKILL);
+    one.wait();
+  }
+  ASSERT_FALSE(interrupted.empty()) << "run 1 never saved a checkpoint";
+  const auto rows = testing::results_of(interrupted);
+  const ProcessResult into_run = testing::run_spinshear(
+      {"merge", (dir / "c.runs").string(), "--out", interrupted.string()}, dir.path());
+  EXPECT_NE(into_run.exit_code, 0) << into_run.err;
+  EXPECT_NE(into_run.err.find("inside the campaign's"), std::string::npos) << into_run.err;
+  EXPECT_EQ(testing::results_of(interrupted), rows);
+  // A copy elsewhere is refused too: it holds an unfinished run.
+  const auto copy = dir / "copy.sqlite";
+  std::filesystem::copy_file(interrupted, copy);
+  if (std::filesystem::exists(interrupted.string() + "-wal"))  // the killed run's last commits
+    std::filesystem::copy_file(interrupted.string() + "-wal", copy.string() + "-wal");
+  const ProcessResult into_copy = testing::run_spinshear(
+      {"merge", (dir / "c.runs").string(), "--out", copy.string()}, dir.path());
+  EXPECT_NE(into_copy.exit_code, 0) << into_copy.err;
+  EXPECT_NE(into_copy.err.find("holds a run that is not complete"), std::string::npos)
+      << into_copy.err;
+  // The interrupted run resumes and completes; the merge then takes both runs.
+  const ProcessResult resumed =
+      testing::run_spinshear({"run-one", file.string(), "--index", "1"}, dir.path());
+  EXPECT_EQ(resumed.exit_code, 0) << resumed.err;
+  EXPECT_EQ(scalar(interrupted, "SELECT status FROM runs"), "complete");
+  const ProcessResult merged =
+      testing::run_spinshear({"merge", (dir / "c.runs").string()}, dir.path());
+  EXPECT_EQ(merged.exit_code, 0) << merged.err;
+  EXPECT_NE(merged.out.find("merged 2 runs"), std::string::npos) << merged.out;
 }
 
 }  // namespace

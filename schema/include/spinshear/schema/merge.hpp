@@ -15,9 +15,16 @@ struct MergeReport {
   std::uint64_t not_complete = 0;        ///< runs left out because they are not complete
 };
 
+/// Refuses (StoreError) a merge target that is not a campaign database: one that holds a run
+/// that is not complete (or a checkpoint), or runs without the campaign's indexes, which only
+/// a run's own store lacks. Merging into it would turn a run's store into one its run can no
+/// longer resume.
+void check_merge_target(Store& campaign);
+
 /// Copies every complete run of the store at `run_file` (with its summaries, results, samples,
 /// collisions, g(r) and profiles) into `campaign`, in one transaction. The run file is opened
-/// like any store first (so an older one is migrated, a foreign one refused). Throws
+/// like any store first (so an older one is migrated, a foreign one refused); the campaign
+/// passes check_merge_target. Throws
 /// StoreError naming the file that fails.
 MergeReport merge_store(Store& campaign, const std::filesystem::path& run_file);
 
