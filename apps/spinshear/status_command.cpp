@@ -75,6 +75,11 @@ void run_status(const StatusOptions& o) {
       }
     }
   } else {
+    if (!std::filesystem::is_directory(dir.runs()))
+      throw runner::RunnerError(dir.root().string() +
+                                " is not a campaign folder (it has no runs/ folder; `spinshear run "
+                                "CAMPAIGN.toml --dir " +
+                                dir.root().string() + "` makes one)");
     notes.push_back("no campaign file known for " + dir.root().string() +
                     ": listing its run folders only (give the campaign file to see the runs "
                     "that never started)");

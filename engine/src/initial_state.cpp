@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <numeric>
 #include <vector>
@@ -177,6 +178,43 @@ std::uint64_t inflate(const Scene& scene, Particles& p) {
 
 }  // namespace
 
+namespace {
+
+// What a failed placement tells the user, from the lattices themselves: a box where a lattice
+// holds the disks of this nu apart (placement is then certain), and the densest nu this box
+// holds on a lattice.
+std::string placement_hint(const Scene& scene) {
+  auto fits = [](std::size_t n, double length) {
+    return n >= 2 && candidate_lattices(n, length).front().min_distance >= 2.0 * kInflatedRadius;
+  };
+  auto text = [](double value) {
+    char t[32];
+    std::snprintf(t, sizeof t, "%.4g", value);
+    return std::string(t);
+  };
+  std::string hint;
+  for (double length = std::ceil(scene.box); length <= std::max(8.0 * scene.box, 400.0);
+       length += 1.0) {
+    Scene larger = scene;
+    larger.box = length;
+    if (fits(larger.particle_count(), length)) {
+      hint = "nu = " + text(scene.nu) + " fits a lattice at L = " + text(length) + " a";
+      break;
+    }
+  }
+  if (hint.empty())
+    hint = "no box up to L = " + text(std::max(8.0 * scene.box, 400.0)) + " a holds nu = " +
+           text(scene.nu) + " on a lattice";
+  std::size_t n = scene.particle_count();
+  while (n > 2 && !fits(n, scene.box)) --n;
+  if (fits(n, scene.box))
+    hint += "; this box holds up to nu = " +
+            text(static_cast<double>(n) * M_PI * kRadius * kRadius / (scene.box * scene.box));
+  return hint;
+}
+
+}  // namespace
+
 PlacementReport place_disks(const Scene& scene, Particles& p) {
   const std::size_t n = scene.particle_count();
   const double length = scene.box;
@@ -225,7 +263,7 @@ PlacementReport place_disks(const Scene& scene, Particles& p) {
       throw SceneError("nu", "could not place " + std::to_string(n) + " disks without overlap in a box of " +
                                  std::to_string(length) + " a (nu = " + std::to_string(scene.realised_nu()) +
                                  "): neither a lattice nor a random packing unjams at this size; use a " +
-                                 "smaller nu or a larger box (nu = 0.85 needs about L >= 60 a)");
+                                 "smaller nu or a larger box (" + placement_hint(scene) + ")");
   }
   report.monte_carlo_sweeps = kMonteCarloSweeps;
 

@@ -6,6 +6,7 @@
 
 #include <chrono>
 #include <random>
+#include <set>
 #include <thread>
 
 #include "test_support.hpp"
@@ -277,6 +278,41 @@ TEST(CliStore, ADeviceIsNotARegularFileAndARefusedRunLeavesNoFile) {
   EXPECT_NE(refused.exit_code, 0) << describe(refused);
   for (const char* suffix : {"-wal", "-shm", "-journal"})
     EXPECT_FALSE(std::filesystem::exists(file.string() + suffix)) << suffix << describe(refused);
+}
+
+TEST(CliMessages, ThePlacementHintFitsTheNuAskedAndItsBoxPlaces) {
+  TempDir dir;
+  std::set<std::string> hints;
+  for (const char* nu : {"0.85", "0.88"}) {
+    SCOPED_TRACE(nu);
+    const std::vector<std::string> tight = {"simulate", "--quiet", "--nu", nu, "--box", "10",
+                                            "--gamma-dot", "1e-2", "--warmup-strain", "0",
+                                            "--measure-strain", "0.01"};
+    const ProcessResult refused = run_spinshear(tight, dir.path());
+    ASSERT_NE(refused.exit_code, 0) << describe(refused);
+    const std::string lead = std::string("nu = ") + nu + " fits a lattice at L = ";
+    const auto at = refused.err.find(lead);
+    ASSERT_NE(at, std::string::npos) << describe(refused);
+    const std::string box = refused.err.substr(at + lead.size(),
+                                               refused.err.find(' ', at + lead.size()) - at - lead.size());
+    hints.insert(box);
+    auto placed = tight;
+    placed[5] = box;  // the box the hint names
+    const ProcessResult ok = run_spinshear(placed, dir.path());
+    EXPECT_EQ(ok.exit_code, 0) << "L = " << box << ": " << describe(ok);
+  }
+  EXPECT_EQ(hints.size(), 2u) << "each nu gets its own box";
+}
+
+TEST(CliMessages, StatusOnAFolderThatIsNoCampaignSaysSo) {
+  TempDir dir;
+  const auto folder = dir / "photos";
+  std::filesystem::create_directory(folder);
+  const ProcessResult r = run_spinshear({"status", folder.string()}, dir.path());
+  EXPECT_NE(r.exit_code, 0) << describe(r);
+  EXPECT_NE(r.err.find(folder.string() + " is not a campaign folder"), std::string::npos)
+      << describe(r);
+  EXPECT_EQ(r.out.find("0 runs"), std::string::npos) << describe(r);
 }
 
 TEST(CliStore, AFullDiskStopsTheRunWithACleanErrorAndTheRerunCompletesIt) {
