@@ -10,6 +10,7 @@ packages=(
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   gnuplot-nox
   slurmctld slurmd slurm-client   # the one-node Slurm of the backend tests (scripts/slurm-local.sh)
+  slurmdbd mariadb-server          # its accounting, for sacct (scripts/slurm-local.sh)
 )
 
 missing=()

@@ -35,6 +35,7 @@ struct RunOptions {
   std::size_t max_parallel = 50;
   std::vector<std::string> sbatch_args;
   bool no_merge_job = false;
+  bool wait = false;
   std::string executable;
 };
 
@@ -299,8 +300,18 @@ int run_on_slurm(const RunOptions& o, const runner::Campaign& campaign,
   std::cerr << "; scripts and task output in " << s.folder.string() << "\n"
             << "follow it with: spinshear status " << runner::shell_quote(dir.root().string())
             << "\n";
-  std::cout << s.array_job << "\n";
-  return 0;
+  std::cout << s.array_job << std::endl;  // before waiting: scripts read the id at once
+  if (!o.wait) return 0;
+  const runner::JobState end =
+      runner::wait_for_job(s.merge_job, 2.0, [&s](const runner::JobState& state) {
+        std::cerr << "spinshear run: merge job " << s.merge_job << " " << state.state
+                  << (state.reason.empty() ? "" : " (" + state.reason + ")") << "\n";
+      });
+  const int code = end.state == "COMPLETED" ? end.exit_code : (end.exit_code != 0 ? end.exit_code : 1);
+  std::cerr << "spinshear run: merge job " << s.merge_job << " ended " << end.state << ", exit "
+            << end.exit_code << "; `spinshear status " << runner::shell_quote(dir.root().string())
+            << "` shows every run\n";
+  return code;
 }
 
 void run_run(const RunOptions& o) {
@@ -310,9 +321,11 @@ void run_run(const RunOptions& o) {
     throw CLI::ValidationError("--jobs",
                                "is for the local backend; with --backend slurm, "
                                "--max-parallel limits the tasks running at a time");
-  if (o.backend == "local" && (!o.sbatch_args.empty() || o.no_merge_job))
+  if (o.backend == "local" && (!o.sbatch_args.empty() || o.no_merge_job || o.wait))
     throw CLI::ValidationError("--sbatch-arg",
-                               "--sbatch-arg and --no-merge-job need --backend slurm");
+                               "--sbatch-arg, --no-merge-job and --wait need --backend slurm");
+  if (o.wait && o.no_merge_job)
+    throw CLI::ValidationError("--wait", "waits for the merge job: it cannot go with --no-merge-job");
   const runner::Campaign campaign = load_or_exit(o.file);
   if (!o.quiet)
     for (const auto& w : campaign.warnings) std::cerr << "spinshear run: warning: " << w << "\n";
@@ -366,6 +379,9 @@ void add_run_command(CLI::App& app) {
       ->allow_extra_args(false);
   cmd->add_flag("--no-merge-job", options->no_merge_job,
                 "slurm: do not submit the merge job; run `spinshear merge DIR` yourself");
+  cmd->add_flag("--wait", options->wait,
+                "slurm: wait for the merge job to end and exit with its status (polls the "
+                "scheduler every 2 s)");
   cmd->add_option("--spinshear", options->executable,
                   "the spinshear executable the children or tasks run (default: this one)");
   cmd->callback([options]() { run_run(*options); });

@@ -6,10 +6,14 @@
 #include <algorithm>
 #include <cctype>
 #include <cerrno>
+#include <chrono>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <optional>
 #include <set>
 #include <sstream>
+#include <thread>
 
 #include "spinshear/runner/subprocess.hpp"
 #include "spinshear/schema/run_store.hpp"
@@ -169,6 +173,55 @@ SlurmSubmission submit_slurm(const Campaign& campaign, const fs::path& campaign_
   return s;
 }
 
+namespace {
+
+std::vector<std::string> split(const std::string& line, char separator) {
+  std::vector<std::string> fields;
+  std::istringstream parts(line);
+  for (std::string field; std::getline(parts, field, separator);) fields.push_back(field);
+  return fields;
+}
+
+// "12_3" -> ("12", "3"); "12" -> ("12", "N/A"), as squeue's %F|%K name a task.
+std::pair<std::string, std::string> task_key(const std::string& job_id) {
+  const auto underscore = job_id.find('_');
+  if (underscore == std::string::npos) return {job_id, "N/A"};
+  return {job_id.substr(0, underscore), job_id.substr(underscore + 1)};
+}
+
+}  // namespace
+
+std::map<std::pair<std::string, std::string>, JobState> accounting_states(
+    const std::string& jobs, std::vector<std::string>& problems) {
+  std::map<std::pair<std::string, std::string>, JobState> states;
+  CommandResult r;
+  try {
+    r = run_command({"sacct", "-n", "-P", "-X", "-j", jobs, "-o", "JobID,State,ExitCode"});
+  } catch (const RunnerError&) {
+    return states;  // no sacct on PATH: squeue alone
+  }
+  if (r.exit_code != 0) {
+    // A cluster without accounting storage says so; anything else is worth a line.
+    if (r.err.find("disabled") == std::string::npos &&
+        r.err.find("not running a supported accounting_storage") == std::string::npos)
+      problems.push_back("sacct -j " + jobs + " failed: " + trim(r.err));
+    return states;
+  }
+  std::istringstream lines(r.out);
+  for (std::string line; std::getline(lines, line);) {
+    const std::vector<std::string> fields = split(line, '|');
+    if (fields.size() < 3 || fields[0].find('[') != std::string::npos) continue;  // not yet split
+    JobState state;
+    state.state = fields[1].substr(0, fields[1].find(' '));  // "CANCELLED by 0"
+    const std::string code = fields[2].substr(0, fields[2].find(':'));
+    state.exit_code = std::atoi(code.c_str());
+    if (state.state != "COMPLETED" && fields[2] != "0:0") state.reason = "exit code " + fields[2];
+    state.from_accounting = true;
+    states[task_key(fields[0])] = state;
+  }
+  return states;
+}
+
 SchedulerView scheduler_view(const CampaignDir& dir) {
   SchedulerView view;
   std::ifstream submissions(dir.slurm() / "submissions.txt");
@@ -191,56 +244,122 @@ SchedulerView scheduler_view(const CampaignDir& dir) {
   std::string list;
   for (const auto& job : jobs) list += (list.empty() ? "" : ",") + job;
   for (const auto& job : merge_jobs) list += "," + job;
-  // state of (array job, index); index "N/A" for a job that is not an array
-  std::map<std::pair<std::string, std::string>, std::pair<std::string, std::string>> states;
+  // state of (array job, index); index "N/A" for a job that is not an array. The accounting
+  // (sacct) remembers the tasks that left the queue; squeue's view of the queue is fresher
+  // and names why a task waits.
+  std::vector<std::string> accounting_problems;
+  std::map<std::pair<std::string, std::string>, JobState> states =
+      accounting_states(list, accounting_problems);
+  bool queue_failed = false;
   try {
     const CommandResult r =
         run_command({"squeue", "-h", "-r", "-t", "all", "-j", list, "-o", "%F|%K|%T|%r"},
                     "is Slurm's client (squeue) on PATH?");
     if (r.exit_code != 0) {
-      view.problems.push_back("squeue -j " + list + " failed: " + trim(r.err) +
-                              (r.err.find("Invalid job id") != std::string::npos
-                                   ? " (Slurm forgets finished jobs after MinJobAge, 300 s by "
-                                     "default; the stores still say how every run ended)"
-                                   : ""));
+      queue_failed = true;
+      if (states.empty())
+        view.problems.push_back(
+            "squeue -j " + list + " failed: " + trim(r.err) +
+            (r.err.find("Invalid job id") != std::string::npos
+                 ? " (Slurm forgets finished jobs after MinJobAge, 300 s by default, and this "
+                   "cluster keeps no accounting (sacct); the stores still say how every run "
+                   "ended)"
+                 : ""));
     } else {
       std::istringstream lines(r.out);
       for (std::string line; std::getline(lines, line);) {
-        std::vector<std::string> fields;
-        std::istringstream parts(line);
-        for (std::string field; std::getline(parts, field, '|');) fields.push_back(field);
+        const std::vector<std::string> fields = split(line, '|');
         if (fields.size() < 4) continue;
-        states[{fields[0], fields[1]}] = {fields[2], fields[3]};
+        JobState& state = states[{fields[0], fields[1]}];
+        state.state = fields[2];
+        state.reason = fields[3] == "None" ? "" : fields[3];
+        state.from_accounting = false;
       }
     }
   } catch (const RunnerError& e) {
+    queue_failed = true;
     view.problems.push_back(e.what());
   }
+  for (auto& problem : accounting_problems) view.problems.push_back(std::move(problem));
   std::set<std::string> forgotten;
   for (const auto& [id, task] : latest) {
     SchedulerTask t;
     t.job = task.first + "_" + task.second;
     auto it = states.find(task);
     if (it != states.end()) {
-      t.state = it->second.first;
-      t.reason = it->second.second == "None" ? "" : it->second.second;
+      t.state = it->second.state;
+      t.reason = it->second.reason;
     } else {
       t.state = "unknown";
       forgotten.insert(task.first);
     }
     view.tasks[id] = t;
   }
-  if (view.problems.empty() && !forgotten.empty()) {
+  if (!queue_failed && !forgotten.empty()) {
     std::string text;
     for (const auto& job : forgotten) text += (text.empty() ? "" : ", ") + job;
     view.problems.push_back("the scheduler no longer knows some tasks of job " + text +
-                            " (finished more than MinJobAge ago, or cancelled)");
+                            " (finished more than MinJobAge ago without accounting, or "
+                            "cancelled before they started)");
   }
   for (const auto& job : merge_jobs) {
     auto it = states.find({job, "N/A"});
-    view.merge_jobs.push_back(job + " " + (it != states.end() ? it->second.first : "unknown"));
+    view.merge_jobs.push_back(job + " " + (it != states.end() ? it->second.state : "unknown"));
   }
   return view;
+}
+
+namespace {
+
+bool finished(const std::string& state) {
+  static const std::set<std::string> ends = {
+      "COMPLETED", "FAILED",  "CANCELLED", "TIMEOUT",   "NODE_FAIL", "OUT_OF_MEMORY",
+      "PREEMPTED", "BOOT_FAIL", "DEADLINE", "REVOKED", "SPECIAL_EXIT"};
+  return ends.contains(state);
+}
+
+// The state of one job that is not an array from `scontrol show job` (the controller knows
+// it until MinJobAge after its end), else from the accounting.
+std::optional<JobState> job_state(const std::string& job) {
+  const CommandResult r = run_command({"scontrol", "-o", "show", "job", job},
+                                      "is Slurm's client (scontrol) on PATH?");
+  if (r.exit_code == 0) {
+    JobState state;
+    for (const std::string& word : split(trim(r.out), ' ')) {
+      if (word.rfind("JobState=", 0) == 0) state.state = word.substr(9);
+      if (word.rfind("Reason=", 0) == 0) state.reason = word.substr(7) == "None" ? "" : word.substr(7);
+      if (word.rfind("ExitCode=", 0) == 0) state.exit_code = std::atoi(word.substr(9).c_str());
+    }
+    if (!state.state.empty()) return state;
+  }
+  std::vector<std::string> problems;
+  const auto states = accounting_states(job, problems);
+  if (auto it = states.find({job, "N/A"}); it != states.end()) return it->second;
+  return std::nullopt;
+}
+
+}  // namespace
+
+JobState wait_for_job(const std::string& job, double poll_seconds,
+                      const std::function<void(const JobState&)>& on_change) {
+  std::string last;
+  int unknown = 0;
+  for (;;) {
+    const std::optional<JobState> state = job_state(job);
+    if (!state) {
+      // Just submitted jobs are known at once; one the scheduler forgot cannot be waited for.
+      if (++unknown >= 3)
+        throw RunnerError("the scheduler does not know job " + job +
+                          " (neither scontrol nor sacct): cannot wait for it; `spinshear status` "
+                          "reads the stores");
+    } else {
+      unknown = 0;
+      if (state->state != last && on_change) on_change(*state);
+      last = state->state;
+      if (finished(state->state)) return *state;
+    }
+    std::this_thread::sleep_for(std::chrono::duration<double>(poll_seconds));
+  }
 }
 
 }  // namespace spinshear::runner

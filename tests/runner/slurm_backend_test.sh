@@ -2,8 +2,10 @@
 # The Slurm backend against a real one-node Slurm on localhost (scripts/slurm-local.sh, started
 # here in a temporary state folder and stopped at the end, also on failure): a campaign of two
 # runs and one that cannot be placed goes to Slurm as a job array plus a merge job; the test
-# waits for the scheduler, then checks the tasks' states, the merged database, what
-# `spinshear status` shows, and that a resubmission sends only the run that is not complete.
+# waits for the scheduler (`run --wait` waits for the merge job and exits with its status),
+# then checks the tasks' states, the merged database, what `spinshear status` shows (also from
+# the accounting, sacct, once the controller has forgotten the jobs, and from squeue alone
+# where there is no sacct), and that a resubmission sends only the run that is not complete.
 #   slurm_backend_test.sh SPINSHEAR_BINARY REPOSITORY
 set -euo pipefail
 bin=$1
@@ -76,9 +78,10 @@ wait_for_jobs() {
   fail "jobs $jobs still in the queue after $timeout s: $(squeue -h -r -t all -j "$jobs")"
 }
 
-# 1. Submit: three tasks, at most two at a time, and the merge job after them.
-job=$("$bin" run "$work/camp.toml" --backend slurm --max-parallel 2 --sbatch-arg=--time=00:05:00 \
-  2>"$work/submit.err") || fail "submission failed: $(cat "$work/submit.err")"
+# 1. Submit: three tasks, at most two at a time, and the merge job after them; wait for it.
+job=$(timeout 180 "$bin" run "$work/camp.toml" --backend slurm --max-parallel 2 \
+  --sbatch-arg=--time=00:05:00 --wait 2>"$work/submit.err") ||
+  fail "submission with --wait failed: $(cat "$work/submit.err")"
 [[ $job =~ ^[0-9]+$ ]] || fail "run --backend slurm printed '$job', not a job id"
 merge_job=$(cat "$dir/slurm/1/merge_job")
 grep -q "#SBATCH --array=0-2%2" "$dir/slurm/1/array.sh" || fail "no throttled array in array.sh"
@@ -86,6 +89,9 @@ grep -q "#SBATCH --time=00:05:00" "$dir/slurm/1/array.sh" || fail "--sbatch-arg 
 grep -q "submitted job array $job (3 tasks, at most 2 at a time) and merge job $merge_job" \
   "$work/submit.err" || fail "submission message: $(cat "$work/submit.err")"
 grep -q "^1 $job $merge_job " "$dir/slurm/submissions.txt" || fail "job ids not recorded"
+grep -q "merge job $merge_job ended COMPLETED, exit 0" "$work/submit.err" ||
+  fail "--wait did not wait for the merge job: $(cat "$work/submit.err")"
+[[ $(squeue -h -t all -j "$merge_job" -o '%T') == COMPLETED ]] || fail "--wait returned early"
 wait_for_jobs "$job,$merge_job" 120
 
 # 2. The scheduler's view: the two runs completed, the impossible one failed.
@@ -125,8 +131,17 @@ if "$bin" run "$work/camp.toml" --backend slurm --skip-failed 2>"$work/skip.err"
   fail "a campaign with a failed run exited 0 with --skip-failed"
 fi
 grep -q "nothing to submit" "$work/skip.err" || fail "skip: $(cat "$work/skip.err")"
-job2=$("$bin" run "$work/camp.toml" --backend slurm 2>"$work/submit2.err") ||
+# The merge job of this one fails (its database is not a store): --wait exits with its status.
+mv "$dir/campaign.sqlite" "$work/campaign.sqlite"
+echo "not a database" >"$dir/campaign.sqlite"
+set +e
+job2=$(timeout 180 "$bin" run "$work/camp.toml" --backend slurm --wait 2>"$work/submit2.err")
+code=$?
+set -e
+[[ $code -eq 1 ]] || fail "run --wait after a failed merge job exited $code: $(cat "$work/submit2.err")"
+grep -q "merge job $(cat "$dir/slurm/2/merge_job") ended FAILED, exit 1" "$work/submit2.err" ||
   fail "second submission: $(cat "$work/submit2.err")"
+mv "$work/campaign.sqlite" "$dir/campaign.sqlite"
 grep -q "#SBATCH --array=0-0%50" "$dir/slurm/2/array.sh" || fail "second array: $(cat "$dir/slurm/2/array.sh")"
 [[ $(wc -l <"$dir/slurm/2/runs.txt") -eq 1 ]] || fail "second submission runs: $(cat "$dir/slurm/2/runs.txt")"
 wait_for_jobs "$job2,$(cat "$dir/slurm/2/merge_job")" 120
@@ -138,4 +153,38 @@ for store in "$dir"/runs/*/run.sqlite; do
   [[ $(sqlite3 "$store" "SELECT sessions FROM runs") -eq 1 ]] || fail "$store was run again"
 done
 
-echo "PASS: Slurm backend, job arrays $job and $job2, in $(($(date +%s) - started)) s"
+# 6. status after the controller forgot the jobs (restarted with its state cleared): the
+# accounting still knows how every task ended. Without sacct, status says what it cannot know.
+if sacct -n -X -j "$job" -o State >/dev/null 2>&1; then
+  kill "$(cat "$state/slurmctld.pid")"
+  for _ in $(seq 100); do
+    st=$(ps -o stat= -p "$(cat "$state/slurmctld.pid" 2>/dev/null || echo 1)" 2>/dev/null || true)
+    [[ -z $st || $st == Z* ]] && break
+    sleep 0.1
+  done
+  slurmctld -c -f "$SLURM_CONF"
+  for _ in $(seq 100); do
+    [[ $(sinfo -h -o %T 2>/dev/null) == idle* ]] && break
+    sleep 0.2
+  done
+  squeue -h -j "$job" >/dev/null 2>&1 && fail "the restarted controller still knows job $job"
+  "$bin" status "$dir" >"$work/status-sacct.txt" || fail "status failed"
+  [[ $(grep -c "done .*${job}_[0-9] COMPLETED" "$work/status-sacct.txt") -eq 2 ]] ||
+    fail "status from sacct: $(cat "$work/status-sacct.txt")"
+  grep -q "failed .*${job2}_0 FAILED (exit code 1:0)" "$work/status-sacct.txt" ||
+    fail "status from sacct: $(cat "$work/status-sacct.txt")"
+  grep -q "slurm merge job $merge_job COMPLETED" "$work/status-sacct.txt" ||
+    fail "status from sacct: $(cat "$work/status-sacct.txt")"
+  mkdir "$work/no-sacct"
+  ln -s "$(command -v squeue)" "$work/no-sacct/squeue"
+  PATH=$work/no-sacct "$bin" status "$dir" >"$work/status-squeue.txt" ||
+    fail "status without sacct failed"
+  grep -q "slurm: the scheduler no longer knows some tasks of job $job, $job2" "$work/status-squeue.txt" ||
+    fail "status without sacct: $(cat "$work/status-squeue.txt")"
+  grep -q "3 runs: 2 done, 0 running, 1 failed" "$work/status-squeue.txt" ||
+    fail "status without sacct: $(cat "$work/status-squeue.txt")"
+else
+  fail "the local cluster keeps no accounting (sacct): scripts/setup.sh installs slurmdbd and mariadb-server, slurm-local.sh starts them; see $state/slurmdbd.log"
+fi
+
+echo "PASS: Slurm backend with sacct, job arrays $job and $job2, in $(($(date +%s) - started)) s"

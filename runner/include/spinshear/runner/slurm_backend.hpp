@@ -5,6 +5,7 @@
 // scheduler's view of its tasks (squeue) beside the stores' (docs/slurm.md).
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <optional>
 #include <string>
@@ -62,8 +63,29 @@ struct SchedulerView {
   bool any_submission = false;
 };
 
-/// Reads DIR/slurm/submissions.txt and asks squeue (`squeue -h -r -t all -j JOBS`) about
-/// their jobs. Never throws: what cannot be learnt is listed in `problems`.
+/// Reads DIR/slurm/submissions.txt and asks the accounting (`sacct -X -j JOBS`), which
+/// remembers tasks after they left the queue, and squeue (`squeue -h -r -t all -j JOBS`), whose
+/// view of the queue wins, about their jobs. Without accounting (no sacct, or a cluster that
+/// keeps none) squeue alone answers. Never throws: what cannot be learnt is in `problems`.
 SchedulerView scheduler_view(const CampaignDir& dir);
+
+/// One job's (or array task's) state as the scheduler reports it.
+struct JobState {
+  std::string state;   ///< PENDING, RUNNING, COMPLETED, FAILED, ...
+  std::string reason;  ///< why it waits or how it ended ("exit code 3:0"); empty: none
+  int exit_code = 0;
+  bool from_accounting = false;
+};
+
+/// sacct's states of JOBS (a comma-separated list) by (job, array index or "N/A"); empty when
+/// the cluster keeps no accounting. Failures other than "no accounting" go to `problems`.
+std::map<std::pair<std::string, std::string>, JobState> accounting_states(
+    const std::string& jobs, std::vector<std::string>& problems);
+
+/// Polls the scheduler every `poll_seconds` until `job` (not an array) has ended and returns
+/// its final state; `on_change` sees every new state. Throws RunnerError when the scheduler
+/// does not know the job.
+JobState wait_for_job(const std::string& job, double poll_seconds,
+                      const std::function<void(const JobState&)>& on_change = {});
 
 }  // namespace spinshear::runner
