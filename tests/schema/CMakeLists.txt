@@ -9,6 +9,7 @@ add_executable(schema_tests
   views_test.cpp
   merge_test.cpp
   cookbook_test.cpp
+  crash_test.cpp
 )
 target_link_libraries(schema_tests PRIVATE spinshear_schema SQLite::SQLite3 GTest::gtest_main
   spinshear_warnings)
