@@ -59,6 +59,8 @@ FolderMergeReport merge_runs(const CampaignDir& dir, const fs::path& database) {
       report.merged += merged.merged;
       report.already_present += merged.already_present;
       report.not_complete += merged.not_complete;
+    } catch (const schema::StoreLockedError&) {
+      ++report.running;  // a writer took the store between the look at its run lock and now
     } catch (const schema::StoreError& e) {
       report.errors.emplace_back(id, e.what());
     }

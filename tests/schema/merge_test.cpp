@@ -1,7 +1,11 @@
 // merge_store: run files into one campaign database, each run once, rows unchanged.
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+#include <unistd.h>
+
 #include <chrono>
+#include <csignal>
 #include <thread>
 
 #include "spinshear/schema/execute_run.hpp"
@@ -199,10 +203,36 @@ TEST(MergeCommand, AfterASigkillOfACampaignTheInterruptedRunsStoreIsNoTarget) {
       testing::run_spinshear({"run-one", file.string(), "--index", "1"}, dir.path());
   EXPECT_EQ(resumed.exit_code, 0) << resumed.err;
   EXPECT_EQ(scalar(interrupted, "SELECT status FROM runs"), "complete");
+  // A store another process has open for writing is left out as running, not an error.
+  int ready[2];
+  ASSERT_EQ(pipe(ready), 0);
+  const pid_t writer = fork();
+  if (writer == 0) {
+    close(ready[0]);
+    try {
+      Store store(interrupted);
+      [[maybe_unused]] const auto n = write(ready[1], "y", 1);
+      pause();
+    } catch (...) {
+    }
+    _exit(3);
+  }
+  close(ready[1]);
+  char byte = 0;
+  ASSERT_EQ(read(ready[0], &byte, 1), 1);
+  close(ready[0]);
+  const ProcessResult busy =
+      testing::run_spinshear({"merge", (dir / "c.runs").string()}, dir.path());
+  kill(writer, SIGKILL);
+  waitpid(writer, nullptr, 0);
+  EXPECT_EQ(busy.exit_code, 0) << busy.err;
+  EXPECT_NE(busy.out.find("merged 1 run"), std::string::npos) << busy.out;
+  EXPECT_NE(busy.out.find("1 running, left out"), std::string::npos) << busy.out;
   const ProcessResult merged =
       testing::run_spinshear({"merge", (dir / "c.runs").string()}, dir.path());
   EXPECT_EQ(merged.exit_code, 0) << merged.err;
-  EXPECT_NE(merged.out.find("merged 2 runs"), std::string::npos) << merged.out;
+  EXPECT_NE(merged.out.find("merged 1 run"), std::string::npos) << merged.out;
+  EXPECT_NE(merged.out.find("it holds 2 complete runs"), std::string::npos) << merged.out;
 }
 
 }  // namespace
