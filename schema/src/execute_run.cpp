@@ -75,7 +75,7 @@ RunResult execute_run(const RunSpec& spec, const std::filesystem::path& path,
   auto notice = [&options](const std::string& text) {
     if (options.on_notice) options.on_notice(text);
   };
-  Store store(path, options_for_archive(path, options.store));  // an archive is read back
+  Store store(path, options_for_run_store(path, options.store));  // an archive is read back
   RunWriter writer(store, spec);
   RunResult result;
   result.run_id = spec.id();

@@ -159,8 +159,9 @@ fs::path folder_of(const fs::path& path) {
 
 }  // namespace
 
-StoreOptions options_for_archive(const fs::path& path, StoreOptions options) {
+StoreOptions options_for_run_store(const fs::path& path, StoreOptions options) {
   std::error_code error;
+  options.remove_if_left_empty = true;
   if (!options.read_only && fs::is_regular_file(path, error) &&
       access(folder_of(path).c_str(), W_OK) != 0) {
     options.read_only = true;
@@ -326,20 +327,39 @@ Store::Store(const fs::path& path, const StoreOptions& options,
   } catch (...) {
     sqlite3_close_v2(db_);
     db_ = nullptr;
-    release_lock();
-    // A store refused on creation leaves nothing behind (the lock kept others out of it).
-    if (!existed && !options_.read_only) {
+    // A store refused on creation leaves nothing behind. Only while holding the lock: a writer
+    // refused by another's lock must not remove the file the other has just created.
+    if (!existed && locked_) {
       for (const char* suffix : {"", "-wal", "-shm", "-journal"})
         fs::remove(path_.string() + suffix, error);
     }
+    release_lock();
     throw;
   }
 }
 
 Store::~Store() {
+  const bool remove = created_ && options_.remove_if_left_empty && holds_no_row();
   leave_wal_mode();
   sqlite3_close_v2(db_);
+  if (remove) {
+    std::error_code error;  // still locked: nobody else opened it meanwhile
+    for (const char* suffix : {"", "-wal", "-shm", "-journal"})
+      fs::remove(path_.string() + suffix, error);
+  }
   release_lock();
+}
+
+bool Store::holds_no_row() noexcept {
+  if (db_ == nullptr || options_.read_only) return false;
+  try {
+    Statement tables(*this, "SELECT name FROM sqlite_schema WHERE type = 'table'");
+    while (tables.step())
+      if (count("SELECT 1 FROM \"" + tables.column_text(0) + "\" LIMIT 1") > 0) return false;
+    return true;
+  } catch (const std::exception&) {
+    return false;  // when in doubt, keep the file
+  }
 }
 
 void Store::lock_for_writing() {
@@ -443,6 +463,7 @@ void Store::open(const std::vector<Migration>& list) {
       throw StoreError(path_, "no such store: the file does not exist");
     if (!fs::is_directory(parent, error))
       throw StoreError(path_, "the folder " + parent.string() + " does not exist: create it first");
+    created_ = true;
   }
 
   const bool folder_writable = access(parent.c_str(), W_OK) == 0;

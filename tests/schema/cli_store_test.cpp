@@ -4,6 +4,7 @@
 // what was stored intact.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <random>
 #include <set>
@@ -270,6 +271,15 @@ TEST(CliStore, ADeviceIsNotARegularFileAndARefusedRunLeavesNoFile) {
   EXPECT_NE(null.exit_code, 0) << describe(null);
   EXPECT_NE(null.err.find("/dev/null: is not a regular file"), std::string::npos) << describe(null);
   EXPECT_EQ(null.err.find("full"), std::string::npos) << describe(null);
+  // A run refused after its store was created leaves no empty store behind.
+  const auto huge = dir / "huge.sqlite";
+  auto too_many = short_run(huge);
+  *(std::find(too_many.begin(), too_many.end(), "--box") + 1) = "1e308";
+  const ProcessResult overflow = run_spinshear(too_many, dir.path());
+  EXPECT_NE(overflow.exit_code, 0) << describe(overflow);
+  EXPECT_NE(overflow.err.find(huge.string()), std::string::npos) << describe(overflow);
+  for (const char* suffix : {"", "-wal", "-shm", "-journal"})
+    EXPECT_FALSE(std::filesystem::exists(huge.string() + suffix)) << suffix << describe(overflow);
   // A scene that cannot be placed is stored as failed, with no -wal or -shm beside it.
   const auto file = dir / "dense.sqlite";
   auto dense = short_run(file);

@@ -305,6 +305,24 @@ TEST(Store, ARefusedNewStoreLeavesNoFileBehind) {
     EXPECT_FALSE(std::filesystem::exists(file.string() + suffix)) << suffix;
 }
 
+TEST(Store, ARunStoreCreatedForARefusedRunIsRemovedAtClose) {
+  TempDir dir;
+  const auto fresh = dir / "fresh.sqlite";
+  { Store store(fresh, options_for_run_store(fresh, {})); }  // created, nothing written
+  for (const char* suffix : {"", "-wal", "-shm", "-journal"})
+    EXPECT_FALSE(std::filesystem::exists(fresh.string() + suffix)) << suffix;
+  const auto kept = dir / "kept.sqlite";
+  { Store store(kept); }  // an empty store opened without the option stays
+  { Store store(kept, options_for_run_store(kept, {})); }  // existed before: stays
+  EXPECT_TRUE(std::filesystem::exists(kept));
+  const auto written = dir / "written.sqlite";
+  {
+    Store store(written, options_for_run_store(written, {}));
+    store.execute("CREATE TABLE note (x); INSERT INTO note VALUES (1)");
+  }
+  EXPECT_EQ(scalar(written, "SELECT x FROM note"), "1");
+}
+
 TEST(Store, ACompleteStoreReadsFromAFolderNoOneMayWrite) {
   TempDir dir;
   const auto folder = dir / "archive";

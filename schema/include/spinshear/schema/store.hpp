@@ -60,12 +60,16 @@ struct StoreOptions {
   /// fails like a full disk.
   std::uint64_t max_page_count = 0;
   int busy_timeout_ms = 10000;  ///< how long to wait for another writer's lock
+  /// Delete the file at close when this object created it and no table holds a row then (a
+  /// run refused after its store was created leaves no empty store behind).
+  bool remove_if_left_empty = false;
 };
 
-/// `options`, or read-only ones when `path` is a store in a folder this user cannot write (an
-/// archive): a writer that finds its run complete there only reads it back; any write fails
-/// naming the folder.
-StoreOptions options_for_archive(const std::filesystem::path& path, StoreOptions options);
+/// The options of a run's own store: `options`, read-only when `path` is a store in a folder
+/// this user cannot write (an archive: a writer that finds its run complete there only reads
+/// it back; any write fails naming the folder), and removed at close when the store was created
+/// for a run that was refused before a row was written.
+StoreOptions options_for_run_store(const std::filesystem::path& path, StoreOptions options);
 
 /// Who holds the writer's lock of the store at `path` ("process 1234"), or nothing when no
 /// other process has it open for writing.
@@ -143,12 +147,14 @@ class Store {
   void lock_for_writing();
   void release_lock() noexcept;
   void leave_wal_mode() noexcept;
+  bool holds_no_row() noexcept;
 
   std::filesystem::path path_;
   StoreOptions options_;
   sqlite3* db_ = nullptr;
   int version_ = 0;
   bool locked_ = false;  ///< this object holds a share of the process's writer lock
+  bool created_ = false;  ///< this object created the file
   std::uint64_t device_ = 0, inode_ = 0;
 };
 
