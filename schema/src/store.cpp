@@ -389,6 +389,9 @@ void Store::lock_for_writing() {
       throw StoreLockedError(path_, "the store is being written by " + holder +
                                         ": a store has one writer at a time; wait for it to "
                                         "finish or use another file");
+    // A file system without these locks (some network or FUSE mounts): SQLite's own locks
+    // still keep its transactions apart.
+    if (error == EINVAL || error == ENOLCK || error == ENOSYS || error == EOPNOTSUPP) return;
     throw StoreError(path_, std::string("cannot lock it for writing: ") + std::strerror(error));
   }
   struct flock pid = one_byte(F_RDLCK, kWriterPidBase + ::getpid());
@@ -417,7 +420,7 @@ void Store::leave_wal_mode() noexcept {
   // folder or medium, where WAL would need its -shm file. It fails harmlessly while another
   // connection has the store open (that one leaves WAL when it closes); the next writer
   // switches to WAL again.
-  if (db_ == nullptr || options_.read_only || !locked_ || sqlite3_get_autocommit(db_) == 0) return;
+  if (db_ == nullptr || options_.read_only || sqlite3_get_autocommit(db_) == 0) return;
   sqlite3_busy_timeout(db_, 0);
   sqlite3_exec(db_, "PRAGMA journal_mode = DELETE", nullptr, nullptr, nullptr);
 }
