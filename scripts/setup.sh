@@ -15,6 +15,7 @@ packages=(
   gnuplot-nox
   help2man                        # the man pages, from the --help texts
   slurmctld slurmd slurm-client   # the one-node Slurm of the backend tests (scripts/slurm-local.sh)
+  slurmdbd mariadb-server          # its accounting, for sacct (scripts/slurm-local.sh)
   "$@"
 )
 
