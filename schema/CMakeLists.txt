@@ -24,6 +24,7 @@ endif()
 
 add_library(spinshear_schema
   src/run_spec.cpp
+  src/parameters.cpp
   src/store.cpp
   src/run_store.cpp
   src/execute_run.cpp

@@ -7,38 +7,42 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <variant>
+#include <vector>
 #include <sstream>
 
 #include "commands.hpp"
 #include "spinshear/engine/protocol.hpp"
 #include "spinshear/schema/execute_run.hpp"
+#include "spinshear/schema/parameters.hpp"
 #include "summary_output.hpp"
 
 namespace spinshear::apps {
 
 namespace {
 
+// The run's parameters come from the registry (schema/parameters.hpp): one option per
+// parameter, typed as text so that the registry parses and checks it exactly as the campaign
+// reader does.
+struct ParameterOption {
+  const schema::Parameter* parameter = nullptr;
+  CLI::Option* option = nullptr;
+  std::string text;
+};
+
 struct SimulateOptions {
-  engine::Scene scene;
-  std::optional<double> tau, tau_scaled;
-  double warmup_strain = 2.0, measure_strain = 5.0;
-  double warmup_time = -1.0, measure_time = -1.0;
-  std::uint64_t sample_every = 50;
-  std::uint64_t replica = 0;
-  std::string friction = "capped";
+  std::vector<std::unique_ptr<ParameterOption>> parameters;
+  CLI::Option* record_option = nullptr;
+  std::string record;
   std::string db;
-  std::string record = "gr";
-  std::uint64_t checkpoint_every = 0;
-  double checkpoint_seconds = 600.0;
   bool json = false, quiet = false;
 };
 
-// The option a scene key comes from, so errors name what the user typed.
-const std::map<std::string, std::string> kOptionOfKey = {
-    {"nu", "--nu"}, {"mu", "--mu"}, {"gamma_dot", "--gamma-dot"}, {"tau", "--tau"},
-    {"box", "--box"}, {"dt", "--dt"}, {"friction", "--friction"},
-    {"warmup", "--warmup-strain/--warmup-time"}, {"measure", "--measure-strain/--measure-time"},
-    {"sample_interval", "--sample-every"}, {"record", "--record"}, {"replica", "--replica"}};
+// The option a registry key comes from, so errors name what the user typed.
+std::string option_of(const std::string& key) {
+  if (const schema::Parameter* p = schema::find_parameter(key)) return p->option;
+  return "--" + key;
+}
 
 class ProgressLine {
  public:
@@ -70,46 +74,37 @@ class ProgressLine {
   Clock::time_point start_{}, last_{};
 };
 
-schema::Recording parse_record(const std::string& list) {
-  schema::Recording record;
-  record.pair_distribution = false;
+// --record's comma-separated list gives the three record.* parameters at once.
+void add_record(schema::GivenValues& given, const std::string& list) {
+  bool collisions = false, samples = false, gr = false;
   std::istringstream items(list);
   for (std::string item; std::getline(items, item, ',');) {
     if (item == "collisions") {
-      record.collisions = true;
+      collisions = true;
     } else if (item == "samples") {
-      record.samples = true;
+      samples = true;
     } else if (item == "gr") {
-      record.pair_distribution = true;
+      gr = true;
     } else if (item == "all") {
-      record = {true, true, true};
+      collisions = samples = gr = true;
     } else if (item != "none") {
       throw engine::SceneError("record", "unknown record '" + item +
                                              "': give a comma-separated list of collisions, "
                                              "samples, gr, or all or none");
     }
   }
-  return record;
+  given["record.collisions"] = collisions;
+  given["record.samples"] = samples;
+  given["record.gr"] = gr;
 }
 
-schema::RunSpec run_spec(SimulateOptions& o) {
-  if (o.tau && o.tau_scaled) throw engine::SceneError("tau", "give --tau or --tau-scaled, not both");
-  schema::RunSpec spec;
-  o.scene.friction = engine::friction_rule_from_string(o.friction);
-  if (o.tau) o.scene.tau = *o.tau;
-  if (o.tau_scaled) {
-    o.scene.tau = *o.tau_scaled * o.scene.gamma_dot * o.scene.gamma_dot;
-    spec.torque_form = schema::TorqueForm::tau_scaled;
-  }
-  engine::validate(o.scene);
-  spec.scene = o.scene;
-  spec.replica = o.replica;
-  spec.protocol.warmup_steps = engine::steps_for(o.warmup_strain, o.warmup_time, o.scene, "warmup");
-  spec.protocol.measure_steps = engine::steps_for(o.measure_strain, o.measure_time, o.scene, "measure");
-  spec.protocol.sample_interval = o.sample_every;
-  spec.record = parse_record(o.record);
-  schema::validate(spec);
-  return spec;
+schema::ResolvedRun resolve_options(const SimulateOptions& o) {
+  schema::GivenValues given;
+  for (const auto& slot : o.parameters)
+    if (slot->option->count() > 0)
+      given[slot->parameter->name] = schema::parse_value(*slot->parameter, slot->text);
+  if (o.record_option->count() > 0) add_record(given, o.record);
+  return schema::resolve(given);
 }
 
 // SIGINT / SIGTERM while writing a store: save a checkpoint at the next sample and stop. A
@@ -140,7 +135,8 @@ class StopOnSignals {
 };
 
 void run_simulate(SimulateOptions& o) {
-  const schema::RunSpec spec = run_spec(o);
+  const schema::ResolvedRun run = resolve_options(o);
+  const schema::RunSpec& spec = run.spec;
   if (engine::is_dense(spec.scene) && !o.quiet)
     std::cerr << "spinshear: warning: nu = " << spec.scene.nu
               << " is above 0.85: preparation is slow and the flow may crystallise or band\n";
@@ -151,8 +147,8 @@ void run_simulate(SimulateOptions& o) {
   options.on_notice = [quiet = o.quiet](const std::string& text) {
     if (!quiet) std::cerr << "spinshear: " << text << "\n";
   };
-  options.checkpoint_every_steps = o.checkpoint_every;
-  options.checkpoint_seconds = o.checkpoint_seconds;
+  options.checkpoint_every_steps = run.checkpoint_every_steps;
+  options.checkpoint_seconds = run.checkpoint_seconds;
   options.stop_requested = [] { return stop_signal != 0; };
 
   schema::RunResult result;
@@ -173,7 +169,7 @@ void run_simulate(SimulateOptions& o) {
   facts.particle_steps_per_second = result.particle_steps_per_second;
   facts.neighbour_builds = result.neighbour_builds;
   if (o.json) {
-    nlohmann::json j = summary_json(spec.scene, result.summary, facts);
+    nlohmann::json j = summary_json(spec, result.summary, facts);
     j["run_id"] = result.run_id;
     if (!o.db.empty()) {
       j["store"] = o.db;
@@ -201,51 +197,36 @@ void run_simulate(SimulateOptions& o) {
 
 void add_simulate_command(CLI::App& app) {
   auto options = std::make_shared<SimulateOptions>();
-  options->scene.box = 40.0;
   CLI::App* cmd = app.add_subcommand(
       "simulate", "Run one scene and print its summary; with --db, write it into a store (a killed "
                   "run resumes when the same command is run again)");
-  auto& s = options->scene;
-  cmd->add_option("--nu", s.nu, "area fraction, in (0, 0.9069)")->capture_default_str();
-  cmd->add_option("--mu", s.mu, "kinetic friction coefficient, >= 0")->capture_default_str();
-  cmd->add_option("--gamma-dot", s.gamma_dot, "shear rate [1/t_col], >= 0")->capture_default_str();
-  auto* tau = cmd->add_option("--tau", options->tau, "external torque tau~ [1/t_col^2]");
-  auto* tau_scaled = cmd->add_option("--tau-scaled", options->tau_scaled, "external torque tau~/gamma_dot^2");
-  tau->excludes(tau_scaled);
-  cmd->add_option("--box", s.box, "box side L [a], >= 8")->capture_default_str();
-  cmd->add_option("--dt", s.dt, "time step [t_col], in (0, 0.2)")->capture_default_str();
-  cmd->add_option("--seed", s.seed, "random seed")->capture_default_str();
-  cmd->add_option("--replica", options->replica, "replica number (part of the run's identity)")
-      ->capture_default_str();
-  cmd->add_option("--warmup-strain", options->warmup_strain, "warm-up window as a strain")->capture_default_str();
-  cmd->add_option("--measure-strain", options->measure_strain, "measurement window as a strain")->capture_default_str();
-  cmd->add_option("--warmup-time", options->warmup_time, "warm-up window [t_col] (overrides the strain; needed when gamma_dot = 0)");
-  cmd->add_option("--measure-time", options->measure_time, "measurement window [t_col] (overrides the strain)");
-  cmd->add_option("--sample-every", options->sample_every, "steps between samples")->capture_default_str();
-  cmd->add_option("--friction", options->friction, "friction rule: capped (default) or sign")->capture_default_str();
   auto* db = cmd->add_option("--db", options->db,
                              "store FILE (SQLite): write the run into it, or resume it there");
-  cmd->add_option("--record", options->record,
-                  "what to compute and store beyond the summary: a comma-separated list of "
-                  "collisions, samples, gr (g(r) and g0), or all or none; collisions and samples "
-                  "need --db")
-      ->capture_default_str();
-  cmd->add_option("--checkpoint-every", options->checkpoint_every,
-                  "checkpoint at least every STEPS steps (0: by wall clock only)")
-      ->capture_default_str()
-      ->needs(db);
-  cmd->add_option("--checkpoint-seconds", options->checkpoint_seconds,
-                  "checkpoint at least every SECONDS of wall clock (0: never by wall clock)")
-      ->capture_default_str()
-      ->needs(db);
+  for (const auto& p : schema::parameters()) {
+    if (p.option == "--record") continue;
+    auto slot = std::make_unique<ParameterOption>();
+    slot->parameter = &p;
+    std::string names = p.option;
+    for (const auto& alias : p.aliases) names += "," + alias;
+    std::string help = p.help + "; " + p.allowed();
+    if (!std::holds_alternative<std::monostate>(p.default_value) || !p.default_text.empty())
+      help += "; default " + p.default_description();
+    slot->option = cmd->add_option(names, slot->text, help);
+    if (p.name == "checkpoint_every" || p.name == "checkpoint_seconds") slot->option->needs(db);
+    options->parameters.push_back(std::move(slot));
+  }
+  options->record_option =
+      cmd->add_option("--record", options->record,
+                      "what to compute and store beyond the summary: a comma-separated list of "
+                      "collisions, samples, gr (g(r) and g0), or all or none; collisions and "
+                      "samples need --db; default gr");
   cmd->add_flag("--json", options->json, "print the summary as one JSON object");
   cmd->add_flag("--quiet", options->quiet, "no progress on stderr");
   cmd->callback([options]() {
     try {
       run_simulate(*options);
     } catch (const engine::SceneError& e) {
-      auto it = kOptionOfKey.find(e.key());
-      throw engine::SceneError(it != kOptionOfKey.end() ? it->second : "--" + e.key(), e.what());
+      throw engine::SceneError(option_of(e.key()), e.what());
     }
   });
 }

@@ -3,6 +3,10 @@
 #include <cmath>
 #include <cstdio>
 #include <string>
+#include <type_traits>
+#include <variant>
+
+#include "spinshear/schema/parameters.hpp"
 
 namespace spinshear::apps {
 
@@ -24,19 +28,22 @@ double bagnold_scale(std::string_view unit, double gamma_dot) {
 }
 }  // namespace
 
-nlohmann::json summary_json(const engine::Scene& scene, const engine::Summary& summary,
+nlohmann::json summary_json(const schema::RunSpec& spec, const engine::Summary& summary,
                             const RunFacts& facts) {
+  const engine::Scene& scene = spec.scene;
   nlohmann::json j;
   j["N"] = scene.particle_count();
   j["nu"] = scene.realised_nu();
-  j["nu_requested"] = scene.nu;
-  j["mu"] = scene.mu;
-  j["gamma_dot"] = scene.gamma_dot;
-  j["tau"] = scene.tau;
-  j["box"] = scene.box;
-  j["dt"] = scene.dt;
-  j["seed"] = scene.seed;
-  j["friction"] = engine::to_string(scene.friction);
+  // The parameters under their JSON keys, as the registry lists them.
+  for (const auto& p : schema::parameters()) {
+    if (p.json_key.empty()) continue;
+    std::visit(
+        [&](const auto& value) {
+          if constexpr (!std::is_same_v<std::decay_t<decltype(value)>, std::monostate>)
+            j[p.json_key] = value;
+        },
+        p.stored(spec));
+  }
   j["steps"] = facts.steps;
   j["wall_seconds"] = facts.wall_seconds;
   j["particle_steps_per_second"] = facts.particle_steps_per_second;

@@ -5,6 +5,7 @@
 #include <ostream>
 
 #include "spinshear/engine/measurement.hpp"
+#include "spinshear/schema/run_spec.hpp"
 
 namespace spinshear::apps {
 
@@ -15,7 +16,8 @@ struct RunFacts {
   std::uint64_t neighbour_builds = 0;
 };
 
-nlohmann::json summary_json(const engine::Scene& scene, const engine::Summary& summary,
+/// The run's parameters under the registry's JSON keys, the summary and the facts.
+nlohmann::json summary_json(const schema::RunSpec& spec, const engine::Summary& summary,
                             const RunFacts& facts);
 void print_summary_table(std::ostream& out, const engine::Scene& scene,
                          const engine::Summary& summary, const RunFacts& facts);

@@ -15,6 +15,9 @@
 #include <set>
 #include <sstream>
 #include <tuple>
+#include <variant>
+
+#include "spinshear/schema/parameters.hpp"
 
 namespace spinshear::runner {
 
@@ -173,80 +176,26 @@ std::string join(const std::vector<std::string>& items, const char* separator = 
 
 // ---------------------------------------------------------------------------------------------
 // The settings of a run: [scene] gives the defaults, an axis value or an override replaces a
-// field. Every field remembers where it was set, so a failed validation names that line.
+// parameter. Every value remembers where it was set, so a failed validation names that line.
+// The parameters, their types, defaults and ranges are those of the registry
+// (schema/parameters.hpp), shared with `spinshear simulate`.
 
 struct Settings {
-  std::optional<Sourced<double>> nu, mu, gamma_dot, tau, tau_scaled;
-  std::optional<Sourced<double>> box, dt, velocity_noise, overlap_limit, checkpoint_seconds;
-  std::optional<Sourced<double>> warmup_strain, warmup_time, measure_strain, measure_time;
-  std::optional<Sourced<double>> gr_range, gr_bin_width, g0_fit_width, profile_bin_width;
-  std::optional<Sourced<std::uint64_t>> sample_interval, gr_interval, replicas;
-  std::optional<Sourced<engine::FrictionRule>> friction;
-  std::optional<Sourced<bool>> record_collisions, record_samples, record_gr;
-};
+  std::map<std::string, Sourced<schema::ParameterValue>> values;  // by parameter name
+  std::optional<Sourced<std::uint64_t>> replicas;
 
-enum class Group { single, torque, warmup, measure };
-
-struct DoubleKey {
-  const char* name;
-  std::optional<Sourced<double>> Settings::*field;
-  const char* allowed;
-  Group group;
-};
-
-// The allowed ranges are those of engine::validate and schema::validate (physics.md §1),
-// which check every expanded run; they are repeated here for the messages.
-const DoubleKey kDoubleKeys[] = {
-    {"nu", &Settings::nu, "area fraction, in (0, 0.9069)", Group::single},
-    {"mu", &Settings::mu, "friction coefficient, >= 0", Group::single},
-    {"gamma_dot", &Settings::gamma_dot, "shear rate [1/t_col], >= 0", Group::single},
-    {"tau", &Settings::tau, "torque tau~ [1/t_col^2], finite", Group::torque},
-    {"tau_scaled", &Settings::tau_scaled, "torque tau~/gamma_dot^2, finite (needs gamma_dot > 0)",
-     Group::torque},
-    {"box", &Settings::box, "box side L [a], >= 8", Group::single},
-    {"dt", &Settings::dt, "time step [t_col], in (0, 0.2)", Group::single},
-    {"velocity_noise", &Settings::velocity_noise,
-     "initial velocity noise [a/t_col], >= 0 (default a*gamma_dot)", Group::single},
-    {"overlap_limit", &Settings::overlap_limit, "largest tolerated overlap [a], in (0, 1)",
-     Group::single},
-    {"checkpoint_seconds", &Settings::checkpoint_seconds,
-     "wall-clock seconds between checkpoints, > 0", Group::single},
-    {"warmup_strain", &Settings::warmup_strain, "warm-up window as a strain, >= 0", Group::warmup},
-    {"warmup_time", &Settings::warmup_time, "warm-up window [t_col], >= 0", Group::warmup},
-    {"measure_strain", &Settings::measure_strain, "measurement window as a strain, > 0",
-     Group::measure},
-    {"measure_time", &Settings::measure_time, "measurement window [t_col], > 0", Group::measure},
-    {"gr_range", &Settings::gr_range, "g(r) up to this distance [a], > 2 + gr_bin_width",
-     Group::single},
-    {"gr_bin_width", &Settings::gr_bin_width, "g(r) bin width [a], > 0", Group::single},
-    {"g0_fit_width", &Settings::g0_fit_width,
-     "g0 fit over [2a, 2a + w], w [a] in [gr_bin_width, gr_range - 2)", Group::single},
-    {"profile_bin_width", &Settings::profile_bin_width,
-     "bin width of the profiles across y [a], in (0, box]", Group::single},
-};
-
-struct UIntKey {
-  const char* name;
-  std::optional<Sourced<std::uint64_t>> Settings::*field;
-  std::uint64_t minimum;
-  const char* allowed;
-};
-
-const UIntKey kUIntKeys[] = {
-    {"sample_interval", &Settings::sample_interval, 1, "steps between samples, an integer >= 1"},
-    {"gr_interval", &Settings::gr_interval, 1, "samples between g(r) evaluations, an integer >= 1"},
-    {"replicas", &Settings::replicas, 1, "independent repetitions, an integer >= 1"},
-};
-
-struct BoolKey {
-  const char* name;
-  std::optional<Sourced<bool>> Settings::*field;
-};
-
-const BoolKey kRecordKeys[] = {
-    {"collisions", &Settings::record_collisions},
-    {"samples", &Settings::record_samples},
-    {"gr", &Settings::record_gr},
+  const Sourced<schema::ParameterValue>* find(const std::string& name) const {
+    auto it = values.find(name);
+    return it == values.end() ? nullptr : &it->second;
+  }
+  std::optional<double> real(const std::string& name) const {
+    const auto* v = find(name);
+    if (v == nullptr) return std::nullopt;
+    return std::get<double>(v->value);
+  }
+  void set_real(const std::string& name, double value, const Origin& origin) {
+    values[name] = Sourced<schema::ParameterValue>{value, origin};
+  }
 };
 
 const std::vector<std::string> kAxes = {"nu", "mu", "gamma_dot", "tau", "tau_scaled"};
@@ -254,23 +203,24 @@ bool is_axis(const std::string& key) {
   return std::find(kAxes.begin(), kAxes.end(), key) != kAxes.end();
 }
 
+// The parameters a campaign file may set ([scene] and override sets; not the seed and the
+// replica, which the campaign gives every run).
+bool in_campaigns(const schema::Parameter& p) {
+  return p.scope == schema::ParameterScope::everywhere;
+}
+
+std::string allowed_text(const schema::Parameter& p) { return p.help + ", " + p.allowed(); }
+
 void merge(Settings& base, const Settings& top) {
-  std::set<Group> replaced;
-  for (const auto& k : kDoubleKeys)
-    if (k.group != Group::single && top.*k.field) replaced.insert(k.group);
-  for (const auto& k : kDoubleKeys) {
-    if (k.group == Group::single) {
-      if (top.*k.field) base.*k.field = top.*k.field;
-    } else if (replaced.count(k.group)) {
-      // One form of a window or of the torque replaces the other form.
-      base.*k.field = top.*k.field;
-    }
-  }
-  for (const auto& k : kUIntKeys)
-    if (top.*k.field) base.*k.field = top.*k.field;
-  for (const auto& k : kRecordKeys)
-    if (top.*k.field) base.*k.field = top.*k.field;
-  if (top.friction) base.friction = top.friction;
+  // One form of a window or of the torque replaces the other form.
+  std::set<std::string> replaced;
+  for (const auto& [name, value] : top.values)
+    if (const auto* p = schema::find_parameter(name); p && !p->group.empty())
+      replaced.insert(p->group);
+  for (const auto& p : schema::parameters())
+    if (!p.group.empty() && replaced.contains(p.group)) base.values.erase(p.name);
+  for (const auto& [name, value] : top.values) base.values[name] = value;
+  if (top.replicas) base.replicas = top.replicas;
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -383,7 +333,7 @@ class Parser {
   void expand();
   void build_run(const Settings& s, const Point& point, const GridBlock& block,
                  const std::vector<std::size_t>& applied, std::uint64_t replica);
-  Origin origin_of(const Settings& s, const std::string& engine_key) const;
+  Origin origin_of(const Settings& s, const std::string& key) const;
 
   std::string file_;
   std::vector<Diagnostic> diagnostics_;
@@ -489,13 +439,34 @@ Settings Parser::read_settings(const toml::table& table, const std::string& path
                                bool is_override) {
   Settings s;
   std::vector<std::string> allowed;
-  for (const auto& k : kDoubleKeys)
-    if (!is_override || !is_axis(k.name)) allowed.emplace_back(k.name);
-  for (const auto& k : kUIntKeys)
-    if (is_override || std::string(k.name) != "replicas") allowed.emplace_back(k.name);
-  allowed.emplace_back("friction");
-  allowed.emplace_back("record");
+  for (const auto& p : schema::parameters()) {
+    if (!in_campaigns(p) || (is_override && p.axis)) continue;
+    const std::string top = p.name.substr(0, p.name.find('.'));
+    if (std::find(allowed.begin(), allowed.end(), top) == allowed.end()) allowed.push_back(top);
+  }
+  if (is_override) allowed.emplace_back("replicas");
   const std::string where = is_override ? path : "[" + path + "]";
+
+  // A value of the parameter's type; its range is checked with the whole run (resolve).
+  auto read_value = [&](const schema::Parameter& p, const toml::node& node, const Origin& at) {
+    const std::string what = allowed_text(p);
+    std::optional<schema::ParameterValue> value;
+    switch (p.type) {
+      case schema::ParameterType::real:
+        if (auto v = number(node, at, what)) value = *v;
+        break;
+      case schema::ParameterType::count:
+        if (auto v = unsigned_integer(node, at, 0, what)) value = *v;
+        break;
+      case schema::ParameterType::flag:
+        if (auto v = boolean(node, at, what)) value = *v;
+        break;
+      case schema::ParameterType::choice:
+        if (auto v = string(node, at, what)) value = *v;
+        break;
+    }
+    if (value) s.values[p.name] = Sourced<schema::ParameterValue>{*value, at};
+  };
 
   for (auto&& [k, node] : table) {
     const std::string key(k.str());
@@ -507,75 +478,51 @@ Settings Parser::read_settings(const toml::table& table, const std::string& path
                 join(allowed) + ")");
       continue;
     }
-    if (!is_override && key == "replicas") {
-      error(at, "belongs in [campaign] (an [[override]] may also set it)");
+    if (key == "replicas") {
+      if (!is_override)
+        error(at, "belongs in [campaign] (an [[override]] may also set it)");
+      else if (auto v = unsigned_integer(node, at, 1, "independent repetitions, an integer >= 1"))
+        s.replicas = Sourced<std::uint64_t>{*v, at};
       continue;
     }
-    bool known = false;
-    for (const auto& d : kDoubleKeys) {
-      if (key != d.name) continue;
-      known = true;
-      if (auto v = number(node, at, d.allowed)) {
-        const std::string name = d.name;
-        // Ranges the engine does not check itself (it treats these as numerical options).
-        if (name == "velocity_noise" && !(std::isfinite(*v) && *v >= 0.0))
-          error(at, std::string("must be ") + d.allowed + ", got " + number_text(*v));
-        else if (name == "checkpoint_seconds" && !(std::isfinite(*v) && *v > 0.0))
-          error(at, std::string("must be ") + d.allowed + ", got " + number_text(*v));
-        else
-          s.*d.field = Sourced<double>{*v, at};
-      }
-    }
-    for (const auto& u : kUIntKeys) {
-      if (key != u.name) continue;
-      known = true;
-      if (auto v = unsigned_integer(node, at, u.minimum, u.allowed))
-        s.*u.field = Sourced<std::uint64_t>{*v, at};
-    }
-    if (known) continue;
-    if (key == "friction") {
-      if (auto v = string(node, at, "'capped' or 'sign'")) {
-        if (*v == "capped" || *v == "sign")
-          s.friction = Sourced<engine::FrictionRule>{engine::friction_rule_from_string(*v), at};
-        else
-          error(at,
-                "must be 'capped' (the consistent discretisation, default) or 'sign' (the raw "
-                "sign law), got '" +
-                    *v + "'");
-      }
-    } else if (key == "record") {
+    if (key == "record") {
       const auto* record =
           this->table(node, at, "{ collisions = bool, samples = bool, gr = bool }");
       if (record == nullptr) continue;
+      std::vector<std::string> record_keys;
+      for (const auto& p : schema::parameters())
+        if (p.name.starts_with("record.")) record_keys.push_back(p.name.substr(7));
       for (auto&& [rk, rnode] : *record) {
         const std::string rkey(rk.str());
         const Origin rat{line_of(rnode), at.key + "." + rkey};
-        bool found = false;
-        for (const auto& b : kRecordKeys) {
-          if (rkey != b.name) continue;
-          found = true;
-          if (auto v = boolean(rnode, rat, "record it or not")) s.*b.field = Sourced<bool>{*v, rat};
-        }
-        if (!found) unknown_key(rat, rkey, {"collisions", "samples", "gr"}, at.key);
+        if (const auto* p = schema::find_parameter("record." + rkey))
+          read_value(*p, rnode, rat);
+        else
+          unknown_key(rat, rkey, record_keys, at.key);
       }
-    } else {
-      unknown_key(at, key, allowed, where);
+      continue;
     }
+    const schema::Parameter* p = schema::find_parameter(key);
+    if (p == nullptr || !in_campaigns(*p) || key.starts_with("record.")) {
+      unknown_key(at, key, allowed, where);
+      continue;
+    }
+    read_value(*p, node, at);
   }
   // Two forms of one quantity in the same table: name the later one.
-  auto conflict = [&](const std::optional<Sourced<double>>& a,
-                      const std::optional<Sourced<double>>& b, const char* a_name,
-                      const char* b_name, const char* what) {
-    if (!a || !b) return;
-    const auto& later = a->origin.line > b->origin.line ? a->origin : b->origin;
-    const auto& earlier = a->origin.line > b->origin.line ? b->origin : a->origin;
-    error(later, std::string("give ") + what + " as " + a_name + " or as " + b_name +
-                     ", not both (the other form is on line " + std::to_string(earlier.line) + ")");
-  };
-  conflict(s.tau, s.tau_scaled, "tau", "tau_scaled", "the torque");
-  conflict(s.warmup_strain, s.warmup_time, "warmup_strain", "warmup_time", "the warm-up window");
-  conflict(s.measure_strain, s.measure_time, "measure_strain", "measure_time",
-           "the measurement window");
+  std::map<std::string, std::vector<std::string>> forms;
+  for (const auto& p : schema::parameters())
+    if (!p.group.empty() && s.values.contains(p.name)) forms[p.group].push_back(p.name);
+  for (const auto& [group, names] : forms) {
+    if (names.size() < 2) continue;
+    const Origin& a = s.values[names[0]].origin;
+    const Origin& b = s.values[names[1]].origin;
+    const Origin& later = a.line > b.line ? a : b;
+    const Origin& earlier = a.line > b.line ? b : a;
+    error(later, "give " + group + " as " + names[0] + " or as " + names[1] +
+                     ", not both (the other form is on line " + std::to_string(earlier.line) +
+                     ")");
+  }
   return s;
 }
 
@@ -636,8 +583,7 @@ void Parser::read_range(const toml::table& range, const Origin& at, Axis& axis) 
 std::optional<Axis> Parser::read_axis(const toml::node& node, const Origin& at) {
   Axis axis{at.key.substr(at.key.rfind('.') + 1), at, {}};
   std::string allowed;
-  for (const auto& d : kDoubleKeys)
-    if (axis.name == d.name) allowed = d.allowed;
+  if (const auto* p = schema::find_parameter(axis.name)) allowed = allowed_text(*p);
   const std::size_t errors = diagnostics_.size();
   if (const auto* array = node.as_array()) {
     for (const auto& element : *array) {
@@ -786,22 +732,9 @@ void Parser::read_override(const toml::table& table, std::size_t index) {
   overrides_.push_back(std::move(o));
 }
 
-Origin Parser::origin_of(const Settings& s, const std::string& engine_key) const {
-  auto pick = [&](std::initializer_list<const std::optional<Sourced<double>>*> fields,
-                  const std::string& name) {
-    for (const auto* f : fields)
-      if (*f) return (*f)->origin;
-    return Origin{scene_origin_.line, "scene." + name};
-  };
-  if (engine_key == "tau") return pick({&s.tau, &s.tau_scaled}, "tau");
-  if (engine_key == "warmup") return pick({&s.warmup_strain, &s.warmup_time}, "warmup_strain");
-  if (engine_key == "measure") return pick({&s.measure_strain, &s.measure_time}, "measure_strain");
-  for (const auto& d : kDoubleKeys)
-    if (engine_key == d.name) return pick({&(s.*d.field)}, d.name);
-  for (const auto& u : kUIntKeys)
-    if (engine_key == u.name && s.*u.field) return (s.*u.field)->origin;
-  if (engine_key == "friction" && s.friction) return s.friction->origin;
-  return Origin{scene_origin_.line, "scene." + engine_key};
+Origin Parser::origin_of(const Settings& s, const std::string& key) const {
+  if (const auto* v = s.find(key)) return v->origin;
+  return Origin{scene_origin_.line, "scene." + key};
 }
 
 void Parser::build_run(const Settings& s, const Point& point, const GridBlock& block,
@@ -809,70 +742,37 @@ void Parser::build_run(const Settings& s, const Point& point, const GridBlock& b
   PlannedRun run;
   run.grid = block.name;
   run.overrides = applied;
-  auto& spec = run.spec;
-  auto& scene = spec.scene;
-  auto value = [](const std::optional<Sourced<double>>& f, double fallback) {
-    return f ? f->value : fallback;
-  };
-  try {
-    scene.nu = point.nu;
-    scene.mu = point.mu;
-    scene.gamma_dot = point.gamma_dot;
-    spec.torque_form = point.form;
-    if (point.form == schema::TorqueForm::tau_scaled) {
-      if (!(point.gamma_dot > 0.0))
-        throw engine::SceneError("tau",
-                                 "tau_scaled = tau/gamma_dot^2 needs gamma_dot > 0, got "
-                                 "gamma_dot = " +
-                                     number_text(point.gamma_dot) +
-                                     " (give the torque as tau instead)");
-      // τ̃ = (τ̃/γ̇²) γ̇², rounded to 15 digits so the same torque given as tau is the same run.
-      scene.tau = round_significant(point.tau_scaled * point.gamma_dot * point.gamma_dot, 15);
-    } else {
-      scene.tau = point.tau;
+  schema::GivenValues given;
+  for (const auto& [name, value] : s.values) given[name] = value.value;
+  given["seed"] = run_seed(campaign_.seed, replica);
+  given["replica"] = replica;
+  // Every value that is out of its range, then (when there is none) the whole run.
+  std::vector<engine::SceneError> errors = schema::check_values(given);
+  if (errors.empty()) {
+    try {
+      const schema::ResolvedRun resolved = schema::resolve(given);
+      run.spec = resolved.spec;
+      run.checkpoint_every_steps = resolved.checkpoint_every_steps;
+      run.checkpoint_seconds = resolved.checkpoint_seconds;
+    } catch (const engine::SceneError& e) {
+      errors.push_back(e);
     }
-    scene.box = value(s.box, 200.0);
-    scene.dt = value(s.dt, 0.01);
-    scene.velocity_noise = value(s.velocity_noise, -1.0);
-    scene.friction = s.friction ? s.friction->value : engine::FrictionRule::capped;
-    scene.seed = run_seed(campaign_.seed, replica);
-    spec.replica = replica;
-    double warmup_strain = value(s.warmup_strain, -1.0), warmup_time = value(s.warmup_time, -1.0);
-    if (!s.warmup_strain && !s.warmup_time) warmup_strain = 2.0;
-    double measure_strain = value(s.measure_strain, -1.0),
-           measure_time = value(s.measure_time, -1.0);
-    if (!s.measure_strain && !s.measure_time) measure_strain = 5.0;
-    engine::validate(scene);
-    spec.protocol.warmup_steps = engine::steps_for(warmup_strain, warmup_time, scene, "warmup");
-    spec.protocol.measure_steps = engine::steps_for(measure_strain, measure_time, scene, "measure");
-    spec.protocol.sample_interval = s.sample_interval ? s.sample_interval->value : 50;
-    spec.protocol.gr_interval = s.gr_interval ? s.gr_interval->value : 10;
-    spec.protocol.overlap_limit = value(s.overlap_limit, 0.25);
-    spec.record.collisions = s.record_collisions ? s.record_collisions->value : false;
-    spec.record.samples = s.record_samples ? s.record_samples->value : false;
-    spec.record.pair_distribution = s.record_gr ? s.record_gr->value : true;
-    if (!spec.record.pair_distribution) spec.protocol.gr_interval = 0;
-    const engine::MeasurementOptions defaults;
-    spec.measurement.gr_range = value(s.gr_range, defaults.gr_range);
-    spec.measurement.gr_bin_width = value(s.gr_bin_width, defaults.gr_bin_width);
-    spec.measurement.g0_fit_width = value(s.g0_fit_width, defaults.g0_fit_width);
-    spec.measurement.profile_bin_width = value(s.profile_bin_width, defaults.profile_bin_width);
-    run.checkpoint_seconds = value(s.checkpoint_seconds, 600.0);
-    schema::validate(spec);
-  } catch (const engine::SceneError& e) {
+  }
+  for (const auto& e : errors) {
     const Origin at = origin_of(s, e.key());
     const auto key = std::make_tuple(at.line, at.key, std::string(e.what()));
     auto it = folded_.find(key);
     if (it != folded_.end()) {
       ++it->second.more;
-      return;
+      continue;
     }
     std::string where = "grid point " + point.describe() + " of grid '" + block.name + "'";
     if (campaign_.replicas > 1 || replica > 0) where += ", replica " + std::to_string(replica);
     folded_.emplace(key, Folded{diagnostics_.size()});
     error(at, std::string(e.what()) + " (" + where);  // closed when the folding is known
-    return;
   }
+  if (!errors.empty()) return;
+  const engine::Scene& scene = run.spec.scene;
   if (engine::is_dense(scene)) dense_nu_.insert(scene.nu);
   const std::string id = run.id();
   if (run_of_id_.count(id)) {
@@ -890,25 +790,17 @@ void Parser::expand() {
     // Each axis from the block, else the scene's value, in a fixed order (not the file's).
     std::vector<AxisValue> values[4];
     schema::TorqueForm form = schema::TorqueForm::tau;
-    bool complete = true;
     const char* names[3] = {"nu", "mu", "gamma_dot"};
-    const std::optional<Sourced<double>>* scene_fields[3] = {&scene_.nu, &scene_.mu,
-                                                             &scene_.gamma_dot};
     for (int a = 0; a < 3; ++a) {
       if (const Axis* axis = block.axis(names[a])) {
         values[a] = axis->values;
-      } else if (*scene_fields[a]) {
-        values[a] = {{(*scene_fields[a])->value, (*scene_fields[a])->origin}};
+      } else if (const auto* v = scene_.find(names[a])) {
+        values[a] = {{std::get<double>(v->value), v->origin}};
       } else {
-        complete = false;
-        // A [scene] value that failed to read has its own error already.
-        const std::string scene_key = std::string("scene.") + names[a];
-        if (std::any_of(diagnostics_.begin(), diagnostics_.end(),
-                        [&](const Diagnostic& d) { return d.key == scene_key; }))
-          continue;
-        error(block.origin, std::string("no '") + names[a] + "' axis here and no " + names[a] +
-                                " in [scene]: every run needs one (" + kDoubleKeys[a].allowed +
-                                ")");
+        // The registry's default, as `simulate` takes it.
+        const schema::Parameter* p = schema::find_parameter(names[a]);
+        values[a] = {{std::get<double>(p->default_value),
+                      Origin{scene_origin_.line, std::string("scene.") + names[a]}}};
       }
     }
     if (const Axis* axis = block.axis("tau")) {
@@ -916,38 +808,37 @@ void Parser::expand() {
     } else if (const Axis* scaled = block.axis("tau_scaled")) {
       values[3] = scaled->values;
       form = schema::TorqueForm::tau_scaled;
-    } else if (scene_.tau_scaled) {
-      values[3] = {{scene_.tau_scaled->value, scene_.tau_scaled->origin}};
+    } else if (const auto* v = scene_.find("tau_scaled")) {
+      values[3] = {{std::get<double>(v->value), v->origin}};
       form = schema::TorqueForm::tau_scaled;
-    } else if (scene_.tau) {
-      values[3] = {{scene_.tau->value, scene_.tau->origin}};
+    } else if (const auto* t = scene_.find("tau")) {
+      values[3] = {{std::get<double>(t->value), t->origin}};
     } else {
       values[3] = {{0.0, Origin{scene_origin_.line, "scene.tau"}}};
     }
-    if (!complete) continue;
     for (const auto& nu : values[0])
       for (const auto& mu : values[1])
         for (const auto& gamma_dot : values[2])
           for (const auto& torque : values[3]) {
             Settings s = scene_;
-            s.nu = Sourced<double>{nu.value, nu.origin};
-            s.mu = Sourced<double>{mu.value, mu.origin};
-            s.gamma_dot = Sourced<double>{gamma_dot.value, gamma_dot.origin};
+            s.set_real("nu", nu.value, nu.origin);
+            s.set_real("mu", mu.value, mu.origin);
+            s.set_real("gamma_dot", gamma_dot.value, gamma_dot.origin);
             Point p;
             p.nu = nu.value;
             p.mu = mu.value;
             p.gamma_dot = gamma_dot.value;
             p.form = form;
-            s.tau.reset();
-            s.tau_scaled.reset();
+            s.values.erase("tau");
+            s.values.erase("tau_scaled");
             if (form == schema::TorqueForm::tau) {
-              s.tau = Sourced<double>{torque.value, torque.origin};
+              s.set_real("tau", torque.value, torque.origin);
               p.tau = torque.value;
               p.tau_scaled = gamma_dot.value > 0.0
                                  ? torque.value / (gamma_dot.value * gamma_dot.value)
                                  : std::nan("");
             } else {
-              s.tau_scaled = Sourced<double>{torque.value, torque.origin};
+              s.set_real("tau_scaled", torque.value, torque.origin);
               p.tau_scaled = torque.value;
               p.tau = torque.value * gamma_dot.value * gamma_dot.value;
             }

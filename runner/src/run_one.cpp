@@ -86,7 +86,10 @@ RunOneResult run_one(const CampaignDir& dir, const PlannedRun& run,
   lock->describe_holder();
   std::error_code ec;
   fs::remove(dir.failure_file(result.id), ec);
-  if (options.checkpoint_every_steps == 0) options.checkpoint_seconds = run.checkpoint_seconds;
+  if (options.checkpoint_every_steps == 0) {
+    options.checkpoint_every_steps = run.checkpoint_every_steps;
+    options.checkpoint_seconds = run.checkpoint_seconds;
+  }
   // The step reached, about once a second, into the lock file: status shows it between checkpoints.
   auto last_report = std::chrono::steady_clock::now();
   options.on_progress = [&lock, &last_report,

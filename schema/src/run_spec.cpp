@@ -1,5 +1,7 @@
 #include "spinshear/schema/run_spec.hpp"
 
+#include "spinshear/schema/parameters.hpp"
+
 #include <cmath>
 #include <cstdio>
 #include <limits>
@@ -12,43 +14,7 @@ double RunSpec::tau_scaled() const {
   return scene.tau / (scene.gamma_dot * scene.gamma_dot);
 }
 
-namespace {
-std::string exact(double value) {
-  char buffer[40];
-  std::snprintf(buffer, sizeof buffer, "%.17g", value);
-  return buffer;
-}
-}  // namespace
-
-std::string RunSpec::canonical() const {
-  std::map<std::string, std::string> p;
-  p["nu"] = exact(scene.nu);
-  p["mu"] = exact(scene.mu);
-  p["gamma_dot"] = exact(scene.gamma_dot);
-  p["tau"] = exact(scene.tau);
-  p["box"] = exact(scene.box);
-  p["dt"] = exact(scene.dt);
-  p["seed"] = std::to_string(scene.seed);
-  p["friction"] = engine::to_string(scene.friction);
-  p["velocity_noise"] = exact(scene.effective_velocity_noise());
-  p["replica"] = std::to_string(replica);
-  p["warmup_steps"] = std::to_string(protocol.warmup_steps);
-  p["measure_steps"] = std::to_string(protocol.measure_steps);
-  p["sample_interval"] = std::to_string(protocol.sample_interval);
-  p["gr_interval"] = std::to_string(record.pair_distribution ? protocol.gr_interval : 0);
-  p["overlap_limit"] = exact(protocol.overlap_limit);
-  p["record_collisions"] = record.collisions ? "1" : "0";
-  p["record_samples"] = record.samples ? "1" : "0";
-  p["profile_bin_width"] = exact(measurement.profile_bin_width);
-  if (record.pair_distribution) {
-    p["gr_range"] = exact(measurement.gr_range);
-    p["gr_bin_width"] = exact(measurement.gr_bin_width);
-    p["g0_fit_width"] = exact(measurement.g0_fit_width);
-  }
-  std::string text;
-  for (const auto& [key, value] : p) text += key + "=" + value + "\n";
-  return text;
-}
+std::string RunSpec::canonical() const { return canonical_text(*this); }
 
 std::string RunSpec::id() const {
   std::uint64_t hash = 0xcbf29ce484222325ULL;

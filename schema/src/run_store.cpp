@@ -1,5 +1,7 @@
 #include "spinshear/schema/run_store.hpp"
 
+#include "spinshear/schema/parameters.hpp"
+
 #include <sqlite3.h>
 #include <unistd.h>
 
@@ -8,6 +10,7 @@
 #include <ctime>
 #include <limits>
 #include <map>
+#include <set>
 #include <sstream>
 
 #ifndef SPINSHEAR_CODE_VERSION
@@ -143,6 +146,25 @@ struct Binder {
   }
 };
 
+// A parameter's value in its column's type: a count as a checked INTEGER (or as decimal TEXT,
+// for the 64-bit unsigned seed), a flag as 0 or 1.
+void bind_column(Binder& put, const Parameter& p, const ParameterValue& value, const Store& store) {
+  if (const auto* real = std::get_if<double>(&value)) {
+    put(*real);
+  } else if (const auto* count = std::get_if<std::uint64_t>(&value)) {
+    if (p.column_type == ColumnType::text)
+      put(std::string_view(std::to_string(*count)));
+    else
+      put(as_int(*count, store, p.column.c_str()));
+  } else if (const auto* flag = std::get_if<bool>(&value)) {
+    put(std::int64_t{*flag});
+  } else if (const auto* text = std::get_if<std::string>(&value)) {
+    put(std::string_view(*text));
+  } else {
+    put.statement.bind_null(++put.index);
+  }
+}
+
 }  // namespace
 
 std::vector<StoredRun> stored_runs(Store& store) {
@@ -190,42 +212,30 @@ RunWriter::RunWriter(Store& store, const RunSpec& spec, const Session& session)
                            differences(runs[0].canonical, canonical) +
                            ": use another file, or delete this one to start over");
     if (runs.empty()) {
-      const engine::Scene& scene = spec.scene;
-      Statement insert = store_.prepare(
-          "INSERT INTO runs (run_id, canonical, N, nu, nu_requested, mu, gamma_dot, tau, "
-          "tau_scaled, torque_given_as, box, dt, seed, replica, friction_rule, velocity_noise, "
-          "warmup_steps, measure_steps, sample_interval, gr_interval, overlap_limit, gr_range, "
-          "gr_bin_width, g0_fit_width, profile_bin_width, record_collisions, record_samples, "
-          "record_gr, status, code_version, host, started_at, sessions, steps, wall_seconds) "
-          "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, "
-          "?, ?, 'running', ?, ?, ?, 1, 0, 0)");
-      const bool gr = spec.record.pair_distribution && spec.protocol.gr_interval > 0;
+      // The parameters' columns come from the registry, the bookkeeping ones are listed here.
+      std::vector<const Parameter*> columns;
+      std::set<std::string> seen;
+      for (const auto& p : parameters())
+        if (!p.column.empty() && seen.insert(p.column).second) columns.push_back(&p);
+      std::string names =
+          "run_id, canonical, N, nu, torque_given_as, status, code_version, host, started_at, "
+          "sessions, steps, wall_seconds";
+      std::string values = "?, ?, ?, ?, ?, 'running', ?, ?, ?, 1, 0, 0";
+      for (const Parameter* p : columns) {
+        names += ", " + p->column;
+        values += ", ?";
+      }
+      Statement insert =
+          store_.prepare("INSERT INTO runs (" + names + ") VALUES (" + values + ")");
       Binder put{insert};
       put(std::string_view(id))(std::string_view(canonical));
-      put(as_int(scene.particle_count(), store_, "N"));
-      put(scene.realised_nu())(scene.nu)(scene.mu);
-      put(scene.gamma_dot)(scene.tau)(spec.tau_scaled());
+      put(as_int(spec.scene.particle_count(), store_, "N"));
+      put(spec.scene.realised_nu());
       put(std::string_view(spec.torque_form == TorqueForm::tau ? "tau" : "tau_scaled"));
-      put(scene.box)(scene.dt);
-      put(std::string_view(std::to_string(scene.seed)));
-      put(as_int(spec.replica, store_, "replica"));
-      put(std::string_view(engine::to_string(scene.friction)));
-      put(scene.effective_velocity_noise());
-      put(as_int(spec.protocol.warmup_steps, store_, "warmup_steps"));
-      put(as_int(spec.protocol.measure_steps, store_, "measure_steps"));
-      put(as_int(spec.protocol.sample_interval, store_, "sample_interval"));
-      put(as_int(gr ? spec.protocol.gr_interval : 0, store_, "gr_interval"));
-      put(spec.protocol.overlap_limit);
-      // The g(r) range the measurement really uses: at most L/3 (engine::Measurement).
-      put(std::min(spec.measurement.gr_range, scene.box / 3.0 * (1.0 - 1e-9)));
-      put(spec.measurement.gr_bin_width)(spec.measurement.g0_fit_width);
-      put(spec.measurement.profile_bin_width);
-      put(std::int64_t{spec.record.collisions});
-      put(std::int64_t{spec.record.samples});
-      put(std::int64_t{gr});
       put(std::string_view(session.code_version));
       put(std::string_view(session.host));
       put(std::string_view(utc_now()));
+      for (const Parameter* p : columns) bind_column(put, *p, p->stored(spec), store_);
       insert.run();
     } else if (!runs[0].complete()) {
       Statement update = store_.prepare(

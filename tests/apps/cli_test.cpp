@@ -53,8 +53,8 @@ INSTANTIATE_TEST_SUITE_P(
                       BadOption{"--box 5", "--box", ">= 8"},
                       BadOption{"--friction static", "--friction", "'capped' or 'sign'"},
                       BadOption{"--gamma-dot 0", "--warmup", "give it as a time"},
-                      BadOption{"--tau 1e-6 --tau-scaled 1", "--tau", "excludes"},
-                      BadOption{"--nu abc", "--nu", "Could not convert"}));
+                      BadOption{"--tau 1e-6 --tau-scaled 1", "--tau", "not both"},
+                      BadOption{"--nu abc", "--nu", "not a number"}));
 
 TEST(Simulate, JsonSummaryHasEveryRequiredField) {
   const Result r = run("simulate --quiet --json --nu 0.6 --box 12 --gamma-dot 0.02 --warmup-strain 0.5 "

@@ -8,11 +8,13 @@ add_executable(runner_tests
   plan_command_test.cpp
   campaign_dir_test.cpp
   run_command_test.cpp
+  parameters_test.cpp
 )
 target_link_libraries(runner_tests PRIVATE spinshear_runner GTest::gtest_main
   nlohmann_json::nlohmann_json spinshear_warnings)
 target_compile_definitions(runner_tests PRIVATE
   SPINSHEAR_CAMPAIGNS_DIR="${PROJECT_SOURCE_DIR}/campaigns"
+  SPINSHEAR_CAMPAIGNS_DOC="${PROJECT_SOURCE_DIR}/docs/campaigns.md"
   SPINSHEAR_BINARY="$<TARGET_FILE:spinshear>")
 add_dependencies(runner_tests spinshear)
 gtest_discover_tests(runner_tests TEST_PREFIX "runner." DISCOVERY_TIMEOUT 60)

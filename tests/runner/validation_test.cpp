@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "campaign_text.hpp"
+#include "spinshear/schema/parameters.hpp"
 
 namespace spinshear::runner {
 namespace {
@@ -70,7 +71,7 @@ TEST(CampaignErrors, WrongTypeNamesTheExpectedTypeAndRange) {
   const Diagnostic dt = error_about(errors, "scene.dt");
   expect_located(dt, text, "dt = ");
   EXPECT_TRUE(
-      contains(dt.message, "expected a number (time step [t_col], in (0, 0.2)), got a string"))
+      contains(dt.message, "expected a number (time step Δt, in (0, 0.2) [t_col]), got a string"))
       << dt.message;
   const Diagnostic si = error_about(errors, "scene.sample_interval");
   expect_located(si, text, "sample_interval");
@@ -121,12 +122,12 @@ TEST(CampaignErrors, MeasurementOptionsOutOfRange) {
 
 TEST(CampaignErrors, NegativeIntegersAndRangesTheEngineDoesNotCheckAreCaught) {
   const std::string text =
-      "[campaign]\nseed = -1\nreplicas = 0\n[scene]\nbox = 30\ncheckpoint_seconds = 0\n"
+      "[campaign]\nseed = -1\nreplicas = 0\n[scene]\nbox = 30\ncheckpoint_seconds = -1\n"
       "velocity_noise = -1\n[grid]\nnu = [0.3]\nmu = [0.3]\ngamma_dot = [1e-2]\n";
   const auto errors = errors_of(text);
   EXPECT_TRUE(contains(error_about(errors, "campaign.seed").message, ">= 0"));
   EXPECT_TRUE(contains(error_about(errors, "campaign.replicas").message, ">= 1"));
-  EXPECT_TRUE(contains(error_about(errors, "scene.checkpoint_seconds").message, "> 0"));
+  EXPECT_TRUE(contains(error_about(errors, "scene.checkpoint_seconds").message, ">= 0"));
   EXPECT_TRUE(contains(error_about(errors, "scene.velocity_noise").message, ">= 0"));
 }
 
@@ -258,14 +259,17 @@ TEST(CampaignErrors, MeasurementWindowShorterThanOneSample) {
   EXPECT_TRUE(contains(d.message, "at least one sample")) << d.message;
 }
 
-TEST(CampaignErrors, MissingSeedAndMissingAxis) {
+TEST(CampaignErrors, MissingSeedIsAnErrorAndAMissingAxisTakesTheDefaultOfSimulate) {
   const std::string text =
       "[campaign]\nname = \"x\"\n[scene]\nbox = 30\n[grid]\nnu = [0.3]\nmu = [0.3]\n";
   const auto errors = errors_of(text);
   EXPECT_TRUE(contains(error_about(errors, "campaign.seed").message, "missing"));
-  const Diagnostic axis = error_about(errors, "grid");
-  EXPECT_TRUE(contains(axis.message, "no 'gamma_dot' axis")) << axis.message;
-  EXPECT_TRUE(contains(axis.message, ">= 0")) << axis.message;
+  EXPECT_EQ(errors.size(), 1u) << errors.front().to_string();
+  const Campaign c = parse_campaign("[campaign]\nseed = 1\n" + text.substr(text.find("[scene]")),
+                                    "test.toml");
+  ASSERT_EQ(c.runs.size(), 1u);
+  EXPECT_EQ(c.runs[0].spec.scene.gamma_dot,
+            std::get<double>(spinshear::schema::find_parameter("gamma_dot")->default_value));
 }
 
 TEST(CampaignErrors, BadRangeTables) {

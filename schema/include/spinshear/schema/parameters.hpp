@@ -1,0 +1,129 @@
+#pragma once
+// The parameter registry: every run parameter once, with its type, default, allowed range,
+// unit and help, whether it is part of the run's identity, and where it goes (the RunSpec, the
+// runs table, the JSON of `simulate`). The command line of `simulate`, the campaign reader, the
+// canonical text, the runs table's INSERT and the key table of docs/campaigns.md come from it
+// (or are checked against it by a test), so both entry points accept the same values with the
+// same names and defaults, and refuse the same values with the same message.
+//
+// Adding a parameter is one entry in parameters.cpp (plus its field in the engine's Scene or
+// NumericalOptions and, if it gets a column, a migration). A new identity parameter sets
+// omit_at_default, so runs at its default keep their canonical text and id.
+#include <cstdint>
+#include <functional>
+#include <map>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <variant>
+#include <vector>
+
+#include "spinshear/engine/scene.hpp"
+#include "spinshear/schema/run_spec.hpp"
+
+namespace spinshear::schema {
+
+/// A parameter's value: none (no default), a real number, a count, a flag or a choice.
+using ParameterValue = std::variant<std::monostate, double, std::uint64_t, bool, std::string>;
+
+enum class ParameterType { real, count, flag, choice };
+/// Where a user gives the parameter: both entry points, or one of them only (a campaign
+/// derives the seed and the replica of every run; `simulate` takes them as options).
+enum class ParameterScope { everywhere, command_line };
+enum class ColumnType { real, integer, text };
+
+/// One end of an allowed interval.
+struct Bound {
+  double value = 0;
+  bool open = false;  ///< true: the value itself is not allowed
+};
+
+/// What the registry resolves: the run's specification and how it is executed (the checkpoint
+/// intervals change no result and so are not part of the identity).
+struct ResolvedRun {
+  RunSpec spec;
+  std::uint64_t checkpoint_every_steps = 0;
+  double checkpoint_seconds = 600.0;
+  // The windows as given; resolve() turns them into spec.protocol's steps.
+  double warmup_strain = -1, warmup_time = -1, measure_strain = -1, measure_time = -1;
+  std::optional<double> tau_scaled;  ///< τ̃/γ̇² when the torque was given that way
+};
+
+struct Parameter {
+  std::string name;    ///< the campaign key; "record.gr" is `record = { gr = .. }`
+  std::string option;  ///< the option of `simulate` ("--record" for the record.* flags)
+  std::vector<std::string> aliases;  ///< older option spellings that still work
+  ParameterType type = ParameterType::real;
+  ParameterValue default_value;  ///< monostate: no default (see default_text)
+  std::string default_text;      ///< for help and docs when the default is not a plain value
+  std::optional<Bound> lower, upper;
+  std::vector<std::string> choices;  ///< for a choice
+  std::string unit;                  ///< reduced units, e.g. "t_col"; "" for a pure number
+  std::string help;                  ///< one line
+  /// Parameters of one group are forms of one quantity (the torque, a window): give one.
+  std::string group;
+  bool axis = false;  ///< may be an axis of a campaign's grid
+  ParameterScope scope = ParameterScope::everywhere;
+
+  /// The key of the canonical text ("" when not part of the identity); several forms of one
+  /// quantity share the key (warmup_strain and warmup_time give warmup_steps).
+  std::string identity_key;
+  /// A parameter added after runs were stored: left out of the canonical text at its default,
+  /// so those runs keep their ids.
+  bool omit_at_default = false;
+  /// The text of identity_key for a spec; nullopt leaves the key out (e.g. g(r) binning when no
+  /// g(r) is recorded).
+  std::function<std::optional<std::string>(const RunSpec&)> identity_text;
+
+  std::string column;  ///< in the runs table ("" for none)
+  ColumnType column_type = ColumnType::real;
+  std::string json_key;  ///< in `simulate --json` ("" for none)
+  /// The value stored in the column and the JSON.
+  std::function<ParameterValue(const RunSpec&)> stored;
+  /// Puts the (checked) value into the run.
+  std::function<void(ResolvedRun&, const ParameterValue&)> apply;
+
+  /// "in (0, 0.2) [t_col]", ">= 8 [a]", "'capped' or 'sign'", "an integer >= 1".
+  std::string allowed() const;
+  /// The default as the help and the doc show it.
+  std::string default_description() const;
+};
+
+/// Every parameter, in the order of the docs.
+const std::vector<Parameter>& parameters();
+/// nullptr when no parameter has that name.
+const Parameter* find_parameter(std::string_view name);
+/// The names of all parameters (for "did you mean").
+std::vector<std::string> parameter_names();
+
+/// The values a user gave, by parameter name (the rest take their defaults).
+using GivenValues = std::map<std::string, ParameterValue, std::less<>>;
+
+/// Text as typed on a command line into a value of `p`'s type. Refuses, naming the parameter:
+/// an empty value, trailing characters, hexadecimal, a sign or exponent on a count, a count
+/// beyond 2^64 - 1. Throws engine::SceneError with key p.name.
+ParameterValue parse_value(const Parameter& p, std::string_view text);
+/// Checks a value's type and range; throws engine::SceneError with key p.name and the message
+/// "<name> must be <allowed>, got <value>".
+void check_value(const Parameter& p, const ParameterValue& value);
+
+/// check_value for every given value: all the errors, not just the first (a campaign reports
+/// each key that is wrong).
+std::vector<engine::SceneError> check_values(const GivenValues& given);
+
+/// Resolves a run: checks every given value, takes the defaults for the rest, applies the
+/// cross-checks (one form per group, τ̃/γ̇² and strain windows need γ̇ > 0, a window fits in
+/// 2^62 steps) and validates the result with
+/// schema::validate. Throws engine::SceneError naming the parameter.
+ResolvedRun resolve(const GivenValues& given);
+
+/// The canonical text of a spec (RunSpec::canonical): one "key=value" line per identity key.
+std::string canonical_text(const RunSpec& spec);
+
+/// A value as the messages and docs show it (10 significant digits for a real).
+std::string to_text(const ParameterValue& value);
+
+/// The parameter table of docs/campaigns.md (Markdown), generated from the registry.
+std::string parameter_table_markdown();
+
+}  // namespace spinshear::schema
