@@ -23,7 +23,9 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // --help and --version are "errors" of CLI11 with code 0; every other one is a usage error,
+    // and a usage error exits 2 (docs/slurm.md), not CLI11's own codes.
+    return app.exit(e) == 0 ? 0 : 2;
   } catch (const spinshear::engine::SceneError& e) {
     std::cerr << "spinshear: invalid " << e.key() << ": " << e.what() << "\n";
     return 2;

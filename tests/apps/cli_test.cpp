@@ -56,6 +56,55 @@ INSTANTIATE_TEST_SUITE_P(
                       BadOption{"--tau 1e-6 --tau-scaled 1", "--tau", "not both"},
                       BadOption{"--nu abc", "--nu", "not a number"}));
 
+// Values that look like numbers to a lenient parser: each is refused with a named error and
+// exit 2 (before, '' was 0, -1 / 2^64 / 1e23 all became one seed, and 0x10 was 16).
+struct NotQuiteANumber {
+  const char* arguments;
+  const char* message;  // the named error
+};
+
+class SimulateRefusesNotQuiteNumbers : public ::testing::TestWithParam<NotQuiteANumber> {};
+
+TEST_P(SimulateRefusesNotQuiteNumbers, WithExit2AndANamedError) {
+  const std::string arguments = GetParam().arguments;
+  const Result r = run("simulate --quiet " +
+                       std::string(arguments.starts_with("--box") ? "" : "--box 10 ") + arguments);
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find(GetParam().message), std::string::npos) << r.output;
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Item5, SimulateRefusesNotQuiteNumbers,
+    ::testing::Values(
+        NotQuiteANumber{"--mu ''", "invalid --mu: mu must be >= 0, got an empty value"},
+        NotQuiteANumber{"--seed -1", "invalid --seed: seed must be an integer >= 0, got '-1' (negative)"},
+        NotQuiteANumber{"--seed 18446744073709551616",
+                        "invalid --seed: seed must be an integer >= 0, got '18446744073709551616' "
+                        "(beyond 2^64 - 1)"},
+        NotQuiteANumber{"--seed 1e23",
+                        "invalid --seed: seed must be an integer >= 0, got '1e23' (not a plain "
+                        "decimal integer)"},
+        NotQuiteANumber{"--box 0x10", "invalid --box: box must be >= 8 [a], got '0x10' (not a number)"},
+        NotQuiteANumber{"--box ' 16'", "invalid --box: box must be >= 8 [a], got ' 16' (not a number)"},
+        NotQuiteANumber{"--dt 1e999", "(too large or too small for a double)"},
+        NotQuiteANumber{"--sample-interval 5.0", "(not a plain decimal integer)"}));
+
+// Every usage error exits 2 (docs/slurm.md), CLI11's own parse errors included; a run that
+// fails exits 1; --help and --version exit 0.
+TEST(ExitCodes, UsageErrorsExit2AFailedRunExits1) {
+  for (const char* usage : {"simulate --no-such-option", "simulate --nu", "no-such-command", "",
+                            "simulate --checkpoint-every 5", "plan", "simulate --nu 0.5 0.6"}) {
+    const Result r = run(usage);
+    EXPECT_EQ(r.exit_code, 2) << "spinshear " << usage << ": " << r.output;
+  }
+  const Result unstable = run("simulate --quiet --box 10 --nu 0.8 --gamma-dot 1 --dt 0.19 "
+                              "--warmup-strain 1 --measure-strain 100 --sample-interval 1");
+  EXPECT_EQ(unstable.exit_code, 1) << unstable.output;
+  EXPECT_NE(unstable.output.find("unstable"), std::string::npos) << unstable.output;
+  EXPECT_EQ(run("simulate --help").exit_code, 0);
+  EXPECT_EQ(run("--version").exit_code, 0);
+}
+
 TEST(Simulate, JsonSummaryHasEveryRequiredField) {
   const Result r = run("simulate --quiet --json --nu 0.6 --box 12 --gamma-dot 0.02 --warmup-strain 0.5 "
                        "--measure-strain 1 --sample-every 10",
