@@ -22,6 +22,9 @@ int main(int argc, char** argv) {
   spinshear::apps::add_report_command(app);
   try {
     app.parse(argc, argv);
+  } catch (const CLI::RuntimeError& e) {
+    // A subcommand's own exit code (run-one's 75 for a locked run, run's 1 for a failed run).
+    return app.exit(e);
   } catch (const CLI::ParseError& e) {
     // --help and --version are "errors" of CLI11 with code 0; every other one is a usage error,
     // and a usage error exits 2 (docs/slurm.md), not CLI11's own codes.
