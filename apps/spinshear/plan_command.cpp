@@ -11,6 +11,7 @@
 
 #include "commands.hpp"
 #include "spinshear/runner/campaign.hpp"
+#include "spinshear/schema/parameters.hpp"
 #include "spinshear/runner/cost.hpp"
 
 namespace spinshear::apps {
@@ -19,6 +20,7 @@ namespace {
 
 struct PlanOptions {
   std::string file;
+  std::string max_memory;
   bool json = false;
   bool summary = false;
   double calibration_seconds = 0.5;
@@ -211,7 +213,9 @@ void print_plan(std::ostream& out, const runner::Campaign& c, const runner::Cost
 void run_plan(const PlanOptions& o) {
   runner::Campaign campaign;
   try {
-    campaign = runner::load_campaign(o.file);
+    runner::CampaignOptions options;
+    if (!o.max_memory.empty()) options.max_memory_bytes = schema::parse_memory_size(o.max_memory);
+    campaign = runner::load_campaign(o.file, options);
   } catch (const runner::CampaignError& e) {
     for (const auto& d : e.diagnostics()) std::cerr << d.to_string() << "\n";
     const std::size_t n = e.diagnostics().size();
@@ -243,6 +247,9 @@ void add_plan_command(CLI::App& app) {
   cmd->add_option("file", options->file, "campaign file (TOML, see docs/campaigns.md)")->required();
   cmd->add_flag("--json", options->json, "print the plan as one JSON object");
   cmd->add_flag("--summary", options->summary, "only the totals per grid block, not every run");
+  cmd->add_option("--max-memory", options->max_memory,
+                  "refuse a plan or a run whose estimated memory is beyond SIZE (bytes, or with "
+                  "K, M, G, T); default: the machine's memory");
   cmd->add_option("--calibration-seconds", options->calibration_seconds,
                   "wall-clock budget of the speed calibration")
       ->capture_default_str()

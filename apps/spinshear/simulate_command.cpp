@@ -1,5 +1,6 @@
 // spinshear simulate: one run of one scene, summary on stdout, progress on stderr; with --db the
 // run goes into a store (resumable: rerunning the same command continues a killed run).
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -35,13 +36,17 @@ struct SimulateOptions {
   CLI::Option* record_option = nullptr;
   std::string record;
   std::string db;
+  CLI::Option* max_memory_option = nullptr;
+  std::string max_memory;
   bool json = false, quiet = false;
 };
 
 // The option a registry key comes from, so errors name what the user typed.
 std::string option_of(const std::string& key) {
   if (const schema::Parameter* p = schema::find_parameter(key)) return p->option;
-  return "--" + key;
+  std::string option = "--" + key;
+  std::replace(option.begin(), option.end(), '_', '-');
+  return option;
 }
 
 class ProgressLine {
@@ -104,7 +109,10 @@ schema::ResolvedRun resolve_options(const SimulateOptions& o) {
     if (slot->option->count() > 0)
       given[slot->parameter->name] = schema::parse_value(*slot->parameter, slot->text);
   if (o.record_option->count() > 0) add_record(given, o.record);
-  return schema::resolve(given);
+  schema::ResolveOptions options;
+  if (o.max_memory_option->count() > 0)
+    options.max_memory_bytes = schema::parse_memory_size(o.max_memory);
+  return schema::resolve(given, options);
 }
 
 // SIGINT / SIGTERM while writing a store: save a checkpoint at the next sample and stop. A
@@ -220,6 +228,10 @@ void add_simulate_command(CLI::App& app) {
                       "what to compute and store beyond the summary: a comma-separated list of "
                       "collisions, samples, gr (g(r) and g0), or all or none; collisions and "
                       "samples need --db; default gr");
+  options->max_memory_option =
+      cmd->add_option("--max-memory", options->max_memory,
+                      "refuse a scene whose estimated memory is beyond SIZE (bytes, or with K, M, "
+                      "G, T); default: the machine's memory");
   cmd->add_flag("--json", options->json, "print the summary as one JSON object");
   cmd->add_flag("--quiet", options->quiet, "no progress on stderr");
   cmd->callback([options]() {

@@ -303,7 +303,10 @@ bool matches(const Condition& c, const Point& p, const std::string& grid) {
 
 class Parser {
  public:
-  explicit Parser(std::string file) : file_(std::move(file)) {}
+  Parser(std::string file, const CampaignOptions& options)
+      : file_(std::move(file)), options_(options) {
+    limit_ = options_.max_memory_bytes > 0 ? options_.max_memory_bytes : schema::machine_memory_bytes();
+  }
 
   Campaign run(std::string_view text);
 
@@ -335,7 +338,17 @@ class Parser {
                  const std::vector<std::size_t>& applied, std::uint64_t replica);
   Origin origin_of(const Settings& s, const std::string& key) const;
 
+  // The memory limit and where it comes from, for messages.
+  std::string limit_text() const {
+    return schema::memory_text(limit_) +
+           (options_.max_memory_bytes > 0 ? " (--max-memory)"
+                                          : " (the machine's memory, /proc/meminfo; --max-memory "
+                                            "sets another)");
+  }
+
   std::string file_;
+  CampaignOptions options_;
+  double limit_ = 0;
   std::vector<Diagnostic> diagnostics_;
   Campaign campaign_;
   bool have_campaign_ = false, have_seed_ = false;
@@ -563,6 +576,16 @@ void Parser::read_range(const toml::table& range, const Origin& at, Axis& axis) 
     error(at, "a range with count = 1 needs from = to (or use a list)");
     return;
   }
+  // A range's values are held before the grid is expanded: refuse one beyond the memory limit
+  // before allocating it (count = 1e9 would take minutes and gigabytes first).
+  const double bytes =
+      static_cast<double>(*count) * static_cast<double>(sizeof(AxisValue) + at.key.size());
+  if (limit_ > 0 && bytes > limit_) {
+    error(at, "count = " + std::to_string(*count) + " values would need about " +
+                  schema::memory_text(bytes) + " before the grid is expanded: beyond the limit of " +
+                  limit_text());
+    return;
+  }
   if (logarithmic && !(*from > 0.0 && *to > 0.0)) {
     error(at, "log = true needs from > 0 and to > 0, got from = " + number_text(*from) +
                   ", to = " + number_text(*to));
@@ -750,7 +773,7 @@ void Parser::build_run(const Settings& s, const Point& point, const GridBlock& b
   std::vector<engine::SceneError> errors = schema::check_values(given);
   if (errors.empty()) {
     try {
-      const schema::ResolvedRun resolved = schema::resolve(given);
+      const schema::ResolvedRun resolved = schema::resolve(given, {options_.max_memory_bytes});
       run.spec = resolved.spec;
       run.checkpoint_every_steps = resolved.checkpoint_every_steps;
       run.checkpoint_seconds = resolved.checkpoint_seconds;
@@ -802,6 +825,22 @@ void Parser::expand() {
         values[a] = {{std::get<double>(p->default_value),
                       Origin{scene_origin_.line, std::string("scene.") + names[a]}}};
       }
+    }
+    // The plan's size before it is expanded: grid points × replicas (the most any override
+    // asks for) × what one planned run holds.
+    std::uint64_t most_replicas = campaign_.replicas;
+    for (const auto& o : overrides_)
+      if (o.valid && o.set.replicas) most_replicas = std::max(most_replicas, o.set.replicas->value);
+    double points = static_cast<double>(most_replicas);
+    for (const char* name : {"nu", "mu", "gamma_dot", "tau", "tau_scaled"})
+      if (const Axis* axis = block.axis(name)) points *= static_cast<double>(axis->values.size());
+    const double plan_bytes = points * kBytesPerPlannedRun;
+    if (limit_ > 0 && plan_bytes > limit_) {
+      error(block.origin, "the grid has " + number_text(points) +
+                              " runs (grid points x replicas), a plan of about " +
+                              schema::memory_text(plan_bytes) + ": beyond the limit of " +
+                              limit_text());
+      continue;
     }
     if (const Axis* axis = block.axis("tau")) {
       values[3] = axis->values;
@@ -1003,19 +1042,20 @@ Campaign Parser::run(std::string_view text) {
 
 }  // namespace
 
-Campaign parse_campaign(std::string_view text, const std::string& file) {
-  Parser parser(file);
+Campaign parse_campaign(std::string_view text, const std::string& file,
+                        const CampaignOptions& options) {
+  Parser parser(file, options);
   Campaign campaign = parser.run(text);
   campaign.file = file;
   return campaign;
 }
 
-Campaign load_campaign(const std::filesystem::path& file) {
+Campaign load_campaign(const std::filesystem::path& file, const CampaignOptions& options) {
   std::ifstream in(file, std::ios::binary);
   if (!in) throw CampaignError({Diagnostic{file.string(), 0, "", "cannot open the campaign file"}});
   std::ostringstream text;
   text << in.rdbuf();
-  return parse_campaign(text.str(), file.string());
+  return parse_campaign(text.str(), file.string(), options);
 }
 
 }  // namespace spinshear::runner

@@ -636,7 +636,62 @@ std::vector<engine::SceneError> check_values(const GivenValues& given) {
   return errors;
 }
 
-ResolvedRun resolve(const GivenValues& given) {
+MemoryEstimate estimate_memory(double nu, double box, double profile_bin_width) {
+  MemoryEstimate e;
+  e.particles = nu * box * box / (M_PI * engine::kRadius * engine::kRadius);
+  const double bins = profile_bin_width > 0.0 ? box / profile_bin_width : 0.0;
+  e.bytes = kBaseBytes + kBytesPerDisk * e.particles + kBytesPerArea * box * box +
+            kBytesPerProfileBin * bins;
+  return e;
+}
+
+double machine_memory_bytes() {
+  std::FILE* file = std::fopen("/proc/meminfo", "r");
+  if (file == nullptr) return 0.0;
+  double kilobytes = 0.0;
+  char line[256];
+  while (std::fgets(line, sizeof line, file) != nullptr)
+    if (std::sscanf(line, "MemTotal: %lf kB", &kilobytes) == 1) break;
+  std::fclose(file);
+  return kilobytes * 1024.0;
+}
+
+std::string memory_text(double bytes) {
+  const char* units[] = {"B", "kB", "MB", "GB", "TB", "PB", "EB"};
+  int unit = 0;
+  while (unit < 6 && bytes >= 1024.0) {
+    bytes /= 1024.0;
+    ++unit;
+  }
+  if (!std::isfinite(bytes)) return "inf B";
+  return short_number(bytes, 3) + " " + units[unit];
+}
+
+double parse_memory_size(std::string_view text) {
+  const auto refuse_size = [&text](const std::string& why) {
+    throw engine::SceneError("max_memory",
+                             "max_memory must be a size in bytes, > 0, with an "
+                             "optional K, M, G or T (e.g. 64G), got '" +
+                                 std::string(text) + "'" + why);
+  };
+  if (text.empty()) refuse_size(" (an empty value)");
+  double factor = 1.0;
+  std::string_view number = text;
+  const char suffix = text.back();
+  const std::string suffixes = "KMGT";
+  if (const auto at = suffixes.find(suffix); at != std::string::npos) {
+    factor = std::pow(1024.0, static_cast<double>(at + 1));
+    number.remove_suffix(1);
+  }
+  double value = 0;
+  const auto parsed = std::from_chars(number.data(), number.data() + number.size(), value);
+  if (parsed.ec != std::errc() || parsed.ptr != number.data() + number.size() || number.empty())
+    refuse_size("");
+  if (!(std::isfinite(value) && value > 0.0)) refuse_size("");
+  return value * factor;
+}
+
+ResolvedRun resolve(const GivenValues& given, const ResolveOptions& options) {
   for (const auto& [name, value] : given) {
     const Parameter* p = find_parameter(name);
     if (p == nullptr) throw std::logic_error("resolve: no parameter is named '" + name + "'");
@@ -671,6 +726,23 @@ ResolvedRun resolve(const GivenValues& given) {
                                    " (give the torque as tau instead)");
     // τ̃ = (τ̃/γ̇²) γ̇², rounded to 15 digits so the same torque given as tau is the same run.
     scene.tau = round_significant(*run.tau_scaled * scene.gamma_dot * scene.gamma_dot, 15);
+  }
+  // Before the engine computes N as an integer (L = 1e308 would overflow it) and long before
+  // anything is allocated.
+  if (std::isfinite(scene.nu) && std::isfinite(scene.box) && scene.nu > 0.0 && scene.box > 0.0) {
+    const MemoryEstimate e =
+        estimate_memory(scene.nu, scene.box, run.spec.measurement.profile_bin_width);
+    const double machine = machine_memory_bytes();
+    const double limit = options.max_memory_bytes > 0.0 ? options.max_memory_bytes : machine;
+    if (limit > 0.0 && !(e.bytes <= limit))
+      throw engine::SceneError(
+          "box", "box = " + short_number(scene.box, 6) + " at nu = " + short_number(scene.nu, 6) +
+                     " gives N = " + short_number(e.particles, 4) + " disks, an estimated " +
+                     memory_text(e.bytes) + " of memory: beyond the limit of " +
+                     memory_text(limit) +
+                     (options.max_memory_bytes > 0.0
+                          ? " (--max-memory)"
+                          : " (the machine's memory, /proc/meminfo; --max-memory sets another)"));
   }
   engine::validate(scene);
   run.spec.protocol.warmup_steps = window_steps(run, true);

@@ -105,6 +105,30 @@ TEST(ExitCodes, UsageErrorsExit2AFailedRunExits1) {
   EXPECT_EQ(run("--version").exit_code, 0);
 }
 
+// Memory before allocation: a box too large for the machine is refused at once, naming the
+// option, N and the estimate (before: std::bad_alloc after gigabytes, or a max_size() error).
+TEST(Memory, AHugeBoxIsRefusedBeforeAnythingIsAllocated) {
+  for (const char* box : {"1e5", "1e6", "1e308"}) {
+    const Result r = run(std::string("simulate --quiet --box ") + box);
+    EXPECT_EQ(r.exit_code, 2) << r.output;
+    EXPECT_NE(r.output.find("invalid --box: box = "), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find(" gives N = "), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("an estimated "), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("--max-memory"), std::string::npos) << r.output;
+    EXPECT_EQ(r.output.find("bad_alloc"), std::string::npos) << r.output;
+    EXPECT_EQ(r.output.find("max_size"), std::string::npos) << r.output;
+  }
+  const Result capped = run("simulate --quiet --box 1000 --max-memory 100M");
+  EXPECT_EQ(capped.exit_code, 2) << capped.output;
+  EXPECT_NE(capped.output.find("N = 2.228e+05 disks, an estimated 171 MB of memory: beyond the "
+                               "limit of 100 MB (--max-memory)"),
+            std::string::npos)
+      << capped.output;
+  const Result bad = run("simulate --quiet --max-memory 1x");
+  EXPECT_EQ(bad.exit_code, 2) << bad.output;
+  EXPECT_NE(bad.output.find("invalid --max-memory"), std::string::npos) << bad.output;
+}
+
 TEST(Simulate, JsonSummaryHasEveryRequiredField) {
   const Result r = run("simulate --quiet --json --nu 0.6 --box 12 --gamma-dot 0.02 --warmup-strain 0.5 "
                        "--measure-strain 1 --sample-every 10",

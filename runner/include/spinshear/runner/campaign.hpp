@@ -65,10 +65,22 @@ struct Campaign {
   double particle_steps() const;
 };
 
+struct CampaignOptions {
+  /// Refuse a plan or a run whose estimated memory is beyond this many bytes; 0: the machine's
+  /// memory (/proc/meminfo).
+  double max_memory_bytes = 0;
+};
+
+/// The memory one expanded run holds in a plan (its spec, id, grid name and indexes), for the
+/// estimate of a plan before the grid is expanded: `spinshear plan` grew by 470 B per run from
+/// 1e4 to 1e5 runs (peak RSS); doubled.
+inline constexpr double kBytesPerPlannedRun = 1024.0;
+
 /// Reads, validates and expands a campaign file. Throws CampaignError listing every problem.
-Campaign load_campaign(const std::filesystem::path& file);
+Campaign load_campaign(const std::filesystem::path& file, const CampaignOptions& options = {});
 /// The same for text in memory; `file` is only used in messages.
-Campaign parse_campaign(std::string_view text, const std::string& file);
+Campaign parse_campaign(std::string_view text, const std::string& file,
+                        const CampaignOptions& options = {});
 
 /// The seed of every run of replica `replica`: derived from the campaign seed and the replica
 /// only, so renaming the campaign or reordering its grid changes no run's seed (or id).

@@ -1,0 +1,92 @@
+// Memory before allocation: a scene's memory and a plan's size are estimated before anything
+// is allocated, and refused beyond the limit (the machine's memory or --max-memory).
+#include <gtest/gtest.h>
+
+#include <chrono>
+
+#include "../support/process.hpp"
+#include "../support/temp_dir.hpp"
+#include "campaign_text.hpp"
+#include "spinshear/schema/parameters.hpp"
+
+namespace spinshear::runner {
+namespace {
+
+using testing::contains;
+
+TEST(MemoryEstimate, GrowsWithTheDisksAndTheBoxAndTellsInfinityApart) {
+  const schema::MemoryEstimate small = schema::estimate_memory(0.7, 100.0, 5.0);
+  const schema::MemoryEstimate large = schema::estimate_memory(0.7, 1000.0, 5.0);
+  EXPECT_NEAR(small.particles, 0.7 * 1e4 / M_PI, 1e-9);
+  EXPECT_NEAR(large.bytes - small.bytes,
+              schema::kBytesPerDisk * (large.particles - small.particles) +
+                  schema::kBytesPerArea * (1e6 - 1e4) + schema::kBytesPerProfileBin * 180.0,
+              1e-3);
+  EXPECT_TRUE(std::isinf(schema::estimate_memory(0.7, 1e308, 5.0).particles));
+  EXPECT_GT(schema::machine_memory_bytes(), 0.0);
+  EXPECT_EQ(schema::parse_memory_size("64G"), 64.0 * 1024 * 1024 * 1024);
+  EXPECT_EQ(schema::parse_memory_size("1000"), 1000.0);
+  EXPECT_THROW(schema::parse_memory_size(""), engine::SceneError);
+  EXPECT_THROW(schema::parse_memory_size("-1G"), engine::SceneError);
+  EXPECT_THROW(schema::parse_memory_size("1Q"), engine::SceneError);
+}
+
+TEST(MemoryEstimate, ALimitRefusesTheSceneNamingTheBoxNAndTheEstimate) {
+  const schema::GivenValues given{{"box", 1000.0}};
+  EXPECT_NO_THROW(schema::resolve(given, {1024.0 * 1024 * 1024}));
+  try {
+    schema::resolve(given, {100.0 * 1024 * 1024});
+    ADD_FAILURE() << "accepted";
+  } catch (const engine::SceneError& e) {
+    EXPECT_EQ(e.key(), "box");
+    EXPECT_TRUE(contains(e.what(), "gives N = 2.228e+05 disks, an estimated 171 MB")) << e.what();
+  }
+}
+
+TEST(MemoryEstimate, ACampaignRunBeyondTheLimitIsAFoldedError) {
+  const std::string text =
+      "[campaign]\nseed = 1\nreplicas = 2\n[scene]\nbox = 1e6\n[grid]\nnu = [0.5]\n";
+  const auto errors = testing::errors_of(text);
+  ASSERT_EQ(errors.size(), 1u);
+  EXPECT_EQ(errors[0].key, "scene.box");
+  EXPECT_TRUE(contains(errors[0].message, "gives N = ")) << errors[0].message;
+  EXPECT_TRUE(contains(errors[0].message, "1 more run has the same error")) << errors[0].message;
+}
+
+TEST(MemoryEstimate, AGridOfABillionPointsIsRefusedAtOnce) {
+  const std::string huge =
+      "[campaign]\nseed = 1\n[grid]\nnu = { from = 0.1, to = 0.8, count = 1000 }\n"
+      "mu = { from = 0.1, to = 0.8, count = 1000 }\n"
+      "gamma_dot = { from = 0.001, to = 0.01, count = 1000 }\n";
+  const auto start = std::chrono::steady_clock::now();
+  const auto errors = testing::errors_of(huge);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_LT(seconds, 1.0);
+  const Diagnostic grid = testing::error_about(errors, "grid");
+  EXPECT_TRUE(contains(grid.message, "the grid has 1000000000 runs")) << grid.message;
+  EXPECT_TRUE(contains(grid.message, "beyond the limit of")) << grid.message;
+
+  // One range alone beyond the limit is refused before its values are made.
+  const auto one = testing::errors_of(
+      "[campaign]\nseed = 1\n[grid]\nnu = { from = 0.1, to = 0.8, count = 1000000000000 }\n");
+  EXPECT_TRUE(contains(testing::error_about(one, "grid.nu").message,
+                       "count = 1000000000000 values would need about"));
+
+  // And through the executable, with --max-memory.
+  test_support::TempDir dir;
+  test_support::write_text(dir / "c.toml",
+                           "[campaign]\nseed = 1\n[scene]\nbox = 20\n[grid]\n"
+                           "nu = { from = 0.1, to = 0.8, count = 100 }\n"
+                           "mu = { from = 0.1, to = 0.8, count = 100 }\n");
+  const auto r = test_support::run_spinshear(
+      {"plan", (dir / "c.toml").string(), "--rate", "1e6", "--max-memory", "1M"}, dir.path());
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_TRUE(contains(r.err,
+                       "the grid has 10000 runs (grid points x replicas), a plan of about "
+                       "9.77 MB: beyond the limit of 1 MB (--max-memory)"))
+      << r.err;
+}
+
+}  // namespace
+}  // namespace spinshear::runner
