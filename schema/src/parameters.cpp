@@ -555,6 +555,9 @@ ParameterValue parse_value(const Parameter& p, std::string_view text) {
   const auto refuse_text = [&p](const std::string& why) { refuse(p, why); };
   if (text.empty()) refuse_text("an empty value");
   const std::string quoted = "'" + std::string(text) + "'";
+  // A leading '+' as TOML allows it ("+5"); from_chars reads none.
+  if (text.size() > 1 && text.front() == '+' && text[1] != '-' && text[1] != '+')
+    text.remove_prefix(1);
   switch (p.type) {
     case ParameterType::real: {
       double value = 0;
@@ -748,11 +751,12 @@ ResolvedRun resolve(const GivenValues& given, const ResolveOptions& options) {
   run.spec.protocol.warmup_steps = window_steps(run, true);
   run.spec.protocol.measure_steps = window_steps(run, false);
   if (run.spec.protocol.measure_steps < run.spec.protocol.sample_interval)
-    throw engine::SceneError(run.measure_time >= 0.0 ? "measure_time" : "measure_strain",
-                             "the measurement window (" +
-                                 std::to_string(run.spec.protocol.measure_steps) +
-                                 " steps) must hold at least one sample (sample_interval " +
-                                 std::to_string(run.spec.protocol.sample_interval) + " steps)");
+    throw engine::SceneError(
+        run.measure_time >= 0.0 ? "measure_time" : "measure_strain",
+        std::string(run.measure_time >= 0.0 ? "measure_time" : "measure_strain") +
+            ": the measurement window (" + std::to_string(run.spec.protocol.measure_steps) +
+            " steps) must hold at least one sample (sample_interval " +
+            std::to_string(run.spec.protocol.sample_interval) + " steps)");
   if (!run.spec.record.pair_distribution) run.spec.protocol.gr_interval = 0;
   validate(run.spec);
   return run;

@@ -1,0 +1,330 @@
+// A fuzzer over the parameter registry and the campaign keys: random invalid values (wrong
+// types, NaN and infinities, extremes, empty, out of range, conflicting pairs), seeded and so
+// deterministic. Every case goes through the library's validator (the one simulate and the
+// campaign reader share) and must be refused with a named error; a sample goes through the real
+// executable, `simulate` with a --db that must stay byte for byte untouched and `plan` on a
+// campaign file, and must exit 2 with the same named error.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <random>
+#include <set>
+#include <string>
+#include <vector>
+
+#include "../support/process.hpp"
+#include "../support/temp_dir.hpp"
+#include "campaign_text.hpp"
+#include "spinshear/schema/parameters.hpp"
+
+namespace spinshear::runner {
+namespace {
+
+using schema::Parameter;
+using schema::ParameterType;
+using testing::contains;
+
+constexpr std::uint64_t kSeed = 20261216;
+
+// One invalid setting: parameter name -> text as typed on the command line.
+struct Case {
+  std::vector<std::pair<std::string, std::string>> values;
+  std::string what;  // for failure messages
+};
+
+std::string number(double value) {
+  char text[40];
+  std::snprintf(text, sizeof text, "%.17g", value);
+  return text;
+}
+
+// Invalid texts for one parameter: its type's impostors and values beyond its bounds.
+std::vector<std::string> invalid_texts(const Parameter& p, std::mt19937_64& random) {
+  std::uniform_real_distribution<double> unit(0.0, 1.0);
+  std::uniform_int_distribution<int> exponent(-300, 300);
+  std::vector<std::string> texts = {"", " ", "abc", "0x10", "1,5", "--"};
+  switch (p.type) {
+    case ParameterType::real: {
+      texts.insert(texts.end(), {"nan", "inf", "-inf", "1e400", "-1e400", "1.0.0", "5 a"});
+      if (p.lower) {
+        const double below =
+            p.lower->value - (0.5 + unit(random)) * std::pow(10.0, exponent(random) % 20);
+        texts.push_back(
+            number(p.lower->open ? p.lower->value : std::nextafter(p.lower->value, -1e300)));
+        texts.push_back(number(below));
+        texts.push_back("-1e300");
+      }
+      if (p.upper) {
+        texts.push_back(
+            number(p.upper->open ? p.upper->value : std::nextafter(p.upper->value, 1e300)));
+        texts.push_back(number(p.upper->value + (0.5 + unit(random)) * 10.0));
+        texts.push_back("1e300");
+      }
+      break;
+    }
+    case ParameterType::count:
+      texts.insert(texts.end(), {"-1", "1.5", "1e3", "18446744073709551616", "nan", "- 1"});
+      texts.push_back(std::to_string(random() >> 1).insert(0, 1, '-'));
+      if (p.lower && p.lower->value >= 1.0) texts.push_back(number(p.lower->value - 1.0));
+      if (p.upper) texts.push_back("9223372036854775808");
+      break;
+    case ParameterType::choice:
+      texts.insert(texts.end(), {"CAPPED", "capped ", "none", "1"});
+      break;
+    case ParameterType::flag:
+      break;  // written through --record and record = {..}, fuzzed below
+  }
+  return texts;
+}
+
+std::vector<Case> cases() {
+  std::mt19937_64 random(kSeed);
+  std::vector<Case> all;
+  for (const auto& p : schema::parameters()) {
+    if (p.type == ParameterType::flag) continue;
+    for (const auto& text : invalid_texts(p, random))
+      all.push_back({{{p.name, text}}, p.name + " = '" + text + "'"});
+  }
+  // Conflicting pairs and cross-checks.
+  all.push_back({{{"tau", "1e-6"}, {"tau_scaled", "1"}}, "two torques"});
+  all.push_back({{{"warmup_strain", "1"}, {"warmup_time", "1"}}, "two warm-up windows"});
+  all.push_back({{{"measure_strain", "1"}, {"measure_time", "1"}}, "two measurement windows"});
+  all.push_back({{{"gamma_dot", "0"}, {"tau_scaled", "2"}}, "tau_scaled without shear"});
+  all.push_back({{{"gamma_dot", "0"}}, "a strain window without shear"});
+  all.push_back({{{"dt", "1e-300"}}, "a window beyond 2^62 steps"});
+  all.push_back({{{"measure_strain", "1e300"}}, "a window beyond 2^62 steps"});
+  all.push_back({{{"box", "1e300"}}, "a box beyond memory"});
+  all.push_back(
+      {{{"nu", "0.8954"}, {"box", "10"}}, "N = 29 disks in L = 10 is above close packing"});
+  all.push_back({{{"nu", "0.01"}, {"box", "8"}}, "fewer than 2 disks"});
+  all.push_back({{{"profile_bin_width", "30"}, {"box", "20"}}, "a profile bin wider than the box"});
+  all.push_back({{{"g0_fit_width", "3"}}, "a g0 fit beyond gr_range - 2"});
+  all.push_back({{{"gr_range", "2.005"}}, "gr_range below 2 + gr_bin_width"});
+  all.push_back(
+      {{{"measure_time", "0.1"}, {"sample_interval", "50"}}, "a window without a sample"});
+  return all;
+}
+
+// The names of the parameters a case's error may name: those it sets, and their group.
+bool names_one_of(const std::string& key, const Case& c) {
+  for (const auto& [name, text] : c.values) {
+    if (key == name) return true;
+    const Parameter* p = schema::find_parameter(name);
+    for (const auto& q : schema::parameters())
+      if (!p->group.empty() && q.group == p->group && key == q.name) return true;
+  }
+  // Cross-checks may name the quantity that is now wrong (a strain window, N, the box).
+  static const std::set<std::string> cross = {"warmup_strain", "measure_strain",   "nu",
+                                              "box",           "tau_scaled",       "g0_fit_width",
+                                              "gr_bin_width",  "profile_bin_width"};
+  return cross.contains(key);
+}
+
+// The library's verdict: the error both entry points print (or "" when accepted).
+engine::SceneError library_error(const Case& c) {
+  schema::GivenValues given;
+  try {
+    for (const auto& [name, text] : c.values)
+      given[name] = schema::parse_value(*schema::find_parameter(name), text);
+    if (!given.contains("box")) given["box"] = 20.0;
+    schema::resolve(given);
+  } catch (const engine::SceneError& e) {
+    return e;
+  }
+  return engine::SceneError("", "");
+}
+
+// The value as TOML: a number TOML can read stays a number, anything else becomes a string
+// (a wrong type for a number).
+std::string as_toml(const Parameter& p, const std::string& text) {
+  if (p.type == ParameterType::choice) return "\"" + text + "\"";
+  static const std::set<std::string> toml_specials = {"nan", "inf", "-inf"};
+  if (toml_specials.contains(text)) return text;
+  char* end = nullptr;
+  std::strtod(text.c_str(), &end);
+  const bool plain = !text.empty() && end == text.c_str() + text.size() &&
+                     text.find_first_of("xX ,") == std::string::npos && text != "1e400" &&
+                     text != "-1e400" && text != "18446744073709551616";
+  if (plain && (text.find_first_of(".eE") != std::string::npos || p.type == ParameterType::count))
+    return text;
+  if (plain) return text + ".0";
+  return "\"" + text + "\"";
+}
+
+std::string campaign_of(const Case& c) {
+  std::string scene;
+  bool box = false, nu = false;
+  for (const auto& [name, text] : c.values) {
+    scene += name + " = " + as_toml(*schema::find_parameter(name), text) + "\n";
+    box = box || name == "box";
+    nu = nu || name == "nu";
+  }
+  if (!box) scene += "box = 20\n";
+  return "[campaign]\nseed = 1\n[scene]\n" + scene + "[grid]\n" +
+         (nu ? "mu = [0.3]\n" : "nu = [0.5]\n");
+}
+
+TEST(Fuzz, EveryInvalidParameterValueIsRefusedByNameBySimulateAndByACampaign) {
+  const auto start = std::chrono::steady_clock::now();
+  test_support::TempDir dir;
+  // A store that holds a complete run: every refused simulate must leave it byte for byte.
+  const auto db = dir / "store.sqlite";
+  const auto made = test_support::run_spinshear(
+      {"simulate", "--quiet", "--box", "10", "--gamma-dot", "0.05", "--warmup-strain", "0.01",
+       "--measure-strain", "0.05", "--sample-interval", "5", "--db", db.string()},
+      dir.path());
+  ASSERT_EQ(made.exit_code, 0) << made.err;
+  const std::string store_bytes = test_support::read_text(db);
+
+  std::size_t library_cases = 0, campaign_cases = 0, executable_cases = 0;
+  std::mt19937_64 random(kSeed + 1);
+  const std::vector<Case> all = cases();
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    const Case& c = all[i];
+    // The shared validator: a named error.
+    const engine::SceneError e = library_error(c);
+    ++library_cases;
+    ASSERT_FALSE(e.key().empty()) << c.what << " was accepted";
+    EXPECT_TRUE(names_one_of(e.key(), c)) << c.what << ": " << e.key() << ": " << e.what();
+    EXPECT_TRUE(contains(e.what(), e.key()) || e.key() == "nu" || e.key() == "box")
+        << c.what << ": the message must name the parameter: " << e.what();
+
+    // A campaign file with the same value(s): an error located at one of their keys (the seed
+    // and the replica are not keys of a file: a campaign derives them).
+    const bool in_campaigns = std::all_of(c.values.begin(), c.values.end(), [](const auto& v) {
+      return schema::find_parameter(v.first)->scope == schema::ParameterScope::everywhere;
+    });
+    const std::string text = in_campaigns ? campaign_of(c) : "";
+    if (in_campaigns) {
+      const auto errors = testing::errors_of(text);
+      ++campaign_cases;
+      const bool located = std::any_of(errors.begin(), errors.end(), [&](const Diagnostic& d) {
+        const std::string key = d.key.substr(d.key.rfind('.') + 1);
+        return d.line > 0 && names_one_of(key, c);
+      });
+      std::string listed;
+      for (const auto& d : errors) listed += d.to_string() + "\n";
+      EXPECT_TRUE(located) << c.what << ":\n" << text << listed;
+    }
+
+    // A sample through the executable: exit 2, the same message, the store untouched.
+    if (random() % 8 != 0) continue;
+    ++executable_cases;
+    std::vector<std::string> arguments = {"simulate", "--quiet", "--db", db.string()};
+    bool box = false;
+    for (const auto& [name, value] : c.values) {
+      // "--nu=" would take the next argument as its value: an empty one goes on its own.
+      if (value.empty()) {
+        arguments.insert(arguments.end(), {schema::find_parameter(name)->option, value});
+      } else {
+        arguments.push_back(schema::find_parameter(name)->option + "=" + value);
+      }
+      box = box || name == "box";
+    }
+    if (!box) arguments.push_back("--box=20");
+    const auto r = test_support::run_spinshear(arguments, dir.path());
+    EXPECT_EQ(r.exit_code, 2) << c.what << ": " << r.err;
+    EXPECT_TRUE(contains(r.err, e.what())) << c.what << ": " << r.err << "\nexpected " << e.what();
+    EXPECT_EQ(test_support::read_text(db), store_bytes) << c.what << " changed the store";
+    EXPECT_FALSE(std::filesystem::exists(db.string() + "-wal")) << c.what;
+
+    if (!in_campaigns) continue;
+    test_support::write_text(dir / "fuzz.toml", text);
+    const auto plan = test_support::run_spinshear(
+        {"plan", (dir / "fuzz.toml").string(), "--rate", "1e6"}, dir.path());
+    EXPECT_EQ(plan.exit_code, 2) << c.what << ": " << plan.err;
+    EXPECT_TRUE(contains(plan.err, "fuzz.toml:")) << plan.err;
+  }
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::cout << library_cases << " cases through the validator, " << campaign_cases
+            << " campaign files, " << executable_cases << " through the executable (simulate "
+            << "and plan), in " << seconds << " s\n";
+  EXPECT_GE(library_cases, 200u);
+  EXPECT_LT(seconds, 60.0);
+}
+
+// The keys of a campaign file that are not run parameters: [campaign], grid blocks, ranges,
+// overrides and record tables, each with values of the wrong type or out of range.
+TEST(Fuzz, EveryOtherCampaignKeyRefusesInvalidValuesByName) {
+  struct KeyCase {
+    std::string text;  // the file
+    std::string key;   // the key the error must name
+  };
+  const std::string grid = "[grid]\nnu = [0.5]\n";
+  std::vector<KeyCase> all;
+  for (const std::string& v :
+       std::vector<std::string>{"-1", "1.5", "\"1\"", "true", "[1]", "nan", "-9223372036854775808"})
+    all.push_back({"[campaign]\nseed = " + v + "\n" + grid, "campaign.seed"});
+  for (const std::string& v : std::vector<std::string>{"0", "-1", "2.0", "\"2\"", "false", "inf"})
+    all.push_back({"[campaign]\nseed = 1\nreplicas = " + v + "\n" + grid, "campaign.replicas"});
+  for (const std::string& v : std::vector<std::string>{"1", "true", "[\"a\"]", "1.5"}) {
+    all.push_back({"[campaign]\nseed = 1\nname = " + v + "\n" + grid, "campaign.name"});
+    all.push_back(
+        {"[campaign]\nseed = 1\ndescription = " + v + "\n" + grid, "campaign.description"});
+    all.push_back({"[campaign]\nseed = 1\n[grid]\nname = " + v + "\nnu = [0.5]\n", "grid.name"});
+  }
+  for (const std::string& v : std::vector<std::string>{"\"x\"", "true", "[]", "[\"a\"]", "[true]"})
+    all.push_back({"[campaign]\nseed = 1\n[grid]\nnu = " + v + "\n", "grid.nu"});
+  for (const std::string& v : std::vector<std::string>{"0", "-1", "1.5", "\"3\""})
+    all.push_back(
+        {"[campaign]\nseed = 1\n[grid]\nmu = { from = 0.1, to = 0.5, count = " + v + " }\n",
+         "grid.mu.count"});
+  for (const std::string& v : std::vector<std::string>{"\"a\"", "false", "[1]"}) {
+    const std::string log = v == "false" ? "1" : v;
+    all.push_back({"[campaign]\nseed = 1\n[grid]\nmu = { from = " + v + ", to = 0.5, count = 3 }\n",
+                   "grid.mu.from"});
+    all.push_back({"[campaign]\nseed = 1\n[grid]\nmu = { from = 0.1, to = " + v + ", count = 3 }\n",
+                   "grid.mu.to"});
+    all.push_back({"[campaign]\nseed = 1\n[grid]\nmu = { from = 0.1, to = 0.5, count = 3, log = " +
+                       log + " }\n",
+                   "grid.mu.log"});
+  }
+  all.push_back(
+      {"[campaign]\nseed = 1\n[grid]\nmu = { from = -0.1, to = 0.5, count = 3, log = "
+       "true }\n",
+       "grid.mu"});
+  for (const std::string& v : std::vector<std::string>{"1", "\"x\"", "[1, 2]", "true"}) {
+    const std::string flag = v == "true" ? "nan" : v;
+    all.push_back({"[campaign]\nseed = 1\n[scene]\nrecord = { collisions = " + flag + " }\n" + grid,
+                   "scene.record.collisions"});
+    all.push_back({"[campaign]\nseed = 1\n[scene]\nrecord = " + v + "\n" + grid, "scene.record"});
+  }
+  for (const std::string& v : std::vector<std::string>{"\"x\"", "true", "1"})
+    all.push_back(
+        {"[campaign]\nseed = 1\n" + grid + "[[override]]\nwhere = " + v + "\nset = { box = 30 }\n",
+         "override[1].where"});
+  for (const std::string& v : std::vector<std::string>{"0", "-1", "\"2\""})
+    all.push_back({"[campaign]\nseed = 1\n" + grid +
+                       "[[override]]\nwhere = { nu = 0.5 }\nset = "
+                       "{ replicas = " +
+                       v + " }\n",
+                   "override[1].set.replicas"});
+  for (const auto& p : schema::parameters()) {
+    if (p.scope != schema::ParameterScope::everywhere || p.name.starts_with("record.")) continue;
+    const std::string wrong = p.type == ParameterType::choice ? "1" : "\"1\"";
+    all.push_back({"[campaign]\nseed = 1\n" + grid +
+                       "[[override]]\nwhere = { nu = 0.5 }\nset = "
+                       "{ " +
+                       p.name + " = " + wrong + " }\n",
+                   "override[1].set." + p.name});
+  }
+
+  for (const auto& c : all) {
+    const auto errors = testing::errors_of(c.text);
+    const bool named = std::any_of(errors.begin(), errors.end(), [&](const Diagnostic& d) {
+      return d.key == c.key && d.line > 0;
+    });
+    std::string listed;
+    for (const auto& d : errors) listed += d.to_string() + "\n";
+    EXPECT_TRUE(named) << c.text << "must name " << c.key << "; gave:\n" << listed;
+  }
+  EXPECT_GE(all.size(), 70u);
+}
+
+}  // namespace
+}  // namespace spinshear::runner
