@@ -2,6 +2,10 @@ find_package(tomlplusplus REQUIRED)
 
 add_library(spinshear_runner
   src/campaign.cpp
+  src/campaign_reader.cpp
+  src/campaign_grid.cpp
+  src/campaign_settings.cpp
+  src/diagnostics.cpp
   src/cost.cpp
   src/campaign_dir.cpp
   src/subprocess.cpp

@@ -11,6 +11,7 @@ add_executable(runner_tests
   parameters_test.cpp
   memory_test.cpp
   fuzz_test.cpp
+  grid_test.cpp
 )
 target_link_libraries(runner_tests PRIVATE spinshear_runner GTest::gtest_main
   nlohmann_json::nlohmann_json spinshear_warnings)

@@ -1,0 +1,778 @@
+// The campaign reader: parse with toml++, check every key against the parameter registry and
+// the reference of docs/campaigns.md, expand the grid (campaign_grid.cpp) and resolve every run
+// with the registry. All problems are collected and thrown together.
+#include <toml++/toml.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <map>
+#include <optional>
+#include <set>
+#include <sstream>
+#include <tuple>
+#include <variant>
+
+#include "spinshear/runner/campaign.hpp"
+#include "spinshear/runner/campaign_grid.hpp"
+#include "spinshear/schema/parameters.hpp"
+
+namespace spinshear::runner {
+
+namespace {
+
+using namespace campaign_file;
+
+std::uint32_t line_of(const toml::node& node) {
+  return node.source().begin.line;
+}
+
+std::string number_text(double value) {
+  char buffer[40];
+  std::snprintf(buffer, sizeof buffer, "%.10g", value);
+  return buffer;
+}
+
+double round_significant(double value, int digits) {
+  if (value == 0.0 || !std::isfinite(value)) return value;
+  char buffer[48];
+  std::snprintf(buffer, sizeof buffer, "%.*g", digits, value);
+  return std::strtod(buffer, nullptr);
+}
+
+std::string type_name(const toml::node& node) {
+  switch (node.type()) {
+    case toml::node_type::string:
+      return "a string";
+    case toml::node_type::integer:
+      return "an integer";
+    case toml::node_type::floating_point:
+      return "a floating-point number";
+    case toml::node_type::boolean:
+      return "a boolean";
+    case toml::node_type::table:
+      return "a table";
+    case toml::node_type::array:
+      return "an array";
+    case toml::node_type::date:
+      return "a date";
+    case toml::node_type::time:
+      return "a time";
+    case toml::node_type::date_time:
+      return "a date-time";
+    default:
+      return "nothing";
+  }
+}
+
+std::string join(const std::vector<std::string>& items, const char* separator = ", ") {
+  std::string text;
+  for (const auto& item : items) {
+    if (!text.empty()) text += separator;
+    text += item;
+  }
+  return text;
+}
+
+// The parameters a campaign file may set ([scene] and override sets; not the seed and the
+// replica, which the campaign gives every run).
+bool in_campaigns(const schema::Parameter& p) {
+  return p.scope == schema::ParameterScope::everywhere;
+}
+
+std::string allowed_text(const schema::Parameter& p) {
+  return p.help + ", " + p.allowed();
+}
+
+// ---------------------------------------------------------------------------------------------
+
+class Parser {
+ public:
+  Parser(std::string file, const CampaignOptions& options)
+      : file_(std::move(file)), options_(options) {
+    limit_ =
+        options_.max_memory_bytes > 0 ? options_.max_memory_bytes : schema::machine_memory_bytes();
+  }
+
+  Campaign run(std::string_view text);
+
+ private:
+  void error(const Origin& at, std::string message) {
+    diagnostics_.push_back(Diagnostic{file_, at.line, at.key, std::move(message)});
+  }
+  void unknown_key(const Origin& at, const std::string& name,
+                   const std::vector<std::string>& allowed, const std::string& where);
+
+  std::optional<double> number(const toml::node& node, const Origin& at,
+                               const std::string& allowed);
+  std::optional<std::uint64_t> unsigned_integer(const toml::node& node, const Origin& at,
+                                                std::uint64_t minimum, const std::string& allowed);
+  std::optional<std::string> string(const toml::node& node, const Origin& at,
+                                    const std::string& allowed);
+  std::optional<bool> boolean(const toml::node& node, const Origin& at, const std::string& allowed);
+  const toml::table* table(const toml::node& node, const Origin& at, const std::string& allowed);
+
+  void read_campaign(const toml::table& table, std::uint32_t line);
+  Settings read_settings(const toml::table& table, const std::string& path, bool is_override);
+  void read_grid(const toml::table& table, const std::string& path,
+                 const std::string& default_name);
+  std::optional<Axis> read_axis(const toml::node& node, const Origin& at);
+  void read_range(const toml::table& range, const Origin& at, Axis& axis);
+  void read_override(const toml::table& table, std::size_t index);
+  void expand();
+  void build_run(const Settings& s, const Point& point, const GridBlock& block,
+                 const std::vector<std::size_t>& applied, std::uint64_t replica);
+  Origin origin_of(const Settings& s, const std::string& key) const;
+
+  // The memory limit and where it comes from, for messages.
+  std::string limit_text() const {
+    return schema::memory_text(limit_) +
+           (options_.max_memory_bytes > 0 ? " (--max-memory)"
+                                          : " (the machine's memory, /proc/meminfo; --max-memory "
+                                            "sets another)");
+  }
+
+  std::string file_;
+  CampaignOptions options_;
+  double limit_ = 0;
+  std::vector<Diagnostic> diagnostics_;
+  Campaign campaign_;
+  bool have_campaign_ = false, have_seed_ = false;
+  Settings scene_;
+  Origin scene_origin_{1, "scene"};
+  std::vector<GridBlock> grids_;
+  std::vector<Override> overrides_;
+  // Validation errors of expanded runs, folded by (line, key, message).
+  struct Folded {
+    std::size_t diagnostic;
+    std::size_t more = 0;
+  };
+  std::map<std::tuple<std::uint32_t, std::string, std::string>, Folded> folded_;
+  std::map<std::string, std::size_t> run_of_id_;
+  std::size_t duplicate_points_ = 0;
+  std::set<double> dense_nu_;
+};
+
+void Parser::unknown_key(const Origin& at, const std::string& name,
+                         const std::vector<std::string>& allowed, const std::string& where) {
+  std::string message = "unknown key in " + where;
+  const std::string suggestion = nearest_name(name, allowed);
+  if (!suggestion.empty()) message += "; did you mean '" + suggestion + "'?";
+  message += " (allowed: " + join(allowed) + ")";
+  error(at, message);
+}
+
+std::optional<double> Parser::number(const toml::node& node, const Origin& at,
+                                     const std::string& allowed) {
+  if (const auto* v = node.as_floating_point()) return v->get();
+  if (const auto* v = node.as_integer()) return static_cast<double>(v->get());
+  error(at, "expected a number (" + allowed + "), got " + type_name(node));
+  return std::nullopt;
+}
+
+std::optional<std::uint64_t> Parser::unsigned_integer(const toml::node& node, const Origin& at,
+                                                      std::uint64_t minimum,
+                                                      const std::string& allowed) {
+  const auto* v = node.as_integer();
+  if (v == nullptr) {
+    error(at, "expected an integer (" + allowed + "), got " + type_name(node));
+    return std::nullopt;
+  }
+  if (v->get() < 0 || static_cast<std::uint64_t>(v->get()) < minimum) {
+    error(at, "must be " + allowed + ", got " + std::to_string(v->get()));
+    return std::nullopt;
+  }
+  return static_cast<std::uint64_t>(v->get());
+}
+
+std::optional<std::string> Parser::string(const toml::node& node, const Origin& at,
+                                          const std::string& allowed) {
+  if (const auto* v = node.as_string()) return v->get();
+  error(at, "expected a string (" + allowed + "), got " + type_name(node));
+  return std::nullopt;
+}
+
+std::optional<bool> Parser::boolean(const toml::node& node, const Origin& at,
+                                    const std::string& allowed) {
+  if (const auto* v = node.as_boolean()) return v->get();
+  error(at, "expected true or false (" + allowed + "), got " + type_name(node));
+  return std::nullopt;
+}
+
+const toml::table* Parser::table(const toml::node& node, const Origin& at,
+                                 const std::string& allowed) {
+  if (const auto* t = node.as_table()) return t;
+  error(at, "expected a table (" + allowed + "), got " + type_name(node));
+  return nullptr;
+}
+
+void Parser::read_campaign(const toml::table& table, std::uint32_t line) {
+  have_campaign_ = true;
+  const std::vector<std::string> allowed = {"name", "description", "seed", "replicas"};
+  for (auto&& [k, node] : table) {
+    const std::string key(k.str());
+    const Origin at{line_of(node), "campaign." + key};
+    if (key == "name") {
+      if (auto v = string(node, at, "the campaign's name; it does not change any run"))
+        campaign_.name = *v;
+    } else if (key == "description") {
+      if (auto v = string(node, at, "free text")) campaign_.description = *v;
+    } else if (key == "seed") {
+      if (auto v = unsigned_integer(node, at, 0, "an integer >= 0")) {
+        campaign_.seed = *v;
+        have_seed_ = true;
+      }
+    } else if (key == "replicas") {
+      if (auto v = unsigned_integer(node, at, 1, "an integer >= 1")) campaign_.replicas = *v;
+    } else {
+      unknown_key(at, key, allowed, "[campaign]");
+    }
+  }
+  if (!have_seed_ && std::none_of(diagnostics_.begin(), diagnostics_.end(),
+                                  [](const Diagnostic& d) { return d.key == "campaign.seed"; }))
+    error({line, "campaign.seed"},
+          "missing: every run's seed derives from it (an integer >= 0, e.g. seed = 1)");
+}
+
+Settings Parser::read_settings(const toml::table& table, const std::string& path,
+                               bool is_override) {
+  Settings s;
+  std::vector<std::string> allowed;
+  for (const auto& p : schema::parameters()) {
+    if (!in_campaigns(p) || (is_override && p.axis)) continue;
+    const std::string top = p.name.substr(0, p.name.find('.'));
+    if (std::find(allowed.begin(), allowed.end(), top) == allowed.end()) allowed.push_back(top);
+  }
+  if (is_override) allowed.emplace_back("replicas");
+  const std::string where = is_override ? path : "[" + path + "]";
+
+  // A value of the parameter's type; its range is checked with the whole run (resolve).
+  auto read_value = [&](const schema::Parameter& p, const toml::node& node, const Origin& at) {
+    const std::string what = allowed_text(p);
+    std::optional<schema::ParameterValue> value;
+    switch (p.type) {
+      case schema::ParameterType::real:
+        if (auto v = number(node, at, what)) value = *v;
+        break;
+      case schema::ParameterType::count:
+        if (auto v = unsigned_integer(node, at, 0, what)) value = *v;
+        break;
+      case schema::ParameterType::flag:
+        if (auto v = boolean(node, at, what)) value = *v;
+        break;
+      case schema::ParameterType::choice:
+        if (auto v = string(node, at, what)) value = *v;
+        break;
+    }
+    if (value) s.values[p.name] = Sourced<schema::ParameterValue>{*value, at};
+  };
+
+  for (auto&& [k, node] : table) {
+    const std::string key(k.str());
+    const Origin at{line_of(node), path + "." + key};
+    if (is_override && is_axis(key)) {
+      error(at,
+            "is a grid axis and an override cannot set it; give these runs their own [[grid]] "
+            "block (an override may set: " +
+                join(allowed) + ")");
+      continue;
+    }
+    if (key == "replicas") {
+      if (!is_override)
+        error(at, "belongs in [campaign] (an [[override]] may also set it)");
+      else if (auto v = unsigned_integer(node, at, 1, "independent repetitions, an integer >= 1"))
+        s.replicas = Sourced<std::uint64_t>{*v, at};
+      continue;
+    }
+    if (key == "record") {
+      const auto* record =
+          this->table(node, at, "{ collisions = bool, samples = bool, gr = bool }");
+      if (record == nullptr) continue;
+      std::vector<std::string> record_keys;
+      for (const auto& p : schema::parameters())
+        if (p.name.starts_with("record.")) record_keys.push_back(p.name.substr(7));
+      for (auto&& [rk, rnode] : *record) {
+        const std::string rkey(rk.str());
+        const Origin rat{line_of(rnode), at.key + "." + rkey};
+        if (const auto* p = schema::find_parameter("record." + rkey))
+          read_value(*p, rnode, rat);
+        else
+          unknown_key(rat, rkey, record_keys, at.key);
+      }
+      continue;
+    }
+    const schema::Parameter* p = schema::find_parameter(key);
+    if (p == nullptr || !in_campaigns(*p) || key.starts_with("record.")) {
+      unknown_key(at, key, allowed, where);
+      continue;
+    }
+    read_value(*p, node, at);
+  }
+  // Two forms of one quantity in the same table: name the later one.
+  std::map<std::string, std::vector<std::string>> forms;
+  for (const auto& p : schema::parameters())
+    if (!p.group.empty() && s.values.contains(p.name)) forms[p.group].push_back(p.name);
+  for (const auto& [group, names] : forms) {
+    if (names.size() < 2) continue;
+    const Origin& a = s.values[names[0]].origin;
+    const Origin& b = s.values[names[1]].origin;
+    const Origin& later = a.line > b.line ? a : b;
+    const Origin& earlier = a.line > b.line ? b : a;
+    error(later, "give " + group + " as " + names[0] + " or as " + names[1] +
+                     ", not both (the other form is on line " + std::to_string(earlier.line) + ")");
+  }
+  return s;
+}
+
+void Parser::read_range(const toml::table& range, const Origin& at, Axis& axis) {
+  std::optional<double> from, to;
+  std::optional<std::uint64_t> count;
+  bool logarithmic = false;
+  bool ok = true;
+  for (auto&& [k, node] : range) {
+    const std::string key(k.str());
+    const Origin kat{line_of(node), at.key + "." + key};
+    if (key == "from") {
+      from = number(node, kat, "first value of the range");
+      ok = ok && from.has_value();
+    } else if (key == "to") {
+      to = number(node, kat, "last value of the range");
+      ok = ok && to.has_value();
+    } else if (key == "count") {
+      count = unsigned_integer(node, kat, 1, "number of values, an integer >= 1");
+      ok = ok && count.has_value();
+    } else if (key == "log") {
+      auto v = boolean(node, kat, "true: geometric spacing");
+      logarithmic = v.value_or(false);
+      ok = ok && v.has_value();
+    } else {
+      unknown_key(kat, key, {"from", "to", "count", "log"}, "a range table");
+      ok = false;
+    }
+  }
+  if (!ok) return;
+  if (!from || !to || !count) {
+    error(at,
+          "a range needs from, to and count: { from = 0.1, to = 0.8, count = 8 } (and "
+          "optionally log = true)");
+    return;
+  }
+  if (*count == 1 && *from != *to) {
+    error(at, "a range with count = 1 needs from = to (or use a list)");
+    return;
+  }
+  // A range's values are held before the grid is expanded: refuse one beyond the memory limit
+  // before allocating it (count = 1e9 would take minutes and gigabytes first).
+  const double bytes =
+      static_cast<double>(*count) * static_cast<double>(sizeof(AxisValue) + at.key.size());
+  if (limit_ > 0 && bytes > limit_) {
+    error(at, "count = " + std::to_string(*count) + " values would need about " +
+                  schema::memory_text(bytes) +
+                  " before the grid is expanded: beyond the limit of " + limit_text());
+    return;
+  }
+  if (logarithmic && !(*from > 0.0 && *to > 0.0)) {
+    error(at, "log = true needs from > 0 and to > 0, got from = " + number_text(*from) +
+                  ", to = " + number_text(*to));
+    return;
+  }
+  for (std::uint64_t i = 0; i < *count; ++i) {
+    double value = *from;
+    if (*count > 1) {
+      const double f = static_cast<double>(i) / static_cast<double>(*count - 1);
+      value = logarithmic ? *from * std::pow(*to / *from, f) : *from + f * (*to - *from);
+      // 12 significant digits: the range's 0.30000000000000004 is the list's 0.3, the same run.
+      value = i + 1 == *count ? *to : round_significant(value, 12);
+    }
+    axis.values.push_back({value, at});
+  }
+}
+
+std::optional<Axis> Parser::read_axis(const toml::node& node, const Origin& at) {
+  Axis axis{at.key.substr(at.key.rfind('.') + 1), at, {}};
+  std::string allowed;
+  if (const auto* p = schema::find_parameter(axis.name)) allowed = allowed_text(*p);
+  const std::size_t errors = diagnostics_.size();
+  if (const auto* array = node.as_array()) {
+    for (const auto& element : *array) {
+      const Origin eat{line_of(element), at.key};
+      if (auto v = number(element, eat, allowed)) axis.values.push_back({*v, eat});
+    }
+  } else if (const auto* range = node.as_table()) {
+    read_range(*range, at, axis);
+  } else if (node.is_number()) {
+    axis.values.push_back({*number(node, at, allowed), at});
+  } else {
+    error(at,
+          "expected a list of numbers, a number or a range { from = .., to = .., count = .. } (" +
+              allowed + "), got " + type_name(node));
+  }
+  if (diagnostics_.size() != errors) return std::nullopt;
+  if (axis.values.empty()) {
+    error(at, "empty grid: the axis has no values (give at least one, e.g. " + axis.name +
+                  " = [0.3, 0.7])");
+    return std::nullopt;
+  }
+  std::set<double> seen;
+  for (const auto& v : axis.values)
+    if (!seen.insert(v.value).second)
+      campaign_.warnings.push_back(file_ + ":" + std::to_string(v.origin.line) + ": " + at.key +
+                                   ": the value " + number_text(v.value) + " is listed twice");
+  return axis;
+}
+
+void Parser::read_grid(const toml::table& table, const std::string& path,
+                       const std::string& default_name) {
+  GridBlock block;
+  block.name = default_name;
+  block.origin = {line_of(table), path};
+  const std::size_t errors = diagnostics_.size();
+  for (auto&& [k, node] : table) {
+    const std::string key(k.str());
+    const Origin at{line_of(node), path + "." + key};
+    if (key == "name") {
+      if (auto v = string(node, at, "the block's name, used by where = { grid = .. }"))
+        block.name = *v;
+    } else if (is_axis(key)) {
+      if (auto axis = read_axis(node, at)) block.axes.push_back(std::move(*axis));
+    } else {
+      std::vector<std::string> allowed = axes();
+      allowed.emplace_back("name");
+      unknown_key(at, key, allowed, path);
+    }
+  }
+  const Axis* tau = block.axis("tau");
+  const Axis* tau_scaled = block.axis("tau_scaled");
+  if (tau && tau_scaled) {
+    const Axis* later = tau->origin.line > tau_scaled->origin.line ? tau : tau_scaled;
+    const Axis* earlier = later == tau ? tau_scaled : tau;
+    error(later->origin,
+          "give the torque axis as tau or as tau_scaled, not both (the other form is "
+          "on line " +
+              std::to_string(earlier->origin.line) + ")");
+  }
+  if (block.axes.empty() && diagnostics_.size() == errors)
+    error(block.origin,
+          "empty grid: give at least one axis (nu, mu, gamma_dot, and tau or "
+          "tau_scaled) as a list or a range { from, to, count }");
+  for (const auto& other : grids_)
+    if (other.name == block.name)
+      error({block.origin.line, path + ".name"}, "the grid name '" + block.name +
+                                                     "' is used twice (line " +
+                                                     std::to_string(other.origin.line) + ")");
+  block.valid = diagnostics_.size() == errors;
+  grids_.push_back(std::move(block));
+}
+
+void Parser::read_override(const toml::table& table, std::size_t index) {
+  Override o;
+  o.index = index;
+  const std::string path = "override[" + std::to_string(index) + "]";
+  o.origin = {line_of(table), path};
+  const std::size_t errors = diagnostics_.size();
+  bool have_where = false, have_set = false;
+  for (auto&& [k, node] : table) {
+    const std::string key(k.str());
+    const Origin at{line_of(node), path + "." + key};
+    if (key == "where") {
+      have_where = true;
+      o.where_origin = at;
+      const auto* where = this->table(node, at, "conditions, e.g. where = { nu = 0.1 }");
+      if (where == nullptr) continue;
+      if (where->empty()) error(at, "is empty: give at least one condition, e.g. { nu = 0.1 }");
+      for (auto&& [ck, cnode] : *where) {
+        Condition c;
+        c.key = std::string(ck.str());
+        c.origin = {line_of(cnode), at.key + "." + c.key};
+        if (c.key == "grid") {
+          if (const auto* names = cnode.as_array()) {
+            for (const auto& n : *names)
+              if (auto v = string(n, c.origin, "a grid block's name")) c.grids.push_back(*v);
+          } else if (auto v = string(cnode, c.origin, "a grid block's name or a list of names")) {
+            c.grids.push_back(*v);
+          }
+        } else if (is_axis(c.key)) {
+          const std::string allowed =
+              "a value, a list of values, or a range { min = .., max = .. }";
+          if (const auto* list = cnode.as_array()) {
+            for (const auto& v : *list)
+              if (auto x = number(v, {line_of(v), c.origin.key}, allowed)) c.values.push_back(*x);
+            if (list->empty()) error(c.origin, "the list of values is empty");
+          } else if (const auto* range = cnode.as_table()) {
+            for (auto&& [rk, rnode] : *range) {
+              const std::string rkey(rk.str());
+              const Origin rat{line_of(rnode), c.origin.key + "." + rkey};
+              if (rkey == "min")
+                c.minimum = number(rnode, rat, "inclusive lower bound");
+              else if (rkey == "max")
+                c.maximum = number(rnode, rat, "inclusive upper bound");
+              else
+                unknown_key(rat, rkey, {"min", "max"}, "a condition range");
+            }
+            if (!c.minimum && !c.maximum)
+              error(c.origin, "a range condition needs min, max or both");
+          } else if (cnode.is_number()) {
+            c.values.push_back(*number(cnode, c.origin, allowed));
+          } else {
+            error(c.origin, "expected " + allowed + ", got " + type_name(cnode));
+          }
+        } else {
+          std::vector<std::string> allowed = axes();
+          allowed.emplace_back("grid");
+          unknown_key(c.origin, c.key, allowed, at.key);
+          continue;
+        }
+        o.where.push_back(std::move(c));
+      }
+    } else if (key == "set") {
+      have_set = true;
+      const auto* set = this->table(node, at, "the settings to change, e.g. set = { box = 600 }");
+      if (set == nullptr) continue;
+      if (set->empty()) error(at, "is empty: give at least one setting, e.g. { box = 600 }");
+      o.set = read_settings(*set, at.key, true);
+    } else {
+      unknown_key(at, key, {"where", "set"}, path);
+    }
+  }
+  if (!have_where) error(o.origin, "needs where = { ... }: the conditions on the grid axes");
+  if (!have_set) error(o.origin, "needs set = { ... }: the settings to change");
+  o.valid = diagnostics_.size() == errors;
+  overrides_.push_back(std::move(o));
+}
+
+Origin Parser::origin_of(const Settings& s, const std::string& key) const {
+  if (const auto* v = s.find(key)) return v->origin;
+  return Origin{scene_origin_.line, "scene." + key};
+}
+
+void Parser::build_run(const Settings& s, const Point& point, const GridBlock& block,
+                       const std::vector<std::size_t>& applied, std::uint64_t replica) {
+  PlannedRun run;
+  run.grid = block.name;
+  run.overrides = applied;
+  schema::GivenValues given;
+  for (const auto& [name, value] : s.values) given[name] = value.value;
+  given["seed"] = run_seed(campaign_.seed, replica);
+  given["replica"] = replica;
+  // Every value that is out of its range, then (when there is none) the whole run.
+  std::vector<engine::SceneError> errors = schema::check_values(given);
+  if (errors.empty()) {
+    try {
+      const schema::ResolvedRun resolved = schema::resolve(given, {options_.max_memory_bytes});
+      run.spec = resolved.spec;
+      run.checkpoint_every_steps = resolved.checkpoint_every_steps;
+      run.checkpoint_seconds = resolved.checkpoint_seconds;
+    } catch (const engine::SceneError& e) {
+      errors.push_back(e);
+    }
+  }
+  for (const auto& e : errors) {
+    const Origin at = origin_of(s, e.key());
+    const auto key = std::make_tuple(at.line, at.key, std::string(e.what()));
+    auto it = folded_.find(key);
+    if (it != folded_.end()) {
+      ++it->second.more;
+      continue;
+    }
+    std::string where = "grid point " + point.describe() + " of grid '" + block.name + "'";
+    if (campaign_.replicas > 1 || replica > 0) where += ", replica " + std::to_string(replica);
+    folded_.emplace(key, Folded{diagnostics_.size()});
+    error(at, std::string(e.what()) + " (" + where);  // closed when the folding is known
+  }
+  if (!errors.empty()) return;
+  const engine::Scene& scene = run.spec.scene;
+  if (engine::is_dense(scene)) dense_nu_.insert(scene.nu);
+  const std::string id = run.id();
+  if (run_of_id_.count(id)) {
+    ++duplicate_points_;
+    return;
+  }
+  run_of_id_.emplace(id, campaign_.runs.size());
+  campaign_.runs.push_back(std::move(run));
+}
+
+void Parser::expand() {
+  // The plan's size before it is made: refuse a block whose runs would not fit in memory.
+  for (auto& block : grids_) {
+    if (!block.valid) continue;
+    const double runs = grid_runs(block, campaign_.replicas, overrides_);
+    const double plan_bytes = runs * kBytesPerPlannedRun;
+    if (limit_ > 0 && plan_bytes > limit_) {
+      error(block.origin, "the grid has " + number_text(runs) +
+                              " runs (grid points x replicas), a plan of about " +
+                              schema::memory_text(plan_bytes) + ": beyond the limit of " +
+                              limit_text());
+      block.valid = false;
+    }
+  }
+  expand_grid(grids_, scene_, scene_origin_.line, overrides_, campaign_.replicas,
+              [this](const GridPoint& g) {
+                for (std::uint64_t r = 0; r < g.replicas; ++r)
+                  build_run(g.settings, g.point, *g.block, g.overrides, r);
+              });
+}
+
+Campaign Parser::run(std::string_view text) {
+  toml::table root;
+  try {
+    root = toml::parse(text, file_);
+  } catch (const toml::parse_error& e) {
+    error({e.source().begin.line, ""}, "TOML syntax error: " + std::string(e.description()));
+    throw CampaignError(diagnostics_);
+  }
+
+  const std::vector<std::string> sections = {"campaign", "scene", "grid", "override"};
+  const toml::node* grid_node = nullptr;
+  const toml::node* override_node = nullptr;
+  for (auto&& [k, node] : root) {
+    const std::string key(k.str());
+    const Origin at{line_of(node), key};
+    if (key == "campaign") {
+      if (const auto* t = table(node, at, "[campaign] with name, seed, replicas, description"))
+        read_campaign(*t, at.line);
+    } else if (key == "scene") {
+      if (const auto* t = table(node, at, "[scene] with the defaults of every run")) {
+        scene_origin_ = {line_of(node), "scene"};
+        scene_ = read_settings(*t, "scene", false);
+      }
+    } else if (key == "grid") {
+      grid_node = &node;
+    } else if (key == "override") {
+      override_node = &node;
+    } else {
+      unknown_key(at, key, sections, "the file (top-level tables)");
+    }
+  }
+  if (!have_campaign_)
+    error({1, "campaign"}, "missing [campaign] table: at least seed = <integer >= 0>");
+
+  // Grid blocks before overrides, so that where = { grid = .. } can be checked.
+  if (grid_node == nullptr) {
+    error({1, "grid"}, "empty grid: the file has no [grid] (or [[grid]]) table");
+  } else if (const auto* single = grid_node->as_table()) {
+    read_grid(*single, "grid", "grid");
+  } else if (const auto* blocks = grid_node->as_array(); blocks && blocks->is_array_of_tables()) {
+    if (blocks->empty()) error({line_of(*grid_node), "grid"}, "empty grid: no [[grid]] blocks");
+    for (std::size_t i = 0; i < blocks->size(); ++i) {
+      const std::string path = "grid[" + std::to_string(i + 1) + "]";
+      read_grid(*(*blocks)[i].as_table(), path, path);
+    }
+  } else {
+    error({line_of(*grid_node), "grid"},
+          "expected a [grid] table or [[grid]] blocks, got " + type_name(*grid_node));
+  }
+  if (override_node != nullptr) {
+    const auto* blocks = override_node->as_array();
+    if (blocks == nullptr || !blocks->is_array_of_tables()) {
+      error({line_of(*override_node), "override"},
+            "expected [[override]] blocks (an array of tables, each with where = {..} and set = "
+            "{..}), got " +
+                type_name(*override_node));
+    } else {
+      for (std::size_t i = 0; i < blocks->size(); ++i)
+        read_override(*(*blocks)[i].as_table(), i + 1);
+    }
+  }
+  for (auto& o : overrides_)
+    for (const auto& c : o.where)
+      for (const auto& name : c.grids)
+        if (std::none_of(grids_.begin(), grids_.end(),
+                         [&](const GridBlock& g) { return g.name == name; })) {
+          std::vector<std::string> names;
+          for (const auto& g : grids_) names.push_back(g.name);
+          std::string message = "no grid block is named '" + name + "'";
+          const std::string suggestion = nearest_name(name, names);
+          if (!suggestion.empty()) message += "; did you mean '" + suggestion + "'?";
+          error(c.origin, message + " (grid names: " + join(names) + ")");
+          o.valid = false;
+        }
+
+  if (campaign_.name.empty()) {
+    campaign_.name = std::filesystem::path(file_).stem().string();
+  }
+  // Expanded even when [scene] had errors: a key that failed to read keeps its default, and
+  // the runs' range errors are worth reporting in the same round.
+  {
+    expand();
+    const bool grids_valid =
+        std::all_of(grids_.begin(), grids_.end(), [](const GridBlock& g) { return g.valid; });
+    for (const auto& o : overrides_) {
+      if (!o.valid || o.matched > 0 || !grids_valid) continue;
+      std::string message = "matches no grid point, so it changes nothing (";
+      std::vector<std::string> parts;
+      for (const auto& c : o.where) {
+        if (c.key == "grid") continue;
+        std::set<double> present;
+        for (const auto& g : grids_) {
+          if (const Axis* a = g.axis(c.key))
+            for (const auto& v : a->values) present.insert(v.value);
+        }
+        std::vector<std::string> texts;
+        for (double v : present) texts.push_back(number_text(v));
+        parts.push_back(c.key +
+                        (texts.empty() ? " is not a grid axis" : " in the grid: " + join(texts)));
+      }
+      error(o.where_origin,
+            message + (parts.empty() ? "check the grid names" : join(parts, "; ")) + ")");
+    }
+  }
+  for (auto& [key, folded] : folded_) {
+    std::string& message = diagnostics_[folded.diagnostic].message;
+    if (folded.more == 1) message += "; 1 more run has the same error";
+    if (folded.more > 1)
+      message += "; " + std::to_string(folded.more) + " more runs have the same error";
+    message += ")";
+  }
+
+  if (!diagnostics_.empty()) {
+    std::stable_sort(diagnostics_.begin(), diagnostics_.end(),
+                     [](const Diagnostic& a, const Diagnostic& b) { return a.line < b.line; });
+    throw CampaignError(diagnostics_);
+  }
+  if (campaign_.runs.empty())
+    throw CampaignError({Diagnostic{file_, 0, "grid", "empty grid: the campaign has no runs"}});
+
+  for (double nu : dense_nu_)
+    campaign_.warnings.push_back("nu = " + number_text(nu) +
+                                 " is above 0.85: preparation is slow and the flow may "
+                                 "crystallise or band");
+  if (duplicate_points_ > 0)
+    campaign_.warnings.push_back(std::to_string(duplicate_points_) +
+                                 " grid point(s) repeat a run already listed (same parameters, "
+                                 "same id): each run is listed once");
+
+  for (const auto& g : grids_) campaign_.grids.push_back(g.name);
+  std::map<std::string, std::size_t> grid_index;
+  for (std::size_t i = 0; i < campaign_.grids.size(); ++i)
+    grid_index.emplace(campaign_.grids[i], i);
+  std::stable_sort(
+      campaign_.runs.begin(), campaign_.runs.end(), [&](const PlannedRun& a, const PlannedRun& b) {
+        const auto& x = a.spec.scene;
+        const auto& y = b.spec.scene;
+        return std::make_tuple(grid_index[a.grid], x.nu, x.mu, x.gamma_dot, x.tau, a.spec.replica) <
+               std::make_tuple(grid_index[b.grid], y.nu, y.mu, y.gamma_dot, y.tau, b.spec.replica);
+      });
+  return std::move(campaign_);
+}
+
+}  // namespace
+
+Campaign parse_campaign(std::string_view text, const std::string& file,
+                        const CampaignOptions& options) {
+  Parser parser(file, options);
+  Campaign campaign = parser.run(text);
+  campaign.file = file;
+  return campaign;
+}
+
+Campaign load_campaign(const std::filesystem::path& file, const CampaignOptions& options) {
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw CampaignError({Diagnostic{file.string(), 0, "", "cannot open the campaign file"}});
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_campaign(text.str(), file.string(), options);
+}
+
+}  // namespace spinshear::runner
