@@ -10,6 +10,7 @@ add_library(spinshear_runner
   src/campaign_dir.cpp
   src/subprocess.cpp
   src/run_one.cpp
+  src/execute_run.cpp
   src/local_backend.cpp
   src/slurm_backend.cpp
   src/merge_runs.cpp

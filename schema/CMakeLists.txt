@@ -27,7 +27,6 @@ add_library(spinshear_schema
   src/parameters.cpp
   src/store.cpp
   src/run_store.cpp
-  src/execute_run.cpp
   src/merge.cpp
   ${embedded_sql}
 )

@@ -67,11 +67,11 @@ void run_run_one(const RunOneOptions& o) {
   using Clock = std::chrono::steady_clock;
   auto last = Clock::now() - std::chrono::hours(1);
   const auto started = Clock::now();
-  schema::ExecuteOptions options;
+  runner::ExecuteOptions options;
   options.on_notice = [&o](const std::string& text) {
     if (!o.quiet) std::cerr << "spinshear run-one: " << text << "\n";
   };
-  options.on_progress = [&](const schema::RunProgress& p) {
+  options.on_progress = [&](const runner::RunProgress& p) {
     const auto now = Clock::now();
     if (o.machine_progress) {
       if (p.step < p.total_steps && now - last < std::chrono::milliseconds(400)) return;

@@ -14,7 +14,7 @@
 
 #include "commands.hpp"
 #include "spinshear/engine/protocol.hpp"
-#include "spinshear/schema/execute_run.hpp"
+#include "spinshear/runner/execute_run.hpp"
 #include "spinshear/schema/parameters.hpp"
 #include "summary_output.hpp"
 
@@ -52,7 +52,7 @@ std::string option_of(const std::string& key) {
 class ProgressLine {
  public:
   ProgressLine(double strain_per_step, bool quiet) : strain_per_step_(strain_per_step), quiet_(quiet) {}
-  void operator()(const schema::RunProgress& p) {
+  void operator()(const runner::RunProgress& p) {
     if (quiet_) return;
     const auto now = Clock::now();
     if (!started_) {
@@ -150,8 +150,8 @@ void run_simulate(SimulateOptions& o) {
               << " is above 0.85: preparation is slow and the flow may crystallise or band\n";
 
   ProgressLine progress(spec.scene.gamma_dot * spec.scene.dt, o.quiet);
-  schema::ExecuteOptions options;
-  options.on_progress = [&progress](const schema::RunProgress& p) { progress(p); };
+  runner::ExecuteOptions options;
+  options.on_progress = [&progress](const runner::RunProgress& p) { progress(p); };
   options.on_notice = [quiet = o.quiet](const std::string& text) {
     if (!quiet) std::cerr << "spinshear: " << text << "\n";
   };
@@ -159,14 +159,14 @@ void run_simulate(SimulateOptions& o) {
   options.checkpoint_seconds = run.checkpoint_seconds;
   options.stop_requested = [] { return stop_signal != 0; };
 
-  schema::RunResult result;
+  runner::RunResult result;
   if (o.db.empty()) {
-    result = schema::simulate(spec, options);
+    result = runner::simulate(spec, options);
   } else {
     StopOnSignals signals;
-    result = schema::execute_run(spec, o.db, options);
+    result = runner::execute_run(spec, o.db, options);
   }
-  if (result.outcome == schema::RunOutcome::interrupted)
+  if (result.outcome == runner::RunOutcome::interrupted)
     throw std::runtime_error("interrupted by a signal at step " + std::to_string(result.steps) +
                              "; the checkpoint is saved in " + o.db +
                              ": run the same command again to continue");
@@ -181,7 +181,7 @@ void run_simulate(SimulateOptions& o) {
     j["run_id"] = result.run_id;
     if (!o.db.empty()) {
       j["store"] = o.db;
-      j["outcome"] = result.outcome == schema::RunOutcome::completed ? "completed" : "already_complete";
+      j["outcome"] = result.outcome == runner::RunOutcome::completed ? "completed" : "already_complete";
       j["resumed_from_step"] = result.resumed_from_step;
       j["collisions"] = result.collisions;
       j["sample_rows"] = result.samples;
@@ -192,7 +192,7 @@ void run_simulate(SimulateOptions& o) {
     if (!o.db.empty()) {
       std::cout << "\nstore " << o.db << ": run " << result.run_id << ", " << result.collisions
                 << " collisions, " << result.samples << " samples";
-      if (result.outcome == schema::RunOutcome::already_complete)
+      if (result.outcome == runner::RunOutcome::already_complete)
         std::cout << " (stored earlier; nothing was run)";
       else if (result.resumed_from_step > 0)
         std::cout << " (resumed from step " << result.resumed_from_step << ")";

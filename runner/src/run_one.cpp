@@ -73,7 +73,7 @@ const PlannedRun& find_run(const Campaign& campaign, std::size_t index) {
 }
 
 RunOneResult run_one(const CampaignDir& dir, const PlannedRun& run,
-                     schema::ExecuteOptions options) {
+                     runner::ExecuteOptions options) {
   RunOneResult result;
   result.id = run.id();
   dir.prepare_run(run);
@@ -93,7 +93,7 @@ RunOneResult run_one(const CampaignDir& dir, const PlannedRun& run,
   // The step reached, about once a second, into the lock file: status shows it between checkpoints.
   auto last_report = std::chrono::steady_clock::now();
   options.on_progress = [&lock, &last_report,
-                         user = options.on_progress](const schema::RunProgress& p) {
+                         user = options.on_progress](const runner::RunProgress& p) {
     const auto now = std::chrono::steady_clock::now();
     if (now - last_report >= std::chrono::seconds(1)) {
       last_report = now;
@@ -104,15 +104,15 @@ RunOneResult run_one(const CampaignDir& dir, const PlannedRun& run,
 
   const fs::path store = dir.store(result.id);
   try {
-    result.run = schema::execute_run(run.spec, store, options);
+    result.run = runner::execute_run(run.spec, store, options);
     switch (result.run.outcome) {
-      case schema::RunOutcome::completed:
+      case runner::RunOutcome::completed:
         result.outcome = RunOneOutcome::completed;
         break;
-      case schema::RunOutcome::already_complete:
+      case runner::RunOutcome::already_complete:
         result.outcome = RunOneOutcome::already_complete;
         break;
-      case schema::RunOutcome::interrupted:
+      case runner::RunOutcome::interrupted:
         result.outcome = RunOneOutcome::interrupted;
         break;
     }

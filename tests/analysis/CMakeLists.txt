@@ -17,7 +17,7 @@ add_executable(analysis_tests
   tables_cli_test.cpp
   cost_report_test.cpp
 )
-target_link_libraries(analysis_tests PRIVATE spinshear_analysis spinshear_schema spinshear_engine GSL::gsl
+target_link_libraries(analysis_tests PRIVATE spinshear_analysis spinshear_runner spinshear_schema spinshear_engine GSL::gsl
   nlohmann_json::nlohmann_json GTest::gtest_main spinshear_warnings)
 target_compile_definitions(analysis_tests PRIVATE
   SPINSHEAR_BINARY="$<TARGET_FILE:spinshear>"

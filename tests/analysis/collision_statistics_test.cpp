@@ -176,9 +176,9 @@ TEST(CollisionStatistics, RunsWithDifferentBinningsAreRefused) {
 TEST(CollisionStatistics, RealRunMatchesDirectComputationFromTheRows) {
   TempDir dir;
   const auto file = dir / "run.sqlite";
-  schema::ExecuteOptions options;
+  spinshear::runner::ExecuteOptions options;
   options.checkpoint_seconds = 0;
-  schema::execute_run(sa::testing::tiny_spec(0.7, 0.3, 1e-2, 6.0), file, options);
+  spinshear::runner::execute_run(sa::testing::tiny_spec(0.7, 0.3, 1e-2, 6.0), file, options);
 
   const std::size_t bins = 18;
   const sa::Campaign campaign = sa::load_campaign({file}, {bins, true});

@@ -21,7 +21,7 @@
 #include "../support/process.hpp"
 #include "../support/temp_dir.hpp"
 #include "spinshear/engine/protocol.hpp"
-#include "spinshear/schema/execute_run.hpp"
+#include "spinshear/runner/execute_run.hpp"
 #include "spinshear/schema/merge.hpp"
 #include "spinshear/schema/run_spec.hpp"
 #include "spinshear/schema/store.hpp"
@@ -61,11 +61,11 @@ inline schema::RunSpec tiny_spec(double nu, double mu, double gamma_dot, double 
 inline std::vector<fs::path> build_campaign(const std::vector<schema::RunSpec>& specs,
                                             const fs::path& folder, const fs::path& campaign) {
   std::vector<fs::path> files;
-  schema::ExecuteOptions options;
+  runner::ExecuteOptions options;
   options.checkpoint_seconds = 0;
   for (std::size_t k = 0; k < specs.size(); ++k) {
     const fs::path file = folder / ("run-" + std::to_string(k) + ".sqlite");
-    schema::execute_run(specs[k], file, options);
+    runner::execute_run(specs[k], file, options);
     files.push_back(file);
   }
   schema::Store store(campaign);

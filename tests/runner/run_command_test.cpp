@@ -303,7 +303,7 @@ TEST(StatusCommand, SaysWhyEveryRunIsPending) {
   const std::string never = campaign.runs[0].id(), interrupted = campaign.runs[1].id(),
                     running = campaign.runs[2].id(), done = campaign.runs[3].id();
   // Interrupted: stopped at the first sample boundary, with a checkpoint.
-  schema::ExecuteOptions stop_at_once;
+  runner::ExecuteOptions stop_at_once;
   stop_at_once.stop_requested = [] { return true; };
   const RunOneResult stopped = run_one(dir, campaign.runs[1], stop_at_once);
   ASSERT_EQ(stopped.outcome, RunOneOutcome::interrupted) << stopped.message;

@@ -4,13 +4,12 @@ find_package(SQLite3 REQUIRED)
 
 add_executable(schema_tests
   store_test.cpp
-  execute_run_test.cpp
   cli_store_test.cpp
   views_test.cpp
   merge_test.cpp
   cookbook_test.cpp
 )
-target_link_libraries(schema_tests PRIVATE spinshear_schema SQLite::SQLite3 GTest::gtest_main
+target_link_libraries(schema_tests PRIVATE spinshear_schema spinshear_runner SQLite::SQLite3 GTest::gtest_main
   spinshear_warnings)
 target_compile_definitions(schema_tests PRIVATE
   SPINSHEAR_BINARY="$<TARGET_FILE:spinshear>"

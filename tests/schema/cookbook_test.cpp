@@ -7,7 +7,7 @@
 #include <numbers>
 #include <regex>
 
-#include "spinshear/schema/execute_run.hpp"
+#include "spinshear/runner/execute_run.hpp"
 #include "spinshear/schema/merge.hpp"
 #include "test_support.hpp"
 

@@ -1,7 +1,7 @@
 // merge_store: run files into one campaign database, each run once, rows unchanged.
 #include <gtest/gtest.h>
 
-#include "spinshear/schema/execute_run.hpp"
+#include "spinshear/runner/execute_run.hpp"
 #include "spinshear/schema/merge.hpp"
 #include "test_support.hpp"
 

@@ -6,7 +6,7 @@
 #include <set>
 
 #include "spinshear/engine/measurement.hpp"
-#include "spinshear/schema/execute_run.hpp"
+#include "spinshear/runner/execute_run.hpp"
 #include "spinshear/schema/merge.hpp"
 #include "spinshear/schema/store.hpp"
 #include "test_support.hpp"

@@ -17,9 +17,19 @@
 
 #include "../support/process.hpp"
 #include "../support/temp_dir.hpp"
-#include "spinshear/schema/execute_run.hpp"
+#include "spinshear/runner/execute_run.hpp"
 #include "spinshear/schema/run_spec.hpp"
 #include "spinshear/schema/store.hpp"
+
+namespace spinshear::schema {
+// Running a run is the runner's job; the store's tests run some to have stores to test.
+using runner::ExecuteOptions;
+using runner::execute_run;
+using runner::RunOutcome;
+using runner::RunProgress;
+using runner::RunResult;
+using runner::simulate;
+}  // namespace spinshear::schema
 
 namespace spinshear::schema::testing {
 

@@ -5,7 +5,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "spinshear/schema/execute_run.hpp"
+#include "spinshear/runner/execute_run.hpp"
 #include "spinshear/schema/merge.hpp"
 #include "spinshear/schema/run_store.hpp"
 #include "test_support.hpp"

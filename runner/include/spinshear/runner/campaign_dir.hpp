@@ -6,7 +6,7 @@
 //   DIR/README.txt                 what the folder is (written once)
 //   DIR/campaign.toml              copy of the campaign file last run into DIR (for `status DIR`)
 //   DIR/campaign.sqlite            every complete run, merged (`spinshear merge DIR`)
-//   DIR/runs/<id>/run.sqlite       the run's store (schema::execute_run)
+//   DIR/runs/<id>/run.sqlite       the run's store (runner::execute_run)
 //   DIR/runs/<id>/spec.txt         RunSpec::canonical(): the parameters the id is the hash of
 //   DIR/runs/<id>/lock             locked (fcntl, open file description) while a process runs it
 //   DIR/runs/<id>/log.txt          stderr of every session of the run

@@ -7,7 +7,7 @@
 
 #include "spinshear/runner/campaign.hpp"
 #include "spinshear/runner/campaign_dir.hpp"
-#include "spinshear/schema/execute_run.hpp"
+#include "spinshear/runner/execute_run.hpp"
 
 namespace spinshear::runner {
 
@@ -23,7 +23,7 @@ struct RunOneResult {
   RunOneOutcome outcome = RunOneOutcome::completed;
   std::string id;
   std::string message;    ///< the failure, or who holds the lock
-  schema::RunResult run;  ///< set when the run completed, was complete or was interrupted
+  runner::RunResult run;  ///< set when the run completed, was complete or was interrupted
 };
 
 /// Runs `run` in `dir` (DIR/runs/<id>/run.sqlite) with execute_run, under the run's lock. The
@@ -32,7 +32,7 @@ struct RunOneResult {
 /// execute_run could not mark, e.g. a scene that validates but cannot be placed), written to
 /// failed.txt and returned. Throws RunnerError only when the run's folder cannot be prepared.
 RunOneResult run_one(const CampaignDir& dir, const PlannedRun& run,
-                     schema::ExecuteOptions options = {});
+                     runner::ExecuteOptions options = {});
 
 /// The run of `campaign` with id `id`, or its `index`-th run (0-based, in the order of
 /// `spinshear plan`). Throws RunnerError naming the campaign file and what it holds.

@@ -5,9 +5,9 @@
 #include <cmath>
 
 #include "spinshear/engine/protocol.hpp"
-#include "spinshear/schema/execute_run.hpp"
+#include "spinshear/runner/execute_run.hpp"
 #include "spinshear/schema/run_store.hpp"
-#include "test_support.hpp"
+#include "../schema/test_support.hpp"
 
 namespace spinshear::schema {
 namespace {

@@ -1,5 +1,6 @@
 #pragma once
-// Runs one scene into a store, resumably: the one function behind `spinshear simulate --db` and
+// Runs one scene into a store, resumably (the engine, the store, checkpoints and progress: the
+// runner's job; the schema keeps only the store): the one function behind `spinshear simulate --db` and
 // the campaign runner's `spinshear run-one`. Rerunning the same call after a crash (even
 // SIGKILL) resumes from the last checkpoint, and the finished store is identical to that of an
 // uninterrupted run; rerunning a complete run does nothing and returns its stored summary.
@@ -12,7 +13,7 @@
 #include "spinshear/schema/run_spec.hpp"
 #include "spinshear/schema/store.hpp"
 
-namespace spinshear::schema {
+namespace spinshear::runner {
 
 struct RunProgress {
   std::uint64_t step = 0;         ///< the simulation's step count
@@ -29,7 +30,7 @@ struct ExecuteOptions {
   /// ... and whenever this many records wait in memory, which bounds the memory a long
   /// interval needs (each collision record is about 100 bytes).
   std::size_t max_buffered_records = std::size_t{1} << 18;
-  StoreOptions store;
+  schema::StoreOptions store;
   std::function<void(const RunProgress&)> on_progress;  ///< about every 1000 steps
   std::function<void(const std::string&)> on_notice;    ///< "resuming from step ..." etc.
   /// Polled at sample boundaries: true saves a checkpoint and returns (status interrupted).
@@ -64,11 +65,11 @@ struct RunResult {
 /// for a file that is not a store, a store of a newer version, one that holds another run, or a
 /// write that fails (full disk, permissions); engine::InstabilityError when the run becomes
 /// unstable. After a failure the run is marked failed and what was committed stays intact.
-RunResult execute_run(const RunSpec& spec, const std::filesystem::path& path,
+RunResult execute_run(const schema::RunSpec& spec, const std::filesystem::path& path,
                       const ExecuteOptions& options = {});
 
 /// The same run without a store (summary only). Recording collisions or samples needs a store:
 /// asking for them throws engine::SceneError with key "record".
-RunResult simulate(const RunSpec& spec, const ExecuteOptions& options = {});
+RunResult simulate(const schema::RunSpec& spec, const ExecuteOptions& options = {});
 
-}  // namespace spinshear::schema
+}  // namespace spinshear::runner

@@ -1,4 +1,4 @@
-#include "spinshear/schema/execute_run.hpp"
+#include "spinshear/runner/execute_run.hpp"
 
 #include <chrono>
 #include <optional>
@@ -7,7 +7,9 @@
 #include "spinshear/engine/protocol.hpp"
 #include "spinshear/schema/run_store.hpp"
 
-namespace spinshear::schema {
+namespace spinshear::runner {
+
+using namespace schema;
 
 namespace {
 
@@ -187,4 +189,4 @@ RunResult execute_run(const RunSpec& spec, const std::filesystem::path& path,
   return result;
 }
 
-}  // namespace spinshear::schema
+}  // namespace spinshear::runner
