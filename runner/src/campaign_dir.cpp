@@ -262,7 +262,7 @@ RunStatus inspect(const CampaignDir& dir, const std::string& id, std::uint64_t t
   const std::optional<LockHolder> holder = lock_holder_info(dir.lock_file(id));
   std::string store_error;
   bool have_store = false;
-  std::string stored_status;
+  std::optional<schema::RunStatus> stored_status;
   if (fs::exists(store_path)) {
     try {
       schema::Store store(store_path, {.read_only = true, .create = false});
@@ -272,7 +272,7 @@ RunStatus inspect(const CampaignDir& dir, const std::string& id, std::uint64_t t
           "(SELECT count(*) FROM checkpoints) FROM runs");
       if (s.step()) {
         have_store = true;
-        stored_status = s.column_text(0);
+        stored_status = schema::run_status_from_text(s.column_text(0));
         status.error = s.column_text(1);
         status.steps = static_cast<std::uint64_t>(s.column_int(2));
         status.sessions = static_cast<std::uint64_t>(s.column_int(3));
@@ -296,12 +296,12 @@ RunStatus inspect(const CampaignDir& dir, const std::string& id, std::uint64_t t
     }
     return status;
   }
-  if (have_store && stored_status == "complete") {
+  if (have_store && stored_status == schema::RunStatus::complete) {
     status.state = RunState::complete;
     status.error.clear();
     return status;
   }
-  if (have_store && stored_status == "failed") {
+  if (have_store && stored_status == schema::RunStatus::failed) {
     status.state = RunState::failed;
     if (status.error.empty()) status.error = "(no message stored)";
     return status;

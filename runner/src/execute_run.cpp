@@ -167,7 +167,7 @@ RunResult execute_run(const RunSpec& spec, const std::filesystem::path& path,
         break;
       }
       writer.commit_checkpoint(buffer, engine::save_checkpoint(sim, measurement), progress(),
-                               stop ? "interrupted" : "running");
+                               stop ? RunStatus::interrupted : RunStatus::running);
       last_checkpoint_step = sim.step_count();
       last_checkpoint_time = Clock::now();
       if (stop) {

@@ -6,6 +6,7 @@
 #include <system_error>
 
 #include "spinshear/engine/scene.hpp"
+#include "spinshear/schema/run_store.hpp"
 #include "spinshear/schema/store.hpp"
 
 namespace spinshear::runner {
@@ -23,9 +24,11 @@ void mark_failed(const fs::path& store_path, const std::string& id, const std::s
   try {
     schema::Store store(store_path, {.create = false});
     schema::Statement update = store.prepare(
-        "UPDATE runs SET status = 'failed', error = ?2 "
-        "WHERE run_id = ?1 AND status IN ('running', 'interrupted')");
+        "UPDATE runs SET status = ?3, error = ?2 WHERE run_id = ?1 AND status IN (?4, ?5)");
     update.bind(1, std::string_view(id)).bind(2, std::string_view(message));
+    update.bind(3, schema::to_string(schema::RunStatus::failed))
+        .bind(4, schema::to_string(schema::RunStatus::running))
+        .bind(5, schema::to_string(schema::RunStatus::interrupted));
     update.run();
   } catch (const std::exception&) {
     // A store that cannot be written (full disk, not a store) keeps its state; failed.txt

@@ -31,6 +31,27 @@ void RecordBuffer::clear() {
   samples_.clear();
 }
 
+std::string_view to_string(RunStatus status) {
+  switch (status) {
+    case RunStatus::running:
+      return "running";
+    case RunStatus::interrupted:
+      return "interrupted";
+    case RunStatus::failed:
+      return "failed";
+    case RunStatus::complete:
+      return "complete";
+  }
+  return "running";
+}
+
+std::optional<RunStatus> run_status_from_text(std::string_view text) {
+  for (RunStatus status :
+       {RunStatus::running, RunStatus::interrupted, RunStatus::failed, RunStatus::complete})
+    if (to_string(status) == text) return status;
+  return std::nullopt;
+}
+
 Session this_session() {
   Session s;
   s.code_version = SPINSHEAR_CODE_VERSION;
@@ -178,7 +199,10 @@ std::vector<StoredRun> stored_runs(Store& store) {
     r.run = s.column_int(0);
     r.run_id = s.column_text(1);
     r.canonical = s.column_text(2);
-    r.status = s.column_text(3);
+    const std::string status = s.column_text(3);
+    const std::optional<RunStatus> known = run_status_from_text(status);
+    if (!known) throw StoreError(store.path(), "run " + r.run_id + " has an unknown status '" + status + "'");
+    r.status = *known;
     r.error = s.column_text(4);
     r.code_version = s.column_text(5);
     r.host = s.column_text(6);
@@ -207,7 +231,7 @@ RunWriter::RunWriter(Store& store, const RunSpec& spec, const Session& session)
                                           "into a file of its own; use another file");
     if (runs.size() == 1 && (runs[0].run_id != id || runs[0].canonical != canonical))
       throw StoreError(store_.path(),
-                       "holds another run (" + runs[0].run_id + ", " + runs[0].status +
+                       "holds another run (" + runs[0].run_id + ", " + std::string(to_string(runs[0].status)) +
                            "), which differs from this one (" + id + ") in " +
                            differences(runs[0].canonical, canonical) +
                            ": use another file, or delete this one to start over");
@@ -220,7 +244,7 @@ RunWriter::RunWriter(Store& store, const RunSpec& spec, const Session& session)
       std::string names =
           "run_id, canonical, N, nu, torque_given_as, status, code_version, host, started_at, "
           "sessions, steps, wall_seconds";
-      std::string values = "?, ?, ?, ?, ?, 'running', ?, ?, ?, 1, 0, 0";
+      std::string values = "?, ?, ?, ?, ?, ?, ?, ?, ?, 1, 0, 0";
       for (const Parameter* p : columns) {
         names += ", " + p->column;
         values += ", ?";
@@ -232,6 +256,7 @@ RunWriter::RunWriter(Store& store, const RunSpec& spec, const Session& session)
       put(as_int(spec.scene.particle_count(), store_, "N"));
       put(spec.scene.realised_nu());
       put(std::string_view(spec.torque_form == TorqueForm::tau ? "tau" : "tau_scaled"));
+      put(to_string(RunStatus::running));
       put(std::string_view(session.code_version));
       put(std::string_view(session.host));
       put(std::string_view(utc_now()));
@@ -239,11 +264,12 @@ RunWriter::RunWriter(Store& store, const RunSpec& spec, const Session& session)
       insert.run();
     } else if (!runs[0].complete()) {
       Statement update = store_.prepare(
-          "UPDATE runs SET sessions = sessions + 1, status = 'running', error = NULL, "
+          "UPDATE runs SET sessions = sessions + 1, status = ?4, error = NULL, "
           "code_version = ?2, host = ?3 WHERE run = ?1");
       update.bind(1, runs[0].run)
           .bind(2, std::string_view(session.code_version))
-          .bind(3, std::string_view(session.host));
+          .bind(3, std::string_view(session.host))
+          .bind(4, to_string(RunStatus::running));
       update.run();
     }
     if (runs.empty() || !runs[0].complete()) transaction.commit();
@@ -330,9 +356,9 @@ void RunWriter::append(const RecordBuffer& buffer) {
   samples_ += buffer.samples().size();
 }
 
-void RunWriter::update_run(const Progress& progress, const std::string& status) {
+void RunWriter::update_run(const Progress& progress, RunStatus status) {
   Statement& s = update_run_;
-  s.bind(1, run()).bind(2, std::string_view(status));
+  s.bind(1, run()).bind(2, to_string(status));
   s.bind(3, as_int(progress.steps, store_, "step")).bind(4, progress.wall_seconds);
   const double rate = progress.wall_seconds > 0
                           ? static_cast<double>(progress.steps) * static_cast<double>(particles_) /
@@ -343,7 +369,7 @@ void RunWriter::update_run(const Progress& progress, const std::string& status) 
 }
 
 void RunWriter::commit_checkpoint(RecordBuffer& buffer, const std::vector<std::uint8_t>& engine_state,
-                                  const Progress& progress, const std::string& status) {
+                                  const Progress& progress, RunStatus status) {
   const std::int64_t last_collision_id = last_collision_id_;
   const std::uint64_t samples = samples_;
   try {
@@ -423,7 +449,7 @@ void RunWriter::commit_completion(RecordBuffer& buffer, const engine::Measuremen
     Statement drop = store_.prepare("DELETE FROM checkpoints WHERE run = ?");
     drop.bind(1, run());
     drop.run();
-    update_run(progress, "complete");
+    update_run(progress, RunStatus::complete);
     Statement finished = store_.prepare(
         "UPDATE runs SET finished_at = ?2, error = NULL WHERE run = ?1");
     finished.bind(1, run()).bind(2, std::string_view(utc_now()));
@@ -438,13 +464,13 @@ void RunWriter::commit_completion(RecordBuffer& buffer, const engine::Measuremen
   samples_written_ += buffer.samples().size();
   ++commits_;
   buffer.clear();
-  stored_.status = "complete";
+  stored_.status = RunStatus::complete;
 }
 
 void RunWriter::mark_failed(const std::string& error) noexcept {
   try {
-    Statement s = store_.prepare("UPDATE runs SET status = 'failed', error = ?2 WHERE run = ?1");
-    s.bind(1, run()).bind(2, std::string_view(error));
+    Statement s = store_.prepare("UPDATE runs SET status = ?3, error = ?2 WHERE run = ?1");
+    s.bind(1, run()).bind(2, std::string_view(error)).bind(3, to_string(RunStatus::failed));
     s.run();
   } catch (...) {
     // The store cannot take even this (full disk): the error itself still reaches the user.

@@ -302,5 +302,34 @@ TEST(ExecuteRun, AnUnstableRunWritesNothingNonFinite) {
             "0");
 }
 
+TEST(RunStatus, TheEnumReadsAndWritesTheTextTheStoreHolds) {
+  // The texts of the CHECK constraint of runs.status (schema/sql/0001_initial.sql).
+  const std::pair<RunStatus, const char*> all[] = {{RunStatus::running, "running"},
+                                                   {RunStatus::interrupted, "interrupted"},
+                                                   {RunStatus::failed, "failed"},
+                                                   {RunStatus::complete, "complete"}};
+  for (const auto& [status, text] : all) {
+    EXPECT_EQ(to_string(status), text);
+    EXPECT_EQ(run_status_from_text(text), status);
+  }
+  EXPECT_EQ(run_status_from_text("done"), std::nullopt);
+  EXPECT_EQ(run_status_from_text("Complete"), std::nullopt);
+
+  TempDir dir;
+  const auto file = dir / "run.sqlite";
+  ExecuteOptions stop;
+  stop.stop_requested = [] { return true; };
+  ASSERT_EQ(execute_run(testing::small_spec(), file, stop).outcome, RunOutcome::interrupted);
+  EXPECT_EQ(scalar(file, "SELECT status FROM runs"), "interrupted");
+  {
+    Store store(file);
+    EXPECT_EQ(stored_runs(store).front().status, RunStatus::interrupted);
+  }
+  execute_run(testing::small_spec(), file);
+  EXPECT_EQ(scalar(file, "SELECT status FROM runs"), "complete");
+  Store store(file);
+  EXPECT_TRUE(stored_runs(store).front().complete());
+}
+
 }  // namespace
 }  // namespace spinshear::schema

@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "spinshear/engine/collision.hpp"
@@ -40,13 +41,21 @@ Session this_session();
 /// Now as ISO 8601 UTC, e.g. "2026-12-14T03:40:57Z".
 std::string utc_now();
 
+/// The status of a run in its store; the store holds it as text, to_string's.
+enum class RunStatus { running, interrupted, failed, complete };
+/// "running", "interrupted", "failed", "complete": the text of runs.status.
+std::string_view to_string(RunStatus status);
+/// The status of a runs.status text; nullopt for any other text.
+std::optional<RunStatus> run_status_from_text(std::string_view text);
+
 /// A run's row of the `runs` table (the bookkeeping part).
 struct StoredRun {
   std::int64_t run = 0;  ///< the row's key inside this file
-  std::string run_id, canonical, status, error, code_version, host, started_at, finished_at;
+  std::string run_id, canonical, error, code_version, host, started_at, finished_at;
+  RunStatus status = RunStatus::running;
   std::uint64_t particles = 0, steps = 0, sessions = 0, neighbour_builds = 0;
   double wall_seconds = 0, particle_steps_per_second = 0;
-  bool complete() const { return status == "complete"; }
+  bool complete() const { return status == RunStatus::complete; }
 };
 std::vector<StoredRun> stored_runs(Store& store);
 
@@ -83,9 +92,9 @@ class RunWriter {
   void discard_after(const std::optional<StoredCheckpoint>& checkpoint);
 
   /// Writes the buffer and the checkpoint `engine_state` taken at `progress.steps` in one
-  /// transaction, then clears the buffer. `status` is 'running' or 'interrupted'.
+  /// transaction, then clears the buffer. `status` is running or interrupted.
   void commit_checkpoint(RecordBuffer& buffer, const std::vector<std::uint8_t>& engine_state,
-                         const Progress& progress, const std::string& status = "running");
+                         const Progress& progress, RunStatus status = RunStatus::running);
   /// Writes the last records, the summary, g(r) and profiles, marks the run complete and drops
   /// its checkpoint, in one transaction.
   void commit_completion(RecordBuffer& buffer, const engine::Measurement& measurement,
@@ -100,7 +109,7 @@ class RunWriter {
  private:
   void append(const RecordBuffer& buffer);
   void bind_collision(Statement& s, int base, const engine::CollisionRecord& c);
-  void update_run(const Progress& progress, const std::string& status);
+  void update_run(const Progress& progress, RunStatus status);
 
   Store& store_;
   StoredRun stored_;
