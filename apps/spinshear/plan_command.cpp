@@ -97,6 +97,7 @@ nlohmann::json plan_json(const runner::Campaign& c, const runner::CostModel& cos
            {"samples", run.spec.record.samples},
            {"gr", run.spec.record.pair_distribution}}},
          {"checkpoint_seconds", run.checkpoint_seconds},
+         {"checkpoint_every", run.checkpoint_every_steps},
          {"overrides", run.overrides},
          {"particle_steps", run.particle_steps()},
          {"estimated_seconds", cost.seconds(run)}});

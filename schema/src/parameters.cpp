@@ -1,3 +1,27 @@
+// The parameter registry. Adding a parameter is one entry below; for example, once the engine
+// has Scene::restitution and NumericalOptions::threads:
+//
+//   {  // identity, but left out of the canonical text at e = 1: stored runs keep their ids
+//     Parameter p = real_parameter("restitution", "--restitution", 1.0, zero_open,
+//                                  Bound{1.0, false}, "", "normal restitution coefficient e");
+//     stored_as(p, "restitution", [](const RunSpec& s) { return s.scene.restitution; });
+//     p.omit_at_default = true;
+//     p.column.clear();  // or keep the column and add a migration with it
+//     p.apply = [](ResolvedRun& run, const ParameterValue& v) {
+//       run.spec.scene.restitution = real(v);
+//     };
+//     r.push_back(std::move(p));
+//   }
+//   {  // not identity (results do not depend on it), no column
+//     Parameter p = count_parameter("threads", "--threads", 1, 1, "", "engine threads");
+//     p.apply = [](ResolvedRun& run, const ParameterValue& v) {
+//       run.spec.numerical.threads = count(v);  // RunSpec gains engine::NumericalOptions
+//     };
+//     r.push_back(std::move(p));
+//   }
+//
+// The option of simulate, the campaign key, the identity, the column and the JSON key follow;
+// tests/runner/parameters_test.cpp then prints the new key table for docs/campaigns.md.
 #include "spinshear/schema/parameters.hpp"
 
 #include <algorithm>
