@@ -217,9 +217,13 @@ void add_simulate_command(CLI::App& app) {
     std::string names = p.option;
     for (const auto& alias : p.aliases) names += "," + alias;
     std::string help = p.help + "; " + p.allowed();
-    if (!std::holds_alternative<std::monostate>(p.default_value) || !p.default_text.empty())
+    if (!std::holds_alternative<std::monostate>(p.default_value) ||
+        (!p.default_text.empty() && p.default_text != "—"))
       help += "; default " + p.default_description();
     slot->option = cmd->add_option(names, slot->text, help);
+    slot->option->type_name(p.type == schema::ParameterType::real    ? "NUMBER"
+                            : p.type == schema::ParameterType::count ? "INTEGER"
+                                                                     : "TEXT");
     if (p.name == "checkpoint_every" || p.name == "checkpoint_seconds") slot->option->needs(db);
     options->parameters.push_back(std::move(slot));
   }
