@@ -180,7 +180,7 @@ TEST(Fuzz, EveryInvalidParameterValueIsRefusedByNameBySimulateAndByACampaign) {
   ASSERT_EQ(made.exit_code, 0) << made.err;
   const std::string store_bytes = test_support::read_text(db);
 
-  std::size_t library_cases = 0, campaign_cases = 0, executable_cases = 0;
+  std::size_t library_cases = 0, campaign_cases = 0, executable_cases = 0, run_cases = 0;
   std::mt19937_64 random(kSeed + 1);
   const std::vector<Case> all = cases();
   for (std::size_t i = 0; i < all.size(); ++i) {
@@ -238,12 +238,21 @@ TEST(Fuzz, EveryInvalidParameterValueIsRefusedByNameBySimulateAndByACampaign) {
         {"plan", (dir / "fuzz.toml").string(), "--rate", "1e6"}, dir.path());
     EXPECT_EQ(plan.exit_code, 2) << c.what << ": " << plan.err;
     EXPECT_TRUE(contains(plan.err, "fuzz.toml:")) << plan.err;
+    // And `run`, every other time: refused before its folder exists.
+    if (executable_cases % 2 != 0) continue;
+    const auto folder = dir / "fuzz.runs";
+    const auto run = test_support::run_spinshear(
+        {"run", (dir / "fuzz.toml").string(), "--dir", folder.string()}, dir.path());
+    ++run_cases;
+    EXPECT_EQ(run.exit_code, 2) << c.what << ": " << run.err;
+    EXPECT_TRUE(contains(run.err, "fuzz.toml:")) << run.err;
+    EXPECT_FALSE(std::filesystem::exists(folder)) << c.what;
   }
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   std::cout << library_cases << " cases through the validator, " << campaign_cases
             << " campaign files, " << executable_cases << " through the executable (simulate "
-            << "and plan), in " << seconds << " s\n";
+            << "and plan), " << run_cases << " through run, in " << seconds << " s\n";
   EXPECT_GE(library_cases, 200u);
   EXPECT_LT(seconds, 60.0);
 }
