@@ -15,9 +15,9 @@ add_custom_command(
 
 add_library(spinshear_schema
   src/run_spec.cpp
+  src/parameters.cpp
   src/store.cpp
   src/run_store.cpp
-  src/execute_run.cpp
   src/merge.cpp
   ${embedded_sql}
 )

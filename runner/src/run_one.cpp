@@ -6,6 +6,7 @@
 #include <system_error>
 
 #include "spinshear/engine/scene.hpp"
+#include "spinshear/schema/run_store.hpp"
 #include "spinshear/schema/store.hpp"
 
 namespace spinshear::runner {
@@ -23,9 +24,11 @@ void mark_failed(const fs::path& store_path, const std::string& id, const std::s
   try {
     schema::Store store(store_path, {.create = false});
     schema::Statement update = store.prepare(
-        "UPDATE runs SET status = 'failed', error = ?2 "
-        "WHERE run_id = ?1 AND status IN ('running', 'interrupted')");
+        "UPDATE runs SET status = ?3, error = ?2 WHERE run_id = ?1 AND status IN (?4, ?5)");
     update.bind(1, std::string_view(id)).bind(2, std::string_view(message));
+    update.bind(3, schema::to_string(schema::RunStatus::failed))
+        .bind(4, schema::to_string(schema::RunStatus::running))
+        .bind(5, schema::to_string(schema::RunStatus::interrupted));
     update.run();
   } catch (const std::exception&) {
     // A store that cannot be written (full disk, not a store) keeps its state; failed.txt
@@ -73,7 +76,7 @@ const PlannedRun& find_run(const Campaign& campaign, std::size_t index) {
 }
 
 RunOneResult run_one(const CampaignDir& dir, const PlannedRun& run,
-                     schema::ExecuteOptions options) {
+                     runner::ExecuteOptions options) {
   RunOneResult result;
   result.id = run.id();
   dir.prepare_run(run);
@@ -86,11 +89,14 @@ RunOneResult run_one(const CampaignDir& dir, const PlannedRun& run,
   lock->describe_holder();
   std::error_code ec;
   fs::remove(dir.failure_file(result.id), ec);
-  if (options.checkpoint_every_steps == 0) options.checkpoint_seconds = run.checkpoint_seconds;
+  if (options.checkpoint_every_steps == 0) {
+    options.checkpoint_every_steps = run.checkpoint_every_steps;
+    options.checkpoint_seconds = run.checkpoint_seconds;
+  }
   // The step reached, about once a second, into the lock file: status shows it between checkpoints.
   auto last_report = std::chrono::steady_clock::now();
   options.on_progress = [&lock, &last_report,
-                         user = options.on_progress](const schema::RunProgress& p) {
+                         user = options.on_progress](const runner::RunProgress& p) {
     const auto now = std::chrono::steady_clock::now();
     if (now - last_report >= std::chrono::seconds(1)) {
       last_report = now;
@@ -101,15 +107,15 @@ RunOneResult run_one(const CampaignDir& dir, const PlannedRun& run,
 
   const fs::path store = dir.store(result.id);
   try {
-    result.run = schema::execute_run(run.spec, store, options);
+    result.run = runner::execute_run(run.spec, store, options);
     switch (result.run.outcome) {
-      case schema::RunOutcome::completed:
+      case runner::RunOutcome::completed:
         result.outcome = RunOneOutcome::completed;
         break;
-      case schema::RunOutcome::already_complete:
+      case runner::RunOutcome::already_complete:
         result.outcome = RunOneOutcome::already_complete;
         break;
-      case schema::RunOutcome::interrupted:
+      case runner::RunOutcome::interrupted:
         result.outcome = RunOneOutcome::interrupted;
         break;
     }

@@ -1,5 +1,7 @@
 #include "spinshear/schema/run_store.hpp"
 
+#include "spinshear/schema/parameters.hpp"
+
 #include <sqlite3.h>
 #include <unistd.h>
 
@@ -8,6 +10,7 @@
 #include <ctime>
 #include <limits>
 #include <map>
+#include <set>
 #include <sstream>
 
 #include "spinshear/version.hpp"
@@ -24,6 +27,27 @@ std::size_t RecordBuffer::bytes() const {
 void RecordBuffer::clear() {
   collisions_.clear();
   samples_.clear();
+}
+
+std::string_view to_string(RunStatus status) {
+  switch (status) {
+    case RunStatus::running:
+      return "running";
+    case RunStatus::interrupted:
+      return "interrupted";
+    case RunStatus::failed:
+      return "failed";
+    case RunStatus::complete:
+      return "complete";
+  }
+  return "running";
+}
+
+std::optional<RunStatus> run_status_from_text(std::string_view text) {
+  for (RunStatus status :
+       {RunStatus::running, RunStatus::interrupted, RunStatus::failed, RunStatus::complete})
+    if (to_string(status) == text) return status;
+  return std::nullopt;
 }
 
 Session this_session() {
@@ -141,6 +165,25 @@ struct Binder {
   }
 };
 
+// A parameter's value in its column's type: a count as a checked INTEGER (or as decimal TEXT,
+// for the 64-bit unsigned seed), a flag as 0 or 1.
+void bind_column(Binder& put, const Parameter& p, const ParameterValue& value, const Store& store) {
+  if (const auto* real = std::get_if<double>(&value)) {
+    put(*real);
+  } else if (const auto* count = std::get_if<std::uint64_t>(&value)) {
+    if (p.column_type == ColumnType::text)
+      put(std::string_view(std::to_string(*count)));
+    else
+      put(as_int(*count, store, p.column.c_str()));
+  } else if (const auto* flag = std::get_if<bool>(&value)) {
+    put(std::int64_t{*flag});
+  } else if (const auto* text = std::get_if<std::string>(&value)) {
+    put(std::string_view(*text));
+  } else {
+    put.statement.bind_null(++put.index);
+  }
+}
+
 }  // namespace
 
 std::vector<StoredRun> stored_runs(Store& store) {
@@ -154,7 +197,10 @@ std::vector<StoredRun> stored_runs(Store& store) {
     r.run = s.column_int(0);
     r.run_id = s.column_text(1);
     r.canonical = s.column_text(2);
-    r.status = s.column_text(3);
+    const std::string status = s.column_text(3);
+    const std::optional<RunStatus> known = run_status_from_text(status);
+    if (!known) throw StoreError(store.path(), "run " + r.run_id + " has an unknown status '" + status + "'");
+    r.status = *known;
     r.error = s.column_text(4);
     r.code_version = s.column_text(5);
     r.host = s.column_text(6);
@@ -183,55 +229,45 @@ RunWriter::RunWriter(Store& store, const RunSpec& spec, const Session& session)
                                           "into a file of its own; use another file");
     if (runs.size() == 1 && (runs[0].run_id != id || runs[0].canonical != canonical))
       throw StoreError(store_.path(),
-                       "holds another run (" + runs[0].run_id + ", " + runs[0].status +
+                       "holds another run (" + runs[0].run_id + ", " + std::string(to_string(runs[0].status)) +
                            "), which differs from this one (" + id + ") in " +
                            differences(runs[0].canonical, canonical) +
                            ": use another file, or delete this one to start over");
     if (runs.empty()) {
-      const engine::Scene& scene = spec.scene;
-      Statement insert = store_.prepare(
-          "INSERT INTO runs (run_id, canonical, N, nu, nu_requested, mu, gamma_dot, tau, "
-          "tau_scaled, torque_given_as, box, dt, seed, replica, friction_rule, velocity_noise, "
-          "warmup_steps, measure_steps, sample_interval, gr_interval, overlap_limit, gr_range, "
-          "gr_bin_width, g0_fit_width, profile_bin_width, record_collisions, record_samples, "
-          "record_gr, status, code_version, host, started_at, sessions, steps, wall_seconds) "
-          "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, "
-          "?, ?, 'running', ?, ?, ?, 1, 0, 0)");
-      const bool gr = spec.record.pair_distribution && spec.protocol.gr_interval > 0;
+      // The parameters' columns come from the registry, the bookkeeping ones are listed here.
+      std::vector<const Parameter*> columns;
+      std::set<std::string> seen;
+      for (const auto& p : parameters())
+        if (!p.column.empty() && seen.insert(p.column).second) columns.push_back(&p);
+      std::string names =
+          "run_id, canonical, N, nu, torque_given_as, status, code_version, host, started_at, "
+          "sessions, steps, wall_seconds";
+      std::string values = "?, ?, ?, ?, ?, ?, ?, ?, ?, 1, 0, 0";
+      for (const Parameter* p : columns) {
+        names += ", " + p->column;
+        values += ", ?";
+      }
+      Statement insert =
+          store_.prepare("INSERT INTO runs (" + names + ") VALUES (" + values + ")");
       Binder put{insert};
       put(std::string_view(id))(std::string_view(canonical));
-      put(as_int(scene.particle_count(), store_, "N"));
-      put(scene.realised_nu())(scene.nu)(scene.mu);
-      put(scene.gamma_dot)(scene.tau)(spec.tau_scaled());
+      put(as_int(spec.scene.particle_count(), store_, "N"));
+      put(spec.scene.realised_nu());
       put(std::string_view(spec.torque_form == TorqueForm::tau ? "tau" : "tau_scaled"));
-      put(scene.box)(scene.dt);
-      put(std::string_view(std::to_string(scene.seed)));
-      put(as_int(spec.replica, store_, "replica"));
-      put(std::string_view(engine::to_string(scene.friction)));
-      put(scene.effective_velocity_noise());
-      put(as_int(spec.protocol.warmup_steps, store_, "warmup_steps"));
-      put(as_int(spec.protocol.measure_steps, store_, "measure_steps"));
-      put(as_int(spec.protocol.sample_interval, store_, "sample_interval"));
-      put(as_int(gr ? spec.protocol.gr_interval : 0, store_, "gr_interval"));
-      put(spec.protocol.overlap_limit);
-      // The g(r) range the measurement really uses: at most L/3 (engine::Measurement).
-      put(std::min(spec.measurement.gr_range, scene.box / 3.0 * (1.0 - 1e-9)));
-      put(spec.measurement.gr_bin_width)(spec.measurement.g0_fit_width);
-      put(spec.measurement.profile_bin_width);
-      put(std::int64_t{spec.record.collisions});
-      put(std::int64_t{spec.record.samples});
-      put(std::int64_t{gr});
+      put(to_string(RunStatus::running));
       put(std::string_view(session.code_version));
       put(std::string_view(session.host));
       put(std::string_view(utc_now()));
+      for (const Parameter* p : columns) bind_column(put, *p, p->stored(spec), store_);
       insert.run();
     } else if (!runs[0].complete()) {
       Statement update = store_.prepare(
-          "UPDATE runs SET sessions = sessions + 1, status = 'running', error = NULL, "
+          "UPDATE runs SET sessions = sessions + 1, status = ?4, error = NULL, "
           "code_version = ?2, host = ?3 WHERE run = ?1");
       update.bind(1, runs[0].run)
           .bind(2, std::string_view(session.code_version))
-          .bind(3, std::string_view(session.host));
+          .bind(3, std::string_view(session.host))
+          .bind(4, to_string(RunStatus::running));
       update.run();
     }
     if (runs.empty() || !runs[0].complete()) transaction.commit();
@@ -318,9 +354,9 @@ void RunWriter::append(const RecordBuffer& buffer) {
   samples_ += buffer.samples().size();
 }
 
-void RunWriter::update_run(const Progress& progress, const std::string& status) {
+void RunWriter::update_run(const Progress& progress, RunStatus status) {
   Statement& s = update_run_;
-  s.bind(1, run()).bind(2, std::string_view(status));
+  s.bind(1, run()).bind(2, to_string(status));
   s.bind(3, as_int(progress.steps, store_, "step")).bind(4, progress.wall_seconds);
   const double rate = progress.wall_seconds > 0
                           ? static_cast<double>(progress.steps) * static_cast<double>(particles_) /
@@ -331,7 +367,7 @@ void RunWriter::update_run(const Progress& progress, const std::string& status) 
 }
 
 void RunWriter::commit_checkpoint(RecordBuffer& buffer, const std::vector<std::uint8_t>& engine_state,
-                                  const Progress& progress, const std::string& status) {
+                                  const Progress& progress, RunStatus status) {
   const std::int64_t last_collision_id = last_collision_id_;
   const std::uint64_t samples = samples_;
   try {
@@ -411,7 +447,7 @@ void RunWriter::commit_completion(RecordBuffer& buffer, const engine::Measuremen
     Statement drop = store_.prepare("DELETE FROM checkpoints WHERE run = ?");
     drop.bind(1, run());
     drop.run();
-    update_run(progress, "complete");
+    update_run(progress, RunStatus::complete);
     Statement finished = store_.prepare(
         "UPDATE runs SET finished_at = ?2, error = NULL WHERE run = ?1");
     finished.bind(1, run()).bind(2, std::string_view(utc_now()));
@@ -426,15 +462,16 @@ void RunWriter::commit_completion(RecordBuffer& buffer, const engine::Measuremen
   samples_written_ += buffer.samples().size();
   ++commits_;
   buffer.clear();
-  stored_.status = "complete";
+  stored_.status = RunStatus::complete;
 }
 
 void RunWriter::mark_failed(const std::string& error) noexcept {
   try {
     // Never downgrade a run another session completed (issue: two simulate on one store).
     Statement s = store_.prepare(
-        "UPDATE runs SET status = 'failed', error = ?2 WHERE run = ?1 AND status <> 'complete'");
-    s.bind(1, run()).bind(2, std::string_view(error));
+        "UPDATE runs SET status = ?3, error = ?2 WHERE run = ?1 AND status <> ?4");
+    s.bind(1, run()).bind(2, std::string_view(error)).bind(3, to_string(RunStatus::failed));
+    s.bind(4, to_string(RunStatus::complete));
     s.run();
   } catch (...) {
     // The store cannot take even this (full disk): the error itself still reaches the user.

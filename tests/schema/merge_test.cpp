@@ -8,7 +8,7 @@
 #include <csignal>
 #include <thread>
 
-#include "spinshear/schema/execute_run.hpp"
+#include "spinshear/runner/execute_run.hpp"
 #include "spinshear/schema/merge.hpp"
 #include "test_support.hpp"
 

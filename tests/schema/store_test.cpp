@@ -10,7 +10,7 @@
 #include <set>
 
 #include "spinshear/engine/measurement.hpp"
-#include "spinshear/schema/execute_run.hpp"
+#include "spinshear/runner/execute_run.hpp"
 #include "spinshear/schema/merge.hpp"
 #include "spinshear/schema/run_store.hpp"
 #include "spinshear/schema/store.hpp"

@@ -5,9 +5,9 @@
 #include <cmath>
 
 #include "spinshear/engine/protocol.hpp"
-#include "spinshear/schema/execute_run.hpp"
+#include "spinshear/runner/execute_run.hpp"
 #include "spinshear/schema/run_store.hpp"
-#include "test_support.hpp"
+#include "../schema/test_support.hpp"
 
 namespace spinshear::schema {
 namespace {
@@ -300,6 +300,35 @@ TEST(ExecuteRun, AnUnstableRunWritesNothingNonFinite) {
                          "abs(pre_xi_t) > 1e300 OR abs(coalesce(post_xi_t, 0)) > 1e300 OR "
                          "max_overlap > 1e300"),
             "0");
+}
+
+TEST(RunStatus, TheEnumReadsAndWritesTheTextTheStoreHolds) {
+  // The texts of the CHECK constraint of runs.status (schema/sql/0001_initial.sql).
+  const std::pair<RunStatus, const char*> all[] = {{RunStatus::running, "running"},
+                                                   {RunStatus::interrupted, "interrupted"},
+                                                   {RunStatus::failed, "failed"},
+                                                   {RunStatus::complete, "complete"}};
+  for (const auto& [status, text] : all) {
+    EXPECT_EQ(to_string(status), text);
+    EXPECT_EQ(run_status_from_text(text), status);
+  }
+  EXPECT_EQ(run_status_from_text("done"), std::nullopt);
+  EXPECT_EQ(run_status_from_text("Complete"), std::nullopt);
+
+  TempDir dir;
+  const auto file = dir / "run.sqlite";
+  ExecuteOptions stop;
+  stop.stop_requested = [] { return true; };
+  ASSERT_EQ(execute_run(testing::small_spec(), file, stop).outcome, RunOutcome::interrupted);
+  EXPECT_EQ(scalar(file, "SELECT status FROM runs"), "interrupted");
+  {
+    Store store(file);
+    EXPECT_EQ(stored_runs(store).front().status, RunStatus::interrupted);
+  }
+  execute_run(testing::small_spec(), file);
+  EXPECT_EQ(scalar(file, "SELECT status FROM runs"), "complete");
+  Store store(file);
+  EXPECT_TRUE(stored_runs(store).front().complete());
 }
 
 }  // namespace
