@@ -16,6 +16,14 @@ add_library(spinshear_analysis
   src/run_points.cpp
   src/series_analysis.cpp
   src/figures.cpp
+  src/figures/figure1_bagnold_collapse.cpp
+  src/figures/figure2_contact_value.cpp
+  src/figures/figure3_interference.cpp
+  src/figures/figure4_collision_statistics.cpp
+  src/figures/figure5_roughness.cpp
+  src/figures/figure6_lun_stresses.cpp
+  src/figures/figure7_dissipation.cpp
+  src/figures/figure8_kanatani.cpp
   src/cost_report.cpp
   src/plots.cpp
 )

@@ -14,6 +14,20 @@ namespace {
 using schema::Statement;
 using schema::Store;
 
+// The runs query with the user's condition; a condition SQLite refuses is named in the error.
+Statement prepare_runs_query(Store& store, const std::filesystem::path& file,
+                             const std::string& where, const std::string& sql) {
+  try {
+    return store.prepare(sql);
+  } catch (const std::exception& error) {
+    if (where.empty()) throw;
+    throw schema::StoreError(file, "the runs condition (--runs) \"" + where +
+                                       "\" is not a valid SQL condition on the runs table: " +
+                                       error.what());
+  }
+}
+
+
 Estimate estimate_of(const Statement& s, int mean_column, int error_column) {
   Estimate e;
   e.mean = s.column_double(mean_column);
@@ -191,12 +205,14 @@ Campaign load_campaign(const std::vector<std::filesystem::path>& files,
     store_options.read_only = true;
     store_options.create = false;
     Store store(file, store_options);
-    Statement runs = store.prepare(
+    Statement runs = prepare_runs_query(store, file, options.runs_where,
         "SELECT run, run_id, N, nu, nu_requested, mu, gamma_dot, tau, tau_scaled, box, dt, "
         "replica, "
         "friction_rule, status, record_collisions, record_gr, g0_fit_width, gr_bin_width, "
         "warmup_steps, measure_steps, sample_interval, steps, wall_seconds "
-        "FROM runs ORDER BY run");
+        "FROM runs" +
+        (options.runs_where.empty() ? std::string() : " WHERE (" + options.runs_where + ")") +
+        " ORDER BY run");
     std::vector<RunRecord> here;
     std::size_t not_complete = 0;
     std::string not_complete_ids;

@@ -1,5 +1,5 @@
-// spinshear tables: the eight figures of physics.md §11 as CSV tables (and, with --plot, as PNG
-// pictures drawn by gnuplot) from one or more run stores or merged campaign databases, by SQL
+// spinshear tables: the figures of physics.md §11 as CSV tables (and, with --plot, as PNG, PDF or
+// SVG pictures drawn by gnuplot) from one or more run stores or merged campaign databases, by SQL
 // alone. Written files on stdout; skipped figures, partial figures and notices on stderr.
 #include <filesystem>
 #include <iostream>
@@ -23,6 +23,10 @@ struct TablesOptions {
   std::vector<std::string> stores;
   std::string out = "tables";
   bool plot = false;
+  std::string format = "png";
+  std::vector<double> nu, mu;
+  std::string runs_where;
+  bool beta_bar_per_point = false;
   std::size_t theta_bins = 30;
   double nu_tolerance = 0.005;
   double spin_ratio = 0.5;
@@ -32,6 +36,7 @@ struct TablesOptions {
 void run_tables(const TablesOptions& o) {
   analysis::LoadOptions load;
   load.theta_bins = o.theta_bins;
+  load.runs_where = o.runs_where;
   const std::vector<fs::path> files(o.stores.begin(), o.stores.end());
   const analysis::Campaign campaign = analysis::load_campaign(files, load);
   for (const auto& notice : campaign.notices)
@@ -45,7 +50,17 @@ void run_tables(const TablesOptions& o) {
   options.match.nu_tolerance = o.nu_tolerance;
   options.spin_ratio = o.spin_ratio;
   options.nu_jamming = o.nu_jamming;
+  options.nu = o.nu;
+  options.mu = o.mu;
+  options.beta_bar_per_point = o.beta_bar_per_point;
   const analysis::Study study = analysis::make_study(campaign, options);
+  for (const auto& notice : study.notices)
+    std::cerr << "spinshear tables: note: " << notice << "\n";
+  if (study.points.empty())
+    throw std::runtime_error("no run inside the chosen --nu / --mu: nothing to tabulate");
+  const auto format = analysis::parse_picture_format(o.format);
+  if (!format)
+    throw std::runtime_error("--format " + o.format + ": allowed are png, pdf, svg");
 
   const fs::path out = o.out;
   std::error_code ec;
@@ -81,17 +96,18 @@ void run_tables(const TablesOptions& o) {
             << out.string() << "\n";
 
   if (!o.plot) return;
-  const auto gnuplot = analysis::detect_gnuplot();
+  const auto gnuplot = analysis::detect_gnuplot(*format);
   if (!gnuplot) {
-    std::cerr << "spinshear tables: --plot: gnuplot (with a png or pngcairo terminal) is not "
-                 "installed, so no picture was drawn; the tables are written. To get the pictures: "
-                 "apt-get install gnuplot-nox, then run this command again\n";
+    std::cerr << "spinshear tables: --plot: gnuplot with a " << o.format
+              << " terminal (pngcairo or png, pdfcairo, svg) is not installed, so no picture was "
+                 "drawn; the tables are written. To get the pictures: apt-get install "
+                 "gnuplot-nox, then run this command again\n";
     return;
   }
   for (const auto& figure : figures) {
     if (!figure.skipped.empty()) continue;
-    const fs::path png = analysis::plot_figure(figure, out, *gnuplot);
-    std::cout << "wrote " << png.string() << "\n";
+    const fs::path picture = analysis::plot_figure(figure, out, *gnuplot);
+    std::cout << "wrote " << picture.string() << "\n";
   }
 }
 
@@ -101,15 +117,28 @@ void add_tables_command(CLI::App& app) {
   auto o = std::make_shared<TablesOptions>();
   CLI::App* cmd = app.add_subcommand(
       "tables",
-      "Write the study's eight figures (physics.md §11) as CSV tables from run stores or campaign "
-      "databases, without re-simulating; --plot also draws them with gnuplot");
+      "Write the figures of physics.md §11 as CSV tables from run stores or campaign databases, "
+      "built from every (nu, mu) series they hold, without re-simulating; --plot also draws "
+      "them with gnuplot");
   cmd->add_option("DB", o->stores, "run store(s) or merged campaign database(s) (SQLite)")
       ->required()
       ->check(CLI::ExistingFile);
   cmd->add_option("--out", o->out, "folder for the tables (created when missing)")
       ->capture_default_str();
   cmd->add_flag("--plot", o->plot,
-                "also draw each figure as figureN.png with gnuplot (pngcairo or png)");
+                "also draw each figure as figureN.<format> with gnuplot (script figureN.gp)");
+  cmd->add_option("--format", o->format, "picture format of --plot: png, pdf or svg")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"png", "pdf", "svg"}));
+  cmd->add_option("--nu", o->nu,
+                  "only the series of these requested nu (within --nu-tolerance); default all")
+      ->delimiter(',');
+  cmd->add_option("--mu", o->mu, "only the series of these mu; default all")->delimiter(',');
+  cmd->add_option("--runs", o->runs_where,
+                  "only the runs that satisfy this SQL condition on the runs table, e.g. "
+                  "\"box = 200 AND replica < 2\"");
+  cmd->add_flag("--beta-bar-per-point", o->beta_bar_per_point,
+                "figure 6: theory with each point's own beta_bar instead of the series' pooled one");
   cmd->add_option("--theta-bins", o->theta_bins, "impact-angle bins over [0, pi/2] (figure 4)")
       ->capture_default_str()
       ->check(CLI::Range(std::size_t{1}, std::size_t{3600}));

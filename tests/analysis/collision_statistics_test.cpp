@@ -84,7 +84,7 @@ TEST(CollisionStatistics, SyntheticRowsGiveTheHandComputedBins) {
     const auto run = sa::testing::insert_synthetic_run(store, "synthetic-1", 0.7, 0.3, 1e-2, 0.0);
     insert_collisions(store, run, kRows);
   }
-  const sa::Campaign campaign = sa::load_campaign({file}, {3, true});
+  const sa::Campaign campaign = sa::load_campaign({file}, {3, true, ""});
   ASSERT_EQ(campaign.runs.size(), 1u);
   ASSERT_TRUE(campaign.runs[0].collisions.has_value());
   const sa::RunCollisions& c = *campaign.runs[0].collisions;
@@ -146,8 +146,8 @@ TEST(CollisionStatistics, PoolingRunsEqualsOneRunWithAllCollisions) {
     schema::Store one(together);
     insert_collisions(one, sa::testing::insert_synthetic_run(one, "c", 0.7, 0.3, 1e-2, 0.0), kRows);
   }
-  const sa::Campaign two = sa::load_campaign({file}, {3, true});
-  const sa::Campaign one = sa::load_campaign({together}, {3, true});
+  const sa::Campaign two = sa::load_campaign({file}, {3, true, ""});
+  const sa::Campaign one = sa::load_campaign({together}, {3, true, ""});
   ASSERT_EQ(two.runs.size(), 2u);
   const auto pooled =
       sa::impact_angle_statistics({&*two.runs[0].collisions, &*two.runs[1].collisions});
@@ -181,7 +181,7 @@ TEST(CollisionStatistics, RealRunMatchesDirectComputationFromTheRows) {
   schema::execute_run(sa::testing::tiny_spec(0.7, 0.3, 1e-2, 6.0), file, options);
 
   const std::size_t bins = 18;
-  const sa::Campaign campaign = sa::load_campaign({file}, {bins, true});
+  const sa::Campaign campaign = sa::load_campaign({file}, {bins, true, ""});
   ASSERT_EQ(campaign.runs.size(), 1u);
   const sa::RunCollisions& c = campaign.runs[0].collisions.value();
   ASSERT_GT(c.total, 500u);

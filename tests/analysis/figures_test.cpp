@@ -6,6 +6,7 @@
 
 #include <cmath>
 #include <numbers>
+#include <set>
 
 #include "store_fixture.hpp"
 
@@ -147,32 +148,39 @@ TEST(FigureSix, TheoryColumnsMatchLunByHand) {
   }
   // The run without torque has R = 0: Lun's σ_− vanishes there.
   EXPECT_EQ(t.number(0, "lun_minus_sigma_minus_beta_bar"), 0.0);
-  // Figures 7 and 8 need ν = 0.8: skipped, with what they need.
-  EXPECT_NE(sa::figure7(study).skipped.find("nu = 0.8"), std::string::npos);
+  // Three torques of one (ν, μ) are a torque sweep: figures 7 and 8 are drawn for it, whatever ν.
+  const sa::Figure seven = sa::figure7(study);
+  ASSERT_TRUE(seven.skipped.empty()) << seven.skipped;
+  EXPECT_EQ(seven.tables.at(0).rows().size(), 3u);
+  ASSERT_TRUE(seven.plot.has_value());
+  EXPECT_EQ(seven.plot->panels.size(), 1u);
 }
 
-TEST(Figures, SkippedFiguresSayWhichParametersTheyNeed) {
+TEST(Figures, SkippedFiguresSayWhatTheyNeedInTermsOfTheData) {
   sa::Campaign campaign;
   campaign.runs.push_back(run("only", 0.5, 0.3, 1e-3, 0.0, 5e-6, 1e-6, 3.0, 0.0, 2e-6, 0.0));
   campaign.runs[0].record_collisions = true;
   campaign.runs[0].collisions = collisions_with_mean_roughness(0.1);
   const sa::Study study = sa::make_study(campaign);
   const auto figures = sa::build_figures(study);
-  ASSERT_EQ(figures.size(), 8u);
+  ASSERT_EQ(figures.size(), sa::figure_descriptions().size());
+  for (std::size_t k = 0; k < figures.size(); ++k)
+    EXPECT_EQ(figures[k].number, sa::figure_descriptions()[k].number);
+  const std::string found = "found nu = 0.5, mu = 0.3 (1 sheared of 1 points)";
   EXPECT_EQ(figures[0].skipped,
-            "figure 1 needs runs at mu = 0.3, nu = 0.7 and gamma_dot in {0.5,1,2}e-3; found none");
-  EXPECT_NE(figures[2].skipped.find("figure 3 needs runs without torque (tau = 0) with recorded "
-                                    "collisions at nu in {0.1, 0.7, 0.8}"),
-            std::string::npos);
-  EXPECT_NE(figures[5].skipped.find(
-                "figure 6 needs sheared runs at nu in {0.1, 0.7} and mu in {0.3, 0.8}"),
-            std::string::npos);
-  EXPECT_NE(figures[6].skipped.find("figure 7 needs sheared runs at nu = 0.8 and mu in {0.3, 0.8}"),
-            std::string::npos);
-  EXPECT_NE(figures[7].skipped.find("figure 8 needs sheared runs at nu = 0.8"), std::string::npos);
-  // Figures 2, 4 and 5 are fed by a single untorqued run with collisions and g0.
-  for (int k : {1, 3, 4}) EXPECT_TRUE(figures[k].skipped.empty()) << figures[k].skipped;
+            "figure 1 needs sheared runs of one (nu, mu) at two or more shear rates gamma_dot; " +
+                found);
+  EXPECT_EQ(figures[6].skipped,
+            "figure 7 needs a torque sweep: sheared runs of one (nu, mu) at two or more torques "
+            "tau_scaled; " + found);
+  EXPECT_NE(figures[7].skipped.find("figure 8 needs a torque sweep"), std::string::npos);
+  // A single untorqued sheared run with collisions and g0 feeds figures 2 to 6, whatever its ν.
+  for (int k : {1, 2, 3, 4, 5}) {
+    EXPECT_TRUE(figures[k].skipped.empty()) << figures[k].skipped;
+    EXPECT_TRUE(figures[k].plot.has_value()) << "figure " << k + 1;
+  }
   EXPECT_TRUE(figures[0].tables.empty());
+  EXPECT_FALSE(figures[0].plot.has_value());
   // β̄ = 0.1 exactly, and the low-density g0 uses the corrected coefficient.
   const sa::Table& five = figures[4].tables.at(0);
   EXPECT_NEAR(five.number(0, "beta_bar"), 0.1, 1e-14);
@@ -180,11 +188,74 @@ TEST(Figures, SkippedFiguresSayWhichParametersTheyNeed) {
   EXPECT_NEAR(g0.number(0, "g0_low_density"),
               1.0 + 0.5 * (8.0 / 3.0 - 2.0 * std::sqrt(3.0) / std::numbers::pi), 1e-14);
 
-  // One shear rate at ν = 0.7, μ = 0.3 is not a collapse: the message says what was found.
+  // One shear rate is not a collapse: figure 1 names the series it left out and why.
   campaign.runs.push_back(run("one-rate", 0.7, 0.3, 1e-2, 0.0, 5e-4, 1e-4, 6.0, 0.0, 6e-4, 0.0));
-  const sa::Study with_one_rate = sa::make_study(campaign);
-  EXPECT_NE(sa::figure1(with_one_rate).skipped.find("found gamma_dot = {0.01} only"),
-            std::string::npos);
+  campaign.runs.push_back(run("two-rate", 0.7, 0.3, 2e-2, 0.0, 2e-3, 4e-4, 6.0, 0.0, 2.4e-3, 0.0));
+  const sa::Study with_rates = sa::make_study(campaign);
+  const sa::Figure one = sa::figure1(with_rates);
+  ASSERT_TRUE(one.skipped.empty()) << one.skipped;
+  EXPECT_EQ(one.tables.at(0).rows().size(), 2u);
+  ASSERT_EQ(one.notes.size(), 1u);
+  EXPECT_EQ(one.notes[0],
+            "nu = 0.5, mu = 0.3 left out: sheared at one rate only (gamma_dot = {0.001}), so there "
+            "is no collapse to show");
+}
+
+// A study of one's own (ν ∈ {0.5, 0.7}, μ = 0.3, τ̃/γ̇² ∈ {0, 10}, two replicas): every figure is
+// built from both series, and --nu / --mu choose among them.
+TEST(Figures, AnyStudyFeedsEveryFigureFromEverySeries) {
+  sa::Campaign campaign;
+  const double gamma_dot = 1e-3;
+  for (double nu : {0.5, 0.7})
+    for (double tau_scaled : {0.0, 10.0})
+      for (int replica : {0, 1}) {
+        const double tau = tau_scaled * gamma_dot * gamma_dot;
+        const double R = -0.02 * tau_scaled * gamma_dot * (1.0 + 0.01 * replica);
+        auto r = run("n" + std::to_string(nu) + "t" + std::to_string(tau_scaled) + "r" +
+                         std::to_string(replica),
+                     nu, 0.3, gamma_dot, tau, 6e-6, 2e-6, nu < 0.6 ? 2.5 : 5.5, R, 5e-6 * nu,
+                     -0.25 * nu / std::numbers::pi * 0.5 * tau);
+        r.replica = static_cast<std::uint64_t>(replica);
+        r.record_collisions = true;
+        r.collisions = collisions_with_mean_roughness(0.2);
+        campaign.runs.push_back(std::move(r));
+      }
+  const sa::Study study = sa::make_study(campaign);
+  ASSERT_EQ(study.points.size(), 4u);
+  const auto figures = sa::build_figures(study);
+  auto series_in = [](const sa::Table& t) {
+    std::set<double> nus;
+    for (std::size_t r = 0; r < t.rows().size(); ++r) nus.insert(t.number(r, "nu_requested"));
+    return nus;
+  };
+  const std::set<double> both{0.5, 0.7};
+  // Figure 3 is at R = 0 (the untorqued runs), figure 6, 7, 8 against −r: all from both series.
+  for (int k : {3, 4, 5, 6, 7, 8}) {
+    SCOPED_TRACE("figure " + std::to_string(k));
+    const sa::Figure& f = figures[static_cast<std::size_t>(k - 1)];
+    ASSERT_TRUE(f.skipped.empty()) << f.skipped;
+    EXPECT_EQ(series_in(f.tables.at(0)), both);
+  }
+  EXPECT_EQ(figures[5].tables[0].rows().size(), 4u);  // two points per series
+  EXPECT_EQ(figures[7].tables[1].rows().size(), 2u);  // a coefficient row per series
+  EXPECT_EQ(figures[6].plot->panels.size(), 2u);     // a Φ̃ panel per series
+  EXPECT_EQ(figures[7].plot->panels.size(), 4u);     // σ̃_+ and −σ̃_− per series
+  // One shear rate: figure 1 is skipped and says what it needs and what the data holds.
+  EXPECT_NE(figures[0].skipped.find("found nu = 0.5, mu = 0.3 (2 sheared of 2 points); nu = 0.7"),
+            std::string::npos)
+      << figures[0].skipped;
+
+  // --nu 0.5: only that series, and the runs left out are named.
+  sa::FigureOptions only;
+  only.nu = {0.5};
+  const sa::Study half = sa::make_study(campaign, only);
+  ASSERT_EQ(half.notices.size(), 1u);
+  EXPECT_EQ(half.notices[0], "4 run(s) outside the chosen nu {0.5} left out");
+  EXPECT_EQ(series_in(sa::figure6(half).tables.at(0)), std::set<double>{0.5});
+  // --mu 0.8 matches nothing.
+  sa::FigureOptions none;
+  none.mu = {0.8};
+  EXPECT_TRUE(sa::make_study(campaign, none).points.empty());
 }
 
 TEST(Figures, CsvHasCommentsUnitsAndEmptyMissingCells) {

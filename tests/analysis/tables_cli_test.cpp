@@ -105,8 +105,9 @@ TEST_F(TablesCommand, WritesEveryFigureOfARichCampaignWithDocumentedColumns) {
   ASSERT_EQ(result.exit_code, 0) << result.err;
   EXPECT_EQ(result.err.find("skipped"), std::string::npos) << result.err;
   EXPECT_NE(result.err.find("8 of 8 figures written"), std::string::npos) << result.err;
-  // Partial figures say which panels are missing (no runs at μ = 0.8 or ν = 0.1 here).
-  EXPECT_NE(result.err.find("figure 6: no sheared runs at nu = 0.1, mu = 0.3"), std::string::npos)
+  // What a figure leaves out is named with the reason: ν = 0.8 was sheared at one rate only.
+  EXPECT_NE(result.err.find("figure 1: nu = 0.8, mu = 0.3 left out: sheared at one rate only"),
+            std::string::npos)
       << result.err;
 
   std::map<std::string, Csv> tables;
@@ -125,7 +126,8 @@ TEST_F(TablesCommand, WritesEveryFigureOfARichCampaignWithDocumentedColumns) {
   // Which runs fed each figure.
   EXPECT_NE(tables["runs"].comments[2].find("runs (8)"), std::string::npos);
   EXPECT_NE(tables["figure1"].comments[2].find("runs (5)"), std::string::npos);
-  EXPECT_NE(tables["figure7"].comments[2].find("runs (3)"), std::string::npos);
+  // Both series are torque sweeps: figures 7 and 8 are drawn for both.
+  EXPECT_NE(tables["figure7"].comments[2].find("runs (8)"), std::string::npos);
 
   expect_filled(tables["runs"], "runs",
                 {"nu", "mu", "gamma_dot", "r", "r_err", "sigma_plus_tilde", "sigma_plus_tilde_err",
@@ -178,12 +180,15 @@ TEST_F(TablesCommand, WritesEveryFigureOfARichCampaignWithDocumentedColumns) {
 
   // Kanatani's coefficients are those of the Φ̃ fit: A_+ = A, B_+ = A_− = B/3.
   const Csv& c = tables["figure8_coefficients"];
-  ASSERT_EQ(c.rows.size(), 1u);
-  EXPECT_NEAR(c.number(0, "kanatani_A_plus"), c.number(0, "A"), 1e-8 * std::abs(c.number(0, "A")));
-  EXPECT_NEAR(c.number(0, "kanatani_B_plus"), c.number(0, "B") / 3.0,
-              1e-8 * std::abs(c.number(0, "B")));
-  EXPECT_NEAR(c.number(0, "kanatani_A_minus"), c.number(0, "B") / 3.0,
-              1e-8 * std::abs(c.number(0, "B")));
+  ASSERT_EQ(c.rows.size(), 2u);
+  for (std::size_t row = 0; row < 2; ++row) {
+    EXPECT_NEAR(c.number(row, "kanatani_A_plus"), c.number(row, "A"),
+                1e-8 * std::abs(c.number(row, "A")));
+    EXPECT_NEAR(c.number(row, "kanatani_B_plus"), c.number(row, "B") / 3.0,
+                1e-8 * std::abs(c.number(row, "B")));
+    EXPECT_NEAR(c.number(row, "kanatani_A_minus"), c.number(row, "B") / 3.0,
+                1e-8 * std::abs(c.number(row, "B")));
+  }
 
   // The same tables from the run files given one by one (no merged database).
   std::vector<std::string> arguments{"tables"};
@@ -201,27 +206,21 @@ TEST_F(TablesCommand, SkipsTheFiguresAStoreCannotFeedAndSaysWhatTheyNeed) {
   const auto result =
       run_spinshear({"tables", sparse_->string(), "--out", out.string()}, dir_->path());
   ASSERT_EQ(result.exit_code, 0) << result.err;
-  EXPECT_NE(result.err.find(
-                "skipped figure 1: figure 1 needs runs at mu = 0.3, nu = 0.7 and gamma_dot in "
-                "{0.5,1,2}e-3; found none"),
+  const std::string found = "found nu = 0.5, mu = 0.3 (1 sheared of 1 points)";
+  EXPECT_NE(result.err.find("skipped figure 1: figure 1 needs sheared runs of one (nu, mu) at two "
+                            "or more shear rates gamma_dot; " + found),
             std::string::npos)
       << result.err;
-  EXPECT_NE(result.err.find("skipped figure 3: figure 3 needs runs without torque"),
-            std::string::npos);
-  EXPECT_NE(
-      result.err.find("skipped figure 6: figure 6 needs sheared runs at nu in {0.1, 0.7} and mu in "
-                      "{0.3, 0.8}"),
-      std::string::npos);
-  EXPECT_NE(result.err.find("skipped figure 7: figure 7 needs sheared runs at nu = 0.8"),
-            std::string::npos);
-  EXPECT_NE(result.err.find("skipped figure 8: figure 8 needs sheared runs at nu = 0.8"),
-            std::string::npos);
-  EXPECT_NE(result.err.find("3 of 8 figures written"), std::string::npos) << result.err;
-  for (const char* written :
-       {"runs", "figure2_g0", "figure2_jamming", "figure4", "figure4_reference", "figure5"})
+  EXPECT_NE(result.err.find("skipped figure 7: figure 7 needs a torque sweep: sheared runs of one "
+                            "(nu, mu) at two or more torques tau_scaled; " + found),
+            std::string::npos)
+      << result.err;
+  EXPECT_NE(result.err.find("skipped figure 8: figure 8 needs a torque sweep"), std::string::npos);
+  EXPECT_NE(result.err.find("5 of 8 figures written"), std::string::npos) << result.err;
+  for (const char* written : {"runs", "figure2_g0", "figure2_jamming", "figure3", "figure4",
+                              "figure4_reference", "figure5", "figure6"})
     EXPECT_TRUE(fs::exists(out / (std::string(written) + ".csv"))) << written;
-  for (const char* skipped :
-       {"figure1", "figure3", "figure6", "figure7", "figure8", "figure8_coefficients"})
+  for (const char* skipped : {"figure1", "figure7", "figure8", "figure8_coefficients"})
     EXPECT_FALSE(fs::exists(out / (std::string(skipped) + ".csv"))) << skipped;
   expect_filled(read_csv(out / "figure5.csv"), "figure5", {"beta_bar", "beta_eff"});
 }

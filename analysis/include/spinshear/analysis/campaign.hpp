@@ -94,6 +94,8 @@ struct RunRecord {
 struct LoadOptions {
   std::size_t theta_bins = 30;  ///< impact-angle bins over [0, π/2]
   bool collisions = true;       ///< read the collision statistics (one SQL pass per run)
+  /// An SQL condition on the `runs` table (e.g. "box = 200 AND replica < 2"); empty: every run.
+  std::string runs_where;
 };
 
 struct Campaign {

@@ -1,12 +1,14 @@
 #pragma once
-// The eight figures of physics.md §11 as figures-ready tables, built from a loaded campaign:
-// each table has documented columns (name and unit in the header, values with their errors),
-// comment lines naming the runs that fed it, and notes on what is missing. A figure whose runs
-// are absent is not built; its `skipped` message says which parameters it needs.
-// Columns, units and formulas: docs/analysis.md.
+// The figures of physics.md §11 as figures-ready tables and pictures, built from a loaded
+// campaign. Each figure is one description (analysis/src/figures/figureN_*.cpp): its number, its
+// title, what it needs in terms of the user's data, and one build function from which its
+// tables, its skip message, its notes (what it left out and why) and its plot all follow. Every
+// table has documented columns (name and unit in the header, values with their errors) and
+// comment lines naming the runs that fed it. Columns, units and formulas: docs/analysis.md.
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -14,6 +16,7 @@
 #include <vector>
 
 #include "spinshear/analysis/campaign.hpp"
+#include "spinshear/analysis/plot_spec.hpp"
 #include "spinshear/analysis/run_points.hpp"
 #include "spinshear/analysis/series_analysis.hpp"
 
@@ -63,11 +66,12 @@ class Table {
 };
 
 struct Figure {
-  int number = 0;  ///< 1 … 8 (physics.md §11); 0 for the per-run table
+  int number = 0;  ///< physics.md §11; 0 for the per-run table
   std::string title;
   std::vector<Table> tables;
   std::string skipped;  ///< non-empty when not built: what the figure needs and what was found
-  std::vector<std::string> notes;  ///< partial figures: which panels are missing
+  std::vector<std::string> notes;  ///< what the figure left out (series, panels) and why
+  std::optional<PlotSpec> plot;    ///< the picture of the tables (absent when skipped)
 };
 
 struct FigureOptions {
@@ -75,32 +79,56 @@ struct FigureOptions {
   double nu_jamming = 0.84;           ///< ν_J of figure 2
   double spin_ratio = 0.5;            ///< ς of the spin model's P(ϑ) (figure 4)
   std::size_t reference_points = 90;  ///< points of the reference curves of figure 4
+  /// Only these requested ν (within match.nu_tolerance) and μ; empty: every one the data holds.
+  std::vector<double> nu, mu;
+  /// Figure 6's theory with each point's own β̄ (its runs' collisions) instead of the series' β̄
+  /// pooled over every torque and shear rate (P(ϑ) depends on r).
+  bool beta_bar_per_point = false;
 };
 
 /// The points, series and series analyses of a campaign, computed once for every figure.
 struct Study {
+  Study() = default;
+  Study(const Study&) = delete;  // points and series point into the study's own vectors
+  Study& operator=(const Study&) = delete;
+  Study(Study&&) = default;
+  Study& operator=(Study&&) = default;
+
   const Campaign* campaign = nullptr;
   FigureOptions options;
+  std::vector<RunRecord> selected_runs;  ///< the campaign's runs inside the --nu / --mu choice
   std::vector<RunPoint> points;
   std::vector<Series> series;
   std::vector<SeriesAnalysis> analyses;                    ///< one per series, same order
+  std::vector<std::string> notices;  ///< runs left out by the --nu / --mu selection
   const SeriesAnalysis* find(double nu, double mu) const;  ///< the series matching (ν, μ), or null
 };
-/// Note: the study keeps pointers into `campaign`, which must outlive it.
+/// Note: the study keeps pointers into itself (move it, never copy it).
 Study make_study(const Campaign& campaign, const FigureOptions& options = {});
 
 /// Every complete run, one row each: parameters, Bagnold and raw results with errors, β̄.
 Table runs_table(const Study& study);
 
-Figure figure1(const Study& study);  ///< Bagnold collapse σ̃_± vs r at ν = 0.7, μ = 0.3
+/// One figure of §11: everything else about it follows from `build`.
+struct FigureDescription {
+  int number = 0;
+  std::string_view title;
+  /// What it needs, in terms of the user's data (the start of its skip message).
+  std::string_view needs;
+  Figure (*build)(const Study&) = nullptr;
+};
+/// Every figure, in order of number.
+const std::vector<FigureDescription>& figure_descriptions();
+
+Figure figure1(const Study& study);  ///< Bagnold collapse σ̃_± vs r, per series with 2+ γ̇
 Figure figure2(const Study& study);  ///< g0 vs ν at R = 0; p̃ and g0 vs |ν − ν_J|
-Figure figure3(const Study& study);  ///< P(n_int)
+Figure figure3(const Study& study);  ///< P(n_int) per series
 Figure figure4(const Study& study);  ///< β̄(ϑ), Δβ(ϑ), P(ϑ) with the reference curves
 Figure figure5(const Study& study);  ///< β̄ and β_eff ± Δβ per (ν, μ)
 Figure figure6(const Study& study);  ///< σ̃_+^(c), σ̃_+^(k), −σ̃_− vs −r with Lun's theory
-Figure figure7(const Study& study);  ///< Φ̃ vs −r at ν = 0.8 with the fit and Φ_K
-Figure figure8(const Study& study);  ///< σ̃_± vs −r at ν = 0.8: direct fits and Kanatani
-/// All eight, in order (skipped ones included, with their message).
+Figure figure7(const Study& study);  ///< Φ̃ vs −r per torque sweep with the fit and Φ_K
+Figure figure8(const Study& study);  ///< σ̃_± vs −r per torque sweep: direct fits and Kanatani
+/// Every figure, in order (skipped ones included, with their message).
 std::vector<Figure> build_figures(const Study& study);
 
 /// The CSV text of a table: comment lines ("# ..."), the header ("name [unit]", …), the rows

@@ -1,34 +1,42 @@
 #pragma once
-// Pictures of the figure tables with gnuplot (design.md: analysis owns "figure tables and
-// plots"). Each figure is laid out like the study's: symbols with error bars for the
-// simulation, lines for theory and fits. The gnuplot script is written next to the picture, with
-// its data inline, so that it can be edited and rerun by hand.
+// Pictures of the figures with gnuplot (design.md: analysis owns "figure tables and plots"). The
+// renderer draws any PlotSpec (plot_spec.hpp) and knows nothing about which figure it draws: each
+// figure's description builds its own spec from its tables. The gnuplot script is written next to
+// the picture with its data inline and a path relative to its own folder, so that it can be
+// edited and rerun by hand from there (`gnuplot figureN.gp`).
 #include <filesystem>
 #include <optional>
 #include <string>
+#include <string_view>
 
 #include "spinshear/analysis/figures.hpp"
 
 namespace spinshear::analysis {
+
+enum class PictureFormat { png, pdf, svg };
+/// "png", "pdf" or "svg"; nullopt otherwise.
+std::optional<PictureFormat> parse_picture_format(std::string_view name);
+std::string extension(PictureFormat format);  ///< "png", "pdf", "svg"
 
 /// The gnuplot executable on PATH, if any.
 std::optional<std::filesystem::path> find_gnuplot();
 
 struct Gnuplot {
   std::filesystem::path executable;
-  std::string terminal;  ///< "pngcairo" when this gnuplot has it, else "png"
+  std::string terminal;  ///< pngcairo (or png), pdfcairo, svg
+  PictureFormat format = PictureFormat::png;
 };
-/// The gnuplot on PATH and its best PNG terminal; nullopt when gnuplot is not installed or has
-/// neither terminal.
-std::optional<Gnuplot> detect_gnuplot();
+/// The gnuplot on PATH with a terminal for `format` (png: pngcairo, else png; pdf: pdfcairo;
+/// svg: svg); nullopt when gnuplot is not installed or has no such terminal.
+std::optional<Gnuplot> detect_gnuplot(PictureFormat format = PictureFormat::png);
 
-/// The gnuplot script that draws `figure` into `png` with `terminal`. Throws std::invalid_argument
-/// for a figure that was skipped (it has no tables).
-std::string plot_script(const Figure& figure, const std::filesystem::path& png,
-                        const std::string& terminal);
+/// The gnuplot script that draws `figure` into `output` (a file name, relative to the folder the
+/// script runs in). Throws std::invalid_argument for a figure that was skipped (it has no plot).
+std::string plot_script(const Figure& figure, const std::string& output, const Gnuplot& gnuplot);
 
-/// Writes `<directory>/figureN.gp` and runs gnuplot on it, which writes `<directory>/figureN.png`;
-/// returns the picture's path. Throws std::runtime_error with gnuplot's own message on failure.
+/// Writes `<directory>/figureN.gp` and runs gnuplot on it from `directory`, which writes
+/// `<directory>/figureN.<format>`; returns the picture's path. Throws std::runtime_error with
+/// gnuplot's own message on failure.
 std::filesystem::path plot_figure(const Figure& figure, const std::filesystem::path& directory,
                                   const Gnuplot& gnuplot);
 

@@ -1,0 +1,105 @@
+// Figure 5 (physics.md §11.5): per (ν, μ) series, the mean roughness β̄ of the recorded
+// collisions beside the effective roughness β_eff that makes Lun's theory fit the measured
+// stresses.
+#include "figure_tools.hpp"
+
+namespace spinshear::analysis {
+
+using namespace figure_tools;
+
+namespace {
+
+const char* status_name(EffectiveRoughnessStatus s) {
+  switch (s) {
+    case EffectiveRoughnessStatus::interior_minimum:
+      return "interior";
+    case EffectiveRoughnessStatus::minimum_at_lower_bound:
+      return "lower_bound";
+    case EffectiveRoughnessStatus::minimum_at_upper_bound:
+      return "upper_bound";
+    case EffectiveRoughnessStatus::no_curvature:
+      return "no_curvature";
+  }
+  return "unknown";
+}
+
+}  // namespace
+
+Figure figure5(const Study& study) {
+  const FigureDescription& d = figure_descriptions().at(4);
+  Figure f;
+  f.number = d.number;
+  f.title = std::string(d.title);
+  Table t("figure5", f.title);
+  key_columns(t, "realised area fraction (mean over the series)");
+  t.column("points", "1", "parameter points of the series (replicas averaged)");
+  t.column("collisions", "1", "collisions pooled for beta_bar");
+  t.column_with_error("beta_bar", "1", "integral of beta(theta) P(theta) dtheta");
+  t.column("beta_eff", "1", "argmin over [-1, 1] of C(beta) (physics.md §9)");
+  t.column("delta_beta", "1", "sqrt(C_min / alpha): C(beta_eff +- delta_beta) = 2 C_min");
+  t.column("C_min", "1", "C(beta_eff)");
+  t.column("sigma_plus_terms", "1", "sheared points in the sigma_+ term of C");
+  t.column("sigma_minus_terms", "1", "sheared points with torque in the sigma_- term of C");
+  t.column("beta_eff_status", "-", "interior, lower_bound, upper_bound or no_curvature");
+  for (const SeriesAnalysis& a : study.analyses) {
+    if (!a.angles && !a.roughness) {
+      f.notes.push_back(series_text(a) + " left out: no collisions recorded (for beta_bar) and " +
+                        "no beta_eff (" + a.roughness_note + ")");
+      continue;
+    }
+    key_cells(t.row(), a.nu_requested, a.nu, a.mu).set("points", count_cell(a.points.size()));
+    if (a.angles) {
+      t.set("collisions", static_cast<std::int64_t>(a.angles->collisions))
+          .set("beta_bar", Estimate{a.angles->mean_roughness, a.angles->mean_roughness_error});
+      add_run_ids(t, a.collision_run_ids);
+    }
+    if (a.roughness) {
+      const EffectiveRoughness& e = *a.roughness;
+      t.set("beta_eff", e.beta_eff)
+          .set("delta_beta", e.delta_beta)
+          .set("C_min", e.C_min)
+          .set("sigma_plus_terms", count_cell(e.runs_used))
+          .set("sigma_minus_terms", count_cell(e.sigma_minus_terms))
+          .set("beta_eff_status", std::string(status_name(e.status)));
+      for (const RunPoint* p : a.sheared) add_run_ids(t, *p);
+      if (!e.message.empty()) t.notes.push_back(series_text(a) + ": beta_eff: " + e.message);
+    } else {
+      t.notes.push_back(series_text(a) + ": no beta_eff: " + a.roughness_note);
+    }
+  }
+  if (t.rows().empty()) {
+    f.skipped = skip_message(f.number, d.needs, series_inventory(study));
+    f.notes.clear();
+    return f;
+  }
+  t.notes.insert(t.notes.begin(), f.notes.begin(), f.notes.end());
+
+  PlotSpec plot;
+  plot.title = "Mean roughness β̄ of the collisions and effective roughness β_{eff} of the stresses";
+  PlotPanel panel;
+  panel.x.label = "ν (area fraction)";
+  panel.y.label = "roughness β  (−1 smooth, +1 perfectly rough)";
+  // β_eff lies in [−1, 1]; a Δβ that is only indicative (minimum on a bound) may be huge.
+  panel.y.min = -1.2;
+  panel.y.max = 1.2;
+  int k = 0;
+  for (const double mu : distinct(study.analyses, [](const SeriesAnalysis& a) { return a.mu; },
+                                  1e-6)) {
+    ++k;
+    std::vector<std::size_t> rows;
+    for (std::size_t r = 0; r < t.rows().size(); ++r)
+      if (std::abs(t.number(r, "mu") - mu) <= 1e-6) rows.push_back(r);
+    panel.curves.push_back({"β̄, μ = " + short_text(mu), CurveStyle::symbols_joined, k, 0, 1,
+                            table_points(t, rows, "nu", "beta_bar", "", "beta_bar_err")});
+    auto eff = table_points(t, rows, "nu", "beta_eff", "", "delta_beta");
+    for (PlotPoint& p : eff) p.x += 0.004;  // side by side with β̄
+    panel.curves.push_back({"β_{eff} ± Δβ, μ = " + short_text(mu), CurveStyle::symbols, k, 4, 2,
+                            std::move(eff)});
+  }
+  plot.panels.push_back(std::move(panel));
+  f.tables.push_back(std::move(t));
+  f.plot = std::move(plot);
+  return f;
+}
+
+}  // namespace spinshear::analysis

@@ -1,0 +1,108 @@
+// Figure 7 (physics.md §11.7): per torque sweep, the dissipation function Φ̃ against −r with the
+// fit A + B r² and Kanatani's Φ_K from the measured contact pressure.
+#include "spinshear/analysis/kanatani.hpp"
+#include "torque_sweeps.hpp"
+
+namespace spinshear::analysis {
+
+using namespace figure_tools;
+
+Figure figure7(const Study& study) {
+  const FigureDescription& d = figure_descriptions().at(6);
+  Figure f;
+  f.number = d.number;
+  f.title = std::string(d.title);
+  const auto found = torque_sweeps(study, f);
+  if (found.empty()) {
+    f.skipped = skip_message(f.number, d.needs, series_inventory(study));
+    f.notes.clear();
+    return f;
+  }
+  Table t("figure7", f.title);
+  point_columns(t);
+  t.column_with_error("minus_r", "1", "-r = -R / gamma_dot");
+  t.column_with_error("Phi_tilde", "1", "dissipation function Phi / (m gamma_dot^3)");
+  t.column_with_error("D_tilde", "1",
+                      "friction power D / (m gamma_dot^3) (equals Phi~ in a steady state)");
+  t.column_with_error("Phi_fit", "1",
+                      "A + B r^2 at the point's r (error from the fit's covariance)");
+  t.column_with_error("p_contact_tilde", "1", "measured contact pressure p_c / (m gamma_dot^2)");
+  t.column_with_error("Phi_K_tilde", "1", "Kanatani: sqrt(2d) mu p~_c sqrt(1/8 + r^2)");
+  t.notes = f.notes;
+  PlotSpec plot;
+  plot.title = "Dissipation function Φ̃ = Φ/(m" + std::string(kGammaDot) +
+               "³), Φ = σ_+" + kGammaDot + " + 2σ_-R";
+  plot.columns = std::min<std::size_t>(found.size(), 2);
+  for (const SeriesAnalysis* a : found) {
+    if (a->dissipation) {
+      const auto& c = *a->dissipation;
+      t.notes.push_back(series_text(*a) + ": Phi~ = A + B r^2 with A = " + short_text(c.A) +
+                        " +- " + short_text(c.A_error) + ", B = " + short_text(c.B) + " +- " +
+                        short_text(c.B_error) +
+                        ", chi2/dof = " + short_text(c.fit.reduced_chi_squared()));
+    } else {
+      t.notes.push_back(series_text(*a) + ": no fit of Phi~: " + a->fit_note);
+    }
+    const std::size_t first_row = t.rows().size();
+    std::vector<PlotPoint> contact_pressure;
+    for (const RunPoint* p : a->sheared) {
+      const Estimate r = p->bagnold("R"), pc = p->bagnold("pressure_contact");
+      t.row();
+      point_cells(t, *p);
+      t.set("minus_r", negated(r))
+          .set("Phi_tilde", p->bagnold("Phi"))
+          .set("D_tilde", p->bagnold("dissipation"))
+          .set("p_contact_tilde", pc);
+      if (a->dissipation && r.available()) {
+        const auto& c = *a->dissipation;
+        const double r2 = r.mean * r.mean;
+        t.set("Phi_fit", Estimate{c.A + c.B * r2, combination_error(c.fit, {1.0, r2})});
+      }
+      if (r.available() && pc.available()) {
+        // §10 in Bagnold units: Φ_K / (m γ̇³) = √(2d) μ (p_c / m γ̇²)(ω̂ / γ̇), ω̂/γ̇ = (1/8 + r²)^½.
+        const double w = omega_hat(1.0, r.mean);
+        const double phi_k = kanatani_dissipation(2, p->mu, pc.mean, w);
+        const double c = std::sqrt(4.0) * p->mu;
+        const double error = c * std::hypot(w * pc.error, pc.mean * r.mean / w * r.error);
+        t.set("Phi_K_tilde", Estimate{phi_k, error});
+        contact_pressure.push_back({-r.mean, pc.mean});
+      }
+      add_run_ids(t, *p);
+    }
+    std::vector<std::size_t> rows;
+    for (std::size_t r = first_row; r < t.rows().size(); ++r) rows.push_back(r);
+    std::sort(contact_pressure.begin(), contact_pressure.end(),
+              [](const PlotPoint& x, const PlotPoint& y) { return x.x < y.x; });
+    const auto [lo, hi] = minus_r_range(*a);
+    PlotPanel panel;
+    panel.title = series_label(a->nu_requested, a->mu);
+    panel.x.label = "−r = −R/" + std::string(kGammaDot);
+    panel.y.label = "Φ̃ = Φ/(m" + std::string(kGammaDot) + "³)";
+    panel.curves.push_back({"simulation", CurveStyle::symbols, 1, 0, 1,
+                            table_points(t, rows, "minus_r", "Phi_tilde", "minus_r_err",
+                                         "Phi_tilde_err")});
+    if (a->dissipation) {
+      const auto& c = *a->dissipation;
+      panel.curves.push_back({"fit A + B r²", CurveStyle::line, 1, 0, 1,
+                              sampled([&](double x) { return c.A + c.B * x * x; }, lo, hi)});
+    }
+    // Φ_K with p̃_c interpolated linearly in −r between the measured points.
+    panel.curves.push_back(
+        {"Φ_K (Kanatani, measured p_c)", CurveStyle::line, 2, 0, 2,
+         sampled(
+             [&](double x) {
+               return kanatani_dissipation(2, a->mu, interpolate(contact_pressure, x),
+                                           omega_hat(1.0, -x));
+             },
+             lo, hi)});
+    panel.curves.push_back({"", CurveStyle::symbols, 2, 4, 1,
+                            table_points(t, rows, "minus_r", "Phi_K_tilde", "",
+                                         "Phi_K_tilde_err")});
+    plot.panels.push_back(std::move(panel));
+  }
+  f.tables.push_back(std::move(t));
+  f.plot = std::move(plot);
+  return f;
+}
+
+}  // namespace spinshear::analysis

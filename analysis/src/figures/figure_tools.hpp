@@ -1,0 +1,195 @@
+#pragma once
+// Helpers shared by the figure descriptions (one file per figure in this folder): the key and
+// point columns every table starts with, text for notes, and the step from table rows to the
+// curves of a plot.
+#include <algorithm>
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+#include <limits>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "spinshear/analysis/figures.hpp"
+#include "spinshear/analysis/plot_spec.hpp"
+
+namespace spinshear::analysis::figure_tools {
+
+inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+/// "0.7" for messages and comment lines.
+inline std::string short_text(double x) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%g", x);
+  return text;
+}
+
+inline std::string join(const std::vector<std::string>& items, const std::string& separator) {
+  std::string out;
+  for (std::size_t i = 0; i < items.size(); ++i) out += (i ? separator : "") + items[i];
+  return out;
+}
+
+inline std::string set_text(const std::vector<double>& values) {
+  std::vector<std::string> items;
+  for (double v : values) items.push_back(short_text(v));
+  std::string out = "{";  // appended, not "{" + …: GCC 12 warns falsely (-Wrestrict) on that
+  out += join(items, ", ");
+  out += "}";
+  return out;
+}
+
+inline Cell count_cell(std::size_t n) {
+  return static_cast<std::int64_t>(n);
+}
+
+inline void add_run_ids(Table& table, const std::vector<std::string>& ids) {
+  for (const auto& id : ids)
+    if (std::find(table.run_ids.begin(), table.run_ids.end(), id) == table.run_ids.end())
+      table.run_ids.push_back(id);
+}
+
+inline void add_run_ids(Table& table, const RunPoint& point) {
+  add_run_ids(table, point.run_ids());
+}
+
+/// "nu = 0.7, mu = 0.3": how notes name a series.
+inline std::string series_text(double nu_requested, double mu) {
+  return "nu = " + short_text(nu_requested) + ", mu = " + short_text(mu);
+}
+inline std::string series_text(const SeriesAnalysis& a) {
+  return series_text(a.nu_requested, a.mu);
+}
+/// "ν = 0.7, μ = 0.3": how pictures name a series.
+inline std::string series_label(double nu_requested, double mu) {
+  return "ν = " + short_text(nu_requested) + ", μ = " + short_text(mu);
+}
+
+/// The key of every figure's rows: which (ν, μ) a row belongs to.
+inline void key_columns(Table& t, const char* nu_description) {
+  t.column("nu_requested", "1", "area fraction asked for");
+  t.column("nu", "1", nu_description);
+  t.column("mu", "1", "friction coefficient");
+}
+
+inline Table& key_cells(Table& t, double nu_requested, double nu, double mu) {
+  return t.set("nu_requested", nu_requested).set("nu", nu).set("mu", mu);
+}
+
+/// The parameter columns every point table starts with.
+inline void point_columns(Table& t) {
+  t.column("nu_requested", "1", "area fraction asked for (runs.nu_requested): the matching key");
+  t.column("nu", "1", "realised area fraction N pi a^2 / L^2, mean over the replicas");
+  t.column("mu", "1", "friction coefficient");
+  t.column("gamma_dot", "1/t", "shear rate");
+  t.column("tau_scaled", "1", "torque tau~ / gamma_dot^2");
+  t.column("replicas", "1", "runs averaged into the row");
+}
+
+inline double tau_scaled_of(const RunPoint& p) {
+  return p.sheared() ? p.tau / (p.gamma_dot * p.gamma_dot) : kNaN;
+}
+
+inline void point_cells(Table& t, const RunPoint& p) {
+  key_cells(t, p.nu_requested, p.nu, p.mu)
+      .set("gamma_dot", p.gamma_dot)
+      .set("tau_scaled", tau_scaled_of(p))
+      .set("replicas", count_cell(p.runs.size()));
+}
+
+inline Estimate negated(Estimate e) {
+  e.mean = -e.mean;
+  return e;
+}
+
+/// Standard error of a linear combination c·θ of fitted coefficients.
+inline double combination_error(const LinearFit& fit, const std::vector<double>& c) {
+  double variance = 0.0;
+  for (std::size_t i = 0; i < c.size(); ++i)
+    for (std::size_t j = 0; j < c.size(); ++j) variance += c[i] * c[j] * fit.covariance_at(i, j);
+  return std::sqrt(std::max(0.0, variance));
+}
+
+/// The distinct values of `value(x)` over `items`, sorted (equal within `tolerance`).
+template <class Items, class Value>
+std::vector<double> distinct(const Items& items, Value value, double tolerance = 1e-12) {
+  std::vector<double> out;
+  for (const auto& item : items) {
+    const double v = value(item);
+    if (!std::isfinite(v)) continue;
+    if (std::none_of(out.begin(), out.end(), [&](double x) { return std::abs(x - v) <= tolerance; }))
+      out.push_back(v);
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+/// The skip message of a figure: what it needs (its description) and what the data holds.
+inline std::string skip_message(int number, std::string_view needs, const std::string& found) {
+  return "figure " + std::to_string(number) + " needs " + std::string(needs) + "; found " + found;
+}
+
+/// What the data holds, for skip messages: "nu = 0.5, mu = 0.3 (2 points); nu = ..." or "no run".
+inline std::string series_inventory(const Study& study) {
+  std::vector<std::string> items;
+  for (const SeriesAnalysis& a : study.analyses)
+    items.push_back(series_text(a) + " (" + std::to_string(a.sheared.size()) + " sheared of " +
+                    std::to_string(a.points.size()) + " points)");
+  return items.empty() ? std::string("no run") : join(items, "; ");
+}
+
+/// Curve points from table rows: (x, y) with optional error columns; rows without a finite x or
+/// y are left out. Sorted by x.
+inline std::vector<PlotPoint> table_points(const Table& t, const std::vector<std::size_t>& rows,
+                                           const std::string& x, const std::string& y,
+                                           const std::string& x_error = "",
+                                           const std::string& y_error = "",
+                                           double x_scale = 1.0) {
+  std::vector<PlotPoint> out;
+  for (std::size_t r : rows) {
+    PlotPoint p{t.number(r, x) * x_scale, t.number(r, y)};
+    if (!std::isfinite(p.x) || !std::isfinite(p.y)) continue;
+    if (!x_error.empty()) p.x_error = t.number(r, x_error) * x_scale;
+    if (!y_error.empty()) p.y_error = t.number(r, y_error);
+    out.push_back(p);
+  }
+  std::sort(out.begin(), out.end(), [](const PlotPoint& a, const PlotPoint& b) { return a.x < b.x; });
+  return out;
+}
+
+/// The rows of a table that belong to one series (columns nu_requested and mu).
+inline std::vector<std::size_t> series_rows(const Table& t, double nu_requested, double mu) {
+  std::vector<std::size_t> rows;
+  for (std::size_t r = 0; r < t.rows().size(); ++r)
+    if (t.number(r, "nu_requested") == nu_requested && t.number(r, "mu") == mu) rows.push_back(r);
+  return rows;
+}
+
+/// Linear interpolation of y(x) through sorted points (clamped at the ends); NaN when empty.
+inline double interpolate(const std::vector<PlotPoint>& points, double x) {
+  if (points.empty()) return kNaN;
+  if (x <= points.front().x) return points.front().y;
+  if (x >= points.back().x) return points.back().y;
+  for (std::size_t k = 1; k < points.size(); ++k)
+    if (x <= points[k].x) {
+      const PlotPoint &a = points[k - 1], &b = points[k];
+      if (b.x == a.x) return b.y;
+      return a.y + (b.y - a.y) * (x - a.x) / (b.x - a.x);
+    }
+  return points.back().y;
+}
+
+/// Smallest and largest x of a set of curves' points (NaN, NaN when none).
+inline std::pair<double, double> x_extent(const std::vector<PlotPoint>& points) {
+  double lo = kNaN, hi = kNaN;
+  for (const PlotPoint& p : points) {
+    if (!(p.x >= lo)) lo = p.x;
+    if (!(p.x <= hi)) hi = p.x;
+  }
+  return {lo, hi};
+}
+
+inline const char* kGammaDot = "γ̇";
+
+}  // namespace spinshear::analysis::figure_tools

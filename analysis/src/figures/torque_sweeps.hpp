@@ -1,0 +1,29 @@
+#pragma once
+// Figures 7 and 8 are drawn for every (ν, μ) series that holds a torque sweep: sheared points at
+// two or more torques, so that Φ̃ and σ̃_± can be fitted against r.
+#include "figure_tools.hpp"
+
+namespace spinshear::analysis::figure_tools {
+
+inline std::vector<const SeriesAnalysis*> torque_sweeps(const Study& study, Figure& f) {
+  std::vector<const SeriesAnalysis*> found;
+  for (const SeriesAnalysis& a : study.analyses) {
+    const auto torques = distinct(a.sheared, [](const RunPoint* p) { return tau_scaled_of(*p); });
+    if (torques.size() >= 2) {
+      found.push_back(&a);
+    } else if (a.sheared.empty()) {
+      f.notes.push_back(series_text(a) + " left out: no sheared run");
+    } else {
+      f.notes.push_back(series_text(a) + " left out: sheared at one torque only (tau_scaled = " +
+                        set_text(torques) + "), not a torque sweep");
+    }
+  }
+  return found;
+}
+
+/// The range of −r over a series' sheared points.
+inline std::pair<double, double> minus_r_range(const SeriesAnalysis& a) {
+  return {-a.r_max(), -a.r_min()};
+}
+
+}  // namespace spinshear::analysis::figure_tools
