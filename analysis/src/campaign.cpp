@@ -136,8 +136,10 @@ Estimate RunRecord::bagnold(std::string_view observable) const {
 // theta is NULL where pre_xi_n ≤ 0 and beta (collisions_derived) where the collision is not
 // complete or ξ_t = 0. The β moments take two passes over the rows: the bin means first, then
 // Σ (β − mean)², so that the variance does not cancel in a sum of squares.
-RunCollisions read_run_collisions(Store& store, std::int64_t run, std::size_t theta_bins) {
+RunCollisions read_run_collisions(Store& store, std::int64_t run, std::size_t theta_bins,
+                                  std::size_t time_blocks) {
   if (theta_bins == 0) throw std::invalid_argument("impact-angle statistics need at least one bin");
+  if (time_blocks == 0) throw std::invalid_argument("collision errors need at least one time block");
   RunCollisions c;
   c.angle_bins.resize(theta_bins);
   const double scale = static_cast<double>(theta_bins) / (0.5 * std::numbers::pi);
@@ -186,6 +188,60 @@ RunCollisions read_run_collisions(Store& store, std::int64_t run, std::size_t th
   while (interference.step())
     c.interference[interference.column_int(0)] =
         static_cast<std::uint64_t>(interference.column_int(1));
+
+  // Blocks in time: block = (first_step − first) · K / span, integer arithmetic in SQLite.
+  const auto blocks = static_cast<std::int64_t>(time_blocks);
+  c.blocks.assign(time_blocks, CollisionBlock{std::vector<BlockBinSums>(theta_bins), {}});
+  const std::string block_of =
+      "min((c.first_step - w.first) * ?4 / w.span, ?4 - 1)";
+  const std::string window =
+      "w AS (SELECT min(first_step) AS first, max(first_step) - min(first_step) + 1 AS span "
+      "      FROM collisions WHERE run = ?1) ";
+  Statement block_bins = store.prepare(
+      "WITH " + window + ", c AS (SELECT " + block_of +
+      " AS block, min(CAST(c.theta * ?2 AS INTEGER), ?3) AS bin, c.beta, c.pre_xi_t, c.post_xi_t "
+      "FROM collisions_derived AS c, w WHERE c.run = ?1 AND c.theta IS NOT NULL) "
+      "SELECT block, bin, count(*), count(beta), total(beta), "
+      "total(CASE WHEN beta IS NOT NULL THEN post_xi_t * pre_xi_t END), "
+      "total(CASE WHEN beta IS NOT NULL THEN pre_xi_t * pre_xi_t END) FROM c GROUP BY block, bin");
+  block_bins.bind(1, run).bind(2, scale).bind(3, last).bind(4, blocks);
+  while (block_bins.step()) {
+    BlockBinSums& b = c.blocks.at(static_cast<std::size_t>(block_bins.column_int(0)))
+                          .bins.at(static_cast<std::size_t>(block_bins.column_int(1)));
+    b.angle_count = static_cast<std::uint64_t>(block_bins.column_int(2));
+    b.roughness_count = static_cast<std::uint64_t>(block_bins.column_int(3));
+    b.roughness_sum = block_bins.column_double(4);
+    b.slip_product = block_bins.column_double(5);
+    b.slip_squared = block_bins.column_double(6);
+  }
+  Statement block_interference = store.prepare(
+      "WITH " + window + "SELECT " + block_of +
+      " AS block, c.interference, count(*) FROM collisions AS c, w WHERE c.run = ?1 "
+      "GROUP BY block, c.interference");
+  block_interference.bind(1, run).bind(4, blocks);
+  while (block_interference.step())
+    c.blocks.at(static_cast<std::size_t>(block_interference.column_int(0)))
+        .interference[block_interference.column_int(1)] =
+        static_cast<std::uint64_t>(block_interference.column_int(2));
+
+  // The β histogram of each bin, for the median.
+  c.roughness_histogram.assign(theta_bins, std::vector<std::uint64_t>(kRoughnessCells + 2, 0));
+  Statement histogram = store.prepare(
+      "SELECT min(CAST(theta * ?2 AS INTEGER), ?3) AS bin, "
+      "CASE WHEN beta < ?4 THEN 0 WHEN beta >= ?4 + ?5 * ?6 THEN ?6 + 1 "
+      "ELSE min(CAST((beta - ?4) / ?5 AS INTEGER), ?6 - 1) + 1 END AS cell, count(*) "
+      "FROM collisions_derived WHERE run = ?1 AND theta IS NOT NULL AND beta IS NOT NULL "
+      "GROUP BY bin, cell");
+  histogram.bind(1, run)
+      .bind(2, scale)
+      .bind(3, last)
+      .bind(4, kRoughnessCellLow)
+      .bind(5, kRoughnessCellWidth)
+      .bind(6, static_cast<std::int64_t>(kRoughnessCells));
+  while (histogram.step())
+    c.roughness_histogram.at(static_cast<std::size_t>(histogram.column_int(0)))
+        .at(static_cast<std::size_t>(histogram.column_int(1))) =
+        static_cast<std::uint64_t>(histogram.column_int(2));
   return c;
 }
 
@@ -265,7 +321,7 @@ Campaign load_campaign(const std::vector<std::filesystem::path>& files,
       read_run_results(store, r);
       read_pair_distribution(store, r);
       if (options.collisions && r.record_collisions)
-        r.collisions = read_run_collisions(store, r.run, options.theta_bins);
+        r.collisions = read_run_collisions(store, r.run, options.theta_bins, options.time_blocks);
       campaign.runs.push_back(std::move(r));
     }
   }

@@ -1,6 +1,7 @@
 #include "spinshear/analysis/effective_roughness.hpp"
 
 #include <algorithm>
+#include <random>
 #include <cmath>
 #include <exception>
 #include <limits>
@@ -211,7 +212,8 @@ EffectiveRoughness fit_effective_roughness(const std::vector<ShearRunStresses>& 
   // 3. Curvature: least-squares parabola C ≈ c0 + c1 δ + α δ², δ = β − β_eff, through 5 samples
   //    spaced by h around β_eff (shifted inside [−1, 1] next to a bound).
   const double h = options.curvature_step;
-  const double first = std::clamp(result.beta_eff - 2.0 * h, -1.0, 1.0 - 4.0 * h);
+  // (not std::clamp: for h > 1/4 its upper bound 1 − 4h falls below −1, which it does not allow)
+  const double first = std::max(-1.0, std::min(result.beta_eff - 2.0 * h, 1.0 - 4.0 * h));
   std::vector<MeasuredPoint> samples;
   for (int k = 0; k < 5; ++k) {
     const double beta = std::min(1.0, first + h * k);
@@ -228,6 +230,11 @@ EffectiveRoughness fit_effective_roughness(const std::vector<ShearRunStresses>& 
     result.status = EffectiveRoughnessStatus::no_curvature;
     result.delta_beta = std::numeric_limits<double>::infinity();
     append(result.message, "C(beta) is flat or concave at the minimum: delta_beta is infinite");
+  } else if (selection.sigma_plus_terms + selection.sigma_minus_terms < 2) {
+    // One term: C_min = 0 is reached wherever the theory crosses the one measurement, so the
+    // misfit width compares nothing with nothing.
+    result.delta_beta = std::numeric_limits<double>::quiet_NaN();
+    append(result.message, "a single term in C(beta): the misfit width delta_beta is undefined");
   } else {
     result.delta_beta = result.C_min > 0.0 ? std::sqrt(result.C_min / result.alpha) : 0.0;
     if (result.beta_eff <= -1.0 + boundary_distance) {
@@ -241,6 +248,48 @@ EffectiveRoughness fit_effective_roughness(const std::vector<ShearRunStresses>& 
     }
   }
   return result;
+}
+
+double effective_roughness_uncertainty(const std::vector<ShearRunStresses>& runs,
+                                       const std::vector<ShearRunErrors>& errors,
+                                       std::size_t samples, std::uint64_t seed) {
+  if (errors.size() != runs.size())
+    throw std::invalid_argument("effective roughness uncertainty: one error entry per run");
+  std::mt19937_64 generator(seed);
+  std::normal_distribution<double> normal(0.0, 1.0);
+  auto draw = [&](double value, double error) {
+    const double z = normal(generator);  // drawn even for an exact input: the stream stays aligned
+    return std::isfinite(error) && error > 0.0 ? value + error * z : value;
+  };
+  EffectiveRoughnessOptions coarse;
+  coarse.scan_points = 81;
+  coarse.beta_tolerance = 1e-6;
+  std::vector<double> refits;
+  for (std::size_t k = 0; k < samples; ++k) {
+    std::vector<ShearRunStresses> drawn = runs;
+    for (std::size_t i = 0; i < runs.size(); ++i) {
+      ShearRunStresses& r = drawn[i];
+      const ShearRunErrors& e = errors[i];
+      r.theory_inputs.T_t = draw(r.theory_inputs.T_t, e.T_t);
+      r.theory_inputs.T_r = std::max(0.0, draw(r.theory_inputs.T_r, e.T_r));
+      r.theory_inputs.g0 = draw(r.theory_inputs.g0, e.g0);
+      if (r.mismatch != 0.0) r.mismatch = draw(r.mismatch, e.mismatch);
+      r.sigma_plus_measured = draw(r.sigma_plus_measured, e.sigma_plus);
+      r.sigma_minus_measured = draw(r.sigma_minus_measured, e.sigma_minus);
+    }
+    try {
+      refits.push_back(fit_effective_roughness(drawn, coarse).beta_eff);
+    } catch (const std::invalid_argument&) {
+      // a draw outside the physical range (T_t ≤ 0, g0 ≤ 0): not a refit
+    }
+  }
+  if (refits.size() < 2) return std::numeric_limits<double>::quiet_NaN();
+  double mean = 0.0;
+  for (double b : refits) mean += b;
+  mean /= static_cast<double>(refits.size());
+  double sum = 0.0;
+  for (double b : refits) sum += (b - mean) * (b - mean);
+  return std::sqrt(sum / static_cast<double>(refits.size() - 1));
 }
 
 }  // namespace spinshear::analysis

@@ -124,6 +124,8 @@ std::string element(Script& s, const PlotCurve& c, const PlotPanel& panel) {
   const bool any_y = std::any_of(c.points.begin(), c.points.end(),
                                  [](const PlotPoint& p) { return std::isfinite(p.y_error); });
   const std::string lc = " lc rgb " + colour(c.colour);
+  if (c.style == CurveStyle::line && c.points.empty() && !c.title.empty())
+    return "NaN with lines lw 2 dt " + std::to_string(c.dash) + lc + title_clause(c.title);
   if (c.style == CurveStyle::line) {
     const std::string b = s.data(c, panel, false, false);
     if (b.empty()) return "";
@@ -251,10 +253,11 @@ std::string plot_script(const Figure& figure, const std::string& output, const G
   s.line("# written by `spinshear tables --plot`; redraw from this folder with: gnuplot figure" +
          std::to_string(figure.number) + ".gp");
   const bool vector = gnuplot.format != PictureFormat::png;
-  s.line("set terminal " + gnuplot.terminal + " size " +
-         terminal_size(gnuplot.format, rows, columns).text + " enhanced" +
-         (gnuplot.terminal == "png" ? "" : " font 'Sans," + std::string(vector ? "9" : "11") + "'") +
-         (gnuplot.terminal == "svg" ? " background rgb 'white'" : ""));
+  s.line(
+      "set terminal " + gnuplot.terminal + " size " +
+      terminal_size(gnuplot.format, rows, columns).text + " enhanced" +
+      (gnuplot.terminal == "png" ? "" : " font 'Sans," + std::string(vector ? "9" : "11") + "'") +
+      (gnuplot.terminal == "svg" ? " background rgb 'white'" : ""));
   s.line("set output " + gp_string(output));
   s.line("set encoding utf8");
   s.line("set grid lc rgb '#e0e0e0'");

@@ -53,7 +53,8 @@ std::vector<MeasuredPoint> bagnold_points(const std::vector<const RunPoint*>& po
 }
 
 std::vector<ShearRunStresses> roughness_inputs(const std::vector<const RunPoint*>& points,
-                                               std::size_t* left_out) {
+                                               std::size_t* left_out,
+                                               std::vector<ShearRunErrors>* errors) {
   std::vector<ShearRunStresses> runs;
   std::size_t skipped = 0;
   for (const RunPoint* p : points) {
@@ -73,6 +74,9 @@ std::vector<ShearRunStresses> roughness_inputs(const std::vector<const RunPoint*
     run.sigma_plus_measured = sp.mean;
     run.sigma_minus_measured = sm.mean;
     runs.push_back(run);
+    if (errors)
+      errors->push_back({p->raw("T_t").error, p->raw("T_r").error, p->raw("g0").error, R.error,
+                         sp.error, sm.error});
   }
   if (left_out) *left_out = skipped;
   return runs;
@@ -103,7 +107,8 @@ SeriesAnalysis analyse_series(const Series& series) {
 
   // §9: β_eff ± Δβ.
   std::size_t left_out = 0;
-  const std::vector<ShearRunStresses> runs = roughness_inputs(a.sheared, &left_out);
+  std::vector<ShearRunErrors> errors;
+  const std::vector<ShearRunStresses> runs = roughness_inputs(a.sheared, &left_out, &errors);
   if (runs.empty()) {
     a.roughness_note = a.sheared.empty()
                            ? "no sheared run"
@@ -111,6 +116,7 @@ SeriesAnalysis analyse_series(const Series& series) {
   } else {
     try {
       a.roughness = fit_effective_roughness(runs);
+      a.roughness->beta_eff_error = effective_roughness_uncertainty(runs, errors);
       if (left_out > 0)
         append(a.roughness->message,
                std::to_string(left_out) + " point(s) without g0 or stresses left out");

@@ -61,6 +61,10 @@ json series_json(const analysis::SeriesAnalysis& a) {
   if (a.angles) {
     j["beta_bar"] = {{"value", number(a.angles->mean_roughness)},
                      {"error", number(a.angles->mean_roughness_error)},
+                     {"error_independent", number(a.angles->mean_roughness_error_independent)},
+                     {"error_method", a.angles->error_method},
+                     {"weighted", number(a.angles->weighted_roughness)},
+                     {"weighted_error", number(a.angles->weighted_roughness_error)},
                      {"collisions", a.angles->collisions},
                      {"roughness_samples", a.angles->roughness_samples}};
   } else {
@@ -69,6 +73,8 @@ json series_json(const analysis::SeriesAnalysis& a) {
   if (a.roughness) {
     const auto& e = *a.roughness;
     j["beta_eff"] = {{"value", e.beta_eff},
+                     {"error", number(e.beta_eff_error)},
+                     {"misfit_width", number(e.delta_beta)},
                      {"delta_beta", number(e.delta_beta)},
                      {"C_min", e.C_min},
                      {"alpha", e.alpha},
@@ -137,14 +143,21 @@ void print_series(std::ostream& out, const analysis::SeriesAnalysis& a) {
   if (a.angles)
     out << "  beta_bar     "
         << padded(pm(a.angles->mean_roughness, a.angles->mean_roughness_error), 22) << "from "
-        << a.angles->roughness_samples << " of " << a.angles->collisions << " collisions\n";
+        << a.angles->roughness_samples << " of " << a.angles->collisions << " collisions ("
+        << a.angles->error_method << ")\n"
+        << "  beta_bar_w   "
+        << padded(pm(a.angles->weighted_roughness, a.angles->weighted_roughness_error), 22)
+        << "xi_t^2-weighted: -sum(xi_t' xi_t) / sum(xi_t^2), robust to xi_t -> 0\n";
   else
     out << "  beta_bar     -                     (no collisions recorded)\n";
   if (a.roughness) {
     const auto& e = *a.roughness;
     std::snprintf(line, sizeof line, "C_min = %.3g, %zu sigma_+ and %zu sigma_- terms, %s", e.C_min,
                   e.runs_used, e.sigma_minus_terms, status_name(e.status).c_str());
-    out << "  beta_eff     " << padded(pm(e.beta_eff, e.delta_beta), 22) << line << "\n";
+    out << "  beta_eff     " << padded(pm(e.beta_eff, e.beta_eff_error), 22) << line << "\n";
+    std::snprintf(line, sizeof line, "%.3g", e.delta_beta);
+    out << "               misfit width delta_beta = sqrt(C_min/alpha) = "
+        << (std::isfinite(e.delta_beta) ? line : "undefined (a single term)") << "\n";
     if (!e.message.empty()) out << "               (" << e.message << ")\n";
   } else {
     out << "  beta_eff     -                     (" << a.roughness_note << ")\n";

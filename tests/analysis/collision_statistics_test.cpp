@@ -84,7 +84,7 @@ TEST(CollisionStatistics, SyntheticRowsGiveTheHandComputedBins) {
     const auto run = sa::testing::insert_synthetic_run(store, "synthetic-1", 0.7, 0.3, 1e-2, 0.0);
     insert_collisions(store, run, kRows);
   }
-  const sa::Campaign campaign = sa::load_campaign({file}, {3, true, ""});
+  const sa::Campaign campaign = sa::load_campaign({file}, {3, true, 16, ""});
   ASSERT_EQ(campaign.runs.size(), 1u);
   ASSERT_TRUE(campaign.runs[0].collisions.has_value());
   const sa::RunCollisions& c = *campaign.runs[0].collisions;
@@ -103,28 +103,45 @@ TEST(CollisionStatistics, SyntheticRowsGiveTheHandComputedBins) {
   EXPECT_EQ(s.roughness_samples, 6u);
   EXPECT_NEAR(s.bins[0].roughness_mean, 0.3, 1e-14);
   EXPECT_NEAR(s.bins[0].roughness_std, std::sqrt(0.02), 1e-14);
-  EXPECT_NEAR(s.bins[0].roughness_mean_error, std::sqrt(0.02 / 2.0), 1e-14);
+  EXPECT_NEAR(s.bins[0].roughness_mean_error_independent, std::sqrt(0.02 / 2.0), 1e-14);
   EXPECT_NEAR(s.bins[1].roughness_mean, -0.2, 1e-14);
   EXPECT_NEAR(s.bins[1].roughness_std, std::sqrt(0.07), 1e-14);
   EXPECT_NEAR(s.bins[2].roughness_mean, -0.9, 1e-14);
   EXPECT_TRUE(std::isnan(s.bins[2].roughness_std));  // one sample has no spread
   EXPECT_NEAR(s.bins[0].density, 4.0 / (8.0 * w), 1e-14);
   EXPECT_NEAR(s.bins[1].density, 3.0 / (8.0 * w), 1e-14);
-  EXPECT_NEAR(s.bins[2].density_error, 1.0 / (8.0 * w), 1e-14);
+  EXPECT_NEAR(s.bins[2].density_error_independent, 1.0 / (8.0 * w), 1e-14);
   double integral = 0.0;
   for (const auto& bin : s.bins) integral += bin.density * w;
   EXPECT_NEAR(integral, 1.0, 1e-14);
   // β̄ = Σ β̄_b P_b w = (4·0.3 + 3·(−0.2) + 1·(−0.9)) / 8.
   EXPECT_NEAR(s.mean_roughness, -0.0375, 1e-14);
-  EXPECT_NEAR(s.mean_roughness_error,
-              std::sqrt(std::pow(4.0 / 8.0, 2) * 0.02 / 2.0 + std::pow(3.0 / 8.0, 2) * 0.07 / 3.0),
+  // Its independent-collision error: the within-bin part and the between-bin part of the
+  // multinomial weights P_b w = n_b / N.
+  const double between = (4.0 / 8.0) * std::pow(0.3 + 0.0375, 2) +
+                         (3.0 / 8.0) * std::pow(-0.2 + 0.0375, 2) +
+                         (1.0 / 8.0) * std::pow(-0.9 + 0.0375, 2);
+  EXPECT_NEAR(s.mean_roughness_error_independent,
+              std::sqrt(std::pow(4.0 / 8.0, 2) * 0.02 / 2.0 +
+                        std::pow(3.0 / 8.0, 2) * 0.07 / 3.0 + between / 8.0),
               1e-14);
+  // Robust estimators: the regression −Σ ξ̌_t ξ_t / Σ ξ_t² (ξ̌_t = −β ξ_t here, so Σ β ξ_t² / Σ ξ_t²)
+  // and the median, and the ξ_t²-weighted β̄_w over every collision with β.
+  EXPECT_NEAR(s.bins[0].roughness_regression, 0.3, 1e-12);  // equal ξ_t: the mean
+  const double t50 = std::pow(std::tan(50 * kDegree), 2);
+  EXPECT_NEAR(s.bins[1].roughness_regression, (-0.5 - 0.1 + 0.0 * t50) / (2.0 + t50), 1e-12);
+  EXPECT_NEAR(s.bins[1].roughness_median, -0.1, 0.005);
+  EXPECT_NEAR(s.bins[2].roughness_median, -0.9, 0.005);
+  const double t10 = std::pow(std::tan(10 * kDegree), 2), t80 = std::pow(std::tan(80 * kDegree), 2);
+  EXPECT_NEAR(s.weighted_roughness,
+              (0.6 * t10 - 0.6 - 0.9 * t80) / (2.0 * t10 + 2.0 + t50 + t80), 1e-12);
 
   const sa::InterferenceDistribution d = sa::interference_distribution({&c});
   ASSERT_EQ(d.bins.size(), 4u);  // n_int 0 … 3
   EXPECT_EQ(d.collisions, 9u);
   EXPECT_NEAR(d.bins[1].probability, 4.0 / 9.0, 1e-15);
-  EXPECT_NEAR(d.bins[1].probability_error, std::sqrt(4.0 / 9.0 * 5.0 / 9.0 / 9.0), 1e-15);
+  EXPECT_NEAR(d.bins[1].probability_error_independent, std::sqrt(4.0 / 9.0 * 5.0 / 9.0 / 9.0),
+              1e-15);
   double total = 0.0;
   for (const auto& bin : d.bins) total += bin.probability;
   EXPECT_NEAR(total, 1.0, 1e-15);
@@ -146,8 +163,8 @@ TEST(CollisionStatistics, PoolingRunsEqualsOneRunWithAllCollisions) {
     schema::Store one(together);
     insert_collisions(one, sa::testing::insert_synthetic_run(one, "c", 0.7, 0.3, 1e-2, 0.0), kRows);
   }
-  const sa::Campaign two = sa::load_campaign({file}, {3, true, ""});
-  const sa::Campaign one = sa::load_campaign({together}, {3, true, ""});
+  const sa::Campaign two = sa::load_campaign({file}, {3, true, 16, ""});
+  const sa::Campaign one = sa::load_campaign({together}, {3, true, 16, ""});
   ASSERT_EQ(two.runs.size(), 2u);
   const auto pooled =
       sa::impact_angle_statistics({&*two.runs[0].collisions, &*two.runs[1].collisions});
@@ -181,7 +198,7 @@ TEST(CollisionStatistics, RealRunMatchesDirectComputationFromTheRows) {
   schema::execute_run(sa::testing::tiny_spec(0.7, 0.3, 1e-2, 6.0), file, options);
 
   const std::size_t bins = 18;
-  const sa::Campaign campaign = sa::load_campaign({file}, {bins, true, ""});
+  const sa::Campaign campaign = sa::load_campaign({file}, {bins, true, 16, ""});
   ASSERT_EQ(campaign.runs.size(), 1u);
   const sa::RunCollisions& c = campaign.runs[0].collisions.value();
   ASSERT_GT(c.total, 500u);
@@ -247,4 +264,55 @@ TEST(CollisionStatistics, RealRunMatchesDirectComputationFromTheRows) {
   ASSERT_TRUE(g0.available());
   EXPECT_NEAR(run.g0_pair_distribution->g0, g0.mean,
               4.0 * std::hypot(run.g0_pair_distribution->g0_error, g0.error));
+}
+
+// Correlated collisions: 16 blocks in time of 10 collisions each, every collision of a block
+// with the same β (a cluster). The independent error sees 160 samples; the truth is 16 independent
+// block values, whose standard error the block (jackknife) error reproduces exactly.
+TEST(CollisionStatistics, BlockErrorsSeeCorrelatedCollisionsThatIndependentErrorsMiss) {
+  TempDir dir;
+  const auto file = dir / "clustered.sqlite";
+  std::vector<double> block_beta;
+  {
+    schema::Store store(file);
+    const auto run = sa::testing::insert_synthetic_run(store, "clustered", 0.8, 0.3, 1e-2, 0.0);
+    schema::Statement insert = store.prepare(
+        "INSERT INTO collisions (run, i, j, first_step, last_step, pre_kx, pre_ky, pre_xi_n, "
+        "pre_xi_t, post_kx, post_ky, post_xi_n, post_xi_t, max_overlap, interference, complete, "
+        "theta) VALUES (?1, 0, 1, ?2, ?2 + 5, 1, 0, 1.0, 1.0, 1, 0, -1.0, ?3, 0.01, ?4, 1, ?5)");
+    for (int k = 0; k < 16; ++k) {
+      const double beta = 0.1 * std::sin(1.7 * k) + 0.02 * k;
+      block_beta.push_back(beta);
+      for (int j = 0; j < 10; ++j)
+        insert.bind(1, run)
+            .bind(2, std::int64_t{100 + 10 * k + j})
+            .bind(3, -beta)
+            .bind(4, std::int64_t{k % 3 == 0 ? 1 : 0})
+            .bind(5, std::numbers::pi / 4)
+            .run();
+    }
+  }
+  const sa::Campaign campaign = sa::load_campaign({file}, {3, true, 16, ""});
+  const sa::RunCollisions& c = *campaign.runs.at(0).collisions;
+  ASSERT_EQ(c.blocks.size(), 16u);
+  for (const auto& block : c.blocks) EXPECT_EQ(block.bins[1].roughness_count, 10u);
+  const sa::ImpactAngleStatistics s = sa::impact_angle_statistics({&c});
+  double mean = 0.0, spread = 0.0;
+  for (double b : block_beta) mean += b / 16.0;
+  for (double b : block_beta) spread += (b - mean) * (b - mean) / 15.0;
+  EXPECT_NEAR(s.mean_roughness, mean, 1e-12);
+  EXPECT_EQ(s.error_units, 16u);
+  EXPECT_NE(s.error_method.find("jackknife over 16 time blocks"), std::string::npos);
+  EXPECT_NEAR(s.mean_roughness_error, std::sqrt(spread / 16.0), 1e-12);
+  EXPECT_NEAR(s.bins[1].roughness_mean_error, std::sqrt(spread / 16.0), 1e-12);
+  EXPECT_NEAR(s.bins[1].roughness_regression_error, std::sqrt(spread / 16.0), 1e-12);
+  EXPECT_NEAR(s.weighted_roughness_error, std::sqrt(spread / 16.0), 1e-12);
+  // The independent error is about √10 too small (it counts 160 samples, not 16).
+  EXPECT_LT(s.mean_roughness_error_independent, 0.4 * s.mean_roughness_error);
+  // P(n_int): the blocks with k % 3 == 0 have n_int = 1, the others 0: P(1) = 6/16 with the
+  // block error of a proportion of 16 independent blocks, √(p (1 − p) / 15).
+  const sa::InterferenceDistribution d = sa::interference_distribution({&c});
+  EXPECT_NEAR(d.bins[1].probability, 6.0 / 16.0, 1e-15);
+  EXPECT_NEAR(d.bins[1].probability_error, std::sqrt(6.0 / 16.0 * 10.0 / 16.0 / 15.0), 1e-12);
+  EXPECT_LT(d.bins[1].probability_error_independent, 0.4 * d.bins[1].probability_error);
 }

@@ -138,3 +138,55 @@ TEST(EffectiveRoughness, RefusesSeriesWithoutUsableRuns) {
     EXPECT_NE(std::string(error.what()).find("run 3"), std::string::npos) << error.what();
   }
 }
+
+TEST(EffectiveRoughness, ASingleTermHasNoMisfitWidth) {
+  // One untorqued run: only its σ_+ term. The theory crosses the measurement somewhere in
+  // [−1, 1], C_min = 0, and the misfit width compares nothing: undefined, not ≈ 0.
+  const std::vector<sa::ShearRunStresses> one{synthetic_series(0.2, 0.0, 1)[0]};
+  ASSERT_EQ(one[0].mismatch, 0.0);
+  const sa::EffectiveRoughness fit = sa::fit_effective_roughness(one);
+  EXPECT_EQ(fit.runs_used, 1u);
+  EXPECT_EQ(fit.sigma_minus_terms, 0u);
+  EXPECT_NEAR(fit.beta_eff, 0.2, 1e-6);
+  EXPECT_TRUE(std::isnan(fit.delta_beta));
+  EXPECT_NE(fit.message.find("single term"), std::string::npos) << fit.message;
+  // Two terms (σ_+ and σ_− of one torqued run) have a width again.
+  const std::vector<sa::ShearRunStresses> torqued{synthetic_series(0.2, 0.05, 3)[3]};
+  EXPECT_TRUE(std::isfinite(sa::fit_effective_roughness(torqued).delta_beta));
+}
+
+TEST(EffectiveRoughness, CurvatureStepsAboveAQuarterStayInsideTheRange) {
+  // The five curvature samples span 4h; for h > 1/4 they cannot all fit in [−1, 1] above
+  // β_eff − 2h (std::clamp with hi < lo was undefined there).
+  sa::EffectiveRoughnessOptions options;
+  options.curvature_step = 0.4;
+  const sa::EffectiveRoughness fit =
+      sa::fit_effective_roughness(synthetic_series(0.9, 0.01, 5), options);
+  EXPECT_NEAR(fit.beta_eff, 0.9, 0.05);
+  EXPECT_TRUE(std::isfinite(fit.alpha));
+}
+
+TEST(EffectiveRoughness, UncertaintyIsPropagatedFromTheInputErrors) {
+  // Exact stresses at β = 0.3 with every input given a relative error ε: the bootstrap spread of
+  // β_eff is positive, reproducible, and proportional to ε (the problem is smooth).
+  const auto runs = synthetic_series(0.3, 0.0, 1);
+  auto errors_for = [&](double epsilon) {
+    std::vector<sa::ShearRunErrors> e;
+    for (const auto& r : runs)
+      e.push_back({epsilon * r.theory_inputs.T_t, epsilon * r.theory_inputs.T_r,
+                   epsilon * r.theory_inputs.g0, epsilon * std::abs(r.mismatch),
+                   epsilon * r.sigma_plus_measured, epsilon * std::abs(r.sigma_minus_measured)});
+    return e;
+  };
+  const double wide = sa::effective_roughness_uncertainty(runs, errors_for(0.02));
+  const double narrow = sa::effective_roughness_uncertainty(runs, errors_for(0.01));
+  EXPECT_GT(narrow, 0.0);
+  EXPECT_NEAR(wide / narrow, 2.0, 0.3);
+  EXPECT_EQ(sa::effective_roughness_uncertainty(runs, errors_for(0.01)), narrow);
+  // Exact inputs: no spread at all.
+  EXPECT_NEAR(sa::effective_roughness_uncertainty(runs, errors_for(0.0)), 0.0, 1e-5);
+  // The misfit width of noise-free data is ≈ 0, while the propagated error is not: the two
+  // measure different things.
+  EXPECT_LT(sa::fit_effective_roughness(runs).delta_beta, 1e-5);
+  EXPECT_THROW(sa::effective_roughness_uncertainty(runs, {}), std::invalid_argument);
+}

@@ -53,7 +53,7 @@ Figure figure1(const Study& study) {
       PlotPanel panel;
       panel.title = series_label(a->nu_requested, a->mu);
       panel.x.label = "r = R/" + std::string(kGammaDot) + "  (R = " + kGammaDot + "/2 + ⟨ω⟩)";
-      panel.y.label = std::string(plus ? "σ̃_+ = σ_+" : "σ̃_- = σ_-") + "/(m" + kGammaDot + "²)";
+      panel.y.label = std::string(plus ? "σ̃_+ = σ_+" : "σ̃_{−} = σ_{−}") + "/(m" + kGammaDot + "²)";
       int k = 0;
       for (double rate : rates) {
         std::vector<std::size_t> rows;

@@ -80,7 +80,8 @@ Figure figure2(const Study& study) {
   left.x.min = 0.0;
   double nu_max = 0.0;
   int k = 0;
-  for (const double mu : distinct(untorqued, [](const RunPoint* p) { return p->mu; }, 1e-6))
+  for (const double mu : distinct(
+           untorqued, [](const RunPoint* p) { return p->mu; }, 1e-6))
     for (const double rate : distinct(untorqued, [](const RunPoint* p) { return p->gamma_dot; })) {
       std::vector<std::size_t> rows;
       for (std::size_t r = 0; r < g.rows().size(); ++r)
@@ -100,8 +101,8 @@ Figure figure2(const Study& study) {
   line.style = CurveStyle::line;
   line.colour = 0;
   line.dash = 2;
-  line.points = sampled([](double nu) { return low_density_contact_value(nu); }, 0.0,
-                        std::max(nu_max, 0.1));
+  line.points =
+      sampled([](double nu) { return low_density_contact_value(nu); }, 0.0, std::max(nu_max, 0.1));
   left.curves.push_back(std::move(line));
   plot.panels.push_back(std::move(left));
   f.tables.push_back(std::move(g));

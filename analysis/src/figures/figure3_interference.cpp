@@ -15,7 +15,8 @@ Figure figure3(const Study& study) {
   key_columns(t, "realised area fraction (mean over the runs)");
   t.column("n_int", "1", "interference number");
   t.column("collisions", "1", "collisions with this n_int");
-  t.column_with_error("P", "1", "probability of n_int (binomial error)");
+  t.column_with_error("P", "1", "probability of n_int (block error)");
+  t.column("P_err_independent", "1", "binomial error sqrt(P (1 - P) / collisions)");
   PlotSpec plot;
   plot.title = "Interference number at R = 0";
   PlotPanel panel;
@@ -53,8 +54,10 @@ Figure figure3(const Study& study) {
       key_cells(t.row(), a.nu_requested, nu, a.mu)
           .set("n_int", bin.interference)
           .set("collisions", static_cast<std::int64_t>(bin.collisions))
-          .set("P", Estimate{bin.probability, bin.probability_error});
+          .set("P", Estimate{bin.probability, bin.probability_error})
+          .set("P_err_independent", bin.probability_error_independent);
     add_run_ids(t, ids);
+    t.notes.push_back(series_text(a) + ": errors: " + dist.error_method);
     std::vector<std::size_t> rows;
     for (std::size_t r = first_row; r < t.rows().size(); ++r)
       if (t.number(r, "collisions") > 0) rows.push_back(r);  // log axis: P = 0 is not drawn
@@ -71,7 +74,7 @@ Figure figure3(const Study& study) {
     f.notes.clear();
     return f;
   }
-  t.notes = f.notes;
+  t.notes.insert(t.notes.begin(), f.notes.begin(), f.notes.end());
   f.tables.push_back(std::move(t));
   plot.panels.push_back(std::move(panel));
   f.plot = std::move(plot);

@@ -22,10 +22,14 @@ Figure figure4(const Study& study) {
   t.column("theta_upper", "rad", "upper edge");
   t.column("theta", "rad", "bin centre");
   t.column("collisions", "1", "collisions with theta in the bin");
-  t.column_with_error("P_theta", "1/rad", "impact-angle density P(theta) (Poisson error)");
+  t.column_with_error("P_theta", "1/rad", "impact-angle density P(theta) (block error)");
   t.column("beta_samples", "1", "collisions with beta defined (complete, xi_t != 0)");
-  t.column_with_error("beta_mean", "1", "mean roughness beta(theta) in the bin");
+  t.column_with_error("beta_mean", "1", "mean roughness beta(theta) in the bin (block error)");
   t.column("beta_std", "1", "Delta beta(theta): standard deviation of beta in the bin");
+  t.column_with_error("beta_regression", "1",
+                      "robust: -sum(xi_t' xi_t) / sum(xi_t^2) over the bin (block error)");
+  t.column("beta_median", "1", "robust: median of beta in the bin (resolution 0.005)");
+  t.column("error_blocks", "1", "jackknife units (run, time block) of the *_err columns");
   t.column("beta_walton_braun", "1",
            "Walton-Braun beta(theta) at the bin centre, e = 1, beta0 = 0");
   t.column("P_no_spin", "1/rad", "cos(theta): random collisions without spin");
@@ -49,11 +53,16 @@ Figure figure4(const Study& study) {
           .set("beta_samples", static_cast<std::int64_t>(bin.roughness_samples))
           .set("beta_mean", Estimate{bin.roughness_mean, bin.roughness_mean_error})
           .set("beta_std", bin.roughness_std)
+          .set("beta_regression",
+               Estimate{bin.roughness_regression, bin.roughness_regression_error})
+          .set("beta_median", bin.roughness_median)
+          .set("error_blocks", count_cell(a.angles->error_units))
           .set("beta_walton_braun", walton_braun_roughness(bin.theta, wb))
           .set("P_no_spin", impact_angle_density_without_spin(bin.theta))
           .set("P_spin_model", spin_model_impact_angle_density(bin.theta, spin_ratio));
     }
     add_run_ids(t, a.collision_run_ids);
+    t.notes.push_back(series_text(a) + ": errors: " + a.angles->error_method);
     if (a.angles->undefined_angle > 0)
       t.notes.push_back(series_text(a) + ": " + std::to_string(a.angles->undefined_angle) +
                         " collision(s) with xi_n <= 0 have no theta and are left out");
@@ -127,30 +136,31 @@ Figure figure4(const Study& study) {
     ++k;
     const auto rows = series_rows(t, a.nu_requested, a.mu);
     const std::string label = series_label(a.nu_requested, a.mu);
-    beta.curves.push_back({label, CurveStyle::symbols, k, k - 1, 1,
-                           table_points(t, rows, "theta", "beta_mean", "", "beta_mean_err",
-                                        degrees)});
+    beta.curves.push_back(
+        {label + ": mean", CurveStyle::symbols, k, k - 1, 1,
+         table_points(t, rows, "theta", "beta_mean", "", "beta_mean_err", degrees)});
+    beta.curves.push_back(
+        {label + ": −Σξ̌_tξ_t/Σξ_t^2", CurveStyle::symbols_joined, k, k + 4, 1,
+         table_points(t, rows, "theta", "beta_regression", "", "beta_regression_err", degrees)});
     spread.curves.push_back({label, CurveStyle::symbols_joined, k, k - 1, 1,
                              table_points(t, rows, "theta", "beta_std", "", "", degrees)});
-    density.curves.push_back({label, CurveStyle::symbols, k, k - 1, 1,
-                              table_points(t, rows, "theta", "P_theta", "", "P_theta_err",
-                                           degrees)});
+    density.curves.push_back(
+        {label, CurveStyle::symbols, k, k - 1, 1,
+         table_points(t, rows, "theta", "P_theta", "", "P_theta_err", degrees)});
   }
   int dash = 1;
   for (double mu : mus) {
     std::vector<std::size_t> rows;
     for (std::size_t r = 0; r < ref.rows().size(); ++r)
       if (ref.number(r, "mu") == mu) rows.push_back(r);
-    beta.curves.push_back({"Walton–Braun, μ = " + short_text(mu), CurveStyle::line, 0, 0,
-                           ++dash, table_points(ref, rows, "theta", "beta_walton_braun", "", "",
-                                                degrees)});
+    beta.curves.push_back({"Walton–Braun, μ = " + short_text(mu), CurveStyle::line, 0, 0, ++dash,
+                           table_points(ref, rows, "theta", "beta_walton_braun", "", "", degrees)});
     if (mu == mus.front()) {
       density.curves.push_back({"cos ϑ (no spin)", CurveStyle::line, 0, 0, 2,
                                 table_points(ref, rows, "theta", "P_no_spin", "", "", degrees)});
-      density.curves.push_back({"spin model, ς = " + short_text(spin_ratio), CurveStyle::line, 0,
-                                0, 1,
-                                table_points(ref, rows, "theta", "P_spin_model", "", "",
-                                             degrees)});
+      density.curves.push_back({"spin model, ς = " + short_text(spin_ratio), CurveStyle::line, 0, 0,
+                                1,
+                                table_points(ref, rows, "theta", "P_spin_model", "", "", degrees)});
     }
   }
   plot.panels = {std::move(beta), std::move(spread), std::move(density)};

@@ -34,9 +34,18 @@ Figure figure5(const Study& study) {
   key_columns(t, "realised area fraction (mean over the series)");
   t.column("points", "1", "parameter points of the series (replicas averaged)");
   t.column("collisions", "1", "collisions pooled for beta_bar");
-  t.column_with_error("beta_bar", "1", "integral of beta(theta) P(theta) dtheta");
-  t.column("beta_eff", "1", "argmin over [-1, 1] of C(beta) (physics.md §9)");
-  t.column("delta_beta", "1", "sqrt(C_min / alpha): C(beta_eff +- delta_beta) = 2 C_min");
+  t.column_with_error("beta_bar", "1", "integral of beta(theta) P(theta) dtheta (block error)");
+  t.column("beta_bar_err_independent", "1",
+           "beta_bar's error with collisions taken as independent (within and between bins)");
+  t.column_with_error("beta_bar_weighted", "1",
+                      "robust: -sum(xi_t' xi_t) / sum(xi_t^2), the xi_t^2-weighted mean of beta");
+  t.column("error_blocks", "1", "jackknife units (run, time block) of the beta_bar errors");
+  t.column_with_error("beta_eff", "1",
+                      "argmin over [-1, 1] of C(beta) (physics.md §9); error propagated from "
+                      "the inputs' block errors (parametric bootstrap, 200 refits)");
+  t.column("delta_beta", "1",
+           "misfit width sqrt(C_min / alpha): C(beta_eff +- delta_beta) = 2 C_min; not an "
+           "error bar; empty for a single term");
   t.column("C_min", "1", "C(beta_eff)");
   t.column("sigma_plus_terms", "1", "sheared points in the sigma_+ term of C");
   t.column("sigma_minus_terms", "1", "sheared points with torque in the sigma_- term of C");
@@ -50,12 +59,16 @@ Figure figure5(const Study& study) {
     key_cells(t.row(), a.nu_requested, a.nu, a.mu).set("points", count_cell(a.points.size()));
     if (a.angles) {
       t.set("collisions", static_cast<std::int64_t>(a.angles->collisions))
-          .set("beta_bar", Estimate{a.angles->mean_roughness, a.angles->mean_roughness_error});
+          .set("beta_bar", Estimate{a.angles->mean_roughness, a.angles->mean_roughness_error})
+          .set("beta_bar_err_independent", a.angles->mean_roughness_error_independent)
+          .set("beta_bar_weighted",
+               Estimate{a.angles->weighted_roughness, a.angles->weighted_roughness_error})
+          .set("error_blocks", count_cell(a.angles->error_units));
       add_run_ids(t, a.collision_run_ids);
     }
     if (a.roughness) {
       const EffectiveRoughness& e = *a.roughness;
-      t.set("beta_eff", e.beta_eff)
+      t.set("beta_eff", Estimate{e.beta_eff, e.beta_eff_error})
           .set("delta_beta", e.delta_beta)
           .set("C_min", e.C_min)
           .set("sigma_plus_terms", count_cell(e.runs_used))
@@ -78,23 +91,27 @@ Figure figure5(const Study& study) {
   plot.title = "Mean roughness β̄ of the collisions and effective roughness β_{eff} of the stresses";
   PlotPanel panel;
   panel.x.label = "ν (area fraction)";
-  panel.y.label = "roughness β  (−1 smooth, +1 perfectly rough)";
+  panel.y.label = "roughness β = −ξ̌_t/ξ_t  (−1 smooth, +1 perfectly rough)";
   // β_eff lies in [−1, 1]; a Δβ that is only indicative (minimum on a bound) may be huge.
   panel.y.min = -1.2;
   panel.y.max = 1.2;
   int k = 0;
-  for (const double mu : distinct(study.analyses, [](const SeriesAnalysis& a) { return a.mu; },
-                                  1e-6)) {
+  for (const double mu : distinct(
+           study.analyses, [](const SeriesAnalysis& a) { return a.mu; }, 1e-6)) {
     ++k;
     std::vector<std::size_t> rows;
     for (std::size_t r = 0; r < t.rows().size(); ++r)
       if (std::abs(t.number(r, "mu") - mu) <= 1e-6) rows.push_back(r);
     panel.curves.push_back({"β̄, μ = " + short_text(mu), CurveStyle::symbols_joined, k, 0, 1,
                             table_points(t, rows, "nu", "beta_bar", "", "beta_bar_err")});
-    auto eff = table_points(t, rows, "nu", "beta_eff", "", "delta_beta");
-    for (PlotPoint& p : eff) p.x += 0.004;  // side by side with β̄
-    panel.curves.push_back({"β_{eff} ± Δβ, μ = " + short_text(mu), CurveStyle::symbols, k, 4, 2,
-                            std::move(eff)});
+    auto weighted = table_points(t, rows, "nu", "beta_bar_weighted", "", "beta_bar_weighted_err");
+    for (PlotPoint& p : weighted) p.x -= 0.004;  // side by side with β̄
+    panel.curves.push_back({"β̄_w (ξ_t^2-weighted), μ = " + short_text(mu), CurveStyle::symbols, k,
+                            2, 1, std::move(weighted)});
+    auto eff = table_points(t, rows, "nu", "beta_eff", "", "beta_eff_err");
+    for (PlotPoint& p : eff) p.x += 0.004;
+    panel.curves.push_back({"β_{eff} (stresses), μ = " + short_text(mu), CurveStyle::symbols, k, 5,
+                            2, std::move(eff)});
   }
   plot.panels.push_back(std::move(panel));
   f.tables.push_back(std::move(t));

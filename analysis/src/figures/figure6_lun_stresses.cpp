@@ -60,7 +60,8 @@ TheoryLines theory_lines(const std::vector<const RunPoint*>& points,
   TheoryLines out;
   if (T_t.empty()) return out;
   for (auto* v : {&T_t, &T_r, &g0, &nu, &beta})
-    std::sort(v->begin(), v->end(), [](const PlotPoint& a, const PlotPoint& b) { return a.x < b.x; });
+    std::sort(v->begin(), v->end(),
+              [](const PlotPoint& a, const PlotPoint& b) { return a.x < b.x; });
   const auto [lo, hi] = x_extent(T_t);
   auto at = [&](double x) -> std::optional<LunStresses> {
     LunInputs in;
@@ -78,7 +79,8 @@ TheoryLines theory_lines(const std::vector<const RunPoint*>& points,
   };
   const std::size_t n = lo < hi ? 101 : 1;
   for (std::size_t k = 0; k < n; ++k) {
-    const double x = n == 1 ? lo : lo + (hi - lo) * static_cast<double>(k) / static_cast<double>(n - 1);
+    const double x =
+        n == 1 ? lo : lo + (hi - lo) * static_cast<double>(k) / static_cast<double>(n - 1);
     if (const auto s = at(x)) {
       out.contact.push_back({x, s->sigma_plus_collisional});
       out.kinetic.push_back({x, s->sigma_plus_kinetic});
@@ -139,7 +141,8 @@ Figure figure6(const Study& study) {
     if (!a->angles)
       t.notes.push_back(series_text(*a) +
                         ": no collisions recorded, so no beta_bar and no theory with it");
-    if (!a->roughness) t.notes.push_back(series_text(*a) + ": no beta_eff (" + a->roughness_note + ")");
+    if (!a->roughness)
+      t.notes.push_back(series_text(*a) + ": no beta_eff (" + a->roughness_note + ")");
     const std::size_t first_row = t.rows().size();
     std::vector<double> bars, effs;
     for (const RunPoint* p : a->sheared) {
@@ -179,23 +182,26 @@ Figure figure6(const Study& study) {
     plus.y.label = "σ̃_+^{(c)}, σ̃_+^{(k)} = σ_+/(m" + std::string(kGammaDot) + "²)";
     plus.y.scale = AxisScale::log;
     minus.title = series_label(a->nu_requested, a->mu) + ": antisymmetric stress";
-    minus.y.label = "−σ̃_- = −σ_-/(m" + std::string(kGammaDot) + "²)";
+    minus.y.label = "−σ̃_{−} = −σ_{−}/(m" + std::string(kGammaDot) + "²)";
     plus.curves.push_back({"σ̃_+^{(c)} (contact)", CurveStyle::symbols, 1, 0, 1,
                            table_points(t, rows, "minus_r", "sigma_plus_contact_tilde",
                                         "minus_r_err", "sigma_plus_contact_tilde_err")});
     plus.curves.push_back({"σ̃_+^{(k)} (kinetic)", CurveStyle::symbols, 2, 1, 1,
                            table_points(t, rows, "minus_r", "sigma_plus_kinetic_tilde",
                                         "minus_r_err", "sigma_plus_kinetic_tilde_err")});
-    plus.curves.push_back({"Lun, β̄", CurveStyle::line, 1, 0, 1, with_bar.contact});
-    plus.curves.push_back({"Lun, β_{eff}", CurveStyle::line, 1, 0, 2, with_eff.contact});
+    // Theory lines in the colour of their quantity; black legend entries say which β is which.
+    plus.curves.push_back({"", CurveStyle::line, 1, 0, 1, with_bar.contact});
+    plus.curves.push_back({"", CurveStyle::line, 1, 0, 2, with_eff.contact});
     plus.curves.push_back({"", CurveStyle::line, 2, 0, 1, with_bar.kinetic});
     plus.curves.push_back({"", CurveStyle::line, 2, 0, 2, with_eff.kinetic});
-    minus.curves.push_back({"−σ̃_- (simulation)", CurveStyle::symbols, 3, 2, 1,
+    plus.curves.push_back({"Lun, β = β̄", CurveStyle::line, 0, 0, 1, {}});
+    plus.curves.push_back({"Lun, β = β_{eff}", CurveStyle::line, 0, 0, 2, {}});
+    minus.curves.push_back({"−σ̃_{−} (simulation)", CurveStyle::symbols, 3, 2, 1,
                             table_points(t, rows, "minus_r", "minus_sigma_minus_tilde",
                                          "minus_r_err", "minus_sigma_minus_tilde_err")});
-    minus.curves.push_back({"Lun, β̄", CurveStyle::line, 3, 0, 1, with_bar.minus_sigma_minus});
-    minus.curves.push_back({"Lun, β_{eff}", CurveStyle::line, 3, 0, 2,
-                            with_eff.minus_sigma_minus});
+    minus.curves.push_back({"Lun, β = β̄", CurveStyle::line, 3, 0, 1, with_bar.minus_sigma_minus});
+    minus.curves.push_back(
+        {"Lun, β = β_{eff}", CurveStyle::line, 3, 0, 2, with_eff.minus_sigma_minus});
     plot.panels.push_back(std::move(plus));
     plot.panels.push_back(std::move(minus));
   }

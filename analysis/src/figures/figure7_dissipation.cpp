@@ -30,8 +30,8 @@ Figure figure7(const Study& study) {
   t.column_with_error("Phi_K_tilde", "1", "Kanatani: sqrt(2d) mu p~_c sqrt(1/8 + r^2)");
   t.notes = f.notes;
   PlotSpec plot;
-  plot.title = "Dissipation function Φ̃ = Φ/(m" + std::string(kGammaDot) +
-               "³), Φ = σ_+" + kGammaDot + " + 2σ_-R";
+  plot.title = "Dissipation function Φ̃ = Φ/(m" + std::string(kGammaDot) + "³), Φ = σ_+" +
+               kGammaDot + " + 2σ_{−}R";
   plot.columns = std::min<std::size_t>(found.size(), 2);
   for (const SeriesAnalysis* a : found) {
     if (a->dissipation) {
@@ -78,26 +78,26 @@ Figure figure7(const Study& study) {
     panel.title = series_label(a->nu_requested, a->mu);
     panel.x.label = "−r = −R/" + std::string(kGammaDot);
     panel.y.label = "Φ̃ = Φ/(m" + std::string(kGammaDot) + "³)";
-    panel.curves.push_back({"simulation", CurveStyle::symbols, 1, 0, 1,
-                            table_points(t, rows, "minus_r", "Phi_tilde", "minus_r_err",
-                                         "Phi_tilde_err")});
+    panel.curves.push_back(
+        {"simulation", CurveStyle::symbols, 1, 0, 1,
+         table_points(t, rows, "minus_r", "Phi_tilde", "minus_r_err", "Phi_tilde_err")});
     if (a->dissipation) {
       const auto& c = *a->dissipation;
       panel.curves.push_back({"fit A + B r²", CurveStyle::line, 1, 0, 1,
                               sampled([&](double x) { return c.A + c.B * x * x; }, lo, hi)});
     }
     // Φ_K with p̃_c interpolated linearly in −r between the measured points.
+    panel.curves.push_back({"Φ_K (Kanatani, measured p_c)", CurveStyle::line, 2, 0, 2,
+                            sampled(
+                                [&](double x) {
+                                  return kanatani_dissipation(2, a->mu,
+                                                              interpolate(contact_pressure, x),
+                                                              omega_hat(1.0, -x));
+                                },
+                                lo, hi)});
     panel.curves.push_back(
-        {"Φ_K (Kanatani, measured p_c)", CurveStyle::line, 2, 0, 2,
-         sampled(
-             [&](double x) {
-               return kanatani_dissipation(2, a->mu, interpolate(contact_pressure, x),
-                                           omega_hat(1.0, -x));
-             },
-             lo, hi)});
-    panel.curves.push_back({"", CurveStyle::symbols, 2, 4, 1,
-                            table_points(t, rows, "minus_r", "Phi_K_tilde", "",
-                                         "Phi_K_tilde_err")});
+        {"", CurveStyle::symbols, 2, 4, 1,
+         table_points(t, rows, "minus_r", "Phi_K_tilde", "", "Phi_K_tilde_err")});
     plot.panels.push_back(std::move(panel));
   }
   f.tables.push_back(std::move(t));

@@ -47,8 +47,9 @@ Figure figure8(const Study& study) {
   c.column_with_error("kanatani_A_minus", "1", "Kanatani's A_- = B/3");
 
   PlotSpec plot;
-  plot.title = "Stresses of the torque sweeps: direct fits (solid) and Kanatani's decomposition "
-               "of Φ̃ (dashed)";
+  plot.title =
+      "Stresses of the torque sweeps: direct fits (solid) and Kanatani's decomposition "
+      "of Φ̃ (dashed)";
   plot.columns = 2;
   for (const SeriesAnalysis* a : found) {
     if (!a->fit_note.empty()) t.notes.push_back(series_text(*a) + ": " + a->fit_note);
@@ -110,7 +111,7 @@ Figure figure8(const Study& study) {
     minus.title = series_label(a->nu_requested, a->mu) + ": antisymmetric part";
     plus.x.label = minus.x.label = x_label;
     plus.y.label = "σ̃_+ = σ_+/(m" + std::string(kGammaDot) + "²)";
-    minus.y.label = "−σ̃_- = −σ_-/(m" + std::string(kGammaDot) + "²)";
+    minus.y.label = "−σ̃_{−} = −σ_{−}/(m" + std::string(kGammaDot) + "²)";
     plus.curves.push_back({"simulation", CurveStyle::symbols, 1, 0, 1,
                            table_points(t, rows, "minus_r", "sigma_plus_tilde", "minus_r_err",
                                         "sigma_plus_tilde_err")});
@@ -125,7 +126,7 @@ Figure figure8(const Study& study) {
     if (a->sigma_minus) {
       const double slope = a->sigma_minus->slope;
       // −σ̃_− = −A_− r = A_− (−r)
-      minus.curves.push_back({"direct fit −A_- r", CurveStyle::line, 2, 0, 1,
+      minus.curves.push_back({"direct fit −A_{−} r", CurveStyle::line, 2, 0, 1,
                               sampled([&](double x) { return slope * x; }, lo, hi)});
     }
     if (a->dissipation) {

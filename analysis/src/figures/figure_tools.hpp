@@ -118,7 +118,8 @@ std::vector<double> distinct(const Items& items, Value value, double tolerance =
   for (const auto& item : items) {
     const double v = value(item);
     if (!std::isfinite(v)) continue;
-    if (std::none_of(out.begin(), out.end(), [&](double x) { return std::abs(x - v) <= tolerance; }))
+    if (std::none_of(out.begin(), out.end(),
+                     [&](double x) { return std::abs(x - v) <= tolerance; }))
       out.push_back(v);
   }
   std::sort(out.begin(), out.end());
@@ -144,8 +145,7 @@ inline std::string series_inventory(const Study& study) {
 inline std::vector<PlotPoint> table_points(const Table& t, const std::vector<std::size_t>& rows,
                                            const std::string& x, const std::string& y,
                                            const std::string& x_error = "",
-                                           const std::string& y_error = "",
-                                           double x_scale = 1.0) {
+                                           const std::string& y_error = "", double x_scale = 1.0) {
   std::vector<PlotPoint> out;
   for (std::size_t r : rows) {
     PlotPoint p{t.number(r, x) * x_scale, t.number(r, y)};
@@ -154,7 +154,8 @@ inline std::vector<PlotPoint> table_points(const Table& t, const std::vector<std
     if (!y_error.empty()) p.y_error = t.number(r, y_error);
     out.push_back(p);
   }
-  std::sort(out.begin(), out.end(), [](const PlotPoint& a, const PlotPoint& b) { return a.x < b.x; });
+  std::sort(out.begin(), out.end(),
+            [](const PlotPoint& a, const PlotPoint& b) { return a.x < b.x; });
   return out;
 }
 

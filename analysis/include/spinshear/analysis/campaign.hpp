@@ -49,6 +49,28 @@ struct AngleBinSums {
 /// Pools two bins exactly (Chan et al.'s parallel variance update).
 AngleBinSums combine(const AngleBinSums& a, const AngleBinSums& b);
 
+/// Sums of one ϑ bin in one time block of a run: what the block errors and the robust
+/// estimators of physics.md §8 need, and enough to pool exactly.
+struct BlockBinSums {
+  std::uint64_t angle_count = 0;      ///< collisions with ϑ in the bin
+  std::uint64_t roughness_count = 0;  ///< of those, with β defined
+  double roughness_sum = 0.0;         ///< Σ β
+  double slip_product = 0.0;          ///< Σ ξ̌_t ξ_t over the collisions with β
+  double slip_squared = 0.0;          ///< Σ ξ_t² over the collisions with β
+};
+
+/// One time block of a run's collisions (by first_step): its bins and its n_int histogram.
+struct CollisionBlock {
+  std::vector<BlockBinSums> bins;                      ///< the run's ϑ bins
+  std::map<std::int64_t, std::uint64_t> interference;  ///< n_int → collisions (all rows)
+};
+
+/// Cells of the per-bin histogram of β that gives the median: width 1/200 over [−2, 2], plus
+/// one cell below and one above.
+inline constexpr std::size_t kRoughnessCells = 800;
+inline constexpr double kRoughnessCellWidth = 0.005;
+inline constexpr double kRoughnessCellLow = -2.0;
+
 /// What a run's collisions table holds (physics.md §7), reduced per run by SQL.
 struct RunCollisions {
   std::uint64_t total = 0;               ///< rows
@@ -56,6 +78,11 @@ struct RunCollisions {
   std::uint64_t incomplete = 0;          ///< the window ended first: no post state, no β
   std::vector<AngleBinSums> angle_bins;  ///< equal bins over [0, π/2]
   std::map<std::int64_t, std::uint64_t> interference;  ///< n_int → collisions
+  /// The window cut into equal spans of first_step (LoadOptions::time_blocks): the units of the
+  /// block (jackknife) errors, since collisions are not independent in dense flows.
+  std::vector<CollisionBlock> blocks;
+  /// Per ϑ bin, counts of β in kRoughnessCells + 2 cells (below, the cells, above): the median.
+  std::vector<std::vector<std::uint64_t>> roughness_histogram;
 };
 
 /// One run of a store: parameters, bookkeeping and results.
@@ -93,7 +120,8 @@ struct RunRecord {
 
 struct LoadOptions {
   std::size_t theta_bins = 30;  ///< impact-angle bins over [0, π/2]
-  bool collisions = true;       ///< read the collision statistics (one SQL pass per run)
+  bool collisions = true;       ///< read the collision statistics (a few SQL passes per run)
+  std::size_t time_blocks = 16;  ///< blocks in time (first_step) per run for the errors
   /// An SQL condition on the `runs` table (e.g. "box = 200 AND replica < 2"); empty: every run.
   std::string runs_where;
 };
@@ -113,6 +141,7 @@ Campaign load_campaign(const std::vector<std::filesystem::path>& files,
 
 /// The collision statistics of one run by SQL over collisions / collisions_derived: counts, β
 /// moments per ϑ bin (two passes, so the variance does not cancel) and the n_int histogram.
-RunCollisions read_run_collisions(schema::Store& store, std::int64_t run, std::size_t theta_bins);
+RunCollisions read_run_collisions(schema::Store& store, std::int64_t run, std::size_t theta_bins,
+                                  std::size_t time_blocks = 16);
 
 }  // namespace spinshear::analysis

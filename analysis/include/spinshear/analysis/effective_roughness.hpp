@@ -2,6 +2,8 @@
 // Effective roughness β_eff of one (ν, μ) series (physics.md §9): the β at which Lun's
 // theory fits the measured σ_+ and σ_− of all runs best, with its width Δβ.
 #include <cstddef>
+#include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -37,7 +39,13 @@ enum class EffectiveRoughnessStatus {
 
 struct EffectiveRoughness {
   double beta_eff = 0.0;              ///< argmin of C over [−1, 1]
-  double delta_beta = 0.0;            ///< sqrt(C_min/α): C(β_eff ± Δβ) ≈ 2 C_min
+  /// The misfit width sqrt(C_min/α): C(β_eff ± Δβ) ≈ 2 C_min. How far β may move before the
+  /// misfit doubles, not a statistical error (that is beta_eff_error). NaN for a single term,
+  /// where C_min = 0 can be reached exactly and the width says nothing.
+  double delta_beta = 0.0;
+  /// Statistical uncertainty of β_eff propagated from the errors of the inputs (filled by
+  /// effective_roughness_uncertainty; NaN until then).
+  double beta_eff_error = std::numeric_limits<double>::quiet_NaN();
   double C_min = 0.0;                 ///< C(β_eff)
   double alpha = 0.0;                 ///< curvature of C ≈ α (β − β_eff)² + C_min
   std::size_t runs_used = 0;          ///< runs contributing the σ_+ term
@@ -58,5 +66,19 @@ double roughness_misfit(const std::vector<ShearRunStresses>& runs, double beta,
 /// Lun's theory is outside its range.
 EffectiveRoughness fit_effective_roughness(const std::vector<ShearRunStresses>& runs,
                                            const EffectiveRoughnessOptions& options = {});
+
+/// The standard errors of one run's inputs (NaN or 0: that input is taken as exact).
+struct ShearRunErrors {
+  double T_t = 0, T_r = 0, g0 = 0, mismatch = 0, sigma_plus = 0, sigma_minus = 0;
+};
+
+/// The statistical uncertainty of β_eff, propagated from the errors of the measured inputs by a
+/// parametric bootstrap: `samples` refits with every run's T_t, T_r, g0, R, σ_+ and σ_− drawn
+/// from normal distributions with their standard errors (a fixed seed, so the result is
+/// reproducible); the standard deviation of the refitted β_eff. NaN when fewer than 2 refits
+/// succeed. `errors` has one entry per run.
+double effective_roughness_uncertainty(const std::vector<ShearRunStresses>& runs,
+                                       const std::vector<ShearRunErrors>& errors,
+                                       std::size_t samples = 200, std::uint64_t seed = 20111);
 
 }  // namespace spinshear::analysis

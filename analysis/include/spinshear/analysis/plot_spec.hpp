@@ -26,10 +26,10 @@ enum class CurveStyle {
 struct PlotCurve {
   std::string title;  ///< legend entry; empty for none
   CurveStyle style = CurveStyle::symbols;
-  int colour = 1;  ///< index into the renderer's palette; 0 is black
-  int symbol = 0;  ///< index into the renderer's symbols (symbols styles)
-  int dash = 1;    ///< 1 solid, 2 dashed, 3 dotted, 4 dash-dot (lines)
-  std::vector<PlotPoint> points;
+  int colour = 1;                 ///< index into the renderer's palette; 0 is black
+  int symbol = 0;                 ///< index into the renderer's symbols (symbols styles)
+  int dash = 1;                   ///< 1 solid, 2 dashed, 3 dotted, 4 dash-dot (lines)
+  std::vector<PlotPoint> points;  ///< a line without points but with a title: a legend entry only
 };
 
 enum class AxisScale { linear, log };
@@ -48,7 +48,7 @@ struct PlotPanel {
 };
 
 struct PlotSpec {
-  std::string title;  ///< over all panels
+  std::string title;        ///< over all panels
   std::size_t columns = 1;  ///< panels per row
   std::vector<PlotPanel> panels;
   std::vector<std::string> footnotes;  ///< short lines under the panels (e.g. a correction)

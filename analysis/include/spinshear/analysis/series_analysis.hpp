@@ -45,9 +45,11 @@ std::vector<MeasuredPoint> bagnold_points(const std::vector<const RunPoint*>& po
                                           std::string_view observable);
 
 /// The effective-roughness inputs of the sheared points that have Lun's inputs. Points without
-/// torque count as R = 0 (they are left out of the σ_− term, §9). `left_out` counts the others.
+/// torque count as R = 0 (they are left out of the σ_− term, §9). `left_out` counts the others;
+/// `errors` receives the standard errors of each input run (for β_eff's uncertainty).
 std::vector<ShearRunStresses> roughness_inputs(const std::vector<const RunPoint*>& points,
-                                               std::size_t* left_out = nullptr);
+                                               std::size_t* left_out = nullptr,
+                                               std::vector<ShearRunErrors>* errors = nullptr);
 
 SeriesAnalysis analyse_series(const Series& series);
 
