@@ -24,6 +24,7 @@ add_library(spinshear_analysis
   src/figures/figure6_lun_stresses.cpp
   src/figures/figure7_dissipation.cpp
   src/figures/figure8_kanatani.cpp
+  src/figures/figure9_structure.cpp
   src/cost_report.cpp
   src/plots.cpp
 )

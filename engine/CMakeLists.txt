@@ -5,6 +5,7 @@ add_library(spinshear_engine
   src/neighbour_list.cpp
   src/simulation.cpp
   src/measurement.cpp
+  src/bond_order.cpp
   src/protocol.cpp
   src/checkpoint.cpp
 )

@@ -241,6 +241,9 @@ const std::vector<FigureDescription>& figure_descriptions() {
        "decomposition",
        "a torque sweep: sheared runs of one (nu, mu) at two or more torques tau_scaled",
        &figure8},
+      {9, "structure: hexatic order |psi6| and coordination number Z vs nu",
+       "runs whose samples hold the hexatic order (psi6_local), i.e. stored by this spinshear",
+       &figure9},
   };
   return all;
 }
@@ -262,10 +265,16 @@ std::string csv_text(const Table& table, const std::vector<std::filesystem::path
   out << "# source: " << join(files, ", ") << "\n";
   out << "# runs (" << table.run_ids.size() << "): " << join(table.run_ids, " ") << "\n";
   for (const auto& note : table.notes) out << "# note: " << note << "\n";
-  out << "# columns: name [unit]; *_err is the standard error of the column before it; empty = "
-         "not available (docs/analysis.md)\n";
+  // Units on a comment line of their own, in column order, so that the header holds plain
+  // names: pandas.read_csv(file, comment='#') reads the table as it is.
+  out << "# units: ";
   for (std::size_t i = 0; i < table.columns().size(); ++i)
-    out << (i ? "," : "") << table.columns()[i].header();
+    out << (i ? "," : "") << table.columns()[i].unit;
+  out << "\n";
+  out << "# columns: *_err is the standard error of the column before it; empty = not available; "
+         "units on the line above (docs/analysis.md)\n";
+  for (std::size_t i = 0; i < table.columns().size(); ++i)
+    out << (i ? "," : "") << table.columns()[i].name;
   out << "\n";
   for (const auto& row : table.rows()) {
     for (std::size_t i = 0; i < row.size(); ++i) {

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "spinshear/engine/bond_order.hpp"
+
 namespace spinshear::engine {
 
 namespace {
@@ -13,13 +15,15 @@ constexpr std::array<std::string_view, kObservableCount> kNames = {
     "sigma_plus_kinetic", "sigma_plus_contact", "sigma_minus_kinetic", "sigma_minus_contact",
     "pressure", "pressure_kinetic", "pressure_contact",
     "T_t", "T_r", "omega_mean", "R", "Phi", "dissipation", "Z",
-    "energy_balance_residual", "spin_balance_residual"};
+    "energy_balance_residual", "spin_balance_residual",
+    "psi6_local", "psi6_global", "crystalline_fraction"};
 constexpr std::array<std::string_view, kObservableCount> kUnits = {
     "m/t^2", "m/t^2", "m/t^2", "m/t^2", "m/t^2", "m/t^2", "m/t^2", "m/t^2",
     "m/t^2", "m/t^2", "m/t^2", "m/t^2", "m/t^2", "m/t^2",
     "m/t^2", "m/t^2", "m/t^2",
     "a^2/t^2", "a^2/t^2", "1/t", "1/t", "m/t^3", "m/t^3", "1",
-    "m/t^3", "m/t^2"};
+    "m/t^3", "m/t^2",
+    "1", "1", "1"};
 }  // namespace
 
 std::string_view name(Observable o) { return kNames[static_cast<std::size_t>(o)]; }
@@ -100,6 +104,10 @@ Sample take_sample(const Simulation& simulation, const ContactSums& sums) {
   set(O::energy_balance_residual, phi - dissipation);
   const double number_density = static_cast<double>(n) / area;
   set(O::spin_balance_residual, sigma_minus + 0.5 * number_density * kInertia * scene.tau);
+  const BondOrder order = bond_order(simulation);  // structure of the dense states (§6)
+  set(O::psi6_local, order.local);
+  set(O::psi6_global, order.global);
+  set(O::crystalline_fraction, order.crystalline_fraction);
   return s;
 }
 

@@ -16,12 +16,14 @@ add_executable(analysis_tests
   figures_test.cpp
   tables_cli_test.cpp
   cost_report_test.cpp
+  structure_test.cpp
 )
 target_link_libraries(analysis_tests PRIVATE spinshear_analysis spinshear_schema spinshear_engine GSL::gsl
   nlohmann_json::nlohmann_json GTest::gtest_main spinshear_warnings)
 target_compile_definitions(analysis_tests PRIVATE
   SPINSHEAR_BINARY="$<TARGET_FILE:spinshear>"
-  SPINSHEAR_ANALYSIS_DOC="${PROJECT_SOURCE_DIR}/docs/analysis.md")
+  SPINSHEAR_ANALYSIS_DOC="${PROJECT_SOURCE_DIR}/docs/analysis.md"
+  SPINSHEAR_PYTHON_DOC="${PROJECT_SOURCE_DIR}/docs/python.md")
 add_dependencies(analysis_tests spinshear)
 # The prefix lets `ctest -R analysis` select this suite.
 gtest_discover_tests(analysis_tests TEST_PREFIX "analysis." DISCOVERY_TIMEOUT 60)

@@ -316,3 +316,52 @@ TEST(CollisionStatistics, BlockErrorsSeeCorrelatedCollisionsThatIndependentError
   EXPECT_NEAR(d.bins[1].probability_error, std::sqrt(6.0 / 16.0 * 10.0 / 16.0 / 15.0), 1e-12);
   EXPECT_LT(d.bins[1].probability_error_independent, 0.4 * d.bins[1].probability_error);
 }
+
+// The SQL views of the robust estimators (schema/sql, analysis migration) agree with the
+// library on the synthetic rows: per 3° bin the mean, the regression −Σ ξ̌_t ξ_t / Σ ξ_t² and the
+// median; per run the ξ_t²-weighted mean and the median.
+TEST(CollisionStatistics, RobustEstimatorViewsAgreeWithTheLibrary) {
+  TempDir dir;
+  const auto file = dir / "views.sqlite";
+  std::int64_t run = 0;
+  {
+    schema::Store store(file);
+    run = sa::testing::insert_synthetic_run(store, "views-1", 0.7, 0.3, 1e-2, 0.0);
+    insert_collisions(store, run, kRows);
+  }
+  const sa::Campaign campaign = sa::load_campaign({file}, {3, true, 16, ""});
+  const sa::ImpactAngleStatistics s = sa::impact_angle_statistics({&*campaign.runs[0].collisions});
+  schema::Store store(file);
+  schema::Statement bin = store.prepare(
+      "SELECT beta_samples, beta_mean, beta_regression, beta_median FROM "
+      "collision_roughness_by_angle WHERE run = ?1 AND bin = (SELECT min(CAST(theta * 30 / "
+      "1.5707963267948966 AS INTEGER), 29) FROM collisions WHERE run = ?1 AND "
+      "abs(theta - 0.7853981633974483) < 1e-9 LIMIT 1)");  // the 3° bin of the two at 45°
+  bin.bind(1, run);
+  ASSERT_TRUE(bin.step());
+  EXPECT_EQ(bin.column_int(0), 2);
+  EXPECT_NEAR(bin.column_double(1), -0.3, 1e-14);
+  EXPECT_NEAR(bin.column_double(2), -0.3, 1e-14);  // equal ξ_t: the mean
+  EXPECT_NEAR(bin.column_double(3), -0.3, 1e-14);  // median of two: their mean
+  schema::Statement whole = store.prepare(
+      "SELECT beta_samples, beta_weighted, beta_median FROM collision_roughness_by_run "
+      "WHERE run = ?1");
+  whole.bind(1, run);
+  ASSERT_TRUE(whole.step());
+  // Every collision with β, the one with ξ_n ≤ 0 (β = −0.3, ξ_t = 0.3) included: the median of
+  // {−0.9, −0.5, −0.3, −0.1, 0, 0.2, 0.4} is −0.1.
+  EXPECT_EQ(whole.column_int(0), 7);
+  EXPECT_NEAR(whole.column_double(2), -0.1, 1e-14);
+  // Without that one, the weighted mean is the library's β̄_w.
+  schema::Statement weighted = store.prepare(
+      "SELECT -sum(post_xi_t * pre_xi_t) / sum(pre_xi_t * pre_xi_t) FROM collisions_derived "
+      "WHERE run = ?1 AND beta IS NOT NULL AND theta IS NOT NULL");
+  weighted.bind(1, run);
+  ASSERT_TRUE(weighted.step());
+  EXPECT_NEAR(weighted.column_double(0), s.weighted_roughness, 1e-12);
+  schema::Statement structure =
+      store.prepare("SELECT count(*) FROM structure_by_run WHERE run = ?1");
+  structure.bind(1, run);
+  ASSERT_TRUE(structure.step());
+  EXPECT_EQ(structure.column_int(0), 1);
+}

@@ -273,9 +273,10 @@ TEST(Figures, CsvHasCommentsUnitsAndEmptyMissingCells) {
             "# source: campaign.sqlite\n"
             "# runs (2): abc def\n"
             "# note: something is missing\n"
-            "# columns: name [unit]; *_err is the standard error of the column before it; empty = "
-            "not available (docs/analysis.md)\n"
-            "nu [1],p_tilde [1],p_tilde_err [1],label [-]\n"
+            "# units: 1,1,1,-\n"
+            "# columns: *_err is the standard error of the column before it; empty = not "
+            "available; units on the line above (docs/analysis.md)\n"
+            "nu,p_tilde,p_tilde_err,label\n"
             "0.7,12.5,0.25,\"a, b\"\n"
             "0.8,,,\n");
   EXPECT_THROW(t.set("no_such_column", 1.0), std::out_of_range);

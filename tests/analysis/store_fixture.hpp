@@ -99,12 +99,13 @@ inline std::int64_t insert_synthetic_run(schema::Store& store, const std::string
 
 struct Csv {
   std::vector<std::string> comments;  ///< the "# ..." lines, without "# "
-  std::vector<std::string> header;    ///< "name [unit]"
+  std::vector<std::string> header;    ///< column names
+  std::vector<std::string> units;     ///< from the "# units:" line, one per column
   std::vector<std::vector<std::string>> rows;
 
   std::size_t column(const std::string& name) const {
     for (std::size_t i = 0; i < header.size(); ++i)
-      if (header[i].substr(0, header[i].find(" [")) == name) return i;
+      if (header[i] == name) return i;
     throw std::out_of_range("no column " + name);
   }
   std::string cell(std::size_t row, const std::string& name) const {
@@ -155,6 +156,7 @@ inline Csv read_csv(const fs::path& file) {
   for (std::string line; std::getline(in, line);) {
     if (line.rfind("# ", 0) == 0) {
       csv.comments.push_back(line.substr(2));
+      if (line.rfind("# units: ", 0) == 0) csv.units = split_csv_line(line.substr(9));
     } else if (csv.header.empty()) {
       csv.header = split_csv_line(line);
     } else {

@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
+#include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -62,18 +64,19 @@ std::vector<fs::path>* TablesCommand::run_files_ = nullptr;
 const std::vector<std::string> kAllTables = {
     "runs",    "figure1", "figure2_g0",        "figure2_jamming",
     "figure3", "figure4", "figure4_reference", "figure5",
-    "figure6", "figure7", "figure8",           "figure8_coefficients"};
+    "figure6", "figure7", "figure8",           "figure8_coefficients", "figure9"};
 
 // Every column of every table is documented in docs/analysis.md as `name`.
 void expect_documented(const Csv& csv, const std::string& table) {
   static const std::string doc = sa::testing::read_text(SPINSHEAR_ANALYSIS_DOC);
   ASSERT_FALSE(doc.empty()) << "docs/analysis.md is missing";
   EXPECT_NE(doc.find("`" + table + ".csv`"), std::string::npos) << table << " is not documented";
-  for (const auto& header : csv.header) {
-    const auto bracket = header.find(" [");
-    ASSERT_NE(bracket, std::string::npos) << table << ": header " << header << " has no [unit]";
-    EXPECT_EQ(header.back(), ']') << header;
-    const std::string name = header.substr(0, bracket);
+  ASSERT_EQ(csv.units.size(), csv.header.size()) << table << ": the # units: line has "
+                                                 << csv.units.size() << " units";
+  for (std::size_t i = 0; i < csv.header.size(); ++i) {
+    const std::string& name = csv.header[i];
+    EXPECT_EQ(name.find_first_of(" []"), std::string::npos) << table << ": header " << name;
+    EXPECT_FALSE(csv.units[i].empty()) << table << ": column " << name << " has no unit";
     EXPECT_NE(doc.find("`" + name + "`"), std::string::npos)
         << table << ": column " << name << " undocumented";
   }
@@ -104,7 +107,7 @@ TEST_F(TablesCommand, WritesEveryFigureOfARichCampaignWithDocumentedColumns) {
       {"tables", campaign_->string(), "--out", out.string(), "--theta-bins", "9"}, dir_->path());
   ASSERT_EQ(result.exit_code, 0) << result.err;
   EXPECT_EQ(result.err.find("skipped"), std::string::npos) << result.err;
-  EXPECT_NE(result.err.find("8 of 8 figures written"), std::string::npos) << result.err;
+  EXPECT_NE(result.err.find("9 of 9 figures written"), std::string::npos) << result.err;
   // What a figure leaves out is named with the reason: ν = 0.8 was sheared at one rate only.
   EXPECT_NE(result.err.find("figure 1: nu = 0.8, mu = 0.3 left out: sheared at one rate only"),
             std::string::npos)
@@ -161,6 +164,15 @@ TEST_F(TablesCommand, WritesEveryFigureOfARichCampaignWithDocumentedColumns) {
   expect_filled(tables["figure8"], "figure8",
                 {"sigma_plus_tilde", "minus_sigma_minus_tilde", "fit_sigma_plus",
                  "fit_minus_sigma_minus", "kanatani_sigma_plus", "kanatani_minus_sigma_minus"});
+  // The structure of every point: Z and the hexatic order of the samples.
+  expect_filled(tables["figure9"], "figure9",
+                {"nu", "Z", "Z_err", "psi6_local", "psi6_local_err", "psi6_global",
+                 "crystalline_fraction"});
+  EXPECT_EQ(tables["figure9"].rows.size(), 8u);
+  for (std::size_t r = 0; r < tables["figure9"].rows.size(); ++r) {
+    EXPECT_GT(tables["figure9"].number(r, "psi6_local"), 0.0);
+    EXPECT_LE(tables["figure9"].number(r, "psi6_local"), 1.0);
+  }
   expect_filled(tables["figure8_coefficients"], "figure8_coefficients",
                 {"A", "A_err", "B", "B_err", "A_plus", "A_plus_err", "B_plus", "A_minus",
                  "A_minus_err", "kanatani_A_plus", "kanatani_B_plus", "kanatani_A_minus"});
@@ -216,9 +228,9 @@ TEST_F(TablesCommand, SkipsTheFiguresAStoreCannotFeedAndSaysWhatTheyNeed) {
             std::string::npos)
       << result.err;
   EXPECT_NE(result.err.find("skipped figure 8: figure 8 needs a torque sweep"), std::string::npos);
-  EXPECT_NE(result.err.find("5 of 8 figures written"), std::string::npos) << result.err;
+  EXPECT_NE(result.err.find("6 of 9 figures written"), std::string::npos) << result.err;
   for (const char* written : {"runs", "figure2_g0", "figure2_jamming", "figure3", "figure4",
-                              "figure4_reference", "figure5", "figure6"})
+                              "figure4_reference", "figure5", "figure6", "figure9"})
     EXPECT_TRUE(fs::exists(out / (std::string(written) + ".csv"))) << written;
   for (const char* skipped : {"figure1", "figure7", "figure8", "figure8_coefficients"})
     EXPECT_FALSE(fs::exists(out / (std::string(skipped) + ".csv"))) << skipped;
@@ -232,7 +244,7 @@ TEST_F(TablesCommand, PlotsWithGnuplotAndSaysHowToGetItWithout) {
   const auto result =
       run_spinshear({"tables", campaign_->string(), "--out", out.string(), "--plot"}, dir_->path());
   ASSERT_EQ(result.exit_code, 0) << result.err;
-  for (int k = 1; k <= 8; ++k) {
+  for (int k = 1; k <= 9; ++k) {
     const fs::path png = out / ("figure" + std::to_string(k) + ".png");
     ASSERT_TRUE(fs::exists(png)) << png << "\n" << result.err;
     const std::string bytes = sa::testing::read_text(png);
@@ -251,6 +263,36 @@ TEST_F(TablesCommand, PlotsWithGnuplotAndSaysHowToGetItWithout) {
   EXPECT_NE(without.err.find("apt-get install gnuplot-nox"), std::string::npos) << without.err;
   EXPECT_TRUE(fs::exists(bare / "figure8.csv"));
   EXPECT_FALSE(fs::exists(bare / "figure1.png"));
+}
+
+// The recipe of docs/python.md, taken from the doc itself, reads the store's views and every
+// table of the folder with pandas.
+TEST_F(TablesCommand, PandasRecipeOfDocsPythonReadsTheStoreAndTheTables) {
+  const fs::path out = dir_->path() / "tables-pandas";
+  const auto tables =
+      run_spinshear({"tables", campaign_->string(), "--out", out.string()}, dir_->path());
+  ASSERT_EQ(tables.exit_code, 0) << tables.err;
+  const std::string doc = sa::testing::read_text(SPINSHEAR_PYTHON_DOC);
+  const auto begin = doc.find("```python\n");
+  ASSERT_NE(begin, std::string::npos) << "docs/python.md has no python block";
+  const auto end = doc.find("```", begin + 10);
+  const fs::path recipe = dir_->path() / "recipe.py";
+  { std::ofstream(recipe) << doc.substr(begin + 10, end - begin - 10); }
+  const fs::path stdout_file = dir_->path() / "recipe.out", stderr_file = dir_->path() / "recipe.err";
+  // Debian's python3-pandas belongs to the system interpreter (a pyenv python3 on PATH lacks it).
+  const std::string python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+  const std::string command = python + " '" + recipe.string() + "' '" + campaign_->string() + "' '" +
+                              out.string() + "' >'" + stdout_file.string() + "' 2>'" +
+                              stderr_file.string() + "'";
+  const int status = std::system(command.c_str());
+  struct {
+    std::string out, err;
+  } run{sa::testing::read_text(stdout_file), sa::testing::read_text(stderr_file)};
+  ASSERT_EQ(status, 0) << run.err << run.out;
+  EXPECT_NE(run.out.find("8 runs"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("unit of beta_bar: 1"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("figure9.csv: 8 rows"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("figure4.csv: 60 rows"), std::string::npos) << run.out;
 }
 
 TEST_F(TablesCommand, FitReportsEverySeriesAsJsonAndAsATable) {

@@ -3,7 +3,8 @@
 // campaign. Each figure is one description (analysis/src/figures/figureN_*.cpp): its number, its
 // title, what it needs in terms of the user's data, and one build function from which its
 // tables, its skip message, its notes (what it left out and why) and its plot all follow. Every
-// table has documented columns (name and unit in the header, values with their errors) and
+// table has documented columns (names in the header, units on a comment line, values with their
+// errors) and
 // comment lines naming the runs that fed it. Columns, units and formulas: docs/analysis.md.
 #include <cstddef>
 #include <cstdint>
@@ -128,10 +129,12 @@ Figure figure5(const Study& study);  ///< β̄ and β_eff ± Δβ per (ν, μ)
 Figure figure6(const Study& study);  ///< σ̃_+^(c), σ̃_+^(k), −σ̃_− vs −r with Lun's theory
 Figure figure7(const Study& study);  ///< Φ̃ vs −r per torque sweep with the fit and Φ_K
 Figure figure8(const Study& study);  ///< σ̃_± vs −r per torque sweep: direct fits and Kanatani
+Figure figure9(const Study& study);  ///< |ψ6| and Z vs ν: crystallised or banded states
 /// Every figure, in order (skipped ones included, with their message).
 std::vector<Figure> build_figures(const Study& study);
 
-/// The CSV text of a table: comment lines ("# ..."), the header ("name [unit]", …), the rows
+/// The CSV text of a table: comment lines ("# ...", with "# units: u1,u2,…" in column order), the
+/// header (plain column names, so pandas.read_csv(file, comment='#') reads it), the rows
 /// (numbers with 10 significant digits, missing cells empty).
 std::string csv_text(const Table& table, const std::vector<std::filesystem::path>& sources);
 /// Writes `<directory>/<table name>.csv` and returns its path.

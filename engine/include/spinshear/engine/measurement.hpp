@@ -21,6 +21,9 @@ enum class Observable : std::size_t {
   T_t, T_r, omega_mean, R, Phi, dissipation, Z,
   energy_balance_residual,   ///< Φ − D: zero in a steady state
   spin_balance_residual,     ///< σ_− + n I τ̃ / 2: zero in a steady state
+  psi6_local,                ///< mean |ψ6| of the disks (bond_order.hpp)
+  psi6_global,               ///< |mean ψ6|: one orientation over the box
+  crystalline_fraction,      ///< fraction of disks with |ψ6| > 0.7
   count
 };
 inline constexpr std::size_t kObservableCount = static_cast<std::size_t>(Observable::count);

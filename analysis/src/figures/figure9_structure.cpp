@@ -1,0 +1,84 @@
+// Figure 9 (physics.md §11.9): the structure of the states against ν: the hexatic order |ψ6|
+// (local mean, global, crystalline fraction) and the coordination number Z, so that one sees
+// where a dense state has crystallised or banded.
+#include "figure_tools.hpp"
+
+namespace spinshear::analysis {
+
+using namespace figure_tools;
+
+Figure figure9(const Study& study) {
+  const FigureDescription& d = figure_descriptions().at(8);
+  Figure f;
+  f.number = d.number;
+  f.title = std::string(d.title);
+  std::vector<const RunPoint*> found;
+  std::size_t without = 0;
+  for (const RunPoint& p : study.points) {
+    if (p.raw("psi6_local").available()) {
+      found.push_back(&p);
+    } else {
+      ++without;
+    }
+  }
+  if (found.empty()) {
+    f.skipped = skip_message(f.number, d.needs,
+                             "no run with psi6_local among " + std::to_string(study.points.size()) +
+                                 " point(s) (stored by an older spinshear)");
+    return f;
+  }
+  if (without > 0)
+    f.notes.push_back(std::to_string(without) +
+                      " point(s) left out: stored without the hexatic order (an older spinshear)");
+  Table t("figure9", f.title);
+  point_columns(t);
+  t.column_with_error("Z", "1", "coordination number 2 N_contacts / N");
+  t.column_with_error("psi6_local", "1", "mean over the disks of |psi6|");
+  t.column_with_error("psi6_global", "1", "|mean over the disks of psi6|");
+  t.column_with_error("crystalline_fraction", "1", "fraction of disks with |psi6| > 0.7");
+  for (const RunPoint* p : found) {
+    t.row();
+    point_cells(t, *p);
+    t.set("Z", p->raw("Z"))
+        .set("psi6_local", p->raw("psi6_local"))
+        .set("psi6_global", p->raw("psi6_global"))
+        .set("crystalline_fraction", p->raw("crystalline_fraction"));
+    add_run_ids(t, *p);
+  }
+  t.notes = f.notes;
+  t.notes.push_back("psi6 over the neighbours closer than 2.8a (physics.md §6)");
+
+  PlotSpec plot;
+  plot.title = "Structure against the area fraction: hexatic order and coordination";
+  plot.columns = 2;
+  PlotPanel order, contacts;
+  order.title = "hexatic order ψ_6 = ⟨exp(6iθ)⟩ over the bonds of a disk";
+  order.x.label = contacts.x.label = "ν (area fraction)";
+  order.y.label = "|ψ_6| (local mean), crystalline fraction";
+  order.y.min = 0.0;
+  order.y.max = 1.0;
+  contacts.title = "coordination number";
+  contacts.y.label = "Z = 2 N_{contacts}/N";
+  int k = 0;
+  for (const double mu : distinct(
+           found, [](const RunPoint* p) { return p->mu; }, 1e-6)) {
+    ++k;
+    std::vector<std::size_t> rows;
+    for (std::size_t r = 0; r < t.rows().size(); ++r)
+      if (std::abs(t.number(r, "mu") - mu) <= 1e-6) rows.push_back(r);
+    const std::string m = "μ = " + short_text(mu);
+    order.curves.push_back({"⟨|ψ_6|⟩, " + m, CurveStyle::symbols, k, 0, 1,
+                            table_points(t, rows, "nu", "psi6_local", "", "psi6_local_err")});
+    order.curves.push_back(
+        {"crystalline fraction, " + m, CurveStyle::symbols, k, 5, 1,
+         table_points(t, rows, "nu", "crystalline_fraction", "", "crystalline_fraction_err")});
+    contacts.curves.push_back(
+        {"Z, " + m, CurveStyle::symbols, k, 1, 1, table_points(t, rows, "nu", "Z", "", "Z_err")});
+  }
+  plot.panels = {std::move(order), std::move(contacts)};
+  f.tables.push_back(std::move(t));
+  f.plot = std::move(plot);
+  return f;
+}
+
+}  // namespace spinshear::analysis
