@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The README's demo command: sets up, builds, and runs the demo campaign (8 small runs of
 # campaigns/demo.toml, as many at a time as cores) into runs/demo/, then writes the study's
-# figure tables from the merged database. Running it again repeats no run.
+# figure tables from the merged database and draws them (PNG, with gnuplot). Running it again
+# repeats no run.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh
@@ -17,6 +18,7 @@ echo >&2
 echo "== where every run stands" >&2
 "$bin" status "$dir"
 echo >&2
-echo "== the figures' tables from the merged database $dir/campaign.sqlite" >&2
-"$bin" tables "$dir/campaign.sqlite" --out "$dir/tables"
+echo "== the figures' tables and pictures from the merged database $dir/campaign.sqlite" >&2
+"$bin" tables "$dir/campaign.sqlite" --out "$dir/tables" --plot
 ls "$dir/tables"
+echo "== look at them: $dir/tables/figure*.png (redraw one: cd $dir/tables && gnuplot figure4.gp)" >&2

@@ -29,6 +29,19 @@ std::string gp_string(const std::string& text) {
   return out + "'";
 }
 
+// A gnuplot double-quoted string: "\n" in it is a line break.
+std::string gp_lines(const std::vector<std::string>& lines) {
+  std::string out = "\"";
+  for (std::size_t k = 0; k < lines.size(); ++k) {
+    if (k) out += "\\n";
+    for (char c : lines[k]) {
+      if (c == '"' || c == '\\') out += '\\';
+      out += c;
+    }
+  }
+  return out + "\"";
+}
+
 std::string num(double x) {
   char text[32];
   std::snprintf(text, sizeof text, "%.10g", x);
@@ -56,8 +69,10 @@ struct Size {
 // Panel size: pixels for png and svg, inches for pdf.
 Size terminal_size(PictureFormat format, std::size_t rows, std::size_t columns) {
   const double r = static_cast<double>(rows), c = static_cast<double>(columns);
-  if (format == PictureFormat::pdf) return {num(4.2 * c) + "in," + num(3.6 * r + 0.4) + "in"};
-  return {std::to_string(static_cast<int>(640 * c)) + "," +
+  // A single panel gets the width of one and a half, so that its title and legend fit.
+  const double width = columns == 1 ? 1.5 : c;
+  if (format == PictureFormat::pdf) return {num(4.2 * width) + "in," + num(3.6 * r + 0.4) + "in"};
+  return {std::to_string(static_cast<int>(640 * width)) + "," +
           std::to_string(static_cast<int>(540 * r + 50))};
 }
 
@@ -265,10 +280,10 @@ std::string plot_script(const Figure& figure, const std::string& output, const G
   s.line("set key below center horizontal maxcols 2 Left reverse samplen 2.5 spacing 1.1");
   s.line("set bars small");
   s.line("set clip two");
-  std::string title = spec.title;
-  for (const auto& line : spec.footnotes) title += "\\n" + line;
+  std::vector<std::string> title{spec.title};
+  title.insert(title.end(), spec.footnotes.begin(), spec.footnotes.end());
   s.line("set multiplot layout " + std::to_string(rows) + "," + std::to_string(columns) +
-         " title " + gp_string(title) + " font '," + (vector ? "10" : "13") + "'");
+         " title " + gp_lines(title) + " font '," + (vector ? "10" : "13") + "'");
   for (const PlotPanel& panel : spec.panels) panel_script(s, panel);
   s.line("unset multiplot");
   s.line("unset output");

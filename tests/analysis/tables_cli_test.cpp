@@ -253,6 +253,44 @@ TEST_F(TablesCommand, PlotsWithGnuplotAndSaysHowToGetItWithout) {
     EXPECT_TRUE(fs::exists(out / ("figure" + std::to_string(k) + ".gp")));
   }
 
+  // The scripts name their picture relative to their own folder: rerun from there, they redraw.
+  fs::remove(out / "figure4.png");
+  const std::string redraw = "cd '" + out.string() + "' && gnuplot figure4.gp >/dev/null 2>&1";
+  ASSERT_EQ(std::system(redraw.c_str()), 0);
+  EXPECT_TRUE(fs::exists(out / "figure4.png"));
+  EXPECT_EQ(sa::testing::read_text(out / "figure4.gp").find(out.string()), std::string::npos)
+      << "the script holds an absolute path";
+
+  // --format pdf: vector pictures (pdfcairo), each a valid PDF of one page.
+  const fs::path pdf_out = dir_->path() / "tables-pdf";
+  const auto pdf = run_spinshear(
+      {"tables", campaign_->string(), "--out", pdf_out.string(), "--plot", "--format", "pdf"},
+      dir_->path());
+  ASSERT_EQ(pdf.exit_code, 0) << pdf.err;
+  for (int k = 1; k <= 9; ++k) {
+    const fs::path file = pdf_out / ("figure" + std::to_string(k) + ".pdf");
+    ASSERT_TRUE(fs::exists(file)) << file << "\n" << pdf.err;
+    EXPECT_EQ(sa::testing::read_text(file).substr(0, 5), "%PDF-");
+    const fs::path info = pdf_out / "pdfinfo.txt";
+    const std::string command =
+        "pdfinfo '" + file.string() + "' >'" + info.string() + "' 2>&1";
+    ASSERT_EQ(std::system(command.c_str()), 0) << sa::testing::read_text(info);
+    EXPECT_NE(sa::testing::read_text(info).find("Pages:           1"), std::string::npos)
+        << sa::testing::read_text(info);
+  }
+  // --format svg, and a format gnuplot has no terminal for is refused by name.
+  const auto svg = run_spinshear({"tables", campaign_->string(), "--out",
+                                  (dir_->path() / "tables-svg").string(), "--plot", "--format",
+                                  "svg"},
+                                 dir_->path());
+  ASSERT_EQ(svg.exit_code, 0) << svg.err;
+  EXPECT_NE(sa::testing::read_text(dir_->path() / "tables-svg" / "figure8.svg").find("<svg"),
+            std::string::npos);
+  const auto bad = run_spinshear(
+      {"tables", campaign_->string(), "--plot", "--format", "jpeg"}, dir_->path());
+  EXPECT_NE(bad.exit_code, 0);
+  EXPECT_NE(bad.err.find("--format"), std::string::npos) << bad.err;
+
   // Without gnuplot on PATH the tables are still written and the message says what to install.
   const fs::path bare = dir_->path() / "tables-no-gnuplot";
   ProcessOptions no_gnuplot;

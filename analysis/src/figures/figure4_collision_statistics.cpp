@@ -120,7 +120,7 @@ Figure figure4(const Study& study) {
     p->x.max = 90.0;
     p->x.tic_step = 15.0;
   }
-  beta.title = "mean roughness";
+  beta.title = "roughness: filled β̄(ϑ) (mean), open −Σξ̌_tξ_t/Σξ_t^2 (robust)";
   beta.y.label = "β̄(ϑ)";
   beta.y.min = -1.5;
   beta.y.max = 1.5;
@@ -137,10 +137,11 @@ Figure figure4(const Study& study) {
     const auto rows = series_rows(t, a.nu_requested, a.mu);
     const std::string label = series_label(a.nu_requested, a.mu);
     beta.curves.push_back(
-        {label + ": mean", CurveStyle::symbols, k, k - 1, 1,
+        {label, CurveStyle::symbols, k, k - 1, 1,
          table_points(t, rows, "theta", "beta_mean", "", "beta_mean_err", degrees)});
+    // The robust regression estimate beside the mean: open symbols of the same colour.
     beta.curves.push_back(
-        {label + ": −Σξ̌_tξ_t/Σξ_t^2", CurveStyle::symbols_joined, k, k + 4, 1,
+        {"", CurveStyle::symbols_joined, k, k + 4, 1,
          table_points(t, rows, "theta", "beta_regression", "", "beta_regression_err", degrees)});
     spread.curves.push_back({label, CurveStyle::symbols_joined, k, k - 1, 1,
                              table_points(t, rows, "theta", "beta_std", "", "", degrees)});

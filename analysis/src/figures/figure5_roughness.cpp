@@ -88,7 +88,7 @@ Figure figure5(const Study& study) {
   t.notes.insert(t.notes.begin(), f.notes.begin(), f.notes.end());
 
   PlotSpec plot;
-  plot.title = "Mean roughness β̄ of the collisions and effective roughness β_{eff} of the stresses";
+  plot.title = "Roughness: β̄ and β̄_w of the collisions, β_{eff} of the stresses";
   PlotPanel panel;
   panel.x.label = "ν (area fraction)";
   panel.y.label = "roughness β = −ξ̌_t/ξ_t  (−1 smooth, +1 perfectly rough)";
@@ -102,7 +102,7 @@ Figure figure5(const Study& study) {
     std::vector<std::size_t> rows;
     for (std::size_t r = 0; r < t.rows().size(); ++r)
       if (std::abs(t.number(r, "mu") - mu) <= 1e-6) rows.push_back(r);
-    panel.curves.push_back({"β̄, μ = " + short_text(mu), CurveStyle::symbols_joined, k, 0, 1,
+    panel.curves.push_back({"β̄, μ = " + short_text(mu), CurveStyle::symbols, k, 0, 1,
                             table_points(t, rows, "nu", "beta_bar", "", "beta_bar_err")});
     auto weighted = table_points(t, rows, "nu", "beta_bar_weighted", "", "beta_bar_weighted_err");
     for (PlotPoint& p : weighted) p.x -= 0.004;  // side by side with β̄
@@ -113,6 +113,9 @@ Figure figure5(const Study& study) {
     panel.curves.push_back({"β_{eff} (stresses), μ = " + short_text(mu), CurveStyle::symbols, k, 5,
                             2, std::move(eff)});
   }
+  plot.footnotes.push_back(
+      "values outside [−1.2, 1.2] (the Cauchy tail of the plain mean β̄) are off the panel: see "
+      "figure5.csv");
   plot.panels.push_back(std::move(panel));
   f.tables.push_back(std::move(t));
   f.plot = std::move(plot);
