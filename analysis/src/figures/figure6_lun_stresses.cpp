@@ -36,7 +36,8 @@ double point_beta_bar(const RunPoint& p) {
 }
 
 // Lun's theory as a smooth line over the measured −r: the inputs T̃_t, T̃_r, g0, ν (and β when
-// it is per point) are interpolated linearly in −r between the measured points, and the theory
+// it is per point) are each fitted by a least-squares line in −r over the series (points of
+// several shear rates at nearly the same r would make an interpolation zigzag), and the theory
 // is evaluated in Bagnold units (γ̇ = 1, R = r) on a fine grid.
 struct TheoryLines {
   std::vector<PlotPoint> contact, kinetic, minus_sigma_minus;
@@ -63,13 +64,18 @@ TheoryLines theory_lines(const std::vector<const RunPoint*>& points,
     std::sort(v->begin(), v->end(),
               [](const PlotPoint& a, const PlotPoint& b) { return a.x < b.x; });
   const auto [lo, hi] = x_extent(T_t);
+  const auto identity = [](double x) { return x; };
+  const auto fb = least_squares_line(beta, identity), fn = least_squares_line(nu, identity),
+             fg = least_squares_line(g0, identity), ft = least_squares_line(T_t, identity),
+             fr = least_squares_line(T_r, identity);
+  auto line = [](const std::pair<double, double>& c, double x) { return c.first + c.second * x; };
   auto at = [&](double x) -> std::optional<LunStresses> {
     LunInputs in;
-    in.beta = interpolate(beta, x);
-    in.nu = interpolate(nu, x);
-    in.g0 = interpolate(g0, x);
-    in.T_t = interpolate(T_t, x);
-    in.T_r = std::max(0.0, interpolate(T_r, x));
+    in.beta = line(fb, x);
+    in.nu = line(fn, x);
+    in.g0 = line(fg, x);
+    in.T_t = line(ft, x);
+    in.T_r = std::max(0.0, line(fr, x));
     in.rho = in.nu / std::numbers::pi;
     try {
       return lun_simple_shear_stresses(in, 1.0, -x);
@@ -209,7 +215,7 @@ Figure figure6(const Study& study) {
   t.notes.push_back(
       "theory per point with that point's measured T_t, T_r, g0, nu, R and rho = nu/pi, "
       "e = 1, K = 1/2, d = 2 (physics.md §9; sigma_+^(c) = X_c gamma_dot / 2); the plotted "
-      "lines interpolate those inputs linearly in -r between the points");
+      "lines take those inputs from least-squares lines in -r over the series");
   f.tables.push_back(std::move(t));
   f.plot = std::move(plot);
   return f;

@@ -86,15 +86,16 @@ Figure figure7(const Study& study) {
       panel.curves.push_back({"fit A + B r²", CurveStyle::line, 1, 0, 1,
                               sampled([&](double x) { return c.A + c.B * x * x; }, lo, hi)});
     }
-    // Φ_K with p̃_c interpolated linearly in −r between the measured points.
-    panel.curves.push_back({"Φ_K (Kanatani, measured p_c)", CurveStyle::line, 2, 0, 2,
-                            sampled(
-                                [&](double x) {
-                                  return kanatani_dissipation(2, a->mu,
-                                                              interpolate(contact_pressure, x),
-                                                              omega_hat(1.0, -x));
-                                },
-                                lo, hi)});
+    // Φ_K as a line with p̃_c fitted as c0 + c1 r² over the series (points of several shear
+    // rates at nearly the same r would make an interpolation zigzag).
+    const auto [c0, c1] = least_squares_line(contact_pressure, [](double x) { return x * x; });
+    panel.curves.push_back(
+        {"Φ_K (Kanatani; p̃_c fitted as c_0 + c_1 r^2)", CurveStyle::line, 2, 0, 2,
+         sampled(
+             [&](double x) {
+               return kanatani_dissipation(2, a->mu, c0 + c1 * x * x, omega_hat(1.0, -x));
+             },
+             lo, hi)});
     panel.curves.push_back(
         {"", CurveStyle::symbols, 2, 4, 1,
          table_points(t, rows, "minus_r", "Phi_K_tilde", "", "Phi_K_tilde_err")});

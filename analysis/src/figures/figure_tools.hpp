@@ -167,18 +167,25 @@ inline std::vector<std::size_t> series_rows(const Table& t, double nu_requested,
   return rows;
 }
 
-/// Linear interpolation of y(x) through sorted points (clamped at the ends); NaN when empty.
-inline double interpolate(const std::vector<PlotPoint>& points, double x) {
-  if (points.empty()) return kNaN;
-  if (x <= points.front().x) return points.front().y;
-  if (x >= points.back().x) return points.back().y;
-  for (std::size_t k = 1; k < points.size(); ++k)
-    if (x <= points[k].x) {
-      const PlotPoint &a = points[k - 1], &b = points[k];
-      if (b.x == a.x) return b.y;
-      return a.y + (b.y - a.y) * (x - a.x) / (b.x - a.x);
-    }
-  return points.back().y;
+/// Least-squares line y ≈ c0 + c1 u(x) through the points (a smooth stand-in for a measured
+/// input between points of several shear rates, where interpolation would zigzag); a constant
+/// when the u(x) do not differ. NaN, NaN without points.
+template <class U>
+std::pair<double, double> least_squares_line(const std::vector<PlotPoint>& points, U u) {
+  double n = 0, su = 0, sy = 0, suu = 0, suy = 0;
+  for (const PlotPoint& p : points) {
+    const double x = u(p.x);
+    n += 1;
+    su += x;
+    sy += p.y;
+    suu += x * x;
+    suy += x * p.y;
+  }
+  if (n == 0) return {kNaN, kNaN};
+  const double d = n * suu - su * su;
+  if (!(std::abs(d) > 1e-12 * (n * suu + 1e-300))) return {sy / n, 0.0};
+  const double c1 = (n * suy - su * sy) / d;
+  return {(sy - c1 * su) / n, c1};
 }
 
 /// Smallest and largest x of a set of curves' points (NaN, NaN when none).
