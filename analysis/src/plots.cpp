@@ -178,6 +178,13 @@ void axis_settings(Script& s, const PlotAxis& axis, const char* name) {
 
 void panel_script(Script& s, const PlotPanel& panel) {
   s.line("set title " + gp_string(panel.title));
+  // A margin on the autoscaled sides only (left, right, top, bottom), so that no point sits on
+  // the border while a range asked for (e.g. P(ϑ) from 0) stays as asked.
+  auto margin = [](const std::optional<double>& bound) {
+    return std::string(bound ? "0" : "graph 0.04");
+  };
+  s.line("set offsets " + margin(panel.x.min) + ", " + margin(panel.x.max) + ", " +
+         margin(panel.y.max) + ", " + margin(panel.y.min));
   axis_settings(s, panel.x, "x");
   axis_settings(s, panel.y, "y");
   std::vector<std::string> elements;

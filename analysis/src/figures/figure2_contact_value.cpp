@@ -104,6 +104,7 @@ Figure figure2(const Study& study) {
   line.points =
       sampled([](double nu) { return low_density_contact_value(nu); }, 0.0, std::max(nu_max, 0.1));
   left.curves.push_back(std::move(line));
+  left.x.max = std::min(0.95, 0.05 * std::ceil(20.0 * nu_max + 0.5));  // no point on the border
   plot.panels.push_back(std::move(left));
   f.tables.push_back(std::move(g));
 
