@@ -27,6 +27,8 @@ struct FitOptions {
   bool json = false;
   std::size_t theta_bins = 30;
   double nu_tolerance = 0.005;
+  std::vector<double> nu, mu;
+  std::string runs_where;
 };
 
 std::string status_name(analysis::EffectiveRoughnessStatus s) {
@@ -193,6 +195,7 @@ void print_series(std::ostream& out, const analysis::SeriesAnalysis& a) {
 void run_fit(const FitOptions& o) {
   analysis::LoadOptions load;
   load.theta_bins = o.theta_bins;
+  load.runs_where = o.runs_where;
   const std::vector<fs::path> files(o.stores.begin(), o.stores.end());
   const analysis::Campaign campaign = analysis::load_campaign(files, load);
   for (const auto& notice : campaign.notices)
@@ -203,7 +206,10 @@ void run_fit(const FitOptions& o) {
         "the campaign first)");
   analysis::FigureOptions options;
   options.match.nu_tolerance = o.nu_tolerance;
+  options.nu = o.nu;
+  options.mu = o.mu;
   const analysis::Study study = analysis::make_study(campaign, options);
+  for (const auto& notice : study.notices) std::cerr << "spinshear fit: note: " << notice << "\n";
   if (o.json) {
     json j;
     std::vector<std::string> sources;
@@ -244,6 +250,11 @@ void add_fit_command(CLI::App& app) {
                   "runs belong to one series when their nu_requested differ by at most this")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 0.1));
+  cmd->add_option("--nu", o->nu, "only the series of these requested nu; default all")
+      ->delimiter(',');
+  cmd->add_option("--mu", o->mu, "only the series of these mu; default all")->delimiter(',');
+  cmd->add_option("--runs", o->runs_where,
+                  "only the runs that satisfy this SQL condition on the runs table");
   cmd->callback([o]() { run_fit(*o); });
 }
 

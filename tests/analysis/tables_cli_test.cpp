@@ -368,6 +368,24 @@ TEST_F(TablesCommand, FitReportsEverySeriesAsJsonAndAsATable) {
                            "Phi~ = A + B r^2", "A_+", "B_+", "A_-", "Kanatani", "(B/3)"})
     EXPECT_NE(table.out.find(text), std::string::npos) << text << " missing from\n" << table.out;
 
+  // --nu chooses a series, --runs a condition on the runs table; a bad condition is named.
+  const auto chosen = run_spinshear({"fit", campaign_->string(), "--json", "--nu", "0.8"},
+                                    dir_->path());
+  ASSERT_EQ(chosen.exit_code, 0) << chosen.err;
+  const auto only = nlohmann::json::parse(chosen.out);
+  ASSERT_EQ(only["series"].size(), 1u);
+  EXPECT_NEAR(only["series"][0]["nu_requested"].get<double>(), 0.8, 1e-12);
+  EXPECT_NE(chosen.err.find("5 run(s) outside the chosen nu {0.8} left out"), std::string::npos)
+      << chosen.err;
+  const auto where = run_spinshear(
+      {"fit", campaign_->string(), "--json", "--runs", "gamma_dot > 0.006"}, dir_->path());
+  ASSERT_EQ(where.exit_code, 0) << where.err;
+  EXPECT_EQ(nlohmann::json::parse(where.out)["runs"], 3);
+  const auto broken =
+      run_spinshear({"fit", campaign_->string(), "--runs", "no_such_column = 1"}, dir_->path());
+  EXPECT_NE(broken.exit_code, 0);
+  EXPECT_NE(broken.err.find("--runs"), std::string::npos) << broken.err;
+
   // A file that is not a store is an error naming the file.
   const fs::path junk = dir_->path() / "junk.sqlite";
   { std::ofstream(junk) << "not a database"; }
