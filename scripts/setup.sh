@@ -14,6 +14,7 @@ packages=(
   libgtest-dev libgmock-dev googletest libbenchmark-dev
   gnuplot-nox
   help2man                        # the man pages, from the --help texts
+  python3-pandas poppler-utils   # docs/python.md and its test; pdfinfo checks `tables --format pdf`
   slurmctld slurmd slurm-client   # the one-node Slurm of the backend tests (scripts/slurm-local.sh)
   slurmdbd mariadb-server          # its accounting, for sacct (scripts/slurm-local.sh)
   "$@"

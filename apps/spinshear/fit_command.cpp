@@ -27,6 +27,8 @@ struct FitOptions {
   bool json = false;
   std::size_t theta_bins = 30;
   double nu_tolerance = 0.005;
+  std::vector<double> nu, mu;
+  std::string runs_where;
 };
 
 std::string status_name(analysis::EffectiveRoughnessStatus s) {
@@ -61,6 +63,10 @@ json series_json(const analysis::SeriesAnalysis& a) {
   if (a.angles) {
     j["beta_bar"] = {{"value", number(a.angles->mean_roughness)},
                      {"error", number(a.angles->mean_roughness_error)},
+                     {"error_independent", number(a.angles->mean_roughness_error_independent)},
+                     {"error_method", a.angles->error_method},
+                     {"weighted", number(a.angles->weighted_roughness)},
+                     {"weighted_error", number(a.angles->weighted_roughness_error)},
                      {"collisions", a.angles->collisions},
                      {"roughness_samples", a.angles->roughness_samples}};
   } else {
@@ -69,6 +75,8 @@ json series_json(const analysis::SeriesAnalysis& a) {
   if (a.roughness) {
     const auto& e = *a.roughness;
     j["beta_eff"] = {{"value", e.beta_eff},
+                     {"error", number(e.beta_eff_error)},
+                     {"misfit_width", number(e.delta_beta)},
                      {"delta_beta", number(e.delta_beta)},
                      {"C_min", e.C_min},
                      {"alpha", e.alpha},
@@ -137,14 +145,21 @@ void print_series(std::ostream& out, const analysis::SeriesAnalysis& a) {
   if (a.angles)
     out << "  beta_bar     "
         << padded(pm(a.angles->mean_roughness, a.angles->mean_roughness_error), 22) << "from "
-        << a.angles->roughness_samples << " of " << a.angles->collisions << " collisions\n";
+        << a.angles->roughness_samples << " of " << a.angles->collisions << " collisions ("
+        << a.angles->error_method << ")\n"
+        << "  beta_bar_w   "
+        << padded(pm(a.angles->weighted_roughness, a.angles->weighted_roughness_error), 22)
+        << "xi_t^2-weighted: -sum(xi_t' xi_t) / sum(xi_t^2), robust to xi_t -> 0\n";
   else
     out << "  beta_bar     -                     (no collisions recorded)\n";
   if (a.roughness) {
     const auto& e = *a.roughness;
     std::snprintf(line, sizeof line, "C_min = %.3g, %zu sigma_+ and %zu sigma_- terms, %s", e.C_min,
                   e.runs_used, e.sigma_minus_terms, status_name(e.status).c_str());
-    out << "  beta_eff     " << padded(pm(e.beta_eff, e.delta_beta), 22) << line << "\n";
+    out << "  beta_eff     " << padded(pm(e.beta_eff, e.beta_eff_error), 22) << line << "\n";
+    std::snprintf(line, sizeof line, "%.3g", e.delta_beta);
+    out << "               misfit width delta_beta = sqrt(C_min/alpha) = "
+        << (std::isfinite(e.delta_beta) ? line : "undefined (a single term)") << "\n";
     if (!e.message.empty()) out << "               (" << e.message << ")\n";
   } else {
     out << "  beta_eff     -                     (" << a.roughness_note << ")\n";
@@ -180,6 +195,7 @@ void print_series(std::ostream& out, const analysis::SeriesAnalysis& a) {
 void run_fit(const FitOptions& o) {
   analysis::LoadOptions load;
   load.theta_bins = o.theta_bins;
+  load.runs_where = o.runs_where;
   const std::vector<fs::path> files(o.stores.begin(), o.stores.end());
   const analysis::Campaign campaign = analysis::load_campaign(files, load);
   for (const auto& notice : campaign.notices)
@@ -190,7 +206,10 @@ void run_fit(const FitOptions& o) {
         "the campaign first)");
   analysis::FigureOptions options;
   options.match.nu_tolerance = o.nu_tolerance;
+  options.nu = o.nu;
+  options.mu = o.mu;
   const analysis::Study study = analysis::make_study(campaign, options);
+  for (const auto& notice : study.notices) std::cerr << "spinshear fit: note: " << notice << "\n";
   if (o.json) {
     json j;
     std::vector<std::string> sources;
@@ -231,6 +250,11 @@ void add_fit_command(CLI::App& app) {
                   "runs belong to one series when their nu_requested differ by at most this")
       ->capture_default_str()
       ->check(CLI::Range(0.0, 0.1));
+  cmd->add_option("--nu", o->nu, "only the series of these requested nu; default all")
+      ->delimiter(',');
+  cmd->add_option("--mu", o->mu, "only the series of these mu; default all")->delimiter(',');
+  cmd->add_option("--runs", o->runs_where,
+                  "only the runs that satisfy this SQL condition on the runs table");
   cmd->callback([o]() { run_fit(*o); });
 }
 

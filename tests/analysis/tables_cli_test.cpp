@@ -4,6 +4,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdlib>
+#include <fstream>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <set>
@@ -63,18 +65,19 @@ std::vector<fs::path>* TablesCommand::run_files_ = nullptr;
 const std::vector<std::string> kAllTables = {
     "runs",    "figure1", "figure2_g0",        "figure2_jamming",
     "figure3", "figure4", "figure4_reference", "figure5",
-    "figure6", "figure7", "figure8",           "figure8_coefficients"};
+    "figure6", "figure7", "figure8",           "figure8_coefficients", "figure9"};
 
 // Every column of every table is documented in docs/analysis.md as `name`.
 void expect_documented(const Csv& csv, const std::string& table) {
   static const std::string doc = sa::testing::read_text(SPINSHEAR_ANALYSIS_DOC);
   ASSERT_FALSE(doc.empty()) << "docs/analysis.md is missing";
   EXPECT_NE(doc.find("`" + table + ".csv`"), std::string::npos) << table << " is not documented";
-  for (const auto& header : csv.header) {
-    const auto bracket = header.find(" [");
-    ASSERT_NE(bracket, std::string::npos) << table << ": header " << header << " has no [unit]";
-    EXPECT_EQ(header.back(), ']') << header;
-    const std::string name = header.substr(0, bracket);
+  ASSERT_EQ(csv.units.size(), csv.header.size()) << table << ": the # units: line has "
+                                                 << csv.units.size() << " units";
+  for (std::size_t i = 0; i < csv.header.size(); ++i) {
+    const std::string& name = csv.header[i];
+    EXPECT_EQ(name.find_first_of(" []"), std::string::npos) << table << ": header " << name;
+    EXPECT_FALSE(csv.units[i].empty()) << table << ": column " << name << " has no unit";
     EXPECT_NE(doc.find("`" + name + "`"), std::string::npos)
         << table << ": column " << name << " undocumented";
   }
@@ -105,9 +108,10 @@ TEST_F(TablesCommand, WritesEveryFigureOfARichCampaignWithDocumentedColumns) {
       {"tables", campaign_->string(), "--out", out.string(), "--theta-bins", "9"}, dir_->path());
   ASSERT_EQ(result.exit_code, 0) << result.err;
   EXPECT_EQ(result.err.find("skipped"), std::string::npos) << result.err;
-  EXPECT_NE(result.err.find("8 of 8 figures written"), std::string::npos) << result.err;
-  // Partial figures say which panels are missing (no runs at μ = 0.8 or ν = 0.1 here).
-  EXPECT_NE(result.err.find("figure 6: no sheared runs at nu = 0.1, mu = 0.3"), std::string::npos)
+  EXPECT_NE(result.err.find("9 of 9 figures written"), std::string::npos) << result.err;
+  // What a figure leaves out is named with the reason: ν = 0.8 was sheared at one rate only.
+  EXPECT_NE(result.err.find("figure 1: nu = 0.8, mu = 0.3 left out: sheared at one rate only"),
+            std::string::npos)
       << result.err;
 
   std::map<std::string, Csv> tables;
@@ -127,7 +131,8 @@ TEST_F(TablesCommand, WritesEveryFigureOfARichCampaignWithDocumentedColumns) {
   // Which runs fed each figure.
   EXPECT_NE(tables["runs"].comments[3].find("runs (8)"), std::string::npos);
   EXPECT_NE(tables["figure1"].comments[3].find("runs (5)"), std::string::npos);
-  EXPECT_NE(tables["figure7"].comments[3].find("runs (3)"), std::string::npos);
+  // Both series are torque sweeps: figures 7 and 8 are drawn for both.
+  EXPECT_NE(tables["figure7"].comments[3].find("runs (8)"), std::string::npos);
 
   expect_filled(tables["runs"], "runs",
                 {"nu", "mu", "gamma_dot", "r", "r_err", "sigma_plus_tilde", "sigma_plus_tilde_err",
@@ -161,6 +166,15 @@ TEST_F(TablesCommand, WritesEveryFigureOfARichCampaignWithDocumentedColumns) {
   expect_filled(tables["figure8"], "figure8",
                 {"sigma_plus_tilde", "minus_sigma_minus_tilde", "fit_sigma_plus",
                  "fit_minus_sigma_minus", "kanatani_sigma_plus", "kanatani_minus_sigma_minus"});
+  // The structure of every point: Z and the hexatic order of the samples.
+  expect_filled(tables["figure9"], "figure9",
+                {"nu", "Z", "Z_err", "psi6_local", "psi6_local_err", "psi6_global",
+                 "crystalline_fraction"});
+  EXPECT_EQ(tables["figure9"].rows.size(), 8u);
+  for (std::size_t r = 0; r < tables["figure9"].rows.size(); ++r) {
+    EXPECT_GT(tables["figure9"].number(r, "psi6_local"), 0.0);
+    EXPECT_LE(tables["figure9"].number(r, "psi6_local"), 1.0);
+  }
   expect_filled(tables["figure8_coefficients"], "figure8_coefficients",
                 {"A", "A_err", "B", "B_err", "A_plus", "A_plus_err", "B_plus", "A_minus",
                  "A_minus_err", "kanatani_A_plus", "kanatani_B_plus", "kanatani_A_minus"});
@@ -180,12 +194,15 @@ TEST_F(TablesCommand, WritesEveryFigureOfARichCampaignWithDocumentedColumns) {
 
   // Kanatani's coefficients are those of the Φ̃ fit: A_+ = A, B_+ = A_− = B/3.
   const Csv& c = tables["figure8_coefficients"];
-  ASSERT_EQ(c.rows.size(), 1u);
-  EXPECT_NEAR(c.number(0, "kanatani_A_plus"), c.number(0, "A"), 1e-8 * std::abs(c.number(0, "A")));
-  EXPECT_NEAR(c.number(0, "kanatani_B_plus"), c.number(0, "B") / 3.0,
-              1e-8 * std::abs(c.number(0, "B")));
-  EXPECT_NEAR(c.number(0, "kanatani_A_minus"), c.number(0, "B") / 3.0,
-              1e-8 * std::abs(c.number(0, "B")));
+  ASSERT_EQ(c.rows.size(), 2u);
+  for (std::size_t row = 0; row < 2; ++row) {
+    EXPECT_NEAR(c.number(row, "kanatani_A_plus"), c.number(row, "A"),
+                1e-8 * std::abs(c.number(row, "A")));
+    EXPECT_NEAR(c.number(row, "kanatani_B_plus"), c.number(row, "B") / 3.0,
+                1e-8 * std::abs(c.number(row, "B")));
+    EXPECT_NEAR(c.number(row, "kanatani_A_minus"), c.number(row, "B") / 3.0,
+                1e-8 * std::abs(c.number(row, "B")));
+  }
 
   // The same tables from the run files given one by one (no merged database).
   std::vector<std::string> arguments{"tables"};
@@ -203,27 +220,21 @@ TEST_F(TablesCommand, SkipsTheFiguresAStoreCannotFeedAndSaysWhatTheyNeed) {
   const auto result =
       run_spinshear({"tables", sparse_->string(), "--out", out.string()}, dir_->path());
   ASSERT_EQ(result.exit_code, 0) << result.err;
-  EXPECT_NE(result.err.find(
-                "skipped figure 1: figure 1 needs runs at mu = 0.3, nu = 0.7 and gamma_dot in "
-                "{0.5,1,2}e-3; found none"),
+  const std::string found = "found nu = 0.5, mu = 0.3 (1 sheared of 1 points)";
+  EXPECT_NE(result.err.find("skipped figure 1: figure 1 needs sheared runs of one (nu, mu) at two "
+                            "or more shear rates gamma_dot; " + found),
             std::string::npos)
       << result.err;
-  EXPECT_NE(result.err.find("skipped figure 3: figure 3 needs runs without torque"),
-            std::string::npos);
-  EXPECT_NE(
-      result.err.find("skipped figure 6: figure 6 needs sheared runs at nu in {0.1, 0.7} and mu in "
-                      "{0.3, 0.8}"),
-      std::string::npos);
-  EXPECT_NE(result.err.find("skipped figure 7: figure 7 needs sheared runs at nu = 0.8"),
-            std::string::npos);
-  EXPECT_NE(result.err.find("skipped figure 8: figure 8 needs sheared runs at nu = 0.8"),
-            std::string::npos);
-  EXPECT_NE(result.err.find("3 of 8 figures written"), std::string::npos) << result.err;
-  for (const char* written :
-       {"runs", "figure2_g0", "figure2_jamming", "figure4", "figure4_reference", "figure5"})
+  EXPECT_NE(result.err.find("skipped figure 7: figure 7 needs a torque sweep: sheared runs of one "
+                            "(nu, mu) at two or more torques tau_scaled; " + found),
+            std::string::npos)
+      << result.err;
+  EXPECT_NE(result.err.find("skipped figure 8: figure 8 needs a torque sweep"), std::string::npos);
+  EXPECT_NE(result.err.find("6 of 9 figures written"), std::string::npos) << result.err;
+  for (const char* written : {"runs", "figure2_g0", "figure2_jamming", "figure3", "figure4",
+                              "figure4_reference", "figure5", "figure6", "figure9"})
     EXPECT_TRUE(fs::exists(out / (std::string(written) + ".csv"))) << written;
-  for (const char* skipped :
-       {"figure1", "figure3", "figure6", "figure7", "figure8", "figure8_coefficients"})
+  for (const char* skipped : {"figure1", "figure7", "figure8", "figure8_coefficients"})
     EXPECT_FALSE(fs::exists(out / (std::string(skipped) + ".csv"))) << skipped;
   expect_filled(read_csv(out / "figure5.csv"), "figure5", {"beta_bar", "beta_eff"});
 }
@@ -235,7 +246,7 @@ TEST_F(TablesCommand, PlotsWithGnuplotAndSaysHowToGetItWithout) {
   const auto result =
       run_spinshear({"tables", campaign_->string(), "--out", out.string(), "--plot"}, dir_->path());
   ASSERT_EQ(result.exit_code, 0) << result.err;
-  for (int k = 1; k <= 8; ++k) {
+  for (int k = 1; k <= 9; ++k) {
     const fs::path png = out / ("figure" + std::to_string(k) + ".png");
     ASSERT_TRUE(fs::exists(png)) << png << "\n" << result.err;
     const std::string bytes = sa::testing::read_text(png);
@@ -243,6 +254,44 @@ TEST_F(TablesCommand, PlotsWithGnuplotAndSaysHowToGetItWithout) {
     EXPECT_EQ(bytes.substr(1, 3), "PNG");
     EXPECT_TRUE(fs::exists(out / ("figure" + std::to_string(k) + ".gp")));
   }
+
+  // The scripts name their picture relative to their own folder: rerun from there, they redraw.
+  fs::remove(out / "figure4.png");
+  const std::string redraw = "cd '" + out.string() + "' && gnuplot figure4.gp >/dev/null 2>&1";
+  ASSERT_EQ(std::system(redraw.c_str()), 0);
+  EXPECT_TRUE(fs::exists(out / "figure4.png"));
+  EXPECT_EQ(sa::testing::read_text(out / "figure4.gp").find(out.string()), std::string::npos)
+      << "the script holds an absolute path";
+
+  // --format pdf: vector pictures (pdfcairo), each a valid PDF of one page.
+  const fs::path pdf_out = dir_->path() / "tables-pdf";
+  const auto pdf = run_spinshear(
+      {"tables", campaign_->string(), "--out", pdf_out.string(), "--plot", "--format", "pdf"},
+      dir_->path());
+  ASSERT_EQ(pdf.exit_code, 0) << pdf.err;
+  for (int k = 1; k <= 9; ++k) {
+    const fs::path file = pdf_out / ("figure" + std::to_string(k) + ".pdf");
+    ASSERT_TRUE(fs::exists(file)) << file << "\n" << pdf.err;
+    EXPECT_EQ(sa::testing::read_text(file).substr(0, 5), "%PDF-");
+    const fs::path info = pdf_out / "pdfinfo.txt";
+    const std::string command =
+        "pdfinfo '" + file.string() + "' >'" + info.string() + "' 2>&1";
+    ASSERT_EQ(std::system(command.c_str()), 0) << sa::testing::read_text(info);
+    EXPECT_NE(sa::testing::read_text(info).find("Pages:           1"), std::string::npos)
+        << sa::testing::read_text(info);
+  }
+  // --format svg, and a format gnuplot has no terminal for is refused by name.
+  const auto svg = run_spinshear({"tables", campaign_->string(), "--out",
+                                  (dir_->path() / "tables-svg").string(), "--plot", "--format",
+                                  "svg"},
+                                 dir_->path());
+  ASSERT_EQ(svg.exit_code, 0) << svg.err;
+  EXPECT_NE(sa::testing::read_text(dir_->path() / "tables-svg" / "figure8.svg").find("<svg"),
+            std::string::npos);
+  const auto bad = run_spinshear(
+      {"tables", campaign_->string(), "--plot", "--format", "jpeg"}, dir_->path());
+  EXPECT_NE(bad.exit_code, 0);
+  EXPECT_NE(bad.err.find("--format"), std::string::npos) << bad.err;
 
   // Without gnuplot on PATH the tables are still written and the message says what to install.
   const fs::path bare = dir_->path() / "tables-no-gnuplot";
@@ -254,6 +303,36 @@ TEST_F(TablesCommand, PlotsWithGnuplotAndSaysHowToGetItWithout) {
   EXPECT_NE(without.err.find("apt-get install gnuplot-nox"), std::string::npos) << without.err;
   EXPECT_TRUE(fs::exists(bare / "figure8.csv"));
   EXPECT_FALSE(fs::exists(bare / "figure1.png"));
+}
+
+// The recipe of docs/python.md, taken from the doc itself, reads the store's views and every
+// table of the folder with pandas.
+TEST_F(TablesCommand, PandasRecipeOfDocsPythonReadsTheStoreAndTheTables) {
+  const fs::path out = dir_->path() / "tables-pandas";
+  const auto tables =
+      run_spinshear({"tables", campaign_->string(), "--out", out.string()}, dir_->path());
+  ASSERT_EQ(tables.exit_code, 0) << tables.err;
+  const std::string doc = sa::testing::read_text(SPINSHEAR_PYTHON_DOC);
+  const auto begin = doc.find("```python\n");
+  ASSERT_NE(begin, std::string::npos) << "docs/python.md has no python block";
+  const auto end = doc.find("```", begin + 10);
+  const fs::path recipe = dir_->path() / "recipe.py";
+  { std::ofstream(recipe) << doc.substr(begin + 10, end - begin - 10); }
+  const fs::path stdout_file = dir_->path() / "recipe.out", stderr_file = dir_->path() / "recipe.err";
+  // Debian's python3-pandas belongs to the system interpreter (a pyenv python3 on PATH lacks it).
+  const std::string python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+  const std::string command = python + " '" + recipe.string() + "' '" + campaign_->string() + "' '" +
+                              out.string() + "' >'" + stdout_file.string() + "' 2>'" +
+                              stderr_file.string() + "'";
+  const int status = std::system(command.c_str());
+  struct {
+    std::string out, err;
+  } run{sa::testing::read_text(stdout_file), sa::testing::read_text(stderr_file)};
+  ASSERT_EQ(status, 0) << run.err << run.out;
+  EXPECT_NE(run.out.find("8 runs"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("unit of beta_bar: 1"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("figure9.csv: 8 rows"), std::string::npos) << run.out;
+  EXPECT_NE(run.out.find("figure4.csv: 60 rows"), std::string::npos) << run.out;
 }
 
 TEST_F(TablesCommand, FitReportsEverySeriesAsJsonAndAsATable) {
@@ -290,6 +369,24 @@ TEST_F(TablesCommand, FitReportsEverySeriesAsJsonAndAsATable) {
   for (const char* text : {"nu = 0.7, mu = 0.3", "nu = 0.8, mu = 0.3", "beta_bar", "beta_eff",
                            "Phi~ = A + B r^2", "A_+", "B_+", "A_-", "Kanatani", "(B/3)"})
     EXPECT_NE(table.out.find(text), std::string::npos) << text << " missing from\n" << table.out;
+
+  // --nu chooses a series, --runs a condition on the runs table; a bad condition is named.
+  const auto chosen = run_spinshear({"fit", campaign_->string(), "--json", "--nu", "0.8"},
+                                    dir_->path());
+  ASSERT_EQ(chosen.exit_code, 0) << chosen.err;
+  const auto only = nlohmann::json::parse(chosen.out);
+  ASSERT_EQ(only["series"].size(), 1u);
+  EXPECT_NEAR(only["series"][0]["nu_requested"].get<double>(), 0.8, 1e-12);
+  EXPECT_NE(chosen.err.find("5 run(s) outside the chosen nu {0.8} left out"), std::string::npos)
+      << chosen.err;
+  const auto where = run_spinshear(
+      {"fit", campaign_->string(), "--json", "--runs", "gamma_dot > 0.006"}, dir_->path());
+  ASSERT_EQ(where.exit_code, 0) << where.err;
+  EXPECT_EQ(nlohmann::json::parse(where.out)["runs"], 3);
+  const auto broken =
+      run_spinshear({"fit", campaign_->string(), "--runs", "no_such_column = 1"}, dir_->path());
+  EXPECT_NE(broken.exit_code, 0);
+  EXPECT_NE(broken.err.find("--runs"), std::string::npos) << broken.err;
 
   // A file that is not a store is an error naming the file.
   const fs::path junk = dir_->path() / "junk.sqlite";

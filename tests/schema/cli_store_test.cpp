@@ -331,7 +331,8 @@ TEST(CliStore, AFullDiskStopsTheRunWithACleanErrorAndTheRerunCompletesIt) {
   ASSERT_EQ(run_spinshear(long_run(reference, "500"), dir.path()).exit_code, 0);
   const auto file = dir / "full.sqlite";
   ProcessOptions small_disk;
-  small_disk.file_size_limit = 400 * 1024;  // bytes any file of the process may reach
+  // Half the size of the complete store: past the schema and the first commits, short of the end.
+  small_disk.file_size_limit = std::filesystem::file_size(reference) / 2;
   const ProcessResult full = run_spinshear(long_run(file, "500"), dir.path(), small_disk);
   ASSERT_NE(full.exit_code, 0) << describe(full);
   EXPECT_EQ(full.signal, 0) << describe(full);
