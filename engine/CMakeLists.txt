@@ -4,6 +4,7 @@ add_library(spinshear_engine
   src/initial_state.cpp
   src/neighbour_list.cpp
   src/simulation.cpp
+  src/collision_tracker.cpp
   src/measurement.cpp
   src/protocol.cpp
   src/checkpoint.cpp

@@ -15,7 +15,7 @@ class LeesEdwardsBox {
  public:
   LeesEdwardsBox() = default;
   LeesEdwardsBox(double length, double gamma_dot, double dt)
-      : length_(length), gamma_dot_(gamma_dot), dt_(dt) {}
+      : length_(length), inverse_length_(1.0 / length), gamma_dot_(gamma_dot), dt_(dt) {}
 
   double length() const { return length_; }
   double area() const { return length_ * length_; }
@@ -39,25 +39,45 @@ class LeesEdwardsBox {
     return delta >= length_ ? 0.0 : delta;
   }
 
-  /// Minimum image of r_j − r_i for the offset `delta` (physics.md §3).
-  Separation minimum_image(double dx, double dy, double delta) const {
+  /// Minimum image of r_j − r_i for the offset `delta` (physics.md §3): the one minimum-image
+  /// code of the engine. `Sheared = false` is the plain periodic box (γ̇ = 0): no x shift and
+  /// no image velocity, so the force loop of an unsheared scene does no shear arithmetic.
+  template <bool Sheared = true>
+  Separation image(double dx, double dy, double delta) const {
     double dvx = 0.0;
     const double half = 0.5 * length_;
     if (dy > half) {
       dy -= length_;
-      dx -= delta;
-      dvx = -image_velocity();
+      if constexpr (Sheared) {
+        dx -= delta;
+        dvx = -image_velocity();
+      }
     } else if (dy < -half) {
       dy += length_;
-      dx += delta;
-      dvx = image_velocity();
+      if constexpr (Sheared) {
+        dx += delta;
+        dvx = image_velocity();
+      }
     }
-    dx -= length_ * std::floor(dx / length_ + 0.5);
+    dx -= length_ * std::rint(dx * inverse_length_);
     return {dx, dy, dvx};
+  }
+  Separation minimum_image(double dx, double dy, double delta) const { return image<true>(dx, dy, delta); }
+
+  /// A coordinate moved back into [0, L): one period in the common case, exactly otherwise.
+  double wrap(double v) const {
+    if (v >= length_) v -= length_;
+    else if (v < 0.0) v += length_;
+    if (v >= length_ || v < 0.0) {  // far outside (only after the −Δ shift): wrap exactly
+      v -= length_ * std::floor(v / length_);
+      if (v >= length_) v = 0.0;
+    }
+    return v;
   }
 
  private:
   double length_ = 0.0;
+  double inverse_length_ = 0.0;
   double gamma_dot_ = 0.0;
   double dt_ = 0.0;
 };

@@ -8,6 +8,7 @@
 
 #include "spinshear/engine/box.hpp"
 #include "spinshear/engine/collision.hpp"
+#include "spinshear/engine/collision_tracker.hpp"
 #include "spinshear/engine/initial_state.hpp"
 #include "spinshear/engine/neighbour_list.hpp"
 #include "spinshear/engine/particles.hpp"
@@ -70,7 +71,7 @@ class Simulation {
   void start_tracking(CollisionSink* sink);
   /// Ends tracking; collisions still going are handed over with complete = false.
   void stop_tracking();
-  bool tracking() const { return sink_ != nullptr; }
+  bool tracking() const { return tracker_.active(); }
 
   /// Recomputes the contact forces for the current state without stepping (diagnostics and
   /// tests): velocities as they are now.
@@ -88,28 +89,14 @@ class Simulation {
   void set_particles(const Particles& particles);
 
  private:
-  template <class Kind, bool Measure, bool Track>
-  void step_impl();
-  template <class Kind, bool Measure, bool Track>
-  void evaluate_forces();
-  template <class Kind>
-  void kick_drift();
-  template <class Kind>
-  void kick();
-  template <int FrictionMode, bool Torque, bool Shear>
+  template <class Normal, class Tangential, class Torque, class Boundary, class Tracking>
   void install_kernels();
+  template <class Law, class Torque, class Boundary, class Tracking, bool Measure>
+  void step_impl();
+  template <class Law, class Boundary, class Tracking, bool Measure>
+  void evaluate_forces();
   void select_kernels();
   void rebuild_list();
-
-  std::int32_t open_collision(const OpenCollision& collision, std::uint32_t pair);
-  std::size_t find_collision_events(std::size_t touching_count);
-  void close_collision(std::int32_t slot, const ContactKinematics& post, bool complete);
-  void add_contact(std::uint32_t i, std::uint32_t j, std::int32_t slot);
-  void remove_contact(std::uint32_t i, std::uint32_t j);
-  void mark_changed(std::uint32_t particle);
-  void update_interference();
-  void handle_collision_events(std::size_t count);
-  void reset_contacts();
 
   Scene scene_;
   EffectSet effects_;
@@ -120,29 +107,10 @@ class Simulation {
   PlacementReport placement_;
   std::uint64_t step_ = 0;
   ContactSums sums_;
+  CollisionTracker tracker_;
 
   using StepFunction = void (Simulation::*)();
-  using ForceFunction = void (Simulation::*)();
-  StepFunction plain_step_ = nullptr, measured_step_ = nullptr;
-  ForceFunction measured_forces_ = nullptr;
-
-  // Collision tracking: a slot per open collision, linked from the pair list.
-  CollisionSink* sink_ = nullptr;
-  std::vector<std::int32_t> pair_slot_;
-  std::vector<OpenCollision> slots_;
-  std::vector<std::int32_t> free_slots_;
-  static constexpr std::uint32_t kNoPair = ~std::uint32_t{0};
-  std::vector<std::uint32_t> slot_pair_;  ///< pair index of each open slot; kNoPair when free
-  std::vector<std::uint64_t> slot_seen_;  ///< last step at which the slot's pair touched
-  static constexpr std::uint32_t kMaxContacts = 16;
-  std::vector<std::uint8_t> contact_count_;     ///< contacts of each particle
-  std::vector<std::uint32_t> contact_partner_;  ///< kMaxContacts partners per particle
-  std::vector<std::int32_t> contact_slot_;      ///< the open collision of each contact
-  std::vector<std::uint8_t> contacts_changed_;  ///< contacts opened or closed this step
-  std::vector<std::uint32_t> changed_particles_;
-  std::vector<std::uint32_t> collision_events_;  ///< pairs whose collision begins or ends
-  std::vector<std::uint32_t> touching_pairs_;    ///< pairs in contact at this step's forces
-  std::vector<double> touching_overlaps_;        ///< and their overlaps l
+  StepFunction plain_step_ = nullptr, measured_step_ = nullptr, measured_forces_ = nullptr;
 };
 
 }  // namespace spinshear::engine

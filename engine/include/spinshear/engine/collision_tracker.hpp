@@ -1,0 +1,89 @@
+#pragma once
+// Collision tracking of physics.md §7: which pairs begin and end a collision at each step,
+// their pre and post kinematics, deepest overlap and interference number n_int.
+//
+// The force loop only notes the pairs in contact and their overlaps (`touching`); after the
+// loop `end_step` looks the open collisions up in a loop of independent loads, so that no
+// cache miss stalls the force loop.
+#include <cstdint>
+#include <utility>
+#include <vector>
+
+#include "spinshear/engine/box.hpp"
+#include "spinshear/engine/collision.hpp"
+#include "spinshear/engine/neighbour_list.hpp"
+#include "spinshear/engine/particles.hpp"
+
+namespace spinshear::engine {
+
+class CollisionTracker {
+ public:
+  bool active() const { return sink_ != nullptr; }
+  CollisionSink* sink() const { return sink_; }
+
+  /// Tracking from the next step on; pairs touching now are followed without a record.
+  void start(CollisionSink* sink, const NeighbourList& list, const Particles& p,
+             const LeesEdwardsBox& box, std::uint64_t step);
+  /// Hands the collisions still going to the sink with complete = false and ends tracking.
+  void stop(std::uint64_t step);
+
+  /// The force loop's scratch: room for every listed pair.
+  void begin_step(std::size_t pair_count) {
+    touching_pairs_.resize(pair_count);
+    touching_overlaps_.resize(pair_count);
+  }
+  std::uint32_t* touching_pairs() { return touching_pairs_.data(); }
+  double* touching_overlaps() { return touching_overlaps_.data(); }
+  /// Opens and closes the collisions of this step from the `count` touching pairs noted.
+  void end_step(std::size_t count, const NeighbourList& list, const Particles& p,
+                const LeesEdwardsBox& box, std::uint64_t step);
+
+  /// Around a rebuild of the pair list: the open collisions by particle pair, then carried
+  /// over to the new pair indices.
+  std::vector<std::pair<std::uint64_t, std::int32_t>> open_by_pair() const;
+  void carry_over(const std::vector<std::pair<std::uint64_t, std::int32_t>>& open,
+                  const NeighbourList& list);
+
+  // Exact state (checkpoints).
+  const std::vector<std::int32_t>& pair_slot() const { return pair_slot_; }
+  const std::vector<OpenCollision>& open_collisions() const { return slots_; }
+  const std::vector<std::int32_t>& free_slots() const { return free_slots_; }
+  void restore(CollisionSink* sink, std::vector<std::int32_t> pair_slot,
+               std::vector<OpenCollision> slots, std::vector<std::int32_t> free_slots,
+               const NeighbourList& list, std::size_t particles, std::uint64_t step);
+  void clear();
+
+ private:
+  std::int32_t open_collision(const OpenCollision& collision, std::uint32_t pair,
+                              std::uint64_t step);
+  std::size_t find_events(std::size_t touching_count, std::uint64_t step);
+  void handle_events(std::size_t count, const NeighbourList& list, const Particles& p,
+                     const LeesEdwardsBox& box, std::uint64_t step);
+  void close_collision(std::int32_t slot, const ContactKinematics& post, bool complete,
+                       std::uint64_t step);
+  void add_contact(std::uint32_t i, std::uint32_t j, std::int32_t slot);
+  void remove_contact(std::uint32_t i, std::uint32_t j);
+  void mark_changed(std::uint32_t particle);
+  void update_interference();
+  void reset_contacts(std::size_t particles);
+
+  CollisionSink* sink_ = nullptr;
+  // A slot per open collision, linked from the pair list.
+  std::vector<std::int32_t> pair_slot_;
+  std::vector<OpenCollision> slots_;
+  std::vector<std::int32_t> free_slots_;
+  static constexpr std::uint32_t kNoPair = ~std::uint32_t{0};
+  std::vector<std::uint32_t> slot_pair_;  ///< pair index of each open slot; kNoPair when free
+  std::vector<std::uint64_t> slot_seen_;  ///< last step at which the slot's pair touched
+  static constexpr std::uint32_t kMaxContacts = 16;
+  std::vector<std::uint8_t> contact_count_;     ///< contacts of each particle
+  std::vector<std::uint32_t> contact_partner_;  ///< kMaxContacts partners per particle
+  std::vector<std::int32_t> contact_slot_;      ///< the open collision of each contact
+  std::vector<std::uint8_t> contacts_changed_;  ///< contacts opened or closed this step
+  std::vector<std::uint32_t> changed_particles_;
+  std::vector<std::uint32_t> events_;          ///< pairs whose collision begins or ends
+  std::vector<std::uint32_t> touching_pairs_;  ///< pairs in contact at this step's forces
+  std::vector<double> touching_overlaps_;      ///< and their overlaps l
+};
+
+}  // namespace spinshear::engine

@@ -1,0 +1,277 @@
+#include "spinshear/engine/collision_tracker.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <stdexcept>
+
+#include "spinshear/engine/contact_law.hpp"
+
+namespace spinshear::engine {
+
+namespace {
+std::uint64_t pair_key(std::uint32_t i, std::uint32_t j) {
+  return (static_cast<std::uint64_t>(i) << 32) | j;
+}
+}  // namespace
+
+void CollisionTracker::start(CollisionSink* sink, const NeighbourList& list, const Particles& p,
+                             const LeesEdwardsBox& box, std::uint64_t step) {
+  if (sink == nullptr) throw std::invalid_argument("start_tracking needs a collision sink");
+  if (sink_ != nullptr) stop(step);
+  sink_ = sink;
+  reset_contacts(p.size());
+  slots_.clear();
+  slot_pair_.clear();
+  slot_seen_.clear();
+  free_slots_.clear();
+  pair_slot_.assign(list.pair_count(), -1);
+  // Pairs touching now began before tracking: follow them to their end without a record.
+  const double delta = box.offset(step);
+  for (std::size_t k = 0; k < list.pair_count(); ++k) {
+    const std::uint32_t i = list.first[k], j = list.second[k];
+    const Separation s = box.minimum_image(p.x[j] - p.x[i], p.y[j] - p.y[i], delta);
+    if (s.dx * s.dx + s.dy * s.dy < kContactDistance * kContactDistance) {
+      pair_slot_[k] =
+          open_collision({i, j, step, {}, 0.0, 0, true}, static_cast<std::uint32_t>(k), step);
+      add_contact(i, j, pair_slot_[k]);
+    }
+  }
+  update_interference();
+}
+
+void CollisionTracker::stop(std::uint64_t step) {
+  if (sink_ == nullptr) return;
+  for (std::size_t k = 0; k < pair_slot_.size(); ++k)
+    if (pair_slot_[k] >= 0) close_collision(pair_slot_[k], {}, false, step);
+  clear();
+}
+
+void CollisionTracker::clear() {
+  pair_slot_.clear();
+  slots_.clear();
+  slot_pair_.clear();
+  slot_seen_.clear();
+  free_slots_.clear();
+  contact_partner_.clear();
+  changed_particles_.clear();
+  contact_count_.clear();
+  contact_slot_.clear();
+  contacts_changed_.clear();
+  sink_ = nullptr;
+}
+
+std::vector<std::pair<std::uint64_t, std::int32_t>> CollisionTracker::open_by_pair() const {
+  std::vector<std::pair<std::uint64_t, std::int32_t>> open;
+  for (std::size_t slot = 0; slot < slots_.size(); ++slot)
+    if (slot_pair_[slot] != kNoPair)
+      open.emplace_back(pair_key(slots_[slot].i, slots_[slot].j), static_cast<std::int32_t>(slot));
+  std::sort(open.begin(), open.end());
+  return open;
+}
+
+// Only pairs whose first particle has a contact can hold an open collision; those few are
+// looked up among the open collisions.
+void CollisionTracker::carry_over(const std::vector<std::pair<std::uint64_t, std::int32_t>>& open,
+                                  const NeighbourList& list) {
+  pair_slot_.assign(list.pair_count(), -1);
+  std::size_t carried = 0;
+  for (std::size_t k = 0; k < pair_slot_.size() && carried < open.size(); ++k) {
+    if (contact_count_[list.first[k]] == 0) continue;
+    const std::uint64_t key = pair_key(list.first[k], list.second[k]);
+    const auto it = std::lower_bound(open.begin(), open.end(), std::pair{key, std::int32_t{-1}});
+    if (it == open.end() || it->first != key) continue;
+    pair_slot_[k] = it->second;
+    slot_pair_[static_cast<std::size_t>(it->second)] = static_cast<std::uint32_t>(k);
+    ++carried;
+  }
+  // The list holds every pair closer than 2a + skin, so a touching pair cannot be dropped.
+  if (carried != open.size())
+    throw std::logic_error("neighbour-list rebuild lost an open collision");
+}
+
+void CollisionTracker::restore(CollisionSink* sink, std::vector<std::int32_t> pair_slot,
+                               std::vector<OpenCollision> slots,
+                               std::vector<std::int32_t> free_slots, const NeighbourList& list,
+                               std::size_t particles, std::uint64_t step) {
+  sink_ = sink;
+  pair_slot_ = std::move(pair_slot);
+  slots_ = std::move(slots);
+  free_slots_ = std::move(free_slots);
+  slot_pair_.assign(slots_.size(), kNoPair);
+  slot_seen_.assign(slots_.size(), step);
+  for (std::size_t k = 0; k < pair_slot_.size(); ++k)
+    if (pair_slot_[k] >= 0)
+      slot_pair_[static_cast<std::size_t>(pair_slot_[k])] = static_cast<std::uint32_t>(k);
+  if (sink_ != nullptr) {
+    // The contacts are exactly the open collisions: rebuild them (n_int is order-free).
+    reset_contacts(particles);
+    for (std::size_t k = 0; k < pair_slot_.size(); ++k)
+      if (pair_slot_[k] >= 0) add_contact(list.first[k], list.second[k], pair_slot_[k]);
+    for (std::uint32_t particle : changed_particles_) contacts_changed_[particle] = 0;
+    changed_particles_.clear();
+  }
+}
+
+std::int32_t CollisionTracker::open_collision(const OpenCollision& collision, std::uint32_t pair,
+                                              std::uint64_t step) {
+  std::int32_t slot;
+  if (!free_slots_.empty()) {
+    slot = free_slots_.back();
+    free_slots_.pop_back();
+    slots_[static_cast<std::size_t>(slot)] = collision;
+  } else {
+    slot = static_cast<std::int32_t>(slots_.size());
+    slots_.push_back(collision);
+    slot_pair_.push_back(kNoPair);
+    slot_seen_.push_back(0);
+  }
+  slot_pair_[static_cast<std::size_t>(slot)] = pair;
+  slot_seen_[static_cast<std::size_t>(slot)] = step;
+  return slot;
+}
+
+void CollisionTracker::end_step(std::size_t count, const NeighbourList& list, const Particles& p,
+                                const LeesEdwardsBox& box, std::uint64_t step) {
+  handle_events(find_events(count, step), list, p, box, step);
+  update_interference();
+}
+
+// The collisions that begin or end at this step (§7), in pair order, from the pairs the force
+// loop found touching: a touching pair without an open collision begins one; an open collision
+// whose pair was not touching has reached its first step with l = 0 again, and ends.
+std::size_t CollisionTracker::find_events(std::size_t touching_count, std::uint64_t step) {
+  events_.resize(pair_slot_.size());
+  std::size_t count = 0;
+  for (std::size_t k = 0; k < touching_count; ++k) {
+    const std::uint32_t pair = touching_pairs_[k];
+    const std::int32_t slot = pair_slot_[pair];
+    if (slot < 0) {
+      events_[count++] = pair;
+    } else {
+      slot_seen_[static_cast<std::size_t>(slot)] = step;
+      double& deepest = slots_[static_cast<std::size_t>(slot)].max_overlap;
+      deepest = std::max(deepest, touching_overlaps_[k]);
+    }
+  }
+  const std::size_t begun = count;
+  for (std::size_t slot = 0; slot < slots_.size(); ++slot)
+    if (slot_pair_[slot] != kNoPair && slot_seen_[slot] != step)
+      events_[count++] = slot_pair_[slot];
+  if (count > begun)
+    std::sort(events_.begin(), events_.begin() + static_cast<std::ptrdiff_t>(count));
+  return count;
+}
+
+void CollisionTracker::close_collision(std::int32_t slot, const ContactKinematics& post,
+                                       bool complete, std::uint64_t step) {
+  const OpenCollision& c = slots_[static_cast<std::size_t>(slot)];
+  if (!c.ignored && sink_ != nullptr) {
+    CollisionRecord record;
+    record.i = c.i;
+    record.j = c.j;
+    record.first_step = c.first_step;
+    record.last_step = complete ? step - 1 : step;
+    record.pre = c.pre;
+    record.post = post;
+    record.max_overlap = c.max_overlap;
+    record.interference = c.interference;
+    record.complete = complete;
+    sink_->on_collision(record);
+  }
+  slot_pair_[static_cast<std::size_t>(slot)] = kNoPair;
+  free_slots_.push_back(slot);
+}
+
+// Opens and closes the collisions found by the force loop, in pair order (§7). The kinematics
+// are recomputed exactly as the loop computed them: positions and velocities are unchanged.
+void CollisionTracker::handle_events(std::size_t count, const NeighbourList& list,
+                                     const Particles& p, const LeesEdwardsBox& box,
+                                     std::uint64_t step) {
+  const double delta = box.offset(step);
+  for (std::size_t e = 0; e < count; ++e) {
+    const std::uint32_t pair = events_[e];
+    const std::uint32_t i = list.first[pair], j = list.second[pair];
+    const Separation s = box.minimum_image(p.x[j] - p.x[i], p.y[j] - p.y[i], delta);
+    const double distance = std::sqrt(s.dx * s.dx + s.dy * s.dy);
+    const double kx = s.dx / distance, ky = s.dy / distance;
+    const double dvx = p.vx[j] - p.vx[i] + s.dvx, dvy = p.vy[j] - p.vy[i];
+    const ContactKinematics kinematics{kx, ky, -(dvx * kx + dvy * ky),
+                                       (dvx * ky - dvy * kx) + kRadius * (p.omega[i] + p.omega[j])};
+    std::int32_t& slot = pair_slot_[pair];
+    if (slot >= 0) {
+      remove_contact(i, j);
+      close_collision(slot, kinematics, true, step);
+      slot = -1;
+    } else {
+      slot = open_collision({i, j, step, kinematics, kContactDistance - distance, 0, false}, pair,
+                            step);
+      add_contact(i, j, slot);
+    }
+  }
+}
+
+// The contacts of each particle, kept up to date at the opening and closing of collisions.
+void CollisionTracker::add_contact(std::uint32_t i, std::uint32_t j, std::int32_t slot) {
+  for (auto [a, b] : {std::pair{i, j}, std::pair{j, i}}) {
+    std::uint8_t& count = contact_count_[a];
+    if (count < kMaxContacts) {
+      contact_partner_[a * kMaxContacts + count] = b;
+      contact_slot_[a * kMaxContacts + count] = slot;
+      ++count;
+    }
+    mark_changed(a);
+  }
+}
+
+void CollisionTracker::remove_contact(std::uint32_t i, std::uint32_t j) {
+  for (auto [a, b] : {std::pair{i, j}, std::pair{j, i}}) {
+    std::uint8_t& count = contact_count_[a];
+    for (std::uint32_t k = 0; k < count; ++k)
+      if (contact_partner_[a * kMaxContacts + k] == b) {
+        --count;
+        contact_partner_[a * kMaxContacts + k] = contact_partner_[a * kMaxContacts + count];
+        contact_slot_[a * kMaxContacts + k] = contact_slot_[a * kMaxContacts + count];
+        break;
+      }
+    mark_changed(a);
+  }
+}
+
+void CollisionTracker::mark_changed(std::uint32_t particle) {
+  if (!contacts_changed_[particle]) {
+    contacts_changed_[particle] = 1;
+    changed_particles_.push_back(particle);
+  }
+}
+
+// n_int (§7): distinct other particles touching i or j at a step, |N(i) ∪ N(j)| − 2,
+// maximised over the collision. It can only change at a step where a contact of i or j opened
+// or closed, so only the contacts of the particles whose contacts changed are recounted.
+void CollisionTracker::update_interference() {
+  for (std::uint32_t i : changed_particles_) {
+    const std::uint32_t zi = contact_count_[i];
+    for (std::uint32_t k = 0; k < zi; ++k) {
+      const std::uint32_t j = contact_partner_[i * kMaxContacts + k];
+      const std::uint32_t zj = contact_count_[j];
+      std::uint32_t common = 0;
+      for (std::uint32_t a = 0; a < zi; ++a)
+        for (std::uint32_t b = 0; b < zj; ++b)
+          common +=
+              contact_partner_[i * kMaxContacts + a] == contact_partner_[j * kMaxContacts + b];
+      auto& open = slots_[static_cast<std::size_t>(contact_slot_[i * kMaxContacts + k])];
+      open.interference = std::max(open.interference, (zi - 1) + (zj - 1) - common);
+    }
+    contacts_changed_[i] = 0;
+  }
+  changed_particles_.clear();
+}
+
+void CollisionTracker::reset_contacts(std::size_t n) {
+  contact_count_.assign(n, 0);
+  contact_partner_.assign(n * kMaxContacts, 0);
+  contact_slot_.assign(n * kMaxContacts, -1);
+  contacts_changed_.assign(n, 0);
+  changed_particles_.clear();
+}
+
+}  // namespace spinshear::engine

@@ -1,0 +1,114 @@
+#pragma once
+// The pair loop: the contact law over the Verlet list, each pair once (Newton's third law),
+// with observers that see every touching pair. Observers are types too: none (plain step),
+// measuring (contact stress and dissipation, physics.md §6), tracking (collisions, §7).
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+#include <cstdint>
+
+#include "spinshear/engine/box.hpp"
+#include "spinshear/engine/contact_law.hpp"
+#include "spinshear/engine/neighbour_list.hpp"
+#include "spinshear/engine/particles.hpp"
+#include "spinshear/engine/simulation.hpp"
+
+namespace spinshear::engine::forces {
+
+/// A touching pair as the loop saw it.
+struct PairContact {
+  std::uint32_t pair;
+  double dx, dy;  ///< d = r_j − r_i under the minimum image
+  ContactGeometry geometry;
+  ContactForce force;
+};
+
+/// Collision tracking: notes the touching pairs and their overlaps, two sequential stores
+/// for about one pair in a hundred at ν = 0.7.
+struct TrackingObserver {
+  std::uint32_t* __restrict pairs;
+  double* __restrict overlaps;
+  std::size_t count = 0;
+  void on_contact(const PairContact& c) {
+    pairs[count] = c.pair;
+    overlaps[count++] = c.geometry.overlap;
+  }
+};
+
+/// Sums of a measuring step (physics.md §6), from the very forces the integrator applies.
+template <class Law>
+struct MeasuringObserver {
+  typename Law::Params params;
+  ContactSums sums;
+  void on_contact(const PairContact& c) {
+    const ContactForce& f = c.force;
+    // σ^(c)_ji A = Σ F_i^{i→j} (x^i − x^j)_j with x^i − x^j = −d (§6)
+    sums.stress_sum[0][0] -= f.force_x * c.dx;
+    sums.stress_sum[0][1] -= f.force_y * c.dx;
+    sums.stress_sum[1][0] -= f.force_x * c.dy;
+    sums.stress_sum[1][1] -= f.force_y * c.dy;
+    sums.potential_energy += Law::NormalLaw::potential(params.normal, c.geometry.overlap);
+    sums.max_overlap = std::max(sums.max_overlap, c.geometry.overlap);
+    ++sums.contacts;
+    if constexpr (Law::friction)
+      sums.friction_power_sum += std::abs(f.friction) * std::abs(c.geometry.xi_t);
+  }
+};
+
+template <class Law, class Boundary, class... Observers>
+void accumulate(const typename Law::Params& law_params, Particles& particles,
+                const NeighbourList& list, const LeesEdwardsBox& the_box, double delta,
+                Observers&... observers) {
+  // Local copies: the stores into the force arrays cannot alias them, so the loop keeps the
+  // box and the law's parameters in registers.
+  const LeesEdwardsBox box = the_box;
+  const typename Law::Params params = law_params;
+  const std::size_t n = particles.size();
+  const double* __restrict x = particles.x.data();
+  const double* __restrict y = particles.y.data();
+  const double* __restrict vx = particles.vx.data();
+  const double* __restrict vy = particles.vy.data();
+  const double* __restrict omega = particles.omega.data();
+  double* __restrict fx = particles.fx.data();
+  double* __restrict fy = particles.fy.data();
+  double* __restrict torque = particles.torque.data();
+  std::fill(fx, fx + n, 0.0);
+  std::fill(fy, fy + n, 0.0);
+  if constexpr (Law::friction) std::fill(torque, torque + n, 0.0);
+
+  const std::uint32_t* __restrict first = list.first.data();
+  const std::uint32_t* __restrict second = list.second.data();
+  const std::size_t pairs = list.pair_count();
+  for (std::size_t p = 0; p < pairs; ++p) {
+    const std::uint32_t i = first[p], j = second[p];
+    const Separation s = box.image<Boundary::sheared>(x[j] - x[i], y[j] - y[i], delta);
+    const double distance_sq = s.dx * s.dx + s.dy * s.dy;
+    if (distance_sq >= kContactDistance * kContactDistance) continue;
+    const double distance = std::sqrt(distance_sq);
+    const double inverse_distance = 1.0 / distance;
+    ContactGeometry g{s.dx * inverse_distance, s.dy * inverse_distance,
+                      kContactDistance - distance};
+    if constexpr (Law::needs_velocity) {
+      const double dvx = vx[j] - vx[i] + s.dvx, dvy = vy[j] - vy[i];
+      // ξ = (c_i − c_j) + a (ω_i + ω_j) t, t = (−k_y, k_x) (§2)
+      if constexpr (Law::needs_xi_n) g.xi_n = -(dvx * g.kx + dvy * g.ky);
+      if constexpr (Law::needs_xi_t)
+        g.xi_t = (dvx * g.ky - dvy * g.kx) + kRadius * (omega[i] + omega[j]);
+    }
+    const ContactForce f = Law::evaluate(params, g);
+    if constexpr (Law::friction) {
+      torque[i] += f.torque;
+      torque[j] += f.torque;
+    }
+    fx[j] += f.force_x;
+    fy[j] += f.force_y;
+    fx[i] -= f.force_x;
+    fy[i] -= f.force_y;
+    if constexpr (sizeof...(Observers) > 0) {
+      const PairContact contact{static_cast<std::uint32_t>(p), s.dx, s.dy, g, f};
+      (observers.on_contact(contact), ...);
+    }
+  }
+}
+
+}  // namespace spinshear::engine::forces

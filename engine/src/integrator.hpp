@@ -1,0 +1,100 @@
+#pragma once
+// Velocity Verlet of physics.md §5 over particle ranges, specialised at compile time on the
+// effects: contact torques only with friction, the body torque only when τ̃ ≠ 0, the affine
+// drift and the Lees–Edwards re-entry only under shear.
+#include <cstddef>
+
+#include "spinshear/engine/box.hpp"
+#include "spinshear/engine/neighbour_list.hpp"
+#include "spinshear/engine/particles.hpp"
+#include "spinshear/engine/scene.hpp"
+
+namespace spinshear::engine::integrator {
+
+/// First half kick and drift (§5), fused with the peculiar displacement bookkeeping of the
+/// neighbour list, over particles [begin, end). Returns the running max of |P_i|² given `max_sq`.
+template <bool Spins, class Torque, class Boundary>
+double kick_drift(Particles& particles, NeighbourList& list, const LeesEdwardsBox& box, double tau,
+                  std::size_t begin, std::size_t end, double max_sq) {
+  const double dt = box.dt(), half_dt = 0.5 * dt;
+  const double half_length = 0.5 * box.length();
+  const double gamma_dot = box.gamma_dot();
+  double* __restrict x = particles.x.data();
+  double* __restrict y = particles.y.data();
+  double* __restrict vx = particles.vx.data();
+  double* __restrict vy = particles.vy.data();
+  double* __restrict omega = particles.omega.data();
+  const double* __restrict fx = particles.fx.data();
+  const double* __restrict fy = particles.fy.data();
+  const double* __restrict torque = particles.torque.data();
+  double* __restrict px = list.peculiar_dx.data();
+  double* __restrict py = list.peculiar_dy.data();
+  // One branch-free loop that the compiler vectorises.
+#pragma omp simd reduction(max : max_sq)
+  for (std::size_t i = begin; i < end; ++i) {
+    vx[i] += fx[i] * (half_dt / kMass);
+    vy[i] += fy[i] * (half_dt / kMass);
+    if constexpr (Spins) omega[i] += torque[i] * (half_dt / kInertia);
+    if constexpr (Torque::active) omega[i] -= tau * half_dt;  // body torque −I τ̃ ẑ (§4)
+    if constexpr (Boundary::sheared)
+      px[i] += (vx[i] - gamma_dot * (y[i] - half_length)) * dt;
+    else
+      px[i] += vx[i] * dt;
+    py[i] += vy[i] * dt;
+    x[i] += vx[i] * dt;
+    y[i] += vy[i] * dt;
+    const double p_sq = px[i] * px[i] + py[i] * py[i];
+    max_sq = p_sq > max_sq ? p_sq : max_sq;
+  }
+  return max_sq;
+}
+
+/// The rare re-entries through the boundaries (§3), in a pass whose branches are almost never
+/// taken: through y = L, y − L, x − Δ, c_x − γ̇L; through y = 0 the reverse. `next_offset` is
+/// Δ at the step the drift arrives at.
+template <class Boundary>
+void reenter(Particles& particles, const LeesEdwardsBox& box, double next_offset, std::size_t begin,
+             std::size_t end) {
+  const double length = box.length();
+  const double image_velocity = box.image_velocity();
+  double* __restrict x = particles.x.data();
+  double* __restrict y = particles.y.data();
+  double* __restrict vx = particles.vx.data();
+  for (std::size_t i = begin; i < end; ++i) {
+    if (y[i] >= length) [[unlikely]] {
+      y[i] = box.wrap(y[i]);
+      if constexpr (Boundary::sheared) {
+        x[i] -= next_offset;
+        vx[i] -= image_velocity;
+      }
+    } else if (y[i] < 0.0) [[unlikely]] {
+      y[i] = box.wrap(y[i]);
+      if constexpr (Boundary::sheared) {
+        x[i] += next_offset;
+        vx[i] += image_velocity;
+      }
+    }
+    if (x[i] >= length || x[i] < 0.0) [[unlikely]]
+      x[i] = box.wrap(x[i]);
+  }
+}
+
+/// Second half kick (§5) over particles [begin, end).
+template <bool Spins, class Torque>
+void kick(Particles& particles, double half_dt, double tau, std::size_t begin, std::size_t end) {
+  double* __restrict vx = particles.vx.data();
+  double* __restrict vy = particles.vy.data();
+  double* __restrict omega = particles.omega.data();
+  const double* __restrict fx = particles.fx.data();
+  const double* __restrict fy = particles.fy.data();
+  const double* __restrict torque = particles.torque.data();
+#pragma omp simd
+  for (std::size_t i = begin; i < end; ++i) {
+    vx[i] += fx[i] * (half_dt / kMass);
+    vy[i] += fy[i] * (half_dt / kMass);
+    if constexpr (Spins) omega[i] += torque[i] * (half_dt / kInertia);
+    if constexpr (Torque::active) omega[i] -= tau * half_dt;
+  }
+}
+
+}  // namespace spinshear::engine::integrator
