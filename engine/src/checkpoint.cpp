@@ -60,9 +60,12 @@ class Reader {
 
 // The scene parameters that a checkpoint must match, bit for bit.
 std::vector<double> scene_fingerprint(const Scene& s) {
-  return {s.nu, s.mu, s.gamma_dot, s.tau, s.box, s.dt, static_cast<double>(s.seed),
-          s.friction == FrictionRule::capped ? 0.0 : 1.0, s.effective_velocity_noise(),
-          static_cast<double>(s.particle_count())};
+  std::vector<double> fingerprint = {s.nu, s.mu, s.gamma_dot, s.tau, s.box, s.dt, static_cast<double>(s.seed),
+                                     s.friction == FrictionRule::capped ? 0.0 : 1.0, s.effective_velocity_noise(),
+                                     static_cast<double>(s.particle_count())};
+  // e joins only when it is not 1, so that the checkpoints already stored stay readable.
+  if (s.restitution != 1.0) fingerprint.push_back(s.restitution);
+  return fingerprint;
 }
 
 void transfer(Writer& w, const auto& value) { w.put(value); }

@@ -19,6 +19,9 @@ struct Selection {
 
 // Normal laws.
 struct Elastic : HookeNormal {
+  static bool selected(const Selection& s) { return s.scene.restitution == 1.0; }
+};
+struct Damped : DampedHookeNormal {
   static bool selected(const Selection&) { return true; }
 };
 
@@ -66,7 +69,7 @@ struct Tracked {
 template <class... Options>
 struct Choice {};
 
-using NormalLaws = Choice<Elastic>;
+using NormalLaws = Choice<Elastic, Damped>;
 using TangentialLaws = Choice<Frictionless, Capped, Sign>;
 using BodyTorques = Choice<NoBodyTorque, BodyTorque>;
 using Boundaries = Choice<Periodic, LeesEdwards>;

@@ -52,6 +52,9 @@ struct MeasuringObserver {
     ++sums.contacts;
     if constexpr (Law::friction)
       sums.friction_power_sum += std::abs(f.friction) * std::abs(c.geometry.xi_t);
+    if constexpr (Law::NormalLaw::dissipative)
+      sums.normal_power_sum +=
+          Law::NormalLaw::damping_force(params.normal, c.geometry) * c.geometry.xi_n;
   }
 };
 

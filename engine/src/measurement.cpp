@@ -13,13 +13,13 @@ constexpr std::array<std::string_view, kObservableCount> kNames = {
     "sigma_plus_kinetic", "sigma_plus_contact", "sigma_minus_kinetic", "sigma_minus_contact",
     "pressure", "pressure_kinetic", "pressure_contact",
     "T_t", "T_r", "omega_mean", "R", "Phi", "dissipation", "Z",
-    "energy_balance_residual", "spin_balance_residual"};
+    "energy_balance_residual", "spin_balance_residual", "dissipation_normal"};
 constexpr std::array<std::string_view, kObservableCount> kUnits = {
     "m/t^2", "m/t^2", "m/t^2", "m/t^2", "m/t^2", "m/t^2", "m/t^2", "m/t^2",
     "m/t^2", "m/t^2", "m/t^2", "m/t^2", "m/t^2", "m/t^2",
     "m/t^2", "m/t^2", "m/t^2",
     "a^2/t^2", "a^2/t^2", "1/t", "1/t", "m/t^3", "m/t^3", "1",
-    "m/t^3", "m/t^2"};
+    "m/t^3", "m/t^2", "m/t^3"};
 }  // namespace
 
 std::string_view name(Observable o) { return kNames[static_cast<std::size_t>(o)]; }
@@ -97,7 +97,9 @@ Sample take_sample(const Simulation& simulation, const ContactSums& sums) {
   set(O::Phi, phi);
   set(O::dissipation, dissipation);
   set(O::Z, 2.0 * static_cast<double>(sums.contacts) * inverse_n);
-  set(O::energy_balance_residual, phi - dissipation);
+  const double dissipation_normal = sums.normal_power_sum / area;
+  set(O::dissipation_normal, dissipation_normal);
+  set(O::energy_balance_residual, phi - dissipation - dissipation_normal);
   const double number_density = static_cast<double>(n) / area;
   set(O::spin_balance_residual, sigma_minus + 0.5 * number_density * kInertia * scene.tau);
   return s;

@@ -18,8 +18,9 @@ struct Recorder : CollisionSink {
 // Two disks in a 20 × 20 box without shear: i at rest at the centre, j arriving with
 // speed v at impact angle ϑ (tan ϑ = |ξ_t| / ξ_n), no spins.
 CollisionRecord collide(double mu, double theta, FrictionRule rule, double speed = 0.01,
-                        double dt = 0.005) {
+                        double dt = 0.005, double restitution = 1.0) {
   Scene s;
+  s.restitution = restitution;
   s.box = 20.0;
   s.nu = 2.0 * M_PI / 400.0;
   s.mu = mu;
@@ -65,6 +66,36 @@ TEST(BinaryCollision, HeadOnFrictionlessIsElastic) {
   EXPECT_NEAR(duration, M_PI / std::sqrt(2.0), 0.011);
   // Maximum overlap v sqrt(m_eff / κ).
   EXPECT_NEAR(r.max_overlap, 0.01 / std::sqrt(2.0), 2e-6);
+}
+
+// A linear dashpot chosen from e (docs/engine.md) gives the analytic e of the damped
+// oscillator that ends at l = 0, to O(Δt) from the half-step velocities of the dashpot.
+TEST(BinaryCollision, HeadOnDampedGivesItsRestitution) {
+  for (double e : {0.95, 0.8, 0.5, 0.2}) {
+    for (double dt : {0.005, 0.0025}) {
+      const CollisionRecord r = collide(0.0, 0.0, FrictionRule::capped, 0.01, dt, e);
+      ASSERT_TRUE(r.complete);
+      EXPECT_NEAR(-r.post.xi_n / r.pre.xi_n, e, 0.4 * dt) << "e " << e << " dt " << dt;
+    }
+  }
+  // Contact time π / √(κ/m_eff − (γ_n / 2m_eff)²) of the damped oscillator.
+  const double e = 0.5, log_e = std::log(e);
+  const double zeta = -log_e / std::sqrt(M_PI * M_PI + log_e * log_e);
+  const CollisionRecord r = collide(0.0, 0.0, FrictionRule::capped, 0.01, 0.0025, e);
+  const double duration = static_cast<double>(r.last_step - r.first_step + 1) * 0.0025;
+  EXPECT_NEAR(duration, M_PI / (std::sqrt(2.0) * std::sqrt(1.0 - zeta * zeta)), 0.006);
+}
+
+// With friction the Walton–Braun sliding branch carries (1 + e): β = −1 + 3 μ (1 + e) cot ϑ.
+TEST(BinaryCollision, DampedSlidingBranchFollowsWaltonBraun) {
+  const double mu = 0.1, e = 0.7;
+  for (double theta : {1.0, 1.3}) {
+    const CollisionRecord r = collide(mu, theta, FrictionRule::capped, 0.01, 0.0025, e);
+    ASSERT_TRUE(r.complete);
+    const double measured_theta = std::atan(std::abs(r.pre.xi_t) / r.pre.xi_n);
+    EXPECT_NEAR(roughness(r), -1.0 + 3.0 * mu * (1.0 + e) / std::tan(measured_theta), 0.02);
+    EXPECT_NEAR(-r.post.xi_n / r.pre.xi_n, e, 0.02);
+  }
 }
 
 // ϑ0 where the sliding branch meets β0 = 0: tan ϑ0 = (1 + 1/K) μ (1 + e) = 6 μ.

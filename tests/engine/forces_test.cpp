@@ -142,6 +142,13 @@ TEST(Effects, FrictionlessUntorquedStepLeavesSpinsUntouched) {
   EXPECT_EQ(sim.particles().omega, spins);
   EXPECT_FALSE(sim.effects().friction);
   EXPECT_FALSE(sim.effects().torque);
+  // The normal dashpot reads velocities but is no spin arithmetic either.
+  s.restitution = 0.5;
+  Simulation damped(s);
+  const auto damped_spins = damped.particles().omega;
+  damped.advance(3000);
+  EXPECT_EQ(damped.particles().omega, damped_spins);
+  EXPECT_TRUE(damped.effects().normal_damping);
 }
 
 }  // namespace

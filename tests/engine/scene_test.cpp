@@ -44,7 +44,10 @@ INSTANTIATE_TEST_SUITE_P(
                       InvalidCase{"dt", [](Scene& s) { s.dt = 0.2; }, "(0, 0.2)"},
                       InvalidCase{"dt", [](Scene& s) { s.dt = 0.0; }, "(0, 0.2)"},
                       InvalidCase{"box", [](Scene& s) { s.box = 7.9; }, ">= 8"},
-                      InvalidCase{"tau", [](Scene& s) { s.tau = std::nan(""); }, "finite"}));
+                      InvalidCase{"tau", [](Scene& s) { s.tau = std::nan(""); }, "finite"},
+                      InvalidCase{"restitution", [](Scene& s) { s.restitution = 0.0; }, "(0, 1]"},
+                      InvalidCase{"restitution", [](Scene& s) { s.restitution = 1.01; }, "(0, 1]"},
+                      InvalidCase{"restitution", [](Scene& s) { s.restitution = std::nan(""); }, "(0, 1]"}));
 
 TEST(Scene, EffectsFollowTheParameters) {
   Scene s;

@@ -9,8 +9,9 @@
 namespace spinshear::engine {
 namespace {
 
-Summary steady_state(double tau_scaled, std::uint64_t seed) {
+Summary steady_state(double tau_scaled, std::uint64_t seed, double restitution = 1.0) {
   Scene s;
+  s.restitution = restitution;
   s.nu = 0.6;
   s.box = 20.0;
   s.mu = 0.5;
@@ -31,12 +32,12 @@ void expect_balances(const Summary& m, double tau_scaled) {
   using O = Observable;
   const auto& energy = m[O::energy_balance_residual];
   const auto& phi = m[O::Phi];
-  const auto& dissipation = m[O::dissipation];
-  ASSERT_GT(dissipation.mean, 0.0);
-  // Φ − D within 3 standard errors, and small against Φ itself.
+  const double dissipation = m[O::dissipation].mean + m[O::dissipation_normal].mean;
+  ASSERT_GT(m[O::dissipation].mean, 0.0);
+  // Φ − D − D_n within 3 standard errors, and small against Φ itself.
   EXPECT_LT(std::abs(energy.mean), 3.0 * energy.standard_error + 1e-3 * phi.mean)
-      << "Phi " << phi.mean << " D " << dissipation.mean;
-  EXPECT_LT(std::abs(phi.mean - dissipation.mean), 0.05 * phi.mean);
+      << "Phi " << phi.mean << " D " << m[O::dissipation].mean << " D_n " << m[O::dissipation_normal].mean;
+  EXPECT_LT(std::abs(phi.mean - dissipation), 0.05 * phi.mean);
   // σ_− + n I τ̃ / 2 within 3 standard errors.
   const auto& spin = m[O::spin_balance_residual];
   EXPECT_LT(std::abs(spin.mean), 3.0 * spin.standard_error + 1e-9);
@@ -52,9 +53,20 @@ void expect_balances(const Summary& m, double tau_scaled) {
   EXPECT_GT(m[O::pressure].mean, 0.0);
 }
 
-TEST(SteadyState, BalancesWithoutTorque) { expect_balances(steady_state(0.0, 21), 0.0); }
+TEST(SteadyState, BalancesWithoutTorque) {
+  const Summary m = steady_state(0.0, 21);
+  EXPECT_EQ(m[Observable::dissipation_normal].mean, 0.0);  // e = 1: no dashpot at all
+  expect_balances(m, 0.0);
+}
 
 TEST(SteadyState, BalancesWithTorque) { expect_balances(steady_state(5.0, 22), 5.0); }
+
+// Normal damping: the dashpot takes its share, Φ = D + D_n.
+TEST(SteadyState, BalancesWithNormalDamping) {
+  const Summary m = steady_state(0.0, 24, 0.7);
+  EXPECT_GT(m[Observable::dissipation_normal].mean, 0.2 * m[Observable::dissipation].mean);
+  expect_balances(m, 0.0);
+}
 
 TEST(SteadyState, BalancesWithReversedTorque) { expect_balances(steady_state(-5.0, 23), -5.0); }
 

@@ -30,6 +30,41 @@ struct HookeNormal {
   static constexpr bool needs_velocity = false;
   static constexpr bool dissipative = false;
   static double force(const Params& p, const ContactGeometry& c) { return p.stiffness * c.overlap; }
+  /// The normal load that bounds the friction force: the whole normal force.
+  static double friction_load(double normal_force) { return normal_force; }
+  static double damping_force(const Params&, const ContactGeometry&) { return 0.0; }
+  static double potential(const Params& p, double overlap) {
+    return 0.5 * p.stiffness * overlap * overlap;
+  }
+};
+
+/// Damping γ_n of a linear dashpot that gives the Hooke spring of a pair of reduced mass
+/// m/2 the restitution e: ζ = −ln e / √(π² + ln² e), γ_n = 2 ζ √(κ m/2) (docs/engine.md).
+inline double normal_damping(double restitution) {
+  const double log_e = std::log(restitution);
+  const double zeta = -log_e / std::sqrt(M_PI * M_PI + log_e * log_e);
+  return 2.0 * zeta * std::sqrt(kStiffness * 0.5 * kMass);
+}
+
+/// Hooke spring and linear viscous dashpot, F_n = κ l + γ_n ξ_n (ξ_n > 0 approaching). The
+/// force is not clipped at zero: the analytic e holds for the full linear law until l = 0, and
+/// near the end of a contact it pulls slightly. Friction is bounded by max(F_n, 0).
+struct DampedHookeNormal {
+  struct Params {
+    double stiffness = kStiffness;
+    double damping = 0.0;  ///< γ_n
+  };
+  static Params params(const Scene& s) { return {kStiffness, normal_damping(s.restitution)}; }
+  static constexpr bool needs_velocity = true;
+  static constexpr bool dissipative = true;
+  static double force(const Params& p, const ContactGeometry& c) {
+    return p.stiffness * c.overlap + p.damping * c.xi_n;
+  }
+  static double friction_load(double normal_force) { return std::max(normal_force, 0.0); }
+  /// The dashpot's part of the normal force, along k on j.
+  static double damping_force(const Params& p, const ContactGeometry& c) {
+    return p.damping * c.xi_n;
+  }
   static double potential(const Params& p, double overlap) {
     return 0.5 * p.stiffness * overlap * overlap;
   }
@@ -103,7 +138,7 @@ struct ContactLaw {
     out.force_x = out.normal * c.kx;
     out.force_y = out.normal * c.ky;
     if constexpr (friction) {
-      out.friction = Tangential::force(p.tangential, out.normal, c.xi_t);
+      out.friction = Tangential::force(p.tangential, Normal::friction_load(out.normal), c.xi_t);
       const double tx = -c.ky, ty = c.kx;
       out.force_x += out.friction * tx;
       out.force_y += out.friction * ty;

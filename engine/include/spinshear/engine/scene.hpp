@@ -44,6 +44,9 @@ struct Scene {
   /// Standard deviation of each initial peculiar velocity component [a/t_col];
   /// negative means the default: a·γ̇ when sheared, 0.01 otherwise.
   double velocity_noise = -1.0;
+  /// Normal restitution coefficient e in (0, 1] of a linear viscous dashpot beside the Hooke
+  /// spring (docs/engine.md); 1 is the undamped law of physics.md §2.
+  double restitution = 1.0;
 
   /// N = round(ν L² / (π a²)).
   std::uint64_t particle_count() const;
@@ -60,6 +63,7 @@ bool is_dense(const Scene& scene);
 /// Which effects a scene calls for; each one selects code at compile time (design.md).
 struct EffectSet {
   bool friction = true;
+  bool normal_damping = false;
   bool torque = false;
   bool shear = true;
   bool track_collisions = false;

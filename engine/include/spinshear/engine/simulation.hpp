@@ -21,6 +21,7 @@ struct ContactSums {
   /// Σ_pairs F_i^{α→β} (x_j^α − x_j^β), row j, column i; divide by A for σ^(c)_ji.
   std::array<std::array<double, 2>, 2> stress_sum{};
   double friction_power_sum = 0;  ///< Σ |f| |ξ_t|
+  double normal_power_sum = 0;    ///< Σ γ_n ξ_n²: the power of the normal dashpot
   double potential_energy = 0;    ///< Σ κ l² / 2
   double max_overlap = 0;
   std::uint64_t contacts = 0;
