@@ -2,7 +2,9 @@
 // Velocity Verlet of physics.md §5 over particle ranges, specialised at compile time on the
 // effects: contact torques only with friction, the body torque only when τ̃ ≠ 0, the affine
 // drift and the Lees–Edwards re-entry only under shear.
+#include <cmath>
 #include <cstddef>
+#include <cstdint>
 
 #include "spinshear/engine/box.hpp"
 #include "spinshear/engine/neighbour_list.hpp"
@@ -49,33 +51,45 @@ double kick_drift(Particles& particles, NeighbourList& list, const LeesEdwardsBo
   return max_sq;
 }
 
+/// Stops the run: a position (or the velocity that moved it) is not finite.
+[[noreturn]] void throw_non_finite(std::uint64_t step, double dt);
+
 /// The rare re-entries through the boundaries (§3), in a pass whose branches are almost never
 /// taken: through y = L, y − L, x − Δ, c_x − γ̇L; through y = 0 the reverse. `next_offset` is
-/// Δ at the step the drift arrives at.
+/// Δ at `step`, the step the drift arrives at. A disk with y in (−ulp(L)/2, 0) would round to
+/// y + L = L, i.e. onto the bottom edge again: it stays there, at y = 0, without the shift.
+/// A non-finite coordinate fails every test below and stops the run at this step.
 template <class Boundary>
-void reenter(Particles& particles, const LeesEdwardsBox& box, double next_offset, std::size_t begin,
-             std::size_t end) {
+void reenter(Particles& particles, const LeesEdwardsBox& box, double next_offset,
+             std::uint64_t step, std::size_t begin, std::size_t end) {
   const double length = box.length();
   const double image_velocity = box.image_velocity();
   double* __restrict x = particles.x.data();
   double* __restrict y = particles.y.data();
   double* __restrict vx = particles.vx.data();
   for (std::size_t i = begin; i < end; ++i) {
-    if (y[i] >= length) [[unlikely]] {
-      y[i] = box.wrap(y[i]);
-      if constexpr (Boundary::sheared) {
-        x[i] -= next_offset;
-        vx[i] -= image_velocity;
-      }
-    } else if (y[i] < 0.0) [[unlikely]] {
-      y[i] = box.wrap(y[i]);
-      if constexpr (Boundary::sheared) {
-        x[i] += next_offset;
-        vx[i] += image_velocity;
+    if (!(y[i] >= 0.0 && y[i] < length)) [[unlikely]] {
+      if (!std::isfinite(y[i])) throw_non_finite(step, box.dt());
+      if (y[i] >= length) {
+        y[i] = box.wrap(y[i]);
+        if constexpr (Boundary::sheared) {
+          x[i] -= next_offset;
+          vx[i] -= image_velocity;
+        }
+      } else if (y[i] + length >= length) {
+        y[i] = 0.0;  // −ulp(L)/2 < y < 0: still at the bottom edge
+      } else {
+        y[i] = box.wrap(y[i]);
+        if constexpr (Boundary::sheared) {
+          x[i] += next_offset;
+          vx[i] += image_velocity;
+        }
       }
     }
-    if (x[i] >= length || x[i] < 0.0) [[unlikely]]
+    if (!(x[i] >= 0.0 && x[i] < length)) [[unlikely]] {
+      if (!std::isfinite(x[i])) throw_non_finite(step, box.dt());
       x[i] = box.wrap(x[i]);
+    }
   }
 }
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 #include <stdexcept>
 
 #include "effects.hpp"
@@ -9,6 +10,15 @@
 #include "integrator.hpp"
 
 namespace spinshear::engine {
+
+namespace integrator {
+void throw_non_finite(std::uint64_t step, double dt) {
+  std::ostringstream message;
+  message << "the run became unstable at step " << step
+          << ": a non-finite position or velocity appeared (dt = " << dt << " t_col; use a smaller dt)";
+  throw InstabilityError(message.str());
+}
+}  // namespace integrator
 
 Simulation::Simulation(const Scene& scene, const NumericalOptions& options)
     : scene_(scene), effects_(effects_of(scene)), options_(options) {
@@ -60,7 +70,7 @@ void Simulation::step_impl() {
   const double next_offset = Boundary::sheared ? box_.offset(step_ + 1) : 0.0;
   list_.max_peculiar_sq_ = integrator::kick_drift<Law::friction, Torque, Boundary>(
       particles_, list_, box_, scene_.tau, 0, n, list_.max_peculiar_sq_);
-  integrator::reenter<Boundary>(particles_, box_, next_offset, 0, n);
+  integrator::reenter<Boundary>(particles_, box_, next_offset, step_ + 1, 0, n);
   ++step_;
   if (list_.needs_rebuild(box_, step_)) rebuild_list();
   evaluate_forces<Law, Boundary, Tracking, Measure>();

@@ -188,5 +188,69 @@ TEST(LongRun, OffsetAfterTenMillionStepsEqualsTheClosedForm) {
   }
 }
 
+// Two disks far apart in a sheared box; the first is given (x, y, v).
+Simulation lone_disks(double x, double y, double vx, double vy) {
+  Scene s;
+  s.box = 20.0;
+  s.nu = 2.0 * M_PI / 400.0;
+  s.mu = 0.3;
+  s.gamma_dot = 0.05;
+  s.dt = 0.01;
+  Simulation sim(s);
+  sim.advance(777);  // a non-trivial offset Δ
+  Particles p = sim.particles();
+  p.x = {x, 15.0};
+  p.y = {y, 10.0};
+  p.vx = {vx, 0.0};
+  p.vy = {vy, 0.0};
+  p.omega = {0.0, 0.0};
+  sim.set_particles(p);
+  return sim;
+}
+
+// physics.md §3: a disk whose y lands in (−ulp(L)/2, 0) rounds to y + L = L. It has not
+// crossed to the top: it stays at the bottom edge, y = 0, without the top edge's shift.
+TEST(LeesEdwards, ReentryJustBelowYZeroKeepsTheDiskAtTheBottomWithoutTheShift) {
+  const double ulp = std::nextafter(20.0, 30.0) - 20.0;
+  const double y0 = 0.25 * ulp, vy = -0.5 * ulp / 0.01;  // y after the drift: −ulp/4
+  Simulation sim = lone_disks(5.0, y0, 0.003, vy);
+  ASSERT_GT(sim.offset(), 1.0);
+  const double x_after = 5.0 + 0.003 * 0.01;
+  sim.advance(1);
+  const Particles& p = sim.particles();
+  EXPECT_EQ(p.y[0], 0.0);
+  EXPECT_EQ(p.x[0], x_after);  // no x + Δ
+  EXPECT_EQ(p.vx[0], 0.003);   // no c_x + γ̇L
+  // A disk that really crosses y = 0 re-enters at the top with the shift.
+  Simulation crossing = lone_disks(5.0, 0.001, 0.003, -0.2);
+  const double delta = crossing.box().offset(crossing.step_count() + 1);
+  crossing.advance(1);
+  EXPECT_NEAR(crossing.particles().y[0], 20.0 - 0.001, 1e-12);
+  EXPECT_NEAR(crossing.particles().x[0], x_after + delta, 1e-12);
+  EXPECT_NEAR(crossing.particles().vx[0], 0.003 + 0.05 * 20.0, 1e-12);
+}
+
+// A non-finite velocity stops the run at the step whose drift it enters, with the named
+// instability error, before it reaches the neighbour list.
+TEST(Instability, NonFiniteVelocityStopsTheRunAtTheStepItAppears) {
+  for (double bad : {std::nan(""), HUGE_VAL, -HUGE_VAL}) {
+    Simulation sim = lone_disks(5.0, 5.0, 0.0, 0.0);
+    const std::uint64_t start = sim.step_count();
+    Particles p = sim.particles();
+    p.vy[1] = bad;
+    sim.set_particles(p);
+    try {
+      sim.advance(100);
+      FAIL() << "expected an InstabilityError for a velocity " << bad;
+    } catch (const InstabilityError& e) {
+      const std::string message = e.what();
+      EXPECT_NE(message.find("at step " + std::to_string(start + 1) + ":"), std::string::npos) << message;
+      EXPECT_NE(message.find("non-finite"), std::string::npos) << message;
+      EXPECT_NE(message.find("smaller dt"), std::string::npos) << message;
+    }
+    EXPECT_EQ(sim.step_count(), start);
+  }
+}
+
 }  // namespace
 }  // namespace spinshear::engine

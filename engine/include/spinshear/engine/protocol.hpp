@@ -24,11 +24,6 @@ struct RunProtocol {
 /// the option when neither fits.
 std::uint64_t steps_for(double strain, double time, const Scene& scene, const char* what);
 
-/// Thrown when a run becomes unstable (overlap beyond the limit or a non-finite value).
-class InstabilityError : public std::runtime_error {
- public:
-  using std::runtime_error::runtime_error;
-};
 
 struct RunHooks {
   /// Each sample of the window, after it was added to the measurement.

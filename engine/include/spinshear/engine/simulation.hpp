@@ -4,6 +4,7 @@
 // so an effect that is off costs no branch and no arithmetic in the hot loop.
 #include <array>
 #include <cstdint>
+#include <stdexcept>
 #include <vector>
 
 #include "spinshear/engine/box.hpp"
@@ -15,6 +16,12 @@
 #include "spinshear/engine/scene.hpp"
 
 namespace spinshear::engine {
+
+/// Thrown when a run becomes unstable (overlap beyond the limit or a non-finite value).
+class InstabilityError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
 
 /// Sums over contacts of one measuring force evaluation (physics.md §6).
 struct ContactSums {
