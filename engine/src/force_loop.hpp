@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <vector>
 
 #include "spinshear/engine/box.hpp"
 #include "spinshear/engine/contact_law.hpp"
@@ -15,10 +16,33 @@
 
 namespace spinshear::engine::forces {
 
+/// The energy the dissipative forces of one evaluation remove (physics.md §6). Velocity Verlet
+/// applies the force F(n+1), evaluated from v(n+½), in two half kicks: v(n+½) → v(n+1) and
+/// v(n+1) → v(n+3/2). In a kick the work of a force is its impulse times the mean of the slip
+/// before and after, and both kicks change the slip by the same amount, so the work over the
+/// two is exactly F Δt times the slip at v(n+1): D = Σ f ξ_t(n+1), D_n = Σ γ_n ξ_n(n+½) ξ_n(n+1).
+/// Call with the velocities v(n+1), after the step's last kick. Adds to friction_work_sum and
+/// normal_work_sum.
+template <bool Friction, bool Damping>
+void add_work(const std::vector<DissipatingContact>& contacts, const Particles& p,
+              ContactSums& sums) {
+  double friction_work = 0.0, normal_work = 0.0;
+  for (const DissipatingContact& c : contacts) {
+    const double dvx = p.vx[c.j] - p.vx[c.i] + c.image_dvx, dvy = p.vy[c.j] - p.vy[c.i];
+    if constexpr (Friction)
+      friction_work +=
+          c.friction * ((dvx * c.ky - dvy * c.kx) + kRadius * (p.omega[c.i] + p.omega[c.j]));
+    if constexpr (Damping) normal_work += c.damping * -(dvx * c.kx + dvy * c.ky);
+  }
+  sums.friction_work_sum += friction_work;
+  sums.normal_work_sum += normal_work;
+}
+
 /// A touching pair as the loop saw it.
 struct PairContact {
-  std::uint32_t pair;
-  double dx, dy;  ///< d = r_j − r_i under the minimum image
+  std::uint32_t pair, i, j;
+  double image_dvx;  ///< velocity of j's image relative to j, along x
+  double dx, dy;     ///< d = r_j − r_i under the minimum image
   ContactGeometry geometry;
   ContactForce force;
 };
@@ -40,6 +64,7 @@ template <class Law>
 struct MeasuringObserver {
   typename Law::Params params;
   ContactSums sums;
+  std::vector<DissipatingContact>* dissipating;  ///< for add_work after the last kick
   void on_contact(const PairContact& c) {
     const ContactForce& f = c.force;
     // σ^(c)_ji A = Σ F_i^{i→j} (x^i − x^j)_j with x^i − x^j = −d (§6)
@@ -52,9 +77,11 @@ struct MeasuringObserver {
     ++sums.contacts;
     if constexpr (Law::friction)
       sums.friction_power_sum += std::abs(f.friction) * std::abs(c.geometry.xi_t);
-    if constexpr (Law::NormalLaw::dissipative)
-      sums.normal_power_sum +=
-          Law::NormalLaw::damping_force(params.normal, c.geometry) * c.geometry.xi_n;
+    if constexpr (Law::friction || Law::NormalLaw::dissipative) {
+      const double damping = Law::NormalLaw::damping_force(params.normal, c.geometry);
+      dissipating->push_back(
+          {c.i, c.j, c.geometry.kx, c.geometry.ky, c.image_dvx, f.friction, damping});
+    }
   }
 };
 
@@ -108,7 +135,7 @@ void accumulate(const typename Law::Params& law_params, Particles& particles,
     fx[i] -= f.force_x;
     fy[i] -= f.force_y;
     if constexpr (sizeof...(Observers) > 0) {
-      const PairContact contact{static_cast<std::uint32_t>(p), s.dx, s.dy, g, f};
+      const PairContact contact{static_cast<std::uint32_t>(p), i, j, s.dvx, s.dx, s.dy, g, f};
       (observers.on_contact(contact), ...);
     }
   }

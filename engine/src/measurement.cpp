@@ -13,13 +13,14 @@ constexpr std::array<std::string_view, kObservableCount> kNames = {
     "sigma_plus_kinetic", "sigma_plus_contact", "sigma_minus_kinetic", "sigma_minus_contact",
     "pressure", "pressure_kinetic", "pressure_contact",
     "T_t", "T_r", "omega_mean", "R", "Phi", "dissipation", "Z",
-    "energy_balance_residual", "spin_balance_residual", "dissipation_normal"};
+    "energy_balance_residual", "spin_balance_residual", "dissipation_normal",
+    "dissipation_halfstep"};
 constexpr std::array<std::string_view, kObservableCount> kUnits = {
     "m/t^2", "m/t^2", "m/t^2", "m/t^2", "m/t^2", "m/t^2", "m/t^2", "m/t^2",
     "m/t^2", "m/t^2", "m/t^2", "m/t^2", "m/t^2", "m/t^2",
     "m/t^2", "m/t^2", "m/t^2",
     "a^2/t^2", "a^2/t^2", "1/t", "1/t", "m/t^3", "m/t^3", "1",
-    "m/t^3", "m/t^2", "m/t^3"};
+    "m/t^3", "m/t^2", "m/t^3", "m/t^3"};
 }  // namespace
 
 std::string_view name(Observable o) { return kNames[static_cast<std::size_t>(o)]; }
@@ -93,11 +94,12 @@ Sample take_sample(const Simulation& simulation, const ContactSums& sums) {
   const double mismatch = 0.5 * gamma_dot + mean_omega;  // R = γ̇/2 + ⟨ω⟩ (§4)
   set(O::R, mismatch);
   const double phi = sigma_plus * gamma_dot + 2.0 * sigma_minus * mismatch;
-  const double dissipation = sums.friction_power_sum / area;
+  const double dissipation = sums.friction_work_sum / area;
   set(O::Phi, phi);
   set(O::dissipation, dissipation);
   set(O::Z, 2.0 * static_cast<double>(sums.contacts) * inverse_n);
-  const double dissipation_normal = sums.normal_power_sum / area;
+  const double dissipation_normal = sums.normal_work_sum / area;
+  set(O::dissipation_halfstep, sums.friction_power_sum / area);
   set(O::dissipation_normal, dissipation_normal);
   set(O::energy_balance_residual, phi - dissipation - dissipation_normal);
   const double number_density = static_cast<double>(n) / area;

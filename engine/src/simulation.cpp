@@ -59,8 +59,10 @@ const ContactSums& Simulation::advance_measured() {
   return sums_;
 }
 
+// Without a step the work is taken at the velocities as they are now.
 ContactSums Simulation::evaluate_forces_now() {
   (this->*measured_forces_)();
+  forces::add_work<true, true>(dissipating_, particles_, sums_);
   return sums_;
 }
 
@@ -75,6 +77,7 @@ void Simulation::step_impl() {
   if (list_.needs_rebuild(box_, step_)) rebuild_list();
   evaluate_forces<Law, Boundary, Tracking, Measure>();
   integrator::kick<Law::friction, Torque>(particles_, 0.5 * box_.dt(), scene_.tau, 0, n);
+  if constexpr (Measure) forces::add_work<Law::friction, Law::NormalLaw::dissipative>(dissipating_, particles_, sums_);
 }
 
 template <class Law, class Boundary, class Tracking, bool Measure>
@@ -83,7 +86,8 @@ void Simulation::evaluate_forces() {
   const double delta = Boundary::sheared ? box_.offset(step_) : 0.0;
   if constexpr (Tracking::active) tracker_.begin_step(list_.pair_count());
   forces::TrackingObserver tracking{tracker_.touching_pairs(), tracker_.touching_overlaps()};
-  forces::MeasuringObserver<Law> measuring{params, {}};
+  dissipating_.clear();
+  forces::MeasuringObserver<Law> measuring{params, {}, &dissipating_};
   if constexpr (Measure && Tracking::active)
     forces::accumulate<Law, Boundary>(params, particles_, list_, box_, delta, tracking, measuring);
   else if constexpr (Measure)

@@ -11,6 +11,7 @@ add_executable(engine_tests
   hard_cases_test.cpp
   checkpoint_test.cpp
   tracking_test.cpp
+  energy_books_test.cpp
 )
 target_link_libraries(engine_tests PRIVATE spinshear_engine GTest::gtest_main quadmath spinshear_warnings)
 gtest_discover_tests(engine_tests DISCOVERY_TIMEOUT 60)

@@ -84,8 +84,10 @@ INSTANTIATE_TEST_SUITE_P(Cases, StrongDriving,
                                            Strong{2.0, -60.0}));
 
 // The raw sign law chatters at ξ_t ≈ 0: friction reverses every step, so the friction power
-// counted at the half steps overstates what is dissipated. The chatter stays bounded (a stable
-// run, D within a few Φ) while the capped rule keeps Φ = D.
+// counted at the half steps overstates what is dissipated; the exact books (the work friction
+// does in the integrator) do not. The chatter stays bounded (a stable run, D within a few Φ).
+// This short window is not a steady state, so Φ − D here also holds the energy change:
+// EnergyBooks tests the balance with it.
 TEST(SignFriction, ChatterIsBoundedAndMeasuredAgainstTheCappedRule) {
   Scene s;
   s.nu = 0.7;
@@ -97,10 +99,9 @@ TEST(SignFriction, ChatterIsBoundedAndMeasuredAgainstTheCappedRule) {
   const Summary capped = shear(s, 1.0, 4.0);
   s.friction = FrictionRule::sign;
   const Summary sign = shear(s, 1.0, 4.0);
-  const double capped_error = std::abs(capped[Observable::energy_balance_residual].mean) / capped[Observable::Phi].mean;
-  const double sign_error = std::abs(sign[Observable::energy_balance_residual].mean) / sign[Observable::Phi].mean;
-  EXPECT_LT(capped_error, 0.1);
-  EXPECT_GT(sign_error, 3.0 * capped_error) << "the sign law's chatter should show in Φ − D";
+  EXPECT_GT(sign[Observable::dissipation_halfstep].mean, 1.3 * sign[Observable::dissipation].mean)
+      << "the sign law's chatter should show in the half-step estimate";
+  EXPECT_LT(capped[Observable::dissipation_halfstep].mean, 1.5 * capped[Observable::dissipation].mean);
   EXPECT_LT(sign[Observable::dissipation].mean, 3.0 * sign[Observable::Phi].mean) << "chatter must stay bounded";
   EXPECT_TRUE(std::isfinite(sign[Observable::T_r].mean));
   EXPECT_LT(sign.max_overlap, 0.2);

@@ -22,6 +22,7 @@ enum class Observable : std::size_t {
   energy_balance_residual,   ///< Φ − D: zero in a steady state
   spin_balance_residual,     ///< σ_− + n I τ̃ / 2: zero in a steady state
   dissipation_normal,        ///< D_n: power of the normal dashpot per area (0 at e = 1)
+  dissipation_halfstep,      ///< (1/A) Σ |f| |ξ_t(n+½)|: the half-step estimate of D
   count
 };
 inline constexpr std::size_t kObservableCount = static_cast<std::size_t>(Observable::count);

@@ -17,6 +17,14 @@
 
 namespace spinshear::engine {
 
+/// A contact whose friction or dashpot does work, kept on measuring steps: its geometry at the
+/// force evaluation and its dissipative forces (the energy books of physics.md §6).
+struct DissipatingContact {
+  std::uint32_t i, j;
+  double kx, ky, image_dvx;
+  double friction, damping;
+};
+
 /// Thrown when a run becomes unstable (overlap beyond the limit or a non-finite value).
 class InstabilityError : public std::runtime_error {
  public:
@@ -27,8 +35,9 @@ class InstabilityError : public std::runtime_error {
 struct ContactSums {
   /// Σ_pairs F_i^{α→β} (x_j^α − x_j^β), row j, column i; divide by A for σ^(c)_ji.
   std::array<std::array<double, 2>, 2> stress_sum{};
-  double friction_power_sum = 0;  ///< Σ |f| |ξ_t|
-  double normal_power_sum = 0;    ///< Σ γ_n ξ_n²: the power of the normal dashpot
+  double friction_power_sum = 0;  ///< Σ |f| |ξ_t(n+½)|: the half-step estimate of D
+  double friction_work_sum = 0;   ///< Σ f ξ_t(n+1): the power friction takes in the integrator
+  double normal_work_sum = 0;     ///< Σ γ_n ξ_n(n+½) ξ_n(n+1): the same for the normal dashpot
   double potential_energy = 0;    ///< Σ κ l² / 2
   double max_overlap = 0;
   std::uint64_t contacts = 0;
@@ -119,6 +128,7 @@ class Simulation {
 
   using StepFunction = void (Simulation::*)();
   StepFunction plain_step_ = nullptr, measured_step_ = nullptr, measured_forces_ = nullptr;
+  std::vector<DissipatingContact> dissipating_;  ///< of the last measuring evaluation
 };
 
 }  // namespace spinshear::engine
