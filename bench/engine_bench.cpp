@@ -14,20 +14,30 @@ using spinshear::engine::Simulation;
 
 using spinshear::bench::reference_scene;
 
-void run_scene(benchmark::State& state, const Scene& scene, std::uint64_t warmup = 2000) {
-  Simulation sim(scene);
+void run_scene(benchmark::State& state, const Scene& scene, std::uint64_t warmup = 2000,
+               unsigned threads = 1) {
+  spinshear::engine::NumericalOptions options;
+  options.threads = threads;
+  Simulation sim(scene, options);
   sim.advance(warmup);  // leave the lattice start behind
   for (auto _ : state) sim.advance(100);
-  const double particle_steps = static_cast<double>(state.iterations()) * 100.0 * static_cast<double>(sim.size());
+  const double particle_steps =
+      static_cast<double>(state.iterations()) * 100.0 * static_cast<double>(sim.size());
   state.counters["N"] = static_cast<double>(sim.size());
-  state.counters["particle_steps_per_s"] = benchmark::Counter(particle_steps, benchmark::Counter::kIsRate);
-  state.counters["pairs_per_particle"] = static_cast<double>(sim.neighbour_list().pair_count()) / static_cast<double>(sim.size());
+  state.counters["particle_steps_per_s"] =
+      benchmark::Counter(particle_steps, benchmark::Counter::kIsRate);
+  state.counters["pairs_per_particle"] =
+      static_cast<double>(sim.neighbour_list().pair_count()) / static_cast<double>(sim.size());
 }
 
-void BM_Reference(benchmark::State& state) { run_scene(state, reference_scene()); }
+void BM_Reference(benchmark::State& state) {
+  run_scene(state, reference_scene());
+}
 // After a strain of 1 the memory order of the particles no longer follows space: the cost
 // of a well-mixed state, as in a long run.
-void BM_ReferenceAfterStrain1(benchmark::State& state) { run_scene(state, reference_scene(), 100000); }
+void BM_ReferenceAfterStrain1(benchmark::State& state) {
+  run_scene(state, reference_scene(), 100000);
+}
 void BM_NoFriction(benchmark::State& state) {
   Scene s = reference_scene();
   s.mu = 0.0;
@@ -61,8 +71,15 @@ void BM_TrackingCollisions(benchmark::State& state) {
   sim.start_tracking(&sink);
   for (auto _ : state) sim.advance(100);
   state.counters["particle_steps_per_s"] = benchmark::Counter(
-      static_cast<double>(state.iterations()) * 100.0 * static_cast<double>(sim.size()), benchmark::Counter::kIsRate);
-  state.counters["collisions_per_step"] = static_cast<double>(sink.collisions) / (static_cast<double>(state.iterations()) * 100.0);
+      static_cast<double>(state.iterations()) * 100.0 * static_cast<double>(sim.size()),
+      benchmark::Counter::kIsRate);
+  state.counters["collisions_per_step"] =
+      static_cast<double>(sink.collisions) / (static_cast<double>(state.iterations()) * 100.0);
+}
+// Threads inside one run (OpenMP), bitwise the same results.
+void BM_ReferenceThreads(benchmark::State& state) {
+  run_scene(state, reference_scene(), 2000, static_cast<unsigned>(state.range(0)));
+  state.counters["threads"] = static_cast<double>(state.range(0));
 }
 void BM_Size(benchmark::State& state) {
   Scene s = reference_scene();
@@ -78,5 +95,7 @@ BENCHMARK(BM_NoShear)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_WithTorque)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SignFriction)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_TrackingCollisions)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_Size)->Arg(1000)->Arg(3000)->Arg(10000)->Arg(30000)->Arg(100000)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ReferenceThreads)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK(BM_Size)->Arg(1000)->Arg(3000)->Arg(10000)->Arg(30000)->Arg(100000)->Unit(
+    benchmark::kMillisecond);
 BENCHMARK_MAIN();

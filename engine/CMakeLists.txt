@@ -11,5 +11,7 @@ add_library(spinshear_engine
 )
 target_include_directories(spinshear_engine PUBLIC include)
 target_link_libraries(spinshear_engine PUBLIC Eigen3::Eigen PRIVATE spinshear_warnings)
-# `omp simd` reductions vectorise the integrator loops; no OpenMP runtime, no threads.
-target_compile_options(spinshear_engine PRIVATE -fopenmp-simd)
+# OpenMP: threads inside a run (NumericalOptions::threads) and the `omp simd` reductions that
+# vectorise the integrator loops.
+find_package(OpenMP REQUIRED)
+target_link_libraries(spinshear_engine PUBLIC OpenMP::OpenMP_CXX)

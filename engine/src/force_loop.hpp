@@ -141,4 +141,96 @@ void accumulate(const typename Law::Params& law_params, Particles& particles,
   }
 }
 
+// The threaded pair loop (docs/engine.md, threads). Pass 1 evaluates every listed pair on its
+// own (a pure function of the pair) into per-pair slots; pass 2 gathers each particle's forces
+// from its pairs in ascending pair order, with + where it is second and − where it is first:
+// the very sequence of additions the serial loop makes, so the result is bitwise that of the
+// serial loop for every thread count. Non-touching pairs are skipped, as there.
+struct PairForces {
+  std::vector<double> fx, fy, torque;
+  std::vector<std::uint8_t> touching;
+};
+
+/// Pass 1 over pairs [begin, end); notes touching pairs for tracking in ascending order.
+template <class Law, class Boundary, bool Track>
+std::size_t evaluate_pairs(const typename Law::Params& law_params, const Particles& particles,
+                           const NeighbourList& list, const LeesEdwardsBox& the_box, double delta,
+                           PairForces& out, std::size_t begin, std::size_t end,
+                           std::uint32_t* __restrict touching_pairs,
+                           double* __restrict touching_overlaps) {
+  const LeesEdwardsBox box = the_box;
+  const typename Law::Params params = law_params;
+  const double* __restrict x = particles.x.data();
+  const double* __restrict y = particles.y.data();
+  const double* __restrict vx = particles.vx.data();
+  const double* __restrict vy = particles.vy.data();
+  const double* __restrict omega = particles.omega.data();
+  double* __restrict pfx = out.fx.data();
+  double* __restrict pfy = out.fy.data();
+  double* __restrict ptorque = out.torque.data();
+  std::uint8_t* __restrict touching = out.touching.data();
+  const std::uint32_t* __restrict first = list.first.data();
+  const std::uint32_t* __restrict second = list.second.data();
+  std::size_t count = 0;
+  for (std::size_t p = begin; p < end; ++p) {
+    const std::uint32_t i = first[p], j = second[p];
+    const Separation s = box.image<Boundary::sheared>(x[j] - x[i], y[j] - y[i], delta);
+    const double distance_sq = s.dx * s.dx + s.dy * s.dy;
+    if (distance_sq >= kContactDistance * kContactDistance) {
+      touching[p] = 0;
+      continue;
+    }
+    touching[p] = 1;
+    const double distance = std::sqrt(distance_sq);
+    const double inverse_distance = 1.0 / distance;
+    ContactGeometry g{s.dx * inverse_distance, s.dy * inverse_distance,
+                      kContactDistance - distance};
+    if constexpr (Law::needs_velocity) {
+      const double dvx = vx[j] - vx[i] + s.dvx, dvy = vy[j] - vy[i];
+      if constexpr (Law::needs_xi_n) g.xi_n = -(dvx * g.kx + dvy * g.ky);
+      if constexpr (Law::needs_xi_t)
+        g.xi_t = (dvx * g.ky - dvy * g.kx) + kRadius * (omega[i] + omega[j]);
+    }
+    const ContactForce f = Law::evaluate(params, g);
+    pfx[p] = f.force_x;
+    pfy[p] = f.force_y;
+    if constexpr (Law::friction) ptorque[p] = f.torque;
+    if constexpr (Track) {
+      touching_pairs[count] = static_cast<std::uint32_t>(p);
+      touching_overlaps[count++] = g.overlap;
+    }
+  }
+  return count;
+}
+
+/// Pass 2 over particles [begin, end): `incidence` lists each particle's pairs in ascending
+/// order, each as 2 p + 1 where the particle is the pair's second and 2 p where it is first.
+template <class Law>
+void gather(const PairForces& in, const std::vector<std::uint32_t>& start,
+            const std::vector<std::uint64_t>& incidence, Particles& particles, std::size_t begin,
+            std::size_t end) {
+  double* __restrict fx = particles.fx.data();
+  double* __restrict fy = particles.fy.data();
+  double* __restrict torque = particles.torque.data();
+  for (std::size_t i = begin; i < end; ++i) {
+    double sx = 0.0, sy = 0.0, st = 0.0;
+    for (std::uint32_t k = start[i]; k < start[i + 1]; ++k) {
+      const std::uint64_t code = incidence[k];
+      const std::uint64_t p = code >> 1;
+      if (!in.touching[p]) continue;
+      if (code & 1) {
+        sx += in.fx[p];
+        sy += in.fy[p];
+      } else {
+        sx -= in.fx[p];
+        sy -= in.fy[p];
+      }
+      if constexpr (Law::friction) st += in.torque[p];
+    }
+    fx[i] = sx;
+    fy[i] = sy;
+    if constexpr (Law::friction) torque[i] = st;
+  }
+}
+
 }  // namespace spinshear::engine::forces

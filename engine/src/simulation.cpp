@@ -1,5 +1,7 @@
 #include "spinshear/engine/simulation.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -15,14 +17,31 @@ namespace integrator {
 void throw_non_finite(std::uint64_t step, double dt) {
   std::ostringstream message;
   message << "the run became unstable at step " << step
-          << ": a non-finite position or velocity appeared (dt = " << dt << " t_col; use a smaller dt)";
+          << ": a non-finite position or velocity appeared (dt = " << dt
+          << " t_col; use a smaller dt)";
   throw InstabilityError(message.str());
 }
 }  // namespace integrator
 
+struct Simulation::ThreadedForces {
+  forces::PairForces pairs;
+  std::vector<std::uint32_t> start;
+  std::vector<std::uint64_t> incidence;
+  std::vector<std::size_t> touching_counts;
+};
+
+namespace {
+std::pair<std::size_t, std::size_t> chunk(std::size_t n, int part, int parts) {
+  const auto p = static_cast<std::size_t>(part), q = static_cast<std::size_t>(parts);
+  return {n * p / q, n * (p + 1) / q};
+}
+}  // namespace
+
 Simulation::Simulation(const Scene& scene, const NumericalOptions& options)
     : scene_(scene), effects_(effects_of(scene)), options_(options) {
   validate(scene_);
+  if (options_.threads < 1) throw std::invalid_argument("threads must be >= 1, got 0");
+  if (options_.threads > 1) threaded_ = std::make_shared<ThreadedForces>();
   box_ = LeesEdwardsBox(scene_.box, scene_.gamma_dot, scene_.dt);
   placement_ = place_disks(scene_, particles_);
   assign_velocities(scene_, particles_);
@@ -68,6 +87,12 @@ ContactSums Simulation::evaluate_forces_now() {
 
 template <class Law, class Torque, class Boundary, class Tracking, bool Measure>
 void Simulation::step_impl() {
+  if constexpr (!Measure) {
+    if (threaded_ != nullptr) {
+      threaded_step<Law, Torque, Boundary, Tracking>();
+      return;
+    }
+  }
   const std::size_t n = particles_.size();
   const double next_offset = Boundary::sheared ? box_.offset(step_ + 1) : 0.0;
   list_.max_peculiar_sq_ = integrator::kick_drift<Law::friction, Torque, Boundary>(
@@ -77,7 +102,8 @@ void Simulation::step_impl() {
   if (list_.needs_rebuild(box_, step_)) rebuild_list();
   evaluate_forces<Law, Boundary, Tracking, Measure>();
   integrator::kick<Law::friction, Torque>(particles_, 0.5 * box_.dt(), scene_.tau, 0, n);
-  if constexpr (Measure) forces::add_work<Law::friction, Law::NormalLaw::dissipative>(dissipating_, particles_, sums_);
+  if constexpr (Measure)
+    forces::add_work<Law::friction, Law::NormalLaw::dissipative>(dissipating_, particles_, sums_);
 }
 
 template <class Law, class Boundary, class Tracking, bool Measure>
@@ -100,7 +126,93 @@ void Simulation::evaluate_forces() {
   if constexpr (Measure) sums_ = measuring.sums;
 }
 
+// Each particle's pairs in ascending pair order, 2 p + 1 where it is second, 2 p where first.
+void Simulation::build_incidence() {
+  ThreadedForces& t = *threaded_;
+  const std::size_t n = particles_.size(), pairs = list_.pair_count();
+  t.start.assign(n + 1, 0);
+  for (std::size_t p = 0; p < pairs; ++p) {
+    ++t.start[list_.first[p] + 1];
+    ++t.start[list_.second[p] + 1];
+  }
+  for (std::size_t i = 0; i < n; ++i) t.start[i + 1] += t.start[i];
+  t.incidence.resize(2 * pairs);
+  std::vector<std::uint32_t> fill(t.start.begin(), t.start.end() - 1);
+  for (std::size_t p = 0; p < pairs; ++p) {
+    t.incidence[fill[list_.first[p]]++] = 2 * static_cast<std::uint64_t>(p);
+    t.incidence[fill[list_.second[p]]++] = 2 * static_cast<std::uint64_t>(p) + 1;
+  }
+  t.pairs.fx.resize(pairs);
+  t.pairs.fy.resize(pairs);
+  t.pairs.torque.resize(pairs);
+  t.pairs.touching.resize(pairs);
+  incidence_stale_ = false;
+}
+
+// The plain step on several threads (OpenMP): the kicks and the drift over particle chunks,
+// the pair loop in two passes (force_loop.hpp), the rare re-entries and the collision events
+// in order on one thread. Bitwise the serial step.
+template <class Law, class Torque, class Boundary, class Tracking>
+void Simulation::threaded_step() {
+  const std::size_t n = particles_.size();
+  const int threads = static_cast<int>(options_.threads);
+  const double tau = scene_.tau;
+  const double next_offset = Boundary::sheared ? box_.offset(step_ + 1) : 0.0;
+  double max_sq = list_.max_peculiar_sq_;
+#pragma omp parallel num_threads(threads) reduction(max : max_sq)
+  {
+    const auto [begin, end] = chunk(n, omp_get_thread_num(), omp_get_num_threads());
+    max_sq = integrator::kick_drift<Law::friction, Torque, Boundary>(particles_, list_, box_, tau,
+                                                                     begin, end, max_sq);
+  }
+  list_.max_peculiar_sq_ = max_sq;
+  integrator::reenter<Boundary>(particles_, box_, next_offset, step_ + 1, 0, n);
+  ++step_;
+  if (list_.needs_rebuild(box_, step_)) rebuild_list();
+  if (incidence_stale_) build_incidence();
+
+  ThreadedForces& t = *threaded_;
+  const auto params = Law::params(scene_, box_.dt());
+  const double delta = Boundary::sheared ? box_.offset(step_) : 0.0;
+  const std::size_t pairs = list_.pair_count();
+  if constexpr (Tracking::active) tracker_.begin_step(pairs);
+  std::uint32_t* const touching = Tracking::active ? tracker_.touching_pairs() : nullptr;
+  double* const overlaps = Tracking::active ? tracker_.touching_overlaps() : nullptr;
+  t.touching_counts.assign(static_cast<std::size_t>(threads), 0);
+#pragma omp parallel num_threads(threads)
+  {
+    const int part = omp_get_thread_num(), parts = omp_get_num_threads();
+    const auto [begin, end] = chunk(pairs, part, parts);
+    t.touching_counts[static_cast<std::size_t>(part)] =
+        forces::evaluate_pairs<Law, Boundary, Tracking::active>(
+            params, particles_, list_, box_, delta, t.pairs, begin, end,
+            Tracking::active ? touching + begin : nullptr,
+            Tracking::active ? overlaps + begin : nullptr);
+#pragma omp barrier
+    const auto [first, last] = chunk(n, part, parts);
+    forces::gather<Law>(t.pairs, t.start, t.incidence, particles_, first, last);
+  }
+  if constexpr (Tracking::active) {
+    // The touching pairs of each chunk, joined in chunk order: ascending, as the serial loop.
+    std::size_t count = 0;
+    for (int part = 0; part < threads; ++part) {
+      const std::size_t begin = chunk(pairs, part, threads).first,
+                        found = t.touching_counts[static_cast<std::size_t>(part)];
+      std::copy(touching + begin, touching + begin + found, touching + count);
+      std::copy(overlaps + begin, overlaps + begin + found, overlaps + count);
+      count += found;
+    }
+    tracker_.end_step(count, list_, particles_, box_, step_);
+  }
+#pragma omp parallel num_threads(threads)
+  {
+    const auto [begin, end] = chunk(n, omp_get_thread_num(), omp_get_num_threads());
+    integrator::kick<Law::friction, Torque>(particles_, 0.5 * box_.dt(), tau, begin, end);
+  }
+}
+
 void Simulation::rebuild_list() {
+  incidence_stale_ = true;
   if (!tracker_.active()) {
     list_.build(particles_, box_, box_.offset(step_), step_);
     return;
@@ -202,6 +314,7 @@ void Simulation::restore_state(const EngineState& state, CollisionSink* sink) {
   list_.max_peculiar_sq_ = state.max_peculiar_sq;
   list_.build_step_ = state.list_build_step;
   list_.builds_ = state.list_builds;
+  incidence_stale_ = true;
   effects_.track_collisions = state.tracking;
   tracker_.restore(state.tracking ? sink : nullptr, state.pair_slot, state.open_collisions,
                    state.free_slots, list_, n, step_);

@@ -12,6 +12,7 @@ add_executable(engine_tests
   checkpoint_test.cpp
   tracking_test.cpp
   energy_books_test.cpp
+  threads_test.cpp
 )
 target_link_libraries(engine_tests PRIVATE spinshear_engine GTest::gtest_main quadmath spinshear_warnings)
 gtest_discover_tests(engine_tests DISCOVERY_TIMEOUT 60)

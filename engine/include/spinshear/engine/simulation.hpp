@@ -4,6 +4,7 @@
 // so an effect that is off costs no branch and no arithmetic in the hot loop.
 #include <array>
 #include <cstdint>
+#include <memory>
 #include <stdexcept>
 #include <vector>
 
@@ -45,6 +46,8 @@ struct ContactSums {
 
 struct NumericalOptions {
   double skin = 0.3;  ///< Verlet skin [a]
+  /// Threads of one run (OpenMP); the results are bitwise the same for every count.
+  unsigned threads = 1;
 };
 
 /// The exact engine state: restoring it continues bit for bit.
@@ -112,6 +115,9 @@ class Simulation {
   void step_impl();
   template <class Law, class Boundary, class Tracking, bool Measure>
   void evaluate_forces();
+  template <class Law, class Torque, class Boundary, class Tracking>
+  void threaded_step();
+  void build_incidence();
   void select_kernels();
   void rebuild_list();
 
@@ -129,6 +135,10 @@ class Simulation {
   using StepFunction = void (Simulation::*)();
   StepFunction plain_step_ = nullptr, measured_step_ = nullptr, measured_forces_ = nullptr;
   std::vector<DissipatingContact> dissipating_;  ///< of the last measuring evaluation
+  // The threaded pair loop: per-pair forces and each particle's pairs (force_loop.hpp).
+  struct ThreadedForces;
+  std::shared_ptr<ThreadedForces> threaded_;
+  bool incidence_stale_ = true;
 };
 
 }  // namespace spinshear::engine
