@@ -1,5 +1,5 @@
--- Analysis II (assigned number 0003; the store requires migrations numbered without gaps, so
--- it is 0002 on this branch: renumber on merge). Self-contained: it needs only 0001.
+-- Schema version 2: the analysis views of the robust roughness estimators and the structure
+-- columns of the samples. Self-contained: it needs only 0001.
 
 -- Structure of the dense states (physics.md §6): the hexatic order of the disks per sample,
 -- written by the engine as the observables psi6_local, psi6_global and crystalline_fraction.

@@ -24,6 +24,8 @@ enum class Observable : std::size_t {
   psi6_local,                ///< mean |ψ6| of the disks (bond_order.hpp)
   psi6_global,               ///< |mean ψ6|: one orientation over the box
   crystalline_fraction,      ///< fraction of disks with |ψ6| > 0.7
+  dissipation_normal,        ///< D_n: power of the normal dashpot per area (0 at e = 1)
+  dissipation_halfstep,      ///< (1/A) Σ |f| |ξ_t(n+½)|: the half-step estimate of D
   count
 };
 inline constexpr std::size_t kObservableCount = static_cast<std::size_t>(Observable::count);

@@ -4,10 +4,13 @@
 // so an effect that is off costs no branch and no arithmetic in the hot loop.
 #include <array>
 #include <cstdint>
+#include <memory>
+#include <stdexcept>
 #include <vector>
 
 #include "spinshear/engine/box.hpp"
 #include "spinshear/engine/collision.hpp"
+#include "spinshear/engine/collision_tracker.hpp"
 #include "spinshear/engine/initial_state.hpp"
 #include "spinshear/engine/neighbour_list.hpp"
 #include "spinshear/engine/particles.hpp"
@@ -15,11 +18,27 @@
 
 namespace spinshear::engine {
 
+/// A contact whose friction or dashpot does work, kept on measuring steps: its geometry at the
+/// force evaluation and its dissipative forces (the energy books of physics.md §6).
+struct DissipatingContact {
+  std::uint32_t i, j;
+  double kx, ky, image_dvx;
+  double friction, damping;
+};
+
+/// Thrown when a run becomes unstable (overlap beyond the limit or a non-finite value).
+class InstabilityError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 /// Sums over contacts of one measuring force evaluation (physics.md §6).
 struct ContactSums {
   /// Σ_pairs F_i^{α→β} (x_j^α − x_j^β), row j, column i; divide by A for σ^(c)_ji.
   std::array<std::array<double, 2>, 2> stress_sum{};
-  double friction_power_sum = 0;  ///< Σ |f| |ξ_t|
+  double friction_power_sum = 0;  ///< Σ |f| |ξ_t(n+½)|: the half-step estimate of D
+  double friction_work_sum = 0;   ///< Σ f ξ_t(n+1): the power friction takes in the integrator
+  double normal_work_sum = 0;     ///< Σ γ_n ξ_n(n+½) ξ_n(n+1): the same for the normal dashpot
   double potential_energy = 0;    ///< Σ κ l² / 2
   double max_overlap = 0;
   std::uint64_t contacts = 0;
@@ -27,6 +46,8 @@ struct ContactSums {
 
 struct NumericalOptions {
   double skin = 0.3;  ///< Verlet skin [a]
+  /// Threads of one run (OpenMP); the results are bitwise the same for every count.
+  unsigned threads = 1;
 };
 
 /// The exact engine state: restoring it continues bit for bit.
@@ -70,7 +91,7 @@ class Simulation {
   void start_tracking(CollisionSink* sink);
   /// Ends tracking; collisions still going are handed over with complete = false.
   void stop_tracking();
-  bool tracking() const { return sink_ != nullptr; }
+  bool tracking() const { return tracker_.active(); }
 
   /// Recomputes the contact forces for the current state without stepping (diagnostics and
   /// tests): velocities as they are now.
@@ -88,28 +109,17 @@ class Simulation {
   void set_particles(const Particles& particles);
 
  private:
-  template <class Kind, bool Measure, bool Track>
-  void step_impl();
-  template <class Kind, bool Measure, bool Track>
-  void evaluate_forces();
-  template <class Kind>
-  void kick_drift();
-  template <class Kind>
-  void kick();
-  template <int FrictionMode, bool Torque, bool Shear>
+  template <class Normal, class Tangential, class Torque, class Boundary, class Tracking>
   void install_kernels();
+  template <class Law, class Torque, class Boundary, class Tracking, bool Measure>
+  void step_impl();
+  template <class Law, class Boundary, class Tracking, bool Measure>
+  void evaluate_forces();
+  template <class Law, class Torque, class Boundary, class Tracking>
+  void threaded_step();
+  void build_incidence();
   void select_kernels();
   void rebuild_list();
-
-  std::int32_t open_collision(const OpenCollision& collision, std::uint32_t pair);
-  std::size_t find_collision_events(std::size_t touching_count);
-  void close_collision(std::int32_t slot, const ContactKinematics& post, bool complete);
-  void add_contact(std::uint32_t i, std::uint32_t j, std::int32_t slot);
-  void remove_contact(std::uint32_t i, std::uint32_t j);
-  void mark_changed(std::uint32_t particle);
-  void update_interference();
-  void handle_collision_events(std::size_t count);
-  void reset_contacts();
 
   Scene scene_;
   EffectSet effects_;
@@ -120,29 +130,15 @@ class Simulation {
   PlacementReport placement_;
   std::uint64_t step_ = 0;
   ContactSums sums_;
+  CollisionTracker tracker_;
 
   using StepFunction = void (Simulation::*)();
-  using ForceFunction = void (Simulation::*)();
-  StepFunction plain_step_ = nullptr, measured_step_ = nullptr;
-  ForceFunction measured_forces_ = nullptr;
-
-  // Collision tracking: a slot per open collision, linked from the pair list.
-  CollisionSink* sink_ = nullptr;
-  std::vector<std::int32_t> pair_slot_;
-  std::vector<OpenCollision> slots_;
-  std::vector<std::int32_t> free_slots_;
-  static constexpr std::uint32_t kNoPair = ~std::uint32_t{0};
-  std::vector<std::uint32_t> slot_pair_;  ///< pair index of each open slot; kNoPair when free
-  std::vector<std::uint64_t> slot_seen_;  ///< last step at which the slot's pair touched
-  static constexpr std::uint32_t kMaxContacts = 16;
-  std::vector<std::uint8_t> contact_count_;     ///< contacts of each particle
-  std::vector<std::uint32_t> contact_partner_;  ///< kMaxContacts partners per particle
-  std::vector<std::int32_t> contact_slot_;      ///< the open collision of each contact
-  std::vector<std::uint8_t> contacts_changed_;  ///< contacts opened or closed this step
-  std::vector<std::uint32_t> changed_particles_;
-  std::vector<std::uint32_t> collision_events_;  ///< pairs whose collision begins or ends
-  std::vector<std::uint32_t> touching_pairs_;    ///< pairs in contact at this step's forces
-  std::vector<double> touching_overlaps_;        ///< and their overlaps l
+  StepFunction plain_step_ = nullptr, measured_step_ = nullptr, measured_forces_ = nullptr;
+  std::vector<DissipatingContact> dissipating_;  ///< of the last measuring evaluation
+  // The threaded pair loop: per-pair forces and each particle's pairs (force_loop.hpp).
+  struct ThreadedForces;
+  std::shared_ptr<ThreadedForces> threaded_;
+  bool incidence_stale_ = true;
 };
 
 }  // namespace spinshear::engine
