@@ -614,12 +614,40 @@ void Parser::expand() {
               });
 }
 
+// The key a "key = value" line of the file sets, qualified by the [section] above it, so that a
+// value TOML itself refuses (an integer beyond 64 bits, say) is still named by its key.
+std::string key_at_line(std::string_view text, std::size_t line) {
+  std::string section, key;
+  std::size_t number = 0, begin = 0;
+  while (begin <= text.size() && ++number <= line) {
+    const std::size_t end = std::min(text.find('\n', begin), text.size());
+    std::string_view content = text.substr(begin, end - begin);
+    content.remove_prefix(std::min(content.find_first_not_of(" \t"), content.size()));
+    if (content.starts_with('[')) {
+      const std::size_t close = content.find(']');
+      section = std::string(content.substr(1, close == std::string_view::npos ? 0 : close - 1));
+      section.erase(0, section.find_first_not_of('['));
+    } else if (number == line) {
+      const std::size_t equals = content.find('=');
+      if (equals != std::string_view::npos) {
+        std::string_view name = content.substr(0, equals);
+        name.remove_suffix(name.size() - std::min(name.find_last_not_of(" \t") + 1, name.size()));
+        key = std::string(name);
+      }
+    }
+    begin = end + 1;
+  }
+  if (key.empty()) return "";
+  return section.empty() ? key : section + "." + key;
+}
+
 Campaign Parser::run(std::string_view text) {
   toml::table root;
   try {
     root = toml::parse(text, file_);
   } catch (const toml::parse_error& e) {
-    error({e.source().begin.line, ""}, "TOML syntax error: " + std::string(e.description()));
+    const auto line = e.source().begin.line;
+    error({line, key_at_line(text, line)}, "TOML syntax error: " + std::string(e.description()));
     throw CampaignError(diagnostics_);
   }
 

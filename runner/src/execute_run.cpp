@@ -58,7 +58,7 @@ RunResult simulate(const RunSpec& spec, const ExecuteOptions& options) {
     throw engine::SceneError("record", "recording collisions or samples needs a store to write "
                                        "them to: give --db FILE");
   const auto start = Clock::now();
-  engine::Simulation sim(spec.scene);
+  engine::Simulation sim(spec.scene, spec.numerical);
   engine::Measurement measurement(sim, spec.measurement);
   const engine::RunProtocol protocol = protocol_of(spec);
   engine::run_protocol(sim, measurement, protocol, progress_hooks(options, protocol.total_steps(), 0));
@@ -107,7 +107,7 @@ RunResult execute_run(const RunSpec& spec, const std::filesystem::path& path,
   // Placing the disks can fail (a packing too dense for its box): the run is then failed too.
   std::optional<engine::Simulation> simulation;
   try {
-    simulation.emplace(spec.scene);
+    simulation.emplace(spec.scene, spec.numerical);
   } catch (const engine::SceneError& e) {
     writer.mark_failed("invalid " + e.key() + ": " + e.what());  // as the CLI says it
     throw;

@@ -1,27 +1,8 @@
-// The parameter registry. Adding a parameter is one entry below; for example, once the engine
-// has Scene::restitution and NumericalOptions::threads:
-//
-//   {  // identity, but left out of the canonical text at e = 1: stored runs keep their ids
-//     Parameter p = real_parameter("restitution", "--restitution", 1.0, zero_open,
-//                                  Bound{1.0, false}, "", "normal restitution coefficient e");
-//     stored_as(p, "restitution", [](const RunSpec& s) { return s.scene.restitution; });
-//     p.omit_at_default = true;
-//     p.column.clear();  // or keep the column and add a migration with it
-//     p.apply = [](ResolvedRun& run, const ParameterValue& v) {
-//       run.spec.scene.restitution = real(v);
-//     };
-//     r.push_back(std::move(p));
-//   }
-//   {  // not identity (results do not depend on it), no column
-//     Parameter p = count_parameter("threads", "--threads", 1, 1, "", "engine threads");
-//     p.apply = [](ResolvedRun& run, const ParameterValue& v) {
-//       run.spec.numerical.threads = count(v);  // RunSpec gains engine::NumericalOptions
-//     };
-//     r.push_back(std::move(p));
-//   }
-//
-// The option of simulate, the campaign key, the identity, the column and the JSON key follow;
-// tests/runner/parameters_test.cpp then prints the new key table for docs/campaigns.md.
+// The parameter registry. Adding a parameter is one entry below (restitution and threads are
+// the examples of an identity parameter left out of the canonical text at its default, and of
+// a parameter that is not identity at all). The option of simulate, the campaign key, the
+// identity, the column and the JSON key follow; tests/runner/parameters_test.cpp then prints
+// the new key table for docs/campaigns.md.
 #include "spinshear/schema/parameters.hpp"
 
 #include <algorithm>
@@ -207,6 +188,26 @@ std::vector<Parameter> make_registry() {
     stored_as(
         p, "dt", [](const RunSpec& s) { return s.scene.dt; }, "dt");
     p.apply = [](ResolvedRun& run, const ParameterValue& v) { run.spec.scene.dt = real(v); };
+    r.push_back(std::move(p));
+  }
+  {  // identity, but left out of the canonical text at e = 1: stored runs keep their ids
+    Parameter p = real_parameter("restitution", "--restitution", 1.0, zero_open, Bound{1.0, false},
+                                 "", "normal restitution coefficient e of the dashpot (1: none)");
+    stored_as(
+        p, "restitution", [](const RunSpec& s) { return s.scene.restitution; }, "restitution");
+    p.omit_at_default = true;
+    p.apply = [](ResolvedRun& run, const ParameterValue& v) {
+      run.spec.scene.restitution = real(v);
+    };
+    r.push_back(std::move(p));
+  }
+  {  // not identity: the results are bitwise the same for every thread count
+    Parameter p = count_parameter("threads", "--threads", 1, 1, "",
+                                  "threads of the run's engine (results identical for any count)");
+    p.upper = Bound{256.0, false};
+    p.apply = [](ResolvedRun& run, const ParameterValue& v) {
+      run.spec.numerical.threads = static_cast<unsigned>(count(v));
+    };
     r.push_back(std::move(p));
   }
   {
@@ -524,7 +525,8 @@ std::string Parameter::allowed() const {
     }
     case ParameterType::count: {
       std::string text = "an integer >= " + short_number(lower ? lower->value : 0.0, 20);
-      if (upper) text += " and < 2^63";
+      if (upper && upper->value >= 9223372036854775808.0) text += " and < 2^63";
+      else if (upper) text += (upper->open ? " and < " : " and <= ") + short_number(upper->value, 20);
       return text + unit_text;
     }
     case ParameterType::real:

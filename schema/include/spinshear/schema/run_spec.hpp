@@ -30,6 +30,9 @@ struct RunSpec {
   /// g(r) binning, g0 fit width and profile bins: they change g0 and the profiles, so they are
   /// part of the identity (the g(r) ones only when g(r) is recorded).
   engine::MeasurementOptions measurement;
+  /// How the engine computes, not what: never part of the identity (threads give identical
+  /// results).
+  engine::NumericalOptions numerical;
 
   /// τ̃/γ̇² (NaN when γ̇ = 0).
   double tau_scaled() const;
