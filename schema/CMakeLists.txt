@@ -28,6 +28,8 @@ add_library(spinshear_schema
   src/run_store.cpp
   src/execute_run.cpp
   src/merge.cpp
+  src/lammps_files.cpp
+  src/snapshot_store.cpp
   ${embedded_sql}
 )
 target_include_directories(spinshear_schema

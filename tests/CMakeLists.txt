@@ -1,4 +1,4 @@
-foreach(component engine schema runner analysis apps)
+foreach(component engine schema runner analysis apps interchange)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${component}/CMakeLists.txt)
     add_subdirectory(${component})
   endif()

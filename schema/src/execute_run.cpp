@@ -6,6 +6,7 @@
 #include "spinshear/engine/checkpoint.hpp"
 #include "spinshear/engine/protocol.hpp"
 #include "spinshear/schema/run_store.hpp"
+#include "spinshear/schema/snapshot_store.hpp"
 
 namespace spinshear::schema {
 
@@ -52,9 +53,9 @@ void finish_result(RunResult& result, const engine::Simulation& sim, std::uint64
 
 RunResult simulate(const RunSpec& spec, const ExecuteOptions& options) {
   validate(spec);
-  if (spec.record.collisions || spec.record.samples)
-    throw engine::SceneError("record", "recording collisions or samples needs a store to write "
-                                       "them to: give --db FILE");
+  if (spec.record.collisions || spec.record.samples || spec.snapshot_every > 0)
+    throw engine::SceneError("record", "recording collisions, samples or snapshots needs a store "
+                                       "to write them to: give --db FILE");
   const auto start = Clock::now();
   engine::Simulation sim(spec.scene);
   engine::Measurement measurement(sim, spec.measurement);
@@ -137,10 +138,12 @@ RunResult execute_run(const RunSpec& spec, const std::filesystem::path& path,
   std::uint64_t last_checkpoint_step = first_step;
   auto last_checkpoint_time = Clock::now();
   bool stop = false;
+  SnapshotRecorder snapshots(store, writer.run(), spec.snapshot_every, sim, checkpoint.has_value());
   engine::RunHooks hooks = progress_hooks(options, protocol.total_steps(), first_step);
   if (spec.record.collisions) hooks.collisions = &buffer;
   if (spec.record.samples) hooks.on_sample = [&buffer](const engine::Sample& s) { buffer.add(s); };
   hooks.should_pause = [&](std::uint64_t step) {
+    snapshots.at_boundary(sim);
     if (options.stop_requested && options.stop_requested()) {
       stop = true;
       return true;
@@ -159,6 +162,7 @@ RunResult execute_run(const RunSpec& spec, const std::filesystem::path& path,
   try {
     for (;;) {
       if (engine::run_protocol(sim, measurement, protocol, hooks)) {
+        snapshots.at_end(sim);
         writer.commit_completion(buffer, measurement, progress());
         result.outcome = RunOutcome::completed;
         result.summary = measurement.summary();

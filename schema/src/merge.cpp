@@ -23,7 +23,7 @@ std::string copied_columns(Store& store, const std::string& table) {
 // Tables of run data in the order of their foreign keys; checkpoints are never merged (only
 // complete runs are, and they have none).
 constexpr const char* kRunTables[] = {"summaries", "run_results", "samples", "collisions",
-                                      "pair_distribution", "profiles"};
+                                      "pair_distribution", "profiles", "snapshots"};
 
 }  // namespace
 

@@ -218,7 +218,7 @@ TEST(CliStore, AFullDiskStopsTheRunWithACleanErrorAndTheRerunCompletesIt) {
   ASSERT_EQ(run_spinshear(long_run(reference, "500"), dir.path()).exit_code, 0);
   const auto file = dir / "full.sqlite";
   ProcessOptions small_disk;
-  small_disk.file_size_limit = 400 * 1024;  // bytes any file of the process may reach
+  small_disk.file_size_limit = 480 * 1024;  // bytes any file of the process may reach
   const ProcessResult full = run_spinshear(long_run(file, "500"), dir.path(), small_disk);
   ASSERT_NE(full.exit_code, 0) << describe(full);
   EXPECT_EQ(full.signal, 0) << describe(full);

@@ -16,8 +16,8 @@ struct MergeReport {
 };
 
 /// Copies every complete run of the store at `run_file` (with its summaries, results, samples,
-/// collisions, g(r) and profiles) into `campaign`, in one transaction. The run file is opened
-/// like any store first (so an older one is migrated, a foreign one refused). Throws
+/// collisions, g(r), profiles and snapshots) into `campaign`, in one transaction. The run file
+/// is opened like any store first (so an older one is migrated, a foreign one refused). Throws
 /// StoreError naming the file that fails.
 MergeReport merge_store(Store& campaign, const std::filesystem::path& run_file);
 

@@ -30,6 +30,9 @@ struct RunSpec {
   /// g(r) binning, g0 fit width and profile bins: they change g0 and the profiles, so they are
   /// part of the identity (the g(r) ones only when g(r) is recorded).
   engine::MeasurementOptions measurement;
+  /// Steps between frames of the snapshots table (0: only the final state of a complete run,
+  /// which is always kept). In the identity only when set, so other runs keep their ids.
+  std::uint64_t snapshot_every = 0;
 
   /// τ̃/γ̇² (NaN when γ̇ = 0).
   double tau_scaled() const;
