@@ -12,6 +12,7 @@ add_executable(spinshear
   spinshear/tables_command.cpp
   spinshear/fit_command.cpp
   spinshear/report_command.cpp
+  spinshear/export_command.cpp
   spinshear/summary_output.cpp
 )
 target_link_libraries(spinshear PRIVATE spinshear_engine spinshear_schema spinshear_runner spinshear_analysis CLI11::CLI11 nlohmann_json::nlohmann_json

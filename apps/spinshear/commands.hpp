@@ -13,5 +13,6 @@ void add_merge_command(CLI::App& app);
 void add_tables_command(CLI::App& app);
 void add_fit_command(CLI::App& app);
 void add_report_command(CLI::App& app);
+void add_export_command(CLI::App& app);
 
 }  // namespace spinshear::apps

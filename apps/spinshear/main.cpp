@@ -20,6 +20,7 @@ int main(int argc, char** argv) {
   spinshear::apps::add_tables_command(app);
   spinshear::apps::add_fit_command(app);
   spinshear::apps::add_report_command(app);
+  spinshear::apps::add_export_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,161 @@
+// spinshear export: frames of a stored run as files other programs read (LAMMPS data and dump
+// files, extended XYZ for OVITO and ASE).
+#include <algorithm>
+#include <fstream>
+#include <iostream>
+#include <memory>
+#include <set>
+#include <sstream>
+
+#include "commands.hpp"
+#include "spinshear/schema/lammps_files.hpp"
+#include "spinshear/schema/run_store.hpp"
+#include "spinshear/schema/snapshot_store.hpp"
+
+namespace spinshear::apps {
+
+namespace {
+
+struct ExportOptions {
+  std::string store, run, frames = "last", format, out;
+  bool list = false;
+};
+
+const schema::StoredRun& find_run(const std::vector<schema::StoredRun>& runs,
+                                  const ExportOptions& o) {
+  if (runs.empty()) throw std::runtime_error(o.store + ": the store holds no run");
+  if (o.run.empty()) {
+    if (runs.size() == 1) return runs.front();
+    throw std::runtime_error(o.store + " holds " + std::to_string(runs.size()) +
+                             " runs: choose one with --run ID (spinshear status, or SELECT run_id "
+                             "FROM runs)");
+  }
+  const schema::StoredRun* found = nullptr;
+  for (const auto& r : runs)
+    if (r.run_id.compare(0, o.run.size(), o.run) == 0) {
+      if (found != nullptr)
+        throw std::runtime_error("--run " + o.run + " matches more than one run of " + o.store +
+                                 ": give more digits");
+      found = &r;
+    }
+  if (found == nullptr) throw std::runtime_error("--run " + o.run + ": no such run in " + o.store);
+  return *found;
+}
+
+// --frames last | all | a comma-separated list of steps and step ranges FIRST-LAST.
+std::vector<schema::Frame> select_frames(const std::vector<schema::Frame>& frames,
+                                         const std::string& selection, const std::string& run_id) {
+  if (frames.empty())
+    throw std::runtime_error("run " + run_id +
+                             " has no frames (an unfinished run has none unless "
+                             "it records snapshots)");
+  if (selection == "last") return {frames.back()};
+  if (selection == "all") return frames;
+  std::vector<schema::Frame> chosen;
+  std::istringstream items(selection);
+  for (std::string item; std::getline(items, item, ',');) {
+    std::uint64_t first = 0, last = 0;
+    try {
+      std::size_t used = 0;
+      const auto dash = item.find('-');
+      first = std::stoull(item.substr(0, dash), &used);
+      if (used != dash && dash != std::string::npos) throw std::invalid_argument(item);
+      last = dash == std::string::npos ? first : std::stoull(item.substr(dash + 1), &used);
+      if (item.empty() || item[0] == '-') throw std::invalid_argument(item);
+    } catch (const std::logic_error&) {
+      throw std::runtime_error("--frames: '" + item +
+                               "' is not a step or a range FIRST-LAST: give last, all, or steps "
+                               "such as 1000,2000-5000");
+    }
+    bool any = false;
+    for (const auto& f : frames)
+      if (f.step >= first && f.step <= last) {
+        any = true;
+        if (std::none_of(chosen.begin(), chosen.end(),
+                         [&](const schema::Frame& c) { return c.step == f.step; }))
+          chosen.push_back(f);
+      }
+    if (!any) {
+      std::string steps;
+      for (const auto& f : frames) steps += (steps.empty() ? "" : ", ") + std::to_string(f.step);
+      throw std::runtime_error("--frames: run " + run_id + " has no frame at '" + item +
+                               "'; its frames are at steps " + steps);
+    }
+  }
+  std::sort(chosen.begin(), chosen.end(),
+            [](const schema::Frame& a, const schema::Frame& b) { return a.step < b.step; });
+  return chosen;
+}
+
+void run_export(const ExportOptions& o) {
+  schema::Store store(o.store, {.read_only = true, .create = false});
+  const std::vector<schema::StoredRun> runs = schema::stored_runs(store);
+  const schema::StoredRun& run = find_run(runs, o);
+  const std::vector<schema::Frame> frames = schema::list_frames(store, run.run);
+  if (o.list) {
+    std::cout << "step\ttime\tstrain\tlees_edwards_offset\tfinal\n";
+    for (const auto& f : frames)
+      std::cout << f.step << "\t" << f.time << "\t" << f.strain << "\t" << f.offset << "\t"
+                << (f.final ? 1 : 0) << "\n";
+    return;
+  }
+  if (o.format.empty() || o.out.empty())
+    throw std::runtime_error("export needs --format and --out (or --list)");
+  const std::vector<schema::Frame> chosen = select_frames(frames, o.frames, run.run_id);
+  if (o.format == "lammps-data" && chosen.size() != 1)
+    throw std::runtime_error("--format lammps-data holds one frame, --frames chose " +
+                             std::to_string(chosen.size()) + ": choose one, or use lammps-dump");
+  double gamma_dot = 0;
+  {
+    schema::Statement s = store.prepare("SELECT gamma_dot FROM runs WHERE run = ?");
+    s.bind(1, run.run);
+    if (s.step()) gamma_dot = s.column_double(0);
+  }
+  std::ofstream out(o.out, std::ios::binary);
+  if (!out) throw std::runtime_error("--out " + o.out + ": cannot write the file");
+  for (const auto& listed : chosen) {
+    const schema::Frame frame = schema::read_frame(store, run.run, listed.step);
+    if (o.format == "lammps-data") {
+      schema::write_lammps_data(out, frame,
+                                "spinshear run " + run.run_id + " step " +
+                                    std::to_string(frame.step) + " strain " +
+                                    std::to_string(frame.strain) +
+                                    ": disks of radius 1 and mass 1 (atom_style sphere), "
+                                    "Lees-Edwards offset as the xy tilt");
+    } else if (o.format == "lammps-dump") {
+      schema::write_lammps_dump(out, frame, gamma_dot > 0 || frame.offset != 0.0);
+    } else {
+      schema::write_extxyz(out, frame);
+    }
+  }
+  out.close();
+  if (!out) throw std::runtime_error("--out " + o.out + ": writing the file failed");
+  std::cerr << "spinshear: wrote " << chosen.size() << " frame" << (chosen.size() == 1 ? "" : "s")
+            << " of run " << run.run_id << " to " << o.out << " (" << o.format << ")\n";
+}
+
+}  // namespace
+
+void add_export_command(CLI::App& app) {
+  auto options = std::make_shared<ExportOptions>();
+  CLI::App* cmd = app.add_subcommand(
+      "export",
+      "Write frames of a stored run as a LAMMPS data or dump file or extended XYZ "
+      "(OVITO, ASE)");
+  cmd->add_option("store", options->store, "run store or campaign database (SQLite)")
+      ->required()
+      ->check(CLI::ExistingFile);
+  cmd->add_option("--run", options->run,
+                  "run_id (or a unique prefix); needed when the store "
+                  "holds more than one run");
+  cmd->add_option("--frames", options->frames,
+                  "last, all, or steps and ranges such as 1000,2000-5000")
+      ->capture_default_str();
+  cmd->add_option("--format", options->format, "lammps-data (one frame), lammps-dump or extxyz")
+      ->check(CLI::IsMember({"lammps-data", "lammps-dump", "extxyz"}));
+  cmd->add_option("--out", options->out, "the file to write");
+  cmd->add_flag("--list", options->list, "list the run's frames (step, time, strain, offset)");
+  cmd->callback([options]() { run_export(*options); });
+}
+
+}  // namespace spinshear::apps

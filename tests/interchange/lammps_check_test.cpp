@@ -1,0 +1,200 @@
+// Checked against the real LAMMPS (SPINSHEAR_LMP, Debian's `lmp`): it reads and runs an
+// exported sheared state, its pair gran/hooke (normal spring only, μ = 0) gives spinshear's
+// forces to rounding, and a file written by its write_data imports exactly.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <regex>
+#include <sstream>
+
+#include "../schema/test_support.hpp"
+#include "spinshear/engine/simulation.hpp"
+#include "spinshear/schema/lammps_files.hpp"
+#include "spinshear/schema/snapshot_store.hpp"
+
+namespace spinshear::schema {
+namespace {
+
+using testing::read_text;
+using testing::TempDir;
+using testing::write_text;
+
+// Runs LAMMPS on `script` in `dir`; returns its screen output (the test fails on an error).
+std::string run_lammps(const TempDir& dir, const std::string& script) {
+  write_text(dir / "in.check", script);
+  const std::string command = "cd '" + dir.path().string() + "' && OMP_NUM_THREADS=1 " +
+                              SPINSHEAR_LMP +
+                              " -in in.check -log none -echo none > lammps.out 2>&1";
+  const int status = std::system(command.c_str());
+  const std::string out = read_text(dir / "lammps.out");
+  EXPECT_EQ(status, 0) << out;
+  EXPECT_EQ(out.find("ERROR"), std::string::npos) << out;
+  return out;
+}
+
+const char* const kSetup =
+    "units lj\ndimension 2\natom_style sphere\nboundary p p p\ncomm_modify vel yes\n";
+
+// gran/hooke's kn is a force per unit overlap (F = kn (r_i + r_j − r) n, pair_gran_hooke.cpp):
+// kn = 1 is κ = 1; gamma_n = 0 (no normal damping, as physics.md §2); xmu = 0: no tangential
+// force at all.
+const char* const kNormalSpringOnly =
+    "pair_style gran/hooke 1.0 NULL 0.0 NULL 0.0 0\npair_coeff * *\n";
+
+TEST(LammpsCheck, AnExportedShearedStateRunsInLammps) {
+  TempDir dir;
+  RunSpec spec = testing::small_spec(0.6);
+  spec.record = {false, false, false};
+  execute_run(spec, dir / "run.sqlite");
+  const auto exported =
+      testing::run_spinshear({"export", (dir / "run.sqlite").string(), "--format", "lammps-data",
+                              "--out", (dir / "state.data").string()},
+                             dir.path());
+  ASSERT_EQ(exported.exit_code, 0) << exported.err;
+  Store store(dir / "run.sqlite", {.read_only = true});
+  const Frame frame = read_frame(store, 1, spec.protocol.total_steps());
+  ASSERT_NE(lammps_tilt(frame.offset, frame.box), 0.0);
+
+  std::ostringstream script;
+  script.precision(17);
+  script << kSetup << "read_data state.data\n"
+         << "pair_style gran/hooke 1.0 NULL 0.0 1.0 " << spec.scene.mu << " 1\npair_coeff * *\n"
+         << "timestep " << spec.scene.dt << "\n"
+         << "compute mass all property/atom mass\n"
+         << "dump start all custom 1 start.dump id c_mass x y vx vy omegaz\n"
+         << "dump_modify start format float %.17g\nrun 0\nundump start\n"
+         << "fix integrate all nve/sphere disc\n"
+         << "fix shear all deform 1 xy erate " << spec.scene.gamma_dot << " remap v flip yes\n"
+         << "fix plane all enforce2d\nthermo 100\nrun 300\n";
+  const std::string out = run_lammps(dir, script.str());
+  std::smatch loop;
+  ASSERT_TRUE(std::regex_search(
+      out, loop, std::regex(R"(Loop time of \S+ on 1 procs for 300 steps with (\d+) atoms)")))
+      << out;
+  EXPECT_EQ(std::stoul(loop[1]), frame.particles.size());
+
+  // What LAMMPS read: mass 1, and our positions and velocities (its triclinic box converts
+  // positions to fractions and back, which may change the last bit).
+  std::istringstream dump(read_text(dir / "start.dump"));
+  std::string line;
+  for (int k = 0; k < 9; ++k) std::getline(dump, line);
+  std::size_t atoms = 0;
+  const double tilt = lammps_tilt(frame.offset, frame.box);
+  while (std::getline(dump, line)) {
+    std::istringstream row(line);
+    std::size_t id;
+    double mass, x, y, vx, vy, omegaz;
+    row >> id >> mass >> x >> y >> vx >> vy >> omegaz;
+    const std::size_t i = id - 1;
+    EXPECT_EQ(mass, 1.0);
+    EXPECT_NEAR(
+        x, position_in_tilted_cell(frame.particles.x[i], frame.particles.y[i], tilt, frame.box),
+        1e-12);
+    EXPECT_NEAR(y, frame.particles.y[i], 1e-12);
+    EXPECT_EQ(vx, frame.particles.vx[i]);
+    EXPECT_EQ(vy, frame.particles.vy[i]);
+    EXPECT_EQ(omegaz, frame.particles.omega[i]);
+    ++atoms;
+  }
+  EXPECT_EQ(atoms, frame.particles.size());
+}
+
+// A dense frictionless state with sizeable overlaps, in a periodic unsheared box.
+engine::Simulation dense_frictionless_state() {
+  engine::Scene s;
+  s.nu = 0.82;
+  s.mu = 0.0;
+  s.gamma_dot = 0.0;
+  s.box = 20.0;
+  s.seed = 3;
+  s.velocity_noise = 0.3;
+  engine::Simulation sim(s);
+  sim.advance(2000);
+  return sim;
+}
+
+TEST(LammpsCheck, ForcesAgreeWithGranHookeToRounding) {
+  TempDir dir;
+  engine::Simulation sim = dense_frictionless_state();
+  const engine::ContactSums sums = sim.evaluate_forces_now();
+  ASSERT_GT(sums.contacts, sim.size());
+  ASSERT_GT(sums.max_overlap, 0.01);
+  {
+    std::ofstream out(dir / "state.data");
+    write_lammps_data(out, frame_of(sim), "forces check");
+  }
+  std::ostringstream script;
+  script << kSetup << "read_data state.data\n"
+         << kNormalSpringOnly << "dump forces all custom 1 forces.dump id fx fy\n"
+         << "dump_modify forces format float %.17g sort id\nrun 0\n";
+  run_lammps(dir, script.str());
+
+  std::istringstream dump(read_text(dir / "forces.dump"));
+  std::string line;
+  for (int k = 0; k < 9; ++k) std::getline(dump, line);
+  const engine::Particles& p = sim.particles();
+  double largest_force = 0, worst_relative = 0, worst_absolute = 0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    largest_force = std::max(largest_force, std::hypot(p.fx[i], p.fy[i]));
+  std::size_t atoms = 0, loaded = 0;
+  while (std::getline(dump, line)) {
+    std::istringstream row(line);
+    std::size_t id;
+    double fx, fy;
+    row >> id >> fx >> fy;
+    const std::size_t i = id - 1;
+    const double difference = std::hypot(fx - p.fx[i], fy - p.fy[i]);
+    const double force = std::hypot(p.fx[i], p.fy[i]);
+    worst_absolute = std::max(worst_absolute, difference);
+    if (force > 1e-3 * largest_force) {
+      worst_relative = std::max(worst_relative, difference / force);
+      ++loaded;
+    } else {
+      EXPECT_LT(difference, 1e-12) << "atom " << id;
+    }
+    ++atoms;
+  }
+  ASSERT_EQ(atoms, p.size());
+  EXPECT_GT(loaded, p.size() / 2);
+  std::cout << "forces of " << atoms << " disks (" << sums.contacts << " contacts, largest overlap "
+            << sums.max_overlap << " a): max |F_spinshear - F_lammps| / |F| = " << worst_relative
+            << ", max |dF| = " << worst_absolute << " (largest |F| " << largest_force << ")\n";
+  ::testing::Test::RecordProperty("max_relative_force_difference", std::to_string(worst_relative));
+  EXPECT_LT(worst_relative, 1e-12);
+}
+
+TEST(LammpsCheck, AWriteDataFileImportsExactly) {
+  TempDir dir;
+  engine::Scene s;
+  s.nu = 0.75;
+  s.gamma_dot = 0.0;
+  s.box = 20.0;
+  s.seed = 4;
+  s.velocity_noise = 0.02;
+  engine::Simulation sim(s);
+  sim.advance(1000);
+  {
+    std::ofstream out(dir / "state.data");
+    write_lammps_data(out, frame_of(sim), "write_data check");
+  }
+  std::ostringstream script;
+  script << kSetup << "read_data state.data\n" << kNormalSpringOnly << "write_data written.data\n";
+  run_lammps(dir, script.str());
+  const std::string written = read_text(dir / "written.data");
+  ASSERT_NE(written.find("write_data"), std::string::npos) << written.substr(0, 200);
+  const ImportedPacking packing = read_lammps_data(dir / "written.data");
+  const engine::Particles& p = sim.particles();
+  EXPECT_EQ(packing.box, sim.box().length());
+  EXPECT_TRUE(packing.has_velocities);
+  ASSERT_EQ(packing.particles.size(), p.size());
+  EXPECT_EQ(packing.particles.x, p.x);
+  EXPECT_EQ(packing.particles.y, p.y);
+  EXPECT_EQ(packing.particles.vx, p.vx);
+  EXPECT_EQ(packing.particles.vy, p.vy);
+  EXPECT_EQ(packing.particles.omega, p.omega);
+}
+
+}  // namespace
+}  // namespace spinshear::schema
