@@ -29,6 +29,7 @@ struct SimulateOptions {
   std::string db;
   std::string record = "gr";
   std::uint64_t checkpoint_every = 0;
+  std::uint64_t snapshot_every = 0;
   double checkpoint_seconds = 600.0;
   bool json = false, quiet = false;
 };
@@ -81,12 +82,13 @@ schema::Recording parse_record(const std::string& list) {
       record.samples = true;
     } else if (item == "gr") {
       record.pair_distribution = true;
+    } else if (item == "snapshots") {  // the interval is --snapshot-every
     } else if (item == "all") {
       record = {true, true, true};
     } else if (item != "none") {
       throw engine::SceneError("record", "unknown record '" + item +
                                              "': give a comma-separated list of collisions, "
-                                             "samples, gr, or all or none");
+                                             "samples, gr, snapshots, or all or none");
     }
   }
   return record;
@@ -108,6 +110,14 @@ schema::RunSpec run_spec(SimulateOptions& o) {
   spec.protocol.measure_steps = engine::steps_for(o.measure_strain, o.measure_time, o.scene, "measure");
   spec.protocol.sample_interval = o.sample_every;
   spec.record = parse_record(o.record);
+  auto listed = [&o](const char* item) {
+    return ("," + o.record + ",").find("," + std::string(item) + ",") != std::string::npos;
+  };
+  if (listed("snapshots") && o.snapshot_every == 0)
+    throw engine::SceneError("record", "snapshots need --snapshot-every STEPS (an integer >= 1)");
+  if (o.snapshot_every > 0 && !listed("snapshots") && !listed("all"))
+    throw engine::SceneError("record", "--snapshot-every needs snapshots in --record");
+  spec.snapshot_every = o.snapshot_every;
   schema::validate(spec);
   return spec;
 }
@@ -227,9 +237,13 @@ void add_simulate_command(CLI::App& app) {
                              "store FILE (SQLite): write the run into it, or resume it there");
   cmd->add_option("--record", options->record,
                   "what to compute and store beyond the summary: a comma-separated list of "
-                  "collisions, samples, gr (g(r) and g0), or all or none; collisions and samples "
-                  "need --db")
+                  "collisions, samples, gr (g(r) and g0), snapshots (with --snapshot-every), or all "
+                  "or none; collisions, samples and snapshots need --db")
       ->capture_default_str();
+  cmd->add_option("--snapshot-every", options->snapshot_every,
+                  "with --record snapshots: a frame of the state every STEPS steps (the final "
+                  "state of a run in a store is always kept); spinshear export writes them")
+      ->needs(db);
   cmd->add_option("--checkpoint-every", options->checkpoint_every,
                   "checkpoint at least every STEPS steps (0: by wall clock only)")
       ->capture_default_str()

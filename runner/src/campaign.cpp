@@ -183,6 +183,7 @@ struct Settings {
   std::optional<Sourced<std::uint64_t>> sample_interval, gr_interval, replicas;
   std::optional<Sourced<engine::FrictionRule>> friction;
   std::optional<Sourced<bool>> record_collisions, record_samples, record_gr;
+  std::optional<Sourced<std::uint64_t>> record_snapshots;  // steps between frames
 };
 
 enum class Group { single, torque, warmup, measure };
@@ -270,6 +271,7 @@ void merge(Settings& base, const Settings& top) {
     if (top.*k.field) base.*k.field = top.*k.field;
   for (const auto& k : kRecordKeys)
     if (top.*k.field) base.*k.field = top.*k.field;
+  if (top.record_snapshots) base.record_snapshots = top.record_snapshots;
   if (top.friction) base.friction = top.friction;
 }
 
@@ -545,18 +547,23 @@ Settings Parser::read_settings(const toml::table& table, const std::string& path
       }
     } else if (key == "record") {
       const auto* record =
-          this->table(node, at, "{ collisions = bool, samples = bool, gr = bool }");
+          this->table(node, at,
+                      "{ collisions = bool, samples = bool, gr = bool, snapshots = steps }");
       if (record == nullptr) continue;
       for (auto&& [rk, rnode] : *record) {
         const std::string rkey(rk.str());
         const Origin rat{line_of(rnode), at.key + "." + rkey};
-        bool found = false;
+        bool found = rkey == "snapshots";
+        if (found)
+          if (auto v = unsigned_integer(rnode, rat, 1, "steps between frames, an integer >= 1"))
+            s.record_snapshots = Sourced<std::uint64_t>{*v, rat};
         for (const auto& b : kRecordKeys) {
           if (rkey != b.name) continue;
           found = true;
           if (auto v = boolean(rnode, rat, "record it or not")) s.*b.field = Sourced<bool>{*v, rat};
         }
-        if (!found) unknown_key(rat, rkey, {"collisions", "samples", "gr"}, at.key);
+        if (!found)
+          unknown_key(rat, rkey, {"collisions", "samples", "gr", "snapshots"}, at.key);
       }
     } else {
       unknown_key(at, key, allowed, where);
@@ -852,6 +859,7 @@ void Parser::build_run(const Settings& s, const Point& point, const GridBlock& b
     spec.record.samples = s.record_samples ? s.record_samples->value : false;
     spec.record.pair_distribution = s.record_gr ? s.record_gr->value : true;
     if (!spec.record.pair_distribution) spec.protocol.gr_interval = 0;
+    spec.snapshot_every = s.record_snapshots ? s.record_snapshots->value : 0;
     const engine::MeasurementOptions defaults;
     spec.measurement.gr_range = value(s.gr_range, defaults.gr_range);
     spec.measurement.gr_bin_width = value(s.gr_bin_width, defaults.gr_bin_width);

@@ -9,8 +9,9 @@ add_executable(interchange_tests
   snapshots_test.cpp
   export_cli_test.cpp
   lammps_check_test.cpp
+  options_test.cpp
 )
-target_link_libraries(interchange_tests PRIVATE spinshear_schema SQLite::SQLite3 GTest::gtest_main
+target_link_libraries(interchange_tests PRIVATE spinshear_schema spinshear_runner SQLite::SQLite3 GTest::gtest_main
   spinshear_warnings)
 target_compile_definitions(interchange_tests PRIVATE
   SPINSHEAR_BINARY="$<TARGET_FILE:spinshear>"
