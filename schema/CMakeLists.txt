@@ -30,6 +30,7 @@ add_library(spinshear_schema
   src/merge.cpp
   src/lammps_files.cpp
   src/snapshot_store.cpp
+  src/initial_state.cpp
   ${embedded_sql}
 )
 target_include_directories(spinshear_schema

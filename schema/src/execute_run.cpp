@@ -5,6 +5,7 @@
 
 #include "spinshear/engine/checkpoint.hpp"
 #include "spinshear/engine/protocol.hpp"
+#include "spinshear/schema/initial_state.hpp"
 #include "spinshear/schema/run_store.hpp"
 #include "spinshear/schema/snapshot_store.hpp"
 
@@ -58,6 +59,7 @@ RunResult simulate(const RunSpec& spec, const ExecuteOptions& options) {
                                        "to write them to: give --db FILE");
   const auto start = Clock::now();
   engine::Simulation sim(spec.scene);
+  place_initial_state(spec, sim);
   engine::Measurement measurement(sim, spec.measurement);
   const engine::RunProtocol protocol = protocol_of(spec);
   engine::run_protocol(sim, measurement, protocol, progress_hooks(options, protocol.total_steps(), 0));
@@ -107,6 +109,7 @@ RunResult execute_run(const RunSpec& spec, const std::filesystem::path& path,
   std::optional<engine::Simulation> simulation;
   try {
     simulation.emplace(spec.scene);
+    place_initial_state(spec, *simulation);
   } catch (const engine::SceneError& e) {
     writer.mark_failed("invalid " + e.key() + ": " + e.what());  // as the CLI says it
     throw;

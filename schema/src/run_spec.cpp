@@ -40,6 +40,7 @@ std::string RunSpec::canonical() const {
   p["record_collisions"] = record.collisions ? "1" : "0";
   p["record_samples"] = record.samples ? "1" : "0";
   if (snapshot_every > 0) p["record_snapshots"] = std::to_string(snapshot_every);
+  if (initial) p["initial"] = initial->hash;
   p["profile_bin_width"] = exact(measurement.profile_bin_width);
   if (record.pair_distribution) {
     p["gr_range"] = exact(measurement.gr_range);

@@ -10,6 +10,7 @@ add_executable(interchange_tests
   export_cli_test.cpp
   lammps_check_test.cpp
   options_test.cpp
+  import_test.cpp
 )
 target_link_libraries(interchange_tests PRIVATE spinshear_schema spinshear_runner SQLite::SQLite3 GTest::gtest_main
   spinshear_warnings)

@@ -3,9 +3,11 @@
 // same run is recognised wherever and whenever it is asked for. It lives in the schema
 // because the store must refuse a file that belongs to another run (design.md).
 #include <cstdint>
+#include <memory>
 #include <string>
 
 #include "spinshear/engine/measurement.hpp"
+#include "spinshear/engine/particles.hpp"
 #include "spinshear/engine/protocol.hpp"
 #include "spinshear/engine/scene.hpp"
 
@@ -16,6 +18,16 @@ struct Recording {
   bool collisions = false;  ///< every collision of the window (physics.md §7)
   bool samples = false;     ///< the observables' time series
   bool pair_distribution = true;  ///< g(r) histogram (needed for g0)
+};
+
+/// A state to start from instead of placed disks (a packing made elsewhere): see
+/// schema/initial_state.hpp. Its hash is part of the run's identity, its file name is not.
+struct InitialState {
+  std::string file;  ///< as given
+  std::string hash;  ///< 16 hex digits of a hash of the file's bytes
+  double box = 0;    ///< L [a]
+  engine::Particles particles;  ///< x, y in [0, L)
+  bool has_velocities = false;  ///< else the scene's initial velocities are assigned
 };
 
 /// How the torque was given: τ̃ itself or τ̃/γ̇² (physics.md §4). Both are stored.
@@ -33,6 +45,9 @@ struct RunSpec {
   /// Steps between frames of the snapshots table (0: only the final state of a complete run,
   /// which is always kept). In the identity only when set, so other runs keep their ids.
   std::uint64_t snapshot_every = 0;
+  /// Start from this state (its box and N set scene.box and scene.nu); null: placed disks.
+  /// In the identity only when set, so other runs keep their ids.
+  std::shared_ptr<const InitialState> initial;
 
   /// τ̃/γ̇² (NaN when γ̇ = 0).
   double tau_scaled() const;

@@ -1,0 +1,47 @@
+#include "spinshear/schema/initial_state.hpp"
+
+#include <cmath>
+
+#include "spinshear/engine/initial_state.hpp"
+#include "spinshear/schema/lammps_files.hpp"
+
+namespace spinshear::schema {
+
+std::shared_ptr<const InitialState> load_initial_state(const std::filesystem::path& file,
+                                                       double overlap_tolerance) {
+  ImportedPacking packing = read_lammps_data(file, overlap_tolerance);
+  auto state = std::make_shared<InitialState>();
+  state->file = file.string();
+  state->hash = packing.hash;
+  state->box = packing.box;
+  state->particles = std::move(packing.particles);
+  state->has_velocities = packing.has_velocities;
+  return state;
+}
+
+void start_from(RunSpec& spec, std::shared_ptr<const InitialState> initial) {
+  const double n = static_cast<double>(initial->particles.size());
+  spec.scene.box = initial->box;
+  spec.scene.nu = n * M_PI * engine::kRadius * engine::kRadius / (initial->box * initial->box);
+  const std::string where = initial->file + ": ";
+  if (!(initial->box >= 8.0 * engine::kRadius))
+    throw engine::SceneError("initial", where + "the box side " + std::to_string(initial->box) +
+                                            " is below 8a, the smallest box a scene allows");
+  if (!(spec.scene.nu > 0.0 && spec.scene.nu < engine::kClosePacking))
+    throw engine::SceneError(
+        "initial",
+        where + "its area fraction " + std::to_string(spec.scene.nu) + " is not in (0, 0.9069)");
+  if (spec.scene.particle_count() != initial->particles.size())
+    throw engine::SceneError("initial", where + "its " + std::to_string(initial->particles.size()) +
+                                            " disks do not give back the same N");
+  spec.initial = std::move(initial);
+}
+
+void place_initial_state(const RunSpec& spec, engine::Simulation& simulation) {
+  if (!spec.initial) return;
+  engine::Particles particles = spec.initial->particles;
+  if (!spec.initial->has_velocities) engine::assign_velocities(spec.scene, particles);
+  simulation.set_particles(particles);
+}
+
+}  // namespace spinshear::schema
