@@ -12,6 +12,7 @@
 #include "commands.hpp"
 #include "spinshear/engine/protocol.hpp"
 #include "spinshear/schema/execute_run.hpp"
+#include "spinshear/schema/initial_state.hpp"
 #include "summary_output.hpp"
 
 namespace spinshear::apps {
@@ -27,6 +28,7 @@ struct SimulateOptions {
   std::uint64_t replica = 0;
   std::string friction = "capped";
   std::string db;
+  std::string initial;
   std::string record = "gr";
   std::uint64_t checkpoint_every = 0;
   std::uint64_t snapshot_every = 0;
@@ -39,7 +41,8 @@ const std::map<std::string, std::string> kOptionOfKey = {
     {"nu", "--nu"}, {"mu", "--mu"}, {"gamma_dot", "--gamma-dot"}, {"tau", "--tau"},
     {"box", "--box"}, {"dt", "--dt"}, {"friction", "--friction"},
     {"warmup", "--warmup-strain/--warmup-time"}, {"measure", "--measure-strain/--measure-time"},
-    {"sample_interval", "--sample-every"}, {"record", "--record"}, {"replica", "--replica"}};
+    {"sample_interval", "--sample-every"}, {"record", "--record"}, {"replica", "--replica"},
+    {"initial", "--initial"}};
 
 class ProgressLine {
  public:
@@ -105,6 +108,8 @@ schema::RunSpec run_spec(SimulateOptions& o) {
   }
   engine::validate(o.scene);
   spec.scene = o.scene;
+  if (!o.initial.empty())
+    schema::start_from(spec, schema::load_initial_state(o.initial, spec.protocol.overlap_limit));
   spec.replica = o.replica;
   spec.protocol.warmup_steps = engine::steps_for(o.warmup_strain, o.warmup_time, o.scene, "warmup");
   spec.protocol.measure_steps = engine::steps_for(o.measure_strain, o.measure_time, o.scene, "measure");
@@ -216,13 +221,20 @@ void add_simulate_command(CLI::App& app) {
       "simulate", "Run one scene and print its summary; with --db, write it into a store (a killed "
                   "run resumes when the same command is run again)");
   auto& s = options->scene;
-  cmd->add_option("--nu", s.nu, "area fraction, in (0, 0.9069)")->capture_default_str();
+  auto* nu = cmd->add_option("--nu", s.nu, "area fraction, in (0, 0.9069)")->capture_default_str();
   cmd->add_option("--mu", s.mu, "kinetic friction coefficient, >= 0")->capture_default_str();
   cmd->add_option("--gamma-dot", s.gamma_dot, "shear rate [1/t_col], >= 0")->capture_default_str();
   auto* tau = cmd->add_option("--tau", options->tau, "external torque tau~ [1/t_col^2]");
   auto* tau_scaled = cmd->add_option("--tau-scaled", options->tau_scaled, "external torque tau~/gamma_dot^2");
   tau->excludes(tau_scaled);
-  cmd->add_option("--box", s.box, "box side L [a], >= 8")->capture_default_str();
+  auto* box = cmd->add_option("--box", s.box, "box side L [a], >= 8")->capture_default_str();
+  cmd->add_option("--initial", options->initial,
+                  "start from this LAMMPS data file of disks (atom_style sphere, diameter 2, "
+                  "square box, no tilt; its box and N give --box and --nu); its hash is part of "
+                  "the run's identity")
+      ->check(CLI::ExistingFile)
+      ->excludes(nu)
+      ->excludes(box);
   cmd->add_option("--dt", s.dt, "time step [t_col], in (0, 0.2)")->capture_default_str();
   cmd->add_option("--seed", s.seed, "random seed")->capture_default_str();
   cmd->add_option("--replica", options->replica, "replica number (part of the run's identity)")

@@ -9,12 +9,17 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <map>
+#include <memory>
 #include <optional>
 #include <set>
 #include <sstream>
 #include <tuple>
+
+#include "spinshear/schema/initial_state.hpp"
+#include "spinshear/schema/lammps_files.hpp"
 
 namespace spinshear::runner {
 
@@ -184,6 +189,7 @@ struct Settings {
   std::optional<Sourced<engine::FrictionRule>> friction;
   std::optional<Sourced<bool>> record_collisions, record_samples, record_gr;
   std::optional<Sourced<std::uint64_t>> record_snapshots;  // steps between frames
+  std::optional<Sourced<std::string>> initial;              // a LAMMPS data file to start from
 };
 
 enum class Group { single, torque, warmup, measure };
@@ -272,6 +278,7 @@ void merge(Settings& base, const Settings& top) {
   for (const auto& k : kRecordKeys)
     if (top.*k.field) base.*k.field = top.*k.field;
   if (top.record_snapshots) base.record_snapshots = top.record_snapshots;
+  if (top.initial) base.initial = top.initial;
   if (top.friction) base.friction = top.friction;
 }
 
@@ -404,6 +411,7 @@ class Parser {
   std::map<std::string, std::size_t> run_of_id_;
   std::size_t duplicate_points_ = 0;
   std::set<double> dense_nu_;
+  std::map<std::string, std::shared_ptr<const schema::InitialState>> initial_states_;
 };
 
 void Parser::unknown_key(const Origin& at, const std::string& name,
@@ -497,6 +505,7 @@ Settings Parser::read_settings(const toml::table& table, const std::string& path
     if (is_override || std::string(k.name) != "replicas") allowed.emplace_back(k.name);
   allowed.emplace_back("friction");
   allowed.emplace_back("record");
+  allowed.emplace_back("initial");
   const std::string where = is_override ? path : "[" + path + "]";
 
   for (auto&& [k, node] : table) {
@@ -545,6 +554,9 @@ Settings Parser::read_settings(const toml::table& table, const std::string& path
                 "sign law), got '" +
                     *v + "'");
       }
+    } else if (key == "initial") {
+      if (auto v = string(node, at, "a LAMMPS data file of disks (relative to the campaign file)"))
+        s.initial = Sourced<std::string>{*v, at};
     } else if (key == "record") {
       const auto* record =
           this->table(node, at,
@@ -808,6 +820,7 @@ Origin Parser::origin_of(const Settings& s, const std::string& engine_key) const
   for (const auto& u : kUIntKeys)
     if (engine_key == u.name && s.*u.field) return (s.*u.field)->origin;
   if (engine_key == "friction" && s.friction) return s.friction->origin;
+  if (engine_key == "initial" && s.initial) return s.initial->origin;
   return Origin{scene_origin_.line, "scene." + engine_key};
 }
 
@@ -844,6 +857,21 @@ void Parser::build_run(const Settings& s, const Point& point, const GridBlock& b
     scene.friction = s.friction ? s.friction->value : engine::FrictionRule::capped;
     scene.seed = run_seed(campaign_.seed, replica);
     spec.replica = replica;
+    if (s.initial) {
+      if (block.axis("nu") || scene_.nu || s.box)
+        throw engine::SceneError("initial", "nu and box come from the initial file: leave them out");
+      auto& loaded = initial_states_[s.initial->value];
+      if (!loaded) {
+        std::filesystem::path file = s.initial->value;
+        if (file.is_relative()) file = std::filesystem::path(file_).parent_path() / file;
+        try {
+          loaded = schema::load_initial_state(file, value(s.overlap_limit, 0.25));
+        } catch (const schema::InterchangeError& e) {
+          throw engine::SceneError("initial", e.what());
+        }
+      }
+      schema::start_from(spec, loaded);
+    }
     double warmup_strain = value(s.warmup_strain, -1.0), warmup_time = value(s.warmup_time, -1.0);
     if (!s.warmup_strain && !s.warmup_time) warmup_strain = 2.0;
     double measure_strain = value(s.measure_strain, -1.0),
@@ -907,6 +935,8 @@ void Parser::expand() {
         values[a] = axis->values;
       } else if (*scene_fields[a]) {
         values[a] = {{(*scene_fields[a])->value, (*scene_fields[a])->origin}};
+      } else if (a == 0 && scene_.initial) {  // ν comes from the initial file
+        values[a] = {{0.0, scene_.initial->origin}};
       } else {
         complete = false;
         // A [scene] value that failed to read has its own error already.

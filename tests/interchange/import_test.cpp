@@ -1,10 +1,11 @@
 // Runs that start from a LAMMPS data file: the simulation gets the file's disks, the file's
-// hash (not its name) is part of the identity.
+// hash (not its name) is part of the identity, and simulate and campaigns take it.
 #include <gtest/gtest.h>
 
 #include <fstream>
 
 #include "../schema/test_support.hpp"
+#include "spinshear/runner/campaign.hpp"
 #include "spinshear/schema/initial_state.hpp"
 #include "spinshear/schema/lammps_files.hpp"
 #include "spinshear/schema/snapshot_store.hpp"
@@ -12,6 +13,7 @@
 namespace spinshear::schema {
 namespace {
 
+using testing::run_spinshear;
 using testing::TempDir;
 
 // A packing made "elsewhere": an unsheared state of N = 49 disks in a 16 × 16 box.
@@ -94,6 +96,89 @@ TEST(Import, TheFilesHashIsPartOfTheIdentityAndItsNameIsNot) {
   placed.scene.nu = a.scene.nu;
   EXPECT_EQ(placed.canonical().find("initial"), std::string::npos);
   EXPECT_NE(placed.id(), a.id());
+}
+
+TEST(Import, SimulateTakesAFileAndNamesWhatDoesNotFit) {
+  TempDir dir;
+  write_packing(dir / "p.data");
+  const std::vector<std::string> base = {"simulate",        "--quiet", "--gamma-dot",      "1e-2",
+                                         "--warmup-strain", "0.1",     "--measure-strain", "0.2"};
+  auto with = [&](std::vector<std::string> extra) {
+    std::vector<std::string> arguments = base;
+    arguments.insert(arguments.end(), extra.begin(), extra.end());
+    return run_spinshear(arguments, dir.path());
+  };
+  const auto db = (dir / "run.sqlite").string();
+  const auto ok = with({"--initial", (dir / "p.data").string(), "--db", db, "--json"});
+  ASSERT_EQ(ok.exit_code, 0) << ok.err;
+  EXPECT_NE(testing::scalar(dir / "run.sqlite", "SELECT canonical FROM runs").find("initial="),
+            std::string::npos);
+  EXPECT_EQ(testing::scalar(dir / "run.sqlite", "SELECT N, box FROM runs"), "49|0x1p+4");
+
+  const auto both = with({"--initial", (dir / "p.data").string(), "--nu", "0.5"});
+  EXPECT_NE(both.exit_code, 0);
+  EXPECT_NE(both.err.find("--nu"), std::string::npos) << both.err;
+
+  // A sheared export has the offset as its tilt: not a state a run can start from.
+  const auto exported = (dir / "sheared.data").string();
+  ASSERT_EQ(run_spinshear({"export", db, "--format", "lammps-data", "--out", exported}, dir.path())
+                .exit_code,
+            0);
+  const auto tilted = with({"--initial", exported});
+  EXPECT_EQ(tilted.exit_code, 1);
+  EXPECT_NE(tilted.err.find(exported + ":"), std::string::npos) << tilted.err;
+  EXPECT_NE(tilted.err.find("the box is tilted"), std::string::npos) << tilted.err;
+}
+
+TEST(Import, ACampaignTakesAFileRelativeToItself) {
+  TempDir dir;
+  const engine::Particles packing = write_packing(dir / "packing.data");
+  const std::string campaign = R"([campaign]
+seed = 1
+
+[scene]
+initial = "packing.data"
+gamma_dot = 1e-2
+
+[grid]
+mu = [0.1, 0.3]
+)";
+  testing::write_text(dir / "c.toml", campaign);
+  const runner::Campaign c = runner::load_campaign(dir / "c.toml");
+  ASSERT_EQ(c.runs.size(), 2u);
+  for (const auto& run : c.runs) {
+    EXPECT_EQ(run.spec.scene.box, 16.0);
+    EXPECT_EQ(run.spec.scene.particle_count(), packing.size());
+    ASSERT_TRUE(run.spec.initial);
+    EXPECT_EQ(run.spec.initial->particles.x, packing.x);
+  }
+
+  std::string with_nu = campaign;
+  with_nu.replace(with_nu.find("mu = [0.1, 0.3]"), 15, "mu = [0.1]\nnu = [0.5]");
+  testing::write_text(dir / "nu.toml", with_nu);
+  try {
+    runner::load_campaign(dir / "nu.toml");
+    FAIL() << "nu and initial together were accepted";
+  } catch (const runner::CampaignError& e) {
+    ASSERT_FALSE(e.diagnostics().empty());
+    EXPECT_EQ(e.diagnostics()[0].key, "scene.initial");
+    EXPECT_EQ(e.diagnostics()[0].line, 5u);
+    EXPECT_NE(e.diagnostics()[0].message.find("nu and box come from the initial file"),
+              std::string::npos);
+  }
+  std::string missing = campaign;
+  missing.replace(missing.find("packing.data"), 12, "nothing.data");
+  testing::write_text(dir / "missing.toml", missing);
+  try {
+    runner::load_campaign(dir / "missing.toml");
+    FAIL() << "a missing initial file was accepted";
+  } catch (const runner::CampaignError& e) {
+    ASSERT_FALSE(e.diagnostics().empty());
+    EXPECT_EQ(e.diagnostics()[0].key, "scene.initial");
+    EXPECT_NE(e.diagnostics()[0].message.find("nothing.data: cannot open the file"),
+              std::string::npos)
+        << e.diagnostics()[0].message;
+  }
 }
 
 }  // namespace
