@@ -101,6 +101,56 @@ TEST(LammpsCheck, AnExportedShearedStateRunsInLammps) {
   EXPECT_EQ(atoms, frame.particles.size());
 }
 
+// LAMMPS's read_dump takes the box (with its tilt) and the per-atom columns of our dump.
+TEST(LammpsCheck, LammpsReadsTheExportedDump) {
+  TempDir dir;
+  RunSpec spec = testing::small_spec(0.6);
+  spec.record = {false, false, false};
+  spec.snapshot_every = 3000;
+  execute_run(spec, dir / "run.sqlite");
+  // The data file sets up the atoms (at the last frame's tilt), the dump replaces the box and
+  // the state by frame 6000's.
+  for (const char* format : {"lammps-data", "lammps-dump"}) {
+    const auto exported =
+        testing::run_spinshear({"export", (dir / "run.sqlite").string(), "--frames",
+                                std::string(format) == "lammps-data" ? "last" : "6000", "--format",
+                                format, "--out", (dir / (std::string("state.") + format)).string()},
+                               dir.path());
+    ASSERT_EQ(exported.exit_code, 0) << exported.err;
+  }
+  Store store(dir / "run.sqlite", {.read_only = true});
+  const Frame frame = read_frame(store, 1, 6000);
+  const double tilt = lammps_tilt(frame.offset, frame.box);
+  ASSERT_NE(tilt, 0.0);
+  std::ostringstream script;
+  script << kSetup << "read_data state.lammps-data\n"
+         << kNormalSpringOnly << "read_dump state.lammps-dump 6000 x y vx vy box yes\n"
+         << "variable tilt equal xy\nprint \"tilt $(v_tilt:%.17g)\"\n"
+         << "write_dump all custom read.dump id x y vx vy modify format float %.17g sort id\n";
+  const std::string out = run_lammps(dir, script.str());
+  std::smatch printed;
+  ASSERT_TRUE(std::regex_search(out, printed, std::regex(R"(\ntilt (\S+))"))) << out;
+  EXPECT_EQ(std::stod(printed[1]), tilt);
+  std::istringstream dump(read_text(dir / "read.dump"));
+  std::string line;
+  for (int k = 0; k < 9; ++k) std::getline(dump, line);
+  std::size_t atoms = 0;
+  const engine::Particles& p = frame.particles;
+  while (std::getline(dump, line)) {
+    std::istringstream row(line);
+    std::size_t id;
+    double x, y, vx, vy;
+    row >> id >> x >> y >> vx >> vy;
+    const std::size_t i = id - 1;
+    EXPECT_NEAR(x, position_in_tilted_cell(p.x[i], p.y[i], tilt, frame.box), 1e-12);
+    EXPECT_NEAR(y, p.y[i], 1e-12);
+    EXPECT_EQ(vx, p.vx[i]);
+    EXPECT_EQ(vy, p.vy[i]);
+    ++atoms;
+  }
+  EXPECT_EQ(atoms, p.size());
+}
+
 // A dense frictionless state with sizeable overlaps, in a periodic unsheared box.
 engine::Simulation dense_frictionless_state() {
   engine::Scene s;
