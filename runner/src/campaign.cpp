@@ -189,6 +189,7 @@ struct Settings {
   std::optional<Sourced<engine::FrictionRule>> friction;
   std::optional<Sourced<bool>> record_collisions, record_samples, record_gr;
   std::optional<Sourced<std::uint64_t>> record_snapshots;  // steps between frames
+  std::optional<Sourced<double>> record_snapshot_strain;    // or the strain between them
   std::optional<Sourced<std::string>> initial;              // a LAMMPS data file to start from
 };
 
@@ -277,7 +278,10 @@ void merge(Settings& base, const Settings& top) {
     if (top.*k.field) base.*k.field = top.*k.field;
   for (const auto& k : kRecordKeys)
     if (top.*k.field) base.*k.field = top.*k.field;
-  if (top.record_snapshots) base.record_snapshots = top.record_snapshots;
+  if (top.record_snapshots || top.record_snapshot_strain) {  // one form replaces the other
+    base.record_snapshots = top.record_snapshots;
+    base.record_snapshot_strain = top.record_snapshot_strain;
+  }
   if (top.initial) base.initial = top.initial;
   if (top.friction) base.friction = top.friction;
 }
@@ -560,15 +564,24 @@ Settings Parser::read_settings(const toml::table& table, const std::string& path
     } else if (key == "record") {
       const auto* record =
           this->table(node, at,
-                      "{ collisions = bool, samples = bool, gr = bool, snapshots = steps }");
+                      "{ collisions = bool, samples = bool, gr = bool, snapshots = steps or "
+                      "strain }");
       if (record == nullptr) continue;
       for (auto&& [rk, rnode] : *record) {
         const std::string rkey(rk.str());
         const Origin rat{line_of(rnode), at.key + "." + rkey};
         bool found = rkey == "snapshots";
-        if (found)
-          if (auto v = unsigned_integer(rnode, rat, 1, "steps between frames, an integer >= 1"))
+        const char* frames = "steps between frames (an integer >= 1) or the strain (a float > 0)";
+        if (found && rnode.is_floating_point()) {
+          const double strain = rnode.as_floating_point()->get();
+          if (std::isfinite(strain) && strain > 0.0)
+            s.record_snapshot_strain = Sourced<double>{strain, rat};
+          else
+            error(rat, std::string("must be ") + frames + ", got " + number_text(strain));
+        } else if (found) {
+          if (auto v = unsigned_integer(rnode, rat, 1, frames))
             s.record_snapshots = Sourced<std::uint64_t>{*v, rat};
+        }
         for (const auto& b : kRecordKeys) {
           if (rkey != b.name) continue;
           found = true;
@@ -821,6 +834,7 @@ Origin Parser::origin_of(const Settings& s, const std::string& engine_key) const
     if (engine_key == u.name && s.*u.field) return (s.*u.field)->origin;
   if (engine_key == "friction" && s.friction) return s.friction->origin;
   if (engine_key == "initial" && s.initial) return s.initial->origin;
+  if (engine_key == "snapshots" && s.record_snapshot_strain) return s.record_snapshot_strain->origin;
   return Origin{scene_origin_.line, "scene." + engine_key};
 }
 
@@ -888,6 +902,14 @@ void Parser::build_run(const Settings& s, const Point& point, const GridBlock& b
     spec.record.pair_distribution = s.record_gr ? s.record_gr->value : true;
     if (!spec.record.pair_distribution) spec.protocol.gr_interval = 0;
     spec.snapshot_every = s.record_snapshots ? s.record_snapshots->value : 0;
+    if (s.record_snapshot_strain) {
+      spec.snapshot_every =
+          engine::steps_for(s.record_snapshot_strain->value, -1.0, scene, "snapshots");
+      if (spec.snapshot_every == 0)
+        throw engine::SceneError("snapshots", "a strain of " +
+                                                  number_text(s.record_snapshot_strain->value) +
+                                                  " between frames is less than one step");
+    }
     const engine::MeasurementOptions defaults;
     spec.measurement.gr_range = value(s.gr_range, defaults.gr_range);
     spec.measurement.gr_bin_width = value(s.gr_bin_width, defaults.gr_bin_width);

@@ -85,6 +85,10 @@ TEST(SnapshotOptions, ACampaignRecordTableTakesSnapshots) {
   const runner::Campaign c = runner::parse_campaign(kCampaign, "frames.toml");
   ASSERT_EQ(c.runs.size(), 1u);
   EXPECT_EQ(c.runs[0].spec.snapshot_every, 500u);
+  // As a strain: 0.25 at gamma_dot dt = 1e-4 is 2500 steps.
+  std::string strain = kCampaign;
+  strain.replace(strain.find("snapshots = 500"), 15, "snapshots = 0.25");
+  EXPECT_EQ(runner::parse_campaign(strain, "frames.toml").runs[0].spec.snapshot_every, 2500u);
   std::string text = kCampaign;
   text.replace(text.find("snapshots = 500"), 15, "snapshots = 0");
   try {
@@ -94,6 +98,19 @@ TEST(SnapshotOptions, ACampaignRecordTableTakesSnapshots) {
     ASSERT_FALSE(e.diagnostics().empty());
     EXPECT_EQ(e.diagnostics()[0].key, "scene.record.snapshots");
     EXPECT_NE(e.diagnostics()[0].to_string().find("steps between frames"), std::string::npos)
+        << e.diagnostics()[0].to_string();
+  }
+  // A strain without shear: the error names the key and says what to give instead.
+  std::string unsheared = strain;
+  unsheared.replace(unsheared.find("gamma_dot = 1e-2"), 16,
+                    "gamma_dot = 0\nwarmup_time = 10\nmeasure_time = 10");
+  try {
+    runner::parse_campaign(unsheared, "frames.toml");
+    FAIL() << "a snapshot strain without shear was accepted";
+  } catch (const runner::CampaignError& e) {
+    ASSERT_FALSE(e.diagnostics().empty());
+    EXPECT_EQ(e.diagnostics()[0].key, "scene.record.snapshots");
+    EXPECT_NE(e.diagnostics()[0].message.find("give it as a time"), std::string::npos)
         << e.diagnostics()[0].to_string();
   }
 }
