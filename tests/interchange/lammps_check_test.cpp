@@ -246,5 +246,50 @@ TEST(LammpsCheck, AWriteDataFileImportsExactly) {
   EXPECT_EQ(packing.particles.omega, p.omega);
 }
 
+// A packing made by LAMMPS itself (random disks pushed apart by a soft potential; its file has
+// the atoms out of id order, image flags and a Pair Coeffs section) is read in id order and
+// sheared here.
+TEST(LammpsCheck, APackingMadeByLammpsIsShearedHere) {
+  TempDir dir;
+  run_lammps(dir, std::string(kSetup) +
+                      "region box block 0 20 0 20 -0.5 0.5\ncreate_box 1 box\n"
+                      "create_atoms 1 random 90 12345 NULL\nset type 1 diameter 2.0\n"
+                      "set type 1 density 0.238732414637843\npair_style soft 2.0\n"
+                      "pair_coeff * * 10.0\nfix plane all enforce2d\n"
+                      "minimize 0 1e-12 10000 100000\n"
+                      "velocity all create 0.001 4 dist gaussian\nwrite_data packing.data\n");
+  const ImportedPacking packing = read_lammps_data(dir / "packing.data");
+  ASSERT_EQ(packing.particles.size(), 90u);
+  EXPECT_EQ(packing.box, 20.0);
+  // Atom ids are out of order in the file; the particles are in id order.
+  std::istringstream text(read_text(dir / "packing.data"));
+  std::string line;
+  while (std::getline(text, line) && line.rfind("Atoms", 0) != 0) {
+  }
+  std::getline(text, line);
+  std::size_t checked = 0;
+  while (std::getline(text, line) && !line.empty()) {
+    std::istringstream row(line);
+    std::size_t id, type;
+    double diameter, density, x, y;
+    row >> id >> type >> diameter >> density >> x >> y;
+    EXPECT_EQ(packing.particles.x[id - 1], x);
+    EXPECT_EQ(packing.particles.y[id - 1], y);
+    ++checked;
+  }
+  EXPECT_EQ(checked, 90u);
+
+  const auto db = dir / "sheared.sqlite";
+  const auto sheared =
+      testing::run_spinshear({"simulate", "--quiet", "--initial", (dir / "packing.data").string(),
+                              "--mu", "0.3", "--gamma-dot", "1e-2", "--warmup-strain", "0.1",
+                              "--measure-strain", "0.2", "--db", db.string()},
+                             dir.path());
+  ASSERT_EQ(sheared.exit_code, 0) << sheared.err;
+  EXPECT_EQ(testing::scalar(db, "SELECT N, status FROM runs"), "90|complete");
+  EXPECT_NE(testing::scalar(db, "SELECT canonical FROM runs").find("initial=" + packing.hash),
+            std::string::npos);
+}
+
 }  // namespace
 }  // namespace spinshear::schema
