@@ -1,4 +1,4 @@
-foreach(component engine schema runner analysis apps package)
+foreach(component engine schema runner analysis apps package interchange)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${component}/CMakeLists.txt)
     add_subdirectory(${component})
   endif()

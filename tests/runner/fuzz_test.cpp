@@ -77,6 +77,13 @@ std::vector<std::string> invalid_texts(const Parameter& p, std::mt19937_64& rand
       break;
     case ParameterType::flag:
       break;  // written through --record and record = {..}, fuzzed below
+    case ParameterType::interval:  // steps (an integer) or a strain (a number with a fraction)
+      texts.insert(texts.end(), {"0", "-1", "0.0", "-0.5", "nan", "inf", "-inf", "1e400",
+                                 "18446744073709551616", "1e-300", "1e300", "- 1"});
+      break;
+    case ParameterType::path:  // no such file; and (box is always given) a file that gives box
+      texts.insert(texts.end(), {"no/such/file.data", "."});
+      break;
   }
   return texts;
 }
@@ -141,7 +148,8 @@ engine::SceneError library_error(const Case& c) {
 // The value as TOML: a number TOML can read stays a number, anything else becomes a string
 // (a wrong type for a number).
 std::string as_toml(const Parameter& p, const std::string& text) {
-  if (p.type == ParameterType::choice) return "\"" + text + "\"";
+  if (p.type == ParameterType::choice || p.type == ParameterType::path)
+    return "\"" + text + "\"";
   static const std::set<std::string> toml_specials = {"nan", "inf", "-inf"};
   if (toml_specials.contains(text)) return text;
   char* end = nullptr;
@@ -149,7 +157,8 @@ std::string as_toml(const Parameter& p, const std::string& text) {
   const bool plain = !text.empty() && end == text.c_str() + text.size() &&
                      text.find_first_of("xX ,") == std::string::npos && text != "1e400" &&
                      text != "-1e400" && text != "18446744073709551616";
-  if (plain && (text.find_first_of(".eE") != std::string::npos || p.type == ParameterType::count))
+  if (plain && (text.find_first_of(".eE") != std::string::npos || p.type == ParameterType::count ||
+                p.type == ParameterType::interval))
     return text;
   if (plain) return text + ".0";
   return "\"" + text + "\"";
@@ -204,7 +213,7 @@ TEST(Fuzz, EveryInvalidParameterValueIsRefusedByNameBySimulateAndByACampaign) {
       ++campaign_cases;
       const bool located = std::any_of(errors.begin(), errors.end(), [&](const Diagnostic& d) {
         const std::string key = d.key.substr(d.key.rfind('.') + 1);
-        return d.line > 0 && names_one_of(key, c);
+        return d.line > 0 && (names_one_of(key, c) || names_one_of("record." + key, c));
       });
       std::string listed;
       for (const auto& d : errors) listed += d.to_string() + "\n";
@@ -315,7 +324,8 @@ TEST(Fuzz, EveryOtherCampaignKeyRefusesInvalidValuesByName) {
                    "override[1].set.replicas"});
   for (const auto& p : schema::parameters()) {
     if (p.scope != schema::ParameterScope::everywhere || p.name.starts_with("record.")) continue;
-    const std::string wrong = p.type == ParameterType::choice ? "1" : "\"1\"";
+    const bool text = p.type == ParameterType::choice || p.type == ParameterType::path;
+    const std::string wrong = text ? "1" : "\"1\"";
     all.push_back({"[campaign]\nseed = 1\n" + grid +
                        "[[override]]\nwhere = { nu = 0.5 }\nset = "
                        "{ " +

@@ -58,11 +58,12 @@ TEST(GridExpansion, CombinesTheAxesInAFixedOrderWithTheSceneAndTheRegistryDefaul
     EXPECT_EQ(p.point.tau, 0.0);  // no torque anywhere: tau = 0
     EXPECT_EQ(p.replicas, 1u);
   }
-  // No γ̇ in the scene either: the registry's default, located at [scene].
+  // No γ̇ in the scene either: the registry's default for the point, and left out of the
+  // settings so that resolve takes it (or the initial file gives it, for ν).
   const auto defaults = expand({block}, Settings{}, none);
   EXPECT_EQ(defaults[0].point.gamma_dot,
             std::get<double>(schema::find_parameter("gamma_dot")->default_value));
-  EXPECT_EQ(defaults[0].settings.find("gamma_dot")->origin.key, "scene.gamma_dot");
+  EXPECT_EQ(defaults[0].settings.find("gamma_dot"), nullptr);
 }
 
 TEST(GridExpansion, OverridesApplyInFileOrderAndOneFormReplacesTheOther) {

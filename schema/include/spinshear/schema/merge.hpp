@@ -22,10 +22,9 @@ struct MergeReport {
 void check_merge_target(Store& campaign);
 
 /// Copies every complete run of the store at `run_file` (with its summaries, results, samples,
-/// collisions, g(r) and profiles) into `campaign`, in one transaction. The run file is opened
-/// like any store first (so an older one is migrated, a foreign one refused); the campaign
-/// passes check_merge_target. Throws
-/// StoreError naming the file that fails.
+/// collisions, g(r), profiles and snapshots) into `campaign`, in one transaction. The run file
+/// is opened like any store first (so an older one is migrated, a foreign one refused); the
+/// campaign passes check_merge_target. Throws StoreError naming the file that fails.
 MergeReport merge_store(Store& campaign, const std::filesystem::path& run_file);
 
 }  // namespace spinshear::schema

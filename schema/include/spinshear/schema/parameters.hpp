@@ -23,10 +23,13 @@
 
 namespace spinshear::schema {
 
-/// A parameter's value: none (no default), a real number, a count, a flag or a choice.
+/// A parameter's value: none (no default), a real number, a count, a flag or a choice or path.
 using ParameterValue = std::variant<std::monostate, double, std::uint64_t, bool, std::string>;
 
-enum class ParameterType { real, count, flag, choice };
+/// `interval`: a number of steps (a count) or a strain (a real, converted to steps like a
+/// window); an integer is read as steps, a number with a fraction or an exponent as a strain.
+/// `path`: a file name (a string); a campaign reads it relative to the campaign file.
+enum class ParameterType { real, count, flag, choice, interval, path };
 /// Where a user gives the parameter: both entry points, or one of them only (a campaign
 /// derives the seed and the replica of every run; `simulate` takes them as options).
 enum class ParameterScope { everywhere, command_line };
@@ -64,6 +67,14 @@ struct Parameter {
   std::string group;
   bool axis = false;  ///< may be an axis of a campaign's grid
   ParameterScope scope = ParameterScope::everywhere;
+  /// Parameters whose values this one gives (a file that holds the box and the disks): they
+  /// may not be given with it (resolve refuses the pair, naming this one).
+  std::vector<std::string> gives;
+  /// The value is written into a store: `simulate` takes it only with --db.
+  bool needs_store = false;
+  /// Applied after every other parameter (and the torque), because its value depends on
+  /// theirs: a strain between frames needs γ̇ and Δt, a file is read with the overlap limit.
+  bool apply_last = false;
 
   /// The key of the canonical text ("" when not part of the identity); several forms of one
   /// quantity share the key (warmup_strain and warmup_time give warmup_steps).
