@@ -9,9 +9,9 @@
 #include <memory>
 #include <optional>
 #include <set>
+#include <sstream>
 #include <variant>
 #include <vector>
-#include <sstream>
 
 #include "commands.hpp"
 #include "spinshear/engine/protocol.hpp"
@@ -94,7 +94,8 @@ RecordList add_record(schema::GivenValues& given, const std::string& list) {
   for (const auto& p : schema::parameters())
     if (p.name.starts_with("record.")) items.push_back(p.name.substr(7));
   for (const auto& p : schema::parameters())
-    if (p.name.starts_with("record.") && p.type == schema::ParameterType::flag) given[p.name] = false;
+    if (p.name.starts_with("record.") && p.type == schema::ParameterType::flag)
+      given[p.name] = false;
   std::istringstream text(list);
   for (std::string item; std::getline(text, item, ',');) {
     const schema::Parameter* p = schema::find_parameter("record." + item);

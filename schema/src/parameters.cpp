@@ -148,9 +148,9 @@ std::uint64_t interval_steps(const Parameter& p, const ParameterValue& v,
                                          " steps: an interval must fit in 2^62 (4.6e18) steps");
   const auto rounded = static_cast<std::uint64_t>(std::llround(steps));
   if (rounded == 0)
-    throw engine::SceneError(p.name, p.name + " = " + short_number(strain, 10) +
-                                         " is less than one step of dt = " +
-                                         short_number(scene.dt, 10));
+    throw engine::SceneError(p.name,
+                             p.name + " = " + short_number(strain, 10) +
+                                 " is less than one step of dt = " + short_number(scene.dt, 10));
   return rounded;
 }
 
@@ -466,8 +466,8 @@ std::vector<Parameter> make_registry() {
       return std::to_string(s.snapshot_every);
     };
     p.apply = [](ResolvedRun& run, const ParameterValue& v) {
-      run.spec.snapshot_every = interval_steps(*find_parameter("record.snapshots"), v,
-                                               run.spec.scene);
+      run.spec.snapshot_every =
+          interval_steps(*find_parameter("record.snapshots"), v, run.spec.scene);
     };
     r.push_back(std::move(p));
   }
@@ -710,8 +710,7 @@ ParameterValue parse_value(const Parameter& p, std::string_view text) {
       if (text.find_first_not_of("0123456789") == std::string_view::npos) {
         std::uint64_t value = 0;
         const auto parsed = std::from_chars(text.data(), text.data() + text.size(), value);
-        if (parsed.ec == std::errc::result_out_of_range)
-          refuse_text(quoted + " (beyond 2^64 - 1)");
+        if (parsed.ec == std::errc::result_out_of_range) refuse_text(quoted + " (beyond 2^64 - 1)");
         return value;
       }
       double value = 0;
@@ -966,12 +965,11 @@ std::string parameter_table_markdown() {
     const bool campaign = p.scope == ParameterScope::everywhere;
     std::string option = "`" + p.option + "`";
     for (const auto& alias : p.aliases) option += " (or `" + alias + "`)";
-    const char* type = p.type == ParameterType::real    ? "number"
-                       : p.type == ParameterType::count ? "integer"
-                       : p.type == ParameterType::flag  ? "boolean"
-                       : p.type == ParameterType::interval
-                           ? "integer or number"
-                           : "string";
+    const char* type = p.type == ParameterType::real       ? "number"
+                       : p.type == ParameterType::count    ? "integer"
+                       : p.type == ParameterType::flag     ? "boolean"
+                       : p.type == ParameterType::interval ? "integer or number"
+                                                           : "string";
     table += "| " + (campaign ? "`" + p.name + "`" : "— (`" + p.name + "`)") + " | " + option +
              " | " + type + " | " + escape(p.default_description()) + " | " + escape(p.allowed()) +
              " | " + (p.identity_key.empty() ? "no" : "yes") + " | " + escape(p.help) + " |\n";

@@ -148,8 +148,7 @@ engine::SceneError library_error(const Case& c) {
 // The value as TOML: a number TOML can read stays a number, anything else becomes a string
 // (a wrong type for a number).
 std::string as_toml(const Parameter& p, const std::string& text) {
-  if (p.type == ParameterType::choice || p.type == ParameterType::path)
-    return "\"" + text + "\"";
+  if (p.type == ParameterType::choice || p.type == ParameterType::path) return "\"" + text + "\"";
   static const std::set<std::string> toml_specials = {"nan", "inf", "-inf"};
   if (toml_specials.contains(text)) return text;
   char* end = nullptr;
