@@ -8,9 +8,10 @@
 #include <map>
 #include <memory>
 #include <optional>
+#include <set>
+#include <sstream>
 #include <variant>
 #include <vector>
-#include <sstream>
 
 #include "commands.hpp"
 #include "spinshear/engine/protocol.hpp"
@@ -79,28 +80,43 @@ class ProgressLine {
   Clock::time_point start_{}, last_{};
 };
 
-// --record's comma-separated list gives the three record.* parameters at once.
-void add_record(schema::GivenValues& given, const std::string& list) {
-  bool collisions = false, samples = false, gr = false;
-  std::istringstream items(list);
-  for (std::string item; std::getline(items, item, ',');) {
-    if (item == "collisions") {
-      collisions = true;
-    } else if (item == "samples") {
-      samples = true;
-    } else if (item == "gr") {
-      gr = true;
-    } else if (item == "all") {
-      collisions = samples = gr = true;
+// --record's comma-separated list: an item is a record.* parameter of the registry. A flag is
+// set by being listed; an item with a value (record.snapshots) takes it from its own option,
+// and each of the two needs the other.
+struct RecordList {
+  std::set<std::string> listed;  // the items with a value that were listed
+  bool all = false;
+};
+
+RecordList add_record(schema::GivenValues& given, const std::string& list) {
+  RecordList record;
+  std::vector<std::string> items;
+  for (const auto& p : schema::parameters())
+    if (p.name.starts_with("record.")) items.push_back(p.name.substr(7));
+  for (const auto& p : schema::parameters())
+    if (p.name.starts_with("record.") && p.type == schema::ParameterType::flag)
+      given[p.name] = false;
+  std::istringstream text(list);
+  for (std::string item; std::getline(text, item, ',');) {
+    const schema::Parameter* p = schema::find_parameter("record." + item);
+    if (item == "all") {
+      record.all = true;
+      for (const auto& q : schema::parameters())
+        if (q.name.starts_with("record.") && q.type == schema::ParameterType::flag)
+          given[q.name] = true;
+    } else if (p != nullptr && p->type == schema::ParameterType::flag) {
+      given[p->name] = true;
+    } else if (p != nullptr) {
+      record.listed.insert(p->name);
     } else if (item != "none") {
+      std::string names;
+      for (const auto& name : items) names += name + ", ";
       throw engine::SceneError("record", "unknown record '" + item +
-                                             "': give a comma-separated list of collisions, "
-                                             "samples, gr, or all or none");
+                                             "': give a comma-separated list of " + names +
+                                             "or all or none");
     }
   }
-  given["record.collisions"] = collisions;
-  given["record.samples"] = samples;
-  given["record.gr"] = gr;
+  return record;
 }
 
 schema::ResolvedRun resolve_options(const SimulateOptions& o) {
@@ -108,11 +124,24 @@ schema::ResolvedRun resolve_options(const SimulateOptions& o) {
   for (const auto& slot : o.parameters)
     if (slot->option->count() > 0)
       given[slot->parameter->name] = schema::parse_value(*slot->parameter, slot->text);
-  if (o.record_option->count() > 0) add_record(given, o.record);
+  RecordList record;
+  if (o.record_option->count() > 0) record = add_record(given, o.record);
   schema::ResolveOptions options;
   if (o.max_memory_option->count() > 0)
     options.max_memory_bytes = schema::parse_memory_size(o.max_memory);
-  return schema::resolve(given, options);
+  schema::ResolvedRun run = schema::resolve(given, options);
+  // After the values are checked, so a bad value is named as a campaign names it.
+  for (const auto& slot : o.parameters) {
+    const schema::Parameter& p = *slot->parameter;
+    if (!p.name.starts_with("record.")) continue;
+    const std::string item = p.name.substr(7);
+    const bool valued = slot->option->count() > 0;
+    if (record.listed.contains(p.name) && !valued)
+      throw engine::SceneError("record", item + " need " + p.option + " (" + p.allowed() + ")");
+    if (valued && !record.listed.contains(p.name) && !record.all)
+      throw engine::SceneError("record", p.option + " needs " + item + " in --record");
+  }
+  return run;
 }
 
 // SIGINT / SIGTERM while writing a store: save a checkpoint at the next sample and stop. A
@@ -221,17 +250,19 @@ void add_simulate_command(CLI::App& app) {
         (!p.default_text.empty() && p.default_text != "—"))
       help += "; default " + p.default_description();
     slot->option = cmd->add_option(names, slot->text, help);
-    slot->option->type_name(p.type == schema::ParameterType::real    ? "NUMBER"
-                            : p.type == schema::ParameterType::count ? "INTEGER"
-                                                                     : "TEXT");
-    if (p.name == "checkpoint_every" || p.name == "checkpoint_seconds") slot->option->needs(db);
+    slot->option->type_name(p.type == schema::ParameterType::real       ? "NUMBER"
+                            : p.type == schema::ParameterType::count    ? "INTEGER"
+                            : p.type == schema::ParameterType::interval ? "STEPS|STRAIN"
+                            : p.type == schema::ParameterType::path     ? "FILE"
+                                                                        : "TEXT");
+    if (p.needs_store) slot->option->needs(db);
     options->parameters.push_back(std::move(slot));
   }
   options->record_option =
       cmd->add_option("--record", options->record,
                       "what to compute and store beyond the summary: a comma-separated list of "
-                      "collisions, samples, gr (g(r) and g0), or all or none; collisions and "
-                      "samples need --db; default gr");
+                      "collisions, samples, gr (g(r) and g0), snapshots (with --snapshot-every), "
+                      "or all or none; collisions, samples and snapshots need --db; default gr");
   options->max_memory_option =
       cmd->add_option("--max-memory", options->max_memory,
                       "refuse a scene whose estimated memory is beyond SIZE (bytes, or with K, M, "

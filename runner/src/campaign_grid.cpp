@@ -25,13 +25,17 @@ void expand_grid(const std::vector<GridBlock>& blocks, const Settings& scene,
     std::vector<AxisValue> values[4];
     schema::TorqueForm form = schema::TorqueForm::tau;
     const char* names[3] = {"nu", "mu", "gamma_dot"};
+    bool defaulted[3] = {false, false, false};
     for (int a = 0; a < 3; ++a) {
       if (const Axis* axis = block.axis(names[a])) {
         values[a] = axis->values;
       } else if (const auto* v = scene.find(names[a])) {
         values[a] = {{std::get<double>(v->value), v->origin}};
       } else {
-        // The registry's default, as `simulate` takes it.
+        // The registry's default, as `simulate` takes it: the point's value, and left out of
+        // the settings so that resolve takes it (or a parameter that gives it, the initial
+        // file for nu, does).
+        defaulted[a] = true;
         const schema::Parameter* p = schema::find_parameter(names[a]);
         values[a] = {{std::get<double>(p->default_value),
                       Origin{scene_line, std::string("scene.") + names[a]}}};
@@ -58,9 +62,9 @@ void expand_grid(const std::vector<GridBlock>& blocks, const Settings& scene,
             g.block = &block;
             Settings& s = g.settings;
             s = scene;
-            s.set_real("nu", nu.value, nu.origin);
-            s.set_real("mu", mu.value, mu.origin);
-            s.set_real("gamma_dot", gamma_dot.value, gamma_dot.origin);
+            if (!defaulted[0]) s.set_real("nu", nu.value, nu.origin);
+            if (!defaulted[1]) s.set_real("mu", mu.value, mu.origin);
+            if (!defaulted[2]) s.set_real("gamma_dot", gamma_dot.value, gamma_dot.origin);
             Point& p = g.point;
             p.nu = nu.value;
             p.mu = mu.value;

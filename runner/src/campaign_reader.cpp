@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <optional>
@@ -265,6 +266,23 @@ Settings Parser::read_settings(const toml::table& table, const std::string& path
       case schema::ParameterType::choice:
         if (auto v = string(node, at, what)) value = *v;
         break;
+      case schema::ParameterType::interval:  // an integer is steps, a float a strain
+        if (node.is_floating_point()) {
+          value = node.as_floating_point()->get();
+        } else if (node.is_integer()) {
+          if (auto v = unsigned_integer(node, at, 0, what)) value = *v;
+        } else {
+          error(at, "expected an integer or a number (" + what + "), got " + type_name(node));
+        }
+        break;
+      case schema::ParameterType::path:  // relative to the campaign file
+        if (auto v = string(node, at, what)) {
+          std::filesystem::path file = *v;
+          if (!v->empty() && file.is_relative())
+            file = std::filesystem::path(file_).parent_path() / file;
+          value = file.string();
+        }
+        break;
     }
     if (value) s.values[p.name] = Sourced<schema::ParameterValue>{*value, at};
   };
@@ -288,7 +306,9 @@ Settings Parser::read_settings(const toml::table& table, const std::string& path
     }
     if (key == "record") {
       const auto* record =
-          this->table(node, at, "{ collisions = bool, samples = bool, gr = bool }");
+          this->table(node, at,
+                      "{ collisions = bool, samples = bool, gr = bool, snapshots = steps or "
+                      "strain }");
       if (record == nullptr) continue;
       std::vector<std::string> record_keys;
       for (const auto& p : schema::parameters())

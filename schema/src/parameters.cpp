@@ -14,6 +14,9 @@
 #include <set>
 #include <stdexcept>
 
+#include "spinshear/schema/initial_state.hpp"
+#include "spinshear/schema/lammps_files.hpp"
+
 namespace spinshear::schema {
 
 namespace {
@@ -107,6 +110,31 @@ void stored_as(Parameter& p, const std::string& key, std::function<double(const 
   p.stored = [get](const RunSpec& s) { return ParameterValue(get(s)); };
 }
 
+// 2^62: a window's step count must leave room for the sum of two windows in a signed INTEGER.
+constexpr double kMaxWindowSteps = 4611686018427387904.0;
+
+// An interval's value in steps: a count as it is, a strain converted like a window.
+std::uint64_t interval_steps(const Parameter& p, const ParameterValue& v,
+                             const engine::Scene& scene) {
+  if (std::holds_alternative<std::uint64_t>(v)) return std::get<std::uint64_t>(v);
+  const double strain = std::get<double>(v);
+  if (!(scene.gamma_dot > 0.0))
+    throw engine::SceneError(p.name, p.name + " = " + short_number(strain, 10) +
+                                         " is a strain but gamma_dot = 0: give it as steps (an "
+                                         "integer) instead");
+  const double steps = strain / (scene.gamma_dot * scene.dt);
+  if (!(steps < kMaxWindowSteps))
+    throw engine::SceneError(p.name, p.name + " = " + short_number(strain, 10) + " is " +
+                                         short_number(steps, 3) +
+                                         " steps: an interval must fit in 2^62 (4.6e18) steps");
+  const auto rounded = static_cast<std::uint64_t>(std::llround(steps));
+  if (rounded == 0)
+    throw engine::SceneError(p.name,
+                             p.name + " = " + short_number(strain, 10) +
+                                 " is less than one step of dt = " + short_number(scene.dt, 10));
+  return rounded;
+}
+
 std::vector<Parameter> make_registry() {
   using engine::kClosePacking;
   std::vector<Parameter> r;
@@ -180,6 +208,37 @@ std::vector<Parameter> make_registry() {
     stored_as(
         p, "box", [](const RunSpec& s) { return s.scene.box; }, "box");
     p.apply = [](ResolvedRun& run, const ParameterValue& v) { run.spec.scene.box = real(v); };
+    r.push_back(std::move(p));
+  }
+  {  // added after runs were stored: in the identity (its bytes' hash) only when given
+    Parameter p;
+    p.name = "initial";
+    p.option = "--initial";
+    p.type = ParameterType::path;
+    p.default_value = std::monostate{};
+    p.default_text = "— (placed disks)";
+    p.help =
+        "start from this LAMMPS data file of disks (atom_style sphere, diameter 2, square box, "
+        "no tilt; docs/lammps-ovito.md): it gives box and nu; the hash of its bytes, not its "
+        "name, is part of the identity";
+    p.gives = {"nu", "box"};
+    p.apply_last = true;  // read with the overlap limit; sets box and nu
+    p.identity_key = "initial";
+    p.omit_at_default = true;
+    p.identity_text = [](const RunSpec& s) -> std::optional<std::string> {
+      if (!s.initial) return std::nullopt;
+      return s.initial->hash;
+    };
+    p.apply = [](ResolvedRun& run, const ParameterValue& v) {
+      const std::string& file = std::get<std::string>(v);
+      std::shared_ptr<const InitialState> state;
+      try {
+        state = load_initial_state(file, run.spec.protocol.overlap_limit);
+      } catch (const InterchangeError& e) {
+        throw engine::SceneError("initial", "initial = '" + file + "': " + e.what());
+      }
+      start_from(run.spec, std::move(state));
+    };
     r.push_back(std::move(p));
   }
   {
@@ -387,6 +446,33 @@ std::vector<Parameter> make_registry() {
     r.push_back(std::move(p));
   }
 
+  {  // added after runs were stored: in the identity only when frames are asked for
+    Parameter p;
+    p.name = "record.snapshots";
+    p.option = "--snapshot-every";
+    p.type = ParameterType::interval;
+    p.default_value = std::monostate{};
+    p.default_text = "— (the final state only)";
+    p.lower = Bound{1.0, false};
+    p.unit = "steps";
+    p.help =
+        "a frame of the state every this many steps, or this strain (a float; the final state "
+        "is always kept; spinshear export writes them; simulate: with --record snapshots)";
+    p.needs_store = true;
+    p.apply_last = true;  // a strain needs γ̇ and Δt
+    p.identity_key = "record_snapshots";
+    p.omit_at_default = true;
+    p.identity_text = [](const RunSpec& s) -> std::optional<std::string> {
+      if (s.snapshot_every == 0) return std::nullopt;
+      return std::to_string(s.snapshot_every);
+    };
+    p.apply = [](ResolvedRun& run, const ParameterValue& v) {
+      run.spec.snapshot_every =
+          interval_steps(*find_parameter("record.snapshots"), v, run.spec.scene);
+    };
+    r.push_back(std::move(p));
+  }
+
   // --- the measurement (engine::MeasurementOptions, physics.md §6) ---
   {
     Parameter p =
@@ -443,6 +529,7 @@ std::vector<Parameter> make_registry() {
     Parameter p =
         count_parameter("checkpoint_every", "--checkpoint-every", 0, 0, "steps",
                         "checkpoint at least every this many steps (0: by wall clock only)");
+    p.needs_store = true;
     p.apply = [](ResolvedRun& run, const ParameterValue& v) {
       run.checkpoint_every_steps = count(v);
     };
@@ -453,6 +540,7 @@ std::vector<Parameter> make_registry() {
                                  std::nullopt, "s",
                                  "checkpoint at least every this many seconds of wall clock (0: "
                                  "by step count only)");
+    p.needs_store = true;
     p.apply = [](ResolvedRun& run, const ParameterValue& v) { run.checkpoint_seconds = real(v); };
     r.push_back(std::move(p));
   }
@@ -469,6 +557,10 @@ std::string type_word(ParameterType type) {
       return "true or false";
     case ParameterType::choice:
       return "a string";
+    case ParameterType::interval:
+      return "an integer or a number";
+    case ParameterType::path:
+      return "a file name";
   }
   return "";
 }
@@ -476,9 +568,6 @@ std::string type_word(ParameterType type) {
 [[noreturn]] void refuse(const Parameter& p, const std::string& got) {
   throw engine::SceneError(p.name, p.name + " must be " + p.allowed() + ", got " + got);
 }
-
-// 2^62: a window's step count must leave room for the sum of two windows in a signed INTEGER.
-constexpr double kMaxWindowSteps = 4611686018427387904.0;
 
 std::uint64_t window_steps(const ResolvedRun& run, bool warmup) {
   const engine::Scene& scene = run.spec.scene;
@@ -529,6 +618,11 @@ std::string Parameter::allowed() const {
       else if (upper) text += (upper->open ? " and < " : " and <= ") + short_number(upper->value, 20);
       return text + unit_text;
     }
+    case ParameterType::interval:
+      return "an integer >= " + short_number(lower ? lower->value : 0.0, 20) + unit_text +
+             ", or a strain > 0 (a number with a fraction, needs γ̇ > 0)";
+    case ParameterType::path:
+      return "a file (in a campaign, relative to the campaign file)";
     case ParameterType::real:
       break;
   }
@@ -611,7 +705,24 @@ ParameterValue parse_value(const Parameter& p, std::string_view text) {
       if (text == "false" || text == "0") return false;
       refuse(p, quoted);
     case ParameterType::choice:
+    case ParameterType::path:
       return std::string(text);
+    case ParameterType::interval: {
+      // Digits only: steps; anything else a number must be: a strain.
+      if (text.find_first_not_of("0123456789") == std::string_view::npos) {
+        std::uint64_t value = 0;
+        const auto parsed = std::from_chars(text.data(), text.data() + text.size(), value);
+        if (parsed.ec == std::errc::result_out_of_range) refuse_text(quoted + " (beyond 2^64 - 1)");
+        return value;
+      }
+      double value = 0;
+      const char* end = text.data() + text.size();
+      const auto parsed = std::from_chars(text.data(), end, value);
+      if (parsed.ec == std::errc::result_out_of_range)
+        refuse_text(quoted + " (too large or too small for a double)");
+      if (parsed.ec != std::errc() || parsed.ptr != end) refuse_text(quoted + " (not a number)");
+      return value;
+    }
   }
   return std::monostate{};
 }
@@ -641,6 +752,21 @@ void check_value(const Parameter& p, const ParameterValue& value) {
     }
     case ParameterType::flag:
       if (!std::holds_alternative<bool>(value)) refuse(p, to_text(value));
+      return;
+    case ParameterType::interval: {
+      if (std::holds_alternative<std::uint64_t>(value)) {
+        if (p.lower && static_cast<double>(std::get<std::uint64_t>(value)) < p.lower->value)
+          refuse(p, to_text(value));
+        return;
+      }
+      if (!std::holds_alternative<double>(value)) refuse(p, to_text(value));
+      const double v = std::get<double>(value);
+      if (!(std::isfinite(v) && v > 0.0)) refuse(p, to_text(value));
+      return;
+    }
+    case ParameterType::path:
+      if (!std::holds_alternative<std::string>(value) || std::get<std::string>(value).empty())
+        refuse(p, to_text(value));
       return;
     case ParameterType::choice:
       if (!std::holds_alternative<std::string>(value) ||
@@ -735,27 +861,48 @@ ResolvedRun resolve(const GivenValues& given, const ResolveOptions& options) {
       throw engine::SceneError(
           names[1], "give " + group + " as " + names[0] + " or as " + names[1] + ", not both");
 
-  ResolvedRun run;
+  // A parameter that gives others' values (a file with the box and the disks) excludes them.
   for (const auto& p : parameters()) {
-    ParameterValue value = p.default_value;
-    if (auto it = given.find(p.name); it != given.end())
-      value = it->second;
-    else if (!p.group.empty() && forms.contains(p.group))
-      continue;  // another form of the quantity was given: this one takes no default
-    if (!std::holds_alternative<std::monostate>(value)) p.apply(run, value);
+    if (p.gives.empty() || !given.contains(p.name)) continue;
+    std::vector<std::string> clash;
+    for (const auto& other : p.gives)
+      if (given.contains(other)) clash.push_back(other);
+    if (clash.empty()) continue;
+    std::string names;
+    for (std::size_t i = 0; i < p.gives.size(); ++i)
+      names += (i == 0 ? "" : i + 1 == p.gives.size() ? " and " : ", ") + p.gives[i];
+    throw engine::SceneError(p.name, names + " come from the " + p.name +
+                                         " file: leave them out (" + clash.front() +
+                                         " is given too)");
+  }
+
+  ResolvedRun run;
+  for (const bool last : {false, true}) {
+    for (const auto& p : parameters()) {
+      if (p.apply_last != last) continue;
+      ParameterValue value = p.default_value;
+      if (auto it = given.find(p.name); it != given.end())
+        value = it->second;
+      else if (!p.group.empty() && forms.contains(p.group))
+        continue;  // another form of the quantity was given: this one takes no default
+      if (!std::holds_alternative<std::monostate>(value)) p.apply(run, value);
+    }
+    if (last) break;
+    // The torque given as τ̃/γ̇² is τ̃ before the parameters that depend on the others.
+    if (run.tau_scaled) {
+      engine::Scene& scene = run.spec.scene;
+      if (!(scene.gamma_dot > 0.0))
+        throw engine::SceneError("tau_scaled",
+                                 "tau_scaled = tau/gamma_dot^2 needs gamma_dot > 0, got "
+                                 "gamma_dot = " +
+                                     short_number(scene.gamma_dot, 10) +
+                                     " (give the torque as tau instead)");
+      // τ̃ = (τ̃/γ̇²) γ̇², rounded to 15 digits so the same torque given as tau is the same run.
+      scene.tau = round_significant(*run.tau_scaled * scene.gamma_dot * scene.gamma_dot, 15);
+    }
   }
 
   engine::Scene& scene = run.spec.scene;
-  if (run.tau_scaled) {
-    if (!(scene.gamma_dot > 0.0))
-      throw engine::SceneError("tau_scaled",
-                               "tau_scaled = tau/gamma_dot^2 needs gamma_dot > 0, got gamma_dot "
-                               "= " +
-                                   short_number(scene.gamma_dot, 10) +
-                                   " (give the torque as tau instead)");
-    // τ̃ = (τ̃/γ̇²) γ̇², rounded to 15 digits so the same torque given as tau is the same run.
-    scene.tau = round_significant(*run.tau_scaled * scene.gamma_dot * scene.gamma_dot, 15);
-  }
   // Before the engine computes N as an integer (L = 1e308 would overflow it) and long before
   // anything is allocated.
   if (std::isfinite(scene.nu) && std::isfinite(scene.box) && scene.nu > 0.0 && scene.box > 0.0) {
@@ -820,10 +967,11 @@ std::string parameter_table_markdown() {
     const bool campaign = p.scope == ParameterScope::everywhere;
     std::string option = "`" + p.option + "`";
     for (const auto& alias : p.aliases) option += " (or `" + alias + "`)";
-    const char* type = p.type == ParameterType::real    ? "number"
-                       : p.type == ParameterType::count ? "integer"
-                       : p.type == ParameterType::flag  ? "boolean"
-                                                        : "string";
+    const char* type = p.type == ParameterType::real       ? "number"
+                       : p.type == ParameterType::count    ? "integer"
+                       : p.type == ParameterType::flag     ? "boolean"
+                       : p.type == ParameterType::interval ? "integer or number"
+                                                           : "string";
     table += "| " + (campaign ? "`" + p.name + "`" : "— (`" + p.name + "`)") + " | " + option +
              " | " + type + " | " + escape(p.default_description()) + " | " + escape(p.allowed()) +
              " | " + (p.identity_key.empty() ? "no" : "yes") + " | " + escape(p.help) + " |\n";

@@ -235,7 +235,8 @@ TEST(CampaignErrors, TomlSyntaxErrorNamesItsLine) {
   const auto errors = errors_of(text);
   ASSERT_EQ(errors.size(), 1u);
   EXPECT_EQ(errors[0].line, 4u);
-  EXPECT_TRUE(contains(errors[0].to_string(), "test.toml:4: TOML syntax error"))
+  // The line's key is named too, though TOML could not read its value.
+  EXPECT_TRUE(contains(errors[0].to_string(), "test.toml:4: scene.box: TOML syntax error"))
       << errors[0].to_string();
 }
 

@@ -1,0 +1,185 @@
+// Runs that start from a LAMMPS data file: the simulation gets the file's disks, the file's
+// hash (not its name) is part of the identity, and simulate and campaigns take it.
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "../schema/test_support.hpp"
+#include "spinshear/runner/campaign.hpp"
+#include "spinshear/schema/initial_state.hpp"
+#include "spinshear/schema/lammps_files.hpp"
+#include "spinshear/schema/snapshot_store.hpp"
+
+namespace spinshear::schema {
+namespace {
+
+using testing::run_spinshear;
+using testing::TempDir;
+
+// A packing made "elsewhere": an unsheared state of N = 49 disks in a 16 × 16 box.
+engine::Particles write_packing(const std::filesystem::path& file, std::uint64_t seed = 8) {
+  engine::Scene s;
+  s.nu = 0.6;
+  s.mu = 0.0;
+  s.gamma_dot = 0.0;
+  s.box = 16;
+  s.seed = seed;
+  engine::Simulation sim(s);
+  sim.advance(300);
+  std::ofstream out(file);
+  write_lammps_data(out, frame_of(sim), "a packing");
+  return sim.particles();
+}
+
+RunSpec sheared_spec() {
+  RunSpec spec;
+  spec.scene.mu = 0.3;
+  spec.scene.gamma_dot = 1e-2;
+  spec.scene.seed = 3;
+  spec.protocol.warmup_steps = 1000;
+  spec.protocol.measure_steps = 2000;
+  spec.protocol.sample_interval = 20;
+  return spec;
+}
+
+TEST(Import, TheRunStartsFromTheFilesDisks) {
+  TempDir dir;
+  const engine::Particles packing = write_packing(dir / "p.data");
+  RunSpec spec = sheared_spec();
+  start_from(spec, load_initial_state(dir / "p.data", 0.25));
+  EXPECT_EQ(spec.scene.box, 16.0);
+  EXPECT_EQ(spec.scene.particle_count(), packing.size());
+  engine::Simulation sim(spec.scene);
+  place_initial_state(spec, sim);
+  EXPECT_EQ(sim.particles().x, packing.x);
+  EXPECT_EQ(sim.particles().y, packing.y);
+  EXPECT_EQ(sim.particles().vx, packing.vx);
+  EXPECT_EQ(sim.particles().omega, packing.omega);
+
+  // Through a store: it completes, and its final frame has the file's N.
+  const RunResult result = execute_run(spec, dir / "run.sqlite");
+  EXPECT_EQ(result.outcome, RunOutcome::completed);
+  EXPECT_EQ(result.particles, packing.size());
+}
+
+TEST(Import, WithoutVelocitiesTheSceneAssignsThem) {
+  TempDir dir;
+  write_packing(dir / "p.data");
+  std::string text = testing::read_text(dir / "p.data");
+  text.erase(text.find("\nVelocities"));
+  testing::write_text(dir / "positions.data", text + "\n");
+  RunSpec spec = sheared_spec();
+  start_from(spec, load_initial_state(dir / "positions.data", 0.25));
+  EXPECT_FALSE(spec.initial->has_velocities);
+  engine::Simulation sim(spec.scene);
+  place_initial_state(spec, sim);
+  for (std::size_t i = 0; i < sim.size(); ++i)
+    EXPECT_EQ(sim.particles().omega[i], -0.5 * spec.scene.gamma_dot);  // physics.md §3
+}
+
+TEST(Import, TheFilesHashIsPartOfTheIdentityAndItsNameIsNot) {
+  TempDir dir;
+  write_packing(dir / "a.data");
+  std::filesystem::copy_file(dir / "a.data", dir / "b.data");
+  write_packing(dir / "c.data", 9);
+  auto spec_of = [&](const char* name) {
+    RunSpec spec = sheared_spec();
+    start_from(spec, load_initial_state(dir / name, 0.25));
+    return spec;
+  };
+  const RunSpec a = spec_of("a.data");
+  EXPECT_NE(a.canonical().find("initial=" + a.initial->hash + "\n"), std::string::npos);
+  EXPECT_EQ(a.id(), spec_of("b.data").id());
+  EXPECT_NE(a.id(), spec_of("c.data").id());
+  RunSpec placed = sheared_spec();
+  placed.scene.box = a.scene.box;
+  placed.scene.nu = a.scene.nu;
+  EXPECT_EQ(placed.canonical().find("initial"), std::string::npos);
+  EXPECT_NE(placed.id(), a.id());
+}
+
+TEST(Import, SimulateTakesAFileAndNamesWhatDoesNotFit) {
+  TempDir dir;
+  write_packing(dir / "p.data");
+  const std::vector<std::string> base = {"simulate",        "--quiet", "--gamma-dot",      "1e-2",
+                                         "--warmup-strain", "0.1",     "--measure-strain", "0.2"};
+  auto with = [&](std::vector<std::string> extra) {
+    std::vector<std::string> arguments = base;
+    arguments.insert(arguments.end(), extra.begin(), extra.end());
+    return run_spinshear(arguments, dir.path());
+  };
+  const auto db = (dir / "run.sqlite").string();
+  const auto ok = with({"--initial", (dir / "p.data").string(), "--db", db, "--json"});
+  ASSERT_EQ(ok.exit_code, 0) << ok.err;
+  EXPECT_NE(testing::scalar(dir / "run.sqlite", "SELECT canonical FROM runs").find("initial="),
+            std::string::npos);
+  EXPECT_EQ(testing::scalar(dir / "run.sqlite", "SELECT N, box FROM runs"), "49|0x1p+4");
+
+  const auto both = with({"--initial", (dir / "p.data").string(), "--nu", "0.5"});
+  EXPECT_EQ(both.exit_code, 2);
+  EXPECT_NE(both.err.find("nu and box come from the initial file"), std::string::npos) << both.err;
+
+  // A sheared export has the offset as its tilt: not a state a run can start from.
+  const auto exported = (dir / "sheared.data").string();
+  ASSERT_EQ(run_spinshear({"export", db, "--format", "lammps-data", "--out", exported}, dir.path())
+                .exit_code,
+            0);
+  const auto tilted = with({"--initial", exported});
+  EXPECT_EQ(tilted.exit_code, 2);  // a file that does not fit is invalid input
+  EXPECT_NE(tilted.err.find(exported + ":"), std::string::npos) << tilted.err;
+  EXPECT_NE(tilted.err.find("the box is tilted"), std::string::npos) << tilted.err;
+}
+
+TEST(Import, ACampaignTakesAFileRelativeToItself) {
+  TempDir dir;
+  const engine::Particles packing = write_packing(dir / "packing.data");
+  const std::string campaign = R"([campaign]
+seed = 1
+
+[scene]
+initial = "packing.data"
+gamma_dot = 1e-2
+
+[grid]
+mu = [0.1, 0.3]
+)";
+  testing::write_text(dir / "c.toml", campaign);
+  const runner::Campaign c = runner::load_campaign(dir / "c.toml");
+  ASSERT_EQ(c.runs.size(), 2u);
+  for (const auto& run : c.runs) {
+    EXPECT_EQ(run.spec.scene.box, 16.0);
+    EXPECT_EQ(run.spec.scene.particle_count(), packing.size());
+    ASSERT_TRUE(run.spec.initial);
+    EXPECT_EQ(run.spec.initial->particles.x, packing.x);
+  }
+
+  std::string with_nu = campaign;
+  with_nu.replace(with_nu.find("mu = [0.1, 0.3]"), 15, "mu = [0.1]\nnu = [0.5]");
+  testing::write_text(dir / "nu.toml", with_nu);
+  try {
+    runner::load_campaign(dir / "nu.toml");
+    FAIL() << "nu and initial together were accepted";
+  } catch (const runner::CampaignError& e) {
+    ASSERT_FALSE(e.diagnostics().empty());
+    EXPECT_EQ(e.diagnostics()[0].key, "scene.initial");
+    EXPECT_EQ(e.diagnostics()[0].line, 5u);
+    EXPECT_NE(e.diagnostics()[0].message.find("nu and box come from the initial file"),
+              std::string::npos);
+  }
+  std::string missing = campaign;
+  missing.replace(missing.find("packing.data"), 12, "nothing.data");
+  testing::write_text(dir / "missing.toml", missing);
+  try {
+    runner::load_campaign(dir / "missing.toml");
+    FAIL() << "a missing initial file was accepted";
+  } catch (const runner::CampaignError& e) {
+    ASSERT_FALSE(e.diagnostics().empty());
+    EXPECT_EQ(e.diagnostics()[0].key, "scene.initial");
+    EXPECT_NE(e.diagnostics()[0].message.find("nothing.data: cannot open the file"),
+              std::string::npos)
+        << e.diagnostics()[0].message;
+  }
+}
+
+}  // namespace
+}  // namespace spinshear::schema
