@@ -55,6 +55,11 @@ std::size_t Table::index(std::string_view column) const {
   throw std::out_of_range("table " + name_ + " has no column " + std::string(column));
 }
 
+bool Table::has_column(std::string_view column) const {
+  return std::any_of(columns_.begin(), columns_.end(),
+                     [&](const Column& c) { return c.name == column; });
+}
+
 Table& Table::set(std::string_view column, Cell value) {
   if (rows_.empty()) throw std::logic_error("table " + name_ + ": set before row()");
   if (const double* x = std::get_if<double>(&value); x && !std::isfinite(*x))
@@ -127,7 +132,7 @@ Table runs_table(const Study& study) {
   Table t("runs", "every complete run: parameters and results with their standard errors");
   t.column("run_id", "-", "runs.run_id: the run's identity (hash of its canonical parameters)");
   t.column("file", "-", "the store file the run was read from");
-  key_columns(t, "realised area fraction");
+  key_columns(t, study, "realised area fraction");
   t.column("gamma_dot", "1/t", "shear rate");
   t.column("tau", "1/t^2", "external torque tau~");
   t.column("tau_scaled", "1", "tau~ / gamma_dot^2");
@@ -194,6 +199,7 @@ Table runs_table(const Study& study) {
         .set("g0", r.raw("g0"))
         .set("max_overlap", r.max_overlap)
         .set("profile_deviation", r.profile_deviation);
+    if (t.has_column("restitution")) t.set("restitution", r.restitution);
     if (r.g0_pair_distribution)
       t.set("g0_gr", Estimate{r.g0_pair_distribution->g0, r.g0_pair_distribution->g0_error});
     if (r.collisions) {

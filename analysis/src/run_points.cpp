@@ -17,7 +17,8 @@ bool same(double a, double b) {
 bool same_point(const RunPoint& p, const RunRecord& r) {
   return same(p.nu_requested, r.nu_requested) && same(p.mu, r.mu) &&
          same(p.gamma_dot, r.gamma_dot) && same(p.tau, r.tau) && same(p.box, r.box) &&
-         same(p.dt, r.dt) && p.friction_rule == r.friction_rule;
+         same(p.dt, r.dt) && same(p.restitution, r.restitution) &&
+         p.friction_rule == r.friction_rule;
 }
 
 template <class Get>
@@ -98,6 +99,7 @@ std::vector<RunPoint> group_replicas(const std::vector<RunRecord>& runs) {
       p.tau_scaled = r.tau_scaled;
       p.box = r.box;
       p.dt = r.dt;
+      p.restitution = r.restitution;
       p.friction_rule = r.friction_rule;
       points.push_back(p);
       it = points.end() - 1;
@@ -110,8 +112,8 @@ std::vector<RunPoint> group_replicas(const std::vector<RunRecord>& runs) {
     p.nu = nu / static_cast<double>(p.runs.size());
   }
   std::sort(points.begin(), points.end(), [](const RunPoint& a, const RunPoint& b) {
-    return std::tie(a.nu_requested, a.mu, a.gamma_dot, a.tau, a.box) <
-           std::tie(b.nu_requested, b.mu, b.gamma_dot, b.tau, b.box);
+    return std::tie(a.nu_requested, a.mu, a.restitution, a.gamma_dot, a.tau, a.box) <
+           std::tie(b.nu_requested, b.mu, b.restitution, b.gamma_dot, b.tau, b.box);
   });
   return points;
 }
@@ -121,16 +123,17 @@ std::vector<Series> group_series(const std::vector<RunPoint>& points, const Matc
   for (const RunPoint& p : points) {
     auto it = std::find_if(series.begin(), series.end(), [&](const Series& s) {
       return matches(p.nu_requested, s.nu_requested, options.nu_tolerance) &&
-             matches(p.mu, s.mu, options.mu_tolerance);
+             matches(p.mu, s.mu, options.mu_tolerance) && same(p.restitution, s.restitution);
     });
     if (it == series.end()) {
-      series.push_back(Series{p.nu_requested, p.mu, {}});
+      series.push_back(Series{p.nu_requested, p.mu, p.restitution, {}});
       it = series.end() - 1;
     }
     it->points.push_back(&p);
   }
   std::sort(series.begin(), series.end(), [](const Series& a, const Series& b) {
-    return std::tie(a.nu_requested, a.mu) < std::tie(b.nu_requested, b.mu);
+    return std::tie(a.nu_requested, a.mu, a.restitution) <
+           std::tie(b.nu_requested, b.mu, b.restitution);
   });
   return series;
 }
@@ -147,7 +150,7 @@ std::optional<LunInputs> lun_inputs(const RunPoint& point, double beta, std::str
   if (!std::isfinite(beta)) return fail("no roughness beta");
   LunInputs in;
   in.d = 2;
-  in.e = 1.0;  // Hooke contacts without damping (§2)
+  in.e = point.restitution;  // the run's normal restitution (§2: the dashpot sets e)
   in.K = 0.5;
   in.beta = beta;
   in.nu = point.nu;

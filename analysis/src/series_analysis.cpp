@@ -86,6 +86,7 @@ SeriesAnalysis analyse_series(const Series& series) {
   SeriesAnalysis a;
   a.nu_requested = series.nu_requested;
   a.mu = series.mu;
+  a.restitution = series.restitution;
   a.points = series.points;
   double nu = 0.0;
   for (const RunPoint* p : series.points) {

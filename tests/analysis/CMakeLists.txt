@@ -17,6 +17,7 @@ add_executable(analysis_tests
   tables_cli_test.cpp
   cost_report_test.cpp
   structure_test.cpp
+  restitution_test.cpp
 )
 target_link_libraries(analysis_tests PRIVATE spinshear_analysis spinshear_runner spinshear_schema spinshear_engine spinshear_version GSL::gsl
   nlohmann_json::nlohmann_json GTest::gtest_main spinshear_warnings)

@@ -29,7 +29,7 @@ Figure figure1(const Study& study) {
     return f;
   }
   Table t("figure1", f.title);
-  point_columns(t);
+  point_columns(t, study);
   t.column_with_error("r", "1", "spin mismatch r = R / gamma_dot");
   t.column_with_error("sigma_plus_tilde", "1", "sigma_+ / (m gamma_dot^2)");
   t.column_with_error("sigma_minus_tilde", "1", "sigma_- / (m gamma_dot^2)");
@@ -51,7 +51,7 @@ Figure figure1(const Study& study) {
     for (const char* q : {"sigma_plus_tilde", "sigma_minus_tilde"}) {
       const bool plus = q[6] == 'p';
       PlotPanel panel;
-      panel.title = series_label(a->nu_requested, a->mu);
+      panel.title = series_label(a->nu_requested, a->mu, a->restitution);
       panel.x.label = "r = R/" + std::string(kGammaDot) + "  (R = " + kGammaDot + "/2 + ⟨ω⟩)";
       panel.y.label = std::string(plus ? "σ̃_+ = σ_+" : "σ̃_{−} = σ_{−}") + "/(m" + kGammaDot + "²)";
       int k = 0;

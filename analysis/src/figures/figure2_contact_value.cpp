@@ -52,14 +52,14 @@ Figure figure2(const Study& study) {
   });
 
   Table g("figure2_g0", "g0 vs nu at R = 0 (tau = 0) with the low-density line");
-  key_columns(g, "realised area fraction");
+  key_columns(g, study, "realised area fraction");
   g.column("gamma_dot", "1/t", "shear rate (0: unsheared equilibrium)");
   g.column("replicas", "1", "runs averaged into the row");
   g.column_with_error("g0", "1", "contact value of g(r) (summaries)");
   g.column_with_error("g0_gr", "1", "contact value refitted from the pair_distribution table");
   g.column("g0_low_density", "1", "1 + nu (8/3 - 2 sqrt(3)/pi) at the realised nu");
   for (const RunPoint* p : untorqued) {
-    key_cells(g.row(), p->nu_requested, p->nu, p->mu)
+    key_cells(g.row(), p->nu_requested, p->nu, p->mu, p->restitution)
         .set("gamma_dot", p->gamma_dot)
         .set("replicas", count_cell(p->runs.size()))
         .set("g0", p->raw("g0"))
@@ -110,7 +110,7 @@ Figure figure2(const Study& study) {
 
   const double nu_j = study.options.nu_jamming;
   Table j("figure2_jamming", "p~ and g0 vs |nu - nu_J| at R = 0, nu_J = " + short_text(nu_j));
-  key_columns(j, "realised area fraction");
+  key_columns(j, study, "realised area fraction");
   j.column("gamma_dot", "1/t", "shear rate");
   j.column("replicas", "1", "runs averaged into the row");
   j.column("delta_nu", "1", "|nu - nu_J| at the realised nu");
@@ -122,7 +122,7 @@ Figure figure2(const Study& study) {
   for (const RunPoint* p : untorqued) {
     if (!p->sheared()) continue;
     const double delta = std::abs(p->nu - nu_j);
-    key_cells(j.row(), p->nu_requested, p->nu, p->mu)
+    key_cells(j.row(), p->nu_requested, p->nu, p->mu, p->restitution)
         .set("gamma_dot", p->gamma_dot)
         .set("replicas", count_cell(p->runs.size()))
         .set("delta_nu", delta)

@@ -17,7 +17,7 @@ Figure figure4(const Study& study) {
   f.title = std::string(d.title);
   const double spin_ratio = study.options.spin_ratio;
   Table t("figure4", f.title);
-  key_columns(t, "realised area fraction (mean over the series)");
+  key_columns(t, study, "realised area fraction (mean over the series)");
   t.column("theta_lower", "rad", "lower edge of the impact-angle bin");
   t.column("theta_upper", "rad", "upper edge");
   t.column("theta", "rad", "bin centre");
@@ -31,20 +31,22 @@ Figure figure4(const Study& study) {
   t.column("beta_median", "1", "robust: median of beta in the bin (resolution 0.005)");
   t.column("error_blocks", "1", "jackknife units (run, time block) of the *_err columns");
   t.column("beta_walton_braun", "1",
-           "Walton-Braun beta(theta) at the bin centre, e = 1, beta0 = 0");
+           damped(study) ? "Walton-Braun beta(theta) at the bin centre, the series' e, beta0 = 0"
+                         : "Walton-Braun beta(theta) at the bin centre, e = 1, beta0 = 0");
   t.column("P_no_spin", "1/rad", "cos(theta): random collisions without spin");
   t.column("P_spin_model", "1/rad", "spin model P(theta), sigma = " + short_text(spin_ratio));
-  std::vector<double> mus;
+  // The (μ, e) of the Walton–Braun reference curves, one per distinct pair of the series.
+  std::vector<std::pair<double, double>> models;
   for (const SeriesAnalysis& a : study.analyses) {
     if (!a.angles) {
       f.notes.push_back(series_text(a) + " left out: no run of it recorded collisions");
       continue;
     }
-    if (std::none_of(mus.begin(), mus.end(), [&](double m) { return m == a.mu; }))
-      mus.push_back(a.mu);
-    const WaltonBraunModel wb{a.mu, 1.0, 0.0, 0.5};
+    const std::pair<double, double> model{a.mu, a.restitution};
+    if (std::find(models.begin(), models.end(), model) == models.end()) models.push_back(model);
+    const WaltonBraunModel wb{a.mu, a.restitution, 0.0, 0.5};
     for (const ImpactAngleBin& bin : a.angles->bins) {
-      key_cells(t.row(), a.nu_requested, a.nu, a.mu)
+      key_cells(t.row(), a.nu_requested, a.nu, a.mu, a.restitution)
           .set("theta_lower", bin.theta_lower)
           .set("theta_upper", bin.theta_upper)
           .set("theta", bin.theta)
@@ -74,20 +76,23 @@ Figure figure4(const Study& study) {
   }
   t.notes.insert(t.notes.begin(), f.notes.begin(), f.notes.end());
   t.notes.push_back(
-      "reference curves: Walton-Braun with e = 1, beta0 = 0, K = 1/2; P = cos(theta); "
-      "spin model with sigma = " +
+      std::string("reference curves: Walton-Braun with ") +
+      (damped(study) ? "the series' restitution e" : "e = 1") +
+      ", beta0 = 0, K = 1/2; P = cos(theta); spin model with sigma = " +
       short_text(spin_ratio) + " in the corrected form of physics.md §8 (cos^2 theta)");
 
   Table ref("figure4_reference", "reference curves of figure 4 on a fine theta grid");
   ref.column("mu", "1", "friction coefficient of the Walton-Braun curve");
+  const bool with_restitution = damped(study);
+  if (with_restitution) ref.column("restitution", "1", "restitution e of the Walton-Braun curve");
   ref.column("theta", "rad", "impact angle");
   ref.column("beta_walton_braun", "1",
              "-1 + (1 + 1/K) mu (1 + e) cot(theta) above theta0, beta0 below");
   ref.column("P_no_spin", "1/rad", "cos(theta)");
   ref.column("P_spin_model", "1/rad", "spin model P(theta), sigma = " + short_text(spin_ratio));
   const std::size_t n = std::max<std::size_t>(study.options.reference_points, 2);
-  for (double mu : mus) {
-    const WaltonBraunModel wb{mu, 1.0, 0.0, 0.5};
+  for (const auto& [mu, restitution] : models) {
+    const WaltonBraunModel wb{mu, restitution, 0.0, 0.5};
     const double theta0 = walton_braun_sticking_angle(wb);
     std::vector<double> grid;
     for (std::size_t k = 0; k < n; ++k)
@@ -103,6 +108,7 @@ Figure figure4(const Study& study) {
           .set("beta_walton_braun", walton_braun_roughness(theta, wb))
           .set("P_no_spin", impact_angle_density_without_spin(theta))
           .set("P_spin_model", spin_model_impact_angle_density(theta, spin_ratio));
+      if (with_restitution) ref.set("restitution", restitution);
     }
   }
   ref.run_ids = t.run_ids;
@@ -134,8 +140,8 @@ Figure figure4(const Study& study) {
   for (const SeriesAnalysis& a : study.analyses) {
     if (!a.angles) continue;
     ++k;
-    const auto rows = series_rows(t, a.nu_requested, a.mu);
-    const std::string label = series_label(a.nu_requested, a.mu);
+    const auto rows = series_rows(t, a);
+    const std::string label = series_label(a.nu_requested, a.mu, a.restitution);
     beta.curves.push_back(
         {label, CurveStyle::symbols, k, k - 1, 1,
          table_points(t, rows, "theta", "beta_mean", "", "beta_mean_err", degrees)});
@@ -150,13 +156,16 @@ Figure figure4(const Study& study) {
          table_points(t, rows, "theta", "P_theta", "", "P_theta_err", degrees)});
   }
   int dash = 1;
-  for (double mu : mus) {
+  for (const auto& [mu, restitution] : models) {
     std::vector<std::size_t> rows;
     for (std::size_t r = 0; r < ref.rows().size(); ++r)
-      if (ref.number(r, "mu") == mu) rows.push_back(r);
-    beta.curves.push_back({"Walton–Braun, μ = " + short_text(mu), CurveStyle::line, 0, 0, ++dash,
+      if (ref.number(r, "mu") == mu &&
+          (!with_restitution || ref.number(r, "restitution") == restitution))
+        rows.push_back(r);
+    beta.curves.push_back({"Walton–Braun, μ = " + short_text(mu) + restitution_text(restitution),
+                           CurveStyle::line, 0, 0, ++dash,
                            table_points(ref, rows, "theta", "beta_walton_braun", "", "", degrees)});
-    if (mu == mus.front()) {
+    if (mu == models.front().first && restitution == models.front().second) {
       density.curves.push_back({"cos ϑ (no spin)", CurveStyle::line, 0, 0, 2,
                                 table_points(ref, rows, "theta", "P_no_spin", "", "", degrees)});
       density.curves.push_back({"spin model, ς = " + short_text(spin_ratio), CurveStyle::line, 0, 0,

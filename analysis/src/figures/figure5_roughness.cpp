@@ -31,7 +31,7 @@ Figure figure5(const Study& study) {
   f.number = d.number;
   f.title = std::string(d.title);
   Table t("figure5", f.title);
-  key_columns(t, "realised area fraction (mean over the series)");
+  key_columns(t, study, "realised area fraction (mean over the series)");
   t.column("points", "1", "parameter points of the series (replicas averaged)");
   t.column("collisions", "1", "collisions pooled for beta_bar");
   t.column_with_error("beta_bar", "1", "integral of beta(theta) P(theta) dtheta (block error)");
@@ -56,7 +56,7 @@ Figure figure5(const Study& study) {
                         "no beta_eff (" + a.roughness_note + ")");
       continue;
     }
-    key_cells(t.row(), a.nu_requested, a.nu, a.mu).set("points", count_cell(a.points.size()));
+    key_cells(t.row(), a.nu_requested, a.nu, a.mu, a.restitution).set("points", count_cell(a.points.size()));
     if (a.angles) {
       t.set("collisions", static_cast<std::int64_t>(a.angles->collisions))
           .set("beta_bar", Estimate{a.angles->mean_roughness, a.angles->mean_roughness_error})

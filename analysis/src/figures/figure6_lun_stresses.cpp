@@ -18,11 +18,11 @@ std::optional<LunStresses> lun_or_note(const RunPoint& p, double beta, const cha
   try {
     auto s = lun_bagnold_stresses(p, beta, &why);
     if (!s)
-      notes.push_back(series_text(p.nu_requested, p.mu) + ", tau_scaled = " +
+      notes.push_back(series_text(p.nu_requested, p.mu, p.restitution) + ", tau_scaled = " +
                       short_text(tau_scaled_of(p)) + ": no theory with " + which + ": " + why);
     return s;
   } catch (const std::invalid_argument& error) {
-    notes.push_back(series_text(p.nu_requested, p.mu) + ": no theory with " + which + " = " +
+    notes.push_back(series_text(p.nu_requested, p.mu, p.restitution) + ": no theory with " + which + " = " +
                     short_text(beta) + ": " + error.what());
     return std::nullopt;
   }
@@ -43,7 +43,7 @@ struct TheoryLines {
   std::vector<PlotPoint> contact, kinetic, minus_sigma_minus;
 };
 TheoryLines theory_lines(const std::vector<const RunPoint*>& points,
-                         const std::vector<double>& betas) {
+                         const std::vector<double>& betas, double restitution) {
   std::vector<PlotPoint> T_t, T_r, g0, nu, beta;
   for (std::size_t k = 0; k < points.size(); ++k) {
     const RunPoint& p = *points[k];
@@ -71,6 +71,7 @@ TheoryLines theory_lines(const std::vector<const RunPoint*>& points,
   auto line = [](const std::pair<double, double>& c, double x) { return c.first + c.second * x; };
   auto at = [&](double x) -> std::optional<LunStresses> {
     LunInputs in;
+    in.e = restitution;  // the series' e (§2, §9)
     in.beta = line(fb, x);
     in.nu = line(fn, x);
     in.g0 = line(fg, x);
@@ -118,7 +119,7 @@ Figure figure6(const Study& study) {
   }
   const bool per_point = study.options.beta_bar_per_point;
   Table t("figure6", f.title);
-  point_columns(t);
+  point_columns(t, study);
   t.column_with_error("minus_r", "1", "-r = -R / gamma_dot");
   t.column_with_error("sigma_plus_contact_tilde", "1", "contact part of sigma_+ / (m gamma_dot^2)");
   t.column_with_error("sigma_plus_kinetic_tilde", "1", "kinetic part of sigma_+ / (m gamma_dot^2)");
@@ -177,17 +178,17 @@ Figure figure6(const Study& study) {
     }
     std::vector<std::size_t> rows;
     for (std::size_t r = first_row; r < t.rows().size(); ++r) rows.push_back(r);
-    const TheoryLines with_bar = theory_lines(a->sheared, bars);
-    const TheoryLines with_eff = theory_lines(a->sheared, effs);
+    const TheoryLines with_bar = theory_lines(a->sheared, bars, a->restitution);
+    const TheoryLines with_eff = theory_lines(a->sheared, effs, a->restitution);
     const std::string x_label = "−r = −R/" + std::string(kGammaDot);
     // σ̃_+ parts on a log axis (they span decades between dilute and dense series); −σ̃_− on a
     // linear one, so that its τ = 0 point (−σ̃_− ≈ 0) and its theory line are not lost.
     PlotPanel plus, minus;
-    plus.title = series_label(a->nu_requested, a->mu) + ": symmetric shear stress";
+    plus.title = series_label(a->nu_requested, a->mu, a->restitution) + ": symmetric shear stress";
     plus.x.label = minus.x.label = x_label;
     plus.y.label = "σ̃_+^{(c)}, σ̃_+^{(k)} = σ_+/(m" + std::string(kGammaDot) + "²)";
     plus.y.scale = AxisScale::log;
-    minus.title = series_label(a->nu_requested, a->mu) + ": antisymmetric stress";
+    minus.title = series_label(a->nu_requested, a->mu, a->restitution) + ": antisymmetric stress";
     minus.y.label = "−σ̃_{−} = −σ_{−}/(m" + std::string(kGammaDot) + "²)";
     plus.curves.push_back({"σ̃_+^{(c)} (contact)", CurveStyle::symbols, 1, 0, 1,
                            table_points(t, rows, "minus_r", "sigma_plus_contact_tilde",
@@ -213,8 +214,10 @@ Figure figure6(const Study& study) {
   }
   t.notes.insert(t.notes.begin(), f.notes.begin(), f.notes.end());
   t.notes.push_back(
-      "theory per point with that point's measured T_t, T_r, g0, nu, R and rho = nu/pi, "
-      "e = 1, K = 1/2, d = 2 (physics.md §9; sigma_+^(c) = X_c gamma_dot / 2); the plotted "
+      std::string("theory per point with that point's measured T_t, T_r, g0, nu, R and rho = "
+                  "nu/pi, ") +
+      (damped(study) ? "the run's restitution e (runs.restitution)" : "e = 1") +
+      ", K = 1/2, d = 2 (physics.md §9; sigma_+^(c) = X_c gamma_dot / 2); the plotted "
       "lines take those inputs from least-squares lines in -r over the series");
   f.tables.push_back(std::move(t));
   f.plot = std::move(plot);

@@ -19,7 +19,7 @@ Figure figure7(const Study& study) {
     return f;
   }
   Table t("figure7", f.title);
-  point_columns(t);
+  point_columns(t, study);
   t.column_with_error("minus_r", "1", "-r = -R / gamma_dot");
   t.column_with_error("Phi_tilde", "1", "dissipation function Phi / (m gamma_dot^3)");
   t.column_with_error("D_tilde", "1",
@@ -75,7 +75,7 @@ Figure figure7(const Study& study) {
               [](const PlotPoint& x, const PlotPoint& y) { return x.x < y.x; });
     const auto [lo, hi] = minus_r_range(*a);
     PlotPanel panel;
-    panel.title = series_label(a->nu_requested, a->mu);
+    panel.title = series_label(a->nu_requested, a->mu, a->restitution);
     panel.x.label = "−r = −R/" + std::string(kGammaDot);
     panel.y.label = "Φ̃ = Φ/(m" + std::string(kGammaDot) + "³)";
     panel.curves.push_back(

@@ -20,7 +20,7 @@ Figure figure8(const Study& study) {
     return f;
   }
   Table t("figure8", f.title);
-  point_columns(t);
+  point_columns(t, study);
   t.column_with_error("minus_r", "1", "-r = -R / gamma_dot");
   t.column_with_error("sigma_plus_tilde", "1", "sigma_+ / (m gamma_dot^2)");
   t.column_with_error("minus_sigma_minus_tilde", "1", "-sigma_- / (m gamma_dot^2)");
@@ -32,7 +32,7 @@ Figure figure8(const Study& study) {
 
   Table c("figure8_coefficients",
           "coefficients of figure 8: direct fits and Kanatani's prediction from Phi~ = A + B r^2");
-  key_columns(c, "realised area fraction (mean over the series)");
+  key_columns(c, study, "realised area fraction (mean over the series)");
   c.column("points", "1", "sheared points fitted");
   c.column_with_error("A", "1", "Phi~ = A + B r^2");
   c.column_with_error("B", "1", "Phi~ = A + B r^2");
@@ -80,7 +80,7 @@ Figure figure8(const Study& study) {
       }
       add_run_ids(t, *p);
     }
-    key_cells(c.row(), a->nu_requested, a->nu, a->mu).set("points", count_cell(a->sheared.size()));
+    key_cells(c.row(), a->nu_requested, a->nu, a->mu, a->restitution).set("points", count_cell(a->sheared.size()));
     if (a->dissipation) {
       c.set("A", Estimate{a->dissipation->A, a->dissipation->A_error})
           .set("B", Estimate{a->dissipation->B, a->dissipation->B_error})
@@ -107,8 +107,8 @@ Figure figure8(const Study& study) {
     const auto [lo, hi] = minus_r_range(*a);
     const std::string x_label = "−r = −R/" + std::string(kGammaDot);
     PlotPanel plus, minus;
-    plus.title = series_label(a->nu_requested, a->mu) + ": symmetric part";
-    minus.title = series_label(a->nu_requested, a->mu) + ": antisymmetric part";
+    plus.title = series_label(a->nu_requested, a->mu, a->restitution) + ": symmetric part";
+    minus.title = series_label(a->nu_requested, a->mu, a->restitution) + ": antisymmetric part";
     plus.x.label = minus.x.label = x_label;
     plus.y.label = "σ̃_+ = σ_+/(m" + std::string(kGammaDot) + "²)";
     minus.y.label = "−σ̃_{−} = −σ_{−}/(m" + std::string(kGammaDot) + "²)";

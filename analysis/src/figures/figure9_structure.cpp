@@ -31,7 +31,7 @@ Figure figure9(const Study& study) {
     f.notes.push_back(std::to_string(without) +
                       " point(s) left out: stored without the hexatic order (an older spinshear)");
   Table t("figure9", f.title);
-  point_columns(t);
+  point_columns(t, study);
   t.column_with_error("Z", "1", "coordination number 2 N_contacts / N");
   t.column_with_error("psi6_local", "1", "mean over the disks of |psi6|");
   t.column_with_error("psi6_global", "1", "|mean over the disks of psi6|");

@@ -54,34 +54,53 @@ inline void add_run_ids(Table& table, const RunPoint& point) {
   add_run_ids(table, point.run_ids());
 }
 
-/// "nu = 0.7, mu = 0.3": how notes name a series.
-inline std::string series_text(double nu_requested, double mu) {
-  return "nu = " + short_text(nu_requested) + ", mu = " + short_text(mu);
+/// ", e = 0.8": the restitution in a series' name, only when the contacts are damped (e ≠ 1), so
+/// the notes and labels of undamped data read as before.
+inline std::string restitution_text(double restitution) {
+  return restitution == 1.0 ? std::string() : ", e = " + short_text(restitution);
+}
+/// "nu = 0.7, mu = 0.3" (", e = 0.8" when damped): how notes name a series.
+inline std::string series_text(double nu_requested, double mu, double restitution = 1.0) {
+  return "nu = " + short_text(nu_requested) + ", mu = " + short_text(mu) +
+         restitution_text(restitution);
 }
 inline std::string series_text(const SeriesAnalysis& a) {
-  return series_text(a.nu_requested, a.mu);
+  return series_text(a.nu_requested, a.mu, a.restitution);
 }
-/// "ν = 0.7, μ = 0.3": how pictures name a series.
-inline std::string series_label(double nu_requested, double mu) {
-  return "ν = " + short_text(nu_requested) + ", μ = " + short_text(mu);
+/// "ν = 0.7, μ = 0.3" (", e = 0.8" when damped): how pictures name a series.
+inline std::string series_label(double nu_requested, double mu, double restitution = 1.0) {
+  return "ν = " + short_text(nu_requested) + ", μ = " + short_text(mu) +
+         restitution_text(restitution);
 }
 
-/// The key of every figure's rows: which (ν, μ) a row belongs to.
-inline void key_columns(Table& t, const char* nu_description) {
+/// Whether a run of the study has damped contacts (e ≠ 1): only then do the tables carry a
+/// restitution column, so the tables of undamped data stay as they were.
+inline bool damped(const Study& study) {
+  return std::any_of(study.selected_runs.begin(), study.selected_runs.end(),
+                     [](const RunRecord& r) { return r.restitution != 1.0; });
+}
+
+/// The key of every figure's rows: which (ν, μ, e) a row belongs to (e only when damped).
+inline void key_columns(Table& t, const Study& study, const char* nu_description) {
   t.column("nu_requested", "1", "area fraction asked for");
   t.column("nu", "1", nu_description);
   t.column("mu", "1", "friction coefficient");
+  if (damped(study)) t.column("restitution", "1", "normal restitution coefficient e");
 }
 
-inline Table& key_cells(Table& t, double nu_requested, double nu, double mu) {
-  return t.set("nu_requested", nu_requested).set("nu", nu).set("mu", mu);
+inline Table& key_cells(Table& t, double nu_requested, double nu, double mu,
+                        double restitution) {
+  t.set("nu_requested", nu_requested).set("nu", nu).set("mu", mu);
+  if (t.has_column("restitution")) t.set("restitution", restitution);
+  return t;
 }
 
 /// The parameter columns every point table starts with.
-inline void point_columns(Table& t) {
+inline void point_columns(Table& t, const Study& study) {
   t.column("nu_requested", "1", "area fraction asked for (runs.nu_requested): the matching key");
   t.column("nu", "1", "realised area fraction N pi a^2 / L^2, mean over the replicas");
   t.column("mu", "1", "friction coefficient");
+  if (damped(study)) t.column("restitution", "1", "normal restitution coefficient e");
   t.column("gamma_dot", "1/t", "shear rate");
   t.column("tau_scaled", "1", "torque tau~ / gamma_dot^2");
   t.column("replicas", "1", "runs averaged into the row");
@@ -92,7 +111,7 @@ inline double tau_scaled_of(const RunPoint& p) {
 }
 
 inline void point_cells(Table& t, const RunPoint& p) {
-  key_cells(t, p.nu_requested, p.nu, p.mu)
+  key_cells(t, p.nu_requested, p.nu, p.mu, p.restitution)
       .set("gamma_dot", p.gamma_dot)
       .set("tau_scaled", tau_scaled_of(p))
       .set("replicas", count_cell(p.runs.size()));
@@ -159,11 +178,15 @@ inline std::vector<PlotPoint> table_points(const Table& t, const std::vector<std
   return out;
 }
 
-/// The rows of a table that belong to one series (columns nu_requested and mu).
-inline std::vector<std::size_t> series_rows(const Table& t, double nu_requested, double mu) {
+/// The rows of a table that belong to one series (columns nu_requested, mu and, when the table
+/// has it, restitution).
+inline std::vector<std::size_t> series_rows(const Table& t, const SeriesAnalysis& a) {
+  const bool damped = t.has_column("restitution");
   std::vector<std::size_t> rows;
   for (std::size_t r = 0; r < t.rows().size(); ++r)
-    if (t.number(r, "nu_requested") == nu_requested && t.number(r, "mu") == mu) rows.push_back(r);
+    if (t.number(r, "nu_requested") == a.nu_requested && t.number(r, "mu") == a.mu &&
+        (!damped || t.number(r, "restitution") == a.restitution))
+      rows.push_back(r);
   return rows;
 }
 

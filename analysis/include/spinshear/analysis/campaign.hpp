@@ -94,6 +94,7 @@ struct RunRecord {
   double nu = 0, nu_requested = 0, mu = 0, gamma_dot = 0, tau = 0;
   double tau_scaled = std::numeric_limits<double>::quiet_NaN();  ///< NaN when γ̇ = 0
   double box = 0, dt = 0;
+  double restitution = 1.0;  ///< runs.restitution: normal restitution e (physics.md §2)
   std::uint64_t replica = 0;
   std::string friction_rule, status;
   bool record_collisions = false, record_gr = false;

@@ -54,6 +54,7 @@ class Table {
   const std::vector<Column>& columns() const { return columns_; }
   const std::vector<std::vector<Cell>>& rows() const { return rows_; }
   std::size_t index(std::string_view column) const;  ///< throws std::out_of_range
+  bool has_column(std::string_view column) const;
   /// The number in a cell (NaN when missing or not numeric).
   double number(std::size_t row, std::string_view column) const;
 

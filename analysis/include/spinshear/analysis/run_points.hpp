@@ -1,7 +1,7 @@
 #pragma once
-// Parameter points and (ν, μ) series: how runs are matched to the study's figures. Replicas of
-// one parameter point (same requested ν, μ, γ̇, τ̃, box, Δt, friction rule; they differ only in
-// seed and replica number) are averaged; a series is every point of one requested (ν, μ).
+// Parameter points and (ν, μ, e) series: how runs are matched to the study's figures. Replicas of
+// one parameter point (same requested ν, μ, e, γ̇, τ̃, box, Δt, friction rule; they differ only in
+// seed and replica number) are averaged; a series is every point of one requested (ν, μ, e).
 #include <cstddef>
 #include <optional>
 #include <string>
@@ -16,6 +16,7 @@ namespace spinshear::analysis {
 struct RunPoint {
   double nu_requested = 0, nu = 0, mu = 0, gamma_dot = 0, tau = 0, box = 0, dt = 0;
   double tau_scaled = std::numeric_limits<double>::quiet_NaN();
+  double restitution = 1.0;  ///< normal restitution e (physics.md §2)
   std::string friction_rule;
   std::vector<const RunRecord*> runs;  ///< the replicas
 
@@ -42,21 +43,23 @@ struct MatchOptions {
 /// |value − wanted| ≤ tolerance.
 bool matches(double value, double wanted, double tolerance);
 
-/// Groups replicas into parameter points, sorted by (ν_requested, μ, γ̇, τ̃, box).
+/// Groups replicas into parameter points, sorted by (ν_requested, μ, e, γ̇, τ̃, box).
 std::vector<RunPoint> group_replicas(const std::vector<RunRecord>& runs);
 
-/// All points of one requested (ν, μ), in the order of group_replicas.
+/// All points of one requested (ν, μ, e), in the order of group_replicas.
 struct Series {
   double nu_requested = 0, mu = 0;
+  double restitution = 1.0;  ///< e of every point (runs of different e never share a series)
   std::vector<const RunPoint*> points;
   std::vector<std::string> run_ids() const;
 };
-/// Series by (ν_requested, μ) within the tolerances, sorted by (ν, μ).
+/// Series by (ν_requested, μ) within the tolerances and equal e, sorted by (ν, μ, e).
 std::vector<Series> group_series(const std::vector<RunPoint>& points,
                                  const MatchOptions& options = {});
 
 /// The inputs of Lun's theory (§9) measured in one point: T_t, T_r, g0 (summaries), the realised
-/// ν and ρ = m n = ν/π (a = m = 1), with roughness `beta`, e = 1, K = 1/2, d = 2. nullopt, with the
+/// ν and ρ = m n = ν/π (a = m = 1), with roughness `beta`, the point's restitution e, K = 1/2,
+/// d = 2. nullopt, with the
 /// reason in `why`, when the point lacks one of them (g0 needs g(r) to be recorded).
 std::optional<LunInputs> lun_inputs(const RunPoint& point, double beta, std::string* why = nullptr);
 

@@ -16,6 +16,7 @@ namespace spinshear::analysis {
 
 struct SeriesAnalysis {
   double nu_requested = 0, nu = 0, mu = 0;  ///< ν: mean realised ν of the points
+  double restitution = 1.0;                 ///< e of the series
   std::vector<const RunPoint*> points;      ///< all points of the series
   std::vector<const RunPoint*> sheared;     ///< γ̇ > 0: the points of the stress fits
 
