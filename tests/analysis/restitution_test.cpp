@@ -41,7 +41,7 @@ TEST_F(Restitution, ReachesLunInputsAndSeparatesSeries) {
   const Campaign campaign = load_campaign({*campaign_});
   ASSERT_EQ(campaign.runs.size(), 2u);
   const auto points = group_replicas(campaign.runs);
-  ASSERT_EQ(points.size(), 2u);  // same (ν, μ, γ̇, τ̃, box, Δt): only e differs
+  ASSERT_EQ(points.size(), 2u);           // same (ν, μ, γ̇, τ̃, box, Δt): only e differs
   EXPECT_EQ(points[0].restitution, 0.8);  // sorted by e within (ν, μ)
   EXPECT_EQ(points[1].restitution, 1.0);
   const auto series = group_series(points);
@@ -109,6 +109,19 @@ TEST_F(Restitution, UndampedDataKeepsItsTablesWithoutTheColumn) {
   ASSERT_EQ(f.tables.size(), 2u);
   EXPECT_FALSE(f.tables[0].has_column("restitution"));
   EXPECT_FALSE(f.tables[1].has_column("restitution"));
+}
+
+TEST_F(Restitution, AStoreWithoutTheColumnReadsAsUndamped) {
+  // A store of an older schema opened for reading is not migrated: its runs are undamped.
+  const fs::path old_store = dir_->path() / "older.sqlite";
+  fs::copy_file(dir_->path() / "run-0.sqlite", old_store);
+  {
+    schema::Store store(old_store);
+    store.execute("ALTER TABLE runs DROP COLUMN restitution");
+  }
+  const Campaign campaign = load_campaign({old_store});
+  ASSERT_EQ(campaign.runs.size(), 1u);
+  EXPECT_EQ(campaign.runs[0].restitution, 1.0);
 }
 
 }  // namespace
