@@ -27,7 +27,8 @@ void write_lammps_data(const Simulation& sim, const std::string& path) {
   out.precision(17);
   out << "spinshear state at step " << sim.step_count() << "\n\n"
       << p.size() << " atoms\n1 atom types\n\n"
-      << "0 " << length << " xlo xhi\n0 " << length << " ylo yhi\n-0.5 0.5 zlo zhi\n"
+      << "0 " << length << " xlo xhi\n0 " << length
+      << " ylo yhi\n-0.5 0.5 zlo zhi\n"
       // The current offset Δ is LAMMPS's tilt xy modulo the box.
       << sim.offset() << " 0 0 xy xz yz\n\nAtoms # sphere\n\n";
   for (std::size_t i = 0; i < p.size(); ++i)
@@ -40,7 +41,7 @@ void write_lammps_data(const Simulation& sim, const std::string& path) {
 void write_lammps_input(const Scene& s, const std::string& data, const std::string& path,
                         std::uint64_t steps, double skin) {
   const double tangential_mass = 1.0 / (2.0 * (1.0 + 1.0 / kInertiaFactor));  // m*
-  const double effective_mass = 0.5;                                           // m_i m_j/(m_i+m_j)
+  const double effective_mass = 0.5;                                          // m_i m_j/(m_i+m_j)
   const double gamma_t = tangential_mass / (effective_mass * s.dt);
   std::ofstream in(path);
   in << "units lj\ndimension 2\natom_style sphere\nboundary p p p\ncomm_modify vel yes\n"
@@ -48,7 +49,8 @@ void write_lammps_input(const Scene& s, const std::string& data, const std::stri
      << "pair_style gran/hooke 1.0 NULL 0.0 " << gamma_t << " " << s.mu << " 1\n"
      << "pair_coeff * *\nneighbor " << skin << " bin\nneigh_modify delay 0 every 1 check yes\n"
      << "timestep " << s.dt << "\n"
-     << "fix integrate all nve/sphere disc\nfix shear all deform 1 xy erate " << s.gamma_dot << " remap v\n"
+     << "fix integrate all nve/sphere disc\nfix shear all deform 1 xy erate " << s.gamma_dot
+     << " remap v\n"
      << "fix plane all enforce2d\nthermo " << steps << "\nrun " << steps << "\n";
 }
 }  // namespace
@@ -67,7 +69,8 @@ int main(int argc, char** argv) {
 
   const auto start = std::chrono::steady_clock::now();
   sim.advance(steps);
-  const double ours = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  const double ours =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const double our_rate = static_cast<double>(steps) * static_cast<double>(sim.size()) / ours;
 
   double best_rate = 0, best_skin = 0;
@@ -84,7 +87,10 @@ int main(int argc, char** argv) {
     text << log.rdbuf();
     std::smatch match;
     const std::string content = text.str();
-    if (!std::regex_search(content, match, std::regex(R"(Loop time of ([0-9.eE+-]+) on 1 procs for ([0-9]+) steps with ([0-9]+) atoms)"))) {
+    if (!std::regex_search(
+            content, match,
+            std::regex(
+                R"(Loop time of ([0-9.eE+-]+) on 1 procs for ([0-9]+) steps with ([0-9]+) atoms)"))) {
       std::cerr << "could not read LAMMPS's loop time; see " << dir << "/lammps.out\n";
       return 1;
     }

@@ -17,8 +17,8 @@
 
 #include <algorithm>
 #include <array>
-#include <cmath>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
@@ -42,14 +42,17 @@ struct Clock {
   static Clock now() {
     timespec t{};
     clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
-    return {static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec),
-            std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count()};
+    return {
+        static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec),
+        std::chrono::duration<double>(std::chrono::steady_clock::now().time_since_epoch()).count()};
   }
   Clock operator-(const Clock& o) const { return {cpu - o.cpu, wall - o.wall}; }
   Clock operator+(const Clock& o) const { return {cpu + o.cpu, wall + o.wall}; }
 };
 
-Clock seconds(const Clock& start) { return Clock::now() - start; }
+Clock seconds(const Clock& start) {
+  return Clock::now() - start;
+}
 
 double median(std::vector<double> values) {
   std::sort(values.begin(), values.end());
@@ -65,7 +68,8 @@ std::array<double, 3> median_interval(std::vector<double> values) {
   const auto at = [&](double rank) {
     return values[static_cast<std::size_t>(std::clamp(rank, 0.0, n - 1.0))];
   };
-  return {median(values), at(std::floor(n / 2 - half_width)), at(std::ceil(n / 2 + half_width) - 1)};
+  return {median(values), at(std::floor(n / 2 - half_width)),
+          at(std::ceil(n / 2 + half_width) - 1)};
 }
 
 std::uint64_t option(int argc, char** argv, const char* name, std::uint64_t fallback) {
@@ -85,11 +89,12 @@ std::string text_option(int argc, char** argv, const char* name, std::string fal
 int main(int argc, char** argv) {
   const std::uint64_t rounds = option(argc, argv, "--rounds", 9);
   const std::uint64_t chunk = std::max<std::uint64_t>(1, option(argc, argv, "--chunk", 20));
-  const std::uint64_t chunks = std::max<std::uint64_t>(1, option(argc, argv, "--steps", 2000) / chunk);
+  const std::uint64_t chunks =
+      std::max<std::uint64_t>(1, option(argc, argv, "--steps", 2000) / chunk);
   const std::uint64_t steps = chunks * chunk;
   const std::uint64_t warmup = option(argc, argv, "--warmup", 20000);
-  const std::filesystem::path db =
-      text_option(argc, argv, "--db", (std::filesystem::temp_directory_path() / "store_bench.sqlite").string());
+  const std::filesystem::path db = text_option(
+      argc, argv, "--db", (std::filesystem::temp_directory_path() / "store_bench.sqlite").string());
   for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(db.string() + suffix);
 
   const engine::Scene scene = bench::reference_scene();
@@ -116,7 +121,8 @@ int main(int argc, char** argv) {
       wall.push_back(c.wall * scale);
     }
   };
-  Series plain_step, control_step, tracked_step, tracked_ratio, control_ratio, insert_row, checkpoint_cost;
+  Series plain_step, control_step, tracked_step, tracked_ratio, control_ratio, insert_row,
+      checkpoint_cost;
   std::vector<double> checkpoint_bytes;
   double rows = 0;
   const double per_step = 1.0 / static_cast<double>(chunk);
@@ -158,10 +164,16 @@ int main(int argc, char** argv) {
     checkpoint_cost.add(seconds(checkpoint_start));
     checkpoint_bytes.push_back(static_cast<double>(bytes.size()));
     const auto last = tracked_ratio.cpu.end() - static_cast<std::ptrdiff_t>(chunks);
-    std::fprintf(stderr, "round %llu/%llu (cpu): plain %.1f us/step, control %+.2f%%, tracked %+.2f%%, %.2f us/row\n",
-                 static_cast<unsigned long long>(round + 1), static_cast<unsigned long long>(rounds),
-                 1e6 * median({plain_step.cpu.end() - static_cast<std::ptrdiff_t>(chunks), plain_step.cpu.end()}),
-                 100 * (median({control_ratio.cpu.end() - static_cast<std::ptrdiff_t>(chunks), control_ratio.cpu.end()}) - 1),
+    std::fprintf(stderr,
+                 "round %llu/%llu (cpu): plain %.1f us/step, control %+.2f%%, tracked %+.2f%%, "
+                 "%.2f us/row\n",
+                 static_cast<unsigned long long>(round + 1),
+                 static_cast<unsigned long long>(rounds),
+                 1e6 * median({plain_step.cpu.end() - static_cast<std::ptrdiff_t>(chunks),
+                               plain_step.cpu.end()}),
+                 100 * (median({control_ratio.cpu.end() - static_cast<std::ptrdiff_t>(chunks),
+                                control_ratio.cpu.end()}) -
+                        1),
                  100 * (median({last, tracked_ratio.cpu.end()}) - 1), 1e6 * insert_row.cpu.back());
   }
   // The indexes a campaign database builds when the run is merged (not part of the run).
@@ -173,48 +185,53 @@ int main(int argc, char** argv) {
   const double step = median(plain_step.cpu), step_wall = median(plain_step.wall);
   const double row = median(insert_row.cpu), row_wall = median(insert_row.wall);
   const double checkpoint = median(checkpoint_cost.cpu);
-  std::printf("reference scene: N = %llu, nu = 0.7, mu = 0.3, gamma_dot = 1e-3, L = 200; "
-              "%llu rounds of %llu chunks of %llu steps after %llu warm-up steps\n",
-              static_cast<unsigned long long>(plain.size()), static_cast<unsigned long long>(rounds),
-              static_cast<unsigned long long>(chunks), static_cast<unsigned long long>(chunk),
-              static_cast<unsigned long long>(warmup));
+  std::printf(
+      "reference scene: N = %llu, nu = 0.7, mu = 0.3, gamma_dot = 1e-3, L = 200; "
+      "%llu rounds of %llu chunks of %llu steps after %llu warm-up steps\n",
+      static_cast<unsigned long long>(plain.size()), static_cast<unsigned long long>(rounds),
+      static_cast<unsigned long long>(chunks), static_cast<unsigned long long>(chunk),
+      static_cast<unsigned long long>(warmup));
   std::printf("collisions per step: %.3f; store: %s\n\n", collisions_per_step, db.c_str());
-  std::printf("%-44s %10s %22s %10s %22s\n", "mode (medians over chunks, 95% interval)", "cpu us/st",
-              "vs plain", "wall us/st", "vs plain");
-  auto line = [](const char* name, double cpu_us, double wall_us, const std::vector<double>* cpu_ratio,
-                 const std::vector<double>* wall_ratio) {
+  std::printf("%-44s %10s %22s %10s %22s\n", "mode (medians over chunks, 95% interval)",
+              "cpu us/st", "vs plain", "wall us/st", "vs plain");
+  auto line = [](const char* name, double cpu_us, double wall_us,
+                 const std::vector<double>* cpu_ratio, const std::vector<double>* wall_ratio) {
     if (cpu_ratio == nullptr) {
       std::printf("%-44s %10.2f %22s %10.2f\n", name, cpu_us, "", wall_us);
       return;
     }
     const auto [c, c_lo, c_hi] = median_interval(*cpu_ratio);
     const auto [w, w_lo, w_hi] = median_interval(*wall_ratio);
-    std::printf("%-44s %10.2f %+7.2f%% [%+5.2f, %+5.2f] %10.2f %+7.2f%% [%+5.2f, %+5.2f]\n", name, cpu_us,
-                100 * (c - 1), 100 * (c_lo - 1), 100 * (c_hi - 1), wall_us, 100 * (w - 1), 100 * (w_lo - 1),
-                100 * (w_hi - 1));
+    std::printf("%-44s %10.2f %+7.2f%% [%+5.2f, %+5.2f] %10.2f %+7.2f%% [%+5.2f, %+5.2f]\n", name,
+                cpu_us, 100 * (c - 1), 100 * (c_lo - 1), 100 * (c_hi - 1), wall_us, 100 * (w - 1),
+                100 * (w_lo - 1), 100 * (w_hi - 1));
   };
   line("no recording", 1e6 * step, 1e6 * step_wall, nullptr, nullptr);
-  line("no recording again (control: the noise)", 1e6 * median(control_step.cpu), 1e6 * median(control_step.wall),
-       &control_ratio.cpu, &control_ratio.wall);
+  line("no recording again (control: the noise)", 1e6 * median(control_step.cpu),
+       1e6 * median(control_step.wall), &control_ratio.cpu, &control_ratio.wall);
   line("engine collision tracking", 1e6 * median(tracked_step.cpu), 1e6 * median(tracked_step.wall),
        &tracked_ratio.cpu, &tracked_ratio.wall);
   // Recording in all: the tracked step plus each step's share of the inserts.
   std::vector<double> total_cpu = tracked_ratio.cpu, total_wall = tracked_ratio.wall;
   for (double& r : total_cpu) r += collisions_per_step * row / step;
   for (double& r : total_wall) r += collisions_per_step * row_wall / step_wall;
-  line("tracking + every collision into SQLite", 1e6 * (median(tracked_step.cpu) + collisions_per_step * row),
+  line("tracking + every collision into SQLite",
+       1e6 * (median(tracked_step.cpu) + collisions_per_step * row),
        1e6 * (median(tracked_step.wall) + collisions_per_step * row_wall), &total_cpu, &total_wall);
-  std::printf("\nstore costs (cpu, medians over rounds): %.2f us per collision row (about %.0f rows per "
-              "transaction): %.2f%% of the step time; %.1f ms per checkpoint of %.2f MB\n",
-              1e6 * row, rows / static_cast<double>(rounds), 100 * row * collisions_per_step / step,
-              1e3 * checkpoint, median(checkpoint_bytes) / 1e6);
+  std::printf(
+      "\nstore costs (cpu, medians over rounds): %.2f us per collision row (about %.0f rows per "
+      "transaction): %.2f%% of the step time; %.1f ms per checkpoint of %.2f MB\n",
+      1e6 * row, rows / static_cast<double>(rounds), 100 * row * collisions_per_step / step,
+      1e3 * checkpoint, median(checkpoint_bytes) / 1e6);
   // A checkpoint is taken every 600 s of wall clock by default, or after 2^18 records.
   const double steps_per_checkpoint =
-      std::min(600.0 / step, static_cast<double>(std::size_t{1} << 18) / std::max(collisions_per_step, 1e-9));
-  std::printf("checkpoints amortised at the defaults (every %.0f steps): %.4f%% of the step time; "
-              "at --checkpoint-every 10000: %.3f%%\n",
-              steps_per_checkpoint, 100 * checkpoint / (steps_per_checkpoint * step),
-              100 * checkpoint / (10000 * step));
+      std::min(600.0 / step,
+               static_cast<double>(std::size_t{1} << 18) / std::max(collisions_per_step, 1e-9));
+  std::printf(
+      "checkpoints amortised at the defaults (every %.0f steps): %.4f%% of the step time; "
+      "at --checkpoint-every 10000: %.3f%%\n",
+      steps_per_checkpoint, 100 * checkpoint / (steps_per_checkpoint * step),
+      100 * checkpoint / (10000 * step));
   std::printf("campaign indexes, built by merge_store and not by the run: %.2f us per collision\n",
               1e6 * index.cpu / rows);
   return 0;

@@ -21,9 +21,9 @@ Statement prepare_runs_query(Store& store, const std::filesystem::path& file,
     return store.prepare(sql);
   } catch (const std::exception& error) {
     if (where.empty()) throw;
-    throw schema::StoreError(file, "the runs condition (--runs) \"" + where +
-                                       "\" is not a valid SQL condition on the runs table: " +
-                                       error.what());
+    throw schema::StoreError(
+        file, "the runs condition (--runs) \"" + where +
+                  "\" is not a valid SQL condition on the runs table: " + error.what());
   }
 }
 
@@ -146,7 +146,8 @@ Estimate RunRecord::bagnold(std::string_view observable) const {
 RunCollisions read_run_collisions(Store& store, std::int64_t run, std::size_t theta_bins,
                                   std::size_t time_blocks) {
   if (theta_bins == 0) throw std::invalid_argument("impact-angle statistics need at least one bin");
-  if (time_blocks == 0) throw std::invalid_argument("collision errors need at least one time block");
+  if (time_blocks == 0)
+    throw std::invalid_argument("collision errors need at least one time block");
   RunCollisions c;
   c.angle_bins.resize(theta_bins);
   const double scale = static_cast<double>(theta_bins) / (0.5 * std::numbers::pi);
@@ -199,8 +200,7 @@ RunCollisions read_run_collisions(Store& store, std::int64_t run, std::size_t th
   // Blocks in time: block = (first_step − first) · K / span, integer arithmetic in SQLite.
   const auto blocks = static_cast<std::int64_t>(time_blocks);
   c.blocks.assign(time_blocks, CollisionBlock{std::vector<BlockBinSums>(theta_bins), {}});
-  const std::string block_of =
-      "min((c.first_step - w.first) * ?4 / w.span, ?4 - 1)";
+  const std::string block_of = "min((c.first_step - w.first) * ?4 / w.span, ?4 - 1)";
   const std::string window =
       "w AS (SELECT min(first_step) AS first, max(first_step) - min(first_step) + 1 AS span "
       "      FROM collisions WHERE run = ?1) ";
@@ -221,10 +221,10 @@ RunCollisions read_run_collisions(Store& store, std::int64_t run, std::size_t th
     b.slip_product = block_bins.column_double(5);
     b.slip_squared = block_bins.column_double(6);
   }
-  Statement block_interference = store.prepare(
-      "WITH " + window + "SELECT " + block_of +
-      " AS block, c.interference, count(*) FROM collisions AS c, w WHERE c.run = ?1 "
-      "GROUP BY block, c.interference");
+  Statement block_interference =
+      store.prepare("WITH " + window + "SELECT " + block_of +
+                    " AS block, c.interference, count(*) FROM collisions AS c, w WHERE c.run = ?1 "
+                    "GROUP BY block, c.interference");
   block_interference.bind(1, run).bind(4, blocks);
   while (block_interference.step())
     c.blocks.at(static_cast<std::size_t>(block_interference.column_int(0)))
@@ -268,14 +268,15 @@ Campaign load_campaign(const std::vector<std::filesystem::path>& files,
     store_options.read_only = true;
     store_options.create = false;
     Store store(file, store_options);
-    Statement runs = prepare_runs_query(store, file, options.runs_where,
+    Statement runs = prepare_runs_query(
+        store, file, options.runs_where,
         "SELECT run, run_id, N, nu, nu_requested, mu, gamma_dot, tau, tau_scaled, box, dt, "
         "replica, "
         "friction_rule, status, record_collisions, record_gr, g0_fit_width, gr_bin_width, "
         "warmup_steps, measure_steps, sample_interval, steps, wall_seconds, " +
-        restitution_column(store) + " FROM runs" +
-        (options.runs_where.empty() ? std::string() : " WHERE (" + options.runs_where + ")") +
-        " ORDER BY run");
+            restitution_column(store) + " FROM runs" +
+            (options.runs_where.empty() ? std::string() : " WHERE (" + options.runs_where + ")") +
+            " ORDER BY run");
     std::vector<RunRecord> here;
     std::size_t not_complete = 0;
     std::string not_complete_ids;

@@ -15,41 +15,56 @@ namespace spinshear::analysis {
 
 const char* name(Knob knob) {
   switch (knob) {
-    case Knob::time_step: return "dt";
-    case Knob::box: return "box";
-    case Knob::window: return "window";
-    case Knob::sampling: return "sample_interval";
-    case Knob::friction: return "friction";
+    case Knob::time_step:
+      return "dt";
+    case Knob::box:
+      return "box";
+    case Knob::window:
+      return "window";
+    case Knob::sampling:
+      return "sample_interval";
+    case Knob::friction:
+      return "friction";
   }
   return "?";
 }
 
 namespace {
 
-constexpr Knob kKnobs[] = {Knob::time_step, Knob::box, Knob::window, Knob::sampling, Knob::friction};
+constexpr Knob kKnobs[] = {Knob::time_step, Knob::box, Knob::window, Knob::sampling,
+                           Knob::friction};
 
 const char* unit(Knob knob, const RunRecord& run) {
   switch (knob) {
-    case Knob::time_step: return "t_col";
-    case Knob::box: return "a";
-    case Knob::window: return run.gamma_dot > 0 ? "strain" : "t_col";
-    case Knob::sampling: return "steps";
-    case Knob::friction: return "rule";
+    case Knob::time_step:
+      return "t_col";
+    case Knob::box:
+      return "a";
+    case Knob::window:
+      return run.gamma_dot > 0 ? "strain" : "t_col";
+    case Knob::sampling:
+      return "steps";
+    case Knob::friction:
+      return "rule";
   }
   return "";
 }
 
 double knob_value(Knob knob, const RunRecord& r) {
   switch (knob) {
-    case Knob::time_step: return r.dt;
-    case Knob::box: return r.box;
+    case Knob::time_step:
+      return r.dt;
+    case Knob::box:
+      return r.box;
     case Knob::window: {
       const double time = static_cast<double>(r.measure_steps) * r.dt;
       return r.gamma_dot > 0 ? time * r.gamma_dot : time;
     }
     // In steps, as campaign files give it: a Δt series then keeps its sample_interval.
-    case Knob::sampling: return static_cast<double>(r.sample_interval);
-    case Knob::friction: return r.friction_rule == "capped" ? 0.0 : 1.0;
+    case Knob::sampling:
+      return static_cast<double>(r.sample_interval);
+    case Knob::friction:
+      return r.friction_rule == "capped" ? 0.0 : 1.0;
   }
   return 0;
 }
@@ -59,12 +74,16 @@ double knob_value(Knob knob, const RunRecord& r) {
 double accuracy_rank(Knob knob, double value) {
   switch (knob) {
     case Knob::box:
-    case Knob::window: return value;
-    default: return -value;
+    case Knob::window:
+      return value;
+    default:
+      return -value;
   }
 }
 
-bool same(double a, double b) { return std::abs(a - b) <= 1e-9 * std::max(std::abs(a), std::abs(b)); }
+bool same(double a, double b) {
+  return std::abs(a - b) <= 1e-9 * std::max(std::abs(a), std::abs(b));
+}
 
 std::string text_of(Knob knob, double value) {
   if (knob == Knob::friction) return value == 0.0 ? "capped" : "sign";
@@ -76,8 +95,9 @@ std::string text_of(Knob knob, double value) {
 std::string state_of(const RunRecord& r) {
   char buffer[160];
   if (std::isfinite(r.tau_scaled))
-    std::snprintf(buffer, sizeof buffer, "nu = %.4g, mu = %.4g, gamma_dot = %.4g, tau_scaled = %.4g",
-                  r.nu_requested, r.mu, r.gamma_dot, r.tau_scaled);
+    std::snprintf(buffer, sizeof buffer,
+                  "nu = %.4g, mu = %.4g, gamma_dot = %.4g, tau_scaled = %.4g", r.nu_requested, r.mu,
+                  r.gamma_dot, r.tau_scaled);
   else
     std::snprintf(buffer, sizeof buffer, "nu = %.4g, mu = %.4g, gamma_dot = %.4g, tau = %.4g",
                   r.nu_requested, r.mu, r.gamma_dot, r.tau);
@@ -100,7 +120,8 @@ CostPoint::Compared compare(const Estimate& value, const Estimate& reference, bo
   if (is_reference) {
     c.relative_error = {0.0, e_ref / scale};
   } else {
-    c.relative_error = {std::abs(value.mean - reference.mean) / scale, std::hypot(e, e_ref) / scale};
+    c.relative_error = {std::abs(value.mean - reference.mean) / scale,
+                        std::hypot(e, e_ref) / scale};
   }
   return c;
 }
@@ -130,13 +151,17 @@ CostReport cost_report(const Campaign& campaign, const CostReportOptions& option
       std::vector<std::pair<double, int>> counts;
       for (const RunRecord* r : runs) {
         const double v = knob_value(knob, *r);
-        auto it = std::find_if(counts.begin(), counts.end(), [&](const auto& c) { return same(c.first, v); });
-        if (it == counts.end()) counts.emplace_back(v, 1);
-        else ++it->second;
+        auto it = std::find_if(counts.begin(), counts.end(),
+                               [&](const auto& c) { return same(c.first, v); });
+        if (it == counts.end())
+          counts.emplace_back(v, 1);
+        else
+          ++it->second;
       }
-      baseline[knob] = std::max_element(counts.begin(), counts.end(), [](const auto& a, const auto& b) {
-                         return a.second < b.second;
-                       })->first;
+      baseline[knob] =
+          std::max_element(counts.begin(), counts.end(), [](const auto& a, const auto& b) {
+            return a.second < b.second;
+          })->first;
     }
     for (Knob knob : kKnobs) {
       CostSeries series;
@@ -145,7 +170,8 @@ CostReport cost_report(const Campaign& campaign, const CostReportOptions& option
       for (const RunRecord* r : runs) {
         bool others_at_baseline = true;
         for (Knob other : kKnobs)
-          if (other != knob && !same(knob_value(other, *r), baseline[other])) others_at_baseline = false;
+          if (other != knob && !same(knob_value(other, *r), baseline[other]))
+            others_at_baseline = false;
         if (!others_at_baseline) continue;
         CostPoint point;
         point.knob = knob;
@@ -157,9 +183,10 @@ CostReport cost_report(const Campaign& campaign, const CostReportOptions& option
         series.points.push_back(point);
       }
       if (series.points.size() < 2) continue;
-      std::sort(series.points.begin(), series.points.end(), [knob](const CostPoint& a, const CostPoint& b) {
-        return accuracy_rank(knob, a.value) < accuracy_rank(knob, b.value);
-      });
+      std::sort(series.points.begin(), series.points.end(),
+                [knob](const CostPoint& a, const CostPoint& b) {
+                  return accuracy_rank(knob, a.value) < accuracy_rank(knob, b.value);
+                });
       CostPoint& best = series.points.back();
       best.reference = true;
       const RunRecord& ref = *best.run;
@@ -178,7 +205,8 @@ CostReport cost_report(const Campaign& campaign, const CostReportOptions& option
   }
   if (report.series.empty())
     throw std::invalid_argument(
-        "no state has two runs that differ in one knob (dt, box, window, sample_interval, friction): "
+        "no state has two runs that differ in one knob (dt, box, window, sample_interval, "
+        "friction): "
         "run campaigns/accuracy.toml, or a campaign like it");
 
   Table& t = report.table;
@@ -192,8 +220,10 @@ CostReport cost_report(const Campaign& campaign, const CostReportOptions& option
       .column("particle_steps", "1", "N x steps of the run")
       .column("wall_seconds", "s", "wall clock of the run (all sessions)");
   const std::pair<const char*, const char*> compared[] = {
-      {"sigma_plus_tilde", "sigma_+ / (m gamma_dot^2)"}, {"sigma_minus_tilde", "sigma_- / (m gamma_dot^2)"},
-      {"g0", "contact value of g(r)"}, {"beta_bar", "mean roughness (physics.md 8)"}};
+      {"sigma_plus_tilde", "sigma_+ / (m gamma_dot^2)"},
+      {"sigma_minus_tilde", "sigma_- / (m gamma_dot^2)"},
+      {"g0", "contact value of g(r)"},
+      {"beta_bar", "mean roughness (physics.md 8)"}};
   for (const auto& [column, description] : compared) {
     t.column_with_error(column, "1", description);
     t.column_with_error(std::string(column) + "_relative_error", "1",
@@ -225,7 +255,9 @@ CostReport cost_report(const Campaign& campaign, const CostReportOptions& option
     for (double tolerance : options.tolerances) {
       Recommendation rec{s.state, s.knob, tolerance, nullptr, &s.points.back()};
       for (const CostPoint& p : s.points) {
-        if (!p.sigma_plus.relative_error.available() || p.sigma_plus.relative_error.mean > tolerance) continue;
+        if (!p.sigma_plus.relative_error.available() ||
+            p.sigma_plus.relative_error.mean > tolerance)
+          continue;
         if (rec.choice == nullptr || p.wall_seconds < rec.choice->wall_seconds) rec.choice = &p;
       }
       report.recommendations.push_back(rec);
@@ -237,7 +269,8 @@ namespace {
 std::string percent(const Estimate& e) {
   if (!e.available()) return "—";
   char buffer[48];
-  std::snprintf(buffer, sizeof buffer, "%.1f ± %.1f %%", 100 * e.mean, 100 * (std::isfinite(e.error) ? e.error : 0.0));
+  std::snprintf(buffer, sizeof buffer, "%.1f ± %.1f %%", 100 * e.mean,
+                100 * (std::isfinite(e.error) ? e.error : 0.0));
   return buffer;
 }
 std::string number(double v, const char* format = "%.3g") {
@@ -260,13 +293,15 @@ std::string cost_markdown(const CostReport& report, const std::string& machine) 
       md << "\n### " << state << "\n";
     }
     md << "\n**" << name(s.knob) << "** (" << unit(s.knob, *s.points.front().run) << ")\n\n"
-       << "| value | σ̃_+ error | σ̃_− error | g0 error | β̄ error | abs(Φ − D)/D | wall s | particle-steps |\n"
+       << "| value | σ̃_+ error | σ̃_− error | g0 error | β̄ error | abs(Φ − D)/D | wall s | "
+          "particle-steps |\n"
        << "|---|---|---|---|---|---|---|---|\n";
     for (const CostPoint& p : s.points)
-      md << "| " << p.value_text << (p.reference ? " ★" : "") << " | " << percent(p.sigma_plus.relative_error)
-         << " | " << percent(p.sigma_minus.relative_error) << " | " << percent(p.g0.relative_error) << " | "
-         << percent(p.beta_bar.relative_error) << " | " << percent(p.energy_balance) << " | "
-         << number(p.wall_seconds, "%.1f") << " | " << number(p.particle_steps) << " |\n";
+      md << "| " << p.value_text << (p.reference ? " ★" : "") << " | "
+         << percent(p.sigma_plus.relative_error) << " | " << percent(p.sigma_minus.relative_error)
+         << " | " << percent(p.g0.relative_error) << " | " << percent(p.beta_bar.relative_error)
+         << " | " << percent(p.energy_balance) << " | " << number(p.wall_seconds, "%.1f") << " | "
+         << number(p.particle_steps) << " |\n";
   }
   md << "\n### Recommendations\n\n"
      << "The cheapest setting of each knob whose σ̃_+ lies within the tolerance of the knob's "
@@ -275,7 +310,8 @@ std::string cost_markdown(const CostReport& report, const std::string& machine) 
      << "| state | tolerance on σ̃_+ | knob | use | its error | it costs | the reference costs |\n"
      << "|---|---|---|---|---|---|---|\n";
   for (const Recommendation& r : report.recommendations) {
-    md << "| " << r.state << " | " << number(100 * r.tolerance, "%.0f") << " % | " << name(r.knob) << " | ";
+    md << "| " << r.state << " | " << number(100 * r.tolerance, "%.0f") << " % | " << name(r.knob)
+       << " | ";
     if (r.choice == nullptr) {
       md << "none within it | — | — | " << number(r.reference->wall_seconds, "%.1f") << " s |\n";
       continue;
@@ -291,18 +327,23 @@ std::string cost_markdown(const CostReport& report, const std::string& machine) 
 std::filesystem::path plot_cost(const CostReport& report, const std::filesystem::path& directory) {
   const auto gnuplot = detect_gnuplot();
   if (!gnuplot)
-    throw std::runtime_error("gnuplot is not installed: the table is written; apt-get install gnuplot-nox for the picture");
+    throw std::runtime_error(
+        "gnuplot is not installed: the table is written; apt-get install gnuplot-nox for the "
+        "picture");
   const std::filesystem::path png = directory / "cost_error_vs_seconds.png";
   const std::filesystem::path script = directory / "cost_error_vs_seconds.gp";
   std::ofstream gp(script);
   std::string states;
   for (const CostSeries& s : report.series)
     if (states.find(s.state) == std::string::npos) states += (states.empty() ? "" : "; ") + s.state;
-  gp << "set terminal " << gnuplot->terminal << " noenhanced size 1000,700\nset output '" << png.string() << "'\n"
-     << "set logscale xy\nset xlabel 'wall seconds of the run'\nset ylabel 'relative error of sigma+ (Bagnold)'\n"
+  gp << "set terminal " << gnuplot->terminal << " noenhanced size 1000,700\nset output '"
+     << png.string() << "'\n"
+     << "set logscale xy\nset xlabel 'wall seconds of the run'\nset ylabel 'relative error of "
+        "sigma+ (Bagnold)'\n"
      << "set yrange [1e-4:1]\nset key below\nset grid\n"
-     << "set title \"What accuracy costs: each knob against its most accurate setting (not drawn)\\n" << states
-     << "\"\n";
+     << "set title \"What accuracy costs: each knob against its most accurate setting (not "
+        "drawn)\\n"
+     << states << "\"\n";
   std::ostringstream plots, data;
   int index = 0;
   for (const CostSeries& s : report.series) {
@@ -317,17 +358,21 @@ std::filesystem::path plot_cost(const CostReport& report, const std::filesystem:
     }
     if (points == 0) continue;
     data << "$d" << index << " << EOD\n" << block.str() << "EOD\n";
-    plots << (index ? ", " : "plot ") << "$d" << index << " using 1:2:3 with yerrorlines title '" << name(s.knob)
-          << (report.series.size() > 5 ? " (" + s.state + ")" : std::string()) << "', $d" << index
-          << " using 1:2:4 with labels offset 1.5,0.8 notitle";
+    plots << (index ? ", " : "plot ") << "$d" << index << " using 1:2:3 with yerrorlines title '"
+          << name(s.knob) << (report.series.size() > 5 ? " (" + s.state + ")" : std::string())
+          << "', $d" << index << " using 1:2:4 with labels offset 1.5,0.8 notitle";
     ++index;
   }
   if (index == 0) throw std::runtime_error("no comparable point to plot");
   gp << data.str() << plots.str() << "\n";
   gp.close();
   std::string command = "'";  // built by appends: GCC 12 misreads a chain of + here
-  command.append(gnuplot->executable.string()).append("' '").append(script.string()).append("' 2>&1");
-  if (std::system(command.c_str()) != 0) throw std::runtime_error("gnuplot failed on " + script.string());
+  command.append(gnuplot->executable.string())
+      .append("' '")
+      .append(script.string())
+      .append("' 2>&1");
+  if (std::system(command.c_str()) != 0)
+    throw std::runtime_error("gnuplot failed on " + script.string());
   return png;
 }
 

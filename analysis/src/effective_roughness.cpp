@@ -1,11 +1,11 @@
 #include "spinshear/analysis/effective_roughness.hpp"
 
 #include <algorithm>
-#include <random>
 #include <cmath>
 #include <exception>
 #include <limits>
 #include <nlopt.hpp>
+#include <random>
 #include <stdexcept>
 #include <string>
 

@@ -100,14 +100,14 @@ Study make_study(const Campaign& campaign, const FigureOptions& options) {
   std::vector<RunRecord> chosen;
   std::size_t left_out = 0;
   for (const RunRecord& r : campaign.runs) {
-    const bool nu_ok = options.nu.empty() ||
-                       std::any_of(options.nu.begin(), options.nu.end(), [&](double nu) {
-                         return matches(r.nu_requested, nu, options.match.nu_tolerance);
-                       });
-    const bool mu_ok = options.mu.empty() ||
-                       std::any_of(options.mu.begin(), options.mu.end(), [&](double mu) {
-                         return matches(r.mu, mu, options.match.mu_tolerance);
-                       });
+    const bool nu_ok =
+        options.nu.empty() || std::any_of(options.nu.begin(), options.nu.end(), [&](double nu) {
+          return matches(r.nu_requested, nu, options.match.nu_tolerance);
+        });
+    const bool mu_ok =
+        options.mu.empty() || std::any_of(options.mu.begin(), options.mu.end(), [&](double mu) {
+          return matches(r.mu, mu, options.match.mu_tolerance);
+        });
     if (nu_ok && mu_ok) {
       chosen.push_back(r);
     } else {
@@ -241,13 +241,11 @@ const std::vector<FigureDescription>& figure_descriptions() {
        "the theory",
        &figure6},
       {7, "Phi~ vs -r per torque sweep: simulation, fit A + B r^2 and Kanatani's Phi_K",
-       "a torque sweep: sheared runs of one (nu, mu) at two or more torques tau_scaled",
-       &figure7},
+       "a torque sweep: sheared runs of one (nu, mu) at two or more torques tau_scaled", &figure7},
       {8,
        "sigma~_+ and -sigma~_- vs -r per torque sweep: simulation, direct fits, Kanatani's "
        "decomposition",
-       "a torque sweep: sheared runs of one (nu, mu) at two or more torques tau_scaled",
-       &figure8},
+       "a torque sweep: sheared runs of one (nu, mu) at two or more torques tau_scaled", &figure8},
       {9, "structure: hexatic order |psi6| and coordination number Z vs nu",
        "runs whose samples hold the hexatic order (psi6_local), i.e. stored by this spinshear",
        &figure9},

@@ -1,6 +1,5 @@
 // spinshear: thin command line over the engine, store, runner and analysis libraries.
 #include <CLI/CLI.hpp>
-
 #include <exception>
 #include <iostream>
 #include <string>
@@ -11,8 +10,9 @@
 #include "spinshear/version.hpp"
 
 int main(int argc, char** argv) {
-  CLI::App app{"spinshear: sheared, torqued 2D frictional disks and their micropolar constitutive laws",
-               "spinshear"};
+  CLI::App app{
+      "spinshear: sheared, torqued 2D frictional disks and their micropolar constitutive laws",
+      "spinshear"};
   app.require_subcommand(1);
   app.set_version_flag("--version", std::string("spinshear ") + spinshear::code_version());
   spinshear::apps::add_simulate_command(app);

@@ -11,8 +11,8 @@
 
 #include "commands.hpp"
 #include "spinshear/runner/campaign.hpp"
-#include "spinshear/schema/parameters.hpp"
 #include "spinshear/runner/cost.hpp"
+#include "spinshear/schema/parameters.hpp"
 
 namespace spinshear::apps {
 

@@ -307,7 +307,8 @@ int run_on_slurm(const RunOptions& o, const runner::Campaign& campaign,
         std::cerr << "spinshear run: merge job " << s.merge_job << " " << state.state
                   << (state.reason.empty() ? "" : " (" + state.reason + ")") << "\n";
       });
-  const int code = end.state == "COMPLETED" ? end.exit_code : (end.exit_code != 0 ? end.exit_code : 1);
+  const int code =
+      end.state == "COMPLETED" ? end.exit_code : (end.exit_code != 0 ? end.exit_code : 1);
   std::cerr << "spinshear run: merge job " << s.merge_job << " ended " << end.state << ", exit "
             << end.exit_code << "; `spinshear status " << runner::shell_quote(dir.root().string())
             << "` shows every run\n";
@@ -325,7 +326,8 @@ void run_run(const RunOptions& o) {
     throw CLI::ValidationError("--sbatch-arg",
                                "--sbatch-arg, --no-merge-job and --wait need --backend slurm");
   if (o.wait && o.no_merge_job)
-    throw CLI::ValidationError("--wait", "waits for the merge job: it cannot go with --no-merge-job");
+    throw CLI::ValidationError("--wait",
+                               "waits for the merge job: it cannot go with --no-merge-job");
   const runner::Campaign campaign = load_or_exit(o.file);
   if (!o.quiet)
     for (const auto& w : campaign.warnings) std::cerr << "spinshear run: warning: " << w << "\n";

@@ -52,7 +52,8 @@ std::string option_of(const std::string& key) {
 
 class ProgressLine {
  public:
-  ProgressLine(double strain_per_step, bool quiet) : strain_per_step_(strain_per_step), quiet_(quiet) {}
+  ProgressLine(double strain_per_step, bool quiet)
+      : strain_per_step_(strain_per_step), quiet_(quiet) {}
   void operator()(const runner::RunProgress& p) {
     if (quiet_) return;
     const auto now = Clock::now();
@@ -66,7 +67,8 @@ class ProgressLine {
     const double rate = seconds > 0 ? static_cast<double>(p.step - p.first_step) / seconds : 0.0;
     const double eta = rate > 0 ? static_cast<double>(p.total_steps - p.step) / rate : 0.0;
     std::fprintf(stderr, "step %llu/%llu (%.1f%%), strain %.4g, %.3g steps/s, ETA %.0f s\n",
-                 static_cast<unsigned long long>(p.step), static_cast<unsigned long long>(p.total_steps),
+                 static_cast<unsigned long long>(p.step),
+                 static_cast<unsigned long long>(p.total_steps),
                  100.0 * static_cast<double>(p.step) /
                      static_cast<double>(std::max<std::uint64_t>(p.total_steps, 1)),
                  strain_per_step_ * static_cast<double>(p.step), rate, eta);
@@ -210,7 +212,8 @@ void run_simulate(SimulateOptions& o) {
     j["run_id"] = result.run_id;
     if (!o.db.empty()) {
       j["store"] = o.db;
-      j["outcome"] = result.outcome == runner::RunOutcome::completed ? "completed" : "already_complete";
+      j["outcome"] =
+          result.outcome == runner::RunOutcome::completed ? "completed" : "already_complete";
       j["resumed_from_step"] = result.resumed_from_step;
       j["collisions"] = result.collisions;
       j["sample_rows"] = result.samples;
@@ -235,8 +238,9 @@ void run_simulate(SimulateOptions& o) {
 void add_simulate_command(CLI::App& app) {
   auto options = std::make_shared<SimulateOptions>();
   CLI::App* cmd = app.add_subcommand(
-      "simulate", "Run one scene and print its summary; with --db, write it into a store (a killed "
-                  "run resumes when the same command is run again)");
+      "simulate",
+      "Run one scene and print its summary; with --db, write it into a store (a killed "
+      "run resumes when the same command is run again)");
   auto* db = cmd->add_option("--db", options->db,
                              "store FILE (SQLite): write the run into it, or resume it there");
   for (const auto& p : schema::parameters()) {

@@ -14,8 +14,11 @@ using engine::Observable;
 
 namespace {
 nlohmann::json estimate_json(const engine::BlockEstimate& e) {
-  return {{"mean", e.mean}, {"stderr", e.standard_error}, {"blocks", e.blocks},
-          {"block_length", e.block_length}, {"converged", e.converged}};
+  return {{"mean", e.mean},
+          {"stderr", e.standard_error},
+          {"blocks", e.blocks},
+          {"block_length", e.block_length},
+          {"converged", e.converged}};
 }
 
 // Bagnold normalisation (§6): stresses by m γ̇², power by m γ̇³, temperatures by (a γ̇)².
@@ -68,17 +71,18 @@ nlohmann::json summary_json(const schema::RunSpec& spec, const engine::Summary& 
 void print_summary_table(std::ostream& out, const engine::Scene& scene,
                          const engine::Summary& summary, const RunFacts& facts) {
   char line[256];
-  std::snprintf(line, sizeof line, "N = %llu, nu = %.4f, mu = %g, gamma_dot = %g, tau = %g, L = %g, dt = %g\n",
-                static_cast<unsigned long long>(scene.particle_count()), scene.realised_nu(), scene.mu,
-                scene.gamma_dot, scene.tau, scene.box, scene.dt);
+  std::snprintf(line, sizeof line,
+                "N = %llu, nu = %.4f, mu = %g, gamma_dot = %g, tau = %g, L = %g, dt = %g\n",
+                static_cast<unsigned long long>(scene.particle_count()), scene.realised_nu(),
+                scene.mu, scene.gamma_dot, scene.tau, scene.box, scene.dt);
   out << line;
   std::snprintf(line, sizeof line, "%llu steps in %.2f s: %.3g particle-steps/s; %llu samples\n\n",
                 static_cast<unsigned long long>(facts.steps), facts.wall_seconds,
                 facts.particle_steps_per_second, static_cast<unsigned long long>(summary.samples));
   out << line;
   const bool bagnold = scene.gamma_dot > 0;
-  std::snprintf(line, sizeof line, "%-26s %14s %11s %7s %-8s %14s\n", "observable", "mean", "stderr",
-                "blocks", "unit", bagnold ? "Bagnold" : "");
+  std::snprintf(line, sizeof line, "%-26s %14s %11s %7s %-8s %14s\n", "observable", "mean",
+                "stderr", "blocks", "unit", bagnold ? "Bagnold" : "");
   out << line;
   auto row = [&](std::string_view name, std::string_view unit, const engine::BlockEstimate& e) {
     std::string normalised;
@@ -98,7 +102,9 @@ void print_summary_table(std::ostream& out, const engine::Scene& scene,
     row(engine::name(o), engine::unit(o), summary[o]);
   }
   row("g0", "1", summary.g0);
-  std::snprintf(line, sizeof line, "\nmax overlap %.3g a; shear profile deviation %.3g (rms of (v_x - affine) / (gamma_dot L / 2))\n",
+  std::snprintf(line, sizeof line,
+                "\nmax overlap %.3g a; shear profile deviation %.3g (rms of (v_x - affine) / "
+                "(gamma_dot L / 2))\n",
                 summary.max_overlap, summary.profile_deviation);
   out << line;
 }

@@ -1,7 +1,6 @@
 #pragma once
 // Summaries of one run as JSON (machine-readable) or as a readable table.
 #include <nlohmann/json.hpp>
-
 #include <ostream>
 
 #include "spinshear/engine/measurement.hpp"
@@ -10,7 +9,7 @@
 namespace spinshear::apps {
 
 struct RunFacts {
-  std::uint64_t steps = 0;          ///< steps run by this process
+  std::uint64_t steps = 0;  ///< steps run by this process
   double wall_seconds = 0;
   double particle_steps_per_second = 0;
   std::uint64_t neighbour_builds = 0;

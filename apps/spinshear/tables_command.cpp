@@ -59,8 +59,7 @@ void run_tables(const TablesOptions& o) {
   if (study.points.empty())
     throw std::runtime_error("no run inside the chosen --nu / --mu: nothing to tabulate");
   const auto format = analysis::parse_picture_format(o.format);
-  if (!format)
-    throw std::runtime_error("--format " + o.format + ": allowed are png, pdf, svg");
+  if (!format) throw std::runtime_error("--format " + o.format + ": allowed are png, pdf, svg");
 
   const fs::path out = o.out;
   std::error_code ec;
@@ -137,8 +136,9 @@ void add_tables_command(CLI::App& app) {
   cmd->add_option("--runs", o->runs_where,
                   "only the runs that satisfy this SQL condition on the runs table, e.g. "
                   "\"box = 200 AND replica < 2\"");
-  cmd->add_flag("--beta-bar-per-point", o->beta_bar_per_point,
-                "figure 6: theory with each point's own beta_bar instead of the series' pooled one");
+  cmd->add_flag(
+      "--beta-bar-per-point", o->beta_bar_per_point,
+      "figure 6: theory with each point's own beta_bar instead of the series' pooled one");
   cmd->add_option("--theta-bins", o->theta_bins, "impact-angle bins over [0, pi/2] (figure 4)")
       ->capture_default_str()
       ->check(CLI::Range(std::size_t{1}, std::size_t{3600}));

@@ -43,7 +43,8 @@ class Reader {
   void get(std::vector<T>& values) {
     std::uint64_t size = 0;
     get(size);
-    if (size > (bytes_.size() - offset_) / sizeof(T)) throw CheckpointError("checkpoint is truncated or corrupt");
+    if (size > (bytes_.size() - offset_) / sizeof(T))
+      throw CheckpointError("checkpoint is truncated or corrupt");
     values.resize(size);
     if (size > 0) std::memcpy(values.data(), bytes_.data() + offset_, size * sizeof(T));
     offset_ += size * sizeof(T);
@@ -60,16 +61,27 @@ class Reader {
 
 // The scene parameters that a checkpoint must match, bit for bit.
 std::vector<double> scene_fingerprint(const Scene& s) {
-  std::vector<double> fingerprint = {s.nu, s.mu, s.gamma_dot, s.tau, s.box, s.dt, static_cast<double>(s.seed),
-                                     s.friction == FrictionRule::capped ? 0.0 : 1.0, s.effective_velocity_noise(),
+  std::vector<double> fingerprint = {s.nu,
+                                     s.mu,
+                                     s.gamma_dot,
+                                     s.tau,
+                                     s.box,
+                                     s.dt,
+                                     static_cast<double>(s.seed),
+                                     s.friction == FrictionRule::capped ? 0.0 : 1.0,
+                                     s.effective_velocity_noise(),
                                      static_cast<double>(s.particle_count())};
   // e joins only when it is not 1, so that the checkpoints already stored stay readable.
   if (s.restitution != 1.0) fingerprint.push_back(s.restitution);
   return fingerprint;
 }
 
-void transfer(Writer& w, const auto& value) { w.put(value); }
-void transfer(Reader& r, auto& value) { r.get(value); }
+void transfer(Writer& w, const auto& value) {
+  w.put(value);
+}
+void transfer(Reader& r, auto& value) {
+  r.get(value);
+}
 
 // The one list of what a checkpoint holds, in order, for writing and for reading alike.
 template <class Archive, class State, class Meas>
@@ -102,7 +114,8 @@ void transfer_all(Archive& archive, State& s, Meas& m) {
 
 }  // namespace
 
-std::vector<std::uint8_t> save_checkpoint(const Simulation& simulation, const Measurement& measurement) {
+std::vector<std::uint8_t> save_checkpoint(const Simulation& simulation,
+                                          const Measurement& measurement) {
   const EngineState state = simulation.save_state();
   Writer w;
   for (char c : kMagic) w.put(c);
@@ -117,12 +130,14 @@ void restore_checkpoint(const std::vector<std::uint8_t>& bytes, Simulation& simu
   Reader r(bytes);
   char magic[8];
   for (char& c : magic) r.get(c);
-  if (std::memcmp(magic, kMagic, sizeof kMagic) != 0) throw CheckpointError("not a spinshear checkpoint");
+  if (std::memcmp(magic, kMagic, sizeof kMagic) != 0)
+    throw CheckpointError("not a spinshear checkpoint");
   std::uint32_t version = 0;
   r.get(version);
   if (version != kFormatVersion)
-    throw CheckpointError("checkpoint format " + std::to_string(version) + " is not supported (this build reads " +
-                          std::to_string(kFormatVersion) + ")");
+    throw CheckpointError("checkpoint format " + std::to_string(version) +
+                          " is not supported (this build reads " + std::to_string(kFormatVersion) +
+                          ")");
   std::vector<double> fingerprint;
   r.get(fingerprint);
   const std::vector<double> expected = scene_fingerprint(simulation.scene());

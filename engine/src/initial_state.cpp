@@ -40,7 +40,8 @@ std::vector<Lattice> candidate_lattices(std::size_t n, double length) {
 class HardDiskGrid {
  public:
   HardDiskGrid(double length, std::size_t n) : length_(length) {
-    cells_ = std::max<std::size_t>(1, static_cast<std::size_t>(std::floor(length / (2.0 * kRadius))));
+    cells_ =
+        std::max<std::size_t>(1, static_cast<std::size_t>(std::floor(length / (2.0 * kRadius))));
     cell_size_ = length / static_cast<double>(cells_);
     members_.resize(cells_ * cells_);
     cell_of_particle_.resize(n);
@@ -72,7 +73,8 @@ class HardDiskGrid {
     const long n = static_cast<long>(cells_);  // ≥ 4 since L ≥ 8a
     for (long oy = -1; oy <= 1; ++oy)
       for (long ox = -1; ox <= 1; ++ox) {
-        const std::size_t nc = static_cast<std::size_t>(((cy + oy + n) % n) * n + (cx + ox + n) % n);
+        const std::size_t nc =
+            static_cast<std::size_t>(((cy + oy + n) % n) * n + (cx + ox + n) % n);
         for (std::uint32_t j : members_[nc]) visit(j);
       }
   }
@@ -175,7 +177,6 @@ std::uint64_t inflate(const Scene& scene, Particles& p) {
   return 0;
 }
 
-
 }  // namespace
 
 namespace {
@@ -203,8 +204,8 @@ std::string placement_hint(const Scene& scene) {
     }
   }
   if (hint.empty())
-    hint = "no box up to L = " + text(std::max(8.0 * scene.box, 400.0)) + " a holds nu = " +
-           text(scene.nu) + " on a lattice";
+    hint = "no box up to L = " + text(std::max(8.0 * scene.box, 400.0)) +
+           " a holds nu = " + text(scene.nu) + " on a lattice";
   std::size_t n = scene.particle_count();
   while (n > 2 && !fits(n, scene.box)) --n;
   if (fits(n, scene.box))
@@ -229,14 +230,16 @@ PlacementReport place_disks(const Scene& scene, Particles& p) {
   auto place_on = [&](const Lattice& lattice) {
     std::vector<std::uint32_t> sites(lattice.rows * lattice.columns);
     std::iota(sites.begin(), sites.end(), 0u);
-    for (std::size_t k = sites.size() - 1; k > 0; --k) std::swap(sites[k], sites[random.below(k + 1)]);
+    for (std::size_t k = sites.size() - 1; k > 0; --k)
+      std::swap(sites[k], sites[random.below(k + 1)]);
     sites.resize(n);
     std::sort(sites.begin(), sites.end());
     const double sx = length / static_cast<double>(lattice.columns);
     const double sy = length / static_cast<double>(lattice.rows);
     for (std::size_t i = 0; i < n; ++i) {
       const std::size_t row = sites[i] / lattice.columns, column = sites[i] % lattice.columns;
-      p.x[i] = wrap((static_cast<double>(column) + 0.25 + 0.5 * static_cast<double>(row % 2)) * sx, length);
+      p.x[i] = wrap((static_cast<double>(column) + 0.25 + 0.5 * static_cast<double>(row % 2)) * sx,
+                    length);
       p.y[i] = (static_cast<double>(row) + 0.5) * sy;
     }
   };
@@ -260,10 +263,11 @@ PlacementReport place_disks(const Scene& scene, Particles& p) {
       if (report.inflation_iterations > 0) break;
     }
     if (report.inflation_iterations == 0)
-      throw SceneError("nu", "could not place " + std::to_string(n) + " disks without overlap in a box of " +
-                                 std::to_string(length) + " a (nu = " + std::to_string(scene.realised_nu()) +
-                                 "): neither a lattice nor a random packing unjams at this size; use a " +
-                                 "smaller nu or a larger box (" + placement_hint(scene) + ")");
+      throw SceneError(
+          "nu", "could not place " + std::to_string(n) + " disks without overlap in a box of " +
+                    std::to_string(length) + " a (nu = " + std::to_string(scene.realised_nu()) +
+                    "): neither a lattice nor a random packing unjams at this size; use a " +
+                    "smaller nu or a larger box (" + placement_hint(scene) + ")");
   }
   report.monte_carlo_sweeps = kMonteCarloSweeps;
 

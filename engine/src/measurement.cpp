@@ -8,27 +8,50 @@
 namespace spinshear::engine {
 
 namespace {
-constexpr std::array<std::string_view, kObservableCount> kNames = {
-    "sigma_xx_kinetic", "sigma_xy_kinetic", "sigma_yx_kinetic", "sigma_yy_kinetic",
-    "sigma_xx_contact", "sigma_xy_contact", "sigma_yx_contact", "sigma_yy_contact",
-    "sigma_plus", "sigma_minus",
-    "sigma_plus_kinetic", "sigma_plus_contact", "sigma_minus_kinetic", "sigma_minus_contact",
-    "pressure", "pressure_kinetic", "pressure_contact",
-    "T_t", "T_r", "omega_mean", "R", "Phi", "dissipation", "Z",
-    "energy_balance_residual", "spin_balance_residual",
-    "psi6_local", "psi6_global", "crystalline_fraction", "dissipation_normal",
-    "dissipation_halfstep"};
+constexpr std::array<std::string_view, kObservableCount> kNames = {"sigma_xx_kinetic",
+                                                                   "sigma_xy_kinetic",
+                                                                   "sigma_yx_kinetic",
+                                                                   "sigma_yy_kinetic",
+                                                                   "sigma_xx_contact",
+                                                                   "sigma_xy_contact",
+                                                                   "sigma_yx_contact",
+                                                                   "sigma_yy_contact",
+                                                                   "sigma_plus",
+                                                                   "sigma_minus",
+                                                                   "sigma_plus_kinetic",
+                                                                   "sigma_plus_contact",
+                                                                   "sigma_minus_kinetic",
+                                                                   "sigma_minus_contact",
+                                                                   "pressure",
+                                                                   "pressure_kinetic",
+                                                                   "pressure_contact",
+                                                                   "T_t",
+                                                                   "T_r",
+                                                                   "omega_mean",
+                                                                   "R",
+                                                                   "Phi",
+                                                                   "dissipation",
+                                                                   "Z",
+                                                                   "energy_balance_residual",
+                                                                   "spin_balance_residual",
+                                                                   "psi6_local",
+                                                                   "psi6_global",
+                                                                   "crystalline_fraction",
+                                                                   "dissipation_normal",
+                                                                   "dissipation_halfstep"};
 constexpr std::array<std::string_view, kObservableCount> kUnits = {
-    "m/t^2", "m/t^2", "m/t^2", "m/t^2", "m/t^2", "m/t^2", "m/t^2", "m/t^2",
-    "m/t^2", "m/t^2", "m/t^2", "m/t^2", "m/t^2", "m/t^2",
-    "m/t^2", "m/t^2", "m/t^2",
-    "a^2/t^2", "a^2/t^2", "1/t", "1/t", "m/t^3", "m/t^3", "1",
-    "m/t^3", "m/t^2",
-    "1", "1", "1", "m/t^3", "m/t^3"};
+    "m/t^2", "m/t^2",   "m/t^2",   "m/t^2", "m/t^2", "m/t^2", "m/t^2", "m/t^2",
+    "m/t^2", "m/t^2",   "m/t^2",   "m/t^2", "m/t^2", "m/t^2", "m/t^2", "m/t^2",
+    "m/t^2", "a^2/t^2", "a^2/t^2", "1/t",   "1/t",   "m/t^3", "m/t^3", "1",
+    "m/t^3", "m/t^2",   "1",       "1",     "1",     "m/t^3", "m/t^3"};
 }  // namespace
 
-std::string_view name(Observable o) { return kNames[static_cast<std::size_t>(o)]; }
-std::string_view unit(Observable o) { return kUnits[static_cast<std::size_t>(o)]; }
+std::string_view name(Observable o) {
+  return kNames[static_cast<std::size_t>(o)];
+}
+std::string_view unit(Observable o) {
+  return kUnits[static_cast<std::size_t>(o)];
+}
 
 Sample take_sample(const Simulation& simulation, const ContactSums& sums) {
   const Particles& p = simulation.particles();
@@ -70,7 +93,8 @@ Sample take_sample(const Simulation& simulation, const ContactSums& sums) {
   // σ^(k)_ji = −(1/A) Σ m C_j C_i
   const double kxx = -kMass * cxx / area, kxy = -kMass * cxy / area, kyy = -kMass * cyy / area;
   const auto& c = sums.stress_sum;
-  const double sxx = c[0][0] / area, sxy = c[0][1] / area, syx = c[1][0] / area, syy = c[1][1] / area;
+  const double sxx = c[0][0] / area, sxy = c[0][1] / area, syx = c[1][0] / area,
+               syy = c[1][1] / area;
   set(O::sigma_xx_kinetic, kxx);
   set(O::sigma_xy_kinetic, kxy);
   set(O::sigma_yx_kinetic, kxy);
@@ -92,8 +116,8 @@ Sample take_sample(const Simulation& simulation, const ContactSums& sums) {
   set(O::pressure_kinetic, p_k);
   set(O::pressure_contact, p_c);
   set(O::pressure, p_k + p_c);
-  set(O::T_t, 0.5 * (cxx + cyy) * inverse_n);          // T_t = ⟨C·C⟩/2
-  set(O::T_r, kInertia / kMass * w2 * inverse_n);       // T_r = (I/m) ⟨W²⟩
+  set(O::T_t, 0.5 * (cxx + cyy) * inverse_n);      // T_t = ⟨C·C⟩/2
+  set(O::T_r, kInertia / kMass * w2 * inverse_n);  // T_r = (I/m) ⟨W²⟩
   set(O::omega_mean, mean_omega);
   const double mismatch = 0.5 * gamma_dot + mean_omega;  // R = γ̇/2 + ⟨ω⟩ (§4)
   set(O::R, mismatch);
@@ -156,12 +180,14 @@ void Measurement::add_pair_distribution(const Simulation& simulation) {
   for (std::size_t k = 0; k < pairs.pair_count(); ++k) {
     const std::uint32_t i = pairs.first[k], j = pairs.second[k];
     const Separation s = simulation.box().minimum_image(p.x[j] - p.x[i], p.y[j] - p.y[i], delta);
-    const auto bin = static_cast<std::size_t>(std::sqrt(s.dx * s.dx + s.dy * s.dy) / options_.gr_bin_width);
+    const auto bin =
+        static_cast<std::size_t>(std::sqrt(s.dx * s.dx + s.dy * s.dy) / options_.gr_bin_width);
     if (bin < counts.size()) ++counts[bin];
   }
   for (std::size_t b = 0; b < counts.size(); ++b) gr_counts_[b] += counts[b];
   ++gr_samples_;
-  g0_blocking.add(contact_value(normalise(counts, 1), options_.gr_bin_width, options_.g0_fit_width));
+  g0_blocking.add(
+      contact_value(normalise(counts, 1), options_.gr_bin_width, options_.g0_fit_width));
 }
 
 std::vector<double> Measurement::normalise(const std::vector<std::uint64_t>& counts,
@@ -171,14 +197,17 @@ std::vector<double> Measurement::normalise(const std::vector<std::uint64_t>& cou
   const double pairs = 0.5 * n * (n - 1.0);
   std::vector<double> g(counts.size(), 0.0);
   for (std::size_t b = 0; b < counts.size(); ++b) {
-    const double r0 = static_cast<double>(b) * options_.gr_bin_width, r1 = r0 + options_.gr_bin_width;
-    const double ideal = pairs * M_PI * (r1 * r1 - r0 * r0) / (length_ * length_) * static_cast<double>(samples);
+    const double r0 = static_cast<double>(b) * options_.gr_bin_width,
+                 r1 = r0 + options_.gr_bin_width;
+    const double ideal =
+        pairs * M_PI * (r1 * r1 - r0 * r0) / (length_ * length_) * static_cast<double>(samples);
     g[b] = ideal > 0 ? static_cast<double>(counts[b]) / ideal : 0.0;
   }
   return g;
 }
 
-double Measurement::contact_value(const std::vector<double>& g, double bin_width, double fit_width) {
+double Measurement::contact_value(const std::vector<double>& g, double bin_width,
+                                  double fit_width) {
   // Least-squares line through the bins whose centres lie in [2a, 2a + w], evaluated at 2a.
   double s = 0, sx = 0, sy = 0, sxx = 0, sxy = 0;
   for (std::size_t b = 0; b < g.size(); ++b) {

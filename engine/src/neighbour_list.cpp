@@ -25,14 +25,16 @@ void NeighbourList::build(const Particles& p, const LeesEdwardsBox& box, double 
   const double radius = list_radius();
   const auto cells = static_cast<std::size_t>(std::floor(length / radius));
   if (cells < 3)
-    throw std::invalid_argument("box too small for the neighbour list: L must be at least 3 (2a + skin)");
+    throw std::invalid_argument(
+        "box too small for the neighbour list: L must be at least 3 (2a + skin)");
   const double cell_size = length / static_cast<double>(cells);
 
   // Counting sort of the particles into cells.
   std::vector<std::uint32_t> cell_index(n);
   cell_start_.assign(cells * cells + 1, 0);
   for (std::size_t i = 0; i < n; ++i) {
-    const std::size_t c = cell_of(p.y[i], cell_size, cells) * cells + cell_of(p.x[i], cell_size, cells);
+    const std::size_t c =
+        cell_of(p.y[i], cell_size, cells) * cells + cell_of(p.x[i], cell_size, cells);
     cell_index[i] = static_cast<std::uint32_t>(c);
     ++cell_start_[c + 1];
   }
@@ -40,7 +42,8 @@ void NeighbourList::build(const Particles& p, const LeesEdwardsBox& box, double 
   cell_particles_.resize(n);
   {
     std::vector<std::uint32_t> fill(cell_start_.begin(), cell_start_.end() - 1);
-    for (std::size_t i = 0; i < n; ++i) cell_particles_[fill[cell_index[i]]++] = static_cast<std::uint32_t>(i);
+    for (std::size_t i = 0; i < n; ++i)
+      cell_particles_[fill[cell_index[i]]++] = static_cast<std::uint32_t>(i);
   }
 
   first.clear();
@@ -64,8 +67,9 @@ void NeighbourList::build(const Particles& p, const LeesEdwardsBox& box, double 
         neighbour_row = static_cast<std::size_t>(static_cast<long>(row) + row_step);
       }
       for (int column_step = -1; column_step <= 1; ++column_step) {
-        const std::size_t c = neighbour_row * cells +
-                              (centre_column + cells + static_cast<std::size_t>(column_step + 1) - 1) % cells;
+        const std::size_t c =
+            neighbour_row * cells +
+            (centre_column + cells + static_cast<std::size_t>(column_step + 1) - 1) % cells;
         for (std::uint32_t k = cell_start_[c]; k < cell_start_[c + 1]; ++k) {
           const std::uint32_t j = cell_particles_[k];
           if (j <= i) continue;

@@ -12,10 +12,12 @@ std::uint64_t steps_for(double strain, double time, const Scene& scene, const ch
     return static_cast<std::uint64_t>(std::llround(time / scene.dt));
   }
   if (strain >= 0.0) {
-    if (!std::isfinite(strain)) throw SceneError(what, std::string(what) + " strain must be finite");
+    if (!std::isfinite(strain))
+      throw SceneError(what, std::string(what) + " strain must be finite");
     if (scene.gamma_dot <= 0.0)
-      throw SceneError(what, std::string(what) +
-                                 " is given as a strain but gamma_dot = 0: give it as a time instead");
+      throw SceneError(
+          what,
+          std::string(what) + " is given as a strain but gamma_dot = 0: give it as a time instead");
     return static_cast<std::uint64_t>(std::llround(strain / (scene.gamma_dot * scene.dt)));
   }
   throw SceneError(what, std::string(what) + " window needs a strain or a time >= 0");

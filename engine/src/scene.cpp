@@ -5,7 +5,9 @@
 
 namespace spinshear::engine {
 
-std::string to_string(FrictionRule rule) { return rule == FrictionRule::capped ? "capped" : "sign"; }
+std::string to_string(FrictionRule rule) {
+  return rule == FrictionRule::capped ? "capped" : "sign";
+}
 
 FrictionRule friction_rule_from_string(const std::string& name) {
   if (name == "capped") return FrictionRule::capped;
@@ -49,8 +51,8 @@ void validate(const Scene& s) {
   require(std::isfinite(s.box) && s.box >= 8.0 * kRadius, "box", ">= 8 [a]", s.box);
   require(std::isfinite(s.dt) && s.dt > 0.0 && s.dt < 0.2, "dt", "in (0, 0.2) [t_col]", s.dt);
   require(std::isfinite(s.velocity_noise), "velocity_noise", "finite", s.velocity_noise);
-  require(std::isfinite(s.restitution) && s.restitution > 0.0 && s.restitution <= 1.0, "restitution",
-          "in (0, 1] (1: no normal damping)", s.restitution);
+  require(std::isfinite(s.restitution) && s.restitution > 0.0 && s.restitution <= 1.0,
+          "restitution", "in (0, 1] (1: no normal damping)", s.restitution);
   if (s.particle_count() < 2)
     throw SceneError("nu", "nu * box^2 / pi must give at least 2 disks, got N = " +
                                std::to_string(s.particle_count()));
@@ -59,7 +61,9 @@ void validate(const Scene& s) {
           realised);
 }
 
-bool is_dense(const Scene& scene) { return scene.nu > kDenseWarning; }
+bool is_dense(const Scene& scene) {
+  return scene.nu > kDenseWarning;
+}
 
 EffectSet effects_of(const Scene& scene) {
   EffectSet e;

@@ -70,7 +70,8 @@ BlockEstimate OnlineBlocking::estimate() const {
   for (std::size_t k = 0; k + 1 < stats.size(); ++k) {
     bool rises = false;
     for (std::size_t j = k + 1; j < stats.size(); ++j) {
-      if (stats[j].standard_error - stats[k].standard_error > 2.0 * stats[j].uncertainty) rises = true;
+      if (stats[j].standard_error - stats[k].standard_error > 2.0 * stats[j].uncertainty)
+        rises = true;
     }
     if (!rises) {
       chosen = k;

@@ -45,10 +45,11 @@ void finish_result(RunResult& result, const engine::Simulation& sim, std::uint64
   result.steps = sim.step_count();
   result.session_steps = result.steps - first_step;
   result.session_seconds = seconds_since(start);
-  result.particle_steps_per_second =
-      result.session_seconds > 0 ? static_cast<double>(result.session_steps) *
-                                       static_cast<double>(result.particles) / result.session_seconds
-                                 : 0.0;
+  result.particle_steps_per_second = result.session_seconds > 0
+                                         ? static_cast<double>(result.session_steps) *
+                                               static_cast<double>(result.particles) /
+                                               result.session_seconds
+                                         : 0.0;
   result.neighbour_builds = sim.neighbour_list().builds();
 }
 
@@ -57,14 +58,16 @@ void finish_result(RunResult& result, const engine::Simulation& sim, std::uint64
 RunResult simulate(const RunSpec& spec, const ExecuteOptions& options) {
   validate(spec);
   if (spec.record.collisions || spec.record.samples || spec.snapshot_every > 0)
-    throw engine::SceneError("record", "recording collisions, samples or snapshots needs a store "
-                                       "to write them to: give --db FILE");
+    throw engine::SceneError("record",
+                             "recording collisions, samples or snapshots needs a store "
+                             "to write them to: give --db FILE");
   const auto start = Clock::now();
   engine::Simulation sim(spec.scene, spec.numerical);
   place_initial_state(spec, sim);
   engine::Measurement measurement(sim, spec.measurement);
   const engine::RunProtocol protocol = protocol_of(spec);
-  engine::run_protocol(sim, measurement, protocol, progress_hooks(options, protocol.total_steps(), 0));
+  engine::run_protocol(sim, measurement, protocol,
+                       progress_hooks(options, protocol.total_steps(), 0));
   RunResult result;
   result.run_id = spec.id();
   result.summary = measurement.summary();
@@ -102,8 +105,8 @@ RunResult execute_run(const RunSpec& spec, const std::filesystem::path& path,
     result.collisions = count_rows("collisions");
     result.samples = count_rows("samples");
     result.session_seconds = seconds_since(start);
-    notice(path.string() + " already holds the complete run " + result.run_id +
-           " (finished " + stored.finished_at + "): nothing to run");
+    notice(path.string() + " already holds the complete run " + result.run_id + " (finished " +
+           stored.finished_at + "): nothing to run");
     return result;
   }
 
@@ -133,8 +136,9 @@ RunResult execute_run(const RunSpec& spec, const std::filesystem::path& path,
                                  "; delete the file to start the run over");
     }
     result.resumed_from_step = checkpoint->step;
-    notice("resuming run " + result.run_id + " in " + path.string() + " from its checkpoint at step " +
-           std::to_string(checkpoint->step) + " (saved " + checkpoint->saved_at + ")");
+    notice("resuming run " + result.run_id + " in " + path.string() +
+           " from its checkpoint at step " + std::to_string(checkpoint->step) + " (saved " +
+           checkpoint->saved_at + ")");
   }
 
   const engine::RunProtocol protocol = protocol_of(spec);

@@ -26,7 +26,8 @@ FolderMergeReport merge_runs(const CampaignDir& dir, const fs::path& database) {
     throw RunnerError("cannot merge into " + database.string() + ": it is inside the campaign's " +
                       dir.runs().string() +
                       " folder, where each run keeps its own store; merge into a file of its "
-                      "own (by default " + dir.campaign_db().string() + ")");
+                      "own (by default " +
+                      dir.campaign_db().string() + ")");
   if (!database.parent_path().empty()) {
     std::error_code ec;
     fs::create_directories(database.parent_path(), ec);

@@ -313,21 +313,22 @@ namespace {
 
 bool finished(const std::string& state) {
   static const std::set<std::string> ends = {
-      "COMPLETED", "FAILED",  "CANCELLED", "TIMEOUT",   "NODE_FAIL", "OUT_OF_MEMORY",
-      "PREEMPTED", "BOOT_FAIL", "DEADLINE", "REVOKED", "SPECIAL_EXIT"};
+      "COMPLETED", "FAILED",    "CANCELLED", "TIMEOUT", "NODE_FAIL",   "OUT_OF_MEMORY",
+      "PREEMPTED", "BOOT_FAIL", "DEADLINE",  "REVOKED", "SPECIAL_EXIT"};
   return ends.contains(state);
 }
 
 // The state of one job that is not an array from `scontrol show job` (the controller knows
 // it until MinJobAge after its end), else from the accounting.
 std::optional<JobState> job_state(const std::string& job) {
-  const CommandResult r = run_command({"scontrol", "-o", "show", "job", job},
-                                      "is Slurm's client (scontrol) on PATH?");
+  const CommandResult r =
+      run_command({"scontrol", "-o", "show", "job", job}, "is Slurm's client (scontrol) on PATH?");
   if (r.exit_code == 0) {
     JobState state;
     for (const std::string& word : split(trim(r.out), ' ')) {
       if (word.rfind("JobState=", 0) == 0) state.state = word.substr(9);
-      if (word.rfind("Reason=", 0) == 0) state.reason = word.substr(7) == "None" ? "" : word.substr(7);
+      if (word.rfind("Reason=", 0) == 0)
+        state.reason = word.substr(7) == "None" ? "" : word.substr(7);
       if (word.rfind("ExitCode=", 0) == 0) state.exit_code = std::atoi(word.substr(9).c_str());
     }
     if (!state.state.empty()) return state;

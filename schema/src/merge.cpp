@@ -22,24 +22,23 @@ std::string copied_columns(Store& store, const std::string& table) {
 
 // Tables of run data in the order of their foreign keys; checkpoints are never merged (only
 // complete runs are, and they have none).
-constexpr const char* kRunTables[] = {"summaries", "run_results", "samples", "collisions",
-                                      "pair_distribution", "profiles", "snapshots"};
+constexpr const char* kRunTables[] = {"summaries",         "run_results", "samples",  "collisions",
+                                      "pair_distribution", "profiles",    "snapshots"};
 
 }  // namespace
 
 void check_merge_target(Store& campaign) {
-  const std::int64_t unfinished =
-      campaign.count("SELECT 1 FROM runs WHERE status <> 'complete'") +
-      campaign.count("SELECT 1 FROM checkpoints");
+  const std::int64_t unfinished = campaign.count("SELECT 1 FROM runs WHERE status <> 'complete'") +
+                                  campaign.count("SELECT 1 FROM checkpoints");
   if (unfinished > 0)
     throw StoreError(campaign.path(),
                      "holds a run that is not complete: it is a run's own store, not a campaign "
                      "database; merge into a file of its own (by default DIR/campaign.sqlite), "
                      "nothing was written");
   const bool runs = campaign.count("SELECT 1 FROM runs LIMIT 1") > 0;
-  const bool indexed =
-      campaign.count("SELECT 1 FROM sqlite_schema WHERE type = 'index' AND "
-                     "name = 'collisions_by_run'") > 0;
+  const bool indexed = campaign.count(
+                           "SELECT 1 FROM sqlite_schema WHERE type = 'index' AND "
+                           "name = 'collisions_by_run'") > 0;
   if (runs && !indexed)
     throw StoreError(campaign.path(),
                      "is a run's own store (it holds a run but not the indexes merge builds), not "
@@ -53,7 +52,8 @@ MergeReport merge_store(Store& campaign, const std::filesystem::path& run_file) 
   if (std::filesystem::equivalent(campaign.path(), run_file, error))
     throw StoreError(run_file, "cannot merge a store into itself");
   { Store source(run_file); }  // identifies, and migrates an older version
-  if (Store check(run_file, {.read_only = true}); check.schema_version() != campaign.schema_version())
+  if (Store check(run_file, {.read_only = true});
+      check.schema_version() != campaign.schema_version())
     throw StoreError(run_file, "has schema version " + std::to_string(check.schema_version()) +
                                    ", the campaign " + std::to_string(campaign.schema_version()));
 

@@ -614,8 +614,10 @@ std::string Parameter::allowed() const {
     }
     case ParameterType::count: {
       std::string text = "an integer >= " + short_number(lower ? lower->value : 0.0, 20);
-      if (upper && upper->value >= 9223372036854775808.0) text += " and < 2^63";
-      else if (upper) text += (upper->open ? " and < " : " and <= ") + short_number(upper->value, 20);
+      if (upper && upper->value >= 9223372036854775808.0)
+        text += " and < 2^63";
+      else if (upper)
+        text += (upper->open ? " and < " : " and <= ") + short_number(upper->value, 20);
       return text + unit_text;
     }
     case ParameterType::interval:

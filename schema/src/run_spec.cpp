@@ -1,11 +1,11 @@
 #include "spinshear/schema/run_spec.hpp"
 
-#include "spinshear/schema/parameters.hpp"
-
 #include <cmath>
 #include <cstdio>
 #include <limits>
 #include <map>
+
+#include "spinshear/schema/parameters.hpp"
 
 namespace spinshear::schema {
 
@@ -14,7 +14,9 @@ double RunSpec::tau_scaled() const {
   return scene.tau / (scene.gamma_dot * scene.gamma_dot);
 }
 
-std::string RunSpec::canonical() const { return canonical_text(*this); }
+std::string RunSpec::canonical() const {
+  return canonical_text(*this);
+}
 
 std::string RunSpec::id() const {
   std::uint64_t hash = 0xcbf29ce484222325ULL;
@@ -32,9 +34,10 @@ void validate(const RunSpec& spec) {
   if (spec.protocol.sample_interval == 0)
     throw engine::SceneError("sample_interval", "sample_interval must be >= 1 step");
   if (spec.protocol.measure_steps < spec.protocol.sample_interval)
-    throw engine::SceneError("measure", "the measurement window (" + std::to_string(spec.protocol.measure_steps) +
-                                            " steps) must hold at least one sample (sample_interval " +
-                                            std::to_string(spec.protocol.sample_interval) + " steps)");
+    throw engine::SceneError(
+        "measure", "the measurement window (" + std::to_string(spec.protocol.measure_steps) +
+                       " steps) must hold at least one sample (sample_interval " +
+                       std::to_string(spec.protocol.sample_interval) + " steps)");
   if (!(spec.protocol.overlap_limit > 0.0 && spec.protocol.overlap_limit < 1.0))
     throw engine::SceneError("overlap_limit", "overlap_limit must be in (0, 1) [a]");
   if (spec.replica > static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max()))
@@ -44,9 +47,11 @@ void validate(const RunSpec& spec) {
     throw engine::SceneError("profile_bin_width", "profile_bin_width must be in (0, L] [a]");
   if (spec.record.pair_distribution) {
     if (!(m.gr_bin_width > 0.0 && m.gr_range > 2.0 * engine::kRadius + m.gr_bin_width))
-      throw engine::SceneError("gr_bin_width", "g(r) needs gr_bin_width > 0 [a] and gr_range > 2a + gr_bin_width");
+      throw engine::SceneError("gr_bin_width",
+                               "g(r) needs gr_bin_width > 0 [a] and gr_range > 2a + gr_bin_width");
     if (!(m.g0_fit_width >= m.gr_bin_width && m.g0_fit_width < m.gr_range - 2.0 * engine::kRadius))
-      throw engine::SceneError("g0_fit_width", "g0_fit_width must be in [gr_bin_width, gr_range - 2a) [a]");
+      throw engine::SceneError("g0_fit_width",
+                               "g0_fit_width must be in [gr_bin_width, gr_range - 2a) [a]");
   }
 }
 

@@ -1,7 +1,5 @@
 #include "spinshear/schema/run_store.hpp"
 
-#include "spinshear/schema/parameters.hpp"
-
 #include <sqlite3.h>
 #include <unistd.h>
 
@@ -13,6 +11,7 @@
 #include <set>
 #include <sstream>
 
+#include "spinshear/schema/parameters.hpp"
 #include "spinshear/version.hpp"
 
 namespace spinshear::schema {
@@ -190,7 +189,8 @@ std::vector<StoredRun> stored_runs(Store& store) {
   Statement s = store.prepare(
       "SELECT run, run_id, canonical, status, coalesce(error, ''), code_version, host, "
       "started_at, coalesce(finished_at, ''), N, steps, sessions, wall_seconds, "
-      "coalesce(particle_steps_per_second, 0), coalesce(neighbour_builds, 0) FROM runs ORDER BY run");
+      "coalesce(particle_steps_per_second, 0), coalesce(neighbour_builds, 0) FROM runs ORDER BY "
+      "run");
   std::vector<StoredRun> runs;
   while (s.step()) {
     StoredRun r;
@@ -199,7 +199,8 @@ std::vector<StoredRun> stored_runs(Store& store) {
     r.canonical = s.column_text(2);
     const std::string status = s.column_text(3);
     const std::optional<RunStatus> known = run_status_from_text(status);
-    if (!known) throw StoreError(store.path(), "run " + r.run_id + " has an unknown status '" + status + "'");
+    if (!known)
+      throw StoreError(store.path(), "run " + r.run_id + " has an unknown status '" + status + "'");
     r.status = *known;
     r.error = s.column_text(4);
     r.code_version = s.column_text(5);
@@ -228,11 +229,11 @@ RunWriter::RunWriter(Store& store, const RunSpec& spec, const Session& session)
                                           " runs (a merged campaign database?): a run is written "
                                           "into a file of its own; use another file");
     if (runs.size() == 1 && (runs[0].run_id != id || runs[0].canonical != canonical))
-      throw StoreError(store_.path(),
-                       "holds another run (" + runs[0].run_id + ", " + std::string(to_string(runs[0].status)) +
-                           "), which differs from this one (" + id + ") in " +
-                           differences(runs[0].canonical, canonical) +
-                           ": use another file, or delete this one to start over");
+      throw StoreError(store_.path(), "holds another run (" + runs[0].run_id + ", " +
+                                          std::string(to_string(runs[0].status)) +
+                                          "), which differs from this one (" + id + ") in " +
+                                          differences(runs[0].canonical, canonical) +
+                                          ": use another file, or delete this one to start over");
     if (runs.empty()) {
       // The parameters' columns come from the registry, the bookkeeping ones are listed here.
       std::vector<const Parameter*> columns;
@@ -247,8 +248,7 @@ RunWriter::RunWriter(Store& store, const RunSpec& spec, const Session& session)
         names += ", " + p->column;
         values += ", ?";
       }
-      Statement insert =
-          store_.prepare("INSERT INTO runs (" + names + ") VALUES (" + values + ")");
+      Statement insert = store_.prepare("INSERT INTO runs (" + names + ") VALUES (" + values + ")");
       Binder put{insert};
       put(std::string_view(id))(std::string_view(canonical));
       put(as_int(spec.scene.particle_count(), store_, "N"));
@@ -297,7 +297,8 @@ std::optional<StoredCheckpoint> RunWriter::checkpoint() {
 
 void RunWriter::discard_after(const std::optional<StoredCheckpoint>& checkpoint) {
   Transaction transaction(store_);
-  Statement collisions = store_.prepare("DELETE FROM collisions WHERE run = ?1 AND collision_id > ?2");
+  Statement collisions =
+      store_.prepare("DELETE FROM collisions WHERE run = ?1 AND collision_id > ?2");
   collisions.bind(1, run()).bind(2, checkpoint ? checkpoint->last_collision_id : std::int64_t{0});
   collisions.run();
   Statement samples = store_.prepare("DELETE FROM samples WHERE run = ?1 AND step > ?2");
@@ -311,8 +312,12 @@ void RunWriter::discard_after(const std::optional<StoredCheckpoint>& checkpoint)
 // One collision's parameters base + 1 ... base + 17 of an INSERT.
 void RunWriter::bind_collision(Statement& s, int base, const engine::CollisionRecord& c) {
   s.bind(base + 1, run()).bind(base + 2, std::int64_t{c.i}).bind(base + 3, std::int64_t{c.j});
-  s.bind(base + 4, as_int(c.first_step, store_, "step")).bind(base + 5, as_int(c.last_step, store_, "step"));
-  s.bind(base + 6, c.pre.kx).bind(base + 7, c.pre.ky).bind(base + 8, c.pre.xi_n).bind(base + 9, c.pre.xi_t);
+  s.bind(base + 4, as_int(c.first_step, store_, "step"))
+      .bind(base + 5, as_int(c.last_step, store_, "step"));
+  s.bind(base + 6, c.pre.kx)
+      .bind(base + 7, c.pre.ky)
+      .bind(base + 8, c.pre.xi_n)
+      .bind(base + 9, c.pre.xi_t);
   if (c.complete) {
     s.bind(base + 10, c.post.kx).bind(base + 11, c.post.ky).bind(base + 12, c.post.xi_n);
     s.bind(base + 13, c.post.xi_t);
@@ -335,7 +340,8 @@ void RunWriter::append(const RecordBuffer& buffer) {
   std::size_t next = 0;
   for (; next + kCollisionsPerInsert <= collisions.size(); next += kCollisionsPerInsert) {
     for (std::size_t r = 0; r < kCollisionsPerInsert; ++r)
-      bind_collision(insert_collisions_, static_cast<int>(r) * kCollisionColumns, collisions[next + r]);
+      bind_collision(insert_collisions_, static_cast<int>(r) * kCollisionColumns,
+                     collisions[next + r]);
     insert_collisions_.run();
   }
   for (; next < collisions.size(); ++next) {
@@ -366,7 +372,8 @@ void RunWriter::update_run(const Progress& progress, RunStatus status) {
   s.run();
 }
 
-void RunWriter::commit_checkpoint(RecordBuffer& buffer, const std::vector<std::uint8_t>& engine_state,
+void RunWriter::commit_checkpoint(RecordBuffer& buffer,
+                                  const std::vector<std::uint8_t>& engine_state,
                                   const Progress& progress, RunStatus status) {
   const std::int64_t last_collision_id = last_collision_id_;
   const std::uint64_t samples = samples_;
@@ -378,7 +385,8 @@ void RunWriter::commit_checkpoint(RecordBuffer& buffer, const std::vector<std::u
         "engine_state) VALUES (?, ?, ?, ?, ?, ?)");
     s.bind(1, run()).bind(2, as_int(progress.steps, store_, "step"));
     s.bind(3, std::string_view(utc_now())).bind(4, last_collision_id_);
-    s.bind(5, as_int(samples_, store_, "samples")).bind(6, std::span<const std::uint8_t>(engine_state));
+    s.bind(5, as_int(samples_, store_, "samples"))
+        .bind(6, std::span<const std::uint8_t>(engine_state));
     s.run();
     update_run(progress, status);
     transaction.commit();
@@ -407,7 +415,8 @@ void RunWriter::commit_completion(RecordBuffer& buffer, const engine::Measuremen
         "block_length, correlation_time, converged) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
     auto put = [&](std::string_view name, std::string_view unit, const engine::BlockEstimate& e) {
       insert.bind(1, run()).bind(2, name).bind(3, unit).bind(4, e.mean).bind(5, e.standard_error);
-      insert.bind(6, as_int(e.samples, store_, "samples")).bind(7, as_int(e.blocks, store_, "blocks"));
+      insert.bind(6, as_int(e.samples, store_, "samples"))
+          .bind(7, as_int(e.blocks, store_, "blocks"));
       insert.bind(8, as_int(e.block_length, store_, "block_length")).bind(9, e.correlation_time);
       insert.bind(10, std::int64_t{e.converged});
       insert.run();
@@ -448,8 +457,8 @@ void RunWriter::commit_completion(RecordBuffer& buffer, const engine::Measuremen
     drop.bind(1, run());
     drop.run();
     update_run(progress, RunStatus::complete);
-    Statement finished = store_.prepare(
-        "UPDATE runs SET finished_at = ?2, error = NULL WHERE run = ?1");
+    Statement finished =
+        store_.prepare("UPDATE runs SET finished_at = ?2, error = NULL WHERE run = ?1");
     finished.bind(1, run()).bind(2, std::string_view(utc_now()));
     finished.run();
     transaction.commit();
@@ -468,8 +477,8 @@ void RunWriter::commit_completion(RecordBuffer& buffer, const engine::Measuremen
 void RunWriter::mark_failed(const std::string& error) noexcept {
   try {
     // Never downgrade a run another session completed (issue: two simulate on one store).
-    Statement s = store_.prepare(
-        "UPDATE runs SET status = ?3, error = ?2 WHERE run = ?1 AND status <> ?4");
+    Statement s =
+        store_.prepare("UPDATE runs SET status = ?3, error = ?2 WHERE run = ?1 AND status <> ?4");
     s.bind(1, run()).bind(2, std::string_view(error)).bind(3, to_string(RunStatus::failed));
     s.bind(4, to_string(RunStatus::complete));
     s.run();
@@ -519,7 +528,8 @@ engine::Summary load_summary(Store& store, std::int64_t run) {
   summary.g0_fit_width = results.column_double(4);
 
   Statement profile = store.prepare(
-      "SELECT y, velocity_x, affine_velocity_x, omega, nu FROM profiles WHERE run = ? ORDER BY bin");
+      "SELECT y, velocity_x, affine_velocity_x, omega, nu FROM profiles WHERE run = ? ORDER BY "
+      "bin");
   profile.bind(1, run);
   while (profile.step())
     summary.profile.push_back({profile.column_double(0), profile.column_double(1),

@@ -57,7 +57,8 @@ std::string hint(int code, int system_errno) {
            "command again (what was committed before is intact)";
   if (code == SQLITE_IOERR_WRITE || code == SQLITE_IOERR_FSYNC || code == SQLITE_IOERR_TRUNCATE ||
       code == SQLITE_IOERR_SHMSIZE)
-    return "; writing failed: the disk, the quota or the file-size limit (ulimit -f) is full, or the "
+    return "; writing failed: the disk, the quota or the file-size limit (ulimit -f) is full, or "
+           "the "
            "disk is failing: free space and run the same command again (what was committed before "
            "is intact)";
   if (primary == SQLITE_CANTOPEN || primary == SQLITE_READONLY || primary == SQLITE_PERM ||
@@ -68,7 +69,8 @@ std::string hint(int code, int system_errno) {
     return "; it is not an SQLite database: spinshear leaves it untouched, choose another file";
   if (primary == SQLITE_BUSY || primary == SQLITE_LOCKED)
     return "; another process is writing to it: wait for it to finish or use another file";
-  if (primary == SQLITE_CORRUPT) return "; the file is damaged: restore it from a copy or delete it";
+  if (primary == SQLITE_CORRUPT)
+    return "; the file is damaged: restore it from a copy or delete it";
   if (primary == SQLITE_CONSTRAINT)
     return "; these rows are already stored: is another process writing the same run into this "
            "file?";
@@ -196,7 +198,9 @@ const std::vector<Migration>& migrations() {
   return list;
 }
 
-int current_schema_version() { return migrations().back().version; }
+int current_schema_version() {
+  return migrations().back().version;
+}
 
 std::string_view campaign_indexes_sql() {
   for (const auto& file : embedded::kSqlFiles)
@@ -228,7 +232,9 @@ Statement& Statement::operator=(Statement&& other) noexcept {
   return *this;
 }
 
-Statement::~Statement() { sqlite3_finalize(statement_); }
+Statement::~Statement() {
+  sqlite3_finalize(statement_);
+}
 
 Statement& Statement::bind(int index, double value) {
   if (std::isnan(value)) return bind_null(index);
@@ -282,7 +288,9 @@ void Statement::reset() {
   sqlite3_clear_bindings(statement_);
 }
 
-int Statement::columns() const { return sqlite3_column_count(statement_); }
+int Statement::columns() const {
+  return sqlite3_column_count(statement_);
+}
 std::string Statement::column_name(int column) const {
   return sqlite3_column_name(statement_, column);
 }
@@ -315,8 +323,7 @@ std::vector<std::uint8_t> Statement::column_blob(int column) const {
 Store::Store(const fs::path& path, const StoreOptions& options)
     : Store(path, options, migrations()) {}
 
-Store::Store(const fs::path& path, const StoreOptions& options,
-             const std::vector<Migration>& list)
+Store::Store(const fs::path& path, const StoreOptions& options, const std::vector<Migration>& list)
     : path_(path), options_(options) {
   check_sequence(list);
   if (list.empty()) throw std::logic_error("a store needs at least one migration");
@@ -458,8 +465,9 @@ void Store::open(const std::vector<Migration>& list) {
   if (exists && fs::is_directory(path_, error))
     throw StoreError(path_, "is a folder, not a store file: give the path of a file");
   if (exists && !fs::is_regular_file(path_, error))
-    throw StoreError(path_, "is not a regular file (a device, a pipe or a socket): a store is a "
-                            "file of its own; give the path of a file");
+    throw StoreError(path_,
+                     "is not a regular file (a device, a pipe or a socket): a store is a "
+                     "file of its own; give the path of a file");
   const fs::path parent = folder_of(path_);
   if (!exists) {
     if (options_.read_only || !options_.create)
@@ -485,22 +493,25 @@ void Store::open(const std::vector<Migration>& list) {
   const bool immutable = options_.read_only && !folder_writable && !store_writer(path_);
   if (immutable && fs::exists(path_.string() + "-wal", error) &&
       fs::file_size(path_.string() + "-wal", error) > 0)
-    throw StoreError(path_, "was not closed cleanly (its -wal file holds rows the store has not "
-                            "taken in yet) and its folder " + parent.string() +
-                            " is read-only for this user: copy the store with its -wal file to a "
-                            "writable folder and open it there once");
-  const int flags = (options_.read_only ? SQLITE_OPEN_READONLY
-                                        : SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE) |
-                    SQLITE_OPEN_EXRESCODE | (immutable ? SQLITE_OPEN_URI : 0) |
-                    SQLITE_OPEN_NOMUTEX;  // one thread per connection: no lock per call
-  const int rc = sqlite3_open_v2(immutable ? file_uri(path_).c_str() : path_.c_str(), &db_, flags,
-                                 nullptr);
+    throw StoreError(path_,
+                     "was not closed cleanly (its -wal file holds rows the store has not "
+                     "taken in yet) and its folder " +
+                         parent.string() +
+                         " is read-only for this user: copy the store with its -wal file to a "
+                         "writable folder and open it there once");
+  const int flags =
+      (options_.read_only ? SQLITE_OPEN_READONLY : SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE) |
+      SQLITE_OPEN_EXRESCODE | (immutable ? SQLITE_OPEN_URI : 0) |
+      SQLITE_OPEN_NOMUTEX;  // one thread per connection: no lock per call
+  const int rc =
+      sqlite3_open_v2(immutable ? file_uri(path_).c_str() : path_.c_str(), &db_, flags, nullptr);
   if (rc != SQLITE_OK) fail(rc, "cannot open");
   sqlite3_extended_result_codes(db_, 1);
   sqlite3_busy_timeout(db_, options_.busy_timeout_ms);
   if (!options_.read_only && sqlite3_db_readonly(db_, "main") == 1)
-    throw StoreError(path_, "is read-only for this user: give write permission on the file and "
-                            "its folder, or use another file");
+    throw StoreError(path_,
+                     "is read-only for this user: give write permission on the file and "
+                     "its folder, or use another file");
 
   // Identify the file before anything could write to it.
   auto pragma = [this](const char* sql) -> std::int64_t {
@@ -510,8 +521,9 @@ void Store::open(const std::vector<Migration>& list) {
     if (code != SQLITE_ROW) {
       sqlite3_finalize(statement);
       if ((code & 0xff) == SQLITE_NOTADB)
-        throw StoreError(path_, "is not an SQLite database (or it is damaged): spinshear leaves "
-                                "it untouched; choose another file");
+        throw StoreError(path_,
+                         "is not an SQLite database (or it is damaged): spinshear leaves "
+                         "it untouched; choose another file");
       fail(code, "cannot read it");
     }
     const std::int64_t value = sqlite3_column_int64(statement, 0);
@@ -529,8 +541,9 @@ void Store::open(const std::vector<Migration>& list) {
                                   std::to_string(latest) +
                                   "): open it with that newer spinshear; the file is unchanged");
     if (version < 1)
-      throw StoreError(path_, "is marked as a spinshear store but has no schema version: it is "
-                              "damaged; restore it from a copy or delete it");
+      throw StoreError(path_,
+                       "is marked as a spinshear store but has no schema version: it is "
+                       "damaged; restore it from a copy or delete it");
   } else if (!(application_id == 0 && version == 0 && objects == 0)) {
     char id[16];
     std::snprintf(id, sizeof id, "0x%08x", static_cast<unsigned>(application_id));

@@ -122,8 +122,8 @@ TEST(CollisionStatistics, SyntheticRowsGiveTheHandComputedBins) {
                          (3.0 / 8.0) * std::pow(-0.2 + 0.0375, 2) +
                          (1.0 / 8.0) * std::pow(-0.9 + 0.0375, 2);
   EXPECT_NEAR(s.mean_roughness_error_independent,
-              std::sqrt(std::pow(4.0 / 8.0, 2) * 0.02 / 2.0 +
-                        std::pow(3.0 / 8.0, 2) * 0.07 / 3.0 + between / 8.0),
+              std::sqrt(std::pow(4.0 / 8.0, 2) * 0.02 / 2.0 + std::pow(3.0 / 8.0, 2) * 0.07 / 3.0 +
+                        between / 8.0),
               1e-14);
   // Robust estimators: the regression −Σ ξ̌_t ξ_t / Σ ξ_t² (ξ̌_t = −β ξ_t here, so Σ β ξ_t² / Σ ξ_t²)
   // and the median, and the ξ_t²-weighted β̄_w over every collision with β.
@@ -133,8 +133,8 @@ TEST(CollisionStatistics, SyntheticRowsGiveTheHandComputedBins) {
   EXPECT_NEAR(s.bins[1].roughness_median, -0.1, 0.005);
   EXPECT_NEAR(s.bins[2].roughness_median, -0.9, 0.005);
   const double t10 = std::pow(std::tan(10 * kDegree), 2), t80 = std::pow(std::tan(80 * kDegree), 2);
-  EXPECT_NEAR(s.weighted_roughness,
-              (0.6 * t10 - 0.6 - 0.9 * t80) / (2.0 * t10 + 2.0 + t50 + t80), 1e-12);
+  EXPECT_NEAR(s.weighted_roughness, (0.6 * t10 - 0.6 - 0.9 * t80) / (2.0 * t10 + 2.0 + t50 + t80),
+              1e-12);
 
   const sa::InterferenceDistribution d = sa::interference_distribution({&c});
   ASSERT_EQ(d.bins.size(), 4u);  // n_int 0 … 3

@@ -1,10 +1,11 @@
 // The accuracy-versus-cost report on a small real campaign that varies Δt and the friction rule
 // around a baseline: series, references, relative errors, recommendations, and the CLI.
+#include "spinshear/analysis/cost_report.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "spinshear/analysis/cost_report.hpp"
 #include "store_fixture.hpp"
 
 namespace spinshear::analysis {
@@ -94,9 +95,10 @@ TEST_F(CostReportTest, SortsRunsIntoKnobSeriesAgainstTheirMostAccurateSetting) {
 TEST_F(CostReportTest, CommandWritesTheTableAndTheMarkdown) {
   const auto out = *folder_ / "report";
   const auto md = *folder_ / "accuracy.md";
-  const auto r = testing::run_spinshear({"report", "cost", (*folder_ / "campaign.sqlite").string(), "--out",
-                                         out.string(), "--markdown", md.string(), "--plot"},
-                                        folder_->path());
+  const auto r =
+      testing::run_spinshear({"report", "cost", (*folder_ / "campaign.sqlite").string(), "--out",
+                              out.string(), "--markdown", md.string(), "--plot"},
+                             folder_->path());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("Recommendations"), std::string::npos);
   EXPECT_TRUE(std::filesystem::exists(out / "cost.csv"));
@@ -108,7 +110,8 @@ TEST_F(CostReportTest, CommandWritesTheTableAndTheMarkdown) {
 
 TEST(CostReport, ACampaignWithoutKnobSeriesIsAClearError) {
   TempDir folder;
-  testing::build_campaign({testing::tiny_spec(0.5, 0.3, 1e-2, 0.0, 0.5)}, folder.path(), folder / "c.sqlite");
+  testing::build_campaign({testing::tiny_spec(0.5, 0.3, 1e-2, 0.0, 0.5)}, folder.path(),
+                          folder / "c.sqlite");
   const Campaign campaign = load_campaign({folder / "c.sqlite"});
   try {
     cost_report(campaign);

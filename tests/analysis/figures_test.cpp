@@ -168,12 +168,13 @@ TEST(Figures, SkippedFiguresSayWhatTheyNeedInTermsOfTheData) {
   for (std::size_t k = 0; k < figures.size(); ++k)
     EXPECT_EQ(figures[k].number, sa::figure_descriptions()[k].number);
   const std::string found = "found nu = 0.5, mu = 0.3 (1 sheared of 1 points)";
-  EXPECT_EQ(figures[0].skipped,
-            "figure 1 needs sheared runs of one (nu, mu) at two or more shear rates gamma_dot; " +
-                found);
+  EXPECT_EQ(
+      figures[0].skipped,
+      "figure 1 needs sheared runs of one (nu, mu) at two or more shear rates gamma_dot; " + found);
   EXPECT_EQ(figures[6].skipped,
             "figure 7 needs a torque sweep: sheared runs of one (nu, mu) at two or more torques "
-            "tau_scaled; " + found);
+            "tau_scaled; " +
+                found);
   EXPECT_NE(figures[7].skipped.find("figure 8 needs a torque sweep"), std::string::npos);
   // A single untorqued sheared run with collisions and g0 feeds figures 2 to 6, whatever its ν.
   for (int k : {1, 2, 3, 4, 5}) {
@@ -239,8 +240,8 @@ TEST(Figures, AnyStudyFeedsEveryFigureFromEverySeries) {
   }
   EXPECT_EQ(figures[5].tables[0].rows().size(), 4u);  // two points per series
   EXPECT_EQ(figures[7].tables[1].rows().size(), 2u);  // a coefficient row per series
-  EXPECT_EQ(figures[6].plot->panels.size(), 2u);     // a Φ̃ panel per series
-  EXPECT_EQ(figures[7].plot->panels.size(), 4u);     // σ̃_+ and −σ̃_− per series
+  EXPECT_EQ(figures[6].plot->panels.size(), 2u);      // a Φ̃ panel per series
+  EXPECT_EQ(figures[7].plot->panels.size(), 4u);      // σ̃_+ and −σ̃_− per series
   // One shear rate: figure 1 is skipped and says what it needs and what the data holds.
   EXPECT_NE(figures[0].skipped.find("found nu = 0.5, mu = 0.3 (2 sheared of 2 points); nu = 0.7"),
             std::string::npos)
@@ -275,13 +276,13 @@ TEST(Figures, CsvHasCommentsUnitsAndEmptyMissingCells) {
                 std::string(spinshear::code_version()) +
                 "\n"
                 "# source: campaign.sqlite\n"
-            "# runs (2): abc def\n"
-            "# note: something is missing\n"
-            "# units: 1,1,1,-\n"
-            "# columns: *_err is the standard error of the column before it; empty = not "
-            "available; units on the line above (docs/analysis.md)\n"
-            "nu,p_tilde,p_tilde_err,label\n"
-            "0.7,12.5,0.25,\"a, b\"\n"
-            "0.8,,,\n");
+                "# runs (2): abc def\n"
+                "# note: something is missing\n"
+                "# units: 1,1,1,-\n"
+                "# columns: *_err is the standard error of the column before it; empty = not "
+                "available; units on the line above (docs/analysis.md)\n"
+                "nu,p_tilde,p_tilde_err,label\n"
+                "0.7,12.5,0.25,\"a, b\"\n"
+                "0.8,,,\n");
   EXPECT_THROW(t.set("no_such_column", 1.0), std::out_of_range);
 }

@@ -4,7 +4,6 @@
 // SQL, CSV parsing and subprocesses of the spinshear binary.
 #include <fcntl.h>
 #include <gtest/gtest.h>
-
 #include <sys/wait.h>
 #include <unistd.h>
 

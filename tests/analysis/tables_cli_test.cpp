@@ -17,8 +17,8 @@
 namespace sa = spinshear::analysis;
 namespace fs = std::filesystem;
 using sa::testing::Csv;
-using sa::testing::read_csv;
 using sa::testing::ProcessOptions;
+using sa::testing::read_csv;
 using sa::testing::run_spinshear;
 using sa::testing::TempDir;
 
@@ -65,15 +65,16 @@ std::vector<fs::path>* TablesCommand::run_files_ = nullptr;
 const std::vector<std::string> kAllTables = {
     "runs",    "figure1", "figure2_g0",        "figure2_jamming",
     "figure3", "figure4", "figure4_reference", "figure5",
-    "figure6", "figure7", "figure8",           "figure8_coefficients", "figure9"};
+    "figure6", "figure7", "figure8",           "figure8_coefficients",
+    "figure9"};
 
 // Every column of every table is documented in docs/analysis.md as `name`.
 void expect_documented(const Csv& csv, const std::string& table) {
   static const std::string doc = sa::testing::read_text(SPINSHEAR_ANALYSIS_DOC);
   ASSERT_FALSE(doc.empty()) << "docs/analysis.md is missing";
   EXPECT_NE(doc.find("`" + table + ".csv`"), std::string::npos) << table << " is not documented";
-  ASSERT_EQ(csv.units.size(), csv.header.size()) << table << ": the # units: line has "
-                                                 << csv.units.size() << " units";
+  ASSERT_EQ(csv.units.size(), csv.header.size())
+      << table << ": the # units: line has " << csv.units.size() << " units";
   for (std::size_t i = 0; i < csv.header.size(); ++i) {
     const std::string& name = csv.header[i];
     EXPECT_EQ(name.find_first_of(" []"), std::string::npos) << table << ": header " << name;
@@ -167,9 +168,9 @@ TEST_F(TablesCommand, WritesEveryFigureOfARichCampaignWithDocumentedColumns) {
                 {"sigma_plus_tilde", "minus_sigma_minus_tilde", "fit_sigma_plus",
                  "fit_minus_sigma_minus", "kanatani_sigma_plus", "kanatani_minus_sigma_minus"});
   // The structure of every point: Z and the hexatic order of the samples.
-  expect_filled(tables["figure9"], "figure9",
-                {"nu", "Z", "Z_err", "psi6_local", "psi6_local_err", "psi6_global",
-                 "crystalline_fraction"});
+  expect_filled(
+      tables["figure9"], "figure9",
+      {"nu", "Z", "Z_err", "psi6_local", "psi6_local_err", "psi6_global", "crystalline_fraction"});
   EXPECT_EQ(tables["figure9"].rows.size(), 8u);
   for (std::size_t r = 0; r < tables["figure9"].rows.size(); ++r) {
     EXPECT_GT(tables["figure9"].number(r, "psi6_local"), 0.0);
@@ -222,11 +223,13 @@ TEST_F(TablesCommand, SkipsTheFiguresAStoreCannotFeedAndSaysWhatTheyNeed) {
   ASSERT_EQ(result.exit_code, 0) << result.err;
   const std::string found = "found nu = 0.5, mu = 0.3 (1 sheared of 1 points)";
   EXPECT_NE(result.err.find("skipped figure 1: figure 1 needs sheared runs of one (nu, mu) at two "
-                            "or more shear rates gamma_dot; " + found),
+                            "or more shear rates gamma_dot; " +
+                            found),
             std::string::npos)
       << result.err;
   EXPECT_NE(result.err.find("skipped figure 7: figure 7 needs a torque sweep: sheared runs of one "
-                            "(nu, mu) at two or more torques tau_scaled; " + found),
+                            "(nu, mu) at two or more torques tau_scaled; " +
+                            found),
             std::string::npos)
       << result.err;
   EXPECT_NE(result.err.find("skipped figure 8: figure 8 needs a torque sweep"), std::string::npos);
@@ -274,22 +277,21 @@ TEST_F(TablesCommand, PlotsWithGnuplotAndSaysHowToGetItWithout) {
     ASSERT_TRUE(fs::exists(file)) << file << "\n" << pdf.err;
     EXPECT_EQ(sa::testing::read_text(file).substr(0, 5), "%PDF-");
     const fs::path info = pdf_out / "pdfinfo.txt";
-    const std::string command =
-        "pdfinfo '" + file.string() + "' >'" + info.string() + "' 2>&1";
+    const std::string command = "pdfinfo '" + file.string() + "' >'" + info.string() + "' 2>&1";
     ASSERT_EQ(std::system(command.c_str()), 0) << sa::testing::read_text(info);
     EXPECT_NE(sa::testing::read_text(info).find("Pages:           1"), std::string::npos)
         << sa::testing::read_text(info);
   }
   // --format svg, and a format gnuplot has no terminal for is refused by name.
-  const auto svg = run_spinshear({"tables", campaign_->string(), "--out",
-                                  (dir_->path() / "tables-svg").string(), "--plot", "--format",
-                                  "svg"},
-                                 dir_->path());
+  const auto svg =
+      run_spinshear({"tables", campaign_->string(), "--out", (dir_->path() / "tables-svg").string(),
+                     "--plot", "--format", "svg"},
+                    dir_->path());
   ASSERT_EQ(svg.exit_code, 0) << svg.err;
   EXPECT_NE(sa::testing::read_text(dir_->path() / "tables-svg" / "figure8.svg").find("<svg"),
             std::string::npos);
-  const auto bad = run_spinshear(
-      {"tables", campaign_->string(), "--plot", "--format", "jpeg"}, dir_->path());
+  const auto bad =
+      run_spinshear({"tables", campaign_->string(), "--plot", "--format", "jpeg"}, dir_->path());
   EXPECT_NE(bad.exit_code, 0);
   EXPECT_NE(bad.err.find("--format"), std::string::npos) << bad.err;
 
@@ -297,8 +299,8 @@ TEST_F(TablesCommand, PlotsWithGnuplotAndSaysHowToGetItWithout) {
   const fs::path bare = dir_->path() / "tables-no-gnuplot";
   ProcessOptions no_gnuplot;
   no_gnuplot.path_variable = "/nonexistent";
-  const auto without =
-      run_spinshear({"tables", campaign_->string(), "--out", bare.string(), "--plot"}, dir_->path(), no_gnuplot);
+  const auto without = run_spinshear(
+      {"tables", campaign_->string(), "--out", bare.string(), "--plot"}, dir_->path(), no_gnuplot);
   ASSERT_EQ(without.exit_code, 0) << without.err;
   EXPECT_NE(without.err.find("apt-get install gnuplot-nox"), std::string::npos) << without.err;
   EXPECT_TRUE(fs::exists(bare / "figure8.csv"));
@@ -318,11 +320,12 @@ TEST_F(TablesCommand, PandasRecipeOfDocsPythonReadsTheStoreAndTheTables) {
   const auto end = doc.find("```", begin + 10);
   const fs::path recipe = dir_->path() / "recipe.py";
   { std::ofstream(recipe) << doc.substr(begin + 10, end - begin - 10); }
-  const fs::path stdout_file = dir_->path() / "recipe.out", stderr_file = dir_->path() / "recipe.err";
+  const fs::path stdout_file = dir_->path() / "recipe.out",
+                 stderr_file = dir_->path() / "recipe.err";
   // Debian's python3-pandas belongs to the system interpreter (a pyenv python3 on PATH lacks it).
   const std::string python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-  const std::string command = python + " '" + recipe.string() + "' '" + campaign_->string() + "' '" +
-                              out.string() + "' >'" + stdout_file.string() + "' 2>'" +
+  const std::string command = python + " '" + recipe.string() + "' '" + campaign_->string() +
+                              "' '" + out.string() + "' >'" + stdout_file.string() + "' 2>'" +
                               stderr_file.string() + "'";
   const int status = std::system(command.c_str());
   struct {
@@ -371,8 +374,8 @@ TEST_F(TablesCommand, FitReportsEverySeriesAsJsonAndAsATable) {
     EXPECT_NE(table.out.find(text), std::string::npos) << text << " missing from\n" << table.out;
 
   // --nu chooses a series, --runs a condition on the runs table; a bad condition is named.
-  const auto chosen = run_spinshear({"fit", campaign_->string(), "--json", "--nu", "0.8"},
-                                    dir_->path());
+  const auto chosen =
+      run_spinshear({"fit", campaign_->string(), "--json", "--nu", "0.8"}, dir_->path());
   ASSERT_EQ(chosen.exit_code, 0) << chosen.err;
   const auto only = nlohmann::json::parse(chosen.out);
   ASSERT_EQ(only["series"].size(), 1u);

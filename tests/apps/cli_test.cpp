@@ -21,7 +21,8 @@ Result run(const std::string& arguments, bool merge_stderr = true) {
   FILE* pipe = popen(command.c_str(), "r");
   std::string text;
   std::array<char, 4096> buffer{};
-  while (std::size_t n = std::fread(buffer.data(), 1, buffer.size(), pipe)) text.append(buffer.data(), n);
+  while (std::size_t n = std::fread(buffer.data(), 1, buffer.size(), pipe))
+    text.append(buffer.data(), n);
   const int status = pclose(pipe);
   const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return {code, text, text};
@@ -77,15 +78,18 @@ INSTANTIATE_TEST_SUITE_P(
     Item5, SimulateRefusesNotQuiteNumbers,
     ::testing::Values(
         NotQuiteANumber{"--mu ''", "invalid --mu: mu must be >= 0, got an empty value"},
-        NotQuiteANumber{"--seed -1", "invalid --seed: seed must be an integer >= 0, got '-1' (negative)"},
+        NotQuiteANumber{"--seed -1",
+                        "invalid --seed: seed must be an integer >= 0, got '-1' (negative)"},
         NotQuiteANumber{"--seed 18446744073709551616",
                         "invalid --seed: seed must be an integer >= 0, got '18446744073709551616' "
                         "(beyond 2^64 - 1)"},
         NotQuiteANumber{"--seed 1e23",
                         "invalid --seed: seed must be an integer >= 0, got '1e23' (not a plain "
                         "decimal integer)"},
-        NotQuiteANumber{"--box 0x10", "invalid --box: box must be >= 8 [a], got '0x10' (not a number)"},
-        NotQuiteANumber{"--box ' 16'", "invalid --box: box must be >= 8 [a], got ' 16' (not a number)"},
+        NotQuiteANumber{"--box 0x10",
+                        "invalid --box: box must be >= 8 [a], got '0x10' (not a number)"},
+        NotQuiteANumber{"--box ' 16'",
+                        "invalid --box: box must be >= 8 [a], got ' 16' (not a number)"},
         NotQuiteANumber{"--dt 1e999", "(too large or too small for a double)"},
         NotQuiteANumber{"--sample-interval 5.0", "(not a plain decimal integer)"}));
 
@@ -97,8 +101,9 @@ TEST(ExitCodes, UsageErrorsExit2AFailedRunExits1) {
     const Result r = run(usage);
     EXPECT_EQ(r.exit_code, 2) << "spinshear " << usage << ": " << r.output;
   }
-  const Result unstable = run("simulate --quiet --box 10 --nu 0.8 --gamma-dot 1 --dt 0.19 "
-                              "--warmup-strain 1 --measure-strain 100 --sample-interval 1");
+  const Result unstable =
+      run("simulate --quiet --box 10 --nu 0.8 --gamma-dot 1 --dt 0.19 "
+          "--warmup-strain 1 --measure-strain 100 --sample-interval 1");
   EXPECT_EQ(unstable.exit_code, 1) << unstable.output;
   EXPECT_NE(unstable.output.find("unstable"), std::string::npos) << unstable.output;
   EXPECT_EQ(run("simulate --help").exit_code, 0);
@@ -130,16 +135,17 @@ TEST(Memory, AHugeBoxIsRefusedBeforeAnythingIsAllocated) {
 }
 
 TEST(Simulate, JsonSummaryHasEveryRequiredField) {
-  const Result r = run("simulate --quiet --json --nu 0.6 --box 12 --gamma-dot 0.02 --warmup-strain 0.5 "
-                       "--measure-strain 1 --sample-every 10",
-                       false);
+  const Result r =
+      run("simulate --quiet --json --nu 0.6 --box 12 --gamma-dot 0.02 --warmup-strain 0.5 "
+          "--measure-strain 1 --sample-every 10",
+          false);
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const auto j = nlohmann::json::parse(r.out);
   for (const char* key : {"N", "nu", "steps", "wall_seconds", "particle_steps_per_second"})
     EXPECT_TRUE(j.contains(key)) << key;
-  for (const char* key : {"sigma_plus", "sigma_minus", "sigma_plus_kinetic", "sigma_plus_contact",
-                          "pressure", "pressure_contact", "T_t", "T_r", "R", "Phi", "dissipation", "Z",
-                          "g0"}) {
+  for (const char* key :
+       {"sigma_plus", "sigma_minus", "sigma_plus_kinetic", "sigma_plus_contact", "pressure",
+        "pressure_contact", "T_t", "T_r", "R", "Phi", "dissipation", "Z", "g0"}) {
     ASSERT_TRUE(j.contains(key)) << key;
     EXPECT_TRUE(j[key]["mean"].is_number()) << key;
     EXPECT_TRUE(j[key]["stderr"].is_number()) << key;
@@ -150,11 +156,13 @@ TEST(Simulate, JsonSummaryHasEveryRequiredField) {
 }
 
 TEST(Simulate, TableShowsBagnoldValuesAndProgressGoesToStderr) {
-  const Result quiet_stdout = run("simulate --box 12 --gamma-dot 0.005 --warmup-strain 0.1 --measure-strain 0.2", false);
+  const Result quiet_stdout =
+      run("simulate --box 12 --gamma-dot 0.005 --warmup-strain 0.1 --measure-strain 0.2", false);
   ASSERT_EQ(quiet_stdout.exit_code, 0);
   EXPECT_NE(quiet_stdout.out.find("Bagnold"), std::string::npos);
   EXPECT_EQ(quiet_stdout.out.find("ETA"), std::string::npos) << "progress must not go to stdout";
-  const Result both = run("simulate --box 12 --gamma-dot 0.005 --warmup-strain 0.1 --measure-strain 0.2");
+  const Result both =
+      run("simulate --box 12 --gamma-dot 0.005 --warmup-strain 0.1 --measure-strain 0.2");
   EXPECT_NE(both.output.find("ETA"), std::string::npos) << "progress goes to stderr";
 }
 

@@ -50,7 +50,9 @@ CollisionRecord collide(double mu, double theta, FrictionRule rule, double speed
   return recorder.records.empty() ? CollisionRecord{} : recorder.records.front();
 }
 
-double roughness(const CollisionRecord& r) { return -r.post.xi_t / r.pre.xi_t; }
+double roughness(const CollisionRecord& r) {
+  return -r.post.xi_t / r.pre.xi_t;
+}
 
 TEST(BinaryCollision, HeadOnFrictionlessIsElastic) {
   const CollisionRecord r = collide(0.0, 0.0, FrictionRule::capped);
@@ -99,7 +101,9 @@ TEST(BinaryCollision, DampedSlidingBranchFollowsWaltonBraun) {
 }
 
 // ϑ0 where the sliding branch meets β0 = 0: tan ϑ0 = (1 + 1/K) μ (1 + e) = 6 μ.
-double walton_braun(double mu, double theta) { return -1.0 + 6.0 * mu / std::tan(theta); }
+double walton_braun(double mu, double theta) {
+  return -1.0 + 6.0 * mu / std::tan(theta);
+}
 
 // The tolerance: during the contact (t_c = π/√2) the normal turns by about
 // v sin ϑ t_c / (2a) ≈ 0.011 rad at v = 0.01, which shifts ξ̌_t along ť by O(ϑ-turn × ξ),

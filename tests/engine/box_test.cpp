@@ -1,7 +1,7 @@
+#include "spinshear/engine/box.hpp"
+
 #include <gtest/gtest.h>
 #include <quadmath.h>
-
-#include "spinshear/engine/box.hpp"
 
 namespace spinshear::engine {
 namespace {
@@ -9,7 +9,8 @@ namespace {
 // Reference Δ = L frac(step γ̇ Δt) in quad precision: the product γ̇ Δt of two doubles is
 // exact in 113 bits, so this is exact at double resolution for any step we use.
 double reference_offset(double length, double gamma_dot, double dt, std::uint64_t step) {
-  const __float128 strain = static_cast<__float128>(step) * (static_cast<__float128>(gamma_dot) * dt);
+  const __float128 strain =
+      static_cast<__float128>(step) * (static_cast<__float128>(gamma_dot) * dt);
   return static_cast<double>((strain - floorq(strain)) * length);
 }
 
@@ -27,7 +28,8 @@ TEST(LeesEdwardsBox, OffsetStaysExactOverManySteps) {
 TEST(LeesEdwardsBox, OffsetOfAnExactBinaryRateIsExact) {
   // γ̇ Δt = 2^-17: Δ/L = frac(step / 2^17) exactly.
   const LeesEdwardsBox box(64.0, 0x1p-10, 0x1p-7);
-  for (std::uint64_t step : {1ull, 131'071ull, 131'072ull, 131'073ull, 100'000'000ull, 1'000'000'000ull}) {
+  for (std::uint64_t step :
+       {1ull, 131'071ull, 131'072ull, 131'073ull, 100'000'000ull, 1'000'000'000ull}) {
     const double exact = 64.0 * static_cast<double>(step % 131'072ull) / 131'072.0;
     EXPECT_EQ(box.offset(step), exact) << "step " << step;
   }

@@ -61,8 +61,8 @@ inline BruteForces brute_force(const engine::Simulation& sim) {
 }
 
 /// Pairs closer than `radius` by brute force, as (i, j) with i < j.
-inline std::vector<std::pair<std::uint32_t, std::uint32_t>> brute_pairs(const engine::Simulation& sim,
-                                                                        double radius) {
+inline std::vector<std::pair<std::uint32_t, std::uint32_t>> brute_pairs(
+    const engine::Simulation& sim, double radius) {
   std::vector<std::pair<std::uint32_t, std::uint32_t>> pairs;
   const auto& p = sim.particles();
   for (std::uint32_t i = 0; i < p.size(); ++i)

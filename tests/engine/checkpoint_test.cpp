@@ -1,9 +1,10 @@
 // A checkpoint taken in the middle of the window, collisions open, restores bit for bit.
+#include "spinshear/engine/checkpoint.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cstring>
 
-#include "spinshear/engine/checkpoint.hpp"
 #include "spinshear/engine/protocol.hpp"
 
 namespace spinshear::engine {
@@ -36,8 +37,9 @@ RunProtocol protocol() {
 
 bool same(const CollisionRecord& a, const CollisionRecord& b) {
   return a.i == b.i && a.j == b.j && a.first_step == b.first_step && a.last_step == b.last_step &&
-         std::memcmp(&a.pre, &b.pre, sizeof a.pre) == 0 && std::memcmp(&a.post, &b.post, sizeof a.post) == 0 &&
-         a.max_overlap == b.max_overlap && a.interference == b.interference && a.complete == b.complete;
+         std::memcmp(&a.pre, &b.pre, sizeof a.pre) == 0 &&
+         std::memcmp(&a.post, &b.post, sizeof a.post) == 0 && a.max_overlap == b.max_overlap &&
+         a.interference == b.interference && a.complete == b.complete;
 }
 
 TEST(Checkpoint, RestoredMidWindowRunEqualsTheUninterruptedOne) {
@@ -74,7 +76,8 @@ TEST(Checkpoint, RestoredMidWindowRunEqualsTheUninterruptedOne) {
   std::vector<CollisionRecord> joined = first_records.records;
   joined.insert(joined.end(), second_records.records.begin(), second_records.records.end());
   ASSERT_EQ(joined.size(), straight_records.records.size());
-  for (std::size_t k = 0; k < joined.size(); ++k) EXPECT_TRUE(same(joined[k], straight_records.records[k])) << k;
+  for (std::size_t k = 0; k < joined.size(); ++k)
+    EXPECT_TRUE(same(joined[k], straight_records.records[k])) << k;
   const Summary a = straight_measurement.summary(), b = resumed_measurement.summary();
   for (std::size_t k = 0; k < kObservableCount; ++k) {
     EXPECT_EQ(a.observables[k].mean, b.observables[k].mean) << name(static_cast<Observable>(k));
@@ -93,7 +96,8 @@ TEST(Checkpoint, ForeignOrDamagedBytesAreRefusedAndChangeNothing) {
   Simulation other(scene());
   Measurement other_measurement(other);
   const auto before = other.particles().x;
-  std::vector<std::uint8_t> truncated(bytes.begin(), bytes.begin() + static_cast<long>(bytes.size() / 2));
+  std::vector<std::uint8_t> truncated(bytes.begin(),
+                                      bytes.begin() + static_cast<long>(bytes.size() / 2));
   EXPECT_THROW(restore_checkpoint(truncated, other, other_measurement), CheckpointError);
   std::vector<std::uint8_t> garbage(64, 7);
   EXPECT_THROW(restore_checkpoint(garbage, other, other_measurement), CheckpointError);

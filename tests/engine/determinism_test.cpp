@@ -24,8 +24,9 @@ bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
 }
 
 bool same_state(const Particles& a, const Particles& b) {
-  return same_bits(a.x, b.x) && same_bits(a.y, b.y) && same_bits(a.vx, b.vx) && same_bits(a.vy, b.vy) &&
-         same_bits(a.omega, b.omega) && same_bits(a.fx, b.fx) && same_bits(a.torque, b.torque);
+  return same_bits(a.x, b.x) && same_bits(a.y, b.y) && same_bits(a.vx, b.vx) &&
+         same_bits(a.vy, b.vy) && same_bits(a.omega, b.omega) && same_bits(a.fx, b.fx) &&
+         same_bits(a.torque, b.torque);
 }
 
 Summary run_once() {
@@ -43,7 +44,9 @@ TEST(Determinism, TwoRunsGiveBitwiseIdenticalSummaries) {
   const Summary a = run_once(), b = run_once();
   for (std::size_t k = 0; k < kObservableCount; ++k) {
     EXPECT_EQ(std::memcmp(&a.observables[k].mean, &b.observables[k].mean, sizeof(double)), 0);
-    EXPECT_EQ(std::memcmp(&a.observables[k].standard_error, &b.observables[k].standard_error, sizeof(double)), 0);
+    EXPECT_EQ(std::memcmp(&a.observables[k].standard_error, &b.observables[k].standard_error,
+                          sizeof(double)),
+              0);
   }
   EXPECT_TRUE(same_bits(a.gr_g, b.gr_g));
   EXPECT_EQ(a.g0.mean, b.g0.mean);

@@ -77,10 +77,11 @@ TEST(NeighbourList, HoldsEveryContactUnderLeesEdwardsDrift) {
     sim.advance(1);
     const auto& list = sim.neighbour_list();
     std::set<std::pair<std::uint32_t, std::uint32_t>> listed;
-    for (std::size_t k = 0; k < list.pair_count(); ++k) listed.emplace(list.first[k], list.second[k]);
+    for (std::size_t k = 0; k < list.pair_count(); ++k)
+      listed.emplace(list.first[k], list.second[k]);
     for (const auto& pair : testing::brute_pairs(sim, list.guard_radius())) {
-      ASSERT_TRUE(listed.count(pair)) << "pair " << pair.first << "," << pair.second
-                                      << " missing at step " << sim.step_count();
+      ASSERT_TRUE(listed.count(pair))
+          << "pair " << pair.first << "," << pair.second << " missing at step " << sim.step_count();
       ++checked_contacts;
     }
   }

@@ -101,8 +101,10 @@ TEST(SignFriction, ChatterIsBoundedAndMeasuredAgainstTheCappedRule) {
   const Summary sign = shear(s, 1.0, 4.0);
   EXPECT_GT(sign[Observable::dissipation_halfstep].mean, 1.3 * sign[Observable::dissipation].mean)
       << "the sign law's chatter should show in the half-step estimate";
-  EXPECT_LT(capped[Observable::dissipation_halfstep].mean, 1.5 * capped[Observable::dissipation].mean);
-  EXPECT_LT(sign[Observable::dissipation].mean, 3.0 * sign[Observable::Phi].mean) << "chatter must stay bounded";
+  EXPECT_LT(capped[Observable::dissipation_halfstep].mean,
+            1.5 * capped[Observable::dissipation].mean);
+  EXPECT_LT(sign[Observable::dissipation].mean, 3.0 * sign[Observable::Phi].mean)
+      << "chatter must stay bounded";
   EXPECT_TRUE(std::isfinite(sign[Observable::T_r].mean));
   EXPECT_LT(sign.max_overlap, 0.2);
 }
@@ -156,7 +158,8 @@ TEST(LeesEdwards, ContactAcrossTheBoundaryWhileTheOffsetWraps) {
     sim.advance(1);  // crosses step 1000, where Δ goes from ≈ L to ≈ 0
     const auto reference = testing::brute_force(sim);
     sim.evaluate_forces_now();
-    EXPECT_GT(std::abs(sim.particles().fy[0]), 0.1) << "still touching at step " << sim.step_count();
+    EXPECT_GT(std::abs(sim.particles().fy[0]), 0.1)
+        << "still touching at step " << sim.step_count();
     EXPECT_NEAR(sim.particles().fy[0], reference.fy[0], 1e-13);
     EXPECT_NEAR(sim.particles().fx[0], reference.fx[0], 1e-13);
   }
@@ -245,7 +248,8 @@ TEST(Instability, NonFiniteVelocityStopsTheRunAtTheStepItAppears) {
       FAIL() << "expected an InstabilityError for a velocity " << bad;
     } catch (const InstabilityError& e) {
       const std::string message = e.what();
-      EXPECT_NE(message.find("at step " + std::to_string(start + 1) + ":"), std::string::npos) << message;
+      EXPECT_NE(message.find("at step " + std::to_string(start + 1) + ":"), std::string::npos)
+          << message;
       EXPECT_NE(message.find("non-finite"), std::string::npos) << message;
       EXPECT_NE(message.find("smaller dt"), std::string::npos) << message;
     }

@@ -25,7 +25,8 @@ TEST_P(Placement, NoOverlapAtStepZero) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(AreaFractions, Placement, ::testing::Values(0.05, 0.3, 0.7, 0.8, 0.82, 0.85));
+INSTANTIATE_TEST_SUITE_P(AreaFractions, Placement,
+                         ::testing::Values(0.05, 0.3, 0.7, 0.8, 0.82, 0.85));
 
 TEST(Placement, ImpossibleDensePackingIsAClearError) {
   Scene s;

@@ -1,8 +1,8 @@
+#include "spinshear/engine/scene.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
-
-#include "spinshear/engine/scene.hpp"
 
 namespace spinshear::engine {
 namespace {
@@ -47,7 +47,8 @@ INSTANTIATE_TEST_SUITE_P(
                       InvalidCase{"tau", [](Scene& s) { s.tau = std::nan(""); }, "finite"},
                       InvalidCase{"restitution", [](Scene& s) { s.restitution = 0.0; }, "(0, 1]"},
                       InvalidCase{"restitution", [](Scene& s) { s.restitution = 1.01; }, "(0, 1]"},
-                      InvalidCase{"restitution", [](Scene& s) { s.restitution = std::nan(""); }, "(0, 1]"}));
+                      InvalidCase{"restitution", [](Scene& s) { s.restitution = std::nan(""); },
+                                  "(0, 1]"}));
 
 TEST(Scene, EffectsFollowTheParameters) {
   Scene s;

@@ -1,9 +1,10 @@
+#include "spinshear/engine/statistics.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 
 #include "spinshear/engine/random.hpp"
-#include "spinshear/engine/statistics.hpp"
 
 namespace spinshear::engine {
 namespace {
@@ -30,7 +31,8 @@ TEST(BlockAverage, CorrelatedSeriesNeedsLongerBlocks) {
   }
   const BlockEstimate e = block_average(series);
   const double sigma_x = 1.0 / std::sqrt(1.0 - phi * phi);
-  const double expected = sigma_x * std::sqrt((1.0 + phi) / (1.0 - phi) / static_cast<double>(series.size()));
+  const double expected =
+      sigma_x * std::sqrt((1.0 + phi) / (1.0 - phi) / static_cast<double>(series.size()));
   EXPECT_NEAR(e.standard_error, expected, 0.2 * expected);
   EXPECT_GE(e.block_length, 32u);
   EXPECT_GE(e.blocks, OnlineBlocking::kMinBlocks);

@@ -36,7 +36,8 @@ void expect_balances(const Summary& m, double tau_scaled) {
   ASSERT_GT(m[O::dissipation].mean, 0.0);
   // Φ − D − D_n within 3 standard errors, and small against Φ itself.
   EXPECT_LT(std::abs(energy.mean), 3.0 * energy.standard_error + 1e-3 * phi.mean)
-      << "Phi " << phi.mean << " D " << m[O::dissipation].mean << " D_n " << m[O::dissipation_normal].mean;
+      << "Phi " << phi.mean << " D " << m[O::dissipation].mean << " D_n "
+      << m[O::dissipation_normal].mean;
   EXPECT_LT(std::abs(phi.mean - dissipation), 0.05 * phi.mean);
   // σ_− + n I τ̃ / 2 within 3 standard errors.
   const auto& spin = m[O::spin_balance_residual];
@@ -59,7 +60,9 @@ TEST(SteadyState, BalancesWithoutTorque) {
   expect_balances(m, 0.0);
 }
 
-TEST(SteadyState, BalancesWithTorque) { expect_balances(steady_state(5.0, 22), 5.0); }
+TEST(SteadyState, BalancesWithTorque) {
+  expect_balances(steady_state(5.0, 22), 5.0);
+}
 
 // Normal damping: the dashpot takes its share, Φ = D + D_n.
 TEST(SteadyState, BalancesWithNormalDamping) {
@@ -68,7 +71,9 @@ TEST(SteadyState, BalancesWithNormalDamping) {
   expect_balances(m, 0.0);
 }
 
-TEST(SteadyState, BalancesWithReversedTorque) { expect_balances(steady_state(-5.0, 23), -5.0); }
+TEST(SteadyState, BalancesWithReversedTorque) {
+  expect_balances(steady_state(-5.0, 23), -5.0);
+}
 
 }  // namespace
 }  // namespace spinshear::engine

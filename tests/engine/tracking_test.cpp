@@ -67,11 +67,13 @@ TEST(Tracking, FirstLastStepsAndInterferenceMatchABruteForceBookkeeping) {
         others.insert(neighbours[pair.second].begin(), neighbours[pair.second].end());
         others.erase(pair.first);
         others.erase(pair.second);
-        it->second.interference = std::max<std::uint32_t>(it->second.interference, static_cast<std::uint32_t>(others.size()));
+        it->second.interference = std::max<std::uint32_t>(
+            it->second.interference, static_cast<std::uint32_t>(others.size()));
         const auto& p = sim.particles();
         const auto d = sim.box().minimum_image(p.x[pair.second] - p.x[pair.first],
                                                p.y[pair.second] - p.y[pair.first], sim.offset());
-        it->second.max_overlap = std::max(it->second.max_overlap, 2.0 - std::sqrt(d.dx * d.dx + d.dy * d.dy));
+        it->second.max_overlap =
+            std::max(it->second.max_overlap, 2.0 - std::sqrt(d.dx * d.dx + d.dy * d.dy));
       }
     }
     if (sim.neighbour_list().builds() != builds && !open.empty()) ++builds_with_open_collisions;

@@ -1,13 +1,14 @@
 // execute_run: a run goes into a store completely, only what is recorded is computed, and an
 // interrupted run resumes to exactly the store an uninterrupted run writes.
+#include "spinshear/runner/execute_run.hpp"
+
 #include <gtest/gtest.h>
 
 #include <cmath>
 
-#include "spinshear/engine/protocol.hpp"
-#include "spinshear/runner/execute_run.hpp"
-#include "spinshear/schema/run_store.hpp"
 #include "../schema/test_support.hpp"
+#include "spinshear/engine/protocol.hpp"
+#include "spinshear/schema/run_store.hpp"
 
 namespace spinshear::schema {
 namespace {
@@ -53,16 +54,18 @@ TEST(ExecuteRun, WritesTheWholeRun) {
   EXPECT_EQ(result.steps, total);
 
   // The run's row: parameters as given and as realised, and its bookkeeping.
-  const auto row = dump(file,
-                        "SELECT run_id, canonical, N, nu_requested, mu, tau, torque_given_as, seed, "
-                        "status, steps, sessions, record_collisions, record_samples, record_gr, "
-                        "finished_at IS NOT NULL, code_version <> '', host <> '', "
-                        "particle_steps_per_second > 0 FROM runs");
+  const auto row =
+      dump(file,
+           "SELECT run_id, canonical, N, nu_requested, mu, tau, torque_given_as, seed, "
+           "status, steps, sessions, record_collisions, record_samples, record_gr, "
+           "finished_at IS NOT NULL, code_version <> '', host <> '', "
+           "particle_steps_per_second > 0 FROM runs");
   ASSERT_EQ(row.size(), 1u);
   char expected[512];
-  std::snprintf(expected, sizeof expected, "%s|%s|89|%a|%a|%a|tau_scaled|11|complete|%llu|1|1|1|1|1|1|1|1",
-                spec.id().c_str(), spec.canonical().c_str(), spec.scene.nu, spec.scene.mu,
-                spec.scene.tau, static_cast<unsigned long long>(total));
+  std::snprintf(expected, sizeof expected,
+                "%s|%s|89|%a|%a|%a|tau_scaled|11|complete|%llu|1|1|1|1|1|1|1|1", spec.id().c_str(),
+                spec.canonical().c_str(), spec.scene.nu, spec.scene.mu, spec.scene.tau,
+                static_cast<unsigned long long>(total));
   EXPECT_EQ(row[0], expected);
   EXPECT_DOUBLE_EQ(std::stod(scalar(file, "SELECT printf('%.17g', nu) FROM runs")),
                    spec.scene.realised_nu());
@@ -71,7 +74,8 @@ TEST(ExecuteRun, WritesTheWholeRun) {
   // The summary reads back exactly.
   Store store(file);
   expect_same_summary(load_summary(store, 1), result.summary);
-  EXPECT_EQ(scalar(file, "SELECT count(*) FROM summaries"), std::to_string(engine::kObservableCount + 1));
+  EXPECT_EQ(scalar(file, "SELECT count(*) FROM summaries"),
+            std::to_string(engine::kObservableCount + 1));
 
   // Every sample of the window, in order, with the engine's values.
   const std::uint64_t samples = spec.protocol.measure_steps / spec.protocol.sample_interval;
@@ -80,8 +84,10 @@ TEST(ExecuteRun, WritesTheWholeRun) {
             std::to_string(samples) + "|" +
                 std::to_string(spec.protocol.warmup_steps + spec.protocol.sample_interval) + "|" +
                 std::to_string(total));
-  EXPECT_DOUBLE_EQ(std::stod(scalar(file, "SELECT printf('%.17g', avg(sigma_plus)) FROM samples")),
-                   std::stod(scalar(file, "SELECT printf('%.17g', mean) FROM summaries WHERE observable = 'sigma_plus'")));
+  EXPECT_DOUBLE_EQ(
+      std::stod(scalar(file, "SELECT printf('%.17g', avg(sigma_plus)) FROM samples")),
+      std::stod(scalar(
+          file, "SELECT printf('%.17g', mean) FROM summaries WHERE observable = 'sigma_plus'")));
 
   // Every collision started in the window (after the configuration at its first step, in which
   // touching pairs are not new, up to its last), i < j, complete ones with a post state.
@@ -92,13 +98,19 @@ TEST(ExecuteRun, WritesTheWholeRun) {
                              std::to_string(spec.protocol.warmup_steps) + " OR first_step > " +
                              std::to_string(total) + " OR i >= j OR last_step < first_step"),
             "0");
-  EXPECT_EQ(scalar(file, "SELECT count(*) FROM collisions WHERE complete = 1 AND post_xi_t IS NULL"), "0");
-  EXPECT_EQ(scalar(file, "SELECT count(*) FROM collisions WHERE complete = 0 AND post_xi_t IS NOT NULL"), "0");
+  EXPECT_EQ(
+      scalar(file, "SELECT count(*) FROM collisions WHERE complete = 1 AND post_xi_t IS NULL"),
+      "0");
+  EXPECT_EQ(
+      scalar(file, "SELECT count(*) FROM collisions WHERE complete = 0 AND post_xi_t IS NOT NULL"),
+      "0");
   EXPECT_EQ(scalar(file, "SELECT count(*) > 0 FROM collisions WHERE interference > 0"), "1");
 
   // g(r) and profiles; no checkpoint is left behind.
-  EXPECT_EQ(scalar(file, "SELECT count(*) FROM pair_distribution"), std::to_string(result.summary.gr_g.size()));
-  EXPECT_EQ(scalar(file, "SELECT count(*) FROM profiles"), std::to_string(result.summary.profile.size()));
+  EXPECT_EQ(scalar(file, "SELECT count(*) FROM pair_distribution"),
+            std::to_string(result.summary.gr_g.size()));
+  EXPECT_EQ(scalar(file, "SELECT count(*) FROM profiles"),
+            std::to_string(result.summary.profile.size()));
   EXPECT_EQ(scalar(file, "SELECT count(*) FROM checkpoints"), "0");
 }
 
@@ -114,8 +126,11 @@ TEST(ExecuteRun, StoresOnlyWhatIsRecorded) {
   EXPECT_EQ(scalar(file, "SELECT count(*) FROM samples"), "0");
   EXPECT_EQ(scalar(file, "SELECT count(*) FROM pair_distribution"), "0");
   EXPECT_EQ(scalar(file, "SELECT count(*) FROM summaries WHERE observable = 'g0'"), "0");
-  EXPECT_EQ(scalar(file, "SELECT record_collisions, record_samples, record_gr, gr_interval FROM runs"), "0|0|0|0");
-  EXPECT_EQ(scalar(file, "SELECT count(*) FROM summaries"), std::to_string(engine::kObservableCount));
+  EXPECT_EQ(
+      scalar(file, "SELECT record_collisions, record_samples, record_gr, gr_interval FROM runs"),
+      "0|0|0|0");
+  EXPECT_EQ(scalar(file, "SELECT count(*) FROM summaries"),
+            std::to_string(engine::kObservableCount));
 }
 
 TEST(ExecuteRun, RecordingChangesNoResult) {
@@ -176,7 +191,8 @@ TEST(ExecuteRun, ResumesAfterEveryInterruptionToTheUninterruptedStore) {
     EXPECT_GT(r.steps, last_step);
     EXPECT_EQ(r.resumed_from_step, last_step);
     last_step = r.steps;
-    EXPECT_EQ(scalar(file, "SELECT status, steps FROM runs"), "interrupted|" + std::to_string(r.steps));
+    EXPECT_EQ(scalar(file, "SELECT status, steps FROM runs"),
+              "interrupted|" + std::to_string(r.steps));
     EXPECT_EQ(scalar(file, "SELECT step FROM checkpoints"), std::to_string(r.steps));
     ASSERT_LT(sessions, 50);
   }
@@ -291,14 +307,17 @@ TEST(ExecuteRun, AnUnstableRunWritesNothingNonFinite) {
   options.checkpoint_every_steps = 20;  // commit often, so rows exist before the failure
   EXPECT_THROW(execute_run(spec, file, options), engine::InstabilityError);
   EXPECT_EQ(scalar(file, "SELECT status FROM runs"), "failed");
-  EXPECT_NE(scalar(file, "SELECT count(*) FROM samples"), "0") << "rows were committed before the failure";
+  EXPECT_NE(scalar(file, "SELECT count(*) FROM samples"), "0")
+      << "rows were committed before the failure";
   // SQLite keeps a NaN as NULL and an infinity as ±Inf: neither may be in a measured column.
-  EXPECT_EQ(scalar(file, "SELECT count(*) FROM samples WHERE sigma_plus IS NULL OR T_t IS NULL "
-                         "OR abs(sigma_plus) > 1e300 OR abs(Phi) > 1e300 OR max_overlap IS NULL"),
+  EXPECT_EQ(scalar(file,
+                   "SELECT count(*) FROM samples WHERE sigma_plus IS NULL OR T_t IS NULL "
+                   "OR abs(sigma_plus) > 1e300 OR abs(Phi) > 1e300 OR max_overlap IS NULL"),
             "0");
-  EXPECT_EQ(scalar(file, "SELECT count(*) FROM collisions WHERE abs(pre_xi_n) > 1e300 OR "
-                         "abs(pre_xi_t) > 1e300 OR abs(coalesce(post_xi_t, 0)) > 1e300 OR "
-                         "max_overlap > 1e300"),
+  EXPECT_EQ(scalar(file,
+                   "SELECT count(*) FROM collisions WHERE abs(pre_xi_n) > 1e300 OR "
+                   "abs(pre_xi_t) > 1e300 OR abs(coalesce(post_xi_t, 0)) > 1e300 OR "
+                   "max_overlap > 1e300"),
             "0");
 }
 

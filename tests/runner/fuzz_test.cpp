@@ -76,7 +76,7 @@ std::vector<std::string> invalid_texts(const Parameter& p, std::mt19937_64& rand
       texts.insert(texts.end(), {"CAPPED", "capped ", "none", "1"});
       break;
     case ParameterType::flag:
-      break;  // written through --record and record = {..}, fuzzed below
+      break;                       // written through --record and record = {..}, fuzzed below
     case ParameterType::interval:  // steps (an integer) or a strain (a number with a fraction)
       texts.insert(texts.end(), {"0", "-1", "0.0", "-0.5", "nan", "inf", "-inf", "1e400",
                                  "18446744073709551616", "1e-300", "1e300", "- 1"});

@@ -266,8 +266,8 @@ TEST(CampaignErrors, MissingSeedIsAnErrorAndAMissingAxisTakesTheDefaultOfSimulat
   const auto errors = errors_of(text);
   EXPECT_TRUE(contains(error_about(errors, "campaign.seed").message, "missing"));
   EXPECT_EQ(errors.size(), 1u) << errors.front().to_string();
-  const Campaign c = parse_campaign("[campaign]\nseed = 1\n" + text.substr(text.find("[scene]")),
-                                    "test.toml");
+  const Campaign c =
+      parse_campaign("[campaign]\nseed = 1\n" + text.substr(text.find("[scene]")), "test.toml");
   ASSERT_EQ(c.runs.size(), 1u);
   EXPECT_EQ(c.runs[0].spec.scene.gamma_dot,
             std::get<double>(spinshear::schema::find_parameter("gamma_dot")->default_value));

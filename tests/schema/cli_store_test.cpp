@@ -25,17 +25,50 @@ using testing::TempDir;
 using Clock = std::chrono::steady_clock;
 
 // A run of about a second in the release build: 89 disks, 160k steps, every record.
-std::vector<std::string> long_run(const std::filesystem::path& db, const std::string& checkpoint_every) {
-  return {"simulate", "--db", db.string(), "--record", "collisions,samples,gr", "--box", "20",
-          "--gamma-dot", "1e-2", "--warmup-strain", "0.5", "--measure-strain", "15",
-          "--sample-every", "20", "--seed", "5", "--checkpoint-every", checkpoint_every,
-          "--checkpoint-seconds", "0"};
+std::vector<std::string> long_run(const std::filesystem::path& db,
+                                  const std::string& checkpoint_every) {
+  return {"simulate",
+          "--db",
+          db.string(),
+          "--record",
+          "collisions,samples,gr",
+          "--box",
+          "20",
+          "--gamma-dot",
+          "1e-2",
+          "--warmup-strain",
+          "0.5",
+          "--measure-strain",
+          "15",
+          "--sample-every",
+          "20",
+          "--seed",
+          "5",
+          "--checkpoint-every",
+          checkpoint_every,
+          "--checkpoint-seconds",
+          "0"};
 }
 
 std::vector<std::string> short_run(const std::filesystem::path& db) {
-  return {"simulate", "--quiet", "--db", db.string(), "--record", "all", "--box", "20",
-          "--gamma-dot", "1e-2", "--warmup-strain", "0.5", "--measure-strain", "1",
-          "--sample-every", "20", "--checkpoint-every", "400"};
+  return {"simulate",
+          "--quiet",
+          "--db",
+          db.string(),
+          "--record",
+          "all",
+          "--box",
+          "20",
+          "--gamma-dot",
+          "1e-2",
+          "--warmup-strain",
+          "0.5",
+          "--measure-strain",
+          "1",
+          "--sample-every",
+          "20",
+          "--checkpoint-every",
+          "400"};
 }
 
 std::string describe(const ProcessResult& r) {
@@ -53,7 +86,8 @@ TEST(CliStore, SigkillAtRandomMomentsThenRerunGivesTheUninterruptedStore) {
   ASSERT_EQ(scalar(reference, "SELECT status FROM runs"), "complete");
 
   const auto seed = std::random_device{}();
-  SCOPED_TRACE("random seed " + std::to_string(seed) + ", reference run " + std::to_string(seconds) + " s");
+  SCOPED_TRACE("random seed " + std::to_string(seed) + ", reference run " +
+               std::to_string(seconds) + " s");
   std::mt19937 random(seed);
   // Each kill lands within the first third of the run's duration, so several land mid-run
   // before the work is done: at start-up, during the warm-up, in a transaction, anywhere.
@@ -111,26 +145,32 @@ TEST(CliStore, JsonNamesTheRunAndTheStoreAndARerunReadsItBack) {
   const ProcessResult first = run_spinshear(arguments, dir.path());
   ASSERT_EQ(first.exit_code, 0) << describe(first);
   EXPECT_NE(first.out.find("\"run_id\": \"" + scalar(file, "SELECT run_id FROM runs") + "\""),
-            std::string::npos) << first.out;
+            std::string::npos)
+      << first.out;
   EXPECT_NE(first.out.find("\"outcome\": \"completed\""), std::string::npos) << first.out;
   EXPECT_NE(first.out.find("\"collisions\": " + scalar(file, "SELECT count(*) FROM collisions")),
-            std::string::npos) << first.out;
+            std::string::npos)
+      << first.out;
   const auto stored = testing::results_of(file);
   const ProcessResult second = run_spinshear(arguments, dir.path());
   ASSERT_EQ(second.exit_code, 0) << describe(second);
   EXPECT_NE(second.out.find("\"outcome\": \"already_complete\""), std::string::npos) << second.out;
-  const auto sigma = [](const std::string& json) { return json.substr(json.find("\"sigma_plus\"")); };
+  const auto sigma = [](const std::string& json) {
+    return json.substr(json.find("\"sigma_plus\""));
+  };
   EXPECT_EQ(sigma(second.out).substr(0, 200), sigma(first.out).substr(0, 200));
   EXPECT_EQ(testing::results_of(file), stored);
 }
 
 TEST(CliStore, RecordingCollisionsWithoutAStoreIsAnError) {
   TempDir dir;
-  const ProcessResult r = run_spinshear({"simulate", "--quiet", "--box", "12", "--record", "collisions"}, dir.path());
+  const ProcessResult r =
+      run_spinshear({"simulate", "--quiet", "--box", "12", "--record", "collisions"}, dir.path());
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.err.find("--record"), std::string::npos) << describe(r);
   EXPECT_NE(r.err.find("--db"), std::string::npos) << describe(r);
-  const ProcessResult bad = run_spinshear({"simulate", "--quiet", "--box", "12", "--record", "colisions"}, dir.path());
+  const ProcessResult bad =
+      run_spinshear({"simulate", "--quiet", "--box", "12", "--record", "colisions"}, dir.path());
   EXPECT_NE(bad.exit_code, 0);
   EXPECT_NE(bad.err.find("unknown record 'colisions'"), std::string::npos) << describe(bad);
 }
@@ -148,7 +188,9 @@ TEST(CliStore, BadFilesAreRefusedByNameAndLeftIntact) {
        [](const auto& f) { testing::write_text(f, "a spreadsheet, perhaps\n1,2,3\n"); },
        "not an SQLite database"},
       {"other-app.sqlite",
-       [](const auto& f) { testing::raw_execute(f, "CREATE TABLE t (x); INSERT INTO t VALUES (42)"); },
+       [](const auto& f) {
+         testing::raw_execute(f, "CREATE TABLE t (x); INSERT INTO t VALUES (42)");
+       },
        "not a spinshear store"},
       {"newer.sqlite",
        [&dir](const auto& f) {
@@ -202,9 +244,10 @@ TEST(CliStore, AReadOnlyFolderIsAClearErrorAndItsStoreStaysIntact) {
   const auto existing = folder / "done.sqlite";
   ASSERT_EQ(run_spinshear(short_run(existing), dir.path()).exit_code, 0);
   const auto stored = testing::results_of(existing);
-  std::filesystem::permissions(folder, std::filesystem::perms::owner_read | std::filesystem::perms::owner_exec |
-                                           std::filesystem::perms::group_read | std::filesystem::perms::group_exec |
-                                           std::filesystem::perms::others_read | std::filesystem::perms::others_exec);
+  std::filesystem::permissions(
+      folder, std::filesystem::perms::owner_read | std::filesystem::perms::owner_exec |
+                  std::filesystem::perms::group_read | std::filesystem::perms::group_exec |
+                  std::filesystem::perms::others_read | std::filesystem::perms::others_exec);
   ProcessOptions unprivileged;
   unprivileged.drop_privileges = true;  // root writes anywhere: test as an ordinary user
 
@@ -218,7 +261,8 @@ TEST(CliStore, AReadOnlyFolderIsAClearErrorAndItsStoreStaysIntact) {
   // The complete run is read back from the archive, as tables and fit read it.
   const ProcessResult again = run_spinshear(short_run(existing), dir.path(), unprivileged);
   EXPECT_EQ(again.exit_code, 0) << describe(again);
-  EXPECT_NE(again.out.find("stored earlier; nothing was run"), std::string::npos) << describe(again);
+  EXPECT_NE(again.out.find("stored earlier; nothing was run"), std::string::npos)
+      << describe(again);
   const auto tables = dir / "tables";  // where the unprivileged user may write the tables
   std::filesystem::create_directory(tables);
   std::filesystem::permissions(tables, std::filesystem::perms::all);
@@ -295,16 +339,25 @@ TEST(CliMessages, ThePlacementHintFitsTheNuAskedAndItsBoxPlaces) {
   std::set<std::string> hints;
   for (const char* nu : {"0.85", "0.88"}) {
     SCOPED_TRACE(nu);
-    const std::vector<std::string> tight = {"simulate", "--quiet", "--nu", nu, "--box", "10",
-                                            "--gamma-dot", "1e-2", "--warmup-strain", "0",
-                                            "--measure-strain", "0.01"};
+    const std::vector<std::string> tight = {"simulate",
+                                            "--quiet",
+                                            "--nu",
+                                            nu,
+                                            "--box",
+                                            "10",
+                                            "--gamma-dot",
+                                            "1e-2",
+                                            "--warmup-strain",
+                                            "0",
+                                            "--measure-strain",
+                                            "0.01"};
     const ProcessResult refused = run_spinshear(tight, dir.path());
     ASSERT_NE(refused.exit_code, 0) << describe(refused);
     const std::string lead = std::string("nu = ") + nu + " fits a lattice at L = ";
     const auto at = refused.err.find(lead);
     ASSERT_NE(at, std::string::npos) << describe(refused);
-    const std::string box = refused.err.substr(at + lead.size(),
-                                               refused.err.find(' ', at + lead.size()) - at - lead.size());
+    const std::string box = refused.err.substr(
+        at + lead.size(), refused.err.find(' ', at + lead.size()) - at - lead.size());
     hints.insert(box);
     auto placed = tight;
     placed[5] = box;  // the box the hint names

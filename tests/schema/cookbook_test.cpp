@@ -47,7 +47,8 @@ std::vector<Row> query(const std::filesystem::path& file, const std::string& sql
   int rc;
   while ((rc = sqlite3_step(s)) == SQLITE_ROW) {
     Row row;
-    for (int c = 0; c < sqlite3_column_count(s); ++c) row[sqlite3_column_name(s, c)] = testing::exact_text(s, c);
+    for (int c = 0; c < sqlite3_column_count(s); ++c)
+      row[sqlite3_column_name(s, c)] = testing::exact_text(s, c);
     rows.push_back(row);
   }
   const std::string message = sqlite3_errmsg(db);
@@ -83,7 +84,9 @@ class Cookbook : public ::testing::Test {
   }
   static std::filesystem::path campaign() { return *dir_ / "campaign.sqlite"; }
   static std::filesystem::path run_file() { return *dir_ / "a.sqlite"; }
-  static std::vector<std::string> blocks() { return sql_blocks(testing::read_text(SPINSHEAR_SCHEMA_DOC)); }
+  static std::vector<std::string> blocks() {
+    return sql_blocks(testing::read_text(SPINSHEAR_SCHEMA_DOC));
+  }
   static const std::string& block_with(const std::string& marker) {
     static const std::vector<std::string> all = blocks();
     for (const auto& b : all)
@@ -109,7 +112,8 @@ TEST_F(Cookbook, EveryQueryRunsAndReturnsRowsOnACampaignAndOnARunFile) {
 
 TEST_F(Cookbook, DistributionsAreNormalisedPerRun) {
   std::map<std::string, double> probability, density;
-  for (const Row& row : query(campaign(), block_with("AS n_int"))) probability[row.at("run")] += value(row, "probability");
+  for (const Row& row : query(campaign(), block_with("AS n_int")))
+    probability[row.at("run")] += value(row, "probability");
   for (const Row& row : query(campaign(), block_with("AS density")))
     density[row.at("run")] += value(row, "density") * std::numbers::pi / 40;
   ASSERT_EQ(probability.size(), 2u);
@@ -142,7 +146,8 @@ TEST_F(Cookbook, TheSliceTakesOnlyItsRunsAndTheRateCountsEveryCollision) {
   ASSERT_EQ(rates.size(), 2u);
   for (const Row& row : rates) {
     EXPECT_GT(value(row, "collisions"), 100);
-    EXPECT_NEAR(value(row, "rate_per_strain") * value(row, "gamma_dot"), value(row, "rate_per_time"), 1e-12);
+    EXPECT_NEAR(value(row, "rate_per_strain") * value(row, "gamma_dot"),
+                value(row, "rate_per_time"), 1e-12);
   }
   const auto stresses = query(campaign(), block_with("FROM runs_bagnold"));
   ASSERT_EQ(stresses.size(), 2u);

@@ -1,6 +1,7 @@
 // merge_store: run files into one campaign database, each run once, rows unchanged.
-#include <gtest/gtest.h>
+#include "spinshear/schema/merge.hpp"
 
+#include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -9,15 +10,14 @@
 #include <thread>
 
 #include "spinshear/runner/execute_run.hpp"
-#include "spinshear/schema/merge.hpp"
 #include "test_support.hpp"
 
 namespace spinshear::schema {
 namespace {
 
 using testing::dump;
-using testing::scalar;
 using testing::ProcessResult;
+using testing::scalar;
 using testing::TempDir;
 
 TEST(Merge, CopiesCompleteRunsOnceWithTheirRows) {
@@ -44,21 +44,25 @@ TEST(Merge, CopiesCompleteRunsOnceWithTheirRows) {
   EXPECT_EQ(unfinished.not_complete, 1u);
 
   EXPECT_EQ(scalar(campaign_file, "SELECT count(*), count(DISTINCT run_id) FROM runs"), "2|2");
-  const std::string b_key = scalar(campaign_file, "SELECT run FROM runs WHERE run_id = '" + b.id() + "'");
+  const std::string b_key =
+      scalar(campaign_file, "SELECT run FROM runs WHERE run_id = '" + b.id() + "'");
   EXPECT_EQ(b_key, "2");
   // The rows of run b, without the keys merging renumbers, are those of b's own file.
-  const std::string collisions = "SELECT i, j, first_step, last_step, pre_kx, pre_ky, pre_xi_n, pre_xi_t, "
-                                 "post_kx, post_ky, post_xi_n, post_xi_t, max_overlap, interference, "
-                                 "complete, theta FROM collisions WHERE run = ";
+  const std::string collisions =
+      "SELECT i, j, first_step, last_step, pre_kx, pre_ky, pre_xi_n, pre_xi_t, "
+      "post_kx, post_ky, post_xi_n, post_xi_t, max_overlap, interference, "
+      "complete, theta FROM collisions WHERE run = ";
   EXPECT_EQ(dump(campaign_file, collisions + b_key + " ORDER BY collision_id"),
             dump(dir / "b.sqlite", collisions + "1 ORDER BY collision_id"));
-  for (const char* table : {"summaries", "samples", "pair_distribution", "profiles", "run_results"}) {
+  for (const char* table :
+       {"summaries", "samples", "pair_distribution", "profiles", "run_results"}) {
     const std::string sql = std::string("SELECT * FROM ") + table + " WHERE run = ";
     auto strip = [](std::vector<std::string> rows) {
       for (auto& row : rows) row = row.substr(row.find('|'));
       return rows;
     };
-    EXPECT_EQ(strip(dump(campaign_file, sql + b_key)), strip(dump(dir / "b.sqlite", sql + "1"))) << table;
+    EXPECT_EQ(strip(dump(campaign_file, sql + b_key)), strip(dump(dir / "b.sqlite", sql + "1")))
+        << table;
   }
   EXPECT_EQ(scalar(campaign_file, "SELECT count(*) FROM checkpoints"), "0");
 }
@@ -73,12 +77,13 @@ TEST(Merge, ACollisionStoredTwiceFailsTheMergeAndChangesNothing) {
   int polls = 0;
   options.stop_requested = [&polls] { return ++polls == 400; };
   ASSERT_EQ(execute_run(spec, file, options).outcome, RunOutcome::interrupted);
-  testing::raw_execute(file,
-                       "INSERT INTO collisions (run, i, j, first_step, last_step, pre_kx, pre_ky, "
-                       "pre_xi_n, pre_xi_t, max_overlap, interference, complete) "
-                       "SELECT run, i, j, first_step, last_step, pre_kx, pre_ky, pre_xi_n, pre_xi_t, "
-                       "max_overlap, interference, complete FROM collisions WHERE collision_id = 1;"
-                       "UPDATE checkpoints SET last_collision_id = last_collision_id + 1");
+  testing::raw_execute(
+      file,
+      "INSERT INTO collisions (run, i, j, first_step, last_step, pre_kx, pre_ky, "
+      "pre_xi_n, pre_xi_t, max_overlap, interference, complete) "
+      "SELECT run, i, j, first_step, last_step, pre_kx, pre_ky, pre_xi_n, pre_xi_t, "
+      "max_overlap, interference, complete FROM collisions WHERE collision_id = 1;"
+      "UPDATE checkpoints SET last_collision_id = last_collision_id + 1");
   ASSERT_EQ(execute_run(spec, file).outcome, RunOutcome::completed);
 
   const auto campaign_file = dir / "campaign.sqlite";
@@ -160,7 +165,8 @@ TEST(MergeCommand, AfterASigkillOfACampaignTheInterruptedRunsStoreIsNoTarget) {
                       "checkpoint_seconds = 0.05\n\n[[grid]]\nnu = [0.5, 0.6]\nmu = 0.3\n"
                       "gamma_dot = 1e-2\n");
   const auto runs = dir / "c.runs" / "runs";
-  ASSERT_EQ(testing::run_spinshear({"run-one", file.string(), "--index", "0"}, dir.path()).exit_code, 0);
+  ASSERT_EQ(
+      testing::run_spinshear({"run-one", file.string(), "--index", "0"}, dir.path()).exit_code, 0);
   std::filesystem::path interrupted;
   {
     testing::Process one({"run-one", file.string(), "--index", "1"}, dir.path());

@@ -1,8 +1,9 @@
 // The store as a file: creation, identification, versions, migrations, and files that are not
 // ours, which must be refused with a clear message and left exactly as they were.
-#include <gtest/gtest.h>
+#include "spinshear/schema/store.hpp"
 
 #include <grp.h>
+#include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -13,7 +14,6 @@
 #include "spinshear/runner/execute_run.hpp"
 #include "spinshear/schema/merge.hpp"
 #include "spinshear/schema/run_store.hpp"
-#include "spinshear/schema/store.hpp"
 #include "test_support.hpp"
 
 namespace spinshear::schema {
@@ -47,7 +47,8 @@ TEST(Store, CreatesAVersionedWalStoreWithEveryTableAndView) {
   EXPECT_FALSE(std::filesystem::exists(file.string() + "-wal"));
   EXPECT_FALSE(std::filesystem::exists(file.string() + "-shm"));
   std::set<std::string> objects;
-  for (const auto& row : dump(file, "SELECT type || ' ' || name FROM sqlite_schema")) objects.insert(row);
+  for (const auto& row : dump(file, "SELECT type || ' ' || name FROM sqlite_schema"))
+    objects.insert(row);
   for (const char* table : {"runs", "summaries", "run_results", "samples", "collisions",
                             "pair_distribution", "profiles", "checkpoints"})
     EXPECT_TRUE(objects.contains(std::string("table ") + table)) << table;
@@ -64,7 +65,8 @@ TEST(Store, RunFilesHaveNoCollisionIndexesCampaignsHaveBoth) {
   stop.stop_requested = [] { return true; };
   const RunSpec spec = testing::small_spec(0.2);
   const std::string indexes =
-      "SELECT count(*) FROM sqlite_schema WHERE name IN ('collisions_by_run', 'collisions_by_theta')";
+      "SELECT count(*) FROM sqlite_schema WHERE name IN ('collisions_by_run', "
+      "'collisions_by_theta')";
   execute_run(spec, file, stop);
   EXPECT_EQ(scalar(file, indexes), "0");
   execute_run(spec, file);
@@ -142,7 +144,8 @@ TEST(Store, RefusesAFileThatIsNotSQLiteAndLeavesItUntouched) {
 TEST(Store, RefusesAnotherApplicationsDatabaseAndLeavesItUntouched) {
   TempDir dir;
   const auto file = dir / "other.sqlite";
-  testing::raw_execute(file, "CREATE TABLE accounts (name TEXT); INSERT INTO accounts VALUES ('x')");
+  testing::raw_execute(file,
+                       "CREATE TABLE accounts (name TEXT); INSERT INTO accounts VALUES ('x')");
   const std::string message = message_of([&] { Store store(file); });
   EXPECT_NE(message.find(file.string()), std::string::npos) << message;
   EXPECT_NE(message.find("not a spinshear store"), std::string::npos) << message;
@@ -195,7 +198,8 @@ TEST(Store, ReadOnlyOpeningNeitherCreatesNorWrites) {
 }
 
 // The migration mechanism, with a schema history of its own.
-const Migration kBrokenFirst{1, "0001_broken.sql", "CREATE TABLE notes (x); SELECT * FROM nowhere;"};
+const Migration kBrokenFirst{1, "0001_broken.sql",
+                             "CREATE TABLE notes (x); SELECT * FROM nowhere;"};
 const Migration kV1{1, "0001_first.sql", "CREATE TABLE notes (text TEXT NOT NULL);"};
 const Migration kBroken{2, "0002_broken.sql",
                         "ALTER TABLE notes ADD COLUMN author TEXT; SELECT * FROM no_such_table;"};
@@ -392,7 +396,8 @@ TEST(Migrations, AFailingMigrationChangesNothing) {
   EXPECT_NE(message.find("0002_broken.sql"), std::string::npos) << message;
   EXPECT_NE(message.find("nothing was changed"), std::string::npos) << message;
   EXPECT_EQ(scalar(file, "PRAGMA user_version"), "1");
-  EXPECT_EQ(dump(file, "SELECT name FROM pragma_table_info('notes')"), std::vector<std::string>{"text"});
+  EXPECT_EQ(dump(file, "SELECT name FROM pragma_table_info('notes')"),
+            std::vector<std::string>{"text"});
   EXPECT_EQ(scalar(file, "SELECT text FROM notes"), "keep me");
 }
 
@@ -430,7 +435,8 @@ TEST(Store, ASizeLimitFailsLikeAFullDiskAndKeepsWhatWasCommitted) {
   // What was committed is still there and readable; the run is marked failed.
   const auto collisions_after = dump(file, "SELECT * FROM collisions ORDER BY collision_id");
   ASSERT_GE(collisions_after.size(), collisions_before.size());
-  EXPECT_TRUE(std::equal(collisions_before.begin(), collisions_before.end(), collisions_after.begin()));
+  EXPECT_TRUE(
+      std::equal(collisions_before.begin(), collisions_before.end(), collisions_after.begin()));
   const auto samples_after = dump(file, "SELECT * FROM samples ORDER BY step");
   EXPECT_TRUE(std::equal(samples_before.begin(), samples_before.end(), samples_after.begin()));
   EXPECT_EQ(scalar(file, "SELECT status FROM runs"), "failed");

@@ -2,7 +2,6 @@
 // Helpers of the store tests: small real runs and exact table dumps; temporary folders and
 // subprocesses of the spinshear binary come from tests/support.
 #include <gtest/gtest.h>
-
 #include <sqlite3.h>
 #include <sys/stat.h>
 
@@ -23,8 +22,8 @@
 
 namespace spinshear::schema {
 // Running a run is the runner's job; the store's tests run some to have stores to test.
-using runner::ExecuteOptions;
 using runner::execute_run;
+using runner::ExecuteOptions;
 using runner::RunOutcome;
 using runner::RunProgress;
 using runner::RunResult;
@@ -61,15 +60,19 @@ inline RunSpec small_spec(double measure_strain = 1.0) {
 /// One value exactly: doubles as hexadecimal floating point, so equal text is equal bits.
 inline std::string exact_text(sqlite3_stmt* s, int column) {
   switch (sqlite3_column_type(s, column)) {
-    case SQLITE_NULL: return "NULL";
-    case SQLITE_INTEGER: return std::to_string(sqlite3_column_int64(s, column));
+    case SQLITE_NULL:
+      return "NULL";
+    case SQLITE_INTEGER:
+      return std::to_string(sqlite3_column_int64(s, column));
     case SQLITE_FLOAT: {
       char text[64];
       std::snprintf(text, sizeof text, "%a", sqlite3_column_double(s, column));
       return text;
     }
-    case SQLITE_BLOB: return "blob:" + std::to_string(sqlite3_column_bytes(s, column));
-    default: return std::string(reinterpret_cast<const char*>(sqlite3_column_text(s, column)));
+    case SQLITE_BLOB:
+      return "blob:" + std::to_string(sqlite3_column_bytes(s, column));
+    default:
+      return std::string(reinterpret_cast<const char*>(sqlite3_column_text(s, column)));
   }
 }
 
@@ -118,8 +121,8 @@ inline std::vector<std::string> results_of(const fs::path& file) {
         "SELECT * FROM summaries ORDER BY run, observable",
         "SELECT * FROM run_results ORDER BY run", "SELECT * FROM samples ORDER BY run, step",
         "SELECT * FROM collisions ORDER BY collision_id",
-        "SELECT * FROM pair_distribution ORDER BY run, bin", "SELECT * FROM profiles ORDER BY run, bin",
-        "SELECT count(*) FROM checkpoints"}) {
+        "SELECT * FROM pair_distribution ORDER BY run, bin",
+        "SELECT * FROM profiles ORDER BY run, bin", "SELECT count(*) FROM checkpoints"}) {
     all.push_back(std::string("-- ") + sql);
     for (auto& row : dump(file, sql)) all.push_back(std::move(row));
   }

@@ -32,7 +32,9 @@ engine::CollisionRecord collision(std::uint32_t i, std::uint64_t first, double x
   return r;
 }
 
-double number(const std::string& text) { return text == "NULL" ? NAN : std::stod(text); }
+double number(const std::string& text) {
+  return text == "NULL" ? NAN : std::stod(text);
+}
 
 TEST(Views, ThetaAndBetaAreDefinedOrNullNeverNaN) {
   TempDir dir;
@@ -41,11 +43,11 @@ TEST(Views, ThetaAndBetaAreDefinedOrNullNeverNaN) {
     Store store(file);
     RunWriter writer(store, testing::small_spec());
     RecordBuffer buffer;
-    buffer.on_collision(collision(0, 100, 1.0, 1.0, -0.5));     // ϑ = π/4, β = 0.5
-    buffer.on_collision(collision(2, 101, 2.0, -1.0, 0.25));    // ϑ = atan(1/2), β = 0.25
-    buffer.on_collision(collision(4, 102, 1.0, 0.0, 0.3));      // ξ_t = 0: ϑ = 0, β undefined
-    buffer.on_collision(collision(6, 103, -0.5, 0.2, 0.1));     // ξ_n < 0: ϑ undefined
-    buffer.on_collision(collision(8, 104, 0.0, 0.2, 0.1));      // ξ_n = 0: ϑ undefined
+    buffer.on_collision(collision(0, 100, 1.0, 1.0, -0.5));   // ϑ = π/4, β = 0.5
+    buffer.on_collision(collision(2, 101, 2.0, -1.0, 0.25));  // ϑ = atan(1/2), β = 0.25
+    buffer.on_collision(collision(4, 102, 1.0, 0.0, 0.3));    // ξ_t = 0: ϑ = 0, β undefined
+    buffer.on_collision(collision(6, 103, -0.5, 0.2, 0.1));   // ξ_n < 0: ϑ undefined
+    buffer.on_collision(collision(8, 104, 0.0, 0.2, 0.1));    // ξ_n = 0: ϑ undefined
     buffer.on_collision(collision(10, 105, 1.0, 3.0, 1.0, false));  // incomplete: β undefined
     writer.commit_checkpoint(buffer, {1, 2, 3}, {105, 1.0, 1});
   }
@@ -86,17 +88,28 @@ TEST(Views, StoredThetaIsSQLitesAtanOfTheRawValuesOnARealRun) {
                    "SELECT count(*) FROM collisions WHERE pre_xi_n > 0 AND "
                    "abs(theta - atan(abs(pre_xi_t) / pre_xi_n)) > 1e-15"),
             "0");
-  EXPECT_EQ(scalar(file, "SELECT count(*) FROM collisions_derived WHERE typeof(theta) NOT IN ('real', 'null') "
-                         "OR theta < 0 OR theta > pi() / 2 OR (theta IS NULL) <> (theta_undefined = 1)"),
-            "0");
-  EXPECT_EQ(scalar(file, "SELECT count(*) FROM collisions_derived WHERE typeof(beta) NOT IN ('real', 'null') "
-                         "OR (beta IS NULL) <> (complete = 0 OR pre_xi_t = 0)"),
-            "0");
+  EXPECT_EQ(
+      scalar(file,
+             "SELECT count(*) FROM collisions_derived WHERE typeof(theta) NOT IN ('real', 'null') "
+             "OR theta < 0 OR theta > pi() / 2 OR (theta IS NULL) <> (theta_undefined = 1)"),
+      "0");
+  EXPECT_EQ(
+      scalar(file,
+             "SELECT count(*) FROM collisions_derived WHERE typeof(beta) NOT IN ('real', 'null') "
+             "OR (beta IS NULL) <> (complete = 0 OR pre_xi_t = 0)"),
+      "0");
   // A binary collision (no other contact) of frictional disks only slows the sliding down:
   // beta in [-1, 0], up to the turn of the normal during the contact (physics.md §7). With
   // interference anything goes, and the sign convention shows.
-  EXPECT_GT(std::stoi(scalar(file, "SELECT count(*) FROM collisions_derived WHERE interference = 0 AND beta IS NOT NULL")), 20);
-  EXPECT_EQ(scalar(file, "SELECT count(*) FROM collisions_derived WHERE interference = 0 AND (beta < -1 OR beta > 0.1)"), "0");
+  EXPECT_GT(
+      std::stoi(scalar(
+          file,
+          "SELECT count(*) FROM collisions_derived WHERE interference = 0 AND beta IS NOT NULL")),
+      20);
+  EXPECT_EQ(scalar(file,
+                   "SELECT count(*) FROM collisions_derived WHERE interference = 0 AND (beta < -1 "
+                   "OR beta > 0.1)"),
+            "0");
 }
 
 TEST(Views, BagnoldUnitsDivideByTheRightPowerOfTheShearRate) {
@@ -142,8 +155,10 @@ TEST(Views, WithoutShearTheBagnoldValuesAreNull) {
   execute_run(spec, file);
   EXPECT_EQ(scalar(file, "SELECT b.tau_scaled, b.sigma_plus_tilde, b.r FROM runs_bagnold AS b"),
             "NULL|NULL|NULL");
-  EXPECT_EQ(scalar(file, "SELECT count(*) FROM summaries_bagnold WHERE mean_tilde IS NOT NULL"), "0");
-  EXPECT_GT(std::stoi(scalar(file, "SELECT count(*) FROM summaries_bagnold WHERE mean IS NOT NULL")), 0);
+  EXPECT_EQ(scalar(file, "SELECT count(*) FROM summaries_bagnold WHERE mean_tilde IS NOT NULL"),
+            "0");
+  EXPECT_GT(
+      std::stoi(scalar(file, "SELECT count(*) FROM summaries_bagnold WHERE mean IS NOT NULL")), 0);
 }
 
 TEST(Views, TheUsualQueriesUseTheIndexesOfACampaign) {
@@ -162,7 +177,8 @@ TEST(Views, TheUsualQueriesUseTheIndexesOfACampaign) {
   EXPECT_NE(plan("SELECT count(*) FROM collisions WHERE run = 1 AND theta BETWEEN 0.1 AND 0.2")
                 .find("collisions_by_theta"),
             std::string::npos);
-  EXPECT_NE(plan("SELECT * FROM collisions WHERE run = 1 AND first_step > 1000").find("collisions_by_run"),
+  EXPECT_NE(plan("SELECT * FROM collisions WHERE run = 1 AND first_step > 1000")
+                .find("collisions_by_run"),
             std::string::npos);
   EXPECT_NE(plan("SELECT * FROM samples WHERE run = 1 AND step > 1000").find("PRIMARY KEY"),
             std::string::npos);

@@ -32,10 +32,10 @@ inline void write_text(const std::filesystem::path& file, const std::string& tex
 }
 
 struct ProcessOptions {
-  std::optional<rlim_t> file_size_limit;    ///< RLIMIT_FSIZE in bytes (SIGXFSZ ignored)
-  bool drop_privileges = false;             ///< run as nobody (when we are root)
-  std::optional<std::string> path_variable; ///< PATH in the child
-  bool own_process_group = false;           ///< a group of its own: kill_group reaches its children
+  std::optional<rlim_t> file_size_limit;     ///< RLIMIT_FSIZE in bytes (SIGXFSZ ignored)
+  bool drop_privileges = false;              ///< run as nobody (when we are root)
+  std::optional<std::string> path_variable;  ///< PATH in the child
+  bool own_process_group = false;  ///< a group of its own: kill_group reaches its children
 };
 
 struct ProcessResult {
@@ -53,8 +53,10 @@ class Process {
     pid_ = fork();
     if (pid_ < 0) throw std::runtime_error("fork failed");
     if (options.own_process_group) {
-      if (pid_ == 0) setpgid(0, 0);
-      else setpgid(pid_, pid_);  // both sides, so that neither races the other
+      if (pid_ == 0)
+        setpgid(0, 0);
+      else
+        setpgid(pid_, pid_);  // both sides, so that neither races the other
       group_ = true;
     }
     if (pid_ == 0) {
@@ -119,7 +121,8 @@ class Process {
 
 /// Runs spinshear ARGUMENTS to its end.
 inline ProcessResult run_spinshear(const std::vector<std::string>& arguments,
-                                   const std::filesystem::path& folder, const ProcessOptions& options = {}) {
+                                   const std::filesystem::path& folder,
+                                   const ProcessOptions& options = {}) {
   Process p(arguments, folder, options);
   return p.wait();
 }

@@ -13,8 +13,7 @@ namespace spinshear::test_support {
 class TempDir {
  public:
   explicit TempDir(const std::string& prefix = "spinshear") {
-    std::string pattern =
-        (std::filesystem::temp_directory_path() / (prefix + "-XXXXXX")).string();
+    std::string pattern = (std::filesystem::temp_directory_path() / (prefix + "-XXXXXX")).string();
     if (mkdtemp(pattern.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
     path_ = pattern;
     chmod(path_.c_str(), 0755);  // subprocesses without privileges must reach the files

@@ -78,8 +78,8 @@ Figure figure4(const Study& study) {
   t.notes.push_back(
       std::string("reference curves: Walton-Braun with ") +
       (damped(study) ? "the series' restitution e" : "e = 1") +
-      ", beta0 = 0, K = 1/2; P = cos(theta); spin model with sigma = " +
-      short_text(spin_ratio) + " in the corrected form of physics.md §8 (cos^2 theta)");
+      ", beta0 = 0, K = 1/2; P = cos(theta); spin model with sigma = " + short_text(spin_ratio) +
+      " in the corrected form of physics.md §8 (cos^2 theta)");
 
   Table ref("figure4_reference", "reference curves of figure 4 on a fine theta grid");
   ref.column("mu", "1", "friction coefficient of the Walton-Braun curve");

@@ -56,7 +56,8 @@ Figure figure5(const Study& study) {
                         "no beta_eff (" + a.roughness_note + ")");
       continue;
     }
-    key_cells(t.row(), a.nu_requested, a.nu, a.mu, a.restitution).set("points", count_cell(a.points.size()));
+    key_cells(t.row(), a.nu_requested, a.nu, a.mu, a.restitution)
+        .set("points", count_cell(a.points.size()));
     if (a.angles) {
       t.set("collisions", static_cast<std::int64_t>(a.angles->collisions))
           .set("beta_bar", Estimate{a.angles->mean_roughness, a.angles->mean_roughness_error})

@@ -22,8 +22,8 @@ std::optional<LunStresses> lun_or_note(const RunPoint& p, double beta, const cha
                       short_text(tau_scaled_of(p)) + ": no theory with " + which + ": " + why);
     return s;
   } catch (const std::invalid_argument& error) {
-    notes.push_back(series_text(p.nu_requested, p.mu, p.restitution) + ": no theory with " + which + " = " +
-                    short_text(beta) + ": " + error.what());
+    notes.push_back(series_text(p.nu_requested, p.mu, p.restitution) + ": no theory with " + which +
+                    " = " + short_text(beta) + ": " + error.what());
     return std::nullopt;
   }
 }

@@ -80,7 +80,8 @@ Figure figure8(const Study& study) {
       }
       add_run_ids(t, *p);
     }
-    key_cells(c.row(), a->nu_requested, a->nu, a->mu, a->restitution).set("points", count_cell(a->sheared.size()));
+    key_cells(c.row(), a->nu_requested, a->nu, a->mu, a->restitution)
+        .set("points", count_cell(a->sheared.size()));
     if (a->dissipation) {
       c.set("A", Estimate{a->dissipation->A, a->dissipation->A_error})
           .set("B", Estimate{a->dissipation->B, a->dissipation->B_error})

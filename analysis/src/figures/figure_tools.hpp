@@ -88,8 +88,7 @@ inline void key_columns(Table& t, const Study& study, const char* nu_description
   if (damped(study)) t.column("restitution", "1", "normal restitution coefficient e");
 }
 
-inline Table& key_cells(Table& t, double nu_requested, double nu, double mu,
-                        double restitution) {
+inline Table& key_cells(Table& t, double nu_requested, double nu, double mu, double restitution) {
   t.set("nu_requested", nu_requested).set("nu", nu).set("mu", mu);
   if (t.has_column("restitution")) t.set("restitution", restitution);
   return t;

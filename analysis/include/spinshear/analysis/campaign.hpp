@@ -100,8 +100,8 @@ struct RunRecord {
   bool record_collisions = false, record_gr = false;
   double g0_fit_width = 0, gr_bin_width = 0;
   std::uint64_t warmup_steps = 0, measure_steps = 0, sample_interval = 0;
-  std::uint64_t steps = 0;   ///< steps run (warm-up + window for a complete run)
-  double wall_seconds = 0;   ///< wall clock of all the run's sessions
+  std::uint64_t steps = 0;  ///< steps run (warm-up + window for a complete run)
+  double wall_seconds = 0;  ///< wall clock of all the run's sessions
   std::uint64_t samples = 0, gr_samples = 0;
   double max_overlap = 0, profile_deviation = 0;
 
@@ -120,8 +120,8 @@ struct RunRecord {
 };
 
 struct LoadOptions {
-  std::size_t theta_bins = 30;  ///< impact-angle bins over [0, π/2]
-  bool collisions = true;       ///< read the collision statistics (a few SQL passes per run)
+  std::size_t theta_bins = 30;   ///< impact-angle bins over [0, π/2]
+  bool collisions = true;        ///< read the collision statistics (a few SQL passes per run)
   std::size_t time_blocks = 16;  ///< blocks in time (first_step) per run for the errors
   /// An SQL condition on the `runs` table (e.g. "box = 200 AND replica < 2"); empty: every run.
   std::string runs_where;

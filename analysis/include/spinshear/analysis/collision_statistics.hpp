@@ -25,7 +25,7 @@ struct ImpactAngleBin {
   std::uint64_t roughness_samples = 0;    ///< collisions with β defined (complete, ξ_t ≠ 0)
   double roughness_mean = 0;              ///< β̄(ϑ); NaN without samples
   double roughness_std = 0;  ///< Δβ(ϑ): the standard deviation of β in the bin; NaN below 2 samples
-  double roughness_mean_error = 0;  ///< standard error of β̄(ϑ) (see error_method)
+  double roughness_mean_error = 0;              ///< standard error of β̄(ϑ) (see error_method)
   double roughness_mean_error_independent = 0;  ///< Δβ(ϑ)/√n
   double density_error_independent = 0;         ///< Poisson √n_b / (N w)
   /// Regression estimate −Σ ξ̌_t ξ_t / Σ ξ_t² of the bin: robust to ξ_t → 0 (NaN without samples).

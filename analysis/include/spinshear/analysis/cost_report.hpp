@@ -19,7 +19,7 @@ const char* name(Knob knob);
 /// One run in one knob's series.
 struct CostPoint {
   Knob knob = Knob::time_step;
-  double value = 0;        ///< Δt [t], L [a], window [strain or t], interval [steps], 0 capped / 1 sign
+  double value = 0;  ///< Δt [t], L [a], window [strain or t], interval [steps], 0 capped / 1 sign
   std::string value_text;  ///< e.g. "0.0025", "200", "sign"
   bool reference = false;  ///< the knob's most accurate setting in this series
   const RunRecord* run = nullptr;
@@ -45,7 +45,7 @@ struct CostSeries {
 struct Recommendation {
   std::string state;
   Knob knob;
-  double tolerance;                 ///< relative error on σ̃_+
+  double tolerance;                      ///< relative error on σ̃_+
   const CostPoint* choice = nullptr;     ///< the cheapest point within the tolerance
   const CostPoint* reference = nullptr;  ///< the series' reference
 };

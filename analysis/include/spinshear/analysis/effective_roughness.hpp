@@ -38,7 +38,7 @@ enum class EffectiveRoughnessStatus {
 };
 
 struct EffectiveRoughness {
-  double beta_eff = 0.0;              ///< argmin of C over [−1, 1]
+  double beta_eff = 0.0;  ///< argmin of C over [−1, 1]
   /// The misfit width sqrt(C_min/α): C(β_eff ± Δβ) ≈ 2 C_min. How far β may move before the
   /// misfit doubles, not a statistical error (that is beta_eff_error). NaN for a single term,
   /// where C_min = 0 can be reached exactly and the width says nothing.

@@ -101,8 +101,8 @@ struct Study {
   std::vector<RunRecord> selected_runs;  ///< the campaign's runs inside the --nu / --mu choice
   std::vector<RunPoint> points;
   std::vector<Series> series;
-  std::vector<SeriesAnalysis> analyses;                    ///< one per series, same order
-  std::vector<std::string> notices;  ///< runs left out by the --nu / --mu selection
+  std::vector<SeriesAnalysis> analyses;  ///< one per series, same order
+  std::vector<std::string> notices;      ///< runs left out by the --nu / --mu selection
   const SeriesAnalysis* find(double nu, double mu) const;  ///< the series matching (ν, μ), or null
 };
 /// Note: the study keeps pointers into itself (move it, never copy it).

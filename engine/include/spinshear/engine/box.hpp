@@ -62,12 +62,16 @@ class LeesEdwardsBox {
     dx -= length_ * std::rint(dx * inverse_length_);
     return {dx, dy, dvx};
   }
-  Separation minimum_image(double dx, double dy, double delta) const { return image<true>(dx, dy, delta); }
+  Separation minimum_image(double dx, double dy, double delta) const {
+    return image<true>(dx, dy, delta);
+  }
 
   /// A coordinate moved back into [0, L): one period in the common case, exactly otherwise.
   double wrap(double v) const {
-    if (v >= length_) v -= length_;
-    else if (v < 0.0) v += length_;
+    if (v >= length_)
+      v -= length_;
+    else if (v < 0.0)
+      v += length_;
     if (v >= length_ || v < 0.0) {  // far outside (only after the −Δ shift): wrap exactly
       v -= length_ * std::floor(v / length_);
       if (v >= length_) v = 0.0;

@@ -16,7 +16,8 @@ class CheckpointError : public std::runtime_error {
 };
 
 /// Serialises the simulation (particles, pair list, open collisions) and the measurement.
-std::vector<std::uint8_t> save_checkpoint(const Simulation& simulation, const Measurement& measurement);
+std::vector<std::uint8_t> save_checkpoint(const Simulation& simulation,
+                                          const Measurement& measurement);
 
 /// Restores both from bytes written by save_checkpoint for the same scene. Throws
 /// CheckpointError for foreign, truncated or mismatching bytes; nothing is changed then.

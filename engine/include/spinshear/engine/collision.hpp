@@ -13,14 +13,14 @@ struct ContactKinematics {
 };
 
 struct CollisionRecord {
-  std::uint32_t i = 0, j = 0;     ///< particle indices, i < j
-  std::uint64_t first_step = 0;   ///< first overlapping step
-  std::uint64_t last_step = 0;    ///< last overlapping step
-  ContactKinematics pre;          ///< at first_step, as that step's force evaluation sees it
-  ContactKinematics post;         ///< at last_step + 1, the first step with l = 0 again
-  double max_overlap = 0;         ///< max over the collision of l = 2a − |d|
-  std::uint32_t interference = 0; ///< n_int: max distinct other particles touching i or j
-  bool complete = true;           ///< false: the run ended during the collision (no post)
+  std::uint32_t i = 0, j = 0;      ///< particle indices, i < j
+  std::uint64_t first_step = 0;    ///< first overlapping step
+  std::uint64_t last_step = 0;     ///< last overlapping step
+  ContactKinematics pre;           ///< at first_step, as that step's force evaluation sees it
+  ContactKinematics post;          ///< at last_step + 1, the first step with l = 0 again
+  double max_overlap = 0;          ///< max over the collision of l = 2a − |d|
+  std::uint32_t interference = 0;  ///< n_int: max distinct other particles touching i or j
+  bool complete = true;            ///< false: the run ended during the collision (no post)
 };
 
 /// A collision in progress, as the engine tracks it (part of the exact state).

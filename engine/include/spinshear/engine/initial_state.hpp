@@ -10,10 +10,11 @@
 namespace spinshear::engine {
 
 struct PlacementReport {
-  std::uint64_t inflation_iterations = 0;  ///< FIRE iterations of the soft inflation (0: none needed)
-  std::uint64_t monte_carlo_sweeps = 0;    ///< hard-disk Monte Carlo sweeps
-  double lattice_min_distance = 0;  ///< nearest distance of the starting lattice
-  double min_distance = 0;          ///< nearest pair distance of the final placement
+  std::uint64_t inflation_iterations =
+      0;                                 ///< FIRE iterations of the soft inflation (0: none needed)
+  std::uint64_t monte_carlo_sweeps = 0;  ///< hard-disk Monte Carlo sweeps
+  double lattice_min_distance = 0;       ///< nearest distance of the starting lattice
+  double min_distance = 0;               ///< nearest pair distance of the final placement
 };
 
 /// Places N disks without overlap: the widest-spaced hexagon-like lattice that fits the box,

@@ -13,19 +13,37 @@ namespace spinshear::engine {
 
 /// Every sampled observable, in the order of `Sample::values`.
 enum class Observable : std::size_t {
-  sigma_xx_kinetic, sigma_xy_kinetic, sigma_yx_kinetic, sigma_yy_kinetic,
-  sigma_xx_contact, sigma_xy_contact, sigma_yx_contact, sigma_yy_contact,
-  sigma_plus, sigma_minus,
-  sigma_plus_kinetic, sigma_plus_contact, sigma_minus_kinetic, sigma_minus_contact,
-  pressure, pressure_kinetic, pressure_contact,
-  T_t, T_r, omega_mean, R, Phi, dissipation, Z,
-  energy_balance_residual,   ///< Φ − D: zero in a steady state
-  spin_balance_residual,     ///< σ_− + n I τ̃ / 2: zero in a steady state
-  psi6_local,                ///< mean |ψ6| of the disks (bond_order.hpp)
-  psi6_global,               ///< |mean ψ6|: one orientation over the box
-  crystalline_fraction,      ///< fraction of disks with |ψ6| > 0.7
-  dissipation_normal,        ///< D_n: power of the normal dashpot per area (0 at e = 1)
-  dissipation_halfstep,      ///< (1/A) Σ |f| |ξ_t(n+½)|: the half-step estimate of D
+  sigma_xx_kinetic,
+  sigma_xy_kinetic,
+  sigma_yx_kinetic,
+  sigma_yy_kinetic,
+  sigma_xx_contact,
+  sigma_xy_contact,
+  sigma_yx_contact,
+  sigma_yy_contact,
+  sigma_plus,
+  sigma_minus,
+  sigma_plus_kinetic,
+  sigma_plus_contact,
+  sigma_minus_kinetic,
+  sigma_minus_contact,
+  pressure,
+  pressure_kinetic,
+  pressure_contact,
+  T_t,
+  T_r,
+  omega_mean,
+  R,
+  Phi,
+  dissipation,
+  Z,
+  energy_balance_residual,  ///< Φ − D: zero in a steady state
+  spin_balance_residual,    ///< σ_− + n I τ̃ / 2: zero in a steady state
+  psi6_local,               ///< mean |ψ6| of the disks (bond_order.hpp)
+  psi6_global,              ///< |mean ψ6|: one orientation over the box
+  crystalline_fraction,     ///< fraction of disks with |ψ6| > 0.7
+  dissipation_normal,       ///< D_n: power of the normal dashpot per area (0 at e = 1)
+  dissipation_halfstep,     ///< (1/A) Σ |f| |ξ_t(n+½)|: the half-step estimate of D
   count
 };
 inline constexpr std::size_t kObservableCount = static_cast<std::size_t>(Observable::count);
@@ -45,9 +63,9 @@ struct Sample {
 Sample take_sample(const Simulation& simulation, const ContactSums& sums);
 
 struct MeasurementOptions {
-  double gr_range = 4.0;      ///< g(r) up to this distance [a]
-  double gr_bin_width = 0.01; ///< [a]
-  double g0_fit_width = 0.1;  ///< w: g0 from a linear fit over [2a, 2a + w]
+  double gr_range = 4.0;           ///< g(r) up to this distance [a]
+  double gr_bin_width = 0.01;      ///< [a]
+  double g0_fit_width = 0.1;       ///< w: g0 from a linear fit over [2a, 2a + w]
   double profile_bin_width = 5.0;  ///< [a], bins across y
 };
 
@@ -98,7 +116,8 @@ class Measurement {
   MeasurementOptions options_;
   double length_, gamma_dot_;
   std::size_t particle_count_;
-  std::vector<double> normalise(const std::vector<std::uint64_t>& counts, std::uint64_t samples) const;
+  std::vector<double> normalise(const std::vector<std::uint64_t>& counts,
+                                std::uint64_t samples) const;
 };
 
 }  // namespace spinshear::engine

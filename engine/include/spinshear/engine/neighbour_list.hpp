@@ -39,7 +39,7 @@ class NeighbourList {
   std::uint64_t build_step() const { return build_step_; }
   std::uint64_t builds() const { return builds_; }
 
-  std::vector<std::uint32_t> first, second;  ///< the pairs, first < second
+  std::vector<std::uint32_t> first, second;      ///< the pairs, first < second
   std::vector<double> peculiar_dx, peculiar_dy;  ///< P_i since the last build
   double max_peculiar_sq_ = 0.0;                 ///< running max of |P_i|²
 

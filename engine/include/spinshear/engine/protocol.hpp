@@ -24,7 +24,6 @@ struct RunProtocol {
 /// the option when neither fits.
 std::uint64_t steps_for(double strain, double time, const Scene& scene, const char* what);
 
-
 struct RunHooks {
   /// Each sample of the window, after it was added to the measurement.
   std::function<void(const Sample&)> on_sample;

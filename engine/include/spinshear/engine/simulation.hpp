@@ -97,8 +97,8 @@ class Simulation {
   /// tests): velocities as they are now.
   ContactSums evaluate_forces_now();
 
-  double kinetic_energy() const;     ///< translational + rotational, lab frame
-  double potential_energy() const;   ///< elastic energy of the current overlaps
+  double kinetic_energy() const;    ///< translational + rotational, lab frame
+  double potential_energy() const;  ///< elastic energy of the current overlaps
   std::array<double, 2> momentum() const;
 
   EngineState save_state() const;

@@ -9,10 +9,10 @@ namespace spinshear::engine {
 
 struct BlockEstimate {
   double mean = 0.0;
-  double standard_error = 0.0;           ///< standard error of the mean at the chosen block length
-  std::uint64_t samples = 0;      ///< number of samples in the series
-  std::uint64_t blocks = 0;       ///< number of blocks at the chosen level
-  std::uint64_t block_length = 1; ///< samples per block at the chosen level
+  double standard_error = 0.0;     ///< standard error of the mean at the chosen block length
+  std::uint64_t samples = 0;       ///< number of samples in the series
+  std::uint64_t blocks = 0;        ///< number of blocks at the chosen level
+  std::uint64_t block_length = 1;  ///< samples per block at the chosen level
   /// Integrated correlation time in samples, (stderr / naive stderr)² / 2.
   double correlation_time = 0.0;
   /// True when a plateau was found with at least kMinBlocks blocks, i.e. the block length

@@ -17,10 +17,10 @@ namespace spinshear::runner {
 /// (which does not change results and so is not part of the run's identity).
 struct PlannedRun {
   schema::RunSpec spec;
-  double checkpoint_seconds = 600.0;      ///< wall-clock seconds between checkpoints
+  double checkpoint_seconds = 600.0;         ///< wall-clock seconds between checkpoints
   std::uint64_t checkpoint_every_steps = 0;  ///< steps between checkpoints (0: by wall clock)
-  std::string grid;                    ///< name of the grid block that produced the run
-  std::vector<std::size_t> overrides;  ///< 1-based indices of the [[override]] blocks applied
+  std::string grid;                          ///< name of the grid block that produced the run
+  std::vector<std::size_t> overrides;        ///< 1-based indices of the [[override]] blocks applied
 
   std::string id() const { return spec.id(); }
   std::uint64_t particle_count() const { return spec.scene.particle_count(); }

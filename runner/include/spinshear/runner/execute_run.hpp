@@ -1,7 +1,7 @@
 #pragma once
 // Runs one scene into a store, resumably (the engine, the store, checkpoints and progress: the
-// runner's job; the schema keeps only the store): the one function behind `spinshear simulate --db` and
-// the campaign runner's `spinshear run-one`. Rerunning the same call after a crash (even
+// runner's job; the schema keeps only the store): the one function behind `spinshear simulate --db`
+// and the campaign runner's `spinshear run-one`. Rerunning the same call after a crash (even
 // SIGKILL) resumes from the last checkpoint, and the finished store is identical to that of an
 // uninterrupted run; rerunning a complete run does nothing and returns its stored summary.
 #include <cstdint>
@@ -46,18 +46,18 @@ enum class RunOutcome {
 struct RunResult {
   RunOutcome outcome = RunOutcome::completed;
   std::string run_id;
-  engine::Summary summary;              ///< not set when interrupted
+  engine::Summary summary;  ///< not set when interrupted
   std::uint64_t particles = 0;
-  std::uint64_t steps = 0;              ///< the run's step count at return
-  std::uint64_t resumed_from_step = 0;  ///< 0 for a fresh start
-  std::uint64_t session_steps = 0;      ///< steps simulated by this call
-  double session_seconds = 0;           ///< wall clock of this call
-  double wall_seconds = 0;              ///< of all sessions (as stored)
-  double particle_steps_per_second = 0; ///< of this call (of the stored run when already complete)
+  std::uint64_t steps = 0;               ///< the run's step count at return
+  std::uint64_t resumed_from_step = 0;   ///< 0 for a fresh start
+  std::uint64_t session_steps = 0;       ///< steps simulated by this call
+  double session_seconds = 0;            ///< wall clock of this call
+  double wall_seconds = 0;               ///< of all sessions (as stored)
+  double particle_steps_per_second = 0;  ///< of this call (of the stored run when already complete)
   std::uint64_t neighbour_builds = 0;
-  std::uint64_t collisions = 0;         ///< collision rows of the run in the store
-  std::uint64_t samples = 0;            ///< sample rows of the run in the store
-  std::uint64_t checkpoints = 0;        ///< checkpoints written by this call
+  std::uint64_t collisions = 0;   ///< collision rows of the run in the store
+  std::uint64_t samples = 0;      ///< sample rows of the run in the store
+  std::uint64_t checkpoints = 0;  ///< checkpoints written by this call
 };
 
 /// Runs `spec` into the store at `path` (created when missing) or resumes it there. Throws

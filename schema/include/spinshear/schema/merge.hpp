@@ -10,9 +10,9 @@
 namespace spinshear::schema {
 
 struct MergeReport {
-  std::uint64_t merged = 0;              ///< runs copied into the campaign
-  std::uint64_t already_present = 0;     ///< runs whose run_id the campaign already holds
-  std::uint64_t not_complete = 0;        ///< runs left out because they are not complete
+  std::uint64_t merged = 0;           ///< runs copied into the campaign
+  std::uint64_t already_present = 0;  ///< runs whose run_id the campaign already holds
+  std::uint64_t not_complete = 0;     ///< runs left out because they are not complete
 };
 
 /// Refuses (StoreError) a merge target that is not a campaign database: one that holds a run

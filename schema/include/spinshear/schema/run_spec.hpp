@@ -15,17 +15,17 @@ namespace spinshear::schema {
 
 /// What a run writes beyond its summary. Each one is an effect: off costs nothing.
 struct Recording {
-  bool collisions = false;  ///< every collision of the window (physics.md §7)
-  bool samples = false;     ///< the observables' time series
+  bool collisions = false;        ///< every collision of the window (physics.md §7)
+  bool samples = false;           ///< the observables' time series
   bool pair_distribution = true;  ///< g(r) histogram (needed for g0)
 };
 
 /// A state to start from instead of placed disks (a packing made elsewhere): see
 /// schema/initial_state.hpp. Its hash is part of the run's identity, its file name is not.
 struct InitialState {
-  std::string file;  ///< as given
-  std::string hash;  ///< 16 hex digits of a hash of the file's bytes
-  double box = 0;    ///< L [a]
+  std::string file;             ///< as given
+  std::string hash;             ///< 16 hex digits of a hash of the file's bytes
+  double box = 0;               ///< L [a]
   engine::Particles particles;  ///< x, y in [0, L)
   bool has_velocities = false;  ///< else the scene's initial velocities are assigned
 };
@@ -34,7 +34,7 @@ struct InitialState {
 enum class TorqueForm { tau, tau_scaled };
 
 struct RunSpec {
-  engine::Scene scene;            ///< scene.tau is always τ̃ itself
+  engine::Scene scene;  ///< scene.tau is always τ̃ itself
   TorqueForm torque_form = TorqueForm::tau;
   std::uint64_t replica = 0;
   engine::RunProtocol protocol;

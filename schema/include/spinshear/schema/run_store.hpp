@@ -19,7 +19,9 @@ namespace spinshear::schema {
 /// The records of a run between two commits; the engine's collision sink.
 class RecordBuffer final : public engine::CollisionSink {
  public:
-  void on_collision(const engine::CollisionRecord& record) override { collisions_.push_back(record); }
+  void on_collision(const engine::CollisionRecord& record) override {
+    collisions_.push_back(record);
+  }
   void add(const engine::Sample& sample) { samples_.push_back(sample); }
   const std::vector<engine::CollisionRecord>& collisions() const { return collisions_; }
   const std::vector<engine::Sample>& samples() const { return samples_; }
@@ -69,8 +71,8 @@ struct StoredCheckpoint {
 
 /// What each commit records about the work done so far.
 struct Progress {
-  std::uint64_t steps = 0;         ///< the simulation's step count
-  double wall_seconds = 0;         ///< of all sessions, up to this commit
+  std::uint64_t steps = 0;  ///< the simulation's step count
+  double wall_seconds = 0;  ///< of all sessions, up to this commit
   std::uint64_t neighbour_builds = 0;
 };
 

@@ -54,8 +54,8 @@ int current_schema_version();
 std::string_view campaign_indexes_sql();
 
 struct StoreOptions {
-  bool read_only = false;     ///< open for reading only (never creates or migrates)
-  bool create = true;         ///< create the file when it does not exist
+  bool read_only = false;  ///< open for reading only (never creates or migrates)
+  bool create = true;      ///< create the file when it does not exist
   /// Size limit in pages of 4096 bytes (PRAGMA max_page_count); 0: none. A write beyond it
   /// fails like a full disk.
   std::uint64_t max_page_count = 0;
@@ -153,12 +153,13 @@ class Store {
   StoreOptions options_;
   sqlite3* db_ = nullptr;
   int version_ = 0;
-  bool locked_ = false;  ///< this object holds a share of the process's writer lock
+  bool locked_ = false;   ///< this object holds a share of the process's writer lock
   bool created_ = false;  ///< this object created the file
   std::uint64_t device_ = 0, inode_ = 0;
 };
 
-/// BEGIN IMMEDIATE ... COMMIT (BEGIN on a read-only store); rolls back when destroyed uncommitted (an exception).
+/// BEGIN IMMEDIATE ... COMMIT (BEGIN on a read-only store); rolls back when destroyed uncommitted
+/// (an exception).
 class Transaction {
  public:
   explicit Transaction(Store& store);
