@@ -8,16 +8,8 @@ namespace spinshear::analysis {
 using namespace figure_tools;
 
 Figure figure7(const Study& study) {
-  const FigureDescription& d = figure_descriptions().at(6);
-  Figure f;
-  f.number = d.number;
-  f.title = std::string(d.title);
-  const auto found = torque_sweeps(study, f);
-  if (found.empty()) {
-    f.skipped = skip_message(f.number, d.needs, series_inventory(study));
-    f.notes.clear();
-    return f;
-  }
+  auto [f, found] = start_sweep_figure(study, 6);
+  if (found.empty()) return f;
   Table t("figure7", f.title);
   point_columns(t, study);
   t.column_with_error("minus_r", "1", "-r = -R / gamma_dot");

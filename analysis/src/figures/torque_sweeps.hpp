@@ -21,6 +21,22 @@ inline std::vector<const SeriesAnalysis*> torque_sweeps(const Study& study, Figu
   return found;
 }
 
+/// The start of figures 7 and 8: the figure of description `index` with the study's torque
+/// sweeps, or skipped (saying what it needs) when there is none.
+inline std::pair<Figure, std::vector<const SeriesAnalysis*>> start_sweep_figure(const Study& study,
+                                                                                std::size_t index) {
+  const FigureDescription& d = figure_descriptions().at(index);
+  Figure f;
+  f.number = d.number;
+  f.title = std::string(d.title);
+  auto found = torque_sweeps(study, f);
+  if (found.empty()) {
+    f.skipped = skip_message(f.number, d.needs, series_inventory(study));
+    f.notes.clear();
+  }
+  return {std::move(f), std::move(found)};
+}
+
 /// The range of −r over a series' sheared points.
 inline std::pair<double, double> minus_r_range(const SeriesAnalysis& a) {
   return {-a.r_max(), -a.r_min()};
