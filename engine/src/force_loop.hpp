@@ -85,6 +85,32 @@ struct MeasuringObserver {
   }
 };
 
+/// Whether pair (i, j) touches, and then its image separation and contact geometry with the
+/// slip velocities its law needs (physics.md §2, §3): one code for the serial and the threaded
+/// pair loop.
+template <class Law, class Boundary>
+inline bool touching_contact(const LeesEdwardsBox& box, const double* __restrict x,
+                             const double* __restrict y, const double* __restrict vx,
+                             const double* __restrict vy, const double* __restrict omega,
+                             std::uint32_t i, std::uint32_t j, double delta, Separation& s,
+                             ContactGeometry& g) {
+  s = box.image<Boundary::sheared>(x[j] - x[i], y[j] - y[i], delta);
+  const double distance_sq = s.dx * s.dx + s.dy * s.dy;
+  if (distance_sq >= kContactDistance * kContactDistance) return false;
+  const double distance = std::sqrt(distance_sq);
+  const double inverse_distance = 1.0 / distance;
+  g = ContactGeometry{s.dx * inverse_distance, s.dy * inverse_distance,
+                      kContactDistance - distance};
+  if constexpr (Law::needs_velocity) {
+    const double dvx = vx[j] - vx[i] + s.dvx, dvy = vy[j] - vy[i];
+    // ξ = (c_i − c_j) + a (ω_i + ω_j) t, t = (−k_y, k_x) (§2)
+    if constexpr (Law::needs_xi_n) g.xi_n = -(dvx * g.kx + dvy * g.ky);
+    if constexpr (Law::needs_xi_t)
+      g.xi_t = (dvx * g.ky - dvy * g.kx) + kRadius * (omega[i] + omega[j]);
+  }
+  return true;
+}
+
 template <class Law, class Boundary, class... Observers>
 void accumulate(const typename Law::Params& law_params, Particles& particles,
                 const NeighbourList& list, const LeesEdwardsBox& the_box, double delta,
@@ -111,20 +137,9 @@ void accumulate(const typename Law::Params& law_params, Particles& particles,
   const std::size_t pairs = list.pair_count();
   for (std::size_t p = 0; p < pairs; ++p) {
     const std::uint32_t i = first[p], j = second[p];
-    const Separation s = box.image<Boundary::sheared>(x[j] - x[i], y[j] - y[i], delta);
-    const double distance_sq = s.dx * s.dx + s.dy * s.dy;
-    if (distance_sq >= kContactDistance * kContactDistance) continue;
-    const double distance = std::sqrt(distance_sq);
-    const double inverse_distance = 1.0 / distance;
-    ContactGeometry g{s.dx * inverse_distance, s.dy * inverse_distance,
-                      kContactDistance - distance};
-    if constexpr (Law::needs_velocity) {
-      const double dvx = vx[j] - vx[i] + s.dvx, dvy = vy[j] - vy[i];
-      // ξ = (c_i − c_j) + a (ω_i + ω_j) t, t = (−k_y, k_x) (§2)
-      if constexpr (Law::needs_xi_n) g.xi_n = -(dvx * g.kx + dvy * g.ky);
-      if constexpr (Law::needs_xi_t)
-        g.xi_t = (dvx * g.ky - dvy * g.kx) + kRadius * (omega[i] + omega[j]);
-    }
+    Separation s{};
+    ContactGeometry g{};
+    if (!touching_contact<Law, Boundary>(box, x, y, vx, vy, omega, i, j, delta, s, g)) continue;
     const ContactForce f = Law::evaluate(params, g);
     if constexpr (Law::friction) {
       torque[i] += f.torque;
@@ -174,23 +189,10 @@ std::size_t evaluate_pairs(const typename Law::Params& law_params, const Particl
   std::size_t count = 0;
   for (std::size_t p = begin; p < end; ++p) {
     const std::uint32_t i = first[p], j = second[p];
-    const Separation s = box.image<Boundary::sheared>(x[j] - x[i], y[j] - y[i], delta);
-    const double distance_sq = s.dx * s.dx + s.dy * s.dy;
-    if (distance_sq >= kContactDistance * kContactDistance) {
-      touching[p] = 0;
-      continue;
-    }
-    touching[p] = 1;
-    const double distance = std::sqrt(distance_sq);
-    const double inverse_distance = 1.0 / distance;
-    ContactGeometry g{s.dx * inverse_distance, s.dy * inverse_distance,
-                      kContactDistance - distance};
-    if constexpr (Law::needs_velocity) {
-      const double dvx = vx[j] - vx[i] + s.dvx, dvy = vy[j] - vy[i];
-      if constexpr (Law::needs_xi_n) g.xi_n = -(dvx * g.kx + dvy * g.ky);
-      if constexpr (Law::needs_xi_t)
-        g.xi_t = (dvx * g.ky - dvy * g.kx) + kRadius * (omega[i] + omega[j]);
-    }
+    Separation s{};
+    ContactGeometry g{};
+    touching[p] = touching_contact<Law, Boundary>(box, x, y, vx, vy, omega, i, j, delta, s, g);
+    if (!touching[p]) continue;
     const ContactForce f = Law::evaluate(params, g);
     pfx[p] = f.force_x;
     pfy[p] = f.force_y;
