@@ -19,6 +19,8 @@ target_compile_options(spinshear_warnings INTERFACE -Wall -Wextra -Wpedantic -Ws
 include(cmake/version.cmake)
 
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+# fmt formats the numbers of tables, messages and ids everywhere but in the engine.
+find_package(fmt REQUIRED)
 
 # The libraries in data-flow order (design.md), then the executable.
 foreach(component engine schema runner analysis apps)

@@ -31,4 +31,4 @@ add_library(spinshear_analysis
 target_include_directories(spinshear_analysis PUBLIC include)
 target_link_libraries(spinshear_analysis
   PUBLIC spinshear_engine spinshear_schema
-  PRIVATE GSL::gsl NLopt::nlopt spinshear_version spinshear_warnings)
+  PRIVATE GSL::gsl NLopt::nlopt fmt::fmt spinshear_version spinshear_warnings)

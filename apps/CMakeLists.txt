@@ -16,7 +16,7 @@ add_executable(spinshear
   spinshear/summary_output.cpp
 )
 target_link_libraries(spinshear PRIVATE spinshear_engine spinshear_schema spinshear_runner spinshear_analysis spinshear_version CLI11::CLI11 nlohmann_json::nlohmann_json
-  spinshear_warnings)
+  fmt::fmt spinshear_warnings)
 set_target_properties(spinshear PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 install(TARGETS spinshear RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 

@@ -2,7 +2,7 @@ add_executable(engine_bench engine_bench.cpp)
 target_link_libraries(engine_bench PRIVATE spinshear_engine benchmark::benchmark spinshear_warnings)
 
 add_executable(compare_lammps compare_lammps.cpp)
-target_link_libraries(compare_lammps PRIVATE spinshear_engine spinshear_warnings)
+target_link_libraries(compare_lammps PRIVATE spinshear_engine fmt::fmt spinshear_warnings)
 
 # The cost of recording every collision into the store (issue 3).
 add_executable(store_bench store_bench.cpp)

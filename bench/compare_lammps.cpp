@@ -5,6 +5,8 @@
 // pair gran/hooke with k_n = 1, no normal damping, tangential damping m_eff γ_t = m*/Δt so
 // that its cap min(μ F_n, m_eff γ_t |v_t|) is our capped rule; fix nve/sphere disc;
 // fix deform xy erate remap v (Lees–Edwards); fix enforce2d.
+#include <fmt/format.h>
+
 #include <chrono>
 #include <cstdio>
 #include <cstdlib>
@@ -105,9 +107,8 @@ int main(int argc, char** argv) {
   }
   std::printf("\n%-28s %14s\n", "code (1 core)", "particle-steps/s");
   std::printf("%-28s %14.3g\n", "spinshear (skin 0.3)", our_rate);
-  char label[64];
-  std::snprintf(label, sizeof label, "LAMMPS gran/hooke (skin %.1f)", best_skin);
-  std::printf("%-28s %14.3g\n", label, best_rate);
+  const std::string label = fmt::format("LAMMPS gran/hooke (skin {:.1f})", best_skin);
+  std::printf("%-28s %14.3g\n", label.c_str(), best_rate);
   std::printf("ratio spinshear / LAMMPS: %.2f  (N = %zu, %llu steps each, same state)\n",
               our_rate / best_rate, sim.size(), static_cast<unsigned long long>(steps));
   return 0;

@@ -17,4 +17,4 @@ add_library(spinshear_runner
 )
 target_include_directories(spinshear_runner PUBLIC include)
 target_link_libraries(spinshear_runner PUBLIC spinshear_schema PRIVATE tomlplusplus::tomlplusplus
-  spinshear_warnings)
+  fmt::fmt spinshear_warnings)

@@ -1,8 +1,9 @@
 #include "spinshear/analysis/cost_report.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -87,21 +88,15 @@ bool same(double a, double b) {
 
 std::string text_of(Knob knob, double value) {
   if (knob == Knob::friction) return value == 0.0 ? "capped" : "sign";
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, "%.4g", value);
-  return buffer;
+  return fmt::format("{:.4g}", value);
 }
 
 std::string state_of(const RunRecord& r) {
-  char buffer[160];
   if (std::isfinite(r.tau_scaled))
-    std::snprintf(buffer, sizeof buffer,
-                  "nu = %.4g, mu = %.4g, gamma_dot = %.4g, tau_scaled = %.4g", r.nu_requested, r.mu,
-                  r.gamma_dot, r.tau_scaled);
-  else
-    std::snprintf(buffer, sizeof buffer, "nu = %.4g, mu = %.4g, gamma_dot = %.4g, tau = %.4g",
-                  r.nu_requested, r.mu, r.gamma_dot, r.tau);
-  return buffer;
+    return fmt::format("nu = {:.4g}, mu = {:.4g}, gamma_dot = {:.4g}, tau_scaled = {:.4g}",
+                       r.nu_requested, r.mu, r.gamma_dot, r.tau_scaled);
+  return fmt::format("nu = {:.4g}, mu = {:.4g}, gamma_dot = {:.4g}, tau = {:.4g}", r.nu_requested,
+                     r.mu, r.gamma_dot, r.tau);
 }
 
 Estimate beta_bar_of(const RunRecord& r) {
@@ -268,15 +263,14 @@ CostReport cost_report(const Campaign& campaign, const CostReportOptions& option
 namespace {
 std::string percent(const Estimate& e) {
   if (!e.available()) return "—";
-  char buffer[48];
-  std::snprintf(buffer, sizeof buffer, "%.1f ± %.1f %%", 100 * e.mean,
-                100 * (std::isfinite(e.error) ? e.error : 0.0));
-  return buffer;
+  return fmt::format("{:.1f} ± {:.1f} %", 100 * e.mean,
+                     100 * (std::isfinite(e.error) ? e.error : 0.0));
 }
-std::string number(double v, const char* format = "%.3g") {
-  char buffer[32];
-  std::snprintf(buffer, sizeof buffer, format, v);
-  return buffer;
+std::string number(double v) {
+  return fmt::format("{:.3g}", v);
+}
+std::string fixed(double v, int decimals) {
+  return fmt::format("{:.{}f}", v, decimals);
 }
 }  // namespace
 
@@ -300,7 +294,7 @@ std::string cost_markdown(const CostReport& report, const std::string& machine) 
       md << "| " << p.value_text << (p.reference ? " ★" : "") << " | "
          << percent(p.sigma_plus.relative_error) << " | " << percent(p.sigma_minus.relative_error)
          << " | " << percent(p.g0.relative_error) << " | " << percent(p.beta_bar.relative_error)
-         << " | " << percent(p.energy_balance) << " | " << number(p.wall_seconds, "%.1f") << " | "
+         << " | " << percent(p.energy_balance) << " | " << fixed(p.wall_seconds, 1) << " | "
          << number(p.particle_steps) << " |\n";
   }
   md << "\n### Recommendations\n\n"
@@ -310,15 +304,15 @@ std::string cost_markdown(const CostReport& report, const std::string& machine) 
      << "| state | tolerance on σ̃_+ | knob | use | its error | it costs | the reference costs |\n"
      << "|---|---|---|---|---|---|---|\n";
   for (const Recommendation& r : report.recommendations) {
-    md << "| " << r.state << " | " << number(100 * r.tolerance, "%.0f") << " % | " << name(r.knob)
+    md << "| " << r.state << " | " << fixed(100 * r.tolerance, 0) << " % | " << name(r.knob)
        << " | ";
     if (r.choice == nullptr) {
-      md << "none within it | — | — | " << number(r.reference->wall_seconds, "%.1f") << " s |\n";
+      md << "none within it | — | — | " << fixed(r.reference->wall_seconds, 1) << " s |\n";
       continue;
     }
     md << r.choice->value_text << " | " << percent(r.choice->sigma_plus.relative_error) << " | "
-       << number(r.choice->wall_seconds, "%.1f") << " s, " << number(r.choice->particle_steps)
-       << " particle-steps | " << number(r.reference->wall_seconds, "%.1f") << " s |\n";
+       << fixed(r.choice->wall_seconds, 1) << " s, " << number(r.choice->particle_steps)
+       << " particle-steps | " << fixed(r.reference->wall_seconds, 1) << " s |\n";
   }
   for (const std::string& note : report.notes) md << "\nNote: " << note << "\n";
   return md.str();

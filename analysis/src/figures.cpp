@@ -1,8 +1,9 @@
 #include "spinshear/analysis/figures.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <fstream>
 #include <limits>
 #include <numbers>
@@ -20,9 +21,7 @@ namespace {
 using namespace figure_tools;
 
 std::string number_text(double x) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.10g", x);
-  return text;
+  return fmt::format("{:.10g}", x);
 }
 
 }  // namespace

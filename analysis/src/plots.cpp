@@ -1,10 +1,10 @@
 #include "spinshear/analysis/plots.hpp"
 
+#include <fmt/format.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <cstdlib>
 #include <fstream>
 #include <sstream>
@@ -43,9 +43,7 @@ std::string gp_lines(const std::vector<std::string>& lines) {
 }
 
 std::string num(double x) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.10g", x);
-  return text;
+  return fmt::format("{:.10g}", x);
 }
 
 // Colour-blind safe palette (Okabe–Ito), 0 is black.

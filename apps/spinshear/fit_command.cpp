@@ -1,8 +1,9 @@
 // spinshear fit: the constitutive coefficients of every (ν, μ) series of one or more stores
 // (physics.md §8–10): β̄, β_eff ± Δβ, Φ̃ = A + B r², the direct fits A_+, B_+, A_− and Kanatani's
 // A, B/3, B/3 beside them. A readable table, or with --json one JSON object.
+#include <fmt/format.h>
+
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -116,13 +117,9 @@ json series_json(const analysis::SeriesAnalysis& a) {
 }
 
 std::string pm(double value, double error) {
-  char text[96];
   if (!std::isfinite(value)) return "-";
-  if (std::isfinite(error))
-    std::snprintf(text, sizeof text, "%.4g ± %.2g", value, error);
-  else
-    std::snprintf(text, sizeof text, "%.4g", value);
-  return text;
+  if (std::isfinite(error)) return fmt::format("{:.4g} ± {:.2g}", value, error);
+  return fmt::format("{:.4g}", value);
 }
 
 std::string padded(const std::string& text, std::size_t width) {
@@ -133,14 +130,10 @@ std::string padded(const std::string& text, std::size_t width) {
 }
 
 void print_series(std::ostream& out, const analysis::SeriesAnalysis& a) {
-  char line[256];
-  std::snprintf(line, sizeof line, "nu = %g, mu = %g  (%zu point(s), %zu sheared, %zu run(s)",
-                a.nu_requested, a.mu, a.points.size(), a.sheared.size(), a.run_ids().size());
-  out << line;
-  if (std::isfinite(a.r_min())) {
-    std::snprintf(line, sizeof line, ", r from %.3g to %.3g", a.r_min(), a.r_max());
-    out << line;
-  }
+  out << fmt::format("nu = {:g}, mu = {:g}  ({} point(s), {} sheared, {} run(s)", a.nu_requested,
+                     a.mu, a.points.size(), a.sheared.size(), a.run_ids().size());
+  if (std::isfinite(a.r_min()))
+    out << fmt::format(", r from {:.3g} to {:.3g}", a.r_min(), a.r_max());
   out << ")\n";
   if (a.angles)
     out << "  beta_bar     "
@@ -154,12 +147,14 @@ void print_series(std::ostream& out, const analysis::SeriesAnalysis& a) {
     out << "  beta_bar     -                     (no collisions recorded)\n";
   if (a.roughness) {
     const auto& e = *a.roughness;
-    std::snprintf(line, sizeof line, "C_min = %.3g, %zu sigma_+ and %zu sigma_- terms, %s", e.C_min,
-                  e.runs_used, e.sigma_minus_terms, status_name(e.status).c_str());
-    out << "  beta_eff     " << padded(pm(e.beta_eff, e.beta_eff_error), 22) << line << "\n";
-    std::snprintf(line, sizeof line, "%.3g", e.delta_beta);
+    out << "  beta_eff     " << padded(pm(e.beta_eff, e.beta_eff_error), 22)
+        << fmt::format("C_min = {:.3g}, {} sigma_+ and {} sigma_- terms, {}", e.C_min, e.runs_used,
+                       e.sigma_minus_terms, status_name(e.status))
+        << "\n";
     out << "               misfit width delta_beta = sqrt(C_min/alpha) = "
-        << (std::isfinite(e.delta_beta) ? line : "undefined (a single term)") << "\n";
+        << (std::isfinite(e.delta_beta) ? fmt::format("{:.3g}", e.delta_beta)
+                                        : "undefined (a single term)")
+        << "\n";
     if (!e.message.empty()) out << "               (" << e.message << ")\n";
   } else {
     out << "  beta_eff     -                     (" << a.roughness_note << ")\n";
@@ -167,12 +162,10 @@ void print_series(std::ostream& out, const analysis::SeriesAnalysis& a) {
   if (a.dissipation) {
     const double chi2 =
         a.dissipation->fit.reduced_chi_squared();  // NaN without a degree of freedom
-    if (std::isfinite(chi2))
-      std::snprintf(line, sizeof line, "%.3g", chi2);
-    else
-      std::snprintf(line, sizeof line, "- (no degree of freedom)");
+    const std::string chi2_text =
+        std::isfinite(chi2) ? fmt::format("{:.3g}", chi2) : "- (no degree of freedom)";
     out << "  Phi~ = A + B r^2:  A = " << pm(a.dissipation->A, a.dissipation->A_error)
-        << ",  B = " << pm(a.dissipation->B, a.dissipation->B_error) << "  (chi2/dof " << line
+        << ",  B = " << pm(a.dissipation->B, a.dissipation->B_error) << "  (chi2/dof " << chi2_text
         << ")\n";
   }
   out << "               " << padded("direct fit", 22) << "Kanatani (from Phi~)\n";

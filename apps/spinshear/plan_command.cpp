@@ -1,7 +1,8 @@
 // spinshear plan: reads, validates and expands a campaign file and prints its runs with their
 // cost, estimated from the engine's speed measured on this machine. Runs nothing.
+#include <fmt/format.h>
+
 #include <cmath>
-#include <cstdio>
 #include <iostream>
 #include <map>
 #include <memory>
@@ -28,16 +29,10 @@ struct PlanOptions {
 };
 
 std::string duration_text(double seconds) {
-  char buffer[32];
-  if (seconds < 120.0)
-    std::snprintf(buffer, sizeof buffer, "%.2g s", seconds);
-  else if (seconds < 7200.0)
-    std::snprintf(buffer, sizeof buffer, "%.3g min", seconds / 60.0);
-  else if (seconds < 2.0 * 86400.0)
-    std::snprintf(buffer, sizeof buffer, "%.3g h", seconds / 3600.0);
-  else
-    std::snprintf(buffer, sizeof buffer, "%.3g d", seconds / 86400.0);
-  return buffer;
+  if (seconds < 120.0) return fmt::format("{:.2g} s", seconds);
+  if (seconds < 7200.0) return fmt::format("{:.3g} min", seconds / 60.0);
+  if (seconds < 2.0 * 86400.0) return fmt::format("{:.3g} h", seconds / 3600.0);
+  return fmt::format("{:.3g} d", seconds / 86400.0);
 }
 
 const char* form_name(schema::TorqueForm form) {
@@ -146,67 +141,53 @@ nlohmann::json plan_json(const runner::Campaign& c, const runner::CostModel& cos
 
 void print_plan(std::ostream& out, const runner::Campaign& c, const runner::CostModel& cost,
                 bool summary) {
-  char line[320];
   out << "campaign " << c.name << " (" << c.file << "): " << c.runs.size() << " runs, seed "
       << c.seed << ", " << c.replicas << (c.replicas == 1 ? " replica" : " replicas") << "\n";
   if (!c.description.empty()) out << "  " << c.description << "\n";
   if (!summary) {
-    std::snprintf(line, sizeof line,
-                  "\n%-16s %-16s %3s %6s %5s %9s %11s %9s %6s %7s %10s %10s %10s\n", "id", "grid",
-                  "rep", "nu", "mu", "gamma_dot", "tau", "tau/gd^2", "L", "N", "steps",
-                  "part-steps", "est. cost");
-    out << line;
+    out << fmt::format(
+        "\n{:<16} {:<16} {:>3} {:>6} {:>5} {:>9} {:>11} {:>9} {:>6} {:>7} {:>10} {:>10} {:>10}\n",
+        "id", "grid", "rep", "nu", "mu", "gamma_dot", "tau", "tau/gd^2", "L", "N", "steps",
+        "part-steps", "est. cost");
     for (const auto& run : c.runs) {
       const auto& s = run.spec.scene;
       const double ts = run.spec.tau_scaled();
-      char scaled[24];
-      if (std::isfinite(ts))
-        std::snprintf(scaled, sizeof scaled, "%.4g", ts);
-      else
-        std::snprintf(scaled, sizeof scaled, "-");
-      std::snprintf(
-          line, sizeof line,
-          "%-16s %-16.16s %3llu %6.4g %5.3g %9.3g %11.4g %9s %6.4g %7llu %10llu %10.3g %10s\n",
-          run.id().c_str(), run.grid.c_str(), static_cast<unsigned long long>(run.spec.replica),
-          s.nu, s.mu, s.gamma_dot, s.tau, scaled, s.box,
-          static_cast<unsigned long long>(run.particle_count()),
-          static_cast<unsigned long long>(run.steps()), run.particle_steps(),
-          duration_text(cost.seconds(run)).c_str());
-      out << line;
+      const std::string scaled = std::isfinite(ts) ? fmt::format("{:.4g}", ts) : "-";
+      // Widths on numbers are right-aligned explicitly: fmt 9 pads inf and nan on the right.
+      out << fmt::format(
+          "{:<16} {:<16.16} {:>3} {:>6.4g} {:>5.3g} {:>9.3g} {:>11.4g} {:>9} {:>6.4g} {:>7} {:>10} "
+          "{:>10.3g} {:>10}\n",
+          run.id(), run.grid, run.spec.replica, s.nu, s.mu, s.gamma_dot, s.tau, scaled, s.box,
+          run.particle_count(), run.steps(), run.particle_steps(),
+          duration_text(cost.seconds(run)));
     }
   }
   out << "\n";
-  std::snprintf(line, sizeof line, "%-22s %6s %16s %18s\n", "grid", "runs", "particle-steps",
-                "est. core-hours");
-  out << line;
+  out << fmt::format("{:<22} {:>6} {:>16} {:>18}\n", "grid", "runs", "particle-steps",
+                     "est. core-hours");
   const auto totals = totals_by_grid(c, cost);
   for (const auto& name : c.grids) {
     auto it = totals.find(name);
     if (it == totals.end()) continue;
-    std::snprintf(line, sizeof line, "%-22.22s %6zu %16.3g %18.3g\n", name.c_str(), it->second.runs,
-                  it->second.particle_steps, it->second.seconds / 3600.0);
-    out << line;
+    out << fmt::format("{:<22.22} {:>6} {:>16.3g} {:>18.3g}\n", name, it->second.runs,
+                       it->second.particle_steps, it->second.seconds / 3600.0);
   }
   const double seconds = cost.seconds(c);
-  std::snprintf(line, sizeof line, "%-22s %6zu %16.3g %18.3g  (%s on one core)\n", "total",
-                c.runs.size(), c.particle_steps(), seconds / 3600.0,
-                duration_text(seconds).c_str());
-  out << line << "\n";
+  out << fmt::format("{:<22} {:>6} {:>16.3g} {:>18.3g}  ({} on one core)\n", "total", c.runs.size(),
+                     c.particle_steps(), seconds / 3600.0, duration_text(seconds))
+      << "\n";
   if (cost.is_fixed()) {
-    std::snprintf(line, sizeof line,
-                  "cost is an estimate: N x steps / %.3g particle-steps/s (the given --rate)\n",
-                  cost.measurements().front().particle_steps_per_second);
-    out << line;
+    out << fmt::format(
+        "cost is an estimate: N x steps / {:.3g} particle-steps/s (the given --rate)\n",
+        cost.measurements().front().particle_steps_per_second);
   } else {
     out << "cost is an estimate: N x steps / the engine speed measured on this machine (linear in "
            "nu between\nthe measured densities; store writes not included):\n";
     for (const auto& m : cost.measurements()) {
-      std::snprintf(line, sizeof line,
-                    "  nu = %-6.4g %.3g particle-steps/s  (L = %.4g, N = %llu, %.2g s%s)\n", m.nu,
-                    m.particle_steps_per_second, m.box,
-                    static_cast<unsigned long long>(m.particles), m.seconds,
-                    m.tracked_collisions ? ", collisions tracked" : "");
-      out << line;
+      out << fmt::format(
+          "  nu = {:<6.4g} {:.3g} particle-steps/s  (L = {:.4g}, N = {}, {:.2g} s{})\n", m.nu,
+          m.particle_steps_per_second, m.box, m.particles, m.seconds,
+          m.tracked_collisions ? ", collisions tracked" : "");
     }
   }
 }

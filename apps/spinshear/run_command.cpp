@@ -2,6 +2,8 @@
 // processes) or on Slurm (a job array of run-one tasks). Finished runs are skipped, interrupted
 // ones resume from their checkpoints, failed ones are reported and the others go on; the
 // complete runs are merged into DIR/campaign.sqlite at the end (docs/slurm.md).
+#include <fmt/format.h>
+
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -52,16 +54,12 @@ runner::Campaign load_or_exit(const std::string& file) {
 }
 
 std::string strain_text(const runner::PlannedRun& run, std::uint64_t step) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.3g",
-                run.spec.scene.gamma_dot * run.spec.scene.dt * static_cast<double>(step));
-  return text;
+  return fmt::format("{:.3g}",
+                     run.spec.scene.gamma_dot * run.spec.scene.dt * static_cast<double>(step));
 }
 
 std::string rate_text(double steps_per_second) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.2g steps/s", steps_per_second);
-  return text;
+  return fmt::format("{:.2g} steps/s", steps_per_second);
 }
 
 // What the runs of the campaign are waiting for, in one line.

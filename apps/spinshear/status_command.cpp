@@ -1,8 +1,9 @@
 // spinshear status: where every run of a campaign stands and why: done, running (its lock is
 // held), failed with its message, interrupted at step S, never started; with the scheduler's
 // view of each run's task when the campaign went to Slurm.
+#include <fmt/format.h>
+
 #include <cmath>
-#include <cstdio>
 #include <iostream>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -35,9 +36,7 @@ struct Row {
 };
 
 std::string short_number(double value) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.3g", value);
-  return text;
+  return fmt::format("{:.3g}", value);
 }
 
 double strain_of(const Row& row, std::uint64_t step) {
@@ -191,12 +190,10 @@ void run_status(const StatusOptions& o) {
     std::cout << "campaign folder " << dir.root().string() << "\n";
   for (const auto& note : notes) std::cout << "note: " << note << "\n";
   const bool with_scheduler = scheduler.any_submission;
-  char line[512];
-  std::snprintf(line, sizeof line,
-                "\n%-16s  %-7s  %-19s %5s  %-11s  %8s  %4s  %-6s %-5s %-9s %-8s  %s%s\n", "id",
-                "state", "steps", "done", "strain", "wall", "sess", "nu", "mu", "gamma_dot",
-                "tau/gd^2", with_scheduler ? "scheduler             " : "", "why");
-  std::cout << line;
+  std::cout << fmt::format(
+      "\n{:<16}  {:<7}  {:<19} {:>5}  {:<11}  {:>8}  {:>4}  {:<6} {:<5} {:<9} {:<8}  {}{}\n", "id",
+      "state", "steps", "done", "strain", "wall", "sess", "nu", "mu", "gamma_dot", "tau/gd^2",
+      with_scheduler ? "scheduler             " : "", "why");
   for (const auto& row : rows) {
     const auto& s = row.status;
     const std::string steps = std::to_string(s.steps) + "/" + std::to_string(s.total_steps);
@@ -224,13 +221,12 @@ void run_status(const StatusOptions& o) {
       task += ' ';
     }
     const std::string wall_text = s.wall_seconds > 0 ? runner::duration_text(s.wall_seconds) : "-";
-    std::snprintf(line, sizeof line,
-                  "%-16s  %-7s  %-19s %4.0f%%  %-11s  %8s  %4llu  %-6s %-5s %-9s %-8s  ",
-                  s.id.c_str(), runner::to_string(s.state), steps.c_str(), fraction, strain.c_str(),
-                  wall_text.c_str(), static_cast<unsigned long long>(s.sessions), nu.c_str(),
-                  mu.c_str(), gamma_dot.c_str(), tau.c_str());
-    std::cout << line << task << s.reason()
-              << (row.run || !campaign ? "" : " (not in this campaign)") << "\n";
+    std::cout
+        << fmt::format(
+               "{:<16}  {:<7}  {:<19} {:>4.0f}%  {:<11}  {:>8}  {:>4}  {:<6} {:<5} {:<9} {:<8}  ",
+               s.id, runner::to_string(s.state), steps, fraction, strain, wall_text, s.sessions, nu,
+               mu, gamma_dot, tau)
+        << task << s.reason() << (row.run || !campaign ? "" : " (not in this campaign)") << "\n";
   }
   std::cout << "\n"
             << rows.size() << (rows.size() == 1 ? " run: " : " runs: ") << done << " done, "

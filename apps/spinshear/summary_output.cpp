@@ -1,5 +1,7 @@
 #include "summary_output.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -70,43 +72,32 @@ nlohmann::json summary_json(const schema::RunSpec& spec, const engine::Summary& 
 
 void print_summary_table(std::ostream& out, const engine::Scene& scene,
                          const engine::Summary& summary, const RunFacts& facts) {
-  char line[256];
-  std::snprintf(line, sizeof line,
-                "N = %llu, nu = %.4f, mu = %g, gamma_dot = %g, tau = %g, L = %g, dt = %g\n",
-                static_cast<unsigned long long>(scene.particle_count()), scene.realised_nu(),
-                scene.mu, scene.gamma_dot, scene.tau, scene.box, scene.dt);
-  out << line;
-  std::snprintf(line, sizeof line, "%llu steps in %.2f s: %.3g particle-steps/s; %llu samples\n\n",
-                static_cast<unsigned long long>(facts.steps), facts.wall_seconds,
-                facts.particle_steps_per_second, static_cast<unsigned long long>(summary.samples));
-  out << line;
+  out << fmt::format(
+      "N = {}, nu = {:.4f}, mu = {:g}, gamma_dot = {:g}, tau = {:g}, L = {:g}, dt = {:g}\n",
+      scene.particle_count(), scene.realised_nu(), scene.mu, scene.gamma_dot, scene.tau, scene.box,
+      scene.dt);
+  out << fmt::format("{} steps in {:.2f} s: {:.3g} particle-steps/s; {} samples\n\n", facts.steps,
+                     facts.wall_seconds, facts.particle_steps_per_second, summary.samples);
   const bool bagnold = scene.gamma_dot > 0;
-  std::snprintf(line, sizeof line, "%-26s %14s %11s %7s %-8s %14s\n", "observable", "mean",
-                "stderr", "blocks", "unit", bagnold ? "Bagnold" : "");
-  out << line;
+  out << fmt::format("{:<26} {:>14} {:>11} {:>7} {:<8} {:>14}\n", "observable", "mean", "stderr",
+                     "blocks", "unit", bagnold ? "Bagnold" : "");
   auto row = [&](std::string_view name, std::string_view unit, const engine::BlockEstimate& e) {
-    std::string normalised;
-    if (bagnold) {
-      char buffer[32];
-      std::snprintf(buffer, sizeof buffer, "%14.5g", e.mean * bagnold_scale(unit, scene.gamma_dot));
-      normalised = buffer;
-    }
-    std::snprintf(line, sizeof line, "%-26.*s %14.6g %11.3g %7llu %-8.*s %s%s\n",
-                  static_cast<int>(name.size()), name.data(), e.mean, e.standard_error,
-                  static_cast<unsigned long long>(e.blocks), static_cast<int>(unit.size()),
-                  unit.data(), normalised.c_str(), e.converged ? "" : "  (window short)");
-    out << line;
+    // Widths on numbers are right-aligned explicitly: fmt 9 pads inf and nan on the right.
+    const std::string normalised =
+        bagnold ? fmt::format("{:>14.5g}", e.mean * bagnold_scale(unit, scene.gamma_dot)) : "";
+    out << fmt::format("{:<26} {:>14.6g} {:>11.3g} {:>7} {:<8} {}{}\n", name, e.mean,
+                       e.standard_error, e.blocks, unit, normalised,
+                       e.converged ? "" : "  (window short)");
   };
   for (std::size_t k = 0; k < engine::kObservableCount; ++k) {
     const auto o = static_cast<Observable>(k);
     row(engine::name(o), engine::unit(o), summary[o]);
   }
   row("g0", "1", summary.g0);
-  std::snprintf(line, sizeof line,
-                "\nmax overlap %.3g a; shear profile deviation %.3g (rms of (v_x - affine) / "
-                "(gamma_dot L / 2))\n",
-                summary.max_overlap, summary.profile_deviation);
-  out << line;
+  out << fmt::format(
+      "\nmax overlap {:.3g} a; shear profile deviation {:.3g} (rms of (v_x - affine) / "
+      "(gamma_dot L / 2))\n",
+      summary.max_overlap, summary.profile_deviation);
 }
 
 }  // namespace spinshear::apps

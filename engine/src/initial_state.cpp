@@ -1,8 +1,8 @@
 #include "spinshear/engine/initial_state.hpp"
 
 #include <algorithm>
+#include <charconv>
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <numeric>
 #include <vector>
@@ -188,10 +188,11 @@ std::string placement_hint(const Scene& scene) {
   auto fits = [](std::size_t n, double length) {
     return n >= 2 && candidate_lattices(n, length).front().min_distance >= 2.0 * kInflatedRadius;
   };
+  // std::to_chars's general format is printf's %.4g; the engine links no formatting library.
   auto text = [](double value) {
     char t[32];
-    std::snprintf(t, sizeof t, "%.4g", value);
-    return std::string(t);
+    const auto end = std::to_chars(t, t + sizeof t, value, std::chars_format::general, 4).ptr;
+    return std::string(t, end);
   };
   std::string hint;
   for (double length = std::ceil(scene.box); length <= std::max(8.0 * scene.box, 400.0);

@@ -1,6 +1,7 @@
 #include "spinshear/runner/campaign_dir.hpp"
 
 #include <fcntl.h>
+#include <fmt/format.h>
 #include <sched.h>
 #include <unistd.h>
 
@@ -175,8 +176,9 @@ RunLock::~RunLock() {
 void RunLock::describe_holder(std::optional<std::uint64_t> step) {
   if (since_.empty()) {
     char host[256] = {};
-    if (gethostname(host, sizeof host - 1) != 0) std::snprintf(host, sizeof host, "unknown");
-    since_ = "pid " + std::to_string(::getpid()) + " on " + host + " since " + schema::utc_now();
+    const std::string host_name = gethostname(host, sizeof host - 1) == 0 ? host : "unknown";
+    since_ =
+        "pid " + std::to_string(::getpid()) + " on " + host_name + " since " + schema::utc_now();
   }
   std::string text = since_ + "\n";
   if (step) text += "step " + std::to_string(*step) + "\n";
@@ -377,17 +379,11 @@ std::size_t available_cpus() {
 }
 
 std::string duration_text(double seconds) {
-  char text[32];
   if (seconds < 0) seconds = 0;
-  if (seconds < 100.0)
-    std::snprintf(text, sizeof text, "%.1f s", seconds);
-  else if (seconds < 6000.0)
-    std::snprintf(text, sizeof text, "%.1f min", seconds / 60.0);
-  else if (seconds < 2.0 * 86400.0)
-    std::snprintf(text, sizeof text, "%.1f h", seconds / 3600.0);
-  else
-    std::snprintf(text, sizeof text, "%.1f d", seconds / 86400.0);
-  return text;
+  if (seconds < 100.0) return fmt::format("{:.1f} s", seconds);
+  if (seconds < 6000.0) return fmt::format("{:.1f} min", seconds / 60.0);
+  if (seconds < 2.0 * 86400.0) return fmt::format("{:.1f} h", seconds / 3600.0);
+  return fmt::format("{:.1f} d", seconds / 86400.0);
 }
 
 }  // namespace spinshear::runner

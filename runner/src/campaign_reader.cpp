@@ -1,11 +1,11 @@
 // The campaign reader: parse with toml++, check every key against the parameter registry and
 // the reference of docs/campaigns.md, expand the grid (campaign_grid.cpp) and resolve every run
 // with the registry. All problems are collected and thrown together.
+#include <fmt/format.h>
 #include <toml++/toml.h>
 
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -31,16 +31,12 @@ std::uint32_t line_of(const toml::node& node) {
 }
 
 std::string number_text(double value) {
-  char buffer[40];
-  std::snprintf(buffer, sizeof buffer, "%.10g", value);
-  return buffer;
+  return fmt::format("{:.10g}", value);
 }
 
 double round_significant(double value, int digits) {
   if (value == 0.0 || !std::isfinite(value)) return value;
-  char buffer[48];
-  std::snprintf(buffer, sizeof buffer, "%.*g", digits, value);
-  return std::strtod(buffer, nullptr);
+  return std::strtod(fmt::format("{:.{}g}", value, digits).c_str(), nullptr);
 }
 
 std::string type_name(const toml::node& node) {

@@ -1,7 +1,8 @@
 // The settings of a run and the matching of overrides (campaign_grid.hpp).
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <set>
 
 #include "spinshear/runner/campaign_grid.hpp"
@@ -10,9 +11,7 @@ namespace spinshear::runner::campaign_file {
 
 namespace {
 std::string number_text(double value) {
-  char buffer[40];
-  std::snprintf(buffer, sizeof buffer, "%.10g", value);
-  return buffer;
+  return fmt::format("{:.10g}", value);
 }
 
 bool same_value(double a, double b) {

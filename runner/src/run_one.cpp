@@ -1,8 +1,9 @@
 #include "spinshear/runner/run_one.hpp"
 
+#include <fmt/format.h>
+
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <system_error>
 
 #include "spinshear/engine/scene.hpp"
@@ -37,9 +38,7 @@ void mark_failed(const fs::path& store_path, const std::string& id, const std::s
 }
 
 std::string number(double value) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.6g", value);
-  return text;
+  return fmt::format("{:.6g}", value);
 }
 
 }  // namespace

@@ -1,5 +1,7 @@
 #include "spinshear/schema/lammps_files.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <array>
 #include <charconv>
@@ -187,9 +189,7 @@ std::string fnv1a(const std::string& bytes) {
     hash ^= c;
     hash *= 0x100000001b3ULL;
   }
-  char text[17];
-  std::snprintf(text, sizeof text, "%016llx", static_cast<unsigned long long>(hash));
-  return text;
+  return fmt::format("{:016x}", hash);
 }
 
 struct AtomLine {

@@ -5,6 +5,8 @@
 // the new key table for docs/campaigns.md.
 #include "spinshear/schema/parameters.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -23,15 +25,11 @@ namespace {
 
 // 17 significant digits: the canonical text must tell every double apart.
 std::string exact(double value) {
-  char buffer[40];
-  std::snprintf(buffer, sizeof buffer, "%.17g", value);
-  return buffer;
+  return fmt::format("{:.17g}", value);
 }
 
 std::string short_number(double value, int digits) {
-  char buffer[40];
-  std::snprintf(buffer, sizeof buffer, "%.*g", digits, value);
-  return buffer;
+  return fmt::format("{:.{}g}", value, digits);
 }
 
 double round_significant(double value, int digits) {

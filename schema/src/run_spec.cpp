@@ -1,7 +1,8 @@
 #include "spinshear/schema/run_spec.hpp"
 
+#include <fmt/format.h>
+
 #include <cmath>
-#include <cstdio>
 #include <limits>
 #include <map>
 
@@ -24,9 +25,7 @@ std::string RunSpec::id() const {
     hash ^= c;
     hash *= 0x100000001b3ULL;
   }
-  char buffer[17];
-  std::snprintf(buffer, sizeof buffer, "%016llx", static_cast<unsigned long long>(hash));
-  return buffer;
+  return fmt::format("{:016x}", hash);
 }
 
 void validate(const RunSpec& spec) {

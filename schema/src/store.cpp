@@ -1,6 +1,7 @@
 #include "spinshear/schema/store.hpp"
 
 #include <fcntl.h>
+#include <fmt/format.h>
 #include <sqlite3.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -145,9 +146,7 @@ std::string file_uri(const fs::path& path) {
   std::string uri = "file:";
   for (const unsigned char c : absolute) {
     if (c == '%' || c == '?' || c == '#' || c < 0x20 || c >= 0x7f) {
-      char code[4];
-      std::snprintf(code, sizeof code, "%%%02X", c);
-      uri += code;
+      uri += fmt::format("%{:02X}", c);
     } else {
       uri += static_cast<char>(c);
     }
@@ -545,8 +544,7 @@ void Store::open(const std::vector<Migration>& list) {
                        "is marked as a spinshear store but has no schema version: it is "
                        "damaged; restore it from a copy or delete it");
   } else if (!(application_id == 0 && version == 0 && objects == 0)) {
-    char id[16];
-    std::snprintf(id, sizeof id, "0x%08x", static_cast<unsigned>(application_id));
+    const std::string id = fmt::format("0x{:08x}", static_cast<unsigned>(application_id));
     throw StoreError(path_, std::string("is an SQLite database but not a spinshear store "
                                         "(application_id ") +
                                 id + ", " + std::to_string(objects) +

@@ -13,7 +13,7 @@ add_executable(interchange_tests
   import_test.cpp
 )
 target_link_libraries(interchange_tests PRIVATE spinshear_schema spinshear_runner SQLite::SQLite3 GTest::gtest_main
-  spinshear_warnings)
+  fmt::fmt spinshear_warnings)
 target_compile_definitions(interchange_tests PRIVATE
   SPINSHEAR_BINARY="$<TARGET_FILE:spinshear>"
   SPINSHEAR_LMP="${SPINSHEAR_LMP}")

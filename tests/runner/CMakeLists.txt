@@ -15,7 +15,7 @@ add_executable(runner_tests
   execute_run_test.cpp
 )
 target_link_libraries(runner_tests PRIVATE spinshear_runner GTest::gtest_main
-  nlohmann_json::nlohmann_json spinshear_warnings)
+  nlohmann_json::nlohmann_json fmt::fmt spinshear_warnings)
 target_compile_definitions(runner_tests PRIVATE
   SPINSHEAR_CAMPAIGNS_DIR="${PROJECT_SOURCE_DIR}/campaigns"
   SPINSHEAR_CAMPAIGNS_DOC="${PROJECT_SOURCE_DIR}/docs/campaigns.md"

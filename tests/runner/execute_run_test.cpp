@@ -2,6 +2,7 @@
 // interrupted run resumes to exactly the store an uninterrupted run writes.
 #include "spinshear/runner/execute_run.hpp"
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -61,12 +62,9 @@ TEST(ExecuteRun, WritesTheWholeRun) {
            "finished_at IS NOT NULL, code_version <> '', host <> '', "
            "particle_steps_per_second > 0 FROM runs");
   ASSERT_EQ(row.size(), 1u);
-  char expected[512];
-  std::snprintf(expected, sizeof expected,
-                "%s|%s|89|%a|%a|%a|tau_scaled|11|complete|%llu|1|1|1|1|1|1|1|1", spec.id().c_str(),
-                spec.canonical().c_str(), spec.scene.nu, spec.scene.mu, spec.scene.tau,
-                static_cast<unsigned long long>(total));
-  EXPECT_EQ(row[0], expected);
+  EXPECT_EQ(row[0], fmt::format("{}|{}|89|{:a}|{:a}|{:a}|tau_scaled|11|complete|{}|1|1|1|1|1|1|1|1",
+                                spec.id(), spec.canonical(), spec.scene.nu, spec.scene.mu,
+                                spec.scene.tau, total));
   EXPECT_DOUBLE_EQ(std::stod(scalar(file, "SELECT printf('%.17g', nu) FROM runs")),
                    spec.scene.realised_nu());
   EXPECT_DOUBLE_EQ(std::stod(scalar(file, "SELECT printf('%.17g', tau_scaled) FROM runs")), 2.0);

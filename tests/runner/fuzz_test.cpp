@@ -4,12 +4,12 @@
 // campaign reader share) and must be refused with a named error; a sample goes through the real
 // executable, `simulate` with a --db that must stay byte for byte untouched and `plan` on a
 // campaign file, and must exit 2 with the same named error.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <cstdlib>
 #include <random>
 #include <set>
@@ -37,9 +37,7 @@ struct Case {
 };
 
 std::string number(double value) {
-  char text[40];
-  std::snprintf(text, sizeof text, "%.17g", value);
-  return text;
+  return fmt::format("{:.17g}", value);
 }
 
 // Invalid texts for one parameter: its type's impostors and values beyond its bounds.

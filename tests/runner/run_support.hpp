@@ -3,6 +3,7 @@
 // binary as a subprocess (also in a process group of its own, to SIGKILL it whole), and exact
 // reads of stores and merged databases.
 #include <fcntl.h>
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/stat.h>
@@ -11,7 +12,6 @@
 
 #include <algorithm>
 #include <chrono>
-#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -152,9 +152,7 @@ inline std::vector<std::string> table_rows(const fs::path& database, const std::
       if (type == "null") {
         row += "NULL";
       } else if (type == "real") {
-        char hex[64];
-        std::snprintf(hex, sizeof hex, "%a", q.column_double(k + 1));
-        row += hex;
+        row += fmt::format("{:a}", q.column_double(k + 1));
       } else if (type == "blob") {
         row += "blob:" + std::to_string(q.column_blob(k + 1).size());
       } else {

@@ -11,7 +11,7 @@ add_executable(schema_tests
   crash_test.cpp
 )
 target_link_libraries(schema_tests PRIVATE spinshear_schema spinshear_runner SQLite::SQLite3 GTest::gtest_main
-  spinshear_warnings)
+  fmt::fmt spinshear_warnings)
 target_compile_definitions(schema_tests PRIVATE
   SPINSHEAR_BINARY="$<TARGET_FILE:spinshear>"
   SPINSHEAR_SQL_DIR="${PROJECT_SOURCE_DIR}/schema/sql"

@@ -1,11 +1,11 @@
 #pragma once
 // Helpers of the store tests: small real runs and exact table dumps; temporary folders and
 // subprocesses of the spinshear binary come from tests/support.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <sqlite3.h>
 #include <sys/stat.h>
 
-#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -64,11 +64,8 @@ inline std::string exact_text(sqlite3_stmt* s, int column) {
       return "NULL";
     case SQLITE_INTEGER:
       return std::to_string(sqlite3_column_int64(s, column));
-    case SQLITE_FLOAT: {
-      char text[64];
-      std::snprintf(text, sizeof text, "%a", sqlite3_column_double(s, column));
-      return text;
-    }
+    case SQLITE_FLOAT:
+      return fmt::format("{:a}", sqlite3_column_double(s, column));
     case SQLITE_BLOB:
       return "blob:" + std::to_string(sqlite3_column_bytes(s, column));
     default:

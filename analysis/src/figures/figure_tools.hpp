@@ -2,10 +2,11 @@
 // Helpers shared by the figure descriptions (one file per figure in this folder): the key and
 // point columns every table starts with, text for notes, and the step from table rows to the
 // curves of a plot.
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
-#include <cstdio>
 #include <limits>
 #include <optional>
 #include <string>
@@ -20,9 +21,7 @@ inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 /// "0.7" for messages and comment lines.
 inline std::string short_text(double x) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%g", x);
-  return text;
+  return fmt::format("{:g}", x);
 }
 
 inline std::string join(const std::vector<std::string>& items, const std::string& separator) {
