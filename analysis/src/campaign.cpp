@@ -296,7 +296,7 @@ Campaign load_campaign(const std::vector<std::filesystem::path>& files,
       r.dt = runs.column_double(10);
       r.replica = static_cast<std::uint64_t>(runs.column_int(11));
       r.friction_rule = runs.column_text(12);
-      r.status = runs.column_text(13);
+      r.status = schema::parse_run_status(runs.column_text(13), file, r.run_id);
       r.record_collisions = runs.column_int(14) != 0;
       r.record_gr = runs.column_int(15) != 0;
       r.g0_fit_width = runs.column_double(16);
@@ -307,10 +307,10 @@ Campaign load_campaign(const std::vector<std::filesystem::path>& files,
       r.steps = static_cast<std::uint64_t>(runs.column_int(21));
       r.wall_seconds = runs.column_double(22);
       r.restitution = runs.column_double(23);
-      if (r.status != "complete") {
+      if (r.status != schema::RunStatus::complete) {
         ++not_complete;
-        not_complete_ids +=
-            (not_complete_ids.empty() ? "" : ", ") + r.run_id + " (" + r.status + ")";
+        not_complete_ids += (not_complete_ids.empty() ? "" : ", ") + r.run_id + " (" +
+                            std::string(schema::to_string(r.status)) + ")";
         continue;
       }
       if (!seen.insert(r.run_id).second) {

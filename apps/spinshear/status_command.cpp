@@ -17,6 +17,7 @@
 #include "spinshear/runner/campaign_dir.hpp"
 #include "spinshear/runner/run_one.hpp"
 #include "spinshear/runner/slurm_backend.hpp"
+#include "spinshear/schema/run_store.hpp"
 #include "spinshear/schema/store.hpp"
 
 namespace spinshear::apps {
@@ -48,7 +49,7 @@ std::uint64_t merged_runs(const std::filesystem::path& database) {
   if (!std::filesystem::exists(database)) return 0;
   try {
     schema::Store store(database, {.read_only = true, .create = false});
-    return static_cast<std::uint64_t>(store.count("SELECT 1 FROM runs WHERE status = 'complete'"));
+    return static_cast<std::uint64_t>(schema::count_runs(store, schema::RunStatus::complete));
   } catch (const std::exception&) {
     return 0;
   }

@@ -274,7 +274,7 @@ RunStatus inspect(const CampaignDir& dir, const std::string& id, std::uint64_t t
           "(SELECT count(*) FROM checkpoints) FROM runs");
       if (s.step()) {
         have_store = true;
-        stored_status = schema::run_status_from_text(s.column_text(0));
+        stored_status = schema::parse_run_status(s.column_text(0), store_path, id);
         status.error = s.column_text(1);
         status.steps = static_cast<std::uint64_t>(s.column_int(2));
         status.sessions = static_cast<std::uint64_t>(s.column_int(3));

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "spinshear/schema/merge.hpp"
+#include "spinshear/schema/run_store.hpp"
 #include "spinshear/schema/store.hpp"
 
 namespace spinshear::runner {
@@ -67,7 +68,7 @@ FolderMergeReport merge_runs(const CampaignDir& dir, const fs::path& database) {
     }
   }
   report.runs_in_database =
-      static_cast<std::uint64_t>(campaign.count("SELECT 1 FROM runs WHERE status = 'complete'"));
+      static_cast<std::uint64_t>(schema::count_runs(campaign, schema::RunStatus::complete));
   return report;
 }
 

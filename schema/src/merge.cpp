@@ -3,6 +3,8 @@
 #include <string>
 #include <vector>
 
+#include "spinshear/schema/run_store.hpp"
+
 namespace spinshear::schema {
 
 namespace {
@@ -28,7 +30,8 @@ constexpr const char* kRunTables[] = {"summaries",         "run_results", "sampl
 }  // namespace
 
 void check_merge_target(Store& campaign) {
-  const std::int64_t unfinished = campaign.count("SELECT 1 FROM runs WHERE status <> 'complete'") +
+  const std::int64_t unfinished = campaign.count("SELECT 1 FROM runs") -
+                                  count_runs(campaign, RunStatus::complete) +
                                   campaign.count("SELECT 1 FROM checkpoints");
   if (unfinished > 0)
     throw StoreError(campaign.path(),
@@ -85,7 +88,8 @@ MergeReport merge_store(Store& campaign, const std::filesystem::path& run_file) 
         ++report.already_present;
         continue;
       }
-      if (runs.column_text(2) != "complete") {
+      if (parse_run_status(runs.column_text(2), run_file, runs.column_text(1)) !=
+          RunStatus::complete) {
         ++report.not_complete;
         continue;
       }

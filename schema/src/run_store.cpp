@@ -42,11 +42,21 @@ std::string_view to_string(RunStatus status) {
   return "running";
 }
 
-std::optional<RunStatus> run_status_from_text(std::string_view text) {
+RunStatus parse_run_status(std::string_view text, const std::filesystem::path& file,
+                           std::string_view run_id) {
   for (RunStatus status :
        {RunStatus::running, RunStatus::interrupted, RunStatus::failed, RunStatus::complete})
     if (to_string(status) == text) return status;
-  return std::nullopt;
+  throw StoreError(file, "run " + std::string(run_id) + " has the status '" + std::string(text) +
+                             "' (runs.status), which is none of running, interrupted, failed, "
+                             "complete: the store is damaged or not written by spinshear");
+}
+
+std::int64_t count_runs(Store& store, RunStatus status) {
+  Statement s = store.prepare("SELECT count(*) FROM runs WHERE status = ?");
+  s.bind(1, to_string(status));
+  s.step();
+  return s.column_int(0);
 }
 
 Session this_session() {
@@ -197,11 +207,7 @@ std::vector<StoredRun> stored_runs(Store& store) {
     r.run = s.column_int(0);
     r.run_id = s.column_text(1);
     r.canonical = s.column_text(2);
-    const std::string status = s.column_text(3);
-    const std::optional<RunStatus> known = run_status_from_text(status);
-    if (!known)
-      throw StoreError(store.path(), "run " + r.run_id + " has an unknown status '" + status + "'");
-    r.status = *known;
+    r.status = parse_run_status(s.column_text(3), store.path(), r.run_id);
     r.error = s.column_text(4);
     r.code_version = s.column_text(5);
     r.host = s.column_text(6);

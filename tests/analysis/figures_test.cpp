@@ -43,7 +43,7 @@ sa::RunRecord run(const std::string& id, double nu, double mu, double gamma_dot,
   r.box = 20;
   r.dt = 0.01;
   r.friction_rule = "capped";
-  r.status = "complete";
+  r.status = spinshear::schema::RunStatus::complete;
   put(r, "T_t", T_t, 0.02 * T_t, 2);
   put(r, "T_r", T_r, 0.02 * T_r, 2);
   put(r, "g0", g0, 0.05, 0);

@@ -327,10 +327,17 @@ TEST(RunStatus, TheEnumReadsAndWritesTheTextTheStoreHolds) {
                                                    {RunStatus::complete, "complete"}};
   for (const auto& [status, text] : all) {
     EXPECT_EQ(to_string(status), text);
-    EXPECT_EQ(run_status_from_text(text), status);
+    EXPECT_EQ(parse_run_status(text, "run.sqlite", "r1"), status);
   }
-  EXPECT_EQ(run_status_from_text("done"), std::nullopt);
-  EXPECT_EQ(run_status_from_text("Complete"), std::nullopt);
+  EXPECT_THROW(parse_run_status("done", "run.sqlite", "r1"), StoreError);
+  EXPECT_THROW(parse_run_status("Complete", "run.sqlite", "r1"), StoreError);
+  try {
+    parse_run_status("done", "run.sqlite", "r1");
+  } catch (const StoreError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "run.sqlite: run r1 has the status 'done' (runs.status), which is none of running, "
+              "interrupted, failed, complete: the store is damaged or not written by spinshear");
+  }
 
   TempDir dir;
   const auto file = dir / "run.sqlite";

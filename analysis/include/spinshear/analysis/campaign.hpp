@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "spinshear/analysis/pair_distribution.hpp"
+#include "spinshear/schema/run_store.hpp"
 
 namespace spinshear::schema {
 class Store;
@@ -96,7 +97,8 @@ struct RunRecord {
   double box = 0, dt = 0;
   double restitution = 1.0;  ///< runs.restitution: normal restitution e (physics.md §2)
   std::uint64_t replica = 0;
-  std::string friction_rule, status;
+  std::string friction_rule;
+  schema::RunStatus status = schema::RunStatus::running;
   bool record_collisions = false, record_gr = false;
   double g0_fit_width = 0, gr_bin_width = 0;
   std::uint64_t warmup_steps = 0, measure_steps = 0, sample_interval = 0;

@@ -47,8 +47,13 @@ std::string utc_now();
 enum class RunStatus { running, interrupted, failed, complete };
 /// "running", "interrupted", "failed", "complete": the text of runs.status.
 std::string_view to_string(RunStatus status);
-/// The status of a runs.status text; nullopt for any other text.
-std::optional<RunStatus> run_status_from_text(std::string_view text);
+/// The status of run `run_id`'s runs.status text as read from `file`: the one place a stored
+/// text becomes a RunStatus. Any other text is a StoreError naming the file, the run and the
+/// allowed texts.
+RunStatus parse_run_status(std::string_view text, const std::filesystem::path& file,
+                           std::string_view run_id);
+/// How many runs of the store have this status.
+std::int64_t count_runs(Store& store, RunStatus status);
 
 /// A run's row of the `runs` table (the bookkeeping part).
 struct StoredRun {
