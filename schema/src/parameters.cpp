@@ -906,6 +906,15 @@ ResolvedRun resolve(const GivenValues& given, const ResolveOptions& options) {
   // Before the engine computes N as an integer (L = 1e308 would overflow it) and long before
   // anything is allocated.
   if (std::isfinite(scene.nu) && std::isfinite(scene.box) && scene.nu > 0.0 && scene.box > 0.0) {
+    // N = ν L² / (π a²) must be a count of disks (< 2^62) before its memory means anything.
+    const double largest_box =
+        std::sqrt(0x1p62 * M_PI * engine::kRadius * engine::kRadius / scene.nu);
+    if (!(scene.box < largest_box))
+      throw engine::SceneError("box", "box must be " + find_parameter("box")->allowed() +
+                                          " and < " + short_number(largest_box, 4) +
+                                          " at nu = " + short_number(scene.nu, 6) +
+                                          " (N = nu L^2 / pi < 2^62 disks), got " +
+                                          short_number(scene.box, 6) + ": the box is too large");
     const MemoryEstimate e =
         estimate_memory(scene.nu, scene.box, run.spec.measurement.profile_bin_width);
     const double machine = machine_memory_bytes();

@@ -110,10 +110,22 @@ TEST(ExitCodes, UsageErrorsExit2AFailedRunExits1) {
   EXPECT_EQ(run("--version").exit_code, 0);
 }
 
+// A box whose N = nu L^2 / pi is no count of disks is refused in the registry's words, with the
+// range (before: "N = inf disks, an estimated inf B").
+TEST(Memory, ABoxBeyondAnyDiskCountNamesTheOptionAndItsRange) {
+  const Result r = run("simulate --quiet --box 1e308");
+  EXPECT_EQ(r.exit_code, 2) << r.output;
+  EXPECT_NE(r.output.find("invalid --box: box must be >= 8 [a] and < 4.549e+09 at nu = 0.7 (N = "
+                          "nu L^2 / pi < 2^62 disks), got 1e+308: the box is too large"),
+            std::string::npos)
+      << r.output;
+  EXPECT_EQ(r.output.find("inf"), std::string::npos) << r.output;
+}
+
 // Memory before allocation: a box too large for the machine is refused at once, naming the
 // option, N and the estimate (before: std::bad_alloc after gigabytes, or a max_size() error).
 TEST(Memory, AHugeBoxIsRefusedBeforeAnythingIsAllocated) {
-  for (const char* box : {"1e5", "1e6", "1e308"}) {
+  for (const char* box : {"1e5", "1e6"}) {
     const Result r = run(std::string("simulate --quiet --box ") + box);
     EXPECT_EQ(r.exit_code, 2) << r.output;
     EXPECT_NE(r.output.find("invalid --box: box = "), std::string::npos) << r.output;

@@ -43,6 +43,31 @@ TEST(MemoryEstimate, ALimitRefusesTheSceneNamingTheBoxNAndTheEstimate) {
   }
 }
 
+TEST(MemoryEstimate, ABoxBeyondAnyDiskCountIsRefusedAlikeByTheRegistryAndACampaign) {
+  const std::string message =
+      "box must be >= 8 [a] and < 5.383e+09 at nu = 0.5 (N = nu L^2 / pi < 2^62 disks), got "
+      "1e+308: the box is too large";
+  try {
+    schema::resolve({{"box", 1e308}, {"nu", 0.5}}, {});
+    ADD_FAILURE() << "accepted";
+  } catch (const engine::SceneError& e) {
+    EXPECT_EQ(e.key(), "box");
+    EXPECT_EQ(std::string(e.what()), message);
+  }
+  const auto errors =
+      testing::errors_of("[campaign]\nseed = 1\n[scene]\nbox = 1e308\n[grid]\nnu = [0.5]\n");
+  ASSERT_EQ(errors.size(), 1u);
+  EXPECT_EQ(errors[0].key, "scene.box");
+  EXPECT_TRUE(contains(errors[0].message, message)) << errors[0].message;
+  // A box just below the bound passes this check and meets the memory limit instead.
+  try {
+    schema::resolve({{"box", 5.38e9}, {"nu", 0.5}}, {});
+    ADD_FAILURE() << "accepted";
+  } catch (const engine::SceneError& e) {
+    EXPECT_TRUE(contains(e.what(), "gives N = 4.607e+18 disks")) << e.what();
+  }
+}
+
 TEST(MemoryEstimate, ACampaignRunBeyondTheLimitIsAFoldedError) {
   const std::string text =
       "[campaign]\nseed = 1\nreplicas = 2\n[scene]\nbox = 1e6\n[grid]\nnu = [0.5]\n";
