@@ -83,10 +83,10 @@ double Table::number(std::size_t row, std::string_view column) const {
 // ---------------------------------------------------------------------------------------------
 // Study
 
-const SeriesAnalysis* Study::find(double nu, double mu) const {
+const SeriesAnalysis* Study::find(double nu, double mu, double restitution) const {
   for (const SeriesAnalysis& a : analyses)
     if (matches(a.nu_requested, nu, options.match.nu_tolerance) &&
-        matches(a.mu, mu, options.match.mu_tolerance))
+        matches(a.mu, mu, options.match.mu_tolerance) && matches(a.restitution, restitution, 1e-9))
       return &a;
   return nullptr;
 }

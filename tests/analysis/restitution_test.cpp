@@ -98,6 +98,20 @@ TEST_F(Restitution, WaltonBraunCurveOfFigure4HasTheSlopeOnePlusE) {
   ASSERT_TRUE(runs.has_column("restitution"));
 }
 
+TEST_F(Restitution, TheStudyFindsTheSeriesOfItsOwnE) {
+  const Campaign campaign = load_campaign({*campaign_});
+  const Study study = make_study(campaign);
+  ASSERT_EQ(study.analyses.size(), 2u);  // (0.5, 0.3) at e = 0.8 first, then at e = 1
+  const SeriesAnalysis* elastic = study.find(0.5, 0.3);
+  ASSERT_NE(elastic, nullptr);
+  EXPECT_EQ(elastic->restitution, 1.0);  // the default e, not the first series of (ν, μ)
+  const SeriesAnalysis* damped = study.find(0.5, 0.3, 0.8);
+  ASSERT_NE(damped, nullptr);
+  EXPECT_EQ(damped->restitution, 0.8);
+  EXPECT_EQ(study.find(0.5, 0.3, 0.9), nullptr);
+  EXPECT_EQ(study.find(0.6, 0.3), nullptr);
+}
+
 TEST_F(Restitution, UndampedDataKeepsItsTablesWithoutTheColumn) {
   LoadOptions only_elastic;
   only_elastic.runs_where = "restitution = 1.0";

@@ -103,7 +103,8 @@ struct Study {
   std::vector<Series> series;
   std::vector<SeriesAnalysis> analyses;  ///< one per series, same order
   std::vector<std::string> notices;      ///< runs left out by the --nu / --mu selection
-  const SeriesAnalysis* find(double nu, double mu) const;  ///< the series matching (ν, μ), or null
+  /// The series matching (ν, μ, e), or null: series of different e share (ν, μ).
+  const SeriesAnalysis* find(double nu, double mu, double restitution = 1.0) const;
 };
 /// Note: the study keeps pointers into itself (move it, never copy it).
 Study make_study(const Campaign& campaign, const FigureOptions& options = {});
