@@ -1,8 +1,9 @@
 #include "spinshear/analysis/figures.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
-#include <cstdio>
 #include <fstream>
 #include <limits>
 #include <numbers>
@@ -20,9 +21,7 @@ namespace {
 using namespace figure_tools;
 
 std::string number_text(double x) {
-  char text[32];
-  std::snprintf(text, sizeof text, "%.10g", x);
-  return text;
+  return fmt::format("{:.10g}", x);
 }
 
 }  // namespace
@@ -84,10 +83,10 @@ double Table::number(std::size_t row, std::string_view column) const {
 // ---------------------------------------------------------------------------------------------
 // Study
 
-const SeriesAnalysis* Study::find(double nu, double mu) const {
+const SeriesAnalysis* Study::find(double nu, double mu, double restitution) const {
   for (const SeriesAnalysis& a : analyses)
     if (matches(a.nu_requested, nu, options.match.nu_tolerance) &&
-        matches(a.mu, mu, options.match.mu_tolerance))
+        matches(a.mu, mu, options.match.mu_tolerance) && matches(a.restitution, restitution, 1e-9))
       return &a;
   return nullptr;
 }
