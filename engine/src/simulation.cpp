@@ -6,6 +6,7 @@
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
+#include <string>
 
 #include "effects.hpp"
 #include "force_loop.hpp"
@@ -39,12 +40,37 @@ std::pair<std::size_t, std::size_t> chunk(std::size_t n, int part, int parts) {
 
 Simulation::Simulation(const Scene& scene, const NumericalOptions& options)
     : scene_(scene), effects_(effects_of(scene)), options_(options) {
-  validate(scene_);
-  if (options_.threads < 1) throw std::invalid_argument("threads must be >= 1, got 0");
-  if (options_.threads > 1) threaded_ = std::make_shared<ThreadedForces>();
-  box_ = LeesEdwardsBox(scene_.box, scene_.gamma_dot, scene_.dt);
+  check_options();
   placement_ = place_disks(scene_, particles_);
   assign_velocities(scene_, particles_);
+  start();
+}
+
+Simulation::Simulation(const Scene& scene, const Particles& initial,
+                       const NumericalOptions& options)
+    : scene_(scene), effects_(effects_of(scene)), options_(options) {
+  check_options();
+  if (initial.size() != scene_.particle_count())
+    throw SceneError("initial", "the initial state has " + std::to_string(initial.size()) +
+                                    " disks, the scene's N is " +
+                                    std::to_string(scene_.particle_count()));
+  particles_ = initial;
+  const std::size_t n = initial.size();
+  for (const auto* field : {&particles_.y, &particles_.vx, &particles_.vy, &particles_.omega})
+    if (field->size() != n)
+      throw SceneError("initial", "the initial state's fields differ in length");
+  for (auto* field : {&particles_.fx, &particles_.fy, &particles_.torque}) field->assign(n, 0.0);
+  start();
+}
+
+void Simulation::check_options() const {
+  validate(scene_);
+  if (options_.threads < 1) throw std::invalid_argument("threads must be >= 1, got 0");
+}
+
+void Simulation::start() {
+  if (options_.threads > 1) threaded_ = std::make_shared<ThreadedForces>();
+  box_ = LeesEdwardsBox(scene_.box, scene_.gamma_dot, scene_.dt);
   list_ = NeighbourList(kContactDistance, options_.skin);
   select_kernels();
   rebuild_list();

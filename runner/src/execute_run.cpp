@@ -62,8 +62,7 @@ RunResult simulate(const RunSpec& spec, const ExecuteOptions& options) {
                              "recording collisions, samples or snapshots needs a store "
                              "to write them to: give --db FILE");
   const auto start = Clock::now();
-  engine::Simulation sim(spec.scene, spec.numerical);
-  place_initial_state(spec, sim);
+  engine::Simulation sim = start_simulation(spec);
   engine::Measurement measurement(sim, spec.measurement);
   const engine::RunProtocol protocol = protocol_of(spec);
   engine::run_protocol(sim, measurement, protocol,
@@ -111,18 +110,17 @@ RunResult execute_run(const RunSpec& spec, const std::filesystem::path& path,
   }
 
   // Placing the disks can fail (a packing too dense for its box): the run is then failed too.
-  std::optional<engine::Simulation> simulation;
-  try {
-    simulation.emplace(spec.scene, spec.numerical);
-    place_initial_state(spec, *simulation);
-  } catch (const engine::SceneError& e) {
-    writer.mark_failed("invalid " + e.key() + ": " + e.what());  // as the CLI says it
-    throw;
-  } catch (const std::exception& e) {
-    writer.mark_failed(e.what());
-    throw;
-  }
-  engine::Simulation& sim = *simulation;
+  engine::Simulation sim = [&] {
+    try {
+      return start_simulation(spec);
+    } catch (const engine::SceneError& e) {
+      writer.mark_failed("invalid " + e.key() + ": " + e.what());  // as the CLI says it
+      throw;
+    } catch (const std::exception& e) {
+      writer.mark_failed(e.what());
+      throw;
+    }
+  }();
   engine::Measurement measurement(sim, spec.measurement);
   RecordBuffer buffer;
   const std::optional<StoredCheckpoint> checkpoint = writer.checkpoint();

@@ -1,6 +1,7 @@
 #include "spinshear/schema/initial_state.hpp"
 
 #include <cmath>
+#include <stdexcept>
 
 #include "spinshear/engine/initial_state.hpp"
 #include "spinshear/schema/lammps_files.hpp"
@@ -37,11 +38,16 @@ void start_from(RunSpec& spec, std::shared_ptr<const InitialState> initial) {
   spec.initial = std::move(initial);
 }
 
-void place_initial_state(const RunSpec& spec, engine::Simulation& simulation) {
-  if (!spec.initial) return;
+engine::Particles initial_particles(const RunSpec& spec) {
+  if (!spec.initial) throw std::logic_error("initial_particles: the run has no initial state");
   engine::Particles particles = spec.initial->particles;
   if (!spec.initial->has_velocities) engine::assign_velocities(spec.scene, particles);
-  simulation.set_particles(particles);
+  return particles;
+}
+
+engine::Simulation start_simulation(const RunSpec& spec) {
+  if (!spec.initial) return engine::Simulation(spec.scene, spec.numerical);
+  return engine::Simulation(spec.scene, initial_particles(spec), spec.numerical);
 }
 
 }  // namespace spinshear::schema

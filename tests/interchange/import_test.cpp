@@ -49,8 +49,7 @@ TEST(Import, TheRunStartsFromTheFilesDisks) {
   start_from(spec, load_initial_state(dir / "p.data", 0.25));
   EXPECT_EQ(spec.scene.box, 16.0);
   EXPECT_EQ(spec.scene.particle_count(), packing.size());
-  engine::Simulation sim(spec.scene);
-  place_initial_state(spec, sim);
+  const engine::Simulation sim = start_simulation(spec);
   EXPECT_EQ(sim.particles().x, packing.x);
   EXPECT_EQ(sim.particles().y, packing.y);
   EXPECT_EQ(sim.particles().vx, packing.vx);
@@ -62,6 +61,76 @@ TEST(Import, TheRunStartsFromTheFilesDisks) {
   EXPECT_EQ(result.particles, packing.size());
 }
 
+// Starting from the file's disks without placing any first continues exactly as placing a random
+// packing and then replacing it by the file's disks (the way import worked before) did.
+TEST(Import, StartingFromTheDisksIsBitIdenticalToReplacingAPlacedPacking) {
+  TempDir dir;
+  write_packing(dir / "p.data");
+  RunSpec spec = sheared_spec();
+  start_from(spec, load_initial_state(dir / "p.data", 0.25));
+  engine::Simulation replaced(spec.scene);
+  replaced.set_particles(initial_particles(spec));
+  engine::Simulation started = start_simulation(spec);
+  EXPECT_EQ(started.placement().monte_carlo_sweeps, 0u);  // nothing placed
+  EXPECT_EQ(started.neighbour_list().builds(), 1u);       // the placed packing's build is saved
+  for (auto* sim : {&replaced, &started}) sim->advance(1500);
+  const engine::Particles& a = replaced.particles();
+  const engine::Particles& b = started.particles();
+  EXPECT_EQ(a.x, b.x);
+  EXPECT_EQ(a.y, b.y);
+  EXPECT_EQ(a.vx, b.vx);
+  EXPECT_EQ(a.vy, b.vy);
+  EXPECT_EQ(a.omega, b.omega);
+  EXPECT_EQ(a.fx, b.fx);
+  EXPECT_EQ(a.torque, b.torque);
+  EXPECT_EQ(replaced.neighbour_list().builds(), started.neighbour_list().builds() + 1);
+}
+
+// A crystal at ν = 0.896 is sheared as it is: only the file's disks, nothing placed. Random
+// placement of these 224 disks in this box fails (after some 3 s of CPU: "this box holds up to
+// nu = 0.8318"), so an import that placed first could not start from this file at all.
+TEST(Import, ADensePackingStartsWithoutRandomPlacement) {
+  TempDir dir;
+  constexpr std::size_t columns = 14, rows = 16;  // rows/columns near 2/sqrt(3): nearly regular
+  const double spacing = 2.0 * 1.001;             // [a]: no two disks touch
+  const double length = columns * spacing;
+  Frame frame;
+  frame.box = length;
+  for (std::size_t r = 0; r < rows; ++r)
+    for (std::size_t c = 0; c < columns; ++c) {
+      frame.particles.x.push_back((static_cast<double>(c) + 0.5 * static_cast<double>(r % 2)) *
+                                  spacing);
+      frame.particles.y.push_back((static_cast<double>(r) + 0.5) * length / rows);
+    }
+  const std::size_t n = frame.particles.x.size();
+  for (auto* field : {&frame.particles.vx, &frame.particles.vy, &frame.particles.omega,
+                      &frame.particles.fx, &frame.particles.fy, &frame.particles.torque})
+    field->assign(n, 0.0);
+  {
+    std::ofstream out(dir / "crystal.data");
+    write_lammps_data(out, frame, "a hexagonal crystal");
+  }
+  RunSpec spec = sheared_spec();
+  spec.scene.mu = 0.0;
+  start_from(spec, load_initial_state(dir / "crystal.data", 0.0));
+  EXPECT_GT(spec.scene.nu, 0.895);
+  EXPECT_EQ(spec.scene.particle_count(), n);
+  engine::Simulation sim = start_simulation(spec);
+  EXPECT_EQ(sim.particles().x, frame.particles.x);
+  EXPECT_EQ(sim.particles().y, frame.particles.y);
+  EXPECT_EQ(sim.placement().monte_carlo_sweeps, 0u);
+  sim.advance(500);
+  EXPECT_EQ(sim.step_count(), 500u);
+  EXPECT_LT(sim.evaluate_forces_now().max_overlap, 0.05);  // [a]
+
+  // The same through a store.
+  spec.protocol.warmup_steps = 200;
+  spec.protocol.measure_steps = 400;
+  const RunResult result = execute_run(spec, dir / "crystal.sqlite");
+  EXPECT_EQ(result.outcome, RunOutcome::completed);
+  EXPECT_EQ(result.particles, n);
+}
+
 TEST(Import, WithoutVelocitiesTheSceneAssignsThem) {
   TempDir dir;
   write_packing(dir / "p.data");
@@ -71,8 +140,7 @@ TEST(Import, WithoutVelocitiesTheSceneAssignsThem) {
   RunSpec spec = sheared_spec();
   start_from(spec, load_initial_state(dir / "positions.data", 0.25));
   EXPECT_FALSE(spec.initial->has_velocities);
-  engine::Simulation sim(spec.scene);
-  place_initial_state(spec, sim);
+  const engine::Simulation sim = start_simulation(spec);
   for (std::size_t i = 0; i < sim.size(); ++i)
     EXPECT_EQ(sim.particles().omega[i], -0.5 * spec.scene.gamma_dot);  // physics.md §3
 }

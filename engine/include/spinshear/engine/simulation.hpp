@@ -67,7 +67,12 @@ struct EngineState {
 
 class Simulation {
  public:
+  /// Places the scene's N disks (physics.md §3) and starts from them.
   explicit Simulation(const Scene& scene, const NumericalOptions& options = {});
+  /// Starts from given disks (a packing made elsewhere) instead of placing them: nothing is
+  /// placed, so a packing too dense for random placement starts as it is. Their number must be
+  /// the scene's N; their forces are recomputed. Throws SceneError otherwise.
+  Simulation(const Scene& scene, const Particles& initial, const NumericalOptions& options = {});
 
   const Scene& scene() const { return scene_; }
   const EffectSet& effects() const { return effects_; }
@@ -118,6 +123,8 @@ class Simulation {
   template <class Law, class Torque, class Boundary, class Tracking>
   void threaded_step();
   void build_incidence();
+  void check_options() const;
+  void start();
   void select_kernels();
   void rebuild_list();
 

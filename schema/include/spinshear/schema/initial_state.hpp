@@ -19,8 +19,13 @@ std::shared_ptr<const InitialState> load_initial_state(const std::filesystem::pa
 /// file's box or density is outside what a scene allows (physics.md §1).
 void start_from(RunSpec& spec, std::shared_ptr<const InitialState> initial);
 
-/// Replaces the placed disks of `simulation` (built from spec.scene) by spec.initial's, with
-/// the scene's initial velocities (physics.md §3) when the file has none; nothing without one.
-void place_initial_state(const RunSpec& spec, engine::Simulation& simulation);
+/// spec.initial's disks with the scene's initial velocities (physics.md §3) when the file has
+/// none. Needs spec.initial.
+engine::Particles initial_particles(const RunSpec& spec);
+
+/// The simulation a run starts with: from spec.initial's disks as they are when the spec has
+/// an initial state (no random placement is made, so a packing denser than placement reaches
+/// starts too), else from disks the engine places.
+engine::Simulation start_simulation(const RunSpec& spec);
 
 }  // namespace spinshear::schema
