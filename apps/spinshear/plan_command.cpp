@@ -125,19 +125,28 @@ nlohmann::json plan_json(const runner::Campaign& c, const runner::CostModel& cos
       measurements.push_back({{"particle_steps_per_second", m.particle_steps_per_second}});
       continue;
     }
-    measurements.push_back({{"nu", m.nu},
-                            {"box", m.box},
-                            {"particles", m.particles},
-                            {"steps", m.steps},
-                            {"seconds", m.seconds},
-                            {"particle_steps_per_second", m.particle_steps_per_second},
-                            {"tracked_collisions", m.tracked_collisions}});
+    measurements.push_back(
+        {{"nu", m.nu},
+         {"box", m.box},
+         {"particles", m.particles},
+         {"steps", m.steps},
+         {"seconds", m.seconds},
+         {"particle_steps_per_second", m.particle_steps_per_second},
+         {"window_recording", m.window_recording},
+         {"window_steps", m.window_steps},
+         {"window_seconds", m.window_seconds},
+         {"window_particle_steps_per_second", m.window_particle_steps_per_second},
+         {"window_collisions", m.window_collisions},
+         {"window_sample_rows", m.window_sample_rows},
+         {"setup_seconds", m.setup_seconds_per_particle * static_cast<double>(m.particles)}});
   }
   out["cost_estimate"] = {
-      {"method", cost.is_fixed() ? "N x steps / the given speed (--rate)"
-                                 : "N x steps / the engine speed measured on this machine, "
-                                   "linear in nu between the measured densities; store writes "
-                                   "not included"},
+      {"method", cost.is_fixed()
+                     ? "N x steps / the given speed (--rate)"
+                     : "set-up + N x warm-up steps / warm-up speed + N x window steps / window "
+                       "speed, measured on this machine (the window through a throw-away store "
+                       "with the run's recording: store writes included), linear in nu between "
+                       "the measured densities"},
       {"measurements", measurements}};
   out["warnings"] = c.warnings;
   for (const auto& w : cost.warnings()) out["warnings"].push_back(w);
@@ -198,14 +207,17 @@ void print_plan(std::ostream& out, const runner::Campaign& c, const runner::Cost
                   cost.measurements().front().particle_steps_per_second);
     out << line;
   } else {
-    out << "cost is an estimate: N x steps / the engine speed measured on this machine (linear in "
-           "nu between\nthe measured densities; store writes not included):\n";
+    out << "cost is an estimate: set-up + N x steps / the speeds measured on this machine, the "
+           "warm-up's plain\nsteps and the window as the run records it, into a throw-away "
+           "store (linear in nu between\nthe measured densities):\n";
     for (const auto& m : cost.measurements()) {
       std::snprintf(line, sizeof line,
-                    "  nu = %-6.4g %.3g particle-steps/s  (L = %.4g, N = %llu, %.2g s%s)\n", m.nu,
-                    m.particle_steps_per_second, m.box,
-                    static_cast<unsigned long long>(m.particles), m.seconds,
-                    m.tracked_collisions ? ", collisions tracked" : "");
+                    "  nu = %-6.4g warm-up %.3g, window %.3g particle-steps/s (%s), set-up %.2g s"
+                    "  (L = %.4g, N = %llu)\n",
+                    m.nu, m.particle_steps_per_second, m.window_particle_steps_per_second,
+                    m.window_recording.c_str(),
+                    m.setup_seconds_per_particle * static_cast<double>(m.particles), m.box,
+                    static_cast<unsigned long long>(m.particles));
       out << line;
     }
   }

@@ -13,6 +13,7 @@
 #include "commands.hpp"
 #include "spinshear/runner/campaign.hpp"
 #include "spinshear/runner/campaign_dir.hpp"
+#include "spinshear/runner/cost.hpp"
 #include "spinshear/runner/local_backend.hpp"
 #include "spinshear/runner/merge_runs.hpp"
 #include "spinshear/runner/run_one.hpp"
@@ -167,6 +168,19 @@ int run_locally(const RunOptions& o, const runner::Campaign& campaign,
   options.progress_seconds = o.progress_seconds;
   if (!o.executable.empty()) options.executable = o.executable;
   options.campaign_file = o.file;
+  // The ETA's estimates: the plan's cost model, from a short calibration (a fifth of a second).
+  std::optional<runner::CostModel> cost;
+  if (!o.quiet) {
+    try {
+      cost.emplace(runner::calibrate(campaign, runner::CalibrationOptions{0.2}));
+      options.estimated_seconds = [&cost](const runner::PlannedRun& run) {
+        return cost->seconds(run);
+      };
+    } catch (const std::exception& e) {
+      std::cerr << "spinshear run: no cost estimate for the ETA (" << e.what()
+                << "); it follows once runs have made progress\n";
+    }
+  }
   runner::StopOnSignals signals;
   options.stop_requested = [] { return runner::StopOnSignals::requested(); };
   const bool quiet = o.quiet;

@@ -1,12 +1,19 @@
 #include "spinshear/runner/cost.hpp"
 
+#include <unistd.h>
+
 #include <algorithm>
+#include <atomic>
 #include <chrono>
 #include <cmath>
+#include <filesystem>
 #include <map>
+#include <optional>
 #include <stdexcept>
 
 #include "spinshear/engine/simulation.hpp"
+#include "spinshear/runner/execute_run.hpp"
+#include "spinshear/schema/initial_state.hpp"
 
 namespace spinshear::runner {
 
@@ -21,6 +28,55 @@ class DiscardingSink : public engine::CollisionSink {
  private:
   std::uint64_t count_ = 0;
 };
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+// A folder of its own under the system's temporary folder, removed with everything in it.
+class ScratchFolder {
+ public:
+  ScratchFolder() {
+    static std::atomic<unsigned> counter{0};
+    path_ =
+        std::filesystem::temp_directory_path() /
+        ("spinshear-calibration-" + std::to_string(::getpid()) + "-" + std::to_string(counter++));
+    std::filesystem::remove_all(path_);
+    std::filesystem::create_directories(path_);
+  }
+  ~ScratchFolder() {
+    std::error_code ignored;
+    std::filesystem::remove_all(path_, ignored);
+  }
+  ScratchFolder(const ScratchFolder&) = delete;
+  ScratchFolder& operator=(const ScratchFolder&) = delete;
+  const std::filesystem::path& path() const { return path_; }
+
+ private:
+  std::filesystem::path path_;
+};
+
+std::string recording_text(const schema::RunSpec& spec) {
+  std::string text;
+  auto add = [&text](bool on, const char* what) {
+    if (on) text += (text.empty() ? "" : ", ") + std::string(what);
+  };
+  add(spec.record.collisions, "collisions");
+  add(spec.record.samples, "samples");
+  add(spec.record.pair_distribution, "g(r)");
+  add(spec.snapshot_every > 0, "snapshots");
+  return text.empty() ? "summary only" : text;
+}
+
+// The box of the calibration at the scene's ν: see measure_rate.
+double calibration_box(const engine::Scene& scene, double max_box) {
+  if (scene.nu > kSmallBoxDensity) return scene.box;
+  const double enough =
+      std::sqrt(kMinParticles * M_PI * engine::kRadius * engine::kRadius / scene.nu);
+  return std::min(scene.box, std::max(max_box, enough));
+}
 }  // namespace
 
 RateMeasurement measure_rate(engine::Scene scene, double seconds, bool track_collisions,
@@ -30,12 +86,7 @@ RateMeasurement measure_rate(engine::Scene scene, double seconds, bool track_col
   // badly can take many seconds to fail), so dense scenes keep the run's own box: the one that
   // must work anyway. Should a small box fail, fall back to the run's own.
   const double own_box = scene.box;
-  if (scene.nu <= kSmallBoxDensity) {
-    // ... but with enough disks that the per-step overheads weigh as little as in a real run.
-    const double enough =
-        std::sqrt(kMinParticles * M_PI * engine::kRadius * engine::kRadius / scene.nu);
-    scene.box = std::min(own_box, std::max(max_box, enough));
-  }
+  scene.box = calibration_box(scene, max_box);
   std::unique_ptr<engine::Simulation> sim;
   try {
     sim = std::make_unique<engine::Simulation>(scene);
@@ -48,7 +99,6 @@ RateMeasurement measure_rate(engine::Scene scene, double seconds, bool track_col
   if (track_collisions) sim->start_tracking(&sink);
   sim->advance(100);  // the first neighbour builds and contacts of the fresh packing, untimed
 
-  using Clock = std::chrono::steady_clock;
   const auto start = Clock::now();
   const auto budget = std::chrono::duration<double>(seconds);
   std::uint64_t steps = 0;
@@ -75,6 +125,65 @@ RateMeasurement measure_rate(engine::Scene scene, double seconds, bool track_col
   return m;
 }
 
+RateMeasurement measure_run(const schema::RunSpec& spec, double seconds, double max_box) {
+  schema::RunSpec calibration = spec;
+  const double own_box = spec.scene.box;
+  if (!spec.initial) calibration.scene.box = calibration_box(spec.scene, max_box);
+  // A placement that fails in the small box falls back to the run's own (see measure_rate).
+  std::optional<engine::Simulation> sim;
+  try {
+    sim.emplace(schema::start_simulation(calibration));
+  } catch (const engine::SceneError&) {
+    if (calibration.scene.box == own_box) throw;
+    calibration.scene.box = own_box;
+    sim.emplace(schema::start_simulation(calibration));
+  }
+
+  // The warm-up: plain steps, after a short untimed start.
+  RateMeasurement m;
+  m.nu = calibration.scene.nu;
+  m.box = calibration.scene.box;
+  m.particles = sim->size();
+  sim->advance(100);
+  const double half = 0.5 * seconds;
+  const auto start = Clock::now();
+  std::uint64_t chunk = 10;
+  do {
+    sim->advance(chunk);
+    m.steps += chunk;
+    m.seconds = seconds_since(start);
+    if (m.seconds < half / 100.0) chunk *= 2;
+  } while (m.seconds < half);
+  sim.reset();
+  const double n = static_cast<double>(m.particles);
+  m.particle_steps_per_second = static_cast<double>(m.steps) * n / std::max(m.seconds, 1e-9);
+
+  // The window, through execute_run into a throw-away store: the same sampling, g(r), tracking,
+  // rows and snapshots as the run, committed as a run commits them. It stops at a sample
+  // boundary once its half of the budget is spent (a checkpoint commit, as a run's last one).
+  calibration.protocol.warmup_steps = 0;
+  const ScratchFolder scratch;
+  ExecuteOptions options;
+  options.checkpoint_seconds = 0;  // no commits by the clock: the one at the stop writes the rows
+  std::optional<Clock::time_point> first_poll;
+  options.stop_requested = [&first_poll, half] {
+    if (!first_poll) first_poll = Clock::now();
+    return seconds_since(*first_poll) >= half;
+  };
+  const RunResult window = execute_run(calibration, scratch.path() / "calibration.sqlite", options);
+  m.window_steps = window.session_steps;
+  m.window_seconds = window.session_seconds - window.setup_seconds;
+  m.window_particle_steps_per_second =
+      static_cast<double>(m.window_steps) * n / std::max(m.window_seconds, 1e-9);
+  m.window_collisions = window.collisions;
+  m.window_sample_rows = window.samples;
+  m.window_recording = recording_text(spec);
+  m.tracked_collisions = false;
+  // What execute_run does before its first step: the store, and placing the disks.
+  m.setup_seconds_per_particle = window.setup_seconds / n;
+  return m;
+}
+
 CostModel::CostModel(std::vector<RateMeasurement> measurements)
     : measurements_(std::move(measurements)) {
   if (measurements_.empty()) throw std::invalid_argument("a cost model needs a measurement");
@@ -93,20 +202,39 @@ CostModel CostModel::fixed(double particle_steps_per_second) {
   return model;
 }
 
-double CostModel::rate_at(double nu) const {
+double CostModel::interpolate(double nu, double (*value)(const RateMeasurement&)) const {
   const auto& m = measurements_;
-  if (fixed_ || nu <= m.front().nu) return m.front().particle_steps_per_second;
-  if (nu >= m.back().nu) return m.back().particle_steps_per_second;
+  if (fixed_ || nu <= m.front().nu) return value(m.front());
+  if (nu >= m.back().nu) return value(m.back());
   const auto upper = std::upper_bound(m.begin(), m.end(), nu,
                                       [](double x, const RateMeasurement& r) { return x < r.nu; });
   const auto lower = upper - 1;
   const double f = (nu - lower->nu) / (upper->nu - lower->nu);
-  return lower->particle_steps_per_second +
-         f * (upper->particle_steps_per_second - lower->particle_steps_per_second);
+  return value(*lower) + f * (value(*upper) - value(*lower));
+}
+
+double CostModel::rate_at(double nu) const {
+  return interpolate(nu, [](const RateMeasurement& m) { return m.particle_steps_per_second; });
+}
+
+double CostModel::window_rate_at(double nu) const {
+  return interpolate(nu, [](const RateMeasurement& m) {
+    return m.window_particle_steps_per_second > 0 ? m.window_particle_steps_per_second
+                                                  : m.particle_steps_per_second;
+  });
+}
+
+double CostModel::setup_seconds_per_particle_at(double nu) const {
+  return interpolate(nu, [](const RateMeasurement& m) { return m.setup_seconds_per_particle; });
 }
 
 double CostModel::seconds(const PlannedRun& run) const {
-  return run.particle_steps() / rate_at(run.spec.scene.nu);
+  const double nu = run.spec.scene.nu;
+  const double n = static_cast<double>(run.particle_count());
+  const auto& protocol = run.spec.protocol;
+  return n * setup_seconds_per_particle_at(nu) +
+         n * static_cast<double>(protocol.warmup_steps) / rate_at(nu) +
+         n * static_cast<double>(protocol.measure_steps) / window_rate_at(nu);
 }
 
 double CostModel::seconds(const Campaign& campaign) const {
@@ -137,8 +265,7 @@ CostModel calibrate(const Campaign& campaign, const CalibrationOptions& options)
   std::string failures;
   for (const PlannedRun* run : chosen) {
     try {
-      measurements.push_back(
-          measure_rate(run->spec.scene, each, run->spec.record.collisions, options.max_box));
+      measurements.push_back(measure_run(run->spec, each, options.max_box));
     } catch (const engine::SceneError& e) {
       failures += std::string(failures.empty() ? "" : "; ") + e.what();
     }

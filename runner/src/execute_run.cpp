@@ -139,6 +139,7 @@ RunResult execute_run(const RunSpec& spec, const std::filesystem::path& path,
            checkpoint->saved_at + ")");
   }
 
+  result.setup_seconds = seconds_since(start);
   const engine::RunProtocol protocol = protocol_of(spec);
   const double committed_seconds = writer.stored().wall_seconds;
   const std::uint64_t first_step = sim.step_count();
@@ -179,10 +180,8 @@ RunResult execute_run(const RunSpec& spec, const std::filesystem::path& path,
                                stop ? RunStatus::interrupted : RunStatus::running);
       last_checkpoint_step = sim.step_count();
       last_checkpoint_time = Clock::now();
-      if (stop) {
+      if (stop) {  // the caller says so, once (simulate, run-one)
         result.outcome = RunOutcome::interrupted;
-        notice("stopped at step " + std::to_string(sim.step_count()) + " with a checkpoint in " +
-               path.string() + ": run the same command again to continue");
         break;
       }
     }

@@ -11,6 +11,7 @@
 #include <cstring>
 #include <deque>
 #include <fstream>
+#include <functional>
 #include <sstream>
 
 #include "spinshear/runner/subprocess.hpp"
@@ -35,6 +36,18 @@ struct Child {
   std::string pending;  // a partial line from the pipe
   std::uint64_t step = 0, first_step = 0, total_steps = 0;
   Clock::time_point started;
+  // The child's own speed: its first progress line and its latest.
+  bool seen = false;
+  std::uint64_t seen_step = 0;
+  Clock::time_point seen_at, last_at;
+  /// Seconds until the child ends at the speed between its first and latest progress lines;
+  /// < 0 while it has none (a second of progress at least).
+  double own_remaining_seconds() const {
+    const double seconds = std::chrono::duration<double>(last_at - seen_at).count();
+    if (!seen || step <= seen_step || seconds < 1.0) return -1;
+    return seconds * static_cast<double>(total_steps - std::min(step, total_steps)) /
+           static_cast<double>(step - seen_step);
+  }
 };
 
 // The last non-empty line of a run's log, for a child that died without a stored message.
@@ -60,6 +73,12 @@ void parse_lines(Child& child) {
       child.step = step;
       child.total_steps = total;
       child.first_step = first;
+      child.last_at = Clock::now();
+      if (!child.seen) {
+        child.seen = true;
+        child.seen_step = step;
+        child.seen_at = child.last_at;
+      }
     }
   }
 }
@@ -80,6 +99,22 @@ bool drain(Child& child) {
 }
 
 }  // namespace
+
+double finish_seconds(std::vector<double> running_remaining, const std::vector<double>& queued,
+                      std::size_t jobs) {
+  // The workers' free times, earliest first (a min-heap).
+  std::vector<double> free_at = std::move(running_remaining);
+  free_at.resize(std::max(free_at.size(), std::max<std::size_t>(jobs, 1)), 0.0);
+  std::make_heap(free_at.begin(), free_at.end(), std::greater<>());
+  double finish = *std::max_element(free_at.begin(), free_at.end());
+  for (const double seconds : queued) {
+    std::pop_heap(free_at.begin(), free_at.end(), std::greater<>());
+    free_at.back() += seconds;
+    finish = std::max(finish, free_at.back());
+    std::push_heap(free_at.begin(), free_at.end(), std::greater<>());
+  }
+  return finish;
+}
 
 LocalReport run_local(const Campaign& campaign, const CampaignDir& dir,
                       const LocalOptions& options) {
@@ -118,7 +153,17 @@ LocalReport run_local(const Campaign& campaign, const CampaignDir& dir,
     }
   }
 
-  double session_particle_steps = 0;  // of children that have ended
+  // For the ETA: a run's estimate, and the wall clock against the estimate of the work done in
+  // this call (ended children), which scales the estimates of what is left.
+  auto estimate = [&options](const PlannedRun& run) {
+    return options.estimated_seconds ? options.estimated_seconds(run) : run.particle_steps();
+  };
+  auto fraction = [](const PlannedRun& run, std::uint64_t from, std::uint64_t to) {
+    return run.steps() > 0
+               ? static_cast<double>(to - std::min(from, to)) / static_cast<double>(run.steps())
+               : 0.0;
+  };
+  double ended_seconds = 0, ended_estimate = 0;
   std::vector<Child> children;
   bool stopping = false;
   auto last_progress = Clock::now();
@@ -159,9 +204,8 @@ LocalReport run_local(const Campaign& campaign, const CampaignDir& dir,
     const double seconds = seconds_between(child.started, Clock::now());
     const int code = WIFEXITED(wait_status) ? WEXITSTATUS(wait_status) : -1;
     const RunStatus status = inspect_run(dir, run);
-    session_particle_steps +=
-        static_cast<double>(run.particle_count()) *
-        static_cast<double>(status.steps > child.first_step ? status.steps - child.first_step : 0);
+    ended_seconds += seconds;
+    ended_estimate += estimate(run) * fraction(run, child.first_step, status.steps);
     committed[child.index] = status.steps;
     if (code == 0 && status.state == RunState::complete) {
       ++report.completed;
@@ -230,27 +274,39 @@ LocalReport run_local(const Campaign& campaign, const CampaignDir& dir,
     p.queued = queue.size();
     const auto now = Clock::now();
     p.elapsed_seconds = seconds_between(start, now);
-    double done = session_particle_steps, remaining = 0;
+    double observed_seconds = ended_seconds, observed_estimate = ended_estimate;
     for (const Child& child : children) {
       const PlannedRun& run = campaign.runs[child.index];
-      p.running.push_back({&run, child.step, child.first_step, child.total_steps,
-                           seconds_between(child.started, now)});
-      done += static_cast<double>(run.particle_count()) *
-              static_cast<double>(child.step - std::min(child.step, child.first_step));
-      remaining += static_cast<double>(run.particle_count()) *
-                   static_cast<double>(child.total_steps - std::min(child.step, child.total_steps));
+      const double seconds = seconds_between(child.started, now);
+      p.running.push_back({&run, child.step, child.first_step, child.total_steps, seconds});
+      if (child.step > child.first_step) {
+        observed_seconds += seconds;
+        observed_estimate += estimate(run) * fraction(run, child.first_step, child.step);
+      }
     }
-    for (const std::size_t index : queue) {
-      const PlannedRun& run = campaign.runs[index];
-      remaining += static_cast<double>(run.particle_count()) *
-                   static_cast<double>(run.steps() - std::min(committed[index], run.steps()));
+    // Seconds per unit of estimate: 1 for the cost model until work is done, then measured.
+    double scale = -1;
+    if (observed_estimate > 0)
+      scale = observed_seconds / observed_estimate;
+    else if (options.estimated_seconds)
+      scale = 1.0;
+    if (scale >= 0) {
+      std::vector<double> running, queued;
+      for (const Child& child : children) {
+        const PlannedRun& run = campaign.runs[child.index];
+        // A running run at its own speed once it has one.
+        const double own = child.own_remaining_seconds();
+        running.push_back(
+            own >= 0 ? own : scale * estimate(run) * fraction(run, child.step, run.steps()));
+      }
+      auto add = [&](std::size_t index) {
+        const PlannedRun& run = campaign.runs[index];
+        queued.push_back(scale * estimate(run) * fraction(run, committed[index], run.steps()));
+      };
+      for (const std::size_t index : queue) add(index);
+      for (const std::size_t index : waiting) add(index);  // should their holders stop
+      p.eta_seconds = finish_seconds(std::move(running), queued, jobs);
     }
-    for (const std::size_t index : waiting) {
-      const PlannedRun& run = campaign.runs[index];
-      remaining += static_cast<double>(run.particle_count()) *
-                   static_cast<double>(run.steps() - std::min(committed[index], run.steps()));
-    }
-    if (done > 0 && p.elapsed_seconds > 0) p.eta_seconds = remaining / (done / p.elapsed_seconds);
     if (options.on_progress) options.on_progress(p);
   };
 

@@ -6,10 +6,13 @@
 
 #include <nlohmann/json.hpp>
 #include <set>
+#include <sstream>
+#include <vector>
 
 #include "run_support.hpp"
 #include "spinshear/runner/campaign.hpp"
 #include "spinshear/runner/campaign_dir.hpp"
+#include "spinshear/runner/local_backend.hpp"
 #include "spinshear/runner/run_one.hpp"
 
 namespace spinshear::runner {
@@ -288,6 +291,50 @@ TEST(RunCommand, ASigtermStopsTheChildrenAtACheckpointAndTheNextRunResumes) {
   EXPECT_TRUE(contains(dry.out, id + "  resume: interrupted at step " + std::to_string(row.steps)))
       << dry.out;
   EXPECT_EQ(store_row(dir.store(id)).steps, row.steps);
+}
+
+// The ETA's arithmetic: the running runs' remaining time, then the queued runs, each on the
+// worker that frees first.
+TEST(LocalBackend, TheEtaCountsTheQueuedRunsOnTheWorkersThatFreeFirst) {
+  // Two running with 1 s left and six queued of 3 s on two workers: (2 + 18) / 2 = 10 s, not
+  // the 1 s of the running ones alone.
+  EXPECT_DOUBLE_EQ(finish_seconds({1.0, 1.0}, std::vector<double>(6, 3.0), 2), 10.0);
+  // A last run alone is not shared: 4 s of one run on two workers is 4 s, not 2 s.
+  EXPECT_DOUBLE_EQ(finish_seconds({}, {4.0}, 2), 4.0);
+  // Uneven: 3 s and 1 s left, then 2 s and 2 s: 1+2 = 3, then 3+2 on the first free = 5.
+  EXPECT_DOUBLE_EQ(finish_seconds({3.0, 1.0}, {2.0, 2.0}, 2), 5.0);
+  EXPECT_DOUBLE_EQ(finish_seconds({}, {}, 4), 0.0);
+  EXPECT_DOUBLE_EQ(finish_seconds({2.0}, {1.0, 1.0, 1.0}, 1), 5.0);
+}
+
+// From the first progress line on (the plan's cost model gives it before any run has made
+// progress), the ETA counts the runs still queued: it stays within a factor of 3 of the time
+// that was really left.
+TEST(RunCommand, TheEtaCountsTheQueuedRunsFromTheFirstLine) {
+  TempDir tmp;
+  const fs::path file = tmp / "eta.toml";
+  write_text(file, campaign_text("eta", 25.0,
+                                 "[[grid]]\nnu = [0.5, 0.6, 0.7]\nmu = 0.3\ngamma_dot = 1e-2\n"));
+  const Cli r = spinshear("run " + file.string() + " --jobs 1 --progress-seconds 0.3", tmp.path());
+  ASSERT_EQ(r.exit_code, 0) << r.all();
+  const auto total_at = r.err.find(" in ", r.err.find("runs complete ("));
+  ASSERT_NE(total_at, std::string::npos) << r.err;
+  const double total = std::stod(r.err.substr(total_at + 4));
+  std::istringstream lines(r.err);
+  std::size_t checked = 0;
+  for (std::string line; std::getline(lines, line);) {
+    if (!line.starts_with("[")) continue;
+    const double elapsed = std::stod(line.substr(1));
+    const auto eta_at = line.rfind("; ETA ");
+    ASSERT_NE(eta_at, std::string::npos) << line;
+    ASSERT_NE(line[eta_at + 6], '?') << "no ETA on a progress line: " << line;
+    const double eta = std::stod(line.substr(eta_at + 6));
+    const double left = total - elapsed;
+    EXPECT_LT(eta, 3.0 * left + 0.5) << line << "\n(" << left << " s were left)";
+    EXPECT_GT(eta, left / 3.0 - 0.5) << line << "\n(" << left << " s were left)";
+    ++checked;
+  }
+  EXPECT_GE(checked, 3u) << r.err;
 }
 
 TEST(StatusCommand, SaysWhyEveryRunIsPending) {

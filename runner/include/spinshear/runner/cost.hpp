@@ -1,8 +1,11 @@
 #pragma once
-// Cost estimates of planned runs: the engine's speed in particle-steps per second, measured on
-// this machine by a short calibration run, and cost = N × steps / speed. An estimate: the
-// speed depends on ν (contacts per disk), on N (cache) and on the store's writes, which the
-// calibration leaves out.
+// Cost estimates of planned runs, measured on this machine by a short calibration that runs what
+// a run runs: the warm-up's plain steps, and the measurement window through the same code as a
+// real run (execute_run) into a throw-away store, with the recording the campaign asks for
+// (collision tracking and rows, sample rows, g(r), snapshots), so that the store's writes are in
+// the speed. cost = set-up + N × warm-up steps / warm-up speed + N × window steps / window speed.
+// An estimate: the speed depends on ν (contacts per disk), on N (cache) and on the flow, which the
+// calibration sees only at its start.
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -12,15 +15,25 @@
 
 namespace spinshear::runner {
 
-/// One calibration: the engine stepping a scene for a fixed wall-clock time.
+/// One calibration at one density.
 struct RateMeasurement {
   double nu = 0;
   double box = 0;
   std::uint64_t particles = 0;
+  // The warm-up: plain steps.
   std::uint64_t steps = 0;
   double seconds = 0;
   double particle_steps_per_second = 0;
-  bool tracked_collisions = false;
+  bool tracked_collisions = false;  ///< the plain steps tracked collisions (measure_rate's flag)
+  // The measurement window with the run's recording, through a throw-away store; 0: not
+  // measured (the window then costs what the warm-up does).
+  std::uint64_t window_steps = 0;
+  double window_seconds = 0;
+  double window_particle_steps_per_second = 0;
+  std::uint64_t window_collisions = 0, window_sample_rows = 0;  ///< rows the window stored
+  std::string window_recording;  ///< e.g. "collisions, samples, g(r)", or "summary only"
+  /// Placing the disks and opening the store, per disk [s] (a run pays it once).
+  double setup_seconds_per_particle = 0;
 };
 
 /// Steps `scene` for about `seconds` of wall-clock time after a short untimed start, with
@@ -28,6 +41,12 @@ struct RateMeasurement {
 /// short; denser scenes keep their own box (their placement depends on it).
 RateMeasurement measure_rate(engine::Scene scene, double seconds, bool track_collisions,
                              double max_box = 60.0);
+
+/// What calibrate measures for one run: the warm-up's plain steps for half of `seconds`, then the
+/// window as the run records it (execute_run into a throw-away store under the system's
+/// temporary folder, removed afterwards) for the other half. The box is capped as measure_rate
+/// caps it; a run that starts from an initial state keeps the state's box.
+RateMeasurement measure_run(const schema::RunSpec& spec, double seconds, double max_box = 60.0);
 
 struct CalibrationOptions {
   double seconds = 0.5;           ///< total wall-clock budget of the calibration
@@ -42,8 +61,13 @@ class CostModel {
   /// A fixed speed, e.g. a cluster node's known rate.
   static CostModel fixed(double particle_steps_per_second);
 
-  /// The speed at area fraction ν: linear in ν between the measured densities, flat outside.
+  /// The warm-up's speed at area fraction ν: linear in ν between the measured densities, flat
+  /// outside.
   double rate_at(double nu) const;
+  /// The window's speed (with the run's recording), interpolated the same way.
+  double window_rate_at(double nu) const;
+  /// The set-up per disk [s], interpolated the same way.
+  double setup_seconds_per_particle_at(double nu) const;
   /// Estimated wall-clock seconds of one run on one core.
   double seconds(const PlannedRun& run) const;
   double seconds(const Campaign& campaign) const;
@@ -55,13 +79,14 @@ class CostModel {
 
  private:
   friend CostModel calibrate(const Campaign& campaign, const CalibrationOptions& options);
+  double interpolate(double nu, double (*value)(const RateMeasurement&)) const;
   std::vector<RateMeasurement> measurements_;  // sorted by ν
   bool fixed_ = false;
   std::vector<std::string> warnings_;
 };
 
-/// Measures the speed at the campaign's densities (at most options.max_densities of them, spread
-/// over its range), each with the scene of that density's most expensive run.
+/// Measures the speeds at the campaign's densities (at most options.max_densities of them,
+/// spread over its range), each with measure_run on that density's most expensive run.
 CostModel calibrate(const Campaign& campaign, const CalibrationOptions& options = {});
 
 }  // namespace spinshear::runner

@@ -48,11 +48,12 @@ struct RunResult {
   std::string run_id;
   engine::Summary summary;  ///< not set when interrupted
   std::uint64_t particles = 0;
-  std::uint64_t steps = 0;               ///< the run's step count at return
-  std::uint64_t resumed_from_step = 0;   ///< 0 for a fresh start
-  std::uint64_t session_steps = 0;       ///< steps simulated by this call
-  double session_seconds = 0;            ///< wall clock of this call
-  double wall_seconds = 0;               ///< of all sessions (as stored)
+  std::uint64_t steps = 0;              ///< the run's step count at return
+  std::uint64_t resumed_from_step = 0;  ///< 0 for a fresh start
+  std::uint64_t session_steps = 0;      ///< steps simulated by this call
+  double session_seconds = 0;           ///< wall clock of this call
+  double setup_seconds = 0;  ///< of session_seconds: before the first step (store, placement)
+  double wall_seconds = 0;   ///< of all sessions (as stored)
   double particle_steps_per_second = 0;  ///< of this call (of the stored run when already complete)
   std::uint64_t neighbour_builds = 0;
   std::uint64_t collisions = 0;   ///< collision rows of the run in the store

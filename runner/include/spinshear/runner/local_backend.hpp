@@ -50,15 +50,27 @@ struct LocalProgress {
   std::size_t queued = 0;    ///< not started yet
   std::vector<RunningRun> running;
   double elapsed_seconds = 0;
-  double eta_seconds = -1;  ///< < 0 while unknown
+  double eta_seconds = -1;  ///< < 0 while unknown: see finish_seconds
 };
 
+/// Seconds until `jobs` workers have done the work: each running run's remaining seconds, then
+/// the queued runs' estimated seconds, in queue order, each on the worker that frees first. When
+/// the work divides evenly this is (remaining of the running + the queued) / jobs; a last run
+/// alone is not shared.
+double finish_seconds(std::vector<double> running_remaining, const std::vector<double>& queued,
+                      std::size_t jobs);
+
 struct LocalOptions {
-  std::size_t jobs = 0;                  ///< processes at a time; 0: available_cpus()
-  std::filesystem::path executable;      ///< the spinshear binary; empty: this one
-  std::filesystem::path campaign_file;   ///< given to run-one; empty: the campaign's own file
-  bool retry_failed = true;              ///< run again the runs whose last attempt failed
-  double progress_seconds = 2.0;         ///< between on_progress calls
+  std::size_t jobs = 0;                 ///< processes at a time; 0: available_cpus()
+  std::filesystem::path executable;     ///< the spinshear binary; empty: this one
+  std::filesystem::path campaign_file;  ///< given to run-one; empty: the campaign's own file
+  bool retry_failed = true;             ///< run again the runs whose last attempt failed
+  double progress_seconds = 2.0;        ///< between on_progress calls
+  /// A run's estimated wall-clock seconds on one core (the plan's cost model, CostModel::seconds),
+  /// for the ETA. The estimates are scaled by how long the work done so far took against its
+  /// estimate, and a running run's remaining time is taken from its own speed. Empty: the
+  /// particle-steps stand in, and the ETA is unknown until some work is done.
+  std::function<double(const PlannedRun&)> estimated_seconds;
   double poll_seconds = 0.5;             ///< between looks at runs held by other processes
   std::function<bool()> stop_requested;  ///< true: SIGTERM the children (they checkpoint), stop
   std::function<void(const LocalEvent&)> on_event;
