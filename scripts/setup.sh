@@ -15,6 +15,7 @@ packages=(
   gnuplot-nox
   help2man                        # the man pages, from the --help texts
   python3-pandas poppler-utils   # docs/python.md and its test; pdfinfo checks `tables --format pdf`
+  jq                              # reading simulate --json in docs/python.md, and its test
   lammps                          # the LAMMPS checks of tests/interchange (lmp)
   slurmctld slurmd slurm-client   # the one-node Slurm of the backend tests (scripts/slurm-local.sh)
   slurmdbd mariadb-server          # its accounting, for sacct (scripts/slurm-local.sh)

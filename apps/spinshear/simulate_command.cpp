@@ -50,6 +50,8 @@ std::string option_of(const std::string& key) {
   return option;
 }
 
+// The rate and the ETA are measured from the first progress report on (not from the start,
+// which includes placing the disks), so the first line has none yet.
 class ProgressLine {
  public:
   ProgressLine(double strain_per_step, bool quiet)
@@ -57,21 +59,29 @@ class ProgressLine {
   void operator()(const runner::RunProgress& p) {
     if (quiet_) return;
     const auto now = Clock::now();
-    if (!started_) {
+    const bool first = !started_;
+    if (first) {
       started_ = true;
       start_ = now;
+      start_step_ = p.step;
+    } else if (p.step < p.total_steps && now - last_ < std::chrono::seconds(2)) {
+      return;
     }
-    if (p.step < p.total_steps && now - last_ < std::chrono::seconds(2)) return;
     last_ = now;
-    const double seconds = std::chrono::duration<double>(now - start_).count();
-    const double rate = seconds > 0 ? static_cast<double>(p.step - p.first_step) / seconds : 0.0;
-    const double eta = rate > 0 ? static_cast<double>(p.total_steps - p.step) / rate : 0.0;
-    std::fprintf(stderr, "step %llu/%llu (%.1f%%), strain %.4g, %.3g steps/s, ETA %.0f s\n",
+    std::fprintf(stderr, "step %llu/%llu (%.1f%%), strain %.4g, ",
                  static_cast<unsigned long long>(p.step),
                  static_cast<unsigned long long>(p.total_steps),
                  100.0 * static_cast<double>(p.step) /
                      static_cast<double>(std::max<std::uint64_t>(p.total_steps, 1)),
-                 strain_per_step_ * static_cast<double>(p.step), rate, eta);
+                 strain_per_step_ * static_cast<double>(p.step));
+    const double seconds = std::chrono::duration<double>(now - start_).count();
+    if (first || p.step <= start_step_ || !(seconds > 0)) {
+      std::fprintf(stderr, "rate and ETA from the next line on\n");
+      return;
+    }
+    const double rate = static_cast<double>(p.step - start_step_) / seconds;
+    std::fprintf(stderr, "%.3g steps/s, ETA %.0f s\n", rate,
+                 static_cast<double>(p.total_steps - p.step) / rate);
   }
 
  private:
@@ -79,6 +89,7 @@ class ProgressLine {
   double strain_per_step_;
   bool quiet_;
   bool started_ = false;
+  std::uint64_t start_step_ = 0;
   Clock::time_point start_{}, last_{};
 };
 

@@ -34,47 +34,87 @@ double bagnold_scale(std::string_view unit, double gamma_dot) {
 nlohmann::json summary_json(const schema::RunSpec& spec, const engine::Summary& summary,
                             const RunFacts& facts) {
   const engine::Scene& scene = spec.scene;
+  const bool bagnold = scene.gamma_dot > 0;
   nlohmann::json j;
-  j["N"] = scene.particle_count();
-  j["nu"] = scene.realised_nu();
-  // The parameters under their JSON keys, as the registry lists them.
+  nlohmann::json units = nlohmann::json::object();
+  // A number and its unit, in one place: "1" for a pure number or a count.
+  auto put = [&](const std::string& key, nlohmann::json value, std::string_view unit) {
+    j[key] = std::move(value);
+    units[key] = unit.empty() ? "1" : std::string(unit);
+  };
+  // A block estimate with its unit and, under shear, its Bagnold-scaled mean and error as the
+  // table prints them (physics.md §6).
+  auto put_estimate = [&](const std::string& key, const engine::BlockEstimate& e,
+                          std::string_view unit) {
+    nlohmann::json estimate = estimate_json(e);
+    estimate["unit"] = std::string(unit);
+    if (bagnold) {
+      const double scale = bagnold_scale(unit, scene.gamma_dot);
+      estimate["bagnold"] = e.mean * scale;
+      estimate["bagnold_stderr"] = e.standard_error * scale;
+    }
+    put(key, std::move(estimate), unit);
+  };
+  j["schema_version"] = kSummaryJsonSchemaVersion;
+  put("N", scene.particle_count(), "");
+  put("nu", scene.realised_nu(), "");
+  // The parameters under their JSON keys, with their units, as the registry lists them.
   for (const auto& p : schema::parameters()) {
     if (p.json_key.empty()) continue;
     std::visit(
         [&](const auto& value) {
-          if constexpr (!std::is_same_v<std::decay_t<decltype(value)>, std::monostate>)
-            j[p.json_key] = value;
+          using Value = std::decay_t<decltype(value)>;
+          if constexpr (std::is_same_v<Value, double>)
+            put(p.json_key, std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr),
+                p.unit);
+          else if constexpr (std::is_same_v<Value, std::uint64_t>)
+            put(p.json_key, value, p.unit);
+          else if constexpr (!std::is_same_v<Value, std::monostate>)
+            j[p.json_key] = value;  // text: no unit
         },
         p.stored(spec));
   }
-  j["steps"] = facts.steps;
-  j["wall_seconds"] = facts.wall_seconds;
-  j["particle_steps_per_second"] = facts.particle_steps_per_second;
-  j["neighbour_builds"] = facts.neighbour_builds;
-  j["samples"] = summary.samples;
+  put("steps", facts.steps, "steps");
+  put("wall_seconds", facts.wall_seconds, "s");
+  put("particle_steps_per_second", facts.particle_steps_per_second, "1/s");
+  put("neighbour_builds", facts.neighbour_builds, "");
+  put("samples", summary.samples, "");
   for (std::size_t k = 0; k < engine::kObservableCount; ++k) {
     const auto o = static_cast<Observable>(k);
-    j[std::string(engine::name(o))] = estimate_json(summary[o]);
+    put_estimate(std::string(engine::name(o)), summary[o], engine::unit(o));
   }
-  j["g0"] = estimate_json(summary.g0);
+  put_estimate("g0", summary.g0, "1");
   j["g0"]["fit_width"] = summary.g0_fit_width;
-  j["max_overlap"] = summary.max_overlap;
-  j["profile_deviation"] = summary.profile_deviation;
-  if (scene.gamma_dot > 0) {
-    j["r"] = estimate_json(summary[Observable::R]);
-    j["r"]["mean"] = summary[Observable::R].mean / scene.gamma_dot;
-    j["r"]["stderr"] = summary[Observable::R].standard_error / scene.gamma_dot;
+  put("max_overlap", summary.max_overlap, "a");
+  put("profile_deviation",
+      std::isnan(summary.profile_deviation) ? nlohmann::json(nullptr)
+                                            : nlohmann::json(summary.profile_deviation),
+      "");
+  if (bagnold) {
+    // r = R/γ̇ (physics.md §11): a pure number; its Bagnold value is itself.
+    nlohmann::json r = estimate_json(summary[Observable::R]);
+    r["mean"] = summary[Observable::R].mean / scene.gamma_dot;
+    r["stderr"] = summary[Observable::R].standard_error / scene.gamma_dot;
+    r["unit"] = "1";
+    put("r", std::move(r), "");
   }
+  j["units"] = std::move(units);
   return j;
 }
 
 void print_summary_table(std::ostream& out, const engine::Scene& scene,
                          const engine::Summary& summary, const RunFacts& facts) {
   char line[256];
-  std::snprintf(line, sizeof line,
-                "N = %llu, nu = %.4f, mu = %g, gamma_dot = %g, tau = %g, L = %g, dt = %g\n",
+  std::snprintf(line, sizeof line, "N = %llu, nu = %.4f, mu = %g, gamma_dot = %g, tau = %g",
                 static_cast<unsigned long long>(scene.particle_count()), scene.realised_nu(),
-                scene.mu, scene.gamma_dot, scene.tau, scene.box, scene.dt);
+                scene.mu, scene.gamma_dot, scene.tau);
+  out << line;
+  if (scene.gamma_dot > 0) {
+    std::snprintf(line, sizeof line, " (tau_scaled = tau/gamma_dot^2 = %g)",
+                  scene.tau / (scene.gamma_dot * scene.gamma_dot));
+    out << line;
+  }
+  std::snprintf(line, sizeof line, ", L = %g, dt = %g\n", scene.box, scene.dt);
   out << line;
   std::snprintf(line, sizeof line, "%llu steps in %.2f s: %.3g particle-steps/s; %llu samples\n\n",
                 static_cast<unsigned long long>(facts.steps), facts.wall_seconds,
@@ -102,10 +142,13 @@ void print_summary_table(std::ostream& out, const engine::Scene& scene,
     row(engine::name(o), engine::unit(o), summary[o]);
   }
   row("g0", "1", summary.g0);
+  char deviation[32] = "n/a";  // γ̇ = 0: no affine profile to deviate from
+  if (!std::isnan(summary.profile_deviation))
+    std::snprintf(deviation, sizeof deviation, "%.3g", summary.profile_deviation);
   std::snprintf(line, sizeof line,
-                "\nmax overlap %.3g a; shear profile deviation %.3g (rms of (v_x - affine) / "
+                "\nmax overlap %.3g a; shear profile deviation %s (rms of (v_x - affine) / "
                 "(gamma_dot L / 2))\n",
-                summary.max_overlap, summary.profile_deviation);
+                summary.max_overlap, deviation);
   out << line;
 }
 

@@ -15,7 +15,14 @@ struct RunFacts {
   std::uint64_t neighbour_builds = 0;
 };
 
-/// The run's parameters under the registry's JSON keys, the summary and the facts.
+/// `schema_version` of simulate --json (docs/python.md): bumped whenever a key is added,
+/// renamed or removed or a value changes meaning. 1: the first with units, tau_scaled and the
+/// Bagnold values.
+inline constexpr int kSummaryJsonSchemaVersion = 1;
+
+/// The run's parameters under the registry's JSON keys, the summary and the facts; `units`
+/// names the unit of every number (of mean and stderr for an estimate), from the registry and
+/// the observables.
 nlohmann::json summary_json(const schema::RunSpec& spec, const engine::Summary& summary,
                             const RunFacts& facts);
 void print_summary_table(std::ostream& out, const engine::Scene& scene,

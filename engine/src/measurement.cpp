@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "spinshear/engine/bond_order.hpp"
 
@@ -260,7 +261,9 @@ Summary Measurement::summary() const {
                (bin_height * length_ * static_cast<double>(samples_));
     out.profile.push_back(bin);
   }
-  out.profile_deviation = used > 0 ? std::sqrt(deviation_sq / static_cast<double>(used)) : 0.0;
+  // Without shear there is no affine profile to deviate from: NaN, not a 0 divided by γ̇ = 0.
+  out.profile_deviation = used > 0 ? std::sqrt(deviation_sq / static_cast<double>(used))
+                                   : std::numeric_limits<double>::quiet_NaN();
   return out;
 }
 

@@ -195,6 +195,7 @@ std::vector<Parameter> make_registry() {
       return std::optional<std::string>(exact(s.scene.tau));
     };
     p.column = "tau_scaled";
+    p.json_key = "tau_scaled";  // null when γ̇ = 0
     p.stored = [](const RunSpec& s) { return ParameterValue(s.tau_scaled()); };
     p.apply = [](ResolvedRun& run, const ParameterValue& v) {
       run.tau_scaled = real(v);

@@ -433,7 +433,10 @@ void RunWriter::commit_completion(RecordBuffer& buffer, const engine::Measuremen
         "(SELECT count(*) FROM collisions WHERE run = ?1))");
     results.bind(1, run()).bind(2, as_int(summary.samples, store_, "samples"));
     results.bind(3, as_int(summary.gr_samples, store_, "gr_samples"));
-    results.bind(4, summary.max_overlap).bind(5, summary.profile_deviation);
+    // The column is NOT NULL (0001): an undefined deviation (γ̇ = 0) is stored as 0, and read
+    // back as NaN from the run's gamma_dot (load_summary).
+    results.bind(4, summary.max_overlap)
+        .bind(5, std::isnan(summary.profile_deviation) ? 0.0 : summary.profile_deviation);
     results.run();
 
     Statement gr = store_.prepare(
@@ -516,15 +519,17 @@ engine::Summary load_summary(Store& store, std::int64_t run) {
   if (auto it = estimates.find("g0"); it != estimates.end()) summary.g0 = it->second;
 
   Statement results = store.prepare(
-      "SELECT x.samples, x.gr_samples, x.max_overlap, x.profile_deviation, r.g0_fit_width "
-      "FROM run_results AS x JOIN runs AS r ON r.run = x.run WHERE x.run = ?");
+      "SELECT x.samples, x.gr_samples, x.max_overlap, x.profile_deviation, r.g0_fit_width, "
+      "r.gamma_dot FROM run_results AS x JOIN runs AS r ON r.run = x.run WHERE x.run = ?");
   results.bind(1, run);
   if (!results.step())
     throw StoreError(store.path(), "run " + std::to_string(run) + " has no stored results");
   summary.samples = static_cast<std::uint64_t>(results.column_int(0));
   summary.gr_samples = static_cast<std::uint64_t>(results.column_int(1));
   summary.max_overlap = results.column_double(2);
-  summary.profile_deviation = results.column_double(3);
+  summary.profile_deviation = results.column_double(5) > 0
+                                  ? results.column_double(3)
+                                  : std::numeric_limits<double>::quiet_NaN();  // see the writer
   summary.g0_fit_width = results.column_double(4);
 
   Statement profile = store.prepare(

@@ -3,11 +3,22 @@
 #include <sys/wait.h>
 
 #include <array>
+#include <chrono>
+#include <cmath>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
 #include <nlohmann/json.hpp>
+#include <sstream>
 #include <string>
+#include <thread>
+
+#include "../support/process.hpp"
+#include "../support/temp_dir.hpp"
 
 namespace {
+
+namespace test_support = spinshear::test_support;
 
 struct Result {
   int exit_code;
@@ -26,6 +37,17 @@ Result run(const std::string& arguments, bool merge_stderr = true) {
   const int status = pclose(pipe);
   const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return {code, text, text};
+}
+
+// Any shell command, stdout and stderr together.
+Result run_command(const std::string& command) {
+  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
+  std::string text;
+  std::array<char, 4096> buffer{};
+  while (std::size_t n = std::fread(buffer.data(), 1, buffer.size(), pipe))
+    text.append(buffer.data(), n);
+  const int status = pclose(pipe);
+  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, text, text};
 }
 
 struct BadOption {
@@ -164,6 +186,168 @@ TEST(Simulate, TableShowsBagnoldValuesAndProgressGoesToStderr) {
   const Result both =
       run("simulate --box 12 --gamma-dot 0.005 --warmup-strain 0.1 --measure-strain 0.2");
   EXPECT_NE(both.output.find("ETA"), std::string::npos) << "progress goes to stderr";
+}
+
+// The first progress line comes before any rate is measured: it says so instead of "0 steps/s,
+// ETA 0 s"; the later lines carry the rate. Ctrl-C (SIGINT) while writing a store: one message.
+TEST(Simulate, TheFirstProgressLineHasNoRateAndCtrlCPrintsOneMessage) {
+  test_support::TempDir dir("spinshear-cli");
+  const std::string db = (dir.path() / "run.sqlite").string();
+  test_support::Process p({"simulate", "--nu", "0.6", "--box", "20", "--gamma-dot", "1e-2",
+                           "--warmup-strain", "1", "--measure-strain", "5000", "--db", db},
+                          dir.path());
+  auto progress_lines = [&p] {
+    std::vector<std::string> lines;
+    std::istringstream text(p.err());
+    for (std::string line; std::getline(text, line);)
+      if (line.starts_with("step ")) lines.push_back(line);
+    return lines;
+  };
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  while (progress_lines().size() < 2 && std::chrono::steady_clock::now() < deadline)
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  const std::vector<std::string> lines = progress_lines();
+  ASSERT_GE(lines.size(), 2u) << p.err();
+  EXPECT_EQ(lines[0].find("steps/s"), std::string::npos) << lines[0];
+  EXPECT_EQ(lines[0].find(", ETA "), std::string::npos) << lines[0];
+  EXPECT_NE(lines[0].find("rate and ETA from the next line on"), std::string::npos) << lines[0];
+  EXPECT_NE(lines[1].find(" steps/s, ETA "), std::string::npos) << lines[1];
+  EXPECT_EQ(lines[1].find(" 0 steps/s"), std::string::npos) << lines[1];
+
+  p.signal_it(SIGINT);
+  const test_support::ProcessResult stopped = p.wait();
+  EXPECT_EQ(stopped.exit_code, 1) << stopped.err;
+  std::size_t messages = 0;
+  for (std::size_t at = 0; (at = stopped.err.find("again to continue", at)) != std::string::npos;
+       ++at)
+    ++messages;
+  EXPECT_EQ(messages, 1u) << stopped.err;
+  EXPECT_NE(stopped.err.find("interrupted by a signal at step"), std::string::npos) << stopped.err;
+}
+
+// Without shear the profile deviation is undefined: "n/a" in the table, null in the JSON, also
+// when read back from a store.
+TEST(Simulate, WithoutShearTheProfileDeviationIsNotApplicable) {
+  const std::string scene =
+      "simulate --quiet --nu 0.5 --box 12 --gamma-dot 0 --warmup-time 2 --measure-time 5 "
+      "--sample-every 10";
+  const Result table = run(scene, false);
+  ASSERT_EQ(table.exit_code, 0) << table.output;
+  EXPECT_NE(table.out.find("shear profile deviation n/a"), std::string::npos) << table.out;
+  EXPECT_EQ(table.out.find("Bagnold"), std::string::npos) << table.out;
+  const Result json = run(scene + " --json", false);
+  ASSERT_EQ(json.exit_code, 0) << json.output;
+  const auto j = nlohmann::json::parse(json.out);
+  EXPECT_TRUE(j["profile_deviation"].is_null()) << j["profile_deviation"];
+  EXPECT_TRUE(j["tau_scaled"].is_null()) << j["tau_scaled"];
+  EXPECT_FALSE(j["sigma_plus"].contains("bagnold"));
+
+  test_support::TempDir dir("spinshear-cli");
+  const std::string db = " --db " + (dir.path() / "run.sqlite").string();
+  ASSERT_EQ(run(scene + " --json" + db, false).exit_code, 0);
+  const Result again = run(scene + " --json" + db, false);  // read back from the store
+  ASSERT_EQ(again.exit_code, 0) << again.output;
+  const auto stored = nlohmann::json::parse(again.out);
+  EXPECT_EQ(stored["outcome"], "already_complete");
+  EXPECT_TRUE(stored["profile_deviation"].is_null()) << stored["profile_deviation"];
+}
+
+std::string formatted(const char* format, double value) {
+  char text[64];
+  std::snprintf(text, sizeof text, format, value);
+  return text;
+}
+
+// simulate --json: a schema version, a unit for every number, tau_scaled and the Bagnold values
+// exactly as the table prints them; read by the real jq and by the Python block of
+// docs/python.md.
+TEST(Simulate, JsonCarriesUnitsTauScaledAndBagnoldValues) {
+  const std::string scene =
+      "simulate --quiet --nu 0.6 --box 14 --gamma-dot 1e-2 --tau-scaled 2 --warmup-strain 0.5 "
+      "--measure-strain 2 --sample-every 10";
+  const Result json = run(scene + " --json", false);
+  ASSERT_EQ(json.exit_code, 0) << json.output;
+  const auto j = nlohmann::json::parse(json.out);
+  EXPECT_EQ(j["schema_version"], 1);
+  ASSERT_TRUE(j["units"].is_object());
+  std::size_t numbers = 0, estimates = 0;
+  for (const auto& [key, value] : j.items()) {
+    if (key == "units" || key == "schema_version") continue;
+    if (value.is_number() || value.is_null()) {
+      ++numbers;
+      ASSERT_TRUE(j["units"].contains(key)) << key << " has no unit";
+      EXPECT_FALSE(j["units"][key].get<std::string>().empty()) << key;
+    } else if (value.is_object()) {
+      ++estimates;
+      ASSERT_TRUE(j["units"].contains(key)) << key << " has no unit";
+      EXPECT_EQ(value["unit"], j["units"][key]) << key;
+      // r = R/γ̇ is a Bagnold number already.
+      EXPECT_TRUE(key == "r" || value.contains("bagnold")) << key;
+    }
+  }
+  EXPECT_GT(numbers, 10u);
+  EXPECT_GT(estimates, 30u);
+  // Units from the registry and from the observables.
+  EXPECT_EQ(j["units"]["gamma_dot"], "1/t_col");
+  EXPECT_EQ(j["units"]["box"], "a");
+  EXPECT_EQ(j["units"]["sigma_plus"], "m/t^2");
+  EXPECT_EQ(j["units"]["T_t"], "a^2/t^2");
+  EXPECT_EQ(j["units"]["wall_seconds"], "s");
+  EXPECT_EQ(j["units"]["tau_scaled"], "1");
+
+  // The table of the same (deterministic) run prints the same values.
+  const Result table = run(scene, false);
+  ASSERT_EQ(table.exit_code, 0) << table.output;
+  EXPECT_NE(table.out.find("(tau_scaled = tau/gamma_dot^2 = " +
+                           formatted("%g", j["tau_scaled"].get<double>()) + ")"),
+            std::string::npos)
+      << table.out;
+  EXPECT_NEAR(j["tau_scaled"].get<double>(), 2.0, 1e-12);
+  std::istringstream rows(table.out);
+  std::size_t compared = 0;
+  for (std::string row; std::getline(rows, row);) {
+    const std::string name = row.substr(0, row.find(' '));
+    if (name.empty() || !j.contains(name) || !j[name].is_object() || row.find("  ") == 0) continue;
+    const std::string bagnold = formatted("%14.5g", j[name]["bagnold"].get<double>());
+    EXPECT_NE(row.find(bagnold), std::string::npos) << row << "\nJSON: " << bagnold;
+    EXPECT_NE(row.find(" " + j[name]["unit"].get<std::string>() + " "), std::string::npos) << row;
+    ++compared;
+  }
+  EXPECT_GT(compared, 30u) << table.out;
+
+  // The real jq reads it.
+  test_support::TempDir dir("spinshear-cli");
+  const auto file = dir.path() / "run.json";
+  test_support::write_text(file, json.out);
+  const Result jq = run_command("jq -r '.sigma_plus.bagnold, .units.sigma_plus, .tau_scaled' '" +
+                                file.string() + "'");
+  ASSERT_EQ(jq.exit_code, 0) << jq.output;
+  std::istringstream jq_lines(jq.out);
+  std::string bagnold, unit, tau_scaled;
+  std::getline(jq_lines, bagnold);
+  std::getline(jq_lines, unit);
+  std::getline(jq_lines, tau_scaled);
+  EXPECT_DOUBLE_EQ(std::stod(bagnold), j["sigma_plus"]["bagnold"].get<double>());
+  EXPECT_EQ(unit, "m/t^2");
+  EXPECT_DOUBLE_EQ(std::stod(tau_scaled), j["tau_scaled"].get<double>());
+
+  // ... and so does the Python block of docs/python.md's simulate --json section.
+  const std::string doc = test_support::read_text(SPINSHEAR_PYTHON_DOC);
+  const auto section = doc.find("## Reading `simulate --json`");
+  ASSERT_NE(section, std::string::npos);
+  const auto begin = doc.find("```python\n", section);
+  ASSERT_NE(begin, std::string::npos);
+  const auto end = doc.find("```", begin + 10);
+  const auto script = dir.path() / "read_json.py";
+  test_support::write_text(script, doc.substr(begin + 10, end - begin - 10));
+  // Debian's python3-pandas belongs to the system interpreter (a pyenv python3 on PATH lacks it).
+  const std::string python =
+      std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
+  const Result py = run_command(python + " '" + script.string() + "' '" + file.string() + "'");
+  ASSERT_EQ(py.exit_code, 0) << py.output;
+  EXPECT_NE(py.out.find("tau_scaled = 2"), std::string::npos) << py.out;
+  EXPECT_NE(py.out.find("sigma_plus"), std::string::npos) << py.out;
+  EXPECT_NE(py.out.find(std::to_string(estimates) + " estimates"), std::string::npos) << py.out;
 }
 
 }  // namespace

@@ -81,7 +81,8 @@ struct Summary {
   std::uint64_t samples = 0, gr_samples = 0;
   double max_overlap = 0;  ///< largest overlap seen at any sample [a]
   std::vector<ProfileBin> profile;
-  /// rms over bins of (v_x(y) − γ̇ (y − L/2)) / (γ̇ L / 2): deviation from uniform shear.
+  /// rms over bins of (v_x(y) − γ̇ (y − L/2)) / (γ̇ L / 2): deviation from uniform shear; NaN
+  /// when undefined (γ̇ = 0, or no bin holds a disk).
   double profile_deviation = 0;
   std::vector<double> gr_r, gr_g;  ///< bin centres and g(r)
   const BlockEstimate& operator[](Observable o) const {
