@@ -165,10 +165,15 @@ RateMeasurement measure_run(const schema::RunSpec& spec, double seconds, double 
   const ScratchFolder scratch;
   ExecuteOptions options;
   options.checkpoint_seconds = 0;  // no commits by the clock: the one at the stop writes the rows
+  // The poll comes at every sample; with g(r) the window covers one g(r) evaluation at least
+  // (it is the most expensive part of a sample and would otherwise be hit or missed by chance).
+  const std::uint64_t least_samples =
+      spec.record.pair_distribution ? std::max<std::uint64_t>(spec.protocol.gr_interval, 1) : 1;
   std::optional<Clock::time_point> first_poll;
-  options.stop_requested = [&first_poll, half] {
+  std::uint64_t polls = 0;
+  options.stop_requested = [&first_poll, &polls, half, least_samples] {
     if (!first_poll) first_poll = Clock::now();
-    return seconds_since(*first_poll) >= half;
+    return ++polls > least_samples && seconds_since(*first_poll) >= half;
   };
   const RunResult window = execute_run(calibration, scratch.path() / "calibration.sqlite", options);
   m.window_steps = window.session_steps;
