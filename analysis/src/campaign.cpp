@@ -1,6 +1,7 @@
 #include "spinshear/analysis/campaign.hpp"
 
 #include <algorithm>
+#include <limits>
 #include <numbers>
 #include <set>
 #include <stdexcept>
@@ -66,7 +67,9 @@ void read_run_results(Store& store, RunRecord& record) {
   record.samples = static_cast<std::uint64_t>(s.column_int(0));
   record.gr_samples = static_cast<std::uint64_t>(s.column_int(1));
   record.max_overlap = s.column_double(2);
-  record.profile_deviation = s.column_double(3);
+  // Without shear it is undefined (stored as 0 in a NOT NULL column): NaN, an empty cell.
+  record.profile_deviation =
+      record.gamma_dot > 0 ? s.column_double(3) : std::numeric_limits<double>::quiet_NaN();
 }
 
 // §6: g0 again, from the stored pair counts, by the weighted straight-line fit of

@@ -8,6 +8,7 @@
 #include <numbers>
 #include <set>
 
+#include "spinshear/runner/execute_run.hpp"
 #include "spinshear/version.hpp"
 #include "store_fixture.hpp"
 
@@ -285,4 +286,26 @@ TEST(Figures, CsvHasCommentsUnitsAndEmptyMissingCells) {
                 "0.7,12.5,0.25,\"a, b\"\n"
                 "0.8,,,\n");
   EXPECT_THROW(t.set("no_such_column", 1.0), std::out_of_range);
+}
+
+// Without shear the profile deviation is undefined: the store keeps 0 in its NOT NULL column,
+// the analysis reads NaN (an empty cell of the tables); a sheared run keeps its value.
+TEST(RunRecords, TheProfileDeviationWithoutShearIsNaN) {
+  sa::testing::TempDir dir;
+  auto stored = [&](double gamma_dot, const char* name) {
+    spinshear::schema::RunSpec spec;
+    spec.scene.nu = 0.5;
+    spec.scene.box = 12;
+    spec.scene.gamma_dot = gamma_dot;
+    spec.protocol.warmup_steps = 200;
+    spec.protocol.measure_steps = 400;
+    spec.protocol.sample_interval = 20;
+    const auto file = dir.path() / name;
+    spinshear::runner::execute_run(spec, file);
+    return sa::load_campaign({file}).runs.at(0);
+  };
+  EXPECT_TRUE(std::isnan(stored(0.0, "still.sqlite").profile_deviation));
+  const double sheared = stored(1e-2, "sheared.sqlite").profile_deviation;
+  EXPECT_TRUE(std::isfinite(sheared));
+  EXPECT_GT(sheared, 0.0);
 }
