@@ -22,6 +22,7 @@ add_library(spinshear_schema
   src/lammps_files.cpp
   src/snapshot_store.cpp
   src/initial_state.cpp
+  src/window_target.cpp
   ${embedded_sql}
 )
 target_include_directories(spinshear_schema

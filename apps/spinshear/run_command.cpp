@@ -89,6 +89,7 @@ Census census(const std::vector<runner::RunStatus>& statuses) {
         ++c.never_started;
         break;
       case runner::RunState::interrupted:
+      case runner::RunState::grows:
         ++c.interrupted;
         break;
       case runner::RunState::failed:
@@ -110,6 +111,8 @@ std::string what_would_happen(const runner::RunStatus& s, bool skip_failed) {
       return "run: never started";
     case runner::RunState::interrupted:
       return "resume: " + s.reason();
+    case runner::RunState::grows:
+      return "grow: " + s.reason();
     case runner::RunState::failed:
       return (skip_failed ? "skip (--skip-failed): " : "retry: ") + s.reason();
     case runner::RunState::running:
@@ -328,11 +331,13 @@ void run_run(const RunOptions& o) {
   if (o.wait && o.no_merge_job)
     throw CLI::ValidationError("--wait",
                                "waits for the merge job: it cannot go with --no-merge-job");
-  const runner::Campaign campaign = load_or_exit(o.file);
+  runner::Campaign campaign = load_or_exit(o.file);
   if (!o.quiet)
     for (const auto& w : campaign.warnings) std::cerr << "spinshear run: warning: " << w << "\n";
   const runner::CampaignDir dir(o.dir.empty() ? runner::default_dir(o.file)
                                               : std::filesystem::path(o.dir));
+  for (const auto& notice : runner::adopt_stored_runs(dir, campaign))
+    if (!o.quiet) std::cerr << "spinshear run: " << notice << "\n";
   std::vector<runner::RunStatus> statuses;
   for (const auto& run : campaign.runs) statuses.push_back(runner::inspect_run(dir, run));
   const int code = o.backend == "local" ? run_locally(o, campaign, dir, statuses)

@@ -44,7 +44,10 @@ runner::Campaign load_or_exit(const std::string& file, const char* command) {
 }
 
 void run_run_one(const RunOneOptions& o) {
-  const runner::Campaign campaign = load_or_exit(o.file, "run-one");
+  runner::Campaign campaign = load_or_exit(o.file, "run-one");
+  runner::adopt_stored_runs(runner::CampaignDir(o.dir.empty() ? runner::default_dir(o.file)
+                                                              : std::filesystem::path(o.dir)),
+                            campaign);
   const runner::PlannedRun* planned = nullptr;
   try {
     planned = o.index ? &runner::find_run(campaign, *o.index) : &runner::find_run(campaign, o.run);

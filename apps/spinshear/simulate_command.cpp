@@ -218,9 +218,23 @@ void run_simulate(SimulateOptions& o) {
       j["collisions"] = result.collisions;
       j["sample_rows"] = result.samples;
     }
+    if (spec.target.active()) {
+      j["target_met"] = result.target_met.value_or(false);
+      j["measured_steps"] = result.measured_steps;
+      j["target_progress"] = schema::progress_text(
+          schema::target_progress(result.summary, spec.target.relative_error));
+    }
     std::cout << j.dump(2) << "\n";
   } else {
     print_summary_table(std::cout, spec.scene, result.summary, facts);
+    if (spec.target.active())
+      std::cout << "\ntarget " << schema::target_text(spec.target.relative_error)
+                << (result.target_met.value_or(false) ? ": met" : ": not met, the cap was reached")
+                << " after a window of " << result.measured_steps << " steps (cap "
+                << spec.target.max_measure_steps << "): "
+                << schema::progress_text(
+                       schema::target_progress(result.summary, spec.target.relative_error))
+                << "\n";
     if (!o.db.empty()) {
       std::cout << "\nstore " << o.db << ": run " << result.run_id << ", " << result.collisions
                 << " collisions, " << result.samples << " samples";

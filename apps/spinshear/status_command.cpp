@@ -90,6 +90,8 @@ void run_status(const StatusOptions& o) {
 
   std::vector<Row> rows;
   std::set<std::string> known;
+  if (campaign)
+    for (auto& notice : runner::adopt_stored_runs(dir, *campaign)) notes.push_back(notice);
   if (campaign) {
     for (const auto& run : campaign->runs) {
       rows.push_back({&run, runner::inspect_run(dir, run), std::nullopt});
@@ -123,6 +125,7 @@ void run_status(const StatusOptions& o) {
         ++failed;
         break;
       case runner::RunState::interrupted:
+      case runner::RunState::grows:
         ++interrupted;
         break;
       case runner::RunState::never_started:
@@ -155,6 +158,7 @@ void run_status(const StatusOptions& o) {
                           {"in_campaign", row.run != nullptr}};
       if (s.state == runner::RunState::failed) j["error"] = s.error;
       if (s.state == runner::RunState::running) j["holder"] = s.holder;
+      if (s.state == runner::RunState::running && !s.target.empty()) j["target"] = s.target;
       if (row.run) {
         const auto& scene = row.run->spec.scene;
         j["strain"] = strain_of(row, s.steps);

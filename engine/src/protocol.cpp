@@ -79,7 +79,7 @@ bool run_protocol(Simulation& sim, Measurement& measurement, const RunProtocol& 
     progress(now, now == end);
     if (now < end && hooks.should_pause && hooks.should_pause(now)) return false;
   }
-  if (sim.tracking()) sim.stop_tracking();
+  if (hooks.end_tracking && sim.tracking()) sim.stop_tracking();
   return true;
 }
 

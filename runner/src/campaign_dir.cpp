@@ -9,6 +9,8 @@
 #include <cstdio>
 #include <cstring>
 #include <fstream>
+#include <map>
+#include <set>
 #include <sstream>
 #include <system_error>
 
@@ -67,7 +69,7 @@ void CampaignDir::prepare_run(const PlannedRun& run) const {
   fs::create_directories(run_dir(id), ec);
   if (ec)
     throw RunnerError("cannot create the run folder " + run_dir(id).string() + ": " + ec.message());
-  const std::string canonical = run.spec.canonical();
+  const std::string canonical = run.canonical();
   const fs::path spec = spec_file(id);
   if (!fs::exists(spec) || read_file(spec) != canonical) write_file_atomically(spec, canonical);
 }
@@ -172,7 +174,7 @@ RunLock::~RunLock() {
   if (fd_ >= 0) ::close(fd_);  // closing the only descriptor releases the lock
 }
 
-void RunLock::describe_holder(std::optional<std::uint64_t> step) {
+void RunLock::describe_holder(std::optional<std::uint64_t> step, const std::string& target) {
   if (since_.empty()) {
     char host[256] = {};
     if (gethostname(host, sizeof host - 1) != 0) std::snprintf(host, sizeof host, "unknown");
@@ -180,6 +182,7 @@ void RunLock::describe_holder(std::optional<std::uint64_t> step) {
   }
   std::string text = since_ + "\n";
   if (step) text += "step " + std::to_string(*step) + "\n";
+  if (!target.empty()) text += "target " + target + "\n";
   // Best effort: the lock itself is what matters. Readers may see a torn line and ignore it.
   if (::ftruncate(fd_, 0) != 0) return;
   [[maybe_unused]] const auto written = ::pwrite(fd_, text.data(), text.size(), 0);
@@ -200,6 +203,7 @@ std::optional<LockHolder> lock_holder_info(const fs::path& file) {
     for (std::string line; std::getline(lines, line);) {
       unsigned long long step = 0;
       if (std::sscanf(line.c_str(), "step %llu", &step) == 1) h.step = step;
+      if (line.starts_with("target ")) h.target = line.substr(7);
     }
     if (h.description.empty()) h.description = "another process";
     holder = std::move(h);
@@ -227,6 +231,8 @@ const char* to_string(RunState state) {
       return "running";
     case RunState::failed:
       return "failed";
+    case RunState::grows:
+      return "pending";
     case RunState::complete:
       return "done";
   }
@@ -243,7 +249,9 @@ std::string RunStatus::reason() const {
                std::to_string(total_steps) + "; resumes from its checkpoint";
       return "interrupted before its first checkpoint; starts over";
     case RunState::running:
-      return "running: " + holder;
+      return "running: " + holder + (target.empty() ? "" : "; target " + target);
+    case RunState::grows:
+      return "complete but " + window + "; grows from its final state";
     case RunState::failed:
       return "failed: " + error;
     case RunState::complete:
@@ -254,7 +262,8 @@ std::string RunStatus::reason() const {
 
 namespace {
 
-RunStatus inspect(const CampaignDir& dir, const std::string& id, std::uint64_t total_steps) {
+RunStatus inspect(const CampaignDir& dir, const std::string& id, std::uint64_t total_steps,
+                  const schema::RunSpec* spec) {
   RunStatus status;
   status.id = id;
   status.total_steps = total_steps;
@@ -282,6 +291,11 @@ RunStatus inspect(const CampaignDir& dir, const std::string& id, std::uint64_t t
           status.total_steps = static_cast<std::uint64_t>(s.column_int(6));
         status.finished_at = s.column_text(7);
         status.checkpoint = s.column_int(8) > 0;
+        if (spec != nullptr && stored_status == schema::RunStatus::complete) {
+          s = schema::Statement();
+          const schema::WindowVerdict verdict = schema::window_verdict(store, 1, *spec);
+          if (!verdict.satisfied) status.window = verdict.reason;
+        }
       }
     } catch (const std::exception& e) {
       store_error = e.what();
@@ -290,6 +304,7 @@ RunStatus inspect(const CampaignDir& dir, const std::string& id, std::uint64_t t
   if (holder) {
     status.state = RunState::running;
     status.holder = holder->description;
+    status.target = holder->target;
     if (holder->step && *holder->step > status.steps) {
       status.steps = *holder->step;
       status.live = true;
@@ -297,7 +312,7 @@ RunStatus inspect(const CampaignDir& dir, const std::string& id, std::uint64_t t
     return status;
   }
   if (have_store && stored_status == schema::RunStatus::complete) {
-    status.state = RunState::complete;
+    status.state = status.window.empty() ? RunState::complete : RunState::grows;
     status.error.clear();
     return status;
   }
@@ -325,13 +340,50 @@ RunStatus inspect(const CampaignDir& dir, const std::string& id, std::uint64_t t
 }  // namespace
 
 RunStatus inspect_run(const CampaignDir& dir, const PlannedRun& run) {
-  RunStatus status = inspect(dir, run.id(), run.steps());
+  const std::uint64_t total =
+      run.spec.protocol.warmup_steps + (run.spec.target.active() ? run.spec.target.max_measure_steps
+                                                                 : run.spec.protocol.measure_steps);
+  RunStatus status = inspect(dir, run.id(), total, &run.spec);
   if (status.particles == 0) status.particles = run.particle_count();
   return status;
 }
 
 RunStatus inspect_run(const CampaignDir& dir, const std::string& id) {
-  return inspect(dir, id, 0);
+  return inspect(dir, id, 0, nullptr);
+}
+
+std::vector<std::string> adopt_stored_runs(const CampaignDir& dir, Campaign& campaign) {
+  std::vector<std::string> notices;
+  std::set<std::string> planned;
+  for (PlannedRun& run : campaign.runs) {
+    const std::string id = run.spec.id(), legacy = run.spec.legacy_id();
+    if (!fs::exists(dir.run_dir(id)) && fs::exists(dir.run_dir(legacy))) run.stored_id = legacy;
+    planned.insert(run.id());
+  }
+  // Folders of version 1 that no planned run takes but whose physics one of them has.
+  std::map<std::string, const PlannedRun*> by_physics;
+  for (const PlannedRun& run : campaign.runs) by_physics.emplace(run.spec.canonical(), &run);
+  for (const std::string& id : dir.run_ids()) {
+    if (planned.contains(id) || !fs::exists(dir.spec_file(id))) continue;
+    std::string physics, window;
+    std::istringstream lines(read_file(dir.spec_file(id)));
+    for (std::string line; std::getline(lines, line);) {
+      if (line.starts_with("measure_steps="))
+        window = line.substr(14);
+      else
+        physics += line + "\n";
+    }
+    if (window.empty()) continue;
+    const auto it = by_physics.find(physics);
+    if (it == by_physics.end()) continue;
+    notices.push_back("run folder " + dir.run_dir(id).string() + " holds run " + it->second->id() +
+                      " over " + window +
+                      " steps, made by an older spinshear without the final state a run "
+                      "grows from: the run is redone from the start over " +
+                      std::to_string(it->second->spec.protocol.measure_steps) +
+                      " steps (the old folder is left as it is)");
+  }
+  return notices;
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -283,6 +283,21 @@ Settings Parser::read_settings(const toml::table& table, const std::string& path
           value = file.string();
         }
         break;
+      case schema::ParameterType::fractions:  // { sigma_plus = 0.02, ... }: checked as text
+        if (const auto* entries =
+                this->table(node, at, "{ observable = relative standard error, ... }")) {
+          schema::TargetErrors targets;
+          bool numbers = true;
+          for (auto&& [name, entry] : *entries) {
+            const Origin entry_at{line_of(entry), at.key};  // errors name target_error
+            if (auto v = number(entry, entry_at, what))
+              targets[std::string(name.str())] = *v;
+            else
+              numbers = false;
+          }
+          if (numbers) value = schema::target_text(targets);
+        }
+        break;
     }
     if (value) s.values[p.name] = Sourced<schema::ParameterValue>{*value, at};
   };

@@ -29,15 +29,56 @@ engine::RunProtocol protocol_of(const RunSpec& spec) {
 }
 
 engine::RunHooks progress_hooks(const ExecuteOptions& options, std::uint64_t total,
-                                std::uint64_t first_step) {
+                                std::uint64_t first_step, const RunSpec& spec,
+                                const engine::Measurement& measurement) {
   engine::RunHooks hooks;
   hooks.progress_interval = 1000;
+  // The caller ends tracking: the final state is saved with its open collisions first.
+  hooks.end_tracking = false;
   if (options.on_progress)
-    hooks.on_progress = [on_progress = options.on_progress, total, first_step](std::uint64_t step) {
-      on_progress({step, total, first_step});
+    hooks.on_progress = [on_progress = options.on_progress, total, first_step, &spec,
+                         &measurement](std::uint64_t step) {
+      RunProgress p{step, total, first_step, {}};
+      if (spec.target.active() && step > spec.protocol.warmup_steps)
+        p.target = target_progress(measurement, spec.target.relative_error);
+      on_progress(p);
     };
   return hooks;
 }
+
+// The window of a run: fixed (measure_steps) or targeted (from measure_steps in chunks up to
+// the cap), and where the chunk the simulation stands in ends.
+struct Window {
+  const RunSpec& spec;
+  std::uint64_t measured(const engine::Simulation& sim) const {
+    const std::uint64_t step = sim.step_count(), start = spec.protocol.warmup_steps;
+    return step > start ? step - start : 0;
+  }
+  std::uint64_t cap() const {
+    return spec.target.active() ? spec.target.max_measure_steps : spec.protocol.measure_steps;
+  }
+  /// True at a point where the window may end and does: the fixed length, the cap, or a chunk
+  /// boundary at which every target is met (`met` is set for a targeted window).
+  bool ends(const engine::Simulation& sim, const engine::Measurement& measurement,
+            std::optional<bool>& met) const {
+    if (sim.step_count() < spec.protocol.warmup_steps) return false;
+    const std::uint64_t done = measured(sim), minimum = spec.protocol.measure_steps;
+    if (!spec.target.active()) return done >= minimum;
+    if (done < minimum) return false;
+    const std::uint64_t chunk = target_chunk_steps(minimum, spec.protocol.sample_interval);
+    if (done < cap() && (done - minimum) % chunk != 0) return false;
+    met = all_met(target_progress(measurement, spec.target.relative_error));
+    return *met || done >= cap();
+  }
+  /// The protocol up to the end of the current chunk.
+  engine::RunProtocol protocol(const engine::Simulation& sim) const {
+    engine::RunProtocol protocol = protocol_of(spec);
+    if (spec.target.active())
+      protocol.measure_steps = next_check_steps(measured(sim), spec.protocol.measure_steps, cap(),
+                                                spec.protocol.sample_interval);
+    return protocol;
+  }
+};
 
 void finish_result(RunResult& result, const engine::Simulation& sim, std::uint64_t first_step,
                    Clock::time_point start) {
@@ -65,11 +106,14 @@ RunResult simulate(const RunSpec& spec, const ExecuteOptions& options) {
   engine::Simulation sim(spec.scene, spec.numerical);
   place_initial_state(spec, sim);
   engine::Measurement measurement(sim, spec.measurement);
-  const engine::RunProtocol protocol = protocol_of(spec);
-  engine::run_protocol(sim, measurement, protocol,
-                       progress_hooks(options, protocol.total_steps(), 0));
+  const Window window{spec};
+  engine::RunHooks hooks =
+      progress_hooks(options, spec.protocol.warmup_steps + window.cap(), 0, spec, measurement);
   RunResult result;
+  while (!window.ends(sim, measurement, result.target_met))
+    engine::run_protocol(sim, measurement, window.protocol(sim), hooks);
   result.run_id = spec.id();
+  result.measured_steps = window.measured(sim);
   result.summary = measurement.summary();
   finish_result(result, sim, 0, start);
   result.wall_seconds = result.session_seconds;
@@ -93,21 +137,38 @@ RunResult execute_run(const RunSpec& spec, const std::filesystem::path& path,
     return s.step() ? static_cast<std::uint64_t>(s.column_int(0)) : 0;
   };
 
+  bool growing = false;
   if (writer.stored().complete()) {
     const StoredRun& stored = writer.stored();
-    result.outcome = RunOutcome::already_complete;
-    result.summary = load_summary(store, stored.run);
-    result.particles = stored.particles;
-    result.steps = stored.steps;
-    result.wall_seconds = stored.wall_seconds;
-    result.particle_steps_per_second = stored.particle_steps_per_second;
-    result.neighbour_builds = stored.neighbour_builds;
-    result.collisions = count_rows("collisions");
-    result.samples = count_rows("samples");
-    result.session_seconds = seconds_since(start);
-    notice(path.string() + " already holds the complete run " + result.run_id + " (finished " +
-           stored.finished_at + "): nothing to run");
-    return result;
+    const WindowVerdict verdict = window_verdict(store, stored.run, spec);
+    if (!verdict.satisfied) {
+      if (!verdict.can_grow)
+        throw StoreError(path, "holds the complete run " + stored.run_id + " (" + verdict.reason +
+                                   ") without the final state it would grow from (made by an "
+                                   "older spinshear, or its state was removed): delete the file "
+                                   "to redo the run");
+      writer.reopen_to_grow();
+      growing = true;
+      notice("growing run " + result.run_id + " in " + path.string() + " from its final state (" +
+             verdict.reason + ")");
+    } else {
+      result.outcome = RunOutcome::already_complete;
+      result.summary = load_summary(store, stored.run);
+      result.particles = stored.particles;
+      result.steps = stored.steps;
+      result.measured_steps = verdict.measured_steps;
+      result.wall_seconds = stored.wall_seconds;
+      result.particle_steps_per_second = stored.particle_steps_per_second;
+      result.neighbour_builds = stored.neighbour_builds;
+      result.collisions = count_rows("collisions");
+      result.samples = count_rows("samples");
+      result.session_seconds = seconds_since(start);
+      if (spec.target.active())
+        result.target_met = all_met(target_progress(result.summary, spec.target.relative_error));
+      notice(path.string() + " already holds the complete run " + result.run_id + " (finished " +
+             stored.finished_at + "; " + verdict.reason + "): nothing to run");
+      return result;
+    }
   }
 
   // Placing the disks can fail (a packing too dense for its box): the run is then failed too.
@@ -136,19 +197,28 @@ RunResult execute_run(const RunSpec& spec, const std::filesystem::path& path,
                                  "; delete the file to start the run over");
     }
     result.resumed_from_step = checkpoint->step;
-    notice("resuming run " + result.run_id + " in " + path.string() +
-           " from its checkpoint at step " + std::to_string(checkpoint->step) + " (saved " +
-           checkpoint->saved_at + ")");
+    if (!growing)
+      notice("resuming run " + result.run_id + " in " + path.string() +
+             " from its checkpoint at step " + std::to_string(checkpoint->step) + " (saved " +
+             checkpoint->saved_at + ")");
   }
 
-  const engine::RunProtocol protocol = protocol_of(spec);
+  const Window window{spec};
   const double committed_seconds = writer.stored().wall_seconds;
   const std::uint64_t first_step = sim.step_count();
   std::uint64_t last_checkpoint_step = first_step;
   auto last_checkpoint_time = Clock::now();
   bool stop = false;
   SnapshotRecorder snapshots(store, writer.run(), spec.snapshot_every, sim, checkpoint.has_value());
-  engine::RunHooks hooks = progress_hooks(options, protocol.total_steps(), first_step);
+  // The end of the shorter window is a sample boundary the run made in one go pauses at: the
+  // frame due there (a multiple of the interval since the boundary before) is taken now.
+  const std::uint64_t every = spec.snapshot_every, interval = spec.protocol.sample_interval;
+  if (growing && every > 0 && sim.step_count() >= spec.protocol.warmup_steps + interval &&
+      (sim.step_count() - spec.protocol.warmup_steps) % interval == 0 &&
+      sim.step_count() % every < interval)
+    write_frame(store, writer.run(), frame_of(sim));
+  engine::RunHooks hooks = progress_hooks(options, spec.protocol.warmup_steps + window.cap(),
+                                          first_step, spec, measurement);
   if (spec.record.collisions) hooks.collisions = &buffer;
   if (spec.record.samples) hooks.on_sample = [&buffer](const engine::Sample& s) { buffer.add(s); };
   hooks.should_pause = [&](std::uint64_t step) {
@@ -170,13 +240,20 @@ RunResult execute_run(const RunSpec& spec, const std::filesystem::path& path,
 
   try {
     for (;;) {
-      if (engine::run_protocol(sim, measurement, protocol, hooks)) {
+      if (window.ends(sim, measurement, result.target_met)) {
+        // The final state, with the collisions still open, is what a longer window continues
+        // from; then the window's end closes them (complete = 0) and the run completes.
+        writer.commit_checkpoint(buffer, engine::save_checkpoint(sim, measurement), progress());
+        if (sim.tracking()) sim.stop_tracking();
         snapshots.at_end(sim);
-        writer.commit_completion(buffer, measurement, progress());
+        result.measured_steps = window.measured(sim);
+        writer.commit_completion(buffer, measurement, progress(), result.measured_steps,
+                                 result.target_met);
         result.outcome = RunOutcome::completed;
         result.summary = measurement.summary();
         break;
       }
+      if (engine::run_protocol(sim, measurement, window.protocol(sim), hooks)) continue;
       writer.commit_checkpoint(buffer, engine::save_checkpoint(sim, measurement), progress(),
                                stop ? RunStatus::interrupted : RunStatus::running);
       last_checkpoint_step = sim.step_count();
@@ -196,7 +273,7 @@ RunResult execute_run(const RunSpec& spec, const std::filesystem::path& path,
   result.wall_seconds = progress().wall_seconds;
   result.collisions = count_rows("collisions");
   result.samples = count_rows("samples");
-  result.checkpoints = writer.commits() - (result.outcome == RunOutcome::completed ? 1 : 0);
+  result.checkpoints = writer.commits() - (result.outcome == RunOutcome::completed ? 2 : 0);
   return result;
 }
 

@@ -100,7 +100,7 @@ RunOneResult run_one(const CampaignDir& dir, const PlannedRun& run,
     const auto now = std::chrono::steady_clock::now();
     if (now - last_report >= std::chrono::seconds(1)) {
       last_report = now;
-      lock->describe_holder(p.step);
+      lock->describe_holder(p.step, schema::progress_text(p.target));
     }
     if (user) user(p);
   };

@@ -20,16 +20,17 @@ std::string copied_columns(Store& store, const std::string& table) {
   return columns;
 }
 
-// Tables of run data in the order of their foreign keys; checkpoints are never merged (only
-// complete runs are, and they have none).
-constexpr const char* kRunTables[] = {"summaries",         "run_results", "samples",  "collisions",
-                                      "pair_distribution", "profiles",    "snapshots"};
+// Tables of run data in the order of their foreign keys. Checkpoints are never merged: a
+// complete run's final state (what it grows from) stays in its own store.
+constexpr const char* kRunTables[] = {"summaries",  "run_results",       "samples",
+                                      "collisions", "pair_distribution", "profiles",
+                                      "snapshots",  "run_segments"};
 
 }  // namespace
 
 void check_merge_target(Store& campaign) {
   const std::int64_t unfinished = campaign.count("SELECT 1 FROM runs WHERE status <> 'complete'") +
-                                  campaign.count("SELECT 1 FROM checkpoints");
+                                  campaign.count("SELECT 1 FROM checkpoints WHERE final = 0");
   if (unfinished > 0)
     throw StoreError(campaign.path(),
                      "holds a run that is not complete: it is a run's own store, not a campaign "

@@ -16,6 +16,7 @@
 
 #include "spinshear/schema/initial_state.hpp"
 #include "spinshear/schema/lammps_files.hpp"
+#include "spinshear/schema/window_target.hpp"
 
 namespace spinshear::schema {
 
@@ -345,11 +346,14 @@ std::vector<Parameter> make_registry() {
     if (!strain) p.default_text = "—";
     p.group = warmup ? "the warm-up window" : "the measurement window";
     const std::string key = warmup ? "warmup_steps" : "measure_steps";
-    p.identity_key = key;
-    p.identity_text = [warmup](const RunSpec& s) {
-      return std::optional<std::string>(
-          std::to_string(warmup ? s.protocol.warmup_steps : s.protocol.measure_steps));
-    };
+    // The warm-up makes the state the window starts from: physics. The window's length is not:
+    // a longer window is the same run grown (canonical_text adds it for identity version 1).
+    if (warmup) {
+      p.identity_key = key;
+      p.identity_text = [](const RunSpec& s) {
+        return std::optional<std::string>(std::to_string(s.protocol.warmup_steps));
+      };
+    }
     p.column = key;
     p.column_type = ColumnType::integer;
     p.stored = [warmup](const RunSpec& s) {
@@ -365,6 +369,45 @@ std::vector<Parameter> make_registry() {
   window("warmup_time", "--warmup-time", 0.0, false, true);
   window("measure_strain", "--measure-strain", 5.0, true, false);
   window("measure_time", "--measure-time", 0.0, false, false);
+  {  // error-targeted windows (schema/window_target.hpp): not identity, like the window
+    Parameter p = real_parameter("max_measure_strain", "--max-measure-strain", 0.0, zero_open,
+                                 std::nullopt, "",
+                                 "cap of an error-targeted window as a strain (needs target_error; "
+                                 "measure_strain is then the minimum)");
+    p.default_value = std::monostate{};
+    p.default_text = "— (no cap: a fixed window)";
+    p.column = "max_measure_steps";
+    p.column_type = ColumnType::integer;
+    p.json_key = "max_measure_steps";
+    p.stored = [](const RunSpec& s) {
+      return s.target.active() ? ParameterValue(s.target.max_measure_steps) : ParameterValue();
+    };
+    p.apply = [](ResolvedRun& run, const ParameterValue& v) { run.max_measure_strain = real(v); };
+    r.push_back(std::move(p));
+  }
+  {
+    Parameter p;
+    p.name = "target_error";
+    p.option = "--target-error";
+    p.type = ParameterType::fractions;
+    p.default_value = std::monostate{};
+    p.default_text = "— (a fixed window)";
+    p.help =
+        "stop the window at the first chunk where every named observable's block average has "
+        "at most this relative standard error, e.g. { sigma_plus = 0.02, Phi = 0.03 } "
+        "(simulate: sigma_plus=0.02,Phi=0.03; needs max_measure_strain)";
+    p.column = "target_error";
+    p.column_type = ColumnType::text;
+    p.json_key = "target_error";
+    p.stored = [](const RunSpec& s) {
+      return s.target.active() ? ParameterValue(target_text(s.target.relative_error))
+                               : ParameterValue();
+    };
+    p.apply = [](ResolvedRun& run, const ParameterValue& v) {
+      run.spec.target.relative_error = parse_target_errors(std::get<std::string>(v));
+    };
+    r.push_back(std::move(p));
+  }
   {
     Parameter p = count_parameter("sample_interval", "--sample-interval", 50, 1, "steps",
                                   "steps between samples of the observables");
@@ -561,6 +604,8 @@ std::string type_word(ParameterType type) {
       return "an integer or a number";
     case ParameterType::path:
       return "a file name";
+    case ParameterType::fractions:
+      return "a table of observable = fraction";
   }
   return "";
 }
@@ -599,6 +644,43 @@ std::uint64_t window_steps(const ResolvedRun& run, bool warmup) {
   return static_cast<std::uint64_t>(std::llround(steps));
 }
 
+// The cap of a targeted window in steps, and the checks between target, cap and minimum.
+void resolve_target(ResolvedRun& run) {
+  WindowTarget& target = run.spec.target;
+  const bool capped = run.max_measure_strain >= 0.0;
+  if (!target.active() && !capped) return;
+  if (!target.active())
+    throw engine::SceneError("max_measure_strain",
+                             "max_measure_strain is the cap of an error-targeted window: give "
+                             "target_error too (or leave the cap out for a fixed window)");
+  if (!capped)
+    throw engine::SceneError("target_error",
+                             "target_error needs max_measure_strain, the cap of the window (a "
+                             "run that never reaches its target must end)");
+  const engine::Scene& scene = run.spec.scene;
+  const std::string given = "max_measure_strain = " + short_number(run.max_measure_strain, 10);
+  if (!(scene.gamma_dot > 0.0))
+    throw engine::SceneError("max_measure_strain",
+                             given +
+                                 " is a strain but gamma_dot = 0: an error-targeted window "
+                                 "needs shear");
+  const double steps = run.max_measure_strain / (scene.gamma_dot * scene.dt);
+  if (!(steps < kMaxWindowSteps))
+    throw engine::SceneError("max_measure_strain",
+                             given + " is " + short_number(steps, 3) +
+                                 " steps of dt = " + short_number(scene.dt, 10) +
+                                 ": a window must fit in 2^62 (4.6e18) steps");
+  target.max_measure_steps = static_cast<std::uint64_t>(std::llround(steps));
+  if (target.max_measure_steps < run.spec.protocol.measure_steps)
+    throw engine::SceneError("max_measure_strain",
+                             given + " (" + std::to_string(target.max_measure_steps) +
+                                 " steps) must be >= the minimum window, measure_strain (" +
+                                 std::to_string(run.spec.protocol.measure_steps) + " steps)");
+  if (target.relative_error.contains("g0") && !run.spec.record.pair_distribution)
+    throw engine::SceneError("target_error",
+                             "target_error names g0, which needs g(r): record.gr = true");
+}
+
 }  // namespace
 
 std::string Parameter::allowed() const {
@@ -625,6 +707,8 @@ std::string Parameter::allowed() const {
              ", or a strain > 0 (a number with a fraction, needs γ̇ > 0)";
     case ParameterType::path:
       return "a file (in a campaign, relative to the campaign file)";
+    case ParameterType::fractions:
+      return "observable = relative standard error in (0, 1), for observables of the summaries";
     case ParameterType::real:
       break;
   }
@@ -708,6 +792,7 @@ ParameterValue parse_value(const Parameter& p, std::string_view text) {
       refuse(p, quoted);
     case ParameterType::choice:
     case ParameterType::path:
+    case ParameterType::fractions:
       return std::string(text);
     case ParameterType::interval: {
       // Digits only: steps; anything else a number must be: a strain.
@@ -769,6 +854,10 @@ void check_value(const Parameter& p, const ParameterValue& value) {
     case ParameterType::path:
       if (!std::holds_alternative<std::string>(value) || std::get<std::string>(value).empty())
         refuse(p, to_text(value));
+      return;
+    case ParameterType::fractions:
+      if (!std::holds_alternative<std::string>(value)) refuse(p, to_text(value));
+      parse_target_errors(std::get<std::string>(value));  // throws naming the entry
       return;
     case ParameterType::choice:
       if (!std::holds_alternative<std::string>(value) ||
@@ -932,13 +1021,15 @@ ResolvedRun resolve(const GivenValues& given, const ResolveOptions& options) {
             ": the measurement window (" + std::to_string(run.spec.protocol.measure_steps) +
             " steps) must hold at least one sample (sample_interval " +
             std::to_string(run.spec.protocol.sample_interval) + " steps)");
+  resolve_target(run);
   if (!run.spec.record.pair_distribution) run.spec.protocol.gr_interval = 0;
   validate(run.spec);
   return run;
 }
 
-std::string canonical_text(const RunSpec& spec) {
+std::string canonical_text(const RunSpec& spec, bool legacy) {
   std::map<std::string, std::string> lines;
+  if (legacy) lines.emplace("measure_steps", std::to_string(spec.protocol.measure_steps));
   for (const auto& p : parameters()) {
     if (p.identity_key.empty()) continue;
     std::optional<std::string> text = p.identity_text(spec);
@@ -969,11 +1060,12 @@ std::string parameter_table_markdown() {
     const bool campaign = p.scope == ParameterScope::everywhere;
     std::string option = "`" + p.option + "`";
     for (const auto& alias : p.aliases) option += " (or `" + alias + "`)";
-    const char* type = p.type == ParameterType::real       ? "number"
-                       : p.type == ParameterType::count    ? "integer"
-                       : p.type == ParameterType::flag     ? "boolean"
-                       : p.type == ParameterType::interval ? "integer or number"
-                                                           : "string";
+    const char* type = p.type == ParameterType::real        ? "number"
+                       : p.type == ParameterType::count     ? "integer"
+                       : p.type == ParameterType::flag      ? "boolean"
+                       : p.type == ParameterType::interval  ? "integer or number"
+                       : p.type == ParameterType::fractions ? "table"
+                                                            : "string";
     table += "| " + (campaign ? "`" + p.name + "`" : "— (`" + p.name + "`)") + " | " + option +
              " | " + type + " | " + escape(p.default_description()) + " | " + escape(p.allowed()) +
              " | " + (p.identity_key.empty() ? "no" : "yes") + " | " + escape(p.help) + " |\n";

@@ -18,9 +18,21 @@ std::string RunSpec::canonical() const {
   return canonical_text(*this);
 }
 
+std::string RunSpec::legacy_canonical() const {
+  return canonical_text(*this, true);
+}
+
 std::string RunSpec::id() const {
+  return identity_hash(canonical());
+}
+
+std::string RunSpec::legacy_id() const {
+  return identity_hash(legacy_canonical());
+}
+
+std::string identity_hash(const std::string& canonical) {
   std::uint64_t hash = 0xcbf29ce484222325ULL;
-  for (unsigned char c : canonical()) {
+  for (unsigned char c : canonical) {
     hash ^= c;
     hash *= 0x100000001b3ULL;
   }
@@ -42,6 +54,12 @@ void validate(const RunSpec& spec) {
     throw engine::SceneError("overlap_limit", "overlap_limit must be in (0, 1) [a]");
   if (spec.replica > static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max()))
     throw engine::SceneError("replica", "replica must be < 2^63");
+  if (spec.target.active() && spec.target.max_measure_steps < spec.protocol.measure_steps)
+    throw engine::SceneError("max_measure_strain",
+                             "max_measure_strain: the cap of the window (" +
+                                 std::to_string(spec.target.max_measure_steps) +
+                                 " steps) must be at least measure_strain, its minimum (" +
+                                 std::to_string(spec.protocol.measure_steps) + " steps)");
   const engine::MeasurementOptions& m = spec.measurement;
   if (!(m.profile_bin_width > 0.0 && m.profile_bin_width <= spec.scene.box))
     throw engine::SceneError("profile_bin_width", "profile_bin_width must be in (0, L] [a]");

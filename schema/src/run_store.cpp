@@ -120,6 +120,21 @@ std::string differences(const std::string& stored, const std::string& now) {
   return text.empty() ? "its identity hash" : text;
 }
 
+// The canonical text of identity version 1 without its window line: version 2's text.
+std::string without_window(const std::string& canonical) {
+  std::string text;
+  std::istringstream lines(canonical);
+  for (std::string line; std::getline(lines, line);)
+    if (!line.starts_with("measure_steps=")) text += line + "\n";
+  return text;
+}
+
+bool has_column(Store& store, const char* table, const char* column) {
+  Statement s = store.prepare("SELECT 1 FROM pragma_table_info(?) WHERE name = ?");
+  s.bind(1, std::string_view(table)).bind(2, std::string_view(column));
+  return s.step();
+}
+
 std::string sample_insert_sql() {
   std::string columns = "run, step, time, strain, max_overlap";
   std::string values = "?, ?, ?, ?, ?";
@@ -219,7 +234,10 @@ std::vector<StoredRun> stored_runs(Store& store) {
 }
 
 RunWriter::RunWriter(Store& store, const RunSpec& spec, const Session& session)
-    : store_(store), particles_(spec.scene.particle_count()) {
+    : store_(store),
+      particles_(spec.scene.particle_count()),
+      target_(spec.target.active() ? target_text(spec.target.relative_error) : ""),
+      max_measure_steps_(spec.target.max_measure_steps) {
   const std::string id = spec.id(), canonical = spec.canonical();
   {
     Transaction transaction(store_);
@@ -228,7 +246,20 @@ RunWriter::RunWriter(Store& store, const RunSpec& spec, const Session& session)
       throw StoreError(store_.path(), "holds " + std::to_string(runs.size()) +
                                           " runs (a merged campaign database?): a run is written "
                                           "into a file of its own; use another file");
-    if (runs.size() == 1 && (runs[0].run_id != id || runs[0].canonical != canonical))
+    // A store of identity version 1 holds the canonical text with the window (measure_steps)
+    // and its hash: the same run over the same window.
+    const bool same_legacy = runs.size() == 1 && runs[0].run_id == spec.legacy_id() &&
+                             runs[0].canonical == spec.legacy_canonical();
+    if (runs.size() == 1 && !same_legacy && runs[0].canonical != canonical &&
+        without_window(runs[0].canonical) == canonical)
+      throw StoreError(store_.path(),
+                       "holds this run (" + runs[0].run_id +
+                           ") made by an older spinshear over another window (" +
+                           differences(runs[0].canonical, spec.legacy_canonical()) +
+                           "); such a store keeps no final state, so the run cannot grow: "
+                           "delete the file to redo it, or use another file");
+    if (runs.size() == 1 && !same_legacy &&
+        (runs[0].run_id != id || runs[0].canonical != canonical))
       throw StoreError(store_.path(), "holds another run (" + runs[0].run_id + ", " +
                                           std::string(to_string(runs[0].status)) +
                                           "), which differs from this one (" + id + ") in " +
@@ -403,7 +434,8 @@ void RunWriter::commit_checkpoint(RecordBuffer& buffer,
 }
 
 void RunWriter::commit_completion(RecordBuffer& buffer, const engine::Measurement& measurement,
-                                  const Progress& progress) {
+                                  const Progress& progress, std::uint64_t measured_steps,
+                                  std::optional<bool> target_met) {
   const engine::Summary summary = measurement.summary();
   const std::int64_t last_collision_id = last_collision_id_;
   const std::uint64_t samples = samples_;
@@ -453,14 +485,36 @@ void RunWriter::commit_completion(RecordBuffer& buffer, const engine::Measuremen
       profile.bind(7, bin.nu);
       profile.run();
     }
-    Statement drop = store_.prepare("DELETE FROM checkpoints WHERE run = ?");
-    drop.bind(1, run());
-    drop.run();
+    // The checkpoint committed at the end of the window is the final state the run grows from.
+    Statement keep = store_.prepare("UPDATE checkpoints SET final = 1 WHERE run = ?");
+    keep.bind(1, run());
+    keep.run();
     update_run(progress, RunStatus::complete);
-    Statement finished =
-        store_.prepare("UPDATE runs SET finished_at = ?2, error = NULL WHERE run = ?1");
-    finished.bind(1, run()).bind(2, std::string_view(utc_now()));
+    const std::string now = utc_now();
+    Statement finished = store_.prepare(
+        "UPDATE runs SET finished_at = ?2, error = NULL, measure_steps = ?3, target_met = ?4 "
+        "WHERE run = ?1");
+    finished.bind(1, run()).bind(2, std::string_view(now));
+    finished.bind(3, as_int(measured_steps, store_, "measure_steps"));
+    if (target_met)
+      finished.bind(4, std::int64_t{*target_met});
+    else
+      finished.bind_null(4);
     finished.run();
+    Statement segment = store_.prepare(
+        "INSERT INTO run_segments (run, segment, first_step, last_step, measure_steps, "
+        "target_error, target_met, code_version, finished_at) SELECT ?1, "
+        "coalesce((SELECT max(segment) FROM run_segments WHERE run = ?1), 0) + 1, "
+        "coalesce((SELECT max(last_step) FROM run_segments WHERE run = ?1), 0), ?2, ?3, "
+        "r.target_error, ?4, r.code_version, ?5 FROM runs AS r WHERE r.run = ?1");
+    segment.bind(1, run()).bind(2, as_int(progress.steps, store_, "step"));
+    segment.bind(3, as_int(measured_steps, store_, "measure_steps"));
+    if (target_met)
+      segment.bind(4, std::int64_t{*target_met});
+    else
+      segment.bind_null(4);
+    segment.bind(5, std::string_view(now));
+    segment.run();
     transaction.commit();
   } catch (const StoreError& e) {
     last_collision_id_ = last_collision_id;
@@ -472,6 +526,73 @@ void RunWriter::commit_completion(RecordBuffer& buffer, const engine::Measuremen
   ++commits_;
   buffer.clear();
   stored_.status = RunStatus::complete;
+}
+
+void RunWriter::reopen_to_grow() {
+  Transaction transaction(store_);
+  if (store_.count("SELECT 1 FROM checkpoints WHERE run = " + std::to_string(run()) +
+                   " AND final = 1") == 0)
+    throw StoreError(store_.path(),
+                     "holds the complete run " + stored_.run_id +
+                         " without its final state (made by an older spinshear, or its state "
+                         "was removed), so it cannot grow: delete the file to redo it");
+  const std::string key = std::to_string(run());
+  for (const char* table : {"summaries", "run_results", "pair_distribution", "profiles"})
+    store_.execute(std::string("DELETE FROM ") + table + " WHERE run = " + key);
+  store_.execute("DELETE FROM snapshots WHERE final = 1 AND run = " + key);
+  store_.execute("UPDATE checkpoints SET final = 0 WHERE run = " + key);
+  const Session session = this_session();
+  Statement update = store_.prepare(
+      "UPDATE runs SET sessions = sessions + 1, status = ?4, error = NULL, finished_at = NULL, "
+      "code_version = ?2, host = ?3, target_error = ?5, max_measure_steps = ?6, "
+      "target_met = NULL WHERE run = ?1");
+  update.bind(1, run())
+      .bind(2, std::string_view(session.code_version))
+      .bind(3, std::string_view(session.host))
+      .bind(4, to_string(RunStatus::running));
+  if (target_.empty())
+    update.bind_null(5).bind_null(6);
+  else
+    update.bind(5, std::string_view(target_)).bind(6, as_int(max_measure_steps_, store_, "cap"));
+  update.run();
+  transaction.commit();
+  stored_ = stored_runs(store_).front();
+  insert_collision_ = store_.prepare(collision_insert_sql(1));
+  insert_collisions_ = store_.prepare(collision_insert_sql(kCollisionsPerInsert));
+  insert_sample_ = store_.prepare(sample_insert_sql());
+  update_run_ = store_.prepare(kUpdateRun);
+}
+
+WindowVerdict window_verdict(Store& store, std::int64_t run, const RunSpec& spec) {
+  WindowVerdict v;
+  const bool grown_schema = has_column(store, "runs", "target_error");
+  Statement s = store.prepare(std::string("SELECT measure_steps, ") +
+                              (grown_schema ? "(SELECT count(*) FROM checkpoints AS c WHERE "
+                                              "c.run = r.run AND c.final = 1)"
+                                            : "0") +
+                              " FROM runs AS r WHERE r.run = ?");
+  s.bind(1, run);
+  if (!s.step()) throw StoreError(store.path(), "has no run " + std::to_string(run));
+  v.measured_steps = static_cast<std::uint64_t>(s.column_int(0));
+  v.can_grow = s.column_int(1) > 0;
+  const std::uint64_t minimum = spec.protocol.measure_steps;
+  const std::string measured = "measured " + std::to_string(v.measured_steps) + " steps";
+  if (!spec.target.active()) {
+    v.satisfied = v.measured_steps >= minimum;
+    v.reason =
+        measured + (v.satisfied ? ", " : " of the ") + std::to_string(minimum) + " steps asked";
+    return v;
+  }
+  if (v.measured_steps < minimum) {
+    v.reason = measured + ", less than the minimum of " + std::to_string(minimum);
+    return v;
+  }
+  const std::vector<TargetProgress> progress =
+      target_progress(load_summary(store, run), spec.target.relative_error);
+  v.satisfied = all_met(progress) || v.measured_steps >= spec.target.max_measure_steps;
+  v.reason = measured + " (cap " + std::to_string(spec.target.max_measure_steps) +
+             "): " + progress_text(progress);
+  return v;
 }
 
 void RunWriter::mark_failed(const std::string& error) noexcept {

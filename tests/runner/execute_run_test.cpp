@@ -106,12 +106,16 @@ TEST(ExecuteRun, WritesTheWholeRun) {
       "0");
   EXPECT_EQ(scalar(file, "SELECT count(*) > 0 FROM collisions WHERE interference > 0"), "1");
 
-  // g(r) and profiles; no checkpoint is left behind.
+  // g(r) and profiles; the checkpoint left is the final state (what the run grows from).
   EXPECT_EQ(scalar(file, "SELECT count(*) FROM pair_distribution"),
             std::to_string(result.summary.gr_g.size()));
   EXPECT_EQ(scalar(file, "SELECT count(*) FROM profiles"),
             std::to_string(result.summary.profile.size()));
-  EXPECT_EQ(scalar(file, "SELECT count(*) FROM checkpoints"), "0");
+  EXPECT_EQ(scalar(file, "SELECT step, final FROM checkpoints"),
+            std::to_string(result.steps) + "|1");
+  EXPECT_EQ(
+      scalar(file, "SELECT segment, first_step, last_step, measure_steps FROM run_segments"),
+      "1|0|" + std::to_string(result.steps) + "|" + std::to_string(spec.protocol.measure_steps));
 }
 
 TEST(ExecuteRun, StoresOnlyWhatIsRecorded) {

@@ -84,6 +84,11 @@ std::vector<std::string> invalid_texts(const Parameter& p, std::mt19937_64& rand
     case ParameterType::path:  // no such file; and (box is always given) a file that gives box
       texts.insert(texts.end(), {"no/such/file.data", "."});
       break;
+    case ParameterType::fractions:  // unknown observables, fractions outside (0, 1)
+      texts.insert(texts.end(), {"sigma_plus=0", "sigma_plus=1", "sigma_plus=-0.5", "Phi=1e300",
+                                 "sigmaplus=0.02", "sigma_plus=0.02,phi=0.03", "sigma_plus=nan",
+                                 "sigma_plus", "sigma_plus=0.02,"});
+      break;
   }
   return texts;
 }
@@ -149,6 +154,21 @@ engine::SceneError library_error(const Case& c) {
 // (a wrong type for a number).
 std::string as_toml(const Parameter& p, const std::string& text) {
   if (p.type == ParameterType::choice || p.type == ParameterType::path) return "\"" + text + "\"";
+  // "a=0.1,b=0.2" as the table { a = 0.1, b = 0.2 }; anything else a string (a wrong type).
+  if (p.type == ParameterType::fractions) {
+    std::string table;
+    std::size_t start = 0;
+    while (start < text.size()) {
+      const std::size_t comma = std::min(text.find(',', start), text.size());
+      const std::string item = text.substr(start, comma - start);
+      const std::size_t eq = item.find('=');
+      if (eq == std::string::npos || eq == 0 || eq + 1 == item.size()) return "\"" + text + "\"";
+      table += (table.empty() ? "" : ", ") + item.substr(0, eq) + " = " + item.substr(eq + 1);
+      start = comma + 1;
+    }
+    if (table.empty() || text.back() == ',') return "\"" + text + "\"";
+    return "{ " + table + " }";
+  }
   static const std::set<std::string> toml_specials = {"nan", "inf", "-inf"};
   if (toml_specials.contains(text)) return text;
   char* end = nullptr;

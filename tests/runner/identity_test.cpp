@@ -150,12 +150,15 @@ TEST(RunIdentity, AddingAGridValueOnlyAddsRuns) {
   EXPECT_EQ(grown.runs.size(), base.runs.size() + 3u * 2u * 2u);
 }
 
-TEST(RunIdentity, ChangingTheSeedOrAWindowChangesEveryRun) {
+TEST(RunIdentity, ChangingTheSeedChangesEveryRunAndALongerWindowNone) {
   const auto before = ids_of(parse(kBase));
   const auto reseeded = ids_of(parse(replaced(kBase, "seed = 11", "seed = 12")));
   EXPECT_EQ(difference(before, reseeded), before);
-  const auto longer = ids_of(parse(replaced(kBase, "measure_strain = 3", "measure_strain = 4")));
-  EXPECT_EQ(difference(before, longer), before);
+  // A longer window, a cap and a target grow the same runs (identity version 2).
+  const auto longer = ids_of(parse(replaced(
+      kBase, "measure_strain = 3",
+      "measure_strain = 4\nmax_measure_strain = 8\ntarget_error = { sigma_plus = 0.02 }")));
+  EXPECT_EQ(longer, before);
 }
 
 TEST(RunIdentity, MoreReplicasKeepTheExistingOnes) {

@@ -27,17 +27,27 @@ using test_support::run_spinshear;
 using testing::contains;
 
 TEST(ParameterRegistry, TheCanonicalTextOfTheDefaultRunIsTheOneStoresHoldToday) {
-  // Written out by hand from the format every existing store and run id uses: a change here
-  // changes every run id.
+  // Written out by hand from the format every store and run id uses: a change here changes
+  // every run id. Identity version 2 leaves the window's length out (a longer window is the
+  // same run grown); version 1, which older stores hold, had the line measure_steps=N.
   const schema::ResolvedRun run = schema::resolve({});
-  EXPECT_EQ(run.spec.canonical(),
-            "box=200\ndt=0.01\nfriction=capped\ng0_fit_width=0.10000000000000001\n"
-            "gamma_dot=0.001\ngr_bin_width=0.01\ngr_interval=10\ngr_range=4\n"
-            "measure_steps=500000\nmu=0.29999999999999999\nnu=0.69999999999999996\n"
-            "overlap_limit=0.25\nprofile_bin_width=5\nrecord_collisions=0\nrecord_samples=0\n"
-            "replica=0\nsample_interval=50\nseed=1\ntau=0\nvelocity_noise=0.001\n"
-            "warmup_steps=200000\n");
-  EXPECT_EQ(run.spec.id(), "21fae9e8822aafb1");
+  const std::string physics =
+      "box=200\ndt=0.01\nfriction=capped\ng0_fit_width=0.10000000000000001\n"
+      "gamma_dot=0.001\ngr_bin_width=0.01\ngr_interval=10\ngr_range=4\n"
+      "mu=0.29999999999999999\nnu=0.69999999999999996\n"
+      "overlap_limit=0.25\nprofile_bin_width=5\nrecord_collisions=0\nrecord_samples=0\n"
+      "replica=0\nsample_interval=50\nseed=1\ntau=0\nvelocity_noise=0.001\n"
+      "warmup_steps=200000\n";
+  EXPECT_EQ(run.spec.canonical(), physics);
+  EXPECT_EQ(run.spec.id(), schema::identity_hash(physics));
+  std::string legacy = physics;
+  legacy.insert(legacy.find("mu="), "measure_steps=500000\n");
+  EXPECT_EQ(run.spec.legacy_canonical(), legacy);
+  EXPECT_EQ(run.spec.legacy_id(), "21fae9e8822aafb1");
+  // The window, its target and its cap are not identity.
+  const schema::ResolvedRun targeted = schema::resolve(
+      {{"measure_strain", 2.0}, {"max_measure_strain", 9.0}, {"target_error", "Phi=0.03"}});
+  EXPECT_EQ(targeted.spec.id(), run.spec.id());
   schema::GivenValues no_gr{{"record.gr", false}};
   const std::string without_gr = schema::resolve(no_gr).spec.canonical();
   EXPECT_FALSE(contains(without_gr, "gr_range=")) << without_gr;
@@ -122,7 +132,8 @@ TEST(ParameterRegistry, ColumnsAreThoseOfTheRunsTable) {
                                      "steps",
                                      "wall_seconds",
                                      "particle_steps_per_second",
-                                     "neighbour_builds"};
+                                     "neighbour_builds",
+                                     "target_met"};
   for (const auto& p : parameters()) {
     if (p.column.empty()) continue;
     ASSERT_TRUE(table.contains(p.column)) << p.name << ": no column " << p.column;
@@ -185,7 +196,8 @@ TEST(ParameterRegistry, TheJsonOfSimulateHasEveryJsonKey) {
   test_support::TempDir dir;
   const auto r = run_spinshear(
       {"simulate", "--quiet", "--json", "--box", "10", "--gamma-dot", "0.05", "--warmup-strain",
-       "0.05", "--measure-strain", "0.1", "--sample-interval", "5"},
+       "0.05", "--measure-strain", "0.1", "--sample-interval", "5", "--target-error",
+       "sigma_plus=0.5", "--max-measure-strain", "0.1"},  // the target's keys come with one
       dir.path());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);

@@ -178,7 +178,10 @@ TEST(MergeCommand, AfterASigkillOfACampaignTheInterruptedRunsStoreIsNoTarget) {
         const auto store = entry.path() / "run.sqlite";
         if (!std::filesystem::exists(store)) continue;
         try {
-          if (scalar(store, "SELECT count(*) FROM checkpoints") == "1") interrupted = store;
+          if (scalar(store,
+                     "SELECT count(*) FROM checkpoints JOIN runs USING (run) WHERE "
+                     "status <> 'complete'") == "1")
+            interrupted = store;
         } catch (const std::runtime_error&) {
           // not readable yet
         }

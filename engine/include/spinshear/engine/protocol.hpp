@@ -34,6 +34,9 @@ struct RunHooks {
   CollisionSink* collisions = nullptr;
   /// Called after each sample; returning true stops the run there (to checkpoint or quit).
   std::function<bool(std::uint64_t step)> should_pause;
+  /// false: collision tracking stays on at the end of the window, so that the caller can save
+  /// the state with its open collisions (to extend the window later) before it ends tracking.
+  bool end_tracking = true;
 };
 
 /// Runs (or resumes) the protocol until its end or until should_pause says so. Returns true

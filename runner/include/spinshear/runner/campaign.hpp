@@ -22,7 +22,15 @@ struct PlannedRun {
   std::string grid;                          ///< name of the grid block that produced the run
   std::vector<std::size_t> overrides;        ///< 1-based indices of the [[override]] blocks applied
 
-  std::string id() const { return spec.id(); }
+  /// The id of the folder that holds the run: its own (spec.id()), or the id a store of
+  /// identity version 1 has (adopt_stored_runs sets it).
+  std::string stored_id;
+
+  std::string id() const { return stored_id.empty() ? spec.id() : stored_id; }
+  /// The canonical text its store holds (identity version 1 for an adopted store).
+  std::string canonical() const {
+    return stored_id.empty() ? spec.canonical() : spec.legacy_canonical();
+  }
   std::uint64_t particle_count() const { return spec.scene.particle_count(); }
   std::uint64_t steps() const { return spec.protocol.total_steps(); }
   /// N × steps, the unit of cost (a double: campaigns reach 1e14).

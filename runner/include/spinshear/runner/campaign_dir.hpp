@@ -98,7 +98,9 @@ class RunLock {
   /// Writes "pid <pid> on <host> since <UTC>" into the lock file, for lock_holder(), and the
   /// step the run has reached (a second line "step S"), so that status shows a running run's
   /// progress between its checkpoints.
-  void describe_holder(std::optional<std::uint64_t> step = std::nullopt);
+  /// A targeted run adds a third line "target sigma_plus 0.031/0.02, ..." (progress_text).
+  void describe_holder(std::optional<std::uint64_t> step = std::nullopt,
+                       const std::string& target = "");
 
  private:
   explicit RunLock(int fd) : fd_(fd) {}
@@ -114,8 +116,16 @@ std::optional<std::string> lock_holder(const std::filesystem::path& file);
 struct LockHolder {
   std::string description;            ///< as lock_holder() gives it
   std::optional<std::uint64_t> step;  ///< the step the holder last wrote
+  std::string target;                 ///< its errors against the targets, when it wrote them
 };
 std::optional<LockHolder> lock_holder_info(const std::filesystem::path& file);
+
+/// Stores made before the window left the run's identity (identity version 1) live in folders
+/// named by their legacy id: a planned run whose own folder is missing takes the folder of the
+/// same run over the same window (PlannedRun::stored_id), which is then complete as it was.
+/// Returns a notice for each older folder that holds a planned run over another window: such a
+/// store keeps no final state, so the run is redone (in its own folder).
+std::vector<std::string> adopt_stored_runs(const CampaignDir& dir, Campaign& campaign);
 
 /// Where a run stands, as its folder tells (store, lock, failure file).
 enum class RunState {
@@ -123,6 +133,7 @@ enum class RunState {
   interrupted,    ///< a store that is not complete and nobody runs it: resumes from its checkpoint
   running,        ///< a process holds its lock
   failed,         ///< the last attempt failed (the store says failed, or failed.txt)
+  grows,          ///< complete over a shorter window (or a looser target) than asked: grows
   complete,
 };
 const char* to_string(RunState state);
@@ -141,6 +152,8 @@ struct RunStatus {
   std::string error;           ///< why it failed
   std::string holder;          ///< who runs it
   std::string finished_at;
+  std::string window;  ///< a complete run's window against the one asked (window_verdict)
+  std::string target;  ///< a running targeted run: its errors against the targets
 
   /// Why the run is in its state, in words: "never started", "interrupted at step 4000 of
   /// 11000; resumes from its checkpoint", "failed: ...", "running: pid 12 on host since ...".

@@ -7,7 +7,9 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <optional>
 #include <string>
+#include <vector>
 
 #include "spinshear/engine/measurement.hpp"
 #include "spinshear/schema/run_spec.hpp"
@@ -19,6 +21,8 @@ struct RunProgress {
   std::uint64_t step = 0;         ///< the simulation's step count
   std::uint64_t total_steps = 0;  ///< warm-up + window
   std::uint64_t first_step = 0;   ///< where this session started (resumed from)
+  /// An error-targeted window: each target against the block estimate so far (in the window).
+  std::vector<schema::TargetProgress> target;
 };
 
 struct ExecuteOptions {
@@ -55,12 +59,18 @@ struct RunResult {
   double wall_seconds = 0;               ///< of all sessions (as stored)
   double particle_steps_per_second = 0;  ///< of this call (of the stored run when already complete)
   std::uint64_t neighbour_builds = 0;
-  std::uint64_t collisions = 0;   ///< collision rows of the run in the store
-  std::uint64_t samples = 0;      ///< sample rows of the run in the store
-  std::uint64_t checkpoints = 0;  ///< checkpoints written by this call
+  std::uint64_t collisions = 0;      ///< collision rows of the run in the store
+  std::uint64_t samples = 0;         ///< sample rows of the run in the store
+  std::uint64_t checkpoints = 0;     ///< checkpoints written by this call
+  std::uint64_t measured_steps = 0;  ///< the window measured
+  /// A targeted window: every target met (false: the cap was reached first); unset otherwise.
+  std::optional<bool> target_met;
 };
 
-/// Runs `spec` into the store at `path` (created when missing) or resumes it there. Throws
+/// Runs `spec` into the store at `path` (created when missing) or resumes it there. A complete
+/// run whose window is shorter than `spec` asks (or whose target it does not meet) grows from
+/// its final state: the store then equals that of the longer run made in one go, save the
+/// bookkeeping (sessions, wall clock, run_segments). Throws
 /// engine::SceneError for an invalid spec (before touching the file), StoreError naming the file
 /// for a file that is not a store, a store of a newer version, one that holds another run, or a
 /// write that fails (full disk, permissions); engine::InstabilityError when the run becomes

@@ -29,7 +29,10 @@ using ParameterValue = std::variant<std::monostate, double, std::uint64_t, bool,
 /// `interval`: a number of steps (a count) or a strain (a real, converted to steps like a
 /// window); an integer is read as steps, a number with a fraction or an exponent as a strain.
 /// `path`: a file name (a string); a campaign reads it relative to the campaign file.
-enum class ParameterType { real, count, flag, choice, interval, path };
+/// `fractions`: a table of observable name → relative standard error in (0, 1), given as text
+/// "sigma_plus=0.02,Phi=0.03" (a campaign's TOML table becomes that text); the value is the
+/// text (schema/window_target.hpp reads and checks it).
+enum class ParameterType { real, count, flag, choice, interval, path, fractions };
 /// Where a user gives the parameter: both entry points, or one of them only (a campaign
 /// derives the seed and the replica of every run; `simulate` takes them as options).
 enum class ParameterScope { everywhere, command_line };
@@ -49,6 +52,7 @@ struct ResolvedRun {
   double checkpoint_seconds = 600.0;
   // The windows as given; resolve() turns them into spec.protocol's steps.
   double warmup_strain = -1, warmup_time = -1, measure_strain = -1, measure_time = -1;
+  double max_measure_strain = -1;    ///< the cap of a targeted window; < 0: not given
   std::optional<double> tau_scaled;  ///< τ̃/γ̇² when the torque was given that way
 };
 
@@ -157,7 +161,8 @@ struct ResolveOptions {
 ResolvedRun resolve(const GivenValues& given, const ResolveOptions& options = {});
 
 /// The canonical text of a spec (RunSpec::canonical): one "key=value" line per identity key.
-std::string canonical_text(const RunSpec& spec);
+/// legacy: the text of identity version 1, with the line measure_steps=N.
+std::string canonical_text(const RunSpec& spec, bool legacy = false);
 
 /// A value as the messages and docs show it (10 significant digits for a real).
 std::string to_text(const ParameterValue& value);

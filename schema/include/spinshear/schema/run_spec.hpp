@@ -10,6 +10,7 @@
 #include "spinshear/engine/particles.hpp"
 #include "spinshear/engine/protocol.hpp"
 #include "spinshear/engine/scene.hpp"
+#include "spinshear/schema/window_target.hpp"
 
 namespace spinshear::schema {
 
@@ -28,6 +29,15 @@ struct InitialState {
   double box = 0;               ///< L [a]
   engine::Particles particles;  ///< x, y in [0, L)
   bool has_velocities = false;  ///< else the scene's initial velocities are assigned
+};
+
+/// An error-targeted window: from protocol.measure_steps (the minimum) in chunks until every
+/// target is met or max_measure_steps is measured (schema/window_target.hpp). Like the window's
+/// length, not part of the identity.
+struct WindowTarget {
+  TargetErrors relative_error;          ///< empty: a fixed window of protocol.measure_steps
+  std::uint64_t max_measure_steps = 0;  ///< the cap (>= measure_steps) when targeted
+  bool active() const { return !relative_error.empty(); }
 };
 
 /// How the torque was given: τ̃ itself or τ̃/γ̇² (physics.md §4). Both are stored.
@@ -51,15 +61,27 @@ struct RunSpec {
   /// Start from this state (its box and N set scene.box and scene.nu); null: placed disks.
   /// In the identity only when set, so other runs keep their ids.
   std::shared_ptr<const InitialState> initial;
+  /// The window's target and cap (none: the window is protocol.measure_steps).
+  WindowTarget target;
 
   /// τ̃/γ̇² (NaN when γ̇ = 0).
   double tau_scaled() const;
   /// One "key=value" line per parameter, sorted, doubles with 17 significant digits: the
-  /// run's identity. Anything that changes the results is in it; nothing else is.
+  /// run's identity, its physics (scene, seed, replica, warm-up, sampling, what is recorded).
+  /// The window's length (measure_steps, target, cap) is not in it: a longer window is the same
+  /// run grown (identity version 2, docs/schema.md).
   std::string canonical() const;
   /// 16 hex digits of a 64-bit FNV-1a hash of canonical().
   std::string id() const;
+  /// The canonical text of identity version 1 (spinshear before the window left the identity):
+  /// canonical() plus the line measure_steps=N. Stores made then hold it; they are matched by it.
+  std::string legacy_canonical() const;
+  /// The id those stores have: the hash of legacy_canonical().
+  std::string legacy_id() const;
 };
+
+/// 16 hex digits of a 64-bit FNV-1a hash of a canonical text.
+std::string identity_hash(const std::string& canonical);
 
 /// Throws engine::SceneError naming the parameter and its allowed range.
 void validate(const RunSpec& spec);

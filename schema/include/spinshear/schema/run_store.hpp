@@ -97,10 +97,18 @@ class RunWriter {
   /// transaction, then clears the buffer. `status` is running or interrupted.
   void commit_checkpoint(RecordBuffer& buffer, const std::vector<std::uint8_t>& engine_state,
                          const Progress& progress, RunStatus status = RunStatus::running);
-  /// Writes the last records, the summary, g(r) and profiles, marks the run complete and drops
-  /// its checkpoint, in one transaction.
+  /// Writes the last records, the summary, g(r) and profiles, marks the run complete, records
+  /// its segment and keeps its latest checkpoint as the final state (the caller commits that
+  /// checkpoint at the end of the window, before the open collisions are closed), in one
+  /// transaction. `measured_steps`: the window measured; `target_met`: for a targeted window.
   void commit_completion(RecordBuffer& buffer, const engine::Measurement& measurement,
-                         const Progress& progress);
+                         const Progress& progress, std::uint64_t measured_steps,
+                         std::optional<bool> target_met);
+  /// Takes a complete run up again to grow it (a longer window or a tighter target): its final
+  /// state becomes the checkpoint to resume from, its results and final frame are removed
+  /// (completion writes them anew), its records stay. Throws StoreError when it has no final
+  /// state (a store of a spinshear before 0.5, or one whose state was removed).
+  void reopen_to_grow();
   /// Marks the run failed with `error` (best effort: a full disk may prevent even that).
   void mark_failed(const std::string& error) noexcept;
 
@@ -116,11 +124,23 @@ class RunWriter {
   Store& store_;
   StoredRun stored_;
   std::uint64_t particles_ = 0;
+  std::string target_;  ///< target_text of the spec ("" for a fixed window)
+  std::uint64_t max_measure_steps_ = 0;
   Statement insert_collision_, insert_collisions_, insert_sample_, update_run_;
   std::int64_t last_collision_id_ = 0;
   std::uint64_t samples_ = 0;
   std::uint64_t collisions_written_ = 0, samples_written_ = 0, commits_ = 0;
 };
+
+/// Whether a complete run holds the window `spec` asks for: a fixed window at least as long,
+/// or a targeted one whose stored summary meets every target (or that reached the cap).
+struct WindowVerdict {
+  bool satisfied = false;
+  bool can_grow = false;             ///< the store keeps the final state a run grows from
+  std::uint64_t measured_steps = 0;  ///< the window the store holds
+  std::string reason;                ///< "measured 2000 steps, 4000 asked" etc.
+};
+WindowVerdict window_verdict(Store& store, std::int64_t run, const RunSpec& spec);
 
 /// The summary of a complete run as stored: observables, g0, profiles and g(r).
 engine::Summary load_summary(Store& store, std::int64_t run);
