@@ -14,6 +14,7 @@ add_library(spinshear_runner
   src/local_backend.cpp
   src/slurm_backend.cpp
   src/merge_runs.cpp
+  src/disk_estimate.cpp
 )
 target_include_directories(spinshear_runner PUBLIC include)
 target_link_libraries(spinshear_runner PUBLIC spinshear_schema PRIVATE tomlplusplus::tomlplusplus

@@ -7,6 +7,7 @@
 #include "commands.hpp"
 #include "spinshear/runner/campaign_dir.hpp"
 #include "spinshear/runner/merge_runs.hpp"
+#include "spinshear/schema/parameters.hpp"
 
 namespace spinshear::apps {
 
@@ -16,20 +17,26 @@ struct MergeOptions {
   std::string target;
   std::string dir;
   std::string out;
+  bool prune = false;
 };
 
 void run_merge(const MergeOptions& o) {
   const runner::Target target = runner::resolve_target(o.target, o.dir);
   const std::filesystem::path out =
       o.out.empty() ? target.dir.campaign_db() : std::filesystem::path(o.out);
-  const runner::FolderMergeReport r = runner::merge_runs(target.dir, out);
+  const runner::FolderMergeReport r = runner::merge_runs(target.dir, out, {o.prune});
   std::cout << "merged " << r.merged << (r.merged == 1 ? " run" : " runs") << " into "
             << out.string() << " (" << r.already_present << " there already";
   if (r.not_complete) std::cout << "; " << r.not_complete << " not complete, left out";
   if (r.running) std::cout << "; " << r.running << " running, left out";
   if (r.without_store) std::cout << "; " << r.without_store << " never started";
+  if (r.replaced) std::cout << "; " << r.replaced << " grown since, replaced";
   std::cout << "): it holds " << r.runs_in_database << " complete "
             << (r.runs_in_database == 1 ? "run" : "runs") << "\n";
+  if (o.prune)
+    std::cout << "pruned " << r.pruned << (r.pruned == 1 ? " run store" : " run stores") << " ("
+              << schema::memory_text(r.pruned_bytes)
+              << "): their runs are complete in the database and can no longer grow\n";
   for (const auto& [id, message] : r.errors)
     std::cerr << "spinshear merge: run " << id << " not merged: " << message << "\n";
   if (!r.errors.empty()) throw CLI::RuntimeError(1);
@@ -49,6 +56,10 @@ void add_merge_command(CLI::App& app) {
       ->required();
   cmd->add_option("--dir", options->dir, "the campaign's folder, with a campaign file as target");
   cmd->add_option("--out", options->out, "the database to write (default: DIR/campaign.sqlite)");
+  cmd->add_flag("--prune", options->prune,
+                "then remove the store of every complete run the database holds up to date "
+                "(never one that is running or not complete); its folder keeps pruned.txt, so "
+                "run and status still know it is complete, but it can no longer grow");
   cmd->callback([options]() { run_merge(*options); });
 }
 

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "commands.hpp"
+#include "plan_disk.hpp"
 #include "spinshear/runner/campaign.hpp"
 #include "spinshear/runner/cost.hpp"
 #include "spinshear/schema/parameters.hpp"
@@ -230,10 +231,13 @@ void run_plan(const PlanOptions& o) {
       o.rate ? runner::CostModel::fixed(*o.rate)
              : runner::calibrate(campaign, runner::CalibrationOptions{o.calibration_seconds});
   if (o.json) {
-    std::cout << plan_json(campaign, cost).dump(2) << "\n";
+    nlohmann::json plan = plan_json(campaign, cost);
+    plan["disk"] = disk_plan_json(campaign);
+    std::cout << plan.dump(2) << "\n";
     return;
   }
   print_plan(std::cout, campaign, cost, o.summary);
+  print_disk_plan(std::cout, campaign);
   for (const auto& w : campaign.warnings) std::cerr << "spinshear plan: warning: " << w << "\n";
   for (const auto& w : cost.warnings()) std::cerr << "spinshear plan: warning: " << w << "\n";
 }

@@ -340,6 +340,11 @@ void run_run(const RunOptions& o) {
     if (!o.quiet) std::cerr << "spinshear run: " << notice << "\n";
   std::vector<runner::RunStatus> statuses;
   for (const auto& run : campaign.runs) statuses.push_back(runner::inspect_run(dir, run));
+  // Runs that grow, and pruned runs that would have to grow and are redone: say so.
+  for (const auto& s : statuses)
+    if (!o.quiet && !s.window.empty() &&
+        (s.state == runner::RunState::grows || s.state == runner::RunState::never_started))
+      std::cerr << "spinshear run: run " << s.id << ": " << s.reason() << "\n";
   const int code = o.backend == "local" ? run_locally(o, campaign, dir, statuses)
                                         : run_on_slurm(o, campaign, dir, statuses);
   if (code != 0) throw CLI::RuntimeError(code);

@@ -37,6 +37,7 @@ constexpr const char* kReadme =
     "  runs/<id>/lock           locked while a process runs the run\n"
     "  runs/<id>/log.txt        what every session of the run printed\n"
     "  runs/<id>/failed.txt     why the last attempt failed, when it did\n"
+    "  runs/<id>/pruned.txt     its store was merged into the database it names and removed\n"
     "  slurm/<n>/               one Slurm submission: scripts, task output, job ids\n"
     "\n"
     "`spinshear status <this folder>` lists every run's state and why it is pending;\n"
@@ -242,7 +243,7 @@ const char* to_string(RunState state) {
 std::string RunStatus::reason() const {
   switch (state) {
     case RunState::never_started:
-      return "never started";
+      return window.empty() ? "never started" : window;
     case RunState::interrupted:
       if (checkpoint)
         return "interrupted at step " + std::to_string(steps) + " of " +
@@ -300,6 +301,46 @@ RunStatus inspect(const CampaignDir& dir, const std::string& id, std::uint64_t t
     } catch (const std::exception& e) {
       store_error = e.what();
     }
+  }
+  // A store removed by `merge --prune`: the run is in the database pruned.txt names.
+  if (!fs::exists(store_path) && !holder && fs::exists(dir.pruned_file(id))) {
+    std::string database = read_file(dir.pruned_file(id));
+    database = database.starts_with("database ") ? database.substr(9, database.find('\n') - 9) : "";
+    try {
+      schema::Store store(database, {.read_only = true, .create = false});
+      schema::Statement s = store.prepare(
+          "SELECT run, steps, sessions, wall_seconds, N, warmup_steps + measure_steps, "
+          "coalesce(finished_at, '') FROM runs WHERE run_id = ? AND status = 'complete'");
+      s.bind(1, std::string_view(id));
+      if (s.step()) {
+        const std::int64_t run = s.column_int(0);
+        const RunStatus empty = status;  // what a run redone from the start shows
+        status.steps = static_cast<std::uint64_t>(s.column_int(1));
+        status.sessions = static_cast<std::uint64_t>(s.column_int(2));
+        status.wall_seconds = s.column_double(3);
+        status.particles = static_cast<std::uint64_t>(s.column_int(4));
+        if (status.total_steps == 0)
+          status.total_steps = static_cast<std::uint64_t>(s.column_int(5));
+        status.finished_at = s.column_text(6) + " (store pruned; in " + database + ")";
+        s = schema::Statement();
+        const schema::WindowVerdict verdict = spec ? schema::window_verdict(store, run, *spec)
+                                                   : schema::WindowVerdict{true, false, 0, ""};
+        if (verdict.satisfied) {
+          status.state = RunState::complete;
+          return status;
+        }
+        status = empty;
+        status.window = "its store was pruned after it was merged into " + database + " (" +
+                        verdict.reason +
+                        "): a pruned run cannot grow, so it is redone from the start";
+        return status;
+      }
+      status.window = database + " no longer holds the pruned run: it is redone from the start";
+    } catch (const std::exception& e) {
+      status.window = "its store was pruned and its database cannot be read (" +
+                      std::string(e.what()) + "): it is redone from the start";
+    }
+    return status;  // never started: nothing of it is left here
   }
   if (holder) {
     status.state = RunState::running;

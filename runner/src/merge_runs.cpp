@@ -1,15 +1,38 @@
 #include "spinshear/runner/merge_runs.hpp"
 
 #include <algorithm>
+#include <optional>
 
 #include "spinshear/schema/merge.hpp"
+#include "spinshear/schema/run_store.hpp"
 #include "spinshear/schema/store.hpp"
 
 namespace spinshear::runner {
 
 namespace fs = std::filesystem;
 
-FolderMergeReport merge_runs(const CampaignDir& dir, const fs::path& database) {
+namespace {
+
+// The run of a store as merge sees it: nullopt when it cannot be read.
+struct StoreRun {
+  std::string run_id, status;
+  std::int64_t steps = 0;
+};
+std::optional<StoreRun> read_store_run(const fs::path& store) {
+  try {
+    schema::Store s(store, {.read_only = true, .create = false});
+    schema::Statement q = s.prepare("SELECT run_id, status, steps FROM runs");
+    if (!q.step()) return std::nullopt;
+    return StoreRun{q.column_text(0), q.column_text(1), q.column_int(2)};
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+}
+
+}  // namespace
+
+FolderMergeReport merge_runs(const CampaignDir& dir, const fs::path& database,
+                             const MergeRunsOptions& options) {
   FolderMergeReport report;
   report.database = database;
   if (!fs::is_directory(dir.runs()))
@@ -35,36 +58,64 @@ FolderMergeReport merge_runs(const CampaignDir& dir, const fs::path& database) {
   const RunLock lock = RunLock::acquire(fs::path(database.string() + ".lock"));
   schema::Store campaign(database);
   schema::check_merge_target(campaign);
-  schema::Statement present = campaign.prepare("SELECT 1 FROM runs WHERE run_id = ?");
+  schema::Statement present =
+      campaign.prepare("SELECT steps FROM runs WHERE run_id = ? AND status = 'complete'");
+  auto merged_steps = [&present](const std::string& id) -> std::optional<std::int64_t> {
+    present.bind(1, std::string_view(id));
+    std::optional<std::int64_t> steps;
+    if (present.step()) steps = present.column_int(0);
+    present.reset();
+    return steps;
+  };
+  const fs::path database_path = fs::absolute(database);
   for (const std::string& id : dir.run_ids()) {
     const fs::path store = dir.store(id);
-    // A run folder is named by its run's id: a run the database holds needs no look at its
-    // store (which stays untouched).
-    present.bind(1, std::string_view(id));
-    const bool known = present.step();
-    present.reset();
-    if (known) {
-      ++report.already_present;
-      continue;
-    }
+    const std::optional<std::int64_t> known = merged_steps(id);
     if (!fs::exists(store)) {
-      ++report.without_store;
+      ++(known ? report.already_present : report.without_store);  // pruned, or never started
       continue;
     }
     if (lock_holder(dir.lock_file(id))) {
       ++report.running;
       continue;
     }
-    try {
-      const schema::MergeReport merged = schema::merge_store(campaign, store);
-      report.merged += merged.merged;
-      report.already_present += merged.already_present;
-      report.not_complete += merged.not_complete;
-    } catch (const schema::StoreLockedError&) {
-      ++report.running;  // a writer took the store between the look at its run lock and now
-    } catch (const schema::StoreError& e) {
-      report.errors.emplace_back(id, e.what());
+    const std::optional<StoreRun> stored = read_store_run(store);
+    // A run the database holds is looked at only for its steps: a run that grew is merged anew.
+    if (known && stored && stored->steps == *known) {
+      ++report.already_present;
+    } else {
+      try {
+        const schema::MergeReport merged = schema::merge_store(campaign, store);
+        report.merged += merged.merged;
+        report.already_present += merged.already_present;
+        report.not_complete += merged.not_complete;
+        report.replaced += merged.replaced;
+      } catch (const schema::StoreLockedError&) {
+        ++report.running;  // a writer took the store between the look at its run lock and now
+        continue;
+      } catch (const schema::StoreError& e) {
+        report.errors.emplace_back(id, e.what());
+        continue;
+      }
     }
+    // Only a complete run whose merged copy is up to date, under its lock, loses its store.
+    if (!options.prune || !stored || stored->status != "complete" || stored->run_id != id) continue;
+    const std::optional<std::int64_t> now = merged_steps(id);
+    if (!now || *now != stored->steps) continue;
+    const std::optional<RunLock> run_lock = RunLock::try_acquire(dir.lock_file(id));
+    if (!run_lock) continue;
+    std::error_code ec;
+    const double bytes = static_cast<double>(fs::file_size(store, ec));
+    write_file_atomically(dir.pruned_file(id),
+                          "database " + database_path.string() + "\nmerged and its store (" +
+                              std::to_string(static_cast<std::uint64_t>(bytes)) +
+                              " bytes) removed by `spinshear merge --prune` at " +
+                              schema::utc_now() +
+                              ": the run is complete in that database and can no longer grow "
+                              "(delete this folder to redo it)\n");
+    for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(store.string() + suffix, ec);
+    ++report.pruned;
+    report.pruned_bytes += bytes;
   }
   report.runs_in_database =
       static_cast<std::uint64_t>(campaign.count("SELECT 1 FROM runs WHERE status = 'complete'"));

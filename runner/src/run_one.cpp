@@ -89,6 +89,8 @@ RunOneResult run_one(const CampaignDir& dir, const PlannedRun& run,
   lock->describe_holder();
   std::error_code ec;
   fs::remove(dir.failure_file(result.id), ec);
+  // A pruned run that runs again (it cannot grow) starts over in a store of its own.
+  fs::remove(dir.pruned_file(result.id), ec);
   if (options.checkpoint_every_steps == 0) {
     options.checkpoint_every_steps = run.checkpoint_every_steps;
     options.checkpoint_seconds = run.checkpoint_seconds;

@@ -28,6 +28,17 @@ constexpr const char* kRunTables[] = {"summaries",  "run_results",       "sample
 
 }  // namespace
 
+void remove_run(Store& campaign, const std::string& run_id) {
+  Statement key = campaign.prepare("SELECT run FROM main.runs WHERE run_id = ?");
+  key.bind(1, std::string_view(run_id));
+  if (!key.step()) return;
+  const std::string run = std::to_string(key.column_int(0));
+  key = Statement();
+  for (const char* table : kRunTables)
+    campaign.execute(std::string("DELETE FROM main.") + table + " WHERE run = " + run);
+  campaign.execute("DELETE FROM main.runs WHERE run = " + run);
+}
+
 void check_merge_target(Store& campaign) {
   const std::int64_t unfinished = campaign.count("SELECT 1 FROM runs WHERE status <> 'complete'") +
                                   campaign.count("SELECT 1 FROM checkpoints WHERE final = 0");
@@ -64,8 +75,9 @@ MergeReport merge_store(Store& campaign, const std::filesystem::path& run_file) 
   MergeReport report;
   try {
     Transaction transaction(campaign);
-    Statement runs = campaign.prepare("SELECT run, run_id, status FROM source.runs ORDER BY run");
-    Statement present = campaign.prepare("SELECT 1 FROM main.runs WHERE run_id = ?");
+    Statement runs =
+        campaign.prepare("SELECT run, run_id, status, steps FROM source.runs ORDER BY run");
+    Statement present = campaign.prepare("SELECT 1, steps FROM main.runs WHERE run_id = ?");
     const std::string run_columns = copied_columns(campaign, "runs");
     Statement copy_run = campaign.prepare("INSERT INTO main.runs (" + run_columns + ") SELECT " +
                                           run_columns + " FROM source.runs WHERE run = ?");
@@ -79,16 +91,24 @@ MergeReport merge_store(Store& campaign, const std::filesystem::path& run_file) 
     }
     while (runs.step()) {
       const std::int64_t source_run = runs.column_int(0);
-      present.bind(1, std::string_view(runs.column_text(1)));
+      const std::string run_id = runs.column_text(1);
+      const bool complete = runs.column_text(2) == "complete";
+      present.bind(1, std::string_view(run_id));
       const bool known = present.step();
+      // A run that grew since it was merged (more steps) replaces its earlier copy.
+      const bool grown = known && complete && present.column_int(1) != runs.column_int(3);
       present.reset();
-      if (known) {
+      if (known && !grown) {
         ++report.already_present;
         continue;
       }
-      if (runs.column_text(2) != "complete") {
+      if (!complete) {
         ++report.not_complete;
         continue;
+      }
+      if (grown) {
+        remove_run(campaign, run_id);
+        ++report.replaced;
       }
       copy_run.bind(1, source_run);
       copy_run.run();

@@ -14,6 +14,7 @@ add_executable(runner_tests
   grid_test.cpp
   execute_run_test.cpp
   grow_test.cpp
+  grow_campaign_test.cpp
 )
 target_link_libraries(runner_tests PRIVATE spinshear_runner GTest::gtest_main
   nlohmann_json::nlohmann_json spinshear_warnings)

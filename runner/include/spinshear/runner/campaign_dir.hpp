@@ -11,6 +11,7 @@
 //   DIR/runs/<id>/lock             locked (fcntl, open file description) while a process runs it
 //   DIR/runs/<id>/log.txt          stderr of every session of the run
 //   DIR/runs/<id>/failed.txt       why the last attempt failed, when it did
+//   DIR/runs/<id>/pruned.txt       the store was merged and removed (`merge --prune`)
 //   DIR/slurm/<n>/                 one Slurm submission: scripts, task output, job ids
 #include <sys/types.h>
 
@@ -50,6 +51,10 @@ class CampaignDir {
   std::filesystem::path log_file(const std::string& id) const { return run_dir(id) / "log.txt"; }
   std::filesystem::path failure_file(const std::string& id) const {
     return run_dir(id) / "failed.txt";
+  }
+  /// Left by `merge --prune` in place of the store: the database that holds the run.
+  std::filesystem::path pruned_file(const std::string& id) const {
+    return run_dir(id) / "pruned.txt";
   }
   std::filesystem::path campaign_db() const { return root_ / "campaign.sqlite"; }
   std::filesystem::path campaign_copy() const { return root_ / "campaign.toml"; }

@@ -20,12 +20,23 @@ struct FolderMergeReport {
   std::uint64_t without_store = 0;    ///< run folders without a store (never started)
   std::vector<std::pair<std::string, std::string>> errors;  ///< (id, message) of stores that failed
   std::uint64_t runs_in_database = 0;  ///< complete runs the database holds afterwards
+  std::uint64_t replaced = 0;          ///< runs that grew since their merge: copy replaced
+  std::uint64_t pruned = 0;            ///< run stores removed (--prune)
+  double pruned_bytes = 0;             ///< their size
+};
+
+struct MergeRunsOptions {
+  /// Remove the store of every run the database holds complete and up to date (same steps),
+  /// that no process runs, leaving DIR/runs/<id>/pruned.txt, which names the database: status
+  /// and run then take the run from there (complete; it can no longer grow).
+  bool prune = false;
 };
 
 /// Merges every complete run of `dir` into `database` (created when missing), in the order of
 /// the run ids, under an exclusive lock on `<database>.lock` so that concurrent merges queue.
 /// A store that cannot be merged is reported in `errors` and the others are merged anyway.
 /// Throws schema::StoreError when the database itself cannot be opened or written.
-FolderMergeReport merge_runs(const CampaignDir& dir, const std::filesystem::path& database);
+FolderMergeReport merge_runs(const CampaignDir& dir, const std::filesystem::path& database,
+                             const MergeRunsOptions& options = {});
 
 }  // namespace spinshear::runner

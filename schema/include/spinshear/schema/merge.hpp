@@ -4,6 +4,7 @@
 // campaign; its run_id stays its identity, so merging the same file twice adds nothing.
 #include <cstdint>
 #include <filesystem>
+#include <string>
 
 #include "spinshear/schema/store.hpp"
 
@@ -13,7 +14,11 @@ struct MergeReport {
   std::uint64_t merged = 0;           ///< runs copied into the campaign
   std::uint64_t already_present = 0;  ///< runs whose run_id the campaign already holds
   std::uint64_t not_complete = 0;     ///< runs left out because they are not complete
+  std::uint64_t replaced = 0;  ///< runs that grew since they were merged: their copy is replaced
 };
+
+/// Deletes the run `run_id` and all its rows from a campaign database (nothing when absent).
+void remove_run(Store& campaign, const std::string& run_id);
 
 /// Refuses (StoreError) a merge target that is not a campaign database: one that holds a run
 /// that is not complete (or a checkpoint), or runs without the campaign's indexes, which only
@@ -21,6 +26,8 @@ struct MergeReport {
 /// longer resume.
 void check_merge_target(Store& campaign);
 
+/// A run the campaign holds already is skipped, unless it grew since (its store has more
+/// steps): then its copy is replaced.
 /// Copies every complete run of the store at `run_file` (with its summaries, results, samples,
 /// collisions, g(r), profiles and snapshots) into `campaign`, in one transaction. The run file
 /// is opened like any store first (so an older one is migrated, a foreign one refused); the

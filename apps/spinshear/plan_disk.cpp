@@ -1,0 +1,49 @@
+#include "plan_disk.hpp"
+
+#include <algorithm>
+#include <cstdio>
+
+#include "spinshear/runner/disk_estimate.hpp"
+#include "spinshear/schema/parameters.hpp"
+
+namespace spinshear::apps {
+
+void print_disk_plan(std::ostream& out, const runner::Campaign& campaign) {
+  const runner::DiskEstimate total = runner::estimate_disk(campaign);
+  double largest = 0;
+  for (const auto& run : campaign.runs)
+    largest = std::max(largest, runner::estimate_disk(run).run_store_bytes);
+  char line[320];
+  std::snprintf(line, sizeof line,
+                "\ndisk: about %s in the run stores (the largest %s), %s more in the merged "
+                "campaign.sqlite (%.3g collisions, %.3g samples; %.0f B a collision in a store, "
+                "%.0f B more merged; `merge --prune` removes the stores once merged)\n",
+                schema::memory_text(total.run_store_bytes).c_str(),
+                schema::memory_text(largest).c_str(),
+                schema::memory_text(total.merged_bytes).c_str(), total.collisions, total.samples,
+                runner::kBytesPerCollision, runner::kIndexBytesPerCollision);
+  out << line;
+}
+
+nlohmann::json disk_plan_json(const runner::Campaign& campaign) {
+  const runner::DiskEstimate total = runner::estimate_disk(campaign);
+  nlohmann::json runs = nlohmann::json::array();
+  for (const auto& run : campaign.runs) {
+    const runner::DiskEstimate e = runner::estimate_disk(run);
+    runs.push_back({{"id", run.id()},
+                    {"collisions", e.collisions},
+                    {"samples", e.samples},
+                    {"store_bytes", e.run_store_bytes},
+                    {"merged_bytes", e.merged_bytes}});
+  }
+  return {{"runs", std::move(runs)},
+          {"collisions", total.collisions},
+          {"samples", total.samples},
+          {"run_stores_bytes", total.run_store_bytes},
+          {"campaign_database_bytes", total.merged_bytes},
+          {"bytes_per_collision", runner::kBytesPerCollision},
+          {"index_bytes_per_collision", runner::kIndexBytesPerCollision},
+          {"bytes_per_sample", runner::kBytesPerSample}};
+}
+
+}  // namespace spinshear::apps

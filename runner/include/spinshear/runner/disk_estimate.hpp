@@ -1,0 +1,39 @@
+#pragma once
+// The disk a campaign will use, estimated before it runs (`spinshear plan`; docs/schema.md,
+// "Disk use"). Every size is measured on this project's stores (dbstat of SQLite): collisions
+// are most of it, and their number is the collision rate per disk and unit strain times N times
+// the window's strain. The rate is measured too (μ = 0.3, τ̃ = 0, e = 1); μ and τ̃ change it by
+// about 10 %.
+#include <vector>
+
+#include "spinshear/runner/campaign.hpp"
+
+namespace spinshear::runner {
+
+/// Bytes of one row or state in a run's store (dbstat, pages included).
+inline constexpr double kBytesPerCollision = 117.0;        ///< collisions table
+inline constexpr double kIndexBytesPerCollision = 41.0;    ///< its two indexes, once merged
+inline constexpr double kBytesPerSample = 330.0;           ///< samples table (36 columns)
+inline constexpr double kStateBytesPerDisk = 275.0;        ///< the final checkpoint
+inline constexpr double kFrameBytesPerDisk = 40.0;         ///< a snapshot frame (5 doubles)
+inline constexpr double kStoreBaseBytes = 160.0 * 1024.0;  ///< schema, summaries, g(r), profiles
+
+/// Collisions per disk per unit strain at area fraction ν (log-linear between the measured
+/// points ν = 0.1, 0.3, 0.5, 0.7, 0.8, with the end slopes beyond them).
+double collisions_per_disk_per_strain(double nu);
+
+struct DiskEstimate {
+  double collisions = 0;       ///< rows, over the longest window the run may measure
+  double samples = 0;          ///< rows
+  double frames = 0;           ///< snapshot frames
+  double run_store_bytes = 0;  ///< DIR/runs/<id>/run.sqlite when complete
+  double merged_bytes = 0;     ///< what the run adds to DIR/campaign.sqlite
+};
+
+/// A run's store: a targeted window counts with its cap (the most it may measure). A window
+/// without shear (γ̇ = 0) has no strain: its collisions are estimated as at one strain per
+/// 1000 t_col (γ̇ = 1e-3).
+DiskEstimate estimate_disk(const PlannedRun& run);
+DiskEstimate estimate_disk(const Campaign& campaign);
+
+}  // namespace spinshear::runner

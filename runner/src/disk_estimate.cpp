@@ -1,0 +1,60 @@
+#include "spinshear/runner/disk_estimate.hpp"
+
+#include <array>
+#include <cmath>
+#include <utility>
+
+namespace spinshear::runner {
+
+namespace {
+// (ν, collisions per disk per unit strain): simulate --record collisions, L = 30-60, γ̇ = 2e-3
+// (ν = 0.1) and 5e-3, μ = 0.3, τ̃ = 0, strain 10-30 after a warm-up of 5.
+constexpr std::array<std::pair<double, double>, 5> kMeasuredRates = {
+    {{0.1, 1.14}, {0.3, 2.60}, {0.5, 5.46}, {0.7, 17.2}, {0.8, 39.3}}};
+}  // namespace
+
+double collisions_per_disk_per_strain(double nu) {
+  std::size_t upper = 1;
+  while (upper + 1 < kMeasuredRates.size() && nu > kMeasuredRates[upper].first) ++upper;
+  const auto [nu0, rate0] = kMeasuredRates[upper - 1];
+  const auto [nu1, rate1] = kMeasuredRates[upper];
+  const double slope = (std::log(rate1) - std::log(rate0)) / (nu1 - nu0);
+  return rate0 * std::exp(slope * (nu - nu0));
+}
+
+DiskEstimate estimate_disk(const PlannedRun& run) {
+  const schema::RunSpec& spec = run.spec;
+  const double n = static_cast<double>(run.particle_count());
+  const double window = static_cast<double>(spec.target.active() ? spec.target.max_measure_steps
+                                                                 : spec.protocol.measure_steps);
+  const double rate = spec.scene.gamma_dot > 0.0 ? spec.scene.gamma_dot : 1e-3;
+  const double strain = window * spec.scene.dt * rate;
+  DiskEstimate e;
+  if (spec.record.collisions)
+    e.collisions = collisions_per_disk_per_strain(spec.scene.nu) * n * strain;
+  if (spec.record.samples) e.samples = window / static_cast<double>(spec.protocol.sample_interval);
+  e.frames = 1.0;  // the final state
+  if (spec.snapshot_every > 0)
+    e.frames += std::floor(static_cast<double>(spec.protocol.warmup_steps) + window) /
+                static_cast<double>(spec.snapshot_every);
+  const double rows = kBytesPerCollision * e.collisions + kBytesPerSample * e.samples +
+                      kFrameBytesPerDisk * n * e.frames;
+  e.run_store_bytes = kStoreBaseBytes + rows + kStateBytesPerDisk * n;
+  e.merged_bytes = rows + kIndexBytesPerCollision * e.collisions;
+  return e;
+}
+
+DiskEstimate estimate_disk(const Campaign& campaign) {
+  DiskEstimate total;
+  for (const PlannedRun& run : campaign.runs) {
+    const DiskEstimate e = estimate_disk(run);
+    total.collisions += e.collisions;
+    total.samples += e.samples;
+    total.frames += e.frames;
+    total.run_store_bytes += e.run_store_bytes;
+    total.merged_bytes += e.merged_bytes;
+  }
+  return total;
+}
+
+}  // namespace spinshear::runner

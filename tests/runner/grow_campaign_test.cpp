@@ -1,0 +1,289 @@
+// Campaigns whose windows grow, whose stores are pruned after merging, and whose folders were
+// made before the window left the run identity (identity version 1), through the executable.
+#include <gtest/gtest.h>
+#include <sqlite3.h>
+
+#include <nlohmann/json.hpp>
+#include <tuple>
+
+#include "run_support.hpp"
+#include "spinshear/runner/campaign_dir.hpp"
+#include "spinshear/runner/disk_estimate.hpp"
+#include "spinshear/schema/run_spec.hpp"
+
+namespace spinshear::runner {
+namespace {
+
+using testing::campaign_text;
+using testing::contains;
+using testing::spinshear;
+using testing::table_rows;
+using testing::TempDir;
+namespace fs = std::filesystem;
+
+// Plain SQLite, to read a store or to make it look like an older one.
+std::string scalar_of(const fs::path& file, const std::string& sql) {
+  sqlite3* db = nullptr;
+  sqlite3_open_v2(file.c_str(), &db, SQLITE_OPEN_READONLY, nullptr);
+  sqlite3_stmt* s = nullptr;
+  std::string row;
+  if (sqlite3_prepare_v2(db, sql.c_str(), -1, &s, nullptr) == SQLITE_OK &&
+      sqlite3_step(s) == SQLITE_ROW)
+    for (int c = 0; c < sqlite3_column_count(s); ++c) {
+      const auto* text = sqlite3_column_text(s, c);
+      if (c > 0) row += '|';
+      row += text ? reinterpret_cast<const char*>(text) : "NULL";
+    }
+  sqlite3_finalize(s);
+  sqlite3_close(db);
+  return row;
+}
+
+void raw_sql(const fs::path& file, const std::string& sql) {
+  sqlite3* db = nullptr;
+  sqlite3_open(file.c_str(), &db);
+  char* error = nullptr;
+  const int rc = sqlite3_exec(db, sql.c_str(), nullptr, nullptr, &error);
+  const std::string message = error ? error : "";
+  sqlite3_free(error);
+  sqlite3_close(db);
+  ASSERT_EQ(rc, SQLITE_OK) << sql << ": " << message;
+}
+
+const std::string kGrid = "[grid]\nnu = [0.5, 0.7]\n";
+// The bookkeeping of sessions and clocks: all that may differ between a grown run and the run
+// made in one go (besides run_segments, which records the growth).
+const std::vector<std::string> kBookkeeping = {
+    "sessions",   "wall_seconds", "code_version", "host",
+    "started_at", "finished_at",  "saved_at",     "particle_steps_per_second"};
+
+std::vector<std::string> physics_of(const fs::path& database) {
+  std::vector<std::string> all;
+  for (const char* table : {"runs", "summaries", "run_results", "samples", "collisions",
+                            "pair_distribution", "profiles", "snapshots"}) {
+    all.push_back(std::string("-- ") + table);
+    for (auto& row : table_rows(database, table, kBookkeeping)) all.push_back(std::move(row));
+  }
+  return all;
+}
+
+void run_ok(const fs::path& file, const fs::path& scratch, const std::string& more = "") {
+  const auto r = spinshear("run " + file.string() + " --jobs 2 " + more, scratch);
+  ASSERT_EQ(r.exit_code, 0) << r.all();
+}
+
+TEST(GrowingCampaigns, ARaisedWindowGrowsTheRunsInTheirFoldersAndTheMergedDatabaseFollows) {
+  TempDir tmp;
+  const auto file = tmp.path() / "g.toml";
+  testing::write_text(file, campaign_text("g", 0.5, kGrid));
+  run_ok(file, tmp.path());
+  const CampaignDir dir(tmp.path() / "g.runs");
+  const std::vector<std::string> ids = dir.run_ids();
+  ASSERT_EQ(ids.size(), 2u);
+
+  testing::write_text(file, campaign_text("g", 1.0, kGrid));
+  const auto status = spinshear("status " + file.string(), tmp.path());
+  EXPECT_TRUE(contains(status.out, "grows from its final state")) << status.all();
+  const auto grown = spinshear("run " + file.string() + " --jobs 2", tmp.path());
+  ASSERT_EQ(grown.exit_code, 0) << grown.all();
+  EXPECT_TRUE(contains(grown.err, "grows from its final state")) << grown.all();
+  EXPECT_EQ(dir.run_ids(), ids) << "the runs keep their ids and folders";
+  for (const auto& id : ids)
+    EXPECT_EQ(scalar_of(dir.store(id), "SELECT count(*) FROM run_segments"), "2");
+
+  // The same campaign at the longer window in one go: the same rows, store by store and merged.
+  const auto once = tmp.path() / "once.toml";
+  testing::write_text(once, campaign_text("g", 1.0, kGrid));
+  run_ok(once, tmp.path());
+  const CampaignDir once_dir(tmp.path() / "once.runs");
+  EXPECT_EQ(once_dir.run_ids(), ids);
+  for (const auto& id : ids)
+    EXPECT_EQ(physics_of(dir.store(id)), physics_of(once_dir.store(id))) << id;
+  EXPECT_EQ(physics_of(dir.campaign_db()), physics_of(once_dir.campaign_db()));
+}
+
+TEST(GrowingCampaigns, PrunedStoresStayCompleteNeverAnUnfinishedOneAndCannotGrow) {
+  TempDir tmp;
+  const auto file = tmp.path() / "p.toml";
+  testing::write_text(file, campaign_text("p", 0.5, kGrid));
+  run_ok(file, tmp.path());
+  const CampaignDir dir(tmp.path() / "p.runs");
+  const std::vector<std::string> ids = dir.run_ids();
+  ASSERT_EQ(ids.size(), 2u);
+  // One store shows an unfinished run: merge leaves it out and prune never touches it.
+  raw_sql(dir.store(ids[1]), "UPDATE runs SET status = 'interrupted'");
+  const auto merged = spinshear("merge " + dir.root().string() + " --prune", tmp.path());
+  ASSERT_EQ(merged.exit_code, 0) << merged.all();
+  EXPECT_TRUE(contains(merged.out, "pruned 1 run store")) << merged.out;
+  EXPECT_FALSE(fs::exists(dir.store(ids[0])));
+  EXPECT_TRUE(fs::exists(dir.pruned_file(ids[0])));
+  EXPECT_TRUE(fs::exists(dir.store(ids[1])));
+  EXPECT_FALSE(fs::exists(dir.pruned_file(ids[1])));
+  raw_sql(dir.store(ids[1]), "UPDATE runs SET status = 'complete'");
+  const auto again = spinshear("merge " + dir.root().string() + " --prune", tmp.path());
+  EXPECT_TRUE(contains(again.out, "pruned 1 run store")) << again.out;
+  const auto rows = physics_of(dir.campaign_db());
+
+  // Both complete, nothing redone, the database untouched.
+  const auto rerun = spinshear("run " + file.string(), tmp.path());
+  ASSERT_EQ(rerun.exit_code, 0) << rerun.all();
+  EXPECT_TRUE(contains(rerun.err, "all 2 runs are complete")) << rerun.all();
+  const auto status = spinshear("status " + file.string(), tmp.path());
+  EXPECT_TRUE(contains(status.out, "store pruned")) << status.out;
+  EXPECT_EQ(physics_of(dir.campaign_db()), rows);
+  for (const auto& id : ids) EXPECT_FALSE(fs::exists(dir.store(id)));
+
+  // A longer window: a pruned run cannot grow; it says so and is redone from the start, and
+  // the merge then replaces its copy.
+  testing::write_text(file, campaign_text("p", 1.0, kGrid));
+  const auto redone = spinshear("run " + file.string() + " --jobs 2", tmp.path());
+  ASSERT_EQ(redone.exit_code, 0) << redone.all();
+  EXPECT_TRUE(contains(redone.err, "a pruned run cannot grow, so it is redone from the start"))
+      << redone.all();
+  for (const auto& id : ids) {
+    EXPECT_EQ(testing::store_row(dir.store(id)).status, "complete");
+    EXPECT_EQ(scalar_of(dir.store(id), "SELECT count(*) FROM run_segments"), "1");
+    EXPECT_FALSE(fs::exists(dir.pruned_file(id)));
+  }
+  EXPECT_EQ(scalar_of(dir.campaign_db(), "SELECT count(*), min(measure_steps) FROM runs"),
+            "2|100000");
+}
+
+// What spinshear made before schema version 5 (d223419): stores of version 4 whose canonical
+// text holds the window, in folders named by the hash of that text, without a final state.
+void make_identity_version_1(const CampaignDir& dir, const Campaign& campaign) {
+  for (const PlannedRun& run : campaign.runs) {
+    const fs::path folder = dir.run_dir(run.spec.id());
+    raw_sql(folder / "run.sqlite",
+            "UPDATE runs SET run_id = '" + run.spec.legacy_id() + "', canonical = '" +
+                run.spec.legacy_canonical() +
+                "'; DELETE FROM checkpoints; DROP TABLE run_segments; "
+                "ALTER TABLE checkpoints DROP COLUMN final; "
+                "ALTER TABLE runs DROP COLUMN target_met; "
+                "ALTER TABLE runs DROP COLUMN target_error; "
+                "ALTER TABLE runs DROP COLUMN max_measure_steps; PRAGMA user_version = 4;");
+    testing::write_text(folder / "spec.txt", run.spec.legacy_canonical());
+    fs::rename(folder, dir.run_dir(run.spec.legacy_id()));
+  }
+  fs::remove(dir.campaign_db());
+}
+
+TEST(LegacyCampaigns, AFolderOfIdentityVersion1IsCompleteAsItWasAndALongerWindowRedoesIt) {
+  TempDir tmp;
+  const auto file = tmp.path() / "old.toml";
+  testing::write_text(file, campaign_text("old", 0.5, kGrid));
+  run_ok(file, tmp.path());
+  const CampaignDir dir(tmp.path() / "old.runs");
+  const Campaign campaign = load_campaign(file);
+  make_identity_version_1(dir, campaign);
+  std::vector<std::string> samples;
+  for (const auto& run : campaign.runs)
+    samples.push_back(
+        scalar_of(dir.store(run.spec.legacy_id()), "SELECT count(*), sessions FROM samples, runs"));
+
+  const auto rerun = spinshear("run " + file.string(), tmp.path());
+  ASSERT_EQ(rerun.exit_code, 0) << rerun.all();
+  EXPECT_TRUE(contains(rerun.err, "all 2 runs are complete")) << rerun.all();
+  const auto status = spinshear("status " + file.string(), tmp.path());
+  EXPECT_TRUE(contains(status.out, "2 done")) << status.out;
+  for (std::size_t k = 0; k < campaign.runs.size(); ++k) {
+    const std::string id = campaign.runs[k].spec.legacy_id();
+    EXPECT_TRUE(contains(status.out, id)) << status.out;
+    EXPECT_EQ(scalar_of(dir.store(id), "SELECT count(*), sessions FROM samples, runs"), samples[k]);
+  }
+  EXPECT_EQ(scalar_of(dir.campaign_db(), "SELECT count(*) FROM runs"), "2");
+
+  // A longer window: the old stores cannot grow; the runs are redone in folders of their own.
+  testing::write_text(file, campaign_text("old", 1.0, kGrid));
+  const auto longer = spinshear("run " + file.string() + " --jobs 2", tmp.path());
+  ASSERT_EQ(longer.exit_code, 0) << longer.all();
+  EXPECT_TRUE(contains(longer.err, "made by an older spinshear without the final state"))
+      << longer.all();
+  for (const auto& run : campaign.runs) {
+    EXPECT_EQ(testing::store_row(dir.store(run.spec.id())).status, "complete");
+    EXPECT_TRUE(fs::exists(dir.store(run.spec.legacy_id()))) << "the old folder is left";
+  }
+}
+
+TEST(TargetedCampaigns, StatusShowsARunningRunsErrorsAgainstItsTargets) {
+  TempDir tmp;
+  const CampaignDir dir(tmp.path() / "t.runs");
+  dir.create();
+  fs::create_directories(dir.run_dir("0123456789abcdef"));
+  std::optional<RunLock> lock = RunLock::try_acquire(dir.lock_file("0123456789abcdef"));
+  ASSERT_TRUE(lock);
+  lock->describe_holder(4000, "sigma_plus 0.031/0.02, Phi 0.012/0.03 met");
+  const RunStatus status = inspect_run(dir, "0123456789abcdef");
+  EXPECT_EQ(status.state, RunState::running);
+  EXPECT_EQ(status.steps, 4000u);
+  EXPECT_TRUE(contains(status.reason(), "target sigma_plus 0.031/0.02, Phi 0.012/0.03 met"))
+      << status.reason();
+}
+
+TEST(TargetedCampaigns, BothEntryPointsRefuseATargetWithTheSameMessage) {
+  TempDir tmp;
+  for (const auto& [cli, toml, message] :
+       std::vector<std::tuple<std::string, std::string, std::string>>{
+           {"--target-error sigmaplus=0.02 --max-measure-strain 2",
+            "target_error = { sigmaplus = 0.02 }\nmax_measure_strain = 2.0",
+            "did you mean sigma_plus?"},
+           {"--target-error sigma_plus=1.5 --max-measure-strain 2",
+            "target_error = { sigma_plus = 1.5 }\nmax_measure_strain = 2.0",
+            "target_error.sigma_plus must be a relative standard error in (0, 1), got '1.5'"},
+           {"--target-error sigma_plus=0.02 --max-measure-strain 0.5",
+            "target_error = { sigma_plus = 0.02 }\nmax_measure_strain = 0.5",
+            "must be >= the minimum window, measure_strain"},
+           {"--target-error sigma_plus=0.02", "target_error = { sigma_plus = 0.02 }",
+            "target_error needs max_measure_strain"},
+           {"--max-measure-strain 2", "max_measure_strain = 2.0",
+            "max_measure_strain is the cap of an error-targeted window: give target_error too"},
+           {"--target-error sigma_plus=0.02 --max-measure-strain 1e300",
+            "target_error = { sigma_plus = 0.02 }\nmax_measure_strain = 1e300",
+            "a window must fit in 2^62"}}) {
+    const auto simulate =
+        spinshear("simulate --quiet --box 18 --measure-strain 1 " + cli, tmp.path());
+    EXPECT_EQ(simulate.exit_code, 2) << cli;
+    EXPECT_TRUE(contains(simulate.err, message)) << simulate.err;
+    const auto file = tmp.path() / "bad.toml";
+    testing::write_text(file, "[campaign]\nseed = 1\n[scene]\nbox = 18.0\nmeasure_strain = 1.0\n" +
+                                  toml + "\n[grid]\nnu = [0.5]\n");
+    const auto plan = spinshear("plan " + file.string() + " --rate 1e6", tmp.path());
+    EXPECT_EQ(plan.exit_code, 2) << toml;
+    EXPECT_TRUE(contains(plan.err, message)) << plan.err;
+    EXPECT_TRUE(contains(plan.err, "bad.toml:")) << plan.err;
+  }
+}
+
+TEST(DiskPlan, ThePlanEstimatesEachStoreAndTheTotalWithinAFactorOfTwo) {
+  TempDir tmp;
+  const auto file = tmp.path() / "d.toml";
+  testing::write_text(file, campaign_text("d", 1.0, kGrid));
+  const auto plan = spinshear("plan " + file.string() + " --rate 1e6 --json", tmp.path());
+  ASSERT_EQ(plan.exit_code, 0) << plan.all();
+  const auto disk = nlohmann::json::parse(plan.out)["disk"];
+  ASSERT_EQ(disk["runs"].size(), 2u);
+  const auto text = spinshear("plan " + file.string() + " --rate 1e6", tmp.path());
+  EXPECT_TRUE(contains(text.out, "disk: about")) << text.out;
+  run_ok(file, tmp.path());
+  const CampaignDir dir(tmp.path() / "d.runs");
+  double estimated = 0, actual = 0;
+  for (const auto& run : disk["runs"]) {
+    const fs::path store = dir.store(run["id"].get<std::string>());
+    ASSERT_TRUE(fs::exists(store));
+    const double bytes = static_cast<double>(fs::file_size(store));
+    const double collisions = std::stod(scalar_of(store, "SELECT count(*) FROM collisions"));
+    // The rate is a model (measured at other boxes and rates): within a factor of two.
+    EXPECT_GT(collisions, 0.5 * run["collisions"].get<double>());
+    EXPECT_LT(collisions, 2.0 * run["collisions"].get<double>());
+    EXPECT_GT(bytes, 0.5 * run["store_bytes"].get<double>());
+    EXPECT_LT(bytes, 2.0 * run["store_bytes"].get<double>());
+    estimated += run["store_bytes"].get<double>();
+    actual += bytes;
+  }
+  EXPECT_NEAR(disk["run_stores_bytes"].get<double>(), estimated, 1.0);
+  EXPECT_GT(actual, 0.5 * estimated);
+  EXPECT_LT(actual, 2.0 * estimated);
+}
+
+}  // namespace
+}  // namespace spinshear::runner
