@@ -31,6 +31,8 @@ void run_merge(const MergeOptions& o) {
   if (r.running) std::cout << "; " << r.running << " running, left out";
   if (r.without_store) std::cout << "; " << r.without_store << " never started";
   if (r.replaced) std::cout << "; " << r.replaced << " grown since, replaced";
+  if (r.superseded)
+    std::cout << "; " << r.superseded << " made by an older spinshear and redone, replaced";
   std::cout << "): it holds " << r.runs_in_database << " complete "
             << (r.runs_in_database == 1 ? "run" : "runs") << "\n";
   if (o.prune)

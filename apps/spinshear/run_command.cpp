@@ -336,7 +336,7 @@ void run_run(const RunOptions& o) {
     for (const auto& w : campaign.warnings) std::cerr << "spinshear run: warning: " << w << "\n";
   const runner::CampaignDir dir(o.dir.empty() ? runner::default_dir(o.file)
                                               : std::filesystem::path(o.dir));
-  for (const auto& notice : runner::adopt_stored_runs(dir, campaign))
+  for (const auto& notice : runner::adopt_stored_runs(dir, campaign, !o.dry_run))
     if (!o.quiet) std::cerr << "spinshear run: " << notice << "\n";
   std::vector<runner::RunStatus> statuses;
   for (const auto& run : campaign.runs) statuses.push_back(runner::inspect_run(dir, run));

@@ -393,7 +393,8 @@ RunStatus inspect_run(const CampaignDir& dir, const std::string& id) {
   return inspect(dir, id, 0, nullptr);
 }
 
-std::vector<std::string> adopt_stored_runs(const CampaignDir& dir, Campaign& campaign) {
+std::vector<std::string> adopt_stored_runs(const CampaignDir& dir, Campaign& campaign,
+                                           bool retire) {
   std::vector<std::string> notices;
   std::set<std::string> planned;
   for (PlannedRun& run : campaign.runs) {
@@ -417,12 +418,21 @@ std::vector<std::string> adopt_stored_runs(const CampaignDir& dir, Campaign& cam
     if (window.empty()) continue;
     const auto it = by_physics.find(physics);
     if (it == by_physics.end()) continue;
+    std::string where = "the old folder is left as it is";
+    if (retire && !lock_holder(dir.lock_file(id))) {
+      const fs::path moved = dir.root() / "superseded" / id;
+      std::error_code ec;
+      fs::create_directories(moved.parent_path(), ec);
+      fs::rename(dir.run_dir(id), moved, ec);
+      where = ec ? "the old folder could not be moved: " + ec.message()
+                 : "the old folder is moved to " + moved.string();
+    }
     notices.push_back("run folder " + dir.run_dir(id).string() + " holds run " + it->second->id() +
                       " over " + window +
                       " steps, made by an older spinshear without the final state a run "
                       "grows from: the run is redone from the start over " +
-                      std::to_string(it->second->spec.protocol.measure_steps) +
-                      " steps (the old folder is left as it is)");
+                      std::to_string(it->second->spec.protocol.measure_steps) + " steps (" + where +
+                      ")");
   }
   return notices;
 }

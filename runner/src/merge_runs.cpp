@@ -90,6 +90,7 @@ FolderMergeReport merge_runs(const CampaignDir& dir, const fs::path& database,
         report.already_present += merged.already_present;
         report.not_complete += merged.not_complete;
         report.replaced += merged.replaced;
+        report.superseded += merged.superseded;
       } catch (const schema::StoreLockedError&) {
         ++report.running;  // a writer took the store between the look at its run lock and now
         continue;

@@ -3,6 +3,8 @@
 #include <string>
 #include <vector>
 
+#include "spinshear/schema/run_spec.hpp"
+
 namespace spinshear::schema {
 
 namespace {
@@ -109,6 +111,24 @@ MergeReport merge_store(Store& campaign, const std::filesystem::path& run_file) 
       if (grown) {
         remove_run(campaign, run_id);
         ++report.replaced;
+      }
+      // The same run stored by an older spinshear over another window (identity version 1),
+      // redone because it could not grow: this copy supersedes it.
+      Statement canonical = campaign.prepare("SELECT canonical FROM source.runs WHERE run = ?");
+      canonical.bind(1, source_run);
+      canonical.step();
+      const std::string physics = canonical.column_text(0);
+      canonical = Statement();
+      Statement older = campaign.prepare(
+          "SELECT run_id, canonical FROM main.runs WHERE canonical LIKE '%measure_steps=%'");
+      std::vector<std::string> superseded;
+      while (older.step())
+        if (older.column_text(1) != physics && without_window(older.column_text(1)) == physics)
+          superseded.push_back(older.column_text(0));
+      older = Statement();
+      for (const std::string& id : superseded) {
+        remove_run(campaign, id);
+        ++report.superseded;
       }
       copy_run.bind(1, source_run);
       copy_run.run();

@@ -120,15 +120,6 @@ std::string differences(const std::string& stored, const std::string& now) {
   return text.empty() ? "its identity hash" : text;
 }
 
-// The canonical text of identity version 1 without its window line: version 2's text.
-std::string without_window(const std::string& canonical) {
-  std::string text;
-  std::istringstream lines(canonical);
-  for (std::string line; std::getline(lines, line);)
-    if (!line.starts_with("measure_steps=")) text += line + "\n";
-  return text;
-}
-
 bool has_column(Store& store, const char* table, const char* column) {
   Statement s = store.prepare("SELECT 1 FROM pragma_table_info(?) WHERE name = ?");
   s.bind(1, std::string_view(table)).bind(2, std::string_view(column));

@@ -193,16 +193,29 @@ TEST(LegacyCampaigns, AFolderOfIdentityVersion1IsCompleteAsItWasAndALongerWindow
   }
   EXPECT_EQ(scalar_of(dir.campaign_db(), "SELECT count(*) FROM runs"), "2");
 
-  // A longer window: the old stores cannot grow; the runs are redone in folders of their own.
+  // A longer window: the old stores cannot grow. status says so and changes nothing; run
+  // redoes the runs in folders of their own, moves the old folders aside (nothing is deleted)
+  // and the merged database holds each run once, the redone one.
   testing::write_text(file, campaign_text("old", 1.0, kGrid));
+  const auto before = spinshear("status " + file.string(), tmp.path());
+  EXPECT_TRUE(contains(before.out, "made by an older spinshear without the final state"))
+      << before.all();
+  for (const auto& run : campaign.runs) EXPECT_TRUE(fs::exists(dir.store(run.spec.legacy_id())));
   const auto longer = spinshear("run " + file.string() + " --jobs 2", tmp.path());
   ASSERT_EQ(longer.exit_code, 0) << longer.all();
   EXPECT_TRUE(contains(longer.err, "made by an older spinshear without the final state"))
       << longer.all();
+  EXPECT_TRUE(contains(longer.err, "is redone from the start over 100000 steps")) << longer.all();
   for (const auto& run : campaign.runs) {
     EXPECT_EQ(testing::store_row(dir.store(run.spec.id())).status, "complete");
-    EXPECT_TRUE(fs::exists(dir.store(run.spec.legacy_id()))) << "the old folder is left";
+    EXPECT_FALSE(fs::exists(dir.run_dir(run.spec.legacy_id())));
+    EXPECT_TRUE(fs::exists(dir.root() / "superseded" / run.spec.legacy_id() / "run.sqlite"));
   }
+  EXPECT_EQ(scalar_of(dir.campaign_db(), "SELECT count(*), min(measure_steps) FROM runs"),
+            "2|100000");
+  EXPECT_EQ(scalar_of(dir.campaign_db(),
+                      "SELECT count(*) FROM runs WHERE canonical LIKE '%measure_steps=%'"),
+            "0");
 }
 
 TEST(TargetedCampaigns, StatusShowsARunningRunsErrorsAgainstItsTargets) {

@@ -13,6 +13,7 @@
 //   DIR/runs/<id>/failed.txt       why the last attempt failed, when it did
 //   DIR/runs/<id>/pruned.txt       the store was merged and removed (`merge --prune`)
 //   DIR/slurm/<n>/                 one Slurm submission: scripts, task output, job ids
+//   DIR/superseded/<id>/           a run folder of an older spinshear whose run was redone
 #include <sys/types.h>
 
 #include <cstdint>
@@ -129,8 +130,12 @@ std::optional<LockHolder> lock_holder_info(const std::filesystem::path& file);
 /// named by their legacy id: a planned run whose own folder is missing takes the folder of the
 /// same run over the same window (PlannedRun::stored_id), which is then complete as it was.
 /// Returns a notice for each older folder that holds a planned run over another window: such a
-/// store keeps no final state, so the run is redone (in its own folder).
-std::vector<std::string> adopt_stored_runs(const CampaignDir& dir, Campaign& campaign);
+/// store keeps no final state, so the run is redone (in its own folder). With `retire` (`run`
+/// does it, `status` does not), such a folder that no process runs is moved to
+/// DIR/superseded/<id>, out of the runs that status, merge and run look at (nothing is deleted;
+/// merge removes its copy from the database when the redone run is merged).
+std::vector<std::string> adopt_stored_runs(const CampaignDir& dir, Campaign& campaign,
+                                           bool retire = false);
 
 /// Where a run stands, as its folder tells (store, lock, failure file).
 enum class RunState {

@@ -21,6 +21,7 @@ struct FolderMergeReport {
   std::vector<std::pair<std::string, std::string>> errors;  ///< (id, message) of stores that failed
   std::uint64_t runs_in_database = 0;  ///< complete runs the database holds afterwards
   std::uint64_t replaced = 0;          ///< runs that grew since their merge: copy replaced
+  std::uint64_t superseded = 0;        ///< copies of older stores of redone runs, removed
   std::uint64_t pruned = 0;            ///< run stores removed (--prune)
   double pruned_bytes = 0;             ///< their size
 };

@@ -15,6 +15,9 @@ struct MergeReport {
   std::uint64_t already_present = 0;  ///< runs whose run_id the campaign already holds
   std::uint64_t not_complete = 0;     ///< runs left out because they are not complete
   std::uint64_t replaced = 0;  ///< runs that grew since they were merged: their copy is replaced
+  /// Copies of the same runs made by an older spinshear over another window (identity
+  /// version 1), removed: the run was redone because such a store cannot grow.
+  std::uint64_t superseded = 0;
 };
 
 /// Deletes the run `run_id` and all its rows from a campaign database (nothing when absent).
