@@ -404,7 +404,9 @@ std::vector<std::string> adopt_stored_runs(const CampaignDir& dir, Campaign& cam
   }
   // Folders of version 1 that no planned run takes but whose physics one of them has.
   std::map<std::string, const PlannedRun*> by_physics;
-  for (const PlannedRun& run : campaign.runs) by_physics.emplace(run.spec.canonical(), &run);
+  // (An adopted run is served by its folder: another older folder of it is no concern here.)
+  for (const PlannedRun& run : campaign.runs)
+    if (run.stored_id.empty()) by_physics.emplace(run.spec.canonical(), &run);
   for (const std::string& id : dir.run_ids()) {
     if (planned.contains(id) || !fs::exists(dir.spec_file(id))) continue;
     std::string physics, window;
