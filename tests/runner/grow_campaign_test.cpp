@@ -267,6 +267,31 @@ TEST(TargetedCampaigns, BothEntryPointsRefuseATargetWithTheSameMessage) {
   }
 }
 
+TEST(TargetedCampaigns, SimulateSaysWhetherTheTargetWasMetInItsTableAndJson) {
+  TempDir tmp;
+  const std::string scene =
+      "simulate --quiet --box 18 --gamma-dot 0.01 --warmup-strain 0.2 --measure-strain 0.2 "
+      "--sample-interval 20 --max-measure-strain 0.4 ";
+  const auto capped = spinshear(scene + "--target-error sigma_plus=1e-6 --json", tmp.path());
+  ASSERT_EQ(capped.exit_code, 0) << capped.all();
+  const auto j = nlohmann::json::parse(capped.out);
+  EXPECT_FALSE(j["target_met"].get<bool>());
+  EXPECT_EQ(j["measured_steps"].get<std::uint64_t>(), 4000u);
+  EXPECT_EQ(j["max_measure_steps"].get<std::uint64_t>(), 4000u);
+  EXPECT_EQ(j["target_error"].get<std::string>(), "sigma_plus=1e-06");
+  const auto table = spinshear(scene + "--target-error sigma_plus=1e-6", tmp.path());
+  EXPECT_TRUE(contains(table.out,
+                       "target sigma_plus=1e-06: not met, the cap was reached after a "
+                       "window of 4000 steps (cap 4000)"))
+      << table.out;
+  const auto met = spinshear(scene + "--target-error T_t=0.9 --json", tmp.path());
+  ASSERT_EQ(met.exit_code, 0) << met.all();
+  const auto k = nlohmann::json::parse(met.out);
+  EXPECT_TRUE(k["target_met"].get<bool>()) << k["target_progress"];
+  EXPECT_LE(k["measured_steps"].get<std::uint64_t>(), 4000u);
+  EXPECT_TRUE(contains(k["target_progress"].get<std::string>(), " met")) << k["target_progress"];
+}
+
 TEST(DiskPlan, ThePlanEstimatesEachStoreAndTheTotalWithinAFactorOfTwo) {
   TempDir tmp;
   const auto file = tmp.path() / "d.toml";
