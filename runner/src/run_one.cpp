@@ -88,6 +88,8 @@ RunOneResult run_one(const CampaignDir& dir, const PlannedRun& run,
   lock->describe_holder();
   std::error_code ec;
   fs::remove(dir.failure_file(result.id), ec);
+  // A pruned run that runs again (it cannot grow) starts over in a store of its own.
+  fs::remove(dir.pruned_file(result.id), ec);
   if (options.checkpoint_every_steps == 0) {
     options.checkpoint_every_steps = run.checkpoint_every_steps;
     options.checkpoint_seconds = run.checkpoint_seconds;
@@ -99,7 +101,7 @@ RunOneResult run_one(const CampaignDir& dir, const PlannedRun& run,
     const auto now = std::chrono::steady_clock::now();
     if (now - last_report >= std::chrono::seconds(1)) {
       last_report = now;
-      lock->describe_holder(p.step);
+      lock->describe_holder(p.step, schema::progress_text(p.target));
     }
     if (user) user(p);
   };

@@ -3,6 +3,7 @@
 #include <string>
 #include <vector>
 
+#include "spinshear/schema/run_spec.hpp"
 #include "spinshear/schema/run_store.hpp"
 
 namespace spinshear::schema {
@@ -22,17 +23,29 @@ std::string copied_columns(Store& store, const std::string& table) {
   return columns;
 }
 
-// Tables of run data in the order of their foreign keys; checkpoints are never merged (only
-// complete runs are, and they have none).
-constexpr const char* kRunTables[] = {"summaries",         "run_results", "samples",  "collisions",
-                                      "pair_distribution", "profiles",    "snapshots"};
+// Tables of run data in the order of their foreign keys. Checkpoints are never merged: a
+// complete run's final state (what it grows from) stays in its own store.
+constexpr const char* kRunTables[] = {"summaries",  "run_results",       "samples",
+                                      "collisions", "pair_distribution", "profiles",
+                                      "snapshots",  "run_segments"};
 
 }  // namespace
+
+void remove_run(Store& campaign, const std::string& run_id) {
+  Statement key = campaign.prepare("SELECT run FROM main.runs WHERE run_id = ?");
+  key.bind(1, std::string_view(run_id));
+  if (!key.step()) return;
+  const std::string run = std::to_string(key.column_int(0));
+  key = Statement();
+  for (const char* table : kRunTables)
+    campaign.execute(std::string("DELETE FROM main.") + table + " WHERE run = " + run);
+  campaign.execute("DELETE FROM main.runs WHERE run = " + run);
+}
 
 void check_merge_target(Store& campaign) {
   const std::int64_t unfinished = campaign.count("SELECT 1 FROM runs") -
                                   count_runs(campaign, RunStatus::complete) +
-                                  campaign.count("SELECT 1 FROM checkpoints");
+                                  campaign.count("SELECT 1 FROM checkpoints WHERE final = 0");
   if (unfinished > 0)
     throw StoreError(campaign.path(),
                      "holds a run that is not complete: it is a run's own store, not a campaign "
@@ -66,8 +79,9 @@ MergeReport merge_store(Store& campaign, const std::filesystem::path& run_file) 
   MergeReport report;
   try {
     Transaction transaction(campaign);
-    Statement runs = campaign.prepare("SELECT run, run_id, status FROM source.runs ORDER BY run");
-    Statement present = campaign.prepare("SELECT 1 FROM main.runs WHERE run_id = ?");
+    Statement runs =
+        campaign.prepare("SELECT run, run_id, status, steps FROM source.runs ORDER BY run");
+    Statement present = campaign.prepare("SELECT 1, steps FROM main.runs WHERE run_id = ?");
     const std::string run_columns = copied_columns(campaign, "runs");
     Statement copy_run = campaign.prepare("INSERT INTO main.runs (" + run_columns + ") SELECT " +
                                           run_columns + " FROM source.runs WHERE run = ?");
@@ -81,17 +95,43 @@ MergeReport merge_store(Store& campaign, const std::filesystem::path& run_file) 
     }
     while (runs.step()) {
       const std::int64_t source_run = runs.column_int(0);
-      present.bind(1, std::string_view(runs.column_text(1)));
+      const std::string run_id = runs.column_text(1);
+      const bool complete = parse_run_status(runs.column_text(2), run_file, runs.column_text(1)) ==
+                            RunStatus::complete;
+      present.bind(1, std::string_view(run_id));
       const bool known = present.step();
+      // A run that grew since it was merged (more steps) replaces its earlier copy.
+      const bool grown = known && complete && present.column_int(1) != runs.column_int(3);
       present.reset();
-      if (known) {
+      if (known && !grown) {
         ++report.already_present;
         continue;
       }
-      if (parse_run_status(runs.column_text(2), run_file, runs.column_text(1)) !=
-          RunStatus::complete) {
+      if (!complete) {
         ++report.not_complete;
         continue;
+      }
+      if (grown) {
+        remove_run(campaign, run_id);
+        ++report.replaced;
+      }
+      // The same run stored by an older spinshear over another window (identity version 1),
+      // redone because it could not grow: this copy supersedes it.
+      Statement canonical = campaign.prepare("SELECT canonical FROM source.runs WHERE run = ?");
+      canonical.bind(1, source_run);
+      canonical.step();
+      const std::string physics = canonical.column_text(0);
+      canonical = Statement();
+      Statement older = campaign.prepare(
+          "SELECT run_id, canonical FROM main.runs WHERE canonical LIKE '%measure_steps=%'");
+      std::vector<std::string> superseded;
+      while (older.step())
+        if (older.column_text(1) != physics && without_window(older.column_text(1)) == physics)
+          superseded.push_back(older.column_text(0));
+      older = Statement();
+      for (const std::string& id : superseded) {
+        remove_run(campaign, id);
+        ++report.superseded;
       }
       copy_run.bind(1, source_run);
       copy_run.run();

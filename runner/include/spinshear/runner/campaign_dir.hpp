@@ -11,7 +11,9 @@
 //   DIR/runs/<id>/lock             locked (fcntl, open file description) while a process runs it
 //   DIR/runs/<id>/log.txt          stderr of every session of the run
 //   DIR/runs/<id>/failed.txt       why the last attempt failed, when it did
+//   DIR/runs/<id>/pruned.txt       the store was merged and removed (`merge --prune`)
 //   DIR/slurm/<n>/                 one Slurm submission: scripts, task output, job ids
+//   DIR/superseded/<id>/           a run folder of an older spinshear whose run was redone
 #include <sys/types.h>
 
 #include <cstdint>
@@ -50,6 +52,10 @@ class CampaignDir {
   std::filesystem::path log_file(const std::string& id) const { return run_dir(id) / "log.txt"; }
   std::filesystem::path failure_file(const std::string& id) const {
     return run_dir(id) / "failed.txt";
+  }
+  /// Left by `merge --prune` in place of the store: the database that holds the run.
+  std::filesystem::path pruned_file(const std::string& id) const {
+    return run_dir(id) / "pruned.txt";
   }
   std::filesystem::path campaign_db() const { return root_ / "campaign.sqlite"; }
   std::filesystem::path campaign_copy() const { return root_ / "campaign.toml"; }
@@ -98,7 +104,9 @@ class RunLock {
   /// Writes "pid <pid> on <host> since <UTC>" into the lock file, for lock_holder(), and the
   /// step the run has reached (a second line "step S"), so that status shows a running run's
   /// progress between its checkpoints.
-  void describe_holder(std::optional<std::uint64_t> step = std::nullopt);
+  /// A targeted run adds a third line "target sigma_plus 0.031/0.02, ..." (progress_text).
+  void describe_holder(std::optional<std::uint64_t> step = std::nullopt,
+                       const std::string& target = "");
 
  private:
   explicit RunLock(int fd) : fd_(fd) {}
@@ -114,8 +122,20 @@ std::optional<std::string> lock_holder(const std::filesystem::path& file);
 struct LockHolder {
   std::string description;            ///< as lock_holder() gives it
   std::optional<std::uint64_t> step;  ///< the step the holder last wrote
+  std::string target;                 ///< its errors against the targets, when it wrote them
 };
 std::optional<LockHolder> lock_holder_info(const std::filesystem::path& file);
+
+/// Stores made before the window left the run's identity (identity version 1) live in folders
+/// named by their legacy id: a planned run whose own folder is missing takes the folder of the
+/// same run over the same window (PlannedRun::stored_id), which is then complete as it was.
+/// Returns a notice for each older folder that holds a planned run over another window: such a
+/// store keeps no final state, so the run is redone (in its own folder). With `retire` (`run`
+/// does it, `status` does not), such a folder that no process runs is moved to
+/// DIR/superseded/<id>, out of the runs that status, merge and run look at (nothing is deleted;
+/// merge removes its copy from the database when the redone run is merged).
+std::vector<std::string> adopt_stored_runs(const CampaignDir& dir, Campaign& campaign,
+                                           bool retire = false);
 
 /// Where a run stands, as its folder tells (store, lock, failure file).
 enum class RunState {
@@ -123,6 +143,7 @@ enum class RunState {
   interrupted,    ///< a store that is not complete and nobody runs it: resumes from its checkpoint
   running,        ///< a process holds its lock
   failed,         ///< the last attempt failed (the store says failed, or failed.txt)
+  grows,          ///< complete over a shorter window (or a looser target) than asked: grows
   complete,
 };
 const char* to_string(RunState state);
@@ -141,6 +162,8 @@ struct RunStatus {
   std::string error;           ///< why it failed
   std::string holder;          ///< who runs it
   std::string finished_at;
+  std::string window;  ///< a complete run's window against the one asked (window_verdict)
+  std::string target;  ///< a running targeted run: its errors against the targets
 
   /// Why the run is in its state, in words: "never started", "interrupted at step 4000 of
   /// 11000; resumes from its checkpoint", "failed: ...", "running: pid 12 on host since ...".
