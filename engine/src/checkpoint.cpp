@@ -9,7 +9,8 @@ namespace spinshear::engine {
 namespace {
 
 constexpr char kMagic[8] = {'S', 'P', 'S', 'H', 'C', 'K', 'P', 'T'};
-constexpr std::uint32_t kFormatVersion = 1;
+// 2: the engine's storage order (particles kept in cell order). 1 is read as ids in order.
+constexpr std::uint32_t kFormatVersion = 2;
 
 class Writer {
  public:
@@ -85,7 +86,7 @@ void transfer(Reader& r, auto& value) {
 
 // The one list of what a checkpoint holds, in order, for writing and for reading alike.
 template <class Archive, class State, class Meas>
-void transfer_all(Archive& archive, State& s, Meas& m) {
+void transfer_all(Archive& archive, State& s, Meas& m, std::uint32_t version) {
   transfer(archive, s.step);
   for (auto* field : {&s.particles.x, &s.particles.y, &s.particles.vx, &s.particles.vy,
                       &s.particles.omega, &s.particles.fx, &s.particles.fy, &s.particles.torque})
@@ -97,6 +98,7 @@ void transfer_all(Archive& archive, State& s, Meas& m) {
   transfer(archive, s.max_peculiar_sq);
   transfer(archive, s.list_build_step);
   transfer(archive, s.list_builds);
+  if (version >= 2) transfer(archive, s.storage_ids);
   transfer(archive, s.tracking);
   transfer(archive, s.pair_slot);
   transfer(archive, s.open_collisions);
@@ -121,7 +123,7 @@ std::vector<std::uint8_t> save_checkpoint(const Simulation& simulation,
   for (char c : kMagic) w.put(c);
   w.put(kFormatVersion);
   w.put(scene_fingerprint(simulation.scene()));
-  transfer_all(w, state, measurement);
+  transfer_all(w, state, measurement, kFormatVersion);
   return std::move(w.bytes);
 }
 
@@ -134,10 +136,10 @@ void restore_checkpoint(const std::vector<std::uint8_t>& bytes, Simulation& simu
     throw CheckpointError("not a spinshear checkpoint");
   std::uint32_t version = 0;
   r.get(version);
-  if (version != kFormatVersion)
+  if (version != 1 && version != kFormatVersion)
     throw CheckpointError("checkpoint format " + std::to_string(version) +
-                          " is not supported (this build reads " + std::to_string(kFormatVersion) +
-                          ")");
+                          " is not supported (this build reads 1 and " +
+                          std::to_string(kFormatVersion) + ")");
   std::vector<double> fingerprint;
   r.get(fingerprint);
   const std::vector<double> expected = scene_fingerprint(simulation.scene());
@@ -147,7 +149,7 @@ void restore_checkpoint(const std::vector<std::uint8_t>& bytes, Simulation& simu
 
   EngineState state;
   Measurement restored = measurement;
-  transfer_all(r, state, restored);
+  transfer_all(r, state, restored, version);
   if (!r.at_end()) throw CheckpointError("checkpoint has trailing bytes");
   if (restored.gr_counts_.size() != measurement.gr_counts_.size() ||
       restored.profile_vx_.size() != measurement.profile_vx_.size())

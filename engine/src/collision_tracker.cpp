@@ -12,10 +12,22 @@ namespace {
 std::uint64_t pair_key(std::uint32_t i, std::uint32_t j) {
   return (static_cast<std::uint64_t>(i) << 32) | j;
 }
+
+// A listed pair (storage indices) by its particles' ids, lower id first: collisions are kept
+// and recorded by id, whatever the storage order of the particles.
+struct IdPair {
+  std::uint32_t i, j;
+  bool swapped;  ///< the pair's first particle has the higher id
+};
+IdPair id_pair(const std::vector<std::uint32_t>& id, std::uint32_t first, std::uint32_t second) {
+  const std::uint32_t a = id[first], b = id[second];
+  return a < b ? IdPair{a, b, false} : IdPair{b, a, true};
+}
 }  // namespace
 
 void CollisionTracker::start(CollisionSink* sink, const NeighbourList& list, const Particles& p,
-                             const LeesEdwardsBox& box, std::uint64_t step) {
+                             const std::vector<std::uint32_t>& id, const LeesEdwardsBox& box,
+                             std::uint64_t step) {
   if (sink == nullptr) throw std::invalid_argument("start_tracking needs a collision sink");
   if (sink_ != nullptr) stop(step);
   sink_ = sink;
@@ -31,9 +43,10 @@ void CollisionTracker::start(CollisionSink* sink, const NeighbourList& list, con
     const std::uint32_t i = list.first[k], j = list.second[k];
     const Separation s = box.minimum_image(p.x[j] - p.x[i], p.y[j] - p.y[i], delta);
     if (s.dx * s.dx + s.dy * s.dy < kContactDistance * kContactDistance) {
-      pair_slot_[k] =
-          open_collision({i, j, step, {}, 0.0, 0, true}, static_cast<std::uint32_t>(k), step);
-      add_contact(i, j, pair_slot_[k]);
+      const IdPair ids = id_pair(id, i, j);
+      pair_slot_[k] = open_collision({ids.i, ids.j, step, {}, 0.0, 0, true},
+                                     static_cast<std::uint32_t>(k), step);
+      add_contact(ids.i, ids.j, pair_slot_[k]);
     }
   }
   update_interference();
@@ -72,12 +85,13 @@ std::vector<std::pair<std::uint64_t, std::int32_t>> CollisionTracker::open_by_pa
 // Only pairs whose first particle has a contact can hold an open collision; those few are
 // looked up among the open collisions.
 void CollisionTracker::carry_over(const std::vector<std::pair<std::uint64_t, std::int32_t>>& open,
-                                  const NeighbourList& list) {
+                                  const NeighbourList& list, const std::vector<std::uint32_t>& id) {
   pair_slot_.assign(list.pair_count(), -1);
   std::size_t carried = 0;
   for (std::size_t k = 0; k < pair_slot_.size() && carried < open.size(); ++k) {
-    if (contact_count_[list.first[k]] == 0) continue;
-    const std::uint64_t key = pair_key(list.first[k], list.second[k]);
+    if (contact_count_[id[list.first[k]]] == 0) continue;
+    const IdPair ids = id_pair(id, list.first[k], list.second[k]);
+    const std::uint64_t key = pair_key(ids.i, ids.j);
     const auto it = std::lower_bound(open.begin(), open.end(), std::pair{key, std::int32_t{-1}});
     if (it == open.end() || it->first != key) continue;
     pair_slot_[k] = it->second;
@@ -92,7 +106,7 @@ void CollisionTracker::carry_over(const std::vector<std::pair<std::uint64_t, std
 void CollisionTracker::restore(CollisionSink* sink, std::vector<std::int32_t> pair_slot,
                                std::vector<OpenCollision> slots,
                                std::vector<std::int32_t> free_slots, const NeighbourList& list,
-                               std::size_t particles, std::uint64_t step) {
+                               const std::vector<std::uint32_t>& id, std::uint64_t step) {
   sink_ = sink;
   pair_slot_ = std::move(pair_slot);
   slots_ = std::move(slots);
@@ -104,9 +118,12 @@ void CollisionTracker::restore(CollisionSink* sink, std::vector<std::int32_t> pa
       slot_pair_[static_cast<std::size_t>(pair_slot_[k])] = static_cast<std::uint32_t>(k);
   if (sink_ != nullptr) {
     // The contacts are exactly the open collisions: rebuild them (n_int is order-free).
-    reset_contacts(particles);
+    reset_contacts(id.size());
     for (std::size_t k = 0; k < pair_slot_.size(); ++k)
-      if (pair_slot_[k] >= 0) add_contact(list.first[k], list.second[k], pair_slot_[k]);
+      if (pair_slot_[k] >= 0) {
+        const IdPair ids = id_pair(id, list.first[k], list.second[k]);
+        add_contact(ids.i, ids.j, pair_slot_[k]);
+      }
     for (std::uint32_t particle : changed_particles_) contacts_changed_[particle] = 0;
     changed_particles_.clear();
   }
@@ -131,12 +148,23 @@ std::int32_t CollisionTracker::open_collision(const OpenCollision& collision, st
 }
 
 void CollisionTracker::end_step(std::size_t count, const NeighbourList& list, const Particles& p,
-                                const LeesEdwardsBox& box, std::uint64_t step) {
-  handle_events(find_events(count, step), list, p, box, step);
+                                const std::vector<std::uint32_t>& id, const LeesEdwardsBox& box,
+                                std::uint64_t step) {
+  const std::size_t events = find_events(count, step);
+  // In the order of the particle ids (lower first), so that the records of a step come in the
+  // same order whatever the storage order of the particles.
+  if (events > 1)
+    std::sort(events_.begin(), events_.begin() + static_cast<std::ptrdiff_t>(events),
+              [&](std::uint32_t a, std::uint32_t b) {
+                const IdPair x = id_pair(id, list.first[a], list.second[a]);
+                const IdPair y = id_pair(id, list.first[b], list.second[b]);
+                return pair_key(x.i, x.j) < pair_key(y.i, y.j);
+              });
+  handle_events(events, list, p, id, box, step);
   update_interference();
 }
 
-// The collisions that begin or end at this step (§7), in pair order, from the pairs the force
+// The collisions that begin or end at this step (§7), from the pairs the force
 // loop found touching: a touching pair without an open collision begins one; an open collision
 // whose pair was not touching has reached its first step with l = 0 again, and ends.
 std::size_t CollisionTracker::find_events(std::size_t touching_count, std::uint64_t step) {
@@ -153,12 +181,9 @@ std::size_t CollisionTracker::find_events(std::size_t touching_count, std::uint6
       deepest = std::max(deepest, touching_overlaps_[k]);
     }
   }
-  const std::size_t begun = count;
   for (std::size_t slot = 0; slot < slots_.size(); ++slot)
     if (slot_pair_[slot] != kNoPair && slot_seen_[slot] != step)
       events_[count++] = slot_pair_[slot];
-  if (count > begun)
-    std::sort(events_.begin(), events_.begin() + static_cast<std::ptrdiff_t>(count));
   return count;
 }
 
@@ -182,11 +207,13 @@ void CollisionTracker::close_collision(std::int32_t slot, const ContactKinematic
   free_slots_.push_back(slot);
 }
 
-// Opens and closes the collisions found by the force loop, in pair order (§7). The kinematics
+// Opens and closes the collisions found by the force loop, in id order (§7). The kinematics
 // are recomputed exactly as the loop computed them: positions and velocities are unchanged.
+// Kinematics are taken from i to j of the listed pair and turned to the lower id first: the
+// negation of k is exact and ξ_n, ξ_t do not change when i and j swap.
 void CollisionTracker::handle_events(std::size_t count, const NeighbourList& list,
-                                     const Particles& p, const LeesEdwardsBox& box,
-                                     std::uint64_t step) {
+                                     const Particles& p, const std::vector<std::uint32_t>& id,
+                                     const LeesEdwardsBox& box, std::uint64_t step) {
   const double delta = box.offset(step);
   for (std::size_t e = 0; e < count; ++e) {
     const std::uint32_t pair = events_[e];
@@ -195,17 +222,22 @@ void CollisionTracker::handle_events(std::size_t count, const NeighbourList& lis
     const double distance = std::sqrt(s.dx * s.dx + s.dy * s.dy);
     const double kx = s.dx / distance, ky = s.dy / distance;
     const double dvx = p.vx[j] - p.vx[i] + s.dvx, dvy = p.vy[j] - p.vy[i];
-    const ContactKinematics kinematics{kx, ky, -(dvx * kx + dvy * ky),
-                                       (dvx * ky - dvy * kx) + kRadius * (p.omega[i] + p.omega[j])};
+    ContactKinematics kinematics{kx, ky, -(dvx * kx + dvy * ky),
+                                 (dvx * ky - dvy * kx) + kRadius * (p.omega[i] + p.omega[j])};
+    const IdPair ids = id_pair(id, i, j);
+    if (ids.swapped) {
+      kinematics.kx = -kinematics.kx;
+      kinematics.ky = -kinematics.ky;
+    }
     std::int32_t& slot = pair_slot_[pair];
     if (slot >= 0) {
-      remove_contact(i, j);
+      remove_contact(ids.i, ids.j);
       close_collision(slot, kinematics, true, step);
       slot = -1;
     } else {
-      slot = open_collision({i, j, step, kinematics, kContactDistance - distance, 0, false}, pair,
-                            step);
-      add_contact(i, j, slot);
+      slot = open_collision({ids.i, ids.j, step, kinematics, kContactDistance - distance, 0, false},
+                            pair, step);
+      add_contact(ids.i, ids.j, slot);
     }
   }
 }
@@ -264,6 +296,14 @@ void CollisionTracker::update_interference() {
     contacts_changed_[i] = 0;
   }
   changed_particles_.clear();
+}
+
+std::size_t CollisionTracker::memory_bytes() const {
+  auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
+  return bytes(pair_slot_) + bytes(slots_) + bytes(free_slots_) + bytes(slot_pair_) +
+         bytes(slot_seen_) + bytes(contact_count_) + bytes(contact_partner_) +
+         bytes(contact_slot_) + bytes(contacts_changed_) + bytes(changed_particles_) +
+         bytes(events_) + bytes(touching_pairs_) + bytes(touching_overlaps_);
 }
 
 void CollisionTracker::reset_contacts(std::size_t n) {

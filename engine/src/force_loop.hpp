@@ -156,23 +156,75 @@ void accumulate(const typename Law::Params& law_params, Particles& particles,
   }
 }
 
-// The threaded pair loop (docs/engine.md, threads). Pass 1 evaluates every listed pair on its
-// own (a pure function of the pair) into per-pair slots; pass 2 gathers each particle's forces
-// from its pairs in ascending pair order, with + where it is second and − where it is first:
-// the very sequence of additions the serial loop makes, so the result is bitwise that of the
-// serial loop for every thread count. Non-touching pairs are skipped, as there.
-struct PairForces {
-  std::vector<double> fx, fy, torque;
+// The threaded pair loop (docs/engine.md, threads). The particles, in cell order, are cut
+// into one contiguous range per thread, and the pair list (sorted by first particle) with
+// them. A pair whose second particle lies in a later range crosses: it is evaluated on its
+// own into a slot; the range of its second particle adds the slot before its own pairs (all
+// crossing pairs into a particle come before its range's pairs in the list), and its first
+// particle's range subtracts it at the pair's own place. Every particle's force thus takes
+// the serial loop's additions in the serial loop's order: bitwise the serial result, with no
+// atomics and no per-pair stores but for the few crossing pairs.
+struct PairPartition {
+  std::vector<std::size_t> particle_begin, pair_begin;  ///< per range, and the end
+  std::vector<std::size_t> crossing_begin;              ///< each range's crossing slots
+  std::vector<std::size_t> incoming_begin;              ///< each range's incoming entries
+  std::vector<std::uint32_t> crossing_pair;             ///< ascending
+  std::vector<double> fx, fy, torque, overlap;          ///< per crossing slot
   std::vector<std::uint8_t> touching;
+  /// (second particle, slot) of every crossing pair, sorted by particle, then slot.
+  std::vector<std::uint32_t> incoming_particle, incoming_slot;
+
+  std::size_t ranges() const { return particle_begin.size() - 1; }
+
+  /// Cuts `n` particles into `parts` ranges of about equal pair counts.
+  void build(const NeighbourList& list, std::size_t n, std::size_t parts) {
+    const std::size_t pairs = list.pair_count();
+    const std::uint32_t* first = list.first.data();
+    particle_begin.assign(parts + 1, n);
+    pair_begin.assign(parts + 1, pairs);
+    particle_begin[0] = 0;
+    pair_begin[0] = 0;
+    for (std::size_t t = 1; t < parts; ++t) {
+      const std::size_t q = pairs * t / parts;
+      particle_begin[t] = std::max<std::size_t>(q < pairs ? first[q] : n, particle_begin[t - 1]);
+      pair_begin[t] = static_cast<std::size_t>(
+          std::lower_bound(first, first + pairs, particle_begin[t]) - first);
+    }
+    crossing_pair.clear();
+    crossing_begin.assign(parts + 1, 0);
+    std::vector<std::uint64_t> incoming;
+    for (std::size_t t = 0; t < parts; ++t) {
+      crossing_begin[t] = crossing_pair.size();
+      for (std::size_t p = pair_begin[t]; p < pair_begin[t + 1]; ++p)
+        if (list.second[p] >= particle_begin[t + 1]) {
+          incoming.push_back((static_cast<std::uint64_t>(list.second[p]) << 32) |
+                             crossing_pair.size());
+          crossing_pair.push_back(static_cast<std::uint32_t>(p));
+        }
+    }
+    crossing_begin[parts] = crossing_pair.size();
+    std::sort(incoming.begin(), incoming.end());
+    incoming_particle.resize(incoming.size());
+    incoming_slot.resize(incoming.size());
+    incoming_begin.assign(parts + 1, incoming.size());
+    std::size_t range = 0;
+    for (std::size_t e = 0; e < incoming.size(); ++e) {
+      incoming_particle[e] = static_cast<std::uint32_t>(incoming[e] >> 32);
+      incoming_slot[e] = static_cast<std::uint32_t>(incoming[e]);
+      while (range < parts && incoming_particle[e] >= particle_begin[range])
+        incoming_begin[range++] = e;
+    }
+    const std::size_t slots = crossing_pair.size();
+    for (auto* field : {&fx, &fy, &torque, &overlap}) field->resize(slots);
+    touching.resize(slots);
+  }
 };
 
-/// Pass 1 over pairs [begin, end); notes touching pairs for tracking in ascending order.
-template <class Law, class Boundary, bool Track>
-std::size_t evaluate_pairs(const typename Law::Params& law_params, const Particles& particles,
-                           const NeighbourList& list, const LeesEdwardsBox& the_box, double delta,
-                           PairForces& out, std::size_t begin, std::size_t end,
-                           std::uint32_t* __restrict touching_pairs,
-                           double* __restrict touching_overlaps) {
+/// Pass 1: the crossing pairs of one range into their slots.
+template <class Law, class Boundary>
+void evaluate_crossing(const typename Law::Params& law_params, const Particles& particles,
+                       const NeighbourList& list, const LeesEdwardsBox& the_box, double delta,
+                       PairPartition& part, std::size_t range) {
   const LeesEdwardsBox box = the_box;
   const typename Law::Params params = law_params;
   const double* __restrict x = particles.x.data();
@@ -180,59 +232,84 @@ std::size_t evaluate_pairs(const typename Law::Params& law_params, const Particl
   const double* __restrict vx = particles.vx.data();
   const double* __restrict vy = particles.vy.data();
   const double* __restrict omega = particles.omega.data();
-  double* __restrict pfx = out.fx.data();
-  double* __restrict pfy = out.fy.data();
-  double* __restrict ptorque = out.torque.data();
-  std::uint8_t* __restrict touching = out.touching.data();
-  const std::uint32_t* __restrict first = list.first.data();
-  const std::uint32_t* __restrict second = list.second.data();
-  std::size_t count = 0;
-  for (std::size_t p = begin; p < end; ++p) {
-    const std::uint32_t i = first[p], j = second[p];
+  for (std::size_t c = part.crossing_begin[range]; c < part.crossing_begin[range + 1]; ++c) {
+    const std::uint32_t p = part.crossing_pair[c], i = list.first[p], j = list.second[p];
     Separation s{};
     ContactGeometry g{};
-    touching[p] = touching_contact<Law, Boundary>(box, x, y, vx, vy, omega, i, j, delta, s, g);
-    if (!touching[p]) continue;
+    part.touching[c] = touching_contact<Law, Boundary>(box, x, y, vx, vy, omega, i, j, delta, s, g);
+    if (!part.touching[c]) continue;
     const ContactForce f = Law::evaluate(params, g);
-    pfx[p] = f.force_x;
-    pfy[p] = f.force_y;
-    if constexpr (Law::friction) ptorque[p] = f.torque;
+    part.fx[c] = f.force_x;
+    part.fy[c] = f.force_y;
+    part.torque[c] = f.torque;
+    part.overlap[c] = g.overlap;
+  }
+}
+
+/// Pass 2: the forces of one range's particles, from the incoming crossing slots and then the
+/// range's own pairs in list order. Notes touching pairs for tracking in ascending order.
+template <class Law, class Boundary, bool Track>
+std::size_t accumulate_range(const typename Law::Params& law_params, Particles& particles,
+                             const NeighbourList& list, const LeesEdwardsBox& the_box, double delta,
+                             const PairPartition& part, std::size_t range,
+                             std::uint32_t* __restrict touching_pairs,
+                             double* __restrict touching_overlaps) {
+  const LeesEdwardsBox box = the_box;
+  const typename Law::Params params = law_params;
+  const double* __restrict x = particles.x.data();
+  const double* __restrict y = particles.y.data();
+  const double* __restrict vx = particles.vx.data();
+  const double* __restrict vy = particles.vy.data();
+  const double* __restrict omega = particles.omega.data();
+  double* __restrict fx = particles.fx.data();
+  double* __restrict fy = particles.fy.data();
+  double* __restrict torque = particles.torque.data();
+  const std::size_t begin = part.particle_begin[range], end = part.particle_begin[range + 1];
+  std::fill(fx + begin, fx + end, 0.0);
+  std::fill(fy + begin, fy + end, 0.0);
+  if constexpr (Law::friction) std::fill(torque + begin, torque + end, 0.0);
+  for (std::size_t e = part.incoming_begin[range]; e < part.incoming_begin[range + 1]; ++e) {
+    const std::uint32_t c = part.incoming_slot[e], j = part.incoming_particle[e];
+    if (!part.touching[c]) continue;
+    if constexpr (Law::friction) torque[j] += part.torque[c];
+    fx[j] += part.fx[c];
+    fy[j] += part.fy[c];
+  }
+  const std::uint32_t* __restrict first = list.first.data();
+  const std::uint32_t* __restrict second = list.second.data();
+  std::size_t crossing = part.crossing_begin[range], count = 0;
+  for (std::size_t p = part.pair_begin[range]; p < part.pair_begin[range + 1]; ++p) {
+    const std::uint32_t i = first[p], j = second[p];
+    if (j >= end) [[unlikely]] {
+      const std::size_t c = crossing++;
+      if (!part.touching[c]) continue;
+      if constexpr (Law::friction) torque[i] += part.torque[c];
+      fx[i] -= part.fx[c];
+      fy[i] -= part.fy[c];
+      if constexpr (Track) {
+        touching_pairs[count] = static_cast<std::uint32_t>(p);
+        touching_overlaps[count++] = part.overlap[c];
+      }
+      continue;
+    }
+    Separation s{};
+    ContactGeometry g{};
+    if (!touching_contact<Law, Boundary>(box, x, y, vx, vy, omega, i, j, delta, s, g)) continue;
+    const ContactForce f = Law::evaluate(params, g);
+    if constexpr (Law::friction) {
+      torque[i] += f.torque;
+      torque[j] += f.torque;
+    }
+    fx[j] += f.force_x;
+    fy[j] += f.force_y;
+    fx[i] -= f.force_x;
+    fy[i] -= f.force_y;
     if constexpr (Track) {
       touching_pairs[count] = static_cast<std::uint32_t>(p);
       touching_overlaps[count++] = g.overlap;
     }
   }
   return count;
-}
-
-/// Pass 2 over particles [begin, end): `incidence` lists each particle's pairs in ascending
-/// order, each as 2 p + 1 where the particle is the pair's second and 2 p where it is first.
-template <class Law>
-void gather(const PairForces& in, const std::vector<std::uint32_t>& start,
-            const std::vector<std::uint64_t>& incidence, Particles& particles, std::size_t begin,
-            std::size_t end) {
-  double* __restrict fx = particles.fx.data();
-  double* __restrict fy = particles.fy.data();
-  double* __restrict torque = particles.torque.data();
-  for (std::size_t i = begin; i < end; ++i) {
-    double sx = 0.0, sy = 0.0, st = 0.0;
-    for (std::uint32_t k = start[i]; k < start[i + 1]; ++k) {
-      const std::uint64_t code = incidence[k];
-      const std::uint64_t p = code >> 1;
-      if (!in.touching[p]) continue;
-      if (code & 1) {
-        sx += in.fx[p];
-        sy += in.fy[p];
-      } else {
-        sx -= in.fx[p];
-        sy -= in.fy[p];
-      }
-      if constexpr (Law::friction) st += in.torque[p];
-    }
-    fx[i] = sx;
-    fy[i] = sy;
-    if constexpr (Law::friction) torque[i] = st;
-  }
 }
 
 }  // namespace spinshear::engine::forces

@@ -58,18 +58,23 @@ double kick_drift(Particles& particles, NeighbourList& list, const LeesEdwardsBo
 /// taken: through y = L, y − L, x − Δ, c_x − γ̇L; through y = 0 the reverse. `next_offset` is
 /// Δ at `step`, the step the drift arrives at. A disk with y in (−ulp(L)/2, 0) would round to
 /// y + L = L, i.e. onto the bottom edge again: it stays there, at y = 0, without the shift.
-/// A non-finite coordinate fails every test below and stops the run at this step.
+/// A non-finite coordinate fails every test below: the return is false and the caller stops
+/// the run at this step (`throw_non_finite`; no exception leaves a threaded region).
 template <class Boundary>
-void reenter(Particles& particles, const LeesEdwardsBox& box, double next_offset,
-             std::uint64_t step, std::size_t begin, std::size_t end) {
+[[nodiscard]] bool reenter(Particles& particles, const LeesEdwardsBox& box, double next_offset,
+                           std::size_t begin, std::size_t end) {
   const double length = box.length();
   const double image_velocity = box.image_velocity();
   double* __restrict x = particles.x.data();
   double* __restrict y = particles.y.data();
   double* __restrict vx = particles.vx.data();
+  bool finite = true;
   for (std::size_t i = begin; i < end; ++i) {
     if (!(y[i] >= 0.0 && y[i] < length)) [[unlikely]] {
-      if (!std::isfinite(y[i])) throw_non_finite(step, box.dt());
+      if (!std::isfinite(y[i])) {
+        finite = false;
+        continue;
+      }
       if (y[i] >= length) {
         y[i] = box.wrap(y[i]);
         if constexpr (Boundary::sheared) {
@@ -87,10 +92,14 @@ void reenter(Particles& particles, const LeesEdwardsBox& box, double next_offset
       }
     }
     if (!(x[i] >= 0.0 && x[i] < length)) [[unlikely]] {
-      if (!std::isfinite(x[i])) throw_non_finite(step, box.dt());
+      if (!std::isfinite(x[i])) {
+        finite = false;
+        continue;
+      }
       x[i] = box.wrap(x[i]);
     }
   }
+  return finite;
 }
 
 /// Second half kick (§5) over particles [begin, end).

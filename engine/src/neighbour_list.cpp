@@ -18,15 +18,38 @@ double wrap(double x, double length) {
 }
 }  // namespace
 
+std::size_t NeighbourList::cells_per_side(double length) const {
+  const auto cells = static_cast<std::size_t>(std::floor(length / list_radius()));
+  if (cells < 3)
+    throw std::invalid_argument(
+        "box too small for the neighbour list: L must be at least 3 (2a + skin)");
+  return cells;
+}
+
+// A stable counting sort by cell, rows of cells in turn: the order of the build's cells.
+std::vector<std::uint32_t> NeighbourList::cell_order(const Particles& p,
+                                                     const LeesEdwardsBox& box) const {
+  const std::size_t n = p.size();
+  const std::size_t cells = cells_per_side(box.length());
+  const double cell_size = box.length() / static_cast<double>(cells);
+  std::vector<std::uint32_t> cell_index(n), start(cells * cells + 1, 0), order(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t c =
+        cell_of(p.y[i], cell_size, cells) * cells + cell_of(p.x[i], cell_size, cells);
+    cell_index[i] = static_cast<std::uint32_t>(c);
+    ++start[c + 1];
+  }
+  for (std::size_t c = 0; c < cells * cells; ++c) start[c + 1] += start[c];
+  for (std::size_t i = 0; i < n; ++i) order[start[cell_index[i]]++] = static_cast<std::uint32_t>(i);
+  return order;
+}
+
 void NeighbourList::build(const Particles& p, const LeesEdwardsBox& box, double delta,
                           std::uint64_t step) {
   const std::size_t n = p.size();
   const double length = box.length();
   const double radius = list_radius();
-  const auto cells = static_cast<std::size_t>(std::floor(length / radius));
-  if (cells < 3)
-    throw std::invalid_argument(
-        "box too small for the neighbour list: L must be at least 3 (2a + skin)");
+  const std::size_t cells = cells_per_side(length);
   const double cell_size = length / static_cast<double>(cells);
 
   // Counting sort of the particles into cells.

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numeric>
 #include <sstream>
 #include <stdexcept>
 
@@ -24,31 +25,32 @@ void throw_non_finite(std::uint64_t step, double dt) {
 }  // namespace integrator
 
 struct Simulation::ThreadedForces {
-  forces::PairForces pairs;
-  std::vector<std::uint32_t> start;
-  std::vector<std::uint64_t> incidence;
+  forces::PairPartition partition;
   std::vector<std::size_t> touching_counts;
+  std::vector<std::uint8_t> finite;
 };
-
-namespace {
-std::pair<std::size_t, std::size_t> chunk(std::size_t n, int part, int parts) {
-  const auto p = static_cast<std::size_t>(part), q = static_cast<std::size_t>(parts);
-  return {n * p / q, n * (p + 1) / q};
-}
-}  // namespace
 
 Simulation::Simulation(const Scene& scene, const NumericalOptions& options)
     : scene_(scene), effects_(effects_of(scene)), options_(options) {
   validate(scene_);
-  if (options_.threads < 1) throw std::invalid_argument("threads must be >= 1, got 0");
-  if (options_.threads > 1) threaded_ = std::make_shared<ThreadedForces>();
+  set_threads(options_.threads);
   box_ = LeesEdwardsBox(scene_.box, scene_.gamma_dot, scene_.dt);
   placement_ = place_disks(scene_, particles_);
   assign_velocities(scene_, particles_);
+  id_.resize(particles_.size());
+  std::iota(id_.begin(), id_.end(), 0u);
   list_ = NeighbourList(kContactDistance, options_.skin);
   select_kernels();
   rebuild_list();
   sums_ = evaluate_forces_now();
+}
+
+void Simulation::set_threads(unsigned threads) {
+  if (threads < 1) throw std::invalid_argument("threads must be >= 1, got 0");
+  options_.threads = threads;
+  if (threads > 1 && threaded_ == nullptr) threaded_ = std::make_shared<ThreadedForces>();
+  if (threads == 1) threaded_.reset();
+  partition_stale_ = true;
 }
 
 // The kernels of one combination of effects: the plain step, the measuring step, and the
@@ -70,16 +72,35 @@ void Simulation::select_kernels() {
 }
 
 void Simulation::advance(std::uint64_t steps) {
+  by_id_stale_ = true;
   for (std::uint64_t s = 0; s < steps; ++s) (this->*plain_step_)();
 }
 
 const ContactSums& Simulation::advance_measured() {
+  by_id_stale_ = true;
   (this->*measured_step_)();
   return sums_;
 }
 
+const Particles& Simulation::particles() const {
+  if (by_id_stale_) {
+    const std::size_t n = particles_.size();
+    Particles& out = particles_by_id_;
+    for (auto field : {&Particles::x, &Particles::y, &Particles::vx, &Particles::vy,
+                       &Particles::omega, &Particles::fx, &Particles::fy, &Particles::torque}) {
+      const std::vector<double>& from = particles_.*field;
+      std::vector<double>& to = out.*field;
+      to.resize(n);
+      for (std::size_t k = 0; k < n; ++k) to[id_[k]] = from[k];
+    }
+    by_id_stale_ = false;
+  }
+  return particles_by_id_;
+}
+
 // Without a step the work is taken at the velocities as they are now.
 ContactSums Simulation::evaluate_forces_now() {
+  by_id_stale_ = true;
   (this->*measured_forces_)();
   forces::add_work<true, true>(dissipating_, particles_, sums_);
   return sums_;
@@ -97,7 +118,8 @@ void Simulation::step_impl() {
   const double next_offset = Boundary::sheared ? box_.offset(step_ + 1) : 0.0;
   list_.max_peculiar_sq_ = integrator::kick_drift<Law::friction, Torque, Boundary>(
       particles_, list_, box_, scene_.tau, 0, n, list_.max_peculiar_sq_);
-  integrator::reenter<Boundary>(particles_, box_, next_offset, step_ + 1, 0, n);
+  if (!integrator::reenter<Boundary>(particles_, box_, next_offset, 0, n))
+    integrator::throw_non_finite(step_ + 1, box_.dt());
   ++step_;
   if (list_.needs_rebuild(box_, step_)) rebuild_list();
   evaluate_forces<Law, Boundary, Tracking, Measure>();
@@ -122,56 +144,47 @@ void Simulation::evaluate_forces() {
     forces::accumulate<Law, Boundary>(params, particles_, list_, box_, delta, tracking);
   else
     forces::accumulate<Law, Boundary>(params, particles_, list_, box_, delta);
-  if constexpr (Tracking::active) tracker_.end_step(tracking.count, list_, particles_, box_, step_);
+  if constexpr (Tracking::active)
+    tracker_.end_step(tracking.count, list_, particles_, id_, box_, step_);
   if constexpr (Measure) sums_ = measuring.sums;
 }
 
-// Each particle's pairs in ascending pair order, 2 p + 1 where it is second, 2 p where first.
-void Simulation::build_incidence() {
-  ThreadedForces& t = *threaded_;
-  const std::size_t n = particles_.size(), pairs = list_.pair_count();
-  t.start.assign(n + 1, 0);
-  for (std::size_t p = 0; p < pairs; ++p) {
-    ++t.start[list_.first[p] + 1];
-    ++t.start[list_.second[p] + 1];
-  }
-  for (std::size_t i = 0; i < n; ++i) t.start[i + 1] += t.start[i];
-  t.incidence.resize(2 * pairs);
-  std::vector<std::uint32_t> fill(t.start.begin(), t.start.end() - 1);
-  for (std::size_t p = 0; p < pairs; ++p) {
-    t.incidence[fill[list_.first[p]]++] = 2 * static_cast<std::uint64_t>(p);
-    t.incidence[fill[list_.second[p]]++] = 2 * static_cast<std::uint64_t>(p) + 1;
-  }
-  t.pairs.fx.resize(pairs);
-  t.pairs.fy.resize(pairs);
-  t.pairs.torque.resize(pairs);
-  t.pairs.touching.resize(pairs);
-  incidence_stale_ = false;
-}
-
-// The plain step on several threads (OpenMP): the kicks and the drift over particle chunks,
-// the pair loop in two passes (force_loop.hpp), the rare re-entries and the collision events
-// in order on one thread. Bitwise the serial step.
+// The plain step on several threads (OpenMP): the kicks, the drift and the re-entries over
+// the particle ranges of the pair partition, the pair loop over the same ranges
+// (force_loop.hpp), the list rebuild and the collision events in order on one thread.
+// Bitwise the serial step.
 template <class Law, class Torque, class Boundary, class Tracking>
 void Simulation::threaded_step() {
+  ThreadedForces& t = *threaded_;
+  forces::PairPartition& part = t.partition;
   const std::size_t n = particles_.size();
-  const int threads = static_cast<int>(options_.threads);
+  if (partition_stale_) {
+    part.build(list_, n, options_.threads);
+    partition_stale_ = false;
+  }
+  const int threads = static_cast<int>(part.ranges());
   const double tau = scene_.tau;
   const double next_offset = Boundary::sheared ? box_.offset(step_ + 1) : 0.0;
   double max_sq = list_.max_peculiar_sq_;
+  t.finite.assign(static_cast<std::size_t>(threads), 1);
 #pragma omp parallel num_threads(threads) reduction(max : max_sq)
   {
-    const auto [begin, end] = chunk(n, omp_get_thread_num(), omp_get_num_threads());
+    const auto range = static_cast<std::size_t>(omp_get_thread_num());
+    const std::size_t begin = part.particle_begin[range], end = part.particle_begin[range + 1];
     max_sq = integrator::kick_drift<Law::friction, Torque, Boundary>(particles_, list_, box_, tau,
                                                                      begin, end, max_sq);
+    t.finite[range] = integrator::reenter<Boundary>(particles_, box_, next_offset, begin, end);
   }
+  if (std::find(t.finite.begin(), t.finite.end(), 0) != t.finite.end())
+    integrator::throw_non_finite(step_ + 1, box_.dt());
   list_.max_peculiar_sq_ = max_sq;
-  integrator::reenter<Boundary>(particles_, box_, next_offset, step_ + 1, 0, n);
   ++step_;
   if (list_.needs_rebuild(box_, step_)) rebuild_list();
-  if (incidence_stale_) build_incidence();
+  if (partition_stale_) {
+    part.build(list_, n, options_.threads);
+    partition_stale_ = false;
+  }
 
-  ThreadedForces& t = *threaded_;
   const auto params = Law::params(scene_, box_.dt());
   const double delta = Boundary::sheared ? box_.offset(step_) : 0.0;
   const std::size_t pairs = list_.pair_count();
@@ -181,49 +194,72 @@ void Simulation::threaded_step() {
   t.touching_counts.assign(static_cast<std::size_t>(threads), 0);
 #pragma omp parallel num_threads(threads)
   {
-    const int part = omp_get_thread_num(), parts = omp_get_num_threads();
-    const auto [begin, end] = chunk(pairs, part, parts);
-    t.touching_counts[static_cast<std::size_t>(part)] =
-        forces::evaluate_pairs<Law, Boundary, Tracking::active>(
-            params, particles_, list_, box_, delta, t.pairs, begin, end,
-            Tracking::active ? touching + begin : nullptr,
-            Tracking::active ? overlaps + begin : nullptr);
+    const auto range = static_cast<std::size_t>(omp_get_thread_num());
+    forces::evaluate_crossing<Law, Boundary>(params, particles_, list_, box_, delta, part, range);
 #pragma omp barrier
-    const auto [first, last] = chunk(n, part, parts);
-    forces::gather<Law>(t.pairs, t.start, t.incidence, particles_, first, last);
+    const std::size_t first_pair = part.pair_begin[range];
+    t.touching_counts[range] = forces::accumulate_range<Law, Boundary, Tracking::active>(
+        params, particles_, list_, box_, delta, part, range,
+        Tracking::active ? touching + first_pair : nullptr,
+        Tracking::active ? overlaps + first_pair : nullptr);
+    // Untracked, a range's forces are complete here: its particles take the last kick at once.
+    if constexpr (!Tracking::active)
+      integrator::kick<Law::friction, Torque>(particles_, 0.5 * box_.dt(), tau,
+                                              part.particle_begin[range],
+                                              part.particle_begin[range + 1]);
   }
   if constexpr (Tracking::active) {
-    // The touching pairs of each chunk, joined in chunk order: ascending, as the serial loop.
+    // The touching pairs of each range, joined in range order: ascending, as the serial loop.
     std::size_t count = 0;
-    for (int part = 0; part < threads; ++part) {
-      const std::size_t begin = chunk(pairs, part, threads).first,
-                        found = t.touching_counts[static_cast<std::size_t>(part)];
+    for (std::size_t range = 0; range < static_cast<std::size_t>(threads); ++range) {
+      const std::size_t begin = part.pair_begin[range], found = t.touching_counts[range];
       std::copy(touching + begin, touching + begin + found, touching + count);
       std::copy(overlaps + begin, overlaps + begin + found, overlaps + count);
       count += found;
     }
-    tracker_.end_step(count, list_, particles_, box_, step_);
-  }
+    tracker_.end_step(count, list_, particles_, id_, box_, step_);
 #pragma omp parallel num_threads(threads)
-  {
-    const auto [begin, end] = chunk(n, omp_get_thread_num(), omp_get_num_threads());
-    integrator::kick<Law::friction, Torque>(particles_, 0.5 * box_.dt(), tau, begin, end);
+    {
+      const auto range = static_cast<std::size_t>(omp_get_thread_num());
+      integrator::kick<Law::friction, Torque>(particles_, 0.5 * box_.dt(), tau,
+                                              part.particle_begin[range],
+                                              part.particle_begin[range + 1]);
+    }
   }
 }
 
+// The storage is re-sorted into cell order at every rebuild (the collision tracker keeps its
+// state by particle id, so nothing needs to follow the storage but the id map).
 void Simulation::rebuild_list() {
-  incidence_stale_ = true;
+  partition_stale_ = true;
+  by_id_stale_ = true;
+  if (options_.cell_order) sort_into_cell_order();
   if (!tracker_.active()) {
     list_.build(particles_, box_, box_.offset(step_), step_);
     return;
   }
   const auto open = tracker_.open_by_pair();
   list_.build(particles_, box_, box_.offset(step_), step_);
-  tracker_.carry_over(open, list_);
+  tracker_.carry_over(open, list_, id_);
+}
+
+void Simulation::sort_into_cell_order() {
+  const std::vector<std::uint32_t> order = list_.cell_order(particles_, box_);
+  const std::size_t n = order.size();
+  std::vector<double> sorted(n);
+  for (auto field : {&Particles::x, &Particles::y, &Particles::vx, &Particles::vy,
+                     &Particles::omega, &Particles::fx, &Particles::fy, &Particles::torque}) {
+    std::vector<double>& values = particles_.*field;
+    for (std::size_t k = 0; k < n; ++k) sorted[k] = values[order[k]];
+    values.swap(sorted);
+  }
+  std::vector<std::uint32_t> ids(n);
+  for (std::size_t k = 0; k < n; ++k) ids[k] = id_[order[k]];
+  id_.swap(ids);
 }
 
 void Simulation::start_tracking(CollisionSink* sink) {
-  tracker_.start(sink, list_, particles_, box_, step_);
+  tracker_.start(sink, list_, particles_, id_, box_, step_);
   effects_.track_collisions = true;
   select_kernels();
 }
@@ -236,11 +272,11 @@ void Simulation::stop_tracking() {
 }
 
 double Simulation::kinetic_energy() const {
+  const Particles& p = particles();
   double energy = 0.0;
-  for (std::size_t i = 0; i < particles_.size(); ++i) {
-    energy +=
-        0.5 * kMass * (particles_.vx[i] * particles_.vx[i] + particles_.vy[i] * particles_.vy[i]);
-    energy += 0.5 * kInertia * particles_.omega[i] * particles_.omega[i];
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    energy += 0.5 * kMass * (p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i]);
+    energy += 0.5 * kInertia * p.omega[i] * p.omega[i];
   }
   return energy;
 }
@@ -259,10 +295,28 @@ double Simulation::potential_energy() const {
 }
 
 std::array<double, 2> Simulation::momentum() const {
+  const Particles& p = particles();
   std::array<double, 2> total{0.0, 0.0};
-  for (std::size_t i = 0; i < particles_.size(); ++i) {
-    total[0] += kMass * particles_.vx[i];
-    total[1] += kMass * particles_.vy[i];
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    total[0] += kMass * p.vx[i];
+    total[1] += kMass * p.vy[i];
+  }
+  return total;
+}
+
+std::size_t Simulation::memory_bytes() const {
+  auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
+  std::size_t total =
+      bytes(id_) + bytes(dissipating_) + list_.memory_bytes() + tracker_.memory_bytes();
+  for (const Particles* p : {&particles_, static_cast<const Particles*>(&particles_by_id_)})
+    for (auto field : {&Particles::x, &Particles::y, &Particles::vx, &Particles::vy,
+                       &Particles::omega, &Particles::fx, &Particles::fy, &Particles::torque})
+      total += bytes(p->*field);
+  if (threaded_ != nullptr) {
+    const forces::PairPartition& part = threaded_->partition;
+    total += bytes(part.crossing_pair) + bytes(part.incoming_particle) + bytes(part.incoming_slot) +
+             bytes(part.touching) +
+             4 * bytes(part.fx);  // fx, fy, torque, overlap per crossing slot
   }
   return total;
 }
@@ -275,12 +329,22 @@ EngineState Simulation::save_state() const {
     state.open_collisions = tracker_.open_collisions();
     state.free_slots = tracker_.free_slots();
   }
+  const std::size_t n = particles_.size();
   state.step = step_;
-  state.particles = particles_;
-  state.pair_first = list_.first;
-  state.pair_second = list_.second;
-  state.peculiar_dx = list_.peculiar_dx;
-  state.peculiar_dy = list_.peculiar_dy;
+  state.particles = particles();
+  state.pair_first.resize(list_.pair_count());
+  state.pair_second.resize(list_.pair_count());
+  for (std::size_t p = 0; p < list_.pair_count(); ++p) {
+    state.pair_first[p] = id_[list_.first[p]];
+    state.pair_second[p] = id_[list_.second[p]];
+  }
+  state.peculiar_dx.resize(n);
+  state.peculiar_dy.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    state.peculiar_dx[id_[k]] = list_.peculiar_dx[k];
+    state.peculiar_dy[id_[k]] = list_.peculiar_dy[k];
+  }
+  state.storage_ids = id_;
   state.max_peculiar_sq = list_.max_peculiar_sq_;
   state.list_build_step = list_.build_step_;
   state.list_builds = list_.builds_;
@@ -305,19 +369,47 @@ void Simulation::restore_state(const EngineState& state, CollisionSink* sink) {
   for (std::size_t p = 0; p < state.pair_first.size(); ++p)
     if (state.pair_first[p] >= n || state.pair_second[p] >= n)
       throw std::invalid_argument("engine state has a pair index out of range");
+  std::vector<std::uint32_t> ids = state.storage_ids;
+  if (ids.empty()) {
+    ids.resize(n);
+    std::iota(ids.begin(), ids.end(), 0u);
+  }
+  std::vector<std::uint32_t> storage_index(n, static_cast<std::uint32_t>(n));
+  if (ids.size() != n)
+    throw std::invalid_argument("engine state has a storage order of the wrong size");
+  for (std::size_t k = 0; k < n; ++k) {
+    if (ids[k] >= n || storage_index[ids[k]] != n)
+      throw std::invalid_argument("engine state has a storage order that is not a permutation");
+    storage_index[ids[k]] = static_cast<std::uint32_t>(k);
+  }
   step_ = state.step;
-  particles_ = state.particles;
-  list_.first = state.pair_first;
-  list_.second = state.pair_second;
-  list_.peculiar_dx = state.peculiar_dx;
-  list_.peculiar_dy = state.peculiar_dy;
+  id_ = std::move(ids);
+  for (auto field : {&Particles::x, &Particles::y, &Particles::vx, &Particles::vy,
+                     &Particles::omega, &Particles::fx, &Particles::fy, &Particles::torque}) {
+    std::vector<double>& to = particles_.*field;
+    const std::vector<double>& from = state.particles.*field;
+    for (std::size_t k = 0; k < n; ++k) to[k] = from[id_[k]];
+  }
+  list_.first.resize(state.pair_first.size());
+  list_.second.resize(state.pair_second.size());
+  for (std::size_t p = 0; p < state.pair_first.size(); ++p) {
+    list_.first[p] = storage_index[state.pair_first[p]];
+    list_.second[p] = storage_index[state.pair_second[p]];
+  }
+  list_.peculiar_dx.resize(n);
+  list_.peculiar_dy.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    list_.peculiar_dx[k] = state.peculiar_dx[id_[k]];
+    list_.peculiar_dy[k] = state.peculiar_dy[id_[k]];
+  }
   list_.max_peculiar_sq_ = state.max_peculiar_sq;
   list_.build_step_ = state.list_build_step;
   list_.builds_ = state.list_builds;
-  incidence_stale_ = true;
+  partition_stale_ = true;
+  by_id_stale_ = true;
   effects_.track_collisions = state.tracking;
   tracker_.restore(state.tracking ? sink : nullptr, state.pair_slot, state.open_collisions,
-                   state.free_slots, list_, n, step_);
+                   state.free_slots, list_, id_, step_);
   select_kernels();
 }
 
@@ -325,6 +417,7 @@ void Simulation::set_particles(const Particles& particles) {
   if (particles.size() != particles_.size())
     throw std::invalid_argument("set_particles: particle count differs from the scene's N");
   particles_ = particles;
+  std::iota(id_.begin(), id_.end(), 0u);
   rebuild_list();
   sums_ = evaluate_forces_now();
 }

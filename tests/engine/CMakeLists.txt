@@ -13,6 +13,7 @@ add_executable(engine_tests
   tracking_test.cpp
   energy_books_test.cpp
   threads_test.cpp
+  cell_order_test.cpp
 )
 target_link_libraries(engine_tests PRIVATE spinshear_engine GTest::gtest_main quadmath spinshear_warnings)
 gtest_discover_tests(engine_tests DISCOVERY_TIMEOUT 60)

@@ -76,9 +76,10 @@ TEST(NeighbourList, HoldsEveryContactUnderLeesEdwardsDrift) {
   for (int step = 0; step < 4000; ++step) {
     sim.advance(1);
     const auto& list = sim.neighbour_list();
+    const auto& id = sim.storage_ids();  // the list is over storage indices (cell order)
     std::set<std::pair<std::uint32_t, std::uint32_t>> listed;
     for (std::size_t k = 0; k < list.pair_count(); ++k)
-      listed.emplace(list.first[k], list.second[k]);
+      listed.emplace(std::minmax(id[list.first[k]], id[list.second[k]]));
     for (const auto& pair : testing::brute_pairs(sim, list.guard_radius())) {
       ASSERT_TRUE(listed.count(pair))
           << "pair " << pair.first << "," << pair.second << " missing at step " << sim.step_count();

@@ -5,6 +5,9 @@
 // The force loop only notes the pairs in contact and their overlaps (`touching`); after the
 // loop `end_step` looks the open collisions up in a loop of independent loads, so that no
 // cache miss stalls the force loop.
+//
+// The particles may be stored in any order (the engine keeps them in cell order): `id` maps a
+// storage index to the particle's id, and collisions, contacts and records use ids only.
 #include <cstdint>
 #include <utility>
 #include <vector>
@@ -23,7 +26,7 @@ class CollisionTracker {
 
   /// Tracking from the next step on; pairs touching now are followed without a record.
   void start(CollisionSink* sink, const NeighbourList& list, const Particles& p,
-             const LeesEdwardsBox& box, std::uint64_t step);
+             const std::vector<std::uint32_t>& id, const LeesEdwardsBox& box, std::uint64_t step);
   /// Hands the collisions still going to the sink with complete = false and ends tracking.
   void stop(std::uint64_t step);
 
@@ -36,13 +39,14 @@ class CollisionTracker {
   double* touching_overlaps() { return touching_overlaps_.data(); }
   /// Opens and closes the collisions of this step from the `count` touching pairs noted.
   void end_step(std::size_t count, const NeighbourList& list, const Particles& p,
-                const LeesEdwardsBox& box, std::uint64_t step);
+                const std::vector<std::uint32_t>& id, const LeesEdwardsBox& box,
+                std::uint64_t step);
 
   /// Around a rebuild of the pair list: the open collisions by particle pair, then carried
-  /// over to the new pair indices.
+  /// over to the new pair indices (keys: the particle ids, lower first).
   std::vector<std::pair<std::uint64_t, std::int32_t>> open_by_pair() const;
   void carry_over(const std::vector<std::pair<std::uint64_t, std::int32_t>>& open,
-                  const NeighbourList& list);
+                  const NeighbourList& list, const std::vector<std::uint32_t>& id);
 
   // Exact state (checkpoints).
   const std::vector<std::int32_t>& pair_slot() const { return pair_slot_; }
@@ -50,15 +54,18 @@ class CollisionTracker {
   const std::vector<std::int32_t>& free_slots() const { return free_slots_; }
   void restore(CollisionSink* sink, std::vector<std::int32_t> pair_slot,
                std::vector<OpenCollision> slots, std::vector<std::int32_t> free_slots,
-               const NeighbourList& list, std::size_t particles, std::uint64_t step);
+               const NeighbourList& list, const std::vector<std::uint32_t>& id, std::uint64_t step);
   void clear();
+  /// Bytes held by the tracker's arrays.
+  std::size_t memory_bytes() const;
 
  private:
   std::int32_t open_collision(const OpenCollision& collision, std::uint32_t pair,
                               std::uint64_t step);
   std::size_t find_events(std::size_t touching_count, std::uint64_t step);
   void handle_events(std::size_t count, const NeighbourList& list, const Particles& p,
-                     const LeesEdwardsBox& box, std::uint64_t step);
+                     const std::vector<std::uint32_t>& id, const LeesEdwardsBox& box,
+                     std::uint64_t step);
   void close_collision(std::int32_t slot, const ContactKinematics& post, bool complete,
                        std::uint64_t step);
   void add_contact(std::uint32_t i, std::uint32_t j, std::int32_t slot);

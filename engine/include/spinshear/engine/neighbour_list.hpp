@@ -25,6 +25,11 @@ class NeighbourList {
   void build(const Particles& particles, const LeesEdwardsBox& box, double delta,
              std::uint64_t step);
 
+  /// The particles in the order of the list's cells (row by row, stable within a cell): the
+  /// storage index each new position takes its particle from.
+  std::vector<std::uint32_t> cell_order(const Particles& particles,
+                                        const LeesEdwardsBox& box) const;
+
   /// True when a pair closer than the guard radius could be missing.
   bool needs_rebuild(const LeesEdwardsBox& box, std::uint64_t step) const {
     const double elapsed = box.dt() * static_cast<double>(step - build_step_);
@@ -38,6 +43,13 @@ class NeighbourList {
   std::size_t pair_count() const { return first.size(); }
   std::uint64_t build_step() const { return build_step_; }
   std::uint64_t builds() const { return builds_; }
+  /// Bytes held by the list's arrays (pairs, displacements, cells).
+  std::size_t memory_bytes() const {
+    return (first.capacity() + second.capacity() + cell_start_.capacity() +
+            cell_particles_.capacity()) *
+               sizeof(std::uint32_t) +
+           (peculiar_dx.capacity() + peculiar_dy.capacity()) * sizeof(double);
+  }
 
   std::vector<std::uint32_t> first, second;      ///< the pairs, first < second
   std::vector<double> peculiar_dx, peculiar_dy;  ///< P_i since the last build
@@ -48,6 +60,7 @@ class NeighbourList {
   std::uint64_t builds_ = 0;
 
  private:
+  std::size_t cells_per_side(double length) const;
   double guard_radius_ = 2.0;
   double skin_ = 0.3;
   std::vector<std::uint32_t> cell_start_, cell_particles_;

@@ -48,14 +48,21 @@ struct NumericalOptions {
   double skin = 0.3;  ///< Verlet skin [a]
   /// Threads of one run (OpenMP); the results are bitwise the same for every count.
   unsigned threads = 1;
+  /// Keeps the particles stored in the neighbour list's cell order, re-sorted at every list
+  /// rebuild, so that the pair loop reads memory near what it has just read (docs/engine.md).
+  /// Everything outside the engine sees the particles by id either way.
+  bool cell_order = true;
 };
 
-/// The exact engine state: restoring it continues bit for bit.
+/// The exact engine state: restoring it continues bit for bit. Particles, pairs and
+/// displacements are by particle id; `storage_ids` is the engine's storage order (the id at
+/// each storage index), which fixes the order of the sums; empty means ids in order.
 struct EngineState {
   std::uint64_t step = 0;
   Particles particles;
   std::vector<std::uint32_t> pair_first, pair_second;
   std::vector<double> peculiar_dx, peculiar_dy;
+  std::vector<std::uint32_t> storage_ids;
   double max_peculiar_sq = 0;
   std::uint64_t list_build_step = 0, list_builds = 0;
   // Collision tracking (empty when off).
@@ -72,12 +79,19 @@ class Simulation {
   const Scene& scene() const { return scene_; }
   const EffectSet& effects() const { return effects_; }
   const LeesEdwardsBox& box() const { return box_; }
-  const Particles& particles() const { return particles_; }
+  /// The particles by id (the order of the initial state or of set_particles).
+  const Particles& particles() const;
+  /// The pair list over storage indices; `storage_ids()[k]` is the id at storage index k.
   const NeighbourList& neighbour_list() const { return list_; }
+  const std::vector<std::uint32_t>& storage_ids() const { return id_; }
   const PlacementReport& placement() const { return placement_; }
   std::uint64_t step_count() const { return step_; }
   double offset() const { return box_.offset(step_); }
   std::size_t size() const { return particles_.size(); }
+
+  /// The threads of the following steps (results do not depend on it).
+  void set_threads(unsigned threads);
+  unsigned threads() const { return options_.threads; }
 
   /// Advances by `steps` plain steps.
   void advance(std::uint64_t steps);
@@ -101,6 +115,10 @@ class Simulation {
   double potential_energy() const;  ///< elastic energy of the current overlaps
   std::array<double, 2> momentum() const;
 
+  /// Bytes held by the engine's arrays (particles, ids, pair list, threads, tracker): the
+  /// memory of a run without its measurement.
+  std::size_t memory_bytes() const;
+
   EngineState save_state() const;
   /// Restores a state saved from a simulation of the same scene; throws on a mismatch.
   /// A state saved while tracking needs the sink that receives the remaining collisions.
@@ -117,15 +135,18 @@ class Simulation {
   void evaluate_forces();
   template <class Law, class Torque, class Boundary, class Tracking>
   void threaded_step();
-  void build_incidence();
   void select_kernels();
   void rebuild_list();
+  void sort_into_cell_order();
 
   Scene scene_;
   EffectSet effects_;
   NumericalOptions options_;
   LeesEdwardsBox box_;
-  Particles particles_;
+  Particles particles_;                ///< in storage order
+  std::vector<std::uint32_t> id_;      ///< the id of the particle at each storage index
+  mutable Particles particles_by_id_;  ///< what particles() returns, refreshed when stale
+  mutable bool by_id_stale_ = true;
   NeighbourList list_;
   PlacementReport placement_;
   std::uint64_t step_ = 0;
@@ -135,10 +156,10 @@ class Simulation {
   using StepFunction = void (Simulation::*)();
   StepFunction plain_step_ = nullptr, measured_step_ = nullptr, measured_forces_ = nullptr;
   std::vector<DissipatingContact> dissipating_;  ///< of the last measuring evaluation
-  // The threaded pair loop: per-pair forces and each particle's pairs (force_loop.hpp).
+  // The threaded pair loop: the particle ranges and their crossing pairs (force_loop.hpp).
   struct ThreadedForces;
   std::shared_ptr<ThreadedForces> threaded_;
-  bool incidence_stale_ = true;
+  bool partition_stale_ = true;
 };
 
 }  // namespace spinshear::engine
