@@ -16,3 +16,6 @@ target_link_libraries(spinshear_engine PUBLIC Eigen3::Eigen PRIVATE spinshear_wa
 # vectorise the integrator loops.
 find_package(OpenMP REQUIRED)
 target_link_libraries(spinshear_engine PUBLIC OpenMP::OpenMP_CXX)
+# No fused multiply-add anywhere: the AVX2 and AVX-512 paths of the particle loops must round
+# every operation as the x86-64-v2 baseline does (which has no FMA), bit for bit.
+target_compile_options(spinshear_engine PRIVATE -ffp-contract=off)

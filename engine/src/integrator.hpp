@@ -10,16 +10,26 @@
 #include "spinshear/engine/neighbour_list.hpp"
 #include "spinshear/engine/particles.hpp"
 #include "spinshear/engine/scene.hpp"
+#include "spinshear/engine/simulation.hpp"
 
 namespace spinshear::engine::integrator {
 
+/// What the drift leaves for the step: the running max of |P_i|², and whether a disk left
+/// [0, L)² or is not finite (then the re-entry pass runs).
+struct DriftResult {
+  double max_sq;
+  bool outside;
+};
+
 /// First half kick and drift (§5), fused with the peculiar displacement bookkeeping of the
-/// neighbour list, over particles [begin, end). Returns the running max of |P_i|² given `max_sq`.
+/// neighbour list and the test for disks outside the box, over particles [begin, end).
 template <bool Spins, class Torque, class Boundary>
-double kick_drift(Particles& particles, NeighbourList& list, const LeesEdwardsBox& box, double tau,
-                  std::size_t begin, std::size_t end, double max_sq) {
+[[gnu::always_inline]] inline DriftResult kick_drift_body(Particles& particles, NeighbourList& list,
+                                                          const LeesEdwardsBox& box, double tau,
+                                                          std::size_t begin, std::size_t end,
+                                                          double max_sq) {
   const double dt = box.dt(), half_dt = 0.5 * dt;
-  const double half_length = 0.5 * box.length();
+  const double length = box.length(), half_length = 0.5 * length;
   const double gamma_dot = box.gamma_dot();
   double* __restrict x = particles.x.data();
   double* __restrict y = particles.y.data();
@@ -31,8 +41,9 @@ double kick_drift(Particles& particles, NeighbourList& list, const LeesEdwardsBo
   const double* __restrict torque = particles.torque.data();
   double* __restrict px = list.peculiar_dx.data();
   double* __restrict py = list.peculiar_dy.data();
+  int outside = 0;
   // One branch-free loop that the compiler vectorises.
-#pragma omp simd reduction(max : max_sq)
+#pragma omp simd reduction(max : max_sq) reduction(| : outside)
   for (std::size_t i = begin; i < end; ++i) {
     vx[i] += fx[i] * (half_dt / kMass);
     vy[i] += fy[i] * (half_dt / kMass);
@@ -47,8 +58,10 @@ double kick_drift(Particles& particles, NeighbourList& list, const LeesEdwardsBo
     y[i] += vy[i] * dt;
     const double p_sq = px[i] * px[i] + py[i] * py[i];
     max_sq = p_sq > max_sq ? p_sq : max_sq;
+    // Written so that NaN counts as outside.
+    outside |= !((x[i] >= 0.0) & (x[i] < length) & (y[i] >= 0.0) & (y[i] < length));
   }
-  return max_sq;
+  return {max_sq, outside != 0};
 }
 
 /// Stops the run: a position (or the velocity that moved it) is not finite.
@@ -104,7 +117,8 @@ template <class Boundary>
 
 /// Second half kick (§5) over particles [begin, end).
 template <bool Spins, class Torque>
-void kick(Particles& particles, double half_dt, double tau, std::size_t begin, std::size_t end) {
+[[gnu::always_inline]] inline void kick_body(Particles& particles, double half_dt, double tau,
+                                             std::size_t begin, std::size_t end) {
   double* __restrict vx = particles.vx.data();
   double* __restrict vy = particles.vy.data();
   double* __restrict omega = particles.omega.data();
@@ -118,6 +132,59 @@ void kick(Particles& particles, double half_dt, double tau, std::size_t begin, s
     if constexpr (Spins) omega[i] += torque[i] * (half_dt / kInertia);
     if constexpr (Torque::active) omega[i] -= tau * half_dt;
   }
+}
+
+// The particle loops on each vector path (docs/engine.md, vector paths): the same body
+// compiled for x86-64-v2, AVX2 and AVX-512. The engine is built with -ffp-contract=off, so no
+// path fuses a multiply and an add: every path rounds every operation as the baseline does,
+// and the results are the same bit for bit.
+#define SPINSHEAR_PARTICLE_LOOPS(suffix, target)                                                   \
+  template <bool Spins, class Torque, class Boundary>                                              \
+  target DriftResult kick_drift_##suffix(Particles& particles, NeighbourList& list,                \
+                                         const LeesEdwardsBox& box, double tau, std::size_t begin, \
+                                         std::size_t end, double max_sq) {                         \
+    return kick_drift_body<Spins, Torque, Boundary>(particles, list, box, tau, begin, end,         \
+                                                    max_sq);                                       \
+  }                                                                                                \
+  template <bool Spins, class Torque>                                                              \
+  target void kick_##suffix(Particles& particles, double half_dt, double tau, std::size_t begin,   \
+                            std::size_t end) {                                                     \
+    kick_body<Spins, Torque>(particles, half_dt, tau, begin, end);                                 \
+  }
+SPINSHEAR_PARTICLE_LOOPS(baseline, )
+#if defined(__x86_64__)
+SPINSHEAR_PARTICLE_LOOPS(avx2, [[gnu::target("avx2")]])
+SPINSHEAR_PARTICLE_LOOPS(avx512, [[gnu::target("avx512f,prefer-vector-width=512")]])
+#endif
+#undef SPINSHEAR_PARTICLE_LOOPS
+
+template <bool Spins, class Torque, class Boundary>
+DriftResult kick_drift(VectorPath path, Particles& particles, NeighbourList& list,
+                       const LeesEdwardsBox& box, double tau, std::size_t begin, std::size_t end,
+                       double max_sq) {
+#if defined(__x86_64__)
+  if (path == VectorPath::avx512)
+    return kick_drift_avx512<Spins, Torque, Boundary>(particles, list, box, tau, begin, end,
+                                                      max_sq);
+  if (path == VectorPath::avx2)
+    return kick_drift_avx2<Spins, Torque, Boundary>(particles, list, box, tau, begin, end, max_sq);
+#endif
+  (void)path;
+  return kick_drift_baseline<Spins, Torque, Boundary>(particles, list, box, tau, begin, end,
+                                                      max_sq);
+}
+
+template <bool Spins, class Torque>
+void kick(VectorPath path, Particles& particles, double half_dt, double tau, std::size_t begin,
+          std::size_t end) {
+#if defined(__x86_64__)
+  if (path == VectorPath::avx512)
+    return kick_avx512<Spins, Torque>(particles, half_dt, tau, begin, end);
+  if (path == VectorPath::avx2)
+    return kick_avx2<Spins, Torque>(particles, half_dt, tau, begin, end);
+#endif
+  (void)path;
+  kick_baseline<Spins, Torque>(particles, half_dt, tau, begin, end);
 }
 
 }  // namespace spinshear::engine::integrator

@@ -4,9 +4,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdlib>
 #include <numeric>
 #include <sstream>
 #include <stdexcept>
+#include <string>
 
 #include "effects.hpp"
 #include "force_loop.hpp"
@@ -34,6 +36,7 @@ Simulation::Simulation(const Scene& scene, const NumericalOptions& options)
     : scene_(scene), effects_(effects_of(scene)), options_(options) {
   validate(scene_);
   set_threads(options_.threads);
+  options_.vector = resolve_vector_path(options_.vector);
   box_ = LeesEdwardsBox(scene_.box, scene_.gamma_dot, scene_.dt);
   placement_ = place_disks(scene_, particles_);
   assign_velocities(scene_, particles_);
@@ -43,6 +46,51 @@ Simulation::Simulation(const Scene& scene, const NumericalOptions& options)
   select_kernels();
   rebuild_list();
   sums_ = evaluate_forces_now();
+}
+
+bool vector_path_available(VectorPath path) {
+#if defined(__x86_64__)
+  if (path == VectorPath::avx2) return __builtin_cpu_supports("avx2");
+  if (path == VectorPath::avx512) return __builtin_cpu_supports("avx512f");
+#endif
+  return path == VectorPath::automatic || path == VectorPath::baseline;
+}
+
+const char* vector_path_name(VectorPath path) {
+  switch (path) {
+    case VectorPath::automatic:
+      return "automatic";
+    case VectorPath::baseline:
+      return "baseline";
+    case VectorPath::avx2:
+      return "avx2";
+    case VectorPath::avx512:
+      return "avx512";
+  }
+  return "unknown";
+}
+
+VectorPath resolve_vector_path(VectorPath path) {
+  if (path == VectorPath::automatic) {
+    if (const char* forced = std::getenv("SPINSHEAR_VECTOR"); forced != nullptr && *forced) {
+      const std::string value = forced;
+      path = value == "baseline" ? VectorPath::baseline
+             : value == "avx2"   ? VectorPath::avx2
+             : value == "avx512" ? VectorPath::avx512
+                                 : VectorPath::automatic;
+      if (path == VectorPath::automatic)
+        throw std::invalid_argument("SPINSHEAR_VECTOR=" + value +
+                                    ": allowed values are baseline, avx2 and avx512");
+    } else {
+      for (VectorPath widest : {VectorPath::avx512, VectorPath::avx2})
+        if (vector_path_available(widest)) return widest;
+      return VectorPath::baseline;
+    }
+  }
+  if (!vector_path_available(path))
+    throw std::invalid_argument(std::string("vector path ") + vector_path_name(path) +
+                                " (SPINSHEAR_VECTOR) is not available on this CPU");
+  return path;
 }
 
 void Simulation::set_threads(unsigned threads) {
@@ -116,14 +164,16 @@ void Simulation::step_impl() {
   }
   const std::size_t n = particles_.size();
   const double next_offset = Boundary::sheared ? box_.offset(step_ + 1) : 0.0;
-  list_.max_peculiar_sq_ = integrator::kick_drift<Law::friction, Torque, Boundary>(
-      particles_, list_, box_, scene_.tau, 0, n, list_.max_peculiar_sq_);
-  if (!integrator::reenter<Boundary>(particles_, box_, next_offset, 0, n))
+  const integrator::DriftResult drift = integrator::kick_drift<Law::friction, Torque, Boundary>(
+      options_.vector, particles_, list_, box_, scene_.tau, 0, n, list_.max_peculiar_sq_);
+  list_.max_peculiar_sq_ = drift.max_sq;
+  if (drift.outside && !integrator::reenter<Boundary>(particles_, box_, next_offset, 0, n))
     integrator::throw_non_finite(step_ + 1, box_.dt());
   ++step_;
   if (list_.needs_rebuild(box_, step_)) rebuild_list();
   evaluate_forces<Law, Boundary, Tracking, Measure>();
-  integrator::kick<Law::friction, Torque>(particles_, 0.5 * box_.dt(), scene_.tau, 0, n);
+  integrator::kick<Law::friction, Torque>(options_.vector, particles_, 0.5 * box_.dt(), scene_.tau,
+                                          0, n);
   if constexpr (Measure)
     forces::add_work<Law::friction, Law::NormalLaw::dissipative>(dissipating_, particles_, sums_);
 }
@@ -171,9 +221,11 @@ void Simulation::threaded_step() {
   {
     const auto range = static_cast<std::size_t>(omp_get_thread_num());
     const std::size_t begin = part.particle_begin[range], end = part.particle_begin[range + 1];
-    max_sq = integrator::kick_drift<Law::friction, Torque, Boundary>(particles_, list_, box_, tau,
-                                                                     begin, end, max_sq);
-    t.finite[range] = integrator::reenter<Boundary>(particles_, box_, next_offset, begin, end);
+    const integrator::DriftResult drift = integrator::kick_drift<Law::friction, Torque, Boundary>(
+        options_.vector, particles_, list_, box_, tau, begin, end, max_sq);
+    max_sq = drift.max_sq;
+    if (drift.outside)
+      t.finite[range] = integrator::reenter<Boundary>(particles_, box_, next_offset, begin, end);
   }
   if (std::find(t.finite.begin(), t.finite.end(), 0) != t.finite.end())
     integrator::throw_non_finite(step_ + 1, box_.dt());
@@ -204,7 +256,7 @@ void Simulation::threaded_step() {
         Tracking::active ? overlaps + first_pair : nullptr);
     // Untracked, a range's forces are complete here: its particles take the last kick at once.
     if constexpr (!Tracking::active)
-      integrator::kick<Law::friction, Torque>(particles_, 0.5 * box_.dt(), tau,
+      integrator::kick<Law::friction, Torque>(options_.vector, particles_, 0.5 * box_.dt(), tau,
                                               part.particle_begin[range],
                                               part.particle_begin[range + 1]);
   }
@@ -221,7 +273,7 @@ void Simulation::threaded_step() {
 #pragma omp parallel num_threads(threads)
     {
       const auto range = static_cast<std::size_t>(omp_get_thread_num());
-      integrator::kick<Law::friction, Torque>(particles_, 0.5 * box_.dt(), tau,
+      integrator::kick<Law::friction, Torque>(options_.vector, particles_, 0.5 * box_.dt(), tau,
                                               part.particle_begin[range],
                                               part.particle_begin[range + 1]);
     }

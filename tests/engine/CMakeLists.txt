@@ -14,6 +14,7 @@ add_executable(engine_tests
   energy_books_test.cpp
   threads_test.cpp
   cell_order_test.cpp
+  vector_paths_test.cpp
 )
 target_link_libraries(engine_tests PRIVATE spinshear_engine GTest::gtest_main quadmath spinshear_warnings)
 gtest_discover_tests(engine_tests DISCOVERY_TIMEOUT 60)

@@ -44,6 +44,18 @@ struct ContactSums {
   std::uint64_t contacts = 0;
 };
 
+/// The vector width of the particle loops (kicks, drift), chosen at run time; every path gives
+/// the same results bit for bit (docs/engine.md, vector paths).
+enum class VectorPath { automatic, baseline, avx2, avx512 };
+
+/// Whether this CPU runs the path (automatic and baseline always).
+bool vector_path_available(VectorPath path);
+const char* vector_path_name(VectorPath path);
+/// The path `automatic` stands for: the environment variable SPINSHEAR_VECTOR (baseline, avx2
+/// or avx512) if set, else the widest this CPU has. Throws std::invalid_argument naming the
+/// variable for an unknown value or a path this CPU lacks.
+VectorPath resolve_vector_path(VectorPath path);
+
 struct NumericalOptions {
   double skin = 0.3;  ///< Verlet skin [a]
   /// Threads of one run (OpenMP); the results are bitwise the same for every count.
@@ -52,6 +64,7 @@ struct NumericalOptions {
   /// rebuild, so that the pair loop reads memory near what it has just read (docs/engine.md).
   /// Everything outside the engine sees the particles by id either way.
   bool cell_order = true;
+  VectorPath vector = VectorPath::automatic;
 };
 
 /// The exact engine state: restoring it continues bit for bit. Particles, pairs and
@@ -92,6 +105,7 @@ class Simulation {
   /// The threads of the following steps (results do not depend on it).
   void set_threads(unsigned threads);
   unsigned threads() const { return options_.threads; }
+  VectorPath vector_path() const { return options_.vector; }
 
   /// Advances by `steps` plain steps.
   void advance(std::uint64_t steps);
