@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
+#include <cstring>
 #include <vector>
 
 #include "spinshear/engine/box.hpp"
@@ -111,10 +112,99 @@ inline bool touching_contact(const LeesEdwardsBox& box, const double* __restrict
   return true;
 }
 
+// The pair filter: which listed pairs touch. Most listed pairs do not (at ν = 0.7 about one
+// in a hundred touches), so the loop first computes every pair's image separation and d² in a
+// branch-free pass that the compiler vectorises (with gathers on the wide paths), and then
+// takes the touching pairs in list order. The separation is the one of LeesEdwardsBox::image,
+// operation for operation (the selects only pick the branch), so the test d² < (2a)² decides
+// exactly as the scalar loop's, and the forces, their order and their sums are unchanged.
+template <bool Sheared>
+[[gnu::always_inline]] inline void touch_flags_body(
+    const LeesEdwardsBox& box, const double* __restrict x, const double* __restrict y,
+    const std::uint32_t* __restrict first, const std::uint32_t* __restrict second, double delta,
+    std::size_t begin, std::size_t end, std::uint8_t* __restrict flags) {
+  const double length = box.length(), half = 0.5 * length;
+  const double inverse_length = 1.0 / length;
+  constexpr double contact_sq = kContactDistance * kContactDistance;
+#pragma omp simd
+  for (std::size_t p = begin; p < end; ++p) {
+    const std::uint32_t i = first[p], j = second[p];
+    double dx = x[j] - x[i], dy = y[j] - y[i];
+    // a − (−b) = a + b and a − 0 = a exactly: the shifts are image's additions.
+    const double sign =
+        static_cast<double>(static_cast<int>(dy > half) - static_cast<int>(dy < -half));
+    dy -= sign * length;
+    if constexpr (Sheared) dx -= sign * delta;
+    dx -= length * std::rint(dx * inverse_length);
+    flags[p] = static_cast<std::uint8_t>((dx * dx + dy * dy) < contact_sq);
+  }
+}
+
+#define SPINSHEAR_TOUCH_FLAGS(suffix, target)                                                   \
+  template <bool Sheared>                                                                       \
+  target void touch_flags_##suffix(const LeesEdwardsBox& box, const double* x, const double* y, \
+                                   const std::uint32_t* first, const std::uint32_t* second,     \
+                                   double delta, std::size_t begin, std::size_t end,            \
+                                   std::uint8_t* flags) {                                       \
+    touch_flags_body<Sheared>(box, x, y, first, second, delta, begin, end, flags);              \
+  }
+SPINSHEAR_TOUCH_FLAGS(baseline, )
+#if defined(__x86_64__)
+SPINSHEAR_TOUCH_FLAGS(avx2, [[gnu::target("arch=x86-64-v3,tune=skylake")]])
+SPINSHEAR_TOUCH_FLAGS(avx512,
+                      [[gnu::target("arch=x86-64-v4,tune=skylake-avx512,prefer-vector-width=512")]])
+#endif
+#undef SPINSHEAR_TOUCH_FLAGS
+
+/// Scratch of the pair filter: a flag per listed pair and the touching pairs in list order.
+struct PairScratch {
+  VectorPath path = VectorPath::baseline;
+  std::vector<std::uint8_t> flags;
+  std::vector<std::uint32_t> touching;
+  void reserve(std::size_t pairs) {
+    if (flags.size() < pairs) flags.resize(pairs);
+    if (touching.size() < pairs) touching.resize(pairs);
+  }
+};
+
+/// The touching pairs of [begin, end) in list order into `out`; returns their count.
+template <class Boundary>
+std::size_t touching_pairs(VectorPath path, const LeesEdwardsBox& box, const Particles& particles,
+                           const NeighbourList& list, double delta, std::size_t begin,
+                           std::size_t end, std::uint8_t* flags, std::uint32_t* out) {
+  const double* x = particles.x.data();
+  const double* y = particles.y.data();
+  const std::uint32_t* first = list.first.data();
+  const std::uint32_t* second = list.second.data();
+  constexpr bool sheared = Boundary::sheared;
+#if defined(__x86_64__)
+  if (path == VectorPath::avx512)
+    touch_flags_avx512<sheared>(box, x, y, first, second, delta, begin, end, flags);
+  else if (path == VectorPath::avx2)
+    touch_flags_avx2<sheared>(box, x, y, first, second, delta, begin, end, flags);
+  else
+#endif
+    touch_flags_baseline<sheared>(box, x, y, first, second, delta, begin, end, flags);
+  // Eight flags (0 or 1) at a time: most words are zero.
+  std::size_t count = 0, p = begin;
+  for (; p + 8 <= end; p += 8) {
+    std::uint64_t word;
+    std::memcpy(&word, flags + p, sizeof word);
+    while (word != 0) {
+      out[count++] =
+          static_cast<std::uint32_t>(p + static_cast<std::size_t>(__builtin_ctzll(word)) / 8);
+      word &= word - 1;
+    }
+  }
+  for (; p < end; ++p)
+    if (flags[p]) out[count++] = static_cast<std::uint32_t>(p);
+  return count;
+}
+
 template <class Law, class Boundary, class... Observers>
 void accumulate(const typename Law::Params& law_params, Particles& particles,
                 const NeighbourList& list, const LeesEdwardsBox& the_box, double delta,
-                Observers&... observers) {
+                PairScratch& scratch, Observers&... observers) {
   // Local copies: the stores into the force arrays cannot alias them, so the loop keeps the
   // box and the law's parameters in registers.
   const LeesEdwardsBox box = the_box;
@@ -135,7 +225,12 @@ void accumulate(const typename Law::Params& law_params, Particles& particles,
   const std::uint32_t* __restrict first = list.first.data();
   const std::uint32_t* __restrict second = list.second.data();
   const std::size_t pairs = list.pair_count();
-  for (std::size_t p = 0; p < pairs; ++p) {
+  scratch.reserve(pairs);
+  const std::size_t touching =
+      touching_pairs<Boundary>(scratch.path, box, particles, list, delta, 0, pairs,
+                               scratch.flags.data(), scratch.touching.data());
+  for (std::size_t k = 0; k < touching; ++k) {
+    const std::uint32_t p = scratch.touching[k];
     const std::uint32_t i = first[p], j = second[p];
     Separation s{};
     ContactGeometry g{};
@@ -251,9 +346,9 @@ void evaluate_crossing(const typename Law::Params& law_params, const Particles& 
 template <class Law, class Boundary, bool Track>
 std::size_t accumulate_range(const typename Law::Params& law_params, Particles& particles,
                              const NeighbourList& list, const LeesEdwardsBox& the_box, double delta,
-                             const PairPartition& part, std::size_t range,
-                             std::uint32_t* __restrict touching_pairs,
-                             double* __restrict touching_overlaps) {
+                             const PairPartition& part, std::size_t range, PairScratch& scratch,
+                             std::uint32_t* __restrict tracked_pairs,
+                             double* __restrict tracked_overlaps) {
   const LeesEdwardsBox box = the_box;
   const typename Law::Params params = law_params;
   const double* __restrict x = particles.x.data();
@@ -277,18 +372,27 @@ std::size_t accumulate_range(const typename Law::Params& law_params, Particles& 
   }
   const std::uint32_t* __restrict first = list.first.data();
   const std::uint32_t* __restrict second = list.second.data();
+  // The range's touching pairs (its stretch of the shared scratch); a crossing pair's slot is
+  // the first crossing pair at or after it.
+  const std::size_t pair_begin = part.pair_begin[range];
+  std::uint32_t* const touching = scratch.touching.data() + pair_begin;
+  const std::size_t touching_count =
+      touching_pairs<Boundary>(scratch.path, box, particles, list, delta, pair_begin,
+                               part.pair_begin[range + 1], scratch.flags.data(), touching);
   std::size_t crossing = part.crossing_begin[range], count = 0;
-  for (std::size_t p = part.pair_begin[range]; p < part.pair_begin[range + 1]; ++p) {
+  for (std::size_t k = 0; k < touching_count; ++k) {
+    const std::uint32_t p = touching[k];
     const std::uint32_t i = first[p], j = second[p];
     if (j >= end) [[unlikely]] {
-      const std::size_t c = crossing++;
+      while (part.crossing_pair[crossing] < p) ++crossing;
+      const std::size_t c = crossing;
       if (!part.touching[c]) continue;
       if constexpr (Law::friction) torque[i] += part.torque[c];
       fx[i] -= part.fx[c];
       fy[i] -= part.fy[c];
       if constexpr (Track) {
-        touching_pairs[count] = static_cast<std::uint32_t>(p);
-        touching_overlaps[count++] = part.overlap[c];
+        tracked_pairs[count] = static_cast<std::uint32_t>(p);
+        tracked_overlaps[count++] = part.overlap[c];
       }
       continue;
     }
@@ -305,8 +409,8 @@ std::size_t accumulate_range(const typename Law::Params& law_params, Particles& 
     fx[i] -= f.force_x;
     fy[i] -= f.force_y;
     if constexpr (Track) {
-      touching_pairs[count] = static_cast<std::uint32_t>(p);
-      touching_overlaps[count++] = g.overlap;
+      tracked_pairs[count] = static_cast<std::uint32_t>(p);
+      tracked_overlaps[count++] = g.overlap;
     }
   }
   return count;

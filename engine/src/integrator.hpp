@@ -153,8 +153,9 @@ template <bool Spins, class Torque>
   }
 SPINSHEAR_PARTICLE_LOOPS(baseline, )
 #if defined(__x86_64__)
-SPINSHEAR_PARTICLE_LOOPS(avx2, [[gnu::target("avx2")]])
-SPINSHEAR_PARTICLE_LOOPS(avx512, [[gnu::target("avx512f,prefer-vector-width=512")]])
+SPINSHEAR_PARTICLE_LOOPS(avx2, [[gnu::target("arch=x86-64-v3,tune=skylake")]])
+SPINSHEAR_PARTICLE_LOOPS(
+    avx512, [[gnu::target("arch=x86-64-v4,tune=skylake-avx512,prefer-vector-width=512")]])
 #endif
 #undef SPINSHEAR_PARTICLE_LOOPS
 

@@ -37,6 +37,8 @@ Simulation::Simulation(const Scene& scene, const NumericalOptions& options)
   validate(scene_);
   set_threads(options_.threads);
   options_.vector = resolve_vector_path(options_.vector);
+  scratch_ = std::make_shared<forces::PairScratch>();
+  scratch_->path = options_.vector;
   box_ = LeesEdwardsBox(scene_.box, scene_.gamma_dot, scene_.dt);
   placement_ = place_disks(scene_, particles_);
   assign_velocities(scene_, particles_);
@@ -50,8 +52,10 @@ Simulation::Simulation(const Scene& scene, const NumericalOptions& options)
 
 bool vector_path_available(VectorPath path) {
 #if defined(__x86_64__)
-  if (path == VectorPath::avx2) return __builtin_cpu_supports("avx2");
-  if (path == VectorPath::avx512) return __builtin_cpu_supports("avx512f");
+  // The wide paths are compiled for the x86-64-v3 and -v4 levels (AVX2 with FMA, BMI2, ...;
+  // AVX-512 F, BW, CD, DQ, VL).
+  if (path == VectorPath::avx2) return __builtin_cpu_supports("x86-64-v3");
+  if (path == VectorPath::avx512) return __builtin_cpu_supports("x86-64-v4");
 #endif
   return path == VectorPath::automatic || path == VectorPath::baseline;
 }
@@ -187,13 +191,14 @@ void Simulation::evaluate_forces() {
   dissipating_.clear();
   forces::MeasuringObserver<Law> measuring{params, {}, &dissipating_};
   if constexpr (Measure && Tracking::active)
-    forces::accumulate<Law, Boundary>(params, particles_, list_, box_, delta, tracking, measuring);
+    forces::accumulate<Law, Boundary>(params, particles_, list_, box_, delta, *scratch_, tracking,
+                                      measuring);
   else if constexpr (Measure)
-    forces::accumulate<Law, Boundary>(params, particles_, list_, box_, delta, measuring);
+    forces::accumulate<Law, Boundary>(params, particles_, list_, box_, delta, *scratch_, measuring);
   else if constexpr (Tracking::active)
-    forces::accumulate<Law, Boundary>(params, particles_, list_, box_, delta, tracking);
+    forces::accumulate<Law, Boundary>(params, particles_, list_, box_, delta, *scratch_, tracking);
   else
-    forces::accumulate<Law, Boundary>(params, particles_, list_, box_, delta);
+    forces::accumulate<Law, Boundary>(params, particles_, list_, box_, delta, *scratch_);
   if constexpr (Tracking::active)
     tracker_.end_step(tracking.count, list_, particles_, id_, box_, step_);
   if constexpr (Measure) sums_ = measuring.sums;
@@ -244,6 +249,7 @@ void Simulation::threaded_step() {
   std::uint32_t* const touching = Tracking::active ? tracker_.touching_pairs() : nullptr;
   double* const overlaps = Tracking::active ? tracker_.touching_overlaps() : nullptr;
   t.touching_counts.assign(static_cast<std::size_t>(threads), 0);
+  scratch_->reserve(pairs);
 #pragma omp parallel num_threads(threads)
   {
     const auto range = static_cast<std::size_t>(omp_get_thread_num());
@@ -251,7 +257,7 @@ void Simulation::threaded_step() {
 #pragma omp barrier
     const std::size_t first_pair = part.pair_begin[range];
     t.touching_counts[range] = forces::accumulate_range<Law, Boundary, Tracking::active>(
-        params, particles_, list_, box_, delta, part, range,
+        params, particles_, list_, box_, delta, part, range, *scratch_,
         Tracking::active ? touching + first_pair : nullptr,
         Tracking::active ? overlaps + first_pair : nullptr);
     // Untracked, a range's forces are complete here: its particles take the last kick at once.

@@ -18,6 +18,10 @@
 
 namespace spinshear::engine {
 
+namespace forces {
+struct PairScratch;
+}
+
 /// A contact whose friction or dashpot does work, kept on measuring steps: its geometry at the
 /// force evaluation and its dissipative forces (the energy books of physics.md §6).
 struct DissipatingContact {
@@ -173,6 +177,7 @@ class Simulation {
   // The threaded pair loop: the particle ranges and their crossing pairs (force_loop.hpp).
   struct ThreadedForces;
   std::shared_ptr<ThreadedForces> threaded_;
+  std::shared_ptr<forces::PairScratch> scratch_;  ///< the pair filter's flags (force_loop.hpp)
   bool partition_stale_ = true;
 };
 
