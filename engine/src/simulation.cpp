@@ -35,12 +35,12 @@ struct Simulation::ThreadedForces {
 Simulation::Simulation(const Scene& scene, const NumericalOptions& options)
     : scene_(scene), effects_(effects_of(scene)), options_(options) {
   validate(scene_);
-  set_threads(options_.threads);
   options_.vector = resolve_vector_path(options_.vector);
   scratch_ = std::make_shared<forces::PairScratch>();
   scratch_->path = options_.vector;
   box_ = LeesEdwardsBox(scene_.box, scene_.gamma_dot, scene_.dt);
   placement_ = place_disks(scene_, particles_);
+  set_threads(options_.threads);
   assign_velocities(scene_, particles_);
   id_.resize(particles_.size());
   std::iota(id_.begin(), id_.end(), 0u);
@@ -100,8 +100,11 @@ VectorPath resolve_vector_path(VectorPath path) {
 void Simulation::set_threads(unsigned threads) {
   if (threads < 1) throw std::invalid_argument("threads must be >= 1, got 0");
   options_.threads = threads;
-  if (threads > 1 && threaded_ == nullptr) threaded_ = std::make_shared<ThreadedForces>();
-  if (threads == 1) threaded_.reset();
+  const std::size_t useful = std::max<std::size_t>(
+      1, particles_.size() / std::max<std::size_t>(1, options_.particles_per_thread));
+  const bool threaded = std::min<std::size_t>(threads, useful) > 1;
+  if (threaded && threaded_ == nullptr) threaded_ = std::make_shared<ThreadedForces>();
+  if (!threaded) threaded_.reset();
   partition_stale_ = true;
 }
 
@@ -213,8 +216,10 @@ void Simulation::threaded_step() {
   ThreadedForces& t = *threaded_;
   forces::PairPartition& part = t.partition;
   const std::size_t n = particles_.size();
+  const std::size_t ranges = std::clamp<std::size_t>(
+      n / std::max<std::size_t>(1, options_.particles_per_thread), 1, options_.threads);
   if (partition_stale_) {
-    part.build(list_, n, options_.threads);
+    part.build(list_, n, ranges);
     partition_stale_ = false;
   }
   const int threads = static_cast<int>(part.ranges());
@@ -238,7 +243,7 @@ void Simulation::threaded_step() {
   ++step_;
   if (list_.needs_rebuild(box_, step_)) rebuild_list();
   if (partition_stale_) {
-    part.build(list_, n, options_.threads);
+    part.build(list_, n, ranges);
     partition_stale_ = false;
   }
 

@@ -49,6 +49,7 @@ Outcome run(const Scene& s, unsigned threads, std::uint64_t pause_at = 0,
     hooks.should_pause = [pause_at](std::uint64_t step) { return step >= pause_at; };
   NumericalOptions options;
   options.threads = threads;
+  options.particles_per_thread = 1;  // the threaded path even in this small box
   Simulation sim(s, options);
   Measurement measurement(sim);
   if (run_protocol(sim, measurement, protocol, hooks)) {

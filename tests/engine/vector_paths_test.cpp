@@ -38,6 +38,7 @@ Outcome run(VectorPath path, unsigned threads) {
   NumericalOptions options;
   options.vector = path;
   options.threads = threads;
+  options.particles_per_thread = 1;  // the threaded path even in this small box
   Simulation sim(s, options);
   EXPECT_EQ(sim.vector_path(), path);
   Recorder recorder;

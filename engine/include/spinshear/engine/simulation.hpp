@@ -69,6 +69,9 @@ struct NumericalOptions {
   /// Everything outside the engine sees the particles by id either way.
   bool cell_order = true;
   VectorPath vector = VectorPath::automatic;
+  /// Each thread takes at least this many particles (a thread with fewer costs more in its
+  /// barriers than it saves): N particles use at most N / particles_per_thread threads.
+  std::size_t particles_per_thread = 2048;
 };
 
 /// The exact engine state: restoring it continues bit for bit. Particles, pairs and
