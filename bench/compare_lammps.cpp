@@ -1,11 +1,17 @@
-// Runs the reference scene in spinshear and in LAMMPS from the same state, one core each,
-// and prints both rates and their ratio. Called by bench/compare_lammps.sh.
+// The benchmark table of docs/engine.md: spinshear on 1 and 2 threads next to LAMMPS serial
+// and LAMMPS on 2 MPI ranks, from the same state, for N = 1e3 … 1e6 at ν = 0.1, 0.7, 0.8,
+// all in one run. Called by bench/compare_lammps.sh.
 //
-// The scene: ν = 0.7, μ = 0.3, γ̇ = 1e-3, τ̃ = 0, L = 200 (N = 8913), Δt = 0.01. LAMMPS:
-// pair gran/hooke with k_n = 1, no normal damping, tangential damping m_eff γ_t = m*/Δt so
-// that its cap min(μ F_n, m_eff γ_t |v_t|) is our capped rule; fix nve/sphere disc;
-// fix deform xy erate remap v (Lees–Edwards); fix enforce2d.
+// The scene: μ = 0.3, γ̇ = 1e-3, τ̃ = 0, Δt = 0.01, L = √(N π / ν). LAMMPS: pair gran/hooke
+// with k_n = 1, no normal damping, tangential damping m_eff γ_t = m*/Δt so that its cap
+// min(μ F_n, m_eff γ_t |v_t|) is our capped rule; fix nve/sphere disc; fix deform xy erate
+// remap v (Lees–Edwards); fix enforce2d; neighbor skin 0.3 as ours.
+//
+// Usage: compare_lammps [seconds per case, default 2] [work dir] [lmp] [mpirun command]
+// Each case runs about that long at 1e8 particle-steps/s (LAMMPS a third of the steps).
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <fstream>
@@ -13,6 +19,7 @@
 #include <regex>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "reference_scene.hpp"
 #include "spinshear/engine/simulation.hpp"
@@ -53,62 +60,120 @@ void write_lammps_input(const Scene& s, const std::string& data, const std::stri
      << " remap v\n"
      << "fix plane all enforce2d\nthermo " << steps << "\nrun " << steps << "\n";
 }
+
+std::string read_file(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream text;
+  text << in.rdbuf();
+  return text.str();
+}
+
+std::string command_output(const std::string& command) {
+  std::string out;
+  if (FILE* pipe = popen(command.c_str(), "r")) {
+    char buffer[256];
+    while (std::fgets(buffer, sizeof buffer, pipe) != nullptr) out += buffer;
+    pclose(pipe);
+  }
+  while (!out.empty() && (out.back() == '\n' || out.back() == ' ')) out.pop_back();
+  return out;
+}
+
+double load_average() {
+  double one = 0;
+  std::ifstream("/proc/loadavg") >> one;
+  return one;
+}
+
+// LAMMPS's rate in atom-steps/s: `launcher` is empty (serial) or the mpirun prefix.
+double lammps_rate(const std::string& dir, const std::string& launcher, const std::string& lmp,
+                   int procs) {
+  const std::string command = "cd " + dir + " && OMP_NUM_THREADS=1 " + launcher + " " + lmp +
+                              " -in in.spinshear -log none -echo none > lammps.out 2>&1";
+  if (std::system(command.c_str()) != 0) {
+    std::cerr << "LAMMPS failed: " << command << "; see " << dir << "/lammps.out\n";
+    std::exit(1);
+  }
+  const std::string content = read_file(dir + "/lammps.out");
+  std::smatch match;
+  const std::regex loop(
+      R"(Loop time of ([0-9.eE+-]+) on ([0-9]+) procs for ([0-9]+) steps with ([0-9]+) atoms)");
+  if (!std::regex_search(content, match, loop) || std::stoi(match[2]) != procs) {
+    std::cerr << "could not read LAMMPS's loop time on " << procs << " procs; see " << dir
+              << "/lammps.out\n";
+    std::exit(1);
+  }
+  return std::stod(match[3]) * std::stod(match[4]) / std::stod(match[1]);
+}
+
+double our_rate(Simulation& sim, std::uint64_t steps) {
+  const auto start = std::chrono::steady_clock::now();
+  sim.advance(steps);
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return static_cast<double>(steps) * static_cast<double>(sim.size()) / seconds;
+}
+
+struct Row {
+  double nu;
+  std::size_t n;
+  std::uint64_t steps, lammps_steps;
+  double one, two, lammps_one, lammps_two, load;
+};
 }  // namespace
 
 int main(int argc, char** argv) {
-  const std::uint64_t steps = argc > 1 ? std::strtoull(argv[1], nullptr, 10) : 20000;
+  const double seconds = argc > 1 ? std::atof(argv[1]) : 2.0;
   const std::string dir = argc > 2 ? argv[2] : "/tmp/spinshear-lammps";
   const std::string lmp = argc > 3 ? argv[3] : "lmp";
+  const std::string mpirun =
+      argc > 4 ? argv[4] : "mpirun -np 2 --allow-run-as-root --oversubscribe";
   std::system(("mkdir -p " + dir).c_str());
-
-  const Scene s = spinshear::bench::reference_scene(2011);
-  Simulation sim(s);
-  std::fprintf(stderr, "warming up 20000 steps from the lattice start ...\n");
-  sim.advance(20000);
-  write_lammps_data(sim, dir + "/state.data");
-
-  const auto start = std::chrono::steady_clock::now();
-  sim.advance(steps);
-  const double ours =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  const double our_rate = static_cast<double>(steps) * static_cast<double>(sim.size()) / ours;
-
-  double best_rate = 0, best_skin = 0;
-  for (double skin : {0.3, 0.4}) {
-    write_lammps_input(s, dir + "/state.data", dir + "/in.spinshear", steps, skin);
-    const std::string command = "cd " + dir + " && OMP_NUM_THREADS=1 " + lmp +
-                                " -in in.spinshear -log none -echo none > lammps.out 2>&1";
-    if (std::system(command.c_str()) != 0) {
-      std::cerr << "LAMMPS failed; see " << dir << "/lammps.out\n";
-      return 1;
+  std::printf("machine: %s, %s logical CPUs; load average %.2f at the start; %s\n",
+              command_output("lscpu | sed -n 's/^Model name: *//p'").c_str(),
+              command_output("nproc").c_str(), load_average(),
+              command_output("date -u '+%Y-%m-%d %H:%M UTC'").c_str());
+  std::printf("%5s %8s %7s %7s | %10s %10s %5s | %10s %10s | %7s %7s\n", "nu", "N", "steps",
+              "lmp st", "ss 1 thr", "ss 2 thr", "2/1", "LAMMPS 1", "LAMMPS -np2", "ss1/L1",
+              "ss2/L2");
+  std::fflush(stdout);
+  std::vector<Row> rows;
+  for (double nu : {0.1, 0.7, 0.8})
+    for (double count : {1e3, 1e4, 1e5, 1e6}) {
+      Scene s = spinshear::bench::reference_scene(2011);
+      s.nu = nu;
+      s.box = std::sqrt(count * M_PI / nu);
+      Simulation sim(s);
+      const auto n = static_cast<double>(sim.size());
+      sim.advance(static_cast<std::uint64_t>(std::clamp(4e7 / n, 200.0, 20000.0)));
+      write_lammps_data(sim, dir + "/state.data");
+      const EngineState state = sim.save_state();
+      Row row{nu, sim.size(), 0, 0, 0, 0, 0, 0, load_average()};
+      row.steps = static_cast<std::uint64_t>(std::max(100.0, seconds * 1e8 / n));
+      row.lammps_steps = std::max<std::uint64_t>(50, row.steps / 3);
+      row.one = our_rate(sim, row.steps);
+      sim.restore_state(state);
+      sim.set_threads(2);
+      row.two = our_rate(sim, row.steps);
+      write_lammps_input(s, dir + "/state.data", dir + "/in.spinshear", row.lammps_steps, 0.3);
+      row.lammps_one = lammps_rate(dir, "", lmp, 1);
+      row.lammps_two = lammps_rate(dir, mpirun, lmp, 2);
+      row.load = 0.5 * (row.load + load_average());
+      std::printf("%5.1f %8zu %7llu %7llu | %10.3g %10.3g %5.2f | %10.3g %10.3g | %7.2f %7.2f\n",
+                  nu, row.n, static_cast<unsigned long long>(row.steps),
+                  static_cast<unsigned long long>(row.lammps_steps), row.one, row.two,
+                  row.two / row.one, row.lammps_one, row.lammps_two, row.one / row.lammps_one,
+                  row.two / row.lammps_two);
+      std::fflush(stdout);
+      rows.push_back(row);
     }
-    std::ifstream log(dir + "/lammps.out");
-    std::stringstream text;
-    text << log.rdbuf();
-    std::smatch match;
-    const std::string content = text.str();
-    if (!std::regex_search(
-            content, match,
-            std::regex(
-                R"(Loop time of ([0-9.eE+-]+) on 1 procs for ([0-9]+) steps with ([0-9]+) atoms)"))) {
-      std::cerr << "could not read LAMMPS's loop time; see " << dir << "/lammps.out\n";
-      return 1;
-    }
-    const double seconds = std::stod(match[1]);
-    const double rate = static_cast<double>(steps) * std::stod(match[3]) / seconds;
-    std::printf("LAMMPS skin %.1f: %.3f s for %llu steps, %.3g atom-steps/s\n", skin, seconds,
-                static_cast<unsigned long long>(steps), rate);
-    if (rate > best_rate) {
-      best_rate = rate;
-      best_skin = skin;
-    }
-  }
-  std::printf("\n%-28s %14s\n", "code (1 core)", "particle-steps/s");
-  std::printf("%-28s %14.3g\n", "spinshear (skin 0.3)", our_rate);
-  char label[64];
-  std::snprintf(label, sizeof label, "LAMMPS gran/hooke (skin %.1f)", best_skin);
-  std::printf("%-28s %14.3g\n", label, best_rate);
-  std::printf("ratio spinshear / LAMMPS: %.2f  (N = %zu, %llu steps each, same state)\n",
-              our_rate / best_rate, sim.size(), static_cast<unsigned long long>(steps));
+  std::printf("\nload average %.2f at the end. Markdown (particle-steps/s):\n\n", load_average());
+  std::printf(
+      "| ν | N | spinshear 1 thread | 2 threads | 2/1 | LAMMPS serial | LAMMPS -np 2 | "
+      "ss 1 / LAMMPS 1 | ss 2 / LAMMPS 2 | load |\n|---|---|---|---|---|---|---|---|---|---|\n");
+  for (const Row& r : rows)
+    std::printf("| %.1f | %zu | %.3g | %.3g | %.2f | %.3g | %.3g | %.2f | %.2f | %.1f |\n", r.nu,
+                r.n, r.one, r.two, r.two / r.one, r.lammps_one, r.lammps_two, r.one / r.lammps_one,
+                r.two / r.lammps_two, r.load);
   return 0;
 }

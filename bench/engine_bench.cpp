@@ -1,8 +1,10 @@
 // Particle-steps per second of the engine, one thread (issue: engine benchmark).
 // The reference scene ν = 0.7, μ = 0.3, γ̇ = 1e-3, τ̃ = 0, L = 200, Δt = 0.01; the same with
-// each effect switched off in turn; and N from 1e3 to 1e5 at ν = 0.7.
+// each effect switched off in turn; N from 1e3 to 1e6 at ν = 0.7 on 1 and 2 threads, with the
+// engine's memory per particle; and the cost of a mixed state with and without cell order.
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "reference_scene.hpp"
@@ -15,9 +17,10 @@ using spinshear::engine::Simulation;
 using spinshear::bench::reference_scene;
 
 void run_scene(benchmark::State& state, const Scene& scene, std::uint64_t warmup = 2000,
-               unsigned threads = 1) {
+               unsigned threads = 1, bool cell_order = true) {
   spinshear::engine::NumericalOptions options;
   options.threads = threads;
+  options.cell_order = cell_order;
   Simulation sim(scene, options);
   sim.advance(warmup);  // leave the lattice start behind
   for (auto _ : state) sim.advance(100);
@@ -28,15 +31,18 @@ void run_scene(benchmark::State& state, const Scene& scene, std::uint64_t warmup
       benchmark::Counter(particle_steps, benchmark::Counter::kIsRate);
   state.counters["pairs_per_particle"] =
       static_cast<double>(sim.neighbour_list().pair_count()) / static_cast<double>(sim.size());
+  state.counters["bytes_per_particle"] =
+      static_cast<double>(sim.memory_bytes()) / static_cast<double>(sim.size());
 }
 
 void BM_Reference(benchmark::State& state) {
   run_scene(state, reference_scene());
 }
-// After a strain of 1 the memory order of the particles no longer follows space: the cost
-// of a well-mixed state, as in a long run.
+// After a strain of 1 the ids of the particles no longer follow space: the cost of a
+// well-mixed state, as in a long run, kept in cell order (1) or stored by id (0).
 void BM_ReferenceAfterStrain1(benchmark::State& state) {
-  run_scene(state, reference_scene(), 100000);
+  run_scene(state, reference_scene(), 100000, 1, state.range(0) != 0);
+  state.counters["cell_order"] = static_cast<double>(state.range(0));
 }
 void BM_NoFriction(benchmark::State& state) {
   Scene s = reference_scene();
@@ -81,21 +87,30 @@ void BM_ReferenceThreads(benchmark::State& state) {
   run_scene(state, reference_scene(), 2000, static_cast<unsigned>(state.range(0)));
   state.counters["threads"] = static_cast<double>(state.range(0));
 }
+// N from 1e3 to 1e6 on 1 and 2 threads at ν = 0.1, 0.7, 0.8 (arguments N, threads, 100 ν),
+// after a warm-up of 2e7 particle-steps (200 to 2000 steps).
 void BM_Size(benchmark::State& state) {
   Scene s = reference_scene();
-  s.box = std::sqrt(static_cast<double>(state.range(0)) * M_PI / s.nu);
-  run_scene(state, s);
+  const auto n = static_cast<double>(state.range(0));
+  s.nu = static_cast<double>(state.range(2)) / 100.0;
+  s.box = std::sqrt(n * M_PI / s.nu);
+  const auto warmup = static_cast<std::uint64_t>(std::clamp(2e7 / n, 200.0, 2000.0));
+  run_scene(state, s, warmup, static_cast<unsigned>(state.range(1)));
+  state.counters["threads"] = static_cast<double>(state.range(1));
+  state.counters["nu"] = s.nu;
 }
 }  // namespace
 
 BENCHMARK(BM_Reference)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_ReferenceAfterStrain1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_ReferenceAfterStrain1)->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_NoFriction)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_NoShear)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_WithTorque)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SignFriction)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_TrackingCollisions)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ReferenceThreads)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
-BENCHMARK(BM_Size)->Arg(1000)->Arg(3000)->Arg(10000)->Arg(30000)->Arg(100000)->Unit(
-    benchmark::kMillisecond);
+BENCHMARK(BM_Size)
+    ->ArgsProduct({{1000, 10000, 100000, 1000000}, {1, 2}, {70, 10, 80}})
+    ->Unit(benchmark::kMillisecond)
+    ->UseRealTime();
 BENCHMARK_MAIN();

@@ -16,6 +16,7 @@ packages=(
   help2man                        # the man pages, from the --help texts
   python3-pandas poppler-utils   # docs/python.md and its test; pdfinfo checks `tables --format pdf`
   lammps                          # the LAMMPS checks of tests/interchange (lmp)
+  openmpi-bin valgrind            # bench/compare_lammps.sh (mpirun -np 2 lmp); bench/kernel_profile
   slurmctld slurmd slurm-client   # the one-node Slurm of the backend tests (scripts/slurm-local.sh)
   slurmdbd mariadb-server          # its accounting, for sacct (scripts/slurm-local.sh)
   "$@"
