@@ -1,7 +1,8 @@
 #include "plan_disk.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
-#include <cstdio>
 
 #include "spinshear/runner/disk_estimate.hpp"
 #include "spinshear/schema/parameters.hpp"
@@ -13,16 +14,13 @@ void print_disk_plan(std::ostream& out, const runner::Campaign& campaign) {
   double largest = 0;
   for (const auto& run : campaign.runs)
     largest = std::max(largest, runner::estimate_disk(run).run_store_bytes);
-  char line[320];
-  std::snprintf(line, sizeof line,
-                "\ndisk: about %s in the run stores (the largest %s), %s more in the merged "
-                "campaign.sqlite (%.3g collisions, %.3g samples; %.0f B a collision in a store, "
-                "%.0f B more merged; `merge --prune` removes the stores once merged)\n",
-                schema::memory_text(total.run_store_bytes).c_str(),
-                schema::memory_text(largest).c_str(),
-                schema::memory_text(total.merged_bytes).c_str(), total.collisions, total.samples,
-                runner::kBytesPerCollision, runner::kIndexBytesPerCollision);
-  out << line;
+  out << fmt::format(
+      "\ndisk: about {} in the run stores (the largest {}), {} more in the merged "
+      "campaign.sqlite ({:.3g} collisions, {:.3g} samples; {:.0f} B a collision in a store, "
+      "{:.0f} B more merged; `merge --prune` removes the stores once merged)\n",
+      schema::memory_text(total.run_store_bytes), schema::memory_text(largest),
+      schema::memory_text(total.merged_bytes), total.collisions, total.samples,
+      runner::kBytesPerCollision, runner::kIndexBytesPerCollision);
 }
 
 nlohmann::json disk_plan_json(const runner::Campaign& campaign) {

@@ -279,7 +279,9 @@ LocalReport run_local(const Campaign& campaign, const CampaignDir& dir,
       const PlannedRun& run = campaign.runs[child.index];
       const double seconds = seconds_between(child.started, now);
       p.running.push_back({&run, child.step, child.first_step, child.total_steps, seconds});
-      if (child.step > child.first_step) {
+      // Under a second, a run's clock is mostly its start-up (process, store, placement): it
+      // would scale every estimate up many times, so the cost model stands until then.
+      if (child.step > child.first_step && seconds >= 1.0) {
         observed_seconds += seconds;
         observed_estimate += estimate(run) * fraction(run, child.first_step, child.step);
       }

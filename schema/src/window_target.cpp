@@ -1,5 +1,7 @@
 #include "spinshear/schema/window_target.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -148,10 +150,9 @@ bool all_met(const std::vector<TargetProgress>& progress) {
 std::string progress_text(const std::vector<TargetProgress>& progress) {
   std::string text;
   for (const TargetProgress& p : progress) {
-    char line[128];
-    std::snprintf(line, sizeof line, "%s %.3g/%.3g%s", p.observable.c_str(), p.error, p.target,
-                  p.met() ? " met" : (p.converged ? "" : " (not converged)"));
-    text += (text.empty() ? "" : ", ") + std::string(line);
+    text += (text.empty() ? "" : ", ") +
+            fmt::format("{} {:.3g}/{:.3g}{}", p.observable, p.error, p.target,
+                        p.met() ? " met" : (p.converged ? "" : " (not converged)"));
   }
   return text;
 }

@@ -328,7 +328,11 @@ TEST(RunCommand, TheEtaCountsTheQueuedRunsFromTheFirstLine) {
     const auto eta_at = line.rfind("; ETA ");
     ASSERT_NE(eta_at, std::string::npos) << line;
     ASSERT_NE(line[eta_at + 6], '?') << "no ETA on a progress line: " << line;
-    const double eta = std::stod(line.substr(eta_at + 6));
+    std::istringstream eta_text(line.substr(eta_at + 6));
+    double eta = 0;
+    std::string unit;
+    eta_text >> eta >> unit;
+    eta *= unit.starts_with("h") ? 3600.0 : unit.starts_with("min") ? 60.0 : 1.0;
     const double left = total - elapsed;
     EXPECT_LT(eta, 3.0 * left + 0.5) << line << "\n(" << left << " s were left)";
     EXPECT_GT(eta, left / 3.0 - 0.5) << line << "\n(" << left << " s were left)";
