@@ -29,10 +29,19 @@ Statement prepare_runs_query(Store& store, const std::filesystem::path& file,
 
 /// The runs table's restitution column; a store opened read-only is not migrated, and one written
 /// before the column existed holds only runs without damping: e = 1 (physics.md §2).
-std::string restitution_column(Store& store) {
+bool has_runs_column(Store& store, std::string_view name) {
   Statement column = store.prepare("SELECT 1 FROM pragma_table_info('runs') WHERE name = ?1");
-  column.bind(1, std::string_view("restitution"));
-  return column.step() ? "restitution" : "1.0";
+  column.bind(1, name);
+  return column.step();
+}
+
+std::string restitution_column(Store& store) {
+  return has_runs_column(store, "restitution") ? "restitution" : "1.0";
+}
+
+// NULL (read as NaN) for runs stored before the column existed.
+std::string cpu_seconds_column(Store& store) {
+  return has_runs_column(store, "cpu_seconds") ? "cpu_seconds" : "NULL";
 }
 
 Estimate estimate_of(const Statement& s, int mean_column, int error_column) {
@@ -274,7 +283,7 @@ Campaign load_campaign(const std::vector<std::filesystem::path>& files,
         "replica, "
         "friction_rule, status, record_collisions, record_gr, g0_fit_width, gr_bin_width, "
         "warmup_steps, measure_steps, sample_interval, steps, wall_seconds, " +
-            restitution_column(store) + " FROM runs" +
+            restitution_column(store) + ", " + cpu_seconds_column(store) + " FROM runs" +
             (options.runs_where.empty() ? std::string() : " WHERE (" + options.runs_where + ")") +
             " ORDER BY run");
     std::vector<RunRecord> here;
@@ -307,6 +316,7 @@ Campaign load_campaign(const std::vector<std::filesystem::path>& files,
       r.steps = static_cast<std::uint64_t>(runs.column_int(21));
       r.wall_seconds = runs.column_double(22);
       r.restitution = runs.column_double(23);
+      r.cpu_seconds = runs.column_double(24);
       if (r.status != "complete") {
         ++not_complete;
         not_complete_ids +=

@@ -1,5 +1,7 @@
 #include "spinshear/runner/execute_run.hpp"
 
+#include <sys/resource.h>
+
 #include <chrono>
 #include <optional>
 
@@ -19,6 +21,18 @@ using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point start) {
   return std::chrono::duration<double>(Clock::now() - start).count();
+}
+
+// User + system CPU time of this process, every thread included (the engine's worker threads
+// too). A run's process is its own (run-one), so differences of this are the run's CPU cost; it
+// does not grow when other work shares the machine, as the wall clock does.
+double process_cpu_seconds() {
+  rusage usage{};
+  if (::getrusage(RUSAGE_SELF, &usage) != 0) return 0.0;
+  auto seconds = [](const timeval& t) {
+    return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec);
+  };
+  return seconds(usage.ru_utime) + seconds(usage.ru_stime);
 }
 
 // Only what is recorded is computed: no g(r) evaluations unless g(r) is recorded.
@@ -80,6 +94,7 @@ RunResult execute_run(const RunSpec& spec, const std::filesystem::path& path,
                       const ExecuteOptions& options) {
   validate(spec);  // before the file is touched
   const auto start = Clock::now();
+  const double cpu_start = process_cpu_seconds();
   auto notice = [&options](const std::string& text) {
     if (options.on_notice) options.on_notice(text);
   };
@@ -100,6 +115,7 @@ RunResult execute_run(const RunSpec& spec, const std::filesystem::path& path,
     result.particles = stored.particles;
     result.steps = stored.steps;
     result.wall_seconds = stored.wall_seconds;
+    result.cpu_seconds = stored.cpu_seconds;
     result.particle_steps_per_second = stored.particle_steps_per_second;
     result.neighbour_builds = stored.neighbour_builds;
     result.collisions = count_rows("collisions");
@@ -143,6 +159,7 @@ RunResult execute_run(const RunSpec& spec, const std::filesystem::path& path,
 
   const engine::RunProtocol protocol = protocol_of(spec);
   const double committed_seconds = writer.stored().wall_seconds;
+  const double committed_cpu_seconds = writer.stored().cpu_seconds;
   const std::uint64_t first_step = sim.step_count();
   std::uint64_t last_checkpoint_step = first_step;
   auto last_checkpoint_time = Clock::now();
@@ -165,7 +182,8 @@ RunResult execute_run(const RunSpec& spec, const std::filesystem::path& path,
   };
   auto progress = [&] {
     return Progress{sim.step_count(), committed_seconds + seconds_since(start),
-                    sim.neighbour_list().builds()};
+                    sim.neighbour_list().builds(),
+                    committed_cpu_seconds + process_cpu_seconds() - cpu_start};
   };
 
   try {
@@ -193,7 +211,9 @@ RunResult execute_run(const RunSpec& spec, const std::filesystem::path& path,
     throw;
   }
   finish_result(result, sim, first_step, start);
-  result.wall_seconds = progress().wall_seconds;
+  const Progress last = progress();
+  result.wall_seconds = last.wall_seconds;
+  result.cpu_seconds = last.cpu_seconds;
   result.collisions = count_rows("collisions");
   result.samples = count_rows("samples");
   result.checkpoints = writer.commits() - (result.outcome == RunOutcome::completed ? 1 : 0);

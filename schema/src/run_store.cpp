@@ -151,7 +151,7 @@ std::string collision_insert_sql(std::size_t rows) {
 
 constexpr const char* kUpdateRun =
     "UPDATE runs SET status = ?2, steps = ?3, wall_seconds = ?4, particle_steps_per_second = ?5, "
-    "neighbour_builds = ?6 WHERE run = ?1";
+    "neighbour_builds = ?6, cpu_seconds = ?7 WHERE run = ?1";
 
 // Binds the parameters of a statement in order: put(a)(b)(c).
 struct Binder {
@@ -189,8 +189,8 @@ std::vector<StoredRun> stored_runs(Store& store) {
   Statement s = store.prepare(
       "SELECT run, run_id, canonical, status, coalesce(error, ''), code_version, host, "
       "started_at, coalesce(finished_at, ''), N, steps, sessions, wall_seconds, "
-      "coalesce(particle_steps_per_second, 0), coalesce(neighbour_builds, 0) FROM runs ORDER BY "
-      "run");
+      "coalesce(particle_steps_per_second, 0), coalesce(neighbour_builds, 0), "
+      "coalesce(cpu_seconds, 0) FROM runs ORDER BY run");
   std::vector<StoredRun> runs;
   while (s.step()) {
     StoredRun r;
@@ -213,6 +213,7 @@ std::vector<StoredRun> stored_runs(Store& store) {
     r.wall_seconds = s.column_double(12);
     r.particle_steps_per_second = s.column_double(13);
     r.neighbour_builds = static_cast<std::uint64_t>(s.column_int(14));
+    r.cpu_seconds = s.column_double(15);
     runs.push_back(std::move(r));
   }
   return runs;
@@ -369,6 +370,7 @@ void RunWriter::update_run(const Progress& progress, RunStatus status) {
                                 progress.wall_seconds
                           : std::numeric_limits<double>::quiet_NaN();
   s.bind(5, rate).bind(6, as_int(progress.neighbour_builds, store_, "neighbour_builds"));
+  s.bind(7, progress.cpu_seconds);
   s.run();
 }
 

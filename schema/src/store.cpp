@@ -42,11 +42,15 @@ std::vector<Migration> embedded_migrations() {
   return list;
 }
 
+// Numbers start at 1 and increase; a number may be skipped (branches reserve theirs ahead of a
+// merge), but never repeated or out of order.
 void check_sequence(const std::vector<Migration>& list) {
   for (std::size_t k = 0; k < list.size(); ++k)
-    if (list[k].version != static_cast<int>(k) + 1)
-      throw std::logic_error("schema migrations must be numbered 1, 2, 3, ... without gaps: " +
-                             list[k].name + " is number " + std::to_string(k + 1));
+    if (k == 0 ? list[k].version != 1 : list[k].version <= list[k - 1].version)
+      throw std::logic_error(
+          "schema migrations must be numbered 1, 2, 3, ... in increasing "
+          "order: " +
+          list[k].name + (k == 0 ? " is the first" : " follows " + list[k - 1].name));
 }
 
 std::string hint(int code, int system_errno) {

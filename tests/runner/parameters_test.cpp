@@ -122,7 +122,8 @@ TEST(ParameterRegistry, ColumnsAreThoseOfTheRunsTable) {
                                      "steps",
                                      "wall_seconds",
                                      "particle_steps_per_second",
-                                     "neighbour_builds"};
+                                     "neighbour_builds",
+                                     "cpu_seconds"};
   for (const auto& p : parameters()) {
     if (p.column.empty()) continue;
     ASSERT_TRUE(table.contains(p.column)) << p.name << ": no column " << p.column;

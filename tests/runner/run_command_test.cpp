@@ -220,9 +220,9 @@ TEST(RunCommand, AfterASigkillOfTheWholeRunnerNothingFinishedIsRedoneAndTheMerge
   ASSERT_EQ(whole.exit_code, 0) << whole.all();
   const CampaignDir other(reference);
   const std::vector<std::string> bookkeeping = {
-      "status",          "code_version", "host",         "started_at",
-      "finished_at",     "sessions",     "wall_seconds", "particle_steps_per_second",
-      "neighbour_builds"};
+      "status",           "code_version", "host",         "started_at",
+      "finished_at",      "sessions",     "wall_seconds", "particle_steps_per_second",
+      "neighbour_builds", "cpu_seconds"};
   EXPECT_EQ(table_rows(dir.campaign_db(), "runs", bookkeeping),
             table_rows(other.campaign_db(), "runs", bookkeeping));
   for (const char* table :

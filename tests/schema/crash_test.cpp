@@ -31,7 +31,8 @@ using Clock = std::chrono::steady_clock;
 // Columns that say when, where, by which build and in how many sessions the work was done.
 const std::set<std::string> kBookkeeping = {
     "code_version", "host",     "started_at",   "finished_at",
-    "saved_at",     "sessions", "wall_seconds", "particle_steps_per_second"};
+    "saved_at",     "sessions", "wall_seconds", "particle_steps_per_second",
+    "cpu_seconds"};
 
 /// Every row of every table of `file` (bookkeeping columns left out), each table in the order
 /// of all its columns: equal lists are equal stores.

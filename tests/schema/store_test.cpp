@@ -98,12 +98,17 @@ TEST(Store, EmbeddedMigrationsAreTheSqlFilesInOrder) {
       files.push_back(entry.path());
   std::sort(files.begin(), files.end());
   ASSERT_EQ(migrations().size(), files.size());
+  // Each version is its file's number NNNN; the numbers increase (one may be skipped).
   for (std::size_t k = 0; k < files.size(); ++k) {
-    EXPECT_EQ(migrations()[k].version, static_cast<int>(k) + 1);
+    EXPECT_EQ(migrations()[k].version, std::stoi(files[k].filename().string().substr(0, 4)));
+    if (k > 0) {
+      EXPECT_GT(migrations()[k].version, migrations()[k - 1].version);
+    }
     EXPECT_EQ(migrations()[k].name, files[k].filename().string());
     EXPECT_EQ(std::string(migrations()[k].sql), testing::read_text(files[k])) << files[k];
   }
-  EXPECT_EQ(current_schema_version(), static_cast<int>(files.size()));
+  EXPECT_EQ(migrations().front().version, 1);
+  EXPECT_EQ(current_schema_version(), migrations().back().version);
   EXPECT_EQ(std::string(campaign_indexes_sql()),
             testing::read_text(std::filesystem::path(SPINSHEAR_SQL_DIR) / "campaign_indexes.sql"));
 }
@@ -401,11 +406,19 @@ TEST(Migrations, AFailingMigrationChangesNothing) {
   EXPECT_EQ(scalar(file, "SELECT text FROM notes"), "keep me");
 }
 
-TEST(Migrations, MustBeNumberedWithoutGaps) {
+// Numbers may skip one a branch reserved for another (0006 before 0005 lands), but must start
+// at 1 and increase: a repeated or decreasing number, or a list not starting at 1, is refused
+// before any file is made.
+TEST(Migrations, MustBeNumberedInIncreasingOrderFromOne) {
   TempDir dir;
   const Migration v3{3, "0003_third.sql", "SELECT 1;"};
-  EXPECT_THROW(Store(dir / "x.sqlite", {}, {kV1, v3}), std::logic_error);
+  const Migration again{1, "0001_again.sql", "SELECT 1;"};
+  EXPECT_THROW(Store(dir / "x.sqlite", {}, {kV1, again}), std::logic_error);
+  EXPECT_THROW(Store(dir / "x.sqlite", {}, {v3}), std::logic_error);
+  EXPECT_THROW(Store(dir / "x.sqlite", {}, {kV1, v3, again}), std::logic_error);
   EXPECT_FALSE(std::filesystem::exists(dir / "x.sqlite"));
+  Store skipping(dir / "y.sqlite", {}, {kV1, v3});
+  EXPECT_EQ(skipping.schema_version(), 3);
 }
 
 TEST(Store, ASizeLimitFailsLikeAFullDiskAndKeepsWhatWasCommitted) {

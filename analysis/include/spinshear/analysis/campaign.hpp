@@ -102,6 +102,7 @@ struct RunRecord {
   std::uint64_t warmup_steps = 0, measure_steps = 0, sample_interval = 0;
   std::uint64_t steps = 0;  ///< steps run (warm-up + window for a complete run)
   double wall_seconds = 0;  ///< wall clock of all the run's sessions
+  double cpu_seconds = 0;   ///< CPU time of all the run's sessions (NaN when not stored)
   std::uint64_t samples = 0, gr_samples = 0;
   double max_overlap = 0, profile_deviation = 0;
 

@@ -53,6 +53,7 @@ struct RunResult {
   std::uint64_t session_steps = 0;       ///< steps simulated by this call
   double session_seconds = 0;            ///< wall clock of this call
   double wall_seconds = 0;               ///< of all sessions (as stored)
+  double cpu_seconds = 0;                ///< CPU time of all sessions (as stored)
   double particle_steps_per_second = 0;  ///< of this call (of the stored run when already complete)
   std::uint64_t neighbour_builds = 0;
   std::uint64_t collisions = 0;   ///< collision rows of the run in the store

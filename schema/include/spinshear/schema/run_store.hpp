@@ -57,6 +57,7 @@ struct StoredRun {
   RunStatus status = RunStatus::running;
   std::uint64_t particles = 0, steps = 0, sessions = 0, neighbour_builds = 0;
   double wall_seconds = 0, particle_steps_per_second = 0;
+  double cpu_seconds = 0;  ///< CPU time of all sessions (0 for runs stored before it was kept)
   bool complete() const { return status == RunStatus::complete; }
 };
 std::vector<StoredRun> stored_runs(Store& store);
@@ -74,6 +75,7 @@ struct Progress {
   std::uint64_t steps = 0;  ///< the simulation's step count
   double wall_seconds = 0;  ///< of all sessions, up to this commit
   std::uint64_t neighbour_builds = 0;
+  double cpu_seconds = 0;  ///< CPU time (user + system) of all sessions, up to this commit
 };
 
 class RunWriter {
