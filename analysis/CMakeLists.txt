@@ -3,6 +3,7 @@
 # the study's series analyses, the figure tables of §11 and their gnuplot pictures.
 find_package(GSL REQUIRED)
 find_package(NLopt REQUIRED)
+find_package(tomlplusplus REQUIRED)
 
 add_library(spinshear_analysis
   src/theory.cpp
@@ -26,9 +27,10 @@ add_library(spinshear_analysis
   src/figures/figure8_kanatani.cpp
   src/figures/figure9_structure.cpp
   src/cost_report.cpp
+  src/accuracy_model.cpp
   src/plots.cpp
 )
 target_include_directories(spinshear_analysis PUBLIC include)
 target_link_libraries(spinshear_analysis
   PUBLIC spinshear_engine spinshear_schema
-  PRIVATE GSL::gsl NLopt::nlopt spinshear_version spinshear_warnings)
+  PRIVATE GSL::gsl NLopt::nlopt tomlplusplus::tomlplusplus spinshear_version spinshear_warnings)

@@ -5,6 +5,7 @@ add_executable(spinshear
   spinshear/main.cpp
   spinshear/simulate_command.cpp
   spinshear/plan_command.cpp
+  spinshear/plan_tolerance.cpp
   spinshear/run_command.cpp
   spinshear/run_one_command.cpp
   spinshear/status_command.cpp

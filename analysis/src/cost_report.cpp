@@ -8,8 +8,10 @@
 #include <sstream>
 #include <stdexcept>
 
-#include "spinshear/analysis/collision_statistics.hpp"
+#include "spinshear/analysis/effective_roughness.hpp"
 #include "spinshear/analysis/plots.hpp"
+#include "spinshear/analysis/run_points.hpp"
+#include "spinshear/analysis/series_analysis.hpp"
 
 namespace spinshear::analysis {
 
@@ -25,14 +27,62 @@ const char* name(Knob knob) {
       return "sample_interval";
     case Knob::friction:
       return "friction";
+    case Knob::warmup:
+      return "warmup";
   }
   return "?";
 }
 
+const char* name(Quantity quantity) {
+  switch (quantity) {
+    case Quantity::sigma_plus:
+      return "sigma_plus";
+    case Quantity::sigma_minus:
+      return "sigma_minus";
+    case Quantity::pressure:
+      return "p";
+    case Quantity::Phi:
+      return "Phi";
+    case Quantity::temperature:
+      return "T";
+    case Quantity::g0:
+      return "g0";
+    case Quantity::beta_eff:
+      return "beta_eff";
+  }
+  return "?";
+}
+
+const char* symbol(Quantity quantity) {
+  switch (quantity) {
+    case Quantity::sigma_plus:
+      return "σ̃_+";
+    case Quantity::sigma_minus:
+      return "σ̃_−";
+    case Quantity::pressure:
+      return "p̃";
+    case Quantity::Phi:
+      return "Φ̃";
+    case Quantity::temperature:
+      return "T̃";
+    case Quantity::g0:
+      return "g0";
+    case Quantity::beta_eff:
+      return "β_eff";
+  }
+  return "?";
+}
+
+double tolerance_of(Quantity quantity, double base) {
+  return quantity == Quantity::beta_eff ? 2.0 * base : base;
+}
+
 namespace {
 
-constexpr Knob kKnobs[] = {Knob::time_step, Knob::box, Knob::window, Knob::sampling,
-                           Knob::friction};
+constexpr std::size_t kKnobCount = 6;
+constexpr Knob kKnobs[kKnobCount] = {Knob::time_step, Knob::box,      Knob::window,
+                                     Knob::sampling,  Knob::friction, Knob::warmup};
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 const char* unit(Knob knob, const RunRecord& run) {
   switch (knob) {
@@ -41,6 +91,7 @@ const char* unit(Knob knob, const RunRecord& run) {
     case Knob::box:
       return "a";
     case Knob::window:
+    case Knob::warmup:
       return run.gamma_dot > 0 ? "strain" : "t_col";
     case Knob::sampling:
       return "steps";
@@ -65,6 +116,10 @@ double knob_value(Knob knob, const RunRecord& r) {
       return static_cast<double>(r.sample_interval);
     case Knob::friction:
       return r.friction_rule == "capped" ? 0.0 : 1.0;
+    case Knob::warmup: {
+      const double time = static_cast<double>(r.warmup_steps) * r.dt;
+      return r.gamma_dot > 0 ? time * r.gamma_dot : time;
+    }
   }
   return 0;
 }
@@ -75,6 +130,7 @@ double accuracy_rank(Knob knob, double value) {
   switch (knob) {
     case Knob::box:
     case Knob::window:
+    case Knob::warmup:
       return value;
     default:
       return -value;
@@ -104,26 +160,19 @@ std::string state_of(const RunRecord& r) {
   return buffer;
 }
 
-Estimate beta_bar_of(const RunRecord& r) {
-  if (!r.collisions) return {};
-  const ImpactAngleStatistics statistics = impact_angle_statistics({&*r.collisions});
-  return {statistics.mean_roughness, statistics.mean_roughness_error};
+// The settings of a run: every knob's value.
+using Setting = std::array<double, kKnobCount>;
+
+Setting setting_of(const RunRecord& r) {
+  Setting s{};
+  for (std::size_t k = 0; k < kKnobCount; ++k) s[k] = knob_value(kKnobs[k], r);
+  return s;
 }
 
-CostPoint::Compared compare(const Estimate& value, const Estimate& reference, bool is_reference) {
-  CostPoint::Compared c;
-  c.value = value;
-  if (!value.available() || !reference.available() || reference.mean == 0.0) return c;
-  const double scale = std::abs(reference.mean);
-  const double e = std::isfinite(value.error) ? value.error : 0.0;
-  const double e_ref = std::isfinite(reference.error) ? reference.error : 0.0;
-  if (is_reference) {
-    c.relative_error = {0.0, e_ref / scale};
-  } else {
-    c.relative_error = {std::abs(value.mean - reference.mean) / scale,
-                        std::hypot(e, e_ref) / scale};
-  }
-  return c;
+bool same_setting(const Setting& a, const Setting& b) {
+  for (std::size_t k = 0; k < kKnobCount; ++k)
+    if (!same(a[k], b[k])) return false;
+  return true;
 }
 
 Estimate energy_balance_of(const RunRecord& r) {
@@ -133,7 +182,123 @@ Estimate energy_balance_of(const RunRecord& r) {
   return {std::abs(residual.mean) / dissipation.mean, residual.error / dissipation.mean};
 }
 
+double mean_of(const std::vector<double>& x) {
+  double sum = 0;
+  for (double v : x) sum += v;
+  return x.empty() ? kNaN : sum / static_cast<double>(x.size());
+}
+
+// The replicas of one setting: the mean of their values, its block-average error
+// sqrt(Σ σ_i²)/n, and the standard deviation of the values.
+struct ReplicaValue {
+  Estimate mean;
+  double spread = kNaN;
+  std::size_t n = 0;
+  // The standard error of the mean: the larger of the spread's and the blocks'.
+  double standard_error() const {
+    const double from_spread = n >= 2 ? spread / std::sqrt(static_cast<double>(n)) : kNaN;
+    const double from_blocks = mean.error;
+    if (!std::isfinite(from_spread)) return std::isfinite(from_blocks) ? from_blocks : 0.0;
+    if (!std::isfinite(from_blocks)) return from_spread;
+    return std::max(from_spread, from_blocks);
+  }
+};
+
+ReplicaValue replica_value(const std::vector<const RunRecord*>& runs, Quantity q) {
+  std::vector<double> values;
+  double variance = 0;
+  bool errors = true;
+  for (const RunRecord* r : runs) {
+    const Estimate e = measured(*r, q);
+    if (!e.available()) continue;
+    values.push_back(e.mean);
+    if (std::isfinite(e.error))
+      variance += e.error * e.error;
+    else
+      errors = false;
+  }
+  ReplicaValue v;
+  v.n = values.size();
+  if (values.empty()) return v;
+  const double n = static_cast<double>(values.size());
+  v.mean.mean = mean_of(values);
+  v.mean.error = errors ? std::sqrt(variance) / n : kNaN;
+  if (values.size() >= 2) {
+    double s = 0;
+    for (double x : values) s += (x - v.mean.mean) * (x - v.mean.mean);
+    v.spread = std::sqrt(s / (n - 1.0));
+  }
+  return v;
+}
+
 }  // namespace
+
+Estimate measured(const RunRecord& run, Quantity quantity) {
+  switch (quantity) {
+    case Quantity::sigma_plus:
+      return run.bagnold("sigma_plus");
+    case Quantity::sigma_minus:
+      return run.bagnold("sigma_minus");
+    case Quantity::pressure:
+      return run.bagnold("pressure");
+    case Quantity::Phi:
+      return run.bagnold("Phi");
+    case Quantity::temperature:
+      return run.bagnold("T_t");
+    case Quantity::g0:
+      return run.raw("g0");
+    case Quantity::beta_eff: {
+      // §9 on this run alone: the β at which Lun's theory gives its σ_+ (and σ_− with torque).
+      if (!(run.gamma_dot > 0)) return {};
+      RunPoint point;
+      point.nu_requested = run.nu_requested;
+      point.nu = run.nu;
+      point.mu = run.mu;
+      point.gamma_dot = run.gamma_dot;
+      point.tau = run.tau;
+      point.tau_scaled = run.tau_scaled;
+      point.box = run.box;
+      point.dt = run.dt;
+      point.restitution = run.restitution;
+      point.friction_rule = run.friction_rule;
+      point.runs = {&run};
+      const std::vector<ShearRunStresses> inputs = roughness_inputs({&point}, nullptr, nullptr);
+      if (inputs.empty()) return {};
+      try {
+        const EffectiveRoughness fit = fit_effective_roughness(inputs);
+        return {fit.beta_eff, kNaN};
+      } catch (const std::invalid_argument&) {
+        return {};
+      }
+    }
+  }
+  return {};
+}
+
+double cost_seconds(const CostPoint& point) {
+  return std::isfinite(point.cpu_seconds) ? point.cpu_seconds : point.wall_seconds;
+}
+
+bool within(const CostPoint& point, const CostSeries& series, double tolerance) {
+  for (Quantity q : kQuantities) {
+    if (!series.compared[static_cast<std::size_t>(q)]) continue;
+    const Estimate& d = point[q].deviation;
+    if (!d.available()) return false;
+    const double noise = std::isfinite(d.error) ? d.error : 0.0;
+    if (std::abs(d.mean) + noise > tolerance_of(q, tolerance)) return false;
+  }
+  return true;
+}
+
+std::vector<CostState> CostReport::states() const {
+  std::vector<CostState> out;
+  for (const CostSeries& s : series) {
+    if (out.empty() || out.back().state != s.state)
+      out.push_back({s.state, s.points.front().run, {}});
+    out.back().series.push_back(&s);
+  }
+  return out;
+}
 
 CostReport cost_report(const Campaign& campaign, const CostReportOptions& options) {
   CostReport report;
@@ -141,46 +306,64 @@ CostReport cost_report(const Campaign& campaign, const CostReportOptions& option
   for (const RunRecord& r : campaign.runs) states[state_of(r)].push_back(&r);
 
   for (const auto& [state, runs] : states) {
-    if (runs.size() < 2) {
-      report.notes.push_back(state + ": a single run, nothing to compare");
+    // The settings of the state, each with its replicas.
+    std::vector<std::pair<Setting, std::vector<const RunRecord*>>> settings;
+    for (const RunRecord* r : runs) {
+      const auto s = setting_of(*r);
+      auto it = std::find_if(settings.begin(), settings.end(),
+                             [&](const auto& x) { return same_setting(x.first, s); });
+      if (it == settings.end())
+        settings.push_back({s, {r}});
+      else
+        it->second.push_back(r);
+    }
+    if (settings.size() < 2) {
+      report.notes.push_back(state + ": a single setting, nothing to compare");
       continue;
     }
-    // The baseline: the most common value of every knob.
-    std::map<Knob, double> baseline;
-    for (Knob knob : kKnobs) {
+    // The baseline: the most common value of every knob over the settings.
+    Setting baseline{};
+    for (std::size_t k = 0; k < kKnobCount; ++k) {
       std::vector<std::pair<double, int>> counts;
-      for (const RunRecord* r : runs) {
-        const double v = knob_value(knob, *r);
+      for (const auto& [s, replicas] : settings) {
         auto it = std::find_if(counts.begin(), counts.end(),
-                               [&](const auto& c) { return same(c.first, v); });
+                               [&](const auto& c) { return same(c.first, s[k]); });
         if (it == counts.end())
-          counts.emplace_back(v, 1);
+          counts.emplace_back(s[k], 1);
         else
           ++it->second;
       }
-      baseline[knob] =
+      baseline[k] =
           std::max_element(counts.begin(), counts.end(), [](const auto& a, const auto& b) {
             return a.second < b.second;
           })->first;
     }
-    for (Knob knob : kKnobs) {
+    for (std::size_t k = 0; k < kKnobCount; ++k) {
+      const Knob knob = kKnobs[k];
       CostSeries series;
       series.state = state;
       series.knob = knob;
-      for (const RunRecord* r : runs) {
+      for (const auto& [s, replicas] : settings) {
         bool others_at_baseline = true;
-        for (Knob other : kKnobs)
-          if (other != knob && !same(knob_value(other, *r), baseline[other]))
-            others_at_baseline = false;
+        for (std::size_t other = 0; other < kKnobCount; ++other)
+          if (other != k && !same(s[other], baseline[other])) others_at_baseline = false;
         if (!others_at_baseline) continue;
         CostPoint point;
         point.knob = knob;
-        point.value = knob_value(knob, *r);
+        point.value = s[k];
         point.value_text = text_of(knob, point.value);
-        point.run = r;
-        point.particle_steps = static_cast<double>(r->particles) * static_cast<double>(r->steps);
-        point.wall_seconds = r->wall_seconds;
-        series.points.push_back(point);
+        point.runs = replicas;
+        point.run = replicas.front();
+        point.particle_steps =
+            static_cast<double>(point.run->particles) * static_cast<double>(point.run->steps);
+        std::vector<double> cpu, wall;
+        for (const RunRecord* r : replicas) {
+          cpu.push_back(r->cpu_seconds);
+          wall.push_back(r->wall_seconds);
+        }
+        point.cpu_seconds = mean_of(cpu);  // NaN when a replica has none
+        point.wall_seconds = mean_of(wall);
+        series.points.push_back(std::move(point));
       }
       if (series.points.size() < 2) continue;
       std::sort(series.points.begin(), series.points.end(),
@@ -189,47 +372,66 @@ CostReport cost_report(const Campaign& campaign, const CostReportOptions& option
                 });
       CostPoint& best = series.points.back();
       best.reference = true;
-      const RunRecord& ref = *best.run;
-      const Estimate ref_plus = ref.bagnold("sigma_plus"), ref_minus = ref.bagnold("sigma_minus");
-      const Estimate ref_g0 = ref.raw("g0"), ref_beta = beta_bar_of(ref);
+      for (Quantity q : kQuantities) {
+        const std::size_t iq = static_cast<std::size_t>(q);
+        const ReplicaValue ref = replica_value(best.runs, q);
+        const double scale = std::abs(ref.mean.mean);
+        const double se_ref = ref.standard_error();
+        series.compared[iq] = ref.mean.available() && scale > 5.0 * se_ref && scale > 0.0;
+        for (CostPoint& p : series.points) {
+          const ReplicaValue v = p.reference ? ref : replica_value(p.runs, q);
+          CostPoint::Compared& c = p.quantities[iq];
+          c.value = v.mean;
+          if (!series.compared[iq] || !v.mean.available()) continue;
+          c.spread = v.spread / scale;
+          const double se = v.standard_error();
+          c.deviation = p.reference ? Estimate{0.0, se_ref / scale}
+                                    : Estimate{(v.mean.mean - ref.mean.mean) / scale,
+                                               std::hypot(se, se_ref) / scale};
+        }
+      }
       for (CostPoint& p : series.points) {
-        const RunRecord& r = *p.run;
-        p.sigma_plus = compare(r.bagnold("sigma_plus"), ref_plus, p.reference);
-        p.sigma_minus = compare(r.bagnold("sigma_minus"), ref_minus, p.reference);
-        p.g0 = compare(r.raw("g0"), ref_g0, p.reference);
-        p.beta_bar = compare(beta_bar_of(r), ref_beta, p.reference);
-        p.energy_balance = energy_balance_of(r);
+        Estimate sum{0.0, 0.0};
+        std::size_t n = 0;
+        for (const RunRecord* r : p.runs) {
+          const Estimate e = energy_balance_of(*r);
+          if (!e.available()) continue;
+          sum.mean += e.mean;
+          sum.error += std::isfinite(e.error) ? e.error * e.error : 0.0;
+          ++n;
+        }
+        if (n > 0)
+          p.energy_balance = {sum.mean / static_cast<double>(n),
+                              std::sqrt(sum.error) / static_cast<double>(n)};
       }
       report.series.push_back(std::move(series));
     }
   }
   if (report.series.empty())
     throw std::invalid_argument(
-        "no state has two runs that differ in one knob (dt, box, window, sample_interval, "
-        "friction): "
-        "run campaigns/accuracy.toml, or a campaign like it");
+        "no state has two settings that differ in one knob (dt, box, window, sample_interval, "
+        "friction, warmup): run campaigns/accuracy.toml, or a campaign like it");
 
   Table& t = report.table;
   t.column("state", "", "nu, mu, gamma_dot and the torque of the series")
-      .column("knob", "", "the knob varied: dt, box, window, sample_interval or friction")
+      .column("knob", "", "the knob varied: dt, box, window, sample_interval, friction, warmup")
       .column("value", "", "its value")
       .column("value_unit", "", "the value's unit: t_col, a, strain, rule")
       .column("reference", "1", "1 for the knob's most accurate setting")
-      .column("run_id", "", "the run")
+      .column("replicas", "1", "runs of this setting")
+      .column("run_id", "", "the first replica")
       .column("N", "1", "particles")
-      .column("particle_steps", "1", "N x steps of the run")
-      .column("wall_seconds", "s", "wall clock of the run (all sessions)");
-  const std::pair<const char*, const char*> compared[] = {
-      {"sigma_plus_tilde", "sigma_+ / (m gamma_dot^2)"},
-      {"sigma_minus_tilde", "sigma_- / (m gamma_dot^2)"},
-      {"g0", "contact value of g(r)"},
-      {"beta_bar", "mean roughness (physics.md 8)"}};
-  for (const auto& [column, description] : compared) {
-    t.column_with_error(column, "1", description);
-    t.column_with_error(std::string(column) + "_relative_error", "1",
-                        std::string("|x - x_ref| / |x_ref| for ") + column);
+      .column("particle_steps", "1", "N x steps of one run")
+      .column("cpu_seconds", "s", "CPU seconds of one run (replica mean, all sessions)")
+      .column("wall_seconds", "s", "wall clock of one run (replica mean, all sessions)");
+  for (Quantity q : kQuantities) {
+    const std::string column = name(q);
+    t.column_with_error(column, "1", std::string("replica mean of ") + column);
+    t.column_with_error(column + "_deviation", "1",
+                        "(x - x_ref) / |x_ref| with the noise of that difference");
+    t.column(column + "_spread", "1", "standard deviation of the replicas / |x_ref|");
   }
-  t.column_with_error("energy_balance", "1", "|Phi - D| / D of the run");
+  t.column_with_error("energy_balance", "1", "|Phi - D| / D, replica mean");
   for (const CostSeries& s : report.series)
     for (const CostPoint& p : s.points) {
       t.row()
@@ -238,27 +440,28 @@ CostReport cost_report(const Campaign& campaign, const CostReportOptions& option
           .set("value", p.knob == Knob::friction ? Cell{p.value_text} : Cell{p.value})
           .set("value_unit", std::string(unit(s.knob, *p.run)))
           .set("reference", static_cast<std::int64_t>(p.reference))
+          .set("replicas", static_cast<std::int64_t>(p.runs.size()))
           .set("run_id", p.run->run_id)
           .set("N", static_cast<std::int64_t>(p.run->particles))
           .set("particle_steps", p.particle_steps)
+          .set("cpu_seconds", p.cpu_seconds)
           .set("wall_seconds", p.wall_seconds)
           .set("energy_balance", p.energy_balance);
-      const CostPoint::Compared* values[] = {&p.sigma_plus, &p.sigma_minus, &p.g0, &p.beta_bar};
-      for (std::size_t k = 0; k < 4; ++k) {
-        t.set(compared[k].first, values[k]->value);
-        t.set(std::string(compared[k].first) + "_relative_error", values[k]->relative_error);
+      for (Quantity q : kQuantities) {
+        const std::string column = name(q);
+        t.set(column, p[q].value);
+        t.set(column + "_deviation", p[q].deviation);
+        t.set(column + "_spread", p[q].spread);
       }
-      t.run_ids.push_back(p.run->run_id);
+      for (const RunRecord* r : p.runs) t.run_ids.push_back(r->run_id);
     }
 
   for (const CostSeries& s : report.series)
     for (double tolerance : options.tolerances) {
       Recommendation rec{s.state, s.knob, tolerance, nullptr, &s.points.back()};
       for (const CostPoint& p : s.points) {
-        if (!p.sigma_plus.relative_error.available() ||
-            p.sigma_plus.relative_error.mean > tolerance)
-          continue;
-        if (rec.choice == nullptr || p.wall_seconds < rec.choice->wall_seconds) rec.choice = &p;
+        if (!within(p, s, tolerance)) continue;
+        if (rec.choice == nullptr || cost_seconds(p) < cost_seconds(*rec.choice)) rec.choice = &p;
       }
       report.recommendations.push_back(rec);
     }
@@ -266,6 +469,13 @@ CostReport cost_report(const Campaign& campaign, const CostReportOptions& option
 }
 
 namespace {
+std::string signed_percent(const Estimate& e) {
+  if (!e.available()) return "—";
+  char buffer[48];
+  std::snprintf(buffer, sizeof buffer, "%+.1f ± %.1f", 100 * e.mean,
+                100 * (std::isfinite(e.error) ? e.error : 0.0));
+  return buffer;
+}
 std::string percent(const Estimate& e) {
   if (!e.available()) return "—";
   char buffer[48];
@@ -274,51 +484,64 @@ std::string percent(const Estimate& e) {
   return buffer;
 }
 std::string number(double v, const char* format = "%.3g") {
+  if (!std::isfinite(v)) return "—";
   char buffer[32];
   std::snprintf(buffer, sizeof buffer, format, v);
   return buffer;
+}
+std::string cell(const CostPoint::Compared& c) {
+  if (!c.deviation.available()) return "—";
+  std::string text = signed_percent(c.deviation);
+  if (std::isfinite(c.spread)) text += " (" + number(100 * c.spread, "%.1f") + ")";
+  return text;
 }
 }  // namespace
 
 std::string cost_markdown(const CostReport& report, const std::string& machine) {
   std::ostringstream md;
   md << "Measured on: " << machine << "\n\n";
-  md << "Errors are relative to the most accurate setting of each knob (marked ★), with one "
-        "standard error from the block averages of both runs; |Φ − D|/D is each run's own energy "
-        "balance. Cost is the run's wall clock on this machine and its particle-steps.\n";
+  md << "Each cell is the deviation (x − x_ref)/|x_ref| in % of the replica mean from the knob's "
+        "most accurate setting (★), ± the noise of that difference (the larger of the replicas' "
+        "standard error and the block-average error, of both settings), and in brackets the "
+        "replicas' spread (their standard deviation, in % of |x_ref|): a deviation within its "
+        "noise is no measured bias. — : not compared (the reference is zero within five "
+        "standard errors, as σ̃_− without torque). Cost is the CPU seconds of one run "
+        "(getrusage, all its threads) and its particle-steps. A setting is within a tolerance "
+        "(✓) when |deviation| + noise is within it for every compared quantity (5 %, β_eff "
+        "10 %).\n";
   std::string state;
   for (const CostSeries& s : report.series) {
     if (s.state != state) {
       state = s.state;
       md << "\n### " << state << "\n";
     }
-    md << "\n**" << name(s.knob) << "** (" << unit(s.knob, *s.points.front().run) << ")\n\n"
-       << "| value | σ̃_+ error | σ̃_− error | g0 error | β̄ error | abs(Φ − D)/D | wall s | "
-          "particle-steps |\n"
-       << "|---|---|---|---|---|---|---|---|\n";
-    for (const CostPoint& p : s.points)
-      md << "| " << p.value_text << (p.reference ? " ★" : "") << " | "
-         << percent(p.sigma_plus.relative_error) << " | " << percent(p.sigma_minus.relative_error)
-         << " | " << percent(p.g0.relative_error) << " | " << percent(p.beta_bar.relative_error)
-         << " | " << percent(p.energy_balance) << " | " << number(p.wall_seconds, "%.1f") << " | "
-         << number(p.particle_steps) << " |\n";
+    md << "\n**" << name(s.knob) << "** (" << unit(s.knob, *s.points.front().run) << ")\n\n| value";
+    for (Quantity q : kQuantities) md << " | " << symbol(q);
+    md << " | abs(Φ − D)/D | CPU s | particle-steps | 5 % |\n|---";
+    for (std::size_t k = 0; k < kQuantityCount + 4; ++k) md << "|---";
+    md << "|\n";
+    for (const CostPoint& p : s.points) {
+      md << "| " << p.value_text << (p.reference ? " ★" : "")
+         << (p.runs.size() > 1 ? "" : " (1 run)");
+      for (Quantity q : kQuantities) md << " | " << cell(p[q]);
+      md << " | " << percent(p.energy_balance) << " | " << number(cost_seconds(p), "%.1f") << " | "
+         << number(p.particle_steps) << " | " << (within(p, s, 0.05) ? "✓" : "✗") << " |\n";
+    }
   }
-  md << "\n### Recommendations\n\n"
-     << "The cheapest setting of each knob whose σ̃_+ lies within the tolerance of the knob's "
-        "most accurate setting (the point estimate; its error bar is shown), the others at the "
-        "baseline.\n\n"
-     << "| state | tolerance on σ̃_+ | knob | use | its error | it costs | the reference costs |\n"
-     << "|---|---|---|---|---|---|---|\n";
+  md << "\n### Within the tolerance, per knob\n\n"
+     << "The cheapest value of each knob (the others at the state's baseline) within the "
+        "tolerance on every compared quantity (β_eff: twice it).\n\n"
+     << "| state | tolerance | knob | use | it costs (CPU s) | the reference costs |\n"
+     << "|---|---|---|---|---|---|\n";
   for (const Recommendation& r : report.recommendations) {
     md << "| " << r.state << " | " << number(100 * r.tolerance, "%.0f") << " % | " << name(r.knob)
        << " | ";
     if (r.choice == nullptr) {
-      md << "none within it | — | — | " << number(r.reference->wall_seconds, "%.1f") << " s |\n";
+      md << "none within it | — | " << number(cost_seconds(*r.reference), "%.1f") << " |\n";
       continue;
     }
-    md << r.choice->value_text << " | " << percent(r.choice->sigma_plus.relative_error) << " | "
-       << number(r.choice->wall_seconds, "%.1f") << " s, " << number(r.choice->particle_steps)
-       << " particle-steps | " << number(r.reference->wall_seconds, "%.1f") << " s |\n";
+    md << r.choice->value_text << " | " << number(cost_seconds(*r.choice), "%.1f") << " | "
+       << number(cost_seconds(*r.reference), "%.1f") << " |\n";
   }
   for (const std::string& note : report.notes) md << "\nNote: " << note << "\n";
   return md.str();
@@ -333,34 +556,31 @@ std::filesystem::path plot_cost(const CostReport& report, const std::filesystem:
   const std::filesystem::path png = directory / "cost_error_vs_seconds.png";
   const std::filesystem::path script = directory / "cost_error_vs_seconds.gp";
   std::ofstream gp(script);
-  std::string states;
-  for (const CostSeries& s : report.series)
-    if (states.find(s.state) == std::string::npos) states += (states.empty() ? "" : "; ") + s.state;
   gp << "set terminal " << gnuplot->terminal << " noenhanced size 1000,700\nset output '"
      << png.string() << "'\n"
-     << "set logscale xy\nset xlabel 'wall seconds of the run'\nset ylabel 'relative error of "
-        "sigma+ (Bagnold)'\n"
+     << "set logscale xy\nset xlabel 'CPU seconds of one run'\nset ylabel '|deviation| of "
+        "sigma+ (Bagnold) from the reference'\n"
      << "set yrange [1e-4:1]\nset key below\nset grid\n"
      << "set title \"What accuracy costs: each knob against its most accurate setting (not "
-        "drawn)\\n"
-     << states << "\"\n";
+        "drawn), per state\"\n";
   std::ostringstream plots, data;
   int index = 0;
+  const std::size_t plus = static_cast<std::size_t>(Quantity::sigma_plus);
   for (const CostSeries& s : report.series) {
     std::ostringstream block;
     int points = 0;
     for (const CostPoint& p : s.points) {
-      if (p.reference || !p.sigma_plus.relative_error.available()) continue;
+      const Estimate& d = p.quantities[plus].deviation;
+      if (p.reference || !d.available()) continue;
       // The log axis cannot show 0: floor at 1e-4.
-      block << p.wall_seconds << " " << std::max(p.sigma_plus.relative_error.mean, 1e-4) << " "
-            << p.sigma_plus.relative_error.error << " \"" << p.value_text << "\"\n";
+      block << cost_seconds(p) << " " << std::max(std::abs(d.mean), 1e-4) << " "
+            << (std::isfinite(d.error) ? d.error : 0.0) << " \"" << p.value_text << "\"\n";
       ++points;
     }
     if (points == 0) continue;
     data << "$d" << index << " << EOD\n" << block.str() << "EOD\n";
     plots << (index ? ", " : "plot ") << "$d" << index << " using 1:2:3 with yerrorlines title '"
-          << name(s.knob) << (report.series.size() > 5 ? " (" + s.state + ")" : std::string())
-          << "', $d" << index << " using 1:2:4 with labels offset 1.5,0.8 notitle";
+          << name(s.knob) << " (" << s.state << ")'";
     ++index;
   }
   if (index == 0) throw std::runtime_error("no comparable point to plot");

@@ -2,6 +2,7 @@
 // cost, estimated from the engine's speed measured on this machine. Runs nothing.
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <map>
 #include <memory>
@@ -10,6 +11,7 @@
 #include <string>
 
 #include "commands.hpp"
+#include "plan_tolerance.hpp"
 #include "spinshear/runner/campaign.hpp"
 #include "spinshear/runner/cost.hpp"
 #include "spinshear/schema/parameters.hpp"
@@ -25,6 +27,9 @@ struct PlanOptions {
   bool summary = false;
   double calibration_seconds = 0.5;
   std::optional<double> rate;
+  std::string tolerance;  ///< --tolerance: plan to it with the accuracy model
+  std::string model;
+  std::string write;
 };
 
 std::string duration_text(double seconds) {
@@ -224,6 +229,18 @@ void run_plan(const PlanOptions& o) {
               << "; nothing planned\n";
     throw CLI::RuntimeError(2);
   }
+  if (!o.tolerance.empty()) {
+    ToleranceOptions t;
+    t.tolerance = parse_tolerance(o.tolerance);
+    t.model = o.model.empty() ? std::filesystem::path(o.file).parent_path() / "accuracy-model.toml"
+                              : std::filesystem::path(o.model);
+    t.write = o.write;
+    t.summary = o.summary;
+    plan_to_tolerance(std::cout, campaign, t);
+    return;
+  }
+  if (!o.write.empty() || !o.model.empty())
+    throw CLI::ValidationError("--write", "--write and --model go with --tolerance");
   if (o.rate && !(*o.rate > 0.0))
     throw CLI::ValidationError("--rate", "must be > 0 particle-steps/s");
   const runner::CostModel cost =
@@ -257,6 +274,16 @@ void add_plan_command(CLI::App& app) {
       ->check(CLI::Range(0.01, 60.0));
   cmd->add_option("--rate", options->rate,
                   "engine speed [particle-steps/s] to use instead of calibrating");
+  cmd->add_option("--tolerance", options->tolerance,
+                  "propose per grid point the cheapest dt, L, warm-up and window that the "
+                  "measured accuracy model says reach this relative error (e.g. 5%) on "
+                  "sigma~+-, p~, Phi~, T~, g0 (twice it on beta_eff), beside the file's settings");
+  cmd->add_option("--model", options->model,
+                  "the accuracy model (default: accuracy-model.toml next to the campaign file; "
+                  "written by spinshear report cost --write-model)");
+  cmd->add_option("--write", options->write,
+                  "with --tolerance: write the campaign with the proposed settings (as "
+                  "[[override]] blocks, named after the file) to this file");
   cmd->callback([options]() { run_plan(*options); });
 }
 

@@ -5,11 +5,13 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
 
 #include "commands.hpp"
+#include "spinshear/analysis/accuracy_model.hpp"
 #include "spinshear/analysis/cost_report.hpp"
 
 namespace spinshear::apps {
@@ -23,6 +25,8 @@ struct ReportOptions {
   std::string out = "tables";
   std::string markdown;
   std::string machine;
+  std::string write_model;
+  std::string model_source;
   bool plot = false;
 };
 
@@ -43,8 +47,21 @@ void run_cost_report(const ReportOptions& o) {
   for (const auto& notice : campaign.notices)
     std::cerr << "spinshear report: note: " << notice << "\n";
   const analysis::CostReport report = analysis::cost_report(campaign);
-  const std::string markdown =
+  std::string markdown =
       analysis::cost_markdown(report, o.machine.empty() ? this_machine() : o.machine);
+  // The error laws, when the campaign varies Δt, L and the window of a sheared state.
+  const std::string source = files.size() == 1
+                                 ? files.front().string()
+                                 : std::to_string(files.size()) + " run stores in " +
+                                       files.front().parent_path().parent_path().string();
+  std::optional<analysis::AccuracyModel> model;
+  try {
+    model = analysis::fit_accuracy_model(report, o.model_source.empty() ? source : o.model_source);
+    markdown += "\n### Error laws (the accuracy model of plan --tolerance)\n\n" +
+                analysis::accuracy_model_markdown(*model);
+  } catch (const std::invalid_argument&) {
+    if (!o.write_model.empty()) throw;
+  }
   std::cout << markdown;
   std::error_code ec;
   fs::create_directories(o.out, ec);
@@ -57,6 +74,13 @@ void run_cost_report(const ReportOptions& o) {
     if (!out) throw std::runtime_error("cannot write " + o.markdown);
     out << markdown;
     std::cerr << "spinshear report: wrote " << o.markdown << "\n";
+  }
+  if (!o.write_model.empty()) {
+    std::ofstream out(o.write_model);
+    if (!out) throw std::runtime_error("cannot write " + o.write_model);
+    out << analysis::accuracy_model_toml(*model);
+    std::cerr << "spinshear report: wrote " << o.write_model << " (" << model->states.size()
+              << " states)\n";
   }
   if (o.plot) {
     try {
@@ -74,9 +98,10 @@ void add_report_command(CLI::App& app) {
   CLI::App* report = app.add_subcommand("report", "Reports across runs");
   report->require_subcommand(1);
   auto options = std::make_shared<ReportOptions>();
-  CLI::App* cost = report->add_subcommand("cost",
-                                          "Error of sigma~+-, g0, beta-bar and |Phi - D|/D against "
-                                          "the most accurate setting of each knob, versus cost");
+  CLI::App* cost = report->add_subcommand(
+      "cost",
+      "Deviation of sigma~+-, p~, Phi~, T~, g0 and beta_eff from "
+      "the most accurate setting of each knob, with the replicas' spread, versus CPU cost");
   cost->add_option("stores", options->stores, "run stores or merged campaign databases")
       ->required()
       ->check(CLI::ExistingFile);
@@ -86,6 +111,12 @@ void add_report_command(CLI::App& app) {
                  "also draw the error-versus-seconds picture with gnuplot");
   cost->add_option("--markdown", options->markdown, "also write the Markdown report to this file");
   cost->add_option("--machine", options->machine, "where it was measured (default: this CPU)");
+  cost->add_option("--write-model", options->write_model,
+                   "fit the error laws of every state (dt bias, box bias, statistical error) and "
+                   "write them to this file, the accuracy model of plan --tolerance "
+                   "(campaigns/accuracy-model.toml)");
+  cost->add_option("--model-source", options->model_source,
+                   "how the model's header names its source (default: the store file names)");
   cost->callback([options]() { run_cost_report(*options); });
 }
 

@@ -16,6 +16,7 @@ add_executable(analysis_tests
   figures_test.cpp
   tables_cli_test.cpp
   cost_report_test.cpp
+  accuracy_model_test.cpp
   structure_test.cpp
   restitution_test.cpp
 )

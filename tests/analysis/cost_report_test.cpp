@@ -19,7 +19,11 @@ class CostReportTest : public ::testing::Test {
     folder_ = new TempDir();
     std::vector<schema::RunSpec> specs;
     schema::RunSpec baseline = testing::tiny_spec(0.6, 0.3, 1e-2, 2.0, 1.0);
-    specs.push_back(baseline);  // dt = 0.01, capped
+    specs.push_back(baseline);           // dt = 0.01, capped
+    schema::RunSpec replica = baseline;  // its second replica: the same setting, another seed
+    replica.replica = 1;
+    replica.scene.seed = 8;
+    specs.push_back(replica);
     schema::RunSpec fine = baseline;
     fine.scene.dt = 0.005;
     fine.protocol.warmup_steps *= 2;
@@ -42,7 +46,7 @@ TempDir* CostReportTest::folder_ = nullptr;
 
 TEST_F(CostReportTest, SortsRunsIntoKnobSeriesAgainstTheirMostAccurateSetting) {
   const Campaign campaign = load_campaign({*folder_ / "campaign.sqlite"});
-  ASSERT_EQ(campaign.runs.size(), 4u);
+  ASSERT_EQ(campaign.runs.size(), 5u);
   const CostReport report = cost_report(campaign);
   ASSERT_EQ(report.series.size(), 2u);  // dt and friction vary; box, window, sampling do not
   const CostSeries* dt = nullptr;
@@ -62,32 +66,54 @@ TEST_F(CostReportTest, SortsRunsIntoKnobSeriesAgainstTheirMostAccurateSetting) {
 
   for (const auto& s : report.series)
     for (const CostPoint& p : s.points) {
-      ASSERT_TRUE(p.sigma_plus.relative_error.available());
+      // The baseline (dt = 0.01, capped) has two replicas, the other settings one.
+      const bool baseline = p.run->dt == 0.01 && p.run->friction_rule == "capped";
+      ASSERT_EQ(p.runs.size(), baseline ? 2u : 1u);
+      const auto& plus = p[Quantity::sigma_plus];
+      ASSERT_TRUE(plus.deviation.available());
+      const CostPoint& ref = s.points.back();
       if (p.reference) {
-        EXPECT_EQ(p.sigma_plus.relative_error.mean, 0.0);
+        EXPECT_EQ(plus.deviation.mean, 0.0);
       } else {
-        // By hand: |x − x_ref| / |x_ref| from the stored Bagnold values.
-        const CostPoint& ref = s.points.back();
-        const double expected = std::abs(p.sigma_plus.value.mean - ref.sigma_plus.value.mean) /
-                                std::abs(ref.sigma_plus.value.mean);
-        EXPECT_DOUBLE_EQ(p.sigma_plus.relative_error.mean, expected);
-        EXPECT_GT(p.sigma_plus.relative_error.error, 0.0);
+        // By hand: (x − x_ref) / |x_ref| from the stored Bagnold values, signed.
+        const double expected = (plus.value.mean - ref[Quantity::sigma_plus].value.mean) /
+                                std::abs(ref[Quantity::sigma_plus].value.mean);
+        EXPECT_DOUBLE_EQ(plus.deviation.mean, expected);
+        EXPECT_GT(plus.deviation.error, 0.0);
+      }
+      // The replicas' standard deviation, relative to the reference; none from a single run.
+      if (baseline) {
+        const double a = p.runs[0]->bagnold("sigma_plus").mean;
+        const double b = p.runs[1]->bagnold("sigma_plus").mean;
+        EXPECT_NEAR(
+            plus.spread,
+            std::abs(a - b) / std::sqrt(2.0) / std::abs(ref[Quantity::sigma_plus].value.mean),
+            1e-12);
+        EXPECT_DOUBLE_EQ(plus.value.mean, 0.5 * (a + b));
+      } else {
+        EXPECT_TRUE(std::isnan(plus.spread));
       }
       EXPECT_GT(p.wall_seconds, 0.0);
+      EXPECT_GT(p.cpu_seconds, 0.0);  // stored by the run (getrusage)
+      EXPECT_LE(p.cpu_seconds, 2.0 * p.wall_seconds + 0.05);
       EXPECT_GT(p.particle_steps, 0.0);
       EXPECT_TRUE(p.energy_balance.available());
-      EXPECT_TRUE(p.beta_bar.value.available());
+      EXPECT_TRUE(p[Quantity::g0].value.available());
+      EXPECT_TRUE(p[Quantity::beta_eff].value.available());
     }
   // The particle-steps double when Δt halves over the same strain.
   EXPECT_NEAR(dt->points[2].particle_steps / dt->points[1].particle_steps, 2.0, 1e-9);
   // Every recommendation names a choice within its tolerance, or none.
-  ASSERT_EQ(report.recommendations.size(), 4u);
+  ASSERT_EQ(report.recommendations.size(), 2u);
   for (const auto& r : report.recommendations)
     if (r.choice != nullptr) {
-      EXPECT_LE(r.choice->sigma_plus.relative_error.mean, r.tolerance);
+      for (const auto& s : report.series)
+        if (s.knob == r.knob) {
+          EXPECT_TRUE(within(*r.choice, s, r.tolerance));
+        }
     }
   const std::string markdown = cost_markdown(report, "test machine");
-  EXPECT_NE(markdown.find("### Recommendations"), std::string::npos);
+  EXPECT_NE(markdown.find("### Within the tolerance, per knob"), std::string::npos);
   EXPECT_NE(markdown.find("test machine"), std::string::npos);
   EXPECT_EQ(markdown.find("nan"), std::string::npos);
 }
@@ -100,7 +126,7 @@ TEST_F(CostReportTest, CommandWritesTheTableAndTheMarkdown) {
                               out.string(), "--markdown", md.string(), "--plot"},
                              folder_->path());
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_NE(r.out.find("Recommendations"), std::string::npos);
+  EXPECT_NE(r.out.find("Within the tolerance"), std::string::npos);
   EXPECT_TRUE(std::filesystem::exists(out / "cost.csv"));
   EXPECT_TRUE(std::filesystem::exists(md));
   EXPECT_TRUE(std::filesystem::exists(out / "cost_error_vs_seconds.png")) << r.err;

@@ -1,0 +1,381 @@
+#include "plan_tolerance.hpp"
+
+#include <CLI/CLI.hpp>
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <map>
+#include <ostream>
+#include <set>
+#include <sstream>
+
+#include "spinshear/engine/protocol.hpp"
+
+namespace spinshear::apps {
+
+namespace {
+
+using analysis::AccuracyModel;
+using analysis::ModelState;
+using analysis::Quantity;
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// The model states a grid point is judged by: those with its torque (or without), at the
+// measured ν nearest below and above it (both when it lies between), each at the measured μ
+// nearest to its own. The proposal must satisfy every one of them: the conservative choice.
+std::vector<const ModelState*> states_for(const AccuracyModel& model, double nu, double mu,
+                                          bool torque, bool* extrapolated) {
+  std::vector<const ModelState*> pool;
+  for (const ModelState& s : model.states)
+    if (s.torque == torque) pool.push_back(&s);
+  if (pool.empty())
+    for (const ModelState& s : model.states) pool.push_back(&s);
+  double below = -1.0, above = 2.0;
+  for (const ModelState* s : pool) {
+    if (s->nu <= nu + 1e-9) below = std::max(below, s->nu);
+    if (s->nu >= nu - 1e-9) above = std::min(above, s->nu);
+  }
+  *extrapolated = below < 0.0 || above > 1.0;
+  std::set<double> densities;
+  if (below >= 0.0) densities.insert(below);
+  if (above <= 1.0) densities.insert(above);
+  std::vector<const ModelState*> chosen;
+  for (double density : densities) {
+    double best = 1e300;
+    for (const ModelState* s : pool)
+      if (std::abs(s->nu - density) < 1e-9) best = std::min(best, std::abs(s->mu - mu));
+    for (const ModelState* s : pool)
+      if (std::abs(s->nu - density) < 1e-9 && std::abs(std::abs(s->mu - mu) - best) < 1e-9)
+        chosen.push_back(s);
+  }
+  return chosen;
+}
+
+std::string number(double v, const char* format = "%.4g") {
+  char buffer[40];
+  std::snprintf(buffer, sizeof buffer, format, v);
+  return buffer;
+}
+
+// The window rounded up to two significant digits: campaign files stay readable.
+double round_up(double w) {
+  if (!(w > 0)) return w;
+  const double scale = std::pow(10.0, std::floor(std::log10(w)) - 1.0);
+  return std::ceil(w / scale - 1e-9) * scale;
+}
+
+struct Setting {
+  double dt, box, warmup, window;
+};
+
+// N × steps of one replica of `run` with `s` (windows as strain when sheared, as time when not).
+double particle_steps(const runner::PlannedRun& run, const Setting& s, bool sheared) {
+  engine::Scene scene = run.spec.scene;
+  scene.dt = s.dt;
+  scene.box = s.box;
+  const std::uint64_t warm = sheared ? engine::steps_for(s.warmup, -1.0, scene, "warmup")
+                                     : engine::steps_for(-1.0, s.warmup, scene, "warmup");
+  const std::uint64_t measure = sheared ? engine::steps_for(s.window, -1.0, scene, "measure")
+                                        : engine::steps_for(-1.0, s.window, scene, "measure");
+  return static_cast<double>(scene.particle_count()) * static_cast<double>(warm + measure);
+}
+
+// The largest e_q / tol_q over the quantities and states (NaN when none is compared), and which.
+double worst(const std::vector<const ModelState*>& states, const std::vector<Quantity>& quantities,
+             const Setting& s, double replicas, double tolerance, std::string* which) {
+  double w = kNaN;
+  for (const ModelState* state : states)
+    for (Quantity q : quantities) {
+      const double e = analysis::predicted_error(*state, q, s.dt, s.box, s.window, replicas);
+      if (!std::isfinite(e)) continue;
+      const double ratio = e / analysis::tolerance_of(q, tolerance);
+      if (!(ratio <= w)) {
+        w = ratio;
+        if (which) *which = analysis::name(q);
+      }
+    }
+  return w;
+}
+
+}  // namespace
+
+double parse_tolerance(const std::string& text) {
+  std::string t = text;
+  bool percent = !t.empty() && t.back() == '%';
+  if (percent) t.pop_back();
+  double v = 0;
+  std::size_t used = 0;
+  try {
+    v = std::stod(t, &used);
+  } catch (const std::exception&) {
+    used = 0;
+  }
+  if (used == 0 || used != t.size())
+    throw CLI::ValidationError("--tolerance", "'" + text + "' is not a number (e.g. 5% or 0.05)");
+  if (percent) v /= 100.0;
+  if (!(v > 0.0 && v < 1.0))
+    throw CLI::ValidationError("--tolerance", "'" + text + "' must lie between 0 and 100 %");
+  return v;
+}
+
+std::vector<ToleranceProposal> propose(const runner::Campaign& campaign, const AccuracyModel& model,
+                                       double tolerance) {
+  // Grid points: the runs but for their replica (listed together, replica 0 first).
+  std::vector<ToleranceProposal> proposals;
+  std::map<std::string, std::size_t> index;
+  for (const runner::PlannedRun& run : campaign.runs) {
+    schema::RunSpec point = run.spec;
+    point.replica = 0;
+    point.scene.seed = 0;
+    const std::string key = run.grid + "|" + point.canonical();
+    auto it = index.find(key);
+    if (it != index.end()) {
+      ++proposals[it->second].replicas;
+      continue;
+    }
+    index.emplace(key, proposals.size());
+    ToleranceProposal p;
+    p.run = &run;
+    proposals.push_back(p);
+  }
+
+  for (ToleranceProposal& p : proposals) {
+    const runner::PlannedRun& run = *p.run;
+    const engine::Scene& scene = run.spec.scene;
+    const auto& protocol = run.spec.protocol;
+    p.sheared = scene.gamma_dot > 0.0;
+    const double to_window = p.sheared ? scene.dt * scene.gamma_dot : scene.dt;
+    const Setting file{scene.dt, scene.box, static_cast<double>(protocol.warmup_steps) * to_window,
+                       static_cast<double>(protocol.measure_steps) * to_window};
+    const double R = static_cast<double>(p.replicas);
+    bool extrapolated = false;
+    const auto states = states_for(model, scene.nu, scene.mu, scene.tau != 0.0, &extrapolated);
+    for (const ModelState* s : states) p.states += (p.states.empty() ? "" : "; ") + s->text();
+    // Unsheared points feed g0 alone (figure 2); their windows are times the model has no law
+    // for, so only Δt and L are chosen, by g0's laws.
+    std::vector<Quantity> quantities;
+    if (p.sheared)
+      quantities.assign(analysis::kQuantities.begin(), analysis::kQuantities.end());
+    else
+      quantities = {Quantity::g0};
+
+    double rate = 0.0;  // CPU seconds per particle-step: the slowest of the states
+    double dt_cap = 1e300, box_floor = 0.0, box_top = scene.box, warmup = 0.0, floor = 0.0;
+    for (const ModelState* s : states) {
+      rate = std::max(rate, s->cpu_seconds_per_particle_step);
+      dt_cap = std::min(dt_cap, s->dt_max);
+      // Beyond the measured densities the box is not made smaller than the largest measured.
+      box_floor = std::max(box_floor, extrapolated ? s->box_max : s->box_min);
+      box_top = std::max(box_top, s->box_max);
+      warmup = std::max(warmup, s->warmup_strain);
+      floor = std::max(floor, s->window_floor);
+    }
+    p.file_particle_steps = particle_steps(run, file, p.sheared) * R;
+    p.file_seconds = p.file_particle_steps * rate;
+    p.file_worst_error = worst(states, quantities, file, R, tolerance, nullptr);
+    p.dt = file.dt;
+    p.box = file.box;
+    p.warmup = file.warmup;
+    p.window = file.window;
+    p.particle_steps = p.file_particle_steps;
+    p.seconds = p.file_seconds;
+    p.worst_error = p.file_worst_error;
+    if (states.empty() || !(rate > 0.0)) {
+      p.covered = false;
+      p.note = "no model state applies: the file's settings are kept";
+      continue;
+    }
+    if (extrapolated)
+      p.note =
+          "nu outside the measured densities: the nearest measured one, L >= " + number(box_floor);
+
+    std::set<double> dts = {0.0025, 0.005, 0.01, 0.015, 0.02, 0.025, 0.03, 0.04, file.dt};
+    std::set<double> boxes = {20,  25,  30,  40,  50,  60,  70,  80,      100,
+                              120, 150, 200, 250, 300, 400, 600, file.box};
+    bool found = false;
+    double best_seconds = 1e300;
+    for (double dt : dts) {
+      if (dt > dt_cap * (1 + 1e-9)) continue;
+      for (double L : boxes) {
+        if (L < box_floor * (1 - 1e-9) || L > box_top * (1 + 1e-9)) continue;
+        Setting s{dt, L, p.sheared ? warmup : file.warmup, file.window};
+        if (p.sheared) {
+          // The shortest window whose statistics fit into what the biases leave of each
+          // tolerance: k / (sqrt(W R) L) <= tol − bias.
+          double needed = floor;
+          bool feasible = true;
+          for (const ModelState* state : states)
+            for (Quantity q : quantities) {
+              const auto& law = (*state)[q];
+              if (!law.compared) continue;
+              const double bias =
+                  law.dt_amplitude * std::pow(dt, law.dt_exponent) + law.box_amplitude / L;
+              const double room = analysis::tolerance_of(q, tolerance) - bias;
+              if (!(room > 0)) {
+                feasible = false;
+                continue;
+              }
+              const double root = law.statistics / (room * L);
+              needed = std::max(needed, root * root / R);
+            }
+          if (!feasible) continue;
+          s.window = round_up(needed);
+        } else {
+          const double w = worst(states, quantities, s, R, tolerance, nullptr);
+          if (std::isfinite(w) && w > 1.0) continue;
+        }
+        double ps = 0;
+        try {
+          ps = particle_steps(run, s, p.sheared) * R;
+        } catch (const engine::SceneError&) {
+          continue;  // a box too small for the scene
+        }
+        if (ps * rate < best_seconds) {
+          best_seconds = ps * rate;
+          found = true;
+          p.dt = s.dt;
+          p.box = s.box;
+          p.warmup = s.warmup;
+          p.window = s.window;
+          p.particle_steps = ps;
+          p.seconds = ps * rate;
+        }
+      }
+    }
+    if (!found) {
+      p.note = "no setting within the model's range reaches the tolerance: the file's are kept";
+      continue;
+    }
+    p.worst_error = worst(states, quantities, {p.dt, p.box, p.warmup, p.window}, R, tolerance,
+                          &p.worst_quantity);
+  }
+  return proposals;
+}
+
+std::string adjusted_campaign_text(const std::string& original,
+                                   const std::vector<ToleranceProposal>& proposals,
+                                   const std::string& name, double tolerance,
+                                   const std::string& model_file) {
+  // The [campaign] name line is replaced; everything else of the file is kept as written.
+  std::istringstream in(original);
+  std::ostringstream out;
+  std::string line, section;
+  bool renamed = false;
+  while (std::getline(in, line)) {
+    const auto first = line.find_first_not_of(" \t");
+    if (first != std::string::npos && line[first] == '[') section = line.substr(first);
+    if (!renamed && section.rfind("[campaign]", 0) == 0 && first != std::string::npos &&
+        line.compare(first, 4, "name") == 0 && line.find('=') != std::string::npos) {
+      out << "name = \"" << name << "\"\n";
+      renamed = true;
+      continue;
+    }
+    out << line << "\n";
+  }
+  out << "\n# --- Written by spinshear plan --tolerance " << number(100 * tolerance, "%.3g")
+      << "% with the accuracy model " << model_file
+      << "\n# (docs/accuracy.md): per grid point the cheapest dt, L, warm-up and window that "
+         "the model\n# says reach the tolerance (beta_eff: twice it). Later overrides win.\n";
+  for (const ToleranceProposal& p : proposals) {
+    if (!p.covered) continue;
+    const engine::Scene& scene = p.run->spec.scene;
+    const double ts = p.run->spec.tau_scaled();
+    out << "\n[[override]]  # " << p.run->grid << ", judged by " << p.states << "\n"
+        << "where = { nu = " << number(scene.nu, "%.12g") << ", mu = " << number(scene.mu, "%.12g")
+        << ", gamma_dot = " << number(scene.gamma_dot, "%.12g") << ", ";
+    if (std::isfinite(ts))
+      out << "tau_scaled = " << number(ts, "%.12g");
+    else
+      out << "tau = " << number(scene.tau, "%.12g");
+    out << " }\nset = { dt = " << number(p.dt, "%.6g") << ", box = " << number(p.box, "%.6g");
+    if (p.sheared)
+      out << ", warmup_strain = " << number(p.warmup, "%.6g")
+          << ", measure_strain = " << number(p.window, "%.6g");
+    out << " }\n";
+  }
+  return out.str();
+}
+
+void plan_to_tolerance(std::ostream& out, const runner::Campaign& campaign,
+                       const ToleranceOptions& options) {
+  AccuracyModel model;
+  try {
+    model = analysis::read_accuracy_model(options.model);
+  } catch (const std::runtime_error& e) {
+    throw CLI::ValidationError("--model", e.what());
+  }
+  const std::vector<ToleranceProposal> proposals = propose(campaign, model, options.tolerance);
+  char line[400];
+  out << "campaign " << campaign.name << " (" << campaign.file << ") to a tolerance of "
+      << number(100 * options.tolerance, "%.3g") << " % on sigma~+-, p~, Phi~, T~, g0 ("
+      << number(200 * options.tolerance, "%.3g") << " % on beta_eff), by the accuracy model "
+      << options.model.string() << ":\n";
+  if (!options.summary) {
+    std::snprintf(line, sizeof line,
+                  "\n%-16s %5s %4s %7s %2s | %6s %5s %5s %6s %8s %5s | %6s %5s "
+                  "%5s %6s %8s %5s %s\n",
+                  "grid", "nu", "mu", "tau/gd2", "R", "dt", "L", "warm", "window", "CPU s", "err",
+                  "dt", "L", "warm", "window", "CPU s", "err", "worst / note");
+    out << line;
+    out << std::string(16 + 6 + 5 + 8 + 3, ' ') << "| the file's settings" << std::string(18, ' ')
+        << "| proposed\n";
+  }
+  double file_total = 0, total = 0, file_ps = 0, ps = 0;
+  std::size_t changed = 0;
+  for (const ToleranceProposal& p : proposals) {
+    file_total += p.file_seconds;
+    total += p.seconds;
+    file_ps += p.file_particle_steps;
+    ps += p.particle_steps;
+    const engine::Scene& scene = p.run->spec.scene;
+    const double to_window = p.sheared ? scene.dt * scene.gamma_dot : scene.dt;
+    const auto& protocol = p.run->spec.protocol;
+    if (p.covered &&
+        (p.dt != scene.dt || p.box != scene.box ||
+         std::abs(p.window - static_cast<double>(protocol.measure_steps) * to_window) > 1e-9))
+      ++changed;
+    if (options.summary) continue;
+    const double ts = p.run->spec.tau_scaled();
+    auto err = [](double w) { return std::isfinite(w) ? number(100 * w, "%.0f%%") : "-"; };
+    std::snprintf(
+        line, sizeof line,
+        "%-16.16s %5.3g %4.2g %7s %2zu | %6.4g %5.4g %5.3g %6.3g %8.3g %5s | %6.4g %5.4g %5.3g "
+        "%6.3g %8.3g %5s %s\n",
+        p.run->grid.c_str(), scene.nu, scene.mu,
+        std::isfinite(ts) ? number(ts, "%.3g").c_str() : "-", p.replicas, scene.dt, scene.box,
+        static_cast<double>(protocol.warmup_steps) * to_window,
+        static_cast<double>(protocol.measure_steps) * to_window, p.file_seconds,
+        err(p.file_worst_error).c_str(), p.dt, p.box, p.warmup, p.window, p.seconds,
+        err(p.worst_error).c_str(), (p.note.empty() ? p.worst_quantity : p.note).c_str());
+    out << line;
+  }
+  out << "\n(err: the largest predicted error / its tolerance over the quantities and the model "
+         "states of the point;\n windows in strain, in time when gamma_dot = 0; CPU s of all "
+         "replicas at the model's measured CPU s per particle-step)\n";
+  std::snprintf(line, sizeof line,
+                "\n%zu grid points, %zu changed. The file's settings: %.3g particle-steps, %.3g "
+                "CPU h (%.3g h on 2 cores).\nProposed: %.3g particle-steps, %.3g CPU h (%.3g h "
+                "on 2 cores): %.2g x cheaper.\n",
+                proposals.size(), changed, file_ps, file_total / 3600, file_total / 7200, ps,
+                total / 3600, total / 7200, total > 0 ? file_total / total : 0.0);
+  out << line;
+  if (!options.write.empty()) {
+    std::ifstream original_file(campaign.file);
+    if (!original_file) throw std::runtime_error("cannot read " + campaign.file);
+    std::stringstream original;
+    original << original_file.rdbuf();
+    const std::string text =
+        adjusted_campaign_text(original.str(), proposals, options.write.stem().string(),
+                               options.tolerance, options.model.filename().string());
+    // Read back before it is written: the file must be a campaign the reader accepts.
+    runner::parse_campaign(text, options.write.string());
+    std::ofstream written(options.write);
+    if (!written) throw std::runtime_error("cannot write " + options.write.string());
+    written << text;
+    out << "wrote " << options.write.string() << "\n";
+  }
+}
+
+}  // namespace spinshear::apps
