@@ -214,7 +214,9 @@ double predicted_error(const ModelState& state, Quantity quantity, double dt, do
                        double window, double replicas) {
   const ErrorLaw& law = state[quantity];
   if (!law.compared) return kNaN;
-  return law.dt_amplitude * std::pow(dt, law.dt_exponent) + law.box_amplitude / box +
+  return law.dt_amplitude * std::max(0.0, std::pow(dt, law.dt_exponent) -
+                                              std::pow(state.dt_min, law.dt_exponent)) +
+         law.box_amplitude * std::max(0.0, 1.0 / box - 1.0 / state.box_max) +
          law.statistics / (std::sqrt(window * replicas) * box);
 }
 
@@ -226,8 +228,10 @@ std::string accuracy_model_toml(const AccuracyModel& model) {
       << model.source
       << ". Do not edit: regenerate it.\n"
          "# Relative error of one run of time step dt, box L [a] and window W [strain], averaged\n"
-         "# over R replicas, per quantity:  dt_amplitude * dt^dt_exponent + box_amplitude / L\n"
-         "#                                 + statistics / (sqrt(W R) L)\n"
+         "# over R replicas, per quantity, relative to the state's reference (the smallest dt, "
+         "the\n"
+         "# largest box):   dt_amplitude * (dt^dt_exponent - dt_ref^dt_exponent)\n"
+         "#              + box_amplitude * (1/L - 1/L_ref) + statistics / (sqrt(W R) L)\n"
          "# (upper bounds: weighted least-squares fit + one standard error). A quantity that is\n"
          "# zero at a state (sigma_minus without torque) has no law there.\n\n"
          "[model]\nsource = \""
@@ -345,8 +349,10 @@ AccuracyModel read_accuracy_model(const std::filesystem::path& file) {
 std::string accuracy_model_markdown(const AccuracyModel& model) {
   std::ostringstream md;
   md << "Relative error bound of one run (Δt, L, window W in strain, R replicas): "
-        "a Δt^p + b/L + k/(√(W R) L), upper bounds (weighted least-squares fit of the deviations "
-        "+ one standard error). Fitted from "
+        "a (Δt^p − Δt_ref^p) + b (1/L − 1/L_ref) + k/(√(W R) L) relative to the state's "
+        "reference setting (its smallest Δt and largest L; zero below Δt_ref or above L_ref), "
+        "upper bounds (weighted least-squares fit of the deviations + one standard error). "
+        "Fitted from "
      << model.source << ".\n\n"
      << "| state | quantity | a | p | b [a] | k | e at Δt = 0.02, L = 60, W = 5 |\n"
      << "|---|---|---|---|---|---|---|\n";

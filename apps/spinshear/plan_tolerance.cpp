@@ -23,8 +23,9 @@ using analysis::Quantity;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // The model states a grid point is judged by: those with its torque (or without), at the
-// measured ν nearest below and above it (both when it lies between), each at the measured μ
-// nearest to its own. The proposal must satisfy every one of them: the conservative choice.
+// measured ν nearest to its own (both when two are equally near: the conservative choice), each
+// at the measured μ nearest to its own (again both on a tie). The proposal must satisfy every
+// one of them. `extrapolated`: the point lies outside the measured densities.
 std::vector<const ModelState*> states_for(const AccuracyModel& model, double nu, double mu,
                                           bool torque, bool* extrapolated) {
   std::vector<const ModelState*> pool;
@@ -32,15 +33,16 @@ std::vector<const ModelState*> states_for(const AccuracyModel& model, double nu,
     if (s.torque == torque) pool.push_back(&s);
   if (pool.empty())
     for (const ModelState& s : model.states) pool.push_back(&s);
-  double below = -1.0, above = 2.0;
+  double lowest = 2.0, highest = -1.0, nearest = 1e300;
   for (const ModelState* s : pool) {
-    if (s->nu <= nu + 1e-9) below = std::max(below, s->nu);
-    if (s->nu >= nu - 1e-9) above = std::min(above, s->nu);
+    lowest = std::min(lowest, s->nu);
+    highest = std::max(highest, s->nu);
+    nearest = std::min(nearest, std::abs(s->nu - nu));
   }
-  *extrapolated = below < 0.0 || above > 1.0;
+  *extrapolated = nu < lowest - 1e-9 || nu > highest + 1e-9;
   std::set<double> densities;
-  if (below >= 0.0) densities.insert(below);
-  if (above <= 1.0) densities.insert(above);
+  for (const ModelState* s : pool)
+    if (std::abs(s->nu - nu) <= nearest + 1e-9) densities.insert(s->nu);
   std::vector<const ModelState*> chosen;
   for (double density : densities) {
     double best = 1e300;
@@ -82,13 +84,21 @@ double particle_steps(const runner::PlannedRun& run, const Setting& s, bool shea
   return static_cast<double>(scene.particle_count()) * static_cast<double>(warm + measure);
 }
 
+// The runs whose statistics average into a quantity of one grid point: its replicas; for
+// β_eff, fitted to a whole (ν, μ) series (physics.md §9), the replicas of all the series' sheared
+// points.
+struct Averaged {
+  double replicas = 1, series = 1;
+  double of(Quantity q) const { return q == Quantity::beta_eff ? replicas * series : replicas; }
+};
+
 // The largest e_q / tol_q over the quantities and states (NaN when none is compared), and which.
 double worst(const std::vector<const ModelState*>& states, const std::vector<Quantity>& quantities,
-             const Setting& s, double replicas, double tolerance, std::string* which) {
+             const Setting& s, const Averaged& runs, double tolerance, std::string* which) {
   double w = kNaN;
   for (const ModelState* state : states)
     for (Quantity q : quantities) {
-      const double e = analysis::predicted_error(*state, q, s.dt, s.box, s.window, replicas);
+      const double e = analysis::predicted_error(*state, q, s.dt, s.box, s.window, runs.of(q));
       if (!std::isfinite(e)) continue;
       const double ratio = e / analysis::tolerance_of(q, tolerance);
       if (!(ratio <= w)) {
@@ -141,6 +151,12 @@ std::vector<ToleranceProposal> propose(const runner::Campaign& campaign, const A
     proposals.push_back(p);
   }
 
+  // The sheared grid points of every (ν, μ): the series β_eff is fitted to.
+  std::map<std::pair<double, double>, std::size_t> series_points;
+  for (const ToleranceProposal& p : proposals)
+    if (p.run->spec.scene.gamma_dot > 0.0)
+      ++series_points[{p.run->spec.scene.nu, p.run->spec.scene.mu}];
+
   for (ToleranceProposal& p : proposals) {
     const runner::PlannedRun& run = *p.run;
     const engine::Scene& scene = run.spec.scene;
@@ -150,6 +166,8 @@ std::vector<ToleranceProposal> propose(const runner::Campaign& campaign, const A
     const Setting file{scene.dt, scene.box, static_cast<double>(protocol.warmup_steps) * to_window,
                        static_cast<double>(protocol.measure_steps) * to_window};
     const double R = static_cast<double>(p.replicas);
+    const Averaged runs{
+        R, static_cast<double>(std::max<std::size_t>(1, series_points[{scene.nu, scene.mu}]))};
     bool extrapolated = false;
     const auto states = states_for(model, scene.nu, scene.mu, scene.tau != 0.0, &extrapolated);
     for (const ModelState* s : states) p.states += (p.states.empty() ? "" : "; ") + s->text();
@@ -174,7 +192,7 @@ std::vector<ToleranceProposal> propose(const runner::Campaign& campaign, const A
     }
     p.file_particle_steps = particle_steps(run, file, p.sheared) * R;
     p.file_seconds = p.file_particle_steps * rate;
-    p.file_worst_error = worst(states, quantities, file, R, tolerance, nullptr);
+    p.file_worst_error = worst(states, quantities, file, runs, tolerance, nullptr);
     p.dt = file.dt;
     p.box = file.box;
     p.warmup = file.warmup;
@@ -210,20 +228,20 @@ std::vector<ToleranceProposal> propose(const runner::Campaign& campaign, const A
             for (Quantity q : quantities) {
               const auto& law = (*state)[q];
               if (!law.compared) continue;
-              const double bias =
-                  law.dt_amplitude * std::pow(dt, law.dt_exponent) + law.box_amplitude / L;
+              // The two bias terms alone: the error of an infinite window.
+              const double bias = analysis::predicted_error(*state, q, dt, L, 1e300, 1.0);
               const double room = analysis::tolerance_of(q, tolerance) - bias;
               if (!(room > 0)) {
                 feasible = false;
                 continue;
               }
               const double root = law.statistics / (room * L);
-              needed = std::max(needed, root * root / R);
+              needed = std::max(needed, root * root / runs.of(q));
             }
           if (!feasible) continue;
           s.window = round_up(needed);
         } else {
-          const double w = worst(states, quantities, s, R, tolerance, nullptr);
+          const double w = worst(states, quantities, s, runs, tolerance, nullptr);
           if (std::isfinite(w) && w > 1.0) continue;
         }
         double ps = 0;
@@ -248,7 +266,7 @@ std::vector<ToleranceProposal> propose(const runner::Campaign& campaign, const A
       p.note = "no setting within the model's range reaches the tolerance: the file's are kept";
       continue;
     }
-    p.worst_error = worst(states, quantities, {p.dt, p.box, p.warmup, p.window}, R, tolerance,
+    p.worst_error = worst(states, quantities, {p.dt, p.box, p.warmup, p.window}, runs, tolerance,
                           &p.worst_quantity);
   }
   return proposals;

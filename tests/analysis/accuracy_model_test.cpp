@@ -110,11 +110,13 @@ TEST(AccuracyModel, FitsTheErrorLawsOfKnownDeviations) {
   EXPECT_NEAR(law.box_amplitude, 3.0 + 1e-4 / std::sqrt(b1 * b1 + b2 * b2), 1e-9);
   // k: the root mean square of spread √W L over the window series (W = 2, 5, 10).
   EXPECT_NEAR(law.statistics, 0.02 * 60.0 * std::sqrt((2.0 + 5.0 + 10.0) / 3.0), 1e-9);
-  // e = a Δt^p + b/L + k/(√(W R) L)
+  // e = a (Δt^p − Δt_ref^p) + b (1/L − 1/L_ref) + k/(√(W R) L), no bias beyond the reference
   EXPECT_NEAR(predicted_error(m, Quantity::sigma_plus, 0.02, 60, 5, 4),
-              law.dt_amplitude * 4e-4 + law.box_amplitude / 60 +
+              law.dt_amplitude * (4e-4 - 1e-4) + law.box_amplitude * (1 / 60.0 - 1 / 80.0) +
                   law.statistics / (std::sqrt(5.0 * 4.0) * 60),
               1e-12);
+  EXPECT_NEAR(predicted_error(m, Quantity::sigma_plus, 0.005, 100, 5, 1),
+              law.statistics / (std::sqrt(5.0) * 100), 1e-12);
   EXPECT_TRUE(std::isnan(predicted_error(m, Quantity::sigma_minus, 0.02, 60, 5, 1)));
 }
 

@@ -5,9 +5,11 @@
 // measurements instead of typed-in constants (docs/accuracy.md).
 //
 // For a quantity q, the relative error of one run with time step Δt, box L and window W
-// (strain), averaged over R replicas, is bounded by
-//   e_q = a_q Δt^p_q  +  b_q / L  +  k_q / sqrt(W L² R)
-// (time-step bias, finite-size bias, statistical error). The laws are upper bounds: a_q and
+// (strain), averaged over R replicas, against the state's reference setting (its smallest Δt
+// and largest L, taken as exact), is bounded by
+//   e_q = a_q (Δt^p_q − Δt_ref^p_q)  +  b_q (1/L − 1/L_ref)  +  k_q / sqrt(W L² R)
+// (time-step bias, finite-size bias, statistical error; a bias term is 0 below Δt_ref or above
+// L_ref). The laws are upper bounds: a_q and
 // b_q are weighted least-squares fits to the measured deviations from the reference plus one
 // standard error of the fit (a bias hidden in the noise is bounded by it), k_q the larger of
 // the runs' block-average errors and the replicas' spread, both scaled to W L² = 1.
@@ -22,9 +24,9 @@ namespace spinshear::analysis {
 
 struct ErrorLaw {
   bool compared = false;     ///< false: q is zero at this state (σ̃_− without torque), no law
-  double dt_amplitude = 0;   ///< a: time-step bias a Δt^p
+  double dt_amplitude = 0;   ///< a: time-step bias a (Δt^p − Δt_ref^p)
   double dt_exponent = 1;    ///< p in [1, 3], fitted when the largest Δt deviates, else 1
-  double box_amplitude = 0;  ///< b [a]: finite-size bias b / L
+  double box_amplitude = 0;  ///< b [a]: finite-size bias b (1/L − 1/L_ref)
   double statistics = 0;     ///< k [strain^1/2 a]: statistical error k / sqrt(W L² R)
 };
 
