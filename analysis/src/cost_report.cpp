@@ -266,6 +266,11 @@ Estimate measured(const RunRecord& run, Quantity quantity) {
       if (inputs.empty()) return {};
       try {
         const EffectiveRoughness fit = fit_effective_roughness(inputs);
+        // Pinned at β = ±1 the fit says only that Lun's theory wants a β beyond the range:
+        // no value to compare.
+        if (fit.status == EffectiveRoughnessStatus::minimum_at_lower_bound ||
+            fit.status == EffectiveRoughnessStatus::minimum_at_upper_bound)
+          return {};
         return {fit.beta_eff, kNaN};
       } catch (const std::invalid_argument&) {
         return {};

@@ -35,7 +35,8 @@ const char* symbol(Quantity quantity);
 double tolerance_of(Quantity quantity, double base);
 
 /// One run's value of `quantity` with its block-average standard error: the Bagnold value of
-/// σ_±, p, Φ, T_t (§6), g0 from g(r), and β_eff fitted to this run alone (§9; no error).
+/// σ_±, p, Φ, T_t (§6), g0 from g(r), and β_eff fitted to this run alone (§9; no error; none
+/// when the fit is pinned at β = ±1).
 Estimate measured(const RunRecord& run, Quantity quantity);
 
 /// The replicas of one knob value in one knob's series.
