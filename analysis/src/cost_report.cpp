@@ -566,26 +566,30 @@ std::filesystem::path plot_cost(const CostReport& report, const std::filesystem:
      << "set logscale xy\nset xlabel 'CPU seconds of one run'\nset ylabel '|deviation| of "
         "sigma+ (Bagnold) from the reference'\n"
      << "set yrange [1e-4:1]\nset key below\nset grid\n"
-     << "set title \"What accuracy costs: each knob against its most accurate setting (not "
-        "drawn), per state\"\n";
+     << "set title \"|deviation| of sigma+ from the knob's most accurate "
+        "setting (error bar: its noise), every state\"\n";
+  // One point set per knob over every state (a line per state would be a legend of dozens).
   std::ostringstream plots, data;
   int index = 0;
   const std::size_t plus = static_cast<std::size_t>(Quantity::sigma_plus);
-  for (const CostSeries& s : report.series) {
+  for (Knob knob : kKnobs) {
     std::ostringstream block;
     int points = 0;
-    for (const CostPoint& p : s.points) {
-      const Estimate& d = p.quantities[plus].deviation;
-      if (p.reference || !d.available()) continue;
-      // The log axis cannot show 0: floor at 1e-4.
-      block << cost_seconds(p) << " " << std::max(std::abs(d.mean), 1e-4) << " "
-            << (std::isfinite(d.error) ? d.error : 0.0) << " \"" << p.value_text << "\"\n";
-      ++points;
+    for (const CostSeries& s : report.series) {
+      if (s.knob != knob) continue;
+      for (const CostPoint& p : s.points) {
+        const Estimate& d = p.quantities[plus].deviation;
+        if (p.reference || !d.available()) continue;
+        // The log axis cannot show 0: floor at 1e-4.
+        block << cost_seconds(p) << " " << std::max(std::abs(d.mean), 1e-4) << " "
+              << (std::isfinite(d.error) ? d.error : 0.0) << "\n";
+        ++points;
+      }
     }
     if (points == 0) continue;
     data << "$d" << index << " << EOD\n" << block.str() << "EOD\n";
-    plots << (index ? ", " : "plot ") << "$d" << index << " using 1:2:3 with yerrorlines title '"
-          << name(s.knob) << " (" << s.state << ")'";
+    plots << (index ? ", " : "plot ") << "$d" << index
+          << " using 1:2:3 with yerrorbars pointsize 1.5 title '" << name(knob) << "'";
     ++index;
   }
   if (index == 0) throw std::runtime_error("no comparable point to plot");
