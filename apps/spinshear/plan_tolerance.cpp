@@ -350,9 +350,10 @@ void plan_to_tolerance(std::ostream& out, const runner::Campaign& campaign,
     const engine::Scene& scene = p.run->spec.scene;
     const double to_window = p.sheared ? scene.dt * scene.gamma_dot : scene.dt;
     const auto& protocol = p.run->spec.protocol;
+    // A window that differs by less than a step is the same (windows are whole steps).
     if (p.covered &&
         (p.dt != scene.dt || p.box != scene.box ||
-         std::abs(p.window - static_cast<double>(protocol.measure_steps) * to_window) > 1e-9))
+         std::abs(p.window - static_cast<double>(protocol.measure_steps) * to_window) > to_window))
       ++changed;
     if (options.summary) continue;
     const double ts = p.run->spec.tau_scaled();

@@ -1,0 +1,84 @@
+#!/usr/bin/env python3
+"""Compares a fast study's runs with the accuracy campaign's reference runs at the states both
+have (docs/accuracy.md): per quantity, the fast run's value and its deviation from the replica
+mean of each reference setting of that state (the most accurate Δt, box, window and warm-up).
+
+    scripts/compare_fast_study.py FAST.sqlite ACCURACY.sqlite > comparison.md
+"""
+import math
+import sqlite3
+import sys
+
+QUANTITIES = [("sigma_plus", "σ̃_+"), ("sigma_minus", "σ̃_−"), ("pressure", "p̃"),
+              ("Phi", "Φ̃"), ("T_t", "T̃"), ("g0", "g0")]
+
+
+def runs(db):
+    con = sqlite3.connect(f"file:{db}?mode=ro", uri=True)
+    rows = con.execute(
+        "SELECT run, nu_requested, mu, gamma_dot, coalesce(tau_scaled, 0), dt, box, "
+        "measure_steps * dt * gamma_dot, warmup_steps * dt * gamma_dot, cpu_seconds "
+        "FROM runs WHERE status = 'complete' AND gamma_dot > 0").fetchall()
+    out = []
+    for run, nu, mu, gd, ts, dt, box, window, warmup, cpu in rows:
+        values = {o: (m, e) for o, m, e in con.execute(
+            "SELECT observable, mean_tilde, stderr_tilde FROM summaries_bagnold WHERE run = ?",
+            (run,))}
+        out.append(dict(nu=nu, mu=mu, gd=gd, ts=ts, dt=dt, box=box, window=window,
+                        warmup=warmup, cpu=cpu, values=values))
+    return out
+
+
+def same(a, b):
+    return abs(a - b) <= 1e-9 * max(abs(a), abs(b), 1e-300)
+
+
+def main(fast_db, accuracy_db):
+    fast, accuracy = runs(fast_db), runs(accuracy_db)
+    print("| state | reference | " + " | ".join(s for _, s in QUANTITIES) + " |")
+    print("|---|---|" + "---|" * len(QUANTITIES))
+    for f in fast:
+        state = [a for a in accuracy if same(a["nu"], f["nu"]) and same(a["mu"], f["mu"])
+                 and same(a["gd"], f["gd"]) and same(a["ts"], f["ts"])]
+        if not state:
+            continue
+        # The most accurate value of each knob among the state's runs, and its replicas.
+        references = {
+            "dt": min(a["dt"] for a in state), "box": max(a["box"] for a in state),
+            "window": max(a["window"] for a in state), "warmup": max(a["warmup"] for a in state)}
+        label = (f"nu = {f['nu']:g}, mu = {f['mu']:g}, tau_scaled = {f['ts']:g}: fast run "
+                 f"(dt {f['dt']:g}, L {f['box']:g}, warm-up {f['warmup']:.3g}, window "
+                 f"{f['window']:.3g}, {f['cpu']:.0f} CPU s)")
+        cells = []
+        for key, _ in QUANTITIES:
+            m, e = f["values"].get(key, (float("nan"), float("nan")))
+            cells.append(f"{m:.4g} ± {e:.2g}")
+        print(f"| {label} | — | " + " | ".join(cells) + " |")
+        for knob, best in references.items():
+            chosen = [a for a in state if same(a[knob], best)]
+            if len(chosen) == len(state):
+                continue  # the knob was not varied here
+            cells = []
+            for key, _ in QUANTITIES:
+                ref = [a["values"][key][0] for a in chosen if key in a["values"]]
+                fm, fe = f["values"].get(key, (float("nan"), float("nan")))
+                if not ref or not math.isfinite(fm):
+                    cells.append("—")
+                    continue
+                mean = sum(ref) / len(ref)
+                spread = (math.sqrt(sum((x - mean) ** 2 for x in ref) / (len(ref) - 1))
+                          if len(ref) > 1 else float("nan"))
+                noise = math.hypot(fe, spread / math.sqrt(len(ref)))
+                if abs(mean) <= 5 * noise:
+                    cells.append(f"{mean:.4g} (zero within noise)")
+                else:
+                    cells.append(f"{mean:.4g}: {100 * (fm - mean) / abs(mean):+.1f} ± "
+                                 f"{100 * noise / abs(mean):.1f} %")
+            print(f"| | {knob} reference ({knob} {best:.3g}, {len(chosen)} runs) | "
+                  + " | ".join(cells) + " |")
+
+
+if __name__ == "__main__":
+    if len(sys.argv) != 3:
+        sys.exit(__doc__)
+    main(sys.argv[1], sys.argv[2])
