@@ -462,3 +462,41 @@ TEST(Store, ASizeLimitFailsLikeAFullDiskAndKeepsWhatWasCommitted) {
 
 }  // namespace
 }  // namespace spinshear::schema
+
+namespace spinshear::schema {
+namespace {
+
+// The cpu_seconds migration: found by its name, so the test does not depend on which other
+// migrations exist or on its number.
+TEST(Migrations, CpuSecondsIsAddedToOldStoresAndWrittenByEveryRun) {
+  TempDir dir;
+  std::vector<Migration> before;
+  for (const Migration& m : migrations()) {
+    if (m.name.find("run_cpu_seconds") != std::string::npos) break;
+    before.push_back(m);
+  }
+  ASSERT_LT(before.size(), migrations().size()) << "no *_run_cpu_seconds.sql migration";
+  const auto file = dir / "old.sqlite";
+  { Store old(file, {}, before); }
+  const std::string has_column =
+      "SELECT count(*) FROM pragma_table_info('runs') WHERE name = 'cpu_seconds'";
+  EXPECT_EQ(scalar(file, has_column), "0");
+  { Store migrated(file); }
+  EXPECT_EQ(scalar(file, has_column), "1");
+
+  // A run stores its CPU time: positive, and not more than its threads could spend in its
+  // wall clock (plus the clocks' resolution).
+  const auto run = dir / "run.sqlite";
+  const runner::RunResult result = runner::execute_run(testing::small_spec(1.0), run);
+  EXPECT_GT(result.cpu_seconds, 0.0);
+  EXPECT_EQ(scalar(run, "SELECT cpu_seconds > 0 FROM runs"), "1");
+  EXPECT_EQ(scalar(run, "SELECT cpu_seconds <= 2 * wall_seconds + 0.05 FROM runs"), "1");
+  // A run stored before the column existed reads as 0.
+  testing::raw_execute(run, "UPDATE runs SET cpu_seconds = NULL");
+  Store store(run);
+  ASSERT_EQ(stored_runs(store).size(), 1u);
+  EXPECT_EQ(stored_runs(store).front().cpu_seconds, 0.0);
+}
+
+}  // namespace
+}  // namespace spinshear::schema
