@@ -53,9 +53,14 @@ export PATH=$prefix/bin:/usr/bin:/bin
 version=$(spinshear --version)
 echo "installed $version"
 for campaign in "$prefix"/share/spinshear/campaigns/*.toml; do
+  [[ $campaign == *-model.toml ]] && continue # the accuracy model, read by plan --tolerance
   spinshear plan "$campaign" --summary --rate 1e8 >"$work/plan.log" 2>&1 ||
     { cat "$work/plan.log" >&2; fail "the installed spinshear cannot plan $campaign"; }
 done
+# The installed model sits next to the installed campaigns, where plan --tolerance looks.
+spinshear plan "$prefix/share/spinshear/campaigns/paper-2011-fast.toml" --tolerance 5% --summary \
+  --rate 1e8 >"$work/plan.log" 2>&1 ||
+  { cat "$work/plan.log" >&2; fail "the installed spinshear cannot plan to a tolerance"; }
 spinshear run tiny.toml --dir camp >"$work/run.log" 2>&1 ||
   { cat "$work/run.log" >&2; fail "the installed spinshear could not run tiny.toml"; }
 spinshear status camp >"$work/status.log" 2>&1 ||

@@ -54,8 +54,9 @@ const std::string kGrid = "[grid]\nnu = [0.5, 0.7]\n";
 // The bookkeeping of sessions and clocks: all that may differ between a grown run and the run
 // made in one go (besides run_segments, which records the growth).
 const std::vector<std::string> kBookkeeping = {
-    "sessions",   "wall_seconds", "code_version", "host",
-    "started_at", "finished_at",  "saved_at",     "particle_steps_per_second"};
+    "sessions",     "wall_seconds", "cpu_seconds",
+    "code_version", "host",         "started_at",
+    "finished_at",  "saved_at",     "particle_steps_per_second"};
 
 std::vector<std::string> physics_of(const fs::path& database) {
   std::vector<std::string> all;
@@ -161,7 +162,8 @@ void make_identity_version_1(const CampaignDir& dir, const Campaign& campaign) {
                 "ALTER TABLE checkpoints DROP COLUMN final; "
                 "ALTER TABLE runs DROP COLUMN target_met; "
                 "ALTER TABLE runs DROP COLUMN target_error; "
-                "ALTER TABLE runs DROP COLUMN max_measure_steps; PRAGMA user_version = 4;");
+                "ALTER TABLE runs DROP COLUMN max_measure_steps; "
+                "ALTER TABLE runs DROP COLUMN cpu_seconds; PRAGMA user_version = 4;");
     testing::write_text(folder / "spec.txt", run.spec.legacy_canonical());
     fs::rename(folder, dir.run_dir(run.spec.legacy_id()));
   }

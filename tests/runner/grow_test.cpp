@@ -27,13 +27,9 @@ using testing::TempDir;
 // segments: what must be identical between a grown run and the run made in one go.
 std::vector<std::string> physics_rows(const std::filesystem::path& file) {
   std::vector<std::string> all = testing::results_of(file);
-  const std::set<std::string> bookkeeping = {"sessions",
-                                             "wall_seconds",
-                                             "code_version",
-                                             "host",
-                                             "started_at",
-                                             "finished_at",
-                                             "particle_steps_per_second"};
+  const std::set<std::string> bookkeeping = {
+      "sessions", "wall_seconds", "cpu_seconds", "code_version",
+      "host",     "started_at",   "finished_at", "particle_steps_per_second"};
   std::string columns;
   for (const std::string& name : dump(file, "SELECT name FROM pragma_table_info('runs')"))
     if (!bookkeeping.contains(name)) columns += (columns.empty() ? "" : ", ") + name;

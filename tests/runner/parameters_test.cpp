@@ -133,7 +133,8 @@ TEST(ParameterRegistry, ColumnsAreThoseOfTheRunsTable) {
                                      "wall_seconds",
                                      "particle_steps_per_second",
                                      "neighbour_builds",
-                                     "target_met"};
+                                     "target_met",
+                                     "cpu_seconds"};
   for (const auto& p : parameters()) {
     if (p.column.empty()) continue;
     ASSERT_TRUE(table.contains(p.column)) << p.name << ": no column " << p.column;

@@ -16,6 +16,9 @@ TEST(ShippedCampaigns, EveryFileParsesAndValidates) {
   std::size_t files = 0;
   for (const auto& entry : fs::directory_iterator(kCampaigns)) {
     if (entry.path().extension() != ".toml") continue;
+    // accuracy-model.toml is the measured accuracy model plan --tolerance reads, not a campaign
+    // (the analysis suite reads it: AccuracyModel.TheShippedModelCoversTheHardStates).
+    if (entry.path().filename() == "accuracy-model.toml") continue;
     ++files;
     SCOPED_TRACE(entry.path().string());
     try {
