@@ -23,6 +23,7 @@ add_library(spinshear_schema
   src/snapshot_store.cpp
   src/initial_state.cpp
   src/window_target.cpp
+  src/nearest_name.cpp
   ${embedded_sql}
 )
 target_include_directories(spinshear_schema

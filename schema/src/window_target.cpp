@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "spinshear/engine/scene.hpp"
+#include "spinshear/schema/nearest_name.hpp"
 
 namespace spinshear::schema {
 
@@ -24,21 +25,6 @@ std::string trimmed(std::string_view text) {
   if (first == std::string_view::npos) return "";
   const auto last = text.find_last_not_of(" \t");
   return std::string(text.substr(first, last - first + 1));
-}
-
-std::size_t edit_distance(const std::string& a, const std::string& b) {
-  std::vector<std::size_t> row(b.size() + 1);
-  for (std::size_t j = 0; j <= b.size(); ++j) row[j] = j;
-  for (std::size_t i = 1; i <= a.size(); ++i) {
-    std::size_t diagonal = row[0];
-    row[0] = i;
-    for (std::size_t j = 1; j <= b.size(); ++j) {
-      const std::size_t up = row[j];
-      row[j] = std::min({row[j] + 1, row[j - 1] + 1, diagonal + (a[i - 1] == b[j - 1] ? 0 : 1)});
-      diagonal = up;
-    }
-  }
-  return row[b.size()];
 }
 
 [[noreturn]] void refuse(const std::string& why) {
@@ -91,13 +77,8 @@ TargetErrors parse_target_errors(std::string_view text) {
     const std::string name = trimmed(std::string_view(item).substr(0, eq));
     const std::string value = trimmed(std::string_view(item).substr(eq + 1));
     if (std::find(names.begin(), names.end(), name) == names.end()) {
-      std::string hint;
-      std::size_t best = 4;
-      for (const auto& candidate : names)
-        if (const std::size_t d = edit_distance(name, candidate); d < best) {
-          best = d;
-          hint = " (did you mean " + candidate + "?)";
-        }
+      const std::string nearest = nearest_name(name, names);
+      const std::string hint = nearest.empty() ? "" : " (did you mean " + nearest + "?)";
       refuse(" names '" + name + "', which is not an observable of the summaries" + hint +
              "; allowed: the observables of docs/schema.md's summaries table and g0");
     }

@@ -7,6 +7,8 @@
 #include <string_view>
 #include <vector>
 
+#include "spinshear/schema/nearest_name.hpp"
+
 namespace spinshear::runner {
 
 /// One problem in a campaign file: where it is, which key, and what is allowed there.
@@ -31,9 +33,7 @@ class CampaignError : public std::runtime_error {
   std::vector<Diagnostic> diagnostics_;
 };
 
-/// Edit distance (insertions, deletions, substitutions), used for "did you mean" suggestions.
-std::size_t levenshtein(std::string_view a, std::string_view b);
-/// The candidate nearest to `name` when it is plausibly a typo of it, else "".
-std::string nearest_name(std::string_view name, const std::vector<std::string>& candidates);
+using schema::levenshtein;
+using schema::nearest_name;
 
 }  // namespace spinshear::runner
