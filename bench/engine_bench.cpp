@@ -82,7 +82,7 @@ void BM_TrackingCollisions(benchmark::State& state) {
   state.counters["collisions_per_step"] =
       static_cast<double>(sink.collisions) / (static_cast<double>(state.iterations()) * 100.0);
 }
-// Threads inside one run (OpenMP), bitwise the same results.
+// Threads inside one run (a std::thread team), bitwise the same results.
 void BM_ReferenceThreads(benchmark::State& state) {
   run_scene(state, reference_scene(), 2000, static_cast<unsigned>(state.range(0)));
   state.counters["threads"] = static_cast<double>(state.range(0));

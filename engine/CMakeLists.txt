@@ -9,13 +9,15 @@ add_library(spinshear_engine
   src/bond_order.cpp
   src/protocol.cpp
   src/checkpoint.cpp
+  src/thread_team.cpp
 )
 target_include_directories(spinshear_engine PUBLIC include)
 target_link_libraries(spinshear_engine PUBLIC Eigen3::Eigen PRIVATE spinshear_warnings)
-# OpenMP: threads inside a run (NumericalOptions::threads) and the `omp simd` reductions that
-# vectorise the integrator loops.
-find_package(OpenMP REQUIRED)
-target_link_libraries(spinshear_engine PUBLIC OpenMP::OpenMP_CXX)
+# Threads inside a run (NumericalOptions::threads) are a std::thread team (src/thread_team.hpp);
+# OpenMP is used only for its `omp simd` reductions, which need no runtime.
+find_package(Threads REQUIRED)
+target_link_libraries(spinshear_engine PUBLIC Threads::Threads)
+target_compile_options(spinshear_engine PRIVATE -fopenmp-simd)
 # No fused multiply-add anywhere: the AVX2 and AVX-512 paths of the particle loops must round
 # every operation as the x86-64-v2 baseline does (which has no FMA), bit for bit.
 target_compile_options(spinshear_engine PRIVATE -ffp-contract=off)

@@ -1,7 +1,5 @@
 #include "spinshear/engine/simulation.hpp"
 
-#include <omp.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
@@ -13,6 +11,7 @@
 #include "effects.hpp"
 #include "force_loop.hpp"
 #include "integrator.hpp"
+#include "thread_team.hpp"
 
 namespace spinshear::engine {
 
@@ -27,9 +26,12 @@ void throw_non_finite(std::uint64_t step, double dt) {
 }  // namespace integrator
 
 struct Simulation::ThreadedForces {
+  explicit ThreadedForces(unsigned threads) : team(threads) {}
+  ThreadTeam team;
   forces::PairPartition partition;
   std::vector<std::size_t> touching_counts;
   std::vector<std::uint8_t> finite;
+  std::vector<double> max_sq;
 };
 
 Simulation::Simulation(const Scene& scene, const NumericalOptions& options)
@@ -130,9 +132,10 @@ void Simulation::set_threads(unsigned threads) {
   options_.threads = threads;
   const std::size_t useful = std::max<std::size_t>(
       1, particles_.size() / std::max<std::size_t>(1, options_.particles_per_thread));
-  const bool threaded = std::min<std::size_t>(threads, useful) > 1;
-  if (threaded && threaded_ == nullptr) threaded_ = std::make_shared<ThreadedForces>();
-  if (!threaded) threaded_.reset();
+  const auto team = static_cast<unsigned>(std::min<std::size_t>(threads, useful));
+  if (team > 1 && (threaded_ == nullptr || threaded_->team.size() != team))
+    threaded_ = std::make_shared<ThreadedForces>(team);
+  if (team <= 1) threaded_.reset();
   partition_stale_ = true;
 }
 
@@ -235,39 +238,36 @@ void Simulation::evaluate_forces() {
   if constexpr (Measure) sums_ = measuring.sums;
 }
 
-// The plain step on several threads (OpenMP): the kicks, the drift and the re-entries over
-// the particle ranges of the pair partition, the pair loop over the same ranges
-// (force_loop.hpp), the list rebuild and the collision events in order on one thread.
+// The plain step on several threads (thread_team.hpp): the kicks, the drift and the
+// re-entries over the particle ranges of the pair partition, the pair loop over the same
+// ranges (force_loop.hpp), the list rebuild and the collision events in order on one thread.
 // Bitwise the serial step.
 template <class Law, class Torque, class Boundary, class Tracking>
 void Simulation::threaded_step() {
   ThreadedForces& t = *threaded_;
+  ThreadTeam& team = t.team;
   forces::PairPartition& part = t.partition;
   const std::size_t n = particles_.size();
-  const std::size_t ranges = std::clamp<std::size_t>(
-      n / std::max<std::size_t>(1, options_.particles_per_thread), 1, options_.threads);
+  const std::size_t ranges = team.size();
   if (partition_stale_) {
     part.build(list_, n, ranges);
     partition_stale_ = false;
   }
-  const int threads = static_cast<int>(part.ranges());
   const double tau = scene_.tau;
   const double next_offset = Boundary::sheared ? box_.offset(step_ + 1) : 0.0;
-  double max_sq = list_.max_peculiar_sq_;
-  t.finite.assign(static_cast<std::size_t>(threads), 1);
-#pragma omp parallel num_threads(threads) reduction(max : max_sq)
-  {
-    const auto range = static_cast<std::size_t>(omp_get_thread_num());
+  t.finite.assign(ranges, 1);
+  t.max_sq.assign(ranges, list_.max_peculiar_sq_);
+  team.run([&](std::size_t range) {
     const std::size_t begin = part.particle_begin[range], end = part.particle_begin[range + 1];
     const integrator::DriftResult drift = integrator::kick_drift<Law::friction, Torque, Boundary>(
-        options_.vector, particles_, list_, box_, tau, begin, end, max_sq);
-    max_sq = drift.max_sq;
+        options_.vector, particles_, list_, box_, tau, begin, end, t.max_sq[range]);
+    t.max_sq[range] = drift.max_sq;
     if (drift.outside)
       t.finite[range] = integrator::reenter<Boundary>(particles_, box_, next_offset, begin, end);
-  }
+  });
   if (std::find(t.finite.begin(), t.finite.end(), 0) != t.finite.end())
     integrator::throw_non_finite(step_ + 1, box_.dt());
-  list_.max_peculiar_sq_ = max_sq;
+  list_.max_peculiar_sq_ = *std::max_element(t.max_sq.begin(), t.max_sq.end());
   ++step_;
   if (list_.needs_rebuild(box_, step_)) rebuild_list();
   if (partition_stale_) {
@@ -281,13 +281,11 @@ void Simulation::threaded_step() {
   if constexpr (Tracking::active) tracker_.begin_step(pairs);
   std::uint32_t* const touching = Tracking::active ? tracker_.touching_pairs() : nullptr;
   double* const overlaps = Tracking::active ? tracker_.touching_overlaps() : nullptr;
-  t.touching_counts.assign(static_cast<std::size_t>(threads), 0);
+  t.touching_counts.assign(ranges, 0);
   scratch_->reserve(pairs);
-#pragma omp parallel num_threads(threads)
-  {
-    const auto range = static_cast<std::size_t>(omp_get_thread_num());
+  team.run([&](std::size_t range) {
     forces::evaluate_crossing<Law, Boundary>(params, particles_, list_, box_, delta, part, range);
-#pragma omp barrier
+    team.barrier();
     const std::size_t first_pair = part.pair_begin[range];
     t.touching_counts[range] = forces::accumulate_range<Law, Boundary, Tracking::active>(
         params, particles_, list_, box_, delta, part, range, *scratch_,
@@ -298,24 +296,22 @@ void Simulation::threaded_step() {
       integrator::kick<Law::friction, Torque>(options_.vector, particles_, 0.5 * box_.dt(), tau,
                                               part.particle_begin[range],
                                               part.particle_begin[range + 1]);
-  }
+  });
   if constexpr (Tracking::active) {
     // The touching pairs of each range, joined in range order: ascending, as the serial loop.
     std::size_t count = 0;
-    for (std::size_t range = 0; range < static_cast<std::size_t>(threads); ++range) {
+    for (std::size_t range = 0; range < ranges; ++range) {
       const std::size_t begin = part.pair_begin[range], found = t.touching_counts[range];
       std::copy(touching + begin, touching + begin + found, touching + count);
       std::copy(overlaps + begin, overlaps + begin + found, overlaps + count);
       count += found;
     }
     tracker_.end_step(count, list_, particles_, id_, box_, step_);
-#pragma omp parallel num_threads(threads)
-    {
-      const auto range = static_cast<std::size_t>(omp_get_thread_num());
+    team.run([&](std::size_t range) {
       integrator::kick<Law::friction, Torque>(options_.vector, particles_, 0.5 * box_.dt(), tau,
                                               part.particle_begin[range],
                                               part.particle_begin[range + 1]);
-    }
+    });
   }
 }
 

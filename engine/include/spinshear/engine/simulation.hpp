@@ -62,7 +62,7 @@ VectorPath resolve_vector_path(VectorPath path);
 
 struct NumericalOptions {
   double skin = 0.3;  ///< Verlet skin [a]
-  /// Threads of one run (OpenMP); the results are bitwise the same for every count.
+  /// Threads of one run (a std::thread team); the results are bitwise the same for every count.
   unsigned threads = 1;
   /// Keeps the particles stored in the neighbour list's cell order, re-sorted at every list
   /// rebuild, so that the pair loop reads memory near what it has just read (docs/engine.md).
