@@ -30,6 +30,7 @@ struct RunOptions {
   std::string file;
   std::string dir;
   std::size_t jobs = 0;
+  unsigned threads_per_run = 0;
   std::string backend = "local";
   bool dry_run = false;
   bool skip_failed = false;
@@ -165,6 +166,7 @@ int run_locally(const RunOptions& o, const runner::Campaign& campaign,
 
   runner::LocalOptions options;
   options.jobs = jobs;
+  options.threads_per_run = o.threads_per_run;
   options.retry_failed = !o.skip_failed;
   options.progress_seconds = o.progress_seconds;
   if (!o.executable.empty()) options.executable = o.executable;
@@ -195,7 +197,7 @@ int run_locally(const RunOptions& o, const runner::Campaign& campaign,
                   << (e.from_step > 0 ? "resuming from step " + std::to_string(e.from_step) +
                                             " (strain " + strain_text(*e.run, e.from_step) + ")"
                                       : std::string("started"))
-                  << "\n";
+                  << (e.threads > 1 ? " on " + std::to_string(e.threads) + " threads" : "") << "\n";
         return;
       case Kind::completed:
         if (quiet) return;
@@ -384,6 +386,11 @@ void add_run_command(CLI::App& app) {
   cmd->add_option("--jobs,-j", options->jobs,
                   "local: runs at a time (default: the CPUs this process may use)")
       ->check(CLI::Range(std::size_t{1}, std::size_t{4096}));
+  cmd->add_option("--threads-per-run", options->threads_per_run,
+                  "local: engine threads of every run (default: each run its share of the free "
+                  "cores, so fewer runs than cores still fill the machine; a run's own `threads` "
+                  "is the least it gets)")
+      ->check(CLI::Range(1u, 256u));
   cmd->add_flag("--dry-run", options->dry_run,
                 "say what would run (local) or print the job scripts (slurm); runs and submits "
                 "nothing");

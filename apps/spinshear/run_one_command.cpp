@@ -29,6 +29,7 @@ struct RunOneOptions {
   bool machine_progress = false;
   bool quiet = false;
   double progress_seconds = 10.0;
+  std::optional<unsigned> threads;  ///< overrides the run's own (results are the same)
 };
 
 runner::Campaign load_or_exit(const std::string& file, const char* command) {
@@ -54,6 +55,12 @@ void run_run_one(const RunOneOptions& o) {
   } catch (const runner::RunnerError& e) {
     std::cerr << "spinshear run-one: " << e.what() << "\n";
     throw CLI::RuntimeError(runner::kRunOneUsage);
+  }
+  runner::PlannedRun threaded;
+  if (o.threads) {
+    threaded = *planned;
+    threaded.spec.numerical.threads = *o.threads;
+    planned = &threaded;
   }
   const runner::CampaignDir dir(o.dir.empty() ? runner::default_dir(o.file)
                                               : std::filesystem::path(o.dir));
@@ -159,6 +166,10 @@ void add_run_one_command(CLI::App& app) {
                   "seconds between progress lines on stderr")
       ->capture_default_str()
       ->check(CLI::Range(0.1, 86400.0));
+  cmd->add_option("--threads", options->threads,
+                  "engine threads of the run, instead of the campaign's `threads` (the results "
+                  "are bitwise the same; spinshear run gives each run its share of the cores)")
+      ->check(CLI::Range(1u, 256u));
   cmd->add_flag("--machine-progress", options->machine_progress,
                 "print 'progress STEP TOTAL FIRST' lines on stdout (for spinshear run)")
       ->group("");

@@ -36,6 +36,7 @@ struct Child {
   std::string pending;  // a partial line from the pipe
   std::uint64_t step = 0, first_step = 0, total_steps = 0;
   Clock::time_point started;
+  unsigned threads = 1;
   // The child's own speed: its first progress line and its latest.
   bool seen = false;
   std::uint64_t seen_step = 0;
@@ -116,19 +117,33 @@ double finish_seconds(std::vector<double> running_remaining, const std::vector<d
   return finish;
 }
 
+unsigned run_threads(const PlannedRun& run, std::size_t cores, std::size_t threads_in_use,
+                     std::size_t starting_now) {
+  const std::size_t free = cores > threads_in_use ? cores - threads_in_use : 0;
+  const std::size_t share = free / std::max<std::size_t>(starting_now, 1);
+  const engine::NumericalOptions& numerical = run.spec.numerical;
+  const std::size_t useful =
+      std::max<std::size_t>(1, run.spec.scene.particle_count() /
+                                   std::max<std::size_t>(numerical.particles_per_thread, 1));
+  return static_cast<unsigned>(
+      std::max<std::size_t>(numerical.threads, std::clamp<std::size_t>(share, 1, useful)));
+}
+
 LocalReport run_local(const Campaign& campaign, const CampaignDir& dir,
                       const LocalOptions& options) {
   const auto start = Clock::now();
   LocalReport report;
   report.total = campaign.runs.size();
   const std::size_t jobs = options.jobs > 0 ? options.jobs : available_cpus();
+  const std::size_t cores = options.cores > 0 ? options.cores : available_cpus();
   const fs::path executable =
       options.executable.empty() ? current_executable() : options.executable;
   const fs::path campaign_file =
       fs::absolute(options.campaign_file.empty() ? fs::path(campaign.file) : options.campaign_file);
   auto emit = [&](LocalEvent::Kind kind, const PlannedRun& run, std::string message = "",
-                  std::uint64_t from_step = 0, double seconds = 0) {
-    if (options.on_event) options.on_event({kind, &run, std::move(message), from_step, seconds});
+                  std::uint64_t from_step = 0, double seconds = 0, unsigned threads = 1) {
+    if (options.on_event)
+      options.on_event({kind, &run, std::move(message), from_step, seconds, threads});
   };
 
   // Work in particle-steps, for the ETA: what is left of every run not complete, and what
@@ -178,14 +193,25 @@ LocalReport run_local(const Campaign& campaign, const CampaignDir& dir,
       log << "== " << schema::utc_now() << " spinshear run (pid " << ::getpid()
           << ") starts run-one of run " << id << "\n";
     }
-    const std::vector<std::string> argv = {executable.string(),
-                                           "run-one",
-                                           campaign_file.string(),
-                                           "--dir",
-                                           fs::absolute(dir.root()).string(),
-                                           "--run",
-                                           id,
-                                           "--machine-progress"};
+    std::size_t threads_in_use = 0;
+    for (const Child& other : children) threads_in_use += other.threads;
+    const unsigned threads =
+        options.threads_per_run > 0
+            ? options.threads_per_run
+            : run_threads(run, cores, threads_in_use,
+                          std::min(jobs - std::min(jobs, children.size()), queue.size() + 1));
+    std::vector<std::string> argv = {executable.string(),
+                                     "run-one",
+                                     campaign_file.string(),
+                                     "--dir",
+                                     fs::absolute(dir.root()).string(),
+                                     "--run",
+                                     id,
+                                     "--machine-progress"};
+    if (threads != run.spec.numerical.threads) {
+      argv.push_back("--threads");
+      argv.push_back(std::to_string(threads));
+    }
     const SpawnedProcess process = spawn_process(argv, dir.log_file(id));
     Child child;
     child.pid = process.pid;
@@ -194,8 +220,9 @@ LocalReport run_local(const Campaign& campaign, const CampaignDir& dir,
     child.step = child.first_step = committed[index];
     child.total_steps = run.steps();
     child.started = Clock::now();
+    child.threads = threads;
     children.push_back(std::move(child));
-    emit(LocalEvent::Kind::started, run, "", committed[index]);
+    emit(LocalEvent::Kind::started, run, "", committed[index], 0, threads);
   };
 
   auto ended = [&](Child& child, int wait_status) {

@@ -93,6 +93,11 @@ SlurmSubmission slurm_scripts(const Campaign& campaign, const CampaignDir& dir,
   const fs::path executable =
       options.executable.empty() ? current_executable() : options.executable;
   const std::string root = fs::absolute(dir.root()).string();
+  // A task gets the cores of its run's engine threads (the campaign's `threads`).
+  unsigned threads = 1;
+  for (const PlannedRun& run : campaign.runs)
+    if (std::find(run_ids.begin(), run_ids.end(), run.id()) != run_ids.end())
+      threads = std::max(threads, run.spec.numerical.threads);
   const std::string copy = (s.folder / "campaign.toml").string();
   std::ostringstream a;
   a << "#!/bin/bash\n"
@@ -107,7 +112,7 @@ SlurmSubmission slurm_scripts(const Campaign& campaign, const CampaignDir& dir,
   if (options.max_parallel > 0) a << "%" << options.max_parallel;
   a << "\n"
     << "#SBATCH --ntasks=1\n"
-    << "#SBATCH --cpus-per-task=1\n"
+    << "#SBATCH --cpus-per-task=" << threads << "\n"
     << "#SBATCH --output=" << (s.folder / "task-%a.out").string() << "\n"
     << "#SBATCH --open-mode=append\n";
   for (const auto& arg : options.sbatch_args) a << "#SBATCH " << arg << "\n";

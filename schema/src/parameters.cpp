@@ -261,8 +261,11 @@ std::vector<Parameter> make_registry() {
     r.push_back(std::move(p));
   }
   {  // not identity: the results are bitwise the same for every thread count
-    Parameter p = count_parameter("threads", "--threads", 1, 1, "",
-                                  "threads of the run's engine (results identical for any count)");
+    Parameter p =
+        count_parameter("threads", "--threads", 1, 1, "",
+                        "threads of the run's engine, the least a run gets: spinshear run "
+                        "gives each run its share of the free cores (results "
+                        "identical for any count)");
     p.upper = Bound{256.0, false};
     p.apply = [](ResolvedRun& run, const ParameterValue& v) {
       run.spec.numerical.threads = static_cast<unsigned>(count(v));

@@ -307,6 +307,69 @@ TEST(LocalBackend, TheEtaCountsTheQueuedRunsOnTheWorkersThatFreeFirst) {
   EXPECT_DOUBLE_EQ(finish_seconds({2.0}, {1.0, 1.0, 1.0}, 1), 5.0);
 }
 
+// A run started now gets the free cores shared among the runs that start with it, no more than
+// its size can use (N / particles_per_thread), no fewer than one or than its own `threads`.
+TEST(LocalBackend, ARunGetsItsShareOfTheFreeCores) {
+  auto campaign_with = [](const std::string& scene_extra) {
+    return parse(
+        "[campaign]\nname = \"share\"\nseed = 1\n\n[scene]\nbox = 200.0\n"
+        "dt = 0.01\nwarmup_strain = 0.1\nmeasure_strain = 0.1\n" +
+        scene_extra + "\n[[grid]]\nnu = [0.7, 0.05]\nmu = 0.3\ngamma_dot = 1e-2\n");
+  };
+  const Campaign campaign = campaign_with("");
+  ASSERT_EQ(campaign.runs.size(), 2u);
+  const bool dense_first = campaign.runs[0].spec.scene.nu > 0.5;
+  const PlannedRun& big = campaign.runs[dense_first ? 0 : 1];
+  const PlannedRun& small = campaign.runs[dense_first ? 1 : 0];
+  ASSERT_EQ(big.spec.scene.particle_count(), 8913u);  // useful threads: 8913 / 2048 = 4
+  ASSERT_LT(small.spec.scene.particle_count(), 2048u);
+  EXPECT_EQ(run_threads(big, 2, 0, 1), 2u);   // one run alone on two cores: both
+  EXPECT_EQ(run_threads(big, 2, 0, 2), 1u);   // two runs starting together: one each
+  EXPECT_EQ(run_threads(big, 4, 1, 1), 3u);   // the cores the running runs leave
+  EXPECT_EQ(run_threads(big, 2, 2, 1), 1u);   // none free: still one
+  EXPECT_EQ(run_threads(big, 16, 0, 1), 4u);  // no more than the size can use
+  EXPECT_EQ(run_threads(small, 8, 0, 1), 1u);
+
+  const Campaign own = campaign_with("threads = 3\n");
+  EXPECT_EQ(run_threads(own.runs[0], 2, 0, 2), 3u);  // the campaign's own `threads` is the least
+}
+
+// One run on a machine of several cores takes them all (the share above), and its store is the
+// one of a run on one thread, row for row, bit for bit.
+TEST(RunCommand, ALoneRunFillsTheMachineAndStoresWhatOneThreadStores) {
+  TempDir tmp;
+  const fs::path file = tmp / "alone.toml";
+  write_text(file,
+             "[campaign]\nname = \"alone\"\nseed = 3\n\n[scene]\nbox = 150.0\ndt = 0.01\n"
+             "warmup_strain = 0.02\nmeasure_strain = 0.02\nsample_interval = 20\n"
+             "gr_interval = 5\nrecord = { collisions = true, samples = true, gr = true }\n\n"
+             "[[grid]]\nnu = 0.7\nmu = 0.5\ngamma_dot = 1e-2\ntau_scaled = 5.0\n");
+  const Campaign campaign = load_campaign(file);
+  ASSERT_EQ(campaign.runs.size(), 1u);
+  const unsigned expected = run_threads(campaign.runs[0], available_cpus(), 0, 1);
+  const Cli shared =
+      spinshear("run " + file.string() + " --dir " + (tmp / "shared").string(), tmp.path());
+  ASSERT_EQ(shared.exit_code, 0) << shared.all();
+  if (expected > 1)
+    EXPECT_TRUE(contains(shared.err, "started on " + std::to_string(expected) + " threads"))
+        << shared.err;
+  else
+    EXPECT_FALSE(contains(shared.err, " threads")) << shared.err;
+  const Cli one = spinshear(
+      "run " + file.string() + " --dir " + (tmp / "one").string() + " --threads-per-run 1",
+      tmp.path());
+  ASSERT_EQ(one.exit_code, 0) << one.all();
+  EXPECT_FALSE(contains(one.err, " threads")) << one.err;
+  const std::string id = campaign.runs[0].id();
+  const fs::path a = CampaignDir(tmp / "shared").store(id), b = CampaignDir(tmp / "one").store(id);
+  for (const std::string table :
+       {"collisions", "samples", "summaries", "run_results", "pair_distribution"}) {
+    const auto rows = table_rows(a, table);
+    EXPECT_FALSE(rows.empty()) << table;
+    EXPECT_EQ(rows, table_rows(b, table)) << table;
+  }
+}
+
 // From the first progress line on (the plan's cost model gives it before any run has made
 // progress), the ETA counts the runs still queued: it stays within a factor of 3 of the time
 // that was really left.
@@ -502,7 +565,17 @@ TEST(SlurmBackend, DryRunPrintsTheArrayAndMergeScriptsAndSubmitsNothing) {
       << r.out;
   EXPECT_TRUE(contains(r.out, "merge " + root.string())) << r.out;
   EXPECT_TRUE(contains(r.out, "sbatch --parsable --dependency=afterany:<array job>")) << r.out;
+  EXPECT_TRUE(contains(r.out, "#SBATCH --cpus-per-task=1\n")) << r.out;
   EXPECT_FALSE(fs::exists(root));
+
+  // A task asks for the cores of its run's threads.
+  std::string threaded = campaign_text("cluster", 1.0, kQuickGrid);
+  threaded.replace(threaded.find("[scene]\n"), 8, "[scene]\nthreads = 2\n");
+  write_text(file, threaded);
+  const Cli two = spinshear("run " + file.string() + " --backend slurm --dry-run", tmp.path());
+  ASSERT_EQ(two.exit_code, 0) << two.all();
+  const std::string array = two.out.substr(0, two.out.find("-merge"));
+  EXPECT_TRUE(contains(array, "#SBATCH --cpus-per-task=2\n")) << two.out;
 }
 
 }  // namespace

@@ -29,7 +29,8 @@ struct LocalEvent {
   const PlannedRun* run = nullptr;
   std::string message;
   std::uint64_t from_step = 0;
-  double seconds = 0;  ///< wall clock of the child (completed, failed, interrupted)
+  double seconds = 0;    ///< wall clock of the child (completed, failed, interrupted)
+  unsigned threads = 1;  ///< engine threads the child was given (started)
 };
 
 /// A run in progress, for the progress line.
@@ -53,6 +54,13 @@ struct LocalProgress {
   double eta_seconds = -1;  ///< < 0 while unknown: see finish_seconds
 };
 
+/// The engine threads a run started now is given: the free cores (those the running runs do not
+/// use) shared among this run and the others that can start with it (at most `jobs` at a time),
+/// at least 1 and at least the run's own `threads`, and no more than the engine can use for the
+/// run's size (N / particles_per_thread).
+unsigned run_threads(const PlannedRun& run, std::size_t cores, std::size_t threads_in_use,
+                     std::size_t starting_now);
+
 /// Seconds until `jobs` workers have done the work: each running run's remaining seconds, then
 /// the queued runs' estimated seconds, in queue order, each on the worker that frees first. When
 /// the work divides evenly this is (remaining of the running + the queued) / jobs; a last run
@@ -61,7 +69,11 @@ double finish_seconds(std::vector<double> running_remaining, const std::vector<d
                       std::size_t jobs);
 
 struct LocalOptions {
-  std::size_t jobs = 0;                 ///< processes at a time; 0: available_cpus()
+  std::size_t jobs = 0;  ///< processes at a time; 0: available_cpus()
+  /// Engine threads of each run. 0: each run its share of the free cores (run_threads), so
+  /// that fewer runs than cores still fill the machine; k > 0: k for every run.
+  unsigned threads_per_run = 0;
+  std::size_t cores = 0;                ///< the cores to share; 0: available_cpus()
   std::filesystem::path executable;     ///< the spinshear binary; empty: this one
   std::filesystem::path campaign_file;  ///< given to run-one; empty: the campaign's own file
   bool retry_failed = true;             ///< run again the runs whose last attempt failed
