@@ -112,6 +112,29 @@ inline bool touching_contact(const LeesEdwardsBox& box, const double* __restrict
   return true;
 }
 
+/// One listed pair of the loop: if it touches, its force by the law, added to both ends
+/// (Newton's third law: −F on i, +F on j, the same torque on both, physics.md §2). One code
+/// for the serial and the threaded pair loop, so that both add in the same way.
+template <class Law, class Boundary>
+[[gnu::always_inline]] inline bool add_pair_force(
+    const LeesEdwardsBox& box, const typename Law::Params& params, const double* __restrict x,
+    const double* __restrict y, const double* __restrict vx, const double* __restrict vy,
+    const double* __restrict omega, double* __restrict fx, double* __restrict fy,
+    double* __restrict torque, std::uint32_t i, std::uint32_t j, double delta, Separation& s,
+    ContactGeometry& g, ContactForce& f) {
+  if (!touching_contact<Law, Boundary>(box, x, y, vx, vy, omega, i, j, delta, s, g)) return false;
+  f = Law::evaluate(params, g);
+  if constexpr (Law::friction) {
+    torque[i] += f.torque;
+    torque[j] += f.torque;
+  }
+  fx[j] += f.force_x;
+  fy[j] += f.force_y;
+  fx[i] -= f.force_x;
+  fy[i] -= f.force_y;
+  return true;
+}
+
 // The pair filter: which listed pairs touch. Most listed pairs do not (at ν = 0.7 about one
 // in a hundred touches), so the loop first computes every pair's image separation and d² in a
 // branch-free pass that the compiler vectorises (with gathers on the wide paths), and then
@@ -234,16 +257,10 @@ void accumulate(const typename Law::Params& law_params, Particles& particles,
     const std::uint32_t i = first[p], j = second[p];
     Separation s{};
     ContactGeometry g{};
-    if (!touching_contact<Law, Boundary>(box, x, y, vx, vy, omega, i, j, delta, s, g)) continue;
-    const ContactForce f = Law::evaluate(params, g);
-    if constexpr (Law::friction) {
-      torque[i] += f.torque;
-      torque[j] += f.torque;
-    }
-    fx[j] += f.force_x;
-    fy[j] += f.force_y;
-    fx[i] -= f.force_x;
-    fy[i] -= f.force_y;
+    ContactForce f{};
+    if (!add_pair_force<Law, Boundary>(box, params, x, y, vx, vy, omega, fx, fy, torque, i, j,
+                                       delta, s, g, f))
+      continue;
     if constexpr (sizeof...(Observers) > 0) {
       const PairContact contact{static_cast<std::uint32_t>(p), i, j, s.dvx, s.dx, s.dy, g, f};
       (observers.on_contact(contact), ...);
@@ -398,16 +415,10 @@ std::size_t accumulate_range(const typename Law::Params& law_params, Particles& 
     }
     Separation s{};
     ContactGeometry g{};
-    if (!touching_contact<Law, Boundary>(box, x, y, vx, vy, omega, i, j, delta, s, g)) continue;
-    const ContactForce f = Law::evaluate(params, g);
-    if constexpr (Law::friction) {
-      torque[i] += f.torque;
-      torque[j] += f.torque;
-    }
-    fx[j] += f.force_x;
-    fy[j] += f.force_y;
-    fx[i] -= f.force_x;
-    fy[i] -= f.force_y;
+    ContactForce f{};
+    if (!add_pair_force<Law, Boundary>(box, params, x, y, vx, vy, omega, fx, fy, torque, i, j,
+                                       delta, s, g, f))
+      continue;
     if constexpr (Track) {
       tracked_pairs[count] = static_cast<std::uint32_t>(p);
       tracked_overlaps[count++] = g.overlap;
