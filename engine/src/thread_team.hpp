@@ -28,7 +28,9 @@ class ThreadTeam {
   template <class Body>
   void run(Body&& body) {
     job_ = static_cast<void*>(&body);
-    invoke_ = [](void* job, unsigned rank) { (*static_cast<std::remove_reference_t<Body>*>(job))(rank); };
+    invoke_ = [](void* job, unsigned rank) {
+      (*static_cast<std::remove_reference_t<Body>*>(job))(rank);
+    };
     launch_and_join();
   }
 

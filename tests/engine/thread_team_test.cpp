@@ -1,14 +1,14 @@
 // The thread team of the threaded step: every rank runs once per run, a barrier publishes what
 // the ranks wrote before it, and a team that has slept between runs (its waits gave up their
 // cores) wakes for the next one.
+#include "thread_team.hpp"
+
 #include <gtest/gtest.h>
 
 #include <atomic>
 #include <chrono>
 #include <thread>
 #include <vector>
-
-#include "thread_team.hpp"
 
 namespace spinshear::engine {
 namespace {
