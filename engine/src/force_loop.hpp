@@ -288,19 +288,32 @@ struct PairPartition {
 
   std::size_t ranges() const { return particle_begin.size() - 1; }
 
-  /// Cuts `n` particles into `parts` ranges of about equal pair counts.
+  /// Cuts `n` particles into `parts` ranges of about equal work. A particle costs about what
+  /// a listed pair costs (the kicks and the drift against the pair filter: 20 and 17
+  /// instructions, callgrind), so a range ends where particles plus pairs before it reach its
+  /// share: cut by pairs alone, a dilute box gave one thread most of the particles.
   void build(const NeighbourList& list, std::size_t n, std::size_t parts) {
     const std::size_t pairs = list.pair_count();
     const std::uint32_t* first = list.first.data();
+    auto pairs_before = [&](std::size_t particle) {
+      return static_cast<std::size_t>(std::lower_bound(first, first + pairs, particle) - first);
+    };
     particle_begin.assign(parts + 1, n);
     pair_begin.assign(parts + 1, pairs);
     particle_begin[0] = 0;
     pair_begin[0] = 0;
     for (std::size_t t = 1; t < parts; ++t) {
-      const std::size_t q = pairs * t / parts;
-      particle_begin[t] = std::max<std::size_t>(q < pairs ? first[q] : n, particle_begin[t - 1]);
-      pair_begin[t] = static_cast<std::size_t>(
-          std::lower_bound(first, first + pairs, particle_begin[t]) - first);
+      const std::size_t share = (n + pairs) * t / parts;
+      std::size_t low = particle_begin[t - 1], high = n;  // the first particle whose cost ≥ share
+      while (low < high) {
+        const std::size_t mid = low + (high - low) / 2;
+        if (mid + pairs_before(mid) < share)
+          low = mid + 1;
+        else
+          high = mid;
+      }
+      particle_begin[t] = low;
+      pair_begin[t] = pairs_before(low);
     }
     crossing_pair.clear();
     crossing_begin.assign(parts + 1, 0);
