@@ -5,15 +5,13 @@
 #include <cmath>
 #include <vector>
 
+#include "engine_test_support.hpp"
 #include "spinshear/engine/simulation.hpp"
 
 namespace spinshear::engine {
 namespace {
 
-struct Recorder : CollisionSink {
-  std::vector<CollisionRecord> records;
-  void on_collision(const CollisionRecord& r) override { records.push_back(r); }
-};
+using test_support::Recorder;
 
 // Two disks in a 20 × 20 box without shear: i at rest at the centre, j arriving with
 // speed v at impact angle ϑ (tan ϑ = |ξ_t| / ξ_n), no spins.

@@ -10,15 +10,13 @@
 #include <random>
 #include <tuple>
 
+#include "engine_test_support.hpp"
 #include "spinshear/engine/simulation.hpp"
 
 namespace spinshear::engine {
 namespace {
 
-struct Recorder : CollisionSink {
-  std::vector<CollisionRecord> records;
-  void on_collision(const CollisionRecord& r) override { records.push_back(r); }
-};
+using test_support::Recorder;
 
 Scene sheared_scene() {
   Scene s;

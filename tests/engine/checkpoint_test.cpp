@@ -5,15 +5,13 @@
 
 #include <cstring>
 
+#include "engine_test_support.hpp"
 #include "spinshear/engine/protocol.hpp"
 
 namespace spinshear::engine {
 namespace {
 
-struct Recorder : CollisionSink {
-  std::vector<CollisionRecord> records;
-  void on_collision(const CollisionRecord& r) override { records.push_back(r); }
-};
+using test_support::Recorder;
 
 Scene scene() {
   Scene s;

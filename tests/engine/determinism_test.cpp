@@ -3,10 +3,13 @@
 
 #include <cstring>
 
+#include "engine_test_support.hpp"
 #include "spinshear/engine/protocol.hpp"
 
 namespace spinshear::engine {
 namespace {
+
+using test_support::same_bits;
 
 Scene scene() {
   Scene s;
@@ -17,10 +20,6 @@ Scene scene() {
   s.tau = 1e-5;
   s.seed = 42;
   return s;
-}
-
-bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
 }
 
 bool same_state(const Particles& a, const Particles& b) {

@@ -6,23 +6,15 @@
 #include <cstring>
 #include <vector>
 
+#include "engine_test_support.hpp"
 #include "spinshear/engine/checkpoint.hpp"
 #include "spinshear/engine/protocol.hpp"
 
 namespace spinshear::engine {
 namespace {
 
-struct Recorder : CollisionSink {
-  std::vector<CollisionRecord> records;
-  void on_collision(const CollisionRecord& r) override { records.push_back(r); }
-};
-
-bool same_bits(const void* a, const void* b, std::size_t bytes) {
-  return std::memcmp(a, b, bytes) == 0;
-}
-bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
-  return a.size() == b.size() && same_bits(a.data(), b.data(), a.size() * sizeof(double));
-}
+using test_support::Recorder;
+using test_support::same_bits;
 
 struct Outcome {
   Particles particles;

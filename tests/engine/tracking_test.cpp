@@ -8,15 +8,13 @@
 #include <set>
 
 #include "brute_force.hpp"
+#include "engine_test_support.hpp"
 #include "spinshear/engine/simulation.hpp"
 
 namespace spinshear::engine {
 namespace {
 
-struct Recorder : CollisionSink {
-  std::vector<CollisionRecord> records;
-  void on_collision(const CollisionRecord& r) override { records.push_back(r); }
-};
+using test_support::Recorder;
 
 TEST(Tracking, FirstLastStepsAndInterferenceMatchABruteForceBookkeeping) {
   Scene s;

@@ -6,19 +6,14 @@
 #include <cstring>
 #include <vector>
 
+#include "engine_test_support.hpp"
 #include "spinshear/engine/simulation.hpp"
 
 namespace spinshear::engine {
 namespace {
 
-struct Recorder : CollisionSink {
-  std::vector<CollisionRecord> records;
-  void on_collision(const CollisionRecord& r) override { records.push_back(r); }
-};
-
-bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
-  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
-}
+using test_support::Recorder;
+using test_support::same_bits;
 
 struct Outcome {
   Particles particles;
