@@ -8,6 +8,7 @@
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
+#include <tuple>
 
 namespace spinshear::analysis {
 
@@ -205,6 +206,35 @@ AccuracyModel fit_accuracy_model(const CostReport& report, const std::string& so
   return model;
 }
 
+AccuracyModel update_accuracy_model(const AccuracyModel& old, const AccuracyModel& fitted) {
+  auto same_state = [](const ModelState& a, const ModelState& b) {
+    return std::abs(a.nu - b.nu) < 1e-9 && std::abs(a.mu - b.mu) < 1e-9 && a.torque == b.torque;
+  };
+  AccuracyModel model;
+  for (const ModelState& s : old.states) {
+    if (std::any_of(fitted.states.begin(), fitted.states.end(),
+                    [&](const ModelState& f) { return same_state(s, f); }))
+      continue;
+    model.states.push_back(s);
+    if (model.states.back().source.empty()) model.states.back().source = old.source;
+  }
+  for (const ModelState& s : fitted.states) {
+    model.states.push_back(s);
+    if (model.states.back().source.empty()) model.states.back().source = fitted.source;
+  }
+  std::stable_sort(model.states.begin(), model.states.end(),
+                   [](const ModelState& a, const ModelState& b) {
+                     return std::tie(a.nu, a.mu, a.torque) < std::tie(b.nu, b.mu, b.torque);
+                   });
+  std::vector<std::string> sources;
+  for (const ModelState& s : model.states)
+    if (std::find(sources.begin(), sources.end(), s.source) == sources.end())
+      sources.push_back(s.source);
+  for (const std::string& source : sources)
+    model.source += (model.source.empty() ? "" : "; ") + source;
+  return model;
+}
+
 double predicted_error(const ModelState& state, Quantity quantity, double dt, double box,
                        double window, double replicas) {
   const ErrorLaw& law = state[quantity];
@@ -243,6 +273,7 @@ std::string accuracy_model_toml(const AccuracyModel& model) {
         << format(std::isfinite(s.cpu_seconds_per_particle_step) ? s.cpu_seconds_per_particle_step
                                                                  : 0.0)
         << "\nruns = " << s.runs << "\n";
+    if (!s.source.empty()) out << "source = \"" << s.source << "\"\n";
     for (Quantity q : kQuantities) {
       const ErrorLaw& law = s[q];
       if (!law.compared) continue;
@@ -311,6 +342,7 @@ AccuracyModel read_accuracy_model(const std::filesystem::path& file) {
     s.window_floor = number("window_floor", s.window_min, s.window_max);
     s.cpu_seconds_per_particle_step = number("cpu_seconds_per_particle_step", 0.0, 1.0);
     s.runs = static_cast<std::size_t>(number("runs", 0.0, 1e12));
+    s.source = (*t)["source"].value_or(std::string());
     const toml::table* laws = (*t)["law"].as_table();
     if (!laws) throw fail(at + ".law", "missing");
     for (const auto& [key, value] : *laws) {

@@ -1,6 +1,10 @@
 #include "spinshear/analysis/campaign.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
+#include <chrono>
+#include <cmath>
 #include <limits>
 #include <numbers>
 #include <set>
@@ -151,10 +155,13 @@ Estimate RunRecord::bagnold(std::string_view observable) const {
   return value ? value->bagnold : Estimate{};
 }
 
-// §7–8 by SQL. ϑ ∈ [0, π/2] goes to bin floor(ϑ / w), w = (π/2)/bins (ϑ = π/2 into the last);
-// theta is NULL where pre_xi_n ≤ 0 and beta (collisions_derived) where the collision is not
-// complete or ξ_t = 0. The β moments take two passes over the rows: the bin means first, then
-// Σ (β − mean)², so that the variance does not cancel in a sum of squares.
+// §7–8 in one pass over the run's rows, in rowid order. ϑ ∈ [0, π/2] goes to bin floor(ϑ / w),
+// w = (π/2)/bins (ϑ = π/2 into the last); theta is NULL where pre_xi_n ≤ 0, and β = −ξ̌_t/ξ_t is
+// defined where the collision is complete and ξ_t ≠ 0 (the collisions_derived view). The rows of
+// a merged run are contiguous in collision_id, so the scan reads the run's pages in file order:
+// the earlier GROUP BY queries walked the (run, theta) index and fetched every row at random,
+// seven times, which took minutes per gigabyte. The β variance takes two passes over the bin's
+// values (the mean first), so that it does not cancel in a sum of squares.
 RunCollisions read_run_collisions(Store& store, std::int64_t run, std::size_t theta_bins,
                                   std::size_t time_blocks) {
   if (theta_bins == 0) throw std::invalid_argument("impact-angle statistics need at least one bin");
@@ -162,105 +169,82 @@ RunCollisions read_run_collisions(Store& store, std::int64_t run, std::size_t th
     throw std::invalid_argument("collision errors need at least one time block");
   RunCollisions c;
   c.angle_bins.resize(theta_bins);
+  c.blocks.assign(time_blocks, CollisionBlock{std::vector<BlockBinSums>(theta_bins), {}});
+  c.roughness_histogram.assign(theta_bins, std::vector<std::uint64_t>(kRoughnessCells + 2, 0));
   const double scale = static_cast<double>(theta_bins) / (0.5 * std::numbers::pi);
   const auto last = static_cast<std::int64_t>(theta_bins) - 1;
-
-  Statement totals = store.prepare(
-      "SELECT count(*), coalesce(sum(theta IS NULL), 0), coalesce(sum(complete = 0), 0) "
-      "FROM collisions WHERE run = ?1");
-  totals.bind(1, run);
-  if (totals.step()) {
-    c.total = static_cast<std::uint64_t>(totals.column_int(0));
-    c.undefined_angle = static_cast<std::uint64_t>(totals.column_int(1));
-    c.incomplete = static_cast<std::uint64_t>(totals.column_int(2));
-  }
-
-  Statement angles = store.prepare(
-      "SELECT min(CAST(theta * ?2 AS INTEGER), ?3) AS bin, count(*) FROM collisions "
-      "WHERE run = ?1 AND theta IS NOT NULL GROUP BY bin");
-  angles.bind(1, run).bind(2, scale).bind(3, last);
-  while (angles.step()) {
-    const std::int64_t bin = angles.column_int(0);
-    if (bin < 0 || bin > last)
-      throw std::runtime_error("collisions: theta outside [0, pi/2] in run " + std::to_string(run));
-    c.angle_bins[static_cast<std::size_t>(bin)].angle_count =
-        static_cast<std::uint64_t>(angles.column_int(1));
-  }
-
-  Statement roughness = store.prepare(
-      "WITH b AS (SELECT min(CAST(theta * ?2 AS INTEGER), ?3) AS bin, beta FROM collisions_derived "
-      "           WHERE run = ?1 AND theta IS NOT NULL AND beta IS NOT NULL), "
-      "     m AS (SELECT bin, count(*) AS n, avg(beta) AS mean FROM b GROUP BY bin) "
-      "SELECT m.bin, m.n, m.mean, sum((b.beta - m.mean) * (b.beta - m.mean)) "
-      "FROM b JOIN m ON m.bin = b.bin GROUP BY m.bin");
-  roughness.bind(1, run).bind(2, scale).bind(3, last);
-  while (roughness.step()) {
-    const auto bin = static_cast<std::size_t>(roughness.column_int(0));
-    AngleBinSums& sums = c.angle_bins.at(bin);
-    sums.roughness_count = static_cast<std::uint64_t>(roughness.column_int(1));
-    sums.roughness_mean = roughness.column_double(2);
-    sums.roughness_m2 = roughness.column_double(3);
-  }
-
-  Statement interference = store.prepare(
-      "SELECT interference, count(*) FROM collisions WHERE run = ?1 GROUP BY interference");
-  interference.bind(1, run);
-  while (interference.step())
-    c.interference[interference.column_int(0)] =
-        static_cast<std::uint64_t>(interference.column_int(1));
-
-  // Blocks in time: block = (first_step − first) · K / span, integer arithmetic in SQLite.
   const auto blocks = static_cast<std::int64_t>(time_blocks);
-  c.blocks.assign(time_blocks, CollisionBlock{std::vector<BlockBinSums>(theta_bins), {}});
-  const std::string block_of = "min((c.first_step - w.first) * ?4 / w.span, ?4 - 1)";
-  const std::string window =
-      "w AS (SELECT min(first_step) AS first, max(first_step) - min(first_step) + 1 AS span "
-      "      FROM collisions WHERE run = ?1) ";
-  Statement block_bins = store.prepare(
-      "WITH " + window + ", c AS (SELECT " + block_of +
-      " AS block, min(CAST(c.theta * ?2 AS INTEGER), ?3) AS bin, c.beta, c.pre_xi_t, c.post_xi_t "
-      "FROM collisions_derived AS c, w WHERE c.run = ?1 AND c.theta IS NOT NULL) "
-      "SELECT block, bin, count(*), count(beta), total(beta), "
-      "total(CASE WHEN beta IS NOT NULL THEN post_xi_t * pre_xi_t END), "
-      "total(CASE WHEN beta IS NOT NULL THEN pre_xi_t * pre_xi_t END) FROM c GROUP BY block, bin");
-  block_bins.bind(1, run).bind(2, scale).bind(3, last).bind(4, blocks);
-  while (block_bins.step()) {
-    BlockBinSums& b = c.blocks.at(static_cast<std::size_t>(block_bins.column_int(0)))
-                          .bins.at(static_cast<std::size_t>(block_bins.column_int(1)));
-    b.angle_count = static_cast<std::uint64_t>(block_bins.column_int(2));
-    b.roughness_count = static_cast<std::uint64_t>(block_bins.column_int(3));
-    b.roughness_sum = block_bins.column_double(4);
-    b.slip_product = block_bins.column_double(5);
-    b.slip_squared = block_bins.column_double(6);
-  }
-  Statement block_interference =
-      store.prepare("WITH " + window + "SELECT " + block_of +
-                    " AS block, c.interference, count(*) FROM collisions AS c, w WHERE c.run = ?1 "
-                    "GROUP BY block, c.interference");
-  block_interference.bind(1, run).bind(4, blocks);
-  while (block_interference.step())
-    c.blocks.at(static_cast<std::size_t>(block_interference.column_int(0)))
-        .interference[block_interference.column_int(1)] =
-        static_cast<std::uint64_t>(block_interference.column_int(2));
 
-  // The β histogram of each bin, for the median.
-  c.roughness_histogram.assign(theta_bins, std::vector<std::uint64_t>(kRoughnessCells + 2, 0));
-  Statement histogram = store.prepare(
-      "SELECT min(CAST(theta * ?2 AS INTEGER), ?3) AS bin, "
-      "CASE WHEN beta < ?4 THEN 0 WHEN beta >= ?4 + ?5 * ?6 THEN ?6 + 1 "
-      "ELSE min(CAST((beta - ?4) / ?5 AS INTEGER), ?6 - 1) + 1 END AS cell, count(*) "
-      "FROM collisions_derived WHERE run = ?1 AND theta IS NOT NULL AND beta IS NOT NULL "
-      "GROUP BY bin, cell");
-  histogram.bind(1, run)
-      .bind(2, scale)
-      .bind(3, last)
-      .bind(4, kRoughnessCellLow)
-      .bind(5, kRoughnessCellWidth)
-      .bind(6, static_cast<std::int64_t>(kRoughnessCells));
-  while (histogram.step())
-    c.roughness_histogram.at(static_cast<std::size_t>(histogram.column_int(0)))
-        .at(static_cast<std::size_t>(histogram.column_int(1))) =
-        static_cast<std::uint64_t>(histogram.column_int(2));
+  // The run's rowid range and window of first_step (from the (run, first_step, ...) index of a
+  // campaign database; a run store has one run and no index).
+  Statement range = store.prepare(
+      "SELECT count(*), min(collision_id), max(collision_id), min(first_step), max(first_step) "
+      "FROM collisions WHERE run = ?1");
+  range.bind(1, run);
+  if (!range.step() || range.column_int(0) == 0) return c;
+  const std::int64_t first_id = range.column_int(1), last_id = range.column_int(2);
+  const std::int64_t first = range.column_int(3);
+  const std::int64_t span = range.column_int(4) - first + 1;
+
+  // "+run": not by the run's index but by the rowid range, in file order.
+  Statement rows = store.prepare(
+      "SELECT first_step, theta, complete, pre_xi_t, post_xi_t, interference FROM collisions "
+      "WHERE collision_id BETWEEN ?2 AND ?3 AND +run = ?1");
+  rows.bind(1, run).bind(2, first_id).bind(3, last_id);
+  std::vector<std::vector<double>> betas(theta_bins);
+  while (rows.step()) {
+    ++c.total;
+    const std::int64_t first_step = rows.column_int(0);
+    const double theta = rows.column_double(1);
+    const bool complete = rows.column_int(2) != 0;
+    const double pre_xi_t = rows.column_double(3), post_xi_t = rows.column_double(4);
+    const std::int64_t interference = rows.column_int(5);
+    if (!complete) ++c.incomplete;
+    const std::int64_t block = std::min((first_step - first) * blocks / span, blocks - 1);
+    CollisionBlock& b = c.blocks.at(static_cast<std::size_t>(block));
+    ++c.interference[interference];
+    ++b.interference[interference];
+    if (std::isnan(theta)) {
+      ++c.undefined_angle;
+      continue;
+    }
+    const std::int64_t bin = std::min(static_cast<std::int64_t>(theta * scale), last);
+    if (bin < 0 || theta < 0)
+      throw std::runtime_error("collisions: theta outside [0, pi/2] in run " + std::to_string(run));
+    const auto ib = static_cast<std::size_t>(bin);
+    ++c.angle_bins[ib].angle_count;
+    BlockBinSums& sums = b.bins[ib];
+    ++sums.angle_count;
+    if (!complete || std::isnan(pre_xi_t) || pre_xi_t == 0.0 || std::isnan(post_xi_t)) continue;
+    const double beta = -post_xi_t / pre_xi_t;
+    ++sums.roughness_count;
+    sums.roughness_sum += beta;
+    sums.slip_product += post_xi_t * pre_xi_t;
+    sums.slip_squared += pre_xi_t * pre_xi_t;
+    betas[ib].push_back(beta);
+    std::size_t cell = 0;
+    if (beta < kRoughnessCellLow)
+      cell = 0;
+    else if (beta >= kRoughnessCellLow + kRoughnessCellWidth * static_cast<double>(kRoughnessCells))
+      cell = kRoughnessCells + 1;
+    else
+      cell = std::min(static_cast<std::size_t>((beta - kRoughnessCellLow) / kRoughnessCellWidth),
+                      kRoughnessCells - 1) +
+             1;
+    ++c.roughness_histogram[ib][cell];
+  }
+  for (std::size_t ib = 0; ib < theta_bins; ++ib) {
+    const std::vector<double>& v = betas[ib];
+    if (v.empty()) continue;
+    AngleBinSums& sums = c.angle_bins[ib];
+    sums.roughness_count = v.size();
+    double sum = 0.0;
+    for (double beta : v) sum += beta;
+    sums.roughness_mean = sum / static_cast<double>(v.size());
+    double m2 = 0.0;
+    for (double beta : v) m2 += (beta - sums.roughness_mean) * (beta - sums.roughness_mean);
+    sums.roughness_m2 = m2;
+  }
   return c;
 }
 
@@ -338,13 +322,31 @@ Campaign load_campaign(const std::vector<std::filesystem::path>& files,
                                  " run(s) not complete, left out: " + not_complete_ids +
                                  " (finish them, e.g. rerun the same command, to include them)");
     }
+    using Clock = std::chrono::steady_clock;
+    const auto start = Clock::now();
+    auto last_report = start;
+    std::size_t done = 0;
+    std::uint64_t rows = 0;
     for (RunRecord& r : here) {
       read_summaries(store, r);
       read_run_results(store, r);
       read_pair_distribution(store, r);
-      if (options.collisions && r.record_collisions)
+      if (options.collisions && r.record_collisions) {
         r.collisions = read_run_collisions(store, r.run, options.theta_bins, options.time_blocks);
+        rows += r.collisions->total;
+      }
       campaign.runs.push_back(std::move(r));
+      ++done;
+      // Long reads say how far they are, at most every two seconds.
+      const auto now = Clock::now();
+      if (options.progress &&
+          (now - last_report > std::chrono::seconds(2) || done == here.size()) &&
+          now - start > std::chrono::seconds(2)) {
+        last_report = now;
+        options.progress(fmt::format("{}: read {} of {} runs ({:.3g} collisions) in {:.0f} s",
+                                     file.string(), done, here.size(), static_cast<double>(rows),
+                                     std::chrono::duration<double>(now - start).count()));
+      }
     }
   }
   return campaign;

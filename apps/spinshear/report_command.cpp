@@ -27,6 +27,7 @@ struct ReportOptions {
   std::string machine;
   std::string write_model;
   std::string model_source;
+  bool update_model = false;
   bool plot = false;
 };
 
@@ -75,6 +76,11 @@ void run_cost_report(const ReportOptions& o) {
     out << markdown;
     std::cerr << "spinshear report: wrote " << o.markdown << "\n";
   }
+  if (!o.write_model.empty() && o.update_model) {
+    // Read before the file is opened for writing: the states not measured here are kept.
+    const analysis::AccuracyModel old = analysis::read_accuracy_model(o.write_model);
+    model = analysis::update_accuracy_model(old, *model);
+  }
   if (!o.write_model.empty()) {
     std::ofstream out(o.write_model);
     if (!out) throw std::runtime_error("cannot write " + o.write_model);
@@ -111,10 +117,15 @@ void add_report_command(CLI::App& app) {
                  "also draw the error-versus-seconds picture with gnuplot");
   cost->add_option("--markdown", options->markdown, "also write the Markdown report to this file");
   cost->add_option("--machine", options->machine, "where it was measured (default: this CPU)");
-  cost->add_option("--write-model", options->write_model,
-                   "fit the error laws of every state (dt bias, box bias, statistical error) and "
-                   "write them to this file, the accuracy model of plan --tolerance "
-                   "(campaigns/accuracy-model.toml)");
+  CLI::Option* write_model = cost->add_option(
+      "--write-model", options->write_model,
+      "fit the error laws of every state (dt bias, box bias, statistical error) and "
+      "write them to this file, the accuracy model of plan --tolerance "
+      "(campaigns/accuracy-model.toml)");
+  cost->add_flag("--update-model", options->update_model,
+                 "with --write-model: replace only the states measured here (same nu, mu, "
+                 "torque) in the existing model file and keep its others")
+      ->needs(write_model);
   cost->add_option("--model-source", options->model_source,
                    "how the model's header names its source (default: the store file names)");
   cost->callback([options]() { run_cost_report(*options); });

@@ -37,6 +37,9 @@ void run_tables(const TablesOptions& o) {
   analysis::LoadOptions load;
   load.theta_bins = o.theta_bins;
   load.runs_where = o.runs_where;
+  load.progress = [](const std::string& line) {
+    std::cerr << "spinshear tables: " << line << "\n";
+  };
   const std::vector<fs::path> files(o.stores.begin(), o.stores.end());
   const analysis::Campaign campaign = analysis::load_campaign(files, load);
   for (const auto& notice : campaign.notices)
@@ -78,6 +81,7 @@ void run_tables(const TablesOptions& o) {
             << " parameter point(s), " << study.series.size() << " (nu, mu) series\n";
   report(analysis::runs_table(study));
 
+  std::cerr << "spinshear tables: building the figures\n";
   const std::vector<analysis::Figure> figures = analysis::build_figures(study);
   std::size_t written = 0;
   for (const auto& figure : figures) {

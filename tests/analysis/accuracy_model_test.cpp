@@ -183,6 +183,36 @@ TEST(AccuracyModel, TheFileReadsBackAsWritten) {
   }
 }
 
+// A campaign that measures some states again replaces those states (same ν, μ, torque) and
+// keeps the others, and each state says, through the file, what it was fitted from.
+TEST(AccuracyModel, AnUpdateReplacesTheStatesMeasuredAgainAndKeepsTheOthers) {
+  SyntheticReport s;
+  build(s);
+  AccuracyModel old = fit_accuracy_model(s.report, "old campaign");
+  ModelState dilute = old.states.front();
+  dilute.nu = 0.1;
+  old.states.push_back(dilute);
+  AccuracyModel fresh = fit_accuracy_model(s.report, "dense campaign");
+  fresh.states.front().warmup_strain = 10.0;  // what the new measurement changed
+  const AccuracyModel updated = update_accuracy_model(old, fresh);
+  ASSERT_EQ(updated.states.size(), 2u);
+  EXPECT_DOUBLE_EQ(updated.states[0].nu, 0.1);
+  EXPECT_EQ(updated.states[0].source, "old campaign");
+  EXPECT_DOUBLE_EQ(updated.states[1].nu, 0.7);
+  EXPECT_DOUBLE_EQ(updated.states[1].warmup_strain, 10.0);
+  EXPECT_EQ(updated.states[1].source, "dense campaign");
+  EXPECT_EQ(updated.source, "old campaign; dense campaign");
+
+  TempDir folder;
+  const auto file = folder / "model.toml";
+  test_support::write_text(file, accuracy_model_toml(updated));
+  const AccuracyModel back = read_accuracy_model(file);
+  ASSERT_EQ(back.states.size(), 2u);
+  EXPECT_EQ(back.states[0].source, "old campaign");
+  EXPECT_EQ(back.states[1].source, "dense campaign");
+  EXPECT_DOUBLE_EQ(back.states[1].warmup_strain, 10.0);
+}
+
 constexpr const char* kTwoPointCampaign = R"(
 [campaign]
 name = "two-points"

@@ -84,7 +84,7 @@ TEST(CollisionStatistics, SyntheticRowsGiveTheHandComputedBins) {
     const auto run = sa::testing::insert_synthetic_run(store, "synthetic-1", 0.7, 0.3, 1e-2, 0.0);
     insert_collisions(store, run, kRows);
   }
-  const sa::Campaign campaign = sa::load_campaign({file}, {3, true, 16, ""});
+  const sa::Campaign campaign = sa::load_campaign({file}, {3, true, 16, "", {}});
   ASSERT_EQ(campaign.runs.size(), 1u);
   ASSERT_TRUE(campaign.runs[0].collisions.has_value());
   const sa::RunCollisions& c = *campaign.runs[0].collisions;
@@ -163,8 +163,8 @@ TEST(CollisionStatistics, PoolingRunsEqualsOneRunWithAllCollisions) {
     schema::Store one(together);
     insert_collisions(one, sa::testing::insert_synthetic_run(one, "c", 0.7, 0.3, 1e-2, 0.0), kRows);
   }
-  const sa::Campaign two = sa::load_campaign({file}, {3, true, 16, ""});
-  const sa::Campaign one = sa::load_campaign({together}, {3, true, 16, ""});
+  const sa::Campaign two = sa::load_campaign({file}, {3, true, 16, "", {}});
+  const sa::Campaign one = sa::load_campaign({together}, {3, true, 16, "", {}});
   ASSERT_EQ(two.runs.size(), 2u);
   const auto pooled =
       sa::impact_angle_statistics({&*two.runs[0].collisions, &*two.runs[1].collisions});
@@ -198,7 +198,7 @@ TEST(CollisionStatistics, RealRunMatchesDirectComputationFromTheRows) {
   spinshear::runner::execute_run(sa::testing::tiny_spec(0.7, 0.3, 1e-2, 6.0), file, options);
 
   const std::size_t bins = 18;
-  const sa::Campaign campaign = sa::load_campaign({file}, {bins, true, 16, ""});
+  const sa::Campaign campaign = sa::load_campaign({file}, {bins, true, 16, "", {}});
   ASSERT_EQ(campaign.runs.size(), 1u);
   const sa::RunCollisions& c = campaign.runs[0].collisions.value();
   ASSERT_GT(c.total, 500u);
@@ -292,7 +292,7 @@ TEST(CollisionStatistics, BlockErrorsSeeCorrelatedCollisionsThatIndependentError
             .run();
     }
   }
-  const sa::Campaign campaign = sa::load_campaign({file}, {3, true, 16, ""});
+  const sa::Campaign campaign = sa::load_campaign({file}, {3, true, 16, "", {}});
   const sa::RunCollisions& c = *campaign.runs.at(0).collisions;
   ASSERT_EQ(c.blocks.size(), 16u);
   for (const auto& block : c.blocks) EXPECT_EQ(block.bins[1].roughness_count, 10u);
@@ -329,7 +329,7 @@ TEST(CollisionStatistics, RobustEstimatorViewsAgreeWithTheLibrary) {
     run = sa::testing::insert_synthetic_run(store, "views-1", 0.7, 0.3, 1e-2, 0.0);
     insert_collisions(store, run, kRows);
   }
-  const sa::Campaign campaign = sa::load_campaign({file}, {3, true, 16, ""});
+  const sa::Campaign campaign = sa::load_campaign({file}, {3, true, 16, "", {}});
   const sa::ImpactAngleStatistics s = sa::impact_angle_statistics({&*campaign.runs[0].collisions});
   schema::Store store(file);
   schema::Statement bin = store.prepare(

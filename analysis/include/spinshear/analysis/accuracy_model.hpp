@@ -44,6 +44,9 @@ struct ModelState {
   double window_floor = 0;
   double cpu_seconds_per_particle_step = 0;  ///< measured: median over the state's runs
   std::size_t runs = 0;
+  /// What this state was fitted from, when the model was assembled from more than one campaign
+  /// (update_accuracy_model); empty: the model's source.
+  std::string source;
   std::array<ErrorLaw, kQuantityCount> laws;
   const ErrorLaw& operator[](Quantity q) const { return laws[static_cast<std::size_t>(q)]; }
   std::string text() const;  ///< "nu = 0.7, mu = 0.3, torque (tau_scaled = 10)"
@@ -57,6 +60,11 @@ struct AccuracyModel {
 /// Fits the laws to every state of the report that has a Δt, a box and a window series.
 /// Throws std::invalid_argument when no state has all three.
 AccuracyModel fit_accuracy_model(const CostReport& report, const std::string& source);
+
+/// `fitted` replaces the states of `old` it measured again (same ν, μ and torque or its
+/// absence); the other states of `old` are kept. Every state then names its source, and the
+/// model's source lists them all.
+AccuracyModel update_accuracy_model(const AccuracyModel& old, const AccuracyModel& fitted);
 
 /// The bound e_q of the header for one run setting (R replicas averaged); NaN when q is not
 /// compared at the state.

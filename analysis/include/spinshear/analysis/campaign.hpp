@@ -124,10 +124,12 @@ struct RunRecord {
 
 struct LoadOptions {
   std::size_t theta_bins = 30;   ///< impact-angle bins over [0, π/2]
-  bool collisions = true;        ///< read the collision statistics (a few SQL passes per run)
+  bool collisions = true;        ///< read the collision statistics (one pass over the rows)
   std::size_t time_blocks = 16;  ///< blocks in time (first_step) per run for the errors
   /// An SQL condition on the `runs` table (e.g. "box = 200 AND replica < 2"); empty: every run.
   std::string runs_where;
+  /// Told how far a read of more than two seconds is, at most every two seconds (may be empty).
+  std::function<void(const std::string&)> progress;
 };
 
 struct Campaign {
