@@ -1,7 +1,9 @@
 #!/usr/bin/env python3
 """Compares a fast study's runs with the accuracy campaign's reference runs at the states both
 have (docs/accuracy.md): per quantity, the fast run's value and its deviation from the replica
-mean of each reference setting of that state (the most accurate Δt, box, window and warm-up).
+mean of each reference setting of that state (the most accurate Δt, box, window and warm-up),
+± the noise of that difference: the fast run's block error, or the reference runs' spread scaled
+to its window and box when that is larger, with the reference mean's standard error.
 
     scripts/compare_fast_study.py FAST.sqlite ACCURACY.sqlite > comparison.md
 """
@@ -68,7 +70,14 @@ def main(fast_db, accuracy_db):
                 mean = sum(ref) / len(ref)
                 spread = (math.sqrt(sum((x - mean) ** 2 for x in ref) / (len(ref) - 1))
                           if len(ref) > 1 else float("nan"))
-                noise = math.hypot(fe, spread / math.sqrt(len(ref)))
+                # A single run's block error misses slow fluctuations at the densest states
+                # (docs/accuracy.md): the fast run's noise is at least the reference runs'
+                # spread, scaled to the fast run's window and box (1/sqrt(W L^2)).
+                ref_run = chosen[0]
+                single = spread * math.sqrt(ref_run["window"] * ref_run["box"] ** 2 /
+                                            (f["window"] * f["box"] ** 2))
+                fast_noise = max(fe, single) if math.isfinite(single) else fe
+                noise = math.hypot(fast_noise, spread / math.sqrt(len(ref)))
                 if abs(mean) <= 5 * noise:
                     cells.append(f"{mean:.4g} (zero within noise)")
                 else:

@@ -215,8 +215,29 @@ AccuracyModel update_accuracy_model(const AccuracyModel& old, const AccuracyMode
     if (std::any_of(fitted.states.begin(), fitted.states.end(),
                     [&](const ModelState& f) { return same_state(s, f); }))
       continue;
-    model.states.push_back(s);
-    if (model.states.back().source.empty()) model.states.back().source = old.source;
+    ModelState kept = s;
+    if (kept.source.empty()) kept.source = old.source;
+    // The same (ν, μ) measured again with the other torque: its warm-up, window floor and
+    // statistics (more replicas, longer warm-ups) bound this state's too, where they are larger.
+    for (const ModelState& f : fitted.states) {
+      if (std::abs(f.nu - s.nu) > 1e-9 || std::abs(f.mu - s.mu) > 1e-9) continue;
+      bool raised = false;
+      auto raise = [&](double& mine, double theirs) {
+        if (theirs > mine) {
+          mine = theirs;
+          raised = true;
+        }
+      };
+      raise(kept.warmup_strain, f.warmup_strain);
+      raise(kept.window_floor, f.window_floor);
+      kept.window_max = std::max(kept.window_max, kept.window_floor);
+      for (Quantity q : kQuantities)
+        if (kept[q].compared && f[q].compared)
+          raise(kept.laws[static_cast<std::size_t>(q)].statistics, f[q].statistics);
+      if (raised)
+        kept.source += " (raised to " + (f.source.empty() ? fitted.source : f.source) + ")";
+    }
+    model.states.push_back(kept);
   }
   for (const ModelState& s : fitted.states) {
     model.states.push_back(s);

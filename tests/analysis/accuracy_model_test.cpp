@@ -211,6 +211,25 @@ TEST(AccuracyModel, AnUpdateReplacesTheStatesMeasuredAgainAndKeepsTheOthers) {
   EXPECT_EQ(back.states[0].source, "old campaign");
   EXPECT_EQ(back.states[1].source, "dense campaign");
   EXPECT_DOUBLE_EQ(back.states[1].warmup_strain, 10.0);
+
+  // Measured again without torque: the torque state of the same (ν, μ) is kept, with the larger
+  // warm-up and statistics of the new measurement (and keeps its smaller ones where larger).
+  AccuracyModel torque_free = fresh;
+  ModelState& f = torque_free.states.front();
+  f.torque = false;
+  f.tau_scaled = 0;
+  f.warmup_strain = 30.0;
+  const double k = old.states.front()[Quantity::sigma_plus].statistics;
+  f.laws[static_cast<std::size_t>(Quantity::sigma_plus)].statistics = 3 * k;
+  const AccuracyModel raised = update_accuracy_model(old, torque_free);
+  ASSERT_EQ(raised.states.size(), 3u);
+  const ModelState& kept = raised.states[2];
+  EXPECT_TRUE(kept.torque);
+  EXPECT_DOUBLE_EQ(kept.warmup_strain, 30.0);
+  EXPECT_DOUBLE_EQ(kept[Quantity::sigma_plus].statistics, 3 * k);
+  EXPECT_DOUBLE_EQ(kept.window_floor, old.states.front().window_floor);
+  EXPECT_NE(kept.source.find("raised to dense campaign"), std::string::npos) << kept.source;
+  EXPECT_EQ(raised.states[0].source, "old campaign");  // ν = 0.1: another state
 }
 
 constexpr const char* kTwoPointCampaign = R"(

@@ -62,8 +62,10 @@ struct AccuracyModel {
 AccuracyModel fit_accuracy_model(const CostReport& report, const std::string& source);
 
 /// `fitted` replaces the states of `old` it measured again (same ν, μ and torque or its
-/// absence); the other states of `old` are kept. Every state then names its source, and the
-/// model's source lists them all.
+/// absence); the other states of `old` are kept, but a kept state whose (ν, μ) `fitted` measured
+/// with the other torque takes that state's warm-up, window floor and per-quantity statistics
+/// where they are larger (conservative: the re-measurement had more replicas). Every state then
+/// names its source, and the model's source lists them all.
 AccuracyModel update_accuracy_model(const AccuracyModel& old, const AccuracyModel& fitted);
 
 /// The bound e_q of the header for one run setting (R replicas averaged); NaN when q is not
