@@ -8,7 +8,10 @@
 2. the drift after the warm-up: the window-20 runs (warm-up 10, window 20) cut into strain
    blocks of 5, each block's mean relative to the run's last 10 (paired per replica), and the
    crystalline fraction (psi6) of each block;
-3. the warm-up of 3 against 10, paired per replica (one trajectory per replica and (dt, L)).
+3. the knobs paired per replica (one trajectory per replica and (dt, L): the window-20 run's
+   first strain 10 is the baseline's window, sample for sample);
+4. the block error of sigma~+ against the block length (window-20 runs): one that keeps growing
+   beyond the block length the summaries chose is a correlation longer than they see.
 
     scripts/dense_accuracy.py STORE... > dense.md    (campaign.sqlite and/or runs/*/run.sqlite)
 """
@@ -144,6 +147,34 @@ def main(files):
                 cells.append(f"{statistics.fmean(d):+.1f} ± {se:.1f}")
             print(f"| ν = {nu:g}, μ = {mu:g} ({len(reps)} pairs) | {label} | " +
                   " | ".join(cells) + " |")
+
+    print("\n## Block error of σ̃_+ against the block length (window-20 runs, strain 10–30)\n")
+    print("Standard error of the window mean from blocks of the given strain, in % of the mean, "
+          "replica mean; last column: the summaries' own (block length chosen by the run).\n")
+    lengths = [0.25, 0.5, 1, 2, 4]
+    print("| state | " + " | ".join(f"blocks of {b:g}" for b in lengths) + " | summaries |")
+    print("|---|" + "---|" * (len(lengths) + 1))
+    for nu, mu in states:
+        long = [r for r in runs.values() if r["nu"] == nu and r["mu"] == mu and
+                abs(r["window"] - 20) < 1e-6 and abs(r["warm"] - 10) < 1e-6]
+        if not long:
+            continue
+        table = []
+        for r in long:
+            rows = samples(r, ["sigma_plus"])
+            x = [row[1] for row in rows]
+            per_strain = len(x) / r["window"]
+            m = statistics.fmean(x)
+            errors = []
+            for b in lengths:
+                n = max(1, int(round(b * per_strain)))
+                means = [statistics.fmean(x[i * n:(i + 1) * n]) for i in range(len(x) // n)]
+                errors.append(statistics.stdev(means) / math.sqrt(len(means)) / abs(m) * 100)
+            v = r["values"]["sigma_plus"]
+            errors.append(v[1] / abs(v[0]) * 100)
+            table.append(errors)
+        cells = [f"{statistics.fmean(t[i] for t in table):.1f}" for i in range(len(lengths) + 1)]
+        print(f"| ν = {nu:g}, μ = {mu:g} ({len(long)} runs) | " + " | ".join(cells) + " |")
 
 
 if __name__ == "__main__":
