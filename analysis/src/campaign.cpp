@@ -209,7 +209,7 @@ RunCollisions read_run_collisions(Store& store, std::int64_t run, std::size_t th
       continue;
     }
     const std::int64_t bin = std::min(static_cast<std::int64_t>(theta * scale), last);
-    if (bin < 0 || theta < 0)
+    if (bin < 0)
       throw std::runtime_error("collisions: theta outside [0, pi/2] in run " + std::to_string(run));
     const auto ib = static_cast<std::size_t>(bin);
     ++c.angle_bins[ib].angle_count;

@@ -178,6 +178,11 @@ Figure figure6(const Study& study) {
     }
     std::vector<std::size_t> rows;
     for (std::size_t r = first_row; r < t.rows().size(); ++r) rows.push_back(r);
+    // A panel against −r needs a sweep: a single point (the g0 sweep's series) is tabulated only.
+    if (a->sheared.size() < 2) {
+      t.notes.push_back(series_text(*a) + ": one sheared point, tabulated but not drawn");
+      continue;
+    }
     const TheoryLines with_bar = theory_lines(a->sheared, bars, a->restitution);
     const TheoryLines with_eff = theory_lines(a->sheared, effs, a->restitution);
     const std::string x_label = "−r = −R/" + std::string(kGammaDot);
