@@ -183,6 +183,55 @@ TEST(AccuracyModel, TheFileReadsBackAsWritten) {
   }
 }
 
+// A campaign that measures some states again replaces those states (same ν, μ, torque) and
+// keeps the others, and each state says, through the file, what it was fitted from.
+TEST(AccuracyModel, AnUpdateReplacesTheStatesMeasuredAgainAndKeepsTheOthers) {
+  SyntheticReport s;
+  build(s);
+  AccuracyModel old = fit_accuracy_model(s.report, "old campaign");
+  ModelState dilute = old.states.front();
+  dilute.nu = 0.1;
+  old.states.push_back(dilute);
+  AccuracyModel fresh = fit_accuracy_model(s.report, "dense campaign");
+  fresh.states.front().warmup_strain = 10.0;  // what the new measurement changed
+  const AccuracyModel updated = update_accuracy_model(old, fresh);
+  ASSERT_EQ(updated.states.size(), 2u);
+  EXPECT_DOUBLE_EQ(updated.states[0].nu, 0.1);
+  EXPECT_EQ(updated.states[0].source, "old campaign");
+  EXPECT_DOUBLE_EQ(updated.states[1].nu, 0.7);
+  EXPECT_DOUBLE_EQ(updated.states[1].warmup_strain, 10.0);
+  EXPECT_EQ(updated.states[1].source, "dense campaign");
+  EXPECT_EQ(updated.source, "old campaign; dense campaign");
+
+  TempDir folder;
+  const auto file = folder / "model.toml";
+  test_support::write_text(file, accuracy_model_toml(updated));
+  const AccuracyModel back = read_accuracy_model(file);
+  ASSERT_EQ(back.states.size(), 2u);
+  EXPECT_EQ(back.states[0].source, "old campaign");
+  EXPECT_EQ(back.states[1].source, "dense campaign");
+  EXPECT_DOUBLE_EQ(back.states[1].warmup_strain, 10.0);
+
+  // Measured again without torque: the torque state of the same (ν, μ) is kept, with the larger
+  // warm-up and statistics of the new measurement (and keeps its smaller ones where larger).
+  AccuracyModel torque_free = fresh;
+  ModelState& f = torque_free.states.front();
+  f.torque = false;
+  f.tau_scaled = 0;
+  f.warmup_strain = 30.0;
+  const double k = old.states.front()[Quantity::sigma_plus].statistics;
+  f.laws[static_cast<std::size_t>(Quantity::sigma_plus)].statistics = 3 * k;
+  const AccuracyModel raised = update_accuracy_model(old, torque_free);
+  ASSERT_EQ(raised.states.size(), 3u);
+  const ModelState& kept = raised.states[2];
+  EXPECT_TRUE(kept.torque);
+  EXPECT_DOUBLE_EQ(kept.warmup_strain, 30.0);
+  EXPECT_DOUBLE_EQ(kept[Quantity::sigma_plus].statistics, 3 * k);
+  EXPECT_DOUBLE_EQ(kept.window_floor, old.states.front().window_floor);
+  EXPECT_NE(kept.source.find("raised to dense campaign"), std::string::npos) << kept.source;
+  EXPECT_EQ(raised.states[0].source, "old campaign");  // ν = 0.1: another state
+}
+
 constexpr const char* kTwoPointCampaign = R"(
 [campaign]
 name = "two-points"
