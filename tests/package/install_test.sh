@@ -25,10 +25,11 @@ for campaign in "$src"/campaigns/*.toml; do
   cmp -s "$campaign" "$installed" || fail "$installed is missing or differs from $campaign"
 done
 cmp -s "$src/README.md" "$prefix/share/doc/spinshear/README.md" || fail "README.md not installed"
-for doc in "$src"/docs/*; do
-  cmp -s "$doc" "$prefix/share/doc/spinshear/docs/$(basename "$doc")" ||
-    fail "docs/$(basename "$doc") not installed in share/doc/spinshear/docs"
-done
+while IFS= read -r -d '' doc; do  # every file of docs/, its folders (the figures) included
+  relative=${doc#"$src"/docs/}
+  cmp -s "$doc" "$prefix/share/doc/spinshear/docs/$relative" ||
+    fail "docs/$relative not installed in share/doc/spinshear/docs"
+done < <(find "$src/docs" -type f -print0)
 for page in "$build"/apps/man/*.1.gz; do
   cmp -s "$page" "$prefix/share/man/man1/$(basename "$page")" ||
     fail "man page $(basename "$page") not installed in share/man/man1"
