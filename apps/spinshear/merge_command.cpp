@@ -24,7 +24,9 @@ void run_merge(const MergeOptions& o) {
   const runner::Target target = runner::resolve_target(o.target, o.dir);
   const std::filesystem::path out =
       o.out.empty() ? target.dir.campaign_db() : std::filesystem::path(o.out);
-  const runner::FolderMergeReport r = runner::merge_runs(target.dir, out, {o.prune});
+  const runner::FolderMergeReport r = runner::merge_runs(
+      target.dir, out,
+      {.prune = o.prune, .on_progress = runner::merge_progress_on_stderr("spinshear merge")});
   std::cout << "merged " << r.merged << (r.merged == 1 ? " run" : " runs") << " into "
             << out.string() << " (" << r.already_present << " there already";
   if (r.not_complete) std::cout << "; " << r.not_complete << " not complete, left out";

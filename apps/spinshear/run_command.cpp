@@ -155,7 +155,9 @@ int run_locally(const RunOptions& o, const runner::Campaign& campaign,
               << (total == 1 ? " run is" : " runs are") << " complete in " << dir.root().string()
               << (o.skip_failed && before.failed ? " or failed (--skip-failed)" : "")
               << "; nothing to run\n";
-    const auto merged = runner::merge_runs(dir, dir.campaign_db());
+    const auto merged = runner::merge_runs(
+        dir, dir.campaign_db(),
+        {.on_progress = o.quiet ? nullptr : runner::merge_progress_on_stderr("spinshear run")});
     print_merge(merged, total);
     return before.failed > 0 || !merged.errors.empty() ? 1 : 0;
   }
@@ -243,7 +245,9 @@ int run_locally(const RunOptions& o, const runner::Campaign& campaign,
   };
 
   const runner::LocalReport report = runner::run_local(campaign, dir, options);
-  const auto merged = runner::merge_runs(dir, dir.campaign_db());
+  const auto merged = runner::merge_runs(
+      dir, dir.campaign_db(),
+      {.on_progress = o.quiet ? nullptr : runner::merge_progress_on_stderr("spinshear run")});
   std::cerr << "spinshear run: campaign " << campaign.name << ": "
             << report.already_complete + report.completed << " of " << total << " runs complete ("
             << report.completed << " now, " << report.already_complete << " before)";

@@ -1,9 +1,15 @@
 #include "spinshear/runner/merge_runs.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
+#include <chrono>
+#include <iostream>
+#include <memory>
 #include <optional>
 
 #include "spinshear/schema/merge.hpp"
+#include "spinshear/schema/parameters.hpp"
 #include "spinshear/schema/run_store.hpp"
 #include "spinshear/schema/store.hpp"
 
@@ -68,16 +74,27 @@ FolderMergeReport merge_runs(const CampaignDir& dir, const fs::path& database,
     return steps;
   };
   const fs::path database_path = fs::absolute(database);
-  for (const std::string& id : dir.run_ids()) {
+  const std::vector<std::string> ids = dir.run_ids();
+  MergeProgress progress;
+  progress.stores = ids.size();
+  std::vector<double> store_bytes(ids.size(), 0.0);
+  for (std::size_t k = 0; k < ids.size(); ++k) {
+    std::error_code ec;
+    const auto size = fs::file_size(dir.store(ids[k]), ec);
+    store_bytes[k] = ec ? 0.0 : static_cast<double>(size);
+    progress.bytes += store_bytes[k];
+  }
+  const auto started = std::chrono::steady_clock::now();
+  auto merge_one = [&](const std::string& id) {
     const fs::path store = dir.store(id);
     const std::optional<std::int64_t> known = merged_steps(id);
     if (!fs::exists(store)) {
       ++(known ? report.already_present : report.without_store);  // pruned, or never started
-      continue;
+      return;
     }
     if (lock_holder(dir.lock_file(id))) {
       ++report.running;
-      continue;
+      return;
     }
     const std::optional<StoreRun> stored = read_store_run(store);
     // A run the database holds is looked at only for its steps: a run that grew is merged anew.
@@ -93,18 +110,18 @@ FolderMergeReport merge_runs(const CampaignDir& dir, const fs::path& database,
         report.superseded += merged.superseded;
       } catch (const schema::StoreLockedError&) {
         ++report.running;  // a writer took the store between the look at its run lock and now
-        continue;
+        return;
       } catch (const schema::StoreError& e) {
         report.errors.emplace_back(id, e.what());
-        continue;
+        return;
       }
     }
     // Only a complete run whose merged copy is up to date, under its lock, loses its store.
-    if (!options.prune || !stored || stored->status != "complete" || stored->run_id != id) continue;
+    if (!options.prune || !stored || stored->status != "complete" || stored->run_id != id) return;
     const std::optional<std::int64_t> now = merged_steps(id);
-    if (!now || *now != stored->steps) continue;
+    if (!now || *now != stored->steps) return;
     const std::optional<RunLock> run_lock = RunLock::try_acquire(dir.lock_file(id));
-    if (!run_lock) continue;
+    if (!run_lock) return;
     std::error_code ec;
     const double bytes = static_cast<double>(fs::file_size(store, ec));
     write_file_atomically(dir.pruned_file(id),
@@ -117,10 +134,34 @@ FolderMergeReport merge_runs(const CampaignDir& dir, const fs::path& database,
     for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(store.string() + suffix, ec);
     ++report.pruned;
     report.pruned_bytes += bytes;
+  };
+  for (std::size_t k = 0; k < ids.size(); ++k) {
+    merge_one(ids[k]);
+    progress.stores_done = k + 1;
+    progress.bytes_done += store_bytes[k];
+    progress.seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+    if (options.on_progress) options.on_progress(progress);
   }
   report.runs_in_database =
       static_cast<std::uint64_t>(schema::count_runs(campaign, schema::RunStatus::complete));
   return report;
+}
+
+std::function<void(const MergeProgress&)> merge_progress_on_stderr(std::string prefix,
+                                                                   double seconds) {
+  auto last = std::make_shared<double>(0.0);
+  return [prefix = std::move(prefix), seconds, last](const MergeProgress& p) {
+    const bool end = p.stores_done == p.stores;
+    if (p.seconds < seconds || (!end && p.seconds - *last < seconds)) return;
+    *last = p.seconds;
+    const double rate = p.bytes_done / std::max(p.seconds, 1e-9);
+    std::string line = fmt::format("{}: merged {}/{} run stores ({} of {}), {}/s", prefix,
+                                   p.stores_done, p.stores, schema::memory_text(p.bytes_done),
+                                   schema::memory_text(p.bytes), schema::memory_text(rate));
+    if (!end && rate > 0) line += ", ETA " + duration_text((p.bytes - p.bytes_done) / rate);
+    std::cerr << line << "\n";
+  };
 }
 
 }  // namespace spinshear::runner

@@ -13,6 +13,7 @@
 #include "spinshear/runner/campaign.hpp"
 #include "spinshear/runner/campaign_dir.hpp"
 #include "spinshear/runner/local_backend.hpp"
+#include "spinshear/runner/merge_runs.hpp"
 #include "spinshear/runner/run_one.hpp"
 
 namespace spinshear::runner {
@@ -402,6 +403,51 @@ TEST(RunCommand, TheEtaCountsTheQueuedRunsFromTheFirstLine) {
     ++checked;
   }
   EXPECT_GE(checked, 3u) << r.err;
+}
+
+// A long merge says how far it has come: one call per run store, with bytes for the rate and
+// the ETA, and a line on stderr every few seconds (the campaign's final merge of 16 GB took
+// 13 minutes without a word before).
+TEST(MergeRuns, ReportsProgressPerStoreAndPrintsItWhenItLasts) {
+  TempDir tmp;
+  const fs::path file = tmp / "progress.toml";
+  write_text(file, campaign_text("progress", 1.0,
+                                 "[[grid]]\nnu = [0.5, 0.6]\nmu = 0.3\ngamma_dot = 1e-2\n"));
+  const Campaign campaign = load_campaign(file);
+  const CampaignDir dir(tmp / "progress.runs");
+  dir.create();
+  for (const PlannedRun& run : campaign.runs)
+    ASSERT_EQ(run_one(dir, run, {}).outcome, RunOneOutcome::completed);
+  std::vector<MergeProgress> seen;
+  const FolderMergeReport merged = merge_runs(
+      dir, dir.campaign_db(), {.on_progress = [&](const MergeProgress& p) { seen.push_back(p); }});
+  EXPECT_EQ(merged.merged, 2u);
+  ASSERT_EQ(seen.size(), 2u);
+  EXPECT_EQ(seen[0].stores_done, 1u);
+  EXPECT_EQ(seen[1].stores_done, 2u);
+  EXPECT_EQ(seen[1].stores, 2u);
+  EXPECT_GT(seen[0].bytes_done, 0.0);
+  EXPECT_LT(seen[0].bytes_done, seen[1].bytes_done);
+  EXPECT_DOUBLE_EQ(seen[1].bytes_done, seen[1].bytes);
+
+  const auto print = merge_progress_on_stderr("spinshear merge", 2.0);
+  auto printed = [&](std::size_t done, double seconds) {
+    ::testing::internal::CaptureStderr();
+    print({.stores_done = done,
+           .stores = 4,
+           .bytes_done = 1e9 * static_cast<double>(done),
+           .bytes = 4e9,
+           .seconds = seconds});
+    return ::testing::internal::GetCapturedStderr();
+  };
+  EXPECT_EQ(printed(1, 0.5), "");  // a short merge says nothing
+  const std::string line = printed(2, 4.0);
+  EXPECT_TRUE(contains(line, "spinshear merge: merged 2/4 run stores")) << line;
+  EXPECT_TRUE(contains(line, "ETA")) << line;
+  EXPECT_EQ(printed(3, 5.0), "");            // at most every 2 s
+  const std::string last = printed(4, 5.5);  // and always at the end
+  EXPECT_TRUE(contains(last, "merged 4/4")) << last;
+  EXPECT_FALSE(contains(last, "ETA")) << last;
 }
 
 TEST(StatusCommand, SaysWhyEveryRunIsPending) {

@@ -3,6 +3,7 @@
 // DIR/runs/<id>/run.sqlite, merged by schema::merge_store (idempotent by run_id).
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <string>
 #include <utility>
 #include <vector>
@@ -26,12 +27,26 @@ struct FolderMergeReport {
   double pruned_bytes = 0;             ///< their size
 };
 
+/// How far a merge has come: run stores looked at, and their bytes (for a rate and an ETA).
+struct MergeProgress {
+  std::size_t stores_done = 0, stores = 0;
+  double bytes_done = 0, bytes = 0;
+  double seconds = 0;  ///< since the merge started
+};
+
 struct MergeRunsOptions {
   /// Remove the store of every run the database holds complete and up to date (same steps),
   /// that no process runs, leaving DIR/runs/<id>/pruned.txt, which names the database: status
   /// and run then take the run from there (complete; it can no longer grow).
   bool prune = false;
+  /// Called after each run's store (merged, skipped or failed).
+  std::function<void(const MergeProgress&)> on_progress;
 };
+
+/// A progress callback that prints "PREFIX: merged K/N run stores (X of Y), R/s, ETA T" on
+/// stderr at most every `seconds` and once at the end, when the merge lasts that long.
+std::function<void(const MergeProgress&)> merge_progress_on_stderr(std::string prefix,
+                                                                   double seconds = 2.0);
 
 /// Merges every complete run of `dir` into `database` (created when missing), in the order of
 /// the run ids, under an exclusive lock on `<database>.lock` so that concurrent merges queue.
