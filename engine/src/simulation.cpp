@@ -130,9 +130,8 @@ VectorPath resolve_vector_path(VectorPath path) {
 void Simulation::set_threads(unsigned threads) {
   if (threads < 1) throw std::invalid_argument("threads must be >= 1, got 0");
   options_.threads = threads;
-  const std::size_t useful = std::max<std::size_t>(
-      1, particles_.size() / std::max<std::size_t>(1, options_.particles_per_thread));
-  const auto team = static_cast<unsigned>(std::min<std::size_t>(threads, useful));
+  const auto team = static_cast<unsigned>(
+      std::min<std::size_t>(threads, options_.useful_threads(particles_.size())));
   if (team > 1 && (threaded_ == nullptr || threaded_->team.size() != team))
     threaded_ = std::make_shared<ThreadedForces>(team);
   if (team <= 1) threaded_.reset();

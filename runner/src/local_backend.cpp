@@ -122,9 +122,7 @@ unsigned run_threads(const PlannedRun& run, std::size_t cores, std::size_t threa
   const std::size_t free = cores > threads_in_use ? cores - threads_in_use : 0;
   const std::size_t share = free / std::max<std::size_t>(starting_now, 1);
   const engine::NumericalOptions& numerical = run.spec.numerical;
-  const std::size_t useful =
-      std::max<std::size_t>(1, run.spec.scene.particle_count() /
-                                   std::max<std::size_t>(numerical.particles_per_thread, 1));
+  const std::size_t useful = numerical.useful_threads(run.spec.scene.particle_count());
   return static_cast<unsigned>(
       std::max<std::size_t>(numerical.threads, std::clamp<std::size_t>(share, 1, useful)));
 }

@@ -1,4 +1,5 @@
 #pragma once
+#include <algorithm>
 // The DEM core: Lees–Edwards box, contact law of physics.md §2, body torque of §4 and
 // velocity Verlet of §5. A scene's effect set selects a specialised step at compile time,
 // so an effect that is off costs no branch and no arithmetic in the hot loop.
@@ -72,6 +73,10 @@ struct NumericalOptions {
   /// Each thread takes at least this many particles (a thread with fewer costs more in its
   /// barriers than it saves): N particles use at most N / particles_per_thread threads.
   std::size_t particles_per_thread = 2048;
+  /// The threads a run of `particles` disks can use: N / particles_per_thread, at least 1.
+  std::size_t useful_threads(std::size_t particles) const {
+    return std::max<std::size_t>(1, particles / std::max<std::size_t>(1, particles_per_thread));
+  }
 };
 
 /// The exact engine state: restoring it continues bit for bit. Particles, pairs and
