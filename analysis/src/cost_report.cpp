@@ -263,9 +263,7 @@ Estimate measured(const RunRecord& run, Quantity quantity) {
         const EffectiveRoughness fit = fit_effective_roughness(inputs);
         // Pinned at β = ±1 the fit says only that Lun's theory wants a β beyond the range:
         // no value to compare.
-        if (fit.status == EffectiveRoughnessStatus::minimum_at_lower_bound ||
-            fit.status == EffectiveRoughnessStatus::minimum_at_upper_bound)
-          return {};
+        if (fit.at_bound()) return {};
         return {fit.beta_eff, kNaN};
       } catch (const std::invalid_argument&) {
         return {};

@@ -225,9 +225,7 @@ EffectiveRoughness fit_effective_roughness(const std::vector<ShearRunStresses>& 
   result.alpha = parabola.coefficients[2];
 
   // 4. Δβ solves C(β_eff ± Δβ) = 2 C_min for the parabola: Δβ = sqrt(C_min/α).
-  const double boundary_distance = std::max(1e3 * options.beta_tolerance, 1e-9);
   if (result.alpha <= 0.0) {
-    result.status = EffectiveRoughnessStatus::no_curvature;
     result.delta_beta = std::numeric_limits<double>::infinity();
     append(result.message, "C(beta) is flat or concave at the minimum: delta_beta is infinite");
   } else if (selection.sigma_plus_terms + selection.sigma_minus_terms < 2) {
@@ -237,15 +235,23 @@ EffectiveRoughness fit_effective_roughness(const std::vector<ShearRunStresses>& 
     append(result.message, "a single term in C(beta): the misfit width delta_beta is undefined");
   } else {
     result.delta_beta = result.C_min > 0.0 ? std::sqrt(result.C_min / result.alpha) : 0.0;
-    if (result.beta_eff <= -1.0 + boundary_distance) {
-      result.status = EffectiveRoughnessStatus::minimum_at_lower_bound;
-      append(result.message,
-             "minimum at beta = -1: the theory would need beta < -1; delta_beta only indicative");
-    } else if (result.beta_eff >= 1.0 - boundary_distance) {
-      result.status = EffectiveRoughnessStatus::minimum_at_upper_bound;
-      append(result.message,
-             "minimum at beta = +1: the theory would need beta > 1; delta_beta only indicative");
-    }
+  }
+
+  // 5. Status. A minimum on a bound comes first, whatever the number of terms or the curvature:
+  //    there β_eff is where the range ends, not an estimate.
+  const double boundary_distance = std::max(1e3 * options.beta_tolerance, 1e-9);
+  if (result.beta_eff <= -1.0 + boundary_distance) {
+    result.status = EffectiveRoughnessStatus::minimum_at_lower_bound;
+    append(result.message,
+           "minimum at beta = -1: the theory would need beta < -1; beta_eff is the bound, not an "
+           "estimate");
+  } else if (result.beta_eff >= 1.0 - boundary_distance) {
+    result.status = EffectiveRoughnessStatus::minimum_at_upper_bound;
+    append(result.message,
+           "minimum at beta = +1: the theory would need beta > 1; beta_eff is the bound, not an "
+           "estimate");
+  } else if (result.alpha <= 0.0) {
+    result.status = EffectiveRoughnessStatus::no_curvature;
   }
   return result;
 }

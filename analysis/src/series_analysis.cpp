@@ -117,7 +117,11 @@ SeriesAnalysis analyse_series(const Series& series) {
   } else {
     try {
       a.roughness = fit_effective_roughness(runs);
-      a.roughness->beta_eff_error = effective_roughness_uncertainty(runs, errors);
+      // Refits pinned on the bound spread by ~0: that would read as a precise value.
+      if (a.roughness->at_bound())
+        append(a.roughness->message, "no error for beta_eff: the fit is at its bound");
+      else
+        a.roughness->beta_eff_error = effective_roughness_uncertainty(runs, errors);
       if (left_out > 0)
         append(a.roughness->message,
                std::to_string(left_out) + " point(s) without g0 or stresses left out");

@@ -82,6 +82,7 @@ json series_json(const analysis::SeriesAnalysis& a) {
                      {"C_min", e.C_min},
                      {"alpha", e.alpha},
                      {"status", status_name(e.status)},
+                     {"at_bound", e.at_bound()},
                      {"sigma_plus_terms", e.runs_used},
                      {"sigma_minus_terms", e.sigma_minus_terms},
                      {"message", e.message}};
@@ -153,6 +154,7 @@ void print_series(std::ostream& out, const analysis::SeriesAnalysis& a) {
         << "\n";
     out << "               misfit width delta_beta = sqrt(C_min/alpha) = "
         << (std::isfinite(e.delta_beta) ? fmt::format("{:.3g}", e.delta_beta)
+            : std::isinf(e.delta_beta)  ? "infinite (C flat or concave)"
                                         : "undefined (a single term)")
         << "\n";
     if (!e.message.empty()) out << "               (" << e.message << ")\n";

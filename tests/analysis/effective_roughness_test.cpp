@@ -95,6 +95,7 @@ TEST(EffectiveRoughness, FlagsAMinimumAtTheUpperBound) {
   for (auto& run : runs) run.sigma_minus_measured *= 1.2;
   const sa::EffectiveRoughness fit = sa::fit_effective_roughness(runs);
   EXPECT_EQ(fit.status, sa::EffectiveRoughnessStatus::minimum_at_upper_bound);
+  EXPECT_TRUE(fit.at_bound());
   EXPECT_NEAR(fit.beta_eff, 1.0, 1e-9);
   // Four σ_− terms of (2/2.4 − 1)² each.
   EXPECT_NEAR(fit.C_min, 4.0 * std::pow(2.0 / 2.4 - 1.0, 2), 1e-9);
@@ -111,6 +112,41 @@ TEST(EffectiveRoughness, FlagsAMinimumAtTheLowerBound) {
   EXPECT_EQ(fit.status, sa::EffectiveRoughnessStatus::minimum_at_lower_bound);
   EXPECT_NEAR(fit.beta_eff, -1.0, 1e-9);
   EXPECT_NEAR(fit.C_min, 4.0, 1e-9);
+}
+
+TEST(EffectiveRoughness, ASingleTermBeyondTheRangeIsFlaggedAtItsBound) {
+  // One untorqued run whose σ_+^sim lies beyond what the theory reaches on [−1, 1] (σ_+^th
+  // extrapolated linearly half a step past the bound): C is smallest on the bound. The bound is
+  // flagged there too, though a single term has no misfit width (it was called interior).
+  const std::vector<sa::ShearRunStresses> series = synthetic_series(0.0, 0.0, 1);
+  ASSERT_EQ(series[0].mismatch, 0.0);
+  auto theory = [&](double beta) {
+    sa::LunInputs inputs = series[0].theory_inputs;
+    inputs.beta = beta;
+    return sa::sigma_plus(inputs, series[0].gamma_dot);
+  };
+  for (const double bound : {1.0, -1.0}) {
+    SCOPED_TRACE("bound " + std::to_string(bound));
+    std::vector<sa::ShearRunStresses> one{series[0]};
+    const double edge = theory(bound), inside = theory(0.9 * bound);
+    one[0].sigma_plus_measured = edge + 0.5 * (edge - inside);
+    const sa::EffectiveRoughness fit = sa::fit_effective_roughness(one);
+    EXPECT_EQ(fit.status, bound > 0 ? sa::EffectiveRoughnessStatus::minimum_at_upper_bound
+                                    : sa::EffectiveRoughnessStatus::minimum_at_lower_bound);
+    EXPECT_TRUE(fit.at_bound());
+    EXPECT_NEAR(fit.beta_eff, bound, 1e-9);
+    const double m = one[0].sigma_plus_measured;
+    EXPECT_NEAR(fit.C_min, std::pow((edge - m) / m, 2), 1e-12);
+    EXPECT_GT(fit.C_min, 0.0);
+    EXPECT_TRUE(std::isnan(fit.delta_beta));
+    EXPECT_NE(fit.message.find("not an estimate"), std::string::npos) << fit.message;
+  }
+  // The same run measured inside the range is an interior minimum.
+  std::vector<sa::ShearRunStresses> one{series[0]};
+  one[0].sigma_plus_measured = theory(0.5);
+  const sa::EffectiveRoughness fit = sa::fit_effective_roughness(one);
+  EXPECT_FALSE(fit.at_bound());
+  EXPECT_NEAR(fit.beta_eff, 0.5, 1e-6);
 }
 
 TEST(EffectiveRoughness, RunsWithSmallMismatchCanBeTreatedAsUntorqued) {

@@ -29,12 +29,14 @@ struct EffectiveRoughnessOptions {
 };
 
 enum class EffectiveRoughnessStatus {
-  interior_minimum,        ///< β_eff inside (−1, 1) with positive curvature: Δβ is meaningful
-  minimum_at_lower_bound,  ///< C is smallest at β = −1: the theory wants β < −1, Δβ is only
-                           ///< indicative
-  minimum_at_upper_bound,  ///< C is smallest at β = +1: the theory wants β > 1, Δβ is only
-                           ///< indicative
-  no_curvature             ///< the fitted α ≤ 0: C is flat or concave, Δβ is infinite
+  interior_minimum,  ///< β_eff inside (−1, 1) with positive curvature: Δβ is meaningful
+  /// C is smallest at β = −1: the theory wants β < −1; β_eff is the bound, not an estimate
+  /// (takes precedence over no_curvature and holds for a single term too)
+  minimum_at_lower_bound,
+  /// The same at β = +1: the theory wants β > 1.
+  minimum_at_upper_bound,
+  /// Inside (−1, 1) but the fitted α ≤ 0: C is flat or concave, Δβ is infinite.
+  no_curvature
 };
 
 struct EffectiveRoughness {
@@ -44,7 +46,8 @@ struct EffectiveRoughness {
   /// where C_min = 0 can be reached exactly and the width says nothing.
   double delta_beta = 0.0;
   /// Statistical uncertainty of β_eff propagated from the errors of the inputs (filled by
-  /// effective_roughness_uncertainty; NaN until then).
+  /// effective_roughness_uncertainty; NaN until then, and left NaN by analyse_series for a fit
+  /// at its bound, whose pinned refits would spread by ~0).
   double beta_eff_error = std::numeric_limits<double>::quiet_NaN();
   double C_min = 0.0;                 ///< C(β_eff)
   double alpha = 0.0;                 ///< curvature of C ≈ α (β − β_eff)² + C_min
@@ -52,6 +55,12 @@ struct EffectiveRoughness {
   std::size_t sigma_minus_terms = 0;  ///< runs contributing the σ_− term (R ≠ 0, σ_−^sim ≠ 0)
   EffectiveRoughnessStatus status = EffectiveRoughnessStatus::interior_minimum;
   std::string message;  ///< what was left out and why, and any boundary or curvature remark
+
+  /// The minimum lies on β = ±1: β_eff is where the range ends, not a measured roughness.
+  [[nodiscard]] bool at_bound() const {
+    return status == EffectiveRoughnessStatus::minimum_at_lower_bound ||
+           status == EffectiveRoughnessStatus::minimum_at_upper_bound;
+  }
 };
 
 /// C(β) = Σ_i [(σ_+^th(R_i; β) − σ_+^sim)² / σ_+^sim² + (σ_−^th(R_i; β) − σ_−^sim)² / σ_−^sim²]
