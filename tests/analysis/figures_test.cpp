@@ -158,6 +158,57 @@ TEST(FigureSix, TheoryColumnsMatchLunByHand) {
   EXPECT_EQ(seven.plot->panels.size(), 1u);
 }
 
+TEST(FigureFive, BetaEffOnABoundIsMarkedAndHasNoErrorBar) {
+  // Lun's σ_+ grows with β; a single untorqued run measured at twice σ_+^th(β = 1) pins β_eff at
+  // +1. The three-torque series of figure six stays inside.
+  sa::Campaign campaign;
+  const double gamma_dot = 1e-3;
+  campaign.runs.push_back(run("r0", 0.7, 0.3, gamma_dot, 0.0, 7e-6, 2.0e-6, 6.5, 0.0, 6.0e-6, 0.0));
+  campaign.runs.push_back(
+      run("r1", 0.7, 0.3, gamma_dot, 6e-6, 7.4e-6, 2.6e-6, 6.3, -2.5e-4, 5.8e-6, -2.2e-7));
+  campaign.runs.push_back(
+      run("r2", 0.7, 0.3, gamma_dot, 1.2e-5, 8.1e-6, 3.3e-6, 6.1, -5.0e-4, 5.9e-6, -4.5e-7));
+  const HandLun at_one = hand_lun(1.0, 0.85, 30.0, 1e-5, 3e-6, gamma_dot, 0.0);
+  const double pinned_sigma_plus = 2.0 * (at_one.plus_contact + at_one.plus_kinetic);
+  campaign.runs.push_back(
+      run("pinned", 0.85, 0.3, gamma_dot, 0.0, 1e-5, 3e-6, 30.0, 0.0, pinned_sigma_plus, 0.0));
+  const sa::Study study = sa::make_study(campaign);
+  const sa::Figure f = sa::figure5(study);
+  ASSERT_TRUE(f.skipped.empty()) << f.skipped;
+  const sa::Table& t = f.tables.at(0);
+  ASSERT_EQ(t.rows().size(), 2u);
+  const std::size_t inside = t.number(0, "nu_requested") == 0.7 ? 0 : 1, pinned = 1 - inside;
+  EXPECT_EQ(t.number(inside, "beta_eff_at_bound"), 0.0);
+  EXPECT_TRUE(std::isfinite(t.number(inside, "beta_eff_err")));
+  EXPECT_EQ(t.number(pinned, "beta_eff_at_bound"), 1.0);
+  EXPECT_NEAR(t.number(pinned, "beta_eff"), 1.0, 1e-9);
+  EXPECT_TRUE(std::isnan(t.number(pinned, "beta_eff_err")));  // empty cell, not a zero
+  // C_min = (σ_+^th(1)/σ_+^sim − 1)² = (1/2 − 1)².
+  EXPECT_NEAR(t.number(pinned, "C_min"), 0.25, 1e-9);
+  // Drawn apart: the plain β_eff curve holds only ν = 0.7, the bound curve only ν = 0.85, without
+  // an error bar, and a footnote says what the triangles mean.
+  ASSERT_TRUE(f.plot.has_value());
+  const auto& curves = f.plot->panels.at(0).curves;
+  int plain = 0, bound = 0;
+  for (const auto& c : curves) {
+    if (c.title.rfind("β_{eff} (stresses)", 0) == 0) {
+      ++plain;
+      ASSERT_EQ(c.points.size(), 1u);
+      EXPECT_NEAR(c.points[0].x, 0.7, 0.01);
+    }
+    if (c.title.find("at the bound +1") != std::string::npos) {
+      ++bound;
+      ASSERT_EQ(c.points.size(), 1u);
+      EXPECT_NEAR(c.points[0].x, 0.85, 0.01);
+      EXPECT_NEAR(c.points[0].y, 1.0, 1e-9);
+      EXPECT_TRUE(std::isnan(c.points[0].y_error));
+    }
+  }
+  EXPECT_EQ(plain, 1);
+  EXPECT_EQ(bound, 1);
+  EXPECT_NE(f.plot->footnotes.back().find("outside [−1, 1]"), std::string::npos);
+}
+
 TEST(Figures, SkippedFiguresSayWhatTheyNeedInTermsOfTheData) {
   sa::Campaign campaign;
   campaign.runs.push_back(run("only", 0.5, 0.3, 1e-3, 0.0, 5e-6, 1e-6, 3.0, 0.0, 2e-6, 0.0));

@@ -1,6 +1,8 @@
 // Figure 5 (physics.md §11.5): per (ν, μ) series, the mean roughness β̄ of the recorded
 // collisions beside the effective roughness β_eff that makes Lun's theory fit the measured
 // stresses.
+#include <tuple>
+
 #include "figure_tools.hpp"
 
 namespace spinshear::analysis {
@@ -42,7 +44,11 @@ Figure figure5(const Study& study) {
   t.column("error_blocks", "1", "jackknife units (run, time block) of the beta_bar errors");
   t.column_with_error("beta_eff", "1",
                       "argmin over [-1, 1] of C(beta) (physics.md §9); error propagated from "
-                      "the inputs' block errors (parametric bootstrap, 200 refits)");
+                      "the inputs' block errors (parametric bootstrap, 200 refits), empty at a "
+                      "bound");
+  t.column("beta_eff_at_bound", "1",
+           "1: the minimum of C lies on beta = -1 or +1, so beta_eff is the end of the range, "
+           "not an estimate (Lun's theory would need beta outside [-1, 1]); 0: inside");
   t.column("delta_beta", "1",
            "misfit width sqrt(C_min / alpha): C(beta_eff +- delta_beta) = 2 C_min; not an "
            "error bar; empty for a single term");
@@ -74,7 +80,8 @@ Figure figure5(const Study& study) {
           .set("C_min", e.C_min)
           .set("sigma_plus_terms", count_cell(e.runs_used))
           .set("sigma_minus_terms", count_cell(e.sigma_minus_terms))
-          .set("beta_eff_status", std::string(status_name(e.status)));
+          .set("beta_eff_status", std::string(status_name(e.status)))
+          .set("beta_eff_at_bound", std::int64_t{e.at_bound() ? 1 : 0});
       for (const RunPoint* p : a.sheared) add_run_ids(t, *p);
       if (!e.message.empty()) t.notes.push_back(series_text(a) + ": beta_eff: " + e.message);
     } else {
@@ -93,10 +100,11 @@ Figure figure5(const Study& study) {
   PlotPanel panel;
   panel.x.label = "ν (area fraction)";
   panel.y.label = "roughness β = −ξ̌_t/ξ_t  (−1 smooth, +1 perfectly rough)";
-  // β_eff lies in [−1, 1]; a Δβ that is only indicative (minimum on a bound) may be huge.
+  // β_eff lies in [−1, 1]; the error bar of a loosely constrained series may reach beyond it.
   panel.y.min = -1.2;
   panel.y.max = 1.2;
   int k = 0;
+  bool any_at_bound = false;
   for (const double mu : distinct(
            study.analyses, [](const SeriesAnalysis& a) { return a.mu; }, 1e-6)) {
     ++k;
@@ -109,14 +117,37 @@ Figure figure5(const Study& study) {
     for (PlotPoint& p : weighted) p.x -= 0.004;  // side by side with β̄
     panel.curves.push_back({"β̄_w (ξ_t^2-weighted), μ = " + short_text(mu), CurveStyle::symbols, k,
                             2, 1, std::move(weighted)});
-    auto eff = table_points(t, rows, "nu", "beta_eff", "", "beta_eff_err");
+    // β_eff inside the range with its error; on a bound as an open triangle pointing out of the
+    // range, without an error bar: there it is the end of the range, not an estimate.
+    std::vector<std::size_t> inside, on_upper, on_lower;
+    for (std::size_t r : rows) {
+      if (t.number(r, "beta_eff_at_bound") != 1.0)
+        inside.push_back(r);
+      else
+        (t.number(r, "beta_eff") > 0.0 ? on_upper : on_lower).push_back(r);
+    }
+    auto eff = table_points(t, inside, "nu", "beta_eff", "", "beta_eff_err");
     for (PlotPoint& p : eff) p.x += 0.004;
     panel.curves.push_back({"β_{eff} (stresses), μ = " + short_text(mu), CurveStyle::symbols, k, 5,
                             2, std::move(eff)});
+    for (const auto& [bound_rows, sign, symbol] :
+         {std::tuple{on_upper, "+1", 7}, std::tuple{on_lower, "−1", 8}}) {
+      if (bound_rows.empty()) continue;
+      auto pinned = table_points(t, bound_rows, "nu", "beta_eff");
+      for (PlotPoint& p : pinned) p.x += 0.004;
+      panel.curves.push_back({"β_{eff} at the bound " + std::string(sign) +
+                                  " of the fit (no estimate), μ = " + short_text(mu),
+                              CurveStyle::symbols, k, symbol, 2, std::move(pinned)});
+      any_at_bound = true;
+    }
   }
   plot.footnotes.push_back(
       "values outside [−1.2, 1.2] (the Cauchy tail of the plain mean β̄) are off the panel: see "
       "figure5.csv");
+  if (any_at_bound)
+    plot.footnotes.push_back(
+        "triangles: C(β) is smallest on the bound, Lun's theory would need β outside [−1, 1] "
+        "(beta_eff_at_bound = 1, no error bar)");
   plot.panels.push_back(std::move(panel));
   f.tables.push_back(std::move(t));
   f.plot = std::move(plot);
