@@ -239,7 +239,9 @@ const std::vector<FigureDescription>& figure_descriptions() {
        "sheared runs (gamma_dot > 0) at any (nu, mu), with collisions for beta_bar and g(r) for "
        "the theory",
        &figure6},
-      {7, "Phi~ vs -r per torque sweep: simulation, fit A + B r^2 and Kanatani's Phi_K",
+      {7,
+       "Phi~ vs -r per torque sweep: simulation, fit A + B r^2 and Kanatani's Phi_K (contacts "
+       "sliding at the affine slip)",
        "a torque sweep: sheared runs of one (nu, mu) at two or more torques tau_scaled", &figure7},
       {8,
        "sigma~_+ and -sigma~_- vs -r per torque sweep: simulation, direct fits, Kanatani's "

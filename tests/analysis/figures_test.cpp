@@ -158,6 +158,49 @@ TEST(FigureSix, TheoryColumnsMatchLunByHand) {
   EXPECT_EQ(seven.plot->panels.size(), 1u);
 }
 
+TEST(FigureSeven, KanatanisDissipationByHandAndItsRatioToPhi) {
+  // Φ̃_K = 2 μ p̃_c (1/8 + r²)^½ (physics.md §10, d = 2) from each run's measured p_c and R, and
+  // its ratio to the measured Φ̃ = (σ_+ γ̇ + 2 σ_− R)/γ̇³.
+  sa::Campaign campaign;
+  const double gamma_dot = 1e-3, mu = 0.8;
+  campaign.runs.push_back(run("k0", 0.8, mu, gamma_dot, 0.0, 7e-6, 2e-6, 20.0, 0.0, 4e-5, 0.0));
+  campaign.runs.push_back(
+      run("k1", 0.8, mu, gamma_dot, 6e-6, 7e-6, 2e-6, 20.0, -6e-4, 4.5e-5, -1e-6));
+  const sa::Study study = sa::make_study(campaign);
+  const sa::Figure f = sa::figure7(study);
+  ASSERT_TRUE(f.skipped.empty()) << f.skipped;
+  const sa::Table& t = f.tables.at(0);
+  ASSERT_EQ(t.rows().size(), 2u);
+  for (std::size_t row = 0; row < 2; ++row) {
+    SCOPED_TRACE("row " + std::to_string(row));
+    const sa::RunRecord& r = campaign.runs[row];
+    const double g2 = gamma_dot * gamma_dot, g3 = g2 * gamma_dot;
+    const double p_c = r.raw("pressure_contact").mean / g2, minus_r = -r.raw("R").mean / gamma_dot;
+    const double phi =
+        (r.raw("sigma_plus").mean * gamma_dot + 2.0 * r.raw("sigma_minus").mean * r.raw("R").mean) /
+        g3;
+    const double phi_k = 2.0 * mu * p_c * std::sqrt(0.125 + minus_r * minus_r);
+    EXPECT_NEAR(t.number(row, "minus_r"), minus_r, 1e-12);
+    EXPECT_NEAR(t.number(row, "Phi_tilde"), phi, 1e-9 * phi);
+    EXPECT_NEAR(t.number(row, "Phi_K_tilde"), phi_k, 1e-12 * phi_k);
+    EXPECT_NEAR(t.number(row, "Phi_K_over_Phi"), phi_k / phi, 1e-12 * phi_k / phi);
+    EXPECT_GT(t.number(row, "Phi_K_over_Phi_err"), 0.0);
+  }
+  // At r = 0: Φ̃_K = μ p̃_c / √2 exactly.
+  EXPECT_NEAR(t.number(0, "Phi_K_tilde"),
+              mu * 2.8 * 4e-5 / (gamma_dot * gamma_dot) / std::sqrt(2.0), 1e-9);
+  // The table says what Φ_K leaves out, and the picture says so too.
+  bool explained = false;
+  for (const std::string& note : t.notes)
+    explained = explained || note.find(
+                                 "leaves out the slip of the velocity and spin "
+                                 "fluctuations") != std::string::npos;
+  EXPECT_TRUE(explained);
+  ASSERT_TRUE(f.plot.has_value());
+  ASSERT_FALSE(f.plot->footnotes.empty());
+  EXPECT_NE(f.plot->footnotes.back().find("not a fit"), std::string::npos);
+}
+
 TEST(FigureFive, BetaEffOnABoundIsMarkedAndHasNoErrorBar) {
   // Lun's σ_+ grows with β; a single untorqued run measured at twice σ_+^th(β = 1) pins β_eff at
   // +1. The three-torque series of figure six stays inside.

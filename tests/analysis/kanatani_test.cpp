@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
 
 namespace sa = spinshear::analysis;
@@ -82,4 +83,28 @@ TEST(Kanatani, CoefficientsFromADissipationFit) {
   EXPECT_DOUBLE_EQ(c.B_plus_error, 0.1);
   EXPECT_DOUBLE_EQ(c.A_minus, 0.3);
   EXPECT_DOUBLE_EQ(c.A_minus_error, 0.1);
+}
+
+TEST(Kanatani, DissipationIsCoulombFrictionAtTheAffineSlipOfIsotropicContacts) {
+  // What Φ_K contains (the note of figure 7): M contacts of equal normal force f_n at directions
+  // θ_k = 2πk/M, each sliding at |f| = μ f_n with the slip of the mean fields alone (§2:
+  // ξ_t = [(c_i − c_j) + a(ω_i + ω_j) t]·t with c = γ̇ y x̂ and ω = R − γ̇/2, §4). Then p_c =
+  // Σ f_n a / A and Φ_K = μ (Σ f_n / A) · rms(ξ_t): no fluctuation of velocity or spin enters.
+  const double a = 1.0, gamma_dot = 1e-3, mismatch = -6e-4, mu = 0.3, f_n = 2e-4, area = 50.0;
+  const int m = 360;
+  double sum_square_slip = 0.0;
+  for (int k = 0; k < m; ++k) {
+    const double theta = 2.0 * std::numbers::pi * k / m;
+    const Eigen::Vector2d normal(std::cos(theta), std::sin(theta));  // from i to j
+    const Eigen::Vector2d tangent(-normal.y(), normal.x());
+    const Eigen::Vector2d relative(gamma_dot * (-2.0 * a * normal.y()), 0.0);  // c_i − c_j
+    const double spin = mismatch - gamma_dot / 2.0;
+    const double slip = (relative + a * 2.0 * spin * tangent).dot(tangent);
+    sum_square_slip += slip * slip;
+  }
+  const double rms_slip = std::sqrt(sum_square_slip / m);
+  EXPECT_NEAR(rms_slip, 2.0 * a * sa::omega_hat(gamma_dot, mismatch), 1e-15);
+  const double p_c = m * f_n * a / area;
+  EXPECT_NEAR(sa::kanatani_dissipation(2, mu, p_c, sa::omega_hat(gamma_dot, mismatch)),
+              mu * m * f_n / area * rms_slip, 1e-18);
 }

@@ -20,7 +20,23 @@ Figure figure7(const Study& study) {
                       "A + B r^2 at the point's r (error from the fit's covariance)");
   t.column_with_error("p_contact_tilde", "1", "measured contact pressure p_c / (m gamma_dot^2)");
   t.column_with_error("Phi_K_tilde", "1", "Kanatani: sqrt(2d) mu p~_c sqrt(1/8 + r^2)");
+  t.column_with_error("Phi_K_over_Phi", "1",
+                      "Phi_K~ / Phi~ (errors combined as independent): 1 where Kanatani's "
+                      "sliding-contact picture holds");
   t.notes = f.notes;
+  // What Φ_K is, so that its distance from Φ is read as the theory's, not as a bug (§10).
+  t.notes.push_back(
+      "Phi_K = sqrt(2d) mu p_c omega_hat (physics.md §10) is the friction power of contacts that "
+      "all slide at the Coulomb limit |f| = mu f_n with the affine slip of the mean fields, "
+      "2a (R - (gamma_dot/2) cos 2theta) in 2D, whose rms over isotropic contact directions is "
+      "2a omega_hat; sum(f_n) a / A = p_c, the measured contact pressure (g0 and nu enter "
+      "through it). It leaves out the slip of the velocity and spin fluctuations (dominant in "
+      "dilute, kinetic flow), contacts that stick or roll (|f| < mu f_n) and an anisotropic "
+      "fabric. Phi~ (= D~, the friction power itself) is the total; Phi_K is a prediction, not a "
+      "fit of it.");
+  t.notes.push_back(
+      "D~ / (mu p~_c) is the measured slip per unit of Coulomb force that Phi_K takes to be "
+      "2 (1/8 + r^2)^(1/2); Phi_K_over_Phi is the ratio of the two where D~ = Phi~.");
   PlotSpec plot;
   plot.title = "Dissipation function Φ̃ = Φ/(m" + std::string(kGammaDot) + "³), Φ = σ_+" +
                kGammaDot + " + 2σ_{−}R";
@@ -36,7 +52,7 @@ Figure figure7(const Study& study) {
       t.notes.push_back(series_text(*a) + ": no fit of Phi~: " + a->fit_note);
     }
     const std::size_t first_row = t.rows().size();
-    std::vector<PlotPoint> contact_pressure;
+    std::vector<PlotPoint> contact_pressure, ratios;
     for (const RunPoint* p : a->sheared) {
       const Estimate r = p->bagnold("R"), pc = p->bagnold("pressure_contact");
       t.row();
@@ -57,9 +73,24 @@ Figure figure7(const Study& study) {
         const double c = std::sqrt(4.0) * p->mu;
         const double error = c * std::hypot(w * pc.error, pc.mean * r.mean / w * r.error);
         t.set("Phi_K_tilde", Estimate{phi_k, error});
+        const Estimate phi = p->bagnold("Phi");
+        if (phi.available() && phi.mean != 0.0) {
+          const double ratio = phi_k / phi.mean;
+          t.set("Phi_K_over_Phi",
+                Estimate{ratio, std::hypot(error, ratio * phi.error) / std::abs(phi.mean)});
+          ratios.push_back({-r.mean, ratio});
+        }
         contact_pressure.push_back({-r.mean, pc.mean});
       }
       add_run_ids(t, *p);
+    }
+    if (!ratios.empty()) {
+      const auto [smallest, largest] =
+          std::minmax_element(ratios.begin(), ratios.end(),
+                              [](const PlotPoint& x, const PlotPoint& y) { return x.y < y.y; });
+      t.notes.push_back(series_text(*a) + ": Phi_K / Phi from " + short_text(smallest->y) +
+                        " (at -r = " + short_text(smallest->x) + ") to " + short_text(largest->y) +
+                        " (at -r = " + short_text(largest->x) + ")");
     }
     std::vector<std::size_t> rows;
     for (std::size_t r = first_row; r < t.rows().size(); ++r) rows.push_back(r);
@@ -82,7 +113,7 @@ Figure figure7(const Study& study) {
     // rates at nearly the same r would make an interpolation zigzag).
     const auto [c0, c1] = least_squares_line(contact_pressure, [](double x) { return x * x; });
     panel.curves.push_back(
-        {"Φ_K (Kanatani; p̃_c fitted as c_0 + c_1 r^2)", CurveStyle::line, 2, 0, 2,
+        {"Φ_K (Kanatani, sliding contacts; p̃_c fitted as c_0 + c_1 r^2)", CurveStyle::line, 2, 0, 2,
          sampled(
              [&](double x) {
                return kanatani_dissipation(2, a->mu, c0 + c1 * x * x, omega_hat(1.0, -x));
@@ -93,6 +124,12 @@ Figure figure7(const Study& study) {
          table_points(t, rows, "minus_r", "Phi_K_tilde", "", "Phi_K_tilde_err")});
     plot.panels.push_back(std::move(panel));
   }
+  plot.footnotes.push_back(
+      "Φ_K = 2μp̃_c(1/8 + r²)^{1/2}: every contact sliding at μf_n with the affine slip of the "
+      "mean fields;");
+  plot.footnotes.push_back(
+      "the slip of velocity and spin fluctuations and of sticking contacts is left out: a "
+      "prediction, not a fit (physics.md §10)");
   f.tables.push_back(std::move(t));
   f.plot = std::move(plot);
   return f;
