@@ -146,8 +146,8 @@ Figure figure5(const Study& study) {
       "figure5.csv");
   if (any_at_bound)
     plot.footnotes.push_back(
-        "triangles: C(β) is smallest on the bound, Lun's theory would need β outside [−1, 1] "
-        "(beta_eff_at_bound = 1, no error bar)");
+        "open triangles: β_{eff} pinned on a bound of the fit, Lun's theory needs β outside "
+        "[−1, 1] (no error bar)");
   plot.panels.push_back(std::move(panel));
   f.tables.push_back(std::move(t));
   f.plot = std::move(plot);
