@@ -217,8 +217,11 @@ AccuracyModel update_accuracy_model(const AccuracyModel& old, const AccuracyMode
       continue;
     ModelState kept = s;
     if (kept.source.empty()) kept.source = old.source;
-    // The same (ν, μ) measured again with the other torque: its warm-up, window floor and
-    // statistics (more replicas, longer warm-ups) bound this state's too, where they are larger.
+    // The same (ν, μ) measured again with the other torque: its warm-up, window floor,
+    // statistics and biases (more replicas, longer warm-ups, paired seeds) bound this state's
+    // too, where they are larger. The biases too: the torque sweep at ν = 0.8, μ = 0.3, planned
+    // at Δt = 0.015 by its own two-replica Δt law, came out 5 % low against full-fidelity runs
+    // (docs/accuracy.md).
     for (const ModelState& f : fitted.states) {
       if (std::abs(f.nu - s.nu) > 1e-9 || std::abs(f.mu - s.mu) > 1e-9) continue;
       bool raised = false;
@@ -231,11 +234,25 @@ AccuracyModel update_accuracy_model(const AccuracyModel& old, const AccuracyMode
       raise(kept.warmup_strain, f.warmup_strain);
       raise(kept.window_floor, f.window_floor);
       kept.window_max = std::max(kept.window_max, kept.window_floor);
-      for (Quantity q : kQuantities)
-        if (kept[q].compared && f[q].compared)
-          raise(kept.laws[static_cast<std::size_t>(q)].statistics, f[q].statistics);
-      if (raised)
-        kept.source += " (raised to " + (f.source.empty() ? fitted.source : f.source) + ")";
+      for (Quantity q : kQuantities) {
+        if (!kept[q].compared || !f[q].compared) continue;
+        ErrorLaw& law = kept.laws[static_cast<std::size_t>(q)];
+        raise(law.statistics, f[q].statistics);
+        raise(law.box_amplitude, f[q].box_amplitude);
+        // Laws of different exponents compare by the bias each gives at this state's
+        // largest measured Δt, the largest the planner may choose.
+        auto dt_bias = [&](const ErrorLaw& l) {
+          return l.dt_amplitude *
+                 (std::pow(kept.dt_max, l.dt_exponent) - std::pow(kept.dt_min, l.dt_exponent));
+        };
+        if (dt_bias(f[q]) > dt_bias(law)) {
+          law.dt_amplitude = f[q].dt_amplitude;
+          law.dt_exponent = f[q].dt_exponent;
+          raised = true;
+        }
+      }
+      const std::string by = " (raised to " + (f.source.empty() ? fitted.source : f.source) + ")";
+      if (raised && kept.source.find(by) == std::string::npos) kept.source += by;
     }
     model.states.push_back(kept);
   }

@@ -213,23 +213,41 @@ TEST(AccuracyModel, AnUpdateReplacesTheStatesMeasuredAgainAndKeepsTheOthers) {
   EXPECT_DOUBLE_EQ(back.states[1].warmup_strain, 10.0);
 
   // Measured again without torque: the torque state of the same (ν, μ) is kept, with the larger
-  // warm-up and statistics of the new measurement (and keeps its smaller ones where larger).
+  // warm-up, statistics and biases of the new measurement (and keeps its own where larger).
   AccuracyModel torque_free = fresh;
   ModelState& f = torque_free.states.front();
   f.torque = false;
   f.tau_scaled = 0;
   f.warmup_strain = 30.0;
-  const double k = old.states.front()[Quantity::sigma_plus].statistics;
-  f.laws[static_cast<std::size_t>(Quantity::sigma_plus)].statistics = 3 * k;
+  const ErrorLaw own = old.states.front()[Quantity::sigma_plus];
+  ErrorLaw& law = f.laws[static_cast<std::size_t>(Quantity::sigma_plus)];
+  law.statistics = 3 * own.statistics;
+  law.box_amplitude = 2 * own.box_amplitude + 1;
+  law.dt_amplitude = 2 * own.dt_amplitude + 1;
+  law.dt_exponent = own.dt_exponent;
+  ErrorLaw& smaller = f.laws[static_cast<std::size_t>(Quantity::pressure)];
+  const ErrorLaw own_pressure = old.states.front()[Quantity::pressure];
+  smaller.dt_amplitude = own_pressure.dt_amplitude / 2;
+  smaller.box_amplitude = own_pressure.box_amplitude / 2;
   const AccuracyModel raised = update_accuracy_model(old, torque_free);
   ASSERT_EQ(raised.states.size(), 3u);
   const ModelState& kept = raised.states[2];
   EXPECT_TRUE(kept.torque);
   EXPECT_DOUBLE_EQ(kept.warmup_strain, 30.0);
-  EXPECT_DOUBLE_EQ(kept[Quantity::sigma_plus].statistics, 3 * k);
+  EXPECT_DOUBLE_EQ(kept[Quantity::sigma_plus].statistics, 3 * own.statistics);
+  EXPECT_DOUBLE_EQ(kept[Quantity::sigma_plus].box_amplitude, 2 * own.box_amplitude + 1);
+  EXPECT_DOUBLE_EQ(kept[Quantity::sigma_plus].dt_amplitude, 2 * own.dt_amplitude + 1);
+  EXPECT_DOUBLE_EQ(kept[Quantity::pressure].dt_amplitude, own_pressure.dt_amplitude);
+  EXPECT_DOUBLE_EQ(kept[Quantity::pressure].box_amplitude, own_pressure.box_amplitude);
   EXPECT_DOUBLE_EQ(kept.window_floor, old.states.front().window_floor);
   EXPECT_NE(kept.source.find("raised to dense campaign"), std::string::npos) << kept.source;
   EXPECT_EQ(raised.states[0].source, "old campaign");  // ν = 0.1: another state
+
+  // Raising again by the same measurement changes nothing, not even the source.
+  const AccuracyModel again = update_accuracy_model(raised, torque_free);
+  EXPECT_EQ(again.states[2].source, kept.source);
+  EXPECT_DOUBLE_EQ(again.states[2][Quantity::sigma_plus].dt_amplitude,
+                   kept[Quantity::sigma_plus].dt_amplitude);
 }
 
 constexpr const char* kTwoPointCampaign = R"(
