@@ -375,7 +375,10 @@ CostReport cost_report(const Campaign& campaign, const CostReportOptions& option
         const ReplicaValue ref = replica_value(best.runs, q);
         const double scale = std::abs(ref.mean.mean);
         const double se_ref = ref.standard_error();
-        series.compared[iq] = ref.mean.available() && scale > 5.0 * se_ref && scale > 0.0;
+        // A reference without a noise estimate (one run of β_eff, which has no block error,
+        // left when its replicas' fits sit on a bound) cannot tell a bias from noise.
+        series.compared[iq] =
+            ref.mean.available() && se_ref > 0.0 && scale > 5.0 * se_ref && scale > 0.0;
         for (CostPoint& p : series.points) {
           const ReplicaValue v = p.reference ? ref : replica_value(p.runs, q);
           CostPoint::Compared& c = p.quantities[iq];
