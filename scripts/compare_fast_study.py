@@ -6,10 +6,14 @@ mean of each reference setting of that state (the most accurate Δt, box, window
 to its window and box when that is larger, with the reference mean's standard error.
 
     scripts/compare_fast_study.py FAST.sqlite ACCURACY.sqlite > comparison.md
+
+With --fits FAST.json REFERENCE.json (`spinshear fit DB --json` of each, with the same --runs
+selection), it prints β_eff per (ν, μ) series that both fitted, after the table.
 """
+import argparse
+import json
 import math
 import sqlite3
-import sys
 
 QUANTITIES = [("sigma_plus", "σ̃_+"), ("sigma_minus", "σ̃_−"), ("pressure", "p̃"),
               ("Phi", "Φ̃"), ("T_t", "T̃"), ("g0", "g0")]
@@ -56,10 +60,12 @@ def main(fast_db, accuracy_db):
             m, e = f["values"].get(key, (float("nan"), float("nan")))
             cells.append(f"{m:.4g} ± {e:.2g}")
         print(f"| {label} | — | " + " | ".join(cells) + " |")
-        for knob, best in references.items():
-            chosen = [a for a in state if same(a[knob], best)]
-            if len(chosen) == len(state):
-                continue  # the knob was not varied here
+        varied = {knob: best for knob, best in references.items()
+                  if not all(same(a[knob], best) for a in state)}
+        # A reference campaign of one setting (paper-2011-references.toml) varies no knob: its
+        # runs are one reference.
+        for knob, best in (varied or {"all": None}).items():
+            chosen = state if best is None else [a for a in state if same(a[knob], best)]
             cells = []
             for key, _ in QUANTITIES:
                 ref = [a["values"][key][0] for a in chosen if key in a["values"]]
@@ -83,11 +89,39 @@ def main(fast_db, accuracy_db):
                 else:
                     cells.append(f"{mean:.4g}: {100 * (fm - mean) / abs(mean):+.1f} ± "
                                  f"{100 * noise / abs(mean):.1f} %")
-            print(f"| | {knob} reference ({knob} {best:.3g}, {len(chosen)} runs) | "
-                  + " | ".join(cells) + " |")
+            what = (f"{knob} {best:.3g}, " if best is not None else
+                    f"dt {chosen[0]['dt']:g}, L {chosen[0]['box']:g}, warm-up "
+                    f"{chosen[0]['warmup']:.3g}, window {chosen[0]['window']:.3g}, ")
+            print(f"| | {knob} reference ({what}{len(chosen)} runs) | " + " | ".join(cells) + " |")
+
+
+def compare_beta_eff(fast_json, reference_json):
+    """β_eff of each series in both fits: the fast value, the reference, their relative
+    difference ± the two fits' standard errors combined; δβ is each fit's misfit width."""
+    def series(path):
+        with open(path, encoding="utf-8") as f:
+            return {(s["nu_requested"], s["mu"]): s for s in json.load(f)["series"]}
+    fast, reference = series(fast_json), series(reference_json)
+    print()
+    print("| series | fast β_eff (points, δβ) | reference β_eff (points, δβ) | difference |")
+    print("|---|---|---|---|")
+    for key in sorted(fast.keys() & reference.keys()):
+        f, r = fast[key]["beta_eff"], reference[key]["beta_eff"]
+        noise = math.hypot(f["error"], r["error"])
+        print(f"| ν = {key[0]:g}, μ = {key[1]:g} | {f['value']:.4f} ± {f['error']:.2g} "
+              f"({fast[key]['sheared_points']}, {f['delta_beta']:.2g}) | {r['value']:.4f} ± "
+              f"{r['error']:.2g} ({reference[key]['sheared_points']}, {r['delta_beta']:.2g}) | "
+              f"{f['value'] - r['value']:+.4f} ± {noise:.2g} "
+              f"({100 * (f['value'] - r['value']) / abs(r['value']):+.1f} ± "
+              f"{100 * noise / abs(r['value']):.1f} %) |")
 
 
 if __name__ == "__main__":
-    if len(sys.argv) != 3:
-        sys.exit(__doc__)
-    main(sys.argv[1], sys.argv[2])
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("fast")
+    parser.add_argument("reference")
+    parser.add_argument("--fits", nargs=2, metavar=("FAST.json", "REFERENCE.json"))
+    arguments = parser.parse_args()
+    main(arguments.fast, arguments.reference)
+    if arguments.fits:
+        compare_beta_eff(*arguments.fits)
