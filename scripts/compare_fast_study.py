@@ -8,7 +8,8 @@ to its window and box when that is larger, with the reference mean's standard er
     scripts/compare_fast_study.py FAST.sqlite ACCURACY.sqlite > comparison.md
 
 With --fits FAST.json REFERENCE.json (`spinshear fit DB --json` of each, with the same --runs
-selection), it prints β_eff per (ν, μ) series that both fitted, after the table.
+selection), it then prints, per (ν, μ) sweep that both fitted, β_eff and the coefficients of
+the stress and dissipation fits of figures 5-8.
 """
 import argparse
 import json
@@ -83,7 +84,10 @@ def main(fast_db, accuracy_db):
                 single = spread * math.sqrt(ref_run["window"] * ref_run["box"] ** 2 /
                                             (f["window"] * f["box"] ** 2))
                 fast_noise = max(fe, single) if math.isfinite(single) else fe
-                noise = math.hypot(fast_noise, spread / math.sqrt(len(ref)))
+                if len(ref) > 1:
+                    noise = math.hypot(fast_noise, spread / math.sqrt(len(ref)))
+                else:  # one reference run (a torque point): the two runs' block errors
+                    noise = math.hypot(fe, chosen[0]["values"][key][1])
                 if abs(mean) <= 5 * noise:
                     cells.append(f"{mean:.4g} (zero within noise)")
                 else:
@@ -95,25 +99,43 @@ def main(fast_db, accuracy_db):
             print(f"| | {knob} reference ({what}{len(chosen)} runs) | " + " | ".join(cells) + " |")
 
 
-def compare_beta_eff(fast_json, reference_json):
-    """β_eff of each series in both fits: the fast value, the reference, their relative
-    difference ± the two fits' standard errors combined; δβ is each fit's misfit width."""
+# The coefficients of a sweep's fits (figures 5-8): (group, key, error key, label).
+COEFFICIENTS = [("sigma_plus", "A_plus", "A_plus_error", "A_+ (σ̃_+ at r = 0)"),
+                ("sigma_plus", "B_plus", "B_plus_error", "B_+ (σ̃_+ ∝ r²)"),
+                ("sigma_minus", "A_minus", "A_minus_error", "A_− (σ̃_− = A_− r)"),
+                ("dissipation", "A", "A_error", "A (Φ̃ at r = 0)"),
+                ("dissipation", "B", "B_error", "B (Φ̃ ∝ r²)")]
+
+
+def compare_fits(fast_json, reference_json):
+    """Per (ν, μ) sweep that both fitted with more than two sheared points: β_eff and the
+    coefficients of the stress and dissipation fits, fast against reference, each difference
+    ± the two fits' standard errors combined (δβ is each β_eff fit's misfit width)."""
     def series(path):
         with open(path, encoding="utf-8") as f:
-            return {(s["nu_requested"], s["mu"]): s for s in json.load(f)["series"]}
+            return {(s["nu_requested"], s["mu"]): s for s in json.load(f)["series"]
+                    if s["sheared_points"] > 2}
     fast, reference = series(fast_json), series(reference_json)
+
+    def cell(x, ex, y, ey):
+        noise = math.hypot(ex, ey)
+        return (f"{x:.4g} / {y:.4g}: {100 * (x - y) / abs(y):+.1f} ± "
+                f"{100 * noise / abs(y):.1f} %")
     print()
-    print("| series | fast β_eff (points, δβ) | reference β_eff (points, δβ) | difference |")
-    print("|---|---|---|---|")
+    print("| sweep (points) | β_eff, fast / reference (δβ) | "
+          + " | ".join(label for *_, label in COEFFICIENTS) + " |")
+    print("|---|---|" + "---|" * len(COEFFICIENTS))
     for key in sorted(fast.keys() & reference.keys()):
-        f, r = fast[key]["beta_eff"], reference[key]["beta_eff"]
-        noise = math.hypot(f["error"], r["error"])
-        print(f"| ν = {key[0]:g}, μ = {key[1]:g} | {f['value']:.4f} ± {f['error']:.2g} "
-              f"({fast[key]['sheared_points']}, {f['delta_beta']:.2g}) | {r['value']:.4f} ± "
-              f"{r['error']:.2g} ({reference[key]['sheared_points']}, {r['delta_beta']:.2g}) | "
-              f"{f['value'] - r['value']:+.4f} ± {noise:.2g} "
-              f"({100 * (f['value'] - r['value']) / abs(r['value']):+.1f} ± "
-              f"{100 * noise / abs(r['value']):.1f} %) |")
+        f, r = fast[key], reference[key]
+        fb, rb = f["beta_eff"], r["beta_eff"]
+        if fb.get("error") is None or rb.get("error") is None:
+            beta = f"{fb['value']:.4f} / {rb['value']:.4f} (a fit on its bound)"
+        else:
+            beta = (cell(fb["value"], fb["error"], rb["value"], rb["error"])
+                    + f" ({fb['delta_beta']:.2g})")
+        cells = [cell(f[g][k], f[g][e], r[g][k], r[g][e]) for g, k, e, _ in COEFFICIENTS]
+        print(f"| ν = {key[0]:g}, μ = {key[1]:g} ({f['sheared_points']} / "
+              f"{r['sheared_points']}) | {beta} | " + " | ".join(cells) + " |")
 
 
 if __name__ == "__main__":
@@ -124,4 +146,4 @@ if __name__ == "__main__":
     arguments = parser.parse_args()
     main(arguments.fast, arguments.reference)
     if arguments.fits:
-        compare_beta_eff(*arguments.fits)
+        compare_fits(*arguments.fits)
