@@ -85,10 +85,13 @@ def main(fast_db, accuracy_db):
                                             (f["window"] * f["box"] ** 2))
                 fast_noise = max(fe, single) if math.isfinite(single) else fe
                 if len(ref) > 1:
-                    noise = math.hypot(fast_noise, spread / math.sqrt(len(ref)))
+                    ref_error = spread / math.sqrt(len(ref))
+                    noise = math.hypot(fast_noise, ref_error)
                 else:  # one reference run (a torque point): the two runs' block errors
-                    noise = math.hypot(fe, chosen[0]["values"][key][1])
-                if abs(mean) <= 5 * noise:
+                    ref_error = chosen[0]["values"][key][1]
+                    noise = math.hypot(fe, ref_error)
+                # Zero within noise (σ̃_− without torque): no relative deviation to speak of.
+                if abs(mean) <= 5 * ref_error or noise >= abs(mean):
                     cells.append(f"{mean:.4g} (zero within noise)")
                 else:
                     cells.append(f"{mean:.4g}: {100 * (fm - mean) / abs(mean):+.1f} ± "
