@@ -220,8 +220,8 @@ AccuracyModel update_accuracy_model(const AccuracyModel& old, const AccuracyMode
     // The same (ν, μ) measured again with the other torque: its warm-up, window floor,
     // statistics and biases (more replicas, longer warm-ups, paired seeds) bound this state's
     // too, where they are larger. The biases too: the torque sweep at ν = 0.8, μ = 0.3, planned
-    // at Δt = 0.015 by its own two-replica Δt law, came out 5 % low against full-fidelity runs
-    // (docs/accuracy.md).
+    // at Δt = 0.015 by its own two-replica Δt law, came out 3 % low on σ̃_+ against
+    // full-fidelity runs (docs/accuracy.md).
     for (const ModelState& f : fitted.states) {
       if (std::abs(f.nu - s.nu) > 1e-9 || std::abs(f.mu - s.mu) > 1e-9) continue;
       bool raised = false;

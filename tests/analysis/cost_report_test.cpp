@@ -101,6 +101,10 @@ TEST_F(CostReportTest, SortsRunsIntoKnobSeriesAgainstTheirMostAccurateSetting) {
       EXPECT_TRUE(p[Quantity::g0].value.available());
       EXPECT_TRUE(p[Quantity::beta_eff].value.available());
     }
+  // β_eff has no block error: the dt series' reference (Δt = 0.005) is one run, so β_eff has
+  // no noise estimate there and no deviation of it is judged; σ̃_+ has its block error.
+  EXPECT_FALSE(dt->compared[static_cast<std::size_t>(Quantity::beta_eff)]);
+  EXPECT_TRUE(dt->compared[static_cast<std::size_t>(Quantity::sigma_plus)]);
   // The particle-steps double when Δt halves over the same strain.
   EXPECT_NEAR(dt->points[2].particle_steps / dt->points[1].particle_steps, 2.0, 1e-9);
   // Every recommendation names a choice within its tolerance, or none.
