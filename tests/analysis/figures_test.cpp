@@ -98,17 +98,22 @@ HandLun hand_lun(double beta, double nu, double g0, double T_t, double T_r, doub
           4.0 * g0 * nu * rho * root * h2 * R};
 }
 
-}  // namespace
-
-TEST(FigureSix, TheoryColumnsMatchLunByHand) {
+// Three torques at ν = 0.7, μ = 0.3 with temperatures and g0 that vary from run to run.
+sa::Campaign three_torques(double gamma_dot) {
   sa::Campaign campaign;
-  const double gamma_dot = 1e-3;
-  // Three torques at ν = 0.7, μ = 0.3 with temperatures and g0 that vary from run to run.
   campaign.runs.push_back(run("r0", 0.7, 0.3, gamma_dot, 0.0, 7e-6, 2.0e-6, 6.5, 0.0, 6.0e-6, 0.0));
   campaign.runs.push_back(
       run("r1", 0.7, 0.3, gamma_dot, 6e-6, 7.4e-6, 2.6e-6, 6.3, -2.5e-4, 5.8e-6, -2.2e-7));
   campaign.runs.push_back(
       run("r2", 0.7, 0.3, gamma_dot, 1.2e-5, 8.1e-6, 3.3e-6, 6.1, -5.0e-4, 5.9e-6, -4.5e-7));
+  return campaign;
+}
+
+}  // namespace
+
+TEST(FigureSix, TheoryColumnsMatchLunByHand) {
+  const double gamma_dot = 1e-3;
+  sa::Campaign campaign = three_torques(gamma_dot);
   const double beta_bar = 0.15;
   for (auto& r : campaign.runs) {
     r.record_collisions = true;
@@ -204,13 +209,8 @@ TEST(FigureSeven, KanatanisDissipationByHandAndItsRatioToPhi) {
 TEST(FigureFive, BetaEffOnABoundIsMarkedAndHasNoErrorBar) {
   // Lun's σ_+ grows with β; a single untorqued run measured at twice σ_+^th(β = 1) pins β_eff at
   // +1. The three-torque series of figure six stays inside.
-  sa::Campaign campaign;
   const double gamma_dot = 1e-3;
-  campaign.runs.push_back(run("r0", 0.7, 0.3, gamma_dot, 0.0, 7e-6, 2.0e-6, 6.5, 0.0, 6.0e-6, 0.0));
-  campaign.runs.push_back(
-      run("r1", 0.7, 0.3, gamma_dot, 6e-6, 7.4e-6, 2.6e-6, 6.3, -2.5e-4, 5.8e-6, -2.2e-7));
-  campaign.runs.push_back(
-      run("r2", 0.7, 0.3, gamma_dot, 1.2e-5, 8.1e-6, 3.3e-6, 6.1, -5.0e-4, 5.9e-6, -4.5e-7));
+  sa::Campaign campaign = three_torques(gamma_dot);
   const HandLun at_one = hand_lun(1.0, 0.85, 30.0, 1e-5, 3e-6, gamma_dot, 0.0);
   const double pinned_sigma_plus = 2.0 * (at_one.plus_contact + at_one.plus_kinetic);
   campaign.runs.push_back(
