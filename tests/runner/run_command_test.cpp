@@ -31,6 +31,19 @@ const std::string kImpossibleGrid =
     "[[grid]]\nname = \"impossible\"\nnu = 0.85\nmu = 0.3\ngamma_dot = 1e-2\n\n"
     "[[override]]\nwhere = { grid = \"impossible\" }\nset = { box = 8 }\n";
 
+// A sheared grid at μ = 0.3, γ̇ = 1e-2 over these ν (a TOML value: "0.5" or "[0.5, 0.6]").
+std::string nu_grid(const std::string& nus) {
+  return "[[grid]]\nnu = " + nus + "\nmu = 0.3\ngamma_dot = 1e-2\n";
+}
+
+// The campaign file NAME.toml in `folder`, of campaign_text's scene and this grid.
+fs::path write_campaign(const TempDir& folder, const std::string& name, double measure_strain,
+                        const std::string& grid) {
+  const fs::path file = folder / (name + ".toml");
+  write_text(file, campaign_text(name, measure_strain, grid));
+  return file;
+}
+
 std::int64_t mtime_ns(const fs::path& file) {
   struct stat st {};
   stat(file.c_str(), &st);
@@ -98,10 +111,8 @@ TEST(RunCommand, RunsEveryRunIntoAFolderThatExplainsItselfThenRepeatsNothing) {
 
 TEST(RunCommand, AFailedRunStopsNoOtherAndStatusSaysWhy) {
   TempDir tmp;
-  const fs::path file = tmp / "failing.toml";
-  write_text(file, campaign_text("failing", 1.0,
-                                 "[[grid]]\nnu = [0.5, 0.7]\nmu = 0.3\ngamma_dot = 1e-2\n\n" +
-                                     kImpossibleGrid));
+  const fs::path file =
+      write_campaign(tmp, "failing", 1.0, nu_grid("[0.5, 0.7]") + "\n" + kImpossibleGrid);
   const Campaign campaign = load_campaign(file);
   ASSERT_EQ(campaign.runs.size(), 3u);
   const std::string bad = campaign.runs[2].id();
@@ -266,9 +277,7 @@ TEST(RunCommand, TwoRunnersOnOneFolderRunEveryRunExactlyOnce) {
 
 TEST(RunCommand, ASigtermStopsTheChildrenAtACheckpointAndTheNextRunResumes) {
   TempDir tmp;
-  const fs::path file = tmp / "stopped.toml";
-  write_text(file,
-             campaign_text("stopped", 40.0, "[[grid]]\nnu = 0.7\nmu = 0.3\ngamma_dot = 1e-2\n"));
+  const fs::path file = write_campaign(tmp, "stopped", 40.0, nu_grid("0.7"));
   const Campaign campaign = load_campaign(file);
   const CampaignDir dir(tmp / "stopped.runs");
   const std::string id = campaign.runs.at(0).id();
@@ -376,9 +385,7 @@ TEST(RunCommand, ALoneRunFillsTheMachineAndStoresWhatOneThreadStores) {
 // that was really left.
 TEST(RunCommand, TheEtaCountsTheQueuedRunsFromTheFirstLine) {
   TempDir tmp;
-  const fs::path file = tmp / "eta.toml";
-  write_text(file, campaign_text("eta", 25.0,
-                                 "[[grid]]\nnu = [0.5, 0.6, 0.7]\nmu = 0.3\ngamma_dot = 1e-2\n"));
+  const fs::path file = write_campaign(tmp, "eta", 25.0, nu_grid("[0.5, 0.6, 0.7]"));
   const Cli r = spinshear("run " + file.string() + " --jobs 1 --progress-seconds 0.3", tmp.path());
   ASSERT_EQ(r.exit_code, 0) << r.all();
   const auto total_at = r.err.find(" in ", r.err.find("runs complete ("));
@@ -410,9 +417,7 @@ TEST(RunCommand, TheEtaCountsTheQueuedRunsFromTheFirstLine) {
 // 13 minutes without a word before).
 TEST(MergeRuns, ReportsProgressPerStoreAndPrintsItWhenItLasts) {
   TempDir tmp;
-  const fs::path file = tmp / "progress.toml";
-  write_text(file, campaign_text("progress", 1.0,
-                                 "[[grid]]\nnu = [0.5, 0.6]\nmu = 0.3\ngamma_dot = 1e-2\n"));
+  const fs::path file = write_campaign(tmp, "progress", 1.0, nu_grid("[0.5, 0.6]"));
   const Campaign campaign = load_campaign(file);
   const CampaignDir dir(tmp / "progress.runs");
   dir.create();
@@ -452,10 +457,7 @@ TEST(MergeRuns, ReportsProgressPerStoreAndPrintsItWhenItLasts) {
 
 TEST(StatusCommand, SaysWhyEveryRunIsPending) {
   TempDir tmp;
-  const fs::path file = tmp / "states.toml";
-  write_text(file,
-             campaign_text("states", 2.0,
-                           "[[grid]]\nnu = [0.4, 0.5, 0.6, 0.7]\nmu = 0.3\ngamma_dot = 1e-2\n"));
+  const fs::path file = write_campaign(tmp, "states", 2.0, nu_grid("[0.4, 0.5, 0.6, 0.7]"));
   const Campaign campaign = load_campaign(file);
   ASSERT_EQ(campaign.runs.size(), 4u);
   const CampaignDir dir(tmp / "states.runs");
@@ -512,9 +514,7 @@ TEST(StatusCommand, SaysWhyEveryRunIsPending) {
 
 TEST(MergeCommand, MergesEveryCompleteRunOnceWhereverAsked) {
   TempDir tmp;
-  const fs::path file = tmp / "merged.toml";
-  write_text(file, campaign_text("merged", 1.0,
-                                 "[[grid]]\nnu = [0.5, 0.6, 0.7]\nmu = 0.3\ngamma_dot = 1e-2\n"));
+  const fs::path file = write_campaign(tmp, "merged", 1.0, nu_grid("[0.5, 0.6, 0.7]"));
   const Campaign campaign = load_campaign(file);
   const CampaignDir dir(tmp / "merged.runs");
   for (std::size_t k = 0; k < 2; ++k) {
@@ -561,8 +561,7 @@ TEST(CampaignCommands, ErrorsNameTheProblemAndExitNonZero) {
   EXPECT_TRUE(contains(broken.err, "nothing run")) << broken.err;
   EXPECT_FALSE(fs::exists(tmp / "broken.runs"));
 
-  const fs::path good = tmp / "good.toml";
-  write_text(good, campaign_text("good", 1.0, "[[grid]]\nnu = 0.5\nmu = 0.3\ngamma_dot = 1e-2\n"));
+  const fs::path good = write_campaign(tmp, "good", 1.0, nu_grid("0.5"));
   const Cli unknown = spinshear("run-one " + good.string() + " --run 0123456789abcdef", tmp.path());
   EXPECT_EQ(unknown.exit_code, 2);
   EXPECT_TRUE(contains(unknown.err, "has no run 0123456789abcdef")) << unknown.err;
