@@ -274,13 +274,13 @@ AccuracyModel update_accuracy_model(const AccuracyModel& old, const AccuracyMode
 }
 
 double predicted_error(const ModelState& state, Quantity quantity, double dt, double box,
-                       double window, double replicas) {
+                       double window, double replicas, double standard_errors) {
   const ErrorLaw& law = state[quantity];
   if (!law.compared) return kNaN;
   return law.dt_amplitude * std::max(0.0, std::pow(dt, law.dt_exponent) -
                                               std::pow(state.dt_min, law.dt_exponent)) +
          law.box_amplitude * std::max(0.0, 1.0 / box - 1.0 / state.box_max) +
-         law.statistics / (std::sqrt(window * replicas) * box);
+         standard_errors * law.statistics / (std::sqrt(window * replicas) * box);
 }
 
 std::string accuracy_model_toml(const AccuracyModel& model) {

@@ -29,7 +29,8 @@ struct PlanOptions {
   bool summary = false;
   double calibration_seconds = 0.5;
   std::optional<double> rate;
-  std::string tolerance;  ///< --tolerance: plan to it with the accuracy model
+  std::string tolerance;             ///< --tolerance: plan to it with the accuracy model
+  std::optional<double> confidence;  ///< --confidence: standard errors of the statistical term
   std::string model;
   std::string write;
 };
@@ -226,6 +227,7 @@ void run_plan(const PlanOptions& o) {
   if (!o.tolerance.empty()) {
     ToleranceOptions t;
     t.tolerance = parse_tolerance(o.tolerance);
+    t.confidence = o.confidence.value_or(1.0);
     t.model = o.model.empty() ? std::filesystem::path(o.file).parent_path() / "accuracy-model.toml"
                               : std::filesystem::path(o.model);
     t.write = o.write;
@@ -233,8 +235,8 @@ void run_plan(const PlanOptions& o) {
     plan_to_tolerance(std::cout, campaign, t);
     return;
   }
-  if (!o.write.empty() || !o.model.empty())
-    throw CLI::ValidationError("--write", "--write and --model go with --tolerance");
+  if (!o.write.empty() || !o.model.empty() || o.confidence)
+    throw CLI::ValidationError("--write", "--write, --model and --confidence go with --tolerance");
   if (o.rate && !(*o.rate > 0.0))
     throw CLI::ValidationError("--rate", "must be > 0 particle-steps/s");
   const runner::CostModel cost =
@@ -275,6 +277,11 @@ void add_plan_command(CLI::App& app) {
                   "propose per grid point the cheapest dt, L, warm-up and window that the "
                   "measured accuracy model says reach this relative error (e.g. 5%) on "
                   "sigma~+-, p~, Phi~, T~, g0 (twice it on beta_eff), beside the file's settings");
+  cmd->add_option("--confidence", options->confidence,
+                  "with --tolerance: count the statistical error at this many standard errors "
+                  "(1: about 68 % of runs within the tolerance where noise dominates, 2: about "
+                  "95 %; default 1); the windows grow as its square")
+      ->check(CLI::Range(0.5, 4.0));
   cmd->add_option("--model", options->model,
                   "the accuracy model (default: accuracy-model.toml next to the campaign file; "
                   "written by spinshear report cost --write-model)");

@@ -93,11 +93,13 @@ struct Averaged {
 
 // The largest e_q / tol_q over the quantities and states (NaN when none is compared), and which.
 double worst(const std::vector<const ModelState*>& states, const std::vector<Quantity>& quantities,
-             const Setting& s, const Averaged& runs, double tolerance, std::string* which) {
+             const Setting& s, const Averaged& runs, double tolerance, double confidence,
+             std::string* which) {
   double w = kNaN;
   for (const ModelState* state : states)
     for (Quantity q : quantities) {
-      const double e = analysis::predicted_error(*state, q, s.dt, s.box, s.window, runs.of(q));
+      const double e =
+          analysis::predicted_error(*state, q, s.dt, s.box, s.window, runs.of(q), confidence);
       if (!std::isfinite(e)) continue;
       const double ratio = e / analysis::tolerance_of(q, tolerance);
       if (!(ratio <= w)) {
@@ -130,7 +132,7 @@ double parse_tolerance(const std::string& text) {
 }
 
 std::vector<ToleranceProposal> propose(const runner::Campaign& campaign, const AccuracyModel& model,
-                                       double tolerance) {
+                                       double tolerance, double confidence) {
   // Grid points: the runs but for their replica (listed together, replica 0 first).
   std::vector<ToleranceProposal> proposals;
   std::map<std::string, std::size_t> index;
@@ -191,7 +193,7 @@ std::vector<ToleranceProposal> propose(const runner::Campaign& campaign, const A
     }
     p.file_particle_steps = particle_steps(run, file, p.sheared) * R;
     p.file_seconds = p.file_particle_steps * rate;
-    p.file_worst_error = worst(states, quantities, file, runs, tolerance, nullptr);
+    p.file_worst_error = worst(states, quantities, file, runs, tolerance, confidence, nullptr);
     p.dt = file.dt;
     p.box = file.box;
     p.warmup = file.warmup;
@@ -220,7 +222,7 @@ std::vector<ToleranceProposal> propose(const runner::Campaign& campaign, const A
         Setting s{dt, L, p.sheared ? warmup : file.warmup, file.window};
         if (p.sheared) {
           // The shortest window whose statistics fit into what the biases leave of each
-          // tolerance: k / (sqrt(W R) L) <= tol − bias.
+          // tolerance: K k / (sqrt(W R) L) <= tol − bias, at K = `confidence` standard errors.
           double needed = floor;
           bool feasible = true;
           for (const ModelState* state : states)
@@ -234,13 +236,13 @@ std::vector<ToleranceProposal> propose(const runner::Campaign& campaign, const A
                 feasible = false;
                 continue;
               }
-              const double root = law.statistics / (room * L);
+              const double root = confidence * law.statistics / (room * L);
               needed = std::max(needed, root * root / runs.of(q));
             }
           if (!feasible) continue;
           s.window = round_up(needed);
         } else {
-          const double w = worst(states, quantities, s, runs, tolerance, nullptr);
+          const double w = worst(states, quantities, s, runs, tolerance, confidence, nullptr);
           if (std::isfinite(w) && w > 1.0) continue;
         }
         double ps = 0;
@@ -266,14 +268,14 @@ std::vector<ToleranceProposal> propose(const runner::Campaign& campaign, const A
       continue;
     }
     p.worst_error = worst(states, quantities, {p.dt, p.box, p.warmup, p.window}, runs, tolerance,
-                          &p.worst_quantity);
+                          confidence, &p.worst_quantity);
   }
   return proposals;
 }
 
 std::string adjusted_campaign_text(const std::string& original,
                                    const std::vector<ToleranceProposal>& proposals,
-                                   const std::string& name, double tolerance,
+                                   const std::string& name, double tolerance, double confidence,
                                    const std::string& model_file) {
   // The [campaign] name line is replaced; everything else of the file is kept as written.
   std::istringstream in(original);
@@ -292,9 +294,13 @@ std::string adjusted_campaign_text(const std::string& original,
     out << line << "\n";
   }
   out << "\n# --- Written by spinshear plan --tolerance " << number(100 * tolerance, "{:.3g}")
-      << "% with the accuracy model " << model_file
+      << "% --confidence " << number(confidence, "{:.3g}") << " with the accuracy model "
+      << model_file
       << "\n# (docs/accuracy.md): per grid point the cheapest dt, L, warm-up and window that "
-         "the model\n# says reach the tolerance (beta_eff: twice it). Later overrides win.\n";
+         "the model\n# says reach the tolerance (beta_eff: twice it), its statistical error "
+         "counted at\n# "
+      << number(confidence, "{:.3g}")
+      << (confidence == 1.0 ? " standard error" : " standard errors") << ". Later overrides win.\n";
   for (const ToleranceProposal& p : proposals) {
     if (!p.covered) continue;
     const engine::Scene& scene = p.run->spec.scene;
@@ -324,11 +330,14 @@ void plan_to_tolerance(std::ostream& out, const runner::Campaign& campaign,
   } catch (const std::runtime_error& e) {
     throw CLI::ValidationError("--model", e.what());
   }
-  const std::vector<ToleranceProposal> proposals = propose(campaign, model, options.tolerance);
+  const std::vector<ToleranceProposal> proposals =
+      propose(campaign, model, options.tolerance, options.confidence);
   out << "campaign " << campaign.name << " (" << campaign.file << ") to a tolerance of "
       << number(100 * options.tolerance, "{:.3g}") << " % on sigma~+-, p~, Phi~, T~, g0 ("
       << number(200 * options.tolerance, "{:.3g}") << " % on beta_eff), by the accuracy model "
-      << options.model.string() << ":\n";
+      << options.model.string() << ", its statistical error at "
+      << number(options.confidence, "{:.3g}")
+      << (options.confidence == 1.0 ? " standard error" : " standard errors") << ":\n";
   if (!options.summary) {
     out << fmt::format(
         "\n{:<16} {:>5} {:>4} {:>7} {:>2} | {:>6} {:>5} {:>5} {:>6} {:>8} {:>5} | {:>6} {:>5} "
@@ -379,9 +388,9 @@ void plan_to_tolerance(std::ostream& out, const runner::Campaign& campaign,
     if (!original_file) throw std::runtime_error("cannot read " + campaign.file);
     std::stringstream original;
     original << original_file.rdbuf();
-    const std::string text =
-        adjusted_campaign_text(original.str(), proposals, options.write.stem().string(),
-                               options.tolerance, options.model.filename().string());
+    const std::string text = adjusted_campaign_text(
+        original.str(), proposals, options.write.stem().string(), options.tolerance,
+        options.confidence, options.model.filename().string());
     // Read back before it is written: the file must be a campaign the reader accepts.
     runner::parse_campaign(text, options.write.string());
     std::ofstream written(options.write);

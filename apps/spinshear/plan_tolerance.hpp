@@ -14,6 +14,7 @@ namespace spinshear::apps {
 
 struct ToleranceOptions {
   double tolerance = 0.05;      ///< base: on σ̃_±, p̃, Φ̃, T̃, g0; β_eff gets twice it
+  double confidence = 1.0;      ///< standard errors of the statistical term (--confidence)
   std::filesystem::path model;  ///< the accuracy model file
   std::filesystem::path write;  ///< when not empty, write the adjusted campaign here
   bool summary = false;         ///< only the totals
@@ -38,8 +39,10 @@ struct ToleranceProposal {
   double file_particle_steps = 0, particle_steps = 0;
 };
 
+/// `confidence`: the statistical error counts at that many standard errors.
 std::vector<ToleranceProposal> propose(const runner::Campaign& campaign,
-                                       const analysis::AccuracyModel& model, double tolerance);
+                                       const analysis::AccuracyModel& model, double tolerance,
+                                       double confidence = 1.0);
 
 /// Prints the proposals (and writes the campaign when asked).
 void plan_to_tolerance(std::ostream& out, const runner::Campaign& campaign,
@@ -49,7 +52,7 @@ void plan_to_tolerance(std::ostream& out, const runner::Campaign& campaign,
 /// campaign named after `name`.
 std::string adjusted_campaign_text(const std::string& original,
                                    const std::vector<ToleranceProposal>& proposals,
-                                   const std::string& name, double tolerance,
+                                   const std::string& name, double tolerance, double confidence,
                                    const std::string& model_file);
 
 }  // namespace spinshear::apps

@@ -318,5 +318,68 @@ TEST(PlanTolerance, ProposesACheaperSettingWithinTheToleranceAndWritesACampaign)
   EXPECT_NE(bad.err.find("--tolerance"), std::string::npos) << bad.err;
 }
 
+// --confidence K counts the statistical error at K standard errors: the bias terms stay, the
+// statistics grow K-fold, and the planner buys the longer windows that keep the bound within the
+// tolerance.
+TEST(PlanTolerance, AConfidenceOfTwoStandardErrorsBuysLongerWindowsThatKeepTheBound) {
+  SyntheticReport s;
+  build(s);
+  AccuracyModel model = fit_accuracy_model(s.report, "synthetic");
+  ModelState without = model.states.front();
+  without.torque = false;
+  without.tau_scaled = 0;
+  model.states.push_back(without);
+  const ModelState& state = model.states.front();
+  const double bias = predicted_error(state, Quantity::sigma_plus, 0.02, 60, 1e300, 1);
+  const double one = predicted_error(state, Quantity::sigma_plus, 0.02, 60, 5, 1);
+  EXPECT_NEAR(predicted_error(state, Quantity::sigma_plus, 0.02, 60, 5, 1, 2.0) - bias,
+              2 * (one - bias), 1e-12);
+
+  TempDir folder;
+  test_support::write_text(folder / "accuracy-model.toml", accuracy_model_toml(model));
+  test_support::write_text(folder / "two.toml", kTwoPointCampaign);
+  const auto plan = [&](const std::string& confidence, const std::filesystem::path& written) {
+    std::vector<std::string> args = {
+        "plan", (folder / "two.toml").string(), "--tolerance", "5%", "--write", written.string()};
+    if (!confidence.empty()) args.insert(args.end(), {"--confidence", confidence});
+    const auto r = testing::run_spinshear(args, folder.path());
+    EXPECT_EQ(r.exit_code, 0) << r.err << r.out;
+    return r;
+  };
+  const auto one_se = plan("", folder / "one.toml");
+  const auto two_se = plan("2", folder / "two-se.toml");
+  EXPECT_NE(one_se.out.find("at 1 standard error"), std::string::npos) << one_se.out;
+  EXPECT_NE(two_se.out.find("at 2 standard errors"), std::string::npos) << two_se.out;
+  const runner::Campaign at_one = runner::load_campaign(folder / "one.toml");
+  const runner::Campaign at_two = runner::load_campaign(folder / "two-se.toml");
+  EXPECT_GT(at_two.particle_steps(), at_one.particle_steps());
+  for (const runner::PlannedRun& run : at_two.runs) {
+    const auto& scene = run.spec.scene;
+    const double window =
+        static_cast<double>(run.spec.protocol.measure_steps) * scene.dt * scene.gamma_dot;
+    for (const ModelState& m : model.states)
+      for (Quantity q : kQuantities) {
+        const double e = predicted_error(m, q, scene.dt, scene.box, window, 1, 2.0);
+        if (std::isfinite(e)) {
+          EXPECT_LE(e, tolerance_of(q, 0.05) + 1e-12) << name(q);
+        }
+      }
+  }
+  // The file says how it was planned.
+  EXPECT_NE(test_support::read_text(folder / "two-se.toml").find("--confidence 2"),
+            std::string::npos);
+
+  // --confidence needs --tolerance and lies within [0.5, 4].
+  const auto alone = testing::run_spinshear(
+      {"plan", (folder / "two.toml").string(), "--confidence", "2"}, folder.path());
+  EXPECT_NE(alone.exit_code, 0);
+  EXPECT_NE(alone.err.find("--tolerance"), std::string::npos) << alone.err;
+  const auto wide = testing::run_spinshear(
+      {"plan", (folder / "two.toml").string(), "--tolerance", "5%", "--confidence", "9"},
+      folder.path());
+  EXPECT_NE(wide.exit_code, 0);
+  EXPECT_NE(wide.err.find("--confidence"), std::string::npos) << wide.err;
+}
+
 }  // namespace
 }  // namespace spinshear::analysis

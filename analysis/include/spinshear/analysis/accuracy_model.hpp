@@ -68,10 +68,11 @@ AccuracyModel fit_accuracy_model(const CostReport& report, const std::string& so
 /// names its source, and the model's source lists them all.
 AccuracyModel update_accuracy_model(const AccuracyModel& old, const AccuracyModel& fitted);
 
-/// The bound e_q of the header for one run setting (R replicas averaged); NaN when q is not
-/// compared at the state.
+/// The bound e_q of the header for one run setting (R replicas averaged), its statistical term
+/// taken at `standard_errors` standard errors (1: the header's; 2: about 95 % of runs stay
+/// inside the bound where the noise is Gaussian); NaN when q is not compared at the state.
 double predicted_error(const ModelState& state, Quantity quantity, double dt, double box,
-                       double window, double replicas);
+                       double window, double replicas, double standard_errors = 1.0);
 
 /// The model as the TOML of campaigns/accuracy-model.toml.
 std::string accuracy_model_toml(const AccuracyModel& model);
