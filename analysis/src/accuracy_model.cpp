@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <stdexcept>
 #include <tuple>
@@ -178,15 +179,16 @@ AccuracyModel fit_accuracy_model(const CostReport& report, const std::string& so
     m.box_max = box->points.back().value;
     m.window_min = window->points.front().value;
     m.window_max = window->points.back().value;
-    std::vector<double> rates;
+    // The baseline runs belong to every knob series: each run counts once.
+    std::set<const RunRecord*> state_runs;
     for (const CostSeries* s : state.series)
-      for (const CostPoint& p : s->points)
-        for (const RunRecord* r : p.runs) {
-          if (std::isfinite(r->cpu_seconds) && r->cpu_seconds > 0)
-            rates.push_back(r->cpu_seconds /
-                            (static_cast<double>(r->particles) * static_cast<double>(r->steps)));
-          ++m.runs;
-        }
+      for (const CostPoint& p : s->points) state_runs.insert(p.runs.begin(), p.runs.end());
+    std::vector<double> rates;
+    for (const RunRecord* r : state_runs)
+      if (std::isfinite(r->cpu_seconds) && r->cpu_seconds > 0)
+        rates.push_back(r->cpu_seconds /
+                        (static_cast<double>(r->particles) * static_cast<double>(r->steps)));
+    m.runs = state_runs.size();
     m.cpu_seconds_per_particle_step = median(rates);
     for (Quantity q : kQuantities) {
       const std::size_t iq = static_cast<std::size_t>(q);
