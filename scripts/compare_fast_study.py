@@ -7,6 +7,11 @@ to its window and box when that is larger, with the reference mean's standard er
 
     scripts/compare_fast_study.py FAST.sqlite ACCURACY.sqlite > comparison.md
 
+Each deviation gets a verdict against the tolerance the fast study was planned to (--tolerance,
+--confidence K of `spinshear plan`): "ok" when it lies within the tolerance, "ok (ref noise)"
+when it lies within the tolerance plus K standard errors of the reference mean (the reference
+only estimates the exact value), "MISS" otherwise; the counts close the table.
+
 With --fits FAST.json REFERENCE.json (`spinshear fit DB --json` of each, with the same --runs
 selection), it then prints, per (ν, μ) sweep that both fitted, β_eff and the coefficients of
 the stress and dissipation fits of figures 5-8.
@@ -40,8 +45,9 @@ def same(a, b):
     return abs(a - b) <= 1e-9 * max(abs(a), abs(b), 1e-300)
 
 
-def main(fast_db, accuracy_db):
+def main(fast_db, accuracy_db, tolerance, confidence):
     fast, accuracy = runs(fast_db), runs(accuracy_db)
+    verdicts = {"ok": 0, "ok (ref noise)": 0, "MISS": 0}
     print("| state | reference | " + " | ".join(s for _, s in QUANTITIES) + " |")
     print("|---|---|" + "---|" * len(QUANTITIES))
     for f in fast:
@@ -94,12 +100,19 @@ def main(fast_db, accuracy_db):
                 if abs(mean) <= 5 * ref_error or noise >= abs(mean):
                     cells.append(f"{mean:.4g} (zero within noise)")
                 else:
+                    deviation = abs(fm - mean) / abs(mean)
+                    verdict = ("ok" if deviation <= tolerance else
+                               "ok (ref noise)" if deviation <= tolerance + confidence *
+                               ref_error / abs(mean) else "MISS")
+                    verdicts[verdict] += 1
                     cells.append(f"{mean:.4g}: {100 * (fm - mean) / abs(mean):+.1f} ± "
-                                 f"{100 * noise / abs(mean):.1f} %")
+                                 f"{100 * noise / abs(mean):.1f} % {verdict}")
             what = (f"{knob} {best:.3g}, " if best is not None else
                     f"dt {chosen[0]['dt']:g}, L {chosen[0]['box']:g}, warm-up "
                     f"{chosen[0]['warmup']:.3g}, window {chosen[0]['window']:.3g}, ")
             print(f"| | {knob} reference ({what}{len(chosen)} runs) | " + " | ".join(cells) + " |")
+    print(f"\nAgainst {100 * tolerance:g} % at {confidence:g} standard error(s) of the reference: "
+          + ", ".join(f"{n} {v}" for v, n in verdicts.items()) + ".")
 
 
 # The coefficients of a sweep's fits (figures 5-8): (group, key, error key, label).
@@ -146,7 +159,11 @@ if __name__ == "__main__":
     parser.add_argument("fast")
     parser.add_argument("reference")
     parser.add_argument("--fits", nargs=2, metavar=("FAST.json", "REFERENCE.json"))
+    parser.add_argument("--tolerance", type=float, default=0.05,
+                        help="the relative tolerance of the per-point quantities (0.05)")
+    parser.add_argument("--confidence", type=float, default=1.0,
+                        help="standard errors of the reference allowed beyond it (plan's K)")
     arguments = parser.parse_args()
-    main(arguments.fast, arguments.reference)
+    main(arguments.fast, arguments.reference, arguments.tolerance, arguments.confidence)
     if arguments.fits:
         compare_fits(*arguments.fits)
