@@ -10,6 +10,7 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <utility>
 
 #include "commands.hpp"
 #include "plan_disk.hpp"
@@ -235,8 +236,10 @@ void run_plan(const PlanOptions& o) {
     plan_to_tolerance(std::cout, campaign, t);
     return;
   }
-  if (!o.write.empty() || !o.model.empty() || o.confidence)
-    throw CLI::ValidationError("--write", "--write, --model and --confidence go with --tolerance");
+  for (const auto& [given, name] :
+       {std::pair{!o.write.empty(), "--write"}, std::pair{!o.model.empty(), "--model"},
+        std::pair{o.confidence.has_value(), "--confidence"}})
+    if (given) throw CLI::ValidationError(name, "goes with --tolerance");
   if (o.rate && !(*o.rate > 0.0))
     throw CLI::ValidationError("--rate", "must be > 0 particle-steps/s");
   const runner::CostModel cost =

@@ -60,6 +60,12 @@ std::string number(double v, std::string_view format = "{:.4g}") {
   return fmt::format(fmt::runtime(format), v);
 }
 
+// "1 standard error", "1.5 standard errors".
+std::string standard_errors(double confidence) {
+  return number(confidence, "{:.3g}") +
+         (confidence == 1.0 ? " standard error" : " standard errors");
+}
+
 // The window rounded up to two significant digits: campaign files stay readable.
 double round_up(double w) {
   if (!(w > 0)) return w;
@@ -299,8 +305,7 @@ std::string adjusted_campaign_text(const std::string& original,
       << "\n# (docs/accuracy.md): per grid point the cheapest dt, L, warm-up and window that "
          "the model\n# says reach the tolerance (beta_eff: twice it), its statistical error "
          "counted at\n# "
-      << number(confidence, "{:.3g}")
-      << (confidence == 1.0 ? " standard error" : " standard errors") << ". Later overrides win.\n";
+      << standard_errors(confidence) << ". Later overrides win.\n";
   for (const ToleranceProposal& p : proposals) {
     if (!p.covered) continue;
     const engine::Scene& scene = p.run->spec.scene;
@@ -336,8 +341,7 @@ void plan_to_tolerance(std::ostream& out, const runner::Campaign& campaign,
       << number(100 * options.tolerance, "{:.3g}") << " % on sigma~+-, p~, Phi~, T~, g0 ("
       << number(200 * options.tolerance, "{:.3g}") << " % on beta_eff), by the accuracy model "
       << options.model.string() << ", its statistical error at "
-      << number(options.confidence, "{:.3g}")
-      << (options.confidence == 1.0 ? " standard error" : " standard errors") << ":\n";
+      << standard_errors(options.confidence) << ":\n";
   if (!options.summary) {
     out << fmt::format(
         "\n{:<16} {:>5} {:>4} {:>7} {:>2} | {:>6} {:>5} {:>5} {:>6} {:>8} {:>5} | {:>6} {:>5} "
