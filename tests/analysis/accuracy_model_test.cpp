@@ -269,15 +269,21 @@ mu = [0.3]
 tau_scaled = [0.0, 10.0]
 )";
 
-TEST(PlanTolerance, ProposesACheaperSettingWithinTheToleranceAndWritesACampaign) {
+// The synthetic state with a torque-free twin, so that both points of kTwoPointCampaign have a
+// state of their own torque.
+AccuracyModel two_point_model() {
   SyntheticReport s;
   build(s);
   AccuracyModel model = fit_accuracy_model(s.report, "synthetic");
-  // A torque-free twin of the state, so that both points have a state of their own torque.
   ModelState without = model.states.front();
   without.torque = false;
   without.tau_scaled = 0;
   model.states.push_back(without);
+  return model;
+}
+
+TEST(PlanTolerance, ProposesACheaperSettingWithinTheToleranceAndWritesACampaign) {
+  const AccuracyModel model = two_point_model();
   TempDir folder;
   test_support::write_text(folder / "accuracy-model.toml", accuracy_model_toml(model));
   test_support::write_text(folder / "two.toml", kTwoPointCampaign);
@@ -322,13 +328,7 @@ TEST(PlanTolerance, ProposesACheaperSettingWithinTheToleranceAndWritesACampaign)
 // statistics grow K-fold, and the planner buys the longer windows that keep the bound within the
 // tolerance.
 TEST(PlanTolerance, AConfidenceOfTwoStandardErrorsBuysLongerWindowsThatKeepTheBound) {
-  SyntheticReport s;
-  build(s);
-  AccuracyModel model = fit_accuracy_model(s.report, "synthetic");
-  ModelState without = model.states.front();
-  without.torque = false;
-  without.tau_scaled = 0;
-  model.states.push_back(without);
+  const AccuracyModel model = two_point_model();
   const ModelState& state = model.states.front();
   const double bias = predicted_error(state, Quantity::sigma_plus, 0.02, 60, 1e300, 1);
   const double one = predicted_error(state, Quantity::sigma_plus, 0.02, 60, 5, 1);
