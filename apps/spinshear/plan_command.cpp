@@ -228,7 +228,7 @@ void run_plan(const PlanOptions& o) {
   if (!o.tolerance.empty()) {
     ToleranceOptions t;
     t.tolerance = parse_tolerance(o.tolerance);
-    t.confidence = o.confidence.value_or(1.0);
+    if (o.confidence) t.confidence = *o.confidence;
     t.model = o.model.empty() ? std::filesystem::path(o.file).parent_path() / "accuracy-model.toml"
                               : std::filesystem::path(o.model);
     t.write = o.write;

@@ -42,7 +42,7 @@ struct ToleranceProposal {
 /// `confidence`: the statistical error counts at that many standard errors.
 std::vector<ToleranceProposal> propose(const runner::Campaign& campaign,
                                        const analysis::AccuracyModel& model, double tolerance,
-                                       double confidence = 1.0);
+                                       double confidence);
 
 /// Prints the proposals (and writes the campaign when asked).
 void plan_to_tolerance(std::ostream& out, const runner::Campaign& campaign,
