@@ -1,6 +1,11 @@
-# spinshear_schema: the data contract. The SQL files in sql/ are the schema and its migrations;
-# they are embedded into the library at build time, so the library carries them and the files
-# stay plain SQL that users can read.
+# The schema's rooms (docs/architecture.md): the interchange files, the parameter registry, and
+# the store itself (this folder's own library below).
+add_subdirectory(interchange)
+add_subdirectory(parameters)
+
+# spinshear_schema: the store. The SQL files in sql/ are the schema and its migrations; they are
+# embedded into the library at build time, so the library carries them and the files stay plain
+# SQL that users can read.
 find_package(SQLite3 REQUIRED)
 
 file(GLOB SPINSHEAR_SQL_FILES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sql/*.sql)
@@ -14,20 +19,14 @@ add_custom_command(
   VERBATIM)
 
 add_library(spinshear_schema
-  src/run_spec.cpp
-  src/parameters.cpp
   src/store.cpp
   src/run_store.cpp
   src/merge.cpp
-  src/lammps_files.cpp
   src/snapshot_store.cpp
-  src/initial_state.cpp
-  src/window_target.cpp
-  src/nearest_name.cpp
   ${embedded_sql}
 )
 target_include_directories(spinshear_schema
   PUBLIC include
   PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(spinshear_schema PUBLIC spinshear_engine PRIVATE SQLite::SQLite3 fmt::fmt spinshear_version
+target_link_libraries(spinshear_schema PUBLIC spinshear_engine spinshear_parameters spinshear_interchange PRIVATE SQLite::SQLite3 fmt::fmt spinshear_version
   spinshear_warnings)

@@ -1,0 +1,8 @@
+# spinshear_interchange: the files other programs read and write (docs/architecture.md): LAMMPS
+# data and dump files, extended XYZ, and LAMMPS data files read back as a run's initial state.
+# Only engine types go in and out; no SQLite.
+add_library(spinshear_interchange
+  src/lammps_files.cpp
+)
+target_include_directories(spinshear_interchange PUBLIC include)
+target_link_libraries(spinshear_interchange PUBLIC spinshear_engine PRIVATE fmt::fmt spinshear_warnings)
