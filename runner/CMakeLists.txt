@@ -10,6 +10,8 @@ add_library(spinshear_runner
   src/campaign_dir.cpp
   src/subprocess.cpp
   src/run_one.cpp
+  src/start_simulation.cpp
+  src/snapshot_recorder.cpp
   src/execute_run.cpp
   src/local_backend.cpp
   src/slurm_backend.cpp
@@ -17,5 +19,5 @@ add_library(spinshear_runner
   src/disk_estimate.cpp
 )
 target_include_directories(spinshear_runner PUBLIC include)
-target_link_libraries(spinshear_runner PUBLIC spinshear_schema PRIVATE tomlplusplus::tomlplusplus
+target_link_libraries(spinshear_runner PUBLIC spinshear_schema spinshear_parameters spinshear_interchange PRIVATE tomlplusplus::tomlplusplus
   fmt::fmt spinshear_warnings)

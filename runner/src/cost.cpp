@@ -13,7 +13,7 @@
 
 #include "spinshear/engine/simulation.hpp"
 #include "spinshear/runner/execute_run.hpp"
-#include "spinshear/schema/initial_state.hpp"
+#include "spinshear/runner/start_simulation.hpp"
 
 namespace spinshear::runner {
 
@@ -132,11 +132,11 @@ RateMeasurement measure_run(const schema::RunSpec& spec, double seconds, double 
   // A placement that fails in the small box falls back to the run's own (see measure_rate).
   std::optional<engine::Simulation> sim;
   try {
-    sim.emplace(schema::start_simulation(calibration));
+    sim.emplace(start_simulation(calibration));
   } catch (const engine::SceneError&) {
     if (calibration.scene.box == own_box) throw;
     calibration.scene.box = own_box;
-    sim.emplace(schema::start_simulation(calibration));
+    sim.emplace(start_simulation(calibration));
   }
 
   // The warm-up: plain steps, after a short untimed start.

@@ -7,7 +7,8 @@
 
 #include "spinshear/engine/checkpoint.hpp"
 #include "spinshear/engine/protocol.hpp"
-#include "spinshear/schema/initial_state.hpp"
+#include "spinshear/runner/snapshot_recorder.hpp"
+#include "spinshear/runner/start_simulation.hpp"
 #include "spinshear/schema/run_store.hpp"
 #include "spinshear/schema/snapshot_store.hpp"
 

@@ -3,6 +3,7 @@
 # Only engine types go in and out; no SQLite.
 add_library(spinshear_interchange
   src/lammps_files.cpp
+  src/frame.cpp
 )
 target_include_directories(spinshear_interchange PUBLIC include)
 target_link_libraries(spinshear_interchange PUBLIC spinshear_engine PRIVATE fmt::fmt spinshear_warnings)

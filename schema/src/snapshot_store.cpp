@@ -36,28 +36,6 @@ std::int64_t as_int(std::uint64_t value) {
 
 }  // namespace
 
-Frame frame_of(const engine::Simulation& simulation, bool final) {
-  const engine::LeesEdwardsBox& box = simulation.box();
-  const std::uint64_t step = simulation.step_count();
-  Frame frame;
-  frame.step = step;
-  frame.time = box.time(step);
-  frame.strain = box.strain(step);
-  frame.box = box.length();
-  frame.offset = box.offset(step);
-  frame.final = final;
-  const engine::Particles& p = simulation.particles();
-  frame.particles.x = p.x;
-  frame.particles.y = p.y;
-  frame.particles.vx = p.vx;
-  frame.particles.vy = p.vy;
-  frame.particles.omega = p.omega;
-  frame.particles.fx.assign(p.size(), 0.0);
-  frame.particles.fy.assign(p.size(), 0.0);
-  frame.particles.torque.assign(p.size(), 0.0);
-  return frame;
-}
-
 void write_frame(Store& store, std::int64_t run, const Frame& frame) {
   Statement s = store.prepare(
       "INSERT OR REPLACE INTO snapshots (run, step, time, strain, box, lees_edwards_offset, N, "
@@ -129,25 +107,6 @@ void discard_frames_after(Store& store, std::int64_t run, std::optional<std::uin
   Statement s = store.prepare("DELETE FROM snapshots WHERE run = ? AND step > ?");
   s.bind(1, run).bind(2, step ? as_int(*step) : std::int64_t{-1});
   s.run();
-}
-
-SnapshotRecorder::SnapshotRecorder(Store& store, std::int64_t run, std::uint64_t every,
-                                   const engine::Simulation& simulation, bool resumed)
-    : store_(store), run_(run), every_(every) {
-  const std::uint64_t step = simulation.step_count();
-  discard_frames_after(store_, run_, resumed ? std::optional<std::uint64_t>(step) : std::nullopt);
-  // Frames up to the restored step exist already; the next is due at the next multiple.
-  next_ = every_ > 0 ? (step / every_ + 1) * every_ : 0;
-}
-
-void SnapshotRecorder::at_boundary(const engine::Simulation& simulation) {
-  if (every_ == 0 || simulation.step_count() < next_) return;
-  write_frame(store_, run_, frame_of(simulation));
-  next_ = (simulation.step_count() / every_ + 1) * every_;
-}
-
-void SnapshotRecorder::at_end(const engine::Simulation& simulation) {
-  write_frame(store_, run_, frame_of(simulation, true));
 }
 
 }  // namespace spinshear::schema

@@ -6,6 +6,7 @@
 
 #include "../schema/test_support.hpp"
 #include "spinshear/runner/campaign.hpp"
+#include "spinshear/runner/start_simulation.hpp"
 #include "spinshear/schema/initial_state.hpp"
 #include "spinshear/schema/lammps_files.hpp"
 #include "spinshear/schema/snapshot_store.hpp"
@@ -13,6 +14,8 @@
 namespace spinshear::schema {
 namespace {
 
+using runner::initial_particles;
+using runner::start_simulation;
 using testing::run_spinshear;
 using testing::TempDir;
 

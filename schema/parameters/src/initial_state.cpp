@@ -3,7 +3,6 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "spinshear/engine/initial_state.hpp"
 #include "spinshear/schema/lammps_files.hpp"
 
 namespace spinshear::schema {
@@ -36,18 +35,6 @@ void start_from(RunSpec& spec, std::shared_ptr<const InitialState> initial) {
     throw engine::SceneError("initial", where + "its " + std::to_string(initial->particles.size()) +
                                             " disks do not give back the same N");
   spec.initial = std::move(initial);
-}
-
-engine::Particles initial_particles(const RunSpec& spec) {
-  if (!spec.initial) throw std::logic_error("initial_particles: the run has no initial state");
-  engine::Particles particles = spec.initial->particles;
-  if (!spec.initial->has_velocities) engine::assign_velocities(spec.scene, particles);
-  return particles;
-}
-
-engine::Simulation start_simulation(const RunSpec& spec) {
-  if (!spec.initial) return engine::Simulation(spec.scene, spec.numerical);
-  return engine::Simulation(spec.scene, initial_particles(spec), spec.numerical);
 }
 
 }  // namespace spinshear::schema

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "spinshear/engine/particles.hpp"
+#include "spinshear/engine/simulation.hpp"
 
 namespace spinshear::schema {
 
@@ -23,6 +24,9 @@ struct Frame {
   bool final = false;           ///< the final state of a complete run
   engine::Particles particles;  ///< x, y in [0, L), vx, vy, omega (forces are not kept)
 };
+
+/// The state of `simulation` now, as a frame (forces are not kept).
+Frame frame_of(const engine::Simulation& simulation, bool final = false);
 
 /// LAMMPS's atom_style sphere gives an atom the mass ρ·(4/3)π r³ even with `dimension 2`;
 /// this is the density whose product with (4/3)π·1³, computed as LAMMPS does, is exactly 1.

@@ -1,10 +1,10 @@
 #pragma once
 // Runs that start from a packing made elsewhere: a LAMMPS data file of disks (read by
-// schema/lammps_files.hpp) becomes the RunSpec's initial state and the simulation's particles.
+// schema/lammps_files.hpp) becomes the RunSpec's initial state (the run's start from it:
+// runner/start_simulation.hpp).
 #include <filesystem>
 #include <memory>
 
-#include "spinshear/engine/simulation.hpp"
 #include "spinshear/schema/run_spec.hpp"
 
 namespace spinshear::schema {
@@ -18,14 +18,5 @@ std::shared_ptr<const InitialState> load_initial_state(const std::filesystem::pa
 /// (so the scene's N is the file's). Throws engine::SceneError with key "initial" when the
 /// file's box or density is outside what a scene allows (physics.md §1).
 void start_from(RunSpec& spec, std::shared_ptr<const InitialState> initial);
-
-/// spec.initial's disks with the scene's initial velocities (physics.md §3) when the file has
-/// none. Needs spec.initial.
-engine::Particles initial_particles(const RunSpec& spec);
-
-/// The simulation a run starts with: from spec.initial's disks as they are when the spec has
-/// an initial state (no random placement is made, so a packing denser than placement reaches
-/// starts too), else from disks the engine places.
-engine::Simulation start_simulation(const RunSpec& spec);
 
 }  // namespace spinshear::schema
