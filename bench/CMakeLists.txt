@@ -6,7 +6,7 @@ target_link_libraries(compare_lammps PRIVATE spinshear_engine fmt::fmt spinshear
 
 # The cost of recording every collision into the store (issue 3).
 add_executable(store_bench store_bench.cpp)
-target_link_libraries(store_bench PRIVATE spinshear_schema spinshear_engine spinshear_warnings)
+target_link_libraries(store_bench PRIVATE spinshear_runner spinshear_schema spinshear_engine spinshear_warnings)
 
 # The hot loop alone between callgrind's instrumentation marks (docs/engine.md, profiles).
 add_executable(kernel_profile kernel_profile.cpp)

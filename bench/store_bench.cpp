@@ -30,6 +30,7 @@
 #include "spinshear/engine/checkpoint.hpp"
 #include "spinshear/engine/measurement.hpp"
 #include "spinshear/engine/simulation.hpp"
+#include "spinshear/runner/run_row.hpp"
 #include "spinshear/schema/run_store.hpp"
 #include "spinshear/schema/store.hpp"
 
@@ -111,7 +112,7 @@ int main(int argc, char** argv) {
   spec.protocol.measure_steps = rounds * steps;
   spec.record = {true, false, false};
   schema::Store store(db);
-  schema::RunWriter writer(store, spec);
+  schema::RunWriter writer(store, runner::run_row(spec));
   schema::RecordBuffer buffer, none;
 
   struct Series {

@@ -12,6 +12,7 @@ add_library(spinshear_runner
   src/run_one.cpp
   src/start_simulation.cpp
   src/snapshot_recorder.cpp
+  src/run_row.cpp
   src/execute_run.cpp
   src/local_backend.cpp
   src/slurm_backend.cpp

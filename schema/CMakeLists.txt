@@ -28,5 +28,5 @@ add_library(spinshear_schema
 target_include_directories(spinshear_schema
   PUBLIC include
   PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
-target_link_libraries(spinshear_schema PUBLIC spinshear_engine spinshear_parameters spinshear_interchange PRIVATE SQLite::SQLite3 fmt::fmt spinshear_version
+target_link_libraries(spinshear_schema PUBLIC spinshear_engine spinshear_interchange PRIVATE SQLite::SQLite3 fmt::fmt spinshear_version
   spinshear_warnings)

@@ -15,6 +15,7 @@
 #include <sstream>
 #include <system_error>
 
+#include "spinshear/runner/run_row.hpp"
 #include "spinshear/schema/run_store.hpp"
 #include "spinshear/schema/store.hpp"
 
@@ -296,7 +297,7 @@ RunStatus inspect(const CampaignDir& dir, const std::string& id, std::uint64_t t
         status.checkpoint = s.column_int(8) > 0;
         if (spec != nullptr && stored_status == schema::RunStatus::complete) {
           s = schema::Statement();
-          const schema::WindowVerdict verdict = schema::window_verdict(store, 1, *spec);
+          const WindowVerdict verdict = window_verdict(store, 1, *spec);
           if (!verdict.satisfied) status.window = verdict.reason;
         }
       }
@@ -325,8 +326,8 @@ RunStatus inspect(const CampaignDir& dir, const std::string& id, std::uint64_t t
           status.total_steps = static_cast<std::uint64_t>(s.column_int(5));
         status.finished_at = s.column_text(6) + " (store pruned; in " + database + ")";
         s = schema::Statement();
-        const schema::WindowVerdict verdict = spec ? schema::window_verdict(store, run, *spec)
-                                                   : schema::WindowVerdict{true, false, 0, ""};
+        const WindowVerdict verdict =
+            spec ? window_verdict(store, run, *spec) : WindowVerdict{true, false, 0, ""};
         if (verdict.satisfied) {
           status.state = RunState::complete;
           return status;

@@ -7,6 +7,7 @@
 
 #include "spinshear/engine/checkpoint.hpp"
 #include "spinshear/engine/protocol.hpp"
+#include "spinshear/runner/run_row.hpp"
 #include "spinshear/runner/snapshot_recorder.hpp"
 #include "spinshear/runner/start_simulation.hpp"
 #include "spinshear/schema/run_store.hpp"
@@ -143,7 +144,7 @@ RunResult execute_run(const RunSpec& spec, const std::filesystem::path& path,
     if (options.on_notice) options.on_notice(text);
   };
   Store store(path, options_for_run_store(path, options.store));  // an archive is read back
-  RunWriter writer(store, spec);
+  RunWriter writer(store, run_row(spec));
   RunResult result;
   result.run_id = spec.id();
   auto count_rows = [&](const char* table) {

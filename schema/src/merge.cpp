@@ -3,7 +3,6 @@
 #include <string>
 #include <vector>
 
-#include "spinshear/schema/run_spec.hpp"
 #include "spinshear/schema/run_store.hpp"
 
 namespace spinshear::schema {

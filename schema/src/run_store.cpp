@@ -8,10 +8,8 @@
 #include <ctime>
 #include <limits>
 #include <map>
-#include <set>
 #include <sstream>
 
-#include "spinshear/schema/parameters.hpp"
 #include "spinshear/version.hpp"
 
 namespace spinshear::schema {
@@ -57,6 +55,14 @@ std::int64_t count_runs(Store& store, RunStatus status) {
   s.bind(1, to_string(status));
   s.step();
   return s.column_int(0);
+}
+
+std::string without_window(const std::string& canonical) {
+  std::string text;
+  std::istringstream lines(canonical);
+  for (std::string line; std::getline(lines, line);)
+    if (!line.starts_with("measure_steps=")) text += line + "\n";
+  return text;
 }
 
 Session this_session() {
@@ -180,18 +186,15 @@ struct Binder {
   }
 };
 
-// A parameter's value in its column's type: a count as a checked INTEGER (or as decimal TEXT,
-// for the 64-bit unsigned seed), a flag as 0 or 1.
-void bind_column(Binder& put, const Parameter& p, const ParameterValue& value, const Store& store) {
+// A column's value in its type: an unsigned count as a checked INTEGER.
+void bind_column(Binder& put, const std::string& column, const ColumnValue& value,
+                 const Store& store) {
   if (const auto* real = std::get_if<double>(&value)) {
     put(*real);
+  } else if (const auto* integer = std::get_if<std::int64_t>(&value)) {
+    put(*integer);
   } else if (const auto* count = std::get_if<std::uint64_t>(&value)) {
-    if (p.column_type == ColumnType::text)
-      put(std::string_view(std::to_string(*count)));
-    else
-      put(as_int(*count, store, p.column.c_str()));
-  } else if (const auto* flag = std::get_if<bool>(&value)) {
-    put(std::int64_t{*flag});
+    put(as_int(*count, store, column.c_str()));
   } else if (const auto* text = std::get_if<std::string>(&value)) {
     put(std::string_view(*text));
   } else {
@@ -231,12 +234,13 @@ std::vector<StoredRun> stored_runs(Store& store) {
   return runs;
 }
 
-RunWriter::RunWriter(Store& store, const RunSpec& spec, const Session& session)
+RunWriter::RunWriter(Store& store, const RunRow& row, const Session& session)
     : store_(store),
-      particles_(spec.scene.particle_count()),
-      target_(spec.target.active() ? target_text(spec.target.relative_error) : ""),
-      max_measure_steps_(spec.target.max_measure_steps) {
-  const std::string id = spec.id(), canonical = spec.canonical();
+      particles_(row.particles),
+      target_(row.target_error),
+      max_measure_steps_(row.max_measure_steps) {
+  const std::string& id = row.run_id;
+  const std::string& canonical = row.canonical;
   {
     Transaction transaction(store_);
     const std::vector<StoredRun> runs = stored_runs(store_);
@@ -246,14 +250,14 @@ RunWriter::RunWriter(Store& store, const RunSpec& spec, const Session& session)
                                           "into a file of its own; use another file");
     // A store of identity version 1 holds the canonical text with the window (measure_steps)
     // and its hash: the same run over the same window.
-    const bool same_legacy = runs.size() == 1 && runs[0].run_id == spec.legacy_id() &&
-                             runs[0].canonical == spec.legacy_canonical();
+    const bool same_legacy = runs.size() == 1 && runs[0].run_id == row.legacy_run_id &&
+                             runs[0].canonical == row.legacy_canonical;
     if (runs.size() == 1 && !same_legacy && runs[0].canonical != canonical &&
         without_window(runs[0].canonical) == canonical)
       throw StoreError(store_.path(),
                        "holds this run (" + runs[0].run_id +
                            ") made by an older spinshear over another window (" +
-                           differences(runs[0].canonical, spec.legacy_canonical()) +
+                           differences(runs[0].canonical, row.legacy_canonical) +
                            "); such a store keeps no final state, so the run cannot grow: "
                            "delete the file to redo it, or use another file");
     if (runs.size() == 1 && !same_legacy &&
@@ -264,30 +268,24 @@ RunWriter::RunWriter(Store& store, const RunSpec& spec, const Session& session)
                                           differences(runs[0].canonical, canonical) +
                                           ": use another file, or delete this one to start over");
     if (runs.empty()) {
-      // The parameters' columns come from the registry, the bookkeeping ones are listed here.
-      std::vector<const Parameter*> columns;
-      std::set<std::string> seen;
-      for (const auto& p : parameters())
-        if (!p.column.empty() && seen.insert(p.column).second) columns.push_back(&p);
+      // The run's columns come from the caller, the bookkeeping ones are listed here.
       std::string names =
-          "run_id, canonical, N, nu, torque_given_as, status, code_version, host, started_at, "
-          "sessions, steps, wall_seconds";
-      std::string values = "?, ?, ?, ?, ?, ?, ?, ?, ?, 1, 0, 0";
-      for (const Parameter* p : columns) {
-        names += ", " + p->column;
+          "run_id, canonical, N, status, code_version, host, started_at, sessions, steps, "
+          "wall_seconds";
+      std::string values = "?, ?, ?, ?, ?, ?, ?, 1, 0, 0";
+      for (const auto& column : row.columns) {
+        names += ", " + column.first;
         values += ", ?";
       }
       Statement insert = store_.prepare("INSERT INTO runs (" + names + ") VALUES (" + values + ")");
       Binder put{insert};
       put(std::string_view(id))(std::string_view(canonical));
-      put(as_int(spec.scene.particle_count(), store_, "N"));
-      put(spec.scene.realised_nu());
-      put(std::string_view(spec.torque_form == TorqueForm::tau ? "tau" : "tau_scaled"));
+      put(as_int(row.particles, store_, "N"));
       put(to_string(RunStatus::running));
       put(std::string_view(session.code_version));
       put(std::string_view(session.host));
       put(std::string_view(utc_now()));
-      for (const Parameter* p : columns) bind_column(put, *p, p->stored(spec), store_);
+      for (const auto& [name, value] : row.columns) bind_column(put, name, value, store_);
       insert.run();
     } else if (!runs[0].complete()) {
       Statement update = store_.prepare(
@@ -565,8 +563,7 @@ void RunWriter::reopen_to_grow() {
   update_run_ = store_.prepare(kUpdateRun);
 }
 
-WindowVerdict window_verdict(Store& store, std::int64_t run, const RunSpec& spec) {
-  WindowVerdict v;
+StoredWindow stored_window(Store& store, std::int64_t run) {
   const bool grown_schema = has_column(store, "runs", "target_error");
   Statement s = store.prepare(std::string("SELECT measure_steps, ") +
                               (grown_schema ? "(SELECT count(*) FROM checkpoints AS c WHERE "
@@ -575,26 +572,10 @@ WindowVerdict window_verdict(Store& store, std::int64_t run, const RunSpec& spec
                               " FROM runs AS r WHERE r.run = ?");
   s.bind(1, run);
   if (!s.step()) throw StoreError(store.path(), "has no run " + std::to_string(run));
-  v.measured_steps = static_cast<std::uint64_t>(s.column_int(0));
-  v.can_grow = s.column_int(1) > 0;
-  const std::uint64_t minimum = spec.protocol.measure_steps;
-  const std::string measured = "measured " + std::to_string(v.measured_steps) + " steps";
-  if (!spec.target.active()) {
-    v.satisfied = v.measured_steps >= minimum;
-    v.reason =
-        measured + (v.satisfied ? ", " : " of the ") + std::to_string(minimum) + " steps asked";
-    return v;
-  }
-  if (v.measured_steps < minimum) {
-    v.reason = measured + ", less than the minimum of " + std::to_string(minimum);
-    return v;
-  }
-  const std::vector<TargetProgress> progress =
-      target_progress(load_summary(store, run), spec.target.relative_error);
-  v.satisfied = all_met(progress) || v.measured_steps >= spec.target.max_measure_steps;
-  v.reason = measured + " (cap " + std::to_string(spec.target.max_measure_steps) +
-             "): " + progress_text(progress);
-  return v;
+  StoredWindow w;
+  w.measured_steps = static_cast<std::uint64_t>(s.column_int(0));
+  w.can_grow = s.column_int(1) > 0;
+  return w;
 }
 
 void RunWriter::mark_failed(const std::string& error) noexcept {

@@ -288,7 +288,7 @@ TEST(StoreLock, ACompleteRunIsNeverMarkedFailed) {
   const auto file = dir / "run.sqlite";
   const RunSpec spec = testing::small_spec(0.2);
   Store store(file);
-  RunWriter late(store, spec);
+  RunWriter late(store, run_row(spec));
   ASSERT_EQ(execute_run(spec, file).outcome, RunOutcome::completed);
   late.mark_failed("UNIQUE constraint failed: samples.run, samples.step");
   EXPECT_EQ(scalar(file, "SELECT status || '|' || coalesce(error, '') FROM runs"), "complete|");

@@ -17,6 +17,7 @@
 #include "../support/process.hpp"
 #include "../support/temp_dir.hpp"
 #include "spinshear/runner/execute_run.hpp"
+#include "spinshear/runner/run_row.hpp"
 #include "spinshear/schema/run_spec.hpp"
 #include "spinshear/schema/store.hpp"
 
@@ -24,6 +25,7 @@ namespace spinshear::schema {
 // Running a run is the runner's job; the store's tests run some to have stores to test.
 using runner::execute_run;
 using runner::ExecuteOptions;
+using runner::run_row;
 using runner::RunOutcome;
 using runner::RunProgress;
 using runner::RunResult;

@@ -41,7 +41,7 @@ TEST(Views, ThetaAndBetaAreDefinedOrNullNeverNaN) {
   const auto file = dir / "synthetic.sqlite";
   {
     Store store(file);
-    RunWriter writer(store, testing::small_spec());
+    RunWriter writer(store, run_row(testing::small_spec()));
     RecordBuffer buffer;
     buffer.on_collision(collision(0, 100, 1.0, 1.0, -0.5));   // ϑ = π/4, β = 0.5
     buffer.on_collision(collision(2, 101, 2.0, -1.0, 0.25));  // ϑ = atan(1/2), β = 0.25

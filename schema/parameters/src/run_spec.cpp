@@ -5,7 +5,6 @@
 #include <cmath>
 #include <limits>
 #include <map>
-#include <sstream>
 
 #include "spinshear/schema/parameters.hpp"
 
@@ -30,14 +29,6 @@ std::string RunSpec::id() const {
 
 std::string RunSpec::legacy_id() const {
   return identity_hash(legacy_canonical());
-}
-
-std::string without_window(const std::string& canonical) {
-  std::string text;
-  std::istringstream lines(canonical);
-  for (std::string line; std::getline(lines, line);)
-    if (!line.starts_with("measure_steps=")) text += line + "\n";
-  return text;
 }
 
 std::string identity_hash(const std::string& canonical) {

@@ -7,11 +7,12 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <utility>
+#include <variant>
 #include <vector>
 
 #include "spinshear/engine/collision.hpp"
 #include "spinshear/engine/measurement.hpp"
-#include "spinshear/schema/run_spec.hpp"
 #include "spinshear/schema/store.hpp"
 
 namespace spinshear::schema {
@@ -55,6 +56,29 @@ RunStatus parse_run_status(std::string_view text, const std::filesystem::path& f
 /// How many runs of the store have this status.
 std::int64_t count_runs(Store& store, RunStatus status);
 
+/// A value of a column of `runs`: NULL, a real, an integer (an unsigned count is checked to fit
+/// SQLite's signed 64-bit INTEGER) or text.
+using ColumnValue = std::variant<std::monostate, double, std::int64_t, std::uint64_t, std::string>;
+
+/// A run as the store registers it: its identity and its row of `runs`, made by the caller from
+/// the run's specification and the parameter registry (runner/run_row.hpp), so the store knows
+/// no parameter by name beyond its own bookkeeping.
+struct RunRow {
+  std::string run_id, canonical;
+  /// The same run in identity version 1 (docs/schema.md): a store made then holds these.
+  std::string legacy_run_id, legacy_canonical;
+  std::uint64_t particles = 0;  ///< N
+  /// The columns beyond the bookkeeping ones, by name (the registry's, the realised nu, ...).
+  std::vector<std::pair<std::string, ColumnValue>> columns;
+  /// A targeted window's target (runs.target_error) and cap; "" and 0 for a fixed window.
+  std::string target_error;
+  std::uint64_t max_measure_steps = 0;
+};
+
+/// A canonical text without its line measure_steps=N: identity version 1 as version 2 (the
+/// text of version 2 unchanged).
+std::string without_window(const std::string& canonical);
+
 /// A run's row of the `runs` table (the bookkeeping part).
 struct StoredRun {
   std::int64_t run = 0;  ///< the row's key inside this file
@@ -85,11 +109,11 @@ struct Progress {
 
 class RunWriter {
  public:
-  /// Opens `spec`'s run in `store`: registers it (status running) when the file holds no run,
+  /// Opens `row`'s run in `store`: registers it (status running) when the file holds no run,
   /// or takes it up for another session. Throws StoreError naming the file when it holds
   /// another run (listing the parameters that differ) or more than one run. A complete run is
   /// not touched: stored().complete() tells, and nothing may be written then.
-  RunWriter(Store& store, const RunSpec& spec, const Session& session = this_session());
+  RunWriter(Store& store, const RunRow& row, const Session& session = this_session());
 
   const StoredRun& stored() const { return stored_; }
   std::int64_t run() const { return stored_.run; }
@@ -131,7 +155,7 @@ class RunWriter {
   Store& store_;
   StoredRun stored_;
   std::uint64_t particles_ = 0;
-  std::string target_;  ///< target_text of the spec ("" for a fixed window)
+  std::string target_;  ///< the row's target_error ("" for a fixed window)
   std::uint64_t max_measure_steps_ = 0;
   Statement insert_collision_, insert_collisions_, insert_sample_, update_run_;
   std::int64_t last_collision_id_ = 0;
@@ -139,15 +163,13 @@ class RunWriter {
   std::uint64_t collisions_written_ = 0, samples_written_ = 0, commits_ = 0;
 };
 
-/// Whether a complete run holds the window `spec` asks for: a fixed window at least as long,
-/// or a targeted one whose stored summary meets every target (or that reached the cap).
-struct WindowVerdict {
-  bool satisfied = false;
+/// The window a complete run holds (runner/run_row.hpp judges it against a spec).
+struct StoredWindow {
+  std::uint64_t measured_steps = 0;  ///< runs.measure_steps
   bool can_grow = false;             ///< the store keeps the final state a run grows from
-  std::uint64_t measured_steps = 0;  ///< the window the store holds
-  std::string reason;                ///< "measured 2000 steps, 4000 asked" etc.
 };
-WindowVerdict window_verdict(Store& store, std::int64_t run, const RunSpec& spec);
+/// Throws StoreError naming the file when it has no run `run`.
+StoredWindow stored_window(Store& store, std::int64_t run);
 
 /// The summary of a complete run as stored: observables, g0, profiles and g(r).
 engine::Summary load_summary(Store& store, std::int64_t run);

@@ -82,9 +82,6 @@ struct RunSpec {
 
 /// 16 hex digits of a 64-bit FNV-1a hash of a canonical text.
 std::string identity_hash(const std::string& canonical);
-/// A canonical text without its line measure_steps=N: identity version 1 as version 2 (the
-/// text of version 2 unchanged).
-std::string without_window(const std::string& canonical);
 
 /// Throws engine::SceneError naming the parameter and its allowed range.
 void validate(const RunSpec& spec);
