@@ -26,8 +26,6 @@ add_library(spinshear_analysis
   src/figures/figure7_dissipation.cpp
   src/figures/figure8_kanatani.cpp
   src/figures/figure9_structure.cpp
-  src/cost_report.cpp
-  src/accuracy_model.cpp
   src/plots.cpp
 )
 target_include_directories(spinshear_analysis PUBLIC include)
@@ -35,3 +33,6 @@ target_link_libraries(spinshear_analysis
   PUBLIC spinshear_engine spinshear_schema
   PRIVATE GSL::gsl NLopt::nlopt fmt::fmt tomlplusplus::tomlplusplus spinshear_version
           spinshear_warnings)
+
+# The planning room above the runner and this library (docs/architecture.md).
+add_subdirectory(planning)

@@ -6,7 +6,7 @@ add_executable(spinshear
   spinshear/simulate_command.cpp
   spinshear/plan_command.cpp
   spinshear/plan_disk.cpp
-  spinshear/plan_tolerance.cpp
+  spinshear/plan_tolerance_output.cpp
   spinshear/run_command.cpp
   spinshear/run_one_command.cpp
   spinshear/status_command.cpp
@@ -17,7 +17,7 @@ add_executable(spinshear
   spinshear/export_command.cpp
   spinshear/summary_output.cpp
 )
-target_link_libraries(spinshear PRIVATE spinshear_engine spinshear_schema spinshear_runner spinshear_analysis spinshear_version CLI11::CLI11 nlohmann_json::nlohmann_json
+target_link_libraries(spinshear PRIVATE spinshear_engine spinshear_schema spinshear_runner spinshear_analysis spinshear_planning spinshear_version CLI11::CLI11 nlohmann_json::nlohmann_json
   fmt::fmt spinshear_warnings)
 set_target_properties(spinshear PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 install(TARGETS spinshear RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -6,7 +6,6 @@ add_library(spinshear_runner
   src/campaign_grid.cpp
   src/campaign_settings.cpp
   src/diagnostics.cpp
-  src/cost.cpp
   src/campaign_dir.cpp
   src/subprocess.cpp
   src/run_one.cpp
@@ -17,7 +16,6 @@ add_library(spinshear_runner
   src/local_backend.cpp
   src/slurm_backend.cpp
   src/merge_runs.cpp
-  src/disk_estimate.cpp
 )
 target_include_directories(spinshear_runner PUBLIC include)
 target_link_libraries(spinshear_runner PUBLIC spinshear_schema spinshear_parameters spinshear_interchange PRIVATE tomlplusplus::tomlplusplus

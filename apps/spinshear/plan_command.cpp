@@ -14,9 +14,9 @@
 
 #include "commands.hpp"
 #include "plan_disk.hpp"
-#include "plan_tolerance.hpp"
+#include "plan_tolerance_output.hpp"
+#include "spinshear/planning/cost.hpp"
 #include "spinshear/runner/campaign.hpp"
-#include "spinshear/runner/cost.hpp"
 #include "spinshear/schema/parameters.hpp"
 
 namespace spinshear::apps {
@@ -53,7 +53,7 @@ struct GridTotals {
 };
 
 std::map<std::string, GridTotals> totals_by_grid(const runner::Campaign& c,
-                                                 const runner::CostModel& cost) {
+                                                 const planning::CostModel& cost) {
   std::map<std::string, GridTotals> totals;
   for (const auto& run : c.runs) {
     auto& t = totals[run.grid];
@@ -64,7 +64,7 @@ std::map<std::string, GridTotals> totals_by_grid(const runner::Campaign& c,
   return totals;
 }
 
-nlohmann::json plan_json(const runner::Campaign& c, const runner::CostModel& cost) {
+nlohmann::json plan_json(const runner::Campaign& c, const planning::CostModel& cost) {
   nlohmann::json out;
   out["campaign"] = {{"name", c.name}, {"file", c.file},         {"description", c.description},
                      {"seed", c.seed}, {"replicas", c.replicas}, {"grids", c.grids}};
@@ -156,7 +156,7 @@ nlohmann::json plan_json(const runner::Campaign& c, const runner::CostModel& cos
   return out;
 }
 
-void print_plan(std::ostream& out, const runner::Campaign& c, const runner::CostModel& cost,
+void print_plan(std::ostream& out, const runner::Campaign& c, const planning::CostModel& cost,
                 bool summary) {
   out << "campaign " << c.name << " (" << c.file << "): " << c.runs.size() << " runs, seed "
       << c.seed << ", " << c.replicas << (c.replicas == 1 ? " replica" : " replicas") << "\n";
@@ -242,9 +242,9 @@ void run_plan(const PlanOptions& o) {
     if (given) throw CLI::ValidationError(name, "goes with --tolerance");
   if (o.rate && !(*o.rate > 0.0))
     throw CLI::ValidationError("--rate", "must be > 0 particle-steps/s");
-  const runner::CostModel cost =
-      o.rate ? runner::CostModel::fixed(*o.rate)
-             : runner::calibrate(campaign, runner::CalibrationOptions{o.calibration_seconds});
+  const planning::CostModel cost =
+      o.rate ? planning::CostModel::fixed(*o.rate)
+             : planning::calibrate(campaign, planning::CalibrationOptions{o.calibration_seconds});
   if (o.json) {
     nlohmann::json plan = plan_json(campaign, cost);
     plan["disk"] = disk_plan_json(campaign);

@@ -4,30 +4,30 @@
 
 #include <algorithm>
 
-#include "spinshear/runner/disk_estimate.hpp"
+#include "spinshear/planning/disk_estimate.hpp"
 #include "spinshear/schema/parameters.hpp"
 
 namespace spinshear::apps {
 
 void print_disk_plan(std::ostream& out, const runner::Campaign& campaign) {
-  const runner::DiskEstimate total = runner::estimate_disk(campaign);
+  const planning::DiskEstimate total = planning::estimate_disk(campaign);
   double largest = 0;
   for (const auto& run : campaign.runs)
-    largest = std::max(largest, runner::estimate_disk(run).run_store_bytes);
+    largest = std::max(largest, planning::estimate_disk(run).run_store_bytes);
   out << fmt::format(
       "\ndisk: about {} in the run stores (the largest {}), {} more in the merged "
       "campaign.sqlite ({:.3g} collisions, {:.3g} samples; {:.0f} B a collision in a store, "
       "{:.0f} B more merged; `merge --prune` removes the stores once merged)\n",
       schema::memory_text(total.run_store_bytes), schema::memory_text(largest),
       schema::memory_text(total.merged_bytes), total.collisions, total.samples,
-      runner::kBytesPerCollision, runner::kIndexBytesPerCollision);
+      planning::kBytesPerCollision, planning::kIndexBytesPerCollision);
 }
 
 nlohmann::json disk_plan_json(const runner::Campaign& campaign) {
-  const runner::DiskEstimate total = runner::estimate_disk(campaign);
+  const planning::DiskEstimate total = planning::estimate_disk(campaign);
   nlohmann::json runs = nlohmann::json::array();
   for (const auto& run : campaign.runs) {
-    const runner::DiskEstimate e = runner::estimate_disk(run);
+    const planning::DiskEstimate e = planning::estimate_disk(run);
     runs.push_back({{"id", run.id()},
                     {"collisions", e.collisions},
                     {"samples", e.samples},
@@ -39,9 +39,9 @@ nlohmann::json disk_plan_json(const runner::Campaign& campaign) {
           {"samples", total.samples},
           {"run_stores_bytes", total.run_store_bytes},
           {"campaign_database_bytes", total.merged_bytes},
-          {"bytes_per_collision", runner::kBytesPerCollision},
-          {"index_bytes_per_collision", runner::kIndexBytesPerCollision},
-          {"bytes_per_sample", runner::kBytesPerSample}};
+          {"bytes_per_collision", planning::kBytesPerCollision},
+          {"index_bytes_per_collision", planning::kIndexBytesPerCollision},
+          {"bytes_per_sample", planning::kBytesPerSample}};
 }
 
 }  // namespace spinshear::apps

@@ -1,6 +1,6 @@
 #pragma once
 // The disk part of `spinshear plan`: each run's store and the campaign's total
-// (runner/disk_estimate.hpp), printed after the cost table and under "disk" in the JSON.
+// (planning/disk_estimate.hpp), printed after the cost table and under "disk" in the JSON.
 #include <nlohmann/json.hpp>
 #include <ostream>
 

@@ -11,8 +11,8 @@
 #include <vector>
 
 #include "commands.hpp"
-#include "spinshear/analysis/accuracy_model.hpp"
-#include "spinshear/analysis/cost_report.hpp"
+#include "spinshear/planning/accuracy_model.hpp"
+#include "spinshear/planning/cost_report.hpp"
 
 namespace spinshear::apps {
 
@@ -47,19 +47,19 @@ void run_cost_report(const ReportOptions& o) {
   const analysis::Campaign campaign = analysis::load_campaign(files);
   for (const auto& notice : campaign.notices)
     std::cerr << "spinshear report: note: " << notice << "\n";
-  const analysis::CostReport report = analysis::cost_report(campaign);
+  const planning::CostReport report = planning::cost_report(campaign);
   std::string markdown =
-      analysis::cost_markdown(report, o.machine.empty() ? this_machine() : o.machine);
+      planning::cost_markdown(report, o.machine.empty() ? this_machine() : o.machine);
   // The error laws, when the campaign varies Δt, L and the window of a sheared state.
   const std::string source = files.size() == 1
                                  ? files.front().string()
                                  : std::to_string(files.size()) + " run stores in " +
                                        files.front().parent_path().parent_path().string();
-  std::optional<analysis::AccuracyModel> model;
+  std::optional<planning::AccuracyModel> model;
   try {
-    model = analysis::fit_accuracy_model(report, o.model_source.empty() ? source : o.model_source);
+    model = planning::fit_accuracy_model(report, o.model_source.empty() ? source : o.model_source);
     markdown += "\n### Error laws (the accuracy model of plan --tolerance)\n\n" +
-                analysis::accuracy_model_markdown(*model);
+                planning::accuracy_model_markdown(*model);
   } catch (const std::invalid_argument&) {
     if (!o.write_model.empty()) throw;
   }
@@ -78,19 +78,19 @@ void run_cost_report(const ReportOptions& o) {
   }
   if (!o.write_model.empty() && o.update_model) {
     // Read before the file is opened for writing: the states not measured here are kept.
-    const analysis::AccuracyModel old = analysis::read_accuracy_model(o.write_model);
-    model = analysis::update_accuracy_model(old, *model);
+    const planning::AccuracyModel old = planning::read_accuracy_model(o.write_model);
+    model = planning::update_accuracy_model(old, *model);
   }
   if (!o.write_model.empty()) {
     std::ofstream out(o.write_model);
     if (!out) throw std::runtime_error("cannot write " + o.write_model);
-    out << analysis::accuracy_model_toml(*model);
+    out << planning::accuracy_model_toml(*model);
     std::cerr << "spinshear report: wrote " << o.write_model << " (" << model->states.size()
               << " states)\n";
   }
   if (o.plot) {
     try {
-      std::cerr << "spinshear report: wrote " << analysis::plot_cost(report, o.out).string()
+      std::cerr << "spinshear report: wrote " << planning::plot_cost(report, o.out).string()
                 << "\n";
     } catch (const std::runtime_error& e) {
       std::cerr << "spinshear report: no picture: " << e.what() << "\n";

@@ -13,9 +13,9 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "spinshear/planning/cost.hpp"
 #include "spinshear/runner/campaign.hpp"
 #include "spinshear/runner/campaign_dir.hpp"
-#include "spinshear/runner/cost.hpp"
 #include "spinshear/runner/local_backend.hpp"
 #include "spinshear/runner/merge_runs.hpp"
 #include "spinshear/runner/run_one.hpp"
@@ -174,10 +174,10 @@ int run_locally(const RunOptions& o, const runner::Campaign& campaign,
   if (!o.executable.empty()) options.executable = o.executable;
   options.campaign_file = o.file;
   // The ETA's estimates: the plan's cost model, from a short calibration (a fifth of a second).
-  std::optional<runner::CostModel> cost;
+  std::optional<planning::CostModel> cost;
   if (!o.quiet) {
     try {
-      cost.emplace(runner::calibrate(campaign, runner::CalibrationOptions{0.2}));
+      cost.emplace(planning::calibrate(campaign, planning::CalibrationOptions{0.2}));
       options.estimated_seconds = [&cost](const runner::PlannedRun& run) {
         return cost->seconds(run);
       };

@@ -20,7 +20,7 @@ add_executable(analysis_tests
   structure_test.cpp
   restitution_test.cpp
 )
-target_link_libraries(analysis_tests PRIVATE spinshear_analysis spinshear_runner spinshear_schema spinshear_engine spinshear_version GSL::gsl
+target_link_libraries(analysis_tests PRIVATE spinshear_analysis spinshear_planning spinshear_runner spinshear_schema spinshear_engine spinshear_version GSL::gsl
   nlohmann_json::nlohmann_json GTest::gtest_main spinshear_warnings)
 target_compile_definitions(analysis_tests PRIVATE
   SPINSHEAR_BINARY="$<TARGET_FILE:spinshear>"

@@ -2,7 +2,7 @@
 // known exactly (a synthetic report), its file written and read back, and the planner on a
 // two-point campaign: a cheaper setting that honours the tolerance, and --write producing a
 // campaign file the reader accepts.
-#include "spinshear/analysis/accuracy_model.hpp"
+#include "spinshear/planning/accuracy_model.hpp"
 
 #include <gtest/gtest.h>
 
@@ -15,6 +15,8 @@
 
 namespace spinshear::analysis {
 namespace {
+
+using namespace planning;
 
 using testing::TempDir;
 

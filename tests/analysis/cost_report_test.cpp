@@ -1,6 +1,6 @@
 // The accuracy-versus-cost report on a small real campaign that varies Δt and the friction rule
 // around a baseline: series, references, relative errors, recommendations, and the CLI.
-#include "spinshear/analysis/cost_report.hpp"
+#include "spinshear/planning/cost_report.hpp"
 
 #include <gtest/gtest.h>
 
@@ -10,6 +10,8 @@
 
 namespace spinshear::analysis {
 namespace {
+
+using namespace planning;
 
 using testing::TempDir;
 

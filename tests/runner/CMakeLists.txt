@@ -16,7 +16,7 @@ add_executable(runner_tests
   grow_test.cpp
   grow_campaign_test.cpp
 )
-target_link_libraries(runner_tests PRIVATE spinshear_runner GTest::gtest_main
+target_link_libraries(runner_tests PRIVATE spinshear_runner spinshear_planning GTest::gtest_main
   nlohmann_json::nlohmann_json fmt::fmt spinshear_warnings)
 target_compile_definitions(runner_tests PRIVATE
   SPINSHEAR_CAMPAIGNS_DIR="${PROJECT_SOURCE_DIR}/campaigns"

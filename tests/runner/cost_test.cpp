@@ -1,5 +1,5 @@
 // Cost estimates: the measured speed is real and positive, and the model scales with N × steps.
-#include "spinshear/runner/cost.hpp"
+#include "spinshear/planning/cost.hpp"
 
 #include <gtest/gtest.h>
 #include <unistd.h>
@@ -10,6 +10,8 @@
 
 namespace spinshear::runner {
 namespace {
+
+using namespace planning;
 
 TEST(CostModel, InterpolatesLinearlyInNuAndIsFlatOutside) {
   RateMeasurement low, high;

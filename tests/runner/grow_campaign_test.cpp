@@ -7,8 +7,8 @@
 #include <tuple>
 
 #include "run_support.hpp"
+#include "spinshear/planning/disk_estimate.hpp"
 #include "spinshear/runner/campaign_dir.hpp"
-#include "spinshear/runner/disk_estimate.hpp"
 #include "spinshear/schema/run_spec.hpp"
 
 namespace spinshear::runner {

@@ -1,4 +1,4 @@
-#include "spinshear/analysis/cost_report.hpp"
+#include "spinshear/planning/cost_report.hpp"
 
 #include <fmt/format.h>
 
@@ -14,7 +14,9 @@
 #include "spinshear/analysis/run_points.hpp"
 #include "spinshear/analysis/series_analysis.hpp"
 
-namespace spinshear::analysis {
+namespace spinshear::planning {
+
+using namespace analysis;
 
 const char* name(Knob knob) {
   switch (knob) {
@@ -598,4 +600,4 @@ std::filesystem::path plot_cost(const CostReport& report, const std::filesystem:
   return png;
 }
 
-}  // namespace spinshear::analysis
+}  // namespace spinshear::planning

@@ -15,7 +15,7 @@
 #include "spinshear/analysis/campaign.hpp"
 #include "spinshear/analysis/figures.hpp"
 
-namespace spinshear::analysis {
+namespace spinshear::planning {
 
 enum class Knob { time_step, box, window, sampling, friction, warmup };
 const char* name(Knob knob);
@@ -37,33 +37,33 @@ double tolerance_of(Quantity quantity, double base);
 /// One run's value of `quantity` with its block-average standard error: the Bagnold value of
 /// σ_±, p, Φ, T_t (§6), g0 from g(r), and β_eff fitted to this run alone (§9; no error; none
 /// when the fit is pinned at β = ±1).
-Estimate measured(const RunRecord& run, Quantity quantity);
+analysis::Estimate measured(const analysis::RunRecord& run, Quantity quantity);
 
 /// The replicas of one knob value in one knob's series.
 struct CostPoint {
   Knob knob = Knob::time_step;
   double value = 0;  ///< Δt [t], L [a], window [strain or t], interval [steps], 0 capped / 1 sign
-  std::string value_text;              ///< e.g. "0.0025", "200", "sign"
-  bool reference = false;              ///< the knob's most accurate setting in this series
-  std::vector<const RunRecord*> runs;  ///< the replicas (at least one)
-  const RunRecord* run = nullptr;      ///< the first replica (its settings are the point's)
-  double particle_steps = 0;           ///< N × steps of one run
-  double cpu_seconds = 0;              ///< mean CPU seconds of one run (NaN when not stored)
-  double wall_seconds = 0;             ///< mean wall seconds of one run
+  std::string value_text;  ///< e.g. "0.0025", "200", "sign"
+  bool reference = false;  ///< the knob's most accurate setting in this series
+  std::vector<const analysis::RunRecord*> runs;  ///< the replicas (at least one)
+  const analysis::RunRecord* run = nullptr;  ///< the first replica (its settings are the point's)
+  double particle_steps = 0;                 ///< N × steps of one run
+  double cpu_seconds = 0;                    ///< mean CPU seconds of one run (NaN when not stored)
+  double wall_seconds = 0;                   ///< mean wall seconds of one run
   /// One quantity of the point.
   struct Compared {
-    Estimate value;  ///< replica mean, with the block-average error of that mean
+    analysis::Estimate value;  ///< replica mean, with the block-average error of that mean
     /// Standard deviation of the replicas' values (NaN below two replicas), relative to the
     /// reference's |x_ref|.
     double spread = std::numeric_limits<double>::quiet_NaN();
     /// (x − x_ref) / |x_ref| (signed; 0 for the reference itself), with `error` the noise of
     /// that difference: sqrt(se² + se_ref²) / |x_ref|, se the larger of the replicas' standard
     /// error (spread/√n) and the block-average error of the mean.
-    Estimate deviation;
+    analysis::Estimate deviation;
   };
   std::array<Compared, kQuantityCount> quantities;
   const Compared& operator[](Quantity q) const { return quantities[static_cast<std::size_t>(q)]; }
-  Estimate energy_balance;  ///< |Φ − D| / D, replica mean
+  analysis::Estimate energy_balance;  ///< |Φ − D| / D, replica mean
 };
 
 struct CostSeries {
@@ -78,7 +78,7 @@ struct CostSeries {
 /// The settings of one state, grouped: what the model is fitted to.
 struct CostState {
   std::string state;
-  const RunRecord* example = nullptr;  ///< a run of the state (its ν, μ, γ̇, torque)
+  const analysis::RunRecord* example = nullptr;  ///< a run of the state (its ν, μ, γ̇, torque)
   std::vector<const CostSeries*> series;
 };
 
@@ -97,7 +97,7 @@ struct CostReport {
   std::vector<CostSeries> series;
   std::vector<Recommendation> recommendations;
   std::vector<std::string> notes;  ///< states or knobs that could not be compared, and why
-  Table table{"cost", "Accuracy versus cost per knob"};
+  analysis::Table table{"cost", "Accuracy versus cost per knob"};
   std::vector<CostState> states() const;
 };
 
@@ -107,7 +107,7 @@ struct CostReportOptions {
 
 /// Sorts the campaign's runs into knob series and compares them. Throws std::invalid_argument
 /// when no state has two settings that differ in one knob.
-CostReport cost_report(const Campaign& campaign, const CostReportOptions& options = {});
+CostReport cost_report(const analysis::Campaign& campaign, const CostReportOptions& options = {});
 
 /// Cost of a point: its CPU seconds when stored, otherwise its wall seconds.
 double cost_seconds(const CostPoint& point);
@@ -119,4 +119,4 @@ std::string cost_markdown(const CostReport& report, const std::string& machine);
 /// Writes `<directory>/cost_error_vs_seconds.gp` and runs gnuplot on it; returns the PNG path.
 std::filesystem::path plot_cost(const CostReport& report, const std::filesystem::path& directory);
 
-}  // namespace spinshear::analysis
+}  // namespace spinshear::planning

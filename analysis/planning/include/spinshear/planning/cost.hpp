@@ -13,7 +13,7 @@
 #include "spinshear/engine/scene.hpp"
 #include "spinshear/runner/campaign.hpp"
 
-namespace spinshear::runner {
+namespace spinshear::planning {
 
 /// One calibration at one density.
 struct RateMeasurement {
@@ -69,8 +69,8 @@ class CostModel {
   /// The set-up per disk [s], interpolated the same way.
   double setup_seconds_per_particle_at(double nu) const;
   /// Estimated wall-clock seconds of one run on one core.
-  double seconds(const PlannedRun& run) const;
-  double seconds(const Campaign& campaign) const;
+  double seconds(const runner::PlannedRun& run) const;
+  double seconds(const runner::Campaign& campaign) const;
   const std::vector<RateMeasurement>& measurements() const { return measurements_; }
   bool is_fixed() const { return fixed_; }
   /// Problems of the calibration that leave the estimate usable (e.g. a scene that failed to
@@ -78,7 +78,7 @@ class CostModel {
   const std::vector<std::string>& warnings() const { return warnings_; }
 
  private:
-  friend CostModel calibrate(const Campaign& campaign, const CalibrationOptions& options);
+  friend CostModel calibrate(const runner::Campaign& campaign, const CalibrationOptions& options);
   double interpolate(double nu, double (*value)(const RateMeasurement&)) const;
   std::vector<RateMeasurement> measurements_;  // sorted by ν
   bool fixed_ = false;
@@ -87,6 +87,6 @@ class CostModel {
 
 /// Measures the speeds at the campaign's densities (at most options.max_densities of them,
 /// spread over its range), each with measure_run on that density's most expensive run.
-CostModel calibrate(const Campaign& campaign, const CalibrationOptions& options = {});
+CostModel calibrate(const runner::Campaign& campaign, const CalibrationOptions& options = {});
 
-}  // namespace spinshear::runner
+}  // namespace spinshear::planning

@@ -1,25 +1,18 @@
-#include "plan_tolerance.hpp"
+#include "spinshear/planning/tolerance_plan.hpp"
 
 #include <fmt/format.h>
 
-#include <CLI/CLI.hpp>
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <map>
-#include <ostream>
 #include <set>
 #include <sstream>
 
 #include "spinshear/engine/protocol.hpp"
 
-namespace spinshear::apps {
+namespace spinshear::planning {
 
 namespace {
-
-using analysis::AccuracyModel;
-using analysis::ModelState;
-using analysis::Quantity;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
@@ -60,12 +53,6 @@ std::string number(double v, std::string_view format = "{:.4g}") {
   return fmt::format(fmt::runtime(format), v);
 }
 
-// "1 standard error", "1.5 standard errors".
-std::string standard_errors(double confidence) {
-  return number(confidence, "{:.3g}") +
-         (confidence == 1.0 ? " standard error" : " standard errors");
-}
-
 // The window rounded up to two significant digits: campaign files stay readable.
 double round_up(double w) {
   if (!(w > 0)) return w;
@@ -104,13 +91,12 @@ double worst(const std::vector<const ModelState*>& states, const std::vector<Qua
   double w = kNaN;
   for (const ModelState* state : states)
     for (Quantity q : quantities) {
-      const double e =
-          analysis::predicted_error(*state, q, s.dt, s.box, s.window, runs.of(q), confidence);
+      const double e = predicted_error(*state, q, s.dt, s.box, s.window, runs.of(q), confidence);
       if (!std::isfinite(e)) continue;
-      const double ratio = e / analysis::tolerance_of(q, tolerance);
+      const double ratio = e / tolerance_of(q, tolerance);
       if (!(ratio <= w)) {
         w = ratio;
-        if (which) *which = analysis::name(q);
+        if (which) *which = name(q);
       }
     }
   return w;
@@ -118,23 +104,9 @@ double worst(const std::vector<const ModelState*>& states, const std::vector<Qua
 
 }  // namespace
 
-double parse_tolerance(const std::string& text) {
-  std::string t = text;
-  bool percent = !t.empty() && t.back() == '%';
-  if (percent) t.pop_back();
-  double v = 0;
-  std::size_t used = 0;
-  try {
-    v = std::stod(t, &used);
-  } catch (const std::exception&) {
-    used = 0;
-  }
-  if (used == 0 || used != t.size())
-    throw CLI::ValidationError("--tolerance", "'" + text + "' is not a number (e.g. 5% or 0.05)");
-  if (percent) v /= 100.0;
-  if (!(v > 0.0 && v < 1.0))
-    throw CLI::ValidationError("--tolerance", "'" + text + "' must lie between 0 and 100 %");
-  return v;
+std::string standard_errors(double confidence) {
+  return number(confidence, "{:.3g}") +
+         (confidence == 1.0 ? " standard error" : " standard errors");
 }
 
 std::vector<ToleranceProposal> propose(const runner::Campaign& campaign, const AccuracyModel& model,
@@ -182,7 +154,7 @@ std::vector<ToleranceProposal> propose(const runner::Campaign& campaign, const A
     // for, so only Δt and L are chosen, by g0's laws.
     std::vector<Quantity> quantities;
     if (p.sheared)
-      quantities.assign(analysis::kQuantities.begin(), analysis::kQuantities.end());
+      quantities.assign(kQuantities.begin(), kQuantities.end());
     else
       quantities = {Quantity::g0};
 
@@ -236,8 +208,8 @@ std::vector<ToleranceProposal> propose(const runner::Campaign& campaign, const A
               const auto& law = (*state)[q];
               if (!law.compared) continue;
               // The two bias terms alone: the error of an infinite window.
-              const double bias = analysis::predicted_error(*state, q, dt, L, 1e300, 1.0);
-              const double room = analysis::tolerance_of(q, tolerance) - bias;
+              const double bias = predicted_error(*state, q, dt, L, 1e300, 1.0);
+              const double room = tolerance_of(q, tolerance) - bias;
               if (!(room > 0)) {
                 feasible = false;
                 continue;
@@ -327,81 +299,4 @@ std::string adjusted_campaign_text(const std::string& original,
   return out.str();
 }
 
-void plan_to_tolerance(std::ostream& out, const runner::Campaign& campaign,
-                       const ToleranceOptions& options) {
-  AccuracyModel model;
-  try {
-    model = analysis::read_accuracy_model(options.model);
-  } catch (const std::runtime_error& e) {
-    throw CLI::ValidationError("--model", e.what());
-  }
-  const std::vector<ToleranceProposal> proposals =
-      propose(campaign, model, options.tolerance, options.confidence);
-  out << "campaign " << campaign.name << " (" << campaign.file << ") to a tolerance of "
-      << number(100 * options.tolerance, "{:.3g}") << " % on sigma~+-, p~, Phi~, T~, g0 ("
-      << number(200 * options.tolerance, "{:.3g}") << " % on beta_eff), by the accuracy model "
-      << options.model.string() << ", its statistical error at "
-      << standard_errors(options.confidence) << ":\n";
-  if (!options.summary) {
-    out << fmt::format(
-        "\n{:<16} {:>5} {:>4} {:>7} {:>2} | {:>6} {:>5} {:>5} {:>6} {:>8} {:>5} | {:>6} {:>5} "
-        "{:>5} {:>6} {:>8} {:>5} {}\n",
-        "grid", "nu", "mu", "tau/gd2", "R", "dt", "L", "warm", "window", "CPU s", "err", "dt", "L",
-        "warm", "window", "CPU s", "err", "worst / note");
-    out << std::string(16 + 6 + 5 + 8 + 3, ' ') << "| the file's settings" << std::string(18, ' ')
-        << "| proposed\n";
-  }
-  double file_total = 0, total = 0, file_ps = 0, ps = 0;
-  std::size_t changed = 0;
-  for (const ToleranceProposal& p : proposals) {
-    file_total += p.file_seconds;
-    total += p.seconds;
-    file_ps += p.file_particle_steps;
-    ps += p.particle_steps;
-    const engine::Scene& scene = p.run->spec.scene;
-    const double to_window = p.sheared ? scene.dt * scene.gamma_dot : scene.dt;
-    const auto& protocol = p.run->spec.protocol;
-    // A window that differs by less than a step is the same (windows are whole steps).
-    if (p.covered &&
-        (p.dt != scene.dt || p.box != scene.box ||
-         std::abs(p.window - static_cast<double>(protocol.measure_steps) * to_window) > to_window))
-      ++changed;
-    if (options.summary) continue;
-    const double ts = p.run->spec.tau_scaled();
-    auto err = [](double w) { return std::isfinite(w) ? number(100 * w, "{:.0f}%") : "-"; };
-    out << fmt::format(
-        "{:<16.16} {:>5.3g} {:>4.2g} {:>7} {:>2} | {:>6.4g} {:>5.4g} {:>5.3g} {:>6.3g} {:>8.3g} "
-        "{:>5} | {:>6.4g} {:>5.4g} {:>5.3g} {:>6.3g} {:>8.3g} {:>5} {}\n",
-        p.run->grid, scene.nu, scene.mu, std::isfinite(ts) ? number(ts, "{:.3g}") : "-", p.replicas,
-        scene.dt, scene.box, static_cast<double>(protocol.warmup_steps) * to_window,
-        static_cast<double>(protocol.measure_steps) * to_window, p.file_seconds,
-        err(p.file_worst_error), p.dt, p.box, p.warmup, p.window, p.seconds, err(p.worst_error),
-        p.note.empty() ? p.worst_quantity : p.note);
-  }
-  out << "\n(err: the largest predicted error / its tolerance over the quantities and the model "
-         "states of the point;\n windows in strain, in time when gamma_dot = 0; CPU s of all "
-         "replicas at the model's measured CPU s per particle-step)\n";
-  out << fmt::format(
-      "\n{} grid points, {} changed. The file's settings: {:.3g} particle-steps, {:.3g} CPU h "
-      "({:.3g} h on 2 cores).\nProposed: {:.3g} particle-steps, {:.3g} CPU h ({:.3g} h on 2 "
-      "cores): {:.2g} x cheaper.\n",
-      proposals.size(), changed, file_ps, file_total / 3600, file_total / 7200, ps, total / 3600,
-      total / 7200, total > 0 ? file_total / total : 0.0);
-  if (!options.write.empty()) {
-    std::ifstream original_file(campaign.file);
-    if (!original_file) throw std::runtime_error("cannot read " + campaign.file);
-    std::stringstream original;
-    original << original_file.rdbuf();
-    const std::string text = adjusted_campaign_text(
-        original.str(), proposals, options.write.stem().string(), options.tolerance,
-        options.confidence, options.model.filename().string());
-    // Read back before it is written: the file must be a campaign the reader accepts.
-    runner::parse_campaign(text, options.write.string());
-    std::ofstream written(options.write);
-    if (!written) throw std::runtime_error("cannot write " + options.write.string());
-    written << text;
-    out << "wrote " << options.write.string() << "\n";
-  }
-}
-
-}  // namespace spinshear::apps
+}  // namespace spinshear::planning

@@ -18,9 +18,9 @@
 #include <string>
 #include <vector>
 
-#include "spinshear/analysis/cost_report.hpp"
+#include "spinshear/planning/cost_report.hpp"
 
-namespace spinshear::analysis {
+namespace spinshear::planning {
 
 struct ErrorLaw {
   bool compared = false;     ///< false: q is zero at this state (σ̃_− without torque), no law
@@ -82,4 +82,4 @@ AccuracyModel read_accuracy_model(const std::filesystem::path& file);
 /// The law table of the model as Markdown (docs/accuracy.md).
 std::string accuracy_model_markdown(const AccuracyModel& model);
 
-}  // namespace spinshear::analysis
+}  // namespace spinshear::planning

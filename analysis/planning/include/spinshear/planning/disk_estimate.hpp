@@ -8,7 +8,7 @@
 
 #include "spinshear/runner/campaign.hpp"
 
-namespace spinshear::runner {
+namespace spinshear::planning {
 
 /// Bytes of one row or state in a run's store (dbstat, pages included).
 inline constexpr double kBytesPerCollision = 117.0;        ///< collisions table
@@ -33,7 +33,7 @@ struct DiskEstimate {
 /// A run's store: a targeted window counts with its cap (the most it may measure). A window
 /// without shear (γ̇ = 0) has no strain: its collisions are estimated as at one strain per
 /// 1000 t_col (γ̇ = 1e-3).
-DiskEstimate estimate_disk(const PlannedRun& run);
-DiskEstimate estimate_disk(const Campaign& campaign);
+DiskEstimate estimate_disk(const runner::PlannedRun& run);
+DiskEstimate estimate_disk(const runner::Campaign& campaign);
 
-}  // namespace spinshear::runner
+}  // namespace spinshear::planning

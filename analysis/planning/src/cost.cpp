@@ -1,4 +1,4 @@
-#include "spinshear/runner/cost.hpp"
+#include "spinshear/planning/cost.hpp"
 
 #include <unistd.h>
 
@@ -15,7 +15,14 @@
 #include "spinshear/runner/execute_run.hpp"
 #include "spinshear/runner/start_simulation.hpp"
 
-namespace spinshear::runner {
+namespace spinshear::planning {
+
+using runner::Campaign;
+using runner::execute_run;
+using runner::ExecuteOptions;
+using runner::PlannedRun;
+using runner::RunResult;
+using runner::start_simulation;
 
 namespace {
 constexpr double kSmallBoxDensity = 0.8;
@@ -284,4 +291,4 @@ CostModel calibrate(const Campaign& campaign, const CalibrationOptions& options)
   return model;
 }
 
-}  // namespace spinshear::runner
+}  // namespace spinshear::planning

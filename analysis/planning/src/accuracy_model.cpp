@@ -1,4 +1,4 @@
-#include "spinshear/analysis/accuracy_model.hpp"
+#include "spinshear/planning/accuracy_model.hpp"
 
 #include <fmt/format.h>
 #include <toml++/toml.h>
@@ -11,7 +11,9 @@
 #include <stdexcept>
 #include <tuple>
 
-namespace spinshear::analysis {
+namespace spinshear::planning {
+
+using namespace analysis;
 
 namespace {
 
@@ -434,4 +436,4 @@ std::string accuracy_model_markdown(const AccuracyModel& model) {
   return md.str();
 }
 
-}  // namespace spinshear::analysis
+}  // namespace spinshear::planning

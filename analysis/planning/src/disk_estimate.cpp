@@ -1,10 +1,13 @@
-#include "spinshear/runner/disk_estimate.hpp"
+#include "spinshear/planning/disk_estimate.hpp"
 
 #include <array>
 #include <cmath>
 #include <utility>
 
-namespace spinshear::runner {
+namespace spinshear::planning {
+
+using runner::Campaign;
+using runner::PlannedRun;
 
 namespace {
 // (ν, collisions per disk per unit strain): simulate --record collisions, L = 30-60, γ̇ = 2e-3
@@ -57,4 +60,4 @@ DiskEstimate estimate_disk(const Campaign& campaign) {
   return total;
 }
 
-}  // namespace spinshear::runner
+}  // namespace spinshear::planning
