@@ -22,7 +22,7 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 # fmt formats the numbers of tables, messages and ids everywhere but in the engine.
 find_package(fmt REQUIRED)
 
-# The libraries in data-flow order (design.md), then the executable.
+# The libraries in data-flow order (architecture.md), then the executable.
 foreach(component engine schema runner analysis apps)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${component}/CMakeLists.txt)
     add_subdirectory(${component})

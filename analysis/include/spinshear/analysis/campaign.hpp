@@ -1,6 +1,6 @@
 #pragma once
-// The read side of the stores (design.md: analysis uses the schema, read side only). Loads every
-// complete run of one or more run stores or merged campaign databases (same schema, one or many
+// The read side of the stores (architecture.md: analysis reads the store). Loads every complete
+// run of one or more run stores or merged campaign databases (same schema, one or many
 // runs per file) through SQL, without re-simulating anything: the run's parameters, its block
 // averages (raw and in Bagnold units, from the view summaries_bagnold), g0 refitted from the
 // pair_distribution table, and the per-run sums of its collision statistics (physics.md §6–8).

@@ -1,9 +1,9 @@
 #pragma once
-// Pictures of the figures with gnuplot (design.md: analysis owns "figure tables and plots"). The
-// renderer draws any PlotSpec (plot_spec.hpp) and knows nothing about which figure it draws: each
-// figure's description builds its own spec from its tables. The gnuplot script is written next to
-// the picture with its data inline and a path relative to its own folder, so that it can be
-// edited and rerun by hand from there (`gnuplot figureN.gp`).
+// Pictures of the figures with gnuplot (architecture.md: analysis owns the figure tables and
+// their pictures). The renderer draws any PlotSpec (plot_spec.hpp) and knows nothing about which
+// figure it draws: each figure's description builds its own spec from its tables. The gnuplot
+// script is written next to the picture with its data inline and a path relative to its own folder,
+// so that it can be edited and rerun by hand from there (`gnuplot figureN.gp`).
 #include <filesystem>
 #include <optional>
 #include <string>

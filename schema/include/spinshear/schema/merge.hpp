@@ -1,5 +1,5 @@
 #pragma once
-// Merging run stores into one campaign database for SQL users (design.md: one file per run
+// Merging run stores into one campaign database for SQL users (architecture.md: one file per run
 // while running, `merge` builds one database). A run's rows get a new `run` key in the
 // campaign; its run_id stays its identity, so merging the same file twice adds nothing.
 #include <cstdint>

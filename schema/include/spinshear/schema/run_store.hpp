@@ -2,7 +2,7 @@
 // One run in a store: its row in `runs`, its records, checkpoints and summary. The writer
 // commits the records that arrived since the last commit together with the checkpoint that
 // follows them, in one transaction, so a killed run resumes from its last checkpoint and loses
-// or duplicates nothing (design.md, store principles).
+// or duplicates nothing (architecture.md, principles).
 #include <cstdint>
 #include <optional>
 #include <string>

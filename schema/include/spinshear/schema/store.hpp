@@ -1,5 +1,5 @@
 #pragma once
-// The SQLite store (design.md, store principles): one module opens, creates, migrates, writes
+// The SQLite store (architecture.md, principles): one module opens, creates, migrates, writes
 // and reads a spinshear store. Opening checks that the file is a spinshear store of a version
 // this build knows, migrates an older one in one transaction and refuses anything else before
 // writing a single byte, so a file that is not ours is left exactly as it was.

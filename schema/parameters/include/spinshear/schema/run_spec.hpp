@@ -1,7 +1,8 @@
 #pragma once
 // A run's full specification and its identity: a hash of the canonical parameters, so the
-// same run is recognised wherever and whenever it is asked for. It lives in the schema
-// because the store must refuse a file that belongs to another run (design.md).
+// same run is recognised wherever and whenever it is asked for. It lives with the parameter
+// registry, which makes the canonical text; the store receives the identity as text
+// (runner/run_row.hpp) and refuses a file that belongs to another run (architecture.md).
 #include <cstdint>
 #include <memory>
 #include <string>
