@@ -6,4 +6,4 @@ add_library(spinshear_interchange
   src/frame.cpp
 )
 target_include_directories(spinshear_interchange PUBLIC include)
-target_link_libraries(spinshear_interchange PUBLIC spinshear_engine PRIVATE fmt::fmt spinshear_warnings)
+target_link_libraries(spinshear_interchange PUBLIC spinshear_engine fmt::fmt PRIVATE spinshear_warnings)

@@ -5,6 +5,10 @@
 add_library(spinshear_parameters
   src/run_spec.cpp
   src/parameters.cpp
+  src/recording_parameters.cpp
+  src/parameter_values.cpp
+  src/resolve.cpp
+  src/memory_budget.cpp
   src/window_target.cpp
   src/nearest_name.cpp
   src/initial_state.cpp

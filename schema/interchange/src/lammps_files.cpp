@@ -15,19 +15,13 @@
 #include <vector>
 
 #include "spinshear/engine/scene.hpp"
+#include "spinshear/schema/numbers.hpp"
 
 namespace spinshear::schema {
 
 namespace {
 
 constexpr double kPi = 3.14159265358979323846;  // LAMMPS's MY_PI
-
-/// The shortest text that reads back as the same double.
-std::string exact(double value) {
-  char text[32];
-  const auto result = std::to_chars(text, text + sizeof text, value);
-  return std::string(text, result.ptr);
-}
 
 }  // namespace
 
@@ -53,22 +47,22 @@ void write_lammps_data(std::ostream& out, const Frame& frame, const std::string&
   const engine::Particles& p = frame.particles;
   const double length = frame.box;
   const double tilt = lammps_tilt(frame.offset, length);
-  const std::string density = exact(lammps_unit_mass_density());
-  const std::string diameter = exact(2.0 * engine::kRadius);
+  const std::string density = shortest(lammps_unit_mass_density());
+  const std::string diameter = shortest(2.0 * engine::kRadius);
   out << title << "\n\n"
       << p.size() << " atoms\n1 atom types\n\n"
-      << "0 " << exact(length) << " xlo xhi\n0 " << exact(length) << " ylo yhi\n"
+      << "0 " << shortest(length) << " xlo xhi\n0 " << shortest(length) << " ylo yhi\n"
       << "-0.5 0.5 zlo zhi\n";
-  if (tilt != 0.0) out << exact(tilt) << " 0 0 xy xz yz\n";
+  if (tilt != 0.0) out << shortest(tilt) << " 0 0 xy xz yz\n";
   out << "\nAtoms # sphere\n\n";
   for (std::size_t i = 0; i < p.size(); ++i)
     out << i + 1 << " 1 " << diameter << " " << density << " "
-        << exact(position_in_tilted_cell(p.x[i], p.y[i], tilt, length)) << " " << exact(p.y[i])
-        << " 0\n";
+        << shortest(position_in_tilted_cell(p.x[i], p.y[i], tilt, length)) << " "
+        << shortest(p.y[i]) << " 0\n";
   out << "\nVelocities\n\n";
   for (std::size_t i = 0; i < p.size(); ++i)
-    out << i + 1 << " " << exact(p.vx[i]) << " " << exact(p.vy[i]) << " 0 0 0 " << exact(p.omega[i])
-        << "\n";
+    out << i + 1 << " " << shortest(p.vx[i]) << " " << shortest(p.vy[i]) << " 0 0 0 "
+        << shortest(p.omega[i]) << "\n";
 }
 
 void write_lammps_dump(std::ostream& out, const Frame& frame, bool triclinic) {
@@ -79,35 +73,37 @@ void write_lammps_dump(std::ostream& out, const Frame& frame, bool triclinic) {
   if (triclinic) {
     // Dump bounds enclose the tilted cell: xlo + min(0, xy), xhi + max(0, xy).
     out << "ITEM: BOX BOUNDS xy xz yz pp pp pp\n"
-        << exact(std::min(0.0, tilt)) << " " << exact(length + std::max(0.0, tilt)) << " "
-        << exact(tilt) << "\n0 " << exact(length) << " 0\n-0.5 0.5 0\n";
+        << shortest(std::min(0.0, tilt)) << " " << shortest(length + std::max(0.0, tilt)) << " "
+        << shortest(tilt) << "\n0 " << shortest(length) << " 0\n-0.5 0.5 0\n";
   } else {
-    out << "ITEM: BOX BOUNDS pp pp pp\n0 " << exact(length) << "\n0 " << exact(length)
+    out << "ITEM: BOX BOUNDS pp pp pp\n0 " << shortest(length) << "\n0 " << shortest(length)
         << "\n-0.5 0.5\n";
   }
   out << "ITEM: ATOMS id type x y z vx vy vz omegaz radius\n";
-  const std::string radius = exact(engine::kRadius);
+  const std::string radius = shortest(engine::kRadius);
   for (std::size_t i = 0; i < p.size(); ++i)
-    out << i + 1 << " 1 " << exact(position_in_tilted_cell(p.x[i], p.y[i], tilt, length)) << " "
-        << exact(p.y[i]) << " 0 " << exact(p.vx[i]) << " " << exact(p.vy[i]) << " 0 "
-        << exact(p.omega[i]) << " " << radius << "\n";
+    out << i + 1 << " 1 " << shortest(position_in_tilted_cell(p.x[i], p.y[i], tilt, length)) << " "
+        << shortest(p.y[i]) << " 0 " << shortest(p.vx[i]) << " " << shortest(p.vy[i]) << " 0 "
+        << shortest(p.omega[i]) << " " << radius << "\n";
 }
 
 void write_extxyz(std::ostream& out, const Frame& frame) {
   const engine::Particles& p = frame.particles;
   const double length = frame.box;
   const double tilt = lammps_tilt(frame.offset, length);
-  const std::string l = exact(length);
+  const std::string l = shortest(length);
   out << p.size() << "\n"
-      << "Lattice=\"" << l << " 0 0 " << exact(tilt) << " " << l << " 0 0 0 2\" Origin=\"0 0 -1\" "
+      << "Lattice=\"" << l << " 0 0 " << shortest(tilt) << " " << l
+      << " 0 0 0 2\" Origin=\"0 0 -1\" "
       << "pbc=\"T T F\" Properties=species:S:1:pos:R:3:velo:R:3:radius:R:1:omegaz:R:1 "
-      << "step=" << frame.step << " Time=" << exact(frame.time) << " strain=" << exact(frame.strain)
-      << " lees_edwards_offset=" << exact(frame.offset) << "\n";
-  const std::string radius = exact(engine::kRadius);
+      << "step=" << frame.step << " Time=" << shortest(frame.time)
+      << " strain=" << shortest(frame.strain) << " lees_edwards_offset=" << shortest(frame.offset)
+      << "\n";
+  const std::string radius = shortest(engine::kRadius);
   for (std::size_t i = 0; i < p.size(); ++i)
-    out << "X " << exact(position_in_tilted_cell(p.x[i], p.y[i], tilt, length)) << " "
-        << exact(p.y[i]) << " 0 " << exact(p.vx[i]) << " " << exact(p.vy[i]) << " 0 " << radius
-        << " " << exact(p.omega[i]) << "\n";
+    out << "X " << shortest(position_in_tilted_cell(p.x[i], p.y[i], tilt, length)) << " "
+        << shortest(p.y[i]) << " 0 " << shortest(p.vx[i]) << " " << shortest(p.vy[i]) << " 0 "
+        << radius << " " << shortest(p.omega[i]) << "\n";
 }
 
 // ------------------------------------------------------------------------------------------
@@ -299,8 +295,8 @@ ImportedPacking read_lammps_data(const std::filesystem::path& file, double overl
   const double length = xhi - xlo;
   if (!(length > 0)) reader.fail(0, "xhi must be above xlo");
   if (yhi - ylo != length)
-    reader.fail(0, "the box is not square: xhi - xlo = " + exact(length) +
-                       ", yhi - ylo = " + exact(yhi - ylo) + " (spinshear shears an L x L box)");
+    reader.fail(0, "the box is not square: xhi - xlo = " + shortest(length) +
+                       ", yhi - ylo = " + shortest(yhi - ylo) + " (spinshear shears an L x L box)");
 
   // Sections.
   std::vector<AtomLine> atom_lines;
@@ -413,8 +409,8 @@ ImportedPacking read_lammps_data(const std::filesystem::path& file, double overl
   if (worst.overlap > overlap_tolerance) {
     auto id_at = [&](std::size_t sorted) { return std::next(index_of_id.begin(), sorted)->first; };
     reader.fail(0, "atoms " + std::to_string(id_at(worst.i)) + " and " +
-                       std::to_string(id_at(worst.j)) + " overlap by " + exact(worst.overlap) +
-                       " a, more than the tolerance of " + exact(overlap_tolerance) + " a");
+                       std::to_string(id_at(worst.j)) + " overlap by " + shortest(worst.overlap) +
+                       " a, more than the tolerance of " + shortest(overlap_tolerance) + " a");
   }
   return packing;
 }

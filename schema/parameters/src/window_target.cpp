@@ -9,16 +9,11 @@
 
 #include "spinshear/engine/scene.hpp"
 #include "spinshear/schema/nearest_name.hpp"
+#include "spinshear/schema/numbers.hpp"
 
 namespace spinshear::schema {
 
 namespace {
-
-std::string shortest(double value) {
-  char text[32];
-  const auto printed = std::to_chars(text, text + sizeof text, value);
-  return std::string(text, printed.ptr);
-}
 
 std::string trimmed(std::string_view text) {
   const auto first = text.find_first_not_of(" \t");

@@ -1,0 +1,32 @@
+#pragma once
+// The memory a scene needs, estimated before anything is allocated, and the limit it is held to
+// (the machine's memory, or --max-memory / a campaign's max_memory). Sizes print with
+// memory_text (schema/numbers.hpp).
+#include <string_view>
+
+#include "spinshear/schema/numbers.hpp"
+
+namespace spinshear::schema {
+
+/// What a scene needs in memory, estimated before anything is allocated (N from ν and L as a
+/// double, so that L = 1e308 gives N = inf and not an overflow).
+struct MemoryEstimate {
+  double particles = 0;  ///< ν L² / (π a²)
+  double bytes = 0;
+};
+/// Measured on the engine (peak RSS of simulate --db at L = 800 and 1600, ν = 0.1 and 0.7):
+/// about 80 B per disk and 12 B per a² of box for the engine, plus 510 B per disk while a
+/// store takes checkpoints, plus the profile bins; rounded up.
+inline constexpr double kBytesPerDisk = 600.0;
+inline constexpr double kBytesPerArea = 12.0;  ///< per a² of box (the cell lists)
+inline constexpr double kBytesPerProfileBin = 64.0;
+inline constexpr double kBaseBytes = 32.0 * 1024 * 1024;
+MemoryEstimate estimate_memory(double nu, double box, double profile_bin_width);
+
+/// The machine's memory (MemTotal of /proc/meminfo) in bytes; 0 when it cannot be read.
+double machine_memory_bytes();
+/// A size as given to --max-memory: a number of bytes with an optional K, M, G or T (powers of
+/// 1024). Throws engine::SceneError with key "max_memory".
+double parse_memory_size(std::string_view text);
+
+}  // namespace spinshear::schema

@@ -1,0 +1,58 @@
+// The memory a scene needs, estimated before anything is allocated, against the machine's
+// (or a given) limit.
+#include "spinshear/schema/memory_budget.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <string>
+
+#include "spinshear/engine/scene.hpp"
+
+namespace spinshear::schema {
+
+MemoryEstimate estimate_memory(double nu, double box, double profile_bin_width) {
+  MemoryEstimate e;
+  e.particles = nu * box * box / (M_PI * engine::kRadius * engine::kRadius);
+  const double bins = profile_bin_width > 0.0 ? box / profile_bin_width : 0.0;
+  e.bytes = kBaseBytes + kBytesPerDisk * e.particles + kBytesPerArea * box * box +
+            kBytesPerProfileBin * bins;
+  return e;
+}
+
+double machine_memory_bytes() {
+  std::FILE* file = std::fopen("/proc/meminfo", "r");
+  if (file == nullptr) return 0.0;
+  double kilobytes = 0.0;
+  char line[256];
+  while (std::fgets(line, sizeof line, file) != nullptr)
+    if (std::sscanf(line, "MemTotal: %lf kB", &kilobytes) == 1) break;
+  std::fclose(file);
+  return kilobytes * 1024.0;
+}
+
+double parse_memory_size(std::string_view text) {
+  const auto refuse_size = [&text](const std::string& why) {
+    throw engine::SceneError("max_memory",
+                             "max_memory must be a size in bytes, > 0, with an "
+                             "optional K, M, G or T (e.g. 64G), got '" +
+                                 std::string(text) + "'" + why);
+  };
+  if (text.empty()) refuse_size(" (an empty value)");
+  double factor = 1.0;
+  std::string_view number = text;
+  const char suffix = text.back();
+  const std::string suffixes = "KMGT";
+  if (const auto at = suffixes.find(suffix); at != std::string::npos) {
+    factor = std::pow(1024.0, static_cast<double>(at + 1));
+    number.remove_suffix(1);
+  }
+  double value = 0;
+  const auto parsed = std::from_chars(number.data(), number.data() + number.size(), value);
+  if (parsed.ec != std::errc() || parsed.ptr != number.data() + number.size() || number.empty())
+    refuse_size("");
+  if (!(std::isfinite(value) && value > 0.0)) refuse_size("");
+  return value * factor;
+}
+
+}  // namespace spinshear::schema
