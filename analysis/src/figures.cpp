@@ -12,6 +12,7 @@
 #include <stdexcept>
 
 #include "figures/figure_tools.hpp"
+#include "spinshear/schema/numbers.hpp"
 #include "spinshear/version.hpp"
 
 namespace spinshear::analysis {
@@ -19,10 +20,7 @@ namespace spinshear::analysis {
 namespace {
 
 using namespace figure_tools;
-
-std::string number_text(double x) {
-  return fmt::format("{:.10g}", x);
-}
+using schema::significant;
 
 }  // namespace
 
@@ -288,7 +286,7 @@ std::string csv_text(const Table& table, const std::vector<std::filesystem::path
       if (i) out << ",";
       const Cell& cell = row[i];
       if (const double* x = std::get_if<double>(&cell)) {
-        out << number_text(*x);
+        out << significant(*x, 10);
       } else if (const std::int64_t* n = std::get_if<std::int64_t>(&cell)) {
         out << *n;
       } else if (const std::string* s = std::get_if<std::string>(&cell)) {

@@ -10,9 +10,12 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "spinshear/schema/numbers.hpp"
+
 namespace spinshear::analysis {
 
 namespace fs = std::filesystem;
+using schema::significant;
 
 namespace {
 
@@ -42,10 +45,6 @@ std::string gp_lines(const std::vector<std::string>& lines) {
   return out + "\"";
 }
 
-std::string num(double x) {
-  return fmt::format("{:.10g}", x);
-}
-
 // Colour-blind safe palette (Okabe–Ito), 0 is black.
 std::string colour(int k) {
   static const char* palette[] = {"#0072B2", "#D55E00", "#009E73", "#CC79A7",
@@ -69,7 +68,8 @@ Size terminal_size(PictureFormat format, std::size_t rows, std::size_t columns) 
   const double r = static_cast<double>(rows), c = static_cast<double>(columns);
   // A single panel gets the width of one and a half, so that its title and legend fit.
   const double width = columns == 1 ? 1.5 : c;
-  if (format == PictureFormat::pdf) return {num(4.2 * width) + "in," + num(3.6 * r + 0.4) + "in"};
+  if (format == PictureFormat::pdf)
+    return {significant(4.2 * width, 10) + "in," + significant(3.6 * r + 0.4, 10) + "in"};
   return {std::to_string(static_cast<int>(640 * width)) + "," +
           std::to_string(static_cast<int>(540 * r + 50))};
 }
@@ -103,14 +103,14 @@ class Script {
     for (const PlotPoint& p : c.points) {
       if (!on_axis(p.x, panel.x) || !on_axis(p.y, panel.y)) continue;
       any = true;
-      block << num(p.x) << " " << num(p.y);
+      block << significant(p.x, 10) << " " << significant(p.y, 10);
       if (x_bars) {
         const auto [lo, hi] = bar_ends(p.x, p.x_error, panel.x);
-        block << " " << num(lo) << " " << num(hi);
+        block << " " << significant(lo, 10) << " " << significant(hi, 10);
       }
       if (y_bars) {
         const auto [lo, hi] = bar_ends(p.y, p.y_error, panel.y);
-        block << " " << num(lo) << " " << num(hi);
+        block << " " << significant(lo, 10) << " " << significant(hi, 10);
       }
       block << "\n";
     }
@@ -169,9 +169,10 @@ void axis_settings(Script& s, const PlotAxis& axis, const char* name) {
   s.line(std::string(axis.scale == AxisScale::log ? "set logscale " : "unset logscale ") + name);
   s.line(std::string("set format ") + name + " " +
          (axis.scale == AxisScale::log ? "'10^{%T}'" : "'% h'"));
-  s.line(std::string("set ") + name + "range [" + (axis.min ? num(*axis.min) : "*") + ":" +
-         (axis.max ? num(*axis.max) : "*") + "]");
-  s.line(std::string("set ") + name + "tics " + (axis.tic_step ? num(*axis.tic_step) : "autofreq"));
+  s.line(std::string("set ") + name + "range [" + (axis.min ? significant(*axis.min, 10) : "*") +
+         ":" + (axis.max ? significant(*axis.max, 10) : "*") + "]");
+  s.line(std::string("set ") + name + "tics " +
+         (axis.tic_step ? significant(*axis.tic_step, 10) : "autofreq"));
 }
 
 void panel_script(Script& s, const PlotPanel& panel) {

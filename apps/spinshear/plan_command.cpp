@@ -17,6 +17,7 @@
 #include "plan_tolerance_output.hpp"
 #include "spinshear/planning/cost.hpp"
 #include "spinshear/runner/campaign.hpp"
+#include "spinshear/schema/numbers.hpp"
 #include "spinshear/schema/parameters.hpp"
 
 namespace spinshear::apps {
@@ -35,13 +36,6 @@ struct PlanOptions {
   std::string model;
   std::string write;
 };
-
-std::string duration_text(double seconds) {
-  if (seconds < 120.0) return fmt::format("{:.2g} s", seconds);
-  if (seconds < 7200.0) return fmt::format("{:.3g} min", seconds / 60.0);
-  if (seconds < 2.0 * 86400.0) return fmt::format("{:.3g} h", seconds / 3600.0);
-  return fmt::format("{:.3g} d", seconds / 86400.0);
-}
 
 const char* form_name(schema::TorqueForm form) {
   return form == schema::TorqueForm::tau ? "tau" : "tau_scaled";
@@ -176,7 +170,7 @@ void print_plan(std::ostream& out, const runner::Campaign& c, const planning::Co
           "{:>10.3g} {:>10}\n",
           run.id(), run.grid, run.spec.replica, s.nu, s.mu, s.gamma_dot, s.tau, scaled, s.box,
           run.particle_count(), run.steps(), run.particle_steps(),
-          duration_text(cost.seconds(run)));
+          schema::duration_text(cost.seconds(run)));
     }
   }
   out << "\n";
@@ -191,7 +185,7 @@ void print_plan(std::ostream& out, const runner::Campaign& c, const planning::Co
   }
   const double seconds = cost.seconds(c);
   out << fmt::format("{:<22} {:>6} {:>16.3g} {:>18.3g}  ({} on one core)\n", "total", c.runs.size(),
-                     c.particle_steps(), seconds / 3600.0, duration_text(seconds))
+                     c.particle_steps(), seconds / 3600.0, schema::duration_text(seconds))
       << "\n";
   if (cost.is_fixed()) {
     out << fmt::format(

@@ -10,20 +10,15 @@
 
 #include "spinshear/planning/accuracy_model.hpp"
 #include "spinshear/planning/tolerance_plan.hpp"
+#include "spinshear/schema/numbers.hpp"
 
 namespace spinshear::apps {
 
 using planning::AccuracyModel;
 using planning::standard_errors;
 using planning::ToleranceProposal;
-
-namespace {
-
-std::string number(double v, std::string_view format) {
-  return fmt::format(fmt::runtime(format), v);
-}
-
-}  // namespace
+using schema::fixed;
+using schema::significant;
 
 double parse_tolerance(const std::string& text) {
   std::string t = text;
@@ -55,8 +50,8 @@ void plan_to_tolerance(std::ostream& out, const runner::Campaign& campaign,
   const std::vector<ToleranceProposal> proposals =
       planning::propose(campaign, model, options.tolerance, options.confidence);
   out << "campaign " << campaign.name << " (" << campaign.file << ") to a tolerance of "
-      << number(100 * options.tolerance, "{:.3g}") << " % on sigma~+-, p~, Phi~, T~, g0 ("
-      << number(200 * options.tolerance, "{:.3g}") << " % on beta_eff), by the accuracy model "
+      << significant(100 * options.tolerance, 3) << " % on sigma~+-, p~, Phi~, T~, g0 ("
+      << significant(200 * options.tolerance, 3) << " % on beta_eff), by the accuracy model "
       << options.model.string() << ", its statistical error at "
       << standard_errors(options.confidence) << ":\n";
   if (!options.summary) {
@@ -85,11 +80,11 @@ void plan_to_tolerance(std::ostream& out, const runner::Campaign& campaign,
       ++changed;
     if (options.summary) continue;
     const double ts = p.run->spec.tau_scaled();
-    auto err = [](double w) { return std::isfinite(w) ? number(100 * w, "{:.0f}%") : "-"; };
+    auto err = [](double w) { return std::isfinite(w) ? fixed(100 * w, 0) + "%" : "-"; };
     out << fmt::format(
         "{:<16.16} {:>5.3g} {:>4.2g} {:>7} {:>2} | {:>6.4g} {:>5.4g} {:>5.3g} {:>6.3g} {:>8.3g} "
         "{:>5} | {:>6.4g} {:>5.4g} {:>5.3g} {:>6.3g} {:>8.3g} {:>5} {}\n",
-        p.run->grid, scene.nu, scene.mu, std::isfinite(ts) ? number(ts, "{:.3g}") : "-", p.replicas,
+        p.run->grid, scene.nu, scene.mu, std::isfinite(ts) ? significant(ts, 3) : "-", p.replicas,
         scene.dt, scene.box, static_cast<double>(protocol.warmup_steps) * to_window,
         static_cast<double>(protocol.measure_steps) * to_window, p.file_seconds,
         err(p.file_worst_error), p.dt, p.box, p.warmup, p.window, p.seconds, err(p.worst_error),

@@ -21,6 +21,7 @@
 #include "spinshear/runner/run_one.hpp"
 #include "spinshear/runner/slurm_backend.hpp"
 #include "spinshear/runner/subprocess.hpp"
+#include "spinshear/schema/numbers.hpp"
 
 namespace spinshear::apps {
 
@@ -61,7 +62,7 @@ std::string strain_text(const runner::PlannedRun& run, std::uint64_t step) {
 }
 
 std::string rate_text(double steps_per_second) {
-  return fmt::format("{:.2g} steps/s", steps_per_second);
+  return schema::significant(steps_per_second, 2) + " steps/s";
 }
 
 // What the runs of the campaign are waiting for, in one line.
@@ -203,11 +204,11 @@ int run_locally(const RunOptions& o, const runner::Campaign& campaign,
         return;
       case Kind::completed:
         if (quiet) return;
-        std::cerr << "run " << id << ": complete in " << runner::duration_text(e.seconds) << "\n";
+        std::cerr << "run " << id << ": complete in " << schema::duration_text(e.seconds) << "\n";
         return;
       case Kind::failed:
         std::cerr << "run " << id << " (" << runner::describe(*e.run) << "): FAILED after "
-                  << runner::duration_text(e.seconds) << ": " << e.message << "\n";
+                  << schema::duration_text(e.seconds) << ": " << e.message << "\n";
         return;
       case Kind::interrupted:
         std::cerr << "run " << id << ": stopped; " << e.message << "\n";
@@ -228,7 +229,7 @@ int run_locally(const RunOptions& o, const runner::Campaign& campaign,
   };
   options.on_progress = [quiet](const runner::LocalProgress& p) {
     if (quiet) return;
-    std::string line = "[" + runner::duration_text(p.elapsed_seconds) + "] " +
+    std::string line = "[" + schema::duration_text(p.elapsed_seconds) + "] " +
                        std::to_string(p.complete) + "/" + std::to_string(p.total) + " done";
     if (p.failed) line += ", " + std::to_string(p.failed) + " failed";
     line += ", " + std::to_string(p.running.size()) + " running";
@@ -240,7 +241,7 @@ int run_locally(const RunOptions& o, const runner::Campaign& campaign,
               "/" + strain_text(*r.run, r.total_steps) + " at " + rate_text(r.steps_per_second());
     }
     line +=
-        "; ETA " + (p.eta_seconds >= 0 ? runner::duration_text(p.eta_seconds) : std::string("?"));
+        "; ETA " + (p.eta_seconds >= 0 ? schema::duration_text(p.eta_seconds) : std::string("?"));
     std::cerr << line << "\n";
   };
 
@@ -255,7 +256,7 @@ int run_locally(const RunOptions& o, const runner::Campaign& campaign,
   if (report.skipped_failed)
     std::cerr << ", " << report.skipped_failed << " failed before and skipped";
   if (report.interrupted) std::cerr << ", " << report.interrupted << " interrupted";
-  std::cerr << " in " << runner::duration_text(report.seconds) << "\n";
+  std::cerr << " in " << schema::duration_text(report.seconds) << "\n";
   print_merge(merged, total);
   if (!report.failures.empty()) {
     std::cerr << "failed runs (`spinshear status " << dir.root().string()

@@ -16,6 +16,7 @@
 #include "spinshear/runner/local_backend.hpp"
 #include "spinshear/runner/run_one.hpp"
 #include "spinshear/runner/subprocess.hpp"
+#include "spinshear/schema/numbers.hpp"
 
 namespace spinshear::apps {
 
@@ -104,7 +105,7 @@ void run_run_one(const RunOneOptions& o) {
         100.0 * static_cast<double>(p.step) /
             static_cast<double>(std::max<std::uint64_t>(p.total_steps, 1)),
         strain_per_step * static_cast<double>(p.step), rate,
-        rate > 0 ? runner::duration_text(static_cast<double>(p.total_steps - p.step) / rate).c_str()
+        rate > 0 ? schema::duration_text(static_cast<double>(p.total_steps - p.step) / rate).c_str()
                  : "?");
   };
   runner::StopOnSignals signals;
@@ -115,7 +116,7 @@ void run_run_one(const RunOneOptions& o) {
     case runner::RunOneOutcome::completed:
       std::cerr << "spinshear run-one: run " << id << " complete: " << r.run.steps << " steps, "
                 << r.run.session_steps << " in this session ("
-                << runner::duration_text(r.run.session_seconds) << ", "
+                << schema::duration_text(r.run.session_seconds) << ", "
                 << r.run.particle_steps_per_second << " particle-steps/s"
                 << (r.run.resumed_from_step > 0
                         ? ", resumed from step " + std::to_string(r.run.resumed_from_step)

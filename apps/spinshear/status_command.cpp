@@ -17,6 +17,7 @@
 #include "spinshear/runner/campaign_dir.hpp"
 #include "spinshear/runner/run_one.hpp"
 #include "spinshear/runner/slurm_backend.hpp"
+#include "spinshear/schema/numbers.hpp"
 #include "spinshear/schema/run_store.hpp"
 #include "spinshear/schema/store.hpp"
 
@@ -35,10 +36,6 @@ struct Row {
   runner::RunStatus status;
   std::optional<runner::SchedulerTask> task;
 };
-
-std::string short_number(double value) {
-  return fmt::format("{:.3g}", value);
-}
 
 double strain_of(const Row& row, std::uint64_t step) {
   if (!row.run) return NAN;
@@ -208,14 +205,15 @@ void run_status(const StatusOptions& o) {
     std::string strain = "-", nu = "-", mu = "-", gamma_dot = "-", tau = "-";
     if (row.run) {
       const auto& scene = row.run->spec.scene;
-      strain =
-          short_number(strain_of(row, s.steps)) + "/" + short_number(strain_of(row, s.total_steps));
-      nu = short_number(scene.nu);
-      mu = short_number(scene.mu);
-      gamma_dot = short_number(scene.gamma_dot);
+      strain = schema::significant(strain_of(row, s.steps), 3) + "/" +
+               schema::significant(strain_of(row, s.total_steps), 3);
+      nu = schema::significant(scene.nu, 3);
+      mu = schema::significant(scene.mu, 3);
+      gamma_dot = schema::significant(scene.gamma_dot, 3);
       // The torque as the campaigns give it: tau~/gamma_dot^2, or tau~ itself when gamma_dot = 0.
       const double scaled = row.run->spec.tau_scaled();
-      tau = std::isfinite(scaled) ? short_number(scaled) : "tau=" + short_number(scene.tau);
+      tau = std::isfinite(scaled) ? schema::significant(scaled, 3)
+                                  : "tau=" + schema::significant(scene.tau, 3);
     }
     std::string task;
     if (with_scheduler) {
@@ -225,7 +223,7 @@ void run_status(const StatusOptions& o) {
       task.resize(std::max<std::size_t>(task.size(), 22), ' ');
       task += ' ';
     }
-    const std::string wall_text = s.wall_seconds > 0 ? runner::duration_text(s.wall_seconds) : "-";
+    const std::string wall_text = s.wall_seconds > 0 ? schema::duration_text(s.wall_seconds) : "-";
     std::cout
         << fmt::format(
                "{:<16}  {:<7}  {:<19} {:>4.0f}%  {:<11}  {:>8}  {:>4}  {:<6} {:<5} {:<9} {:<8}  ",
@@ -237,8 +235,8 @@ void run_status(const StatusOptions& o) {
             << rows.size() << (rows.size() == 1 ? " run: " : " runs: ") << done << " done, "
             << running << " running, " << failed << " failed, " << interrupted + never
             << " pending (" << interrupted << " interrupted, " << never << " never started); "
-            << short_number(percent) << "% of the particle-steps done; "
-            << runner::duration_text(wall) << " of wall clock in the stores";
+            << schema::significant(percent, 3) << "% of the particle-steps done; "
+            << schema::duration_text(wall) << " of wall clock in the stores";
   if (others > 0 && campaign) std::cout << "; " << others << " of them not in the campaign";
   std::cout << "\n";
   std::cout << "merged: " << dir.campaign_db().string() << " holds " << merged << " complete "

@@ -484,12 +484,4 @@ std::size_t available_cpus() {
   return online > 0 ? static_cast<std::size_t>(online) : 1;
 }
 
-std::string duration_text(double seconds) {
-  if (seconds < 0) seconds = 0;
-  if (seconds < 100.0) return fmt::format("{:.1f} s", seconds);
-  if (seconds < 6000.0) return fmt::format("{:.1f} min", seconds / 60.0);
-  if (seconds < 2.0 * 86400.0) return fmt::format("{:.1f} h", seconds / 3600.0);
-  return fmt::format("{:.1f} d", seconds / 86400.0);
-}
-
 }  // namespace spinshear::runner

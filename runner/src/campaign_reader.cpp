@@ -18,6 +18,7 @@
 
 #include "spinshear/runner/campaign.hpp"
 #include "spinshear/runner/campaign_grid.hpp"
+#include "spinshear/schema/numbers.hpp"
 #include "spinshear/schema/parameters.hpp"
 
 namespace spinshear::runner {
@@ -25,18 +26,11 @@ namespace spinshear::runner {
 namespace {
 
 using namespace campaign_file;
+using schema::round_significant;
+using schema::significant;
 
 std::uint32_t line_of(const toml::node& node) {
   return node.source().begin.line;
-}
-
-std::string number_text(double value) {
-  return fmt::format("{:.10g}", value);
-}
-
-double round_significant(double value, int digits) {
-  if (value == 0.0 || !std::isfinite(value)) return value;
-  return std::strtod(fmt::format("{:.{}g}", value, digits).c_str(), nullptr);
 }
 
 std::string type_name(const toml::node& node) {
@@ -405,8 +399,8 @@ void Parser::read_range(const toml::table& range, const Origin& at, Axis& axis) 
     return;
   }
   if (logarithmic && !(*from > 0.0 && *to > 0.0)) {
-    error(at, "log = true needs from > 0 and to > 0, got from = " + number_text(*from) +
-                  ", to = " + number_text(*to));
+    error(at, "log = true needs from > 0 and to > 0, got from = " + significant(*from, 10) +
+                  ", to = " + significant(*to, 10));
     return;
   }
   for (std::uint64_t i = 0; i < *count; ++i) {
@@ -450,7 +444,7 @@ std::optional<Axis> Parser::read_axis(const toml::node& node, const Origin& at) 
   for (const auto& v : axis.values)
     if (!seen.insert(v.value).second)
       campaign_.warnings.push_back(file_ + ":" + std::to_string(v.origin.line) + ": " + at.key +
-                                   ": the value " + number_text(v.value) + " is listed twice");
+                                   ": the value " + significant(v.value, 10) + " is listed twice");
   return axis;
 }
 
@@ -631,7 +625,7 @@ void Parser::expand() {
     const double runs = grid_runs(block, campaign_.replicas, overrides_);
     const double plan_bytes = runs * kBytesPerPlannedRun;
     if (limit_ > 0 && plan_bytes > limit_) {
-      error(block.origin, "the grid has " + number_text(runs) +
+      error(block.origin, "the grid has " + significant(runs, 10) +
                               " runs (grid points x replicas), a plan of about " +
                               schema::memory_text(plan_bytes) + ": beyond the limit of " +
                               limit_text());
@@ -769,7 +763,7 @@ Campaign Parser::run(std::string_view text) {
             for (const auto& v : a->values) present.insert(v.value);
         }
         std::vector<std::string> texts;
-        for (double v : present) texts.push_back(number_text(v));
+        for (double v : present) texts.push_back(significant(v, 10));
         parts.push_back(c.key +
                         (texts.empty() ? " is not a grid axis" : " in the grid: " + join(texts)));
       }
@@ -794,7 +788,7 @@ Campaign Parser::run(std::string_view text) {
     throw CampaignError({Diagnostic{file_, 0, "grid", "empty grid: the campaign has no runs"}});
 
   for (double nu : dense_nu_)
-    campaign_.warnings.push_back("nu = " + number_text(nu) +
+    campaign_.warnings.push_back("nu = " + significant(nu, 10) +
                                  " is above 0.85: preparation is slow and the flow may "
                                  "crystallise or band");
   if (duplicate_points_ > 0)

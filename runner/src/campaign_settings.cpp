@@ -6,14 +6,13 @@
 #include <set>
 
 #include "spinshear/runner/campaign_grid.hpp"
+#include "spinshear/schema/numbers.hpp"
 
 namespace spinshear::runner::campaign_file {
 
-namespace {
-std::string number_text(double value) {
-  return fmt::format("{:.10g}", value);
-}
+using schema::significant;
 
+namespace {
 bool same_value(double a, double b) {
   return a == b || std::abs(a - b) <= 1e-9 * std::max(std::abs(a), std::abs(b));
 }
@@ -63,10 +62,10 @@ double Point::value(const std::string& key) const {
 }
 
 std::string Point::describe() const {
-  std::string text = "nu = " + number_text(nu) + ", mu = " + number_text(mu) +
-                     ", gamma_dot = " + number_text(gamma_dot) + ", ";
-  text += form == schema::TorqueForm::tau ? "tau = " + number_text(tau)
-                                          : "tau_scaled = " + number_text(tau_scaled);
+  std::string text = "nu = " + significant(nu, 10) + ", mu = " + significant(mu, 10) +
+                     ", gamma_dot = " + significant(gamma_dot, 10) + ", ";
+  text += form == schema::TorqueForm::tau ? "tau = " + significant(tau, 10)
+                                          : "tau_scaled = " + significant(tau_scaled, 10);
   return text;
 }
 

@@ -9,7 +9,7 @@
 #include <optional>
 
 #include "spinshear/schema/merge.hpp"
-#include "spinshear/schema/parameters.hpp"
+#include "spinshear/schema/numbers.hpp"
 #include "spinshear/schema/run_store.hpp"
 #include "spinshear/schema/store.hpp"
 
@@ -159,7 +159,7 @@ std::function<void(const MergeProgress&)> merge_progress_on_stderr(std::string p
     std::string line = fmt::format("{}: merged {}/{} run stores ({} of {}), {}/s", prefix,
                                    p.stores_done, p.stores, schema::memory_text(p.bytes_done),
                                    schema::memory_text(p.bytes), schema::memory_text(rate));
-    if (!end && rate > 0) line += ", ETA " + duration_text((p.bytes - p.bytes_done) / rate);
+    if (!end && rate > 0) line += ", ETA " + schema::duration_text((p.bytes - p.bytes_done) / rate);
     std::cerr << line << "\n";
   };
 }

@@ -7,12 +7,15 @@
 #include <system_error>
 
 #include "spinshear/engine/scene.hpp"
+#include "spinshear/schema/numbers.hpp"
 #include "spinshear/schema/run_store.hpp"
 #include "spinshear/schema/store.hpp"
 
 namespace spinshear::runner {
 
 namespace fs = std::filesystem;
+
+using schema::significant;
 
 namespace {
 
@@ -37,22 +40,18 @@ void mark_failed(const fs::path& store_path, const std::string& id, const std::s
   }
 }
 
-std::string number(double value) {
-  return fmt::format("{:.6g}", value);
-}
-
 }  // namespace
 
 std::string describe(const PlannedRun& run) {
   const auto& s = run.spec.scene;
-  std::string text =
-      "nu = " + number(s.nu) + ", mu = " + number(s.mu) + ", gamma_dot = " + number(s.gamma_dot);
+  std::string text = "nu = " + significant(s.nu, 6) + ", mu = " + significant(s.mu, 6) +
+                     ", gamma_dot = " + significant(s.gamma_dot, 6);
   const double scaled = run.spec.tau_scaled();
   if (run.spec.torque_form == schema::TorqueForm::tau_scaled && std::isfinite(scaled))
-    text += ", tau/gamma_dot^2 = " + number(scaled);
+    text += ", tau/gamma_dot^2 = " + significant(scaled, 6);
   else
-    text += ", tau = " + number(s.tau);
-  text += ", L = " + number(s.box) + ", replica " + std::to_string(run.spec.replica);
+    text += ", tau = " + significant(s.tau, 6);
+  text += ", L = " + significant(s.box, 6) + ", replica " + std::to_string(run.spec.replica);
   return text;
 }
 

@@ -1,4 +1,5 @@
 // End-to-end tests of the spinshear executable: what a user types and sees.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
@@ -264,12 +265,6 @@ TEST(Simulate, WithoutShearTheProfileDeviationIsNotApplicable) {
   EXPECT_TRUE(stored["profile_deviation"].is_null()) << stored["profile_deviation"];
 }
 
-std::string formatted(const char* format, double value) {
-  char text[64];
-  std::snprintf(text, sizeof text, format, value);
-  return text;
-}
-
 // simulate --json: a schema version, a unit for every number, tau_scaled and the Bagnold values
 // exactly as the table prints them; read by the real jq and by the Python block of
 // docs/python.md.
@@ -311,7 +306,7 @@ TEST(Simulate, JsonCarriesUnitsTauScaledAndBagnoldValues) {
   const Result table = run(scene, false);
   ASSERT_EQ(table.exit_code, 0) << table.output;
   EXPECT_NE(table.out.find("(tau_scaled = tau/gamma_dot^2 = " +
-                           formatted("%g", j["tau_scaled"].get<double>()) + ")"),
+                           fmt::format("{:g}", j["tau_scaled"].get<double>()) + ")"),
             std::string::npos)
       << table.out;
   EXPECT_NEAR(j["tau_scaled"].get<double>(), 2.0, 1e-12);
@@ -320,7 +315,7 @@ TEST(Simulate, JsonCarriesUnitsTauScaledAndBagnoldValues) {
   for (std::string row; std::getline(rows, row);) {
     const std::string name = row.substr(0, row.find(' '));
     if (name.empty() || !j.contains(name) || !j[name].is_object() || row.find("  ") == 0) continue;
-    const std::string bagnold = formatted("%14.5g", j[name]["bagnold"].get<double>());
+    const std::string bagnold = fmt::format("{:14.5g}", j[name]["bagnold"].get<double>());
     EXPECT_NE(row.find(bagnold), std::string::npos) << row << "\nJSON: " << bagnold;
     EXPECT_NE(row.find(" " + j[name]["unit"].get<std::string>() + " "), std::string::npos) << row;
     ++compared;

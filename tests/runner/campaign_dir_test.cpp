@@ -11,6 +11,7 @@
 #include "spinshear/runner/run_one.hpp"
 #include "spinshear/runner/slurm_backend.hpp"
 #include "spinshear/runner/subprocess.hpp"
+#include "spinshear/schema/numbers.hpp"
 
 namespace spinshear::runner {
 namespace {
@@ -169,8 +170,8 @@ TEST(Subprocess, CommandsTheirOutputAndHowTheyEnded) {
       << describe_wait_status(SIGKILL);
   EXPECT_EQ(shell_quote("plain/path-1.toml"), "plain/path-1.toml");
   EXPECT_EQ(shell_quote("it's here"), "'it'\\''s here'");
-  EXPECT_EQ(duration_text(12.34), "12.3 s");
-  EXPECT_EQ(duration_text(600), "10.0 min");
+  EXPECT_EQ(schema::duration_text(12.34), "12.3 s");
+  EXPECT_EQ(schema::duration_text(600), "10.0 min");
   EXPECT_GE(available_cpus(), 1u);
 }
 

@@ -19,6 +19,7 @@
 #include "../support/process.hpp"
 #include "../support/temp_dir.hpp"
 #include "campaign_text.hpp"
+#include "spinshear/schema/numbers.hpp"
 #include "spinshear/schema/parameters.hpp"
 
 namespace spinshear::runner {
@@ -36,10 +37,6 @@ struct Case {
   std::string what;  // for failure messages
 };
 
-std::string number(double value) {
-  return fmt::format("{:.17g}", value);
-}
-
 // Invalid texts for one parameter: its type's impostors and values beyond its bounds.
 std::vector<std::string> invalid_texts(const Parameter& p, std::mt19937_64& random) {
   std::uniform_real_distribution<double> unit(0.0, 1.0);
@@ -52,14 +49,14 @@ std::vector<std::string> invalid_texts(const Parameter& p, std::mt19937_64& rand
         const double below =
             p.lower->value - (0.5 + unit(random)) * std::pow(10.0, exponent(random) % 20);
         texts.push_back(
-            number(p.lower->open ? p.lower->value : std::nextafter(p.lower->value, -1e300)));
-        texts.push_back(number(below));
+            schema::exact(p.lower->open ? p.lower->value : std::nextafter(p.lower->value, -1e300)));
+        texts.push_back(schema::exact(below));
         texts.push_back("-1e300");
       }
       if (p.upper) {
         texts.push_back(
-            number(p.upper->open ? p.upper->value : std::nextafter(p.upper->value, 1e300)));
-        texts.push_back(number(p.upper->value + (0.5 + unit(random)) * 10.0));
+            schema::exact(p.upper->open ? p.upper->value : std::nextafter(p.upper->value, 1e300)));
+        texts.push_back(schema::exact(p.upper->value + (0.5 + unit(random)) * 10.0));
         texts.push_back("1e300");
       }
       break;
@@ -67,7 +64,7 @@ std::vector<std::string> invalid_texts(const Parameter& p, std::mt19937_64& rand
     case ParameterType::count:
       texts.insert(texts.end(), {"-1", "1.5", "1e3", "18446744073709551616", "nan", "- 1"});
       texts.push_back(std::to_string(random() >> 1).insert(0, 1, '-'));
-      if (p.lower && p.lower->value >= 1.0) texts.push_back(number(p.lower->value - 1.0));
+      if (p.lower && p.lower->value >= 1.0) texts.push_back(schema::exact(p.lower->value - 1.0));
       if (p.upper) texts.push_back("9223372036854775808");
       break;
     case ParameterType::choice:

@@ -11,9 +11,12 @@
 #include <stdexcept>
 #include <tuple>
 
+#include "spinshear/schema/numbers.hpp"
+
 namespace spinshear::planning {
 
 using namespace analysis;
+using schema::significant;
 
 namespace {
 
@@ -124,10 +127,6 @@ void fit_statistics(const CostState& state, Quantity q, ErrorLaw& law) {
   const double spread = spread_n ? std::sqrt(spread_sum / static_cast<double>(spread_n)) : kNaN;
   law.statistics =
       std::max(std::isfinite(blocks) ? blocks : 0.0, std::isfinite(spread) ? spread : 0.0);
-}
-
-std::string format(double v) {
-  return fmt::format("{:.6g}", v);
 }
 
 // The smallest value of the series (ascending in accuracy) whose every compared quantity is
@@ -305,24 +304,29 @@ std::string accuracy_model_toml(const AccuracyModel& model) {
       << model.source << "\"\nstates = " << model.states.size() << "\n";
   for (const ModelState& s : model.states) {
     out << "\n[[state]]  # " << s.text() << "\n"
-        << "nu = " << format(s.nu) << "\nmu = " << format(s.mu)
-        << "\ngamma_dot = " << format(s.gamma_dot) << "\ntau_scaled = " << format(s.tau_scaled)
+        << "nu = " << significant(s.nu, 6) << "\nmu = " << significant(s.mu, 6)
+        << "\ngamma_dot = " << significant(s.gamma_dot, 6)
+        << "\ntau_scaled = " << significant(s.tau_scaled, 6)
         << "\ntorque = " << (s.torque ? "true" : "false")
-        << "\nwarmup_strain = " << format(s.warmup_strain) << "\ndt = [" << format(s.dt_min) << ", "
-        << format(s.dt_max) << "]\nbox = [" << format(s.box_min) << ", " << format(s.box_max)
-        << "]\nwindow = [" << format(s.window_min) << ", " << format(s.window_max)
-        << "]\nwindow_floor = " << format(s.window_floor) << "\ncpu_seconds_per_particle_step = "
-        << format(std::isfinite(s.cpu_seconds_per_particle_step) ? s.cpu_seconds_per_particle_step
-                                                                 : 0.0)
+        << "\nwarmup_strain = " << significant(s.warmup_strain, 6) << "\ndt = ["
+        << significant(s.dt_min, 6) << ", " << significant(s.dt_max, 6) << "]\nbox = ["
+        << significant(s.box_min, 6) << ", " << significant(s.box_max, 6) << "]\nwindow = ["
+        << significant(s.window_min, 6) << ", " << significant(s.window_max, 6)
+        << "]\nwindow_floor = " << significant(s.window_floor, 6)
+        << "\ncpu_seconds_per_particle_step = "
+        << significant(std::isfinite(s.cpu_seconds_per_particle_step)
+                           ? s.cpu_seconds_per_particle_step
+                           : 0.0,
+                       6)
         << "\nruns = " << s.runs << "\n";
     if (!s.source.empty()) out << "source = \"" << s.source << "\"\n";
     for (Quantity q : kQuantities) {
       const ErrorLaw& law = s[q];
       if (!law.compared) continue;
-      out << "law." << name(q) << " = { dt_amplitude = " << format(law.dt_amplitude)
-          << ", dt_exponent = " << format(law.dt_exponent)
-          << ", box_amplitude = " << format(law.box_amplitude)
-          << ", statistics = " << format(law.statistics) << " }\n";
+      out << "law." << name(q) << " = { dt_amplitude = " << significant(law.dt_amplitude, 6)
+          << ", dt_exponent = " << significant(law.dt_exponent, 6)
+          << ", box_amplitude = " << significant(law.box_amplitude, 6)
+          << ", statistics = " << significant(law.statistics, 6) << " }\n";
     }
   }
   return out.str();
@@ -357,8 +361,8 @@ AccuracyModel read_accuracy_model(const std::filesystem::path& file) {
       const std::optional<double> v = (*t)[key].value<double>();
       if (!v) throw fail(at + "." + key, "missing or not a number");
       if (!(*v >= low && *v <= high))
-        throw fail(at + "." + key,
-                   format(*v) + " is outside [" + format(low) + ", " + format(high) + "]");
+        throw fail(at + "." + key, significant(*v, 6) + " is outside [" + significant(low, 6) +
+                                       ", " + significant(high, 6) + "]");
       return *v;
     };
     auto range = [&](const char* key, double& lo, double& hi) {
@@ -399,8 +403,8 @@ AccuracyModel read_accuracy_model(const std::filesystem::path& file) {
       auto law_number = [&](const char* k, double low, double high) {
         const std::optional<double> v = (*l)[k].value<double>();
         if (!v || !(*v >= low && *v <= high))
-          throw fail(lat + "." + k,
-                     "missing or outside [" + format(low) + ", " + format(high) + "]");
+          throw fail(lat + "." + k, "missing or outside [" + significant(low, 6) + ", " +
+                                        significant(high, 6) + "]");
         return *v;
       };
       ErrorLaw& law = s.laws[static_cast<std::size_t>(*it)];

@@ -13,10 +13,13 @@
 #include "spinshear/analysis/plots.hpp"
 #include "spinshear/analysis/run_points.hpp"
 #include "spinshear/analysis/series_analysis.hpp"
+#include "spinshear/schema/numbers.hpp"
 
 namespace spinshear::planning {
 
 using namespace analysis;
+using schema::fixed;
+using schema::significant;
 
 const char* name(Knob knob) {
   switch (knob) {
@@ -482,12 +485,10 @@ std::string percent(const Estimate& e) {
   return fmt::format("{:.1f} ± {:.1f} %", 100 * e.mean,
                      100 * (std::isfinite(e.error) ? e.error : 0.0));
 }
+// A table cell: "—" for a number that is not there.
 std::string number(double v, int decimals = -1) {
   if (!std::isfinite(v)) return "—";
-  return decimals < 0 ? fmt::format("{:.3g}", v) : fmt::format("{:.{}f}", v, decimals);
-}
-std::string fixed(double v, int decimals) {
-  return fmt::format("{:.{}f}", v, decimals);
+  return decimals < 0 ? significant(v, 3) : fixed(v, decimals);
 }
 std::string cell(const CostPoint::Compared& c) {
   if (!c.deviation.available()) return "—";

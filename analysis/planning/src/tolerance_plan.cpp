@@ -9,8 +9,11 @@
 #include <sstream>
 
 #include "spinshear/engine/protocol.hpp"
+#include "spinshear/schema/numbers.hpp"
 
 namespace spinshear::planning {
+
+using schema::significant;
 
 namespace {
 
@@ -47,10 +50,6 @@ std::vector<const ModelState*> states_for(const AccuracyModel& model, double nu,
         chosen.push_back(s);
   }
   return chosen;
-}
-
-std::string number(double v, std::string_view format = "{:.4g}") {
-  return fmt::format(fmt::runtime(format), v);
 }
 
 // The window rounded up to two significant digits: campaign files stay readable.
@@ -105,8 +104,7 @@ double worst(const std::vector<const ModelState*>& states, const std::vector<Qua
 }  // namespace
 
 std::string standard_errors(double confidence) {
-  return number(confidence, "{:.3g}") +
-         (confidence == 1.0 ? " standard error" : " standard errors");
+  return significant(confidence, 3) + (confidence == 1.0 ? " standard error" : " standard errors");
 }
 
 std::vector<ToleranceProposal> propose(const runner::Campaign& campaign, const AccuracyModel& model,
@@ -185,8 +183,8 @@ std::vector<ToleranceProposal> propose(const runner::Campaign& campaign, const A
       continue;
     }
     if (extrapolated)
-      p.note =
-          "nu outside the measured densities: the nearest measured one, L >= " + number(box_floor);
+      p.note = "nu outside the measured densities: the nearest measured one, L >= " +
+               significant(box_floor, 4);
 
     std::set<double> dts = {0.0025, 0.005, 0.01, 0.015, 0.02, 0.025, 0.03, 0.04, file.dt};
     std::set<double> boxes = {20,  25,  30,  40,  50,  60,  70,  80,      100,
@@ -271,8 +269,8 @@ std::string adjusted_campaign_text(const std::string& original,
     }
     out << line << "\n";
   }
-  out << "\n# --- Written by spinshear plan --tolerance " << number(100 * tolerance, "{:.3g}")
-      << "% --confidence " << number(confidence, "{:.3g}") << " with the accuracy model "
+  out << "\n# --- Written by spinshear plan --tolerance " << significant(100 * tolerance, 3)
+      << "% --confidence " << significant(confidence, 3) << " with the accuracy model "
       << model_file
       << "\n# (docs/accuracy.md): per grid point the cheapest dt, L, warm-up and window that "
          "the model\n# says reach the tolerance (beta_eff: twice it), its statistical error "
@@ -283,17 +281,16 @@ std::string adjusted_campaign_text(const std::string& original,
     const engine::Scene& scene = p.run->spec.scene;
     const double ts = p.run->spec.tau_scaled();
     out << "\n[[override]]  # " << p.run->grid << ", judged by " << p.states << "\n"
-        << "where = { nu = " << number(scene.nu, "{:.12g}")
-        << ", mu = " << number(scene.mu, "{:.12g}")
-        << ", gamma_dot = " << number(scene.gamma_dot, "{:.12g}") << ", ";
+        << "where = { nu = " << significant(scene.nu, 12) << ", mu = " << significant(scene.mu, 12)
+        << ", gamma_dot = " << significant(scene.gamma_dot, 12) << ", ";
     if (std::isfinite(ts))
-      out << "tau_scaled = " << number(ts, "{:.12g}");
+      out << "tau_scaled = " << significant(ts, 12);
     else
-      out << "tau = " << number(scene.tau, "{:.12g}");
-    out << " }\nset = { dt = " << number(p.dt, "{:.6g}") << ", box = " << number(p.box, "{:.6g}");
+      out << "tau = " << significant(scene.tau, 12);
+    out << " }\nset = { dt = " << significant(p.dt, 6) << ", box = " << significant(p.box, 6);
     if (p.sheared)
-      out << ", warmup_strain = " << number(p.warmup, "{:.6g}")
-          << ", measure_strain = " << number(p.window, "{:.6g}");
+      out << ", warmup_strain = " << significant(p.warmup, 6)
+          << ", measure_strain = " << significant(p.window, 6);
     out << " }\n";
   }
   return out.str();

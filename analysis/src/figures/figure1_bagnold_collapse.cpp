@@ -60,7 +60,7 @@ Figure figure1(const Study& study) {
         for (std::size_t r = first_row; r < t.rows().size(); ++r)
           if (std::abs(t.number(r, "gamma_dot") - rate) <= 1e-12) rows.push_back(r);
         PlotCurve c;
-        c.title = std::string(kGammaDot) + " = " + short_text(rate);
+        c.title = std::string(kGammaDot) + " = " + significant(rate, 6);
         c.colour = ++k;
         c.symbol = k - 1;
         c.points = table_points(t, rows, "r", q, "r_err", std::string(q) + "_err");

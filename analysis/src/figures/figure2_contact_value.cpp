@@ -89,7 +89,7 @@ Figure figure2(const Study& study) {
             std::abs(g.number(r, "gamma_dot") - rate) <= 1e-12)
           rows.push_back(r);
       PlotCurve c;
-      c.title = "μ = " + short_text(mu) + ", " + kGammaDot + " = " + short_text(rate);
+      c.title = "μ = " + significant(mu, 6) + ", " + kGammaDot + " = " + significant(rate, 6);
       c.colour = ++k;
       c.symbol = k - 1;
       c.points = table_points(g, rows, "nu", "g0", "", "g0_err");
@@ -109,7 +109,7 @@ Figure figure2(const Study& study) {
   f.tables.push_back(std::move(g));
 
   const double nu_j = study.options.nu_jamming;
-  Table j("figure2_jamming", "p~ and g0 vs |nu - nu_J| at R = 0, nu_J = " + short_text(nu_j));
+  Table j("figure2_jamming", "p~ and g0 vs |nu - nu_J| at R = 0, nu_J = " + significant(nu_j, 6));
   key_columns(j, study, "realised area fraction");
   j.column("gamma_dot", "1/t", "shear rate");
   j.column("replicas", "1", "runs averaged into the row");
@@ -141,7 +141,7 @@ Figure figure2(const Study& study) {
     return f;
   }
   PlotPanel right;
-  right.title = "approach to jamming, ν_J = " + short_text(nu_j);
+  right.title = "approach to jamming, ν_J = " + significant(nu_j, 6);
   right.x.label = "|ν − ν_J|";
   right.y.label = "p̃ = p/(m" + std::string(kGammaDot) + "²)  and  g_0";
   right.x.scale = right.y.scale = AxisScale::log;

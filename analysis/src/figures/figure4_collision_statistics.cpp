@@ -34,7 +34,7 @@ Figure figure4(const Study& study) {
            damped(study) ? "Walton-Braun beta(theta) at the bin centre, the series' e, beta0 = 0"
                          : "Walton-Braun beta(theta) at the bin centre, e = 1, beta0 = 0");
   t.column("P_no_spin", "1/rad", "cos(theta): random collisions without spin");
-  t.column("P_spin_model", "1/rad", "spin model P(theta), sigma = " + short_text(spin_ratio));
+  t.column("P_spin_model", "1/rad", "spin model P(theta), sigma = " + significant(spin_ratio, 6));
   // The (μ, e) of the Walton–Braun reference curves, one per distinct pair of the series.
   std::vector<std::pair<double, double>> models;
   for (const SeriesAnalysis& a : study.analyses) {
@@ -75,11 +75,11 @@ Figure figure4(const Study& study) {
     return f;
   }
   t.notes.insert(t.notes.begin(), f.notes.begin(), f.notes.end());
-  t.notes.push_back(
-      std::string("reference curves: Walton-Braun with ") +
-      (damped(study) ? "the series' restitution e" : "e = 1") +
-      ", beta0 = 0, K = 1/2; P = cos(theta); spin model with sigma = " + short_text(spin_ratio) +
-      " in the corrected form of physics.md §8 (cos^2 theta)");
+  t.notes.push_back(std::string("reference curves: Walton-Braun with ") +
+                    (damped(study) ? "the series' restitution e" : "e = 1") +
+                    ", beta0 = 0, K = 1/2; P = cos(theta); spin model with sigma = " +
+                    significant(spin_ratio, 6) +
+                    " in the corrected form of physics.md §8 (cos^2 theta)");
 
   Table ref("figure4_reference", "reference curves of figure 4 on a fine theta grid");
   ref.column("mu", "1", "friction coefficient of the Walton-Braun curve");
@@ -89,7 +89,7 @@ Figure figure4(const Study& study) {
   ref.column("beta_walton_braun", "1",
              "-1 + (1 + 1/K) mu (1 + e) cot(theta) above theta0, beta0 below");
   ref.column("P_no_spin", "1/rad", "cos(theta)");
-  ref.column("P_spin_model", "1/rad", "spin model P(theta), sigma = " + short_text(spin_ratio));
+  ref.column("P_spin_model", "1/rad", "spin model P(theta), sigma = " + significant(spin_ratio, 6));
   const std::size_t n = std::max<std::size_t>(study.options.reference_points, 2);
   for (const auto& [mu, restitution] : models) {
     const WaltonBraunModel wb{mu, restitution, 0.0, 0.5};
@@ -162,14 +162,15 @@ Figure figure4(const Study& study) {
       if (ref.number(r, "mu") == mu &&
           (!with_restitution || ref.number(r, "restitution") == restitution))
         rows.push_back(r);
-    beta.curves.push_back({"Walton–Braun, μ = " + short_text(mu) + restitution_text(restitution),
-                           CurveStyle::line, 0, 0, ++dash,
-                           table_points(ref, rows, "theta", "beta_walton_braun", "", "", degrees)});
+    beta.curves.push_back(
+        {"Walton–Braun, μ = " + significant(mu, 6) + restitution_text(restitution),
+         CurveStyle::line, 0, 0, ++dash,
+         table_points(ref, rows, "theta", "beta_walton_braun", "", "", degrees)});
     if (mu == models.front().first && restitution == models.front().second) {
       density.curves.push_back({"cos ϑ (no spin)", CurveStyle::line, 0, 0, 2,
                                 table_points(ref, rows, "theta", "P_no_spin", "", "", degrees)});
-      density.curves.push_back({"spin model, ς = " + short_text(spin_ratio), CurveStyle::line, 0, 0,
-                                1,
+      density.curves.push_back({"spin model, ς = " + significant(spin_ratio, 6), CurveStyle::line,
+                                0, 0, 1,
                                 table_points(ref, rows, "theta", "P_spin_model", "", "", degrees)});
     }
   }

@@ -111,12 +111,12 @@ Figure figure5(const Study& study) {
     std::vector<std::size_t> rows;
     for (std::size_t r = 0; r < t.rows().size(); ++r)
       if (std::abs(t.number(r, "mu") - mu) <= 1e-6) rows.push_back(r);
-    panel.curves.push_back({"β̄, μ = " + short_text(mu), CurveStyle::symbols, k, 0, 1,
+    panel.curves.push_back({"β̄, μ = " + significant(mu, 6), CurveStyle::symbols, k, 0, 1,
                             table_points(t, rows, "nu", "beta_bar", "", "beta_bar_err")});
     auto weighted = table_points(t, rows, "nu", "beta_bar_weighted", "", "beta_bar_weighted_err");
     for (PlotPoint& p : weighted) p.x -= 0.004;  // side by side with β̄
-    panel.curves.push_back({"β̄_w (ξ_t^2-weighted), μ = " + short_text(mu), CurveStyle::symbols, k,
-                            2, 1, std::move(weighted)});
+    panel.curves.push_back({"β̄_w (ξ_t^2-weighted), μ = " + significant(mu, 6), CurveStyle::symbols,
+                            k, 2, 1, std::move(weighted)});
     // β_eff inside the range with its error; on a bound as an open triangle pointing out of the
     // range, without an error bar: there it is the end of the range, not an estimate.
     std::vector<std::size_t> inside, on_upper, on_lower;
@@ -128,15 +128,15 @@ Figure figure5(const Study& study) {
     }
     auto eff = table_points(t, inside, "nu", "beta_eff", "", "beta_eff_err");
     for (PlotPoint& p : eff) p.x += 0.004;
-    panel.curves.push_back({"β_{eff} (stresses), μ = " + short_text(mu), CurveStyle::symbols, k, 5,
-                            2, std::move(eff)});
+    panel.curves.push_back({"β_{eff} (stresses), μ = " + significant(mu, 6), CurveStyle::symbols, k,
+                            5, 2, std::move(eff)});
     for (const auto& [bound_rows, sign, symbol] :
          {std::tuple{on_upper, "+1", 7}, std::tuple{on_lower, "−1", 8}}) {
       if (bound_rows.empty()) continue;
       auto pinned = table_points(t, bound_rows, "nu", "beta_eff");
       for (PlotPoint& p : pinned) p.x += 0.004;
       panel.curves.push_back({"β_{eff} at the bound " + std::string(sign) +
-                                  " of the fit (no estimate), μ = " + short_text(mu),
+                                  " of the fit (no estimate), μ = " + significant(mu, 6),
                               CurveStyle::symbols, k, symbol, 2, std::move(pinned)});
       any_at_bound = true;
     }

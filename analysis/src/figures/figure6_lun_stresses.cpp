@@ -19,11 +19,11 @@ std::optional<LunStresses> lun_or_note(const RunPoint& p, double beta, const cha
     auto s = lun_bagnold_stresses(p, beta, &why);
     if (!s)
       notes.push_back(series_text(p.nu_requested, p.mu, p.restitution) + ", tau_scaled = " +
-                      short_text(tau_scaled_of(p)) + ": no theory with " + which + ": " + why);
+                      significant(tau_scaled_of(p), 6) + ": no theory with " + which + ": " + why);
     return s;
   } catch (const std::invalid_argument& error) {
     notes.push_back(series_text(p.nu_requested, p.mu, p.restitution) + ": no theory with " + which +
-                    " = " + short_text(beta) + ": " + error.what());
+                    " = " + significant(beta, 6) + ": " + error.what());
     return std::nullopt;
   }
 }

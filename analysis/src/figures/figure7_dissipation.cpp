@@ -44,10 +44,10 @@ Figure figure7(const Study& study) {
   for (const SeriesAnalysis* a : found) {
     if (a->dissipation) {
       const auto& c = *a->dissipation;
-      t.notes.push_back(series_text(*a) + ": Phi~ = A + B r^2 with A = " + short_text(c.A) +
-                        " +- " + short_text(c.A_error) + ", B = " + short_text(c.B) + " +- " +
-                        short_text(c.B_error) +
-                        ", chi2/dof = " + short_text(c.fit.reduced_chi_squared()));
+      t.notes.push_back(series_text(*a) + ": Phi~ = A + B r^2 with A = " + significant(c.A, 6) +
+                        " +- " + significant(c.A_error, 6) + ", B = " + significant(c.B, 6) +
+                        " +- " + significant(c.B_error, 6) +
+                        ", chi2/dof = " + significant(c.fit.reduced_chi_squared(), 6));
     } else {
       t.notes.push_back(series_text(*a) + ": no fit of Phi~: " + a->fit_note);
     }
@@ -88,9 +88,10 @@ Figure figure7(const Study& study) {
       const auto [smallest, largest] =
           std::minmax_element(ratios.begin(), ratios.end(),
                               [](const PlotPoint& x, const PlotPoint& y) { return x.y < y.y; });
-      t.notes.push_back(series_text(*a) + ": Phi_K / Phi from " + short_text(smallest->y) +
-                        " (at -r = " + short_text(smallest->x) + ") to " + short_text(largest->y) +
-                        " (at -r = " + short_text(largest->x) + ")");
+      t.notes.push_back(series_text(*a) + ": Phi_K / Phi from " + significant(smallest->y, 6) +
+                        " (at -r = " + significant(smallest->x, 6) + ") to " +
+                        significant(largest->y, 6) + " (at -r = " + significant(largest->x, 6) +
+                        ")");
     }
     std::vector<std::size_t> rows;
     for (std::size_t r = first_row; r < t.rows().size(); ++r) rows.push_back(r);

@@ -66,7 +66,7 @@ Figure figure9(const Study& study) {
     std::vector<std::size_t> rows;
     for (std::size_t r = 0; r < t.rows().size(); ++r)
       if (std::abs(t.number(r, "mu") - mu) <= 1e-6) rows.push_back(r);
-    const std::string m = "μ = " + short_text(mu);
+    const std::string m = "μ = " + significant(mu, 6);
     order.curves.push_back({"⟨|ψ_6|⟩, " + m, CurveStyle::symbols, k, 0, 1,
                             table_points(t, rows, "nu", "psi6_local", "", "psi6_local_err")});
     order.curves.push_back(

@@ -14,15 +14,13 @@
 
 #include "spinshear/analysis/figures.hpp"
 #include "spinshear/analysis/plot_spec.hpp"
+#include "spinshear/schema/numbers.hpp"
 
 namespace spinshear::analysis::figure_tools {
 
-inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+using schema::significant;  // numbers in titles, messages and comment lines
 
-/// "0.7" for messages and comment lines.
-inline std::string short_text(double x) {
-  return fmt::format("{:g}", x);
-}
+inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 inline std::string join(const std::vector<std::string>& items, const std::string& separator) {
   std::string out;
@@ -32,7 +30,7 @@ inline std::string join(const std::vector<std::string>& items, const std::string
 
 inline std::string set_text(const std::vector<double>& values) {
   std::vector<std::string> items;
-  for (double v : values) items.push_back(short_text(v));
+  for (double v : values) items.push_back(significant(v, 6));
   std::string out = "{";  // appended, not "{" + …: GCC 12 warns falsely (-Wrestrict) on that
   out += join(items, ", ");
   out += "}";
@@ -56,11 +54,11 @@ inline void add_run_ids(Table& table, const RunPoint& point) {
 /// ", e = 0.8": the restitution in a series' name, only when the contacts are damped (e ≠ 1), so
 /// the notes and labels of undamped data read as before.
 inline std::string restitution_text(double restitution) {
-  return restitution == 1.0 ? std::string() : ", e = " + short_text(restitution);
+  return restitution == 1.0 ? std::string() : ", e = " + significant(restitution, 6);
 }
 /// "nu = 0.7, mu = 0.3" (", e = 0.8" when damped): how notes name a series.
 inline std::string series_text(double nu_requested, double mu, double restitution = 1.0) {
-  return "nu = " + short_text(nu_requested) + ", mu = " + short_text(mu) +
+  return "nu = " + significant(nu_requested, 6) + ", mu = " + significant(mu, 6) +
          restitution_text(restitution);
 }
 inline std::string series_text(const SeriesAnalysis& a) {
@@ -68,7 +66,7 @@ inline std::string series_text(const SeriesAnalysis& a) {
 }
 /// "ν = 0.7, μ = 0.3" (", e = 0.8" when damped): how pictures name a series.
 inline std::string series_label(double nu_requested, double mu, double restitution = 1.0) {
-  return "ν = " + short_text(nu_requested) + ", μ = " + short_text(mu) +
+  return "ν = " + significant(nu_requested, 6) + ", μ = " + significant(mu, 6) +
          restitution_text(restitution);
 }
 

@@ -18,11 +18,6 @@ namespace {
 
 using entries::kMaxWindowSteps;
 
-double round_significant(double value, int digits) {
-  if (value == 0.0 || !std::isfinite(value)) return value;
-  return std::strtod(significant(value, digits).c_str(), nullptr);
-}
-
 std::uint64_t window_steps(const ResolvedRun& run, bool warmup) {
   const engine::Scene& scene = run.spec.scene;
   const double strain = warmup ? run.warmup_strain : run.measure_strain;

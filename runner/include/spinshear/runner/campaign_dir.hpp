@@ -185,7 +185,4 @@ std::string read_file(const std::filesystem::path& file);
 /// Number of CPUs this process may run on (sched_getaffinity), at least 1.
 std::size_t available_cpus();
 
-/// "12 s", "3.4 min", "2.1 h".
-std::string duration_text(double seconds);
-
 }  // namespace spinshear::runner

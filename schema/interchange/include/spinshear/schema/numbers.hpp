@@ -5,6 +5,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstdlib>
 #include <string>
 
 namespace spinshear::schema {
@@ -26,6 +27,13 @@ inline std::string shortest(double value) {
   char text[32];
   const auto printed = std::to_chars(text, text + sizeof text, value);
   return std::string(text, printed.ptr);
+}
+
+/// `value` rounded to `digits` significant digits (through its text, so 0.1 × 3 rounded to 15
+/// digits is the double 0.3 reads as).
+inline double round_significant(double value, int digits) {
+  if (value == 0.0 || !std::isfinite(value)) return value;
+  return std::strtod(significant(value, digits).c_str(), nullptr);
 }
 
 /// `decimals` digits after the point ("0.50").
