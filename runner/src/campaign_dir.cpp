@@ -313,8 +313,8 @@ RunStatus inspect(const CampaignDir& dir, const std::string& id, std::uint64_t t
       schema::Store store(database, {.read_only = true, .create = false});
       schema::Statement s = store.prepare(
           "SELECT run, steps, sessions, wall_seconds, N, warmup_steps + measure_steps, "
-          "coalesce(finished_at, '') FROM runs WHERE run_id = ? AND status = 'complete'");
-      s.bind(1, std::string_view(id));
+          "coalesce(finished_at, '') FROM runs WHERE run_id = ? AND status = ?");
+      s.bind(1, std::string_view(id)).bind(2, to_string(schema::RunStatus::complete));
       if (s.step()) {
         const std::int64_t run = s.column_int(0);
         const RunStatus empty = status;  // what a run redone from the start shows

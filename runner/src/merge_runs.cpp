@@ -21,7 +21,8 @@ namespace {
 
 // The run of a store as merge sees it: nullopt when it cannot be read.
 struct StoreRun {
-  std::string run_id, status;
+  std::string run_id;
+  schema::RunStatus status = schema::RunStatus::running;
   std::int64_t steps = 0;
 };
 std::optional<StoreRun> read_store_run(const fs::path& store) {
@@ -29,7 +30,9 @@ std::optional<StoreRun> read_store_run(const fs::path& store) {
     schema::Store s(store, {.read_only = true, .create = false});
     schema::Statement q = s.prepare("SELECT run_id, status, steps FROM runs");
     if (!q.step()) return std::nullopt;
-    return StoreRun{q.column_text(0), q.column_text(1), q.column_int(2)};
+    const std::string run_id = q.column_text(0);
+    return StoreRun{run_id, schema::parse_run_status(q.column_text(1), store, run_id),
+                    q.column_int(2)};
   } catch (const std::exception&) {
     return std::nullopt;
   }
@@ -65,9 +68,9 @@ FolderMergeReport merge_runs(const CampaignDir& dir, const fs::path& database,
   schema::Store campaign(database);
   schema::check_merge_target(campaign);
   schema::Statement present =
-      campaign.prepare("SELECT steps FROM runs WHERE run_id = ? AND status = 'complete'");
+      campaign.prepare("SELECT steps FROM runs WHERE run_id = ? AND status = ?");
   auto merged_steps = [&present](const std::string& id) -> std::optional<std::int64_t> {
-    present.bind(1, std::string_view(id));
+    present.bind(1, std::string_view(id)).bind(2, schema::to_string(schema::RunStatus::complete));
     std::optional<std::int64_t> steps;
     if (present.step()) steps = present.column_int(0);
     present.reset();
@@ -117,7 +120,9 @@ FolderMergeReport merge_runs(const CampaignDir& dir, const fs::path& database,
       }
     }
     // Only a complete run whose merged copy is up to date, under its lock, loses its store.
-    if (!options.prune || !stored || stored->status != "complete" || stored->run_id != id) return;
+    if (!options.prune || !stored || stored->status != schema::RunStatus::complete ||
+        stored->run_id != id)
+      return;
     const std::optional<std::int64_t> now = merged_steps(id);
     if (!now || *now != stored->steps) return;
     const std::optional<RunLock> run_lock = RunLock::try_acquire(dir.lock_file(id));
