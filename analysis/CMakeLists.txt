@@ -30,7 +30,7 @@ add_library(spinshear_analysis
 )
 target_include_directories(spinshear_analysis PUBLIC include)
 target_link_libraries(spinshear_analysis
-  PUBLIC spinshear_engine spinshear_schema
+  PUBLIC spinshear_engine spinshear_schema spinshear_parameters
   PRIVATE GSL::gsl NLopt::nlopt fmt::fmt tomlplusplus::tomlplusplus spinshear_version
           spinshear_warnings)
 

@@ -6,10 +6,13 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <map>
 #include <numbers>
 #include <set>
 #include <stdexcept>
+#include <variant>
 
+#include "spinshear/schema/parameters.hpp"
 #include "spinshear/schema/store.hpp"
 
 namespace spinshear::analysis {
@@ -32,22 +35,72 @@ Statement prepare_runs_query(Store& store, const std::filesystem::path& file,
   }
 }
 
-/// The runs table's restitution column; a store opened read-only is not migrated, and one written
-/// before the column existed holds only runs without damping: e = 1 (physics.md §2).
-bool has_runs_column(Store& store, std::string_view name) {
-  Statement column = store.prepare("SELECT 1 FROM pragma_table_info('runs') WHERE name = ?1");
-  column.bind(1, name);
-  return column.step();
-}
+// The runs table as the analysis reads it, by column name: the store's bookkeeping columns and
+// every column of the parameter registry, the same columns the write side fills
+// (runner/run_row.hpp). A store opened read-only is not migrated: a registry column it lacks
+// reads as the parameter's default (a store written before restitution existed holds only runs
+// without damping, e = 1, physics.md §2), a bookkeeping column it lacks as NULL.
+class RunsColumns {
+ public:
+  explicit RunsColumns(Store& store) {
+    std::set<std::string, std::less<>> present;
+    Statement info = store.prepare("SELECT name FROM pragma_table_info('runs')");
+    while (info.step()) present.insert(info.column_text(0));
+    for (const char* name :
+         {"run", "run_id", "N", "nu", "status", "steps", "wall_seconds", "cpu_seconds"})
+      if (present.contains(name)) add(name);
+    for (const schema::Parameter& p : schema::parameters()) {
+      if (p.column.empty() || index_.contains(p.column)) continue;
+      if (present.contains(p.column))
+        add(p.column);
+      else
+        defaults_.emplace(p.column, p.default_value);
+    }
+  }
+  /// "run, run_id, ...": the columns to select, in the order the readers below expect.
+  const std::string& select_list() const { return select_; }
 
-std::string restitution_column(Store& store) {
-  return has_runs_column(store, "restitution") ? "restitution" : "1.0";
-}
+  double real(const Statement& row, std::string_view name) const {
+    if (const int* column = find(name)) return row.column_double(*column);
+    const schema::ParameterValue value = fallback(name);
+    if (const auto* real = std::get_if<double>(&value)) return *real;
+    if (const auto* count = std::get_if<std::uint64_t>(&value)) return static_cast<double>(*count);
+    return std::numeric_limits<double>::quiet_NaN();
+  }
+  std::uint64_t count(const Statement& row, std::string_view name) const {
+    if (const int* column = find(name)) return static_cast<std::uint64_t>(row.column_int(*column));
+    const schema::ParameterValue value = fallback(name);
+    if (const auto* count = std::get_if<std::uint64_t>(&value)) return *count;
+    return 0;
+  }
+  bool flag(const Statement& row, std::string_view name) const {
+    if (const int* column = find(name)) return row.column_int(*column) != 0;
+    const schema::ParameterValue value = fallback(name);
+    return std::holds_alternative<bool>(value) && std::get<bool>(value);
+  }
+  std::string text(const Statement& row, std::string_view name) const {
+    if (const int* column = find(name)) return row.column_text(*column);
+    const schema::ParameterValue value = fallback(name);
+    return std::holds_alternative<std::string>(value) ? std::get<std::string>(value) : "";
+  }
 
-// NULL (read as NaN) for runs stored before the column existed.
-std::string cpu_seconds_column(Store& store) {
-  return has_runs_column(store, "cpu_seconds") ? "cpu_seconds" : "NULL";
-}
+ private:
+  void add(const std::string& name) {
+    select_ += (select_.empty() ? "" : ", ") + name;
+    index_.emplace(name, static_cast<int>(index_.size()));
+  }
+  const int* find(std::string_view name) const {
+    const auto it = index_.find(name);
+    return it == index_.end() ? nullptr : &it->second;
+  }
+  schema::ParameterValue fallback(std::string_view name) const {
+    const auto it = defaults_.find(name);
+    return it == defaults_.end() ? schema::ParameterValue{} : it->second;
+  }
+  std::string select_;
+  std::map<std::string, int, std::less<>> index_;
+  std::map<std::string, schema::ParameterValue, std::less<>> defaults_;
+};
 
 Estimate estimate_of(const Statement& s, int mean_column, int error_column) {
   Estimate e;
@@ -264,13 +317,10 @@ Campaign load_campaign(const std::vector<std::filesystem::path>& files,
     store_options.read_only = true;
     store_options.create = false;
     Store store(file, store_options);
+    const RunsColumns columns(store);
     Statement runs = prepare_runs_query(
         store, file, options.runs_where,
-        "SELECT run, run_id, N, nu, nu_requested, mu, gamma_dot, tau, tau_scaled, box, dt, "
-        "replica, "
-        "friction_rule, status, record_collisions, record_gr, g0_fit_width, gr_bin_width, "
-        "warmup_steps, measure_steps, sample_interval, steps, wall_seconds, " +
-            restitution_column(store) + ", " + cpu_seconds_column(store) + " FROM runs" +
+        "SELECT " + columns.select_list() + " FROM runs" +
             (options.runs_where.empty() ? std::string() : " WHERE (" + options.runs_where + ")") +
             " ORDER BY run");
     std::vector<RunRecord> here;
@@ -279,31 +329,31 @@ Campaign load_campaign(const std::vector<std::filesystem::path>& files,
     while (runs.step()) {
       RunRecord r;
       r.file = file;
-      r.run = runs.column_int(0);
-      r.run_id = runs.column_text(1);
-      r.particles = static_cast<std::uint64_t>(runs.column_int(2));
-      r.nu = runs.column_double(3);
-      r.nu_requested = runs.column_double(4);
-      r.mu = runs.column_double(5);
-      r.gamma_dot = runs.column_double(6);
-      r.tau = runs.column_double(7);
-      r.tau_scaled = runs.column_double(8);
-      r.box = runs.column_double(9);
-      r.dt = runs.column_double(10);
-      r.replica = static_cast<std::uint64_t>(runs.column_int(11));
-      r.friction_rule = runs.column_text(12);
-      r.status = schema::parse_run_status(runs.column_text(13), file, r.run_id);
-      r.record_collisions = runs.column_int(14) != 0;
-      r.record_gr = runs.column_int(15) != 0;
-      r.g0_fit_width = runs.column_double(16);
-      r.gr_bin_width = runs.column_double(17);
-      r.warmup_steps = static_cast<std::uint64_t>(runs.column_int(18));
-      r.measure_steps = static_cast<std::uint64_t>(runs.column_int(19));
-      r.sample_interval = static_cast<std::uint64_t>(runs.column_int(20));
-      r.steps = static_cast<std::uint64_t>(runs.column_int(21));
-      r.wall_seconds = runs.column_double(22);
-      r.restitution = runs.column_double(23);
-      r.cpu_seconds = runs.column_double(24);
+      r.run = static_cast<std::int64_t>(columns.count(runs, "run"));
+      r.run_id = columns.text(runs, "run_id");
+      r.particles = columns.count(runs, "N");
+      r.nu = columns.real(runs, "nu");
+      r.nu_requested = columns.real(runs, "nu_requested");
+      r.mu = columns.real(runs, "mu");
+      r.gamma_dot = columns.real(runs, "gamma_dot");
+      r.tau = columns.real(runs, "tau");
+      r.tau_scaled = columns.real(runs, "tau_scaled");
+      r.box = columns.real(runs, "box");
+      r.dt = columns.real(runs, "dt");
+      r.restitution = columns.real(runs, "restitution");
+      r.replica = columns.count(runs, "replica");
+      r.friction_rule = columns.text(runs, "friction_rule");
+      r.status = schema::parse_run_status(columns.text(runs, "status"), file, r.run_id);
+      r.record_collisions = columns.flag(runs, "record_collisions");
+      r.record_gr = columns.flag(runs, "record_gr");
+      r.g0_fit_width = columns.real(runs, "g0_fit_width");
+      r.gr_bin_width = columns.real(runs, "gr_bin_width");
+      r.warmup_steps = columns.count(runs, "warmup_steps");
+      r.measure_steps = columns.count(runs, "measure_steps");
+      r.sample_interval = columns.count(runs, "sample_interval");
+      r.steps = columns.count(runs, "steps");
+      r.wall_seconds = columns.real(runs, "wall_seconds");
+      r.cpu_seconds = columns.real(runs, "cpu_seconds");
       if (r.status != schema::RunStatus::complete) {
         ++not_complete;
         not_complete_ids += (not_complete_ids.empty() ? "" : ", ") + r.run_id + " (" +
