@@ -12,6 +12,7 @@
 #include "spinshear/analysis/campaign.hpp"
 #include "spinshear/analysis/figures.hpp"
 #include "spinshear/analysis/plots.hpp"
+#include "spinshear/engine/scene.hpp"
 
 namespace spinshear::apps {
 
@@ -156,7 +157,7 @@ void add_tables_command(CLI::App& app) {
       ->check(CLI::Range(-0.999, 0.999));
   cmd->add_option("--nu-jamming", o->nu_jamming, "nu_J of figure 2")
       ->capture_default_str()
-      ->check(CLI::Range(0.0, 0.9069));
+      ->check(CLI::Range(0.0, engine::kClosePacking));
   cmd->callback([o]() { run_tables(*o); });
 }
 

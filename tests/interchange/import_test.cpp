@@ -9,6 +9,7 @@
 #include "spinshear/runner/start_simulation.hpp"
 #include "spinshear/schema/initial_state.hpp"
 #include "spinshear/schema/lammps_files.hpp"
+#include "spinshear/schema/parameters.hpp"
 #include "spinshear/schema/snapshot_store.hpp"
 
 namespace spinshear::schema {
@@ -132,6 +133,33 @@ TEST(Import, ADensePackingStartsWithoutRandomPlacement) {
   const RunResult result = execute_run(spec, dir / "crystal.sqlite");
   EXPECT_EQ(result.outcome, RunOutcome::completed);
   EXPECT_EQ(result.particles, n);
+}
+
+TEST(Import, ABoxOutsideTheRegistrysRangeIsRefusedInItsWords) {
+  TempDir dir;
+  Frame frame;
+  frame.box = 6.0;  // below the smallest box, 8a
+  frame.particles.x = {1.5};
+  frame.particles.y = {3.0};
+  for (auto* field : {&frame.particles.vx, &frame.particles.vy, &frame.particles.omega,
+                      &frame.particles.fx, &frame.particles.fy, &frame.particles.torque})
+    field->assign(1, 0.0);
+  {
+    std::ofstream out(dir / "small.data");
+    write_lammps_data(out, frame, "one disk in a small box");
+  }
+  RunSpec spec = sheared_spec();
+  try {
+    start_from(spec, load_initial_state(dir / "small.data", 0.25));
+    ADD_FAILURE() << "a box of 6a was accepted";
+  } catch (const engine::SceneError& e) {
+    EXPECT_EQ(e.key(), "initial");
+    const std::string message = e.what();
+    EXPECT_NE(message.find("small.data: it gives box = 6, but box must be " +
+                           find_parameter("box")->allowed()),
+              std::string::npos)
+        << message;
+  }
 }
 
 TEST(Import, WithoutVelocitiesTheSceneAssignsThem) {

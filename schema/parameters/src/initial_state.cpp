@@ -2,8 +2,10 @@
 
 #include <cmath>
 #include <stdexcept>
+#include <utility>
 
 #include "spinshear/schema/lammps_files.hpp"
+#include "spinshear/schema/parameters.hpp"
 
 namespace spinshear::schema {
 
@@ -24,13 +26,16 @@ void start_from(RunSpec& spec, std::shared_ptr<const InitialState> initial) {
   spec.scene.box = initial->box;
   spec.scene.nu = n * M_PI * engine::kRadius * engine::kRadius / (initial->box * initial->box);
   const std::string where = initial->file + ": ";
-  if (!(initial->box >= 8.0 * engine::kRadius))
-    throw engine::SceneError("initial", where + "the box side " + std::to_string(initial->box) +
-                                            " is below 8a, the smallest box a scene allows");
-  if (!(spec.scene.nu > 0.0 && spec.scene.nu < engine::kClosePacking))
-    throw engine::SceneError(
-        "initial",
-        where + "its area fraction " + std::to_string(spec.scene.nu) + " is not in (0, 0.9069)");
+  // The file's box and density must be what a scene allows: the registry's ranges of box and nu.
+  for (const auto& [name, value] : {std::pair{"box", spec.scene.box}, {"nu", spec.scene.nu}}) {
+    const Parameter& p = *find_parameter(name);
+    try {
+      check_value(p, value);
+    } catch (const engine::SceneError&) {
+      throw engine::SceneError("initial", where + "it gives " + p.name + " = " + to_text(value) +
+                                              ", but " + p.name + " must be " + p.allowed());
+    }
+  }
   if (spec.scene.particle_count() != initial->particles.size())
     throw engine::SceneError("initial", where + "its " + std::to_string(initial->particles.size()) +
                                             " disks do not give back the same N");
