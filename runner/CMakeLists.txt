@@ -3,6 +3,7 @@ find_package(tomlplusplus REQUIRED)
 add_library(spinshear_runner
   src/campaign.cpp
   src/campaign_reader.cpp
+  src/campaign_blocks.cpp
   src/campaign_grid.cpp
   src/campaign_settings.cpp
   src/diagnostics.cpp
