@@ -20,7 +20,9 @@ add_custom_command(
 
 add_library(spinshear_schema
   src/store.cpp
+  src/statement.cpp
   src/run_store.cpp
+  src/run_status.cpp
   src/merge.cpp
   src/snapshot_store.cpp
   ${embedded_sql}

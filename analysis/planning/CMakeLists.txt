@@ -9,6 +9,7 @@ add_library(spinshear_planning
   src/cost.cpp
   src/disk_estimate.cpp
   src/cost_report.cpp
+  src/cost_report_output.cpp
   src/accuracy_model.cpp
   src/tolerance_plan.cpp
 )

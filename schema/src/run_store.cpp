@@ -1,16 +1,10 @@
 #include "spinshear/schema/run_store.hpp"
 
 #include <sqlite3.h>
-#include <unistd.h>
 
-#include <charconv>
 #include <cmath>
-#include <ctime>
 #include <limits>
 #include <map>
-#include <sstream>
-
-#include "spinshear/version.hpp"
 
 namespace spinshear::schema {
 
@@ -26,62 +20,6 @@ void RecordBuffer::clear() {
   samples_.clear();
 }
 
-std::string_view to_string(RunStatus status) {
-  switch (status) {
-    case RunStatus::running:
-      return "running";
-    case RunStatus::interrupted:
-      return "interrupted";
-    case RunStatus::failed:
-      return "failed";
-    case RunStatus::complete:
-      return "complete";
-  }
-  return "running";
-}
-
-RunStatus parse_run_status(std::string_view text, const std::filesystem::path& file,
-                           std::string_view run_id) {
-  for (RunStatus status :
-       {RunStatus::running, RunStatus::interrupted, RunStatus::failed, RunStatus::complete})
-    if (to_string(status) == text) return status;
-  throw StoreError(file, "run " + std::string(run_id) + " has the status '" + std::string(text) +
-                             "' (runs.status), which is none of running, interrupted, failed, "
-                             "complete: the store is damaged or not written by spinshear");
-}
-
-std::int64_t count_runs(Store& store, RunStatus status) {
-  Statement s = store.prepare("SELECT count(*) FROM runs WHERE status = ?");
-  s.bind(1, to_string(status));
-  s.step();
-  return s.column_int(0);
-}
-
-std::string without_window(const std::string& canonical) {
-  std::string text;
-  std::istringstream lines(canonical);
-  for (std::string line; std::getline(lines, line);)
-    if (!line.starts_with("measure_steps=")) text += line + "\n";
-  return text;
-}
-
-Session this_session() {
-  Session s;
-  s.code_version = spinshear::code_version();
-  char host[256] = {};
-  s.host = gethostname(host, sizeof host - 1) == 0 ? host : "unknown";
-  return s;
-}
-
-std::string utc_now() {
-  const std::time_t now = std::time(nullptr);
-  std::tm utc{};
-  gmtime_r(&now, &utc);
-  char text[32];
-  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", &utc);
-  return text;
-}
-
 namespace {
 
 std::int64_t as_int(std::uint64_t value, const Store& store, const char* what) {
@@ -89,51 +27,6 @@ std::int64_t as_int(std::uint64_t value, const Store& store, const char* what) {
     throw StoreError(store.path(), std::string(what) + " " + std::to_string(value) +
                                        " does not fit SQLite's 64-bit signed INTEGER");
   return static_cast<std::int64_t>(value);
-}
-
-std::map<std::string, std::string> parse_canonical(const std::string& text) {
-  std::map<std::string, std::string> p;
-  std::istringstream lines(text);
-  for (std::string line; std::getline(lines, line);) {
-    const auto eq = line.find('=');
-    if (eq != std::string::npos) p[line.substr(0, eq)] = line.substr(eq + 1);
-  }
-  return p;
-}
-
-// A canonical value as a user would type it: numbers in their shortest exact form.
-std::string readable(const std::string& value) {
-  double number = 0;
-  const char* end = value.data() + value.size();
-  const auto parsed = std::from_chars(value.data(), end, number);
-  if (parsed.ec != std::errc() || parsed.ptr != end) return value;
-  char text[32];
-  const auto printed = std::to_chars(text, text + sizeof text, number);
-  return std::string(text, printed.ptr);
-}
-
-// "mu (stored 0.3, now 0.5), box (...)": what makes two runs different.
-std::string differences(const std::string& stored, const std::string& now) {
-  const auto a = parse_canonical(stored), b = parse_canonical(now);
-  std::map<std::string, std::pair<std::string, std::string>> diff;
-  for (const auto& [key, value] : a) {
-    auto it = b.find(key);
-    const std::string other = it == b.end() ? "(none)" : it->second;
-    if (other != value) diff[key] = {value, other};
-  }
-  for (const auto& [key, value] : b)
-    if (!a.contains(key)) diff[key] = {"(none)", value};
-  std::string text;
-  int listed = 0;
-  for (const auto& [key, values] : diff) {
-    if (listed++ == 6) {
-      text += ", ...";
-      break;
-    }
-    if (!text.empty()) text += ", ";
-    text += key + " (stored " + readable(values.first) + ", now " + readable(values.second) + ")";
-  }
-  return text.empty() ? "its identity hash" : text;
 }
 
 bool has_column(Store& store, const char* table, const char* column) {
@@ -257,7 +150,7 @@ RunWriter::RunWriter(Store& store, const RunRow& row, const Session& session)
       throw StoreError(store_.path(),
                        "holds this run (" + runs[0].run_id +
                            ") made by an older spinshear over another window (" +
-                           differences(runs[0].canonical, row.legacy_canonical) +
+                           identity_differences(runs[0].canonical, row.legacy_canonical) +
                            "); such a store keeps no final state, so the run cannot grow: "
                            "delete the file to redo it, or use another file");
     if (runs.size() == 1 && !same_legacy &&
@@ -265,7 +158,7 @@ RunWriter::RunWriter(Store& store, const RunRow& row, const Session& session)
       throw StoreError(store_.path(), "holds another run (" + runs[0].run_id + ", " +
                                           std::string(to_string(runs[0].status)) +
                                           "), which differs from this one (" + id + ") in " +
-                                          differences(runs[0].canonical, canonical) +
+                                          identity_differences(runs[0].canonical, canonical) +
                                           ": use another file, or delete this one to start over");
     if (runs.empty()) {
       // The run's columns come from the caller, the bookkeeping ones are listed here.

@@ -83,13 +83,6 @@ double tolerance_of(Quantity quantity, double base) {
   return quantity == Quantity::beta_eff ? 2.0 * base : base;
 }
 
-namespace {
-
-constexpr std::size_t kKnobCount = 6;
-constexpr Knob kKnobs[kKnobCount] = {Knob::time_step, Knob::box,      Knob::window,
-                                     Knob::sampling,  Knob::friction, Knob::warmup};
-constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
-
 const char* unit(Knob knob, const RunRecord& run) {
   switch (knob) {
     case Knob::time_step:
@@ -106,6 +99,10 @@ const char* unit(Knob knob, const RunRecord& run) {
   }
   return "";
 }
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 double knob_value(Knob knob, const RunRecord& r) {
   switch (knob) {
@@ -303,121 +300,135 @@ std::vector<CostState> CostReport::states() const {
   return out;
 }
 
-CostReport cost_report(const Campaign& campaign, const CostReportOptions& options) {
-  CostReport report;
-  std::map<std::string, std::vector<const RunRecord*>> states;
-  for (const RunRecord& r : campaign.runs) states[state_of(r)].push_back(&r);
+namespace {
 
-  for (const auto& [state, runs] : states) {
-    // The settings of the state, each with its replicas.
-    std::vector<std::pair<Setting, std::vector<const RunRecord*>>> settings;
-    for (const RunRecord* r : runs) {
-      const auto s = setting_of(*r);
-      auto it = std::find_if(settings.begin(), settings.end(),
-                             [&](const auto& x) { return same_setting(x.first, s); });
-      if (it == settings.end())
-        settings.push_back({s, {r}});
+using Replicas = std::vector<const RunRecord*>;
+using Settings = std::vector<std::pair<Setting, Replicas>>;
+
+// The settings of a state, each with its replicas, in the order of the runs.
+Settings settings_of(const Replicas& runs) {
+  Settings settings;
+  for (const RunRecord* r : runs) {
+    const auto s = setting_of(*r);
+    auto it = std::find_if(settings.begin(), settings.end(),
+                           [&](const auto& x) { return same_setting(x.first, s); });
+    if (it == settings.end())
+      settings.push_back({s, {r}});
+    else
+      it->second.push_back(r);
+  }
+  return settings;
+}
+
+// The baseline: the most common value of every knob over the settings.
+Setting baseline_of(const Settings& settings) {
+  Setting baseline{};
+  for (std::size_t k = 0; k < kKnobCount; ++k) {
+    std::vector<std::pair<double, int>> counts;
+    for (const auto& [s, replicas] : settings) {
+      auto it = std::find_if(counts.begin(), counts.end(),
+                             [&](const auto& c) { return same(c.first, s[k]); });
+      if (it == counts.end())
+        counts.emplace_back(s[k], 1);
       else
-        it->second.push_back(r);
+        ++it->second;
     }
-    if (settings.size() < 2) {
-      report.notes.push_back(state + ": a single setting, nothing to compare");
-      continue;
-    }
-    // The baseline: the most common value of every knob over the settings.
-    Setting baseline{};
-    for (std::size_t k = 0; k < kKnobCount; ++k) {
-      std::vector<std::pair<double, int>> counts;
-      for (const auto& [s, replicas] : settings) {
-        auto it = std::find_if(counts.begin(), counts.end(),
-                               [&](const auto& c) { return same(c.first, s[k]); });
-        if (it == counts.end())
-          counts.emplace_back(s[k], 1);
-        else
-          ++it->second;
-      }
-      baseline[k] =
-          std::max_element(counts.begin(), counts.end(), [](const auto& a, const auto& b) {
-            return a.second < b.second;
-          })->first;
-    }
-    for (std::size_t k = 0; k < kKnobCount; ++k) {
-      const Knob knob = kKnobs[k];
-      CostSeries series;
-      series.state = state;
-      series.knob = knob;
-      for (const auto& [s, replicas] : settings) {
-        bool others_at_baseline = true;
-        for (std::size_t other = 0; other < kKnobCount; ++other)
-          if (other != k && !same(s[other], baseline[other])) others_at_baseline = false;
-        if (!others_at_baseline) continue;
-        CostPoint point;
-        point.knob = knob;
-        point.value = s[k];
-        point.value_text = text_of(knob, point.value);
-        point.runs = replicas;
-        point.run = replicas.front();
-        point.particle_steps =
-            static_cast<double>(point.run->particles) * static_cast<double>(point.run->steps);
-        std::vector<double> cpu, wall;
-        for (const RunRecord* r : replicas) {
-          cpu.push_back(r->cpu_seconds);
-          wall.push_back(r->wall_seconds);
-        }
-        point.cpu_seconds = mean_of(cpu);  // NaN when a replica has none
-        point.wall_seconds = mean_of(wall);
-        series.points.push_back(std::move(point));
-      }
-      if (series.points.size() < 2) continue;
-      std::sort(series.points.begin(), series.points.end(),
-                [knob](const CostPoint& a, const CostPoint& b) {
-                  return accuracy_rank(knob, a.value) < accuracy_rank(knob, b.value);
-                });
-      CostPoint& best = series.points.back();
-      best.reference = true;
-      for (Quantity q : kQuantities) {
-        const std::size_t iq = static_cast<std::size_t>(q);
-        const ReplicaValue ref = replica_value(best.runs, q);
-        const double scale = std::abs(ref.mean.mean);
-        const double se_ref = ref.standard_error();
-        // A reference without a noise estimate (one run of β_eff, which has no block error,
-        // left when its replicas' fits sit on a bound) cannot tell a bias from noise.
-        series.compared[iq] =
-            ref.mean.available() && se_ref > 0.0 && scale > 5.0 * se_ref && scale > 0.0;
-        for (CostPoint& p : series.points) {
-          const ReplicaValue v = p.reference ? ref : replica_value(p.runs, q);
-          CostPoint::Compared& c = p.quantities[iq];
-          c.value = v.mean;
-          if (!series.compared[iq] || !v.mean.available()) continue;
-          c.spread = v.spread / scale;
-          const double se = v.standard_error();
-          c.deviation = p.reference ? Estimate{0.0, se_ref / scale}
-                                    : Estimate{(v.mean.mean - ref.mean.mean) / scale,
-                                               std::hypot(se, se_ref) / scale};
-        }
-      }
-      for (CostPoint& p : series.points) {
-        Estimate sum{0.0, 0.0};
-        std::size_t n = 0;
-        for (const RunRecord* r : p.runs) {
-          const Estimate e = energy_balance_of(*r);
-          if (!e.available()) continue;
-          sum.mean += e.mean;
-          sum.error += std::isfinite(e.error) ? e.error * e.error : 0.0;
-          ++n;
-        }
-        if (n > 0)
-          p.energy_balance = {sum.mean / static_cast<double>(n),
-                              std::sqrt(sum.error) / static_cast<double>(n)};
-      }
-      report.series.push_back(std::move(series));
+    baseline[k] = std::max_element(counts.begin(), counts.end(), [](const auto& a, const auto& b) {
+                    return a.second < b.second;
+                  })->first;
+  }
+  return baseline;
+}
+
+// The point of one knob value: its replicas, and what one run of them costs.
+CostPoint point_of(Knob knob, const Setting& s, std::size_t k, const Replicas& replicas) {
+  CostPoint point;
+  point.knob = knob;
+  point.value = s[k];
+  point.value_text = text_of(knob, point.value);
+  point.runs = replicas;
+  point.run = replicas.front();
+  point.particle_steps =
+      static_cast<double>(point.run->particles) * static_cast<double>(point.run->steps);
+  std::vector<double> cpu, wall;
+  for (const RunRecord* r : replicas) {
+    cpu.push_back(r->cpu_seconds);
+    wall.push_back(r->wall_seconds);
+  }
+  point.cpu_seconds = mean_of(cpu);  // NaN when a replica has none
+  point.wall_seconds = mean_of(wall);
+  return point;
+}
+
+// The series of knob k: the settings that differ from the baseline in k alone, from the
+// cheapest to the most accurate value.
+CostSeries knob_series(const std::string& state, std::size_t k, const Settings& settings,
+                       const Setting& baseline) {
+  const Knob knob = kKnobs[k];
+  CostSeries series;
+  series.state = state;
+  series.knob = knob;
+  for (const auto& [s, replicas] : settings) {
+    bool others_at_baseline = true;
+    for (std::size_t other = 0; other < kKnobCount; ++other)
+      if (other != k && !same(s[other], baseline[other])) others_at_baseline = false;
+    if (others_at_baseline) series.points.push_back(point_of(knob, s, k, replicas));
+  }
+  std::sort(series.points.begin(), series.points.end(),
+            [knob](const CostPoint& a, const CostPoint& b) {
+              return accuracy_rank(knob, a.value) < accuracy_rank(knob, b.value);
+            });
+  return series;
+}
+
+// Every quantity of every point against the series' reference, its most accurate point: the
+// deviation with the noise of the difference, and the replicas' spread.
+void compare_to_reference(CostSeries& series) {
+  CostPoint& best = series.points.back();
+  best.reference = true;
+  for (Quantity q : kQuantities) {
+    const std::size_t iq = static_cast<std::size_t>(q);
+    const ReplicaValue ref = replica_value(best.runs, q);
+    const double scale = std::abs(ref.mean.mean);
+    const double se_ref = ref.standard_error();
+    // A reference without a noise estimate (one run of β_eff, which has no block error,
+    // left when its replicas' fits sit on a bound) cannot tell a bias from noise.
+    series.compared[iq] =
+        ref.mean.available() && se_ref > 0.0 && scale > 5.0 * se_ref && scale > 0.0;
+    for (CostPoint& p : series.points) {
+      const ReplicaValue v = p.reference ? ref : replica_value(p.runs, q);
+      CostPoint::Compared& c = p.quantities[iq];
+      c.value = v.mean;
+      if (!series.compared[iq] || !v.mean.available()) continue;
+      c.spread = v.spread / scale;
+      const double se = v.standard_error();
+      c.deviation = p.reference ? Estimate{0.0, se_ref / scale}
+                                : Estimate{(v.mean.mean - ref.mean.mean) / scale,
+                                           std::hypot(se, se_ref) / scale};
     }
   }
-  if (report.series.empty())
-    throw std::invalid_argument(
-        "no state has two settings that differ in one knob (dt, box, window, sample_interval, "
-        "friction, warmup): run campaigns/accuracy.toml, or a campaign like it");
+}
 
+// |Φ − D| / D of every point, the mean over its replicas.
+void add_energy_balance(CostSeries& series) {
+  for (CostPoint& p : series.points) {
+    Estimate sum{0.0, 0.0};
+    std::size_t n = 0;
+    for (const RunRecord* r : p.runs) {
+      const Estimate e = energy_balance_of(*r);
+      if (!e.available()) continue;
+      sum.mean += e.mean;
+      sum.error += std::isfinite(e.error) ? e.error * e.error : 0.0;
+      ++n;
+    }
+    if (n > 0)
+      p.energy_balance = {sum.mean / static_cast<double>(n),
+                          std::sqrt(sum.error) / static_cast<double>(n)};
+  }
+}
+
+// The report's table: one row per point of every series.
+void fill_table(CostReport& report) {
   Table& t = report.table;
   t.column("state", "", "nu, mu, gamma_dot and the torque of the series")
       .column("knob", "", "the knob varied: dt, box, window, sample_interval, friction, warmup")
@@ -461,9 +472,12 @@ CostReport cost_report(const Campaign& campaign, const CostReportOptions& option
       }
       for (const RunRecord* r : p.runs) t.run_ids.push_back(r->run_id);
     }
+}
 
+// Per series and tolerance, the cheapest point within it.
+void recommend(CostReport& report, const std::vector<double>& tolerances) {
   for (const CostSeries& s : report.series)
-    for (double tolerance : options.tolerances) {
+    for (double tolerance : tolerances) {
       Recommendation rec{s.state, s.knob, tolerance, nullptr, &s.points.back()};
       for (const CostPoint& p : s.points) {
         if (!within(p, s, tolerance)) continue;
@@ -471,134 +485,36 @@ CostReport cost_report(const Campaign& campaign, const CostReportOptions& option
       }
       report.recommendations.push_back(rec);
     }
-  return report;
 }
 
-namespace {
-std::string signed_percent(const Estimate& e) {
-  if (!e.available()) return "—";
-  return fmt::format("{:+.1f} ± {:.1f}", 100 * e.mean,
-                     100 * (std::isfinite(e.error) ? e.error : 0.0));
-}
-std::string percent(const Estimate& e) {
-  if (!e.available()) return "—";
-  return fmt::format("{:.1f} ± {:.1f} %", 100 * e.mean,
-                     100 * (std::isfinite(e.error) ? e.error : 0.0));
-}
-// A table cell: "—" for a number that is not there.
-std::string number(double v, int decimals = -1) {
-  if (!std::isfinite(v)) return "—";
-  return decimals < 0 ? significant(v, 3) : fixed(v, decimals);
-}
-std::string cell(const CostPoint::Compared& c) {
-  if (!c.deviation.available()) return "—";
-  std::string text = signed_percent(c.deviation);
-  if (std::isfinite(c.spread)) text += " (" + number(100 * c.spread, 1) + ")";
-  return text;
-}
 }  // namespace
 
-std::string cost_markdown(const CostReport& report, const std::string& machine) {
-  std::ostringstream md;
-  md << "Measured on: " << machine << "\n\n";
-  md << "Each cell is the deviation (x − x_ref)/|x_ref| in % of the replica mean from the knob's "
-        "most accurate setting (★), ± the noise of that difference (the larger of the replicas' "
-        "standard error and the block-average error, of both settings), and in brackets the "
-        "replicas' spread (their standard deviation, in % of |x_ref|): a deviation within its "
-        "noise is no measured bias. — : not compared (the reference is zero within five "
-        "standard errors, as σ̃_− without torque). Cost is the CPU seconds of one run "
-        "(getrusage, all its threads) and its particle-steps. A setting is within a tolerance "
-        "(✓) when |deviation| + noise is within it for every compared quantity (5 %, β_eff "
-        "10 %).\n";
-  std::string state;
-  for (const CostSeries& s : report.series) {
-    if (s.state != state) {
-      state = s.state;
-      md << "\n### " << state << "\n";
-    }
-    md << "\n**" << name(s.knob) << "** (" << unit(s.knob, *s.points.front().run) << ")\n\n| value";
-    for (Quantity q : kQuantities) md << " | " << symbol(q);
-    md << " | abs(Φ − D)/D | CPU s | particle-steps | 5 % |\n|---";
-    for (std::size_t k = 0; k < kQuantityCount + 4; ++k) md << "|---";
-    md << "|\n";
-    for (const CostPoint& p : s.points) {
-      md << "| " << p.value_text << (p.reference ? " ★" : "")
-         << (p.runs.size() > 1 ? "" : " (1 run)");
-      for (Quantity q : kQuantities) md << " | " << cell(p[q]);
-      md << " | " << percent(p.energy_balance) << " | " << number(cost_seconds(p), 1) << " | "
-         << number(p.particle_steps) << " | " << (within(p, s, 0.05) ? "✓" : "✗") << " |\n";
-    }
-  }
-  md << "\n### Within the tolerance, per knob\n\n"
-     << "The cheapest value of each knob (the others at the state's baseline) within the "
-        "tolerance on every compared quantity (β_eff: twice it).\n\n"
-     << "| state | tolerance | knob | use | it costs (CPU s) | the reference costs |\n"
-     << "|---|---|---|---|---|---|\n";
-  for (const Recommendation& r : report.recommendations) {
-    md << "| " << r.state << " | " << fixed(100 * r.tolerance, 0) << " % | " << name(r.knob)
-       << " | ";
-    if (r.choice == nullptr) {
-      md << "none within it | — | " << number(cost_seconds(*r.reference), 1) << " |\n";
+CostReport cost_report(const Campaign& campaign, const CostReportOptions& options) {
+  CostReport report;
+  std::map<std::string, Replicas> states;
+  for (const RunRecord& r : campaign.runs) states[state_of(r)].push_back(&r);
+  for (const auto& [state, runs] : states) {
+    const Settings settings = settings_of(runs);
+    if (settings.size() < 2) {
+      report.notes.push_back(state + ": a single setting, nothing to compare");
       continue;
     }
-    md << r.choice->value_text << " | " << number(cost_seconds(*r.choice), 1) << " | "
-       << number(cost_seconds(*r.reference), 1) << " |\n";
-  }
-  for (const std::string& note : report.notes) md << "\nNote: " << note << "\n";
-  return md.str();
-}
-
-std::filesystem::path plot_cost(const CostReport& report, const std::filesystem::path& directory) {
-  const auto gnuplot = detect_gnuplot();
-  if (!gnuplot)
-    throw std::runtime_error(
-        "gnuplot is not installed: the table is written; apt-get install gnuplot-nox for the "
-        "picture");
-  const std::filesystem::path png = directory / "cost_error_vs_seconds.png";
-  const std::filesystem::path script = directory / "cost_error_vs_seconds.gp";
-  std::ofstream gp(script);
-  gp << "set terminal " << gnuplot->terminal << " noenhanced size 1000,700\nset output '"
-     << png.string() << "'\n"
-     << "set logscale xy\nset xlabel 'CPU seconds of one run'\nset ylabel '|deviation| of "
-        "sigma+ (Bagnold) from the reference'\n"
-     << "set yrange [1e-4:1]\nset key below\nset grid\n"
-     << "set title \"|deviation| of sigma+ from the knob's most accurate "
-        "setting (error bar: its noise), every state\"\n";
-  // One point set per knob over every state (a line per state would be a legend of dozens).
-  std::ostringstream plots, data;
-  int index = 0;
-  const std::size_t plus = static_cast<std::size_t>(Quantity::sigma_plus);
-  for (Knob knob : kKnobs) {
-    std::ostringstream block;
-    int points = 0;
-    for (const CostSeries& s : report.series) {
-      if (s.knob != knob) continue;
-      for (const CostPoint& p : s.points) {
-        const Estimate& d = p.quantities[plus].deviation;
-        if (p.reference || !d.available()) continue;
-        // The log axis cannot show 0: floor at 1e-4.
-        block << cost_seconds(p) << " " << std::max(std::abs(d.mean), 1e-4) << " "
-              << (std::isfinite(d.error) ? d.error : 0.0) << "\n";
-        ++points;
-      }
+    const Setting baseline = baseline_of(settings);
+    for (std::size_t k = 0; k < kKnobCount; ++k) {
+      CostSeries series = knob_series(state, k, settings, baseline);
+      if (series.points.size() < 2) continue;
+      compare_to_reference(series);
+      add_energy_balance(series);
+      report.series.push_back(std::move(series));
     }
-    if (points == 0) continue;
-    data << "$d" << index << " << EOD\n" << block.str() << "EOD\n";
-    plots << (index ? ", " : "plot ") << "$d" << index
-          << " using 1:2:3 with yerrorbars pointsize 1.5 title '" << name(knob) << "'";
-    ++index;
   }
-  if (index == 0) throw std::runtime_error("no comparable point to plot");
-  gp << data.str() << plots.str() << "\n";
-  gp.close();
-  std::string command = "'";  // built by appends: GCC 12 misreads a chain of + here
-  command.append(gnuplot->executable.string())
-      .append("' '")
-      .append(script.string())
-      .append("' 2>&1");
-  if (std::system(command.c_str()) != 0)
-    throw std::runtime_error("gnuplot failed on " + script.string());
-  return png;
+  if (report.series.empty())
+    throw std::invalid_argument(
+        "no state has two settings that differ in one knob (dt, box, window, sample_interval, "
+        "friction, warmup): run campaigns/accuracy.toml, or a campaign like it");
+  fill_table(report);
+  recommend(report, options.tolerances);
+  return report;
 }
 
 }  // namespace spinshear::planning

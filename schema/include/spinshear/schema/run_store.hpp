@@ -78,6 +78,9 @@ struct RunRow {
 /// A canonical text without its line measure_steps=N: identity version 1 as version 2 (the
 /// text of version 2 unchanged).
 std::string without_window(const std::string& canonical);
+/// "mu (stored 0.3, now 0.5), box (...)": the keys in which two canonical texts differ (at most
+/// six), numbers as a user would type them; "its identity hash" when none does.
+std::string identity_differences(const std::string& stored, const std::string& now);
 
 /// A run's row of the `runs` table (the bookkeeping part).
 struct StoredRun {

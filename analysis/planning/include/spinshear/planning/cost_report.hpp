@@ -18,7 +18,13 @@
 namespace spinshear::planning {
 
 enum class Knob { time_step, box, window, sampling, friction, warmup };
+inline constexpr std::size_t kKnobCount = 6;
+inline constexpr std::array<Knob, kKnobCount> kKnobs = {
+    Knob::time_step, Knob::box, Knob::window, Knob::sampling, Knob::friction, Knob::warmup};
 const char* name(Knob knob);
+/// The unit of a knob's value at `run`'s state: "t_col", "a", "strain" (a time when γ̇ = 0),
+/// "steps", "rule".
+const char* unit(Knob knob, const analysis::RunRecord& run);
 
 /// The quantities the figures show, compared per setting.
 enum class Quantity { sigma_plus, sigma_minus, pressure, Phi, temperature, g0, beta_eff };
