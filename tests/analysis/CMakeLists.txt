@@ -15,12 +15,10 @@ add_executable(analysis_tests
   collision_statistics_test.cpp
   figures_test.cpp
   tables_cli_test.cpp
-  cost_report_test.cpp
-  accuracy_model_test.cpp
   structure_test.cpp
   restitution_test.cpp
 )
-target_link_libraries(analysis_tests PRIVATE spinshear_analysis spinshear_planning spinshear_runner spinshear_schema spinshear_engine spinshear_version GSL::gsl
+target_link_libraries(analysis_tests PRIVATE spinshear_analysis spinshear_runner spinshear_test_support spinshear_schema spinshear_engine spinshear_version GSL::gsl
   nlohmann_json::nlohmann_json GTest::gtest_main spinshear_warnings)
 target_compile_definitions(analysis_tests PRIVATE
   SPINSHEAR_BINARY="$<TARGET_FILE:spinshear>"
@@ -28,5 +26,4 @@ target_compile_definitions(analysis_tests PRIVATE
   SPINSHEAR_PYTHON_DOC="${PROJECT_SOURCE_DIR}/docs/python.md"
   SPINSHEAR_CAMPAIGNS_DIR="${PROJECT_SOURCE_DIR}/campaigns")
 add_dependencies(analysis_tests spinshear)
-# The prefix lets `ctest -R analysis` select this suite.
 gtest_discover_tests(analysis_tests TEST_PREFIX "analysis." DISCOVERY_TIMEOUT 60)

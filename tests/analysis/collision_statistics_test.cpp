@@ -11,11 +11,15 @@
 
 #include "spinshear/analysis/campaign.hpp"
 #include "spinshear/schema/store.hpp"
-#include "store_fixture.hpp"
+#include "support/csv.hpp"
+#include "support/process.hpp"
+#include "support/stores.hpp"
+#include "support/temp_dir.hpp"
 
 namespace sa = spinshear::analysis;
+namespace test_support = spinshear::test_support;
 namespace schema = spinshear::schema;
-using sa::testing::TempDir;
+using test_support::TempDir;
 
 namespace {
 
@@ -81,7 +85,7 @@ TEST(CollisionStatistics, SyntheticRowsGiveTheHandComputedBins) {
   const auto file = dir / "synthetic.sqlite";
   {
     schema::Store store(file);
-    const auto run = sa::testing::insert_synthetic_run(store, "synthetic-1", 0.7, 0.3, 1e-2, 0.0);
+    const auto run = test_support::insert_synthetic_run(store, "synthetic-1", 0.7, 0.3, 1e-2, 0.0);
     insert_collisions(store, run, kRows);
   }
   const sa::Campaign campaign = sa::load_campaign({file}, {3, true, 16, "", {}});
@@ -156,12 +160,13 @@ TEST(CollisionStatistics, PoolingRunsEqualsOneRunWithAllCollisions) {
   const std::vector<SyntheticCollision> second(kRows.begin() + 5, kRows.end());
   {
     schema::Store store(file);
-    insert_collisions(store, sa::testing::insert_synthetic_run(store, "a", 0.7, 0.3, 1e-2, 0.0),
+    insert_collisions(store, test_support::insert_synthetic_run(store, "a", 0.7, 0.3, 1e-2, 0.0),
                       first);
-    insert_collisions(store, sa::testing::insert_synthetic_run(store, "b", 0.7, 0.3, 1e-2, 0.0),
+    insert_collisions(store, test_support::insert_synthetic_run(store, "b", 0.7, 0.3, 1e-2, 0.0),
                       second);
     schema::Store one(together);
-    insert_collisions(one, sa::testing::insert_synthetic_run(one, "c", 0.7, 0.3, 1e-2, 0.0), kRows);
+    insert_collisions(one, test_support::insert_synthetic_run(one, "c", 0.7, 0.3, 1e-2, 0.0),
+                      kRows);
   }
   const sa::Campaign two = sa::load_campaign({file}, {3, true, 16, "", {}});
   const sa::Campaign one = sa::load_campaign({together}, {3, true, 16, "", {}});
@@ -195,7 +200,7 @@ TEST(CollisionStatistics, RealRunMatchesDirectComputationFromTheRows) {
   const auto file = dir / "run.sqlite";
   spinshear::runner::ExecuteOptions options;
   options.checkpoint_seconds = 0;
-  spinshear::runner::execute_run(sa::testing::tiny_spec(0.7, 0.3, 1e-2, 6.0), file, options);
+  spinshear::runner::execute_run(test_support::tiny_spec(0.7, 0.3, 1e-2, 6.0), file, options);
 
   const std::size_t bins = 18;
   const sa::Campaign campaign = sa::load_campaign({file}, {bins, true, 16, "", {}});
@@ -275,7 +280,7 @@ TEST(CollisionStatistics, BlockErrorsSeeCorrelatedCollisionsThatIndependentError
   std::vector<double> block_beta;
   {
     schema::Store store(file);
-    const auto run = sa::testing::insert_synthetic_run(store, "clustered", 0.8, 0.3, 1e-2, 0.0);
+    const auto run = test_support::insert_synthetic_run(store, "clustered", 0.8, 0.3, 1e-2, 0.0);
     schema::Statement insert = store.prepare(
         "INSERT INTO collisions (run, i, j, first_step, last_step, pre_kx, pre_ky, pre_xi_n, "
         "pre_xi_t, post_kx, post_ky, post_xi_n, post_xi_t, max_overlap, interference, complete, "
@@ -326,7 +331,7 @@ TEST(CollisionStatistics, RobustEstimatorViewsAgreeWithTheLibrary) {
   std::int64_t run = 0;
   {
     schema::Store store(file);
-    run = sa::testing::insert_synthetic_run(store, "views-1", 0.7, 0.3, 1e-2, 0.0);
+    run = test_support::insert_synthetic_run(store, "views-1", 0.7, 0.3, 1e-2, 0.0);
     insert_collisions(store, run, kRows);
   }
   const sa::Campaign campaign = sa::load_campaign({file}, {3, true, 16, "", {}});

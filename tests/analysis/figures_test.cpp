@@ -10,9 +10,13 @@
 
 #include "spinshear/runner/execute_run.hpp"
 #include "spinshear/version.hpp"
-#include "store_fixture.hpp"
+#include "support/csv.hpp"
+#include "support/process.hpp"
+#include "support/stores.hpp"
+#include "support/temp_dir.hpp"
 
 namespace sa = spinshear::analysis;
+namespace test_support = spinshear::test_support;
 
 namespace {
 
@@ -385,7 +389,7 @@ TEST(Figures, CsvHasCommentsUnitsAndEmptyMissingCells) {
 // Without shear the profile deviation is undefined: the store keeps 0 in its NOT NULL column,
 // the analysis reads NaN (an empty cell of the tables); a sheared run keeps its value.
 TEST(RunRecords, TheProfileDeviationWithoutShearIsNaN) {
-  sa::testing::TempDir dir;
+  test_support::TempDir dir;
   auto stored = [&](double gamma_dot, const char* name) {
     spinshear::schema::RunSpec spec;
     spec.scene.nu = 0.5;

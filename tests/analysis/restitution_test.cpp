@@ -9,23 +9,26 @@
 #include "spinshear/analysis/figures.hpp"
 #include "spinshear/analysis/reference_curves.hpp"
 #include "spinshear/analysis/run_points.hpp"
-#include "store_fixture.hpp"
+#include "support/csv.hpp"
+#include "support/process.hpp"
+#include "support/stores.hpp"
+#include "support/temp_dir.hpp"
 
 namespace spinshear::analysis {
 namespace {
 
 namespace fs = std::filesystem;
-using testing::TempDir;
+using test_support::TempDir;
 
 class Restitution : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = new TempDir();
-    schema::RunSpec elastic = testing::tiny_spec(0.5, 0.3, 1e-2, 0.0, 0.5);
+    schema::RunSpec elastic = test_support::tiny_spec(0.5, 0.3, 1e-2, 0.0, 0.5);
     schema::RunSpec damped = elastic;
     damped.scene.restitution = 0.8;
     campaign_ = new fs::path(dir_->path() / "campaign.sqlite");
-    testing::build_campaign({elastic, damped}, dir_->path(), *campaign_);
+    test_support::build_campaign({elastic, damped}, dir_->path(), *campaign_);
   }
   static void TearDownTestSuite() {
     delete campaign_;

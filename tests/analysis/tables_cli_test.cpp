@@ -12,15 +12,19 @@
 
 #include "spinshear/analysis/plots.hpp"
 #include "spinshear/version.hpp"
-#include "store_fixture.hpp"
+#include "support/csv.hpp"
+#include "support/process.hpp"
+#include "support/stores.hpp"
+#include "support/temp_dir.hpp"
 
 namespace sa = spinshear::analysis;
+namespace test_support = spinshear::test_support;
 namespace fs = std::filesystem;
-using sa::testing::Csv;
-using sa::testing::ProcessOptions;
-using sa::testing::read_csv;
-using sa::testing::run_spinshear;
-using sa::testing::TempDir;
+using test_support::Csv;
+using test_support::ProcessOptions;
+using test_support::read_csv;
+using test_support::run_spinshear;
+using test_support::TempDir;
 
 namespace {
 
@@ -31,20 +35,20 @@ class TablesCommand : public ::testing::Test {
     std::vector<spinshear::schema::RunSpec> specs;
     // ν = 0.7, μ = 0.3: a torque sweep at two shear rates (figures 1–6).
     for (double tau_scaled : {0.0, 6.0, 12.0})
-      specs.push_back(sa::testing::tiny_spec(0.7, 0.3, 1e-2, tau_scaled));
+      specs.push_back(test_support::tiny_spec(0.7, 0.3, 1e-2, tau_scaled));
     for (double tau_scaled : {0.0, 6.0})
-      specs.push_back(sa::testing::tiny_spec(0.7, 0.3, 5e-3, tau_scaled));
+      specs.push_back(test_support::tiny_spec(0.7, 0.3, 5e-3, tau_scaled));
     // ν = 0.8, μ = 0.3: a torque sweep (figures 3, 7, 8).
     for (double tau_scaled : {0.0, 20.0, 40.0})
-      specs.push_back(sa::testing::tiny_spec(0.8, 0.3, 5e-3, tau_scaled, 1.0));
+      specs.push_back(test_support::tiny_spec(0.8, 0.3, 5e-3, tau_scaled, 1.0));
     campaign_ = new fs::path(dir_->path() / "campaign.sqlite");
     run_files_ =
-        new std::vector<fs::path>(sa::testing::build_campaign(specs, dir_->path(), *campaign_));
+        new std::vector<fs::path>(test_support::build_campaign(specs, dir_->path(), *campaign_));
     // One untorqued run at ν = 0.5: feeds figures 2, 4 and 5 only.
     sparse_ = new fs::path(dir_->path() / "sparse.sqlite");
     fs::create_directories(dir_->path() / "sparse-runs");
-    sa::testing::build_campaign({sa::testing::tiny_spec(0.5, 0.3, 1e-2, 0.0)},
-                                dir_->path() / "sparse-runs", *sparse_);
+    test_support::build_campaign({test_support::tiny_spec(0.5, 0.3, 1e-2, 0.0)},
+                                 dir_->path() / "sparse-runs", *sparse_);
   }
   static void TearDownTestSuite() {
     delete run_files_;
@@ -70,7 +74,7 @@ const std::vector<std::string> kAllTables = {
 
 // Every column of every table is documented in docs/analysis.md as `name`.
 void expect_documented(const Csv& csv, const std::string& table) {
-  static const std::string doc = sa::testing::read_text(SPINSHEAR_ANALYSIS_DOC);
+  static const std::string doc = test_support::read_text(SPINSHEAR_ANALYSIS_DOC);
   ASSERT_FALSE(doc.empty()) << "docs/analysis.md is missing";
   EXPECT_NE(doc.find("`" + table + ".csv`"), std::string::npos) << table << " is not documented";
   ASSERT_EQ(csv.units.size(), csv.header.size())
@@ -252,7 +256,7 @@ TEST_F(TablesCommand, PlotsWithGnuplotAndSaysHowToGetItWithout) {
   for (int k = 1; k <= 9; ++k) {
     const fs::path png = out / ("figure" + std::to_string(k) + ".png");
     ASSERT_TRUE(fs::exists(png)) << png << "\n" << result.err;
-    const std::string bytes = sa::testing::read_text(png);
+    const std::string bytes = test_support::read_text(png);
     ASSERT_GT(bytes.size(), 1000u);
     EXPECT_EQ(bytes.substr(1, 3), "PNG");
     EXPECT_TRUE(fs::exists(out / ("figure" + std::to_string(k) + ".gp")));
@@ -263,7 +267,7 @@ TEST_F(TablesCommand, PlotsWithGnuplotAndSaysHowToGetItWithout) {
   const std::string redraw = "cd '" + out.string() + "' && gnuplot figure4.gp >/dev/null 2>&1";
   ASSERT_EQ(std::system(redraw.c_str()), 0);
   EXPECT_TRUE(fs::exists(out / "figure4.png"));
-  EXPECT_EQ(sa::testing::read_text(out / "figure4.gp").find(out.string()), std::string::npos)
+  EXPECT_EQ(test_support::read_text(out / "figure4.gp").find(out.string()), std::string::npos)
       << "the script holds an absolute path";
 
   // --format pdf: vector pictures (pdfcairo), each a valid PDF of one page.
@@ -275,12 +279,12 @@ TEST_F(TablesCommand, PlotsWithGnuplotAndSaysHowToGetItWithout) {
   for (int k = 1; k <= 9; ++k) {
     const fs::path file = pdf_out / ("figure" + std::to_string(k) + ".pdf");
     ASSERT_TRUE(fs::exists(file)) << file << "\n" << pdf.err;
-    EXPECT_EQ(sa::testing::read_text(file).substr(0, 5), "%PDF-");
+    EXPECT_EQ(test_support::read_text(file).substr(0, 5), "%PDF-");
     const fs::path info = pdf_out / "pdfinfo.txt";
     const std::string command = "pdfinfo '" + file.string() + "' >'" + info.string() + "' 2>&1";
-    ASSERT_EQ(std::system(command.c_str()), 0) << sa::testing::read_text(info);
-    EXPECT_NE(sa::testing::read_text(info).find("Pages:           1"), std::string::npos)
-        << sa::testing::read_text(info);
+    ASSERT_EQ(std::system(command.c_str()), 0) << test_support::read_text(info);
+    EXPECT_NE(test_support::read_text(info).find("Pages:           1"), std::string::npos)
+        << test_support::read_text(info);
   }
   // --format svg, and a format gnuplot has no terminal for is refused by name.
   const auto svg =
@@ -288,7 +292,7 @@ TEST_F(TablesCommand, PlotsWithGnuplotAndSaysHowToGetItWithout) {
                      "--plot", "--format", "svg"},
                     dir_->path());
   ASSERT_EQ(svg.exit_code, 0) << svg.err;
-  EXPECT_NE(sa::testing::read_text(dir_->path() / "tables-svg" / "figure8.svg").find("<svg"),
+  EXPECT_NE(test_support::read_text(dir_->path() / "tables-svg" / "figure8.svg").find("<svg"),
             std::string::npos);
   const auto bad =
       run_spinshear({"tables", campaign_->string(), "--plot", "--format", "jpeg"}, dir_->path());
@@ -314,7 +318,7 @@ TEST_F(TablesCommand, PandasRecipeOfDocsPythonReadsTheStoreAndTheTables) {
   const auto tables =
       run_spinshear({"tables", campaign_->string(), "--out", out.string()}, dir_->path());
   ASSERT_EQ(tables.exit_code, 0) << tables.err;
-  const std::string doc = sa::testing::read_text(SPINSHEAR_PYTHON_DOC);
+  const std::string doc = test_support::read_text(SPINSHEAR_PYTHON_DOC);
   const auto begin = doc.find("```python\n");
   ASSERT_NE(begin, std::string::npos) << "docs/python.md has no python block";
   const auto end = doc.find("```", begin + 10);
@@ -330,7 +334,7 @@ TEST_F(TablesCommand, PandasRecipeOfDocsPythonReadsTheStoreAndTheTables) {
   const int status = std::system(command.c_str());
   struct {
     std::string out, err;
-  } run{sa::testing::read_text(stdout_file), sa::testing::read_text(stderr_file)};
+  } run{test_support::read_text(stdout_file), test_support::read_text(stderr_file)};
   ASSERT_EQ(status, 0) << run.err << run.out;
   EXPECT_NE(run.out.find("8 runs"), std::string::npos) << run.out;
   EXPECT_NE(run.out.find("unit of beta_bar: 1"), std::string::npos) << run.out;

@@ -1,12 +1,9 @@
 // End-to-end tests of the spinshear executable: what a user types and sees.
 #include <fmt/format.h>
 #include <gtest/gtest.h>
-#include <sys/wait.h>
 
-#include <array>
 #include <chrono>
 #include <cmath>
-#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -14,41 +11,23 @@
 #include <string>
 #include <thread>
 
-#include "../support/process.hpp"
-#include "../support/temp_dir.hpp"
+#include "support/process.hpp"
+#include "support/temp_dir.hpp"
 
 namespace {
 
 namespace test_support = spinshear::test_support;
 
-struct Result {
-  int exit_code;
-  std::string output;  // stdout and stderr
-  std::string out;     // stdout only
-};
+using test_support::ProcessResult;
 
-Result run(const std::string& arguments, bool merge_stderr = true) {
-  const std::string command =
-      std::string(SPINSHEAR_BINARY) + " " + arguments + (merge_stderr ? " 2>&1" : " 2>/dev/null");
-  FILE* pipe = popen(command.c_str(), "r");
-  std::string text;
-  std::array<char, 4096> buffer{};
-  while (std::size_t n = std::fread(buffer.data(), 1, buffer.size(), pipe))
-    text.append(buffer.data(), n);
-  const int status = pclose(pipe);
-  const int code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return {code, text, text};
+// spinshear ARGUMENTS, the arguments as shell words, through the support's process runner.
+ProcessResult run(const std::string& arguments) {
+  return test_support::spinshear(arguments);
 }
 
-// Any shell command, stdout and stderr together.
-Result run_command(const std::string& command) {
-  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
-  std::string text;
-  std::array<char, 4096> buffer{};
-  while (std::size_t n = std::fread(buffer.data(), 1, buffer.size(), pipe))
-    text.append(buffer.data(), n);
-  const int status = pclose(pipe);
-  return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, text, text};
+// Any shell command line (jq, python3).
+ProcessResult run_command(const std::string& command) {
+  return test_support::run_shell(command);
 }
 
 struct BadOption {
@@ -60,11 +39,11 @@ struct BadOption {
 class SimulateRejects : public ::testing::TestWithParam<BadOption> {};
 
 TEST_P(SimulateRejects, WithAMessageNamingTheOptionAndItsRange) {
-  const Result r = run(std::string("simulate --quiet ") + GetParam().arguments);
-  EXPECT_NE(r.exit_code, 0) << r.output;
-  EXPECT_NE(r.output.find(GetParam().option), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find(GetParam().range), std::string::npos) << r.output;
-  EXPECT_EQ(r.output.find("terminate called"), std::string::npos) << r.output;
+  const ProcessResult r = run(std::string("simulate --quiet ") + GetParam().arguments);
+  EXPECT_NE(r.exit_code, 0) << r.all();
+  EXPECT_NE(r.all().find(GetParam().option), std::string::npos) << r.all();
+  EXPECT_NE(r.all().find(GetParam().range), std::string::npos) << r.all();
+  EXPECT_EQ(r.all().find("terminate called"), std::string::npos) << r.all();
 }
 
 INSTANTIATE_TEST_SUITE_P(
@@ -91,10 +70,11 @@ class SimulateRefusesNotQuiteNumbers : public ::testing::TestWithParam<NotQuiteA
 
 TEST_P(SimulateRefusesNotQuiteNumbers, WithExit2AndANamedError) {
   const std::string arguments = GetParam().arguments;
-  const Result r = run("simulate --quiet " +
-                       std::string(arguments.starts_with("--box") ? "" : "--box 10 ") + arguments);
-  EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_NE(r.output.find(GetParam().message), std::string::npos) << r.output;
+  const ProcessResult r =
+      run("simulate --quiet " + std::string(arguments.starts_with("--box") ? "" : "--box 10 ") +
+          arguments);
+  EXPECT_EQ(r.exit_code, 2) << r.all();
+  EXPECT_NE(r.all().find(GetParam().message), std::string::npos) << r.all();
 }
 
 INSTANTIATE_TEST_SUITE_P(
@@ -121,14 +101,14 @@ INSTANTIATE_TEST_SUITE_P(
 TEST(ExitCodes, UsageErrorsExit2AFailedRunExits1) {
   for (const char* usage : {"simulate --no-such-option", "simulate --nu", "no-such-command", "",
                             "simulate --checkpoint-every 5", "plan", "simulate --nu 0.5 0.6"}) {
-    const Result r = run(usage);
-    EXPECT_EQ(r.exit_code, 2) << "spinshear " << usage << ": " << r.output;
+    const ProcessResult r = run(usage);
+    EXPECT_EQ(r.exit_code, 2) << "spinshear " << usage << ": " << r.all();
   }
-  const Result unstable =
+  const ProcessResult unstable =
       run("simulate --quiet --box 10 --nu 0.8 --gamma-dot 1 --dt 0.19 "
           "--warmup-strain 1 --measure-strain 100 --sample-interval 1");
-  EXPECT_EQ(unstable.exit_code, 1) << unstable.output;
-  EXPECT_NE(unstable.output.find("unstable"), std::string::npos) << unstable.output;
+  EXPECT_EQ(unstable.exit_code, 1) << unstable.all();
+  EXPECT_NE(unstable.all().find("unstable"), std::string::npos) << unstable.all();
   EXPECT_EQ(run("simulate --help").exit_code, 0);
   EXPECT_EQ(run("--version").exit_code, 0);
 }
@@ -136,45 +116,44 @@ TEST(ExitCodes, UsageErrorsExit2AFailedRunExits1) {
 // A box whose N = nu L^2 / pi is no count of disks is refused in the registry's words, with the
 // range (before: "N = inf disks, an estimated inf B").
 TEST(Memory, ABoxBeyondAnyDiskCountNamesTheOptionAndItsRange) {
-  const Result r = run("simulate --quiet --box 1e308");
-  EXPECT_EQ(r.exit_code, 2) << r.output;
-  EXPECT_NE(r.output.find("invalid --box: box must be >= 8 [a] and < 4.549e+09 at nu = 0.7 (N = "
-                          "nu L^2 / pi < 2^62 disks), got 1e+308: the box is too large"),
+  const ProcessResult r = run("simulate --quiet --box 1e308");
+  EXPECT_EQ(r.exit_code, 2) << r.all();
+  EXPECT_NE(r.all().find("invalid --box: box must be >= 8 [a] and < 4.549e+09 at nu = 0.7 (N = "
+                         "nu L^2 / pi < 2^62 disks), got 1e+308: the box is too large"),
             std::string::npos)
-      << r.output;
-  EXPECT_EQ(r.output.find("inf"), std::string::npos) << r.output;
+      << r.all();
+  EXPECT_EQ(r.all().find("inf"), std::string::npos) << r.all();
 }
 
 // Memory before allocation: a box too large for the machine is refused at once, naming the
 // option, N and the estimate (before: std::bad_alloc after gigabytes, or a max_size() error).
 TEST(Memory, AHugeBoxIsRefusedBeforeAnythingIsAllocated) {
   for (const char* box : {"1e5", "1e6"}) {
-    const Result r = run(std::string("simulate --quiet --box ") + box);
-    EXPECT_EQ(r.exit_code, 2) << r.output;
-    EXPECT_NE(r.output.find("invalid --box: box = "), std::string::npos) << r.output;
-    EXPECT_NE(r.output.find(" gives N = "), std::string::npos) << r.output;
-    EXPECT_NE(r.output.find("an estimated "), std::string::npos) << r.output;
-    EXPECT_NE(r.output.find("--max-memory"), std::string::npos) << r.output;
-    EXPECT_EQ(r.output.find("bad_alloc"), std::string::npos) << r.output;
-    EXPECT_EQ(r.output.find("max_size"), std::string::npos) << r.output;
+    const ProcessResult r = run(std::string("simulate --quiet --box ") + box);
+    EXPECT_EQ(r.exit_code, 2) << r.all();
+    EXPECT_NE(r.all().find("invalid --box: box = "), std::string::npos) << r.all();
+    EXPECT_NE(r.all().find(" gives N = "), std::string::npos) << r.all();
+    EXPECT_NE(r.all().find("an estimated "), std::string::npos) << r.all();
+    EXPECT_NE(r.all().find("--max-memory"), std::string::npos) << r.all();
+    EXPECT_EQ(r.all().find("bad_alloc"), std::string::npos) << r.all();
+    EXPECT_EQ(r.all().find("max_size"), std::string::npos) << r.all();
   }
-  const Result capped = run("simulate --quiet --box 1000 --max-memory 100M");
-  EXPECT_EQ(capped.exit_code, 2) << capped.output;
-  EXPECT_NE(capped.output.find("N = 2.228e+05 disks, an estimated 171 MB of memory: beyond the "
-                               "limit of 100 MB (--max-memory)"),
+  const ProcessResult capped = run("simulate --quiet --box 1000 --max-memory 100M");
+  EXPECT_EQ(capped.exit_code, 2) << capped.all();
+  EXPECT_NE(capped.all().find("N = 2.228e+05 disks, an estimated 171 MB of memory: beyond the "
+                              "limit of 100 MB (--max-memory)"),
             std::string::npos)
-      << capped.output;
-  const Result bad = run("simulate --quiet --max-memory 1x");
-  EXPECT_EQ(bad.exit_code, 2) << bad.output;
-  EXPECT_NE(bad.output.find("invalid --max-memory"), std::string::npos) << bad.output;
+      << capped.all();
+  const ProcessResult bad = run("simulate --quiet --max-memory 1x");
+  EXPECT_EQ(bad.exit_code, 2) << bad.all();
+  EXPECT_NE(bad.all().find("invalid --max-memory"), std::string::npos) << bad.all();
 }
 
 TEST(Simulate, JsonSummaryHasEveryRequiredField) {
-  const Result r =
+  const ProcessResult r =
       run("simulate --quiet --json --nu 0.6 --box 12 --gamma-dot 0.02 --warmup-strain 0.5 "
-          "--measure-strain 1 --sample-every 10",
-          false);
-  ASSERT_EQ(r.exit_code, 0) << r.output;
+          "--measure-strain 1 --sample-every 10");
+  ASSERT_EQ(r.exit_code, 0) << r.out;
   const auto j = nlohmann::json::parse(r.out);
   for (const char* key : {"N", "nu", "steps", "wall_seconds", "particle_steps_per_second"})
     EXPECT_TRUE(j.contains(key)) << key;
@@ -191,14 +170,14 @@ TEST(Simulate, JsonSummaryHasEveryRequiredField) {
 }
 
 TEST(Simulate, TableShowsBagnoldValuesAndProgressGoesToStderr) {
-  const Result quiet_stdout =
-      run("simulate --box 12 --gamma-dot 0.005 --warmup-strain 0.1 --measure-strain 0.2", false);
+  const ProcessResult quiet_stdout =
+      run("simulate --box 12 --gamma-dot 0.005 --warmup-strain 0.1 --measure-strain 0.2");
   ASSERT_EQ(quiet_stdout.exit_code, 0);
   EXPECT_NE(quiet_stdout.out.find("Bagnold"), std::string::npos);
   EXPECT_EQ(quiet_stdout.out.find("ETA"), std::string::npos) << "progress must not go to stdout";
-  const Result both =
+  const ProcessResult both =
       run("simulate --box 12 --gamma-dot 0.005 --warmup-strain 0.1 --measure-strain 0.2");
-  EXPECT_NE(both.output.find("ETA"), std::string::npos) << "progress goes to stderr";
+  EXPECT_NE(both.all().find("ETA"), std::string::npos) << "progress goes to stderr";
 }
 
 // The first progress line comes before any rate is measured: it says so instead of "0 steps/s,
@@ -244,12 +223,12 @@ TEST(Simulate, WithoutShearTheProfileDeviationIsNotApplicable) {
   const std::string scene =
       "simulate --quiet --nu 0.5 --box 12 --gamma-dot 0 --warmup-time 2 --measure-time 5 "
       "--sample-every 10";
-  const Result table = run(scene, false);
-  ASSERT_EQ(table.exit_code, 0) << table.output;
+  const ProcessResult table = run(scene);
+  ASSERT_EQ(table.exit_code, 0) << table.out;
   EXPECT_NE(table.out.find("shear profile deviation n/a"), std::string::npos) << table.out;
   EXPECT_EQ(table.out.find("Bagnold"), std::string::npos) << table.out;
-  const Result json = run(scene + " --json", false);
-  ASSERT_EQ(json.exit_code, 0) << json.output;
+  const ProcessResult json = run(scene + " --json");
+  ASSERT_EQ(json.exit_code, 0) << json.out;
   const auto j = nlohmann::json::parse(json.out);
   EXPECT_TRUE(j["profile_deviation"].is_null()) << j["profile_deviation"];
   EXPECT_TRUE(j["tau_scaled"].is_null()) << j["tau_scaled"];
@@ -257,9 +236,9 @@ TEST(Simulate, WithoutShearTheProfileDeviationIsNotApplicable) {
 
   test_support::TempDir dir("spinshear-cli");
   const std::string db = " --db " + (dir.path() / "run.sqlite").string();
-  ASSERT_EQ(run(scene + " --json" + db, false).exit_code, 0);
-  const Result again = run(scene + " --json" + db, false);  // read back from the store
-  ASSERT_EQ(again.exit_code, 0) << again.output;
+  ASSERT_EQ(run(scene + " --json" + db).exit_code, 0);
+  const ProcessResult again = run(scene + " --json" + db);  // read back from the store
+  ASSERT_EQ(again.exit_code, 0) << again.out;
   const auto stored = nlohmann::json::parse(again.out);
   EXPECT_EQ(stored["outcome"], "already_complete");
   EXPECT_TRUE(stored["profile_deviation"].is_null()) << stored["profile_deviation"];
@@ -272,8 +251,8 @@ TEST(Simulate, JsonCarriesUnitsTauScaledAndBagnoldValues) {
   const std::string scene =
       "simulate --quiet --nu 0.6 --box 14 --gamma-dot 1e-2 --tau-scaled 2 --warmup-strain 0.5 "
       "--measure-strain 2 --sample-every 10";
-  const Result json = run(scene + " --json", false);
-  ASSERT_EQ(json.exit_code, 0) << json.output;
+  const ProcessResult json = run(scene + " --json");
+  ASSERT_EQ(json.exit_code, 0) << json.out;
   const auto j = nlohmann::json::parse(json.out);
   EXPECT_EQ(j["schema_version"], 1);
   ASSERT_TRUE(j["units"].is_object());
@@ -303,8 +282,8 @@ TEST(Simulate, JsonCarriesUnitsTauScaledAndBagnoldValues) {
   EXPECT_EQ(j["units"]["tau_scaled"], "1");
 
   // The table of the same (deterministic) run prints the same values.
-  const Result table = run(scene, false);
-  ASSERT_EQ(table.exit_code, 0) << table.output;
+  const ProcessResult table = run(scene);
+  ASSERT_EQ(table.exit_code, 0) << table.out;
   EXPECT_NE(table.out.find("(tau_scaled = tau/gamma_dot^2 = " +
                            fmt::format("{:g}", j["tau_scaled"].get<double>()) + ")"),
             std::string::npos)
@@ -326,9 +305,9 @@ TEST(Simulate, JsonCarriesUnitsTauScaledAndBagnoldValues) {
   test_support::TempDir dir("spinshear-cli");
   const auto file = dir.path() / "run.json";
   test_support::write_text(file, json.out);
-  const Result jq = run_command("jq -r '.sigma_plus.bagnold, .units.sigma_plus, .tau_scaled' '" +
-                                file.string() + "'");
-  ASSERT_EQ(jq.exit_code, 0) << jq.output;
+  const ProcessResult jq = run_command(
+      "jq -r '.sigma_plus.bagnold, .units.sigma_plus, .tau_scaled' '" + file.string() + "'");
+  ASSERT_EQ(jq.exit_code, 0) << jq.all();
   std::istringstream jq_lines(jq.out);
   std::string bagnold, unit, tau_scaled;
   std::getline(jq_lines, bagnold);
@@ -350,8 +329,9 @@ TEST(Simulate, JsonCarriesUnitsTauScaledAndBagnoldValues) {
   // Debian's python3-pandas belongs to the system interpreter (a pyenv python3 on PATH lacks it).
   const std::string python =
       std::filesystem::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-  const Result py = run_command(python + " '" + script.string() + "' '" + file.string() + "'");
-  ASSERT_EQ(py.exit_code, 0) << py.output;
+  const ProcessResult py =
+      run_command(python + " '" + script.string() + "' '" + file.string() + "'");
+  ASSERT_EQ(py.exit_code, 0) << py.all();
   EXPECT_NE(py.out.find("tau_scaled = 2"), std::string::npos) << py.out;
   EXPECT_NE(py.out.find("sigma_plus"), std::string::npos) << py.out;
   EXPECT_NE(py.out.find(std::to_string(estimates) + " estimates"), std::string::npos) << py.out;

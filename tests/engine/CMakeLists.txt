@@ -17,7 +17,8 @@ add_executable(engine_tests
   vector_paths_test.cpp
   thread_team_test.cpp
 )
-target_link_libraries(engine_tests PRIVATE spinshear_engine GTest::gtest_main quadmath spinshear_warnings)
+target_link_libraries(engine_tests PRIVATE spinshear_engine spinshear_test_support GTest::gtest_main
+  quadmath spinshear_warnings)
 # The thread team is internal to the engine; its test reads the engine's own header.
 target_include_directories(engine_tests PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)
-gtest_discover_tests(engine_tests DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(engine_tests TEST_PREFIX "engine." DISCOVERY_TIMEOUT 60)

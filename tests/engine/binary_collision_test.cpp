@@ -5,8 +5,8 @@
 #include <cmath>
 #include <vector>
 
-#include "engine_test_support.hpp"
 #include "spinshear/engine/simulation.hpp"
+#include "support/engine_records.hpp"
 
 namespace spinshear::engine {
 namespace {

@@ -10,8 +10,8 @@
 #include <random>
 #include <tuple>
 
-#include "engine_test_support.hpp"
 #include "spinshear/engine/simulation.hpp"
+#include "support/engine_records.hpp"
 
 namespace spinshear::engine {
 namespace {

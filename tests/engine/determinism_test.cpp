@@ -3,8 +3,8 @@
 
 #include <cstring>
 
-#include "engine_test_support.hpp"
 #include "spinshear/engine/protocol.hpp"
+#include "support/engine_records.hpp"
 
 namespace spinshear::engine {
 namespace {

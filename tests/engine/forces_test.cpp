@@ -3,15 +3,15 @@
 #include <algorithm>
 #include <set>
 
-#include "brute_force.hpp"
 #include "spinshear/engine/simulation.hpp"
+#include "support/brute_force.hpp"
 
 namespace spinshear::engine {
 namespace {
 
 void expect_forces_match_brute_force(Simulation& sim, const char* where) {
   sim.evaluate_forces_now();
-  const auto reference = testing::brute_force(sim);
+  const auto reference = test_support::brute_force(sim);
   const auto& p = sim.particles();
   double scale = 1e-300;
   for (double f : reference.fx) scale = std::max(scale, std::abs(f));
@@ -80,7 +80,7 @@ TEST(NeighbourList, HoldsEveryContactUnderLeesEdwardsDrift) {
     std::set<std::pair<std::uint32_t, std::uint32_t>> listed;
     for (std::size_t k = 0; k < list.pair_count(); ++k)
       listed.emplace(std::minmax(id[list.first[k]], id[list.second[k]]));
-    for (const auto& pair : testing::brute_pairs(sim, list.guard_radius())) {
+    for (const auto& pair : test_support::brute_pairs(sim, list.guard_radius())) {
       ASSERT_TRUE(listed.count(pair))
           << "pair " << pair.first << "," << pair.second << " missing at step " << sim.step_count();
       ++checked_contacts;

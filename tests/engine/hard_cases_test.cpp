@@ -3,8 +3,8 @@
 
 #include <cmath>
 
-#include "brute_force.hpp"
 #include "spinshear/engine/protocol.hpp"
+#include "support/brute_force.hpp"
 
 namespace spinshear::engine {
 namespace {
@@ -43,7 +43,7 @@ TEST_P(DenseShear, StartsWithoutOverlapAndShearsStably) {
   s.seed = 31;
   {
     Simulation start(s);
-    ASSERT_TRUE(testing::brute_pairs(start, 2.0).empty());
+    ASSERT_TRUE(test_support::brute_pairs(start, 2.0).empty());
   }
   const Summary m = shear(s, 0.3, 0.5);
   EXPECT_LT(m.max_overlap, 0.1);
@@ -156,7 +156,7 @@ TEST(LeesEdwards, ContactAcrossTheBoundaryWhileTheOffsetWraps) {
   double momentum_x = sim.momentum()[0];
   for (int k = 0; k < 10; ++k) {
     sim.advance(1);  // crosses step 1000, where Δ goes from ≈ L to ≈ 0
-    const auto reference = testing::brute_force(sim);
+    const auto reference = test_support::brute_force(sim);
     sim.evaluate_forces_now();
     EXPECT_GT(std::abs(sim.particles().fy[0]), 0.1)
         << "still touching at step " << sim.step_count();

@@ -1,7 +1,7 @@
 #include <gtest/gtest.h>
 
-#include "brute_force.hpp"
 #include "spinshear/engine/simulation.hpp"
+#include "support/brute_force.hpp"
 
 namespace spinshear::engine {
 namespace {
@@ -15,7 +15,8 @@ TEST_P(Placement, NoOverlapAtStepZero) {
   s.seed = 11;
   Simulation sim(s);
   EXPECT_EQ(sim.size(), s.particle_count());
-  EXPECT_TRUE(testing::brute_pairs(sim, 2.0).empty()) << "overlapping pairs at step 0, nu " << s.nu;
+  EXPECT_TRUE(test_support::brute_pairs(sim, 2.0).empty())
+      << "overlapping pairs at step 0, nu " << s.nu;
   EXPECT_GE(sim.placement().min_distance, 2.0);
   for (std::size_t i = 0; i < sim.size(); ++i) {
     EXPECT_GE(sim.particles().x[i], 0.0);

@@ -6,9 +6,9 @@
 #include <cstring>
 #include <vector>
 
-#include "engine_test_support.hpp"
 #include "spinshear/engine/checkpoint.hpp"
 #include "spinshear/engine/protocol.hpp"
+#include "support/engine_records.hpp"
 
 namespace spinshear::engine {
 namespace {

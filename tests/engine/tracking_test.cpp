@@ -7,9 +7,9 @@
 #include <map>
 #include <set>
 
-#include "brute_force.hpp"
-#include "engine_test_support.hpp"
 #include "spinshear/engine/simulation.hpp"
+#include "support/brute_force.hpp"
+#include "support/engine_records.hpp"
 
 namespace spinshear::engine {
 namespace {
@@ -36,7 +36,7 @@ TEST(Tracking, FirstLastStepsAndInterferenceMatchABruteForceBookkeeping) {
   using Pair = std::pair<std::uint32_t, std::uint32_t>;
   std::set<Pair> touching;
   // Pairs touching when tracking begins are followed but not recorded.
-  for (const auto& pair : testing::brute_pairs(sim, 2.0)) touching.insert(pair);
+  for (const auto& pair : test_support::brute_pairs(sim, 2.0)) touching.insert(pair);
   std::map<Pair, Expected> open;
   std::vector<std::pair<Pair, Expected>> finished;
   const std::uint64_t builds_before = sim.neighbour_list().builds();
@@ -46,7 +46,7 @@ TEST(Tracking, FirstLastStepsAndInterferenceMatchABruteForceBookkeeping) {
     sim.advance(1);
     std::set<Pair> now;
     std::map<std::uint32_t, std::set<std::uint32_t>> neighbours;
-    for (const auto& pair : testing::brute_pairs(sim, 2.0)) {
+    for (const auto& pair : test_support::brute_pairs(sim, 2.0)) {
       now.insert(pair);
       neighbours[pair.first].insert(pair.second);
       neighbours[pair.second].insert(pair.first);

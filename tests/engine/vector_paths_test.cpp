@@ -6,8 +6,8 @@
 #include <cstring>
 #include <vector>
 
-#include "engine_test_support.hpp"
 #include "spinshear/engine/simulation.hpp"
+#include "support/engine_records.hpp"
 
 namespace spinshear::engine {
 namespace {

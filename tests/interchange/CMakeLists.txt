@@ -12,10 +12,11 @@ add_executable(interchange_tests
   options_test.cpp
   import_test.cpp
 )
-target_link_libraries(interchange_tests PRIVATE spinshear_schema spinshear_runner SQLite::SQLite3 GTest::gtest_main
+target_link_libraries(interchange_tests PRIVATE spinshear_schema spinshear_runner
+  spinshear_test_support SQLite::SQLite3 GTest::gtest_main
   fmt::fmt spinshear_warnings)
 target_compile_definitions(interchange_tests PRIVATE
   SPINSHEAR_BINARY="$<TARGET_FILE:spinshear>"
   SPINSHEAR_LMP="${SPINSHEAR_LMP}")
 add_dependencies(interchange_tests spinshear)
-gtest_discover_tests(interchange_tests DISCOVERY_TIMEOUT 60)
+gtest_discover_tests(interchange_tests TEST_PREFIX "interchange." DISCOVERY_TIMEOUT 60)

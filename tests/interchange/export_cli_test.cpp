@@ -2,19 +2,21 @@
 // errors that say what to give instead.
 #include <gtest/gtest.h>
 
-#include "../schema/test_support.hpp"
 #include "spinshear/schema/lammps_files.hpp"
 #include "spinshear/schema/snapshot_store.hpp"
+#include "support/process.hpp"
+#include "support/stores.hpp"
+#include "support/temp_dir.hpp"
 
 namespace spinshear::schema {
 namespace {
 
-using testing::read_text;
-using testing::run_spinshear;
-using testing::TempDir;
+using test_support::read_text;
+using test_support::run_spinshear;
+using test_support::TempDir;
 
 RunSpec exported_spec() {
-  RunSpec spec = testing::small_spec(0.6);
+  RunSpec spec = test_support::small_spec(0.6);
   spec.record = {false, false, false};
   spec.snapshot_every = 3000;
   return spec;

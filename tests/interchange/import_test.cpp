@@ -4,21 +4,23 @@
 
 #include <fstream>
 
-#include "../schema/test_support.hpp"
 #include "spinshear/runner/campaign.hpp"
 #include "spinshear/runner/start_simulation.hpp"
 #include "spinshear/schema/initial_state.hpp"
 #include "spinshear/schema/lammps_files.hpp"
 #include "spinshear/schema/parameters.hpp"
 #include "spinshear/schema/snapshot_store.hpp"
+#include "support/process.hpp"
+#include "support/stores.hpp"
+#include "support/temp_dir.hpp"
 
 namespace spinshear::schema {
 namespace {
 
 using runner::initial_particles;
 using runner::start_simulation;
-using testing::run_spinshear;
-using testing::TempDir;
+using test_support::run_spinshear;
+using test_support::TempDir;
 
 // A packing made "elsewhere": an unsheared state of N = 49 disks in a 16 × 16 box.
 engine::Particles write_packing(const std::filesystem::path& file, std::uint64_t seed = 8) {
@@ -165,9 +167,9 @@ TEST(Import, ABoxOutsideTheRegistrysRangeIsRefusedInItsWords) {
 TEST(Import, WithoutVelocitiesTheSceneAssignsThem) {
   TempDir dir;
   write_packing(dir / "p.data");
-  std::string text = testing::read_text(dir / "p.data");
+  std::string text = test_support::read_text(dir / "p.data");
   text.erase(text.find("\nVelocities"));
-  testing::write_text(dir / "positions.data", text + "\n");
+  test_support::write_text(dir / "positions.data", text + "\n");
   RunSpec spec = sheared_spec();
   start_from(spec, load_initial_state(dir / "positions.data", 0.25));
   EXPECT_FALSE(spec.initial->has_velocities);
@@ -210,9 +212,9 @@ TEST(Import, SimulateTakesAFileAndNamesWhatDoesNotFit) {
   const auto db = (dir / "run.sqlite").string();
   const auto ok = with({"--initial", (dir / "p.data").string(), "--db", db, "--json"});
   ASSERT_EQ(ok.exit_code, 0) << ok.err;
-  EXPECT_NE(testing::scalar(dir / "run.sqlite", "SELECT canonical FROM runs").find("initial="),
+  EXPECT_NE(test_support::scalar(dir / "run.sqlite", "SELECT canonical FROM runs").find("initial="),
             std::string::npos);
-  EXPECT_EQ(testing::scalar(dir / "run.sqlite", "SELECT N, box FROM runs"), "49|0x1p+4");
+  EXPECT_EQ(test_support::scalar(dir / "run.sqlite", "SELECT N, box FROM runs"), "49|0x1p+4");
 
   const auto both = with({"--initial", (dir / "p.data").string(), "--nu", "0.5"});
   EXPECT_EQ(both.exit_code, 2);
@@ -242,7 +244,7 @@ gamma_dot = 1e-2
 [grid]
 mu = [0.1, 0.3]
 )";
-  testing::write_text(dir / "c.toml", campaign);
+  test_support::write_text(dir / "c.toml", campaign);
   const runner::Campaign c = runner::load_campaign(dir / "c.toml");
   ASSERT_EQ(c.runs.size(), 2u);
   for (const auto& run : c.runs) {
@@ -254,7 +256,7 @@ mu = [0.1, 0.3]
 
   std::string with_nu = campaign;
   with_nu.replace(with_nu.find("mu = [0.1, 0.3]"), 15, "mu = [0.1]\nnu = [0.5]");
-  testing::write_text(dir / "nu.toml", with_nu);
+  test_support::write_text(dir / "nu.toml", with_nu);
   try {
     runner::load_campaign(dir / "nu.toml");
     FAIL() << "nu and initial together were accepted";
@@ -267,7 +269,7 @@ mu = [0.1, 0.3]
   }
   std::string missing = campaign;
   missing.replace(missing.find("packing.data"), 12, "nothing.data");
-  testing::write_text(dir / "missing.toml", missing);
+  test_support::write_text(dir / "missing.toml", missing);
   try {
     runner::load_campaign(dir / "missing.toml");
     FAIL() << "a missing initial file was accepted";

@@ -9,17 +9,19 @@
 #include <regex>
 #include <sstream>
 
-#include "../schema/test_support.hpp"
 #include "spinshear/engine/simulation.hpp"
 #include "spinshear/schema/lammps_files.hpp"
 #include "spinshear/schema/snapshot_store.hpp"
+#include "support/process.hpp"
+#include "support/stores.hpp"
+#include "support/temp_dir.hpp"
 
 namespace spinshear::schema {
 namespace {
 
-using testing::read_text;
-using testing::TempDir;
-using testing::write_text;
+using test_support::read_text;
+using test_support::TempDir;
+using test_support::write_text;
 
 // Runs LAMMPS on `script` in `dir`; returns its screen output (the test fails on an error).
 std::string run_lammps(const TempDir& dir, const std::string& script) {
@@ -45,13 +47,13 @@ const char* const kNormalSpringOnly =
 
 TEST(LammpsCheck, AnExportedShearedStateRunsInLammps) {
   TempDir dir;
-  RunSpec spec = testing::small_spec(0.6);
+  RunSpec spec = test_support::small_spec(0.6);
   spec.record = {false, false, false};
   execute_run(spec, dir / "run.sqlite");
   const auto exported =
-      testing::run_spinshear({"export", (dir / "run.sqlite").string(), "--format", "lammps-data",
-                              "--out", (dir / "state.data").string()},
-                             dir.path());
+      test_support::run_spinshear({"export", (dir / "run.sqlite").string(), "--format",
+                                   "lammps-data", "--out", (dir / "state.data").string()},
+                                  dir.path());
   ASSERT_EQ(exported.exit_code, 0) << exported.err;
   Store store(dir / "run.sqlite", {.read_only = true});
   const Frame frame = read_frame(store, 1, spec.protocol.total_steps());
@@ -104,18 +106,18 @@ TEST(LammpsCheck, AnExportedShearedStateRunsInLammps) {
 // LAMMPS's read_dump takes the box (with its tilt) and the per-atom columns of our dump.
 TEST(LammpsCheck, LammpsReadsTheExportedDump) {
   TempDir dir;
-  RunSpec spec = testing::small_spec(0.6);
+  RunSpec spec = test_support::small_spec(0.6);
   spec.record = {false, false, false};
   spec.snapshot_every = 3000;
   execute_run(spec, dir / "run.sqlite");
   // The data file sets up the atoms (at the last frame's tilt), the dump replaces the box and
   // the state by frame 6000's.
   for (const char* format : {"lammps-data", "lammps-dump"}) {
-    const auto exported =
-        testing::run_spinshear({"export", (dir / "run.sqlite").string(), "--frames",
-                                std::string(format) == "lammps-data" ? "last" : "6000", "--format",
-                                format, "--out", (dir / (std::string("state.") + format)).string()},
-                               dir.path());
+    const auto exported = test_support::run_spinshear(
+        {"export", (dir / "run.sqlite").string(), "--frames",
+         std::string(format) == "lammps-data" ? "last" : "6000", "--format", format, "--out",
+         (dir / (std::string("state.") + format)).string()},
+        dir.path());
     ASSERT_EQ(exported.exit_code, 0) << exported.err;
   }
   Store store(dir / "run.sqlite", {.read_only = true});
@@ -280,14 +282,14 @@ TEST(LammpsCheck, APackingMadeByLammpsIsShearedHere) {
   EXPECT_EQ(checked, 90u);
 
   const auto db = dir / "sheared.sqlite";
-  const auto sheared =
-      testing::run_spinshear({"simulate", "--quiet", "--initial", (dir / "packing.data").string(),
-                              "--mu", "0.3", "--gamma-dot", "1e-2", "--warmup-strain", "0.1",
-                              "--measure-strain", "0.2", "--db", db.string()},
-                             dir.path());
+  const auto sheared = test_support::run_spinshear(
+      {"simulate", "--quiet", "--initial", (dir / "packing.data").string(), "--mu", "0.3",
+       "--gamma-dot", "1e-2", "--warmup-strain", "0.1", "--measure-strain", "0.2", "--db",
+       db.string()},
+      dir.path());
   ASSERT_EQ(sheared.exit_code, 0) << sheared.err;
-  EXPECT_EQ(testing::scalar(db, "SELECT N, status FROM runs"), "90|complete");
-  EXPECT_NE(testing::scalar(db, "SELECT canonical FROM runs").find("initial=" + packing.hash),
+  EXPECT_EQ(test_support::scalar(db, "SELECT N, status FROM runs"), "90|complete");
+  EXPECT_NE(test_support::scalar(db, "SELECT canonical FROM runs").find("initial=" + packing.hash),
             std::string::npos);
 }
 

@@ -9,14 +9,16 @@
 #include <fstream>
 #include <sstream>
 
-#include "../schema/test_support.hpp"
 #include "spinshear/engine/simulation.hpp"
 #include "spinshear/schema/snapshot_store.hpp"
+#include "support/process.hpp"
+#include "support/stores.hpp"
+#include "support/temp_dir.hpp"
 
 namespace spinshear::schema {
 namespace {
 
-using testing::TempDir;
+using test_support::TempDir;
 
 engine::Scene sheared_scene() {
   engine::Scene s;
@@ -104,7 +106,7 @@ TEST(LammpsFiles, ADataFileOfAnUnshearedStateReadsBackBitForBit) {
   EXPECT_EQ(packing.particles.vx, p.vx);
   EXPECT_EQ(packing.particles.vy, p.vy);
   EXPECT_EQ(packing.particles.omega, p.omega);
-  const std::string text = testing::read_text(dir / "state.data");
+  const std::string text = test_support::read_text(dir / "state.data");
   EXPECT_NE(text.find("Atoms # sphere"), std::string::npos);
   EXPECT_EQ(text.find("xy xz yz"), std::string::npos);  // no tilt line at offset 0
 }
@@ -189,7 +191,7 @@ Velocities
 
 TEST(LammpsFiles, TheGoodFileOfTheErrorTestsReads) {
   TempDir dir;
-  testing::write_text(dir / "good.data", kGoodFile);
+  test_support::write_text(dir / "good.data", kGoodFile);
   const ImportedPacking packing = read_lammps_data(dir / "good.data");
   ASSERT_EQ(packing.particles.size(), 3u);
   EXPECT_EQ(packing.particles.x[1], 4.0);
@@ -204,7 +206,7 @@ TEST_P(ReaderErrors, NameTheFileAndWhatDoesNotFit) {
   ASSERT_NE(at, std::string::npos) << bad.from;
   text.replace(at, bad.from.size(), bad.to);
   TempDir dir;
-  testing::write_text(dir / "bad.data", text);
+  test_support::write_text(dir / "bad.data", text);
   try {
     read_lammps_data(dir / "bad.data");
     FAIL() << "read a file with " << bad.name;

@@ -2,14 +2,16 @@
 // and `record = { snapshots = STEPS }` in a campaign.
 #include <gtest/gtest.h>
 
-#include "../schema/test_support.hpp"
 #include "spinshear/runner/campaign.hpp"
+#include "support/process.hpp"
+#include "support/stores.hpp"
+#include "support/temp_dir.hpp"
 
 namespace spinshear::schema {
 namespace {
 
-using testing::run_spinshear;
-using testing::TempDir;
+using test_support::run_spinshear;
+using test_support::TempDir;
 
 std::vector<std::string> simulate_into(const std::filesystem::path& db,
                                        std::vector<std::string> extra) {
@@ -37,9 +39,9 @@ TEST(SnapshotOptions, SimulateRecordsFramesThatExportLists) {
   const auto run = run_spinshear(
       simulate_into(db, {"--record", "gr,snapshots", "--snapshot-every", "2000"}), dir.path());
   ASSERT_EQ(run.exit_code, 0) << run.err;
-  EXPECT_EQ(testing::dump(db, "SELECT step, final FROM snapshots ORDER BY step"),
+  EXPECT_EQ(test_support::dump(db, "SELECT step, final FROM snapshots ORDER BY step"),
             (std::vector<std::string>{"2000|0", "4000|0", "6000|1"}));
-  EXPECT_NE(testing::scalar(db, "SELECT canonical FROM runs").find("record_snapshots=2000"),
+  EXPECT_NE(test_support::scalar(db, "SELECT canonical FROM runs").find("record_snapshots=2000"),
             std::string::npos);
 }
 
@@ -47,9 +49,10 @@ TEST(SnapshotOptions, SimulateWithoutThemKeepsTheFinalFrameAndTheRunId) {
   TempDir dir;
   const auto db = dir / "run.sqlite";
   ASSERT_EQ(run_spinshear(simulate_into(db, {}), dir.path()).exit_code, 0);
-  EXPECT_EQ(testing::dump(db, "SELECT step, final FROM snapshots"),
+  EXPECT_EQ(test_support::dump(db, "SELECT step, final FROM snapshots"),
             (std::vector<std::string>{"6000|1"}));
-  EXPECT_EQ(testing::scalar(db, "SELECT canonical FROM runs").find("snapshot"), std::string::npos);
+  EXPECT_EQ(test_support::scalar(db, "SELECT canonical FROM runs").find("snapshot"),
+            std::string::npos);
 }
 
 TEST(SnapshotOptions, SimulateNamesWhatIsMissing) {

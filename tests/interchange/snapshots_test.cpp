@@ -2,21 +2,23 @@
 // bit for bit the engine's state, unchanged by interruptions, merged with the rest.
 #include <gtest/gtest.h>
 
-#include "../schema/test_support.hpp"
 #include "spinshear/engine/protocol.hpp"
 #include "spinshear/schema/merge.hpp"
 #include "spinshear/schema/run_store.hpp"
 #include "spinshear/schema/snapshot_store.hpp"
+#include "support/process.hpp"
+#include "support/stores.hpp"
+#include "support/temp_dir.hpp"
 
 namespace spinshear::schema {
 namespace {
 
-using testing::dump;
-using testing::scalar;
-using testing::TempDir;
+using test_support::dump;
+using test_support::scalar;
+using test_support::TempDir;
 
 RunSpec snapshot_spec(std::uint64_t every) {
-  RunSpec spec = testing::small_spec(0.6);  // 5000 + 6000 steps, samples every 20
+  RunSpec spec = test_support::small_spec(0.6);  // 5000 + 6000 steps, samples every 20
   spec.record = {false, false, true};
   spec.snapshot_every = every;
   return spec;
@@ -104,7 +106,7 @@ TEST(Snapshots, InterruptionsChangeNoFrame) {
   }
   EXPECT_GT(sessions, 4);
   EXPECT_EQ(frames_of(file), frames_of(dir / "reference.sqlite"));
-  EXPECT_EQ(testing::results_of(file), testing::results_of(dir / "reference.sqlite"));
+  EXPECT_EQ(test_support::results_of(file), test_support::results_of(dir / "reference.sqlite"));
 }
 
 TEST(Snapshots, FramesAfterTheCheckpointAreDiscardedOnResume) {
@@ -117,10 +119,10 @@ TEST(Snapshots, FramesAfterTheCheckpointAreDiscardedOnResume) {
   options.stop_requested = [&polls] { return ++polls == 120; };
   ASSERT_EQ(execute_run(spec, file, options).outcome, RunOutcome::interrupted);
   // A frame a crashed writer might have left beyond its checkpoint.
-  testing::raw_execute(file,
-                       "INSERT INTO snapshots SELECT run, 10500, time, strain, box, "
-                       "lees_edwards_offset, N, 0, y, x, vx, vy, omega FROM snapshots "
-                       "WHERE step = 500");
+  test_support::raw_execute(file,
+                            "INSERT INTO snapshots SELECT run, 10500, time, strain, box, "
+                            "lees_edwards_offset, N, 0, y, x, vx, vy, omega FROM snapshots "
+                            "WHERE step = 500");
   EXPECT_EQ(execute_run(spec, file).outcome, RunOutcome::completed);
   EXPECT_EQ(frames_of(file), frames_of(dir / "reference.sqlite"));
 }

@@ -1,22 +1,21 @@
+# GoogleTest suite of the runner: campaign files and their errors, grid expansion, execute_run,
+# growing windows, the campaign folder, and run, run-one, status and merge end to end.
 find_package(nlohmann_json REQUIRED)
+find_package(SQLite3 REQUIRED)
 add_executable(runner_tests
   campaign_test.cpp
   validation_test.cpp
-  identity_test.cpp
-  cost_test.cpp
   shipped_campaigns_test.cpp
-  plan_command_test.cpp
   campaign_dir_test.cpp
   run_command_test.cpp
-  parameters_test.cpp
-  memory_test.cpp
-  fuzz_test.cpp
+  status_merge_test.cpp
   grid_test.cpp
   execute_run_test.cpp
   grow_test.cpp
   grow_campaign_test.cpp
 )
-target_link_libraries(runner_tests PRIVATE spinshear_runner spinshear_planning GTest::gtest_main
+target_link_libraries(runner_tests PRIVATE spinshear_runner
+  spinshear_test_support SQLite::SQLite3 GTest::gtest_main
   nlohmann_json::nlohmann_json fmt::fmt spinshear_warnings)
 target_compile_definitions(runner_tests PRIVATE
   SPINSHEAR_CAMPAIGNS_DIR="${PROJECT_SOURCE_DIR}/campaigns"
@@ -26,8 +25,8 @@ add_dependencies(runner_tests spinshear)
 gtest_discover_tests(runner_tests TEST_PREFIX "runner." DISCOVERY_TIMEOUT 60)
 
 # The Slurm backend against a real one-node Slurm started by scripts/slurm-local.sh (as root).
-add_test(NAME runner.SlurmBackend.RealClusterRunsTheArrayAndMerges
+add_test(NAME runner.slurm.RealClusterRunsTheArrayAndMerges
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_backend_test.sh $<TARGET_FILE:spinshear>
           ${PROJECT_SOURCE_DIR})
-set_tests_properties(runner.SlurmBackend.RealClusterRunsTheArrayAndMerges PROPERTIES
+set_tests_properties(runner.slurm.RealClusterRunsTheArrayAndMerges PROPERTIES
   TIMEOUT 300 RESOURCE_LOCK slurm_ports)

@@ -6,18 +6,20 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
-#include "campaign_text.hpp"
-#include "run_support.hpp"
 #include "spinshear/runner/run_one.hpp"
 #include "spinshear/runner/slurm_backend.hpp"
 #include "spinshear/runner/subprocess.hpp"
 #include "spinshear/schema/numbers.hpp"
+#include "support/campaigns.hpp"
+#include "support/process.hpp"
+#include "support/stores.hpp"
+#include "support/temp_dir.hpp"
 
 namespace spinshear::runner {
 namespace {
 
-using testing::contains;
-using testing::TempDir;
+using test_support::contains;
+using test_support::TempDir;
 
 const char* kTwoRuns =
     "[campaign]\nname = \"pair\"\nseed = 2\n[scene]\nbox = 16.0\nwarmup_strain = 0.5\n"
@@ -38,8 +40,8 @@ TEST(CampaignDir, PreparesARunFolderWithItsCanonicalParameters) {
   const CampaignDir dir(tmp / "pair.runs");
   dir.create();
   dir.prepare_run(c.runs[0]);
-  EXPECT_EQ(testing::read_text(dir.spec_file(c.runs[0].id())), c.runs[0].spec.canonical());
-  EXPECT_TRUE(contains(testing::read_text(dir.root() / "README.txt"), "runs/<id>/spec.txt"));
+  EXPECT_EQ(test_support::read_text(dir.spec_file(c.runs[0].id())), c.runs[0].spec.canonical());
+  EXPECT_TRUE(contains(test_support::read_text(dir.root() / "README.txt"), "runs/<id>/spec.txt"));
   EXPECT_EQ(dir.run_ids(), std::vector<std::string>{c.runs[0].id()});
   const RunStatus status = inspect_run(dir, c.runs[0]);
   EXPECT_EQ(status.state, RunState::never_started);
@@ -88,7 +90,7 @@ TEST(RunLock, IsExclusiveAcrossDescriptorsAndProcessesAndReleasedByDeath) {
 TEST(ResolveTarget, TakesAFolderOrACampaignFile) {
   TempDir tmp;
   const auto file = tmp / "pair.toml";
-  testing::write_text(file, kTwoRuns);
+  test_support::write_text(file, kTwoRuns);
   const Target from_file = resolve_target(file);
   EXPECT_EQ(from_file.dir.root(), tmp / "pair.runs");
   EXPECT_EQ(from_file.campaign_file, file);

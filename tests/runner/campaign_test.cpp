@@ -4,13 +4,13 @@
 #include <cmath>
 #include <map>
 
-#include "campaign_text.hpp"
+#include "support/campaigns.hpp"
 
 namespace spinshear::runner {
 namespace {
 
-using testing::contains;
-using testing::parse;
+using test_support::contains;
+using test_support::parse;
 
 const char* kSmall = R"(
 [campaign]

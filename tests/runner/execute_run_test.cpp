@@ -7,16 +7,18 @@
 
 #include <cmath>
 
-#include "../schema/test_support.hpp"
 #include "spinshear/engine/protocol.hpp"
 #include "spinshear/schema/run_store.hpp"
+#include "support/process.hpp"
+#include "support/stores.hpp"
+#include "support/temp_dir.hpp"
 
 namespace spinshear::schema {
 namespace {
 
-using testing::dump;
-using testing::scalar;
-using testing::TempDir;
+using test_support::dump;
+using test_support::scalar;
+using test_support::TempDir;
 
 void expect_same_summary(const engine::Summary& a, const engine::Summary& b) {
   for (std::size_t k = 0; k < engine::kObservableCount; ++k) {
@@ -45,7 +47,7 @@ void expect_same_summary(const engine::Summary& a, const engine::Summary& b) {
 TEST(ExecuteRun, WritesTheWholeRun) {
   TempDir dir;
   const auto file = dir / "run.sqlite";
-  RunSpec spec = testing::small_spec();
+  RunSpec spec = test_support::small_spec();
   spec.scene.tau = 2e-4;
   spec.torque_form = TorqueForm::tau_scaled;
   const RunResult result = execute_run(spec, file);
@@ -119,7 +121,7 @@ TEST(ExecuteRun, WritesTheWholeRun) {
 TEST(ExecuteRun, StoresOnlyWhatIsRecorded) {
   TempDir dir;
   const auto file = dir / "run.sqlite";
-  RunSpec spec = testing::small_spec(0.3);
+  RunSpec spec = test_support::small_spec(0.3);
   spec.record = {false, false, false};
   const RunResult result = execute_run(spec, file);
   EXPECT_EQ(result.outcome, RunOutcome::completed);
@@ -139,7 +141,7 @@ TEST(ExecuteRun, RecordingChangesNoResult) {
   // Turning an output on must never change the trajectory: the same summary with and without
   // a store and collision recording.
   TempDir dir;
-  RunSpec recorded = testing::small_spec(0.5);
+  RunSpec recorded = test_support::small_spec(0.5);
   RunSpec plain = recorded;
   plain.record.collisions = plain.record.samples = false;
   const RunResult a = execute_run(recorded, dir / "run.sqlite");
@@ -151,10 +153,10 @@ TEST(ExecuteRun, RecordingChangesNoResult) {
 TEST(ExecuteRun, RerunningACompleteRunReadsItBackAndChangesNothing) {
   TempDir dir;
   const auto file = dir / "run.sqlite";
-  const RunSpec spec = testing::small_spec(0.5);
+  const RunSpec spec = test_support::small_spec(0.5);
   const RunResult first = execute_run(spec, file);
   const auto before = dump(file, "SELECT * FROM runs");
-  const auto results = testing::results_of(file);
+  const auto results = test_support::results_of(file);
   std::vector<std::string> notices;
   ExecuteOptions options;
   options.on_notice = [&notices](const std::string& n) { notices.push_back(n); };
@@ -164,14 +166,14 @@ TEST(ExecuteRun, RerunningACompleteRunReadsItBackAndChangesNothing) {
   EXPECT_EQ(second.collisions, first.collisions);
   expect_same_summary(second.summary, first.summary);
   EXPECT_EQ(dump(file, "SELECT * FROM runs"), before);
-  EXPECT_EQ(testing::results_of(file), results);
+  EXPECT_EQ(test_support::results_of(file), results);
   ASSERT_EQ(notices.size(), 1u);
   EXPECT_NE(notices[0].find("already holds the complete run"), std::string::npos);
 }
 
 TEST(ExecuteRun, ResumesAfterEveryInterruptionToTheUninterruptedStore) {
   TempDir dir;
-  const RunSpec spec = testing::small_spec(1.0);
+  const RunSpec spec = test_support::small_spec(1.0);
   const auto reference = dir / "reference.sqlite";
   ExecuteOptions once;  // no checkpoint at all
   once.checkpoint_seconds = 0;
@@ -200,12 +202,12 @@ TEST(ExecuteRun, ResumesAfterEveryInterruptionToTheUninterruptedStore) {
   }
   EXPECT_GT(sessions, 5);
   EXPECT_EQ(scalar(file, "SELECT sessions FROM runs"), std::to_string(sessions));
-  EXPECT_EQ(testing::results_of(file), testing::results_of(reference));
+  EXPECT_EQ(test_support::results_of(file), test_support::results_of(reference));
 }
 
 TEST(ExecuteRun, RecordsAfterTheCheckpointAreDiscardedOnResume) {
   TempDir dir;
-  const RunSpec spec = testing::small_spec(0.6);
+  const RunSpec spec = test_support::small_spec(0.6);
   const auto reference = dir / "reference.sqlite";
   execute_run(spec, reference);
 
@@ -215,22 +217,23 @@ TEST(ExecuteRun, RecordsAfterTheCheckpointAreDiscardedOnResume) {
   options.stop_requested = [&polls] { return ++polls == 400; };
   ASSERT_EQ(execute_run(spec, file, options).outcome, RunOutcome::interrupted);
   // Rows a writer might have left after its checkpoint: resuming must not keep them.
-  testing::raw_execute(file,
-                       "INSERT INTO collisions (run, i, j, first_step, last_step, pre_kx, pre_ky, "
-                       "pre_xi_n, pre_xi_t, max_overlap, interference, complete) "
-                       "VALUES (1, 0, 1, 999999, 999999, 1, 0, 1, 0, 0.1, 0, 0);"
-                       "INSERT INTO samples (run, step, time, strain, max_overlap) "
-                       "VALUES (1, 999999, 0, 0, 0);");
+  test_support::raw_execute(
+      file,
+      "INSERT INTO collisions (run, i, j, first_step, last_step, pre_kx, pre_ky, "
+      "pre_xi_n, pre_xi_t, max_overlap, interference, complete) "
+      "VALUES (1, 0, 1, 999999, 999999, 1, 0, 1, 0, 0.1, 0, 0);"
+      "INSERT INTO samples (run, step, time, strain, max_overlap) "
+      "VALUES (1, 999999, 0, 0, 0);");
   EXPECT_EQ(execute_run(spec, file).outcome, RunOutcome::completed);
-  EXPECT_EQ(testing::results_of(file), testing::results_of(reference));
+  EXPECT_EQ(test_support::results_of(file), test_support::results_of(reference));
 }
 
 TEST(ExecuteRun, RefusesAStoreOfAnotherRunAndNamesTheDifference) {
   TempDir dir;
   const auto file = dir / "run.sqlite";
-  const RunSpec first = testing::small_spec(0.3);
+  const RunSpec first = test_support::small_spec(0.3);
   execute_run(first, file);
-  const auto before = testing::results_of(file);
+  const auto before = test_support::results_of(file);
   RunSpec other = first;
   other.scene.mu = 0.5;
   try {
@@ -242,20 +245,20 @@ TEST(ExecuteRun, RefusesAStoreOfAnotherRunAndNamesTheDifference) {
     EXPECT_NE(message.find("holds another run"), std::string::npos) << message;
     EXPECT_NE(message.find("mu (stored 0.3, now 0.5)"), std::string::npos) << message;
   }
-  EXPECT_EQ(testing::results_of(file), before);
+  EXPECT_EQ(test_support::results_of(file), before);
 }
 
 TEST(ExecuteRun, AnInvalidRunDoesNotCreateTheFile) {
   TempDir dir;
   const auto file = dir / "run.sqlite";
-  RunSpec spec = testing::small_spec();
+  RunSpec spec = test_support::small_spec();
   spec.scene.nu = 0.95;
   EXPECT_THROW(execute_run(spec, file), engine::SceneError);
   EXPECT_FALSE(std::filesystem::exists(file));
 }
 
 TEST(ExecuteRun, WithoutAStoreCollisionsAndSamplesCannotBeRecorded) {
-  RunSpec spec = testing::small_spec(0.2);
+  RunSpec spec = test_support::small_spec(0.2);
   try {
     simulate(spec);
     FAIL() << "expected a SceneError";
@@ -268,7 +271,7 @@ TEST(ExecuteRun, WithoutAStoreCollisionsAndSamplesCannotBeRecorded) {
 TEST(ExecuteRun, AnUnstableRunIsMarkedFailedWithItsReason) {
   TempDir dir;
   const auto file = dir / "run.sqlite";
-  RunSpec spec = testing::small_spec(0.2);
+  RunSpec spec = test_support::small_spec(0.2);
   spec.protocol.overlap_limit = 1e-4;  // any real contact exceeds it
   EXPECT_THROW(execute_run(spec, file), engine::InstabilityError);
   EXPECT_EQ(scalar(file, "SELECT status FROM runs"), "failed");
@@ -276,7 +279,7 @@ TEST(ExecuteRun, AnUnstableRunIsMarkedFailedWithItsReason) {
 }
 
 TEST(RunSpecIdentity, MeasurementOptionsArePartOfIt) {
-  RunSpec a = testing::small_spec();
+  RunSpec a = test_support::small_spec();
   RunSpec b = a;
   b.measurement.g0_fit_width = 0.2;
   EXPECT_NE(a.id(), b.id());
@@ -298,7 +301,7 @@ namespace {
 TEST(ExecuteRun, AnUnstableRunWritesNothingNonFinite) {
   TempDir dir;
   const auto file = dir / "run.sqlite";
-  RunSpec spec = testing::small_spec(5.0);
+  RunSpec spec = test_support::small_spec(5.0);
   spec.scene.nu = 0.7;
   spec.scene.gamma_dot = 0.03;  // unstable after about 470 steps at this Δt
   spec.scene.dt = 0.19;
@@ -347,13 +350,13 @@ TEST(RunStatus, TheEnumReadsAndWritesTheTextTheStoreHolds) {
   const auto file = dir / "run.sqlite";
   ExecuteOptions stop;
   stop.stop_requested = [] { return true; };
-  ASSERT_EQ(execute_run(testing::small_spec(), file, stop).outcome, RunOutcome::interrupted);
+  ASSERT_EQ(execute_run(test_support::small_spec(), file, stop).outcome, RunOutcome::interrupted);
   EXPECT_EQ(scalar(file, "SELECT status FROM runs"), "interrupted");
   {
     Store store(file);
     EXPECT_EQ(stored_runs(store).front().status, RunStatus::interrupted);
   }
-  execute_run(testing::small_spec(), file);
+  execute_run(test_support::small_spec(), file);
   EXPECT_EQ(scalar(file, "SELECT status FROM runs"), "complete");
   Store store(file);
   EXPECT_TRUE(stored_runs(store).front().complete());

@@ -1,54 +1,28 @@
 // Campaigns whose windows grow, whose stores are pruned after merging, and whose folders were
 // made before the window left the run identity (identity version 1), through the executable.
 #include <gtest/gtest.h>
-#include <sqlite3.h>
 
 #include <nlohmann/json.hpp>
 #include <tuple>
 
-#include "run_support.hpp"
-#include "spinshear/planning/disk_estimate.hpp"
 #include "spinshear/runner/campaign_dir.hpp"
 #include "spinshear/schema/run_spec.hpp"
+#include "support/campaigns.hpp"
+#include "support/process.hpp"
+#include "support/stores.hpp"
+#include "support/temp_dir.hpp"
 
 namespace spinshear::runner {
 namespace {
 
-using testing::campaign_text;
-using testing::contains;
-using testing::spinshear;
-using testing::table_rows;
-using testing::TempDir;
+using test_support::campaign_text;
+using test_support::contains;
+using test_support::raw_execute;
+using test_support::scalar;
+using test_support::spinshear;
+using test_support::table_rows;
+using test_support::TempDir;
 namespace fs = std::filesystem;
-
-// Plain SQLite, to read a store or to make it look like an older one.
-std::string scalar_of(const fs::path& file, const std::string& sql) {
-  sqlite3* db = nullptr;
-  sqlite3_open_v2(file.c_str(), &db, SQLITE_OPEN_READONLY, nullptr);
-  sqlite3_stmt* s = nullptr;
-  std::string row;
-  if (sqlite3_prepare_v2(db, sql.c_str(), -1, &s, nullptr) == SQLITE_OK &&
-      sqlite3_step(s) == SQLITE_ROW)
-    for (int c = 0; c < sqlite3_column_count(s); ++c) {
-      const auto* text = sqlite3_column_text(s, c);
-      if (c > 0) row += '|';
-      row += text ? reinterpret_cast<const char*>(text) : "NULL";
-    }
-  sqlite3_finalize(s);
-  sqlite3_close(db);
-  return row;
-}
-
-void raw_sql(const fs::path& file, const std::string& sql) {
-  sqlite3* db = nullptr;
-  sqlite3_open(file.c_str(), &db);
-  char* error = nullptr;
-  const int rc = sqlite3_exec(db, sql.c_str(), nullptr, nullptr, &error);
-  const std::string message = error ? error : "";
-  sqlite3_free(error);
-  sqlite3_close(db);
-  ASSERT_EQ(rc, SQLITE_OK) << sql << ": " << message;
-}
 
 const std::string kGrid = "[grid]\nnu = [0.5, 0.7]\n";
 // The bookkeeping of sessions and clocks: all that may differ between a grown run and the run
@@ -76,13 +50,13 @@ void run_ok(const fs::path& file, const fs::path& scratch, const std::string& mo
 TEST(GrowingCampaigns, ARaisedWindowGrowsTheRunsInTheirFoldersAndTheMergedDatabaseFollows) {
   TempDir tmp;
   const auto file = tmp.path() / "g.toml";
-  testing::write_text(file, campaign_text("g", 0.5, kGrid));
+  test_support::write_text(file, campaign_text("g", 0.5, kGrid));
   run_ok(file, tmp.path());
   const CampaignDir dir(tmp.path() / "g.runs");
   const std::vector<std::string> ids = dir.run_ids();
   ASSERT_EQ(ids.size(), 2u);
 
-  testing::write_text(file, campaign_text("g", 1.0, kGrid));
+  test_support::write_text(file, campaign_text("g", 1.0, kGrid));
   const auto status = spinshear("status " + file.string(), tmp.path());
   EXPECT_TRUE(contains(status.out, "grows from its final state")) << status.all();
   const auto grown = spinshear("run " + file.string() + " --jobs 2", tmp.path());
@@ -90,11 +64,11 @@ TEST(GrowingCampaigns, ARaisedWindowGrowsTheRunsInTheirFoldersAndTheMergedDataba
   EXPECT_TRUE(contains(grown.err, "grows from its final state")) << grown.all();
   EXPECT_EQ(dir.run_ids(), ids) << "the runs keep their ids and folders";
   for (const auto& id : ids)
-    EXPECT_EQ(scalar_of(dir.store(id), "SELECT count(*) FROM run_segments"), "2");
+    EXPECT_EQ(scalar(dir.store(id), "SELECT count(*) FROM run_segments"), "2");
 
   // The same campaign at the longer window in one go: the same rows, store by store and merged.
   const auto once = tmp.path() / "once.toml";
-  testing::write_text(once, campaign_text("g", 1.0, kGrid));
+  test_support::write_text(once, campaign_text("g", 1.0, kGrid));
   run_ok(once, tmp.path());
   const CampaignDir once_dir(tmp.path() / "once.runs");
   EXPECT_EQ(once_dir.run_ids(), ids);
@@ -106,13 +80,13 @@ TEST(GrowingCampaigns, ARaisedWindowGrowsTheRunsInTheirFoldersAndTheMergedDataba
 TEST(GrowingCampaigns, PrunedStoresStayCompleteNeverAnUnfinishedOneAndCannotGrow) {
   TempDir tmp;
   const auto file = tmp.path() / "p.toml";
-  testing::write_text(file, campaign_text("p", 0.5, kGrid));
+  test_support::write_text(file, campaign_text("p", 0.5, kGrid));
   run_ok(file, tmp.path());
   const CampaignDir dir(tmp.path() / "p.runs");
   const std::vector<std::string> ids = dir.run_ids();
   ASSERT_EQ(ids.size(), 2u);
   // One store shows an unfinished run: merge leaves it out and prune never touches it.
-  raw_sql(dir.store(ids[1]), "UPDATE runs SET status = 'interrupted'");
+  raw_execute(dir.store(ids[1]), "UPDATE runs SET status = 'interrupted'");
   const auto merged = spinshear("merge " + dir.root().string() + " --prune", tmp.path());
   ASSERT_EQ(merged.exit_code, 0) << merged.all();
   EXPECT_TRUE(contains(merged.out, "pruned 1 run store")) << merged.out;
@@ -120,7 +94,7 @@ TEST(GrowingCampaigns, PrunedStoresStayCompleteNeverAnUnfinishedOneAndCannotGrow
   EXPECT_TRUE(fs::exists(dir.pruned_file(ids[0])));
   EXPECT_TRUE(fs::exists(dir.store(ids[1])));
   EXPECT_FALSE(fs::exists(dir.pruned_file(ids[1])));
-  raw_sql(dir.store(ids[1]), "UPDATE runs SET status = 'complete'");
+  raw_execute(dir.store(ids[1]), "UPDATE runs SET status = 'complete'");
   const auto again = spinshear("merge " + dir.root().string() + " --prune", tmp.path());
   EXPECT_TRUE(contains(again.out, "pruned 1 run store")) << again.out;
   const auto rows = physics_of(dir.campaign_db());
@@ -136,18 +110,17 @@ TEST(GrowingCampaigns, PrunedStoresStayCompleteNeverAnUnfinishedOneAndCannotGrow
 
   // A longer window: a pruned run cannot grow; it says so and is redone from the start, and
   // the merge then replaces its copy.
-  testing::write_text(file, campaign_text("p", 1.0, kGrid));
+  test_support::write_text(file, campaign_text("p", 1.0, kGrid));
   const auto redone = spinshear("run " + file.string() + " --jobs 2", tmp.path());
   ASSERT_EQ(redone.exit_code, 0) << redone.all();
   EXPECT_TRUE(contains(redone.err, "a pruned run cannot grow, so it is redone from the start"))
       << redone.all();
   for (const auto& id : ids) {
-    EXPECT_EQ(testing::store_row(dir.store(id)).status, "complete");
-    EXPECT_EQ(scalar_of(dir.store(id), "SELECT count(*) FROM run_segments"), "1");
+    EXPECT_EQ(test_support::store_row(dir.store(id)).status, "complete");
+    EXPECT_EQ(scalar(dir.store(id), "SELECT count(*) FROM run_segments"), "1");
     EXPECT_FALSE(fs::exists(dir.pruned_file(id)));
   }
-  EXPECT_EQ(scalar_of(dir.campaign_db(), "SELECT count(*), min(measure_steps) FROM runs"),
-            "2|100000");
+  EXPECT_EQ(scalar(dir.campaign_db(), "SELECT count(*), min(measure_steps) FROM runs"), "2|100000");
 }
 
 // What spinshear made before schema version 5 (d223419): stores of version 4 whose canonical
@@ -155,16 +128,16 @@ TEST(GrowingCampaigns, PrunedStoresStayCompleteNeverAnUnfinishedOneAndCannotGrow
 void make_identity_version_1(const CampaignDir& dir, const Campaign& campaign) {
   for (const PlannedRun& run : campaign.runs) {
     const fs::path folder = dir.run_dir(run.spec.id());
-    raw_sql(folder / "run.sqlite",
-            "UPDATE runs SET run_id = '" + run.spec.legacy_id() + "', canonical = '" +
-                run.spec.legacy_canonical() +
-                "'; DELETE FROM checkpoints; DROP TABLE run_segments; "
-                "ALTER TABLE checkpoints DROP COLUMN final; "
-                "ALTER TABLE runs DROP COLUMN target_met; "
-                "ALTER TABLE runs DROP COLUMN target_error; "
-                "ALTER TABLE runs DROP COLUMN max_measure_steps; "
-                "ALTER TABLE runs DROP COLUMN cpu_seconds; PRAGMA user_version = 4;");
-    testing::write_text(folder / "spec.txt", run.spec.legacy_canonical());
+    raw_execute(folder / "run.sqlite",
+                "UPDATE runs SET run_id = '" + run.spec.legacy_id() + "', canonical = '" +
+                    run.spec.legacy_canonical() +
+                    "'; DELETE FROM checkpoints; DROP TABLE run_segments; "
+                    "ALTER TABLE checkpoints DROP COLUMN final; "
+                    "ALTER TABLE runs DROP COLUMN target_met; "
+                    "ALTER TABLE runs DROP COLUMN target_error; "
+                    "ALTER TABLE runs DROP COLUMN max_measure_steps; "
+                    "ALTER TABLE runs DROP COLUMN cpu_seconds; PRAGMA user_version = 4;");
+    test_support::write_text(folder / "spec.txt", run.spec.legacy_canonical());
     fs::rename(folder, dir.run_dir(run.spec.legacy_id()));
   }
   fs::remove(dir.campaign_db());
@@ -173,7 +146,7 @@ void make_identity_version_1(const CampaignDir& dir, const Campaign& campaign) {
 TEST(LegacyCampaigns, AFolderOfIdentityVersion1IsCompleteAsItWasAndALongerWindowRedoesIt) {
   TempDir tmp;
   const auto file = tmp.path() / "old.toml";
-  testing::write_text(file, campaign_text("old", 0.5, kGrid));
+  test_support::write_text(file, campaign_text("old", 0.5, kGrid));
   run_ok(file, tmp.path());
   const CampaignDir dir(tmp.path() / "old.runs");
   const Campaign campaign = load_campaign(file);
@@ -181,7 +154,7 @@ TEST(LegacyCampaigns, AFolderOfIdentityVersion1IsCompleteAsItWasAndALongerWindow
   std::vector<std::string> samples;
   for (const auto& run : campaign.runs)
     samples.push_back(
-        scalar_of(dir.store(run.spec.legacy_id()), "SELECT count(*), sessions FROM samples, runs"));
+        scalar(dir.store(run.spec.legacy_id()), "SELECT count(*), sessions FROM samples, runs"));
 
   const auto rerun = spinshear("run " + file.string(), tmp.path());
   ASSERT_EQ(rerun.exit_code, 0) << rerun.all();
@@ -191,14 +164,14 @@ TEST(LegacyCampaigns, AFolderOfIdentityVersion1IsCompleteAsItWasAndALongerWindow
   for (std::size_t k = 0; k < campaign.runs.size(); ++k) {
     const std::string id = campaign.runs[k].spec.legacy_id();
     EXPECT_TRUE(contains(status.out, id)) << status.out;
-    EXPECT_EQ(scalar_of(dir.store(id), "SELECT count(*), sessions FROM samples, runs"), samples[k]);
+    EXPECT_EQ(scalar(dir.store(id), "SELECT count(*), sessions FROM samples, runs"), samples[k]);
   }
-  EXPECT_EQ(scalar_of(dir.campaign_db(), "SELECT count(*) FROM runs"), "2");
+  EXPECT_EQ(scalar(dir.campaign_db(), "SELECT count(*) FROM runs"), "2");
 
   // A longer window: the old stores cannot grow. status says so and changes nothing; run
   // redoes the runs in folders of their own, moves the old folders aside (nothing is deleted)
   // and the merged database holds each run once, the redone one.
-  testing::write_text(file, campaign_text("old", 1.0, kGrid));
+  test_support::write_text(file, campaign_text("old", 1.0, kGrid));
   const auto before = spinshear("status " + file.string(), tmp.path());
   EXPECT_TRUE(contains(before.out, "made by an older spinshear without the final state"))
       << before.all();
@@ -209,14 +182,13 @@ TEST(LegacyCampaigns, AFolderOfIdentityVersion1IsCompleteAsItWasAndALongerWindow
       << longer.all();
   EXPECT_TRUE(contains(longer.err, "is redone from the start over 100000 steps")) << longer.all();
   for (const auto& run : campaign.runs) {
-    EXPECT_EQ(testing::store_row(dir.store(run.spec.id())).status, "complete");
+    EXPECT_EQ(test_support::store_row(dir.store(run.spec.id())).status, "complete");
     EXPECT_FALSE(fs::exists(dir.run_dir(run.spec.legacy_id())));
     EXPECT_TRUE(fs::exists(dir.root() / "superseded" / run.spec.legacy_id() / "run.sqlite"));
   }
-  EXPECT_EQ(scalar_of(dir.campaign_db(), "SELECT count(*), min(measure_steps) FROM runs"),
-            "2|100000");
-  EXPECT_EQ(scalar_of(dir.campaign_db(),
-                      "SELECT count(*) FROM runs WHERE canonical LIKE '%measure_steps=%'"),
+  EXPECT_EQ(scalar(dir.campaign_db(), "SELECT count(*), min(measure_steps) FROM runs"), "2|100000");
+  EXPECT_EQ(scalar(dir.campaign_db(),
+                   "SELECT count(*) FROM runs WHERE canonical LIKE '%measure_steps=%'"),
             "0");
 }
 
@@ -260,8 +232,9 @@ TEST(TargetedCampaigns, BothEntryPointsRefuseATargetWithTheSameMessage) {
     EXPECT_EQ(simulate.exit_code, 2) << cli;
     EXPECT_TRUE(contains(simulate.err, message)) << simulate.err;
     const auto file = tmp.path() / "bad.toml";
-    testing::write_text(file, "[campaign]\nseed = 1\n[scene]\nbox = 18.0\nmeasure_strain = 1.0\n" +
-                                  toml + "\n[grid]\nnu = [0.5]\n");
+    test_support::write_text(
+        file, "[campaign]\nseed = 1\n[scene]\nbox = 18.0\nmeasure_strain = 1.0\n" + toml +
+                  "\n[grid]\nnu = [0.5]\n");
     const auto plan = spinshear("plan " + file.string() + " --rate 1e6", tmp.path());
     EXPECT_EQ(plan.exit_code, 2) << toml;
     EXPECT_TRUE(contains(plan.err, message)) << plan.err;
@@ -292,37 +265,6 @@ TEST(TargetedCampaigns, SimulateSaysWhetherTheTargetWasMetInItsTableAndJson) {
   EXPECT_TRUE(k["target_met"].get<bool>()) << k["target_progress"];
   EXPECT_LE(k["measured_steps"].get<std::uint64_t>(), 4000u);
   EXPECT_TRUE(contains(k["target_progress"].get<std::string>(), " met")) << k["target_progress"];
-}
-
-TEST(DiskPlan, ThePlanEstimatesEachStoreAndTheTotalWithinAFactorOfTwo) {
-  TempDir tmp;
-  const auto file = tmp.path() / "d.toml";
-  testing::write_text(file, campaign_text("d", 1.0, kGrid));
-  const auto plan = spinshear("plan " + file.string() + " --rate 1e6 --json", tmp.path());
-  ASSERT_EQ(plan.exit_code, 0) << plan.all();
-  const auto disk = nlohmann::json::parse(plan.out)["disk"];
-  ASSERT_EQ(disk["runs"].size(), 2u);
-  const auto text = spinshear("plan " + file.string() + " --rate 1e6", tmp.path());
-  EXPECT_TRUE(contains(text.out, "disk: about")) << text.out;
-  run_ok(file, tmp.path());
-  const CampaignDir dir(tmp.path() / "d.runs");
-  double estimated = 0, actual = 0;
-  for (const auto& run : disk["runs"]) {
-    const fs::path store = dir.store(run["id"].get<std::string>());
-    ASSERT_TRUE(fs::exists(store));
-    const double bytes = static_cast<double>(fs::file_size(store));
-    const double collisions = std::stod(scalar_of(store, "SELECT count(*) FROM collisions"));
-    // The rate is a model (measured at other boxes and rates): within a factor of two.
-    EXPECT_GT(collisions, 0.5 * run["collisions"].get<double>());
-    EXPECT_LT(collisions, 2.0 * run["collisions"].get<double>());
-    EXPECT_GT(bytes, 0.5 * run["store_bytes"].get<double>());
-    EXPECT_LT(bytes, 2.0 * run["store_bytes"].get<double>());
-    estimated += run["store_bytes"].get<double>();
-    actual += bytes;
-  }
-  EXPECT_NEAR(disk["run_stores_bytes"].get<double>(), estimated, 1.0);
-  EXPECT_GT(actual, 0.5 * estimated);
-  EXPECT_LT(actual, 2.0 * estimated);
 }
 
 }  // namespace

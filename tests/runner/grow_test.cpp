@@ -5,13 +5,15 @@
 
 #include <set>
 
-#include "../schema/test_support.hpp"
 #include "spinshear/engine/protocol.hpp"
 #include "spinshear/engine/statistics.hpp"
 #include "spinshear/runner/execute_run.hpp"
 #include "spinshear/schema/run_store.hpp"
 #include "spinshear/schema/store.hpp"
 #include "spinshear/schema/window_target.hpp"
+#include "support/process.hpp"
+#include "support/stores.hpp"
+#include "support/temp_dir.hpp"
 
 namespace spinshear::schema {
 namespace {
@@ -19,14 +21,14 @@ namespace {
 using runner::execute_run;
 using runner::ExecuteOptions;
 using runner::RunOutcome;
-using testing::dump;
-using testing::scalar;
-using testing::TempDir;
+using test_support::dump;
+using test_support::scalar;
+using test_support::TempDir;
 
 // Every row of the run but the bookkeeping of its sessions (clock, host, version) and its
 // segments: what must be identical between a grown run and the run made in one go.
 std::vector<std::string> physics_rows(const std::filesystem::path& file) {
-  std::vector<std::string> all = testing::results_of(file);
+  std::vector<std::string> all = test_support::results_of(file);
   const std::set<std::string> bookkeeping = {
       "sessions", "wall_seconds", "cpu_seconds", "code_version",
       "host",     "started_at",   "finished_at", "particle_steps_per_second"};
@@ -50,8 +52,8 @@ RunSpec with_frames(RunSpec spec) {
 
 TEST(GrowingRuns, AWindowContinuedFromItsFinalStateEqualsTheLongerRunMadeInOneGo) {
   TempDir dir;
-  const RunSpec shorter = with_frames(testing::small_spec(0.5));
-  const RunSpec longer = with_frames(testing::small_spec(1.0));
+  const RunSpec shorter = with_frames(test_support::small_spec(0.5));
+  const RunSpec longer = with_frames(test_support::small_spec(1.0));
   ASSERT_EQ(shorter.id(), longer.id()) << "the window is not part of the identity";
   const auto one_go = dir / "one_go.sqlite";
   ASSERT_EQ(execute_run(longer, one_go).outcome, RunOutcome::completed);
@@ -96,17 +98,18 @@ TEST(GrowingRuns, AWindowContinuedFromItsFinalStateEqualsTheLongerRunMadeInOneGo
 
 TEST(GrowingRuns, AStoreOfTheOlderIdentityIsTheSameRunButCannotGrow) {
   TempDir dir;
-  const RunSpec spec = testing::small_spec(0.5);
+  const RunSpec spec = test_support::small_spec(0.5);
   const auto file = dir / "old.sqlite";
   execute_run(spec, file);
   // What a store of identity version 1 holds: the window in its canonical text and id, and no
   // final state.
-  testing::raw_execute(file, "UPDATE runs SET run_id = '" + spec.legacy_id() + "', canonical = '" +
-                                 spec.legacy_canonical() + "'; DELETE FROM checkpoints;");
-  const auto before = testing::results_of(file);
+  test_support::raw_execute(file, "UPDATE runs SET run_id = '" + spec.legacy_id() +
+                                      "', canonical = '" + spec.legacy_canonical() +
+                                      "'; DELETE FROM checkpoints;");
+  const auto before = test_support::results_of(file);
   EXPECT_EQ(execute_run(spec, file).outcome, RunOutcome::already_complete);
   try {
-    execute_run(testing::small_spec(1.0), file);
+    execute_run(test_support::small_spec(1.0), file);
     FAIL() << "expected a StoreError";
   } catch (const StoreError& e) {
     const std::string message = e.what();
@@ -114,11 +117,11 @@ TEST(GrowingRuns, AStoreOfTheOlderIdentityIsTheSameRunButCannotGrow) {
     EXPECT_NE(message.find("measure_steps (stored 5000, now 10000)"), std::string::npos) << message;
     EXPECT_NE(message.find("cannot grow"), std::string::npos) << message;
   }
-  EXPECT_EQ(testing::results_of(file), before);
+  EXPECT_EQ(test_support::results_of(file), before);
 }
 
 RunSpec targeted(const std::string& targets) {
-  RunSpec spec = testing::small_spec(0.2);  // the minimum: 2000 steps
+  RunSpec spec = test_support::small_spec(0.2);  // the minimum: 2000 steps
   spec.target.relative_error = parse_target_errors(targets);
   spec.target.max_measure_steps = 10000;
   return spec;

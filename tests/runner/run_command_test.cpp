@@ -1,6 +1,6 @@
-// spinshear run, run-one, status and merge end to end, with small real campaigns: the folder
-// layout, reruns that repeat nothing, failures that stop nothing else, a SIGKILL of the whole
-// runner, two runners on one folder, and what status says about every state.
+// spinshear run and run-one end to end, with small real campaigns: the folder layout, reruns
+// that repeat nothing, failures that stop nothing else, a SIGKILL of the whole runner, two
+// runners on one folder, SIGTERM, the share of the cores, and the ETA.
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 
@@ -9,57 +9,30 @@
 #include <sstream>
 #include <vector>
 
-#include "run_support.hpp"
 #include "spinshear/runner/campaign.hpp"
 #include "spinshear/runner/campaign_dir.hpp"
 #include "spinshear/runner/local_backend.hpp"
 #include "spinshear/runner/merge_runs.hpp"
 #include "spinshear/runner/run_one.hpp"
+#include "support/campaigns.hpp"
+#include "support/process.hpp"
+#include "support/stores.hpp"
+#include "support/temp_dir.hpp"
 
 namespace spinshear::runner {
 namespace {
 
-using namespace testing;
-
-// Three quick runs (about 0.1 s each).
-const std::string kQuickGrid =
-    "[[grid]]\nnu = [0.5, 0.7]\nmu = 0.3\ngamma_dot = 1e-2\ntau_scaled = 0.0\n\n"
-    "[[grid]]\nname = \"spun\"\nnu = 0.7\nmu = 0.3\ngamma_dot = 1e-2\ntau_scaled = 5.0\n";
+using namespace test_support;
 
 // A scene that validates (nu < 0.9069, box >= 8) but cannot be placed.
 const std::string kImpossibleGrid =
     "[[grid]]\nname = \"impossible\"\nnu = 0.85\nmu = 0.3\ngamma_dot = 1e-2\n\n"
     "[[override]]\nwhere = { grid = \"impossible\" }\nset = { box = 8 }\n";
 
-// A sheared grid at μ = 0.3, γ̇ = 1e-2 over these ν (a TOML value: "0.5" or "[0.5, 0.6]").
-std::string nu_grid(const std::string& nus) {
-  return "[[grid]]\nnu = " + nus + "\nmu = 0.3\ngamma_dot = 1e-2\n";
-}
-
-// The campaign file NAME.toml in `folder`, of campaign_text's scene and this grid.
-fs::path write_campaign(const TempDir& folder, const std::string& name, double measure_strain,
-                        const std::string& grid) {
-  const fs::path file = folder / (name + ".toml");
-  write_text(file, campaign_text(name, measure_strain, grid));
-  return file;
-}
-
 std::int64_t mtime_ns(const fs::path& file) {
   struct stat st {};
   stat(file.c_str(), &st);
   return static_cast<std::int64_t>(st.st_mtim.tv_sec) * 1000000000 + st.st_mtim.tv_nsec;
-}
-
-nlohmann::json status_json(const fs::path& target, const fs::path& scratch) {
-  const Cli r = spinshear("status " + target.string() + " --json", scratch);
-  EXPECT_EQ(r.exit_code, 0) << r.all();
-  return nlohmann::json::parse(r.out);
-}
-
-std::map<std::string, nlohmann::json> runs_by_id(const nlohmann::json& status) {
-  std::map<std::string, nlohmann::json> runs;
-  for (const auto& run : status["runs"]) runs[run["id"].get<std::string>()] = run;
-  return runs;
 }
 
 TEST(RunCommand, RunsEveryRunIntoAFolderThatExplainsItselfThenRepeatsNothing) {
@@ -69,7 +42,8 @@ TEST(RunCommand, RunsEveryRunIntoAFolderThatExplainsItselfThenRepeatsNothing) {
   const Campaign campaign = load_campaign(file);
   ASSERT_EQ(campaign.runs.size(), 3u);
 
-  const Cli first = spinshear("run " + file.string() + " --jobs 2", tmp.path());
+  const test_support::ProcessResult first =
+      spinshear("run " + file.string() + " --jobs 2", tmp.path());
   ASSERT_EQ(first.exit_code, 0) << first.all();
   const CampaignDir dir(tmp / "quick.runs");  // the default folder beside the file
   EXPECT_TRUE(fs::exists(dir.root() / "README.txt"));
@@ -89,7 +63,7 @@ TEST(RunCommand, RunsEveryRunIntoAFolderThatExplainsItselfThenRepeatsNothing) {
   EXPECT_TRUE(contains(first.err, "3 of 3 runs complete")) << first.err;
 
   // Again, and with the campaign renamed and its lists and blocks reordered: the same runs.
-  const Cli second = spinshear("run " + file.string(), tmp.path());
+  const test_support::ProcessResult second = spinshear("run " + file.string(), tmp.path());
   EXPECT_EQ(second.exit_code, 0) << second.all();
   EXPECT_TRUE(contains(second.err, "all 3 runs are complete")) << second.err;
   EXPECT_TRUE(contains(second.err, "nothing to run")) << second.err;
@@ -99,7 +73,7 @@ TEST(RunCommand, RunsEveryRunIntoAFolderThatExplainsItselfThenRepeatsNothing) {
                            "[[grid]]\nname = \"spun\"\nnu = 0.7\nmu = 0.3\ngamma_dot = 1e-2\n"
                            "tau_scaled = 5.0\n\n[[grid]]\nnu = [0.7, 0.5]\nmu = 0.3\n"
                            "gamma_dot = 1e-2\ntau_scaled = 0.0\n"));
-  const Cli third =
+  const test_support::ProcessResult third =
       spinshear("run " + renamed.string() + " --dir " + dir.root().string(), tmp.path());
   EXPECT_EQ(third.exit_code, 0) << third.all();
   EXPECT_TRUE(contains(third.err, "nothing to run")) << third.err;
@@ -118,7 +92,7 @@ TEST(RunCommand, AFailedRunStopsNoOtherAndStatusSaysWhy) {
   const std::string bad = campaign.runs[2].id();
   ASSERT_EQ(campaign.runs[2].grid, "impossible");
 
-  const Cli r = spinshear("run " + file.string() + " --jobs 2", tmp.path());
+  const test_support::ProcessResult r = spinshear("run " + file.string() + " --jobs 2", tmp.path());
   EXPECT_EQ(r.exit_code, 1) << r.all();
   EXPECT_TRUE(contains(r.err, "FAILED")) << r.err;
   EXPECT_TRUE(contains(r.err, "could not place")) << r.err;
@@ -136,18 +110,19 @@ TEST(RunCommand, AFailedRunStopsNoOtherAndStatusSaysWhy) {
   EXPECT_TRUE(
       contains(status.at(bad)["reason"].get<std::string>(), "failed: invalid nu: could not place"))
       << status.at(bad);
-  const Cli text = spinshear("status " + file.string(), tmp.path());
+  const test_support::ProcessResult text = spinshear("status " + file.string(), tmp.path());
   EXPECT_EQ(text.exit_code, 0);
   EXPECT_TRUE(contains(text.out, bad + "  failed")) << text.out;
   EXPECT_TRUE(contains(text.out, "3 runs: 2 done, 0 running, 1 failed, 0 pending")) << text.out;
 
   // --skip-failed leaves it alone; a plain run tries it again (a second session), the others
   // stay as they are.
-  const Cli skipped = spinshear("run " + file.string() + " --skip-failed", tmp.path());
+  const test_support::ProcessResult skipped =
+      spinshear("run " + file.string() + " --skip-failed", tmp.path());
   EXPECT_EQ(skipped.exit_code, 1) << skipped.all();
   EXPECT_TRUE(contains(skipped.err, "nothing to run")) << skipped.err;
   EXPECT_EQ(store_row(dir.store(bad)).sessions, 1);
-  const Cli retried = spinshear("run " + file.string(), tmp.path());
+  const test_support::ProcessResult retried = spinshear("run " + file.string(), tmp.path());
   EXPECT_EQ(retried.exit_code, 1) << retried.all();
   EXPECT_EQ(store_row(dir.store(bad)).sessions, 2);
   for (std::size_t k = 0; k < 2; ++k)
@@ -213,7 +188,8 @@ TEST(RunCommand, AfterASigkillOfTheWholeRunnerNothingFinishedIsRedoneAndTheMerge
   ASSERT_FALSE(done_before.empty());
   ASSERT_FALSE(interrupted.empty());
 
-  const Cli resumed = spinshear("run " + file.string() + " --jobs 2", tmp.path());
+  const test_support::ProcessResult resumed =
+      spinshear("run " + file.string() + " --jobs 2", tmp.path());
   ASSERT_EQ(resumed.exit_code, 0) << resumed.all();
   EXPECT_TRUE(contains(resumed.err, "resuming from step")) << resumed.err;
   for (const auto& run : campaign.runs) {
@@ -230,7 +206,7 @@ TEST(RunCommand, AfterASigkillOfTheWholeRunnerNothingFinishedIsRedoneAndTheMerge
 
   // The same campaign without interruption, in another folder: the same merged database.
   const fs::path reference = tmp / "reference.runs";
-  const Cli whole =
+  const test_support::ProcessResult whole =
       spinshear("run " + file.string() + " --jobs 2 --dir " + reference.string(), tmp.path());
   ASSERT_EQ(whole.exit_code, 0) << whole.all();
   const CampaignDir other(reference);
@@ -296,7 +272,8 @@ TEST(RunCommand, ASigtermStopsTheChildrenAtACheckpointAndTheNextRunResumes) {
                                          std::to_string(campaign.runs[0].steps()) +
                                          "; resumes from its checkpoint");
   // --dry-run says so, and runs nothing.
-  const Cli dry = spinshear("run " + file.string() + " --dry-run", tmp.path());
+  const test_support::ProcessResult dry =
+      spinshear("run " + file.string() + " --dry-run", tmp.path());
   EXPECT_EQ(dry.exit_code, 0) << dry.all();
   EXPECT_TRUE(contains(dry.out, id + "  resume: interrupted at step " + std::to_string(row.steps)))
       << dry.out;
@@ -357,7 +334,7 @@ TEST(RunCommand, ALoneRunFillsTheMachineAndStoresWhatOneThreadStores) {
   const Campaign campaign = load_campaign(file);
   ASSERT_EQ(campaign.runs.size(), 1u);
   const unsigned expected = run_threads(campaign.runs[0], available_cpus(), 0, 1);
-  const Cli shared =
+  const test_support::ProcessResult shared =
       spinshear("run " + file.string() + " --dir " + (tmp / "shared").string(), tmp.path());
   ASSERT_EQ(shared.exit_code, 0) << shared.all();
   if (expected > 1)
@@ -365,7 +342,7 @@ TEST(RunCommand, ALoneRunFillsTheMachineAndStoresWhatOneThreadStores) {
         << shared.err;
   else
     EXPECT_FALSE(contains(shared.err, " threads")) << shared.err;
-  const Cli one = spinshear(
+  const test_support::ProcessResult one = spinshear(
       "run " + file.string() + " --dir " + (tmp / "one").string() + " --threads-per-run 1",
       tmp.path());
   ASSERT_EQ(one.exit_code, 0) << one.all();
@@ -386,7 +363,8 @@ TEST(RunCommand, ALoneRunFillsTheMachineAndStoresWhatOneThreadStores) {
 TEST(RunCommand, TheEtaCountsTheQueuedRunsFromTheFirstLine) {
   TempDir tmp;
   const fs::path file = write_campaign(tmp, "eta", 25.0, nu_grid("[0.5, 0.6, 0.7]"));
-  const Cli r = spinshear("run " + file.string() + " --jobs 1 --progress-seconds 0.3", tmp.path());
+  const test_support::ProcessResult r =
+      spinshear("run " + file.string() + " --jobs 1 --progress-seconds 0.3", tmp.path());
   ASSERT_EQ(r.exit_code, 0) << r.all();
   const auto total_at = r.err.find(" in ", r.err.find("runs complete ("));
   ASSERT_NE(total_at, std::string::npos) << r.err;
@@ -415,213 +393,5 @@ TEST(RunCommand, TheEtaCountsTheQueuedRunsFromTheFirstLine) {
 // A long merge says how far it has come: one call per run store, with bytes for the rate and
 // the ETA, and a line on stderr every few seconds (the campaign's final merge of 16 GB took
 // 13 minutes without a word before).
-TEST(MergeRuns, ReportsProgressPerStoreAndPrintsItWhenItLasts) {
-  TempDir tmp;
-  const fs::path file = write_campaign(tmp, "progress", 1.0, nu_grid("[0.5, 0.6]"));
-  const Campaign campaign = load_campaign(file);
-  const CampaignDir dir(tmp / "progress.runs");
-  dir.create();
-  for (const PlannedRun& run : campaign.runs)
-    ASSERT_EQ(run_one(dir, run, {}).outcome, RunOneOutcome::completed);
-  std::vector<MergeProgress> seen;
-  const FolderMergeReport merged = merge_runs(
-      dir, dir.campaign_db(), {.on_progress = [&](const MergeProgress& p) { seen.push_back(p); }});
-  EXPECT_EQ(merged.merged, 2u);
-  ASSERT_EQ(seen.size(), 2u);
-  EXPECT_EQ(seen[0].stores_done, 1u);
-  EXPECT_EQ(seen[1].stores_done, 2u);
-  EXPECT_EQ(seen[1].stores, 2u);
-  EXPECT_GT(seen[0].bytes_done, 0.0);
-  EXPECT_LT(seen[0].bytes_done, seen[1].bytes_done);
-  EXPECT_DOUBLE_EQ(seen[1].bytes_done, seen[1].bytes);
-
-  const auto print = merge_progress_on_stderr("spinshear merge", 2.0);
-  auto printed = [&](std::size_t done, double seconds) {
-    ::testing::internal::CaptureStderr();
-    print({.stores_done = done,
-           .stores = 4,
-           .bytes_done = 1e9 * static_cast<double>(done),
-           .bytes = 4e9,
-           .seconds = seconds});
-    return ::testing::internal::GetCapturedStderr();
-  };
-  EXPECT_EQ(printed(1, 0.5), "");  // a short merge says nothing
-  const std::string line = printed(2, 4.0);
-  EXPECT_TRUE(contains(line, "spinshear merge: merged 2/4 run stores")) << line;
-  EXPECT_TRUE(contains(line, "ETA")) << line;
-  EXPECT_EQ(printed(3, 5.0), "");            // at most every 2 s
-  const std::string last = printed(4, 5.5);  // and always at the end
-  EXPECT_TRUE(contains(last, "merged 4/4")) << last;
-  EXPECT_FALSE(contains(last, "ETA")) << last;
-}
-
-TEST(StatusCommand, SaysWhyEveryRunIsPending) {
-  TempDir tmp;
-  const fs::path file = write_campaign(tmp, "states", 2.0, nu_grid("[0.4, 0.5, 0.6, 0.7]"));
-  const Campaign campaign = load_campaign(file);
-  ASSERT_EQ(campaign.runs.size(), 4u);
-  const CampaignDir dir(tmp / "states.runs");
-  dir.create();
-  const std::string never = campaign.runs[0].id(), interrupted = campaign.runs[1].id(),
-                    running = campaign.runs[2].id(), done = campaign.runs[3].id();
-  // Interrupted: stopped at the first sample boundary, with a checkpoint.
-  runner::ExecuteOptions stop_at_once;
-  stop_at_once.stop_requested = [] { return true; };
-  const RunOneResult stopped = run_one(dir, campaign.runs[1], stop_at_once);
-  ASSERT_EQ(stopped.outcome, RunOneOutcome::interrupted) << stopped.message;
-  // Complete: by run-one, by index.
-  const Cli one = spinshear("run-one " + file.string() + " --index 3", tmp.path());
-  ASSERT_EQ(one.exit_code, 0) << one.all();
-  // Running: this process holds the run's lock.
-  dir.prepare_run(campaign.runs[2]);
-  auto lock = RunLock::try_acquire(dir.lock_file(running));
-  ASSERT_TRUE(lock.has_value());
-  lock->describe_holder(1234);  // as run-one does, about once a second
-
-  const auto status = runs_by_id(status_json(file, tmp.path()));
-  EXPECT_EQ(status.at(never)["state"], "pending");
-  EXPECT_EQ(status.at(never)["reason"], "never started");
-  EXPECT_EQ(status.at(interrupted)["state"], "pending");
-  EXPECT_EQ(status.at(interrupted)["reason"],
-            "interrupted at step " + std::to_string(stopped.run.steps) + " of " +
-                std::to_string(campaign.runs[1].steps()) + "; resumes from its checkpoint");
-  EXPECT_EQ(status.at(running)["state"], "running");
-  EXPECT_EQ(status.at(running)["steps"], 1234);
-  EXPECT_EQ(status.at(running)["steps_live"], true);
-  EXPECT_TRUE(contains(status.at(running)["reason"].get<std::string>(),
-                       "running: pid " + std::to_string(getpid()) + " on "))
-      << status.at(running);
-  EXPECT_EQ(status.at(done)["state"], "done");
-  EXPECT_EQ(status.at(done)["steps"], campaign.runs[3].steps());
-  EXPECT_EQ(status.at(done)["sessions"], 1);
-  EXPECT_GT(status.at(done)["wall_seconds"].get<double>(), 0.0);
-
-  const Cli text = spinshear("status " + file.string(), tmp.path());
-  EXPECT_EQ(text.exit_code, 0) << text.all();
-  EXPECT_TRUE(contains(text.out, "campaign states")) << text.out;
-  EXPECT_TRUE(contains(text.out, "never started")) << text.out;
-  EXPECT_TRUE(contains(
-      text.out, "4 runs: 1 done, 1 running, 0 failed, 2 pending (1 interrupted, 1 never started)"))
-      << text.out;
-
-  // A run another process holds is not run: run-one says who holds it.
-  const Cli locked = spinshear("run-one " + file.string() + " --run " + running, tmp.path());
-  EXPECT_EQ(locked.exit_code, 75) << locked.all();
-  EXPECT_TRUE(contains(locked.err, "is being run by pid " + std::to_string(getpid())))
-      << locked.err;
-  EXPECT_FALSE(fs::exists(dir.store(running)));
-}
-
-TEST(MergeCommand, MergesEveryCompleteRunOnceWhereverAsked) {
-  TempDir tmp;
-  const fs::path file = write_campaign(tmp, "merged", 1.0, nu_grid("[0.5, 0.6, 0.7]"));
-  const Campaign campaign = load_campaign(file);
-  const CampaignDir dir(tmp / "merged.runs");
-  for (std::size_t k = 0; k < 2; ++k) {
-    const Cli one =
-        spinshear("run-one " + file.string() + " --index " + std::to_string(k), tmp.path());
-    ASSERT_EQ(one.exit_code, 0) << one.all();
-  }
-  const fs::path out = tmp / "elsewhere" / "all.sqlite";
-  const Cli first =
-      spinshear("merge " + dir.root().string() + " --out " + out.string(), tmp.path());
-  ASSERT_EQ(first.exit_code, 0) << first.all();
-  EXPECT_TRUE(contains(first.out, "merged 2 runs")) << first.out;
-  const auto collisions = table_rows(out, "collisions");
-  const auto samples = table_rows(out, "samples");
-  EXPECT_FALSE(collisions.empty());
-  // Again: nothing new. Then the third run, merged through the campaign file's default folder.
-  const Cli again =
-      spinshear("merge " + dir.root().string() + " --out " + out.string(), tmp.path());
-  EXPECT_EQ(again.exit_code, 0) << again.all();
-  EXPECT_TRUE(contains(again.out, "merged 0 runs")) << again.out;
-  EXPECT_TRUE(contains(again.out, "2 there already")) << again.out;
-  EXPECT_EQ(table_rows(out, "collisions"), collisions);
-  EXPECT_EQ(table_rows(out, "samples"), samples);
-  ASSERT_EQ(spinshear("run-one " + file.string() + " --run " + campaign.runs[2].id(), tmp.path())
-                .exit_code,
-            0);
-  const Cli third = spinshear("merge " + file.string() + " --out " + out.string(), tmp.path());
-  EXPECT_TRUE(contains(third.out, "merged 1 run into")) << third.out;
-  EXPECT_TRUE(contains(third.out, "it holds 3 complete runs")) << third.out;
-  // The one run's rows are those of its own store.
-  EXPECT_EQ(table_rows(dir.store(campaign.runs[2].id()), "collisions").size() + collisions.size(),
-            table_rows(out, "collisions").size());
-}
-
-TEST(CampaignCommands, ErrorsNameTheProblemAndExitNonZero) {
-  TempDir tmp;
-  const fs::path file = tmp / "broken.toml";
-  write_text(
-      file,
-      "[campaign]\nseed = 1\n[scene]\nboxx = 30\n[grid]\nnu = 0.5\nmu = 0.3\ngamma_dot = 1e-2\n");
-  const Cli broken = spinshear("run " + file.string(), tmp.path());
-  EXPECT_EQ(broken.exit_code, 2);
-  EXPECT_TRUE(contains(broken.err, "broken.toml:4: scene.boxx: unknown key")) << broken.err;
-  EXPECT_TRUE(contains(broken.err, "nothing run")) << broken.err;
-  EXPECT_FALSE(fs::exists(tmp / "broken.runs"));
-
-  const fs::path good = write_campaign(tmp, "good", 1.0, nu_grid("0.5"));
-  const Cli unknown = spinshear("run-one " + good.string() + " --run 0123456789abcdef", tmp.path());
-  EXPECT_EQ(unknown.exit_code, 2);
-  EXPECT_TRUE(contains(unknown.err, "has no run 0123456789abcdef")) << unknown.err;
-  EXPECT_TRUE(contains(unknown.err, "spinshear plan")) << unknown.err;
-  const Cli index = spinshear("run-one " + good.string() + " --index 7", tmp.path());
-  EXPECT_EQ(index.exit_code, 2);
-  EXPECT_TRUE(contains(index.err, "has 1 runs, numbered 0 to 0")) << index.err;
-  const Cli neither = spinshear("run-one " + good.string(), tmp.path());
-  EXPECT_NE(neither.exit_code, 0);
-  EXPECT_TRUE(contains(neither.all(), "--run ID or --index K")) << neither.all();
-
-  const Cli missing = spinshear("status " + (tmp / "nowhere").string(), tmp.path());
-  EXPECT_EQ(missing.exit_code, 1);
-  EXPECT_TRUE(contains(missing.err, "does not exist: give a campaign file")) << missing.err;
-  const Cli not_folder = spinshear("merge " + tmp.path().string(), tmp.path());
-  EXPECT_EQ(not_folder.exit_code, 1);
-  EXPECT_TRUE(contains(not_folder.err, "is not a campaign folder")) << not_folder.err;
-  const Cli jobs = spinshear("run " + good.string() + " --backend slurm --jobs 2", tmp.path());
-  EXPECT_NE(jobs.exit_code, 0);
-  EXPECT_TRUE(contains(jobs.all(), "--max-parallel")) << jobs.all();
-  const Cli backend = spinshear("run " + good.string() + " --backend pbs", tmp.path());
-  EXPECT_NE(backend.exit_code, 0);
-  EXPECT_TRUE(contains(backend.all(), "--backend")) << backend.all();
-}
-
-TEST(SlurmBackend, DryRunPrintsTheArrayAndMergeScriptsAndSubmitsNothing) {
-  TempDir tmp;
-  const fs::path file = tmp / "cluster.toml";
-  write_text(file, campaign_text("cluster", 1.0, kQuickGrid));
-  const Campaign campaign = load_campaign(file);
-  const Cli r = spinshear("run " + file.string() +
-                              " --backend slurm --dry-run --max-parallel 2"
-                              " --sbatch-arg=--partition=short --sbatch-arg=--time=00:30:00",
-                          tmp.path());
-  ASSERT_EQ(r.exit_code, 0) << r.all();
-  const fs::path root = fs::absolute(tmp / "cluster.runs");
-  EXPECT_TRUE(contains(r.out, "#SBATCH --array=0-2%2")) << r.out;
-  EXPECT_TRUE(contains(r.out, "#SBATCH --partition=short")) << r.out;
-  EXPECT_TRUE(contains(r.out, "#SBATCH --time=00:30:00")) << r.out;
-  EXPECT_TRUE(contains(r.out, "#SBATCH --output=" + (root / "slurm/1/task-%a.out").string()))
-      << r.out;
-  for (const auto& run : campaign.runs)
-    EXPECT_TRUE(contains(r.out, "  " + run.id() + "\n")) << r.out;
-  EXPECT_TRUE(contains(r.out, "run-one " + (root / "slurm/1/campaign.toml").string() + " --dir " +
-                                  root.string() + " --run \"${runs[$SLURM_ARRAY_TASK_ID]}\""))
-      << r.out;
-  EXPECT_TRUE(contains(r.out, "merge " + root.string())) << r.out;
-  EXPECT_TRUE(contains(r.out, "sbatch --parsable --dependency=afterany:<array job>")) << r.out;
-  EXPECT_TRUE(contains(r.out, "#SBATCH --cpus-per-task=1\n")) << r.out;
-  EXPECT_FALSE(fs::exists(root));
-
-  // A task asks for the cores of its run's threads.
-  std::string threaded = campaign_text("cluster", 1.0, kQuickGrid);
-  threaded.replace(threaded.find("[scene]\n"), 8, "[scene]\nthreads = 2\n");
-  write_text(file, threaded);
-  const Cli two = spinshear("run " + file.string() + " --backend slurm --dry-run", tmp.path());
-  ASSERT_EQ(two.exit_code, 0) << two.all();
-  const std::string array = two.out.substr(0, two.out.find("-merge"));
-  EXPECT_TRUE(contains(array, "#SBATCH --cpus-per-task=2\n")) << two.out;
-}
-
 }  // namespace
 }  // namespace spinshear::runner

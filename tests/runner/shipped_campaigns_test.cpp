@@ -4,7 +4,7 @@
 
 #include <filesystem>
 
-#include "campaign_text.hpp"
+#include "support/campaigns.hpp"
 
 namespace spinshear::runner {
 namespace {
@@ -25,7 +25,7 @@ TEST(ShippedCampaigns, EveryFileParsesAndValidates) {
       const Campaign c = load_campaign(entry.path());
       EXPECT_FALSE(c.runs.empty());
       EXPECT_FALSE(c.description.empty());
-      EXPECT_EQ(testing::ids_of(c).size(), c.runs.size());
+      EXPECT_EQ(test_support::ids_of(c).size(), c.runs.size());
       for (const auto& run : c.runs) EXPECT_NO_THROW(schema::validate(run.spec));
     } catch (const CampaignError& e) {
       ADD_FAILURE() << e.what();
@@ -86,7 +86,7 @@ TEST(ShippedCampaigns, BagnoldIsTheShearRateCollapseAndSharesItsRunsWithTheStudy
     gamma_dot.insert(run.spec.scene.gamma_dot);
   }
   EXPECT_EQ(gamma_dot, (std::set<double>{0.5e-3, 1e-3, 2e-3}));
-  const auto paper_ids = testing::ids_of(paper);
+  const auto paper_ids = test_support::ids_of(paper);
   for (const auto& run : bagnold.runs)
     EXPECT_EQ(paper_ids.count(run.id()), 1u)
         << "figure 1's run " << run.id() << " is not the study's: it would be run twice";

@@ -4,15 +4,15 @@
 
 #include <sstream>
 
-#include "campaign_text.hpp"
 #include "spinshear/schema/parameters.hpp"
+#include "support/campaigns.hpp"
 
 namespace spinshear::runner {
 namespace {
 
-using testing::contains;
-using testing::error_about;
-using testing::errors_of;
+using test_support::contains;
+using test_support::error_about;
+using test_support::errors_of;
 
 /// 1-based number of the first line of `text` containing `marker`.
 std::uint32_t line_with(const std::string& text, const std::string& marker) {
@@ -223,7 +223,7 @@ TEST(CampaignErrors, AllErrorsOfAFileAreCollectedInLineOrder) {
   ASSERT_EQ(errors.size(), 3u);
   for (std::size_t i = 1; i < errors.size(); ++i) EXPECT_LE(errors[i - 1].line, errors[i].line);
   try {
-    testing::parse(text);
+    test_support::parse(text);
   } catch (const CampaignError& e) {
     // what() holds every message, one per line, so a plain catch still shows them all.
     for (const auto& d : errors) EXPECT_TRUE(contains(e.what(), d.to_string()));

@@ -10,17 +10,19 @@
 #include <set>
 #include <thread>
 
-#include "test_support.hpp"
+#include "support/process.hpp"
+#include "support/stores.hpp"
+#include "support/temp_dir.hpp"
 
 namespace spinshear::schema {
 namespace {
 
-using testing::dump;
-using testing::ProcessOptions;
-using testing::ProcessResult;
-using testing::run_spinshear;
-using testing::scalar;
-using testing::TempDir;
+using test_support::dump;
+using test_support::ProcessOptions;
+using test_support::ProcessResult;
+using test_support::run_spinshear;
+using test_support::scalar;
+using test_support::TempDir;
 
 using Clock = std::chrono::steady_clock;
 
@@ -95,7 +97,7 @@ TEST(CliStore, SigkillAtRandomMomentsThenRerunGivesTheUninterruptedStore) {
   const auto file = dir / "killed.sqlite";
   int killed = 0, resumed = 0;
   for (int attempt = 0; attempt < 6; ++attempt) {
-    testing::Process p(long_run(file, "500"), dir.path());
+    test_support::Process p(long_run(file, "500"), dir.path());
     std::this_thread::sleep_for(std::chrono::duration<double>(moment(random)));
     p.signal_it(SIGKILL);
     const ProcessResult r = p.wait();
@@ -110,7 +112,7 @@ TEST(CliStore, SigkillAtRandomMomentsThenRerunGivesTheUninterruptedStore) {
   EXPECT_GE(resumed, 1) << "at least one rerun must have resumed from a checkpoint";
   EXPECT_GE(std::stoi(scalar(file, "SELECT sessions FROM runs")), 2);
   EXPECT_EQ(scalar(file, "PRAGMA integrity_check"), "ok");
-  EXPECT_EQ(testing::results_of(file), testing::results_of(reference));
+  EXPECT_EQ(test_support::results_of(file), test_support::results_of(reference));
 }
 
 TEST(CliStore, SigtermSavesACheckpointAndTheRerunFinishesIdentically) {
@@ -121,7 +123,7 @@ TEST(CliStore, SigtermSavesACheckpointAndTheRerunFinishesIdentically) {
   const double seconds = std::chrono::duration<double>(Clock::now() - start).count();
 
   const auto file = dir / "stopped.sqlite";
-  testing::Process p(long_run(file, "0"), dir.path());  // no checkpoint but the one on SIGTERM
+  test_support::Process p(long_run(file, "0"), dir.path());  // no checkpoint but the one on SIGTERM
   std::this_thread::sleep_for(std::chrono::duration<double>(0.4 * seconds));
   p.signal_it(SIGTERM);
   const ProcessResult stopped = p.wait();
@@ -134,7 +136,7 @@ TEST(CliStore, SigtermSavesACheckpointAndTheRerunFinishesIdentically) {
   const ProcessResult rest = run_spinshear(long_run(file, "0"), dir.path());
   ASSERT_EQ(rest.exit_code, 0) << describe(rest);
   EXPECT_NE(rest.err.find("resuming run"), std::string::npos) << describe(rest);
-  EXPECT_EQ(testing::results_of(file), testing::results_of(reference));
+  EXPECT_EQ(test_support::results_of(file), test_support::results_of(reference));
 }
 
 TEST(CliStore, JsonNamesTheRunAndTheStoreAndARerunReadsItBack) {
@@ -151,7 +153,7 @@ TEST(CliStore, JsonNamesTheRunAndTheStoreAndARerunReadsItBack) {
   EXPECT_NE(first.out.find("\"collisions\": " + scalar(file, "SELECT count(*) FROM collisions")),
             std::string::npos)
       << first.out;
-  const auto stored = testing::results_of(file);
+  const auto stored = test_support::results_of(file);
   const ProcessResult second = run_spinshear(arguments, dir.path());
   ASSERT_EQ(second.exit_code, 0) << describe(second);
   EXPECT_NE(second.out.find("\"outcome\": \"already_complete\""), std::string::npos) << second.out;
@@ -159,7 +161,7 @@ TEST(CliStore, JsonNamesTheRunAndTheStoreAndARerunReadsItBack) {
     return json.substr(json.find("\"sigma_plus\""));
   };
   EXPECT_EQ(sigma(second.out).substr(0, 200), sigma(first.out).substr(0, 200));
-  EXPECT_EQ(testing::results_of(file), stored);
+  EXPECT_EQ(test_support::results_of(file), stored);
 }
 
 TEST(CliStore, RecordingCollisionsWithoutAStoreIsAnError) {
@@ -185,17 +187,17 @@ TEST(CliStore, BadFilesAreRefusedByNameAndLeftIntact) {
   TempDir dir;
   const std::vector<BadFile> cases = {
       {"not-sqlite.sqlite",
-       [](const auto& f) { testing::write_text(f, "a spreadsheet, perhaps\n1,2,3\n"); },
+       [](const auto& f) { test_support::write_text(f, "a spreadsheet, perhaps\n1,2,3\n"); },
        "not an SQLite database"},
       {"other-app.sqlite",
        [](const auto& f) {
-         testing::raw_execute(f, "CREATE TABLE t (x); INSERT INTO t VALUES (42)");
+         test_support::raw_execute(f, "CREATE TABLE t (x); INSERT INTO t VALUES (42)");
        },
        "not a spinshear store"},
       {"newer.sqlite",
        [&dir](const auto& f) {
          ASSERT_EQ(run_spinshear(short_run(f), dir.path()).exit_code, 0);
-         testing::raw_execute(f, "PRAGMA user_version = 1000");
+         test_support::raw_execute(f, "PRAGMA user_version = 1000");
        },
        "newer spinshear"},
       {"other-run.sqlite",
@@ -210,14 +212,14 @@ TEST(CliStore, BadFilesAreRefusedByNameAndLeftIntact) {
     SCOPED_TRACE(c.name);
     const auto file = dir / c.name;
     c.make(file);
-    const std::string bytes = testing::read_text(file);
+    const std::string bytes = test_support::read_text(file);
     bool ours = false;
     try {
       ours = scalar(file, "PRAGMA application_id") == std::to_string(kApplicationId);
     } catch (const std::runtime_error&) {
       // not an SQLite file at all
     }
-    const auto rows = ours ? testing::results_of(file) : std::vector<std::string>{};
+    const auto rows = ours ? test_support::results_of(file) : std::vector<std::string>{};
     const ProcessResult r = run_spinshear(short_run(file), dir.path());
     EXPECT_NE(r.exit_code, 0) << describe(r);
     EXPECT_NE(r.err.find(file.string()), std::string::npos) << describe(r);
@@ -226,10 +228,10 @@ TEST(CliStore, BadFilesAreRefusedByNameAndLeftIntact) {
     if (ours && c.message != std::string("newer spinshear")) {
       // A store of ours is opened in WAL mode and leaves it at close, which rewrites two
       // header bytes and its change counter: every row stays as it was.
-      EXPECT_EQ(testing::results_of(file), rows);
+      EXPECT_EQ(test_support::results_of(file), rows);
       EXPECT_EQ(scalar(file, "PRAGMA integrity_check"), "ok");
     } else {
-      EXPECT_EQ(testing::read_text(file), bytes) << "the file must be left exactly as it was";
+      EXPECT_EQ(test_support::read_text(file), bytes) << "the file must be left exactly as it was";
     }
   }
   // The other run's collisions are still there and readable.
@@ -243,7 +245,7 @@ TEST(CliStore, AReadOnlyFolderIsAClearErrorAndItsStoreStaysIntact) {
   std::filesystem::create_directory(folder);
   const auto existing = folder / "done.sqlite";
   ASSERT_EQ(run_spinshear(short_run(existing), dir.path()).exit_code, 0);
-  const auto stored = testing::results_of(existing);
+  const auto stored = test_support::results_of(existing);
   std::filesystem::permissions(
       folder, std::filesystem::perms::owner_read | std::filesystem::perms::owner_exec |
                   std::filesystem::perms::group_read | std::filesystem::perms::group_exec |
@@ -281,7 +283,7 @@ TEST(CliStore, AReadOnlyFolderIsAClearErrorAndItsStoreStaysIntact) {
   EXPECT_NE(other.err.find(existing.string()), std::string::npos) << describe(other);
   EXPECT_NE(other.err.find("holds another run"), std::string::npos) << describe(other);
   EXPECT_EQ(std::filesystem::directory_iterator(folder)->path(), existing) << "no -wal, no -shm";
-  EXPECT_EQ(testing::results_of(existing), stored);
+  EXPECT_EQ(test_support::results_of(existing), stored);
 }
 
 TEST(CliStore, TwoSimulateOnOneStoreTheSecondIsRefusedAndTheFirstCompletes) {
@@ -289,7 +291,7 @@ TEST(CliStore, TwoSimulateOnOneStoreTheSecondIsRefusedAndTheFirstCompletes) {
   // constraint after the first had finished and mark the complete run failed.
   TempDir dir;
   const auto file = dir / "x.sqlite";
-  testing::Process first(long_run(file, "5000"), dir.path());
+  test_support::Process first(long_run(file, "5000"), dir.path());
   const auto deadline = Clock::now() + std::chrono::seconds(60);
   while (!store_writer(file) && Clock::now() < deadline)
     std::this_thread::sleep_for(std::chrono::milliseconds(5));
@@ -403,7 +405,7 @@ TEST(CliStore, AFullDiskStopsTheRunWithACleanErrorAndTheRerunCompletesIt) {
 
   const ProcessResult rest = run_spinshear(long_run(file, "500"), dir.path());
   ASSERT_EQ(rest.exit_code, 0) << describe(rest);
-  EXPECT_EQ(testing::results_of(file), testing::results_of(reference));
+  EXPECT_EQ(test_support::results_of(file), test_support::results_of(reference));
 }
 
 }  // namespace

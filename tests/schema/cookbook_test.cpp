@@ -9,12 +9,14 @@
 
 #include "spinshear/runner/execute_run.hpp"
 #include "spinshear/schema/merge.hpp"
-#include "test_support.hpp"
+#include "support/process.hpp"
+#include "support/stores.hpp"
+#include "support/temp_dir.hpp"
 
 namespace spinshear::schema {
 namespace {
 
-using testing::TempDir;
+using test_support::TempDir;
 
 std::vector<std::string> sql_blocks(const std::string& markdown) {
   std::vector<std::string> blocks;
@@ -48,7 +50,7 @@ std::vector<Row> query(const std::filesystem::path& file, const std::string& sql
   while ((rc = sqlite3_step(s)) == SQLITE_ROW) {
     Row row;
     for (int c = 0; c < sqlite3_column_count(s); ++c)
-      row[sqlite3_column_name(s, c)] = testing::exact_text(s, c);
+      row[sqlite3_column_name(s, c)] = test_support::exact_text(s, c);
     rows.push_back(row);
   }
   const std::string message = sqlite3_errmsg(db);
@@ -67,7 +69,7 @@ class Cookbook : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     dir_ = new TempDir;
-    RunSpec a = testing::small_spec(2.0);
+    RunSpec a = test_support::small_spec(2.0);
     RunSpec b = a;
     b.scene.mu = 0.5;
     b.scene.tau = 1.0 * b.scene.gamma_dot * b.scene.gamma_dot;
@@ -85,7 +87,7 @@ class Cookbook : public ::testing::Test {
   static std::filesystem::path campaign() { return *dir_ / "campaign.sqlite"; }
   static std::filesystem::path run_file() { return *dir_ / "a.sqlite"; }
   static std::vector<std::string> blocks() {
-    return sql_blocks(testing::read_text(SPINSHEAR_SCHEMA_DOC));
+    return sql_blocks(test_support::read_text(SPINSHEAR_SCHEMA_DOC));
   }
   static const std::string& block_with(const std::string& marker) {
     static const std::vector<std::string> all = blocks();

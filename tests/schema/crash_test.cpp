@@ -14,18 +14,20 @@
 #include <set>
 #include <thread>
 
-#include "test_support.hpp"
+#include "support/process.hpp"
+#include "support/stores.hpp"
+#include "support/temp_dir.hpp"
 
 namespace spinshear::schema {
 namespace {
 
 namespace fs = std::filesystem;
-using testing::dump;
-using testing::Process;
-using testing::ProcessOptions;
-using testing::ProcessResult;
-using testing::run_spinshear;
-using testing::TempDir;
+using test_support::dump;
+using test_support::Process;
+using test_support::ProcessOptions;
+using test_support::ProcessResult;
+using test_support::run_spinshear;
+using test_support::TempDir;
 using Clock = std::chrono::steady_clock;
 
 // Columns that say when, where, by which build and in how many sessions the work was done.
@@ -153,12 +155,13 @@ TEST(Crash, SigkillsOfSimulateRunAndMergeThenRerunsGiveTheUninterruptedStores) {
   const auto reference_rows = all_rows(reference_store);
 
   const auto campaign = dir / "crash.toml";
-  testing::write_text(campaign,
-                      "[campaign]\nname = \"crash\"\nseed = 7\n\n[scene]\nbox = 14.0\n"
-                      "warmup_strain = 0.5\nmeasure_strain = 10\nsample_interval = 20\n"
-                      "gr_interval = 5\nrecord = { collisions = true, samples = true, gr = true }\n"
-                      "checkpoint_seconds = 0.05\n\n[[grid]]\nnu = [0.5, 0.7]\nmu = [0.2, 0.4]\n"
-                      "gamma_dot = 1e-2\n");
+  test_support::write_text(
+      campaign,
+      "[campaign]\nname = \"crash\"\nseed = 7\n\n[scene]\nbox = 14.0\n"
+      "warmup_strain = 0.5\nmeasure_strain = 10\nsample_interval = 20\n"
+      "gr_interval = 5\nrecord = { collisions = true, samples = true, gr = true }\n"
+      "checkpoint_seconds = 0.05\n\n[[grid]]\nnu = [0.5, 0.7]\nmu = [0.2, 0.4]\n"
+      "gamma_dot = 1e-2\n");
   auto run = [&campaign](const fs::path& folder) {
     return std::vector<std::string>{"run", campaign.string(), "--quiet",      "--jobs",
                                     "2",   "--dir",           folder.string()};

@@ -10,19 +10,21 @@
 #include <thread>
 
 #include "spinshear/runner/execute_run.hpp"
-#include "test_support.hpp"
+#include "support/process.hpp"
+#include "support/stores.hpp"
+#include "support/temp_dir.hpp"
 
 namespace spinshear::schema {
 namespace {
 
-using testing::dump;
-using testing::ProcessResult;
-using testing::scalar;
-using testing::TempDir;
+using test_support::dump;
+using test_support::ProcessResult;
+using test_support::scalar;
+using test_support::TempDir;
 
 TEST(Merge, CopiesCompleteRunsOnceWithTheirRows) {
   TempDir dir;
-  RunSpec a = testing::small_spec(0.4), b = a, c = a;
+  RunSpec a = test_support::small_spec(0.4), b = a, c = a;
   b.scene.mu = 0.6;
   c.scene.seed = 99;
   execute_run(a, dir / "a.sqlite");
@@ -72,12 +74,12 @@ TEST(Merge, ACollisionStoredTwiceFailsTheMergeAndChangesNothing) {
   // writing the same run into one file would do that).
   TempDir dir;
   const auto file = dir / "run.sqlite";
-  const RunSpec spec = testing::small_spec(0.6);
+  const RunSpec spec = test_support::small_spec(0.6);
   ExecuteOptions options;
   int polls = 0;
   options.stop_requested = [&polls] { return ++polls == 400; };
   ASSERT_EQ(execute_run(spec, file, options).outcome, RunOutcome::interrupted);
-  testing::raw_execute(
+  test_support::raw_execute(
       file,
       "INSERT INTO collisions (run, i, j, first_step, last_step, pre_kx, pre_ky, "
       "pre_xi_n, pre_xi_t, max_overlap, interference, complete) "
@@ -92,7 +94,7 @@ TEST(Merge, ACollisionStoredTwiceFailsTheMergeAndChangesNothing) {
   execute_run(other, dir / "other.sqlite");
   Store campaign(campaign_file);
   merge_store(campaign, dir / "other.sqlite");
-  const auto before = testing::results_of(campaign_file);
+  const auto before = test_support::results_of(campaign_file);
   try {
     merge_store(campaign, file);
     FAIL() << "expected a StoreError";
@@ -101,13 +103,13 @@ TEST(Merge, ACollisionStoredTwiceFailsTheMergeAndChangesNothing) {
     EXPECT_NE(message.find(file.string()), std::string::npos) << message;
     EXPECT_NE(message.find("already stored"), std::string::npos) << message;
   }
-  EXPECT_EQ(testing::results_of(campaign_file), before);
+  EXPECT_EQ(test_support::results_of(campaign_file), before);
 }
 
 TEST(Merge, RefusesAFileThatIsNotAStore) {
   TempDir dir;
   Store campaign(dir / "campaign.sqlite");
-  testing::write_text(dir / "junk.sqlite", "junk");
+  test_support::write_text(dir / "junk.sqlite", "junk");
   try {
     merge_store(campaign, dir / "junk.sqlite");
     FAIL() << "expected a StoreError";
@@ -120,7 +122,7 @@ TEST(Merge, RefusesAFileThatIsNotAStore) {
 
 TEST(Merge, RefusesARunStoreOrAStoreWithAnUnfinishedRunAsItsTarget) {
   TempDir dir;
-  RunSpec complete = testing::small_spec(0.3), unfinished = complete, other = complete;
+  RunSpec complete = test_support::small_spec(0.3), unfinished = complete, other = complete;
   unfinished.scene.mu = 0.6;
   other.scene.seed = 99;
   execute_run(complete, dir / "complete.sqlite");
@@ -128,8 +130,8 @@ TEST(Merge, RefusesARunStoreOrAStoreWithAnUnfinishedRunAsItsTarget) {
   ExecuteOptions stop_early;
   stop_early.stop_requested = [] { return true; };
   execute_run(unfinished, dir / "unfinished.sqlite", stop_early);
-  const auto complete_rows = testing::results_of(dir / "complete.sqlite");
-  const auto unfinished_rows = testing::results_of(dir / "unfinished.sqlite");
+  const auto complete_rows = test_support::results_of(dir / "complete.sqlite");
+  const auto unfinished_rows = test_support::results_of(dir / "unfinished.sqlite");
   for (const auto& [target, reason] :
        {std::pair{dir / "unfinished.sqlite", "holds a run that is not complete"},
         std::pair{dir / "complete.sqlite", "is a run's own store"}}) {
@@ -143,8 +145,8 @@ TEST(Merge, RefusesARunStoreOrAStoreWithAnUnfinishedRunAsItsTarget) {
       EXPECT_NE(message.find(target.string() + ": " + reason), std::string::npos) << message;
     }
   }
-  EXPECT_EQ(testing::results_of(dir / "complete.sqlite"), complete_rows);
-  EXPECT_EQ(testing::results_of(dir / "unfinished.sqlite"), unfinished_rows);
+  EXPECT_EQ(test_support::results_of(dir / "complete.sqlite"), complete_rows);
+  EXPECT_EQ(test_support::results_of(dir / "unfinished.sqlite"), unfinished_rows);
   // The unfinished run still resumes and completes in its own store.
   EXPECT_EQ(execute_run(unfinished, dir / "unfinished.sqlite").outcome, RunOutcome::completed);
   // A campaign database (it has the indexes) takes runs again and again.
@@ -158,18 +160,19 @@ TEST(MergeCommand, AfterASigkillOfACampaignTheInterruptedRunsStoreIsNoTarget) {
   // and from then on that run failed on every attempt ("holds 3 runs").
   TempDir dir;
   const auto file = dir / "c.toml";
-  testing::write_text(file,
-                      "[campaign]\nname = \"c\"\nseed = 5\n\n[scene]\nbox = 18.0\n"
-                      "warmup_strain = 0.5\nmeasure_strain = 30\nsample_interval = 20\n"
-                      "record = { collisions = true, samples = true, gr = true }\n"
-                      "checkpoint_seconds = 0.05\n\n[[grid]]\nnu = [0.5, 0.6]\nmu = 0.3\n"
-                      "gamma_dot = 1e-2\n");
+  test_support::write_text(file,
+                           "[campaign]\nname = \"c\"\nseed = 5\n\n[scene]\nbox = 18.0\n"
+                           "warmup_strain = 0.5\nmeasure_strain = 30\nsample_interval = 20\n"
+                           "record = { collisions = true, samples = true, gr = true }\n"
+                           "checkpoint_seconds = 0.05\n\n[[grid]]\nnu = [0.5, 0.6]\nmu = 0.3\n"
+                           "gamma_dot = 1e-2\n");
   const auto runs = dir / "c.runs" / "runs";
   ASSERT_EQ(
-      testing::run_spinshear({"run-one", file.string(), "--index", "0"}, dir.path()).exit_code, 0);
+      test_support::run_spinshear({"run-one", file.string(), "--index", "0"}, dir.path()).exit_code,
+      0);
   std::filesystem::path interrupted;
   {
-    testing::Process one({"run-one", file.string(), "--index", "1"}, dir.path());
+    test_support::Process one({"run-one", file.string(), "--index", "1"}, dir.path());
     const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
     while (interrupted.empty() && std::chrono::steady_clock::now() < deadline) {
       std::this_thread::sleep_for(std::chrono::milliseconds(20));
@@ -191,25 +194,25 @@ TEST(MergeCommand, AfterASigkillOfACampaignTheInterruptedRunsStoreIsNoTarget) {
     one.wait();
   }
   ASSERT_FALSE(interrupted.empty()) << "run 1 never saved a checkpoint";
-  const auto rows = testing::results_of(interrupted);
-  const ProcessResult into_run = testing::run_spinshear(
+  const auto rows = test_support::results_of(interrupted);
+  const ProcessResult into_run = test_support::run_spinshear(
       {"merge", (dir / "c.runs").string(), "--out", interrupted.string()}, dir.path());
   EXPECT_NE(into_run.exit_code, 0) << into_run.err;
   EXPECT_NE(into_run.err.find("inside the campaign's"), std::string::npos) << into_run.err;
-  EXPECT_EQ(testing::results_of(interrupted), rows);
+  EXPECT_EQ(test_support::results_of(interrupted), rows);
   // A copy elsewhere is refused too: it holds an unfinished run.
   const auto copy = dir / "copy.sqlite";
   std::filesystem::copy_file(interrupted, copy);
   if (std::filesystem::exists(interrupted.string() + "-wal"))  // the killed run's last commits
     std::filesystem::copy_file(interrupted.string() + "-wal", copy.string() + "-wal");
-  const ProcessResult into_copy = testing::run_spinshear(
+  const ProcessResult into_copy = test_support::run_spinshear(
       {"merge", (dir / "c.runs").string(), "--out", copy.string()}, dir.path());
   EXPECT_NE(into_copy.exit_code, 0) << into_copy.err;
   EXPECT_NE(into_copy.err.find("holds a run that is not complete"), std::string::npos)
       << into_copy.err;
   // The interrupted run resumes and completes; the merge then takes both runs.
   const ProcessResult resumed =
-      testing::run_spinshear({"run-one", file.string(), "--index", "1"}, dir.path());
+      test_support::run_spinshear({"run-one", file.string(), "--index", "1"}, dir.path());
   EXPECT_EQ(resumed.exit_code, 0) << resumed.err;
   EXPECT_EQ(scalar(interrupted, "SELECT status FROM runs"), "complete");
   // A store another process has open for writing is left out as running, not an error.
@@ -231,14 +234,14 @@ TEST(MergeCommand, AfterASigkillOfACampaignTheInterruptedRunsStoreIsNoTarget) {
   ASSERT_EQ(read(ready[0], &byte, 1), 1);
   close(ready[0]);
   const ProcessResult busy =
-      testing::run_spinshear({"merge", (dir / "c.runs").string()}, dir.path());
+      test_support::run_spinshear({"merge", (dir / "c.runs").string()}, dir.path());
   kill(writer, SIGKILL);
   waitpid(writer, nullptr, 0);
   EXPECT_EQ(busy.exit_code, 0) << busy.err;
   EXPECT_NE(busy.out.find("merged 1 run"), std::string::npos) << busy.out;
   EXPECT_NE(busy.out.find("1 running, left out"), std::string::npos) << busy.out;
   const ProcessResult merged =
-      testing::run_spinshear({"merge", (dir / "c.runs").string()}, dir.path());
+      test_support::run_spinshear({"merge", (dir / "c.runs").string()}, dir.path());
   EXPECT_EQ(merged.exit_code, 0) << merged.err;
   EXPECT_NE(merged.out.find("merged 1 run"), std::string::npos) << merged.out;
   EXPECT_NE(merged.out.find("it holds 2 complete runs"), std::string::npos) << merged.out;

@@ -14,14 +14,16 @@
 #include "spinshear/runner/execute_run.hpp"
 #include "spinshear/schema/merge.hpp"
 #include "spinshear/schema/run_store.hpp"
-#include "test_support.hpp"
+#include "support/process.hpp"
+#include "support/stores.hpp"
+#include "support/temp_dir.hpp"
 
 namespace spinshear::schema {
 namespace {
 
-using testing::dump;
-using testing::scalar;
-using testing::TempDir;
+using test_support::dump;
+using test_support::scalar;
+using test_support::TempDir;
 
 std::string message_of(const std::function<void()>& action) {
   try {
@@ -63,7 +65,7 @@ TEST(Store, RunFilesHaveNoCollisionIndexesCampaignsHaveBoth) {
   const auto file = dir / "run.sqlite";
   ExecuteOptions stop;
   stop.stop_requested = [] { return true; };
-  const RunSpec spec = testing::small_spec(0.2);
+  const RunSpec spec = test_support::small_spec(0.2);
   const std::string indexes =
       "SELECT count(*) FROM sqlite_schema WHERE name IN ('collisions_by_run', "
       "'collisions_by_theta')";
@@ -101,11 +103,12 @@ TEST(Store, EmbeddedMigrationsAreTheSqlFilesInOrder) {
   for (std::size_t k = 0; k < files.size(); ++k) {
     EXPECT_EQ(migrations()[k].version, static_cast<int>(k) + 1);
     EXPECT_EQ(migrations()[k].name, files[k].filename().string());
-    EXPECT_EQ(std::string(migrations()[k].sql), testing::read_text(files[k])) << files[k];
+    EXPECT_EQ(std::string(migrations()[k].sql), test_support::read_text(files[k])) << files[k];
   }
   EXPECT_EQ(current_schema_version(), static_cast<int>(files.size()));
-  EXPECT_EQ(std::string(campaign_indexes_sql()),
-            testing::read_text(std::filesystem::path(SPINSHEAR_SQL_DIR) / "campaign_indexes.sql"));
+  EXPECT_EQ(
+      std::string(campaign_indexes_sql()),
+      test_support::read_text(std::filesystem::path(SPINSHEAR_SQL_DIR) / "campaign_indexes.sql"));
 }
 
 TEST(Store, SamplesHaveOneColumnPerEngineObservableInOrder) {
@@ -133,19 +136,19 @@ TEST(Store, RefusesAFileThatIsNotSQLiteAndLeavesItUntouched) {
   TempDir dir;
   const auto file = dir / "notes.sqlite";
   const std::string text = "These are my notes, not a database.\n";
-  testing::write_text(file, text);
+  test_support::write_text(file, text);
   const std::string message = message_of([&] { Store store(file); });
   EXPECT_NE(message.find(file.string()), std::string::npos) << message;
   EXPECT_NE(message.find("not an SQLite database"), std::string::npos) << message;
-  EXPECT_EQ(testing::read_text(file), text);
+  EXPECT_EQ(test_support::read_text(file), text);
   EXPECT_FALSE(std::filesystem::exists(file.string() + "-wal"));
 }
 
 TEST(Store, RefusesAnotherApplicationsDatabaseAndLeavesItUntouched) {
   TempDir dir;
   const auto file = dir / "other.sqlite";
-  testing::raw_execute(file,
-                       "CREATE TABLE accounts (name TEXT); INSERT INTO accounts VALUES ('x')");
+  test_support::raw_execute(file,
+                            "CREATE TABLE accounts (name TEXT); INSERT INTO accounts VALUES ('x')");
   const std::string message = message_of([&] { Store store(file); });
   EXPECT_NE(message.find(file.string()), std::string::npos) << message;
   EXPECT_NE(message.find("not a spinshear store"), std::string::npos) << message;
@@ -157,20 +160,20 @@ TEST(Store, RefusesAnotherApplicationsDatabaseAndLeavesItUntouched) {
 TEST(Store, RefusesAStoreOfANewerVersionAndLeavesItIntact) {
   TempDir dir;
   const auto file = dir / "future.sqlite";
-  RunSpec spec = testing::small_spec(0.2);
+  RunSpec spec = test_support::small_spec(0.2);
   execute_run(spec, file);
-  const auto before = testing::results_of(file);
+  const auto before = test_support::results_of(file);
   const int future = current_schema_version() + 1;
-  testing::raw_execute(file, "PRAGMA user_version = " + std::to_string(future));
+  test_support::raw_execute(file, "PRAGMA user_version = " + std::to_string(future));
   const std::string message = message_of([&] { Store store(file); });
   EXPECT_NE(message.find(file.string()), std::string::npos) << message;
   EXPECT_NE(message.find("newer spinshear"), std::string::npos) << message;
   EXPECT_NE(message.find("version " + std::to_string(future)), std::string::npos) << message;
   EXPECT_EQ(scalar(file, "PRAGMA user_version"), std::to_string(future));
-  EXPECT_EQ(testing::results_of(file), before);
+  EXPECT_EQ(test_support::results_of(file), before);
   // execute_run reports the same, and still changes nothing.
   EXPECT_THROW(execute_run(spec, file), StoreError);
-  EXPECT_EQ(testing::results_of(file), before);
+  EXPECT_EQ(test_support::results_of(file), before);
 }
 
 TEST(Store, RefusesAFolderAndAMissingFolderByName) {
@@ -286,7 +289,7 @@ TEST(StoreLock, ACompleteRunIsNeverMarkedFailed) {
   // it was running fails after another session completed it.
   TempDir dir;
   const auto file = dir / "run.sqlite";
-  const RunSpec spec = testing::small_spec(0.2);
+  const RunSpec spec = test_support::small_spec(0.2);
   Store store(file);
   RunWriter late(store, run_row(spec));
   ASSERT_EQ(execute_run(spec, file).outcome, RunOutcome::completed);
@@ -332,7 +335,7 @@ TEST(Store, ACompleteStoreReadsFromAFolderNoOneMayWrite) {
   const auto folder = dir / "archive";
   std::filesystem::create_directory(folder);
   const auto file = folder / "run.sqlite";
-  ASSERT_EQ(execute_run(testing::small_spec(0.2), file).outcome, RunOutcome::completed);
+  ASSERT_EQ(execute_run(test_support::small_spec(0.2), file).outcome, RunOutcome::completed);
   std::filesystem::permissions(folder, std::filesystem::perms::owner_write,
                                std::filesystem::perm_options::remove);
   // Even a WAL store left without its -wal file reads as immutable there.
@@ -341,7 +344,7 @@ TEST(Store, ACompleteStoreReadsFromAFolderNoOneMayWrite) {
     if (wal) {
       std::filesystem::permissions(folder, std::filesystem::perms::owner_write,
                                    std::filesystem::perm_options::add);
-      testing::raw_execute(file, "PRAGMA journal_mode = WAL");
+      test_support::raw_execute(file, "PRAGMA journal_mode = WAL");
       std::filesystem::permissions(folder, std::filesystem::perms::owner_write,
                                    std::filesystem::perm_options::remove);
     }
@@ -412,7 +415,7 @@ TEST(Store, ASizeLimitFailsLikeAFullDiskAndKeepsWhatWasCommitted) {
   TempDir dir;
   const auto file = dir / "small.sqlite";
   const auto reference_file = dir / "reference.sqlite";
-  RunSpec spec = testing::small_spec(1.0);
+  RunSpec spec = test_support::small_spec(1.0);
   execute_run(spec, reference_file);
 
   // First session: stopped after its first checkpoint.
@@ -444,7 +447,7 @@ TEST(Store, ASizeLimitFailsLikeAFullDiskAndKeepsWhatWasCommitted) {
 
   // With space again, the same call finishes the run as if nothing had happened.
   EXPECT_EQ(execute_run(spec, file).outcome, RunOutcome::completed);
-  EXPECT_EQ(testing::results_of(file), testing::results_of(reference_file));
+  EXPECT_EQ(test_support::results_of(file), test_support::results_of(reference_file));
 }
 
 }  // namespace
@@ -474,12 +477,12 @@ TEST(Migrations, CpuSecondsIsAddedToOldStoresAndWrittenByEveryRun) {
   // A run stores its CPU time: positive, and not more than its threads could spend in its
   // wall clock (plus the clocks' resolution).
   const auto run = dir / "run.sqlite";
-  const runner::RunResult result = runner::execute_run(testing::small_spec(1.0), run);
+  const runner::RunResult result = runner::execute_run(test_support::small_spec(1.0), run);
   EXPECT_GT(result.cpu_seconds, 0.0);
   EXPECT_EQ(scalar(run, "SELECT cpu_seconds > 0 FROM runs"), "1");
   EXPECT_EQ(scalar(run, "SELECT cpu_seconds <= 2 * wall_seconds + 0.05 FROM runs"), "1");
   // A run stored before the column existed reads as 0.
-  testing::raw_execute(run, "UPDATE runs SET cpu_seconds = NULL");
+  test_support::raw_execute(run, "UPDATE runs SET cpu_seconds = NULL");
   Store store(run);
   ASSERT_EQ(stored_runs(store).size(), 1u);
   EXPECT_EQ(stored_runs(store).front().cpu_seconds, 0.0);

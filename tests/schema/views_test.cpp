@@ -8,14 +8,16 @@
 #include "spinshear/runner/execute_run.hpp"
 #include "spinshear/schema/merge.hpp"
 #include "spinshear/schema/run_store.hpp"
-#include "test_support.hpp"
+#include "support/process.hpp"
+#include "support/stores.hpp"
+#include "support/temp_dir.hpp"
 
 namespace spinshear::schema {
 namespace {
 
-using testing::dump;
-using testing::scalar;
-using testing::TempDir;
+using test_support::dump;
+using test_support::scalar;
+using test_support::TempDir;
 
 engine::CollisionRecord collision(std::uint32_t i, std::uint64_t first, double xi_n, double xi_t,
                                   double post_xi_t, bool complete = true) {
@@ -41,7 +43,7 @@ TEST(Views, ThetaAndBetaAreDefinedOrNullNeverNaN) {
   const auto file = dir / "synthetic.sqlite";
   {
     Store store(file);
-    RunWriter writer(store, run_row(testing::small_spec()));
+    RunWriter writer(store, run_row(test_support::small_spec()));
     RecordBuffer buffer;
     buffer.on_collision(collision(0, 100, 1.0, 1.0, -0.5));   // ϑ = π/4, β = 0.5
     buffer.on_collision(collision(2, 101, 2.0, -1.0, 0.25));  // ϑ = atan(1/2), β = 0.25
@@ -82,7 +84,7 @@ TEST(Views, ThetaAndBetaAreDefinedOrNullNeverNaN) {
 TEST(Views, StoredThetaIsSQLitesAtanOfTheRawValuesOnARealRun) {
   TempDir dir;
   const auto file = dir / "run.sqlite";
-  execute_run(testing::small_spec(), file);
+  execute_run(test_support::small_spec(), file);
   EXPECT_GT(std::stoi(scalar(file, "SELECT count(*) FROM collisions")), 100);
   EXPECT_EQ(scalar(file,
                    "SELECT count(*) FROM collisions WHERE pre_xi_n > 0 AND "
@@ -115,7 +117,7 @@ TEST(Views, StoredThetaIsSQLitesAtanOfTheRawValuesOnARealRun) {
 TEST(Views, BagnoldUnitsDivideByTheRightPowerOfTheShearRate) {
   TempDir dir;
   const auto file = dir / "run.sqlite";
-  RunSpec spec = testing::small_spec(0.5);
+  RunSpec spec = test_support::small_spec(0.5);
   spec.scene.tau = 1e-4;
   const RunResult result = execute_run(spec, file);
   const double g = spec.scene.gamma_dot;
@@ -148,7 +150,7 @@ TEST(Views, BagnoldUnitsDivideByTheRightPowerOfTheShearRate) {
 TEST(Views, WithoutShearTheBagnoldValuesAreNull) {
   TempDir dir;
   const auto file = dir / "still.sqlite";
-  RunSpec spec = testing::small_spec();
+  RunSpec spec = test_support::small_spec();
   spec.scene.gamma_dot = 0.0;
   spec.protocol.warmup_steps = 500;
   spec.protocol.measure_steps = 1000;
@@ -163,7 +165,7 @@ TEST(Views, WithoutShearTheBagnoldValuesAreNull) {
 
 TEST(Views, TheUsualQueriesUseTheIndexesOfACampaign) {
   TempDir dir;
-  execute_run(testing::small_spec(0.2), dir / "run.sqlite");
+  execute_run(test_support::small_spec(0.2), dir / "run.sqlite");
   const auto file = dir / "campaign.sqlite";
   {
     Store campaign(file);

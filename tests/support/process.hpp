@@ -1,6 +1,7 @@
 #pragma once
-// Subprocesses of the spinshear binary (SPINSHEAR_BINARY, from CMake) for the test suites that
-// run it as a user would: stdout and stderr into files, optional limits, and text files.
+// The one process runner of the test suites: the spinshear binary (SPINSHEAR_BINARY, from
+// CMake) as a user runs it, by its arguments or as a shell command line (pipes, other programs
+// such as jq, python3 and lmp), stdout and stderr into files, optional limits; and text files.
 #include <fcntl.h>
 #include <grp.h>
 #include <signal.h>
@@ -17,6 +18,8 @@
 #include <string>
 #include <vector>
 
+#include "support/temp_dir.hpp"
+
 namespace spinshear::test_support {
 
 inline std::string read_text(const std::filesystem::path& file) {
@@ -32,6 +35,7 @@ inline void write_text(const std::filesystem::path& file, const std::string& tex
 }
 
 struct ProcessOptions {
+  std::string program = SPINSHEAR_BINARY;    ///< what runs (argv[0])
   std::optional<rlim_t> file_size_limit;     ///< RLIMIT_FSIZE in bytes (SIGXFSZ ignored)
   bool drop_privileges = false;              ///< run as nobody (when we are root)
   std::optional<std::string> path_variable;  ///< PATH in the child
@@ -42,9 +46,11 @@ struct ProcessResult {
   int exit_code = -1;  ///< -1 when killed by a signal
   int signal = 0;
   std::string out, err;
+  std::string all() const { return out + err; }  ///< stdout, then stderr
 };
 
-/// spinshear ARGUMENTS started now; stdout and stderr go to files in `folder`.
+/// PROGRAM ARGUMENTS (spinshear unless options.program says otherwise) started now; stdout and
+/// stderr go to files in `folder`.
 class Process {
  public:
   Process(const std::vector<std::string>& arguments, const std::filesystem::path& folder,
@@ -73,7 +79,7 @@ class Process {
         if (setgroups(0, nullptr) != 0 || setgid(65534) != 0 || setuid(65534) != 0) _exit(120);
       }
       if (options.path_variable) setenv("PATH", options.path_variable->c_str(), 1);
-      std::string binary = SPINSHEAR_BINARY;
+      std::string binary = options.program;
       std::vector<std::string> copy = arguments;
       std::vector<char*> argv{binary.data()};
       for (auto& a : copy) argv.push_back(a.data());
@@ -125,6 +131,28 @@ inline ProcessResult run_spinshear(const std::vector<std::string>& arguments,
                                    const ProcessOptions& options = {}) {
   Process p(arguments, folder, options);
   return p.wait();
+}
+
+/// Runs the shell command line COMMAND (/bin/sh -c) to its end, its output in files of
+/// `folder`.
+inline ProcessResult run_shell(const std::string& command, const std::filesystem::path& folder) {
+  ProcessOptions options;
+  options.program = "/bin/sh";
+  return run_spinshear({"-c", command}, folder, options);
+}
+
+/// The same in a folder of its own, removed afterwards.
+inline ProcessResult run_shell(const std::string& command) {
+  const TempDir folder("spinshear-shell");
+  return run_shell(command, folder.path());
+}
+
+/// Runs `spinshear ARGUMENTS`, the arguments as shell words ("plan 'a file.toml' --json").
+inline ProcessResult spinshear(const std::string& arguments, const std::filesystem::path& folder) {
+  return run_shell(std::string(SPINSHEAR_BINARY) + " " + arguments, folder);
+}
+inline ProcessResult spinshear(const std::string& arguments) {
+  return run_shell(std::string(SPINSHEAR_BINARY) + " " + arguments);
 }
 
 }  // namespace spinshear::test_support

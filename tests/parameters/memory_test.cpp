@@ -4,15 +4,15 @@
 
 #include <chrono>
 
-#include "../support/process.hpp"
-#include "../support/temp_dir.hpp"
-#include "campaign_text.hpp"
 #include "spinshear/schema/parameters.hpp"
+#include "support/campaigns.hpp"
+#include "support/process.hpp"
+#include "support/temp_dir.hpp"
 
 namespace spinshear::runner {
 namespace {
 
-using testing::contains;
+using test_support::contains;
 
 TEST(MemoryEstimate, GrowsWithTheDisksAndTheBoxAndTellsInfinityApart) {
   const schema::MemoryEstimate small = schema::estimate_memory(0.7, 100.0, 5.0);
@@ -55,7 +55,7 @@ TEST(MemoryEstimate, ABoxBeyondAnyDiskCountIsRefusedAlikeByTheRegistryAndACampai
     EXPECT_EQ(std::string(e.what()), message);
   }
   const auto errors =
-      testing::errors_of("[campaign]\nseed = 1\n[scene]\nbox = 1e308\n[grid]\nnu = [0.5]\n");
+      test_support::errors_of("[campaign]\nseed = 1\n[scene]\nbox = 1e308\n[grid]\nnu = [0.5]\n");
   ASSERT_EQ(errors.size(), 1u);
   EXPECT_EQ(errors[0].key, "scene.box");
   EXPECT_TRUE(contains(errors[0].message, message)) << errors[0].message;
@@ -71,7 +71,7 @@ TEST(MemoryEstimate, ABoxBeyondAnyDiskCountIsRefusedAlikeByTheRegistryAndACampai
 TEST(MemoryEstimate, ACampaignRunBeyondTheLimitIsAFoldedError) {
   const std::string text =
       "[campaign]\nseed = 1\nreplicas = 2\n[scene]\nbox = 1e6\n[grid]\nnu = [0.5]\n";
-  const auto errors = testing::errors_of(text);
+  const auto errors = test_support::errors_of(text);
   ASSERT_EQ(errors.size(), 1u);
   EXPECT_EQ(errors[0].key, "scene.box");
   EXPECT_TRUE(contains(errors[0].message, "gives N = ")) << errors[0].message;
@@ -84,18 +84,18 @@ TEST(MemoryEstimate, AGridOfABillionPointsIsRefusedAtOnce) {
       "mu = { from = 0.1, to = 0.8, count = 1000 }\n"
       "gamma_dot = { from = 0.001, to = 0.01, count = 1000 }\n";
   const auto start = std::chrono::steady_clock::now();
-  const auto errors = testing::errors_of(huge);
+  const auto errors = test_support::errors_of(huge);
   const double seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   EXPECT_LT(seconds, 1.0);
-  const Diagnostic grid = testing::error_about(errors, "grid");
+  const Diagnostic grid = test_support::error_about(errors, "grid");
   EXPECT_TRUE(contains(grid.message, "the grid has 1000000000 runs")) << grid.message;
   EXPECT_TRUE(contains(grid.message, "beyond the limit of")) << grid.message;
 
   // One range alone beyond the limit is refused before its values are made.
-  const auto one = testing::errors_of(
+  const auto one = test_support::errors_of(
       "[campaign]\nseed = 1\n[grid]\nnu = { from = 0.1, to = 0.8, count = 1000000000000 }\n");
-  EXPECT_TRUE(contains(testing::error_about(one, "grid.nu").message,
+  EXPECT_TRUE(contains(test_support::error_about(one, "grid.nu").message,
                        "count = 1000000000000 values would need about"));
 
   // And through the executable, with --max-memory.

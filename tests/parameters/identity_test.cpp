@@ -6,13 +6,13 @@
 #include <algorithm>
 #include <iterator>
 
-#include "campaign_text.hpp"
+#include "support/campaigns.hpp"
 
 namespace spinshear::runner {
 namespace {
 
-using testing::ids_of;
-using testing::parse;
+using test_support::ids_of;
+using test_support::parse;
 
 const std::string kBase = R"(
 [campaign]

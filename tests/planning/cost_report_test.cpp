@@ -6,21 +6,24 @@
 
 #include <cmath>
 
-#include "store_fixture.hpp"
+#include "support/csv.hpp"
+#include "support/process.hpp"
+#include "support/stores.hpp"
+#include "support/temp_dir.hpp"
 
 namespace spinshear::analysis {
 namespace {
 
 using namespace planning;
 
-using testing::TempDir;
+using test_support::TempDir;
 
 class CostReportTest : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     folder_ = new TempDir();
     std::vector<schema::RunSpec> specs;
-    schema::RunSpec baseline = testing::tiny_spec(0.6, 0.3, 1e-2, 2.0, 1.0);
+    schema::RunSpec baseline = test_support::tiny_spec(0.6, 0.3, 1e-2, 2.0, 1.0);
     specs.push_back(baseline);           // dt = 0.01, capped
     schema::RunSpec replica = baseline;  // its second replica: the same setting, another seed
     replica.replica = 1;
@@ -39,7 +42,7 @@ class CostReportTest : public ::testing::Test {
     schema::RunSpec sign = baseline;
     sign.scene.friction = engine::FrictionRule::sign;
     specs.push_back(sign);
-    testing::build_campaign(specs, folder_->path(), *folder_ / "campaign.sqlite");
+    test_support::build_campaign(specs, folder_->path(), *folder_ / "campaign.sqlite");
   }
   static void TearDownTestSuite() { delete folder_; }
   static TempDir* folder_;
@@ -128,22 +131,22 @@ TEST_F(CostReportTest, CommandWritesTheTableAndTheMarkdown) {
   const auto out = *folder_ / "report";
   const auto md = *folder_ / "accuracy.md";
   const auto r =
-      testing::run_spinshear({"report", "cost", (*folder_ / "campaign.sqlite").string(), "--out",
-                              out.string(), "--markdown", md.string(), "--plot"},
-                             folder_->path());
+      test_support::run_spinshear({"report", "cost", (*folder_ / "campaign.sqlite").string(),
+                                   "--out", out.string(), "--markdown", md.string(), "--plot"},
+                                  folder_->path());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("Within the tolerance"), std::string::npos);
   EXPECT_TRUE(std::filesystem::exists(out / "cost.csv"));
   EXPECT_TRUE(std::filesystem::exists(md));
   EXPECT_TRUE(std::filesystem::exists(out / "cost_error_vs_seconds.png")) << r.err;
-  const auto table = testing::read_csv(out / "cost.csv");
+  const auto table = test_support::read_csv(out / "cost.csv");
   EXPECT_EQ(table.rows.size(), 5u);  // 3 dt points + 2 friction points (the baseline in both)
 }
 
 TEST(CostReport, ACampaignWithoutKnobSeriesIsAClearError) {
   TempDir folder;
-  testing::build_campaign({testing::tiny_spec(0.5, 0.3, 1e-2, 0.0, 0.5)}, folder.path(),
-                          folder / "c.sqlite");
+  test_support::build_campaign({test_support::tiny_spec(0.5, 0.3, 1e-2, 0.0, 0.5)}, folder.path(),
+                               folder / "c.sqlite");
   const Campaign campaign = load_campaign({folder / "c.sqlite"});
   try {
     cost_report(campaign);

@@ -6,7 +6,7 @@
 
 #include <filesystem>
 
-#include "campaign_text.hpp"
+#include "support/campaigns.hpp"
 
 namespace spinshear::runner {
 namespace {
@@ -27,7 +27,7 @@ TEST(CostModel, InterpolatesLinearlyInNuAndIsFlatOutside) {
 }
 
 TEST(CostModel, CostIsParticleStepsOverTheRate) {
-  const Campaign c = testing::parse(R"(
+  const Campaign c = test_support::parse(R"(
 [campaign]
 seed = 1
 [scene]
@@ -48,7 +48,7 @@ gamma_dot = [1e-2]
 }
 
 TEST(Calibration, MeasuresAPositiveSpeedAtEachDensity) {
-  const Campaign c = testing::parse(R"(
+  const Campaign c = test_support::parse(R"(
 [campaign]
 seed = 1
 [scene]
@@ -87,7 +87,7 @@ gamma_dot = [1e-2]
 
 // A run's cost is its set-up, its warm-up at the plain speed and its window at the window's.
 TEST(CostModel, WarmUpAndWindowHaveTheirOwnSpeeds) {
-  const Campaign c = testing::parse(R"(
+  const Campaign c = test_support::parse(R"(
 [campaign]
 seed = 1
 [scene]
@@ -116,7 +116,7 @@ gamma_dot = [1e-2]
 
 // A campaign whose runs record into a store: the calibration's throw-away store is gone after.
 TEST(Calibration, LeavesNoStoreBehind) {
-  const Campaign c = testing::parse(R"(
+  const Campaign c = test_support::parse(R"(
 [campaign]
 seed = 1
 [scene]

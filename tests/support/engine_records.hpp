@@ -1,16 +1,16 @@
 #pragma once
-// Helpers of the engine tests: a sink that keeps every collision record, and exact (bitwise)
+// For the engine tests: a sink that keeps every collision record, and exact (bitwise)
 // comparison of arrays of doubles.
 #include <cstring>
 #include <vector>
 
 #include "spinshear/engine/simulation.hpp"
 
-namespace spinshear::engine::test_support {
+namespace spinshear::test_support {
 
-struct Recorder : CollisionSink {
-  std::vector<CollisionRecord> records;
-  void on_collision(const CollisionRecord& r) override { records.push_back(r); }
+struct Recorder : engine::CollisionSink {
+  std::vector<engine::CollisionRecord> records;
+  void on_collision(const engine::CollisionRecord& r) override { records.push_back(r); }
 };
 
 inline bool same_bits(const void* a, const void* b, std::size_t bytes) {
@@ -20,4 +20,4 @@ inline bool same_bits(const std::vector<double>& a, const std::vector<double>& b
   return a.size() == b.size() && same_bits(a.data(), b.data(), a.size() * sizeof(double));
 }
 
-}  // namespace spinshear::engine::test_support
+}  // namespace spinshear::test_support

@@ -16,18 +16,18 @@
 #include <string>
 #include <vector>
 
-#include "../support/process.hpp"
-#include "../support/temp_dir.hpp"
-#include "campaign_text.hpp"
 #include "spinshear/schema/numbers.hpp"
 #include "spinshear/schema/parameters.hpp"
+#include "support/campaigns.hpp"
+#include "support/process.hpp"
+#include "support/temp_dir.hpp"
 
 namespace spinshear::runner {
 namespace {
 
 using schema::Parameter;
 using schema::ParameterType;
-using testing::contains;
+using test_support::contains;
 
 constexpr std::uint64_t kSeed = 20261216;
 
@@ -223,7 +223,7 @@ TEST(Fuzz, EveryInvalidParameterValueIsRefusedByNameBySimulateAndByACampaign) {
     });
     const std::string text = in_campaigns ? campaign_of(c) : "";
     if (in_campaigns) {
-      const auto errors = testing::errors_of(text);
+      const auto errors = test_support::errors_of(text);
       ++campaign_cases;
       const bool located = std::any_of(errors.begin(), errors.end(), [&](const Diagnostic& d) {
         const std::string key = d.key.substr(d.key.rfind('.') + 1);
@@ -348,7 +348,7 @@ TEST(Fuzz, EveryOtherCampaignKeyRefusesInvalidValuesByName) {
   }
 
   for (const auto& c : all) {
-    const auto errors = testing::errors_of(c.text);
+    const auto errors = test_support::errors_of(c.text);
     const bool named = std::any_of(errors.begin(), errors.end(), [&](const Diagnostic& d) {
       return d.key == c.key && d.line > 0;
     });

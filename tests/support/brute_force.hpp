@@ -6,7 +6,7 @@
 
 #include "spinshear/engine/simulation.hpp"
 
-namespace spinshear::testing {
+namespace spinshear::test_support {
 
 struct BruteForces {
   std::vector<double> fx, fy, torque;
@@ -73,4 +73,4 @@ inline std::vector<std::pair<std::uint32_t, std::uint32_t>> brute_pairs(
   return pairs;
 }
 
-}  // namespace spinshear::testing
+}  // namespace spinshear::test_support

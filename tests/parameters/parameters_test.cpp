@@ -11,10 +11,10 @@
 #include <string>
 #include <vector>
 
-#include "../support/process.hpp"
-#include "../support/temp_dir.hpp"
-#include "campaign_text.hpp"
 #include "spinshear/schema/store.hpp"
+#include "support/campaigns.hpp"
+#include "support/process.hpp"
+#include "support/temp_dir.hpp"
 
 namespace spinshear::runner {
 namespace {
@@ -22,9 +22,9 @@ namespace {
 using schema::find_parameter;
 using schema::Parameter;
 using schema::parameters;
+using test_support::contains;
 using test_support::read_text;
 using test_support::run_spinshear;
-using testing::contains;
 
 TEST(ParameterRegistry, TheCanonicalTextOfTheDefaultRunIsTheOneStoresHoldToday) {
   // Written out by hand from the format every store and run id uses: a change here changes
@@ -178,7 +178,7 @@ TEST(ParameterRegistry, ACampaignAcceptsEveryParameterAtItsDefaultAndGivesTheRun
     (p.name.starts_with("record.") ? record : scene) += key + " = " + value + "\n";
   }
   const Campaign c =
-      testing::parse("[campaign]\nseed = 7\n[scene]\n" + scene + "record = { " + [&] {
+      test_support::parse("[campaign]\nseed = 7\n[scene]\n" + scene + "record = { " + [&] {
         std::string inline_table = record;
         for (auto& ch : inline_table)
           if (ch == '\n') ch = ',';
@@ -189,7 +189,7 @@ TEST(ParameterRegistry, ACampaignAcceptsEveryParameterAtItsDefaultAndGivesTheRun
   schema::GivenValues given{{"seed", run_seed(7, 0)}};
   EXPECT_EQ(c.runs[0].spec.canonical(), schema::resolve(given).spec.canonical());
   // And without any [scene]: the same defaults.
-  const Campaign bare = testing::parse("[campaign]\nseed = 7\n[grid]\nnu = [0.7]\n");
+  const Campaign bare = test_support::parse("[campaign]\nseed = 7\n[grid]\nnu = [0.7]\n");
   EXPECT_EQ(bare.runs[0].id(), c.runs[0].id());
 }
 
@@ -289,7 +289,7 @@ TEST(ParameterRegistry, SimulateAndACampaignRefuseTheSameValuesWithTheSameMessag
     }
     const std::string text = "[campaign]\nseed = 1\n[scene]\n" + scene + "[grid]\n" +
                              (axis_free_nu ? "nu = [0.7]\n" : "mu = [0.3]\n");
-    const auto errors = testing::errors_of(text);
+    const auto errors = test_support::errors_of(text);
     const bool found = std::any_of(errors.begin(), errors.end(), [&](const Diagnostic& d) {
       return contains(d.message, c.expected);
     });

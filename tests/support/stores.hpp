@@ -1,0 +1,234 @@
+#pragma once
+// Stores for the tests: small real runs (the specs, executed into run stores and merged into a
+// campaign database), synthetic runs written by plain SQL, and exact dumps of tables (doubles as
+// hexadecimal floating point, so equal text is equal bits), read with a plain SQLite connection.
+#include <fmt/format.h>
+#include <gtest/gtest.h>
+#include <sqlite3.h>
+
+#include <algorithm>
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "spinshear/engine/protocol.hpp"
+#include "spinshear/runner/execute_run.hpp"
+#include "spinshear/runner/run_row.hpp"
+#include "spinshear/schema/merge.hpp"
+#include "spinshear/schema/run_spec.hpp"
+#include "spinshear/schema/store.hpp"
+
+namespace spinshear::schema {
+// Running a run is the runner's job; the store's tests run some to have stores to test.
+using runner::execute_run;
+using runner::ExecuteOptions;
+using runner::run_row;
+using runner::RunOutcome;
+using runner::RunProgress;
+using runner::RunResult;
+using runner::simulate;
+}  // namespace spinshear::schema
+
+namespace spinshear::test_support {
+
+namespace fs = std::filesystem;
+
+/// A small sheared run (L = 20, Δt = 0.01, warm-up strain 0.5, a sample every 20 steps, g(r)
+/// every 5 samples) of the scene (ν, μ, γ̇) with `seed`, measured over `measure_strain`.
+inline schema::RunSpec small_run(double nu, double mu, double gamma_dot, std::uint64_t seed,
+                                 double measure_strain) {
+  schema::RunSpec spec;
+  spec.scene.nu = nu;
+  spec.scene.mu = mu;
+  spec.scene.gamma_dot = gamma_dot;
+  spec.scene.box = 20.0;
+  spec.scene.dt = 0.01;
+  spec.scene.seed = seed;
+  spec.protocol.warmup_steps = engine::steps_for(0.5, -1.0, spec.scene, "warmup");
+  spec.protocol.measure_steps = engine::steps_for(measure_strain, -1.0, spec.scene, "measure");
+  spec.protocol.sample_interval = 20;
+  spec.protocol.gr_interval = 5;
+  return spec;
+}
+
+/// A small, fast, sheared frictional scene (N = 89) that collides a lot, recording everything.
+inline schema::RunSpec small_spec(double measure_strain = 1.0) {
+  schema::RunSpec spec = small_run(0.7, 0.3, 1e-2, 11, measure_strain);
+  spec.record = {true, true, true};
+  return spec;
+}
+
+/// A tiny sheared frictional run with the torque given as τ̃/γ̇², recording collisions and g(r).
+inline schema::RunSpec tiny_spec(double nu, double mu, double gamma_dot, double tau_scaled,
+                                 double measure_strain = 1.5) {
+  schema::RunSpec spec = small_run(nu, mu, gamma_dot, 7, measure_strain);
+  spec.scene.tau = tau_scaled * gamma_dot * gamma_dot;
+  spec.torque_form = schema::TorqueForm::tau_scaled;
+  spec.record = {true, false, true};
+  return spec;
+}
+
+/// One value exactly: doubles as hexadecimal floating point, so equal text is equal bits.
+inline std::string exact_text(sqlite3_stmt* s, int column) {
+  switch (sqlite3_column_type(s, column)) {
+    case SQLITE_NULL:
+      return "NULL";
+    case SQLITE_INTEGER:
+      return std::to_string(sqlite3_column_int64(s, column));
+    case SQLITE_FLOAT:
+      return fmt::format("{:a}", sqlite3_column_double(s, column));
+    case SQLITE_BLOB:
+      return "blob:" + std::to_string(sqlite3_column_bytes(s, column));
+    default:
+      return std::string(reinterpret_cast<const char*>(sqlite3_column_text(s, column)));
+  }
+}
+
+/// Every row of `sql`, each as its values joined by '|', read with a plain SQLite connection
+/// (read-only, so the check itself changes nothing).
+inline std::vector<std::string> dump(const fs::path& file, const std::string& sql) {
+  sqlite3* db = nullptr;
+  if (sqlite3_open_v2(file.c_str(), &db, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) {
+    std::string message = sqlite3_errmsg(db);
+    sqlite3_close(db);
+    throw std::runtime_error("cannot open " + file.string() + ": " + message);
+  }
+  sqlite3_stmt* s = nullptr;
+  if (sqlite3_prepare_v2(db, sql.c_str(), -1, &s, nullptr) != SQLITE_OK) {
+    std::string message = sqlite3_errmsg(db);
+    sqlite3_close(db);
+    throw std::runtime_error("cannot prepare " + sql + ": " + message);
+  }
+  std::vector<std::string> rows;
+  int rc;
+  while ((rc = sqlite3_step(s)) == SQLITE_ROW) {
+    std::string row;
+    for (int c = 0; c < sqlite3_column_count(s); ++c) {
+      if (c > 0) row += '|';
+      row += exact_text(s, c);
+    }
+    rows.push_back(row);
+  }
+  const std::string message = sqlite3_errmsg(db);
+  sqlite3_finalize(s);
+  sqlite3_close(db);
+  if (rc != SQLITE_DONE) throw std::runtime_error("cannot run " + sql + ": " + message);
+  return rows;
+}
+
+inline std::string scalar(const fs::path& file, const std::string& sql) {
+  const auto rows = dump(file, sql);
+  return rows.empty() ? "" : rows.front();
+}
+
+/// The results of a run that must not depend on how often it was interrupted.
+inline std::vector<std::string> results_of(const fs::path& file) {
+  std::vector<std::string> all;
+  for (const char* sql :
+       {"SELECT run_id, canonical, N, nu, status, steps, neighbour_builds FROM runs",
+        "SELECT * FROM summaries ORDER BY run, observable",
+        "SELECT * FROM run_results ORDER BY run", "SELECT * FROM samples ORDER BY run, step",
+        "SELECT * FROM collisions ORDER BY collision_id",
+        "SELECT * FROM pair_distribution ORDER BY run, bin",
+        "SELECT * FROM profiles ORDER BY run, bin", "SELECT count(*) FROM checkpoints"}) {
+    all.push_back(std::string("-- ") + sql);
+    for (auto& row : dump(file, sql)) all.push_back(std::move(row));
+  }
+  return all;
+}
+
+/// Runs a statement on the file with a plain SQLite connection (to set up odd files).
+inline void raw_execute(const fs::path& file, const std::string& sql) {
+  sqlite3* db = nullptr;
+  sqlite3_open(file.c_str(), &db);
+  char* error = nullptr;
+  const int rc = sqlite3_exec(db, sql.c_str(), nullptr, nullptr, &error);
+  const std::string message = error ? error : "";
+  sqlite3_free(error);
+  sqlite3_close(db);
+  if (rc != SQLITE_OK) throw std::runtime_error("raw_execute " + sql + ": " + message);
+}
+
+/// Every row of `table` with its run's run_id in place of the file's own keys, each value
+/// exact, sorted; `skip` names columns left out.
+inline std::vector<std::string> table_rows(const fs::path& database, const std::string& table,
+                                           const std::vector<std::string>& skip = {}) {
+  std::string select = "SELECT r.run_id";
+  for (const std::string& row :
+       dump(database, "SELECT name FROM pragma_table_info('" + table + "') ORDER BY cid")) {
+    if (row == "run" || row == "collision_id") continue;
+    if (std::find(skip.begin(), skip.end(), row) != skip.end()) continue;
+    select += ", t.\"" + row + "\"";
+  }
+  select += " FROM " + table + " AS t JOIN runs AS r ON r.run = t.run";
+  std::vector<std::string> rows = dump(database, select);
+  std::sort(rows.begin(), rows.end());
+  return rows;
+}
+
+/// The one row of a run store's `runs` table: status, steps, sessions.
+struct StoreRow {
+  bool exists = false;
+  std::string status, error;
+  std::int64_t steps = 0, sessions = 0;
+};
+
+inline StoreRow store_row(const fs::path& store) {
+  StoreRow r;
+  if (!fs::exists(store)) return r;
+  try {
+    schema::Store s(store, {.read_only = true, .create = false});
+    schema::Statement q =
+        s.prepare("SELECT status, coalesce(error, ''), steps, sessions FROM runs");
+    if (q.step()) {
+      r.exists = true;
+      r.status = q.column_text(0);
+      r.error = q.column_text(1);
+      r.steps = q.column_int(2);
+      r.sessions = q.column_int(3);
+    }
+  } catch (const std::exception&) {
+  }
+  return r;
+}
+
+/// Executes every spec into its own run store under `folder` and merges them all into
+/// `campaign` (created); returns the run files.
+inline std::vector<fs::path> build_campaign(const std::vector<schema::RunSpec>& specs,
+                                            const fs::path& folder, const fs::path& campaign) {
+  std::vector<fs::path> files;
+  runner::ExecuteOptions options;
+  options.checkpoint_seconds = 0;
+  for (std::size_t k = 0; k < specs.size(); ++k) {
+    const fs::path file = folder / ("run-" + std::to_string(k) + ".sqlite");
+    runner::execute_run(specs[k], file, options);
+    files.push_back(file);
+  }
+  schema::Store store(campaign);
+  for (const auto& file : files) schema::merge_store(store, file);
+  return files;
+}
+
+/// A store with the schema and one `runs` row, written by plain SQL; returns the run key.
+inline std::int64_t insert_synthetic_run(schema::Store& store, const std::string& run_id, double nu,
+                                         double mu, double gamma_dot, double tau) {
+  store.execute(
+      "INSERT INTO runs (run_id, canonical, N, nu, nu_requested, mu, gamma_dot, tau, tau_scaled, "
+      "torque_given_as, box, dt, seed, replica, friction_rule, velocity_noise, warmup_steps, "
+      "measure_steps, sample_interval, gr_interval, overlap_limit, gr_range, gr_bin_width, "
+      "g0_fit_width, profile_bin_width, record_collisions, record_samples, record_gr, status, "
+      "code_version, host, started_at, finished_at, sessions, steps, wall_seconds) VALUES ('" +
+      run_id + "', 'synthetic', 89, " + std::to_string(nu) + ", " + std::to_string(nu) + ", " +
+      std::to_string(mu) + ", " + std::to_string(gamma_dot) + ", " + std::to_string(tau) + ", " +
+      (gamma_dot > 0 ? std::to_string(tau / (gamma_dot * gamma_dot)) : std::string("NULL")) +
+      ", 'tau', 20.0, 0.01, '1', 0, 'capped', 0.01, 100, 1000, 20, 0, 0.25, 4.0, 0.01, 0.1, 5.0, "
+      "1, 0, 0, 'complete', 'test', 'test', '2026-01-01T00:00:00Z', '2026-01-01T00:00:01Z', 1, "
+      "1100, 1.0)");
+  schema::Statement key = store.prepare("SELECT run FROM runs WHERE run_id = ?1");
+  key.bind(1, std::string_view(run_id));
+  if (!key.step()) throw std::runtime_error("synthetic run " + run_id + " was not inserted");
+  return key.column_int(0);
+}
+
+}  // namespace spinshear::test_support
