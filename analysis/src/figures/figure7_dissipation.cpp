@@ -10,9 +10,7 @@ using namespace figure_tools;
 Figure figure7(const Study& study) {
   auto [f, found] = start_sweep_figure(study, 6);
   if (found.empty()) return f;
-  Table t("figure7", f.title);
-  point_columns(t, study);
-  t.column_with_error("minus_r", "1", "-r = -R / gamma_dot");
+  Table t = sweep_table(study, f);
   t.column_with_error("Phi_tilde", "1", "dissipation function Phi / (m gamma_dot^3)");
   t.column_with_error("D_tilde", "1",
                       "friction power D / (m gamma_dot^3) (equals Phi~ in a steady state)");

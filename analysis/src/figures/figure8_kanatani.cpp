@@ -11,9 +11,7 @@ using namespace figure_tools;
 Figure figure8(const Study& study) {
   auto [f, found] = start_sweep_figure(study, 7);
   if (found.empty()) return f;
-  Table t("figure8", f.title);
-  point_columns(t, study);
-  t.column_with_error("minus_r", "1", "-r = -R / gamma_dot");
+  Table t = sweep_table(study, f);
   t.column_with_error("sigma_plus_tilde", "1", "sigma_+ / (m gamma_dot^2)");
   t.column_with_error("minus_sigma_minus_tilde", "1", "-sigma_- / (m gamma_dot^2)");
   t.column_with_error("fit_sigma_plus", "1", "direct fit A_+ + B_+ r^2");

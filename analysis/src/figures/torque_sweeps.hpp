@@ -37,6 +37,14 @@ inline std::pair<Figure, std::vector<const SeriesAnalysis*>> start_sweep_figure(
   return {std::move(f), std::move(found)};
 }
 
+/// The table of a sweep figure: named after it, the points' columns, then −r.
+inline Table sweep_table(const Study& study, const Figure& f) {
+  Table t("figure" + std::to_string(f.number), f.title);
+  point_columns(t, study);
+  t.column_with_error("minus_r", "1", "-r = -R / gamma_dot");
+  return t;
+}
+
 /// The range of −r over a series' sheared points.
 inline std::pair<double, double> minus_r_range(const SeriesAnalysis& a) {
   return {-a.r_max(), -a.r_min()};
