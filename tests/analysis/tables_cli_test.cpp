@@ -1,5 +1,5 @@
 // `spinshear tables` and `spinshear fit` on small real stores: tiny runs executed into run stores
-// and merged into a campaign database that feeds all eight figures, and a one-run store that
+// and merged into a campaign database that feeds all nine figures, and a one-run store that
 // feeds only some, so that the others are skipped with their messages.
 #include <gtest/gtest.h>
 
