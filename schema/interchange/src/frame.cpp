@@ -1,3 +1,5 @@
+// frame_of (lammps_files.hpp): the state of a simulation as a frame.
+#include "spinshear/engine/simulation.hpp"
 #include "spinshear/schema/lammps_files.hpp"
 
 namespace spinshear::schema {

@@ -10,7 +10,10 @@
 #include <string>
 
 #include "spinshear/engine/particles.hpp"
-#include "spinshear/engine/simulation.hpp"
+
+namespace spinshear::engine {
+class Simulation;
+}  // namespace spinshear::engine
 
 namespace spinshear::schema {
 
