@@ -30,14 +30,14 @@ std::string percent(const Estimate& e) {
                      100 * (std::isfinite(e.error) ? e.error : 0.0));
 }
 // A table cell: "—" for a number that is not there.
-std::string number(double v, int decimals = -1) {
+std::string number_cell(double v, int decimals = -1) {
   if (!std::isfinite(v)) return "—";
   return decimals < 0 ? significant(v, 3) : fixed(v, decimals);
 }
 std::string cell(const CostPoint::Compared& c) {
   if (!c.deviation.available()) return "—";
   std::string text = signed_percent(c.deviation);
-  if (std::isfinite(c.spread)) text += " (" + number(100 * c.spread, 1) + ")";
+  if (std::isfinite(c.spread)) text += " (" + number_cell(100 * c.spread, 1) + ")";
   return text;
 }
 }  // namespace
@@ -69,8 +69,8 @@ std::string cost_markdown(const CostReport& report, const std::string& machine) 
       md << "| " << p.value_text << (p.reference ? " ★" : "")
          << (p.runs.size() > 1 ? "" : " (1 run)");
       for (Quantity q : kQuantities) md << " | " << cell(p[q]);
-      md << " | " << percent(p.energy_balance) << " | " << number(cost_seconds(p), 1) << " | "
-         << number(p.particle_steps) << " | " << (within(p, s, 0.05) ? "✓" : "✗") << " |\n";
+      md << " | " << percent(p.energy_balance) << " | " << number_cell(cost_seconds(p), 1) << " | "
+         << number_cell(p.particle_steps) << " | " << (within(p, s, 0.05) ? "✓" : "✗") << " |\n";
     }
   }
   md << "\n### Within the tolerance, per knob\n\n"
@@ -82,11 +82,11 @@ std::string cost_markdown(const CostReport& report, const std::string& machine) 
     md << "| " << r.state << " | " << fixed(100 * r.tolerance, 0) << " % | " << name(r.knob)
        << " | ";
     if (r.choice == nullptr) {
-      md << "none within it | — | " << number(cost_seconds(*r.reference), 1) << " |\n";
+      md << "none within it | — | " << number_cell(cost_seconds(*r.reference), 1) << " |\n";
       continue;
     }
-    md << r.choice->value_text << " | " << number(cost_seconds(*r.choice), 1) << " | "
-       << number(cost_seconds(*r.reference), 1) << " |\n";
+    md << r.choice->value_text << " | " << number_cell(cost_seconds(*r.choice), 1) << " | "
+       << number_cell(cost_seconds(*r.reference), 1) << " |\n";
   }
   for (const std::string& note : report.notes) md << "\nNote: " << note << "\n";
   return md.str();
