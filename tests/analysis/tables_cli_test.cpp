@@ -264,8 +264,8 @@ TEST_F(TablesCommand, PlotsWithGnuplotAndSaysHowToGetItWithout) {
 
   // The scripts name their picture relative to their own folder: rerun from there, they redraw.
   fs::remove(out / "figure4.png");
-  const std::string redraw = "cd '" + out.string() + "' && gnuplot figure4.gp >/dev/null 2>&1";
-  ASSERT_EQ(std::system(redraw.c_str()), 0);
+  const auto redraw = test_support::run_shell("cd '" + out.string() + "' && gnuplot figure4.gp");
+  ASSERT_EQ(redraw.exit_code, 0) << redraw.all();
   EXPECT_TRUE(fs::exists(out / "figure4.png"));
   EXPECT_EQ(test_support::read_text(out / "figure4.gp").find(out.string()), std::string::npos)
       << "the script holds an absolute path";
@@ -280,11 +280,9 @@ TEST_F(TablesCommand, PlotsWithGnuplotAndSaysHowToGetItWithout) {
     const fs::path file = pdf_out / ("figure" + std::to_string(k) + ".pdf");
     ASSERT_TRUE(fs::exists(file)) << file << "\n" << pdf.err;
     EXPECT_EQ(test_support::read_text(file).substr(0, 5), "%PDF-");
-    const fs::path info = pdf_out / "pdfinfo.txt";
-    const std::string command = "pdfinfo '" + file.string() + "' >'" + info.string() + "' 2>&1";
-    ASSERT_EQ(std::system(command.c_str()), 0) << test_support::read_text(info);
-    EXPECT_NE(test_support::read_text(info).find("Pages:           1"), std::string::npos)
-        << test_support::read_text(info);
+    const auto info = test_support::run_shell("pdfinfo '" + file.string() + "'");
+    ASSERT_EQ(info.exit_code, 0) << info.all();
+    EXPECT_NE(info.out.find("Pages:           1"), std::string::npos) << info.all();
   }
   // --format svg, and a format gnuplot has no terminal for is refused by name.
   const auto svg =
@@ -324,18 +322,12 @@ TEST_F(TablesCommand, PandasRecipeOfDocsPythonReadsTheStoreAndTheTables) {
   const auto end = doc.find("```", begin + 10);
   const fs::path recipe = dir_->path() / "recipe.py";
   { std::ofstream(recipe) << doc.substr(begin + 10, end - begin - 10); }
-  const fs::path stdout_file = dir_->path() / "recipe.out",
-                 stderr_file = dir_->path() / "recipe.err";
   // Debian's python3-pandas belongs to the system interpreter (a pyenv python3 on PATH lacks it).
   const std::string python = fs::exists("/usr/bin/python3") ? "/usr/bin/python3" : "python3";
-  const std::string command = python + " '" + recipe.string() + "' '" + campaign_->string() +
-                              "' '" + out.string() + "' >'" + stdout_file.string() + "' 2>'" +
-                              stderr_file.string() + "'";
-  const int status = std::system(command.c_str());
-  struct {
-    std::string out, err;
-  } run{test_support::read_text(stdout_file), test_support::read_text(stderr_file)};
-  ASSERT_EQ(status, 0) << run.err << run.out;
+  const auto run = test_support::run_shell(
+      python + " '" + recipe.string() + "' '" + campaign_->string() + "' '" + out.string() + "'",
+      dir_->path());
+  ASSERT_EQ(run.exit_code, 0) << run.err << run.out;
   EXPECT_NE(run.out.find("8 runs"), std::string::npos) << run.out;
   EXPECT_NE(run.out.find("unit of beta_bar: 1"), std::string::npos) << run.out;
   EXPECT_NE(run.out.find("figure9.csv: 8 rows"), std::string::npos) << run.out;

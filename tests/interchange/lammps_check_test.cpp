@@ -26,12 +26,12 @@ using test_support::write_text;
 // Runs LAMMPS on `script` in `dir`; returns its screen output (the test fails on an error).
 std::string run_lammps(const TempDir& dir, const std::string& script) {
   write_text(dir / "in.check", script);
-  const std::string command = "cd '" + dir.path().string() + "' && OMP_NUM_THREADS=1 " +
-                              SPINSHEAR_LMP +
-                              " -in in.check -log none -echo none > lammps.out 2>&1";
-  const int status = std::system(command.c_str());
-  const std::string out = read_text(dir / "lammps.out");
-  EXPECT_EQ(status, 0) << out;
+  const auto lammps =
+      test_support::run_shell("cd '" + dir.path().string() + "' && OMP_NUM_THREADS=1 " +
+                                  SPINSHEAR_LMP + " -in in.check -log none -echo none 2>&1",
+                              dir.path());
+  const std::string out = lammps.out;
+  EXPECT_EQ(lammps.exit_code, 0) << out;
   EXPECT_EQ(out.find("ERROR"), std::string::npos) << out;
   return out;
 }

@@ -106,7 +106,7 @@ TEST(TolerancePlan, TheAdjustedCampaignReadsBackWithTheProposedSettings) {
 }
 
 // The command over the library: its table and totals, --write, and the options it refuses.
-TEST(PlanTolerance, ProposesACheaperSettingWithinTheToleranceAndWritesACampaign) {
+TEST(PlanCommand, ProposesACheaperSettingWithinTheToleranceAndWritesACampaign) {
   const AccuracyModel model = two_point_model();
   TempDir folder;
   test_support::write_text(folder / "accuracy-model.toml", accuracy_model_toml(model));
@@ -151,7 +151,7 @@ TEST(PlanTolerance, ProposesACheaperSettingWithinTheToleranceAndWritesACampaign)
 // --confidence K counts the statistical error at K standard errors: the bias terms stay, the
 // statistics grow K-fold, and the planner buys the longer windows that keep the bound within the
 // tolerance.
-TEST(PlanTolerance, AConfidenceOfTwoStandardErrorsBuysLongerWindowsThatKeepTheBound) {
+TEST(PlanCommand, AConfidenceOfTwoStandardErrorsBuysLongerWindowsThatKeepTheBound) {
   const AccuracyModel model = two_point_model();
   const ModelState& state = model.states.front();
   const double bias = predicted_error(state, Quantity::sigma_plus, 0.02, 60, 1e300, 1);
