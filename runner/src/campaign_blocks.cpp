@@ -88,18 +88,26 @@ void Parser::read_range(const toml::table& range, const Origin& at, Axis& axis) 
 
 std::optional<Axis> Parser::read_axis(const toml::node& node, const Origin& at) {
   Axis axis{at.key.substr(at.key.rfind('.') + 1), at, {}};
-  std::string allowed;
-  if (const auto* p = schema::find_parameter(axis.name)) allowed = allowed_text(*p);
+  const schema::Parameter& p = *schema::find_parameter(axis.name);
+  const std::string allowed = allowed_text(p);
+  const bool real = p.type == schema::ParameterType::real;
   const std::size_t errors = diagnostics_.size();
+  // Each value is read as the parameter's type, as [scene] reads it; its range is checked with
+  // every run of the grid (build_run), naming the line of the value.
+  auto add = [&](const toml::node& element, const Origin& eat) {
+    if (auto v = read_value(p, element, eat)) axis.values.push_back({*v, eat});
+  };
   if (const auto* array = node.as_array()) {
-    for (const auto& element : *array) {
-      const Origin eat{line_of(element), at.key};
-      if (auto v = number(element, eat, allowed)) axis.values.push_back({*v, eat});
-    }
-  } else if (const auto* range = node.as_table()) {
+    for (const auto& element : *array) add(element, Origin{line_of(element), at.key});
+  } else if (const auto* range = node.as_table(); range && real) {
     read_range(*range, at, axis);
+  } else if (node.is_table() && p.type == schema::ParameterType::count) {
+    error(at, "a range { from, to, count } is for an axis of real numbers; give " + axis.name +
+                  " as a list of integers, e.g. " + axis.name + " = [50, 100]");
+  } else if (node.is_array() || node.is_table() || !real) {
+    add(node, at);
   } else if (node.is_number()) {
-    axis.values.push_back({*number(node, at, allowed), at});
+    add(node, at);
   } else {
     error(at,
           "expected a list of numbers, a number or a range { from = .., to = .., count = .. } (" +
@@ -111,11 +119,11 @@ std::optional<Axis> Parser::read_axis(const toml::node& node, const Origin& at) 
                   " = [0.3, 0.7])");
     return std::nullopt;
   }
-  std::set<double> seen;
+  std::set<schema::ParameterValue> seen;
   for (const auto& v : axis.values)
     if (!seen.insert(v.value).second)
       campaign_.warnings.push_back(file_ + ":" + std::to_string(v.origin.line) + ": " + at.key +
-                                   ": the value " + significant(v.value, 10) + " is listed twice");
+                                   ": the value " + schema::to_text(v.value) + " is listed twice");
   return axis;
 }
 
@@ -133,21 +141,29 @@ void Parser::read_grid(const toml::table& table, const std::string& path,
         block.name = *v;
     } else if (is_axis(key)) {
       if (auto axis = read_axis(node, at)) block.axes.push_back(std::move(*axis));
+    } else if (const auto* p = schema::find_parameter(key);
+               p && in_campaigns(*p) && p->identity_key.empty()) {
+      error(at,
+            "is not part of a run's identity (runs that differ only in it are one run), so "
+            "it cannot be a grid axis; set it in [scene] or in an [[override]]");
     } else {
       std::vector<std::string> allowed = axes();
       allowed.emplace_back("name");
       unknown_key(at, key, allowed, path);
     }
   }
-  const Axis* tau = block.axis("tau");
-  const Axis* tau_scaled = block.axis("tau_scaled");
-  if (tau && tau_scaled) {
-    const Axis* later = tau->origin.line > tau_scaled->origin.line ? tau : tau_scaled;
-    const Axis* earlier = later == tau ? tau_scaled : tau;
-    error(later->origin,
-          "give the torque axis as tau or as tau_scaled, not both (the other form is "
-          "on line " +
-              std::to_string(earlier->origin.line) + ")");
+  // Two forms of one quantity (the torque, a window) as axes of one block: name the later one.
+  std::map<std::string, std::vector<const Axis*>> forms;
+  for (const auto& a : block.axes)
+    if (const auto* p = schema::find_parameter(a.name); !p->group.empty())
+      forms[p->group].push_back(&a);
+  for (const auto& [group, both] : forms) {
+    if (both.size() < 2) continue;
+    const Axis* later = both[0]->origin.line > both[1]->origin.line ? both[0] : both[1];
+    const Axis* earlier = later == both[0] ? both[1] : both[0];
+    error(later->origin, "give " + group + " axis as " + both[0]->name + " or as " + both[1]->name +
+                             ", not both (the other form is on line " +
+                             std::to_string(earlier->origin.line) + ")");
   }
   if (block.axes.empty() && diagnostics_.size() == errors)
     error(block.origin,
@@ -190,13 +206,25 @@ void Parser::read_override(const toml::table& table, std::size_t index) {
             c.grids.push_back(*v);
           }
         } else if (is_axis(c.key)) {
+          const schema::Parameter& p = *schema::find_parameter(c.key);
+          const bool numeric =
+              p.type == schema::ParameterType::real || p.type == schema::ParameterType::count;
           const std::string allowed =
-              "a value, a list of values, or a range { min = .., max = .. }";
+              numeric ? "a value, a list of values, or a range { min = .., max = .. }"
+                      : "a value or a list of values (" + p.allowed() + ")";
+          // A number compares as a number whatever its TOML type; a name as the parameter's
+          // value (a choice, a table given as text).
+          auto value = [&](const toml::node& v, const Origin& vat) {
+            if (numeric) {
+              if (auto x = number(v, vat, allowed)) c.values.emplace_back(*x);
+            } else if (auto x = read_value(p, v, vat)) {
+              c.values.push_back(*x);
+            }
+          };
           if (const auto* list = cnode.as_array()) {
-            for (const auto& v : *list)
-              if (auto x = number(v, {line_of(v), c.origin.key}, allowed)) c.values.push_back(*x);
+            for (const auto& v : *list) value(v, {line_of(v), c.origin.key});
             if (list->empty()) error(c.origin, "the list of values is empty");
-          } else if (const auto* range = cnode.as_table()) {
+          } else if (const auto* range = cnode.as_table(); range && numeric) {
             for (auto&& [rk, rnode] : *range) {
               const std::string rkey(rk.str());
               const Origin rat{line_of(rnode), c.origin.key + "." + rkey};
@@ -209,8 +237,8 @@ void Parser::read_override(const toml::table& table, std::size_t index) {
             }
             if (!c.minimum && !c.maximum)
               error(c.origin, "a range condition needs min, max or both");
-          } else if (cnode.is_number()) {
-            c.values.push_back(*number(cnode, c.origin, allowed));
+          } else if (cnode.is_number() || !numeric) {
+            value(cnode, c.origin);
           } else {
             error(c.origin, "expected " + allowed + ", got " + type_name(cnode));
           }

@@ -17,6 +17,12 @@ double grid_runs(const GridBlock& block, std::uint64_t replicas,
   return runs;
 }
 
+namespace {
+double real_of(const AxisValue& v) {
+  return std::get<double>(v.value);
+}
+}  // namespace
+
 void expand_grid(const std::vector<GridBlock>& blocks, const Settings& scene,
                  std::uint32_t scene_line, std::vector<Override>& overrides, std::uint64_t replicas,
                  const std::function<void(const GridPoint&)>& visit) {
@@ -30,15 +36,14 @@ void expand_grid(const std::vector<GridBlock>& blocks, const Settings& scene,
       if (const Axis* axis = block.axis(names[a])) {
         values[a] = axis->values;
       } else if (const auto* v = scene.find(names[a])) {
-        values[a] = {{std::get<double>(v->value), v->origin}};
+        values[a] = {{v->value, v->origin}};
       } else {
         // The registry's default, as `simulate` takes it: the point's value, and left out of
         // the settings so that resolve takes it (or a parameter that gives it, the initial
         // file for nu, does).
         defaulted[a] = true;
         const schema::Parameter* p = schema::find_parameter(names[a]);
-        values[a] = {{std::get<double>(p->default_value),
-                      Origin{scene_line, std::string("scene.") + names[a]}}};
+        values[a] = {{p->default_value, Origin{scene_line, std::string("scene.") + names[a]}}};
       }
     }
     if (const Axis* axis = block.axis("tau")) {
@@ -47,54 +52,90 @@ void expand_grid(const std::vector<GridBlock>& blocks, const Settings& scene,
       values[3] = scaled->values;
       form = schema::TorqueForm::tau_scaled;
     } else if (const auto* v = scene.find("tau_scaled")) {
-      values[3] = {{std::get<double>(v->value), v->origin}};
+      values[3] = {{v->value, v->origin}};
       form = schema::TorqueForm::tau_scaled;
     } else if (const auto* t = scene.find("tau")) {
-      values[3] = {{std::get<double>(t->value), t->origin}};
+      values[3] = {{t->value, t->origin}};
     } else {
       values[3] = {{0.0, Origin{scene_line, "scene.tau"}}};
     }
+    // The block's other axes, in the registry's order, and the value every other axis key has
+    // at each of its points ([scene]'s or the registry's default), as conditions see them.
+    std::vector<const Axis*> others;
+    Point base;
+    base.form = form;
+    for (const auto& name : axes()) {
+      if (is_point_coordinate(name)) continue;
+      if (const Axis* axis = block.axis(name)) {
+        others.push_back(axis);
+        base.other_axes.push_back(name);
+      } else if (const auto* v = scene.find(name)) {
+        base.values[name] = v->value;
+      } else if (const auto* p = schema::find_parameter(name);
+                 !std::holds_alternative<std::monostate>(p->default_value)) {
+        base.values[name] = p->default_value;
+      }
+    }
+    std::vector<std::size_t> at(others.size(), 0);  // the odometer over the other axes
     for (const auto& nu : values[0])
       for (const auto& mu : values[1])
         for (const auto& gamma_dot : values[2])
-          for (const auto& torque : values[3]) {
-            GridPoint g;
-            g.block = &block;
-            Settings& s = g.settings;
-            s = scene;
-            if (!defaulted[0]) s.set_real("nu", nu.value, nu.origin);
-            if (!defaulted[1]) s.set_real("mu", mu.value, mu.origin);
-            if (!defaulted[2]) s.set_real("gamma_dot", gamma_dot.value, gamma_dot.origin);
-            Point& p = g.point;
-            p.nu = nu.value;
-            p.mu = mu.value;
-            p.gamma_dot = gamma_dot.value;
-            p.form = form;
-            s.values.erase("tau");
-            s.values.erase("tau_scaled");
-            if (form == schema::TorqueForm::tau) {
-              s.set_real("tau", torque.value, torque.origin);
-              p.tau = torque.value;
-              p.tau_scaled = gamma_dot.value > 0.0
-                                 ? torque.value / (gamma_dot.value * gamma_dot.value)
-                                 : std::nan("");
-            } else {
-              s.set_real("tau_scaled", torque.value, torque.origin);
-              p.tau_scaled = torque.value;
-              p.tau = torque.value * gamma_dot.value * gamma_dot.value;
+          for (const auto& torque : values[3])
+            for (bool more = true; more;) {
+              GridPoint g;
+              g.block = &block;
+              Settings& s = g.settings;
+              s = scene;
+              if (!defaulted[0]) s.set_real("nu", real_of(nu), nu.origin);
+              if (!defaulted[1]) s.set_real("mu", real_of(mu), mu.origin);
+              if (!defaulted[2]) s.set_real("gamma_dot", real_of(gamma_dot), gamma_dot.origin);
+              Point& p = g.point;
+              p = base;
+              p.nu = real_of(nu);
+              p.mu = real_of(mu);
+              p.gamma_dot = real_of(gamma_dot);
+              s.values.erase("tau");
+              s.values.erase("tau_scaled");
+              if (form == schema::TorqueForm::tau) {
+                s.set_real("tau", real_of(torque), torque.origin);
+                p.tau = real_of(torque);
+                p.tau_scaled =
+                    p.gamma_dot > 0.0 ? p.tau / (p.gamma_dot * p.gamma_dot) : std::nan("");
+              } else {
+                s.set_real("tau_scaled", real_of(torque), torque.origin);
+                p.tau_scaled = real_of(torque);
+                p.tau = p.tau_scaled * p.gamma_dot * p.gamma_dot;
+              }
+              // An axis in one form replaces [scene]'s other form (a warm-up strain axis over
+              // a warm-up time), as an override's setting does.
+              Settings axis_values;
+              for (std::size_t i = 0; i < others.size(); ++i) {
+                const AxisValue& v = others[i]->values[at[i]];
+                axis_values.values[others[i]->name] = {v.value, v.origin};
+                p.values[others[i]->name] = v.value;
+              }
+              merge(s, axis_values);
+              for (auto& o : overrides) {
+                if (!o.valid) continue;
+                if (!std::all_of(o.where.begin(), o.where.end(),
+                                 [&](const Condition& c) { return matches(c, p, block.name); }))
+                  continue;
+                merge(s, o.set);
+                g.overrides.push_back(o.index);
+                ++o.matched;
+              }
+              g.replicas = s.replicas ? s.replicas->value : replicas;
+              visit(g);
+              // Next combination of the other axes, the last one fastest; done after the last.
+              more = false;
+              for (std::size_t i = others.size(); i-- > 0;) {
+                if (++at[i] < others[i]->values.size()) {
+                  more = true;
+                  break;
+                }
+                at[i] = 0;
+              }
             }
-            for (auto& o : overrides) {
-              if (!o.valid) continue;
-              if (!std::all_of(o.where.begin(), o.where.end(),
-                               [&](const Condition& c) { return matches(c, p, block.name); }))
-                continue;
-              merge(s, o.set);
-              g.overrides.push_back(o.index);
-              ++o.matched;
-            }
-            g.replicas = s.replicas ? s.replicas->value : replicas;
-            visit(g);
-          }
   }
 }
 

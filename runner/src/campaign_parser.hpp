@@ -95,6 +95,8 @@ class Parser {
   const toml::table* table(const toml::node& node, const Origin& at, const std::string& allowed);
 
   void read_campaign(const toml::table& table, std::uint32_t line);
+  std::optional<schema::ParameterValue> read_value(const schema::Parameter& p,
+                                                   const toml::node& node, const Origin& at);
   Settings read_settings(const toml::table& table, const std::string& path, bool is_override);
   void read_grid(const toml::table& table, const std::string& path,
                  const std::string& default_name);

@@ -105,6 +105,60 @@ void Parser::read_campaign(const toml::table& table, std::uint32_t line) {
           "missing: every run's seed derives from it (an integer >= 0, e.g. seed = 1)");
 }
 
+// A value of the parameter's type; its range is checked with the whole run (resolve).
+std::optional<schema::ParameterValue> Parser::read_value(const schema::Parameter& p,
+                                                         const toml::node& node, const Origin& at) {
+  const std::string what = allowed_text(p);
+  std::optional<schema::ParameterValue> value;
+  switch (p.type) {
+    case schema::ParameterType::real:
+      if (auto v = number(node, at, what)) value = *v;
+      break;
+    case schema::ParameterType::count:
+      if (auto v = unsigned_integer(node, at, 0, what)) value = *v;
+      break;
+    case schema::ParameterType::flag:
+      if (auto v = boolean(node, at, what)) value = *v;
+      break;
+    case schema::ParameterType::choice:
+      if (auto v = string(node, at, what)) value = *v;
+      break;
+    case schema::ParameterType::interval:  // an integer is steps, a float a strain
+      if (node.is_floating_point()) {
+        value = node.as_floating_point()->get();
+      } else if (node.is_integer()) {
+        if (auto v = unsigned_integer(node, at, 0, what)) value = *v;
+      } else {
+        error(at, "expected an integer or a number (" + what + "), got " + type_name(node));
+      }
+      break;
+    case schema::ParameterType::path:  // relative to the campaign file
+      if (auto v = string(node, at, what)) {
+        std::filesystem::path file = *v;
+        if (!v->empty() && file.is_relative())
+          file = std::filesystem::path(file_).parent_path() / file;
+        value = file.string();
+      }
+      break;
+    case schema::ParameterType::fractions:  // { sigma_plus = 0.02, ... }: checked as text
+      if (const auto* entries =
+              this->table(node, at, "{ observable = relative standard error, ... }")) {
+        schema::TargetErrors targets;
+        bool numbers = true;
+        for (auto&& [name, entry] : *entries) {
+          const Origin entry_at{line_of(entry), at.key};  // errors name target_error
+          if (auto v = number(entry, entry_at, what))
+            targets[std::string(name.str())] = *v;
+          else
+            numbers = false;
+        }
+        if (numbers) value = schema::target_text(targets);
+      }
+      break;
+  }
+  return value;
+}
+
 Settings Parser::read_settings(const toml::table& table, const std::string& path,
                                bool is_override) {
   Settings s;
@@ -116,64 +170,15 @@ Settings Parser::read_settings(const toml::table& table, const std::string& path
   }
   if (is_override) allowed.emplace_back("replicas");
   const std::string where = is_override ? path : "[" + path + "]";
-
-  // A value of the parameter's type; its range is checked with the whole run (resolve).
-  auto read_value = [&](const schema::Parameter& p, const toml::node& node, const Origin& at) {
-    const std::string what = allowed_text(p);
-    std::optional<schema::ParameterValue> value;
-    switch (p.type) {
-      case schema::ParameterType::real:
-        if (auto v = number(node, at, what)) value = *v;
-        break;
-      case schema::ParameterType::count:
-        if (auto v = unsigned_integer(node, at, 0, what)) value = *v;
-        break;
-      case schema::ParameterType::flag:
-        if (auto v = boolean(node, at, what)) value = *v;
-        break;
-      case schema::ParameterType::choice:
-        if (auto v = string(node, at, what)) value = *v;
-        break;
-      case schema::ParameterType::interval:  // an integer is steps, a float a strain
-        if (node.is_floating_point()) {
-          value = node.as_floating_point()->get();
-        } else if (node.is_integer()) {
-          if (auto v = unsigned_integer(node, at, 0, what)) value = *v;
-        } else {
-          error(at, "expected an integer or a number (" + what + "), got " + type_name(node));
-        }
-        break;
-      case schema::ParameterType::path:  // relative to the campaign file
-        if (auto v = string(node, at, what)) {
-          std::filesystem::path file = *v;
-          if (!v->empty() && file.is_relative())
-            file = std::filesystem::path(file_).parent_path() / file;
-          value = file.string();
-        }
-        break;
-      case schema::ParameterType::fractions:  // { sigma_plus = 0.02, ... }: checked as text
-        if (const auto* entries =
-                this->table(node, at, "{ observable = relative standard error, ... }")) {
-          schema::TargetErrors targets;
-          bool numbers = true;
-          for (auto&& [name, entry] : *entries) {
-            const Origin entry_at{line_of(entry), at.key};  // errors name target_error
-            if (auto v = number(entry, entry_at, what))
-              targets[std::string(name.str())] = *v;
-            else
-              numbers = false;
-          }
-          if (numbers) value = schema::target_text(targets);
-        }
-        break;
-    }
-    if (value) s.values[p.name] = Sourced<schema::ParameterValue>{*value, at};
+  auto set_value = [&](const schema::Parameter& p, const toml::node& node, const Origin& at) {
+    if (auto value = read_value(p, node, at))
+      s.values[p.name] = Sourced<schema::ParameterValue>{*value, at};
   };
 
   for (auto&& [k, node] : table) {
     const std::string key(k.str());
     const Origin at{line_of(node), path + "." + key};
-    if (is_override && is_axis(key)) {
+    if (is_override && is_point_coordinate(key)) {
       error(at,
             "is a grid axis and an override cannot set it; give these runs their own [[grid]] "
             "block (an override may set: " +
@@ -200,7 +205,7 @@ Settings Parser::read_settings(const toml::table& table, const std::string& path
         const std::string rkey(rk.str());
         const Origin rat{line_of(rnode), at.key + "." + rkey};
         if (const auto* p = schema::find_parameter("record." + rkey))
-          read_value(*p, rnode, rat);
+          set_value(*p, rnode, rat);
         else
           unknown_key(rat, rkey, record_keys, at.key);
       }
@@ -211,7 +216,7 @@ Settings Parser::read_settings(const toml::table& table, const std::string& path
       unknown_key(at, key, allowed, where);
       continue;
     }
-    read_value(*p, node, at);
+    set_value(*p, node, at);
   }
   // Two forms of one quantity in the same table: name the later one.
   std::map<std::string, std::vector<std::string>> forms;
@@ -347,13 +352,13 @@ Campaign Parser::run(std::string_view text) {
       std::vector<std::string> parts;
       for (const auto& c : o.where) {
         if (c.key == "grid") continue;
-        std::set<double> present;
+        std::set<schema::ParameterValue> present;
         for (const auto& g : grids_) {
           if (const Axis* a = g.axis(c.key))
             for (const auto& v : a->values) present.insert(v.value);
         }
         std::vector<std::string> texts;
-        for (double v : present) texts.push_back(significant(v, 10));
+        for (const auto& v : present) texts.push_back(schema::to_text(v));
         parts.push_back(c.key +
                         (texts.empty() ? " is not a grid axis" : " in the grid: " + join(texts)));
       }
@@ -387,15 +392,32 @@ Campaign Parser::run(std::string_view text) {
                                  "same id): each run is listed once");
 
   for (const auto& g : grids_) campaign_.grids.push_back(g.name);
+  for (const auto& name : axes())
+    if (!is_point_coordinate(name) &&
+        std::any_of(grids_.begin(), grids_.end(), [&](const GridBlock& g) { return g.axis(name); }))
+      campaign_.other_axes.push_back(name);
   std::map<std::string, std::size_t> grid_index;
   for (std::size_t i = 0; i < campaign_.grids.size(); ++i)
     grid_index.emplace(campaign_.grids[i], i);
+  // The grid's order: block, ν, μ, γ̇, τ̃, the other axes (by their stored values), replica.
+  std::vector<const schema::Parameter*> others;
+  for (const auto& name : campaign_.other_axes)
+    if (const auto* p = schema::find_parameter(name); p->stored) others.push_back(p);
+  auto other_values = [&others](const schema::RunSpec& spec) {
+    std::vector<schema::ParameterValue> v;
+    for (const auto* p : others) v.push_back(p->stored(spec));
+    return v;
+  };
   std::stable_sort(
       campaign_.runs.begin(), campaign_.runs.end(), [&](const PlannedRun& a, const PlannedRun& b) {
         const auto& x = a.spec.scene;
         const auto& y = b.spec.scene;
-        return std::make_tuple(grid_index[a.grid], x.nu, x.mu, x.gamma_dot, x.tau, a.spec.replica) <
-               std::make_tuple(grid_index[b.grid], y.nu, y.mu, y.gamma_dot, y.tau, b.spec.replica);
+        const auto first = std::make_tuple(grid_index[a.grid], x.nu, x.mu, x.gamma_dot, x.tau);
+        const auto second = std::make_tuple(grid_index[b.grid], y.nu, y.mu, y.gamma_dot, y.tau);
+        if (first != second) return first < second;
+        const auto ra = other_values(a.spec), rb = other_values(b.spec);
+        if (ra != rb) return ra < rb;
+        return a.spec.replica < b.spec.replica;
       });
   return std::move(campaign_);
 }

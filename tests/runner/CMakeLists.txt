@@ -20,6 +20,7 @@ target_link_libraries(runner_tests PRIVATE spinshear_runner
 target_compile_definitions(runner_tests PRIVATE
   SPINSHEAR_CAMPAIGNS_DIR="${PROJECT_SOURCE_DIR}/campaigns"
   SPINSHEAR_CAMPAIGNS_DOC="${PROJECT_SOURCE_DIR}/docs/campaigns.md"
+  SPINSHEAR_CAMPAIGN_IDS="${CMAKE_CURRENT_SOURCE_DIR}/shipped_campaign_ids.txt"
   SPINSHEAR_BINARY="$<TARGET_FILE:spinshear>")
 add_dependencies(runner_tests spinshear)
 gtest_discover_tests(runner_tests TEST_PREFIX "runner." DISCOVERY_TIMEOUT 60)

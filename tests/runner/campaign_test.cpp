@@ -318,6 +318,66 @@ TEST(CampaignExpansion, RunsAreOrderedByGridThenParameters) {
   }
 }
 
+TEST(CampaignExpansion, EverySceneParameterIsAGridAxisAndAWhereKey) {
+  const Campaign c = parse(R"(
+[campaign]
+seed = 3
+[scene]
+box = 30
+[grid]
+restitution = [1.0, 0.9]
+nu = [0.3, 0.5]
+friction = ["sign", "capped"]
+dt = { from = 0.01, to = 0.02, count = 2 }
+sample_interval = [20]
+[[override]]
+where = { restitution = 0.9, friction = "sign", dt = { min = 0.015 } }
+set = { box = 40 }
+)");
+  EXPECT_EQ(c.other_axes,
+            (std::vector<std::string>{"dt", "restitution", "friction", "sample_interval"}));
+  ASSERT_EQ(c.runs.size(), 16u);
+  std::set<std::string> ids;
+  std::size_t wide = 0;
+  for (const auto& run : c.runs) {
+    ids.insert(run.id());
+    EXPECT_EQ(run.spec.protocol.sample_interval, 20u);
+    const auto& s = run.spec.scene;
+    const bool matched =
+        s.restitution == 0.9 && s.friction == engine::FrictionRule::sign && s.dt == 0.02;
+    EXPECT_EQ(s.box, matched ? 40.0 : 30.0);
+    wide += matched ? 1 : 0;
+    EXPECT_EQ(run.overrides.size(), matched ? 1u : 0u);
+  }
+  EXPECT_EQ(ids.size(), 16u);  // e, the friction rule and Δt are in the identity
+  EXPECT_EQ(wide, 2u);         // both ν
+  // The grid's order: ν first, then the other axes in the registry's order (dt, e, friction),
+  // each by value, whatever the file's order.
+  const auto& first = c.runs[0].spec.scene;
+  EXPECT_EQ(first.nu, 0.3);
+  EXPECT_EQ(first.dt, 0.01);
+  EXPECT_EQ(first.restitution, 0.9);
+  EXPECT_EQ(first.friction, engine::FrictionRule::capped);
+  EXPECT_EQ(c.runs[1].spec.scene.friction, engine::FrictionRule::sign);
+  EXPECT_EQ(c.runs[2].spec.scene.restitution, 1.0);
+  EXPECT_EQ(c.runs[4].spec.scene.dt, 0.02);
+  EXPECT_EQ(c.runs[8].spec.scene.nu, 0.5);
+  // e = 1 is the default and stays out of the identity: the same run as without the axis.
+  const Campaign plain = parse(R"(
+[campaign]
+seed = 3
+[scene]
+box = 30
+dt = 0.01
+friction = "capped"
+sample_interval = 20
+[grid]
+nu = [0.3]
+)");
+  ASSERT_EQ(plain.runs.size(), 1u);
+  EXPECT_EQ(plain.runs[0].id(), c.runs[2].id());
+}
+
 TEST(Suggestions, NearestNameCatchesTyposButNotUnrelatedWords) {
   const std::vector<std::string> keys = {"box", "dt", "gamma_dot", "warmup_strain", "warmup_time"};
   EXPECT_EQ(nearest_name("boxx", keys), "box");

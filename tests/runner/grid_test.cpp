@@ -27,7 +27,7 @@ Condition condition(const std::string& key, std::vector<double> values,
                     std::optional<double> minimum = std::nullopt) {
   Condition c;
   c.key = key;
-  c.values = std::move(values);
+  c.values.assign(values.begin(), values.end());
   c.minimum = minimum;
   return c;
 }
@@ -97,6 +97,57 @@ TEST(GridExpansion, OverridesApplyInFileOrderAndOneFormReplacesTheOther) {
   EXPECT_NE(points[0].settings.find("warmup_strain"), nullptr);
   // The size of the plan before it is made: points × the most replicas an override asks for.
   EXPECT_EQ(grid_runs(block, 2, overrides), 12.0);
+}
+
+TEST(GridExpansion, AnyIdentityParameterIsAnAxisAfterTheTorqueAndAWhereKey) {
+  // restitution before friction (the registry's order), both inside ν, whatever the block says.
+  Axis friction{"friction", {2, "grid.friction"}, {}};
+  friction.values = {{std::string("capped"), {2, "grid.friction"}},
+                     {std::string("sign"), {2, "grid.friction"}}};
+  const GridBlock block =
+      block_of("g", {friction, axis("restitution", {0.9, 1.0}), axis("nu", {0.3, 0.7})});
+  Settings scene;
+  scene.set_real("warmup_time", 50.0, {4, "scene.warmup_time"});
+  Override damped;
+  damped.index = 1;
+  damped.where.push_back(condition("restitution", {0.9}));
+  Condition sign;
+  sign.key = "friction";
+  sign.values = {std::string("sign")};
+  damped.where.push_back(sign);
+  damped.set.set_real("box", 60.0, {12, "override[1].set.box"});
+  Override by_dt;  // dt is no axis here: the point has [scene]'s value, else the default
+  by_dt.index = 2;
+  by_dt.where.push_back(condition("dt", {0.01}));
+  by_dt.set.set_real("overlap_limit", 0.2, {14, "override[2].set.overlap_limit"});
+  std::vector<Override> overrides{damped, by_dt};
+  const auto points = expand({block}, scene, overrides);
+  ASSERT_EQ(points.size(), 8u);
+  EXPECT_EQ(points[0].point.other_axes, (std::vector<std::string>{"restitution", "friction"}));
+  EXPECT_EQ(std::get<double>(points[0].point.value("restitution")), 0.9);
+  EXPECT_EQ(std::get<std::string>(points[0].point.value("friction")), "capped");
+  EXPECT_EQ(std::get<std::string>(points[1].point.value("friction")), "sign");
+  EXPECT_EQ(std::get<double>(points[2].point.value("restitution")), 1.0);
+  EXPECT_EQ(points[3].point.nu, 0.3);
+  EXPECT_EQ(points[4].point.nu, 0.7);
+  EXPECT_EQ(std::get<double>(points[1].settings.find("restitution")->value), 0.9);
+  EXPECT_EQ(points[1].settings.find("restitution")->origin.key, "grid.restitution");
+  EXPECT_EQ(points[1].point.describe(),
+            "nu = 0.3, mu = 0.3, gamma_dot = 0.001, tau = 0, restitution = 0.9, friction = 'sign'");
+  EXPECT_EQ(overrides[0].matched, 2u);  // e = 0.9 with the sign rule, at both ν
+  EXPECT_EQ(points[1].overrides, (std::vector<std::size_t>{1, 2}));
+  EXPECT_EQ(overrides[1].matched, 8u);
+  EXPECT_EQ(std::get<double>(points[0].point.value("warmup_time")), 50.0);
+  EXPECT_TRUE(std::holds_alternative<std::monostate>(points[0].point.value("velocity_noise")));
+  EXPECT_EQ(grid_runs(block, 1, overrides), 8.0);
+
+  // An axis in one form replaces [scene]'s other form.
+  const GridBlock strains = block_of("s", {axis("nu", {0.3}), axis("warmup_strain", {1, 3})});
+  std::vector<Override> none;
+  const auto warm = expand({strains}, scene, none);
+  ASSERT_EQ(warm.size(), 2u);
+  EXPECT_EQ(warm[1].settings.find("warmup_time"), nullptr);
+  EXPECT_EQ(std::get<double>(warm[1].settings.find("warmup_strain")->value), 3.0);
 }
 
 TEST(GridExpansion, AnInvalidBlockOrOverrideIsLeftOut) {

@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
 
 #include "support/campaigns.hpp"
 
@@ -32,6 +35,29 @@ TEST(ShippedCampaigns, EveryFileParsesAndValidates) {
     }
   }
   EXPECT_GE(files, 3u);
+}
+
+// Every scene parameter became a grid axis and a where key; the shipped campaigns' runs kept
+// their ids and their order (the ids as the build before that change listed them).
+TEST(ShippedCampaigns, RunsKeepTheirIdsAndOrder) {
+  std::ifstream in(SPINSHEAR_CAMPAIGN_IDS);
+  ASSERT_TRUE(in) << SPINSHEAR_CAMPAIGN_IDS;
+  std::map<std::string, std::vector<std::string>> expected;
+  for (std::string line; std::getline(in, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream fields(line);
+    std::string file, id;
+    fields >> file >> id;
+    expected[file].push_back(id);
+  }
+  ASSERT_GE(expected.size(), 8u);
+  for (const auto& [file, ids] : expected) {
+    SCOPED_TRACE(file);
+    const Campaign c = load_campaign(kCampaigns / file);
+    std::vector<std::string> now;
+    for (const auto& run : c.runs) now.push_back(run.id());
+    EXPECT_EQ(now, ids);
+  }
 }
 
 TEST(ShippedCampaigns, DemoIsAboutEightSmallRuns) {

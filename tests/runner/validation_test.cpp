@@ -166,6 +166,65 @@ TEST(CampaignErrors, BothTorqueFormsAtOnce) {
   EXPECT_TRUE(contains(error_about(errors_of(in_scene), "scene.tau_scaled").message, "not both"));
 }
 
+TEST(CampaignErrors, AnyAxisIsCheckedLikeTheFirstAxes) {
+  {  // out of range: the line of the value and the grid point with the block's other axes
+    const std::string text = campaign("", "nu = [0.3]\nrestitution = [0.9,\n  1.5]\n");
+    const Diagnostic d = error_about(errors_of(text), "grid.restitution");
+    expect_located(d, text, "1.5]");
+    EXPECT_TRUE(contains(d.message, "restitution must be in (0, 1], got 1.5")) << d.message;
+    EXPECT_TRUE(contains(d.message,
+                         "(grid point nu = 0.3, mu = 0.3, gamma_dot = 0.001, tau = 0, "
+                         "restitution = 1.5 of grid 'grid')"))
+        << d.message;
+  }
+  {  // the parameter's own type and choices
+    const std::string text =
+        campaign("",
+                 "nu = [0.3]\nfriction = [\"capped\", 2]\nsample_interval = [20, 2.5]\n"
+                 "gr_interval = { from = 1, to = 5, count = 3 }\n");
+    const auto errors = errors_of(text);
+    EXPECT_TRUE(
+        contains(error_about(errors, "grid.friction").message, "expected a string (friction rule"));
+    EXPECT_TRUE(
+        contains(error_about(errors, "grid.sample_interval").message, "expected an integer"));
+    EXPECT_TRUE(contains(error_about(errors, "grid.gr_interval").message,
+                         "give gr_interval as a list of integers"));
+    const std::string choice = campaign("", "nu = [0.3]\nfriction = [\"capped\", \"sine\"]\n");
+    const Diagnostic d = error_about(errors_of(choice), "grid.friction");
+    EXPECT_TRUE(contains(d.message, "'capped' or 'sign'")) << d.message;
+    EXPECT_TRUE(contains(d.message, "friction = 'sine' of grid 'grid'")) << d.message;
+  }
+  {  // one form of a window per block, as for the torque
+    const std::string text =
+        campaign("", "nu = [0.3]\nwarmup_strain = [1, 2]\nwarmup_time = [10]\n");
+    const Diagnostic d = error_about(errors_of(text), "grid.warmup_time");
+    EXPECT_TRUE(contains(d.message, "as warmup_strain or as warmup_time, not both")) << d.message;
+  }
+  {  // a window's length is not identity: not an axis; an unknown key lists the axes
+    const std::string text = campaign("", "nu = [0.3]\nmeasure_strain = [1, 2]\nrestitutio = 1\n");
+    const auto errors = errors_of(text);
+    EXPECT_TRUE(contains(error_about(errors, "grid.measure_strain").message,
+                         "is not part of a run's identity"));
+    const Diagnostic typo = error_about(errors, "grid.restitutio");
+    EXPECT_TRUE(contains(typo.message, "did you mean 'restitution'?")) << typo.message;
+    EXPECT_TRUE(contains(typo.message,
+                         "allowed: nu, mu, gamma_dot, tau, tau_scaled, box, dt, "
+                         "restitution, friction"))
+        << typo.message;
+  }
+  {  // a where key of every axis, with its values and the grid's values when nothing matches
+    const std::string text = campaign("", "nu = [0.3]\nrestitution = [0.8, 1]\n",
+                                      "[[override]]\nwhere = { restitution = 0.9 }\n"
+                                      "set = { box = 40 }\n[[override]]\n"
+                                      "where = { friction = 1 }\nset = { box = 40 }\n");
+    const auto errors = errors_of(text);
+    const Diagnostic none = error_about(errors, "override[1].where");
+    EXPECT_TRUE(contains(none.message, "restitution in the grid: 0.8, 1")) << none.message;
+    EXPECT_TRUE(
+        contains(error_about(errors, "override[2].where.friction").message, "expected a string"));
+  }
+}
+
 TEST(CampaignErrors, BothWindowFormsAtOnce) {
   const std::string text = campaign("measure_strain = 2\nmeasure_time = 100\n", kGrid);
   const Diagnostic d = error_about(errors_of(text), "scene.measure_time");

@@ -44,8 +44,11 @@ struct Campaign {
   std::uint64_t seed = 0;
   std::uint64_t replicas = 1;
   std::vector<std::string> grids;  ///< names of the grid blocks, in file order
-  /// Unique by id, ordered by grid block, then ν, μ, γ̇, τ̃, replica (not by the file's axis
-  /// order, so reordering the file changes neither the runs nor their order).
+  /// The grid axes beyond ν, μ, γ̇ and the torque that a block has (restitution, dt, ...), in
+  /// the registry's order.
+  std::vector<std::string> other_axes;
+  /// Unique by id, ordered by grid block, then ν, μ, γ̇, τ̃, the other axes, replica (not by the
+  /// file's axis order, so reordering the file changes neither the runs nor their order).
   std::vector<PlannedRun> runs;
   std::vector<std::string> warnings;  ///< e.g. dense ν, duplicate grid points
 

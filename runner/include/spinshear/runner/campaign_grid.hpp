@@ -39,12 +39,17 @@ struct Settings {
 /// `top` over `base`: one form of a window or of the torque replaces the other form.
 void merge(Settings& base, const Settings& top);
 
-/// The keys that may be grid axes, in the order of the expansion.
+/// The keys that may be grid axes and `where` keys, in the order of the expansion: every
+/// identity parameter of the registry that a campaign may set and that takes a number or a name
+/// (not a file, not a record flag), ν, μ, γ̇ and the torque first, then the registry's order.
 const std::vector<std::string>& axes();
 bool is_axis(const std::string& key);
+/// ν, μ, γ̇, τ̃, τ̃/γ̇²: the coordinates of every grid point (the registry's `axis`), which an
+/// override may not set.
+bool is_point_coordinate(const std::string& key);
 
 struct AxisValue {
-  double value = 0;
+  schema::ParameterValue value;
   Origin origin;
 };
 
@@ -67,7 +72,7 @@ struct GridBlock {
 struct Condition {
   std::string key;  ///< an axis or "grid"
   Origin origin;
-  std::vector<double> values;  ///< any of
+  std::vector<schema::ParameterValue> values;  ///< any of
   std::optional<double> minimum, maximum;
   std::vector<std::string> grids;
 };
@@ -82,12 +87,19 @@ struct Override {
   std::size_t matched = 0;  ///< grid points it applied to (counted by expand_grid)
 };
 
-/// The axis values of one grid point, as conditions see them.
+/// The axis values of one grid point, as conditions see them (before any override).
 struct Point {
   double nu = 0, mu = 0, gamma_dot = 0, tau = 0, tau_scaled = 0;
   schema::TorqueForm form = schema::TorqueForm::tau;
-  double value(const std::string& key) const;
-  /// "nu = 0.3, mu = 0.5, gamma_dot = 0.01, tau = 0".
+  /// Every other axis key: the block's axis value, else [scene]'s, else the registry's default
+  /// (absent when there is none, e.g. a velocity noise that follows γ̇).
+  std::map<std::string, schema::ParameterValue, std::less<>> values;
+  /// The block's axes beyond ν, μ, γ̇ and the torque, in the order of the expansion.
+  std::vector<std::string> other_axes;
+  /// The value of an axis key; monostate when the point has none.
+  schema::ParameterValue value(const std::string& key) const;
+  /// "nu = 0.3, mu = 0.5, gamma_dot = 0.01, tau = 0" and the block's other axes
+  /// (", restitution = 0.9").
   std::string describe() const;
 };
 
@@ -110,7 +122,8 @@ double grid_runs(const GridBlock& block, std::uint64_t replicas,
                  const std::vector<Override>& overrides);
 
 /// Every point of every valid block: each axis from the block, else [scene]'s value, else the
-/// registry's default, combined in the order ν, μ, γ̇, τ̃ (not the file's), with the valid
+/// registry's default, combined in the order ν, μ, γ̇, τ̃, then the block's other axes in the
+/// registry's order (not the file's), with the valid
 /// overrides that match merged in file order. Counts each override's matches. `scene_line` is
 /// the line of [scene], the origin of defaults.
 void expand_grid(const std::vector<GridBlock>& blocks, const Settings& scene,
