@@ -343,6 +343,19 @@ Campaign load_campaign(const std::vector<std::filesystem::path>& files,
       r.restitution = columns.real(runs, "restitution");
       r.replica = columns.count(runs, "replica");
       r.friction_rule = columns.text(runs, "friction_rule");
+      for (const schema::Parameter* p : schema::state_parameters()) {
+        switch (p->column_type) {
+          case schema::ColumnType::real:
+            r.state[p->column] = columns.real(runs, p->column);
+            break;
+          case schema::ColumnType::integer:
+            r.state[p->column] = columns.count(runs, p->column);
+            break;
+          case schema::ColumnType::text:
+            r.state[p->column] = columns.text(runs, p->column);
+            break;
+        }
+      }
       r.status = schema::parse_run_status(columns.text(runs, "status"), file, r.run_id);
       r.record_collisions = columns.flag(runs, "record_collisions");
       r.record_gr = columns.flag(runs, "record_gr");

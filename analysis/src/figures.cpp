@@ -81,13 +81,52 @@ double Table::number(std::size_t row, std::string_view column) const {
 // ---------------------------------------------------------------------------------------------
 // Study
 
-const SeriesAnalysis* Study::find(double nu, double mu, double restitution) const {
-  for (const SeriesAnalysis& a : analyses)
-    if (matches(a.nu_requested, nu, options.match.nu_tolerance) &&
-        matches(a.mu, mu, options.match.mu_tolerance) && matches(a.restitution, restitution, 1e-9))
-      return &a;
-  return nullptr;
+const Cell& Table::cell(std::size_t row, std::string_view column) const {
+  return rows_.at(row).at(index(column));
 }
+
+std::vector<const SeriesAnalysis*> Study::series_with(const State& wanted) const {
+  std::vector<const SeriesAnalysis*> found;
+  for (const SeriesAnalysis& a : analyses) {
+    const bool all = std::all_of(wanted.begin(), wanted.end(), [&](const auto& entry) {
+      const auto& [column, value] = entry;
+      const auto it = a.state.find(column);
+      if (it == a.state.end()) return false;
+      const auto* x = std::get_if<double>(&value);
+      const auto* y = std::get_if<double>(&it->second);
+      if (x && y) {
+        const double tolerance = column == "nu_requested" ? options.match.nu_tolerance
+                                 : column == "mu"         ? options.match.mu_tolerance
+                                                          : 1e-9 * std::max(1.0, std::abs(*x));
+        return matches(*y, *x, tolerance);
+      }
+      return value == it->second;
+    });
+    if (all) found.push_back(&a);
+  }
+  return found;
+}
+
+namespace {
+// The columns beyond ν and μ that tell the study's series apart, and e when damped.
+std::vector<std::string> named_columns(const std::vector<SeriesAnalysis>& analyses) {
+  std::vector<std::string> named;
+  for (const schema::Parameter* p : schema::state_parameters()) {
+    const std::string& column = p->column;
+    if (column == "nu_requested" || column == "mu" || is_abscissa(column)) continue;
+    bool differs = false, damped = false;
+    for (const SeriesAnalysis& a : analyses) {
+      const auto it = a.state.find(column);
+      const auto first = analyses.front().state.find(column);
+      if (it == a.state.end() || first == analyses.front().state.end()) continue;
+      differs = differs || it->second != first->second;
+      damped = damped || (column == "restitution" && it->second != schema::ParameterValue(1.0));
+    }
+    if (differs || damped) named.push_back(column);
+  }
+  return named;
+}
+}  // namespace
 
 Study make_study(const Campaign& campaign, const FigureOptions& options) {
   Study s;
@@ -119,6 +158,8 @@ Study make_study(const Campaign& campaign, const FigureOptions& options) {
   s.points = group_replicas(s.selected_runs);
   s.series = group_series(s.points, options.match);
   for (const Series& series : s.series) s.analyses.push_back(analyse_series(series));
+  s.named = named_columns(s.analyses);
+  for (SeriesAnalysis& a : s.analyses) a.named = s.named;
   return s;
 }
 
@@ -133,7 +174,10 @@ Table runs_table(const Study& study) {
   t.column("gamma_dot", "1/t", "shear rate");
   t.column("tau", "1/t^2", "external torque tau~");
   t.column("tau_scaled", "1", "tau~ / gamma_dot^2");
-  t.column("box", "a", "box side L");
+  // Every other parameter of the run's state (the registry's), and its windows.
+  for (const schema::Parameter* p : schema::state_parameters()) state_column(t, p->column);
+  t.column("warmup_steps", "steps", "warm-up before the window");
+  t.column("measure_steps", "steps", "the measurement window");
   t.column("replica", "1", "replica number");
   t.column("N", "1", "particles");
   t.column_with_error("r", "1", "spin mismatch r = R / gamma_dot");
@@ -162,7 +206,19 @@ Table runs_table(const Study& study) {
   t.column("converged", "1", "1 when every block average reached its plateau");
   t.column("max_overlap", "a", "largest overlap at any sample");
   t.column("profile_deviation", "1", "rms (v_x(y) - affine) / (gamma_dot L / 2)");
-  for (const RunRecord& r : study.selected_runs) {
+  // In the grid's order: ν, μ, γ̇, τ̃, the other state parameters, the replica.
+  std::vector<const RunRecord*> runs;
+  for (const RunRecord& r : study.selected_runs) runs.push_back(&r);
+  std::stable_sort(runs.begin(), runs.end(), [](const RunRecord* a, const RunRecord* b) {
+    const auto x = std::make_tuple(a->nu_requested, a->mu, a->gamma_dot, a->tau);
+    const auto y = std::make_tuple(b->nu_requested, b->mu, b->gamma_dot, b->tau);
+    if (x != y) return x < y;
+    if (state_before(a->state, b->state)) return true;
+    if (state_before(b->state, a->state)) return false;
+    return a->replica < b->replica;
+  });
+  for (const RunRecord* run : runs) {
+    const RunRecord& r = *run;
     t.row()
         .set("run_id", r.run_id)
         .set("file", r.file.string())
@@ -172,7 +228,8 @@ Table runs_table(const Study& study) {
         .set("gamma_dot", r.gamma_dot)
         .set("tau", r.tau)
         .set("tau_scaled", r.tau_scaled)
-        .set("box", r.box)
+        .set("warmup_steps", static_cast<std::int64_t>(r.warmup_steps))
+        .set("measure_steps", static_cast<std::int64_t>(r.measure_steps))
         .set("replica", static_cast<std::int64_t>(r.replica))
         .set("N", static_cast<std::int64_t>(r.particles))
         .set("r", r.bagnold("R"))
@@ -196,7 +253,7 @@ Table runs_table(const Study& study) {
         .set("g0", r.raw("g0"))
         .set("max_overlap", r.max_overlap)
         .set("profile_deviation", r.profile_deviation);
-    if (t.has_column("restitution")) t.set("restitution", r.restitution);
+    key_cells(t, r.nu_requested, r.nu, r.mu, r.state);
     if (r.g0_pair_distribution)
       t.set("g0_gr", Estimate{r.g0_pair_distribution->g0, r.g0_pair_distribution->g0_error});
     if (r.collisions) {

@@ -14,11 +14,22 @@ bool same(double a, double b) {
   return std::abs(a - b) <= 1e-9 * std::max({1.0, std::abs(a), std::abs(b)});
 }
 
-bool same_point(const RunPoint& p, const RunRecord& r) {
-  return same(p.nu_requested, r.nu_requested) && same(p.mu, r.mu) &&
-         same(p.gamma_dot, r.gamma_dot) && same(p.tau, r.tau) && same(p.box, r.box) &&
-         same(p.dt, r.dt) && same(p.restitution, r.restitution) &&
-         p.friction_rule == r.friction_rule;
+bool same_value(const schema::ParameterValue& a, const schema::ParameterValue& b) {
+  const auto* x = std::get_if<double>(&a);
+  const auto* y = std::get_if<double>(&b);
+  if (x && y) return same(*x, *y);
+  return a == b;
+}
+
+// Every column of `a` but those `skip` names has the same value in `b`.
+template <class Skip>
+bool same_state(const State& a, const State& b, Skip skip) {
+  for (const auto& [column, value] : a) {
+    if (skip(column)) continue;
+    const auto it = b.find(column);
+    if (it == b.end() || !same_value(value, it->second)) return false;
+  }
+  return true;
 }
 
 template <class Get>
@@ -81,6 +92,26 @@ std::vector<std::string> Series::run_ids() const {
   return ids;
 }
 
+bool state_before(const State& a, const State& b) {
+  static const std::vector<std::string> order = [] {
+    std::vector<std::string> columns, last;
+    for (const schema::Parameter* p : schema::state_parameters())
+      (is_abscissa(p->column) ? last : columns).push_back(p->column);
+    columns.insert(columns.end(), last.begin(), last.end());
+    return columns;
+  }();
+  for (const auto& column : order) {
+    const auto x = a.find(column), y = b.find(column);
+    if (x == a.end() || y == b.end() || same_value(x->second, y->second)) continue;
+    return x->second < y->second;
+  }
+  return false;
+}
+
+bool is_abscissa(std::string_view column) {
+  return column == "gamma_dot" || column == "tau";
+}
+
 bool matches(double value, double wanted, double tolerance) {
   return std::abs(value - wanted) <= tolerance;
 }
@@ -88,8 +119,9 @@ bool matches(double value, double wanted, double tolerance) {
 std::vector<RunPoint> group_replicas(const std::vector<RunRecord>& runs) {
   std::vector<RunPoint> points;
   for (const RunRecord& r : runs) {
-    auto it = std::find_if(points.begin(), points.end(),
-                           [&](const RunPoint& p) { return same_point(p, r); });
+    auto it = std::find_if(points.begin(), points.end(), [&](const RunPoint& p) {
+      return same_state(p.state, r.state, [](const std::string&) { return false; });
+    });
     if (it == points.end()) {
       RunPoint p;
       p.nu_requested = r.nu_requested;
@@ -101,6 +133,7 @@ std::vector<RunPoint> group_replicas(const std::vector<RunRecord>& runs) {
       p.dt = r.dt;
       p.restitution = r.restitution;
       p.friction_rule = r.friction_rule;
+      p.state = r.state;
       points.push_back(p);
       it = points.end() - 1;
     }
@@ -111,30 +144,32 @@ std::vector<RunPoint> group_replicas(const std::vector<RunRecord>& runs) {
     for (const RunRecord* r : p.runs) nu += r->nu;
     p.nu = nu / static_cast<double>(p.runs.size());
   }
-  std::sort(points.begin(), points.end(), [](const RunPoint& a, const RunPoint& b) {
-    return std::tie(a.nu_requested, a.mu, a.restitution, a.gamma_dot, a.tau, a.box) <
-           std::tie(b.nu_requested, b.mu, b.restitution, b.gamma_dot, b.tau, b.box);
-  });
+  std::sort(points.begin(), points.end(),
+            [](const RunPoint& a, const RunPoint& b) { return state_before(a.state, b.state); });
   return points;
 }
 
 std::vector<Series> group_series(const std::vector<RunPoint>& points, const MatchOptions& options) {
   std::vector<Series> series;
   for (const RunPoint& p : points) {
+    auto key = [](const std::string& column) {
+      return is_abscissa(column) || column == "nu_requested" || column == "mu";
+    };
     auto it = std::find_if(series.begin(), series.end(), [&](const Series& s) {
       return matches(p.nu_requested, s.nu_requested, options.nu_tolerance) &&
-             matches(p.mu, s.mu, options.mu_tolerance) && same(p.restitution, s.restitution);
+             matches(p.mu, s.mu, options.mu_tolerance) && same_state(s.state, p.state, key);
     });
     if (it == series.end()) {
-      series.push_back(Series{p.nu_requested, p.mu, p.restitution, {}});
+      Series s{p.nu_requested, p.mu, p.restitution, p.state, {}};
+      for (auto c = s.state.begin(); c != s.state.end();)
+        c = is_abscissa(c->first) ? s.state.erase(c) : std::next(c);
+      series.push_back(std::move(s));
       it = series.end() - 1;
     }
     it->points.push_back(&p);
   }
-  std::sort(series.begin(), series.end(), [](const Series& a, const Series& b) {
-    return std::tie(a.nu_requested, a.mu, a.restitution) <
-           std::tie(b.nu_requested, b.mu, b.restitution);
-  });
+  std::sort(series.begin(), series.end(),
+            [](const Series& a, const Series& b) { return state_before(a.state, b.state); });
   return series;
 }
 

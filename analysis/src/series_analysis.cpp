@@ -87,6 +87,7 @@ SeriesAnalysis analyse_series(const Series& series) {
   a.nu_requested = series.nu_requested;
   a.mu = series.mu;
   a.restitution = series.restitution;
+  a.state = series.state;
   a.points = series.points;
   double nu = 0.0;
   for (const RunPoint* p : series.points) {
@@ -164,6 +165,32 @@ SeriesAnalysis analyse_series(const Series& series) {
     attempt("sigma~_- fit", [&] { a.sigma_minus = fit_sigma_minus_vs_mismatch(minus); });
   }
   return a;
+}
+
+std::string state_value_text(const schema::ParameterValue& value) {
+  if (const auto* x = std::get_if<double>(&value)) return schema::significant(*x, 6);
+  if (const auto* n = std::get_if<std::uint64_t>(&value)) return std::to_string(*n);
+  if (const auto* t = std::get_if<std::string>(&value)) return *t;
+  return schema::to_text(value);
+}
+
+std::string series_name(const SeriesAnalysis& a, bool picture) {
+  std::string text = std::string(picture ? "ν = " : "nu = ") +
+                     schema::significant(a.nu_requested, 6) + (picture ? ", μ = " : ", mu = ") +
+                     schema::significant(a.mu, 6);
+  for (const auto& column : a.named) {
+    const auto it = a.state.find(column);
+    const schema::Parameter* p = nullptr;
+    for (const schema::Parameter* q : schema::state_parameters())
+      if (q->column == column) p = q;
+    if (p == nullptr || it == a.state.end()) continue;
+    std::string name = schema::symbol_of(*p);
+    const bool ascii = std::all_of(name.begin(), name.end(),
+                                   [](char c) { return static_cast<unsigned char>(c) < 0x80; });
+    if (!picture && !ascii) name = p->name;
+    text += ", " + name + " = " + state_value_text(it->second);
+  }
+  return text;
 }
 
 }  // namespace spinshear::analysis

@@ -53,9 +53,20 @@ json number(double x) {
 
 json series_json(const analysis::SeriesAnalysis& a) {
   json j;
+  j["name"] = analysis::series_name(a, false);
+  // Every state parameter of the series by its runs column (box, dt, restitution, ...).
+  for (const auto& [column, value] : a.state) {
+    if (const auto* x = std::get_if<double>(&value))
+      j[column] = number(*x);
+    else if (const auto* n = std::get_if<std::uint64_t>(&value))
+      j[column] = *n;
+    else if (const auto* t = std::get_if<std::string>(&value))
+      j[column] = *t;
+  }
   j["nu_requested"] = a.nu_requested;
   j["nu"] = number(a.nu);
   j["mu"] = a.mu;
+  j["named"] = a.named;
   j["points"] = a.points.size();
   j["sheared_points"] = a.sheared.size();
   j["run_ids"] = a.run_ids();
@@ -131,8 +142,8 @@ std::string padded(const std::string& text, std::size_t width) {
 }
 
 void print_series(std::ostream& out, const analysis::SeriesAnalysis& a) {
-  out << fmt::format("nu = {:g}, mu = {:g}  ({} point(s), {} sheared, {} run(s)", a.nu_requested,
-                     a.mu, a.points.size(), a.sheared.size(), a.run_ids().size());
+  out << fmt::format("{}  ({} point(s), {} sheared, {} run(s)", analysis::series_name(a, false),
+                     a.points.size(), a.sheared.size(), a.run_ids().size());
   if (std::isfinite(a.r_min()))
     out << fmt::format(", r from {:.3g} to {:.3g}", a.r_min(), a.r_max());
   out << ")\n";
@@ -218,7 +229,7 @@ void run_fit(const FitOptions& o) {
   }
   std::cout << "spinshear fit: " << campaign.runs.size() << " complete run(s) in "
             << campaign.files.size() << " file(s), " << study.analyses.size()
-            << " (nu, mu) series; values ± one standard error, stresses in m gamma_dot^2\n";
+            << " series; values ± one standard error, stresses in m gamma_dot^2\n";
   for (const auto& a : study.analyses) {
     std::cout << "\n";
     print_series(std::cout, a);

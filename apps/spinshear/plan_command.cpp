@@ -98,6 +98,21 @@ nlohmann::json plan_json(const runner::Campaign& c, const planning::CostModel& c
          {"overrides", run.overrides},
          {"particle_steps", run.particle_steps()},
          {"estimated_seconds", cost.seconds(run)}});
+    // Every other parameter the registry stores (restitution, ...), by its JSON key.
+    nlohmann::json& j = runs.back();
+    for (const schema::Parameter& parameter : schema::parameters()) {
+      const std::string& key = parameter.json_key;
+      if (key.empty() || !parameter.stored || j.contains(key)) continue;
+      const schema::ParameterValue v = parameter.stored(run.spec);
+      if (const auto* x = std::get_if<double>(&v))
+        j[key] = std::isfinite(*x) ? nlohmann::json(*x) : nlohmann::json(nullptr);
+      else if (const auto* n = std::get_if<std::uint64_t>(&v))
+        j[key] = *n;
+      else if (const auto* b = std::get_if<bool>(&v))
+        j[key] = *b;
+      else if (const auto* t = std::get_if<std::string>(&v))
+        j[key] = *t;
+    }
   }
   out["runs"] = std::move(runs);
   nlohmann::json grids = nlohmann::json::array();
@@ -156,10 +171,14 @@ void print_plan(std::ostream& out, const runner::Campaign& c, const planning::Co
       << c.seed << ", " << c.replicas << (c.replicas == 1 ? " replica" : " replicas") << "\n";
   if (!c.description.empty()) out << "  " << c.description << "\n";
   if (!summary) {
+    // The parameters that vary in the campaign beyond the fixed columns (e, dt, ...), at the end.
+    const auto varying = runner::varying_parameters(c);
+    std::string extra;
+    for (const auto* p : varying) extra += fmt::format(" {:>11}", p->name);
     out << fmt::format(
-        "\n{:<16} {:<16} {:>3} {:>6} {:>5} {:>9} {:>11} {:>9} {:>6} {:>7} {:>10} {:>10} {:>10}\n",
+        "\n{:<16} {:<16} {:>3} {:>6} {:>5} {:>9} {:>11} {:>9} {:>6} {:>7} {:>10} {:>10} {:>10}{}\n",
         "id", "grid", "rep", "nu", "mu", "gamma_dot", "tau", "tau/gd^2", "L", "N", "steps",
-        "part-steps", "est. cost");
+        "part-steps", "est. cost", extra);
     for (const auto& run : c.runs) {
       const auto& s = run.spec.scene;
       const double ts = run.spec.tau_scaled();
@@ -167,10 +186,12 @@ void print_plan(std::ostream& out, const runner::Campaign& c, const planning::Co
       // Widths on numbers are right-aligned explicitly: fmt 9 pads inf and nan on the right.
       out << fmt::format(
           "{:<16} {:<16.16} {:>3} {:>6.4g} {:>5.3g} {:>9.3g} {:>11.4g} {:>9} {:>6.4g} {:>7} {:>10} "
-          "{:>10.3g} {:>10}\n",
+          "{:>10.3g} {:>10}",
           run.id(), run.grid, run.spec.replica, s.nu, s.mu, s.gamma_dot, s.tau, scaled, s.box,
           run.particle_count(), run.steps(), run.particle_steps(),
           schema::duration_text(cost.seconds(run)));
+      for (const auto* p : varying) out << fmt::format(" {:>11}", runner::value_text(*p, run.spec));
+      out << "\n";
     }
   }
   out << "\n";

@@ -143,7 +143,8 @@ int run_locally(const RunOptions& o, const runner::Campaign& campaign,
               << dir.root().string() << ": " << before.line(total) << "\n";
     for (std::size_t i = 0; i < total; ++i)
       std::cout << campaign.runs[i].id() << "  " << what_would_happen(statuses[i], o.skip_failed)
-                << "  (" << runner::describe(campaign.runs[i]) << ")\n";
+                << "  (" << runner::describe(campaign.runs[i], runner::varying_parameters(campaign))
+                << ")\n";
     std::cout << "would run " << to_run << (to_run == 1 ? " run" : " runs") << ", " << jobs
               << " at a time, each as: spinshear run-one " << runner::shell_quote(o.file)
               << " --dir " << runner::shell_quote(dir.root().string()) << " --run ID\n";
@@ -190,13 +191,14 @@ int run_locally(const RunOptions& o, const runner::Campaign& campaign,
   runner::StopOnSignals signals;
   options.stop_requested = [] { return runner::StopOnSignals::requested(); };
   const bool quiet = o.quiet;
-  options.on_event = [quiet](const runner::LocalEvent& e) {
+  const auto varying = runner::varying_parameters(campaign);
+  options.on_event = [quiet, &varying](const runner::LocalEvent& e) {
     using Kind = runner::LocalEvent::Kind;
     const std::string id = e.run->id();
     switch (e.kind) {
       case Kind::started:
         if (quiet) return;
-        std::cerr << "run " << id << " (" << runner::describe(*e.run) << "): "
+        std::cerr << "run " << id << " (" << runner::describe(*e.run, varying) << "): "
                   << (e.from_step > 0 ? "resuming from step " + std::to_string(e.from_step) +
                                             " (strain " + strain_text(*e.run, e.from_step) + ")"
                                       : std::string("started"))
@@ -207,7 +209,7 @@ int run_locally(const RunOptions& o, const runner::Campaign& campaign,
         std::cerr << "run " << id << ": complete in " << schema::duration_text(e.seconds) << "\n";
         return;
       case Kind::failed:
-        std::cerr << "run " << id << " (" << runner::describe(*e.run) << "): FAILED after "
+        std::cerr << "run " << id << " (" << runner::describe(*e.run, varying) << "): FAILED after "
                   << schema::duration_text(e.seconds) << ": " << e.message << "\n";
         return;
       case Kind::interrupted:
@@ -222,7 +224,7 @@ int run_locally(const RunOptions& o, const runner::Campaign& campaign,
         std::cerr << "run " << id << ": completed by another process\n";
         return;
       case Kind::failed_elsewhere:
-        std::cerr << "run " << id << " (" << runner::describe(*e.run)
+        std::cerr << "run " << id << " (" << runner::describe(*e.run, varying)
                   << "): FAILED in another process: " << e.message << "\n";
         return;
     }

@@ -70,7 +70,8 @@ void run_run_one(const RunOneOptions& o) {
   const double strain_per_step = planned->spec.scene.gamma_dot * planned->spec.scene.dt;
   if (!o.quiet)
     std::cerr << "spinshear run-one: run " << id << " of campaign " << campaign.name << " ("
-              << runner::describe(*planned) << ") in " << dir.run_dir(id).string() << "\n";
+              << runner::describe(*planned, runner::varying_parameters(campaign)) << ") in "
+              << dir.run_dir(id).string() << "\n";
 
   // With --machine-progress the parent reads stdout; should it die, the run goes on (and the
   // lock keeps other runners off it) instead of ending on SIGPIPE.

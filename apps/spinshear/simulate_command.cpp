@@ -237,7 +237,7 @@ void run_simulate(SimulateOptions& o) {
     }
     std::cout << j.dump(2) << "\n";
   } else {
-    print_summary_table(std::cout, spec.scene, result.summary, facts);
+    print_summary_table(std::cout, spec, result.summary, facts);
     if (spec.target.active())
       std::cout << "\ntarget " << schema::target_text(spec.target.relative_error)
                 << (result.target_met.value_or(false) ? ": met" : ": not met, the cap was reached")

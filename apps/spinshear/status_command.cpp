@@ -89,6 +89,9 @@ void run_status(const StatusOptions& o) {
   std::set<std::string> known;
   if (campaign)
     for (auto& notice : runner::adopt_stored_runs(dir, *campaign)) notes.push_back(notice);
+  // The state parameters that vary in the campaign beyond ν, μ, γ̇, τ̃ and L (e, dt, ...).
+  const std::vector<const schema::Parameter*> varying =
+      campaign ? runner::varying_parameters(*campaign) : std::vector<const schema::Parameter*>{};
   if (campaign) {
     for (const auto& run : campaign->runs) {
       rows.push_back({&run, runner::inspect_run(dir, run), std::nullopt});
@@ -167,6 +170,7 @@ void run_status(const StatusOptions& o) {
         j["tau_scaled"] = std::isfinite(scaled) ? nlohmann::json(scaled) : nlohmann::json(nullptr);
         j["box"] = scene.box;
         j["replica"] = row.run->spec.replica;
+        for (const auto* p : varying) j[p->name] = runner::value_text(*p, row.run->spec);
       }
       if (row.task)
         j["scheduler"] = {
@@ -192,10 +196,12 @@ void run_status(const StatusOptions& o) {
     std::cout << "campaign folder " << dir.root().string() << "\n";
   for (const auto& note : notes) std::cout << "note: " << note << "\n";
   const bool with_scheduler = scheduler.any_submission;
+  std::string extra;
+  for (const auto* p : varying) extra += fmt::format("{:<11} ", p->name);
   std::cout << fmt::format(
-      "\n{:<16}  {:<7}  {:<19} {:>5}  {:<11}  {:>8}  {:>4}  {:<6} {:<5} {:<9} {:<8}  {}{}\n", "id",
-      "state", "steps", "done", "strain", "wall", "sess", "nu", "mu", "gamma_dot", "tau/gd^2",
-      with_scheduler ? "scheduler             " : "", "why");
+      "\n{:<16}  {:<7}  {:<19} {:>5}  {:<11}  {:>8}  {:>4}  {:<6} {:<5} {:<9} {:<8}  {}{}{}\n",
+      "id", "state", "steps", "done", "strain", "wall", "sess", "nu", "mu", "gamma_dot", "tau/gd^2",
+      extra, with_scheduler ? "scheduler             " : "", "why");
   for (const auto& row : rows) {
     const auto& s = row.status;
     const std::string steps = std::to_string(s.steps) + "/" + std::to_string(s.total_steps);
@@ -224,12 +230,14 @@ void run_status(const StatusOptions& o) {
       task += ' ';
     }
     const std::string wall_text = s.wall_seconds > 0 ? schema::duration_text(s.wall_seconds) : "-";
-    std::cout
-        << fmt::format(
-               "{:<16}  {:<7}  {:<19} {:>4.0f}%  {:<11}  {:>8}  {:>4}  {:<6} {:<5} {:<9} {:<8}  ",
-               s.id, runner::to_string(s.state), steps, fraction, strain, wall_text, s.sessions, nu,
-               mu, gamma_dot, tau)
-        << task << s.reason() << (row.run || !campaign ? "" : " (not in this campaign)") << "\n";
+    std::cout << fmt::format(
+        "{:<16}  {:<7}  {:<19} {:>4.0f}%  {:<11}  {:>8}  {:>4}  {:<6} {:<5} {:<9} {:<8}  ", s.id,
+        runner::to_string(s.state), steps, fraction, strain, wall_text, s.sessions, nu, mu,
+        gamma_dot, tau);
+    for (const auto* p : varying)
+      std::cout << fmt::format("{:<11} ", row.run ? runner::value_text(*p, row.run->spec) : "-");
+    std::cout << task << s.reason() << (row.run || !campaign ? "" : " (not in this campaign)")
+              << "\n";
   }
   std::cout << "\n"
             << rows.size() << (rows.size() == 1 ? " run: " : " runs: ") << done << " done, "

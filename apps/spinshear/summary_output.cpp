@@ -104,15 +104,24 @@ nlohmann::json summary_json(const schema::RunSpec& spec, const engine::Summary& 
   return j;
 }
 
-void print_summary_table(std::ostream& out, const engine::Scene& scene,
+void print_summary_table(std::ostream& out, const schema::RunSpec& spec,
                          const engine::Summary& summary, const RunFacts& facts) {
+  const engine::Scene& scene = spec.scene;
   out << fmt::format("N = {}, nu = {:.4f}, mu = {:g}, gamma_dot = {:g}, tau = {:g}",
                      scene.particle_count(), scene.realised_nu(), scene.mu, scene.gamma_dot,
                      scene.tau);
   if (scene.gamma_dot > 0)
     out << fmt::format(" (tau_scaled = tau/gamma_dot^2 = {:g})",
                        scene.tau / (scene.gamma_dot * scene.gamma_dot));
-  out << fmt::format(", L = {:g}, dt = {:g}\n", scene.box, scene.dt);
+  out << fmt::format(", L = {:g}, dt = {:g}", scene.box, scene.dt);
+  for (const schema::Parameter* p : schema::state_parameters()) {
+    if (p->axis || p->name == "box" || p->name == "dt" || !p->stored) continue;
+    const schema::ParameterValue v = p->stored(spec);
+    if (v == p->default_value) continue;
+    const auto* text = std::get_if<std::string>(&v);
+    out << ", " << p->name << " = " << (text ? *text : schema::to_text(v));
+  }
+  out << "\n";
   out << fmt::format("{} steps in {:.2f} s: {:.3g} particle-steps/s; {} samples\n\n", facts.steps,
                      facts.wall_seconds, facts.particle_steps_per_second, summary.samples);
   const bool bagnold = scene.gamma_dot > 0;

@@ -25,7 +25,9 @@ inline constexpr int kSummaryJsonSchemaVersion = 1;
 /// the observables.
 nlohmann::json summary_json(const schema::RunSpec& spec, const engine::Summary& summary,
                             const RunFacts& facts);
-void print_summary_table(std::ostream& out, const engine::Scene& scene,
+/// The header names ν, μ, γ̇, τ̃, L, Δt and every other state parameter of the registry that is not
+/// at its default (", restitution = 0.9").
+void print_summary_table(std::ostream& out, const schema::RunSpec& spec,
                          const engine::Summary& summary, const RunFacts& facts);
 
 }  // namespace spinshear::apps

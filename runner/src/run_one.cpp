@@ -42,7 +42,7 @@ void mark_failed(const fs::path& store_path, const std::string& id, const std::s
 
 }  // namespace
 
-std::string describe(const PlannedRun& run) {
+std::string describe(const PlannedRun& run, const std::vector<const schema::Parameter*>& also) {
   const auto& s = run.spec.scene;
   std::string text = "nu = " + significant(s.nu, 6) + ", mu = " + significant(s.mu, 6) +
                      ", gamma_dot = " + significant(s.gamma_dot, 6);
@@ -51,7 +51,9 @@ std::string describe(const PlannedRun& run) {
     text += ", tau/gamma_dot^2 = " + significant(scaled, 6);
   else
     text += ", tau = " + significant(s.tau, 6);
-  text += ", L = " + significant(s.box, 6) + ", replica " + std::to_string(run.spec.replica);
+  text += ", L = " + significant(s.box, 6);
+  for (const schema::Parameter* p : also) text += ", " + p->name + " = " + value_text(*p, run.spec);
+  text += ", replica " + std::to_string(run.spec.replica);
   return text;
 }
 

@@ -48,6 +48,11 @@ sa::RunRecord run(const std::string& id, double nu, double mu, double gamma_dot,
   r.box = 20;
   r.dt = 0.01;
   r.friction_rule = "capped";
+  // The state the store's runs columns give (what the analysis groups runs by).
+  r.state = {{"nu_requested", nu},     {"mu", mu},
+             {"gamma_dot", gamma_dot}, {"tau", tau},
+             {"box", r.box},           {"dt", r.dt},
+             {"restitution", 1.0},     {"friction_rule", r.friction_rule}};
   r.status = spinshear::schema::RunStatus::complete;
   put(r, "T_t", T_t, 0.02 * T_t, 2);
   put(r, "T_r", T_r, 0.02 * T_r, 2);
@@ -357,6 +362,62 @@ TEST(Figures, AnyStudyFeedsEveryFigureFromEverySeries) {
   sa::FigureOptions none;
   none.mu = {0.8};
   EXPECT_TRUE(sa::make_study(campaign, none).points.empty());
+}
+
+// A parameter beyond ν and μ (here Δt, as restitution or any other of the registry) separates
+// series, names them in notes, legends and key columns, and orders the runs table.
+TEST(Figures, EveryStateParameterThatDiffersSeparatesAndNamesTheSeries) {
+  sa::Campaign campaign;
+  const double gamma_dot = 1e-3;
+  for (double dt : {0.02, 0.01})
+    for (double tau_scaled : {10.0, 0.0}) {
+      const double tau = tau_scaled * gamma_dot * gamma_dot;
+      auto r = run("d" + std::to_string(dt) + "t" + std::to_string(tau_scaled), 0.7, 0.3, gamma_dot,
+                   tau, 6e-6, 2e-6, 5.5, -0.02 * tau_scaled * gamma_dot, 3.5e-6,
+                   -0.25 * 0.7 / std::numbers::pi * 0.5 * tau);
+      r.dt = dt;
+      r.state["dt"] = dt;
+      put(r, "psi6_local", 0.5 + dt, 0.01, 0);
+      put(r, "Z", 3.0 + tau_scaled / 10.0, 0.1, 0);
+      campaign.runs.push_back(std::move(r));
+    }
+  const sa::Study study = sa::make_study(campaign);
+  ASSERT_EQ(study.points.size(), 4u);
+  ASSERT_EQ(study.analyses.size(), 2u);  // not one (ν, μ) series: Δt differs
+  EXPECT_EQ(study.named, (std::vector<std::string>{"dt"}));
+  EXPECT_EQ(sa::series_name(study.analyses[0], false), "nu = 0.7, mu = 0.3, dt = 0.01");
+  EXPECT_EQ(sa::series_name(study.analyses[1], true), "ν = 0.7, μ = 0.3, Δt = 0.02");
+  for (const auto& a : study.analyses) EXPECT_EQ(a.points.size(), 2u);
+  const auto at = study.series_with({{"dt", 0.02}});
+  ASSERT_EQ(at.size(), 1u);
+  EXPECT_EQ(std::get<double>(at[0]->state.at("dt")), 0.02);
+
+  const sa::Figure seven = sa::figure7(study);
+  ASSERT_TRUE(seven.skipped.empty()) << seven.skipped;
+  ASSERT_TRUE(seven.tables.at(0).has_column("dt"));
+  ASSERT_EQ(seven.plot->panels.size(), 2u);
+  EXPECT_EQ(seven.plot->panels[0].title, "ν = 0.7, μ = 0.3, Δt = 0.01");
+  // Figure 9: no curve joins two torques or two Δt.
+  const sa::Figure nine = sa::figure9(study);
+  ASSERT_TRUE(nine.skipped.empty()) << nine.skipped;
+  std::set<std::string> z_curves;
+  for (const auto& c : nine.plot->panels.at(1).curves) {
+    EXPECT_EQ(c.points.size(), 1u) << c.title;
+    z_curves.insert(c.title);
+  }
+  EXPECT_EQ(z_curves.size(), 4u);
+  EXPECT_TRUE(z_curves.count("Z, μ = 0.3, τ̃/γ̇² = 10, Δt = 0.02")) << *z_curves.begin();
+
+  // The runs table: every state parameter, the windows, in the grid's order (τ̃ before Δt).
+  const sa::Table runs = sa::runs_table(study);
+  for (const char* column :
+       {"dt", "box", "restitution", "friction_rule", "warmup_steps", "measure_steps"})
+    EXPECT_TRUE(runs.has_column(column)) << column;
+  std::vector<std::string> order;
+  for (std::size_t r = 0; r < runs.rows().size(); ++r)
+    order.push_back(std::get<std::string>(runs.cell(r, "run_id")));
+  EXPECT_EQ(order, (std::vector<std::string>{"d0.010000t0.000000", "d0.020000t0.000000",
+                                             "d0.010000t10.000000", "d0.020000t10.000000"}));
 }
 
 TEST(Figures, CsvHasCommentsUnitsAndEmptyMissingCells) {

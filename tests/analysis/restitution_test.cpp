@@ -105,14 +105,20 @@ TEST_F(Restitution, TheStudyFindsTheSeriesOfItsOwnE) {
   const Campaign campaign = load_campaign({*campaign_});
   const Study study = make_study(campaign);
   ASSERT_EQ(study.analyses.size(), 2u);  // (0.5, 0.3) at e = 0.8 first, then at e = 1
-  const SeriesAnalysis* elastic = study.find(0.5, 0.3);
-  ASSERT_NE(elastic, nullptr);
-  EXPECT_EQ(elastic->restitution, 1.0);  // the default e, not the first series of (ν, μ)
-  const SeriesAnalysis* damped = study.find(0.5, 0.3, 0.8);
-  ASSERT_NE(damped, nullptr);
-  EXPECT_EQ(damped->restitution, 0.8);
-  EXPECT_EQ(study.find(0.5, 0.3, 0.9), nullptr);
-  EXPECT_EQ(study.find(0.6, 0.3), nullptr);
+  const auto both = study.series_with({{"nu_requested", 0.5}, {"mu", 0.3}});
+  ASSERT_EQ(both.size(), 2u);  // (ν, μ) alone does not name a series: e differs
+  const auto elastic = study.series_with({{"nu_requested", 0.5}, {"restitution", 1.0}});
+  ASSERT_EQ(elastic.size(), 1u);
+  EXPECT_EQ(elastic[0]->restitution, 1.0);
+  const auto damped = study.series_with({{"nu_requested", 0.5}, {"restitution", 0.8}});
+  ASSERT_EQ(damped.size(), 1u);
+  EXPECT_EQ(damped[0]->restitution, 0.8);
+  EXPECT_TRUE(study.series_with({{"restitution", 0.9}}).empty());
+  EXPECT_TRUE(study.series_with({{"nu_requested", 0.6}}).empty());
+  // Every name of a series says its e, the elastic one too: e is what differs.
+  EXPECT_EQ(study.named, (std::vector<std::string>{"restitution"}));
+  EXPECT_EQ(series_name(*damped[0], true), "ν = 0.5, μ = 0.3, e = 0.8");
+  EXPECT_EQ(series_name(*elastic[0], false), "nu = 0.5, mu = 0.3, e = 1");
 }
 
 TEST_F(Restitution, UndampedDataKeepsItsTablesWithoutTheColumn) {
@@ -121,7 +127,10 @@ TEST_F(Restitution, UndampedDataKeepsItsTablesWithoutTheColumn) {
   const Campaign campaign = load_campaign({*campaign_}, only_elastic);
   ASSERT_EQ(campaign.runs.size(), 1u);
   const Study study = make_study(campaign);
-  EXPECT_FALSE(runs_table(study).has_column("restitution"));
+  EXPECT_TRUE(study.named.empty());
+  EXPECT_EQ(series_name(study.analyses.at(0), false), "nu = 0.5, mu = 0.3");
+  // The runs table lists every parameter of the state; the figures' keys only what differs.
+  EXPECT_TRUE(runs_table(study).has_column("restitution"));
   const Figure f = figure4(study);
   ASSERT_EQ(f.tables.size(), 2u);
   EXPECT_FALSE(f.tables[0].has_column("restitution"));

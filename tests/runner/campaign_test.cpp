@@ -4,6 +4,7 @@
 #include <cmath>
 #include <map>
 
+#include "spinshear/runner/run_one.hpp"
 #include "support/campaigns.hpp"
 
 namespace spinshear::runner {
@@ -376,6 +377,29 @@ nu = [0.3]
 )");
   ASSERT_EQ(plain.runs.size(), 1u);
   EXPECT_EQ(plain.runs[0].id(), c.runs[2].id());
+}
+
+TEST(CampaignExpansion, TheParametersThatVaryAreNamedInTheRunLogs) {
+  const Campaign c = parse(R"(
+[campaign]
+seed = 3
+[scene]
+box = 30
+[grid]
+nu = [0.3, 0.5]
+restitution = [0.9, 1.0]
+[[override]]
+where = { nu = 0.5 }
+set = { dt = 0.005 }
+)");
+  const auto varying = varying_parameters(c);
+  ASSERT_EQ(varying.size(), 2u);  // ν is a fixed column; Δt varies through the override
+  EXPECT_EQ(varying[0]->name, "dt");
+  EXPECT_EQ(varying[1]->name, "restitution");
+  EXPECT_EQ(describe(c.runs[0], varying),
+            "nu = 0.3, mu = 0.3, gamma_dot = 0.001, tau = 0, L = 30, dt = 0.01, restitution = "
+            "0.9, replica 0");
+  EXPECT_TRUE(varying_parameters(parse(kSmall)).empty());
 }
 
 TEST(Suggestions, NearestNameCatchesTyposButNotUnrelatedWords) {

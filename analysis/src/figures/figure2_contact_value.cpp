@@ -59,7 +59,7 @@ Figure figure2(const Study& study) {
   g.column_with_error("g0_gr", "1", "contact value refitted from the pair_distribution table");
   g.column("g0_low_density", "1", "1 + nu (8/3 - 2 sqrt(3)/pi) at the realised nu");
   for (const RunPoint* p : untorqued) {
-    key_cells(g.row(), p->nu_requested, p->nu, p->mu, p->restitution)
+    key_cells(g.row(), p->nu_requested, p->nu, p->mu, p->state)
         .set("gamma_dot", p->gamma_dot)
         .set("replicas", count_cell(p->runs.size()))
         .set("g0", p->raw("g0"))
@@ -80,22 +80,15 @@ Figure figure2(const Study& study) {
   left.x.min = 0.0;
   double nu_max = 0.0;
   int k = 0;
-  for (const double mu : distinct(
-           untorqued, [](const RunPoint* p) { return p->mu; }, 1e-6))
-    for (const double rate : distinct(untorqued, [](const RunPoint* p) { return p->gamma_dot; })) {
-      std::vector<std::size_t> rows;
-      for (std::size_t r = 0; r < g.rows().size(); ++r)
-        if (std::abs(g.number(r, "mu") - mu) <= 1e-6 &&
-            std::abs(g.number(r, "gamma_dot") - rate) <= 1e-12)
-          rows.push_back(r);
-      PlotCurve c;
-      c.title = "μ = " + significant(mu, 6) + ", " + kGammaDot + " = " + significant(rate, 6);
-      c.colour = ++k;
-      c.symbol = k - 1;
-      c.points = table_points(g, rows, "nu", "g0", "", "g0_err");
-      for (const PlotPoint& p : c.points) nu_max = std::max(nu_max, p.x);
-      if (!c.points.empty()) left.curves.push_back(std::move(c));
-    }
+  for (const RowGroup& group : curves_across_nu(g, study, {"gamma_dot"})) {
+    PlotCurve c;
+    c.title = group.label;
+    c.colour = ++k;
+    c.symbol = k - 1;
+    c.points = table_points(g, group.rows, "nu", "g0", "", "g0_err");
+    for (const PlotPoint& p : c.points) nu_max = std::max(nu_max, p.x);
+    if (!c.points.empty()) left.curves.push_back(std::move(c));
+  }
   PlotCurve line;
   line.title = "1 + ν(8/3 − 2√3/π), low density (corrected)";
   line.style = CurveStyle::line;
@@ -122,7 +115,7 @@ Figure figure2(const Study& study) {
   for (const RunPoint* p : untorqued) {
     if (!p->sheared()) continue;
     const double delta = std::abs(p->nu - nu_j);
-    key_cells(j.row(), p->nu_requested, p->nu, p->mu, p->restitution)
+    key_cells(j.row(), p->nu_requested, p->nu, p->mu, p->state)
         .set("gamma_dot", p->gamma_dot)
         .set("replicas", count_cell(p->runs.size()))
         .set("delta_nu", delta)

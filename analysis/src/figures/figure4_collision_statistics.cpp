@@ -46,7 +46,7 @@ Figure figure4(const Study& study) {
     if (std::find(models.begin(), models.end(), model) == models.end()) models.push_back(model);
     const WaltonBraunModel wb{a.mu, a.restitution, 0.0, 0.5};
     for (const ImpactAngleBin& bin : a.angles->bins) {
-      key_cells(t.row(), a.nu_requested, a.nu, a.mu, a.restitution)
+      key_cells(t.row(), a.nu_requested, a.nu, a.mu, a.state)
           .set("theta_lower", bin.theta_lower)
           .set("theta_upper", bin.theta_upper)
           .set("theta", bin.theta)
@@ -141,7 +141,7 @@ Figure figure4(const Study& study) {
     if (!a.angles) continue;
     ++k;
     const auto rows = series_rows(t, a);
-    const std::string label = series_label(a.nu_requested, a.mu, a.restitution);
+    const std::string label = series_label(a);
     beta.curves.push_back(
         {label, CurveStyle::symbols, k, k - 1, 1,
          table_points(t, rows, "theta", "beta_mean", "", "beta_mean_err", degrees)});

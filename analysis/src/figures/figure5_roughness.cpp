@@ -62,7 +62,7 @@ Figure figure5(const Study& study) {
                         "no beta_eff (" + a.roughness_note + ")");
       continue;
     }
-    key_cells(t.row(), a.nu_requested, a.nu, a.mu, a.restitution)
+    key_cells(t.row(), a.nu_requested, a.nu, a.mu, a.state)
         .set("points", count_cell(a.points.size()));
     if (a.angles) {
       t.set("collisions", static_cast<std::int64_t>(a.angles->collisions))
@@ -105,18 +105,16 @@ Figure figure5(const Study& study) {
   panel.y.max = 1.2;
   int k = 0;
   bool any_at_bound = false;
-  for (const double mu : distinct(
-           study.analyses, [](const SeriesAnalysis& a) { return a.mu; }, 1e-6)) {
+  for (const RowGroup& group : curves_across_nu(t, study)) {
     ++k;
-    std::vector<std::size_t> rows;
-    for (std::size_t r = 0; r < t.rows().size(); ++r)
-      if (std::abs(t.number(r, "mu") - mu) <= 1e-6) rows.push_back(r);
-    panel.curves.push_back({"β̄, μ = " + significant(mu, 6), CurveStyle::symbols, k, 0, 1,
+    const std::vector<std::size_t>& rows = group.rows;
+    const std::string& m = group.label;
+    panel.curves.push_back({"β̄, " + m, CurveStyle::symbols, k, 0, 1,
                             table_points(t, rows, "nu", "beta_bar", "", "beta_bar_err")});
     auto weighted = table_points(t, rows, "nu", "beta_bar_weighted", "", "beta_bar_weighted_err");
     for (PlotPoint& p : weighted) p.x -= 0.004;  // side by side with β̄
-    panel.curves.push_back({"β̄_w (ξ_t^2-weighted), μ = " + significant(mu, 6), CurveStyle::symbols,
-                            k, 2, 1, std::move(weighted)});
+    panel.curves.push_back(
+        {"β̄_w (ξ_t^2-weighted), " + m, CurveStyle::symbols, k, 2, 1, std::move(weighted)});
     // β_eff inside the range with its error; on a bound as an open triangle pointing out of the
     // range, without an error bar: there it is the end of the range, not an estimate.
     std::vector<std::size_t> inside, on_upper, on_lower;
@@ -128,16 +126,16 @@ Figure figure5(const Study& study) {
     }
     auto eff = table_points(t, inside, "nu", "beta_eff", "", "beta_eff_err");
     for (PlotPoint& p : eff) p.x += 0.004;
-    panel.curves.push_back({"β_{eff} (stresses), μ = " + significant(mu, 6), CurveStyle::symbols, k,
-                            5, 2, std::move(eff)});
+    panel.curves.push_back(
+        {"β_{eff} (stresses), " + m, CurveStyle::symbols, k, 5, 2, std::move(eff)});
     for (const auto& [bound_rows, sign, symbol] :
          {std::tuple{on_upper, "+1", 7}, std::tuple{on_lower, "−1", 8}}) {
       if (bound_rows.empty()) continue;
       auto pinned = table_points(t, bound_rows, "nu", "beta_eff");
       for (PlotPoint& p : pinned) p.x += 0.004;
-      panel.curves.push_back({"β_{eff} at the bound " + std::string(sign) +
-                                  " of the fit (no estimate), μ = " + significant(mu, 6),
-                              CurveStyle::symbols, k, symbol, 2, std::move(pinned)});
+      panel.curves.push_back(
+          {"β_{eff} at the bound " + std::string(sign) + " of the fit (no estimate), " + m,
+           CurveStyle::symbols, k, symbol, 2, std::move(pinned)});
       any_at_bound = true;
     }
   }

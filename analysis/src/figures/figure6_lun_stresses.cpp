@@ -12,18 +12,18 @@ using namespace figure_tools;
 
 namespace {
 
-std::optional<LunStresses> lun_or_note(const RunPoint& p, double beta, const char* which,
-                                       std::vector<std::string>& notes) {
+std::optional<LunStresses> lun_or_note(const SeriesAnalysis& a, const RunPoint& p, double beta,
+                                       const char* which, std::vector<std::string>& notes) {
   std::string why;
   try {
     auto s = lun_bagnold_stresses(p, beta, &why);
     if (!s)
-      notes.push_back(series_text(p.nu_requested, p.mu, p.restitution) + ", tau_scaled = " +
-                      significant(tau_scaled_of(p), 6) + ": no theory with " + which + ": " + why);
+      notes.push_back(series_text(a) + ", tau_scaled = " + significant(tau_scaled_of(p), 6) +
+                      ": no theory with " + which + ": " + why);
     return s;
   } catch (const std::invalid_argument& error) {
-    notes.push_back(series_text(p.nu_requested, p.mu, p.restitution) + ": no theory with " + which +
-                    " = " + significant(beta, 6) + ": " + error.what());
+    notes.push_back(series_text(a) + ": no theory with " + which + " = " + significant(beta, 6) +
+                    ": " + error.what());
     return std::nullopt;
   }
 }
@@ -165,12 +165,12 @@ Figure figure6(const Study& study) {
           .set("beta_bar", beta_bar)
           .set("beta_eff", beta_eff);
       if (std::isfinite(beta_bar))
-        if (const auto s = lun_or_note(*p, beta_bar, "beta_bar", t.notes))
+        if (const auto s = lun_or_note(*a, *p, beta_bar, "beta_bar", t.notes))
           t.set("lun_sigma_plus_contact_beta_bar", s->sigma_plus_collisional)
               .set("lun_sigma_plus_kinetic_beta_bar", s->sigma_plus_kinetic)
               .set("lun_minus_sigma_minus_beta_bar", -s->sigma_minus);
       if (std::isfinite(beta_eff))
-        if (const auto s = lun_or_note(*p, beta_eff, "beta_eff", t.notes))
+        if (const auto s = lun_or_note(*a, *p, beta_eff, "beta_eff", t.notes))
           t.set("lun_sigma_plus_contact_beta_eff", s->sigma_plus_collisional)
               .set("lun_sigma_plus_kinetic_beta_eff", s->sigma_plus_kinetic)
               .set("lun_minus_sigma_minus_beta_eff", -s->sigma_minus);
@@ -189,11 +189,11 @@ Figure figure6(const Study& study) {
     // σ̃_+ parts on a log axis (they span decades between dilute and dense series); −σ̃_− on a
     // linear one, so that its τ = 0 point (−σ̃_− ≈ 0) and its theory line are not lost.
     PlotPanel plus, minus;
-    plus.title = series_label(a->nu_requested, a->mu, a->restitution) + ": symmetric shear stress";
+    plus.title = series_label(*a) + ": symmetric shear stress";
     plus.x.label = minus.x.label = x_label;
     plus.y.label = "σ̃_+^{(c)}, σ̃_+^{(k)} = σ_+/(m" + std::string(kGammaDot) + "²)";
     plus.y.scale = AxisScale::log;
-    minus.title = series_label(a->nu_requested, a->mu, a->restitution) + ": antisymmetric stress";
+    minus.title = series_label(*a) + ": antisymmetric stress";
     minus.y.label = "−σ̃_{−} = −σ_{−}/(m" + std::string(kGammaDot) + "²)";
     plus.curves.push_back({"σ̃_+^{(c)} (contact)", CurveStyle::symbols, 1, 0, 1,
                            table_points(t, rows, "minus_r", "sigma_plus_contact_tilde",

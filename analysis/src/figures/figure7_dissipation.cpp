@@ -97,7 +97,7 @@ Figure figure7(const Study& study) {
               [](const PlotPoint& x, const PlotPoint& y) { return x.x < y.x; });
     const auto [lo, hi] = minus_r_range(*a);
     PlotPanel panel;
-    panel.title = series_label(a->nu_requested, a->mu, a->restitution);
+    panel.title = series_label(*a);
     panel.x.label = "−r = −R/" + std::string(kGammaDot);
     panel.y.label = "Φ̃ = Φ/(m" + std::string(kGammaDot) + "³)";
     panel.curves.push_back(

@@ -70,7 +70,7 @@ Figure figure8(const Study& study) {
       }
       add_run_ids(t, *p);
     }
-    key_cells(c.row(), a->nu_requested, a->nu, a->mu, a->restitution)
+    key_cells(c.row(), a->nu_requested, a->nu, a->mu, a->state)
         .set("points", count_cell(a->sheared.size()));
     if (a->dissipation) {
       c.set("A", Estimate{a->dissipation->A, a->dissipation->A_error})
@@ -98,8 +98,8 @@ Figure figure8(const Study& study) {
     const auto [lo, hi] = minus_r_range(*a);
     const std::string x_label = "−r = −R/" + std::string(kGammaDot);
     PlotPanel plus, minus;
-    plus.title = series_label(a->nu_requested, a->mu, a->restitution) + ": symmetric part";
-    minus.title = series_label(a->nu_requested, a->mu, a->restitution) + ": antisymmetric part";
+    plus.title = series_label(*a) + ": symmetric part";
+    minus.title = series_label(*a) + ": antisymmetric part";
     plus.x.label = minus.x.label = x_label;
     plus.y.label = "σ̃_+ = σ_+/(m" + std::string(kGammaDot) + "²)";
     minus.y.label = "−σ̃_{−} = −σ_{−}/(m" + std::string(kGammaDot) + "²)";

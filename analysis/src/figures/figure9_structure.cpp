@@ -60,13 +60,11 @@ Figure figure9(const Study& study) {
   contacts.title = "coordination number";
   contacts.y.label = "Z = 2 N_{contacts}/N";
   int k = 0;
-  for (const double mu : distinct(
-           found, [](const RunPoint* p) { return p->mu; }, 1e-6)) {
+  // One curve per state and torque: runs of different τ̃/γ̇² (or e, ...) are never joined.
+  for (const RowGroup& group : curves_across_nu(t, study, {"gamma_dot", "tau_scaled"})) {
     ++k;
-    std::vector<std::size_t> rows;
-    for (std::size_t r = 0; r < t.rows().size(); ++r)
-      if (std::abs(t.number(r, "mu") - mu) <= 1e-6) rows.push_back(r);
-    const std::string m = "μ = " + significant(mu, 6);
+    const std::vector<std::size_t>& rows = group.rows;
+    const std::string& m = group.label;
     order.curves.push_back({"⟨|ψ_6|⟩, " + m, CurveStyle::symbols, k, 0, 1,
                             table_points(t, rows, "nu", "psi6_local", "", "psi6_local_err")});
     order.curves.push_back(

@@ -15,6 +15,7 @@
 #include "spinshear/analysis/figures.hpp"
 #include "spinshear/analysis/plot_spec.hpp"
 #include "spinshear/schema/numbers.hpp"
+#include "spinshear/schema/parameters.hpp"
 
 namespace spinshear::analysis::figure_tools {
 
@@ -51,43 +52,65 @@ inline void add_run_ids(Table& table, const RunPoint& point) {
   add_run_ids(table, point.run_ids());
 }
 
-/// ", e = 0.8": the restitution in a series' name, only when the contacts are damped (e ≠ 1), so
-/// the notes and labels of undamped data read as before.
+/// A state value as a table cell.
+inline Cell state_cell(const schema::ParameterValue& v) {
+  if (const auto* x = std::get_if<double>(&v)) return *x;
+  if (const auto* n = std::get_if<std::uint64_t>(&v)) return static_cast<std::int64_t>(*n);
+  if (const auto* b = std::get_if<bool>(&v)) return std::int64_t{*b ? 1 : 0};
+  if (const auto* t = std::get_if<std::string>(&v)) return *t;
+  return std::monostate{};
+}
+
+/// The registry's parameter of a runs column (null when none has it).
+inline const schema::Parameter* parameter_of_column(std::string_view column) {
+  for (const schema::Parameter* p : schema::state_parameters())
+    if (p->column == column) return p;
+  return nullptr;
+}
+
+/// ", e = 0.8": the restitution in a model's name, only when the contacts are damped (e ≠ 1).
 inline std::string restitution_text(double restitution) {
   return restitution == 1.0 ? std::string() : ", e = " + significant(restitution, 6);
 }
-/// "nu = 0.7, mu = 0.3" (", e = 0.8" when damped): how notes name a series.
-inline std::string series_text(double nu_requested, double mu, double restitution = 1.0) {
-  return "nu = " + significant(nu_requested, 6) + ", mu = " + significant(mu, 6) +
-         restitution_text(restitution);
-}
+/// "nu = 0.7, mu = 0.3" and the named parameters (", e = 0.8"): how notes name a series.
 inline std::string series_text(const SeriesAnalysis& a) {
-  return series_text(a.nu_requested, a.mu, a.restitution);
+  return series_name(a, false);
 }
-/// "ν = 0.7, μ = 0.3" (", e = 0.8" when damped): how pictures name a series.
-inline std::string series_label(double nu_requested, double mu, double restitution = 1.0) {
-  return "ν = " + significant(nu_requested, 6) + ", μ = " + significant(mu, 6) +
-         restitution_text(restitution);
+/// "ν = 0.7, μ = 0.3" and the named parameters (", e = 0.8"): how pictures name a series.
+inline std::string series_label(const SeriesAnalysis& a) {
+  return series_name(a, true);
 }
 
-/// Whether a run of the study has damped contacts (e ≠ 1): only then do the tables carry a
-/// restitution column, so the tables of undamped data stay as they were.
+/// Whether a run of the study has damped contacts (e ≠ 1).
 inline bool damped(const Study& study) {
   return std::any_of(study.selected_runs.begin(), study.selected_runs.end(),
                      [](const RunRecord& r) { return r.restitution != 1.0; });
 }
 
-/// The key of every figure's rows: which (ν, μ, e) a row belongs to (e only when damped).
+/// A column of a state parameter, by its runs column, with the registry's unit and help.
+inline void state_column(Table& t, const std::string& column) {
+  if (t.has_column(column)) return;
+  const schema::Parameter* p = parameter_of_column(column);
+  if (p == nullptr) return;
+  const bool text = p->column_type == schema::ColumnType::text;
+  t.column(column, text ? "-" : p->unit.empty() ? "1" : p->unit, p->help);
+}
+
+/// The key of every figure's rows: which series a row belongs to (ν, μ and the study's named
+/// parameters, e.g. restitution when damped).
 inline void key_columns(Table& t, const Study& study, const char* nu_description) {
   t.column("nu_requested", "1", "area fraction asked for");
   t.column("nu", "1", nu_description);
   t.column("mu", "1", "friction coefficient");
-  if (damped(study)) t.column("restitution", "1", "normal restitution coefficient e");
+  for (const auto& column : study.named) state_column(t, column);
 }
 
-inline Table& key_cells(Table& t, double nu_requested, double nu, double mu, double restitution) {
+/// Sets the key cells; the state's values fill every state column the table has.
+inline Table& key_cells(Table& t, double nu_requested, double nu, double mu, const State& state) {
   t.set("nu_requested", nu_requested).set("nu", nu).set("mu", mu);
-  if (t.has_column("restitution")) t.set("restitution", restitution);
+  for (const auto& [column, value] : state)
+    if (column != "nu_requested" && column != "mu" && t.has_column(column))
+      t.set(column, state_cell(value));
   return t;
 }
 
@@ -96,7 +119,7 @@ inline void point_columns(Table& t, const Study& study) {
   t.column("nu_requested", "1", "area fraction asked for (runs.nu_requested): the matching key");
   t.column("nu", "1", "realised area fraction N pi a^2 / L^2, mean over the replicas");
   t.column("mu", "1", "friction coefficient");
-  if (damped(study)) t.column("restitution", "1", "normal restitution coefficient e");
+  for (const auto& column : study.named) state_column(t, column);
   t.column("gamma_dot", "1/t", "shear rate");
   t.column("tau_scaled", "1", "torque tau~ / gamma_dot^2");
   t.column("replicas", "1", "runs averaged into the row");
@@ -107,7 +130,7 @@ inline double tau_scaled_of(const RunPoint& p) {
 }
 
 inline void point_cells(Table& t, const RunPoint& p) {
-  key_cells(t, p.nu_requested, p.nu, p.mu, p.restitution)
+  key_cells(t, p.nu_requested, p.nu, p.mu, p.state)
       .set("gamma_dot", p.gamma_dot)
       .set("tau_scaled", tau_scaled_of(p))
       .set("replicas", count_cell(p.runs.size()));
@@ -174,16 +197,80 @@ inline std::vector<PlotPoint> table_points(const Table& t, const std::vector<std
   return out;
 }
 
-/// The rows of a table that belong to one series (columns nu_requested, mu and, when the table
-/// has it, restitution).
+/// The rows of a table that belong to one series (columns nu_requested, mu and the named state
+/// columns the table has).
 inline std::vector<std::size_t> series_rows(const Table& t, const SeriesAnalysis& a) {
-  const bool damped = t.has_column("restitution");
   std::vector<std::size_t> rows;
-  for (std::size_t r = 0; r < t.rows().size(); ++r)
-    if (t.number(r, "nu_requested") == a.nu_requested && t.number(r, "mu") == a.mu &&
-        (!damped || t.number(r, "restitution") == a.restitution))
-      rows.push_back(r);
+  for (std::size_t r = 0; r < t.rows().size(); ++r) {
+    bool same = t.number(r, "nu_requested") == a.nu_requested && t.number(r, "mu") == a.mu;
+    for (const auto& column : a.named) {
+      const auto it = a.state.find(column);
+      if (same && it != a.state.end() && t.has_column(column))
+        same = t.cell(r, column) == state_cell(it->second);
+    }
+    if (same) rows.push_back(r);
+  }
   return rows;
+}
+
+/// The rows of one curve across ν and how its legend names it.
+struct RowGroup {
+  std::string label;  ///< "μ = 0.3, γ̇ = 0.001, e = 0.9"
+  std::vector<std::size_t> rows;
+};
+
+/// The rows of a table grouped into curves across ν: one curve per value of μ, of the columns
+/// `also` that differ between rows (e.g. "gamma_dot", "tau_scaled") and of the study's named
+/// state columns, so that no curve joins points of different states. Sorted by those values; a
+/// legend names each column by its symbol.
+inline std::vector<RowGroup> curves_across_nu(const Table& t, const Study& study,
+                                              const std::vector<std::string>& also = {}) {
+  std::vector<std::string> columns{"mu"};
+  for (const auto& c : also) {
+    bool differs = false;
+    for (std::size_t r = 1; r < t.rows().size() && !differs; ++r)
+      differs = t.cell(r, c) != t.cell(0, c);
+    if (differs) columns.push_back(c);
+  }
+  for (const auto& c : study.named)
+    if (t.has_column(c)) columns.push_back(c);
+  auto symbol = [](const std::string& column) {
+    for (const schema::Parameter& p : schema::parameters())
+      if (p.column == column) return schema::symbol_of(p);
+    return column;
+  };
+  std::vector<std::pair<std::vector<Cell>, RowGroup>> groups;
+  for (std::size_t r = 0; r < t.rows().size(); ++r) {
+    std::vector<Cell> key;
+    for (const auto& c : columns) {
+      Cell cell = t.cell(r, c);
+      if (const double* x = std::get_if<double>(&cell)) cell = schema::round_significant(*x, 9);
+      key.push_back(cell);
+    }
+    auto it =
+        std::find_if(groups.begin(), groups.end(), [&](const auto& g) { return g.first == key; });
+    if (it == groups.end()) {
+      RowGroup g;
+      for (std::size_t i = 0; i < columns.size(); ++i) {
+        const Cell& cell = key[i];
+        std::string value =
+            std::holds_alternative<double>(cell) ? significant(std::get<double>(cell), 6)
+            : std::holds_alternative<std::int64_t>(cell)
+                ? std::to_string(std::get<std::int64_t>(cell))
+            : std::holds_alternative<std::string>(cell) ? std::get<std::string>(cell)
+                                                        : std::string("—");
+        g.label += (i ? ", " : "") + symbol(columns[i]) + " = " + value;
+      }
+      groups.emplace_back(key, std::move(g));
+      it = groups.end() - 1;
+    }
+    it->second.rows.push_back(r);
+  }
+  std::stable_sort(groups.begin(), groups.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::vector<RowGroup> out;
+  for (auto& g : groups) out.push_back(std::move(g.second));
+  return out;
 }
 
 /// Least-squares line y ≈ c0 + c1 u(x) through the points (a smooth stand-in for a measured

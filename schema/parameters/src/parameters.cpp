@@ -5,6 +5,7 @@
 // tests/parameters/parameters_test.cpp then prints the new key table for docs/campaigns.md.
 #include "spinshear/schema/parameters.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <memory>
 #include <string>
@@ -30,6 +31,7 @@ std::vector<Parameter> make_registry() {
   {
     Parameter p = real_parameter("nu", "--nu", 0.7, zero_open, Bound{kClosePacking, true}, "",
                                  "area fraction ν (a warning above 0.85)");
+    p.symbol = "ν";
     p.axis = true;
     stored_as(
         p, "nu", [](const RunSpec& s) { return s.scene.nu; }, "nu_requested");
@@ -40,6 +42,7 @@ std::vector<Parameter> make_registry() {
   {
     Parameter p = real_parameter("mu", "--mu", 0.3, zero_closed, std::nullopt, "",
                                  "kinetic friction coefficient μ");
+    p.symbol = "μ";
     p.axis = true;
     stored_as(
         p, "mu", [](const RunSpec& s) { return s.scene.mu; }, "mu");
@@ -49,6 +52,7 @@ std::vector<Parameter> make_registry() {
   {
     Parameter p = real_parameter("gamma_dot", "--gamma-dot", 1e-3, zero_closed, std::nullopt,
                                  "1/t_col", "shear rate γ̇ (0: no shear, plain periodic box)");
+    p.symbol = "γ̇";
     p.axis = true;
     stored_as(
         p, "gamma_dot", [](const RunSpec& s) { return s.scene.gamma_dot; }, "gamma_dot");
@@ -58,6 +62,7 @@ std::vector<Parameter> make_registry() {
   {
     Parameter p = real_parameter("tau", "--tau", 0.0, std::nullopt, std::nullopt, "1/t_col^2",
                                  "external torque τ̃ (physics.md §4: τ̃ > 0 gives R < 0)");
+    p.symbol = "τ̃";
     p.axis = true;
     p.group = "the torque";
     stored_as(
@@ -71,6 +76,7 @@ std::vector<Parameter> make_registry() {
   {
     Parameter p = real_parameter("tau_scaled", "--tau-scaled", 0.0, std::nullopt, std::nullopt, "",
                                  "the torque as τ̃/γ̇², the Bagnold-invariant form (needs γ̇ > 0)");
+    p.symbol = "τ̃/γ̇²";
     p.default_value = std::monostate{};
     p.default_text = "—";
     p.axis = true;
@@ -92,6 +98,7 @@ std::vector<Parameter> make_registry() {
   {
     Parameter p = real_parameter("box", "--box", 200.0, Bound{8.0, false}, std::nullopt, "a",
                                  "box side L (N = ν L² / π disks)");
+    p.symbol = "L";
     stored_as(
         p, "box", [](const RunSpec& s) { return s.scene.box; }, "box");
     p.apply = [](ResolvedRun& run, const ParameterValue& v) { run.spec.scene.box = real(v); };
@@ -131,6 +138,7 @@ std::vector<Parameter> make_registry() {
   {
     Parameter p =
         real_parameter("dt", "--dt", 0.01, zero_open, Bound{0.2, true}, "t_col", "time step Δt");
+    p.symbol = "Δt";
     stored_as(
         p, "dt", [](const RunSpec& s) { return s.scene.dt; }, "dt");
     p.apply = [](ResolvedRun& run, const ParameterValue& v) { run.spec.scene.dt = real(v); };
@@ -139,6 +147,7 @@ std::vector<Parameter> make_registry() {
   {  // identity, but left out of the canonical text at e = 1: stored runs keep their ids
     Parameter p = real_parameter("restitution", "--restitution", 1.0, zero_open, Bound{1.0, false},
                                  "", "normal restitution coefficient e of the dashpot (1: none)");
+    p.symbol = "e";
     stored_as(
         p, "restitution", [](const RunSpec& s) { return s.scene.restitution; }, "restitution");
     p.omit_at_default = true;
@@ -188,6 +197,7 @@ std::vector<Parameter> make_registry() {
     p.default_text = "a·γ̇ (0.01 unsheared)";
     stored_as(p, "velocity_noise",
               [](const RunSpec& s) { return s.scene.effective_velocity_noise(); });
+    p.state_neutral = true;  // the start, forgotten by the warm-up
     p.apply = [](ResolvedRun& run, const ParameterValue& v) {
       run.spec.scene.velocity_noise = real(v);
     };
@@ -239,6 +249,7 @@ std::vector<Parameter> make_registry() {
     // a longer window is the same run grown (canonical_text adds it for identity version 1).
     if (warmup) {
       p.identity_key = key;
+      p.state_neutral = true;  // how long the state is approached, not the state
       p.identity_text = [](const RunSpec& s) {
         return std::optional<std::string>(std::to_string(s.protocol.warmup_steps));
       };
@@ -302,6 +313,7 @@ std::vector<Parameter> make_registry() {
                                   "steps between samples of the observables");
     p.aliases = {"--sample-every"};
     p.identity_key = p.column = "sample_interval";
+    p.state_neutral = true;
     p.identity_text = [](const RunSpec& s) {
       return std::optional<std::string>(std::to_string(s.protocol.sample_interval));
     };
@@ -315,6 +327,7 @@ std::vector<Parameter> make_registry() {
     Parameter p = count_parameter("gr_interval", "--gr-interval", 10, 1, "samples",
                                   "samples between g(r) evaluations");
     p.identity_key = p.column = "gr_interval";
+    p.state_neutral = true;
     p.identity_text = [](const RunSpec& s) {
       return std::optional<std::string>(std::to_string(stored_gr_interval(s)));
     };
@@ -329,6 +342,7 @@ std::vector<Parameter> make_registry() {
         real_parameter("overlap_limit", "--overlap-limit", 0.25, zero_open, Bound{1.0, true}, "a",
                        "a larger overlap stops the run as unstable (Δt or γ̇ too large)");
     stored_as(p, "overlap_limit", [](const RunSpec& s) { return s.protocol.overlap_limit; });
+    p.state_neutral = true;  // it stops an unstable run; a run it did not stop is the same
     p.apply = [](ResolvedRun& run, const ParameterValue& v) {
       run.spec.protocol.overlap_limit = real(v);
     };
@@ -350,6 +364,23 @@ const Parameter* find_parameter(std::string_view name) {
   for (const auto& p : parameters())
     if (p.name == name) return &p;
   return nullptr;
+}
+
+std::vector<const Parameter*> state_parameters() {
+  std::vector<const Parameter*> state;
+  for (const auto& p : parameters()) {
+    if (p.identity_key.empty() || p.column.empty() || p.state_neutral) continue;
+    if (p.name == "seed" || p.name == "replica" || p.name == "tau_scaled") continue;
+    if (std::any_of(state.begin(), state.end(),
+                    [&p](const Parameter* q) { return q->column == p.column; }))
+      continue;
+    state.push_back(&p);
+  }
+  return state;
+}
+
+std::string symbol_of(const Parameter& p) {
+  return p.symbol.empty() ? p.name : p.symbol;
 }
 
 std::vector<std::string> parameter_names() {

@@ -17,6 +17,7 @@ void add_recording_parameters(std::vector<Parameter>& r) {
         flag_parameter("record.collisions", false,
                        "store every collision of the window (physics.md §7; needs a store)");
     p.identity_key = p.column = "record_collisions";
+    p.state_neutral = true;
     p.identity_text = [](const RunSpec& s) {
       return std::optional<std::string>(s.record.collisions ? "1" : "0");
     };
@@ -30,6 +31,7 @@ void add_recording_parameters(std::vector<Parameter>& r) {
     Parameter p =
         flag_parameter("record.samples", false, "store the samples' time series (needs a store)");
     p.identity_key = p.column = "record_samples";
+    p.state_neutral = true;
     p.identity_text = [](const RunSpec& s) {
       return std::optional<std::string>(s.record.samples ? "1" : "0");
     };
@@ -41,6 +43,7 @@ void add_recording_parameters(std::vector<Parameter>& r) {
     Parameter p = flag_parameter("record.gr", true, "compute and store g(r) (needed for g0)");
     // Recorded or not shows in gr_interval (0: no g(r)).
     p.identity_key = "gr_interval";
+    p.state_neutral = true;
     p.identity_text = [](const RunSpec& s) {
       return std::optional<std::string>(std::to_string(stored_gr_interval(s)));
     };
@@ -69,6 +72,7 @@ void add_recording_parameters(std::vector<Parameter>& r) {
     p.needs_store = true;
     p.apply_last = true;  // a strain needs γ̇ and Δt
     p.identity_key = "record_snapshots";
+    p.state_neutral = true;
     p.omit_at_default = true;
     p.identity_text = [](const RunSpec& s) -> std::optional<std::string> {
       if (s.snapshot_every == 0) return std::nullopt;
@@ -87,6 +91,7 @@ void add_recording_parameters(std::vector<Parameter>& r) {
         real_parameter("gr_range", "--gr-range", 4.0, Bound{2.0, true}, std::nullopt, "a",
                        "g(r) up to this distance (> 2 + gr_bin_width; at most L/3 is used)");
     p.identity_key = p.column = "gr_range";
+    p.state_neutral = true;
     p.identity_text = [](const RunSpec& s) { return when_gr(s, s.measurement.gr_range); };
     // The range the measurement really uses: at most L/3 (engine::Measurement).
     p.stored = [](const RunSpec& s) {
@@ -101,6 +106,7 @@ void add_recording_parameters(std::vector<Parameter>& r) {
     Parameter p = real_parameter("gr_bin_width", "--gr-bin-width", 0.01, zero_open, std::nullopt,
                                  "a", "bin width of g(r)");
     p.identity_key = p.column = "gr_bin_width";
+    p.state_neutral = true;
     p.identity_text = [](const RunSpec& s) { return when_gr(s, s.measurement.gr_bin_width); };
     p.stored = [](const RunSpec& s) { return ParameterValue(s.measurement.gr_bin_width); };
     p.apply = [](ResolvedRun& run, const ParameterValue& v) {
@@ -114,6 +120,7 @@ void add_recording_parameters(std::vector<Parameter>& r) {
                        "w: g0 from a linear fit over [2a, 2a + w], w in [gr_bin_width, "
                        "gr_range - 2) (physics.md §6)");
     p.identity_key = p.column = "g0_fit_width";
+    p.state_neutral = true;
     p.identity_text = [](const RunSpec& s) { return when_gr(s, s.measurement.g0_fit_width); };
     p.stored = [](const RunSpec& s) { return ParameterValue(s.measurement.g0_fit_width); };
     p.apply = [](ResolvedRun& run, const ParameterValue& v) {
@@ -126,6 +133,7 @@ void add_recording_parameters(std::vector<Parameter>& r) {
                                  std::nullopt, "a", "bin width of the profiles across y (<= box)");
     stored_as(p, "profile_bin_width",
               [](const RunSpec& s) { return s.measurement.profile_bin_width; });
+    p.state_neutral = true;
     p.apply = [](ResolvedRun& run, const ParameterValue& v) {
       run.spec.measurement.profile_bin_width = real(v);
     };

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "spinshear/analysis/pair_distribution.hpp"
+#include "spinshear/schema/parameters.hpp"
 #include "spinshear/schema/run_store.hpp"
 
 namespace spinshear::schema {
@@ -98,6 +99,9 @@ struct RunRecord {
   double restitution = 1.0;  ///< runs.restitution: normal restitution e (physics.md §2)
   std::uint64_t replica = 0;
   std::string friction_rule;
+  /// Every parameter of the run's state (schema::state_parameters()), by its runs column: the
+  /// analysis tells runs apart by all of them, whichever the registry holds.
+  std::map<std::string, schema::ParameterValue, std::less<>> state;
   schema::RunStatus status = schema::RunStatus::running;
   bool record_collisions = false, record_gr = false;
   double g0_fit_width = 0, gr_bin_width = 0;

@@ -57,6 +57,7 @@ class Table {
   bool has_column(std::string_view column) const;
   /// The number in a cell (NaN when missing or not numeric).
   double number(std::size_t row, std::string_view column) const;
+  const Cell& cell(std::size_t row, std::string_view column) const;
 
   std::vector<std::string> run_ids;  ///< the runs that fed the table
   std::vector<std::string> notes;    ///< written as comment lines
@@ -103,8 +104,12 @@ struct Study {
   std::vector<Series> series;
   std::vector<SeriesAnalysis> analyses;  ///< one per series, same order
   std::vector<std::string> notices;      ///< runs left out by the --nu / --mu selection
-  /// The series matching (ν, μ, e), or null: series of different e share (ν, μ).
-  const SeriesAnalysis* find(double nu, double mu, double restitution = 1.0) const;
+  /// The runs columns that name a series beyond ν and μ (SeriesAnalysis::named), in the
+  /// registry's order.
+  std::vector<std::string> named;
+  /// The series whose state has every value of `wanted` (ν_requested and μ within the match
+  /// tolerances), in the study's order.
+  std::vector<const SeriesAnalysis*> series_with(const State& wanted) const;
 };
 /// Note: the study keeps pointers into itself (move it, never copy it).
 Study make_study(const Campaign& campaign, const FigureOptions& options = {});

@@ -1,8 +1,11 @@
 #pragma once
-// Parameter points and (ν, μ, e) series: how runs are matched to the study's figures. Replicas of
-// one parameter point (same requested ν, μ, e, γ̇, τ̃, box, Δt, friction rule; they differ only in
-// seed and replica number) are averaged; a series is every point of one requested (ν, μ, e).
+// Parameter points and series: how runs are matched to the study's figures. Replicas of one
+// parameter point (the same state: every parameter of schema::state_parameters(), ν, μ, γ̇, τ̃,
+// e, L, Δt, the friction rule and whatever else the registry holds; they differ only in seed,
+// replica number and what they measured) are averaged; a series is every point of one state but
+// for γ̇ and τ̃, its abscissae.
 #include <cstddef>
+#include <map>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -13,11 +16,20 @@
 
 namespace spinshear::analysis {
 
+/// The state of a run, a point or a series: the values of the state parameters by runs column.
+using State = std::map<std::string, schema::ParameterValue, std::less<>>;
+/// γ̇ and τ̃: the runs columns in which the points of one series differ.
+bool is_abscissa(std::string_view column);
+/// a before b: by the state parameters in the registry's order, γ̇ and τ̃ last; values within
+/// 1e-9 relative are equal.
+bool state_before(const State& a, const State& b);
+
 struct RunPoint {
   double nu_requested = 0, nu = 0, mu = 0, gamma_dot = 0, tau = 0, box = 0, dt = 0;
   double tau_scaled = std::numeric_limits<double>::quiet_NaN();
   double restitution = 1.0;  ///< normal restitution e (physics.md §2)
   std::string friction_rule;
+  State state;                         ///< every state parameter, γ̇ and τ̃ too
   std::vector<const RunRecord*> runs;  ///< the replicas
 
   /// Replica average of a summary: mean of the replicas' means, error sqrt(Σ σ_i²)/n, over the
@@ -43,17 +55,21 @@ struct MatchOptions {
 /// |value − wanted| ≤ tolerance.
 bool matches(double value, double wanted, double tolerance);
 
-/// Groups replicas into parameter points, sorted by (ν_requested, μ, e, γ̇, τ̃, box).
+/// Groups replicas into parameter points, sorted by (ν_requested, μ, the other state parameters
+/// in the registry's order, γ̇, τ̃).
 std::vector<RunPoint> group_replicas(const std::vector<RunRecord>& runs);
 
-/// All points of one requested (ν, μ, e), in the order of group_replicas.
+/// All points of one state but for γ̇ and τ̃, in the order of group_replicas.
 struct Series {
   double nu_requested = 0, mu = 0;
   double restitution = 1.0;  ///< e of every point (runs of different e never share a series)
+  State state;               ///< every state parameter but γ̇ and τ̃ (runs that differ in one
+                             ///< never share a series)
   std::vector<const RunPoint*> points;
   std::vector<std::string> run_ids() const;
 };
-/// Series by (ν_requested, μ) within the tolerances and equal e, sorted by (ν, μ, e).
+/// Series by (ν_requested, μ) within the tolerances and every other state parameter equal,
+/// sorted by (ν, μ, the others in the registry's order).
 std::vector<Series> group_series(const std::vector<RunPoint>& points,
                                  const MatchOptions& options = {});
 

@@ -1,7 +1,7 @@
 #pragma once
-// Everything the study derives from one (ν, μ) series (physics.md §8–10): the pooled collision
-// statistics and β̄, the effective roughness β_eff ± Δβ, the fits Φ̃ = A + B r²,
-// σ̃_+ = A_+ + B_+ r², σ̃_− = A_− r and Kanatani's A, B/3, B/3 beside them.
+// Everything the study derives from one series (one state but for γ̇ and τ̃) (physics.md §8–10): the
+// pooled collision statistics and β̄, the effective roughness β_eff ± Δβ, the fits Φ̃ = A + B r², σ̃_+
+// = A_+ + B_+ r², σ̃_− = A_− r and Kanatani's A, B/3, B/3 beside them.
 #include <optional>
 #include <string>
 #include <vector>
@@ -17,8 +17,13 @@ namespace spinshear::analysis {
 struct SeriesAnalysis {
   double nu_requested = 0, nu = 0, mu = 0;  ///< ν: mean realised ν of the points
   double restitution = 1.0;                 ///< e of the series
-  std::vector<const RunPoint*> points;      ///< all points of the series
-  std::vector<const RunPoint*> sheared;     ///< γ̇ > 0: the points of the stress fits
+  State state;                              ///< the series' state parameters (Series::state)
+  /// The runs columns beyond ν and μ that name the series in notes, legends and table keys: the
+  /// state parameters whose values differ between the study's series, and e when it is not 1
+  /// (make_study sets them).
+  std::vector<std::string> named;
+  std::vector<const RunPoint*> points;   ///< all points of the series
+  std::vector<const RunPoint*> sheared;  ///< γ̇ > 0: the points of the stress fits
 
   /// §8 pooled over every run of the series that recorded collisions.
   std::optional<ImpactAngleStatistics> angles;
@@ -53,5 +58,12 @@ std::vector<ShearRunStresses> roughness_inputs(const std::vector<const RunPoint*
                                                std::vector<ShearRunErrors>* errors = nullptr);
 
 SeriesAnalysis analyse_series(const Series& series);
+
+/// A state value as names show it: a real to 6 significant digits, a name as it is.
+std::string state_value_text(const schema::ParameterValue& value);
+/// How a series is named: ν, μ and its named state parameters, "nu = 0.7, mu = 0.5, e = 0.9" in
+/// text, "ν = 0.7, μ = 0.5, e = 0.9" in a picture (a parameter's symbol, in text when it is
+/// plain ASCII, else its name: "dt = 0.02").
+std::string series_name(const SeriesAnalysis& a, bool picture);
 
 }  // namespace spinshear::analysis

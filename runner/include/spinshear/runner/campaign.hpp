@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "spinshear/runner/diagnostics.hpp"
+#include "spinshear/schema/parameters.hpp"
 #include "spinshear/schema/run_spec.hpp"
 
 namespace spinshear::runner {
@@ -65,6 +66,13 @@ struct CampaignOptions {
 /// estimate of a plan before the grid is expanded: `spinshear plan` grew by 470 B per run from
 /// 1e4 to 1e5 runs (peak RSS); doubled.
 inline constexpr double kBytesPerPlannedRun = 1024.0;
+
+/// The parameters of the runs' state (schema::state_parameters()) beyond ν, μ, γ̇, τ̃ and L whose
+/// values differ between the campaign's runs (e, Δt, the friction rule, ...), in the registry's
+/// order: the columns that plan, status and the run logs add.
+std::vector<const schema::Parameter*> varying_parameters(const Campaign& campaign);
+/// A parameter's stored value for a spec as listings show it: "0.9", "sign".
+std::string value_text(const schema::Parameter& p, const schema::RunSpec& spec);
 
 /// Reads, validates and expands a campaign file. Throws CampaignError listing every problem.
 Campaign load_campaign(const std::filesystem::path& file, const CampaignOptions& options = {});

@@ -39,7 +39,9 @@ RunOneResult run_one(const CampaignDir& dir, const PlannedRun& run,
 const PlannedRun& find_run(const Campaign& campaign, const std::string& id);
 const PlannedRun& find_run(const Campaign& campaign, std::size_t index);
 
-/// "nu = 0.7, mu = 0.3, gamma_dot = 0.01, tau/gamma_dot^2 = 5, L = 20, replica 0".
-std::string describe(const PlannedRun& run);
+/// "nu = 0.7, mu = 0.3, gamma_dot = 0.01, tau/gamma_dot^2 = 5, L = 20, replica 0", with the
+/// parameters `also` names before the replica (the campaign's varying_parameters(): ", restitution
+/// = 0.9").
+std::string describe(const PlannedRun& run, const std::vector<const schema::Parameter*>& also = {});
 
 }  // namespace spinshear::runner

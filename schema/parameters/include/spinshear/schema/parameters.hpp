@@ -68,6 +68,8 @@ struct Parameter {
   std::vector<std::string> choices;  ///< for a choice
   std::string unit;                  ///< reduced units, e.g. "t_col"; "" for a pure number
   std::string help;                  ///< one line
+  /// How legends name it ("e", "Δt"); "" for its name.
+  std::string symbol;
   /// Parameters of one group are forms of one quantity (the torque, a window): give one.
   std::string group;
   bool axis = false;  ///< may be an axis of a campaign's grid
@@ -87,6 +89,11 @@ struct Parameter {
   /// A parameter added after runs were stored: left out of the canonical text at its default,
   /// so those runs keep their ids.
   bool omit_at_default = false;
+  /// Part of the identity but not of the stationary state an analysis measures: what is
+  /// measured and recorded (sampling, g(r) binning), when an unstable run stops, how the state
+  /// is reached (the initial velocities, the warm-up). Runs that differ only in it measure one
+  /// state, so the analysis does not tell them apart.
+  bool state_neutral = false;
   /// The text of identity_key for a spec; nullopt leaves the key out (e.g. g(r) binning when no
   /// g(r) is recorded).
   std::function<std::optional<std::string>(const RunSpec&)> identity_text;
@@ -111,6 +118,14 @@ const std::vector<Parameter>& parameters();
 const Parameter* find_parameter(std::string_view name);
 /// The names of all parameters (for "did you mean").
 std::vector<std::string> parameter_names();
+
+/// The parameters that make runs different states of the flow, one per runs column: every
+/// identity parameter with a column that is not state_neutral, but the seed and the replica
+/// (replicas of one state), in the registry's order. The analysis groups runs by them; the
+/// torque is tau (tau_scaled shares its identity key).
+std::vector<const Parameter*> state_parameters();
+/// The symbol a legend shows: p.symbol, else p.name.
+std::string symbol_of(const Parameter& p);
 
 /// The values a user gave, by parameter name (the rest take their defaults).
 using GivenValues = std::map<std::string, ParameterValue, std::less<>>;
