@@ -1,6 +1,7 @@
 #pragma once
 // The spinshear subcommands: each registers its options and a callback on the CLI11 app.
 #include <CLI/CLI.hpp>
+#include <string>
 
 namespace spinshear::apps {
 
@@ -14,5 +15,15 @@ void add_tables_command(CLI::App& app);
 void add_fit_command(CLI::App& app);
 void add_report_command(CLI::App& app);
 void add_export_command(CLI::App& app);
+
+/// The campaign a command reads (merge, status): TARGET, a folder or a campaign file, and --dir,
+/// the folder beside a campaign file given as target (runner::resolve_target).
+inline void add_campaign_target(CLI::App& cmd, std::string& target, std::string& dir) {
+  cmd.add_option("target", target,
+                 "the campaign's folder, or its campaign file (then the folder is --dir or the "
+                 "default beside it)")
+      ->required();
+  cmd.add_option("--dir", dir, "the campaign's folder, with a campaign file as target");
+}
 
 }  // namespace spinshear::apps

@@ -54,11 +54,7 @@ void add_merge_command(CLI::App& app) {
       "merge",
       "Merge every complete run of a campaign folder into one database (default "
       "DIR/campaign.sqlite, same schema as a run store); running it again adds only new runs");
-  cmd->add_option("target", options->target,
-                  "the campaign's folder, or its campaign file (then the folder is --dir or the "
-                  "default beside it)")
-      ->required();
-  cmd->add_option("--dir", options->dir, "the campaign's folder, with a campaign file as target");
+  add_campaign_target(*cmd, options->target, options->dir);
   cmd->add_option("--out", options->out, "the database to write (default: DIR/campaign.sqlite)");
   cmd->add_flag("--prune", options->prune,
                 "then remove the store of every complete run the database holds up to date "

@@ -259,11 +259,7 @@ void add_status_command(CLI::App& app) {
       "status",
       "Every run's state (done, running, failed with its message, interrupted at step S, never "
       "started), its progress and wall time, the scheduler's view on Slurm, and a summary");
-  cmd->add_option("target", options->target,
-                  "the campaign's folder, or its campaign file (then the folder is --dir or the "
-                  "default beside it)")
-      ->required();
-  cmd->add_option("--dir", options->dir, "the campaign's folder, with a campaign file as target");
+  add_campaign_target(*cmd, options->target, options->dir);
   cmd->add_flag("--json", options->json, "print the status as one JSON object");
   cmd->callback([options]() { run_status(*options); });
 }
