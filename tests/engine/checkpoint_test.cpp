@@ -14,14 +14,7 @@ namespace {
 using test_support::Recorder;
 
 Scene scene() {
-  Scene s;
-  s.nu = 0.6;
-  s.box = 16.0;
-  s.mu = 0.4;
-  s.gamma_dot = 1e-2;
-  s.tau = 3e-5;
-  s.seed = 77;
-  return s;
+  return {.nu = 0.6, .mu = 0.4, .gamma_dot = 1e-2, .tau = 3e-5, .box = 16.0, .seed = 77};
 }
 
 RunProtocol protocol() {

@@ -12,14 +12,7 @@ namespace {
 using test_support::same_bits;
 
 Scene scene() {
-  Scene s;
-  s.nu = 0.7;
-  s.box = 16.0;
-  s.mu = 0.3;
-  s.gamma_dot = 5e-3;
-  s.tau = 1e-5;
-  s.seed = 42;
-  return s;
+  return {.nu = 0.7, .mu = 0.3, .gamma_dot = 5e-3, .tau = 1e-5, .box = 16.0, .seed = 42};
 }
 
 bool same_state(const Particles& a, const Particles& b) {

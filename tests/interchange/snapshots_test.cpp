@@ -114,10 +114,7 @@ TEST(Snapshots, FramesAfterTheCheckpointAreDiscardedOnResume) {
   const RunSpec spec = snapshot_spec(500);
   execute_run(spec, dir / "reference.sqlite");
   const auto file = dir / "run.sqlite";
-  ExecuteOptions options;
-  int polls = 0;
-  options.stop_requested = [&polls] { return ++polls == 120; };
-  ASSERT_EQ(execute_run(spec, file, options).outcome, RunOutcome::interrupted);
+  ASSERT_EQ(test_support::execute_until_poll(spec, file, 120).outcome, RunOutcome::interrupted);
   // A frame a crashed writer might have left beyond its checkpoint.
   test_support::raw_execute(file,
                             "INSERT INTO snapshots SELECT run, 10500, time, strain, box, "

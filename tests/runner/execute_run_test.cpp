@@ -212,10 +212,7 @@ TEST(ExecuteRun, RecordsAfterTheCheckpointAreDiscardedOnResume) {
   execute_run(spec, reference);
 
   const auto file = dir / "run.sqlite";
-  ExecuteOptions options;
-  int polls = 0;
-  options.stop_requested = [&polls] { return ++polls == 400; };
-  ASSERT_EQ(execute_run(spec, file, options).outcome, RunOutcome::interrupted);
+  ASSERT_EQ(test_support::execute_until_poll(spec, file, 400).outcome, RunOutcome::interrupted);
   // Rows a writer might have left after its checkpoint: resuming must not keep them.
   test_support::raw_execute(
       file,

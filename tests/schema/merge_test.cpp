@@ -75,10 +75,7 @@ TEST(Merge, ACollisionStoredTwiceFailsTheMergeAndChangesNothing) {
   TempDir dir;
   const auto file = dir / "run.sqlite";
   const RunSpec spec = test_support::small_spec(0.6);
-  ExecuteOptions options;
-  int polls = 0;
-  options.stop_requested = [&polls] { return ++polls == 400; };
-  ASSERT_EQ(execute_run(spec, file, options).outcome, RunOutcome::interrupted);
+  ASSERT_EQ(test_support::execute_until_poll(spec, file, 400).outcome, RunOutcome::interrupted);
   test_support::raw_execute(
       file,
       "INSERT INTO collisions (run, i, j, first_step, last_step, pre_kx, pre_ky, "

@@ -69,6 +69,16 @@ inline schema::RunSpec tiny_spec(double nu, double mu, double gamma_dot, double 
   return spec;
 }
 
+/// `spec` run into `file` and stopped at its `polls`-th poll for a stop: an interrupted run, its
+/// checkpoint there to resume from.
+inline runner::RunResult execute_until_poll(const schema::RunSpec& spec, const fs::path& file,
+                                            int polls) {
+  runner::ExecuteOptions options;
+  int polled = 0;
+  options.stop_requested = [&polled, polls] { return ++polled == polls; };
+  return runner::execute_run(spec, file, options);
+}
+
 /// One value exactly: doubles as hexadecimal floating point, so equal text is equal bits.
 inline std::string exact_text(sqlite3_stmt* s, int column) {
   switch (sqlite3_column_type(s, column)) {
