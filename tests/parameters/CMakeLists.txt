@@ -4,18 +4,13 @@
 # Campaign files are read with the runner, which is how users give parameters.
 find_package(nlohmann_json REQUIRED)
 
-add_executable(parameters_tests
-  parameters_test.cpp
-  identity_test.cpp
-  memory_test.cpp
-  fuzz_test.cpp
-)
-target_link_libraries(parameters_tests PRIVATE spinshear_runner spinshear_parameters
-  spinshear_test_support GTest::gtest_main nlohmann_json::nlohmann_json fmt::fmt
-  spinshear_warnings)
-target_compile_definitions(parameters_tests PRIVATE
-  SPINSHEAR_CAMPAIGNS_DIR="${PROJECT_SOURCE_DIR}/campaigns"
-  SPINSHEAR_CAMPAIGNS_DOC="${PROJECT_SOURCE_DIR}/docs/campaigns.md"
-  SPINSHEAR_BINARY="$<TARGET_FILE:spinshear>")
-add_dependencies(parameters_tests spinshear)
-gtest_discover_tests(parameters_tests TEST_PREFIX "parameters." DISCOVERY_TIMEOUT 60)
+spinshear_test_suite(parameters RUNS_BINARY
+  SOURCES
+    parameters_test.cpp
+    identity_test.cpp
+    memory_test.cpp
+    fuzz_test.cpp
+  LINK spinshear_runner spinshear_parameters nlohmann_json::nlohmann_json fmt::fmt
+  DEFINITIONS
+    SPINSHEAR_CAMPAIGNS_DIR="${PROJECT_SOURCE_DIR}/campaigns"
+    SPINSHEAR_CAMPAIGNS_DOC="${PROJECT_SOURCE_DIR}/docs/campaigns.md")

@@ -2,27 +2,22 @@
 # growing windows, the campaign folder, and run, run-one, status and merge end to end.
 find_package(nlohmann_json REQUIRED)
 find_package(SQLite3 REQUIRED)
-add_executable(runner_tests
-  campaign_test.cpp
-  validation_test.cpp
-  shipped_campaigns_test.cpp
-  campaign_dir_test.cpp
-  run_command_test.cpp
-  status_merge_test.cpp
-  grid_test.cpp
-  execute_run_test.cpp
-  grow_test.cpp
-  grow_campaign_test.cpp
-)
-target_link_libraries(runner_tests PRIVATE spinshear_runner
-  spinshear_test_support SQLite::SQLite3 GTest::gtest_main
-  nlohmann_json::nlohmann_json fmt::fmt spinshear_warnings)
-target_compile_definitions(runner_tests PRIVATE
-  SPINSHEAR_CAMPAIGNS_DIR="${PROJECT_SOURCE_DIR}/campaigns"
-  SPINSHEAR_CAMPAIGNS_DOC="${PROJECT_SOURCE_DIR}/docs/campaigns.md"
-  SPINSHEAR_BINARY="$<TARGET_FILE:spinshear>")
-add_dependencies(runner_tests spinshear)
-gtest_discover_tests(runner_tests TEST_PREFIX "runner." DISCOVERY_TIMEOUT 60)
+spinshear_test_suite(runner RUNS_BINARY
+  SOURCES
+    campaign_test.cpp
+    validation_test.cpp
+    shipped_campaigns_test.cpp
+    campaign_dir_test.cpp
+    run_command_test.cpp
+    status_merge_test.cpp
+    grid_test.cpp
+    execute_run_test.cpp
+    grow_test.cpp
+    grow_campaign_test.cpp
+  LINK spinshear_runner SQLite::SQLite3 nlohmann_json::nlohmann_json fmt::fmt
+  DEFINITIONS
+    SPINSHEAR_CAMPAIGNS_DIR="${PROJECT_SOURCE_DIR}/campaigns"
+    SPINSHEAR_CAMPAIGNS_DOC="${PROJECT_SOURCE_DIR}/docs/campaigns.md")
 
 # The Slurm backend against a real one-node Slurm started by scripts/slurm-local.sh (as root).
 add_test(NAME runner.slurm.RealClusterRunsTheArrayAndMerges
