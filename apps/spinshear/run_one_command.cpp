@@ -1,6 +1,7 @@
 // spinshear run-one: exactly one run of a campaign, in the campaign's folder, under the run's
 // lock; resumes it from its checkpoint. Started by `spinshear run` (local backend, one child
 // process per run) and by the Slurm job array's tasks; usable by hand.
+#include <fmt/format.h>
 #include <signal.h>
 
 #include <chrono>
@@ -87,9 +88,7 @@ void run_run_one(const RunOneOptions& o) {
     if (o.machine_progress) {
       if (p.step < p.total_steps && now - last < std::chrono::milliseconds(400)) return;
       last = now;
-      std::printf("progress %llu %llu %llu\n", static_cast<unsigned long long>(p.step),
-                  static_cast<unsigned long long>(p.total_steps),
-                  static_cast<unsigned long long>(p.first_step));
+      fmt::print("progress {} {} {}\n", p.step, p.total_steps, p.first_step);
       std::fflush(stdout);
       return;
     }
@@ -99,14 +98,13 @@ void run_run_one(const RunOneOptions& o) {
     last = now;
     const double seconds = std::chrono::duration<double>(now - started).count();
     const double rate = seconds > 0 ? static_cast<double>(p.step - p.first_step) / seconds : 0.0;
-    std::fprintf(
-        stderr, "run %s: step %llu/%llu (%.1f%%), strain %.4g, %.3g steps/s, ETA %s\n", id.c_str(),
-        static_cast<unsigned long long>(p.step), static_cast<unsigned long long>(p.total_steps),
+    fmt::print(
+        stderr, "run {}: step {}/{} ({:.1f}%), strain {:.4g}, {:.3g} steps/s, ETA {}\n", id, p.step,
+        p.total_steps,
         100.0 * static_cast<double>(p.step) /
             static_cast<double>(std::max<std::uint64_t>(p.total_steps, 1)),
         strain_per_step * static_cast<double>(p.step), rate,
-        rate > 0 ? schema::duration_text(static_cast<double>(p.total_steps - p.step) / rate).c_str()
-                 : "?");
+        rate > 0 ? schema::duration_text(static_cast<double>(p.total_steps - p.step) / rate) : "?");
   };
   runner::StopOnSignals signals;
   options.stop_requested = [] { return runner::StopOnSignals::requested(); };

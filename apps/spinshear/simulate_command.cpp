@@ -1,5 +1,7 @@
 // spinshear simulate: one run of one scene, summary on stdout, progress on stderr; with --db the
 // run goes into a store (resumable: rerunning the same command continues a killed run).
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <chrono>
 #include <csignal>
@@ -68,20 +70,18 @@ class ProgressLine {
       return;
     }
     last_ = now;
-    std::fprintf(stderr, "step %llu/%llu (%.1f%%), strain %.4g, ",
-                 static_cast<unsigned long long>(p.step),
-                 static_cast<unsigned long long>(p.total_steps),
-                 100.0 * static_cast<double>(p.step) /
-                     static_cast<double>(std::max<std::uint64_t>(p.total_steps, 1)),
-                 strain_per_step_ * static_cast<double>(p.step));
+    fmt::print(stderr, "step {}/{} ({:.1f}%), strain {:.4g}, ", p.step, p.total_steps,
+               100.0 * static_cast<double>(p.step) /
+                   static_cast<double>(std::max<std::uint64_t>(p.total_steps, 1)),
+               strain_per_step_ * static_cast<double>(p.step));
     const double seconds = std::chrono::duration<double>(now - start_).count();
     if (first || p.step <= start_step_ || !(seconds > 0)) {
-      std::fprintf(stderr, "rate and ETA from the next line on\n");
+      fmt::print(stderr, "rate and ETA from the next line on\n");
       return;
     }
     const double rate = static_cast<double>(p.step - start_step_) / seconds;
-    std::fprintf(stderr, "%.3g steps/s, ETA %.0f s\n", rate,
-                 static_cast<double>(p.total_steps - p.step) / rate);
+    fmt::print(stderr, "{:.3g} steps/s, ETA {:.0f} s\n", rate,
+               static_cast<double>(p.total_steps - p.step) / rate);
   }
 
  private:
