@@ -13,6 +13,7 @@
 // its records are committed as a run commits them (one transaction of prepared inserts), and a
 // real checkpoint is saved; both are timed. Times are the thread's CPU time (robust when other
 // processes share the machine) and the wall clock.
+#include <fmt/format.h>
 #include <time.h>
 
 #include <algorithm>
@@ -99,9 +100,8 @@ int main(int argc, char** argv) {
   for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(db.string() + suffix);
 
   const engine::Scene scene = bench::reference_scene();
-  std::fprintf(stderr, "preparing the reference scene (N = %llu) and %llu warm-up steps...\n",
-               static_cast<unsigned long long>(scene.particle_count()),
-               static_cast<unsigned long long>(warmup));
+  fmt::print(stderr, "preparing the reference scene (N = {}) and {} warm-up steps...\n",
+             scene.particle_count(), warmup);
   engine::Simulation plain(scene), control(scene), tracked(scene);
   engine::Measurement measurement(plain);
   plain.advance(warmup);
@@ -165,17 +165,16 @@ int main(int argc, char** argv) {
     checkpoint_cost.add(seconds(checkpoint_start));
     checkpoint_bytes.push_back(static_cast<double>(bytes.size()));
     const auto last = tracked_ratio.cpu.end() - static_cast<std::ptrdiff_t>(chunks);
-    std::fprintf(stderr,
-                 "round %llu/%llu (cpu): plain %.1f us/step, control %+.2f%%, tracked %+.2f%%, "
-                 "%.2f us/row\n",
-                 static_cast<unsigned long long>(round + 1),
-                 static_cast<unsigned long long>(rounds),
-                 1e6 * median({plain_step.cpu.end() - static_cast<std::ptrdiff_t>(chunks),
-                               plain_step.cpu.end()}),
-                 100 * (median({control_ratio.cpu.end() - static_cast<std::ptrdiff_t>(chunks),
-                                control_ratio.cpu.end()}) -
-                        1),
-                 100 * (median({last, tracked_ratio.cpu.end()}) - 1), 1e6 * insert_row.cpu.back());
+    fmt::print(stderr,
+               "round {}/{} (cpu): plain {:.1f} us/step, control {:+.2f}%, tracked {:+.2f}%, "
+               "{:.2f} us/row\n",
+               round + 1, rounds,
+               1e6 * median({plain_step.cpu.end() - static_cast<std::ptrdiff_t>(chunks),
+                             plain_step.cpu.end()}),
+               100 * (median({control_ratio.cpu.end() - static_cast<std::ptrdiff_t>(chunks),
+                              control_ratio.cpu.end()}) -
+                      1),
+               100 * (median({last, tracked_ratio.cpu.end()}) - 1), 1e6 * insert_row.cpu.back());
   }
   // The indexes a campaign database builds when the run is merged (not part of the run).
   const auto index_start = Clock::now();
@@ -186,26 +185,26 @@ int main(int argc, char** argv) {
   const double step = median(plain_step.cpu), step_wall = median(plain_step.wall);
   const double row = median(insert_row.cpu), row_wall = median(insert_row.wall);
   const double checkpoint = median(checkpoint_cost.cpu);
-  std::printf(
-      "reference scene: N = %llu, nu = 0.7, mu = 0.3, gamma_dot = 1e-3, L = 200; "
-      "%llu rounds of %llu chunks of %llu steps after %llu warm-up steps\n",
-      static_cast<unsigned long long>(plain.size()), static_cast<unsigned long long>(rounds),
-      static_cast<unsigned long long>(chunks), static_cast<unsigned long long>(chunk),
-      static_cast<unsigned long long>(warmup));
-  std::printf("collisions per step: %.3f; store: %s\n\n", collisions_per_step, db.c_str());
-  std::printf("%-44s %10s %22s %10s %22s\n", "mode (medians over chunks, 95% interval)",
-              "cpu us/st", "vs plain", "wall us/st", "vs plain");
+  fmt::print(
+      "reference scene: N = {}, nu = 0.7, mu = 0.3, gamma_dot = 1e-3, L = 200; "
+      "{} rounds of {} chunks of {} steps after {} warm-up steps\n",
+      plain.size(), rounds, chunks, chunk, warmup);
+  fmt::print("collisions per step: {:.3f}; store: {}\n\n", collisions_per_step, db.string());
+  fmt::print("{:<44} {:>10} {:>22} {:>10} {:>22}\n", "mode (medians over chunks, 95% interval)",
+             "cpu us/st", "vs plain", "wall us/st", "vs plain");
   auto line = [](const char* name, double cpu_us, double wall_us,
                  const std::vector<double>* cpu_ratio, const std::vector<double>* wall_ratio) {
     if (cpu_ratio == nullptr) {
-      std::printf("%-44s %10.2f %22s %10.2f\n", name, cpu_us, "", wall_us);
+      fmt::print("{:<44} {:>10.2f} {:>22} {:>10.2f}\n", name, cpu_us, "", wall_us);
       return;
     }
     const auto [c, c_lo, c_hi] = median_interval(*cpu_ratio);
     const auto [w, w_lo, w_hi] = median_interval(*wall_ratio);
-    std::printf("%-44s %10.2f %+7.2f%% [%+5.2f, %+5.2f] %10.2f %+7.2f%% [%+5.2f, %+5.2f]\n", name,
-                cpu_us, 100 * (c - 1), 100 * (c_lo - 1), 100 * (c_hi - 1), wall_us, 100 * (w - 1),
-                100 * (w_lo - 1), 100 * (w_hi - 1));
+    fmt::print(
+        "{:<44} {:>10.2f} {:>+7.2f}% [{:>+5.2f}, {:>+5.2f}] {:>10.2f} {:>+7.2f}% [{:>+5.2f}, "
+        "{:>+5.2f}]\n",
+        name, cpu_us, 100 * (c - 1), 100 * (c_lo - 1), 100 * (c_hi - 1), wall_us, 100 * (w - 1),
+        100 * (w_lo - 1), 100 * (w_hi - 1));
   };
   line("no recording", 1e6 * step, 1e6 * step_wall, nullptr, nullptr);
   line("no recording again (control: the noise)", 1e6 * median(control_step.cpu),
@@ -219,21 +218,21 @@ int main(int argc, char** argv) {
   line("tracking + every collision into SQLite",
        1e6 * (median(tracked_step.cpu) + collisions_per_step * row),
        1e6 * (median(tracked_step.wall) + collisions_per_step * row_wall), &total_cpu, &total_wall);
-  std::printf(
-      "\nstore costs (cpu, medians over rounds): %.2f us per collision row (about %.0f rows per "
-      "transaction): %.2f%% of the step time; %.1f ms per checkpoint of %.2f MB\n",
+  fmt::print(
+      "\nstore costs (cpu, medians over rounds): {:.2f} us per collision row (about {:.0f} rows "
+      "per transaction): {:.2f}% of the step time; {:.1f} ms per checkpoint of {:.2f} MB\n",
       1e6 * row, rows / static_cast<double>(rounds), 100 * row * collisions_per_step / step,
       1e3 * checkpoint, median(checkpoint_bytes) / 1e6);
   // A checkpoint is taken every 600 s of wall clock by default, or after 2^18 records.
   const double steps_per_checkpoint =
       std::min(600.0 / step,
                static_cast<double>(std::size_t{1} << 18) / std::max(collisions_per_step, 1e-9));
-  std::printf(
-      "checkpoints amortised at the defaults (every %.0f steps): %.4f%% of the step time; "
-      "at --checkpoint-every 10000: %.3f%%\n",
+  fmt::print(
+      "checkpoints amortised at the defaults (every {:.0f} steps): {:.4f}% of the step time; "
+      "at --checkpoint-every 10000: {:.3f}%\n",
       steps_per_checkpoint, 100 * checkpoint / (steps_per_checkpoint * step),
       100 * checkpoint / (10000 * step));
-  std::printf("campaign indexes, built by merge_store and not by the run: %.2f us per collision\n",
-              1e6 * index.cpu / rows);
+  fmt::print("campaign indexes, built by merge_store and not by the run: {:.2f} us per collision\n",
+             1e6 * index.cpu / rows);
   return 0;
 }
