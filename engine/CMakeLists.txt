@@ -6,6 +6,7 @@ add_library(spinshear_engine
   src/simulation.cpp
   src/collision_tracker.cpp
   src/measurement.cpp
+  src/contact_value.cpp
   src/bond_order.cpp
   src/protocol.cpp
   src/checkpoint.cpp

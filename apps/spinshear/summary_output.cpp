@@ -15,12 +15,22 @@ namespace spinshear::apps {
 using engine::Observable;
 
 namespace {
+nlohmann::json number_or_null(double value) {
+  return std::isfinite(value) ? nlohmann::json(value) : nlohmann::json(nullptr);
+}
+
 nlohmann::json estimate_json(const engine::BlockEstimate& e) {
-  return {{"mean", e.mean},
-          {"stderr", e.standard_error},
+  const engine::DriftTest& d = e.drift;
+  return {{"mean", number_or_null(e.mean)},
+          {"stderr", number_or_null(e.standard_error)},
           {"blocks", e.blocks},
           {"block_length", e.block_length},
-          {"converged", e.converged}};
+          {"converged", e.converged},
+          // physics.md §13: last third − first third of the window, its error and their ratio
+          {"stationary", d.stationary ? nlohmann::json(*d.stationary) : nlohmann::json(nullptr)},
+          {"drift", number_or_null(d.difference)},
+          {"drift_stderr", number_or_null(d.error)},
+          {"drift_z", number_or_null(d.z)}};
 }
 
 // Bagnold normalisation (§6): stresses by m γ̇², power by m γ̇³, temperatures by (a γ̇)².
@@ -86,7 +96,16 @@ nlohmann::json summary_json(const schema::RunSpec& spec, const engine::Summary& 
     put_estimate(std::string(engine::name(o)), summary[o], engine::unit(o));
   }
   put_estimate("g0", summary.g0, "1");
-  j["g0"]["fit_width"] = summary.g0_fit_width;
+  const engine::ContactWindowChoice& w = summary.g0_window;
+  j["g0"]["window"] = number_or_null(w.window);
+  j["g0"]["peak_width"] = number_or_null(w.peak_width);  // null: no peak (a dilute gas)
+  j["g0"]["bins"] = engine::ContactLadder::kFitBins;
+  j["g0"]["stability"] = {{"half_window", number_or_null(w.half_window)},
+                          {"double_window", number_or_null(w.double_window)},
+                          {"half_bins", number_or_null(w.half_bins)},
+                          {"double_bins", number_or_null(w.double_bins)}};
+  put_estimate("g0_fit", summary.g0_fit, "1");
+  j["g0_fit"]["fit_width"] = summary.g0_fit_width;
   put("max_overlap", summary.max_overlap, "a");
   put("profile_deviation",
       std::isnan(summary.profile_deviation) ? nlohmann::json(nullptr)
@@ -122,15 +141,19 @@ void print_summary_table(std::ostream& out, const engine::Scene& scene,
     // Widths on numbers are right-aligned explicitly: fmt 9 pads inf and nan on the right.
     const std::string normalised =
         bagnold ? fmt::format("{:>14.5g}", e.mean * bagnold_scale(unit, scene.gamma_dot)) : "";
-    out << fmt::format("{:<26} {:>14.6g} {:>11.3g} {:>7} {:<8} {}{}\n", name, e.mean,
+    const std::string drift = e.drift.stationary && !*e.drift.stationary
+                                  ? fmt::format("  (drifts: z = {:.2g})", e.drift.z)
+                                  : "";
+    out << fmt::format("{:<26} {:>14.6g} {:>11.3g} {:>7} {:<8} {}{}{}\n", name, e.mean,
                        e.standard_error, e.blocks, unit, normalised,
-                       e.converged ? "" : "  (window short)");
+                       e.converged ? "" : "  (window short)", drift);
   };
   for (std::size_t k = 0; k < engine::kObservableCount; ++k) {
     const auto o = static_cast<Observable>(k);
     row(engine::name(o), engine::unit(o), summary[o]);
   }
   row("g0", "1", summary.g0);
+  row("g0_fit", "1", summary.g0_fit);
   // γ̇ = 0: no affine profile to deviate from
   const std::string deviation = std::isnan(summary.profile_deviation)
                                     ? std::string("n/a")
@@ -139,6 +162,27 @@ void print_summary_table(std::ostream& out, const engine::Scene& scene,
       "\nmax overlap {:.3g} a; shear profile deviation {} (rms of (v_x - affine) / "
       "(gamma_dot L / 2))\n",
       summary.max_overlap, deviation);
+  if (summary.gr_samples > 0)
+    out << fmt::format(
+        "g0 from a window of {:.3g} a ({} bins; contact peak half width {}); g0_fit over a "
+        "fixed {:.3g} a\n",
+        summary.g0_window.window, engine::ContactLadder::kFitBins,
+        std::isfinite(summary.g0_window.peak_width)
+            ? fmt::format("{:.3g} a", summary.g0_window.peak_width)
+            : std::string("beyond the ladder: no peak"),
+        summary.g0_fit_width);
+  std::string drifting;
+  for (std::size_t k = 0; k < engine::kObservableCount; ++k) {
+    const auto& d = summary.observables[k].drift;
+    if (d.stationary && !*d.stationary)
+      drifting += (drifting.empty() ? "" : ", ") + std::string(engine::name(Observable(k)));
+  }
+  out << (drifting.empty()
+              ? std::string("stationary: no observable drifts beyond 3 standard errors between "
+                            "the window's first and last thirds\n")
+              : "not stationary: " + drifting +
+                    " drift beyond 3 standard errors between the window's first and last thirds "
+                    "(physics.md §13)\n");
 }
 
 }  // namespace spinshear::apps

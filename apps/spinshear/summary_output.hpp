@@ -17,8 +17,10 @@ struct RunFacts {
 
 /// `schema_version` of simulate --json (docs/python.md): bumped whenever a key is added,
 /// renamed or removed or a value changes meaning. 1: the first with units, tau_scaled and the
-/// Bagnold values.
-inline constexpr int kSummaryJsonSchemaVersion = 1;
+/// Bagnold values. 2: g0 is the contact value with its window tied to the contact peak (its
+/// window, peak_width, stability), g0_fit the fixed-window fit of version 1's g0, and every
+/// estimate carries its drift test (stationary, drift, drift_stderr, drift_z).
+inline constexpr int kSummaryJsonSchemaVersion = 2;
 
 /// The run's parameters under the registry's JSON keys, the summary and the facts; `units`
 /// names the unit of every number (of mean and stderr for an estimate), from the registry and

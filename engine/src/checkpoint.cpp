@@ -10,7 +10,9 @@ namespace {
 
 constexpr char kMagic[8] = {'S', 'P', 'S', 'H', 'C', 'K', 'P', 'T'};
 // 2: the engine's storage order (particles kept in cell order). 1 is read as ids in order.
-constexpr std::uint32_t kFormatVersion = 2;
+// 3: the measurement's drift series and the contact-value ladder (read from 1 and 2 as empty:
+// a window grown from such a checkpoint has no drift test and no ladder g0).
+constexpr std::uint32_t kFormatVersion = 3;
 
 class Writer {
  public:
@@ -112,6 +114,18 @@ void transfer_all(Archive& archive, State& s, Meas& m, std::uint32_t version) {
   transfer(archive, m.profile_vx_);
   transfer(archive, m.profile_omega_);
   transfer(archive, m.profile_count_);
+  if (version >= 3) {
+    auto drift = [&archive](auto& series) {
+      transfer(archive, series.block_sums_);
+      transfer(archive, series.pending_);
+    };
+    for (auto& series : m.drift) drift(series);
+    drift(m.g0_drift);
+    transfer(archive, m.contact.counts_);
+    for (auto& blocking : m.contact.blocking_) transfer(archive, blocking.levels_);
+    for (auto& series : m.contact.drift_) drift(series);
+    transfer(archive, m.contact.evaluations_);
+  }
 }
 
 }  // namespace
@@ -136,9 +150,9 @@ void restore_checkpoint(const std::vector<std::uint8_t>& bytes, Simulation& simu
     throw CheckpointError("not a spinshear checkpoint");
   std::uint32_t version = 0;
   r.get(version);
-  if (version != 1 && version != kFormatVersion)
+  if (version < 1 || version > kFormatVersion)
     throw CheckpointError("checkpoint format " + std::to_string(version) +
-                          " is not supported (this build reads 1 and " +
+                          " is not supported (this build reads 1 to " +
                           std::to_string(kFormatVersion) + ")");
   std::vector<double> fingerprint;
   r.get(fingerprint);
@@ -152,7 +166,8 @@ void restore_checkpoint(const std::vector<std::uint8_t>& bytes, Simulation& simu
   transfer_all(r, state, restored, version);
   if (!r.at_end()) throw CheckpointError("checkpoint has trailing bytes");
   if (restored.gr_counts_.size() != measurement.gr_counts_.size() ||
-      restored.profile_vx_.size() != measurement.profile_vx_.size())
+      restored.profile_vx_.size() != measurement.profile_vx_.size() ||
+      restored.contact.counts_.size() != measurement.contact.counts_.size())
     throw CheckpointError("checkpoint was written with other measurement options");
   try {
     simulation.restore_state(state, state.tracking ? sink : nullptr);

@@ -141,7 +141,11 @@ Sample take_sample(const Simulation& simulation, const ContactSums& sums) {
 }
 
 Measurement::Measurement(const Simulation& simulation, const MeasurementOptions& options)
-    : options_(options),
+    : contact(std::min(options.gr_range, simulation.box().length() / 3.0 * (1.0 - 1e-9)),
+              0.5 * static_cast<double>(simulation.size()) *
+                  (static_cast<double>(simulation.size()) - 1.0),
+              simulation.box().area()),
+      options_(options),
       length_(simulation.box().length()),
       gamma_dot_(simulation.box().gamma_dot()),
       particle_count_(simulation.size()) {
@@ -157,7 +161,10 @@ Measurement::Measurement(const Simulation& simulation, const MeasurementOptions&
 }
 
 void Measurement::add(const Sample& sample, const Simulation& simulation) {
-  for (std::size_t k = 0; k < kObservableCount; ++k) blocking[k].add(sample.values[k]);
+  for (std::size_t k = 0; k < kObservableCount; ++k) {
+    blocking[k].add(sample.values[k]);
+    drift[k].add(sample.values[k]);
+  }
   ++samples_;
   max_overlap_ = std::max(max_overlap_, sample.max_overlap);
   const Particles& p = simulation.particles();
@@ -178,17 +185,22 @@ void Measurement::add_pair_distribution(const Simulation& simulation) {
   pairs.build(p, simulation.box(), simulation.offset(), simulation.step_count());
   std::vector<std::uint64_t> counts(gr_counts_.size(), 0);
   const double delta = simulation.offset();
+  contact.begin();
   for (std::size_t k = 0; k < pairs.pair_count(); ++k) {
     const std::uint32_t i = pairs.first[k], j = pairs.second[k];
     const Separation s = simulation.box().minimum_image(p.x[j] - p.x[i], p.y[j] - p.y[i], delta);
-    const auto bin =
-        static_cast<std::size_t>(std::sqrt(s.dx * s.dx + s.dy * s.dy) / options_.gr_bin_width);
+    const double r = std::sqrt(s.dx * s.dx + s.dy * s.dy);
+    const auto bin = static_cast<std::size_t>(r / options_.gr_bin_width);
     if (bin < counts.size()) ++counts[bin];
+    contact.add_pair(r);
   }
+  contact.end();
   for (std::size_t b = 0; b < counts.size(); ++b) gr_counts_[b] += counts[b];
   ++gr_samples_;
-  g0_blocking.add(
-      contact_value(normalise(counts, 1), options_.gr_bin_width, options_.g0_fit_width));
+  const double fixed_window =
+      contact_value(normalise(counts, 1), options_.gr_bin_width, options_.g0_fit_width);
+  g0_blocking.add(fixed_window);
+  g0_drift.add(fixed_window);
 }
 
 std::vector<double> Measurement::normalise(const std::vector<std::uint64_t>& counts,
@@ -228,9 +240,22 @@ double Measurement::contact_value(const std::vector<double>& g, double bin_width
 
 Summary Measurement::summary() const {
   Summary out;
-  for (std::size_t k = 0; k < kObservableCount; ++k) out.observables[k] = blocking[k].estimate();
-  out.g0 = g0_blocking.estimate();
+  // A series restored from a checkpoint that did not hold its blocks is only part of the
+  // window: it is not tested.
+  auto with_drift = [](BlockEstimate e, const DriftSeries& series) {
+    if (series.count() == e.samples) e.drift = series.test();
+    return e;
+  };
+  for (std::size_t k = 0; k < kObservableCount; ++k)
+    out.observables[k] = with_drift(blocking[k].estimate(), drift[k]);
+  out.g0_fit = with_drift(g0_blocking.estimate(), g0_drift);
   out.g0_fit_width = options_.g0_fit_width;
+  out.g0_window = contact.choose();
+  out.g0 = contact.estimate(out.g0_window.rung);
+  if (contact.evaluations() != gr_samples_) {
+    out.g0 = BlockEstimate{};
+    out.g0.mean = out.g0.standard_error = std::numeric_limits<double>::quiet_NaN();
+  }
   out.samples = samples_;
   out.gr_samples = gr_samples_;
   out.max_overlap = max_overlap_;

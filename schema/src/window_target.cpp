@@ -100,7 +100,7 @@ std::vector<TargetProgress> target_progress(const engine::Measurement& measureme
   for (const auto& [name, target] : targets) {
     engine::BlockEstimate e;
     if (name == "g0") {
-      e = measurement.g0_blocking.estimate();
+      e = measurement.contact.estimate(measurement.contact.choose().rung);
     } else {
       for (std::size_t k = 0; k < engine::kObservableCount; ++k)
         if (engine::name(static_cast<engine::Observable>(k)) == name)

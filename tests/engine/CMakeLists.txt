@@ -8,6 +8,7 @@ add_executable(engine_tests
   steady_state_test.cpp
   determinism_test.cpp
   statistics_test.cpp
+  contact_value_test.cpp
   hard_cases_test.cpp
   checkpoint_test.cpp
   tracking_test.cpp

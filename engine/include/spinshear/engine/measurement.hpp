@@ -6,6 +6,7 @@
 #include <string_view>
 #include <vector>
 
+#include "spinshear/engine/contact_value.hpp"
 #include "spinshear/engine/simulation.hpp"
 #include "spinshear/engine/statistics.hpp"
 
@@ -63,9 +64,11 @@ struct Sample {
 Sample take_sample(const Simulation& simulation, const ContactSums& sums);
 
 struct MeasurementOptions {
-  double gr_range = 4.0;           ///< g(r) up to this distance [a]
-  double gr_bin_width = 0.01;      ///< [a]
-  double g0_fit_width = 0.1;       ///< w: g0 from a linear fit over [2a, 2a + w]
+  double gr_range = 4.0;       ///< g(r) up to this distance [a]
+  double gr_bin_width = 0.01;  ///< [a]
+  /// w of the fixed-window estimator g0_fit, a linear fit over [2a, 2a + w] (g0 itself
+  /// chooses its window from the contact peak: contact_value.hpp)
+  double g0_fit_width = 0.1;
   double profile_bin_width = 5.0;  ///< [a], bins across y
 };
 
@@ -76,7 +79,13 @@ struct ProfileBin {
 
 struct Summary {
   std::array<BlockEstimate, kObservableCount> observables{};
+  /// The contact value with its window tied to the contact peak (physics.md §6, §13); its mean
+  /// is NaN when the window's g(r) evaluations are not all in the ladder's counts (a run grown
+  /// from a checkpoint of a spinshear before it).
   BlockEstimate g0;
+  ContactWindowChoice g0_window;
+  /// The fixed-window estimator of earlier versions: a linear fit over [2a, 2a + g0_fit_width].
+  BlockEstimate g0_fit;
   double g0_fit_width = 0;
   std::uint64_t samples = 0, gr_samples = 0;
   double max_overlap = 0;  ///< largest overlap seen at any sample [a]
@@ -95,7 +104,7 @@ class Measurement {
   Measurement(const Simulation& simulation, const MeasurementOptions& options = {});
 
   void add(const Sample& sample, const Simulation& simulation);
-  /// Accumulates g(r) and the per-sample contact value g0 (costs one pair search).
+  /// Accumulates g(r) and the per-sample contact values g0 and g0_fit (costs one pair search).
   void add_pair_distribution(const Simulation& simulation);
   Summary summary() const;
 
@@ -107,7 +116,10 @@ class Measurement {
 
   // Exact state for checkpoints.
   std::array<OnlineBlocking, kObservableCount> blocking;
-  OnlineBlocking g0_blocking;
+  std::array<DriftSeries, kObservableCount> drift;
+  OnlineBlocking g0_blocking;  ///< of g0_fit
+  DriftSeries g0_drift;
+  ContactValueEstimator contact;
   std::vector<std::uint64_t> gr_counts_;
   std::uint64_t gr_samples_ = 0, samples_ = 0;
   double max_overlap_ = 0;
