@@ -40,6 +40,10 @@ bool has_runs_column(Store& store, std::string_view name) {
   return column.step();
 }
 
+std::string warmup_auto_column(Store& store) {
+  return has_runs_column(store, "warmup_auto") ? "coalesce(warmup_auto, 0)" : "0";
+}
+
 std::string restitution_column(Store& store) {
   return has_runs_column(store, "restitution") ? "restitution" : "1.0";
 }
@@ -56,10 +60,22 @@ Estimate estimate_of(const Statement& s, int mean_column, int error_column) {
   return e;
 }
 
+bool has_column(Store& store, std::string_view table, std::string_view name) {
+  Statement column = store.prepare("SELECT 1 FROM pragma_table_info(?1) WHERE name = ?2");
+  column.bind(1, table).bind(2, name);
+  return column.step();
+}
+
 void read_summaries(Store& store, RunRecord& record) {
+  // The drift test's columns (schema 7) from the table itself: the view summaries_bagnold of
+  // 0001 does not carry them. NULL where a store was written before.
+  const bool drift = has_column(store, "summaries", "stationary");
   Statement s = store.prepare(
-      "SELECT observable, unit, mean, stderr, mean_tilde, stderr_tilde, blocks, converged "
-      "FROM summaries_bagnold WHERE run = ?1");
+      "SELECT b.observable, b.unit, b.mean, b.stderr, b.mean_tilde, b.stderr_tilde, b.blocks, "
+      "b.converged, " +
+      std::string(drift ? "s.stationary, s.drift_z" : "NULL, NULL") +
+      " FROM summaries_bagnold AS b JOIN summaries AS s ON s.run = b.run AND s.observable = "
+      "b.observable WHERE b.run = ?1");
   s.bind(1, record.run);
   while (s.step()) {
     SummaryValue value;
@@ -68,15 +84,38 @@ void read_summaries(Store& store, RunRecord& record) {
     value.bagnold = estimate_of(s, 4, 5);
     value.blocks = static_cast<std::uint64_t>(s.column_int(6));
     value.converged = s.column_int(7) != 0;
+    if (!s.is_null(8)) value.stationary = s.column_int(8) != 0;
+    value.drift_z = s.column_double(9);
     record.summaries.emplace(s.column_text(0), value);
   }
 }
 
+// A run stored before schema 7 has one contact value, the fixed-window fit: it is g0_fit. With
+// `use` = fit, g0_fit is what the analysis calls g0. Returns true for such an older run.
+bool choose_contact_value(RunRecord& record, ContactEstimator use) {
+  auto& summaries = record.summaries;
+  const bool older = summaries.contains("g0") && !summaries.contains("g0_fit");
+  if (older) {
+    summaries.emplace("g0_fit", summaries.at("g0"));
+    summaries.erase("g0");
+  }
+  if (use == ContactEstimator::fit) {
+    summaries.erase("g0");
+    if (auto it = summaries.find("g0_fit"); it != summaries.end())
+      summaries.emplace("g0", it->second);
+  }
+  return older;
+}
+
 void read_run_results(Store& store, RunRecord& record) {
-  Statement s = store.prepare(
-      "SELECT samples, gr_samples, max_overlap, profile_deviation FROM run_results WHERE run = ?1");
+  const bool window = has_column(store, "run_results", "g0_window");
+  Statement s = store.prepare("SELECT samples, gr_samples, max_overlap, profile_deviation, " +
+                              std::string(window ? "g0_window, g0_peak_width" : "NULL, NULL") +
+                              " FROM run_results WHERE run = ?1");
   s.bind(1, record.run);
   if (!s.step()) return;
+  record.g0_window = s.column_double(4);
+  record.g0_peak_width = s.column_double(5);
   record.samples = static_cast<std::uint64_t>(s.column_int(0));
   record.gr_samples = static_cast<std::uint64_t>(s.column_int(1));
   record.max_overlap = s.column_double(2);
@@ -153,6 +192,23 @@ Estimate RunRecord::raw(std::string_view observable) const {
 Estimate RunRecord::bagnold(std::string_view observable) const {
   const SummaryValue* value = summary(observable);
   return value ? value->bagnold : Estimate{};
+}
+
+std::vector<std::string> RunRecord::drifting() const {
+  std::vector<std::string> names;
+  for (const auto& [name, value] : summaries)
+    if (value.stationary && !*value.stationary) names.push_back(name);
+  return names;
+}
+
+std::optional<bool> RunRecord::stationary() const {
+  bool all = true;
+  for (const char* name : {"sigma_plus", "pressure", "T_t"}) {
+    const SummaryValue* value = summary(name);
+    if (value == nullptr || !value->stationary) return std::nullopt;
+    all = all && *value->stationary;
+  }
+  return all;
 }
 
 // §7–8 in one pass over the run's rows, in rowid order. ϑ ∈ [0, π/2] goes to bin floor(ϑ / w),
@@ -248,6 +304,35 @@ RunCollisions read_run_collisions(Store& store, std::int64_t run, std::size_t th
   return c;
 }
 
+std::vector<std::string> stationarity_warnings(const std::vector<RunRecord>& runs) {
+  std::vector<std::string> lines;
+  for (const RunRecord& r : runs) {
+    const std::optional<bool> stationary = r.stationary();
+    if (!stationary || *stationary) continue;
+    std::string drifting;
+    for (const std::string& name : r.drifting())
+      drifting += fmt::format("{}{} (z = {:.2g})", drifting.empty() ? "" : ", ", name,
+                              r.summary(name)->drift_z);
+    lines.push_back(fmt::format(
+        "run {} ({}: nu = {:g}, mu = {:g}, gamma_dot = {:g}, tau = {:g}, box = {:g}, replica {}, "
+        "warm-up {} steps{}): its window is not stationary: {} drift beyond 3 standard errors "
+        "between the window's first and last thirds (physics.md §13); a longer warm-up "
+        "(warmup_strain = \"auto\"), a longer window or a larger box",
+        r.run_id, r.file.string(), r.nu_requested, r.mu, r.gamma_dot, r.tau, r.box, r.replica,
+        r.warmup_steps, r.warmup_auto ? ", auto" : "", drifting));
+  }
+  return lines;
+}
+
+ContactEstimator parse_contact_estimator(std::string_view text) {
+  if (text == "peak") return ContactEstimator::peak;
+  if (text == "fit") return ContactEstimator::fit;
+  throw std::invalid_argument(
+      "--g0 must be 'peak' (the window follows the contact peak) or "
+      "'fit' (the fixed window of g0_fit_width), got '" +
+      std::string(text) + "'");
+}
+
 Campaign load_campaign(const std::vector<std::filesystem::path>& files,
                        const LoadOptions& options) {
   if (files.empty()) throw std::invalid_argument("no store given: name one or more store files");
@@ -270,7 +355,8 @@ Campaign load_campaign(const std::vector<std::filesystem::path>& files,
         "replica, "
         "friction_rule, status, record_collisions, record_gr, g0_fit_width, gr_bin_width, "
         "warmup_steps, measure_steps, sample_interval, steps, wall_seconds, " +
-            restitution_column(store) + ", " + cpu_seconds_column(store) + " FROM runs" +
+            restitution_column(store) + ", " + cpu_seconds_column(store) + ", " +
+            warmup_auto_column(store) + " FROM runs" +
             (options.runs_where.empty() ? std::string() : " WHERE (" + options.runs_where + ")") +
             " ORDER BY run");
     std::vector<RunRecord> here;
@@ -304,6 +390,7 @@ Campaign load_campaign(const std::vector<std::filesystem::path>& files,
       r.wall_seconds = runs.column_double(22);
       r.restitution = runs.column_double(23);
       r.cpu_seconds = runs.column_double(24);
+      r.warmup_auto = runs.column_int(25) != 0;
       if (r.status != schema::RunStatus::complete) {
         ++not_complete;
         not_complete_ids += (not_complete_ids.empty() ? "" : ", ") + r.run_id + " (" +
@@ -327,8 +414,10 @@ Campaign load_campaign(const std::vector<std::filesystem::path>& files,
     auto last_report = start;
     std::size_t done = 0;
     std::uint64_t rows = 0;
+    std::size_t older = 0;
     for (RunRecord& r : here) {
       read_summaries(store, r);
+      if (choose_contact_value(r, options.g0)) ++older;
       read_run_results(store, r);
       read_pair_distribution(store, r);
       if (options.collisions && r.record_collisions) {
@@ -348,6 +437,12 @@ Campaign load_campaign(const std::vector<std::filesystem::path>& files,
                                      std::chrono::duration<double>(now - start).count()));
       }
     }
+    if (older > 0 && options.g0 == ContactEstimator::peak)
+      campaign.notices.push_back(
+          file.string() + ": " + std::to_string(older) +
+          " run(s) stored before g0 followed the contact peak (schema version 7): their g0 is "
+          "the fixed-window fit, read as g0_fit, and they have no g0 (give --g0 fit to use the "
+          "fixed-window fit for every run, or run them again)");
   }
   return campaign;
 }

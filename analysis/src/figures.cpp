@@ -127,6 +127,25 @@ Study make_study(const Campaign& campaign, const FigureOptions& options) {
 // ---------------------------------------------------------------------------------------------
 // Per-run table
 
+namespace {
+// physics.md §13: g0 from the run's collisions (rows started in its window) and T_t. The error
+// counts the collisions as Poisson events and adds T_t's; collisions that cluster in time make
+// it larger than that.
+Estimate enskog_contact_value(const RunRecord& r) {
+  const double window = static_cast<double>(r.measure_steps) * r.dt;
+  const Estimate T_t = r.raw("T_t");
+  if (!r.collisions || r.collisions->total == 0 || !(window > 0.0) || !T_t.available()) return {};
+  const double collisions = static_cast<double>(r.collisions->total);
+  const double n = static_cast<double>(r.particles) / (r.box * r.box);
+  const double rate = collisions / (static_cast<double>(r.particles) * window);
+  Estimate e;
+  e.mean = analysis::enskog_contact_value(rate, n, T_t.mean);
+  const double relative_T = T_t.error / T_t.mean;
+  e.error = e.mean * std::sqrt(1.0 / collisions + 0.25 * relative_T * relative_T);
+  return e;
+}
+}  // namespace
+
 Table runs_table(const Study& study) {
   Table t("runs", "every complete run: parameters and results with their standard errors");
   t.column("run_id", "-", "runs.run_id: the run's identity (hash of its canonical parameters)");
@@ -156,12 +175,31 @@ Table runs_table(const Study& study) {
   t.column_with_error("T_r", "a^2/t^2", "rotational temperature (I/m)<W^2>");
   t.column_with_error("R", "1/t", "spin mismatch R = gamma_dot/2 + <omega>");
   t.column_with_error("Z", "1", "coordination number");
-  t.column_with_error("g0", "1", "contact value of g(r) (summaries: engine's per-sample fit)");
-  t.column_with_error("g0_gr", "1", "contact value refitted from the pair_distribution table");
+  t.column_with_error("g0", "1",
+                      "contact value of g(r), its window following the contact peak (summaries; "
+                      "g0_fit with --g0 fit)");
+  t.column("g0_window", "a", "window of g0's fit (run_results)");
+  t.column("g0_peak_width", "a", "half width of the contact peak (empty: no peak)");
+  t.column_with_error("g0_fit", "1", "contact value by the fixed window g0_fit_width (summaries)");
+  t.column_with_error("g0_gr", "1",
+                      "the fixed-window fit refitted from the pair_distribution table");
+  t.column_with_error("g0_enskog", "1",
+                      "contact value from the collision rate: collisions / (N t) = n 2a g0 "
+                      "sqrt(pi T_t / m) (physics.md §13; with recorded collisions)");
   t.column("collisions", "1", "collision rows of the run");
   t.column_with_error("beta_bar", "1",
                       "integral of beta(theta) P(theta) over the run's collisions");
   t.column("converged", "1", "1 when every block average reached its plateau");
+  t.column("warmup_strain", "1", "the warm-up the window started after (gamma_dot t)");
+  t.column("warmup_auto", "1", "1 when the drift test chose the warm-up (warmup_strain = auto)");
+  t.column("stationary", "1",
+           "1 when sigma_+, p and T_t pass the drift test of physics.md §13 (empty: untested)");
+  t.column("sigma_plus_drift_z", "1",
+           "sigma_+: (last third - first third of the window) / its standard error");
+  t.column("pressure_drift_z", "1", "the same for p");
+  t.column("T_t_drift_z", "1", "the same for T_t");
+  t.column("g0_drift_z", "1", "the same for g0");
+  t.column("not_stationary", "-", "every observable whose window drifts (|z| > 3), ';'-separated");
   t.column("max_overlap", "a", "largest overlap at any sample");
   t.column("profile_deviation", "1", "rms (v_x(y) - affine) / (gamma_dot L / 2)");
   for (const RunRecord& r : study.selected_runs) {
@@ -196,8 +234,22 @@ Table runs_table(const Study& study) {
         .set("R", r.raw("R"))
         .set("Z", r.raw("Z"))
         .set("g0", r.raw("g0"))
+        .set("g0_window", r.g0_window)
+        .set("g0_peak_width", r.g0_peak_width)
+        .set("g0_fit", r.raw("g0_fit"))
         .set("max_overlap", r.max_overlap)
-        .set("profile_deviation", r.profile_deviation);
+        .set("profile_deviation", r.profile_deviation)
+        .set("warmup_strain",
+             static_cast<double>(r.warmup_steps) * r.dt * r.gamma_dot)  // 0 unsheared
+        .set("warmup_auto", std::int64_t{r.warmup_auto ? 1 : 0});
+    if (const auto stationary = r.stationary())
+      t.set("stationary", std::int64_t{*stationary ? 1 : 0});
+    for (const char* name : {"sigma_plus", "pressure", "T_t", "g0"})
+      if (const SummaryValue* value = r.summary(name))
+        t.set(std::string(name) + "_drift_z", value->drift_z);
+    std::string drifting;
+    for (const std::string& name : r.drifting()) drifting += (drifting.empty() ? "" : ";") + name;
+    t.set("not_stationary", drifting);
     if (t.has_column("restitution")) t.set("restitution", r.restitution);
     if (r.g0_pair_distribution)
       t.set("g0_gr", Estimate{r.g0_pair_distribution->g0, r.g0_pair_distribution->g0_error});
@@ -205,6 +257,7 @@ Table runs_table(const Study& study) {
       const auto s = impact_angle_statistics({&*r.collisions});
       t.set("collisions", static_cast<std::int64_t>(r.collisions->total))
           .set("beta_bar", Estimate{s.mean_roughness, s.mean_roughness_error});
+      t.set("g0_enskog", enskog_contact_value(r));
     }
     bool converged = true;
     for (const auto& [name, value] : r.summaries) converged = converged && value.converged;

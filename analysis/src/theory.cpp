@@ -154,4 +154,10 @@ double low_density_contact_value(double nu) {
   return 1.0 + nu * low_density_contact_slope();
 }
 
+double enskog_contact_value(double collisions_per_disk_and_time, double number_density, double T_t,
+                            double m, double a) {
+  return collisions_per_disk_and_time /
+         (number_density * 2.0 * a * std::sqrt(std::numbers::pi * T_t / m));
+}
+
 }  // namespace spinshear::analysis

@@ -30,6 +30,7 @@ struct FitOptions {
   double nu_tolerance = 0.005;
   std::vector<double> nu, mu;
   std::string runs_where;
+  std::string g0 = "peak";
 };
 
 std::string status_name(analysis::EffectiveRoughnessStatus s) {
@@ -191,10 +192,13 @@ void run_fit(const FitOptions& o) {
   analysis::LoadOptions load;
   load.theta_bins = o.theta_bins;
   load.runs_where = o.runs_where;
+  load.g0 = analysis::parse_contact_estimator(o.g0);
   const std::vector<fs::path> files(o.stores.begin(), o.stores.end());
   const analysis::Campaign campaign = analysis::load_campaign(files, load);
   for (const auto& notice : campaign.notices)
     std::cerr << "spinshear fit: note: " << notice << "\n";
+  for (const auto& warning : analysis::stationarity_warnings(campaign.runs))
+    std::cerr << "spinshear fit: warning: " << warning << "\n";
   if (campaign.runs.empty())
     throw std::runtime_error(
         "no complete run in the store(s) given: nothing to fit (run or finish "
@@ -250,6 +254,11 @@ void add_fit_command(CLI::App& app) {
   cmd->add_option("--mu", o->mu, "only the series of these mu; default all")->delimiter(',');
   cmd->add_option("--runs", o->runs_where,
                   "only the runs that satisfy this SQL condition on the runs table");
+  cmd->add_option("--g0", o->g0,
+                  "the contact value of Lun's theory: peak (its window follows the contact peak) "
+                  "or fit (the fixed window g0_fit_width, as spinshear before schema version 7)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"peak", "fit"}));
   cmd->callback([o]() { run_fit(*o); });
 }
 

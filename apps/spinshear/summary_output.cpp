@@ -164,8 +164,8 @@ void print_summary_table(std::ostream& out, const engine::Scene& scene,
       summary.max_overlap, deviation);
   if (summary.gr_samples > 0)
     out << fmt::format(
-        "g0 from a window of {:.3g} a ({} bins; contact peak half width {}); g0_fit over a "
-        "fixed {:.3g} a\n",
+        "contact value: g0 from a window of {:.3g} a ({} bins; contact peak half width {}); "
+        "g0_fit over a fixed {:.3g} a\n",
         summary.g0_window.window, engine::ContactLadder::kFitBins,
         std::isfinite(summary.g0_window.peak_width)
             ? fmt::format("{:.3g} a", summary.g0_window.peak_width)

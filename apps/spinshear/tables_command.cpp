@@ -26,6 +26,7 @@ struct TablesOptions {
   std::string format = "png";
   std::vector<double> nu, mu;
   std::string runs_where;
+  std::string g0 = "peak";
   bool beta_bar_per_point = false;
   std::size_t theta_bins = 30;
   double nu_tolerance = 0.005;
@@ -37,6 +38,7 @@ void run_tables(const TablesOptions& o) {
   analysis::LoadOptions load;
   load.theta_bins = o.theta_bins;
   load.runs_where = o.runs_where;
+  load.g0 = analysis::parse_contact_estimator(o.g0);
   load.progress = [](const std::string& line) {
     std::cerr << "spinshear tables: " << line << "\n";
   };
@@ -44,6 +46,8 @@ void run_tables(const TablesOptions& o) {
   const analysis::Campaign campaign = analysis::load_campaign(files, load);
   for (const auto& notice : campaign.notices)
     std::cerr << "spinshear tables: note: " << notice << "\n";
+  for (const auto& warning : analysis::stationarity_warnings(campaign.runs))
+    std::cerr << "spinshear tables: warning: " << warning << "\n";
   if (campaign.runs.empty())
     throw std::runtime_error(
         "no complete run in the store(s) given: nothing to tabulate (run or "
@@ -140,6 +144,12 @@ void add_tables_command(CLI::App& app) {
   cmd->add_option("--runs", o->runs_where,
                   "only the runs that satisfy this SQL condition on the runs table, e.g. "
                   "\"box = 200 AND replica < 2\"");
+  cmd->add_option("--g0", o->g0,
+                  "the contact value of the theory and the figures: peak (its window follows "
+                  "the contact peak) or fit (the fixed window g0_fit_width, as spinshear before "
+                  "schema version 7)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"peak", "fit"}));
   cmd->add_flag(
       "--beta-bar-per-point", o->beta_bar_per_point,
       "figure 6: theory with each point's own beta_bar instead of the series' pooled one");

@@ -443,32 +443,66 @@ void RunWriter::commit_completion(RecordBuffer& buffer, const engine::Measuremen
     append(buffer);
     Statement insert = store_.prepare(
         "INSERT OR REPLACE INTO summaries (run, observable, unit, mean, stderr, samples, blocks, "
-        "block_length, correlation_time, converged) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+        "block_length, correlation_time, converged, drift, drift_stderr, drift_z, stationary) "
+        "VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
     auto put = [&](std::string_view name, std::string_view unit, const engine::BlockEstimate& e) {
       insert.bind(1, run()).bind(2, name).bind(3, unit).bind(4, e.mean).bind(5, e.standard_error);
       insert.bind(6, as_int(e.samples, store_, "samples"))
           .bind(7, as_int(e.blocks, store_, "blocks"));
       insert.bind(8, as_int(e.block_length, store_, "block_length")).bind(9, e.correlation_time);
       insert.bind(10, std::int64_t{e.converged});
+      // NaN (untested, undefined) is stored as NULL
+      insert.bind(11, e.drift.difference).bind(12, e.drift.error).bind(13, e.drift.z);
+      if (e.drift.stationary)
+        insert.bind(14, std::int64_t{*e.drift.stationary});
+      else
+        insert.bind_null(14);
       insert.run();
     };
     for (std::size_t k = 0; k < engine::kObservableCount; ++k) {
       const auto o = static_cast<Observable>(k);
       put(engine::name(o), engine::unit(o), summary[o]);
     }
-    if (summary.gr_samples > 0) put("g0", "1", summary.g0);
+    if (summary.gr_samples > 0) {
+      put("g0", "1", summary.g0);
+      put("g0_fit", "1", summary.g0_fit);
+    }
 
     Statement results = store_.prepare(
         "INSERT OR REPLACE INTO run_results (run, samples, gr_samples, max_overlap, "
-        "profile_deviation, collisions) VALUES (?, ?, ?, ?, ?, "
-        "(SELECT count(*) FROM collisions WHERE run = ?1))");
+        "profile_deviation, collisions, g0_window, g0_peak_width) VALUES (?, ?, ?, ?, ?, "
+        "(SELECT count(*) FROM collisions WHERE run = ?1), ?6, ?7)");
     results.bind(1, run()).bind(2, as_int(summary.samples, store_, "samples"));
     results.bind(3, as_int(summary.gr_samples, store_, "gr_samples"));
     // The column is NOT NULL (0001): an undefined deviation (γ̇ = 0) is stored as 0, and read
     // back as NaN from the run's gamma_dot (load_summary).
     results.bind(4, summary.max_overlap)
         .bind(5, std::isnan(summary.profile_deviation) ? 0.0 : summary.profile_deviation);
+    const bool has_gr = summary.gr_samples > 0;
+    const double nan = std::numeric_limits<double>::quiet_NaN();
+    results.bind(6, has_gr ? summary.g0_window.window : nan);
+    // NULL: no g(r), or no peak within the ladder (+inf)
+    results.bind(7, has_gr && std::isfinite(summary.g0_window.peak_width)
+                        ? summary.g0_window.peak_width
+                        : nan);
     results.run();
+
+    Statement ladder = store_.prepare(
+        "INSERT OR REPLACE INTO contact_distribution (run, rung, bin, r_lower, r_upper, count) "
+        "VALUES (?, ?, ?, ?, ?, ?)");
+    if (summary.gr_samples > 0)
+      for (std::size_t k = 0; k < engine::ContactLadder::kRungs; ++k) {
+        const double width = engine::ContactLadder::window(k) / engine::ContactLadder::kRungBins;
+        for (std::size_t b = 0; b < engine::ContactLadder::kRungBins; ++b) {
+          const double lower = 2.0 * engine::kRadius + static_cast<double>(b) * width;
+          ladder.bind(1, run()).bind(2, static_cast<std::int64_t>(k));
+          ladder.bind(3, static_cast<std::int64_t>(b)).bind(4, lower).bind(5, lower + width);
+          ladder.bind(6,
+                      as_int(measurement.contact.counts_[k * engine::ContactLadder::kRungBins + b],
+                             store_, "count"));
+          ladder.run();
+        }
+      }
 
     Statement gr = store_.prepare(
         "INSERT OR REPLACE INTO pair_distribution (run, bin, r, count, g) VALUES (?, ?, ?, ?, ?)");
@@ -615,7 +649,7 @@ engine::Summary load_summary(Store& store, std::int64_t run) {
   std::map<std::string, engine::BlockEstimate> estimates;
   Statement s = store.prepare(
       "SELECT observable, mean, stderr, samples, blocks, block_length, correlation_time, "
-      "converged FROM summaries WHERE run = ?");
+      "converged, drift, drift_stderr, drift_z, stationary FROM summaries WHERE run = ?");
   s.bind(1, run);
   while (s.step()) {
     engine::BlockEstimate e;
@@ -626,6 +660,10 @@ engine::Summary load_summary(Store& store, std::int64_t run) {
     e.block_length = static_cast<std::uint64_t>(s.column_int(5));
     e.correlation_time = s.column_double(6);
     e.converged = s.column_int(7) != 0;
+    e.drift.difference = s.column_double(8);
+    e.drift.error = s.column_double(9);
+    e.drift.z = s.column_double(10);
+    if (!s.is_null(11)) e.drift.stationary = s.column_int(11) != 0;
     estimates[s.column_text(0)] = e;
   }
   for (std::size_t k = 0; k < engine::kObservableCount; ++k) {
@@ -637,10 +675,12 @@ engine::Summary load_summary(Store& store, std::int64_t run) {
     summary.observables[k] = it->second;
   }
   if (auto it = estimates.find("g0"); it != estimates.end()) summary.g0 = it->second;
+  if (auto it = estimates.find("g0_fit"); it != estimates.end()) summary.g0_fit = it->second;
 
   Statement results = store.prepare(
       "SELECT x.samples, x.gr_samples, x.max_overlap, x.profile_deviation, r.g0_fit_width, "
-      "r.gamma_dot FROM run_results AS x JOIN runs AS r ON r.run = x.run WHERE x.run = ?");
+      "r.gamma_dot, x.g0_window, x.g0_peak_width FROM run_results AS x JOIN runs AS r "
+      "ON r.run = x.run WHERE x.run = ?");
   results.bind(1, run);
   if (!results.step())
     throw StoreError(store.path(), "run " + std::to_string(run) + " has no stored results");
@@ -651,6 +691,9 @@ engine::Summary load_summary(Store& store, std::int64_t run) {
                                   ? results.column_double(3)
                                   : std::numeric_limits<double>::quiet_NaN();  // see the writer
   summary.g0_fit_width = results.column_double(4);
+  summary.g0_window.window = results.column_double(6);
+  summary.g0_window.peak_width =
+      results.is_null(7) ? std::numeric_limits<double>::infinity() : results.column_double(7);
 
   Statement profile = store.prepare(
       "SELECT y, velocity_x, affine_velocity_x, omega, nu FROM profiles WHERE run = ? ORDER BY "

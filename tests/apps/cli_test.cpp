@@ -280,8 +280,14 @@ TEST(Simulate, JsonCarriesUnitsTauScaledAndBagnoldValues) {
   const Result json = run(scene + " --json", false);
   ASSERT_EQ(json.exit_code, 0) << json.output;
   const auto j = nlohmann::json::parse(json.out);
-  EXPECT_EQ(j["schema_version"], 1);
+  EXPECT_EQ(j["schema_version"], 2);
   ASSERT_TRUE(j["units"].is_object());
+  // Every estimate carries its window's drift test; g0 its window and the stability check.
+  EXPECT_TRUE(j["sigma_plus"]["stationary"].is_boolean());
+  EXPECT_TRUE(j["sigma_plus"]["drift_z"].is_number());
+  EXPECT_GT(j["g0"]["window"].get<double>(), 0.0);
+  EXPECT_TRUE(j["g0"]["stability"]["double_window"].is_number());
+  EXPECT_DOUBLE_EQ(j["g0_fit"]["fit_width"].get<double>(), 0.1);
   std::size_t numbers = 0, estimates = 0;
   for (const auto& [key, value] : j.items()) {
     if (key == "units" || key == "schema_version") continue;

@@ -38,6 +38,10 @@ struct SummaryValue {
   Estimate bagnold;  ///< NaN when γ̇ = 0
   std::uint64_t blocks = 0;
   bool converged = false;
+  /// The drift test of the window (physics.md §13): |drift_z| <= 3; nullopt when the window
+  /// was too short to test or the run was stored before schema version 7.
+  std::optional<bool> stationary;
+  double drift_z = std::numeric_limits<double>::quiet_NaN();
 };
 
 /// Sums of one impact-angle bin of one run (or of pooled runs): enough to pool runs exactly.
@@ -107,6 +111,13 @@ struct RunRecord {
   double cpu_seconds = 0;   ///< CPU time of all the run's sessions (NaN when not stored)
   std::uint64_t samples = 0, gr_samples = 0;
   double max_overlap = 0, profile_deviation = 0;
+  /// The window of g0's fit and the contact peak's half width [a] (run_results); NaN for runs
+  /// stored before schema version 7 (peak width also NaN when there is no peak).
+  double g0_window = std::numeric_limits<double>::quiet_NaN();
+  double g0_peak_width = std::numeric_limits<double>::quiet_NaN();
+  /// The warm-up was chosen by the drift test (warmup_strain = "auto"); warmup_steps is the one
+  /// it took.
+  bool warmup_auto = false;
 
   std::map<std::string, SummaryValue, std::less<>> summaries;  ///< by observable name
   /// g0 refitted from the pair_distribution rows with analysis::contact_value (weighted line over
@@ -116,10 +127,21 @@ struct RunRecord {
   std::optional<RunCollisions> collisions;  ///< when the run recorded collisions (and asked for)
 
   const SummaryValue* summary(std::string_view observable) const;
+  /// The names of the observables whose window drifts (stationary = 0), in summary order.
+  std::vector<std::string> drifting() const;
+  /// The run's window is stationary: σ_+, p and T_t pass their drift tests (the three an
+  /// "auto" warm-up tests); nullopt when one of them is untested.
+  std::optional<bool> stationary() const;
   /// The raw estimate of `observable`, or an unavailable one.
   Estimate raw(std::string_view observable) const;
   /// The Bagnold-normalised estimate of `observable` (summaries_bagnold), or an unavailable one.
   Estimate bagnold(std::string_view observable) const;
+};
+
+/// Which contact value the analysis calls g0 (Lun's theory, β_eff, figures 2, 5, 6).
+enum class ContactEstimator {
+  peak,  ///< summaries' g0: its window follows the contact peak (physics.md §6, the default)
+  fit,   ///< summaries' g0_fit: the fixed window of g0_fit_width (spinshear before schema 7)
 };
 
 struct LoadOptions {
@@ -130,6 +152,8 @@ struct LoadOptions {
   std::string runs_where;
   /// Told how far a read of more than two seconds is, at most every two seconds (may be empty).
   std::function<void(const std::string&)> progress;
+  /// The contact value the analysis calls g0.
+  ContactEstimator g0 = ContactEstimator::peak;
 };
 
 struct Campaign {
@@ -144,6 +168,13 @@ struct Campaign {
 /// not a spinshear store, and std::invalid_argument when no file is given or theta_bins is 0.
 Campaign load_campaign(const std::vector<std::filesystem::path>& files,
                        const LoadOptions& options = {});
+
+/// One warning per run whose window is not stationary (RunRecord::stationary() false): its id,
+/// file and parameters, and every observable that drifts with its z (physics.md §13).
+std::vector<std::string> stationarity_warnings(const std::vector<RunRecord>& runs);
+
+/// Reads "peak" or "fit" (--g0); throws std::invalid_argument naming the allowed values.
+ContactEstimator parse_contact_estimator(std::string_view text);
 
 /// The collision statistics of one run by SQL over collisions / collisions_derived: counts, β
 /// moments per ϑ bin (two passes, so the variance does not cancel) and the n_int histogram.

@@ -82,4 +82,11 @@ double low_density_contact_slope();
 /// g0 ≈ 1 + ν (8/3 − 2√3/π) (§9, corrected coefficient).
 double low_density_contact_value(double nu);
 
+/// The contact value from the collision rate of hard disks (Enskog, physics.md §13): a disk
+/// meets 2 n σ g0 (π T_t/m)^½ others per unit time, σ = 2a, so collisions (each counted once)
+/// per disk and time are N_c/(N t) = n σ g0 (π T_t/m)^½. Soft overlaps and contacts of more
+/// than two disks break it in dense flows: check it at low ν first.
+double enskog_contact_value(double collisions_per_disk_and_time, double number_density, double T_t,
+                            double m = 1.0, double a = 1.0);
+
 }  // namespace spinshear::analysis
