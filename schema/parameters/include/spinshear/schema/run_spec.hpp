@@ -1,7 +1,8 @@
 #pragma once
 // A run's full specification and its identity: a hash of the canonical parameters, so the
-// same run is recognised wherever and whenever it is asked for. It lives in the schema
-// because the store must refuse a file that belongs to another run (design.md).
+// same run is recognised wherever and whenever it is asked for. It lives with the parameter
+// registry, which makes the canonical text; the store receives the identity as text
+// (runner/run_row.hpp) and refuses a file that belongs to another run (architecture.md).
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -82,9 +83,6 @@ struct RunSpec {
 
 /// 16 hex digits of a 64-bit FNV-1a hash of a canonical text.
 std::string identity_hash(const std::string& canonical);
-/// A canonical text without its line measure_steps=N: identity version 1 as version 2 (the
-/// text of version 2 unchanged).
-std::string without_window(const std::string& canonical);
 
 /// Throws engine::SceneError naming the parameter and its allowed range.
 void validate(const RunSpec& spec);

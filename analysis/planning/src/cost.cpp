@@ -1,4 +1,4 @@
-#include "spinshear/runner/cost.hpp"
+#include "spinshear/planning/cost.hpp"
 
 #include <unistd.h>
 
@@ -13,9 +13,16 @@
 
 #include "spinshear/engine/simulation.hpp"
 #include "spinshear/runner/execute_run.hpp"
-#include "spinshear/schema/initial_state.hpp"
+#include "spinshear/runner/start_simulation.hpp"
 
-namespace spinshear::runner {
+namespace spinshear::planning {
+
+using runner::Campaign;
+using runner::execute_run;
+using runner::ExecuteOptions;
+using runner::PlannedRun;
+using runner::RunResult;
+using runner::start_simulation;
 
 namespace {
 constexpr double kSmallBoxDensity = 0.8;
@@ -132,11 +139,11 @@ RateMeasurement measure_run(const schema::RunSpec& spec, double seconds, double 
   // A placement that fails in the small box falls back to the run's own (see measure_rate).
   std::optional<engine::Simulation> sim;
   try {
-    sim.emplace(schema::start_simulation(calibration));
+    sim.emplace(start_simulation(calibration));
   } catch (const engine::SceneError&) {
     if (calibration.scene.box == own_box) throw;
     calibration.scene.box = own_box;
-    sim.emplace(schema::start_simulation(calibration));
+    sim.emplace(start_simulation(calibration));
   }
 
   // The warm-up: plain steps, after a short untimed start.
@@ -284,4 +291,4 @@ CostModel calibrate(const Campaign& campaign, const CalibrationOptions& options)
   return model;
 }
 
-}  // namespace spinshear::runner
+}  // namespace spinshear::planning
