@@ -1,5 +1,7 @@
 // spinshear simulate: one run of one scene, summary on stdout, progress on stderr; with --db the
 // run goes into a store (resumable: rerunning the same command continues a killed run).
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <chrono>
 #include <csignal>
@@ -215,6 +217,7 @@ void run_simulate(SimulateOptions& o) {
 
   RunFacts facts;
   facts.steps = result.steps;
+  facts.warmup_steps = result.warmup_steps;
   facts.wall_seconds = result.wall_seconds;
   facts.particle_steps_per_second = result.particle_steps_per_second;
   facts.neighbour_builds = result.neighbour_builds;
@@ -238,6 +241,18 @@ void run_simulate(SimulateOptions& o) {
     std::cout << j.dump(2) << "\n";
   } else {
     print_summary_table(std::cout, spec.scene, result.summary, facts);
+    if (spec.auto_warmup.active)
+      std::cout << fmt::format(
+          "\nwarm-up (auto): strain {:.4g} ({} steps), cap {:.4g}{}\n",
+          static_cast<double>(result.warmup_steps) * spec.scene.gamma_dot * spec.scene.dt,
+          result.warmup_steps,
+          static_cast<double>(spec.auto_warmup.max_warmup_steps) * spec.scene.gamma_dot *
+              spec.scene.dt,
+          result.summary[engine::Observable::sigma_plus].drift.stationary.value_or(true) &&
+                  result.summary[engine::Observable::pressure].drift.stationary.value_or(true) &&
+                  result.summary[engine::Observable::T_t].drift.stationary.value_or(true)
+              ? ": sigma_plus, pressure and T_t do not drift in the window"
+              : ": the cap was reached and the window still drifts");
     if (spec.target.active())
       std::cout << "\ntarget " << schema::target_text(spec.target.relative_error)
                 << (result.target_met.value_or(false) ? ": met" : ": not met, the cap was reached")

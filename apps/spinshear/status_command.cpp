@@ -110,13 +110,14 @@ void run_status(const StatusOptions& o) {
     if (it != scheduler.tasks.end()) row.task = it->second;
   }
 
-  std::size_t done = 0, running = 0, failed = 0, interrupted = 0, never = 0;
+  std::size_t done = 0, running = 0, failed = 0, interrupted = 0, never = 0, drifting = 0;
   double steps_done = 0, steps_total = 0, wall = 0;
   for (const auto& row : rows) {
     const auto& s = row.status;
     switch (s.state) {
       case runner::RunState::complete:
         ++done;
+        if (!s.drift.empty()) ++drifting;
         break;
       case runner::RunState::running:
         ++running;
@@ -157,6 +158,9 @@ void run_status(const StatusOptions& o) {
                           {"wall_seconds", s.wall_seconds},
                           {"in_campaign", row.run != nullptr}};
       if (s.state == runner::RunState::failed) j["error"] = s.error;
+      if (s.state == runner::RunState::complete)
+        j["stationary"] = s.drift.empty();  // σ_+, p and T_t pass the drift test
+      if (!s.drift.empty()) j["drift"] = s.drift;
       if (s.state == runner::RunState::running) j["holder"] = s.holder;
       if (s.state == runner::RunState::running && !s.target.empty()) j["target"] = s.target;
       if (row.run) {
@@ -180,7 +184,7 @@ void run_status(const StatusOptions& o) {
                       {"running", running},         {"failed", failed},
                       {"interrupted", interrupted}, {"never_started", never},
                       {"percent_done", percent},    {"wall_seconds", wall},
-                      {"merged_runs", merged}};
+                      {"merged_runs", merged},      {"not_stationary", drifting}};
     if (scheduler.any_submission)
       out["scheduler"] = {{"merge_jobs", scheduler.merge_jobs}, {"problems", scheduler.problems}};
     out["notes"] = notes;
@@ -241,6 +245,11 @@ void run_status(const StatusOptions& o) {
             << runner::duration_text(wall) << " of wall clock in the stores";
   if (others > 0 && campaign) std::cout << "; " << others << " of them not in the campaign";
   std::cout << "\n";
+  if (drifting > 0)
+    std::cout << "warning: " << drifting << " complete run" << (drifting == 1 ? "" : "s")
+              << " with a window that is not stationary (sigma_plus, pressure or T_t drift "
+                 "beyond 3 standard errors between its first and last thirds, physics.md §13): "
+                 "a longer warm-up (warmup_strain = \"auto\"), a longer window or a larger box\n";
   std::cout << "merged: " << dir.campaign_db().string() << " holds " << merged << " complete "
             << (merged == 1 ? "run" : "runs")
             << (std::filesystem::exists(dir.campaign_db())

@@ -83,10 +83,18 @@ nlohmann::json summary_json(const schema::RunSpec& spec, const engine::Summary& 
             put(p.json_key, value, p.unit);
           else if constexpr (!std::is_same_v<Value, std::monostate>)
             j[p.json_key] = value;  // text: no unit
+          else
+            j[p.json_key] = nullptr;  // does not apply to this run (a cap without its target)
         },
         p.stored(spec));
   }
   put("steps", facts.steps, "steps");
+  // The warm-up the window started after; with warmup_strain = "auto" the one the drift test
+  // chose (physics.md §13).
+  put("warmup_steps", facts.warmup_steps, "steps");
+  if (bagnold)
+    put("warmup_strain", static_cast<double>(facts.warmup_steps) * scene.gamma_dot * scene.dt, "");
+  j["warmup_auto"] = spec.auto_warmup.active;
   put("wall_seconds", facts.wall_seconds, "s");
   put("particle_steps_per_second", facts.particle_steps_per_second, "1/s");
   put("neighbour_builds", facts.neighbour_builds, "");

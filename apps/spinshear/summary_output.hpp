@@ -10,6 +10,8 @@ namespace spinshear::apps {
 
 struct RunFacts {
   std::uint64_t steps = 0;  ///< steps run by this process
+  /// The warm-up the window started after (an auto warm-up's: the one it took).
+  std::uint64_t warmup_steps = 0;
   double wall_seconds = 0;
   double particle_steps_per_second = 0;
   std::uint64_t neighbour_builds = 0;

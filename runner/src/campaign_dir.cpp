@@ -259,12 +259,28 @@ std::string RunStatus::reason() const {
     case RunState::failed:
       return "failed: " + error;
     case RunState::complete:
-      return "complete" + (finished_at.empty() ? "" : " " + finished_at);
+      return "complete" + (finished_at.empty() ? "" : " " + finished_at) +
+             (drift.empty() ? "" : "; window not stationary: " + drift);
   }
   return "";
 }
 
 namespace {
+
+// The drift tests σ_+, p and T_t fail in a complete run's window (schema version 7 on).
+std::string drift_of(schema::Store& store) {
+  schema::Statement column =
+      store.prepare("SELECT 1 FROM pragma_table_info('summaries') WHERE name = 'stationary'");
+  if (!column.step()) return "";
+  schema::Statement s = store.prepare(
+      "SELECT observable, drift_z FROM summaries WHERE stationary = 0 AND observable IN "
+      "('sigma_plus', 'pressure', 'T_t') ORDER BY observable");
+  std::string drift;
+  while (s.step())
+    drift += fmt::format("{}{} (z = {:.2g})", drift.empty() ? "" : ", ", s.column_text(0),
+                         s.column_double(1));
+  return drift;
+}
 
 RunStatus inspect(const CampaignDir& dir, const std::string& id, std::uint64_t total_steps,
                   const schema::RunSpec* spec) {
@@ -295,11 +311,15 @@ RunStatus inspect(const CampaignDir& dir, const std::string& id, std::uint64_t t
           status.total_steps = static_cast<std::uint64_t>(s.column_int(6));
         status.finished_at = s.column_text(7);
         status.checkpoint = s.column_int(8) > 0;
+        // An auto warm-up's window starts where the store says (it moves on as windows drift).
+        if (spec != nullptr && spec->auto_warmup.active)
+          status.total_steps = static_cast<std::uint64_t>(s.column_int(6));
         if (spec != nullptr && stored_status == schema::RunStatus::complete) {
           s = schema::Statement();
           const WindowVerdict verdict = window_verdict(store, 1, *spec);
           if (!verdict.satisfied) status.window = verdict.reason;
         }
+        if (stored_status == schema::RunStatus::complete) status.drift = drift_of(store);
       }
     } catch (const std::exception& e) {
       store_error = e.what();

@@ -251,7 +251,12 @@ Settings Parser::read_settings(const toml::table& table, const std::string& path
     std::optional<schema::ParameterValue> value;
     switch (p.type) {
       case schema::ParameterType::real:
-        if (auto v = number(node, at, what)) value = *v;
+        // A word in place of a number (warmup_strain = "auto"): the text is checked with the
+        // run, as simulate checks it.
+        if (const auto* text = node.as_string(); text && !p.word.empty())
+          value = text->get();
+        else if (auto v = number(node, at, what))
+          value = *v;
         break;
       case schema::ParameterType::count:
         if (auto v = unsigned_integer(node, at, 0, what)) value = *v;

@@ -1,5 +1,6 @@
 #include "spinshear/runner/execute_run.hpp"
 
+#include <fmt/format.h>
 #include <sys/resource.h>
 
 #include <chrono>
@@ -44,32 +45,17 @@ engine::RunProtocol protocol_of(const RunSpec& spec) {
   return protocol;
 }
 
-engine::RunHooks progress_hooks(const ExecuteOptions& options, std::uint64_t total,
-                                std::uint64_t first_step, const RunSpec& spec,
-                                const engine::Measurement& measurement) {
-  engine::RunHooks hooks;
-  hooks.progress_interval = 1000;
-  // The caller ends tracking: the final state is saved with its open collisions first.
-  hooks.end_tracking = false;
-  if (options.on_progress)
-    hooks.on_progress = [on_progress = options.on_progress, total, first_step, &spec,
-                         &measurement](std::uint64_t step) {
-      RunProgress p{step, total, first_step, {}};
-      if (spec.target.active() && step > spec.protocol.warmup_steps)
-        p.target = target_progress(measurement, spec.target.relative_error);
-      on_progress(p);
-    };
-  return hooks;
-}
-
 // The window of a run: fixed (measure_steps) or targeted (from measure_steps in chunks up to
-// the cap), and where the chunk the simulation stands in ends.
+// the cap), where it starts (after `warmup` steps: an auto warm-up's moves on as windows drift)
+// and where the chunk the simulation stands in ends.
 struct Window {
   const RunSpec& spec;
+  std::uint64_t warmup;
   std::uint64_t measured(const engine::Simulation& sim) const {
-    const std::uint64_t step = sim.step_count(), start = spec.protocol.warmup_steps;
+    const std::uint64_t step = sim.step_count(), start = warmup;
     return step > start ? step - start : 0;
   }
+  std::uint64_t total() const { return warmup + cap(); }
   std::uint64_t cap() const {
     return spec.target.active() ? spec.target.max_measure_steps : spec.protocol.measure_steps;
   }
@@ -77,7 +63,7 @@ struct Window {
   /// boundary at which every target is met (`met` is set for a targeted window).
   bool ends(const engine::Simulation& sim, const engine::Measurement& measurement,
             std::optional<bool>& met) const {
-    if (sim.step_count() < spec.protocol.warmup_steps) return false;
+    if (sim.step_count() < warmup) return false;
     const std::uint64_t done = measured(sim), minimum = spec.protocol.measure_steps;
     if (!spec.target.active()) return done >= minimum;
     if (done < minimum) return false;
@@ -89,12 +75,59 @@ struct Window {
   /// The protocol up to the end of the current chunk.
   engine::RunProtocol protocol(const engine::Simulation& sim) const {
     engine::RunProtocol protocol = protocol_of(spec);
+    protocol.warmup_steps = warmup;
     if (spec.target.active())
       protocol.measure_steps = next_check_steps(measured(sim), spec.protocol.measure_steps, cap(),
                                                 spec.protocol.sample_interval);
     return protocol;
   }
+  /// An auto warm-up (physics.md §13) at the end of a window: the drift of σ_+, p or T_t that
+  /// makes the window warm-up, in words; nullopt when the window stays (they pass, or the
+  /// next window would start beyond the cap).
+  std::optional<std::string> drifts(const engine::Simulation& sim,
+                                    const engine::Measurement& measurement) const {
+    if (!spec.auto_warmup.active || sim.step_count() > spec.auto_warmup.max_warmup_steps)
+      return std::nullopt;
+    const engine::Summary summary = measurement.summary();
+    std::string drifting;
+    using O = engine::Observable;
+    for (const O o : {O::sigma_plus, O::pressure, O::T_t}) {
+      const engine::DriftTest& d = summary[o].drift;
+      if (d.stationary && !*d.stationary)
+        drifting +=
+            fmt::format("{}{} (z = {:.2g})", drifting.empty() ? "" : ", ", engine::name(o), d.z);
+    }
+    if (drifting.empty()) return std::nullopt;
+    return drifting;
+  }
 };
+
+engine::RunHooks progress_hooks(const ExecuteOptions& options, const Window& window,
+                                std::uint64_t first_step, const engine::Measurement& measurement) {
+  engine::RunHooks hooks;
+  hooks.progress_interval = 1000;
+  // The caller ends tracking: the final state is saved with its open collisions first.
+  hooks.end_tracking = false;
+  if (options.on_progress)
+    hooks.on_progress = [on_progress = options.on_progress, &window, first_step,
+                         &measurement](std::uint64_t step) {
+      const RunSpec& spec = window.spec;
+      RunProgress p{step, window.total(), first_step, {}};
+      if (spec.target.active() && step > window.warmup)
+        p.target = target_progress(measurement, spec.target.relative_error);
+      on_progress(p);
+    };
+  return hooks;
+}
+
+std::string restart_notice(const RunSpec& spec, const Window& window, const std::string& drift) {
+  const double strain_per_step = spec.scene.gamma_dot * spec.scene.dt;
+  return fmt::format(
+      "warmup_strain = auto: the window drifts in {}, so it becomes warm-up; the next window "
+      "starts at strain {:.4g} (cap {:.4g})",
+      drift, static_cast<double>(window.warmup) * strain_per_step,
+      static_cast<double>(spec.auto_warmup.max_warmup_steps) * strain_per_step);
+}
 
 void finish_result(RunResult& result, const engine::Simulation& sim, std::uint64_t first_step,
                    Clock::time_point start) {
@@ -121,12 +154,20 @@ RunResult simulate(const RunSpec& spec, const ExecuteOptions& options) {
   const auto start = Clock::now();
   engine::Simulation sim = start_simulation(spec);
   engine::Measurement measurement(sim, spec.measurement);
-  const Window window{spec};
-  engine::RunHooks hooks =
-      progress_hooks(options, spec.protocol.warmup_steps + window.cap(), 0, spec, measurement);
+  Window window{spec, spec.protocol.warmup_steps};
+  engine::RunHooks hooks = progress_hooks(options, window, 0, measurement);
   RunResult result;
-  while (!window.ends(sim, measurement, result.target_met))
-    engine::run_protocol(sim, measurement, window.protocol(sim), hooks);
+  for (;;) {
+    while (!window.ends(sim, measurement, result.target_met))
+      engine::run_protocol(sim, measurement, window.protocol(sim), hooks);
+    const std::optional<std::string> drift = window.drifts(sim, measurement);
+    if (!drift) break;
+    window.warmup = sim.step_count();
+    measurement = engine::Measurement(sim, spec.measurement);
+    ++result.windows_restarted;
+    if (options.on_notice) options.on_notice(restart_notice(spec, window, *drift));
+  }
+  result.warmup_steps = window.warmup;
   result.run_id = spec.id();
   result.measured_steps = window.measured(sim);
   result.summary = measurement.summary();
@@ -179,6 +220,7 @@ RunResult execute_run(const RunSpec& spec, const std::filesystem::path& path,
       result.neighbour_builds = stored.neighbour_builds;
       result.collisions = count_rows("collisions");
       result.samples = count_rows("samples");
+      result.warmup_steps = stored.warmup_steps;
       result.session_seconds = seconds_since(start);
       if (spec.target.active())
         result.target_met = all_met(target_progress(result.summary, spec.target.relative_error));
@@ -220,7 +262,9 @@ RunResult execute_run(const RunSpec& spec, const std::filesystem::path& path,
   }
 
   result.setup_seconds = seconds_since(start);
-  const Window window{spec};
+  // An auto warm-up's current one is the store's (it moves on as windows drift).
+  Window window{
+      spec, spec.auto_warmup.active ? writer.stored().warmup_steps : spec.protocol.warmup_steps};
   const double committed_seconds = writer.stored().wall_seconds;
   const double committed_cpu_seconds = writer.stored().cpu_seconds;
   const std::uint64_t first_step = sim.step_count();
@@ -235,8 +279,7 @@ RunResult execute_run(const RunSpec& spec, const std::filesystem::path& path,
       (sim.step_count() - spec.protocol.warmup_steps) % interval == 0 &&
       sim.step_count() % every < interval)
     write_frame(store, writer.run(), frame_of(sim));
-  engine::RunHooks hooks = progress_hooks(options, spec.protocol.warmup_steps + window.cap(),
-                                          first_step, spec, measurement);
+  engine::RunHooks hooks = progress_hooks(options, window, first_step, measurement);
   if (spec.record.collisions) hooks.collisions = &buffer;
   if (spec.record.samples) hooks.on_sample = [&buffer](const engine::Sample& s) { buffer.add(s); };
   hooks.should_pause = [&](std::uint64_t step) {
@@ -260,6 +303,20 @@ RunResult execute_run(const RunSpec& spec, const std::filesystem::path& path,
   try {
     for (;;) {
       if (window.ends(sim, measurement, result.target_met)) {
+        if (const std::optional<std::string> drift = window.drifts(sim, measurement)) {
+          // The window becomes warm-up: its records go, a fresh measurement starts here, and
+          // the window's start, the records' removal and the state are committed together.
+          if (sim.tracking()) sim.stop_tracking();
+          window.warmup = sim.step_count();
+          measurement = engine::Measurement(sim, spec.measurement);
+          writer.commit_window_restart(buffer, engine::save_checkpoint(sim, measurement),
+                                       progress(), window.warmup);
+          last_checkpoint_step = sim.step_count();
+          last_checkpoint_time = Clock::now();
+          ++result.windows_restarted;
+          notice(restart_notice(spec, window, *drift));
+          continue;
+        }
         // The final state, with the collisions still open, is what a longer window continues
         // from; then the window's end closes them (complete = 0) and the run completes.
         writer.commit_checkpoint(buffer, engine::save_checkpoint(sim, measurement), progress());
@@ -287,6 +344,7 @@ RunResult execute_run(const RunSpec& spec, const std::filesystem::path& path,
     throw;
   }
   finish_result(result, sim, first_step, start);
+  result.warmup_steps = window.warmup;
   const Progress last = progress();
   result.wall_seconds = last.wall_seconds;
   result.cpu_seconds = last.cpu_seconds;

@@ -42,6 +42,8 @@ RunRow run_row(const RunSpec& spec) {
   for (const Parameter& p : parameters())
     if (!p.column.empty() && seen.insert(p.column).second)
       row.columns.emplace_back(p.column, column_value(p, p.stored(spec)));
+  // warmup_steps is the first window's warm-up here; the runner updates it to the one taken.
+  row.columns.emplace_back("warmup_auto", std::int64_t{spec.auto_warmup.active ? 1 : 0});
   if (spec.target.active()) row.target_error = target_text(spec.target.relative_error);
   row.max_measure_steps = spec.target.max_measure_steps;
   return row;

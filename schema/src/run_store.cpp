@@ -209,7 +209,7 @@ std::vector<StoredRun> stored_runs(Store& store) {
       "SELECT run, run_id, canonical, status, coalesce(error, ''), code_version, host, "
       "started_at, coalesce(finished_at, ''), N, steps, sessions, wall_seconds, "
       "coalesce(particle_steps_per_second, 0), coalesce(neighbour_builds, 0), "
-      "coalesce(cpu_seconds, 0) FROM runs ORDER BY run");
+      "coalesce(cpu_seconds, 0), warmup_steps FROM runs ORDER BY run");
   std::vector<StoredRun> runs;
   while (s.step()) {
     StoredRun r;
@@ -229,6 +229,7 @@ std::vector<StoredRun> stored_runs(Store& store) {
     r.particle_steps_per_second = s.column_double(13);
     r.neighbour_builds = static_cast<std::uint64_t>(s.column_int(14));
     r.cpu_seconds = s.column_double(15);
+    r.warmup_steps = static_cast<std::uint64_t>(s.column_int(16));
     runs.push_back(std::move(r));
   }
   return runs;
@@ -426,6 +427,38 @@ void RunWriter::commit_checkpoint(RecordBuffer& buffer,
   }
   collisions_written_ += buffer.collisions().size();
   samples_written_ += buffer.samples().size();
+  ++commits_;
+  buffer.clear();
+}
+
+void RunWriter::commit_window_restart(RecordBuffer& buffer,
+                                      const std::vector<std::uint8_t>& engine_state,
+                                      const Progress& progress, std::uint64_t warmup_steps) {
+  try {
+    Transaction transaction(store_);
+    for (const char* table : {"collisions", "samples"}) {
+      Statement remove = store_.prepare(std::string("DELETE FROM ") + table + " WHERE run = ?1");
+      remove.bind(1, run());
+      remove.run();
+    }
+    Statement warmup = store_.prepare("UPDATE runs SET warmup_steps = ?2 WHERE run = ?1");
+    warmup.bind(1, run()).bind(2, as_int(warmup_steps, store_, "warmup_steps"));
+    warmup.run();
+    Statement s = store_.prepare(
+        "INSERT OR REPLACE INTO checkpoints (run, step, saved_at, last_collision_id, samples, "
+        "engine_state) VALUES (?, ?, ?, 0, 0, ?)");
+    s.bind(1, run()).bind(2, as_int(progress.steps, store_, "step"));
+    s.bind(3, std::string_view(utc_now())).bind(4, std::span<const std::uint8_t>(engine_state));
+    s.run();
+    update_run(progress, RunStatus::running);
+    transaction.commit();
+  } catch (const StoreError& e) {
+    throw StoreError(store_.path(), "cannot restart the window at step " +
+                                        std::to_string(progress.steps) + ": " + e.reason());
+  }
+  last_collision_id_ = 0;
+  samples_ = 0;
+  stored_.warmup_steps = warmup_steps;
   ++commits_;
   buffer.clear();
 }

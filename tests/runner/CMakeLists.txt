@@ -13,6 +13,7 @@ add_executable(runner_tests
   fuzz_test.cpp
   grid_test.cpp
   execute_run_test.cpp
+  auto_warmup_test.cpp
   grow_test.cpp
   grow_campaign_test.cpp
 )

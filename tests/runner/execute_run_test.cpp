@@ -73,7 +73,7 @@ TEST(ExecuteRun, WritesTheWholeRun) {
   Store store(file);
   expect_same_summary(load_summary(store, 1), result.summary);
   EXPECT_EQ(scalar(file, "SELECT count(*) FROM summaries"),
-            std::to_string(engine::kObservableCount + 1));
+            std::to_string(engine::kObservableCount + 2));  // and g0, g0_fit
 
   // Every sample of the window, in order, with the engine's values.
   const std::uint64_t samples = spec.protocol.measure_steps / spec.protocol.sample_interval;

@@ -163,7 +163,16 @@ void make_identity_version_1(const CampaignDir& dir, const Campaign& campaign) {
                 "ALTER TABLE runs DROP COLUMN target_met; "
                 "ALTER TABLE runs DROP COLUMN target_error; "
                 "ALTER TABLE runs DROP COLUMN max_measure_steps; "
-                "ALTER TABLE runs DROP COLUMN cpu_seconds; PRAGMA user_version = 4;");
+                "ALTER TABLE runs DROP COLUMN cpu_seconds; "
+                "DROP VIEW run_stationarity; DROP TABLE contact_distribution; "
+                "ALTER TABLE summaries DROP COLUMN drift; "
+                "ALTER TABLE summaries DROP COLUMN drift_stderr; "
+                "ALTER TABLE summaries DROP COLUMN drift_z; "
+                "ALTER TABLE summaries DROP COLUMN stationary; "
+                "ALTER TABLE run_results DROP COLUMN g0_window; "
+                "ALTER TABLE run_results DROP COLUMN g0_peak_width; "
+                "ALTER TABLE runs DROP COLUMN warmup_auto; "
+                "ALTER TABLE runs DROP COLUMN max_warmup_steps; PRAGMA user_version = 4;");
     testing::write_text(folder / "spec.txt", run.spec.legacy_canonical());
     fs::rename(folder, dir.run_dir(run.spec.legacy_id()));
   }

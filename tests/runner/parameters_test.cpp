@@ -134,7 +134,8 @@ TEST(ParameterRegistry, ColumnsAreThoseOfTheRunsTable) {
                                      "particle_steps_per_second",
                                      "neighbour_builds",
                                      "target_met",
-                                     "cpu_seconds"};
+                                     "cpu_seconds",
+                                     "warmup_auto"};
   for (const auto& p : parameters()) {
     if (p.column.empty()) continue;
     ASSERT_TRUE(table.contains(p.column)) << p.name << ": no column " << p.column;
@@ -257,6 +258,19 @@ std::vector<BadCase> bad_cases() {
       BadCase{{{"dt", "1e-300"}},
               {{"dt", "1e-300"}},
               "warmup_strain = 2 is 2e+303 steps of dt = 1e-300: a window must fit in 2^62"},
+      one("warmup_strain", "often", "\"often\"",
+          "warmup_strain must be >= 0, or \"auto\", got 'often'"),
+      BadCase{{{"gamma_dot", "0"}, {"warmup_strain", "auto"}},
+              {{"gamma_dot", "0"}, {"warmup_strain", "\"auto\""}, {"measure_time", "1"}},
+              "warmup_strain = \"auto\" extends the warm-up in strain: it needs gamma_dot > 0"},
+      BadCase{{{"max_warmup_strain", "9"}},
+              {{"max_warmup_strain", "9"}},
+              "max_warmup_strain is the cap of warmup_strain = \"auto\""},
+      BadCase{{{"warmup_strain", "auto"}, {"target_error", "Phi=0.1"}, {"max_measure_strain", "9"}},
+              {{"warmup_strain", "\"auto\""},
+               {"target_error", "{ Phi = 0.1 }"},
+               {"max_measure_strain", "9"}},
+              "cannot be combined with target_error"},
       BadCase{{{"measure_time", "0.05"}, {"sample_interval", "50"}},
               {{"measure_time", "0.05"}, {"sample_interval", "50"}},
               "must hold at least one sample"},

@@ -116,12 +116,14 @@ inline std::string scalar(const fs::path& file, const std::string& sql) {
 inline std::vector<std::string> results_of(const fs::path& file) {
   std::vector<std::string> all;
   for (const char* sql :
-       {"SELECT run_id, canonical, N, nu, status, steps, neighbour_builds FROM runs",
+       {"SELECT run_id, canonical, N, nu, status, steps, neighbour_builds, warmup_steps FROM runs",
         "SELECT * FROM summaries ORDER BY run, observable",
         "SELECT * FROM run_results ORDER BY run", "SELECT * FROM samples ORDER BY run, step",
         "SELECT * FROM collisions ORDER BY collision_id",
         "SELECT * FROM pair_distribution ORDER BY run, bin",
-        "SELECT * FROM profiles ORDER BY run, bin", "SELECT count(*) FROM checkpoints"}) {
+        "SELECT * FROM profiles ORDER BY run, bin",
+        "SELECT * FROM contact_distribution ORDER BY run, rung, bin",
+        "SELECT count(*) FROM checkpoints"}) {
     all.push_back(std::string("-- ") + sql);
     for (auto& row : dump(file, sql)) all.push_back(std::move(row));
   }

@@ -352,8 +352,10 @@ std::vector<Parameter> make_registry() {
     // a longer window is the same run grown (canonical_text adds it for identity version 1).
     if (warmup) {
       p.identity_key = key;
+      // "auto" is its own identity, distinct from every number of steps.
       p.identity_text = [](const RunSpec& s) {
-        return std::optional<std::string>(std::to_string(s.protocol.warmup_steps));
+        return std::optional<std::string>(
+            s.auto_warmup.active ? std::string("auto") : std::to_string(s.protocol.warmup_steps));
       };
     }
     p.column = key;
@@ -364,13 +366,47 @@ std::vector<Parameter> make_registry() {
     double ResolvedRun::*field =
         warmup ? (strain ? &ResolvedRun::warmup_strain : &ResolvedRun::warmup_time)
                : (strain ? &ResolvedRun::measure_strain : &ResolvedRun::measure_time);
-    p.apply = [field](ResolvedRun& run, const ParameterValue& v) { run.*field = real(v); };
+    p.apply = [field](ResolvedRun& run, const ParameterValue& v) {
+      if (std::holds_alternative<std::string>(v)) {  // "auto" (physics.md §13)
+        run.warmup_auto = true;
+        run.*field = kAutoFirstWarmupStrain;
+        return;
+      }
+      run.*field = real(v);
+    };
+    if (warmup && strain) {
+      p.word = "auto";
+      p.help += ", or \"auto\": chosen by the drift test of σ̃_+, p̃ and T̃ (physics.md §13)";
+    }
     r.push_back(std::move(p));
   };
   window("warmup_strain", "--warmup-strain", 2.0, true, true);
   window("warmup_time", "--warmup-time", 0.0, false, true);
   window("measure_strain", "--measure-strain", 5.0, true, false);
   window("measure_time", "--measure-time", 0.0, false, false);
+  {  // the cap of warmup_strain = "auto": identity only for an auto warm-up
+    Parameter p = real_parameter(
+        "max_warmup_strain", "--max-warmup-strain", kAutoMaxWarmupStrain, zero_open, std::nullopt,
+        "",
+        "cap of warmup_strain = \"auto\": a warm-up never longer than this strain (the last "
+        "window is then kept, not stationary)");
+    p.default_text = short_number(kAutoMaxWarmupStrain, 10) + " (with warmup_strain = \"auto\")";
+    p.identity_key = "max_warmup_steps";
+    p.omit_at_default = true;  // and left out of every warm-up given as a number
+    p.identity_text = [](const RunSpec& s) -> std::optional<std::string> {
+      if (!s.auto_warmup.active) return std::nullopt;
+      return std::to_string(s.auto_warmup.max_warmup_steps);
+    };
+    p.column = "max_warmup_steps";
+    p.column_type = ColumnType::integer;
+    p.json_key = "max_warmup_steps";
+    p.stored = [](const RunSpec& s) {
+      return s.auto_warmup.active ? ParameterValue(s.auto_warmup.max_warmup_steps)
+                                  : ParameterValue();
+    };
+    p.apply = [](ResolvedRun& run, const ParameterValue& v) { run.max_warmup_strain = real(v); };
+    r.push_back(std::move(p));
+  }
   {  // error-targeted windows (schema/window_target.hpp): not identity, like the window
     Parameter p = real_parameter("max_measure_strain", "--max-measure-strain", 0.0, zero_open,
                                  std::nullopt, "",
@@ -683,6 +719,40 @@ void resolve_target(ResolvedRun& run) {
                              "target_error names g0, which needs g(r): record.gr = true");
 }
 
+// warmup_strain = "auto": the cap in steps, and what it cannot be combined with.
+void resolve_auto_warmup(ResolvedRun& run, bool cap_given) {
+  if (!run.warmup_auto) {
+    // At its default the cap changes nothing: a campaign may list every key at its default.
+    if (cap_given && run.max_warmup_strain != kAutoMaxWarmupStrain)
+      throw engine::SceneError("max_warmup_strain",
+                               "max_warmup_strain is the cap of warmup_strain = \"auto\": give "
+                               "warmup_strain = \"auto\" too, or leave the cap out");
+    return;
+  }
+  const engine::Scene& scene = run.spec.scene;
+  if (run.spec.target.active())
+    throw engine::SceneError("warmup_strain",
+                             "warmup_strain = \"auto\" tests fixed windows, one after the "
+                             "other: it cannot be combined with target_error (give a warm-up "
+                             "strain, or a fixed window)");
+  const double cap = run.max_warmup_strain >= 0.0 ? run.max_warmup_strain : kAutoMaxWarmupStrain;
+  const double steps = cap / (scene.gamma_dot * scene.dt);
+  const std::string given = "max_warmup_strain = " + short_number(cap, 10);
+  if (!(steps < kMaxWindowSteps))
+    throw engine::SceneError("max_warmup_strain",
+                             given + " is " + short_number(steps, 3) +
+                                 " steps of dt = " + short_number(scene.dt, 10) +
+                                 ": a window must fit in 2^62 (4.6e18) steps");
+  run.spec.auto_warmup.active = true;
+  run.spec.auto_warmup.max_warmup_steps = static_cast<std::uint64_t>(std::llround(steps));
+  if (run.spec.auto_warmup.max_warmup_steps < run.spec.protocol.warmup_steps)
+    throw engine::SceneError("max_warmup_strain",
+                             given +
+                                 " must be >= the first window's warm-up of an auto warm-up, "
+                                 "strain " +
+                                 short_number(kAutoFirstWarmupStrain, 10));
+}
+
 }  // namespace
 
 std::string Parameter::allowed() const {
@@ -725,7 +795,7 @@ std::string Parameter::allowed() const {
     text = (upper->open ? "< " : "<= ") + show(upper->value);
   else
     text = "a finite number";
-  return text + unit_text;
+  return text + unit_text + (word.empty() ? "" : ", or \"" + word + "\"");
 }
 
 std::string Parameter::default_description() const {
@@ -770,6 +840,12 @@ ParameterValue parse_value(const Parameter& p, std::string_view text) {
     case ParameterType::real: {
       double value = 0;
       const char* end = text.data() + text.size();
+      // A parameter that takes a word keeps any text that is no number: check_value says
+      // whether it is the word.
+      if (!p.word.empty()) {
+        const auto number = std::from_chars(text.data(), end, value);
+        if (number.ec != std::errc() || number.ptr != end) return std::string(text);
+      }
       // from_chars reads no hexadecimal without chars_format::hex, no leading '+' and no
       // spaces: "0x10" stops after the "0" and is refused below.
       const auto parsed = std::from_chars(text.data(), end, value);
@@ -819,6 +895,10 @@ ParameterValue parse_value(const Parameter& p, std::string_view text) {
 void check_value(const Parameter& p, const ParameterValue& value) {
   switch (p.type) {
     case ParameterType::real: {
+      if (const auto* text = std::get_if<std::string>(&value); text != nullptr && !p.word.empty()) {
+        if (*text != p.word) refuse(p, to_text(value));
+        return;
+      }
       if (!std::holds_alternative<double>(value))
         throw engine::SceneError(p.name, p.name + " must be " + type_word(p.type) + " (" +
                                              p.allowed() + "), got " + to_text(value));
@@ -1023,6 +1103,10 @@ ResolvedRun resolve(const GivenValues& given, const ResolveOptions& options) {
                           : " (the machine's memory, /proc/meminfo; --max-memory sets another)"));
   }
   engine::validate(scene);
+  if (run.warmup_auto && !(scene.gamma_dot > 0.0))  // before the strain is turned into steps
+    throw engine::SceneError("warmup_strain",
+                             "warmup_strain = \"auto\" extends the warm-up in strain: it needs "
+                             "gamma_dot > 0 (give warmup_time instead)");
   run.spec.protocol.warmup_steps = window_steps(run, true);
   run.spec.protocol.measure_steps = window_steps(run, false);
   if (run.spec.protocol.measure_steps < run.spec.protocol.sample_interval)
@@ -1033,6 +1117,7 @@ ResolvedRun resolve(const GivenValues& given, const ResolveOptions& options) {
             " steps) must hold at least one sample (sample_interval " +
             std::to_string(run.spec.protocol.sample_interval) + " steps)");
   resolve_target(run);
+  resolve_auto_warmup(run, given.contains("max_warmup_strain"));
   if (!run.spec.record.pair_distribution) run.spec.protocol.gr_interval = 0;
   validate(run.spec);
   return run;
@@ -1040,7 +1125,9 @@ ResolvedRun resolve(const GivenValues& given, const ResolveOptions& options) {
 
 std::string canonical_text(const RunSpec& spec, bool legacy) {
   std::map<std::string, std::string> lines;
-  if (legacy) lines.emplace("measure_steps", std::to_string(spec.protocol.measure_steps));
+  // An auto warm-up's chunk is the window: its length decides where the window starts.
+  if (legacy || spec.auto_warmup.active)
+    lines.emplace("measure_steps", std::to_string(spec.protocol.measure_steps));
   for (const auto& p : parameters()) {
     if (p.identity_key.empty()) continue;
     std::optional<std::string> text = p.identity_text(spec);

@@ -164,6 +164,9 @@ struct RunStatus {
   std::string finished_at;
   std::string window;  ///< a complete run's window against the one asked (window_verdict)
   std::string target;  ///< a running targeted run: its errors against the targets
+  /// A complete run whose window is not stationary (physics.md §13): the drifting ones of σ_+,
+  /// p and T_t with their z, e.g. "sigma_plus (z = -3.6)"; empty when they pass.
+  std::string drift;
 
   /// Why the run is in its state, in words: "never started", "interrupted at step 4000 of
   /// 11000; resumes from its checkpoint", "failed: ...", "running: pid 12 on host since ...".

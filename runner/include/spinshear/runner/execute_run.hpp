@@ -65,6 +65,11 @@ struct RunResult {
   std::uint64_t samples = 0;         ///< sample rows of the run in the store
   std::uint64_t checkpoints = 0;     ///< checkpoints written by this call
   std::uint64_t measured_steps = 0;  ///< the window measured
+  /// The warm-up the window started after: protocol.warmup_steps, or the one an auto warm-up
+  /// took (physics.md §13).
+  std::uint64_t warmup_steps = 0;
+  /// Windows of an auto warm-up that drifted and became warm-up, in this call.
+  std::uint64_t windows_restarted = 0;
   /// A targeted window: every target met (false: the cap was reached first); unset otherwise.
   std::optional<bool> target_met;
 };

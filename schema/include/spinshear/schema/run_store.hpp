@@ -87,6 +87,8 @@ struct StoredRun {
   std::uint64_t particles = 0, steps = 0, sessions = 0, neighbour_builds = 0;
   double wall_seconds = 0, particle_steps_per_second = 0;
   double cpu_seconds = 0;  ///< CPU time of all sessions (0 for runs stored before it was kept)
+  /// runs.warmup_steps: where the window starts; an auto warm-up's grows as windows fail.
+  std::uint64_t warmup_steps = 0;
   bool complete() const { return status == RunStatus::complete; }
 };
 std::vector<StoredRun> stored_runs(Store& store);
@@ -128,6 +130,12 @@ class RunWriter {
   /// transaction, then clears the buffer. `status` is running or interrupted.
   void commit_checkpoint(RecordBuffer& buffer, const std::vector<std::uint8_t>& engine_state,
                          const Progress& progress, RunStatus status = RunStatus::running);
+  /// An auto warm-up's window drifted (physics.md §13): in one transaction its records are
+  /// deleted (those in `buffer` too), runs.warmup_steps becomes `warmup_steps`, where the next
+  /// window starts, and the checkpoint `engine_state` taken there (with a fresh measurement) is
+  /// saved.
+  void commit_window_restart(RecordBuffer& buffer, const std::vector<std::uint8_t>& engine_state,
+                             const Progress& progress, std::uint64_t warmup_steps);
   /// Writes the last records, the summary, g(r) and profiles, marks the run complete, records
   /// its segment and keeps its latest checkpoint as the final state (the caller commits that
   /// checkpoint at the end of the window, before the open collisions are closed), in one

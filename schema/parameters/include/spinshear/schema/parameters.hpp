@@ -53,6 +53,8 @@ struct ResolvedRun {
   // The windows as given; resolve() turns them into spec.protocol's steps.
   double warmup_strain = -1, warmup_time = -1, measure_strain = -1, measure_time = -1;
   double max_measure_strain = -1;    ///< the cap of a targeted window; < 0: not given
+  bool warmup_auto = false;          ///< warmup_strain = "auto"
+  double max_warmup_strain = -1;     ///< the cap of an auto warm-up; < 0: not given
   std::optional<double> tau_scaled;  ///< τ̃/γ̇² when the torque was given that way
 };
 
@@ -65,8 +67,10 @@ struct Parameter {
   std::string default_text;      ///< for help and docs when the default is not a plain value
   std::optional<Bound> lower, upper;
   std::vector<std::string> choices;  ///< for a choice
-  std::string unit;                  ///< reduced units, e.g. "t_col"; "" for a pure number
-  std::string help;                  ///< one line
+  /// A word a real parameter takes instead of a number (warmup_strain = "auto"); "" for none.
+  std::string word;
+  std::string unit;  ///< reduced units, e.g. "t_col"; "" for a pure number
+  std::string help;  ///< one line
   /// Parameters of one group are forms of one quantity (the torque, a window): give one.
   std::string group;
   bool axis = false;  ///< may be an axis of a campaign's grid
@@ -159,6 +163,11 @@ struct ResolveOptions {
 /// 2^62 steps, the memory of the scene fits the limit) and validates the result with
 /// schema::validate. Throws engine::SceneError naming the parameter.
 ResolvedRun resolve(const GivenValues& given, const ResolveOptions& options = {});
+
+/// The first window's warm-up of warmup_strain = "auto" (the default strain of warmup_strain),
+/// and the default cap of its warm-up.
+inline constexpr double kAutoFirstWarmupStrain = 2.0;
+inline constexpr double kAutoMaxWarmupStrain = 50.0;
 
 /// The canonical text of a spec (RunSpec::canonical): one "key=value" line per identity key.
 /// legacy: the text of identity version 1, with the line measure_steps=N.

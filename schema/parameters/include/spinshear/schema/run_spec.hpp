@@ -41,6 +41,15 @@ struct WindowTarget {
   bool active() const { return !relative_error.empty(); }
 };
 
+/// A warm-up chosen by the drift test (warmup_strain = "auto", physics.md §13): the first window
+/// starts after protocol.warmup_steps; whenever σ_+, p or T_t drift in a window, that window
+/// becomes warm-up and a new one starts, until the three pass or the warm-up would pass the cap.
+/// The window is the chunk, so an auto run's identity holds the window's length.
+struct AutoWarmup {
+  bool active = false;
+  std::uint64_t max_warmup_steps = 0;  ///< the cap of the warm-up
+};
+
 /// How the torque was given: τ̃ itself or τ̃/γ̇² (physics.md §4). Both are stored.
 enum class TorqueForm { tau, tau_scaled };
 
@@ -64,6 +73,8 @@ struct RunSpec {
   std::shared_ptr<const InitialState> initial;
   /// The window's target and cap (none: the window is protocol.measure_steps).
   WindowTarget target;
+  /// warmup_strain = "auto": protocol.warmup_steps is the first window's warm-up.
+  AutoWarmup auto_warmup;
 
   /// τ̃/γ̇² (NaN when γ̇ = 0).
   double tau_scaled() const;
