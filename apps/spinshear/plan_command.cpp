@@ -64,6 +64,38 @@ std::map<std::string, GridTotals> totals_by_grid(const runner::Campaign& c,
   return totals;
 }
 
+// warmup_strain = "auto" (physics.md §13): the plan counts each such run with its first
+// window's warm-up; every window that drifts adds its own length, up to the cap.
+struct AutoWarmupBound {
+  std::size_t runs = 0;
+  double extra_particle_steps = 0, extra_seconds = 0;  ///< at most, if every window drifted
+};
+
+AutoWarmupBound auto_warmup_bound(const runner::Campaign& c, const planning::CostModel& cost) {
+  AutoWarmupBound b;
+  for (const auto& run : c.runs) {
+    const auto& spec = run.spec;
+    if (!spec.auto_warmup.active) continue;
+    ++b.runs;
+    const std::uint64_t window = spec.protocol.measure_steps;
+    const std::uint64_t room = spec.auto_warmup.max_warmup_steps - spec.protocol.warmup_steps;
+    const double extra = static_cast<double>(room / window * window);
+    b.extra_particle_steps += extra * static_cast<double>(run.particle_count());
+    b.extra_seconds += cost.seconds(run) * extra / static_cast<double>(run.steps());
+  }
+  return b;
+}
+
+std::string auto_warmup_text(const AutoWarmupBound& b) {
+  return fmt::format(
+      "{} run(s) with warmup_strain = \"auto\": the plan cannot know their warm-up in advance and "
+      "counts each with its first window's warm-up (strain {:g}), as if that window were "
+      "stationary; each window that drifts adds its own length, up to max_warmup_strain: at most "
+      "{:.3g} particle-steps ({}) more if every one drifted to its cap",
+      b.runs, schema::kAutoFirstWarmupStrain, b.extra_particle_steps,
+      duration_text(b.extra_seconds));
+}
+
 nlohmann::json plan_json(const runner::Campaign& c, const planning::CostModel& cost) {
   nlohmann::json out;
   out["campaign"] = {{"name", c.name}, {"file", c.file},         {"description", c.description},
@@ -90,6 +122,10 @@ nlohmann::json plan_json(const runner::Campaign& c, const planning::CostModel& c
          {"friction", engine::to_string(s.friction)},
          {"particles", run.particle_count()},
          {"warmup_steps", p.warmup_steps},
+         {"warmup_auto", run.spec.auto_warmup.active},
+         {"max_warmup_steps", run.spec.auto_warmup.active
+                                  ? nlohmann::json(run.spec.auto_warmup.max_warmup_steps)
+                                  : nlohmann::json(nullptr)},
          {"measure_steps", p.measure_steps},
          {"steps", run.steps()},
          {"sample_interval", p.sample_interval},
@@ -153,6 +189,13 @@ nlohmann::json plan_json(const runner::Campaign& c, const planning::CostModel& c
       {"measurements", measurements}};
   out["warnings"] = c.warnings;
   for (const auto& w : cost.warnings()) out["warnings"].push_back(w);
+  if (const AutoWarmupBound b = auto_warmup_bound(c, cost); b.runs > 0) {
+    out["auto_warmup"] = {{"runs", b.runs},
+                          {"assumed_first_warmup_strain", schema::kAutoFirstWarmupStrain},
+                          {"max_extra_particle_steps", b.extra_particle_steps},
+                          {"max_extra_seconds", b.extra_seconds}};
+    out["warnings"].push_back(auto_warmup_text(b));
+  }
   return out;
 }
 
@@ -193,6 +236,8 @@ void print_plan(std::ostream& out, const runner::Campaign& c, const planning::Co
   out << fmt::format("{:<22} {:>6} {:>16.3g} {:>18.3g}  ({} on one core)\n", "total", c.runs.size(),
                      c.particle_steps(), seconds / 3600.0, duration_text(seconds))
       << "\n";
+  if (const AutoWarmupBound b = auto_warmup_bound(c, cost); b.runs > 0)
+    out << auto_warmup_text(b) << "\n\n";
   if (cost.is_fixed()) {
     out << fmt::format(
         "cost is an estimate: N x steps / {:.3g} particle-steps/s (the given --rate)\n",

@@ -71,6 +71,29 @@ TEST(PlanCommand, JsonHasEveryRunWithItsCostAndTheTotals) {
                    particle_steps / 1e7 / 3600);
 }
 
+TEST(PlanCommand, AnAutoWarmUpIsCountedAtItsFirstWindowAndItsBoundIsSaid) {
+  const auto path = std::filesystem::temp_directory_path() / "spinshear_plan_auto.toml";
+  std::ofstream(path) << "[campaign]\nseed = 1\n[scene]\nbox = 30\nwarmup_strain = \"auto\"\n"
+                         "measure_strain = 3\nmax_warmup_strain = 20\n[grid]\nnu = [0.7]\n";
+  const Campaign c = load_campaign(path.string());
+  ASSERT_EQ(c.runs.size(), 1u);
+  const Result r = run("plan " + path.string() + " --json --rate 1e7", false);
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const auto plan = nlohmann::json::parse(r.output);
+  // Counted with the first window's warm-up (strain 2) and one window of strain 3; at most six
+  // windows of strain 3 more fit under the cap of 20.
+  const double n = static_cast<double>(c.runs[0].particle_count());
+  EXPECT_EQ(plan["runs"][0]["steps"], 500000u);
+  EXPECT_EQ(plan["runs"][0]["warmup_auto"], true);
+  EXPECT_EQ(plan["auto_warmup"]["runs"], 1u);
+  EXPECT_DOUBLE_EQ(plan["auto_warmup"]["max_extra_particle_steps"].get<double>(), 1.8e6 * n);
+  bool said = false;
+  for (const auto& w : plan["warnings"])
+    said = said || contains(w.get<std::string>(), "cannot know their warm-up in advance");
+  EXPECT_TRUE(said) << plan["warnings"];
+  std::filesystem::remove(path);
+}
+
 TEST(PlanCommand, ABrokenFileExitsNonZeroWithFileLineKeyAndRange) {
   const auto path = std::filesystem::temp_directory_path() / "spinshear_plan_broken.toml";
   {
