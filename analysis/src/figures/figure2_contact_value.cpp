@@ -55,14 +55,18 @@ Figure figure2(const Study& study) {
   key_columns(g, study, "realised area fraction");
   g.column("gamma_dot", "1/t", "shear rate (0: unsheared equilibrium)");
   g.column("replicas", "1", "runs averaged into the row");
-  g.column_with_error("g0", "1", "contact value of g(r) (summaries)");
-  g.column_with_error("g0_gr", "1", "contact value refitted from the pair_distribution table");
+  g.column_with_error("g0", "1",
+                      "contact value of g(r), its window following the contact peak (summaries)");
+  g.column_with_error("g0_fit", "1", "the fixed-window fit over [2a, 2a + g0_fit_width]");
+  g.column_with_error("g0_gr", "1",
+                      "the fixed-window fit refitted from the pair_distribution table");
   g.column("g0_low_density", "1", "1 + nu (8/3 - 2 sqrt(3)/pi) at the realised nu");
   for (const RunPoint* p : untorqued) {
     key_cells(g.row(), p->nu_requested, p->nu, p->mu, p->restitution)
         .set("gamma_dot", p->gamma_dot)
         .set("replicas", count_cell(p->runs.size()))
         .set("g0", p->raw("g0"))
+        .set("g0_fit", p->raw("g0_fit"))
         .set("g0_gr", p->g0_pair_distribution())
         .set("g0_low_density", low_density_contact_value(p->nu));
     add_run_ids(g, *p);
