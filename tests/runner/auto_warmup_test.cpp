@@ -5,18 +5,18 @@
 // "auto" is an identity of its own.
 #include <gtest/gtest.h>
 
-#include "../schema/test_support.hpp"
-#include "../support/process.hpp"
-#include "../support/temp_dir.hpp"
-#include "campaign_text.hpp"
 #include "spinshear/runner/execute_run.hpp"
 #include "spinshear/schema/parameters.hpp"
+#include "support/campaigns.hpp"
+#include "support/process.hpp"
+#include "support/stores.hpp"
+#include "support/temp_dir.hpp"
 
 namespace spinshear::runner {
 namespace {
 
-using schema::testing::scalar;
-using schema::testing::TempDir;
+using test_support::scalar;
+using test_support::TempDir;
 
 // A small sheared box whose first windows (strain 2-3, 3-4, ...) drift in T_t and the stresses
 // (the slow fluctuations of 130 disks), with windows of strain 1; measured, it passes at strain 6.
@@ -124,7 +124,7 @@ TEST(AutoWarmup, ResumesAfterEveryInterruptionToTheUninterruptedStore) {
     ASSERT_LT(sessions, 40);
   }
   EXPECT_GT(sessions, 3);
-  EXPECT_EQ(schema::testing::results_of(file), schema::testing::results_of(reference));
+  EXPECT_EQ(test_support::results_of(file), test_support::results_of(reference));
 }
 
 TEST(AutoWarmup, AtTheCapTheLastWindowIsKeptAndSaysItDrifts) {
@@ -142,9 +142,9 @@ TEST(AutoWarmup, AtTheCapTheLastWindowIsKeptAndSaysItDrifts) {
 TEST(AutoWarmup, IsAnIdentityOfItsOwnThatHoldsItsCapAndItsWindow) {
   const schema::RunSpec a = schema::resolve(auto_scene()).spec;
   const std::string text = a.canonical();
-  EXPECT_TRUE(testing::contains(text, "warmup_steps=auto\n")) << text;
-  EXPECT_TRUE(testing::contains(text, "max_warmup_steps=80000\n")) << text;
-  EXPECT_TRUE(testing::contains(text, "measure_steps=10000\n")) << text;
+  EXPECT_TRUE(test_support::contains(text, "warmup_steps=auto\n")) << text;
+  EXPECT_TRUE(test_support::contains(text, "max_warmup_steps=80000\n")) << text;
+  EXPECT_TRUE(test_support::contains(text, "measure_steps=10000\n")) << text;
   // Another cap, another window: other runs (the window is the auto warm-up's chunk).
   EXPECT_NE(schema::resolve(auto_scene(9.0)).spec.id(), a.id());
   schema::GivenValues longer = auto_scene();
@@ -155,17 +155,17 @@ TEST(AutoWarmup, IsAnIdentityOfItsOwnThatHoldsItsCapAndItsWindow) {
   numbered["warmup_strain"] = 2.0;
   numbered.erase("max_warmup_strain");
   const std::string fixed = schema::resolve(numbered).spec.canonical();
-  EXPECT_TRUE(testing::contains(fixed, "warmup_steps=20000\n")) << fixed;
-  EXPECT_FALSE(testing::contains(fixed, "max_warmup_steps")) << fixed;
-  EXPECT_FALSE(testing::contains(fixed, "measure_steps")) << fixed;
+  EXPECT_TRUE(test_support::contains(fixed, "warmup_steps=20000\n")) << fixed;
+  EXPECT_FALSE(test_support::contains(fixed, "max_warmup_steps")) << fixed;
+  EXPECT_FALSE(test_support::contains(fixed, "measure_steps")) << fixed;
 
   // A campaign file says it as a string, and gives the run simulate gives.
-  const Campaign c = testing::parse(
+  const Campaign c = test_support::parse(
       "[campaign]\nseed = 1\n[scene]\nbox = 20\ngamma_dot = 0.01\nwarmup_strain = \"auto\"\n"
       "max_warmup_strain = 8\n[grid]\nnu = [0.6]\n");
   ASSERT_EQ(c.runs.size(), 1u);
   EXPECT_TRUE(c.runs[0].spec.auto_warmup.active);
-  EXPECT_TRUE(testing::contains(c.runs[0].spec.canonical(), "warmup_steps=auto\n"));
+  EXPECT_TRUE(test_support::contains(c.runs[0].spec.canonical(), "warmup_steps=auto\n"));
 }
 
 TEST(AutoWarmup, StatusAndTablesWarnAboutAWindowThatDrifts) {
@@ -185,19 +185,19 @@ TEST(AutoWarmup, StatusAndTablesWarnAboutAWindowThatDrifts) {
   ASSERT_EQ(run.exit_code, 0) << run.err;
   const auto status = test_support::run_spinshear({"status", file.string()}, dir.path());
   ASSERT_EQ(status.exit_code, 0) << status.err;
-  EXPECT_TRUE(testing::contains(status.out, "window not stationary: T_t (z = ")) << status.out;
-  EXPECT_TRUE(testing::contains(status.out,
-                                "warning: 1 complete run with a window that is not "
-                                "stationary"))
+  EXPECT_TRUE(test_support::contains(status.out, "window not stationary: T_t (z = ")) << status.out;
+  EXPECT_TRUE(test_support::contains(status.out,
+                                     "warning: 1 complete run with a window that is not "
+                                     "stationary"))
       << status.out;
   const auto db = dir.path() / "drift.runs" / "campaign.sqlite";
   const auto tables = test_support::run_spinshear(
       {"tables", db.string(), "--out", (dir.path() / "tables").string()}, dir.path());
   ASSERT_EQ(tables.exit_code, 0) << tables.err;
-  EXPECT_TRUE(testing::contains(tables.err, "its window is not stationary: ")) << tables.err;
-  EXPECT_TRUE(testing::contains(tables.err, "T_t (z = ")) << tables.err;
+  EXPECT_TRUE(test_support::contains(tables.err, "its window is not stationary: ")) << tables.err;
+  EXPECT_TRUE(test_support::contains(tables.err, "T_t (z = ")) << tables.err;
   const std::string runs = test_support::read_text(dir.path() / "tables" / "runs.csv");
-  EXPECT_TRUE(testing::contains(runs, "T_t")) << runs;
+  EXPECT_TRUE(test_support::contains(runs, "T_t")) << runs;
 }
 
 }  // namespace

@@ -16,17 +16,18 @@
 #include <string>
 #include <vector>
 
-#include "../support/process.hpp"
-#include "../support/temp_dir.hpp"
-#include "campaign_text.hpp"
+#include "spinshear/schema/numbers.hpp"
 #include "spinshear/schema/parameters.hpp"
+#include "support/campaigns.hpp"
+#include "support/process.hpp"
+#include "support/temp_dir.hpp"
 
 namespace spinshear::runner {
 namespace {
 
 using schema::Parameter;
 using schema::ParameterType;
-using testing::contains;
+using test_support::contains;
 
 constexpr std::uint64_t kSeed = 20261216;
 
@@ -35,10 +36,6 @@ struct Case {
   std::vector<std::pair<std::string, std::string>> values;
   std::string what;  // for failure messages
 };
-
-std::string number(double value) {
-  return fmt::format("{:.17g}", value);
-}
 
 // Invalid texts for one parameter: its type's impostors and values beyond its bounds.
 std::vector<std::string> invalid_texts(const Parameter& p, std::mt19937_64& random) {
@@ -52,14 +49,14 @@ std::vector<std::string> invalid_texts(const Parameter& p, std::mt19937_64& rand
         const double below =
             p.lower->value - (0.5 + unit(random)) * std::pow(10.0, exponent(random) % 20);
         texts.push_back(
-            number(p.lower->open ? p.lower->value : std::nextafter(p.lower->value, -1e300)));
-        texts.push_back(number(below));
+            schema::exact(p.lower->open ? p.lower->value : std::nextafter(p.lower->value, -1e300)));
+        texts.push_back(schema::exact(below));
         texts.push_back("-1e300");
       }
       if (p.upper) {
         texts.push_back(
-            number(p.upper->open ? p.upper->value : std::nextafter(p.upper->value, 1e300)));
-        texts.push_back(number(p.upper->value + (0.5 + unit(random)) * 10.0));
+            schema::exact(p.upper->open ? p.upper->value : std::nextafter(p.upper->value, 1e300)));
+        texts.push_back(schema::exact(p.upper->value + (0.5 + unit(random)) * 10.0));
         texts.push_back("1e300");
       }
       break;
@@ -67,7 +64,7 @@ std::vector<std::string> invalid_texts(const Parameter& p, std::mt19937_64& rand
     case ParameterType::count:
       texts.insert(texts.end(), {"-1", "1.5", "1e3", "18446744073709551616", "nan", "- 1"});
       texts.push_back(std::to_string(random() >> 1).insert(0, 1, '-'));
-      if (p.lower && p.lower->value >= 1.0) texts.push_back(number(p.lower->value - 1.0));
+      if (p.lower && p.lower->value >= 1.0) texts.push_back(schema::exact(p.lower->value - 1.0));
       if (p.upper) texts.push_back("9223372036854775808");
       break;
     case ParameterType::choice:
@@ -226,7 +223,7 @@ TEST(Fuzz, EveryInvalidParameterValueIsRefusedByNameBySimulateAndByACampaign) {
     });
     const std::string text = in_campaigns ? campaign_of(c) : "";
     if (in_campaigns) {
-      const auto errors = testing::errors_of(text);
+      const auto errors = test_support::errors_of(text);
       ++campaign_cases;
       const bool located = std::any_of(errors.begin(), errors.end(), [&](const Diagnostic& d) {
         const std::string key = d.key.substr(d.key.rfind('.') + 1);
@@ -351,7 +348,7 @@ TEST(Fuzz, EveryOtherCampaignKeyRefusesInvalidValuesByName) {
   }
 
   for (const auto& c : all) {
-    const auto errors = testing::errors_of(c.text);
+    const auto errors = test_support::errors_of(c.text);
     const bool named = std::any_of(errors.begin(), errors.end(), [&](const Diagnostic& d) {
       return d.key == c.key && d.line > 0;
     });
