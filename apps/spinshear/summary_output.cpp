@@ -84,7 +84,7 @@ nlohmann::json summary_json(const schema::RunSpec& spec, const engine::Summary& 
           else if constexpr (!std::is_same_v<Value, std::monostate>)
             j[p.json_key] = value;  // text: no unit
           else
-            j[p.json_key] = nullptr;  // does not apply to this run (a cap without its target)
+            put(p.json_key, nullptr, p.unit);  // does not apply to this run (a cap unused)
         },
         p.stored(spec));
   }
