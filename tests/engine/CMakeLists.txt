@@ -9,6 +9,7 @@ spinshear_test_suite(engine
     steady_state_test.cpp
     determinism_test.cpp
     statistics_test.cpp
+    contact_value_test.cpp
     hard_cases_test.cpp
     checkpoint_test.cpp
     tracking_test.cpp
