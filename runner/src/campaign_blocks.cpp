@@ -106,7 +106,7 @@ std::optional<Axis> Parser::read_axis(const toml::node& node, const Origin& at) 
                   " as a list of integers, e.g. " + axis.name + " = [50, 100]");
   } else if (node.is_array() || node.is_table() || !real) {
     add(node, at);
-  } else if (node.is_number()) {
+  } else if (node.is_number() || node.is_string()) {  // a word such as "auto", or an error
     add(node, at);
   } else {
     error(at,

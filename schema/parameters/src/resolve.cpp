@@ -85,6 +85,40 @@ void resolve_target(ResolvedRun& run) {
                              "target_error names g0, which needs g(r): record.gr = true");
 }
 
+// warmup_strain = "auto": the cap in steps, and what it cannot be combined with.
+void resolve_auto_warmup(ResolvedRun& run, bool cap_given) {
+  if (!run.warmup_auto) {
+    // At its default the cap changes nothing: a campaign may list every key at its default.
+    if (cap_given && run.max_warmup_strain != kAutoMaxWarmupStrain)
+      throw engine::SceneError("max_warmup_strain",
+                               "max_warmup_strain is the cap of warmup_strain = \"auto\": give "
+                               "warmup_strain = \"auto\" too, or leave the cap out");
+    return;
+  }
+  const engine::Scene& scene = run.spec.scene;
+  if (run.spec.target.active())
+    throw engine::SceneError("warmup_strain",
+                             "warmup_strain = \"auto\" tests fixed windows, one after the "
+                             "other: it cannot be combined with target_error (give a warm-up "
+                             "strain, or a fixed window)");
+  const double cap = run.max_warmup_strain >= 0.0 ? run.max_warmup_strain : kAutoMaxWarmupStrain;
+  const double steps = cap / (scene.gamma_dot * scene.dt);
+  const std::string given = "max_warmup_strain = " + significant(cap, 10);
+  if (!(steps < kMaxWindowSteps))
+    throw engine::SceneError("max_warmup_strain",
+                             given + " is " + significant(steps, 3) +
+                                 " steps of dt = " + significant(scene.dt, 10) +
+                                 ": a window must fit in 2^62 (4.6e18) steps");
+  run.spec.auto_warmup.active = true;
+  run.spec.auto_warmup.max_warmup_steps = static_cast<std::uint64_t>(std::llround(steps));
+  if (run.spec.auto_warmup.max_warmup_steps < run.spec.protocol.warmup_steps)
+    throw engine::SceneError("max_warmup_strain",
+                             given +
+                                 " must be >= the first window's warm-up of an auto warm-up, "
+                                 "strain " +
+                                 significant(kAutoFirstWarmupStrain, 10));
+}
+
 }  // namespace
 
 ResolvedRun resolve(const GivenValues& given, const ResolveOptions& options) {
@@ -171,6 +205,10 @@ ResolvedRun resolve(const GivenValues& given, const ResolveOptions& options) {
                           : " (the machine's memory, /proc/meminfo; --max-memory sets another)"));
   }
   engine::validate(scene);
+  if (run.warmup_auto && !(scene.gamma_dot > 0.0))  // before the strain is turned into steps
+    throw engine::SceneError("warmup_strain",
+                             "warmup_strain = \"auto\" extends the warm-up in strain: it needs "
+                             "gamma_dot > 0 (give warmup_time instead)");
   run.spec.protocol.warmup_steps = window_steps(run, true);
   run.spec.protocol.measure_steps = window_steps(run, false);
   if (run.spec.protocol.measure_steps < run.spec.protocol.sample_interval)
@@ -181,6 +219,7 @@ ResolvedRun resolve(const GivenValues& given, const ResolveOptions& options) {
             " steps) must hold at least one sample (sample_interval " +
             std::to_string(run.spec.protocol.sample_interval) + " steps)");
   resolve_target(run);
+  resolve_auto_warmup(run, given.contains("max_warmup_strain"));
   if (!run.spec.record.pair_distribution) run.spec.protocol.gr_interval = 0;
   validate(run.spec);
   return run;
@@ -188,7 +227,9 @@ ResolvedRun resolve(const GivenValues& given, const ResolveOptions& options) {
 
 std::string canonical_text(const RunSpec& spec, bool legacy) {
   std::map<std::string, std::string> lines;
-  if (legacy) lines.emplace("measure_steps", std::to_string(spec.protocol.measure_steps));
+  // An auto warm-up's chunk is the window: its length decides where the window starts.
+  if (legacy || spec.auto_warmup.active)
+    lines.emplace("measure_steps", std::to_string(spec.protocol.measure_steps));
   for (const auto& p : parameters()) {
     if (p.identity_key.empty()) continue;
     std::optional<std::string> text = p.identity_text(spec);
