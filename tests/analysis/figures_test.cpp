@@ -215,6 +215,49 @@ TEST(FigureSeven, KanatanisDissipationByHandAndItsRatioToPhi) {
   EXPECT_NE(f.plot->footnotes.back().find("not a fit"), std::string::npos);
 }
 
+// With a dashpot (e < 1): Φ̃ = D̃ + D̃_n, the panel shows all three, a note gives the dashpot's
+// share, and Φ_K (friction only) is compared with D̃.
+TEST(FigureSeven, WithADashpotTheBookShowsBothSinksAndPhiKMeetsTheFrictionPart) {
+  sa::Campaign campaign;
+  const double gamma_dot = 1e-3, mu = 0.5, g3 = 1e-9;
+  for (const double tau : {0.0, 6e-6}) {
+    auto r = run(tau == 0.0 ? "e0" : "e1", 0.6, mu, gamma_dot, tau, 7e-6, 2e-6, 8.0,
+                 tau == 0.0 ? 0.0 : -6e-4, 4e-5, tau == 0.0 ? 0.0 : -1e-6);
+    r.restitution = 0.9;
+    r.state["restitution"] = 0.9;
+    const double phi = r.raw("Phi").mean;
+    put(r, "dissipation", 0.6 * phi, 0.01 * phi, 3);
+    put(r, "dissipation_normal", 0.4 * phi, 0.01 * phi, 3);
+    campaign.runs.push_back(std::move(r));
+  }
+  const sa::Study study = sa::make_study(campaign);
+  const sa::Figure f = sa::figure7(study);
+  ASSERT_TRUE(f.skipped.empty()) << f.skipped;
+  const sa::Table& t = f.tables.at(0);
+  ASSERT_TRUE(t.has_column("D_n_tilde"));
+  ASSERT_EQ(t.rows().size(), 2u);
+  for (std::size_t row = 0; row < 2; ++row) {
+    const sa::RunRecord& r = campaign.runs[row];
+    const double phi = r.raw("Phi").mean / g3;
+    EXPECT_NEAR(t.number(row, "D_n_tilde"), 0.4 * phi, 1e-9 * phi);
+    EXPECT_NEAR(t.number(row, "dashpot_share"), 0.4, 1e-12);
+    EXPECT_NEAR(t.number(row, "Phi_K_over_D"), t.number(row, "Phi_K_tilde") / (0.6 * phi), 1e-9);
+  }
+  bool share = false;
+  for (const std::string& note : t.notes)
+    share = share || note ==
+                         "nu = 0.6, mu = 0.5, e = 0.9: the dashpot takes 40 to 40 % of Phi~ "
+                         "(D_n~ / Phi~); Phi_K is compared with D~";
+  EXPECT_TRUE(share);
+  ASSERT_EQ(f.plot->panels.size(), 1u);
+  std::vector<std::string> titles;
+  for (const auto& c : f.plot->panels[0].curves) titles.push_back(c.title);
+  EXPECT_EQ(titles[0], "Φ̃ = D̃ + D̃_n, simulation");
+  EXPECT_EQ(titles[1], "D̃, friction power (what Φ_K predicts)");
+  EXPECT_EQ(titles[2], "D̃_n, normal dashpot");
+  EXPECT_EQ(f.plot->panels[0].title, "ν = 0.6, μ = 0.5, e = 0.9");
+}
+
 TEST(FigureFive, BetaEffOnABoundIsMarkedAndHasNoErrorBar) {
   // Lun's σ_+ grows with β; a single untorqued run measured at twice σ_+^th(β = 1) pins β_eff at
   // +1. The three-torque series of figure six stays inside.
