@@ -290,7 +290,7 @@ std::vector<Parameter> make_registry() {
         "window is then kept, not stationary)");
     p.default_text = significant(kAutoMaxWarmupStrain, 10) + " (with warmup_strain = \"auto\")";
     p.identity_key = "max_warmup_steps";
-    p.state_neutral = true;  // the cap of the warm-up: how the state is approached
+    p.state_neutral = true;    // the cap of the warm-up: how the state is approached
     p.omit_at_default = true;  // and left out of every warm-up given as a number
     p.identity_text = [](const RunSpec& s) -> std::optional<std::string> {
       if (!s.auto_warmup.active) return std::nullopt;
