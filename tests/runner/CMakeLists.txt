@@ -18,7 +18,8 @@ spinshear_test_suite(runner RUNS_BINARY
   LINK spinshear_runner SQLite::SQLite3 nlohmann_json::nlohmann_json fmt::fmt
   DEFINITIONS
     SPINSHEAR_CAMPAIGNS_DIR="${PROJECT_SOURCE_DIR}/campaigns"
-    SPINSHEAR_CAMPAIGNS_DOC="${PROJECT_SOURCE_DIR}/docs/campaigns.md")
+    SPINSHEAR_CAMPAIGNS_DOC="${PROJECT_SOURCE_DIR}/docs/campaigns.md"
+    SPINSHEAR_CAMPAIGN_IDS="${CMAKE_CURRENT_SOURCE_DIR}/shipped_campaign_ids.txt")
 
 # The Slurm backend against a real one-node Slurm started by scripts/slurm-local.sh (as root).
 add_test(NAME runner.slurm.RealClusterRunsTheArrayAndMerges
