@@ -4,6 +4,7 @@
 #include <cmath>
 #include <limits>
 
+#include "pair_search.hpp"
 #include "spinshear/engine/bond_order.hpp"
 
 namespace spinshear::engine {
@@ -54,7 +55,7 @@ std::string_view unit(Observable o) {
   return kUnits[static_cast<std::size_t>(o)];
 }
 
-Sample take_sample(const Simulation& simulation, const ContactSums& sums) {
+Sample take_sample(const Simulation& simulation, const ContactSums& sums, SampleParts parts) {
   const Particles& p = simulation.particles();
   const LeesEdwardsBox& box = simulation.box();
   const Scene& scene = simulation.scene();
@@ -133,6 +134,7 @@ Sample take_sample(const Simulation& simulation, const ContactSums& sums) {
   set(O::energy_balance_residual, phi - dissipation - dissipation_normal);
   const double number_density = static_cast<double>(n) / area;
   set(O::spin_balance_residual, sigma_minus + 0.5 * number_density * kInertia * scene.tau);
+  if (parts == SampleParts::without_structure) return s;
   const BondOrder order = bond_order(simulation);  // structure of the dense states (§6)
   set(O::psi6_local, order.local);
   set(O::psi6_global, order.global);
@@ -172,19 +174,54 @@ void Measurement::add(const Sample& sample, const Simulation& simulation) {
 }
 
 void Measurement::add_pair_distribution(const Simulation& simulation) {
-  // The neighbour list at radius gr_range is the pair search: one mechanism for both.
-  NeighbourList pairs(options_.gr_range, 0.0);
+  // One cell pass over the pairs within gr_range (pair_search.hpp): the counts are integers, so
+  // they do not depend on the order the pairs come in. The pass keeps the squared distances
+  // without a branch; their bins follow in one loop, whose square roots and divisions are
+  // independent of each other.
   const Particles& p = simulation.particles();
-  pairs.build(p, simulation.box(), simulation.offset(), simulation.step_count());
-  std::vector<std::uint64_t> counts(gr_counts_.size(), 0);
+  pair_search::Scratch& scratch = pair_search::thread_scratch();
+  pair_search::make_grid(scratch.grid, p, simulation.box().length(), options_.gr_range,
+                         scratch.cell);
+  const pair_search::CellGrid& grid = scratch.grid;
+  const LeesEdwardsBox& box = simulation.box();
   const double delta = simulation.offset();
-  for (std::size_t k = 0; k < pairs.pair_count(); ++k) {
-    const std::uint32_t i = pairs.first[k], j = pairs.second[k];
-    const Separation s = simulation.box().minimum_image(p.x[j] - p.x[i], p.y[j] - p.y[i], delta);
-    const auto bin =
-        static_cast<std::size_t>(std::sqrt(s.dx * s.dx + s.dy * s.dy) / options_.gr_bin_width);
-    if (bin < counts.size()) ++counts[bin];
-  }
+  const double range_sq = options_.gr_range * options_.gr_range;
+  const double* const x = grid.x.data();
+  const double* const y = grid.y.data();
+  thread_local std::vector<double> kept;
+  std::size_t found = 0;
+  auto room = [&](std::size_t more) {
+    if (kept.size() < found + more) kept.resize(2 * (found + more) + 1024);
+    return kept.data();
+  };
+  auto strip = [&](std::uint32_t a, std::uint32_t begin, std::uint32_t end, double shift) {
+    double* const r_sq = room(end - begin);
+    const double xa = x[a], ya = y[a];
+    for (std::uint32_t b = begin; b < end; ++b) {
+      const double dx = (x[b] - xa) + shift, dy = y[b] - ya;
+      const double d_sq = dx * dx + dy * dy;
+      r_sq[found] = d_sq;
+      found += d_sq < range_sq ? 1 : 0;
+    }
+  };
+  auto imaged = [&](std::uint32_t a, std::uint32_t begin, std::uint32_t end) {
+    double* const r_sq = room(end - begin);
+    for (std::uint32_t b = begin; b < end; ++b) {
+      const Separation s = box.minimum_image(x[b] - x[a], y[b] - y[a], delta);
+      const double d_sq = s.dx * s.dx + s.dy * s.dy;
+      r_sq[found] = d_sq;
+      found += d_sq < range_sq ? 1 : 0;
+    }
+  };
+  pair_search::for_each_strip(grid, box.length(), delta, strip, imaged);
+  thread_local std::vector<std::uint32_t> bins;
+  bins.resize(found);
+  const double bin_width = options_.gr_bin_width;
+  for (std::size_t k = 0; k < found; ++k)
+    bins[k] = static_cast<std::uint32_t>(std::sqrt(kept[k]) / bin_width);
+  std::vector<std::uint64_t> counts(gr_counts_.size(), 0);
+  for (std::size_t k = 0; k < found; ++k)
+    if (bins[k] < counts.size()) ++counts[bins[k]];
   for (std::size_t b = 0; b < counts.size(); ++b) gr_counts_[b] += counts[b];
   ++gr_samples_;
   g0_blocking.add(

@@ -66,10 +66,15 @@ bool run_protocol(Simulation& sim, Measurement& measurement, const RunProtocol& 
     std::uint64_t chunk = protocol.sample_interval - phase % protocol.sample_interval;
     chunk = std::min(chunk, boundary - step);
     sim.advance(chunk - 1);
-    const Sample sample = take_sample(sim, sim.advance_measured());
+    const std::uint64_t now = step + chunk;
+    const bool window_sample =
+        now > window_start && (now - window_start) % protocol.sample_interval == 0;
+    // The warm-up's samples only check stability: they skip the structure.
+    const Sample sample =
+        take_sample(sim, sim.advance_measured(),
+                    window_sample ? SampleParts::all : SampleParts::without_structure);
     check_stable(sample, sim, protocol);
-    const std::uint64_t now = sim.step_count();
-    if (now > window_start && (now - window_start) % protocol.sample_interval == 0) {
+    if (window_sample) {
       measurement.add(sample, sim);
       if (protocol.gr_interval > 0 && measurement.samples_ % protocol.gr_interval == 0)
         measurement.add_pair_distribution(sim);

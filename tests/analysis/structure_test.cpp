@@ -3,7 +3,10 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <complex>
+#include <cstdint>
 #include <numbers>
+#include <vector>
 
 #include "spinshear/analysis/figures.hpp"
 #include "spinshear/engine/bond_order.hpp"
@@ -33,7 +36,101 @@ se::Simulation placed(double length, const std::vector<double>& x, const std::ve
   return sim;
 }
 
+// ψ6 as the structure observables were first computed: every pair by brute force, the bond angle
+// by atan2 and exp(6 i θ) by std::polar, each disk's sum in the order of its partners' ids.
+se::BondOrder angle_sums(const se::Simulation& sim) {
+  const se::Particles& p = sim.particles();
+  const std::size_t n = p.size();
+  const double cutoff = std::min(se::kBondCutoff, sim.box().length() / 3.0 * (1.0 - 1e-9));
+  std::vector<std::complex<double>> sum(n);
+  std::vector<unsigned> neighbours(n, 0);
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = i + 1; j < n; ++j) {
+      const se::Separation s =
+          sim.box().minimum_image(p.x[j] - p.x[i], p.y[j] - p.y[i], sim.offset());
+      if (s.dx * s.dx + s.dy * s.dy >= cutoff * cutoff) continue;
+      const std::complex<double> bond = std::polar(1.0, 6.0 * std::atan2(s.dy, s.dx));
+      sum[i] += bond;
+      sum[j] += bond;
+      ++neighbours[i];
+      ++neighbours[j];
+    }
+  se::BondOrder order;
+  std::complex<double> total = 0.0;
+  double crystalline = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (neighbours[i] == 0) continue;
+    const std::complex<double> psi = sum[i] / static_cast<double>(std::max(neighbours[i], 6u));
+    order.local += std::abs(psi);
+    total += psi;
+    if (std::abs(psi) > se::kCrystallineOrder) ++crystalline;
+  }
+  order.local /= static_cast<double>(n);
+  order.global = std::abs(total) / static_cast<double>(n);
+  order.crystalline_fraction = crystalline / static_cast<double>(n);
+  return order;
+}
+
+// A sheared, torqued state after `steps` steps: the Lees–Edwards offset is not a multiple of a
+// cell, so pairs across the sheared boundary are found in four columns.
+se::Simulation sheared(double box, double nu, std::uint64_t steps) {
+  se::Scene scene;
+  scene.box = box;
+  scene.nu = nu;
+  scene.gamma_dot = 5e-3;
+  scene.tau = 1e-5;
+  scene.dt = 0.01;
+  scene.seed = 7;
+  se::Simulation sim(scene);
+  sim.advance(steps);
+  return sim;
+}
+
 }  // namespace
+
+TEST(BondOrder, TheCellPassGivesTheAngleSumsToRounding) {
+  // Dilute, fluid, dense, near jamming; a box of three cells (L = 8.4) and one of four; unsheared.
+  struct State {
+    double box, nu;
+    std::uint64_t steps;
+  };
+  for (const State& state : {State{40.0, 0.3, 3000}, State{40.0, 0.7, 3000}, State{40.0, 0.8, 2000},
+                             State{60.0, 0.84, 500}, State{8.4, 0.5, 700}, State{11.3, 0.6, 900}}) {
+    const se::Simulation sim = sheared(state.box, state.nu, state.steps);
+    SCOPED_TRACE("L = " + std::to_string(state.box) + ", nu = " + std::to_string(state.nu) +
+                 ", offset " + std::to_string(sim.offset()));
+    EXPECT_GT(sim.offset(), 0.0);
+    const se::BondOrder cells = se::bond_order(sim), reference = angle_sums(sim);
+    EXPECT_NEAR(cells.local, reference.local, 1e-12);
+    EXPECT_NEAR(cells.global, reference.global, 1e-12);
+    EXPECT_EQ(cells.crystalline_fraction, reference.crystalline_fraction);
+    EXPECT_GT(reference.local, 0.1);
+  }
+}
+
+TEST(PairDistribution, TheCellPassCountsEveryPairOnceAsBruteForce) {
+  // g(r)'s counts are integers: the cell pass must give exactly the counts of all pairs.
+  for (double box : {9.0, 13.0, 40.0}) {
+    se::Simulation sim = sheared(box, 0.7, 1500);
+    se::MeasurementOptions options;
+    options.gr_range = 4.0;
+    se::Measurement measurement(sim, options);
+    measurement.add_pair_distribution(sim);
+    const double range = std::min(4.0, box / 3.0 * (1.0 - 1e-9));
+    std::vector<std::uint64_t> counts(measurement.gr_counts().size(), 0);
+    const se::Particles& p = sim.particles();
+    for (std::size_t i = 0; i < p.size(); ++i)
+      for (std::size_t j = i + 1; j < p.size(); ++j) {
+        const se::Separation s =
+            sim.box().minimum_image(p.x[j] - p.x[i], p.y[j] - p.y[i], sim.offset());
+        if (s.dx * s.dx + s.dy * s.dy >= range * range) continue;
+        const auto bin =
+            static_cast<std::size_t>(std::sqrt(s.dx * s.dx + s.dy * s.dy) / options.gr_bin_width);
+        if (bin < counts.size()) ++counts[bin];
+      }
+    EXPECT_EQ(measurement.gr_counts(), counts) << "L = " << box;
+  }
+}
 
 TEST(BondOrder, SquareLatticeHasNoHexaticOrder) {
   // Spacing 2.5 < 2.8 < 2.5 √2: four neighbours at right angles, Σ exp(6 i θ) = 1 − 1 + 1 − 1 = 0.

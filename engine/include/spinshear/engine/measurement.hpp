@@ -59,8 +59,13 @@ struct Sample {
   double operator[](Observable o) const { return values[static_cast<std::size_t>(o)]; }
 };
 
+/// What a sample computes: everything, or what the warm-up's stability check reads (the
+/// structure, the one pass over pairs beyond contact, is then left at 0).
+enum class SampleParts { all, without_structure };
+
 /// One sample from the state after a measured step and that step's contact sums.
-Sample take_sample(const Simulation& simulation, const ContactSums& sums);
+Sample take_sample(const Simulation& simulation, const ContactSums& sums,
+                   SampleParts parts = SampleParts::all);
 
 struct MeasurementOptions {
   double gr_range = 4.0;           ///< g(r) up to this distance [a]
