@@ -313,8 +313,8 @@ RunStatus inspect(const CampaignDir& dir, const std::string& id, std::uint64_t t
       schema::Store store(database, {.read_only = true, .create = false});
       schema::Statement s = store.prepare(
           "SELECT run, steps, sessions, wall_seconds, N, warmup_steps + measure_steps, "
-          "coalesce(finished_at, '') FROM runs WHERE run_id = ? AND status = 'complete'");
-      s.bind(1, std::string_view(id));
+          "coalesce(finished_at, '') FROM runs WHERE run_id = ? AND status = ?");
+      s.bind(1, std::string_view(id)).bind(2, to_string(schema::RunStatus::complete));
       if (s.step()) {
         const std::int64_t run = s.column_int(0);
         const RunStatus empty = status;  // what a run redone from the start shows
@@ -482,14 +482,6 @@ std::size_t available_cpus() {
   }
   const long online = sysconf(_SC_NPROCESSORS_ONLN);
   return online > 0 ? static_cast<std::size_t>(online) : 1;
-}
-
-std::string duration_text(double seconds) {
-  if (seconds < 0) seconds = 0;
-  if (seconds < 100.0) return fmt::format("{:.1f} s", seconds);
-  if (seconds < 6000.0) return fmt::format("{:.1f} min", seconds / 60.0);
-  if (seconds < 2.0 * 86400.0) return fmt::format("{:.1f} h", seconds / 3600.0);
-  return fmt::format("{:.1f} d", seconds / 86400.0);
 }
 
 }  // namespace spinshear::runner
