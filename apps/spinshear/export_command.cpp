@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "commands.hpp"
+#include "spinshear/runner/campaign_dir.hpp"
 #include "spinshear/schema/lammps_files.hpp"
 #include "spinshear/schema/run_store.hpp"
 #include "spinshear/schema/snapshot_store.hpp"
@@ -87,7 +88,38 @@ std::vector<schema::Frame> select_frames(const std::vector<schema::Frame>& frame
   return chosen;
 }
 
-void run_export(const ExportOptions& o) {
+// A campaign folder as the store of its run --run names (an id or a unique prefix; any run
+// when the folder holds one), with --run then the run's full id.
+ExportOptions in_store_of_run(ExportOptions o) {
+  std::error_code ec;
+  if (!std::filesystem::is_directory(o.store, ec)) return o;
+  const runner::CampaignDir dir(o.store);
+  std::vector<std::string> ids;
+  for (const std::string& id : dir.run_ids())
+    if (id.compare(0, o.run.size(), o.run) == 0) ids.push_back(id);
+  if (ids.empty())
+    throw std::runtime_error(o.run.empty() ? o.store + ": the campaign folder holds no run"
+                                           : "--run " + o.run + ": no such run in " + o.store);
+  if (ids.size() > 1)
+    throw std::runtime_error(
+        o.run.empty() ? o.store + " holds " + std::to_string(ids.size()) +
+                            " runs: choose one with --run ID (spinshear status " + o.store + ")"
+                      : "--run " + o.run + " matches " + std::to_string(ids.size()) + " runs of " +
+                            o.store + ": give more of the id");
+  o.run = ids.front();
+  if (std::filesystem::exists(dir.store(o.run), ec)) {
+    o.store = dir.store(o.run).string();
+  } else if (const auto database = dir.pruned_database(o.run)) {
+    o.store = database->string();
+  } else {
+    throw std::runtime_error("run " + o.run + " of " + dir.root().string() +
+                             " has no store yet (it has not started)");
+  }
+  return o;
+}
+
+void run_export(const ExportOptions& given) {
+  const ExportOptions o = in_store_of_run(given);
   schema::Store store(o.store, {.read_only = true, .create = false});
   const std::vector<schema::StoredRun> runs = schema::stored_runs(store);
   const schema::StoredRun& run = find_run(runs, o);
@@ -142,9 +174,11 @@ void add_export_command(CLI::App& app) {
       "export",
       "Write frames of a stored run as a LAMMPS data or dump file or extended XYZ "
       "(OVITO, ASE)");
-  cmd->add_option("store", options->store, "run store or campaign database (SQLite)")
+  cmd->add_option("store", options->store,
+                  "run store or campaign database (SQLite), or a campaign folder (the store of "
+                  "its run --run)")
       ->required()
-      ->check(CLI::ExistingFile);
+      ->check(CLI::ExistingPath);
   cmd->add_option("--run", options->run,
                   "run_id (or a unique prefix); needed when the store "
                   "holds more than one run");

@@ -15,6 +15,7 @@
 #include "commands.hpp"
 #include "spinshear/analysis/campaign.hpp"
 #include "spinshear/analysis/figures.hpp"
+#include "store_arguments.hpp"
 
 namespace spinshear::apps {
 
@@ -191,7 +192,7 @@ void run_fit(const FitOptions& o) {
   analysis::LoadOptions load;
   load.theta_bins = o.theta_bins;
   load.runs_where = o.runs_where;
-  const std::vector<fs::path> files(o.stores.begin(), o.stores.end());
+  const std::vector<fs::path> files = store_files(o.stores);
   const analysis::Campaign campaign = analysis::load_campaign(files, load);
   for (const auto& notice : campaign.notices)
     std::cerr << "spinshear fit: note: " << notice << "\n";
@@ -208,7 +209,7 @@ void run_fit(const FitOptions& o) {
   if (o.json) {
     json j;
     std::vector<std::string> sources;
-    for (const auto& f : campaign.files) sources.push_back(f.string());
+    for (const auto& given : o.stores) sources.push_back(given);  // a folder as itself
     j["sources"] = sources;
     j["runs"] = campaign.runs.size();
     j["series"] = json::array();
@@ -234,9 +235,11 @@ void add_fit_command(CLI::App& app) {
       "Constitutive coefficients per (nu, mu) from run stores or campaign databases: beta_bar, "
       "beta_eff +- delta_beta, Phi~ = A + B r^2, direct fits A_+, B_+, A_- and Kanatani's A, B/3, "
       "B/3");
-  cmd->add_option("DB", o->stores, "run store(s) or merged campaign database(s) (SQLite)")
+  cmd->add_option("DB", o->stores,
+                  "run store(s), merged campaign database(s) (SQLite) or campaign folder(s), "
+                  "whose run stores are read as they are")
       ->required()
-      ->check(CLI::ExistingFile);
+      ->check(CLI::ExistingPath);
   cmd->add_flag("--json", o->json, "print one JSON object instead of the table");
   cmd->add_option("--theta-bins", o->theta_bins, "impact-angle bins over [0, pi/2] for beta_bar")
       ->capture_default_str()

@@ -13,6 +13,7 @@
 #include "commands.hpp"
 #include "spinshear/planning/accuracy_model.hpp"
 #include "spinshear/planning/cost_report.hpp"
+#include "store_arguments.hpp"
 
 namespace spinshear::apps {
 
@@ -43,7 +44,7 @@ std::string this_machine() {
 }
 
 void run_cost_report(const ReportOptions& o) {
-  const std::vector<fs::path> files(o.stores.begin(), o.stores.end());
+  const std::vector<fs::path> files = store_files(o.stores);
   const analysis::Campaign campaign = analysis::load_campaign(files);
   for (const auto& notice : campaign.notices)
     std::cerr << "spinshear report: note: " << notice << "\n";
@@ -108,9 +109,10 @@ void add_report_command(CLI::App& app) {
       "cost",
       "Deviation of sigma~+-, p~, Phi~, T~, g0 and beta_eff from "
       "the most accurate setting of each knob, with the replicas' spread, versus CPU cost");
-  cost->add_option("stores", options->stores, "run stores or merged campaign databases")
+  cost->add_option("stores", options->stores,
+                   "run stores, merged campaign databases or campaign folders")
       ->required()
-      ->check(CLI::ExistingFile);
+      ->check(CLI::ExistingPath);
   cost->add_option("--out", options->out, "folder for cost.csv and the picture")
       ->capture_default_str();
   cost->add_flag("--plot", options->plot,

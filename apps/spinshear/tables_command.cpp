@@ -1,6 +1,7 @@
 // spinshear tables: the figures of physics.md §11 as CSV tables (and, with --plot, as PNG, PDF or
-// SVG pictures drawn by gnuplot) from one or more run stores or merged campaign databases, by SQL
-// alone. Written files on stdout; skipped figures, partial figures and notices on stderr.
+// SVG pictures drawn by gnuplot) from one or more run stores, merged campaign databases or
+// campaign folders (their run stores, read as they are), by SQL alone. Written files on stdout;
+// skipped figures, partial figures and notices on stderr.
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -13,6 +14,7 @@
 #include "spinshear/analysis/figures.hpp"
 #include "spinshear/analysis/plots.hpp"
 #include "spinshear/engine/scene.hpp"
+#include "store_arguments.hpp"
 
 namespace spinshear::apps {
 
@@ -41,7 +43,7 @@ void run_tables(const TablesOptions& o) {
   load.progress = [](const std::string& line) {
     std::cerr << "spinshear tables: " << line << "\n";
   };
-  const std::vector<fs::path> files(o.stores.begin(), o.stores.end());
+  const std::vector<fs::path> files = store_files(o.stores);
   const analysis::Campaign campaign = analysis::load_campaign(files, load);
   for (const auto& notice : campaign.notices)
     std::cerr << "spinshear tables: note: " << notice << "\n";
@@ -72,8 +74,10 @@ void run_tables(const TablesOptions& o) {
     throw std::runtime_error("cannot create the output folder " + out.string() + ": " +
                              ec.message());
 
+  // The sources as given: a campaign folder as itself, not as its hundred run stores.
+  const std::vector<fs::path> sources(o.stores.begin(), o.stores.end());
   auto report = [&](const analysis::Table& table) {
-    const fs::path path = analysis::write_csv(table, out, campaign.files);
+    const fs::path path = analysis::write_csv(table, out, sources);
     std::cout << "wrote " << path.string() << " (" << table.rows().size() << " rows, "
               << table.run_ids.size() << " runs)\n";
   };
@@ -124,9 +128,11 @@ void add_tables_command(CLI::App& app) {
       "Write the figures of physics.md §11 as CSV tables from run stores or campaign databases, "
       "built from every (nu, mu) series they hold, without re-simulating; --plot also draws "
       "them with gnuplot");
-  cmd->add_option("DB", o->stores, "run store(s) or merged campaign database(s) (SQLite)")
+  cmd->add_option("DB", o->stores,
+                  "run store(s), merged campaign database(s) (SQLite) or campaign folder(s), "
+                  "whose run stores are read as they are")
       ->required()
-      ->check(CLI::ExistingFile);
+      ->check(CLI::ExistingPath);
   cmd->add_option("--out", o->out, "folder for the tables (created when missing)")
       ->capture_default_str();
   cmd->add_flag("--plot", o->plot,

@@ -95,6 +95,35 @@ std::vector<std::string> CampaignDir::run_ids() const {
   return ids;
 }
 
+std::optional<fs::path> CampaignDir::pruned_database(const std::string& id) const {
+  std::error_code ec;
+  if (!fs::exists(pruned_file(id), ec)) return std::nullopt;
+  const std::string text = read_file(pruned_file(id));
+  if (!text.starts_with("database ")) return std::nullopt;
+  return fs::path(text.substr(9, text.find('\n') - 9));
+}
+
+std::vector<fs::path> CampaignDir::run_stores() const {
+  if (!fs::is_directory(runs()))
+    throw RunnerError(root_.string() +
+                      " is not a campaign folder (it has no runs/ folder; `spinshear run "
+                      "CAMPAIGN.toml --dir " +
+                      root_.string() + "` makes one)");
+  std::vector<fs::path> stores, databases;
+  std::error_code ec;
+  for (const std::string& id : run_ids()) {
+    if (fs::exists(store(id), ec)) {
+      stores.push_back(store(id));
+    } else if (const std::optional<fs::path> database = pruned_database(id)) {
+      if (std::find(databases.begin(), databases.end(), *database) == databases.end())
+        databases.push_back(*database);
+    }
+  }
+  // After the stores: a run that has its store is read from it, not from the database.
+  stores.insert(stores.end(), databases.begin(), databases.end());
+  return stores;
+}
+
 Target resolve_target(const fs::path& dir_or_file, const fs::path& dir_option) {
   std::error_code ec;
   if (fs::is_directory(dir_or_file, ec)) {
@@ -307,8 +336,7 @@ RunStatus inspect(const CampaignDir& dir, const std::string& id, std::uint64_t t
   }
   // A store removed by `merge --prune`: the run is in the database pruned.txt names.
   if (!fs::exists(store_path) && !holder && fs::exists(dir.pruned_file(id))) {
-    std::string database = read_file(dir.pruned_file(id));
-    database = database.starts_with("database ") ? database.substr(9, database.find('\n') - 9) : "";
+    const std::string database = dir.pruned_database(id).value_or(fs::path()).string();
     try {
       schema::Store store(database, {.read_only = true, .create = false});
       schema::Statement s = store.prepare(

@@ -220,6 +220,67 @@ TEST_F(TablesCommand, WritesEveryFigureOfARichCampaignWithDocumentedColumns) {
   EXPECT_EQ(five_files.rows, five_merged.rows);
 }
 
+// A campaign folder is read from its run stores as they are (no merge), and gives the tables of
+// its merged database: every line but the one naming the source, and runs.csv's column `file`
+// (the file each run was read from). A pruned run is read from the database pruned.txt names.
+TEST_F(TablesCommand, ACampaignFolderGivesTheTablesOfItsMergedDatabase) {
+  const fs::path folder = dir_->path() / "folder";
+  std::vector<std::string> ids;
+  for (const fs::path& file : *run_files_) {
+    const std::string id = test_support::scalar(file, "SELECT run_id FROM runs");
+    fs::create_directories(folder / "runs" / id);
+    fs::copy_file(file, folder / "runs" / id / "run.sqlite");
+    ids.push_back(id);
+  }
+  const auto merge = run_spinshear({"merge", folder.string()}, dir_->path());
+  ASSERT_EQ(merge.exit_code, 0) << merge.err;
+  const fs::path database = folder / "campaign.sqlite";
+  const auto tables_of = [&](const fs::path& source, const std::string& out) {
+    const auto result = run_spinshear(
+        {"tables", source.string(), "--out", (dir_->path() / out).string(), "--theta-bins", "9"},
+        dir_->path());
+    EXPECT_EQ(result.exit_code, 0) << result.err;
+    return result;
+  };
+  const auto merged = tables_of(database, "tables-merged");
+  const auto from_folder = tables_of(folder, "tables-folder");
+  EXPECT_NE(from_folder.err.find("8 complete run(s) in 8 file(s)"), std::string::npos)
+      << from_folder.err;
+  for (const auto& name : kAllTables) {
+    Csv from_database = read_csv(dir_->path() / "tables-merged" / (name + ".csv"));
+    Csv from_stores = read_csv(dir_->path() / "tables-folder" / (name + ".csv"));
+    EXPECT_EQ(from_database.comments.at(2), "source: " + database.string()) << name;
+    EXPECT_EQ(from_stores.comments.at(2), "source: " + folder.string()) << name;
+    from_stores.comments.at(2) = from_database.comments.at(2);
+    if (name == "runs") {
+      const std::size_t file = from_stores.column("file");
+      for (std::size_t r = 0; r < from_stores.rows.size(); ++r) {
+        EXPECT_EQ(from_stores.rows[r][file],
+                  (folder / "runs" / from_stores.cell(r, "run_id") / "run.sqlite").string());
+        from_stores.rows[r][file] = from_database.rows.at(r).at(file);
+      }
+    }
+    EXPECT_EQ(from_stores.comments, from_database.comments) << name;
+    EXPECT_EQ(from_stores.header, from_database.header) << name;
+    EXPECT_EQ(from_stores.rows, from_database.rows) << name;
+  }
+  // A pruned run is read from the database its pruned.txt names, after the stores.
+  fs::remove(folder / "runs" / ids[3] / "run.sqlite");
+  test_support::write_text(folder / "runs" / ids[3] / "pruned.txt",
+                           "database " + fs::absolute(database).string() + "\nmerged\n");
+  const auto pruned = tables_of(folder, "tables-pruned");
+  EXPECT_NE(pruned.err.find("8 complete run(s) in 8 file(s)"), std::string::npos) << pruned.err;
+  const Csv runs = read_csv(dir_->path() / "tables-pruned" / "runs.csv");
+  ASSERT_EQ(runs.rows.size(), 8u);
+  EXPECT_EQ(runs.cell(7, "run_id"), ids[3]);
+  EXPECT_EQ(runs.cell(7, "file"), fs::absolute(database).string());
+  // fit reads a folder too; a folder that is no campaign's is named.
+  EXPECT_EQ(run_spinshear({"fit", folder.string(), "--json"}, dir_->path()).exit_code, 0);
+  const auto wrong = run_spinshear({"tables", dir_->path().string()}, dir_->path());
+  EXPECT_NE(wrong.exit_code, 0);
+  EXPECT_NE(wrong.err.find("is not a campaign folder"), std::string::npos) << wrong.err;
+}
+
 TEST_F(TablesCommand, SkipsTheFiguresAStoreCannotFeedAndSaysWhatTheyNeed) {
   const fs::path out = dir_->path() / "tables-sparse";
   const auto result =

@@ -60,7 +60,7 @@ TEST(Store, CreatesAVersionedWalStoreWithEveryTableAndView) {
   EXPECT_FALSE(objects.contains("index collisions_by_theta")) << "built by merge_store";
 }
 
-TEST(Store, RunFilesHaveNoCollisionIndexesCampaignsHaveBoth) {
+TEST(Store, RunFilesHaveNoCollisionIndexCampaignsHaveOne) {
   TempDir dir;
   const auto file = dir / "run.sqlite";
   ExecuteOptions stop;
@@ -78,7 +78,11 @@ TEST(Store, RunFilesHaveNoCollisionIndexesCampaignsHaveBoth) {
     Store campaign(campaign_file);
     merge_store(campaign, file);
   }
-  EXPECT_EQ(scalar(campaign_file, indexes), "2");
+  EXPECT_EQ(scalar(campaign_file, indexes), "1") << "collisions_by_run; nothing reads one by theta";
+  EXPECT_EQ(scalar(campaign_file,
+                   "SELECT name FROM sqlite_schema WHERE type = 'index' AND "
+                   "tbl_name = 'collisions'"),
+            "collisions_by_run");
 }
 
 TEST(Store, ReopeningAStoreChangesNothing) {

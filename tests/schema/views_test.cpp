@@ -176,8 +176,9 @@ TEST(Views, TheUsualQueriesUseTheIndexesOfACampaign) {
     for (const auto& row : dump(file, "EXPLAIN QUERY PLAN " + sql)) text += row + "\n";
     return text;
   };
+  // A range of theta reads the run's rows and no other's (no index by theta: nothing needs one).
   EXPECT_NE(plan("SELECT count(*) FROM collisions WHERE run = 1 AND theta BETWEEN 0.1 AND 0.2")
-                .find("collisions_by_theta"),
+                .find("collisions_by_run (run=?)"),
             std::string::npos);
   EXPECT_NE(plan("SELECT * FROM collisions WHERE run = 1 AND first_step > 1000")
                 .find("collisions_by_run"),

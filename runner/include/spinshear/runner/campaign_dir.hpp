@@ -70,6 +70,12 @@ class CampaignDir {
   void remember_campaign(const std::filesystem::path& campaign_file) const;
   /// The ids of the run folders present in DIR/runs, sorted.
   std::vector<std::string> run_ids() const;
+  /// The database a pruned run's pruned.txt names (nullopt when the run is not pruned).
+  std::optional<std::filesystem::path> pruned_database(const std::string& id) const;
+  /// The stores that hold the campaign's runs, for the readers (tables, fit, report, export):
+  /// each run's own store in the order of the run ids, then the databases that the pruned runs'
+  /// pruned.txt name (each once). Throws RunnerError when DIR has no runs/ folder.
+  std::vector<std::filesystem::path> run_stores() const;
 
  private:
   std::filesystem::path root_;

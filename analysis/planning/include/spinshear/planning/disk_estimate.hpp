@@ -12,7 +12,7 @@ namespace spinshear::planning {
 
 /// Bytes of one row or state in a run's store (dbstat, pages included).
 inline constexpr double kBytesPerCollision = 117.0;        ///< collisions table
-inline constexpr double kIndexBytesPerCollision = 41.0;    ///< its two indexes, once merged
+inline constexpr double kIndexBytesPerCollision = 19.0;    ///< its index, once merged
 inline constexpr double kBytesPerSample = 330.0;           ///< samples table (36 columns)
 inline constexpr double kStateBytesPerDisk = 275.0;        ///< the final checkpoint
 inline constexpr double kFrameBytesPerDisk = 40.0;         ///< a snapshot frame (5 doubles)

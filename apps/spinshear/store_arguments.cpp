@@ -1,0 +1,26 @@
+#include "store_arguments.hpp"
+
+#include <stdexcept>
+
+#include "spinshear/runner/campaign_dir.hpp"
+
+namespace spinshear::apps {
+
+std::vector<std::filesystem::path> store_files(const std::vector<std::string>& arguments) {
+  std::vector<std::filesystem::path> files;
+  for (const std::string& argument : arguments) {
+    std::error_code ec;
+    if (!std::filesystem::is_directory(argument, ec)) {
+      files.emplace_back(argument);
+      continue;
+    }
+    const auto held = runner::CampaignDir(argument).run_stores();
+    if (held.empty())
+      throw std::runtime_error(
+          argument + ": the campaign folder holds no run store yet (runs/<id>/run.sqlite)");
+    files.insert(files.end(), held.begin(), held.end());
+  }
+  return files;
+}
+
+}  // namespace spinshear::apps
