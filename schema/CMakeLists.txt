@@ -23,6 +23,8 @@ add_library(spinshear_schema
   src/statement.cpp
   src/run_store.cpp
   src/run_status.cpp
+  src/collision_rows.cpp
+  src/record_queue.cpp
   src/merge.cpp
   src/snapshot_store.cpp
   ${embedded_sql}

@@ -12,6 +12,7 @@
 #include <stdexcept>
 #include <variant>
 
+#include "spinshear/schema/collision_rows.hpp"
 #include "spinshear/schema/parameters.hpp"
 #include "spinshear/schema/store.hpp"
 
@@ -228,30 +229,23 @@ RunCollisions read_run_collisions(Store& store, std::int64_t run, std::size_t th
   const auto last = static_cast<std::int64_t>(theta_bins) - 1;
   const auto blocks = static_cast<std::int64_t>(time_blocks);
 
-  // The run's rowid range and window of first_step (from the (run, first_step, ...) index of a
-  // campaign database; a run store has one run and no index).
-  Statement range = store.prepare(
-      "SELECT count(*), min(collision_id), max(collision_id), min(first_step), max(first_step) "
-      "FROM collisions WHERE run = ?1");
-  range.bind(1, run);
-  if (!range.step() || range.column_int(0) == 0) return c;
-  const std::int64_t first_id = range.column_int(1), last_id = range.column_int(2);
-  const std::int64_t first = range.column_int(3);
-  const std::int64_t span = range.column_int(4) - first + 1;
+  // The run's count and window of first_step (collision_ranges, or its rows), then its rows
+  // decoded from whichever table holds them (schema/collision_rows.hpp).
+  const schema::CollisionRange range = schema::collision_range(store, run);
+  if (range.collisions == 0) return c;
+  const std::int64_t first = range.first_step_min;
+  const std::int64_t span = range.first_step_max - first + 1;
 
-  // "+run": not by the run's index but by the rowid range, in file order.
-  Statement rows = store.prepare(
-      "SELECT first_step, theta, complete, pre_xi_t, post_xi_t, interference FROM collisions "
-      "WHERE collision_id BETWEEN ?2 AND ?3 AND +run = ?1");
-  rows.bind(1, run).bind(2, first_id).bind(3, last_id);
+  schema::CollisionCursor rows(store, run, schema::CollisionFields::statistics);
+  schema::StoredCollision row;
   std::vector<std::vector<double>> betas(theta_bins);
-  while (rows.step()) {
+  while (rows.next(row)) {
     ++c.total;
-    const std::int64_t first_step = rows.column_int(0);
-    const double theta = rows.column_double(1);
-    const bool complete = rows.column_int(2) != 0;
-    const double pre_xi_t = rows.column_double(3), post_xi_t = rows.column_double(4);
-    const std::int64_t interference = rows.column_int(5);
+    const std::int64_t first_step = row.first_step;
+    const double theta = row.theta;
+    const bool complete = row.complete;
+    const double pre_xi_t = row.pre.xi_t, post_xi_t = row.post.xi_t;
+    const std::int64_t interference = row.interference;
     if (!complete) ++c.incomplete;
     const std::int64_t block = std::min((first_step - first) * blocks / span, blocks - 1);
     CollisionBlock& b = c.blocks.at(static_cast<std::size_t>(block));

@@ -10,6 +10,7 @@
 #include "spinshear/runner/run_row.hpp"
 #include "spinshear/runner/snapshot_recorder.hpp"
 #include "spinshear/runner/start_simulation.hpp"
+#include "spinshear/schema/record_queue.hpp"
 #include "spinshear/schema/run_store.hpp"
 #include "spinshear/schema/snapshot_store.hpp"
 
@@ -148,6 +149,8 @@ RunResult execute_run(const RunSpec& spec, const std::filesystem::path& path,
   RunResult result;
   result.run_id = spec.id();
   auto count_rows = [&](const char* table) {
+    if (std::string_view(table) == "collisions")
+      return collision_range(store, writer.run()).collisions;
     Statement s = store.prepare(std::string("SELECT count(*) FROM ") + table + " WHERE run = ?");
     s.bind(1, writer.run());
     return s.step() ? static_cast<std::uint64_t>(s.column_int(0)) : 0;
@@ -201,12 +204,14 @@ RunResult execute_run(const RunSpec& spec, const std::filesystem::path& path,
     }
   }();
   engine::Measurement measurement(sim, spec.measurement);
-  RecordBuffer buffer;
   const std::optional<StoredCheckpoint> checkpoint = writer.checkpoint();
   writer.discard_after(checkpoint);
+  // From here on the store is written by the queue's thread, the records as they come and each
+  // checkpoint after them; this thread touches the store only after draining the queue.
+  RecordQueue queue(writer);
   if (checkpoint) {
     try {
-      engine::restore_checkpoint(checkpoint->engine_state, sim, measurement, &buffer);
+      engine::restore_checkpoint(checkpoint->engine_state, sim, measurement, &queue);
     } catch (const engine::CheckpointError& e) {
       throw StoreError(path, "cannot resume from the checkpoint at step " +
                                  std::to_string(checkpoint->step) + ": " + e.what() +
@@ -237,17 +242,17 @@ RunResult execute_run(const RunSpec& spec, const std::filesystem::path& path,
     write_frame(store, writer.run(), frame_of(sim));
   engine::RunHooks hooks = progress_hooks(options, spec.protocol.warmup_steps + window.cap(),
                                           first_step, spec, measurement);
-  if (spec.record.collisions) hooks.collisions = &buffer;
-  if (spec.record.samples) hooks.on_sample = [&buffer](const engine::Sample& s) { buffer.add(s); };
+  if (spec.record.collisions) hooks.collisions = &queue;
+  if (spec.record.samples) hooks.on_sample = [&queue](const engine::Sample& s) { queue.add(s); };
   hooks.should_pause = [&](std::uint64_t step) {
-    snapshots.at_boundary(sim);
+    snapshots.at_boundary(sim, &queue);
     if (options.stop_requested && options.stop_requested()) {
       stop = true;
       return true;
     }
     return (options.checkpoint_every_steps > 0 &&
             step - last_checkpoint_step >= options.checkpoint_every_steps) ||
-           buffer.records() >= options.max_buffered_records ||
+           queue.records_since_checkpoint() >= options.max_buffered_records ||
            (options.checkpoint_seconds > 0 &&
             seconds_since(last_checkpoint_time) >= options.checkpoint_seconds);
   };
@@ -262,19 +267,22 @@ RunResult execute_run(const RunSpec& spec, const std::filesystem::path& path,
       if (window.ends(sim, measurement, result.target_met)) {
         // The final state, with the collisions still open, is what a longer window continues
         // from; then the window's end closes them (complete = 0) and the run completes.
-        writer.commit_checkpoint(buffer, engine::save_checkpoint(sim, measurement), progress());
+        queue.checkpoint(engine::save_checkpoint(sim, measurement), progress(), RunStatus::running,
+                         true);
         if (sim.tracking()) sim.stop_tracking();
+        queue.drain();
         snapshots.at_end(sim);
         result.measured_steps = window.measured(sim);
-        writer.commit_completion(buffer, measurement, progress(), result.measured_steps,
+        writer.commit_completion(queue.pending(), measurement, progress(), result.measured_steps,
                                  result.target_met);
         result.outcome = RunOutcome::completed;
         result.summary = measurement.summary();
         break;
       }
       if (engine::run_protocol(sim, measurement, window.protocol(sim), hooks)) continue;
-      writer.commit_checkpoint(buffer, engine::save_checkpoint(sim, measurement), progress(),
-                               stop ? RunStatus::interrupted : RunStatus::running);
+      // A run that stops waits for its checkpoint; one that goes on leaves it to the writer.
+      queue.checkpoint(engine::save_checkpoint(sim, measurement), progress(),
+                       stop ? RunStatus::interrupted : RunStatus::running, stop);
       last_checkpoint_step = sim.step_count();
       last_checkpoint_time = Clock::now();
       if (stop) {  // the caller says so, once (simulate, run-one)
@@ -283,6 +291,14 @@ RunResult execute_run(const RunSpec& spec, const std::filesystem::path& path,
       }
     }
   } catch (const std::exception& e) {
+    // What was checkpointed before the failure is committed (the writer works through its
+    // queue); the records after the last checkpoint are rolled back.
+    try {
+      queue.drain();
+    } catch (const std::exception&) {  // a failed write: its transaction is already rolled back
+    }
+    queue.stop();
+    writer.abandon();
     writer.mark_failed(e.what());
     throw;
   }

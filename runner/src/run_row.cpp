@@ -44,6 +44,8 @@ RunRow run_row(const RunSpec& spec) {
       row.columns.emplace_back(p.column, column_value(p, p.stored(spec)));
   if (spec.target.active()) row.target_error = target_text(spec.target.relative_error);
   row.max_measure_steps = spec.target.max_measure_steps;
+  row.collision_precision =
+      spec.record.collisions_in_double ? CollisionPrecision::full : CollisionPrecision::single;
   return row;
 }
 

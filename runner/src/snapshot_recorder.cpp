@@ -20,9 +20,15 @@ SnapshotRecorder::SnapshotRecorder(schema::Store& store, std::int64_t run, std::
   next_ = every_ > 0 ? (step / every_ + 1) * every_ : 0;
 }
 
-void SnapshotRecorder::at_boundary(const engine::Simulation& simulation) {
+void SnapshotRecorder::at_boundary(const engine::Simulation& simulation,
+                                   schema::RecordQueue* queue) {
   if (every_ == 0 || simulation.step_count() < next_) return;
-  write_frame(store_, run_, frame_of(simulation));
+  if (queue != nullptr)
+    queue->write([run = run_, frame = frame_of(simulation)](schema::Store& store) {
+      write_frame(store, run, frame);
+    });
+  else
+    write_frame(store_, run_, frame_of(simulation));
   next_ = (simulation.step_count() / every_ + 1) * every_;
 }
 

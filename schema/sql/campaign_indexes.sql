@@ -1,9 +1,9 @@
--- Applied by merge_store to a campaign database (the store SQL users query): the index of the
--- collisions. A run file, written while the engine runs, has none: keeping it up to date or
--- building it at the end would cost the run about as much as writing the rows (docs/schema.md,
--- Indexes). Building the unique index also proves that no collision was stored twice. Its keys
--- arrive nearly in order (runs one after the other, each in time order), so keeping it while
--- rows go in costs little; an index on theta, whose keys arrive in random order, made merges
--- four times slower and nothing read it: a campaign database of an older spinshear loses it.
-CREATE UNIQUE INDEX IF NOT EXISTS collisions_by_run ON collisions (run, first_step, i, j);
-DROP INDEX IF EXISTS collisions_by_theta;
+-- Applied by merge_store to a campaign database (the store SQL users query). The collisions of
+-- the default precision (collision_rows, keyed by (run, collision_id)) need no index: a run's
+-- rows lie together. The double-precision rows (collision_rows_double, the table of schema
+-- version 6 and before) keep their unique (run, first_step, i, j), which also proves that none is
+-- stored twice and marks a campaign database (check_merge_target): its keys arrive nearly in
+-- order (runs one after the other, each in time order), so keeping it while rows go in costs
+-- little. An index on theta, whose keys arrive in random order, made merges four times slower
+-- and nothing read it (docs/schema.md, Indexes).
+CREATE UNIQUE INDEX IF NOT EXISTS collisions_by_run ON collision_rows_double (run, first_step, i, j);

@@ -22,11 +22,15 @@ std::string copied_columns(Store& store, const std::string& table) {
   return columns;
 }
 
-// Tables of run data in the order of their foreign keys. Checkpoints are never merged: a
+// Tables of run data copied as they are, the run renumbered. Checkpoints are never merged: a
 // complete run's final state (what it grows from) stays in its own store.
-constexpr const char* kRunTables[] = {"summaries",  "run_results",       "samples",
-                                      "collisions", "pair_distribution", "profiles",
-                                      "snapshots",  "run_segments"};
+constexpr const char* kRunTables[] = {
+    "summaries",         "run_results",        "samples",
+    "pair_distribution", "profiles",           "snapshots",
+    "run_segments",      "roughness_by_angle", "roughness_by_run"};
+// The collisions keep their engine order, numbered on from the campaign's last collision_id
+// (over both tables, so that the view collisions has one key).
+constexpr const char* kCollisionTables[] = {"collision_rows", "collision_rows_double"};
 
 }  // namespace
 
@@ -38,6 +42,9 @@ void remove_run(Store& campaign, const std::string& run_id) {
   key = Statement();
   for (const char* table : kRunTables)
     campaign.execute(std::string("DELETE FROM main.") + table + " WHERE run = " + run);
+  for (const char* table : kCollisionTables)
+    campaign.execute(std::string("DELETE FROM main.") + table + " WHERE run = " + run);
+  campaign.execute("DELETE FROM main.collision_ranges WHERE run = " + run);
   campaign.execute("DELETE FROM main.runs WHERE run = " + run);
 }
 
@@ -87,11 +94,29 @@ MergeReport merge_store(Store& campaign, const std::filesystem::path& run_file) 
     std::vector<Statement> copy_rows;
     for (const char* table : kRunTables) {
       const std::string columns = copied_columns(campaign, table);
-      const std::string order = std::string(table) == "collisions" ? " ORDER BY collision_id" : "";
       copy_rows.push_back(campaign.prepare(std::string("INSERT INTO main.") + table + " (run, " +
                                            columns + ") SELECT ?1, " + columns + " FROM source." +
-                                           table + " WHERE run = ?2" + order));
+                                           table + " WHERE run = ?2"));
     }
+    // ?3: what turns the source's collision_id into the campaign's.
+    std::vector<Statement> copy_collisions;
+    for (const char* table : kCollisionTables) {
+      const std::string columns = copied_columns(campaign, table);
+      copy_collisions.push_back(
+          campaign.prepare(std::string("INSERT INTO main.") + table + " (collision_id, run, " +
+                           columns + ") SELECT ?3 + collision_id, ?1, " + columns +
+                           " FROM source." + table + " WHERE run = ?2 ORDER BY collision_id"));
+    }
+    copy_collisions.push_back(campaign.prepare(
+        "INSERT INTO main.collision_ranges SELECT ?1, collisions, ?3 + first_collision_id, "
+        "?3 + last_collision_id, first_step_min, first_step_max FROM source.collision_ranges "
+        "WHERE run = ?2"));
+    Statement last_id = campaign.prepare(
+        "SELECT max(coalesce((SELECT max(collision_id) FROM main.collision_rows), 0), "
+        "coalesce((SELECT max(collision_id) FROM main.collision_rows_double), 0))");
+    Statement first_id = campaign.prepare(
+        "SELECT coalesce((SELECT first_collision_id FROM source.collision_ranges WHERE run = ?1), "
+        "1)");
     while (runs.step()) {
       const std::int64_t source_run = runs.column_int(0);
       const std::string run_id = runs.column_text(1);
@@ -139,6 +164,17 @@ MergeReport merge_store(Store& campaign, const std::filesystem::path& run_file) 
       const std::int64_t campaign_run = key.column_int(0);
       for (Statement& copy : copy_rows) {
         copy.bind(1, campaign_run).bind(2, source_run);
+        copy.run();
+      }
+      last_id.step();
+      const std::int64_t last = last_id.column_int(0);
+      last_id.reset();
+      first_id.bind(1, source_run);
+      first_id.step();
+      const std::int64_t offset = last - first_id.column_int(0) + 1;
+      first_id.reset();
+      for (Statement& copy : copy_collisions) {
+        copy.bind(1, campaign_run).bind(2, source_run).bind(3, offset);
         copy.run();
       }
       ++report.merged;

@@ -6,6 +6,8 @@
 #include <limits>
 #include <map>
 
+#include "collision_insert.hpp"
+
 namespace spinshear::schema {
 
 using engine::Observable;
@@ -44,24 +46,6 @@ std::string sample_insert_sql() {
     values += ", ?";
   }
   return "INSERT INTO samples (" + columns + ") VALUES (" + values + ")";
-}
-
-constexpr int kCollisionColumns = 17;
-// Rows per INSERT statement: one statement of 32 rows costs SQLite about a fifth less than 32
-// single-row statements (callgrind), and 32 x 17 parameters stay far below its limit.
-constexpr std::size_t kCollisionsPerInsert = 32;
-
-std::string collision_insert_sql(std::size_t rows) {
-  std::string sql =
-      "INSERT INTO collisions (run, i, j, first_step, last_step, pre_kx, pre_ky, pre_xi_n, "
-      "pre_xi_t, post_kx, post_ky, post_xi_n, post_xi_t, max_overlap, interference, complete, "
-      "theta) VALUES ";
-  for (std::size_t r = 0; r < rows; ++r) {
-    sql += r == 0 ? "(" : ", (";
-    for (int c = 0; c < kCollisionColumns; ++c) sql.append(c == 0 ? "?" : ", ?");
-    sql += ")";
-  }
-  return sql;
 }
 
 constexpr const char* kUpdateRun =
@@ -131,7 +115,8 @@ RunWriter::RunWriter(Store& store, const RunRow& row, const Session& session)
     : store_(store),
       particles_(row.particles),
       target_(row.target_error),
-      max_measure_steps_(row.max_measure_steps) {
+      max_measure_steps_(row.max_measure_steps),
+      precision_(row.collision_precision) {
   const std::string& id = row.run_id;
   const std::string& canonical = row.canonical;
   {
@@ -193,11 +178,26 @@ RunWriter::RunWriter(Store& store, const RunRow& row, const Session& session)
     if (runs.empty() || !runs[0].complete()) transaction.commit();
     stored_ = stored_runs(store_).front();
   }
+  // A run stored before the precision existed keeps its rows where they are.
+  {
+    Statement s = store_.prepare("SELECT collision_precision FROM runs WHERE run = ?");
+    s.bind(1, stored_.run);
+    if (s.step())
+      precision_ = parse_collision_precision(s.column_text(0)).value_or(CollisionPrecision::full);
+  }
   if (stored_.complete()) return;
-  insert_collision_ = store_.prepare(collision_insert_sql(1));
-  insert_collisions_ = store_.prepare(collision_insert_sql(kCollisionsPerInsert));
+  prepare_statements();
+}
+
+void RunWriter::prepare_statements() {
+  insert_collision_ = store_.prepare(collision_insert_sql(precision_, 1));
+  insert_collisions_ = store_.prepare(collision_insert_sql(precision_, kCollisionsPerInsert));
   insert_sample_ = store_.prepare(sample_insert_sql());
   update_run_ = store_.prepare(kUpdateRun);
+}
+
+const char* RunWriter::collision_table() const {
+  return precision_ == CollisionPrecision::single ? "collision_rows" : "collision_rows_double";
 }
 
 std::optional<StoredCheckpoint> RunWriter::checkpoint() {
@@ -217,8 +217,8 @@ std::optional<StoredCheckpoint> RunWriter::checkpoint() {
 
 void RunWriter::discard_after(const std::optional<StoredCheckpoint>& checkpoint) {
   Transaction transaction(store_);
-  Statement collisions =
-      store_.prepare("DELETE FROM collisions WHERE run = ?1 AND collision_id > ?2");
+  Statement collisions = store_.prepare(std::string("DELETE FROM ") + collision_table() +
+                                        " WHERE run = ?1 AND collision_id > ?2");
   collisions.bind(1, run()).bind(2, checkpoint ? checkpoint->last_collision_id : std::int64_t{0});
   collisions.run();
   Statement samples = store_.prepare("DELETE FROM samples WHERE run = ?1 AND step > ?2");
@@ -227,48 +227,40 @@ void RunWriter::discard_after(const std::optional<StoredCheckpoint>& checkpoint)
   transaction.commit();
   last_collision_id_ = checkpoint ? checkpoint->last_collision_id : 0;
   samples_ = checkpoint ? checkpoint->samples : 0;
+  committed_collision_id_ = last_collision_id_;
+  committed_samples_ = samples_;
 }
 
-// One collision's parameters base + 1 ... base + 17 of an INSERT.
+// One collision's parameters base + 1 ... of an INSERT (collision_insert.hpp).
 void RunWriter::bind_collision(Statement& s, int base, const engine::CollisionRecord& c) {
-  s.bind(base + 1, run()).bind(base + 2, std::int64_t{c.i}).bind(base + 3, std::int64_t{c.j});
-  s.bind(base + 4, as_int(c.first_step, store_, "step"))
-      .bind(base + 5, as_int(c.last_step, store_, "step"));
-  s.bind(base + 6, c.pre.kx)
-      .bind(base + 7, c.pre.ky)
-      .bind(base + 8, c.pre.xi_n)
-      .bind(base + 9, c.pre.xi_t);
-  if (c.complete) {
-    s.bind(base + 10, c.post.kx).bind(base + 11, c.post.ky).bind(base + 12, c.post.xi_n);
-    s.bind(base + 13, c.post.xi_t);
+  const std::int64_t first_step = as_int(c.first_step, store_, "step");
+  if (precision_ == CollisionPrecision::single) {
+    // The key's second half, in engine order (a WITHOUT ROWID table numbers nothing itself).
+    bind_collision_row(s, base, precision_, run(), c, first_step,
+                       as_int(c.last_step - c.first_step + 1, store_, "contact_steps"),
+                       ++last_collision_id_);
   } else {
-    s.bind_null(base + 10).bind_null(base + 11).bind_null(base + 12).bind_null(base + 13);
-  }
-  s.bind(base + 14, c.max_overlap).bind(base + 15, std::int64_t{c.interference});
-  s.bind(base + 16, std::int64_t{c.complete});
-  // ϑ = atan(|ξ_t| / ξ_n) ∈ [0, π/2] (physics.md §7), undefined (NULL) when ξ_n ≤ 0.
-  if (c.pre.xi_n > 0.0) {
-    s.bind(base + 17, std::atan(std::abs(c.pre.xi_t) / c.pre.xi_n));
-  } else {
-    s.bind_null(base + 17);
+    bind_collision_row(s, base, precision_, run(), c, first_step,
+                       as_int(c.last_step, store_, "step"), 0);
   }
 }
 
 void RunWriter::append(const RecordBuffer& buffer) {
-  // In engine order (collision_id follows it): full statements of 32 rows, then one by one.
+  // In engine order (collision_id follows it): full statements of 64 rows, then one by one.
   const std::vector<engine::CollisionRecord>& collisions = buffer.collisions();
+  const int columns = collision_columns(precision_);
   std::size_t next = 0;
   for (; next + kCollisionsPerInsert <= collisions.size(); next += kCollisionsPerInsert) {
     for (std::size_t r = 0; r < kCollisionsPerInsert; ++r)
-      bind_collision(insert_collisions_, static_cast<int>(r) * kCollisionColumns,
-                     collisions[next + r]);
+      bind_collision(insert_collisions_, static_cast<int>(r) * columns, collisions[next + r]);
     insert_collisions_.run();
   }
   for (; next < collisions.size(); ++next) {
     bind_collision(insert_collision_, 0, collisions[next]);
     insert_collision_.run();
   }
-  if (!buffer.collisions().empty()) last_collision_id_ = sqlite3_last_insert_rowid(store_.handle());
+  if (!buffer.collisions().empty() && precision_ == CollisionPrecision::full)
+    last_collision_id_ = sqlite3_last_insert_rowid(store_.handle());
   for (const engine::Sample& sample : buffer.samples()) {
     Statement& s = insert_sample_;
     s.bind(1, run()).bind(2, as_int(sample.step, store_, "step"));
@@ -278,6 +270,27 @@ void RunWriter::append(const RecordBuffer& buffer) {
     s.run();
   }
   samples_ += buffer.samples().size();
+}
+
+void RunWriter::write_records(const RecordBuffer& buffer) {
+  if (buffer.empty()) return;
+  try {
+    if (!open_) open_.emplace(store_);
+    append(buffer);
+  } catch (const StoreError& e) {
+    abandon();
+    throw StoreError(store_.path(), "cannot write the records after the checkpoint at step " +
+                                        std::to_string(stored_.steps) + ": " + e.reason());
+  }
+  pending_collisions_ += buffer.collisions().size();
+  pending_samples_ += buffer.samples().size();
+}
+
+void RunWriter::abandon() noexcept {
+  open_.reset();  // rolls back
+  last_collision_id_ = committed_collision_id_;
+  samples_ = committed_samples_;
+  pending_collisions_ = pending_samples_ = 0;
 }
 
 void RunWriter::update_run(const Progress& progress, RunStatus status) {
@@ -296,11 +309,24 @@ void RunWriter::update_run(const Progress& progress, RunStatus status) {
 void RunWriter::commit_checkpoint(RecordBuffer& buffer,
                                   const std::vector<std::uint8_t>& engine_state,
                                   const Progress& progress, RunStatus status) {
-  const std::int64_t last_collision_id = last_collision_id_;
-  const std::uint64_t samples = samples_;
   try {
-    Transaction transaction(store_);
+    if (!open_) open_.emplace(store_);
     append(buffer);
+  } catch (const StoreError& e) {
+    abandon();
+    throw StoreError(store_.path(), "cannot save the checkpoint at step " +
+                                        std::to_string(progress.steps) + ": " + e.reason());
+  }
+  pending_collisions_ += buffer.collisions().size();
+  pending_samples_ += buffer.samples().size();
+  commit_checkpoint(engine_state, progress, status);
+  buffer.clear();
+}
+
+void RunWriter::commit_checkpoint(const std::vector<std::uint8_t>& engine_state,
+                                  const Progress& progress, RunStatus status) {
+  try {
+    if (!open_) open_.emplace(store_);
     Statement s = store_.prepare(
         "INSERT OR REPLACE INTO checkpoints (run, step, saved_at, last_collision_id, samples, "
         "engine_state) VALUES (?, ?, ?, ?, ?, ?)");
@@ -310,28 +336,31 @@ void RunWriter::commit_checkpoint(RecordBuffer& buffer,
         .bind(6, std::span<const std::uint8_t>(engine_state));
     s.run();
     update_run(progress, status);
-    transaction.commit();
+    open_->commit();
+    open_.reset();
   } catch (const StoreError& e) {
-    last_collision_id_ = last_collision_id;  // the transaction was rolled back
-    samples_ = samples;
+    abandon();
     throw StoreError(store_.path(), "cannot save the checkpoint at step " +
                                         std::to_string(progress.steps) + ": " + e.reason());
   }
-  collisions_written_ += buffer.collisions().size();
-  samples_written_ += buffer.samples().size();
+  committed_collision_id_ = last_collision_id_;
+  committed_samples_ = samples_;
+  stored_.steps = progress.steps;
+  collisions_written_ += pending_collisions_;
+  samples_written_ += pending_samples_;
+  pending_collisions_ = pending_samples_ = 0;
   ++commits_;
-  buffer.clear();
 }
 
 void RunWriter::commit_completion(RecordBuffer& buffer, const engine::Measurement& measurement,
                                   const Progress& progress, std::uint64_t measured_steps,
                                   std::optional<bool> target_met) {
   const engine::Summary summary = measurement.summary();
-  const std::int64_t last_collision_id = last_collision_id_;
-  const std::uint64_t samples = samples_;
   try {
-    Transaction transaction(store_);
+    if (!open_) open_.emplace(store_);
     append(buffer);
+    // The per-run aggregates of the collisions (collision_rows.hpp), from the rows as stored.
+    const CollisionRange range = write_collision_aggregates(store_, run());
     Statement insert = store_.prepare(
         "INSERT OR REPLACE INTO summaries (run, observable, unit, mean, stderr, samples, blocks, "
         "block_length, correlation_time, converged) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
@@ -351,9 +380,9 @@ void RunWriter::commit_completion(RecordBuffer& buffer, const engine::Measuremen
 
     Statement results = store_.prepare(
         "INSERT OR REPLACE INTO run_results (run, samples, gr_samples, max_overlap, "
-        "profile_deviation, collisions) VALUES (?, ?, ?, ?, ?, "
-        "(SELECT count(*) FROM collisions WHERE run = ?1))");
+        "profile_deviation, collisions) VALUES (?, ?, ?, ?, ?, ?)");
     results.bind(1, run()).bind(2, as_int(summary.samples, store_, "samples"));
+    results.bind(6, as_int(range.collisions, store_, "collisions"));
     results.bind(3, as_int(summary.gr_samples, store_, "gr_samples"));
     // The column is NOT NULL (0001): an undefined deviation (γ̇ = 0) is stored as 0, and read
     // back as NaN from the run's gamma_dot (load_summary).
@@ -408,14 +437,17 @@ void RunWriter::commit_completion(RecordBuffer& buffer, const engine::Measuremen
       segment.bind_null(4);
     segment.bind(5, std::string_view(now));
     segment.run();
-    transaction.commit();
+    open_->commit();
+    open_.reset();
   } catch (const StoreError& e) {
-    last_collision_id_ = last_collision_id;
-    samples_ = samples;
+    abandon();
     throw StoreError(store_.path(), "cannot save the results of the finished run: " + e.reason());
   }
-  collisions_written_ += buffer.collisions().size();
-  samples_written_ += buffer.samples().size();
+  committed_collision_id_ = last_collision_id_;
+  committed_samples_ = samples_;
+  collisions_written_ += pending_collisions_ + buffer.collisions().size();
+  samples_written_ += pending_samples_ + buffer.samples().size();
+  pending_collisions_ = pending_samples_ = 0;
   ++commits_;
   buffer.clear();
   stored_.status = RunStatus::complete;
@@ -430,7 +462,8 @@ void RunWriter::reopen_to_grow() {
                          " without its final state (made by an older spinshear, or its state "
                          "was removed), so it cannot grow: delete the file to redo it");
   const std::string key = std::to_string(run());
-  for (const char* table : {"summaries", "run_results", "pair_distribution", "profiles"})
+  for (const char* table : {"summaries", "run_results", "pair_distribution", "profiles",
+                            "collision_ranges", "roughness_by_angle", "roughness_by_run"})
     store_.execute(std::string("DELETE FROM ") + table + " WHERE run = " + key);
   store_.execute("DELETE FROM snapshots WHERE final = 1 AND run = " + key);
   store_.execute("UPDATE checkpoints SET final = 0 WHERE run = " + key);
@@ -450,10 +483,7 @@ void RunWriter::reopen_to_grow() {
   update.run();
   transaction.commit();
   stored_ = stored_runs(store_).front();
-  insert_collision_ = store_.prepare(collision_insert_sql(1));
-  insert_collisions_ = store_.prepare(collision_insert_sql(kCollisionsPerInsert));
-  insert_sample_ = store_.prepare(sample_insert_sql());
-  update_run_ = store_.prepare(kUpdateRun);
+  prepare_statements();
 }
 
 StoredWindow stored_window(Store& store, std::int64_t run) {

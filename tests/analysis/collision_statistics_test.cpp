@@ -10,6 +10,7 @@
 #include <numeric>
 
 #include "spinshear/analysis/campaign.hpp"
+#include "spinshear/schema/collision_rows.hpp"
 #include "spinshear/schema/store.hpp"
 #include "support/csv.hpp"
 #include "support/process.hpp"
@@ -36,7 +37,8 @@ struct SyntheticCollision {
 void insert_collisions(schema::Store& store, std::int64_t run,
                        const std::vector<SyntheticCollision>& rows) {
   schema::Statement insert = store.prepare(
-      "INSERT INTO collisions (run, i, j, first_step, last_step, pre_kx, pre_ky, pre_xi_n, "
+      "INSERT INTO collision_rows_double (run, i, j, first_step, last_step, pre_kx, pre_ky, "
+      "pre_xi_n, "
       "pre_xi_t, "
       "post_kx, post_ky, post_xi_n, post_xi_t, max_overlap, interference, complete, theta) "
       "VALUES (?1, 0, 1, ?2, ?2 + 10, 1, 0, ?3, ?4, ?5, ?6, ?7, ?8, 0.01, ?9, ?10, ?11)");
@@ -282,7 +284,8 @@ TEST(CollisionStatistics, BlockErrorsSeeCorrelatedCollisionsThatIndependentError
     schema::Store store(file);
     const auto run = test_support::insert_synthetic_run(store, "clustered", 0.8, 0.3, 1e-2, 0.0);
     schema::Statement insert = store.prepare(
-        "INSERT INTO collisions (run, i, j, first_step, last_step, pre_kx, pre_ky, pre_xi_n, "
+        "INSERT INTO collision_rows_double (run, i, j, first_step, last_step, pre_kx, pre_ky, "
+        "pre_xi_n, "
         "pre_xi_t, post_kx, post_ky, post_xi_n, post_xi_t, max_overlap, interference, complete, "
         "theta) VALUES (?1, 0, 1, ?2, ?2 + 5, 1, 0, 1.0, 1.0, 1, 0, -1.0, ?3, 0.01, ?4, 1, ?5)");
     for (int k = 0; k < 16; ++k) {
@@ -333,6 +336,8 @@ TEST(CollisionStatistics, RobustEstimatorViewsAgreeWithTheLibrary) {
     schema::Store store(file);
     run = test_support::insert_synthetic_run(store, "views-1", 0.7, 0.3, 1e-2, 0.0);
     insert_collisions(store, run, kRows);
+    // What a run's completion does: the views read these per-run aggregates.
+    schema::write_collision_aggregates(store, run);
   }
   const sa::Campaign campaign = sa::load_campaign({file}, {3, true, 16, "", {}});
   const sa::ImpactAngleStatistics s = sa::impact_angle_statistics({&*campaign.runs[0].collisions});

@@ -219,9 +219,10 @@ TEST(ExecuteRun, RecordsAfterTheCheckpointAreDiscardedOnResume) {
   // Rows a writer might have left after its checkpoint: resuming must not keep them.
   test_support::raw_execute(
       file,
-      "INSERT INTO collisions (run, i, j, first_step, last_step, pre_kx, pre_ky, "
+      "INSERT INTO collision_rows (run, collision_id, i, j, first_step, contact_steps, pre_phi, "
       "pre_xi_n, pre_xi_t, max_overlap, interference, complete) "
-      "VALUES (1, 0, 1, 999999, 999999, 1, 0, 1, 0, 0.1, 0, 0);"
+      "SELECT 1, max(collision_id) + 1, 0, 1, 999999, 1, 0, 1065353216, 0, 1036831949, 0, 0 "
+      "FROM collision_rows;"
       "INSERT INTO samples (run, step, time, strain, max_overlap) "
       "VALUES (1, 999999, 0, 0, 0);");
   EXPECT_EQ(execute_run(spec, file).outcome, RunOutcome::completed);

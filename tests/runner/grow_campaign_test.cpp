@@ -128,15 +128,23 @@ TEST(GrowingCampaigns, PrunedStoresStayCompleteNeverAnUnfinishedOneAndCannotGrow
 void make_identity_version_1(const CampaignDir& dir, const Campaign& campaign) {
   for (const PlannedRun& run : campaign.runs) {
     const fs::path folder = dir.run_dir(run.spec.id());
-    raw_execute(folder / "run.sqlite",
-                "UPDATE runs SET run_id = '" + run.spec.legacy_id() + "', canonical = '" +
-                    run.spec.legacy_canonical() +
-                    "'; DELETE FROM checkpoints; DROP TABLE run_segments; "
-                    "ALTER TABLE checkpoints DROP COLUMN final; "
-                    "ALTER TABLE runs DROP COLUMN target_met; "
-                    "ALTER TABLE runs DROP COLUMN target_error; "
-                    "ALTER TABLE runs DROP COLUMN max_measure_steps; "
-                    "ALTER TABLE runs DROP COLUMN cpu_seconds; PRAGMA user_version = 4;");
+    raw_execute(
+        folder / "run.sqlite",
+        "UPDATE runs SET run_id = '" + run.spec.legacy_id() + "', canonical = '" +
+            run.spec.legacy_canonical() +
+            "'; DELETE FROM checkpoints; DROP TABLE run_segments; "
+            // version 7 undone: its compact collision rows go (this test reads none)
+            "DROP VIEW collision_roughness_by_angle; DROP VIEW collision_roughness_by_run; "
+            "DROP VIEW collisions_derived; DROP VIEW collisions; DROP TABLE collision_rows; "
+            "DROP TABLE collision_ranges; DROP TABLE roughness_by_angle; "
+            "DROP TABLE roughness_by_run; "
+            "ALTER TABLE collision_rows_double RENAME TO collisions; "
+            "ALTER TABLE runs DROP COLUMN collision_precision; "
+            "ALTER TABLE checkpoints DROP COLUMN final; "
+            "ALTER TABLE runs DROP COLUMN target_met; "
+            "ALTER TABLE runs DROP COLUMN target_error; "
+            "ALTER TABLE runs DROP COLUMN max_measure_steps; "
+            "ALTER TABLE runs DROP COLUMN cpu_seconds; PRAGMA user_version = 4;");
     test_support::write_text(folder / "spec.txt", run.spec.legacy_canonical());
     fs::rename(folder, dir.run_dir(run.spec.legacy_id()));
   }

@@ -70,21 +70,23 @@ TEST(Merge, CopiesCompleteRunsOnceWithTheirRows) {
 }
 
 TEST(Merge, ACollisionStoredTwiceFailsTheMergeAndChangesNothing) {
-  // The campaign's unique index proves that no collision was stored twice (two processes
-  // writing the same run into one file would do that).
+  // The campaign's unique index of the double-precision rows proves that no collision was stored
+  // twice (two processes writing the same run into one file would do that); the compact rows,
+  // keyed by (run, collision_id), have no such index (docs/schema.md, Indexes).
   TempDir dir;
   const auto file = dir / "run.sqlite";
-  const RunSpec spec = test_support::small_spec(0.6);
+  RunSpec spec = test_support::small_spec(0.6);
+  spec.record.collisions_in_double = true;
   ExecuteOptions options;
   int polls = 0;
   options.stop_requested = [&polls] { return ++polls == 400; };
   ASSERT_EQ(execute_run(spec, file, options).outcome, RunOutcome::interrupted);
   test_support::raw_execute(
       file,
-      "INSERT INTO collisions (run, i, j, first_step, last_step, pre_kx, pre_ky, "
+      "INSERT INTO collision_rows_double (run, i, j, first_step, last_step, pre_kx, pre_ky, "
       "pre_xi_n, pre_xi_t, max_overlap, interference, complete) "
       "SELECT run, i, j, first_step, last_step, pre_kx, pre_ky, pre_xi_n, pre_xi_t, "
-      "max_overlap, interference, complete FROM collisions WHERE collision_id = 1;"
+      "max_overlap, interference, complete FROM collision_rows_double WHERE collision_id = 1;"
       "UPDATE checkpoints SET last_collision_id = last_collision_id + 1");
   ASSERT_EQ(execute_run(spec, file).outcome, RunOutcome::completed);
 

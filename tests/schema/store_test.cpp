@@ -51,10 +51,11 @@ TEST(Store, CreatesAVersionedWalStoreWithEveryTableAndView) {
   std::set<std::string> objects;
   for (const auto& row : dump(file, "SELECT type || ' ' || name FROM sqlite_schema"))
     objects.insert(row);
-  for (const char* table : {"runs", "summaries", "run_results", "samples", "collisions",
-                            "pair_distribution", "profiles", "checkpoints"})
+  for (const char* table : {"runs", "summaries", "run_results", "samples", "collision_rows",
+                            "collision_rows_double", "collision_ranges", "roughness_by_angle",
+                            "roughness_by_run", "pair_distribution", "profiles", "checkpoints"})
     EXPECT_TRUE(objects.contains(std::string("table ") + table)) << table;
-  for (const char* view : {"collisions_derived", "summaries_bagnold", "runs_bagnold"})
+  for (const char* view : {"collisions", "collisions_derived", "summaries_bagnold", "runs_bagnold"})
     EXPECT_TRUE(objects.contains(std::string("view ") + view)) << view;
   EXPECT_FALSE(objects.contains("index collisions_by_run")) << "built by merge_store";
   EXPECT_FALSE(objects.contains("index collisions_by_theta")) << "built by merge_store";
@@ -81,7 +82,7 @@ TEST(Store, RunFilesHaveNoCollisionIndexCampaignsHaveOne) {
   EXPECT_EQ(scalar(campaign_file, indexes), "1") << "collisions_by_run; nothing reads one by theta";
   EXPECT_EQ(scalar(campaign_file,
                    "SELECT name FROM sqlite_schema WHERE type = 'index' AND "
-                   "tbl_name = 'collisions'"),
+                   "tbl_name LIKE 'collision%'"),
             "collisions_by_run");
 }
 

@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "spinshear/runner/execute_run.hpp"
+#include "spinshear/schema/collision_rows.hpp"
 #include "spinshear/schema/merge.hpp"
 #include "spinshear/schema/run_store.hpp"
 #include "support/process.hpp"
@@ -161,6 +162,86 @@ TEST(Views, WithoutShearTheBagnoldValuesAreNull) {
             "0");
   EXPECT_GT(
       std::stoi(scalar(file, "SELECT count(*) FROM summaries_bagnold WHERE mean IS NOT NULL")), 0);
+}
+
+// The same run stored at both precisions: the same physics (summaries and the count of rows),
+// and each float32 value of the view within its documented rounding of the double (schema.md,
+// "How a collision is stored"): 2^-24 relative, the normals' components 2^-24 pi absolute. The
+// C++ cursor decodes the rows to exactly what the view shows.
+TEST(Views, CompactRowsAreTheDoubleRowsWithinFloat32Rounding) {
+  TempDir dir;
+  RunSpec spec = test_support::small_spec(0.4);
+  execute_run(spec, dir / "single.sqlite");
+  spec.record.collisions_in_double = true;
+  execute_run(spec, dir / "double.sqlite");
+  // Everything but the runs row (whose identity names the precision) and the collisions (below)
+  // is the same.
+  const auto single_results = test_support::results_of(dir / "single.sqlite");
+  const auto double_results = test_support::results_of(dir / "double.sqlite");
+  ASSERT_EQ(single_results.size(), double_results.size());
+  bool in_collisions = false;
+  for (std::size_t k = 2; k < single_results.size(); ++k) {
+    if (single_results[k].starts_with("-- "))
+      in_collisions = single_results[k].find("FROM collisions") != std::string::npos;
+    if (!in_collisions) {
+      EXPECT_EQ(single_results[k], double_results[k]);
+    }
+  }
+  EXPECT_EQ(scalar(dir / "single.sqlite", "SELECT collision_precision FROM runs"), "single");
+  EXPECT_EQ(scalar(dir / "double.sqlite", "SELECT collision_precision FROM runs"), "double");
+  EXPECT_EQ(scalar(dir / "double.sqlite", "SELECT count(*) FROM collision_rows"), "0");
+  const std::string columns =
+      "SELECT collision_id, i, j, first_step, last_step, interference, complete, pre_kx, pre_ky, "
+      "pre_xi_n, pre_xi_t, post_kx, post_ky, post_xi_n, post_xi_t, max_overlap, theta FROM "
+      "collisions ORDER BY collision_id";
+  const auto single = dump(dir / "single.sqlite", columns);
+  const auto full = dump(dir / "double.sqlite", columns);
+  ASSERT_EQ(single.size(), full.size());
+  ASSERT_GT(single.size(), 100u);
+  const auto fields = [](const std::string& row) {
+    std::vector<std::string> out;
+    std::size_t start = 0;
+    for (std::size_t bar = row.find('|'); bar != std::string::npos; bar = row.find('|', start)) {
+      out.push_back(row.substr(start, bar - start));
+      start = bar + 1;
+    }
+    out.push_back(row.substr(start));
+    return out;
+  };
+  const double relative = std::ldexp(1.0, -24), angle = std::ldexp(std::numbers::pi, -24);
+  for (std::size_t r = 0; r < single.size(); ++r) {
+    const auto a = fields(single[r]), b = fields(full[r]);
+    ASSERT_EQ(a.size(), 17u);
+    for (std::size_t k = 0; k < 7; ++k) EXPECT_EQ(a[k], b[k]) << "row " << r << " column " << k;
+    for (std::size_t k = 7; k < 17; ++k) {
+      if (b[k] == "NULL") {
+        EXPECT_EQ(a[k], "NULL") << "row " << r << " column " << k;
+        continue;
+      }
+      const double x = number(a[k]), y = number(b[k]);
+      const bool component = k == 7 || k == 8 || k == 11 || k == 12;
+      const double bound =
+          component ? angle * 1.01 : (k == 16 ? 4 * relative : relative) * std::abs(y) * 1.01;
+      EXPECT_LE(std::abs(x - y), bound + 1e-300) << "row " << r << " column " << k;
+    }
+  }
+  // The cursor's decoding is the view's, exactly.
+  Store store(dir / "single.sqlite", {.read_only = true, .create = false});
+  const auto view = dump(dir / "single.sqlite",
+                         "SELECT pre_xi_n, post_kx, theta FROM collisions ORDER BY collision_id");
+  std::size_t r = 0;
+  for_each_collision(store, 1, CollisionFields::all, [&](const StoredCollision& c) {
+    ASSERT_LT(r, view.size());
+    const auto v = fields(view[r++]);
+    EXPECT_EQ(number(v[0]), c.pre.xi_n);
+    if (c.complete) {
+      EXPECT_EQ(number(v[1]), c.post.kx);
+    }
+    if (!std::isnan(c.theta)) {
+      EXPECT_EQ(number(v[2]), c.theta);
+    }
+  });
+  EXPECT_EQ(r, view.size());
 }
 
 TEST(Views, TheUsualQueriesUseTheIndexesOfACampaign) {

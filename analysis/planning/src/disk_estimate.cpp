@@ -40,10 +40,11 @@ DiskEstimate estimate_disk(const PlannedRun& run) {
   if (spec.snapshot_every > 0)
     e.frames += std::floor(static_cast<double>(spec.protocol.warmup_steps) + window) /
                 static_cast<double>(spec.snapshot_every);
-  const double rows = kBytesPerCollision * e.collisions + kBytesPerSample * e.samples +
-                      kFrameBytesPerDisk * n * e.frames;
+  const bool full = spec.record.collisions_in_double;
+  const double rows = (full ? kDoubleBytesPerCollision : kBytesPerCollision) * e.collisions +
+                      kBytesPerSample * e.samples + kFrameBytesPerDisk * n * e.frames;
   e.run_store_bytes = kStoreBaseBytes + rows + kStateBytesPerDisk * n;
-  e.merged_bytes = rows + kIndexBytesPerCollision * e.collisions;
+  e.merged_bytes = rows + (full ? kIndexBytesPerCollision : 0.0) * e.collisions;
   return e;
 }
 

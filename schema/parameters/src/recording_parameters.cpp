@@ -37,6 +37,33 @@ void add_recording_parameters(std::vector<Parameter>& r) {
     p.apply = [](ResolvedRun& run, const ParameterValue& v) { run.spec.record.samples = flag(v); };
     r.push_back(std::move(p));
   }
+  {  // added after runs were stored: in the identity only when double precision is asked for
+    Parameter p;
+    p.name = "record.collision_precision";
+    p.option = "--collision-precision";
+    p.type = ParameterType::choice;
+    p.default_value = std::string("single");
+    p.choices = {"single", "double"};
+    p.help =
+        "precision of the stored collision rows: float32's (about 64 B a row) or double "
+        "(about 117 B a row; docs/schema.md, collisions)";
+    p.needs_store = true;
+    p.identity_key = "collision_precision";
+    p.omit_at_default = true;
+    p.identity_text = [](const RunSpec& s) -> std::optional<std::string> {
+      if (!s.record.collisions_in_double) return std::nullopt;
+      return std::string("double");
+    };
+    p.column = "collision_precision";
+    p.column_type = ColumnType::text;
+    p.stored = [](const RunSpec& s) {
+      return ParameterValue(std::string(s.record.collisions_in_double ? "double" : "single"));
+    };
+    p.apply = [](ResolvedRun& run, const ParameterValue& v) {
+      run.spec.record.collisions_in_double = std::get<std::string>(v) == "double";
+    };
+    r.push_back(std::move(p));
+  }
   {
     Parameter p = flag_parameter("record.gr", true, "compute and store g(r) (needed for g0)");
     // Recorded or not shows in gr_interval (0: no g(r)).

@@ -5,6 +5,7 @@
 #include <cstdint>
 
 #include "spinshear/engine/simulation.hpp"
+#include "spinshear/schema/record_queue.hpp"
 #include "spinshear/schema/store.hpp"
 
 namespace spinshear::runner {
@@ -16,8 +17,9 @@ class SnapshotRecorder {
  public:
   SnapshotRecorder(schema::Store& store, std::int64_t run, std::uint64_t every,
                    const engine::Simulation& simulation, bool resumed);
-  /// At a sample boundary (a pause point of the protocol).
-  void at_boundary(const engine::Simulation& simulation);
+  /// At a sample boundary (a pause point of the protocol). With `queue`, the frame is written
+  /// by its writer thread in its place among the records.
+  void at_boundary(const engine::Simulation& simulation, schema::RecordQueue* queue = nullptr);
   /// Before the run's completion is committed.
   void at_end(const engine::Simulation& simulation);
 

@@ -13,6 +13,7 @@
 
 #include "spinshear/engine/collision.hpp"
 #include "spinshear/engine/measurement.hpp"
+#include "spinshear/schema/collision_rows.hpp"
 #include "spinshear/schema/store.hpp"
 
 namespace spinshear::schema {
@@ -27,8 +28,13 @@ class RecordBuffer final : public engine::CollisionSink {
   const std::vector<engine::CollisionRecord>& collisions() const { return collisions_; }
   const std::vector<engine::Sample>& samples() const { return samples_; }
   std::size_t records() const { return collisions_.size() + samples_.size(); }
+  bool empty() const { return records() == 0; }
   std::size_t bytes() const;
   void clear();
+  void swap(RecordBuffer& other) noexcept {
+    collisions_.swap(other.collisions_);
+    samples_.swap(other.samples_);
+  }
 
  private:
   std::vector<engine::CollisionRecord> collisions_;
@@ -73,6 +79,8 @@ struct RunRow {
   /// A targeted window's target (runs.target_error) and cap; "" and 0 for a fixed window.
   std::string target_error;
   std::uint64_t max_measure_steps = 0;
+  /// The table its collisions go to (collision_rows.hpp); runs.collision_precision says it.
+  CollisionPrecision collision_precision = CollisionPrecision::single;
 };
 
 /// A canonical text without its line measure_steps=N: identity version 1 as version 2 (the
@@ -120,6 +128,7 @@ class RunWriter {
 
   const StoredRun& stored() const { return stored_; }
   std::int64_t run() const { return stored_.run; }
+  Store& store() { return store_; }
 
   /// The latest checkpoint, if any.
   std::optional<StoredCheckpoint> checkpoint();
@@ -131,6 +140,13 @@ class RunWriter {
   /// transaction, then clears the buffer. `status` is running or interrupted.
   void commit_checkpoint(RecordBuffer& buffer, const std::vector<std::uint8_t>& engine_state,
                          const Progress& progress, RunStatus status = RunStatus::running);
+  /// The same in pieces, for a writer that takes records as they come (RecordQueue): the records
+  /// go into the transaction that the next checkpoint commits (it is opened when none is), and
+  /// abandon() rolls it back after a failure, so that the store stays at its last checkpoint.
+  void write_records(const RecordBuffer& buffer);
+  void commit_checkpoint(const std::vector<std::uint8_t>& engine_state, const Progress& progress,
+                         RunStatus status = RunStatus::running);
+  void abandon() noexcept;
   /// Writes the last records, the summary, g(r) and profiles, marks the run complete, records
   /// its segment and keeps its latest checkpoint as the final state (the caller commits that
   /// checkpoint at the end of the window, before the open collisions are closed), in one
@@ -154,15 +170,22 @@ class RunWriter {
   void append(const RecordBuffer& buffer);
   void bind_collision(Statement& s, int base, const engine::CollisionRecord& c);
   void update_run(const Progress& progress, RunStatus status);
+  void prepare_statements();
+  const char* collision_table() const;
 
   Store& store_;
   StoredRun stored_;
   std::uint64_t particles_ = 0;
   std::string target_;  ///< the row's target_error ("" for a fixed window)
   std::uint64_t max_measure_steps_ = 0;
+  CollisionPrecision precision_ = CollisionPrecision::single;
   Statement insert_collision_, insert_collisions_, insert_sample_, update_run_;
+  std::optional<Transaction> open_;  ///< records written since the last commit
   std::int64_t last_collision_id_ = 0;
   std::uint64_t samples_ = 0;
+  std::int64_t committed_collision_id_ = 0;  ///< last_collision_id_ at the last commit
+  std::uint64_t committed_samples_ = 0;
+  std::uint64_t pending_collisions_ = 0, pending_samples_ = 0;  ///< written, not committed
   std::uint64_t collisions_written_ = 0, samples_written_ = 0, commits_ = 0;
 };
 

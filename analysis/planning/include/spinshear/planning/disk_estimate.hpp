@@ -11,8 +11,9 @@
 namespace spinshear::planning {
 
 /// Bytes of one row or state in a run's store (dbstat, pages included).
-inline constexpr double kBytesPerCollision = 117.0;        ///< collisions table
-inline constexpr double kIndexBytesPerCollision = 19.0;    ///< its index, once merged
+inline constexpr double kBytesPerCollision = 67.0;         ///< collision_rows (float32)
+inline constexpr double kDoubleBytesPerCollision = 117.0;  ///< collision_rows_double
+inline constexpr double kIndexBytesPerCollision = 19.0;    ///< the double rows' index, merged
 inline constexpr double kBytesPerSample = 330.0;           ///< samples table (36 columns)
 inline constexpr double kStateBytesPerDisk = 275.0;        ///< the final checkpoint
 inline constexpr double kFrameBytesPerDisk = 40.0;         ///< a snapshot frame (5 doubles)

@@ -20,6 +20,9 @@ struct Recording {
   bool collisions = false;        ///< every collision of the window (physics.md §7)
   bool samples = false;           ///< the observables' time series
   bool pair_distribution = true;  ///< g(r) histogram (needed for g0)
+  /// Collision rows in double precision (record.collision_precision = "double"); by default
+  /// float32 precision, half the size (docs/schema.md, `collisions`).
+  bool collisions_in_double = false;
 };
 
 /// A state to start from instead of placed disks (a packing made elsewhere): see

@@ -1,0 +1,343 @@
+#include "spinshear/schema/collision_rows.hpp"
+
+#include <algorithm>
+#include <array>
+#include <bit>
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "collision_insert.hpp"
+
+namespace spinshear::schema {
+
+std::string_view to_string(CollisionPrecision precision) {
+  return precision == CollisionPrecision::single ? "single" : "double";
+}
+
+std::optional<CollisionPrecision> parse_collision_precision(std::string_view text) {
+  if (text == "single") return CollisionPrecision::single;
+  if (text == "double") return CollisionPrecision::full;
+  return std::nullopt;
+}
+
+std::optional<std::int32_t> float32_bits(double value) {
+  if (!std::isfinite(value)) return std::nullopt;
+  const auto rounded = static_cast<float>(value);
+  if (!std::isfinite(rounded)) return std::nullopt;  // beyond float32's range
+  // −0 as +0: the view's arithmetic has no negative zero.
+  if (rounded == 0.0f) return 0;
+  return std::bit_cast<std::int32_t>(rounded);
+}
+
+double from_float32_bits(std::int64_t bits) {
+  return static_cast<double>(std::bit_cast<float>(static_cast<std::int32_t>(bits)));
+}
+
+namespace {
+
+bool has_table(Store& store, const char* name) {
+  Statement s = store.prepare("SELECT 1 FROM sqlite_schema WHERE type = 'table' AND name = ?");
+  s.bind(1, std::string_view(name));
+  return s.step();
+}
+
+// The table that holds the run's rows in a store of version 7 or later.
+bool run_stores_double(Store& store, std::int64_t run) {
+  Statement s = store.prepare("SELECT collision_precision FROM runs WHERE run = ?");
+  s.bind(1, run);
+  return s.step() && s.column_text(0) == "double";
+}
+
+double nan() {
+  return std::numeric_limits<double>::quiet_NaN();
+}
+
+double theta_of(double xi_n, double xi_t) {
+  return xi_n > 0.0 ? std::atan(std::abs(xi_t) / xi_n) : nan();
+}
+
+}  // namespace
+
+CollisionRange collision_range(Store& store, std::int64_t run) {
+  CollisionRange range;
+  const bool ranges = has_table(store, "collision_ranges");
+  if (ranges) {
+    Statement s = store.prepare(
+        "SELECT collisions, first_collision_id, last_collision_id, first_step_min, "
+        "first_step_max FROM collision_ranges WHERE run = ?");
+    s.bind(1, run);
+    if (s.step()) {
+      range.collisions = static_cast<std::uint64_t>(s.column_int(0));
+      range.first_collision_id = s.column_int(1);
+      range.last_collision_id = s.column_int(2);
+      range.first_step_min = s.column_int(3);
+      range.first_step_max = s.column_int(4);
+      return range;
+    }
+  }
+  const char* table = !ranges                         ? "collisions"
+                      : run_stores_double(store, run) ? "collision_rows_double"
+                                                      : "collision_rows";
+  Statement s = store.prepare(std::string("SELECT count(*), min(collision_id), max(collision_id), "
+                                          "min(first_step), max(first_step) FROM ") +
+                              table + " WHERE run = ?");
+  s.bind(1, run);
+  if (s.step() && s.column_int(0) > 0) {
+    range.collisions = static_cast<std::uint64_t>(s.column_int(0));
+    range.first_collision_id = s.column_int(1);
+    range.last_collision_id = s.column_int(2);
+    range.first_step_min = s.column_int(3);
+    range.first_step_max = s.column_int(4);
+  }
+  return range;
+}
+
+CollisionCursor::CollisionCursor(Store& store, std::int64_t run, CollisionFields fields)
+    : fields_(fields) {
+  const bool statistics = fields == CollisionFields::statistics;
+  std::string sql;
+  if (!has_table(store, "collision_ranges")) {
+    layout_ = Layout::legacy;
+    sql = statistics ? "SELECT collision_id, first_step, interference, complete, pre_xi_n, "
+                       "pre_xi_t, post_xi_t FROM collisions"
+                     : "SELECT collision_id, first_step, interference, complete, pre_xi_n, "
+                       "pre_xi_t, post_xi_t, i, j, last_step, pre_kx, pre_ky, post_kx, post_ky, "
+                       "post_xi_n, max_overlap FROM collisions";
+  } else if (run_stores_double(store, run)) {
+    layout_ = Layout::full;
+    sql = statistics ? "SELECT collision_id, first_step, interference, complete, pre_xi_n, "
+                       "pre_xi_t, post_xi_t FROM collision_rows_double"
+                     : "SELECT collision_id, first_step, interference, complete, pre_xi_n, "
+                       "pre_xi_t, post_xi_t, i, j, last_step, pre_kx, pre_ky, post_kx, post_ky, "
+                       "post_xi_n, max_overlap FROM collision_rows_double";
+  } else {
+    layout_ = Layout::single;
+    sql = statistics ? "SELECT collision_id, first_step, interference, complete, pre_xi_n, "
+                       "pre_xi_t, post_xi_t FROM collision_rows"
+                     : "SELECT collision_id, first_step, interference, complete, pre_xi_n, "
+                       "pre_xi_t, post_xi_t, i, j, contact_steps, pre_phi, post_phi, post_xi_n, "
+                       "max_overlap FROM collision_rows";
+  }
+  if (layout_ == Layout::single) {
+    // By the key (run, collision_id): the run's rows in engine order, and no other's.
+    sql += " WHERE run = ?1 ORDER BY collision_id";
+    rows_ = store.prepare(sql);
+    rows_.bind(1, run);
+    return;
+  }
+  // By the rowid range, in file order ("+run": not by an index on run).
+  const CollisionRange range = collision_range(store, run);
+  sql += " WHERE collision_id BETWEEN ?2 AND ?3 AND +run = ?1 ORDER BY collision_id";
+  rows_ = store.prepare(sql);
+  rows_.bind(1, run).bind(2, range.first_collision_id).bind(3, range.last_collision_id);
+  if (range.collisions == 0) rows_.bind(2, std::int64_t{1}).bind(3, std::int64_t{0});
+}
+
+bool CollisionCursor::next(StoredCollision& row) {
+  if (!rows_.step()) return false;
+  Statement& s = rows_;
+  row.collision_id = s.column_int(0);
+  row.first_step = s.column_int(1);
+  row.interference = s.column_int(2);
+  row.complete = s.column_int(3) != 0;
+  const bool single = layout_ == Layout::single;
+  auto real = [&](int column) {
+    if (s.is_null(column)) return nan();
+    return single ? from_float32_bits(s.column_int(column)) : s.column_double(column);
+  };
+  row.pre.xi_n = real(4);
+  row.pre.xi_t = real(5);
+  row.post.xi_t = real(6);
+  row.theta = theta_of(row.pre.xi_n, row.pre.xi_t);
+  if (fields_ == CollisionFields::statistics) return true;
+  row.i = s.column_int(7);
+  row.j = s.column_int(8);
+  if (single) {
+    row.last_step = row.first_step + s.column_int(9) - 1;
+    const double pre_phi = real(10), post_phi = real(11);
+    row.pre.kx = std::cos(pre_phi);
+    row.pre.ky = std::sin(pre_phi);
+    row.post.kx = std::cos(post_phi);
+    row.post.ky = std::sin(post_phi);
+    row.post.xi_n = real(12);
+    row.max_overlap = real(13);
+  } else {
+    row.last_step = s.column_int(9);
+    row.pre.kx = real(10);
+    row.pre.ky = real(11);
+    row.post.kx = real(12);
+    row.post.ky = real(13);
+    row.post.xi_n = real(14);
+    row.max_overlap = real(15);
+  }
+  return true;
+}
+
+namespace {
+
+// The robust roughness estimators of one group of β (physics.md §8), as 0002's views defined
+// them: the mean, −Σ ξ̌_t ξ_t / Σ ξ_t² and the median (the mean of the two middle values).
+struct RoughnessSums {
+  std::vector<double> betas;
+  double sum = 0, slip_product = 0, slip_squared = 0;
+  void add(double pre_xi_t, double post_xi_t) {
+    const double beta = -post_xi_t / pre_xi_t;
+    betas.push_back(beta);
+    sum += beta;
+    slip_product += post_xi_t * pre_xi_t;
+    slip_squared += pre_xi_t * pre_xi_t;
+  }
+  double mean() const { return sum / static_cast<double>(betas.size()); }
+  double regression() const { return -slip_product / slip_squared; }
+  double median() {
+    std::sort(betas.begin(), betas.end());
+    const std::size_t n = betas.size();
+    return n % 2 == 1 ? betas[n / 2] : (betas[n / 2 - 1] + betas[n / 2]) / 2.0;
+  }
+};
+
+constexpr std::size_t kRoughnessBins = 30;  // of 3 degrees, as the views of 0002
+constexpr double kHalfPi = 1.5707963267948966;
+
+}  // namespace
+
+CollisionRange write_collision_aggregates(Store& store, std::int64_t run) {
+  for (const char* table : {"collision_ranges", "roughness_by_angle", "roughness_by_run"}) {
+    Statement remove = store.prepare(std::string("DELETE FROM ") + table + " WHERE run = ?");
+    remove.bind(1, run);
+    remove.run();
+  }
+  const bool single = !run_stores_double(store, run);
+  Statement rows = store.prepare(std::string("SELECT collision_id, first_step, complete, "
+                                             "pre_xi_n, pre_xi_t, post_xi_t FROM ") +
+                                 (single ? "collision_rows" : "collision_rows_double") +
+                                 " WHERE run = ? ORDER BY collision_id");
+  rows.bind(1, run);
+  auto real = [&](int column) {
+    if (rows.is_null(column)) return nan();
+    return single ? from_float32_bits(rows.column_int(column)) : rows.column_double(column);
+  };
+  CollisionRange range;
+  std::array<RoughnessSums, kRoughnessBins> by_angle;
+  RoughnessSums whole;
+  while (rows.step()) {
+    const std::int64_t id = rows.column_int(0), first_step = rows.column_int(1);
+    if (range.collisions == 0) {
+      range.first_collision_id = id;
+      range.first_step_min = range.first_step_max = first_step;
+    }
+    ++range.collisions;
+    range.last_collision_id = id;
+    range.first_step_min = std::min(range.first_step_min, first_step);
+    range.first_step_max = std::max(range.first_step_max, first_step);
+    const double pre_xi_n = real(3), pre_xi_t = real(4), post_xi_t = real(5);
+    if (rows.column_int(2) == 0 || !(pre_xi_t != 0.0) || std::isnan(post_xi_t)) continue;
+    whole.add(pre_xi_t, post_xi_t);
+    const double theta = theta_of(pre_xi_n, pre_xi_t);
+    if (std::isnan(theta)) continue;
+    const auto bin = std::min(static_cast<std::size_t>(theta * 30 / kHalfPi), kRoughnessBins - 1);
+    by_angle[bin].add(pre_xi_t, post_xi_t);
+  }
+  if (range.collisions > 0) {
+    Statement insert = store.prepare("INSERT INTO collision_ranges VALUES (?, ?, ?, ?, ?, ?)");
+    insert.bind(1, run).bind(2, static_cast<std::int64_t>(range.collisions));
+    insert.bind(3, range.first_collision_id).bind(4, range.last_collision_id);
+    insert.bind(5, range.first_step_min).bind(6, range.first_step_max);
+    insert.run();
+  }
+  Statement angle = store.prepare("INSERT INTO roughness_by_angle VALUES (?, ?, ?, ?, ?, ?, ?, ?)");
+  for (std::size_t bin = 0; bin < kRoughnessBins; ++bin) {
+    RoughnessSums& sums = by_angle[bin];
+    if (sums.betas.empty()) continue;
+    const auto b = static_cast<double>(bin);
+    angle.bind(1, run).bind(2, static_cast<std::int64_t>(bin));
+    angle.bind(3, b * kHalfPi / 30).bind(4, (b + 1) * kHalfPi / 30);
+    angle.bind(5, static_cast<std::int64_t>(sums.betas.size())).bind(6, sums.mean());
+    angle.bind(7, sums.regression()).bind(8, sums.median());
+    angle.run();
+  }
+  if (!whole.betas.empty()) {
+    Statement insert = store.prepare("INSERT INTO roughness_by_run VALUES (?, ?, ?, ?, ?)");
+    insert.bind(1, run).bind(2, static_cast<std::int64_t>(whole.betas.size()));
+    insert.bind(3, whole.mean()).bind(4, whole.regression()).bind(5, whole.median());
+    insert.run();
+  }
+  return range;
+}
+
+int collision_columns(CollisionPrecision precision) {
+  return precision == CollisionPrecision::single ? 15 : 17;
+}
+
+std::string collision_insert_sql(CollisionPrecision precision, std::size_t rows) {
+  std::string sql =
+      precision == CollisionPrecision::single
+          ? "INSERT INTO collision_rows (run, i, j, first_step, contact_steps, pre_phi, pre_xi_n, "
+            "pre_xi_t, post_phi, post_xi_n, post_xi_t, max_overlap, interference, complete, "
+            "collision_id) VALUES "
+          : "INSERT INTO collision_rows_double (run, i, j, first_step, last_step, pre_kx, pre_ky, "
+            "pre_xi_n, pre_xi_t, post_kx, post_ky, post_xi_n, post_xi_t, max_overlap, "
+            "interference, complete, theta) VALUES ";
+  const int columns = collision_columns(precision);
+  for (std::size_t r = 0; r < rows; ++r) {
+    sql += r == 0 ? "(" : ", (";
+    for (int c = 0; c < columns; ++c) sql.append(c == 0 ? "?" : ", ?");
+    sql += ")";
+  }
+  return sql;
+}
+
+namespace {
+void bind_float32(Statement& s, int index, double value) {
+  if (const std::optional<std::int32_t> bits = float32_bits(value))
+    s.bind(index, std::int64_t{*bits});
+  else
+    s.bind_null(index);
+}
+}  // namespace
+
+void bind_collision_row(Statement& s, int base, CollisionPrecision precision, std::int64_t run,
+                        const engine::CollisionRecord& c, std::int64_t first_step,
+                        std::int64_t steps, std::int64_t collision_id) {
+  s.bind(base + 1, run).bind(base + 2, std::int64_t{c.i}).bind(base + 3, std::int64_t{c.j});
+  s.bind(base + 4, first_step).bind(base + 5, steps);
+  if (precision == CollisionPrecision::single) {
+    // The normal k as its angle, the contact as its length in steps, theta left to the view.
+    bind_float32(s, base + 6, std::atan2(c.pre.ky, c.pre.kx));
+    bind_float32(s, base + 7, c.pre.xi_n);
+    bind_float32(s, base + 8, c.pre.xi_t);
+    if (c.complete) {
+      bind_float32(s, base + 9, std::atan2(c.post.ky, c.post.kx));
+      bind_float32(s, base + 10, c.post.xi_n);
+      bind_float32(s, base + 11, c.post.xi_t);
+    } else {
+      s.bind_null(base + 9).bind_null(base + 10).bind_null(base + 11);
+    }
+    bind_float32(s, base + 12, c.max_overlap);
+    s.bind(base + 13, std::int64_t{c.interference}).bind(base + 14, std::int64_t{c.complete});
+    s.bind(base + 15, collision_id);
+    return;
+  }
+  s.bind(base + 6, c.pre.kx)
+      .bind(base + 7, c.pre.ky)
+      .bind(base + 8, c.pre.xi_n)
+      .bind(base + 9, c.pre.xi_t);
+  if (c.complete) {
+    s.bind(base + 10, c.post.kx).bind(base + 11, c.post.ky).bind(base + 12, c.post.xi_n);
+    s.bind(base + 13, c.post.xi_t);
+  } else {
+    s.bind_null(base + 10).bind_null(base + 11).bind_null(base + 12).bind_null(base + 13);
+  }
+  s.bind(base + 14, c.max_overlap).bind(base + 15, std::int64_t{c.interference});
+  s.bind(base + 16, std::int64_t{c.complete});
+  // ϑ = atan(|ξ_t| / ξ_n) ∈ [0, π/2] (physics.md §7), undefined (NULL) when ξ_n ≤ 0.
+  if (c.pre.xi_n > 0.0) {
+    s.bind(base + 17, std::atan(std::abs(c.pre.xi_t) / c.pre.xi_n));
+  } else {
+    s.bind_null(base + 17);
+  }
+}
+
+}  // namespace spinshear::schema
