@@ -43,7 +43,7 @@ bool has_table(Store& store, const char* name) {
   return s.step();
 }
 
-// The table that holds the run's rows in a store of version 7 or later.
+// The table that holds the run's rows in a store of version 8 or later.
 bool run_stores_double(Store& store, std::int64_t run) {
   Statement s = store.prepare("SELECT collision_precision FROM runs WHERE run = ?");
   s.bind(1, run);

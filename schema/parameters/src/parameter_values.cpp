@@ -81,7 +81,7 @@ std::string Parameter::allowed() const {
     text = (upper->open ? "< " : "<= ") + show(upper->value);
   else
     text = "a finite number";
-  return text + unit_text;
+  return text + unit_text + (word.empty() ? "" : ", or \"" + word + "\"");
 }
 
 std::string Parameter::default_description() const {
@@ -109,6 +109,12 @@ ParameterValue parse_value(const Parameter& p, std::string_view text) {
     case ParameterType::real: {
       double value = 0;
       const char* end = text.data() + text.size();
+      // A parameter that takes a word keeps any text that is no number: check_value says
+      // whether it is the word.
+      if (!p.word.empty()) {
+        const auto number = std::from_chars(text.data(), end, value);
+        if (number.ec != std::errc() || number.ptr != end) return std::string(text);
+      }
       // from_chars reads no hexadecimal without chars_format::hex, no leading '+' and no
       // spaces: "0x10" stops after the "0" and is refused below.
       const auto parsed = std::from_chars(text.data(), end, value);
@@ -158,6 +164,10 @@ ParameterValue parse_value(const Parameter& p, std::string_view text) {
 void check_value(const Parameter& p, const ParameterValue& value) {
   switch (p.type) {
     case ParameterType::real: {
+      if (const auto* text = std::get_if<std::string>(&value); text != nullptr && !p.word.empty()) {
+        if (*text != p.word) refuse(p, to_text(value));
+        return;
+      }
       if (!std::holds_alternative<double>(value))
         throw engine::SceneError(p.name, p.name + " must be " + type_word(p.type) + " (" +
                                              p.allowed() + "), got " + to_text(value));

@@ -5,9 +5,9 @@
 //     rounding in a 4-byte INTEGER, the unit normal as its angle, the contact's length in steps
 //     instead of its last step, no impact angle (the view derives it): about 64 B a row;
 //   - `collision_rows_double` (double): every value a REAL, as the store kept them up to schema
-//     version 6 (whose `collisions` table it is, renamed): about 117 B a row.
+//     version 7 (whose `collisions` table it is, renamed): about 117 B a row.
 // The view `collisions` shows both in physical units. Programs read them through
-// CollisionCursor, which also reads the `collisions` table of a store of version 6 or older
+// CollisionCursor, which also reads the `collisions` table of a store of version 7 or older
 // opened read-only, as it is.
 #include <cstdint>
 #include <optional>
@@ -53,7 +53,7 @@ struct CollisionRange {
   std::int64_t first_step_min = 0, first_step_max = 0;  ///< of the run's rows (0 without rows)
 };
 /// From the table collision_ranges (written when a run completes and by merge), or, for a run
-/// without a row there (not complete, or in a store of version 6 or older), from its rows.
+/// without a row there (not complete, or in a store of version 7 or older), from its rows.
 CollisionRange collision_range(Store& store, std::int64_t run);
 
 /// The collisions of one run in the order the engine closed them, decoded from whichever table

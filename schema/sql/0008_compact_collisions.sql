@@ -1,4 +1,4 @@
--- Schema version 7: collision rows of half the size, and the per-run aggregates that the SQL
+-- Schema version 8: collision rows of half the size, and the per-run aggregates that the SQL
 -- users' commonest questions read (docs/schema.md, `collisions`). Self-contained: it needs 0001
 -- and 0002.
 --
