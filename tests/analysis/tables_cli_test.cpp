@@ -264,7 +264,7 @@ TEST_F(TablesCommand, ACampaignFolderGivesTheTablesOfItsMergedDatabase) {
     EXPECT_EQ(from_stores.header, from_database.header) << name;
     EXPECT_EQ(from_stores.rows, from_database.rows) << name;
   }
-  // A pruned run is read from the database its pruned.txt names, after the stores.
+  // A pruned run is read from the database its pruned.txt names, in its place in the grid.
   fs::remove(folder / "runs" / ids[3] / "run.sqlite");
   test_support::write_text(folder / "runs" / ids[3] / "pruned.txt",
                            "database " + fs::absolute(database).string() + "\nmerged\n");
@@ -272,8 +272,15 @@ TEST_F(TablesCommand, ACampaignFolderGivesTheTablesOfItsMergedDatabase) {
   EXPECT_NE(pruned.err.find("8 complete run(s) in 8 file(s)"), std::string::npos) << pruned.err;
   const Csv runs = read_csv(dir_->path() / "tables-pruned" / "runs.csv");
   ASSERT_EQ(runs.rows.size(), 8u);
-  EXPECT_EQ(runs.cell(7, "run_id"), ids[3]);
-  EXPECT_EQ(runs.cell(7, "file"), fs::absolute(database).string());
+  const Csv merged_runs = read_csv(dir_->path() / "tables-merged" / "runs.csv");
+  std::size_t pruned_rows = 0;
+  for (std::size_t r = 0; r < runs.rows.size(); ++r) {
+    EXPECT_EQ(runs.cell(r, "run_id"), merged_runs.cell(r, "run_id")) << "row " << r;
+    if (runs.cell(r, "run_id") != ids[3]) continue;
+    ++pruned_rows;
+    EXPECT_EQ(runs.cell(r, "file"), fs::absolute(database).string());
+  }
+  EXPECT_EQ(pruned_rows, 1u);
   // fit reads a folder too; a folder that is no campaign's is named.
   EXPECT_EQ(run_spinshear({"fit", folder.string(), "--json"}, dir_->path()).exit_code, 0);
   const auto wrong = run_spinshear({"tables", dir_->path().string()}, dir_->path());

@@ -52,6 +52,7 @@ void add_recording_parameters(std::vector<Parameter>& r) {
     p.needs_store = true;
     p.identity_key = "collision_precision";
     p.omit_at_default = true;
+    p.state_neutral = true;  // how the collisions are stored, not the state they come from
     p.identity_text = [](const RunSpec& s) -> std::optional<std::string> {
       if (!s.record.collisions_in_double) return std::nullopt;
       return std::string("double");
