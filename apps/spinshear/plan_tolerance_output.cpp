@@ -56,11 +56,11 @@ void plan_to_tolerance(std::ostream& out, const runner::Campaign& campaign,
       << standard_errors(options.confidence) << ":\n";
   if (!options.summary) {
     out << fmt::format(
-        "\n{:<16} {:>5} {:>4} {:>7} {:>2} | {:>6} {:>5} {:>5} {:>6} {:>8} {:>5} | {:>6} {:>5} "
+        "\n{:<16} {:>5} {:>4} {:>7} {:>4} | {:>6} {:>5} {:>5} {:>6} {:>8} {:>5} | {:>6} {:>5} "
         "{:>5} {:>6} {:>8} {:>5} {}\n",
-        "grid", "nu", "mu", "tau/gd2", "R", "dt", "L", "warm", "window", "CPU s", "err", "dt", "L",
-        "warm", "window", "CPU s", "err", "worst / note");
-    out << std::string(16 + 6 + 5 + 8 + 3, ' ') << "| the file's settings" << std::string(18, ' ')
+        "grid", "nu", "mu", "tau/gd2", "reps", "dt", "L", "warm", "window", "CPU s", "err", "dt",
+        "L", "warm", "window", "CPU s", "err", "worst / note");
+    out << std::string(16 + 6 + 5 + 8 + 5, ' ') << "| the file's settings" << std::string(18, ' ')
         << "| proposed\n";
   }
   double file_total = 0, total = 0, file_ps = 0, ps = 0;
@@ -82,7 +82,7 @@ void plan_to_tolerance(std::ostream& out, const runner::Campaign& campaign,
     const double ts = p.run->spec.tau_scaled();
     auto err = [](double w) { return std::isfinite(w) ? fixed(100 * w, 0) + "%" : "-"; };
     out << fmt::format(
-        "{:<16.16} {:>5.3g} {:>4.2g} {:>7} {:>2} | {:>6.4g} {:>5.4g} {:>5.3g} {:>6.3g} {:>8.3g} "
+        "{:<16.16} {:>5.3g} {:>4.2g} {:>7} {:>4} | {:>6.4g} {:>5.4g} {:>5.3g} {:>6.3g} {:>8.3g} "
         "{:>5} | {:>6.4g} {:>5.4g} {:>5.3g} {:>6.3g} {:>8.3g} {:>5} {}\n",
         p.run->grid, scene.nu, scene.mu, std::isfinite(ts) ? significant(ts, 3) : "-", p.replicas,
         scene.dt, scene.box, static_cast<double>(protocol.warmup_steps) * to_window,
@@ -96,9 +96,14 @@ void plan_to_tolerance(std::ostream& out, const runner::Campaign& campaign,
   out << fmt::format(
       "\n{} grid points, {} changed. The file's settings: {:.3g} particle-steps, {:.3g} CPU h "
       "({:.3g} h on 2 cores).\nProposed: {:.3g} particle-steps, {:.3g} CPU h ({:.3g} h on 2 "
-      "cores): {:.2g} x cheaper.\n",
+      "cores): {}.\n",
       proposals.size(), changed, file_ps, file_total / 3600, file_total / 7200, ps, total / 3600,
-      total / 7200, total > 0 ? file_total / total : 0.0);
+      total / 7200,
+      // A factor of at least 1, said the way it goes: 1.9× more expensive, not 0.52× cheaper.
+      !(total > 0 && file_total > 0) ? std::string("no cost to compare")
+      : total > file_total
+          ? fmt::format("{:.2g}× more expensive than the file's", total / file_total)
+          : fmt::format("{:.2g}× less expensive than the file's", file_total / total));
   if (!options.write.empty()) {
     std::ifstream original_file(campaign.file);
     if (!original_file) throw std::runtime_error("cannot read " + campaign.file);

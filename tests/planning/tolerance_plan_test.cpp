@@ -117,7 +117,10 @@ TEST(PlanCommand, ProposesACheaperSettingWithinTheToleranceAndWritesACampaign) {
       folder.path());
   ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
   EXPECT_NE(r.out.find("2 grid points, 2 changed"), std::string::npos) << r.out;
-  EXPECT_NE(r.out.find("cheaper"), std::string::npos) << r.out;
+  // The proposal is cheaper here, and says so as a factor >= 1; the replicas' column is "reps".
+  EXPECT_NE(r.out.find("× less expensive than the file's"), std::string::npos) << r.out;
+  EXPECT_EQ(r.out.find("cheaper"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find(" reps |"), std::string::npos) << r.out;
 
   // The written file is a campaign the reader accepts, named after itself, whose runs have the
   // proposed settings: cheaper than the file's and within 5 % by the model.
