@@ -463,6 +463,33 @@ TEST(Figures, EveryStateParameterThatDiffersSeparatesAndNamesTheSeries) {
                                              "d0.010000t10.000000", "d0.020000t10.000000"}));
 }
 
+// A box chosen per density (the demo's L = 45 at ν = 0.3, L = 30 at ν = 0.7) is a state of its
+// own at each ν, but follows ν: the curves across ν stay whole, one per μ.
+TEST(Figures, AStateParameterThatFollowsNuLeavesTheCurvesAcrossNuWhole) {
+  sa::Campaign campaign;
+  const double gamma_dot = 1e-3;
+  for (double mu : {0.3, 0.8})
+    for (const auto& [nu, box] : {std::pair{0.3, 45.0}, std::pair{0.7, 30.0}}) {
+      auto r = run("n" + std::to_string(nu) + "m" + std::to_string(mu), nu, mu, gamma_dot, 0.0,
+                   6e-6, 2e-6, 5.5, 0.0, 3.5e-6, 0.0);
+      r.box = box;
+      r.state["box"] = box;
+      put(r, "psi6_local", 0.2 + nu, 0.01, 0);
+      put(r, "Z", 3.0 * nu, 0.1, 0);
+      campaign.runs.push_back(std::move(r));
+    }
+  const sa::Study study = sa::make_study(campaign);
+  ASSERT_EQ(study.analyses.size(), 4u);  // (ν, μ, L) states: four series
+  const sa::Figure nine = sa::figure9(study);
+  ASSERT_TRUE(nine.skipped.empty()) << nine.skipped;
+  std::set<std::string> z_curves;
+  for (const auto& c : nine.plot->panels.at(1).curves) {
+    EXPECT_EQ(c.points.size(), 2u) << c.title;  // ν = 0.3 and 0.7 on one curve
+    z_curves.insert(c.title);
+  }
+  EXPECT_EQ(z_curves, (std::set<std::string>{"Z, μ = 0.3", "Z, μ = 0.8"}));
+}
+
 TEST(Figures, CsvHasCommentsUnitsAndEmptyMissingCells) {
   sa::Table t("example", "an example table");
   t.column("nu", "1", "area fraction")

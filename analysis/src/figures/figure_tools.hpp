@@ -219,10 +219,23 @@ struct RowGroup {
   std::vector<std::size_t> rows;
 };
 
+/// Whether two rows of the same ν and μ differ in `column`: a state parameter that a study
+/// varies with ν alone (a box chosen per density) is part of the abscissa, not a second curve.
+inline bool varies_at_fixed_nu(const Table& t, const std::string& column) {
+  const auto& rows = t.rows();
+  for (std::size_t a = 0; a < rows.size(); ++a)
+    for (std::size_t b = a + 1; b < rows.size(); ++b)
+      if (t.cell(a, "nu_requested") == t.cell(b, "nu_requested") &&
+          t.cell(a, "mu") == t.cell(b, "mu") && t.cell(a, column) != t.cell(b, column))
+        return true;
+  return false;
+}
+
 /// The rows of a table grouped into curves across ν: one curve per value of μ, of the columns
 /// `also` that differ between rows (e.g. "gamma_dot", "tau_scaled") and of the study's named
-/// state columns, so that no curve joins points of different states. Sorted by those values; a
-/// legend names each column by its symbol.
+/// state columns that differ at one ν, so that no curve joins points of different states (a
+/// state column that follows ν, like a box chosen per density, leaves the curve whole). Sorted
+/// by those values; a legend names each column by its symbol.
 inline std::vector<RowGroup> curves_across_nu(const Table& t, const Study& study,
                                               const std::vector<std::string>& also = {}) {
   std::vector<std::string> columns{"mu"};
@@ -233,7 +246,7 @@ inline std::vector<RowGroup> curves_across_nu(const Table& t, const Study& study
     if (differs) columns.push_back(c);
   }
   for (const auto& c : study.named)
-    if (t.has_column(c)) columns.push_back(c);
+    if (t.has_column(c) && varies_at_fixed_nu(t, c)) columns.push_back(c);
   auto symbol = [](const std::string& column) {
     for (const schema::Parameter& p : schema::parameters())
       if (p.column == column) return schema::symbol_of(p);
