@@ -22,6 +22,7 @@ add_library(spinshear_schema
   src/store.cpp
   src/statement.cpp
   src/run_store.cpp
+  src/stored_runs.cpp
   src/run_status.cpp
   src/collision_rows.cpp
   src/record_queue.cpp
