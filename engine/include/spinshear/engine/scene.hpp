@@ -60,7 +60,7 @@ void validate(const Scene& scene);
 /// True when ν is above the warning threshold (dense, slow to prepare, may crystallise).
 bool is_dense(const Scene& scene);
 
-/// Which effects a scene calls for; each one selects code at compile time (design.md).
+/// Which effects a scene calls for; each one selects code at compile time (docs/architecture.md).
 struct EffectSet {
   bool friction = true;
   bool normal_damping = false;
