@@ -1,8 +1,8 @@
 #pragma once
-// The effects of a step as policy types, and the generated product of them (docs/architecture.md: an
-// effect that is off costs nothing). Each family is a `Choice` of types; each type says from
-// the scene whether it applies (`selected`); `dispatch` walks the families and instantiates
-// the kernel for the first type of each that applies. A new effect is a new type in a family.
+// The effects of a step as policy types, and the generated product of them (docs/architecture.md:
+// an effect that is off costs nothing). Each family is a `Choice` of types; each type says from the
+// scene whether it applies (`selected`); `dispatch` walks the families and instantiates the kernel
+// for the first type of each that applies. A new effect is a new type in a family.
 #include <cstddef>
 #include <stdexcept>
 
