@@ -10,6 +10,17 @@ add_library(spinshear_engine
   src/protocol.cpp
   src/checkpoint.cpp
   src/thread_team.cpp
+  src/size_distribution.cpp
+  src/sized_placement.cpp
+  src/contact_history.cpp
+  src/hertz.cpp
+  # The step's kernels, one file per normal law and size policy (src/kernels.hpp).
+  src/kernels_hooke_seed.cpp
+  src/kernels_hooke_disks.cpp
+  src/kernels_damped_hooke_seed.cpp
+  src/kernels_damped_hooke_disks.cpp
+  src/kernels_hertz_seed.cpp
+  src/kernels_hertz_disks.cpp
 )
 target_include_directories(spinshear_engine PUBLIC include)
 target_link_libraries(spinshear_engine PUBLIC Eigen3::Eigen PRIVATE spinshear_warnings)

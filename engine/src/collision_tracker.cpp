@@ -27,7 +27,7 @@ IdPair id_pair(const std::vector<std::uint32_t>& id, std::uint32_t first, std::u
 
 void CollisionTracker::start(CollisionSink* sink, const NeighbourList& list, const Particles& p,
                              const std::vector<std::uint32_t>& id, const LeesEdwardsBox& box,
-                             std::uint64_t step) {
+                             std::uint64_t step, const double* radius) {
   if (sink == nullptr) throw std::invalid_argument("start_tracking needs a collision sink");
   if (sink_ != nullptr) stop(step);
   sink_ = sink;
@@ -40,11 +40,12 @@ void CollisionTracker::start(CollisionSink* sink, const NeighbourList& list, con
   // Pairs touching now began before tracking: follow them to their end without a record.
   const double delta = box.offset(step);
   for (std::size_t k = 0; k < list.pair_count(); ++k) {
-    const std::uint32_t i = list.first[k], j = list.second[k];
+    const std::uint32_t i = list.first()[k], j = list.second()[k];
     const Separation s = box.minimum_image(p.x[j] - p.x[i], p.y[j] - p.y[i], delta);
-    if (s.dx * s.dx + s.dy * s.dy < kContactDistance * kContactDistance) {
+    const double contact = radius != nullptr ? radius[i] + radius[j] : kContactDistance;
+    if (s.dx * s.dx + s.dy * s.dy < contact * contact) {
       const IdPair ids = id_pair(id, i, j);
-      pair_slot_[k] = open_collision({ids.i, ids.j, step, {}, 0.0, 0, true},
+      pair_slot_[k] = open_collision({ids.i, ids.j, step, {}, 0.0, 0, true, 0.0, 0.0},
                                      static_cast<std::uint32_t>(k), step);
       add_contact(ids.i, ids.j, pair_slot_[k]);
     }
@@ -52,10 +53,13 @@ void CollisionTracker::start(CollisionSink* sink, const NeighbourList& list, con
   update_interference();
 }
 
-void CollisionTracker::stop(std::uint64_t step) {
+void CollisionTracker::stop(std::uint64_t step, const double* history, std::size_t width,
+                            std::size_t energy_slot) {
   if (sink_ == nullptr) return;
   for (std::size_t k = 0; k < pair_slot_.size(); ++k)
-    if (pair_slot_[k] >= 0) close_collision(pair_slot_[k], {}, false, step);
+    if (pair_slot_[k] >= 0)
+      close_collision(pair_slot_[k], {}, false, step,
+                      history != nullptr ? history[k * width + energy_slot] : 0.0);
   clear();
 }
 
@@ -70,6 +74,7 @@ void CollisionTracker::clear() {
   contact_count_.clear();
   contact_slot_.clear();
   contacts_changed_.clear();
+  touching_count_ = 0;
   sink_ = nullptr;
 }
 
@@ -89,8 +94,8 @@ void CollisionTracker::carry_over(const std::vector<std::pair<std::uint64_t, std
   pair_slot_.assign(list.pair_count(), -1);
   std::size_t carried = 0;
   for (std::size_t k = 0; k < pair_slot_.size() && carried < open.size(); ++k) {
-    if (contact_count_[id[list.first[k]]] == 0) continue;
-    const IdPair ids = id_pair(id, list.first[k], list.second[k]);
+    if (contact_count_[id[list.first()[k]]] == 0) continue;
+    const IdPair ids = id_pair(id, list.first()[k], list.second()[k]);
     const std::uint64_t key = pair_key(ids.i, ids.j);
     const auto it = std::lower_bound(open.begin(), open.end(), std::pair{key, std::int32_t{-1}});
     if (it == open.end() || it->first != key) continue;
@@ -121,7 +126,7 @@ void CollisionTracker::restore(CollisionSink* sink, std::vector<std::int32_t> pa
     reset_contacts(id.size());
     for (std::size_t k = 0; k < pair_slot_.size(); ++k)
       if (pair_slot_[k] >= 0) {
-        const IdPair ids = id_pair(id, list.first[k], list.second[k]);
+        const IdPair ids = id_pair(id, list.first()[k], list.second()[k]);
         add_contact(ids.i, ids.j, pair_slot_[k]);
       }
     for (std::uint32_t particle : changed_particles_) contacts_changed_[particle] = 0;
@@ -149,18 +154,19 @@ std::int32_t CollisionTracker::open_collision(const OpenCollision& collision, st
 
 void CollisionTracker::end_step(std::size_t count, const NeighbourList& list, const Particles& p,
                                 const std::vector<std::uint32_t>& id, const LeesEdwardsBox& box,
-                                std::uint64_t step) {
+                                std::uint64_t step, const ContactData& data) {
+  touching_count_ = count;
   const std::size_t events = find_events(count, step);
   // In the order of the particle ids (lower first), so that the records of a step come in the
   // same order whatever the storage order of the particles.
   if (events > 1)
     std::sort(events_.begin(), events_.begin() + static_cast<std::ptrdiff_t>(events),
               [&](std::uint32_t a, std::uint32_t b) {
-                const IdPair x = id_pair(id, list.first[a], list.second[a]);
-                const IdPair y = id_pair(id, list.first[b], list.second[b]);
+                const IdPair x = id_pair(id, list.first()[a], list.second()[a]);
+                const IdPair y = id_pair(id, list.first()[b], list.second()[b]);
                 return pair_key(x.i, x.j) < pair_key(y.i, y.j);
               });
-  handle_events(events, list, p, id, box, step);
+  handle_events(events, list, p, id, box, step, data);
   update_interference();
 }
 
@@ -188,7 +194,7 @@ std::size_t CollisionTracker::find_events(std::size_t touching_count, std::uint6
 }
 
 void CollisionTracker::close_collision(std::int32_t slot, const ContactKinematics& post,
-                                       bool complete, std::uint64_t step) {
+                                       bool complete, std::uint64_t step, double spring_energy) {
   const OpenCollision& c = slots_[static_cast<std::size_t>(slot)];
   if (!c.ignored && sink_ != nullptr) {
     CollisionRecord record;
@@ -201,6 +207,9 @@ void CollisionTracker::close_collision(std::int32_t slot, const ContactKinematic
     record.max_overlap = c.max_overlap;
     record.interference = c.interference;
     record.complete = complete;
+    record.friction_work = c.friction_work;
+    record.normal_work = c.normal_work;
+    record.spring_energy = spring_energy;
     sink_->on_collision(record);
   }
   slot_pair_[static_cast<std::size_t>(slot)] = kNoPair;
@@ -213,17 +222,21 @@ void CollisionTracker::close_collision(std::int32_t slot, const ContactKinematic
 // negation of k is exact and ξ_n, ξ_t do not change when i and j swap.
 void CollisionTracker::handle_events(std::size_t count, const NeighbourList& list,
                                      const Particles& p, const std::vector<std::uint32_t>& id,
-                                     const LeesEdwardsBox& box, std::uint64_t step) {
+                                     const LeesEdwardsBox& box, std::uint64_t step,
+                                     const ContactData& data) {
   const double delta = box.offset(step);
+  const double* radius = data.radius;
   for (std::size_t e = 0; e < count; ++e) {
     const std::uint32_t pair = events_[e];
-    const std::uint32_t i = list.first[pair], j = list.second[pair];
+    const std::uint32_t i = list.first()[pair], j = list.second()[pair];
     const Separation s = box.minimum_image(p.x[j] - p.x[i], p.y[j] - p.y[i], delta);
     const double distance = std::sqrt(s.dx * s.dx + s.dy * s.dy);
     const double kx = s.dx / distance, ky = s.dy / distance;
     const double dvx = p.vx[j] - p.vx[i] + s.dvx, dvy = p.vy[j] - p.vy[i];
-    ContactKinematics kinematics{kx, ky, -(dvx * kx + dvy * ky),
-                                 (dvx * ky - dvy * kx) + kRadius * (p.omega[i] + p.omega[j])};
+    const double spin = radius != nullptr ? radius[i] * p.omega[i] + radius[j] * p.omega[j]
+                                          : kRadius * (p.omega[i] + p.omega[j]);
+    const double contact = radius != nullptr ? radius[i] + radius[j] : kContactDistance;
+    ContactKinematics kinematics{kx, ky, -(dvx * kx + dvy * ky), (dvx * ky - dvy * kx) + spin};
     const IdPair ids = id_pair(id, i, j);
     if (ids.swapped) {
       kinematics.kx = -kinematics.kx;
@@ -232,11 +245,15 @@ void CollisionTracker::handle_events(std::size_t count, const NeighbourList& lis
     std::int32_t& slot = pair_slot_[pair];
     if (slot >= 0) {
       remove_contact(ids.i, ids.j);
-      close_collision(slot, kinematics, true, step);
+      const double spring_energy =
+          data.history != nullptr
+              ? data.history[static_cast<std::size_t>(pair) * data.history_width + data.energy_slot]
+              : 0.0;
+      close_collision(slot, kinematics, true, step, spring_energy);
       slot = -1;
     } else {
-      slot = open_collision({ids.i, ids.j, step, kinematics, kContactDistance - distance, 0, false},
-                            pair, step);
+      slot = open_collision(
+          {ids.i, ids.j, step, kinematics, contact - distance, 0, false, 0.0, 0.0}, pair, step);
       add_contact(ids.i, ids.j, slot);
     }
   }
@@ -303,7 +320,8 @@ std::size_t CollisionTracker::memory_bytes() const {
   return bytes(pair_slot_) + bytes(slots_) + bytes(free_slots_) + bytes(slot_pair_) +
          bytes(slot_seen_) + bytes(contact_count_) + bytes(contact_partner_) +
          bytes(contact_slot_) + bytes(contacts_changed_) + bytes(changed_particles_) +
-         bytes(events_) + bytes(touching_pairs_) + bytes(touching_overlaps_);
+         bytes(events_) + bytes(touching_pairs_) + bytes(touching_overlaps_) +
+         bytes(touching_contacts_);
 }
 
 void CollisionTracker::reset_contacts(std::size_t n) {

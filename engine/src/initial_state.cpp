@@ -7,6 +7,7 @@
 #include <numeric>
 #include <vector>
 
+#include "sized_placement.hpp"
 #include "spinshear/engine/neighbour_list.hpp"
 #include "spinshear/engine/random.hpp"
 
@@ -118,7 +119,7 @@ std::uint64_t inflate(const Scene& scene, Particles& p) {
     std::fill(fx, fx + 2 * n, 0.0);
     bool overlapping = false;
     for (std::size_t k = 0; k < list.pair_count(); ++k) {
-      const std::uint32_t i = list.first[k], j = list.second[k];
+      const std::uint32_t i = list.first()[k], j = list.second()[k];
       const Separation s = box.minimum_image(p.x[j] - p.x[i], p.y[j] - p.y[i], 0.0);
       const double r = std::sqrt(s.dx * s.dx + s.dy * s.dy);
       if (r >= contact) continue;
@@ -218,6 +219,7 @@ std::string placement_hint(const Scene& scene) {
 }  // namespace
 
 PlacementReport place_disks(const Scene& scene, Particles& p) {
+  if (!scene.sizes.monodisperse()) return place_sized_disks(scene, p);
   const std::size_t n = scene.particle_count();
   const double length = scene.box;
   p.resize(n);
@@ -323,6 +325,17 @@ void assign_velocities(const Scene& scene, Particles& p) {
   }
   mean_x /= static_cast<double>(n);
   mean_y /= static_cast<double>(n);
+  if (!p.monodisperse()) {  // zero peculiar momentum: the mass-weighted mean
+    double mass = 0.0;
+    mean_x = mean_y = 0.0;
+    for (std::size_t i = 0; i < n; ++i) {
+      mass += p.mass_of(i);
+      mean_x += p.mass_of(i) * p.vx[i];
+      mean_y += p.mass_of(i) * p.vy[i];
+    }
+    mean_x /= mass;
+    mean_y /= mass;
+  }
   const double half = 0.5 * scene.box;
   for (std::size_t i = 0; i < n; ++i) {
     p.vx[i] += scene.gamma_dot * (p.y[i] - half) - mean_x;

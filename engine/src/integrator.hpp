@@ -1,16 +1,18 @@
 #pragma once
 // Velocity Verlet of physics.md §5 over particle ranges, specialised at compile time on the
 // effects: contact torques only with friction, the body torque only when τ̃ ≠ 0, the affine
-// drift and the Lees–Edwards re-entry only under shear.
+// drift and the Lees–Edwards re-entry only under shear, each disk's own mass and inertia only
+// for disks of several sizes. It computes with the particles, the box and the neighbour
+// list's displacement books only.
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
 
+#include "size_policy.hpp"
 #include "spinshear/engine/box.hpp"
+#include "spinshear/engine/contact_sums.hpp"
 #include "spinshear/engine/neighbour_list.hpp"
 #include "spinshear/engine/particles.hpp"
-#include "spinshear/engine/scene.hpp"
-#include "spinshear/engine/simulation.hpp"
 
 namespace spinshear::engine::integrator {
 
@@ -23,11 +25,10 @@ struct DriftResult {
 
 /// First half kick and drift (§5), fused with the peculiar displacement bookkeeping of the
 /// neighbour list and the test for disks outside the box, over particles [begin, end).
-template <bool Spins, class Torque, class Boundary>
-[[gnu::always_inline]] inline DriftResult kick_drift_body(Particles& particles, NeighbourList& list,
-                                                          const LeesEdwardsBox& box, double tau,
-                                                          std::size_t begin, std::size_t end,
-                                                          double max_sq) {
+template <bool Spins, class Torque, class Boundary, class Sizes>
+[[gnu::always_inline]] inline DriftResult kick_drift_body(
+    Particles& particles, PeculiarDisplacements& books, const LeesEdwardsBox& box, double tau,
+    const sizes::View& sizes, std::size_t begin, std::size_t end, double max_sq) {
   const double dt = box.dt(), half_dt = 0.5 * dt;
   const double length = box.length(), half_length = 0.5 * length;
   const double gamma_dot = box.gamma_dot();
@@ -39,15 +40,23 @@ template <bool Spins, class Torque, class Boundary>
   const double* __restrict fx = particles.fx.data();
   const double* __restrict fy = particles.fy.data();
   const double* __restrict torque = particles.torque.data();
-  double* __restrict px = list.peculiar_dx.data();
-  double* __restrict py = list.peculiar_dy.data();
+  double* __restrict px = books.x.data();
+  double* __restrict py = books.y.data();
+  [[maybe_unused]] const double* __restrict kick_linear = sizes.kick_linear;
+  [[maybe_unused]] const double* __restrict kick_angular = sizes.kick_angular;
   int outside = 0;
   // One branch-free loop that the compiler vectorises.
 #pragma omp simd reduction(max : max_sq) reduction(| : outside)
   for (std::size_t i = begin; i < end; ++i) {
-    vx[i] += fx[i] * (half_dt / kMass);
-    vy[i] += fy[i] * (half_dt / kMass);
-    if constexpr (Spins) omega[i] += torque[i] * (half_dt / kInertia);
+    if constexpr (Sizes::sized) {
+      vx[i] += fx[i] * kick_linear[i];
+      vy[i] += fy[i] * kick_linear[i];
+      if constexpr (Spins) omega[i] += torque[i] * kick_angular[i];
+    } else {
+      vx[i] += fx[i] * (half_dt / kMass);
+      vy[i] += fy[i] * (half_dt / kMass);
+      if constexpr (Spins) omega[i] += torque[i] * (half_dt / kInertia);
+    }
     if constexpr (Torque::active) omega[i] -= tau * half_dt;  // body torque −I τ̃ ẑ (§4)
     if constexpr (Boundary::sheared)
       px[i] += (vx[i] - gamma_dot * (y[i] - half_length)) * dt;
@@ -116,20 +125,29 @@ template <class Boundary>
 }
 
 /// Second half kick (§5) over particles [begin, end).
-template <bool Spins, class Torque>
+template <bool Spins, class Torque, class Sizes>
 [[gnu::always_inline]] inline void kick_body(Particles& particles, double half_dt, double tau,
-                                             std::size_t begin, std::size_t end) {
+                                             const sizes::View& sizes, std::size_t begin,
+                                             std::size_t end) {
   double* __restrict vx = particles.vx.data();
   double* __restrict vy = particles.vy.data();
   double* __restrict omega = particles.omega.data();
   const double* __restrict fx = particles.fx.data();
   const double* __restrict fy = particles.fy.data();
   const double* __restrict torque = particles.torque.data();
+  [[maybe_unused]] const double* __restrict kick_linear = sizes.kick_linear;
+  [[maybe_unused]] const double* __restrict kick_angular = sizes.kick_angular;
 #pragma omp simd
   for (std::size_t i = begin; i < end; ++i) {
-    vx[i] += fx[i] * (half_dt / kMass);
-    vy[i] += fy[i] * (half_dt / kMass);
-    if constexpr (Spins) omega[i] += torque[i] * (half_dt / kInertia);
+    if constexpr (Sizes::sized) {
+      vx[i] += fx[i] * kick_linear[i];
+      vy[i] += fy[i] * kick_linear[i];
+      if constexpr (Spins) omega[i] += torque[i] * kick_angular[i];
+    } else {
+      vx[i] += fx[i] * (half_dt / kMass);
+      vy[i] += fy[i] * (half_dt / kMass);
+      if constexpr (Spins) omega[i] += torque[i] * (half_dt / kInertia);
+    }
     if constexpr (Torque::active) omega[i] -= tau * half_dt;
   }
 }
@@ -138,18 +156,18 @@ template <bool Spins, class Torque>
 // compiled for x86-64-v2, AVX2 and AVX-512. The engine is built with -ffp-contract=off, so no
 // path fuses a multiply and an add: every path rounds every operation as the baseline does,
 // and the results are the same bit for bit.
-#define SPINSHEAR_PARTICLE_LOOPS(suffix, target)                                                   \
-  template <bool Spins, class Torque, class Boundary>                                              \
-  target DriftResult kick_drift_##suffix(Particles& particles, NeighbourList& list,                \
-                                         const LeesEdwardsBox& box, double tau, std::size_t begin, \
-                                         std::size_t end, double max_sq) {                         \
-    return kick_drift_body<Spins, Torque, Boundary>(particles, list, box, tau, begin, end,         \
-                                                    max_sq);                                       \
-  }                                                                                                \
-  template <bool Spins, class Torque>                                                              \
-  target void kick_##suffix(Particles& particles, double half_dt, double tau, std::size_t begin,   \
-                            std::size_t end) {                                                     \
-    kick_body<Spins, Torque>(particles, half_dt, tau, begin, end);                                 \
+#define SPINSHEAR_PARTICLE_LOOPS(suffix, target)                                                 \
+  template <bool Spins, class Torque, class Boundary, class Sizes>                               \
+  target DriftResult kick_drift_##suffix(                                                        \
+      Particles& particles, PeculiarDisplacements& books, const LeesEdwardsBox& box, double tau, \
+      const sizes::View& sizes, std::size_t begin, std::size_t end, double max_sq) {             \
+    return kick_drift_body<Spins, Torque, Boundary, Sizes>(particles, books, box, tau, sizes,    \
+                                                           begin, end, max_sq);                  \
+  }                                                                                              \
+  template <bool Spins, class Torque, class Sizes>                                               \
+  target void kick_##suffix(Particles& particles, double half_dt, double tau,                    \
+                            const sizes::View& sizes, std::size_t begin, std::size_t end) {      \
+    kick_body<Spins, Torque, Sizes>(particles, half_dt, tau, sizes, begin, end);                 \
   }
 SPINSHEAR_PARTICLE_LOOPS(baseline, )
 #if defined(__x86_64__)
@@ -159,33 +177,34 @@ SPINSHEAR_PARTICLE_LOOPS(
 #endif
 #undef SPINSHEAR_PARTICLE_LOOPS
 
-template <bool Spins, class Torque, class Boundary>
-DriftResult kick_drift(VectorPath path, Particles& particles, NeighbourList& list,
-                       const LeesEdwardsBox& box, double tau, std::size_t begin, std::size_t end,
-                       double max_sq) {
+template <bool Spins, class Torque, class Boundary, class Sizes>
+DriftResult kick_drift(VectorPath path, Particles& particles, PeculiarDisplacements& books,
+                       const LeesEdwardsBox& box, double tau, const sizes::View& sizes,
+                       std::size_t begin, std::size_t end, double max_sq) {
 #if defined(__x86_64__)
   if (path == VectorPath::avx512)
-    return kick_drift_avx512<Spins, Torque, Boundary>(particles, list, box, tau, begin, end,
-                                                      max_sq);
+    return kick_drift_avx512<Spins, Torque, Boundary, Sizes>(particles, books, box, tau, sizes,
+                                                             begin, end, max_sq);
   if (path == VectorPath::avx2)
-    return kick_drift_avx2<Spins, Torque, Boundary>(particles, list, box, tau, begin, end, max_sq);
+    return kick_drift_avx2<Spins, Torque, Boundary, Sizes>(particles, books, box, tau, sizes, begin,
+                                                           end, max_sq);
 #endif
   (void)path;
-  return kick_drift_baseline<Spins, Torque, Boundary>(particles, list, box, tau, begin, end,
-                                                      max_sq);
+  return kick_drift_baseline<Spins, Torque, Boundary, Sizes>(particles, books, box, tau, sizes,
+                                                             begin, end, max_sq);
 }
 
-template <bool Spins, class Torque>
-void kick(VectorPath path, Particles& particles, double half_dt, double tau, std::size_t begin,
-          std::size_t end) {
+template <bool Spins, class Torque, class Sizes>
+void kick(VectorPath path, Particles& particles, double half_dt, double tau,
+          const sizes::View& sizes, std::size_t begin, std::size_t end) {
 #if defined(__x86_64__)
   if (path == VectorPath::avx512)
-    return kick_avx512<Spins, Torque>(particles, half_dt, tau, begin, end);
+    return kick_avx512<Spins, Torque, Sizes>(particles, half_dt, tau, sizes, begin, end);
   if (path == VectorPath::avx2)
-    return kick_avx2<Spins, Torque>(particles, half_dt, tau, begin, end);
+    return kick_avx2<Spins, Torque, Sizes>(particles, half_dt, tau, sizes, begin, end);
 #endif
   (void)path;
-  kick_baseline<Spins, Torque>(particles, half_dt, tau, begin, end);
+  kick_baseline<Spins, Torque, Sizes>(particles, half_dt, tau, sizes, begin, end);
 }
 
 }  // namespace spinshear::engine::integrator

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 #include "spinshear/engine/bond_order.hpp"
 
@@ -54,6 +55,74 @@ std::string_view unit(Observable o) {
   return kUnits[static_cast<std::size_t>(o)];
 }
 
+namespace {
+// The kinetic sums of a sample (physics.md §6): Σ m C_x², Σ m C_x C_y, Σ m C_y², Σ I W², the
+// mean spin and, for the energy books, nothing else. For the seed's disks the masses and
+// inertias are constants and the mean is the plain mean (bitwise the seed's books); for disks
+// of several sizes the peculiar velocity is taken about the centre-of-mass velocity and the
+// mean spin is the inertia-weighted one, ⟨ω⟩ = Σ I_i ω_i / Σ I_i, the spin that the torque's
+// power −τ̃ Σ I_i ω_i sees, so that Φ = σ_+ γ̇ + 2 σ_− R still holds (physics.md §12).
+struct KineticSums {
+  double cxx = 0, cxy = 0, cyy = 0, w2 = 0, mean_omega = 0, inertia = 0;
+};
+
+KineticSums kinetic_sums(const Particles& p, double gamma_dot, double half_length) {
+  const std::size_t n = p.size();
+  KineticSums k;
+  if (p.monodisperse()) {
+    double mean_cx = 0, mean_cy = 0, mean_omega = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      mean_cx += p.vx[i] - gamma_dot * (p.y[i] - half_length);
+      mean_cy += p.vy[i];
+      mean_omega += p.omega[i];
+    }
+    const double inverse_n = 1.0 / static_cast<double>(n);
+    mean_cx *= inverse_n;
+    mean_cy *= inverse_n;
+    mean_omega *= inverse_n;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double cx = p.vx[i] - gamma_dot * (p.y[i] - half_length) - mean_cx;
+      const double cy = p.vy[i] - mean_cy;
+      k.cxx += cx * cx;
+      k.cxy += cx * cy;
+      k.cyy += cy * cy;
+      const double w = p.omega[i] - mean_omega;
+      k.w2 += w * w;
+    }
+    k.cxx *= kMass;
+    k.cxy *= kMass;
+    k.cyy *= kMass;
+    k.w2 *= kInertia;
+    k.mean_omega = mean_omega;
+    k.inertia = kInertia * static_cast<double>(n);
+    return k;
+  }
+  double mass = 0, inertia = 0, px = 0, py = 0, spin = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double m = p.mass_of(i), moment = p.inertia_of(i);
+    mass += m;
+    inertia += moment;
+    px += m * (p.vx[i] - gamma_dot * (p.y[i] - half_length));
+    py += m * p.vy[i];
+    spin += moment * p.omega[i];
+  }
+  const double mean_cx = px / mass, mean_cy = py / mass, mean_omega = spin / inertia;
+  for (std::size_t i = 0; i < n; ++i) {
+    const double m = p.mass_of(i);
+    const double cx = p.vx[i] - gamma_dot * (p.y[i] - half_length) - mean_cx;
+    const double cy = p.vy[i] - mean_cy;
+    k.cxx += m * cx * cx;
+    k.cxy += m * cx * cy;
+    k.cyy += m * cy * cy;
+    const double w = p.omega[i] - mean_omega;
+    k.w2 += p.inertia_of(i) * w * w;
+  }
+  k.mean_omega = mean_omega;
+  k.inertia = inertia;
+  return k;
+}
+}  // namespace
+
 Sample take_sample(const Simulation& simulation, const ContactSums& sums) {
   const Particles& p = simulation.particles();
   const LeesEdwardsBox& box = simulation.box();
@@ -61,28 +130,9 @@ Sample take_sample(const Simulation& simulation, const ContactSums& sums) {
   const std::size_t n = p.size();
   const double area = box.area(), half_length = 0.5 * box.length();
   const double gamma_dot = box.gamma_dot();
-
-  // Peculiar velocity C = c − γ̇ (y − L/2) x̂, then minus its mean (§6).
-  double mean_cx = 0, mean_cy = 0, mean_omega = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    mean_cx += p.vx[i] - gamma_dot * (p.y[i] - half_length);
-    mean_cy += p.vy[i];
-    mean_omega += p.omega[i];
-  }
   const double inverse_n = 1.0 / static_cast<double>(n);
-  mean_cx *= inverse_n;
-  mean_cy *= inverse_n;
-  mean_omega *= inverse_n;
-  double cxx = 0, cxy = 0, cyy = 0, w2 = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    const double cx = p.vx[i] - gamma_dot * (p.y[i] - half_length) - mean_cx;
-    const double cy = p.vy[i] - mean_cy;
-    cxx += cx * cx;
-    cxy += cx * cy;
-    cyy += cy * cy;
-    const double w = p.omega[i] - mean_omega;
-    w2 += w * w;
-  }
+  // Peculiar velocity C = c − γ̇ (y − L/2) x̂, then minus its mean (§6).
+  const KineticSums k = kinetic_sums(p, gamma_dot, half_length);
 
   Sample s;
   s.step = simulation.step_count();
@@ -92,7 +142,7 @@ Sample take_sample(const Simulation& simulation, const ContactSums& sums) {
   auto set = [&s](Observable o, double v) { s.values[static_cast<std::size_t>(o)] = v; };
   using O = Observable;
   // σ^(k)_ji = −(1/A) Σ m C_j C_i
-  const double kxx = -kMass * cxx / area, kxy = -kMass * cxy / area, kyy = -kMass * cyy / area;
+  const double kxx = -k.cxx / area, kxy = -k.cxy / area, kyy = -k.cyy / area;
   const auto& c = sums.stress_sum;
   const double sxx = c[0][0] / area, sxy = c[0][1] / area, syx = c[1][0] / area,
                syy = c[1][1] / area;
@@ -117,13 +167,14 @@ Sample take_sample(const Simulation& simulation, const ContactSums& sums) {
   set(O::pressure_kinetic, p_k);
   set(O::pressure_contact, p_c);
   set(O::pressure, p_k + p_c);
-  set(O::T_t, 0.5 * (cxx + cyy) * inverse_n);      // T_t = ⟨C·C⟩/2
-  set(O::T_r, kInertia / kMass * w2 * inverse_n);  // T_r = (I/m) ⟨W²⟩
-  set(O::omega_mean, mean_omega);
-  const double mismatch = 0.5 * gamma_dot + mean_omega;  // R = γ̇/2 + ⟨ω⟩ (§4)
+  set(O::T_t, 0.5 * (k.cxx + k.cyy) / kMass * inverse_n);  // T_t = Σ m C·C / (2 N m_a)
+  set(O::T_r, k.w2 / kMass * inverse_n);                   // T_r = Σ I W² / (N m_a)
+  set(O::omega_mean, k.mean_omega);
+  const double mismatch = 0.5 * gamma_dot + k.mean_omega;  // R = γ̇/2 + ⟨ω⟩ (§4)
   set(O::R, mismatch);
   const double phi = sigma_plus * gamma_dot + 2.0 * sigma_minus * mismatch;
-  const double dissipation = sums.friction_work_sum / area;
+  // D: the work friction takes from the disks less what its springs store (physics.md §12).
+  const double dissipation = (sums.friction_work_sum - sums.spring_energy_change / box.dt()) / area;
   set(O::Phi, phi);
   set(O::dissipation, dissipation);
   set(O::Z, 2.0 * static_cast<double>(sums.contacts) * inverse_n);
@@ -131,8 +182,8 @@ Sample take_sample(const Simulation& simulation, const ContactSums& sums) {
   set(O::dissipation_halfstep, sums.friction_power_sum / area);
   set(O::dissipation_normal, dissipation_normal);
   set(O::energy_balance_residual, phi - dissipation - dissipation_normal);
-  const double number_density = static_cast<double>(n) / area;
-  set(O::spin_balance_residual, sigma_minus + 0.5 * number_density * kInertia * scene.tau);
+  // σ_− = −(τ̃ / 2A) Σ I_i in a steady state (§6): n I τ̃ / 2 for the seed's disks.
+  set(O::spin_balance_residual, sigma_minus + 0.5 * (k.inertia / area) * scene.tau);
   const BondOrder order = bond_order(simulation);  // structure of the dense states (§6)
   set(O::psi6_local, order.local);
   set(O::psi6_global, order.global);
@@ -144,58 +195,88 @@ Measurement::Measurement(const Simulation& simulation, const MeasurementOptions&
     : options_(options),
       length_(simulation.box().length()),
       gamma_dot_(simulation.box().gamma_dot()),
-      particle_count_(simulation.size()) {
-  // The pair search needs three cells of side gr_range across the box.
-  options_.gr_range = std::min(options_.gr_range, length_ / 3.0 * (1.0 - 1e-9));
+      particle_count_(simulation.size()),
+      sized_(!simulation.particles().monodisperse()) {
+  // The pair search needs three cells of side gr_range (times r_max / a with sizes: the
+  // scaled distance of the largest pair) across the box.
+  const double reach = sized_ ? simulation.particles().max_radius() / kRadius : 1.0;
+  options_.gr_range = std::min(options_.gr_range, length_ / (3.0 * reach) * (1.0 - 1e-9));
   const auto bins = static_cast<std::size_t>(std::ceil(options_.gr_range / options_.gr_bin_width));
-  gr_counts_.assign(bins, 0);
+  state_.gr_counts.assign(bins, 0);
   const auto profile_bins = std::max<std::size_t>(
       1, static_cast<std::size_t>(std::round(length_ / options_.profile_bin_width)));
-  profile_vx_.assign(profile_bins, 0.0);
-  profile_omega_.assign(profile_bins, 0.0);
-  profile_count_.assign(profile_bins, 0.0);
+  state_.profile_vx.assign(profile_bins, 0.0);
+  state_.profile_omega.assign(profile_bins, 0.0);
+  state_.profile_count.assign(profile_bins, 0.0);
+  const double n = static_cast<double>(particle_count_);
+  pair_weight_ = 0.5 * n * (n - 1.0);
+  if (sized_) {
+    state_.profile_area.assign(profile_bins, 0.0);
+    // Σ_{i<j} (r_i + r_j)² = (N − 2) Σ r² + (Σ r)², in units of (2a)².
+    const Particles& p = simulation.particles();
+    double s1 = 0, s2 = 0;
+    for (double r : p.radius) {
+      s1 += r / kRadius;
+      s2 += (r / kRadius) * (r / kRadius);
+    }
+    pair_weight_ = ((n - 2.0) * s2 + s1 * s1) / 4.0;
+  }
+}
+
+void Measurement::restore(MeasurementState state) {
+  if (state.gr_counts.size() != state_.gr_counts.size() ||
+      state.profile_vx.size() != state_.profile_vx.size() ||
+      state.profile_omega.size() != state_.profile_vx.size() ||
+      state.profile_count.size() != state_.profile_vx.size() ||
+      state.profile_area.size() != state_.profile_area.size())
+    throw std::invalid_argument("the measurement state has bins of other measurement options");
+  state_ = std::move(state);
 }
 
 void Measurement::add(const Sample& sample, const Simulation& simulation) {
-  for (std::size_t k = 0; k < kObservableCount; ++k) blocking[k].add(sample.values[k]);
-  ++samples_;
-  max_overlap_ = std::max(max_overlap_, sample.max_overlap);
+  for (std::size_t k = 0; k < kObservableCount; ++k) state_.blocking[k].add(sample.values[k]);
+  ++state_.samples;
+  state_.max_overlap = std::max(state_.max_overlap, sample.max_overlap);
   const Particles& p = simulation.particles();
-  const double bins = static_cast<double>(profile_vx_.size());
+  const double bins = static_cast<double>(state_.profile_vx.size());
   for (std::size_t i = 0; i < p.size(); ++i) {
     auto b = static_cast<std::size_t>(p.y[i] / length_ * bins);
-    b = std::min(b, profile_vx_.size() - 1);
-    profile_vx_[b] += p.vx[i];
-    profile_omega_[b] += p.omega[i];
-    profile_count_[b] += 1.0;
+    b = std::min(b, state_.profile_vx.size() - 1);
+    state_.profile_vx[b] += p.vx[i];
+    state_.profile_omega[b] += p.omega[i];
+    state_.profile_count[b] += 1.0;
+    if (sized_) state_.profile_area[b] += M_PI * p.radius[i] * p.radius[i];
   }
 }
 
 void Measurement::add_pair_distribution(const Simulation& simulation) {
-  // The neighbour list at radius gr_range is the pair search: one mechanism for both.
-  NeighbourList pairs(options_.gr_range, 0.0);
   const Particles& p = simulation.particles();
+  // The neighbour list at radius gr_range is the pair search: one mechanism for both. With
+  // sizes, the scaled distance 2a r / (r_i + r_j) < gr_range needs r < gr_range r_max / a.
+  const double reach = sized_ ? p.max_radius() / kRadius : 1.0;
+  NeighbourList pairs(options_.gr_range * reach, 0.0);
   pairs.build(p, simulation.box(), simulation.offset(), simulation.step_count());
-  std::vector<std::uint64_t> counts(gr_counts_.size(), 0);
+  std::vector<std::uint64_t> counts(state_.gr_counts.size(), 0);
   const double delta = simulation.offset();
   for (std::size_t k = 0; k < pairs.pair_count(); ++k) {
-    const std::uint32_t i = pairs.first[k], j = pairs.second[k];
+    const std::uint32_t i = pairs.first()[k], j = pairs.second()[k];
     const Separation s = simulation.box().minimum_image(p.x[j] - p.x[i], p.y[j] - p.y[i], delta);
-    const auto bin =
-        static_cast<std::size_t>(std::sqrt(s.dx * s.dx + s.dy * s.dy) / options_.gr_bin_width);
+    double distance = std::sqrt(s.dx * s.dx + s.dy * s.dy);
+    if (sized_) distance *= 2.0 * kRadius / (p.radius[i] + p.radius[j]);
+    const auto bin = static_cast<std::size_t>(distance / options_.gr_bin_width);
     if (bin < counts.size()) ++counts[bin];
   }
-  for (std::size_t b = 0; b < counts.size(); ++b) gr_counts_[b] += counts[b];
-  ++gr_samples_;
-  g0_blocking.add(
+  for (std::size_t b = 0; b < counts.size(); ++b) state_.gr_counts[b] += counts[b];
+  ++state_.gr_samples;
+  state_.g0_blocking.add(
       contact_value(normalise(counts, 1), options_.gr_bin_width, options_.g0_fit_width));
 }
 
 std::vector<double> Measurement::normalise(const std::vector<std::uint64_t>& counts,
                                            std::uint64_t samples) const {
-  // Ideal gas: N(N−1)/2 pairs spread uniformly over the area A = L² (§6).
-  const double n = static_cast<double>(particle_count_);
-  const double pairs = 0.5 * n * (n - 1.0);
+  // Ideal gas: the pairs spread uniformly over the area A = L² (§6); a pair of sizes r_i, r_j
+  // has its scaled shell [x0, x1) at the distances ((r_i + r_j)/2a) [x0, x1).
+  const double pairs = pair_weight_;
   std::vector<double> g(counts.size(), 0.0);
   for (std::size_t b = 0; b < counts.size(); ++b) {
     const double r0 = static_cast<double>(b) * options_.gr_bin_width,
@@ -228,37 +309,40 @@ double Measurement::contact_value(const std::vector<double>& g, double bin_width
 
 Summary Measurement::summary() const {
   Summary out;
-  for (std::size_t k = 0; k < kObservableCount; ++k) out.observables[k] = blocking[k].estimate();
-  out.g0 = g0_blocking.estimate();
+  const MeasurementState& m = state_;
+  for (std::size_t k = 0; k < kObservableCount; ++k) out.observables[k] = m.blocking[k].estimate();
+  out.g0 = m.g0_blocking.estimate();
   out.g0_fit_width = options_.g0_fit_width;
-  out.samples = samples_;
-  out.gr_samples = gr_samples_;
-  out.max_overlap = max_overlap_;
-  if (gr_samples_ > 0) {
-    out.gr_g = normalise(gr_counts_, gr_samples_);
-    for (std::size_t b = 0; b < gr_counts_.size(); ++b)
+  out.samples = m.samples;
+  out.gr_samples = m.gr_samples;
+  out.max_overlap = m.max_overlap;
+  if (m.gr_samples > 0) {
+    out.gr_g = normalise(m.gr_counts, m.gr_samples);
+    for (std::size_t b = 0; b < m.gr_counts.size(); ++b)
       out.gr_r.push_back((static_cast<double>(b) + 0.5) * options_.gr_bin_width);
   }
-  const double bins = static_cast<double>(profile_vx_.size());
+  const double bins = static_cast<double>(m.profile_vx.size());
   const double bin_height = length_ / bins;
   double deviation_sq = 0;
   std::size_t used = 0;
-  for (std::size_t b = 0; b < profile_vx_.size(); ++b) {
+  for (std::size_t b = 0; b < m.profile_vx.size(); ++b) {
     ProfileBin bin;
     bin.y_centre = (static_cast<double>(b) + 0.5) * bin_height;
     bin.affine_velocity_x = gamma_dot_ * (bin.y_centre - 0.5 * length_);
-    if (profile_count_[b] > 0) {
-      bin.velocity_x = profile_vx_[b] / profile_count_[b];
-      bin.omega = profile_omega_[b] / profile_count_[b];
+    if (m.profile_count[b] > 0) {
+      bin.velocity_x = m.profile_vx[b] / m.profile_count[b];
+      bin.omega = m.profile_omega[b] / m.profile_count[b];
       if (gamma_dot_ > 0) {
         const double d = (bin.velocity_x - bin.affine_velocity_x) / (0.5 * gamma_dot_ * length_);
         deviation_sq += d * d;
         ++used;
       }
     }
-    if (samples_ > 0)
-      bin.nu = profile_count_[b] * M_PI * kRadius * kRadius /
-               (bin_height * length_ * static_cast<double>(samples_));
+    if (m.samples > 0 && !sized_)
+      bin.nu = m.profile_count[b] * M_PI * kRadius * kRadius /
+               (bin_height * length_ * static_cast<double>(m.samples));
+    else if (m.samples > 0)
+      bin.nu = m.profile_area[b] / (bin_height * length_ * static_cast<double>(m.samples));
     out.profile.push_back(bin);
   }
   // Without shear there is no affine profile to deviate from: NaN, not a 0 divided by γ̇ = 0.

@@ -22,7 +22,7 @@ std::size_t NeighbourList::cells_per_side(double length) const {
   const auto cells = static_cast<std::size_t>(std::floor(length / list_radius()));
   if (cells < 3)
     throw std::invalid_argument(
-        "box too small for the neighbour list: L must be at least 3 (2a + skin)");
+        "box too small for the neighbour list: L must be at least 3 (2 r_max + skin)");
   return cells;
 }
 
@@ -69,9 +69,11 @@ void NeighbourList::build(const Particles& p, const LeesEdwardsBox& box, double 
       cell_particles_[fill[cell_index[i]]++] = static_cast<std::uint32_t>(i);
   }
 
-  first.clear();
-  second.clear();
+  first_.clear();
+  second_.clear();
   const double radius_sq = radius * radius;
+  // A contact list of disks of several sizes keeps the pairs closer than r_i + r_j + skin.
+  const double* radii = per_pair_radius_ && !p.radius.empty() ? p.radius.data() : nullptr;
   for (std::size_t i = 0; i < n; ++i) {
     const std::size_t row = cell_index[i] / cells;
     const std::size_t column = cell_index[i] % cells;
@@ -97,17 +99,22 @@ void NeighbourList::build(const Particles& p, const LeesEdwardsBox& box, double 
           const std::uint32_t j = cell_particles_[k];
           if (j <= i) continue;
           const Separation s = box.minimum_image(p.x[j] - p.x[i], p.y[j] - p.y[i], delta);
-          if (s.dx * s.dx + s.dy * s.dy < radius_sq) {
-            first.push_back(static_cast<std::uint32_t>(i));
-            second.push_back(j);
+          const double distance_sq = s.dx * s.dx + s.dy * s.dy;
+          if (radii != nullptr) {
+            const double reach = radii[i] + radii[j] + skin_;
+            if (!(distance_sq < reach * reach)) continue;
+          } else if (!(distance_sq < radius_sq)) {
+            continue;
           }
+          first_.push_back(static_cast<std::uint32_t>(i));
+          second_.push_back(j);
         }
       }
     }
   }
-  peculiar_dx.assign(n, 0.0);
-  peculiar_dy.assign(n, 0.0);
-  max_peculiar_sq_ = 0.0;
+  displacements_.x.assign(n, 0.0);
+  displacements_.y.assign(n, 0.0);
+  displacements_.max_sq = 0.0;
   build_step_ = step;
   ++builds_;
 }

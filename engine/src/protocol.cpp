@@ -71,7 +71,7 @@ bool run_protocol(Simulation& sim, Measurement& measurement, const RunProtocol& 
     const std::uint64_t now = sim.step_count();
     if (now > window_start && (now - window_start) % protocol.sample_interval == 0) {
       measurement.add(sample, sim);
-      if (protocol.gr_interval > 0 && measurement.samples_ % protocol.gr_interval == 0)
+      if (protocol.gr_interval > 0 && measurement.samples() % protocol.gr_interval == 0)
         measurement.add_pair_distribution(sim);
       if (hooks.on_sample) hooks.on_sample(sample);
     }

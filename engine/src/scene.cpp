@@ -1,7 +1,8 @@
 #include "spinshear/engine/scene.hpp"
 
 #include <cmath>
-#include <sstream>
+
+#include "spinshear/engine/contact_laws.hpp"
 
 namespace spinshear::engine {
 
@@ -16,11 +17,17 @@ FrictionRule friction_rule_from_string(const std::string& name) {
 }
 
 std::uint64_t Scene::particle_count() const {
-  return static_cast<std::uint64_t>(std::llround(nu * box * box / (M_PI * kRadius * kRadius)));
+  if (sizes.kind == SizeKind::given) return sizes.radii.size();
+  if (sizes.monodisperse())
+    return static_cast<std::uint64_t>(std::llround(nu * box * box / (M_PI * kRadius * kRadius)));
+  return static_cast<std::uint64_t>(
+      std::llround(nu * box * box / (M_PI * sizes.mean_square_radius())));
 }
 
 double Scene::realised_nu() const {
-  return static_cast<double>(particle_count()) * M_PI * kRadius * kRadius / (box * box);
+  if (sizes.monodisperse())
+    return static_cast<double>(particle_count()) * M_PI * kRadius * kRadius / (box * box);
+  return M_PI * sum_square_radii(sizes, particle_count()) / (box * box);
 }
 
 double Scene::effective_velocity_noise() const {
@@ -29,48 +36,76 @@ double Scene::effective_velocity_noise() const {
 }
 
 namespace {
-std::string format(double value) {
-  std::ostringstream out;
-  out.precision(10);
-  out << value;
-  return out.str();
+void require(const ParameterSpec& spec, double value) {
+  if (!spec.allows(value)) throw SceneError(std::string(spec.name), spec.refusal(value));
 }
 
-void require(bool ok, const char* key, const std::string& range, double value) {
-  if (!ok) throw SceneError(key, std::string(key) + " must be " + range + ", got " + format(value));
+std::string names(std::span<const LawDescription> laws) {
+  std::string text;
+  for (std::size_t i = 0; i < laws.size(); ++i)
+    text += (i == 0                 ? "'"
+             : i + 1 == laws.size() ? " or '"
+                                    : ", '") +
+            std::string(laws[i].name) + "'";
+  return text;
+}
+
+void require_law(std::span<const LawDescription> laws, const char* key, const std::string& name) {
+  if (find_law(laws, name) == nullptr)
+    throw SceneError(key, std::string(key) + " must be " + names(laws) + ", got '" + name + "'");
 }
 }  // namespace
 
 void validate(const Scene& s) {
-  require(std::isfinite(s.nu) && s.nu > 0.0 && s.nu < kClosePacking, "nu",
-          "in (0, 0.9069) (below hexagonal close packing)", s.nu);
-  require(std::isfinite(s.mu) && s.mu >= 0.0, "mu", ">= 0", s.mu);
-  require(std::isfinite(s.gamma_dot) && s.gamma_dot >= 0.0, "gamma_dot", ">= 0 [1/t_col]",
-          s.gamma_dot);
-  require(std::isfinite(s.tau), "tau", "a finite number [1/t_col^2]", s.tau);
-  require(std::isfinite(s.box) && s.box >= 8.0 * kRadius, "box", ">= 8 [a]", s.box);
-  require(std::isfinite(s.dt) && s.dt > 0.0 && s.dt < 0.2, "dt", "in (0, 0.2) [t_col]", s.dt);
-  require(std::isfinite(s.velocity_noise), "velocity_noise", "finite", s.velocity_noise);
-  require(std::isfinite(s.restitution) && s.restitution > 0.0 && s.restitution <= 1.0,
-          "restitution", "in (0, 1] (1: no normal damping)", s.restitution);
+  namespace sp = scene_parameters;
+  require(sp::nu, s.nu);
+  require(law_parameters::mu, s.mu);
+  require(sp::gamma_dot, s.gamma_dot);
+  require(sp::tau, s.tau);
+  require(sp::box, s.box);
+  require(sp::dt, s.dt);
+  if (!(s.velocity_noise < 0.0)) require(sp::velocity_noise, s.velocity_noise);
+  require(law_parameters::restitution, s.restitution);
+  require_law(normal_laws(), "normal", s.normal);
+  require_law(tangential_laws(), "tangential", s.tangential);
+  require(law_parameters::tangential_stiffness, s.tangential_stiffness);
+  validate(s.sizes);
   if (s.particle_count() < 2)
-    throw SceneError("nu", "nu * box^2 / pi must give at least 2 disks, got N = " +
+    throw SceneError("nu", "nu * box^2 / (pi <r^2>) must give at least 2 disks, got N = " +
                                std::to_string(s.particle_count()));
   const double realised = s.realised_nu();
-  require(realised < kClosePacking, "nu", "such that N pi / box^2 < 0.9069 after rounding N",
-          realised);
+  if (!(realised < kClosePacking))
+    throw SceneError("nu",
+                     "nu must be such that sum(pi r^2) / box^2 < 0.9069 after rounding N, "
+                     "got " +
+                         ParameterSpec::number(realised, 10));
+  // The neighbour list needs three cells of 2 r_max + skin (0.3 a by default) across the box.
+  const double smallest_box = 3.0 * (2.0 * s.max_radius() + 0.3);
+  if (!s.sizes.monodisperse() && s.box < smallest_box)
+    throw SceneError("box",
+                     "box must be >= " + ParameterSpec::number(smallest_box, 5) +
+                         " [a] for disks up to r = " + ParameterSpec::number(s.max_radius(), 5) +
+                         " a, got " + ParameterSpec::number(s.box, 10));
 }
 
 bool is_dense(const Scene& scene) {
   return scene.nu > kDenseWarning;
 }
 
+// The one place where a scene's parameters decide its effects (engine/src/effects.hpp maps
+// each flag to a kernel type).
 EffectSet effects_of(const Scene& scene) {
   EffectSet e;
+  const LawDescription* normal = find_law(normal_laws(), scene.normal);
+  const LawDescription* tangential = find_law(tangential_laws(), scene.tangential);
+  e.normal = normal != nullptr ? normal->name : normal_laws()[0].name;
+  e.tangential = tangential != nullptr ? tangential->name : tangential_laws()[0].name;
   e.friction = scene.mu > 0.0;
+  e.sign_rule = scene.friction == FrictionRule::sign;
   e.normal_damping = scene.restitution < 1.0;
   e.torque = scene.tau != 0.0;
   e.shear = scene.gamma_dot > 0.0;
+  e.sizes = !scene.sizes.monodisperse();
   return e;
 }
 

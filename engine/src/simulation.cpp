@@ -11,9 +11,18 @@
 #include "effects.hpp"
 #include "force_loop.hpp"
 #include "integrator.hpp"
-#include "thread_team.hpp"
+#include "threaded_forces.hpp"
 
 namespace spinshear::engine {
+
+// The kernels of each normal law and size policy are compiled in their own files
+// (kernels_*.cpp, kernels.hpp).
+extern template void Simulation::install_kernels_of<laws::Hooke, effects::SeedSizes>();
+extern template void Simulation::install_kernels_of<laws::Hooke, effects::DiskSizes>();
+extern template void Simulation::install_kernels_of<laws::DampedHooke, effects::SeedSizes>();
+extern template void Simulation::install_kernels_of<laws::DampedHooke, effects::DiskSizes>();
+extern template void Simulation::install_kernels_of<laws::Hertz, effects::SeedSizes>();
+extern template void Simulation::install_kernels_of<laws::Hertz, effects::DiskSizes>();
 
 namespace integrator {
 void throw_non_finite(std::uint64_t step, double dt) {
@@ -24,15 +33,6 @@ void throw_non_finite(std::uint64_t step, double dt) {
   throw InstabilityError(message.str());
 }
 }  // namespace integrator
-
-struct Simulation::ThreadedForces {
-  explicit ThreadedForces(unsigned threads) : team(threads) {}
-  ThreadTeam team;
-  forces::PairPartition partition;
-  std::vector<std::size_t> touching_counts;
-  std::vector<std::uint8_t> finite;
-  std::vector<double> max_sq;
-};
 
 Simulation::Simulation(const Scene& scene, const NumericalOptions& options)
     : scene_(scene), effects_(effects_of(scene)), options_(options) {
@@ -55,9 +55,18 @@ Simulation::Simulation(const Scene& scene, const Particles& initial,
   for (const auto* field : {&particles_.y, &particles_.vx, &particles_.vy, &particles_.omega})
     if (field->size() != n)
       throw SceneError("initial", "the initial state's fields differ in length");
+  const std::vector<double> radii = disk_radii(scene_.sizes, n, scene_.seed);
+  if (particles_.radius.empty()) particles_.radius = radii;
+  if (particles_.radius != radii)
+    throw SceneError("initial", "the initial state's radii are not the scene's sizes (" +
+                                    to_string(scene_.sizes) + ")");
   for (auto* field : {&particles_.fx, &particles_.fy, &particles_.torque}) field->assign(n, 0.0);
   start();
 }
+
+Simulation::~Simulation() = default;
+Simulation::Simulation(Simulation&&) noexcept = default;
+Simulation& Simulation::operator=(Simulation&&) noexcept = default;
 
 void Simulation::check_options() const {
   validate(scene_);
@@ -68,13 +77,15 @@ void Simulation::check_options() const {
 // threads, the box, and the first list, which sorts the particles into cell order.
 void Simulation::start() {
   options_.vector = resolve_vector_path(options_.vector);
-  scratch_ = std::make_shared<forces::PairScratch>();
+  scratch_ = std::make_unique<forces::PairScratch>();
   scratch_->path = options_.vector;
+  kick_factors_ = std::make_unique<sizes::KickFactors>();
   box_ = LeesEdwardsBox(scene_.box, scene_.gamma_dot, scene_.dt);
   set_threads(options_.threads);
   id_.resize(particles_.size());
   std::iota(id_.begin(), id_.end(), 0u);
-  list_ = NeighbourList(kContactDistance, options_.skin);
+  list_ = NeighbourList::for_contacts(particles_.max_radius(), options_.skin);
+  update_sizes();
   select_kernels();
   rebuild_list();
   sums_ = evaluate_forces_now();
@@ -133,27 +144,15 @@ void Simulation::set_threads(unsigned threads) {
   const auto team = static_cast<unsigned>(
       std::min<std::size_t>(threads, options_.useful_threads(particles_.size())));
   if (team > 1 && (threaded_ == nullptr || threaded_->team.size() != team))
-    threaded_ = std::make_shared<ThreadedForces>(team);
+    threaded_ = std::make_unique<ThreadedForces>(team);
   if (team <= 1) threaded_.reset();
   partition_stale_ = true;
 }
 
-// The kernels of one combination of effects: the plain step, the measuring step, and the
-// measuring force evaluation without a step (diagnostics).
-template <class Normal, class Tangential, class Torque, class Boundary, class Tracking>
-void Simulation::install_kernels() {
-  using Law = ContactLaw<Normal, Tangential>;
-  plain_step_ = &Simulation::step_impl<Law, Torque, Boundary, Tracking, false>;
-  measured_step_ = &Simulation::step_impl<Law, Torque, Boundary, Tracking, true>;
-  measured_forces_ = &Simulation::evaluate_forces<Law, Boundary, effects::Untracked, true>;
-}
-
 void Simulation::select_kernels() {
-  using namespace effects;
-  const Selection selection{scene_, tracker_.active()};
-  auto install = [this]<class... Effects>() { this->install_kernels<Effects...>(); };
-  dispatch(selection, install, NormalLaws{}, TangentialLaws{}, BodyTorques{}, Boundaries{},
-           Tracking{});
+  effects_.track_collisions = tracker_.active();
+  auto install = [this]<class Normal, class Sizes>() { this->install_kernels_of<Normal, Sizes>(); };
+  effects::dispatch(effects_, install, laws::Normal{}, effects::SizePolicies{});
 }
 
 void Simulation::advance(std::uint64_t steps) {
@@ -169,191 +168,79 @@ const ContactSums& Simulation::advance_measured() {
 
 const Particles& Simulation::particles() const {
   if (by_id_stale_) {
-    const std::size_t n = particles_.size();
-    Particles& out = particles_by_id_;
-    for (auto field : {&Particles::x, &Particles::y, &Particles::vx, &Particles::vy,
-                       &Particles::omega, &Particles::fx, &Particles::fy, &Particles::torque}) {
-      const std::vector<double>& from = particles_.*field;
-      std::vector<double>& to = out.*field;
-      to.resize(n);
-      for (std::size_t k = 0; k < n; ++k) to[id_[k]] = from[k];
-    }
+    scatter(particles_, id_, particles_by_id_);
     by_id_stale_ = false;
   }
   return particles_by_id_;
+}
+
+sizes::View Simulation::size_view() const {
+  if (particles_.radius.empty()) return {};
+  return {particles_.radius.data(), kick_factors_->linear.data(), kick_factors_->angular.data()};
+}
+
+void Simulation::update_sizes() {
+  kick_factors_->update(particles_, 0.5 * scene_.dt);
+}
+
+CollisionTracker::ContactData Simulation::tracked_data() const {
+  CollisionTracker::ContactData data;
+  if (!particles_.radius.empty()) data.radius = particles_.radius.data();
+  if (history_.active()) {
+    data.history = history_.values();
+    data.history_width = history_.width();
+    data.energy_slot = history_.energy_slot();
+  }
+  return data;
 }
 
 // Without a step the work is taken at the velocities as they are now.
 ContactSums Simulation::evaluate_forces_now() {
   by_id_stale_ = true;
   (this->*measured_forces_)();
-  forces::add_work<true, true>(dissipating_, particles_, sums_);
+  if (particles_.radius.empty())
+    forces::add_work<true, true, sizes::Seed>(dissipating_, particles_, size_view(), sums_);
+  else
+    forces::add_work<true, true, sizes::Disks>(dissipating_, particles_, size_view(), sums_);
   return sums_;
 }
 
-template <class Law, class Torque, class Boundary, class Tracking, bool Measure>
-void Simulation::step_impl() {
-  if constexpr (!Measure) {
-    if (threaded_ != nullptr) {
-      threaded_step<Law, Torque, Boundary, Tracking>();
-      return;
-    }
-  }
-  const std::size_t n = particles_.size();
-  const double next_offset = Boundary::sheared ? box_.offset(step_ + 1) : 0.0;
-  const integrator::DriftResult drift = integrator::kick_drift<Law::friction, Torque, Boundary>(
-      options_.vector, particles_, list_, box_, scene_.tau, 0, n, list_.max_peculiar_sq_);
-  list_.max_peculiar_sq_ = drift.max_sq;
-  if (drift.outside && !integrator::reenter<Boundary>(particles_, box_, next_offset, 0, n))
-    integrator::throw_non_finite(step_ + 1, box_.dt());
-  ++step_;
-  if (list_.needs_rebuild(box_, step_)) rebuild_list();
-  evaluate_forces<Law, Boundary, Tracking, Measure>();
-  integrator::kick<Law::friction, Torque>(options_.vector, particles_, 0.5 * box_.dt(), scene_.tau,
-                                          0, n);
-  if constexpr (Measure)
-    forces::add_work<Law::friction, Law::NormalLaw::dissipative>(dissipating_, particles_, sums_);
-}
-
-template <class Law, class Boundary, class Tracking, bool Measure>
-void Simulation::evaluate_forces() {
-  const auto params = Law::params(scene_, box_.dt());
-  const double delta = Boundary::sheared ? box_.offset(step_) : 0.0;
-  if constexpr (Tracking::active) tracker_.begin_step(list_.pair_count());
-  forces::TrackingObserver tracking{tracker_.touching_pairs(), tracker_.touching_overlaps()};
-  dissipating_.clear();
-  forces::MeasuringObserver<Law> measuring{params, {}, &dissipating_};
-  if constexpr (Measure && Tracking::active)
-    forces::accumulate<Law, Boundary>(params, particles_, list_, box_, delta, *scratch_, tracking,
-                                      measuring);
-  else if constexpr (Measure)
-    forces::accumulate<Law, Boundary>(params, particles_, list_, box_, delta, *scratch_, measuring);
-  else if constexpr (Tracking::active)
-    forces::accumulate<Law, Boundary>(params, particles_, list_, box_, delta, *scratch_, tracking);
-  else
-    forces::accumulate<Law, Boundary>(params, particles_, list_, box_, delta, *scratch_);
-  if constexpr (Tracking::active)
-    tracker_.end_step(tracking.count, list_, particles_, id_, box_, step_);
-  if constexpr (Measure) sums_ = measuring.sums;
-}
-
-// The plain step on several threads (thread_team.hpp): the kicks, the drift and the
-// re-entries over the particle ranges of the pair partition, the pair loop over the same
-// ranges (force_loop.hpp), the list rebuild and the collision events in order on one thread.
-// Bitwise the serial step.
-template <class Law, class Torque, class Boundary, class Tracking>
-void Simulation::threaded_step() {
-  ThreadedForces& t = *threaded_;
-  ThreadTeam& team = t.team;
-  forces::PairPartition& part = t.partition;
-  const std::size_t n = particles_.size();
-  const std::size_t ranges = team.size();
-  if (partition_stale_) {
-    part.build(list_, n, ranges);
-    partition_stale_ = false;
-  }
-  const double tau = scene_.tau;
-  const double next_offset = Boundary::sheared ? box_.offset(step_ + 1) : 0.0;
-  t.finite.assign(ranges, 1);
-  t.max_sq.assign(ranges, list_.max_peculiar_sq_);
-  team.run([&](std::size_t range) {
-    const std::size_t begin = part.particle_begin[range], end = part.particle_begin[range + 1];
-    const integrator::DriftResult drift = integrator::kick_drift<Law::friction, Torque, Boundary>(
-        options_.vector, particles_, list_, box_, tau, begin, end, t.max_sq[range]);
-    t.max_sq[range] = drift.max_sq;
-    if (drift.outside)
-      t.finite[range] = integrator::reenter<Boundary>(particles_, box_, next_offset, begin, end);
-  });
-  if (std::find(t.finite.begin(), t.finite.end(), 0) != t.finite.end())
-    integrator::throw_non_finite(step_ + 1, box_.dt());
-  list_.max_peculiar_sq_ = *std::max_element(t.max_sq.begin(), t.max_sq.end());
-  ++step_;
-  if (list_.needs_rebuild(box_, step_)) rebuild_list();
-  if (partition_stale_) {
-    part.build(list_, n, ranges);
-    partition_stale_ = false;
-  }
-
-  const auto params = Law::params(scene_, box_.dt());
-  const double delta = Boundary::sheared ? box_.offset(step_) : 0.0;
-  const std::size_t pairs = list_.pair_count();
-  if constexpr (Tracking::active) tracker_.begin_step(pairs);
-  std::uint32_t* const touching = Tracking::active ? tracker_.touching_pairs() : nullptr;
-  double* const overlaps = Tracking::active ? tracker_.touching_overlaps() : nullptr;
-  t.touching_counts.assign(ranges, 0);
-  scratch_->reserve(pairs);
-  team.run([&](std::size_t range) {
-    forces::evaluate_crossing<Law, Boundary>(params, particles_, list_, box_, delta, part, range);
-    team.barrier();
-    const std::size_t first_pair = part.pair_begin[range];
-    t.touching_counts[range] = forces::accumulate_range<Law, Boundary, Tracking::active>(
-        params, particles_, list_, box_, delta, part, range, *scratch_,
-        Tracking::active ? touching + first_pair : nullptr,
-        Tracking::active ? overlaps + first_pair : nullptr);
-    // Untracked, a range's forces are complete here: its particles take the last kick at once.
-    if constexpr (!Tracking::active)
-      integrator::kick<Law::friction, Torque>(options_.vector, particles_, 0.5 * box_.dt(), tau,
-                                              part.particle_begin[range],
-                                              part.particle_begin[range + 1]);
-  });
-  if constexpr (Tracking::active) {
-    // The touching pairs of each range, joined in range order: ascending, as the serial loop.
-    std::size_t count = 0;
-    for (std::size_t range = 0; range < ranges; ++range) {
-      const std::size_t begin = part.pair_begin[range], found = t.touching_counts[range];
-      std::copy(touching + begin, touching + begin + found, touching + count);
-      std::copy(overlaps + begin, overlaps + begin + found, overlaps + count);
-      count += found;
-    }
-    tracker_.end_step(count, list_, particles_, id_, box_, step_);
-    team.run([&](std::size_t range) {
-      integrator::kick<Law::friction, Torque>(options_.vector, particles_, 0.5 * box_.dt(), tau,
-                                              part.particle_begin[range],
-                                              part.particle_begin[range + 1]);
-    });
-  }
-}
-
-// The storage is re-sorted into cell order at every rebuild (the collision tracker keeps its
-// state by particle id, so nothing needs to follow the storage but the id map).
+// The storage is re-sorted into cell order at every rebuild (the collision tracker and the
+// contacts' memory keep their state by particle id, so nothing needs to follow the storage
+// but the id map).
 void Simulation::rebuild_list() {
   partition_stale_ = true;
   by_id_stale_ = true;
+  const ContactHistory::Carried memory = history_.take(list_, id_);
+  const auto open = tracker_.active() ? tracker_.open_by_pair()
+                                      : std::vector<std::pair<std::uint64_t, std::int32_t>>{};
   if (options_.cell_order) sort_into_cell_order();
-  if (!tracker_.active()) {
-    list_.build(particles_, box_, box_.offset(step_), step_);
-    return;
-  }
-  const auto open = tracker_.open_by_pair();
   list_.build(particles_, box_, box_.offset(step_), step_);
-  tracker_.carry_over(open, list_, id_);
+  history_.carry_over(memory, list_, id_);
+  if (tracker_.active()) tracker_.carry_over(open, list_, id_);
 }
 
 void Simulation::sort_into_cell_order() {
   const std::vector<std::uint32_t> order = list_.cell_order(particles_, box_);
-  const std::size_t n = order.size();
-  std::vector<double> sorted(n);
-  for (auto field : {&Particles::x, &Particles::y, &Particles::vx, &Particles::vy,
-                     &Particles::omega, &Particles::fx, &Particles::fy, &Particles::torque}) {
-    std::vector<double>& values = particles_.*field;
-    for (std::size_t k = 0; k < n; ++k) sorted[k] = values[order[k]];
-    values.swap(sorted);
-  }
-  std::vector<std::uint32_t> ids(n);
-  for (std::size_t k = 0; k < n; ++k) ids[k] = id_[order[k]];
+  Particles sorted;
+  gather(particles_, order, sorted);
+  particles_ = std::move(sorted);
+  std::vector<std::uint32_t> ids(order.size());
+  for (std::size_t k = 0; k < order.size(); ++k) ids[k] = id_[order[k]];
   id_.swap(ids);
+  update_sizes();
 }
 
 void Simulation::start_tracking(CollisionSink* sink) {
-  tracker_.start(sink, list_, particles_, id_, box_, step_);
-  effects_.track_collisions = true;
+  tracker_.start(sink, list_, particles_, id_, box_, step_,
+                 particles_.radius.empty() ? nullptr : particles_.radius.data());
   select_kernels();
 }
 
 void Simulation::stop_tracking() {
   if (!tracker_.active()) return;
-  tracker_.stop(step_);
-  effects_.track_collisions = false;
+  const CollisionTracker::ContactData data = tracked_data();
+  tracker_.stop(step_, data.history, data.history_width, data.energy_slot);
   select_kernels();
 }
 
@@ -361,21 +248,13 @@ double Simulation::kinetic_energy() const {
   const Particles& p = particles();
   double energy = 0.0;
   for (std::size_t i = 0; i < p.size(); ++i) {
-    energy += 0.5 * kMass * (p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i]);
-    energy += 0.5 * kInertia * p.omega[i] * p.omega[i];
-  }
-  return energy;
-}
-
-double Simulation::potential_energy() const {
-  double energy = 0.0;
-  const double delta = box_.offset(step_);
-  for (std::size_t p = 0; p < list_.pair_count(); ++p) {
-    const std::uint32_t i = list_.first[p], j = list_.second[p];
-    const Separation s = box_.minimum_image(particles_.x[j] - particles_.x[i],
-                                            particles_.y[j] - particles_.y[i], delta);
-    const double overlap = kContactDistance - std::sqrt(s.dx * s.dx + s.dy * s.dy);
-    if (overlap > 0.0) energy += 0.5 * kStiffness * overlap * overlap;
+    if (p.monodisperse()) {
+      energy += 0.5 * kMass * (p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i]);
+      energy += 0.5 * kInertia * p.omega[i] * p.omega[i];
+    } else {
+      energy += 0.5 * p.mass_of(i) * (p.vx[i] * p.vx[i] + p.vy[i] * p.vy[i]);
+      energy += 0.5 * p.inertia_of(i) * p.omega[i] * p.omega[i];
+    }
   }
   return energy;
 }
@@ -384,26 +263,19 @@ std::array<double, 2> Simulation::momentum() const {
   const Particles& p = particles();
   std::array<double, 2> total{0.0, 0.0};
   for (std::size_t i = 0; i < p.size(); ++i) {
-    total[0] += kMass * p.vx[i];
-    total[1] += kMass * p.vy[i];
+    total[0] += p.mass_of(i) * p.vx[i];
+    total[1] += p.mass_of(i) * p.vy[i];
   }
   return total;
 }
 
 std::size_t Simulation::memory_bytes() const {
   auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
-  std::size_t total =
-      bytes(id_) + bytes(dissipating_) + list_.memory_bytes() + tracker_.memory_bytes();
-  for (const Particles* p : {&particles_, static_cast<const Particles*>(&particles_by_id_)})
-    for (auto field : {&Particles::x, &Particles::y, &Particles::vx, &Particles::vy,
-                       &Particles::omega, &Particles::fx, &Particles::fy, &Particles::torque})
-      total += bytes(p->*field);
-  if (threaded_ != nullptr) {
-    const forces::PairPartition& part = threaded_->partition;
-    total += bytes(part.crossing_pair) + bytes(part.incoming_particle) + bytes(part.incoming_slot) +
-             bytes(part.touching) +
-             4 * bytes(part.fx);  // fx, fy, torque, overlap per crossing slot
-  }
+  std::size_t total = bytes(id_) + bytes(dissipating_) + list_.memory_bytes() +
+                      tracker_.memory_bytes() + history_.memory_bytes() +
+                      particles_.memory_bytes() + particles_by_id_.memory_bytes() +
+                      bytes(kick_factors_->linear) + bytes(kick_factors_->angular);
+  if (threaded_ != nullptr) total += threaded_->partition.memory_bytes();
   return total;
 }
 
@@ -421,19 +293,21 @@ EngineState Simulation::save_state() const {
   state.pair_first.resize(list_.pair_count());
   state.pair_second.resize(list_.pair_count());
   for (std::size_t p = 0; p < list_.pair_count(); ++p) {
-    state.pair_first[p] = id_[list_.first[p]];
-    state.pair_second[p] = id_[list_.second[p]];
+    state.pair_first[p] = id_[list_.first()[p]];
+    state.pair_second[p] = id_[list_.second()[p]];
   }
+  const PeculiarDisplacements& books = list_.displacements();
   state.peculiar_dx.resize(n);
   state.peculiar_dy.resize(n);
   for (std::size_t k = 0; k < n; ++k) {
-    state.peculiar_dx[id_[k]] = list_.peculiar_dx[k];
-    state.peculiar_dy[id_[k]] = list_.peculiar_dy[k];
+    state.peculiar_dx[id_[k]] = books.x[k];
+    state.peculiar_dy[id_[k]] = books.y[k];
   }
   state.storage_ids = id_;
-  state.max_peculiar_sq = list_.max_peculiar_sq_;
-  state.list_build_step = list_.build_step_;
-  state.list_builds = list_.builds_;
+  state.max_peculiar_sq = books.max_sq;
+  state.list_build_step = list_.build_step();
+  state.list_builds = list_.builds();
+  state.history = history_.state();
   return state;
 }
 
@@ -447,11 +321,17 @@ void Simulation::restore_state(const EngineState& state, CollisionSink* sink) {
     if (slot >= static_cast<std::int32_t>(state.open_collisions.size()))
       throw std::invalid_argument("engine state has a collision slot out of range");
   const std::size_t n = particles_.size();
+  const Particles& by_id = particles();
   if (state.particles.size() != n || state.peculiar_dx.size() != n ||
-      state.pair_first.size() != state.pair_second.size())
+      state.peculiar_dy.size() != n || state.pair_first.size() != state.pair_second.size())
     throw std::invalid_argument("engine state does not belong to this scene (particle count " +
                                 std::to_string(state.particles.size()) + ", expected " +
                                 std::to_string(n) + ")");
+  bool fields_fit = true;
+  state.particles.for_each_field(
+      [&](const std::vector<double>& field) { fields_fit = fields_fit && field.size() == n; });
+  if (!fields_fit || state.particles.radius != by_id.radius)
+    throw std::invalid_argument("engine state has other fields or radii than this scene's disks");
   for (std::size_t p = 0; p < state.pair_first.size(); ++p)
     if (state.pair_first[p] >= n || state.pair_second[p] >= n)
       throw std::invalid_argument("engine state has a pair index out of range");
@@ -468,32 +348,33 @@ void Simulation::restore_state(const EngineState& state, CollisionSink* sink) {
       throw std::invalid_argument("engine state has a storage order that is not a permutation");
     storage_index[ids[k]] = static_cast<std::uint32_t>(k);
   }
+  NeighbourListState list;
+  list.first.resize(state.pair_first.size());
+  list.second.resize(state.pair_second.size());
+  for (std::size_t p = 0; p < state.pair_first.size(); ++p) {
+    list.first[p] = storage_index[state.pair_first[p]];
+    list.second[p] = storage_index[state.pair_second[p]];
+  }
+  list.displacements.x.resize(n);
+  list.displacements.y.resize(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    list.displacements.x[k] = state.peculiar_dx[ids[k]];
+    list.displacements.y[k] = state.peculiar_dy[ids[k]];
+  }
+  list.displacements.max_sq = state.max_peculiar_sq;
+  list.build_step = state.list_build_step;
+  list.builds = state.list_builds;
+  ContactHistory history = history_;
+  history.restore(state.history, list.first.size());  // throws before anything changed
+
   step_ = state.step;
   id_ = std::move(ids);
-  for (auto field : {&Particles::x, &Particles::y, &Particles::vx, &Particles::vy,
-                     &Particles::omega, &Particles::fx, &Particles::fy, &Particles::torque}) {
-    std::vector<double>& to = particles_.*field;
-    const std::vector<double>& from = state.particles.*field;
-    for (std::size_t k = 0; k < n; ++k) to[k] = from[id_[k]];
-  }
-  list_.first.resize(state.pair_first.size());
-  list_.second.resize(state.pair_second.size());
-  for (std::size_t p = 0; p < state.pair_first.size(); ++p) {
-    list_.first[p] = storage_index[state.pair_first[p]];
-    list_.second[p] = storage_index[state.pair_second[p]];
-  }
-  list_.peculiar_dx.resize(n);
-  list_.peculiar_dy.resize(n);
-  for (std::size_t k = 0; k < n; ++k) {
-    list_.peculiar_dx[k] = state.peculiar_dx[id_[k]];
-    list_.peculiar_dy[k] = state.peculiar_dy[id_[k]];
-  }
-  list_.max_peculiar_sq_ = state.max_peculiar_sq;
-  list_.build_step_ = state.list_build_step;
-  list_.builds_ = state.list_builds;
+  gather(state.particles, id_, particles_);
+  list_.restore(std::move(list));
+  history_ = std::move(history);
+  update_sizes();
   partition_stale_ = true;
   by_id_stale_ = true;
-  effects_.track_collisions = state.tracking;
   tracker_.restore(state.tracking ? sink : nullptr, state.pair_slot, state.open_collisions,
                    state.free_slots, list_, id_, step_);
   select_kernels();
@@ -502,8 +383,15 @@ void Simulation::restore_state(const EngineState& state, CollisionSink* sink) {
 void Simulation::set_particles(const Particles& particles) {
   if (particles.size() != particles_.size())
     throw std::invalid_argument("set_particles: particle count differs from the scene's N");
+  const std::vector<double> radii = Simulation::particles().radius;
+  if (!particles.radius.empty() && particles.radius != radii)
+    throw std::invalid_argument("set_particles: the radii differ from the scene's disks");
   particles_ = particles;
+  particles_.radius = radii;
   std::iota(id_.begin(), id_.end(), 0u);
+  update_sizes();
+  history_.reset(history_.width(), history_.energy_slot(), list_.pair_count(),
+                 history_.odd_slots());
   rebuild_list();
   sums_ = evaluate_forces_now();
 }

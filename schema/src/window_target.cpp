@@ -100,11 +100,11 @@ std::vector<TargetProgress> target_progress(const engine::Measurement& measureme
   for (const auto& [name, target] : targets) {
     engine::BlockEstimate e;
     if (name == "g0") {
-      e = measurement.g0_blocking.estimate();
+      e = measurement.g0_blocking().estimate();
     } else {
       for (std::size_t k = 0; k < engine::kObservableCount; ++k)
         if (engine::name(static_cast<engine::Observable>(k)) == name)
-          e = measurement.blocking[k].estimate();
+          e = measurement.blocking(static_cast<engine::Observable>(k)).estimate();
     }
     progress.push_back(progress_of(name, target, e));
   }

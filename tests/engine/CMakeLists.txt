@@ -16,6 +16,8 @@ add_executable(engine_tests
   cell_order_test.cpp
   vector_paths_test.cpp
   thread_team_test.cpp
+  contact_laws_test.cpp
+  contact_history_test.cpp
 )
 target_link_libraries(engine_tests PRIVATE spinshear_engine GTest::gtest_main quadmath spinshear_warnings)
 # The thread team is internal to the engine; its test reads the engine's own header.

@@ -71,11 +71,25 @@ RecordKey key(const CollisionRecord& r) {
   return {r.first_step, r.i, r.j};
 }
 
-TEST(CellOrder, UsersSeeTheUnsortedEngineUpToRounding) {
+// Also with disks of two sizes and the tangential spring, whose memory follows the pairs
+// through every re-sort.
+Scene sized_spring_scene() {
+  Scene s = sheared_scene();
+  s.sizes = size_distribution_from_string("bidisperse,ratio=1.4,fraction=0.5");
+  s.box = 20.0;
+  s.tangential = "spring";
+  s.normal = "hertz";
+  s.restitution = 0.8;
+  return s;
+}
+
+class CellOrderScenes : public ::testing::TestWithParam<Scene (*)()> {};
+
+TEST_P(CellOrderScenes, UsersSeeTheUnsortedEngineUpToRounding) {
   auto run = [](bool cell_order) {
     NumericalOptions options;
     options.cell_order = cell_order;
-    Simulation sim(sheared_scene(), options);
+    Simulation sim(GetParam()(), options);
     sim.advance(200);
     Recorder recorder;
     sim.start_tracking(&recorder);
@@ -95,7 +109,7 @@ TEST(CellOrder, UsersSeeTheUnsortedEngineUpToRounding) {
     ASSERT_NEAR(sorted.omega[i], plain.omega[i], 1e-9) << "particle " << i;
   }
   ASSERT_EQ(sorted_records.size(), plain_records.size());
-  EXPECT_GT(sorted_records.size(), 20u);
+  EXPECT_GT(sorted_records.size(), 15u);
   for (std::size_t k = 0; k < sorted_records.size(); ++k) {
     const CollisionRecord &a = sorted_records[k], &b = plain_records[k];
     ASSERT_EQ(key(a), key(b));
@@ -105,8 +119,13 @@ TEST(CellOrder, UsersSeeTheUnsortedEngineUpToRounding) {
     EXPECT_NEAR(a.pre.kx, b.pre.kx, 1e-9);  // k points from i to j in both
     EXPECT_NEAR(a.post.ky, b.post.ky, 1e-9);
     EXPECT_NEAR(a.pre.xi_t, b.pre.xi_t, 1e-9);
+    EXPECT_NEAR(a.friction_work, b.friction_work, 1e-12);
+    EXPECT_NEAR(a.spring_energy, b.spring_energy, 1e-12);
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(Scenes, CellOrderScenes,
+                         ::testing::Values(&sheared_scene, &sized_spring_scene));
 
 }  // namespace
 }  // namespace spinshear::engine

@@ -3,7 +3,11 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
+#include <map>
+#include <string>
+#include <vector>
 
 #include "engine_test_support.hpp"
 #include "spinshear/engine/protocol.hpp"
@@ -24,6 +28,18 @@ Scene scene() {
   return s;
 }
 
+// Disks of two sizes, Hertz with its dashpot and the tangential spring: every part of the
+// state a checkpoint holds (radii, contacts' memory, each open collision's books).
+Scene spring_scene() {
+  Scene s = scene();
+  s.sizes = size_distribution_from_string("bidisperse,ratio=1.4,fraction=0.5");
+  s.box = 20.0;
+  s.normal = "hertz";
+  s.restitution = 0.8;
+  s.tangential = "spring";
+  return s;
+}
+
 RunProtocol protocol() {
   RunProtocol p;
   p.warmup_steps = 1000;
@@ -37,10 +53,16 @@ bool same(const CollisionRecord& a, const CollisionRecord& b) {
   return a.i == b.i && a.j == b.j && a.first_step == b.first_step && a.last_step == b.last_step &&
          std::memcmp(&a.pre, &b.pre, sizeof a.pre) == 0 &&
          std::memcmp(&a.post, &b.post, sizeof a.post) == 0 && a.max_overlap == b.max_overlap &&
-         a.interference == b.interference && a.complete == b.complete;
+         a.interference == b.interference && a.complete == b.complete &&
+         std::memcmp(&a.friction_work, &b.friction_work, sizeof(double)) == 0 &&
+         std::memcmp(&a.normal_work, &b.normal_work, sizeof(double)) == 0 &&
+         std::memcmp(&a.spring_energy, &b.spring_energy, sizeof(double)) == 0;
 }
 
-TEST(Checkpoint, RestoredMidWindowRunEqualsTheUninterruptedOne) {
+class Checkpoint : public ::testing::TestWithParam<Scene (*)()> {};
+
+TEST_P(Checkpoint, RestoredMidWindowRunEqualsTheUninterruptedOne) {
+  const auto scene = GetParam();
   Recorder straight_records;
   Simulation straight(scene());
   Measurement straight_measurement(straight);
@@ -83,7 +105,11 @@ TEST(Checkpoint, RestoredMidWindowRunEqualsTheUninterruptedOne) {
   }
   EXPECT_EQ(a.g0.mean, b.g0.mean);
   EXPECT_EQ(a.gr_g, b.gr_g);
+  EXPECT_EQ(straight.particles().x, resumed.particles().x);
+  EXPECT_EQ(straight.particles().omega, resumed.particles().omega);
 }
+
+INSTANTIATE_TEST_SUITE_P(Scenes, Checkpoint, ::testing::Values(&scene, &spring_scene));
 
 TEST(Checkpoint, ForeignOrDamagedBytesAreRefusedAndChangeNothing) {
   Simulation sim(scene());
@@ -111,6 +137,246 @@ TEST(Checkpoint, ForeignOrDamagedBytesAreRefusedAndChangeNothing) {
     FAIL() << "a checkpoint of another scene must be refused";
   } catch (const CheckpointError& e) {
     EXPECT_NE(std::string(e.what()).find("another scene"), std::string::npos);
+  }
+}
+
+}  // namespace
+}  // namespace spinshear::engine
+
+namespace spinshear::engine {
+namespace {
+
+std::uint64_t fnv1a(const std::string& text) {
+  std::uint64_t hash = 0xcbf29ce484222325ull;
+  for (unsigned char c : text) hash = (hash ^ c) * 0x100000001b3ull;
+  return hash;
+}
+
+// The layout of each format, as checkpoint_layout() writes it down: a change of the fields,
+// their order or their types must come with a new kFormatVersion and a new line here.
+TEST(CheckpointLayout, ChangesOnlyWithTheFormatVersion) {
+  const std::map<std::uint32_t, std::uint64_t> layouts = {{3, 0xe304628aaddf1be9ull}};
+  const std::string layout = checkpoint_layout();
+  const auto known = layouts.find(checkpoint_format_version());
+  ASSERT_NE(known, layouts.end()) << "no fingerprint for format " << checkpoint_format_version();
+  EXPECT_EQ(fnv1a(layout), known->second)
+      << "the checkpoint layout changed without a new format version; the layout is now\n"
+      << layout << "\nwith the fingerprint 0x" << std::hex << fnv1a(layout);
+}
+
+TEST(Checkpoint, Crc32cIsTheCastagnoliChecksum) {
+  const std::string check = "123456789";
+  EXPECT_EQ(crc32c(reinterpret_cast<const std::uint8_t*>(check.data()), check.size()), 0xE3069283u);
+}
+
+// Two identical runs write identical bytes: every field is written by itself, no padding.
+TEST(Checkpoint, IdenticalRunsWriteIdenticalBytes) {
+  for (const Scene& s : {scene(), spring_scene()}) {
+    std::vector<std::vector<std::uint8_t>> blobs;
+    for (int copy = 0; copy < 2; ++copy) {
+      Recorder recorder;
+      Simulation sim(s);
+      Measurement measurement(sim);
+      RunHooks hooks;
+      hooks.collisions = &recorder;
+      hooks.should_pause = [](std::uint64_t step) { return step == 2000; };
+      EXPECT_FALSE(run_protocol(sim, measurement, protocol(), hooks));
+      blobs.push_back(save_checkpoint(sim, measurement));
+    }
+    EXPECT_EQ(blobs[0], blobs[1]);
+  }
+}
+
+std::vector<std::uint8_t> paused_checkpoint(const Scene& s, Recorder& recorder) {
+  Simulation sim(s);
+  Measurement measurement(sim);
+  RunHooks hooks;
+  hooks.collisions = &recorder;
+  hooks.should_pause = [](std::uint64_t step) { return step == 1500; };
+  EXPECT_FALSE(run_protocol(sim, measurement, protocol(), hooks));
+  return save_checkpoint(sim, measurement);
+}
+
+// A flipped bit anywhere is caught by the CRC and the simulation is left as it was.
+TEST(Checkpoint, AnyFlippedBitIsRefused) {
+  Recorder recorder;
+  const std::vector<std::uint8_t> bytes = paused_checkpoint(spring_scene(), recorder);
+  Simulation target(spring_scene());
+  Measurement measurement(target);
+  const Particles before = target.particles();
+  for (std::size_t k = 0; k < bytes.size(); k += 1 + bytes.size() / 211) {
+    std::vector<std::uint8_t> flipped = bytes;
+    flipped[k] ^= static_cast<std::uint8_t>(1u << (k % 8));
+    EXPECT_THROW(restore_checkpoint(flipped, target, measurement, &recorder), CheckpointError)
+        << "byte " << k;
+  }
+  EXPECT_EQ(target.step_count(), 0u);
+  EXPECT_EQ(target.particles().x, before.x);
+  EXPECT_EQ(measurement.samples(), 0u);
+}
+
+// A changed field with a recomputed CRC (a mutated blob) is refused by its name: every value
+// read is checked (a flag of 4, a position off the box, a sample count that does not add up).
+TEST(Checkpoint, EveryFieldReadIsChecked) {
+  Recorder recorder;
+  const std::vector<std::uint8_t> bytes = paused_checkpoint(spring_scene(), recorder);
+  const std::vector<CheckpointField> fields = checkpoint_fields(bytes);
+  auto mutate = [&](const std::string& field, std::size_t occurrence, auto change,
+                    const std::string& message) {
+    std::size_t seen = 0;
+    for (const CheckpointField& f : fields) {
+      if (f.name != field || seen++ != occurrence) continue;
+      std::vector<std::uint8_t> mutated = bytes;
+      change(mutated.data() + f.offset, f.size);
+      const std::uint32_t crc = crc32c(mutated.data(), mutated.size() - 4);
+      std::memcpy(mutated.data() + mutated.size() - 4, &crc, 4);
+      Simulation target(spring_scene());
+      Measurement measurement(target);
+      try {
+        restore_checkpoint(mutated, target, measurement, &recorder);
+        ADD_FAILURE() << field << ": the mutated checkpoint was accepted";
+      } catch (const CheckpointError& e) {
+        EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
+      }
+      EXPECT_EQ(target.step_count(), 0u);
+      return;
+    }
+    ADD_FAILURE() << "no field " << field;
+  };
+  auto set_byte = [](std::uint8_t value) {
+    return [value](std::uint8_t* p, std::size_t) { *p = value; };
+  };
+  auto set_double = [](double value) {
+    return [value](std::uint8_t* p, std::size_t) { std::memcpy(p, &value, sizeof value); };
+  };
+  mutate("has_pending", 3, set_byte(4), "has_pending is 4, not 0 or 1");
+  mutate("tracking", 0, set_byte(2), "tracking is 2, not 0 or 1");
+  mutate("ignored", 0, set_byte(7), "ignored is 7, not 0 or 1");
+  mutate("x", 0, set_double(1e9), "lies outside the box");
+  mutate("vx", 0, set_double(std::nan("")), "not finite");
+  mutate("history_values", 0, set_double(INFINITY), "memory is not finite");
+  mutate("count", 0, set_double(0.0), "samples, the window");
+  mutate(
+      "samples", 0, [](std::uint8_t* p, std::size_t) { p[6] ^= 1; }, "samples, the window");
+  mutate(
+      "i", 0, [](std::uint8_t* p, std::size_t) { std::memset(p, 0xff, 4); },
+      "an open collision is out of range");
+}
+
+// Format 2 (earlier builds: raw structs, 31 observables, no radii, no memory) is read and
+// migrated: a run resumed from it continues bit for bit.
+std::vector<std::uint8_t> format_2(const Simulation& sim, const Measurement& measurement) {
+  std::vector<std::uint8_t> out;
+  auto put = [&out](const auto& value) {
+    const auto* p = reinterpret_cast<const std::uint8_t*>(&value);
+    out.insert(out.end(), p, p + sizeof value);
+  };
+  auto put_vector = [&](const auto& values) {
+    put(static_cast<std::uint64_t>(values.size()));
+    for (const auto& v : values) put(v);
+  };
+  for (char c : std::string("SPSHCKPT")) put(c);
+  put(std::uint32_t{2});
+  const Scene& s = sim.scene();
+  put_vector(std::vector<double>{s.nu, s.mu, s.gamma_dot, s.tau, s.box, s.dt,
+                                 static_cast<double>(s.seed), 0.0, s.effective_velocity_noise(),
+                                 static_cast<double>(s.particle_count())});
+  const EngineState e = sim.save_state();
+  put(e.step);
+  for (auto field : {&Particles::x, &Particles::y, &Particles::vx, &Particles::vy,
+                     &Particles::omega, &Particles::fx, &Particles::fy, &Particles::torque})
+    put_vector(e.particles.*field);
+  put_vector(e.pair_first);
+  put_vector(e.pair_second);
+  put_vector(e.peculiar_dx);
+  put_vector(e.peculiar_dy);
+  put(e.max_peculiar_sq);
+  put(e.list_build_step);
+  put(e.list_builds);
+  put_vector(e.storage_ids);
+  put(static_cast<std::uint8_t>(e.tracking));
+  put_vector(e.pair_slot);
+  put(static_cast<std::uint64_t>(e.open_collisions.size()));
+  for (const OpenCollision& c : e.open_collisions) {
+    put(c.i);
+    put(c.j);
+    put(c.first_step);
+    put(c.pre);
+    put(c.max_overlap);
+    put(c.interference);
+    put(static_cast<std::uint8_t>(c.ignored));
+    for (int pad = 0; pad < 3; ++pad) put(std::uint8_t{0xAB});
+  }
+  put_vector(e.free_slots);
+  const MeasurementState& m = measurement.state();
+  auto put_levels = [&](const OnlineBlocking& blocking) {
+    put(static_cast<std::uint64_t>(blocking.levels().size()));
+    for (const OnlineBlocking::Level& level : blocking.levels()) {
+      put(level.sum);
+      put(level.sum_sq);
+      put(level.count);
+      put(level.pending);
+      put(static_cast<std::uint8_t>(level.has_pending));
+      for (int pad = 0; pad < 7; ++pad) put(std::uint8_t{0xCD});
+    }
+  };
+  for (const OnlineBlocking& blocking : m.blocking) put_levels(blocking);
+  put_levels(m.g0_blocking);
+  put_vector(m.gr_counts);
+  put(m.gr_samples);
+  put(m.samples);
+  put(m.max_overlap);
+  put_vector(m.profile_vx);
+  put_vector(m.profile_omega);
+  put_vector(m.profile_count);
+  return out;
+}
+
+TEST(Checkpoint, FormatTwoOfEarlierBuildsIsMigrated) {
+  Recorder straight_records;
+  Simulation straight(scene());
+  Measurement straight_measurement(straight);
+  RunHooks straight_hooks;
+  straight_hooks.collisions = &straight_records;
+  ASSERT_TRUE(run_protocol(straight, straight_measurement, protocol(), straight_hooks));
+
+  Recorder records;
+  std::vector<std::uint8_t> old_bytes;
+  {
+    Simulation sim(scene());
+    Measurement measurement(sim);
+    RunHooks hooks;
+    hooks.collisions = &records;
+    hooks.should_pause = [](std::uint64_t step) { return step == 2730; };
+    ASSERT_FALSE(run_protocol(sim, measurement, protocol(), hooks));
+    old_bytes = format_2(sim, measurement);
+  }
+  Simulation resumed(scene());
+  Measurement resumed_measurement(resumed);
+  restore_checkpoint(old_bytes, resumed, resumed_measurement, &records);
+  RunHooks hooks;
+  hooks.collisions = &records;
+  ASSERT_TRUE(run_protocol(resumed, resumed_measurement, protocol(), hooks));
+  EXPECT_EQ(resumed.particles().x, straight.particles().x);
+  ASSERT_EQ(records.records.size(), straight_records.records.size());
+  for (std::size_t k = 0; k < records.records.size(); ++k) {
+    const CollisionRecord &a = records.records[k], &b = straight_records.records[k];
+    EXPECT_TRUE(a.i == b.i && a.j == b.j && a.last_step == b.last_step &&
+                a.max_overlap == b.max_overlap)
+        << k;
+  }
+  const Summary a = straight_measurement.summary(), b = resumed_measurement.summary();
+  for (std::size_t k = 0; k < kObservableCount; ++k)
+    EXPECT_EQ(a.observables[k].mean, b.observables[k].mean) << name(static_cast<Observable>(k));
+
+  old_bytes[9] = 9;  // a format this build does not know is refused by its number
+  try {
+    restore_checkpoint(old_bytes, resumed, resumed_measurement, &records);
+    FAIL() << "format 2313 was accepted";
+  } catch (const CheckpointError& e) {
+    EXPECT_NE(std::string(e.what()).find("is not supported (this build reads formats 1 to 3)"),
+              std::string::npos)
+        << e.what();
   }
 }
 

@@ -5,55 +5,66 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 
+#include "engine_test_support.hpp"
 #include "spinshear/engine/measurement.hpp"
 
 namespace spinshear::engine {
 namespace {
 
 // Peculiar kinetic energy (translational about the affine profile, and rotational) plus the
-// elastic energy of the overlaps.
+// elastic energy of the contacts (normal and tangential springs).
 double peculiar_energy(const Simulation& sim) {
   const Particles& p = sim.particles();
   const double half_length = 0.5 * sim.box().length(), gamma_dot = sim.box().gamma_dot();
   double energy = sim.potential_energy();
   for (std::size_t i = 0; i < p.size(); ++i) {
     const double cx = p.vx[i] - gamma_dot * (p.y[i] - half_length);
-    energy +=
-        0.5 * kMass * (cx * cx + p.vy[i] * p.vy[i]) + 0.5 * kInertia * p.omega[i] * p.omega[i];
+    energy += 0.5 * p.mass_of(i) * (cx * cx + p.vy[i] * p.vy[i]) +
+              0.5 * p.inertia_of(i) * p.omega[i] * p.omega[i];
   }
   return energy;
 }
 
 TEST(EnergyBooks, BinaryCollisionLosesExactlyTheFrictionWork) {
-  for (double theta : {0.2, 0.7, 1.2}) {  // sticking and sliding branches at μ = 0.3
-    Scene s;
-    s.box = 20.0;
-    s.nu = 2.0 * M_PI / 400.0;
-    s.mu = 0.3;
-    s.gamma_dot = 0.0;
-    s.dt = 0.005;
-    Simulation sim(s);
-    Particles p = sim.particles();
-    const double speed = 0.01, gap = 0.05;
-    p.x = {10.0, 12.0 + gap};
-    p.y = {10.0, 10.0 - std::tan(theta) * gap};
-    p.vx = {0.0, -speed * std::cos(theta)};
-    p.vy = {0.0, speed * std::sin(theta)};
-    p.omega = {0.0, 0.0};
-    sim.set_particles(p);
-    const double before = peculiar_energy(sim);
-    double exact = 0.0, halfstep = 0.0;
-    for (int k = 0; k < 4000; ++k) {
-      const Sample sample = take_sample(sim, sim.advance_measured());
-      exact += sample[Observable::dissipation] * s.dt * sim.box().area();
-      halfstep += sample[Observable::dissipation_halfstep] * s.dt * sim.box().area();
+  for (const char* tangential : {"coulomb", "spring"})
+    for (double theta : {0.2, 0.7, 1.2}) {  // sticking and sliding branches at μ = 0.3
+      Scene s;
+      s.tangential = tangential;
+      s.box = 20.0;
+      s.nu = 2.0 * M_PI / 400.0;
+      s.mu = 0.3;
+      s.gamma_dot = 0.0;
+      s.dt = 0.005;
+      Simulation sim(s);
+      Particles p = sim.particles();
+      const double speed = 0.01, gap = 0.05;
+      p.x = {10.0, 12.0 + gap};
+      p.y = {10.0, 10.0 - std::tan(theta) * gap};
+      p.vx = {0.0, -speed * std::cos(theta)};
+      p.vy = {0.0, speed * std::sin(theta)};
+      p.omega = {0.0, 0.0};
+      sim.set_particles(p);
+      const double before = peculiar_energy(sim);
+      double exact = 0.0, halfstep = 0.0;
+      for (int k = 0; k < 4000; ++k) {
+        const Sample sample = take_sample(sim, sim.advance_measured());
+        exact += sample[Observable::dissipation] * s.dt * sim.box().area();
+        halfstep += sample[Observable::dissipation_halfstep] * s.dt * sim.box().area();
+      }
+      const double lost = before - peculiar_energy(sim);
+      ASSERT_GT(lost, 1e-8);
+      // The energy lost is the work friction did, to the integrator's error of the normal spring
+      // (a sticking spring gives most of the energy back: compared with the collision's energy).
+      if (s.tangential == std::string("coulomb")) {
+        EXPECT_NEAR(exact / lost, 1.0, 1e-4) << "theta " << theta;
+      }
+      EXPECT_NEAR(exact, lost, 1e-5 * before) << tangential << " theta " << theta;
+      if (s.tangential == std::string("coulomb")) {
+        EXPECT_GT(std::abs(halfstep / lost - 1.0), 1e-3) << "theta " << theta;  // the bias it had
+      }
     }
-    const double lost = before - peculiar_energy(sim);
-    ASSERT_GT(lost, 1e-8);
-    EXPECT_NEAR(exact / lost, 1.0, 1e-4) << "theta " << theta;
-    EXPECT_GT(std::abs(halfstep / lost - 1.0), 1e-3) << "theta " << theta;  // the bias it had
-  }
 }
 
 struct WindowBooks {
@@ -61,8 +72,13 @@ struct WindowBooks {
 };
 
 // A sheared window measured at every step; not a steady state, so the energy change counts.
-WindowBooks sheared_window(FrictionRule rule, double restitution, double dt) {
+WindowBooks sheared_window(FrictionRule rule, double restitution, double dt,
+                           const char* normal = "hooke", const char* tangential = "coulomb",
+                           const char* sizes = "monodisperse") {
   Scene s;
+  s.normal = normal;
+  s.tangential = tangential;
+  s.sizes = size_distribution_from_string(sizes);
   s.nu = 0.7;
   s.box = 20.0;
   s.mu = 2.0;
@@ -108,6 +124,83 @@ TEST(EnergyBooks, ShearedWindowBalancesToTheIntegratorError) {
     // The sign law chatters at ξ_t ≈ 0: the half-step estimate counts that twice and more.
     if (rule == FrictionRule::sign) {
       EXPECT_GT(b.halfstep, 1.3 * b.dissipation);
+    }
+  }
+}
+
+// With the tangential spring D is the work friction takes less what the springs store, so
+// Φ − D − D_n is the change of the energy that includes the springs'; also for Hertz and two
+// sizes.
+TEST(EnergyBooks, ShearedWindowWithSpringsBalancesToTheIntegratorError) {
+  for (const char* normal : {"hooke", "hertz"}) {
+    const WindowBooks b = sheared_window(FrictionRule::capped, 0.8, 0.01, normal, "spring",
+                                         "bidisperse,ratio=1.4,fraction=0.5");
+    const double residual = b.phi - b.dissipation - b.dissipation_normal - b.energy_rate;
+    EXPECT_LT(std::abs(residual), 0.03 * b.phi)
+        << normal << ": Phi " << b.phi << " D " << b.dissipation << " D_n " << b.dissipation_normal
+        << " dE/dt " << b.energy_rate;
+    EXPECT_GT(b.dissipation, 0.1 * b.phi);
+  }
+}
+
+// Each collision's own books (physics.md §12): the work of its friction and dashpot over its
+// steps. From a start with no disk touching another (the placement), they add up to the
+// engine's D and D_n over every step of the window (to rounding), for the memoryless law and
+// for the spring; the collisions still open at the end are handed over with their books so
+// far, and the energy their springs hold then is the part of their work that D has not yet
+// counted as dissipated.
+TEST(EnergyBooks, EachCollisionsBooksAddUpToTheEnginesOverTheWindow) {
+  for (const auto& [tangential, restitution] :
+       {std::pair{"coulomb", 0.8}, std::pair{"spring", 0.8}, std::pair{"spring", 1.0}}) {
+    Scene s;
+    s.nu = 0.3;
+    s.box = 30.0;
+    s.mu = 0.5;
+    s.restitution = restitution;
+    s.tangential = tangential;
+    s.gamma_dot = 0.05;
+    s.sizes = size_distribution_from_string("bidisperse,ratio=1.4,fraction=0.5");
+    s.seed = 61;
+    Simulation sim(s);
+    ASSERT_EQ(sim.last_contact_sums().contacts, 0u);  // placed without overlaps
+    test_support::Recorder recorder;
+    sim.start_tracking(&recorder);
+    double friction = 0.0, normal = 0.0;
+    const double scale = sim.box().area() * s.dt;
+    for (int k = 0; k < 8000; ++k) {
+      const Sample sample = take_sample(sim, sim.advance_measured());
+      friction += sample[Observable::dissipation] * scale;
+      normal += sample[Observable::dissipation_normal] * scale;
+    }
+    sim.stop_tracking();
+    double record_friction = 0.0, record_normal = 0.0, ended_springs = 0.0, open_springs = 0.0;
+    std::size_t open = 0;
+    for (const CollisionRecord& r : recorder.records) {
+      record_friction += r.friction_work;
+      record_normal += r.normal_work;
+      (r.complete ? ended_springs : open_springs) += r.spring_energy;
+      open += !r.complete;
+    }
+    ASSERT_GT(recorder.records.size(), 50u);
+    EXPECT_GT(open, 0u);
+    EXPECT_GT(friction, 0.0);
+    EXPECT_NEAR((record_friction - open_springs) / friction, 1.0, 1e-10)
+        << tangential << " e " << restitution;
+    if (restitution < 1.0) {
+      EXPECT_NEAR(record_normal / normal, 1.0, 1e-10) << tangential << " e " << restitution;
+    } else {
+      EXPECT_EQ(record_normal, 0.0);
+      EXPECT_EQ(normal, 0.0);
+    }
+    // An elastic contact ends with its spring still stretched (a damped one with the load, and
+    // so the spring, gone to zero): that energy is lost with the contact, and counted in D.
+    if (s.tangential == std::string("spring")) {
+      EXPECT_GT(open_springs, 0.0);
+      if (restitution == 1.0) {
+        EXPECT_GT(ended_springs, 1e-6 * record_friction);
+      }
+    } else {
+      EXPECT_EQ(ended_springs + open_springs, 0.0);
     }
   }
 }

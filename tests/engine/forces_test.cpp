@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <set>
+#include <string>
 
 #include "brute_force.hpp"
 #include "spinshear/engine/simulation.hpp"
@@ -28,19 +29,30 @@ void expect_forces_match_brute_force(Simulation& sim, const char* where) {
 }
 
 struct ForceCase {
+  const char* name;
   double mu;
   FrictionRule rule;
+  const char* normal = "hooke";
+  const char* tangential = "coulomb";
+  double restitution = 1.0;
+  const char* sizes = "monodisperse";
 };
 
 class ForcesAgainstBruteForce : public ::testing::TestWithParam<ForceCase> {};
 
-// Random sheared states at many steps, including either side of the offset wrapping to 0.
+// Random sheared states at many steps, including either side of the offset wrapping to 0:
+// every law (the dashpots included), the spring with the memory its contacts have gathered,
+// disks of one size and of several.
 TEST_P(ForcesAgainstBruteForce, AtRandomStatesAndAcrossTheOffsetWrap) {
   Scene s;
   s.nu = 0.75;
   s.box = 12.0;
   s.mu = GetParam().mu;
   s.friction = GetParam().rule;
+  s.normal = GetParam().normal;
+  s.tangential = GetParam().tangential;
+  s.restitution = GetParam().restitution;
+  s.sizes = size_distribution_from_string(GetParam().sizes);
   s.gamma_dot = 0.05;  // fast shear: the offset wraps every 2000 steps at Δt = 0.01
   s.tau = 1e-4;
   s.seed = 5;
@@ -56,12 +68,30 @@ TEST_P(ForcesAgainstBruteForce, AtRandomStatesAndAcrossTheOffsetWrap) {
     sim.advance(337);
     expect_forces_match_brute_force(sim, "random step");
   }
+  if (s.tangential == std::string("spring") && s.mu > 0) {
+    EXPECT_GT(sim.contact_history().touching().size(), 0u) << "the springs hold memory";
+  }
 }
 
-INSTANTIATE_TEST_SUITE_P(FrictionLaws, ForcesAgainstBruteForce,
-                         ::testing::Values(ForceCase{0.0, FrictionRule::capped},
-                                           ForceCase{0.5, FrictionRule::capped},
-                                           ForceCase{0.5, FrictionRule::sign}));
+INSTANTIATE_TEST_SUITE_P(
+    ContactLaws, ForcesAgainstBruteForce,
+    ::testing::Values(
+        ForceCase{"frictionless", 0.0, FrictionRule::capped},
+        ForceCase{"capped", 0.5, FrictionRule::capped}, ForceCase{"sign", 0.5, FrictionRule::sign},
+        ForceCase{"capped_dashpot", 0.5, FrictionRule::capped, "hooke", "coulomb", 0.7},
+        ForceCase{"hertz", 0.0, FrictionRule::capped, "hertz"},
+        ForceCase{"hertz_capped_damped", 0.5, FrictionRule::capped, "hertz", "coulomb", 0.6},
+        ForceCase{"spring", 0.5, FrictionRule::capped, "hooke", "spring"},
+        ForceCase{"hertz_spring_damped", 0.5, FrictionRule::capped, "hertz", "spring", 0.8},
+        ForceCase{"bidisperse_capped_dashpot", 0.5, FrictionRule::capped, "hooke", "coulomb", 0.7,
+                  "bidisperse,ratio=1.4,fraction=0.5"},
+        ForceCase{"bidisperse_hertz_spring", 0.5, FrictionRule::capped, "hertz", "spring", 0.8,
+                  "bidisperse,ratio=1.4,fraction=0.5"},
+        ForceCase{"uniform_sign", 0.5, FrictionRule::sign, "hooke", "coulomb", 1.0,
+                  "uniform,min=0.7,max=1.3"},
+        ForceCase{"lognormal_spring_dashpot", 0.3, FrictionRule::capped, "hooke", "spring", 0.5,
+                  "lognormal,sigma=0.25"}),
+    [](const ::testing::TestParamInfo<ForceCase>& param) { return std::string(param.param.name); });
 
 // The Verlet list must hold every touching pair at every step while the images slide.
 TEST(NeighbourList, HoldsEveryContactUnderLeesEdwardsDrift) {
@@ -79,7 +109,7 @@ TEST(NeighbourList, HoldsEveryContactUnderLeesEdwardsDrift) {
     const auto& id = sim.storage_ids();  // the list is over storage indices (cell order)
     std::set<std::pair<std::uint32_t, std::uint32_t>> listed;
     for (std::size_t k = 0; k < list.pair_count(); ++k)
-      listed.emplace(std::minmax(id[list.first[k]], id[list.second[k]]));
+      listed.emplace(std::minmax(id[list.first()[k]], id[list.second()[k]]));
     for (const auto& pair : testing::brute_pairs(sim, list.guard_radius())) {
       ASSERT_TRUE(listed.count(pair))
           << "pair " << pair.first << "," << pair.second << " missing at step " << sim.step_count();

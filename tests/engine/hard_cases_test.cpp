@@ -132,7 +132,7 @@ TEST(Instability, IsDetectedAndExplained) {
     EXPECT_NE(message.find("unstable"), std::string::npos) << message;
     EXPECT_NE(message.find("smaller dt"), std::string::npos) << message;
   }
-  EXPECT_EQ(measurement.samples_, 0u) << "no sample of an unstable state is kept";
+  EXPECT_EQ(measurement.samples(), 0u) << "no sample of an unstable state is kept";
 }
 
 // A pair in contact across the sheared boundary while the offset wraps from L to 0.

@@ -1,5 +1,11 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
+#include <string>
+#include <utility>
+#include <vector>
+
 #include "brute_force.hpp"
 #include "spinshear/engine/simulation.hpp"
 
@@ -56,6 +62,122 @@ TEST(InitialVelocities, LinearProfileZeroPeculiarMomentumAndSlavedSpin) {
   }
   EXPECT_NEAR(cx / static_cast<double>(sim.size()), 0.0, 1e-15);
   EXPECT_NEAR(cy / static_cast<double>(sim.size()), 0.0, 1e-15);
+}
+
+}  // namespace
+}  // namespace spinshear::engine
+
+namespace spinshear::engine {
+namespace {
+
+struct SizedCase {
+  const char* sizes;
+  double nu;
+  double box = 50.0;
+};
+class SizedPlacement : public ::testing::TestWithParam<SizedCase> {};
+
+// Disks of several sizes are placed without overlap (r_i + r_j apart) up to ν = 0.85, with
+// the radii of their distribution and the realised ν = Σ π r_i² / L².
+TEST_P(SizedPlacement, NoOverlapAtStepZeroUpToNu085) {
+  Scene s;
+  s.nu = GetParam().nu;
+  s.sizes = size_distribution_from_string(GetParam().sizes);
+  s.box = GetParam().box;
+  s.seed = 12;
+  Simulation sim(s);
+  const Particles& p = sim.particles();
+  ASSERT_EQ(p.radius.size(), sim.size());
+  double area = 0.0;
+  for (std::size_t i = 0; i < sim.size(); ++i) {
+    area += M_PI * p.radius[i] * p.radius[i];
+    EXPECT_GE(p.x[i], 0.0);
+    EXPECT_LT(p.x[i], s.box);
+    EXPECT_GE(p.y[i], 0.0);
+    EXPECT_LT(p.y[i], s.box);
+  }
+  EXPECT_NEAR(area / (s.box * s.box), s.realised_nu(), 1e-12);
+  EXPECT_NEAR(s.realised_nu(), s.nu, 0.01);
+  std::size_t overlapping = 0;
+  for (std::uint32_t i = 0; i < p.size(); ++i)
+    for (std::uint32_t j = i + 1; j < p.size(); ++j) {
+      const Separation d = sim.box().minimum_image(p.x[j] - p.x[i], p.y[j] - p.y[i], 0.0);
+      overlapping += std::hypot(d.dx, d.dy) < p.radius[i] + p.radius[j];
+    }
+  EXPECT_EQ(overlapping, 0u) << GetParam().sizes << " at nu " << s.nu;
+  EXPECT_GE(sim.placement().min_distance, 2.0);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Distributions, SizedPlacement,
+    ::testing::Values(SizedCase{"bidisperse,ratio=1.4,fraction=0.5", 0.3},
+                      SizedCase{"bidisperse,ratio=1.4,fraction=0.5", 0.8},
+                      SizedCase{"bidisperse,ratio=1.4,fraction=0.5", 0.85, 60.0},
+                      SizedCase{"bidisperse,ratio=2,fraction=0.8", 0.83, 100.0},
+                      SizedCase{"uniform,min=0.8,max=1.2", 0.85, 100.0},
+                      SizedCase{"lognormal,sigma=0.2", 0.82}));
+
+// Below jamming the compression gives a mixed, disordered packing; above it the disks are
+// laid in rows sorted by size (demixed), which the warm-up mixes.
+TEST(SizedPlacement, IsMixedBelowJamming) {
+  Scene s;
+  s.nu = 0.8;
+  s.box = 60.0;
+  s.sizes = size_distribution_from_string("bidisperse,ratio=1.4,fraction=0.5");
+  Simulation sim(s);
+  EXPECT_GT(sim.placement().inflation_iterations, 0u);  // compressed, not laid in rows
+  // The small disks are spread over the box, not gathered in a band of it.
+  std::vector<std::size_t> small_in_band(6, 0);
+  for (std::size_t i = 0; i < sim.size(); ++i)
+    if (sim.particles().radius[i] == 1.0)
+      ++small_in_band[static_cast<std::size_t>(sim.particles().y[i] / 10.0)];
+  for (std::size_t count : small_in_band) EXPECT_GT(count, sim.size() / 20);
+}
+
+TEST(SizeDistribution, RadiiFollowTheDistributionWhateverTheSeed) {
+  const SizeDistribution bidisperse =
+      size_distribution_from_string("bidisperse,ratio=1.4,fraction=0.25");
+  const std::vector<double> a = disk_radii(bidisperse, 1000, 1),
+                            b = disk_radii(bidisperse, 1000, 2);
+  EXPECT_NE(a, b);  // another order of the ids
+  EXPECT_EQ(std::count(a.begin(), a.end(), 1.0), 250);
+  EXPECT_EQ(std::count(b.begin(), b.end(), 1.0), 250);
+  EXPECT_EQ(std::count(a.begin(), a.end(), 1.4), 750);
+  const SizeDistribution lognormal = size_distribution_from_string("lognormal,sigma=0.2");
+  const std::vector<double> r = disk_radii(lognormal, 20000, 3);
+  double mean = 0.0, log_mean = 0.0, log_square = 0.0;
+  for (double x : r) {
+    mean += x / 20000.0;
+    log_mean += std::log(x) / 20000.0;
+    log_square += std::log(x) * std::log(x) / 20000.0;
+  }
+  EXPECT_NEAR(mean, 1.0, 1e-4);  // the mean radius is a
+  EXPECT_NEAR(std::sqrt(log_square - log_mean * log_mean), 0.2, 1e-3);
+  EXPECT_TRUE(disk_radii(SizeDistribution{}, 10, 1).empty());  // the seed's disks: no radii
+}
+
+TEST(SizeDistribution, TextReadsBackAndBadValuesNameTheirKey) {
+  for (const char* text : {"monodisperse", "bidisperse,ratio=1.4,fraction=0.5",
+                           "uniform,min=0.8,max=1.2", "lognormal,sigma=0.25"})
+    EXPECT_EQ(to_string(size_distribution_from_string(text)), text);
+  EXPECT_EQ(to_string(size_distribution_from_string("bidisperse")),
+            "bidisperse,ratio=1.4,fraction=0.5");
+  for (const auto& [text, message] : std::vector<std::pair<const char*, const char*>>{
+           {"trimodal", "kind must be 'monodisperse', 'bidisperse', 'uniform' or 'lognormal'"},
+           {"bidisperse,ratio=5", "ratio must be in [1, 4], got 5"},
+           {"bidisperse,fraction=1", "fraction must be in (0, 1), got 1"},
+           {"bidisperse,sigma=0.2", "has no key 'sigma' (its keys: ratio and fraction)"},
+           {"uniform,min=1.2,max=0.8", "min must be < max"},
+           {"lognormal,sigma=x", "sigma = 'x' is not a number"},
+           {"bidisperse,ratio", "'ratio' is not key=value"}}) {
+    try {
+      size_distribution_from_string(text);
+      FAIL() << text << " was accepted";
+    } catch (const SceneError& e) {
+      EXPECT_EQ(e.key(), "size_distribution");
+      EXPECT_NE(std::string(e.what()).find(message), std::string::npos) << e.what();
+    }
+  }
 }
 
 }  // namespace

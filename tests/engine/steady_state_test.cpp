@@ -75,5 +75,42 @@ TEST(SteadyState, BalancesWithReversedTorque) {
   expect_balances(steady_state(-5.0, 23), -5.0);
 }
 
+// Disks of two sizes, Hertz with its dashpot and the tangential spring, under torque: the
+// energy balance Φ = D + D_n (the springs' energy, stored and given back, does not count in a
+// steady state) and the spin balance σ_− = −(τ̃/2A) Σ I_i hold within their error bars.
+TEST(SteadyState, BalancesWithSpringsHertzAndTwoSizes) {
+  Scene s;
+  s.nu = 0.6;
+  s.box = 24.0;
+  s.mu = 0.5;
+  s.restitution = 0.8;
+  s.normal = "hertz";
+  s.tangential = "spring";
+  s.sizes = size_distribution_from_string("bidisperse,ratio=1.4,fraction=0.5");
+  s.gamma_dot = 2e-3;
+  s.tau = 5.0 * s.gamma_dot * s.gamma_dot;
+  s.seed = 25;
+  Simulation sim(s);
+  Measurement measurement(sim);
+  RunProtocol protocol;
+  protocol.warmup_steps = steps_for(2.0, -1, s, "warmup");
+  protocol.measure_steps = steps_for(8.0, -1, s, "measure");
+  protocol.sample_interval = 20;
+  ASSERT_TRUE(run_protocol(sim, measurement, protocol));
+  const Summary m = measurement.summary();
+  using O = Observable;
+  const auto& energy = m[O::energy_balance_residual];
+  const double phi = m[O::Phi].mean;
+  EXPECT_LT(std::abs(energy.mean), 3.0 * energy.standard_error + 1e-3 * phi);
+  EXPECT_LT(std::abs(phi - m[O::dissipation].mean - m[O::dissipation_normal].mean), 0.05 * phi);
+  EXPECT_GT(m[O::dissipation_normal].mean, 0.0);
+  const auto& spin = m[O::spin_balance_residual];
+  EXPECT_LT(std::abs(spin.mean), 3.0 * spin.standard_error + 1e-9);
+  double inertia = 0.0;
+  for (std::size_t i = 0; i < sim.size(); ++i) inertia += sim.particles().inertia_of(i);
+  const double expected = -0.5 * inertia / sim.box().area() * s.tau;
+  EXPECT_NEAR(m[O::sigma_minus].mean, expected, 0.1 * std::abs(expected));
+}
+
 }  // namespace
 }  // namespace spinshear::engine

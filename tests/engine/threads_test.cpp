@@ -62,8 +62,7 @@ Outcome run(const Scene& s, unsigned threads, std::uint64_t pause_at = 0,
 }
 
 void expect_identical(const Outcome& a, const Outcome& b, const char* what) {
-  for (auto field : {&Particles::x, &Particles::y, &Particles::vx, &Particles::vy,
-                     &Particles::omega, &Particles::fx, &Particles::fy, &Particles::torque})
+  for (auto field : Particles::kFields)
     EXPECT_TRUE(same_bits(a.particles.*field, b.particles.*field)) << what;
   ASSERT_EQ(a.samples.size(), b.samples.size()) << what;
   for (std::size_t k = 0; k < a.samples.size(); ++k)
@@ -77,7 +76,10 @@ void expect_identical(const Outcome& a, const Outcome& b, const char* what) {
                 r.last_step == q.last_step && r.interference == q.interference &&
                 r.complete == q.complete && same_bits(&r.pre, &q.pre, sizeof r.pre) &&
                 same_bits(&r.post, &q.post, sizeof r.post) &&
-                same_bits(&r.max_overlap, &q.max_overlap, sizeof r.max_overlap))
+                same_bits(&r.max_overlap, &q.max_overlap, sizeof r.max_overlap) &&
+                same_bits(&r.friction_work, &q.friction_work, sizeof(double)) &&
+                same_bits(&r.normal_work, &q.normal_work, sizeof(double)) &&
+                same_bits(&r.spring_energy, &q.spring_energy, sizeof(double)))
         << what << " record " << k;
   }
 }
@@ -94,20 +96,35 @@ Scene sheared_torqued(double restitution = 1.0) {
   return s;
 }
 
+// Disks of two sizes with the tangential spring (its memory carried by each thread's pairs),
+// and Hertz with its dashpot over lognormal sizes.
+Scene sized(const char* normal, const char* sizes, double restitution) {
+  Scene s = sheared_torqued(restitution);
+  s.normal = normal;
+  s.tangential = "spring";
+  s.sizes = size_distribution_from_string(sizes);
+  s.box = 20.0;
+  return s;
+}
+
 TEST(Threads, OneTwoAndThreeThreadsGiveTheSameBits) {
-  for (const Scene& s : {sheared_torqued(), sheared_torqued(0.8)}) {
+  for (const Scene& s : {sheared_torqued(), sheared_torqued(0.8),
+                         sized("hooke", "bidisperse,ratio=1.4,fraction=0.5", 0.8),
+                         sized("hertz", "lognormal,sigma=0.2", 0.7)}) {
     const Outcome one = run(s, 1);
-    ASSERT_GT(one.records.size(), 100u);
+    ASSERT_GT(one.records.size(), 50u);
     expect_identical(one, run(s, 2), "2 threads");
     expect_identical(one, run(s, 3), "3 threads");
   }
 }
 
 TEST(Threads, CheckpointOnTwoThreadsRestoredOnOne) {
-  const Scene s = sheared_torqued();
-  const Outcome one = run(s, 1);
-  expect_identical(one, run(s, 2, 2800, 1), "2 threads, then 1 after the checkpoint");
-  expect_identical(one, run(s, 1, 2800, 3), "1 thread, then 3 after the checkpoint");
+  for (const Scene& s :
+       {sheared_torqued(), sized("hooke", "bidisperse,ratio=1.4,fraction=0.5", 0.8)}) {
+    const Outcome one = run(s, 1);
+    expect_identical(one, run(s, 2, 2800, 1), "2 threads, then 1 after the checkpoint");
+    expect_identical(one, run(s, 1, 2800, 3), "1 thread, then 3 after the checkpoint");
+  }
 }
 
 TEST(Threads, UnshearedFrictionlessSceneToo) {

@@ -14,10 +14,19 @@
 
 #include "spinshear/engine/box.hpp"
 #include "spinshear/engine/collision.hpp"
+#include "spinshear/engine/contact_sums.hpp"
 #include "spinshear/engine/neighbour_list.hpp"
 #include "spinshear/engine/particles.hpp"
 
 namespace spinshear::engine {
+
+/// What the tracker needs of the disks and of the contacts' memory: the radii (nullptr: all
+/// a) and the history (nullptr: none) with its width and the slot of the spring's energy.
+struct TrackedContactData {
+  const double* radius = nullptr;
+  const double* history = nullptr;
+  std::size_t history_width = 0, energy_slot = 0;
+};
 
 class CollisionTracker {
  public:
@@ -26,21 +35,35 @@ class CollisionTracker {
 
   /// Tracking from the next step on; pairs touching now are followed without a record.
   void start(CollisionSink* sink, const NeighbourList& list, const Particles& p,
-             const std::vector<std::uint32_t>& id, const LeesEdwardsBox& box, std::uint64_t step);
+             const std::vector<std::uint32_t>& id, const LeesEdwardsBox& box, std::uint64_t step,
+             const double* radius = nullptr);
   /// Hands the collisions still going to the sink with complete = false and ends tracking.
-  void stop(std::uint64_t step);
+  void stop(std::uint64_t step, const double* history = nullptr, std::size_t history_width = 0,
+            std::size_t energy_slot = 0);
 
-  /// The force loop's scratch: room for every listed pair.
-  void begin_step(std::size_t pair_count) {
+  /// The force loop's scratch: room for every listed pair (and their dissipative forces when
+  /// `books`: the law does work).
+  void begin_step(std::size_t pair_count, bool books) {
     touching_pairs_.resize(pair_count);
     touching_overlaps_.resize(pair_count);
+    if (books) touching_contacts_.resize(pair_count);
   }
   std::uint32_t* touching_pairs() { return touching_pairs_.data(); }
   double* touching_overlaps() { return touching_overlaps_.data(); }
+  DissipatingContact* touching_contacts() { return touching_contacts_.data(); }
+  using ContactData = TrackedContactData;
   /// Opens and closes the collisions of this step from the `count` touching pairs noted.
   void end_step(std::size_t count, const NeighbourList& list, const Particles& p,
-                const std::vector<std::uint32_t>& id, const LeesEdwardsBox& box,
-                std::uint64_t step);
+                const std::vector<std::uint32_t>& id, const LeesEdwardsBox& box, std::uint64_t step,
+                const ContactData& data = {});
+  /// The touching pairs of the last end_step: the collision of the k-th takes the work its
+  /// contact's friction and dashpot did in this step (after the step's last kick).
+  std::size_t touching_count() const { return touching_count_; }
+  void add_work(std::size_t k, double friction_work, double normal_work) {
+    OpenCollision& c = slots_[static_cast<std::size_t>(pair_slot_[touching_pairs_[k]])];
+    c.friction_work += friction_work;
+    c.normal_work += normal_work;
+  }
 
   /// Around a rebuild of the pair list: the open collisions by particle pair, then carried
   /// over to the new pair indices (keys: the particle ids, lower first).
@@ -65,9 +88,9 @@ class CollisionTracker {
   std::size_t find_events(std::size_t touching_count, std::uint64_t step);
   void handle_events(std::size_t count, const NeighbourList& list, const Particles& p,
                      const std::vector<std::uint32_t>& id, const LeesEdwardsBox& box,
-                     std::uint64_t step);
+                     std::uint64_t step, const ContactData& data);
   void close_collision(std::int32_t slot, const ContactKinematics& post, bool complete,
-                       std::uint64_t step);
+                       std::uint64_t step, double spring_energy);
   void add_contact(std::uint32_t i, std::uint32_t j, std::int32_t slot);
   void remove_contact(std::uint32_t i, std::uint32_t j);
   void mark_changed(std::uint32_t particle);
@@ -88,9 +111,11 @@ class CollisionTracker {
   std::vector<std::int32_t> contact_slot_;      ///< the open collision of each contact
   std::vector<std::uint8_t> contacts_changed_;  ///< contacts opened or closed this step
   std::vector<std::uint32_t> changed_particles_;
-  std::vector<std::uint32_t> events_;          ///< pairs whose collision begins or ends
-  std::vector<std::uint32_t> touching_pairs_;  ///< pairs in contact at this step's forces
-  std::vector<double> touching_overlaps_;      ///< and their overlaps l
+  std::vector<std::uint32_t> events_;                  ///< pairs whose collision begins or ends
+  std::vector<std::uint32_t> touching_pairs_;          ///< pairs in contact at this step's forces
+  std::vector<double> touching_overlaps_;              ///< and their overlaps l
+  std::vector<DissipatingContact> touching_contacts_;  ///< and their dissipative forces
+  std::size_t touching_count_ = 0;
 };
 
 }  // namespace spinshear::engine

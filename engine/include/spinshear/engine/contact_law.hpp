@@ -1,18 +1,36 @@
 #pragma once
-// The contact law of physics.md §2 as an evaluator, in the manner of HOOMD-blue's pair
-// evaluators: a normal law and a tangential law, each with a parameter struct built from the
-// scene, static capability flags that tell the force loop what to compute, and one evaluate.
+// The contact law of physics.md §2 and §12 as an evaluator, in the manner of HOOMD-blue's pair
+// evaluators and LAMMPS's granular sub-models: a normal law and a tangential law, each in its
+// own header (engine/laws/), each with a parameter struct built from the scene, its declared
+// parameters, static capability flags that tell the force loop what to compute, the size of
+// its per-contact history, its potential energy and its share of the dissipation books.
 // A law that is off is an empty type: the loop never reads velocities or spins for it.
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 
+#include "spinshear/engine/parameter_spec.hpp"
+#include "spinshear/engine/particles.hpp"
 #include "spinshear/engine/scene.hpp"
 
 namespace spinshear::engine {
 
 inline constexpr double kContactDistance = 2.0 * kRadius;
-/// m* = m / (2 (1 + 1/K)): tangential effective mass of a pair (physics.md §2).
+/// The seed's pair m* = m / (2 (1 + 1/K)): tangential effective mass (physics.md §2).
 inline constexpr double kTangentialMass = kMass / (2.0 * (1.0 + 1.0 / kInertiaFactor));
+
+/// Parameters several laws share, declared once.
+namespace law_parameters {
+inline constexpr ParameterSpec restitution{
+    "restitution",
+    "",
+    1.0,
+    Bound{0.0, true},
+    Bound{1.0, false},
+    "normal restitution coefficient e of the normal law's dashpot (1: none)"};
+inline constexpr ParameterSpec mu{
+    "mu", "", 0.3, Bound{0.0, false}, std::nullopt, "friction coefficient μ"};
+}  // namespace law_parameters
 
 /// What the loop knows of a touching pair: unit normal k (i to j), overlap l and, when a law
 /// needs them, the normal and tangential slip ξ_n, ξ_t at the half-step velocities.
@@ -21,98 +39,41 @@ struct ContactGeometry {
   double xi_n = 0.0, xi_t = 0.0;
 };
 
-/// Hooke's normal spring κ l without damping (e = 1).
-struct HookeNormal {
-  struct Params {
-    double stiffness = kStiffness;
-  };
-  static Params params(const Scene&) { return {}; }
-  static constexpr bool needs_velocity = false;
-  static constexpr bool dissipative = false;
-  static double force(const Params& p, const ContactGeometry& c) { return p.stiffness * c.overlap; }
-  /// The normal load that bounds the friction force: the whole normal force.
-  static double friction_load(double normal_force) { return normal_force; }
-  static double damping_force(const Params&, const ContactGeometry&) { return 0.0; }
-  static double potential(const Params& p, double overlap) {
-    return 0.5 * p.stiffness * overlap * overlap;
+/// The two disks of a pair as a law sees them (physics.md §12): radii, their sum (the contact
+/// distance), the effective mass m_ij = m_i m_j / (m_i + m_j) and radius R_ij = r_i r_j /
+/// (r_i + r_j). For the seed's equal disks all of them are compile-time constants.
+struct SeedPair {
+  static constexpr bool sized = false;
+  static constexpr double radius_i = kRadius, radius_j = kRadius;
+  static constexpr double contact = kContactDistance;
+  static constexpr double mass = 0.5 * kMass;
+  static constexpr double radius = 0.5 * kRadius;
+};
+struct SizedPair {
+  static constexpr bool sized = true;
+  double radius_i, radius_j, contact, mass, radius;
+  static SizedPair of(double ri, double rj) {
+    const double mi = disk_mass(ri), mj = disk_mass(rj);
+    return {ri, rj, ri + rj, mi * mj / (mi + mj), ri * rj / (ri + rj)};
   }
 };
 
-/// Damping γ_n of a linear dashpot that gives the Hooke spring of a pair of reduced mass
-/// m/2 the restitution e: ζ = −ln e / √(π² + ln² e), γ_n = 2 ζ √(κ m/2) (docs/engine.md).
-inline double normal_damping(double restitution) {
-  const double log_e = std::log(restitution);
-  const double zeta = -log_e / std::sqrt(M_PI * M_PI + log_e * log_e);
-  return 2.0 * zeta * std::sqrt(kStiffness * 0.5 * kMass);
-}
-
-/// Hooke spring and linear viscous dashpot, F_n = κ l + γ_n ξ_n (ξ_n > 0 approaching). The
-/// force is not clipped at zero: the analytic e holds for the full linear law until l = 0, and
-/// near the end of a contact it pulls slightly. Friction is bounded by max(F_n, 0).
-struct DampedHookeNormal {
-  struct Params {
-    double stiffness = kStiffness;
-    double damping = 0.0;  ///< γ_n
-  };
-  static Params params(const Scene& s) { return {kStiffness, normal_damping(s.restitution)}; }
-  static constexpr bool needs_velocity = true;
-  static constexpr bool dissipative = true;
-  static double force(const Params& p, const ContactGeometry& c) {
-    return p.stiffness * c.overlap + p.damping * c.xi_n;
-  }
-  static double friction_load(double normal_force) { return std::max(normal_force, 0.0); }
-  /// The dashpot's part of the normal force, along k on j.
-  static double damping_force(const Params& p, const ContactGeometry& c) {
-    return p.damping * c.xi_n;
-  }
-  static double potential(const Params& p, double overlap) {
-    return 0.5 * p.stiffness * overlap * overlap;
-  }
-};
-
-/// No tangential force: μ = 0. Empty, so it costs nothing.
-struct NoFriction {
-  struct Params {};
-  static Params params(const Scene&, double) { return {}; }
-  static constexpr bool active = false;
-  static double force(const Params&, double, double) { return 0.0; }
-};
-
-/// Kinetic Coulomb friction f = sign(ξ_t) μ κ l, capped so that one step's impulse cannot
-/// reverse ξ_t: |f| ≤ m* |ξ_t| / Δt (physics.md §2, the default).
-struct CappedCoulomb {
-  struct Params {
-    double mu = 0.0;
-    double cap_rate = 0.0;  ///< m* / Δt
-  };
-  static Params params(const Scene& s, double dt) { return {s.mu, kTangentialMass / dt}; }
-  static constexpr bool active = true;
-  static double force(const Params& p, double normal_force, double xi_t) {
-    const double limit = p.mu * normal_force;
-    return std::copysign(std::min(limit, p.cap_rate * std::abs(xi_t)), xi_t);
-  }
-};
-
-/// The raw sign law f = sign(ξ_t) μ κ l, selectable to show its cost and error.
-struct SignCoulomb {
-  struct Params {
-    double mu = 0.0;
-  };
-  static Params params(const Scene& s, double) { return {s.mu}; }
-  static constexpr bool active = true;
-  static double force(const Params& p, double normal_force, double xi_t) {
-    const double limit = p.mu * normal_force;
-    return xi_t > 0.0 ? limit : (xi_t < 0.0 ? -limit : 0.0);
-  }
+/// A normal law's force along k on j: the whole force and the dashpot's part of it.
+struct NormalForce {
+  double total = 0.0;
+  double damping = 0.0;
 };
 
 /// The force of a touching pair: on j, (force_x, force_y); on i the opposite; the contact
-/// torque −a f on both (friction only).
+/// torques −r_i f on i and −r_j f on j (friction only).
 struct ContactForce {
   double normal = 0.0;    ///< normal force magnitude along k
+  double damping = 0.0;   ///< the dashpot's part of `normal`
   double friction = 0.0;  ///< f, along t = (−k_y, k_x)
   double force_x = 0.0, force_y = 0.0;
-  double torque = 0.0;
+  double torque_i = 0.0, torque_j = 0.0;
+  double spring_energy = 0.0;         ///< ½ κ_t s² after this evaluation (spring law)
+  double spring_energy_change = 0.0;  ///< its change since the last evaluation
 };
 
 template <class Normal, class Tangential>
@@ -131,20 +92,44 @@ struct ContactLaw {
   static constexpr bool needs_xi_t = friction;
   static constexpr bool needs_xi_n = Normal::needs_velocity;
   static constexpr bool needs_velocity = needs_xi_t || needs_xi_n;
+  /// Doubles of per-contact memory (LAMMPS's size_history): the tangential spring's.
+  static constexpr std::size_t history_size = Tangential::history_size;
+  static constexpr bool dissipative = friction || Normal::dissipative;
 
-  static ContactForce evaluate(const Params& p, const ContactGeometry& c) {
+  /// The force of one touching pair. `history` points at the pair's memory when the law has
+  /// one; `Update` false evaluates it without changing it (the setup evaluation of a start).
+  template <bool Update, class Pair>
+  static ContactForce evaluate(const Params& p, const ContactGeometry& c, const Pair& pair,
+                               double* history) {
     ContactForce out;
-    out.normal = Normal::force(p.normal, c);
+    const NormalForce n = Normal::force(p.normal, c, pair);
+    out.normal = n.total;
+    out.damping = n.damping;
     out.force_x = out.normal * c.kx;
     out.force_y = out.normal * c.ky;
     if constexpr (friction) {
-      out.friction = Tangential::force(p.tangential, Normal::friction_load(out.normal), c.xi_t);
+      const double load = Normal::friction_load(out.normal);
+      if constexpr (history_size > 0)
+        out.friction = Tangential::template force<Update>(
+            p.tangential, load, c, Normal::stiffness_scale(p.normal, c, pair), history,
+            out.spring_energy, out.spring_energy_change);
+      else
+        out.friction = Tangential::force(p.tangential, load, c, pair);
       const double tx = -c.ky, ty = c.kx;
       out.force_x += out.friction * tx;
       out.force_y += out.friction * ty;
-      out.torque = -kRadius * out.friction;
+      out.torque_i = -pair.radius_i * out.friction;
+      out.torque_j = -pair.radius_j * out.friction;
     }
     return out;
+  }
+
+  /// The elastic energy of a touching pair: the normal spring's and, with a spring law, the
+  /// tangential spring's (physics.md §12).
+  template <class Pair>
+  static double potential(const Params& p, const ContactForce& f, double overlap,
+                          const Pair& pair) {
+    return Normal::potential(p.normal, overlap, pair) + f.spring_energy;
   }
 };
 

@@ -19,11 +19,13 @@ struct PlacementReport {
 
 /// Places N disks without overlap: the widest-spaced hexagon-like lattice that fits the box,
 /// with random vacancies; where it is too tight for radius a, a soft inflation (FIRE) at
-/// 1.003 a opens it; then hard-disk Monte Carlo at radius a melts it.
+/// 1.003 a opens it; then hard-disk Monte Carlo at radius a melts it. Disks of several sizes
+/// (the scene's size distribution) get their radii and are placed by sized_placement.cpp.
 /// Throws SceneError when no placement is found.
 PlacementReport place_disks(const Scene& scene, Particles& particles);
 
-/// c = γ̇ (y − L/2) x̂ + noise with zero mean peculiar momentum, ω = −γ̇/2.
+/// c = γ̇ (y − L/2) x̂ + noise with zero mean peculiar momentum (mass-weighted for disks of
+/// several sizes), ω = −γ̇/2.
 void assign_velocities(const Scene& scene, Particles& particles);
 
 }  // namespace spinshear::engine

@@ -62,11 +62,25 @@ struct Sample {
 /// One sample from the state after a measured step and that step's contact sums.
 Sample take_sample(const Simulation& simulation, const ContactSums& sums);
 
+/// g(r) and its bins are in the pair distance scaled to the pair's size, 2a r / (r_i + r_j)
+/// (physics.md §12), which is r itself for the seed's disks: contact is at 2a for every pair.
 struct MeasurementOptions {
-  double gr_range = 4.0;           ///< g(r) up to this distance [a]
+  double gr_range = 4.0;           ///< g(r) up to this (scaled) distance [a]
   double gr_bin_width = 0.01;      ///< [a]
   double g0_fit_width = 0.1;       ///< w: g0 from a linear fit over [2a, 2a + w]
   double profile_bin_width = 5.0;  ///< [a], bins across y
+};
+
+/// The accumulators of a measurement window: its exact state (checkpoints copy it).
+struct MeasurementState {
+  std::array<OnlineBlocking, kObservableCount> blocking;
+  OnlineBlocking g0_blocking;
+  std::vector<std::uint64_t> gr_counts;
+  std::uint64_t gr_samples = 0, samples = 0;
+  double max_overlap = 0;
+  std::vector<double> profile_vx, profile_omega, profile_count;
+  /// Σ π r² of the disks in each bin (disks of several sizes; empty for the seed's).
+  std::vector<double> profile_area;
 };
 
 struct ProfileBin {
@@ -99,24 +113,30 @@ class Measurement {
   void add_pair_distribution(const Simulation& simulation);
   Summary summary() const;
 
-  const std::vector<std::uint64_t>& gr_counts() const { return gr_counts_; }
+  const std::vector<std::uint64_t>& gr_counts() const { return state_.gr_counts; }
   const MeasurementOptions& options() const { return options_; }
+  std::uint64_t samples() const { return state_.samples; }
+  const OnlineBlocking& blocking(Observable o) const {
+    return state_.blocking[static_cast<std::size_t>(o)];
+  }
+  const OnlineBlocking& g0_blocking() const { return state_.g0_blocking; }
   /// Contact value of one g(r) histogram by an unweighted linear fit over [2a, 2a + w];
   /// linear in the counts, so the mean of per-sample values is the value of the mean g(r).
   static double contact_value(const std::vector<double>& g, double bin_width, double fit_width);
 
-  // Exact state for checkpoints.
-  std::array<OnlineBlocking, kObservableCount> blocking;
-  OnlineBlocking g0_blocking;
-  std::vector<std::uint64_t> gr_counts_;
-  std::uint64_t gr_samples_ = 0, samples_ = 0;
-  double max_overlap_ = 0;
-  std::vector<double> profile_vx_, profile_omega_, profile_count_;
+  /// The exact state (checkpoints).
+  const MeasurementState& state() const { return state_; }
+  /// Restores a state of a measurement with the same options; throws std::invalid_argument
+  /// when its bins do not fit.
+  void restore(MeasurementState state);
 
  private:
   MeasurementOptions options_;
+  MeasurementState state_;
   double length_, gamma_dot_;
   std::size_t particle_count_;
+  bool sized_;
+  double pair_weight_;  ///< Σ_{i<j} ((r_i + r_j)/2a)²: N(N−1)/2 for the seed's disks
   std::vector<double> normalise(const std::vector<std::uint64_t>& counts,
                                 std::uint64_t samples) const;
 };

@@ -16,12 +16,34 @@
 
 namespace spinshear::engine {
 
+/// The peculiar displacements P_i since the last build and the running max of |P_i|²: the
+/// drift writes them (integrator.hpp), the rebuild test reads them.
+struct PeculiarDisplacements {
+  std::vector<double> x, y;
+  double max_sq = 0.0;
+};
+
+/// The exact state of a list (checkpoints): its pairs, displacements and build counters.
+struct NeighbourListState {
+  std::vector<std::uint32_t> first, second;
+  PeculiarDisplacements displacements;
+  std::uint64_t build_step = 0, builds = 0;
+};
+
 class NeighbourList {
  public:
   NeighbourList() = default;
+  /// Every pair closer than guard_radius + skin.
   NeighbourList(double guard_radius, double skin) : guard_radius_(guard_radius), skin_(skin) {}
+  /// A contact list: every pair closer than r_i + r_j + skin, with the radii of the particles
+  /// it is built from (a for all when they have none); the guard radius is 2 r_max.
+  static NeighbourList for_contacts(double max_radius, double skin) {
+    NeighbourList list(2.0 * max_radius, skin);
+    list.per_pair_radius_ = true;
+    return list;
+  }
 
-  /// All pairs (i < j) closer than guard + skin at offset `delta`; resets displacements.
+  /// All pairs (i < j) within the list radius at offset `delta`; resets displacements.
   void build(const Particles& particles, const LeesEdwardsBox& box, double delta,
              std::uint64_t step);
 
@@ -33,36 +55,49 @@ class NeighbourList {
   /// True when a pair closer than the guard radius could be missing.
   bool needs_rebuild(const LeesEdwardsBox& box, std::uint64_t step) const {
     const double elapsed = box.dt() * static_cast<double>(step - build_step_);
-    const double p = std::sqrt(max_peculiar_sq_);
+    const double p = std::sqrt(displacements_.max_sq);
     return 2.0 * p + box.gamma_dot() * elapsed * (guard_radius_ + 4.0 * p) >= skin_;
   }
 
   double guard_radius() const { return guard_radius_; }
   double skin() const { return skin_; }
   double list_radius() const { return guard_radius_ + skin_; }
-  std::size_t pair_count() const { return first.size(); }
+  std::size_t pair_count() const { return first_.size(); }
+  /// The pairs (first < second, in storage indices), sorted by first.
+  const std::vector<std::uint32_t>& first() const { return first_; }
+  const std::vector<std::uint32_t>& second() const { return second_; }
   std::uint64_t build_step() const { return build_step_; }
   std::uint64_t builds() const { return builds_; }
+  PeculiarDisplacements& displacements() { return displacements_; }
+  const PeculiarDisplacements& displacements() const { return displacements_; }
   /// Bytes held by the list's arrays (pairs, displacements, cells).
   std::size_t memory_bytes() const {
-    return (first.capacity() + second.capacity() + cell_start_.capacity() +
+    return (first_.capacity() + second_.capacity() + cell_start_.capacity() +
             cell_particles_.capacity()) *
                sizeof(std::uint32_t) +
-           (peculiar_dx.capacity() + peculiar_dy.capacity()) * sizeof(double);
+           (displacements_.x.capacity() + displacements_.y.capacity()) * sizeof(double);
   }
 
-  std::vector<std::uint32_t> first, second;      ///< the pairs, first < second
-  std::vector<double> peculiar_dx, peculiar_dy;  ///< P_i since the last build
-  double max_peculiar_sq_ = 0.0;                 ///< running max of |P_i|²
-
-  // Exact state for checkpoints.
-  std::uint64_t build_step_ = 0;
-  std::uint64_t builds_ = 0;
+  NeighbourListState state() const {
+    return {first_, second_, displacements_, build_step_, builds_};
+  }
+  void restore(NeighbourListState state) {
+    first_ = std::move(state.first);
+    second_ = std::move(state.second);
+    displacements_ = std::move(state.displacements);
+    build_step_ = state.build_step;
+    builds_ = state.builds;
+  }
 
  private:
   std::size_t cells_per_side(double length) const;
   double guard_radius_ = 2.0;
   double skin_ = 0.3;
+  bool per_pair_radius_ = false;
+  std::vector<std::uint32_t> first_, second_;
+  PeculiarDisplacements displacements_;
+  std::uint64_t build_step_ = 0;
+  std::uint64_t builds_ = 0;
   std::vector<std::uint32_t> cell_start_, cell_particles_;
 };
 

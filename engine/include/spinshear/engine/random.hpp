@@ -58,6 +58,6 @@ class Random {
 };
 
 /// Purposes keep independent streams apart.
-enum RandomPurpose : std::uint64_t { kPlacement = 1, kVelocities = 2, kSpins = 3 };
+enum RandomPurpose : std::uint64_t { kPlacement = 1, kVelocities = 2, kSpins = 3, kSizes = 4 };
 
 }  // namespace spinshear::engine

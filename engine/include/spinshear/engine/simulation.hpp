@@ -1,8 +1,8 @@
 #pragma once
-#include <algorithm>
-// The DEM core: Lees–Edwards box, contact law of physics.md §2, body torque of §4 and
-// velocity Verlet of §5. A scene's effect set selects a specialised step at compile time,
+// The DEM core: Lees–Edwards box, contact laws of physics.md §2 and §12, body torque of §4
+// and velocity Verlet of §5. A scene's effect set selects a specialised step at compile time,
 // so an effect that is off costs no branch and no arithmetic in the hot loop.
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <memory>
@@ -12,6 +12,8 @@
 #include "spinshear/engine/box.hpp"
 #include "spinshear/engine/collision.hpp"
 #include "spinshear/engine/collision_tracker.hpp"
+#include "spinshear/engine/contact_history.hpp"
+#include "spinshear/engine/contact_sums.hpp"
 #include "spinshear/engine/initial_state.hpp"
 #include "spinshear/engine/neighbour_list.hpp"
 #include "spinshear/engine/particles.hpp"
@@ -22,44 +24,16 @@ namespace spinshear::engine {
 namespace forces {
 struct PairScratch;
 }
-
-/// A contact whose friction or dashpot does work, kept on measuring steps: its geometry at the
-/// force evaluation and its dissipative forces (the energy books of physics.md §6).
-struct DissipatingContact {
-  std::uint32_t i, j;
-  double kx, ky, image_dvx;
-  double friction, damping;
-};
+namespace sizes {
+struct KickFactors;
+struct View;
+}  // namespace sizes
 
 /// Thrown when a run becomes unstable (overlap beyond the limit or a non-finite value).
 class InstabilityError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
-
-/// Sums over contacts of one measuring force evaluation (physics.md §6).
-struct ContactSums {
-  /// Σ_pairs F_i^{α→β} (x_j^α − x_j^β), row j, column i; divide by A for σ^(c)_ji.
-  std::array<std::array<double, 2>, 2> stress_sum{};
-  double friction_power_sum = 0;  ///< Σ |f| |ξ_t(n+½)|: the half-step estimate of D
-  double friction_work_sum = 0;   ///< Σ f ξ_t(n+1): the power friction takes in the integrator
-  double normal_work_sum = 0;     ///< Σ γ_n ξ_n(n+½) ξ_n(n+1): the same for the normal dashpot
-  double potential_energy = 0;    ///< Σ κ l² / 2
-  double max_overlap = 0;
-  std::uint64_t contacts = 0;
-};
-
-/// The vector width of the particle loops (kicks, drift), chosen at run time; every path gives
-/// the same results bit for bit (docs/engine.md, vector paths).
-enum class VectorPath { automatic, baseline, avx2, avx512 };
-
-/// Whether this CPU runs the path (automatic and baseline always).
-bool vector_path_available(VectorPath path);
-const char* vector_path_name(VectorPath path);
-/// The path `automatic` stands for: the environment variable SPINSHEAR_VECTOR (baseline, avx2
-/// or avx512) if set, else the widest this CPU has. Throws std::invalid_argument naming the
-/// variable for an unknown value or a path this CPU lacks.
-VectorPath resolve_vector_path(VectorPath path);
 
 struct NumericalOptions {
   double skin = 0.3;  ///< Verlet skin [a]
@@ -90,6 +64,8 @@ struct EngineState {
   std::vector<std::uint32_t> storage_ids;
   double max_peculiar_sq = 0;
   std::uint64_t list_build_step = 0, list_builds = 0;
+  /// The contacts' memory (a law with history): pairs as indices of the pair list above.
+  ContactHistoryState history;
   // Collision tracking (empty when off).
   bool tracking = false;
   std::vector<std::int32_t> pair_slot;
@@ -103,8 +79,14 @@ class Simulation {
   explicit Simulation(const Scene& scene, const NumericalOptions& options = {});
   /// Starts from given disks (a packing made elsewhere) instead of placing them: nothing is
   /// placed, so a packing too dense for random placement starts as it is. Their number must be
-  /// the scene's N; their forces are recomputed. Throws SceneError otherwise.
+  /// the scene's N, and their radii (if any) the scene's sizes; their forces are recomputed.
+  /// Throws SceneError otherwise.
   Simulation(const Scene& scene, const Particles& initial, const NumericalOptions& options = {});
+  ~Simulation();
+  Simulation(Simulation&&) noexcept;
+  Simulation& operator=(Simulation&&) noexcept;
+  Simulation(const Simulation&) = delete;
+  Simulation& operator=(const Simulation&) = delete;
 
   const Scene& scene() const { return scene_; }
   const EffectSet& effects() const { return effects_; }
@@ -114,6 +96,8 @@ class Simulation {
   /// The pair list over storage indices; `storage_ids()[k]` is the id at storage index k.
   const NeighbourList& neighbour_list() const { return list_; }
   const std::vector<std::uint32_t>& storage_ids() const { return id_; }
+  /// The contacts' memory (a law with history), pair-indexed like the neighbour list.
+  const ContactHistory& contact_history() const { return history_; }
   const PlacementReport& placement() const { return placement_; }
   std::uint64_t step_count() const { return step_; }
   double offset() const { return box_.offset(step_); }
@@ -139,11 +123,14 @@ class Simulation {
   bool tracking() const { return tracker_.active(); }
 
   /// Recomputes the contact forces for the current state without stepping (diagnostics and
-  /// tests): velocities as they are now.
+  /// tests): velocities as they are now, the contacts' memory read but not advanced.
   ContactSums evaluate_forces_now();
 
-  double kinetic_energy() const;    ///< translational + rotational, lab frame
-  double potential_energy() const;  ///< elastic energy of the current overlaps
+  double kinetic_energy() const;  ///< translational + rotational, lab frame
+  /// The elastic energy of the current contacts by the law's own potential (the formula the
+  /// measuring steps sum): the normal springs' at the current overlaps and the tangential
+  /// springs' of the last force evaluation.
+  double potential_energy() const { return (this->*potential_)(); }
   std::array<double, 2> momentum() const;
 
   /// Bytes held by the engine's arrays (particles, ids, pair list, threads, tracker): the
@@ -154,23 +141,41 @@ class Simulation {
   /// Restores a state saved from a simulation of the same scene; throws on a mismatch.
   /// A state saved while tracking needs the sink that receives the remaining collisions.
   void restore_state(const EngineState& state, CollisionSink* sink = nullptr);
-  /// Replaces the state for tests: positions and velocities set by hand.
+  /// Replaces the state for tests: positions and velocities set by hand (the radii stay).
   void set_particles(const Particles& particles);
 
+  // The kernels (engine/src/kernels.hpp), one instantiation per combination of effects.
+  template <class Normal, class Sizes>
+  void install_kernels_of();
+
  private:
-  template <class Normal, class Tangential, class Torque, class Boundary, class Tracking>
+  template <class Normal, class Sizes, class Tangential, class Torque, class Boundary,
+            class Tracking>
   void install_kernels();
-  template <class Law, class Torque, class Boundary, class Tracking, bool Measure>
+  template <class Law, class Torque, class Boundary, class Tracking, class Sizes, bool Measure>
   void step_impl();
-  template <class Law, class Boundary, class Tracking, bool Measure>
+  template <class Law, class Boundary, class Tracking, class Sizes, bool Measure, bool Update>
   void evaluate_forces();
-  template <class Law, class Torque, class Boundary, class Tracking>
+  template <class Law, class Sizes>
+  void add_tracked_work();
+  template <class Law, class Boundary, class Sizes>
+  double potential_impl() const;
+  template <class Law, class Torque, class Boundary, class Tracking, class Sizes>
   void threaded_step();
   void check_options() const;
   void start();
   void select_kernels();
   void rebuild_list();
   void sort_into_cell_order();
+  void update_sizes();
+  /// The sizes as the kernels read them (storage order; nothing for the seed's disks).
+  sizes::View size_view() const;
+  /// What the collision tracker reads of the sizes and of the contacts' memory.
+  CollisionTracker::ContactData tracked_data() const;
+  template <class Law>
+  const typename Law::Params& law_params() const {
+    return *static_cast<const typename Law::Params*>(law_params_.get());
+  }
 
   Scene scene_;
   EffectSet effects_;
@@ -181,6 +186,7 @@ class Simulation {
   mutable Particles particles_by_id_;  ///< what particles() returns, refreshed when stale
   mutable bool by_id_stale_ = true;
   NeighbourList list_;
+  ContactHistory history_;
   PlacementReport placement_;
   std::uint64_t step_ = 0;
   ContactSums sums_;
@@ -188,11 +194,14 @@ class Simulation {
 
   using StepFunction = void (Simulation::*)();
   StepFunction plain_step_ = nullptr, measured_step_ = nullptr, measured_forces_ = nullptr;
+  double (Simulation::*potential_)() const = nullptr;
+  std::shared_ptr<const void> law_params_;       ///< the installed law's Params
   std::vector<DissipatingContact> dissipating_;  ///< of the last measuring evaluation
   // The threaded pair loop: the particle ranges and their crossing pairs (force_loop.hpp).
   struct ThreadedForces;
-  std::shared_ptr<ThreadedForces> threaded_;
-  std::shared_ptr<forces::PairScratch> scratch_;  ///< the pair filter's flags (force_loop.hpp)
+  std::unique_ptr<ThreadedForces> threaded_;
+  std::unique_ptr<forces::PairScratch> scratch_;      ///< the pair filter's flags (force_loop.hpp)
+  std::unique_ptr<sizes::KickFactors> kick_factors_;  ///< Δt/2m_i, Δt/2I_i (several sizes)
   bool partition_stale_ = true;
 };
 

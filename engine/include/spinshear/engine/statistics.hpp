@@ -37,6 +37,14 @@ class OnlineBlocking {
     bool has_pending = false;
   };
   /// The blocking levels: the exact state (checkpoints copy it).
+  const std::vector<Level>& levels() const { return levels_; }
+  static OnlineBlocking from_levels(std::vector<Level> levels) {
+    OnlineBlocking blocking;
+    blocking.levels_ = std::move(levels);
+    return blocking;
+  }
+
+ private:
   std::vector<Level> levels_;
 };
 

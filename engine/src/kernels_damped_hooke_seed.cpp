@@ -1,0 +1,6 @@
+// The kernels of one normal law and one size policy (kernels.hpp).
+#include "kernels.hpp"
+
+namespace spinshear::engine {
+template void Simulation::install_kernels_of<laws::DampedHooke, effects::SeedSizes>();
+}  // namespace spinshear::engine
