@@ -120,7 +120,10 @@ void run_export(const ExportOptions& o) {
                                 "spinshear run " + run.run_id + " step " +
                                     std::to_string(frame.step) + " strain " +
                                     std::to_string(frame.strain) +
-                                    ": disks of radius 1 and mass 1 (atom_style sphere), "
+                                    (frame.particles.monodisperse()
+                                         ? ": disks of radius 1 and mass 1 (atom_style sphere), "
+                                         : ": disks of their radius r and mass r^2 (atom_style "
+                                           "sphere), ") +
                                     "Lees-Edwards offset as the xy tilt");
     } else if (o.format == "lammps-dump") {
       schema::write_lammps_dump(out, frame, gamma_dot > 0 || frame.offset != 0.0);

@@ -122,9 +122,9 @@ double SizeDistribution::max_radius(std::uint64_t count) const {
       return max;
     case SizeKind::lognormal: {  // the top quantile
       const double n = static_cast<double>(std::max<std::uint64_t>(count, 1));
-      return std::clamp(kRadius * std::exp(-0.5 * sigma * sigma +
-                                           sigma * normal_quantile((n - 0.5) / n)),
-                        kSmallest, kLargest);
+      return std::clamp(
+          kRadius * std::exp(-0.5 * sigma * sigma + sigma * normal_quantile((n - 0.5) / n)),
+          kSmallest, kLargest);
     }
     case SizeKind::given:
       return radii.empty() ? kRadius : *std::max_element(radii.begin(), radii.end());
@@ -196,8 +196,24 @@ std::string to_string(const SizeDistribution& s) {
 
 SizeDistribution size_distribution_from_string(std::string_view text) {
   SizeDistribution s;
-  const std::size_t comma = text.find(',');
-  const std::string_view kind = text.substr(0, comma);
+  // Items separated by commas: the kind (bare or as kind=...), then key=value, in any order.
+  std::vector<std::pair<std::string_view, std::string_view>> items;
+  std::string_view kind;
+  for (std::string_view rest = text; !rest.empty();) {
+    const std::size_t next = rest.find(',');
+    const std::string_view item = rest.substr(0, next);
+    rest = next == std::string_view::npos ? "" : rest.substr(next + 1);
+    const std::size_t equals = item.find('=');
+    if (equals == std::string_view::npos && kind.empty() && items.empty()) {
+      kind = item;
+    } else if (equals == std::string_view::npos) {
+      refuse(std::string("'").append(item).append("' is not key=value (e.g. ratio=1.4)"));
+    } else if (item.substr(0, equals) == "kind") {
+      kind = item.substr(equals + 1);
+    } else {
+      items.emplace_back(item.substr(0, equals), item.substr(equals + 1));
+    }
+  }
   bool known = false;
   for (SizeKind k :
        {SizeKind::monodisperse, SizeKind::bidisperse, SizeKind::uniform, SizeKind::lognormal})
@@ -210,18 +226,10 @@ SizeDistribution size_distribution_from_string(std::string_view text) {
                        "got '")
                .append(kind)
                .append("'"));
-  std::string_view rest = comma == std::string_view::npos ? "" : text.substr(comma + 1);
-  while (!rest.empty()) {
-    const std::size_t next = rest.find(',');
-    const std::string_view item = rest.substr(0, next);
-    rest = next == std::string_view::npos ? "" : rest.substr(next + 1);
-    const std::size_t equals = item.find('=');
-    if (equals == std::string_view::npos)
-      refuse(std::string("'").append(item).append("' is not key=value (e.g. ratio=1.4)"));
-    const std::string_view key = item.substr(0, equals), value = item.substr(equals + 1);
+  for (const auto& [key, value] : items) {
     double number = 0;
     const auto parsed = std::from_chars(value.data(), value.data() + value.size(), number);
-    if (parsed.ec != std::errc{} || parsed.ptr != value.data() + value.size())
+    if (parsed.ec != std::errc{} || parsed.ptr != value.data() + value.size() || value.empty())
       refuse(std::string(key).append(" = '").append(value).append("' is not a number"));
     double* field = nullptr;
     if (s.kind == SizeKind::bidisperse && key == "ratio") field = &s.ratio;
@@ -234,8 +242,13 @@ SizeDistribution size_distribution_from_string(std::string_view text) {
                          : s.kind == SizeKind::uniform   ? "min and max"
                          : s.kind == SizeKind::lognormal ? "sigma"
                                                          : "none";
-      refuse("a " + std::string(kind) + " distribution has no key '" + std::string(key) +
-             "' (its keys: " + keys + ")");
+      refuse(std::string("a ")
+                 .append(kind)
+                 .append(" distribution has no key '")
+                 .append(key)
+                 .append("' (its keys: ")
+                 .append(keys)
+                 .append(")"));
     }
     *field = number;
   }

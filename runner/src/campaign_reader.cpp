@@ -279,6 +279,27 @@ Settings Parser::read_settings(const toml::table& table, const std::string& path
           value = file.string();
         }
         break;
+      case schema::ParameterType::table:  // { kind = "bidisperse", ratio = 1.4 }: as text
+        if (node.is_string()) {           // or the text itself, "bidisperse,ratio=1.4"
+          value = node.as_string()->get();
+        } else if (const auto* entries =
+                       this->table(node, at, "{ kind = \"...\", key = number, ... }")) {
+          std::string text;
+          bool fine = true;
+          for (auto&& [name, entry] : *entries) {
+            const Origin entry_at{line_of(entry), at.key};
+            std::string item;
+            if (name.str() == "kind") {
+              if (auto v = string(entry, entry_at, what)) item = "kind=" + *v;
+            } else if (auto v = number(entry, entry_at, what)) {
+              item = std::string(name.str()) + "=" + fmt::format("{}", *v);
+            }
+            if (item.empty()) fine = false;
+            text += (text.empty() ? "" : ",") + item;
+          }
+          if (fine) value = text;
+        }
+        break;
       case schema::ParameterType::fractions:  // { sigma_plus = 0.02, ... }: checked as text
         if (const auto* entries =
                 this->table(node, at, "{ observable = relative standard error, ... }")) {

@@ -34,6 +34,7 @@ RunRow run_row(const RunSpec& spec) {
   row.legacy_run_id = spec.legacy_id();
   row.legacy_canonical = spec.legacy_canonical();
   row.particles = spec.scene.particle_count();
+  row.radii = engine::disk_radii(spec.scene.sizes, row.particles, spec.scene.seed);
   row.columns.emplace_back("nu", spec.scene.realised_nu());
   row.columns.emplace_back("torque_given_as",
                            std::string(spec.torque_form == TorqueForm::tau ? "tau" : "tau_scaled"));

@@ -153,16 +153,16 @@ std::string sample_insert_sql() {
   return "INSERT INTO samples (" + columns + ") VALUES (" + values + ")";
 }
 
-constexpr int kCollisionColumns = 17;
+constexpr int kCollisionColumns = 20;
 // Rows per INSERT statement: one statement of 32 rows costs SQLite about a fifth less than 32
-// single-row statements (callgrind), and 32 x 17 parameters stay far below its limit.
+// single-row statements (callgrind), and 32 x 20 parameters stay far below its limit.
 constexpr std::size_t kCollisionsPerInsert = 32;
 
 std::string collision_insert_sql(std::size_t rows) {
   std::string sql =
       "INSERT INTO collisions (run, i, j, first_step, last_step, pre_kx, pre_ky, pre_xi_n, "
       "pre_xi_t, post_kx, post_ky, post_xi_n, post_xi_t, max_overlap, interference, complete, "
-      "theta) VALUES ";
+      "theta, friction_work, normal_work, spring_energy) VALUES ";
   for (std::size_t r = 0; r < rows; ++r) {
     sql += r == 0 ? "(" : ", (";
     for (int c = 0; c < kCollisionColumns; ++c) sql.append(c == 0 ? "?" : ", ?");
@@ -287,6 +287,17 @@ RunWriter::RunWriter(Store& store, const RunRow& row, const Session& session)
       put(std::string_view(utc_now()));
       for (const auto& [name, value] : row.columns) bind_column(put, name, value, store_);
       insert.run();
+      // Each disk's radius, so that SQL can join the collisions to the sizes.
+      const std::int64_t key = sqlite3_last_insert_rowid(store_.handle());
+      Statement disk =
+          store_.prepare("INSERT INTO particles (run, particle, radius) VALUES (?1, ?2, ?3)");
+      for (std::uint64_t i = 0; i < row.particles; ++i) {
+        disk.bind(1, key)
+            .bind(2, as_int(i, store_, "particle"))
+            .bind(3, row.radii.empty() ? engine::kRadius : row.radii[i]);
+        disk.run();
+        disk.reset();
+      }
     } else if (!runs[0].complete()) {
       Statement update = store_.prepare(
           "UPDATE runs SET sessions = sessions + 1, status = ?4, error = NULL, "
@@ -336,7 +347,7 @@ void RunWriter::discard_after(const std::optional<StoredCheckpoint>& checkpoint)
   samples_ = checkpoint ? checkpoint->samples : 0;
 }
 
-// One collision's parameters base + 1 ... base + 17 of an INSERT.
+// One collision's parameters base + 1 ... base + 20 of an INSERT.
 void RunWriter::bind_collision(Statement& s, int base, const engine::CollisionRecord& c) {
   s.bind(base + 1, run()).bind(base + 2, std::int64_t{c.i}).bind(base + 3, std::int64_t{c.j});
   s.bind(base + 4, as_int(c.first_step, store_, "step"))
@@ -359,6 +370,9 @@ void RunWriter::bind_collision(Statement& s, int base, const engine::CollisionRe
   } else {
     s.bind_null(base + 17);
   }
+  // Its energy books (physics.md §12); a zero takes no room (SQLite stores it as an integer).
+  s.bind(base + 18, c.friction_work).bind(base + 19, c.normal_work);
+  s.bind(base + 20, c.spring_energy);
 }
 
 void RunWriter::append(const RecordBuffer& buffer) {

@@ -100,6 +100,24 @@ Frame read_frame(Store& store, std::int64_t run, std::uint64_t step) {
   p.vx = from_blob(s.column_blob(8), n, store, "vx");
   p.vy = from_blob(s.column_blob(9), n, store, "vy");
   p.omega = from_blob(s.column_blob(10), n, store, "omega");
+  s = Statement();
+  // The radii are the run's (the table particles), kept only when not all are a.
+  Statement radii =
+      store.prepare("SELECT particle, radius FROM particles WHERE run = ? ORDER BY particle");
+  radii.bind(1, run);
+  std::vector<double> radius;
+  bool sized = false;
+  while (radii.step()) {
+    radius.push_back(radii.column_double(1));
+    sized = sized || radius.back() != engine::kRadius;
+  }
+  if (sized) {
+    if (radius.size() != n)
+      throw StoreError(store.path(), "run " + std::to_string(run) + " has " +
+                                         std::to_string(radius.size()) + " radii for " +
+                                         std::to_string(n) + " disks");
+    p.radius = std::move(radius);
+  }
   return f;
 }
 

@@ -125,7 +125,10 @@ TEST_P(CellOrderScenes, UsersSeeTheUnsortedEngineUpToRounding) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenes, CellOrderScenes,
-                         ::testing::Values(&sheared_scene, &sized_spring_scene));
+                         ::testing::Values(&sheared_scene, &sized_spring_scene),
+                         [](const ::testing::TestParamInfo<Scene (*)()>& param) {
+                           return std::string(param.index == 0 ? "seed" : "two_sizes_hertz_spring");
+                         });
 
 }  // namespace
 }  // namespace spinshear::engine

@@ -109,7 +109,10 @@ TEST_P(Checkpoint, RestoredMidWindowRunEqualsTheUninterruptedOne) {
   EXPECT_EQ(straight.particles().omega, resumed.particles().omega);
 }
 
-INSTANTIATE_TEST_SUITE_P(Scenes, Checkpoint, ::testing::Values(&scene, &spring_scene));
+INSTANTIATE_TEST_SUITE_P(Scenes, Checkpoint, ::testing::Values(&scene, &spring_scene),
+                         [](const ::testing::TestParamInfo<Scene (*)()>& param) {
+                           return std::string(param.index == 0 ? "seed" : "two_sizes_hertz_spring");
+                         });
 
 TEST(Checkpoint, ForeignOrDamagedBytesAreRefusedAndChangeNothing) {
   Simulation sim(scene());

@@ -71,6 +71,7 @@ namespace spinshear::engine {
 namespace {
 
 struct SizedCase {
+  const char* name;
   const char* sizes;
   double nu;
   double box = 50.0;
@@ -110,12 +111,14 @@ TEST_P(SizedPlacement, NoOverlapAtStepZeroUpToNu085) {
 
 INSTANTIATE_TEST_SUITE_P(
     Distributions, SizedPlacement,
-    ::testing::Values(SizedCase{"bidisperse,ratio=1.4,fraction=0.5", 0.3},
-                      SizedCase{"bidisperse,ratio=1.4,fraction=0.5", 0.8},
-                      SizedCase{"bidisperse,ratio=1.4,fraction=0.5", 0.85, 60.0},
-                      SizedCase{"bidisperse,ratio=2,fraction=0.8", 0.83, 100.0},
-                      SizedCase{"uniform,min=0.8,max=1.2", 0.85, 100.0},
-                      SizedCase{"lognormal,sigma=0.2", 0.82}));
+    ::testing::Values(SizedCase{"bidisperse_03", "bidisperse,ratio=1.4,fraction=0.5", 0.3},
+                      SizedCase{"bidisperse_08", "bidisperse,ratio=1.4,fraction=0.5", 0.8},
+                      SizedCase{"bidisperse_085", "bidisperse,ratio=1.4,fraction=0.5", 0.85, 60.0},
+                      SizedCase{"bidisperse_ratio2_083", "bidisperse,ratio=2,fraction=0.8", 0.83,
+                                100.0},
+                      SizedCase{"uniform_085", "uniform,min=0.8,max=1.2", 0.85, 100.0},
+                      SizedCase{"lognormal_082", "lognormal,sigma=0.2", 0.82}),
+    [](const ::testing::TestParamInfo<SizedCase>& param) { return std::string(param.param.name); });
 
 // Below jamming the compression gives a mixed, disordered packing; above it the disks are
 // laid in rows sorted by size (demixed), which the warm-up mixes.

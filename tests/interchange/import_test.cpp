@@ -2,6 +2,7 @@
 // hash (not its name) is part of the identity, and simulate and campaigns take it.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
 
 #include "../schema/test_support.hpp"
@@ -62,6 +63,42 @@ TEST(Import, TheRunStartsFromTheFilesDisks) {
   const RunResult result = execute_run(spec, dir / "run.sqlite");
   EXPECT_EQ(result.outcome, RunOutcome::completed);
   EXPECT_EQ(result.particles, packing.size());
+}
+
+// A packing of two sizes keeps each disk's radius: the file gives the sizes (and ν = Σ π r²/L²),
+// the run starts from the same disks, and the store holds their radii.
+TEST(Import, APackingOfTwoSizesKeepsItsRadii) {
+  TempDir dir;
+  engine::Scene s;
+  s.nu = 0.6;
+  s.mu = 0.0;
+  s.gamma_dot = 0.0;
+  s.box = 20;
+  s.sizes = engine::size_distribution_from_string("bidisperse,ratio=1.4,fraction=0.5");
+  engine::Simulation placed(s);
+  placed.advance(300);
+  {
+    std::ofstream out(dir / "two.data");
+    write_lammps_data(out, frame_of(placed), "two sizes");
+  }
+  const ImportedPacking packing = read_lammps_data(dir / "two.data");
+  EXPECT_EQ(packing.particles.radius, placed.particles().radius);
+  RunSpec spec = sheared_spec();
+  start_from(spec, load_initial_state(dir / "two.data", 0.25));
+  EXPECT_EQ(spec.scene.sizes.kind, engine::SizeKind::given);
+  EXPECT_EQ(spec.scene.particle_count(), placed.size());
+  EXPECT_NEAR(spec.scene.realised_nu(), s.realised_nu(), 1e-12);
+  const engine::Simulation sim = start_simulation(spec);
+  EXPECT_EQ(sim.particles().x, placed.particles().x);
+  EXPECT_EQ(sim.particles().radius, placed.particles().radius);
+  execute_run(spec, dir / "run.sqlite");
+  EXPECT_EQ(
+      testing::scalar(dir / "run.sqlite", "SELECT count(*), sum(radius = 1.4) FROM particles"),
+      std::to_string(placed.size()) + "|" +
+          std::to_string(
+              std::count(placed.particles().radius.begin(), placed.particles().radius.end(), 1.4)));
+  EXPECT_EQ(testing::scalar(dir / "run.sqlite", "SELECT size_distribution FROM runs"),
+            "given,disks=" + std::to_string(placed.size()));
 }
 
 // Starting from the file's disks without placing any first continues exactly as placing a random
@@ -188,7 +225,9 @@ TEST(Import, SimulateTakesAFileAndNamesWhatDoesNotFit) {
 
   const auto both = with({"--initial", (dir / "p.data").string(), "--nu", "0.5"});
   EXPECT_EQ(both.exit_code, 2);
-  EXPECT_NE(both.err.find("nu and box come from the initial file"), std::string::npos) << both.err;
+  EXPECT_NE(both.err.find("nu, box and size_distribution come from the initial file"),
+            std::string::npos)
+      << both.err;
 
   // A sheared export has the offset as its tilt: not a state a run can start from.
   const auto exported = (dir / "sheared.data").string();
@@ -234,8 +273,9 @@ mu = [0.1, 0.3]
     ASSERT_FALSE(e.diagnostics().empty());
     EXPECT_EQ(e.diagnostics()[0].key, "scene.initial");
     EXPECT_EQ(e.diagnostics()[0].line, 5u);
-    EXPECT_NE(e.diagnostics()[0].message.find("nu and box come from the initial file"),
-              std::string::npos);
+    EXPECT_NE(
+        e.diagnostics()[0].message.find("nu, box and size_distribution come from the initial file"),
+        std::string::npos);
   }
   std::string missing = campaign;
   missing.replace(missing.find("packing.data"), 12, "nothing.data");

@@ -131,7 +131,7 @@ TEST(LammpsFiles, DumpAndExtendedXyzCarryTheTilt) {
   EXPECT_EQ(xy, tilt);
   EXPECT_EQ(lo, tilt);  // xlo + min(0, xy)
   EXPECT_EQ(hi, 16.0);  // xhi + max(0, xy)
-  EXPECT_EQ(lines[8], "ITEM: ATOMS id type x y z vx vy vz omegaz radius");
+  EXPECT_EQ(lines[8], "ITEM: ATOMS id type x y z vx vy vz omegaz radius mass");
   double id, type, x, y, z, vx, vy, vz, omegaz;
   std::istringstream(lines[9]) >> id >> type >> x >> y >> z >> vx >> vy >> vz >> omegaz;
   EXPECT_EQ(y, sim.particles().y[0]);
@@ -218,8 +218,8 @@ TEST_P(ReaderErrors, NameTheFileAndWhatDoesNotFit) {
 INSTANTIATE_TEST_SUITE_P(
     LammpsFiles, ReaderErrors,
     ::testing::Values(
-        BadFile{"OtherRadius", "2 1 2 0.238 4 1 0", "2 1 2.5 0.238 4 1 0",
-                ":13: atom 2 has diameter 2.5"},
+        BadFile{"OtherRadius", "2 1 2 0.238 4 1 0", "2 1 9 0.238 4 1 0",
+                ":13: atom 2 has diameter 9: spinshear's disks have diameters in [0.5, 8]"},
         BadFile{"NonSquareBox", "0 10 ylo yhi", "0 12 ylo yhi", "the box is not square"},
         BadFile{"ThreeD", "3 1 2 0.238 1 4 0", "3 1 2 0.238 1 4 0.5", "must be 2D"},
         BadFile{"OutOfPlaneVelocity", "2 0 0.2 0 0 0 0", "2 0 0.2 0.1 0 0 0",

@@ -87,6 +87,12 @@ std::vector<std::string> invalid_texts(const Parameter& p, std::mt19937_64& rand
                                  "sigmaplus=0.02", "sigma_plus=0.02,phi=0.03", "sigma_plus=nan",
                                  "sigma_plus", "sigma_plus=0.02,"});
       break;
+    case ParameterType::table:  // unknown kinds and keys, values outside their ranges
+      texts.insert(texts.end(),
+                   {"trimodal", "bidisperse,ratio=5", "bidisperse,fraction=1",
+                    "bidisperse,ratio=nan", "uniform,min=1.2,max=0.8", "lognormal,sigma=0",
+                    "bidisperse,sigma=0.2", "bidisperse,ratio", "kind=given"});
+      break;
   }
   return texts;
 }

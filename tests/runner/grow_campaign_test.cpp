@@ -163,7 +163,14 @@ void make_identity_version_1(const CampaignDir& dir, const Campaign& campaign) {
                 "ALTER TABLE runs DROP COLUMN target_met; "
                 "ALTER TABLE runs DROP COLUMN target_error; "
                 "ALTER TABLE runs DROP COLUMN max_measure_steps; "
-                "ALTER TABLE runs DROP COLUMN cpu_seconds; PRAGMA user_version = 4;");
+                "ALTER TABLE runs DROP COLUMN cpu_seconds; DROP TABLE particles; "
+                "ALTER TABLE runs DROP COLUMN normal_law; "
+                "ALTER TABLE runs DROP COLUMN tangential_law; "
+                "ALTER TABLE runs DROP COLUMN tangential_stiffness; "
+                "ALTER TABLE runs DROP COLUMN size_distribution; "
+                "ALTER TABLE collisions DROP COLUMN friction_work; "
+                "ALTER TABLE collisions DROP COLUMN normal_work; "
+                "ALTER TABLE collisions DROP COLUMN spring_energy; PRAGMA user_version = 4;");
     testing::write_text(folder / "spec.txt", run.spec.legacy_canonical());
     fs::rename(folder, dir.run_dir(run.spec.legacy_id()));
   }

@@ -21,6 +21,7 @@ Frame frame_of(const engine::Simulation& simulation, bool final) {
   frame.particles.fx.assign(p.size(), 0.0);
   frame.particles.fy.assign(p.size(), 0.0);
   frame.particles.torque.assign(p.size(), 0.0);
+  frame.particles.radius = p.radius;  // empty for the seed's disks
   return frame;
 }
 

@@ -32,12 +32,18 @@ std::string exact(double value) {
 }  // namespace
 
 double lammps_unit_mass_density() {
+  return lammps_mass_density(engine::kRadius);
+}
+
+double lammps_mass_density(double radius) {
   // LAMMPS (AtomVecSphere::data_atom_post): rmass = density, then
-  // rmass *= 4.0*MY_PI/3.0 * r*r*r with r = diameter/2 = 1.
-  const double volume = 4.0 * kPi / 3.0 * 1.0 * 1.0 * 1.0;
-  double density = 1.0 / volume;
-  for (int k = 0; k < 4 && density * volume != 1.0; ++k)
-    density = std::nextafter(density, density * volume > 1.0 ? 0.0 : 1.0);
+  // rmass *= 4.0*MY_PI/3.0 * r*r*r with r = 0.5 * diameter.
+  const double r = 0.5 * (2.0 * radius);
+  const double volume = 4.0 * kPi / 3.0 * r * r * r;
+  const double mass = engine::disk_mass(radius);
+  double density = mass / volume;
+  for (int k = 0; k < 4 && density * volume != mass; ++k)
+    density = std::nextafter(density, density * volume > mass ? 0.0 : 1e300);
   return density;
 }
 
@@ -53,8 +59,6 @@ void write_lammps_data(std::ostream& out, const Frame& frame, const std::string&
   const engine::Particles& p = frame.particles;
   const double length = frame.box;
   const double tilt = lammps_tilt(frame.offset, length);
-  const std::string density = exact(lammps_unit_mass_density());
-  const std::string diameter = exact(2.0 * engine::kRadius);
   out << title << "\n\n"
       << p.size() << " atoms\n1 atom types\n\n"
       << "0 " << exact(length) << " xlo xhi\n0 " << exact(length) << " ylo yhi\n"
@@ -62,7 +66,8 @@ void write_lammps_data(std::ostream& out, const Frame& frame, const std::string&
   if (tilt != 0.0) out << exact(tilt) << " 0 0 xy xz yz\n";
   out << "\nAtoms # sphere\n\n";
   for (std::size_t i = 0; i < p.size(); ++i)
-    out << i + 1 << " 1 " << diameter << " " << density << " "
+    out << i + 1 << " 1 " << exact(2.0 * p.radius_of(i)) << " "
+        << exact(lammps_mass_density(p.radius_of(i))) << " "
         << exact(position_in_tilted_cell(p.x[i], p.y[i], tilt, length)) << " " << exact(p.y[i])
         << " 0\n";
   out << "\nVelocities\n\n";
@@ -85,12 +90,11 @@ void write_lammps_dump(std::ostream& out, const Frame& frame, bool triclinic) {
     out << "ITEM: BOX BOUNDS pp pp pp\n0 " << exact(length) << "\n0 " << exact(length)
         << "\n-0.5 0.5\n";
   }
-  out << "ITEM: ATOMS id type x y z vx vy vz omegaz radius\n";
-  const std::string radius = exact(engine::kRadius);
+  out << "ITEM: ATOMS id type x y z vx vy vz omegaz radius mass\n";
   for (std::size_t i = 0; i < p.size(); ++i)
     out << i + 1 << " 1 " << exact(position_in_tilted_cell(p.x[i], p.y[i], tilt, length)) << " "
         << exact(p.y[i]) << " 0 " << exact(p.vx[i]) << " " << exact(p.vy[i]) << " 0 "
-        << exact(p.omega[i]) << " " << radius << "\n";
+        << exact(p.omega[i]) << " " << exact(p.radius_of(i)) << " " << exact(p.mass_of(i)) << "\n";
 }
 
 void write_extxyz(std::ostream& out, const Frame& frame) {
@@ -100,14 +104,13 @@ void write_extxyz(std::ostream& out, const Frame& frame) {
   const std::string l = exact(length);
   out << p.size() << "\n"
       << "Lattice=\"" << l << " 0 0 " << exact(tilt) << " " << l << " 0 0 0 2\" Origin=\"0 0 -1\" "
-      << "pbc=\"T T F\" Properties=species:S:1:pos:R:3:velo:R:3:radius:R:1:omegaz:R:1 "
+      << "pbc=\"T T F\" Properties=species:S:1:pos:R:3:velo:R:3:radius:R:1:omegaz:R:1:mass:R:1 "
       << "step=" << frame.step << " Time=" << exact(frame.time) << " strain=" << exact(frame.strain)
       << " lees_edwards_offset=" << exact(frame.offset) << "\n";
-  const std::string radius = exact(engine::kRadius);
   for (std::size_t i = 0; i < p.size(); ++i)
     out << "X " << exact(position_in_tilted_cell(p.x[i], p.y[i], tilt, length)) << " "
-        << exact(p.y[i]) << " 0 " << exact(p.vx[i]) << " " << exact(p.vy[i]) << " 0 " << radius
-        << " " << exact(p.omega[i]) << "\n";
+        << exact(p.y[i]) << " 0 " << exact(p.vx[i]) << " " << exact(p.vy[i]) << " 0 "
+        << exact(p.radius_of(i)) << " " << exact(p.omega[i]) << " " << exact(p.mass_of(i)) << "\n";
 }
 
 // ------------------------------------------------------------------------------------------
@@ -198,7 +201,7 @@ struct AtomLine {
   double diameter = 0, x = 0, y = 0, z = 0;
 };
 
-// The most overlapping pair (periodic square box), by cells of side ≥ 2a.
+// The most overlapping pair (periodic square box), by cells of side ≥ 2 r_max.
 struct WorstOverlap {
   double overlap = 0;
   std::size_t i = 0, j = 0;
@@ -206,7 +209,7 @@ struct WorstOverlap {
 
 WorstOverlap worst_overlap(const engine::Particles& p, double length) {
   const std::size_t n = p.size();
-  std::size_t cells = static_cast<std::size_t>(std::floor(length / (2.0 * engine::kRadius)));
+  std::size_t cells = static_cast<std::size_t>(std::floor(length / (2.0 * p.max_radius())));
   if (cells < 3) cells = 1;  // then the one cell holds everything
   const double cell_size = length / static_cast<double>(cells);
   std::vector<std::vector<std::uint32_t>> members(cells * cells);
@@ -227,7 +230,7 @@ WorstOverlap worst_overlap(const engine::Particles& p, double length) {
         for (std::uint32_t j : members[k]) {
           if (j <= i) continue;
           const double dx = periodic(p.x[j] - p.x[i]), dy = periodic(p.y[j] - p.y[i]);
-          const double overlap = 2.0 * engine::kRadius - std::sqrt(dx * dx + dy * dy);
+          const double overlap = p.radius_of(i) + p.radius_of(j) - std::sqrt(dx * dx + dy * dy);
           if (overlap > worst.overlap) worst = {overlap, i, j};
         }
       }
@@ -341,9 +344,10 @@ ImportedPacking read_lammps_data(const std::filesystem::path& file, double overl
         a.x = reader.number(t[4], number, "x");
         a.y = reader.number(t[5], number, "y");
         a.z = reader.number(t[6], number, "z");
-        if (a.diameter != 2.0 * engine::kRadius)
+        if (!(a.diameter >= 0.5 && a.diameter <= 8.0))
           reader.fail(number, "atom " + t[0] + " has diameter " + t[2] +
-                                  ": spinshear's disks all have radius a = 1 (diameter 2)");
+                                  ": spinshear's disks have diameters in [0.5, 8] (radii in "
+                                  "[a/4, 4a]; a = 1)");
         if (a.z != 0.0)
           reader.fail(number, "atom " + t[0] + " has z = " + t[6] +
                                   ": the packing must be 2D (every z = 0)");
@@ -397,9 +401,14 @@ ImportedPacking read_lammps_data(const std::filesystem::path& file, double overl
     v -= length * std::floor(v / length);
     return v >= length ? 0.0 : v;
   };
+  // Radii only when the disks are not all of radius a (the seed's disks keep none).
+  bool sized = false;
+  for (const AtomLine& a : atom_lines) sized = sized || a.diameter != 2.0 * engine::kRadius;
+  if (sized) p.radius.resize(atom_lines.size());
   std::size_t i = 0;
   for (const auto& [id, index] : index_of_id) {  // by id
     const AtomLine& a = atom_lines[index];
+    if (sized) p.radius[i] = 0.5 * a.diameter;
     p.x[i] = wrap(a.x - xlo);
     p.y[i] = wrap(a.y - ylo);
     if (have_velocities) {

@@ -23,6 +23,11 @@ void start_from(RunSpec& spec, std::shared_ptr<const InitialState> initial) {
   const double n = static_cast<double>(initial->particles.size());
   spec.scene.box = initial->box;
   spec.scene.nu = n * M_PI * engine::kRadius * engine::kRadius / (initial->box * initial->box);
+  // Disks of several sizes: their radii are the scene's sizes, and ν is Σ π r² / L².
+  spec.scene.sizes = engine::given_sizes(initial->particles.radius);
+  if (!spec.scene.sizes.monodisperse())
+    spec.scene.nu = M_PI * engine::sum_square_radii(spec.scene.sizes, initial->particles.size()) /
+                    (initial->box * initial->box);
   const std::string where = initial->file + ": ";
   if (!(initial->box >= 8.0 * engine::kRadius))
     throw engine::SceneError("initial", where + "the box side " + std::to_string(initial->box) +

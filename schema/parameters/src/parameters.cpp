@@ -14,6 +14,7 @@
 #include <cstdlib>
 #include <limits>
 #include <set>
+#include <span>
 #include <stdexcept>
 
 #include "spinshear/schema/initial_state.hpp"
@@ -98,6 +99,52 @@ Parameter flag_parameter(std::string name, bool default_value, std::string help)
   return p;
 }
 
+// A real parameter whose range, default and unit the engine declares (engine::ParameterSpec):
+// the registry states no range of its own.
+std::optional<Bound> bound_of(const std::optional<engine::Bound>& b) {
+  if (!b) return std::nullopt;
+  return Bound{b->value, b->open};
+}
+Parameter declared_parameter(const engine::ParameterSpec& spec, std::string option,
+                             std::string help) {
+  return real_parameter(std::string(spec.name), std::move(option), spec.default_value,
+                        bound_of(spec.lower), bound_of(spec.upper), std::string(spec.unit),
+                        std::move(help));
+}
+
+// A choice among the engine's contact laws of one family (engine/contact_laws.hpp), the first
+// the default: in the identity and the column only when it is not the default, so that runs
+// stored before it keep their ids.
+Parameter law_parameter(std::string name, std::string option,
+                        std::span<const engine::LawDescription> laws, std::string column,
+                        std::string engine::Scene::*field, std::string help) {
+  Parameter p;
+  p.name = name;
+  p.option = std::move(option);
+  p.type = ParameterType::choice;
+  p.default_value = std::string(laws[0].name);
+  for (const engine::LawDescription& law : laws) {
+    p.choices.emplace_back(law.name);
+    help += "; " + std::string(law.name) + ": " + std::string(law.help);
+  }
+  p.help = std::move(help);
+  p.identity_key = name;
+  p.omit_at_default = true;  // added after runs were stored: they keep their ids
+  const std::string fallback(laws[0].name);
+  p.identity_text = [field, fallback](const RunSpec& s) -> std::optional<std::string> {
+    if (s.scene.*field == fallback) return std::nullopt;
+    return s.scene.*field;
+  };
+  p.column = std::move(column);
+  p.column_type = ColumnType::text;
+  p.json_key = name;
+  p.stored = [field](const RunSpec& s) { return ParameterValue(s.scene.*field); };
+  p.apply = [field](ResolvedRun& run, const ParameterValue& v) {
+    run.spec.scene.*field = std::get<std::string>(v);
+  };
+  return p;
+}
+
 // Identity, column and JSON of a field that is stored as it is given.
 void stored_as(Parameter& p, const std::string& key, std::function<double(const RunSpec&)> get,
                const std::string& json_key = "") {
@@ -135,14 +182,13 @@ std::uint64_t interval_steps(const Parameter& p, const ParameterValue& v,
 }
 
 std::vector<Parameter> make_registry() {
-  using engine::kClosePacking;
   std::vector<Parameter> r;
   const Bound zero_open{0.0, true}, zero_closed{0.0, false};
 
   // --- the scene (engine::Scene, physics.md §1) ---
   {
-    Parameter p = real_parameter("nu", "--nu", 0.7, zero_open, Bound{kClosePacking, true}, "",
-                                 "area fraction ν (a warning above 0.85)");
+    Parameter p = declared_parameter(engine::scene_parameters::nu, "--nu",
+                                     "area fraction ν (a warning above 0.85)");
     p.axis = true;
     stored_as(
         p, "nu", [](const RunSpec& s) { return s.scene.nu; }, "nu_requested");
@@ -151,8 +197,8 @@ std::vector<Parameter> make_registry() {
     r.push_back(std::move(p));
   }
   {
-    Parameter p = real_parameter("mu", "--mu", 0.3, zero_closed, std::nullopt, "",
-                                 "kinetic friction coefficient μ");
+    Parameter p = declared_parameter(engine::law_parameters::mu, "--mu",
+                                     "friction coefficient μ (of the coulomb and spring laws)");
     p.axis = true;
     stored_as(
         p, "mu", [](const RunSpec& s) { return s.scene.mu; }, "mu");
@@ -160,8 +206,8 @@ std::vector<Parameter> make_registry() {
     r.push_back(std::move(p));
   }
   {
-    Parameter p = real_parameter("gamma_dot", "--gamma-dot", 1e-3, zero_closed, std::nullopt,
-                                 "1/t_col", "shear rate γ̇ (0: no shear, plain periodic box)");
+    Parameter p = declared_parameter(engine::scene_parameters::gamma_dot, "--gamma-dot",
+                                     "shear rate γ̇ (0: no shear, plain periodic box)");
     p.axis = true;
     stored_as(
         p, "gamma_dot", [](const RunSpec& s) { return s.scene.gamma_dot; }, "gamma_dot");
@@ -169,8 +215,8 @@ std::vector<Parameter> make_registry() {
     r.push_back(std::move(p));
   }
   {
-    Parameter p = real_parameter("tau", "--tau", 0.0, std::nullopt, std::nullopt, "1/t_col^2",
-                                 "external torque τ̃ (physics.md §4: τ̃ > 0 gives R < 0)");
+    Parameter p = declared_parameter(engine::scene_parameters::tau, "--tau",
+                                     "external torque τ̃ (physics.md §4: τ̃ > 0 gives R < 0)");
     p.axis = true;
     p.group = "the torque";
     stored_as(
@@ -203,8 +249,8 @@ std::vector<Parameter> make_registry() {
     r.push_back(std::move(p));
   }
   {
-    Parameter p = real_parameter("box", "--box", 200.0, Bound{8.0, false}, std::nullopt, "a",
-                                 "box side L (N = ν L² / π disks)");
+    Parameter p = declared_parameter(engine::scene_parameters::box, "--box",
+                                     "box side L (N = ν L² / (π ⟨r²⟩) disks)");
     stored_as(
         p, "box", [](const RunSpec& s) { return s.scene.box; }, "box");
     p.apply = [](ResolvedRun& run, const ParameterValue& v) { run.spec.scene.box = real(v); };
@@ -218,10 +264,10 @@ std::vector<Parameter> make_registry() {
     p.default_value = std::monostate{};
     p.default_text = "— (placed disks)";
     p.help =
-        "start from this LAMMPS data file of disks (atom_style sphere, diameter 2, square box, "
-        "no tilt; docs/lammps-ovito.md): it gives box and nu; the hash of its bytes, not its "
-        "name, is part of the identity";
-    p.gives = {"nu", "box"};
+        "start from this LAMMPS data file of disks (atom_style sphere, diameters in [0.5, 8], "
+        "square box, no tilt; docs/lammps-ovito.md): it gives box, nu and the sizes; the hash "
+        "of its bytes, not its name, is part of the identity";
+    p.gives = {"nu", "box", "size_distribution"};
     p.apply_last = true;  // read with the overlap limit; sets box and nu
     p.identity_key = "initial";
     p.omit_at_default = true;
@@ -242,16 +288,16 @@ std::vector<Parameter> make_registry() {
     r.push_back(std::move(p));
   }
   {
-    Parameter p =
-        real_parameter("dt", "--dt", 0.01, zero_open, Bound{0.2, true}, "t_col", "time step Δt");
+    Parameter p = declared_parameter(engine::scene_parameters::dt, "--dt", "time step Δt");
     stored_as(
         p, "dt", [](const RunSpec& s) { return s.scene.dt; }, "dt");
     p.apply = [](ResolvedRun& run, const ParameterValue& v) { run.spec.scene.dt = real(v); };
     r.push_back(std::move(p));
   }
   {  // identity, but left out of the canonical text at e = 1: stored runs keep their ids
-    Parameter p = real_parameter("restitution", "--restitution", 1.0, zero_open, Bound{1.0, false},
-                                 "", "normal restitution coefficient e of the dashpot (1: none)");
+    Parameter p = declared_parameter(engine::law_parameters::restitution, "--restitution",
+                                     "normal restitution coefficient e of the normal law's "
+                                     "dashpot (1: none)");
     stored_as(
         p, "restitution", [](const RunSpec& s) { return s.scene.restitution; }, "restitution");
     p.omit_at_default = true;
@@ -293,10 +339,68 @@ std::vector<Parameter> make_registry() {
     };
     r.push_back(std::move(p));
   }
+  // --- the contact laws and the disk sizes (physics.md §12), declared by the engine ---
+  r.push_back(law_parameter("normal", "--normal", engine::normal_laws(), "normal_law",
+                            &engine::Scene::normal, "normal contact law"));
+  r.push_back(law_parameter("tangential", "--tangential", engine::tangential_laws(),
+                            "tangential_law", &engine::Scene::tangential,
+                            "tangential contact law (μ = 0: none)"));
+  {  // in the identity only with the spring, the law it belongs to
+    Parameter p =
+        declared_parameter(engine::law_parameters::tangential_stiffness, "--tangential-stiffness",
+                           "κ_t/κ_n of the tangential spring (tangential = spring)");
+    p.identity_key = p.column = p.json_key = "tangential_stiffness";
+    p.omit_at_default = true;  // and only with the spring: stored runs keep their ids
+    p.identity_text = [](const RunSpec& s) -> std::optional<std::string> {
+      if (s.scene.tangential != "spring") return std::nullopt;
+      return exact(s.scene.tangential_stiffness);
+    };
+    // NULL in the column and null in the JSON without the spring.
+    p.stored = [](const RunSpec& s) {
+      return ParameterValue(s.scene.tangential == "spring"
+                                ? s.scene.tangential_stiffness
+                                : std::numeric_limits<double>::quiet_NaN());
+    };
+    p.apply = [](ResolvedRun& run, const ParameterValue& v) {
+      run.spec.scene.tangential_stiffness = real(v);
+    };
+    r.push_back(std::move(p));
+  }
+  {  // in the identity only when not monodisperse: stored runs keep their ids
+    Parameter p;
+    p.name = "size_distribution";
+    p.option = "--size-distribution";
+    p.type = ParameterType::table;
+    p.default_value = std::string("monodisperse");
+    p.default_text = "monodisperse (every radius a)";
+    p.help =
+        "disk sizes (physics.md §12): { kind = \"bidisperse\", ratio = r_big/r_small, "
+        "fraction = of small disks } (the small radius a), { kind = \"uniform\", min, max } "
+        "[a], { kind = \"lognormal\", sigma } (mean radius a); simulate: "
+        "bidisperse,ratio=1.4,fraction=0.5";
+    p.identity_key = p.column = p.json_key = "size_distribution";
+    p.omit_at_default = true;
+    p.column_type = ColumnType::text;
+    p.identity_text = [](const RunSpec& s) -> std::optional<std::string> {
+      if (s.scene.sizes.monodisperse()) return std::nullopt;
+      return engine::to_string(s.scene.sizes);
+    };
+    p.stored = [](const RunSpec& s) { return ParameterValue(engine::to_string(s.scene.sizes)); };
+    p.check_text = [](const std::string& text) { engine::size_distribution_from_string(text); };
+    namespace sizes = engine::size_parameters;  // the ranges the engine declares
+    p.table_allowed = "kind = monodisperse, bidisperse (ratio " + sizes::ratio.allowed() +
+                      ", fraction " + sizes::fraction.allowed() + "), uniform (min and max " +
+                      sizes::min.allowed() + ", min < max) or lognormal (sigma " +
+                      sizes::sigma.allowed() + ")";
+    p.apply = [](ResolvedRun& run, const ParameterValue& v) {
+      run.spec.scene.sizes = engine::size_distribution_from_string(std::get<std::string>(v));
+    };
+    r.push_back(std::move(p));
+  }
   {
     Parameter p =
-        real_parameter("velocity_noise", "--velocity-noise", 0.0, zero_closed, std::nullopt,
-                       "a/t_col", "standard deviation of each initial peculiar velocity component");
+        declared_parameter(engine::scene_parameters::velocity_noise, "--velocity-noise",
+                           "standard deviation of each initial peculiar velocity component");
     p.default_value = std::monostate{};
     p.default_text = "a·γ̇ (0.01 unsheared)";
     stored_as(p, "velocity_noise",
@@ -527,7 +631,8 @@ std::vector<Parameter> make_registry() {
     p.identity_text = [](const RunSpec& s) { return when_gr(s, s.measurement.gr_range); };
     // The range the measurement really uses: at most L/3 (engine::Measurement).
     p.stored = [](const RunSpec& s) {
-      return ParameterValue(std::min(s.measurement.gr_range, s.scene.box / 3.0 * (1.0 - 1e-9)));
+      return ParameterValue(std::min(s.measurement.gr_range,
+                                     s.scene.box / (3.0 * s.scene.max_radius()) * (1.0 - 1e-9)));
     };
     p.apply = [](ResolvedRun& run, const ParameterValue& v) {
       run.spec.measurement.gr_range = real(v);
@@ -608,6 +713,8 @@ std::string type_word(ParameterType type) {
       return "a file name";
     case ParameterType::fractions:
       return "a table of observable = fraction";
+    case ParameterType::table:
+      return "a table";
   }
   return "";
 }
@@ -711,6 +818,8 @@ std::string Parameter::allowed() const {
       return "a file (in a campaign, relative to the campaign file)";
     case ParameterType::fractions:
       return "observable = relative standard error in (0, 1), for observables of the summaries";
+    case ParameterType::table:
+      return table_allowed;
     case ParameterType::real:
       break;
   }
@@ -795,6 +904,7 @@ ParameterValue parse_value(const Parameter& p, std::string_view text) {
     case ParameterType::choice:
     case ParameterType::path:
     case ParameterType::fractions:
+    case ParameterType::table:
       return std::string(text);
     case ParameterType::interval: {
       // Digits only: steps; anything else a number must be: a strain.
@@ -861,6 +971,10 @@ void check_value(const Parameter& p, const ParameterValue& value) {
       if (!std::holds_alternative<std::string>(value)) refuse(p, to_text(value));
       parse_target_errors(std::get<std::string>(value));  // throws naming the entry
       return;
+    case ParameterType::table:
+      if (!std::holds_alternative<std::string>(value)) refuse(p, to_text(value));
+      p.check_text(std::get<std::string>(value));  // throws naming the key
+      return;
     case ParameterType::choice:
       if (!std::holds_alternative<std::string>(value) ||
           std::find(p.choices.begin(), p.choices.end(), std::get<std::string>(value)) ==
@@ -884,9 +998,10 @@ std::vector<engine::SceneError> check_values(const GivenValues& given) {
   return errors;
 }
 
-MemoryEstimate estimate_memory(double nu, double box, double profile_bin_width) {
+MemoryEstimate estimate_memory(double nu, double box, double profile_bin_width,
+                               double mean_square_radius) {
   MemoryEstimate e;
-  e.particles = nu * box * box / (M_PI * engine::kRadius * engine::kRadius);
+  e.particles = nu * box * box / (M_PI * mean_square_radius);
   const double bins = profile_bin_width > 0.0 ? box / profile_bin_width : 0.0;
   e.bytes = kBaseBytes + kBytesPerDisk * e.particles + kBytesPerArea * box * box +
             kBytesPerProfileBin * bins;
@@ -1001,7 +1116,7 @@ ResolvedRun resolve(const GivenValues& given, const ResolveOptions& options) {
   if (std::isfinite(scene.nu) && std::isfinite(scene.box) && scene.nu > 0.0 && scene.box > 0.0) {
     // N = ν L² / (π a²) must be a count of disks (< 2^62) before its memory means anything.
     const double largest_box =
-        std::sqrt(0x1p62 * M_PI * engine::kRadius * engine::kRadius / scene.nu);
+        std::sqrt(0x1p62 * M_PI * scene.sizes.mean_square_radius() / scene.nu);
     if (!(scene.box < largest_box))
       throw engine::SceneError("box", "box must be " + find_parameter("box")->allowed() +
                                           " and < " + short_number(largest_box, 4) +
@@ -1009,7 +1124,8 @@ ResolvedRun resolve(const GivenValues& given, const ResolveOptions& options) {
                                           " (N = nu L^2 / pi < 2^62 disks), got " +
                                           short_number(scene.box, 6) + ": the box is too large");
     const MemoryEstimate e =
-        estimate_memory(scene.nu, scene.box, run.spec.measurement.profile_bin_width);
+        estimate_memory(scene.nu, scene.box, run.spec.measurement.profile_bin_width,
+                        scene.sizes.mean_square_radius());
     const double machine = machine_memory_bytes();
     const double limit = options.max_memory_bytes > 0.0 ? options.max_memory_bytes : machine;
     if (limit > 0.0 && !(e.bytes <= limit))
@@ -1076,6 +1192,7 @@ std::string parameter_table_markdown() {
                        : p.type == ParameterType::flag      ? "boolean"
                        : p.type == ParameterType::interval  ? "integer or number"
                        : p.type == ParameterType::fractions ? "table"
+                       : p.type == ParameterType::table     ? "table"
                                                             : "string";
     table += "| " + (campaign ? "`" + p.name + "`" : "— (`" + p.name + "`)") + " | " + option +
              " | " + type + " | " + escape(p.default_description()) + " | " + escape(p.allowed()) +

@@ -26,8 +26,7 @@ class ContactHistory {
   /// one that holds the energy a contact keeps (its loss is counted when the contact ends);
   /// `odd_slots` a bit for each slot that changes sign when the pair's disks swap roles (a
   /// vector from the first disk to the second: a rebuild may list the pair the other way).
-  void reset(std::size_t width, std::size_t energy_slot, std::size_t pairs,
-             unsigned odd_slots = 0);
+  void reset(std::size_t width, std::size_t energy_slot, std::size_t pairs, unsigned odd_slots = 0);
   bool active() const { return width_ > 0; }
   std::size_t width() const { return width_; }
   /// The slot of each contact's memory that holds its energy.
@@ -54,7 +53,7 @@ class ContactHistory {
     std::vector<std::uint64_t> keys;  ///< lower id << 32 | higher id, ascending
     std::vector<double> values;
     std::vector<std::uint8_t> lower_first;  ///< the pair was listed lower id first
-    std::vector<std::uint8_t> in_contact;  ///< by id
+    std::vector<std::uint8_t> in_contact;   ///< by id
   };
   Carried take(const NeighbourList& list, const std::vector<std::uint32_t>& id) const;
   void carry_over(const Carried& carried, const NeighbourList& list,

@@ -67,9 +67,9 @@ std::string_view to_string(SizeKind kind);
 /// The canonical text, e.g. "bidisperse,ratio=1.4,fraction=0.5" (17 significant digits where
 /// a value needs them; the shortest text that reads back as the same double otherwise).
 std::string to_string(const SizeDistribution& sizes);
-/// Reads "kind,key=value,...": keys not given keep their defaults ("given" is not read: an
-/// initial state gives it). Throws SceneError ("size_distribution") naming the key and its
-/// allowed range.
+/// Reads "kind,key=value,..." (or "kind=kind,key=value,...", the keys in any order): keys not
+/// given keep their defaults ("given" is not read: an initial state gives it). Throws
+/// SceneError ("size_distribution") naming the key and its allowed range.
 SizeDistribution size_distribution_from_string(std::string_view text);
 /// Throws SceneError ("size_distribution") for a value out of its declared range.
 void validate(const SizeDistribution& sizes);

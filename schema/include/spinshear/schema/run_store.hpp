@@ -68,6 +68,8 @@ struct RunRow {
   /// The same run in identity version 1 (docs/schema.md): a store made then holds these.
   std::string legacy_run_id, legacy_canonical;
   std::uint64_t particles = 0;  ///< N
+  /// Each disk's radius by id [a] (the table `particles`); empty: every radius is a.
+  std::vector<double> radii;
   /// The columns beyond the bookkeeping ones, by name (the registry's, the realised nu, ...).
   std::vector<std::pair<std::string, ColumnValue>> columns;
   /// A targeted window's target (runs.target_error) and cap; "" and 0 for a fixed window.

@@ -31,6 +31,9 @@ Frame frame_of(const engine::Simulation& simulation, bool final = false);
 /// LAMMPS's atom_style sphere gives an atom the mass ρ·(4/3)π r³ even with `dimension 2`;
 /// this is the density whose product with (4/3)π·1³, computed as LAMMPS does, is exactly 1.
 double lammps_unit_mass_density();
+/// The density that gives a disk of radius r the mass r² of physics.md §12: ρ·(4/3)π r³,
+/// computed as LAMMPS does, is r² (to the last bit where a double allows it).
+double lammps_mass_density(double radius);
 
 /// The xy tilt of the triclinic LAMMPS box that is the Lees–Edwards box at offset Δ: the
 /// image above is displaced by Δ, or equally by Δ − L, so the tilt is Δ folded into
@@ -41,20 +44,21 @@ double lammps_tilt(double offset, double length);
 /// tilted cell: 0 ≤ x − tilt·y/L < L for y in [0, L).
 double position_in_tilted_cell(double x, double y, double tilt, double length);
 
-/// A LAMMPS data file, `atom_style sphere`: diameter 2a, the unit-mass density, the tilt
+/// A LAMMPS data file, `atom_style sphere`: each disk's diameter 2 r_i and the density that
+/// gives it the mass r_i² (lammps_mass_density), the tilt
 /// line when Δ ≠ 0 (else an orthogonal box, which LAMMPS reads without rounding), positions
 /// in the tilted cell, and a Velocities section with vx vy and omegaz. `title` is its first
 /// line. Doubles carry 17 significant digits, so a reader gets the same bits.
 void write_lammps_data(std::ostream& out, const Frame& frame, const std::string& title);
 
 /// One frame of a LAMMPS text dump (`dump custom` layout, read by OVITO and `read_dump`):
-/// columns id type x y z vx vy vz omegaz radius; a triclinic header with the tilt when
+/// columns id type x y z vx vy vz omegaz radius mass; a triclinic header with the tilt when
 /// `triclinic` (give it for every frame of a sheared run, so the header is the same in all).
 void write_lammps_dump(std::ostream& out, const Frame& frame, bool triclinic);
 
 /// One frame of extended XYZ: Lattice="L 0 0 tilt L 0 0 0 2" with Origin="0 0 -1" (the disks
 /// at z = 0 in the middle of a 2a slab), pbc="T T F", Properties species, pos, velo,
-/// radius and omegaz; step, time, strain and the offset in the comment line.
+/// radius, omegaz and mass; step, time, strain and the offset in the comment line.
 void write_extxyz(std::ostream& out, const Frame& frame);
 
 /// Thrown for a file that cannot be read as a packing of disks; what() names the file, the

@@ -18,6 +18,7 @@
 #include <variant>
 #include <vector>
 
+#include "spinshear/engine/contact_laws.hpp"
 #include "spinshear/engine/scene.hpp"
 #include "spinshear/schema/run_spec.hpp"
 
@@ -32,7 +33,10 @@ using ParameterValue = std::variant<std::monostate, double, std::uint64_t, bool,
 /// `fractions`: a table of observable name → relative standard error in (0, 1), given as text
 /// "sigma_plus=0.02,Phi=0.03" (a campaign's TOML table becomes that text); the value is the
 /// text (schema/window_target.hpp reads and checks it).
-enum class ParameterType { real, count, flag, choice, interval, path, fractions };
+/// `table`: a kind and its keys, given as text "bidisperse,ratio=1.4,fraction=0.5" (a
+/// campaign's TOML table { kind = "bidisperse", ratio = 1.4, ... } becomes that text); the
+/// value is the text, which the parameter's check_text reads and checks.
+enum class ParameterType { real, count, flag, choice, interval, path, fractions, table };
 /// Where a user gives the parameter: both entry points, or one of them only (a campaign
 /// derives the seed and the replica of every run; `simulate` takes them as options).
 enum class ParameterScope { everywhere, command_line };
@@ -97,6 +101,10 @@ struct Parameter {
   std::function<ParameterValue(const RunSpec&)> stored;
   /// Puts the (checked) value into the run.
   std::function<void(ResolvedRun&, const ParameterValue&)> apply;
+  /// For a table: reads the text and throws engine::SceneError naming the key and its range.
+  std::function<void(const std::string&)> check_text;
+  /// For a table: its kinds and keys with their ranges (from the engine's declarations).
+  std::string table_allowed;
 
   /// "in (0, 0.2) [t_col]", ">= 8 [a]", "'capped' or 'sign'", "an integer >= 1".
   std::string allowed() const;
@@ -139,7 +147,8 @@ inline constexpr double kBytesPerDisk = 600.0;
 inline constexpr double kBytesPerArea = 12.0;  ///< per a² of box (the cell lists)
 inline constexpr double kBytesPerProfileBin = 64.0;
 inline constexpr double kBaseBytes = 32.0 * 1024 * 1024;
-MemoryEstimate estimate_memory(double nu, double box, double profile_bin_width);
+MemoryEstimate estimate_memory(double nu, double box, double profile_bin_width,
+                               double mean_square_radius = engine::kRadius * engine::kRadius);
 
 /// The machine's memory (MemTotal of /proc/meminfo) in bytes; 0 when it cannot be read.
 double machine_memory_bytes();
