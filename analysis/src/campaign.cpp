@@ -1,6 +1,7 @@
 #include "spinshear/analysis/campaign.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <chrono>
@@ -9,6 +10,7 @@
 #include <numbers>
 #include <set>
 #include <stdexcept>
+#include <vector>
 
 #include "spinshear/schema/store.hpp"
 
@@ -42,6 +44,12 @@ bool has_runs_column(Store& store, std::string_view name) {
 
 std::string restitution_column(Store& store) {
   return has_runs_column(store, "restitution") ? "restitution" : "1.0";
+}
+
+// The columns of schema version 7 (the contact laws and the sizes), or the seed's values.
+std::string model_columns(Store& store) {
+  if (!has_runs_column(store, "normal_law")) return "'hooke', 'coulomb', NULL, 'monodisperse'";
+  return "normal_law, tangential_law, tangential_stiffness, size_distribution";
 }
 
 // NULL (read as NaN) for runs stored before the column existed.
@@ -138,6 +146,17 @@ AngleBinSums combine(const AngleBinSums& a, const AngleBinSums& b) {
   c.roughness_mean = a.roughness_mean + delta * nb / n;
   c.roughness_m2 = a.roughness_m2 + b.roughness_m2 + delta * delta * na * nb / n;
   return c;
+}
+
+std::string RunRecord::model() const {
+  std::vector<std::string> parts;
+  if (normal_law != "hooke") parts.push_back(normal_law);
+  if (tangential_law != "coulomb")
+    parts.push_back(std::isfinite(tangential_stiffness)
+                        ? fmt::format("{} {:.4g}", tangential_law, tangential_stiffness)
+                        : tangential_law);
+  if (!monodisperse()) parts.push_back(size_distribution);
+  return fmt::format("{}", fmt::join(parts, ", "));
 }
 
 const SummaryValue* RunRecord::summary(std::string_view observable) const {
@@ -270,7 +289,8 @@ Campaign load_campaign(const std::vector<std::filesystem::path>& files,
         "replica, "
         "friction_rule, status, record_collisions, record_gr, g0_fit_width, gr_bin_width, "
         "warmup_steps, measure_steps, sample_interval, steps, wall_seconds, " +
-            restitution_column(store) + ", " + cpu_seconds_column(store) + " FROM runs" +
+            restitution_column(store) + ", " + cpu_seconds_column(store) + ", " +
+            model_columns(store) + " FROM runs" +
             (options.runs_where.empty() ? std::string() : " WHERE (" + options.runs_where + ")") +
             " ORDER BY run");
     std::vector<RunRecord> here;
@@ -304,6 +324,10 @@ Campaign load_campaign(const std::vector<std::filesystem::path>& files,
       r.wall_seconds = runs.column_double(22);
       r.restitution = runs.column_double(23);
       r.cpu_seconds = runs.column_double(24);
+      r.normal_law = runs.column_text(25);
+      r.tangential_law = runs.column_text(26);
+      r.tangential_stiffness = runs.column_double(27);
+      r.size_distribution = runs.column_text(28);
       if (r.status != schema::RunStatus::complete) {
         ++not_complete;
         not_complete_ids += (not_complete_ids.empty() ? "" : ", ") + r.run_id + " (" +

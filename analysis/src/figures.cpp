@@ -80,6 +80,12 @@ double Table::number(std::size_t row, std::string_view column) const {
   return kNaN;
 }
 
+std::string Table::text(std::size_t row, std::string_view column) const {
+  const Cell& cell = rows_.at(row).at(index(column));
+  if (const std::string* t = std::get_if<std::string>(&cell)) return *t;
+  return {};
+}
+
 // ---------------------------------------------------------------------------------------------
 // Study
 

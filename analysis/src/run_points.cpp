@@ -18,7 +18,7 @@ bool same_point(const RunPoint& p, const RunRecord& r) {
   return same(p.nu_requested, r.nu_requested) && same(p.mu, r.mu) &&
          same(p.gamma_dot, r.gamma_dot) && same(p.tau, r.tau) && same(p.box, r.box) &&
          same(p.dt, r.dt) && same(p.restitution, r.restitution) &&
-         p.friction_rule == r.friction_rule;
+         p.friction_rule == r.friction_rule && p.model == r.model();
 }
 
 template <class Get>
@@ -101,6 +101,8 @@ std::vector<RunPoint> group_replicas(const std::vector<RunRecord>& runs) {
       p.dt = r.dt;
       p.restitution = r.restitution;
       p.friction_rule = r.friction_rule;
+      p.model = r.model();
+      p.monodisperse = r.monodisperse();
       points.push_back(p);
       it = points.end() - 1;
     }
@@ -112,8 +114,8 @@ std::vector<RunPoint> group_replicas(const std::vector<RunRecord>& runs) {
     p.nu = nu / static_cast<double>(p.runs.size());
   }
   std::sort(points.begin(), points.end(), [](const RunPoint& a, const RunPoint& b) {
-    return std::tie(a.nu_requested, a.mu, a.restitution, a.gamma_dot, a.tau, a.box) <
-           std::tie(b.nu_requested, b.mu, b.restitution, b.gamma_dot, b.tau, b.box);
+    return std::tie(a.nu_requested, a.mu, a.restitution, a.model, a.gamma_dot, a.tau, a.box) <
+           std::tie(b.nu_requested, b.mu, b.restitution, b.model, b.gamma_dot, b.tau, b.box);
   });
   return points;
 }
@@ -123,17 +125,18 @@ std::vector<Series> group_series(const std::vector<RunPoint>& points, const Matc
   for (const RunPoint& p : points) {
     auto it = std::find_if(series.begin(), series.end(), [&](const Series& s) {
       return matches(p.nu_requested, s.nu_requested, options.nu_tolerance) &&
-             matches(p.mu, s.mu, options.mu_tolerance) && same(p.restitution, s.restitution);
+             matches(p.mu, s.mu, options.mu_tolerance) && same(p.restitution, s.restitution) &&
+             p.model == s.model;
     });
     if (it == series.end()) {
-      series.push_back(Series{p.nu_requested, p.mu, p.restitution, {}});
+      series.push_back(Series{p.nu_requested, p.mu, p.restitution, p.model, p.monodisperse, {}});
       it = series.end() - 1;
     }
     it->points.push_back(&p);
   }
   std::sort(series.begin(), series.end(), [](const Series& a, const Series& b) {
-    return std::tie(a.nu_requested, a.mu, a.restitution) <
-           std::tie(b.nu_requested, b.mu, b.restitution);
+    return std::tie(a.nu_requested, a.mu, a.restitution, a.model) <
+           std::tie(b.nu_requested, b.mu, b.restitution, b.model);
   });
   return series;
 }
@@ -144,6 +147,9 @@ std::optional<LunInputs> lun_inputs(const RunPoint& point, double beta, std::str
     if (why) *why = reason;
     return std::nullopt;
   };
+  if (!point.monodisperse)
+    return fail("not applicable: Lun's theory is for disks of one size, these are " +
+                point.runs.front()->size_distribution);
   if (!g0.available()) return fail("no g0 (the run recorded no g(r))");
   if (!T_t.available() || !(T_t.mean > 0.0)) return fail("no positive T_t");
   if (!T_r.available()) return fail("no T_r");

@@ -87,6 +87,8 @@ SeriesAnalysis analyse_series(const Series& series) {
   a.nu_requested = series.nu_requested;
   a.mu = series.mu;
   a.restitution = series.restitution;
+  a.model = series.model;
+  a.monodisperse = series.monodisperse;
   a.points = series.points;
   double nu = 0.0;
   for (const RunPoint* p : series.points) {
@@ -110,7 +112,10 @@ SeriesAnalysis analyse_series(const Series& series) {
   std::size_t left_out = 0;
   std::vector<ShearRunErrors> errors;
   const std::vector<ShearRunStresses> runs = roughness_inputs(a.sheared, &left_out, &errors);
-  if (runs.empty()) {
+  if (!a.monodisperse) {
+    a.roughness_note =
+        "not applicable: Lun's theory, of which beta_eff is a fit, is for disks of one size";
+  } else if (runs.empty()) {
     a.roughness_note = a.sheared.empty()
                            ? "no sheared run"
                            : "no sheared run with T_t, T_r, g0 and stresses (g0 needs g(r))";
@@ -147,7 +152,10 @@ SeriesAnalysis analyse_series(const Series& series) {
   } else {
     attempt("Phi~ fit", [&] {
       a.dissipation = fit_dissipation_vs_mismatch(phi);
-      a.kanatani = kanatani_coefficients(*a.dissipation);
+      if (a.monodisperse)
+        a.kanatani = kanatani_coefficients(*a.dissipation);
+      else
+        a.kanatani_note = "not applicable: Kanatani's theory is for disks of one size";
     });
   }
   if (plus.size() < 2) {

@@ -109,6 +109,11 @@ void run_tables(const TablesOptions& o) {
   }
   for (const auto& figure : figures) {
     if (!figure.skipped.empty()) continue;
+    if (!figure.plot || figure.plot->panels.empty()) {  // a table without a picture: go on
+      std::cerr << "spinshear tables: figure " << figure.number
+                << ": nothing to plot (its table is written)\n";
+      continue;
+    }
     const fs::path picture = analysis::plot_figure(figure, out, *gnuplot);
     std::cout << "wrote " << picture.string() << "\n";
   }

@@ -51,7 +51,7 @@ Figure figure1(const Study& study) {
     for (const char* q : {"sigma_plus_tilde", "sigma_minus_tilde"}) {
       const bool plus = q[6] == 'p';
       PlotPanel panel;
-      panel.title = series_label(a->nu_requested, a->mu, a->restitution);
+      panel.title = series_label(a->nu_requested, a->mu, a->restitution, a->model);
       panel.x.label = "r = R/" + std::string(kGammaDot) + "  (R = " + kGammaDot + "/2 + ⟨ω⟩)";
       panel.y.label = std::string(plus ? "σ̃_+ = σ_+" : "σ̃_{−} = σ_{−}") + "/(m" + kGammaDot + "²)";
       int k = 0;

@@ -59,12 +59,12 @@ Figure figure2(const Study& study) {
   g.column_with_error("g0_gr", "1", "contact value refitted from the pair_distribution table");
   g.column("g0_low_density", "1", "1 + nu (8/3 - 2 sqrt(3)/pi) at the realised nu");
   for (const RunPoint* p : untorqued) {
-    key_cells(g.row(), p->nu_requested, p->nu, p->mu, p->restitution)
+    key_cells(g.row(), p->nu_requested, p->nu, p->mu, p->restitution, p->model)
         .set("gamma_dot", p->gamma_dot)
         .set("replicas", count_cell(p->runs.size()))
         .set("g0", p->raw("g0"))
         .set("g0_gr", p->g0_pair_distribution())
-        .set("g0_low_density", low_density_contact_value(p->nu));
+        .set("g0_low_density", p->monodisperse ? low_density_contact_value(p->nu) : kNaN);
     add_run_ids(g, *p);
   }
   g.notes.push_back(
@@ -122,7 +122,7 @@ Figure figure2(const Study& study) {
   for (const RunPoint* p : untorqued) {
     if (!p->sheared()) continue;
     const double delta = std::abs(p->nu - nu_j);
-    key_cells(j.row(), p->nu_requested, p->nu, p->mu, p->restitution)
+    key_cells(j.row(), p->nu_requested, p->nu, p->mu, p->restitution, p->model)
         .set("gamma_dot", p->gamma_dot)
         .set("replicas", count_cell(p->runs.size()))
         .set("delta_nu", delta)

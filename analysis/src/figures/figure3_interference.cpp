@@ -51,7 +51,7 @@ Figure figure3(const Study& study) {
     nu /= static_cast<double>(collisions.size());
     const std::size_t first_row = t.rows().size();
     for (const InterferenceBin& bin : dist.bins)
-      key_cells(t.row(), a.nu_requested, nu, a.mu, a.restitution)
+      key_cells(t.row(), a.nu_requested, nu, a.mu, a.restitution, a.model)
           .set("n_int", bin.interference)
           .set("collisions", static_cast<std::int64_t>(bin.collisions))
           .set("P", Estimate{bin.probability, bin.probability_error})
@@ -62,7 +62,7 @@ Figure figure3(const Study& study) {
     for (std::size_t r = first_row; r < t.rows().size(); ++r)
       if (t.number(r, "collisions") > 0) rows.push_back(r);  // log axis: P = 0 is not drawn
     PlotCurve c;
-    c.title = series_label(a.nu_requested, a.mu, a.restitution);
+    c.title = series_label(a.nu_requested, a.mu, a.restitution, a.model);
     c.style = CurveStyle::symbols_joined;
     c.colour = ++k;
     c.symbol = k - 1;

@@ -46,7 +46,7 @@ Figure figure4(const Study& study) {
     if (std::find(models.begin(), models.end(), model) == models.end()) models.push_back(model);
     const WaltonBraunModel wb{a.mu, a.restitution, 0.0, 0.5};
     for (const ImpactAngleBin& bin : a.angles->bins) {
-      key_cells(t.row(), a.nu_requested, a.nu, a.mu, a.restitution)
+      key_cells(t.row(), a.nu_requested, a.nu, a.mu, a.restitution, a.model)
           .set("theta_lower", bin.theta_lower)
           .set("theta_upper", bin.theta_upper)
           .set("theta", bin.theta)
@@ -61,9 +61,13 @@ Figure figure4(const Study& study) {
           .set("error_blocks", count_cell(a.angles->error_units))
           .set("beta_walton_braun", walton_braun_roughness(bin.theta, wb))
           .set("P_no_spin", impact_angle_density_without_spin(bin.theta))
-          .set("P_spin_model", spin_model_impact_angle_density(bin.theta, spin_ratio));
+          .set("P_spin_model",
+               a.monodisperse ? spin_model_impact_angle_density(bin.theta, spin_ratio) : kNaN);
     }
     add_run_ids(t, a.collision_run_ids);
+    if (!a.monodisperse)
+      t.notes.push_back(series_text(a) +
+                        ": P_spin_model not applicable: the spin model is for disks of one size");
     t.notes.push_back(series_text(a) + ": errors: " + a.angles->error_method);
     if (a.angles->undefined_angle > 0)
       t.notes.push_back(series_text(a) + ": " + std::to_string(a.angles->undefined_angle) +
@@ -141,7 +145,7 @@ Figure figure4(const Study& study) {
     if (!a.angles) continue;
     ++k;
     const auto rows = series_rows(t, a);
-    const std::string label = series_label(a.nu_requested, a.mu, a.restitution);
+    const std::string label = series_label(a.nu_requested, a.mu, a.restitution, a.model);
     beta.curves.push_back(
         {label, CurveStyle::symbols, k, k - 1, 1,
          table_points(t, rows, "theta", "beta_mean", "", "beta_mean_err", degrees)});

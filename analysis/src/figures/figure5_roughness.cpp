@@ -62,7 +62,7 @@ Figure figure5(const Study& study) {
                         "no beta_eff (" + a.roughness_note + ")");
       continue;
     }
-    key_cells(t.row(), a.nu_requested, a.nu, a.mu, a.restitution)
+    key_cells(t.row(), a.nu_requested, a.nu, a.mu, a.restitution, a.model)
         .set("points", count_cell(a.points.size()));
     if (a.angles) {
       t.set("collisions", static_cast<std::int64_t>(a.angles->collisions))

@@ -189,11 +189,13 @@ Figure figure6(const Study& study) {
     // σ̃_+ parts on a log axis (they span decades between dilute and dense series); −σ̃_− on a
     // linear one, so that its τ = 0 point (−σ̃_− ≈ 0) and its theory line are not lost.
     PlotPanel plus, minus;
-    plus.title = series_label(a->nu_requested, a->mu, a->restitution) + ": symmetric shear stress";
+    plus.title =
+        series_label(a->nu_requested, a->mu, a->restitution, a->model) + ": symmetric shear stress";
     plus.x.label = minus.x.label = x_label;
     plus.y.label = "σ̃_+^{(c)}, σ̃_+^{(k)} = σ_+/(m" + std::string(kGammaDot) + "²)";
     plus.y.scale = AxisScale::log;
-    minus.title = series_label(a->nu_requested, a->mu, a->restitution) + ": antisymmetric stress";
+    minus.title =
+        series_label(a->nu_requested, a->mu, a->restitution, a->model) + ": antisymmetric stress";
     minus.y.label = "−σ̃_{−} = −σ_{−}/(m" + std::string(kGammaDot) + "²)";
     plus.curves.push_back({"σ̃_+^{(c)} (contact)", CurveStyle::symbols, 1, 0, 1,
                            table_points(t, rows, "minus_r", "sigma_plus_contact_tilde",

@@ -66,7 +66,7 @@ Figure figure7(const Study& study) {
         const double r2 = r.mean * r.mean;
         t.set("Phi_fit", Estimate{c.A + c.B * r2, combination_error(c.fit, {1.0, r2})});
       }
-      if (r.available() && pc.available()) {
+      if (r.available() && pc.available() && p->monodisperse) {
         // §10 in Bagnold units: Φ_K / (m γ̇³) = √(2d) μ (p_c / m γ̇²)(ω̂ / γ̇), ω̂/γ̇ = (1/8 + r²)^½.
         const double w = omega_hat(1.0, r.mean);
         const double phi_k = kanatani_dissipation(2, p->mu, pc.mean, w);
@@ -84,6 +84,9 @@ Figure figure7(const Study& study) {
       }
       add_run_ids(t, *p);
     }
+    if (!a->monodisperse)
+      t.notes.push_back(series_text(*a) +
+                        ": Phi_K not applicable: Kanatani's theory is for disks of one size");
     if (!ratios.empty()) {
       const auto [smallest, largest] =
           std::minmax_element(ratios.begin(), ratios.end(),
@@ -98,7 +101,7 @@ Figure figure7(const Study& study) {
               [](const PlotPoint& x, const PlotPoint& y) { return x.x < y.x; });
     const auto [lo, hi] = minus_r_range(*a);
     PlotPanel panel;
-    panel.title = series_label(a->nu_requested, a->mu, a->restitution);
+    panel.title = series_label(a->nu_requested, a->mu, a->restitution, a->model);
     panel.x.label = "−r = −R/" + std::string(kGammaDot);
     panel.y.label = "Φ̃ = Φ/(m" + std::string(kGammaDot) + "³)";
     panel.curves.push_back(

@@ -45,6 +45,7 @@ Figure figure8(const Study& study) {
   plot.columns = 2;
   for (const SeriesAnalysis* a : found) {
     if (!a->fit_note.empty()) t.notes.push_back(series_text(*a) + ": " + a->fit_note);
+    if (!a->kanatani_note.empty()) t.notes.push_back(series_text(*a) + ": " + a->kanatani_note);
     const std::size_t first_row = t.rows().size();
     for (const RunPoint* p : a->sheared) {
       const Estimate r = p->bagnold("R");
@@ -61,7 +62,7 @@ Figure figure8(const Study& study) {
         if (a->sigma_minus)
           t.set("fit_minus_sigma_minus",
                 Estimate{-a->sigma_minus->slope * x, std::abs(x) * a->sigma_minus->slope_error});
-        if (a->dissipation) {
+        if (a->dissipation && a->kanatani) {  // Kanatani's theory: disks of one size
           const auto k = kanatani_decomposition(a->dissipation->A, a->dissipation->B, x);
           t.set("kanatani_sigma_plus",
                 Estimate{k.sigma_plus, combination_error(a->dissipation->fit, {1.0, x2 / 3.0})})
@@ -72,7 +73,7 @@ Figure figure8(const Study& study) {
       }
       add_run_ids(t, *p);
     }
-    key_cells(c.row(), a->nu_requested, a->nu, a->mu, a->restitution)
+    key_cells(c.row(), a->nu_requested, a->nu, a->mu, a->restitution, a->model)
         .set("points", count_cell(a->sheared.size()));
     if (a->dissipation) {
       c.set("A", Estimate{a->dissipation->A, a->dissipation->A_error})
@@ -100,8 +101,10 @@ Figure figure8(const Study& study) {
     const auto [lo, hi] = minus_r_range(*a);
     const std::string x_label = "−r = −R/" + std::string(kGammaDot);
     PlotPanel plus, minus;
-    plus.title = series_label(a->nu_requested, a->mu, a->restitution) + ": symmetric part";
-    minus.title = series_label(a->nu_requested, a->mu, a->restitution) + ": antisymmetric part";
+    plus.title =
+        series_label(a->nu_requested, a->mu, a->restitution, a->model) + ": symmetric part";
+    minus.title =
+        series_label(a->nu_requested, a->mu, a->restitution, a->model) + ": antisymmetric part";
     plus.x.label = minus.x.label = x_label;
     plus.y.label = "σ̃_+ = σ_+/(m" + std::string(kGammaDot) + "²)";
     minus.y.label = "−σ̃_{−} = −σ_{−}/(m" + std::string(kGammaDot) + "²)";

@@ -46,7 +46,9 @@ Figure figure9(const Study& study) {
     add_run_ids(t, *p);
   }
   t.notes = f.notes;
-  t.notes.push_back("psi6 over the neighbours closer than 2.8a (physics.md §6)");
+  t.notes.push_back(
+      "psi6 over the neighbours closer than 2.8a, 1.4 (r_i + r_j) for disks of several sizes "
+      "(physics.md §6, §12)");
 
   PlotSpec plot;
   plot.title = "Structure against the area fraction: hexatic order and coordination";
@@ -54,24 +56,36 @@ Figure figure9(const Study& study) {
   PlotPanel order, contacts;
   order.title = "hexatic order ψ_6 = ⟨exp(6iθ)⟩ over the bonds of a disk";
   order.x.label = contacts.x.label = "ν (area fraction)";
-  order.y.label = "|ψ_6| (local mean), crystalline fraction";
+  order.y.label = "|ψ_6| (local mean, global), crystalline fraction";
   order.y.min = 0.0;
   order.y.max = 1.0;
   contacts.title = "coordination number";
   contacts.y.label = "Z = 2 N_{contacts}/N";
+  // One series per (μ, model): disks of several sizes (which should not crystallise) beside the
+  // seed's.
+  std::vector<std::pair<double, std::string>> groups;
+  for (const RunPoint* p : found)
+    if (std::none_of(groups.begin(), groups.end(), [&](const auto& g) {
+          return std::abs(g.first - p->mu) <= 1e-6 && g.second == p->model;
+        }))
+      groups.emplace_back(p->mu, p->model);
+  std::sort(groups.begin(), groups.end());
   int k = 0;
-  for (const double mu : distinct(
-           found, [](const RunPoint* p) { return p->mu; }, 1e-6)) {
+  for (const auto& [mu, model] : groups) {
     ++k;
     std::vector<std::size_t> rows;
     for (std::size_t r = 0; r < t.rows().size(); ++r)
-      if (std::abs(t.number(r, "mu") - mu) <= 1e-6) rows.push_back(r);
-    const std::string m = "μ = " + short_text(mu);
+      if (std::abs(t.number(r, "mu") - mu) <= 1e-6 &&
+          (!t.has_column("model") || t.text(r, "model") == model))
+        rows.push_back(r);
+    const std::string m = "μ = " + short_text(mu) + model_text(model);
     order.curves.push_back({"⟨|ψ_6|⟩, " + m, CurveStyle::symbols, k, 0, 1,
                             table_points(t, rows, "nu", "psi6_local", "", "psi6_local_err")});
     order.curves.push_back(
         {"crystalline fraction, " + m, CurveStyle::symbols, k, 5, 1,
          table_points(t, rows, "nu", "crystalline_fraction", "", "crystalline_fraction_err")});
+    order.curves.push_back({"|⟨ψ_6⟩| (global), " + m, CurveStyle::symbols, k, 2, 1,
+                            table_points(t, rows, "nu", "psi6_global", "", "psi6_global_err")});
     contacts.curves.push_back(
         {"Z, " + m, CurveStyle::symbols, k, 1, 1, table_points(t, rows, "nu", "Z", "", "Z_err")});
   }

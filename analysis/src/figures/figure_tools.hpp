@@ -58,18 +58,34 @@ inline void add_run_ids(Table& table, const RunPoint& point) {
 inline std::string restitution_text(double restitution) {
   return restitution == 1.0 ? std::string() : ", e = " + short_text(restitution);
 }
-/// "nu = 0.7, mu = 0.3" (", e = 0.8" when damped): how notes name a series.
-inline std::string series_text(double nu_requested, double mu, double restitution = 1.0) {
+/// ", hertz, spring 0.2857, bidisperse,ratio=1.4,fraction=0.5": the contact laws and sizes
+/// in a series' name, only when they are not the seed's (RunRecord::model).
+inline std::string model_text(const std::string& model) {
+  return model.empty() ? std::string() : ", " + model;
+}
+/// "nu = 0.7, mu = 0.3" (", e = 0.8" when damped, the model when not the seed's): how notes
+/// name a series.
+inline std::string series_text(double nu_requested, double mu, double restitution = 1.0,
+                               const std::string& model = "") {
   return "nu = " + short_text(nu_requested) + ", mu = " + short_text(mu) +
-         restitution_text(restitution);
+         restitution_text(restitution) + model_text(model);
 }
 inline std::string series_text(const SeriesAnalysis& a) {
-  return series_text(a.nu_requested, a.mu, a.restitution);
+  return series_text(a.nu_requested, a.mu, a.restitution, a.model);
 }
-/// "ν = 0.7, μ = 0.3" (", e = 0.8" when damped): how pictures name a series.
-inline std::string series_label(double nu_requested, double mu, double restitution = 1.0) {
+/// "ν = 0.7, μ = 0.3" (", e = 0.8" when damped, the model when not the seed's): how pictures
+/// name a series.
+inline std::string series_label(double nu_requested, double mu, double restitution = 1.0,
+                                const std::string& model = "") {
   return "ν = " + short_text(nu_requested) + ", μ = " + short_text(mu) +
-         restitution_text(restitution);
+         restitution_text(restitution) + model_text(model);
+}
+
+/// Whether a run of the study has other contact laws or sizes than the seed's: only then do
+/// the tables carry a model column.
+inline bool modelled(const Study& study) {
+  return std::any_of(study.selected_runs.begin(), study.selected_runs.end(),
+                     [](const RunRecord& r) { return !r.model().empty(); });
 }
 
 /// Whether a run of the study has damped contacts (e ≠ 1): only then do the tables carry a
@@ -85,11 +101,15 @@ inline void key_columns(Table& t, const Study& study, const char* nu_description
   t.column("nu", "1", nu_description);
   t.column("mu", "1", "friction coefficient");
   if (damped(study)) t.column("restitution", "1", "normal restitution coefficient e");
+  if (modelled(study))
+    t.column("model", "text", "contact laws and disk sizes beside the seed's (physics.md §12)");
 }
 
-inline Table& key_cells(Table& t, double nu_requested, double nu, double mu, double restitution) {
+inline Table& key_cells(Table& t, double nu_requested, double nu, double mu, double restitution,
+                        const std::string& model = "") {
   t.set("nu_requested", nu_requested).set("nu", nu).set("mu", mu);
   if (t.has_column("restitution")) t.set("restitution", restitution);
+  if (t.has_column("model")) t.set("model", model);
   return t;
 }
 
@@ -99,6 +119,8 @@ inline void point_columns(Table& t, const Study& study) {
   t.column("nu", "1", "realised area fraction N pi a^2 / L^2, mean over the replicas");
   t.column("mu", "1", "friction coefficient");
   if (damped(study)) t.column("restitution", "1", "normal restitution coefficient e");
+  if (modelled(study))
+    t.column("model", "text", "contact laws and disk sizes beside the seed's (physics.md §12)");
   t.column("gamma_dot", "1/t", "shear rate");
   t.column("tau_scaled", "1", "torque tau~ / gamma_dot^2");
   t.column("replicas", "1", "runs averaged into the row");
@@ -109,7 +131,7 @@ inline double tau_scaled_of(const RunPoint& p) {
 }
 
 inline void point_cells(Table& t, const RunPoint& p) {
-  key_cells(t, p.nu_requested, p.nu, p.mu, p.restitution)
+  key_cells(t, p.nu_requested, p.nu, p.mu, p.restitution, p.model)
       .set("gamma_dot", p.gamma_dot)
       .set("tau_scaled", tau_scaled_of(p))
       .set("replicas", count_cell(p.runs.size()));
@@ -180,10 +202,12 @@ inline std::vector<PlotPoint> table_points(const Table& t, const std::vector<std
 /// has it, restitution).
 inline std::vector<std::size_t> series_rows(const Table& t, const SeriesAnalysis& a) {
   const bool damped = t.has_column("restitution");
+  const bool modelled = t.has_column("model");
   std::vector<std::size_t> rows;
   for (std::size_t r = 0; r < t.rows().size(); ++r)
     if (t.number(r, "nu_requested") == a.nu_requested && t.number(r, "mu") == a.mu &&
-        (!damped || t.number(r, "restitution") == a.restitution))
+        (!damped || t.number(r, "restitution") == a.restitution) &&
+        (!modelled || t.text(r, "model") == a.model))
       rows.push_back(r);
   return rows;
 }

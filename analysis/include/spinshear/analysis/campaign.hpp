@@ -96,6 +96,15 @@ struct RunRecord {
   double tau_scaled = std::numeric_limits<double>::quiet_NaN();  ///< NaN when γ̇ = 0
   double box = 0, dt = 0;
   double restitution = 1.0;  ///< runs.restitution: normal restitution e (physics.md §2)
+  /// The contact laws and the disk sizes (runs.normal_law, tangential_law,
+  /// tangential_stiffness, size_distribution; physics.md §12): the seed's for older stores.
+  std::string normal_law = "hooke", tangential_law = "coulomb";
+  double tangential_stiffness = std::numeric_limits<double>::quiet_NaN();
+  std::string size_distribution = "monodisperse";
+  bool monodisperse() const { return size_distribution == "monodisperse"; }
+  /// The model beside the seed's, for labels and grouping: "" for Hooke, Coulomb and one size;
+  /// else e.g. "hertz, spring 0.2857, bidisperse,ratio=1.4,fraction=0.5".
+  std::string model() const;
   std::uint64_t replica = 0;
   std::string friction_rule;
   schema::RunStatus status = schema::RunStatus::running;

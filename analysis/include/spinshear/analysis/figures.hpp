@@ -57,6 +57,8 @@ class Table {
   bool has_column(std::string_view column) const;
   /// The number in a cell (NaN when missing or not numeric).
   double number(std::size_t row, std::string_view column) const;
+  /// The text in a cell ("" when missing or not a text).
+  std::string text(std::size_t row, std::string_view column) const;
 
   std::vector<std::string> run_ids;  ///< the runs that fed the table
   std::vector<std::string> notes;    ///< written as comment lines

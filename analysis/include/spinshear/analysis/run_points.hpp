@@ -18,6 +18,9 @@ struct RunPoint {
   double tau_scaled = std::numeric_limits<double>::quiet_NaN();
   double restitution = 1.0;  ///< normal restitution e (physics.md §2)
   std::string friction_rule;
+  /// The contact laws and sizes beside the seed's (RunRecord::model): "" for the seed's.
+  std::string model;
+  bool monodisperse = true;            ///< disks of one size: the theories of §8–§10 apply
   std::vector<const RunRecord*> runs;  ///< the replicas
 
   /// Replica average of a summary: mean of the replicas' means, error sqrt(Σ σ_i²)/n, over the
@@ -50,17 +53,20 @@ std::vector<RunPoint> group_replicas(const std::vector<RunRecord>& runs);
 struct Series {
   double nu_requested = 0, mu = 0;
   double restitution = 1.0;  ///< e of every point (runs of different e never share a series)
+  std::string model;         ///< the contact laws and sizes of every point (RunPoint::model)
+  bool monodisperse = true;
   std::vector<const RunPoint*> points;
   std::vector<std::string> run_ids() const;
 };
-/// Series by (ν_requested, μ) within the tolerances and equal e, sorted by (ν, μ, e).
+/// Series by (ν_requested, μ) within the tolerances and equal e and model, sorted by
+/// (ν, μ, e, model).
 std::vector<Series> group_series(const std::vector<RunPoint>& points,
                                  const MatchOptions& options = {});
 
 /// The inputs of Lun's theory (§9) measured in one point: T_t, T_r, g0 (summaries), the realised
 /// ν and ρ = m n = ν/π (a = m = 1), with roughness `beta`, the point's restitution e, K = 1/2,
-/// d = 2. nullopt, with the
-/// reason in `why`, when the point lacks one of them (g0 needs g(r) to be recorded).
+/// d = 2. nullopt, with the reason in `why`, when the point lacks one of them (g0 needs g(r) to
+/// be recorded), and for disks of several sizes: the theory is for one size (physics.md §12).
 std::optional<LunInputs> lun_inputs(const RunPoint& point, double beta, std::string* why = nullptr);
 
 /// Lun's simple-shear stresses of a sheared point in Bagnold units (divided by m γ̇²): σ̃_+^(k),

@@ -17,8 +17,10 @@ namespace spinshear::analysis {
 struct SeriesAnalysis {
   double nu_requested = 0, nu = 0, mu = 0;  ///< ν: mean realised ν of the points
   double restitution = 1.0;                 ///< e of the series
-  std::vector<const RunPoint*> points;      ///< all points of the series
-  std::vector<const RunPoint*> sheared;     ///< γ̇ > 0: the points of the stress fits
+  std::string model;         ///< the contact laws and sizes beside the seed's ("" for it)
+  bool monodisperse = true;  ///< one size: the theories of physics.md §8–§10 apply
+  std::vector<const RunPoint*> points;   ///< all points of the series
+  std::vector<const RunPoint*> sheared;  ///< γ̇ > 0: the points of the stress fits
 
   /// §8 pooled over every run of the series that recorded collisions.
   std::optional<ImpactAngleStatistics> angles;
@@ -33,7 +35,8 @@ struct SeriesAnalysis {
   std::optional<ConstantPlusSquareFit> sigma_plus;   ///< σ̃_+ = A_+ + B_+ r²
   std::optional<ProportionalFit> sigma_minus;        ///< σ̃_− = A_− r
   std::optional<KanataniCoefficients> kanatani;      ///< A, B/3, B/3 from the Φ̃ fit
-  std::string fit_note;                              ///< fits left out and why
+  std::string kanatani_note;  ///< why it is missing although the Φ̃ fit is there
+  std::string fit_note;       ///< fits left out and why
 
   std::vector<std::string> run_ids() const;
   double r_min() const;  ///< smallest measured r over the sheared points (NaN without)
