@@ -11,3 +11,13 @@ target_link_libraries(store_bench PRIVATE spinshear_runner spinshear_schema spin
 # The hot loop alone between callgrind's instrumentation marks (docs/engine.md, profiles).
 add_executable(kernel_profile kernel_profile.cpp)
 target_link_libraries(kernel_profile PRIVATE spinshear_engine spinshear_warnings)
+
+# The long comparison of a sheared spring state with LAMMPS gran/hooke/history (docs/engine.md).
+add_executable(lammps_stress lammps_stress.cpp)
+target_link_libraries(lammps_stress PRIVATE spinshear_interchange spinshear_engine fmt::fmt
+  spinshear_warnings)
+
+# The speed table of the contact laws and sizes beside LAMMPS serial (docs/engine.md).
+add_executable(law_rates law_rates.cpp)
+target_link_libraries(law_rates PRIVATE spinshear_interchange spinshear_engine fmt::fmt
+  spinshear_warnings)

@@ -1,7 +1,8 @@
 // Particle-steps per second of the engine, one thread (issue: engine benchmark).
 // The reference scene ν = 0.7, μ = 0.3, γ̇ = 1e-3, τ̃ = 0, L = 200, Δt = 0.01; the same with
-// each effect switched off in turn; N from 1e3 to 1e6 at ν = 0.7 on 1 and 2 threads, with the
-// engine's memory per particle; and the cost of a mixed state with and without cell order.
+// each effect switched off in turn, and with each contact law and disk sizes of physics.md §12; N
+// from 1e3 to 1e6 at ν = 0.7 on 1 and 2 threads, with the engine's memory per particle; and the
+// cost of a mixed state with and without cell order.
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
@@ -65,6 +66,41 @@ void BM_SignFriction(benchmark::State& state) {
   s.friction = spinshear::engine::FrictionRule::sign;
   run_scene(state, s);
 }
+// The contact laws and sizes of physics.md §12, each on the reference scene: what a law or
+// per-particle sizes cost per particle-step (the seed's kernel pays for none of them).
+void BM_NormalDamping(benchmark::State& state) {
+  Scene s = reference_scene();
+  s.restitution = 0.8;
+  run_scene(state, s);
+}
+void BM_Hertz(benchmark::State& state) {
+  Scene s = reference_scene();
+  s.normal = "hertz";
+  run_scene(state, s);
+}
+void BM_HertzDamped(benchmark::State& state) {
+  Scene s = reference_scene();
+  s.normal = "hertz";
+  s.restitution = 0.8;
+  run_scene(state, s);
+}
+void BM_Spring(benchmark::State& state) {
+  Scene s = reference_scene();
+  s.tangential = "spring";
+  run_scene(state, s);
+}
+// Bidisperse 1:1.4, half small, at the reference ν (N = 6022 in L = 200).
+void BM_Bidisperse(benchmark::State& state) {
+  Scene s = reference_scene();
+  s.sizes = spinshear::engine::size_distribution_from_string("bidisperse,ratio=1.4,fraction=0.5");
+  run_scene(state, s);
+}
+void BM_BidisperseSpring(benchmark::State& state) {
+  Scene s = reference_scene();
+  s.sizes = spinshear::engine::size_distribution_from_string("bidisperse,ratio=1.4,fraction=0.5");
+  s.tangential = "spring";
+  run_scene(state, s);
+}
 // Collision tracking with a sink that only counts: the engine's share of recording.
 struct CountingSink : spinshear::engine::CollisionSink {
   std::uint64_t collisions = 0;
@@ -107,6 +143,12 @@ BENCHMARK(BM_NoFriction)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_NoShear)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_WithTorque)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SignFriction)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_NormalDamping)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Hertz)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_HertzDamped)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Spring)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Bidisperse)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_BidisperseSpring)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_TrackingCollisions)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_ReferenceThreads)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_Size)

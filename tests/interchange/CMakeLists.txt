@@ -9,6 +9,7 @@ add_executable(interchange_tests
   snapshots_test.cpp
   export_cli_test.cpp
   lammps_check_test.cpp
+  lammps_laws_test.cpp
   options_test.cpp
   import_test.cpp
 )

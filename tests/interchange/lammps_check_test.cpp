@@ -9,7 +9,7 @@
 #include <regex>
 #include <sstream>
 
-#include "../schema/test_support.hpp"
+#include "lammps_support.hpp"
 #include "spinshear/engine/simulation.hpp"
 #include "spinshear/schema/lammps_files.hpp"
 #include "spinshear/schema/snapshot_store.hpp"
@@ -21,21 +21,8 @@ using testing::read_text;
 using testing::TempDir;
 using testing::write_text;
 
-// Runs LAMMPS on `script` in `dir`; returns its screen output (the test fails on an error).
-std::string run_lammps(const TempDir& dir, const std::string& script) {
-  write_text(dir / "in.check", script);
-  const std::string command = "cd '" + dir.path().string() + "' && OMP_NUM_THREADS=1 " +
-                              SPINSHEAR_LMP +
-                              " -in in.check -log none -echo none > lammps.out 2>&1";
-  const int status = std::system(command.c_str());
-  const std::string out = read_text(dir / "lammps.out");
-  EXPECT_EQ(status, 0) << out;
-  EXPECT_EQ(out.find("ERROR"), std::string::npos) << out;
-  return out;
-}
-
-const char* const kSetup =
-    "units lj\ndimension 2\natom_style sphere\nboundary p p p\ncomm_modify vel yes\n";
+using testing::run_lammps;
+const char* const kSetup = testing::kLammpsSetup;
 
 // gran/hooke's kn is a force per unit overlap (F = kn (r_i + r_j − r) n, pair_gran_hooke.cpp):
 // kn = 1 is κ = 1; gamma_n = 0 (no normal damping, as physics.md §2); xmu = 0: no tangential
