@@ -2,10 +2,13 @@
 // distribution on the reference scene (ν = 0.7, μ = 0.3, γ̇ = 1e-3, L = 200, Δt = 0.01), the
 // engine's rate on one thread, its cost per particle-step against the seed's, and LAMMPS serial
 // on the same state with the equivalent pair style (where LAMMPS has one), all in one run.
-// Called by bench/law_rates.sh.
+// Rates are per second of processor time (LAMMPS's loop time times its CPU share), so that a
+// busy machine slows both sides alike. Called by bench/law_rates.sh.
 //
 // Usage: law_rates [seconds per case, default 3] [work dir] [lmp]
 #include <fmt/format.h>
+
+#include <time.h>
 
 #include <chrono>
 #include <cmath>
@@ -47,21 +50,27 @@ struct Case {
   std::string lammps_pair;
 };
 
+/// The processor time of this process: on a shared machine the rate per second of processor
+/// time is steadier than per second of wall time (the engine runs on one thread here).
+double cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &t);
+  return static_cast<double>(t.tv_sec) + 1e-9 * static_cast<double>(t.tv_nsec);
+}
+
 double our_rate(engine::Simulation& sim, std::uint64_t steps) {
-  const auto start = std::chrono::steady_clock::now();
+  const double start = cpu_seconds();
   sim.advance(steps);
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return static_cast<double>(steps) * static_cast<double>(sim.size()) / seconds;
+  return static_cast<double>(steps) * static_cast<double>(sim.size()) / (cpu_seconds() - start);
 }
 
 double lammps_rate(const std::string& dir, const std::string& lmp, const std::string& pair,
-                   const engine::Scene& s, std::uint64_t steps) {
+                   const engine::Scene& s, const std::string& data, std::uint64_t steps) {
   {
     std::ofstream in(dir + "/in.rate");
     in.precision(17);
     in << "units lj\ndimension 2\natom_style sphere\nboundary p p p\ncomm_modify vel yes\n"
-       << "box tilt large\nread_data state.data\n"
+       << "box tilt large\nread_data " << data << "\n"
        << pair << "neighbor 0.3 bin\nneigh_modify delay 0 every 1 check yes\ntimestep " << s.dt
        << "\nfix integrate all nve/sphere disc\nfix shear all deform 1 xy erate " << s.gamma_dot
        << " remap v\nfix plane all enforce2d\nthermo " << steps << "\nrun " << steps << "\n";
@@ -76,11 +85,13 @@ double lammps_rate(const std::string& dir, const std::string& lmp, const std::st
   const std::string out = read_file(dir + "/lammps.out");
   if (!std::regex_search(out, match,
                          std::regex(R"(Loop time of ([0-9.eE+-]+) on 1 procs for ([0-9]+) steps )"
-                                    R"(with ([0-9]+) atoms)"))) {
+                                    R"(with ([0-9]+) atoms[\s\S]*?([0-9.]+)% CPU use)"))) {
     std::cerr << "no loop time in " << dir << "/lammps.out\n";
     std::exit(1);
   }
-  return std::stod(match[2]) * std::stod(match[3]) / std::stod(match[1]);
+  // LAMMPS's loop time is wall time; its CPU share turns it into processor time like ours.
+  const double cpu = std::stod(match[1]) * std::stod(match[4]) / 100.0;
+  return std::stod(match[2]) * std::stod(match[3]) / cpu;
 }
 }  // namespace
 
@@ -105,36 +116,51 @@ int main(int argc, char** argv) {
        capped},
       {"bidisperse, spring", "hooke", "spring", "bidisperse,ratio=1.4,fraction=0.5", spring},
   };
-  std::fprintf(stderr, "law_rates: %zu cases, about %.0f s each\n", cases.size(), 4 * seconds);
-  fmt::print("load average {:.2f} at the start\n\n", load_average());
+  // Every case is set up once and then run in `rounds` alternated rounds; the table gives each
+  // case's best round (the one least disturbed by the machine's other work).
+  const int rounds = 3;
+  std::fprintf(stderr, "law_rates: %zu cases, %d rounds of about %.0f s each\n", cases.size(),
+               rounds, 3 * seconds);
+  const double load_start = load_average();
+  std::vector<engine::Simulation> sims;
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    engine::Scene s = bench::reference_scene(2011);
+    s.normal = cases[i].normal;
+    s.tangential = cases[i].tangential;
+    s.sizes = engine::size_distribution_from_string(cases[i].sizes);
+    sims.emplace_back(s);
+    sims.back().advance(2000);  // leave the lattice start behind
+    std::ofstream out(fmt::format("{}/state{}.data", dir, i));
+    schema::write_lammps_data(out, schema::frame_of(sims.back()), "law rates");
+  }
+  std::vector<double> ours(cases.size(), 0.0);
+  std::vector<double> theirs(cases.size(), 0.0);
+  for (int round = 0; round < rounds; ++round) {
+    for (std::size_t i = 0; i < cases.size(); ++i) {
+      engine::Simulation& sim = sims[i];
+      const auto n = static_cast<double>(sim.size());
+      const auto steps = static_cast<std::uint64_t>(std::max(200.0, seconds * 1e8 / n));
+      ours[i] = std::max(ours[i], our_rate(sim, steps));
+      if (!cases[i].lammps_pair.empty()) {
+        theirs[i] = std::max(
+            theirs[i], lammps_rate(dir, lmp, cases[i].lammps_pair, sim.scene(),
+                                   fmt::format("state{}.data", i),
+                                   std::max<std::uint64_t>(50, steps / 5)));
+      }
+    }
+  }
+  fmt::print(
+      "{} cases on the reference scene, best of {} alternated rounds, particle-steps per second "
+      "of processor time; load average {:.1f} at the start, {:.1f} at the end\n\n",
+      cases.size(), rounds, load_start, load_average());
   fmt::print(
       "| scene | N | spinshear 1 thread | cost per particle-step / seed's | LAMMPS serial | "
-      "ss / LAMMPS | load |\n|---|---|---|---|---|---|---|\n");
-  double seed_rate = 0;
-  for (const Case& c : cases) {
-    engine::Scene s = bench::reference_scene(2011);
-    s.normal = c.normal;
-    s.tangential = c.tangential;
-    s.sizes = engine::size_distribution_from_string(c.sizes);
-    engine::Simulation sim(s);
-    sim.advance(2000);  // leave the lattice start behind
-    const double load = load_average();
-    const auto n = static_cast<double>(sim.size());
-    const auto steps = static_cast<std::uint64_t>(std::max(200.0, seconds * 1e8 / n));
-    const double rate = our_rate(sim, steps);
-    if (seed_rate == 0) seed_rate = rate;
-    double lammps = std::nan("");
-    if (!c.lammps_pair.empty()) {
-      std::ofstream out(dir + "/state.data");
-      schema::write_lammps_data(out, schema::frame_of(sim), "law rates");
-      out.close();
-      lammps = lammps_rate(dir, lmp, c.lammps_pair, s, std::max<std::uint64_t>(50, steps / 3));
-    }
-    fmt::print("| {} | {} | {:.3g} | {:.2f} | {} | {} | {:.1f} |\n", c.name, sim.size(), rate,
-               seed_rate / rate, std::isnan(lammps) ? "—" : fmt::format("{:.3g}", lammps),
-               std::isnan(lammps) ? "—" : fmt::format("{:.2f}", rate / lammps),
-               0.5 * (load + load_average()));
-    std::fflush(stdout);
+      "spinshear / LAMMPS |\n|---|---|---|---|---|---|\n");
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    const bool lammps = !cases[i].lammps_pair.empty();
+    fmt::print("| {} | {} | {:.3g} | {:.2f} | {} | {} |\n", cases[i].name, sims[i].size(),
+               ours[i], ours[0] / ours[i], lammps ? fmt::format("{:.3g}", theirs[i]) : "—",
+               lammps ? fmt::format("{:.2f}", ours[i] / theirs[i]) : "—");
   }
   return 0;
 }

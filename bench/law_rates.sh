@@ -2,7 +2,7 @@
 # The speed table of docs/engine.md for the contact laws and disk sizes: spinshear on one
 # thread for each law and size distribution on the reference scene, its cost per particle-step
 # against the seed's, and LAMMPS serial on the same state with the same law where LAMMPS has it.
-# Usage: bench/law_rates.sh [seconds per case]   (default 3; the table takes about 2 minutes)
+# Usage: bench/law_rates.sh [seconds per case]   (default 3; the table takes about 3 minutes)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/build.sh release
