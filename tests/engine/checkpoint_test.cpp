@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "engine_test_support.hpp"
 #include "spinshear/engine/protocol.hpp"
+#include "support/engine_records.hpp"
 
 namespace spinshear::engine {
 namespace {

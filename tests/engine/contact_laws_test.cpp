@@ -9,8 +9,8 @@
 #include <cmath>
 #include <string>
 
-#include "engine_test_support.hpp"
 #include "spinshear/engine/simulation.hpp"
+#include "support/engine_records.hpp"
 
 namespace spinshear::engine {
 namespace {

@@ -7,8 +7,8 @@
 #include <cmath>
 #include <string>
 
-#include "engine_test_support.hpp"
 #include "spinshear/engine/measurement.hpp"
+#include "support/engine_records.hpp"
 
 namespace spinshear::engine {
 namespace {

@@ -4,6 +4,7 @@
 // 1e-12 relative at the start (zero history), after one step and after 100 steps; and a sheared
 // spring state whose stresses and temperature agree with gran/hooke/history's within their
 // errors (docs/engine.md, LAMMPS; the long comparison is bench/lammps_stress.sh).
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -11,18 +12,19 @@
 #include <regex>
 #include <sstream>
 
-#include "lammps_support.hpp"
 #include "spinshear/engine/laws/hertz.hpp"
 #include "spinshear/engine/protocol.hpp"
 #include "spinshear/engine/simulation.hpp"
 #include "spinshear/schema/lammps_files.hpp"
+#include "support/lammps.hpp"
+#include "support/temp_dir.hpp"
 
 namespace spinshear::schema {
 namespace {
 
-using testing::read_text;
-using testing::run_lammps;
-using testing::TempDir;
+using test_support::read_text;
+using test_support::run_lammps;
+using test_support::TempDir;
 
 engine::Scene two_sizes(const char* normal, const char* tangential, double restitution, double mu) {
   engine::Scene s;
@@ -113,14 +115,14 @@ TEST_P(LammpsLaws, ForcesAgreeAtTheStartAfterOneStepAndAfter100) {
          << tsuji_restitution_for(engine::hertz_damping_coefficient(c.restitution))
          << " damping tsuji tangential linear_nohistory 0.0 0.0\n";
   if (std::string(c.tangential) == "spring") pair << "pair_coeff * *\n";
-  run_lammps(dir, std::string(testing::kLammpsSetup) + "read_data state.data\n" + pair.str() +
+  run_lammps(dir, std::string(test_support::kLammpsSetup) + "read_data state.data\n" + pair.str() +
                       "neighbor 0.3 bin\nneigh_modify delay 0 every 1 check yes\n"
                       "timestep " +
                       fmt::format("{:.17g}", scene.dt) +
                       "\nfix integrate all nve/sphere disc\nfix plane all enforce2d\n"
                       "dump forces all custom 1 forces.dump id fx fy tqz\n"
                       "dump_modify forces sort id format float %.17g\nrun 100\n");
-  const auto lammps = testing::read_dump_steps(read_text(dir / "forces.dump"));
+  const auto lammps = test_support::read_dump_steps(read_text(dir / "forces.dump"));
   ASSERT_EQ(lammps.size(), 101u);
 
   // The same state from zero history, as LAMMPS starts it.
@@ -204,7 +206,7 @@ TEST(LammpsLaws, AShearedSpringStateHasLammpsStressesAndTemperature) {
   protocol.gr_interval = 0;
   std::ostringstream script;
   script.precision(17);
-  script << testing::kLammpsSetup << "box tilt large\nread_data state.data\n"
+  script << test_support::kLammpsSetup << "box tilt large\nread_data state.data\n"
          << "pair_style gran/hooke/history 1.0 " << s.tangential_stiffness << " 0.0 0.0 " << s.mu
          << " 0\npair_coeff * *\nneighbor 0.3 bin\nneigh_modify delay 0 every 1 check yes\n"
          << "timestep " << s.dt << "\nfix integrate all nve/sphere disc\n"

@@ -78,7 +78,7 @@ Figure figure9(const Study& study) {
       if (std::abs(t.number(r, "mu") - mu) <= 1e-6 &&
           (!t.has_column("model") || t.text(r, "model") == model))
         rows.push_back(r);
-    const std::string m = "μ = " + short_text(mu) + model_text(model);
+    const std::string m = "μ = " + significant(mu, 6) + model_text(model);
     order.curves.push_back({"⟨|ψ_6|⟩, " + m, CurveStyle::symbols, k, 0, 1,
                             table_points(t, rows, "nu", "psi6_local", "", "psi6_local_err")});
     order.curves.push_back(

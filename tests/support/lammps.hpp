@@ -1,29 +1,29 @@
 #pragma once
-// Driving the real LAMMPS (SPINSHEAR_LMP, Debian's `lmp`) from the interchange tests: a script
-// run in a folder, its output back, and the per-step blocks of a `dump custom` read as numbers.
+// Driving the real LAMMPS (SPINSHEAR_LMP, Debian's `lmp`) from the suites: a script run in a
+// folder through the process runner, its output back, and the per-step blocks of a
+// `dump custom` read as numbers.
 #include <gtest/gtest.h>
 
-#include <cstdlib>
+#include <cstdint>
 #include <map>
 #include <sstream>
 #include <string>
 #include <vector>
 
-#include "../schema/test_support.hpp"
+#include "support/process.hpp"
+#include "support/temp_dir.hpp"
 
-namespace spinshear::schema::testing {
+namespace spinshear::test_support {
 
 // Runs LAMMPS on `script` in `dir`; returns its screen output (the test fails on an error).
 inline std::string run_lammps(const TempDir& dir, const std::string& script) {
   write_text(dir / "in.check", script);
-  const std::string command = "cd '" + dir.path().string() + "' && OMP_NUM_THREADS=1 " +
-                              SPINSHEAR_LMP +
-                              " -in in.check -log none -echo none > lammps.out 2>&1";
-  const int status = std::system(command.c_str());
-  const std::string out = read_text(dir / "lammps.out");
-  EXPECT_EQ(status, 0) << out;
-  EXPECT_EQ(out.find("ERROR"), std::string::npos) << out;
-  return out;
+  const auto lammps = run_shell("cd '" + dir.path().string() + "' && OMP_NUM_THREADS=1 " +
+                                    SPINSHEAR_LMP + " -in in.check -log none -echo none 2>&1",
+                                dir.path());
+  EXPECT_EQ(lammps.exit_code, 0) << lammps.out;
+  EXPECT_EQ(lammps.out.find("ERROR"), std::string::npos) << lammps.out;
+  return lammps.out;
 }
 
 inline constexpr const char* kLammpsSetup =
@@ -54,4 +54,4 @@ inline std::map<std::uint64_t, std::vector<std::vector<double>>> read_dump_steps
   return steps;
 }
 
-}  // namespace spinshear::schema::testing
+}  // namespace spinshear::test_support
