@@ -1,13 +1,17 @@
 // The speed table of the contact laws and sizes of docs/engine.md: for each law and size
 // distribution on the reference scene (ν = 0.7, μ = 0.3, γ̇ = 1e-3, L = 200, Δt = 0.01), the
 // engine's rate on one thread, its cost per particle-step against the seed's, and LAMMPS serial
-// on the same state with the equivalent pair style (where LAMMPS has one), all in one run.
-// Rates are per second of processor time (LAMMPS's loop time times its CPU share), so that a
-// busy machine slows both sides alike. Called by bench/law_rates.sh.
+// on the same state with the equivalent pair style (where LAMMPS has one), and the end-to-end
+// rate of the command a user types (`spinshear simulate --normal ... --tangential ...
+// --size-distribution ...` at its defaults: placement, warm-up of strain 2, window of strain 5,
+// g(r), the summary), all in one run. Rates are per second of processor time (LAMMPS's loop time
+// times its CPU share; the command's user and system time), so that a busy machine slows every
+// side alike. Called by bench/law_rates.sh.
 //
-// Usage: law_rates [seconds per case, default 3] [work dir] [lmp]
+// Usage: law_rates [seconds per case, default 3] [work dir] [lmp] [spinshear binary]
+//                  [simulate's windows, default "" (its defaults); e.g. "--measure-strain 1"]
 #include <fmt/format.h>
-
+#include <sys/resource.h>
 #include <time.h>
 
 #include <chrono>
@@ -93,12 +97,49 @@ double lammps_rate(const std::string& dir, const std::string& lmp, const std::st
   const double cpu = std::stod(match[1]) * std::stod(match[4]) / 100.0;
   return std::stod(match[2]) * std::stod(match[3]) / cpu;
 }
+/// The processor time of the children this process has waited for.
+double children_cpu_seconds() {
+  rusage usage{};
+  getrusage(RUSAGE_CHILDREN, &usage);
+  const auto seconds = [](const timeval& t) {
+    return static_cast<double>(t.tv_sec) + 1e-6 * static_cast<double>(t.tv_usec);
+  };
+  return seconds(usage.ru_utime) + seconds(usage.ru_stime);
+}
+
+/// `spinshear simulate` at its defaults with the case's laws and sizes: N × steps per second of
+/// the command's processor time.
+double command_rate(const std::string& dir, const std::string& spinshear, const Case& c,
+                    const std::string& windows) {
+  std::string command =
+      spinshear + " simulate --json --quiet --normal " + c.normal + " --tangential " + c.tangential;
+  if (std::string(c.sizes) != "monodisperse")
+    command += std::string(" --size-distribution ") + c.sizes;
+  if (!windows.empty()) command += " " + windows;
+  command += " > " + dir + "/simulate.json 2> " + dir + "/simulate.err";
+  const double start = children_cpu_seconds();
+  if (std::system(command.c_str()) != 0) {
+    std::cerr << "failed: " << command << "\n" << read_file(dir + "/simulate.err");
+    std::exit(1);
+  }
+  const double cpu = children_cpu_seconds() - start;
+  const std::string json = read_file(dir + "/simulate.json");
+  std::smatch n, steps;
+  if (!std::regex_search(json, n, std::regex(R"re("N": *([0-9]+))re")) ||
+      !std::regex_search(json, steps, std::regex(R"re("steps": *([0-9]+))re"))) {
+    std::cerr << "no N or steps in " << dir << "/simulate.json\n";
+    std::exit(1);
+  }
+  return std::stod(n[1]) * std::stod(steps[1]) / cpu;
+}
 }  // namespace
 
 int main(int argc, char** argv) {
   const double seconds = argc > 1 ? std::atof(argv[1]) : 3.0;
   const std::string dir = argc > 2 ? argv[2] : "/tmp/spinshear-law-rates";
   const std::string lmp = argc > 3 ? argv[3] : "lmp";
+  const std::string spinshear = argc > 4 ? argv[4] : "build/release/bin/spinshear";
+  const std::string windows = argc > 5 ? argv[5] : "";
   std::system(("mkdir -p " + dir).c_str());
   // gran/hooke with m_eff γ_t = m*/Δt is our capped rule (bench/compare_lammps.cpp).
   const std::string capped = fmt::format(
@@ -142,24 +183,30 @@ int main(int argc, char** argv) {
       const auto steps = static_cast<std::uint64_t>(std::max(200.0, seconds * 1e8 / n));
       ours[i] = std::max(ours[i], our_rate(sim, steps));
       if (!cases[i].lammps_pair.empty()) {
-        theirs[i] = std::max(
-            theirs[i], lammps_rate(dir, lmp, cases[i].lammps_pair, sim.scene(),
-                                   fmt::format("state{}.data", i),
-                                   std::max<std::uint64_t>(50, steps / 5)));
+        theirs[i] = std::max(theirs[i], lammps_rate(dir, lmp, cases[i].lammps_pair, sim.scene(),
+                                                    fmt::format("state{}.data", i),
+                                                    std::max<std::uint64_t>(50, steps / 5)));
       }
     }
   }
+  std::vector<double> command(cases.size(), 0.0);
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    std::fprintf(stderr, "law_rates: spinshear simulate, case %zu of %zu\n", i + 1, cases.size());
+    command[i] = command_rate(dir, spinshear, cases[i], windows);
+  }
   fmt::print(
-      "{} cases on the reference scene, best of {} alternated rounds, particle-steps per second "
-      "of processor time; load average {:.1f} at the start, {:.1f} at the end\n\n",
-      cases.size(), rounds, load_start, load_average());
+      "{} cases on the reference scene, the kernel best of {} alternated rounds, then `spinshear "
+      "simulate{}` once per case; particle-steps per second of processor time; load average "
+      "{:.1f} at the start, {:.1f} at the end\n\n",
+      cases.size(), rounds, windows.empty() ? "" : " " + windows, load_start, load_average());
   fmt::print(
-      "| scene | N | spinshear 1 thread | cost per particle-step / seed's | LAMMPS serial | "
-      "spinshear / LAMMPS |\n|---|---|---|---|---|---|\n");
+      "| scene | N | `simulate` | kernel, 1 thread | cost per particle-step / "
+      "seed's (kernel) | LAMMPS serial | kernel / LAMMPS |\n|---|---|---|---|---|---|---|\n");
   for (std::size_t i = 0; i < cases.size(); ++i) {
     const bool lammps = !cases[i].lammps_pair.empty();
-    fmt::print("| {} | {} | {:.3g} | {:.2f} | {} | {} |\n", cases[i].name, sims[i].size(),
-               ours[i], ours[0] / ours[i], lammps ? fmt::format("{:.3g}", theirs[i]) : "—",
+    fmt::print("| {} | {} | {:.3g} | {:.3g} | {:.2f} | {} | {} |\n", cases[i].name, sims[i].size(),
+               command[i], ours[i], ours[0] / ours[i],
+               lammps ? fmt::format("{:.3g}", theirs[i]) : "—",
                lammps ? fmt::format("{:.2f}", ours[i] / theirs[i]) : "—");
   }
   return 0;
