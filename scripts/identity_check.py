@@ -49,6 +49,7 @@ def run(binary, work, reference):
         out = subprocess.run([binary, "simulate", "--json", "--quiet"], check=True,
                              capture_output=True, text=True).stdout
         result["json"] = json.loads(out)
+        (work / "reference.json").write_text(out)
     demo = work / "demo"
     if demo.exists():
         shutil.rmtree(demo)
@@ -66,17 +67,21 @@ def tables(db):
     return {row[0] for row in db.execute("SELECT name FROM sqlite_master WHERE type = 'table'")}
 
 
-def compare_json(old, new, report):
+def compare_json(old, new, report, where="json"):
+    """Key by key, into nested objects (the units, the estimates), so that a key only one side
+    has is listed wherever it sits and not counted as a difference."""
     differences = 0
     for key in sorted(set(old) | set(new)):
         if key in TIMING_KEYS:
             continue
         if key not in old or key not in new:
-            report.append(f"json: key {key!r} only in {'new' if key in new else 'old'}")
+            report.append(f"{where}: key {key!r} only in {'new' if key in new else 'old'}")
             continue
-        if old[key] != new[key]:
+        if isinstance(old[key], dict) and isinstance(new[key], dict):
+            differences += compare_json(old[key], new[key], report, f"{where}.{key}")
+        elif old[key] != new[key]:
             differences += 1
-            report.append(f"json: {key}: {old[key]!r} != {new[key]!r}")
+            report.append(f"{where}: {key}: {old[key]!r} != {new[key]!r}")
     return differences
 
 
