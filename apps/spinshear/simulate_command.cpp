@@ -1,5 +1,7 @@
 // spinshear simulate: one run of one scene, summary on stdout, progress on stderr; with --db the
 // run goes into a store (resumable: rerunning the same command continues a killed run).
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <chrono>
 #include <csignal>
@@ -68,20 +70,18 @@ class ProgressLine {
       return;
     }
     last_ = now;
-    std::fprintf(stderr, "step %llu/%llu (%.1f%%), strain %.4g, ",
-                 static_cast<unsigned long long>(p.step),
-                 static_cast<unsigned long long>(p.total_steps),
-                 100.0 * static_cast<double>(p.step) /
-                     static_cast<double>(std::max<std::uint64_t>(p.total_steps, 1)),
-                 strain_per_step_ * static_cast<double>(p.step));
+    fmt::print(stderr, "step {}/{} ({:.1f}%), strain {:.4g}, ", p.step, p.total_steps,
+               100.0 * static_cast<double>(p.step) /
+                   static_cast<double>(std::max<std::uint64_t>(p.total_steps, 1)),
+               strain_per_step_ * static_cast<double>(p.step));
     const double seconds = std::chrono::duration<double>(now - start_).count();
     if (first || p.step <= start_step_ || !(seconds > 0)) {
-      std::fprintf(stderr, "rate and ETA from the next line on\n");
+      fmt::print(stderr, "rate and ETA from the next line on\n");
       return;
     }
     const double rate = static_cast<double>(p.step - start_step_) / seconds;
-    std::fprintf(stderr, "%.3g steps/s, ETA %.0f s\n", rate,
-                 static_cast<double>(p.total_steps - p.step) / rate);
+    fmt::print(stderr, "{:.3g} steps/s, ETA {:.0f} s\n", rate,
+               static_cast<double>(p.total_steps - p.step) / rate);
   }
 
  private:
@@ -215,6 +215,7 @@ void run_simulate(SimulateOptions& o) {
 
   RunFacts facts;
   facts.steps = result.steps;
+  facts.warmup_steps = result.warmup_steps;
   facts.wall_seconds = result.wall_seconds;
   facts.particle_steps_per_second = result.particle_steps_per_second;
   facts.neighbour_builds = result.neighbour_builds;
@@ -238,6 +239,18 @@ void run_simulate(SimulateOptions& o) {
     std::cout << j.dump(2) << "\n";
   } else {
     print_summary_table(std::cout, spec.scene, result.summary, facts);
+    if (spec.auto_warmup.active)
+      std::cout << fmt::format(
+          "\nwarm-up (auto): strain {:.4g} ({} steps), cap {:.4g}{}\n",
+          static_cast<double>(result.warmup_steps) * spec.scene.gamma_dot * spec.scene.dt,
+          result.warmup_steps,
+          static_cast<double>(spec.auto_warmup.max_warmup_steps) * spec.scene.gamma_dot *
+              spec.scene.dt,
+          result.summary[engine::Observable::sigma_plus].drift.stationary.value_or(true) &&
+                  result.summary[engine::Observable::pressure].drift.stationary.value_or(true) &&
+                  result.summary[engine::Observable::T_t].drift.stationary.value_or(true)
+              ? ": sigma_plus, pressure and T_t do not drift in the window"
+              : ": the cap was reached and the window still drifts");
     if (spec.target.active())
       std::cout << "\ntarget " << schema::target_text(spec.target.relative_error)
                 << (result.target_met.value_or(false) ? ": met" : ": not met, the cap was reached")

@@ -12,12 +12,15 @@ namespace spinshear::engine {
 namespace {
 
 constexpr char kMagic[8] = {'S', 'P', 'S', 'H', 'C', 'K', 'P', 'T'};
-// 3: every field written by itself (no struct padding), each value checked on reading, the
-// radii, the contacts' memory and each open collision's energy books, and a CRC-32C at the end.
-// 2: the engine's storage order (particles kept in cell order); 1 read as ids in order. Both
-// are read (migrated) by read_format_2 below. Change the layout only with a new version: the
-// test CheckpointLayout.ChangesOnlyWithTheFormatVersion compares its fingerprint.
-constexpr std::uint32_t kFormatVersion = 3;
+// 4: every field written by itself (no struct padding), each value checked on reading, the
+// radii, the contacts' memory, each open collision's energy books, the measurement's drift
+// series and the contact-value ladder, and a CRC-32C at the end.
+// 3: the raw structs of 2 followed by the drift series and the ladder; 2: the engine's storage
+// order (particles kept in cell order); 1 read as ids in order. All three are read (migrated)
+// by read_raw_format below; from 1 and 2 the drift series and the ladder start empty (a window
+// grown from them has no drift test and no ladder g0). Change the layout only with a new
+// version: the test CheckpointLayout.ChangesOnlyWithTheFormatVersion compares its fingerprint.
+constexpr std::uint32_t kFormatVersion = 4;
 
 }  // namespace
 
@@ -228,12 +231,64 @@ void transfer_blocking(Archive& a, const char* name, Blocking& levels) {
   });
 }
 
-// The one list of what a checkpoint holds, in order, for writing, reading and its layout.
+template <class Archive, class Pending>
+void transfer_pending(Archive& a, Pending& p) {
+  a.scalar("sum", p.sum);
+  a.scalar("count", p.count);
+  a.scalar("block_length", p.block_length);
+}
+
 using Levels = std::vector<OnlineBlocking::Level>;
+// A DriftSeries's exact state as plain data.
+struct Drift {
+  std::vector<double> block_sums;
+  DriftSeries::Pending pending;
+};
+constexpr std::size_t kRungs = ContactLadder::kRungs;
+
+// The series of a measurement as plain data, for the archives: the blocking levels and drift
+// series of every observable and of g0_fit, and the contact-value ladder (ContactValueState).
+struct Series {
+  std::array<Levels, kObservableCount> levels;
+  Levels g0;
+  std::array<Drift, kObservableCount> drift;
+  Drift g0_drift;
+  std::vector<std::uint64_t> ladder_counts;
+  std::array<Levels, kRungs> ladder_levels;
+  std::array<Drift, kRungs> ladder_drift;
+  std::uint64_t ladder_evaluations = 0;
+};
+
+Drift drift_of(const DriftSeries& series) {
+  return {series.block_sums(), series.pending()};
+}
+
+Series series_of(const MeasurementState& m, const ContactValueState& c) {
+  Series out;
+  for (std::size_t k = 0; k < kObservableCount; ++k) {
+    out.levels[k] = m.blocking[k].levels();
+    out.drift[k] = drift_of(m.drift[k]);
+  }
+  out.g0 = m.g0_blocking.levels();
+  out.g0_drift = drift_of(m.g0_drift);
+  out.ladder_counts = c.counts;
+  for (std::size_t k = 0; k < kRungs; ++k) {
+    out.ladder_levels[k] = c.blocking[k].levels();
+    out.ladder_drift[k] = drift_of(c.drift[k]);
+  }
+  out.ladder_evaluations = c.evaluations;
+  return out;
+}
 
 template <class Archive>
-void transfer_all(Archive& a, EngineState& s, std::array<Levels, kObservableCount>& levels,
-                  Levels& g0_levels, MeasurementState& m) {
+void transfer_drift(Archive& a, const char* name, Drift& d) {
+  a.vector(name, d.block_sums);
+  transfer_pending(a, d.pending);
+}
+
+// The one list of what a checkpoint holds, in order, for writing, reading and its layout.
+template <class Archive>
+void transfer_all(Archive& a, EngineState& s, Series& series, MeasurementState& m) {
   a.scalar("step", s.step);
   const char* const field_names[] = {"x", "y", "vx", "vy", "omega", "fx", "fy", "torque", "radius"};
   for (std::size_t k = 0; k < Particles::kFields.size(); ++k)
@@ -259,8 +314,8 @@ void transfer_all(Archive& a, EngineState& s, std::array<Levels, kObservableCoun
     corrupt("it has " + std::to_string(observables) + " observables, this build " +
             std::to_string(kObservableCount));
   for (std::size_t k = 0; k < kObservableCount; ++k)
-    transfer_blocking(a, std::string(name(static_cast<Observable>(k))).c_str(), levels[k]);
-  transfer_blocking(a, "g0", g0_levels);
+    transfer_blocking(a, std::string(name(static_cast<Observable>(k))).c_str(), series.levels[k]);
+  transfer_blocking(a, "g0", series.g0);
   a.vector("gr_counts", m.gr_counts);
   a.scalar("gr_samples", m.gr_samples);
   a.scalar("samples", m.samples);
@@ -269,6 +324,13 @@ void transfer_all(Archive& a, EngineState& s, std::array<Levels, kObservableCoun
   a.vector("profile_omega", m.profile_omega);
   a.vector("profile_count", m.profile_count);
   a.vector("profile_area", m.profile_area);
+  for (std::size_t k = 0; k < kObservableCount; ++k)
+    transfer_drift(a, "drift_block_sums", series.drift[k]);
+  transfer_drift(a, "g0_drift_block_sums", series.g0_drift);
+  a.vector("ladder_counts", series.ladder_counts);
+  for (Levels& levels : series.ladder_levels) transfer_blocking(a, "ladder_g0", levels);
+  for (Drift& drift : series.ladder_drift) transfer_drift(a, "ladder_drift_block_sums", drift);
+  a.scalar("ladder_evaluations", series.ladder_evaluations);
 }
 
 bool finite(const std::vector<double>& values) {
@@ -278,9 +340,11 @@ bool finite(const std::vector<double>& values) {
 }
 
 // Every value read is checked before anything is restored: a flipped bit that the CRC missed
-// (or a blob of format 2, which has none) is refused by name, not simulated.
-void validate(const EngineState& s, const std::array<Levels, kObservableCount>& levels,
-              const Levels& g0, const MeasurementState& m, const Simulation& simulation) {
+// (or a blob of formats 1 to 3, which have none) is refused by name, not simulated.
+void validate(const EngineState& s, const Series& series, const MeasurementState& m,
+              const Simulation& simulation) {
+  const auto& levels = series.levels;
+  const Levels& g0 = series.g0;
   const std::size_t n = simulation.size();
   const double length = simulation.box().length();
   bool fields_finite = true;
@@ -324,12 +388,36 @@ void validate(const EngineState& s, const std::array<Levels, kObservableCount>& 
   if (!std::isfinite(m.max_overlap) || m.max_overlap < 0.0 || !finite(m.profile_vx) ||
       !finite(m.profile_omega) || !finite(m.profile_count) || !finite(m.profile_area))
     corrupt("the measurement's sums are not finite");
+  // A drift series holds at most the window's samples (fewer when the window began from a
+  // checkpoint without them), in fewer than 2 kBlocks blocks of a power-of-two length.
+  auto check_drift = [](const Drift& d, std::uint64_t most, const std::string& what) {
+    const DriftSeries::Pending& p = d.pending;
+    if (!finite(d.block_sums) || !std::isfinite(p.sum) || p.block_length == 0 ||
+        (p.block_length & (p.block_length - 1)) != 0 || p.count >= p.block_length ||
+        d.block_sums.size() >= 2 * DriftSeries::kBlocks ||
+        d.block_sums.size() * p.block_length + p.count > most)
+      corrupt("the drift series of " + what + " does not fit its window");
+  };
+  for (std::size_t k = 0; k < kObservableCount; ++k)
+    check_drift(series.drift[k], m.samples, std::string(name(static_cast<Observable>(k))));
+  check_drift(series.g0_drift, m.gr_samples, "g0_fit");
+  if (series.ladder_evaluations > m.gr_samples)
+    corrupt("the contact ladder has more evaluations than the window's g(r) samples");
+  for (std::size_t k = 0; k < kRungs; ++k) {
+    const std::string rung = "the contact ladder's rung " + std::to_string(k);
+    check_levels(series.ladder_levels[k], rung);
+    const Levels& l = series.ladder_levels[k];
+    if ((l.empty() ? 0 : l[0].count) > series.ladder_evaluations)
+      corrupt(rung + " has more values than the ladder's evaluations");
+    check_drift(series.ladder_drift[k], series.ladder_evaluations, rung);
+  }
 }
 
-// Formats 1 and 2: the same fields with the structs as raw bytes (their padding included) and
-// 31 observables; read and migrated to the current state. Their scenes had no later parameter.
-void read_format_2(Reader& r, std::uint32_t version, EngineState& s,
-                   std::array<Levels, kObservableCount>& levels, Levels& g0, MeasurementState& m) {
+// Formats 1 to 3: the same fields with the structs as raw bytes (their padding included) and
+// 31 observables, 3 with the drift series and the ladder after them; read and migrated to the
+// current state. Their scenes had no later parameter.
+void read_raw_format(Reader& r, std::uint32_t version, EngineState& s, Series& series,
+                     MeasurementState& m) {
   constexpr std::size_t kFormat2Observables = 31;
   if (kObservableCount != kFormat2Observables)
     throw CheckpointError("checkpoint format " + std::to_string(version) + " holds " +
@@ -379,8 +467,8 @@ void read_format_2(Reader& r, std::uint32_t version, EngineState& s,
     for (std::uint8_t& byte : padding) r.scalar("padding", byte);
   }
   r.vector("free_slots", s.free_slots);
-  for (std::size_t k = 0; k < kObservableCount; ++k) raw_levels("blocking", levels[k]);
-  raw_levels("g0", g0);
+  for (std::size_t k = 0; k < kObservableCount; ++k) raw_levels("blocking", series.levels[k]);
+  raw_levels("g0", series.g0);
   r.vector("gr_counts", m.gr_counts);
   r.scalar("gr_samples", m.gr_samples);
   r.scalar("samples", m.samples);
@@ -388,6 +476,14 @@ void read_format_2(Reader& r, std::uint32_t version, EngineState& s,
   r.vector("profile_vx", m.profile_vx);
   r.vector("profile_omega", m.profile_omega);
   r.vector("profile_count", m.profile_count);
+  if (version < 3) return;
+  // The drift series and the ladder, each Pending as 24 bytes without padding.
+  for (Drift& drift : series.drift) transfer_drift(r, "drift_block_sums", drift);
+  transfer_drift(r, "g0_drift_block_sums", series.g0_drift);
+  r.vector("ladder_counts", series.ladder_counts);
+  for (Levels& levels : series.ladder_levels) raw_levels("ladder_g0", levels);
+  for (Drift& drift : series.ladder_drift) transfer_drift(r, "ladder_drift_block_sums", drift);
+  r.scalar("ladder_evaluations", series.ladder_evaluations);
 }
 
 }  // namespace
@@ -399,10 +495,9 @@ std::uint32_t checkpoint_format_version() {
 std::string checkpoint_layout() {
   Layout layout;
   EngineState state;
-  std::array<Levels, kObservableCount> levels;
-  Levels g0;
+  Series series;
   MeasurementState m;
-  transfer_all(layout, state, levels, g0, m);
+  transfer_all(layout, state, series, m);
   return layout.text;
 }
 
@@ -410,20 +505,18 @@ std::vector<std::uint8_t> save_checkpoint(const Simulation& simulation,
                                           const Measurement& measurement) {
   EngineState state = simulation.save_state();
   MeasurementState m = measurement.state();
-  std::array<Levels, kObservableCount> levels;
-  for (std::size_t k = 0; k < kObservableCount; ++k) levels[k] = m.blocking[k].levels();
-  Levels g0 = m.g0_blocking.levels();
+  Series series = series_of(m, measurement.contact().state());
   Writer w;
   for (char c : kMagic) w.scalar("magic", c);
   w.scalar("version", kFormatVersion);
   w.vector("scene", scene_fingerprint(simulation.scene()));
-  transfer_all(w, state, levels, g0, m);
+  transfer_all(w, state, series, m);
   w.scalar("crc32c", crc32c(w.bytes.data(), w.bytes.size()));
   return std::move(w.bytes);
 }
 
 namespace {
-// The format of a checkpoint's bytes, after its magic and, from format 3 on, its CRC are
+// The format of a checkpoint's bytes, after its magic and, from format 4 on, its CRC are
 // checked; `size` becomes the length before the CRC.
 std::uint32_t checked_version(const std::vector<std::uint8_t>& bytes, std::size_t& size) {
   if (bytes.size() < sizeof kMagic + sizeof(std::uint32_t) ||
@@ -436,7 +529,7 @@ std::uint32_t checked_version(const std::vector<std::uint8_t>& bytes, std::size_
                           " is not supported (this build reads formats 1 to " +
                           std::to_string(kFormatVersion) + ")");
   size = bytes.size();
-  if (version >= 3) {
+  if (version >= 4) {
     if (size < sizeof kMagic + 2 * sizeof(std::uint32_t)) corrupt("it is truncated");
     std::uint32_t stored = 0;
     size -= sizeof stored;
@@ -458,10 +551,9 @@ std::vector<CheckpointField> checkpoint_fields(const std::vector<std::uint8_t>& 
   std::vector<double> fingerprint;
   r.vector("scene", fingerprint);
   EngineState state;
-  std::array<Levels, kObservableCount> levels;
-  Levels g0;
+  Series series;
   MeasurementState m;
-  transfer_all(r, state, levels, g0, m);
+  transfer_all(r, state, series, m);
   return fields;
 }
 
@@ -478,24 +570,36 @@ void restore_checkpoint(const std::vector<std::uint8_t>& bytes, Simulation& simu
     throw CheckpointError("checkpoint belongs to another scene");
 
   EngineState state;
-  std::array<Levels, kObservableCount> levels;
-  Levels g0;
+  Series series;
   MeasurementState m;
-  if (version >= 3)
-    transfer_all(r, state, levels, g0, m);
+  if (version >= 4)
+    transfer_all(r, state, series, m);
   else
-    read_format_2(r, version, state, levels, g0, m);
+    read_raw_format(r, version, state, series, m);
   if (!r.at_end()) corrupt("it has trailing bytes");
-  if (version < 3) {  // what format 2 did not hold: the seed's disks, no memory, no books
-    m.profile_area.clear();
+  if (version < 4) m.profile_area.clear();  // the seed's disks: no areas kept
+  // Formats 1 and 2 had no drift series and no ladder: they start empty.
+  if (version < 3) series.ladder_counts.assign(measurement.contact().counts().size(), 0);
+  validate(state, series, m, simulation);
+  auto drift_series = [](Drift& d) {
+    return DriftSeries::from_blocks(std::move(d.block_sums), d.pending);
+  };
+  for (std::size_t k = 0; k < kObservableCount; ++k) {
+    m.blocking[k] = OnlineBlocking::from_levels(std::move(series.levels[k]));
+    m.drift[k] = drift_series(series.drift[k]);
   }
-  validate(state, levels, g0, m, simulation);
-  for (std::size_t k = 0; k < kObservableCount; ++k)
-    m.blocking[k] = OnlineBlocking::from_levels(std::move(levels[k]));
-  m.g0_blocking = OnlineBlocking::from_levels(std::move(g0));
+  m.g0_blocking = OnlineBlocking::from_levels(std::move(series.g0));
+  m.g0_drift = drift_series(series.g0_drift);
+  ContactValueState contact;
+  contact.counts = std::move(series.ladder_counts);
+  for (std::size_t k = 0; k < kRungs; ++k) {
+    contact.blocking[k] = OnlineBlocking::from_levels(std::move(series.ladder_levels[k]));
+    contact.drift[k] = drift_series(series.ladder_drift[k]);
+  }
+  contact.evaluations = series.ladder_evaluations;
   Measurement restored = measurement;
   try {
-    restored.restore(std::move(m));
+    restored.restore(std::move(m), std::move(contact));
   } catch (const std::invalid_argument& e) {
     throw CheckpointError("checkpoint was written with other measurement options");
   }

@@ -191,16 +191,45 @@ Sample take_sample(const Simulation& simulation, const ContactSums& sums) {
   return s;
 }
 
+namespace {
+// With sizes, the pair search covers the scaled distance 2a r / (r_i + r_j) < gr_range by
+// reaching r < gr_range r_max / a.
+double gr_reach(const Simulation& simulation) {
+  const Particles& p = simulation.particles();
+  return p.monodisperse() ? 1.0 : p.max_radius() / kRadius;
+}
+
+// The pair search needs three cells of side gr_range (times the reach) across the box.
+double pair_search_range(const Simulation& simulation, double gr_range) {
+  return std::min(gr_range,
+                  simulation.box().length() / (3.0 * gr_reach(simulation)) * (1.0 - 1e-9));
+}
+
+// Σ_{i<j} ((r_i + r_j)/2a)² = ((N − 2) Σ r² + (Σ r)²) / 4 in units of a: the ideal gas's pairs
+// in a scaled shell (physics.md §12), N(N − 1)/2 for the seed's disks.
+double pair_weight(const Simulation& simulation) {
+  const Particles& p = simulation.particles();
+  const double n = static_cast<double>(simulation.size());
+  if (p.monodisperse()) return 0.5 * n * (n - 1.0);
+  double s1 = 0, s2 = 0;
+  for (double r : p.radius) {
+    s1 += r / kRadius;
+    s2 += (r / kRadius) * (r / kRadius);
+  }
+  return ((n - 2.0) * s2 + s1 * s1) / 4.0;
+}
+}  // namespace
+
 Measurement::Measurement(const Simulation& simulation, const MeasurementOptions& options)
     : options_(options),
+      contact_(pair_search_range(simulation, options.gr_range), pair_weight(simulation),
+               simulation.box().area()),
       length_(simulation.box().length()),
       gamma_dot_(simulation.box().gamma_dot()),
       particle_count_(simulation.size()),
-      sized_(!simulation.particles().monodisperse()) {
-  // The pair search needs three cells of side gr_range (times r_max / a with sizes: the
-  // scaled distance of the largest pair) across the box.
-  const double reach = sized_ ? simulation.particles().max_radius() / kRadius : 1.0;
-  options_.gr_range = std::min(options_.gr_range, length_ / (3.0 * reach) * (1.0 - 1e-9));
+      sized_(!simulation.particles().monodisperse()),
+      pair_weight_(pair_weight(simulation)) {
+  options_.gr_range = pair_search_range(simulation, options_.gr_range);
   const auto bins = static_cast<std::size_t>(std::ceil(options_.gr_range / options_.gr_bin_width));
   state_.gr_counts.assign(bins, 0);
   const auto profile_bins = std::max<std::size_t>(
@@ -208,33 +237,27 @@ Measurement::Measurement(const Simulation& simulation, const MeasurementOptions&
   state_.profile_vx.assign(profile_bins, 0.0);
   state_.profile_omega.assign(profile_bins, 0.0);
   state_.profile_count.assign(profile_bins, 0.0);
-  const double n = static_cast<double>(particle_count_);
-  pair_weight_ = 0.5 * n * (n - 1.0);
-  if (sized_) {
-    state_.profile_area.assign(profile_bins, 0.0);
-    // Σ_{i<j} (r_i + r_j)² = (N − 2) Σ r² + (Σ r)², in units of (2a)².
-    const Particles& p = simulation.particles();
-    double s1 = 0, s2 = 0;
-    for (double r : p.radius) {
-      s1 += r / kRadius;
-      s2 += (r / kRadius) * (r / kRadius);
-    }
-    pair_weight_ = ((n - 2.0) * s2 + s1 * s1) / 4.0;
-  }
+  if (sized_) state_.profile_area.assign(profile_bins, 0.0);
 }
 
-void Measurement::restore(MeasurementState state) {
+void Measurement::restore(MeasurementState state, ContactValueState contact) {
   if (state.gr_counts.size() != state_.gr_counts.size() ||
       state.profile_vx.size() != state_.profile_vx.size() ||
       state.profile_omega.size() != state_.profile_vx.size() ||
       state.profile_count.size() != state_.profile_vx.size() ||
       state.profile_area.size() != state_.profile_area.size())
     throw std::invalid_argument("the measurement state has bins of other measurement options");
+  ContactValueEstimator restored = contact_;
+  restored.restore(std::move(contact));
   state_ = std::move(state);
+  contact_ = std::move(restored);
 }
 
 void Measurement::add(const Sample& sample, const Simulation& simulation) {
-  for (std::size_t k = 0; k < kObservableCount; ++k) state_.blocking[k].add(sample.values[k]);
+  for (std::size_t k = 0; k < kObservableCount; ++k) {
+    state_.blocking[k].add(sample.values[k]);
+    state_.drift[k].add(sample.values[k]);
+  }
   ++state_.samples;
   state_.max_overlap = std::max(state_.max_overlap, sample.max_overlap);
   const Particles& p = simulation.particles();
@@ -258,6 +281,7 @@ void Measurement::add_pair_distribution(const Simulation& simulation) {
   pairs.build(p, simulation.box(), simulation.offset(), simulation.step_count());
   std::vector<std::uint64_t> counts(state_.gr_counts.size(), 0);
   const double delta = simulation.offset();
+  contact_.begin();
   for (std::size_t k = 0; k < pairs.pair_count(); ++k) {
     const std::uint32_t i = pairs.first()[k], j = pairs.second()[k];
     const Separation s = simulation.box().minimum_image(p.x[j] - p.x[i], p.y[j] - p.y[i], delta);
@@ -265,11 +289,15 @@ void Measurement::add_pair_distribution(const Simulation& simulation) {
     if (sized_) distance *= 2.0 * kRadius / (p.radius[i] + p.radius[j]);
     const auto bin = static_cast<std::size_t>(distance / options_.gr_bin_width);
     if (bin < counts.size()) ++counts[bin];
+    contact_.add_pair(distance);
   }
+  contact_.end();
   for (std::size_t b = 0; b < counts.size(); ++b) state_.gr_counts[b] += counts[b];
   ++state_.gr_samples;
-  state_.g0_blocking.add(
-      contact_value(normalise(counts, 1), options_.gr_bin_width, options_.g0_fit_width));
+  const double fixed_window =
+      contact_value(normalise(counts, 1), options_.gr_bin_width, options_.g0_fit_width);
+  state_.g0_blocking.add(fixed_window);
+  state_.g0_drift.add(fixed_window);
 }
 
 std::vector<double> Measurement::normalise(const std::vector<std::uint64_t>& counts,
@@ -310,9 +338,22 @@ double Measurement::contact_value(const std::vector<double>& g, double bin_width
 Summary Measurement::summary() const {
   Summary out;
   const MeasurementState& m = state_;
-  for (std::size_t k = 0; k < kObservableCount; ++k) out.observables[k] = m.blocking[k].estimate();
-  out.g0 = m.g0_blocking.estimate();
+  // A series restored from a checkpoint that did not hold its blocks is only part of the
+  // window: it is not tested.
+  auto with_drift = [](BlockEstimate e, const DriftSeries& series) {
+    if (series.count() == e.samples) e.drift = series.test();
+    return e;
+  };
+  for (std::size_t k = 0; k < kObservableCount; ++k)
+    out.observables[k] = with_drift(m.blocking[k].estimate(), m.drift[k]);
+  out.g0_fit = with_drift(m.g0_blocking.estimate(), m.g0_drift);
   out.g0_fit_width = options_.g0_fit_width;
+  out.g0_window = contact_.choose();
+  out.g0 = contact_.estimate(out.g0_window.rung);
+  if (contact_.evaluations() != m.gr_samples) {
+    out.g0 = BlockEstimate{};
+    out.g0.mean = out.g0.standard_error = std::numeric_limits<double>::quiet_NaN();
+  }
   out.samples = m.samples;
   out.gr_samples = m.gr_samples;
   out.max_overlap = m.max_overlap;

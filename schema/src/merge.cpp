@@ -24,9 +24,9 @@ std::string copied_columns(Store& store, const std::string& table) {
 
 // Tables of run data in the order of their foreign keys. Checkpoints are never merged: a
 // complete run's final state (what it grows from) stays in its own store.
-constexpr const char* kRunTables[] = {"summaries",  "run_results",       "samples",
-                                      "collisions", "pair_distribution", "profiles",
-                                      "snapshots",  "run_segments",      "particles"};
+constexpr const char* kRunTables[] = {
+    "summaries", "run_results", "samples",      "collisions",           "pair_distribution",
+    "profiles",  "snapshots",   "run_segments", "contact_distribution", "particles"};
 
 }  // namespace
 

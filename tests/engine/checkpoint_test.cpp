@@ -18,14 +18,7 @@ namespace {
 using test_support::Recorder;
 
 Scene scene() {
-  Scene s;
-  s.nu = 0.6;
-  s.box = 16.0;
-  s.mu = 0.4;
-  s.gamma_dot = 1e-2;
-  s.tau = 3e-5;
-  s.seed = 77;
-  return s;
+  return {.nu = 0.6, .mu = 0.4, .gamma_dot = 1e-2, .tau = 3e-5, .box = 16.0, .seed = 77};
 }
 
 // Disks of two sizes, Hertz with its dashpot and the tangential spring: every part of the
@@ -102,8 +95,18 @@ TEST_P(Checkpoint, RestoredMidWindowRunEqualsTheUninterruptedOne) {
   for (std::size_t k = 0; k < kObservableCount; ++k) {
     EXPECT_EQ(a.observables[k].mean, b.observables[k].mean) << name(static_cast<Observable>(k));
     EXPECT_EQ(a.observables[k].standard_error, b.observables[k].standard_error);
+    // The drift series are part of the state: the same test, to the bit.
+    const DriftTest &x = a.observables[k].drift, &y = b.observables[k].drift;
+    EXPECT_TRUE(x.stationary.has_value()) << name(static_cast<Observable>(k));
+    EXPECT_EQ(x.stationary, y.stationary);
+    EXPECT_TRUE(x.z == y.z || (std::isnan(x.z) && std::isnan(y.z)));
   }
   EXPECT_EQ(a.g0.mean, b.g0.mean);
+  EXPECT_EQ(a.g0.standard_error, b.g0.standard_error);
+  EXPECT_EQ(a.g0_window.rung, b.g0_window.rung);
+  EXPECT_EQ(a.g0_window.g0, b.g0_window.g0);
+  EXPECT_EQ(a.g0_fit.mean, b.g0_fit.mean);
+  EXPECT_EQ(a.g0_fit.drift.z, b.g0_fit.drift.z);
   EXPECT_EQ(a.gr_g, b.gr_g);
   EXPECT_EQ(straight.particles().x, resumed.particles().x);
   EXPECT_EQ(straight.particles().omega, resumed.particles().omega);
@@ -158,7 +161,7 @@ std::uint64_t fnv1a(const std::string& text) {
 // The layout of each format, as checkpoint_layout() writes it down: a change of the fields,
 // their order or their types must come with a new kFormatVersion and a new line here.
 TEST(CheckpointLayout, ChangesOnlyWithTheFormatVersion) {
-  const std::map<std::uint32_t, std::uint64_t> layouts = {{3, 0xe304628aaddf1be9ull}};
+  const std::map<std::uint32_t, std::uint64_t> layouts = {{4, 0x6325c443b9517695ull}};
   const std::string layout = checkpoint_layout();
   const auto known = layouts.find(checkpoint_format_version());
   ASSERT_NE(known, layouts.end()) << "no fingerprint for format " << checkpoint_format_version();
@@ -266,9 +269,11 @@ TEST(Checkpoint, EveryFieldReadIsChecked) {
       "an open collision is out of range");
 }
 
-// Format 2 (earlier builds: raw structs, 31 observables, no radii, no memory) is read and
-// migrated: a run resumed from it continues bit for bit.
-std::vector<std::uint8_t> format_2(const Simulation& sim, const Measurement& measurement) {
+// Formats 2 and 3 (earlier builds: raw structs, 31 observables, no radii, no memory; 3 with the
+// drift series and the contact-value ladder after them) are read and migrated: a run resumed
+// from them continues bit for bit.
+std::vector<std::uint8_t> raw_format(std::uint32_t version, const Simulation& sim,
+                                     const Measurement& measurement) {
   std::vector<std::uint8_t> out;
   auto put = [&out](const auto& value) {
     const auto* p = reinterpret_cast<const std::uint8_t*>(&value);
@@ -279,7 +284,7 @@ std::vector<std::uint8_t> format_2(const Simulation& sim, const Measurement& mea
     for (const auto& v : values) put(v);
   };
   for (char c : std::string("SPSHCKPT")) put(c);
-  put(std::uint32_t{2});
+  put(version);
   const Scene& s = sim.scene();
   put_vector(std::vector<double>{s.nu, s.mu, s.gamma_dot, s.tau, s.box, s.dt,
                                  static_cast<double>(s.seed), 0.0, s.effective_velocity_noise(),
@@ -332,10 +337,25 @@ std::vector<std::uint8_t> format_2(const Simulation& sim, const Measurement& mea
   put_vector(m.profile_vx);
   put_vector(m.profile_omega);
   put_vector(m.profile_count);
+  if (version < 3) return out;
+  auto put_drift = [&](const DriftSeries& series) {
+    put_vector(series.block_sums());
+    put(series.pending());  // 24 bytes, no padding
+  };
+  for (const DriftSeries& series : m.drift) put_drift(series);
+  put_drift(m.g0_drift);
+  const ContactValueState& ladder = measurement.contact().state();
+  put_vector(ladder.counts);
+  for (const OnlineBlocking& blocking : ladder.blocking) put_levels(blocking);
+  for (const DriftSeries& series : ladder.drift) put_drift(series);
+  put(ladder.evaluations);
   return out;
 }
 
-TEST(Checkpoint, FormatTwoOfEarlierBuildsIsMigrated) {
+class EarlierFormat : public ::testing::TestWithParam<std::uint32_t> {};
+
+TEST_P(EarlierFormat, IsMigrated) {
+  const std::uint32_t version = GetParam();
   Recorder straight_records;
   Simulation straight(scene());
   Measurement straight_measurement(straight);
@@ -352,7 +372,7 @@ TEST(Checkpoint, FormatTwoOfEarlierBuildsIsMigrated) {
     hooks.collisions = &records;
     hooks.should_pause = [](std::uint64_t step) { return step == 2730; };
     ASSERT_FALSE(run_protocol(sim, measurement, protocol(), hooks));
-    old_bytes = format_2(sim, measurement);
+    old_bytes = raw_format(version, sim, measurement);
   }
   Simulation resumed(scene());
   Measurement resumed_measurement(resumed);
@@ -371,17 +391,38 @@ TEST(Checkpoint, FormatTwoOfEarlierBuildsIsMigrated) {
   const Summary a = straight_measurement.summary(), b = resumed_measurement.summary();
   for (std::size_t k = 0; k < kObservableCount; ++k)
     EXPECT_EQ(a.observables[k].mean, b.observables[k].mean) << name(static_cast<Observable>(k));
+  EXPECT_EQ(a.g0_fit.mean, b.g0_fit.mean);
+  if (version >= 3) {  // the drift tests and the ladder's g0 continue as if never interrupted
+    EXPECT_EQ(a.g0.mean, b.g0.mean);
+    EXPECT_EQ(a.g0_window.window, b.g0_window.window);
+    for (std::size_t k = 0; k < kObservableCount; ++k) {
+      const DriftTest &x = a.observables[k].drift, &y = b.observables[k].drift;
+      EXPECT_TRUE(x.stationary.has_value()) << name(static_cast<Observable>(k));
+      EXPECT_EQ(x.stationary, y.stationary) << name(static_cast<Observable>(k));
+      EXPECT_TRUE(x.z == y.z || (std::isnan(x.z) && std::isnan(y.z)))
+          << name(static_cast<Observable>(k));
+    }
+  } else {  // format 2 held neither: the window has no drift test and no ladder g0
+    EXPECT_TRUE(std::isnan(b.g0.mean));
+    for (const BlockEstimate& e : b.observables) EXPECT_FALSE(e.drift.stationary.has_value());
+    EXPECT_FALSE(b.g0_fit.drift.stationary.has_value());
+  }
 
   old_bytes[9] = 9;  // a format this build does not know is refused by its number
   try {
     restore_checkpoint(old_bytes, resumed, resumed_measurement, &records);
-    FAIL() << "format 2313 was accepted";
+    FAIL() << "an unknown format was accepted";
   } catch (const CheckpointError& e) {
-    EXPECT_NE(std::string(e.what()).find("is not supported (this build reads formats 1 to 3)"),
+    EXPECT_NE(std::string(e.what()).find("is not supported (this build reads formats 1 to 4)"),
               std::string::npos)
         << e.what();
   }
 }
+
+INSTANTIATE_TEST_SUITE_P(Checkpoint, EarlierFormat, ::testing::Values(2u, 3u),
+                         [](const ::testing::TestParamInfo<std::uint32_t>& format) {
+                           return "Format" + std::to_string(format.param);
+                         });
 
 }  // namespace
 }  // namespace spinshear::engine

@@ -75,7 +75,7 @@ TEST(ExecuteRun, WritesTheWholeRun) {
   Store store(file);
   expect_same_summary(load_summary(store, 1), result.summary);
   EXPECT_EQ(scalar(file, "SELECT count(*) FROM summaries"),
-            std::to_string(engine::kObservableCount + 1));
+            std::to_string(engine::kObservableCount + 2));  // and g0, g0_fit
 
   // Every sample of the window, in order, with the engine's values.
   const std::uint64_t samples = spec.protocol.measure_steps / spec.protocol.sample_interval;
@@ -212,10 +212,7 @@ TEST(ExecuteRun, RecordsAfterTheCheckpointAreDiscardedOnResume) {
   execute_run(spec, reference);
 
   const auto file = dir / "run.sqlite";
-  ExecuteOptions options;
-  int polls = 0;
-  options.stop_requested = [&polls] { return ++polls == 400; };
-  ASSERT_EQ(execute_run(spec, file, options).outcome, RunOutcome::interrupted);
+  ASSERT_EQ(test_support::execute_until_poll(spec, file, 400).outcome, RunOutcome::interrupted);
   // Rows a writer might have left after its checkpoint: resuming must not keep them.
   test_support::raw_execute(
       file,

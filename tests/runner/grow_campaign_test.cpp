@@ -136,7 +136,17 @@ void make_identity_version_1(const CampaignDir& dir, const Campaign& campaign) {
                     "ALTER TABLE runs DROP COLUMN target_met; "
                     "ALTER TABLE runs DROP COLUMN target_error; "
                     "ALTER TABLE runs DROP COLUMN max_measure_steps; "
-                    "ALTER TABLE runs DROP COLUMN cpu_seconds; DROP TABLE particles; "
+                    "ALTER TABLE runs DROP COLUMN cpu_seconds; "
+                    "DROP VIEW run_stationarity; DROP TABLE contact_distribution; "
+                    "ALTER TABLE summaries DROP COLUMN drift; "
+                    "ALTER TABLE summaries DROP COLUMN drift_stderr; "
+                    "ALTER TABLE summaries DROP COLUMN drift_z; "
+                    "ALTER TABLE summaries DROP COLUMN stationary; "
+                    "ALTER TABLE run_results DROP COLUMN g0_window; "
+                    "ALTER TABLE run_results DROP COLUMN g0_peak_width; "
+                    "ALTER TABLE runs DROP COLUMN warmup_auto; "
+                    "ALTER TABLE runs DROP COLUMN max_warmup_steps; "
+                    "DROP TABLE particles; "
                     "ALTER TABLE runs DROP COLUMN normal_law; "
                     "ALTER TABLE runs DROP COLUMN tangential_law; "
                     "ALTER TABLE runs DROP COLUMN tangential_stiffness; "
@@ -144,6 +154,7 @@ void make_identity_version_1(const CampaignDir& dir, const Campaign& campaign) {
                     "ALTER TABLE collisions DROP COLUMN friction_work; "
                     "ALTER TABLE collisions DROP COLUMN normal_work; "
                     "ALTER TABLE collisions DROP COLUMN spring_energy; PRAGMA user_version = 4;");
+
     test_support::write_text(folder / "spec.txt", run.spec.legacy_canonical());
     fs::rename(folder, dir.run_dir(run.spec.legacy_id()));
   }

@@ -6,6 +6,7 @@
 #include <string_view>
 #include <vector>
 
+#include "spinshear/engine/contact_value.hpp"
 #include "spinshear/engine/simulation.hpp"
 #include "spinshear/engine/statistics.hpp"
 
@@ -65,16 +66,21 @@ Sample take_sample(const Simulation& simulation, const ContactSums& sums);
 /// g(r) and its bins are in the pair distance scaled to the pair's size, 2a r / (r_i + r_j)
 /// (physics.md §12), which is r itself for the seed's disks: contact is at 2a for every pair.
 struct MeasurementOptions {
-  double gr_range = 4.0;           ///< g(r) up to this (scaled) distance [a]
-  double gr_bin_width = 0.01;      ///< [a]
-  double g0_fit_width = 0.1;       ///< w: g0 from a linear fit over [2a, 2a + w]
+  double gr_range = 4.0;       ///< g(r) up to this (scaled) distance [a]
+  double gr_bin_width = 0.01;  ///< [a]
+  /// w of the fixed-window estimator g0_fit, a linear fit over [2a, 2a + w] (g0 itself
+  /// chooses its window from the contact peak: contact_value.hpp)
+  double g0_fit_width = 0.1;
   double profile_bin_width = 5.0;  ///< [a], bins across y
 };
 
 /// The accumulators of a measurement window: its exact state (checkpoints copy it).
 struct MeasurementState {
   std::array<OnlineBlocking, kObservableCount> blocking;
-  OnlineBlocking g0_blocking;
+  /// The same series in time order, for the drift test of the window (physics.md §13).
+  std::array<DriftSeries, kObservableCount> drift;
+  OnlineBlocking g0_blocking;  ///< of g0_fit
+  DriftSeries g0_drift;
   std::vector<std::uint64_t> gr_counts;
   std::uint64_t gr_samples = 0, samples = 0;
   double max_overlap = 0;
@@ -90,7 +96,13 @@ struct ProfileBin {
 
 struct Summary {
   std::array<BlockEstimate, kObservableCount> observables{};
+  /// The contact value with its window tied to the contact peak (physics.md §6, §13); its mean
+  /// is NaN when the window's g(r) evaluations are not all in the ladder's counts (a run grown
+  /// from a checkpoint of a spinshear before it).
   BlockEstimate g0;
+  ContactWindowChoice g0_window;
+  /// The fixed-window estimator of earlier versions: a linear fit over [2a, 2a + g0_fit_width].
+  BlockEstimate g0_fit;
   double g0_fit_width = 0;
   std::uint64_t samples = 0, gr_samples = 0;
   double max_overlap = 0;  ///< largest overlap seen at any sample [a]
@@ -109,7 +121,7 @@ class Measurement {
   Measurement(const Simulation& simulation, const MeasurementOptions& options = {});
 
   void add(const Sample& sample, const Simulation& simulation);
-  /// Accumulates g(r) and the per-sample contact value g0 (costs one pair search).
+  /// Accumulates g(r) and the per-sample contact values g0 and g0_fit (costs one pair search).
   void add_pair_distribution(const Simulation& simulation);
   Summary summary() const;
 
@@ -124,15 +136,19 @@ class Measurement {
   /// linear in the counts, so the mean of per-sample values is the value of the mean g(r).
   static double contact_value(const std::vector<double>& g, double bin_width, double fit_width);
 
-  /// The exact state (checkpoints).
+  /// The contact value's ladder (g0; its counts and block series are its exact state).
+  const ContactValueEstimator& contact() const { return contact_; }
+
+  /// The exact state (checkpoints), with contact().state().
   const MeasurementState& state() const { return state_; }
   /// Restores a state of a measurement with the same options; throws std::invalid_argument
   /// when its bins do not fit.
-  void restore(MeasurementState state);
+  void restore(MeasurementState state, ContactValueState contact);
 
  private:
   MeasurementOptions options_;
   MeasurementState state_;
+  ContactValueEstimator contact_;
   double length_, gamma_dot_;
   std::size_t particle_count_;
   bool sized_;

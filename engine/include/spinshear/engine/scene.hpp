@@ -54,7 +54,7 @@ struct Scene {
   /// κ_t/κ_n of the tangential spring (tangential = "spring").
   double tangential_stiffness = 2.0 / 7.0;
   /// Disk sizes (physics.md §12); monodisperse radius a by default.
-  SizeDistribution sizes;
+  SizeDistribution sizes{};
 
   /// N = round(ν L² / (π ⟨r²⟩)), with ⟨r²⟩ = a² for the seed's disks.
   std::uint64_t particle_count() const;

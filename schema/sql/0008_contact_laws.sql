@@ -1,4 +1,4 @@
--- spinshear store, schema version 7: disks of several sizes and the contact laws (docs/schema.md,
+-- spinshear store, schema version 8: disks of several sizes and the contact laws (docs/schema.md,
 -- physics.md §12). Self-contained: it needs only the earlier versions.
 
 -- The laws a run was simulated with, by name (engine/contact_laws.hpp), the spring's κ_t/κ_n
