@@ -22,7 +22,10 @@ add_library(spinshear_schema
   src/store.cpp
   src/statement.cpp
   src/run_store.cpp
+  src/stored_runs.cpp
   src/run_status.cpp
+  src/collision_rows.cpp
+  src/record_queue.cpp
   src/merge.cpp
   src/snapshot_store.cpp
   ${embedded_sql}

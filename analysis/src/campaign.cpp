@@ -14,6 +14,7 @@
 #include <variant>
 #include <vector>
 
+#include "spinshear/schema/collision_rows.hpp"
 #include "spinshear/schema/parameters.hpp"
 #include "spinshear/schema/store.hpp"
 
@@ -230,17 +231,6 @@ AngleBinSums combine(const AngleBinSums& a, const AngleBinSums& b) {
   return c;
 }
 
-std::string RunRecord::model() const {
-  std::vector<std::string> parts;
-  if (normal_law != "hooke") parts.push_back(normal_law);
-  if (tangential_law != "coulomb")
-    parts.push_back(std::isfinite(tangential_stiffness)
-                        ? fmt::format("{} {:.4g}", tangential_law, tangential_stiffness)
-                        : tangential_law);
-  if (!monodisperse()) parts.push_back(size_distribution);
-  return fmt::format("{}", fmt::join(parts, ", "));
-}
-
 const SummaryValue* RunRecord::summary(std::string_view observable) const {
   const auto it = summaries.find(observable);
   return it == summaries.end() ? nullptr : &it->second;
@@ -293,30 +283,23 @@ RunCollisions read_run_collisions(Store& store, std::int64_t run, std::size_t th
   const auto last = static_cast<std::int64_t>(theta_bins) - 1;
   const auto blocks = static_cast<std::int64_t>(time_blocks);
 
-  // The run's rowid range and window of first_step (from the (run, first_step, ...) index of a
-  // campaign database; a run store has one run and no index).
-  Statement range = store.prepare(
-      "SELECT count(*), min(collision_id), max(collision_id), min(first_step), max(first_step) "
-      "FROM collisions WHERE run = ?1");
-  range.bind(1, run);
-  if (!range.step() || range.column_int(0) == 0) return c;
-  const std::int64_t first_id = range.column_int(1), last_id = range.column_int(2);
-  const std::int64_t first = range.column_int(3);
-  const std::int64_t span = range.column_int(4) - first + 1;
+  // The run's count and window of first_step (collision_ranges, or its rows), then its rows
+  // decoded from whichever table holds them (schema/collision_rows.hpp).
+  const schema::CollisionRange range = schema::collision_range(store, run);
+  if (range.collisions == 0) return c;
+  const std::int64_t first = range.first_step_min;
+  const std::int64_t span = range.first_step_max - first + 1;
 
-  // "+run": not by the run's index but by the rowid range, in file order.
-  Statement rows = store.prepare(
-      "SELECT first_step, theta, complete, pre_xi_t, post_xi_t, interference FROM collisions "
-      "WHERE collision_id BETWEEN ?2 AND ?3 AND +run = ?1");
-  rows.bind(1, run).bind(2, first_id).bind(3, last_id);
+  schema::CollisionCursor rows(store, run, schema::CollisionFields::statistics);
+  schema::StoredCollision row;
   std::vector<std::vector<double>> betas(theta_bins);
-  while (rows.step()) {
+  while (rows.next(row)) {
     ++c.total;
-    const std::int64_t first_step = rows.column_int(0);
-    const double theta = rows.column_double(1);
-    const bool complete = rows.column_int(2) != 0;
-    const double pre_xi_t = rows.column_double(3), post_xi_t = rows.column_double(4);
-    const std::int64_t interference = rows.column_int(5);
+    const std::int64_t first_step = row.first_step;
+    const double theta = row.theta;
+    const bool complete = row.complete;
+    const double pre_xi_t = row.pre.xi_t, post_xi_t = row.post.xi_t;
+    const std::int64_t interference = row.interference;
     if (!complete) ++c.incomplete;
     const std::int64_t block = std::min((first_step - first) * blocks / span, blocks - 1);
     CollisionBlock& b = c.blocks.at(static_cast<std::size_t>(block));
@@ -437,6 +420,19 @@ Campaign load_campaign(const std::vector<std::filesystem::path>& files,
       r.restitution = columns.real(runs, "restitution");
       r.replica = columns.count(runs, "replica");
       r.friction_rule = columns.text(runs, "friction_rule");
+      for (const schema::Parameter* p : schema::state_parameters()) {
+        switch (p->column_type) {
+          case schema::ColumnType::real:
+            r.state[p->column] = columns.real(runs, p->column);
+            break;
+          case schema::ColumnType::integer:
+            r.state[p->column] = columns.count(runs, p->column);
+            break;
+          case schema::ColumnType::text:
+            r.state[p->column] = columns.text(runs, p->column);
+            break;
+        }
+      }
       r.status = schema::parse_run_status(columns.text(runs, "status"), file, r.run_id);
       r.record_collisions = columns.flag(runs, "record_collisions");
       r.record_gr = columns.flag(runs, "record_gr");

@@ -15,6 +15,7 @@
 #include "commands.hpp"
 #include "spinshear/analysis/campaign.hpp"
 #include "spinshear/analysis/figures.hpp"
+#include "store_arguments.hpp"
 
 namespace spinshear::apps {
 
@@ -54,9 +55,20 @@ json number(double x) {
 
 json series_json(const analysis::SeriesAnalysis& a) {
   json j;
+  j["name"] = analysis::series_name(a, false);
+  // Every state parameter of the series by its runs column (box, dt, restitution, ...).
+  for (const auto& [column, value] : a.state) {
+    if (const auto* x = std::get_if<double>(&value))
+      j[column] = number(*x);
+    else if (const auto* n = std::get_if<std::uint64_t>(&value))
+      j[column] = *n;
+    else if (const auto* t = std::get_if<std::string>(&value))
+      j[column] = *t;
+  }
   j["nu_requested"] = a.nu_requested;
   j["nu"] = number(a.nu);
   j["mu"] = a.mu;
+  j["named"] = a.named;
   j["points"] = a.points.size();
   j["sheared_points"] = a.sheared.size();
   j["run_ids"] = a.run_ids();
@@ -132,8 +144,8 @@ std::string padded(const std::string& text, std::size_t width) {
 }
 
 void print_series(std::ostream& out, const analysis::SeriesAnalysis& a) {
-  out << fmt::format("nu = {:g}, mu = {:g}  ({} point(s), {} sheared, {} run(s)", a.nu_requested,
-                     a.mu, a.points.size(), a.sheared.size(), a.run_ids().size());
+  out << fmt::format("{}  ({} point(s), {} sheared, {} run(s)", analysis::series_name(a, false),
+                     a.points.size(), a.sheared.size(), a.run_ids().size());
   if (std::isfinite(a.r_min()))
     out << fmt::format(", r from {:.3g} to {:.3g}", a.r_min(), a.r_max());
   out << ")\n";
@@ -193,7 +205,7 @@ void run_fit(const FitOptions& o) {
   load.theta_bins = o.theta_bins;
   load.runs_where = o.runs_where;
   load.g0 = analysis::parse_contact_estimator(o.g0);
-  const std::vector<fs::path> files(o.stores.begin(), o.stores.end());
+  const std::vector<fs::path> files = store_files(o.stores);
   const analysis::Campaign campaign = analysis::load_campaign(files, load);
   for (const auto& notice : campaign.notices)
     std::cerr << "spinshear fit: note: " << notice << "\n";
@@ -212,7 +224,7 @@ void run_fit(const FitOptions& o) {
   if (o.json) {
     json j;
     std::vector<std::string> sources;
-    for (const auto& f : campaign.files) sources.push_back(f.string());
+    for (const auto& given : o.stores) sources.push_back(given);  // a folder as itself
     j["sources"] = sources;
     j["runs"] = campaign.runs.size();
     j["series"] = json::array();
@@ -222,7 +234,7 @@ void run_fit(const FitOptions& o) {
   }
   std::cout << "spinshear fit: " << campaign.runs.size() << " complete run(s) in "
             << campaign.files.size() << " file(s), " << study.analyses.size()
-            << " (nu, mu) series; values ± one standard error, stresses in m gamma_dot^2\n";
+            << " series; values ± one standard error, stresses in m gamma_dot^2\n";
   for (const auto& a : study.analyses) {
     std::cout << "\n";
     print_series(std::cout, a);
@@ -238,9 +250,11 @@ void add_fit_command(CLI::App& app) {
       "Constitutive coefficients per (nu, mu) from run stores or campaign databases: beta_bar, "
       "beta_eff +- delta_beta, Phi~ = A + B r^2, direct fits A_+, B_+, A_- and Kanatani's A, B/3, "
       "B/3");
-  cmd->add_option("DB", o->stores, "run store(s) or merged campaign database(s) (SQLite)")
+  cmd->add_option("DB", o->stores,
+                  "run store(s), merged campaign database(s) (SQLite) or campaign folder(s), "
+                  "whose run stores are read as they are")
       ->required()
-      ->check(CLI::ExistingFile);
+      ->check(CLI::ExistingPath);
   cmd->add_flag("--json", o->json, "print one JSON object instead of the table");
   cmd->add_option("--theta-bins", o->theta_bins, "impact-angle bins over [0, pi/2] for beta_bar")
       ->capture_default_str()

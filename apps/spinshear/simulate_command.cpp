@@ -238,7 +238,7 @@ void run_simulate(SimulateOptions& o) {
     }
     std::cout << j.dump(2) << "\n";
   } else {
-    print_summary_table(std::cout, spec.scene, result.summary, facts);
+    print_summary_table(std::cout, spec, result.summary, facts);
     if (spec.auto_warmup.active)
       std::cout << fmt::format(
           "\nwarm-up (auto): strain {:.4g} ({} steps), cap {:.4g}{}\n",

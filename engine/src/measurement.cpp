@@ -5,7 +5,9 @@
 #include <limits>
 #include <stdexcept>
 
+#include "pair_search.hpp"
 #include "spinshear/engine/bond_order.hpp"
+#include "spinshear/engine/neighbour_list.hpp"
 
 namespace spinshear::engine {
 
@@ -123,7 +125,7 @@ KineticSums kinetic_sums(const Particles& p, double gamma_dot, double half_lengt
 }
 }  // namespace
 
-Sample take_sample(const Simulation& simulation, const ContactSums& sums) {
+Sample take_sample(const Simulation& simulation, const ContactSums& sums, SampleParts parts) {
   const Particles& p = simulation.particles();
   const LeesEdwardsBox& box = simulation.box();
   const Scene& scene = simulation.scene();
@@ -184,6 +186,7 @@ Sample take_sample(const Simulation& simulation, const ContactSums& sums) {
   set(O::energy_balance_residual, phi - dissipation - dissipation_normal);
   // σ_− = −(τ̃ / 2A) Σ I_i in a steady state (§6): n I τ̃ / 2 for the seed's disks.
   set(O::spin_balance_residual, sigma_minus + 0.5 * (k.inertia / area) * scene.tau);
+  if (parts == SampleParts::without_structure) return s;
   const BondOrder order = bond_order(simulation);  // structure of the dense states (§6)
   set(O::psi6_local, order.local);
   set(O::psi6_global, order.global);
@@ -273,31 +276,92 @@ void Measurement::add(const Sample& sample, const Simulation& simulation) {
 }
 
 void Measurement::add_pair_distribution(const Simulation& simulation) {
-  const Particles& p = simulation.particles();
-  // The neighbour list at radius gr_range is the pair search: one mechanism for both. With
-  // sizes, the scaled distance 2a r / (r_i + r_j) < gr_range needs r < gr_range r_max / a.
-  const double reach = sized_ ? p.max_radius() / kRadius : 1.0;
-  NeighbourList pairs(options_.gr_range * reach, 0.0);
-  pairs.build(p, simulation.box(), simulation.offset(), simulation.step_count());
   std::vector<std::uint64_t> counts(state_.gr_counts.size(), 0);
-  const double delta = simulation.offset();
-  contact_.begin();
-  for (std::size_t k = 0; k < pairs.pair_count(); ++k) {
-    const std::uint32_t i = pairs.first()[k], j = pairs.second()[k];
-    const Separation s = simulation.box().minimum_image(p.x[j] - p.x[i], p.y[j] - p.y[i], delta);
-    double distance = std::sqrt(s.dx * s.dx + s.dy * s.dy);
-    if (sized_) distance *= 2.0 * kRadius / (p.radius[i] + p.radius[j]);
-    const auto bin = static_cast<std::size_t>(distance / options_.gr_bin_width);
-    if (bin < counts.size()) ++counts[bin];
-    contact_.add_pair(distance);
-  }
-  contact_.end();
+  if (sized_)
+    sized_pair_counts(simulation, counts);
+  else
+    pair_counts(simulation, counts);
   for (std::size_t b = 0; b < counts.size(); ++b) state_.gr_counts[b] += counts[b];
   ++state_.gr_samples;
   const double fixed_window =
       contact_value(normalise(counts, 1), options_.gr_bin_width, options_.g0_fit_width);
   state_.g0_blocking.add(fixed_window);
   state_.g0_drift.add(fixed_window);
+}
+
+void Measurement::pair_counts(const Simulation& simulation, std::vector<std::uint64_t>& counts) {
+  // One cell pass over the pairs within gr_range (pair_search.hpp): the counts are integers, so
+  // they do not depend on the order the pairs come in. The pass keeps the squared distances
+  // without a branch; their bins follow in one loop, whose square roots and divisions are
+  // independent of each other.
+  const Particles& p = simulation.particles();
+  pair_search::Scratch& scratch = pair_search::thread_scratch();
+  pair_search::make_grid(scratch.grid, p, simulation.box().length(), options_.gr_range,
+                         scratch.cell);
+  const pair_search::CellGrid& grid = scratch.grid;
+  const LeesEdwardsBox& box = simulation.box();
+  const double delta = simulation.offset();
+  const double range_sq = options_.gr_range * options_.gr_range;
+  const double* const x = grid.x.data();
+  const double* const y = grid.y.data();
+  thread_local std::vector<double> kept;
+  std::size_t found = 0;
+  auto room = [&](std::size_t more) {
+    if (kept.size() < found + more) kept.resize(2 * (found + more) + 1024);
+    return kept.data();
+  };
+  auto strip = [&](std::uint32_t a, std::uint32_t begin, std::uint32_t end, double shift) {
+    double* const r_sq = room(end - begin);
+    const double xa = x[a], ya = y[a];
+    for (std::uint32_t b = begin; b < end; ++b) {
+      const double dx = (x[b] - xa) + shift, dy = y[b] - ya;
+      const double d_sq = dx * dx + dy * dy;
+      r_sq[found] = d_sq;
+      found += d_sq < range_sq ? 1 : 0;
+    }
+  };
+  auto imaged = [&](std::uint32_t a, std::uint32_t begin, std::uint32_t end) {
+    double* const r_sq = room(end - begin);
+    for (std::uint32_t b = begin; b < end; ++b) {
+      const Separation s = box.minimum_image(x[b] - x[a], y[b] - y[a], delta);
+      const double d_sq = s.dx * s.dx + s.dy * s.dy;
+      r_sq[found] = d_sq;
+      found += d_sq < range_sq ? 1 : 0;
+    }
+  };
+  pair_search::for_each_strip(grid, box.length(), delta, strip, imaged);
+  thread_local std::vector<std::uint32_t> bins;
+  bins.resize(found);
+  const double bin_width = options_.gr_bin_width;
+  for (std::size_t k = 0; k < found; ++k)
+    bins[k] = static_cast<std::uint32_t>(std::sqrt(kept[k]) / bin_width);
+  for (std::size_t k = 0; k < found; ++k)
+    if (bins[k] < counts.size()) ++counts[bins[k]];
+  // The contact value's ladder counts the same pairs (integers too: any order).
+  contact_.begin();
+  for (std::size_t k = 0; k < found; ++k) contact_.add_pair(std::sqrt(kept[k]));
+  contact_.end();
+}
+
+void Measurement::sized_pair_counts(const Simulation& simulation,
+                                    std::vector<std::uint64_t>& counts) {
+  // Disks of several sizes (physics.md §12): the scaled distance 2a r / (r_i + r_j) < gr_range
+  // needs r < gr_range r_max / a, so the pairs come from a neighbour list at that reach.
+  const Particles& p = simulation.particles();
+  NeighbourList pairs(options_.gr_range * p.max_radius() / kRadius, 0.0);
+  pairs.build(p, simulation.box(), simulation.offset(), simulation.step_count());
+  const double delta = simulation.offset();
+  contact_.begin();
+  for (std::size_t k = 0; k < pairs.pair_count(); ++k) {
+    const std::uint32_t i = pairs.first()[k], j = pairs.second()[k];
+    const Separation s = simulation.box().minimum_image(p.x[j] - p.x[i], p.y[j] - p.y[i], delta);
+    const double distance =
+        std::sqrt(s.dx * s.dx + s.dy * s.dy) * 2.0 * kRadius / (p.radius[i] + p.radius[j]);
+    const auto bin = static_cast<std::size_t>(distance / options_.gr_bin_width);
+    if (bin < counts.size()) ++counts[bin];
+    contact_.add_pair(distance);
+  }
+  contact_.end();
 }
 
 std::vector<double> Measurement::normalise(const std::vector<std::uint64_t>& counts,

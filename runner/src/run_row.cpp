@@ -47,6 +47,8 @@ RunRow run_row(const RunSpec& spec) {
   row.columns.emplace_back("warmup_auto", std::int64_t{spec.auto_warmup.active ? 1 : 0});
   if (spec.target.active()) row.target_error = target_text(spec.target.relative_error);
   row.max_measure_steps = spec.target.max_measure_steps;
+  row.collision_precision =
+      spec.record.collisions_in_double ? CollisionPrecision::full : CollisionPrecision::single;
   return row;
 }
 

@@ -61,24 +61,12 @@ Figure figure9(const Study& study) {
   order.y.max = 1.0;
   contacts.title = "coordination number";
   contacts.y.label = "Z = 2 N_{contacts}/N";
-  // One series per (μ, model): disks of several sizes (which should not crystallise) beside the
-  // seed's.
-  std::vector<std::pair<double, std::string>> groups;
-  for (const RunPoint* p : found)
-    if (std::none_of(groups.begin(), groups.end(), [&](const auto& g) {
-          return std::abs(g.first - p->mu) <= 1e-6 && g.second == p->model;
-        }))
-      groups.emplace_back(p->mu, p->model);
-  std::sort(groups.begin(), groups.end());
   int k = 0;
-  for (const auto& [mu, model] : groups) {
+  // One curve per state and torque: runs of different τ̃/γ̇² (or e, ...) are never joined.
+  for (const RowGroup& group : curves_across_nu(t, study, {"gamma_dot", "tau_scaled"})) {
     ++k;
-    std::vector<std::size_t> rows;
-    for (std::size_t r = 0; r < t.rows().size(); ++r)
-      if (std::abs(t.number(r, "mu") - mu) <= 1e-6 &&
-          (!t.has_column("model") || t.text(r, "model") == model))
-        rows.push_back(r);
-    const std::string m = "μ = " + significant(mu, 6) + model_text(model);
+    const std::vector<std::size_t>& rows = group.rows;
+    const std::string& m = group.label;
     order.curves.push_back({"⟨|ψ_6|⟩, " + m, CurveStyle::symbols, k, 0, 1,
                             table_points(t, rows, "nu", "psi6_local", "", "psi6_local_err")});
     order.curves.push_back(

@@ -5,6 +5,7 @@
 // tests/parameters/parameters_test.cpp then prints the new key table for docs/campaigns.md.
 #include "spinshear/schema/parameters.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <memory>
@@ -77,6 +78,7 @@ std::vector<Parameter> make_registry() {
   {
     Parameter p = declared_parameter(engine::scene_parameters::nu, "--nu",
                                      "area fraction ν (a warning above 0.85)");
+    p.symbol = "ν";
     p.axis = true;
     stored_as(
         p, "nu", [](const RunSpec& s) { return s.scene.nu; }, "nu_requested");
@@ -87,6 +89,7 @@ std::vector<Parameter> make_registry() {
   {
     Parameter p = declared_parameter(engine::law_parameters::mu, "--mu",
                                      "friction coefficient μ (of the coulomb and spring laws)");
+    p.symbol = "μ";
     p.axis = true;
     stored_as(
         p, "mu", [](const RunSpec& s) { return s.scene.mu; }, "mu");
@@ -96,6 +99,7 @@ std::vector<Parameter> make_registry() {
   {
     Parameter p = declared_parameter(engine::scene_parameters::gamma_dot, "--gamma-dot",
                                      "shear rate γ̇ (0: no shear, plain periodic box)");
+    p.symbol = "γ̇";
     p.axis = true;
     stored_as(
         p, "gamma_dot", [](const RunSpec& s) { return s.scene.gamma_dot; }, "gamma_dot");
@@ -105,6 +109,7 @@ std::vector<Parameter> make_registry() {
   {
     Parameter p = declared_parameter(engine::scene_parameters::tau, "--tau",
                                      "external torque τ̃ (physics.md §4: τ̃ > 0 gives R < 0)");
+    p.symbol = "τ̃";
     p.axis = true;
     p.group = "the torque";
     stored_as(
@@ -118,6 +123,7 @@ std::vector<Parameter> make_registry() {
   {
     Parameter p = real_parameter("tau_scaled", "--tau-scaled", 0.0, std::nullopt, std::nullopt, "",
                                  "the torque as τ̃/γ̇², the Bagnold-invariant form (needs γ̇ > 0)");
+    p.symbol = "τ̃/γ̇²";
     p.default_value = std::monostate{};
     p.default_text = "—";
     p.axis = true;
@@ -139,6 +145,7 @@ std::vector<Parameter> make_registry() {
   {
     Parameter p = declared_parameter(engine::scene_parameters::box, "--box",
                                      "box side L (N = ν L² / (π ⟨r²⟩) disks)");
+    p.symbol = "L";
     stored_as(
         p, "box", [](const RunSpec& s) { return s.scene.box; }, "box");
     p.apply = [](ResolvedRun& run, const ParameterValue& v) { run.spec.scene.box = real(v); };
@@ -177,6 +184,7 @@ std::vector<Parameter> make_registry() {
   }
   {
     Parameter p = declared_parameter(engine::scene_parameters::dt, "--dt", "time step Δt");
+    p.symbol = "Δt";
     stored_as(
         p, "dt", [](const RunSpec& s) { return s.scene.dt; }, "dt");
     p.apply = [](ResolvedRun& run, const ParameterValue& v) { run.spec.scene.dt = real(v); };
@@ -186,6 +194,7 @@ std::vector<Parameter> make_registry() {
     Parameter p = declared_parameter(engine::law_parameters::restitution, "--restitution",
                                      "normal restitution coefficient e of the normal law's "
                                      "dashpot (1: none)");
+    p.symbol = "e";
     stored_as(
         p, "restitution", [](const RunSpec& s) { return s.scene.restitution; }, "restitution");
     p.omit_at_default = true;
@@ -237,6 +246,7 @@ std::vector<Parameter> make_registry() {
     Parameter p =
         declared_parameter(engine::law_parameters::tangential_stiffness, "--tangential-stiffness",
                            "κ_t/κ_n of the tangential spring (tangential = spring)");
+    p.symbol = "κ_t/κ_n";
     p.identity_key = p.column = p.json_key = "tangential_stiffness";
     p.omit_at_default = true;  // and only with the spring: stored runs keep their ids
     p.identity_text = [](const RunSpec& s) -> std::optional<std::string> {
@@ -293,6 +303,7 @@ std::vector<Parameter> make_registry() {
     p.default_text = "a·γ̇ (0.01 unsheared)";
     stored_as(p, "velocity_noise",
               [](const RunSpec& s) { return s.scene.effective_velocity_noise(); });
+    p.state_neutral = true;  // the start, forgotten by the warm-up
     p.apply = [](ResolvedRun& run, const ParameterValue& v) {
       run.spec.scene.velocity_noise = real(v);
     };
@@ -344,6 +355,7 @@ std::vector<Parameter> make_registry() {
     // a longer window is the same run grown (canonical_text adds it for identity version 1).
     if (warmup) {
       p.identity_key = key;
+      p.state_neutral = true;  // how long the state is approached, not the state
       // "auto" is its own identity, distinct from every number of steps.
       p.identity_text = [](const RunSpec& s) {
         return std::optional<std::string>(
@@ -384,6 +396,7 @@ std::vector<Parameter> make_registry() {
         "window is then kept, not stationary)");
     p.default_text = significant(kAutoMaxWarmupStrain, 10) + " (with warmup_strain = \"auto\")";
     p.identity_key = "max_warmup_steps";
+    p.state_neutral = true;    // the cap of the warm-up: how the state is approached
     p.omit_at_default = true;  // and left out of every warm-up given as a number
     p.identity_text = [](const RunSpec& s) -> std::optional<std::string> {
       if (!s.auto_warmup.active) return std::nullopt;
@@ -443,6 +456,7 @@ std::vector<Parameter> make_registry() {
                                   "steps between samples of the observables");
     p.aliases = {"--sample-every"};
     p.identity_key = p.column = "sample_interval";
+    p.state_neutral = true;
     p.identity_text = [](const RunSpec& s) {
       return std::optional<std::string>(std::to_string(s.protocol.sample_interval));
     };
@@ -456,6 +470,7 @@ std::vector<Parameter> make_registry() {
     Parameter p = count_parameter("gr_interval", "--gr-interval", 10, 1, "samples",
                                   "samples between g(r) evaluations");
     p.identity_key = p.column = "gr_interval";
+    p.state_neutral = true;
     p.identity_text = [](const RunSpec& s) {
       return std::optional<std::string>(std::to_string(stored_gr_interval(s)));
     };
@@ -470,6 +485,7 @@ std::vector<Parameter> make_registry() {
         real_parameter("overlap_limit", "--overlap-limit", 0.25, zero_open, Bound{1.0, true}, "a",
                        "a larger overlap stops the run as unstable (Δt or γ̇ too large)");
     stored_as(p, "overlap_limit", [](const RunSpec& s) { return s.protocol.overlap_limit; });
+    p.state_neutral = true;  // it stops an unstable run; a run it did not stop is the same
     p.apply = [](ResolvedRun& run, const ParameterValue& v) {
       run.spec.protocol.overlap_limit = real(v);
     };
@@ -491,6 +507,23 @@ const Parameter* find_parameter(std::string_view name) {
   for (const auto& p : parameters())
     if (p.name == name) return &p;
   return nullptr;
+}
+
+std::vector<const Parameter*> state_parameters() {
+  std::vector<const Parameter*> state;
+  for (const auto& p : parameters()) {
+    if (p.identity_key.empty() || p.column.empty() || p.state_neutral) continue;
+    if (p.name == "seed" || p.name == "replica" || p.name == "tau_scaled") continue;
+    if (std::any_of(state.begin(), state.end(),
+                    [&p](const Parameter* q) { return q->column == p.column; }))
+      continue;
+    state.push_back(&p);
+  }
+  return state;
+}
+
+std::string symbol_of(const Parameter& p) {
+  return p.symbol.empty() ? p.name : p.symbol;
 }
 
 std::vector<std::string> parameter_names() {

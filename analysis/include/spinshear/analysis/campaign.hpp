@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "spinshear/analysis/pair_distribution.hpp"
+#include "spinshear/schema/parameters.hpp"
 #include "spinshear/schema/run_store.hpp"
 
 namespace spinshear::schema {
@@ -106,11 +107,11 @@ struct RunRecord {
   double tangential_stiffness = std::numeric_limits<double>::quiet_NaN();
   std::string size_distribution = "monodisperse";
   bool monodisperse() const { return size_distribution == "monodisperse"; }
-  /// The model beside the seed's, for labels and grouping: "" for Hooke, Coulomb and one size;
-  /// else e.g. "hertz, spring 0.2857, bidisperse,ratio=1.4,fraction=0.5".
-  std::string model() const;
   std::uint64_t replica = 0;
   std::string friction_rule;
+  /// Every parameter of the run's state (schema::state_parameters()), by its runs column: the
+  /// analysis tells runs apart by all of them, whichever the registry holds.
+  std::map<std::string, schema::ParameterValue, std::less<>> state;
   schema::RunStatus status = schema::RunStatus::running;
   bool record_collisions = false, record_gr = false;
   double g0_fit_width = 0, gr_bin_width = 0;

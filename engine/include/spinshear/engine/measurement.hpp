@@ -60,8 +60,13 @@ struct Sample {
   double operator[](Observable o) const { return values[static_cast<std::size_t>(o)]; }
 };
 
+/// What a sample computes: everything, or what the warm-up's stability check reads (the
+/// structure, the one pass over pairs beyond contact, is then left at 0).
+enum class SampleParts { all, without_structure };
+
 /// One sample from the state after a measured step and that step's contact sums.
-Sample take_sample(const Simulation& simulation, const ContactSums& sums);
+Sample take_sample(const Simulation& simulation, const ContactSums& sums,
+                   SampleParts parts = SampleParts::all);
 
 /// g(r) and its bins are in the pair distance scaled to the pair's size, 2a r / (r_i + r_j)
 /// (physics.md §12), which is r itself for the seed's disks: contact is at 2a for every pair.
@@ -147,6 +152,11 @@ class Measurement {
 
  private:
   MeasurementOptions options_;
+  // The pairs of one g(r) sample into `counts` and the contact value's ladder: one cell pass
+  // for disks of one size, a neighbour list at the scaled reach for several (physics.md §12).
+  void pair_counts(const Simulation& simulation, std::vector<std::uint64_t>& counts);
+  void sized_pair_counts(const Simulation& simulation, std::vector<std::uint64_t>& counts);
+
   MeasurementState state_;
   ContactValueEstimator contact_;
   double length_, gamma_dot_;
