@@ -1,6 +1,7 @@
 #include "spinshear/analysis/campaign.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <algorithm>
 #include <chrono>
@@ -11,6 +12,7 @@
 #include <set>
 #include <stdexcept>
 #include <variant>
+#include <vector>
 
 #include "spinshear/schema/collision_rows.hpp"
 #include "spinshear/schema/parameters.hpp"
@@ -442,6 +444,12 @@ Campaign load_campaign(const std::vector<std::filesystem::path>& files,
       r.steps = columns.count(runs, "steps");
       r.wall_seconds = columns.real(runs, "wall_seconds");
       r.cpu_seconds = columns.real(runs, "cpu_seconds");
+      r.normal_law = columns.text(runs, "normal_law");
+      r.tangential_law = columns.text(runs, "tangential_law");
+      // NULL unless the spring (physics.md §12), whatever an older store's default would say.
+      if (r.tangential_law == "spring")
+        r.tangential_stiffness = columns.real(runs, "tangential_stiffness");
+      r.size_distribution = columns.text(runs, "size_distribution");
       r.warmup_auto = columns.flag(runs, "warmup_auto");  // NULL or absent: a numeric warm-up
       if (r.status != schema::RunStatus::complete) {
         ++not_complete;

@@ -134,6 +134,7 @@ std::vector<RunPoint> group_replicas(const std::vector<RunRecord>& runs) {
       p.restitution = r.restitution;
       p.friction_rule = r.friction_rule;
       p.state = r.state;
+      p.monodisperse = r.monodisperse();
       points.push_back(p);
       it = points.end() - 1;
     }
@@ -160,7 +161,7 @@ std::vector<Series> group_series(const std::vector<RunPoint>& points, const Matc
              matches(p.mu, s.mu, options.mu_tolerance) && same_state(s.state, p.state, key);
     });
     if (it == series.end()) {
-      Series s{p.nu_requested, p.mu, p.restitution, p.state, {}};
+      Series s{p.nu_requested, p.mu, p.restitution, p.state, p.monodisperse, {}};
       for (auto c = s.state.begin(); c != s.state.end();)
         c = is_abscissa(c->first) ? s.state.erase(c) : std::next(c);
       series.push_back(std::move(s));
@@ -179,6 +180,9 @@ std::optional<LunInputs> lun_inputs(const RunPoint& point, double beta, std::str
     if (why) *why = reason;
     return std::nullopt;
   };
+  if (!point.monodisperse)
+    return fail("not applicable: Lun's theory is for disks of one size, these are " +
+                point.runs.front()->size_distribution);
   if (!g0.available()) return fail("no g0 (the run recorded no g(r))");
   if (!T_t.available() || !(T_t.mean > 0.0)) return fail("no positive T_t");
   if (!T_r.available()) return fail("no T_r");

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
+#include <utility>
 
 #include "spinshear/engine/particles.hpp"
 
@@ -18,14 +20,18 @@ double ContactLadder::window(std::size_t rung) {
 }
 
 ContactValueEstimator::ContactValueEstimator(double search_range, double pairs, double area)
-    : counts_(ContactLadder::kRungs * kBins, 0),
-      pairs_(pairs),
-      area_(area),
-      evaluation_(ContactLadder::kRungs * kBins, 0) {
+    : pairs_(pairs), area_(area), evaluation_(ContactLadder::kRungs * kBins, 0) {
+  state_.counts.assign(ContactLadder::kRungs * kBins, 0);
   // A rung is usable when every pair inside its window is in the pair search.
   while (first_usable_ + 1 < ContactLadder::kRungs &&
          2.0 * kRadius + ContactLadder::window(first_usable_) > search_range)
     ++first_usable_;
+}
+
+void ContactValueEstimator::restore(ContactValueState state) {
+  if (state.counts.size() != state_.counts.size())
+    throw std::invalid_argument("the contact ladder's counts have another size");
+  state_ = std::move(state);
 }
 
 void ContactValueEstimator::begin() {
@@ -58,31 +64,32 @@ double ContactValueEstimator::fit(const std::uint64_t* rung_counts, std::size_t 
 
 double ContactValueEstimator::total_fit(std::size_t rung, std::size_t merge,
                                         std::size_t bins) const {
-  if (rung < first_usable_ || rung >= ContactLadder::kRungs || evaluations_ == 0) return kNaN;
-  return fit(counts_.data() + rung * kBins, rung, merge, bins, static_cast<double>(evaluations_));
+  if (rung < first_usable_ || rung >= ContactLadder::kRungs || state_.evaluations == 0) return kNaN;
+  return fit(state_.counts.data() + rung * kBins, rung, merge, bins,
+             static_cast<double>(state_.evaluations));
 }
 
 void ContactValueEstimator::end() {
-  for (std::size_t k = 0; k < counts_.size(); ++k) counts_[k] += evaluation_[k];
-  ++evaluations_;
+  for (std::size_t k = 0; k < state_.counts.size(); ++k) state_.counts[k] += evaluation_[k];
+  ++state_.evaluations;
   for (std::size_t k = ContactLadder::kWidestFitRung; k < ContactLadder::kRungs; ++k) {
     const double value = fit(evaluation_.data() + k * kBins, k, 2, ContactLadder::kFitBins, 1.0);
-    blocking_[k].add(value);
-    drift_[k].add(value);
+    state_.blocking[k].add(value);
+    state_.drift[k].add(value);
   }
 }
 
 double ContactValueEstimator::peak_width(double g_contact) const {
   if (!(g_contact > 1.0)) return std::numeric_limits<double>::infinity();
   const double target = 1.0 + 0.5 * (g_contact - 1.0);
-  const double evaluations = static_cast<double>(evaluations_);
+  const double evaluations = static_cast<double>(state_.evaluations);
   // The annuli [w_k/2, w_k) tile the ladder outward from contact. The first one whose mean g
   // lies below the target by more than three Poisson errors is past the half width; it is
   // placed between that annulus's centre and the previous one's by interpolating log g.
   double inner_centre = 0.0, inner_mean = 0.0;
   for (std::size_t k = ContactLadder::kRungs; k-- > first_usable_;) {
     std::uint64_t count = 0;
-    for (std::size_t b = kBins / 2; b < kBins; ++b) count += counts_[k * kBins + b];
+    for (std::size_t b = kBins / 2; b < kBins; ++b) count += state_.counts[k * kBins + b];
     const double n = static_cast<double>(count);
     const double ideal_pairs = evaluations * ideal(k, 1, 2);  // the outer half of rung k
     const double centre = 0.75 * ContactLadder::window(k), mean = n / ideal_pairs;
@@ -105,7 +112,7 @@ ContactWindowChoice ContactValueEstimator::choose() const {
   choice.peak_width = kNaN;
   choice.g0 = choice.half_window = choice.double_window = choice.half_bins = choice.double_bins =
       kNaN;
-  if (evaluations_ == 0) return choice;
+  if (state_.evaluations == 0) return choice;
   std::size_t rung = widest;
   double g_contact = total_fit(rung, 2, ContactLadder::kFitBins);
   double width = peak_width(g_contact);
@@ -135,8 +142,8 @@ ContactWindowChoice ContactValueEstimator::choose() const {
 }
 
 BlockEstimate ContactValueEstimator::estimate(std::size_t rung) const {
-  BlockEstimate e = blocking_[rung].estimate();
-  if (drift_[rung].count() == e.samples) e.drift = drift_[rung].test();
+  BlockEstimate e = state_.blocking[rung].estimate();
+  if (state_.drift[rung].count() == e.samples) e.drift = state_.drift[rung].test();
   return e;
 }
 

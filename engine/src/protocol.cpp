@@ -76,7 +76,7 @@ bool run_protocol(Simulation& sim, Measurement& measurement, const RunProtocol& 
     check_stable(sample, sim, protocol);
     if (window_sample) {
       measurement.add(sample, sim);
-      if (protocol.gr_interval > 0 && measurement.samples_ % protocol.gr_interval == 0)
+      if (protocol.gr_interval > 0 && measurement.samples() % protocol.gr_interval == 0)
         measurement.add_pair_distribution(sim);
       if (hooks.on_sample) hooks.on_sample(sample);
     }

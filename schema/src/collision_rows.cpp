@@ -268,7 +268,7 @@ CollisionRange write_collision_aggregates(Store& store, std::int64_t run) {
 }
 
 int collision_columns(CollisionPrecision precision) {
-  return precision == CollisionPrecision::single ? 15 : 17;
+  return precision == CollisionPrecision::single ? 18 : 20;
 }
 
 std::string collision_insert_sql(CollisionPrecision precision, std::size_t rows) {
@@ -276,10 +276,10 @@ std::string collision_insert_sql(CollisionPrecision precision, std::size_t rows)
       precision == CollisionPrecision::single
           ? "INSERT INTO collision_rows (run, i, j, first_step, contact_steps, pre_phi, pre_xi_n, "
             "pre_xi_t, post_phi, post_xi_n, post_xi_t, max_overlap, interference, complete, "
-            "collision_id) VALUES "
+            "collision_id, friction_work, normal_work, spring_energy) VALUES "
           : "INSERT INTO collision_rows_double (run, i, j, first_step, last_step, pre_kx, pre_ky, "
             "pre_xi_n, pre_xi_t, post_kx, post_ky, post_xi_n, post_xi_t, max_overlap, "
-            "interference, complete, theta) VALUES ";
+            "interference, complete, theta, friction_work, normal_work, spring_energy) VALUES ";
   const int columns = collision_columns(precision);
   for (std::size_t r = 0; r < rows; ++r) {
     sql += r == 0 ? "(" : ", (";
@@ -318,6 +318,10 @@ void bind_collision_row(Statement& s, int base, CollisionPrecision precision, st
     bind_float32(s, base + 12, c.max_overlap);
     s.bind(base + 13, std::int64_t{c.interference}).bind(base + 14, std::int64_t{c.complete});
     s.bind(base + 15, collision_id);
+    // Its energy books (physics.md §12); a zero is the integer 0 and takes no room.
+    bind_float32(s, base + 16, c.friction_work);
+    bind_float32(s, base + 17, c.normal_work);
+    bind_float32(s, base + 18, c.spring_energy);
     return;
   }
   s.bind(base + 6, c.pre.kx)
@@ -338,6 +342,9 @@ void bind_collision_row(Statement& s, int base, CollisionPrecision precision, st
   } else {
     s.bind_null(base + 17);
   }
+  // Its energy books (physics.md §12); a zero takes no room (SQLite stores it as an integer).
+  s.bind(base + 18, c.friction_work).bind(base + 19, c.normal_work);
+  s.bind(base + 20, c.spring_energy);
 }
 
 }  // namespace spinshear::schema

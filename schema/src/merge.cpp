@@ -25,9 +25,9 @@ std::string copied_columns(Store& store, const std::string& table) {
 // Tables of run data copied as they are, the run renumbered. Checkpoints are never merged: a
 // complete run's final state (what it grows from) stays in its own store.
 constexpr const char* kRunTables[] = {
-    "summaries",          "run_results",     "samples",      "pair_distribution",
-    "profiles",           "snapshots",       "run_segments", "contact_distribution",
-    "roughness_by_angle", "roughness_by_run"};
+    "summaries",          "run_results",      "samples",      "pair_distribution",
+    "profiles",           "snapshots",        "run_segments", "contact_distribution",
+    "roughness_by_angle", "roughness_by_run", "particles"};
 // The collisions keep their engine order, numbered on from the campaign's last collision_id
 // (over both tables, so that the view collisions has one key).
 constexpr const char* kCollisionTables[] = {"collision_rows", "collision_rows_double"};

@@ -129,6 +129,17 @@ RunWriter::RunWriter(Store& store, const RunRow& row, const Session& session)
       put(std::string_view(utc_now()));
       for (const auto& [name, value] : row.columns) bind_column(put, name, value, store_);
       insert.run();
+      // Each disk's radius, so that SQL can join the collisions to the sizes.
+      const std::int64_t key = sqlite3_last_insert_rowid(store_.handle());
+      Statement disk =
+          store_.prepare("INSERT INTO particles (run, particle, radius) VALUES (?1, ?2, ?3)");
+      for (std::uint64_t i = 0; i < row.particles; ++i) {
+        disk.bind(1, key)
+            .bind(2, as_int(i, store_, "particle"))
+            .bind(3, row.radii.empty() ? engine::kRadius : row.radii[i]);
+        disk.run();
+        disk.reset();
+      }
     } else if (!runs[0].complete()) {
       Statement update = store_.prepare(
           "UPDATE runs SET sessions = sessions + 1, status = ?4, error = NULL, "
@@ -420,9 +431,9 @@ void RunWriter::commit_completion(RecordBuffer& buffer, const engine::Measuremen
           const double lower = 2.0 * engine::kRadius + static_cast<double>(b) * width;
           ladder.bind(1, run()).bind(2, static_cast<std::int64_t>(k));
           ladder.bind(3, static_cast<std::int64_t>(b)).bind(4, lower).bind(5, lower + width);
-          ladder.bind(6,
-                      as_int(measurement.contact.counts_[k * engine::ContactLadder::kRungBins + b],
-                             store_, "count"));
+          ladder.bind(
+              6, as_int(measurement.contact().counts()[k * engine::ContactLadder::kRungBins + b],
+                        store_, "count"));
           ladder.run();
         }
       }

@@ -2,13 +2,15 @@
 // on synthetic pair densities of known contact value, and stable within 5 % when its window or
 // its bin width is halved or doubled, in sheared states at ν = 0.1, 0.7, 0.8 and 0.85 (small
 // boxes, short windows; at ν = 0.85 the smallest box a random packing fills, L = 45a, where the
-// state crystallises; docs/physics.md §13 has the study's boxes).
+// state crystallises; docs/physics.md §13 has the study's boxes); 1 for an ideal gas of two
+// sizes.
 #include "spinshear/engine/contact_value.hpp"
 
 #include <gtest/gtest.h>
 
 #include <cmath>
 
+#include "spinshear/engine/measurement.hpp"
 #include "spinshear/engine/protocol.hpp"
 #include "spinshear/engine/random.hpp"
 
@@ -72,6 +74,44 @@ TEST(ContactValue, RungsOutsideThePairSearchAreNotUsed) {
   estimator.add_pair(2.001);
   estimator.end();
   EXPECT_LE(estimator.choose().window, 0.05);
+}
+
+// Disks of two sizes at the positions of an ideal gas: g and g0 are 1 in the scaled distance
+// 2a r / (r_i + r_j) over the pair weight Σ_{i<j} ((r_i + r_j)/2a)² (physics.md §12); over
+// N(N − 1)/2 pairs, or in the plain distance, they would read about 1.5 or miss the pairs of
+// large disks.
+TEST(ContactValue, IsOneForAnIdealGasOfTwoSizes) {
+  Scene s;
+  s.nu = 0.3;
+  s.box = 80;
+  s.sizes = size_distribution_from_string("bidisperse,ratio=1.4,fraction=0.5");
+  Simulation sim(s);
+  Measurement measurement(sim);
+  Particles gas = sim.particles();
+  Random random(11, 4);
+  for (int evaluation = 0; evaluation < 500; ++evaluation) {
+    for (std::size_t i = 0; i < gas.size(); ++i) {
+      gas.x[i] = random.uniform(0.0, s.box);
+      gas.y[i] = random.uniform(0.0, s.box);
+    }
+    sim.set_particles(gas);
+    measurement.add_pair_distribution(sim);
+  }
+  const Summary m = measurement.summary();
+  SCOPED_TRACE(testing::Message() << "g0 " << m.g0.mean << " +- " << m.g0.standard_error
+                                  << " in a window of " << m.g0_window.window << "; g0_fit "
+                                  << m.g0_fit.mean);
+  EXPECT_NEAR(m.g0.mean, 1.0, 0.04);
+  EXPECT_NEAR(m.g0_fit.mean, 1.0, 0.04);
+  EXPECT_TRUE(std::isinf(m.g0_window.peak_width));  // no peak at contact
+  double sum = 0;
+  int bins = 0;
+  for (std::size_t b = 0; b < m.gr_r.size(); ++b)
+    if (m.gr_r[b] > 2.0 && m.gr_r[b] < 3.5) {
+      sum += m.gr_g[b];
+      ++bins;
+    }
+  EXPECT_NEAR(sum / bins, 1.0, 0.01);
 }
 
 struct DenseCase {

@@ -114,12 +114,12 @@ TEST(DriftSeries, KeepsBetweenOneAndTwoTimesItsBlocksInTimeOrder) {
   DriftSeries series;
   for (int i = 0; i < 1000; ++i) series.add(static_cast<double>(i));
   EXPECT_EQ(series.count(), 1000u);
-  EXPECT_GE(series.block_sums_.size(), DriftSeries::kBlocks);
-  EXPECT_LT(series.block_sums_.size(), 2 * DriftSeries::kBlocks);
+  EXPECT_GE(series.block_sums().size(), DriftSeries::kBlocks);
+  EXPECT_LT(series.block_sums().size(), 2 * DriftSeries::kBlocks);
   // Blocks of 16: the first holds samples 0..15, the last complete one ends before 1000.
-  EXPECT_EQ(series.pending_.block_length, 16u);
-  EXPECT_DOUBLE_EQ(series.block_sums_.front(), 120.0);
-  EXPECT_EQ(series.block_sums_.size() * 16 + series.pending_.count, 1000u);
+  EXPECT_EQ(series.pending().block_length, 16u);
+  EXPECT_DOUBLE_EQ(series.block_sums().front(), 120.0);
+  EXPECT_EQ(series.block_sums().size() * 16 + series.pending().count, 1000u);
 }
 
 TEST(Random, SameSeedSameStreamDifferentPurposeDifferentStream) {

@@ -10,6 +10,7 @@ spinshear_test_suite(interchange RUNS_BINARY
     snapshots_test.cpp
     export_cli_test.cpp
     lammps_check_test.cpp
+    lammps_laws_test.cpp
     options_test.cpp
     import_test.cpp
   LINK spinshear_schema spinshear_runner SQLite::SQLite3 fmt::fmt

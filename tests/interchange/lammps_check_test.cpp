@@ -12,6 +12,7 @@
 #include "spinshear/engine/simulation.hpp"
 #include "spinshear/schema/lammps_files.hpp"
 #include "spinshear/schema/snapshot_store.hpp"
+#include "support/lammps.hpp"
 #include "support/process.hpp"
 #include "support/stores.hpp"
 #include "support/temp_dir.hpp"
@@ -23,21 +24,8 @@ using test_support::read_text;
 using test_support::TempDir;
 using test_support::write_text;
 
-// Runs LAMMPS on `script` in `dir`; returns its screen output (the test fails on an error).
-std::string run_lammps(const TempDir& dir, const std::string& script) {
-  write_text(dir / "in.check", script);
-  const auto lammps =
-      test_support::run_shell("cd '" + dir.path().string() + "' && OMP_NUM_THREADS=1 " +
-                                  SPINSHEAR_LMP + " -in in.check -log none -echo none 2>&1",
-                              dir.path());
-  const std::string out = lammps.out;
-  EXPECT_EQ(lammps.exit_code, 0) << out;
-  EXPECT_EQ(out.find("ERROR"), std::string::npos) << out;
-  return out;
-}
-
-const char* const kSetup =
-    "units lj\ndimension 2\natom_style sphere\nboundary p p p\ncomm_modify vel yes\n";
+using test_support::run_lammps;
+const char* const kSetup = test_support::kLammpsSetup;
 
 // gran/hooke's kn is a force per unit overlap (F = kn (r_i + r_j − r) n, pair_gran_hooke.cpp):
 // kn = 1 is κ = 1; gamma_n = 0 (no normal damping, as physics.md §2); xmu = 0: no tangential

@@ -153,7 +153,16 @@ void make_identity_version_1(const CampaignDir& dir, const Campaign& campaign) {
             "ALTER TABLE run_results DROP COLUMN g0_window; "
             "ALTER TABLE run_results DROP COLUMN g0_peak_width; "
             "ALTER TABLE runs DROP COLUMN warmup_auto; "
-            "ALTER TABLE runs DROP COLUMN max_warmup_steps; PRAGMA user_version = 4;");
+            "ALTER TABLE runs DROP COLUMN max_warmup_steps; "
+            // version 9 undone (after 8, whose rename left its columns in collisions)
+            "DROP TABLE particles; "
+            "ALTER TABLE runs DROP COLUMN normal_law; "
+            "ALTER TABLE runs DROP COLUMN tangential_law; "
+            "ALTER TABLE runs DROP COLUMN tangential_stiffness; "
+            "ALTER TABLE runs DROP COLUMN size_distribution; "
+            "ALTER TABLE collisions DROP COLUMN friction_work; "
+            "ALTER TABLE collisions DROP COLUMN normal_work; "
+            "ALTER TABLE collisions DROP COLUMN spring_energy; PRAGMA user_version = 4;");
     test_support::write_text(folder / "spec.txt", run.spec.legacy_canonical());
     fs::rename(folder, dir.run_dir(run.spec.legacy_id()));
   }

@@ -68,7 +68,7 @@ Figure figure2(const Study& study) {
         .set("g0", p->raw("g0"))
         .set("g0_fit", p->raw("g0_fit"))
         .set("g0_gr", p->g0_pair_distribution())
-        .set("g0_low_density", low_density_contact_value(p->nu));
+        .set("g0_low_density", p->monodisperse ? low_density_contact_value(p->nu) : kNaN);
     add_run_ids(g, *p);
   }
   g.notes.push_back(

@@ -61,9 +61,13 @@ Figure figure4(const Study& study) {
           .set("error_blocks", count_cell(a.angles->error_units))
           .set("beta_walton_braun", walton_braun_roughness(bin.theta, wb))
           .set("P_no_spin", impact_angle_density_without_spin(bin.theta))
-          .set("P_spin_model", spin_model_impact_angle_density(bin.theta, spin_ratio));
+          .set("P_spin_model",
+               a.monodisperse ? spin_model_impact_angle_density(bin.theta, spin_ratio) : kNaN);
     }
     add_run_ids(t, a.collision_run_ids);
+    if (!a.monodisperse)
+      t.notes.push_back(series_text(a) +
+                        ": P_spin_model not applicable: the spin model is for disks of one size");
     t.notes.push_back(series_text(a) + ": errors: " + a.angles->error_method);
     if (a.angles->undefined_angle > 0)
       t.notes.push_back(series_text(a) + ": " + std::to_string(a.angles->undefined_angle) +

@@ -43,6 +43,7 @@ Figure figure8(const Study& study) {
   plot.columns = 2;
   for (const SeriesAnalysis* a : found) {
     if (!a->fit_note.empty()) t.notes.push_back(series_text(*a) + ": " + a->fit_note);
+    if (!a->kanatani_note.empty()) t.notes.push_back(series_text(*a) + ": " + a->kanatani_note);
     const std::size_t first_row = t.rows().size();
     for (const RunPoint* p : a->sheared) {
       const Estimate r = p->bagnold("R");
@@ -59,7 +60,7 @@ Figure figure8(const Study& study) {
         if (a->sigma_minus)
           t.set("fit_minus_sigma_minus",
                 Estimate{-a->sigma_minus->slope * x, std::abs(x) * a->sigma_minus->slope_error});
-        if (a->dissipation) {
+        if (a->dissipation && a->kanatani) {  // Kanatani's theory: disks of one size
           const auto k = kanatani_decomposition(a->dissipation->A, a->dissipation->B, x);
           t.set("kanatani_sigma_plus",
                 Estimate{k.sigma_plus, combination_error(a->dissipation->fit, {1.0, x2 / 3.0})})

@@ -46,7 +46,9 @@ Figure figure9(const Study& study) {
     add_run_ids(t, *p);
   }
   t.notes = f.notes;
-  t.notes.push_back("psi6 over the neighbours closer than 2.8a (physics.md §6)");
+  t.notes.push_back(
+      "psi6 over the neighbours closer than 2.8a, 1.4 (r_i + r_j) for disks of several sizes "
+      "(physics.md §6, §12)");
 
   PlotSpec plot;
   plot.title = "Structure against the area fraction: hexatic order and coordination";
@@ -54,7 +56,7 @@ Figure figure9(const Study& study) {
   PlotPanel order, contacts;
   order.title = "hexatic order ψ_6 = ⟨exp(6iθ)⟩ over the bonds of a disk";
   order.x.label = contacts.x.label = "ν (area fraction)";
-  order.y.label = "|ψ_6| (local mean), crystalline fraction";
+  order.y.label = "|ψ_6| (local mean, global), crystalline fraction";
   order.y.min = 0.0;
   order.y.max = 1.0;
   contacts.title = "coordination number";
@@ -70,6 +72,8 @@ Figure figure9(const Study& study) {
     order.curves.push_back(
         {"crystalline fraction, " + m, CurveStyle::symbols, k, 5, 1,
          table_points(t, rows, "nu", "crystalline_fraction", "", "crystalline_fraction_err")});
+    order.curves.push_back({"|⟨ψ_6⟩| (global), " + m, CurveStyle::symbols, k, 2, 1,
+                            table_points(t, rows, "nu", "psi6_global", "", "psi6_global_err")});
     contacts.curves.push_back(
         {"Z, " + m, CurveStyle::symbols, k, 1, 1, table_points(t, rows, "nu", "Z", "", "Z_err")});
   }

@@ -11,9 +11,10 @@
 
 namespace spinshear::schema {
 
-MemoryEstimate estimate_memory(double nu, double box, double profile_bin_width) {
+MemoryEstimate estimate_memory(double nu, double box, double profile_bin_width,
+                               double mean_square_radius) {
   MemoryEstimate e;
-  e.particles = nu * box * box / (M_PI * engine::kRadius * engine::kRadius);
+  e.particles = nu * box * box / (M_PI * mean_square_radius);
   const double bins = profile_bin_width > 0.0 ? box / profile_bin_width : 0.0;
   e.bytes = kBaseBytes + kBytesPerDisk * e.particles + kBytesPerArea * box * box +
             kBytesPerProfileBin * bins;

@@ -31,6 +31,8 @@ std::string type_word(ParameterType type) {
       return "a file name";
     case ParameterType::fractions:
       return "a table of observable = fraction";
+    case ParameterType::table:
+      return "a table";
   }
   return "";
 }
@@ -67,6 +69,8 @@ std::string Parameter::allowed() const {
       return "a file (in a campaign, relative to the campaign file)";
     case ParameterType::fractions:
       return "observable = relative standard error in (0, 1), for observables of the summaries";
+    case ParameterType::table:
+      return table_allowed;
     case ParameterType::real:
       break;
   }
@@ -140,6 +144,7 @@ ParameterValue parse_value(const Parameter& p, std::string_view text) {
     case ParameterType::choice:
     case ParameterType::path:
     case ParameterType::fractions:
+    case ParameterType::table:
       return std::string(text);
     case ParameterType::interval: {
       // Digits only: steps; anything else a number must be: a strain.
@@ -210,6 +215,10 @@ void check_value(const Parameter& p, const ParameterValue& value) {
       if (!std::holds_alternative<std::string>(value)) refuse(p, to_text(value));
       parse_target_errors(std::get<std::string>(value));  // throws naming the entry
       return;
+    case ParameterType::table:
+      if (!std::holds_alternative<std::string>(value)) refuse(p, to_text(value));
+      p.check_text(std::get<std::string>(value));  // throws naming the key
+      return;
     case ParameterType::choice:
       if (!std::holds_alternative<std::string>(value) ||
           std::find(p.choices.begin(), p.choices.end(), std::get<std::string>(value)) ==
@@ -251,6 +260,7 @@ std::string parameter_table_markdown() {
                        : p.type == ParameterType::flag      ? "boolean"
                        : p.type == ParameterType::interval  ? "integer or number"
                        : p.type == ParameterType::fractions ? "table"
+                       : p.type == ParameterType::table     ? "table"
                                                             : "string";
     table += "| " + (campaign ? "`" + p.name + "`" : "— (`" + p.name + "`)") + " | " + option +
              " | " + type + " | " + escape(p.default_description()) + " | " + escape(p.allowed()) +

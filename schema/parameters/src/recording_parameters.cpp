@@ -123,7 +123,8 @@ void add_recording_parameters(std::vector<Parameter>& r) {
     p.identity_text = [](const RunSpec& s) { return when_gr(s, s.measurement.gr_range); };
     // The range the measurement really uses: at most L/3 (engine::Measurement).
     p.stored = [](const RunSpec& s) {
-      return ParameterValue(std::min(s.measurement.gr_range, s.scene.box / 3.0 * (1.0 - 1e-9)));
+      return ParameterValue(std::min(s.measurement.gr_range,
+                                     s.scene.box / (3.0 * s.scene.max_radius()) * (1.0 - 1e-9)));
     };
     p.apply = [](ResolvedRun& run, const ParameterValue& v) {
       run.spec.measurement.gr_range = real(v);

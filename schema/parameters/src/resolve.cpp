@@ -183,7 +183,7 @@ ResolvedRun resolve(const GivenValues& given, const ResolveOptions& options) {
   if (std::isfinite(scene.nu) && std::isfinite(scene.box) && scene.nu > 0.0 && scene.box > 0.0) {
     // N = ν L² / (π a²) must be a count of disks (< 2^62) before its memory means anything.
     const double largest_box =
-        std::sqrt(0x1p62 * M_PI * engine::kRadius * engine::kRadius / scene.nu);
+        std::sqrt(0x1p62 * M_PI * scene.sizes.mean_square_radius() / scene.nu);
     if (!(scene.box < largest_box))
       throw engine::SceneError("box", "box must be " + find_parameter("box")->allowed() +
                                           " and < " + significant(largest_box, 4) +
@@ -191,7 +191,8 @@ ResolvedRun resolve(const GivenValues& given, const ResolveOptions& options) {
                                           " (N = nu L^2 / pi < 2^62 disks), got " +
                                           significant(scene.box, 6) + ": the box is too large");
     const MemoryEstimate e =
-        estimate_memory(scene.nu, scene.box, run.spec.measurement.profile_bin_width);
+        estimate_memory(scene.nu, scene.box, run.spec.measurement.profile_bin_width,
+                        scene.sizes.mean_square_radius());
     const double machine = machine_memory_bytes();
     const double limit = options.max_memory_bytes > 0.0 ? options.max_memory_bytes : machine;
     if (limit > 0.0 && !(e.bytes <= limit))

@@ -101,6 +101,12 @@ struct RunRecord {
   double tau_scaled = std::numeric_limits<double>::quiet_NaN();  ///< NaN when γ̇ = 0
   double box = 0, dt = 0;
   double restitution = 1.0;  ///< runs.restitution: normal restitution e (physics.md §2)
+  /// The contact laws and the disk sizes (runs.normal_law, tangential_law,
+  /// tangential_stiffness, size_distribution; physics.md §12): the seed's for older stores.
+  std::string normal_law = "hooke", tangential_law = "coulomb";
+  double tangential_stiffness = std::numeric_limits<double>::quiet_NaN();
+  std::string size_distribution = "monodisperse";
+  bool monodisperse() const { return size_distribution == "monodisperse"; }
   std::uint64_t replica = 0;
   std::string friction_rule;
   /// Every parameter of the run's state (schema::state_parameters()), by its runs column: the

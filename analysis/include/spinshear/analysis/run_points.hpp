@@ -30,6 +30,7 @@ struct RunPoint {
   double restitution = 1.0;  ///< normal restitution e (physics.md §2)
   std::string friction_rule;
   State state;                         ///< every state parameter, γ̇ and τ̃ too
+  bool monodisperse = true;            ///< disks of one size: the theories of §8–§10 apply
   std::vector<const RunRecord*> runs;  ///< the replicas
 
   /// Replica average of a summary: mean of the replicas' means, error sqrt(Σ σ_i²)/n, over the
@@ -65,6 +66,7 @@ struct Series {
   double restitution = 1.0;  ///< e of every point (runs of different e never share a series)
   State state;               ///< every state parameter but γ̇ and τ̃ (runs that differ in one
                              ///< never share a series)
+  bool monodisperse = true;  ///< disks of one size (RunPoint::monodisperse)
   std::vector<const RunPoint*> points;
   std::vector<std::string> run_ids() const;
 };
@@ -75,8 +77,8 @@ std::vector<Series> group_series(const std::vector<RunPoint>& points,
 
 /// The inputs of Lun's theory (§9) measured in one point: T_t, T_r, g0 (summaries), the realised
 /// ν and ρ = m n = ν/π (a = m = 1), with roughness `beta`, the point's restitution e, K = 1/2,
-/// d = 2. nullopt, with the
-/// reason in `why`, when the point lacks one of them (g0 needs g(r) to be recorded).
+/// d = 2. nullopt, with the reason in `why`, when the point lacks one of them (g0 needs g(r) to
+/// be recorded), and for disks of several sizes: the theory is for one size (physics.md §12).
 std::optional<LunInputs> lun_inputs(const RunPoint& point, double beta, std::string* why = nullptr);
 
 /// Lun's simple-shear stresses of a sheared point in Bagnold units (divided by m γ̇²): σ̃_+^(k),

@@ -18,6 +18,7 @@ struct SeriesAnalysis {
   double nu_requested = 0, nu = 0, mu = 0;  ///< ν: mean realised ν of the points
   double restitution = 1.0;                 ///< e of the series
   State state;                              ///< the series' state parameters (Series::state)
+  bool monodisperse = true;  ///< one size: the theories of physics.md §8–§10 apply
   /// The runs columns beyond ν and μ that name the series in notes, legends and table keys: the
   /// state parameters whose values differ between the study's series, and e when it is not 1
   /// (make_study sets them).
@@ -38,7 +39,8 @@ struct SeriesAnalysis {
   std::optional<ConstantPlusSquareFit> sigma_plus;   ///< σ̃_+ = A_+ + B_+ r²
   std::optional<ProportionalFit> sigma_minus;        ///< σ̃_− = A_− r
   std::optional<KanataniCoefficients> kanatani;      ///< A, B/3, B/3 from the Φ̃ fit
-  std::string fit_note;                              ///< fits left out and why
+  std::string kanatani_note;  ///< why it is missing although the Φ̃ fit is there
+  std::string fit_note;       ///< fits left out and why
 
   std::vector<std::string> run_ids() const;
   double r_min() const;  ///< smallest measured r over the sheared points (NaN without)

@@ -50,13 +50,25 @@ struct ContactWindowChoice {
   double g0 = 0, half_window = 0, double_window = 0, half_bins = 0, double_bins = 0;
 };
 
+/// What the estimator has gathered over a window: its exact state (checkpoints copy it).
+struct ContactValueState {
+  /// Pairs per rung and bin over all evaluations (kRungs × kRungBins, rung-major).
+  std::vector<std::uint64_t> counts;
+  /// Per fit rung (kWidestFitRung .. kRungs − 1): the block series of the contact value.
+  std::array<OnlineBlocking, ContactLadder::kRungs> blocking;
+  std::array<DriftSeries, ContactLadder::kRungs> drift;
+  std::uint64_t evaluations = 0;
+};
+
 class ContactValueEstimator {
  public:
   /// `search_range`: the pairs counted reach r < search_range (rungs beyond it are not used);
-  /// `pairs`: N(N − 1)/2; `area`: L².
+  /// `pairs`: N(N − 1)/2, or with sizes the pair weight Σ_{i<j} ((r_i + r_j)/2a)² (the scaled
+  /// shells' area, physics.md §12); `area`: L².
   ContactValueEstimator(double search_range, double pairs, double area);
 
-  /// One pair of one evaluation at centre distance r (after begin(), before end()).
+  /// One pair of one evaluation at centre distance r (after begin(), before end()); with disks
+  /// of several sizes r is the distance scaled to the pair's size, 2a r / (r_i + r_j).
   void add_pair(double r) {
     const double x = r - 2.0 * kRadius;
     if (!(x >= 0.0 && x < ContactLadder::kWidestWindow)) return;
@@ -76,16 +88,17 @@ class ContactValueEstimator {
   ContactWindowChoice choose() const;
   /// The block estimate of the contact value at a fit rung, with its drift test.
   BlockEstimate estimate(std::size_t rung) const;
-  std::uint64_t evaluations() const { return evaluations_; }
+  std::uint64_t evaluations() const { return state_.evaluations; }
   /// The rungs inside the pair search.
   std::size_t first_usable_rung() const { return first_usable_; }
-
   /// Pairs per rung and bin over all evaluations (kRungs × kRungBins, rung-major).
-  std::vector<std::uint64_t> counts_;
-  /// Per fit rung (kWidestFitRung .. kRungs − 1): the block series of the contact value.
-  std::array<OnlineBlocking, ContactLadder::kRungs> blocking_;
-  std::array<DriftSeries, ContactLadder::kRungs> drift_;
-  std::uint64_t evaluations_ = 0;
+  const std::vector<std::uint64_t>& counts() const { return state_.counts; }
+
+  /// The exact state (checkpoints).
+  const ContactValueState& state() const { return state_; }
+  /// Restores a state of an estimator with the same ladder; throws std::invalid_argument when
+  /// its counts do not fit.
+  void restore(ContactValueState state);
 
  private:
   /// Ideal-gas pairs per evaluation in bin b (of width w_k / bins_per_window) of rung k.
@@ -100,6 +113,7 @@ class ContactValueEstimator {
   /// Half width of the peak for a contact value g_contact (ContactWindowChoice::peak_width).
   double peak_width(double g_contact) const;
 
+  ContactValueState state_;
   double pairs_, area_;
   std::size_t first_usable_ = 0;
   std::vector<std::uint64_t> evaluation_;

@@ -5,6 +5,7 @@
 #include <cstdint>
 #include <limits>
 #include <optional>
+#include <utility>
 #include <vector>
 
 namespace spinshear::engine {
@@ -56,6 +57,14 @@ class OnlineBlocking {
     bool has_pending = false;
   };
   /// The blocking levels: the exact state (checkpoints copy it).
+  const std::vector<Level>& levels() const { return levels_; }
+  static OnlineBlocking from_levels(std::vector<Level> levels) {
+    OnlineBlocking blocking;
+    blocking.levels_ = std::move(levels);
+    return blocking;
+  }
+
+ private:
   std::vector<Level> levels_;
 };
 
@@ -75,12 +84,22 @@ class DriftSeries {
   DriftTest test() const;
   std::uint64_t count() const;
 
-  /// The exact state (checkpoints copy it): the block sums and the block being filled.
+  /// The block being filled: with the block sums, the exact state (checkpoints copy it).
   struct Pending {
     double sum = 0.0;
     std::uint64_t count = 0;
     std::uint64_t block_length = 1;
   };
+  const std::vector<double>& block_sums() const { return block_sums_; }
+  const Pending& pending() const { return pending_; }
+  static DriftSeries from_blocks(std::vector<double> block_sums, Pending pending) {
+    DriftSeries series;
+    series.block_sums_ = std::move(block_sums);
+    series.pending_ = pending;
+    return series;
+  }
+
+ private:
   std::vector<double> block_sums_;
   Pending pending_;
 };

@@ -4,6 +4,7 @@
 // memory_text (schema/numbers.hpp).
 #include <string_view>
 
+#include "spinshear/engine/particles.hpp"
 #include "spinshear/schema/numbers.hpp"
 
 namespace spinshear::schema {
@@ -21,7 +22,8 @@ inline constexpr double kBytesPerDisk = 600.0;
 inline constexpr double kBytesPerArea = 12.0;  ///< per a² of box (the cell lists)
 inline constexpr double kBytesPerProfileBin = 64.0;
 inline constexpr double kBaseBytes = 32.0 * 1024 * 1024;
-MemoryEstimate estimate_memory(double nu, double box, double profile_bin_width);
+MemoryEstimate estimate_memory(double nu, double box, double profile_bin_width,
+                               double mean_square_radius = engine::kRadius * engine::kRadius);
 
 /// The machine's memory (MemTotal of /proc/meminfo) in bytes; 0 when it cannot be read.
 double machine_memory_bytes();
