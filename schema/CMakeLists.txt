@@ -25,6 +25,7 @@ add_library(spinshear_schema
   src/run_status.cpp
   src/merge.cpp
   src/snapshot_store.cpp
+  src/output_file.cpp
   ${embedded_sql}
 )
 target_include_directories(spinshear_schema

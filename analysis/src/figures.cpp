@@ -13,6 +13,7 @@
 
 #include "figures/figure_tools.hpp"
 #include "spinshear/schema/numbers.hpp"
+#include "spinshear/schema/output_file.hpp"
 #include "spinshear/version.hpp"
 
 namespace spinshear::analysis {
@@ -307,13 +308,8 @@ std::string csv_text(const Table& table, const std::vector<std::filesystem::path
 std::filesystem::path write_csv(const Table& table, const std::filesystem::path& directory,
                                 const std::vector<std::filesystem::path>& sources) {
   const auto path = directory / (table.name() + ".csv");
-  std::ofstream out(path, std::ios::binary | std::ios::trunc);
-  if (!out)
-    throw std::runtime_error("cannot write " + path.string() +
-                             ": check that the folder is writable");
-  out << csv_text(table, sources);
-  out.close();
-  if (!out) throw std::runtime_error("cannot write " + path.string() + " (disk full?)");
+  // Whole or not at all, and never over a store (a database named figure1.csv, a link to one).
+  schema::write_output_file(path, "--out", csv_text(table, sources), sources);
   return path;
 }
 

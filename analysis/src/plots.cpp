@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "spinshear/schema/numbers.hpp"
+#include "spinshear/schema/output_file.hpp"
 
 namespace spinshear::analysis {
 
@@ -302,11 +303,7 @@ fs::path plot_figure(const Figure& figure, const fs::path& directory, const Gnup
   const fs::path picture = directory / picture_name;
   const fs::path script = directory / (stem + ".gp");
   const fs::path log = directory / (stem + ".gp.log");
-  {
-    std::ofstream out(script, std::ios::binary | std::ios::trunc);
-    out << plot_script(figure, picture_name, gnuplot);
-    if (!out) throw std::runtime_error("cannot write " + script.string());
-  }
+  schema::write_output_file(script, "--out", plot_script(figure, picture_name, gnuplot));
   // Run from the script's folder: the script names its output relative to itself.
   const fs::path folder = directory.empty() ? fs::path(".") : directory;
   const std::string command = "cd " + quoted_for_shell(folder.string()) + " && " +

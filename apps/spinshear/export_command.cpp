@@ -1,16 +1,18 @@
 // spinshear export: frames of a stored run as files other programs read (LAMMPS data and dump
 // files, extended XYZ for OVITO and ASE).
 #include <algorithm>
-#include <fstream>
 #include <iostream>
 #include <memory>
 #include <set>
 #include <sstream>
 
 #include "commands.hpp"
+#include "option_checks.hpp"
 #include "spinshear/schema/lammps_files.hpp"
+#include "spinshear/schema/output_file.hpp"
 #include "spinshear/schema/run_store.hpp"
 #include "spinshear/schema/snapshot_store.hpp"
+#include "usage_error.hpp"
 
 namespace spinshear::apps {
 
@@ -88,6 +90,15 @@ std::vector<schema::Frame> select_frames(const std::vector<schema::Frame>& frame
 }
 
 void run_export(const ExportOptions& o) {
+  if (!o.list) {
+    if (o.format.empty() || o.out.empty())
+      throw UsageError(
+          std::string("export needs ") +
+          (o.format.empty() ? "--format (lammps-data, lammps-dump or extxyz)" : "--out FILE") +
+          " (or --list)");
+    // Before the store is opened: a store, an input, a folder or a device is never written.
+    schema::check_output_file(o.out, "--out", {o.store});
+  }
   schema::Store store(o.store, {.read_only = true, .create = false});
   const std::vector<schema::StoredRun> runs = schema::stored_runs(store);
   const schema::StoredRun& run = find_run(runs, o);
@@ -99,37 +110,36 @@ void run_export(const ExportOptions& o) {
                 << (f.final ? 1 : 0) << "\n";
     return;
   }
-  if (o.format.empty() || o.out.empty())
-    throw std::runtime_error("export needs --format and --out (or --list)");
   const std::vector<schema::Frame> chosen = select_frames(frames, o.frames, run.run_id);
   if (o.format == "lammps-data" && chosen.size() != 1)
-    throw std::runtime_error("--format lammps-data holds one frame, --frames chose " +
-                             std::to_string(chosen.size()) + ": choose one, or use lammps-dump");
+    throw UsageError("--format lammps-data holds one frame, --frames chose " +
+                     std::to_string(chosen.size()) + ": choose one, or use lammps-dump");
   double gamma_dot = 0;
   {
     schema::Statement s = store.prepare("SELECT gamma_dot FROM runs WHERE run = ?");
     s.bind(1, run.run);
     if (s.step()) gamma_dot = s.column_double(0);
   }
-  std::ofstream out(o.out, std::ios::binary);
-  if (!out) throw std::runtime_error("--out " + o.out + ": cannot write the file");
-  for (const auto& listed : chosen) {
-    const schema::Frame frame = schema::read_frame(store, run.run, listed.step);
-    if (o.format == "lammps-data") {
-      schema::write_lammps_data(out, frame,
-                                "spinshear run " + run.run_id + " step " +
-                                    std::to_string(frame.step) + " strain " +
-                                    std::to_string(frame.strain) +
-                                    ": disks of radius 1 and mass 1 (atom_style sphere), "
-                                    "Lees-Edwards offset as the xy tilt");
-    } else if (o.format == "lammps-dump") {
-      schema::write_lammps_dump(out, frame, gamma_dot > 0 || frame.offset != 0.0);
-    } else {
-      schema::write_extxyz(out, frame);
-    }
-  }
-  out.close();
-  if (!out) throw std::runtime_error("--out " + o.out + ": writing the file failed");
+  schema::write_output_file(
+      o.out, "--out",
+      [&](std::ostream& out) {
+        for (const auto& listed : chosen) {
+          const schema::Frame frame = schema::read_frame(store, run.run, listed.step);
+          if (o.format == "lammps-data") {
+            schema::write_lammps_data(out, frame,
+                                      "spinshear run " + run.run_id + " step " +
+                                          std::to_string(frame.step) + " strain " +
+                                          std::to_string(frame.strain) +
+                                          ": disks of radius 1 and mass 1 (atom_style sphere), "
+                                          "Lees-Edwards offset as the xy tilt");
+          } else if (o.format == "lammps-dump") {
+            schema::write_lammps_dump(out, frame, gamma_dot > 0 || frame.offset != 0.0);
+          } else {
+            schema::write_extxyz(out, frame);
+          }
+        }
+      },
+      {o.store});
   std::cerr << "spinshear: wrote " << chosen.size() << " frame" << (chosen.size() == 1 ? "" : "s")
             << " of run " << run.run_id << " to " << o.out << " (" << o.format << ")\n";
 }

@@ -13,12 +13,15 @@
 #include <utility>
 
 #include "commands.hpp"
+#include "option_checks.hpp"
 #include "plan_disk.hpp"
 #include "plan_tolerance_output.hpp"
 #include "spinshear/planning/cost.hpp"
 #include "spinshear/runner/campaign.hpp"
 #include "spinshear/schema/numbers.hpp"
+#include "spinshear/schema/output_file.hpp"
 #include "spinshear/schema/parameters.hpp"
+#include "usage_error.hpp"
 
 namespace spinshear::apps {
 
@@ -226,6 +229,8 @@ void run_plan(const PlanOptions& o) {
     t.model = o.model.empty() ? std::filesystem::path(o.file).parent_path() / "accuracy-model.toml"
                               : std::filesystem::path(o.model);
     t.write = o.write;
+    // Before the model is fitted or anything computed: never a store, never an input.
+    if (!o.write.empty()) schema::check_output_file(t.write, "--write", {o.file, t.model});
     t.summary = o.summary;
     plan_to_tolerance(std::cout, campaign, t);
     return;

@@ -11,6 +11,7 @@
 #include "spinshear/planning/accuracy_model.hpp"
 #include "spinshear/planning/tolerance_plan.hpp"
 #include "spinshear/schema/numbers.hpp"
+#include "spinshear/schema/output_file.hpp"
 
 namespace spinshear::apps {
 
@@ -109,9 +110,7 @@ void plan_to_tolerance(std::ostream& out, const runner::Campaign& campaign,
         options.confidence, options.model.filename().string());
     // Read back before it is written: the file must be a campaign the reader accepts.
     runner::parse_campaign(text, options.write.string());
-    std::ofstream written(options.write);
-    if (!written) throw std::runtime_error("cannot write " + options.write.string());
-    written << text;
+    schema::write_output_file(options.write, "--write", text, {campaign.file, options.model});
     out << "wrote " << options.write.string() << "\n";
   }
 }

@@ -11,8 +11,11 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "option_checks.hpp"
 #include "spinshear/planning/accuracy_model.hpp"
 #include "spinshear/planning/cost_report.hpp"
+#include "spinshear/schema/output_file.hpp"
+#include "usage_error.hpp"
 
 namespace spinshear::apps {
 
@@ -44,6 +47,16 @@ std::string this_machine() {
 
 void run_cost_report(const ReportOptions& o) {
   const std::vector<fs::path> files(o.stores.begin(), o.stores.end());
+  // Before anything is read: the files written are never a store, nor one of the stores read.
+  std::vector<fs::path> inputs = files;
+  if (!o.markdown.empty()) schema::check_output_file(o.markdown, "--markdown", inputs);
+  if (!o.write_model.empty()) schema::check_output_file(o.write_model, "--write-model", inputs);
+  if (!o.markdown.empty() && !o.write_model.empty()) {
+    std::error_code same;
+    if (fs::equivalent(o.markdown, o.write_model, same) || o.markdown == o.write_model)
+      throw UsageError("--markdown and --write-model name the same file " + o.markdown +
+                       ": give two files");
+  }
   const analysis::Campaign campaign = analysis::load_campaign(files);
   for (const auto& notice : campaign.notices)
     std::cerr << "spinshear report: note: " << notice << "\n";
@@ -71,9 +84,7 @@ void run_cost_report(const ReportOptions& o) {
   const fs::path csv = analysis::write_csv(report.table, o.out, campaign.files);
   std::cerr << "spinshear report: wrote " << csv.string() << "\n";
   if (!o.markdown.empty()) {
-    std::ofstream out(o.markdown);
-    if (!out) throw std::runtime_error("cannot write " + o.markdown);
-    out << markdown;
+    schema::write_output_file(o.markdown, "--markdown", markdown, inputs);
     std::cerr << "spinshear report: wrote " << o.markdown << "\n";
   }
   if (!o.write_model.empty() && o.update_model) {
@@ -82,9 +93,9 @@ void run_cost_report(const ReportOptions& o) {
     model = planning::update_accuracy_model(old, *model);
   }
   if (!o.write_model.empty()) {
-    std::ofstream out(o.write_model);
-    if (!out) throw std::runtime_error("cannot write " + o.write_model);
-    out << planning::accuracy_model_toml(*model);
+    // The model it updates is an input it may replace; the stores are not.
+    schema::write_output_file(o.write_model, "--write-model", planning::accuracy_model_toml(*model),
+                              inputs);
     std::cerr << "spinshear report: wrote " << o.write_model << " (" << model->states.size()
               << " states)\n";
   }

@@ -11,6 +11,7 @@
 #include "spinshear/analysis/plots.hpp"
 #include "spinshear/planning/cost_report.hpp"
 #include "spinshear/schema/numbers.hpp"
+#include "spinshear/schema/output_file.hpp"
 
 namespace spinshear::planning {
 
@@ -100,9 +101,17 @@ std::filesystem::path plot_cost(const CostReport& report, const std::filesystem:
         "picture");
   const std::filesystem::path png = directory / "cost_error_vs_seconds.png";
   const std::filesystem::path script = directory / "cost_error_vs_seconds.gp";
-  std::ofstream gp(script);
-  gp << "set terminal " << gnuplot->terminal << " noenhanced size 1000,700\nset output '"
-     << png.string() << "'\n"
+  // Paths as quoted strings of gnuplot and of the shell: a name never becomes a command.
+  auto gp_quoted = [](const std::string& text) {
+    std::string out = "'";
+    for (char c : text)
+      out += c == '\'' ? std::string("''")
+                       : std::string(1, static_cast<unsigned char>(c) < 0x20 ? ' ' : c);
+    return out + "'";
+  };
+  std::ostringstream gp;
+  gp << "set terminal " << gnuplot->terminal << " noenhanced size 1000,700\nset output "
+     << gp_quoted(png.string()) << "\n"
      << "set logscale xy\nset xlabel 'CPU seconds of one run'\nset ylabel '|deviation| of "
         "sigma+ (Bagnold) from the reference'\n"
      << "set yrange [1e-4:1]\nset key below\nset grid\n"
@@ -134,12 +143,14 @@ std::filesystem::path plot_cost(const CostReport& report, const std::filesystem:
   }
   if (index == 0) throw std::runtime_error("no comparable point to plot");
   gp << data.str() << plots.str() << "\n";
-  gp.close();
-  std::string command = "'";  // built by appends: GCC 12 misreads a chain of + here
-  command.append(gnuplot->executable.string())
-      .append("' '")
-      .append(script.string())
-      .append("' 2>&1");
+  schema::write_output_file(script, "--out", gp.str());
+  auto shell_quoted = [](const std::string& text) {
+    std::string out = "'";
+    for (char c : text) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    return out + "'";
+  };
+  std::string command = shell_quoted(gnuplot->executable.string());
+  command.append(" ").append(shell_quoted(script.string())).append(" 2>&1");
   if (std::system(command.c_str()) != 0)
     throw std::runtime_error("gnuplot failed on " + script.string());
   return png;
