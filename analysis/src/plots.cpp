@@ -26,10 +26,16 @@ std::string quoted_for_shell(const std::string& text) {
   return out + "'";
 }
 
+// A control character (a line break, an escape) in a title or a path would end the gnuplot
+// command and start another: it becomes a space.
+char printable(char c) {
+  return static_cast<unsigned char>(c) < 0x20 || c == 0x7f ? ' ' : c;
+}
+
 // A gnuplot single-quoted string ('' is a literal quote).
 std::string gp_string(const std::string& text) {
   std::string out = "'";
-  for (char c : text) out += c == '\'' ? std::string("''") : std::string(1, c);
+  for (char c : text) out += c == '\'' ? std::string("''") : std::string(1, printable(c));
   return out + "'";
 }
 
@@ -40,7 +46,7 @@ std::string gp_lines(const std::vector<std::string>& lines) {
     if (k) out += "\\n";
     for (char c : lines[k]) {
       if (c == '"' || c == '\\') out += '\\';
-      out += c;
+      out += printable(c);
     }
   }
   return out + "\"";

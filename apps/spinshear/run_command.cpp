@@ -22,6 +22,7 @@
 #include "spinshear/runner/slurm_backend.hpp"
 #include "spinshear/runner/subprocess.hpp"
 #include "spinshear/schema/numbers.hpp"
+#include "usage_error.hpp"
 
 namespace spinshear::apps {
 
@@ -296,6 +297,12 @@ int run_on_slurm(const RunOptions& o, const runner::Campaign& campaign,
   options.max_parallel = o.max_parallel;
   options.merge_job = !o.no_merge_job;
   if (!o.executable.empty()) options.executable = o.executable;
+  // The scripts first: a name or a path they cannot hold is refused before a folder is made.
+  try {
+    runner::slurm_scripts(campaign, dir, ids, options, runner::next_submission_folder(dir));
+  } catch (const runner::ScriptTextError& e) {
+    throw UsageError(std::string(e.what()) + "; nothing was submitted");
+  }
   if (o.dry_run) {
     const auto folder = runner::next_submission_folder(dir);
     const auto s = runner::slurm_scripts(campaign, dir, ids, options, folder);

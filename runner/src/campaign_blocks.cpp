@@ -129,7 +129,7 @@ void Parser::read_grid(const toml::table& table, const std::string& path,
     const std::string key(k.str());
     const Origin at{line_of(node), path + "." + key};
     if (key == "name") {
-      if (auto v = string(node, at, "the block's name, used by where = { grid = .. }"))
+      if (auto v = name(node, at, "the block's name, used by where = { grid = .. }"))
         block.name = *v;
     } else if (is_axis(key)) {
       if (auto axis = read_axis(node, at)) block.axes.push_back(std::move(*axis));

@@ -473,6 +473,30 @@ std::string read_file(const fs::path& file) {
   return text.str();
 }
 
+std::string printable(std::string_view text) {
+  std::string shown;
+  for (std::size_t k = 0; k < text.size(); ++k) {
+    const char c = text[k];
+    const auto byte = static_cast<unsigned char>(c);
+    const auto next = k + 1 < text.size() ? static_cast<unsigned char>(text[k + 1]) : 0;
+    if (byte == 0xc2 && next >= 0x80 && next <= 0x9f) {
+      // U+0080 to U+009F in UTF-8: the C1 controls, which some terminals obey (U+009B is CSI).
+      shown += fmt::format("\\u{:04x}", next);
+      ++k;
+    } else if (c == '\n')
+      shown += "\\n";
+    else if (c == '\t')
+      shown += "\\t";
+    else if (c == '\r')
+      shown += "\\r";
+    else if (byte < 0x20 || byte == 0x7f)
+      shown += fmt::format("\\x{:02x}", byte);
+    else
+      shown += c;
+  }
+  return shown;
+}
+
 std::size_t available_cpus() {
   cpu_set_t set;
   CPU_ZERO(&set);

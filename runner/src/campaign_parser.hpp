@@ -91,6 +91,10 @@ class Parser {
                                                 std::uint64_t minimum, const std::string& allowed);
   std::optional<std::string> string(const toml::node& node, const Origin& at,
                                     const std::string& allowed);
+  /// A string that is printed and written into scripts: no control character (`lines`: line
+  /// breaks and tabs are allowed, as in a description).
+  std::optional<std::string> name(const toml::node& node, const Origin& at,
+                                  const std::string& allowed, bool lines = false);
   std::optional<bool> boolean(const toml::node& node, const Origin& at, const std::string& allowed);
   const toml::table* table(const toml::node& node, const Origin& at, const std::string& allowed);
 

@@ -17,6 +17,7 @@
 #include <variant>
 
 #include "campaign_parser.hpp"
+#include "spinshear/runner/campaign_dir.hpp"
 
 namespace spinshear::runner {
 
@@ -63,6 +64,24 @@ std::optional<std::string> Parser::string(const toml::node& node, const Origin& 
   return std::nullopt;
 }
 
+std::optional<std::string> Parser::name(const toml::node& node, const Origin& at,
+                                        const std::string& allowed, bool lines) {
+  std::optional<std::string> text = string(node, at, allowed);
+  if (!text) return text;
+  for (const char c : *text)
+    if ((static_cast<unsigned char>(c) < 0x20 && !(lines && (c == '\n' || c == '\t'))) ||
+        c == 0x7f) {
+      // It is printed to terminals and written into job scripts: an escape would recolour or
+      // clear the terminal, a line break start a command of its own.
+      error(at,
+            std::string("holds a control character (") +
+                (lines ? "an escape or a carriage return" : "a line break, a tab or an escape") +
+                "): '" + printable(*text) + "'; give it without (" + allowed + ")");
+      return std::nullopt;
+    }
+  return text;
+}
+
 std::optional<bool> Parser::boolean(const toml::node& node, const Origin& at,
                                     const std::string& allowed) {
   if (const auto* v = node.as_boolean()) return v->get();
@@ -84,10 +103,10 @@ void Parser::read_campaign(const toml::table& table, std::uint32_t line) {
     const std::string key(k.str());
     const Origin at{line_of(node), "campaign." + key};
     if (key == "name") {
-      if (auto v = string(node, at, "the campaign's name; it does not change any run"))
+      if (auto v = name(node, at, "the campaign's name; it does not change any run"))
         campaign_.name = *v;
     } else if (key == "description") {
-      if (auto v = string(node, at, "free text")) campaign_.description = *v;
+      if (auto v = name(node, at, "free text", true)) campaign_.description = *v;
     } else if (key == "seed") {
       if (auto v = unsigned_integer(node, at, 0, "an integer >= 0")) {
         campaign_.seed = *v;
@@ -333,7 +352,8 @@ Campaign Parser::run(std::string_view text) {
         }
 
   if (campaign_.name.empty()) {
-    campaign_.name = std::filesystem::path(file_).stem().string();
+    // Printed and written into scripts: a file name's control characters are written out.
+    campaign_.name = printable(std::filesystem::path(file_).stem().string());
   }
   // Expanded even when [scene] had errors: a key that failed to read keeps its default, and
   // the runs' range errors are worth reporting in the same round.

@@ -2,14 +2,18 @@
 
 #include <algorithm>
 
+#include "spinshear/runner/campaign_dir.hpp"
+
 namespace spinshear::runner {
 
 std::string Diagnostic::to_string() const {
-  std::string text = file;
+  // One line each, whatever the file holds: a key or a value with an escape or a line break is
+  // written out (printable), never printed raw to the terminal.
+  std::string text = printable(file);
   if (line > 0) text.append(":").append(std::to_string(line));
   text += ": ";
-  if (!key.empty()) text += key + ": ";
-  return text + message;
+  if (!key.empty()) text += printable(key) + ": ";
+  return text + printable(message);
 }
 
 namespace {

@@ -32,6 +32,48 @@ std::string job_name(const Campaign& campaign) {
   return name;
 }
 
+// A text that goes into a script, on a line of its own: a control character (a line break, a
+// carriage return, an escape) would end that line early and start a command, so it is refused.
+const std::string& script_text(const std::string& text, const std::string& what) {
+  for (const char c : text)
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f)
+      throw ScriptTextError(what +
+                            " holds a control character (a line break, a tab or an "
+                            "escape), which a job script cannot hold safely: rename it "
+                            "(" +
+                            what + ": '" + printable(text) + "')");
+  return text;
+}
+
+// The value of an #SBATCH line as sbatch reads it (get_argument in sbatch's opt.c): a plain
+// word as it is, anything else in double quotes, so that spaces and '#' stay part of it, with '"'
+// and '\\' escaped by a backslash.
+std::string sbatch_quote(const std::string& text) {
+  if (!text.empty() && text.find_first_not_of("abcdefghijklmnopqrstuvwxyzABCDEFGHIJKLMNOPQRSTUVWXYZ"
+                                              "0123456789_-./=:,%@+") == std::string::npos)
+    return text;
+  std::string quoted = "\"";
+  for (const char c : text) {
+    if (c == '"' || c == '\\') quoted += '\\';
+    quoted += c;
+  }
+  return quoted + "\"";
+}
+
+// A folder in an --output file name: '%' is Slurm's replacement symbol, "%%" a literal one. A
+// backslash would turn every replacement off (so all tasks would share one file): refused.
+std::string output_pattern(const fs::path& folder, const std::string& file) {
+  const std::string text = folder.string();
+  if (text.find('\\') != std::string::npos)
+    throw ScriptTextError("the submission folder " + text +
+                          " holds a backslash, which turns off Slurm's --output patterns (every "
+                          "task would write one file): choose a campaign folder (--dir) "
+                          "without one");
+  std::string pattern;
+  for (const char c : text) pattern += c == '%' ? std::string("%%") : std::string(1, c);
+  return sbatch_quote(pattern + "/" + file);
+}
+
 std::string trim(std::string text) {
   while (!text.empty() && std::isspace(static_cast<unsigned char>(text.back()))) text.pop_back();
   std::size_t start = 0;
@@ -99,6 +141,13 @@ SlurmSubmission slurm_scripts(const Campaign& campaign, const CampaignDir& dir,
     if (std::find(run_ids.begin(), run_ids.end(), run.id()) != run_ids.end())
       threads = std::max(threads, run.spec.numerical.threads);
   const std::string copy = (s.folder / "campaign.toml").string();
+  script_text(campaign.name, "the campaign's name");
+  script_text(campaign.file, "the campaign file's path");
+  script_text(root, "the campaign folder (--dir)");
+  script_text(s.folder.string(), "the submission folder");
+  script_text(executable.string(), "the spinshear executable (--spinshear)");
+  for (const auto& arg : options.sbatch_args) script_text(arg, "--sbatch-arg");
+  for (const auto& id : run_ids) script_text(id, "a run id");
   std::ostringstream a;
   a << "#!/bin/bash\n"
     << "# spinshear campaign '" << campaign.name << "' (" << campaign.file
@@ -113,12 +162,12 @@ SlurmSubmission slurm_scripts(const Campaign& campaign, const CampaignDir& dir,
   a << "\n"
     << "#SBATCH --ntasks=1\n"
     << "#SBATCH --cpus-per-task=" << threads << "\n"
-    << "#SBATCH --output=" << (s.folder / "task-%a.out").string() << "\n"
+    << "#SBATCH --output=" << output_pattern(s.folder, "task-%a.out") << "\n"
     << "#SBATCH --open-mode=append\n";
-  for (const auto& arg : options.sbatch_args) a << "#SBATCH " << arg << "\n";
+  for (const auto& arg : options.sbatch_args) a << "#SBATCH " << sbatch_quote(arg) << "\n";
   a << "set -euo pipefail\n"
     << "runs=(\n";
-  for (const auto& id : run_ids) a << "  " << id << "\n";
+  for (const auto& id : run_ids) a << "  " << shell_quote(id) << "\n";
   a << ")\n"
     << "exec " << shell_command({executable.string(), "run-one", copy, "--dir", root}) << " --run "
     << "\"${runs[$SLURM_ARRAY_TASK_ID]}\"\n";
@@ -131,9 +180,9 @@ SlurmSubmission slurm_scripts(const Campaign& campaign, const CampaignDir& dir,
     << "#SBATCH --job-name=" << job_name(campaign) << "-merge\n"
     << "#SBATCH --ntasks=1\n"
     << "#SBATCH --cpus-per-task=1\n"
-    << "#SBATCH --output=" << (s.folder / "merge.out").string() << "\n"
+    << "#SBATCH --output=" << output_pattern(s.folder, "merge.out") << "\n"
     << "#SBATCH --open-mode=append\n";
-  for (const auto& arg : options.sbatch_args) m << "#SBATCH " << arg << "\n";
+  for (const auto& arg : options.sbatch_args) m << "#SBATCH " << sbatch_quote(arg) << "\n";
   m << "set -euo pipefail\n"
     << "exec " << shell_command({executable.string(), "merge", root}) << "\n";
   s.merge_script = m.str();
@@ -144,6 +193,8 @@ SlurmSubmission submit_slurm(const Campaign& campaign, const fs::path& campaign_
                              const CampaignDir& dir, const std::vector<std::string>& run_ids,
                              const SlurmOptions& options) {
   std::error_code ec;
+  // The scripts before any folder: a name they cannot hold leaves nothing behind.
+  slurm_scripts(campaign, dir, run_ids, options, next_submission_folder(dir));
   fs::create_directories(dir.slurm(), ec);
   // A new numbered folder: mkdir fails when a concurrent submission took the number.
   fs::path folder;

@@ -13,6 +13,7 @@ add_executable(runner_tests
   execute_run_test.cpp
   grow_test.cpp
   grow_campaign_test.cpp
+  slurm_scripts_test.cpp
 )
 target_link_libraries(runner_tests PRIVATE spinshear_runner
   spinshear_test_support SQLite::SQLite3 GTest::gtest_main

@@ -187,4 +187,41 @@ else
   fail "the local cluster keeps no accounting (sacct): scripts/setup.sh installs slurmdbd and mariadb-server, slurm-local.sh starts them; see $state/slurmdbd.log"
 fi
 
-echo "PASS: Slurm backend with sacct, job arrays $job and $job2, in $(($(date +%s) - started)) s"
+# 7. Names never become code: a campaign folder and a file whose names hold what a shell or
+# sbatch would take for syntax (quotes, $(...), '#', ';', '&', Slurm's %j), and an sbatch option
+# with spaces and '#', go to the real scheduler: the scripts parse (bash -n), the task writes its
+# output where the script says, the run completes and is merged, and nothing the names spell ran.
+hostile="$work/odd dir 'q' \"d\" \$(touch INJECTED) #c ;x &y %j"
+mkdir -p "$hostile"
+hostile_file="$hostile/tiny \$(touch INJECTED).toml"
+cat >"$hostile_file" <<'TOML'
+[campaign]
+name = "tiny 'quoted' $(touch INJECTED) # not a comment"
+seed = 4
+
+[scene]
+box = 10.0
+warmup_strain = 0.01
+measure_strain = 0.05
+sample_interval = 5
+
+[grid]
+nu = [0.5]
+mu = [0.3]
+gamma_dot = [0.05]
+TOML
+hostile_dir="$hostile/runs \$(touch INJECTED)"
+(cd "$work" && timeout 180 "$bin" run "$hostile_file" --dir "$hostile_dir" --backend slurm \
+  --sbatch-arg="--comment=a b # c" --wait >/dev/null 2>"$work/hostile.err") ||
+  fail "the hostile names' submission failed: $(cat "$work/hostile.err")"
+for script in array.sh merge.sh; do
+  bash -n "$hostile_dir/slurm/1/$script" || fail "$script does not parse: $(cat "$hostile_dir/slurm/1/$script")"
+done
+[[ -f "$hostile_dir/slurm/1/task-0.out" ]] ||
+  fail "the task's output is not where the script says: $(ls -R "$hostile_dir/slurm")"
+[[ $(sqlite3 "$hostile_dir/campaign.sqlite" "SELECT count(*) FROM runs WHERE status = 'complete'") -eq 1 ]] ||
+  fail "the hostile campaign's run was not merged: $(cat "$work/hostile.err")"
+injected=$(find "$work" / -maxdepth 1 -name INJECTED 2>/dev/null; find "$work" -name INJECTED)
+[[ -z $injected ]] || fail "a name ran as code: $injected"
+
+echo "PASS: Slurm backend with sacct, job arrays $job and $job2, hostile names, in $(($(date +%s) - started)) s"

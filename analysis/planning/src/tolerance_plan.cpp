@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "spinshear/engine/protocol.hpp"
+#include "spinshear/runner/campaign_dir.hpp"
 #include "spinshear/schema/numbers.hpp"
 
 namespace spinshear::planning {
@@ -263,7 +264,14 @@ std::string adjusted_campaign_text(const std::string& original,
     if (first != std::string::npos && line[first] == '[') section = line.substr(first);
     if (!renamed && section.rfind("[campaign]", 0) == 0 && first != std::string::npos &&
         line.compare(first, 4, "name") == 0 && line.find('=') != std::string::npos) {
-      out << "name = \"" << name << "\"\n";
+      // A TOML string of the name as the reader takes it: control characters written out,
+      // '"' and '\\' escaped.
+      std::string quoted;
+      for (const char c : runner::printable(name)) {
+        if (c == '"' || c == '\\') quoted += '\\';
+        quoted += c;
+      }
+      out << "name = \"" << quoted << "\"\n";
       renamed = true;
       continue;
     }
@@ -271,7 +279,7 @@ std::string adjusted_campaign_text(const std::string& original,
   }
   out << "\n# --- Written by spinshear plan --tolerance " << significant(100 * tolerance, 3)
       << "% --confidence " << significant(confidence, 3) << " with the accuracy model "
-      << model_file
+      << runner::printable(model_file)
       << "\n# (docs/accuracy.md): per grid point the cheapest dt, L, warm-up and window that "
          "the model\n# says reach the tolerance (beta_eff: twice it), its statistical error "
          "counted at\n# "

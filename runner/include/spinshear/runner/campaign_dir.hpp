@@ -21,6 +21,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "spinshear/runner/campaign.hpp"
@@ -177,10 +178,21 @@ RunStatus inspect_run(const CampaignDir& dir, const PlannedRun& run);
 /// The same for a run folder without its campaign (total_steps from the store).
 RunStatus inspect_run(const CampaignDir& dir, const std::string& id);
 
+/// Opens a file of a campaign folder (a lock, a log) with `flags` (O_CLOEXEC and O_NOFOLLOW
+/// added): a symbolic link in its place is refused with a RunnerError that names it, so that no
+/// file a link points at is ever truncated or appended to. Returns the descriptor.
+int open_campaign_file(const std::filesystem::path& file, int flags, mode_t mode = 0644);
+
 /// Writes `text` to `file` through a temporary file and a rename, so readers see the old or the
-/// new content, never a part. Throws RunnerError.
+/// new content, never a part; a link in its place is replaced, not followed. Throws RunnerError
+/// (and removes the temporary file) when writing fails.
 void write_file_atomically(const std::filesystem::path& file, const std::string& text);
 std::string read_file(const std::filesystem::path& file);
+
+/// `text` with every control character written out (a line break as \n, an escape as \x1b), so
+/// that a name from a file never moves the cursor, recolours or clears the terminal it is printed
+/// to, nor starts a line of its own.
+std::string printable(std::string_view text);
 
 /// Number of CPUs this process may run on (sched_getaffinity), at least 1.
 std::size_t available_cpus();

@@ -32,8 +32,17 @@ struct SlurmSubmission {
   std::string array_job, merge_job;  ///< job ids (empty before submission)
 };
 
+/// A name or a path that cannot go into a job script: it holds a control character (a line
+/// break would end the line it is on and make the rest a command of its own). what() names it;
+/// nothing was written or submitted.
+class ScriptTextError : public RunnerError {
+ public:
+  using RunnerError::RunnerError;
+};
+
 /// The scripts of a submission of `run_ids` (written to `folder` by submit_slurm); printed by
-/// `run --backend slurm --dry-run`.
+/// `run --backend slurm --dry-run`. Every name and path in them is quoted (for bash, and for
+/// sbatch in the #SBATCH lines); one with a control character is refused (ScriptTextError).
 SlurmSubmission slurm_scripts(const Campaign& campaign, const CampaignDir& dir,
                               const std::vector<std::string>& run_ids, const SlurmOptions& options,
                               const std::filesystem::path& folder);
