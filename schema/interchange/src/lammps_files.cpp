@@ -202,7 +202,11 @@ struct WorstOverlap {
 
 WorstOverlap worst_overlap(const engine::Particles& p, double length) {
   const std::size_t n = p.size();
-  std::size_t cells = static_cast<std::size_t>(std::floor(length / (2.0 * engine::kRadius)));
+  // Cells of side >= 2a, and no more cells than disks: their number follows the disks, not the
+  // box, so that a huge box (L = 2^33 in a 3 kB file) neither overflows cells^2 nor allocates it.
+  const double by_box = std::floor(length / (2.0 * engine::kRadius));
+  const double by_disks = std::ceil(std::sqrt(static_cast<double>(n)));
+  std::size_t cells = static_cast<std::size_t>(std::min(by_box, std::max(by_disks, 1.0)));
   if (cells < 3) cells = 1;  // then the one cell holds everything
   const double cell_size = length / static_cast<double>(cells);
   std::vector<std::vector<std::uint32_t>> members(cells * cells);

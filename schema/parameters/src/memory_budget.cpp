@@ -11,12 +11,15 @@
 
 namespace spinshear::schema {
 
-MemoryEstimate estimate_memory(double nu, double box, double profile_bin_width) {
+MemoryEstimate estimate_memory(double nu, double box, double profile_bin_width, double gr_bins) {
   MemoryEstimate e;
   e.particles = nu * box * box / (M_PI * engine::kRadius * engine::kRadius);
   const double bins = profile_bin_width > 0.0 ? box / profile_bin_width : 0.0;
-  e.bytes = kBaseBytes + kBytesPerDisk * e.particles + kBytesPerArea * box * box +
-            kBytesPerProfileBin * bins;
+  e.disk_bytes = kBytesPerDisk * e.particles;
+  e.area_bytes = kBytesPerArea * box * box;
+  e.profile_bytes = kBytesPerProfileBin * bins;
+  e.gr_bytes = kBytesPerGrBin * gr_bins;
+  e.bytes = kBaseBytes + e.disk_bytes + e.area_bytes + e.profile_bytes + e.gr_bytes;
   return e;
 }
 

@@ -1,8 +1,10 @@
 // Resolving a run from the values a user gave: defaults, one form per quantity, the torque as
 // τ̃/γ̇², windows in steps, the memory budget, the target of a window; and the canonical text of
 // its identity.
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <map>
 #include <string>
 #include <vector>
@@ -117,6 +119,22 @@ ResolvedRun resolve(const GivenValues& given, const ResolveOptions& options) {
                                          " is given too)");
   }
 
+  // An imported file is read whole: its size is held to the memory limit before it is opened.
+  if (auto it = given.find("initial"); it != given.end()) {
+    const std::string& file = std::get<std::string>(it->second);
+    std::error_code ec;
+    const double bytes = static_cast<double>(std::filesystem::file_size(file, ec));
+    const double limit =
+        options.max_memory_bytes > 0.0 ? options.max_memory_bytes : machine_memory_bytes();
+    if (!ec && limit > 0.0 && !(kBaseBytes + kImportBytesPerFileByte * bytes <= limit))
+      throw engine::SceneError(
+          "initial",
+          "initial = '" + file + "' is " + memory_text(bytes) + ", and reading it needs about " +
+              memory_text(kBaseBytes + kImportBytesPerFileByte * bytes) +
+              " of memory: beyond the limit of " + memory_text(limit) +
+              (options.max_memory_bytes > 0.0 ? " (--max-memory)" : " (the machine's memory)"));
+  }
+
   ResolvedRun run;
   for (const bool last : {false, true}) {
     for (const auto& p : parameters()) {
@@ -156,19 +174,52 @@ ResolvedRun resolve(const GivenValues& given, const ResolveOptions& options) {
                                           " at nu = " + significant(scene.nu, 6) +
                                           " (N = nu L^2 / pi < 2^62 disks), got " +
                                           significant(scene.box, 6) + ": the box is too large");
-    const MemoryEstimate e =
-        estimate_memory(scene.nu, scene.box, run.spec.measurement.profile_bin_width);
+    const engine::MeasurementOptions& m = run.spec.measurement;
+    // The bins the engine allocates: g(r) up to at most L/3 (engine::Measurement).
+    const double gr_bins = std::min(m.gr_range, scene.box / 3.0) / m.gr_bin_width;
+    const MemoryEstimate e = estimate_memory(scene.nu, scene.box, m.profile_bin_width, gr_bins);
     const double machine = machine_memory_bytes();
     const double limit = options.max_memory_bytes > 0.0 ? options.max_memory_bytes : machine;
-    if (limit > 0.0 && !(e.bytes <= limit))
+    // Named after the input that needs the most: the box (or the file that gave it), or a bin
+    // width.
+    const std::string beyond =
+        memory_text(e.bytes) + " of memory: beyond the limit of " + memory_text(limit) +
+        (options.max_memory_bytes > 0.0
+             ? " (--max-memory)"
+             : " (the machine's memory, /proc/meminfo; --max-memory sets another)");
+    if (limit > 0.0 && !(e.bytes <= limit)) {
+      if (!(e.gr_bytes <= std::max(e.disk_bytes + e.area_bytes, e.profile_bytes)))
+        throw engine::SceneError(
+            "gr_bin_width",
+            "gr_bin_width = " + significant(m.gr_bin_width, 6) +
+                " over gr_range = " + significant(std::min(m.gr_range, scene.box / 3.0), 6) +
+                " gives " + significant(gr_bins, 4) + " g(r) bins, an estimated " + beyond);
+      if (!(e.profile_bytes <= e.disk_bytes + e.area_bytes))
+        throw engine::SceneError("profile_bin_width",
+                                 "profile_bin_width = " + significant(m.profile_bin_width, 6) +
+                                     " across box = " + significant(scene.box, 6) + " gives " +
+                                     significant(scene.box / m.profile_bin_width, 4) +
+                                     " profile bins, an estimated " + beyond);
       throw engine::SceneError(
-          "box", "box = " + significant(scene.box, 6) + " at nu = " + significant(scene.nu, 6) +
-                     " gives N = " + significant(e.particles, 4) + " disks, an estimated " +
-                     memory_text(e.bytes) + " of memory: beyond the limit of " +
-                     memory_text(limit) +
-                     (options.max_memory_bytes > 0.0
-                          ? " (--max-memory)"
-                          : " (the machine's memory, /proc/meminfo; --max-memory sets another)"));
+          run.spec.initial ? "initial" : "box",
+          (run.spec.initial ? "initial = '" + run.spec.initial->file + "' gives box = "
+                            : std::string("box = ")) +
+              significant(scene.box, 6) + " at nu = " + significant(scene.nu, 6) +
+              " gives N = " + significant(e.particles, 4) + " disks, an estimated " + beyond);
+    }
+    // Whatever the limit (none when the machine's memory cannot be read): a bin count must be
+    // one the engine can allocate at all.
+    if (!(gr_bins <= kMaxBins))
+      throw engine::SceneError("gr_bin_width", "gr_bin_width = " + significant(m.gr_bin_width, 6) +
+                                                   " gives " + significant(gr_bins, 4) +
+                                                   " g(r) bins over gr_range: at most " +
+                                                   significant(kMaxBins, 4) + " are allowed");
+    if (!(scene.box / m.profile_bin_width <= kMaxBins))
+      throw engine::SceneError("profile_bin_width",
+                               "profile_bin_width = " + significant(m.profile_bin_width, 6) +
+                                   " gives " + significant(scene.box / m.profile_bin_width, 4) +
+                                   " profile bins across the box: at most " +
+                                   significant(kMaxBins, 4) + " are allowed");
   }
   engine::validate(scene);
   run.spec.protocol.warmup_steps = window_steps(run, true);

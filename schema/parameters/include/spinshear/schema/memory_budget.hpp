@@ -13,6 +13,10 @@ namespace spinshear::schema {
 struct MemoryEstimate {
   double particles = 0;  ///< ν L² / (π a²)
   double bytes = 0;
+  /// The parts that grow with an input: the disks and their neighbour lists (ν L²), the cell
+  /// lists (L²), the velocity profile's bins (L / profile_bin_width) and g(r)'s bins
+  /// (gr_range / gr_bin_width, the engine's histogram whether it is recorded or not).
+  double disk_bytes = 0, area_bytes = 0, profile_bytes = 0, gr_bytes = 0;
 };
 /// Measured on the engine (peak RSS of simulate --db at L = 800 and 1600, ν = 0.1 and 0.7):
 /// about 80 B per disk and 12 B per a² of box for the engine, plus 510 B per disk while a
@@ -20,8 +24,16 @@ struct MemoryEstimate {
 inline constexpr double kBytesPerDisk = 600.0;
 inline constexpr double kBytesPerArea = 12.0;  ///< per a² of box (the cell lists)
 inline constexpr double kBytesPerProfileBin = 64.0;
+/// A g(r) bin: its count, its g, its r and g in the summary, the checkpoint's copy and its row.
+inline constexpr double kBytesPerGrBin = 64.0;
+/// An imported data file is held as its bytes, its lines and their values while it is read.
+inline constexpr double kImportBytesPerFileByte = 4.0;
 inline constexpr double kBaseBytes = 32.0 * 1024 * 1024;
-MemoryEstimate estimate_memory(double nu, double box, double profile_bin_width);
+/// The most bins a g(r) or a profile may have, whatever the memory (10^9: gigabytes).
+inline constexpr double kMaxBins = 1e9;
+/// `gr_bins` = gr_range / gr_bin_width (0: none).
+MemoryEstimate estimate_memory(double nu, double box, double profile_bin_width,
+                               double gr_bins = 0.0);
 
 /// The machine's memory (MemTotal of /proc/meminfo) in bytes; 0 when it cannot be read.
 double machine_memory_bytes();
