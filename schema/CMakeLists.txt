@@ -26,6 +26,7 @@ add_library(spinshear_schema
   src/merge.cpp
   src/snapshot_store.cpp
   src/output_file.cpp
+  src/checksum.cpp
   ${embedded_sql}
 )
 target_include_directories(spinshear_schema

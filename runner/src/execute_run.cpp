@@ -1,5 +1,6 @@
 #include "spinshear/runner/execute_run.hpp"
 
+#include <fmt/format.h>
 #include <sys/resource.h>
 
 #include <chrono>
@@ -10,6 +11,7 @@
 #include "spinshear/runner/run_row.hpp"
 #include "spinshear/runner/snapshot_recorder.hpp"
 #include "spinshear/runner/start_simulation.hpp"
+#include "spinshear/schema/checksum.hpp"
 #include "spinshear/schema/run_store.hpp"
 #include "spinshear/schema/snapshot_store.hpp"
 
@@ -110,6 +112,71 @@ void finish_result(RunResult& result, const engine::Simulation& sim, std::uint64
   result.neighbour_builds = sim.neighbour_list().builds();
 }
 
+// The run a store resumes, restored before the run's row or any of its records changes: its
+// checkpoint must prove intact (the engine checks the bytes and every field) and its engine
+// state must stand at the step the checkpoint's row names, inside the run's window. A damaged
+// checkpoint is refused with the store left exactly as it was.
+struct Resumed {
+  StoredCheckpoint checkpoint;
+  std::optional<engine::Simulation> sim;
+  std::optional<engine::Measurement> measurement;
+};
+
+// True when the run resumes: `resumed` then holds its checkpoint and the simulation restored
+// from it, in place (a restored simulation is never moved).
+bool restore_checked(Store& store, const RunSpec& spec, const std::filesystem::path& path,
+                     RecordBuffer& buffer, Resumed& resumed) {
+  const std::vector<StoredRun> runs = stored_runs(store);
+  // Another run, or none: the writer says what is wrong, or starts the run.
+  if (runs.size() != 1 || (runs[0].run_id != spec.id() && runs[0].run_id != spec.legacy_id()))
+    return false;
+  if (runs[0].complete() && window_verdict(store, runs[0].run, spec).satisfied)
+    return false;  // nothing to run
+  std::optional<StoredCheckpoint> checkpoint = read_checkpoint(store, runs[0].run);
+  if (!checkpoint) return false;
+  const std::string damaged =
+      "; the run is left as it was: restore the store from a copy, or delete it to start the "
+      "run over";
+  // The bytes first: a flipped bit anywhere (a position, a count) is caught here, before the
+  // engine reads a field of them.
+  if (!checkpoint->intact())
+    throw StoreError(path, "cannot resume from the checkpoint at step " +
+                               std::to_string(checkpoint->step) +
+                               ", it is damaged: its engine state does not have the CRC-32C "
+                               "checksum stored with it (" +
+                               fmt::format("{:08x} stored, {:08x} now", *checkpoint->checksum,
+                                           schema::crc32c(checkpoint->engine_state)) +
+                               ")" + damaged);
+  try {
+    resumed.sim.emplace(start_simulation(spec));
+  } catch (const std::exception&) {
+    resumed.sim.reset();
+    return false;  // the writer marks the run failed with the same error
+  }
+  resumed.measurement.emplace(*resumed.sim, spec.measurement);
+  try {
+    engine::restore_checkpoint(checkpoint->engine_state, *resumed.sim, *resumed.measurement,
+                               &buffer);
+  } catch (const engine::CheckpointError& e) {
+    throw StoreError(path, "cannot resume from the checkpoint at step " +
+                               std::to_string(checkpoint->step) + ", it is damaged: " + e.what() +
+                               damaged);
+  }
+  const std::uint64_t step = resumed.sim->step_count();
+  const std::uint64_t last = spec.protocol.warmup_steps + Window{spec}.cap();
+  if (step != checkpoint->step)
+    throw StoreError(path, "cannot resume: the checkpoint's engine state stands at step " +
+                               std::to_string(step) + ", but its row in checkpoints at step " +
+                               std::to_string(checkpoint->step) + ": the checkpoint is damaged" +
+                               damaged);
+  if (step > last)
+    throw StoreError(path, "cannot resume: the checkpoint stands at step " + std::to_string(step) +
+                               ", beyond the run's last step " + std::to_string(last) +
+                               " (warm-up and window): the checkpoint is damaged" + damaged);
+  resumed.checkpoint = std::move(*checkpoint);
+  return true;
+}
+
 }  // namespace
 
 RunResult simulate(const RunSpec& spec, const ExecuteOptions& options) {
@@ -143,7 +210,32 @@ RunResult execute_run(const RunSpec& spec, const std::filesystem::path& path,
   auto notice = [&options](const std::string& text) {
     if (options.on_notice) options.on_notice(text);
   };
+  // The checkpoint proves intact before the store is opened for writing (which alone changes
+  // its header): read through a connection of its own, and restored into the simulation the run
+  // then goes on in.
+  RecordBuffer buffer;
+  Resumed restored;
+  bool resumed = false;
+  if (std::error_code ec; std::filesystem::is_regular_file(path, ec)) {
+    std::optional<Store> reader;
+    try {
+      reader.emplace(path, StoreOptions{.read_only = true, .create = false});
+    } catch (const StoreError&) {
+      // Not a store that can be read (empty, foreign, newer): opening it to write says why.
+    }
+    if (reader) resumed = restore_checked(*reader, spec, path, buffer, restored);
+  }
   Store store(path, options_for_run_store(path, options.store));  // an archive is read back
+  if (resumed) {
+    const std::vector<StoredRun> runs = stored_runs(store);
+    const std::optional<StoredCheckpoint> now =
+        runs.size() == 1 ? read_checkpoint(store, runs[0].run) : std::nullopt;
+    if (!now || now->step != restored.checkpoint.step ||
+        now->engine_state != restored.checkpoint.engine_state)
+      throw StoreError(path,
+                       "another process wrote the store while this one opened it: run the same "
+                       "command again");
+  }
   RunWriter writer(store, run_row(spec));
   RunResult result;
   result.run_id = spec.id();
@@ -189,9 +281,13 @@ RunResult execute_run(const RunSpec& spec, const std::filesystem::path& path,
   }
 
   // Placing the disks can fail (a packing too dense for its box): the run is then failed too.
-  engine::Simulation sim = [&] {
+  // A resumed run goes on in the simulation its checkpoint was restored into (never moved:
+  // nothing of a restored state is copied).
+  std::optional<engine::Simulation> started;
+  std::optional<engine::Measurement> started_measurement;
+  if (!resumed) {
     try {
-      return start_simulation(spec);
+      started.emplace(start_simulation(spec));
     } catch (const engine::SceneError& e) {
       writer.mark_failed("invalid " + e.key() + ": " + e.what());  // as the CLI says it
       throw;
@@ -199,19 +295,14 @@ RunResult execute_run(const RunSpec& spec, const std::filesystem::path& path,
       writer.mark_failed(e.what());
       throw;
     }
-  }();
-  engine::Measurement measurement(sim, spec.measurement);
-  RecordBuffer buffer;
-  const std::optional<StoredCheckpoint> checkpoint = writer.checkpoint();
+    started_measurement.emplace(*started, spec.measurement);
+  }
+  engine::Simulation& sim = resumed ? *restored.sim : *started;
+  engine::Measurement& measurement = resumed ? *restored.measurement : *started_measurement;
+  const std::optional<StoredCheckpoint> checkpoint =
+      resumed ? std::optional<StoredCheckpoint>(std::move(restored.checkpoint)) : std::nullopt;
   writer.discard_after(checkpoint);
   if (checkpoint) {
-    try {
-      engine::restore_checkpoint(checkpoint->engine_state, sim, measurement, &buffer);
-    } catch (const engine::CheckpointError& e) {
-      throw StoreError(path, "cannot resume from the checkpoint at step " +
-                                 std::to_string(checkpoint->step) + ": " + e.what() +
-                                 "; delete the file to start the run over");
-    }
     result.resumed_from_step = checkpoint->step;
     if (!growing)
       notice("resuming run " + result.run_id + " in " + path.string() +

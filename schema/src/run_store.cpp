@@ -6,6 +6,8 @@
 #include <limits>
 #include <map>
 
+#include "spinshear/schema/checksum.hpp"
+
 namespace spinshear::schema {
 
 using engine::Observable;
@@ -201,10 +203,22 @@ RunWriter::RunWriter(Store& store, const RunRow& row, const Session& session)
 }
 
 std::optional<StoredCheckpoint> RunWriter::checkpoint() {
-  Statement s = store_.prepare(
-      "SELECT step, last_collision_id, samples, saved_at, engine_state FROM checkpoints "
-      "WHERE run = ?");
-  s.bind(1, run());
+  return read_checkpoint(store_, run());
+}
+
+bool StoredCheckpoint::intact() const {
+  return !checksum || *checksum == crc32c(engine_state);
+}
+
+std::optional<StoredCheckpoint> read_checkpoint(Store& store, std::int64_t run) {
+  // A store opened read-only is not migrated: one older than version 7 has no checksum column.
+  const bool has_checksum = store.count(
+                                "SELECT 1 FROM pragma_table_info('checkpoints') WHERE name = "
+                                "'engine_state_crc32c'") > 0;
+  Statement s = store.prepare(
+      std::string("SELECT step, last_collision_id, samples, saved_at, engine_state, ") +
+      (has_checksum ? "engine_state_crc32c" : "NULL") + " FROM checkpoints WHERE run = ?");
+  s.bind(1, run);
   if (!s.step()) return std::nullopt;
   StoredCheckpoint c;
   c.step = static_cast<std::uint64_t>(s.column_int(0));
@@ -212,6 +226,7 @@ std::optional<StoredCheckpoint> RunWriter::checkpoint() {
   c.samples = static_cast<std::uint64_t>(s.column_int(2));
   c.saved_at = s.column_text(3);
   c.engine_state = s.column_blob(4);
+  if (!s.is_null(5)) c.checksum = static_cast<std::uint32_t>(s.column_int(5));
   return c;
 }
 
@@ -303,11 +318,12 @@ void RunWriter::commit_checkpoint(RecordBuffer& buffer,
     append(buffer);
     Statement s = store_.prepare(
         "INSERT OR REPLACE INTO checkpoints (run, step, saved_at, last_collision_id, samples, "
-        "engine_state) VALUES (?, ?, ?, ?, ?, ?)");
+        "engine_state, engine_state_crc32c) VALUES (?, ?, ?, ?, ?, ?, ?)");
     s.bind(1, run()).bind(2, as_int(progress.steps, store_, "step"));
     s.bind(3, std::string_view(utc_now())).bind(4, last_collision_id_);
     s.bind(5, as_int(samples_, store_, "samples"))
-        .bind(6, std::span<const std::uint8_t>(engine_state));
+        .bind(6, std::span<const std::uint8_t>(engine_state))
+        .bind(7, static_cast<std::int64_t>(crc32c(engine_state)));
     s.run();
     update_run(progress, status);
     transaction.commit();

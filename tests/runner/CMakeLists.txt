@@ -14,6 +14,7 @@ add_executable(runner_tests
   grow_test.cpp
   grow_campaign_test.cpp
   slurm_scripts_test.cpp
+  checkpoint_check_test.cpp
 )
 target_link_libraries(runner_tests PRIVATE spinshear_runner
   spinshear_test_support SQLite::SQLite3 GTest::gtest_main

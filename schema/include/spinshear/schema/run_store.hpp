@@ -100,7 +100,15 @@ struct StoredCheckpoint {
   std::uint64_t samples = 0;
   std::string saved_at;
   std::vector<std::uint8_t> engine_state;
+  /// The CRC-32C of engine_state written with it (checksum.hpp); nullopt for a checkpoint of a
+  /// store older than schema version 7.
+  std::optional<std::uint32_t> checksum;
+  /// Whether engine_state has the checksum written with it (true when there is none).
+  bool intact() const;
 };
+
+/// The latest checkpoint of the run with key `run`, read without writing (nullopt: none).
+std::optional<StoredCheckpoint> read_checkpoint(Store& store, std::int64_t run);
 
 /// What each commit records about the work done so far.
 struct Progress {
