@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <fmt/format.h>
 #include <sched.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -119,10 +120,7 @@ Target resolve_target(const fs::path& dir_or_file, const fs::path& dir_option) {
 namespace {
 
 int open_lock_file(const fs::path& file) {
-  const int fd = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (fd < 0)
-    throw RunnerError("cannot open the lock file " + file.string() + ": " + errno_text(errno));
-  return fd;
+  return open_campaign_file(file, O_RDWR | O_CREAT);
 }
 
 struct flock whole_file(short type) {
@@ -193,7 +191,7 @@ void RunLock::describe_holder(std::optional<std::uint64_t> step, const std::stri
 }
 
 std::optional<LockHolder> lock_holder_info(const fs::path& file) {
-  const int fd = ::open(file.c_str(), O_RDONLY | O_CLOEXEC);
+  const int fd = ::open(file.c_str(), O_RDONLY | O_CLOEXEC | O_NOFOLLOW);
   if (fd < 0) return std::nullopt;
   struct flock lock = whole_file(F_WRLCK);
   const int result = ::fcntl(fd, F_OFD_GETLK, &lock);
@@ -445,23 +443,47 @@ std::vector<std::string> adopt_stored_runs(const CampaignDir& dir, Campaign& cam
 // ---------------------------------------------------------------------------------------------
 // Files and small helpers
 
+int open_campaign_file(const fs::path& file, int flags, mode_t mode) {
+  const int fd = ::open(file.c_str(), flags | O_CLOEXEC | O_NOFOLLOW, mode);
+  if (fd >= 0) return fd;
+  const int error = errno;
+  std::error_code ec;
+  if (error == ELOOP || fs::is_symlink(file, ec))
+    throw RunnerError(file.string() +
+                      " is a symbolic link: spinshear writes the files of a campaign folder "
+                      "itself and never through a link (it could point at any file); remove "
+                      "the link and run again");
+  throw RunnerError("cannot open " + file.string() + ": " + errno_text(error));
+}
+
 void write_file_atomically(const fs::path& file, const std::string& text) {
   std::string name = ".";
-  name.append(file.filename().string()).append(".tmp").append(std::to_string(::getpid()));
-  const fs::path temporary = file.parent_path() / name;
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    out << text;
-    out.flush();
-    if (!out)
-      throw RunnerError("cannot write " + temporary.string() + ": " + errno_text(errno) +
-                        " (is the folder writable, the disk full?)");
+  name.append(file.filename().string()).append(".tmp-XXXXXX");
+  std::string temporary = (file.parent_path() / name).string();
+  // mkostemp creates a new file (O_EXCL): never a file a link in its place points at.
+  const int fd = ::mkostemp(temporary.data(), O_CLOEXEC);
+  if (fd < 0)
+    throw RunnerError("cannot write " + file.string() + ": " + errno_text(errno) +
+                      " (is the folder writable, the disk full?)");
+  int error = 0;
+  for (std::size_t done = 0; done < text.size() && error == 0;) {
+    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0)
+      error = n < 0 ? errno : EIO;
+    else
+      done += static_cast<std::size_t>(n);
   }
-  std::error_code ec;
-  fs::rename(temporary, file, ec);
-  if (ec) {
-    fs::remove(temporary, ec);
-    throw RunnerError("cannot write " + file.string() + ": " + ec.message());
+  if (error == 0 && ::fchmod(fd, 0644) != 0) error = errno;
+  if (::close(fd) != 0 && error == 0) error = errno;
+  // rename replaces a link in the file's place, and never writes where it points.
+  if (error == 0 && ::rename(temporary.c_str(), file.c_str()) != 0) error = errno;
+  if (error != 0) {
+    ::unlink(temporary.c_str());  // a full disk leaves no temporary file behind
+    throw RunnerError("cannot write " + file.string() + ": " + errno_text(error) +
+                      (error == ENOSPC || error == EDQUOT || error == EFBIG
+                           ? " (the disk or the quota is full: free space and run again)"
+                           : " (is the folder writable?)"));
   }
 }
 

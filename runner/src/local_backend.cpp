@@ -1,5 +1,6 @@
 #include "spinshear/runner/local_backend.hpp"
 
+#include <fcntl.h>
 #include <poll.h>
 #include <signal.h>
 #include <sys/wait.h>
@@ -187,9 +188,11 @@ LocalReport run_local(const Campaign& campaign, const CampaignDir& dir,
     const std::string id = run.id();
     dir.prepare_run(run);
     {
-      std::ofstream log(dir.log_file(id), std::ios::app);
-      log << "== " << schema::utc_now() << " spinshear run (pid " << ::getpid()
-          << ") starts run-one of run " << id << "\n";
+      const std::string line = "== " + schema::utc_now() + " spinshear run (pid " +
+                               std::to_string(::getpid()) + ") starts run-one of run " + id + "\n";
+      const int log = open_campaign_file(dir.log_file(id), O_WRONLY | O_CREAT | O_APPEND);
+      [[maybe_unused]] const auto written = ::write(log, line.data(), line.size());
+      ::close(log);
     }
     std::size_t threads_in_use = 0;
     for (const Child& other : children) threads_in_use += other.threads;
@@ -361,7 +364,15 @@ LocalReport run_local(const Campaign& campaign, const CampaignDir& dir,
         continue;
       }
       committed[index] = status.steps;
-      spawn_child(index);
+      try {
+        spawn_child(index);
+      } catch (const RunnerError& e) {
+        // Its folder cannot take it (a link in place of its log, a full disk): this run fails,
+        // the others go on.
+        ++report.failed;
+        report.failures.emplace_back(campaign.runs[index].id(), e.what());
+        emit(LocalEvent::Kind::failed, campaign.runs[index], e.what());
+      }
     }
 
     std::vector<pollfd> fds;

@@ -106,6 +106,18 @@ RunOneResult run_one(const CampaignDir& dir, const PlannedRun& run,
   };
 
   const fs::path store = dir.store(result.id);
+  if (fs::is_symlink(store, ec)) {
+    // A store in a campaign folder is the run's own file: a link could point at any store.
+    result.outcome = RunOneOutcome::failed;
+    result.message = store.string() +
+                     " is a symbolic link: a run's store is a file of its own in its folder, "
+                     "never written through a link; remove the link to run it";
+    try {
+      write_file_atomically(dir.failure_file(result.id), result.message + "\n");
+    } catch (const RunnerError&) {
+    }
+    return result;
+  }
   try {
     result.run = runner::execute_run(run.spec, store, options);
     switch (result.run.outcome) {

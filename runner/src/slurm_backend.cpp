@@ -107,8 +107,7 @@ std::string submit(const SlurmOptions& options, const std::vector<std::string>& 
 }
 
 void append_line(const fs::path& file, const std::string& line) {
-  const int fd = ::open(file.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
-  if (fd < 0) throw RunnerError("cannot write " + file.string() + ": " + std::strerror(errno));
+  const int fd = open_campaign_file(file, O_WRONLY | O_CREAT | O_APPEND);
   const std::string text = line + "\n";
   const auto written = ::write(fd, text.data(), text.size());
   ::close(fd);

@@ -77,12 +77,13 @@ SpawnedProcess spawn_process(const std::vector<std::string>& argv, const fs::pat
   int pipe_fds[2];
   if (pipe2(pipe_fds, O_CLOEXEC) != 0)
     throw RunnerError(std::string("cannot create a pipe: ") + std::strerror(errno));
-  const int log = ::open(stderr_file.c_str(), O_WRONLY | O_CREAT | O_APPEND | O_CLOEXEC, 0644);
-  if (log < 0) {
-    const int error = errno;
+  int log = -1;
+  try {
+    log = open_campaign_file(stderr_file, O_WRONLY | O_CREAT | O_APPEND);
+  } catch (const RunnerError&) {
     ::close(pipe_fds[0]);
     ::close(pipe_fds[1]);
-    throw RunnerError("cannot open " + stderr_file.string() + ": " + std::strerror(error));
+    throw;
   }
   FileActions actions;
   posix_spawn_file_actions_addopen(actions.get(), 0, "/dev/null", O_RDONLY, 0);

@@ -15,6 +15,7 @@ add_executable(runner_tests
   grow_campaign_test.cpp
   slurm_scripts_test.cpp
   checkpoint_check_test.cpp
+  campaign_files_test.cpp
 )
 target_link_libraries(runner_tests PRIVATE spinshear_runner
   spinshear_test_support SQLite::SQLite3 GTest::gtest_main
