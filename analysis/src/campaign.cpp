@@ -8,6 +8,7 @@
 #include <limits>
 #include <map>
 #include <numbers>
+#include <optional>
 #include <set>
 #include <stdexcept>
 #include <variant>
@@ -22,6 +23,37 @@ namespace {
 using schema::Statement;
 using schema::Store;
 
+// The user's condition on the runs table must be one expression: outside its string literals
+// and quoted names, no ';' (SQLite would run the first statement and drop the rest silently) and
+// no ')' it did not open (which would close the WHERE and append a clause of its own).
+void check_runs_condition(const std::string& where) {
+  int depth = 0;
+  char quote = 0;
+  for (const char c : where) {
+    if (quote != 0) {
+      if (c == quote) quote = 0;  // a doubled quote closes and reopens: the same to us
+      continue;
+    }
+    if (c == '\'' || c == '"' || c == '`' || c == '[') {
+      quote = c == '[' ? ']' : c;
+    } else if (c == ';') {
+      throw RunsConditionError("--runs \"" + where +
+                               "\": one SQL condition on the runs table, without ';' (e.g. "
+                               "\"box = 200 AND replica < 2\")");
+    } else if (c == '(') {
+      ++depth;
+    } else if (c == ')' && --depth < 0) {
+      throw RunsConditionError("--runs \"" + where +
+                               "\": a ')' that the condition did not open: give one SQL "
+                               "condition on the runs table (e.g. \"box = 200 AND replica < 2\")");
+    }
+  }
+  if (quote != 0 || depth != 0)
+    throw RunsConditionError("--runs \"" + where +
+                             "\": an unclosed quote or parenthesis: give one SQL condition on "
+                             "the runs table");
+}
+
 // The runs query with the user's condition; a condition SQLite refuses is named in the error.
 Statement prepare_runs_query(Store& store, const std::filesystem::path& file,
                              const std::string& where, const std::string& sql) {
@@ -29,9 +61,8 @@ Statement prepare_runs_query(Store& store, const std::filesystem::path& file,
     return store.prepare(sql);
   } catch (const std::exception& error) {
     if (where.empty()) throw;
-    throw schema::StoreError(
-        file, "the runs condition (--runs) \"" + where +
-                  "\" is not a valid SQL condition on the runs table: " + error.what());
+    throw RunsConditionError(file.string() + ": the runs condition (--runs) \"" + where +
+                             "\" is not a valid SQL condition on the runs table: " + error.what());
   }
 }
 
@@ -318,6 +349,11 @@ Campaign load_campaign(const std::vector<std::filesystem::path>& files,
     store_options.create = false;
     Store store(file, store_options);
     const RunsColumns columns(store);
+    std::optional<schema::QueryDeadline> deadline;
+    if (!options.runs_where.empty()) {
+      check_runs_condition(options.runs_where);
+      deadline.emplace(store, options.runs_seconds);
+    }
     Statement runs = prepare_runs_query(
         store, file, options.runs_where,
         "SELECT " + columns.select_list() + " FROM runs" +
@@ -326,7 +362,19 @@ Campaign load_campaign(const std::vector<std::filesystem::path>& files,
     std::vector<RunRecord> here;
     std::size_t not_complete = 0;
     std::string not_complete_ids;
-    while (runs.step()) {
+    auto next_run = [&]() {
+      try {
+        return runs.step();
+      } catch (const schema::StoreError& e) {
+        if (!deadline || !deadline->passed()) throw;
+        throw RunsConditionError(
+            file.string() + ": the runs condition (--runs) \"" + options.runs_where +
+            "\" ran longer than " + fmt::format("{:g}", options.runs_seconds) +
+            " s on the runs table and was stopped: give a plain condition on its columns (e.g. "
+            "\"box = 200 AND replica < 2\")");
+      }
+    };
+    while (next_run()) {
       RunRecord r;
       r.file = file;
       r.run = static_cast<std::int64_t>(columns.count(runs, "run"));
@@ -367,6 +415,8 @@ Campaign load_campaign(const std::vector<std::filesystem::path>& files,
       }
       here.push_back(std::move(r));
     }
+    runs = Statement();
+    deadline.reset();  // the reads below are the tool's own
     if (not_complete > 0) {
       campaign.notices.push_back(file.string() + ": " + std::to_string(not_complete) +
                                  " run(s) not complete, left out: " + not_complete_ids +

@@ -4,6 +4,7 @@
 #include <fmt/format.h>
 #include <sqlite3.h>
 #include <sys/stat.h>
+#include <time.h>
 #include <unistd.h>
 
 #include <cerrno>
@@ -478,6 +479,33 @@ void Store::migrate(const std::vector<Migration>& list, int from) {
   if (from == 0) execute("PRAGMA application_id = " + std::to_string(kApplicationId));
   transaction.commit();
   version_ = version;
+}
+
+// ---------------------------------------------------------------------------------------------
+// QueryDeadline
+
+namespace {
+double monotonic_seconds() {
+  timespec now{};
+  ::clock_gettime(CLOCK_MONOTONIC, &now);
+  return static_cast<double>(now.tv_sec) + 1e-9 * static_cast<double>(now.tv_nsec);
+}
+}  // namespace
+
+QueryDeadline::QueryDeadline(Store& store, double seconds)
+    : store_(store), deadline_(monotonic_seconds() + seconds) {
+  // Every 10^4 virtual-machine instructions: a few microseconds, nothing against a query.
+  sqlite3_progress_handler(store_.handle(), 10000, &QueryDeadline::check, this);
+}
+
+QueryDeadline::~QueryDeadline() {
+  sqlite3_progress_handler(store_.handle(), 0, nullptr, nullptr);
+}
+
+int QueryDeadline::check(void* self) {
+  auto* deadline = static_cast<QueryDeadline*>(self);
+  deadline->passed_ = monotonic_seconds() > deadline->deadline_;
+  return deadline->passed_ ? 1 : 0;  // non-zero: SQLite interrupts the statement
 }
 
 // ---------------------------------------------------------------------------------------------

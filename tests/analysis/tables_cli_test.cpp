@@ -3,6 +3,7 @@
 // feeds only some, so that the others are skipped with their messages.
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -10,6 +11,7 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
+#include "spinshear/analysis/campaign.hpp"
 #include "spinshear/analysis/plots.hpp"
 #include "spinshear/version.hpp"
 #include "support/csv.hpp"
@@ -307,6 +309,35 @@ TEST_F(TablesCommand, PlotsWithGnuplotAndSaysHowToGetItWithout) {
   EXPECT_NE(without.err.find("apt-get install gnuplot-nox"), std::string::npos) << without.err;
   EXPECT_TRUE(fs::exists(bare / "figure8.csv"));
   EXPECT_FALSE(fs::exists(bare / "figure1.png"));
+}
+
+// --runs is one SQL condition (issue 24, item 8): "nu < 0.4); SELECT 1" exited 0 and silently
+// ignored its tail, and a recursive query hung tables for minutes. Both are usage errors now,
+// the second stopped by a time limit that the error names.
+TEST_F(TablesCommand, ARunsConditionIsOneExpressionAndCannotHang) {
+  for (const std::string where : {"nu < 0.4); SELECT 1", "nu < 0.9; SELECT 1", "nu < (0.4"}) {
+    const auto r = run_spinshear({"tables", campaign_->string(), "--out",
+                                  (dir_->path() / "tables-where").string(), "--runs", where},
+                                 dir_->path());
+    EXPECT_EQ(r.exit_code, 2) << where << ": " << r.all();
+    EXPECT_NE(r.err.find("--runs \"" + where + "\""), std::string::npos) << r.err;
+  }
+  // A condition that never ends is stopped after runs_seconds (10 s for the commands).
+  sa::LoadOptions options;
+  options.runs_where =
+      "run IN (WITH RECURSIVE c(x) AS (SELECT 1 UNION ALL SELECT x + 1 FROM c) SELECT x FROM c)";
+  options.runs_seconds = 0.5;
+  const auto start = std::chrono::steady_clock::now();
+  try {
+    sa::load_campaign({*campaign_}, options);
+    ADD_FAILURE() << "the recursive condition ended";
+  } catch (const sa::RunsConditionError& e) {
+    EXPECT_NE(std::string(e.what()).find("ran longer than 0.5 s"), std::string::npos) << e.what();
+  }
+  EXPECT_LT(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(), 20.0);
+  // A plain condition still selects.
+  options.runs_where = "nu_requested = 0.8";
+  EXPECT_EQ(sa::load_campaign({*campaign_}, options).runs.size(), 3u);
 }
 
 // The recipe of docs/python.md, taken from the doc itself, reads the store's views and every

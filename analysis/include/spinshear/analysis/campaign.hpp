@@ -11,6 +11,7 @@
 #include <limits>
 #include <map>
 #include <optional>
+#include <stdexcept>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -122,14 +123,24 @@ struct RunRecord {
   Estimate bagnold(std::string_view observable) const;
 };
 
+/// The --runs condition is not one SQL expression on the runs table, or it ran longer than its
+/// time limit: a usage error, what() quotes it and says why.
+class RunsConditionError : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
 struct LoadOptions {
   std::size_t theta_bins = 30;   ///< impact-angle bins over [0, π/2]
   bool collisions = true;        ///< read the collision statistics (one pass over the rows)
   std::size_t time_blocks = 16;  ///< blocks in time (first_step) per run for the errors
   /// An SQL condition on the `runs` table (e.g. "box = 200 AND replica < 2"); empty: every run.
+  /// One expression: a ';' or a parenthesis it does not open is refused (RunsConditionError),
+  /// and it is stopped after `runs_seconds` (a recursive query would never end).
   std::string runs_where;
   /// Told how far a read of more than two seconds is, at most every two seconds (may be empty).
   std::function<void(const std::string&)> progress;
+  double runs_seconds = 10.0;  ///< the time limit of the runs_where query
 };
 
 struct Campaign {

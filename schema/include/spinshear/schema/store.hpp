@@ -158,6 +158,25 @@ class Store {
   std::uint64_t device_ = 0, inode_ = 0;
 };
 
+/// Interrupts every statement of `store` once `seconds` have passed from its construction
+/// (SQLite's progress handler): a statement still running then fails with a StoreError, and
+/// passed() says that the deadline, not the statement, was the cause. A query a user typed (a
+/// condition that recurses) ends in an error instead of a hang.
+class QueryDeadline {
+ public:
+  QueryDeadline(Store& store, double seconds);
+  ~QueryDeadline();
+  QueryDeadline(const QueryDeadline&) = delete;
+  QueryDeadline& operator=(const QueryDeadline&) = delete;
+  bool passed() const { return passed_; }
+
+ private:
+  static int check(void* self);
+  Store& store_;
+  double deadline_ = 0;  ///< CLOCK_MONOTONIC seconds
+  bool passed_ = false;
+};
+
 /// BEGIN IMMEDIATE ... COMMIT (BEGIN on a read-only store); rolls back when destroyed uncommitted
 /// (an exception).
 class Transaction {
