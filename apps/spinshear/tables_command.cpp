@@ -108,11 +108,30 @@ void run_tables(const TablesOptions& o) {
                  "gnuplot-nox, then run this command again\n";
     return;
   }
+  std::size_t drawn = 0, failed = 0;
   for (const auto& figure : figures) {
     if (!figure.skipped.empty()) continue;
-    const fs::path picture = analysis::plot_figure(figure, out, *gnuplot);
-    std::cout << "wrote " << picture.string() << "\n";
+    if (!figure.plot || figure.plot->panels.empty()) {
+      std::cerr << "spinshear tables: --plot: no picture of figure " << figure.number
+                << ": none of its series has a panel to draw (its notes above say why); its "
+                   "table is written\n";
+      continue;
+    }
+    // A figure gnuplot cannot draw (nothing to plot in one panel, say) is skipped with its
+    // message; the other pictures are still drawn, and its table is written either way.
+    try {
+      const fs::path picture = analysis::plot_figure(figure, out, *gnuplot);
+      std::cout << "wrote " << picture.string() << "\n";
+      ++drawn;
+    } catch (const std::exception& e) {
+      ++failed;
+      std::cerr << "spinshear tables: --plot: no picture of figure " << figure.number << ": "
+                << e.what() << "\n";
+    }
   }
+  if (failed > 0)
+    std::cerr << "spinshear tables: --plot: drew " << drawn << " pictures; gnuplot failed on "
+              << failed << " figure(s), whose tables are written\n";
 }
 
 }  // namespace

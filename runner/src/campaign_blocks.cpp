@@ -290,12 +290,23 @@ void Parser::build_run(const Settings& s, const Point& point, const GridBlock& b
 }
 
 void Parser::expand() {
-  // The plan's size before it is made: refuse a block whose runs would not fit in memory.
+  // The plan's size before it is made: refuse a block whose runs would not fit in memory, and
+  // a campaign of more runs than a campaign can hold (planning them alone would take minutes).
+  double total = 0;
   for (auto& block : grids_) {
     if (!block.valid) continue;
     const double runs = grid_runs(block, campaign_.replicas, overrides_);
+    total += runs;
     const double plan_bytes = runs * kBytesPerPlannedRun;
-    if (limit_ > 0 && plan_bytes > limit_) {
+    if (!(total <= kMaxCampaignRuns)) {
+      error(block.origin, "the grid has " + significant(runs, 10) +
+                              " runs (grid points x replicas), the campaign " +
+                              significant(total, 10) + " so far: beyond the limit of " +
+                              significant(kMaxCampaignRuns, 10) +
+                              " runs a campaign may hold (each run is a folder, a store and a "
+                              "process); split the study into several campaigns");
+      block.valid = false;
+    } else if (limit_ > 0 && plan_bytes > limit_) {
       error(block.origin, "the grid has " + significant(runs, 10) +
                               " runs (grid points x replicas), a plan of about " +
                               schema::memory_text(plan_bytes) + ": beyond the limit of " +

@@ -148,6 +148,8 @@ FolderMergeReport merge_runs(const CampaignDir& dir, const fs::path& database,
         std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
     if (options.on_progress) options.on_progress(progress);
   }
+  // The keys a function of the runs held, not of when each was merged (merge.hpp).
+  if (report.merged + report.replaced + report.superseded > 0) schema::renumber_runs(campaign);
   report.runs_in_database =
       static_cast<std::uint64_t>(schema::count_runs(campaign, schema::RunStatus::complete));
   return report;

@@ -1,5 +1,7 @@
 #include "spinshear/schema/merge.hpp"
 
+#include <unistd.h>
+
 #include <string>
 #include <vector>
 
@@ -29,6 +31,81 @@ constexpr const char* kRunTables[] = {"summaries",  "run_results",       "sample
                                       "snapshots",  "run_segments"};
 
 }  // namespace
+
+namespace {
+
+// The tables of a campaign database whose rows belong to a run (a column `run`), besides runs.
+std::vector<std::string> tables_with_runs(Store& campaign) {
+  Statement tables = campaign.prepare(
+      "SELECT m.name FROM main.sqlite_schema AS m, pragma_table_info(m.name) AS c WHERE "
+      "m.type = 'table' AND m.name <> 'runs' AND c.name = 'run' ORDER BY m.name");
+  std::vector<std::string> names;
+  while (tables.step()) names.push_back(tables.column_text(0));
+  return names;
+}
+
+// Whether the keys are 1..n in run_id order and the collision ids 1..M in (run, id) order.
+bool keys_in_order(Store& campaign) {
+  if (campaign.count("SELECT 1 FROM (SELECT run, row_number() OVER (ORDER BY run_id) AS k FROM "
+                     "main.runs) WHERE run <> k LIMIT 1") > 0)
+    return false;
+  // Each run's ids a block of consecutive numbers, the blocks one after the other in run order.
+  Statement blocks = campaign.prepare(
+      "SELECT min(collision_id), max(collision_id), count(*) FROM main.collisions GROUP BY run "
+      "ORDER BY run");
+  std::int64_t next = 1;
+  while (blocks.step()) {
+    if (blocks.column_int(0) != next || blocks.column_int(1) - next + 1 != blocks.column_int(2))
+      return false;
+    next += blocks.column_int(2);
+  }
+  return true;
+}
+
+}  // namespace
+
+bool renumber_runs(Store& campaign) {
+  if (keys_in_order(campaign)) return false;
+  Transaction transaction(campaign);
+  // Through negative keys, so that no row ever takes a key another row still has.
+  campaign.execute(
+      "CREATE TEMP TABLE run_keys AS SELECT run AS old, row_number() OVER (ORDER BY run_id) AS "
+      "new FROM main.runs");
+  campaign.execute("CREATE UNIQUE INDEX temp.run_keys_old ON run_keys (old)");
+  std::vector<std::string> tables = tables_with_runs(campaign);
+  tables.emplace_back("runs");
+  for (const std::string& table : tables) {
+    campaign.execute("UPDATE main." + table +
+                     " SET run = -(SELECT new FROM temp.run_keys WHERE old = run)");
+    campaign.execute("UPDATE main." + table + " SET run = -run");
+  }
+  campaign.execute("DROP TABLE temp.run_keys");
+  // The collisions of each run keep their order (the engine's) and follow the runs' order.
+  Statement runs = campaign.prepare("SELECT run FROM main.runs ORDER BY run");
+  std::vector<std::int64_t> keys;
+  while (runs.step()) keys.push_back(runs.column_int(0));
+  runs = Statement();
+  std::int64_t base = 1;
+  for (const std::int64_t run : keys) {
+    const std::string key = std::to_string(run);
+    campaign.execute(
+        "CREATE TEMP TABLE collision_ids AS SELECT collision_id AS old, " + std::to_string(base) +
+        " - 1 + row_number() OVER (ORDER BY collision_id) AS new FROM main.collisions WHERE run "
+        "= " +
+        key);
+    campaign.execute("CREATE UNIQUE INDEX temp.collision_ids_old ON collision_ids (old)");
+    campaign.execute(
+        "UPDATE main.collisions SET collision_id = -(SELECT new FROM temp.collision_ids WHERE "
+        "old = collision_id) WHERE run = " +
+        key);
+    base += campaign.count("SELECT 1 FROM temp.collision_ids");
+    campaign.execute("DROP TABLE temp.collision_ids");
+  }
+  campaign.execute(
+      "UPDATE main.collisions SET collision_id = -collision_id WHERE collision_id < 0");
+  transaction.commit();
+  return true;
+}
 
 void remove_run(Store& campaign, const std::string& run_id) {
   Statement key = campaign.prepare("SELECT run FROM main.runs WHERE run_id = ?");
@@ -66,11 +143,21 @@ MergeReport merge_store(Store& campaign, const std::filesystem::path& run_file) 
   std::error_code error;
   if (std::filesystem::equivalent(campaign.path(), run_file, error))
     throw StoreError(run_file, "cannot merge a store into itself");
-  { Store source(run_file); }  // identifies, and migrates an older version
-  if (Store check(run_file, {.read_only = true});
+  // A store in a folder this user may write is opened like any store first (it is identified,
+  // and an older one migrated); one in an archive (a read-only folder or file) is only read.
+  const std::filesystem::path folder =
+      run_file.has_parent_path() ? run_file.parent_path() : std::filesystem::path(".");
+  const bool writable =
+      ::access(run_file.c_str(), W_OK) == 0 && ::access(folder.c_str(), W_OK) == 0;
+  if (writable) Store source(run_file);
+  if (Store check(run_file, {.read_only = true, .create = false});
       check.schema_version() != campaign.schema_version())
     throw StoreError(run_file, "has schema version " + std::to_string(check.schema_version()) +
-                                   ", the campaign " + std::to_string(campaign.schema_version()));
+                                   ", the campaign " + std::to_string(campaign.schema_version()) +
+                                   (writable ? ""
+                                             : " (it is read-only here, so it cannot be migrated: "
+                                               "copy it to a folder you may write and merge "
+                                               "the copy)"));
 
   Statement attach = campaign.prepare("ATTACH DATABASE ? AS source");
   attach.bind(1, std::string_view(run_file.string()));

@@ -340,6 +340,25 @@ TEST_F(TablesCommand, ARunsConditionIsOneExpressionAndCannotHang) {
   EXPECT_EQ(sa::load_campaign({*campaign_}, options).runs.size(), 3u);
 }
 
+// A figure with nothing to draw stopped --plot with exit 1 and no later picture (issue 24, item
+// 9): a one-run store feeds figures whose panels are empty; each is skipped with its message and
+// the other pictures are drawn.
+TEST_F(TablesCommand, PlotSkipsAFigureWithNothingToDrawAndDrawsTheRest) {
+  const fs::path out = dir_->path() / "tables-sparse-plot";
+  const auto r =
+      run_spinshear({"tables", sparse_->string(), "--out", out.string(), "--plot"}, dir_->path());
+  EXPECT_EQ(r.exit_code, 0) << r.all();
+  EXPECT_NE(r.err.find("--plot: no picture of figure"), std::string::npos) << r.err;
+  std::size_t pictures = 0, tables = 0;
+  for (const auto& entry : fs::directory_iterator(out)) {
+    pictures += entry.path().extension() == ".png";
+    tables += entry.path().extension() == ".csv";
+  }
+  EXPECT_GE(pictures, 2u) << r.all();
+  EXPECT_GT(tables, pictures) << r.all();  // the skipped figures' tables are written
+  EXPECT_TRUE(fs::exists(out / "figure5.png")) << r.all();  // drawn after a skipped one
+}
+
 // The recipe of docs/python.md, taken from the doc itself, reads the store's views and every
 // table of the folder with pandas.
 TEST_F(TablesCommand, PandasRecipeOfDocsPythonReadsTheStoreAndTheTables) {

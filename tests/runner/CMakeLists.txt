@@ -14,6 +14,7 @@ add_executable(runner_tests
   grow_test.cpp
   grow_campaign_test.cpp
   slurm_scripts_test.cpp
+  merge_determinism_test.cpp
   checkpoint_check_test.cpp
   campaign_files_test.cpp
 )

@@ -62,6 +62,10 @@ struct CampaignOptions {
 /// estimate of a plan before the grid is expanded: `spinshear plan` grew by 470 B per run from
 /// 1e4 to 1e5 runs (peak RSS); doubled.
 inline constexpr double kBytesPerPlannedRun = 1024.0;
+/// The most runs a campaign may hold: each is a folder, a store and a process (or an array
+/// task), and planning a million of them alone takes minutes. A larger study is several
+/// campaigns.
+inline constexpr double kMaxCampaignRuns = 100000.0;
 
 /// Reads, validates and expands a campaign file. Throws CampaignError listing every problem.
 Campaign load_campaign(const std::filesystem::path& file, const CampaignOptions& options = {});

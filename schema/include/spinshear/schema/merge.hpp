@@ -20,6 +20,13 @@ struct MergeReport {
   std::uint64_t superseded = 0;
 };
 
+/// Gives the runs of a campaign database the keys 1, 2, ... in the order of their run_id, and
+/// the collisions the ids 1, 2, ... in the order (run, the engine's order within the run), when
+/// they do not have them yet, in one transaction. The keys are then a function of the runs the
+/// database holds, not of when each was merged: two merges of the same campaign, in any order or
+/// in any number of steps, give the same database. Returns whether anything was renumbered.
+bool renumber_runs(Store& campaign);
+
 /// Deletes the run `run_id` and all its rows from a campaign database (nothing when absent).
 void remove_run(Store& campaign, const std::string& run_id);
 
