@@ -16,6 +16,7 @@ add_executable(spinshear
   spinshear/report_command.cpp
   spinshear/export_command.cpp
   spinshear/summary_output.cpp
+  spinshear/option_checks.cpp
 )
 target_link_libraries(spinshear PRIVATE spinshear_engine spinshear_schema spinshear_runner spinshear_analysis spinshear_planning spinshear_version CLI11::CLI11 nlohmann_json::nlohmann_json
   fmt::fmt spinshear_warnings)

@@ -25,22 +25,22 @@ struct ExportOptions {
 
 const schema::StoredRun& find_run(const std::vector<schema::StoredRun>& runs,
                                   const ExportOptions& o) {
-  if (runs.empty()) throw std::runtime_error(o.store + ": the store holds no run");
+  if (runs.empty()) throw UsageError(o.store + ": the store holds no run");
   if (o.run.empty()) {
     if (runs.size() == 1) return runs.front();
-    throw std::runtime_error(o.store + " holds " + std::to_string(runs.size()) +
-                             " runs: choose one with --run ID (spinshear status, or SELECT run_id "
-                             "FROM runs)");
+    throw UsageError(o.store + " holds " + std::to_string(runs.size()) +
+                     " runs: choose one with --run ID (spinshear status, or SELECT run_id "
+                     "FROM runs)");
   }
   const schema::StoredRun* found = nullptr;
   for (const auto& r : runs)
     if (r.run_id.compare(0, o.run.size(), o.run) == 0) {
       if (found != nullptr)
-        throw std::runtime_error("--run " + o.run + " matches more than one run of " + o.store +
-                                 ": give more digits");
+        throw UsageError("--run " + o.run + " matches more than one run of " + o.store +
+                         ": give more digits");
       found = &r;
     }
-  if (found == nullptr) throw std::runtime_error("--run " + o.run + ": no such run in " + o.store);
+  if (found == nullptr) throw UsageError("--run " + o.run + ": no such run in " + o.store);
   return *found;
 }
 
@@ -48,9 +48,9 @@ const schema::StoredRun& find_run(const std::vector<schema::StoredRun>& runs,
 std::vector<schema::Frame> select_frames(const std::vector<schema::Frame>& frames,
                                          const std::string& selection, const std::string& run_id) {
   if (frames.empty())
-    throw std::runtime_error("run " + run_id +
-                             " has no frames (an unfinished run has none unless "
-                             "it records snapshots)");
+    throw UsageError("run " + run_id +
+                     " has no frames (an unfinished run has none unless "
+                     "it records snapshots)");
   if (selection == "last") return {frames.back()};
   if (selection == "all") return frames;
   std::vector<schema::Frame> chosen;
@@ -65,9 +65,9 @@ std::vector<schema::Frame> select_frames(const std::vector<schema::Frame>& frame
       last = dash == std::string::npos ? first : std::stoull(item.substr(dash + 1), &used);
       if (item.empty() || item[0] == '-') throw std::invalid_argument(item);
     } catch (const std::logic_error&) {
-      throw std::runtime_error("--frames: '" + item +
-                               "' is not a step or a range FIRST-LAST: give last, all, or steps "
-                               "such as 1000,2000-5000");
+      throw UsageError("--frames: '" + item +
+                       "' is not a step or a range FIRST-LAST: give last, all, or steps "
+                       "such as 1000,2000-5000");
     }
     bool any = false;
     for (const auto& f : frames)
@@ -80,8 +80,8 @@ std::vector<schema::Frame> select_frames(const std::vector<schema::Frame>& frame
     if (!any) {
       std::string steps;
       for (const auto& f : frames) steps += (steps.empty() ? "" : ", ") + std::to_string(f.step);
-      throw std::runtime_error("--frames: run " + run_id + " has no frame at '" + item +
-                               "'; its frames are at steps " + steps);
+      throw UsageError("--frames: run " + run_id + " has no frame at '" + item +
+                       "'; its frames are at steps " + steps);
     }
   }
   std::sort(chosen.begin(), chosen.end(),
@@ -154,16 +154,18 @@ void add_export_command(CLI::App& app) {
       "(OVITO, ASE)");
   cmd->add_option("store", options->store, "run store or campaign database (SQLite)")
       ->required()
-      ->check(CLI::ExistingFile);
+      ->check(regular_file);
   cmd->add_option("--run", options->run,
                   "run_id (or a unique prefix); needed when the store "
-                  "holds more than one run");
+                  "holds more than one run")
+      ->check(non_empty);
   cmd->add_option("--frames", options->frames,
                   "last, all, or steps and ranges such as 1000,2000-5000")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(non_empty);
   cmd->add_option("--format", options->format, "lammps-data (one frame), lammps-dump or extxyz")
       ->check(CLI::IsMember({"lammps-data", "lammps-dump", "extxyz"}));
-  cmd->add_option("--out", options->out, "the file to write");
+  cmd->add_option("--out", options->out, "the file to write")->check(non_empty);
   cmd->add_flag("--list", options->list, "list the run's frames (step, time, strain, offset)");
   cmd->callback([options]() { run_export(*options); });
 }

@@ -13,8 +13,10 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "option_checks.hpp"
 #include "spinshear/analysis/campaign.hpp"
 #include "spinshear/analysis/figures.hpp"
+#include "usage_error.hpp"
 
 namespace spinshear::apps {
 
@@ -195,6 +197,9 @@ void run_fit(const FitOptions& o) {
   const analysis::Campaign campaign = analysis::load_campaign(files, load);
   for (const auto& notice : campaign.notices)
     std::cerr << "spinshear fit: note: " << notice << "\n";
+  if (campaign.runs.empty() && !o.runs_where.empty())
+    throw UsageError("--runs \"" + o.runs_where +
+                     "\": no complete run of the store(s) satisfies it: nothing to fit");
   if (campaign.runs.empty())
     throw std::runtime_error(
         "no complete run in the store(s) given: nothing to fit (run or finish "
@@ -205,6 +210,10 @@ void run_fit(const FitOptions& o) {
   options.mu = o.mu;
   const analysis::Study study = analysis::make_study(campaign, options);
   for (const auto& notice : study.notices) std::cerr << "spinshear fit: note: " << notice << "\n";
+  if (study.points.empty())
+    throw UsageError(
+        "no run inside the chosen --nu / --mu: nothing to fit (the notes above name "
+        "the runs left out)");
   if (o.json) {
     json j;
     std::vector<std::string> sources;
@@ -236,20 +245,24 @@ void add_fit_command(CLI::App& app) {
       "B/3");
   cmd->add_option("DB", o->stores, "run store(s) or merged campaign database(s) (SQLite)")
       ->required()
-      ->check(CLI::ExistingFile);
+      ->check(regular_file);
   cmd->add_flag("--json", o->json, "print one JSON object instead of the table");
   cmd->add_option("--theta-bins", o->theta_bins, "impact-angle bins over [0, pi/2] for beta_bar")
       ->capture_default_str()
-      ->check(CLI::Range(std::size_t{1}, std::size_t{3600}));
+      ->check(count_range(1, 3600));
   cmd->add_option("--nu-tolerance", o->nu_tolerance,
                   "runs belong to one series when their nu_requested differ by at most this")
       ->capture_default_str()
-      ->check(CLI::Range(0.0, 0.1));
+      ->check(finite_range(0.0, 0.1));
   cmd->add_option("--nu", o->nu, "only the series of these requested nu; default all")
-      ->delimiter(',');
-  cmd->add_option("--mu", o->mu, "only the series of these mu; default all")->delimiter(',');
+      ->delimiter(',')
+      ->check(finite_range(0.0, 1.0));
+  cmd->add_option("--mu", o->mu, "only the series of these mu; default all")
+      ->delimiter(',')
+      ->check(finite_range(0.0, 1e6));
   cmd->add_option("--runs", o->runs_where,
-                  "only the runs that satisfy this SQL condition on the runs table");
+                  "only the runs that satisfy this SQL condition on the runs table")
+      ->check(non_empty);
   cmd->callback([o]() { run_fit(*o); });
 }
 

@@ -6,8 +6,32 @@
 
 #include "commands.hpp"
 #include "help.hpp"
+#include "option_checks.hpp"
+#include "spinshear/analysis/campaign.hpp"
 #include "spinshear/engine/scene.hpp"
+#include "spinshear/runner/campaign_dir.hpp"
+#include "spinshear/schema/output_file.hpp"
+#include "spinshear/schema/store.hpp"
 #include "spinshear/version.hpp"
+#include "usage_error.hpp"
+
+namespace {
+
+// The mistakes of what the user typed (exit 2), as the libraries name them; anything else is a
+// failure of the work itself (exit 1).
+bool usage_error(const std::exception& e) {
+  return dynamic_cast<const spinshear::apps::UsageError*>(&e) != nullptr ||
+         // a file given as a store that is none (a folder, a device, another program's database)
+         dynamic_cast<const spinshear::schema::NotAStoreError*>(&e) != nullptr ||
+         // an output that would overwrite a store or an input
+         dynamic_cast<const spinshear::schema::OutputRefused*>(&e) != nullptr ||
+         // a campaign file or folder that is none
+         dynamic_cast<const spinshear::runner::TargetError*>(&e) != nullptr ||
+         // a --runs condition that is not one expression, or that does not end
+         dynamic_cast<const spinshear::analysis::RunsConditionError*>(&e) != nullptr;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   CLI::App app{
@@ -27,6 +51,7 @@ int main(int argc, char** argv) {
   spinshear::apps::add_export_command(app);
   spinshear::apps::add_help_command(app);
   try {
+    spinshear::apps::refuse_escapes(argc, argv);
     app.parse(argc, argv);
   } catch (const CLI::RuntimeError& e) {
     // A subcommand's own exit code (run-one's 75 for a locked run, run's 1 for a failed run).
@@ -38,9 +63,15 @@ int main(int argc, char** argv) {
   } catch (const spinshear::engine::SceneError& e) {
     std::cerr << "spinshear: invalid " << e.key() << ": " << e.what() << "\n";
     return 2;
+  } catch (const std::bad_alloc&) {
+    // Every input that sizes an allocation is checked against the memory budget before it is
+    // made; one that still fails is the machine's limit, said as such and not as a crash.
+    std::cerr << "spinshear: out of memory: the machine (or ulimit -v) cannot give what this "
+                 "command needs; give a smaller --max-memory or smaller inputs\n";
+    return 2;
   } catch (const std::exception& e) {
     std::cerr << "spinshear: " << e.what() << "\n";
-    return 1;
+    return usage_error(e) ? 2 : 1;
   }
   return 0;
 }

@@ -5,6 +5,7 @@
 #include <string>
 
 #include "commands.hpp"
+#include "option_checks.hpp"
 #include "spinshear/runner/campaign_dir.hpp"
 #include "spinshear/runner/merge_runs.hpp"
 #include "spinshear/schema/parameters.hpp"
@@ -57,9 +58,12 @@ void add_merge_command(CLI::App& app) {
   cmd->add_option("target", options->target,
                   "the campaign's folder, or its campaign file (then the folder is --dir or the "
                   "default beside it)")
-      ->required();
-  cmd->add_option("--dir", options->dir, "the campaign's folder, with a campaign file as target");
-  cmd->add_option("--out", options->out, "the database to write (default: DIR/campaign.sqlite)");
+      ->required()
+      ->check(file_or_folder);
+  cmd->add_option("--dir", options->dir, "the campaign's folder, with a campaign file as target")
+      ->check(non_empty);
+  cmd->add_option("--out", options->out, "the database to write (default: DIR/campaign.sqlite)")
+      ->check(non_empty);
   cmd->add_flag("--prune", options->prune,
                 "then remove the store of every complete run the database holds up to date "
                 "(never one that is running or not complete); its folder keeps pruned.txt, so "

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <iostream>
+#include <limits>
 #include <map>
 #include <memory>
 #include <nlohmann/json.hpp>
@@ -213,7 +214,13 @@ void run_plan(const PlanOptions& o) {
   runner::Campaign campaign;
   try {
     runner::CampaignOptions options;
-    if (!o.max_memory.empty()) options.max_memory_bytes = schema::parse_memory_size(o.max_memory);
+    if (!o.max_memory.empty()) {
+      try {
+        options.max_memory_bytes = schema::parse_memory_size(o.max_memory);
+      } catch (const engine::SceneError& e) {
+        throw engine::SceneError("--max-memory", e.what());
+      }
+    }
     campaign = runner::load_campaign(o.file, options);
   } catch (const runner::CampaignError& e) {
     for (const auto& d : e.diagnostics()) std::cerr << d.to_string() << "\n";
@@ -263,33 +270,40 @@ void add_plan_command(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "plan",
       "Validate a campaign file and list its runs with their estimated cost (runs nothing)");
-  cmd->add_option("file", options->file, "campaign file (TOML, see docs/campaigns.md)")->required();
+  cmd->add_option("file", options->file, "campaign file (TOML, see docs/campaigns.md)")
+      ->required()
+      ->check(regular_file);
   cmd->add_flag("--json", options->json, "print the plan as one JSON object");
   cmd->add_flag("--summary", options->summary, "only the totals per grid block, not every run");
   cmd->add_option("--max-memory", options->max_memory,
                   "refuse a plan or a run whose estimated memory is beyond SIZE (bytes, or with "
-                  "K, M, G, T); default: the machine's memory");
+                  "K, M, G, T); default: the machine's memory")
+      ->check(non_empty);
   cmd->add_option("--calibration-seconds", options->calibration_seconds,
                   "wall-clock budget of the speed calibration")
       ->capture_default_str()
-      ->check(CLI::Range(0.01, 60.0));
+      ->check(finite_range(0.01, 60.0));
   cmd->add_option("--rate", options->rate,
-                  "engine speed [particle-steps/s] to use instead of calibrating");
+                  "engine speed [particle-steps/s] to use instead of calibrating")
+      ->check(finite_above(0.0, std::numeric_limits<double>::infinity()));
   cmd->add_option("--tolerance", options->tolerance,
                   "propose per grid point the cheapest dt, L, warm-up and window that the "
                   "measured accuracy model says reach this relative error (e.g. 5%) on "
-                  "sigma~+-, p~, Phi~, T~, g0 (twice it on beta_eff), beside the file's settings");
+                  "sigma~+-, p~, Phi~, T~, g0 (twice it on beta_eff), beside the file's settings")
+      ->check(non_empty);
   cmd->add_option("--confidence", options->confidence,
                   "with --tolerance: count the statistical error at this many standard errors "
                   "(1: about 68 % of runs within the tolerance where noise dominates, 2: about "
                   "95 %; default 1); the windows grow as its square")
-      ->check(CLI::Range(0.5, 4.0));
+      ->check(finite_range(0.5, 4.0));
   cmd->add_option("--model", options->model,
                   "the accuracy model (default: accuracy-model.toml next to the campaign file; "
-                  "written by spinshear report cost --write-model)");
+                  "written by spinshear report cost --write-model)")
+      ->check(regular_file);
   cmd->add_option("--write", options->write,
                   "with --tolerance: write the campaign with the proposed settings (as "
-                  "[[override]] blocks, named after the file) to this file");
+                  "[[override]] blocks, named after the file) to this file")
+      ->check(non_empty);
   cmd->callback([options]() { run_plan(*options); });
 }
 

@@ -121,24 +121,30 @@ void add_report_command(CLI::App& app) {
       "the most accurate setting of each knob, with the replicas' spread, versus CPU cost");
   cost->add_option("stores", options->stores, "run stores or merged campaign databases")
       ->required()
-      ->check(CLI::ExistingFile);
+      ->check(regular_file);
   cost->add_option("--out", options->out, "folder for cost.csv and the picture")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(non_empty);
   cost->add_flag("--plot", options->plot,
                  "also draw the error-versus-seconds picture with gnuplot");
-  cost->add_option("--markdown", options->markdown, "also write the Markdown report to this file");
-  cost->add_option("--machine", options->machine, "where it was measured (default: this CPU)");
-  CLI::Option* write_model = cost->add_option(
-      "--write-model", options->write_model,
-      "fit the error laws of every state (dt bias, box bias, statistical error) and "
-      "write them to this file, the accuracy model of plan --tolerance "
-      "(campaigns/accuracy-model.toml)");
+  cost->add_option("--markdown", options->markdown, "also write the Markdown report to this file")
+      ->check(non_empty);
+  cost->add_option("--machine", options->machine, "where it was measured (default: this CPU)")
+      ->check(non_empty);
+  CLI::Option* write_model =
+      cost->add_option(
+              "--write-model", options->write_model,
+              "fit the error laws of every state (dt bias, box bias, statistical error) and "
+              "write them to this file, the accuracy model of plan --tolerance "
+              "(campaigns/accuracy-model.toml)")
+          ->check(non_empty);
   cost->add_flag("--update-model", options->update_model,
                  "with --write-model: replace only the states measured here (same nu, mu, "
                  "torque) in the existing model file and keep its others")
       ->needs(write_model);
   cost->add_option("--model-source", options->model_source,
-                   "how the model's header names its source (default: the store file names)");
+                   "how the model's header names its source (default: the store file names)")
+      ->check(non_empty);
   cost->callback([options]() { run_cost_report(*options); });
 }
 

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "option_checks.hpp"
 #include "spinshear/planning/cost.hpp"
 #include "spinshear/runner/campaign.hpp"
 #include "spinshear/runner/campaign_dir.hpp"
@@ -387,22 +388,23 @@ void add_run_command(CLI::App& app) {
       "DIR/campaign.sqlite (exit status 0 only when every run is complete)");
   cmd->add_option("file", options->file, "campaign file (TOML, see docs/campaigns.md)")
       ->required()
-      ->check(CLI::ExistingFile);
+      ->check(regular_file);
   cmd->add_option("--dir", options->dir,
                   "the campaign's folder (default: the file's name with .runs instead of .toml, "
-                  "beside it; see docs/slurm.md)");
+                  "beside it; see docs/slurm.md)")
+      ->check(non_empty);
   cmd->add_option("--backend", options->backend,
                   "local: child processes on this machine; slurm: an sbatch job array")
       ->capture_default_str()
       ->check(CLI::IsMember({"local", "slurm"}));
   cmd->add_option("--jobs,-j", options->jobs,
                   "local: runs at a time (default: the CPUs this process may use)")
-      ->check(CLI::Range(std::size_t{1}, std::size_t{4096}));
+      ->check(count_range(1, 4096));
   cmd->add_option("--threads-per-run", options->threads_per_run,
                   "local: engine threads of every run (default: each run its share of the free "
                   "cores, so fewer runs than cores still fill the machine; a run's own `threads` "
                   "is the least it gets)")
-      ->check(CLI::Range(1u, 256u));
+      ->check(count_range(1, 256));
   cmd->add_flag("--dry-run", options->dry_run,
                 "say what would run (local) or print the job scripts (slurm); runs and submits "
                 "nothing");
@@ -412,21 +414,24 @@ void add_run_command(CLI::App& app) {
   cmd->add_option("--progress-seconds", options->progress_seconds,
                   "local: seconds between progress lines on stderr")
       ->capture_default_str()
-      ->check(CLI::Range(0.1, 3600.0));
+      ->check(finite_range(0.1, 3600.0));
   cmd->add_option("--max-parallel", options->max_parallel,
                   "slurm: array tasks running at a time (the %M of --array=0-K%M; 0: no limit)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(count_range(0, 1000000));
   cmd->add_option("--sbatch-arg", options->sbatch_args,
                   "slurm: an sbatch option for the array and the merge job, e.g. "
                   "--sbatch-arg=--partition=short --sbatch-arg=--time=02:00:00 (repeatable)")
-      ->allow_extra_args(false);
+      ->allow_extra_args(false)
+      ->check(non_empty);
   cmd->add_flag("--no-merge-job", options->no_merge_job,
                 "slurm: do not submit the merge job; run `spinshear merge DIR` yourself");
   cmd->add_flag("--wait", options->wait,
                 "slurm: wait for the merge job to end and exit with its status (polls the "
                 "scheduler every 2 s)");
   cmd->add_option("--spinshear", options->executable,
-                  "the spinshear executable the children or tasks run (default: this one)");
+                  "the spinshear executable the children or tasks run (default: this one)")
+      ->check(executable_file);
   cmd->callback([options]() { run_run(*options); });
 }
 

@@ -4,13 +4,16 @@
 #include <signal.h>
 
 #include <chrono>
+#include <cstdint>
 #include <cstdio>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <optional>
 #include <string>
 
 #include "commands.hpp"
+#include "option_checks.hpp"
 #include "spinshear/runner/campaign.hpp"
 #include "spinshear/runner/campaign_dir.hpp"
 #include "spinshear/runner/local_backend.hpp"
@@ -153,24 +156,27 @@ void add_run_one_command(CLI::App& app) {
       "`spinshear run` and the Slurm array tasks start for each run");
   cmd->add_option("file", options->file, "campaign file (TOML, see docs/campaigns.md)")
       ->required()
-      ->check(CLI::ExistingFile);
-  auto* run = cmd->add_option("--run", options->run, "the run's id (as `spinshear plan` lists it)");
+      ->check(regular_file);
+  auto* run = cmd->add_option("--run", options->run, "the run's id (as `spinshear plan` lists it)")
+                  ->check(non_empty);
   auto* index = cmd->add_option("--index", options->index,
                                 "the run's position in the campaign, 0-based, in the order of "
-                                "`spinshear plan`");
+                                "`spinshear plan`")
+                    ->check(count_range(0, std::numeric_limits<std::int64_t>::max()));
   run->excludes(index);
   cmd->add_option("--dir", options->dir,
                   "the campaign's folder (default: the file's name with .runs instead of .toml, "
-                  "beside it)");
+                  "beside it)")
+      ->check(non_empty);
   cmd->add_flag("--quiet", options->quiet, "print only the outcome and errors");
   cmd->add_option("--progress-seconds", options->progress_seconds,
                   "seconds between progress lines on stderr")
       ->capture_default_str()
-      ->check(CLI::Range(0.1, 86400.0));
+      ->check(finite_range(0.1, 86400.0));
   cmd->add_option("--threads", options->threads,
                   "engine threads of the run, instead of the campaign's `threads` (the results "
                   "are bitwise the same; spinshear run gives each run its share of the cores)")
-      ->check(CLI::Range(1u, 256u));
+      ->check(count_range(1, 256));
   cmd->add_flag("--machine-progress", options->machine_progress,
                 "print 'progress STEP TOTAL FIRST' lines on stdout (for spinshear run)")
       ->group("");

@@ -14,10 +14,13 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "option_checks.hpp"
 #include "spinshear/engine/protocol.hpp"
 #include "spinshear/runner/execute_run.hpp"
 #include "spinshear/schema/parameters.hpp"
+#include "spinshear/schema/store.hpp"
 #include "summary_output.hpp"
+#include "usage_error.hpp"
 
 namespace spinshear::apps {
 
@@ -206,7 +209,11 @@ void run_simulate(SimulateOptions& o) {
     result = runner::simulate(spec, options);
   } else {
     StopOnSignals signals;
-    result = runner::execute_run(spec, o.db, options);
+    try {
+      result = runner::execute_run(spec, o.db, options);
+    } catch (const schema::NotAStoreError& e) {
+      throw UsageError("--db " + std::string(e.what()));  // names the option and the file
+    }
   }
   if (result.outcome == runner::RunOutcome::interrupted)
     throw std::runtime_error("interrupted by a signal at step " + std::to_string(result.steps) +
@@ -267,7 +274,8 @@ void add_simulate_command(CLI::App& app) {
       "Run one scene and print its summary; with --db, write it into a store (a killed "
       "run resumes when the same command is run again)");
   auto* db = cmd->add_option("--db", options->db,
-                             "store FILE (SQLite): write the run into it, or resume it there");
+                             "store FILE (SQLite): write the run into it, or resume it there")
+                 ->check(non_empty);
   for (const auto& p : schema::parameters()) {
     if (p.option == "--record") continue;
     auto slot = std::make_unique<ParameterOption>();
@@ -291,11 +299,13 @@ void add_simulate_command(CLI::App& app) {
       cmd->add_option("--record", options->record,
                       "what to compute and store beyond the summary: a comma-separated list of "
                       "collisions, samples, gr (g(r) and g0), snapshots (with --snapshot-every), "
-                      "or all or none; collisions, samples and snapshots need --db; default gr");
+                      "or all or none; collisions, samples and snapshots need --db; default gr")
+          ->check(non_empty);
   options->max_memory_option =
       cmd->add_option("--max-memory", options->max_memory,
                       "refuse a scene whose estimated memory is beyond SIZE (bytes, or with K, M, "
-                      "G, T); default: the machine's memory");
+                      "G, T); default: the machine's memory")
+          ->check(non_empty);
   cmd->add_flag("--json", options->json, "print the summary as one JSON object");
   cmd->add_flag("--quiet", options->quiet, "no progress on stderr");
   cmd->callback([options]() {

@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "option_checks.hpp"
 #include "spinshear/runner/campaign.hpp"
 #include "spinshear/runner/campaign_dir.hpp"
 #include "spinshear/runner/run_one.hpp"
@@ -73,7 +74,7 @@ void run_status(const StatusOptions& o) {
     }
   } else {
     if (!std::filesystem::is_directory(dir.runs()))
-      throw runner::RunnerError(dir.root().string() +
+      throw runner::TargetError(dir.root().string() +
                                 " is not a campaign folder (it has no runs/ folder; `spinshear run "
                                 "CAMPAIGN.toml --dir " +
                                 dir.root().string() + "` makes one)");
@@ -262,8 +263,10 @@ void add_status_command(CLI::App& app) {
   cmd->add_option("target", options->target,
                   "the campaign's folder, or its campaign file (then the folder is --dir or the "
                   "default beside it)")
-      ->required();
-  cmd->add_option("--dir", options->dir, "the campaign's folder, with a campaign file as target");
+      ->required()
+      ->check(file_or_folder);
+  cmd->add_option("--dir", options->dir, "the campaign's folder, with a campaign file as target")
+      ->check(non_empty);
   cmd->add_flag("--json", options->json, "print the status as one JSON object");
   cmd->callback([options]() { run_status(*options); });
 }

@@ -9,10 +9,12 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "option_checks.hpp"
 #include "spinshear/analysis/campaign.hpp"
 #include "spinshear/analysis/figures.hpp"
 #include "spinshear/analysis/plots.hpp"
 #include "spinshear/engine/scene.hpp"
+#include "usage_error.hpp"
 
 namespace spinshear::apps {
 
@@ -45,6 +47,9 @@ void run_tables(const TablesOptions& o) {
   const analysis::Campaign campaign = analysis::load_campaign(files, load);
   for (const auto& notice : campaign.notices)
     std::cerr << "spinshear tables: note: " << notice << "\n";
+  if (campaign.runs.empty() && !o.runs_where.empty())
+    throw UsageError("--runs \"" + o.runs_where +
+                     "\": no complete run of the store(s) satisfies it: nothing to tabulate");
   if (campaign.runs.empty())
     throw std::runtime_error(
         "no complete run in the store(s) given: nothing to tabulate (run or "
@@ -61,7 +66,9 @@ void run_tables(const TablesOptions& o) {
   for (const auto& notice : study.notices)
     std::cerr << "spinshear tables: note: " << notice << "\n";
   if (study.points.empty())
-    throw std::runtime_error("no run inside the chosen --nu / --mu: nothing to tabulate");
+    throw UsageError(
+        "no run inside the chosen --nu / --mu: nothing to tabulate (the notes "
+        "above name the runs left out)");
   const auto format = analysis::parse_picture_format(o.format);
   if (!format) throw std::runtime_error("--format " + o.format + ": allowed are png, pdf, svg");
 
@@ -145,9 +152,10 @@ void add_tables_command(CLI::App& app) {
       "them with gnuplot");
   cmd->add_option("DB", o->stores, "run store(s) or merged campaign database(s) (SQLite)")
       ->required()
-      ->check(CLI::ExistingFile);
+      ->check(regular_file);
   cmd->add_option("--out", o->out, "folder for the tables (created when missing)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(non_empty);
   cmd->add_flag("--plot", o->plot,
                 "also draw each figure as figureN.<format> with gnuplot (script figureN.gp)");
   cmd->add_option("--format", o->format, "picture format of --plot: png, pdf or svg")
@@ -155,28 +163,32 @@ void add_tables_command(CLI::App& app) {
       ->check(CLI::IsMember({"png", "pdf", "svg"}));
   cmd->add_option("--nu", o->nu,
                   "only the series of these requested nu (within --nu-tolerance); default all")
-      ->delimiter(',');
-  cmd->add_option("--mu", o->mu, "only the series of these mu; default all")->delimiter(',');
+      ->delimiter(',')
+      ->check(finite_range(0.0, 1.0));
+  cmd->add_option("--mu", o->mu, "only the series of these mu; default all")
+      ->delimiter(',')
+      ->check(finite_range(0.0, 1e6));
   cmd->add_option("--runs", o->runs_where,
                   "only the runs that satisfy this SQL condition on the runs table, e.g. "
-                  "\"box = 200 AND replica < 2\"");
+                  "\"box = 200 AND replica < 2\"")
+      ->check(non_empty);
   cmd->add_flag(
       "--beta-bar-per-point", o->beta_bar_per_point,
       "figure 6: theory with each point's own beta_bar instead of the series' pooled one");
   cmd->add_option("--theta-bins", o->theta_bins, "impact-angle bins over [0, pi/2] (figure 4)")
       ->capture_default_str()
-      ->check(CLI::Range(std::size_t{1}, std::size_t{3600}));
+      ->check(count_range(1, 3600));
   cmd->add_option("--nu-tolerance", o->nu_tolerance,
                   "runs match a figure's nu when |nu_requested - nu| <= this")
       ->capture_default_str()
-      ->check(CLI::Range(0.0, 0.1));
+      ->check(finite_range(0.0, 0.1));
   cmd->add_option("--spin-ratio", o->spin_ratio,
                   "spin model's sigma = 2 a w / c for P(theta), in (-1, 1)")
       ->capture_default_str()
-      ->check(CLI::Range(-0.999, 0.999));
+      ->check(finite_range(-0.999, 0.999));
   cmd->add_option("--nu-jamming", o->nu_jamming, "nu_J of figure 2")
       ->capture_default_str()
-      ->check(CLI::Range(0.0, engine::kClosePacking));
+      ->check(finite_range(0.0, engine::kClosePacking));
   cmd->callback([o]() { run_tables(*o); });
 }
 

@@ -59,6 +59,10 @@ CampaignDir::CampaignDir(fs::path root) : root_(std::move(root)) {}
 
 void CampaignDir::create() const {
   std::error_code ec;
+  if (fs::exists(root_, ec) && !fs::is_directory(root_, ec))
+    throw TargetError(root_.string() +
+                      " exists and is not a folder: a campaign folder is a folder of its own "
+                      "(choose another with --dir)");
   fs::create_directories(runs(), ec);
   if (ec)
     throw RunnerError("cannot create the campaign folder " + runs().string() + ": " + ec.message() +
@@ -100,7 +104,7 @@ Target resolve_target(const fs::path& dir_or_file, const fs::path& dir_option) {
   std::error_code ec;
   if (fs::is_directory(dir_or_file, ec)) {
     if (!dir_option.empty())
-      throw RunnerError("give a campaign folder or --dir, not both (" + dir_or_file.string() +
+      throw TargetError("give a campaign folder or --dir, not both (" + dir_or_file.string() +
                         ", --dir " + dir_option.string() + ")");
     CampaignDir dir(dir_or_file);
     std::optional<fs::path> file;
@@ -109,7 +113,7 @@ Target resolve_target(const fs::path& dir_or_file, const fs::path& dir_option) {
   }
   if (fs::is_regular_file(dir_or_file, ec))
     return {CampaignDir(dir_option.empty() ? default_dir(dir_or_file) : dir_option), dir_or_file};
-  throw RunnerError(dir_or_file.string() +
+  throw TargetError(dir_or_file.string() +
                     " does not exist: give a campaign file (CAMPAIGN.toml) or its folder "
                     "(by default CAMPAIGN.runs beside the file)");
 }

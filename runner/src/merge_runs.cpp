@@ -45,7 +45,7 @@ FolderMergeReport merge_runs(const CampaignDir& dir, const fs::path& database,
   FolderMergeReport report;
   report.database = database;
   if (!fs::is_directory(dir.runs()))
-    throw RunnerError(dir.root().string() +
+    throw TargetError(dir.root().string() +
                       " is not a campaign folder (it has no runs/ folder; "
                       "`spinshear run CAMPAIGN.toml --dir " +
                       dir.root().string() + "` makes one)");
@@ -55,7 +55,7 @@ FolderMergeReport merge_runs(const CampaignDir& dir, const fs::path& database,
   const fs::path runs = fs::weakly_canonical(dir.runs(), same);
   const fs::path target = fs::weakly_canonical(fs::absolute(database), same);
   if (std::mismatch(runs.begin(), runs.end(), target.begin(), target.end()).first == runs.end())
-    throw RunnerError("cannot merge into " + database.string() + ": it is inside the campaign's " +
+    throw TargetError("cannot merge into " + database.string() + ": it is inside the campaign's " +
                       dir.runs().string() +
                       " folder, where each run keeps its own store; merge into a file of its "
                       "own (by default " +

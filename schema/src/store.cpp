@@ -346,17 +346,18 @@ void Store::open(const std::vector<Migration>& list) {
   std::error_code error;
   const bool exists = fs::exists(path_, error);
   if (exists && fs::is_directory(path_, error))
-    throw StoreError(path_, "is a folder, not a store file: give the path of a file");
+    throw NotAStoreError(path_, "is a folder, not a store file: give the path of a file");
   if (exists && !fs::is_regular_file(path_, error))
-    throw StoreError(path_,
-                     "is not a regular file (a device, a pipe or a socket): a store is a "
-                     "file of its own; give the path of a file");
+    throw NotAStoreError(path_,
+                         "is not a regular file (a device, a pipe or a socket): a store is a "
+                         "file of its own; give the path of a file");
   const fs::path parent = folder_of(path_);
   if (!exists) {
     if (options_.read_only || !options_.create)
-      throw StoreError(path_, "no such store: the file does not exist");
+      throw NotAStoreError(path_, "no such store: the file does not exist");
     if (!fs::is_directory(parent, error))
-      throw StoreError(path_, "the folder " + parent.string() + " does not exist: create it first");
+      throw NotAStoreError(path_,
+                           "the folder " + parent.string() + " does not exist: create it first");
     created_ = true;
   }
 
@@ -404,9 +405,9 @@ void Store::open(const std::vector<Migration>& list) {
     if (code != SQLITE_ROW) {
       sqlite3_finalize(statement);
       if ((code & 0xff) == SQLITE_NOTADB)
-        throw StoreError(path_,
-                         "is not an SQLite database (or it is damaged): spinshear leaves "
-                         "it untouched; choose another file");
+        throw NotAStoreError(path_,
+                             "is not an SQLite database (or it is damaged): spinshear leaves "
+                             "it untouched; choose another file");
       fail(code, "cannot read it");
     }
     const std::int64_t value = sqlite3_column_int64(statement, 0);
@@ -419,25 +420,26 @@ void Store::open(const std::vector<Migration>& list) {
   const int latest = list.back().version;
   if (application_id == kApplicationId) {
     if (version > latest)
-      throw StoreError(path_, "was written by a newer spinshear (schema version " +
-                                  std::to_string(version) + "; this build knows versions 1 to " +
-                                  std::to_string(latest) +
-                                  "): open it with that newer spinshear; the file is unchanged");
+      throw NotAStoreError(
+          path_, "was written by a newer spinshear (schema version " + std::to_string(version) +
+                     "; this build knows versions 1 to " + std::to_string(latest) +
+                     "): open it with that newer spinshear; the file is unchanged");
     if (version < 1)
-      throw StoreError(path_,
-                       "is marked as a spinshear store but has no schema version: it is "
-                       "damaged; restore it from a copy or delete it");
+      throw NotAStoreError(path_,
+                           "is marked as a spinshear store but has no schema version: it is "
+                           "damaged; restore it from a copy or delete it");
   } else if (!(application_id == 0 && version == 0 && objects == 0)) {
     const std::string id = fmt::format("0x{:08x}", static_cast<unsigned>(application_id));
-    throw StoreError(path_, std::string("is an SQLite database but not a spinshear store "
-                                        "(application_id ") +
-                                id + ", " + std::to_string(objects) +
-                                " schema objects): spinshear leaves it untouched, choose another "
-                                "file");
+    throw NotAStoreError(path_,
+                         std::string("is an SQLite database but not a spinshear store "
+                                     "(application_id ") +
+                             id + ", " + std::to_string(objects) +
+                             " schema objects): spinshear leaves it untouched, choose another "
+                             "file");
   }
   version_ = static_cast<int>(version);
   if (options_.read_only) {
-    if (version_ == 0) throw StoreError(path_, "is empty: not a spinshear store yet");
+    if (version_ == 0) throw NotAStoreError(path_, "is empty: not a spinshear store yet");
     execute("PRAGMA query_only = ON");
     return;
   }

@@ -11,6 +11,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <map>
+#include <nlohmann/json.hpp>
 #include <random>
 #include <set>
 #include <string>
@@ -357,6 +359,181 @@ TEST(Fuzz, EveryOtherCampaignKeyRefusesInvalidValuesByName) {
     EXPECT_TRUE(named) << c.text << "must name " << c.key << "; gave:\n" << listed;
   }
   EXPECT_GE(all.size(), 70u);
+}
+
+// ---------------------------------------------------------------------------------------------
+// Every option of every subcommand, from CLI11's own list (`spinshear help --options`): hostile
+// values (NaN, infinities, negatives, huge and empty values, folders, devices, missing files,
+// line breaks and escapes) on a command that is valid without them. Each must end in exit 0 or
+// a usage error (exit 2) that names the option, never a signal, an uncaught exception, exit 1 (a
+// failure that is not the user's mistake) or a hang; no store it was not asked to write changes,
+// and nothing raw reaches the terminal.
+
+// An argument as a failure message shows it: control characters written out.
+std::string shown(const std::string& text) {
+  std::string out;
+  for (const char c : text)
+    out += static_cast<unsigned char>(c) < 0x20 ? fmt::format("\\x{:02x}", c) : std::string(1, c);
+  return out;
+}
+
+struct CliOption {
+  std::string command, name, type;
+  bool positional = false, takes_value = false;
+};
+
+std::vector<CliOption> cli_options(const std::filesystem::path& scratch) {
+  const auto r = test_support::run_spinshear({"help", "--options"}, scratch);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  std::vector<CliOption> all;
+  const nlohmann::json list = nlohmann::json::parse(r.out);
+  for (const auto& command : list["commands"])
+    for (const auto& o : command["options"]) {
+      CliOption option;
+      option.command = command["command"];
+      option.name =
+          o["names"].empty() ? o["name"].get<std::string>() : o["names"][0].get<std::string>();
+      option.type = o["type"];
+      option.positional = o["positional"];
+      option.takes_value = o["takes_value"];
+      all.push_back(option);
+    }
+  return all;
+}
+
+// The hostile values of an option, by the type CLI11 gives it ("FLOAT:in [0, 1]" -> FLOAT).
+std::vector<std::string> hostile_values(const CliOption& o, const std::filesystem::path& dir) {
+  const std::string type = o.type.substr(0, o.type.find(':'));
+  std::vector<std::string> values = {"", "abc"};
+  if (type == "FLOAT" || type == "NUMBER" || type == "FLOAT ...")
+    values.insert(values.end(), {"nan", "inf", "-inf", "-1", "1e400", "1e-300", "0"});
+  else if (type == "UINT" || type == "INT" || type == "INTEGER" || type == "UINT ...")
+    values.insert(values.end(), {"-1", "1.5", "18446744073709551616", "0", "1e3"});
+  else
+    values.insert(values.end(), {"/dev/null", dir.string(), (dir / "no/such/file").string(), "a\nb",
+                                 "\x1b[2J", "-", "x;y"});
+  return values;
+}
+
+TEST(Fuzz, EveryOptionOfEverySubcommandRefusesHostileValuesByName) {
+  const auto start = std::chrono::steady_clock::now();
+  test_support::TempDir dir;
+  const auto path = [&dir](const std::string& name) { return (dir / name).string(); };
+  // The inputs every command reads: a complete store, a campaign of one run with its folder
+  // and database, and an accuracy model.
+  const auto made = test_support::run_spinshear(
+      {"simulate", "--quiet", "--box", "10", "--gamma-dot", "0.05", "--warmup-strain", "0.01",
+       "--measure-strain", "0.05", "--sample-interval", "5", "--record", "all", "--snapshot-every",
+       "20", "--db", path("s.sqlite")},
+      dir.path());
+  ASSERT_EQ(made.exit_code, 0) << made.err;
+  // Two runs of one state at two time steps: what `report cost` compares.
+  test_support::write_text(dir / "c.toml",
+                           "[campaign]\nname = \"c\"\nseed = 1\n[scene]\nbox = 10.0\n"
+                           "warmup_strain = 0.01\nmeasure_strain = 0.05\nsample_interval = 5\n"
+                           "[[grid]]\nname = \"a\"\nnu = [0.5]\nmu = [0.3]\ngamma_dot = [0.05]\n"
+                           "[[grid]]\nname = \"b\"\nnu = [0.5]\nmu = [0.3]\ngamma_dot = [0.05]\n"
+                           "[[override]]\nwhere = { grid = \"b\" }\nset = { dt = 0.005 }\n");
+  const auto ran =
+      test_support::run_spinshear({"run", path("c.toml"), "--quiet", "--jobs", "1"}, dir.path());
+  ASSERT_EQ(ran.exit_code, 0) << ran.err;
+  test_support::write_text(dir / "accuracy-model.toml",
+                           test_support::read_text(std::filesystem::path(SPINSHEAR_CAMPAIGNS_DIR) /
+                                                   "accuracy-model.toml"));
+  const std::vector<std::string> protected_files = {path("s.sqlite"), path("c.toml"),
+                                                    path("c.runs/campaign.sqlite"),
+                                                    path("accuracy-model.toml")};
+  std::map<std::string, std::string> bytes;
+  for (const auto& f : protected_files) bytes[f] = test_support::read_text(f);
+
+  // A valid, quick invocation of each command; the fuzzed option is added to it.
+  const std::map<std::string, std::vector<std::string>> base = {
+      {"simulate",
+       {"simulate", "--quiet", "--box", "10", "--gamma-dot", "0.05", "--warmup-strain", "0.01",
+        "--measure-strain", "0.02", "--sample-interval", "5"}},
+      {"plan", {"plan", path("c.toml"), "--rate", "1e6", "--summary"}},
+      {"run", {"run", path("c.toml"), "--dry-run"}},
+      {"run-one", {"run-one", path("c.toml"), "--index", "0", "--quiet"}},
+      {"status", {"status", path("c.runs")}},
+      {"merge", {"merge", path("c.runs"), "--out", path("m.sqlite")}},
+      {"tables", {"tables", path("s.sqlite"), "--out", path("t")}},
+      {"fit", {"fit", path("s.sqlite")}},
+      {"export", {"export", path("s.sqlite"), "--list"}},
+      {"report cost", {"report", "cost", path("c.runs/campaign.sqlite"), "--out", path("r")}},
+      {"help", {"help"}},
+  };
+  // Options that only make sense beside another (a value of --tolerance, of --backend slurm).
+  const std::map<std::string, std::vector<std::string>> companions = {
+      {"plan --confidence", {"--tolerance", "5%"}},
+      {"plan --model", {"--tolerance", "5%"}},
+      {"plan --write", {"--tolerance", "5%"}},
+      {"run --max-parallel", {"--backend", "slurm"}},
+      {"run --sbatch-arg", {"--backend", "slurm"}},
+      {"export --out", {"--format", "extxyz"}},
+      {"export --format", {"--out", path("frames.out")}},
+  };
+
+  std::size_t cases = 0;
+  std::set<std::string> commands;
+  std::mt19937_64 random(kSeed + 2);
+  for (const CliOption& o : cli_options(dir.path())) {
+    if (o.name == "--version" || o.command == "help") continue;
+    ASSERT_TRUE(base.contains(o.command)) << "no base invocation for `" << o.command << "`";
+    commands.insert(o.command);
+    std::vector<std::string> values =
+        o.takes_value ? hostile_values(o, dir.path()) : std::vector<std::string>{""};
+    // The engine's options (the registry's, fuzzed in full above) and the commands that run a
+    // simulation get a sample of three values; the others every value.
+    const bool slow = o.command == "simulate" || o.command == "run-one";
+    if (slow && values.size() > 3) {
+      std::shuffle(values.begin(), values.end(), random);
+      values.resize(3);
+    }
+    for (const std::string& value : values) {
+      std::vector<std::string> arguments = base.at(o.command);
+      if (o.positional) {
+        // The command's first positional (a file or a folder) replaced by the value.
+        const std::size_t at = o.command == "report cost" ? 2 : 1;
+        if (arguments.size() <= at) continue;
+        arguments[at] = value;
+      } else {
+        if (auto it = companions.find(o.command + " " + o.name); it != companions.end())
+          arguments.insert(arguments.end(), it->second.begin(), it->second.end());
+        arguments.push_back(o.name);
+        if (o.takes_value) arguments.push_back(value);
+      }
+      std::string typed;
+      for (const auto& a : arguments) typed.append("'").append(shown(a)).append("' ");
+      // Each case in a folder of its own: a file one writes (plan --write x) is not the next
+      // one's input.
+      const std::filesystem::path scratch = dir / ("case-" + std::to_string(cases));
+      std::filesystem::create_directory(scratch);
+      const auto r = test_support::run_spinshear(arguments, scratch);
+      ++cases;
+      // A valid value that makes the run fail as a run (an overlap limit it reaches) exits 1.
+      const bool run_failed = r.exit_code == 1 && contains(r.err, "the run became unstable");
+      EXPECT_EQ(r.signal, 0) << typed << ": killed by signal " << r.signal << "\n" << r.err;
+      EXPECT_TRUE(r.exit_code == 0 || r.exit_code == 2 || run_failed)
+          << typed << ": exit " << r.exit_code << "\n"
+          << r.err;
+      if (r.exit_code == 2 && !o.positional) {
+        EXPECT_TRUE(contains(r.err, o.name) || contains(r.err, o.name.substr(2)))
+            << typed << ": the error does not name " << o.name << "\n"
+            << r.err;
+      }
+      EXPECT_FALSE(contains(r.err, "terminate called")) << typed << "\n" << r.err;
+      EXPECT_EQ((r.out + r.err).find('\x1b'), std::string::npos)
+          << typed << ": an escape reached the terminal";
+      for (const auto& f : protected_files)
+        EXPECT_EQ(test_support::read_text(f), bytes[f]) << typed << " changed " << f;
+    }
+  }
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  std::cout << cases << " hostile values on the options of " << commands.size() << " commands, in "
+            << seconds << " s\n";
+  EXPECT_EQ(commands.size(), base.size() - 1);  // every command but help has options to fuzz
+  EXPECT_GE(cases, 300u);
 }
 
 }  // namespace

@@ -80,10 +80,10 @@ TEST(PlanCommand, ABrokenFileExitsNonZeroWithFileLineKeyAndRange) {
   std::filesystem::remove(path);
 }
 
-TEST(PlanCommand, AMissingFileExitsNonZero) {
+TEST(PlanCommand, AMissingFileIsAUsageErrorNamingIt) {
   const ProcessResult r = spinshear("plan /nonexistent/campaign.toml");
-  EXPECT_NE(r.exit_code, 0);
-  EXPECT_TRUE(contains(r.all(), "/nonexistent/campaign.toml: cannot open")) << r.all();
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_TRUE(contains(r.all(), "'/nonexistent/campaign.toml': no such file")) << r.all();
 }
 
 // The disk the plan estimates, against the stores the campaign then writes (docs/schema.md, "Disk

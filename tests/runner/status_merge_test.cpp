@@ -189,11 +189,11 @@ TEST(CampaignCommands, ErrorsNameTheProblemAndExitNonZero) {
 
   const test_support::ProcessResult missing =
       spinshear("status " + (tmp / "nowhere").string(), tmp.path());
-  EXPECT_EQ(missing.exit_code, 1);
+  EXPECT_EQ(missing.exit_code, 2);
   EXPECT_TRUE(contains(missing.err, "does not exist: give a campaign file")) << missing.err;
   const test_support::ProcessResult not_folder =
       spinshear("merge " + tmp.path().string(), tmp.path());
-  EXPECT_EQ(not_folder.exit_code, 1);
+  EXPECT_EQ(not_folder.exit_code, 2);
   EXPECT_TRUE(contains(not_folder.err, "is not a campaign folder")) << not_folder.err;
   const test_support::ProcessResult jobs =
       spinshear("run " + good.string() + " --backend slurm --jobs 2", tmp.path());

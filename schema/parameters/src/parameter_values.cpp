@@ -173,8 +173,8 @@ void check_value(const Parameter& p, const ParameterValue& value) {
         throw engine::SceneError(p.name,
                                  p.name + " must be " + p.allowed() + ", got " + to_text(value));
       const auto v = static_cast<double>(std::get<std::uint64_t>(value));
-      bool ok = !p.lower || v >= p.lower->value;
-      if (p.upper) ok = ok && v < p.upper->value;
+      bool ok = !p.lower || (p.lower->open ? v > p.lower->value : v >= p.lower->value);
+      if (p.upper) ok = ok && (p.upper->open ? v < p.upper->value : v <= p.upper->value);
       if (!ok) refuse(p, to_text(value));
       return;
     }

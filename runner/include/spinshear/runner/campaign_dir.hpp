@@ -35,6 +35,13 @@ class RunnerError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// What a command was given as a campaign file or folder is neither (it does not exist, or a
+/// folder without runs/): a usage error, the command exits 2.
+class TargetError : public RunnerError {
+ public:
+  using RunnerError::RunnerError;
+};
+
 /// The default folder of a campaign file: `<file without its extension>.runs` beside it
 /// (campaigns/demo.toml -> campaigns/demo.runs). The campaign's name is not used: renaming a
 /// campaign must not move (and so rerun) its runs.
@@ -78,7 +85,7 @@ class CampaignDir {
 
 /// What `status X` and `merge X` mean by X: a campaign file (then the folder is `dir_option`
 /// or the file's default folder) or a campaign folder (then the campaign is its campaign.toml
-/// copy when there is one). Throws RunnerError when X does not exist.
+/// copy when there is one). Throws TargetError when X does not exist.
 struct Target {
   CampaignDir dir;
   std::optional<std::filesystem::path> campaign_file;

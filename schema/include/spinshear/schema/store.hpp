@@ -39,6 +39,14 @@ class StoreLockedError : public StoreError {
   using StoreError::StoreError;
 };
 
+/// The file given is not a store this build can open: a folder, a device, a missing file where
+/// one must exist, a file that is not an SQLite database, another program's database, a store of
+/// a newer spinshear. A usage error (the command exits 2); the file is left as it was.
+class NotAStoreError : public StoreError {
+ public:
+  using StoreError::StoreError;
+};
+
 /// One schema version: the SQL that turns a store of version - 1 into one of `version`.
 struct Migration {
   int version = 0;
