@@ -95,19 +95,21 @@ TEST(CheckpointCheck, AFlippedBitInTheStepOfTheEngineStateIsRefusedAndTheRunLeft
   std::vector<std::uint8_t> bytes = blob_of(file);
   const std::size_t at = step_offset(bytes, step);
   // The reproducer: one bit of the step, which gave a window of 1,368,576 steps, not 600,000.
-  bytes[at + 2] ^= 0x10;
-  set_blob(file, bytes, Checksum::kept);
-  expect_refused(spec, file, "does not have the CRC-32C checksum stored with it");
-  // Without a checksum (an older store) the engine's state and the row's step disagree.
-  set_blob(file, bytes, Checksum::none);
-  expect_refused(spec, file, "damaged");
+  std::vector<std::uint8_t> flipped = bytes;
+  flipped[at + 2] ^= 0x10;
   // The step 2^63 - 1 in the bytes (which gave a complete run with an empty summary).
-  const std::uint64_t huge = (std::uint64_t{1} << 63) - 1;
-  std::memcpy(bytes.data() + at, &huge, sizeof huge);
-  set_blob(file, bytes, Checksum::kept);
-  expect_refused(spec, file, "does not have the CRC-32C checksum stored with it");
-  set_blob(file, bytes, Checksum::none);
-  expect_refused(spec, file, "damaged");
+  std::vector<std::uint8_t> huge = bytes;
+  const std::uint64_t largest = (std::uint64_t{1} << 63) - 1;
+  std::memcpy(huge.data() + at, &largest, sizeof largest);
+  for (const auto* damaged : {&flipped, &huge}) {
+    set_blob(file, *damaged, Checksum::kept);
+    expect_refused(spec, file, "does not have the CRC-32C checksum stored with it");
+  }
+  // Without a checksum (an older store) the engine's state and the row's step disagree.
+  for (const auto* damaged : {&flipped, &huge}) {
+    set_blob(file, *damaged, Checksum::none);
+    expect_refused(spec, file, "damaged");
+  }
 }
 
 // A flipped bit that no field check can see (in the middle of the disks' positions) is caught
