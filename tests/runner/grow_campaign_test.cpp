@@ -133,6 +133,7 @@ void make_identity_version_1(const CampaignDir& dir, const Campaign& campaign) {
                     run.spec.legacy_canonical() +
                     "'; DELETE FROM checkpoints; DROP TABLE run_segments; "
                     "ALTER TABLE checkpoints DROP COLUMN final; "
+                    "ALTER TABLE checkpoints DROP COLUMN engine_state_crc32c; "
                     "ALTER TABLE runs DROP COLUMN target_met; "
                     "ALTER TABLE runs DROP COLUMN target_error; "
                     "ALTER TABLE runs DROP COLUMN max_measure_steps; "
