@@ -55,13 +55,7 @@ void add_merge_command(CLI::App& app) {
       "merge",
       "Merge every complete run of a campaign folder into one database (default "
       "DIR/campaign.sqlite, same schema as a run store); running it again adds only new runs");
-  cmd->add_option("target", options->target,
-                  "the campaign's folder, or its campaign file (then the folder is --dir or the "
-                  "default beside it)")
-      ->required()
-      ->check(file_or_folder);
-  cmd->add_option("--dir", options->dir, "the campaign's folder, with a campaign file as target")
-      ->check(non_empty);
+  add_campaign_target(*cmd, options->target, options->dir);
   cmd->add_option("--out", options->out, "the database to write (default: DIR/campaign.sqlite)")
       ->check(non_empty);
   cmd->add_flag("--prune", options->prune,

@@ -29,6 +29,7 @@ struct TablesOptions {
   std::string format = "png";
   std::vector<double> nu, mu;
   std::string runs_where;
+  std::string g0 = "peak";
   bool beta_bar_per_point = false;
   std::size_t theta_bins = 30;
   double nu_tolerance = 0.005;
@@ -40,6 +41,7 @@ void run_tables(const TablesOptions& o) {
   analysis::LoadOptions load;
   load.theta_bins = o.theta_bins;
   load.runs_where = o.runs_where;
+  load.g0 = analysis::parse_contact_estimator(o.g0);
   load.progress = [](const std::string& line) {
     std::cerr << "spinshear tables: " << line << "\n";
   };
@@ -50,6 +52,8 @@ void run_tables(const TablesOptions& o) {
   if (campaign.runs.empty() && !o.runs_where.empty())
     throw UsageError("--runs \"" + o.runs_where +
                      "\": no complete run of the store(s) satisfies it: nothing to tabulate");
+  for (const auto& warning : analysis::stationarity_warnings(campaign.runs))
+    std::cerr << "spinshear tables: warning: " << warning << "\n";
   if (campaign.runs.empty())
     throw std::runtime_error(
         "no complete run in the store(s) given: nothing to tabulate (run or "
@@ -172,6 +176,12 @@ void add_tables_command(CLI::App& app) {
                   "only the runs that satisfy this SQL condition on the runs table, e.g. "
                   "\"box = 200 AND replica < 2\"")
       ->check(non_empty);
+  cmd->add_option("--g0", o->g0,
+                  "the contact value of the theory and the figures: peak (its window follows "
+                  "the contact peak) or fit (the fixed window g0_fit_width, as spinshear before "
+                  "schema version 7)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"peak", "fit"}));
   cmd->add_flag(
       "--beta-bar-per-point", o->beta_bar_per_point,
       "figure 6: theory with each point's own beta_bar instead of the series' pooled one");

@@ -69,6 +69,16 @@ inline schema::RunSpec tiny_spec(double nu, double mu, double gamma_dot, double 
   return spec;
 }
 
+/// `spec` run into `file` and stopped at its `polls`-th poll for a stop: an interrupted run, its
+/// checkpoint there to resume from.
+inline runner::RunResult execute_until_poll(const schema::RunSpec& spec, const fs::path& file,
+                                            int polls) {
+  runner::ExecuteOptions options;
+  int polled = 0;
+  options.stop_requested = [&polled, polls] { return ++polled == polls; };
+  return runner::execute_run(spec, file, options);
+}
+
 /// One value exactly: doubles as hexadecimal floating point, so equal text is equal bits.
 inline std::string exact_text(sqlite3_stmt* s, int column) {
   switch (sqlite3_column_type(s, column)) {
@@ -126,12 +136,14 @@ inline std::string scalar(const fs::path& file, const std::string& sql) {
 inline std::vector<std::string> results_of(const fs::path& file) {
   std::vector<std::string> all;
   for (const char* sql :
-       {"SELECT run_id, canonical, N, nu, status, steps, neighbour_builds FROM runs",
+       {"SELECT run_id, canonical, N, nu, status, steps, neighbour_builds, warmup_steps FROM runs",
         "SELECT * FROM summaries ORDER BY run, observable",
         "SELECT * FROM run_results ORDER BY run", "SELECT * FROM samples ORDER BY run, step",
         "SELECT * FROM collisions ORDER BY collision_id",
         "SELECT * FROM pair_distribution ORDER BY run, bin",
-        "SELECT * FROM profiles ORDER BY run, bin", "SELECT count(*) FROM checkpoints"}) {
+        "SELECT * FROM profiles ORDER BY run, bin",
+        "SELECT * FROM contact_distribution ORDER BY run, rung, bin",
+        "SELECT count(*) FROM checkpoints"}) {
     all.push_back(std::string("-- ") + sql);
     for (auto& row : dump(file, sql)) all.push_back(std::move(row));
   }

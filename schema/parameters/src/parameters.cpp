@@ -239,8 +239,10 @@ std::vector<Parameter> make_registry() {
     // a longer window is the same run grown (canonical_text adds it for identity version 1).
     if (warmup) {
       p.identity_key = key;
+      // "auto" is its own identity, distinct from every number of steps.
       p.identity_text = [](const RunSpec& s) {
-        return std::optional<std::string>(std::to_string(s.protocol.warmup_steps));
+        return std::optional<std::string>(
+            s.auto_warmup.active ? std::string("auto") : std::to_string(s.protocol.warmup_steps));
       };
     }
     p.column = key;
@@ -251,13 +253,47 @@ std::vector<Parameter> make_registry() {
     double ResolvedRun::*field =
         warmup ? (strain ? &ResolvedRun::warmup_strain : &ResolvedRun::warmup_time)
                : (strain ? &ResolvedRun::measure_strain : &ResolvedRun::measure_time);
-    p.apply = [field](ResolvedRun& run, const ParameterValue& v) { run.*field = real(v); };
+    p.apply = [field](ResolvedRun& run, const ParameterValue& v) {
+      if (std::holds_alternative<std::string>(v)) {  // "auto" (physics.md §13)
+        run.warmup_auto = true;
+        run.*field = kAutoFirstWarmupStrain;
+        return;
+      }
+      run.*field = real(v);
+    };
+    if (warmup && strain) {
+      p.word = "auto";
+      p.help += ", or \"auto\": chosen by the drift test of σ̃_+, p̃ and T̃ (physics.md §13)";
+    }
     r.push_back(std::move(p));
   };
   window("warmup_strain", "--warmup-strain", 2.0, true, true);
   window("warmup_time", "--warmup-time", 0.0, false, true);
   window("measure_strain", "--measure-strain", 5.0, true, false);
   window("measure_time", "--measure-time", 0.0, false, false);
+  {  // the cap of warmup_strain = "auto": identity only for an auto warm-up
+    Parameter p = real_parameter(
+        "max_warmup_strain", "--max-warmup-strain", kAutoMaxWarmupStrain, zero_open, std::nullopt,
+        "",
+        "cap of warmup_strain = \"auto\": a warm-up never longer than this strain (the last "
+        "window is then kept, not stationary)");
+    p.default_text = significant(kAutoMaxWarmupStrain, 10) + " (with warmup_strain = \"auto\")";
+    p.identity_key = "max_warmup_steps";
+    p.omit_at_default = true;  // and left out of every warm-up given as a number
+    p.identity_text = [](const RunSpec& s) -> std::optional<std::string> {
+      if (!s.auto_warmup.active) return std::nullopt;
+      return std::to_string(s.auto_warmup.max_warmup_steps);
+    };
+    p.column = "max_warmup_steps";
+    p.column_type = ColumnType::integer;
+    p.json_key = "max_warmup_steps";
+    p.stored = [](const RunSpec& s) {
+      return s.auto_warmup.active ? ParameterValue(s.auto_warmup.max_warmup_steps)
+                                  : ParameterValue();
+    };
+    p.apply = [](ResolvedRun& run, const ParameterValue& v) { run.max_warmup_strain = real(v); };
+    r.push_back(std::move(p));
+  }
   {  // error-targeted windows (schema/window_target.hpp): not identity, like the window
     Parameter p = real_parameter("max_measure_strain", "--max-measure-strain", 0.0, zero_open,
                                  std::nullopt, "",
