@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <sys/resource.h>
 
+#include <algorithm>
 #include <chrono>
 #include <optional>
 
@@ -195,7 +196,13 @@ bool restore_checked(Store& store, const RunSpec& spec, const std::filesystem::p
                                damaged);
   }
   const std::uint64_t step = resumed.sim->step_count();
-  const std::uint64_t last = spec.protocol.warmup_steps + Window{spec}.cap();
+  // An auto warm-up moves on by windows up to its cap: the last step is at most a window past it.
+  const Window window{spec, spec.protocol.warmup_steps};
+  const std::uint64_t last =
+      spec.auto_warmup.active
+          ? std::max(spec.protocol.warmup_steps, spec.auto_warmup.max_warmup_steps) +
+                2 * window.cap()
+          : window.total();
   if (step != checkpoint->step)
     throw StoreError(path, "cannot resume: the checkpoint's engine state stands at step " +
                                std::to_string(step) + ", but its row in checkpoints at step " +

@@ -377,6 +377,20 @@ std::string shown(const std::string& text) {
   return out;
 }
 
+// spinshear ARGUMENTS with `folder` as its working directory, so that a file a case names
+// relatively (--write-model abc) is written there, not where the suite runs.
+test_support::ProcessResult run_in(const std::vector<std::string>& arguments,
+                                   const std::filesystem::path& folder) {
+  const auto quoted = [](const std::string& text) {
+    std::string out = "'";
+    for (const char c : text) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+    return out + "'";
+  };
+  std::string command = "cd " + quoted(folder.string()) + " && exec " + quoted(SPINSHEAR_BINARY);
+  for (const auto& a : arguments) command += " " + quoted(a);
+  return test_support::run_shell(command, folder);
+}
+
 struct CliOption {
   std::string command, name, type;
   bool positional = false, takes_value = false;
@@ -508,7 +522,7 @@ TEST(Fuzz, EveryOptionOfEverySubcommandRefusesHostileValuesByName) {
       // one's input.
       const std::filesystem::path scratch = dir / ("case-" + std::to_string(cases));
       std::filesystem::create_directory(scratch);
-      const auto r = test_support::run_spinshear(arguments, scratch);
+      const auto r = run_in(arguments, scratch);
       ++cases;
       // A valid value that makes the work fail as work exits 1: a run that reaches an overlap
       // limit, or a model written from the base campaign, which has no accuracy series to fit.
