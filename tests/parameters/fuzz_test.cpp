@@ -381,13 +381,17 @@ std::string shown(const std::string& text) {
 // relatively (--write-model abc) is written there, not where the suite runs.
 test_support::ProcessResult run_in(const std::vector<std::string>& arguments,
                                    const std::filesystem::path& folder) {
-  const auto quoted = [](const std::string& text) {
-    std::string out = "'";
-    for (const char c : text) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-    return out + "'";
+  // Built by appends: GCC 12 misreads a chain of + on strings here (-Wrestrict).
+  const auto append_quoted = [](std::string& out, const std::string& text) {
+    out.append(" '");
+    for (const char c : text) out.append(c == '\'' ? "'\\''" : std::string(1, c));
+    out.append("'");
   };
-  std::string command = "cd " + quoted(folder.string()) + " && exec " + quoted(SPINSHEAR_BINARY);
-  for (const auto& a : arguments) command += " " + quoted(a);
+  std::string command = "cd";
+  append_quoted(command, folder.string());
+  command.append(" && exec");
+  append_quoted(command, SPINSHEAR_BINARY);
+  for (const auto& a : arguments) append_quoted(command, a);
   return test_support::run_shell(command, folder);
 }
 

@@ -131,15 +131,16 @@ if "$bin" run "$work/camp.toml" --backend slurm --skip-failed 2>"$work/skip.err"
   fail "a campaign with a failed run exited 0 with --skip-failed"
 fi
 grep -q "nothing to submit" "$work/skip.err" || fail "skip: $(cat "$work/skip.err")"
-# The merge job of this one fails (its database is not a store): --wait exits with its status.
+# The merge job of this one fails (its database is not a store: a usage error, exit 2): --wait
+# exits with its status.
 mv "$dir/campaign.sqlite" "$work/campaign.sqlite"
 echo "not a database" >"$dir/campaign.sqlite"
 set +e
 job2=$(timeout 180 "$bin" run "$work/camp.toml" --backend slurm --wait 2>"$work/submit2.err")
 code=$?
 set -e
-[[ $code -eq 1 ]] || fail "run --wait after a failed merge job exited $code: $(cat "$work/submit2.err")"
-grep -q "merge job $(cat "$dir/slurm/2/merge_job") ended FAILED, exit 1" "$work/submit2.err" ||
+[[ $code -eq 2 ]] || fail "run --wait after a failed merge job exited $code: $(cat "$work/submit2.err")"
+grep -q "merge job $(cat "$dir/slurm/2/merge_job") ended FAILED, exit 2" "$work/submit2.err" ||
   fail "second submission: $(cat "$work/submit2.err")"
 mv "$work/campaign.sqlite" "$dir/campaign.sqlite"
 grep -q "#SBATCH --array=0-0%50" "$dir/slurm/2/array.sh" || fail "second array: $(cat "$dir/slurm/2/array.sh")"
