@@ -3,11 +3,13 @@
 #include <algorithm>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <set>
 #include <sstream>
 
 #include "commands.hpp"
 #include "option_checks.hpp"
+#include "spinshear/runner/campaign_dir.hpp"
 #include "spinshear/schema/lammps_files.hpp"
 #include "spinshear/schema/output_file.hpp"
 #include "spinshear/schema/run_store.hpp"
@@ -89,16 +91,51 @@ std::vector<schema::Frame> select_frames(const std::vector<schema::Frame>& frame
   return chosen;
 }
 
-void run_export(const ExportOptions& o) {
-  if (!o.list) {
-    if (o.format.empty() || o.out.empty())
-      throw UsageError(
-          std::string("export needs ") +
-          (o.format.empty() ? "--format (lammps-data, lammps-dump or extxyz)" : "--out FILE") +
-          " (or --list)");
-    // Before the store is opened: a store, an input, a folder or a device is never written.
-    schema::check_output_file(o.out, "--out", {o.store});
+// A campaign folder as the store of its run --run names (an id or a unique prefix; any run
+// when the folder holds one), with --run then the run's full id.
+ExportOptions in_store_of_run(ExportOptions o) {
+  std::error_code ec;
+  if (!std::filesystem::is_directory(o.store, ec)) return o;
+  std::optional<runner::CampaignDir> folder;
+  try {
+    folder.emplace(o.store);
+  } catch (const std::runtime_error& e) {
+    throw UsageError(e.what());  // a folder that is no campaign folder
   }
+  const runner::CampaignDir& dir = *folder;
+  std::vector<std::string> ids;
+  for (const std::string& id : dir.run_ids())
+    if (id.compare(0, o.run.size(), o.run) == 0) ids.push_back(id);
+  if (ids.empty())
+    throw UsageError(o.run.empty() ? o.store + ": the campaign folder holds no run"
+                                   : "--run " + o.run + ": no such run in " + o.store);
+  if (ids.size() > 1)
+    throw UsageError(o.run.empty()
+                         ? o.store + " holds " + std::to_string(ids.size()) +
+                               " runs: choose one with --run ID (spinshear status " + o.store + ")"
+                         : "--run " + o.run + " matches " + std::to_string(ids.size()) +
+                               " runs of " + o.store + ": give more of the id");
+  o.run = ids.front();
+  if (std::filesystem::exists(dir.store(o.run), ec)) {
+    o.store = dir.store(o.run).string();
+  } else if (const auto database = dir.pruned_database(o.run)) {
+    o.store = database->string();
+  } else {
+    throw std::runtime_error("run " + o.run + " of " + dir.root().string() +
+                             " has no store yet (it has not started)");
+  }
+  return o;
+}
+
+void run_export(const ExportOptions& given) {
+  if (!given.list && (given.format.empty() || given.out.empty()))
+    throw UsageError(
+        std::string("export needs ") +
+        (given.format.empty() ? "--format (lammps-data, lammps-dump or extxyz)" : "--out FILE") +
+        " (or --list)");
+  const ExportOptions o = in_store_of_run(given);
+  // Before the store is opened: a store, an input, a folder or a device is never written.
+  if (!o.list) schema::check_output_file(o.out, "--out", {o.store});
   schema::Store store(o.store, {.read_only = true, .create = false});
   const std::vector<schema::StoredRun> runs = schema::stored_runs(store);
   const schema::StoredRun& run = find_run(runs, o);
@@ -152,9 +189,11 @@ void add_export_command(CLI::App& app) {
       "export",
       "Write frames of a stored run as a LAMMPS data or dump file or extended XYZ "
       "(OVITO, ASE)");
-  cmd->add_option("store", options->store, "run store or campaign database (SQLite)")
+  cmd->add_option("store", options->store,
+                  "run store or campaign database (SQLite), or a campaign folder (the store of "
+                  "its run --run)")
       ->required()
-      ->check(regular_file);
+      ->check(store_or_folder);
   cmd->add_option("--run", options->run,
                   "run_id (or a unique prefix); needed when the store "
                   "holds more than one run")

@@ -113,6 +113,21 @@ const CLI::Validator file_or_folder(
     },
     "FILE|DIR");
 
+const CLI::Validator store_or_folder(
+    [](std::string& text) -> std::string {
+      struct stat info {};
+      if (text.empty()) return "must not be empty: give a store or a campaign folder";
+      if (::stat(text.c_str(), &info) != 0)
+        return "'" + text +
+               "' does not exist: give a run store, a campaign database or a campaign folder";
+      if (!S_ISDIR(info.st_mode) && !S_ISREG(info.st_mode))
+        return "'" + text +
+               "' is not a regular file or a folder (a device, a pipe or a socket): give a run "
+               "store, a campaign database or a campaign folder";
+      return "";
+    },
+    "FILE|DIR");
+
 void refuse_escapes(int argc, const char* const* argv) {
   for (int k = 1; k < argc; ++k) {
     const std::string_view text = argv[k];

@@ -26,6 +26,9 @@ extern const CLI::Validator regular_file;
 extern const CLI::Validator executable_file;
 /// A file that exists, or a folder that exists: a campaign file or its folder.
 extern const CLI::Validator file_or_folder;
+/// A regular file (a run store or campaign database) or a folder (a campaign folder, whose run
+/// stores a reading command reads: store_arguments.hpp).
+extern const CLI::Validator store_or_folder;
 
 /// Throws UsageError when an argument holds a control character other than a line break or a
 /// tab (an escape sequence, a carriage return), naming the option it is given to: such a value

@@ -15,6 +15,7 @@
 #include "spinshear/planning/accuracy_model.hpp"
 #include "spinshear/planning/cost_report.hpp"
 #include "spinshear/schema/output_file.hpp"
+#include "store_arguments.hpp"
 #include "usage_error.hpp"
 
 namespace spinshear::apps {
@@ -46,7 +47,7 @@ std::string this_machine() {
 }
 
 void run_cost_report(const ReportOptions& o) {
-  const std::vector<fs::path> files(o.stores.begin(), o.stores.end());
+  const std::vector<fs::path> files = store_files(o.stores);
   // Before anything is read: the files written are never a store, nor one of the stores read.
   std::vector<fs::path> inputs = files;
   if (!o.markdown.empty()) schema::check_output_file(o.markdown, "--markdown", inputs);
@@ -119,9 +120,10 @@ void add_report_command(CLI::App& app) {
       "cost",
       "Deviation of sigma~+-, p~, Phi~, T~, g0 and beta_eff from "
       "the most accurate setting of each knob, with the replicas' spread, versus CPU cost");
-  cost->add_option("stores", options->stores, "run stores or merged campaign databases")
+  cost->add_option("stores", options->stores,
+                   "run stores, merged campaign databases or campaign folders")
       ->required()
-      ->check(regular_file);
+      ->check(store_or_folder);
   cost->add_option("--out", options->out, "folder for cost.csv and the picture")
       ->capture_default_str()
       ->check(non_empty);

@@ -13,6 +13,7 @@
 #include "spinshear/runner/snapshot_recorder.hpp"
 #include "spinshear/runner/start_simulation.hpp"
 #include "spinshear/schema/checksum.hpp"
+#include "spinshear/schema/record_queue.hpp"
 #include "spinshear/schema/run_store.hpp"
 #include "spinshear/schema/snapshot_store.hpp"
 
@@ -145,6 +146,15 @@ void finish_result(RunResult& result, const engine::Simulation& sim, std::uint64
   result.neighbour_builds = sim.neighbour_list().builds();
 }
 
+// The sink a checkpoint that was tracking collisions is restored with, before the store is open
+// to write: the collisions still going reach the record queue made afterwards.
+struct ForwardedCollisions final : engine::CollisionSink {
+  engine::CollisionSink* target = nullptr;
+  void on_collision(const engine::CollisionRecord& record) override {
+    target->on_collision(record);
+  }
+};
+
 // The run a store resumes, restored before the run's row or any of its records changes: its
 // checkpoint must prove intact (the engine checks the bytes and every field) and its engine
 // state must stand at the step the checkpoint's row names, inside the run's window. A damaged
@@ -158,7 +168,7 @@ struct Resumed {
 // True when the run resumes: `resumed` then holds its checkpoint and the simulation restored
 // from it, in place (a restored simulation is never moved).
 bool restore_checked(Store& store, const RunSpec& spec, const std::filesystem::path& path,
-                     RecordBuffer& buffer, Resumed& resumed) {
+                     ForwardedCollisions& collisions, Resumed& resumed) {
   const std::vector<StoredRun> runs = stored_runs(store);
   // Another run, or none: the writer says what is wrong, or starts the run.
   if (runs.size() != 1 || (runs[0].run_id != spec.id() && runs[0].run_id != spec.legacy_id()))
@@ -189,7 +199,7 @@ bool restore_checked(Store& store, const RunSpec& spec, const std::filesystem::p
   resumed.measurement.emplace(*resumed.sim, spec.measurement);
   try {
     engine::restore_checkpoint(checkpoint->engine_state, *resumed.sim, *resumed.measurement,
-                               &buffer);
+                               &collisions);
   } catch (const engine::CheckpointError& e) {
     throw StoreError(path, "cannot resume from the checkpoint at step " +
                                std::to_string(checkpoint->step) + ", it is damaged: " + e.what() +
@@ -198,11 +208,10 @@ bool restore_checked(Store& store, const RunSpec& spec, const std::filesystem::p
   const std::uint64_t step = resumed.sim->step_count();
   // An auto warm-up moves on by windows up to its cap: the last step is at most a window past it.
   const Window window{spec, spec.protocol.warmup_steps};
-  const std::uint64_t last =
-      spec.auto_warmup.active
-          ? std::max(spec.protocol.warmup_steps, spec.auto_warmup.max_warmup_steps) +
-                2 * window.cap()
-          : window.total();
+  const std::uint64_t last = spec.auto_warmup.active ? std::max(spec.protocol.warmup_steps,
+                                                                spec.auto_warmup.max_warmup_steps) +
+                                                           2 * window.cap()
+                                                     : window.total();
   if (step != checkpoint->step)
     throw StoreError(path, "cannot resume: the checkpoint's engine state stands at step " +
                                std::to_string(step) + ", but its row in checkpoints at step " +
@@ -260,7 +269,7 @@ RunResult execute_run(const RunSpec& spec, const std::filesystem::path& path,
   // The checkpoint proves intact before the store is opened for writing (which alone changes
   // its header): read through a connection of its own, and restored into the simulation the run
   // then goes on in.
-  RecordBuffer buffer;
+  ForwardedCollisions collisions;
   Resumed restored;
   bool resumed = false;
   if (std::error_code ec; std::filesystem::is_regular_file(path, ec)) {
@@ -270,7 +279,7 @@ RunResult execute_run(const RunSpec& spec, const std::filesystem::path& path,
     } catch (const StoreError&) {
       // Not a store that can be read (empty, foreign, newer): opening it to write says why.
     }
-    if (reader) resumed = restore_checked(*reader, spec, path, buffer, restored);
+    if (reader) resumed = restore_checked(*reader, spec, path, collisions, restored);
   }
   Store store(path, options_for_run_store(path, options.store));  // an archive is read back
   if (resumed) {
@@ -287,6 +296,8 @@ RunResult execute_run(const RunSpec& spec, const std::filesystem::path& path,
   RunResult result;
   result.run_id = spec.id();
   auto count_rows = [&](const char* table) {
+    if (std::string_view(table) == "collisions")
+      return collision_range(store, writer.run()).collisions;
     Statement s = store.prepare(std::string("SELECT count(*) FROM ") + table + " WHERE run = ?");
     s.bind(1, writer.run());
     return s.step() ? static_cast<std::uint64_t>(s.column_int(0)) : 0;
@@ -350,6 +361,10 @@ RunResult execute_run(const RunSpec& spec, const std::filesystem::path& path,
   const std::optional<StoredCheckpoint> checkpoint =
       resumed ? std::optional<StoredCheckpoint>(std::move(restored.checkpoint)) : std::nullopt;
   writer.discard_after(checkpoint);
+  // From here on the store is written by the queue's thread, the records as they come and each
+  // checkpoint after them; this thread touches the store only after draining the queue.
+  RecordQueue queue(writer);
+  collisions.target = &queue;
   if (checkpoint) {
     result.resumed_from_step = checkpoint->step;
     if (!growing)
@@ -377,17 +392,17 @@ RunResult execute_run(const RunSpec& spec, const std::filesystem::path& path,
       sim.step_count() % every < interval)
     write_frame(store, writer.run(), frame_of(sim));
   engine::RunHooks hooks = progress_hooks(options, window, first_step, measurement);
-  if (spec.record.collisions) hooks.collisions = &buffer;
-  if (spec.record.samples) hooks.on_sample = [&buffer](const engine::Sample& s) { buffer.add(s); };
+  if (spec.record.collisions) hooks.collisions = &queue;
+  if (spec.record.samples) hooks.on_sample = [&queue](const engine::Sample& s) { queue.add(s); };
   hooks.should_pause = [&](std::uint64_t step) {
-    snapshots.at_boundary(sim);
+    snapshots.at_boundary(sim, &queue);
     if (options.stop_requested && options.stop_requested()) {
       stop = true;
       return true;
     }
     return (options.checkpoint_every_steps > 0 &&
             step - last_checkpoint_step >= options.checkpoint_every_steps) ||
-           buffer.records() >= options.max_buffered_records ||
+           queue.records_since_checkpoint() >= options.max_buffered_records ||
            (options.checkpoint_seconds > 0 &&
             seconds_since(last_checkpoint_time) >= options.checkpoint_seconds);
   };
@@ -404,9 +419,10 @@ RunResult execute_run(const RunSpec& spec, const std::filesystem::path& path,
           // The window becomes warm-up: its records go, a fresh measurement starts here, and
           // the window's start, the records' removal and the state are committed together.
           if (sim.tracking()) sim.stop_tracking();
+          queue.drain();  // the store is this thread's until it queues again
           window.warmup = sim.step_count();
           measurement = engine::Measurement(sim, spec.measurement);
-          writer.commit_window_restart(buffer, engine::save_checkpoint(sim, measurement),
+          writer.commit_window_restart(queue.pending(), engine::save_checkpoint(sim, measurement),
                                        progress(), window.warmup);
           last_checkpoint_step = sim.step_count();
           last_checkpoint_time = Clock::now();
@@ -416,19 +432,22 @@ RunResult execute_run(const RunSpec& spec, const std::filesystem::path& path,
         }
         // The final state, with the collisions still open, is what a longer window continues
         // from; then the window's end closes them (complete = 0) and the run completes.
-        writer.commit_checkpoint(buffer, engine::save_checkpoint(sim, measurement), progress());
+        queue.checkpoint(engine::save_checkpoint(sim, measurement), progress(), RunStatus::running,
+                         true);
         if (sim.tracking()) sim.stop_tracking();
+        queue.drain();
         snapshots.at_end(sim);
         result.measured_steps = window.measured(sim);
-        writer.commit_completion(buffer, measurement, progress(), result.measured_steps,
+        writer.commit_completion(queue.pending(), measurement, progress(), result.measured_steps,
                                  result.target_met);
         result.outcome = RunOutcome::completed;
         result.summary = measurement.summary();
         break;
       }
       if (engine::run_protocol(sim, measurement, window.protocol(sim), hooks)) continue;
-      writer.commit_checkpoint(buffer, engine::save_checkpoint(sim, measurement), progress(),
-                               stop ? RunStatus::interrupted : RunStatus::running);
+      // A run that stops waits for its checkpoint; one that goes on leaves it to the writer.
+      queue.checkpoint(engine::save_checkpoint(sim, measurement), progress(),
+                       stop ? RunStatus::interrupted : RunStatus::running, stop);
       last_checkpoint_step = sim.step_count();
       last_checkpoint_time = Clock::now();
       if (stop) {  // the caller says so, once (simulate, run-one)
@@ -437,6 +456,14 @@ RunResult execute_run(const RunSpec& spec, const std::filesystem::path& path,
       }
     }
   } catch (const std::exception& e) {
+    // What was checkpointed before the failure is committed (the writer works through its
+    // queue); the records after the last checkpoint are rolled back.
+    try {
+      queue.drain();
+    } catch (const std::exception&) {  // a failed write: its transaction is already rolled back
+    }
+    queue.stop();
+    writer.abandon();
     writer.mark_failed(e.what());
     throw;
   }

@@ -1,4 +1,4 @@
--- spinshear store, schema version 8: a checkpoint proves that its bytes are intact.
+-- spinshear store, schema version 9: a checkpoint proves that its bytes are intact.
 --
 -- engine_state_crc32c is the CRC-32C (Castagnoli) of the engine_state blob, computed by the
 -- store when it writes the checkpoint (schema/checksum.hpp). A run resumes only from a
