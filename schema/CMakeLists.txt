@@ -28,6 +28,7 @@ add_library(spinshear_schema
   src/record_queue.cpp
   src/merge.cpp
   src/snapshot_store.cpp
+  src/output_file.cpp
   ${embedded_sql}
 )
 target_include_directories(spinshear_schema

@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "spinshear/schema/numbers.hpp"
+#include "spinshear/schema/output_file.hpp"
 
 namespace spinshear::analysis {
 
@@ -25,10 +26,16 @@ std::string quoted_for_shell(const std::string& text) {
   return out + "'";
 }
 
+// A control character (a line break, an escape) in a title or a path would end the gnuplot
+// command and start another: it becomes a space.
+char printable(char c) {
+  return static_cast<unsigned char>(c) < 0x20 || c == 0x7f ? ' ' : c;
+}
+
 // A gnuplot single-quoted string ('' is a literal quote).
 std::string gp_string(const std::string& text) {
   std::string out = "'";
-  for (char c : text) out += c == '\'' ? std::string("''") : std::string(1, c);
+  for (char c : text) out += c == '\'' ? std::string("''") : std::string(1, printable(c));
   return out + "'";
 }
 
@@ -39,7 +46,7 @@ std::string gp_lines(const std::vector<std::string>& lines) {
     if (k) out += "\\n";
     for (char c : lines[k]) {
       if (c == '"' || c == '\\') out += '\\';
-      out += c;
+      out += printable(c);
     }
   }
   return out + "\"";
@@ -302,11 +309,7 @@ fs::path plot_figure(const Figure& figure, const fs::path& directory, const Gnup
   const fs::path picture = directory / picture_name;
   const fs::path script = directory / (stem + ".gp");
   const fs::path log = directory / (stem + ".gp.log");
-  {
-    std::ofstream out(script, std::ios::binary | std::ios::trunc);
-    out << plot_script(figure, picture_name, gnuplot);
-    if (!out) throw std::runtime_error("cannot write " + script.string());
-  }
+  schema::write_output_file(script, "--out", plot_script(figure, picture_name, gnuplot));
   // Run from the script's folder: the script names its output relative to itself.
   const fs::path folder = directory.empty() ? fs::path(".") : directory;
   const std::string command = "cd " + quoted_for_shell(folder.string()) + " && " +

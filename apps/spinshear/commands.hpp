@@ -3,6 +3,8 @@
 #include <CLI/CLI.hpp>
 #include <string>
 
+#include "option_checks.hpp"
+
 namespace spinshear::apps {
 
 void add_simulate_command(CLI::App& app);
@@ -22,8 +24,10 @@ inline void add_campaign_target(CLI::App& cmd, std::string& target, std::string&
   cmd.add_option("target", target,
                  "the campaign's folder, or its campaign file (then the folder is --dir or the "
                  "default beside it)")
-      ->required();
-  cmd.add_option("--dir", dir, "the campaign's folder, with a campaign file as target");
+      ->required()
+      ->check(file_or_folder);
+  cmd.add_option("--dir", dir, "the campaign's folder, with a campaign file as target")
+      ->check(non_empty);
 }
 
 }  // namespace spinshear::apps

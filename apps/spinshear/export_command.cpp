@@ -1,17 +1,20 @@
 // spinshear export: frames of a stored run as files other programs read (LAMMPS data and dump
 // files, extended XYZ for OVITO and ASE).
 #include <algorithm>
-#include <fstream>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <set>
 #include <sstream>
 
 #include "commands.hpp"
+#include "option_checks.hpp"
 #include "spinshear/runner/campaign_dir.hpp"
 #include "spinshear/schema/lammps_files.hpp"
+#include "spinshear/schema/output_file.hpp"
 #include "spinshear/schema/run_store.hpp"
 #include "spinshear/schema/snapshot_store.hpp"
+#include "usage_error.hpp"
 
 namespace spinshear::apps {
 
@@ -24,22 +27,22 @@ struct ExportOptions {
 
 const schema::StoredRun& find_run(const std::vector<schema::StoredRun>& runs,
                                   const ExportOptions& o) {
-  if (runs.empty()) throw std::runtime_error(o.store + ": the store holds no run");
+  if (runs.empty()) throw UsageError(o.store + ": the store holds no run");
   if (o.run.empty()) {
     if (runs.size() == 1) return runs.front();
-    throw std::runtime_error(o.store + " holds " + std::to_string(runs.size()) +
-                             " runs: choose one with --run ID (spinshear status, or SELECT run_id "
-                             "FROM runs)");
+    throw UsageError(o.store + " holds " + std::to_string(runs.size()) +
+                     " runs: choose one with --run ID (spinshear status, or SELECT run_id "
+                     "FROM runs)");
   }
   const schema::StoredRun* found = nullptr;
   for (const auto& r : runs)
     if (r.run_id.compare(0, o.run.size(), o.run) == 0) {
       if (found != nullptr)
-        throw std::runtime_error("--run " + o.run + " matches more than one run of " + o.store +
-                                 ": give more digits");
+        throw UsageError("--run " + o.run + " matches more than one run of " + o.store +
+                         ": give more digits");
       found = &r;
     }
-  if (found == nullptr) throw std::runtime_error("--run " + o.run + ": no such run in " + o.store);
+  if (found == nullptr) throw UsageError("--run " + o.run + ": no such run in " + o.store);
   return *found;
 }
 
@@ -47,9 +50,9 @@ const schema::StoredRun& find_run(const std::vector<schema::StoredRun>& runs,
 std::vector<schema::Frame> select_frames(const std::vector<schema::Frame>& frames,
                                          const std::string& selection, const std::string& run_id) {
   if (frames.empty())
-    throw std::runtime_error("run " + run_id +
-                             " has no frames (an unfinished run has none unless "
-                             "it records snapshots)");
+    throw UsageError("run " + run_id +
+                     " has no frames (an unfinished run has none unless "
+                     "it records snapshots)");
   if (selection == "last") return {frames.back()};
   if (selection == "all") return frames;
   std::vector<schema::Frame> chosen;
@@ -64,9 +67,9 @@ std::vector<schema::Frame> select_frames(const std::vector<schema::Frame>& frame
       last = dash == std::string::npos ? first : std::stoull(item.substr(dash + 1), &used);
       if (item.empty() || item[0] == '-') throw std::invalid_argument(item);
     } catch (const std::logic_error&) {
-      throw std::runtime_error("--frames: '" + item +
-                               "' is not a step or a range FIRST-LAST: give last, all, or steps "
-                               "such as 1000,2000-5000");
+      throw UsageError("--frames: '" + item +
+                       "' is not a step or a range FIRST-LAST: give last, all, or steps "
+                       "such as 1000,2000-5000");
     }
     bool any = false;
     for (const auto& f : frames)
@@ -79,8 +82,8 @@ std::vector<schema::Frame> select_frames(const std::vector<schema::Frame>& frame
     if (!any) {
       std::string steps;
       for (const auto& f : frames) steps += (steps.empty() ? "" : ", ") + std::to_string(f.step);
-      throw std::runtime_error("--frames: run " + run_id + " has no frame at '" + item +
-                               "'; its frames are at steps " + steps);
+      throw UsageError("--frames: run " + run_id + " has no frame at '" + item +
+                       "'; its frames are at steps " + steps);
     }
   }
   std::sort(chosen.begin(), chosen.end(),
@@ -93,19 +96,25 @@ std::vector<schema::Frame> select_frames(const std::vector<schema::Frame>& frame
 ExportOptions in_store_of_run(ExportOptions o) {
   std::error_code ec;
   if (!std::filesystem::is_directory(o.store, ec)) return o;
-  const runner::CampaignDir dir(o.store);
+  std::optional<runner::CampaignDir> folder;
+  try {
+    folder.emplace(o.store);
+  } catch (const std::runtime_error& e) {
+    throw UsageError(e.what());  // a folder that is no campaign folder
+  }
+  const runner::CampaignDir& dir = *folder;
   std::vector<std::string> ids;
   for (const std::string& id : dir.run_ids())
     if (id.compare(0, o.run.size(), o.run) == 0) ids.push_back(id);
   if (ids.empty())
-    throw std::runtime_error(o.run.empty() ? o.store + ": the campaign folder holds no run"
-                                           : "--run " + o.run + ": no such run in " + o.store);
+    throw UsageError(o.run.empty() ? o.store + ": the campaign folder holds no run"
+                                   : "--run " + o.run + ": no such run in " + o.store);
   if (ids.size() > 1)
-    throw std::runtime_error(
-        o.run.empty() ? o.store + " holds " + std::to_string(ids.size()) +
-                            " runs: choose one with --run ID (spinshear status " + o.store + ")"
-                      : "--run " + o.run + " matches " + std::to_string(ids.size()) + " runs of " +
-                            o.store + ": give more of the id");
+    throw UsageError(o.run.empty()
+                         ? o.store + " holds " + std::to_string(ids.size()) +
+                               " runs: choose one with --run ID (spinshear status " + o.store + ")"
+                         : "--run " + o.run + " matches " + std::to_string(ids.size()) +
+                               " runs of " + o.store + ": give more of the id");
   o.run = ids.front();
   if (std::filesystem::exists(dir.store(o.run), ec)) {
     o.store = dir.store(o.run).string();
@@ -119,7 +128,14 @@ ExportOptions in_store_of_run(ExportOptions o) {
 }
 
 void run_export(const ExportOptions& given) {
+  if (!given.list && (given.format.empty() || given.out.empty()))
+    throw UsageError(
+        std::string("export needs ") +
+        (given.format.empty() ? "--format (lammps-data, lammps-dump or extxyz)" : "--out FILE") +
+        " (or --list)");
   const ExportOptions o = in_store_of_run(given);
+  // Before the store is opened: a store, an input, a folder or a device is never written.
+  if (!o.list) schema::check_output_file(o.out, "--out", {o.store});
   schema::Store store(o.store, {.read_only = true, .create = false});
   const std::vector<schema::StoredRun> runs = schema::stored_runs(store);
   const schema::StoredRun& run = find_run(runs, o);
@@ -131,40 +147,40 @@ void run_export(const ExportOptions& given) {
                 << (f.final ? 1 : 0) << "\n";
     return;
   }
-  if (o.format.empty() || o.out.empty())
-    throw std::runtime_error("export needs --format and --out (or --list)");
   const std::vector<schema::Frame> chosen = select_frames(frames, o.frames, run.run_id);
   if (o.format == "lammps-data" && chosen.size() != 1)
-    throw std::runtime_error("--format lammps-data holds one frame, --frames chose " +
-                             std::to_string(chosen.size()) + ": choose one, or use lammps-dump");
+    throw UsageError("--format lammps-data holds one frame, --frames chose " +
+                     std::to_string(chosen.size()) + ": choose one, or use lammps-dump");
   double gamma_dot = 0;
   {
     schema::Statement s = store.prepare("SELECT gamma_dot FROM runs WHERE run = ?");
     s.bind(1, run.run);
     if (s.step()) gamma_dot = s.column_double(0);
   }
-  std::ofstream out(o.out, std::ios::binary);
-  if (!out) throw std::runtime_error("--out " + o.out + ": cannot write the file");
-  for (const auto& listed : chosen) {
-    const schema::Frame frame = schema::read_frame(store, run.run, listed.step);
-    if (o.format == "lammps-data") {
-      schema::write_lammps_data(out, frame,
-                                "spinshear run " + run.run_id + " step " +
-                                    std::to_string(frame.step) + " strain " +
-                                    std::to_string(frame.strain) +
-                                    (frame.particles.monodisperse()
-                                         ? ": disks of radius 1 and mass 1 (atom_style sphere), "
-                                         : ": disks of their radius r and mass r^2 (atom_style "
-                                           "sphere), ") +
-                                    "Lees-Edwards offset as the xy tilt");
-    } else if (o.format == "lammps-dump") {
-      schema::write_lammps_dump(out, frame, gamma_dot > 0 || frame.offset != 0.0);
-    } else {
-      schema::write_extxyz(out, frame);
-    }
-  }
-  out.close();
-  if (!out) throw std::runtime_error("--out " + o.out + ": writing the file failed");
+  schema::write_output_file(
+      o.out, "--out",
+      [&](std::ostream& out) {
+        for (const auto& listed : chosen) {
+          const schema::Frame frame = schema::read_frame(store, run.run, listed.step);
+          if (o.format == "lammps-data") {
+            schema::write_lammps_data(out, frame,
+                                      "spinshear run " + run.run_id + " step " +
+                                          std::to_string(frame.step) + " strain " +
+                                          std::to_string(frame.strain) +
+                                          (frame.particles.monodisperse()
+                                               ? ": disks of radius 1 and mass 1 (atom_style "
+                                                 "sphere), "
+                                               : ": disks of their radius r and mass r^2 "
+                                                 "(atom_style sphere), ") +
+                                          "Lees-Edwards offset as the xy tilt");
+          } else if (o.format == "lammps-dump") {
+            schema::write_lammps_dump(out, frame, gamma_dot > 0 || frame.offset != 0.0);
+          } else {
+            schema::write_extxyz(out, frame);
+          }
+        }
+      },
+      {o.store});
   std::cerr << "spinshear: wrote " << chosen.size() << " frame" << (chosen.size() == 1 ? "" : "s")
             << " of run " << run.run_id << " to " << o.out << " (" << o.format << ")\n";
 }
@@ -181,16 +197,18 @@ void add_export_command(CLI::App& app) {
                   "run store or campaign database (SQLite), or a campaign folder (the store of "
                   "its run --run)")
       ->required()
-      ->check(CLI::ExistingPath);
+      ->check(store_or_folder);
   cmd->add_option("--run", options->run,
                   "run_id (or a unique prefix); needed when the store "
-                  "holds more than one run");
+                  "holds more than one run")
+      ->check(non_empty);
   cmd->add_option("--frames", options->frames,
                   "last, all, or steps and ranges such as 1000,2000-5000")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(non_empty);
   cmd->add_option("--format", options->format, "lammps-data (one frame), lammps-dump or extxyz")
       ->check(CLI::IsMember({"lammps-data", "lammps-dump", "extxyz"}));
-  cmd->add_option("--out", options->out, "the file to write");
+  cmd->add_option("--out", options->out, "the file to write")->check(non_empty);
   cmd->add_flag("--list", options->list, "list the run's frames (step, time, strain, offset)");
   cmd->callback([options]() { run_export(*options); });
 }

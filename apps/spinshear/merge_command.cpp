@@ -5,6 +5,7 @@
 #include <string>
 
 #include "commands.hpp"
+#include "option_checks.hpp"
 #include "spinshear/runner/campaign_dir.hpp"
 #include "spinshear/runner/merge_runs.hpp"
 #include "spinshear/schema/parameters.hpp"
@@ -55,7 +56,8 @@ void add_merge_command(CLI::App& app) {
       "Merge every complete run of a campaign folder into one database (default "
       "DIR/campaign.sqlite, same schema as a run store); running it again adds only new runs");
   add_campaign_target(*cmd, options->target, options->dir);
-  cmd->add_option("--out", options->out, "the database to write (default: DIR/campaign.sqlite)");
+  cmd->add_option("--out", options->out, "the database to write (default: DIR/campaign.sqlite)")
+      ->check(non_empty);
   cmd->add_flag("--prune", options->prune,
                 "then remove the store of every complete run the database holds up to date "
                 "(never one that is running or not complete); its folder keeps pruned.txt, so "

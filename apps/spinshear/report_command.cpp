@@ -11,9 +11,12 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "option_checks.hpp"
 #include "spinshear/planning/accuracy_model.hpp"
 #include "spinshear/planning/cost_report.hpp"
+#include "spinshear/schema/output_file.hpp"
 #include "store_arguments.hpp"
+#include "usage_error.hpp"
 
 namespace spinshear::apps {
 
@@ -45,6 +48,16 @@ std::string this_machine() {
 
 void run_cost_report(const ReportOptions& o) {
   const std::vector<fs::path> files = store_files(o.stores);
+  // Before anything is read: the files written are never a store, nor one of the stores read.
+  std::vector<fs::path> inputs = files;
+  if (!o.markdown.empty()) schema::check_output_file(o.markdown, "--markdown", inputs);
+  if (!o.write_model.empty()) schema::check_output_file(o.write_model, "--write-model", inputs);
+  if (!o.markdown.empty() && !o.write_model.empty()) {
+    std::error_code same;
+    if (fs::equivalent(o.markdown, o.write_model, same) || o.markdown == o.write_model)
+      throw UsageError("--markdown and --write-model name the same file " + o.markdown +
+                       ": give two files");
+  }
   const analysis::Campaign campaign = analysis::load_campaign(files);
   for (const auto& notice : campaign.notices)
     std::cerr << "spinshear report: note: " << notice << "\n";
@@ -72,9 +85,7 @@ void run_cost_report(const ReportOptions& o) {
   const fs::path csv = analysis::write_csv(report.table, o.out, campaign.files);
   std::cerr << "spinshear report: wrote " << csv.string() << "\n";
   if (!o.markdown.empty()) {
-    std::ofstream out(o.markdown);
-    if (!out) throw std::runtime_error("cannot write " + o.markdown);
-    out << markdown;
+    schema::write_output_file(o.markdown, "--markdown", markdown, inputs);
     std::cerr << "spinshear report: wrote " << o.markdown << "\n";
   }
   if (!o.write_model.empty() && o.update_model) {
@@ -83,9 +94,9 @@ void run_cost_report(const ReportOptions& o) {
     model = planning::update_accuracy_model(old, *model);
   }
   if (!o.write_model.empty()) {
-    std::ofstream out(o.write_model);
-    if (!out) throw std::runtime_error("cannot write " + o.write_model);
-    out << planning::accuracy_model_toml(*model);
+    // The model it updates is an input it may replace; the stores are not.
+    schema::write_output_file(o.write_model, "--write-model", planning::accuracy_model_toml(*model),
+                              inputs);
     std::cerr << "spinshear report: wrote " << o.write_model << " (" << model->states.size()
               << " states)\n";
   }
@@ -112,24 +123,30 @@ void add_report_command(CLI::App& app) {
   cost->add_option("stores", options->stores,
                    "run stores, merged campaign databases or campaign folders")
       ->required()
-      ->check(CLI::ExistingPath);
+      ->check(store_or_folder);
   cost->add_option("--out", options->out, "folder for cost.csv and the picture")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(non_empty);
   cost->add_flag("--plot", options->plot,
                  "also draw the error-versus-seconds picture with gnuplot");
-  cost->add_option("--markdown", options->markdown, "also write the Markdown report to this file");
-  cost->add_option("--machine", options->machine, "where it was measured (default: this CPU)");
-  CLI::Option* write_model = cost->add_option(
-      "--write-model", options->write_model,
-      "fit the error laws of every state (dt bias, box bias, statistical error) and "
-      "write them to this file, the accuracy model of plan --tolerance "
-      "(campaigns/accuracy-model.toml)");
+  cost->add_option("--markdown", options->markdown, "also write the Markdown report to this file")
+      ->check(non_empty);
+  cost->add_option("--machine", options->machine, "where it was measured (default: this CPU)")
+      ->check(non_empty);
+  CLI::Option* write_model =
+      cost->add_option(
+              "--write-model", options->write_model,
+              "fit the error laws of every state (dt bias, box bias, statistical error) and "
+              "write them to this file, the accuracy model of plan --tolerance "
+              "(campaigns/accuracy-model.toml)")
+          ->check(non_empty);
   cost->add_flag("--update-model", options->update_model,
                  "with --write-model: replace only the states measured here (same nu, mu, "
                  "torque) in the existing model file and keep its others")
       ->needs(write_model);
   cost->add_option("--model-source", options->model_source,
-                   "how the model's header names its source (default: the store file names)");
+                   "how the model's header names its source (default: the store file names)")
+      ->check(non_empty);
   cost->callback([options]() { run_cost_report(*options); });
 }
 

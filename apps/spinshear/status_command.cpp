@@ -73,7 +73,7 @@ void run_status(const StatusOptions& o) {
     }
   } else {
     if (!std::filesystem::is_directory(dir.runs()))
-      throw runner::RunnerError(dir.root().string() +
+      throw runner::TargetError(dir.root().string() +
                                 " is not a campaign folder (it has no runs/ folder; `spinshear run "
                                 "CAMPAIGN.toml --dir " +
                                 dir.root().string() + "` makes one)");

@@ -3,6 +3,7 @@
 #include <stdexcept>
 
 #include "spinshear/runner/campaign_dir.hpp"
+#include "usage_error.hpp"
 
 namespace spinshear::apps {
 
@@ -14,10 +15,16 @@ std::vector<std::filesystem::path> store_files(const std::vector<std::string>& a
       files.emplace_back(argument);
       continue;
     }
-    const auto held = runner::CampaignDir(argument).run_stores();
+    // A folder that is no campaign folder, or holds nothing to read, is a mistaken argument.
+    std::vector<std::filesystem::path> held;
+    try {
+      held = runner::CampaignDir(argument).run_stores();
+    } catch (const std::runtime_error& e) {
+      throw UsageError(e.what());
+    }
     if (held.empty())
-      throw std::runtime_error(
-          argument + ": the campaign folder holds no run store yet (runs/<id>/run.sqlite)");
+      throw UsageError(argument +
+                       ": the campaign folder holds no run store yet (runs/<id>/run.sqlite)");
     files.insert(files.end(), held.begin(), held.end());
   }
   return files;

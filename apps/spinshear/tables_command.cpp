@@ -10,11 +10,13 @@
 #include <vector>
 
 #include "commands.hpp"
+#include "option_checks.hpp"
 #include "spinshear/analysis/campaign.hpp"
 #include "spinshear/analysis/figures.hpp"
 #include "spinshear/analysis/plots.hpp"
 #include "spinshear/engine/scene.hpp"
 #include "store_arguments.hpp"
+#include "usage_error.hpp"
 
 namespace spinshear::apps {
 
@@ -49,6 +51,9 @@ void run_tables(const TablesOptions& o) {
   const analysis::Campaign campaign = analysis::load_campaign(files, load);
   for (const auto& notice : campaign.notices)
     std::cerr << "spinshear tables: note: " << notice << "\n";
+  if (campaign.runs.empty() && !o.runs_where.empty())
+    throw UsageError("--runs \"" + o.runs_where +
+                     "\": no complete run of the store(s) satisfies it: nothing to tabulate");
   for (const auto& warning : analysis::stationarity_warnings(campaign.runs))
     std::cerr << "spinshear tables: warning: " << warning << "\n";
   if (campaign.runs.empty())
@@ -67,7 +72,9 @@ void run_tables(const TablesOptions& o) {
   for (const auto& notice : study.notices)
     std::cerr << "spinshear tables: note: " << notice << "\n";
   if (study.points.empty())
-    throw std::runtime_error("no run inside the chosen --nu / --mu: nothing to tabulate");
+    throw UsageError(
+        "no run inside the chosen --nu / --mu: nothing to tabulate (the notes "
+        "above name the runs left out)");
   const auto format = analysis::parse_picture_format(o.format);
   if (!format) throw std::runtime_error("--format " + o.format + ": allowed are png, pdf, svg");
 
@@ -116,16 +123,30 @@ void run_tables(const TablesOptions& o) {
                  "gnuplot-nox, then run this command again\n";
     return;
   }
+  std::size_t drawn = 0, failed = 0;
   for (const auto& figure : figures) {
     if (!figure.skipped.empty()) continue;
-    if (!figure.plot || figure.plot->panels.empty()) {  // a table without a picture: go on
-      std::cerr << "spinshear tables: figure " << figure.number
-                << ": nothing to plot (its table is written)\n";
+    if (!figure.plot || figure.plot->panels.empty()) {
+      std::cerr << "spinshear tables: --plot: no picture of figure " << figure.number
+                << ": none of its series has a panel to draw (its notes above say why); its "
+                   "table is written\n";
       continue;
     }
-    const fs::path picture = analysis::plot_figure(figure, out, *gnuplot);
-    std::cout << "wrote " << picture.string() << "\n";
+    // A figure gnuplot cannot draw (nothing to plot in one panel, say) is skipped with its
+    // message; the other pictures are still drawn, and its table is written either way.
+    try {
+      const fs::path picture = analysis::plot_figure(figure, out, *gnuplot);
+      std::cout << "wrote " << picture.string() << "\n";
+      ++drawn;
+    } catch (const std::exception& e) {
+      ++failed;
+      std::cerr << "spinshear tables: --plot: no picture of figure " << figure.number << ": "
+                << e.what() << "\n";
+    }
   }
+  if (failed > 0)
+    std::cerr << "spinshear tables: --plot: drew " << drawn << " pictures; gnuplot failed on "
+              << failed << " figure(s), whose tables are written\n";
 }
 
 }  // namespace
@@ -141,9 +162,10 @@ void add_tables_command(CLI::App& app) {
                   "run store(s), merged campaign database(s) (SQLite) or campaign folder(s), "
                   "whose run stores are read as they are")
       ->required()
-      ->check(CLI::ExistingPath);
+      ->check(store_or_folder);
   cmd->add_option("--out", o->out, "folder for the tables (created when missing)")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(non_empty);
   cmd->add_flag("--plot", o->plot,
                 "also draw each figure as figureN.<format> with gnuplot (script figureN.gp)");
   cmd->add_option("--format", o->format, "picture format of --plot: png, pdf or svg")
@@ -151,11 +173,15 @@ void add_tables_command(CLI::App& app) {
       ->check(CLI::IsMember({"png", "pdf", "svg"}));
   cmd->add_option("--nu", o->nu,
                   "only the series of these requested nu (within --nu-tolerance); default all")
-      ->delimiter(',');
-  cmd->add_option("--mu", o->mu, "only the series of these mu; default all")->delimiter(',');
+      ->delimiter(',')
+      ->check(finite_range(0.0, 1.0));
+  cmd->add_option("--mu", o->mu, "only the series of these mu; default all")
+      ->delimiter(',')
+      ->check(finite_range(0.0, 1e6));
   cmd->add_option("--runs", o->runs_where,
                   "only the runs that satisfy this SQL condition on the runs table, e.g. "
-                  "\"box = 200 AND replica < 2\"");
+                  "\"box = 200 AND replica < 2\"")
+      ->check(non_empty);
   cmd->add_option("--g0", o->g0,
                   "the contact value of the theory and the figures: peak (its window follows "
                   "the contact peak) or fit (the fixed window g0_fit_width, as spinshear before "
@@ -167,18 +193,18 @@ void add_tables_command(CLI::App& app) {
       "figure 6: theory with each point's own beta_bar instead of the series' pooled one");
   cmd->add_option("--theta-bins", o->theta_bins, "impact-angle bins over [0, pi/2] (figure 4)")
       ->capture_default_str()
-      ->check(CLI::Range(std::size_t{1}, std::size_t{3600}));
+      ->check(count_range(1, 3600));
   cmd->add_option("--nu-tolerance", o->nu_tolerance,
                   "runs match a figure's nu when |nu_requested - nu| <= this")
       ->capture_default_str()
-      ->check(CLI::Range(0.0, 0.1));
+      ->check(finite_range(0.0, 0.1));
   cmd->add_option("--spin-ratio", o->spin_ratio,
                   "spin model's sigma = 2 a w / c for P(theta), in (-1, 1)")
       ->capture_default_str()
-      ->check(CLI::Range(-0.999, 0.999));
+      ->check(finite_range(-0.999, 0.999));
   cmd->add_option("--nu-jamming", o->nu_jamming, "nu_J of figure 2")
       ->capture_default_str()
-      ->check(CLI::Range(0.0, engine::kClosePacking));
+      ->check(finite_range(0.0, engine::kClosePacking));
   cmd->callback([o]() { run_tables(*o); });
 }
 

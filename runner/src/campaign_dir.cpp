@@ -3,6 +3,7 @@
 #include <fcntl.h>
 #include <fmt/format.h>
 #include <sched.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -58,6 +59,10 @@ CampaignDir::CampaignDir(fs::path root) : root_(std::move(root)) {}
 
 void CampaignDir::create() const {
   std::error_code ec;
+  if (fs::exists(root_, ec) && !fs::is_directory(root_, ec))
+    throw TargetError(root_.string() +
+                      " exists and is not a folder: a campaign folder is a folder of its own "
+                      "(choose another with --dir)");
   fs::create_directories(runs(), ec);
   if (ec)
     throw RunnerError("cannot create the campaign folder " + runs().string() + ": " + ec.message() +
@@ -128,7 +133,7 @@ Target resolve_target(const fs::path& dir_or_file, const fs::path& dir_option) {
   std::error_code ec;
   if (fs::is_directory(dir_or_file, ec)) {
     if (!dir_option.empty())
-      throw RunnerError("give a campaign folder or --dir, not both (" + dir_or_file.string() +
+      throw TargetError("give a campaign folder or --dir, not both (" + dir_or_file.string() +
                         ", --dir " + dir_option.string() + ")");
     CampaignDir dir(dir_or_file);
     std::optional<fs::path> file;
@@ -137,7 +142,7 @@ Target resolve_target(const fs::path& dir_or_file, const fs::path& dir_option) {
   }
   if (fs::is_regular_file(dir_or_file, ec))
     return {CampaignDir(dir_option.empty() ? default_dir(dir_or_file) : dir_option), dir_or_file};
-  throw RunnerError(dir_or_file.string() +
+  throw TargetError(dir_or_file.string() +
                     " does not exist: give a campaign file (CAMPAIGN.toml) or its folder "
                     "(by default CAMPAIGN.runs beside the file)");
 }
@@ -148,10 +153,7 @@ Target resolve_target(const fs::path& dir_or_file, const fs::path& dir_option) {
 namespace {
 
 int open_lock_file(const fs::path& file) {
-  const int fd = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
-  if (fd < 0)
-    throw RunnerError("cannot open the lock file " + file.string() + ": " + errno_text(errno));
-  return fd;
+  return open_campaign_file(file, O_RDWR | O_CREAT);
 }
 
 struct flock whole_file(short type) {
@@ -222,7 +224,7 @@ void RunLock::describe_holder(std::optional<std::uint64_t> step, const std::stri
 }
 
 std::optional<LockHolder> lock_holder_info(const fs::path& file) {
-  const int fd = ::open(file.c_str(), O_RDONLY | O_CLOEXEC);
+  const int fd = ::open(file.c_str(), O_RDONLY | O_CLOEXEC | O_NOFOLLOW);
   if (fd < 0) return std::nullopt;
   struct flock lock = whole_file(F_WRLCK);
   const int result = ::fcntl(fd, F_OFD_GETLK, &lock);
@@ -493,23 +495,47 @@ std::vector<std::string> adopt_stored_runs(const CampaignDir& dir, Campaign& cam
 // ---------------------------------------------------------------------------------------------
 // Files and small helpers
 
+int open_campaign_file(const fs::path& file, int flags, mode_t mode) {
+  const int fd = ::open(file.c_str(), flags | O_CLOEXEC | O_NOFOLLOW, mode);
+  if (fd >= 0) return fd;
+  const int error = errno;
+  std::error_code ec;
+  if (error == ELOOP || fs::is_symlink(file, ec))
+    throw RunnerError(file.string() +
+                      " is a symbolic link: spinshear writes the files of a campaign folder "
+                      "itself and never through a link (it could point at any file); remove "
+                      "the link and run again");
+  throw RunnerError("cannot open " + file.string() + ": " + errno_text(error));
+}
+
 void write_file_atomically(const fs::path& file, const std::string& text) {
   std::string name = ".";
-  name.append(file.filename().string()).append(".tmp").append(std::to_string(::getpid()));
-  const fs::path temporary = file.parent_path() / name;
-  {
-    std::ofstream out(temporary, std::ios::binary | std::ios::trunc);
-    out << text;
-    out.flush();
-    if (!out)
-      throw RunnerError("cannot write " + temporary.string() + ": " + errno_text(errno) +
-                        " (is the folder writable, the disk full?)");
+  name.append(file.filename().string()).append(".tmp-XXXXXX");
+  std::string temporary = (file.parent_path() / name).string();
+  // mkostemp creates a new file (O_EXCL): never a file a link in its place points at.
+  const int fd = ::mkostemp(temporary.data(), O_CLOEXEC);
+  if (fd < 0)
+    throw RunnerError("cannot write " + file.string() + ": " + errno_text(errno) +
+                      " (is the folder writable, the disk full?)");
+  int error = 0;
+  for (std::size_t done = 0; done < text.size() && error == 0;) {
+    const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0)
+      error = n < 0 ? errno : EIO;
+    else
+      done += static_cast<std::size_t>(n);
   }
-  std::error_code ec;
-  fs::rename(temporary, file, ec);
-  if (ec) {
-    fs::remove(temporary, ec);
-    throw RunnerError("cannot write " + file.string() + ": " + ec.message());
+  if (error == 0 && ::fchmod(fd, 0644) != 0) error = errno;
+  if (::close(fd) != 0 && error == 0) error = errno;
+  // rename replaces a link in the file's place, and never writes where it points.
+  if (error == 0 && ::rename(temporary.c_str(), file.c_str()) != 0) error = errno;
+  if (error != 0) {
+    ::unlink(temporary.c_str());  // a full disk leaves no temporary file behind
+    throw RunnerError("cannot write " + file.string() + ": " + errno_text(error) +
+                      (error == ENOSPC || error == EDQUOT || error == EFBIG
+                           ? " (the disk or the quota is full: free space and run again)"
+                           : " (is the folder writable?)"));
   }
 }
 
@@ -519,6 +545,30 @@ std::string read_file(const fs::path& file) {
   std::ostringstream text;
   text << in.rdbuf();
   return text.str();
+}
+
+std::string printable(std::string_view text) {
+  std::string shown;
+  for (std::size_t k = 0; k < text.size(); ++k) {
+    const char c = text[k];
+    const auto byte = static_cast<unsigned char>(c);
+    const auto next = k + 1 < text.size() ? static_cast<unsigned char>(text[k + 1]) : 0;
+    if (byte == 0xc2 && next >= 0x80 && next <= 0x9f) {
+      // U+0080 to U+009F in UTF-8: the C1 controls, which some terminals obey (U+009B is CSI).
+      shown += fmt::format("\\u{:04x}", next);
+      ++k;
+    } else if (c == '\n')
+      shown += "\\n";
+    else if (c == '\t')
+      shown += "\\t";
+    else if (c == '\r')
+      shown += "\\r";
+    else if (byte < 0x20 || byte == 0x7f)
+      shown += fmt::format("\\x{:02x}", byte);
+    else
+      shown += c;
+  }
+  return shown;
 }
 
 std::size_t available_cpus() {

@@ -15,6 +15,10 @@ spinshear_test_suite(runner RUNS_BINARY
     auto_warmup_test.cpp
     grow_test.cpp
     grow_campaign_test.cpp
+    slurm_scripts_test.cpp
+    merge_determinism_test.cpp
+    checkpoint_check_test.cpp
+    campaign_files_test.cpp
   LINK spinshear_runner SQLite::SQLite3 nlohmann_json::nlohmann_json fmt::fmt
   DEFINITIONS
     SPINSHEAR_CAMPAIGNS_DIR="${PROJECT_SOURCE_DIR}/campaigns"

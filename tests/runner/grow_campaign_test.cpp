@@ -133,6 +133,8 @@ void make_identity_version_1(const CampaignDir& dir, const Campaign& campaign) {
         "UPDATE runs SET run_id = '" + run.spec.legacy_id() + "', canonical = '" +
             run.spec.legacy_canonical() +
             "'; DELETE FROM checkpoints; DROP TABLE run_segments; "
+            // version 9 undone: the checkpoint checksum goes
+            "ALTER TABLE checkpoints DROP COLUMN engine_state_crc32c; "
             // version 8 undone: its compact collision rows go (this test reads none)
             "DROP VIEW collision_roughness_by_angle; DROP VIEW collision_roughness_by_run; "
             "DROP VIEW collisions_derived; DROP VIEW collisions; DROP TABLE collision_rows; "

@@ -21,6 +21,7 @@
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "spinshear/runner/campaign.hpp"
@@ -32,6 +33,13 @@ namespace spinshear::runner {
 class RunnerError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
+};
+
+/// What a command was given as a campaign file or folder is neither (it does not exist, or a
+/// folder without runs/): a usage error, the command exits 2.
+class TargetError : public RunnerError {
+ public:
+  using RunnerError::RunnerError;
 };
 
 /// The default folder of a campaign file: `<file without its extension>.runs` beside it
@@ -83,7 +91,7 @@ class CampaignDir {
 
 /// What `status X` and `merge X` mean by X: a campaign file (then the folder is `dir_option`
 /// or the file's default folder) or a campaign folder (then the campaign is its campaign.toml
-/// copy when there is one). Throws RunnerError when X does not exist.
+/// copy when there is one). Throws TargetError when X does not exist.
 struct Target {
   CampaignDir dir;
   std::optional<std::filesystem::path> campaign_file;
@@ -186,10 +194,21 @@ RunStatus inspect_run(const CampaignDir& dir, const PlannedRun& run);
 /// The same for a run folder without its campaign (total_steps from the store).
 RunStatus inspect_run(const CampaignDir& dir, const std::string& id);
 
+/// Opens a file of a campaign folder (a lock, a log) with `flags` (O_CLOEXEC and O_NOFOLLOW
+/// added): a symbolic link in its place is refused with a RunnerError that names it, so that no
+/// file a link points at is ever truncated or appended to. Returns the descriptor.
+int open_campaign_file(const std::filesystem::path& file, int flags, mode_t mode = 0644);
+
 /// Writes `text` to `file` through a temporary file and a rename, so readers see the old or the
-/// new content, never a part. Throws RunnerError.
+/// new content, never a part; a link in its place is replaced, not followed. Throws RunnerError
+/// (and removes the temporary file) when writing fails.
 void write_file_atomically(const std::filesystem::path& file, const std::string& text);
 std::string read_file(const std::filesystem::path& file);
+
+/// `text` with every control character written out (a line break as \n, an escape as \x1b), so
+/// that a name from a file never moves the cursor, recolours or clears the terminal it is printed
+/// to, nor starts a line of its own.
+std::string printable(std::string_view text);
 
 /// Number of CPUs this process may run on (sched_getaffinity), at least 1.
 std::size_t available_cpus();

@@ -39,6 +39,14 @@ class StoreLockedError : public StoreError {
   using StoreError::StoreError;
 };
 
+/// The file given is not a store this build can open: a folder, a device, a missing file where
+/// one must exist, a file that is not an SQLite database, another program's database, a store of
+/// a newer spinshear. A usage error (the command exits 2); the file is left as it was.
+class NotAStoreError : public StoreError {
+ public:
+  using StoreError::StoreError;
+};
+
 /// One schema version: the SQL that turns a store of version - 1 into one of `version`.
 struct Migration {
   int version = 0;
@@ -156,6 +164,25 @@ class Store {
   bool locked_ = false;   ///< this object holds a share of the process's writer lock
   bool created_ = false;  ///< this object created the file
   std::uint64_t device_ = 0, inode_ = 0;
+};
+
+/// Interrupts every statement of `store` once `seconds` have passed from its construction
+/// (SQLite's progress handler): a statement still running then fails with a StoreError, and
+/// passed() says that the deadline, not the statement, was the cause. A query a user typed (a
+/// condition that recurses) ends in an error instead of a hang.
+class QueryDeadline {
+ public:
+  QueryDeadline(Store& store, double seconds);
+  ~QueryDeadline();
+  QueryDeadline(const QueryDeadline&) = delete;
+  QueryDeadline& operator=(const QueryDeadline&) = delete;
+  bool passed() const { return passed_; }
+
+ private:
+  static int check(void* self);
+  Store& store_;
+  double deadline_ = 0;  ///< CLOCK_MONOTONIC seconds
+  bool passed_ = false;
 };
 
 /// BEGIN IMMEDIATE ... COMMIT (BEGIN on a read-only store); rolls back when destroyed uncommitted
