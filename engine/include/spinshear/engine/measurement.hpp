@@ -38,7 +38,7 @@ enum class Observable : std::size_t {
   Phi,
   dissipation,
   Z,
-  energy_balance_residual,  ///< Φ − D: zero in a steady state
+  energy_balance_residual,  ///< Φ − D − D_n: zero in a steady state
   spin_balance_residual,    ///< σ_− + n I τ̃ / 2: zero in a steady state
   psi6_local,               ///< mean |ψ6| of the disks (bond_order.hpp)
   psi6_global,              ///< |mean ψ6|: one orientation over the box
