@@ -37,12 +37,6 @@ double from_float32_bits(std::int64_t bits) {
 
 namespace {
 
-bool has_table(Store& store, const char* name) {
-  Statement s = store.prepare("SELECT 1 FROM sqlite_schema WHERE type = 'table' AND name = ?");
-  s.bind(1, std::string_view(name));
-  return s.step();
-}
-
 // The table that holds the run's rows in a store of version 8 or later.
 bool run_stores_double(Store& store, std::int64_t run) {
   Statement s = store.prepare("SELECT collision_precision FROM runs WHERE run = ?");
@@ -62,7 +56,7 @@ double theta_of(double xi_n, double xi_t) {
 
 CollisionRange collision_range(Store& store, std::int64_t run) {
   CollisionRange range;
-  const bool ranges = has_table(store, "collision_ranges");
+  const bool ranges = store.has_table("collision_ranges");
   if (ranges) {
     Statement s = store.prepare(
         "SELECT collisions, first_collision_id, last_collision_id, first_step_min, "
@@ -98,7 +92,7 @@ CollisionCursor::CollisionCursor(Store& store, std::int64_t run, CollisionFields
     : fields_(fields) {
   const bool statistics = fields == CollisionFields::statistics;
   std::string sql;
-  if (!has_table(store, "collision_ranges")) {
+  if (!store.has_table("collision_ranges")) {
     layout_ = Layout::legacy;
     sql = statistics ? "SELECT collision_id, first_step, interference, complete, pre_xi_n, "
                        "pre_xi_t, post_xi_t FROM collisions"

@@ -53,9 +53,11 @@ bool keys_in_order(Store& campaign) {
   if (campaign.count("SELECT 1 FROM (SELECT run, row_number() OVER (ORDER BY run_id) AS k FROM "
                      "main.runs) WHERE run <> k LIMIT 1") > 0)
     return false;
-  // Each run's ids a block of consecutive numbers, the blocks one after the other in run order.
+  // Each run's ids a block of consecutive numbers, the blocks one after the other in run order:
+  // from collision_ranges (one row per run, kept with the rows by the writer, the merge and the
+  // renumbering), not from the view collisions, which decodes every row (minutes for 1e8).
   Statement blocks = campaign.prepare(
-      "SELECT min(collision_id), max(collision_id), count(*) FROM main.collisions GROUP BY run "
+      "SELECT first_collision_id, last_collision_id, collisions FROM main.collision_ranges "
       "ORDER BY run");
   std::int64_t next = 1;
   while (blocks.step()) {

@@ -185,10 +185,8 @@ bool StoredCheckpoint::intact() const {
 }
 
 std::optional<StoredCheckpoint> read_checkpoint(Store& store, std::int64_t run) {
-  // A store opened read-only is not migrated: one older than version 9 has no checksum column.
-  const bool has_checksum = store.count(
-                                "SELECT 1 FROM pragma_table_info('checkpoints') WHERE name = "
-                                "'engine_state_crc32c'") > 0;
+  // A store opened read-only is not migrated: one older than version 10 has no checksum column.
+  const bool has_checksum = store.has_column("checkpoints", "engine_state_crc32c");
   Statement s = store.prepare(
       std::string("SELECT step, last_collision_id, samples, saved_at, engine_state, ") +
       (has_checksum ? "engine_state_crc32c" : "NULL") + " FROM checkpoints WHERE run = ?");
@@ -359,9 +357,10 @@ void RunWriter::commit_window_restart(RecordBuffer& buffer,
     warmup.run();
     Statement s = store_.prepare(
         "INSERT OR REPLACE INTO checkpoints (run, step, saved_at, last_collision_id, samples, "
-        "engine_state) VALUES (?, ?, ?, 0, 0, ?)");
+        "engine_state, engine_state_crc32c) VALUES (?, ?, ?, 0, 0, ?, ?)");
     s.bind(1, run()).bind(2, as_int(progress.steps, store_, "step"));
     s.bind(3, std::string_view(utc_now())).bind(4, std::span<const std::uint8_t>(engine_state));
+    s.bind(5, static_cast<std::int64_t>(crc32c(engine_state)));
     s.run();
     update_run(progress, RunStatus::running);
     open_->commit();

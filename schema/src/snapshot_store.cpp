@@ -101,7 +101,9 @@ Frame read_frame(Store& store, std::int64_t run, std::uint64_t step) {
   p.vy = from_blob(s.column_blob(9), n, store, "vy");
   p.omega = from_blob(s.column_blob(10), n, store, "omega");
   s = Statement();
-  // The radii are the run's (the table particles), kept only when not all are a.
+  // The radii are the run's (the table particles), kept only when not all are a. A store of
+  // version 8 or older (not migrated when opened read-only) has no such table: its disks are a.
+  if (!store.has_table("particles")) return f;
   Statement radii =
       store.prepare("SELECT particle, radius FROM particles WHERE run = ? ORDER BY particle");
   radii.bind(1, run);

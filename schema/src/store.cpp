@@ -342,6 +342,18 @@ std::int64_t Store::count(std::string_view sql) {
   return rows;
 }
 
+bool Store::has_table(std::string_view table) {
+  Statement s(*this, "SELECT 1 FROM sqlite_schema WHERE type = 'table' AND name = ?");
+  s.bind(1, table);
+  return s.step();
+}
+
+bool Store::has_column(std::string_view table, std::string_view column) {
+  Statement s(*this, "SELECT 1 FROM pragma_table_info(?) WHERE name = ?");
+  s.bind(1, table).bind(2, column);
+  return s.step();
+}
+
 void Store::open(const std::vector<Migration>& list) {
   std::error_code error;
   const bool exists = fs::exists(path_, error);
@@ -465,16 +477,18 @@ void Store::migrate(const std::vector<Migration>& list, int from) {
   Statement reread(*this, "PRAGMA user_version");
   int version = reread.step() ? static_cast<int>(reread.column_int(0)) : from;
   reread = Statement();
+  const int file_version = version;  // the file's own, named in the error: nothing is changed
   for (const Migration& migration : list) {
     if (migration.version <= version) continue;
     try {
       execute(migration.sql);
       execute("PRAGMA user_version = " + std::to_string(migration.version));
     } catch (const StoreError& e) {
-      throw StoreError(path_, "cannot migrate the store from schema version " +
-                                  std::to_string(version) + " to " +
+      throw StoreError(path_, "cannot migrate the store of schema version " +
+                                  std::to_string(file_version) + ": the step to version " +
                                   std::to_string(migration.version) + " (" + migration.name +
-                                  "), nothing was changed: " + e.reason());
+                                  ") failed, and nothing was changed (the file stays at version " +
+                                  std::to_string(file_version) + "): " + e.reason());
     }
     version = migration.version;
   }

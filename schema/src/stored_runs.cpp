@@ -10,22 +10,17 @@ namespace spinshear::schema {
 
 using engine::Observable;
 
-namespace {
-
-bool has_column(Store& store, const char* table, const char* column) {
-  Statement s = store.prepare("SELECT 1 FROM pragma_table_info(?) WHERE name = ?");
-  s.bind(1, std::string_view(table)).bind(2, std::string_view(column));
-  return s.step();
-}
-
-}  // namespace
+namespace {}  // namespace
 
 std::vector<StoredRun> stored_runs(Store& store) {
+  // A store opened read-only is not migrated: one older than version 6 has no cpu_seconds.
+  const std::string cpu_seconds =
+      store.has_column("runs", "cpu_seconds") ? "coalesce(cpu_seconds, 0)" : "0";
   Statement s = store.prepare(
       "SELECT run, run_id, canonical, status, coalesce(error, ''), code_version, host, "
       "started_at, coalesce(finished_at, ''), N, steps, sessions, wall_seconds, "
-      "coalesce(particle_steps_per_second, 0), coalesce(neighbour_builds, 0), "
-      "coalesce(cpu_seconds, 0), warmup_steps FROM runs ORDER BY run");
+      "coalesce(particle_steps_per_second, 0), coalesce(neighbour_builds, 0), " +
+      cpu_seconds + ", warmup_steps FROM runs ORDER BY run");
   std::vector<StoredRun> runs;
   while (s.step()) {
     StoredRun r;
@@ -52,7 +47,7 @@ std::vector<StoredRun> stored_runs(Store& store) {
 }
 
 StoredWindow stored_window(Store& store, std::int64_t run) {
-  const bool grown_schema = has_column(store, "runs", "target_error");
+  const bool grown_schema = store.has_column("runs", "target_error");
   Statement s = store.prepare(std::string("SELECT measure_steps, ") +
                               (grown_schema ? "(SELECT count(*) FROM checkpoints AS c WHERE "
                                               "c.run = r.run AND c.final = 1)"

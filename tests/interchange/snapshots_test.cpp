@@ -66,6 +66,25 @@ TEST(Snapshots, ACompleteRunAlwaysKeepsItsFinalStateBitForBit) {
   EXPECT_EQ(last.particles.omega, sim.particles().omega);
 }
 
+// A store written before disks had sizes (version 8) has no particles table; opened read-only it
+// is not migrated, and its frames are read with every radius a (export reads old stores).
+TEST(Snapshots, AStoreWithoutTheParticlesTableIsReadWithEveryRadiusA) {
+  TempDir dir;
+  execute_run(snapshot_spec(0), dir / "run.sqlite");
+  Frame now;
+  {
+    Store store(dir / "run.sqlite", {.read_only = true, .create = false});
+    now = read_frame(store, 1, list_frames(store, 1).at(0).step);
+  }
+  test_support::raw_execute(dir / "run.sqlite", "DROP TABLE particles; PRAGMA user_version = 8;");
+  Store old(dir / "run.sqlite", {.read_only = true, .create = false});
+  EXPECT_EQ(old.schema_version(), 8);
+  const Frame before = read_frame(old, 1, list_frames(old, 1).at(0).step);
+  EXPECT_TRUE(before.particles.monodisperse());
+  EXPECT_EQ(before.particles.x, now.particles.x);
+  EXPECT_EQ(before.particles.omega, now.particles.omega);
+}
+
 TEST(Snapshots, FramesComeAtEveryMultipleOfTheInterval) {
   TempDir dir;
   const RunSpec spec = snapshot_spec(1000);

@@ -360,5 +360,21 @@ TEST(RunStatus, TheEnumReadsAndWritesTheTextTheStoreHolds) {
   EXPECT_TRUE(stored_runs(store).front().complete());
 }
 
+// A store of version 5 (before cpu_seconds) read without migrating it, as the read-only check
+// before a resume or revisit reads it: its run is complete, with no CPU time kept.
+TEST(StoredRuns, AStoreOfVersion5ReadsWithoutItsCpuSeconds) {
+  TempDir dir;
+  const auto file = dir / "run.sqlite";
+  const RunSpec spec = test_support::small_spec();
+  execute_run(spec, file);
+  test_support::raw_execute(file, "ALTER TABLE runs DROP COLUMN cpu_seconds");
+  Store store(file, {.read_only = true, .create = false});
+  const std::vector<StoredRun> runs = stored_runs(store);
+  ASSERT_EQ(runs.size(), 1u);
+  EXPECT_TRUE(runs.front().complete());
+  EXPECT_EQ(runs.front().cpu_seconds, 0.0);
+  EXPECT_EQ(runs.front().run_id, spec.id());
+}
+
 }  // namespace
 }  // namespace spinshear::schema

@@ -2,10 +2,11 @@
 // The engine's collision sink when a run writes into its store: the records go in batches
 // through a bounded queue to a writer thread that inserts them into the store while the engine
 // steps on, so that a one-thread run spends its second core on its store (docs/schema.md,
-// "What recording costs"). The writer inserts the records into the transaction that the next
-// checkpoint commits (RunWriter::write_records), so records and their checkpoint still commit
-// together and a killed run resumes from its last checkpoint exactly as before; the queue is
-// first in, first out, so the store's rows and their order are those of a synchronous writer.
+// "What samples, records, merges and reads cost"). The writer inserts the records into the
+// transaction that the next checkpoint commits (RunWriter::write_records), so records and their
+// checkpoint still commit together and a killed run resumes from its last checkpoint exactly as
+// before; the queue is first in, first out, so the store's rows and their order are those of a
+// synchronous writer.
 #include <condition_variable>
 #include <cstdint>
 #include <deque>

@@ -113,7 +113,7 @@ struct StoredCheckpoint {
   std::string saved_at;
   std::vector<std::uint8_t> engine_state;
   /// The CRC-32C of engine_state written with it (checksum.hpp); nullopt for a checkpoint of a
-  /// store older than schema version 9.
+  /// store older than schema version 10.
   std::optional<std::uint32_t> checksum;
   /// Whether engine_state has the checksum written with it (true when there is none).
   bool intact() const;
