@@ -14,18 +14,17 @@ namespace spinshear::engine {
 namespace {
 // exp(6 i θ) of the bond (dx, dy) without trigonometry: z⁶ / |z|⁶ with z = dx + i dy, the same
 // seen from either end of the bond (θ and θ + π: (−z)⁶ = z⁶); 1 for z = 0, as atan2(0, 0) = 0.
-// Weighted by `in` (1 for a bond, 0 for a disk beyond the cutoff), so that a strip of
-// candidates is one loop without branches.
+// One implementation for the disks of one size and of several.
 struct Bond {
   double re, im;
 };
-[[gnu::always_inline]] inline Bond sixfold(double dx, double dy, double r_sq, double in) {
+[[gnu::always_inline]] inline Bond sixfold(double dx, double dy, double r_sq) {
   const double re2 = dx * dx - dy * dy, im2 = 2.0 * dx * dy;          // z²
   const double re3 = re2 * dx - im2 * dy, im3 = re2 * dy + im2 * dx;  // z³
   const bool at_zero = r_sq == 0.0;
   const double r_sq_safe = at_zero ? 1.0 : r_sq;
-  const double scale = in / (r_sq_safe * r_sq_safe * r_sq_safe);  // in / |z|⁶
-  return {at_zero ? in : (re3 * re3 - im3 * im3) * scale, 2.0 * re3 * im3 * scale};
+  const double scale = 1.0 / (r_sq_safe * r_sq_safe * r_sq_safe);  // 1 / |z|⁶
+  return {at_zero ? 1.0 : (re3 * re3 - im3 * im3) * scale, 2.0 * re3 * im3 * scale};
 }
 
 // §6 for disks of several sizes (physics.md §12): a bond is shorter than kBondCutoff
@@ -47,8 +46,10 @@ BondOrder sized_bond_order(const Simulation& simulation) {
     const std::uint32_t i = pairs.first()[k], j = pairs.second()[k];
     const Separation s = box.minimum_image(p.x[j] - p.x[i], p.y[j] - p.y[i], delta);
     const double reach_ij = cutoff * (p.radius[i] + p.radius[j]) / (2.0 * kRadius);
-    if (s.dx * s.dx + s.dy * s.dy >= reach_ij * reach_ij) continue;
-    const std::complex<double> bond = std::polar(1.0, 6.0 * std::atan2(s.dy, s.dx));
+    const double r_sq = s.dx * s.dx + s.dy * s.dy;
+    if (r_sq >= reach_ij * reach_ij) continue;
+    const Bond b = sixfold(s.dx, s.dy, r_sq);
+    const std::complex<double> bond(b.re, b.im);
     sum[i] += bond;
     sum[j] += bond;
     ++neighbours[i];
@@ -105,7 +106,7 @@ BondOrder bond_order(const Simulation& simulation) {
       const double dx = (x[b] - xa) + shift, dy = y[b] - ya;
       const double r_sq = dx * dx + dy * dy;
       if (!(r_sq < cutoff_sq)) continue;
-      const Bond bond = sixfold(dx, dy, r_sq, 1.0);
+      const Bond bond = sixfold(dx, dy, r_sq);
       own_re += bond.re;
       own_im += bond.im;
       own_count += 1.0;
@@ -123,7 +124,7 @@ BondOrder bond_order(const Simulation& simulation) {
       const Separation s = box.minimum_image(x[b] - x[a], y[b] - y[a], delta);
       const double r_sq = s.dx * s.dx + s.dy * s.dy;
       if (!(r_sq < cutoff_sq)) continue;
-      const Bond bond = sixfold(s.dx, s.dy, r_sq, 1.0);
+      const Bond bond = sixfold(s.dx, s.dy, r_sq);
       re[a] += bond.re;
       im[a] += bond.im;
       count[a] += 1.0;

@@ -4,8 +4,11 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <span>
 #include <string>
 #include <type_traits>
+
+#include "spinshear/engine/contact_laws.hpp"
 
 namespace spinshear::engine {
 
@@ -176,9 +179,18 @@ std::vector<double> scene_fingerprint(const Scene& s) {
                                      s.effective_velocity_noise(),
                                      static_cast<double>(s.particle_count())};
   if (s.restitution != 1.0) fingerprint.push_back(s.restitution);
-  if (s.normal != "hooke") fingerprint.insert(fingerprint.end(), {-1.0, 1.0});  // hertz
+  // A law by its place in its list (hooke 0, hertz 1; coulomb 0, spring 1), so that a third law
+  // gets a fingerprint of its own; the seed's laws add nothing.
+  auto index_of = [](std::span<const LawDescription> laws, const std::string& name) {
+    const LawDescription* law = find_law(laws, name);
+    if (law == nullptr) throw CheckpointError("the scene's contact law '" + name + "' is unknown");
+    return static_cast<double>(law - laws.data());
+  };
+  if (s.normal != "hooke")
+    fingerprint.insert(fingerprint.end(), {-1.0, index_of(normal_laws(), s.normal)});
   if (s.tangential != "coulomb")
-    fingerprint.insert(fingerprint.end(), {-2.0, 1.0, s.tangential_stiffness});  // spring
+    fingerprint.insert(fingerprint.end(),
+                       {-2.0, index_of(tangential_laws(), s.tangential), s.tangential_stiffness});
   if (!s.sizes.monodisperse()) {
     fingerprint.insert(fingerprint.end(), {-3.0, static_cast<double>(s.sizes.kind)});
     switch (s.sizes.kind) {

@@ -181,6 +181,8 @@ Sample take_sample(const Simulation& simulation, const ContactSums& sums, Sample
   set(O::dissipation, dissipation);
   set(O::Z, 2.0 * static_cast<double>(sums.contacts) * inverse_n);
   const double dissipation_normal = sums.normal_work_sum / area;
+  // |f| |ξ_t| is friction's power only where friction always slides (Coulomb); with the spring
+  // it also counts the work a sticking spring stores (docs/engine.md): not an estimate of D.
   set(O::dissipation_halfstep, sums.friction_power_sum / area);
   set(O::dissipation_normal, dissipation_normal);
   set(O::energy_balance_residual, phi - dissipation - dissipation_normal);

@@ -3,7 +3,7 @@
 // (physics.md §3), by a cell list made for the pass: nothing is stored per pair. The samples'
 // structure (bond_order.cpp) and g(r) (measurement.cpp) need pairs farther apart than the
 // force's list holds (2a + skin), once per sample; building a list of them first cost more than
-// using them (docs/engine.md, "Samples").
+// using them (docs/schema.md, "What samples, records, merges and reads cost").
 #include <algorithm>
 #include <array>
 #include <cmath>

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "sized_placement.hpp"
 #include "spinshear/engine/contact_laws.hpp"
 
 namespace spinshear::engine {
@@ -69,6 +70,14 @@ void validate(const Scene& s) {
   require_law(normal_laws(), "normal", s.normal);
   require_law(tangential_laws(), "tangential", s.tangential);
   require(law_parameters::tangential_stiffness, s.tangential_stiffness);
+  // The friction rule is the Coulomb law's discretisation; the spring caps its own force, and a
+  // rule it would ignore must not give a second run id for the same physics.
+  if (s.friction == FrictionRule::sign && s.tangential != "coulomb")
+    throw SceneError("friction",
+                     "friction = 'sign' is a rule of tangential = 'coulomb'; "
+                     "tangential = '" +
+                         s.tangential +
+                         "' caps its own force at mu F_n: leave friction at 'capped'");
   validate(s.sizes);
   if (s.particle_count() < 2)
     throw SceneError("nu", "nu * box^2 / (pi <r^2>) must give at least 2 disks, got N = " +
@@ -79,8 +88,23 @@ void validate(const Scene& s) {
                      "nu must be such that sum(pi r^2) / box^2 < 0.9069 after rounding N, "
                      "got " +
                          ParameterSpec::number(realised, 10));
-  // The neighbour list needs three cells of 2 r_max + skin (0.3 a by default) across the box.
-  const double smallest_box = 3.0 * (2.0 * s.max_radius() + 0.3);
+  // Δt must resolve the smallest pair's contact: with m ∝ r² and one stiffness its time scales
+  // with r (physics.md §12), so the bound Δt < 0.2 t_col of two disks of radius a shrinks by
+  // r_min / a (for Hertz, whose contacts of small disks are also softer, this is the stricter
+  // bound of the two).
+  if (!s.sizes.monodisperse()) {
+    const double smallest = s.sizes.min_radius(s.particle_count());
+    const double largest_dt = scene_parameters::dt.upper->value * smallest / kRadius;
+    if (!(s.dt < largest_dt))
+      throw SceneError("dt",
+                       "dt must be < " + ParameterSpec::number(largest_dt, 5) +
+                           " [t_col] for disks down to r = " + ParameterSpec::number(smallest, 5) +
+                           " a (the smallest pair's contact time scales with r), got " +
+                           ParameterSpec::number(s.dt, 10));
+  }
+  // The neighbour lists need three cells of 2 r_max + skin across the box: the placement's (its
+  // radii inflated by 0.3 %, its skin 0.5 a against a run's 0.3 a) is the one that binds.
+  const double smallest_box = 3.0 * (2.0 * kInflation * s.max_radius() + kPlacementSkin);
   if (!s.sizes.monodisperse() && s.box < smallest_box)
     throw SceneError("box",
                      "box must be >= " + ParameterSpec::number(smallest_box, 5) +

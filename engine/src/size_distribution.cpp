@@ -132,6 +132,24 @@ double SizeDistribution::max_radius(std::uint64_t count) const {
   return kRadius;
 }
 
+double SizeDistribution::min_radius(std::uint64_t count) const {
+  switch (kind) {
+    case SizeKind::monodisperse:
+    case SizeKind::bidisperse:  // the small radius is a
+      return kRadius;
+    case SizeKind::uniform:
+      return min;
+    case SizeKind::lognormal: {  // the bottom quantile
+      const double n = static_cast<double>(std::max<std::uint64_t>(count, 1));
+      return std::clamp(kRadius * std::exp(-0.5 * sigma * sigma + sigma * normal_quantile(0.5 / n)),
+                        kSmallest, kLargest);
+    }
+    case SizeKind::given:
+      return radii.empty() ? kRadius : *std::min_element(radii.begin(), radii.end());
+  }
+  return kRadius;
+}
+
 bool SizeDistribution::operator==(const SizeDistribution& o) const {
   if (kind != o.kind) return false;
   switch (kind) {

@@ -19,7 +19,6 @@ namespace spinshear::engine {
 
 namespace {
 
-constexpr double kInflation = 1.003;
 constexpr std::uint64_t kMaxIterations = 5'000;  // per compression step
 constexpr std::uint64_t kMonteCarloSweeps = 50;
 
@@ -39,7 +38,7 @@ std::uint64_t relax(double length, Particles& p, const std::vector<double>& radi
   disks.x = p.x;
   disks.y = p.y;
   disks.radius = radii;
-  NeighbourList list = NeighbourList::for_contacts(disks.max_radius(), 0.5);
+  NeighbourList list = NeighbourList::for_contacts(disks.max_radius(), kPlacementSkin);
   list.build(disks, box, 0.0, 0);
   std::vector<double> vx(n, 0.0), vy(n, 0.0), fx(n, 0.0), fy(n, 0.0);
   double dt = 0.05, alpha = 0.1, drift = 0.0;

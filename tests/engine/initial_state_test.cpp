@@ -121,6 +121,62 @@ INSTANTIATE_TEST_SUITE_P(
                       SizedCase{"lognormal_082", "lognormal,sigma=0.2", 0.82}),
     [](const ::testing::TestParamInfo<SizedCase>& param) { return std::string(param.param.name); });
 
+// The smallest box validate() accepts for large disks is one the placement can use: a box too
+// small for the placement's list is refused by name, not by the list's own error mid-placement.
+TEST(SizedPlacement, TheSmallestValidBoxIsOneThePlacementCanUse) {
+  Scene s;
+  s.nu = 0.5;
+  s.sizes = size_distribution_from_string("bidisperse,ratio=4,fraction=0.9");
+  s.box = 25.5;  // three cells of 2 r_max + 0.3 fit, three of 2.006 r_max + 0.5 do not
+  try {
+    validate(s);
+    ADD_FAILURE() << "box = 25.5 with disks up to r = 4 was accepted";
+  } catch (const SceneError& e) {
+    EXPECT_EQ(e.key(), "box");
+    EXPECT_NE(std::string(e.what()).find("box must be >= 25.572"), std::string::npos) << e.what();
+  }
+  s.box = 25.6;
+  EXPECT_NO_THROW(validate(s));
+  EXPECT_NO_THROW(Simulation{s});
+}
+
+// Δt resolves the smallest pair's contact: its bound shrinks with the smallest radius.
+TEST(SceneValidation, TheTimeStepBoundFollowsTheSmallestDisk) {
+  Scene s;
+  s.nu = 0.5;
+  s.box = 40.0;
+  s.sizes = size_distribution_from_string("uniform,min=0.25,max=0.4");
+  s.dt = 0.19;  // fine for disks of radius a, about 3 steps a contact for r = 0.25
+  try {
+    validate(s);
+    ADD_FAILURE() << "dt = 0.19 with disks of r = 0.25 was accepted";
+  } catch (const SceneError& e) {
+    EXPECT_EQ(e.key(), "dt");
+    EXPECT_NE(std::string(e.what()).find("dt must be < 0.05 [t_col] for disks down to r = 0.25"),
+              std::string::npos)
+        << e.what();
+  }
+  s.dt = 0.04;
+  EXPECT_NO_THROW(validate(s));
+}
+
+// The sign rule discretises the Coulomb law only: with the spring it would change nothing but the
+// run's id, so it is refused by name.
+TEST(SceneValidation, TheSignRuleWithTheSpringIsRefused) {
+  Scene s;
+  s.tangential = "spring";
+  s.friction = FrictionRule::sign;
+  try {
+    validate(s);
+    ADD_FAILURE() << "friction = sign with tangential = spring was accepted";
+  } catch (const SceneError& e) {
+    EXPECT_EQ(e.key(), "friction");
+    EXPECT_NE(std::string(e.what()).find("tangential = 'coulomb'"), std::string::npos) << e.what();
+  }
+  s.friction = FrictionRule::capped;
+  EXPECT_NO_THROW(validate(s));
+}
+
 // Below jamming the compression gives a mixed, disordered packing; above it the disks are
 // laid in rows sorted by size (demixed), which the warm-up mixes.
 TEST(SizedPlacement, IsMixedBelowJamming) {

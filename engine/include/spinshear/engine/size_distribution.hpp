@@ -30,6 +30,8 @@ struct SizeDistribution {
   double mean_square_radius() const;
   /// The largest radius of `count` disks of it [a].
   double max_radius(std::uint64_t count) const;
+  /// The smallest radius of `count` disks of it [a] (for uniform: its lower bound).
+  double min_radius(std::uint64_t count) const;
   bool operator==(const SizeDistribution& other) const;
 };
 

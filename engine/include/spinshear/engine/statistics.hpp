@@ -76,8 +76,8 @@ class DriftSeries {
   static constexpr std::size_t kBlocks = 32;
   /// Fewer blocks than this (a window of fewer samples) are not tested.
   static constexpr std::size_t kMinTestedBlocks = 12;
-  /// |z| above this is a drift: about 0.3 % of stationary windows at most a few correlation
-  /// times long per block (docs/analysis.md, "Stationarity").
+  /// |z| above this is a drift: at most about 2 % of stationary windows, whose blocks are a
+  /// few correlation times long (docs/analysis.md, "Stationarity").
   static constexpr double kMaxDrift = 3.0;
 
   void add(double value);
