@@ -143,16 +143,10 @@ Estimate estimate_of(const Statement& s, int mean_column, int error_column) {
   return e;
 }
 
-bool has_column(Store& store, std::string_view table, std::string_view name) {
-  Statement column = store.prepare("SELECT 1 FROM pragma_table_info(?1) WHERE name = ?2");
-  column.bind(1, table).bind(2, name);
-  return column.step();
-}
-
 void read_summaries(Store& store, RunRecord& record) {
   // The drift test's columns (schema 7) from the table itself: the view summaries_bagnold of
   // 0001 does not carry them. NULL where a store was written before.
-  const bool drift = has_column(store, "summaries", "stationary");
+  const bool drift = store.has_column("summaries", "stationary");
   Statement s = store.prepare(
       "SELECT b.observable, b.unit, b.mean, b.stderr, b.mean_tilde, b.stderr_tilde, b.blocks, "
       "b.converged, " +
@@ -191,7 +185,7 @@ bool choose_contact_value(RunRecord& record, ContactEstimator use) {
 }
 
 void read_run_results(Store& store, RunRecord& record) {
-  const bool window = has_column(store, "run_results", "g0_window");
+  const bool window = store.has_column("run_results", "g0_window");
   Statement s = store.prepare("SELECT samples, gr_samples, max_overlap, profile_deviation, " +
                               std::string(window ? "g0_window, g0_peak_width" : "NULL, NULL") +
                               " FROM run_results WHERE run = ?1");
@@ -286,8 +280,8 @@ std::vector<std::string> RunRecord::drifting() const {
 
 std::optional<bool> RunRecord::stationary() const {
   bool all = true;
-  for (const char* name : {"sigma_plus", "pressure", "T_t"}) {
-    const SummaryValue* value = summary(name);
+  for (const engine::Observable o : engine::kSteadyStateObservables) {
+    const SummaryValue* value = summary(std::string(engine::name(o)));
     if (value == nullptr || !value->stationary) return std::nullopt;
     all = all && *value->stationary;
   }
@@ -385,17 +379,24 @@ std::vector<std::string> stationarity_warnings(const std::vector<RunRecord>& run
   for (const RunRecord& r : runs) {
     const std::optional<bool> stationary = r.stationary();
     if (!stationary || *stationary) continue;
-    std::string drifting;
-    for (const std::string& name : r.drifting())
-      drifting += fmt::format("{}{} (z = {:.2g})", drifting.empty() ? "" : ", ", name,
-                              r.summary(name)->drift_z);
+    // The verdict's observables with their z; the others' drifts only as information.
+    std::string drifting, others;
+    for (const std::string& name : r.drifting()) {
+      const bool decides = std::any_of(
+          engine::kSteadyStateObservables.begin(), engine::kSteadyStateObservables.end(),
+          [&](engine::Observable o) { return engine::name(o) == name; });
+      std::string& list = decides ? drifting : others;
+      list += fmt::format("{}{} (z = {:.2g})", list.empty() ? "" : ", ", name,
+                          r.summary(name)->drift_z);
+    }
     lines.push_back(fmt::format(
         "run {} ({}: nu = {:g}, mu = {:g}, gamma_dot = {:g}, tau = {:g}, box = {:g}, replica {}, "
         "warm-up {} steps{}): its window is not stationary: {} drift beyond 3 standard errors "
-        "between the window's first and last thirds (physics.md §13); a longer warm-up "
+        "between the window's first and last thirds (physics.md §13){}; a longer warm-up "
         "(warmup_strain = \"auto\"), a longer window or a larger box",
         r.run_id, r.file.string(), r.nu_requested, r.mu, r.gamma_dot, r.tau, r.box, r.replica,
-        r.warmup_steps, r.warmup_auto ? ", auto" : "", drifting));
+        r.warmup_steps, r.warmup_auto ? ", auto" : "", drifting,
+        others.empty() ? "" : "; also, as information: " + others));
   }
   return lines;
 }

@@ -253,9 +253,7 @@ void run_simulate(SimulateOptions& o) {
           result.warmup_steps,
           static_cast<double>(spec.auto_warmup.max_warmup_steps) * spec.scene.gamma_dot *
               spec.scene.dt,
-          result.summary[engine::Observable::sigma_plus].drift.stationary.value_or(true) &&
-                  result.summary[engine::Observable::pressure].drift.stationary.value_or(true) &&
-                  result.summary[engine::Observable::T_t].drift.stationary.value_or(true)
+          engine::steady_state(result.summary).value_or(true)
               ? ": sigma_plus, pressure and T_t do not drift in the window"
               : ": the cap was reached and the window still drifts");
     if (spec.target.active())

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <string>
@@ -188,18 +189,32 @@ void print_summary_table(std::ostream& out, const schema::RunSpec& spec,
             ? fmt::format("{:.3g} a", summary.g0_window.peak_width)
             : std::string("beyond the ladder: no peak"),
         summary.g0_fit_width);
-  std::string drifting;
+  // The verdict is that of σ_+, p and T_t (engine::steady_state), as status, tables and the
+  // auto warm-up judge; the other observables' drifts are listed as information.
+  std::string deciding, others;
   for (std::size_t k = 0; k < engine::kObservableCount; ++k) {
     const auto& d = summary.observables[k].drift;
-    if (d.stationary && !*d.stationary)
-      drifting += (drifting.empty() ? "" : ", ") + std::string(engine::name(Observable(k)));
+    if (!d.stationary || *d.stationary) continue;
+    const bool decides =
+        std::find(engine::kSteadyStateObservables.begin(), engine::kSteadyStateObservables.end(),
+                  Observable(k)) != engine::kSteadyStateObservables.end();
+    std::string& list = decides ? deciding : others;
+    list += (list.empty() ? "" : ", ") + std::string(engine::name(Observable(k)));
   }
-  out << (drifting.empty()
-              ? std::string("stationary: no observable drifts beyond 3 standard errors between "
-                            "the window's first and last thirds\n")
-              : "not stationary: " + drifting +
-                    " drift beyond 3 standard errors between the window's first and last thirds "
-                    "(physics.md §13)\n");
+  const std::optional<bool> steady = engine::steady_state(summary);
+  if (!steady)
+    out << "stationarity: not tested (fewer than " << engine::DriftSeries::kMinTestedBlocks
+        << " blocks in the window)\n";
+  else if (*steady)
+    out << "stationary: sigma_plus, pressure and T_t do not drift beyond 3 standard errors "
+           "between the window's first and last thirds (physics.md §13)\n";
+  else
+    out << "not stationary: " << deciding
+        << " drift beyond 3 standard errors between the window's first and last thirds "
+           "(physics.md §13)\n";
+  if (!others.empty())
+    out << "also beyond 3 standard errors (information; about 2 % of steady windows each): "
+        << others << "\n";
 }
 
 }  // namespace spinshear::apps

@@ -94,7 +94,7 @@ struct Window {
     const engine::Summary summary = measurement.summary();
     std::string drifting;
     using O = engine::Observable;
-    for (const O o : {O::sigma_plus, O::pressure, O::T_t}) {
+    for (const O o : engine::kSteadyStateObservables) {
       const engine::DriftTest& d = summary[o].drift;
       if (d.stationary && !*d.stationary)
         drifting +=

@@ -3,6 +3,7 @@
 // block averages, g(r) with its contact value g0, and profiles across y.
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <string_view>
 #include <vector>
 
@@ -120,6 +121,25 @@ struct Summary {
     return observables[static_cast<std::size_t>(o)];
   }
 };
+
+/// The observables whose drift tests decide whether a window is a steady state (physics.md
+/// §13): the stress, the pressure and the temperature. The others' tests are information: with
+/// some 35 observables at about 2 % false alarms each, "any drifts" would flag half of the
+/// steady windows.
+inline constexpr std::array<Observable, 3> kSteadyStateObservables = {
+    Observable::sigma_plus, Observable::pressure, Observable::T_t};
+
+/// Whether `summary`'s window is a steady state: every observable of kSteadyStateObservables
+/// passes its drift test; nullopt when one was not tested (too few blocks).
+inline std::optional<bool> steady_state(const Summary& summary) {
+  bool all = true;
+  for (const Observable o : kSteadyStateObservables) {
+    const std::optional<bool>& passes = summary[o].drift.stationary;
+    if (!passes) return std::nullopt;
+    all = all && *passes;
+  }
+  return all;
+}
 
 class Measurement {
  public:
