@@ -109,14 +109,6 @@ std::vector<const SeriesAnalysis*> Study::series_with(const State& wanted) const
 }
 
 namespace {
-// Two values of a state column alike; NaN (a parameter that does not apply, as κ_t/κ_n without
-// the spring) is alike to NaN.
-bool same_state_value(const schema::ParameterValue& a, const schema::ParameterValue& b) {
-  const auto* x = std::get_if<double>(&a);
-  const auto* y = std::get_if<double>(&b);
-  if (x && y && std::isnan(*x) && std::isnan(*y)) return true;
-  return a == b;
-}
 
 // The columns beyond ν and μ that tell the study's series apart, and e when damped.
 std::vector<std::string> named_columns(const std::vector<SeriesAnalysis>& analyses) {
@@ -129,7 +121,7 @@ std::vector<std::string> named_columns(const std::vector<SeriesAnalysis>& analys
       const auto it = a.state.find(column);
       const auto first = analyses.front().state.find(column);
       if (it == a.state.end() || first == analyses.front().state.end()) continue;
-      differs = differs || !same_state_value(it->second, first->second);
+      differs = differs || !schema::same_value(it->second, first->second);
       damped = damped || (column == "restitution" && it->second != schema::ParameterValue(1.0));
     }
     if (differs || damped) named.push_back(column);

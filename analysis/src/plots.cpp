@@ -321,10 +321,11 @@ fs::path plot_figure(const Figure& figure, const fs::path& directory, const Gnup
   std::stringstream messages;
   messages << in.rdbuf();
   in.close();
+  std::error_code ec;
   if (!ok || !fs::exists(picture) || fs::file_size(picture) == 0) {
+    fs::remove(picture, ec);  // a half-drawn picture would pass for the figure
     throw std::runtime_error("gnuplot failed on " + script.string() + ": " + messages.str());
   }
-  std::error_code ec;
   if (messages.str().empty()) fs::remove(log, ec);
   return picture;
 }

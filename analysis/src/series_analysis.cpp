@@ -191,6 +191,9 @@ std::string series_name(const SeriesAnalysis& a, bool picture) {
     for (const schema::Parameter* q : schema::state_parameters())
       if (q->column == column) p = q;
     if (p == nullptr || it == a.state.end()) continue;
+    // A parameter that does not apply to this series (κ_t/κ_n without the spring) is NaN: left
+    // out, the law's name already says why.
+    if (const auto* x = std::get_if<double>(&it->second); x && std::isnan(*x)) continue;
     std::string name = schema::symbol_of(*p);
     const bool ascii = std::all_of(name.begin(), name.end(),
                                    [](char c) { return static_cast<unsigned char>(c) < 0x80; });

@@ -24,13 +24,8 @@ std::vector<const schema::Parameter*> varying_parameters(const Campaign& campaig
   for (const schema::Parameter* p : schema::state_parameters()) {
     if (p->axis || p->name == "box" || !p->stored) continue;
     const schema::ParameterValue first = p->stored(campaign.runs.front().spec);
-    // NaN, a parameter that does not apply (κ_t/κ_n without the spring), is alike to NaN.
     auto differs = [&](const PlannedRun& run) {
-      const schema::ParameterValue value = p->stored(run.spec);
-      const auto* x = std::get_if<double>(&value);
-      const auto* y = std::get_if<double>(&first);
-      if (x && y && std::isnan(*x) && std::isnan(*y)) return false;
-      return value != first;
+      return !schema::same_value(p->stored(run.spec), first);
     };
     if (std::any_of(campaign.runs.begin(), campaign.runs.end(), differs)) varying.push_back(p);
   }

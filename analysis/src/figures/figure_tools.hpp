@@ -52,9 +52,10 @@ inline void add_run_ids(Table& table, const RunPoint& point) {
   add_run_ids(table, point.run_ids());
 }
 
-/// A state value as a table cell.
+/// A state value as a table cell: a NaN (a parameter that does not apply) is the empty cell, as
+/// Table::set stores it, so that a row and its series compare equal.
 inline Cell state_cell(const schema::ParameterValue& v) {
-  if (const auto* x = std::get_if<double>(&v)) return *x;
+  if (const auto* x = std::get_if<double>(&v)) return std::isfinite(*x) ? Cell{*x} : Cell{};
   if (const auto* n = std::get_if<std::uint64_t>(&v)) return static_cast<std::int64_t>(*n);
   if (const auto* b = std::get_if<bool>(&v)) return std::int64_t{*b ? 1 : 0};
   if (const auto* t = std::get_if<std::string>(&v)) return *t;

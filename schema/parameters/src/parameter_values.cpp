@@ -93,6 +93,13 @@ std::string Parameter::default_description() const {
   return to_text(default_value);
 }
 
+bool same_value(const ParameterValue& a, const ParameterValue& b) {
+  const auto* x = std::get_if<double>(&a);
+  const auto* y = std::get_if<double>(&b);
+  if (x && y && std::isnan(*x) && std::isnan(*y)) return true;
+  return a == b;
+}
+
 std::string to_text(const ParameterValue& value) {
   if (std::holds_alternative<double>(value)) return significant(std::get<double>(value), 10);
   if (std::holds_alternative<std::uint64_t>(value))

@@ -115,6 +115,9 @@ struct Parameter {
   std::function<void(ResolvedRun&, const ParameterValue&)> apply;
   /// For a table: reads the text and throws engine::SceneError naming the key and its range.
   std::function<void(const std::string&)> check_text;
+  /// table: the canonical text of a given text (keys in one order, numbers as stored), so that
+  /// two spellings of one value compare equal (a campaign's `where`); null: the text itself.
+  std::function<std::string(const std::string&)> canonical_text;
   /// For a table: its kinds and keys with their ranges (from the engine's declarations).
   std::string table_allowed;
 
@@ -176,6 +179,9 @@ std::string canonical_text(const RunSpec& spec, bool legacy = false);
 
 /// A value as the messages and docs show it (10 significant digits for a real).
 std::string to_text(const ParameterValue& value);
+/// Two values of one parameter alike, NaN (a parameter that does not apply, as κ_t/κ_n without
+/// the spring) alike to NaN: how series, grids and legends tell states apart.
+bool same_value(const ParameterValue& a, const ParameterValue& b);
 
 /// The parameter table of docs/campaigns.md (Markdown), generated from the registry.
 std::string parameter_table_markdown();
