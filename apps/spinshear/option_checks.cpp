@@ -8,6 +8,7 @@
 #include <optional>
 #include <string_view>
 
+#include "spinshear/runner/campaign_dir.hpp"
 #include "spinshear/schema/numbers.hpp"
 #include "usage_error.hpp"
 
@@ -131,23 +132,18 @@ const CLI::Validator store_or_folder(
 void refuse_escapes(int argc, const char* const* argv) {
   for (int k = 1; k < argc; ++k) {
     const std::string_view text = argv[k];
-    for (std::size_t i = 0; i < text.size(); ++i) {
-      const auto c = static_cast<unsigned char>(text[i]);
-      const auto next = i + 1 < text.size() ? static_cast<unsigned char>(text[i + 1]) : 0;
-      if (!((c < 0x20 && c != '\n' && c != '\t') || c == 0x7f ||
-            (c == 0xc2 && next >= 0x80 && next <= 0x9f)))
-        continue;
-      // The option it belongs to: "--name=value", or the word before it.
-      std::string option = "argument " + std::to_string(k);
-      if (text.starts_with("-"))
-        option = std::string(text.substr(0, std::min(text.find('='), text.size())));
-      else if (k > 1 && std::string_view(argv[k - 1]).starts_with("-"))
-        option = argv[k - 1];
-      throw UsageError(option +
-                       ": holds a control character (an escape or a carriage return, "
-                       "byte " +
-                       std::to_string(c == 0xc2 ? next : c) + "): give a value without one");
-    }
+    const std::optional<unsigned> c = runner::control_character(text, true);
+    if (!c) continue;
+    // The option it belongs to: "--name=value", or the word before it.
+    std::string option = "argument " + std::to_string(k);
+    if (text.starts_with("-"))
+      option = std::string(text.substr(0, std::min(text.find('='), text.size())));
+    else if (k > 1 && std::string_view(argv[k - 1]).starts_with("-"))
+      option = argv[k - 1];
+    throw UsageError(option +
+                     ": holds a control character (an escape or a carriage return, "
+                     "byte " +
+                     std::to_string(*c) + "): give a value without one");
   }
 }
 

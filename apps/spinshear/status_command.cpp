@@ -3,6 +3,7 @@
 // view of each run's task when the campaign went to Slurm.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <memory>
@@ -200,7 +201,13 @@ void run_status(const StatusOptions& o) {
     std::cout << "campaign folder " << dir.root().string() << "\n";
   for (const auto& note : notes) std::cout << "note: " << note << "\n";
   const bool with_scheduler = scheduler.any_submission;
-  std::string extra;
+  // L when the campaign's runs differ in it (a box chosen per density): rows of one (ν, μ, γ̇,
+  // τ̃) are then told apart.
+  const bool box_varies =
+      campaign && std::any_of(campaign->runs.begin(), campaign->runs.end(), [&](const auto& run) {
+        return run.spec.scene.box != campaign->runs.front().spec.scene.box;
+      });
+  std::string extra = box_varies ? fmt::format("{:<7} ", "L") : std::string();
   for (const auto* p : varying) extra += fmt::format("{:<11} ", p->name);
   std::cout << fmt::format(
       "\n{:<16}  {:<7}  {:<19} {:>5}  {:<11}  {:>8}  {:>4}  {:<6} {:<5} {:<9} {:<8}  {}{}{}\n",
@@ -238,6 +245,9 @@ void run_status(const StatusOptions& o) {
         "{:<16}  {:<7}  {:<19} {:>4.0f}%  {:<11}  {:>8}  {:>4}  {:<6} {:<5} {:<9} {:<8}  ", s.id,
         runner::to_string(s.state), steps, fraction, strain, wall_text, s.sessions, nu, mu,
         gamma_dot, tau);
+    if (box_varies)
+      std::cout << fmt::format("{:<7} ",
+                               row.run ? schema::significant(row.run->spec.scene.box, 4) : "-");
     for (const auto* p : varying)
       std::cout << fmt::format("{:<11} ", row.run ? runner::value_text(*p, row.run->spec) : "-");
     std::cout << task << s.reason() << (row.run || !campaign ? "" : " (not in this campaign)")

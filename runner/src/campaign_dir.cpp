@@ -105,7 +105,21 @@ std::optional<fs::path> CampaignDir::pruned_database(const std::string& id) cons
   if (!fs::exists(pruned_file(id), ec)) return std::nullopt;
   const std::string text = read_file(pruned_file(id));
   if (!text.starts_with("database ")) return std::nullopt;
-  return fs::path(text.substr(9, text.find('\n') - 9));
+  const fs::path named(text.substr(9, text.find('\n') - 9));
+  // A database inside the folder is named relative to it, so the folder can move (rsync from
+  // the cluster); an absolute name that is gone (a folder pruned before, then moved) is looked
+  // for under the same file name in the folder.
+  if (named.is_relative()) return root_ / named;
+  if (!fs::exists(named, ec) && fs::exists(root_ / named.filename(), ec))
+    return root_ / named.filename();
+  return named;
+}
+
+std::string CampaignDir::database_name(const fs::path& database) const {
+  const fs::path inside = fs::absolute(database).lexically_normal().lexically_relative(
+      fs::absolute(root_).lexically_normal());
+  if (!inside.empty() && *inside.begin() != "..") return inside.string();
+  return fs::absolute(database).lexically_normal().string();
 }
 
 std::vector<fs::path> CampaignDir::run_stores() const {
@@ -300,9 +314,7 @@ namespace {
 
 // The drift tests σ_+, p and T_t fail in a complete run's window (schema version 7 on).
 std::string drift_of(schema::Store& store) {
-  schema::Statement column =
-      store.prepare("SELECT 1 FROM pragma_table_info('summaries') WHERE name = 'stationary'");
-  if (!column.step()) return "";
+  if (!store.has_column("summaries", "stationary")) return "";
   schema::Statement s = store.prepare(
       "SELECT observable, drift_z FROM summaries WHERE stationary = 0 AND observable IN "
       "('sigma_plus', 'pressure', 'T_t') ORDER BY observable");
@@ -545,6 +557,16 @@ std::string read_file(const fs::path& file) {
   std::ostringstream text;
   text << in.rdbuf();
   return text.str();
+}
+
+std::optional<unsigned> control_character(std::string_view text, bool lines) {
+  for (std::size_t k = 0; k < text.size(); ++k) {
+    const auto byte = static_cast<unsigned char>(text[k]);
+    const auto next = k + 1 < text.size() ? static_cast<unsigned char>(text[k + 1]) : 0;
+    if (byte == 0xc2 && next >= 0x80 && next <= 0x9f) return next;
+    if ((byte < 0x20 && !(lines && (byte == '\n' || byte == '\t'))) || byte == 0x7f) return byte;
+  }
+  return std::nullopt;
 }
 
 std::string printable(std::string_view text) {

@@ -64,6 +64,17 @@ void expand_grid(const std::vector<GridBlock>& blocks, const Settings& scene,
     std::vector<const Axis*> others;
     Point base;
     base.form = form;
+    // A form of a group (warmup_time of the warm-up) given in [scene] or as an axis: the other
+    // forms have no value, not their registry default, so that a condition on one of them does
+    // not match a default the run does not have.
+    auto other_form_given = [&](const std::string& name) {
+      const schema::Parameter* p = schema::find_parameter(name);
+      if (p == nullptr || p->group.empty()) return false;
+      for (const schema::Parameter& q : schema::parameters())
+        if (q.group == p->group && q.name != name && (scene.find(q.name) || block.axis(q.name)))
+          return true;
+      return false;
+    };
     for (const auto& name : axes()) {
       if (is_point_coordinate(name)) continue;
       if (const Axis* axis = block.axis(name)) {
@@ -72,7 +83,8 @@ void expand_grid(const std::vector<GridBlock>& blocks, const Settings& scene,
       } else if (const auto* v = scene.find(name)) {
         base.values[name] = v->value;
       } else if (const auto* p = schema::find_parameter(name);
-                 !std::holds_alternative<std::monostate>(p->default_value)) {
+                 !std::holds_alternative<std::monostate>(p->default_value) &&
+                 !other_form_given(name)) {
         base.values[name] = p->default_value;
       }
     }

@@ -68,17 +68,14 @@ std::optional<std::string> Parser::name(const toml::node& node, const Origin& at
                                         const std::string& allowed, bool lines) {
   std::optional<std::string> text = string(node, at, allowed);
   if (!text) return text;
-  for (const char c : *text)
-    if ((static_cast<unsigned char>(c) < 0x20 && !(lines && (c == '\n' || c == '\t'))) ||
-        c == 0x7f) {
-      // It is printed to terminals and written into job scripts: an escape would recolour or
-      // clear the terminal, a line break start a command of its own.
-      error(at,
-            std::string("holds a control character (") +
-                (lines ? "an escape or a carriage return" : "a line break, a tab or an escape") +
-                "): '" + printable(*text) + "'; give it without (" + allowed + ")");
-      return std::nullopt;
-    }
+  // It is printed to terminals and written into job scripts: an escape would recolour or clear
+  // the terminal, a line break start a command of its own.
+  if (control_character(*text, lines)) {
+    error(at, std::string("holds a control character (") +
+                  (lines ? "an escape or a carriage return" : "a line break, a tab or an escape") +
+                  "): '" + printable(*text) + "'; give it without (" + allowed + ")");
+    return std::nullopt;
+  }
   return text;
 }
 

@@ -105,11 +105,24 @@ double number_of(const schema::ParameterValue& v) {
 bool matches(const Condition& c, const Point& p, const std::string& grid) {
   if (c.key == "grid") return std::find(c.grids.begin(), c.grids.end(), grid) != c.grids.end();
   const schema::ParameterValue value = p.value(c.key);
-  if (const auto* name = std::get_if<std::string>(&value))
-    return std::any_of(c.values.begin(), c.values.end(), [name](const schema::ParameterValue& w) {
+  if (const auto* name = std::get_if<std::string>(&value)) {
+    // A table value (size_distribution) in any spelling: "bidisperse,ratio=1.4,fraction=0.5"
+    // and the TOML table { kind = "bidisperse", ... } are one value.
+    const schema::Parameter* parameter = schema::find_parameter(c.key);
+    auto canonical = [parameter](const std::string& text) {
+      if (parameter == nullptr || !parameter->canonical_text) return text;
+      try {
+        return parameter->canonical_text(text);
+      } catch (const std::exception&) {
+        return text;  // not a value of it: compared as written, so it matches nothing else
+      }
+    };
+    const std::string mine = canonical(*name);
+    return std::any_of(c.values.begin(), c.values.end(), [&](const schema::ParameterValue& w) {
       const auto* other = std::get_if<std::string>(&w);
-      return other != nullptr && *other == *name;
+      return other != nullptr && canonical(*other) == mine;
     });
+  }
   const double v = number_of(value);
   if (!std::isfinite(v)) return false;
   if (!c.values.empty())

@@ -129,13 +129,13 @@ FolderMergeReport merge_runs(const CampaignDir& dir, const fs::path& database,
     if (!run_lock) return;
     std::error_code ec;
     const double bytes = static_cast<double>(fs::file_size(store, ec));
-    write_file_atomically(dir.pruned_file(id),
-                          "database " + database_path.string() + "\nmerged and its store (" +
-                              std::to_string(static_cast<std::uint64_t>(bytes)) +
-                              " bytes) removed by `spinshear merge --prune` at " +
-                              schema::utc_now() +
-                              ": the run is complete in that database and can no longer grow "
-                              "(delete this folder to redo it)\n");
+    write_file_atomically(
+        dir.pruned_file(id),
+        "database " + dir.database_name(database_path) + "\nmerged and its store (" +
+            std::to_string(static_cast<std::uint64_t>(bytes)) +
+            " bytes) removed by `spinshear merge --prune` at " + schema::utc_now() +
+            ": the run is complete in that database and can no longer grow "
+            "(delete this folder to redo it)\n");
     for (const char* suffix : {"", "-wal", "-shm"}) fs::remove(store.string() + suffix, ec);
     ++report.pruned;
     report.pruned_bytes += bytes;

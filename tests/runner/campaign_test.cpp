@@ -11,6 +11,7 @@ namespace spinshear::runner {
 namespace {
 
 using test_support::contains;
+using test_support::errors_of;
 using test_support::parse;
 
 const char* kSmall = R"(
@@ -316,6 +317,53 @@ TEST(CampaignExpansion, RunsAreOrderedByGridThenParameters) {
     const auto& b = c.runs[i].spec;
     EXPECT_LE(std::make_tuple(a.scene.nu, a.scene.mu, a.scene.gamma_dot, a.scene.tau, a.replica),
               std::make_tuple(b.scene.nu, b.scene.mu, b.scene.gamma_dot, b.scene.tau, b.replica));
+  }
+}
+
+// A condition on one form of a window sees no value when [scene] gives the other form: with the
+// warm-up as a time, `where = { warmup_strain = 2.0 }` (the registry's default strain) matches
+// no grid point (an error, as every override that changes nothing), one on the time matches.
+TEST(CampaignExpansion, AWhereOnTheOtherFormOfAGivenWindowMatchesNothing) {
+  const std::string head = R"(
+[campaign]
+seed = 3
+[scene]
+box = 30
+warmup_time = 500
+[grid]
+nu = [0.5]
+gamma_dot = 1e-2
+[[override]]
+)";
+  const auto errors = errors_of(head + "where = { warmup_strain = 2.0 }\nset = { box = 40 }\n");
+  ASSERT_EQ(errors.size(), 1u);
+  EXPECT_TRUE(contains(errors[0].message, "matches no grid point")) << errors[0].message;
+  const Campaign time = parse(head + "where = { warmup_time = 500 }\nset = { box = 40 }\n");
+  ASSERT_EQ(time.runs.size(), 1u);
+  EXPECT_EQ(time.runs[0].spec.scene.box, 40.0);
+}
+
+// A table-valued axis (the sizes) is matched by value, whichever spelling the `where` uses: the
+// text of docs/campaigns.md or a TOML table with its keys in another order.
+TEST(CampaignExpansion, AWhereOnTheSizesMatchesTheValueInAnySpelling) {
+  for (const char* where : {R"("bidisperse,ratio=1.4,fraction=0.5")",
+                            R"({ ratio = 1.4, kind = "bidisperse", fraction = 0.5 })"}) {
+    const Campaign c = parse(std::string(R"(
+[campaign]
+seed = 3
+[scene]
+box = 30
+[grid]
+nu = [0.5]
+size_distribution = [{ kind = "bidisperse", ratio = 1.4, fraction = 0.5 }, { kind = "monodisperse" }]
+[[override]]
+where = { size_distribution = )") +
+                             where + R"( }
+set = { box = 40 }
+)");
+    ASSERT_EQ(c.runs.size(), 2u) << where;
+    for (const auto& run : c.runs)
+      EXPECT_EQ(run.spec.scene.box, run.spec.scene.sizes.monodisperse() ? 30.0 : 40.0) << where;
   }
 }
 

@@ -123,6 +123,42 @@ TEST(GrowingCampaigns, PrunedStoresStayCompleteNeverAnUnfinishedOneAndCannotGrow
   EXPECT_EQ(scalar(dir.campaign_db(), "SELECT count(*), min(measure_steps) FROM runs"), "2|100000");
 }
 
+// A pruned folder moved elsewhere (rsync from the cluster to a laptop) still reads: pruned.txt
+// names the database relative to the folder, and one written before with an absolute name that
+// is gone is found under the same name in the folder.
+TEST(GrowingCampaigns, APrunedFolderThatMovedStillReadsCompleteAndRedoesNothing) {
+  TempDir tmp;
+  const auto file = tmp.path() / "m.toml";
+  test_support::write_text(file, campaign_text("m", 0.5, kGrid));
+  run_ok(file, tmp.path());
+  const auto pruned =
+      spinshear("merge " + (tmp.path() / "m.runs").string() + " --prune", tmp.path());
+  ASSERT_EQ(pruned.exit_code, 0) << pruned.all();
+  const CampaignDir before(tmp.path() / "m.runs");
+  const std::vector<std::string> ids = before.run_ids();
+  ASSERT_EQ(ids.size(), 2u);
+  EXPECT_EQ(test_support::read_text(before.pruned_file(ids[0])).substr(0, 25),
+            "database campaign.sqlite\n");
+  // The second as an older spinshear wrote it: an absolute name.
+  std::string old_text = test_support::read_text(before.pruned_file(ids[1]));
+  old_text.replace(0, old_text.find('\n'), "database " + before.campaign_db().string());
+  test_support::write_text(before.pruned_file(ids[1]), old_text);
+  const auto rows = physics_of(before.campaign_db());
+
+  fs::rename(tmp.path() / "m.runs", tmp.path() / "moved");
+  const CampaignDir dir(tmp.path() / "moved");
+  const auto status = spinshear("status " + dir.root().string(), tmp.path());
+  ASSERT_EQ(status.exit_code, 0) << status.all();
+  EXPECT_TRUE(contains(status.out, "2 runs: 2 done")) << status.out;
+  EXPECT_FALSE(contains(status.out, "redone")) << status.out;
+  EXPECT_TRUE(contains(status.out, "store pruned")) << status.out;
+  const auto tables = spinshear(
+      "tables " + dir.root().string() + " --out " + (tmp.path() / "t").string(), tmp.path());
+  ASSERT_EQ(tables.exit_code, 0) << tables.all();
+  EXPECT_TRUE(fs::exists(tmp.path() / "t" / "runs.csv"));
+  EXPECT_EQ(physics_of(dir.campaign_db()), rows);
+}
+
 // What spinshear made before schema version 5 (d223419): stores of version 4 whose canonical
 // text holds the window, in folders named by the hash of that text, without a final state.
 void make_identity_version_1(const CampaignDir& dir, const Campaign& campaign) {
@@ -133,7 +169,7 @@ void make_identity_version_1(const CampaignDir& dir, const Campaign& campaign) {
         "UPDATE runs SET run_id = '" + run.spec.legacy_id() + "', canonical = '" +
             run.spec.legacy_canonical() +
             "'; DELETE FROM checkpoints; DROP TABLE run_segments; "
-            // version 9 undone: the checkpoint checksum goes
+            // version 10 undone: the checkpoint checksum goes
             "ALTER TABLE checkpoints DROP COLUMN engine_state_crc32c; "
             // version 8 undone: its compact collision rows go (this test reads none)
             "DROP VIEW collision_roughness_by_angle; DROP VIEW collision_roughness_by_run; "

@@ -173,7 +173,9 @@ TEST(SlurmScripts, AControlCharacterInANameOrAPathIsRefusedAndNothingIsWritten) 
 // and the error shows it written out, never raw.
 TEST(SlurmScripts, ANameWithALineBreakOrAnEscapeIsRefusedByTheCampaignReader) {
   TempDir tmp;
-  for (const std::string& name : {std::string("a\\ntouch INJECTED"), std::string("\\u001b[2J")}) {
+  // U+009B is CSI, the C1 form of ESC [, which some terminals obey as well.
+  for (const std::string& name :
+       {std::string("a\\ntouch INJECTED"), std::string("\\u001b[2J"), std::string("\\u009b2J")}) {
     const fs::path file = tmp / "named.toml";
     write_text(file, "[campaign]\nname = \"" + name + "\"\nseed = 1\n" + kGrid);
     const ProcessResult r = spinshear("plan " + file.string() + " --rate 1e6", tmp.path());

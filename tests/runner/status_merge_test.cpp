@@ -123,6 +123,23 @@ TEST(StatusCommand, SaysWhyEveryRunIsPending) {
   EXPECT_FALSE(fs::exists(dir.store(running)));
 }
 
+// A campaign whose runs differ in L (a box chosen per density, as in paper-2011) shows L, so that
+// two rows of one (ν, μ, γ̇, τ̃) are told apart; one box for all shows none.
+TEST(StatusCommand, ShowsTheBoxWhenTheRunsDifferInIt) {
+  TempDir tmp;
+  const fs::path file = write_campaign(
+      tmp, "boxes", 2.0,
+      nu_grid("[0.4, 0.5]") + "\n[[override]]\nwhere = { nu = 0.5 }\nset = { box = 24 }\n");
+  const test_support::ProcessResult status = spinshear("status " + file.string(), tmp.path());
+  ASSERT_EQ(status.exit_code, 0) << status.all();
+  EXPECT_TRUE(contains(status.out, " L ")) << status.out;
+  EXPECT_TRUE(contains(status.out, " 24 ")) << status.out;
+  const fs::path one = write_campaign(tmp, "one", 2.0, nu_grid("[0.4, 0.5]"));
+  const test_support::ProcessResult plain = spinshear("status " + one.string(), tmp.path());
+  ASSERT_EQ(plain.exit_code, 0) << plain.all();
+  EXPECT_FALSE(contains(plain.out, " L ")) << plain.out;
+}
+
 TEST(MergeCommand, MergesEveryCompleteRunOnceWhereverAsked) {
   TempDir tmp;
   const fs::path file = write_campaign(tmp, "merged", 1.0, nu_grid("[0.5, 0.6, 0.7]"));

@@ -285,6 +285,9 @@ std::vector<Parameter> make_registry() {
     };
     p.stored = [](const RunSpec& s) { return ParameterValue(engine::to_string(s.scene.sizes)); };
     p.check_text = [](const std::string& text) { engine::size_distribution_from_string(text); };
+    p.canonical_text = [](const std::string& text) {
+      return engine::to_string(engine::size_distribution_from_string(text));
+    };
     namespace sizes = engine::size_parameters;  // the ranges the engine declares
     p.table_allowed = "kind = monodisperse, bidisperse (ratio " + sizes::ratio.allowed() +
                       ", fraction " + sizes::fraction.allowed() + "), uniform (min and max " +

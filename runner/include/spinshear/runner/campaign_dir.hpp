@@ -80,6 +80,9 @@ class CampaignDir {
   std::vector<std::string> run_ids() const;
   /// The database a pruned run's pruned.txt names (nullopt when the run is not pruned).
   std::optional<std::filesystem::path> pruned_database(const std::string& id) const;
+  /// How pruned.txt names `database`: relative to DIR when inside it (the folder may move),
+  /// otherwise absolute.
+  std::string database_name(const std::filesystem::path& database) const;
   /// The stores that hold the campaign's runs, for the readers (tables, fit, report, export):
   /// each run's own store in the order of the run ids, then the databases that the pruned runs'
   /// pruned.txt name (each once). Throws RunnerError when DIR has no runs/ folder.
@@ -209,6 +212,10 @@ std::string read_file(const std::filesystem::path& file);
 /// that a name from a file never moves the cursor, recolours or clears the terminal it is printed
 /// to, nor starts a line of its own.
 std::string printable(std::string_view text);
+/// The first control character of `text` as its code point: C0 (below U+0020; a line break and
+/// a tab allowed when `lines`), DEL and the C1 controls U+0080–U+009F (in UTF-8); nullopt when
+/// it has none. Names and values that reach terminals and job scripts are refused with one.
+std::optional<unsigned> control_character(std::string_view text, bool lines = false);
 
 /// Number of CPUs this process may run on (sched_getaffinity), at least 1.
 std::size_t available_cpus();
