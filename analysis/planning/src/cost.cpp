@@ -13,6 +13,7 @@
 
 #include "spinshear/engine/simulation.hpp"
 #include "spinshear/runner/execute_run.hpp"
+#include "spinshear/runner/run_one.hpp"
 #include "spinshear/runner/start_simulation.hpp"
 
 namespace spinshear::planning {
@@ -280,6 +281,13 @@ CostModel calibrate(const Campaign& campaign, const CalibrationOptions& options)
       measurements.push_back(measure_run(run->spec, each, options.max_box));
     } catch (const engine::SceneError& e) {
       failures += std::string(failures.empty() ? "" : "; ") + e.what();
+    } catch (const std::exception& e) {
+      // A run that fails (unstable, out of memory) is the campaign's problem as much as the
+      // calibration's: say which grid point, and that this was plan's throw-away run.
+      throw std::runtime_error("the speed calibration's throw-away run of the grid point (" +
+                               runner::describe(*run, runner::varying_parameters(campaign)) +
+                               ") failed: " + e.what() +
+                               "; the campaign's own run of that point will likely fail alike");
     }
   }
   if (measurements.empty())

@@ -14,6 +14,7 @@
 #include "spinshear/analysis/run_points.hpp"
 #include "spinshear/analysis/series_analysis.hpp"
 #include "spinshear/schema/numbers.hpp"
+#include "spinshear/schema/parameters.hpp"
 
 namespace spinshear::planning {
 
@@ -149,12 +150,39 @@ std::string text_of(Knob knob, double value) {
   return fmt::format("{:.4g}", value);
 }
 
+// The physical state of a run: ν, μ, γ̇, τ̃ and every other state parameter of the registry
+// that is not one of the knobs (e, the contact laws, the sizes…), so that runs of two states are
+// never replicas of one setting.
 std::string state_of(const RunRecord& r) {
-  if (std::isfinite(r.tau_scaled))
-    return fmt::format("nu = {:.4g}, mu = {:.4g}, gamma_dot = {:.4g}, tau_scaled = {:.4g}",
-                       r.nu_requested, r.mu, r.gamma_dot, r.tau_scaled);
-  return fmt::format("nu = {:.4g}, mu = {:.4g}, gamma_dot = {:.4g}, tau = {:.4g}", r.nu_requested,
-                     r.mu, r.gamma_dot, r.tau);
+  std::string text =
+      std::isfinite(r.tau_scaled)
+          ? fmt::format("nu = {:.4g}, mu = {:.4g}, gamma_dot = {:.4g}, tau_scaled = {:.4g}",
+                        r.nu_requested, r.mu, r.gamma_dot, r.tau_scaled)
+          : fmt::format("nu = {:.4g}, mu = {:.4g}, gamma_dot = {:.4g}, tau = {:.4g}",
+                        r.nu_requested, r.mu, r.gamma_dot, r.tau);
+  static const std::vector<std::string> kStatedOrKnobs = {"nu",
+                                                          "mu",
+                                                          "gamma_dot",
+                                                          "tau",
+                                                          "tau_scaled",
+                                                          "dt",
+                                                          "box",
+                                                          "friction",
+                                                          "sample_interval",
+                                                          "warmup_strain",
+                                                          "warmup_time",
+                                                          "measure_strain",
+                                                          "measure_time"};
+  for (const schema::Parameter* p : schema::state_parameters()) {
+    if (std::find(kStatedOrKnobs.begin(), kStatedOrKnobs.end(), p->name) != kStatedOrKnobs.end())
+      continue;
+    const auto it = r.state.find(p->column);
+    if (it == r.state.end()) continue;
+    if (const auto* x = std::get_if<double>(&it->second); x && std::isnan(*x)) continue;
+    if (schema::same_value(it->second, p->default_value)) continue;  // the seed's: not named
+    text += ", " + p->name + " = " + analysis::state_value_text(it->second);
+  }
+  return text;
 }
 
 // The settings of a run: every knob's value.
@@ -172,11 +200,16 @@ bool same_setting(const Setting& a, const Setting& b) {
   return true;
 }
 
+// |Φ − D − D_n| / (D + D_n): the residual over all the dissipation, the dashpot's D_n included
+// (0 at e = 1, where this is |Φ − D| / D).
 Estimate energy_balance_of(const RunRecord& r) {
   const Estimate residual = r.raw("energy_balance_residual");
-  const Estimate dissipation = r.raw("dissipation");
-  if (!residual.available() || !dissipation.available() || dissipation.mean <= 0) return {};
-  return {std::abs(residual.mean) / dissipation.mean, residual.error / dissipation.mean};
+  const Estimate friction = r.raw("dissipation");
+  const Estimate normal = r.raw("dissipation_normal");
+  if (!residual.available() || !friction.available()) return {};
+  const double dissipation = friction.mean + (normal.available() ? normal.mean : 0.0);
+  if (!(dissipation > 0)) return {};
+  return {std::abs(residual.mean) / dissipation, residual.error / dissipation};
 }
 
 double mean_of(const std::vector<double>& x) {
@@ -409,7 +442,7 @@ void compare_to_reference(CostSeries& series) {
   }
 }
 
-// |Φ − D| / D of every point, the mean over its replicas.
+// |Φ − D − D_n| / (D + D_n) of every point, the mean over its replicas.
 void add_energy_balance(CostSeries& series) {
   for (CostPoint& p : series.points) {
     Estimate sum{0.0, 0.0};
@@ -448,7 +481,7 @@ void fill_table(CostReport& report) {
                         "(x - x_ref) / |x_ref| with the noise of that difference");
     t.column(column + "_spread", "1", "standard deviation of the replicas / |x_ref|");
   }
-  t.column_with_error("energy_balance", "1", "|Phi - D| / D, replica mean");
+  t.column_with_error("energy_balance", "1", "|Phi - D - D_n| / (D + D_n), replica mean");
   for (const CostSeries& s : report.series)
     for (const CostPoint& p : s.points) {
       t.row()
