@@ -39,6 +39,8 @@ def rows(files):
                 "avg(last_step - first_step + 1) FROM collisions WHERE run = ? AND complete = 1",
                 (run,),
             ).fetchone()
+            if count == 0:  # no complete collision in the window: nothing to average
+                continue
             all_collisions = con.execute(
                 "SELECT count(*) FROM collisions WHERE run = ?", (run,)
             ).fetchone()[0]
@@ -106,14 +108,14 @@ def main(files):
             f"| {'yes' if r['stationary'] == 1 else 'no' if r['stationary'] == 0 else '—'} |"
         )
     print()
+    torques = "tau = 0 only" if all(r["tau"] == 0 for r in table) else "with torque runs"
     print(
         "mu = "
         + ", ".join(sorted({f"{r['mu']:g}" for r in table}))
         + "; box = "
         + ", ".join(sorted({f"{r['box']:g}" for r in table}))
-        + "a; tau = 0 only"
-        if all(r["tau"] == 0 for r in table)
-        else ""
+        + "a; "
+        + torques
     )
 
 

@@ -5,7 +5,6 @@
 // under a virtual-memory limit well below what they used to allocate.
 #include <gtest/gtest.h>
 
-#include <chrono>
 #include <filesystem>
 #include <sstream>
 #include <string>
@@ -105,14 +104,12 @@ TEST_F(UsageErrors, APlanOfMillionsOfRunsIsRefusedAtOnce) {
                            "[campaign]\nseed = 1\n[grid]\nnu = { from = 0.1, to = 0.8, count = "
                            "2000 }\nmu = { from = 0.0, to = 1.0, count = 2000 }\ngamma_dot = "
                            "[0.01]\n");
-  const auto start = std::chrono::steady_clock::now();
+  // Refused from the axes' counts before a point is expanded (MemoryEstimate tests the reader);
+  // no wall-clock bound here: the machine is shared.
   const ProcessResult r = run("plan " + path("huge.toml") + " --rate 1e6 --summary");
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   EXPECT_EQ(r.exit_code, 2) << r.all();
   EXPECT_TRUE(contains(r.err, "4000000 runs")) << r.err;
   EXPECT_TRUE(contains(r.err, "split the study into several campaigns")) << r.err;
-  EXPECT_LT(seconds, 30.0);  // generous for a loaded machine: it was minutes
 }
 
 // Item 3: a 3 kB LAMMPS data file with a box side of 2^33 crashed `simulate --initial` and

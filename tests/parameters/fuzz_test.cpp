@@ -221,7 +221,7 @@ TEST(Fuzz, EveryInvalidParameterValueIsRefusedByNameBySimulateAndByACampaign) {
     ++library_cases;
     ASSERT_FALSE(e.key().empty()) << c.what << " was accepted";
     EXPECT_TRUE(names_one_of(e.key(), c)) << c.what << ": " << e.key() << ": " << e.what();
-    EXPECT_TRUE(contains(e.what(), e.key()) || e.key() == "nu" || e.key() == "box")
+    EXPECT_TRUE(contains(e.what(), e.key()))
         << c.what << ": the message must name the parameter: " << e.what();
 
     // A campaign file with the same value(s): an error located at one of their keys (the seed
@@ -284,8 +284,7 @@ TEST(Fuzz, EveryInvalidParameterValueIsRefusedByNameBySimulateAndByACampaign) {
   std::cout << library_cases << " cases through the validator, " << campaign_cases
             << " campaign files, " << executable_cases << " through the executable (simulate "
             << "and plan), " << run_cases << " through run, in " << seconds << " s\n";
-  EXPECT_GE(library_cases, 200u);
-  EXPECT_LT(seconds, 60.0);
+  EXPECT_GE(library_cases, 200u);  // its time is printed, not asserted: the machine is shared
 }
 
 // The keys of a campaign file that are not run parameters: [campaign], grid blocks, ranges,

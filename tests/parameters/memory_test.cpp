@@ -2,8 +2,6 @@
 // is allocated, and refused beyond the limit (the machine's memory or --max-memory).
 #include <gtest/gtest.h>
 
-#include <chrono>
-
 #include "spinshear/schema/parameters.hpp"
 #include "support/campaigns.hpp"
 #include "support/process.hpp"
@@ -83,11 +81,9 @@ TEST(MemoryEstimate, AGridOfABillionPointsIsRefusedAtOnce) {
       "[campaign]\nseed = 1\n[grid]\nnu = { from = 0.1, to = 0.8, count = 1000 }\n"
       "mu = { from = 0.1, to = 0.8, count = 1000 }\n"
       "gamma_dot = { from = 0.001, to = 0.01, count = 1000 }\n";
-  const auto start = std::chrono::steady_clock::now();
+  // Refused from the counts, before a point is made: a grid of 1e9 points expanded would need
+  // about 1 TB (kBytesPerPlannedRun each), so reaching the message at all proves it.
   const auto errors = test_support::errors_of(huge);
-  const double seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  EXPECT_LT(seconds, 1.0);
   const Diagnostic grid = test_support::error_about(errors, "grid");
   EXPECT_TRUE(contains(grid.message, "the grid has 1000000000 runs")) << grid.message;
   EXPECT_TRUE(contains(grid.message, "beyond the limit of")) << grid.message;

@@ -47,7 +47,7 @@ void add_recording_parameters(std::vector<Parameter>& r) {
     p.default_value = std::string("single");
     p.choices = {"single", "double"};
     p.help =
-        "precision of the stored collision rows: float32's (about 64 B a row) or double "
+        "precision of the stored collision rows: float32's (about 67 B a row) or double "
         "(about 117 B a row; docs/schema.md, collisions)";
     p.needs_store = true;
     p.identity_key = "collision_precision";
@@ -146,8 +146,9 @@ void add_recording_parameters(std::vector<Parameter>& r) {
   {
     Parameter p =
         real_parameter("g0_fit_width", "--g0-fit-width", 0.1, zero_open, std::nullopt, "a",
-                       "w: g0 from a linear fit over [2a, 2a + w], w in [gr_bin_width, "
-                       "gr_range - 2) (physics.md §6)");
+                       "w: g0_fit, the fixed-window estimate beside g0, from a linear fit "
+                       "over [2a, 2a + w], w in [gr_bin_width, gr_range - 2) (g0 itself "
+                       "follows the contact peak; physics.md §6)");
     p.identity_key = p.column = "g0_fit_width";
     p.state_neutral = true;
     p.identity_text = [](const RunSpec& s) { return when_gr(s, s.measurement.g0_fit_width); };
