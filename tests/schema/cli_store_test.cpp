@@ -139,6 +139,80 @@ TEST(CliStore, SigtermSavesACheckpointAndTheRerunFinishesIdentically) {
   EXPECT_EQ(test_support::results_of(file), test_support::results_of(reference));
 }
 
+// Issue 24, item 5: two identical runs write the same bytes. Every row of every table is equal
+// to the bit (the checkpoint's engine state too) but the clock's columns; with those set alike
+// in both files by the same statement, the whole files are equal byte for byte.
+TEST(CliStore, TwoIdenticalRunsGiveTheSameStoreByteForByte) {
+  TempDir dir;
+  const auto a = dir / "a.sqlite", b = dir / "b.sqlite";
+  for (const auto& file : {a, b}) {
+    const ProcessResult r = run_spinshear(short_run(file), dir.path());
+    ASSERT_EQ(r.exit_code, 0) << describe(r);
+  }
+  const auto rows = test_support::every_row(a, test_support::kClockColumns);
+  EXPECT_GT(std::count_if(rows.begin(), rows.end(),
+                          [](const std::string& row) { return row.find("|x") != row.npos; }),
+            0)
+      << "the final checkpoint's engine state is among the rows compared";
+  EXPECT_EQ(test_support::every_row(b, test_support::kClockColumns), rows);
+
+  for (const auto& file : {a, b})
+    test_support::raw_execute(
+        file,
+        "UPDATE runs SET started_at = '', finished_at = '', wall_seconds = 0, cpu_seconds = 0, "
+        "particle_steps_per_second = 0; UPDATE run_segments SET finished_at = ''; "
+        "UPDATE checkpoints SET saved_at = ''");
+  const std::string bytes_a = test_support::read_text(a), bytes_b = test_support::read_text(b);
+  ASSERT_EQ(bytes_a.size(), bytes_b.size());
+  std::size_t differ = 0, first = bytes_a.size();
+  for (std::size_t k = 0; k < bytes_a.size(); ++k)
+    if (bytes_a[k] != bytes_b[k]) {
+      ++differ;
+      first = std::min(first, k);
+    }
+  EXPECT_EQ(differ, 0u) << "bytes differ, the first at offset " << first;
+}
+
+// Issue 24, item 5: a run killed inside its window and run again holds, to the bit, every row
+// of the run made in one go (the final checkpoint's engine state too) but the clock's columns
+// and the count of sessions.
+TEST(CliStore, AKilledAndResumedRunHoldsEveryRowOfTheRunMadeInOneGo) {
+  TempDir dir;
+  const auto reference = dir / "reference.sqlite";
+  const ProcessResult clean = run_spinshear(long_run(reference, "500"), dir.path());
+  ASSERT_EQ(clean.exit_code, 0) << describe(clean);
+
+  const auto file = dir / "killed.sqlite";
+  const std::uint64_t warmup = std::stoull(scalar(reference, "SELECT warmup_steps FROM runs"));
+  {
+    test_support::Process p(long_run(file, "500"), dir.path());
+    // Killed once a checkpoint inside the window is committed: collisions are open there.
+    auto checkpointed_in_window = [&] {
+      try {
+        const std::string step = scalar(file, "SELECT step FROM checkpoints");
+        return !step.empty() && std::stoull(step) > warmup;
+      } catch (const std::runtime_error&) {
+        return false;  // not yet a store
+      }
+    };
+    const auto end = Clock::now() + std::chrono::seconds(60);
+    while (!checkpointed_in_window() && Clock::now() < end)
+      std::this_thread::sleep_for(std::chrono::milliseconds(5));
+    p.signal_it(SIGKILL);
+    const ProcessResult killed = p.wait();
+    ASSERT_EQ(killed.signal, SIGKILL) << describe(killed);
+  }
+  EXPECT_EQ(scalar(file, "SELECT status FROM runs"), "running");
+  const ProcessResult rest = run_spinshear(long_run(file, "500"), dir.path());
+  ASSERT_EQ(rest.exit_code, 0) << describe(rest);
+  EXPECT_NE(rest.err.find("resuming run"), std::string::npos) << describe(rest);
+  EXPECT_EQ(scalar(file, "SELECT sessions FROM runs"), "2");
+
+  std::vector<std::string> skip = test_support::kClockColumns;
+  skip.emplace_back("sessions");
+  EXPECT_EQ(test_support::every_row(file, skip), test_support::every_row(reference, skip));
+}
+
 TEST(CliStore, JsonNamesTheRunAndTheStoreAndARerunReadsItBack) {
   TempDir dir;
   const auto file = dir / "run.sqlite";

@@ -150,6 +150,41 @@ inline std::vector<std::string> results_of(const fs::path& file) {
   return all;
 }
 
+/// The columns of a store that hold the clock (when and how fast a session ran): two runs of
+/// the same science differ only in these.
+inline const std::vector<std::string> kClockColumns = {
+    "started_at", "finished_at", "wall_seconds", "cpu_seconds", "particle_steps_per_second",
+    "saved_at"};
+
+/// Every row of every table of the file, each table's columns in order but those in `skip`,
+/// its rows sorted by them; numbers exact (hexadecimal floating point) and blobs as hex bytes,
+/// so equal text is equal bits.
+inline std::vector<std::string> every_row(const fs::path& file,
+                                          const std::vector<std::string>& skip) {
+  std::vector<std::string> all;
+  for (const std::string& table :
+       dump(file,
+            "SELECT name FROM sqlite_schema WHERE type = 'table' AND name NOT LIKE "
+            "'sqlite_%' ORDER BY name")) {
+    std::string columns;
+    for (const std::string& column :
+         dump(file, "SELECT name FROM pragma_table_info('" + table + "') ORDER BY cid")) {
+      if (std::find(skip.begin(), skip.end(), column) != skip.end()) continue;
+      // A blob's bytes as text (hex() of any other value is of its text, so only blobs).
+      columns += (columns.empty() ? "" : ", ") +
+                 fmt::format(
+                     "CASE typeof(\"{0}\") WHEN 'blob' THEN 'x' || hex(\"{0}\") ELSE "
+                     "\"{0}\" END",
+                     column);
+    }
+    all.push_back("-- " + table);
+    std::vector<std::string> rows = dump(file, "SELECT " + columns + " FROM \"" + table + "\"");
+    std::sort(rows.begin(), rows.end());
+    for (auto& row : rows) all.push_back(std::move(row));
+  }
+  return all;
+}
+
 /// Runs a statement on the file with a plain SQLite connection (to set up odd files).
 inline void raw_execute(const fs::path& file, const std::string& sql) {
   sqlite3* db = nullptr;
