@@ -226,6 +226,46 @@ TEST(ExecuteRun, RecordsAfterTheCheckpointAreDiscardedOnResume) {
   EXPECT_EQ(test_support::results_of(file), test_support::results_of(reference));
 }
 
+// The collisions a checkpoint holds open are restored before the store is open to write (the
+// run's ForwardedCollisions sink): each reaches the record queue, and the store, exactly once
+// after the resume, in the table of its precision, as in the run made in one go.
+TEST(ExecuteRun, TheCollisionsOpenAtACheckpointAreStoredOnceAfterTheResume) {
+  for (const bool in_double : {false, true}) {
+    SCOPED_TRACE(in_double ? "collision_rows_double" : "collision_rows");
+    TempDir dir;
+    RunSpec spec = test_support::small_spec(1.0);
+    spec.record.collisions_in_double = in_double;
+    const auto reference = dir / "reference.sqlite";
+    execute_run(spec, reference);
+
+    const auto file = dir / "resumed.sqlite";
+    // Inside the window (the warm-up is 250 samples): collisions are being tracked.
+    ASSERT_EQ(test_support::execute_until_poll(spec, file, 400).outcome, RunOutcome::interrupted);
+    const std::string step = scalar(file, "SELECT step FROM checkpoints");
+    ASSERT_GT(std::stoull(step), spec.protocol.warmup_steps);
+    const std::string open_at_checkpoint =
+        "SELECT i, j, first_step, last_step, pre_xi_n, post_xi_n, max_overlap, complete FROM "
+        "collisions WHERE first_step <= " +
+        step + " AND last_step >= " + step + " ORDER BY collision_id";
+    const std::vector<std::string> open = dump(reference, open_at_checkpoint);
+    ASSERT_FALSE(open.empty()) << "no collision went on across the checkpoint at step " << step;
+    EXPECT_TRUE(dump(file, open_at_checkpoint).empty())
+        << "a collision still open at the checkpoint is not stored before it closes";
+
+    ASSERT_EQ(execute_run(spec, file).outcome, RunOutcome::completed);
+    EXPECT_EQ(dump(file, open_at_checkpoint), open);
+    EXPECT_EQ(scalar(file,
+                     "SELECT count(*) - count(DISTINCT i || ',' || j || ',' || first_step) "
+                     "FROM collisions"),
+              "0")
+        << "a collision is stored twice";
+    const char* other = in_double ? "collision_rows" : "collision_rows_double";
+    EXPECT_EQ(scalar(file, std::string("SELECT count(*) FROM ") + other), "0");
+    EXPECT_EQ(dump(file, "SELECT * FROM collisions ORDER BY collision_id"),
+              dump(reference, "SELECT * FROM collisions ORDER BY collision_id"));
+  }
+}
+
 TEST(ExecuteRun, RefusesAStoreOfAnotherRunAndNamesTheDifference) {
   TempDir dir;
   const auto file = dir / "run.sqlite";

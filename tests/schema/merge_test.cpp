@@ -5,8 +5,10 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
+#include <map>
 #include <thread>
 
 #include "spinshear/runner/execute_run.hpp"
@@ -67,6 +69,98 @@ TEST(Merge, CopiesCompleteRunsOnceWithTheirRows) {
         << table;
   }
   EXPECT_EQ(scalar(campaign_file, "SELECT count(*) FROM checkpoints"), "0");
+}
+
+// renumber_runs over the two collision tables: runs merged against their ids' order, one of
+// them with double rows, get the keys 1..n by run_id, and the collisions the ids 1..M by (run,
+// engine order) across both tables; every row stays in its table with its values, the
+// collision ranges follow their rows, and a second call finds nothing to do.
+TEST(Merge, RenumberingKeysRunsAndCollisionsOfBothTablesInOrder) {
+  TempDir dir;
+  std::vector<RunSpec> specs(3, test_support::small_spec(0.4));
+  specs[1].scene.mu = 0.6;
+  specs[2].scene.seed = 99;
+  specs[2].record.collisions_in_double = true;
+  std::vector<std::pair<std::string, std::filesystem::path>> runs;  // run_id, file
+  for (std::size_t k = 0; k < specs.size(); ++k) {
+    const auto file = dir / ("run-" + std::to_string(k) + ".sqlite");
+    execute_run(specs[k], file);
+    runs.emplace_back(specs[k].id(), file);
+  }
+  // Merged in the order b, c, a of their ids: every run key and every collision id is out of
+  // order.
+  std::sort(runs.begin(), runs.end());
+  std::rotate(runs.begin(), runs.begin() + 1, runs.end());
+
+  const auto campaign_file = dir / "campaign.sqlite";
+  Store campaign(campaign_file);
+  for (const auto& [id, file] : runs) merge_store(campaign, file);
+  ASSERT_GT(std::stoi(scalar(campaign_file, "SELECT count(*) FROM collision_rows")), 0);
+  ASSERT_GT(std::stoi(scalar(campaign_file, "SELECT count(*) FROM collision_rows_double")), 0);
+
+  // Each table's rows by run_id, in the engine's order within a run, without the keys.
+  auto rows_by_id = [&](const std::string& table) {
+    std::string columns;
+    for (const std::string& c : dump(campaign_file, "SELECT name FROM pragma_table_info('" + table +
+                                                        "') WHERE name NOT "
+                                                        "IN ('run', 'collision_id') ORDER BY cid"))
+      columns += ", t.\"" + c + "\"";
+    // The collisions in their order within each run; other rows sorted.
+    const bool ordered = table.starts_with("collision_rows");
+    std::vector<std::string> rows =
+        dump(campaign_file, "SELECT r.run_id" + columns + " FROM " + table +
+                                " AS t JOIN runs AS r ON r.run = t.run ORDER BY r.run_id" +
+                                (ordered ? ", t.collision_id" : ""));
+    if (!ordered) std::sort(rows.begin(), rows.end());
+    return rows;
+  };
+  const std::vector<std::string> tables =
+      dump(campaign_file,
+           "SELECT m.name FROM sqlite_schema AS m, pragma_table_info(m.name) AS c WHERE m.type = "
+           "'table' AND m.name NOT IN ('runs', 'collision_ranges') AND c.name = 'run' ORDER BY "
+           "m.name");
+  std::map<std::string, std::vector<std::string>> before;
+  for (const std::string& table : tables) before[table] = rows_by_id(table);
+  const auto runs_before = dump(campaign_file, "SELECT * FROM runs ORDER BY run_id");
+  const std::string double_id = specs[2].id();
+  const std::string double_key_before =
+      scalar(campaign_file, "SELECT run FROM runs WHERE run_id = '" + double_id + "'");
+
+  ASSERT_TRUE(renumber_runs(campaign));
+
+  EXPECT_EQ(dump(campaign_file, "SELECT run FROM runs ORDER BY run_id"),
+            (std::vector<std::string>{"1", "2", "3"}));
+  const std::string double_key =
+      scalar(campaign_file, "SELECT run FROM runs WHERE run_id = '" + double_id + "'");
+  EXPECT_NE(double_key, double_key_before) << "the double run must have been renumbered";
+  // Collision ids 1..M over both tables, in run order, each run's rows one block.
+  EXPECT_EQ(scalar(campaign_file,
+                   "SELECT count(*) FROM (SELECT collision_id, row_number() OVER (ORDER BY run, "
+                   "collision_id) AS k FROM (SELECT run, collision_id FROM collision_rows UNION "
+                   "ALL SELECT run, collision_id FROM collision_rows_double)) WHERE collision_id "
+                   "<> k"),
+            "0");
+  EXPECT_EQ(scalar(campaign_file,
+                   "SELECT count(*) FROM collision_rows_double WHERE run <> " + double_key),
+            "0");
+  EXPECT_EQ(scalar(campaign_file, "SELECT count(*) FROM collision_rows WHERE run = " + double_key),
+            "0");
+  for (const std::string& table : tables) EXPECT_EQ(rows_by_id(table), before[table]) << table;
+  // The runs' rows are their rows before, the key aside.
+  auto without_key = [](std::vector<std::string> rows) {
+    for (auto& row : rows) row = row.substr(row.find('|'));
+    return rows;
+  };
+  EXPECT_EQ(without_key(dump(campaign_file, "SELECT * FROM runs ORDER BY run_id")),
+            without_key(runs_before));
+  // Each run's range names its rows.
+  EXPECT_EQ(dump(campaign_file, "SELECT * FROM collision_ranges ORDER BY run"),
+            dump(campaign_file,
+                 "SELECT run, count(*), min(collision_id), max(collision_id), min(first_step), "
+                 "max(first_step) FROM collisions GROUP BY run ORDER BY run"));
+  EXPECT_EQ(scalar(campaign_file, "SELECT count(*) FROM collision_ranges"), "3");
+  EXPECT_EQ(scalar(campaign_file, "PRAGMA integrity_check"), "ok");
+  EXPECT_FALSE(renumber_runs(campaign)) << "the keys are in order: nothing to renumber";
 }
 
 TEST(Merge, ACollisionStoredTwiceFailsTheMergeAndChangesNothing) {
