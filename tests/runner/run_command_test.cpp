@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
@@ -146,20 +147,35 @@ TEST(RunCommand, AfterASigkillOfTheWholeRunnerNothingFinishedIsRedoneAndTheMerge
     for (const auto& run : campaign.runs) n += store_row(dir.store(run.id())).status == "complete";
     return n;
   };
-  auto midway = [&] {  // started, checkpointed, not complete
+  // A long run started, checkpointed, not complete: seconds of it are left when the kill lands.
+  // (The two short runs start together and end close together: the second, seen midway as the
+  // first completes, could finish before the kill, leaving no run interrupted; 1 in 47 did so
+  // under load.)
+  auto long_midway = [&] {
     std::size_t n = 0;
     for (const auto& run : campaign.runs) {
       const StoreRow row = store_row(dir.store(run.id()));
-      n += row.status != "complete" && row.steps > 0;
+      n += run.spec.scene.nu > 0.6 && row.status != "complete" && row.steps > 0;
     }
     return n;
   };
   {
     Process runner({"run", file.string(), "--jobs", "2"}, tmp.path(), own_group());
-    ASSERT_TRUE(wait_until([&] { return complete() >= 1 && midway() >= 1; }, 60)) << runner.err();
+    ASSERT_TRUE(wait_until([&] { return complete() >= 1 && long_midway() >= 1; }, 60))
+        << runner.err();
     runner.kill_group(SIGKILL);
     EXPECT_EQ(runner.wait().signal, SIGKILL);
   }
+  // The runner is gone when wait() returns, its children maybe not yet: a killed run-one holds
+  // its run's lock until it has exited (status then rightly says "running"). What follows looks
+  // at the runs once every lock is released.
+  ASSERT_TRUE(wait_until(
+      [&] {
+        return std::none_of(campaign.runs.begin(), campaign.runs.end(), [&](const auto& run) {
+          return lock_holder(dir.lock_file(run.id())).has_value();
+        });
+      },
+      60));
   // What a finished run holds, to the bit. (Not the file's mtime: a run killed between its
   // last commit and closing the file leaves a WAL, and the next open moves those committed
   // pages into the main file, which changes the mtime but no row.)
