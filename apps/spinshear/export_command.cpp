@@ -163,16 +163,15 @@ void run_export(const ExportOptions& given) {
         for (const auto& listed : chosen) {
           const schema::Frame frame = schema::read_frame(store, run.run, listed.step);
           if (o.format == "lammps-data") {
-            schema::write_lammps_data(out, frame,
-                                      "spinshear run " + run.run_id + " step " +
-                                          std::to_string(frame.step) + " strain " +
-                                          std::to_string(frame.strain) +
-                                          (frame.particles.monodisperse()
-                                               ? ": disks of radius 1 and mass 1 (atom_style "
-                                                 "sphere), "
-                                               : ": disks of their radius r and mass r^2 "
-                                                 "(atom_style sphere), ") +
-                                          "Lees-Edwards offset as the xy tilt");
+            schema::write_lammps_data(
+                out, frame,
+                "spinshear run " + run.run_id + " step " + std::to_string(frame.step) + " strain " +
+                    std::to_string(frame.strain) +
+                    (frame.particles.monodisperse() ? ": disks of radius 1 and mass 1 (atom_style "
+                                                      "sphere), "
+                                                    : ": disks of their radius r and mass r^2 "
+                                                      "(atom_style sphere), ") +
+                    "Lees-Edwards offset as the xy tilt");
           } else if (o.format == "lammps-dump") {
             schema::write_lammps_dump(out, frame, gamma_dot > 0 || frame.offset != 0.0);
           } else {

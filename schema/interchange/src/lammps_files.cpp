@@ -207,8 +207,9 @@ struct WorstOverlap {
 
 WorstOverlap worst_overlap(const engine::Particles& p, double length) {
   const std::size_t n = p.size();
-  // Cells of side >= the largest diameter, and no more cells than disks: their number follows the disks, not the
-  // box, so that a huge box (L = 2^33 in a 3 kB file) neither overflows cells^2 nor allocates it.
+  // Cells of side >= the largest diameter, and no more cells than disks: their number follows the
+  // disks, not the box, so that a huge box (L = 2^33 in a 3 kB file) neither overflows cells^2 nor
+  // allocates it.
   const double by_box = std::floor(length / (2.0 * p.max_radius()));
   const double by_disks = std::ceil(std::sqrt(static_cast<double>(n)));
   std::size_t cells = static_cast<std::size_t>(std::min(by_box, std::max(by_disks, 1.0)));
