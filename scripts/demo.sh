@@ -1,12 +1,12 @@
 #!/usr/bin/env bash
-# The README's demo command: sets up, builds, and runs the demo campaign (8 small runs of
-# campaigns/demo.toml, as many at a time as cores) into runs/demo/, then writes the study's
-# figure tables from the merged database and draws them (PNG, with gnuplot). Running it again
-# repeats no run.
+# The README's demo command: sets up, builds the spinshear executable alone (the test command
+# builds the tests), runs the demo campaign (8 small runs of campaigns/demo.toml, as many at a
+# time as cores) into runs/demo/, then writes the study's figure tables from the merged
+# database and draws them (PNG, with gnuplot). Running it again repeats no run.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 scripts/setup.sh
-scripts/build.sh release
+scripts/build.sh release spinshear
 bin=build/release/bin/spinshear
 dir=runs/demo
 echo "== the demo campaign: its runs and what they cost" >&2

@@ -30,3 +30,7 @@ endif()
 add_test(NAME package.SetupWithoutRootChecksOrAdvises
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/setup_test.sh ${PROJECT_SOURCE_DIR})
 set_tests_properties(package.SetupWithoutRootChecksOrAdvises PROPERTIES TIMEOUT 60)
+
+add_test(NAME package.DemoBuildsTheExecutableAlone
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/demo_test.sh ${PROJECT_SOURCE_DIR})
+set_tests_properties(package.DemoBuildsTheExecutableAlone PROPERTIES TIMEOUT 60)
