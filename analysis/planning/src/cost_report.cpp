@@ -409,7 +409,8 @@ void compare_to_reference(CostSeries& series) {
   }
 }
 
-// |Φ − D| / D of every point, the mean over its replicas.
+// |Φ − D − D_n| / D of every point (energy_balance_residual / dissipation), the mean over
+// its replicas.
 void add_energy_balance(CostSeries& series) {
   for (CostPoint& p : series.points) {
     Estimate sum{0.0, 0.0};
@@ -448,7 +449,7 @@ void fill_table(CostReport& report) {
                         "(x - x_ref) / |x_ref| with the noise of that difference");
     t.column(column + "_spread", "1", "standard deviation of the replicas / |x_ref|");
   }
-  t.column_with_error("energy_balance", "1", "|Phi - D| / D, replica mean");
+  t.column_with_error("energy_balance", "1", "|Phi - D - D_n| / D (energy_balance_residual / dissipation), replica mean");
   for (const CostSeries& s : report.series)
     for (const CostPoint& p : s.points) {
       t.row()

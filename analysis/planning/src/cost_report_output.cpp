@@ -63,7 +63,7 @@ std::string cost_markdown(const CostReport& report, const std::string& machine) 
     }
     md << "\n**" << name(s.knob) << "** (" << unit(s.knob, *s.points.front().run) << ")\n\n| value";
     for (Quantity q : kQuantities) md << " | " << symbol(q);
-    md << " | abs(Φ − D)/D | CPU s | particle-steps | 5 % |\n|---";
+    md << " | abs(Φ − D − D_n)/D | CPU s | particle-steps | 5 % |\n|---";
     for (std::size_t k = 0; k < kQuantityCount + 4; ++k) md << "|---";
     md << "|\n";
     for (const CostPoint& p : s.points) {

@@ -69,7 +69,7 @@ struct CostPoint {
   };
   std::array<Compared, kQuantityCount> quantities;
   const Compared& operator[](Quantity q) const { return quantities[static_cast<std::size_t>(q)]; }
-  analysis::Estimate energy_balance;  ///< |Φ − D| / D, replica mean
+  analysis::Estimate energy_balance;  ///< |Φ − D − D_n| / D, replica mean
 };
 
 struct CostSeries {
