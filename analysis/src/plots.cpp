@@ -99,6 +99,68 @@ std::pair<double, double> bar_ends(double v, double error, const PlotAxis& axis)
   return {lo, hi};
 }
 
+// Whether a curve draws its error bars along x (only measured values without a line) and y.
+bool draws_x_bars(const PlotCurve& c) {
+  return c.style == CurveStyle::symbols &&
+         std::any_of(c.points.begin(), c.points.end(),
+                     [](const PlotPoint& p) { return std::isfinite(p.x_error); });
+}
+bool draws_y_bars(const PlotCurve& c) {
+  return c.style != CurveStyle::line &&
+         std::any_of(c.points.begin(), c.points.end(),
+                     [](const PlotPoint& p) { return std::isfinite(p.y_error); });
+}
+
+// The range of one axis: the ends given, and where an end is not given, the extent of what the
+// panel draws along it (points and their error bars, within the given end) with a margin of 4 %
+// of the span (a factor on a log axis), so that no point sits on the border; stopped at the
+// physical bounds. An end stays open (gnuplot's autoscale) when nothing is drawn.
+PlotAxis resolved(const PlotAxis& axis, const std::vector<PlotCurve>& curves, bool along_x) {
+  PlotAxis out = axis;
+  if (axis.min && axis.max) return out;
+  const bool log = axis.scale == AxisScale::log;
+  double lo = std::numeric_limits<double>::infinity(), hi = -lo;
+  auto take = [&](double v) {
+    if (!std::isfinite(v) || (log && !(v > 0.0))) return;
+    if ((axis.min && v < *axis.min) || (axis.max && v > *axis.max)) return;
+    lo = std::min(lo, v);
+    hi = std::max(hi, v);
+  };
+  for (const PlotCurve& c : curves) {
+    const bool bars = along_x ? draws_x_bars(c) : draws_y_bars(c);
+    for (const PlotPoint& p : c.points) {
+      const double v = along_x ? p.x : p.y;
+      const double other = along_x ? p.y : p.x;
+      if (!std::isfinite(v) || !std::isfinite(other)) continue;
+      if (log && !(v > 0.0)) continue;
+      take(v);
+      const double error = along_x ? p.x_error : p.y_error;
+      if (bars && std::isfinite(error)) {
+        take(v - std::abs(error));
+        take(v + std::abs(error));
+      }
+    }
+  }
+  if (!(lo <= hi)) return out;
+  if (axis.min) lo = *axis.min;
+  if (axis.max) hi = *axis.max;
+  if (log) {
+    const double factor = hi > lo ? std::pow(hi / lo, 0.04) : 1.5;
+    if (!axis.min) lo /= factor;
+    if (!axis.max) hi *= factor;
+  } else {
+    const double span = hi > lo ? hi - lo : lo != 0.0 ? 0.2 * std::abs(lo) : 1.0;
+    if (!axis.min) lo -= 0.04 * span;
+    if (!axis.max) hi += 0.04 * span;
+  }
+  if (axis.lowest && !axis.min) lo = std::max(lo, *axis.lowest);
+  if (axis.highest && !axis.max) hi = std::min(hi, *axis.highest);
+  if (!(lo < hi)) return out;
+  out.min = lo;
+  out.max = hi;
+  return out;
+}
+
 class Script {
  public:
   void line(const std::string& text) { text_ << text << "\n"; }
@@ -146,6 +208,9 @@ std::string element(Script& s, const PlotCurve& c, const PlotPanel& panel) {
   const std::string lc = " lc rgb " + colour(c.colour);
   if (c.style == CurveStyle::line && c.points.empty() && !c.title.empty())
     return "NaN with lines lw 2 dt " + std::to_string(c.dash) + lc + title_clause(c.title);
+  if (c.legend_only && !c.title.empty())
+    return "NaN with points pt " + std::to_string(point_type(c.symbol)) + " ps 1.1" + lc +
+           title_clause(c.title);
   if (c.style == CurveStyle::line) {
     const std::string b = s.data(c, panel, false, false);
     if (b.empty()) return "";
@@ -182,15 +247,11 @@ void axis_settings(Script& s, const PlotAxis& axis, const char* name) {
          (axis.tic_step ? significant(*axis.tic_step, 10) : "autofreq"));
 }
 
-void panel_script(Script& s, const PlotPanel& panel) {
+void panel_script(Script& s, const PlotPanel& asked) {
+  PlotPanel panel = asked;
+  panel.x = resolved(asked.x, asked.curves, true);
+  panel.y = resolved(asked.y, asked.curves, false);
   s.line("set title " + gp_string(panel.title));
-  // A margin on the autoscaled sides only (left, right, top, bottom), so that no point sits on
-  // the border while a range asked for (e.g. P(ϑ) from 0) stays as asked.
-  auto margin = [](const std::optional<double>& bound) {
-    return std::string(bound ? "0" : "graph 0.04");
-  };
-  s.line("set offsets " + margin(panel.x.min) + ", " + margin(panel.x.max) + ", " +
-         margin(panel.y.max) + ", " + margin(panel.y.min));
   axis_settings(s, panel.x, "x");
   axis_settings(s, panel.y, "y");
   std::vector<std::string> elements;
@@ -289,8 +350,10 @@ std::string plot_script(const Figure& figure, const std::string& output, const G
   s.line("set output " + gp_string(output));
   s.line("set encoding utf8");
   s.line("set grid lc rgb '#e0e0e0'");
-  // Legends go under each panel, never over the data.
-  s.line("set key below center horizontal maxcols 2 Left reverse samplen 2.5 spacing 1.1");
+  // Legends go under each panel, never over the data; the extra height keeps the key's first
+  // row off the x label, which gnuplot otherwise sets on it.
+  s.line(
+      "set key below center horizontal maxcols 2 Left reverse samplen 2.5 spacing 1.1 height 1.5");
   s.line("set bars small");
   s.line("set clip two");
   std::vector<std::string> title{spec.title};

@@ -54,6 +54,7 @@ Figure figure1(const Study& study) {
       panel.title = series_label(*a);
       panel.x.label = "r = R/" + std::string(kGammaDot) + "  (R = " + kGammaDot + "/2 + ⟨ω⟩)";
       panel.y.label = std::string(plus ? "σ̃_+ = σ_+" : "σ̃_{−} = σ_{−}") + "/(m" + kGammaDot + "²)";
+      if (plus) panel.y.lowest = 0.0;  // σ_+ > 0 under shear (physics.md §6)
       int k = 0;
       for (double rate : rates) {
         std::vector<std::size_t> rows;

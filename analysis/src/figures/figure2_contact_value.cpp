@@ -82,6 +82,7 @@ Figure figure2(const Study& study) {
   left.x.label = "ν (area fraction)";
   left.y.label = "g_0 (contact value of g(r))";
   left.x.min = 0.0;
+  left.y.lowest = 0.0;  // g0 ≥ 0; the range follows the data
   double nu_max = 0.0;
   int k = 0;
   for (const RowGroup& group : curves_across_nu(g, study, {"gamma_dot"})) {

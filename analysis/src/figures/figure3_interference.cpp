@@ -23,6 +23,7 @@ Figure figure3(const Study& study) {
   panel.x.label = "n_{int} (other disks touching the pair during a collision)";
   panel.y.label = "P(n_{int})";
   panel.y.scale = AxisScale::log;
+  panel.x.lowest = 0.0;  // a count
   int k = 0;
   for (const SeriesAnalysis& a : study.analyses) {
     std::vector<const RunCollisions*> collisions;

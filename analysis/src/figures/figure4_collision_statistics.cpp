@@ -117,11 +117,21 @@ Figure figure4(const Study& study) {
   }
   ref.run_ids = t.run_ids;
 
-  // The picture: ϑ in degrees; β̄(ϑ) on [−1.5, 1.5] with its error bars clipped to the panel
-  // (the first bins, where ξ_t → 0, have huge ones), Δβ on a log axis.
+  // The picture: ϑ in degrees and P(ϑ) per degree (one unit on both axes); β̄(ϑ) on
+  // [−1.5, 1.5] with its error bars clipped to the panel (the first bins, where ξ_t → 0, have
+  // huge ones), Δβ on a log axis.
   const double degrees = 180.0 / std::numbers::pi;
+  auto per_degree = [&](std::vector<PlotPoint> points) {
+    for (PlotPoint& p : points) p.y /= degrees, p.y_error /= degrees;
+    return points;
+  };
   PlotSpec plot;
-  plot.title = "Collision statistics per (ν, μ): β = −ξ̌_t/ξ_t, ϑ = atan(|ξ_t|/ξ_n)";
+  plot.title =
+      "Collision statistics per series (all its torques pooled): β = −ξ̌_t/ξ_t, ϑ = "
+      "atan(|ξ_t|/ξ_n)";
+  plot.footnotes.push_back(
+      "ϑ in degrees and P(ϑ) per degree (figure4.csv keeps the angle in radians and its density "
+      "per radian)");
   plot.columns = 3;
   PlotPanel beta, spread, density;
   for (PlotPanel* p : {&beta, &spread, &density}) {
@@ -138,8 +148,8 @@ Figure figure4(const Study& study) {
   spread.y.label = "Δβ(ϑ) (standard deviation)";
   spread.y.scale = AxisScale::log;
   density.title = "impact-angle density";
-  density.y.label = "P(ϑ) [1/rad]";
-  density.y.min = 0.0;
+  density.y.label = "P(ϑ) [1/deg]";
+  density.y.lowest = 0.0;
   int k = 0;
   for (const SeriesAnalysis& a : study.analyses) {
     if (!a.angles) continue;
@@ -157,7 +167,7 @@ Figure figure4(const Study& study) {
                              table_points(t, rows, "theta", "beta_std", "", "", degrees)});
     density.curves.push_back(
         {label, CurveStyle::symbols, k, k - 1, 1,
-         table_points(t, rows, "theta", "P_theta", "", "P_theta_err", degrees)});
+         per_degree(table_points(t, rows, "theta", "P_theta", "", "P_theta_err", degrees))});
   }
   int dash = 1;
   for (const auto& [mu, restitution] : models) {
@@ -171,11 +181,12 @@ Figure figure4(const Study& study) {
          CurveStyle::line, 0, 0, ++dash,
          table_points(ref, rows, "theta", "beta_walton_braun", "", "", degrees)});
     if (mu == models.front().first && restitution == models.front().second) {
-      density.curves.push_back({"cos ϑ (no spin)", CurveStyle::line, 0, 0, 2,
-                                table_points(ref, rows, "theta", "P_no_spin", "", "", degrees)});
-      density.curves.push_back({"spin model, ς = " + significant(spin_ratio, 6), CurveStyle::line,
-                                0, 0, 1,
-                                table_points(ref, rows, "theta", "P_spin_model", "", "", degrees)});
+      density.curves.push_back(
+          {"cos ϑ (no spin)", CurveStyle::line, 0, 0, 2,
+           per_degree(table_points(ref, rows, "theta", "P_no_spin", "", "", degrees))});
+      density.curves.push_back(
+          {"spin model, ς = " + significant(spin_ratio, 6), CurveStyle::line, 0, 0, 1,
+           per_degree(table_points(ref, rows, "theta", "P_spin_model", "", "", degrees))});
     }
   }
   plot.panels = {std::move(beta), std::move(spread), std::move(density)};

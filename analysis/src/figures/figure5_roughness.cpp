@@ -96,9 +96,13 @@ Figure figure5(const Study& study) {
   t.notes.insert(t.notes.begin(), f.notes.begin(), f.notes.end());
 
   PlotSpec plot;
-  plot.title = "Roughness: β̄ and β̄_w of the collisions, β_{eff} of the stresses";
+  plot.title =
+      "Roughness per series (its torques pooled): β̄ and β̄_w of the collisions, β_{eff} of the "
+      "stresses";
   PlotPanel panel;
   panel.x.label = "ν (area fraction)";
+  panel.x.lowest = 0.0;
+  panel.x.highest = 1.0;
   panel.y.label = "roughness β = −ξ̌_t/ξ_t  (−1 smooth, +1 perfectly rough)";
   // β_eff lies in [−1, 1]; the error bar of a loosely constrained series may reach beyond it.
   panel.y.min = -1.2;
@@ -140,7 +144,8 @@ Figure figure5(const Study& study) {
     }
   }
   plot.footnotes.push_back(
-      "values outside [−1.2, 1.2] (the Cauchy tail of the plain mean β̄) are off the panel: see "
+      // No combining mark (β̄) here: gnuplot draws those of a second title line in the first.
+      "values outside [−1.2, 1.2] (the Cauchy tail of β's plain mean) are off the panel: see "
       "figure5.csv");
   if (any_at_bound)
     plot.footnotes.push_back(

@@ -195,6 +195,7 @@ Figure figure6(const Study& study) {
     plus.y.scale = AxisScale::log;
     minus.title = series_label(*a) + ": antisymmetric stress";
     minus.y.label = "−σ̃_{−} = −σ_{−}/(m" + std::string(kGammaDot) + "²)";
+    plus.y.lowest = 0.0;  // both parts of σ_+ are positive under shear (physics.md §6)
     plus.curves.push_back({"σ̃_+^{(c)} (contact)", CurveStyle::symbols, 1, 0, 1,
                            table_points(t, rows, "minus_r", "sigma_plus_contact_tilde",
                                         "minus_r_err", "sigma_plus_contact_tilde_err")});

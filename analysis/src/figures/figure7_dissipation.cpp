@@ -138,6 +138,7 @@ Figure figure7(const Study& study) {
     panel.title = series_label(*a);
     panel.x.label = "−r = −R/" + std::string(kGammaDot);
     panel.y.label = "Φ̃ = Φ/(m" + std::string(kGammaDot) + "³)";
+    panel.y.lowest = 0.0;  // every sink of the energy book dissipates: Φ, D, D_n ≥ 0
     const bool dashpot = with_dashpot && a->restitution < 1.0;
     panel.curves.push_back(
         {dashpot ? "Φ̃ = D̃ + D̃_n, simulation" : "simulation", CurveStyle::symbols, 1, 0, 1,

@@ -104,6 +104,7 @@ Figure figure8(const Study& study) {
     plus.x.label = minus.x.label = x_label;
     plus.y.label = "σ̃_+ = σ_+/(m" + std::string(kGammaDot) + "²)";
     minus.y.label = "−σ̃_{−} = −σ_{−}/(m" + std::string(kGammaDot) + "²)";
+    plus.y.lowest = 0.0;  // σ_+ > 0 under shear (physics.md §6)
     plus.curves.push_back({"simulation", CurveStyle::symbols, 1, 0, 1,
                            table_points(t, rows, "minus_r", "sigma_plus_tilde", "minus_r_err",
                                         "sigma_plus_tilde_err")});

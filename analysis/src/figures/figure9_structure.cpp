@@ -57,22 +57,34 @@ Figure figure9(const Study& study) {
   order.title = "hexatic order ψ_6 = ⟨exp(6iθ)⟩ over the bonds of a disk";
   order.x.label = contacts.x.label = "ν (area fraction)";
   order.y.label = "|ψ_6| (local mean, global), crystalline fraction";
-  order.y.min = 0.0;
-  order.y.max = 1.0;
+  for (PlotPanel* p : {&order, &contacts}) {
+    p->x.lowest = 0.0;
+    p->x.highest = 1.0;
+  }
+  order.y.lowest = 0.0;  // |ψ6| and the crystalline fraction lie in [0, 1]
+  order.y.highest = 1.0;
+  contacts.y.lowest = 0.0;  // a count per disk
   contacts.title = "coordination number";
   contacts.y.label = "Z = 2 N_{contacts}/N";
+  // The order panel's key: a symbol per quantity (in black), then a colour per state, so that it
+  // stays short with many states.
+  for (const auto& [name, symbol] :
+       {std::pair{"⟨|ψ_6|⟩ (local mean)", 0}, std::pair{"crystalline fraction", 5},
+        std::pair{"|⟨ψ_6⟩| (global)", 2}})
+    order.curves.push_back({name, CurveStyle::symbols, 0, symbol, 1, {}, true});
   int k = 0;
   // One curve per state and torque: runs of different τ̃/γ̇² (or e, ...) are never joined.
   for (const RowGroup& group : curves_across_nu(t, study, {"gamma_dot", "tau_scaled"})) {
     ++k;
     const std::vector<std::size_t>& rows = group.rows;
     const std::string& m = group.label;
-    order.curves.push_back({"⟨|ψ_6|⟩, " + m, CurveStyle::symbols, k, 0, 1,
+    order.curves.push_back({m, CurveStyle::line, k, 0, 1, {}});
+    order.curves.push_back({"", CurveStyle::symbols, k, 0, 1,
                             table_points(t, rows, "nu", "psi6_local", "", "psi6_local_err")});
     order.curves.push_back(
-        {"crystalline fraction, " + m, CurveStyle::symbols, k, 5, 1,
+        {"", CurveStyle::symbols, k, 5, 1,
          table_points(t, rows, "nu", "crystalline_fraction", "", "crystalline_fraction_err")});
-    order.curves.push_back({"|⟨ψ_6⟩| (global), " + m, CurveStyle::symbols, k, 2, 1,
+    order.curves.push_back({"", CurveStyle::symbols, k, 2, 1,
                             table_points(t, rows, "nu", "psi6_global", "", "psi6_global_err")});
     contacts.curves.push_back(
         {"Z, " + m, CurveStyle::symbols, k, 1, 1, table_points(t, rows, "nu", "Z", "", "Z_err")});

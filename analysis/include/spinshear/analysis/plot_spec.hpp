@@ -26,10 +26,14 @@ enum class CurveStyle {
 struct PlotCurve {
   std::string title;  ///< legend entry; empty for none
   CurveStyle style = CurveStyle::symbols;
-  int colour = 1;                 ///< index into the renderer's palette; 0 is black
-  int symbol = 0;                 ///< index into the renderer's symbols (symbols styles)
-  int dash = 1;                   ///< 1 solid, 2 dashed, 3 dotted, 4 dash-dot (lines)
-  std::vector<PlotPoint> points;  ///< a line without points but with a title: a legend entry only
+  int colour = 1;  ///< index into the renderer's palette; 0 is black
+  int symbol = 0;  ///< index into the renderer's symbols (symbols styles)
+  int dash = 1;    ///< 1 solid, 2 dashed, 3 dotted, 4 dash-dot (lines)
+  /// A line without points but with a title: a legend entry only.
+  std::vector<PlotPoint> points;
+  /// A symbol's legend entry alone (points empty): what a symbol means in a panel whose colours
+  /// name the series (figure 9). A curve of symbols without points is otherwise not drawn.
+  bool legend_only = false;
 };
 
 enum class AxisScale { linear, log };
@@ -37,7 +41,12 @@ enum class AxisScale { linear, log };
 struct PlotAxis {
   std::string label;  ///< defines its symbols, e.g. "−r = −R/γ̇"
   AxisScale scale = AxisScale::linear;
-  std::optional<double> min, max;  ///< the visible range; error bars are clipped to it
+  /// The visible range; error bars are clipped to it. An end not given follows the data (every
+  /// point and error bar drawn, and a margin), but never beyond the physical bounds below.
+  std::optional<double> min, max;
+  /// What the quantity can physically be (g0, Z, n_int, P ≥ 0; ν, |ψ6| ≤ 1): a range from the
+  /// data stops there, so that no axis reaches impossible values.
+  std::optional<double> lowest, highest;
   std::optional<double> tic_step;
 };
 
