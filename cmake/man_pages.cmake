@@ -77,8 +77,10 @@ foreach(i RANGE ${last})
   else()
     set(version_string "${page} (spinshear) ${version}")
   endif()
+  # --locale=C.UTF-8: help2man's default locale, C, turns every non-ASCII character of the help
+  # texts (ν, τ̃, §) into "??".
   execute_process(
-    COMMAND ${HELP2MAN} --no-info --section=1 --manual=spinshear "--name=${summary}"
+    COMMAND ${HELP2MAN} --locale=C.UTF-8 --no-info --section=1 --manual=spinshear "--name=${summary}"
             "--help-option=${words} --help" "--version-string=${version_string}"
             --include=${include_file} --output=${OUTPUT_DIR}/${page}.1 ${BINARY}
     RESULT_VARIABLE status ERROR_VARIABLE errors)

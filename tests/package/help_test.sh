@@ -4,7 +4,7 @@
 # and names every key the campaign reader accepts (its own "allowed:" lists); `help units` is
 # the units paragraphs of docs/schema.md and docs/analysis.md; `help COMMAND` is
 # `COMMAND --help`; every command and nested command of the --help texts has a man page that
-# renders and lists every option of its --help.
+# renders and lists every option of its --help, in UTF-8 (ν, §).
 #   help_test.sh SPINSHEAR_BINARY SOURCE_DIR MAN_DIR
 set -euo pipefail
 bin=$1
@@ -93,5 +93,13 @@ for page in "${pages[@]}"; do
   for option in $("$bin" $words --help | grep -o -- '--[a-z][a-z0-9-]*' | sort -u); do
     grep -qF -- "$option" "$work/man.txt" || fail "$page(1) lacks $option"
   done
+done
+# In UTF-8: the help texts' symbols reach the pages (help2man's C locale made them "??").
+zcat "$man_dir/spinshear-simulate.1.gz" | grep -q "area fraction ν" ||
+  fail "spinshear-simulate(1) lacks 'area fraction ν': $(zcat "$man_dir/spinshear-simulate.1.gz" | grep -m1 'area fraction')"
+LC_ALL=C.UTF-8 MANWIDTH=200 man -l "$man_dir/spinshear-simulate.1.gz" 2>/dev/null | grep -q "§4" ||
+  fail "man spinshear-simulate does not show §4"
+for page in "${pages[@]}"; do
+  ! zcat "$man_dir/$page.1.gz" | grep -q '??' || fail "$page(1) has '??' for a character"
 done
 echo "man pages: ${pages[*]}"
