@@ -12,6 +12,7 @@
 #include <optional>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "commands.hpp"
 #include "option_checks.hpp"
@@ -19,6 +20,7 @@
 #include "plan_tolerance_output.hpp"
 #include "spinshear/planning/cost.hpp"
 #include "spinshear/runner/campaign.hpp"
+#include "spinshear/runner/subprocess.hpp"
 #include "spinshear/schema/numbers.hpp"
 #include "spinshear/schema/output_file.hpp"
 #include "spinshear/schema/parameters.hpp"
@@ -276,6 +278,32 @@ void print_plan(std::ostream& out, const runner::Campaign& c, const planning::Co
   }
 }
 
+// The accuracy model of --tolerance without --model: accuracy-model.toml next to the campaign
+// file, else the one spinshear ships, installed (PREFIX/share/spinshear/campaigns/, beside
+// PREFIX/bin/spinshear) or in the clone it was built in (campaigns/, three levels above
+// build/<preset>/bin/spinshear). A usage error names every place looked in.
+std::filesystem::path default_accuracy_model(const std::string& campaign_file) {
+  namespace fs = std::filesystem;
+  const std::string name = "accuracy-model.toml";
+  std::vector<fs::path> candidates{fs::path(campaign_file).parent_path() / name};
+  try {
+    const fs::path bin = runner::current_executable().parent_path();
+    candidates.push_back(bin.parent_path() / "share" / "spinshear" / "campaigns" / name);
+    candidates.push_back(bin.parent_path().parent_path().parent_path() / "campaigns" / name);
+  } catch (const std::exception&) {
+    // Without /proc/self/exe only the campaign's folder is searched.
+  }
+  std::string looked;
+  for (const fs::path& c : candidates) {
+    std::error_code ec;
+    if (fs::is_regular_file(c, ec)) return c.lexically_normal();
+    looked += (looked.empty() ? "" : ", ") + c.lexically_normal().string();
+  }
+  throw CLI::ValidationError("--model", "no accuracy model found (looked for " + looked +
+                                            "): give --model FILE, e.g. the clone's "
+                                            "campaigns/accuracy-model.toml");
+}
+
 void run_plan(const PlanOptions& o) {
   runner::Campaign campaign;
   try {
@@ -299,8 +327,7 @@ void run_plan(const PlanOptions& o) {
     ToleranceOptions t;
     t.tolerance = parse_tolerance(o.tolerance);
     if (o.confidence) t.confidence = *o.confidence;
-    t.model = o.model.empty() ? std::filesystem::path(o.file).parent_path() / "accuracy-model.toml"
-                              : std::filesystem::path(o.model);
+    t.model = o.model.empty() ? default_accuracy_model(o.file) : std::filesystem::path(o.model);
     t.write = o.write;
     // Before the model is fitted or anything computed: never a store, never an input.
     if (!o.write.empty()) schema::check_output_file(t.write, "--write", {o.file, t.model});
@@ -363,8 +390,10 @@ void add_plan_command(CLI::App& app) {
                   "95 %; default 1); the windows grow as its square")
       ->check(finite_range(0.5, 4.0));
   cmd->add_option("--model", options->model,
-                  "the accuracy model (default: accuracy-model.toml next to the campaign file; "
-                  "written by spinshear report cost --write-model)")
+                  "the accuracy model (default: accuracy-model.toml next to the campaign file, "
+                  "else the one spinshear ships: PREFIX/share/spinshear/campaigns/ when "
+                  "installed, the clone's campaigns/ when built; written by spinshear report "
+                  "cost --write-model)")
       ->check(regular_file);
   cmd->add_option("--write", options->write,
                   "with --tolerance: write the campaign with the proposed settings (as "

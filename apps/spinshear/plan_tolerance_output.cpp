@@ -5,6 +5,7 @@
 #include <CLI/CLI.hpp>
 #include <cmath>
 #include <fstream>
+#include <iostream>
 #include <ostream>
 #include <sstream>
 
@@ -105,6 +106,24 @@ void plan_to_tolerance(std::ostream& out, const runner::Campaign& campaign,
       : total > file_total
           ? fmt::format("{:.2g}× more expensive than the file's", total / file_total)
           : fmt::format("{:.2g}× less expensive than the file's", file_total / total));
+  // Per grid point, where the model is extrapolated and by how much (stderr, like every warning).
+  std::size_t beyond = 0;
+  for (const ToleranceProposal& p : proposals) {
+    if (p.warnings.empty()) continue;
+    ++beyond;
+    const engine::Scene& scene = p.run->spec.scene;
+    const double ts = p.run->spec.tau_scaled();
+    std::string text;
+    for (const std::string& w : p.warnings) text += (text.empty() ? "" : "; ") + w;
+    std::cerr << "spinshear plan: warning: " << p.run->grid << " (nu = " << significant(scene.nu, 6)
+              << ", mu = " << significant(scene.mu, 6)
+              << (scene.restitution == 1.0 ? "" : ", e = " + significant(scene.restitution, 6))
+              << ", tau/gd2 = " << (std::isfinite(ts) ? significant(ts, 4) : "-") << "): judged by "
+              << p.states << ": " << text << "; the model's laws are extrapolated there\n";
+  }
+  if (beyond > 0)
+    out << beyond << " grid point(s) lie beyond the model's measured states: warnings on stderr "
+        << "say where and by how much.\n";
   if (!options.write.empty()) {
     std::ifstream original_file(campaign.file);
     if (!original_file) throw std::runtime_error("cannot read " + campaign.file);

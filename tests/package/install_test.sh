@@ -62,6 +62,11 @@ done
 spinshear plan "$prefix/share/spinshear/campaigns/paper-2011-fast.toml" --tolerance 5% --summary \
   --rate 1e8 >"$work/plan.log" 2>&1 ||
   { cat "$work/plan.log" >&2; fail "the installed spinshear cannot plan to a tolerance"; }
+# A campaign of the user's own, with no model beside it: plan --tolerance finds the installed one.
+spinshear plan tiny.toml --tolerance 5% --rate 1e8 >"$work/plan.log" 2>"$work/plan.err" ||
+  { cat "$work/plan.log" "$work/plan.err" >&2; fail "plan --tolerance without --model failed"; }
+grep -qF "by the accuracy model $prefix/share/spinshear/campaigns/accuracy-model.toml" "$work/plan.log" ||
+  fail "plan --tolerance did not use the installed model: $(head -3 "$work/plan.log")"
 spinshear run tiny.toml --dir camp >"$work/run.log" 2>&1 ||
   { cat "$work/run.log" >&2; fail "the installed spinshear could not run tiny.toml"; }
 spinshear status camp >"$work/status.log" 2>&1 ||

@@ -105,6 +105,56 @@ TEST(TolerancePlan, TheAdjustedCampaignReadsBackWithTheProposedSettings) {
   }
 }
 
+// A point beyond the measured states is judged by the nearest ones, and says where and by how
+// much: another e, μ outside the μ measured at that density, ν outside the measured densities.
+TEST(TolerancePlan, APointBeyondTheMeasuredStatesIsWarnedAboutWithTheDistance) {
+  const AccuracyModel model = two_point_model();  // ν = 0.7, μ = 0.3, e = 1
+  std::string text = kTwoPointCampaign;
+  text.replace(text.find("nu = [0.7]"), 10, "nu = [0.7, 0.6]");
+  text.replace(text.find("mu = [0.3]"), 10, "mu = [0.3, 0.5]\nrestitution = [1.0, 0.9]");
+  const runner::Campaign campaign = runner::parse_campaign(text, "far.toml");
+  const std::vector<ToleranceProposal> proposals = propose(campaign, model, 0.05, 1.0);
+  ASSERT_EQ(proposals.size(), 16u);
+  std::size_t measured = 0;
+  for (const ToleranceProposal& p : proposals) {
+    const engine::Scene& s = p.run->spec.scene;
+    auto has = [&](const std::string& part) {
+      for (const std::string& w : p.warnings)
+        if (w.find(part) != std::string::npos) return true;
+      return false;
+    };
+    SCOPED_TRACE(p.states + " for nu " + std::to_string(s.nu) + ", mu " + std::to_string(s.mu) +
+                 ", e " + std::to_string(s.restitution));
+    EXPECT_EQ(has("e = 0.9 judged by states measured at e = 1 (0.1 away)"), s.restitution == 0.9);
+    EXPECT_EQ(has("mu = 0.5 beyond the mu = 0.3 measured at nu = 0.7 (0.2 away)"), s.mu == 0.5);
+    EXPECT_EQ(has("nu = 0.6 outside the measured nu in [0.7, 0.7] (0.1 below)"), s.nu == 0.6);
+    if (p.warnings.empty()) ++measured;
+    EXPECT_LE(p.warnings.size(), 3u);
+  }
+  EXPECT_EQ(measured, 2u);  // ν = 0.7, μ = 0.3, e = 1, with and without torque
+
+  // A model state measured at e = 0.9 judges the e = 0.9 points itself, without the warning.
+  AccuracyModel damped = model;
+  for (ModelState s : model.states) {
+    s.restitution = 0.9;
+    damped.states.push_back(s);
+  }
+  for (const ToleranceProposal& p : propose(campaign, damped, 0.05, 1.0)) {
+    const double e = p.run->spec.scene.restitution;
+    EXPECT_EQ(p.states.find("e = 0.9") != std::string::npos, e == 0.9) << p.states;
+    for (const std::string& w : p.warnings)
+      EXPECT_EQ(w.find("judged by states measured at e"), std::string::npos) << w;
+  }
+  // The restitution survives the model's file.
+  TempDir folder;
+  test_support::write_text(folder / "m.toml", accuracy_model_toml(damped));
+  const AccuracyModel back = read_accuracy_model(folder / "m.toml");
+  ASSERT_EQ(back.states.size(), damped.states.size());
+  std::size_t at_09 = 0;
+  for (const ModelState& s : back.states) at_09 += s.restitution == 0.9;
+  EXPECT_EQ(at_09, model.states.size());
+}
+
 // The command over the library: its table and totals, --write, and the options it refuses.
 TEST(PlanCommand, ProposesACheaperSettingWithinTheToleranceAndWritesACampaign) {
   const AccuracyModel model = two_point_model();
@@ -149,6 +199,42 @@ TEST(PlanCommand, ProposesACheaperSettingWithinTheToleranceAndWritesACampaign) {
       {"plan", (folder / "two.toml").string(), "--tolerance", "five"}, folder.path());
   EXPECT_NE(bad.exit_code, 0);
   EXPECT_NE(bad.err.find("--tolerance"), std::string::npos) << bad.err;
+}
+
+// Without --model and without a model beside the campaign, plan --tolerance takes the one the
+// clone ships (campaigns/, above build/<preset>/bin/), and warns on stderr per grid point where
+// the point lies beyond the model's states: here e = 0.9 against states measured at e = 1.
+TEST(PlanCommand, WithoutAModelBesideTheFileTheShippedOneIsUsedAndItsLimitsAreWarnedAbout) {
+  TempDir folder;
+  std::string text = kTwoPointCampaign;
+  text.replace(text.find("mu = [0.3]"), 10, "mu = [0.3]\nrestitution = [0.9]");
+  test_support::write_text(folder / "damped.toml", text);
+  const auto r = test_support::run_spinshear(
+      {"plan", (folder / "damped.toml").string(), "--tolerance", "5%"}, folder.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
+  const std::string shipped = std::filesystem::path(SPINSHEAR_CAMPAIGNS_DIR "/accuracy-model.toml")
+                                  .lexically_normal()
+                                  .string();
+  EXPECT_NE(r.out.find("by the accuracy model " + shipped), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("2 grid point(s) lie beyond the model's measured states"), std::string::npos)
+      << r.out;
+  std::size_t warnings = 0;
+  for (std::size_t at = r.err.find("spinshear plan: warning: sweep (nu = 0.7, mu = 0.3, e = 0.9");
+       at != std::string::npos; at = r.err.find("spinshear plan: warning: sweep", at + 1)) {
+    ++warnings;
+    const std::string line = r.err.substr(at, r.err.find('\n', at) - at);
+    EXPECT_NE(line.find("e = 0.9 judged by states measured at e = 1 (0.1 away)"), std::string::npos)
+        << line;
+  }
+  EXPECT_EQ(warnings, 2u) << r.err;
+
+  // A model given that does not exist is refused by name.
+  const auto missing =
+      test_support::run_spinshear({"plan", (folder / "damped.toml").string(), "--tolerance", "5%",
+                                   "--model", (folder / "none.toml").string()},
+                                  folder.path());
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_NE(missing.err.find("--model"), std::string::npos) << missing.err;
 }
 
 // --confidence K counts the statistical error at K standard errors: the bias terms stay, the

@@ -148,10 +148,11 @@ double unbiased_from(const CostSeries& s) {
 }  // namespace
 
 std::string ModelState::text() const {
+  const std::string e = restitution == 1.0 ? "" : fmt::format(", e = {:.3g}", restitution);
   if (torque)
-    return fmt::format("nu = {:.3g}, mu = {:.3g}, torque (tau_scaled = {:.4g})", nu, mu,
+    return fmt::format("nu = {:.3g}, mu = {:.3g}{}, torque (tau_scaled = {:.4g})", nu, mu, e,
                        tau_scaled);
-  return fmt::format("nu = {:.3g}, mu = {:.3g}, no torque", nu, mu);
+  return fmt::format("nu = {:.3g}, mu = {:.3g}{}, no torque", nu, mu, e);
 }
 
 AccuracyModel fit_accuracy_model(const CostReport& report, const std::string& source) {
@@ -166,6 +167,7 @@ AccuracyModel fit_accuracy_model(const CostReport& report, const std::string& so
     ModelState m;
     m.nu = example.nu_requested;
     m.mu = example.mu;
+    m.restitution = example.restitution;
     m.gamma_dot = example.gamma_dot;
     m.tau_scaled = std::isfinite(example.tau_scaled) ? example.tau_scaled : 0.0;
     m.torque = example.tau != 0.0;
@@ -211,7 +213,8 @@ AccuracyModel fit_accuracy_model(const CostReport& report, const std::string& so
 
 AccuracyModel update_accuracy_model(const AccuracyModel& old, const AccuracyModel& fitted) {
   auto same_state = [](const ModelState& a, const ModelState& b) {
-    return std::abs(a.nu - b.nu) < 1e-9 && std::abs(a.mu - b.mu) < 1e-9 && a.torque == b.torque;
+    return std::abs(a.nu - b.nu) < 1e-9 && std::abs(a.mu - b.mu) < 1e-9 &&
+           a.restitution == b.restitution && a.torque == b.torque;
   };
   AccuracyModel model;
   for (const ModelState& s : old.states) {
@@ -226,7 +229,9 @@ AccuracyModel update_accuracy_model(const AccuracyModel& old, const AccuracyMode
     // at Δt = 0.015 by its own two-replica Δt law, came out 3 % low on σ̃_+ against
     // full-fidelity runs (docs/accuracy.md).
     for (const ModelState& f : fitted.states) {
-      if (std::abs(f.nu - s.nu) > 1e-9 || std::abs(f.mu - s.mu) > 1e-9) continue;
+      if (std::abs(f.nu - s.nu) > 1e-9 || std::abs(f.mu - s.mu) > 1e-9 ||
+          f.restitution != s.restitution)
+        continue;
       bool raised = false;
       auto raise = [&](double& mine, double theirs) {
         if (theirs > mine) {
@@ -265,7 +270,8 @@ AccuracyModel update_accuracy_model(const AccuracyModel& old, const AccuracyMode
   }
   std::stable_sort(model.states.begin(), model.states.end(),
                    [](const ModelState& a, const ModelState& b) {
-                     return std::tie(a.nu, a.mu, a.torque) < std::tie(b.nu, b.mu, b.torque);
+                     return std::tie(a.nu, a.mu, a.restitution, a.torque) <
+                            std::tie(b.nu, b.mu, b.restitution, b.torque);
                    });
   std::vector<std::string> sources;
   for (const ModelState& s : model.states)
@@ -305,6 +311,8 @@ std::string accuracy_model_toml(const AccuracyModel& model) {
   for (const ModelState& s : model.states) {
     out << "\n[[state]]  # " << s.text() << "\n"
         << "nu = " << significant(s.nu, 6) << "\nmu = " << significant(s.mu, 6)
+        << (s.restitution == 1.0 ? std::string()
+                                 : "\nrestitution = " + significant(s.restitution, 6))
         << "\ngamma_dot = " << significant(s.gamma_dot, 6)
         << "\ntau_scaled = " << significant(s.tau_scaled, 6)
         << "\ntorque = " << (s.torque ? "true" : "false")
@@ -376,6 +384,7 @@ AccuracyModel read_accuracy_model(const std::filesystem::path& file) {
     ModelState s;
     s.nu = number("nu", 0.0, 1.0);
     s.mu = number("mu", 0.0, 1e3);
+    s.restitution = (*t)["restitution"] ? number("restitution", 0.0, 1.0) : 1.0;
     s.gamma_dot = number("gamma_dot", 1e-300, 1e3);
     s.tau_scaled = number("tau_scaled", -1e12, 1e12);
     const std::optional<bool> torque = (*t)["torque"].value<bool>();

@@ -20,15 +20,19 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-// The model states a grid point is judged by: those with its torque (or without), at the
-// measured ν nearest to its own (both when two are equally near: the conservative choice), each
-// at the measured μ nearest to its own (again both on a tie). The proposal must satisfy every
-// one of them. `extrapolated`: the point lies outside the measured densities.
+// The model states a grid point is judged by: those with its torque (or without) and its
+// restitution (any e when none has it), at the measured ν nearest to its own (both when two are
+// equally near: the conservative choice), each at the measured μ nearest to its own (again both
+// on a tie). The proposal must satisfy every one of them. `extrapolated`: the point lies outside
+// the measured densities.
 std::vector<const ModelState*> states_for(const AccuracyModel& model, double nu, double mu,
-                                          bool torque, bool* extrapolated) {
+                                          double restitution, bool torque, bool* extrapolated) {
   std::vector<const ModelState*> pool;
   for (const ModelState& s : model.states)
-    if (s.torque == torque) pool.push_back(&s);
+    if (s.torque == torque && s.restitution == restitution) pool.push_back(&s);
+  if (pool.empty())
+    for (const ModelState& s : model.states)
+      if (s.torque == torque) pool.push_back(&s);
   if (pool.empty())
     for (const ModelState& s : model.states) pool.push_back(&s);
   double lowest = 2.0, highest = -1.0, nearest = 1e300;
@@ -51,6 +55,48 @@ std::vector<const ModelState*> states_for(const AccuracyModel& model, double nu,
         chosen.push_back(s);
   }
   return chosen;
+}
+
+// Where the point (ν, μ, e) lies beyond the states it is judged by, and by how much: e differs
+// from theirs; μ is outside the μ measured at their density; ν is outside the measured
+// densities of the model.
+std::vector<std::string> extrapolations(const AccuracyModel& model,
+                                        const std::vector<const ModelState*>& states, double nu,
+                                        double mu, double restitution) {
+  std::vector<std::string> out;
+  std::set<double> other_e;
+  for (const ModelState* s : states)
+    if (s->restitution != restitution) other_e.insert(s->restitution);
+  for (double e : other_e)
+    out.push_back(fmt::format("e = {} judged by states measured at e = {} ({} away)",
+                              significant(restitution, 6), significant(e, 6),
+                              significant(std::abs(e - restitution), 3)));
+  std::set<double> densities;
+  for (const ModelState* s : states) densities.insert(s->nu);
+  for (double density : densities) {
+    double lo = 1e300, hi = -1e300;
+    for (const ModelState& s : model.states)
+      if (std::abs(s.nu - density) < 1e-9) lo = std::min(lo, s.mu), hi = std::max(hi, s.mu);
+    if (mu < lo - 1e-9 || mu > hi + 1e-9) {
+      const std::string measured =
+          lo == hi ? "mu = " + significant(lo, 6)
+                   : "mu in [" + significant(lo, 6) + ", " + significant(hi, 6) + "]";
+      out.push_back(fmt::format("mu = {} beyond the {} measured at nu = {} ({} away)",
+                                significant(mu, 6), measured, significant(density, 6),
+                                significant(mu < lo ? lo - mu : mu - hi, 3)));
+    }
+  }
+  double lowest = 2.0, highest = -1.0;
+  for (const ModelState& s : model.states) {
+    lowest = std::min(lowest, s.nu);
+    highest = std::max(highest, s.nu);
+  }
+  if (nu < lowest - 1e-9 || nu > highest + 1e-9)
+    out.push_back(fmt::format("nu = {} outside the measured nu in [{}, {}] ({} {})",
+                              significant(nu, 6), significant(lowest, 6), significant(highest, 6),
+                              significant(nu < lowest ? lowest - nu : nu - highest, 3),
+                              nu < lowest ? "below" : "above"));
+  return out;
 }
 
 // The window rounded up to two significant digits: campaign files stay readable.
@@ -147,8 +193,10 @@ std::vector<ToleranceProposal> propose(const runner::Campaign& campaign, const A
     const Averaged runs{
         R, static_cast<double>(std::max<std::size_t>(1, series_points[{scene.nu, scene.mu}]))};
     bool extrapolated = false;
-    const auto states = states_for(model, scene.nu, scene.mu, scene.tau != 0.0, &extrapolated);
+    const auto states =
+        states_for(model, scene.nu, scene.mu, scene.restitution, scene.tau != 0.0, &extrapolated);
     for (const ModelState* s : states) p.states += (p.states.empty() ? "" : "; ") + s->text();
+    p.warnings = extrapolations(model, states, scene.nu, scene.mu, scene.restitution);
     // Unsheared points feed g0 alone (figure 2); their windows are times the model has no law
     // for, so only Δt and L are chosen, by g0's laws.
     std::vector<Quantity> quantities;

@@ -32,6 +32,9 @@ struct ErrorLaw {
 
 struct ModelState {
   double nu = 0, mu = 0, gamma_dot = 0, tau_scaled = 0;
+  /// The restitution e of the state's runs (the key `restitution`; a file without it: e = 1,
+  /// the only value the accuracy campaigns measured before it was written).
+  double restitution = 1;
   bool torque = false;
   /// The shortest measured warm-up [strain] whose runs deviate from the longest one's by no
   /// more than twice their noise (the baseline's when no warm-up was varied).
@@ -49,7 +52,8 @@ struct ModelState {
   std::string source;
   std::array<ErrorLaw, kQuantityCount> laws;
   const ErrorLaw& operator[](Quantity q) const { return laws[static_cast<std::size_t>(q)]; }
-  std::string text() const;  ///< "nu = 0.7, mu = 0.3, torque (tau_scaled = 10)"
+  std::string text() const;  ///< "nu = 0.7, mu = 0.3, torque (tau_scaled = 10)", ", e = 0.9"
+                             ///< after mu where e != 1
 };
 
 struct AccuracyModel {

@@ -19,6 +19,10 @@ struct ToleranceProposal {
   bool covered = true;  ///< false: no model state applies, the file's settings are kept
   bool sheared = true;
   std::string note;
+  /// How far the point lies from the states it was judged by, one sentence each (another e, μ
+  /// beyond the measured μ of that density, ν outside the measured densities): the model's laws
+  /// are extrapolated there.
+  std::vector<std::string> warnings;
   double dt = 0, box = 0, warmup = 0, window = 0;  ///< proposed (strain; time when γ̇ = 0)
   double worst_error = 0;  ///< the largest e_q / tol_q of the proposal (≤ 1)
   std::string worst_quantity;
