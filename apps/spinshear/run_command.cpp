@@ -4,6 +4,7 @@
 // complete runs are merged into DIR/campaign.sqlite at the end (docs/slurm.md).
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -15,6 +16,7 @@
 #include "commands.hpp"
 #include "option_checks.hpp"
 #include "spinshear/planning/cost.hpp"
+#include "spinshear/planning/disk_estimate.hpp"
 #include "spinshear/runner/campaign.hpp"
 #include "spinshear/runner/campaign_dir.hpp"
 #include "spinshear/runner/local_backend.hpp"
@@ -177,9 +179,14 @@ int run_locally(const RunOptions& o, const runner::Campaign& campaign,
   options.progress_seconds = o.progress_seconds;
   if (!o.executable.empty()) options.executable = o.executable;
   options.campaign_file = o.file;
-  // The ETA's estimates: the plan's cost model, from a short calibration (a fifth of a second).
+  // The ETA's estimates: the plan's cost model, from a short calibration (a fifth of a second),
+  // and the merge of the runs this call completes.
   std::optional<planning::CostModel> cost;
   if (!o.quiet) {
+    std::vector<const runner::PlannedRun*> merging;
+    for (std::size_t i = 0; i < total; ++i)
+      if (statuses[i].state != runner::RunState::complete) merging.push_back(&campaign.runs[i]);
+    options.merge_seconds = planning::estimate_merge_seconds(merging);
     try {
       cost.emplace(planning::calibrate(campaign, planning::CalibrationOptions{0.2}));
       options.estimated_seconds = [&cost](const runner::PlannedRun& run) {
@@ -297,6 +304,22 @@ int run_on_slurm(const RunOptions& o, const runner::Campaign& campaign,
   }
   runner::SlurmOptions options;
   options.sbatch_args = o.sbatch_args;
+  // --time and --mem of the scripts: the plan's estimates of the slowest run (a short
+  // calibration on this machine) and of the merge (slurm_backend.hpp: the margins).
+  try {
+    const planning::CostModel cost =
+        planning::calibrate(campaign, planning::CalibrationOptions{0.2});
+    std::vector<const runner::PlannedRun*> submitted;
+    for (const runner::PlannedRun& run : campaign.runs)
+      if (std::find(ids.begin(), ids.end(), run.id()) != ids.end()) {
+        submitted.push_back(&run);
+        options.task_seconds = std::max(options.task_seconds, cost.seconds(run));
+      }
+    options.merge_seconds = planning::estimate_merge_seconds(submitted);
+  } catch (const std::exception& e) {
+    std::cerr << "spinshear run: no cost estimate (" << e.what()
+              << "): the job scripts ask for no --time; give one with --sbatch-arg=--time=...\n";
+  }
   options.max_parallel = o.max_parallel;
   options.merge_job = !o.no_merge_job;
   if (!o.executable.empty()) options.executable = o.executable;

@@ -118,6 +118,12 @@ double finish_seconds(std::vector<double> running_remaining, const std::vector<d
   return finish;
 }
 
+double eta_seconds(std::vector<double> running_remaining, const std::vector<double>& queued,
+                   std::size_t jobs, double merge_seconds, double scale) {
+  return finish_seconds(std::move(running_remaining), queued, jobs) +
+         merge_seconds * std::max(scale, 1.0);
+}
+
 unsigned run_threads(const PlannedRun& run, std::size_t cores, std::size_t threads_in_use,
                      std::size_t starting_now) {
   const std::size_t free = cores > threads_in_use ? cores - threads_in_use : 0;
@@ -335,7 +341,7 @@ LocalReport run_local(const Campaign& campaign, const CampaignDir& dir,
       };
       for (const std::size_t index : queue) add(index);
       for (const std::size_t index : waiting) add(index);  // should their holders stop
-      p.eta_seconds = finish_seconds(std::move(running), queued, jobs);
+      p.eta_seconds = eta_seconds(std::move(running), queued, jobs, options.merge_seconds, scale);
     }
     if (options.on_progress) options.on_progress(p);
   };

@@ -7,6 +7,8 @@
 #include <cctype>
 #include <cerrno>
 #include <chrono>
+#include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <fstream>
@@ -16,6 +18,8 @@
 #include <thread>
 
 #include "spinshear/runner/subprocess.hpp"
+#include "spinshear/schema/numbers.hpp"
+#include "spinshear/schema/run_memory.hpp"
 #include "spinshear/schema/run_store.hpp"
 
 namespace spinshear::runner {
@@ -115,6 +119,53 @@ void append_line(const fs::path& file, const std::string& line) {
     throw RunnerError("cannot write " + file.string() + ": " + std::strerror(errno));
 }
 
+// Whether an --sbatch-arg sets the option `name` (--time, or its short form -t; --mem and its
+// per-CPU and per-GPU forms, which sbatch refuses beside --mem).
+bool user_sets(const std::vector<std::string>& args, const std::string& name) {
+  for (const std::string& arg : args) {
+    const std::string option = arg.substr(0, arg.find_first_of("= "));
+    if (name == "--time" && (option == "--time" || arg.rfind("-t", 0) == 0)) return true;
+    if (name == "--mem" &&
+        (option == "--mem" || option == "--mem-per-cpu" || option == "--mem-per-gpu"))
+      return true;
+  }
+  return false;
+}
+
+// Slurm's [D-]HH:MM:SS, rounded up to the minute.
+std::string slurm_time(double seconds) {
+  const auto minutes = static_cast<unsigned long long>(std::ceil(seconds / 60.0));
+  const unsigned long long days = minutes / 1440, hours = minutes % 1440 / 60, rest = minutes % 60;
+  char text[64];
+  if (days > 0)
+    std::snprintf(text, sizeof text, "%llu-%02llu:%02llu:00", days, hours, rest);
+  else
+    std::snprintf(text, sizeof text, "%02llu:%02llu:00", hours, rest);
+  return text;
+}
+
+// The #SBATCH lines of the limits (with a comment that says where they come from), or "" for
+// the ones the user gives.
+std::string limit_lines(const std::vector<std::string>& args, double seconds, double bytes,
+                        const std::string& what) {
+  std::ostringstream out;
+  if (seconds > 0 && !user_sets(args, "--time")) {
+    const double limit = std::max(kSlurmMinimumSeconds, kSlurmTimeMargin * seconds);
+    out << "# --time: " << schema::significant(kSlurmTimeMargin, 3) << " x the plan's estimate of "
+        << what << " (" << schema::duration_text(seconds) << "), at least "
+        << schema::duration_text(kSlurmMinimumSeconds) << "; --sbatch-arg=--time=... replaces it\n"
+        << "#SBATCH --time=" << slurm_time(limit) << "\n";
+  }
+  if (bytes > 0 && !user_sets(args, "--mem")) {
+    const double mebibytes = std::ceil(kSlurmMemoryMargin * bytes / (1024.0 * 1024.0));
+    out << "# --mem: " << schema::significant(kSlurmMemoryMargin, 3)
+        << " x the estimated memory of the largest run (" << schema::memory_text(bytes)
+        << "); --sbatch-arg=--mem=... replaces it\n"
+        << "#SBATCH --mem=" << static_cast<unsigned long long>(mebibytes) << "M\n";
+  }
+  return out.str();
+}
+
 }  // namespace
 
 fs::path next_submission_folder(const CampaignDir& dir) {
@@ -136,9 +187,12 @@ SlurmSubmission slurm_scripts(const Campaign& campaign, const CampaignDir& dir,
   const std::string root = fs::absolute(dir.root()).string();
   // A task gets the cores of its run's engine threads (the campaign's `threads`).
   unsigned threads = 1;
+  double bytes = 0;  // the largest run's estimated memory
   for (const PlannedRun& run : campaign.runs)
-    if (std::find(run_ids.begin(), run_ids.end(), run.id()) != run_ids.end())
+    if (std::find(run_ids.begin(), run_ids.end(), run.id()) != run_ids.end()) {
       threads = std::max(threads, run.spec.numerical.threads);
+      bytes = std::max(bytes, schema::estimate_memory(run.spec).bytes);
+    }
   const std::string copy = (s.folder / "campaign.toml").string();
   script_text(campaign.name, "the campaign's name");
   script_text(campaign.file, "the campaign file's path");
@@ -162,7 +216,8 @@ SlurmSubmission slurm_scripts(const Campaign& campaign, const CampaignDir& dir,
     << "#SBATCH --ntasks=1\n"
     << "#SBATCH --cpus-per-task=" << threads << "\n"
     << "#SBATCH --output=" << output_pattern(s.folder, "task-%a.out") << "\n"
-    << "#SBATCH --open-mode=append\n";
+    << "#SBATCH --open-mode=append\n"
+    << limit_lines(options.sbatch_args, options.task_seconds, bytes, "the slowest run");
   for (const auto& arg : options.sbatch_args) a << "#SBATCH " << sbatch_quote(arg) << "\n";
   a << "set -euo pipefail\n"
     << "runs=(\n";
@@ -180,7 +235,8 @@ SlurmSubmission slurm_scripts(const Campaign& campaign, const CampaignDir& dir,
     << "#SBATCH --ntasks=1\n"
     << "#SBATCH --cpus-per-task=1\n"
     << "#SBATCH --output=" << output_pattern(s.folder, "merge.out") << "\n"
-    << "#SBATCH --open-mode=append\n";
+    << "#SBATCH --open-mode=append\n"
+    << limit_lines(options.sbatch_args, options.merge_seconds, 0.0, "the merge");
   for (const auto& arg : options.sbatch_args) m << "#SBATCH " << sbatch_quote(arg) << "\n";
   m << "set -euo pipefail\n"
     << "exec " << shell_command({executable.string(), "merge", root}) << "\n";

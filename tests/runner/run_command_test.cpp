@@ -294,6 +294,18 @@ TEST(LocalBackend, TheEtaCountsTheQueuedRunsOnTheWorkersThatFreeFirst) {
   EXPECT_DOUBLE_EQ(finish_seconds({2.0}, {1.0, 1.0, 1.0}, 1), 5.0);
 }
 
+// The merge follows the last run: the ETA adds its estimate after the runs' finish, scaled up
+// like the runs' on a machine slower than the cost model (never down).
+TEST(LocalBackend, TheEtaCountsTheMergeAfterTheLastRun) {
+  // 10 s of runs on two workers, then a 68 s merge: 78 s, not the 10 s of the runs alone.
+  EXPECT_DOUBLE_EQ(eta_seconds({1.0, 1.0}, std::vector<double>(6, 3.0), 2, 68.0, 1.0), 78.0);
+  // Runs twice as slow as their estimates: the merge's estimate doubles too.
+  EXPECT_DOUBLE_EQ(eta_seconds({}, {4.0}, 2, 5.0, 2.0), 14.0);
+  // Faster than estimated: the merge, which the disk sets, is not made shorter.
+  EXPECT_DOUBLE_EQ(eta_seconds({}, {4.0}, 2, 5.0, 0.5), 9.0);
+  EXPECT_DOUBLE_EQ(eta_seconds({}, {}, 2, 0.0, 1.0), 0.0);
+}
+
 // A run started now gets the free cores shared among the runs that start with it, no more than
 // its size can use (N / particles_per_thread), no fewer than one or than its own `threads`.
 TEST(LocalBackend, ARunGetsItsShareOfTheFreeCores) {

@@ -86,6 +86,10 @@ job=$(timeout 180 "$bin" run "$work/camp.toml" --backend slurm --max-parallel 2 
 merge_job=$(cat "$dir/slurm/1/merge_job")
 grep -q "#SBATCH --array=0-2%2" "$dir/slurm/1/array.sh" || fail "no throttled array in array.sh"
 grep -q "#SBATCH --time=00:05:00" "$dir/slurm/1/array.sh" || fail "--sbatch-arg not passed through"
+# The user's --time replaces the script's own; its --mem is the plan's estimate.
+[[ $(grep -c "^#SBATCH --time=" "$dir/slurm/1/array.sh") -eq 1 ]] ||
+  fail "two --time lines: $(grep -- "--time" "$dir/slurm/1/array.sh")"
+grep -q "^#SBATCH --mem=[0-9]*M$" "$dir/slurm/1/array.sh" || fail "no --mem: $(cat "$dir/slurm/1/array.sh")"
 grep -q "submitted job array $job (3 tasks, at most 2 at a time) and merge job $merge_job" \
   "$work/submit.err" || fail "submission message: $(cat "$work/submit.err")"
 grep -q "^1 $job $merge_job " "$dir/slurm/submissions.txt" || fail "job ids not recorded"
@@ -144,6 +148,10 @@ grep -q "merge job $(cat "$dir/slurm/2/merge_job") ended FAILED, exit 2" "$work/
   fail "second submission: $(cat "$work/submit2.err")"
 mv "$work/campaign.sqlite" "$dir/campaign.sqlite"
 grep -q "#SBATCH --array=0-0%50" "$dir/slurm/2/array.sh" || fail "second array: $(cat "$dir/slurm/2/array.sh")"
+# Without --sbatch-arg the plan's limits (the minimum of 10 minutes for these short runs), which
+# this Slurm accepted and ran.
+grep -q "^#SBATCH --time=00:10:00$" "$dir/slurm/2/array.sh" || fail "second array's --time: $(cat "$dir/slurm/2/array.sh")"
+grep -q "^#SBATCH --time=00:10:00$" "$dir/slurm/2/merge.sh" || fail "merge job's --time: $(cat "$dir/slurm/2/merge.sh")"
 [[ $(wc -l <"$dir/slurm/2/runs.txt") -eq 1 ]] || fail "second submission runs: $(cat "$dir/slurm/2/runs.txt")"
 wait_for_jobs "$job2,$(cat "$dir/slurm/2/merge_job")" 120
 failed_id=$(awk '{print $2}' "$dir/slurm/2/runs.txt")

@@ -5,6 +5,8 @@
 // slurm_backend_test.sh.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <cstdlib>
 #include <string>
 #include <vector>
@@ -13,6 +15,7 @@
 #include "spinshear/runner/campaign_dir.hpp"
 #include "spinshear/runner/slurm_backend.hpp"
 #include "spinshear/runner/subprocess.hpp"
+#include "spinshear/schema/run_memory.hpp"
 #include "support/campaigns.hpp"
 #include "support/process.hpp"
 #include "support/temp_dir.hpp"
@@ -112,6 +115,57 @@ TEST(SlurmScripts, HostileNamesAndPathsAreQuotedAndTheScriptsRunAsWritten) {
             0);
   EXPECT_EQ(lines_of(read_text(merge_out)), (std::vector<std::string>{"merge", root.string()}));
   EXPECT_TRUE(made_by_injection(tmp.path(), "INJECTED").empty());
+}
+
+// The scripts ask for the time and memory the plan estimates, with the margins of
+// slurm_backend.hpp, and say so; an --sbatch-arg with --time or --mem replaces the script's.
+TEST(SlurmScripts, TheScriptsAskForThePlansTimeAndMemoryWithAMarginUnlessGiven) {
+  TempDir tmp;
+  const fs::path file = tmp / "camp.toml";
+  write_text(file, campaign_text("limits", 1.0, kGrid));
+  const Campaign campaign = load_campaign(file);
+  const CampaignDir dir(tmp / "runs");
+  std::vector<std::string> ids;
+  double bytes = 0;
+  for (const auto& run : campaign.runs) {
+    ids.push_back(run.id());
+    bytes = std::max(bytes, schema::estimate_memory(run.spec).bytes);
+  }
+  SlurmOptions options;
+  options.executable = "/bin/true";
+  options.task_seconds = 1000;  // 3 x 1000 s = 50 min
+  options.merge_seconds = 30;   // 90 s: the minimum of 10 min
+  const SlurmSubmission s = slurm_scripts(campaign, dir, ids, options, dir.slurm() / "1");
+  EXPECT_TRUE(contains(s.array_script, "#SBATCH --time=00:50:00\n")) << s.array_script;
+  const auto mebibytes = static_cast<long long>(std::ceil(2.0 * bytes / (1024.0 * 1024.0)));
+  EXPECT_GT(mebibytes, 64);  // at least twice the engine's 32 MiB base
+  EXPECT_TRUE(contains(s.array_script, "#SBATCH --mem=" + std::to_string(mebibytes) + "M\n"))
+      << s.array_script;
+  EXPECT_TRUE(contains(s.array_script, "# --time: 3 x the plan's estimate of the slowest run"))
+      << s.array_script;
+  EXPECT_TRUE(contains(s.merge_script, "#SBATCH --time=00:10:00\n")) << s.merge_script;
+  EXPECT_FALSE(contains(s.merge_script, "--mem")) << s.merge_script;
+  // A day and more in Slurm's D-HH:MM:SS.
+  options.task_seconds = 40000;  // 3 x = 33 h 20 min
+  EXPECT_TRUE(contains(slurm_scripts(campaign, dir, ids, options, dir.slurm() / "1").array_script,
+                       "#SBATCH --time=1-09:20:00\n"));
+
+  // The user's limits replace the script's own (and --mem-per-cpu, which sbatch refuses beside
+  // --mem, too).
+  options.sbatch_args = {"--time=02:00:00", "--mem-per-cpu=500M"};
+  const SlurmSubmission given = slurm_scripts(campaign, dir, ids, options, dir.slurm() / "1");
+  EXPECT_FALSE(contains(given.array_script, "#SBATCH --time=1-")) << given.array_script;
+  EXPECT_FALSE(contains(given.array_script, "#SBATCH --mem=")) << given.array_script;
+  EXPECT_TRUE(contains(given.array_script, "#SBATCH --time=02:00:00\n")) << given.array_script;
+  EXPECT_TRUE(contains(given.array_script, "#SBATCH --mem-per-cpu=500M\n")) << given.array_script;
+  options.sbatch_args = {"-t5"};
+  EXPECT_FALSE(contains(slurm_scripts(campaign, dir, ids, options, dir.slurm() / "1").array_script,
+                        "#SBATCH --time="));
+  // Without an estimate, no --time.
+  options.sbatch_args.clear();
+  options.task_seconds = 0;
+  EXPECT_FALSE(contains(slurm_scripts(campaign, dir, ids, options, dir.slurm() / "1").array_script,
+                        "--time"));
 }
 
 TEST(SlurmScripts, AControlCharacterInANameOrAPathIsRefusedAndNothingIsWritten) {

@@ -61,4 +61,10 @@ DiskEstimate estimate_disk(const Campaign& campaign) {
   return total;
 }
 
+double estimate_merge_seconds(const std::vector<const runner::PlannedRun*>& runs) {
+  double bytes = 0;
+  for (const runner::PlannedRun* run : runs) bytes += estimate_disk(*run).merged_bytes;
+  return bytes / kMergeBytesPerSecond;
+}
+
 }  // namespace spinshear::planning

@@ -2,12 +2,14 @@
 // (or a given) limit.
 #include "spinshear/schema/memory_budget.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <string>
 
 #include "spinshear/engine/scene.hpp"
+#include "spinshear/schema/run_memory.hpp"
 
 namespace spinshear::schema {
 
@@ -22,6 +24,15 @@ MemoryEstimate estimate_memory(double nu, double box, double profile_bin_width, 
   e.gr_bytes = kBytesPerGrBin * gr_bins;
   e.bytes = kBaseBytes + e.disk_bytes + e.area_bytes + e.profile_bytes + e.gr_bytes;
   return e;
+}
+
+MemoryEstimate estimate_memory(const RunSpec& spec) {
+  const engine::Scene& scene = spec.scene;
+  const engine::MeasurementOptions& m = spec.measurement;
+  // The bins the engine allocates: g(r) up to at most L/3 (engine::Measurement).
+  const double gr_bins = std::min(m.gr_range, scene.box / 3.0) / m.gr_bin_width;
+  return estimate_memory(scene.nu, scene.box, m.profile_bin_width, gr_bins,
+                         scene.sizes.mean_square_radius());
 }
 
 double machine_memory_bytes() {

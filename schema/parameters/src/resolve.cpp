@@ -12,6 +12,7 @@
 #include "parameter_entries.hpp"
 #include "spinshear/schema/numbers.hpp"
 #include "spinshear/schema/parameters.hpp"
+#include "spinshear/schema/run_memory.hpp"
 #include "spinshear/schema/window_target.hpp"
 
 namespace spinshear::schema {
@@ -209,10 +210,8 @@ ResolvedRun resolve(const GivenValues& given, const ResolveOptions& options) {
                                           " (N = nu L^2 / pi < 2^62 disks), got " +
                                           significant(scene.box, 6) + ": the box is too large");
     const engine::MeasurementOptions& m = run.spec.measurement;
-    // The bins the engine allocates: g(r) up to at most L/3 (engine::Measurement).
     const double gr_bins = std::min(m.gr_range, scene.box / 3.0) / m.gr_bin_width;
-    const MemoryEstimate e = estimate_memory(scene.nu, scene.box, m.profile_bin_width, gr_bins,
-                                             scene.sizes.mean_square_radius());
+    const MemoryEstimate e = estimate_memory(run.spec);
     const double machine = machine_memory_bytes();
     const double limit = options.max_memory_bytes > 0.0 ? options.max_memory_bytes : machine;
     // Named after the input that needs the most: the box (or the file that gave it), or a bin

@@ -51,7 +51,7 @@ struct LocalProgress {
   std::size_t queued = 0;    ///< not started yet
   std::vector<RunningRun> running;
   double elapsed_seconds = 0;
-  double eta_seconds = -1;  ///< < 0 while unknown: see finish_seconds
+  double eta_seconds = -1;  ///< < 0 while unknown: see eta_seconds, merge included
 };
 
 /// The engine threads a run started now is given: the free cores (those the running runs do not
@@ -68,6 +68,13 @@ unsigned run_threads(const PlannedRun& run, std::size_t cores, std::size_t threa
 double finish_seconds(std::vector<double> running_remaining, const std::vector<double>& queued,
                       std::size_t jobs);
 
+/// The ETA: the runs' finish_seconds, then the merge of the campaign database, which starts
+/// when the last run ends and takes `merge_seconds` (LocalOptions::merge_seconds) scaled like
+/// the runs' estimates by `scale` (the seconds the work so far took per second of its estimate:
+/// a loaded machine merges slower too), never below 1.
+double eta_seconds(std::vector<double> running_remaining, const std::vector<double>& queued,
+                   std::size_t jobs, double merge_seconds, double scale);
+
 struct LocalOptions {
   std::size_t jobs = 0;  ///< processes at a time; 0: available_cpus()
   /// Engine threads of each run. 0: each run its share of the free cores (run_threads), so
@@ -83,6 +90,9 @@ struct LocalOptions {
   /// estimate, and a running run's remaining time is taken from its own speed. Empty: the
   /// particle-steps stand in, and the ETA is unknown until some work is done.
   std::function<double(const PlannedRun&)> estimated_seconds;
+  /// The estimated seconds of the merge that follows the runs (planning::estimate_merge_seconds),
+  /// the last phase of the ETA; 0: none counted.
+  double merge_seconds = 0;
   double poll_seconds = 0.5;             ///< between looks at runs held by other processes
   std::function<bool()> stop_requested;  ///< true: SIGTERM the children (they checkpoint), stop
   std::function<void(const LocalEvent&)> on_event;

@@ -16,11 +16,27 @@
 
 namespace spinshear::runner {
 
+/// The margins of the limits the scripts ask for: the slowest run's estimated time (the plan's
+/// cost model, measured on the submitting machine; a compute node may be slower or shared) times
+/// kSlurmTimeMargin, at least kSlurmMinimumSeconds (a short run's start-up and a busy file
+/// system); the largest run's estimated memory (schema::estimate_memory) times
+/// kSlurmMemoryMargin. An --sbatch-arg with --time (-t) or --mem (--mem-per-cpu, --mem-per-gpu)
+/// replaces the script's own.
+inline constexpr double kSlurmTimeMargin = 3.0;
+inline constexpr double kSlurmMinimumSeconds = 600.0;
+inline constexpr double kSlurmMemoryMargin = 2.0;
+
 struct SlurmOptions {
   std::vector<std::string> sbatch_args;  ///< passed through as #SBATCH lines (--partition=...)
-  std::size_t max_parallel = 50;         ///< array throttle %M; 0: no limit
-  std::filesystem::path executable;      ///< spinshear on the compute nodes; empty: this one
-  bool merge_job = true;                 ///< submit `spinshear merge DIR` after the array
+  /// The plan's estimate of the slowest run's wall-clock seconds (CostModel::seconds); > 0: the
+  /// array asks for --time with the margin above. 0: no estimate, no --time.
+  double task_seconds = 0;
+  /// The merge's estimated seconds (planning::estimate_merge_seconds); > 0: the merge job asks
+  /// for --time with the same margin.
+  double merge_seconds = 0;
+  std::size_t max_parallel = 50;     ///< array throttle %M; 0: no limit
+  std::filesystem::path executable;  ///< spinshear on the compute nodes; empty: this one
+  bool merge_job = true;             ///< submit `spinshear merge DIR` after the array
   std::string sbatch = "sbatch";
 };
 

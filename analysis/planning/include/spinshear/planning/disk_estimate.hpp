@@ -37,4 +37,14 @@ struct DiskEstimate {
 DiskEstimate estimate_disk(const runner::PlannedRun& run);
 DiskEstimate estimate_disk(const runner::Campaign& campaign);
 
+/// The merge's wall-clock speed in bytes of the campaign database per second. Measured
+/// (docs/schema.md, "What samples, records, merges and reads cost"): 10 run stores of 1.9e6
+/// single rows in 12.4 s and one of 3.9e6 double rows in 69 s on the shared machine, 10 and 7.8
+/// MB/s; the merge writes its database twice (WAL, then the file) and the disk sets its pace.
+inline constexpr double kMergeBytesPerSecond = 7.8e6;
+
+/// Seconds `spinshear merge` takes to copy `runs` into the campaign database (their
+/// merged_bytes at kMergeBytesPerSecond): the merge phase of the ETA and the merge job's --time.
+double estimate_merge_seconds(const std::vector<const runner::PlannedRun*>& runs);
+
 }  // namespace spinshear::planning
