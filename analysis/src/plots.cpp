@@ -113,8 +113,9 @@ bool draws_y_bars(const PlotCurve& c) {
 
 // The range of one axis: the ends given, and where an end is not given, the extent of what the
 // panel draws along it (points and their error bars, within the given end) with a margin of 4 %
-// of the span (a factor on a log axis), so that no point sits on the border; stopped at the
-// physical bounds. An end stays open (gnuplot's autoscale) when nothing is drawn.
+// of the span (on a log axis: its points, out to whole decades), so that no point sits on the
+// border; stopped at the physical bounds. An end stays open (gnuplot's autoscale) when nothing is
+// drawn.
 PlotAxis resolved(const PlotAxis& axis, const std::vector<PlotCurve>& curves, bool along_x) {
   PlotAxis out = axis;
   if (axis.min && axis.max) return out;
@@ -135,7 +136,9 @@ PlotAxis resolved(const PlotAxis& axis, const std::vector<PlotCurve>& curves, bo
       if (log && !(v > 0.0)) continue;
       take(v);
       const double error = along_x ? p.x_error : p.y_error;
-      if (bars && std::isfinite(error)) {
+      // On a log axis the bars do not set the range: a bar down to nearly 0 would stretch it
+      // over decades of nothing (they are clipped to it instead).
+      if (bars && !log && std::isfinite(error)) {
         take(v - std::abs(error));
         take(v + std::abs(error));
       }
@@ -144,10 +147,9 @@ PlotAxis resolved(const PlotAxis& axis, const std::vector<PlotCurve>& curves, bo
   if (!(lo <= hi)) return out;
   if (axis.min) lo = *axis.min;
   if (axis.max) hi = *axis.max;
-  if (log) {
-    const double factor = hi > lo ? std::pow(hi / lo, 0.04) : 1.5;
-    if (!axis.min) lo /= factor;
-    if (!axis.max) hi *= factor;
+  if (log) {  // whole decades, so that the axis has labelled tics, and a margin inside them
+    if (!axis.min) lo = std::pow(10.0, std::floor(std::log10(lo) - 0.02));
+    if (!axis.max) hi = std::pow(10.0, std::ceil(std::log10(hi) + 0.02));
   } else {
     const double span = hi > lo ? hi - lo : lo != 0.0 ? 0.2 * std::abs(lo) : 1.0;
     if (!axis.min) lo -= 0.04 * span;
