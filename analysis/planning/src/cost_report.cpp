@@ -449,7 +449,8 @@ void fill_table(CostReport& report) {
                         "(x - x_ref) / |x_ref| with the noise of that difference");
     t.column(column + "_spread", "1", "standard deviation of the replicas / |x_ref|");
   }
-  t.column_with_error("energy_balance", "1", "|Phi - D - D_n| / D (energy_balance_residual / dissipation), replica mean");
+  t.column_with_error("energy_balance", "1",
+                      "|Phi - D - D_n| / D (energy_balance_residual / dissipation), replica mean");
   for (const CostSeries& s : report.series)
     for (const CostPoint& p : s.points) {
       t.row()
