@@ -253,6 +253,8 @@ int run_locally(const RunOptions& o, const runner::Campaign& campaign,
     }
     line +=
         "; ETA " + (p.eta_seconds >= 0 ? schema::duration_text(p.eta_seconds) : std::string("?"));
+    if (p.eta_seconds >= 0 && p.eta_merge_seconds > 0)
+      line += " (the merge " + schema::duration_text(p.eta_merge_seconds) + " of it)";
     std::cerr << line << "\n";
   };
 

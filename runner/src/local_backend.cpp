@@ -342,6 +342,7 @@ LocalReport run_local(const Campaign& campaign, const CampaignDir& dir,
       for (const std::size_t index : queue) add(index);
       for (const std::size_t index : waiting) add(index);  // should their holders stop
       p.eta_seconds = eta_seconds(std::move(running), queued, jobs, options.merge_seconds, scale);
+      p.eta_merge_seconds = options.merge_seconds * std::max(scale, 1.0);
     }
     if (options.on_progress) options.on_progress(p);
   };

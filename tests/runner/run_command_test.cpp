@@ -386,13 +386,14 @@ TEST(RunCommand, ALoneRunFillsTheMachineAndStoresWhatOneThreadStores) {
 }
 
 // From the first progress line on (the plan's cost model gives it before any run has made
-// progress), the ETA counts the runs still queued: it stays within a factor of 3 of the time
-// that was really left.
+// progress), the ETA counts the runs still queued: its runs' part (the ETA less the merge's
+// share it names) stays within a factor of 3 of the time that was really left. The merge of
+// these small stores takes a fraction of a second, far below the estimate of large ones.
 TEST(RunCommand, TheEtaCountsTheQueuedRunsFromTheFirstLine) {
   TempDir tmp;
-  const fs::path file = write_campaign(tmp, "eta", 25.0, nu_grid("[0.5, 0.6, 0.7]"));
+  const fs::path file = write_campaign(tmp, "eta", 60.0, nu_grid("[0.5, 0.6, 0.7]"));
   const test_support::ProcessResult r =
-      spinshear("run " + file.string() + " --jobs 1 --progress-seconds 0.3", tmp.path());
+      spinshear("run " + file.string() + " --jobs 1 --progress-seconds 0.1", tmp.path());
   ASSERT_EQ(r.exit_code, 0) << r.all();
   const auto total_at = r.err.find(" in ", r.err.find("runs complete ("));
   ASSERT_NE(total_at, std::string::npos) << r.err;
@@ -410,6 +411,15 @@ TEST(RunCommand, TheEtaCountsTheQueuedRunsFromTheFirstLine) {
     std::string unit;
     eta_text >> eta >> unit;
     eta *= unit.starts_with("h") ? 3600.0 : unit.starts_with("min") ? 60.0 : 1.0;
+    if (const auto merge_at = line.find("(the merge ", eta_at); merge_at != std::string::npos) {
+      std::istringstream merge_text(line.substr(merge_at + 11));
+      double merge = 0;
+      std::string merge_unit;
+      merge_text >> merge >> merge_unit;
+      merge *= merge_unit.starts_with("h") ? 3600.0 : merge_unit.starts_with("min") ? 60.0 : 1.0;
+      EXPECT_GT(merge, 0.0) << line;
+      eta -= merge;
+    }
     const double left = total - elapsed;
     EXPECT_LT(eta, 3.0 * left + 0.5) << line << "\n(" << left << " s were left)";
     EXPECT_GT(eta, left / 3.0 - 0.5) << line << "\n(" << left << " s were left)";

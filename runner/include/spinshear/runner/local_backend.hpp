@@ -51,7 +51,8 @@ struct LocalProgress {
   std::size_t queued = 0;    ///< not started yet
   std::vector<RunningRun> running;
   double elapsed_seconds = 0;
-  double eta_seconds = -1;  ///< < 0 while unknown: see eta_seconds, merge included
+  double eta_seconds = -1;       ///< < 0 while unknown: see eta_seconds, merge included
+  double eta_merge_seconds = 0;  ///< the merge's share of eta_seconds
 };
 
 /// The engine threads a run started now is given: the free cores (those the running runs do not
