@@ -56,14 +56,19 @@ void plan_to_tolerance(std::ostream& out, const runner::Campaign& campaign,
       << significant(200 * options.tolerance, 3) << " % on beta_eff), by the accuracy model "
       << options.model.string() << ", its statistical error at "
       << standard_errors(options.confidence) << ":\n";
+  // The parameters that vary in the campaign beyond ν, μ, γ̇, τ̃ and L (e, ...), after the
+  // torque: two points that differ only there are two rows that say so.
+  const auto varying = runner::varying_parameters(campaign);
+  std::string extra_header;
+  for (const auto* v : varying) extra_header += fmt::format(" {:>11}", v->name);
   if (!options.summary) {
     out << fmt::format(
-        "\n{:<16} {:>5} {:>4} {:>7} {:>4} | {:>6} {:>5} {:>5} {:>6} {:>8} {:>5} | {:>6} {:>5} "
-        "{:>5} {:>6} {:>8} {:>5} {}\n",
-        "grid", "nu", "mu", "tau/gd2", "reps", "dt", "L", "warm", "window", "CPU s", "err", "dt",
-        "L", "warm", "window", "CPU s", "err", "worst / note");
-    out << std::string(16 + 6 + 5 + 8 + 5, ' ') << "| the file's settings" << std::string(18, ' ')
-        << "| proposed\n";
+        "\n{:<16} {:>5} {:>4} {:>7}{} {:>4} | {:>6} {:>5} {:>5} {:>6} {:>8} {:>5} | {:>6} {:>5} "
+        "{:>5} {:>6} {:>8} {:>5} {:<6} {}\n",
+        "grid", "nu", "mu", "tau/gd2", extra_header, "reps", "dt", "L", "warm", "window", "CPU s",
+        "err", "dt", "L", "warm", "window", "CPU s", "err", "model", "worst / note");
+    out << std::string(16 + 6 + 5 + 8 + extra_header.size() + 5, ' ') << "| the file's settings"
+        << std::string(18, ' ') << "| proposed\n";
   }
   double file_total = 0, total = 0, file_ps = 0, ps = 0;
   std::size_t changed = 0;
@@ -83,18 +88,23 @@ void plan_to_tolerance(std::ostream& out, const runner::Campaign& campaign,
     if (options.summary) continue;
     const double ts = p.run->spec.tau_scaled();
     auto err = [](double w) { return std::isfinite(w) ? fixed(100 * w, 0) + "%" : "-"; };
+    std::string extra;
+    for (const auto* v : varying)
+      extra += fmt::format(" {:>11}", runner::value_text(*v, p.run->spec));
     out << fmt::format(
-        "{:<16.16} {:>5.3g} {:>4.2g} {:>7} {:>4} | {:>6.4g} {:>5.4g} {:>5.3g} {:>6.3g} {:>8.3g} "
-        "{:>5} | {:>6.4g} {:>5.4g} {:>5.3g} {:>6.3g} {:>8.3g} {:>5} {}\n",
-        p.run->grid, scene.nu, scene.mu, std::isfinite(ts) ? significant(ts, 3) : "-", p.replicas,
-        scene.dt, scene.box, static_cast<double>(protocol.warmup_steps) * to_window,
+        "{:<16.16} {:>5.3g} {:>4.2g} {:>7}{} {:>4} | {:>6.4g} {:>5.4g} {:>5.3g} {:>6.3g} {:>8.3g} "
+        "{:>5} | {:>6.4g} {:>5.4g} {:>5.3g} {:>6.3g} {:>8.3g} {:>5} {:<6} {}\n",
+        p.run->grid, scene.nu, scene.mu, std::isfinite(ts) ? significant(ts, 3) : "-", extra,
+        p.replicas, scene.dt, scene.box, static_cast<double>(protocol.warmup_steps) * to_window,
         static_cast<double>(protocol.measure_steps) * to_window, p.file_seconds,
         err(p.file_worst_error), p.dt, p.box, p.warmup, p.window, p.seconds, err(p.worst_error),
-        p.note.empty() ? p.worst_quantity : p.note);
+        p.warnings.empty() ? "ok" : "beyond", p.note.empty() ? p.worst_quantity : p.note);
   }
   out << "\n(err: the largest predicted error / its tolerance over the quantities and the model "
          "states of the point;\n windows in strain, in time when gamma_dot = 0; CPU s of all "
-         "replicas at the model's measured CPU s per particle-step)\n";
+         "replicas at the model's measured CPU s per particle-step;\n model: ok where the point "
+         "lies within the states it is judged by, beyond where the model never\n measured its "
+         "state (another e, mu or nu: its laws are extrapolated, stderr says by how much))\n";
   out << fmt::format(
       "\n{} grid points, {} changed. The file's settings: {:.3g} particle-steps, {:.3g} CPU h "
       "({:.3g} h on 2 cores).\nProposed: {:.3g} particle-steps, {:.3g} CPU h ({:.3g} h on 2 "
@@ -130,7 +140,7 @@ void plan_to_tolerance(std::ostream& out, const runner::Campaign& campaign,
     std::stringstream original;
     original << original_file.rdbuf();
     const std::string text = planning::adjusted_campaign_text(
-        original.str(), proposals, options.write.stem().string(), options.tolerance,
+        original.str(), campaign, proposals, options.write.stem().string(), options.tolerance,
         options.confidence, options.model.filename().string());
     // Read back before it is written: the file must be a campaign the reader accepts.
     runner::parse_campaign(text, options.write.string());

@@ -276,6 +276,8 @@ void Parser::build_run(const Settings& s, const Point& point, const GridBlock& b
   PlannedRun run;
   run.grid = block.name;
   run.overrides = applied;
+  run.blocks = {block.name};
+  for (const auto& name : point.other_axes) run.point_axes.emplace_back(name, point.value(name));
   schema::GivenValues given;
   for (const auto& [name, value] : s.values) given[name] = value.value;
   given["seed"] = run_seed(campaign_.seed, replica);
@@ -309,8 +311,11 @@ void Parser::build_run(const Settings& s, const Point& point, const GridBlock& b
   const engine::Scene& scene = run.spec.scene;
   if (engine::is_dense(scene)) dense_nu_.insert(scene.nu);
   const std::string id = run.id();
-  if (run_of_id_.count(id)) {
+  if (auto it = run_of_id_.find(id); it != run_of_id_.end()) {
     ++duplicate_points_;
+    std::vector<std::string>& blocks = campaign_.runs[it->second].blocks;
+    if (std::find(blocks.begin(), blocks.end(), block.name) == blocks.end())
+      blocks.push_back(block.name);
     return;
   }
   run_of_id_.emplace(id, campaign_.runs.size());

@@ -5,8 +5,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <sstream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "spinshear/runner/campaign.hpp"
@@ -86,8 +90,8 @@ TEST(TolerancePlan, TheAdjustedCampaignReadsBackWithTheProposedSettings) {
   const AccuracyModel model = two_point_model();
   const runner::Campaign campaign = runner::parse_campaign(kTwoPointCampaign, "two.toml");
   const std::vector<ToleranceProposal> proposals = propose(campaign, model, 0.05, 1.5);
-  const std::string text = adjusted_campaign_text(kTwoPointCampaign, proposals, "two-fast", 0.05,
-                                                  1.5, "accuracy-model.toml");
+  const std::string text = adjusted_campaign_text(kTwoPointCampaign, campaign, proposals,
+                                                  "two-fast", 0.05, 1.5, "accuracy-model.toml");
   EXPECT_NE(text.find("--tolerance 5% --confidence 1.5 with the accuracy model "
                       "accuracy-model.toml"),
             std::string::npos)
@@ -103,6 +107,166 @@ TEST(TolerancePlan, TheAdjustedCampaignReadsBackWithTheProposedSettings) {
     EXPECT_NEAR(window_of(run), p.window, run.spec.scene.dt * run.spec.scene.gamma_dot);
     EXPECT_EQ(run.spec.scene.tau, campaign.runs[k].spec.scene.tau);
   }
+}
+
+// The two-point model with twins measured at e = 0.9 whose statistics are 1.5 times larger: the
+// points at e = 0.9 need longer windows than those at e = 1.
+AccuracyModel model_with_damped_states() {
+  AccuracyModel model = two_point_model();
+  for (ModelState s : two_point_model().states) {
+    s.restitution = 0.9;
+    for (ErrorLaw& law : s.laws) law.statistics *= 1.5;
+    model.states.push_back(s);
+  }
+  return model;
+}
+
+// The run of `c` at (ν, e, τ̃/γ̇²); fails the test when there is not exactly one.
+const runner::PlannedRun* run_at(const runner::Campaign& c, double nu, double e, double ts) {
+  const runner::PlannedRun* found = nullptr;
+  std::size_t n = 0;
+  for (const runner::PlannedRun& run : c.runs)
+    if (run.spec.scene.nu == nu && run.spec.scene.restitution == e &&
+        std::abs(run.spec.tau_scaled() - ts) <= 1e-9 * std::max(1.0, std::abs(ts))) {
+      found = &run;
+      ++n;
+    }
+  EXPECT_EQ(n, 1u) << "nu " << nu << ", e " << e << ", tau_scaled " << ts;
+  return found;
+}
+
+// Several blocks: an override finds its point by the blocks that give the run. Blocks a and b
+// have the same axes, and b's points are damped by an override of the file; c repeats a's point
+// (one run, listed under a). Without the blocks in `where`, b's proposal would also set a's run.
+TEST(TolerancePlan, WithSeveralBlocksEachOverrideNamesTheBlocksOfItsRun) {
+  const AccuracyModel model = model_with_damped_states();
+  const std::string text = R"(
+[campaign]
+name = "blocks"
+seed = 1
+
+[scene]
+box = 200.0
+dt = 0.01
+gamma_dot = 1e-3
+warmup_strain = 20.0
+measure_strain = 50.0
+
+[[grid]]
+name = "a"
+nu = [0.7]
+mu = [0.3]
+tau_scaled = [0.0]
+
+[[grid]]
+name = "b"
+nu = [0.7]
+mu = [0.3]
+tau_scaled = [0.0]
+
+[[grid]]
+name = "c"
+nu = [0.7]
+mu = [0.3]
+tau_scaled = [0.0]
+
+[[override]]
+where = { grid = "b" }
+set = { restitution = 0.9 }
+)";
+  const runner::Campaign campaign = runner::parse_campaign(text, "blocks.toml");
+  ASSERT_EQ(campaign.runs.size(), 2u);
+  EXPECT_EQ(campaign.runs[0].blocks, (std::vector<std::string>{"a", "c"}));
+  const std::vector<ToleranceProposal> proposals = propose(campaign, model, 0.05, 1.0);
+  ASSERT_EQ(proposals.size(), 2u);
+  EXPECT_NE(proposals[0].window, proposals[1].window);  // e = 1 and e = 0.9 need different ones
+  const std::string written =
+      adjusted_campaign_text(text, campaign, proposals, "blocks-fast", 0.05, 1.0, "m.toml");
+  EXPECT_NE(written.find("where = { grid = [\"a\", \"c\"], nu = 0.7"), std::string::npos)
+      << written;
+  EXPECT_NE(written.find("where = { grid = \"b\", nu = 0.7"), std::string::npos) << written;
+  const runner::Campaign fast = runner::parse_campaign(written, "blocks-fast.toml");
+  ASSERT_EQ(fast.runs.size(), 2u);
+  for (std::size_t k = 0; k < 2; ++k) {
+    EXPECT_EQ(fast.runs[k].spec.scene.restitution, campaign.runs[k].spec.scene.restitution);
+    EXPECT_NEAR(window_of(fast.runs[k]), proposals[k].window, 1e-9 * proposals[k].window) << k;
+  }
+}
+
+// The accuracy-model campaign of a new user: e = 0.9 and e = 1 at two densities. Each grid
+// point's override names its e, so the written campaign gives each e its own proposal (without
+// e in `where`, the e = 1 override, later in the file, set both); the points whose state the
+// model never measured (here ν = 0.8, beyond the model's ν = 0.7) are flagged in the table and
+// in the file; and `plan` reads the written file with both e's runs apart.
+TEST(PlanCommand, AWrittenCampaignKeepsTwoRestitutionsApartAndFlagsTheUnmeasuredStates) {
+  TempDir folder;
+  test_support::write_text(folder / "accuracy-model.toml",
+                           accuracy_model_toml(model_with_damped_states()));
+  std::string text = kTwoPointCampaign;
+  text.replace(text.find("nu = [0.7]"), 10, "nu = [0.7, 0.8]");
+  text.replace(text.find("mu = [0.3]"), 10, "mu = [0.3]\nrestitution = [0.9, 1.0]");
+  test_support::write_text(folder / "e.toml", text);
+  const auto written = folder / "e-fast.toml";
+  const auto r = test_support::run_spinshear(
+      {"plan", (folder / "e.toml").string(), "--tolerance", "5%", "--write", written.string()},
+      folder.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err << r.out;
+  EXPECT_NE(r.out.find(" restitution "), std::string::npos) << "e is a column: " << r.out;
+  std::size_t flagged_rows = 0, measured_rows = 0;
+  std::istringstream table(r.out);
+  for (std::string line; std::getline(table, line);) {
+    if (line.rfind("sweep ", 0) != 0) continue;
+    flagged_rows += line.find(" beyond ") != std::string::npos;
+    measured_rows += line.find(" ok ") != std::string::npos;
+    EXPECT_EQ(line.find(" beyond ") != std::string::npos, line.find(" 0.8 ") != std::string::npos)
+        << "flagged where nu = 0.8: " << line;
+  }
+  EXPECT_EQ(flagged_rows, 4u) << r.out;
+  EXPECT_EQ(measured_rows, 4u) << r.out;
+
+  const std::string file = test_support::read_text(written);
+  std::size_t flagged_blocks = 0;
+  for (std::size_t at = file.find("# beyond the model's measured states"); at != std::string::npos;
+       at = file.find("# beyond the model's measured states", at + 1))
+    ++flagged_blocks;
+  EXPECT_EQ(flagged_blocks, 4u) << file;
+  EXPECT_NE(file.find("#   nu = 0.8 outside the measured nu in [0.7, 0.7] (0.1 above)"),
+            std::string::npos)
+      << file;
+  EXPECT_NE(file.find("tau_scaled = 10, restitution = 0.9 }"), std::string::npos) << file;
+
+  const AccuracyModel model = read_accuracy_model(folder / "accuracy-model.toml");
+  const runner::Campaign campaign = runner::load_campaign(folder / "e.toml");
+  const runner::Campaign fast = runner::load_campaign(written);
+  ASSERT_EQ(fast.runs.size(), 8u);
+  const std::vector<ToleranceProposal> proposals = propose(campaign, model, 0.05, 1.0);
+  ASSERT_EQ(proposals.size(), 8u);
+  for (const ToleranceProposal& p : proposals) {
+    const engine::Scene& s = p.run->spec.scene;
+    const runner::PlannedRun* run = run_at(fast, s.nu, s.restitution, p.run->spec.tau_scaled());
+    ASSERT_NE(run, nullptr);
+    EXPECT_EQ(run->spec.scene.dt, p.dt);
+    EXPECT_EQ(run->spec.scene.box, p.box);
+    EXPECT_NEAR(window_of(*run), p.window, run->spec.scene.dt * run->spec.scene.gamma_dot);
+  }
+  // The two e have different proposals (the noisier e = 0.9 needs more particle-steps): the test
+  // would see a file where one e's override won for both.
+  const runner::PlannedRun* damped = run_at(fast, 0.7, 0.9, 10.0);
+  const runner::PlannedRun* elastic = run_at(fast, 0.7, 1.0, 10.0);
+  ASSERT_TRUE(damped != nullptr && elastic != nullptr);
+  EXPECT_NE(std::make_pair(damped->spec.scene.box, window_of(*damped)),
+            std::make_pair(elastic->spec.scene.box, window_of(*elastic)));
+  EXPECT_GT(damped->particle_steps(), 1.5 * elastic->particle_steps());  // noisier: it costs more
+
+  // `plan` reads and expands the written file: eight runs, four at each e.
+  const auto again =
+      test_support::run_spinshear({"plan", written.string(), "--rate", "1e7"}, folder.path());
+  ASSERT_EQ(again.exit_code, 0) << again.err << again.out;
+  EXPECT_NE(again.out.find("campaign e-fast"), std::string::npos) << again.out;
+  EXPECT_NE(again.out.find("8 runs"), std::string::npos) << again.out;
+  std::size_t at_09 = 0;
+  for (const runner::PlannedRun& run : fast.runs) at_09 += run.spec.scene.restitution == 0.9;
+  EXPECT_EQ(at_09, 4u);
 }
 
 // A point beyond the measured states is judged by the nearest ones, and says where and by how

@@ -99,6 +99,26 @@ std::vector<std::string> extrapolations(const AccuracyModel& model,
   return out;
 }
 
+// A TOML basic string: control characters written out, '"' and '\\' escaped.
+std::string toml_string(const std::string& text) {
+  std::string quoted = "\"";
+  for (const char c : runner::printable(text)) {
+    if (c == '"' || c == '\\') quoted += '\\';
+    quoted += c;
+  }
+  return quoted + "\"";
+}
+
+// An axis value as a `where` condition writes it (numbers to 12 digits: conditions compare to
+// a relative 1e-9).
+std::string toml_value(const schema::ParameterValue& v) {
+  if (const auto* x = std::get_if<double>(&v)) return significant(*x, 12);
+  if (const auto* n = std::get_if<std::uint64_t>(&v)) return std::to_string(*n);
+  if (const auto* b = std::get_if<bool>(&v)) return *b ? "true" : "false";
+  if (const auto* t = std::get_if<std::string>(&v)) return toml_string(*t);
+  return "\"\"";
+}
+
 // The window rounded up to two significant digits: campaign files stay readable.
 double round_up(double w) {
   if (!(w > 0)) return w;
@@ -298,7 +318,7 @@ std::vector<ToleranceProposal> propose(const runner::Campaign& campaign, const A
   return proposals;
 }
 
-std::string adjusted_campaign_text(const std::string& original,
+std::string adjusted_campaign_text(const std::string& original, const runner::Campaign& campaign,
                                    const std::vector<ToleranceProposal>& proposals,
                                    const std::string& name, double tolerance, double confidence,
                                    const std::string& model_file) {
@@ -312,14 +332,7 @@ std::string adjusted_campaign_text(const std::string& original,
     if (first != std::string::npos && line[first] == '[') section = line.substr(first);
     if (!renamed && section.rfind("[campaign]", 0) == 0 && first != std::string::npos &&
         line.compare(first, 4, "name") == 0 && line.find('=') != std::string::npos) {
-      // A TOML string of the name as the reader takes it: control characters written out,
-      // '"' and '\\' escaped.
-      std::string quoted;
-      for (const char c : runner::printable(name)) {
-        if (c == '"' || c == '\\') quoted += '\\';
-        quoted += c;
-      }
-      out << "name = \"" << quoted << "\"\n";
+      out << "name = " << toml_string(name) << "\n";
       renamed = true;
       continue;
     }
@@ -332,17 +345,36 @@ std::string adjusted_campaign_text(const std::string& original,
          "the model\n# says reach the tolerance (beta_eff: twice it), its statistical error "
          "counted at\n# "
       << standard_errors(confidence) << ". Later overrides win.\n";
+  // Each override finds its grid point alone: by the point's coordinates, every other axis of
+  // its block (e, dt, ...: two points that differ only there would otherwise share one where,
+  // and the later override would win for both) and, with several blocks, the blocks that give
+  // the run.
+  const bool several_grids = campaign.grids.size() > 1;
   for (const ToleranceProposal& p : proposals) {
     if (!p.covered) continue;
-    const engine::Scene& scene = p.run->spec.scene;
-    const double ts = p.run->spec.tau_scaled();
-    out << "\n[[override]]  # " << p.run->grid << ", judged by " << p.states << "\n"
-        << "where = { nu = " << significant(scene.nu, 12) << ", mu = " << significant(scene.mu, 12)
+    const runner::PlannedRun& run = *p.run;
+    const engine::Scene& scene = run.spec.scene;
+    const double ts = run.spec.tau_scaled();
+    out << "\n[[override]]  # " << runner::printable(run.grid) << ", judged by " << p.states
+        << "\n";
+    if (!p.warnings.empty()) {
+      out << "# beyond the model's measured states, its laws extrapolated here:\n";
+      for (const std::string& w : p.warnings) out << "#   " << w << "\n";
+    }
+    out << "where = { ";
+    if (several_grids) {
+      std::string names;
+      for (const std::string& b : run.blocks) names += (names.empty() ? "" : ", ") + toml_string(b);
+      out << "grid = " << (run.blocks.size() == 1 ? names : "[" + names + "]") << ", ";
+    }
+    out << "nu = " << significant(scene.nu, 12) << ", mu = " << significant(scene.mu, 12)
         << ", gamma_dot = " << significant(scene.gamma_dot, 12) << ", ";
     if (std::isfinite(ts))
       out << "tau_scaled = " << significant(ts, 12);
     else
       out << "tau = " << significant(scene.tau, 12);
+    for (const auto& [key, value] : run.point_axes)
+      out << ", " << key << " = " << toml_value(value);
     out << " }\nset = { dt = " << significant(p.dt, 6) << ", box = " << significant(p.box, 6);
     if (p.sheared)
       out << ", warmup_strain = " << significant(p.warmup, 6)

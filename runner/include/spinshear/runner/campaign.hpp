@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "spinshear/runner/diagnostics.hpp"
@@ -22,6 +23,12 @@ struct PlannedRun {
   std::uint64_t checkpoint_every_steps = 0;  ///< steps between checkpoints (0: by wall clock)
   std::string grid;                          ///< name of the grid block that produced the run
   std::vector<std::size_t> overrides;        ///< 1-based indices of the [[override]] blocks applied
+  /// The grid point as an override's `where` sees it (before any override): the block's axes
+  /// beyond ν, μ, γ̇ and the torque with their values, in the expansion's order.
+  std::vector<std::pair<std::string, schema::ParameterValue>> point_axes;
+  /// Every block that produced the run: `grid` first, then any other block that gave the same
+  /// run (same id), in file order.
+  std::vector<std::string> blocks;
 
   /// The id of the folder that holds the run: its own (spec.id()), or the id a store of
   /// identity version 1 has (adopt_stored_runs sets it).

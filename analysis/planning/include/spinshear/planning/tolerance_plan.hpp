@@ -37,9 +37,11 @@ struct ToleranceProposal {
 std::vector<ToleranceProposal> propose(const runner::Campaign& campaign, const AccuracyModel& model,
                                        double tolerance, double confidence);
 
-/// The campaign file's text with the proposals appended as [[override]] blocks and the
-/// campaign named after `name`.
-std::string adjusted_campaign_text(const std::string& original,
+/// The campaign file's text (`original`, read as `campaign`) with the proposals appended as
+/// [[override]] blocks and the campaign named after `name`. Each block's `where` names its grid
+/// point alone (its coordinates, its block's other axes, its blocks when there are several);
+/// a point beyond the model's measured states says so in a comment.
+std::string adjusted_campaign_text(const std::string& original, const runner::Campaign& campaign,
                                    const std::vector<ToleranceProposal>& proposals,
                                    const std::string& name, double tolerance, double confidence,
                                    const std::string& model_file);
