@@ -285,23 +285,28 @@ void print_plan(std::ostream& out, const runner::Campaign& c, const planning::Co
 std::filesystem::path default_accuracy_model(const std::string& campaign_file) {
   namespace fs = std::filesystem;
   const std::string name = "accuracy-model.toml";
-  std::vector<fs::path> candidates{fs::path(campaign_file).parent_path() / name};
+  std::vector<std::pair<std::string, fs::path>> candidates{
+      {"beside the campaign", fs::path(campaign_file).parent_path() / name}};
   try {
     const fs::path bin = runner::current_executable().parent_path();
-    candidates.push_back(bin.parent_path() / "share" / "spinshear" / "campaigns" / name);
-    candidates.push_back(bin.parent_path().parent_path().parent_path() / "campaigns" / name);
+    candidates.emplace_back("installed",
+                            bin.parent_path() / "share" / "spinshear" / "campaigns" / name);
+    candidates.emplace_back("in the clone",
+                            bin.parent_path().parent_path().parent_path() / "campaigns" / name);
   } catch (const std::exception&) {
     // Without /proc/self/exe only the campaign's folder is searched.
   }
   std::string looked;
-  for (const fs::path& c : candidates) {
+  for (const auto& [where, c] : candidates) {
     std::error_code ec;
     if (fs::is_regular_file(c, ec)) return c.lexically_normal();
-    looked += (looked.empty() ? "" : ", ") + c.lexically_normal().string();
+    looked += (looked.empty() ? "" : ", ") + where + " " + c.lexically_normal().string();
   }
-  throw CLI::ValidationError("--model", "no accuracy model found (looked for " + looked +
-                                            "): give --model FILE, e.g. the clone's "
-                                            "campaigns/accuracy-model.toml");
+  throw CLI::ValidationError("--model", "no accuracy model found: looked for " + name + " " +
+                                            looked +
+                                            "; give --model FILE, e.g. the clone's "
+                                            "campaigns/accuracy-model.toml (written by spinshear "
+                                            "report cost --write-model)");
 }
 
 void run_plan(const PlanOptions& o) {

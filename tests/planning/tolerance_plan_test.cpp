@@ -401,6 +401,47 @@ TEST(PlanCommand, WithoutAModelBesideTheFileTheShippedOneIsUsedAndItsLimitsAreWa
   EXPECT_NE(missing.err.find("--model"), std::string::npos) << missing.err;
 }
 
+// With no model beside the campaign, none installed beside the binary and no clone above it,
+// plan --tolerance is a usage error that names what it looked for, each place, and --model.
+// The binary runs from a prefix of its own (PREFIX/bin/spinshear with no PREFIX/share, and no
+// campaigns/ beside PREFIX's folder, where bin/ of build/<preset>/bin/ finds the clone's).
+TEST(PlanCommand, WithoutAnyModelTheErrorNamesWhatAndWhereItLookedAndHowToGiveOne) {
+  namespace fs = std::filesystem;
+  TempDir folder;
+  const fs::path bin = folder / "away" / "prefix" / "bin";
+  fs::create_directories(bin);
+  fs::copy_file(SPINSHEAR_BINARY, bin / "spinshear");
+  fs::create_directories(folder / "study");
+  test_support::write_text(folder / "study" / "two.toml", kTwoPointCampaign);
+  test_support::ProcessOptions options;
+  options.program = (bin / "spinshear").string();
+  const auto r = test_support::run_spinshear(
+      {"plan", (folder / "study" / "two.toml").string(), "--tolerance", "5%"}, folder.path(),
+      options);
+  EXPECT_EQ(r.exit_code, 2) << r.err << r.out;
+  const std::string expected =
+      "--model: no accuracy model found: looked for accuracy-model.toml beside the campaign " +
+      (folder / "study" / "accuracy-model.toml").string() + ", installed " +
+      (folder / "away" / "prefix" / "share" / "spinshear" / "campaigns" / "accuracy-model.toml")
+          .string() +
+      ", in the clone " + (folder / "campaigns" / "accuracy-model.toml").string() +
+      "; give --model FILE, e.g. the clone's campaigns/accuracy-model.toml";
+  EXPECT_NE(r.err.find(expected), std::string::npos) << r.err;
+  EXPECT_EQ(r.out.find("proposed"), std::string::npos) << "nothing planned: " << r.out;
+
+  // The same binary finds a model put where it said it looked (installed).
+  fs::create_directories(folder / "away" / "prefix" / "share" / "spinshear" / "campaigns");
+  test_support::write_text(
+      folder / "away" / "prefix" / "share" / "spinshear" / "campaigns" / "accuracy-model.toml",
+      accuracy_model_toml(two_point_model()));
+  const auto found = test_support::run_spinshear(
+      {"plan", (folder / "study" / "two.toml").string(), "--tolerance", "5%"}, folder.path(),
+      options);
+  EXPECT_EQ(found.exit_code, 0) << found.err << found.out;
+  EXPECT_NE(found.out.find("share/spinshear/campaigns/accuracy-model.toml"), std::string::npos)
+      << found.out;
+}
+
 // --confidence K counts the statistical error at K standard errors: the bias terms stay, the
 // statistics grow K-fold, and the planner buys the longer windows that keep the bound within the
 // tolerance.
