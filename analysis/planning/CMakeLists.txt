@@ -8,6 +8,7 @@ find_package(tomlplusplus REQUIRED)
 add_library(spinshear_planning
   src/cost.cpp
   src/disk_estimate.cpp
+  src/collision_rates.cpp
   src/cost_report.cpp
   src/cost_report_output.cpp
   src/accuracy_model.cpp

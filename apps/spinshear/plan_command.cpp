@@ -2,6 +2,7 @@
 // cost, estimated from the engine's speed measured on this machine. Runs nothing.
 #include <fmt/format.h>
 
+#include <chrono>
 #include <cmath>
 #include <filesystem>
 #include <iostream>
@@ -18,6 +19,7 @@
 #include "option_checks.hpp"
 #include "plan_disk.hpp"
 #include "plan_tolerance_output.hpp"
+#include "spinshear/planning/collision_rates.hpp"
 #include "spinshear/planning/cost.hpp"
 #include "spinshear/runner/campaign.hpp"
 #include "spinshear/runner/subprocess.hpp"
@@ -349,16 +351,36 @@ void run_plan(const PlanOptions& o) {
   const planning::CostModel cost =
       o.rate ? planning::CostModel::fixed(*o.rate)
              : planning::calibrate(campaign, planning::CalibrationOptions{o.calibration_seconds});
+  // The collision rates of the states that record them, measured like the speed (none with
+  // --rate: the plan then runs nothing).
+  std::optional<planning::CollisionRates> rates;
+  if (!o.rate) {
+    auto last =
+        std::make_shared<std::chrono::steady_clock::time_point>(std::chrono::steady_clock::now());
+    rates = planning::measure_collision_rates(
+        campaign, {}, [last](std::size_t done, std::size_t total) {
+          const auto now = std::chrono::steady_clock::now();
+          if (done < total && now - *last < std::chrono::seconds(2)) return;
+          *last = now;
+          std::cerr << "spinshear plan: measured the collision rates of " << done << " of " << total
+                    << " states\n";
+        });
+  }
+  const planning::CollisionRates* measured = rates ? &*rates : nullptr;
   if (o.json) {
     nlohmann::json plan = plan_json(campaign, cost);
-    plan["disk"] = disk_plan_json(campaign);
+    plan["disk"] = disk_plan_json(campaign, measured);
+    if (rates)
+      for (const auto& w : rates->warnings) plan["warnings"].push_back(w);
     std::cout << plan.dump(2) << "\n";
     return;
   }
   print_plan(std::cout, campaign, cost, o.summary);
-  print_disk_plan(std::cout, campaign);
+  print_disk_plan(std::cout, campaign, measured);
   for (const auto& w : campaign.warnings) std::cerr << "spinshear plan: warning: " << w << "\n";
   for (const auto& w : cost.warnings()) std::cerr << "spinshear plan: warning: " << w << "\n";
+  if (rates)
+    for (const auto& w : rates->warnings) std::cerr << "spinshear plan: warning: " << w << "\n";
 }
 
 }  // namespace

@@ -4,11 +4,16 @@
 #include <nlohmann/json.hpp>
 #include <ostream>
 
+#include "spinshear/planning/collision_rates.hpp"
 #include "spinshear/runner/campaign.hpp"
 
 namespace spinshear::apps {
 
-void print_disk_plan(std::ostream& out, const runner::Campaign& campaign);
-nlohmann::json disk_plan_json(const runner::Campaign& campaign);
+/// `rates`: the collision rates measured for the campaign's states (null with --rate: the table
+/// c(ν) for every run).
+void print_disk_plan(std::ostream& out, const runner::Campaign& campaign,
+                     const planning::CollisionRates* rates);
+nlohmann::json disk_plan_json(const runner::Campaign& campaign,
+                              const planning::CollisionRates* rates);
 
 }  // namespace spinshear::apps

@@ -5,8 +5,10 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <optional>
@@ -126,10 +128,19 @@ std::string what_would_happen(const runner::RunStatus& s, bool skip_failed) {
   return "";
 }
 
-void print_merge(const runner::FolderMergeReport& m, std::size_t campaign_runs) {
+// The campaign database's size before the merge (0 when there is none yet): the merge slows as
+// the database grows (planning::merge_seconds).
+double database_bytes(const std::filesystem::path& database) {
+  std::error_code ec;
+  const auto bytes = std::filesystem::file_size(database, ec);
+  return ec ? 0.0 : static_cast<double>(bytes);
+}
+
+void print_merge(const runner::FolderMergeReport& m, std::size_t campaign_runs, double seconds) {
   std::cerr << "spinshear run: " << m.database.string() << " holds " << m.runs_in_database
             << " complete " << (m.runs_in_database == 1 ? "run" : "runs");
-  if (m.merged > 0) std::cerr << " (" << m.merged << " merged now)";
+  if (m.merged > 0)
+    std::cerr << " (" << m.merged << " merged now, in " << schema::duration_text(seconds) << ")";
   if (m.runs_in_database != campaign_runs) std::cerr << "; the campaign has " << campaign_runs;
   std::cerr << "\n";
   for (const auto& [id, message] : m.errors)
@@ -161,10 +172,13 @@ int run_locally(const RunOptions& o, const runner::Campaign& campaign,
               << (total == 1 ? " run is" : " runs are") << " complete in " << dir.root().string()
               << (o.skip_failed && before.failed ? " or failed (--skip-failed)" : "")
               << "; nothing to run\n";
+    const auto merge_start = std::chrono::steady_clock::now();
     const auto merged = runner::merge_runs(
         dir, dir.campaign_db(),
         {.on_progress = o.quiet ? nullptr : runner::merge_progress_on_stderr("spinshear run")});
-    print_merge(merged, total);
+    print_merge(
+        merged, total,
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - merge_start).count());
     return before.failed > 0 || !merged.errors.empty() ? 1 : 0;
   }
   if (!o.quiet)
@@ -186,7 +200,8 @@ int run_locally(const RunOptions& o, const runner::Campaign& campaign,
     std::vector<const runner::PlannedRun*> merging;
     for (std::size_t i = 0; i < total; ++i)
       if (statuses[i].state != runner::RunState::complete) merging.push_back(&campaign.runs[i]);
-    options.merge_seconds = planning::estimate_merge_seconds(merging);
+    options.merge_seconds =
+        planning::estimate_merge_seconds(merging, database_bytes(dir.campaign_db()));
     try {
       cost.emplace(planning::calibrate(campaign, planning::CalibrationOptions{0.2}));
       options.estimated_seconds = [&cost](const runner::PlannedRun& run) {
@@ -259,9 +274,12 @@ int run_locally(const RunOptions& o, const runner::Campaign& campaign,
   };
 
   const runner::LocalReport report = runner::run_local(campaign, dir, options);
+  const auto merge_start = std::chrono::steady_clock::now();
   const auto merged = runner::merge_runs(
       dir, dir.campaign_db(),
       {.on_progress = o.quiet ? nullptr : runner::merge_progress_on_stderr("spinshear run")});
+  const double merge_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - merge_start).count();
   std::cerr << "spinshear run: campaign " << campaign.name << ": "
             << report.already_complete + report.completed << " of " << total << " runs complete ("
             << report.completed << " now, " << report.already_complete << " before)";
@@ -270,7 +288,7 @@ int run_locally(const RunOptions& o, const runner::Campaign& campaign,
     std::cerr << ", " << report.skipped_failed << " failed before and skipped";
   if (report.interrupted) std::cerr << ", " << report.interrupted << " interrupted";
   std::cerr << " in " << schema::duration_text(report.seconds) << "\n";
-  print_merge(merged, total);
+  print_merge(merged, total, merge_seconds);
   if (!report.failures.empty()) {
     std::cerr << "failed runs (`spinshear status " << dir.root().string()
               << "` shows every run; fix the campaign and run again: complete runs are not "
@@ -317,7 +335,8 @@ int run_on_slurm(const RunOptions& o, const runner::Campaign& campaign,
         submitted.push_back(&run);
         options.task_seconds = std::max(options.task_seconds, cost.seconds(run));
       }
-    options.merge_seconds = planning::estimate_merge_seconds(submitted);
+    options.merge_seconds =
+        planning::estimate_merge_seconds(submitted, database_bytes(dir.campaign_db()));
   } catch (const std::exception& e) {
     std::cerr << "spinshear run: no cost estimate (" << e.what()
               << "): the job scripts ask for no --time; give one with --sbatch-arg=--time=...\n";

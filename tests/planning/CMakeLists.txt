@@ -7,6 +7,7 @@ find_package(SQLite3 REQUIRED)
 spinshear_test_suite(planning RUNS_BINARY
   SOURCES
     cost_test.cpp
+    disk_estimate_test.cpp
     cost_report_test.cpp
     accuracy_model_test.cpp
     tolerance_plan_test.cpp

@@ -143,5 +143,51 @@ TEST(DiskPlan, ThePlanEstimatesEachStoreAndTheTotalWithinAFactorOfTwo) {
   EXPECT_LT(actual, 2.0 * estimated);
 }
 
+// The collisions `plan` forecasts from the rates it measures per state (ν, μ, e and the torque:
+// a throw-away run each), against what the campaign then records: within 30 % at ν = 0.3, 0.7
+// and 0.8, e = 0.9, with and without torque (docs/campaigns.md, "Disk"). Small boxes and a fast
+// shear rate keep it short; the rate is the campaign's own (dense flows collide more often at a
+// slower shear, which a table of one rate cannot know).
+TEST(DiskPlan, TheCollisionsForecastFromTheMeasuredRatesAreWithin30PercentOfTheRecorded) {
+  TempDir tmp;
+  const auto file = tmp.path() / "e.toml";
+  test_support::write_text(file, R"([campaign]
+name = "e"
+seed = 7
+[scene]
+box = 30.0
+dt = 0.01
+gamma_dot = 5e-3
+restitution = 0.9
+warmup_strain = 3.0
+measure_strain = 3.0
+record = { collisions = true, samples = false, gr = false }
+[grid]
+nu = [0.3, 0.7, 0.8]
+mu = [0.5]
+tau_scaled = [0.0, 20.0]
+[[override]]
+where = { nu = 0.3 }
+set = { box = 46.0 }
+)");
+  const auto plan =
+      spinshear("plan " + file.string() + " --json --calibration-seconds 0.1", tmp.path());
+  ASSERT_EQ(plan.exit_code, 0) << plan.all();
+  const auto disk = nlohmann::json::parse(plan.out)["disk"];
+  ASSERT_EQ(disk["runs"].size(), 6u);
+  EXPECT_EQ(disk["collision_rates"].size(), 6u) << disk;  // 3 states x 2 torques
+  const auto run = spinshear("run " + file.string() + " --jobs 2", tmp.path());
+  ASSERT_EQ(run.exit_code, 0) << run.all();
+  const CampaignDir dir(tmp / "e.runs");
+  for (const auto& planned : disk["runs"]) {
+    EXPECT_EQ(planned["collision_rate"], "measured") << planned;
+    const fs::path store = dir.store(planned["id"].get<std::string>());
+    const double recorded = std::stod(scalar(store, "SELECT count(*) FROM collisions"));
+    const double forecast = planned["collisions"].get<double>();
+    EXPECT_NEAR(forecast / recorded, 1.0, 0.3)
+        << planned["id"] << ": forecast " << forecast << ", recorded " << recorded;
+  }
+}
+
 }  // namespace
 }  // namespace spinshear::runner

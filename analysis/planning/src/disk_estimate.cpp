@@ -25,7 +25,7 @@ double collisions_per_disk_per_strain(double nu) {
   return rate0 * std::exp(slope * (nu - nu0));
 }
 
-DiskEstimate estimate_disk(const PlannedRun& run) {
+DiskEstimate estimate_disk(const PlannedRun& run, const CollisionRates* rates) {
   const schema::RunSpec& spec = run.spec;
   const double n = static_cast<double>(run.particle_count());
   const double window = static_cast<double>(spec.target.active() ? spec.target.max_measure_steps
@@ -34,7 +34,10 @@ DiskEstimate estimate_disk(const PlannedRun& run) {
   const double strain = window * spec.scene.dt * rate;
   DiskEstimate e;
   if (spec.record.collisions)
-    e.collisions = collisions_per_disk_per_strain(spec.scene.nu) * n * strain;
+    e.collisions =
+        (rates != nullptr && rates->covers(run) ? rates->per_disk_per_strain(run)
+                                                : collisions_per_disk_per_strain(spec.scene.nu)) *
+        n * strain;
   if (spec.record.samples) e.samples = window / static_cast<double>(spec.protocol.sample_interval);
   e.frames = 1.0;  // the final state
   if (spec.snapshot_every > 0)
@@ -48,10 +51,10 @@ DiskEstimate estimate_disk(const PlannedRun& run) {
   return e;
 }
 
-DiskEstimate estimate_disk(const Campaign& campaign) {
+DiskEstimate estimate_disk(const Campaign& campaign, const CollisionRates* rates) {
   DiskEstimate total;
   for (const PlannedRun& run : campaign.runs) {
-    const DiskEstimate e = estimate_disk(run);
+    const DiskEstimate e = estimate_disk(run, rates);
     total.collisions += e.collisions;
     total.samples += e.samples;
     total.frames += e.frames;
@@ -61,10 +64,40 @@ DiskEstimate estimate_disk(const Campaign& campaign) {
   return total;
 }
 
-double estimate_merge_seconds(const std::vector<const runner::PlannedRun*>& runs) {
+double merge_seconds_per_byte(double database_bytes) {
+  const auto& p = kMergePace;
+  if (!(database_bytes > p.front().database_bytes)) return 1.0 / p.front().bytes_per_second;
+  for (std::size_t k = 0; k + 1 < p.size(); ++k)
+    if (database_bytes < p[k + 1].database_bytes) {
+      const double f =
+          (database_bytes - p[k].database_bytes) / (p[k + 1].database_bytes - p[k].database_bytes);
+      return (1.0 - f) / p[k].bytes_per_second + f / p[k + 1].bytes_per_second;
+    }
+  return 1.0 / p.back().bytes_per_second;
+}
+
+double merge_seconds(double bytes, std::size_t stores, double database_bytes) {
+  double seconds = static_cast<double>(stores) * kMergeSecondsPerStore;
+  if (!(bytes > 0.0)) return seconds;
+  // The trapezoid rule between the measured points the sizes pass: exact, the pace being linear
+  // there.
+  const double end = database_bytes + bytes;
+  double from = database_bytes;
+  auto add = [&](double to) {
+    seconds += 0.5 * (to - from) * (merge_seconds_per_byte(from) + merge_seconds_per_byte(to));
+    from = to;
+  };
+  for (const MergePace& point : kMergePace)
+    if (point.database_bytes > from && point.database_bytes < end) add(point.database_bytes);
+  add(end);
+  return seconds;
+}
+
+double estimate_merge_seconds(const std::vector<const runner::PlannedRun*>& runs,
+                              double database_bytes) {
   double bytes = 0;
   for (const runner::PlannedRun* run : runs) bytes += estimate_disk(*run).merged_bytes;
-  return bytes / kMergeBytesPerSecond;
+  return merge_seconds(bytes, runs.size(), database_bytes);
 }
 
 }  // namespace spinshear::planning

@@ -2,10 +2,13 @@
 // The disk a campaign will use, estimated before it runs (`spinshear plan`; docs/schema.md,
 // "Disk use"). Every size is measured on this project's stores (dbstat of SQLite): collisions
 // are most of it, and their number is the collision rate per disk and unit strain times N times
-// the window's strain. The rate is measured too (μ = 0.3, τ̃ = 0, e = 1); μ and τ̃ change it by
-// about 10 %.
+// the window's strain. `plan` measures the rate per state (collision_rates.hpp); a table of
+// c(ν) stands where it did not. And the time the merge of those rows takes.
+#include <array>
+#include <cstddef>
 #include <vector>
 
+#include "spinshear/planning/collision_rates.hpp"
 #include "spinshear/runner/campaign.hpp"
 
 namespace spinshear::planning {
@@ -20,7 +23,9 @@ inline constexpr double kFrameBytesPerDisk = 40.0;         ///< a snapshot frame
 inline constexpr double kStoreBaseBytes = 160.0 * 1024.0;  ///< schema, summaries, g(r), profiles
 
 /// Collisions per disk per unit strain at area fraction ν (log-linear between the measured
-/// points ν = 0.1, 0.3, 0.5, 0.7, 0.8, with the end slopes beyond them).
+/// points ν = 0.1, 0.3, 0.5, 0.7, 0.8, with the end slopes beyond them), at μ = 0.3, τ̃ = 0,
+/// γ̇ = 5e-3: the estimate when no state was measured (`plan --rate`). Slower dense flows collide
+/// more often (ν = 0.8: about 95 at γ̇ = 1e-3).
 double collisions_per_disk_per_strain(double nu);
 
 struct DiskEstimate {
@@ -31,20 +36,44 @@ struct DiskEstimate {
   double merged_bytes = 0;     ///< what the run adds to DIR/campaign.sqlite
 };
 
-/// A run's store: a targeted window counts with its cap (the most it may measure). A window
-/// without shear (γ̇ = 0) has no strain: its collisions are estimated as at one strain per
-/// 1000 t_col (γ̇ = 1e-3).
-DiskEstimate estimate_disk(const runner::PlannedRun& run);
-DiskEstimate estimate_disk(const runner::Campaign& campaign);
+/// A run's store: a targeted window counts with its cap (the most it may measure). Its collisions
+/// per disk per unit strain are its state's measured rate where `rates` has it
+/// (collision_rates.hpp), else collisions_per_disk_per_strain(ν). A window without shear
+/// (γ̇ = 0) has no strain: its collisions are estimated as at one strain per 1000 t_col
+/// (γ̇ = 1e-3).
+DiskEstimate estimate_disk(const runner::PlannedRun& run, const CollisionRates* rates = nullptr);
+DiskEstimate estimate_disk(const runner::Campaign& campaign, const CollisionRates* rates = nullptr);
 
-/// The merge's wall-clock speed in bytes of the campaign database per second. Measured
-/// (docs/schema.md, "What samples, records, merges and reads cost"): 10 run stores of 1.9e6
-/// single rows in 12.4 s and one of 3.9e6 double rows in 69 s on the shared machine, 10 and 7.8
-/// MB/s; the merge writes its database twice (WAL, then the file) and the disk sets its pace.
-inline constexpr double kMergeBytesPerSecond = 7.8e6;
+/// One measured point of the merge's pace: while the campaign database held `database_bytes`,
+/// the merge added `bytes_per_second` of it. The pace falls as the database grows (the index of
+/// its collision rows outgrows SQLite's page cache), so the estimate follows the database's size.
+struct MergePace {
+  double database_bytes;
+  double bytes_per_second;
+};
 
-/// Seconds `spinshear merge` takes to copy `runs` into the campaign database (their
-/// merged_bytes at kMergeBytesPerSecond): the merge phase of the ETA and the merge job's --time.
-double estimate_merge_seconds(const std::vector<const runner::PlannedRun*>& runs);
+/// The measured points (docs/campaigns.md, "Disk, collisions and the merge": the merges they
+/// come from and how), in order of size; seconds per byte are linear between them and flat
+/// beyond. The fast study's merge (120 stores, a 16.7 GB database, 20.4 min): 56 MB/s on its
+/// first progress lines, and the pace at its end that makes the whole take the time it took.
+inline constexpr std::array<MergePace, 2> kMergePace = {{{0.0, 56e6}, {16.7e9, 7.98e6}}};
+
+/// What a run store costs the merge beyond its bytes (opening and attaching it, its small
+/// tables, its transaction) [s]: the demo's 8 stores (67 MB) merged in 3.1 s, of which their
+/// bytes at the first pace take 1.2 s (docs/campaigns.md).
+inline constexpr double kMergeSecondsPerStore = 0.24;
+
+/// The merge's seconds per byte while the database holds `database_bytes` (kMergePace).
+double merge_seconds_per_byte(double database_bytes);
+
+/// Seconds to merge `bytes` of `stores` run stores into a database that holds `database_bytes`
+/// already: the per-store cost, plus the seconds per byte integrated over the sizes the database
+/// passes through (exact for the piecewise-linear pace).
+double merge_seconds(double bytes, std::size_t stores, double database_bytes = 0.0);
+
+/// Seconds `spinshear merge` takes to copy `runs` into a campaign database of `database_bytes`
+/// (their merged_bytes, merge_seconds): the merge phase of the ETA and the merge job's --time.
+double estimate_merge_seconds(const std::vector<const runner::PlannedRun*>& runs,
+                              double database_bytes = 0.0);
 
 }  // namespace spinshear::planning
