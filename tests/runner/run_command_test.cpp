@@ -385,47 +385,56 @@ TEST(RunCommand, ALoneRunFillsTheMachineAndStoresWhatOneThreadStores) {
   }
 }
 
-// From the first progress line on (the plan's cost model gives it before any run has made
-// progress), the ETA counts the runs still queued: its runs' part (the ETA less the merge's
-// share it names) stays within a factor of 3 of the time that was really left. The merge of
-// these small stores takes a fraction of a second, far below the estimate of large ones.
-TEST(RunCommand, TheEtaCountsTheQueuedRunsFromTheFirstLine) {
+// Seconds of a duration as schema::duration_text writes it ("41 s", "2.5 min", "1.1 h").
+double seconds_of(const std::string& text) {
+  std::istringstream in(text);
+  double value = 0;
+  std::string unit;
+  in >> value >> unit;
+  return value * (unit.starts_with("h") ? 3600.0 : unit.starts_with("min") ? 60.0 : 1.0);
+}
+
+// Under load, two jobs on two cores (the other engineers' work on the same machine comes on
+// top): from the first progress line on (the plan's cost model gives it before any run has made
+// progress), the ETA, the merge included, is checked against the time that was really left, the
+// final merge's included (the run says how long the merge took). Tolerance: a factor of 2.5,
+// plus 1 s. Why: the first lines stand on the cost model, which measures one run alone, while
+// two at a time each run at 55-70 % of that speed on this VM (docs/campaigns.md), so up to 1.8x
+// slower, until the runs' own speed takes over after their first second; the 1 s is the ETA's
+// rounding and the start and end of the run processes, which no estimate counts.
+TEST(RunCommand, TheEtaOfTwoJobsOnTwoCoresCountsTheQueuedRunsAndTheMergeFromTheFirstLine) {
   TempDir tmp;
-  const fs::path file = write_campaign(tmp, "eta", 60.0, nu_grid("[0.5, 0.6, 0.7]"));
+  const fs::path file = write_campaign(tmp, "eta", 60.0, nu_grid("[0.5, 0.6, 0.7, 0.75]"));
   const test_support::ProcessResult r =
-      spinshear("run " + file.string() + " --jobs 1 --progress-seconds 0.1", tmp.path());
+      spinshear("run " + file.string() + " --jobs 2 --progress-seconds 0.1", tmp.path());
   ASSERT_EQ(r.exit_code, 0) << r.all();
   const auto total_at = r.err.find(" in ", r.err.find("runs complete ("));
   ASSERT_NE(total_at, std::string::npos) << r.err;
-  const double total = std::stod(r.err.substr(total_at + 4));
+  const auto merge_at = r.err.find(" merged now, in ");
+  ASSERT_NE(merge_at, std::string::npos) << r.err;
+  const double runs = seconds_of(r.err.substr(total_at + 4));
+  const double merge = seconds_of(r.err.substr(merge_at + 16));
+  const double total = runs + merge;
   std::istringstream lines(r.err);
-  std::size_t checked = 0;
+  std::size_t checked = 0, two_running = 0;
   for (std::string line; std::getline(lines, line);) {
     if (!line.starts_with("[")) continue;
-    const double elapsed = std::stod(line.substr(1));
+    const double elapsed = seconds_of(line.substr(1));
     const auto eta_at = line.rfind("; ETA ");
     ASSERT_NE(eta_at, std::string::npos) << line;
     ASSERT_NE(line[eta_at + 6], '?') << "no ETA on a progress line: " << line;
-    std::istringstream eta_text(line.substr(eta_at + 6));
-    double eta = 0;
-    std::string unit;
-    eta_text >> eta >> unit;
-    eta *= unit.starts_with("h") ? 3600.0 : unit.starts_with("min") ? 60.0 : 1.0;
-    if (const auto merge_at = line.find("(the merge ", eta_at); merge_at != std::string::npos) {
-      std::istringstream merge_text(line.substr(merge_at + 11));
-      double merge = 0;
-      std::string merge_unit;
-      merge_text >> merge >> merge_unit;
-      merge *= merge_unit.starts_with("h") ? 3600.0 : merge_unit.starts_with("min") ? 60.0 : 1.0;
-      EXPECT_GT(merge, 0.0) << line;
-      eta -= merge;
-    }
+    const double eta = seconds_of(line.substr(eta_at + 6));
+    const auto share_at = line.find("(the merge ", eta_at);
+    ASSERT_NE(share_at, std::string::npos) << "the ETA counts the merge: " << line;
+    EXPECT_GT(seconds_of(line.substr(share_at + 11)), 0.0) << line;
     const double left = total - elapsed;
-    EXPECT_LT(eta, 3.0 * left + 0.5) << line << "\n(" << left << " s were left)";
-    EXPECT_GT(eta, left / 3.0 - 0.5) << line << "\n(" << left << " s were left)";
+    EXPECT_LT(eta, 2.5 * left + 1.0) << line << "\n(" << left << " s were left)";
+    EXPECT_GT(eta, left / 2.5 - 1.0) << line << "\n(" << left << " s were left)";
+    two_running += line.find(", 2 running") != std::string::npos;
     ++checked;
   }
   EXPECT_GE(checked, 3u) << r.err;
+  EXPECT_GE(two_running, 2u) << "two jobs at once: " << r.err;
 }
 
 // A long merge says how far it has come: one call per run store, with bytes for the rate and
