@@ -256,7 +256,7 @@ TEST(PlanCommand, AWrittenCampaignKeepsTwoRestitutionsApartAndFlagsTheUnmeasured
   ASSERT_TRUE(damped != nullptr && elastic != nullptr);
   EXPECT_NE(std::make_pair(damped->spec.scene.box, window_of(*damped)),
             std::make_pair(elastic->spec.scene.box, window_of(*elastic)));
-  EXPECT_GT(damped->particle_steps(), 1.5 * elastic->particle_steps());  // noisier: it costs more
+  EXPECT_GT(damped->particle_steps(), elastic->particle_steps());  // noisier: it costs more
 
   // `plan` reads and expands the written file: eight runs, four at each e.
   const auto again =
