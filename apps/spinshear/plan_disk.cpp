@@ -23,11 +23,13 @@ std::string rates_text(const runner::Campaign& campaign, const planning::Collisi
   if (measured > 0)
     text = fmt::format(
         "collisions of {} of the {} runs that record them from the rates measured for their "
-        "states ({} throw-away runs in {:.3g} s: warm-up strain {:g}, then the collisions of "
-        "strain {:g} counted, in boxes of L = 30 or more that hold 200 disks or more, at the "
-        "run's own nu, mu, e, gamma_dot, dt and smallest and largest torque)",
+        "states ({} throw-away runs in {:.3g} s: a warm-up of strain {:g}, or {:g} / nu where "
+        "more, then the collisions of strain {:g} counted, in boxes of L = 30 or more that hold "
+        "200 disks or more, at the run's own nu, mu, e, gamma_dot, dt and smallest and largest "
+        "torque)",
         measured, recording, rates->measurements().size(), rates->seconds,
         planning::CollisionCalibration{}.warmup_strain,
+        planning::CollisionCalibration{}.dilute_warmup,
         planning::CollisionCalibration{}.window_strain);
   if (measured < recording)
     text += fmt::format(

@@ -92,7 +92,8 @@ gamma_dot = [1e-2]
 where = { grid = "unrecorded" }
 set = { record = { collisions = false } }
 )");
-  const CollisionCalibration calibration{.warmup_strain = 0.5, .window_strain = 0.5};
+  const CollisionCalibration calibration{
+      .warmup_strain = 0.5, .dilute_warmup = 0.0, .window_strain = 0.5};
   const CollisionRates rates = measure_collision_rates(c, calibration);
   ASSERT_EQ(rates.measurements().size(), 4u);  // e = 0.9 and 1, each at tau_scaled = 0 and 10
   for (const CollisionRateMeasurement& m : rates.measurements()) {

@@ -75,7 +75,8 @@ CollisionRateMeasurement measure_collision_rate(const PlannedRun& run,
   spec.scene.box = collision_calibration_box(run, c);
   spec.numerical.threads = 1;
   engine::Simulation sim = runner::start_simulation(spec);
-  sim.advance(steps_of(c.warmup_strain, spec.scene));
+  const double warmup = std::max(c.warmup_strain, c.dilute_warmup / std::max(spec.scene.nu, 1e-6));
+  sim.advance(steps_of(warmup, spec.scene));
   CountingSink sink;
   sim.start_tracking(&sink);
   const std::uint64_t window = std::max<std::uint64_t>(1, steps_of(c.window_strain, spec.scene));
@@ -91,7 +92,7 @@ CollisionRateMeasurement measure_collision_rate(const PlannedRun& run,
   m.tau_scaled = spec.tau_scaled();
   m.box = spec.scene.box;
   m.particles = sim.size();
-  m.warmup_strain = c.warmup_strain;
+  m.warmup_strain = warmup;
   m.window_strain = static_cast<double>(window) * spec.scene.dt * spec.scene.gamma_dot;
   m.collisions = sink.count();
   m.per_disk_per_strain =

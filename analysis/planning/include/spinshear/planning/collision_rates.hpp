@@ -18,6 +18,9 @@ namespace spinshear::planning {
 /// How a state's rate is measured.
 struct CollisionCalibration {
   double warmup_strain = 4.0;  ///< before the count: the flow forgets its placement
+  /// And at least this / ν: a dilute flow takes longer (ν = 0.1, L = 79: 0.6, 1.5 and 1.87
+  /// collisions per disk and strain after warm-ups of 4, 12 and 30; its steady runs, 1.8).
+  double dilute_warmup = 2.0;
   double window_strain = 2.0;  ///< the count's window
   double min_box = 30.0;       ///< [a]: the box is the run's own, capped at the larger of this
   double min_particles = 200;  ///< and the box that holds this many disks
@@ -29,10 +32,10 @@ struct CollisionRateMeasurement {
   double nu = 0, mu = 0, restitution = 1, gamma_dot = 0, tau = 0, tau_scaled = 0;
   double box = 0;
   std::uint64_t particles = 0;
-  double warmup_strain = 0, window_strain = 0;
-  std::uint64_t collisions = 0;    ///< completed in the window
-  double per_disk_per_strain = 0;  ///< collisions / (N × window strain)
-  double seconds = 0;              ///< wall clock of the measurement
+  double warmup_strain = 0, window_strain = 0;  ///< as measured
+  std::uint64_t collisions = 0;                 ///< completed in the window
+  double per_disk_per_strain = 0;               ///< collisions / (N × window strain)
+  double seconds = 0;                           ///< wall clock of the measurement
 };
 
 /// The rates of a campaign's states: per state without its torque (ν, μ, e, γ̇, Δt, the laws,
