@@ -150,11 +150,54 @@ std::vector<RunPoint> group_replicas(const std::vector<RunRecord>& runs) {
   return points;
 }
 
+namespace {
+
+bool is_resolution(std::string_view column) {
+  for (const schema::Parameter* p : schema::state_parameters())
+    if (p->resolution && p->column == column) return true;
+  return false;
+}
+
+// The resolution columns (Δt, L) that the study varies at one physical point: two points that
+// agree in every other state column, γ̇ and τ̃ too, but differ in it. A resolution study keeps
+// its values apart; a planned study, which picks Δt and L per point, does not split a series.
+std::vector<std::string> swept_resolutions(const std::vector<RunPoint>& points,
+                                           const MatchOptions& options) {
+  std::vector<std::string> swept;
+  for (std::size_t i = 0; i < points.size(); ++i)
+    for (std::size_t j = i + 1; j < points.size(); ++j) {
+      const RunPoint &a = points[i], &b = points[j];
+      if (!matches(a.nu_requested, b.nu_requested, options.nu_tolerance) ||
+          !matches(a.mu, b.mu, options.mu_tolerance))
+        continue;
+      auto physical = [](const std::string& column) {
+        return column == "nu_requested" || column == "mu" || is_resolution(column);
+      };
+      if (!same_state(a.state, b.state, physical)) continue;
+      for (const auto& [column, value] : a.state) {
+        if (!is_resolution(column)) continue;
+        const auto other = b.state.find(column);
+        if (other != b.state.end() && !same_value(value, other->second) &&
+            std::find(swept.begin(), swept.end(), column) == swept.end())
+          swept.push_back(column);
+      }
+    }
+  return swept;
+}
+
+}  // namespace
+
 std::vector<Series> group_series(const std::vector<RunPoint>& points, const MatchOptions& options) {
+  const std::vector<std::string> swept = swept_resolutions(points, options);
+  // The columns a series does not hold: its abscissae, and the resolutions chosen per point.
+  auto within = [&swept](const std::string& column) {
+    return is_abscissa(column) || (is_resolution(column) && std::find(swept.begin(), swept.end(),
+                                                                      column) == swept.end());
+  };
   std::vector<Series> series;
   for (const RunPoint& p : points) {
-    auto key = [](const std::string& column) {
-      return is_abscissa(column) || column == "nu_requested" || column == "mu";
+    auto key = [&within](const std::string& column) {
+      return within(column) || column == "nu_requested" || column == "mu";
     };
     auto it = std::find_if(series.begin(), series.end(), [&](const Series& s) {
       return matches(p.nu_requested, s.nu_requested, options.nu_tolerance) &&
@@ -163,7 +206,7 @@ std::vector<Series> group_series(const std::vector<RunPoint>& points, const Matc
     if (it == series.end()) {
       Series s{p.nu_requested, p.mu, p.restitution, p.state, p.monodisperse, {}};
       for (auto c = s.state.begin(); c != s.state.end();)
-        c = is_abscissa(c->first) ? s.state.erase(c) : std::next(c);
+        c = within(c->first) ? s.state.erase(c) : std::next(c);
       series.push_back(std::move(s));
       it = series.end() - 1;
     }

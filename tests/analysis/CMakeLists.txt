@@ -19,6 +19,7 @@ spinshear_test_suite(analysis RUNS_BINARY
     structure_test.cpp
     restitution_test.cpp
     contact_law_series_test.cpp
+    study_series_test.cpp
   LINK spinshear_analysis spinshear_runner spinshear_schema spinshear_engine spinshear_version
     GSL::gsl nlohmann_json::nlohmann_json
   DEFINITIONS

@@ -7,6 +7,12 @@ namespace spinshear::analysis {
 
 using namespace figure_tools;
 
+namespace {
+// More curves than this and the key would cover the panels (gnuplot: "difficulty fitting plot
+// titles into key").
+constexpr std::size_t kLegibleCurves = 12;
+}  // namespace
+
 Figure figure9(const Study& study) {
   const FigureDescription& d = figure_descriptions().at(8);
   Figure f;
@@ -72,22 +78,46 @@ Figure figure9(const Study& study) {
        {std::pair{"⟨|ψ_6|⟩ (local mean)", 0}, std::pair{"crystalline fraction", 5},
         std::pair{"|⟨ψ_6⟩| (global)", 2}})
     order.curves.push_back({name, CurveStyle::symbols, 0, symbol, 1, {}, true});
-  int k = 0;
-  // One curve per state and torque: runs of different τ̃/γ̇² (or e, ...) are never joined.
-  for (const RowGroup& group : curves_across_nu(t, study, {"gamma_dot", "tau_scaled"})) {
-    ++k;
-    const std::vector<std::size_t>& rows = group.rows;
-    const std::string& m = group.label;
-    order.curves.push_back({m, CurveStyle::line, k, 0, 1, {}});
-    order.curves.push_back({"", CurveStyle::symbols, k, 0, 1,
+  // The three quantities of one set of rows, in one colour; `title` names it in both keys.
+  auto draw = [&](const std::string& title, int colour, const std::vector<std::size_t>& rows) {
+    order.curves.push_back({title, CurveStyle::line, colour, 0, 1, {}});
+    order.curves.push_back({"", CurveStyle::symbols, colour, 0, 1,
                             table_points(t, rows, "nu", "psi6_local", "", "psi6_local_err")});
     order.curves.push_back(
-        {"", CurveStyle::symbols, k, 5, 1,
+        {"", CurveStyle::symbols, colour, 5, 1,
          table_points(t, rows, "nu", "crystalline_fraction", "", "crystalline_fraction_err")});
-    order.curves.push_back({"", CurveStyle::symbols, k, 2, 1,
+    order.curves.push_back({"", CurveStyle::symbols, colour, 2, 1,
                             table_points(t, rows, "nu", "psi6_global", "", "psi6_global_err")});
-    contacts.curves.push_back(
-        {"Z, " + m, CurveStyle::symbols, k, 1, 1, table_points(t, rows, "nu", "Z", "", "Z_err")});
+    contacts.curves.push_back({"Z, " + title, CurveStyle::symbols, colour, 1, 1,
+                               table_points(t, rows, "nu", "Z", "", "Z_err")});
+  };
+  // One curve per state and torque: runs of different τ̃/γ̇² (or e, ...) are never joined.
+  const std::vector<RowGroup> curves = curves_across_nu(t, study, {"gamma_dot", "tau_scaled"});
+  if (curves.size() <= kLegibleCurves) {
+    int k = 0;
+    for (const RowGroup& group : curves) draw(group.label, ++k, group.rows);
+  } else {
+    // A study of torque sweeps (the fast study has 42 states): a key per torque would cover the
+    // panels. Each state's untorqued runs keep a colour and a key; the torqued runs of every
+    // sweep are grey, one key, and figure9.csv names each.
+    constexpr int kGrey = 7;  // the palette's grey (plots.cpp)
+    std::vector<std::size_t> torqued;
+    int k = 0;
+    for (const RowGroup& group : curves_across_nu(t, study, {"gamma_dot"})) {
+      std::vector<std::size_t> untorqued;
+      for (std::size_t r : group.rows) {
+        const Cell tau = t.cell(r, "tau_scaled");
+        const double* x = std::get_if<double>(&tau);
+        (x != nullptr && *x != 0.0 ? torqued : untorqued).push_back(r);
+      }
+      if (untorqued.empty()) continue;
+      if (++k == kGrey) ++k;
+      draw(group.label + ", τ̃ = 0", k, untorqued);
+    }
+    if (!torqued.empty()) draw("torqued (τ̃ ≠ 0), every sweep", kGrey, torqued);
+    t.notes.push_back(std::to_string(curves.size()) +
+                      " states and torques: the picture keys the untorqued runs per state and "
+                      "draws the torqued ones in grey; this table names each");
   }
   plot.panels = {std::move(order), std::move(contacts)};
   f.tables.push_back(std::move(t));

@@ -146,6 +146,7 @@ std::vector<Parameter> make_registry() {
     Parameter p = declared_parameter(engine::scene_parameters::box, "--box",
                                      "box side L (N = ν L² / (π ⟨r²⟩) disks)");
     p.symbol = "L";
+    p.resolution = true;  // the finite-size error of a homogeneous flow (docs/accuracy.md)
     stored_as(
         p, "box", [](const RunSpec& s) { return s.scene.box; }, "box");
     p.apply = [](ResolvedRun& run, const ParameterValue& v) { run.spec.scene.box = real(v); };
@@ -185,6 +186,7 @@ std::vector<Parameter> make_registry() {
   {
     Parameter p = declared_parameter(engine::scene_parameters::dt, "--dt", "time step Δt");
     p.symbol = "Δt";
+    p.resolution = true;  // the integration error (docs/accuracy.md)
     stored_as(
         p, "dt", [](const RunSpec& s) { return s.scene.dt; }, "dt");
     p.apply = [](ResolvedRun& run, const ParameterValue& v) { run.spec.scene.dt = real(v); };

@@ -60,18 +60,21 @@ bool matches(double value, double wanted, double tolerance);
 /// in the registry's order, γ̇, τ̃).
 std::vector<RunPoint> group_replicas(const std::vector<RunRecord>& runs);
 
-/// All points of one state but for γ̇ and τ̃, in the order of group_replicas.
+/// All points of one physical state but for γ̇ and τ̃, in the order of group_replicas. The
+/// resolutions Δt and L (schema::Parameter::resolution) split series only where the study
+/// measures one physical point at several values of them; a planned study's per-point choice
+/// does not.
 struct Series {
   double nu_requested = 0, mu = 0;
   double restitution = 1.0;  ///< e of every point (runs of different e never share a series)
-  State state;               ///< every state parameter but γ̇ and τ̃ (runs that differ in one
-                             ///< never share a series)
+  State state;               ///< every state parameter but γ̇, τ̃ and the resolutions not swept
+                             ///< (runs that differ in one of these never share a series)
   bool monodisperse = true;  ///< disks of one size (RunPoint::monodisperse)
   std::vector<const RunPoint*> points;
   std::vector<std::string> run_ids() const;
 };
-/// Series by (ν_requested, μ) within the tolerances and every other state parameter equal,
-/// sorted by (ν, μ, the others in the registry's order).
+/// Series by (ν_requested, μ) within the tolerances and every other physical state parameter
+/// equal, sorted by (ν, μ, the others in the registry's order).
 std::vector<Series> group_series(const std::vector<RunPoint>& points,
                                  const MatchOptions& options = {});
 

@@ -102,6 +102,11 @@ struct Parameter {
   /// is reached (the initial velocities, the warm-up). Runs that differ only in it measure one
   /// state, so the analysis does not tell them apart.
   bool state_neutral = false;
+  /// A numerical resolution of the run (Δt, L): it sets how accurately the state is measured,
+  /// not which state it is. A planned study chooses it per point (`plan --tolerance`), so the
+  /// analysis does not split a series by it, unless the study measures one physical point at
+  /// several values of it (a resolution study: docs/analysis.md).
+  bool resolution = false;
   /// The text of identity_key for a spec; nullopt leaves the key out (e.g. g(r) binning when no
   /// g(r) is recorded).
   std::function<std::optional<std::string>(const RunSpec&)> identity_text;
