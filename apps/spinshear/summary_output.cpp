@@ -112,7 +112,9 @@ nlohmann::json summary_json(const schema::RunSpec& spec, const engine::Summary& 
   j["g0"]["stability"] = {{"half_window", number_or_null(w.half_window)},
                           {"double_window", number_or_null(w.double_window)},
                           {"half_bins", number_or_null(w.half_bins)},
-                          {"double_bins", number_or_null(w.double_bins)}};
+                          {"double_bins", number_or_null(w.double_bins)},
+                          {"half_window_stderr", number_or_null(w.half_window_error)},
+                          {"double_window_stderr", number_or_null(w.double_window_error)}};
   put_estimate("g0_fit", summary.g0_fit, "1");
   j["g0_fit"]["fit_width"] = summary.g0_fit_width;
   put("max_overlap", summary.max_overlap, "a");

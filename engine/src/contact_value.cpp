@@ -111,7 +111,7 @@ ContactWindowChoice ContactValueEstimator::choose() const {
   choice.window = ContactLadder::window(widest);
   choice.peak_width = kNaN;
   choice.g0 = choice.half_window = choice.double_window = choice.half_bins = choice.double_bins =
-      kNaN;
+      choice.half_window_error = choice.double_window_error = kNaN;
   if (state_.evaluations == 0) return choice;
   std::size_t rung = widest;
   double g_contact = total_fit(rung, 2, ContactLadder::kFitBins);
@@ -138,6 +138,9 @@ ContactWindowChoice ContactValueEstimator::choose() const {
   choice.double_window = rung > 0 ? total_fit(rung - 1, 1, kBins) : kNaN;
   choice.half_bins = total_fit(rung, 1, kBins);
   choice.double_bins = total_fit(rung, 4, ContactLadder::kFitBins / 2);
+  if (rung + 1 < ContactLadder::kRungs)
+    choice.half_window_error = state_.blocking[rung + 1].estimate().standard_error;
+  if (rung > widest) choice.double_window_error = state_.blocking[rung - 1].estimate().standard_error;
   return choice;
 }
 

@@ -148,6 +148,16 @@ TEST(ContactValue, StableWhenWindowOrBinsAreHalvedOrDoubled) {
     EXPECT_LT(m.g0.standard_error, 0.05 * m.g0.mean);
     for (const double variant : {w.half_window, w.double_window, w.half_bins, w.double_bins})
       EXPECT_NEAR(variant, m.g0.mean, 0.05 * m.g0.mean);
+    // The error is stable too: the contact value's fluctuations in time, not the pair counts,
+    // make it, so halving or doubling the window moves it little (0.94–1.07× measured at these
+    // four states; 15 % allows for the block error's own noise).
+    for (const double error : {w.half_window_error, w.double_window_error}) {
+      if (std::isnan(error)) continue;  // no wider fit rung (ν = 0.1: the widest is chosen)
+      SCOPED_TRACE(testing::Message() << "neighbour's error " << error);
+      EXPECT_LT(error, 0.05 * m.g0.mean);
+      EXPECT_NEAR(error, m.g0.standard_error, 0.15 * m.g0.standard_error);
+    }
+    EXPECT_TRUE(std::isfinite(w.half_window_error));
     if (c.nu >= 0.8) {
       // The peak is narrow: the fixed window of 0.1a reads far below the contact value.
       EXPECT_LT(w.window, 0.01);

@@ -48,6 +48,9 @@ struct ContactWindowChoice {
   /// of w/8 kept), and with the bins halved and doubled (window kept); NaN where the ladder has
   /// no such window.
   double g0 = 0, half_window = 0, double_window = 0, half_bins = 0, double_bins = 0;
+  /// The block standard errors of the neighbouring rungs (window and bins halved: rung + 1;
+  /// doubled: rung − 1): how the error moves with the window; NaN where there is none.
+  double half_window_error = 0, double_window_error = 0;
 };
 
 /// What the estimator has gathered over a window: its exact state (checkpoints copy it).
