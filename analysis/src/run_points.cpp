@@ -191,8 +191,8 @@ std::vector<Series> group_series(const std::vector<RunPoint>& points, const Matc
   const std::vector<std::string> swept = swept_resolutions(points, options);
   // The columns a series does not hold: its abscissae, and the resolutions chosen per point.
   auto within = [&swept](const std::string& column) {
-    return is_abscissa(column) || (is_resolution(column) && std::find(swept.begin(), swept.end(),
-                                                                      column) == swept.end());
+    return is_abscissa(column) ||
+           (is_resolution(column) && std::find(swept.begin(), swept.end(), column) == swept.end());
   };
   std::vector<Series> series;
   for (const RunPoint& p : points) {

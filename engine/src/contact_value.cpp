@@ -140,7 +140,8 @@ ContactWindowChoice ContactValueEstimator::choose() const {
   choice.double_bins = total_fit(rung, 4, ContactLadder::kFitBins / 2);
   if (rung + 1 < ContactLadder::kRungs)
     choice.half_window_error = state_.blocking[rung + 1].estimate().standard_error;
-  if (rung > widest) choice.double_window_error = state_.blocking[rung - 1].estimate().standard_error;
+  if (rung > widest)
+    choice.double_window_error = state_.blocking[rung - 1].estimate().standard_error;
   return choice;
 }
 

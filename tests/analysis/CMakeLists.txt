@@ -20,9 +20,11 @@ spinshear_test_suite(analysis RUNS_BINARY
     restitution_test.cpp
     contact_law_series_test.cpp
     study_series_test.cpp
+    scripts_test.cpp
   LINK spinshear_analysis spinshear_runner spinshear_schema spinshear_engine spinshear_version
     GSL::gsl nlohmann_json::nlohmann_json
   DEFINITIONS
     SPINSHEAR_ANALYSIS_DOC="${PROJECT_SOURCE_DIR}/docs/analysis.md"
     SPINSHEAR_PYTHON_DOC="${PROJECT_SOURCE_DIR}/docs/python.md"
-    SPINSHEAR_CAMPAIGNS_DIR="${PROJECT_SOURCE_DIR}/campaigns")
+    SPINSHEAR_CAMPAIGNS_DIR="${PROJECT_SOURCE_DIR}/campaigns"
+    SPINSHEAR_SCRIPTS_DIR="${PROJECT_SOURCE_DIR}/scripts")

@@ -24,8 +24,13 @@ RunRecord state_only(double gamma_dot, double tau_scaled, double dt, double box)
   r.dt = dt;
   r.box = box;
   r.status = schema::RunStatus::complete;
-  r.state = {{"nu_requested", 0.7}, {"mu", 0.3}, {"gamma_dot", gamma_dot}, {"tau", r.tau},
-             {"box", box},          {"dt", dt},  {"restitution", 1.0},
+  r.state = {{"nu_requested", 0.7},
+             {"mu", 0.3},
+             {"gamma_dot", gamma_dot},
+             {"tau", r.tau},
+             {"box", box},
+             {"dt", dt},
+             {"restitution", 1.0},
              {"friction_rule", std::string("capped")}};
   return r;
 }
@@ -110,10 +115,9 @@ TEST(StudySeries, FigureNineKeysEveryTorqueOfASmallStudyAndGreysTheTorquesOfALar
     large.runs.push_back(with_structure(state_only(1e-3, tau_scaled, 0.015, 80)));
   const Figure many = figure9(make_study(large));
   ASSERT_TRUE(many.skipped.empty()) << many.skipped;
-  EXPECT_EQ(keys(many), (std::vector<std::string>{"μ = 0.3, γ̇ = 0.0005, τ̃ = 0",
-                                                  "μ = 0.3, γ̇ = 0.001, τ̃ = 0",
-                                                  "μ = 0.3, γ̇ = 0.002, τ̃ = 0",
-                                                  "torqued (τ̃ ≠ 0), every sweep"}));
+  EXPECT_EQ(keys(many), (std::vector<std::string>{
+                            "μ = 0.3, γ̇ = 0.0005, τ̃ = 0", "μ = 0.3, γ̇ = 0.001, τ̃ = 0",
+                            "μ = 0.3, γ̇ = 0.002, τ̃ = 0", "torqued (τ̃ ≠ 0), every sweep"}));
   std::size_t torqued_rows = 0;  // the table still names each torque
   const Table& table = many.tables.at(0);
   for (std::size_t r = 0; r < table.rows().size(); ++r)
