@@ -409,6 +409,30 @@ ContactEstimator parse_contact_estimator(std::string_view text) {
       std::string(text) + "'");
 }
 
+std::vector<std::int64_t> matching_runs(Store& store, const std::filesystem::path& file,
+                                        const std::string& where, double seconds) {
+  std::optional<schema::QueryDeadline> deadline;
+  if (!where.empty()) {
+    check_runs_condition(where);
+    deadline.emplace(store, seconds);
+  }
+  Statement runs = prepare_runs_query(
+      store, file, where,
+      "SELECT run FROM runs" + (where.empty() ? std::string() : " WHERE (" + where + ")") +
+          " ORDER BY run");
+  std::vector<std::int64_t> keys;
+  try {
+    while (runs.step()) keys.push_back(runs.column_int(0));
+  } catch (const schema::StoreError&) {
+    if (!deadline || !deadline->passed()) throw;
+    throw RunsConditionError(file.string() + ": the runs condition (--runs) \"" + where +
+                             "\" ran longer than " + fmt::format("{:g}", seconds) +
+                             " s on the runs table and was stopped: give a plain condition on "
+                             "its columns (e.g. \"box = 200 AND replica < 2\")");
+  }
+  return keys;
+}
+
 Campaign load_campaign(const std::vector<std::filesystem::path>& files,
                        const LoadOptions& options) {
   if (files.empty()) throw std::invalid_argument("no store given: name one or more store files");

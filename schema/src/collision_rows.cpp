@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "collision_insert.hpp"
+#include "spinshear/schema/columns.hpp"
 
 namespace spinshear::schema {
 
@@ -35,13 +36,18 @@ double from_float32_bits(std::int64_t bits) {
   return static_cast<double>(std::bit_cast<float>(static_cast<std::int32_t>(bits)));
 }
 
-namespace {
-
-bool has_table(Store& store, const char* name) {
+bool has_table(Store& store, std::string_view table) {
   Statement s = store.prepare("SELECT 1 FROM sqlite_schema WHERE type = 'table' AND name = ?");
-  s.bind(1, std::string_view(name));
+  s.bind(1, table);
   return s.step();
 }
+
+double roughness(const StoredCollision& c) {
+  return c.complete && c.pre.xi_t != 0.0 ? -c.post.xi_t / c.pre.xi_t
+                                         : std::numeric_limits<double>::quiet_NaN();
+}
+
+namespace {
 
 // The table that holds the run's rows in a store of version 8 or later.
 bool run_stores_double(Store& store, std::int64_t run) {

@@ -3,6 +3,7 @@
 // feeds only some, so that the others are skipped with their messages.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
@@ -20,6 +21,7 @@
 #include "support/temp_dir.hpp"
 
 namespace sa = spinshear::analysis;
+namespace sc = spinshear::schema;
 namespace test_support = spinshear::test_support;
 namespace fs = std::filesystem;
 using test_support::Csv;
@@ -408,6 +410,32 @@ TEST_F(TablesCommand, ARunsConditionIsOneExpressionAndCannotHang) {
   EXPECT_EQ(sa::load_campaign({*campaign_}, options).runs.size(), 3u);
 }
 
+// matching_runs (the Python module's `where`) takes the condition of --runs with its guards: one
+// expression, a time limit; it selects runs of any status, in key order.
+TEST_F(TablesCommand, MatchingRunsTakesTheRunsConditionWithItsGuards) {
+  sc::StoreOptions read_only;
+  read_only.read_only = true;
+  read_only.create = false;
+  sc::Store store(*campaign_, read_only);
+  const std::vector<std::int64_t> all = sa::matching_runs(store, *campaign_, "");
+  EXPECT_EQ(all.size(), static_cast<std::size_t>(store.count("SELECT run FROM runs")));
+  EXPECT_TRUE(std::is_sorted(all.begin(), all.end()));
+  EXPECT_EQ(sa::matching_runs(store, *campaign_, "nu_requested = 0.8").size(),
+            static_cast<std::size_t>(store.count("SELECT run FROM runs WHERE nu_requested = 0.8")));
+  for (const std::string where : {"nu < 0.4); SELECT 1", "nu < 0.9; SELECT 1", "nu < (0.4"})
+    EXPECT_THROW(sa::matching_runs(store, *campaign_, where), sa::RunsConditionError) << where;
+  EXPECT_THROW(sa::matching_runs(store, *campaign_, "no_such_column > 1"), sa::RunsConditionError);
+  try {
+    sa::matching_runs(store, *campaign_,
+                      "run IN (WITH RECURSIVE c(x) AS (SELECT 1 UNION ALL SELECT x + 1 FROM c) "
+                      "SELECT x FROM c)",
+                      0.5);
+    ADD_FAILURE() << "the recursive condition ended";
+  } catch (const sa::RunsConditionError& e) {
+    EXPECT_NE(std::string(e.what()).find("ran longer than 0.5 s"), std::string::npos) << e.what();
+  }
+}
+
 // A figure with nothing to draw stopped --plot with exit 1 and no later picture (issue 24, item
 // 9): a one-run store feeds figures whose panels are empty; each is skipped with its message and
 // the other pictures are drawn.
@@ -427,15 +455,17 @@ TEST_F(TablesCommand, PlotSkipsAFigureWithNothingToDrawAndDrawsTheRest) {
   EXPECT_TRUE(fs::exists(out / "figure5.png")) << r.all();  // drawn after a skipped one
 }
 
-// The recipe of docs/python.md, taken from the doc itself, reads the store's views and every
-// table of the folder with pandas.
+// The SQL recipe of docs/python.md (its second way), taken from the doc itself, reads the store's
+// views and every table of the folder with pandas.
 TEST_F(TablesCommand, PandasRecipeOfDocsPythonReadsTheStoreAndTheTables) {
   const fs::path out = dir_->path() / "tables-pandas";
   const auto tables =
       run_spinshear({"tables", campaign_->string(), "--out", out.string()}, dir_->path());
   ASSERT_EQ(tables.exit_code, 0) << tables.err;
   const std::string doc = test_support::read_text(SPINSHEAR_PYTHON_DOC);
-  const auto begin = doc.find("```python\n");
+  const auto section = doc.find("## The second way: SQL and CSV");
+  ASSERT_NE(section, std::string::npos) << "docs/python.md has no section on SQL and CSV";
+  const auto begin = doc.find("```python\n", section);
   ASSERT_NE(begin, std::string::npos) << "docs/python.md has no python block";
   const auto end = doc.find("```", begin + 10);
   const fs::path recipe = dir_->path() / "recipe.py";

@@ -10,6 +10,7 @@ spinshear_test_suite(schema RUNS_BINARY
     merge_test.cpp
     cookbook_test.cpp
     crash_test.cpp
+    columns_test.cpp
   LINK spinshear_schema spinshear_runner SQLite::SQLite3 fmt::fmt
   DEFINITIONS
     SPINSHEAR_SQL_DIR="${PROJECT_SOURCE_DIR}/schema/sql"

@@ -190,6 +190,12 @@ struct Campaign {
 Campaign load_campaign(const std::vector<std::filesystem::path>& files,
                        const LoadOptions& options = {});
 
+/// The keys (runs.run) of the runs of `store` (opened from `file`) that satisfy `where`, the
+/// condition of --runs with its guards (one expression, stopped after `seconds`:
+/// RunsConditionError), in key order; every run's when `where` is empty. Any status.
+std::vector<std::int64_t> matching_runs(schema::Store& store, const std::filesystem::path& file,
+                                        const std::string& where, double seconds = 10.0);
+
 /// One warning per run whose window is not stationary (RunRecord::stationary() false): its id,
 /// file and parameters, and every observable that drifts with its z (physics.md §13).
 std::vector<std::string> stationarity_warnings(const std::vector<RunRecord>& runs);

@@ -42,6 +42,10 @@ struct StoredCollision {
   double theta = 0;  ///< atan(|pre.xi_t| / pre.xi_n); NaN when pre.xi_n ≤ 0
 };
 
+/// β = −ξ̌_t / ξ_t of a complete collision with ξ_t ≠ 0 (physics.md §7), as the view
+/// collisions_derived defines it; NaN otherwise (NaN post values give NaN).
+double roughness(const StoredCollision& c);
+
 /// What a cursor reads: every column, or those the collision statistics need (first_step,
 /// pre.xi_n, pre.xi_t, post.xi_t, interference, complete and theta; the others stay 0).
 enum class CollisionFields { all, statistics };
