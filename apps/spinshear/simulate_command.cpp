@@ -220,31 +220,10 @@ void run_simulate(SimulateOptions& o) {
                              "; the checkpoint is saved in " + o.db +
                              ": run the same command again to continue");
 
-  RunFacts facts;
-  facts.steps = result.steps;
-  facts.warmup_steps = result.warmup_steps;
-  facts.wall_seconds = result.wall_seconds;
-  facts.particle_steps_per_second = result.particle_steps_per_second;
-  facts.neighbour_builds = result.neighbour_builds;
   if (o.json) {
-    nlohmann::json j = summary_json(spec, result.summary, facts);
-    j["run_id"] = result.run_id;
-    if (!o.db.empty()) {
-      j["store"] = o.db;
-      j["outcome"] =
-          result.outcome == runner::RunOutcome::completed ? "completed" : "already_complete";
-      j["resumed_from_step"] = result.resumed_from_step;
-      j["collisions"] = result.collisions;
-      j["sample_rows"] = result.samples;
-    }
-    if (spec.target.active()) {
-      j["target_met"] = result.target_met.value_or(false);
-      j["measured_steps"] = result.measured_steps;
-      j["target_progress"] = schema::progress_text(
-          schema::target_progress(result.summary, spec.target.relative_error));
-    }
-    std::cout << j.dump(2) << "\n";
+    std::cout << simulate_json(spec, result, o.db).dump(2) << "\n";
   } else {
+    const RunFacts facts = run_facts(result);
     print_summary_table(std::cout, spec, result.summary, facts);
     if (spec.auto_warmup.active)
       std::cout << fmt::format(

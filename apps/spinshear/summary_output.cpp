@@ -9,6 +9,7 @@
 #include <variant>
 
 #include "spinshear/schema/parameters.hpp"
+#include "spinshear/schema/window_target.hpp"
 
 namespace spinshear::apps {
 
@@ -200,6 +201,37 @@ void print_summary_table(std::ostream& out, const schema::RunSpec& spec,
               : "not stationary: " + drifting +
                     " drift beyond 3 standard errors between the window's first and last thirds "
                     "(physics.md §13)\n");
+}
+
+RunFacts run_facts(const runner::RunResult& result) {
+  RunFacts facts;
+  facts.steps = result.steps;
+  facts.warmup_steps = result.warmup_steps;
+  facts.wall_seconds = result.wall_seconds;
+  facts.particle_steps_per_second = result.particle_steps_per_second;
+  facts.neighbour_builds = result.neighbour_builds;
+  return facts;
+}
+
+nlohmann::json simulate_json(const schema::RunSpec& spec, const runner::RunResult& result,
+                             const std::string& db) {
+  nlohmann::json j = summary_json(spec, result.summary, run_facts(result));
+  j["run_id"] = result.run_id;
+  if (!db.empty()) {
+    j["store"] = db;
+    j["outcome"] =
+        result.outcome == runner::RunOutcome::completed ? "completed" : "already_complete";
+    j["resumed_from_step"] = result.resumed_from_step;
+    j["collisions"] = result.collisions;
+    j["sample_rows"] = result.samples;
+  }
+  if (spec.target.active()) {
+    j["target_met"] = result.target_met.value_or(false);
+    j["measured_steps"] = result.measured_steps;
+    j["target_progress"] =
+        schema::progress_text(schema::target_progress(result.summary, spec.target.relative_error));
+  }
+  return j;
 }
 
 }  // namespace spinshear::apps

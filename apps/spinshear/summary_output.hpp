@@ -4,6 +4,7 @@
 #include <ostream>
 
 #include "spinshear/engine/measurement.hpp"
+#include "spinshear/runner/execute_run.hpp"
 #include "spinshear/schema/run_spec.hpp"
 
 namespace spinshear::apps {
@@ -29,6 +30,13 @@ inline constexpr int kSummaryJsonSchemaVersion = 2;
 /// the observables.
 nlohmann::json summary_json(const schema::RunSpec& spec, const engine::Summary& summary,
                             const RunFacts& facts);
+/// The facts of a run's result.
+RunFacts run_facts(const runner::RunResult& result);
+/// What `simulate --json` prints: summary_json of the result, its run id and, with a store
+/// (`db` not empty), the store's facts, and a targeted window's outcome.
+nlohmann::json simulate_json(const schema::RunSpec& spec, const runner::RunResult& result,
+                             const std::string& db);
+
 /// The header names ν, μ, γ̇, τ̃, L, Δt and every other state parameter of the registry that is not
 /// at its default (", restitution = 0.9").
 void print_summary_table(std::ostream& out, const schema::RunSpec& spec,

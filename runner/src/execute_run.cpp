@@ -238,10 +238,25 @@ RunResult simulate(const RunSpec& spec, const ExecuteOptions& options) {
   engine::Measurement measurement(sim, spec.measurement);
   Window window{spec, spec.protocol.warmup_steps};
   engine::RunHooks hooks = progress_hooks(options, window, 0, measurement);
+  // Without a store there is nothing to save: a stop request ends the run at the next sample.
+  bool stop = false;
+  if (options.stop_requested)
+    hooks.should_pause = [&](std::uint64_t) {
+      stop = options.stop_requested();
+      return stop;
+    };
   RunResult result;
   for (;;) {
-    while (!window.ends(sim, measurement, result.target_met))
+    while (!window.ends(sim, measurement, result.target_met)) {
       engine::run_protocol(sim, measurement, window.protocol(sim), hooks);
+      if (stop) {
+        result.outcome = RunOutcome::interrupted;
+        result.run_id = spec.id();
+        finish_result(result, sim, 0, start);
+        result.wall_seconds = result.session_seconds;
+        return result;
+      }
+    }
     const std::optional<std::string> drift = window.drifts(sim, measurement);
     if (!drift) break;
     window.warmup = sim.step_count();

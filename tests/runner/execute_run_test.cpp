@@ -150,6 +150,25 @@ TEST(ExecuteRun, RecordingChangesNoResult) {
   EXPECT_EQ(a.neighbour_builds, b.neighbour_builds);
 }
 
+// Without a store a stop request (Ctrl-C in the Python module) ends the run at the next sample:
+// interrupted, with the steps it ran, polled at every sample of the warm-up and the window.
+TEST(ExecuteRun, SimulateWithoutAStoreStopsWhenAsked) {
+  RunSpec spec = test_support::small_spec();
+  spec.record = {false, false, true};
+  int polls = 0;
+  ExecuteOptions options;
+  options.stop_requested = [&polls] { return ++polls == 3; };
+  const RunResult stopped = simulate(spec, options);
+  EXPECT_EQ(stopped.outcome, RunOutcome::interrupted);
+  EXPECT_EQ(polls, 3);
+  EXPECT_EQ(stopped.steps, 3 * spec.protocol.sample_interval);
+  EXPECT_EQ(stopped.run_id, spec.id());
+  options.stop_requested = [] { return false; };
+  const RunResult whole = simulate(spec, options);
+  EXPECT_EQ(whole.outcome, RunOutcome::completed);
+  EXPECT_EQ(whole.steps, spec.protocol.total_steps());
+}
+
 TEST(ExecuteRun, RerunningACompleteRunReadsItBackAndChangesNothing) {
   TempDir dir;
   const auto file = dir / "run.sqlite";

@@ -37,7 +37,8 @@ struct ExecuteOptions {
   schema::StoreOptions store;
   std::function<void(const RunProgress&)> on_progress;  ///< about every 1000 steps
   std::function<void(const std::string&)> on_notice;    ///< "resuming from step ..." etc.
-  /// Polled at sample boundaries: true saves a checkpoint and returns (status interrupted).
+  /// Polled at sample boundaries: true saves a checkpoint and returns (status interrupted);
+  /// simulate, without a store, returns interrupted with the steps run and no summary.
   std::function<bool()> stop_requested;
 };
 
