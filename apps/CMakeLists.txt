@@ -1,6 +1,13 @@
 find_package(CLI11 REQUIRED)
 find_package(nlohmann_json REQUIRED)
 
+# The summary of a run as simulate prints it (table and --json): the executable's, and the result
+# object of the Python module's simulate (python/).
+add_library(spinshear_apps_output STATIC spinshear/summary_output.cpp)
+target_include_directories(spinshear_apps_output PUBLIC spinshear)
+target_link_libraries(spinshear_apps_output PUBLIC spinshear_engine spinshear_parameters
+  spinshear_runner nlohmann_json::nlohmann_json PRIVATE fmt::fmt spinshear_warnings)
+
 add_executable(spinshear
   spinshear/main.cpp
   spinshear/simulate_command.cpp
@@ -15,11 +22,10 @@ add_executable(spinshear
   spinshear/fit_command.cpp
   spinshear/report_command.cpp
   spinshear/export_command.cpp
-  spinshear/summary_output.cpp
   spinshear/option_checks.cpp
   spinshear/store_arguments.cpp
 )
-target_link_libraries(spinshear PRIVATE spinshear_engine spinshear_schema spinshear_runner spinshear_analysis spinshear_planning spinshear_version CLI11::CLI11 nlohmann_json::nlohmann_json
+target_link_libraries(spinshear PRIVATE spinshear_apps_output spinshear_engine spinshear_schema spinshear_runner spinshear_analysis spinshear_planning spinshear_version CLI11::CLI11 nlohmann_json::nlohmann_json
   fmt::fmt spinshear_warnings)
 set_target_properties(spinshear PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/bin)
 install(TARGETS spinshear RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -27,7 +27,10 @@ set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_MAINTAINER "${SPINSHEAR_PACKAGE_MAINTAINER}")
 set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
-set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "gnuplot-nox | gnuplot")
+# The Python module (/usr/lib/python3/dist-packages/spinshear) is built for Debian's python3 and
+# reads stores into pandas DataFrames.
+set(CPACK_DEBIAN_PACKAGE_RECOMMENDS
+    "gnuplot-nox | gnuplot, python3 (>= 3.11), python3 (<< 3.12), python3-numpy, python3-pandas")
 set(CPACK_DEBIAN_PACKAGE_SUGGESTS "sqlite3, slurm-client")
 set(CPACK_DEBIAN_PACKAGE_CONTROL_STRICT_PERMISSION ON)
 include(CPack)

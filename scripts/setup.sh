@@ -15,6 +15,8 @@ packages=(
   gnuplot-nox
   help2man                        # the man pages, from the --help texts
   python3-pandas poppler-utils   # docs/python.md and its test; pdfinfo checks `tables --format pdf`
+  python3-dev pybind11-dev python3-pybind11 python3-numpy  # the Python module (python/)
+  python3-matplotlib python3-tqdm jupyter-nbconvert python3-ipykernel  # its notebook and bars
   jq                              # reading simulate --json in docs/python.md, and its test
   lammps                          # the LAMMPS checks of tests/interchange (lmp)
   openmpi-bin valgrind            # bench/compare_lammps.sh (mpirun -np 2 lmp); bench/kernel_profile

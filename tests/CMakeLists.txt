@@ -18,7 +18,7 @@ function(spinshear_test_suite room)
   gtest_discover_tests(${room}_tests TEST_PREFIX "${room}." DISCOVERY_TIMEOUT 60)
 endfunction()
 
-foreach(component engine interchange parameters schema runner analysis planning apps package)
+foreach(component engine interchange parameters schema runner analysis planning apps package python)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${component}/CMakeLists.txt)
     add_subdirectory(${component})
   endif()

@@ -92,3 +92,15 @@ grep -q '"N"' run.json || fail "simulate --json printed no summary: $(head -c 30
 "$bin" plan "$work/root/usr/share/spinshear/campaigns/demo.toml" --rate 1e8 >/dev/null ||
   fail "the packaged spinshear cannot plan its demo campaign"
 echo "the unpacked package ran simulate and planned its demo campaign"
+
+# Its Python module sits where Debian's python3 finds packages of /usr (here under the unpacked
+# root, so through PYTHONPATH), of the executable's version, and reads the packaged run's store.
+site=$work/root/usr/lib/python3/dist-packages
+python_out=$(PYTHONPATH=$site /usr/bin/python3 -c 'import spinshear
+print("spinshear " + spinshear.__version__)
+print(len(spinshear.open("run.sqlite").collisions))') || fail "the packaged Python module failed"
+[[ $(sed -n 1p <<<"$python_out") == $("$bin" --version) ]] ||
+  fail "the packaged module is $(sed -n 1p <<<"$python_out"), the executable $("$bin" --version)"
+[[ $(sed -n 2p <<<"$python_out") == $(sqlite3 run.sqlite 'SELECT count(*) FROM collisions') ]] ||
+  fail "the packaged module read $(sed -n 2p <<<"$python_out") collisions"
+echo "the packaged Python module ($site) reads the run's $(sed -n 2p <<<"$python_out") collisions"

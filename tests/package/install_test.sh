@@ -53,6 +53,20 @@ export PATH=$prefix/bin:/usr/bin:/bin
 [[ $(command -v spinshear) == "$bin" ]] || fail "PATH does not find the installed spinshear"
 version=$(spinshear --version)
 echo "installed $version"
+
+# The Python module, in Debian's layout for python3 modules under the prefix (found through
+# PYTHONPATH for a prefix other than /usr), of the same version as the executable.
+site=$prefix/lib/python3/dist-packages
+[[ -f $site/spinshear/__init__.py ]] && compgen -G "$site/spinshear/_core*.so" >/dev/null ||
+  fail "no Python module in $site/spinshear: $(ls "$site/spinshear" 2>&1)"
+module=$(PYTHONPATH=$site /usr/bin/python3 -c \
+  'import spinshear; print(spinshear.__file__); print("spinshear " + spinshear.__version__)') ||
+  fail "the installed Python module does not import"
+[[ $(sed -n 1p <<<"$module") == "$site/spinshear/__init__.py" ]] ||
+  fail "python3 imported $(sed -n 1p <<<"$module"), not the installed module"
+[[ $(sed -n 2p <<<"$module") == "$version" ]] ||
+  fail "the installed module is $(sed -n 2p <<<"$module"), the executable $version"
+echo "the installed Python module: $(sed -n 2p <<<"$module")"
 for campaign in "$prefix"/share/spinshear/campaigns/*.toml; do
   [[ $campaign == *-model.toml ]] && continue # the accuracy model, read by plan --tolerance
   spinshear plan "$campaign" --summary --rate 1e8 >"$work/plan.log" 2>&1 ||
