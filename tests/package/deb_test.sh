@@ -56,7 +56,10 @@ owner_of() {
   return 1
 }
 declare -A resolved=()
-while read -r lib path; do resolved[$lib]=$path; done < <(ldd "$bin" | awk '/=>/ {print $1, $3}')
+# (The dynamic loader, which position-independent code with thread-local storage names, is listed
+# by its path alone.)
+while read -r lib path; do resolved[$lib]=$path; done < <(ldd "$bin" |
+  awk '/=>/ {print $1, $3} !/=>/ && $1 ~ /^\// {n = split($1, p, "/"); print p[n], $1}')
 needed=$(readelf -d "$bin" | sed -n 's/.*(NEEDED).*\[\(.*\)\]/\1/p')
 [[ -n $needed ]] || fail "readelf finds no NEEDED library in $bin"
 for lib in $needed; do
