@@ -138,7 +138,7 @@ class Reader {
     }
     return to_python(std::move(t), "collisions");
   }
-  bool has_table(const std::string& name) { return sc::has_table(*store_, name); }
+  bool has_table(const std::string& name) { return store_->has_table(name); }
   int schema_version() const { return store_->schema_version(); }
   const fs::path& path() const { return path_; }
 

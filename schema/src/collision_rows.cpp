@@ -36,12 +36,6 @@ double from_float32_bits(std::int64_t bits) {
   return static_cast<double>(std::bit_cast<float>(static_cast<std::int32_t>(bits)));
 }
 
-bool has_table(Store& store, std::string_view table) {
-  Statement s = store.prepare("SELECT 1 FROM sqlite_schema WHERE type = 'table' AND name = ?");
-  s.bind(1, table);
-  return s.step();
-}
-
 double roughness(const StoredCollision& c) {
   return c.complete && c.pre.xi_t != 0.0 ? -c.post.xi_t / c.pre.xi_t
                                          : std::numeric_limits<double>::quiet_NaN();
@@ -68,7 +62,7 @@ double theta_of(double xi_n, double xi_t) {
 
 CollisionRange collision_range(Store& store, std::int64_t run) {
   CollisionRange range;
-  const bool ranges = has_table(store, "collision_ranges");
+  const bool ranges = store.has_table("collision_ranges");
   if (ranges) {
     Statement s = store.prepare(
         "SELECT collisions, first_collision_id, last_collision_id, first_step_min, "
@@ -104,7 +98,7 @@ CollisionCursor::CollisionCursor(Store& store, std::int64_t run, CollisionFields
     : fields_(fields) {
   const bool statistics = fields == CollisionFields::statistics;
   std::string sql;
-  if (!has_table(store, "collision_ranges")) {
+  if (!store.has_table("collision_ranges")) {
     layout_ = Layout::legacy;
     sql = statistics ? "SELECT collision_id, first_step, interference, complete, pre_xi_n, "
                        "pre_xi_t, post_xi_t FROM collisions"

@@ -51,7 +51,7 @@ std::vector<std::int64_t> run_keys(Store& store) {
 
 ColumnTable read_table(Store& store, std::string_view table, std::span<const std::int64_t> runs) {
   check_identifier(table);
-  if (!has_table(store, table))
+  if (!store.has_table(table))
     throw std::invalid_argument(store.path().string() + ": the store has no table '" +
                                 std::string(table) + "' (schema version " +
                                 std::to_string(store.schema_version()) + ")");

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 
+#include <algorithm>
 #include <nlohmann/json.hpp>
 #include <set>
 #include <sstream>
@@ -146,20 +147,35 @@ TEST(RunCommand, AfterASigkillOfTheWholeRunnerNothingFinishedIsRedoneAndTheMerge
     for (const auto& run : campaign.runs) n += store_row(dir.store(run.id())).status == "complete";
     return n;
   };
-  auto midway = [&] {  // started, checkpointed, not complete
+  // A long run started, checkpointed, not complete: seconds of it are left when the kill lands.
+  // (The two short runs start together and end close together: the second, seen midway as the
+  // first completes, could finish before the kill, leaving no run interrupted; 1 in 47 did so
+  // under load.)
+  auto long_midway = [&] {
     std::size_t n = 0;
     for (const auto& run : campaign.runs) {
       const StoreRow row = store_row(dir.store(run.id()));
-      n += row.status != "complete" && row.steps > 0;
+      n += run.spec.scene.nu > 0.6 && row.status != "complete" && row.steps > 0;
     }
     return n;
   };
   {
     Process runner({"run", file.string(), "--jobs", "2"}, tmp.path(), own_group());
-    ASSERT_TRUE(wait_until([&] { return complete() >= 1 && midway() >= 1; }, 60)) << runner.err();
+    ASSERT_TRUE(wait_until([&] { return complete() >= 1 && long_midway() >= 1; }, 60))
+        << runner.err();
     runner.kill_group(SIGKILL);
     EXPECT_EQ(runner.wait().signal, SIGKILL);
   }
+  // The runner is gone when wait() returns, its children maybe not yet: a killed run-one holds
+  // its run's lock until it has exited (status then rightly says "running"). What follows looks
+  // at the runs once every lock is released.
+  ASSERT_TRUE(wait_until(
+      [&] {
+        return std::none_of(campaign.runs.begin(), campaign.runs.end(), [&](const auto& run) {
+          return lock_holder(dir.lock_file(run.id())).has_value();
+        });
+      },
+      60));
   // What a finished run holds, to the bit. (Not the file's mtime: a run killed between its
   // last commit and closing the file leaves a WAL, and the next open moves those committed
   // pages into the main file, which changes the mtime but no row.)
@@ -294,6 +310,18 @@ TEST(LocalBackend, TheEtaCountsTheQueuedRunsOnTheWorkersThatFreeFirst) {
   EXPECT_DOUBLE_EQ(finish_seconds({2.0}, {1.0, 1.0, 1.0}, 1), 5.0);
 }
 
+// The merge follows the last run: the ETA adds its estimate after the runs' finish, scaled up
+// like the runs' on a machine slower than the cost model (never down).
+TEST(LocalBackend, TheEtaCountsTheMergeAfterTheLastRun) {
+  // 10 s of runs on two workers, then a 68 s merge: 78 s, not the 10 s of the runs alone.
+  EXPECT_DOUBLE_EQ(eta_seconds({1.0, 1.0}, std::vector<double>(6, 3.0), 2, 68.0, 1.0), 78.0);
+  // Runs twice as slow as their estimates: the merge's estimate doubles too.
+  EXPECT_DOUBLE_EQ(eta_seconds({}, {4.0}, 2, 5.0, 2.0), 14.0);
+  // Faster than estimated: the merge, which the disk sets, is not made shorter.
+  EXPECT_DOUBLE_EQ(eta_seconds({}, {4.0}, 2, 5.0, 0.5), 9.0);
+  EXPECT_DOUBLE_EQ(eta_seconds({}, {}, 2, 0.0, 1.0), 0.0);
+}
+
 // A run started now gets the free cores shared among the runs that start with it, no more than
 // its size can use (N / particles_per_thread), no fewer than one or than its own `threads`.
 TEST(LocalBackend, ARunGetsItsShareOfTheFreeCores) {
@@ -358,13 +386,14 @@ TEST(RunCommand, ALoneRunFillsTheMachineAndStoresWhatOneThreadStores) {
 }
 
 // From the first progress line on (the plan's cost model gives it before any run has made
-// progress), the ETA counts the runs still queued: it stays within a factor of 3 of the time
-// that was really left.
+// progress), the ETA counts the runs still queued: its runs' part (the ETA less the merge's
+// share it names) stays within a factor of 3 of the time that was really left. The merge of
+// these small stores takes a fraction of a second, far below the estimate of large ones.
 TEST(RunCommand, TheEtaCountsTheQueuedRunsFromTheFirstLine) {
   TempDir tmp;
-  const fs::path file = write_campaign(tmp, "eta", 25.0, nu_grid("[0.5, 0.6, 0.7]"));
+  const fs::path file = write_campaign(tmp, "eta", 60.0, nu_grid("[0.5, 0.6, 0.7]"));
   const test_support::ProcessResult r =
-      spinshear("run " + file.string() + " --jobs 1 --progress-seconds 0.3", tmp.path());
+      spinshear("run " + file.string() + " --jobs 1 --progress-seconds 0.1", tmp.path());
   ASSERT_EQ(r.exit_code, 0) << r.all();
   const auto total_at = r.err.find(" in ", r.err.find("runs complete ("));
   ASSERT_NE(total_at, std::string::npos) << r.err;
@@ -382,6 +411,15 @@ TEST(RunCommand, TheEtaCountsTheQueuedRunsFromTheFirstLine) {
     std::string unit;
     eta_text >> eta >> unit;
     eta *= unit.starts_with("h") ? 3600.0 : unit.starts_with("min") ? 60.0 : 1.0;
+    if (const auto merge_at = line.find("(the merge ", eta_at); merge_at != std::string::npos) {
+      std::istringstream merge_text(line.substr(merge_at + 11));
+      double merge = 0;
+      std::string merge_unit;
+      merge_text >> merge >> merge_unit;
+      merge *= merge_unit.starts_with("h") ? 3600.0 : merge_unit.starts_with("min") ? 60.0 : 1.0;
+      EXPECT_GT(merge, 0.0) << line;
+      eta -= merge;
+    }
     const double left = total - elapsed;
     EXPECT_LT(eta, 3.0 * left + 0.5) << line << "\n(" << left << " s were left)";
     EXPECT_GT(eta, left / 3.0 - 0.5) << line << "\n(" << left << " s were left)";

@@ -43,10 +43,8 @@ std::vector<std::int64_t> run_keys(Store& store);
 /// summaries, run_results, samples, pair_distribution, profiles, particles, ...) for the runs
 /// `runs`, in that order, each run's rows in key order. A column's kind is its declared type.
 /// Throws std::invalid_argument when the store has no such table (a store of an older schema
-/// version may lack one: has_table says).
+/// version may lack one: Store::has_table says).
 ColumnTable read_table(Store& store, std::string_view table, std::span<const std::int64_t> runs);
-/// The store has a table (not a view) of that name.
-bool has_table(Store& store, std::string_view table);
 
 /// The collisions of the runs `runs` as the view collisions_derived shows them (physics.md §7):
 /// run, collision_id, i, j, first_step, last_step, contact_steps, pre_kx, pre_ky, pre_xi_n,
