@@ -97,6 +97,9 @@ CollisionRange collision_range(Store& store, std::int64_t run) {
 CollisionCursor::CollisionCursor(Store& store, std::int64_t run, CollisionFields fields)
     : fields_(fields) {
   const bool statistics = fields == CollisionFields::statistics;
+  // The energy books, in stores of version 9 on (NULL in older stores' columns: NaN).
+  energy_ = !statistics && store.has_column("collision_rows", "friction_work");
+  const std::string energy = energy_ ? ", friction_work, normal_work, spring_energy" : "";
   std::string sql;
   if (!store.has_table("collision_ranges")) {
     layout_ = Layout::legacy;
@@ -104,21 +107,24 @@ CollisionCursor::CollisionCursor(Store& store, std::int64_t run, CollisionFields
                        "pre_xi_t, post_xi_t FROM collisions"
                      : "SELECT collision_id, first_step, interference, complete, pre_xi_n, "
                        "pre_xi_t, post_xi_t, i, j, last_step, pre_kx, pre_ky, post_kx, post_ky, "
-                       "post_xi_n, max_overlap FROM collisions";
+                       "post_xi_n, max_overlap" +
+                           energy + " FROM collisions";
   } else if (run_stores_double(store, run)) {
     layout_ = Layout::full;
     sql = statistics ? "SELECT collision_id, first_step, interference, complete, pre_xi_n, "
                        "pre_xi_t, post_xi_t FROM collision_rows_double"
                      : "SELECT collision_id, first_step, interference, complete, pre_xi_n, "
                        "pre_xi_t, post_xi_t, i, j, last_step, pre_kx, pre_ky, post_kx, post_ky, "
-                       "post_xi_n, max_overlap FROM collision_rows_double";
+                       "post_xi_n, max_overlap" +
+                           energy + " FROM collision_rows_double";
   } else {
     layout_ = Layout::single;
     sql = statistics ? "SELECT collision_id, first_step, interference, complete, pre_xi_n, "
                        "pre_xi_t, post_xi_t FROM collision_rows"
                      : "SELECT collision_id, first_step, interference, complete, pre_xi_n, "
                        "pre_xi_t, post_xi_t, i, j, contact_steps, pre_phi, post_phi, post_xi_n, "
-                       "max_overlap FROM collision_rows";
+                       "max_overlap" +
+                           energy + " FROM collision_rows";
   }
   if (layout_ == Layout::single) {
     // By the key (run, collision_id): the run's rows in engine order, and no other's.
@@ -152,6 +158,11 @@ bool CollisionCursor::next(StoredCollision& row) {
   row.post.xi_t = real(6);
   row.theta = theta_of(row.pre.xi_n, row.pre.xi_t);
   if (fields_ == CollisionFields::statistics) return true;
+  auto read_energy = [&](int first) {
+    row.friction_work = energy_ ? real(first) : nan();
+    row.normal_work = energy_ ? real(first + 1) : nan();
+    row.spring_energy = energy_ ? real(first + 2) : nan();
+  };
   row.i = s.column_int(7);
   row.j = s.column_int(8);
   if (single) {
@@ -163,6 +174,7 @@ bool CollisionCursor::next(StoredCollision& row) {
     row.post.ky = std::sin(post_phi);
     row.post.xi_n = real(12);
     row.max_overlap = real(13);
+    read_energy(14);
   } else {
     row.last_step = s.column_int(9);
     row.pre.kx = real(10);
@@ -171,6 +183,7 @@ bool CollisionCursor::next(StoredCollision& row) {
     row.post.ky = real(13);
     row.post.xi_n = real(14);
     row.max_overlap = real(15);
+    read_energy(16);
   }
   return true;
 }

@@ -148,7 +148,11 @@ ColumnTable read_collisions(Store& store, std::span<const std::int64_t> runs) {
   real("max_overlap", "a");
   integer("interference");
   integer("complete");
+  real("friction_work", "m a^2/t^2");
+  real("normal_work", "m a^2/t^2");
+  real("spring_energy", "m a^2/t^2");
   real("theta", "rad");
+  integer("theta_undefined");
   real("beta", "1");
   for (std::size_t k = 4; k <= 6; ++k) result.columns[k].unit = std::string("steps");
   auto& c = result.columns;
@@ -179,8 +183,12 @@ ColumnTable read_collisions(Store& store, std::span<const std::int64_t> runs) {
       for (std::size_t k = 0; k < 9; ++k) c[7 + k].reals.push_back(reals[k]);
       c[16].integers.push_back(row.interference);
       c[17].integers.push_back(row.complete ? 1 : 0);
-      c[18].reals.push_back(row.theta);
-      c[19].reals.push_back(roughness(row));
+      c[18].reals.push_back(row.friction_work);
+      c[19].reals.push_back(row.normal_work);
+      c[20].reals.push_back(row.spring_energy);
+      c[21].reals.push_back(row.theta);
+      c[22].integers.push_back(row.pre.xi_n > 0.0 ? 0 : 1);  // the view's theta_undefined
+      c[23].reals.push_back(roughness(row));
       ++result.rows;
     }
   }

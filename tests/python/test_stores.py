@@ -60,9 +60,13 @@ class Stores(unittest.TestCase):
         expected = read_sql(self.campaign, "SELECT * FROM collisions_derived ORDER BY run, "
                                            "collision_id")
         self.assertGreater(len(frame), 500)
-        expected = expected.drop(columns=["theta_undefined", "friction_work", "normal_work",
-                                          "spring_energy"])
+        # Every column of the view, in its order (run first: the frame's rows are keyed by it).
+        self.assertEqual(list(frame.columns),
+                         ["run"] + [c for c in expected.columns if c != "run"])
         assert_same(self, frame, expected)
+        for column in ("friction_work", "normal_work", "spring_energy"):
+            self.assertEqual(frame.attrs["units"][column], "m a^2/t^2")
+        self.assertGreater(frame["friction_work"].max(), 0.0)
         self.assertEqual(frame["complete"].dtype, bool)
         self.assertEqual(frame.attrs["units"]["pre_xi_n"], "a/t")
         self.assertEqual(frame.attrs["units"]["theta"], "rad")

@@ -6,6 +6,7 @@
 #include <fmt/format.h>
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "spinshear/schema/collision_rows.hpp"
@@ -76,11 +77,14 @@ TEST_F(Columns, CollisionsAreTheViewsValuesInEngineOrderForBothPrecisions) {
   const std::vector<std::int64_t> runs = run_keys(store);
   ASSERT_EQ(runs.size(), 2u);
   const ColumnTable collisions = read_collisions(store, runs);
-  const std::vector<std::string> names = {
-      "run",         "collision_id",  "i",        "j",         "first_step",
-      "last_step",   "contact_steps", "pre_kx",   "pre_ky",    "pre_xi_n",
-      "pre_xi_t",    "post_kx",       "post_ky",  "post_xi_n", "post_xi_t",
-      "max_overlap", "interference",  "complete", "theta",     "beta"};
+  // Every column of the view, in its order (the run first, as the reader keys its rows).
+  std::vector<std::string> names = {"run"};
+  for (const auto& row :
+       dump(campaign(), "SELECT name FROM pragma_table_info('collisions_derived')"))
+    if (row != "run") names.push_back(row);
+  ASSERT_EQ(names.size(), collisions.columns.size());
+  for (std::size_t k = 0; k < names.size(); ++k) EXPECT_EQ(collisions.columns[k].name, names[k]);
+  EXPECT_EQ(names.size(), 24u);
   std::string select;
   for (const auto& name : names) select += (select.empty() ? "" : ", ") + name;
   const auto expected =
@@ -89,6 +93,10 @@ TEST_F(Columns, CollisionsAreTheViewsValuesInEngineOrderForBothPrecisions) {
   EXPECT_EQ(rows_of(collisions, names), expected);
   EXPECT_EQ(collisions.find("pre_xi_n")->unit, "a/t");
   EXPECT_EQ(collisions.find("theta")->unit, "rad");
+  EXPECT_EQ(collisions.find("friction_work")->unit, "m a^2/t^2");
+  // The energy books are the engine's: friction takes energy in every sliding collision.
+  const ColumnData& work = *collisions.find("friction_work");
+  EXPECT_GT(*std::max_element(work.reals.begin(), work.reals.end()), 0.0);
   // One run alone: its rows and no other's.
   const std::int64_t second[] = {runs[1]};
   const ColumnTable one = read_collisions(store, second);

@@ -40,6 +40,9 @@ struct StoredCollision {
   std::int64_t interference = 0;
   bool complete = false;
   double theta = 0;  ///< atan(|pre.xi_t| / pre.xi_n); NaN when pre.xi_n ≤ 0
+  /// The collision's energy books (schema version 9, docs/schema.md), read with
+  /// CollisionFields::all; NaN where the view has NULL (collisions stored before).
+  double friction_work = 0, normal_work = 0, spring_energy = 0;
 };
 
 /// β = −ξ̌_t / ξ_t of a complete collision with ξ_t ≠ 0 (physics.md §7), as the view
@@ -73,6 +76,7 @@ class CollisionCursor {
   Statement rows_;
   Layout layout_ = Layout::single;
   CollisionFields fields_;
+  bool energy_ = false;  ///< the store has the energy books (schema version 9)
 };
 
 /// Writes the run's row of collision_ranges and its rows of roughness_by_angle and

@@ -49,7 +49,9 @@ ColumnTable read_table(Store& store, std::string_view table, std::span<const std
 /// The collisions of the runs `runs` as the view collisions_derived shows them (physics.md §7):
 /// run, collision_id, i, j, first_step, last_step, contact_steps, pre_kx, pre_ky, pre_xi_n,
 /// pre_xi_t, post_kx, post_ky, post_xi_n, post_xi_t, max_overlap, interference, complete,
-/// theta and beta, each with its unit; a run's rows in the order the engine closed them.
+/// friction_work, normal_work, spring_energy (NaN where the view has NULL: stores before
+/// version 9), theta, theta_undefined and beta, each with its unit; a run's rows in the order
+/// the engine closed them.
 ColumnTable read_collisions(Store& store, std::span<const std::int64_t> runs);
 
 }  // namespace spinshear::schema
