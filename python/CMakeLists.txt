@@ -5,7 +5,7 @@
 # Python's exceptions.
 set(package_dir ${CMAKE_CURRENT_BINARY_DIR}/spinshear)
 
-pybind11_add_module(spinshear_python_core MODULE src/module.cpp)
+pybind11_add_module(spinshear_python_core MODULE src/module.cpp src/campaign.cpp)
 set_target_properties(spinshear_python_core PROPERTIES OUTPUT_NAME _core
   LIBRARY_OUTPUT_DIRECTORY ${package_dir})
 target_link_libraries(spinshear_python_core PRIVATE spinshear_engine spinshear_schema

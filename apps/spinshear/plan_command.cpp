@@ -47,46 +47,7 @@ const char* form_name(schema::TorqueForm form) {
   return form == schema::TorqueForm::tau ? "tau" : "tau_scaled";
 }
 
-struct GridTotals {
-  std::size_t runs = 0;
-  double particle_steps = 0, seconds = 0;
-};
-
-std::map<std::string, GridTotals> totals_by_grid(const runner::Campaign& c,
-                                                 const planning::CostModel& cost) {
-  std::map<std::string, GridTotals> totals;
-  for (const auto& run : c.runs) {
-    auto& t = totals[run.grid];
-    ++t.runs;
-    t.particle_steps += run.particle_steps();
-    t.seconds += cost.seconds(run);
-  }
-  return totals;
-}
-
-// warmup_strain = "auto" (physics.md §13): the plan counts each such run with its first
-// window's warm-up; every window that drifts adds its own length, up to the cap.
-struct AutoWarmupBound {
-  std::size_t runs = 0;
-  double extra_particle_steps = 0, extra_seconds = 0;  ///< at most, if every window drifted
-};
-
-AutoWarmupBound auto_warmup_bound(const runner::Campaign& c, const planning::CostModel& cost) {
-  AutoWarmupBound b;
-  for (const auto& run : c.runs) {
-    const auto& spec = run.spec;
-    if (!spec.auto_warmup.active) continue;
-    ++b.runs;
-    const std::uint64_t window = spec.protocol.measure_steps;
-    const std::uint64_t room = spec.auto_warmup.max_warmup_steps - spec.protocol.warmup_steps;
-    const double extra = static_cast<double>(room / window * window);
-    b.extra_particle_steps += extra * static_cast<double>(run.particle_count());
-    b.extra_seconds += cost.seconds(run) * extra / static_cast<double>(run.steps());
-  }
-  return b;
-}
-
-std::string auto_warmup_text(const AutoWarmupBound& b) {
+std::string auto_warmup_text(const planning::AutoWarmupBound& b) {
   return fmt::format(
       "{} run(s) with warmup_strain = \"auto\": the plan cannot know their warm-up in advance and "
       "counts each with its first window's warm-up (strain {:g}), as if that window were "
@@ -158,7 +119,7 @@ nlohmann::json plan_json(const runner::Campaign& c, const planning::CostModel& c
   }
   out["runs"] = std::move(runs);
   nlohmann::json grids = nlohmann::json::array();
-  const auto totals = totals_by_grid(c, cost);
+  const auto totals = planning::totals_by_grid(c, cost);
   for (const auto& name : c.grids) {
     auto it = totals.find(name);
     if (it == totals.end()) continue;
@@ -204,7 +165,7 @@ nlohmann::json plan_json(const runner::Campaign& c, const planning::CostModel& c
       {"measurements", measurements}};
   out["warnings"] = c.warnings;
   for (const auto& w : cost.warnings()) out["warnings"].push_back(w);
-  if (const AutoWarmupBound b = auto_warmup_bound(c, cost); b.runs > 0) {
+  if (const planning::AutoWarmupBound b = planning::auto_warmup_bound(c, cost); b.runs > 0) {
     out["auto_warmup"] = {{"runs", b.runs},
                           {"assumed_first_warmup_strain", schema::kAutoFirstWarmupStrain},
                           {"max_extra_particle_steps", b.extra_particle_steps},
@@ -246,7 +207,7 @@ void print_plan(std::ostream& out, const runner::Campaign& c, const planning::Co
   out << "\n";
   out << fmt::format("{:<22} {:>6} {:>16} {:>18}\n", "grid", "runs", "particle-steps",
                      "est. core-hours");
-  const auto totals = totals_by_grid(c, cost);
+  const auto totals = planning::totals_by_grid(c, cost);
   for (const auto& name : c.grids) {
     auto it = totals.find(name);
     if (it == totals.end()) continue;
@@ -257,7 +218,7 @@ void print_plan(std::ostream& out, const runner::Campaign& c, const planning::Co
   out << fmt::format("{:<22} {:>6} {:>16.3g} {:>18.3g}  ({} on one core)\n", "total", c.runs.size(),
                      c.particle_steps(), seconds / 3600.0, schema::duration_text(seconds))
       << "\n";
-  if (const AutoWarmupBound b = auto_warmup_bound(c, cost); b.runs > 0)
+  if (const planning::AutoWarmupBound b = planning::auto_warmup_bound(c, cost); b.runs > 0)
     out << auto_warmup_text(b) << "\n\n";
   if (cost.is_fixed()) {
     out << fmt::format(

@@ -17,6 +17,7 @@
 #include <variant>
 #include <vector>
 
+#include "bindings.hpp"
 #include "spinshear/analysis/campaign.hpp"
 #include "spinshear/analysis/figures.hpp"
 #include "spinshear/engine/measurement.hpp"
@@ -274,6 +275,7 @@ py::list parameters() {
     d["needs_store"] = p.needs_store;
     d["campaign_only"] = false;
     d["json_key"] = p.json_key;
+    d["column"] = p.column;
     list.append(d);
   }
   return list;
@@ -423,6 +425,7 @@ PYBIND11_MODULE(_core, m) {
   m.def("figure_tables", &figure_tables, py::arg("files"), py::arg("where"), py::arg("theta_bins"));
   m.def("parameters", &parameters);
   m.def("merge", &merge, py::arg("stores"), py::arg("database"));
+  spinshear::python::bind_campaign(m);
   m.def("simulate", &simulate, py::arg("values"), py::arg("db"), py::arg("progress"),
         py::arg("notice"));
 }

@@ -5,6 +5,7 @@ set(python_tests
   Module:test_module.py
   Stores:test_stores.py
   Simulate:test_simulate.py
+  Campaign:test_campaign.py
   Notebook:test_notebook.py)
 foreach(entry ${python_tests})
   string(REPLACE ":" ";" parts ${entry})

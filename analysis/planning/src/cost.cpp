@@ -299,4 +299,30 @@ CostModel calibrate(const Campaign& campaign, const CalibrationOptions& options)
   return model;
 }
 
+std::map<std::string, GridTotals> totals_by_grid(const Campaign& campaign, const CostModel& cost) {
+  std::map<std::string, GridTotals> totals;
+  for (const auto& run : campaign.runs) {
+    auto& t = totals[run.grid];
+    ++t.runs;
+    t.particle_steps += run.particle_steps();
+    t.seconds += cost.seconds(run);
+  }
+  return totals;
+}
+
+AutoWarmupBound auto_warmup_bound(const Campaign& campaign, const CostModel& cost) {
+  AutoWarmupBound b;
+  for (const auto& run : campaign.runs) {
+    const auto& spec = run.spec;
+    if (!spec.auto_warmup.active) continue;
+    ++b.runs;
+    const std::uint64_t window = spec.protocol.measure_steps;
+    const std::uint64_t room = spec.auto_warmup.max_warmup_steps - spec.protocol.warmup_steps;
+    const double extra = static_cast<double>(room / window * window);
+    b.extra_particle_steps += extra * static_cast<double>(run.particle_count());
+    b.extra_seconds += cost.seconds(run) * extra / static_cast<double>(run.steps());
+  }
+  return b;
+}
+
 }  // namespace spinshear::planning

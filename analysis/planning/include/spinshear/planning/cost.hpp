@@ -7,6 +7,7 @@
 // An estimate: the speed depends on ν (contacts per disk), on N (cache) and on the flow, which the
 // calibration sees only at its start.
 #include <cstdint>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -88,5 +89,22 @@ class CostModel {
 /// Measures the speeds at the campaign's densities (at most options.max_densities of them,
 /// spread over its range), each with measure_run on that density's most expensive run.
 CostModel calibrate(const runner::Campaign& campaign, const CalibrationOptions& options = {});
+
+/// The runs, particle-steps and estimated seconds of one grid block of a plan.
+struct GridTotals {
+  std::size_t runs = 0;
+  double particle_steps = 0, seconds = 0;
+};
+/// The plan's totals per grid block, by the block's name (`spinshear plan`'s grid table).
+std::map<std::string, GridTotals> totals_by_grid(const runner::Campaign& campaign,
+                                                 const CostModel& cost);
+
+/// warmup_strain = "auto" (physics.md §13): the plan counts each such run with its first
+/// window's warm-up; every window that drifts adds its own length, up to the cap.
+struct AutoWarmupBound {
+  std::size_t runs = 0;
+  double extra_particle_steps = 0, extra_seconds = 0;  ///< at most, if every window drifted
+};
+AutoWarmupBound auto_warmup_bound(const runner::Campaign& campaign, const CostModel& cost);
 
 }  // namespace spinshear::planning
