@@ -2,7 +2,8 @@
 """Reading every collision of a study into a pandas DataFrame: spinshear.open(db).collisions
 (the C++ reader into numpy arrays) against the SQL recipe of docs/python.md,
 pandas.read_sql_query("SELECT * FROM collisions_derived", ...), on the same campaign database.
-Prints one table: rows, seconds (median of the repeats), rows per second and the ratio.
+Prints one table: rows, seconds (median of the repeats, the two reads alternated so that both
+see the same load), rows per second and the ratio.
 
     bench/python_collisions.sh [DB]     (builds the release tree, sets PYTHONPATH, runs this)
     python_collisions.py --make DIR     makes the study first (one run at nu = 0.8, mu = 0.3,
@@ -44,15 +45,27 @@ def make_study(folder):
     return database
 
 
-def timed(read, repeats):
-    seconds, rows = [], 0
-    for _ in range(repeats):
-        start = time.perf_counter()
-        frame = read()
-        seconds.append(time.perf_counter() - start)
-        rows = len(frame)
-        del frame
-    return rows, statistics.median(seconds), seconds
+def timed(read, seconds):
+    """One read, its time appended to `seconds`; returns the rows it read."""
+    start = time.perf_counter()
+    frame = read()
+    seconds.append(time.perf_counter() - start)
+    rows = len(frame)
+    del frame
+    return rows
+
+
+def alternated(module, recipe, repeats, sql_repeats):
+    """The two reads in turn (module, recipe, module, ...), so that both see the same load:
+    `repeats` of the module's, `sql_repeats` of the recipe's between them."""
+    ours, theirs = [], []
+    rows = [0, 0]
+    for k in range(max(repeats, sql_repeats)):
+        if k < repeats:
+            rows[0] = timed(module, ours)
+        if k < sql_repeats:
+            rows[1] = timed(recipe, theirs)
+    return (rows[0], statistics.median(ours), ours), (rows[1], statistics.median(theirs), theirs)
 
 
 def main():
@@ -60,8 +73,8 @@ def main():
     parser.add_argument("db", nargs="?", help="a campaign database (or a run store)")
     parser.add_argument("--make", metavar="DIR", help="make the study in DIR first")
     parser.add_argument("--repeats", type=int, default=3, help="of the module's read (default 3)")
-    parser.add_argument("--sql-repeats", type=int, default=1,
-                        help="of the read_sql recipe (default 1: it takes minutes)")
+    parser.add_argument("--sql-repeats", type=int, default=2,
+                        help="of the read_sql recipe (default 2: it takes minutes)")
     args = parser.parse_args()
     if bool(args.db) == bool(args.make):
         parser.error("give a DB or --make DIR")
@@ -74,11 +87,12 @@ def main():
         with sqlite3.connect(f"file:{database}?mode=ro", uri=True) as db:
             return pd.read_sql_query("SELECT * FROM collisions_derived", db)
 
-    ours = timed(module, args.repeats)
-    theirs = timed(recipe, args.sql_repeats)
+    load_before = os.getloadavg()
+    ours, theirs = alternated(module, recipe, args.repeats, args.sql_repeats)
     load = os.getloadavg()
     print(f"# {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}, spinshear "
-          f"{spinshear.__version__}, load average {load[0]:.2f} {load[1]:.2f} {load[2]:.2f}")
+          f"{spinshear.__version__}, load average {load_before[0]:.2f} before, "
+          f"{load[0]:.2f} {load[1]:.2f} {load[2]:.2f} after; the reads alternated")
     print(f"# {database} ({os.path.getsize(database) / 2**30:.2f} GiB)")
     print(f"{'method':<58} {'rows':>10} {'seconds':>9} {'rows/s':>12} {'ratio':>7}")
     for name, (rows, median, _) in (
