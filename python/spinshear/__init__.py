@@ -568,7 +568,8 @@ class Campaign:
         """Where every run stands, as ``spinshear status`` lists them, as a DataFrame.
 
         One row per run of the campaign (and per run folder of DIR it does not have): id, state
-        (complete, running, interrupted, grows, failed, never_started), reason (why, in words),
+        (done, running, failed or pending, as the command shows it), reason (why, in words:
+        "never started", "interrupted at step S of T; resumes ...", ...),
         steps, total_steps, strain, wall_seconds, sessions, checkpoint, error, drift (a complete
         run's drifting observables), in_campaign, scheduler (on Slurm) and the run's stored
         parameters. ``attrs`` holds ``notes``, ``merged_runs`` (complete runs in the campaign
