@@ -125,7 +125,7 @@ class CampaignTest(unittest.TestCase):
                                  path)
 
     def test_ctrl_c_stops_the_runs_and_a_second_run_resumes(self):
-        file = write_campaign(self.scratch / "long.toml", measure=20.0, mu="[0.3]")
+        file = write_campaign(self.scratch / "long.toml", measure=60.0, mu="[0.3]")
         folder = self.scratch / "long"
         script = (
             "import sys, spinshear\n"
@@ -143,7 +143,6 @@ class CampaignTest(unittest.TestCase):
         child = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE,
                                  stderr=subprocess.PIPE, text=True)
         self.assertEqual(child.stdout.readline().strip(), "running")
-        time.sleep(0.5)
         sent = time.monotonic()
         child.send_signal(signal.SIGINT)
         out, err = child.communicate(timeout=120)
