@@ -10,6 +10,8 @@ add_library(spinshear_engine
   src/bond_order.cpp
   src/protocol.cpp
   src/checkpoint.cpp
+  src/checkpoint_state.cpp
+  src/checkpoint_legacy.cpp
   src/thread_team.cpp
   src/size_distribution.cpp
   src/sized_placement.cpp
