@@ -8,6 +8,8 @@ add_library(spinshear_runner
   src/campaign_settings.cpp
   src/diagnostics.cpp
   src/campaign_dir.cpp
+  src/run_lock.cpp
+  src/run_state.cpp
   src/subprocess.cpp
   src/run_one.cpp
   src/start_simulation.cpp
