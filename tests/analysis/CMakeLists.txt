@@ -15,6 +15,7 @@ spinshear_test_suite(analysis RUNS_BINARY
     effective_roughness_test.cpp
     collision_statistics_test.cpp
     figures_test.cpp
+    plot_scripts_test.cpp
     tables_cli_test.cpp
     structure_test.cpp
     restitution_test.cpp

@@ -13,6 +13,7 @@
 #include "spinshear/analysis/plots.hpp"
 #include "spinshear/runner/execute_run.hpp"
 #include "spinshear/version.hpp"
+#include "support/analysis_runs.hpp"
 #include "support/csv.hpp"
 #include "support/process.hpp"
 #include "support/stores.hpp"
@@ -20,72 +21,11 @@
 
 namespace sa = spinshear::analysis;
 namespace test_support = spinshear::test_support;
+using test_support::collisions_with_mean_roughness;
+using test_support::hand_run;
+using test_support::put_summary;
 
 namespace {
-
-// One summary in raw and Bagnold units (γ̇^power scaling).
-void put(sa::RunRecord& r, const std::string& name, double mean, double error, int bagnold_power) {
-  sa::SummaryValue v;
-  v.raw = {mean, error};
-  const double scale = std::pow(r.gamma_dot, -bagnold_power);
-  v.bagnold = {mean * scale, error * scale};
-  v.blocks = 32;
-  v.converged = true;
-  r.summaries[name] = v;
-}
-
-// A measured run at (ν, μ, γ̇, τ̃) with the given temperatures, g0, R and stresses.
-sa::RunRecord run(const std::string& id, double nu, double mu, double gamma_dot, double tau,
-                  double T_t, double T_r, double g0, double R, double sigma_plus,
-                  double sigma_minus) {
-  sa::RunRecord r;
-  r.run_id = id;
-  r.file = "memory";
-  r.particles = 89;
-  r.nu = nu;
-  r.nu_requested = nu;
-  r.mu = mu;
-  r.gamma_dot = gamma_dot;
-  r.tau = tau;
-  r.tau_scaled = tau / (gamma_dot * gamma_dot);
-  r.box = 20;
-  r.dt = 0.01;
-  r.friction_rule = "capped";
-  // The state the store's runs columns give (what the analysis groups runs by).
-  r.state = {{"nu_requested", nu},     {"mu", mu},
-             {"gamma_dot", gamma_dot}, {"tau", tau},
-             {"box", r.box},           {"dt", r.dt},
-             {"restitution", 1.0},     {"friction_rule", r.friction_rule}};
-  r.status = spinshear::schema::RunStatus::complete;
-  put(r, "T_t", T_t, 0.02 * T_t, 2);
-  put(r, "T_r", T_r, 0.02 * T_r, 2);
-  put(r, "g0", g0, 0.05, 0);
-  put(r, "R", R, 0.02 * gamma_dot, 1);
-  put(r, "sigma_plus", sigma_plus, 0.03 * sigma_plus, 2);
-  put(r, "sigma_plus_contact", 0.9 * sigma_plus, 0.03 * sigma_plus, 2);
-  put(r, "sigma_plus_kinetic", 0.1 * sigma_plus, 0.003 * sigma_plus, 2);
-  put(r, "sigma_minus", sigma_minus, 0.03 * std::abs(sigma_minus) + 1e-9, 2);
-  put(r, "pressure", 3 * sigma_plus, 0.1 * sigma_plus, 2);
-  put(r, "pressure_contact", 2.8 * sigma_plus, 0.1 * sigma_plus, 2);
-  put(r, "Phi", sigma_plus * gamma_dot + 2 * sigma_minus * R, 0.03 * sigma_plus * gamma_dot, 3);
-  put(r, "dissipation", sigma_plus * gamma_dot + 2 * sigma_minus * R, 0.03 * sigma_plus * gamma_dot,
-      3);
-  return r;
-}
-
-// Collisions whose every ϑ bin has mean β = `beta`: then β̄ = beta exactly.
-sa::RunCollisions collisions_with_mean_roughness(double beta) {
-  sa::RunCollisions c;
-  c.angle_bins.resize(6);
-  for (std::size_t b = 0; b < 6; ++b) {
-    c.angle_bins[b] = {100 + 10 * b, 90 + 10 * b, beta,
-                       0.04 * (90.0 + 10.0 * static_cast<double>(b))};
-    c.total += c.angle_bins[b].angle_count;
-    c.incomplete += c.angle_bins[b].angle_count - c.angle_bins[b].roughness_count;
-  }
-  c.interference = {{0, 300}, {1, 500}, {2, 60}};
-  return c;
-}
 
 // Lun's theory for d = 2, e = 1 (η1 = 1), K = 1/2 (so 2K = 1 and η2 = (1 + β)/6), written out:
 //   N = 1/2 + (ν g0/4)(2 + 4η2 − 2η2²) − η2² T_r ν g0 / T_t,
@@ -113,11 +53,12 @@ HandLun hand_lun(double beta, double nu, double g0, double T_t, double T_r, doub
 // Three torques at ν = 0.7, μ = 0.3 with temperatures and g0 that vary from run to run.
 sa::Campaign three_torques(double gamma_dot) {
   sa::Campaign campaign;
-  campaign.runs.push_back(run("r0", 0.7, 0.3, gamma_dot, 0.0, 7e-6, 2.0e-6, 6.5, 0.0, 6.0e-6, 0.0));
   campaign.runs.push_back(
-      run("r1", 0.7, 0.3, gamma_dot, 6e-6, 7.4e-6, 2.6e-6, 6.3, -2.5e-4, 5.8e-6, -2.2e-7));
+      hand_run("r0", 0.7, 0.3, gamma_dot, 0.0, 7e-6, 2.0e-6, 6.5, 0.0, 6.0e-6, 0.0));
   campaign.runs.push_back(
-      run("r2", 0.7, 0.3, gamma_dot, 1.2e-5, 8.1e-6, 3.3e-6, 6.1, -5.0e-4, 5.9e-6, -4.5e-7));
+      hand_run("r1", 0.7, 0.3, gamma_dot, 6e-6, 7.4e-6, 2.6e-6, 6.3, -2.5e-4, 5.8e-6, -2.2e-7));
+  campaign.runs.push_back(
+      hand_run("r2", 0.7, 0.3, gamma_dot, 1.2e-5, 8.1e-6, 3.3e-6, 6.1, -5.0e-4, 5.9e-6, -4.5e-7));
   return campaign;
 }
 
@@ -180,9 +121,10 @@ TEST(FigureSeven, KanatanisDissipationByHandAndItsRatioToPhi) {
   // its ratio to the measured Φ̃ = (σ_+ γ̇ + 2 σ_− R)/γ̇³.
   sa::Campaign campaign;
   const double gamma_dot = 1e-3, mu = 0.8;
-  campaign.runs.push_back(run("k0", 0.8, mu, gamma_dot, 0.0, 7e-6, 2e-6, 20.0, 0.0, 4e-5, 0.0));
   campaign.runs.push_back(
-      run("k1", 0.8, mu, gamma_dot, 6e-6, 7e-6, 2e-6, 20.0, -6e-4, 4.5e-5, -1e-6));
+      hand_run("k0", 0.8, mu, gamma_dot, 0.0, 7e-6, 2e-6, 20.0, 0.0, 4e-5, 0.0));
+  campaign.runs.push_back(
+      hand_run("k1", 0.8, mu, gamma_dot, 6e-6, 7e-6, 2e-6, 20.0, -6e-4, 4.5e-5, -1e-6));
   const sa::Study study = sa::make_study(campaign);
   const sa::Figure f = sa::figure7(study);
   ASSERT_TRUE(f.skipped.empty()) << f.skipped;
@@ -224,13 +166,13 @@ TEST(FigureSeven, WithADashpotTheBookShowsBothSinksAndPhiKMeetsTheFrictionPart) 
   sa::Campaign campaign;
   const double gamma_dot = 1e-3, mu = 0.5, g3 = 1e-9;
   for (const double tau : {0.0, 6e-6}) {
-    auto r = run(tau == 0.0 ? "e0" : "e1", 0.6, mu, gamma_dot, tau, 7e-6, 2e-6, 8.0,
-                 tau == 0.0 ? 0.0 : -6e-4, 4e-5, tau == 0.0 ? 0.0 : -1e-6);
+    auto r = hand_run(tau == 0.0 ? "e0" : "e1", 0.6, mu, gamma_dot, tau, 7e-6, 2e-6, 8.0,
+                      tau == 0.0 ? 0.0 : -6e-4, 4e-5, tau == 0.0 ? 0.0 : -1e-6);
     r.restitution = 0.9;
     r.state["restitution"] = 0.9;
     const double phi = r.raw("Phi").mean;
-    put(r, "dissipation", 0.6 * phi, 0.01 * phi, 3);
-    put(r, "dissipation_normal", 0.4 * phi, 0.01 * phi, 3);
+    put_summary(r, "dissipation", 0.6 * phi, 0.01 * phi, 3);
+    put_summary(r, "dissipation_normal", 0.4 * phi, 0.01 * phi, 3);
     campaign.runs.push_back(std::move(r));
   }
   const sa::Study study = sa::make_study(campaign);
@@ -269,7 +211,7 @@ TEST(FigureFive, BetaEffOnABoundIsMarkedAndHasNoErrorBar) {
   const HandLun at_one = hand_lun(1.0, 0.85, 30.0, 1e-5, 3e-6, gamma_dot, 0.0);
   const double pinned_sigma_plus = 2.0 * (at_one.plus_contact + at_one.plus_kinetic);
   campaign.runs.push_back(
-      run("pinned", 0.85, 0.3, gamma_dot, 0.0, 1e-5, 3e-6, 30.0, 0.0, pinned_sigma_plus, 0.0));
+      hand_run("pinned", 0.85, 0.3, gamma_dot, 0.0, 1e-5, 3e-6, 30.0, 0.0, pinned_sigma_plus, 0.0));
   const sa::Study study = sa::make_study(campaign);
   const sa::Figure f = sa::figure5(study);
   ASSERT_TRUE(f.skipped.empty()) << f.skipped;
@@ -309,7 +251,7 @@ TEST(FigureFive, BetaEffOnABoundIsMarkedAndHasNoErrorBar) {
 
 TEST(Figures, SkippedFiguresSayWhatTheyNeedInTermsOfTheData) {
   sa::Campaign campaign;
-  campaign.runs.push_back(run("only", 0.5, 0.3, 1e-3, 0.0, 5e-6, 1e-6, 3.0, 0.0, 2e-6, 0.0));
+  campaign.runs.push_back(hand_run("only", 0.5, 0.3, 1e-3, 0.0, 5e-6, 1e-6, 3.0, 0.0, 2e-6, 0.0));
   campaign.runs[0].record_collisions = true;
   campaign.runs[0].collisions = collisions_with_mean_roughness(0.1);
   const sa::Study study = sa::make_study(campaign);
@@ -341,8 +283,10 @@ TEST(Figures, SkippedFiguresSayWhatTheyNeedInTermsOfTheData) {
               1.0 + 0.5 * (8.0 / 3.0 - 2.0 * std::sqrt(3.0) / std::numbers::pi), 1e-14);
 
   // One shear rate is not a collapse: figure 1 names the series it left out and why.
-  campaign.runs.push_back(run("one-rate", 0.7, 0.3, 1e-2, 0.0, 5e-4, 1e-4, 6.0, 0.0, 6e-4, 0.0));
-  campaign.runs.push_back(run("two-rate", 0.7, 0.3, 2e-2, 0.0, 2e-3, 4e-4, 6.0, 0.0, 2.4e-3, 0.0));
+  campaign.runs.push_back(
+      hand_run("one-rate", 0.7, 0.3, 1e-2, 0.0, 5e-4, 1e-4, 6.0, 0.0, 6e-4, 0.0));
+  campaign.runs.push_back(
+      hand_run("two-rate", 0.7, 0.3, 2e-2, 0.0, 2e-3, 4e-4, 6.0, 0.0, 2.4e-3, 0.0));
   const sa::Study with_rates = sa::make_study(campaign);
   const sa::Figure one = sa::figure1(with_rates);
   ASSERT_TRUE(one.skipped.empty()) << one.skipped;
@@ -363,10 +307,10 @@ TEST(Figures, AnyStudyFeedsEveryFigureFromEverySeries) {
       for (int replica : {0, 1}) {
         const double tau = tau_scaled * gamma_dot * gamma_dot;
         const double R = -0.02 * tau_scaled * gamma_dot * (1.0 + 0.01 * replica);
-        auto r = run("n" + std::to_string(nu) + "t" + std::to_string(tau_scaled) + "r" +
-                         std::to_string(replica),
-                     nu, 0.3, gamma_dot, tau, 6e-6, 2e-6, nu < 0.6 ? 2.5 : 5.5, R, 5e-6 * nu,
-                     -0.25 * nu / std::numbers::pi * 0.5 * tau);
+        auto r = hand_run("n" + std::to_string(nu) + "t" + std::to_string(tau_scaled) + "r" +
+                              std::to_string(replica),
+                          nu, 0.3, gamma_dot, tau, 6e-6, 2e-6, nu < 0.6 ? 2.5 : 5.5, R, 5e-6 * nu,
+                          -0.25 * nu / std::numbers::pi * 0.5 * tau);
         r.replica = static_cast<std::uint64_t>(replica);
         r.record_collisions = true;
         r.collisions = collisions_with_mean_roughness(0.2);
@@ -418,13 +362,13 @@ TEST(Figures, EveryStateParameterThatDiffersSeparatesAndNamesTheSeries) {
   for (double dt : {0.02, 0.01})
     for (double tau_scaled : {10.0, 0.0}) {
       const double tau = tau_scaled * gamma_dot * gamma_dot;
-      auto r = run("d" + std::to_string(dt) + "t" + std::to_string(tau_scaled), 0.7, 0.3, gamma_dot,
-                   tau, 6e-6, 2e-6, 5.5, -0.02 * tau_scaled * gamma_dot, 3.5e-6,
-                   -0.25 * 0.7 / std::numbers::pi * 0.5 * tau);
+      auto r = hand_run("d" + std::to_string(dt) + "t" + std::to_string(tau_scaled), 0.7, 0.3,
+                        gamma_dot, tau, 6e-6, 2e-6, 5.5, -0.02 * tau_scaled * gamma_dot, 3.5e-6,
+                        -0.25 * 0.7 / std::numbers::pi * 0.5 * tau);
       r.dt = dt;
       r.state["dt"] = dt;
-      put(r, "psi6_local", 0.5 + dt, 0.01, 0);
-      put(r, "Z", 3.0 + tau_scaled / 10.0, 0.1, 0);
+      put_summary(r, "psi6_local", 0.5 + dt, 0.01, 0);
+      put_summary(r, "Z", 3.0 + tau_scaled / 10.0, 0.1, 0);
       campaign.runs.push_back(std::move(r));
     }
   const sa::Study study = sa::make_study(campaign);
@@ -473,12 +417,12 @@ TEST(Figures, AStateParameterThatFollowsNuLeavesTheCurvesAcrossNuWhole) {
   const double gamma_dot = 1e-3;
   for (double mu : {0.3, 0.8})
     for (const auto& [nu, box] : {std::pair{0.3, 45.0}, std::pair{0.7, 30.0}}) {
-      auto r = run("n" + std::to_string(nu) + "m" + std::to_string(mu), nu, mu, gamma_dot, 0.0,
-                   6e-6, 2e-6, 5.5, 0.0, 3.5e-6, 0.0);
+      auto r = hand_run("n" + std::to_string(nu) + "m" + std::to_string(mu), nu, mu, gamma_dot, 0.0,
+                        6e-6, 2e-6, 5.5, 0.0, 3.5e-6, 0.0);
       r.box = box;
       r.state["box"] = box;
-      put(r, "psi6_local", 0.2 + nu, 0.01, 0);
-      put(r, "Z", 3.0 * nu, 0.1, 0);
+      put_summary(r, "psi6_local", 0.2 + nu, 0.01, 0);
+      put_summary(r, "Z", 3.0 * nu, 0.1, 0);
       campaign.runs.push_back(std::move(r));
     }
   const sa::Study study = sa::make_study(campaign);
@@ -540,142 +484,4 @@ TEST(RunRecords, TheProfileDeviationWithoutShearIsNaN) {
   const double sheared = stored(1e-2, "sheared.sqlite").profile_deviation;
   EXPECT_TRUE(std::isfinite(sheared));
   EXPECT_GT(sheared, 0.0);
-}
-
-namespace {
-
-// The axes of one panel as its gnuplot script sets them.
-struct ScriptAxis {
-  std::string label, range;  ///< "ν (area fraction)", "[0:0.95]"
-  double low = std::nan(""), high = std::nan("");
-};
-struct ScriptPanel {
-  std::string title;
-  ScriptAxis x, y;
-};
-
-std::string quoted_text(const std::string& line) {
-  const auto a = line.find('\''), b = line.rfind('\'');
-  return a == std::string::npos || b <= a ? "" : line.substr(a + 1, b - a - 1);
-}
-
-std::vector<ScriptPanel> script_panels(const std::string& script) {
-  std::vector<ScriptPanel> panels;
-  std::istringstream in(script);
-  for (std::string line; std::getline(in, line);) {
-    if (line.rfind("set title ", 0) == 0) panels.push_back({quoted_text(line), {}, {}});
-    if (panels.empty()) continue;
-    for (const char axis : {'x', 'y'}) {
-      ScriptAxis& a = axis == 'x' ? panels.back().x : panels.back().y;
-      if (line.rfind(std::string("set ") + axis + "label ", 0) == 0) a.label = quoted_text(line);
-      if (line.rfind(std::string("set ") + axis + "range [", 0) == 0) {
-        a.range = line.substr(line.find('['));
-        const auto colon = a.range.find(':');
-        const std::string lo = a.range.substr(1, colon - 1);
-        const std::string hi = a.range.substr(colon + 1, a.range.size() - colon - 2);
-        if (lo != "*") a.low = std::stod(lo);
-        if (hi != "*") a.high = std::stod(hi);
-      }
-    }
-  }
-  return panels;
-}
-
-// A study with what makes axes go wrong: a g0, a Z and an |ψ6| whose error bars cross their
-// physical bounds, three densities, two torques and two restitutions at each.
-sa::Campaign awkward_campaign() {
-  sa::Campaign campaign;
-  const double gamma_dot = 1e-3;
-  for (double nu : {0.3, 0.5, 0.7})
-    for (double tau_scaled : {0.0, 10.0})
-      for (double e : {1.0, 0.9}) {
-        const double tau = tau_scaled * gamma_dot * gamma_dot;
-        std::string id = "n";  // appended: GCC 12 warns falsely (-Wrestrict) on "n" + …
-        id += std::to_string(nu) + "t" + std::to_string(tau_scaled) + "e" + std::to_string(e);
-        auto r = run(id, nu, 0.3, gamma_dot, tau, 6e-6, 2e-6, 1.0 + 8 * nu,
-                     -0.02 * tau_scaled * gamma_dot, 5e-6 * nu,
-                     -0.25 * nu / std::numbers::pi * 0.5 * tau);
-        r.restitution = e;
-        r.state["restitution"] = e;
-        if (nu < 0.4) put(r, "g0", 1.2, 2.0, 0);  // its bar reaches g0 = −0.8
-        put(r, "Z", nu < 0.4 ? 0.5 : 4 * nu, nu < 0.4 ? 1.0 : 0.1, 0);
-        put(r, "psi6_local", nu < 0.6 ? 0.3 : 0.9, nu < 0.6 ? 0.05 : 0.3, 0);
-        put(r, "psi6_global", 0.5 * nu, 0.02, 0);
-        put(r, "crystalline_fraction", nu, 0.05, 0);
-        r.record_collisions = true;
-        r.collisions = collisions_with_mean_roughness(0.2);
-        campaign.runs.push_back(std::move(r));
-      }
-  return campaign;
-}
-
-}  // namespace
-
-// Axis ranges follow the data (its points and error bars, with a margin) but stop at the
-// physical bounds: g0, Z, n_int, P ≥ 0, ν and |ψ6| within [0, 1].
-TEST(PlotScripts, RangesFollowTheDataAndNeverPassAPhysicalBound) {
-  const sa::Study study = sa::make_study(awkward_campaign());
-  const sa::Gnuplot gnuplot{"gnuplot", "pngcairo", sa::PictureFormat::png};
-  std::map<int, std::vector<ScriptPanel>> panels;
-  for (const sa::Figure& f : sa::build_figures(study)) {
-    if (!f.plot) continue;
-    // gnuplot draws the combining macron of a title's second line (β̄) into its first line, a
-    // stray "_" (figure 5's title had one): the lines after the first hold none.
-    for (const std::string& line : f.plot->footnotes)
-      EXPECT_EQ(line.find("\u0304"), std::string::npos) << "figure " << f.number << ": " << line;
-    panels[f.number] = script_panels(sa::plot_script(f, "out.png", gnuplot));
-    for (const ScriptPanel& p : panels[f.number]) {
-      SCOPED_TRACE("figure " + std::to_string(f.number) + ", " + p.title + ": " + p.y.label + " " +
-                   p.y.range + " against " + p.x.label + " " + p.x.range);
-      // Every axis of a quantity that cannot be negative starts at 0 or above.
-      for (const ScriptAxis* a : {&p.x, &p.y})
-        for (const char* bounded : {"g_0", "Z ", "P(", "n_{int}", "ν (area", "|ψ_6|", "Φ̃"})
-          if (a->label.rfind(bounded, 0) == 0) {
-            EXPECT_FALSE(a->low < 0.0) << a->label << " " << a->range;
-          }
-      if (p.x.label.rfind("ν (area", 0) == 0) {
-        EXPECT_FALSE(p.x.high > 1.0) << p.x.range;
-      }
-    }
-  }
-  ASSERT_TRUE(panels.count(2) && panels.count(9) && panels.count(3) && panels.count(4));
-  // Figure 2: g0 from its bound (the bar of ν = 0.3 reaches −0.8) to the data and a margin.
-  const ScriptPanel& g0 = panels[2].at(0);
-  EXPECT_EQ(g0.y.low, 0.0) << g0.y.range;
-  EXPECT_GT(g0.y.high, 1.0 + 8 * 0.7 + 0.05);
-  EXPECT_LT(g0.y.high, (1.0 + 8 * 0.7 + 0.05) * 1.1);
-  // Figure 9: |ψ6| stops at 1 (a bar reaches 1.2), Z at 0 (a bar reaches −0.5); ν from the data.
-  const ScriptPanel& order = panels[9].at(0);
-  const ScriptPanel& contacts = panels[9].at(1);
-  EXPECT_EQ(order.y.high, 1.0) << order.y.range;
-  EXPECT_GE(order.y.low, 0.0) << order.y.range;
-  EXPECT_EQ(contacts.y.low, 0.0) << contacts.y.range;
-  EXPECT_GT(contacts.x.low, 0.25) << contacts.x.range;  // 0.3 and a margin, not 0
-  EXPECT_LT(contacts.x.low, 0.3);
-  EXPECT_LT(contacts.x.high, 0.8);
-  // Figure 3: n_int from 0 at most.
-  EXPECT_GE(panels[3].at(0).x.low, 0.0) << panels[3].at(0).x.range;
-}
-
-// One unit per axis pair: figure 4 draws ϑ in degrees and P(ϑ) per degree (its table keeps
-// radians), and says so.
-TEST(PlotScripts, FigureFourDrawsTheAngleAndItsDensityInOneUnit) {
-  const sa::Study study = sa::make_study(awkward_campaign());
-  const sa::Figure four = sa::figure4(study);
-  ASSERT_TRUE(four.plot) << four.skipped;
-  const sa::Gnuplot gnuplot{"gnuplot", "pngcairo", sa::PictureFormat::png};
-  const std::string script = sa::plot_script(four, "figure4.png", gnuplot);
-  const auto panels = script_panels(script);
-  ASSERT_EQ(panels.size(), 3u);
-  for (const ScriptPanel& p : panels) {
-    EXPECT_NE(p.x.label.find("[deg]"), std::string::npos) << p.x.label;
-    EXPECT_EQ(p.x.range, "[0:90]");
-  }
-  EXPECT_EQ(panels[2].y.label, "P(ϑ) [1/deg]");
-  // The densities per degree: P(ϑ) per radian over 57.3, so the panel ends below 0.05.
-  EXPECT_LT(panels[2].y.high, 0.05) << panels[2].y.range;
-  EXPECT_GE(panels[2].y.low, 0.0);
-  EXPECT_NE(script.find("ϑ in degrees and P(ϑ) per degree"), std::string::npos);
-  const sa::Table& t = four.tables.at(0);
-  EXPECT_EQ(t.columns().at(t.index("P_theta")).unit, "1/rad");
 }
