@@ -15,6 +15,7 @@ add_library(spinshear_engine
   src/thread_team.cpp
   src/size_distribution.cpp
   src/sized_placement.cpp
+  src/relaxation.cpp
   src/contact_history.cpp
   src/hertz.cpp
   # The step's kernels, one file per normal law and size policy (src/kernels.hpp).

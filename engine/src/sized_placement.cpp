@@ -12,6 +12,7 @@
 #include <numeric>
 #include <vector>
 
+#include "relaxation.hpp"
 #include "spinshear/engine/neighbour_list.hpp"
 #include "spinshear/engine/random.hpp"
 
@@ -22,17 +23,11 @@ namespace {
 constexpr std::uint64_t kMaxIterations = 5'000;  // per compression step
 constexpr std::uint64_t kMonteCarloSweeps = 50;
 
-double wrap(double x, double length) {
-  x -= length * std::floor(x / length);
-  return x >= length ? 0.0 : x;
-}
-
-// FIRE minimisation of Σ ½ (R_i + R_j − d)² over the overlapping pairs at the radii R, until
-// no pair overlaps by more than `tolerance` (R_i + R_j); returns the iterations used, or 0 when
-// the packing stays jammed after `limit` of them.
+// FIRE at the radii R until no pair overlaps by more than `tolerance` (R_i + R_j), on a list of
+// its own built from the disks at R; returns the iterations used, or 0 when the packing stays
+// jammed after `limit` of them.
 std::uint64_t relax(double length, Particles& p, const std::vector<double>& radii, double tolerance,
                     std::uint64_t limit) {
-  const std::size_t n = p.size();
   const LeesEdwardsBox box(length, 0.0, 1.0);
   Particles disks;
   disks.x = p.x;
@@ -40,74 +35,11 @@ std::uint64_t relax(double length, Particles& p, const std::vector<double>& radi
   disks.radius = radii;
   NeighbourList list = NeighbourList::for_contacts(disks.max_radius(), kPlacementSkin);
   list.build(disks, box, 0.0, 0);
-  std::vector<double> vx(n, 0.0), vy(n, 0.0), fx(n, 0.0), fy(n, 0.0);
-  double dt = 0.05, alpha = 0.1, drift = 0.0;
-  std::uint64_t since_negative = 0;
-  for (std::uint64_t iteration = 0; iteration < limit; ++iteration) {
-    std::fill(fx.begin(), fx.end(), 0.0);
-    std::fill(fy.begin(), fy.end(), 0.0);
-    bool overlapping = false;
-    for (std::size_t k = 0; k < list.pair_count(); ++k) {
-      const std::uint32_t i = list.first()[k], j = list.second()[k];
-      const Separation s = box.minimum_image(p.x[j] - p.x[i], p.y[j] - p.y[i], 0.0);
-      const double r = std::sqrt(s.dx * s.dx + s.dy * s.dy);
-      const double contact = radii[i] + radii[j];
-      if (r >= contact) continue;
-      overlapping = overlapping || contact - r > tolerance * contact;
-      const double f = (contact - r) / std::max(r, 1e-12);
-      fx[j] += f * s.dx;
-      fy[j] += f * s.dy;
-      fx[i] -= f * s.dx;
-      fy[i] -= f * s.dy;
-    }
-    if (!overlapping) return iteration + 1;
-    double power = 0, v_norm = 0, f_norm = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      power += fx[i] * vx[i] + fy[i] * vy[i];
-      v_norm += vx[i] * vx[i] + vy[i] * vy[i];
-      f_norm += fx[i] * fx[i] + fy[i] * fy[i];
-    }
-    v_norm = std::sqrt(v_norm);
-    f_norm = std::sqrt(f_norm);
-    if (power > 0) {
-      for (std::size_t i = 0; i < n; ++i) {
-        vx[i] = (1 - alpha) * vx[i] + alpha * v_norm * fx[i] / f_norm;
-        vy[i] = (1 - alpha) * vy[i] + alpha * v_norm * fy[i] / f_norm;
-      }
-      if (++since_negative > 5) {
-        dt = std::min(dt * 1.1, 0.5);
-        alpha *= 0.99;
-      }
-    } else {
-      std::fill(vx.begin(), vx.end(), 0.0);
-      std::fill(vy.begin(), vy.end(), 0.0);
-      dt *= 0.5;
-      alpha = 0.1;
-      since_negative = 0;
-    }
-    double largest = 0;
-    for (std::size_t i = 0; i < n; ++i) {
-      vx[i] += fx[i] * dt;
-      vy[i] += fy[i] * dt;
-      double mx = vx[i] * dt, my = vy[i] * dt;
-      const double move = std::hypot(mx, my);
-      if (move > 0.05) {  // no disk jumps further than 0.05 a per iteration
-        mx *= 0.05 / move;
-        my *= 0.05 / move;
-      }
-      largest = std::max(largest, std::min(move, 0.05));
-      p.x[i] = wrap(p.x[i] + mx, length);
-      p.y[i] = wrap(p.y[i] + my, length);
-    }
-    drift += largest;
-    if (2.0 * drift >= list.skin()) {
-      disks.x = p.x;
-      disks.y = p.y;
-      list.build(disks, box, 0.0, 0);
-      drift = 0.0;
-    }
-  }
-  return 0;
+  return fire_relax(length, p, radii, tolerance, limit, list, [&] {
+    disks.x = p.x;
+    disks.y = p.y;
+    list.build(disks, box, 0.0, 0);
+  });
 }
 
 // A soft compression: random positions relaxed at radii that fill ν = 0.5, then grown in
@@ -207,54 +139,6 @@ bool place_in_rows(const Scene& scene, Particles& p) {
   return true;
 }
 
-// Uniform cells of side ≥ 2 r_max for the hard-disk moves.
-class Grid {
- public:
-  Grid(double length, double cell, std::size_t n) : length_(length) {
-    cells_ = std::max<std::size_t>(3, static_cast<std::size_t>(std::floor(length / cell)));
-    cell_size_ = length / static_cast<double>(cells_);
-    members_.resize(cells_ * cells_);
-    cell_of_.resize(n);
-  }
-  std::size_t cell(double x, double y) const {
-    auto cx = std::min(cells_ - 1, static_cast<std::size_t>(x / cell_size_));
-    auto cy = std::min(cells_ - 1, static_cast<std::size_t>(y / cell_size_));
-    return cy * cells_ + cx;
-  }
-  void insert(std::uint32_t i, double x, double y) {
-    cell_of_[i] = cell(x, y);
-    members_[cell_of_[i]].push_back(i);
-  }
-  void move(std::uint32_t i, double x, double y) {
-    const std::size_t c = cell(x, y);
-    if (c == cell_of_[i]) return;
-    auto& old = members_[cell_of_[i]];
-    *std::find(old.begin(), old.end(), i) = old.back();
-    old.pop_back();
-    members_[c].push_back(i);
-    cell_of_[i] = c;
-  }
-  template <class Visit>
-  void for_neighbours(double x, double y, Visit&& visit) const {
-    const std::size_t c = cell(x, y);
-    const long cx = static_cast<long>(c % cells_), cy = static_cast<long>(c / cells_);
-    const long n = static_cast<long>(cells_);
-    for (long oy = -1; oy <= 1; ++oy)
-      for (long ox = -1; ox <= 1; ++ox)
-        for (std::uint32_t j :
-             members_[static_cast<std::size_t>(((cy + oy + n) % n) * n + (cx + ox + n) % n)])
-          visit(j);
-  }
-  double periodic(double d) const { return d - length_ * std::round(d / length_); }
-
- private:
-  double length_;
-  std::size_t cells_;
-  double cell_size_;
-  std::vector<std::vector<std::uint32_t>> members_;
-  std::vector<std::size_t> cell_of_;
-};
-
 }  // namespace
 
 PlacementReport place_sized_disks(const Scene& scene, Particles& p) {
@@ -278,31 +162,13 @@ PlacementReport place_sized_disks(const Scene& scene, Particles& p) {
   report.monte_carlo_sweeps = kMonteCarloSweeps;
 
   const double largest = p.max_radius();
-  Grid grid(length, 2.0 * largest, n);
+  HardDiskGrid grid(length, 2.0 * largest, n);
   for (std::uint32_t i = 0; i < n; ++i) grid.insert(i, p.x[i], p.y[i]);
-  double step = 0.5 * kRadius;
-  for (std::uint64_t sweep = 0; sweep < kMonteCarloSweeps; ++sweep) {
-    std::size_t accepted = 0;
-    for (std::uint32_t i = 0; i < n; ++i) {
-      const double nx = wrap(p.x[i] + random.uniform(-step, step), length);
-      const double ny = wrap(p.y[i] + random.uniform(-step, step), length);
-      bool overlaps = false;
-      grid.for_neighbours(nx, ny, [&](std::uint32_t j) {
-        if (j == i || overlaps) return;
-        const double dx = grid.periodic(p.x[j] - nx), dy = grid.periodic(p.y[j] - ny);
-        const double contact = p.radius[i] + p.radius[j];
-        overlaps = dx * dx + dy * dy < contact * contact;
-      });
-      if (overlaps) continue;
-      p.x[i] = nx;
-      p.y[i] = ny;
-      grid.move(i, nx, ny);
-      ++accepted;
-    }
-    const double acceptance = static_cast<double>(accepted) / static_cast<double>(n);
-    if (acceptance > 0.5) step = std::min(step * 1.2, kRadius);
-    if (acceptance < 0.3) step = std::max(step / 1.2, 1e-6);
-  }
+  hard_disk_sweeps(p, length, grid, random, kMonteCarloSweeps,
+                   [&p](std::uint32_t i, std::uint32_t j) {
+                     const double contact = p.radius[i] + p.radius[j];
+                     return contact * contact;
+                   });
   // The nearest pair in units of its contact distance, times 2a (≥ 2a: no overlap).
   double nearest = std::numeric_limits<double>::infinity();
   for (std::uint32_t i = 0; i < n; ++i)
