@@ -74,6 +74,40 @@ Statement prepare_runs_query(Store& store, const std::filesystem::path& file,
 // (runner/run_row.hpp). A store opened read-only is not migrated: a registry column it lacks
 // reads as the parameter's default (a store written before restitution existed holds only runs
 // without damping, e = 1, physics.md §2), a bookkeeping column it lacks as NULL.
+// The runs table's columns a RunRecord keeps as fields, by name and type (the state's columns
+// follow from the registry). warmup_auto is NULL or absent for a numeric warm-up.
+constexpr std::pair<const char*, double RunRecord::*> kRealColumns[] = {
+    {"nu", &RunRecord::nu},
+    {"nu_requested", &RunRecord::nu_requested},
+    {"mu", &RunRecord::mu},
+    {"gamma_dot", &RunRecord::gamma_dot},
+    {"tau", &RunRecord::tau},
+    {"tau_scaled", &RunRecord::tau_scaled},
+    {"box", &RunRecord::box},
+    {"dt", &RunRecord::dt},
+    {"restitution", &RunRecord::restitution},
+    {"g0_fit_width", &RunRecord::g0_fit_width},
+    {"gr_bin_width", &RunRecord::gr_bin_width},
+    {"wall_seconds", &RunRecord::wall_seconds},
+    {"cpu_seconds", &RunRecord::cpu_seconds}};
+constexpr std::pair<const char*, std::uint64_t RunRecord::*> kCountColumns[] = {
+    {"N", &RunRecord::particles},
+    {"replica", &RunRecord::replica},
+    {"warmup_steps", &RunRecord::warmup_steps},
+    {"measure_steps", &RunRecord::measure_steps},
+    {"sample_interval", &RunRecord::sample_interval},
+    {"steps", &RunRecord::steps}};
+constexpr std::pair<const char*, std::string RunRecord::*> kTextColumns[] = {
+    {"run_id", &RunRecord::run_id},
+    {"friction_rule", &RunRecord::friction_rule},
+    {"normal_law", &RunRecord::normal_law},
+    {"tangential_law", &RunRecord::tangential_law},
+    {"size_distribution", &RunRecord::size_distribution}};
+constexpr std::pair<const char*, bool RunRecord::*> kFlagColumns[] = {
+    {"record_collisions", &RunRecord::record_collisions},
+    {"record_gr", &RunRecord::record_gr},
+    {"warmup_auto", &RunRecord::warmup_auto}};
+
 class RunsColumns {
  public:
   explicit RunsColumns(Store& store) {
@@ -456,19 +490,10 @@ Campaign load_campaign(const std::vector<std::filesystem::path>& files,
       RunRecord r;
       r.file = file;
       r.run = static_cast<std::int64_t>(columns.count(runs, "run"));
-      r.run_id = columns.text(runs, "run_id");
-      r.particles = columns.count(runs, "N");
-      r.nu = columns.real(runs, "nu");
-      r.nu_requested = columns.real(runs, "nu_requested");
-      r.mu = columns.real(runs, "mu");
-      r.gamma_dot = columns.real(runs, "gamma_dot");
-      r.tau = columns.real(runs, "tau");
-      r.tau_scaled = columns.real(runs, "tau_scaled");
-      r.box = columns.real(runs, "box");
-      r.dt = columns.real(runs, "dt");
-      r.restitution = columns.real(runs, "restitution");
-      r.replica = columns.count(runs, "replica");
-      r.friction_rule = columns.text(runs, "friction_rule");
+      for (const auto& [column, field] : kRealColumns) r.*field = columns.real(runs, column);
+      for (const auto& [column, field] : kCountColumns) r.*field = columns.count(runs, column);
+      for (const auto& [column, field] : kTextColumns) r.*field = columns.text(runs, column);
+      for (const auto& [column, field] : kFlagColumns) r.*field = columns.flag(runs, column);
       for (const schema::Parameter* p : schema::state_parameters()) {
         switch (p->column_type) {
           case schema::ColumnType::real:
@@ -483,23 +508,9 @@ Campaign load_campaign(const std::vector<std::filesystem::path>& files,
         }
       }
       r.status = schema::parse_run_status(columns.text(runs, "status"), file, r.run_id);
-      r.record_collisions = columns.flag(runs, "record_collisions");
-      r.record_gr = columns.flag(runs, "record_gr");
-      r.g0_fit_width = columns.real(runs, "g0_fit_width");
-      r.gr_bin_width = columns.real(runs, "gr_bin_width");
-      r.warmup_steps = columns.count(runs, "warmup_steps");
-      r.measure_steps = columns.count(runs, "measure_steps");
-      r.sample_interval = columns.count(runs, "sample_interval");
-      r.steps = columns.count(runs, "steps");
-      r.wall_seconds = columns.real(runs, "wall_seconds");
-      r.cpu_seconds = columns.real(runs, "cpu_seconds");
-      r.normal_law = columns.text(runs, "normal_law");
-      r.tangential_law = columns.text(runs, "tangential_law");
       // NULL unless the spring (physics.md §12), whatever an older store's default would say.
       if (r.tangential_law == "spring")
         r.tangential_stiffness = columns.real(runs, "tangential_stiffness");
-      r.size_distribution = columns.text(runs, "size_distribution");
-      r.warmup_auto = columns.flag(runs, "warmup_auto");  // NULL or absent: a numeric warm-up
       if (r.status != schema::RunStatus::complete) {
         ++not_complete;
         not_complete_ids += (not_complete_ids.empty() ? "" : ", ") + r.run_id + " (" +

@@ -116,6 +116,22 @@ bool matches(double value, double wanted, double tolerance) {
   return std::abs(value - wanted) <= tolerance;
 }
 
+RunPoint point_of(const RunRecord& r) {
+  RunPoint p;
+  p.nu_requested = r.nu_requested;
+  p.mu = r.mu;
+  p.gamma_dot = r.gamma_dot;
+  p.tau = r.tau;
+  p.tau_scaled = r.tau_scaled;
+  p.box = r.box;
+  p.dt = r.dt;
+  p.restitution = r.restitution;
+  p.friction_rule = r.friction_rule;
+  p.state = r.state;
+  p.monodisperse = r.monodisperse();
+  return p;
+}
+
 std::vector<RunPoint> group_replicas(const std::vector<RunRecord>& runs) {
   std::vector<RunPoint> points;
   for (const RunRecord& r : runs) {
@@ -123,19 +139,7 @@ std::vector<RunPoint> group_replicas(const std::vector<RunRecord>& runs) {
       return same_state(p.state, r.state, [](const std::string&) { return false; });
     });
     if (it == points.end()) {
-      RunPoint p;
-      p.nu_requested = r.nu_requested;
-      p.mu = r.mu;
-      p.gamma_dot = r.gamma_dot;
-      p.tau = r.tau;
-      p.tau_scaled = r.tau_scaled;
-      p.box = r.box;
-      p.dt = r.dt;
-      p.restitution = r.restitution;
-      p.friction_rule = r.friction_rule;
-      p.state = r.state;
-      p.monodisperse = r.monodisperse();
-      points.push_back(p);
+      points.push_back(point_of(r));
       it = points.end() - 1;
     }
     it->runs.push_back(&r);

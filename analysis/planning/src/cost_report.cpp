@@ -280,17 +280,8 @@ Estimate measured(const RunRecord& run, Quantity quantity) {
     case Quantity::beta_eff: {
       // §9 on this run alone: the β at which Lun's theory gives its σ_+ (and σ_− with torque).
       if (!(run.gamma_dot > 0)) return {};
-      RunPoint point;
-      point.nu_requested = run.nu_requested;
+      RunPoint point = point_of(run);
       point.nu = run.nu;
-      point.mu = run.mu;
-      point.gamma_dot = run.gamma_dot;
-      point.tau = run.tau;
-      point.tau_scaled = run.tau_scaled;
-      point.box = run.box;
-      point.dt = run.dt;
-      point.restitution = run.restitution;
-      point.friction_rule = run.friction_rule;
       point.runs = {&run};
       const std::vector<ShearRunStresses> inputs = roughness_inputs({&point}, nullptr, nullptr);
       if (inputs.empty()) return {};

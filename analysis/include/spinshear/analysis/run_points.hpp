@@ -46,6 +46,10 @@ struct RunPoint {
   bool torqued() const { return tau != 0.0; }
 };
 
+/// The point of `run`'s state (its parameters, every state column and its sizes) without its
+/// runs; ν, the replicas' mean, is set by whoever groups them.
+RunPoint point_of(const RunRecord& run);
+
 struct MatchOptions {
   /// |ν_requested − ν_figure| ≤ this matches (requested ν is exact; realised ν differs by
   /// rounding N, so figures select on runs.nu_requested).
