@@ -20,6 +20,7 @@
 #include "spinshear/engine/protocol.hpp"
 #include "spinshear/engine/simulation.hpp"
 #include "spinshear/schema/lammps_files.hpp"
+#include "spinshear/schema/lammps_input.hpp"
 
 namespace {
 using namespace spinshear;
@@ -31,27 +32,6 @@ std::string read_file(const std::string& path) {
   return text.str();
 }
 
-// LAMMPS's thermo table: step and `columns` values per row.
-std::vector<std::vector<double>> thermo_rows(const std::string& out, std::size_t columns) {
-  std::vector<std::vector<double>> rows;
-  std::istringstream in(out);
-  std::string line;
-  bool table = false;
-  while (std::getline(in, line)) {
-    if (line.find("Step") != std::string::npos && line.find("c_peculiar") != std::string::npos) {
-      table = true;
-      continue;
-    }
-    if (line.rfind("Loop time", 0) == 0) table = false;
-    if (!table) continue;
-    std::istringstream row(line);
-    std::vector<double> values;
-    double v = 0;
-    while (row >> v) values.push_back(v);
-    if (values.size() == columns + 1) rows.push_back(values);
-  }
-  return rows;
-}
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -85,17 +65,9 @@ int main(int argc, char** argv) {
   protocol.gr_interval = 0;
   {
     std::ofstream in(dir + "/in.stress");
-    in.precision(17);
-    in << "units lj\ndimension 2\natom_style sphere\nboundary p p p\ncomm_modify vel yes\n"
-       << "box tilt large\nread_data state.data\npair_style gran/hooke/history 1.0 "
-       << s.tangential_stiffness << " 0.0 0.0 " << s.mu
-       << " 0\npair_coeff * *\nneighbor 0.3 bin\nneigh_modify delay 0 every 1 check yes\n"
-       << "timestep " << s.dt << "\nfix integrate all nve/sphere disc\n"
-       << "fix shear all deform 1 xy erate " << s.gamma_dot << " remap v flip yes\n"
-       << "fix plane all enforce2d\ncompute peculiar all temp/deform\n"
-       << "compute stress all pressure peculiar\nthermo_style custom step c_peculiar "
-          "c_stress[1] c_stress[2] c_stress[4]\nthermo_modify norm no format float %.17g\n"
-       << "thermo " << protocol.sample_interval << "\nrun " << protocol.total_steps() << "\n";
+    in << schema::lammps_input(s, "state.data")
+       << schema::lammps_stress_thermo(protocol.sample_interval) << "run " << protocol.total_steps()
+       << "\n";
   }
   std::fprintf(stderr, "LAMMPS: %llu steps\n",
                static_cast<unsigned long long>(protocol.total_steps()));
@@ -108,7 +80,7 @@ int main(int argc, char** argv) {
   }
   const double lammps_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - lammps_start).count();
-  const auto rows = thermo_rows(read_file(dir + "/lammps.out"), 4);
+  const auto rows = schema::read_lammps_thermo(read_file(dir + "/lammps.out"), 4);
   const double n = static_cast<double>(frame.particles.size());
   std::vector<double> temperature, pressure, sigma_plus;
   for (const auto& r : rows) {

@@ -16,8 +16,10 @@
 #include "spinshear/engine/protocol.hpp"
 #include "spinshear/engine/simulation.hpp"
 #include "spinshear/schema/lammps_files.hpp"
+#include "spinshear/schema/lammps_input.hpp"
 #include "support/lammps.hpp"
 #include "support/temp_dir.hpp"
+#include "support/test_names.hpp"
 
 namespace spinshear::schema {
 namespace {
@@ -39,21 +41,6 @@ engine::Scene two_sizes(const char* normal, const char* tangential, double resti
   s.velocity_noise = 0.2;
   s.seed = 9;
   return s;
-}
-
-// The coefficient LAMMPS's `damping tsuji` turns into our α: its polynomial in the restitution
-// (Marshall 2009, eq. 53, as pair_granular.cpp of LAMMPS 29 Sep 2021 has it) inverted.
-double tsuji_restitution_for(double alpha) {
-  auto polynomial = [](double c) {
-    return 1.2728 - 4.2783 * c + 11.087 * c * c - 22.348 * c * c * c + 27.467 * std::pow(c, 4) -
-           18.022 * std::pow(c, 5) + 4.8218 * std::pow(c, 6);
-  };
-  double low = 0.0, high = 1.0;  // the polynomial falls from 1.27 to 3e-4 on [0, 1]
-  for (int k = 0; k < 200; ++k) {
-    const double mid = 0.5 * (low + high);
-    (polynomial(mid) > alpha ? low : high) = mid;
-  }
-  return 0.5 * (low + high);
 }
 
 struct Agreement {
@@ -90,6 +77,10 @@ struct LawCase {
   double restitution, mu;
 };
 
+void PrintTo(const LawCase& c, std::ostream* out) {
+  *out << c.normal << " and " << c.tangential << ", e " << c.restitution << ", mu " << c.mu;
+}
+
 class LammpsLaws : public ::testing::TestWithParam<LawCase> {};
 
 TEST_P(LammpsLaws, ForcesAgreeAtTheStartAfterOneStepAndAfter100) {
@@ -103,23 +94,7 @@ TEST_P(LammpsLaws, ForcesAgreeAtTheStartAfterOneStepAndAfter100) {
     std::ofstream out(dir / "state.data");
     write_lammps_data(out, frame, "laws check");
   }
-  const double kt = scene.tangential_stiffness;
-  std::ostringstream pair;
-  pair.precision(17);
-  if (std::string(c.normal) == "hertz" && std::string(c.tangential) == "spring")
-    pair << "pair_style gran/hertz/history 1.0 " << kt << " 0.0 0.0 " << c.mu << " 0\n";
-  else if (std::string(c.tangential) == "spring")
-    pair << "pair_style gran/hooke/history 1.0 " << kt << " 0.0 0.0 " << c.mu << " 0\n";
-  else
-    pair << "pair_style granular\npair_coeff * * hertz 1.0 "
-         << tsuji_restitution_for(engine::hertz_damping_coefficient(c.restitution))
-         << " damping tsuji tangential linear_nohistory 0.0 0.0\n";
-  if (std::string(c.tangential) == "spring") pair << "pair_coeff * *\n";
-  run_lammps(dir, std::string(test_support::kLammpsSetup) + "read_data state.data\n" + pair.str() +
-                      "neighbor 0.3 bin\nneigh_modify delay 0 every 1 check yes\n"
-                      "timestep " +
-                      fmt::format("{:.17g}", scene.dt) +
-                      "\nfix integrate all nve/sphere disc\nfix plane all enforce2d\n"
+  run_lammps(dir, lammps_input(scene, "state.data") +
                       "dump forces all custom 1 forces.dump id fx fy tqz\n"
                       "dump_modify forces sort id format float %.17g\nrun 100\n");
   const auto lammps = test_support::read_dump_steps(read_text(dir / "forces.dump"));
@@ -149,31 +124,7 @@ INSTANTIATE_TEST_SUITE_P(Laws, LammpsLaws,
                          ::testing::Values(LawCase{"hertz_spring", "hertz", "spring", 1.0, 0.3},
                                            LawCase{"hooke_spring", "hooke", "spring", 1.0, 0.3},
                                            LawCase{"hertz_tsuji", "hertz", "coulomb", 0.7, 0.0}),
-                         [](const ::testing::TestParamInfo<LawCase>& param) {
-                           return std::string(param.param.name);
-                         });
-
-// A time series of LAMMPS's thermo output: step and the listed columns.
-std::vector<std::vector<double>> thermo_rows(const std::string& out, std::size_t columns) {
-  std::vector<std::vector<double>> rows;
-  std::istringstream in(out);
-  std::string line;
-  bool table = false;
-  while (std::getline(in, line)) {
-    if (line.rfind("   Step", 0) == 0 || line.rfind("Step", 0) == 0) {
-      table = true;
-      continue;
-    }
-    if (line.rfind("Loop time", 0) == 0) table = false;
-    if (!table) continue;
-    std::istringstream row(line);
-    std::vector<double> values;
-    double v = 0;
-    while (row >> v) values.push_back(v);
-    if (values.size() == columns + 1) rows.push_back(values);
-  }
-  return rows;
-}
+                         test_support::by_name);
 
 // A sheared state of two sizes with the spring law, ν = 0.8, μ = 0.3, from the same exported
 // state in both codes (zero history): σ̃_+, p̃ and T̃ agree within 2σ + 5 % (a small box and a
@@ -204,19 +155,10 @@ TEST(LammpsLaws, AShearedSpringStateHasLammpsStressesAndTemperature) {
   protocol.measure_steps = engine::steps_for(4.0, -1, s, "measure");
   protocol.sample_interval = 100;
   protocol.gr_interval = 0;
-  std::ostringstream script;
-  script.precision(17);
-  script << test_support::kLammpsSetup << "box tilt large\nread_data state.data\n"
-         << "pair_style gran/hooke/history 1.0 " << s.tangential_stiffness << " 0.0 0.0 " << s.mu
-         << " 0\npair_coeff * *\nneighbor 0.3 bin\nneigh_modify delay 0 every 1 check yes\n"
-         << "timestep " << s.dt << "\nfix integrate all nve/sphere disc\n"
-         << "fix shear all deform 1 xy erate " << s.gamma_dot << " remap v flip yes\n"
-         << "fix plane all enforce2d\ncompute peculiar all temp/deform\n"
-         << "compute stress all pressure peculiar\nthermo_style custom step c_peculiar "
-            "c_stress[1] c_stress[2] c_stress[4]\nthermo_modify norm no format float %.17g\n"
-         << "thermo " << protocol.sample_interval << "\nrun " << protocol.total_steps() << "\n";
-  const std::string out = run_lammps(dir, script.str());
-  const auto rows = thermo_rows(out, 4);
+  const std::string out = run_lammps(
+      dir, lammps_input(s, "state.data") + lammps_stress_thermo(protocol.sample_interval) + "run " +
+               std::to_string(protocol.total_steps()) + "\n");
+  const auto rows = read_lammps_thermo(out, 4);
   ASSERT_GT(rows.size(), protocol.total_steps() / protocol.sample_interval);
 
   // LAMMPS: T over 2N − 2 degrees of freedom; ours T_t = Σ m C² / 2N.
