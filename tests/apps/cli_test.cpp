@@ -13,6 +13,7 @@
 
 #include "support/process.hpp"
 #include "support/temp_dir.hpp"
+#include "support/test_names.hpp"
 
 namespace {
 
@@ -36,6 +37,10 @@ struct BadOption {
   const char* range;   // the allowed range the message must state
 };
 
+void PrintTo(const BadOption& bad, std::ostream* out) {
+  *out << bad.arguments;
+}
+
 class SimulateRejects : public ::testing::TestWithParam<BadOption> {};
 
 TEST_P(SimulateRejects, WithAMessageNamingTheOptionAndItsRange) {
@@ -57,7 +62,10 @@ INSTANTIATE_TEST_SUITE_P(
                       BadOption{"--friction static", "--friction", "'capped' or 'sign'"},
                       BadOption{"--gamma-dot 0", "--warmup", "give it as a time"},
                       BadOption{"--tau 1e-6 --tau-scaled 1", "--tau", "not both"},
-                      BadOption{"--nu abc", "--nu", "not a number"}));
+                      BadOption{"--nu abc", "--nu", "not a number"}),
+    [](const ::testing::TestParamInfo<BadOption>& param) {
+      return test_support::test_name(param.param.arguments);
+    });
 
 // Values that look like numbers to a lenient parser: each is refused with a named error and
 // exit 2 (before, '' was 0, -1 / 2^64 / 1e23 all became one seed, and 0x10 was 16).
@@ -65,6 +73,10 @@ struct NotQuiteANumber {
   const char* arguments;
   const char* message;  // the named error
 };
+
+void PrintTo(const NotQuiteANumber& bad, std::ostream* out) {
+  *out << bad.arguments;
+}
 
 class SimulateRefusesNotQuiteNumbers : public ::testing::TestWithParam<NotQuiteANumber> {};
 
@@ -94,7 +106,10 @@ INSTANTIATE_TEST_SUITE_P(
         NotQuiteANumber{"--box ' 16'",
                         "invalid --box: box must be >= 8 [a], got ' 16' (not a number)"},
         NotQuiteANumber{"--dt 1e999", "(too large or too small for a double)"},
-        NotQuiteANumber{"--sample-interval 5.0", "(not a plain decimal integer)"}));
+        NotQuiteANumber{"--sample-interval 5.0", "(not a plain decimal integer)"}),
+    [](const ::testing::TestParamInfo<NotQuiteANumber>& param) {
+      return test_support::test_name(param.param.arguments);
+    });
 
 // Every usage error exits 2 (docs/slurm.md), CLI11's own parse errors included; a run that
 // fails exits 1; --help and --version exit 0.

@@ -12,6 +12,7 @@
 
 #include "spinshear/engine/simulation.hpp"
 #include "support/engine_records.hpp"
+#include "support/test_names.hpp"
 
 namespace spinshear::engine {
 namespace {
@@ -83,13 +84,13 @@ Scene sized_spring_scene() {
   return s;
 }
 
-class CellOrderScenes : public ::testing::TestWithParam<Scene (*)()> {};
+class CellOrderScenes : public ::testing::TestWithParam<test_support::Named<Scene (*)()>> {};
 
 TEST_P(CellOrderScenes, UsersSeeTheUnsortedEngineUpToRounding) {
   auto run = [](bool cell_order) {
     NumericalOptions options;
     options.cell_order = cell_order;
-    Simulation sim(GetParam()(), options);
+    Simulation sim(GetParam().value(), options);
     sim.advance(200);
     Recorder recorder;
     sim.start_tracking(&recorder);
@@ -125,10 +126,10 @@ TEST_P(CellOrderScenes, UsersSeeTheUnsortedEngineUpToRounding) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Scenes, CellOrderScenes,
-                         ::testing::Values(&sheared_scene, &sized_spring_scene),
-                         [](const ::testing::TestParamInfo<Scene (*)()>& param) {
-                           return std::string(param.index == 0 ? "seed" : "two_sizes_hertz_spring");
-                         });
+                         ::testing::Values(test_support::Named<Scene (*)()>{"seed", &sheared_scene},
+                                           test_support::Named<Scene (*)()>{
+                                               "two_sizes_hertz_spring", &sized_spring_scene}),
+                         test_support::by_name);
 
 }  // namespace
 }  // namespace spinshear::engine

@@ -11,6 +11,7 @@
 
 #include "spinshear/engine/protocol.hpp"
 #include "support/engine_records.hpp"
+#include "support/test_names.hpp"
 
 namespace spinshear::engine {
 namespace {
@@ -42,6 +43,34 @@ RunProtocol protocol() {
   return p;
 }
 
+// The protocol run in `sim` to its end, its collisions into `recorder`.
+void run_to_end(Simulation& sim, Measurement& measurement, Recorder& recorder) {
+  RunHooks hooks;
+  hooks.collisions = &recorder;
+  ASSERT_TRUE(run_protocol(sim, measurement, protocol(), hooks));
+}
+
+// A run of `s` paused at `step` (its collisions into `recorder`), checkpointed by
+// `save(sim, measurement)`: save_checkpoint, or the writer of an earlier format.
+template <class Save>
+std::vector<std::uint8_t> paused_checkpoint(const Scene& s, Recorder& recorder, std::uint64_t step,
+                                            Save&& save) {
+  Simulation sim(s);
+  Measurement measurement(sim);
+  RunHooks hooks;
+  hooks.collisions = &recorder;
+  hooks.should_pause = [step](std::uint64_t now) { return now == step; };
+  EXPECT_FALSE(run_protocol(sim, measurement, protocol(), hooks));
+  return save(sim, measurement);
+}
+
+std::vector<std::uint8_t> paused_checkpoint(const Scene& s, Recorder& recorder,
+                                            std::uint64_t step = 1500) {
+  return paused_checkpoint(s, recorder, step, [](const Simulation& sim, const Measurement& m) {
+    return save_checkpoint(sim, m);
+  });
+}
+
 bool same(const CollisionRecord& a, const CollisionRecord& b) {
   return a.i == b.i && a.j == b.j && a.first_step == b.first_step && a.last_step == b.last_step &&
          std::memcmp(&a.pre, &b.pre, sizeof a.pre) == 0 &&
@@ -52,39 +81,29 @@ bool same(const CollisionRecord& a, const CollisionRecord& b) {
          std::memcmp(&a.spring_energy, &b.spring_energy, sizeof(double)) == 0;
 }
 
-class Checkpoint : public ::testing::TestWithParam<Scene (*)()> {};
+class Checkpoint : public ::testing::TestWithParam<test_support::Named<Scene (*)()>> {};
 
 TEST_P(Checkpoint, RestoredMidWindowRunEqualsTheUninterruptedOne) {
-  const auto scene = GetParam();
+  const auto scene = GetParam().value;
   Recorder straight_records;
   Simulation straight(scene());
   Measurement straight_measurement(straight);
-  RunHooks straight_hooks;
-  straight_hooks.collisions = &straight_records;
-  ASSERT_TRUE(run_protocol(straight, straight_measurement, protocol(), straight_hooks));
+  run_to_end(straight, straight_measurement, straight_records);
   ASSERT_GT(straight_records.records.size(), 50u);
 
   // Pause in the window, checkpoint, and continue in a fresh process-like object.
   Recorder first_records;
-  std::vector<std::uint8_t> bytes;
-  {
-    Simulation sim(scene());
-    Measurement measurement(sim);
-    RunHooks hooks;
-    hooks.collisions = &first_records;
-    hooks.should_pause = [](std::uint64_t step) { return step == 2730; };
-    ASSERT_FALSE(run_protocol(sim, measurement, protocol(), hooks));
-    ASSERT_TRUE(sim.tracking());
-    bytes = save_checkpoint(sim, measurement);
-  }
+  const std::vector<std::uint8_t> bytes = paused_checkpoint(
+      scene(), first_records, 2730, [](const Simulation& sim, const Measurement& m) {
+        EXPECT_TRUE(sim.tracking());
+        return save_checkpoint(sim, m);
+      });
   Recorder second_records;
   Simulation resumed(scene());
   Measurement resumed_measurement(resumed);
   restore_checkpoint(bytes, resumed, resumed_measurement, &second_records);
   EXPECT_EQ(resumed.step_count(), 2730u);
-  RunHooks hooks;
-  hooks.collisions = &second_records;
-  ASSERT_TRUE(run_protocol(resumed, resumed_measurement, protocol(), hooks));
+  run_to_end(resumed, resumed_measurement, second_records);
 
   std::vector<CollisionRecord> joined = first_records.records;
   joined.insert(joined.end(), second_records.records.begin(), second_records.records.end());
@@ -112,10 +131,11 @@ TEST_P(Checkpoint, RestoredMidWindowRunEqualsTheUninterruptedOne) {
   EXPECT_EQ(straight.particles().omega, resumed.particles().omega);
 }
 
-INSTANTIATE_TEST_SUITE_P(Scenes, Checkpoint, ::testing::Values(&scene, &spring_scene),
-                         [](const ::testing::TestParamInfo<Scene (*)()>& param) {
-                           return std::string(param.index == 0 ? "seed" : "two_sizes_hertz_spring");
-                         });
+INSTANTIATE_TEST_SUITE_P(Scenes, Checkpoint,
+                         ::testing::Values(test_support::Named<Scene (*)()>{"seed", &scene},
+                                           test_support::Named<Scene (*)()>{
+                                               "two_sizes_hertz_spring", &spring_scene}),
+                         test_support::by_name);
 
 TEST(Checkpoint, ForeignOrDamagedBytesAreRefusedAndChangeNothing) {
   Simulation sim(scene());
@@ -191,16 +211,6 @@ TEST(Checkpoint, IdenticalRunsWriteIdenticalBytes) {
     }
     EXPECT_EQ(blobs[0], blobs[1]);
   }
-}
-
-std::vector<std::uint8_t> paused_checkpoint(const Scene& s, Recorder& recorder) {
-  Simulation sim(s);
-  Measurement measurement(sim);
-  RunHooks hooks;
-  hooks.collisions = &recorder;
-  hooks.should_pause = [](std::uint64_t step) { return step == 1500; };
-  EXPECT_FALSE(run_protocol(sim, measurement, protocol(), hooks));
-  return save_checkpoint(sim, measurement);
 }
 
 // A flipped bit anywhere is caught by the CRC and the simulation is left as it was.
@@ -359,27 +369,17 @@ TEST_P(EarlierFormat, IsMigrated) {
   Recorder straight_records;
   Simulation straight(scene());
   Measurement straight_measurement(straight);
-  RunHooks straight_hooks;
-  straight_hooks.collisions = &straight_records;
-  ASSERT_TRUE(run_protocol(straight, straight_measurement, protocol(), straight_hooks));
+  run_to_end(straight, straight_measurement, straight_records);
 
   Recorder records;
-  std::vector<std::uint8_t> old_bytes;
-  {
-    Simulation sim(scene());
-    Measurement measurement(sim);
-    RunHooks hooks;
-    hooks.collisions = &records;
-    hooks.should_pause = [](std::uint64_t step) { return step == 2730; };
-    ASSERT_FALSE(run_protocol(sim, measurement, protocol(), hooks));
-    old_bytes = raw_format(version, sim, measurement);
-  }
+  std::vector<std::uint8_t> old_bytes = paused_checkpoint(
+      scene(), records, 2730, [version](const Simulation& sim, const Measurement& m) {
+        return raw_format(version, sim, m);
+      });
   Simulation resumed(scene());
   Measurement resumed_measurement(resumed);
   restore_checkpoint(old_bytes, resumed, resumed_measurement, &records);
-  RunHooks hooks;
-  hooks.collisions = &records;
-  ASSERT_TRUE(run_protocol(resumed, resumed_measurement, protocol(), hooks));
+  run_to_end(resumed, resumed_measurement, records);
   EXPECT_EQ(resumed.particles().x, straight.particles().x);
   ASSERT_EQ(records.records.size(), straight_records.records.size());
   for (std::size_t k = 0; k < records.records.size(); ++k) {

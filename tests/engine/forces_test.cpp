@@ -6,6 +6,7 @@
 
 #include "spinshear/engine/simulation.hpp"
 #include "support/brute_force.hpp"
+#include "support/test_names.hpp"
 
 namespace spinshear::engine {
 namespace {
@@ -37,6 +38,11 @@ struct ForceCase {
   double restitution = 1.0;
   const char* sizes = "monodisperse";
 };
+
+void PrintTo(const ForceCase& c, std::ostream* out) {
+  *out << c.name << ": mu " << c.mu << ", " << c.normal << ", " << c.tangential << ", e "
+       << c.restitution << ", " << c.sizes;
+}
 
 class ForcesAgainstBruteForce : public ::testing::TestWithParam<ForceCase> {};
 
@@ -91,7 +97,7 @@ INSTANTIATE_TEST_SUITE_P(
                   "uniform,min=0.7,max=1.3"},
         ForceCase{"lognormal_spring_dashpot", 0.3, FrictionRule::capped, "hooke", "spring", 0.5,
                   "lognormal,sigma=0.25"}),
-    [](const ::testing::TestParamInfo<ForceCase>& param) { return std::string(param.param.name); });
+    test_support::by_name);
 
 // The Verlet list must hold every touching pair at every step while the images slide.
 TEST(NeighbourList, HoldsEveryContactUnderLeesEdwardsDrift) {

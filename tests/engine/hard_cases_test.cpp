@@ -5,6 +5,7 @@
 
 #include "spinshear/engine/protocol.hpp"
 #include "support/brute_force.hpp"
+#include "support/test_names.hpp"
 
 namespace spinshear::engine {
 namespace {
@@ -56,8 +57,13 @@ INSTANTIATE_TEST_SUITE_P(AreaFractions, DenseShear, ::testing::Values(0.82, 0.85
 
 // Strong friction and strong torque keep both balances.
 struct Strong {
+  const char* name;
   double mu, tau_scaled;
 };
+
+void PrintTo(const Strong& c, std::ostream* out) {
+  *out << "mu " << c.mu << ", tau_scaled " << c.tau_scaled;
+}
 class StrongDriving : public ::testing::TestWithParam<Strong> {};
 
 TEST_P(StrongDriving, BalancesHold) {
@@ -80,8 +86,10 @@ TEST_P(StrongDriving, BalancesHold) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Cases, StrongDriving,
-                         ::testing::Values(Strong{0.8, 0.0}, Strong{2.0, 0.0}, Strong{0.8, 60.0},
-                                           Strong{2.0, -60.0}));
+                         ::testing::Values(Strong{"mu_0_8", 0.8, 0.0}, Strong{"mu_2", 2.0, 0.0},
+                                           Strong{"mu_0_8_tau_scaled_60", 0.8, 60.0},
+                                           Strong{"mu_2_tau_scaled_minus60", 2.0, -60.0}),
+                         test_support::by_name);
 
 // The raw sign law chatters at ξ_t ≈ 0: friction reverses every step, so the friction power
 // counted at the half steps overstates what is dissipated; the exact books (the work friction

@@ -8,6 +8,7 @@
 
 #include "spinshear/engine/simulation.hpp"
 #include "support/brute_force.hpp"
+#include "support/test_names.hpp"
 
 namespace spinshear::engine {
 namespace {
@@ -77,6 +78,10 @@ struct SizedCase {
   double nu;
   double box = 50.0;
 };
+
+void PrintTo(const SizedCase& c, std::ostream* out) {
+  *out << c.sizes << " at nu " << c.nu << " in a box of " << c.box;
+}
 class SizedPlacement : public ::testing::TestWithParam<SizedCase> {};
 
 // Disks of several sizes are placed without overlap (r_i + r_j apart) up to ν = 0.85, with
@@ -119,7 +124,7 @@ INSTANTIATE_TEST_SUITE_P(
                                 100.0},
                       SizedCase{"uniform_085", "uniform,min=0.8,max=1.2", 0.85, 100.0},
                       SizedCase{"lognormal_082", "lognormal,sigma=0.2", 0.82}),
-    [](const ::testing::TestParamInfo<SizedCase>& param) { return std::string(param.param.name); });
+    test_support::by_name);
 
 // The smallest box validate() accepts for large disks is one the placement can use: a box too
 // small for the placement's list is refused by name, not by the list's own error mid-placement.

@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <ostream>
+
+#include "support/test_names.hpp"
 
 namespace spinshear::engine {
 namespace {
@@ -17,9 +20,14 @@ TEST(Scene, ParticleCountAndRealisedAreaFraction) {
 
 struct InvalidCase {
   const char* key;
+  const char* value;  // what mutate sets the key to
   void (*mutate)(Scene&);
   const char* range_text;
 };
+
+void PrintTo(const InvalidCase& c, std::ostream* out) {
+  *out << c.key << " = " << c.value << ", outside " << c.range_text;
+}
 
 class InvalidScene : public ::testing::TestWithParam<InvalidCase> {};
 
@@ -37,18 +45,22 @@ TEST_P(InvalidScene, NamesTheKeyAndItsRange) {
 
 INSTANTIATE_TEST_SUITE_P(
     Section1, InvalidScene,
-    ::testing::Values(InvalidCase{"nu", [](Scene& s) { s.nu = 0.0; }, "(0, 0.9069)"},
-                      InvalidCase{"nu", [](Scene& s) { s.nu = 0.95; }, "(0, 0.9069)"},
-                      InvalidCase{"mu", [](Scene& s) { s.mu = -0.1; }, ">= 0"},
-                      InvalidCase{"gamma_dot", [](Scene& s) { s.gamma_dot = -1e-3; }, ">= 0"},
-                      InvalidCase{"dt", [](Scene& s) { s.dt = 0.2; }, "(0, 0.2)"},
-                      InvalidCase{"dt", [](Scene& s) { s.dt = 0.0; }, "(0, 0.2)"},
-                      InvalidCase{"box", [](Scene& s) { s.box = 7.9; }, ">= 8"},
-                      InvalidCase{"tau", [](Scene& s) { s.tau = std::nan(""); }, "finite"},
-                      InvalidCase{"restitution", [](Scene& s) { s.restitution = 0.0; }, "(0, 1]"},
-                      InvalidCase{"restitution", [](Scene& s) { s.restitution = 1.01; }, "(0, 1]"},
-                      InvalidCase{"restitution", [](Scene& s) { s.restitution = std::nan(""); },
-                                  "(0, 1]"}));
+    ::testing::Values(
+        InvalidCase{"nu", "0.0", [](Scene& s) { s.nu = 0.0; }, "(0, 0.9069)"},
+        InvalidCase{"nu", "0.95", [](Scene& s) { s.nu = 0.95; }, "(0, 0.9069)"},
+        InvalidCase{"mu", "-0.1", [](Scene& s) { s.mu = -0.1; }, ">= 0"},
+        InvalidCase{"gamma_dot", "-1e-3", [](Scene& s) { s.gamma_dot = -1e-3; }, ">= 0"},
+        InvalidCase{"dt", "0.2", [](Scene& s) { s.dt = 0.2; }, "(0, 0.2)"},
+        InvalidCase{"dt", "0.0", [](Scene& s) { s.dt = 0.0; }, "(0, 0.2)"},
+        InvalidCase{"box", "7.9", [](Scene& s) { s.box = 7.9; }, ">= 8"},
+        InvalidCase{"tau", "nan", [](Scene& s) { s.tau = std::nan(""); }, "finite"},
+        InvalidCase{"restitution", "0.0", [](Scene& s) { s.restitution = 0.0; }, "(0, 1]"},
+        InvalidCase{"restitution", "1.01", [](Scene& s) { s.restitution = 1.01; }, "(0, 1]"},
+        InvalidCase{"restitution", "nan", [](Scene& s) { s.restitution = std::nan(""); },
+                    "(0, 1]"}),
+    [](const ::testing::TestParamInfo<InvalidCase>& param) {
+      return test_support::test_name(std::string(param.param.key) + " " + param.param.value);
+    });
 
 TEST(Scene, EffectsFollowTheParameters) {
   Scene s;

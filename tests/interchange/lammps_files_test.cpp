@@ -14,6 +14,7 @@
 #include "support/process.hpp"
 #include "support/stores.hpp"
 #include "support/temp_dir.hpp"
+#include "support/test_names.hpp"
 
 namespace spinshear::schema {
 namespace {
@@ -235,7 +236,7 @@ INSTANTIATE_TEST_SUITE_P(
         BadFile{"Count", "3 atoms", "4 atoms", "the header says 4 atoms"},
         BadFile{"NotANumber", "1 1 2 0.238 1 1 0", "1 1 2 0.238 one 1 0",
                 "x 'one' is not a finite number"}),
-    [](const ::testing::TestParamInfo<BadFile>& param_info) { return param_info.param.name; });
+    test_support::by_name);
 
 }  // namespace
 }  // namespace spinshear::schema
