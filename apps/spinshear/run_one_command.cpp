@@ -119,7 +119,7 @@ void run_run_one(const RunOneOptions& o) {
       std::cerr << "spinshear run-one: run " << id << " complete: " << r.run.steps << " steps, "
                 << r.run.session_steps << " in this session ("
                 << schema::duration_text(r.run.session_seconds) << ", "
-                << r.run.particle_steps_per_second << " particle-steps/s"
+                << schema::significant(r.run.particle_steps_per_second, 6) << " particle-steps/s"
                 << (r.run.resumed_from_step > 0
                         ? ", resumed from step " + std::to_string(r.run.resumed_from_step)
                         : std::string())

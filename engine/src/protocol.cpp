@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <sstream>
 
 namespace spinshear::engine {
 
@@ -27,17 +26,17 @@ namespace {
 void check_stable(const Sample& sample, const Simulation& simulation, const RunProtocol& protocol) {
   bool finite = std::isfinite(sample.max_overlap);
   for (double v : sample.values) finite = finite && std::isfinite(v);
-  std::ostringstream message;
-  if (!finite) {
-    message << "the run became unstable at step " << sample.step << ": a non-finite value appeared";
-  } else if (sample.max_overlap > protocol.overlap_limit) {
-    message << "the run became unstable at step " << sample.step << ": an overlap of "
-            << sample.max_overlap << " a exceeds the limit of " << protocol.overlap_limit << " a";
-  } else {
-    return;
-  }
-  message << " (dt = " << simulation.scene().dt << " t_col; use a smaller dt)";
-  throw InstabilityError(message.str());
+  if (finite && !(sample.max_overlap > protocol.overlap_limit)) return;
+  // Numbers as printf's %g: ParameterSpec::number, the engine's one formatter.
+  auto number = [](double value) { return ParameterSpec::number(value, 6); };
+  std::string message = "the run became unstable at step " + std::to_string(sample.step);
+  if (!finite)
+    message += ": a non-finite value appeared";
+  else
+    message += ": an overlap of " + number(sample.max_overlap) + " a exceeds the limit of " +
+               number(protocol.overlap_limit) + " a";
+  throw InstabilityError(message + " (dt = " + number(simulation.scene().dt) +
+                         " t_col; use a smaller dt)");
 }
 }  // namespace
 

@@ -84,10 +84,9 @@ void validate(const Scene& s) {
                                std::to_string(s.particle_count()));
   const double realised = s.realised_nu();
   if (!(realised < kClosePacking))
-    throw SceneError("nu",
-                     "nu must be such that sum(pi r^2) / box^2 < 0.9069 after rounding N, "
-                     "got " +
-                         ParameterSpec::number(realised, 10));
+    throw SceneError("nu", "nu must be such that sum(pi r^2) / box^2 < " +
+                               ParameterSpec::number(kClosePacking, 4) + " after rounding N, got " +
+                               ParameterSpec::number(realised, 10));
   // Δt must resolve the smallest pair's contact: with m ∝ r² and one stiffness its time scales
   // with r (physics.md §12), so the bound Δt < 0.2 t_col of two disks of radius a shrinks by
   // r_min / a (for Hertz, whose contacts of small disks are also softer, this is the stricter

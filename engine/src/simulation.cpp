@@ -4,7 +4,6 @@
 #include <cmath>
 #include <cstdlib>
 #include <numeric>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 
@@ -26,11 +25,9 @@ extern template void Simulation::install_kernels_of<laws::Hertz, effects::DiskSi
 
 namespace integrator {
 void throw_non_finite(std::uint64_t step, double dt) {
-  std::ostringstream message;
-  message << "the run became unstable at step " << step
-          << ": a non-finite position or velocity appeared (dt = " << dt
-          << " t_col; use a smaller dt)";
-  throw InstabilityError(message.str());
+  throw InstabilityError("the run became unstable at step " + std::to_string(step) +
+                         ": a non-finite position or velocity appeared (dt = " +
+                         ParameterSpec::number(dt, 6) + " t_col; use a smaller dt)");
 }
 }  // namespace integrator
 

@@ -12,9 +12,11 @@ namespace spinshear::engine {
 
 namespace {
 
-// Radii outside [a/4, 4a] are cut off (a lognormal tail; the declared ranges keep the other
-// kinds inside): a contact of a disk much smaller than a would need a shorter Δt.
-constexpr double kSmallest = 0.25 * kRadius, kLargest = 4.0 * kRadius;
+// Radii outside the range declared for the uniform kind's bounds, [a/4, 4a], are cut off (a
+// lognormal tail; the declared ranges keep the other kinds inside): a contact of a disk much
+// smaller than a would need a shorter Δt.
+constexpr double kSmallest = size_parameters::min.lower->value;
+constexpr double kLargest = size_parameters::min.upper->value;
 
 // Φ⁻¹(p): Acklam's rational approximation, refined by one Halley step on erfc.
 double normal_quantile(double p) {
@@ -299,7 +301,8 @@ void validate(const SizeDistribution& s) {
     case SizeKind::given:
       for (double r : s.radii)
         if (!(r >= kSmallest && r <= kLargest))
-          refuse("every radius must be in [0.25, 4] [a], got " + ParameterSpec::number(r, 10));
+          refuse("every radius must be in [" + ParameterSpec::number(kSmallest) + ", " +
+                 ParameterSpec::number(kLargest) + "] [a], got " + ParameterSpec::number(r, 10));
       break;
   }
 }

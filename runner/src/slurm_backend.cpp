@@ -136,12 +136,8 @@ bool user_sets(const std::vector<std::string>& args, const std::string& name) {
 std::string slurm_time(double seconds) {
   const auto minutes = static_cast<unsigned long long>(std::ceil(seconds / 60.0));
   const unsigned long long days = minutes / 1440, hours = minutes % 1440 / 60, rest = minutes % 60;
-  char text[64];
-  if (days > 0)
-    std::snprintf(text, sizeof text, "%llu-%02llu:%02llu:00", days, hours, rest);
-  else
-    std::snprintf(text, sizeof text, "%02llu:%02llu:00", hours, rest);
-  return text;
+  const std::string clock = fmt::format("{:02}:{:02}:00", hours, rest);
+  return days > 0 ? fmt::format("{}-{}", days, clock) : clock;
 }
 
 // The #SBATCH lines of the limits (with a comment that says where they come from), or "" for

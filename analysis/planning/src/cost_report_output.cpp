@@ -130,8 +130,9 @@ std::filesystem::path plot_cost(const CostReport& report, const std::filesystem:
         const Estimate& d = p.quantities[plus].deviation;
         if (p.reference || !d.available()) continue;
         // The log axis cannot show 0: floor at 1e-4.
-        block << cost_seconds(p) << " " << std::max(std::abs(d.mean), 1e-4) << " "
-              << (std::isfinite(d.error) ? d.error : 0.0) << "\n";
+        block << schema::significant(cost_seconds(p), 6) << " "
+              << schema::significant(std::max(std::abs(d.mean), 1e-4), 6) << " "
+              << schema::significant(std::isfinite(d.error) ? d.error : 0.0, 6) << "\n";
         ++points;
       }
     }

@@ -21,6 +21,10 @@ namespace spinshear::schema {
 
 namespace {
 
+// The radii a disk may have [a]: the range the engine declares for the uniform kind's bounds.
+constexpr double kSmallestRadius = engine::size_parameters::min.lower->value;
+constexpr double kLargestRadius = engine::size_parameters::min.upper->value;
+
 constexpr double kPi = 3.14159265358979323846;  // LAMMPS's MY_PI
 
 }  // namespace
@@ -347,10 +351,13 @@ ImportedPacking read_lammps_data(const std::filesystem::path& file, double overl
         a.x = reader.number(t[4], number, "x");
         a.y = reader.number(t[5], number, "y");
         a.z = reader.number(t[6], number, "z");
-        if (!(a.diameter >= 0.5 && a.diameter <= 8.0))
+        if (!(a.diameter >= 2.0 * kSmallestRadius && a.diameter <= 2.0 * kLargestRadius))
           reader.fail(number, "atom " + t[0] + " has diameter " + t[2] +
-                                  ": spinshear's disks have diameters in [0.5, 8] (radii in "
-                                  "[a/4, 4a]; a = 1)");
+                                  ": spinshear's disks have diameters in [" +
+                                  shortest(2.0 * kSmallestRadius) + ", " +
+                                  shortest(2.0 * kLargestRadius) + "] (radii in [" +
+                                  shortest(kSmallestRadius) + ", " + shortest(kLargestRadius) +
+                                  "] a)");
         if (a.z != 0.0)
           reader.fail(number, "atom " + t[0] + " has z = " + t[6] +
                                   ": the packing must be 2D (every z = 0)");

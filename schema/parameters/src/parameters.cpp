@@ -16,6 +16,7 @@
 #include "parameter_entries.hpp"
 #include "spinshear/schema/initial_state.hpp"
 #include "spinshear/schema/lammps_files.hpp"
+#include "spinshear/schema/numbers.hpp"
 #include "spinshear/schema/window_target.hpp"
 
 namespace spinshear::schema {
@@ -158,10 +159,12 @@ std::vector<Parameter> make_registry() {
     p.type = ParameterType::path;
     p.default_value = std::monostate{};
     p.default_text = "— (placed disks)";
-    p.help =
-        "start from this LAMMPS data file of disks (atom_style sphere, diameters in [0.5, 8], "
-        "square box, no tilt; docs/lammps-ovito.md): it gives box, nu and the sizes; the hash "
-        "of its bytes, not its name, is part of the identity";
+    p.help = "start from this LAMMPS data file of disks (atom_style sphere, diameters in [" +
+             shortest(2.0 * engine::size_parameters::min.lower->value) + ", " +
+             shortest(2.0 * engine::size_parameters::min.upper->value) +
+             "], "
+             "square box, no tilt; docs/lammps-ovito.md): it gives box, nu and the sizes; the hash "
+             "of its bytes, not its name, is part of the identity";
     p.gives = {"nu", "box", "size_distribution"};
     p.apply_last = true;  // read with the overlap limit; sets box and nu
     p.identity_key = "initial";
