@@ -10,9 +10,12 @@ add_library(spinshear_engine
   src/bond_order.cpp
   src/protocol.cpp
   src/checkpoint.cpp
+  src/checkpoint_state.cpp
+  src/checkpoint_legacy.cpp
   src/thread_team.cpp
   src/size_distribution.cpp
   src/sized_placement.cpp
+  src/relaxation.cpp
   src/contact_history.cpp
   src/hertz.cpp
   # The step's kernels, one file per normal law and size policy (src/kernels.hpp).
