@@ -1,15 +1,17 @@
 // The speed table of the contact laws and sizes of docs/engine.md: for each law and size
 // distribution on the reference scene (ν = 0.7, μ = 0.3, γ̇ = 1e-3, L = 200, Δt = 0.01), the
 // engine's rate on one thread, its cost per particle-step against the seed's, and LAMMPS serial
-// on the same state with the equivalent pair style (where LAMMPS has one), and the end-to-end
+// on the same state with the equivalent pair style (where LAMMPS has one), serial and on two MPI
+// ranks (`mpirun -np 2`, as bench/compare_lammps.cpp runs the seed's law), and the end-to-end
 // rate of the command a user types (`spinshear simulate --normal ... --tangential ...
 // --size-distribution ...` at its defaults: placement, warm-up of strain 2, window of strain 5,
 // g(r), the summary), all in one run. Rates are per second of processor time (LAMMPS's loop time
-// times its CPU share; the command's user and system time), so that a busy machine slows every
-// side alike. Called by bench/law_rates.sh.
+// times its CPU share and its ranks; the command's user and system time), so that a busy machine
+// slows every side alike. Called by bench/law_rates.sh.
 //
 // Usage: law_rates [seconds per case, default 3] [work dir] [lmp] [spinshear binary]
 //                  [simulate's windows, default "" (its defaults); e.g. "--measure-strain 1"]
+//                  [mpirun command, default "mpirun -np 2 --allow-run-as-root --oversubscribe"]
 #include <fmt/format.h>
 #include <sys/resource.h>
 #include <time.h>
@@ -68,8 +70,11 @@ double our_rate(engine::Simulation& sim, std::uint64_t steps) {
   return static_cast<double>(steps) * static_cast<double>(sim.size()) / (cpu_seconds() - start);
 }
 
-double lammps_rate(const std::string& dir, const std::string& lmp, const std::string& pair,
-                   const engine::Scene& s, const std::string& data, std::uint64_t steps) {
+/// LAMMPS's rate in atom-steps per second of processor time: `launcher` is empty (serial) or
+/// the mpirun prefix that starts `procs` ranks.
+double lammps_rate(const std::string& dir, const std::string& lmp, const std::string& launcher,
+                   int procs, const std::string& pair, const engine::Scene& s,
+                   const std::string& data, std::uint64_t steps) {
   {
     std::ofstream in(dir + "/in.rate");
     in.precision(17);
@@ -79,23 +84,25 @@ double lammps_rate(const std::string& dir, const std::string& lmp, const std::st
        << "\nfix integrate all nve/sphere disc\nfix shear all deform 1 xy erate " << s.gamma_dot
        << " remap v\nfix plane all enforce2d\nthermo " << steps << "\nrun " << steps << "\n";
   }
-  if (std::system(("cd " + dir + " && OMP_NUM_THREADS=1 " + lmp +
-                   " -in in.rate -log none -echo none > lammps.out 2>&1")
-                      .c_str()) != 0) {
-    std::cerr << "LAMMPS failed; see " << dir << "/lammps.out\n";
+  const std::string command = "cd " + dir + " && OMP_NUM_THREADS=1 " + launcher + " " + lmp +
+                              " -in in.rate -log none -echo none > lammps.out 2>&1";
+  if (std::system(command.c_str()) != 0) {
+    std::cerr << "LAMMPS failed: " << command << "; see " << dir << "/lammps.out\n";
     std::exit(1);
   }
   std::smatch match;
   const std::string out = read_file(dir + "/lammps.out");
   if (!std::regex_search(out, match,
-                         std::regex(R"(Loop time of ([0-9.eE+-]+) on 1 procs for ([0-9]+) steps )"
-                                    R"(with ([0-9]+) atoms[\s\S]*?([0-9.]+)% CPU use)"))) {
-    std::cerr << "no loop time in " << dir << "/lammps.out\n";
+                         std::regex(R"(Loop time of ([0-9.eE+-]+) on ([0-9]+) procs for ([0-9]+) )"
+                                    R"(steps with ([0-9]+) atoms[\s\S]*?([0-9.]+)% CPU use)")) ||
+      std::stoi(match[2]) != procs) {
+    std::cerr << "no loop time on " << procs << " procs in " << dir << "/lammps.out\n";
     std::exit(1);
   }
-  // LAMMPS's loop time is wall time; its CPU share turns it into processor time like ours.
-  const double cpu = std::stod(match[1]) * std::stod(match[4]) / 100.0;
-  return std::stod(match[2]) * std::stod(match[3]) / cpu;
+  // LAMMPS's loop time is wall time; its CPU share (the mean of its ranks') times its ranks
+  // turns it into processor time like ours.
+  const double cpu = std::stod(match[1]) * procs * std::stod(match[5]) / 100.0;
+  return std::stod(match[3]) * std::stod(match[4]) / cpu;
 }
 /// The processor time of the children this process has waited for.
 double children_cpu_seconds() {
@@ -140,6 +147,8 @@ int main(int argc, char** argv) {
   const std::string lmp = argc > 3 ? argv[3] : "lmp";
   const std::string spinshear = argc > 4 ? argv[4] : "build/release/bin/spinshear";
   const std::string windows = argc > 5 ? argv[5] : "";
+  const std::string mpirun =
+      argc > 6 ? argv[6] : "mpirun -np 2 --allow-run-as-root --oversubscribe";
   std::system(("mkdir -p " + dir).c_str());
   // gran/hooke with m_eff γ_t = m*/Δt is our capped rule (bench/compare_lammps.cpp).
   const std::string capped = fmt::format(
@@ -176,6 +185,7 @@ int main(int argc, char** argv) {
   }
   std::vector<double> ours(cases.size(), 0.0);
   std::vector<double> theirs(cases.size(), 0.0);
+  std::vector<double> theirs_two(cases.size(), 0.0);
   for (int round = 0; round < rounds; ++round) {
     for (std::size_t i = 0; i < cases.size(); ++i) {
       engine::Simulation& sim = sims[i];
@@ -183,9 +193,13 @@ int main(int argc, char** argv) {
       const auto steps = static_cast<std::uint64_t>(std::max(200.0, seconds * 1e8 / n));
       ours[i] = std::max(ours[i], our_rate(sim, steps));
       if (!cases[i].lammps_pair.empty()) {
-        theirs[i] = std::max(theirs[i], lammps_rate(dir, lmp, cases[i].lammps_pair, sim.scene(),
-                                                    fmt::format("state{}.data", i),
-                                                    std::max<std::uint64_t>(50, steps / 5)));
+        const std::string data = fmt::format("state{}.data", i);
+        const std::uint64_t lammps_steps = std::max<std::uint64_t>(50, steps / 5);
+        theirs[i] = std::max(theirs[i], lammps_rate(dir, lmp, "", 1, cases[i].lammps_pair,
+                                                    sim.scene(), data, lammps_steps));
+        theirs_two[i] =
+            std::max(theirs_two[i], lammps_rate(dir, lmp, mpirun, 2, cases[i].lammps_pair,
+                                                sim.scene(), data, lammps_steps));
       }
     }
   }
@@ -201,13 +215,17 @@ int main(int argc, char** argv) {
       cases.size(), rounds, windows.empty() ? "" : " " + windows, load_start, load_average());
   fmt::print(
       "| scene | N | `simulate` | kernel, 1 thread | cost per particle-step / "
-      "seed's (kernel) | LAMMPS serial | kernel / LAMMPS |\n|---|---|---|---|---|---|---|\n");
+      "seed's (kernel) | LAMMPS serial | LAMMPS -np 2 | kernel / LAMMPS serial | kernel / "
+      "LAMMPS -np 2 |\n|---|---|---|---|---|---|---|---|---|\n");
   for (std::size_t i = 0; i < cases.size(); ++i) {
     const bool lammps = !cases[i].lammps_pair.empty();
-    fmt::print("| {} | {} | {:.3g} | {:.3g} | {:.2f} | {} | {} |\n", cases[i].name, sims[i].size(),
-               command[i], ours[i], ours[0] / ours[i],
-               lammps ? fmt::format("{:.3g}", theirs[i]) : "—",
-               lammps ? fmt::format("{:.2f}", ours[i] / theirs[i]) : "—");
+    const auto or_dash = [&](const char* format, double value) {
+      return lammps ? fmt::format(fmt::runtime(format), value) : std::string("—");
+    };
+    fmt::print("| {} | {} | {:.3g} | {:.3g} | {:.2f} | {} | {} | {} | {} |\n", cases[i].name,
+               sims[i].size(), command[i], ours[i], ours[0] / ours[i], or_dash("{:.3g}", theirs[i]),
+               or_dash("{:.3g}", theirs_two[i]), or_dash("{:.2f}", ours[i] / theirs[i]),
+               or_dash("{:.2f}", ours[i] / theirs_two[i]));
   }
   return 0;
 }
