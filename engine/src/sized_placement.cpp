@@ -10,6 +10,7 @@
 #include <cmath>
 #include <limits>
 #include <numeric>
+#include <utility>
 #include <vector>
 
 #include "spinshear/engine/neighbour_list.hpp"
@@ -114,11 +115,12 @@ std::uint64_t relax(double length, Particles& p, const std::vector<double>& radi
 // steps of 0.01 in ν (0.002 above 0.8), each relaxed (FIRE) to overlaps below 1e-3 of the
 // contact distance, up to R = 1.003 r_i relaxed to below 0.25 %: no pair overlaps at r_i then.
 // Returns the iterations used, or 0 when a step stays jammed (near ν = 0.84 for the mixtures
-// tried, docs/engine.md).
-std::uint64_t compress(const Scene& scene, Particles& p) {
+// tried, docs/engine.md); `reached` is the last ν whose step was relaxed.
+std::uint64_t compress(const Scene& scene, Particles& p, double& reached) {
   const double target = kInflation * kInflation * scene.realised_nu();
   std::uint64_t iterations = 0;
   std::vector<double> radii(p.size());
+  reached = 0.0;
   for (double nu = std::min(0.5, target);; nu = std::min(nu + (nu < 0.8 ? 0.01 : 0.002), target)) {
     const double scale = kInflation * std::sqrt(nu / target);
     for (std::size_t i = 0; i < p.size(); ++i) radii[i] = scale * p.radius[i];
@@ -127,6 +129,7 @@ std::uint64_t compress(const Scene& scene, Particles& p) {
         relax(scene.box, p, radii, tolerance, nu < 0.8 ? kMaxIterations : 2 * kMaxIterations);
     if (used == 0) return 0;
     iterations += used;
+    reached = nu / (kInflation * kInflation);  // the ν of the radii r_i this step stands for
     if (nu >= target) return iterations;
   }
 }
@@ -137,9 +140,9 @@ std::uint64_t compress(const Scene& scene, Particles& p) {
 // full r'_1 + r'_2 higher. A band of rows keeps its column count while the disks' own count
 // would exceed it by at most `band_slack` (for continuous sizes: fewer full gaps for a little
 // wider spacing). Returns the height the rows need, and places them when it fits in L, the
-// slack shared out among the gaps.
+// slack shared out among the gaps. `scale` multiplies every radius (1: the disks' own).
 double rows_of(const Scene& scene, Particles& p, const std::vector<std::uint32_t>& order,
-               std::size_t band_slack, bool place) {
+               std::size_t band_slack, bool place, double scale = 1.0) {
   const std::size_t n = p.size();
   const double length = scene.box;
   struct Row {
@@ -149,7 +152,7 @@ double rows_of(const Scene& scene, Particles& p, const std::vector<std::uint32_t
   };
   std::vector<Row> rows;
   for (std::size_t k = 0; k < n;) {
-    const double radius = kInflation * p.radius[order[k]];
+    const double radius = scale * kInflation * p.radius[order[k]];
     auto columns = static_cast<std::size_t>(std::floor(length / (2.0 * radius)));
     if (columns < 1) return std::numeric_limits<double>::infinity();
     if (!rows.empty() && columns > rows.back().columns &&
@@ -188,23 +191,48 @@ double rows_of(const Scene& scene, Particles& p, const std::vector<std::uint32_t
   return height;
 }
 
-bool place_in_rows(const Scene& scene, Particles& p) {
+std::vector<std::uint32_t> largest_first(const Particles& p) {
   std::vector<std::uint32_t> order(p.size());
   std::iota(order.begin(), order.end(), 0u);
   std::stable_sort(order.begin(), order.end(),
                    [&](std::uint32_t a, std::uint32_t b) { return p.radius[a] > p.radius[b]; });
+  return order;
+}
+
+// The least height of the rows over the band slacks tried, and the slack that gives it.
+std::pair<double, std::size_t> lowest_rows(const Scene& scene, Particles& p,
+                                           const std::vector<std::uint32_t>& order, double scale) {
   std::size_t best = 0;
   double lowest = std::numeric_limits<double>::infinity();
   for (std::size_t slack = 0; slack < 8; ++slack) {
-    const double height = rows_of(scene, p, order, slack, false);
+    const double height = rows_of(scene, p, order, slack, false, scale);
     if (height < lowest) {
       lowest = height;
       best = slack;
     }
   }
+  return {lowest, best};
+}
+
+bool place_in_rows(const Scene& scene, Particles& p) {
+  const std::vector<std::uint32_t> order = largest_first(p);
+  const auto [lowest, best] = lowest_rows(scene, p, order, 1.0);
   if (lowest > scene.box) return false;
   rows_of(scene, p, order, best, true);
   return true;
+}
+
+// The largest ν at which these disks fit in rows in this box: the radii scaled by s fill
+// s² ν, and the rows' height grows with s (bisected to 1e-4 in ν).
+double rows_reach(const Scene& scene, Particles& p) {
+  const std::vector<std::uint32_t> order = largest_first(p);
+  const double nu = scene.realised_nu();
+  double low = 0.0, high = 1.0;  // in ν / ν_target
+  for (int halving = 0; halving < 40 && (high - low) * nu > 1e-4; ++halving) {
+    const double mid = 0.5 * (low + high);
+    (lowest_rows(scene, p, order, std::sqrt(mid)).first <= scene.box ? low : high) = mid;
+  }
+  return low * nu;
 }
 
 // Uniform cells of side ≥ 2 r_max for the hard-disk moves.
@@ -268,13 +296,24 @@ PlacementReport place_sized_disks(const Scene& scene, Particles& p) {
     p.x[i] = random.uniform(0.0, length);
     p.y[i] = random.uniform(0.0, length);
   }
-  report.inflation_iterations = compress(scene, p);
-  if (report.inflation_iterations == 0 && !place_in_rows(scene, p))
+  double compressed = 0.0;
+  report.inflation_iterations = compress(scene, p, compressed);
+  if (report.inflation_iterations == 0 && !place_in_rows(scene, p)) {
+    // Name the ν each way reaches (rounded down to 0.001): the user's next try. The
+    // compression's depends on the random start, so the bound is approximate.
+    const auto down = [](double nu) {
+      return ParameterSpec::number(std::floor(1000.0 * nu) / 1000.0, 6);
+    };
+    const double rows = rows_reach(scene, p);
     throw SceneError("nu", "could not place " + std::to_string(n) + " disks of " +
                                to_string(scene.sizes) + " without overlap in a box of " +
                                ParameterSpec::number(length, 10) +
                                " a (nu = " + ParameterSpec::number(scene.realised_nu(), 6) +
-                               "): use a smaller nu or a larger box");
+                               "): the compression jams above nu = " + down(compressed) +
+                               " and rows sorted by size fit up to nu = " + down(rows) +
+                               " in this box; use nu <= about " + down(std::max(compressed, rows)) +
+                               " or a larger box");
+  }
   report.monte_carlo_sweeps = kMonteCarloSweeps;
 
   const double largest = p.max_radius();

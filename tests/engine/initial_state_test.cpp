@@ -194,6 +194,36 @@ TEST(SizedPlacement, IsMixedBelowJamming) {
   for (std::size_t count : small_in_band) EXPECT_GT(count, sim.size() / 20);
 }
 
+// Issue 29, item 2: a lognormal σ = 0.2 at ν = 0.85 in a moderate box jams the compression
+// (near 0.83) and does not fit in rows (that needs L ≈ 300): the refusal names the key and the
+// ν each way reaches, and the ν it proposes is one the placement reaches.
+TEST(SizedPlacement, ANuOutOfReachIsRefusedNamingTheReachableNu) {
+  Scene s;
+  s.nu = 0.85;
+  s.box = 80.0;
+  s.sizes = size_distribution_from_string("lognormal,sigma=0.2");
+  s.seed = 12;
+  double proposed = 0.0;
+  try {
+    Simulation sim(s);
+    ADD_FAILURE() << "lognormal sigma = 0.2 at nu = 0.85 in L = 80 was placed";
+  } catch (const SceneError& e) {
+    const std::string message = e.what();
+    EXPECT_EQ(e.key(), "nu");
+    EXPECT_NE(message.find("the compression jams above nu = 0.8"), std::string::npos) << message;
+    EXPECT_NE(message.find("rows sorted by size fit up to nu = 0."), std::string::npos) << message;
+    const std::string bound = "use nu <= about ";
+    const auto at = message.find(bound);
+    ASSERT_NE(at, std::string::npos) << message;
+    proposed = std::stod(message.substr(at + bound.size()));
+  }
+  EXPECT_GT(proposed, 0.8);
+  EXPECT_LT(proposed, 0.85);
+  s.nu = proposed;
+  const Simulation placed(s);
+  EXPECT_GE(placed.placement().min_distance, 2.0);
+}
+
 TEST(SizeDistribution, RadiiFollowTheDistributionWhateverTheSeed) {
   const SizeDistribution bidisperse =
       size_distribution_from_string("bidisperse,ratio=1.4,fraction=0.25");
