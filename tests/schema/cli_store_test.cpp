@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <functional>
 #include <random>
 #include <set>
 #include <thread>
@@ -175,17 +176,18 @@ TEST(CliStore, TwoIdenticalRunsGiveTheSameStoreByteForByte) {
 
 // Issue 24, item 5: a run killed inside its window and run again holds, to the bit, every row
 // of the run made in one go (the final checkpoint's engine state too) but the clock's columns
-// and the count of sessions.
-TEST(CliStore, AKilledAndResumedRunHoldsEveryRowOfTheRunMadeInOneGo) {
+// and the count of sessions. `run` gives the command for a store (checkpoints every 500 steps).
+void expect_a_killed_and_resumed_run_to_hold_every_row(
+    const std::function<std::vector<std::string>(const std::filesystem::path&)>& run) {
   TempDir dir;
   const auto reference = dir / "reference.sqlite";
-  const ProcessResult clean = run_spinshear(long_run(reference, "500"), dir.path());
+  const ProcessResult clean = run_spinshear(run(reference), dir.path());
   ASSERT_EQ(clean.exit_code, 0) << describe(clean);
 
   const auto file = dir / "killed.sqlite";
   const std::uint64_t warmup = std::stoull(scalar(reference, "SELECT warmup_steps FROM runs"));
   {
-    test_support::Process p(long_run(file, "500"), dir.path());
+    test_support::Process p(run(file), dir.path());
     // Killed once a checkpoint inside the window is committed: collisions are open there.
     auto checkpointed_in_window = [&] {
       try {
@@ -203,7 +205,7 @@ TEST(CliStore, AKilledAndResumedRunHoldsEveryRowOfTheRunMadeInOneGo) {
     ASSERT_EQ(killed.signal, SIGKILL) << describe(killed);
   }
   EXPECT_EQ(scalar(file, "SELECT status FROM runs"), "running");
-  const ProcessResult rest = run_spinshear(long_run(file, "500"), dir.path());
+  const ProcessResult rest = run_spinshear(run(file), dir.path());
   ASSERT_EQ(rest.exit_code, 0) << describe(rest);
   EXPECT_NE(rest.err.find("resuming run"), std::string::npos) << describe(rest);
   EXPECT_EQ(scalar(file, "SELECT sessions FROM runs"), "2");
@@ -211,6 +213,46 @@ TEST(CliStore, AKilledAndResumedRunHoldsEveryRowOfTheRunMadeInOneGo) {
   std::vector<std::string> skip = test_support::kClockColumns;
   skip.emplace_back("sessions");
   EXPECT_EQ(test_support::every_row(file, skip), test_support::every_row(reference, skip));
+}
+
+TEST(CliStore, AKilledAndResumedRunHoldsEveryRowOfTheRunMadeInOneGo) {
+  expect_a_killed_and_resumed_run_to_hold_every_row(
+      [](const std::filesystem::path& db) { return long_run(db, "500"); });
+}
+
+// Issue 29's done-when at a small size: disks of two sizes with the tangential spring at
+// ν = 0.8 (69 disks, 150,000 steps, about a second), whose stores hold the radii and each
+// collision's spring energy, and whose checkpoint holds the contacts' memory.
+TEST(CliStore, AKilledAndResumedBidisperseSpringRunHoldsEveryRowOfTheRunMadeInOneGo) {
+  expect_a_killed_and_resumed_run_to_hold_every_row([](const std::filesystem::path& db) {
+    return std::vector<std::string>{"simulate",
+                                    "--db",
+                                    db.string(),
+                                    "--record",
+                                    "collisions,samples,gr",
+                                    "--box",
+                                    "20",
+                                    "--nu",
+                                    "0.8",
+                                    "--gamma-dot",
+                                    "5e-3",
+                                    "--tangential",
+                                    "spring",
+                                    "--size-distribution",
+                                    "bidisperse,ratio=1.4,fraction=0.5",
+                                    "--warmup-strain",
+                                    "0.5",
+                                    "--measure-strain",
+                                    "7",
+                                    "--sample-every",
+                                    "20",
+                                    "--seed",
+                                    "5",
+                                    "--checkpoint-every",
+                                    "500",
+                                    "--checkpoint-seconds",
+                                    "0"};
+  });
 }
 
 TEST(CliStore, JsonNamesTheRunAndTheStoreAndARerunReadsItBack) {
