@@ -151,7 +151,12 @@ PlotAxis resolved(const PlotAxis& axis, const std::vector<PlotCurve>& curves, bo
     if (!axis.min) lo = std::pow(10.0, std::floor(std::log10(lo) - 0.02));
     if (!axis.max) hi = std::pow(10.0, std::ceil(std::log10(hi) + 0.02));
   } else {
-    const double span = hi > lo ? hi - lo : lo != 0.0 ? 0.2 * std::abs(lo) : 1.0;
+    // Points that differ only in the last digits (a realised ν of 0.799992 beside 0.800002)
+    // are drawn as one value would be: a span of 1e-5 would have tics of equal labels.
+    const double magnitude = std::max(std::abs(lo), std::abs(hi));
+    const double span = hi - lo > 1e-3 * magnitude ? hi - lo
+                        : magnitude != 0.0         ? 0.2 * magnitude
+                                                   : 1.0;
     if (!axis.min) lo -= 0.04 * span;
     if (!axis.max) hi += 0.04 * span;
   }

@@ -198,6 +198,8 @@ std::string series_name(const SeriesAnalysis& a, bool picture) {
     const bool ascii = std::all_of(name.begin(), name.end(),
                                    [](char c) { return static_cast<unsigned char>(c) < 0x80; });
     if (!picture && !ascii) name = p->name;
+    // A name without a symbol is words: gnuplot's enhanced text would subscript after '_'.
+    if (picture && name == p->name) std::replace(name.begin(), name.end(), '_', ' ');
     text += ", " + name + " = " + state_value_text(it->second);
   }
   return text;

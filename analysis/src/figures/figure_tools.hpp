@@ -5,6 +5,7 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <cstdint>
 #include <limits>
@@ -248,10 +249,15 @@ inline std::vector<RowGroup> curves_across_nu(const Table& t, const Study& study
   }
   for (const auto& c : study.named)
     if (t.has_column(c) && varies_at_fixed_nu(t, c)) columns.push_back(c);
+  // A name without a symbol is words: gnuplot's enhanced text would subscript after '_'.
   auto symbol = [](const std::string& column) {
+    std::string name = column;
     for (const schema::Parameter& p : schema::parameters())
-      if (p.column == column) return schema::symbol_of(p);
-    return column;
+      if (p.column == column) name = schema::symbol_of(p);
+    if (std::all_of(name.begin(), name.end(),
+                    [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_'; }))
+      std::replace(name.begin(), name.end(), '_', ' ');
+    return name;
   };
   std::vector<std::pair<std::vector<Cell>, RowGroup>> groups;
   for (std::size_t r = 0; r < t.rows().size(); ++r) {
