@@ -102,7 +102,10 @@ class Simulate(unittest.TestCase):
             ticks.append(time.monotonic())
             time.sleep(0.001)
         thread.join()
-        self.assertGreater(len(ticks), 50)
+        # Were the GIL held, the main thread could not tick at all until simulate returned
+        # (one or two ticks); ten prove it ran beside the engine even on a loaded machine,
+        # where 1 ms sleeps take far longer (a fixed count of 50 failed there).
+        self.assertGreater(len(ticks), 10)
 
     def test_ctrl_c_stops_the_engine_cleanly(self):
         db = self.scratch / "stopped.sqlite"

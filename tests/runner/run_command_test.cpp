@@ -396,12 +396,17 @@ double seconds_of(const std::string& text) {
 
 // Under load, two jobs on two cores (the other engineers' work on the same machine comes on
 // top): from the first progress line on (the plan's cost model gives it before any run has made
-// progress), the ETA, the merge included, is checked against the time that was really left, the
-// final merge's included (the run says how long the merge took). Tolerance: a factor of 2.5,
-// plus 1 s. Why: the first lines stand on the cost model, which measures one run alone, while
-// two at a time each run at 55-70 % of that speed on this VM (docs/campaigns.md), so up to 1.8x
-// slower, until the runs' own speed takes over after their first second; the 1 s is the ETA's
-// rounding and the start and end of the run processes, which no estimate counts.
+// progress), the ETA's two parts are checked against what really followed. The runs' part (the
+// ETA less its merge) against the time the runs really had left: a factor of 2.5, plus 1 s. Why:
+// the first lines stand on the cost model, which measures one run alone, while two at a time
+// each run at 55-70 % of that speed on this VM (docs/campaigns.md), so up to 1.8x slower, until
+// the runs' own speed takes over after their first second; the 1 s is the ETA's rounding and the
+// start and end of the run processes, which no estimate counts. The merge's part against the
+// merge's measured time (the run says how long it took): within a factor of 10, plus 1 s. The
+// ETA scales the merge by the runs' slowdown, and a loaded machine slows a merge 5-10x
+// (docs/campaigns.md), but these four small stores merge in a fraction of a second whatever the
+// load, so a busy machine (a build beside the suite) made the merge's part 3.2 s of a last 1.1 s
+// and failed a single bound on the sum.
 TEST(RunCommand, TheEtaOfTwoJobsOnTwoCoresCountsTheQueuedRunsAndTheMergeFromTheFirstLine) {
   TempDir tmp;
   const fs::path file = write_campaign(tmp, "eta", 60.0, nu_grid("[0.5, 0.6, 0.7, 0.75]"));
@@ -414,7 +419,6 @@ TEST(RunCommand, TheEtaOfTwoJobsOnTwoCoresCountsTheQueuedRunsAndTheMergeFromTheF
   ASSERT_NE(merge_at, std::string::npos) << r.err;
   const double runs = seconds_of(r.err.substr(total_at + 4));
   const double merge = seconds_of(r.err.substr(merge_at + 16));
-  const double total = runs + merge;
   std::istringstream lines(r.err);
   std::size_t checked = 0, two_running = 0;
   for (std::string line; std::getline(lines, line);) {
@@ -426,10 +430,13 @@ TEST(RunCommand, TheEtaOfTwoJobsOnTwoCoresCountsTheQueuedRunsAndTheMergeFromTheF
     const double eta = seconds_of(line.substr(eta_at + 6));
     const auto share_at = line.find("(the merge ", eta_at);
     ASSERT_NE(share_at, std::string::npos) << "the ETA counts the merge: " << line;
-    EXPECT_GT(seconds_of(line.substr(share_at + 11)), 0.0) << line;
-    const double left = total - elapsed;
-    EXPECT_LT(eta, 2.5 * left + 1.0) << line << "\n(" << left << " s were left)";
-    EXPECT_GT(eta, left / 2.5 - 1.0) << line << "\n(" << left << " s were left)";
+    const double merge_share = seconds_of(line.substr(share_at + 11));
+    EXPECT_GT(merge_share, 0.0) << line;
+    EXPECT_LT(merge_share, 10.0 * merge + 1.0) << line << "\n(the merge took " << merge << " s)";
+    EXPECT_GT(merge_share, merge / 10.0 - 1.0) << line << "\n(the merge took " << merge << " s)";
+    const double runs_left = std::max(runs - elapsed, 0.0), runs_eta = eta - merge_share;
+    EXPECT_LT(runs_eta, 2.5 * runs_left + 1.0) << line << "\n(" << runs_left << " s were left)";
+    EXPECT_GT(runs_eta, runs_left / 2.5 - 1.0) << line << "\n(" << runs_left << " s were left)";
     two_running += line.find(", 2 running") != std::string::npos;
     ++checked;
   }
