@@ -157,9 +157,13 @@ std::vector<RunPoint> group_replicas(const std::vector<RunRecord>& runs) {
 namespace {
 
 bool is_resolution(std::string_view column) {
-  for (const schema::Parameter* p : schema::state_parameters())
-    if (p->resolution && p->column == column) return true;
-  return false;
+  static const std::vector<std::string> columns = [] {
+    std::vector<std::string> out;
+    for (const schema::Parameter* p : schema::state_parameters())
+      if (p->resolution) out.push_back(p->column);
+    return out;
+  }();
+  return std::find(columns.begin(), columns.end(), column) != columns.end();
 }
 
 // The resolution columns (Δt, L) that the study varies at one physical point: two points that
