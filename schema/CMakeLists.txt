@@ -26,6 +26,7 @@ add_library(spinshear_schema
   src/run_status.cpp
   src/collision_rows.cpp
   src/columns.cpp
+  src/collision_columns.cpp
   src/record_queue.cpp
   src/merge.cpp
   src/snapshot_store.cpp

@@ -122,10 +122,11 @@ class Store:
     and ``attrs["units"]`` maps each observable to it.
     """
 
-    def __init__(self, path, where=None, seconds=10.0):
+    def __init__(self, path, where=None, seconds=10.0, threads=None):
         self.path = _store_file(path)
         self.condition = where or ""
         self._seconds = seconds
+        self.threads = threads
         self._reader = _core.Reader(self.path)
         self._runs = self._reader.matching_runs(self.condition, seconds)
         self._cache = {}
@@ -141,7 +142,7 @@ class Store:
         ``--runs`` (e.g. ``"box = 200 AND replica < 2"``), with its guards: a ``;`` or a ``)``
         it did not open is refused, and it is stopped after 10 s (ValueError).
         """
-        return Store(self.path, condition, self._seconds)
+        return Store(self.path, condition, self._seconds, self.threads)
 
     @property
     def schema_version(self):
@@ -200,10 +201,27 @@ class Store:
     def collisions(self):
         """Every collision of the selected runs as the view collisions_derived shows it
         (docs/schema.md): the pre and post states, theta [rad] and beta, decoded by the C++
-        reader from either collision precision; NaN where the view has NULL."""
+        reader from either collision precision; NaN where the view has NULL. Read once (by
+        ``read_collisions()`` with the store's ``threads``) and kept."""
         if "collisions" not in self._cache:
-            self._cache["collisions"] = _frame(self._reader.collisions(self._runs))
+            self._cache["collisions"] = self.read_collisions()
         return self._cache["collisions"]
+
+    def read_collisions(self, columns=None, threads=None):
+        """The collisions of the selected runs, read now: the columns named in `columns` (in
+        that order; None: every column of ``collisions``), the rows those of ``collisions``.
+
+        threads: how many threads decode at once, each on its own read-only connection (None:
+        the store's ``threads``, given to ``spinshear.open``; 0 or None there: one per core).
+        The frame is the same, element for element and row for row, on any number. The GIL is
+        released while they read. An unknown column raises ValueError naming the columns.
+        """
+        if threads is None:
+            threads = self.threads
+        if threads is not None and (not isinstance(threads, int) or threads < 0):
+            raise ValueError(f"threads: a count of threads >= 0 (0: one per core), got {threads!r}")
+        names = [] if columns is None else [columns] if isinstance(columns, str) else list(columns)
+        return _frame(self._reader.collisions(self._runs, names, threads or 0))
 
     def tables(self, theta_bins=30):
         """The tables of ``spinshear tables`` (docs/analysis.md) as DataFrames, by name.
@@ -237,17 +255,20 @@ class _Tables(dict):
     notices = []
 
 
-def open(path, where=None):  # noqa: A001 (the module's verb, as in spinshear.open)
+def open(path, where=None, threads=None):  # noqa: A001 (the module's verb, as in spinshear.open)
     """Opens a spinshear store read-only: a run store, a campaign database, or a campaign
     folder (its campaign.sqlite). An archive on read-only media opens too.
 
     where: one SQL condition on the runs table, the language of ``spinshear tables --runs``
     (e.g. ``"nu_requested = 0.7 AND replica < 2"``); None selects every run.
 
+    threads: how many threads read the collisions at once (None or 0: one per core, as
+    ``os.cpu_count()`` counts them; 1: the calling thread alone); the frames do not depend on it.
+
     Raises StoreError (an OSError) naming the file when it is missing or cannot be read,
     NotAStoreError when it is not a spinshear store, ValueError for a bad condition.
     """
-    return Store(path, where)
+    return Store(path, where, threads=threads)
 
 
 def merge(stores, database):

@@ -37,10 +37,11 @@ namespace sa = spinshear::analysis;
 namespace {
 
 // A vector as a numpy array that owns it (no copy).
-template <class T>
-py::array_t<T> owned_array(std::vector<T>&& values) {
-  auto* owner = new std::vector<T>(std::move(values));
-  py::capsule free_owner(owner, [](void* p) { delete static_cast<std::vector<T>*>(p); });
+template <class Vector>
+py::array_t<typename Vector::value_type> owned_array(Vector&& values) {
+  using T = typename Vector::value_type;
+  auto* owner = new Vector(std::move(values));
+  py::capsule free_owner(owner, [](void* p) { delete static_cast<Vector*>(p); });
   return py::array_t<T>({static_cast<py::ssize_t>(owner->size())},
                         {static_cast<py::ssize_t>(sizeof(T))}, owner->data(), free_owner);
 }
@@ -131,11 +132,15 @@ class Reader {
     }
     return to_python(std::move(t), name);
   }
-  py::list collisions(const std::vector<std::int64_t>& runs) {
+  py::list collisions(const std::vector<std::int64_t>& runs,
+                      const std::vector<std::string>& columns, unsigned threads) {
+    sc::CollisionReadOptions options;
+    options.columns = columns;
+    options.threads = threads;
     sc::ColumnTable t;
     {
       py::gil_scoped_release release;
-      t = sc::read_collisions(*store_, runs);
+      t = sc::read_collisions(*store_, runs, options);
     }
     return to_python(std::move(t), "collisions");
   }
@@ -418,7 +423,8 @@ PYBIND11_MODULE(_core, m) {
       .def(py::init<const fs::path&>(), py::arg("path"))
       .def("matching_runs", &Reader::matching_runs, py::arg("where"), py::arg("seconds"))
       .def("table", &Reader::table, py::arg("name"), py::arg("runs"))
-      .def("collisions", &Reader::collisions, py::arg("runs"))
+      .def("collisions", &Reader::collisions, py::arg("runs"), py::arg("columns"),
+           py::arg("threads"))
       .def("has_table", &Reader::has_table, py::arg("name"))
       .def_property_readonly("schema_version", &Reader::schema_version)
       .def_property_readonly("path", &Reader::path);

@@ -94,7 +94,8 @@ CollisionRange collision_range(Store& store, std::int64_t run) {
   return range;
 }
 
-CollisionCursor::CollisionCursor(Store& store, std::int64_t run, CollisionFields fields)
+CollisionCursor::CollisionCursor(Store& store, std::int64_t run, CollisionFields fields,
+                                 std::optional<CollisionIds> ids)
     : fields_(fields) {
   const bool statistics = fields == CollisionFields::statistics;
   // The energy books, in stores of version 9 on (NULL in older stores' columns: NaN).
@@ -128,16 +129,20 @@ CollisionCursor::CollisionCursor(Store& store, std::int64_t run, CollisionFields
   }
   if (layout_ == Layout::single) {
     // By the key (run, collision_id): the run's rows in engine order, and no other's.
-    sql += " WHERE run = ?1 ORDER BY collision_id";
+    sql += ids ? " WHERE run = ?1 AND collision_id BETWEEN ?2 AND ?3 ORDER BY collision_id"
+               : " WHERE run = ?1 ORDER BY collision_id";
     rows_ = store.prepare(sql);
     rows_.bind(1, run);
+    if (ids) rows_.bind(2, ids->first).bind(3, ids->last);
     return;
   }
   // By the rowid range, in file order ("+run": not by an index on run).
   const CollisionRange range = collision_range(store, run);
   sql += " WHERE collision_id BETWEEN ?2 AND ?3 AND +run = ?1 ORDER BY collision_id";
   rows_ = store.prepare(sql);
-  rows_.bind(1, run).bind(2, range.first_collision_id).bind(3, range.last_collision_id);
+  rows_.bind(1, run);
+  rows_.bind(2, ids ? std::max(ids->first, range.first_collision_id) : range.first_collision_id);
+  rows_.bind(3, ids ? std::min(ids->last, range.last_collision_id) : range.last_collision_id);
   if (range.collisions == 0) rows_.bind(2, std::int64_t{1}).bind(3, std::int64_t{0});
 }
 

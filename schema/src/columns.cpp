@@ -2,15 +2,37 @@
 #include "spinshear/schema/columns.hpp"
 
 #include <sqlite3.h>
+#include <sys/mman.h>
 
-#include <cmath>
+#include <cstdlib>
 #include <limits>
+#include <new>
 #include <stdexcept>
 #include <utility>
 
-#include "spinshear/schema/collision_rows.hpp"
-
 namespace spinshear::schema {
+
+namespace {
+
+constexpr std::size_t kHugePage = std::size_t{2} << 20;
+
+}  // namespace
+
+void* allocate_column(std::size_t bytes) {
+  if (bytes < 2 * kHugePage) return ::operator new(bytes);
+  const std::size_t rounded = (bytes + kHugePage - 1) / kHugePage * kHugePage;
+  void* p = std::aligned_alloc(kHugePage, rounded);
+  if (p == nullptr) throw std::bad_alloc();
+  madvise(p, rounded, MADV_HUGEPAGE);  // a hint: without huge pages the column works the same
+  return p;
+}
+
+void free_column(void* p, std::size_t bytes) noexcept {
+  if (bytes < 2 * kHugePage)
+    ::operator delete(p);
+  else
+    std::free(p);
+}
 
 namespace {
 
@@ -108,92 +130,6 @@ ColumnTable read_table(Store& store, std::string_view table, std::span<const std
     sqlite3_reset(raw);
   }
   sqlite3_finalize(raw);
-  return result;
-}
-
-ColumnTable read_collisions(Store& store, std::span<const std::int64_t> runs) {
-  std::uint64_t total = 0;
-  for (const std::int64_t run : runs) total += collision_range(store, run).collisions;
-  ColumnTable result;
-  auto add = [&](std::string name, ColumnKind kind, std::string unit) {
-    ColumnData c;
-    c.name = std::move(name);
-    c.kind = kind;
-    c.unit = std::move(unit);
-    if (kind == ColumnKind::integer)
-      c.integers.reserve(total);
-    else
-      c.reals.reserve(total);
-    result.columns.push_back(std::move(c));
-  };
-  auto integer = [&](std::string name) { add(std::move(name), ColumnKind::integer, "1"); };
-  auto real = [&](std::string name, std::string unit) {
-    add(std::move(name), ColumnKind::real, std::move(unit));
-  };
-  integer("run");
-  integer("collision_id");
-  integer("i");
-  integer("j");
-  integer("first_step");
-  integer("last_step");
-  integer("contact_steps");
-  real("pre_kx", "1");
-  real("pre_ky", "1");
-  real("pre_xi_n", "a/t");
-  real("pre_xi_t", "a/t");
-  real("post_kx", "1");
-  real("post_ky", "1");
-  real("post_xi_n", "a/t");
-  real("post_xi_t", "a/t");
-  real("max_overlap", "a");
-  integer("interference");
-  integer("complete");
-  real("friction_work", "m a^2/t^2");
-  real("normal_work", "m a^2/t^2");
-  real("spring_energy", "m a^2/t^2");
-  real("theta", "rad");
-  integer("theta_undefined");
-  real("beta", "1");
-  for (std::size_t k = 4; k <= 6; ++k) result.columns[k].unit = std::string("steps");
-  auto& c = result.columns;
-  StoredCollision row;
-  const double nan = std::numeric_limits<double>::quiet_NaN();
-  for (const std::int64_t run : runs) {
-    CollisionCursor cursor(store, run, CollisionFields::all);
-    while (cursor.next(row)) {
-      const std::int64_t values[] = {run,
-                                     row.collision_id,
-                                     row.i,
-                                     row.j,
-                                     row.first_step,
-                                     row.last_step,
-                                     row.last_step - row.first_step + 1};
-      for (std::size_t k = 0; k < 7; ++k) c[k].integers.push_back(values[k]);
-      // The post state exists only for a complete collision (NULL in the view otherwise).
-      const bool post = row.complete;
-      const double reals[] = {row.pre.kx,
-                              row.pre.ky,
-                              row.pre.xi_n,
-                              row.pre.xi_t,
-                              post ? row.post.kx : nan,
-                              post ? row.post.ky : nan,
-                              post ? row.post.xi_n : nan,
-                              post ? row.post.xi_t : nan,
-                              row.max_overlap};
-      for (std::size_t k = 0; k < 9; ++k) c[7 + k].reals.push_back(reals[k]);
-      c[16].integers.push_back(row.interference);
-      c[17].integers.push_back(row.complete ? 1 : 0);
-      c[18].reals.push_back(row.friction_work);
-      c[19].reals.push_back(row.normal_work);
-      c[20].reals.push_back(row.spring_energy);
-      c[21].reals.push_back(row.theta);
-      c[22].integers.push_back(row.pre.xi_n > 0.0 ? 0 : 1);  // the view's theta_undefined
-      c[23].reals.push_back(roughness(row));
-      ++result.rows;
-    }
-  }
-  for (auto& column : c)
-    if (column.kind == ColumnKind::integer) column.missing.assign(result.rows, 0);
   return result;
 }
 

@@ -72,6 +72,28 @@ class Stores(unittest.TestCase):
         self.assertEqual(frame.attrs["units"]["theta"], "rad")
         self.assertTrue(isinstance(frame["beta"].to_numpy(), np.ndarray))
 
+    def test_collisions_read_by_threads_are_the_one_thread_read(self):
+        one = spinshear.open(self.campaign, threads=1).collisions
+        self.assertEqual(len(set(one["run"])), 2)
+        # Row order: the runs' keys, then the engine's order within each run.
+        self.assertTrue((one[["run", "collision_id"]].diff().dropna() >= 0).all().all())
+        self.assertTrue(one["collision_id"].is_monotonic_increasing)
+        for threads in (2, 3, None):
+            many = spinshear.open(self.campaign, threads=threads).collisions
+            self.assertTrue(many.equals(one), threads)  # every element, NaN where NaN
+            self.assertEqual(list(many.columns), list(one.columns))
+            self.assertEqual(many.attrs, one.attrs)
+        some = spinshear.open(self.campaign).read_collisions(["theta", "run", "beta"], threads=2)
+        self.assertEqual(list(some.columns), ["theta", "run", "beta"])
+        self.assertTrue(some.equals(one[["theta", "run", "beta"]]))
+        self.assertEqual(some.attrs["units"], {"theta": "rad", "run": "1", "beta": "1"})
+        with self.assertRaises(ValueError) as caught:
+            spinshear.open(self.campaign).read_collisions(["theta", "phi"])
+        self.assertIn("'phi'", str(caught.exception))
+        self.assertIn("pre_xi_t", str(caught.exception))
+        with self.assertRaises(ValueError):
+            spinshear.open(self.campaign, threads=-1).collisions
+
     def test_tables_are_the_stored_rows_with_units(self):
         store = spinshear.open(self.campaign)
         self.assertEqual(len(store.run_keys), 2)

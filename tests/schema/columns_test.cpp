@@ -7,7 +7,11 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
+#include <span>
+#include <string>
+#include <vector>
 
 #include "spinshear/schema/collision_rows.hpp"
 #include "support/stores.hpp"
@@ -23,7 +27,7 @@ using test_support::TempDir;
 std::string cell(const ColumnData& c, std::size_t row) {
   switch (c.kind) {
     case ColumnKind::integer:
-      return c.missing.at(row) ? "NULL" : std::to_string(c.integers.at(row));
+      return !c.missing.empty() && c.missing.at(row) ? "NULL" : std::to_string(c.integers.at(row));
     case ColumnKind::real:
       return std::isnan(c.reals.at(row)) ? "NULL" : fmt::format("{:a}", c.reals.at(row));
     case ColumnKind::text:
@@ -104,6 +108,76 @@ TEST_F(Columns, CollisionsAreTheViewsValuesInEngineOrderForBothPrecisions) {
       one.rows,
       static_cast<std::size_t>(std::stoll(test_support::scalar(
           campaign(), "SELECT count(*) FROM collisions WHERE run = " + std::to_string(runs[1])))));
+}
+
+// A column's values as bits (NaN equals NaN), to compare two reads element for element.
+std::vector<std::uint64_t> bits_of(const ColumnData& c) {
+  std::vector<std::uint64_t> bits;
+  for (const std::int64_t v : c.integers) bits.push_back(std::bit_cast<std::uint64_t>(v));
+  for (const double v : c.reals) bits.push_back(std::bit_cast<std::uint64_t>(v));
+  return bits;
+}
+
+void expect_same(const ColumnTable& a, const ColumnTable& b, const std::string& what) {
+  ASSERT_EQ(a.rows, b.rows) << what;
+  ASSERT_EQ(a.columns.size(), b.columns.size()) << what;
+  for (std::size_t k = 0; k < a.columns.size(); ++k) {
+    const ColumnData &x = a.columns[k], &y = b.columns[k];
+    EXPECT_EQ(x.name, y.name) << what;
+    EXPECT_EQ(x.kind, y.kind) << what;
+    EXPECT_EQ(x.unit, y.unit) << what;
+    EXPECT_EQ(bits_of(x).size(), a.rows) << what << ": " << x.name;
+    EXPECT_EQ(bits_of(x), bits_of(y)) << what << ": " << x.name;
+  }
+}
+
+TEST_F(Columns, CollisionsReadByManyThreadsAreTheOneThreadReadElementForElement) {
+  Store store = open();
+  const std::vector<std::int64_t> runs = run_keys(store);
+  CollisionReadOptions one_thread;
+  one_thread.threads = 1;
+  const ColumnTable one = read_collisions(store, runs, one_thread);
+  ASSERT_GT(one.rows, 100u);
+  // Both runs' rows, in the runs' order and engine order within each.
+  const auto& run = one.find("run")->integers;
+  const auto& id = one.find("collision_id")->integers;
+  EXPECT_EQ(run.front(), runs[0]);
+  EXPECT_EQ(run.back(), runs[1]);
+  for (std::size_t r = 1; r < one.rows; ++r)
+    ASSERT_TRUE(run[r] > run[r - 1] || (run[r] == run[r - 1] && id[r] > id[r - 1])) << r;
+  // Slices of 1, 37 rows and the default, on more threads than slices and fewer.
+  for (const unsigned threads : {2u, 3u, 8u})
+    for (const std::size_t slice_rows : {std::size_t{1}, std::size_t{37}, std::size_t{0}}) {
+      CollisionReadOptions many;
+      many.threads = threads;
+      many.slice_rows = slice_rows;
+      expect_same(read_collisions(store, runs, many), one,
+                  fmt::format("{} threads, slices of {}", threads, slice_rows));
+    }
+  // The runs in another order: their rows in that order.
+  const std::vector<std::int64_t> reversed = {runs[1], runs[0]};
+  CollisionReadOptions many;
+  many.threads = 3;
+  many.slice_rows = 50;
+  const ColumnTable back = read_collisions(store, reversed, many);
+  const ColumnTable first = read_collisions(store, std::span(runs).first(1), one_thread);
+  ASSERT_EQ(back.rows, one.rows);
+  const auto& back_ids = back.find("collision_id")->integers;
+  const std::size_t second_rows = one.rows - first.rows;
+  EXPECT_TRUE(
+      std::equal(back_ids.begin(), back_ids.begin() + second_rows, id.begin() + first.rows));
+  EXPECT_TRUE(std::equal(back_ids.begin() + second_rows, back_ids.end(), id.begin()));
+  // Only the columns asked for, in the order asked, the same values.
+  many.columns = {"beta", "run", "theta_undefined", "pre_kx"};
+  const ColumnTable some = read_collisions(store, runs, many);
+  ASSERT_EQ(some.columns.size(), 4u);
+  for (const auto& c : some.columns) EXPECT_EQ(bits_of(c), bits_of(*one.find(c.name))) << c.name;
+  EXPECT_EQ(some.columns[0].name, "beta");
+  EXPECT_EQ(some.columns[2].name, "theta_undefined");
+  many.columns = {"theta", "phi"};
+  EXPECT_THROW(read_collisions(store, runs, many), std::invalid_argument);
+  many.columns = {"theta", "theta"};
+  EXPECT_THROW(read_collisions(store, runs, many), std::invalid_argument);
 }
 
 TEST_F(Columns, TablesReadEveryValueColumnOfTheChosenRuns) {

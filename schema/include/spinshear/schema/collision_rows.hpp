@@ -63,11 +63,18 @@ struct CollisionRange {
 /// without a row there (not complete, or in a store of version 7 or older), from its rows.
 CollisionRange collision_range(Store& store, std::int64_t run);
 
+/// A span of collision ids, both ends included.
+struct CollisionIds {
+  std::int64_t first = 0, last = 0;
+};
+
 /// The collisions of one run in the order the engine closed them, decoded from whichever table
-/// holds them.
+/// holds them: all of them, or those whose collision_id lies in `ids` (a slice of the run, for
+/// readers that split a run between threads).
 class CollisionCursor {
  public:
-  CollisionCursor(Store& store, std::int64_t run, CollisionFields fields = CollisionFields::all);
+  CollisionCursor(Store& store, std::int64_t run, CollisionFields fields = CollisionFields::all,
+                  std::optional<CollisionIds> ids = std::nullopt);
   /// The next collision into `row`; false at the end.
   bool next(StoredCollision& row);
 
