@@ -3,7 +3,8 @@
 (the C++ reader into numpy arrays) against the SQL recipe of docs/python.md,
 pandas.read_sql_query("SELECT * FROM collisions_derived", ...), on the same campaign database.
 Prints one table: rows, seconds (median of the repeats, the two reads alternated so that both
-see the same load), rows per second and the ratio.
+see the same load: module, recipe, module, recipe, module at the defaults), rows per second and
+the ratio. The module reads on one thread per core (--threads N to choose).
 
     bench/python_collisions.sh [DB]     (builds the release tree, sets PYTHONPATH, runs this)
     python_collisions.py --make DIR     makes the study first (one run at nu = 0.8, mu = 0.3,
@@ -75,13 +76,15 @@ def main():
     parser.add_argument("--repeats", type=int, default=3, help="of the module's read (default 3)")
     parser.add_argument("--sql-repeats", type=int, default=2,
                         help="of the read_sql recipe (default 2: it takes minutes)")
+    parser.add_argument("--threads", type=int, default=None,
+                        help="of the module's read (default: spinshear.open's, one per core)")
     args = parser.parse_args()
     if bool(args.db) == bool(args.make):
         parser.error("give a DB or --make DIR")
     database = make_study(args.make) if args.make else args.db
 
     def module():
-        return spinshear.open(database).collisions
+        return spinshear.open(database, threads=args.threads).collisions
 
     def recipe():
         with sqlite3.connect(f"file:{database}?mode=ro", uri=True) as db:
@@ -90,8 +93,10 @@ def main():
     load_before = os.getloadavg()
     ours, theirs = alternated(module, recipe, args.repeats, args.sql_repeats)
     load = os.getloadavg()
+    threads = args.threads or os.cpu_count()
     print(f"# {time.strftime('%Y-%m-%d %H:%M UTC', time.gmtime())}, spinshear "
-          f"{spinshear.__version__}, load average {load_before[0]:.2f} before, "
+          f"{spinshear.__version__}, {os.cpu_count()} cores, the module's read on {threads} "
+          f"thread(s); load average {load_before[0]:.2f} before, "
           f"{load[0]:.2f} {load[1]:.2f} {load[2]:.2f} after; the reads alternated")
     print(f"# {database} ({os.path.getsize(database) / 2**30:.2f} GiB)")
     print(f"{'method':<58} {'rows':>10} {'seconds':>9} {'rows/s':>12} {'ratio':>7}")
