@@ -27,6 +27,7 @@ add_library(spinshear_analysis
   src/figures/figure8_kanatani.cpp
   src/figures/figure9_structure.cpp
   src/plots.cpp
+  src/tables_output.cpp
 )
 target_include_directories(spinshear_analysis PUBLIC include)
 target_link_libraries(spinshear_analysis

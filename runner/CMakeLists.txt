@@ -19,6 +19,7 @@ add_library(spinshear_runner
   src/local_backend.cpp
   src/slurm_backend.cpp
   src/merge_runs.cpp
+  src/campaign_status.cpp
 )
 target_include_directories(spinshear_runner PUBLIC include)
 target_link_libraries(spinshear_runner PUBLIC spinshear_schema spinshear_parameters spinshear_interchange PRIVATE tomlplusplus::tomlplusplus

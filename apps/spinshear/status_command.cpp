@@ -9,18 +9,16 @@
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <optional>
-#include <set>
 #include <string>
 #include <vector>
 
 #include "commands.hpp"
 #include "spinshear/runner/campaign.hpp"
 #include "spinshear/runner/campaign_dir.hpp"
+#include "spinshear/runner/campaign_status.hpp"
 #include "spinshear/runner/run_one.hpp"
 #include "spinshear/runner/slurm_backend.hpp"
 #include "spinshear/schema/numbers.hpp"
-#include "spinshear/schema/run_store.hpp"
-#include "spinshear/schema/store.hpp"
 
 namespace spinshear::apps {
 
@@ -31,27 +29,6 @@ struct StatusOptions {
   std::string dir;
   bool json = false;
 };
-
-struct Row {
-  const runner::PlannedRun* run = nullptr;  // null for a run folder the campaign does not have
-  runner::RunStatus status;
-  std::optional<runner::SchedulerTask> task;
-};
-
-double strain_of(const Row& row, std::uint64_t step) {
-  if (!row.run) return NAN;
-  return row.run->spec.scene.gamma_dot * row.run->spec.scene.dt * static_cast<double>(step);
-}
-
-std::uint64_t merged_runs(const std::filesystem::path& database) {
-  if (!std::filesystem::exists(database)) return 0;
-  try {
-    schema::Store store(database, {.read_only = true, .create = false});
-    return static_cast<std::uint64_t>(schema::count_runs(store, schema::RunStatus::complete));
-  } catch (const std::exception&) {
-    return 0;
-  }
-}
 
 void run_status(const StatusOptions& o) {
   const runner::Target target = runner::resolve_target(o.target, o.dir);
@@ -86,61 +63,18 @@ void run_status(const StatusOptions& o) {
     notes.push_back(dir.root().string() + " does not exist yet: nothing has run (`spinshear run " +
                     target.campaign_file->string() + "` starts it)");
 
-  std::vector<Row> rows;
-  std::set<std::string> known;
-  if (campaign)
-    for (auto& notice : runner::adopt_stored_runs(dir, *campaign)) notes.push_back(notice);
+  const runner::CampaignStatus status =
+      runner::campaign_status(dir, campaign ? &*campaign : nullptr);
+  for (const auto& notice : status.notes) notes.push_back(notice);
+  const auto& rows = status.rows;
   // The state parameters that vary in the campaign beyond ν, μ, γ̇, τ̃ and L (e, dt, ...).
-  const std::vector<const schema::Parameter*> varying =
-      campaign ? runner::varying_parameters(*campaign) : std::vector<const schema::Parameter*>{};
-  if (campaign) {
-    for (const auto& run : campaign->runs) {
-      rows.push_back({&run, runner::inspect_run(dir, run), std::nullopt});
-      known.insert(run.id());
-    }
-  }
-  std::size_t others = 0;
-  for (const auto& id : dir.run_ids()) {
-    if (known.contains(id)) continue;
-    rows.push_back({nullptr, runner::inspect_run(dir, id), std::nullopt});
-    ++others;
-  }
-  const runner::SchedulerView scheduler = runner::scheduler_view(dir);
-  for (auto& row : rows) {
-    auto it = scheduler.tasks.find(row.status.id);
-    if (it != scheduler.tasks.end()) row.task = it->second;
-  }
-
-  std::size_t done = 0, running = 0, failed = 0, interrupted = 0, never = 0, drifting = 0;
-  double steps_done = 0, steps_total = 0, wall = 0;
-  for (const auto& row : rows) {
-    const auto& s = row.status;
-    switch (s.state) {
-      case runner::RunState::complete:
-        ++done;
-        if (!s.drift.empty()) ++drifting;
-        break;
-      case runner::RunState::running:
-        ++running;
-        break;
-      case runner::RunState::failed:
-        ++failed;
-        break;
-      case runner::RunState::interrupted:
-      case runner::RunState::grows:
-        ++interrupted;
-        break;
-      case runner::RunState::never_started:
-        ++never;
-        break;
-    }
-    const double weight = static_cast<double>(s.particles);
-    steps_done += weight * static_cast<double>(std::min(s.steps, s.total_steps));
-    steps_total += weight * static_cast<double>(s.total_steps);
-    wall += s.wall_seconds;
-  }
-  const double percent = steps_total > 0 ? 100.0 * steps_done / steps_total : 0.0;
-  const std::uint64_t merged = merged_runs(dir.campaign_db());
+  const auto& varying = status.varying;
+  const runner::SchedulerView& scheduler = status.scheduler;
+  const std::size_t done = status.done, running = status.running, failed = status.failed,
+                    interrupted = status.interrupted, never = status.never_started,
+                    drifting = status.not_stationary, others = status.not_in_campaign;
+  const double percent = status.percent_done, wall = status.wall_seconds;
+  const std::uint64_t merged = status.merged_runs;
 
   if (o.json) {
     nlohmann::json out;
@@ -166,7 +100,7 @@ void run_status(const StatusOptions& o) {
       if (s.state == runner::RunState::running && !s.target.empty()) j["target"] = s.target;
       if (row.run) {
         const auto& scene = row.run->spec.scene;
-        j["strain"] = strain_of(row, s.steps);
+        j["strain"] = runner::strain_at(row, s.steps);
         j["nu"] = scene.nu;
         j["mu"] = scene.mu;
         j["gamma_dot"] = scene.gamma_dot;
@@ -222,8 +156,8 @@ void run_status(const StatusOptions& o) {
     std::string strain = "-", nu = "-", mu = "-", gamma_dot = "-", tau = "-";
     if (row.run) {
       const auto& scene = row.run->spec.scene;
-      strain = schema::significant(strain_of(row, s.steps), 3) + "/" +
-               schema::significant(strain_of(row, s.total_steps), 3);
+      strain = schema::significant(runner::strain_at(row, s.steps), 3) + "/" +
+               schema::significant(runner::strain_at(row, s.total_steps), 3);
       nu = schema::significant(scene.nu, 3);
       mu = schema::significant(scene.mu, 3);
       gamma_dot = schema::significant(scene.gamma_dot, 3);

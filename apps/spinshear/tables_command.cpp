@@ -14,6 +14,7 @@
 #include "spinshear/analysis/campaign.hpp"
 #include "spinshear/analysis/figures.hpp"
 #include "spinshear/analysis/plots.hpp"
+#include "spinshear/analysis/tables_output.hpp"
 #include "spinshear/engine/scene.hpp"
 #include "store_arguments.hpp"
 #include "usage_error.hpp"
@@ -40,113 +41,52 @@ struct TablesOptions {
 };
 
 void run_tables(const TablesOptions& o) {
-  analysis::LoadOptions load;
-  load.theta_bins = o.theta_bins;
-  load.runs_where = o.runs_where;
-  load.g0 = analysis::parse_contact_estimator(o.g0);
-  load.progress = [](const std::string& line) {
-    std::cerr << "spinshear tables: " << line << "\n";
-  };
-  const std::vector<fs::path> files = store_files(o.stores);
-  const analysis::Campaign campaign = analysis::load_campaign(files, load);
-  for (const auto& notice : campaign.notices)
-    std::cerr << "spinshear tables: note: " << notice << "\n";
-  if (campaign.runs.empty() && !o.runs_where.empty())
-    throw UsageError("--runs \"" + o.runs_where +
-                     "\": no complete run of the store(s) satisfies it: nothing to tabulate");
-  for (const auto& warning : analysis::stationarity_warnings(campaign.runs))
-    std::cerr << "spinshear tables: warning: " << warning << "\n";
-  if (campaign.runs.empty())
-    throw std::runtime_error(
-        "no complete run in the store(s) given: nothing to tabulate (run or "
-        "finish the campaign first)");
-
-  analysis::FigureOptions options;
-  options.match.nu_tolerance = o.nu_tolerance;
-  options.spin_ratio = o.spin_ratio;
-  options.nu_jamming = o.nu_jamming;
-  options.nu = o.nu;
-  options.mu = o.mu;
-  options.beta_bar_per_point = o.beta_bar_per_point;
-  const analysis::Study study = analysis::make_study(campaign, options);
-  for (const auto& notice : study.notices)
-    std::cerr << "spinshear tables: note: " << notice << "\n";
-  if (study.points.empty())
-    throw UsageError(
-        "no run inside the chosen --nu / --mu: nothing to tabulate (the notes "
-        "above name the runs left out)");
   const auto format = analysis::parse_picture_format(o.format);
   if (!format) throw std::runtime_error("--format " + o.format + ": allowed are png, pdf, svg");
-
-  const fs::path out = o.out;
-  std::error_code ec;
-  fs::create_directories(out, ec);
-  if (ec)
-    throw std::runtime_error("cannot create the output folder " + out.string() + ": " +
-                             ec.message());
-
+  analysis::TablesRequest request;
+  request.load.theta_bins = o.theta_bins;
+  request.load.runs_where = o.runs_where;
+  request.load.g0 = analysis::parse_contact_estimator(o.g0);
+  request.load.progress = [](const std::string& line) {
+    std::cerr << "spinshear tables: " << line << "\n";
+  };
+  request.files = store_files(o.stores);
   // The sources as given: a campaign folder as itself, not as its hundred run stores.
-  const std::vector<fs::path> sources(o.stores.begin(), o.stores.end());
-  auto report = [&](const analysis::Table& table) {
-    const fs::path path = analysis::write_csv(table, out, sources);
+  request.sources.assign(o.stores.begin(), o.stores.end());
+  request.out = o.out;
+  request.figures.match.nu_tolerance = o.nu_tolerance;
+  request.figures.spin_ratio = o.spin_ratio;
+  request.figures.nu_jamming = o.nu_jamming;
+  request.figures.nu = o.nu;
+  request.figures.mu = o.mu;
+  request.figures.beta_bar_per_point = o.beta_bar_per_point;
+  request.plot = o.plot;
+  request.format = *format;
+
+  analysis::TablesEvents events;
+  events.message = [](const std::string& line) {
+    std::cerr << "spinshear tables: " << line << "\n";
+  };
+  events.table_written = [](const fs::path& path, const analysis::Table& table) {
     std::cout << "wrote " << path.string() << " (" << table.rows().size() << " rows, "
               << table.run_ids.size() << " runs)\n";
   };
-  std::cerr << "spinshear tables: " << campaign.runs.size() << " complete run(s) in "
-            << campaign.files.size() << " file(s): " << study.points.size()
-            << " parameter point(s), " << study.series.size() << " (nu, mu) series\n";
-  report(analysis::runs_table(study));
-
-  std::cerr << "spinshear tables: building the figures\n";
-  const std::vector<analysis::Figure> figures = analysis::build_figures(study);
-  std::size_t written = 0;
-  for (const auto& figure : figures) {
-    if (!figure.skipped.empty()) {
-      std::cerr << "spinshear tables: skipped figure " << figure.number << ": " << figure.skipped
-                << "\n";
-      continue;
-    }
-    ++written;
-    for (const auto& note : figure.notes)
-      std::cerr << "spinshear tables: figure " << figure.number << ": " << note << "\n";
-    for (const auto& table : figure.tables) report(table);
+  events.picture_drawn = [](const fs::path& path) {
+    std::cout << "wrote " << path.string() << "\n";
+  };
+  try {
+    analysis::write_tables(request, events);
+  } catch (const analysis::NothingToTabulate& e) {
+    using Cause = analysis::NothingToTabulate::Cause;
+    if (e.cause() == Cause::no_run_satisfies_where)
+      throw UsageError("--runs \"" + o.runs_where +
+                       "\": no complete run of the store(s) satisfies it: nothing to tabulate");
+    if (e.cause() == Cause::no_run_in_selection)
+      throw UsageError(
+          "no run inside the chosen --nu / --mu: nothing to tabulate (the notes "
+          "above name the runs left out)");
+    throw;
   }
-  std::cerr << "spinshear tables: " << written << " of " << figures.size() << " figures written to "
-            << out.string() << "\n";
-
-  if (!o.plot) return;
-  const auto gnuplot = analysis::detect_gnuplot(*format);
-  if (!gnuplot) {
-    std::cerr << "spinshear tables: --plot: gnuplot with a " << o.format
-              << " terminal (pngcairo or png, pdfcairo, svg) is not installed, so no picture was "
-                 "drawn; the tables are written. To get the pictures: apt-get install "
-                 "gnuplot-nox, then run this command again\n";
-    return;
-  }
-  std::size_t drawn = 0, failed = 0;
-  for (const auto& figure : figures) {
-    if (!figure.skipped.empty()) continue;
-    if (!figure.plot || figure.plot->panels.empty()) {
-      std::cerr << "spinshear tables: --plot: no picture of figure " << figure.number
-                << ": none of its series has a panel to draw (its notes above say why); its "
-                   "table is written\n";
-      continue;
-    }
-    // A figure gnuplot cannot draw (nothing to plot in one panel, say) is skipped with its
-    // message; the other pictures are still drawn, and its table is written either way.
-    try {
-      const fs::path picture = analysis::plot_figure(figure, out, *gnuplot);
-      std::cout << "wrote " << picture.string() << "\n";
-      ++drawn;
-    } catch (const std::exception& e) {
-      ++failed;
-      std::cerr << "spinshear tables: --plot: no picture of figure " << figure.number << ": "
-                << e.what() << "\n";
-    }
-  }
-  if (failed > 0)
-    std::cerr << "spinshear tables: --plot: drew " << drawn << " pictures; gnuplot failed on "
-              << failed << " figure(s), whose tables are written\n";
 }
 
 }  // namespace

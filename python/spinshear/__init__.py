@@ -594,7 +594,9 @@ class Campaign:
         steps, total_steps, strain, wall_seconds, sessions, checkpoint, error, drift (a complete
         run's drifting observables), in_campaign, scheduler (on Slurm) and the run's stored
         parameters. ``attrs`` holds ``notes``, ``merged_runs`` (complete runs in the campaign
-        database), ``database`` and ``units``.
+        database), ``database``, ``units`` and ``summary``, the command's last lines as numbers
+        (done, running, failed, interrupted, never_started, not_stationary, percent_done of the
+        particle-steps, wall_seconds).
         """
         import pandas as pd
 
@@ -607,6 +609,9 @@ class Campaign:
         frame.attrs["merged_runs"] = made["merged_runs"]
         frame.attrs["database"] = _os.fspath(made["database"])
         frame.attrs["scheduler_problems"] = list(made["scheduler_problems"])
+        frame.attrs["summary"] = {key: made[key] for key in (
+            "done", "running", "failed", "interrupted", "never_started", "not_stationary",
+            "percent_done", "wall_seconds")}
         return frame
 
     def merge(self, out=None, prune=False):

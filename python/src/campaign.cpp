@@ -8,7 +8,6 @@
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
-#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <optional>
@@ -18,17 +17,17 @@
 #include "bindings.hpp"
 #include "spinshear/analysis/figures.hpp"
 #include "spinshear/analysis/plots.hpp"
+#include "spinshear/analysis/tables_output.hpp"
 #include "spinshear/planning/cost.hpp"
 #include "spinshear/planning/disk_estimate.hpp"
 #include "spinshear/runner/campaign.hpp"
 #include "spinshear/runner/campaign_dir.hpp"
+#include "spinshear/runner/campaign_status.hpp"
 #include "spinshear/runner/diagnostics.hpp"
 #include "spinshear/runner/local_backend.hpp"
 #include "spinshear/runner/merge_runs.hpp"
 #include "spinshear/runner/slurm_backend.hpp"
 #include "spinshear/schema/parameters.hpp"
-#include "spinshear/schema/run_store.hpp"
-#include "spinshear/schema/store.hpp"
 
 namespace py = pybind11;
 namespace fs = std::filesystem;
@@ -135,7 +134,8 @@ py::dict plan(const fs::path& file, double calibration_seconds, std::optional<do
   return d;
 }
 
-py::dict status_row(const runner::RunStatus& s, const runner::PlannedRun* run) {
+py::dict status_row(const runner::StatusRow& r) {
+  const runner::RunStatus& s = r.status;
   py::dict row;
   row["id"] = s.id;
   row["state"] = runner::to_string(s.state);
@@ -148,55 +148,41 @@ py::dict status_row(const runner::RunStatus& s, const runner::PlannedRun* run) {
   row["checkpoint"] = s.checkpoint;
   row["error"] = s.error;
   row["drift"] = s.drift;
-  row["in_campaign"] = run != nullptr;
-  if (run != nullptr) {
-    const auto& scene = run->spec.scene;
-    row["strain"] = scene.gamma_dot * scene.dt * static_cast<double>(s.steps);
+  row["in_campaign"] = r.run != nullptr;
+  if (r.run != nullptr) {
+    row["strain"] = runner::strain_at(r, s.steps);
     for (const sc::Parameter& p : sc::parameters())
       if (p.stored && !p.column.empty() && !row.contains(p.column.c_str()))
-        row[p.column.c_str()] = stored_value(p, run->spec);
+        row[p.column.c_str()] = stored_value(p, r.run->spec);
   }
+  if (r.task)
+    row["scheduler"] = r.task->job + " " + r.task->state +
+                       (r.task->reason.empty() ? "" : " (" + r.task->reason + ")");
   return row;
 }
 
 // `spinshear status`: every run of the campaign (and any other run folder) as its folder tells,
-// with the scheduler's view when the campaign went to Slurm.
+// with the scheduler's view when the campaign went to Slurm (runner::campaign_status).
 py::dict status(const fs::path& file, const fs::path& dir) {
   runner::Campaign campaign = load(file);
   const runner::CampaignDir folder(dir);
+  const runner::CampaignStatus status = runner::campaign_status(folder, &campaign);
   py::list rows;
-  std::vector<std::string> notes;
-  {
-    for (auto& notice : runner::adopt_stored_runs(folder, campaign)) notes.push_back(notice);
-    std::vector<std::string> known;
-    for (const auto& run : campaign.runs) {
-      rows.append(status_row(runner::inspect_run(folder, run), &run));
-      known.push_back(run.id());
-    }
-    if (fs::is_directory(folder.runs()))
-      for (const auto& id : folder.run_ids())
-        if (std::find(known.begin(), known.end(), id) == known.end())
-          rows.append(status_row(runner::inspect_run(folder, id), nullptr));
-  }
-  const runner::SchedulerView scheduler = runner::scheduler_view(folder);
-  for (auto row : rows) {
-    py::dict r = row.cast<py::dict>();
-    auto it = scheduler.tasks.find(r["id"].cast<std::string>());
-    if (it != scheduler.tasks.end())
-      r["scheduler"] = it->second.job + " " + it->second.state +
-                       (it->second.reason.empty() ? "" : " (" + it->second.reason + ")");
-  }
-  std::int64_t merged = 0;
-  if (fs::exists(folder.campaign_db())) {
-    sc::Store store(folder.campaign_db(), {.read_only = true, .create = false});
-    merged = sc::count_runs(store, sc::RunStatus::complete);
-  }
+  for (const auto& row : status.rows) rows.append(status_row(row));
   py::dict d;
   d["rows"] = rows;
-  d["notes"] = notes;
-  d["merged_runs"] = merged;
+  d["notes"] = status.notes;
+  d["merged_runs"] = status.merged_runs;
   d["database"] = folder.campaign_db();
-  d["scheduler_problems"] = scheduler.problems;
+  d["scheduler_problems"] = status.scheduler.problems;
+  d["done"] = status.done;
+  d["running"] = status.running;
+  d["failed"] = status.failed;
+  d["interrupted"] = status.interrupted;
+  d["never_started"] = status.never_started;
+  d["not_stationary"] = status.not_stationary;
+  d["percent_done"] = status.percent_done;
+  d["wall_seconds"] = status.wall_seconds;
   return d;
 }
 
@@ -336,48 +322,27 @@ py::dict run(const fs::path& file, const fs::path& dir, std::size_t jobs, unsign
 }
 
 // `spinshear tables --out OUT [--plot]`: the per-run table and every figure's tables as CSV
-// files (and pictures), by the same analysis; returns the files written and the messages.
+// files (and pictures), by the command's analysis::write_tables; returns the files written and
+// the lines the command prints on stderr.
 py::dict write_tables(const std::vector<fs::path>& files, const fs::path& out,
                       const std::string& where, std::size_t theta_bins, bool plot) {
-  std::vector<fs::path> written;
+  sa::TablesRequest request;
+  request.files = files;
+  request.sources = files;
+  request.out = out;
+  request.load.runs_where = where;
+  request.load.theta_bins = theta_bins;
+  request.plot = plot;
   std::vector<std::string> messages;
+  sa::TablesEvents events;
+  events.message = [&](const std::string& line) { messages.push_back(line); };
+  sa::TablesReport report;
   {
     py::gil_scoped_release release;
-    sa::LoadOptions load;
-    load.runs_where = where;
-    load.theta_bins = theta_bins;
-    const sa::Campaign campaign = sa::load_campaign(files, load);
-    for (const auto& notice : campaign.notices) messages.push_back("note: " + notice);
-    if (campaign.runs.empty())
-      throw std::runtime_error("no complete run in " + files.front().string() +
-                               (where.empty() ? "" : " satisfies " + where) +
-                               ": nothing to tabulate");
-    const sa::Study study = sa::make_study(campaign);
-    fs::create_directories(out);
-    written.push_back(sa::write_csv(sa::runs_table(study), out, files));
-    const std::vector<sa::Figure> figures = sa::build_figures(study);
-    std::optional<sa::Gnuplot> gnuplot;
-    if (plot) gnuplot = sa::detect_gnuplot(sa::PictureFormat::png);
-    if (plot && !gnuplot) messages.push_back("plot: gnuplot with a png terminal is not installed");
-    for (const auto& figure : figures) {
-      if (!figure.skipped.empty()) {
-        messages.push_back("skipped figure " + std::to_string(figure.number) + ": " +
-                           figure.skipped);
-        continue;
-      }
-      for (const auto& table : figure.tables) written.push_back(sa::write_csv(table, out, files));
-      if (gnuplot && figure.plot && !figure.plot->panels.empty()) {
-        try {
-          written.push_back(sa::plot_figure(figure, out, *gnuplot));
-        } catch (const std::exception& e) {
-          messages.push_back("no picture of figure " + std::to_string(figure.number) + ": " +
-                             e.what());
-        }
-      }
-    }
+    report = sa::write_tables(request, events);
   }
   py::dict d;
-  d["written"] = written;
+  d["written"] = report.written;
   d["messages"] = messages;
   return d;
 }

@@ -14,6 +14,7 @@
 
 #include "spinshear/analysis/campaign.hpp"
 #include "spinshear/analysis/plots.hpp"
+#include "spinshear/analysis/tables_output.hpp"
 #include "spinshear/version.hpp"
 #include "support/csv.hpp"
 #include "support/process.hpp"
@@ -316,6 +317,39 @@ TEST_F(TablesCommand, SkipsTheFiguresAStoreCannotFeedAndSaysWhatTheyNeed) {
   for (const char* skipped : {"figure1", "figure7", "figure8", "figure8_coefficients"})
     EXPECT_FALSE(fs::exists(out / (std::string(skipped) + ".csv"))) << skipped;
   expect_filled(read_csv(out / "figure5.csv"), "figure5", {"beta_bar", "beta_eff"});
+
+  // The command's routine as the Python module calls it: the same files, the same bytes, the
+  // command's lines as its messages.
+  sa::TablesRequest request;
+  request.files = request.sources = {*sparse_};
+  request.out = dir_->path() / "tables-sparse-library";
+  std::vector<std::string> told;
+  std::vector<fs::path> tables;
+  sa::TablesEvents events;
+  events.message = [&](const std::string& line) { told.push_back(line); };
+  events.table_written = [&](const fs::path& path, const sa::Table&) { tables.push_back(path); };
+  const sa::TablesReport report = sa::write_tables(request, events);
+  EXPECT_EQ(report.figures, 9u);
+  EXPECT_EQ(report.figures_written, 6u);
+  EXPECT_EQ(report.written, tables);
+  EXPECT_EQ(report.written.size(), 9u);
+  for (const fs::path& written : report.written)
+    EXPECT_EQ(test_support::read_text(written), test_support::read_text(out / written.filename()))
+        << written;
+  EXPECT_NE(
+      std::find(told.begin(), told.end(), "6 of 9 figures written to " + request.out.string()),
+      told.end());
+  EXPECT_TRUE(std::any_of(told.begin(), told.end(), [](const std::string& line) {
+    return line.starts_with("skipped figure 7: figure 7 needs a torque sweep");
+  }));
+  request.load.runs_where = "run < 0";
+  try {
+    sa::write_tables(request);
+    ADD_FAILURE() << "no run satisfies run < 0";
+  } catch (const sa::NothingToTabulate& e) {
+    EXPECT_EQ(e.cause(), sa::NothingToTabulate::Cause::no_run_satisfies_where);
+    EXPECT_NE(std::string(e.what()).find("run < 0"), std::string::npos) << e.what();
+  }
 }
 
 TEST_F(TablesCommand, PlotsWithGnuplotAndSaysHowToGetItWithout) {

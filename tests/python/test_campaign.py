@@ -103,6 +103,11 @@ class CampaignTest(unittest.TestCase):
         self.assertEqual(list(status["state"]), [r["state"] for r in printed["runs"]])
         self.assertEqual(list(status["reason"]), [r["reason"] for r in printed["runs"]])
         self.assertEqual(status.attrs["merged_runs"], 2)
+        summary = printed["summary"]
+        for key in ("done", "running", "failed", "interrupted", "never_started",
+                    "not_stationary"):
+            self.assertEqual(status.attrs["summary"][key], summary[key], key)
+        self.assertAlmostEqual(status.attrs["summary"]["percent_done"], summary["percent_done"])
         # A second run() runs nothing; merge() finds the runs merged.
         self.assertEqual(ours.run(progress=False)["already_complete"], 2)
         merged = ours.merge()

@@ -11,6 +11,7 @@
 
 #include "spinshear/runner/campaign.hpp"
 #include "spinshear/runner/campaign_dir.hpp"
+#include "spinshear/runner/campaign_status.hpp"
 #include "spinshear/runner/local_backend.hpp"
 #include "spinshear/runner/merge_runs.hpp"
 #include "spinshear/runner/run_one.hpp"
@@ -113,6 +114,30 @@ TEST(StatusCommand, SaysWhyEveryRunIsPending) {
   EXPECT_TRUE(contains(
       text.out, "4 runs: 1 done, 1 running, 0 failed, 2 pending (1 interrupted, 1 never started)"))
       << text.out;
+  // The library's status, which the command prints and the Python module converts.
+  Campaign again = campaign;
+  const CampaignStatus gathered = campaign_status(dir, &again);
+  ASSERT_EQ(gathered.rows.size(), 4u);
+  for (std::size_t k = 0; k < 4; ++k) {
+    EXPECT_EQ(gathered.rows[k].status.id, campaign.runs[k].id());
+    EXPECT_EQ(gathered.rows[k].run, &again.runs[k]);
+  }
+  EXPECT_EQ(gathered.done, 1u);
+  EXPECT_EQ(gathered.running, 1u);
+  EXPECT_EQ(gathered.interrupted, 1u);
+  EXPECT_EQ(gathered.never_started, 1u);
+  EXPECT_EQ(gathered.failed, 0u);
+  EXPECT_EQ(gathered.not_in_campaign, 0u);
+  EXPECT_EQ(gathered.merged_runs, 0u);  // not merged yet
+  EXPECT_GT(gathered.percent_done, 0.0);
+  EXPECT_LT(gathered.percent_done, 100.0);
+  EXPECT_DOUBLE_EQ(strain_at(gathered.rows[3], campaign.runs[3].steps()),
+                   campaign.runs[3].spec.scene.gamma_dot * campaign.runs[3].spec.scene.dt *
+                       static_cast<double>(campaign.runs[3].steps()));
+  // The run folders alone (a campaign not known): every folder, none "in the campaign".
+  const CampaignStatus folders = campaign_status(dir, nullptr);
+  EXPECT_EQ(folders.rows.size(), 3u);  // the run never started has no folder
+  EXPECT_EQ(folders.not_in_campaign, 3u);
 
   // A run another process holds is not run: run-one says who holds it.
   const test_support::ProcessResult locked =
