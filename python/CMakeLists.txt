@@ -14,7 +14,7 @@ target_link_libraries(spinshear_python_core PRIVATE spinshear_engine spinshear_s
 
 # The package's Python files, copied beside the extension, so that PYTHONPATH=BUILD/python
 # imports the module from the build tree (the tests do).
-set(python_sources __init__.py)
+set(python_sources __init__.py _campaign.py)
 set(copied)
 foreach(source ${python_sources})
   add_custom_command(OUTPUT ${package_dir}/${source}
