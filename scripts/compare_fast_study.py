@@ -7,6 +7,10 @@ to its window and box when that is larger, with the reference mean's standard er
 
     scripts/compare_fast_study.py FAST.sqlite ACCURACY.sqlite > comparison.md
 
+FAST and ACCURACY are each a campaign database or a campaign folder (a campaign run with
+`merge = false`): a folder is read as `spinshear tables DIR` reads it, from its run stores
+(runs/<id>/run.sqlite) and, for pruned runs, the database their pruned.txt names.
+
 Each deviation gets a verdict against the tolerance the fast study was planned to (--tolerance,
 --confidence K of `spinshear plan`): "ok" when it lies within the tolerance, "ok (ref noise)"
 when it lies within the tolerance plus K standard errors of the reference mean (the reference
@@ -17,27 +21,65 @@ selection), it then prints, per (ν, μ) sweep that both fitted, β_eff and the 
 the stress and dissipation fits of figures 5-8.
 """
 import argparse
+import glob
 import json
 import math
+import os
 import sqlite3
 
 QUANTITIES = [("sigma_plus", "σ̃_+"), ("sigma_minus", "σ̃_−"), ("pressure", "p̃"),
               ("Phi", "Φ̃"), ("T_t", "T̃"), ("g0", "g0")]
 
 
-def runs(db):
+def stores(path):
+    """The files that hold a campaign's runs: the database itself, or a folder's run stores in
+    the order of their ids, then the databases its pruned runs name (each once)."""
+    if not os.path.isdir(path):
+        return [path]
+    files, databases = [], []
+    for run_dir in sorted(glob.glob(os.path.join(path, "runs", "*"))):
+        store, pruned = os.path.join(run_dir, "run.sqlite"), os.path.join(run_dir, "pruned.txt")
+        if os.path.exists(store):
+            files.append(store)
+        elif os.path.exists(pruned):
+            with open(pruned) as f:
+                line = f.readline().rstrip("\n")
+            if line.startswith("database "):
+                named = line[len("database "):]
+                database = named if os.path.isabs(named) else os.path.join(path, named)
+                if database not in databases:
+                    databases.append(database)
+    if not files and not databases:
+        raise SystemExit(f"{path}: the campaign folder holds no run store (runs/<id>/run.sqlite)")
+    return files + databases
+
+
+def runs(path):
+    out, seen = [], set()
+    for db in stores(path):
+        out.extend(runs_of_store(db, seen))
+    return out
+
+
+def runs_of_store(db, seen):
+    """The complete sheared runs of one store whose run_id was not read before (a run with its
+    own store is read from it, not again from a database that also holds it)."""
     con = sqlite3.connect(f"file:{db}?mode=ro", uri=True)
     rows = con.execute(
-        "SELECT run, nu_requested, mu, gamma_dot, coalesce(tau_scaled, 0), dt, box, "
+        "SELECT run, run_id, nu_requested, mu, gamma_dot, coalesce(tau_scaled, 0), dt, box, "
         "measure_steps * dt * gamma_dot, warmup_steps * dt * gamma_dot, cpu_seconds "
         "FROM runs WHERE status = 'complete' AND gamma_dot > 0").fetchall()
     out = []
-    for run, nu, mu, gd, ts, dt, box, window, warmup, cpu in rows:
+    for run, run_id, nu, mu, gd, ts, dt, box, window, warmup, cpu in rows:
+        if run_id in seen:
+            continue
+        seen.add(run_id)
         values = {o: (m, e) for o, m, e in con.execute(
             "SELECT observable, mean_tilde, stderr_tilde FROM summaries_bagnold WHERE run = ?",
             (run,))}
         out.append(dict(nu=nu, mu=mu, gd=gd, ts=ts, dt=dt, box=box, window=window,
                         warmup=warmup, cpu=cpu, values=values))
+    con.close()
     return out
 
 

@@ -47,14 +47,17 @@ void print_disk_plan(std::ostream& out, const runner::Campaign& campaign,
   for (const auto& run : campaign.runs)
     largest = std::max(largest, planning::estimate_disk(run, rates).run_store_bytes);
   out << fmt::format(
-      "\ndisk: about {} in the run stores (the largest {}), {} more in the merged "
-      "campaign.sqlite ({:.3g} collisions, {:.3g} samples; {:.0f} B a collision in a store and "
-      "merged, {:.0f} B and {:.0f} B with record.collision_precision = \"double\"; `merge "
-      "--prune` removes the stores once merged, and tables, fit and report read the folder "
-      "without a merge)\n",
+      "\ndisk: about {} in the run stores (the largest {}), {} more {} ({:.3g} collisions, "
+      "{:.3g} samples; {:.0f} B a collision in a store and merged, {:.0f} B and {:.0f} B with "
+      "record.collision_precision = \"double\"; `merge --prune` removes the stores once merged, "
+      "and tables, fit, report, export and status read the folder without a merge)\n",
       schema::memory_text(total.run_store_bytes), schema::memory_text(largest),
-      schema::memory_text(total.merged_bytes), total.collisions, total.samples,
-      planning::kBytesPerCollision, planning::kDoubleBytesPerCollision,
+      schema::memory_text(total.merged_bytes),
+      campaign.merge ? "in the merged campaign.sqlite"
+                     : "if `spinshear merge DIR` merges them for SQL (merge = false: `run` does "
+                       "not)",
+      total.collisions, total.samples, planning::kBytesPerCollision,
+      planning::kDoubleBytesPerCollision,
       planning::kDoubleBytesPerCollision + planning::kIndexBytesPerCollision);
   out << "  " << rates_text(campaign, rates) << "\n";
   if (rates != nullptr)
@@ -98,6 +101,7 @@ nlohmann::json disk_plan_json(const runner::Campaign& campaign,
                           {"collisions_per_disk_per_strain", m.per_disk_per_strain},
                           {"seconds", m.seconds}});
   return {{"runs", std::move(runs)},
+          {"merge", campaign.merge},
           {"collisions", total.collisions},
           {"collision_rates", std::move(measured)},
           {"collision_rates_method", rates_text(campaign, rates)},

@@ -46,6 +46,7 @@ struct RunOptions {
   std::size_t max_parallel = 50;
   std::vector<std::string> sbatch_args;
   bool no_merge_job = false;
+  bool merge = false, no_merge = false;  // override the campaign's `merge`
   bool wait = false;
   std::string executable;
 };
@@ -147,6 +148,40 @@ void print_merge(const runner::FolderMergeReport& m, std::size_t campaign_runs, 
     std::cerr << "spinshear run: cannot merge run " << id << ": " << message << "\n";
 }
 
+// Whether this call merges: the campaign's `merge` key, unless --merge or --no-merge says.
+bool merges(const RunOptions& o, const runner::Campaign& campaign) {
+  return o.merge || (campaign.merge && !o.no_merge);
+}
+
+// Without a merge the analysis reads the folder. What the merge would cost, for SQL across runs:
+// the complete stores' bytes again (the fast study's 15.2 GB of stores merged into 16.7 GB, the
+// demo's 64.5 MB into 67.1 MB), in planning::merge_seconds.
+void print_not_merged(const RunOptions& o, const runner::Campaign& campaign,
+                      const runner::CampaignDir& dir) {
+  std::size_t stores = 0;
+  double bytes = 0;
+  for (const auto& run : campaign.runs)
+    if (runner::inspect_run(dir, run).state == runner::RunState::complete) {
+      const double store = database_bytes(dir.store(run.id()));
+      stores += store > 0;
+      bytes += store;
+    }
+  const double database = database_bytes(dir.campaign_db());
+  std::cerr << "spinshear run: the run stores are not merged ("
+            << (o.no_merge ? "--no-merge" : "merge = false in " + o.file) << "): tables, fit, "
+            << "report, export and status read " << dir.root().string() << " as it is";
+  if (database > 0)
+    std::cerr << "; " << dir.campaign_db().string()
+              << " holds an earlier merge and was not brought up to date";
+  std::cerr << "\nspinshear run: for SQL across runs, `spinshear merge "
+            << runner::shell_quote(dir.root().string()) << "` copies the " << stores << " complete "
+            << (stores == 1 ? "store (" : "stores (") << schema::memory_text(bytes) << ") into "
+            << dir.campaign_db().string() << ": about " << schema::memory_text(bytes)
+            << " more on disk, in about "
+            << schema::duration_text(planning::merge_seconds(bytes, stores, database))
+            << " (`merge --prune` then removes the stores)\n";
+}
+
 int run_locally(const RunOptions& o, const runner::Campaign& campaign,
                 const runner::CampaignDir& dir, const std::vector<runner::RunStatus>& statuses) {
   const Census before = census(statuses);
@@ -172,6 +207,10 @@ int run_locally(const RunOptions& o, const runner::Campaign& campaign,
               << (total == 1 ? " run is" : " runs are") << " complete in " << dir.root().string()
               << (o.skip_failed && before.failed ? " or failed (--skip-failed)" : "")
               << "; nothing to run\n";
+    if (!merges(o, campaign)) {
+      print_not_merged(o, campaign, dir);
+      return before.failed > 0 ? 1 : 0;
+    }
     const auto merge_start = std::chrono::steady_clock::now();
     const auto merged = runner::merge_runs(
         dir, dir.campaign_db(),
@@ -196,12 +235,14 @@ int run_locally(const RunOptions& o, const runner::Campaign& campaign,
   // The ETA's estimates: the plan's cost model, from a short calibration (a fifth of a second),
   // and the merge of the runs this call completes.
   std::optional<planning::CostModel> cost;
+  const bool merging_now = merges(o, campaign);
   if (!o.quiet) {
     std::vector<const runner::PlannedRun*> merging;
     for (std::size_t i = 0; i < total; ++i)
       if (statuses[i].state != runner::RunState::complete) merging.push_back(&campaign.runs[i]);
-    options.merge_seconds =
-        planning::estimate_merge_seconds(merging, database_bytes(dir.campaign_db()));
+    if (merging_now)
+      options.merge_seconds =
+          planning::estimate_merge_seconds(merging, database_bytes(dir.campaign_db()));
     try {
       cost.emplace(planning::calibrate(campaign, planning::CalibrationOptions{0.2}));
       options.estimated_seconds = [&cost](const runner::PlannedRun& run) {
@@ -275,9 +316,12 @@ int run_locally(const RunOptions& o, const runner::Campaign& campaign,
 
   const runner::LocalReport report = runner::run_local(campaign, dir, options);
   const auto merge_start = std::chrono::steady_clock::now();
-  const auto merged = runner::merge_runs(
-      dir, dir.campaign_db(),
-      {.on_progress = o.quiet ? nullptr : runner::merge_progress_on_stderr("spinshear run")});
+  const auto merged =
+      merging_now ? runner::merge_runs(
+                        dir, dir.campaign_db(),
+                        {.on_progress =
+                             o.quiet ? nullptr : runner::merge_progress_on_stderr("spinshear run")})
+                  : runner::FolderMergeReport{};
   const double merge_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - merge_start).count();
   std::cerr << "spinshear run: campaign " << campaign.name << ": "
@@ -288,7 +332,10 @@ int run_locally(const RunOptions& o, const runner::Campaign& campaign,
     std::cerr << ", " << report.skipped_failed << " failed before and skipped";
   if (report.interrupted) std::cerr << ", " << report.interrupted << " interrupted";
   std::cerr << " in " << schema::duration_text(report.seconds) << "\n";
-  print_merge(merged, total, merge_seconds);
+  if (merging_now)
+    print_merge(merged, total, merge_seconds);
+  else
+    print_not_merged(o, campaign, dir);
   if (!report.failures.empty()) {
     std::cerr << "failed runs (`spinshear status " << dir.root().string()
               << "` shows every run; fix the campaign and run again: complete runs are not "
@@ -342,7 +389,7 @@ int run_on_slurm(const RunOptions& o, const runner::Campaign& campaign,
               << "): the job scripts ask for no --time; give one with --sbatch-arg=--time=...\n";
   }
   options.max_parallel = o.max_parallel;
-  options.merge_job = !o.no_merge_job;
+  options.merge_job = !o.no_merge_job && merges(o, campaign);
   if (!o.executable.empty()) options.executable = o.executable;
   // The scripts first: a name or a path they cannot hold is refused before a folder is made.
   try {
@@ -401,10 +448,13 @@ void run_run(const RunOptions& o) {
   if (o.backend == "local" && (!o.sbatch_args.empty() || o.no_merge_job || o.wait))
     throw CLI::ValidationError("--sbatch-arg",
                                "--sbatch-arg, --no-merge-job and --wait need --backend slurm");
-  if (o.wait && o.no_merge_job)
-    throw CLI::ValidationError("--wait",
-                               "waits for the merge job: it cannot go with --no-merge-job");
+  if (o.wait && (o.no_merge_job || o.no_merge))
+    throw CLI::ValidationError(
+        "--wait", "waits for the merge job: it cannot go with --no-merge-job or --no-merge");
   runner::Campaign campaign = load_or_exit(o.file);
+  if (o.wait && !merges(o, campaign))
+    throw CLI::ValidationError("--wait", "waits for the merge job, and " + o.file +
+                                             " says merge = false (add --merge to merge)");
   if (!o.quiet)
     for (const auto& w : campaign.warnings) std::cerr << "spinshear run: warning: " << w << "\n";
   const runner::CampaignDir dir(o.dir.empty() ? runner::default_dir(o.file)
@@ -431,7 +481,8 @@ void add_run_command(CLI::App& app) {
       "run",
       "Run every pending run of a campaign: skips complete runs, resumes interrupted ones from "
       "their checkpoints, goes on past failures, then merges the complete runs into "
-      "DIR/campaign.sqlite (exit status 0 only when every run is complete)");
+      "DIR/campaign.sqlite unless the campaign says merge = false (exit status 0 only when "
+      "every run is complete)");
   cmd->add_option("file", options->file, "campaign file (TOML, see docs/campaigns.md)")
       ->required()
       ->check(regular_file);
@@ -470,6 +521,14 @@ void add_run_command(CLI::App& app) {
                   "--sbatch-arg=--partition=short --sbatch-arg=--time=02:00:00 (repeatable)")
       ->allow_extra_args(false)
       ->check(non_empty);
+  CLI::Option* merge = cmd->add_flag(
+      "--merge", options->merge,
+      "merge the complete runs into DIR/campaign.sqlite at the end even if the campaign says "
+      "merge = false");
+  cmd->add_flag("--no-merge", options->no_merge,
+                "do not merge (tables, fit, report, export and status read DIR; `spinshear merge "
+                "DIR` merges later for SQL across runs)")
+      ->excludes(merge);
   cmd->add_flag("--no-merge-job", options->no_merge_job,
                 "slurm: do not submit the merge job; run `spinshear merge DIR` yourself");
   cmd->add_flag("--wait", options->wait,

@@ -95,7 +95,7 @@ const toml::table* Parser::table(const toml::node& node, const Origin& at,
 
 void Parser::read_campaign(const toml::table& table, std::uint32_t line) {
   have_campaign_ = true;
-  const std::vector<std::string> allowed = {"name", "description", "seed", "replicas"};
+  const std::vector<std::string> allowed = {"name", "description", "seed", "replicas", "merge"};
   for (auto&& [k, node] : table) {
     const std::string key(k.str());
     const Origin at{line_of(node), "campaign." + key};
@@ -111,6 +111,8 @@ void Parser::read_campaign(const toml::table& table, std::uint32_t line) {
       }
     } else if (key == "replicas") {
       if (auto v = unsigned_integer(node, at, 1, "an integer >= 1")) campaign_.replicas = *v;
+    } else if (key == "merge") {
+      if (auto v = boolean(node, at, "whether `run` merges the run stores")) campaign_.merge = *v;
     } else {
       unknown_key(at, key, allowed, "[campaign]");
     }
@@ -320,7 +322,8 @@ Campaign Parser::run(std::string_view text) {
     const std::string key(k.str());
     const Origin at{line_of(node), key};
     if (key == "campaign") {
-      if (const auto* t = table(node, at, "[campaign] with name, seed, replicas, description"))
+      if (const auto* t =
+              table(node, at, "[campaign] with name, seed, replicas, description, merge"))
         read_campaign(*t, at.line);
     } else if (key == "scene") {
       if (const auto* t = table(node, at, "[scene] with the defaults of every run")) {

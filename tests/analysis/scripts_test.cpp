@@ -1,6 +1,7 @@
 // The scripts behind docs/accuracy.md and docs/physics.md §13 (scripts/*.py) on a small real
 // campaign: the comparison of a fast study with its references finds no deviation of a store
-// from itself and a MISS where a quantity was doubled, and the contact statistics give
+// from itself (a database or the campaign folder of its run stores) and a MISS where a
+// quantity was doubled, and the contact statistics give
 // one row per sheared run with the store's own g0.
 #include <gtest/gtest.h>
 
@@ -27,7 +28,14 @@ class Scripts : public ::testing::Test {
       specs.push_back(test_support::tiny_spec(0.7, 0.3, 1e-2, tau_scaled));
     specs.push_back(test_support::tiny_spec(0.8, 0.3, 5e-3, 0.0, 1.0));
     campaign_ = new fs::path(dir_->path() / "campaign.sqlite");
-    test_support::build_campaign(specs, dir_->path(), *campaign_);
+    const std::vector<fs::path> stores =
+        test_support::build_campaign(specs, dir_->path(), *campaign_);
+    // The same runs as a campaign folder that was not merged (merge = false).
+    for (std::size_t k = 0; k < stores.size(); ++k) {
+      const fs::path run = dir_->path() / "folder" / "runs" / ("run-" + std::to_string(k));
+      fs::create_directories(run);
+      fs::copy_file(stores[k], run / "run.sqlite");
+    }
   }
   static void TearDownTestSuite() {
     delete campaign_;
@@ -62,6 +70,14 @@ TEST_F(Scripts, AFastStudyComparedWithItselfDeviatesNowhereAndAMovedQuantityMiss
   EXPECT_NE(same.out.find(std::to_string(oks) + " ok, 0 ok (ref noise), 0 MISS."),
             std::string::npos)
       << same.out;
+
+  // A campaign folder of the same runs, without a merge, reads as the database does.
+  const auto folder = test_support::run_shell(script("compare_fast_study.py") + " '" +
+                                                  (dir_->path() / "folder").string() + "' " + db +
+                                                  " --confidence 1.5",
+                                              dir_->path());
+  ASSERT_EQ(folder.exit_code, 0) << folder.err << folder.out;
+  EXPECT_EQ(folder.out, same.out);
 
   // The same runs with σ_+ doubled in the reference: every σ̃_+ misses (far beyond any block
   // error of these short runs), nothing else does.

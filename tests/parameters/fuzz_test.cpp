@@ -301,6 +301,8 @@ TEST(Fuzz, EveryOtherCampaignKeyRefusesInvalidValuesByName) {
     all.push_back({"[campaign]\nseed = " + v + "\n" + grid, "campaign.seed"});
   for (const std::string& v : std::vector<std::string>{"0", "-1", "2.0", "\"2\"", "false", "inf"})
     all.push_back({"[campaign]\nseed = 1\nreplicas = " + v + "\n" + grid, "campaign.replicas"});
+  for (const std::string& v : std::vector<std::string>{"1", "0", "\"false\"", "[true]", "nan"})
+    all.push_back({"[campaign]\nseed = 1\nmerge = " + v + "\n" + grid, "campaign.merge"});
   for (const std::string& v : std::vector<std::string>{"1", "true", "[\"a\"]", "1.5"}) {
     all.push_back({"[campaign]\nseed = 1\nname = " + v + "\n" + grid, "campaign.name"});
     all.push_back(

@@ -84,6 +84,56 @@ TEST(RunCommand, RunsEveryRunIntoAFolderThatExplainsItselfThenRepeatsNothing) {
   }
 }
 
+// merge = false: no database, a closing line that says what a merge would cost, tables of the
+// folder; the flags override the key both ways.
+TEST(RunCommand, ACampaignThatSaysMergeFalseIsNotMergedAndSaysWhatAMergeWouldCost) {
+  TempDir tmp;
+  const fs::path file = tmp / "unmerged.toml";
+  std::string text = campaign_text("unmerged", 1.0, kQuickGrid);
+  text.replace(text.find("seed = 5\n"), 9, "seed = 5\nmerge = false\n");
+  write_text(file, text);
+  const CampaignDir dir(tmp / "unmerged.runs");
+
+  const test_support::ProcessResult run =
+      spinshear("run " + file.string() + " --jobs 2", tmp.path());
+  ASSERT_EQ(run.exit_code, 0) << run.all();
+  EXPECT_FALSE(fs::exists(dir.campaign_db()));
+  EXPECT_TRUE(contains(run.err, "3 of 3 runs complete")) << run.err;
+  EXPECT_TRUE(contains(run.err, "not merged (merge = false in " + file.string() + ")")) << run.err;
+  EXPECT_TRUE(contains(
+      run.err, "`spinshear merge " + dir.root().string() + "` copies the 3 complete stores ("))
+      << run.err;
+  EXPECT_TRUE(contains(run.err, "more on disk, in about ")) << run.err;
+  // The analysis reads the folder (that it equals the database's: TablesCli.*).
+  const test_support::ProcessResult from_folder = spinshear(
+      "tables " + dir.root().string() + " --out " + (tmp / "from-folder").string(), tmp.path());
+  ASSERT_EQ(from_folder.exit_code, 0) << from_folder.all();
+  EXPECT_TRUE(contains(from_folder.err, "3 complete run(s) in 3 file(s)")) << from_folder.err;
+
+  // The flags: --merge and --no-merge exclude each other, --no-merge leaves no database either,
+  // --merge merges what is complete.
+  const test_support::ProcessResult both =
+      spinshear("run " + file.string() + " --merge --no-merge", tmp.path());
+  EXPECT_EQ(both.exit_code, 2) << both.all();
+  EXPECT_TRUE(contains(both.err, "--no-merge")) << both.err;
+  const test_support::ProcessResult skipped =
+      spinshear("run " + file.string() + " --no-merge", tmp.path());
+  EXPECT_EQ(skipped.exit_code, 0) << skipped.all();
+  EXPECT_TRUE(contains(skipped.err, "not merged (--no-merge)")) << skipped.err;
+  EXPECT_FALSE(fs::exists(dir.campaign_db()));
+  const test_support::ProcessResult merged =
+      spinshear("run " + file.string() + " --merge", tmp.path());
+  ASSERT_EQ(merged.exit_code, 0) << merged.all();
+  EXPECT_TRUE(contains(merged.err, "3 merged now")) << merged.err;
+  EXPECT_EQ(table_rows(dir.campaign_db(), "runs", {}).size(), 3u);
+
+  // Without the key the campaign merges, as it always did; plan says which it will be.
+  const test_support::ProcessResult plan =
+      spinshear("plan " + file.string() + " --rate 1e8 --json", tmp.path());
+  ASSERT_EQ(plan.exit_code, 0) << plan.all();
+  EXPECT_FALSE(nlohmann::json::parse(plan.out)["disk"]["merge"].get<bool>());
+}
+
 TEST(RunCommand, AFailedRunStopsNoOtherAndStatusSaysWhy) {
   TempDir tmp;
   const fs::path file =

@@ -258,6 +258,26 @@ TEST(SlurmBackend, DryRunPrintsTheArrayAndMergeScriptsAndSubmitsNothing) {
   ASSERT_EQ(two.exit_code, 0) << two.all();
   const std::string array = two.out.substr(0, two.out.find("-merge"));
   EXPECT_TRUE(contains(array, "#SBATCH --cpus-per-task=2\n")) << two.out;
+
+  // merge = false: the array alone, no merge job (and --wait, which waits for it, is refused);
+  // --merge submits it again.
+  std::string unmerged = campaign_text("cluster", 1.0, kQuickGrid);
+  unmerged.replace(unmerged.find("seed = 5\n"), 9, "seed = 5\nmerge = false\n");
+  write_text(file, unmerged);
+  const test_support::ProcessResult alone =
+      spinshear("run " + file.string() + " --backend slurm --dry-run", tmp.path());
+  ASSERT_EQ(alone.exit_code, 0) << alone.all();
+  EXPECT_TRUE(contains(alone.out, "#SBATCH --array=0-2")) << alone.out;
+  EXPECT_FALSE(contains(alone.out, "merge.sh")) << alone.out;
+  EXPECT_FALSE(contains(alone.out, "--dependency")) << alone.out;
+  const test_support::ProcessResult wait =
+      spinshear("run " + file.string() + " --backend slurm --dry-run --wait", tmp.path());
+  EXPECT_EQ(wait.exit_code, 2) << wait.all();
+  EXPECT_TRUE(contains(wait.err, "merge = false")) << wait.err;
+  const test_support::ProcessResult merged =
+      spinshear("run " + file.string() + " --backend slurm --dry-run --merge", tmp.path());
+  ASSERT_EQ(merged.exit_code, 0) << merged.all();
+  EXPECT_TRUE(contains(merged.out, "merge.sh")) << merged.out;
 }
 
 }  // namespace

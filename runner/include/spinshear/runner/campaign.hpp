@@ -51,6 +51,10 @@ struct Campaign {
   std::string description;
   std::uint64_t seed = 0;
   std::uint64_t replicas = 1;
+  /// Whether `run` merges the complete run stores into DIR/campaign.sqlite when its runs end
+  /// (a merge job on Slurm). Without the merge tables, fit, report, export and status read the
+  /// folder; the merge serves SQL across runs (docs/campaigns.md). Changes no run.
+  bool merge = true;
   std::vector<std::string> grids;  ///< names of the grid blocks, in file order
   /// The grid axes beyond ν, μ, γ̇ and the torque that a block has (restitution, dt, ...), in
   /// the registry's order.
