@@ -8,6 +8,7 @@ add_library(spinshear_engine
   src/measurement.cpp
   src/contact_value.cpp
   src/bond_order.cpp
+  src/bond_pairs.cpp
   src/protocol.cpp
   src/checkpoint.cpp
   src/checkpoint_state.cpp
@@ -36,3 +37,9 @@ target_compile_options(spinshear_engine PRIVATE -fopenmp-simd)
 # No fused multiply-add anywhere: the AVX2 and AVX-512 paths of the particle loops must round
 # every operation as the x86-64-v2 baseline does (which has no FMA), bit for bit.
 target_compile_options(spinshear_engine PRIVATE -ffp-contract=off)
+# The loops of the samples' ψ6 choose without branches, so that they are vectorised: the
+# compiler may evaluate both sides of a choice only if no floating-point operation traps (the
+# engine never enables traps), and a square root is one instruction only if it need not set
+# errno (its arguments are never negative). Neither changes a result.
+set_source_files_properties(src/bond_order.cpp PROPERTIES COMPILE_OPTIONS
+                            "-fno-trapping-math;-fno-math-errno")

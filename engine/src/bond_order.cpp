@@ -2,11 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
-#include <complex>
 #include <vector>
 
-#include "pair_search.hpp"
-#include "spinshear/engine/neighbour_list.hpp"
+#include "bond_pairs.hpp"
 #include "spinshear/engine/simulation.hpp"
 
 namespace spinshear::engine {
@@ -14,7 +12,6 @@ namespace spinshear::engine {
 namespace {
 // exp(6 i θ) of the bond (dx, dy) without trigonometry: z⁶ / |z|⁶ with z = dx + i dy, the same
 // seen from either end of the bond (θ and θ + π: (−z)⁶ = z⁶); 1 for z = 0, as atan2(0, 0) = 0.
-// One implementation for the disks of one size and of several.
 struct Bond {
   double re, im;
 };
@@ -27,120 +24,111 @@ struct Bond {
   return {at_zero ? 1.0 : (re3 * re3 - im3 * im3) * scale, 2.0 * re3 * im3 * scale};
 }
 
-// §6 for disks of several sizes (physics.md §12): a bond is shorter than kBondCutoff
-// (r_i + r_j) / 2a, so the pairs come from a neighbour list at the largest such reach.
-BondOrder sized_bond_order(const Simulation& simulation) {
-  const Particles& p = simulation.particles();
-  const std::size_t n = p.size();
-  BondOrder order;
-  if (n == 0) return order;
-  const LeesEdwardsBox& box = simulation.box();
-  const double reach = p.max_radius() / kRadius;
-  const double cutoff = std::min(kBondCutoff, box.length() / (3.0 * reach) * (1.0 - 1e-9));
-  NeighbourList pairs(cutoff * reach, 0.0);
-  pairs.build(p, box, simulation.offset(), simulation.step_count());
-  std::vector<std::complex<double>> sum(n);
-  std::vector<unsigned> neighbours(n, 0);
-  const double delta = simulation.offset();
-  for (std::size_t k = 0; k < pairs.pair_count(); ++k) {
-    const std::uint32_t i = pairs.first()[k], j = pairs.second()[k];
-    const Separation s = box.minimum_image(p.x[j] - p.x[i], p.y[j] - p.y[i], delta);
-    const double reach_ij = cutoff * (p.radius[i] + p.radius[j]) / (2.0 * kRadius);
-    const double r_sq = s.dx * s.dx + s.dy * s.dy;
-    if (r_sq >= reach_ij * reach_ij) continue;
-    const Bond b = sixfold(s.dx, s.dy, r_sq);
-    const std::complex<double> bond(b.re, b.im);
-    sum[i] += bond;
-    sum[j] += bond;
-    ++neighbours[i];
-    ++neighbours[j];
+// The bond of each listed pair (bond_pairs.hpp): exp(6 i θ) and a weight of 1 within the cutoff,
+// 0 beyond it. For disks of several sizes (physics.md §12) the cutoff of a pair is
+// kBondCutoff (r_i + r_j) / 2a. LeesEdwardsBox::minimum_image's arithmetic, operation for
+// operation, written without branches, so that the loop is vectorised (this file is compiled
+// with -fno-trapping-math, which lets the compiler evaluate both sides of a choice; no result
+// changes: the engine never traps on floating point).
+template <bool Sized>
+void listed_bonds(const Particles& p, const LeesEdwardsBox& box, double delta, double cutoff,
+                  const BondPairs& pairs, double* __restrict bond_re, double* __restrict bond_im,
+                  double* __restrict weight) {
+  const double* const __restrict x = p.x.data();
+  const double* const __restrict y = p.y.data();
+  const double* const __restrict radius = Sized ? p.radius.data() : nullptr;
+  const std::uint32_t* const __restrict first = pairs.first().data();
+  const std::uint32_t* const __restrict second = pairs.partner().data();
+  const double length = box.length(), half = 0.5 * length, inverse = 1.0 / length;
+  const double cutoff_sq = cutoff * cutoff;
+  const std::size_t count = pairs.partner().size();
+  for (std::size_t k = 0; k < count; ++k) {
+    const std::uint32_t i = first[k], j = second[k];
+    double dx = x[j] - x[i], dy = y[j] - y[i];
+    const bool above = dy > half, below = dy < -half;
+    dx = above ? dx - delta : (below ? dx + delta : dx);
+    dy = above ? dy - length : (below ? dy + length : dy);
+    dx -= length * std::rint(dx * inverse);
+    const double r_sq = dx * dx + dy * dy;
+    double bonded;
+    if constexpr (Sized) {
+      const double reach = cutoff * (radius[i] + radius[j]) / (2.0 * kRadius);
+      bonded = r_sq < reach * reach ? 1.0 : 0.0;
+    } else {
+      bonded = r_sq < cutoff_sq ? 1.0 : 0.0;
+    }
+    const Bond bond = sixfold(dx, dy, r_sq);
+    bond_re[k] = bonded * bond.re;
+    bond_im[k] = bonded * bond.im;
+    weight[k] = bonded;
   }
-  std::complex<double> total = 0.0;
-  std::size_t crystalline = 0;
+}
+
+// Each disk's sums over its bonds, row by row of the list: one order whenever it was built.
+void bond_sums(std::size_t n, const BondPairs& pairs, const double* bond_re, const double* bond_im,
+               const double* weight, double* re, double* im, double* count) {
+  const std::uint32_t* const start = pairs.start().data();
+  const std::uint32_t* const partner = pairs.partner().data();
   for (std::size_t i = 0; i < n; ++i) {
-    if (neighbours[i] == 0) continue;
-    // Divided by at least six: a disk with one or two neighbours is not "perfectly ordered".
-    const std::complex<double> psi = sum[i] / static_cast<double>(std::max(neighbours[i], 6u));
-    const double magnitude = std::abs(psi);
-    order.local += magnitude;
-    total += psi;
-    if (magnitude > kCrystallineOrder) ++crystalline;
+    double own_re = 0, own_im = 0, own_count = 0;
+    for (std::uint32_t k = start[i]; k < start[i + 1]; ++k) {
+      const std::uint32_t j = partner[k];
+      own_re += bond_re[k];
+      own_im += bond_im[k];
+      own_count += weight[k];
+      re[j] += bond_re[k];
+      im[j] += bond_im[k];
+      count[j] += weight[k];
+    }
+    re[i] += own_re;
+    im[i] += own_im;
+    count[i] += own_count;
   }
-  const double count = static_cast<double>(n);
-  order.local /= count;
-  order.global = std::abs(total) / count;
-  order.crystalline_fraction = static_cast<double>(crystalline) / count;
-  return order;
 }
 }  // namespace
 
 // §6: ψ6 per disk from the bonds to its neighbours within kBondCutoff, under the Lees–Edwards
-// minimum image, by one cell pass over the pairs (pair_search.hpp). A candidate beyond the
-// cutoff adds exactly zero, so every disk's sums are those of its bonds.
+// minimum image, over the pairs of a list kept between samples (bond_pairs.hpp). Its pairs come
+// in one order whenever it was built, so the sums are those of the state alone.
 BondOrder bond_order(const Simulation& simulation) {
   const Particles& p = simulation.particles();
   const std::size_t n = p.size();
   BondOrder order;
   if (n == 0) return order;
-  if (!p.monodisperse()) return sized_bond_order(simulation);
   const LeesEdwardsBox& box = simulation.box();
-  const double cutoff = std::min(kBondCutoff, box.length() / 3.0 * (1.0 - 1e-9));
-  const double cutoff_sq = cutoff * cutoff;
-  pair_search::Scratch& scratch = pair_search::thread_scratch();
-  pair_search::CellGrid& grid = scratch.grid;
-  pair_search::make_grid(grid, p, box.length(), cutoff, scratch.cell);
-  // By sorted index; kept, as the grid, between samples.
+  const bool sized = !p.monodisperse();
+  // Three cells of the largest pair's cutoff across the box.
+  const double reach = sized ? p.max_radius() / kRadius : 1.0;
+  const double cutoff = std::min(kBondCutoff, box.length() / (3.0 * reach) * (1.0 - 1e-9));
+  const double delta = simulation.offset();
+  BondPairs& pairs = thread_pairs(PairUse::bonds);
+  pairs.update(p, box, delta, cutoff * reach);
+  // By id; kept between samples.
   thread_local std::vector<double> sum_re, sum_im, bonds;
   sum_re.assign(n, 0.0);
   sum_im.assign(n, 0.0);
   bonds.assign(n, 0.0);
-  const double* const x = grid.x.data();
-  const double* const y = grid.y.data();
   double* const re = sum_re.data();
   double* const im = sum_im.data();
   double* const count = bonds.data();
-  auto strip = [&](std::uint32_t a, std::uint32_t begin, std::uint32_t end, double shift) {
-    const double xa = x[a], ya = y[a];
-    double own_re = 0, own_im = 0, own_count = 0;
-    for (std::uint32_t b = begin; b < end; ++b) {
-      const double dx = (x[b] - xa) + shift, dy = y[b] - ya;
-      const double r_sq = dx * dx + dy * dy;
-      if (!(r_sq < cutoff_sq)) continue;
-      const Bond bond = sixfold(dx, dy, r_sq);
-      own_re += bond.re;
-      own_im += bond.im;
-      own_count += 1.0;
-      re[b] += bond.re;
-      im[b] += bond.im;
-      count[b] += 1.0;
-    }
-    re[a] += own_re;
-    im[a] += own_im;
-    count[a] += own_count;
-  };
-  const double delta = simulation.offset();
-  auto imaged = [&](std::uint32_t a, std::uint32_t begin, std::uint32_t end) {
-    for (std::uint32_t b = begin; b < end; ++b) {
-      const Separation s = box.minimum_image(x[b] - x[a], y[b] - y[a], delta);
-      const double r_sq = s.dx * s.dx + s.dy * s.dy;
-      if (!(r_sq < cutoff_sq)) continue;
-      const Bond bond = sixfold(s.dx, s.dy, r_sq);
-      re[a] += bond.re;
-      im[a] += bond.im;
-      count[a] += 1.0;
-      re[b] += bond.re;
-      im[b] += bond.im;
-      count[b] += 1.0;
-    }
-  };
-  pair_search::for_each_strip(grid, box.length(), delta, strip, imaged);
+  thread_local std::vector<double> bond_re, bond_im, weight;
+  const std::size_t listed = pairs.partner().size();
+  bond_re.resize(listed);
+  bond_im.resize(listed);
+  weight.resize(listed);
+  if (sized)
+    listed_bonds<true>(p, box, delta, cutoff, pairs, bond_re.data(), bond_im.data(), weight.data());
+  else
+    listed_bonds<false>(p, box, delta, cutoff, pairs, bond_re.data(), bond_im.data(),
+                        weight.data());
+  bond_sums(n, pairs, bond_re.data(), bond_im.data(), weight.data(), re, im, count);
   // Without branches: a disk without bonds has ψ = 0 and adds nothing.
   double total_re = 0, total_im = 0, local = 0, crystalline = 0;
 #pragma omp simd reduction(+ : total_re, total_im, local, crystalline)
   for (std::size_t k = 0; k < n; ++k) {
     // Divided by at least six: a disk with one or two neighbours is not "perfectly ordered".
-    const double divisor = std::max(count[k], 6.0);
-    const double psi_re = re[k] / divisor, psi_im = im[k] / divisor;
+    const double inverse = 1.0 / std::max(count[k], 6.0);
+    const double psi_re = re[k] * inverse, psi_im = im[k] * inverse;
     // |ψ| as a square root: std::abs calls hypot, which costs more than the pass.
     const double magnitude = std::sqrt(psi_re * psi_re + psi_im * psi_im);
     local += magnitude;

@@ -1,9 +1,8 @@
 #pragma once
 // One pass over the pairs of disks closer than a radius, under the Lees–Edwards minimum image
 // (physics.md §3), by a cell list made for the pass: nothing is stored per pair. The samples'
-// structure (bond_order.cpp) and g(r) (measurement.cpp) need pairs farther apart than the
-// force's list holds (2a + skin), once per sample; building a list of them first cost more than
-// using them (docs/schema.md, "What samples, records, merges and reads cost").
+// structure and g(r) need pairs farther apart than the force's list holds (2a + skin): the list
+// they keep between samples (bond_pairs.hpp) is built by this pass.
 #include <algorithm>
 #include <array>
 #include <cmath>
