@@ -101,7 +101,7 @@ BondOrder bond_order(const Simulation& simulation) {
   const double reach = sized ? p.max_radius() / kRadius : 1.0;
   const double cutoff = std::min(kBondCutoff, box.length() / (3.0 * reach) * (1.0 - 1e-9));
   const double delta = simulation.offset();
-  BondPairs& pairs = thread_pairs(PairUse::bonds);
+  BondPairs& pairs = thread_bond_pairs();
   pairs.update(p, box, delta, cutoff * reach);
   // By id; kept between samples.
   thread_local std::vector<double> sum_re, sum_im, bonds;

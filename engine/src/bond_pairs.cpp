@@ -17,10 +17,9 @@ double list_radius(double reach, double skin, double length) {
 }
 }  // namespace
 
-BondPairs& thread_pairs(PairUse use) {
-  // g(r) is evaluated every tenth sample: its list rebuilds less with a wider skin.
-  thread_local BondPairs bonds(0.3), distribution(0.8);
-  return use == PairUse::bonds ? bonds : distribution;
+BondPairs& thread_bond_pairs() {
+  thread_local BondPairs pairs(0.3);
+  return pairs;
 }
 
 void BondPairs::update(const Particles& p, const LeesEdwardsBox& box, double delta, double reach) {

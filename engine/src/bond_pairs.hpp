@@ -1,9 +1,9 @@
 #pragma once
-// The pairs a sample's structure (bond_order.cpp) and g(r) (measurement.cpp) walk: every pair
-// of disks closer than a reach, from a list with a skin kept between samples. A sample used to
-// find its pairs by a cell pass of its own, which cost a fifth of a run at the reference scene's
-// defaults (docs/engine.md, "What a sample costs"); a dense flow moves its disks little in the
-// 50 steps between samples, so the list holds for many of them.
+// The pairs a sample's structure (bond_order.cpp) walks: every pair of disks closer than a
+// reach, from a list with a skin kept between samples. A sample used to find its bonds by a cell
+// pass of its own, half of what its samples cost a run at the reference scene's defaults
+// (docs/engine.md, "What a sample costs"); a dense flow moves its disks little in the 50 steps
+// between samples, so the list holds for many of them.
 //
 // The list is checked against the positions alone, never against the engine's history: with
 // u_k the displacement of disk k since the build (its minimum image at today's offset)
@@ -11,7 +11,7 @@
 // changes as s = s_b + ũ_j − ũ_i + ε (s_b)_y x̂, with ũ = u − ε (y_b − L/2) x̂ the peculiar
 // displacement (physics.md §3). So every pair now within the reach r was within
 // (r + 2 max|ũ|) / (1 − |ε|) at the build, and the list holds while that is below its radius.
-// Another simulation or another box moves the slots and rebuilds it.
+// Another simulation or another box moves the disks and rebuilds it.
 //
 // The pairs are kept in one order, (i, j) by particle id with i < j, whatever positions the list
 // was built from, so the sums over the pairs within the reach are the same bit for bit whenever
@@ -48,17 +48,14 @@ class BondPairs {
   void build(const Particles& p, const LeesEdwardsBox& box, double delta, double reach);
 
   double skin_, reach_ = 0, radius_ = 0, length_ = 0, delta_ = 0;
-  std::vector<double> x_, y_;  ///< each slot's position at the build
+  std::vector<double> x_, y_;  ///< each disk's position at the build
   std::vector<std::uint32_t> start_, partner_, first_;
   std::vector<std::uint64_t> found_, by_second_;  ///< the build's pairs, (i, j) as i·2³² + j
   std::vector<std::uint32_t> count_;
   std::uint64_t builds_ = 0;
 };
 
-/// What a list serves: ψ6's bonds (bond_order.cpp) or g(r)'s pairs (measurement.cpp), each at
-/// its own reach.
-enum class PairUse { bonds, distribution };
-/// The list of the calling thread for that use, kept between its samples.
-BondPairs& thread_pairs(PairUse use);
+/// The list of ψ6's bonds of the calling thread, kept between its samples.
+BondPairs& thread_bond_pairs();
 
 }  // namespace spinshear::engine

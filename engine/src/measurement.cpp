@@ -5,7 +5,7 @@
 #include <limits>
 #include <stdexcept>
 
-#include "bond_pairs.hpp"
+#include "pair_search.hpp"
 #include "spinshear/engine/bond_order.hpp"
 #include "spinshear/engine/neighbour_list.hpp"
 
@@ -292,34 +292,46 @@ void Measurement::add_pair_distribution(const Simulation& simulation) {
 }
 
 void Measurement::pair_counts(const Simulation& simulation, std::vector<std::uint64_t>& counts) {
-  // The pairs within gr_range from a list kept between samples (bond_pairs.hpp): the counts are
-  // integers, so they do not depend on the order the pairs come in. The walk keeps the squared
-  // distances without a branch; their bins follow in one loop, whose square roots and divisions
-  // are independent of each other.
+  // One cell pass over the pairs within gr_range (pair_search.hpp): the counts are integers, so
+  // they do not depend on the order the pairs come in. The pass keeps the squared distances
+  // without a branch; their bins follow in one loop, whose square roots and divisions are
+  // independent of each other.
   const Particles& p = simulation.particles();
+  pair_search::Scratch& scratch = pair_search::thread_scratch();
+  pair_search::make_grid(scratch.grid, p, simulation.box().length(), options_.gr_range,
+                         scratch.cell);
+  const pair_search::CellGrid& grid = scratch.grid;
   const LeesEdwardsBox& box = simulation.box();
   const double delta = simulation.offset();
-  BondPairs& pairs = thread_pairs(PairUse::distribution);
-  pairs.update(p, box, delta, options_.gr_range);
   const double range_sq = options_.gr_range * options_.gr_range;
-  const double* const x = p.x.data();
-  const double* const y = p.y.data();
-  const std::uint32_t* const start = pairs.start().data();
-  const std::uint32_t* const partner = pairs.partner().data();
+  const double* const x = grid.x.data();
+  const double* const y = grid.y.data();
   thread_local std::vector<double> kept;
-  if (kept.size() < pairs.partner().size()) kept.resize(pairs.partner().size());
-  double* const r_sq = kept.data();
   std::size_t found = 0;
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    const double xi = x[i], yi = y[i];
-    for (std::uint32_t k = start[i]; k < start[i + 1]; ++k) {
-      const std::uint32_t j = partner[k];
-      const Separation s = box.minimum_image(x[j] - xi, y[j] - yi, delta);
+  auto room = [&](std::size_t more) {
+    if (kept.size() < found + more) kept.resize(2 * (found + more) + 1024);
+    return kept.data();
+  };
+  auto strip = [&](std::uint32_t a, std::uint32_t begin, std::uint32_t end, double shift) {
+    double* const r_sq = room(end - begin);
+    const double xa = x[a], ya = y[a];
+    for (std::uint32_t b = begin; b < end; ++b) {
+      const double dx = (x[b] - xa) + shift, dy = y[b] - ya;
+      const double d_sq = dx * dx + dy * dy;
+      r_sq[found] = d_sq;
+      found += d_sq < range_sq ? 1 : 0;
+    }
+  };
+  auto imaged = [&](std::uint32_t a, std::uint32_t begin, std::uint32_t end) {
+    double* const r_sq = room(end - begin);
+    for (std::uint32_t b = begin; b < end; ++b) {
+      const Separation s = box.minimum_image(x[b] - x[a], y[b] - y[a], delta);
       const double d_sq = s.dx * s.dx + s.dy * s.dy;
       r_sq[found] = d_sq;
       found += d_sq < range_sq ? 1 : 0;
     }
-  }
+  };
+  pair_search::for_each_strip(grid, box.length(), delta, strip, imaged);
   thread_local std::vector<std::uint32_t> bins;
   bins.resize(found);
   const double bin_width = options_.gr_bin_width;

@@ -1,8 +1,9 @@
 #pragma once
 // One pass over the pairs of disks closer than a radius, under the Lees–Edwards minimum image
 // (physics.md §3), by a cell list made for the pass: nothing is stored per pair. The samples'
-// structure and g(r) need pairs farther apart than the force's list holds (2a + skin): the list
-// they keep between samples (bond_pairs.hpp) is built by this pass.
+// g(r) (measurement.cpp) needs pairs farther apart than the force's list holds (2a + skin),
+// once every gr_interval samples, and the list the structure keeps between samples
+// (bond_pairs.hpp) is built by this pass.
 #include <algorithm>
 #include <array>
 #include <cmath>

@@ -109,7 +109,7 @@ const std::vector<State>& states() {
 TEST(BondOrder, EqualsTheBruteForceSumsSampleAfterSample) {
   for (const State& state : states()) {
     se::Simulation sim = prepared(state);
-    const std::uint64_t builds = se::thread_pairs(se::PairUse::bonds).builds();
+    const std::uint64_t builds = se::thread_bond_pairs().builds();
     for (int sample = 0; sample < 12; ++sample) {
       SCOPED_TRACE(state.name + ", sample " + std::to_string(sample) + ", offset " +
                    std::to_string(sim.offset()));
@@ -120,7 +120,7 @@ TEST(BondOrder, EqualsTheBruteForceSumsSampleAfterSample) {
       sim.advance(50);
     }
     // The list was kept between samples (built at most a few times in 12).
-    EXPECT_LT(se::thread_pairs(se::PairUse::bonds).builds() - builds, 6u) << state.name;
+    EXPECT_LT(se::thread_bond_pairs().builds() - builds, 6u) << state.name;
   }
   // The crystallising state has crystalline disks, the others some order.
   const se::BondOrder dense = se::bond_order(prepared(states()[2]));
@@ -180,8 +180,8 @@ TEST(BondPairs, HoldsEveryPairWithinTheReachAsTheDisksMove) {
   }
 }
 
-TEST(PairDistribution, TheKeptListCountsEveryPairSampleAfterSample) {
-  // g(r)'s counts are integers: over samples that reuse the list they must be exactly those of
+TEST(PairDistribution, TheCellPassCountsEveryPairSampleAfterSample) {
+  // g(r)'s counts are integers: over the samples, at these states, they must be exactly those of
   // every pair by brute force.
   for (const State& state : {states()[0], states()[1], states()[4], states()[6]}) {
     se::Simulation sim = prepared(state);
