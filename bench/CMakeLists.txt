@@ -21,3 +21,8 @@ target_link_libraries(lammps_stress PRIVATE spinshear_interchange spinshear_engi
 add_executable(law_rates law_rates.cpp)
 target_link_libraries(law_rates PRIVATE spinshear_interchange spinshear_engine fmt::fmt
   spinshear_warnings)
+
+# What a run's completion spends on its collision aggregates, on a copy of a real store
+# (docs/schema.md, what reads cost).
+add_executable(completion_cost completion_cost.cpp)
+target_link_libraries(completion_cost PRIVATE spinshear_schema spinshear_engine spinshear_warnings)

@@ -25,6 +25,7 @@ add_library(spinshear_schema
   src/stored_runs.cpp
   src/run_status.cpp
   src/collision_rows.cpp
+  src/collision_sums.cpp
   src/columns.cpp
   src/record_queue.cpp
   src/merge.cpp

@@ -8,14 +8,13 @@
 #include <cmath>
 #include <limits>
 #include <map>
-#include <numbers>
 #include <optional>
 #include <set>
 #include <stdexcept>
 #include <variant>
 #include <vector>
 
-#include "spinshear/schema/collision_rows.hpp"
+#include "spinshear/schema/collision_sums.hpp"
 #include "spinshear/schema/parameters.hpp"
 #include "spinshear/schema/store.hpp"
 
@@ -322,90 +321,15 @@ std::optional<bool> RunRecord::stationary() const {
   return all;
 }
 
-// §7–8 in one pass over the run's rows, in rowid order. ϑ ∈ [0, π/2] goes to bin floor(ϑ / w),
-// w = (π/2)/bins (ϑ = π/2 into the last); theta is NULL where pre_xi_n ≤ 0, and β = −ξ̌_t/ξ_t is
-// defined where the collision is complete and ξ_t ≠ 0 (the collisions_derived view). The rows of
-// a merged run are contiguous in collision_id, so the scan reads the run's pages in file order:
-// the earlier GROUP BY queries walked the (run, theta) index and fetched every row at random,
-// seven times, which took minutes per gigabyte. The β variance takes two passes over the bin's
-// values (the mean first), so that it does not cancel in a sum of squares.
+// §7–8: what the run's completion stored (30 bins of ϑ, 16 time blocks, the defaults), or one
+// pass over its rows in collision_id order (schema/collision_sums.hpp), with the same
+// arithmetic in the same order: the same bits either way.
 RunCollisions read_run_collisions(Store& store, std::int64_t run, std::size_t theta_bins,
                                   std::size_t time_blocks) {
-  if (theta_bins == 0) throw std::invalid_argument("impact-angle statistics need at least one bin");
-  if (time_blocks == 0)
-    throw std::invalid_argument("collision errors need at least one time block");
-  RunCollisions c;
-  c.angle_bins.resize(theta_bins);
-  c.blocks.assign(time_blocks, CollisionBlock{std::vector<BlockBinSums>(theta_bins), {}});
-  c.roughness_histogram.assign(theta_bins, std::vector<std::uint64_t>(kRoughnessCells + 2, 0));
-  const double scale = static_cast<double>(theta_bins) / (0.5 * std::numbers::pi);
-  const auto last = static_cast<std::int64_t>(theta_bins) - 1;
-  const auto blocks = static_cast<std::int64_t>(time_blocks);
-
-  // The run's count and window of first_step (collision_ranges, or its rows), then its rows
-  // decoded from whichever table holds them (schema/collision_rows.hpp).
-  const schema::CollisionRange range = schema::collision_range(store, run);
-  if (range.collisions == 0) return c;
-  const std::int64_t first = range.first_step_min;
-  const std::int64_t span = range.first_step_max - first + 1;
-
-  schema::CollisionCursor rows(store, run, schema::CollisionFields::statistics);
-  schema::StoredCollision row;
-  std::vector<std::vector<double>> betas(theta_bins);
-  while (rows.next(row)) {
-    ++c.total;
-    const std::int64_t first_step = row.first_step;
-    const double theta = row.theta;
-    const bool complete = row.complete;
-    const double pre_xi_t = row.pre.xi_t, post_xi_t = row.post.xi_t;
-    const std::int64_t interference = row.interference;
-    if (!complete) ++c.incomplete;
-    const std::int64_t block = std::min((first_step - first) * blocks / span, blocks - 1);
-    CollisionBlock& b = c.blocks.at(static_cast<std::size_t>(block));
-    ++c.interference[interference];
-    ++b.interference[interference];
-    if (std::isnan(theta)) {
-      ++c.undefined_angle;
-      continue;
-    }
-    const std::int64_t bin = std::min(static_cast<std::int64_t>(theta * scale), last);
-    if (bin < 0)
-      throw std::runtime_error("collisions: theta outside [0, pi/2] in run " + std::to_string(run));
-    const auto ib = static_cast<std::size_t>(bin);
-    ++c.angle_bins[ib].angle_count;
-    BlockBinSums& sums = b.bins[ib];
-    ++sums.angle_count;
-    if (!complete || std::isnan(pre_xi_t) || pre_xi_t == 0.0 || std::isnan(post_xi_t)) continue;
-    const double beta = -post_xi_t / pre_xi_t;
-    ++sums.roughness_count;
-    sums.roughness_sum += beta;
-    sums.slip_product += post_xi_t * pre_xi_t;
-    sums.slip_squared += pre_xi_t * pre_xi_t;
-    betas[ib].push_back(beta);
-    std::size_t cell = 0;
-    if (beta < kRoughnessCellLow)
-      cell = 0;
-    else if (beta >= kRoughnessCellLow + kRoughnessCellWidth * static_cast<double>(kRoughnessCells))
-      cell = kRoughnessCells + 1;
-    else
-      cell = std::min(static_cast<std::size_t>((beta - kRoughnessCellLow) / kRoughnessCellWidth),
-                      kRoughnessCells - 1) +
-             1;
-    ++c.roughness_histogram[ib][cell];
-  }
-  for (std::size_t ib = 0; ib < theta_bins; ++ib) {
-    const std::vector<double>& v = betas[ib];
-    if (v.empty()) continue;
-    AngleBinSums& sums = c.angle_bins[ib];
-    sums.roughness_count = v.size();
-    double sum = 0.0;
-    for (double beta : v) sum += beta;
-    sums.roughness_mean = sum / static_cast<double>(v.size());
-    double m2 = 0.0;
-    for (double beta : v) m2 += (beta - sums.roughness_mean) * (beta - sums.roughness_mean);
-    sums.roughness_m2 = m2;
-  }
-  return c;
+  if (std::optional<RunCollisions> stored =
+          schema::stored_collision_sums(store, run, theta_bins, time_blocks))
+    return std::move(*stored);
+  return schema::sum_collision_rows(store, run, theta_bins, time_blocks);
 }
 
 std::vector<std::string> stationarity_warnings(const std::vector<RunRecord>& runs) {

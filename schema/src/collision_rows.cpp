@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "collision_insert.hpp"
+#include "spinshear/schema/collision_sums.hpp"
 #include "spinshear/schema/columns.hpp"
 
 namespace spinshear::schema {
@@ -204,10 +205,12 @@ struct RoughnessSums {
   }
   double mean() const { return sum / static_cast<double>(betas.size()); }
   double regression() const { return -slip_product / slip_squared; }
+  // By selection (linear), not a sort: the same two middle values.
   double median() {
-    std::sort(betas.begin(), betas.end());
     const std::size_t n = betas.size();
-    return n % 2 == 1 ? betas[n / 2] : (betas[n / 2 - 1] + betas[n / 2]) / 2.0;
+    const auto middle = betas.begin() + static_cast<std::ptrdiff_t>(n / 2);
+    std::nth_element(betas.begin(), middle, betas.end());
+    return n % 2 == 1 ? *middle : (*std::max_element(betas.begin(), middle) + *middle) / 2.0;
   }
 };
 
@@ -223,10 +226,25 @@ CollisionRange write_collision_aggregates(Store& store, std::int64_t run) {
     remove.run();
   }
   const bool single = !run_stores_double(store, run);
-  Statement rows = store.prepare(std::string("SELECT collision_id, first_step, complete, "
-                                             "pre_xi_n, pre_xi_t, post_xi_t FROM ") +
-                                 (single ? "collision_rows" : "collision_rows_double") +
-                                 " WHERE run = ? ORDER BY collision_id");
+  const std::string table = single ? "collision_rows" : "collision_rows_double";
+  // The span of first_step first (one column of the rows): the sums' time blocks are parts of it.
+  CollisionRange span;
+  {
+    Statement s = store.prepare("SELECT count(*), min(first_step), max(first_step) FROM " + table +
+                                " WHERE run = ?");
+    s.bind(1, run);
+    if (s.step() && s.column_int(0) > 0) {
+      span.collisions = static_cast<std::uint64_t>(s.column_int(0));
+      span.first_step_min = s.column_int(1);
+      span.first_step_max = s.column_int(2);
+    }
+  }
+  RunCollisionsBuilder collision_sums(run, kStoredThetaBins, kStoredTimeBlocks, span);
+  // Then the one pass, decoding each row as CollisionCursor does, into every aggregate.
+  Statement rows = store.prepare(
+      "SELECT collision_id, first_step, complete, pre_xi_n, pre_xi_t, post_xi_t, interference "
+      "FROM " +
+      table + " WHERE run = ? ORDER BY collision_id");
   rows.bind(1, run);
   auto real = [&](int column) {
     if (rows.is_null(column)) return nan();
@@ -235,6 +253,7 @@ CollisionRange write_collision_aggregates(Store& store, std::int64_t run) {
   CollisionRange range;
   std::array<RoughnessSums, kRoughnessBins> by_angle;
   RoughnessSums whole;
+  StoredCollision row;
   while (rows.step()) {
     const std::int64_t id = rows.column_int(0), first_step = rows.column_int(1);
     if (range.collisions == 0) {
@@ -245,14 +264,28 @@ CollisionRange write_collision_aggregates(Store& store, std::int64_t run) {
     range.last_collision_id = id;
     range.first_step_min = std::min(range.first_step_min, first_step);
     range.first_step_max = std::max(range.first_step_max, first_step);
-    const double pre_xi_n = real(3), pre_xi_t = real(4), post_xi_t = real(5);
-    if (rows.column_int(2) == 0 || !(pre_xi_t != 0.0) || std::isnan(post_xi_t)) continue;
+    row.collision_id = id;
+    row.first_step = first_step;
+    row.complete = rows.column_int(2) != 0;
+    row.pre.xi_n = real(3);
+    row.pre.xi_t = real(4);
+    row.post.xi_t = real(5);
+    row.interference = rows.column_int(6);
+    row.theta = theta_of(row.pre.xi_n, row.pre.xi_t);
+    collision_sums.add(row);
+    const double pre_xi_t = row.pre.xi_t, post_xi_t = row.post.xi_t;
+    if (!row.complete || !(pre_xi_t != 0.0) || std::isnan(post_xi_t)) continue;
     whole.add(pre_xi_t, post_xi_t);
-    const double theta = theta_of(pre_xi_n, pre_xi_t);
-    if (std::isnan(theta)) continue;
-    const auto bin = std::min(static_cast<std::size_t>(theta * 30 / kHalfPi), kRoughnessBins - 1);
+    if (std::isnan(row.theta)) continue;
+    const auto bin =
+        std::min(static_cast<std::size_t>(row.theta * 30 / kHalfPi), kRoughnessBins - 1);
     by_angle[bin].add(pre_xi_t, post_xi_t);
   }
+  rows = Statement();
+  if (range.collisions != span.collisions)
+    throw StoreError(store.path(), "the collisions of run " + std::to_string(run) +
+                                       " changed while they were summed");
+  write_collision_sums(store, run, collision_sums.finish());
   if (range.collisions > 0) {
     Statement insert = store.prepare("INSERT INTO collision_ranges VALUES (?, ?, ?, ?, ?, ?)");
     insert.bind(1, run).bind(2, static_cast<std::int64_t>(range.collisions));

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include "spinshear/schema/collision_sums.hpp"
 #include "spinshear/schema/run_store.hpp"
 
 namespace spinshear::schema {
@@ -26,10 +27,22 @@ std::string copied_columns(Store& store, const std::string& table) {
 
 // Tables of run data copied as they are, the run renumbered. Checkpoints are never merged: a
 // complete run's final state (what it grows from) stays in its own store.
-constexpr const char* kRunTables[] = {
-    "summaries",          "run_results",      "samples",      "pair_distribution",
-    "profiles",           "snapshots",        "run_segments", "contact_distribution",
-    "roughness_by_angle", "roughness_by_run", "particles"};
+constexpr const char* kRunTables[] = {"summaries",
+                                      "run_results",
+                                      "samples",
+                                      "pair_distribution",
+                                      "profiles",
+                                      "snapshots",
+                                      "run_segments",
+                                      "contact_distribution",
+                                      "roughness_by_angle",
+                                      "roughness_by_run",
+                                      "particles",
+                                      "collision_sums",
+                                      "collision_angle_sums",
+                                      "collision_block_sums",
+                                      "collision_block_interference",
+                                      "collision_roughness_cells"};
 // The collisions keep their engine order, numbered on from the campaign's last collision_id
 // (over both tables, so that the view collisions has one key).
 constexpr const char* kCollisionTables[] = {"collision_rows", "collision_rows_double"};
@@ -279,6 +292,12 @@ MergeReport merge_store(Store& campaign, const std::filesystem::path& run_file) 
         copy.bind(1, campaign_run).bind(2, source_run).bind(3, offset);
         copy.run();
       }
+      // A run stored before schema version 11 has no collision sums: they are summed here, once.
+      if (campaign.count("SELECT 1 FROM main.collision_sums WHERE run = " +
+                         std::to_string(campaign_run)) == 0)
+        write_collision_sums(
+            campaign, campaign_run,
+            sum_collision_rows(campaign, campaign_run, kStoredThetaBins, kStoredTimeBlocks));
       ++report.merged;
     }
     runs = Statement();

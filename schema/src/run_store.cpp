@@ -8,6 +8,7 @@
 
 #include "collision_insert.hpp"
 #include "spinshear/schema/checksum.hpp"
+#include "spinshear/schema/collision_sums.hpp"
 
 namespace spinshear::schema {
 
@@ -526,6 +527,8 @@ void RunWriter::reopen_to_grow() {
   const std::string key = std::to_string(run());
   for (const char* table : {"summaries", "run_results", "pair_distribution", "profiles",
                             "collision_ranges", "roughness_by_angle", "roughness_by_run"})
+    store_.execute(std::string("DELETE FROM ") + table + " WHERE run = " + key);
+  for (const char* table : kCollisionSumTables)
     store_.execute(std::string("DELETE FROM ") + table + " WHERE run = " + key);
   store_.execute("DELETE FROM snapshots WHERE final = 1 AND run = " + key);
   store_.execute("UPDATE checkpoints SET final = 0 WHERE run = " + key);

@@ -14,6 +14,7 @@ spinshear_test_suite(analysis RUNS_BINARY
     block_average_test.cpp
     effective_roughness_test.cpp
     collision_statistics_test.cpp
+    collision_sums_test.cpp
     figures_test.cpp
     plot_scripts_test.cpp
     tables_cli_test.cpp

@@ -169,6 +169,10 @@ void make_identity_version_1(const CampaignDir& dir, const Campaign& campaign) {
         "UPDATE runs SET run_id = '" + run.spec.legacy_id() + "', canonical = '" +
             run.spec.legacy_canonical() +
             "'; DELETE FROM checkpoints; DROP TABLE run_segments; "
+            // version 11 undone: the collision sums go
+            "DROP TABLE collision_sums; DROP TABLE collision_angle_sums; "
+            "DROP TABLE collision_block_sums; DROP TABLE collision_block_interference; "
+            "DROP TABLE collision_roughness_cells; "
             // version 10 undone: the checkpoint checksum goes
             "ALTER TABLE checkpoints DROP COLUMN engine_state_crc32c; "
             // version 8 undone: its compact collision rows go (this test reads none)

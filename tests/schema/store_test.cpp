@@ -51,9 +51,11 @@ TEST(Store, CreatesAVersionedWalStoreWithEveryTableAndView) {
   std::set<std::string> objects;
   for (const auto& row : dump(file, "SELECT type || ' ' || name FROM sqlite_schema"))
     objects.insert(row);
-  for (const char* table : {"runs", "summaries", "run_results", "samples", "collision_rows",
-                            "collision_rows_double", "collision_ranges", "roughness_by_angle",
-                            "roughness_by_run", "pair_distribution", "profiles", "checkpoints"})
+  for (const char* table :
+       {"runs", "summaries", "run_results", "samples", "collision_rows", "collision_rows_double",
+        "collision_ranges", "roughness_by_angle", "roughness_by_run", "collision_sums",
+        "collision_angle_sums", "collision_block_sums", "collision_block_interference",
+        "collision_roughness_cells", "pair_distribution", "profiles", "checkpoints"})
     EXPECT_TRUE(objects.contains(std::string("table ") + table)) << table;
   for (const char* view : {"collisions", "collisions_derived", "summaries_bagnold", "runs_bagnold"})
     EXPECT_TRUE(objects.contains(std::string("view ") + view)) << view;

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "spinshear/analysis/pair_distribution.hpp"
+#include "spinshear/schema/collision_sums.hpp"
 #include "spinshear/schema/parameters.hpp"
 #include "spinshear/schema/run_store.hpp"
 
@@ -46,51 +47,18 @@ struct SummaryValue {
   double drift_z = std::numeric_limits<double>::quiet_NaN();
 };
 
-/// Sums of one impact-angle bin of one run (or of pooled runs): enough to pool runs exactly.
-struct AngleBinSums {
-  std::uint64_t angle_count = 0;  ///< collisions with a defined ϑ in the bin (any completeness)
-  std::uint64_t roughness_count = 0;  ///< of those, complete ones with ξ_t ≠ 0 (β defined)
-  double roughness_mean = 0.0;        ///< mean of β over roughness_count
-  double roughness_m2 = 0.0;          ///< Σ (β − mean)² over roughness_count
-};
+// The per-run sums of the collision statistics and their binning live in the store's room
+// (schema/collision_sums.hpp), which materialises them when a run completes.
+using schema::AngleBinSums;
+using schema::BlockBinSums;
+using schema::CollisionBlock;
+using schema::kRoughnessCellLow;
+using schema::kRoughnessCells;
+using schema::kRoughnessCellWidth;
+using schema::RunCollisions;
+
 /// Pools two bins exactly (Chan et al.'s parallel variance update).
 AngleBinSums combine(const AngleBinSums& a, const AngleBinSums& b);
-
-/// Sums of one ϑ bin in one time block of a run: what the block errors and the robust
-/// estimators of physics.md §8 need, and enough to pool exactly.
-struct BlockBinSums {
-  std::uint64_t angle_count = 0;      ///< collisions with ϑ in the bin
-  std::uint64_t roughness_count = 0;  ///< of those, with β defined
-  double roughness_sum = 0.0;         ///< Σ β
-  double slip_product = 0.0;          ///< Σ ξ̌_t ξ_t over the collisions with β
-  double slip_squared = 0.0;          ///< Σ ξ_t² over the collisions with β
-};
-
-/// One time block of a run's collisions (by first_step): its bins and its n_int histogram.
-struct CollisionBlock {
-  std::vector<BlockBinSums> bins;                      ///< the run's ϑ bins
-  std::map<std::int64_t, std::uint64_t> interference;  ///< n_int → collisions (all rows)
-};
-
-/// Cells of the per-bin histogram of β that gives the median: width 1/200 over [−2, 2], plus
-/// one cell below and one above.
-inline constexpr std::size_t kRoughnessCells = 800;
-inline constexpr double kRoughnessCellWidth = 0.005;
-inline constexpr double kRoughnessCellLow = -2.0;
-
-/// What a run's collisions table holds (physics.md §7), reduced per run by SQL.
-struct RunCollisions {
-  std::uint64_t total = 0;               ///< rows
-  std::uint64_t undefined_angle = 0;     ///< pre_xi_n ≤ 0: ϑ undefined (theta IS NULL)
-  std::uint64_t incomplete = 0;          ///< the window ended first: no post state, no β
-  std::vector<AngleBinSums> angle_bins;  ///< equal bins over [0, π/2]
-  std::map<std::int64_t, std::uint64_t> interference;  ///< n_int → collisions
-  /// The window cut into equal spans of first_step (LoadOptions::time_blocks): the units of the
-  /// block (jackknife) errors, since collisions are not independent in dense flows.
-  std::vector<CollisionBlock> blocks;
-  /// Per ϑ bin, counts of β in kRoughnessCells + 2 cells (below, the cells, above): the median.
-  std::vector<std::vector<std::uint64_t>> roughness_histogram;
-};
 
 /// One run of a store: parameters, bookkeeping and results.
 struct RunRecord {
@@ -163,9 +131,11 @@ class RunsConditionError : public std::invalid_argument {
 };
 
 struct LoadOptions {
-  std::size_t theta_bins = 30;   ///< impact-angle bins over [0, π/2]
-  bool collisions = true;        ///< read the collision statistics (one pass over the rows)
-  std::size_t time_blocks = 16;  ///< blocks in time (first_step) per run for the errors
+  /// Impact-angle bins over [0, π/2]; at the default (and the default time_blocks) the sums
+  /// stored when each run completed are read instead of its rows.
+  std::size_t theta_bins = schema::kStoredThetaBins;
+  bool collisions = true;  ///< read the collision statistics (stored sums, or the rows)
+  std::size_t time_blocks = schema::kStoredTimeBlocks;  ///< blocks in time per run (errors)
   /// An SQL condition on the `runs` table (e.g. "box = 200 AND replica < 2"); empty: every run.
   /// One expression: a ';' or a parenthesis it does not open is refused (RunsConditionError),
   /// and it is stopped after `runs_seconds` (a recursive query would never end).
@@ -203,9 +173,12 @@ std::vector<std::string> stationarity_warnings(const std::vector<RunRecord>& run
 /// Reads "peak" or "fit" (--g0); throws std::invalid_argument naming the allowed values.
 ContactEstimator parse_contact_estimator(std::string_view text);
 
-/// The collision statistics of one run by SQL over collisions / collisions_derived: counts, β
-/// moments per ϑ bin (two passes, so the variance does not cancel) and the n_int histogram.
+/// The collision statistics of one run: counts, β moments per ϑ bin (two passes, so the
+/// variance does not cancel), per time block, β's histogram and the n_int histogram. The sums
+/// the store kept when the run completed, when they are for this binning; otherwise one pass
+/// over the rows (another binning, a store of schema version 10 or older). Both give the same
+/// bits (schema/collision_sums.hpp).
 RunCollisions read_run_collisions(schema::Store& store, std::int64_t run, std::size_t theta_bins,
-                                  std::size_t time_blocks = 16);
+                                  std::size_t time_blocks = schema::kStoredTimeBlocks);
 
 }  // namespace spinshear::analysis

@@ -79,9 +79,11 @@ class CollisionCursor {
   bool energy_ = false;  ///< the store has the energy books (schema version 9)
 };
 
-/// Writes the run's row of collision_ranges and its rows of roughness_by_angle and
-/// roughness_by_run (the views collision_roughness_by_angle and _by_run; docs/schema.md) from its
-/// collisions as stored, replacing any earlier ones, in one pass over them. Returns the range.
+/// Writes the run's row of collision_ranges, its rows of roughness_by_angle and
+/// roughness_by_run (the views collision_roughness_by_angle and _by_run; docs/schema.md) and its
+/// collision sums (collision_sums.hpp) from its collisions as stored, replacing any earlier ones,
+/// in one pass over them (after a read of their first_step alone, whose span the sums' time
+/// blocks divide). Returns the range.
 CollisionRange write_collision_aggregates(Store& store, std::int64_t run);
 
 /// Every collision of `run` with f(const StoredCollision&).
