@@ -4,11 +4,12 @@
 // back, so the store is left as it was (with --commit, one round that is kept: how a store
 // written before gets what its completion would write now). Prints the CPU seconds of each
 // round and their median.
-// Usage: completion_cost STORE [ROUNDS | --commit]   (STORE must be writable: use a copy)
+// Usage: completion_cost STORE [ROUNDS | --commit | --read-span]   (STORE must be writable: a copy)
 #include <algorithm>
 #include <cstdint>
 #include <cstdio>
 #include <ctime>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -27,14 +28,15 @@ double cpu_seconds() {
 
 int main(int argc, char** argv) {
   if (argc < 2 || argc > 3) {
-    std::fprintf(stderr, "usage: completion_cost STORE [ROUNDS | --commit]\n");
+    std::fprintf(stderr, "usage: completion_cost STORE [ROUNDS | --commit | --read-span]\n");
     return 2;
   }
   const bool commit = argc == 3 && std::string(argv[2]) == "--commit";
+  const bool read_span = argc == 3 && std::string(argv[2]) == "--read-span";
   int rounds = 3;
   if (commit)
     rounds = 1;
-  else if (argc == 3)
+  else if (argc == 3 && !read_span)
     rounds = std::max(1, std::stoi(argv[2]));
   schema::Store store(argv[1]);
   std::vector<std::int64_t> runs;
@@ -48,8 +50,13 @@ int main(int argc, char** argv) {
     const double start = cpu_seconds();
     {
       schema::Transaction transaction(store);  // rolled back unless --commit
-      for (const std::int64_t run : runs)
-        collisions += schema::write_collision_aggregates(store, run).collisions;
+      for (const std::int64_t run : runs) {
+        // As a run written in one session completes: its writer knows the rows' span. With
+        // --read-span, as a resumed or grown one: the span is read from the rows first.
+        std::optional<schema::CollisionRange> span;
+        if (!read_span) span = schema::collision_range(store, run);
+        collisions += schema::write_collision_aggregates(store, run, span).collisions;
+      }
       if (commit) transaction.commit();
     }
     seconds.push_back(cpu_seconds() - start);

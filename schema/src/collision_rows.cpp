@@ -219,7 +219,8 @@ constexpr double kHalfPi = 1.5707963267948966;
 
 }  // namespace
 
-CollisionRange write_collision_aggregates(Store& store, std::int64_t run) {
+CollisionRange write_collision_aggregates(Store& store, std::int64_t run,
+                                          const std::optional<CollisionRange>& known) {
   for (const char* table : {"collision_ranges", "roughness_by_angle", "roughness_by_run"}) {
     Statement remove = store.prepare(std::string("DELETE FROM ") + table + " WHERE run = ?");
     remove.bind(1, run);
@@ -227,9 +228,10 @@ CollisionRange write_collision_aggregates(Store& store, std::int64_t run) {
   }
   const bool single = !run_stores_double(store, run);
   const std::string table = single ? "collision_rows" : "collision_rows_double";
-  // The span of first_step first (one column of the rows): the sums' time blocks are parts of it.
-  CollisionRange span;
-  {
+  // The span of first_step first (given, or one column of the rows): the sums' time blocks are
+  // parts of it.
+  CollisionRange span = known.value_or(CollisionRange{});
+  if (!known) {
     Statement s = store.prepare("SELECT count(*), min(first_step), max(first_step) FROM " + table +
                                 " WHERE run = ?");
     s.bind(1, run);
@@ -282,10 +284,10 @@ CollisionRange write_collision_aggregates(Store& store, std::int64_t run) {
     by_angle[bin].add(pre_xi_t, post_xi_t);
   }
   rows = Statement();
-  if (range.collisions != span.collisions)
-    throw StoreError(store.path(), "the collisions of run " + std::to_string(run) +
-                                       " changed while they were summed");
-  write_collision_sums(store, run, collision_sums.finish());
+  const bool same_span = range.collisions == span.collisions &&
+                         (range.collisions == 0 || (range.first_step_min == span.first_step_min &&
+                                                    range.first_step_max == span.first_step_max));
+  RunCollisions stored = collision_sums.finish();
   if (range.collisions > 0) {
     Statement insert = store.prepare("INSERT INTO collision_ranges VALUES (?, ?, ?, ?, ?, ?)");
     insert.bind(1, run).bind(2, static_cast<std::int64_t>(range.collisions));
@@ -293,6 +295,10 @@ CollisionRange write_collision_aggregates(Store& store, std::int64_t run) {
     insert.bind(5, range.first_step_min).bind(6, range.first_step_max);
     insert.run();
   }
+  // A span that was not the rows': the sums again, over the rows' own (from collision_ranges).
+  write_collision_sums(
+      store, run,
+      same_span ? stored : sum_collision_rows(store, run, kStoredThetaBins, kStoredTimeBlocks));
   Statement angle = store.prepare("INSERT INTO roughness_by_angle VALUES (?, ?, ?, ?, ?, ?, ?, ?)");
   for (std::size_t bin = 0; bin < kRoughnessBins; ++bin) {
     RoughnessSums& sums = by_angle[bin];

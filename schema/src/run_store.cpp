@@ -2,6 +2,7 @@
 
 #include <sqlite3.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <map>
@@ -217,11 +218,20 @@ void RunWriter::discard_after(const std::optional<StoredCheckpoint>& checkpoint)
   samples_ = checkpoint ? checkpoint->samples : 0;
   committed_collision_id_ = last_collision_id_;
   committed_samples_ = samples_;
+  // Rows before the checkpoint were written by another session: their span is not known here.
+  span_ = committed_span_ =
+      last_collision_id_ == 0 ? std::optional<CollisionRange>(CollisionRange{}) : std::nullopt;
 }
 
 // One collision's parameters base + 1 ... of an INSERT (collision_insert.hpp).
 void RunWriter::bind_collision(Statement& s, int base, const engine::CollisionRecord& c) {
   const std::int64_t first_step = as_int(c.first_step, store_, "step");
+  if (span_) {
+    if (span_->collisions == 0) span_->first_step_min = span_->first_step_max = first_step;
+    ++span_->collisions;
+    span_->first_step_min = std::min(span_->first_step_min, first_step);
+    span_->first_step_max = std::max(span_->first_step_max, first_step);
+  }
   if (precision_ == CollisionPrecision::single) {
     // The key's second half, in engine order (a WITHOUT ROWID table numbers nothing itself).
     bind_collision_row(s, base, precision_, run(), c, first_step,
@@ -278,6 +288,7 @@ void RunWriter::abandon() noexcept {
   open_.reset();  // rolls back
   last_collision_id_ = committed_collision_id_;
   samples_ = committed_samples_;
+  span_ = committed_span_;
   pending_collisions_ = pending_samples_ = 0;
 }
 
@@ -334,6 +345,7 @@ void RunWriter::commit_checkpoint(const std::vector<std::uint8_t>& engine_state,
   }
   committed_collision_id_ = last_collision_id_;
   committed_samples_ = samples_;
+  committed_span_ = span_;
   stored_.steps = progress.steps;
   collisions_written_ += pending_collisions_;
   samples_written_ += pending_samples_;
@@ -372,6 +384,7 @@ void RunWriter::commit_window_restart(RecordBuffer& buffer,
                                         std::to_string(progress.steps) + ": " + e.reason());
   }
   last_collision_id_ = committed_collision_id_ = 0;
+  span_ = committed_span_ = CollisionRange{};
   samples_ = committed_samples_ = 0;
   pending_collisions_ = pending_samples_ = 0;
   stored_.warmup_steps = warmup_steps;
@@ -388,7 +401,7 @@ void RunWriter::commit_completion(RecordBuffer& buffer, const engine::Measuremen
     if (!open_) open_.emplace(store_);
     append(buffer);
     // The per-run aggregates of the collisions (collision_rows.hpp), from the rows as stored.
-    const CollisionRange range = write_collision_aggregates(store_, run());
+    const CollisionRange range = write_collision_aggregates(store_, run(), span_);
     Statement insert = store_.prepare(
         "INSERT OR REPLACE INTO summaries (run, observable, unit, mean, stderr, samples, blocks, "
         "block_length, correlation_time, converged, drift, drift_stderr, drift_z, stationary) "
@@ -508,6 +521,7 @@ void RunWriter::commit_completion(RecordBuffer& buffer, const engine::Measuremen
   }
   committed_collision_id_ = last_collision_id_;
   committed_samples_ = samples_;
+  committed_span_ = span_;
   collisions_written_ += pending_collisions_ + buffer.collisions().size();
   samples_written_ += pending_samples_ + buffer.samples().size();
   pending_collisions_ = pending_samples_ = 0;

@@ -145,6 +145,24 @@ TEST_F(CollisionSums, StoredAtCompletionEqualTheRowsBitForBit) {
   }
 }
 
+// Given a span of first_step that is not the rows' (a writer that lost count), the completion
+// still stores the sums of the rows: it sums them again over their own span.
+TEST_F(CollisionSums, AWrongSpanStillStoresTheSumsOfTheRows) {
+  const fs::path file = dir_->path() / "wrong-span.sqlite";
+  fs::copy_file(runs_->front(), file);
+  schema::Store store(file);
+  const std::int64_t run = only_run(store);
+  const schema::RunCollisions rows =
+      schema::sum_collision_rows(store, run, schema::kStoredThetaBins, schema::kStoredTimeBlocks);
+  schema::CollisionRange wrong = schema::collision_range(store, run);
+  wrong.first_step_max -= 1000;  // the last blocks would be cut differently
+  EXPECT_EQ(schema::write_collision_aggregates(store, run, wrong).collisions, rows.total);
+  expect_same_bits(*schema::stored_collision_sums(store, run, 30, 16), rows);
+  // And without a span, it reads the rows' first.
+  schema::write_collision_aggregates(store, run);
+  expect_same_bits(*schema::stored_collision_sums(store, run, 30, 16), rows);
+}
+
 // The merge copies them; the campaign database gives what the run stores give.
 TEST_F(CollisionSums, MergeCopiesThem) {
   const fs::path campaign = dir_->path() / "stored" / "campaign.sqlite";

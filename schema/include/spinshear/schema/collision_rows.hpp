@@ -82,9 +82,12 @@ class CollisionCursor {
 /// Writes the run's row of collision_ranges, its rows of roughness_by_angle and
 /// roughness_by_run (the views collision_roughness_by_angle and _by_run; docs/schema.md) and its
 /// collision sums (collision_sums.hpp) from its collisions as stored, replacing any earlier ones,
-/// in one pass over them (after a read of their first_step alone, whose span the sums' time
-/// blocks divide). Returns the range.
-CollisionRange write_collision_aggregates(Store& store, std::int64_t run);
+/// in one pass over them. The sums' time blocks divide the span of their first_step: `known`
+/// gives it (the count and first_step_min, _max; the run writer keeps it as it writes the rows),
+/// or, without it, a read of the first_step column comes first. A `known` that is not the rows'
+/// costs a second pass, never a wrong sum. Returns the range.
+CollisionRange write_collision_aggregates(Store& store, std::int64_t run,
+                                          const std::optional<CollisionRange>& known = {});
 
 /// Every collision of `run` with f(const StoredCollision&).
 template <class F>

@@ -203,6 +203,9 @@ class RunWriter {
   std::uint64_t samples_ = 0;
   std::int64_t committed_collision_id_ = 0;  ///< last_collision_id_ at the last commit
   std::uint64_t committed_samples_ = 0;
+  /// The count and first_step span of the run's rows while this writer wrote them all (from an
+  /// empty table): its completion then needs no read of them. nullopt when rows came before.
+  std::optional<CollisionRange> span_, committed_span_;
   std::uint64_t pending_collisions_ = 0, pending_samples_ = 0;  ///< written, not committed
   std::uint64_t collisions_written_ = 0, samples_written_ = 0, commits_ = 0;
 };
