@@ -233,19 +233,24 @@ class Store:
         """
         key = ("tables", theta_bins)
         if key not in self._cache:
-            made = _core.figure_tables([self.path], self.condition, theta_bins)
-            frames = _Tables()
-            for name, table in made["tables"].items():
-                frame = _frame([(c, v, None, u) for c, v, u, _ in table["columns"]])
-                frame.attrs["descriptions"] = {c: d for c, _, _, d in table["columns"]}
-                frame.attrs["title"] = table["title"]
-                frame.attrs["notes"] = list(table["notes"])
-                frame.attrs["runs"] = list(table["runs"])
-                frames[name] = frame
-            frames.skipped = dict(made["skipped"])
-            frames.notices = list(made["notices"])
-            self._cache[key] = frames
+            self._cache[key] = _figure_tables([self.path], self.condition, theta_bins)
         return self._cache[key]
+
+
+def _figure_tables(files, condition, theta_bins):
+    """The tables of ``spinshear tables`` of these store files, as DataFrames by name."""
+    made = _core.figure_tables(files, condition, theta_bins)
+    frames = _Tables()
+    for name, table in made["tables"].items():
+        frame = _frame([(c, v, None, u) for c, v, u, _ in table["columns"]])
+        frame.attrs["descriptions"] = {c: d for c, _, _, d in table["columns"]}
+        frame.attrs["title"] = table["title"]
+        frame.attrs["notes"] = list(table["notes"])
+        frame.attrs["runs"] = list(table["runs"])
+        frames[name] = frame
+    frames.skipped = dict(made["skipped"])
+    frames.notices = list(made["notices"])
+    return frames
 
 
 class _Tables(dict):

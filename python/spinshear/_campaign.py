@@ -5,7 +5,8 @@ import os as _os
 import sys as _sys
 
 from spinshear import _core
-from spinshear import Store, _REGISTRY, __version__, RunnerError  # the package, defined first
+from spinshear import (  # the package, defined first
+    Store, _REGISTRY, __version__, RunnerError, _figure_tables)
 
 
 def _executable():
@@ -119,9 +120,14 @@ class Campaign:
         return frame
 
     def run(self, jobs=None, threads_per_run=None, skip_failed=False, progress=None,
-            progress_seconds=2.0):
+            progress_seconds=2.0, merge=None):
         """Runs every run that is not complete, as ``spinshear run FILE --dir DIR`` does on this
         machine, then merges the complete runs into DIR/campaign.sqlite; returns the report.
+
+        merge: None follows the campaign file's ``merge`` key (default true); True or False
+            merges or does not whatever the file says (``run --merge`` / ``--no-merge``).
+            Without a merge, tables() and status() read the folder, and the report's merge is
+            None; merge() makes the database later.
 
         The runs go to the runner's pool of ``spinshear run-one`` child processes (a crash of one
         takes down no other), `jobs` at a time (default: the CPUs this process may use), each
@@ -138,7 +144,7 @@ class Campaign:
         Ctrl-C (SIGINT) stops the children at their next checkpoint, merges what is complete
         and raises KeyboardInterrupt; a second run() resumes. The report (a dict) has total,
         already_complete, completed, failed, skipped_failed, interrupted, failures [(id,
-        message)], seconds and merge (the merge's counts).
+        message)], seconds and merge (the merge's counts, or None when not merged).
         """
         bar = None
         if progress is None:
@@ -154,7 +160,7 @@ class Campaign:
         try:
             report = _core.campaign_run(self.file, self.dir, jobs or 0, threads_per_run or 0,
                                         skip_failed, executable, progress_seconds, progress,
-                                        event)
+                                        event, merge)
         finally:
             if bar is not None:
                 bar.close()
@@ -210,7 +216,9 @@ class Campaign:
         return Store(self.database, where)
 
     def tables(self, out=None, where=None, theta_bins=30, plot=False):
-        """The tables of ``spinshear tables`` from the campaign database.
+        """The tables of ``spinshear tables`` from the campaign database, or, when the
+        campaign file says ``merge = false`` or nothing is merged yet, from the folder's run
+        stores (as ``spinshear tables DIR`` reads them: the same values).
 
         Without `out`: the DataFrames by name (``runs``, ``figure1`` ...), as
         ``spinshear.open(database).tables()`` gives them. With `out` (a folder, created when
@@ -218,10 +226,10 @@ class Campaign:
         pictures), returned as the list of paths written; what was skipped and why is printed
         on stderr.
         """
+        sources = [_os.fspath(f) for f in _core.campaign_table_sources(self.file, self.dir)]
         if out is None:
-            return self.open(where).tables(theta_bins)
-        made = _core.write_tables([self.database], _os.fspath(out), where or "", theta_bins,
-                                  plot)
+            return _figure_tables(sources, where or "", theta_bins)
+        made = _core.write_tables(sources, _os.fspath(out), where or "", theta_bins, plot)
         for message in made["messages"]:
             print(f"spinshear tables: {message}", file=_sys.stderr)
         return [_os.fspath(p) for p in made["written"]]

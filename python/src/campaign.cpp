@@ -215,15 +215,17 @@ py::dict merge(const fs::path& dir, const fs::path& out, bool prune) {
 }
 
 // `spinshear run` on the local backend: the same pool of `spinshear run-one` children
-// (runner::run_local, with `executable`), then the merge into DIR/campaign.sqlite. `progress`
-// gets each progress report as a dict, `event` each run's event as (kind, id, message); SIGINT
-// (Ctrl-C) stops the children at their next checkpoint, as `spinshear run` does on a signal, and
-// the report says `stopped` (the package raises KeyboardInterrupt).
+// (runner::run_local, with `executable`), then the merge into DIR/campaign.sqlite unless
+// `merge` (the campaign's `merge` key when None) says not (the report's merge is then None).
+// `progress` gets each progress report as a dict, `event` each run's event as (kind, id, message);
+// SIGINT (Ctrl-C) stops the children at their next checkpoint, as `spinshear run` does on a signal,
+// and the report says `stopped` (the package raises KeyboardInterrupt).
 py::dict run(const fs::path& file, const fs::path& dir, std::size_t jobs, unsigned threads_per_run,
              bool skip_failed, const fs::path& executable, double progress_seconds,
-             const std::optional<py::function>& progress,
-             const std::optional<py::function>& event) {
+             const std::optional<py::function>& progress, const std::optional<py::function>& event,
+             std::optional<bool> merge) {
   runner::Campaign campaign = load(file);
+  const bool merging_now = merge.value_or(campaign.merge);
   const runner::CampaignDir folder(dir);
   std::vector<std::string> notices;
   for (auto& notice : runner::adopt_stored_runs(folder, campaign, true)) notices.push_back(notice);
@@ -240,7 +242,7 @@ py::dict run(const fs::path& file, const fs::path& dir, std::size_t jobs, unsign
   std::vector<const runner::PlannedRun*> merging;
   for (const runner::PlannedRun& r : campaign.runs)
     if (runner::inspect_run(folder, r).state != runner::RunState::complete) merging.push_back(&r);
-  options.merge_seconds = planning::estimate_merge_seconds(merging);
+  if (merging_now) options.merge_seconds = planning::estimate_merge_seconds(merging);
 
   std::optional<py::error_already_set> pending;  // from a callback, or KeyboardInterrupt
   bool interrupted = false;
@@ -297,7 +299,7 @@ py::dict run(const fs::path& file, const fs::path& dir, std::size_t jobs, unsign
   {
     py::gil_scoped_release release;
     report = runner::run_local(campaign, folder, options);
-    merged = runner::merge_runs(folder, folder.campaign_db());
+    if (merging_now) merged = runner::merge_runs(folder, folder.campaign_db());
   }
   // Ctrl-C while a callback ran raised KeyboardInterrupt in it: the same stop.
   if (pending && !interrupted && pending->matches(PyExc_KeyboardInterrupt)) interrupted = true;
@@ -317,8 +319,18 @@ py::dict run(const fs::path& file, const fs::path& dir, std::size_t jobs, unsign
   d["failures"] = report.failures;
   d["seconds"] = report.seconds;
   d["notices"] = notices;
-  d["merge"] = merge_report(merged);
+  d["merge"] = merging_now ? py::object(merge_report(merged)) : py::none();
   return d;
+}
+
+// What tables() reads: DIR/campaign.sqlite when the campaign merges (its `merge` key) and the
+// database is there, else the folder's run stores as `spinshear tables DIR` reads them.
+std::vector<fs::path> table_sources(const fs::path& file, const fs::path& dir) {
+  const runner::CampaignDir folder(dir);
+  std::error_code ec;
+  if (load(file).merge && fs::is_regular_file(folder.campaign_db(), ec))
+    return {folder.campaign_db()};
+  return folder.run_stores();
 }
 
 // `spinshear tables --out OUT [--plot]`: the per-run table and every figure's tables as CSV
@@ -362,7 +374,9 @@ void bind_campaign(py::module_& m) {
   m.def("campaign_merge", &merge, py::arg("dir"), py::arg("out"), py::arg("prune"));
   m.def("campaign_run", &run, py::arg("file"), py::arg("dir"), py::arg("jobs"),
         py::arg("threads_per_run"), py::arg("skip_failed"), py::arg("executable"),
-        py::arg("progress_seconds"), py::arg("progress"), py::arg("event"));
+        py::arg("progress_seconds"), py::arg("progress"), py::arg("event"),
+        py::arg("merge") = py::none());
+  m.def("campaign_table_sources", &table_sources, py::arg("file"), py::arg("dir"));
   m.def("write_tables", &write_tables, py::arg("files"), py::arg("out"), py::arg("where"),
         py::arg("theta_bins"), py::arg("plot"));
 }

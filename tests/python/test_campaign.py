@@ -83,7 +83,9 @@ class CampaignTest(unittest.TestCase):
         before = ours.status()
         self.assertEqual(list(before["state"]), ["pending"] * 2)
         reports = []
-        report = ours.run(jobs=2, progress=reports.append, progress_seconds=0.1)
+        # Every pass of the runner's loop reports (its runs take well under 0.1 s on a quiet
+        # machine, so a longer interval may see none).
+        report = ours.run(jobs=2, progress=reports.append, progress_seconds=0.001)
         self.assertEqual(report["completed"], 2)
         self.assertEqual(report["merge"]["runs_in_database"], 2)
         self.assertTrue(reports and all(r["total"] == 2 for r in reports))
@@ -128,6 +130,34 @@ class CampaignTest(unittest.TestCase):
                 self.assertEqual(f.read().replace(os.fspath(self.scratch / "tables"), ""),
                                  g.read().replace(os.fspath(self.scratch / "theirs-tables"), ""),
                                  path)
+
+    def test_a_campaign_that_says_merge_false_is_not_merged_and_its_tables_read_the_folder(self):
+        file = self.scratch / "unmerged.toml"
+        with open(file, "w") as f:
+            f.write(TINY.format(measure=1.0, mu="[0.3, 0.8]").replace(
+                "seed = 3\n", "seed = 3\nmerge = false\n"))
+        campaign = spinshear.Campaign(file, dir=self.scratch / "unmerged")
+        report = campaign.run(jobs=2, progress=False)
+        self.assertEqual(report["completed"], 2)
+        self.assertIsNone(report["merge"])
+        self.assertFalse(os.path.exists(campaign.database))
+        # tables() reads the run stores: the values of the command on the folder.
+        tables = campaign.tables()
+        self.assertEqual(len(tables["runs"]), 2)
+        written = campaign.tables(out=self.scratch / "unmerged-tables")
+        command = run_spinshear("tables", campaign.dir, "--out", self.scratch / "folder-tables")
+        self.assertIn("2 complete run(s) in 2 file(s)", command.stderr)
+        def without_source(text):  # the source line names what was given: files or DIR
+            return "".join(line for line in text.splitlines(True)
+                           if not line.startswith("# source: "))
+
+        for path in written:
+            theirs = os.path.join(self.scratch / "folder-tables", os.path.basename(path))
+            with open(path) as f, open(theirs) as g:
+                self.assertEqual(without_source(f.read()), without_source(g.read()), path)
+        # merge=True merges whatever the file says.
+        again = campaign.run(progress=False, merge=True)
+        self.assertEqual(again["merge"]["runs_in_database"], 2)
 
     def test_ctrl_c_stops_the_runs_and_a_second_run_resumes(self):
         file = write_campaign(self.scratch / "long.toml", measure=60.0, mu="[0.3]")
