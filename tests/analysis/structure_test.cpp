@@ -12,6 +12,7 @@
 #include "spinshear/engine/bond_order.hpp"
 #include "spinshear/engine/measurement.hpp"
 #include "spinshear/engine/simulation.hpp"
+#include "support/brute_force_bond_order.hpp"
 
 namespace se = spinshear::engine;
 namespace sa = spinshear::analysis;
@@ -34,41 +35,6 @@ se::Simulation placed(double length, const std::vector<double>& x, const std::ve
   for (auto* v : {&p.vx, &p.vy, &p.omega}) v->assign(x.size(), 0.0);
   sim.set_particles(p);
   return sim;
-}
-
-// ψ6 as the structure observables were first computed: every pair by brute force, the bond angle
-// by atan2 and exp(6 i θ) by std::polar, each disk's sum in the order of its partners' ids.
-se::BondOrder angle_sums(const se::Simulation& sim) {
-  const se::Particles& p = sim.particles();
-  const std::size_t n = p.size();
-  const double cutoff = std::min(se::kBondCutoff, sim.box().length() / 3.0 * (1.0 - 1e-9));
-  std::vector<std::complex<double>> sum(n);
-  std::vector<unsigned> neighbours(n, 0);
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::size_t j = i + 1; j < n; ++j) {
-      const se::Separation s =
-          sim.box().minimum_image(p.x[j] - p.x[i], p.y[j] - p.y[i], sim.offset());
-      if (s.dx * s.dx + s.dy * s.dy >= cutoff * cutoff) continue;
-      const std::complex<double> bond = std::polar(1.0, 6.0 * std::atan2(s.dy, s.dx));
-      sum[i] += bond;
-      sum[j] += bond;
-      ++neighbours[i];
-      ++neighbours[j];
-    }
-  se::BondOrder order;
-  std::complex<double> total = 0.0;
-  double crystalline = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (neighbours[i] == 0) continue;
-    const std::complex<double> psi = sum[i] / static_cast<double>(std::max(neighbours[i], 6u));
-    order.local += std::abs(psi);
-    total += psi;
-    if (std::abs(psi) > se::kCrystallineOrder) ++crystalline;
-  }
-  order.local /= static_cast<double>(n);
-  order.global = std::abs(total) / static_cast<double>(n);
-  order.crystalline_fraction = crystalline / static_cast<double>(n);
-  return order;
 }
 
 // A sheared, torqued state after `steps` steps: the Lees–Edwards offset is not a multiple of a
@@ -100,7 +66,8 @@ TEST(BondOrder, TheCellPassGivesTheAngleSumsToRounding) {
     SCOPED_TRACE("L = " + std::to_string(state.box) + ", nu = " + std::to_string(state.nu) +
                  ", offset " + std::to_string(sim.offset()));
     EXPECT_GT(sim.offset(), 0.0);
-    const se::BondOrder cells = se::bond_order(sim), reference = angle_sums(sim);
+    const se::BondOrder cells = se::bond_order(sim),
+                        reference = spinshear::test_support::brute_force_bond_order(sim);
     EXPECT_NEAR(cells.local, reference.local, 1e-12);
     EXPECT_NEAR(cells.global, reference.global, 1e-12);
     EXPECT_EQ(cells.crystalline_fraction, reference.crystalline_fraction);

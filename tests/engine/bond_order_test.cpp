@@ -15,49 +15,11 @@
 #include "bond_pairs.hpp"
 #include "spinshear/engine/measurement.hpp"
 #include "spinshear/engine/simulation.hpp"
+#include "support/brute_force_bond_order.hpp"
 
 namespace se = spinshear::engine;
 
 namespace {
-
-// Every pair under the minimum image, the bond angle by atan2 and exp(6 i θ) by std::polar;
-// for disks of several sizes the cutoff of a pair is kBondCutoff (r_i + r_j) / 2a.
-se::BondOrder brute_force(const se::Simulation& sim) {
-  const se::Particles& p = sim.particles();
-  const std::size_t n = p.size();
-  const double reach = p.monodisperse() ? 1.0 : p.max_radius() / se::kRadius;
-  const double cutoff =
-      std::min(se::kBondCutoff, sim.box().length() / (3.0 * reach) * (1.0 - 1e-9));
-  std::vector<std::complex<double>> sum(n);
-  std::vector<unsigned> neighbours(n, 0);
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::size_t j = i + 1; j < n; ++j) {
-      const se::Separation s =
-          sim.box().minimum_image(p.x[j] - p.x[i], p.y[j] - p.y[i], sim.offset());
-      const double pair_cutoff =
-          p.monodisperse() ? cutoff : cutoff * (p.radius[i] + p.radius[j]) / (2.0 * se::kRadius);
-      if (s.dx * s.dx + s.dy * s.dy >= pair_cutoff * pair_cutoff) continue;
-      const std::complex<double> bond = std::polar(1.0, 6.0 * std::atan2(s.dy, s.dx));
-      sum[i] += bond;
-      sum[j] += bond;
-      ++neighbours[i];
-      ++neighbours[j];
-    }
-  se::BondOrder order;
-  std::complex<double> total = 0.0;
-  double crystalline = 0;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (neighbours[i] == 0) continue;
-    const std::complex<double> psi = sum[i] / static_cast<double>(std::max(neighbours[i], 6u));
-    order.local += std::abs(psi);
-    total += psi;
-    if (std::abs(psi) > se::kCrystallineOrder) ++crystalline;
-  }
-  order.local /= static_cast<double>(n);
-  order.global = std::abs(total) / static_cast<double>(n);
-  order.crystalline_fraction = crystalline / static_cast<double>(n);
-  return order;
-}
 
 // Equal within rounding: relative 1e-12, or 1e-14 near zero.
 void expect_rounding(double value, double reference, const char* what) {
@@ -113,7 +75,8 @@ TEST(BondOrder, EqualsTheBruteForceSumsSampleAfterSample) {
     for (int sample = 0; sample < 12; ++sample) {
       SCOPED_TRACE(state.name + ", sample " + std::to_string(sample) + ", offset " +
                    std::to_string(sim.offset()));
-      const se::BondOrder order = se::bond_order(sim), reference = brute_force(sim);
+      const se::BondOrder order = se::bond_order(sim),
+                          reference = spinshear::test_support::brute_force_bond_order(sim);
       expect_rounding(order.local, reference.local, "local");
       expect_rounding(order.global, reference.global, "global");
       EXPECT_EQ(order.crystalline_fraction, reference.crystalline_fraction);
