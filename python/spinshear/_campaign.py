@@ -216,9 +216,8 @@ class Campaign:
         return Store(self.database, where)
 
     def tables(self, out=None, where=None, theta_bins=30, plot=False):
-        """The tables of ``spinshear tables`` from the campaign database, or, when the
-        campaign file says ``merge = false`` or nothing is merged yet, from the folder's run
-        stores (as ``spinshear tables DIR`` reads them: the same values).
+        """The tables of ``spinshear tables DIR``: from the folder's run stores, merged or not
+        (the same values as from the merged database, which may lag a run grown since).
 
         Without `out`: the DataFrames by name (``runs``, ``figure1`` ...), as
         ``spinshear.open(database).tables()`` gives them. With `out` (a folder, created when
@@ -226,10 +225,11 @@ class Campaign:
         pictures), returned as the list of paths written; what was skipped and why is printed
         on stderr.
         """
-        sources = [_os.fspath(f) for f in _core.campaign_table_sources(self.file, self.dir)]
+        sources = [_os.fspath(f) for f in _core.campaign_table_sources(self.dir)]
         if out is None:
             return _figure_tables(sources, where or "", theta_bins)
-        made = _core.write_tables(sources, _os.fspath(out), where or "", theta_bins, plot)
+        made = _core.write_tables(sources, _os.fspath(out), where or "", theta_bins, plot,
+                                  [self.dir])
         for message in made["messages"]:
             print(f"spinshear tables: {message}", file=_sys.stderr)
         return [_os.fspath(p) for p in made["written"]]

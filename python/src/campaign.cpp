@@ -323,24 +323,23 @@ py::dict run(const fs::path& file, const fs::path& dir, std::size_t jobs, unsign
   return d;
 }
 
-// What tables() reads: DIR/campaign.sqlite when the campaign merges (its `merge` key) and the
-// database is there, else the folder's run stores as `spinshear tables DIR` reads them.
-std::vector<fs::path> table_sources(const fs::path& file, const fs::path& dir) {
-  const runner::CampaignDir folder(dir);
-  std::error_code ec;
-  if (load(file).merge && fs::is_regular_file(folder.campaign_db(), ec))
-    return {folder.campaign_db()};
-  return folder.run_stores();
+// What tables() reads: the folder's run stores (and the databases pruned runs name), as
+// `spinshear tables DIR` reads them, so that a database merged before a run grew never stands in
+// for the run's own store.
+std::vector<fs::path> table_sources(const fs::path& dir) {
+  return runner::CampaignDir(dir).run_stores();
 }
 
 // `spinshear tables --out OUT [--plot]`: the per-run table and every figure's tables as CSV
 // files (and pictures), by the command's analysis::write_tables; returns the files written and
-// the lines the command prints on stderr.
+// the lines the command prints on stderr. `sources` names them in the CSV headers as the user
+// did (a campaign folder as itself); empty: the files.
 py::dict write_tables(const std::vector<fs::path>& files, const fs::path& out,
-                      const std::string& where, std::size_t theta_bins, bool plot) {
+                      const std::string& where, std::size_t theta_bins, bool plot,
+                      const std::vector<fs::path>& sources) {
   sa::TablesRequest request;
   request.files = files;
-  request.sources = files;
+  request.sources = sources.empty() ? files : sources;
   request.out = out;
   request.load.runs_where = where;
   request.load.theta_bins = theta_bins;
@@ -376,9 +375,9 @@ void bind_campaign(py::module_& m) {
         py::arg("threads_per_run"), py::arg("skip_failed"), py::arg("executable"),
         py::arg("progress_seconds"), py::arg("progress"), py::arg("event"),
         py::arg("merge") = py::none());
-  m.def("campaign_table_sources", &table_sources, py::arg("file"), py::arg("dir"));
+  m.def("campaign_table_sources", &table_sources, py::arg("dir"));
   m.def("write_tables", &write_tables, py::arg("files"), py::arg("out"), py::arg("where"),
-        py::arg("theta_bins"), py::arg("plot"));
+        py::arg("theta_bins"), py::arg("plot"), py::arg("sources") = std::vector<fs::path>{});
 }
 
 }  // namespace spinshear::python

@@ -119,7 +119,7 @@ class CampaignTest(unittest.TestCase):
         self.assertIn("runs", tables)
         self.assertEqual(len(tables["runs"]), 2)
         written = ours.tables(out=self.scratch / "tables")
-        command = run_spinshear("tables", ours.database, "--out", self.scratch / "theirs-tables")
+        command = run_spinshear("tables", ours.dir, "--out", self.scratch / "theirs-tables")
         self.assertEqual(sorted(os.path.basename(p) for p in written),
                          sorted(os.path.basename(line.split()[1])
                                 for line in command.stdout.splitlines()
@@ -147,14 +147,12 @@ class CampaignTest(unittest.TestCase):
         written = campaign.tables(out=self.scratch / "unmerged-tables")
         command = run_spinshear("tables", campaign.dir, "--out", self.scratch / "folder-tables")
         self.assertIn("2 complete run(s) in 2 file(s)", command.stderr)
-        def without_source(text):  # the source line names what was given: files or DIR
-            return "".join(line for line in text.splitlines(True)
-                           if not line.startswith("# source: "))
-
         for path in written:
             theirs = os.path.join(self.scratch / "folder-tables", os.path.basename(path))
             with open(path) as f, open(theirs) as g:
-                self.assertEqual(without_source(f.read()), without_source(g.read()), path)
+                self.assertEqual(f.read().replace(os.fspath(self.scratch / "unmerged-tables"), ""),
+                                 g.read().replace(os.fspath(self.scratch / "folder-tables"), ""),
+                                 path)
         # merge=True merges whatever the file says.
         again = campaign.run(progress=False, merge=True)
         self.assertEqual(again["merge"]["runs_in_database"], 2)
