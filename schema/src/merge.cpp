@@ -226,9 +226,13 @@ MergeReport merge_store(Store& campaign, const std::filesystem::path& run_file) 
         "INSERT INTO main.collision_ranges SELECT ?1, collisions, ?3 + first_collision_id, "
         "?3 + last_collision_id, first_step_min, first_step_max FROM source.collision_ranges "
         "WHERE run = ?2"));
+    // The single rows are keyed (run, collision_id): their largest id is sought run by run, as
+    // a max over the whole table would read all of it for every run merged (quadratic: the
+    // fifth fast study's merge fell from 56 to 13 MB/s). The double rows' id is their rowid.
     Statement last_id = campaign.prepare(
-        "SELECT max(coalesce((SELECT max(collision_id) FROM main.collision_rows), 0), "
-        "coalesce((SELECT max(collision_id) FROM main.collision_rows_double), 0))");
+        "SELECT max(coalesce((SELECT max((SELECT max(collision_id) FROM main.collision_rows c "
+        "WHERE c.run = r.run)) FROM main.runs r), 0), coalesce((SELECT max(collision_id) FROM "
+        "main.collision_rows_double), 0))");
     Statement first_id = campaign.prepare(
         "SELECT coalesce((SELECT first_collision_id FROM source.collision_ranges WHERE run = ?1), "
         "1)");
