@@ -32,7 +32,7 @@ add_library(spinshear_schema
   src/merge.cpp
   src/snapshot_store.cpp
   src/output_file.cpp
-  src/pack_store.cpp
+  src/compact_store.cpp
   ${embedded_sql}
 )
 target_include_directories(spinshear_schema

@@ -491,16 +491,16 @@ RunResult execute_run(const RunSpec& spec, const std::filesystem::path& path,
   result.samples = count_rows("samples");
   result.checkpoints = writer.commits() - (result.outcome == RunOutcome::completed ? 2 : 0);
   // Last: the connection then stays on the file it replaced, and nothing more is written.
-  if (result.outcome == RunOutcome::completed && options.pack_store) {
-    const schema::PackOutcome pack = schema::pack_run_store(store);
-    result.packed = pack.packed;
-    if (pack.packed)
-      notice(fmt::format("packed {}: {:.1f} MB to {:.1f} MB in {:.1f} s", path.string(),
-                         1e-6 * static_cast<double>(pack.packed->bytes_before),
-                         1e-6 * static_cast<double>(pack.packed->bytes_after),
-                         pack.packed->seconds));
+  if (result.outcome == RunOutcome::completed && options.compact_store) {
+    const schema::CompactOutcome compact = schema::compact_run_store(store);
+    result.compacted = compact.compacted;
+    if (compact.compacted)
+      notice(fmt::format("compacted {}: {:.1f} MB to {:.1f} MB in {:.1f} s", path.string(),
+                         1e-6 * static_cast<double>(compact.compacted->bytes_before),
+                         1e-6 * static_cast<double>(compact.compacted->bytes_after),
+                         compact.compacted->seconds));
     else
-      notice("left " + path.string() + " unpacked: " + pack.skipped);
+      notice("left " + path.string() + " as it was: " + compact.skipped);
   }
   return result;
 }

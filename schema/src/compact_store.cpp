@@ -1,4 +1,4 @@
-#include "spinshear/schema/pack_store.hpp"
+#include "spinshear/schema/compact_store.hpp"
 
 #include <fcntl.h>
 #include <sqlite3.h>
@@ -44,7 +44,7 @@ int replace_with(const fs::path& copy, const fs::path& original) {
 
 }  // namespace
 
-PackOutcome pack_run_store(Store& store) {
+CompactOutcome compact_run_store(Store& store) {
   const auto start = std::chrono::steady_clock::now();
   if (store.read_only()) return {std::nullopt, "it is open for reading only"};
   if (const std::size_t runs = stored_runs(store).size(); runs != 1)
@@ -64,25 +64,25 @@ PackOutcome pack_run_store(Store& store) {
   std::error_code ec;
   const fs::path original = fs::canonical(store.path(), ec);  // a link's target, not the link
   if (ec) return {std::nullopt, "its path cannot be resolved: " + ec.message()};
-  const fs::path copy = original.string() + ".packing";
-  fs::remove(copy, ec);  // left by a packing that was killed: VACUUM INTO needs a new file
-  PackedStore packed;
-  packed.bytes_before = fs::file_size(original, ec);
+  const fs::path copy = original.string() + ".compacting";
+  fs::remove(copy, ec);  // left by a compacting that was killed: VACUUM INTO needs a new file
+  CompactedStore compacted;
+  compacted.bytes_before = fs::file_size(original, ec);
   try {
     store.prepare("VACUUM INTO ?").bind(1, copy.string()).run();
   } catch (const StoreError& e) {
     fs::remove(copy, ec);
-    return {std::nullopt, "the packed copy could not be written: " + e.reason()};
+    return {std::nullopt, "the compacted copy could not be written: " + e.reason()};
   }
-  packed.bytes_after = fs::file_size(copy, ec);
+  compacted.bytes_after = fs::file_size(copy, ec);
   if (const int error = replace_with(copy, original); error != 0) {
     fs::remove(copy, ec);
-    return {std::nullopt, std::string("the packed copy could not replace it: ") +
-                              std::strerror(error)};
+    return {std::nullopt,
+            std::string("the compacted copy could not replace it: ") + std::strerror(error)};
   }
-  packed.seconds =
+  compacted.seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  return {packed, ""};
+  return {compacted, ""};
 }
 
 }  // namespace spinshear::schema

@@ -12,7 +12,7 @@ spinshear_test_suite(runner RUNS_BINARY
     status_merge_test.cpp
     grid_test.cpp
     execute_run_test.cpp
-    pack_store_test.cpp
+    compact_store_test.cpp
     auto_warmup_test.cpp
     grow_test.cpp
     grow_campaign_test.cpp

@@ -62,10 +62,10 @@ TEST(AutoWarmup, ADriftingWindowBecomesWarmUpUntilOnePasses) {
 
   // Windows drifted, each became warm-up, and the one kept passes on σ_+, p and T_t.
   ASSERT_GE(result.windows_restarted, 1u);
-  // A notice per window that drifted, then the store's packing (pack_store.hpp).
+  // A notice per window that drifted, then the store's compacting (compact_store.hpp).
   ASSERT_EQ(notices.size(), result.windows_restarted + 1);
   EXPECT_NE(notices.front().find("so it becomes warm-up"), std::string::npos) << notices.front();
-  EXPECT_EQ(notices.back().rfind("packed ", 0), 0u) << notices.back();
+  EXPECT_EQ(notices.back().rfind("compacted ", 0), 0u) << notices.back();
   EXPECT_EQ(result.warmup_steps, first + result.windows_restarted * window);
   EXPECT_LE(result.warmup_steps, spec.auto_warmup.max_warmup_steps);
   EXPECT_EQ(result.steps, result.warmup_steps + window);

@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "spinshear/engine/measurement.hpp"
-#include "spinshear/schema/pack_store.hpp"
+#include "spinshear/schema/compact_store.hpp"
 #include "spinshear/schema/run_spec.hpp"
 #include "spinshear/schema/store.hpp"
 
@@ -41,9 +41,9 @@ struct ExecuteOptions {
   /// Polled at sample boundaries: true saves a checkpoint and returns (status interrupted);
   /// simulate, without a store, returns interrupted with the steps run and no summary.
   std::function<bool()> stop_requested;
-  /// A run that completes packs its store (schema/pack_store.hpp) when the store holds it
+  /// A run that completes compacts its store (schema/compact_store.hpp) when the store holds it
   /// alone: the same rows in about a tenth less disk. Off only to compare the two files.
-  bool pack_store = true;
+  bool compact_store = true;
 };
 
 enum class RunOutcome {
@@ -77,8 +77,8 @@ struct RunResult {
   std::uint64_t windows_restarted = 0;
   /// A targeted window: every target met (false: the cap was reached first); unset otherwise.
   std::optional<bool> target_met;
-  /// The store packed after the run completed (its sizes and the seconds it took), if it was.
-  std::optional<schema::PackedStore> packed;
+  /// The store compacted after the run completed (its sizes and the seconds it took), if it was.
+  std::optional<schema::CompactedStore> compacted;
 };
 
 /// Runs `spec` into the store at `path` (created when missing) or resumes it there. A complete
