@@ -48,7 +48,8 @@ void print_disk_plan(std::ostream& out, const runner::Campaign& campaign,
     largest = std::max(largest, planning::estimate_disk(run, rates).run_store_bytes);
   out << fmt::format(
       "\ndisk: about {} in the run stores (the largest {}), {} more {} ({:.3g} collisions, "
-      "{:.3g} samples; {:.0f} B a collision in a store and merged, {:.0f} B and {:.0f} B with "
+      "{:.3g} samples; {:.0f} B a collision in a store, {:.0f} B merged, {:.0f} B and {:.0f} B "
+      "with "
       "record.collision_precision = \"double\"; `merge --prune` removes the stores once merged, "
       "and tables, fit, report, export and status read the folder without a merge)\n",
       schema::memory_text(total.run_store_bytes), schema::memory_text(largest),
@@ -57,7 +58,7 @@ void print_disk_plan(std::ostream& out, const runner::Campaign& campaign,
                      : "if `spinshear merge DIR` merges them for SQL (merge = false: `run` does "
                        "not)",
       total.collisions, total.samples, planning::kBytesPerCollision,
-      planning::kDoubleBytesPerCollision,
+      planning::kMergedBytesPerCollision, planning::kDoubleBytesPerCollision,
       planning::kDoubleBytesPerCollision + planning::kIndexBytesPerCollision);
   out << "  " << rates_text(campaign, rates) << "\n";
   if (rates != nullptr)
@@ -109,6 +110,7 @@ nlohmann::json disk_plan_json(const runner::Campaign& campaign,
           {"run_stores_bytes", total.run_store_bytes},
           {"campaign_database_bytes", total.merged_bytes},
           {"bytes_per_collision", planning::kBytesPerCollision},
+          {"merged_bytes_per_collision", planning::kMergedBytesPerCollision},
           {"double_bytes_per_collision", planning::kDoubleBytesPerCollision},
           {"index_bytes_per_collision", planning::kIndexBytesPerCollision},
           {"bytes_per_sample", planning::kBytesPerSample}};

@@ -23,8 +23,8 @@ TEST(MergeEstimate, ThePaceIsLinearInSecondsPerByteBetweenTheMeasuredPointsAndFl
   EXPECT_DOUBLE_EQ(merge_seconds_per_byte(p[1].database_bytes), 1.0 / p[1].bytes_per_second);
   EXPECT_DOUBLE_EQ(merge_seconds_per_byte(10.0 * p.back().database_bytes),
                    1.0 / p.back().bytes_per_second);
-  for (std::size_t k = 0; k + 1 < p.size(); ++k)  // the measured pace falls as the database grows
-    EXPECT_GT(p[k].bytes_per_second, p[k + 1].bytes_per_second);
+  for (std::size_t k = 0; k + 1 < p.size(); ++k)  // the points are in order of size
+    EXPECT_LT(p[k].database_bytes, p[k + 1].database_bytes);
 }
 
 TEST(MergeEstimate, ItsSecondsAreThePaceIntegratedOverTheSizesTheDatabasePasses) {
@@ -42,11 +42,11 @@ TEST(MergeEstimate, ItsSecondsAreThePaceIntegratedOverTheSizesTheDatabasePasses)
   // Merging A, then B into the grown database, is merging A and B at once.
   EXPECT_NEAR(merge_seconds(5e9, 0, 1e9), merge_seconds(2e9, 0, 1e9) + merge_seconds(3e9, 0, 3e9),
               1e-9 * merge_seconds(5e9, 0, 1e9));
-  // The same bytes take longer into a fuller database.
-  EXPECT_GT(merge_seconds(1e9, 0, 10e9), 2.0 * merge_seconds(1e9, 0, 0.0));
-  // The table gives back the whole merge its last point was measured on (docs/campaigns.md):
-  // the fast study's 120 stores, a 16.7 GB database, in 20.4 min.
-  EXPECT_NEAR(merge_seconds(16.7e9, 120) / 60.0, 20.4, 0.1);
+  // The same bytes take no less time into a fuller database.
+  EXPECT_GE(merge_seconds(1e9, 0, 10e9), merge_seconds(1e9, 0, 0.0));
+  // The table gives back the whole merge its points were measured on (docs/campaigns.md): the
+  // sixth fast study's 120 stores, a 16.7 GB database, in 3 min 56 s.
+  EXPECT_NEAR(merge_seconds(16.7e9, 120), 236.0, 1.0);
 }
 
 TEST(MergeEstimate, ACampaignsMergeIsItsRunsMergedBytesAtThePaceOfTheDatabaseItGrows) {

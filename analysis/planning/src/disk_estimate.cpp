@@ -47,7 +47,9 @@ DiskEstimate estimate_disk(const PlannedRun& run, const CollisionRates* rates) {
   const double rows = (full ? kDoubleBytesPerCollision : kBytesPerCollision) * e.collisions +
                       kBytesPerSample * e.samples + kFrameBytesPerDisk * n * e.frames;
   e.run_store_bytes = kStoreBaseBytes + rows + kStateBytesPerDisk * n;
-  e.merged_bytes = rows + (full ? kIndexBytesPerCollision : 0.0) * e.collisions;
+  e.merged_bytes =
+      rows + (full ? kIndexBytesPerCollision : kMergedBytesPerCollision - kBytesPerCollision) *
+                 e.collisions;
   return e;
 }
 

@@ -13,8 +13,12 @@
 
 namespace spinshear::planning {
 
-/// Bytes of one row or state in a run's store (dbstat, pages included).
-inline constexpr double kBytesPerCollision = 67.0;         ///< collision_rows (float32)
+/// Bytes of one row or state in a run's store (dbstat, pages included). The float32 rows of the
+/// sixth fast study (2.0e8, ν = 0.1–0.87; docs/schema.md): 67.9 B in a completed store, which is
+/// compacted (compact_store.hpp), 78.0 B in the merged database, whose appended pages keep a
+/// tenth free.
+inline constexpr double kBytesPerCollision = 68.0;         ///< collision_rows (float32), a store
+inline constexpr double kMergedBytesPerCollision = 78.0;   ///< the same rows, merged
 inline constexpr double kDoubleBytesPerCollision = 117.0;  ///< collision_rows_double
 inline constexpr double kIndexBytesPerCollision = 19.0;    ///< the double rows' index, merged
 inline constexpr double kBytesPerSample = 330.0;           ///< samples table (36 columns)
@@ -45,8 +49,8 @@ DiskEstimate estimate_disk(const runner::PlannedRun& run, const CollisionRates* 
 DiskEstimate estimate_disk(const runner::Campaign& campaign, const CollisionRates* rates = nullptr);
 
 /// One measured point of the merge's pace: while the campaign database held `database_bytes`,
-/// the merge added `bytes_per_second` of it. The pace falls as the database grows (the index of
-/// its collision rows outgrows SQLite's page cache), so the estimate follows the database's size.
+/// the merge added `bytes_per_second` of it. The estimate follows the database's size, should a
+/// pace be measured to change with it.
 struct MergePace {
   double database_bytes;
   double bytes_per_second;
@@ -54,9 +58,11 @@ struct MergePace {
 
 /// The measured points (docs/campaigns.md, "Disk, collisions and the merge": the merges they
 /// come from and how), in order of size; seconds per byte are linear between them and flat
-/// beyond. The fast study's merge (120 stores, a 16.7 GB database, 20.4 min): 56 MB/s on its
-/// first progress lines, and the pace at its end that makes the whole take the time it took.
-inline constexpr std::array<MergePace, 2> kMergePace = {{{0.0, 56e6}, {16.7e9, 7.98e6}}};
+/// beyond. The sixth fast study's merge (120 stores, a 16.7 GB database, 3 min 56 s) kept its
+/// pace to the end, so both points are the pace that makes the whole take the time it took,
+/// the cost per store aside. (The pace fell, 56 to 8 MB/s, while each store merged read the
+/// whole database for its largest collision id.)
+inline constexpr std::array<MergePace, 2> kMergePace = {{{0.0, 80.7e6}, {16.7e9, 80.7e6}}};
 
 /// What a run store costs the merge beyond its bytes (opening and attaching it, its small
 /// tables, its transaction) [s]: the demo's 8 stores (67 MB) merged in 3.1 s, of which their
