@@ -154,8 +154,9 @@ bool merges(const RunOptions& o, const runner::Campaign& campaign) {
 }
 
 // Without a merge the analysis reads the folder. What the merge would cost, for SQL across runs:
-// the complete stores' bytes again (the fast study's 15.2 GB of stores merged into 16.7 GB, the
-// demo's 64.5 MB into 67.1 MB), in planning::merge_seconds.
+// the complete stores' bytes again, and more, since a store is compacted and the merged pages
+// keep a tenth free (the sixth fast study's 14.6 GB of stores merged into 16.7 GB, as the bytes
+// of a collision row: planning::kMergedBytesPerCollision), in planning::merge_seconds.
 void print_not_merged(const RunOptions& o, const runner::Campaign& campaign,
                       const runner::CampaignDir& dir) {
   std::size_t stores = 0;
@@ -167,6 +168,7 @@ void print_not_merged(const RunOptions& o, const runner::Campaign& campaign,
       bytes += store;
     }
   const double database = database_bytes(dir.campaign_db());
+  const double merged = bytes * planning::kMergedBytesPerCollision / planning::kBytesPerCollision;
   std::cerr << "spinshear run: the run stores are not merged ("
             << (o.no_merge ? "--no-merge" : "merge = false in " + o.file) << "): tables, fit, "
             << "report, export and status read " << dir.root().string() << " as it is";
@@ -176,9 +178,9 @@ void print_not_merged(const RunOptions& o, const runner::Campaign& campaign,
   std::cerr << "\nspinshear run: for SQL across runs, `spinshear merge "
             << runner::shell_quote(dir.root().string()) << "` copies the " << stores << " complete "
             << (stores == 1 ? "store (" : "stores (") << schema::memory_text(bytes) << ") into "
-            << dir.campaign_db().string() << ": about " << schema::memory_text(bytes)
+            << dir.campaign_db().string() << ": about " << schema::memory_text(merged)
             << " more on disk, in about "
-            << schema::duration_text(planning::merge_seconds(bytes, stores, database))
+            << schema::duration_text(planning::merge_seconds(merged, stores, database))
             << " (`merge --prune` then removes the stores)\n";
 }
 

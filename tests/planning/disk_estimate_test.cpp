@@ -42,11 +42,12 @@ TEST(MergeEstimate, ItsSecondsAreThePaceIntegratedOverTheSizesTheDatabasePasses)
   // Merging A, then B into the grown database, is merging A and B at once.
   EXPECT_NEAR(merge_seconds(5e9, 0, 1e9), merge_seconds(2e9, 0, 1e9) + merge_seconds(3e9, 0, 3e9),
               1e-9 * merge_seconds(5e9, 0, 1e9));
-  // The same bytes take no less time into a fuller database.
-  EXPECT_GE(merge_seconds(1e9, 0, 10e9), merge_seconds(1e9, 0, 0.0));
-  // The table gives back the whole merge its points were measured on (docs/campaigns.md): the
-  // sixth fast study's 120 stores, a 16.7 GB database, in 3 min 56 s.
-  EXPECT_NEAR(merge_seconds(16.7e9, 120), 236.0, 1.0);
+  // The same bytes take no less time into a fuller database (the same, to rounding, at one pace).
+  EXPECT_GE(merge_seconds(1e9, 0, 10e9), merge_seconds(1e9, 0, 0.0) * (1.0 - 1e-12));
+  // The table gives back the merges it was fitted to (docs/campaigns.md): the sixth fast study's
+  // 120 stores, a 16.7 GB database, in 3 min 56 s; the demo's 8, 67.9 MB, in 1.06 s.
+  EXPECT_NEAR(merge_seconds(16.69e9, 120), 236.1, 1.0);
+  EXPECT_NEAR(merge_seconds(67.9e6, 8), 1.06, 0.02);
 }
 
 TEST(MergeEstimate, ACampaignsMergeIsItsRunsMergedBytesAtThePaceOfTheDatabaseItGrows) {

@@ -59,15 +59,15 @@ struct MergePace {
 /// The measured points (docs/campaigns.md, "Disk, collisions and the merge": the merges they
 /// come from and how), in order of size; seconds per byte are linear between them and flat
 /// beyond. The sixth fast study's merge (120 stores, a 16.7 GB database, 3 min 56 s) kept its
-/// pace to the end, so both points are the pace that makes the whole take the time it took,
-/// the cost per store aside. (The pace fell, 56 to 8 MB/s, while each store merged read the
-/// whole database for its largest collision id.)
-inline constexpr std::array<MergePace, 2> kMergePace = {{{0.0, 80.7e6}, {16.7e9, 80.7e6}}};
+/// pace to the end, so both points are one pace: with kMergeSecondsPerStore, the one that gives
+/// that merge and the demo's (8 stores, 67.9 MB, 1.06 s) the times they took. (The pace fell, 56 to
+/// 8 MB/s, while each store merged read the whole database for its largest collision id.)
+inline constexpr std::array<MergePace, 2> kMergePace = {{{0.0, 71.2e6}, {16.7e9, 71.2e6}}};
 
 /// What a run store costs the merge beyond its bytes (opening and attaching it, its small
-/// tables, its transaction) [s]: the demo's 8 stores (67 MB) merged in 3.1 s, of which their
-/// bytes at the first pace take 1.2 s (docs/campaigns.md).
-inline constexpr double kMergeSecondsPerStore = 0.24;
+/// tables, its transaction) [s]: fitted with kMergePace to the two merges named there (docs/
+/// campaigns.md).
+inline constexpr double kMergeSecondsPerStore = 0.013;
 
 /// The merge's seconds per byte while the database holds `database_bytes` (kMergePace).
 double merge_seconds_per_byte(double database_bytes);
