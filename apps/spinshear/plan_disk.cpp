@@ -49,8 +49,8 @@ void print_disk_plan(std::ostream& out, const runner::Campaign& campaign,
   out << fmt::format(
       "\ndisk: about {} in the run stores (the largest {}), {} more {} ({:.3g} collisions, "
       "{:.3g} samples; {:.0f} B a collision in a store, {:.0f} B merged, {:.0f} B and {:.0f} B "
-      "with "
-      "record.collision_precision = \"double\"; `merge --prune` removes the stores once merged, "
+      "with record.collision_precision = \"double\"; `merge --prune` removes the stores once "
+      "merged, "
       "and tables, fit, report, export and status read the folder without a merge)\n",
       schema::memory_text(total.run_store_bytes), schema::memory_text(largest),
       schema::memory_text(total.merged_bytes),

@@ -13,6 +13,7 @@
 #include "spinshear/runner/snapshot_recorder.hpp"
 #include "spinshear/runner/start_simulation.hpp"
 #include "spinshear/schema/checksum.hpp"
+#include "spinshear/schema/numbers.hpp"
 #include "spinshear/schema/record_queue.hpp"
 #include "spinshear/schema/run_store.hpp"
 #include "spinshear/schema/snapshot_store.hpp"
@@ -495,9 +496,9 @@ RunResult execute_run(const RunSpec& spec, const std::filesystem::path& path,
     const schema::CompactOutcome compact = schema::compact_run_store(store);
     result.compacted = compact.compacted;
     if (compact.compacted)
-      notice(fmt::format("compacted {}: {:.1f} MB to {:.1f} MB in {:.1f} s", path.string(),
-                         1e-6 * static_cast<double>(compact.compacted->bytes_before),
-                         1e-6 * static_cast<double>(compact.compacted->bytes_after),
+      notice(fmt::format("compacted {}: {} to {} in {:.1f} s", path.string(),
+                         schema::memory_text(static_cast<double>(compact.compacted->bytes_before)),
+                         schema::memory_text(static_cast<double>(compact.compacted->bytes_after)),
                          compact.compacted->seconds));
     else
       notice("left " + path.string() + " as it was: " + compact.skipped);
