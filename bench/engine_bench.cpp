@@ -9,6 +9,8 @@
 #include <cmath>
 
 #include "reference_scene.hpp"
+#include "spinshear/engine/bond_order.hpp"
+#include "spinshear/engine/measurement.hpp"
 #include "spinshear/engine/simulation.hpp"
 
 namespace {
@@ -135,6 +137,31 @@ void BM_Size(benchmark::State& state) {
   state.counters["threads"] = static_cast<double>(state.range(1));
   state.counters["nu"] = s.nu;
 }
+// The parts of a sample at the reference scene, each after the 50 steps between samples of
+// `simulate`'s defaults (untimed), so that the by-id copy of the particles and cold caches are
+// in it as in a run: ψ6 (bond_order.cpp) and g(r) with its contact-value ladder.
+template <class Part>
+void run_sample_part(benchmark::State& state, Part part) {
+  Simulation sim(reference_scene());
+  sim.advance(2000);
+  for (auto _ : state) {
+    state.PauseTiming();
+    sim.advance(50);
+    state.ResumeTiming();
+    part(sim);
+  }
+  state.counters["N"] = static_cast<double>(sim.size());
+}
+void BM_SampleBondOrder(benchmark::State& state) {
+  run_sample_part(state, [](const Simulation& sim) {
+    benchmark::DoNotOptimize(spinshear::engine::bond_order(sim));
+  });
+}
+void BM_SamplePairDistribution(benchmark::State& state) {
+  Simulation first(reference_scene());
+  spinshear::engine::Measurement measurement(first, {});
+  run_sample_part(state, [&](const Simulation& sim) { measurement.add_pair_distribution(sim); });
+}
 }  // namespace
 
 BENCHMARK(BM_Reference)->Unit(benchmark::kMillisecond);
@@ -150,6 +177,8 @@ BENCHMARK(BM_Spring)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Bidisperse)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_BidisperseSpring)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_TrackingCollisions)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_SampleBondOrder)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_SamplePairDistribution)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_ReferenceThreads)->Arg(1)->Arg(2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(BM_Size)
     ->ArgsProduct({{1000, 10000, 100000, 1000000}, {1, 2}, {70, 10, 80}})

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <vector>
 
 #include "bond_pairs.hpp"
@@ -31,9 +32,12 @@ struct Bond {
 // with -fno-trapping-math, which lets the compiler evaluate both sides of a choice; no result
 // changes: the engine never traps on floating point).
 template <bool Sized>
-void listed_bonds(const Particles& p, const LeesEdwardsBox& box, double delta, double cutoff,
-                  const BondPairs& pairs, double* __restrict bond_re, double* __restrict bond_im,
-                  double* __restrict weight) {
+[[gnu::always_inline]] inline void listed_bonds_body(const Particles& p, const LeesEdwardsBox& box,
+                                                     double delta, double cutoff,
+                                                     const BondPairs& pairs,
+                                                     double* __restrict bond_re,
+                                                     double* __restrict bond_im,
+                                                     double* __restrict weight) {
   const double* const __restrict x = p.x.data();
   const double* const __restrict y = p.y.data();
   const double* const __restrict radius = Sized ? p.radius.data() : nullptr;
@@ -85,62 +89,167 @@ void bond_sums(std::size_t n, const BondPairs& pairs, const double* bond_re, con
     count[i] += own_count;
   }
 }
+
+// The disks' ψ6 from their sums, in place of them: divided by at least six, so that a disk with
+// one or two neighbours is not "perfectly ordered" (a disk without bonds has ψ = 0 and adds
+// nothing), and |ψ6| as a square root (std::abs calls hypot) in place of the bond count. Returns
+// the disks above kCrystallineOrder (an integer: any order).
+[[gnu::always_inline]] inline std::size_t disk_order_body(std::size_t n, double* __restrict re,
+                                                          double* __restrict im,
+                                                          double* __restrict count) {
+  std::size_t crystalline = 0;
+#pragma omp simd reduction(+ : crystalline)
+  for (std::size_t k = 0; k < n; ++k) {
+    const double inverse = 1.0 / std::max(count[k], 6.0);
+    const double psi_re = re[k] * inverse, psi_im = im[k] * inverse;
+    const double magnitude = std::sqrt(psi_re * psi_re + psi_im * psi_im);
+    re[k] = psi_re;
+    im[k] = psi_im;
+    count[k] = magnitude;
+    crystalline += magnitude > kCrystallineOrder ? 1 : 0;
+  }
+  return crystalline;
+}
+
+// The sums over the disks in kLanes fixed lanes, disk k in lane k mod kLanes, added lane after
+// lane at the end: one order on every vector path and for any compiler (a vector of lanes adds
+// element by element).
+constexpr std::size_t kLanes = 8;
+using Lanes = double __attribute__((vector_size(kLanes * sizeof(double))));
+struct LaneSums {
+  Lanes local{}, re{}, im{};
+};
+[[gnu::always_inline]] inline void lane_sums_body(std::size_t n, const double* re, const double* im,
+                                                  const double* magnitude, LaneSums& sums) {
+  Lanes local{}, total_re{}, total_im{};
+  const std::size_t whole = n - n % kLanes;
+  for (std::size_t round = 0; round < whole; round += kLanes) {
+    Lanes m, r, i;
+    std::memcpy(&m, magnitude + round, sizeof m);
+    std::memcpy(&r, re + round, sizeof r);
+    std::memcpy(&i, im + round, sizeof i);
+    local += m;
+    total_re += r;
+    total_im += i;
+  }
+  for (std::size_t lane = 0; whole + lane < n; ++lane) {
+    local[lane] += magnitude[whole + lane];
+    total_re[lane] += re[whole + lane];
+    total_im[lane] += im[whole + lane];
+  }
+  sums = {local, total_re, total_im};
+}
+
+// The loops on each vector path (docs/engine.md, vector paths): every operation is elementwise
+// and this file, as the engine, is compiled with -ffp-contract=off, so each path rounds as the
+// baseline does and the bonds are the same bits on all of them.
+#define SPINSHEAR_BOND_LOOPS(suffix, target)                                                     \
+  template <bool Sized>                                                                          \
+  target void listed_bonds_##suffix(const Particles& p, const LeesEdwardsBox& box, double delta, \
+                                    double cutoff, const BondPairs& pairs, double* bond_re,      \
+                                    double* bond_im, double* weight) {                           \
+    listed_bonds_body<Sized>(p, box, delta, cutoff, pairs, bond_re, bond_im, weight);            \
+  }                                                                                              \
+  target std::size_t disk_order_##suffix(std::size_t n, double* re, double* im, double* count) { \
+    return disk_order_body(n, re, im, count);                                                    \
+  }                                                                                              \
+  target void lane_sums_##suffix(std::size_t n, const double* re, const double* im,              \
+                                 const double* magnitude, LaneSums& sums) {                      \
+    lane_sums_body(n, re, im, magnitude, sums);                                                  \
+  }
+SPINSHEAR_BOND_LOOPS(baseline, )
+#if defined(__x86_64__)
+SPINSHEAR_BOND_LOOPS(avx2, [[gnu::target("arch=x86-64-v3,tune=skylake")]])
+SPINSHEAR_BOND_LOOPS(avx512,
+                     [[gnu::target("arch=x86-64-v4,tune=skylake-avx512,prefer-vector-width=512")]])
+#endif
+#undef SPINSHEAR_BOND_LOOPS
+
+template <bool Sized>
+void listed_bonds(VectorPath path, const Particles& p, const LeesEdwardsBox& box, double delta,
+                  double cutoff, const BondPairs& pairs, double* bond_re, double* bond_im,
+                  double* weight) {
+#if defined(__x86_64__)
+  if (path == VectorPath::avx512)
+    return listed_bonds_avx512<Sized>(p, box, delta, cutoff, pairs, bond_re, bond_im, weight);
+  if (path == VectorPath::avx2)
+    return listed_bonds_avx2<Sized>(p, box, delta, cutoff, pairs, bond_re, bond_im, weight);
+#endif
+  (void)path;
+  listed_bonds_baseline<Sized>(p, box, delta, cutoff, pairs, bond_re, bond_im, weight);
+}
+
+std::size_t disk_order(VectorPath path, std::size_t n, double* re, double* im, double* count) {
+#if defined(__x86_64__)
+  if (path == VectorPath::avx512) return disk_order_avx512(n, re, im, count);
+  if (path == VectorPath::avx2) return disk_order_avx2(n, re, im, count);
+#endif
+  (void)path;
+  return disk_order_baseline(n, re, im, count);
+}
+
+void lane_sums(VectorPath path, std::size_t n, const double* re, const double* im,
+               const double* magnitude, LaneSums& sums) {
+#if defined(__x86_64__)
+  if (path == VectorPath::avx512) return lane_sums_avx512(n, re, im, magnitude, sums);
+  if (path == VectorPath::avx2) return lane_sums_avx2(n, re, im, magnitude, sums);
+#endif
+  (void)path;
+  lane_sums_baseline(n, re, im, magnitude, sums);
+}
+
 }  // namespace
 
 // §6: ψ6 per disk from the bonds to its neighbours within kBondCutoff, under the Lees–Edwards
 // minimum image, over the pairs of a list kept between samples (bond_pairs.hpp). Its pairs come
 // in one order whenever it was built, so the sums are those of the state alone.
 BondOrder bond_order(const Simulation& simulation) {
-  const Particles& p = simulation.particles();
+  return bond_order(simulation.particles(), simulation.box(), simulation.offset(),
+                    simulation.vector_path());
+}
+
+BondOrder bond_order(const Particles& p, const LeesEdwardsBox& box, double delta, VectorPath path) {
   const std::size_t n = p.size();
-  BondOrder order;
-  if (n == 0) return order;
-  const LeesEdwardsBox& box = simulation.box();
+  if (n == 0) return {};
   const bool sized = !p.monodisperse();
   // Three cells of the largest pair's cutoff across the box.
   const double reach = sized ? p.max_radius() / kRadius : 1.0;
   const double cutoff = std::min(kBondCutoff, box.length() / (3.0 * reach) * (1.0 - 1e-9));
-  const double delta = simulation.offset();
   BondPairs& pairs = thread_bond_pairs();
   pairs.update(p, box, delta, cutoff * reach);
-  // By id; kept between samples.
-  thread_local std::vector<double> sum_re, sum_im, bonds;
-  sum_re.assign(n, 0.0);
-  sum_im.assign(n, 0.0);
-  bonds.assign(n, 0.0);
-  double* const re = sum_re.data();
-  double* const im = sum_im.data();
-  double* const count = bonds.data();
   thread_local std::vector<double> bond_re, bond_im, weight;
   const std::size_t listed = pairs.partner().size();
   bond_re.resize(listed);
   bond_im.resize(listed);
   weight.resize(listed);
   if (sized)
-    listed_bonds<true>(p, box, delta, cutoff, pairs, bond_re.data(), bond_im.data(), weight.data());
+    listed_bonds<true>(path, p, box, delta, cutoff, pairs, bond_re.data(), bond_im.data(),
+                       weight.data());
   else
-    listed_bonds<false>(p, box, delta, cutoff, pairs, bond_re.data(), bond_im.data(),
+    listed_bonds<false>(path, p, box, delta, cutoff, pairs, bond_re.data(), bond_im.data(),
                         weight.data());
-  bond_sums(n, pairs, bond_re.data(), bond_im.data(), weight.data(), re, im, count);
-  // Without branches: a disk without bonds has ψ = 0 and adds nothing.
-  double total_re = 0, total_im = 0, local = 0, crystalline = 0;
-#pragma omp simd reduction(+ : total_re, total_im, local, crystalline)
-  for (std::size_t k = 0; k < n; ++k) {
-    // Divided by at least six: a disk with one or two neighbours is not "perfectly ordered".
-    const double inverse = 1.0 / std::max(count[k], 6.0);
-    const double psi_re = re[k] * inverse, psi_im = im[k] * inverse;
-    // |ψ| as a square root: std::abs calls hypot, which costs more than the pass.
-    const double magnitude = std::sqrt(psi_re * psi_re + psi_im * psi_im);
-    local += magnitude;
-    total_re += psi_re;
-    total_im += psi_im;
-    crystalline += magnitude > kCrystallineOrder ? 1.0 : 0.0;
+  // By id; kept between samples.
+  thread_local std::vector<double> sum_re, sum_im, bonds;
+  sum_re.assign(n, 0.0);
+  sum_im.assign(n, 0.0);
+  bonds.assign(n, 0.0);
+  bond_sums(n, pairs, bond_re.data(), bond_im.data(), weight.data(), sum_re.data(), sum_im.data(),
+            bonds.data());
+  const std::size_t crystalline = disk_order(path, n, sum_re.data(), sum_im.data(), bonds.data());
+  LaneSums sums;
+  lane_sums(path, n, sum_re.data(), sum_im.data(), bonds.data(), sums);
+  BondOrder order;
+  double total_re = 0, total_im = 0;
+  for (std::size_t lane = 0; lane < kLanes; ++lane) {
+    order.local += sums.local[lane];
+    total_re += sums.re[lane];
+    total_im += sums.im[lane];
   }
-  order.local = local;
+  order.crystalline_fraction = static_cast<double>(crystalline);
   const double particles = static_cast<double>(n);
   order.local /= particles;
   order.global = std::sqrt(total_re * total_re + total_im * total_im) / particles;
-  order.crystalline_fraction = crystalline / particles;
+  order.crystalline_fraction /= particles;
   return order;
 }
 
