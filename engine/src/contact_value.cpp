@@ -69,6 +69,13 @@ double ContactValueEstimator::total_fit(std::size_t rung, std::size_t merge,
              static_cast<double>(state_.evaluations));
 }
 
+void ContactValueEstimator::add_evaluation(const std::vector<std::uint64_t>& evaluation) {
+  if (evaluation.size() != evaluation_.size())
+    throw std::invalid_argument("a contact-ladder evaluation needs kRungs x kRungBins counts");
+  evaluation_ = evaluation;
+  end();
+}
+
 void ContactValueEstimator::end() {
   for (std::size_t k = 0; k < state_.counts.size(); ++k) state_.counts[k] += evaluation_[k];
   ++state_.evaluations;

@@ -189,11 +189,15 @@ Sample take_sample(const Simulation& simulation, const ContactSums& sums, Sample
   // σ_− = −(τ̃ / 2A) Σ I_i in a steady state (§6): n I τ̃ / 2 for the seed's disks.
   set(O::spin_balance_residual, sigma_minus + 0.5 * (k.inertia / area) * scene.tau);
   if (parts == SampleParts::without_structure) return s;
-  const BondOrder order = bond_order(simulation);  // structure of the dense states (§6)
-  set(O::psi6_local, order.local);
-  set(O::psi6_global, order.global);
-  set(O::crystalline_fraction, order.crystalline_fraction);
+  set_structure(s, bond_order(simulation));  // structure of the dense states (§6)
   return s;
+}
+
+void set_structure(Sample& sample, const BondOrder& order) {
+  sample.values[static_cast<std::size_t>(Observable::psi6_local)] = order.local;
+  sample.values[static_cast<std::size_t>(Observable::psi6_global)] = order.global;
+  sample.values[static_cast<std::size_t>(Observable::crystalline_fraction)] =
+      order.crystalline_fraction;
 }
 
 namespace {
@@ -259,13 +263,20 @@ void Measurement::restore(MeasurementState state, ContactValueState contact) {
 }
 
 void Measurement::add(const Sample& sample, const Simulation& simulation) {
+  add_values(sample);
+  add_profile(simulation.particles());
+}
+
+void Measurement::add_values(const Sample& sample) {
   for (std::size_t k = 0; k < kObservableCount; ++k) {
     state_.blocking[k].add(sample.values[k]);
     state_.drift[k].add(sample.values[k]);
   }
   ++state_.samples;
   state_.max_overlap = std::max(state_.max_overlap, sample.max_overlap);
-  const Particles& p = simulation.particles();
+}
+
+void Measurement::add_profile(const Particles& p) {
   const double bins = static_cast<double>(state_.profile_vx.size());
   for (std::size_t i = 0; i < p.size(); ++i) {
     auto b = static_cast<std::size_t>(p.y[i] / length_ * bins);
@@ -278,31 +289,89 @@ void Measurement::add(const Sample& sample, const Simulation& simulation) {
 }
 
 void Measurement::add_pair_distribution(const Simulation& simulation) {
-  std::vector<std::uint64_t> counts(state_.gr_counts.size(), 0);
+  add_pair_counts(count_pairs(simulation.particles(), simulation.box(), simulation.offset(),
+                              simulation.step_count(), simulation.vector_path()));
+}
+
+Measurement::PairCounts Measurement::count_pairs(const Particles& by_id, const LeesEdwardsBox& box,
+                                                 double offset, std::uint64_t step,
+                                                 VectorPath path) const {
+  PairCounts counts;
+  counts.bins.assign(state_.gr_counts.size(), 0);
+  counts.ladder.assign(ContactLadder::kRungs * ContactLadder::kRungBins, 0);
   if (sized_)
-    sized_pair_counts(simulation, counts);
+    sized_pair_counts(by_id, box, offset, step, counts);
   else
-    pair_counts(simulation, counts);
+    pair_counts(by_id, box, offset, path, counts);
+  return counts;
+}
+
+void Measurement::add_pair_counts(const PairCounts& pairs) {
+  const std::vector<std::uint64_t>& counts = pairs.bins;
+  if (counts.size() != state_.gr_counts.size())
+    throw std::invalid_argument("pair counts of another g(r) binning");
   for (std::size_t b = 0; b < counts.size(); ++b) state_.gr_counts[b] += counts[b];
   ++state_.gr_samples;
+  contact_.add_evaluation(pairs.ladder);
   const double fixed_window =
       contact_value(normalise(counts, 1), options_.gr_bin_width, options_.g0_fit_width);
   state_.g0_blocking.add(fixed_window);
   state_.g0_drift.add(fixed_window);
 }
 
-void Measurement::pair_counts(const Simulation& simulation, std::vector<std::uint64_t>& counts) {
+namespace {
+// The bins of g(r) of the pairs' squared distances, and into `near` (in their order) the
+// distances within the contact ladder's widest window, which are counted: the distance is the
+// square root of the squared one, as the ladder itself takes it. Elementwise and compiled for
+// each vector path (docs/engine.md, vector paths): the same bits on all of them.
+[[gnu::always_inline]] inline std::size_t gr_bins_body(std::size_t count,
+                                                       const double* __restrict r_sq,
+                                                       double bin_width,
+                                                       std::uint32_t* __restrict bins,
+                                                       double* __restrict near) {
+  std::size_t kept = 0;
+  for (std::size_t k = 0; k < count; ++k) {
+    const double r = std::sqrt(r_sq[k]);
+    bins[k] = static_cast<std::uint32_t>(r / bin_width);
+    const double x = r - 2.0 * kRadius;
+    near[kept] = r;
+    kept += (x >= 0.0 && x < ContactLadder::kWidestWindow) ? 1 : 0;
+  }
+  return kept;
+}
+#define SPINSHEAR_GR_BINS(suffix, target)                                                      \
+  target std::size_t gr_bins_##suffix(std::size_t count, const double* r_sq, double bin_width, \
+                                      std::uint32_t* bins, double* near) {                     \
+    return gr_bins_body(count, r_sq, bin_width, bins, near);                                   \
+  }
+SPINSHEAR_GR_BINS(baseline, )
+#if defined(__x86_64__)
+SPINSHEAR_GR_BINS(avx2, [[gnu::target("arch=x86-64-v3,tune=skylake")]])
+SPINSHEAR_GR_BINS(avx512,
+                  [[gnu::target("arch=x86-64-v4,tune=skylake-avx512,prefer-vector-width=512")]])
+#endif
+#undef SPINSHEAR_GR_BINS
+
+std::size_t gr_bins(VectorPath path, std::size_t count, const double* r_sq, double bin_width,
+                    std::uint32_t* bins, double* near) {
+#if defined(__x86_64__)
+  if (path == VectorPath::avx512) return gr_bins_avx512(count, r_sq, bin_width, bins, near);
+  if (path == VectorPath::avx2) return gr_bins_avx2(count, r_sq, bin_width, bins, near);
+#endif
+  (void)path;
+  return gr_bins_baseline(count, r_sq, bin_width, bins, near);
+}
+}  // namespace
+
+void Measurement::pair_counts(const Particles& p, const LeesEdwardsBox& box, double delta,
+                              VectorPath path, PairCounts& pairs) const {
   // One cell pass over the pairs within gr_range (pair_search.hpp): the counts are integers, so
   // they do not depend on the order the pairs come in. The pass keeps the squared distances
   // without a branch; their bins follow in one loop, whose square roots and divisions are
   // independent of each other.
-  const Particles& p = simulation.particles();
   pair_search::Scratch& scratch = pair_search::thread_scratch();
-  pair_search::make_grid(scratch.grid, p, simulation.box().length(), options_.gr_range,
-                         scratch.cell);
+  pair_search::make_grid(scratch.grid, p, box.length(), options_.gr_range, scratch.cell);
   const pair_search::CellGrid& grid = scratch.grid;
-  const LeesEdwardsBox& box = simulation.box();
-  const double delta = simulation.offset();
   const double range_sq = options_.gr_range * options_.gr_range;
   const double* const x = grid.x.data();
   const double* const y = grid.y.data();
@@ -333,37 +402,36 @@ void Measurement::pair_counts(const Simulation& simulation, std::vector<std::uin
   };
   pair_search::for_each_strip(grid, box.length(), delta, strip, imaged);
   thread_local std::vector<std::uint32_t> bins;
+  thread_local std::vector<double> near;
   bins.resize(found);
-  const double bin_width = options_.gr_bin_width;
-  for (std::size_t k = 0; k < found; ++k)
-    bins[k] = static_cast<std::uint32_t>(std::sqrt(kept[k]) / bin_width);
+  near.resize(found);
+  const std::size_t near_count =
+      gr_bins(path, found, kept.data(), options_.gr_bin_width, bins.data(), near.data());
+  std::vector<std::uint64_t>& counts = pairs.bins;
   for (std::size_t k = 0; k < found; ++k)
     if (bins[k] < counts.size()) ++counts[bins[k]];
-  // The contact value's ladder counts the same pairs (integers too: any order).
-  contact_.begin();
-  for (std::size_t k = 0; k < found; ++k) contact_.add_pair(std::sqrt(kept[k]));
-  contact_.end();
+  // The contact value's ladder counts the same pairs (integers too: any order); only those
+  // within its widest window reach it, without a branch per pair that most would leave.
+  for (std::size_t k = 0; k < near_count; ++k)
+    ContactValueEstimator::count_pair(pairs.ladder.data(), near[k]);
 }
 
-void Measurement::sized_pair_counts(const Simulation& simulation,
-                                    std::vector<std::uint64_t>& counts) {
+void Measurement::sized_pair_counts(const Particles& p, const LeesEdwardsBox& box, double delta,
+                                    std::uint64_t step, PairCounts& pairs) const {
   // Disks of several sizes (physics.md §12): the scaled distance 2a r / (r_i + r_j) < gr_range
   // needs r < gr_range r_max / a, so the pairs come from a neighbour list at that reach.
-  const Particles& p = simulation.particles();
-  NeighbourList pairs(options_.gr_range * p.max_radius() / kRadius, 0.0);
-  pairs.build(p, simulation.box(), simulation.offset(), simulation.step_count());
-  const double delta = simulation.offset();
-  contact_.begin();
-  for (std::size_t k = 0; k < pairs.pair_count(); ++k) {
-    const std::uint32_t i = pairs.first()[k], j = pairs.second()[k];
-    const Separation s = simulation.box().minimum_image(p.x[j] - p.x[i], p.y[j] - p.y[i], delta);
+  NeighbourList list(options_.gr_range * p.max_radius() / kRadius, 0.0);
+  list.build(p, box, delta, step);
+  std::vector<std::uint64_t>& counts = pairs.bins;
+  for (std::size_t k = 0; k < list.pair_count(); ++k) {
+    const std::uint32_t i = list.first()[k], j = list.second()[k];
+    const Separation s = box.minimum_image(p.x[j] - p.x[i], p.y[j] - p.y[i], delta);
     const double distance =
         std::sqrt(s.dx * s.dx + s.dy * s.dy) * 2.0 * kRadius / (p.radius[i] + p.radius[j]);
     const auto bin = static_cast<std::size_t>(distance / options_.gr_bin_width);
     if (bin < counts.size()) ++counts[bin];
-    contact_.add_pair(distance);
+    ContactValueEstimator::count_pair(pairs.ladder.data(), distance);
   }
-  contact_.end();
 }
 
 std::vector<double> Measurement::normalise(const std::vector<std::uint64_t>& counts,

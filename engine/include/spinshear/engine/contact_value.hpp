@@ -72,7 +72,10 @@ class ContactValueEstimator {
 
   /// One pair of one evaluation at centre distance r (after begin(), before end()); with disks
   /// of several sizes r is the distance scaled to the pair's size, 2a r / (r_i + r_j).
-  void add_pair(double r) {
+  void add_pair(double r) { count_pair(evaluation_.data(), r); }
+  /// The same into an evaluation's counts of kRungs × kRungBins (rung-major) kept elsewhere: a
+  /// sample's pair search on another thread (protocol.cpp), handed over by add_evaluation.
+  static void count_pair(std::uint64_t* evaluation, double r) {
     const double x = r - 2.0 * kRadius;
     if (!(x >= 0.0 && x < ContactLadder::kWidestWindow)) return;
     // rung k's bin is floor(x / (w_k / 16)) = floor(u 2^k), u = 16 x / w_0
@@ -80,12 +83,14 @@ class ContactValueEstimator {
     for (std::size_t k = 0; k < ContactLadder::kRungs; ++k, u *= 2.0) {
       const auto bin = static_cast<std::size_t>(u);
       if (bin >= ContactLadder::kRungBins) break;
-      ++evaluation_[k * ContactLadder::kRungBins + bin];
+      ++evaluation[k * ContactLadder::kRungBins + bin];
     }
   }
   void begin();
   /// Adds the evaluation's per-window contact values to their block series.
   void end();
+  /// begin(), the pairs of `evaluation` (kRungs × kRungBins counts from count_pair), end().
+  void add_evaluation(const std::vector<std::uint64_t>& evaluation);
 
   /// The window picked from the counts so far (physics.md §13); rung 0 when nothing was counted.
   ContactWindowChoice choose() const;

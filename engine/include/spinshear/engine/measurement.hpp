@@ -7,6 +7,7 @@
 #include <string_view>
 #include <vector>
 
+#include "spinshear/engine/bond_order.hpp"
 #include "spinshear/engine/contact_value.hpp"
 #include "spinshear/engine/simulation.hpp"
 #include "spinshear/engine/statistics.hpp"
@@ -68,6 +69,9 @@ enum class SampleParts { all, without_structure };
 /// One sample from the state after a measured step and that step's contact sums.
 Sample take_sample(const Simulation& simulation, const ContactSums& sums,
                    SampleParts parts = SampleParts::all);
+/// Sets the structure observables of a sample (ψ6 and the crystalline fraction, physics.md §6)
+/// from the bond order of its state.
+void set_structure(Sample& sample, const BondOrder& order);
 
 /// g(r) and its bins are in the pair distance scaled to the pair's size, 2a r / (r_i + r_j)
 /// (physics.md §12), which is r itself for the seed's disks: contact is at 2a for every pair.
@@ -145,9 +149,27 @@ class Measurement {
  public:
   Measurement(const Simulation& simulation, const MeasurementOptions& options = {});
 
+  /// add_values and add_profile of the simulation's state.
   void add(const Sample& sample, const Simulation& simulation);
+  /// A sample's values into the block and drift series (and the sample count).
+  void add_values(const Sample& sample);
+  /// The profiles across y of a state, its disks by id.
+  void add_profile(const Particles& by_id);
   /// Accumulates g(r) and the per-sample contact values g0 and g0_fit (costs one pair search).
   void add_pair_distribution(const Simulation& simulation);
+
+  /// The pairs of one g(r) evaluation: its bins and the contact ladder's counts
+  /// (ContactValueEstimator::count_pair).
+  struct PairCounts {
+    std::vector<std::uint64_t> bins, ladder;
+  };
+  /// The pairs of a state (its disks by id, the box at `offset`, after `step` steps) for one
+  /// g(r) evaluation. It reads nothing but the options, so another thread may count while the
+  /// measurement takes samples (protocol.cpp).
+  PairCounts count_pairs(const Particles& by_id, const LeesEdwardsBox& box, double offset,
+                         std::uint64_t step, VectorPath path) const;
+  /// What add_pair_distribution adds, from counted pairs.
+  void add_pair_counts(const PairCounts& counts);
   Summary summary() const;
 
   const std::vector<std::uint64_t>& gr_counts() const { return state_.gr_counts; }
@@ -174,8 +196,10 @@ class Measurement {
   MeasurementOptions options_;
   // The pairs of one g(r) sample into `counts` and the contact value's ladder: one cell pass
   // for disks of one size, a neighbour list at the scaled reach for several (physics.md §12).
-  void pair_counts(const Simulation& simulation, std::vector<std::uint64_t>& counts);
-  void sized_pair_counts(const Simulation& simulation, std::vector<std::uint64_t>& counts);
+  void pair_counts(const Particles& p, const LeesEdwardsBox& box, double delta, VectorPath path,
+                   PairCounts& counts) const;
+  void sized_pair_counts(const Particles& p, const LeesEdwardsBox& box, double delta,
+                         std::uint64_t step, PairCounts& counts) const;
 
   MeasurementState state_;
   ContactValueEstimator contact_;
