@@ -35,6 +35,7 @@ struct RunOneOptions {
   bool quiet = false;
   double progress_seconds = 10.0;
   std::optional<unsigned> threads;  ///< overrides the run's own (results are the same)
+  bool structure_in_line = false;   ///< samples' ψ6 and g(r) on the engine's thread
 };
 
 runner::Campaign load_or_exit(const std::string& file, const char* command) {
@@ -62,9 +63,11 @@ void run_run_one(const RunOneOptions& o) {
     throw CLI::RuntimeError(runner::kRunOneUsage);
   }
   runner::PlannedRun threaded;
-  if (o.threads) {
+  if (o.threads || o.structure_in_line) {
     threaded = *planned;
-    threaded.spec.numerical.threads = *o.threads;
+    if (o.threads) threaded.spec.numerical.threads = *o.threads;
+    if (o.structure_in_line)
+      threaded.spec.protocol.structure_thread = engine::RunProtocol::StructureThread::in_line;
     planned = &threaded;
   }
   const runner::CampaignDir dir(o.dir.empty() ? runner::default_dir(o.file)
@@ -176,6 +179,11 @@ void add_run_one_command(CLI::App& app) {
                   "engine threads of the run, instead of the campaign's `threads` (the results "
                   "are bitwise the same; spinshear run gives each run its share of the cores)")
       ->check(count_range(1, 256));
+  cmd->add_flag("--structure-in-line", options->structure_in_line,
+                "compute each sample's psi6 and g(r) on the engine's thread rather than on a "
+                "second one beside the steps (the results are bitwise the same; spinshear run "
+                "passes it when its runs fill the cores)")
+      ->group("");
   cmd->add_flag("--machine-progress", options->machine_progress,
                 "print 'progress STEP TOTAL FIRST' lines on stdout (for spinshear run)")
       ->group("");

@@ -2,6 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
+
+#include "sample_worker.hpp"
 
 namespace spinshear::engine {
 
@@ -53,6 +56,62 @@ bool run_protocol(Simulation& sim, Measurement& measurement, const RunProtocol& 
     }
   };
   auto in_window = [&](std::uint64_t step) { return step >= window_start && step < end; };
+
+  // A window sample's structure (ψ6 and, every gr_interval samples, g(r)) on a thread beside
+  // the steps, from a copy of the positions, when the engine steps on one thread and there is a
+  // second core: the steps to the next sample hide it. The sample is completed there (its
+  // values added, g(r) added, on_sample), or before the protocol returns; the profiles are added
+  // at once, from the state they describe. The same operations in the same order: the same
+  // bits as computed in line.
+  struct PendingSample {
+    bool active = false, pair_distribution = false;
+    Sample sample;
+    Particles state;  // positions (and radii) by id
+    LeesEdwardsBox box;
+    double offset = 0;
+    std::uint64_t step = 0;
+    VectorPath path = VectorPath::baseline;
+    BondOrder order;
+    Measurement::PairCounts pairs;
+  };
+  using StructureThread = RunProtocol::StructureThread;
+  const bool beside = protocol.structure_thread == StructureThread::beside ||
+                      (protocol.structure_thread == StructureThread::automatic &&
+                       sim.threads() == 1 && usable_cpus() > 1);
+  PendingSample pending;
+  std::optional<SampleWorker> worker;  // after `pending`: it is joined before that goes
+  if (beside) worker.emplace();
+  auto finish_pending = [&] {
+    if (!pending.active) return;
+    pending.active = false;
+    worker->wait();
+    set_structure(pending.sample, pending.order);
+    check_stable(pending.sample, sim, protocol);
+    measurement.add_values(pending.sample);
+    if (pending.pair_distribution) measurement.add_pair_counts(pending.pairs);
+    if (hooks.on_sample) hooks.on_sample(pending.sample);
+  };
+  auto start_pending = [&](const Sample& sample) {
+    const Particles& p = sim.particles();
+    measurement.add_profile(p);
+    pending.active = true;
+    pending.sample = sample;
+    pending.pair_distribution =
+        protocol.gr_interval > 0 && (measurement.samples() + 1) % protocol.gr_interval == 0;
+    pending.state.x.assign(p.x.begin(), p.x.end());
+    pending.state.y.assign(p.y.begin(), p.y.end());
+    pending.state.radius.assign(p.radius.begin(), p.radius.end());
+    pending.box = sim.box();
+    pending.offset = sim.offset();
+    pending.step = sim.step_count();
+    pending.path = sim.vector_path();
+    worker->start([&pending, &measurement] {
+      pending.order = bond_order(pending.state, pending.box, pending.offset, pending.path);
+      if (pending.pair_distribution)
+        pending.pairs = measurement.count_pairs(pending.state, pending.box, pending.offset,
+                                                pending.step, pending.path);
+    });
+  };
   if (hooks.collisions != nullptr && in_window(sim.step_count()) && !sim.tracking())
     sim.start_tracking(hooks.collisions);
 
@@ -71,9 +130,12 @@ bool run_protocol(Simulation& sim, Measurement& measurement, const RunProtocol& 
     // The warm-up's samples only check stability: they skip the structure.
     const Sample sample =
         take_sample(sim, sim.advance_measured(),
-                    window_sample ? SampleParts::all : SampleParts::without_structure);
+                    window_sample && !beside ? SampleParts::all : SampleParts::without_structure);
     check_stable(sample, sim, protocol);
-    if (window_sample) {
+    if (window_sample && beside) {
+      finish_pending();
+      start_pending(sample);
+    } else if (window_sample) {
       measurement.add(sample, sim);
       if (protocol.gr_interval > 0 && measurement.samples() % protocol.gr_interval == 0)
         measurement.add_pair_distribution(sim);
@@ -81,8 +143,12 @@ bool run_protocol(Simulation& sim, Measurement& measurement, const RunProtocol& 
     }
     if (now == window_start && hooks.collisions != nullptr) sim.start_tracking(hooks.collisions);
     progress(now, now == end);
-    if (now < end && hooks.should_pause && hooks.should_pause(now)) return false;
+    if (now < end && hooks.should_pause && hooks.should_pause(now)) {
+      finish_pending();
+      return false;
+    }
   }
+  finish_pending();
   if (hooks.end_tracking && sim.tracking()) sim.stop_tracking();
   return true;
 }

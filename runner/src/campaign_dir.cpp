@@ -2,7 +2,6 @@
 
 #include <fcntl.h>
 #include <fmt/format.h>
-#include <sched.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -12,6 +11,8 @@
 #include <fstream>
 #include <sstream>
 #include <system_error>
+
+#include "spinshear/engine/simulation.hpp"
 
 namespace spinshear::runner {
 
@@ -243,14 +244,7 @@ std::string printable(std::string_view text) {
 }
 
 std::size_t available_cpus() {
-  cpu_set_t set;
-  CPU_ZERO(&set);
-  if (sched_getaffinity(0, sizeof set, &set) == 0) {
-    const int count = CPU_COUNT(&set);
-    if (count > 0) return static_cast<std::size_t>(count);
-  }
-  const long online = sysconf(_SC_NPROCESSORS_ONLN);
-  return online > 0 ? static_cast<std::size_t>(online) : 1;
+  return engine::usable_cpus();
 }
 
 }  // namespace spinshear::runner

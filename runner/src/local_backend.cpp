@@ -219,6 +219,9 @@ LocalReport run_local(const Campaign& campaign, const CampaignDir& dir,
       argv.push_back("--threads");
       argv.push_back(std::to_string(threads));
     }
+    // Runs that fill the cores leave none for the thread a lone run computes its samples'
+    // structure on (engine/src/protocol.cpp): it would only take turns with another run.
+    if (jobs * threads >= cores) argv.push_back("--structure-in-line");
     const SpawnedProcess process = spawn_process(argv, dir.log_file(id));
     Child child;
     child.pid = process.pid;

@@ -21,6 +21,7 @@ spinshear_test_suite(engine
     contact_laws_test.cpp
     contact_history_test.cpp
     bond_order_test.cpp
+    sample_beside_test.cpp
   LINK spinshear_engine quadmath)
 # The thread team is internal to the engine; its test reads the engine's own header.
 target_include_directories(engine_tests PRIVATE ${PROJECT_SOURCE_DIR}/engine/src)

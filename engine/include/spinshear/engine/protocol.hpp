@@ -17,6 +17,11 @@ struct RunProtocol {
   std::uint64_t sample_interval = 50;  ///< steps between samples
   std::uint64_t gr_interval = 10;      ///< samples between g(r) evaluations (0: no g(r))
   double overlap_limit = 0.25;         ///< [a]: a larger overlap means Δt is too large
+  /// Where a window sample's structure (ψ6, g(r)) is computed: on a thread beside the steps
+  /// (the same results bit for bit), or in line on the engine's thread. automatic: beside when
+  /// the engine steps on one thread and the machine has a second core.
+  enum class StructureThread { automatic, beside, in_line };
+  StructureThread structure_thread = StructureThread::automatic;
   std::uint64_t total_steps() const { return warmup_steps + measure_steps; }
 };
 

@@ -53,6 +53,10 @@ struct NumericalOptions {
   }
 };
 
+/// Number of CPUs this process may run on (its affinity mask: a Slurm task's allocation, not
+/// the machine's), at least 1.
+std::size_t usable_cpus();
+
 /// The exact engine state: restoring it continues bit for bit. Particles, pairs and
 /// displacements are by particle id; `storage_ids` is the engine's storage order (the id at
 /// each storage index), which fixes the order of the sums; empty means ids in order.
