@@ -435,6 +435,36 @@ TEST(RunCommand, ALoneRunFillsTheMachineAndStoresWhatOneThreadStores) {
   }
 }
 
+// A sample's ψ6 and g(r) are computed beside the steps when a run has a second CPU, in line
+// when spinshear run fills the cores (run-one --structure-in-line): the same rows either way.
+TEST(RunCommand, RunOneStoresTheSameRowsWithTheSamplesStructureInLine) {
+  TempDir tmp;
+  const fs::path file = tmp / "structure.toml";
+  write_text(file,
+             "[campaign]\nname = \"structure\"\nseed = 4\n\n[scene]\nbox = 40.0\ndt = 0.01\n"
+             "warmup_strain = 0.05\nmeasure_strain = 0.3\nsample_interval = 20\n"
+             "gr_interval = 3\nrecord = { samples = true, gr = true }\n\n"
+             "[[grid]]\nnu = 0.75\nmu = 0.3\ngamma_dot = 1e-2\n");
+  const Campaign campaign = load_campaign(file);
+  ASSERT_EQ(campaign.runs.size(), 1u);
+  const std::string id = campaign.runs[0].id();
+  for (const char* way : {"beside", "in-line"}) {
+    const std::string extra = std::string(way) == "in-line" ? " --structure-in-line" : "";
+    const test_support::ProcessResult r = spinshear(
+        "run-one " + file.string() + " --dir " + (tmp / way).string() + " --run " + id + extra,
+        tmp.path());
+    ASSERT_EQ(r.exit_code, 0) << r.all();
+  }
+  const fs::path a = CampaignDir(tmp / "beside").store(id),
+                 b = CampaignDir(tmp / "in-line").store(id);
+  for (const std::string table :
+       {"samples", "summaries", "run_results", "pair_distribution", "contact_distribution"}) {
+    const auto rows = table_rows(a, table);
+    EXPECT_FALSE(rows.empty()) << table;
+    EXPECT_EQ(rows, table_rows(b, table)) << table;
+  }
+}
+
 // Seconds of a duration as schema::duration_text writes it ("41 s", "2.5 min", "1.1 h").
 double seconds_of(const std::string& text) {
   std::istringstream in(text);
