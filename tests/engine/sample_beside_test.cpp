@@ -51,8 +51,7 @@ void expect_same(const Outcome& beside, const Outcome& in_line) {
   for (std::size_t k = 0; k < beside.samples.size(); ++k) {
     const Sample &a = beside.samples[k], &b = in_line.samples[k];
     EXPECT_EQ(a.step, b.step);
-    EXPECT_EQ(std::memcmp(a.values.data(), b.values.data(), sizeof(a.values)), 0)
-        << "sample " << k;
+    EXPECT_EQ(std::memcmp(a.values.data(), b.values.data(), sizeof(a.values)), 0) << "sample " << k;
     EXPECT_GT(a[Observable::psi6_local], 0.0) << "sample " << k << " has its structure";
   }
   EXPECT_TRUE(beside.state == in_line.state) << "the measured states differ";
