@@ -26,6 +26,9 @@ std::uint64_t steps_for(double strain, double time, const Scene& scene, const ch
 }
 
 namespace {
+// The disks from which a sample's structure is worth handing to a thread of its own.
+constexpr std::size_t kStructureBesideFrom = 2048;
+
 void check_stable(const Sample& sample, const Simulation& simulation, const RunProtocol& protocol) {
   bool finite = std::isfinite(sample.max_overlap);
   for (double v : sample.values) finite = finite && std::isfinite(v);
@@ -58,8 +61,10 @@ bool run_protocol(Simulation& sim, Measurement& measurement, const RunProtocol& 
   auto in_window = [&](std::uint64_t step) { return step >= window_start && step < end; };
 
   // A window sample's structure (ψ6 and, every gr_interval samples, g(r)) on a thread beside
-  // the steps, from a copy of the positions, when the engine steps on one thread and there is a
-  // second core: the steps to the next sample hide it. The sample is completed there (its
+  // the steps, from a copy of the positions, when the engine steps on one thread, there is a
+  // second core and the disks are enough to pay for the hand-over (a wake-up of the thread per
+  // sample: at 917 disks it saved 2.5 % of the wall time for 4 % more processor time): the
+  // steps to the next sample hide it. The sample is completed there (its
   // values added, g(r) added, on_sample), or before the protocol returns; the profiles are added
   // at once, from the state they describe. The same operations in the same order: the same
   // bits as computed in line.
@@ -75,9 +80,10 @@ bool run_protocol(Simulation& sim, Measurement& measurement, const RunProtocol& 
     Measurement::PairCounts pairs;
   };
   using StructureThread = RunProtocol::StructureThread;
-  const bool beside = protocol.structure_thread == StructureThread::beside ||
-                      (protocol.structure_thread == StructureThread::automatic &&
-                       sim.threads() == 1 && usable_cpus() > 1);
+  const bool beside =
+      protocol.structure_thread == StructureThread::beside ||
+      (protocol.structure_thread == StructureThread::automatic && sim.threads() == 1 &&
+       usable_cpus() > 1 && sim.size() >= kStructureBesideFrom);
   PendingSample pending;
   std::optional<SampleWorker> worker;  // after `pending`: it is joined before that goes
   if (beside) worker.emplace();

@@ -435,13 +435,14 @@ TEST(RunCommand, ALoneRunFillsTheMachineAndStoresWhatOneThreadStores) {
   }
 }
 
-// A sample's ψ6 and g(r) are computed beside the steps when a run has a second CPU, in line
-// when spinshear run fills the cores (run-one --structure-in-line): the same rows either way.
+// A sample's ψ6 and g(r) are computed beside the steps when a run of 2048 disks or more has a
+// second CPU (2200 here), in line when spinshear run fills the cores (run-one
+// --structure-in-line): the same rows either way.
 TEST(RunCommand, RunOneStoresTheSameRowsWithTheSamplesStructureInLine) {
   TempDir tmp;
   const fs::path file = tmp / "structure.toml";
   write_text(file,
-             "[campaign]\nname = \"structure\"\nseed = 4\n\n[scene]\nbox = 40.0\ndt = 0.01\n"
+             "[campaign]\nname = \"structure\"\nseed = 4\n\n[scene]\nbox = 96.0\ndt = 0.01\n"
              "warmup_strain = 0.05\nmeasure_strain = 0.3\nsample_interval = 20\n"
              "gr_interval = 3\nrecord = { samples = true, gr = true }\n\n"
              "[[grid]]\nnu = 0.75\nmu = 0.3\ngamma_dot = 1e-2\n");

@@ -19,7 +19,8 @@ struct RunProtocol {
   double overlap_limit = 0.25;         ///< [a]: a larger overlap means Δt is too large
   /// Where a window sample's structure (ψ6, g(r)) is computed: on a thread beside the steps
   /// (the same results bit for bit), or in line on the engine's thread. automatic: beside when
-  /// the engine steps on one thread and the machine has a second core.
+  /// the engine steps on one thread, the machine has a second core and the scene has 2048
+  /// disks or more.
   enum class StructureThread { automatic, beside, in_line };
   StructureThread structure_thread = StructureThread::automatic;
   std::uint64_t total_steps() const { return warmup_steps + measure_steps; }
