@@ -495,5 +495,57 @@ TEST(Migrations, CpuSecondsIsAddedToOldStoresAndWrittenByEveryRun) {
   EXPECT_EQ(stored_runs(store).front().cpu_seconds, 0.0);
 }
 
+// The compact collision rows (0008): a store written before keeps its collisions bit for bit.
+// A run of today in double precision gives the rows; they are copied into a store of the
+// versions before 0008 (its `collisions` table and the columns its `runs` had then), which the
+// store then migrates: the view `collisions` shows every row with the same values, the run is
+// marked double, and the per-run aggregates 0008 builds from the old rows count them all.
+TEST(Migrations, CompactCollisionsKeepEveryRowOfAnOlderStoreBitForBit) {
+  TempDir dir;
+  RunSpec spec = test_support::small_spec(2.0);
+  spec.record.collisions_in_double = true;
+  const auto today = dir / "today.sqlite";
+  runner::execute_run(spec, today);
+  std::vector<Migration> before;
+  for (const Migration& m : migrations()) {
+    if (m.name.find("compact_collisions") != std::string::npos) break;
+    before.push_back(m);
+  }
+  ASSERT_LT(before.size(), migrations().size()) << "no *_compact_collisions.sql migration";
+  const auto old = dir / "old.sqlite";
+  { Store created(old, {}, before); }
+  auto columns = [&](const std::string& table) {
+    std::string list;
+    for (const std::string& name :
+         test_support::dump(old, "SELECT name FROM pragma_table_info('" + table + "')"))
+      list += (list.empty() ? "\"" : ", \"") + name + "\"";
+    return list;
+  };
+  const std::string run_columns = columns("runs"), collision_columns = columns("collisions");
+  test_support::raw_execute(old, "ATTACH '" + today.string() + "' AS today; " +
+                                     "INSERT INTO runs (" + run_columns + ") SELECT " +
+                                     run_columns + " FROM today.runs; " +
+                                     "INSERT INTO collisions (" + collision_columns + ") SELECT " +
+                                     collision_columns + " FROM today.collision_rows_double;");
+  const std::string count = "SELECT count(*) FROM collisions";
+  ASSERT_GT(std::stoll(scalar(old, count)), 1000) << "the run recorded too few collisions";
+  { Store migrated(old); }
+  EXPECT_EQ(scalar(old, "SELECT collision_precision FROM runs"), "double");
+  const std::string rows =
+      "SELECT collision_id, i, j, first_step, last_step, pre_kx, pre_ky, pre_xi_n, pre_xi_t, "
+      "post_kx, post_ky, post_xi_n, post_xi_t, max_overlap, interference, complete, theta "
+      "FROM collisions ORDER BY collision_id";
+  // As text with every digit a double holds (dump writes REALs with %.17g).
+  EXPECT_EQ(test_support::dump(old, rows), test_support::dump(today, rows));
+  EXPECT_EQ(scalar(old, "SELECT collisions FROM collision_ranges"), scalar(old, count));
+  EXPECT_EQ(scalar(old, "SELECT sum(beta_samples) FROM roughness_by_angle"),
+            scalar(old,
+                   "SELECT count(*) FROM collisions WHERE theta IS NOT NULL AND complete = 1 "
+                   "AND pre_xi_t <> 0"));
+  // 0008's SQL bins the old rows as the run writer bins today's.
+  const std::string bins = "SELECT bin, beta_samples FROM roughness_by_angle ORDER BY bin";
+  EXPECT_EQ(test_support::dump(old, bins), test_support::dump(today, bins));
+}
+
 }  // namespace
 }  // namespace spinshear::schema
