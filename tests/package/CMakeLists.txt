@@ -6,6 +6,12 @@ add_test(NAME package.VersionNamesTheCommitInStoresAndCsv
           ${PROJECT_VERSION} ${PROJECT_SOURCE_DIR})
 set_tests_properties(package.VersionNamesTheCommitInStoresAndCsv PROPERTIES TIMEOUT 120)
 
+add_test(NAME package.IdentityCheckTellsOneAlteredValueFromTheSameBuild
+  COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/identity_check_test.sh $<TARGET_FILE:spinshear>
+          ${PROJECT_SOURCE_DIR})
+set_tests_properties(package.IdentityCheckTellsOneAlteredValueFromTheSameBuild
+  PROPERTIES TIMEOUT 300)
+
 add_test(NAME package.InstalledCopyRunsACampaignOutsideTheClone
   COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install_test.sh ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR})
 set_tests_properties(package.InstalledCopyRunsACampaignOutsideTheClone PROPERTIES TIMEOUT 180)
