@@ -7,6 +7,7 @@
 
 #include "bond_pairs.hpp"
 #include "spinshear/engine/simulation.hpp"
+#include "vector_targets.hpp"
 
 namespace spinshear::engine {
 
@@ -157,12 +158,7 @@ struct LaneSums {
                                  const double* magnitude, LaneSums& sums) {                      \
     lane_sums_body(n, re, im, magnitude, sums);                                                  \
   }
-SPINSHEAR_BOND_LOOPS(baseline, )
-#if defined(__x86_64__)
-SPINSHEAR_BOND_LOOPS(avx2, [[gnu::target("arch=x86-64-v3,tune=skylake")]])
-SPINSHEAR_BOND_LOOPS(avx512,
-                     [[gnu::target("arch=x86-64-v4,tune=skylake-avx512,prefer-vector-width=512")]])
-#endif
+SPINSHEAR_FOR_EACH_VECTOR_PATH(SPINSHEAR_BOND_LOOPS)
 #undef SPINSHEAR_BOND_LOOPS
 
 template <bool Sized>

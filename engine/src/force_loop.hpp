@@ -17,6 +17,7 @@
 #include "spinshear/engine/contact_sums.hpp"
 #include "spinshear/engine/neighbour_list.hpp"
 #include "spinshear/engine/particles.hpp"
+#include "vector_targets.hpp"
 
 namespace spinshear::engine::forces {
 
@@ -241,12 +242,7 @@ template <bool Sheared, bool Sized>
                                    std::size_t end, std::uint8_t* flags) {                        \
     touch_flags_body<Sheared, Sized>(box, x, y, radius, first, second, delta, begin, end, flags); \
   }
-SPINSHEAR_TOUCH_FLAGS(baseline, )
-#if defined(__x86_64__)
-SPINSHEAR_TOUCH_FLAGS(avx2, [[gnu::target("arch=x86-64-v3,tune=skylake")]])
-SPINSHEAR_TOUCH_FLAGS(avx512,
-                      [[gnu::target("arch=x86-64-v4,tune=skylake-avx512,prefer-vector-width=512")]])
-#endif
+SPINSHEAR_FOR_EACH_VECTOR_PATH(SPINSHEAR_TOUCH_FLAGS)
 #undef SPINSHEAR_TOUCH_FLAGS
 
 /// Scratch of the pair filter: a flag per listed pair and the touching pairs in list order.

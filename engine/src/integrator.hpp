@@ -13,6 +13,7 @@
 #include "spinshear/engine/contact_sums.hpp"
 #include "spinshear/engine/neighbour_list.hpp"
 #include "spinshear/engine/particles.hpp"
+#include "vector_targets.hpp"
 
 namespace spinshear::engine::integrator {
 
@@ -169,12 +170,7 @@ template <bool Spins, class Torque, class Sizes>
                             const sizes::View& sizes, std::size_t begin, std::size_t end) {      \
     kick_body<Spins, Torque, Sizes>(particles, half_dt, tau, sizes, begin, end);                 \
   }
-SPINSHEAR_PARTICLE_LOOPS(baseline, )
-#if defined(__x86_64__)
-SPINSHEAR_PARTICLE_LOOPS(avx2, [[gnu::target("arch=x86-64-v3,tune=skylake")]])
-SPINSHEAR_PARTICLE_LOOPS(
-    avx512, [[gnu::target("arch=x86-64-v4,tune=skylake-avx512,prefer-vector-width=512")]])
-#endif
+SPINSHEAR_FOR_EACH_VECTOR_PATH(SPINSHEAR_PARTICLE_LOOPS)
 #undef SPINSHEAR_PARTICLE_LOOPS
 
 template <bool Spins, class Torque, class Boundary, class Sizes>

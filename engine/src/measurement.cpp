@@ -8,6 +8,7 @@
 #include "pair_search.hpp"
 #include "spinshear/engine/bond_order.hpp"
 #include "spinshear/engine/neighbour_list.hpp"
+#include "vector_targets.hpp"
 
 namespace spinshear::engine {
 
@@ -344,12 +345,7 @@ namespace {
                                       std::uint32_t* bins, double* near) {                     \
     return gr_bins_body(count, r_sq, bin_width, bins, near);                                   \
   }
-SPINSHEAR_GR_BINS(baseline, )
-#if defined(__x86_64__)
-SPINSHEAR_GR_BINS(avx2, [[gnu::target("arch=x86-64-v3,tune=skylake")]])
-SPINSHEAR_GR_BINS(avx512,
-                  [[gnu::target("arch=x86-64-v4,tune=skylake-avx512,prefer-vector-width=512")]])
-#endif
+SPINSHEAR_FOR_EACH_VECTOR_PATH(SPINSHEAR_GR_BINS)
 #undef SPINSHEAR_GR_BINS
 
 std::size_t gr_bins(VectorPath path, std::size_t count, const double* r_sq, double bin_width,
