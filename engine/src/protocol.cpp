@@ -60,14 +60,14 @@ bool run_protocol(Simulation& sim, Measurement& measurement, const RunProtocol& 
   };
   auto in_window = [&](std::uint64_t step) { return step >= window_start && step < end; };
 
-  // A window sample's structure (ψ6 and, every gr_interval samples, g(r)) on a thread beside
-  // the steps, from a copy of the positions, when the engine steps on one thread, there is a
-  // second core and the disks are enough to pay for the hand-over (a wake-up of the thread per
-  // sample: at 917 disks it saved 2.5 % of the wall time for 4 % more processor time): the
-  // steps to the next sample hide it. The sample is completed there (its
-  // values added, g(r) added, on_sample), or before the protocol returns; the profiles are added
-  // at once, from the state they describe. The same operations in the same order: the same
-  // bits as computed in line.
+  // A window sample's structure (ψ6 and, every gr_interval samples, g(r)) is computed on a
+  // thread beside the steps, from a copy of the positions, when the engine steps on one thread,
+  // there is a second CPU and the disks are enough to pay for the hand-over (a wake-up of the
+  // thread per sample: at 917 disks it saved 2.5 % of the wall time for 4 % more processor
+  // time); the steps to the next sample hide it (docs/engine.md, "What a sample costs"). The
+  // sample is completed at the next one, or before the protocol pauses or returns: its values,
+  // g(r) and on_sample. Its profiles are added at once, from the state they describe. The same
+  // operations in the same order as in line: the same bits.
   struct PendingSample {
     bool active = false, pair_distribution = false;
     Sample sample;
