@@ -200,6 +200,37 @@ TEST(LammpsFiles, TheGoodFileOfTheErrorTestsReads) {
   EXPECT_EQ(packing.particles.omega[2], -0.5);
 }
 
+// The density column is read as a number and then left: a disk's mass is spinshear's, r² for
+// radius r (physics.md §12), whatever density LAMMPS gave it. Densities of 0.238 and of 7.5,
+// for disks of one size and with one disk of radius 1.4, give the same disks to the bit.
+TEST(LammpsFiles, TheDensityColumnChangesNoDisk) {
+  TempDir dir;
+  auto read = [&](const std::string& name, const std::string& diameter, const char* density) {
+    std::string text = kGoodFile;
+    for (std::size_t at = text.find(" 0.238 "); at != std::string::npos;
+         at = text.find(" 0.238 ", at + 1))
+      text.replace(at, 7, std::string(" ") + density + " ");
+    const std::string first = std::string("2 1 2 ") + density + " 4 1 0";
+    text.replace(text.find(first), first.size(), "2 1 " + diameter + " " + density + " 4 1 0");
+    test_support::write_text(dir / name, text);
+    return read_lammps_data(dir / name).particles;
+  };
+  for (const std::string diameter : {"2", "2.8"}) {
+    SCOPED_TRACE("diameter " + diameter);
+    const engine::Particles light = read("light.data", diameter, "0.238"),
+                            heavy = read("heavy.data", diameter, "7.5");
+    for (auto field : engine::Particles::kFields) EXPECT_EQ(light.*field, heavy.*field);
+    if (diameter == "2.8") {
+      ASSERT_EQ(heavy.radius.size(), 3u);
+      EXPECT_EQ(heavy.radius[1], 1.4);
+      EXPECT_EQ(heavy.mass_of(1), engine::disk_mass(1.4));
+    } else {
+      EXPECT_TRUE(heavy.monodisperse());
+      EXPECT_EQ(heavy.mass_of(1), engine::kMass);
+    }
+  }
+}
+
 TEST_P(ReaderErrors, NameTheFileAndWhatDoesNotFit) {
   const BadFile& bad = GetParam();
   std::string text = kGoodFile;
@@ -235,7 +266,9 @@ INSTANTIATE_TEST_SUITE_P(
                 "the box is tilted"},
         BadFile{"Count", "3 atoms", "4 atoms", "the header says 4 atoms"},
         BadFile{"NotANumber", "1 1 2 0.238 1 1 0", "1 1 2 0.238 one 1 0",
-                "x 'one' is not a finite number"}),
+                "x 'one' is not a finite number"},
+        BadFile{"DensityNotANumber", "3 1 2 0.238 1 4 0", "3 1 2 heavy 1 4 0",
+                ":14: the density 'heavy' is not a finite number"}),
     test_support::by_name);
 
 }  // namespace
