@@ -20,7 +20,7 @@ double ContactLadder::window(std::size_t rung) {
 }
 
 ContactValueEstimator::ContactValueEstimator(double search_range, double pairs, double area)
-    : pairs_(pairs), area_(area), evaluation_(ContactLadder::kRungs * kBins, 0) {
+    : pairs_(pairs), area_(area) {
   state_.counts.assign(ContactLadder::kRungs * kBins, 0);
   // A rung is usable when every pair inside its window is in the pair search.
   while (first_usable_ + 1 < ContactLadder::kRungs &&
@@ -32,10 +32,6 @@ void ContactValueEstimator::restore(ContactValueState state) {
   if (state.counts.size() != state_.counts.size())
     throw std::invalid_argument("the contact ladder's counts have another size");
   state_ = std::move(state);
-}
-
-void ContactValueEstimator::begin() {
-  std::fill(evaluation_.begin(), evaluation_.end(), 0);
 }
 
 double ContactValueEstimator::ideal(std::size_t rung, std::size_t bin,
@@ -70,17 +66,12 @@ double ContactValueEstimator::total_fit(std::size_t rung, std::size_t merge,
 }
 
 void ContactValueEstimator::add_evaluation(const std::vector<std::uint64_t>& evaluation) {
-  if (evaluation.size() != evaluation_.size())
+  if (evaluation.size() != state_.counts.size())
     throw std::invalid_argument("a contact-ladder evaluation needs kRungs x kRungBins counts");
-  evaluation_ = evaluation;
-  end();
-}
-
-void ContactValueEstimator::end() {
-  for (std::size_t k = 0; k < state_.counts.size(); ++k) state_.counts[k] += evaluation_[k];
+  for (std::size_t k = 0; k < state_.counts.size(); ++k) state_.counts[k] += evaluation[k];
   ++state_.evaluations;
   for (std::size_t k = ContactLadder::kWidestFitRung; k < ContactLadder::kRungs; ++k) {
-    const double value = fit(evaluation_.data() + k * kBins, k, 2, ContactLadder::kFitBins, 1.0);
+    const double value = fit(evaluation.data() + k * kBins, k, 2, ContactLadder::kFitBins, 1.0);
     state_.blocking[k].add(value);
     state_.drift[k].add(value);
   }

@@ -299,7 +299,7 @@ Measurement::PairCounts Measurement::count_pairs(const Particles& by_id, const L
                                                  VectorPath path) const {
   PairCounts counts;
   counts.bins.assign(state_.gr_counts.size(), 0);
-  counts.ladder.assign(ContactLadder::kRungs * ContactLadder::kRungBins, 0);
+  counts.ladder = ContactValueEstimator::empty_evaluation();
   if (sized_)
     sized_pair_counts(by_id, box, offset, step, counts);
   else
@@ -409,7 +409,7 @@ void Measurement::pair_counts(const Particles& p, const LeesEdwardsBox& box, dou
   // The contact value's ladder counts the same pairs (integers too: any order); only those
   // within its widest window reach it, without a branch per pair that most would leave.
   for (std::size_t k = 0; k < near_count; ++k)
-    ContactValueEstimator::count_pair(pairs.ladder.data(), near[k]);
+    ContactValueEstimator::count_pair(pairs.ladder, near[k]);
 }
 
 void Measurement::sized_pair_counts(const Particles& p, const LeesEdwardsBox& box, double delta,
@@ -426,7 +426,7 @@ void Measurement::sized_pair_counts(const Particles& p, const LeesEdwardsBox& bo
         std::sqrt(s.dx * s.dx + s.dy * s.dy) * 2.0 * kRadius / (p.radius[i] + p.radius[j]);
     const auto bin = static_cast<std::size_t>(distance / options_.gr_bin_width);
     if (bin < counts.size()) ++counts[bin];
-    ContactValueEstimator::count_pair(pairs.ladder.data(), distance);
+    ContactValueEstimator::count_pair(pairs.ladder, distance);
   }
 }
 

@@ -28,15 +28,15 @@ ContactValueEstimator synthetic(double excess, double decay, int evaluations, st
   const double ideal = pairs * M_PI * (r1 * r1 - r0 * r0) / area;
   const double g_max = 1.0 + excess;
   for (int e = 0; e < evaluations; ++e) {
-    estimator.begin();
+    std::vector<std::uint64_t> evaluation = ContactValueEstimator::empty_evaluation();
     const auto candidates = static_cast<int>(ideal * g_max);
     for (int c = 0; c < candidates; ++c) {
       const double r = std::sqrt(r0 * r0 + random.uniform(0.0, 1.0) * (r1 * r1 - r0 * r0));
       const double g =
           1.0 + (std::isfinite(decay) ? excess * std::exp(-(r - 2.0) / decay) : excess);
-      if (random.uniform(0.0, g_max) < g) estimator.add_pair(r);
+      if (random.uniform(0.0, g_max) < g) ContactValueEstimator::count_pair(evaluation, r);
     }
-    estimator.end();
+    estimator.add_evaluation(evaluation);
   }
   return estimator;
 }
@@ -70,9 +70,9 @@ TEST(ContactValue, RungsOutsideThePairSearchAreNotUsed) {
   // Pairs are searched only up to 2.05a: no window beyond 0.05a, no peak width beyond it.
   ContactValueEstimator estimator(2.05, 1e6, 1e4);
   EXPECT_EQ(estimator.first_usable_rung(), 3u);
-  estimator.begin();
-  estimator.add_pair(2.001);
-  estimator.end();
+  std::vector<std::uint64_t> evaluation = ContactValueEstimator::empty_evaluation();
+  ContactValueEstimator::count_pair(evaluation, 2.001);
+  estimator.add_evaluation(evaluation);
   EXPECT_LE(estimator.choose().window, 0.05);
 }
 

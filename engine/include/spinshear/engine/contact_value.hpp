@@ -70,12 +70,15 @@ class ContactValueEstimator {
   /// shells' area, physics.md §12); `area`: L².
   ContactValueEstimator(double search_range, double pairs, double area);
 
-  /// One pair of one evaluation at centre distance r (after begin(), before end()); with disks
-  /// of several sizes r is the distance scaled to the pair's size, 2a r / (r_i + r_j).
-  void add_pair(double r) { count_pair(evaluation_.data(), r); }
-  /// The same into an evaluation's counts of kRungs × kRungBins (rung-major) kept elsewhere: a
-  /// sample's pair search on another thread (protocol.cpp), handed over by add_evaluation.
-  static void count_pair(std::uint64_t* evaluation, double r) {
+  /// One evaluation's counts, kRungs × kRungBins (rung-major), all zero: count_pair fills them,
+  /// on any thread (a sample's pair search may run beside the steps, protocol.cpp), and
+  /// add_evaluation hands them over.
+  static std::vector<std::uint64_t> empty_evaluation() {
+    return std::vector<std::uint64_t>(ContactLadder::kRungs * ContactLadder::kRungBins, 0);
+  }
+  /// One pair of an evaluation at centre distance r; with disks of several sizes r is the
+  /// distance scaled to the pair's size, 2a r / (r_i + r_j).
+  static void count_pair(std::vector<std::uint64_t>& evaluation, double r) {
     const double x = r - 2.0 * kRadius;
     if (!(x >= 0.0 && x < ContactLadder::kWidestWindow)) return;
     // rung k's bin is floor(x / (w_k / 16)) = floor(u 2^k), u = 16 x / w_0
@@ -86,10 +89,7 @@ class ContactValueEstimator {
       ++evaluation[k * ContactLadder::kRungBins + bin];
     }
   }
-  void begin();
-  /// Adds the evaluation's per-window contact values to their block series.
-  void end();
-  /// begin(), the pairs of `evaluation` (kRungs × kRungBins counts from count_pair), end().
+  /// Adds an evaluation's counts, and its per-window contact values to their block series.
   void add_evaluation(const std::vector<std::uint64_t>& evaluation);
 
   /// The window picked from the counts so far (physics.md §13); rung 0 when nothing was counted.
@@ -124,7 +124,6 @@ class ContactValueEstimator {
   ContactValueState state_;
   double pairs_, area_;
   std::size_t first_usable_ = 0;
-  std::vector<std::uint64_t> evaluation_;
 };
 
 }  // namespace spinshear::engine
