@@ -500,7 +500,7 @@ RunResult execute_run(const RunSpec& spec, const std::filesystem::path& path,
                          schema::memory_text(static_cast<double>(compact.compacted->bytes_before)),
                          schema::memory_text(static_cast<double>(compact.compacted->bytes_after)),
                          compact.compacted->seconds));
-    else
+    else if (!compact.skipped.empty())
       notice("left " + path.string() + " as it was: " + compact.skipped);
   }
   return result;

@@ -5,6 +5,7 @@
 #include <bit>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <string>
 #include <vector>
 
@@ -37,6 +38,84 @@ double from_float32_bits(std::int64_t bits) {
   return static_cast<double>(std::bit_cast<float>(static_cast<std::int32_t>(bits)));
 }
 
+namespace {
+
+// The bits of a quiet NaN: what a pair holds for a value float32 cannot (the view's NULL).
+constexpr std::int32_t kNanBits = 0x7fc00000;
+
+std::int32_t bits_or_nan(double value) {
+  return float32_bits(value).value_or(kNanBits);
+}
+
+// A half's bits as a double: NaN where all exponent bits are set, as the view's NULL.
+double half_value(std::uint32_t bits) {
+  if ((bits >> 23 & 255u) == 255u) return std::numeric_limits<double>::quiet_NaN();
+  return static_cast<double>(std::bit_cast<float>(bits));
+}
+
+constexpr std::int64_t kAngleTurn = std::int64_t{1} << 24;  // units in 2 pi
+
+std::int64_t angle_units(double phi) {
+  return static_cast<std::int64_t>(std::nearbyint(phi / std::numbers::pi * 8388608.0));
+}
+
+}  // namespace
+
+std::int64_t float32_pair(double high, double low) {
+  return std::int64_t{bits_or_nan(high)} * (std::int64_t{1} << 32) +
+         std::int64_t{std::bit_cast<std::uint32_t>(bits_or_nan(low))};
+}
+
+double float32_high(std::int64_t pair) {
+  return half_value(static_cast<std::uint32_t>(static_cast<std::uint64_t>(pair) >> 32));
+}
+
+double float32_low(std::int64_t pair) {
+  return half_value(static_cast<std::uint32_t>(static_cast<std::uint64_t>(pair)));
+}
+
+std::int64_t angle_pair(double pre_phi, double post_phi, bool complete) {
+  // atan2's angles lie in [-pi, pi]: pi is -pi's direction, so the first wraps into
+  // [-2^23, 2^23) and the second into [0, 2^24).
+  const std::int64_t half = kAngleTurn / 2;
+  const std::int64_t pre =
+      ((angle_units(pre_phi) + half) % kAngleTurn + kAngleTurn) % kAngleTurn - half;
+  const std::int64_t post =
+      complete ? (angle_units(post_phi) % kAngleTurn + kAngleTurn) % kAngleTurn : 0;
+  return pre * kAngleTurn + post;
+}
+
+// As the view computes them: units * pi() / 8388608 (the division by 2^23 is exact).
+double pre_angle(std::int64_t angles) {
+  return static_cast<double>(angles >> 24) * std::numbers::pi / 8388608.0;
+}
+
+double post_angle(std::int64_t angles) {
+  return static_cast<double>(angles & (kAngleTurn - 1)) * std::numbers::pi / 8388608.0;
+}
+
+std::int64_t steps_column(std::int64_t contact_steps, std::int64_t interference) {
+  return interference < 32 ? contact_steps * 32 + interference
+                           : -(contact_steps * 65536 + interference);
+}
+
+std::int64_t contact_steps_of(std::int64_t steps) {
+  return steps >= 0 ? steps >> 5 : (-steps) >> 16;
+}
+
+std::int64_t interference_of(std::int64_t steps) {
+  return steps >= 0 ? steps & 31 : (-steps) & 65535;
+}
+
+std::int64_t collision_key(std::int64_t run, std::int64_t collision_id) {
+  return (run - 1) * kCollisionIdLimit + collision_id;
+}
+
+CollisionIds collision_keys(std::int64_t run, CollisionIds ids) {
+  return {collision_key(run, std::max<std::int64_t>(ids.first, 0)),
+          collision_key(run, std::min(ids.last, kCollisionIdLimit - 1))};
+}
+
 double roughness(const StoredCollision& c) {
   return c.complete && c.pre.xi_t != 0.0 ? -c.post.xi_t / c.pre.xi_t
                                          : std::numeric_limits<double>::quiet_NaN();
@@ -53,6 +132,11 @@ bool run_stores_double(Store& store, std::int64_t run) {
 
 double nan() {
   return std::numeric_limits<double>::quiet_NaN();
+}
+
+// collision_rows as schema version 12 keeps it (a store opened read-only is not migrated).
+bool packed_rows(Store& store) {
+  return store.has_column("collision_rows", "row_key");
 }
 
 double theta_of(double xi_n, double xi_t) {
@@ -78,13 +162,24 @@ CollisionRange collision_range(Store& store, std::int64_t run) {
       return range;
     }
   }
+  const bool by_key = ranges && !run_stores_double(store, run) && packed_rows(store);
   const char* table = !ranges                         ? "collisions"
                       : run_stores_double(store, run) ? "collision_rows_double"
                                                       : "collision_rows";
-  Statement s = store.prepare(std::string("SELECT count(*), min(collision_id), max(collision_id), "
-                                          "min(first_step), max(first_step) FROM ") +
-                              table + " WHERE run = ?");
-  s.bind(1, run);
+  Statement s =
+      by_key ? store.prepare(
+                   "SELECT count(*), min(row_key & 4294967295), max(row_key & 4294967295), "
+                   "min(first_step), max(first_step) FROM collision_rows WHERE row_key BETWEEN ?2 "
+                   "AND ?3")
+             : store.prepare(std::string("SELECT count(*), min(collision_id), max(collision_id), "
+                                         "min(first_step), max(first_step) FROM ") +
+                             table + " WHERE run = ?1");
+  if (by_key) {
+    const CollisionIds keys = collision_keys(run);
+    s.bind(2, keys.first).bind(3, keys.last);
+  } else {
+    s.bind(1, run);
+  }
   if (s.step() && s.column_int(0) > 0) {
     range.collisions = static_cast<std::uint64_t>(s.column_int(0));
     range.first_collision_id = s.column_int(1);
@@ -100,7 +195,8 @@ CollisionCursor::CollisionCursor(Store& store, std::int64_t run, CollisionFields
     : fields_(fields) {
   const bool statistics = fields == CollisionFields::statistics;
   // The energy books, in stores of version 9 on (NULL in older stores' columns: NaN).
-  energy_ = !statistics && store.has_column("collision_rows", "friction_work");
+  const bool packed = packed_rows(store);
+  energy_ = !statistics && (packed || store.has_column("collision_rows", "friction_work"));
   const std::string energy = energy_ ? ", friction_work, normal_work, spring_energy" : "";
   std::string sql;
   if (!store.has_table("collision_ranges")) {
@@ -119,6 +215,11 @@ CollisionCursor::CollisionCursor(Store& store, std::int64_t run, CollisionFields
                        "pre_xi_t, post_xi_t, i, j, last_step, pre_kx, pre_ky, post_kx, post_ky, "
                        "post_xi_n, max_overlap" +
                            energy + " FROM collision_rows_double";
+  } else if (packed) {
+    layout_ = Layout::packed;
+    sql = statistics ? "SELECT row_key, first_step, steps, pre_xi, post_xi FROM collision_rows"
+                     : "SELECT row_key, first_step, steps, pre_xi, post_xi, i, j, angles, "
+                       "friction_overlap, spring_normal FROM collision_rows";
   } else {
     layout_ = Layout::single;
     sql = statistics ? "SELECT collision_id, first_step, interference, complete, pre_xi_n, "
@@ -127,6 +228,15 @@ CollisionCursor::CollisionCursor(Store& store, std::int64_t run, CollisionFields
                        "pre_xi_t, post_xi_t, i, j, contact_steps, pre_phi, post_phi, post_xi_n, "
                        "max_overlap" +
                            energy + " FROM collision_rows";
+  }
+  if (layout_ == Layout::packed) {
+    // By the key range of the run (or of its slice): its rows in engine order, no other's.
+    const CollisionIds keys =
+        collision_keys(run, ids.value_or(CollisionIds{0, kCollisionIdLimit - 1}));
+    sql += " WHERE row_key BETWEEN ?1 AND ?2 ORDER BY row_key";
+    rows_ = store.prepare(sql);
+    rows_.bind(1, keys.first).bind(2, keys.last);
+    return;
   }
   if (layout_ == Layout::single) {
     // By the key (run, collision_id): the run's rows in engine order, and no other's.
@@ -147,9 +257,59 @@ CollisionCursor::CollisionCursor(Store& store, std::int64_t run, CollisionFields
   if (range.collisions == 0) rows_.bind(2, std::int64_t{1}).bind(3, std::int64_t{0});
 }
 
+namespace {
+
+// One row of collision_rows (schema version 12), the columns of the cursor's SELECT: row_key,
+// first_step, steps, pre_xi, post_xi, then i, j, angles, friction_overlap, spring_normal.
+void decode_packed(Statement& s, bool all, StoredCollision& row) {
+  row.collision_id = s.column_int(0) & (kCollisionIdLimit - 1);
+  row.first_step = s.column_int(1);
+  const std::int64_t steps = s.column_int(2);
+  row.interference = interference_of(steps);
+  const std::int64_t pre = s.column_int(3);
+  row.pre.xi_n = float32_high(pre);
+  row.pre.xi_t = float32_low(pre);
+  row.complete = !s.is_null(4);
+  const std::int64_t post = row.complete ? s.column_int(4) : 0;
+  row.post.xi_t = row.complete ? float32_low(post) : nan();
+  row.theta = theta_of(row.pre.xi_n, row.pre.xi_t);
+  if (!all) return;
+  row.post.xi_n = row.complete ? float32_high(post) : nan();
+  row.i = s.column_int(5);
+  row.j = s.column_int(6);
+  row.last_step = row.first_step + contact_steps_of(steps) - 1;
+  const std::int64_t angles = s.column_int(7);
+  const double pre_phi = pre_angle(angles);
+  row.pre.kx = std::cos(pre_phi);
+  row.pre.ky = std::sin(pre_phi);
+  if (row.complete) {
+    const double post_phi = post_angle(angles);
+    row.post.kx = std::cos(post_phi);
+    row.post.ky = std::sin(post_phi);
+  } else {
+    row.post.kx = row.post.ky = nan();
+  }
+  const std::int64_t friction_overlap = s.column_int(8);
+  row.friction_work = float32_high(friction_overlap);
+  row.max_overlap = float32_low(friction_overlap);
+  if (s.is_null(9)) {
+    row.spring_energy = row.normal_work = nan();
+  } else {
+    const std::int64_t spring_normal = s.column_int(9);
+    row.spring_energy = float32_high(spring_normal);
+    row.normal_work = float32_low(spring_normal);
+  }
+}
+
+}  // namespace
+
 bool CollisionCursor::next(StoredCollision& row) {
   if (!rows_.step()) return false;
   Statement& s = rows_;
+  if (layout_ == Layout::packed) {
+    decode_packed(s, fields_ == CollisionFields::all, row);
+    return true;
+  }
   row.collision_id = s.column_int(0);
   row.first_step = s.column_int(1);
   row.interference = s.column_int(2);
@@ -236,10 +396,20 @@ CollisionRange write_collision_aggregates(Store& store, std::int64_t run,
   // The span of first_step first (given, or one column of the rows): the sums' time blocks are
   // parts of it.
   CollisionRange span = known.value_or(CollisionRange{});
+  const bool packed = single && packed_rows(store);
+  const CollisionIds keys = collision_keys(run);
+  // The run's rows: by their key range (schema version 12), or by run.
+  const std::string where = packed ? " WHERE row_key BETWEEN ?1 AND ?2" : " WHERE run = ?1";
+  auto bind_run = [&](Statement& s) {
+    if (packed)
+      s.bind(1, keys.first).bind(2, keys.last);
+    else
+      s.bind(1, run);
+  };
   if (!known) {
-    Statement s = store.prepare("SELECT count(*), min(first_step), max(first_step) FROM " + table +
-                                " WHERE run = ?");
-    s.bind(1, run);
+    Statement s =
+        store.prepare("SELECT count(*), min(first_step), max(first_step) FROM " + table + where);
+    bind_run(s);
     if (s.step() && s.column_int(0) > 0) {
       span.collisions = static_cast<std::uint64_t>(s.column_int(0));
       span.first_step_min = s.column_int(1);
@@ -249,10 +419,12 @@ CollisionRange write_collision_aggregates(Store& store, std::int64_t run,
   RunCollisionsBuilder collision_sums(run, kStoredThetaBins, kStoredTimeBlocks, span);
   // Then the one pass, decoding each row as CollisionCursor does, into every aggregate.
   Statement rows = store.prepare(
-      "SELECT collision_id, first_step, complete, pre_xi_n, pre_xi_t, post_xi_t, interference "
-      "FROM " +
-      table + " WHERE run = ? ORDER BY collision_id");
-  rows.bind(1, run);
+      packed ? "SELECT row_key, first_step, steps, pre_xi, post_xi FROM collision_rows" + where +
+                   " ORDER BY row_key"
+             : "SELECT collision_id, first_step, complete, pre_xi_n, pre_xi_t, post_xi_t, "
+               "interference FROM " +
+                   table + where + " ORDER BY collision_id");
+  bind_run(rows);
   auto real = [&](int column) {
     if (rows.is_null(column)) return nan();
     return single ? from_float32_bits(rows.column_int(column)) : rows.column_double(column);
@@ -262,7 +434,19 @@ CollisionRange write_collision_aggregates(Store& store, std::int64_t run,
   RoughnessSums whole;
   StoredCollision row;
   while (rows.step()) {
-    const std::int64_t id = rows.column_int(0), first_step = rows.column_int(1);
+    if (packed) {
+      decode_packed(rows, false, row);
+    } else {
+      row.collision_id = rows.column_int(0);
+      row.first_step = rows.column_int(1);
+      row.complete = rows.column_int(2) != 0;
+      row.pre.xi_n = real(3);
+      row.pre.xi_t = real(4);
+      row.post.xi_t = real(5);
+      row.interference = rows.column_int(6);
+      row.theta = theta_of(row.pre.xi_n, row.pre.xi_t);
+    }
+    const std::int64_t id = row.collision_id, first_step = row.first_step;
     if (range.collisions == 0) {
       range.first_collision_id = id;
       range.first_step_min = range.first_step_max = first_step;
@@ -271,14 +455,6 @@ CollisionRange write_collision_aggregates(Store& store, std::int64_t run,
     range.last_collision_id = id;
     range.first_step_min = std::min(range.first_step_min, first_step);
     range.first_step_max = std::max(range.first_step_max, first_step);
-    row.collision_id = id;
-    row.first_step = first_step;
-    row.complete = rows.column_int(2) != 0;
-    row.pre.xi_n = real(3);
-    row.pre.xi_t = real(4);
-    row.post.xi_t = real(5);
-    row.interference = rows.column_int(6);
-    row.theta = theta_of(row.pre.xi_n, row.pre.xi_t);
     collision_sums.add(row);
     const double pre_xi_t = row.pre.xi_t, post_xi_t = row.post.xi_t;
     if (!row.complete || !(pre_xi_t != 0.0) || std::isnan(post_xi_t)) continue;
@@ -325,15 +501,14 @@ CollisionRange write_collision_aggregates(Store& store, std::int64_t run,
 }
 
 int collision_columns(CollisionPrecision precision) {
-  return precision == CollisionPrecision::single ? 18 : 20;
+  return precision == CollisionPrecision::single ? 10 : 20;
 }
 
 std::string collision_insert_sql(CollisionPrecision precision, std::size_t rows) {
   std::string sql =
       precision == CollisionPrecision::single
-          ? "INSERT INTO collision_rows (run, i, j, first_step, contact_steps, pre_phi, pre_xi_n, "
-            "pre_xi_t, post_phi, post_xi_n, post_xi_t, max_overlap, interference, complete, "
-            "collision_id, friction_work, normal_work, spring_energy) VALUES "
+          ? "INSERT INTO collision_rows (row_key, i, j, first_step, steps, pre_xi, post_xi, "
+            "angles, friction_overlap, spring_normal) VALUES "
           : "INSERT INTO collision_rows_double (run, i, j, first_step, last_step, pre_kx, pre_ky, "
             "pre_xi_n, pre_xi_t, post_kx, post_ky, post_xi_n, post_xi_t, max_overlap, "
             "interference, complete, theta, friction_work, normal_work, spring_energy) VALUES ";
@@ -346,41 +521,29 @@ std::string collision_insert_sql(CollisionPrecision precision, std::size_t rows)
   return sql;
 }
 
-namespace {
-void bind_float32(Statement& s, int index, double value) {
-  if (const std::optional<std::int32_t> bits = float32_bits(value))
-    s.bind(index, std::int64_t{*bits});
-  else
-    s.bind_null(index);
-}
-}  // namespace
-
 void bind_collision_row(Statement& s, int base, CollisionPrecision precision, std::int64_t run,
                         const engine::CollisionRecord& c, std::int64_t first_step,
                         std::int64_t steps, std::int64_t collision_id) {
-  s.bind(base + 1, run).bind(base + 2, std::int64_t{c.i}).bind(base + 3, std::int64_t{c.j});
-  s.bind(base + 4, first_step).bind(base + 5, steps);
   if (precision == CollisionPrecision::single) {
-    // The normal k as its angle, the contact as its length in steps, theta left to the view.
-    bind_float32(s, base + 6, std::atan2(c.pre.ky, c.pre.kx));
-    bind_float32(s, base + 7, c.pre.xi_n);
-    bind_float32(s, base + 8, c.pre.xi_t);
-    if (c.complete) {
-      bind_float32(s, base + 9, std::atan2(c.post.ky, c.post.kx));
-      bind_float32(s, base + 10, c.post.xi_n);
-      bind_float32(s, base + 11, c.post.xi_t);
-    } else {
-      s.bind_null(base + 9).bind_null(base + 10).bind_null(base + 11);
-    }
-    bind_float32(s, base + 12, c.max_overlap);
-    s.bind(base + 13, std::int64_t{c.interference}).bind(base + 14, std::int64_t{c.complete});
-    s.bind(base + 15, collision_id);
-    // Its energy books (physics.md §12); a zero is the integer 0 and takes no room.
-    bind_float32(s, base + 16, c.friction_work);
-    bind_float32(s, base + 17, c.normal_work);
-    bind_float32(s, base + 18, c.spring_energy);
+    // Schema version 12's packing (collision_rows.hpp): the key, pairs of float32 bits, the
+    // normals as angles on the 24-bit grid, theta left to the view.
+    s.bind(base + 1, collision_key(run, collision_id));
+    s.bind(base + 2, std::int64_t{c.i}).bind(base + 3, std::int64_t{c.j});
+    s.bind(base + 4, first_step).bind(base + 5, steps_column(steps, c.interference));
+    s.bind(base + 6, float32_pair(c.pre.xi_n, c.pre.xi_t));
+    if (c.complete)
+      s.bind(base + 7, float32_pair(c.post.xi_n, c.post.xi_t));
+    else
+      s.bind_null(base + 7);
+    s.bind(base + 8, angle_pair(std::atan2(c.pre.ky, c.pre.kx),
+                                c.complete ? std::atan2(c.post.ky, c.post.kx) : 0.0, c.complete));
+    // The energy books (physics.md §12): zeros, as without a spring at e = 1, take no room.
+    s.bind(base + 9, float32_pair(c.friction_work, c.max_overlap));
+    s.bind(base + 10, float32_pair(c.spring_energy, c.normal_work));
     return;
   }
+  s.bind(base + 1, run).bind(base + 2, std::int64_t{c.i}).bind(base + 3, std::int64_t{c.j});
+  s.bind(base + 4, first_step).bind(base + 5, steps);
   s.bind(base + 6, c.pre.kx)
       .bind(base + 7, c.pre.ky)
       .bind(base + 8, c.pre.xi_n)

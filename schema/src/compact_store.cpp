@@ -49,6 +49,11 @@ CompactOutcome compact_run_store(Store& store) {
   if (store.read_only()) return {std::nullopt, "it is open for reading only"};
   if (const std::size_t runs = stored_runs(store).size(); runs != 1)
     return {std::nullopt, "it holds " + std::to_string(runs) + " runs"};
+  // Its collision rows fill their pages as they are appended (schema version 12): a copy gains
+  // only the free pages, such as those a migration or a discarded window leaves.
+  if (store.count("SELECT 1 FROM pragma_freelist_count WHERE freelist_count * 20 >= "
+                  "(SELECT page_count FROM pragma_page_count)") == 0)
+    return {std::nullopt, ""};
   // Only a store in a rollback journal can be replaced by a file of its own: in WAL mode the
   // -wal and -shm files, found by name, would be shared with the copy. Leaving WAL mode fails
   // while another connection has the store open, which then keeps it as it is.

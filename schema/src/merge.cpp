@@ -3,8 +3,11 @@
 #include <unistd.h>
 
 #include <string>
+#include <string_view>
+#include <utility>
 #include <vector>
 
+#include "spinshear/schema/collision_rows.hpp"
 #include "spinshear/schema/collision_sums.hpp"
 #include "spinshear/schema/run_store.hpp"
 
@@ -19,7 +22,7 @@ std::string copied_columns(Store& store, const std::string& table) {
   std::string columns;
   while (s.step()) {
     const std::string name = s.column_text(0);
-    if (name == "run" || name == "collision_id") continue;
+    if (name == "run" || name == "collision_id" || name == "row_key") continue;
     columns += (columns.empty() ? "" : ", ") + ("\"" + name + "\"");
   }
   return columns;
@@ -44,8 +47,14 @@ constexpr const char* kRunTables[] = {"summaries",
                                       "collision_block_interference",
                                       "collision_roughness_cells"};
 // The collisions keep their engine order, numbered on from the campaign's last collision_id
-// (over both tables, so that the view collisions has one key).
+// (over both tables, so that the view collisions has one key). collision_rows is keyed by
+// (run - 1) << 32 | collision_id (collision_rows.hpp), collision_rows_double by collision_id.
 constexpr const char* kCollisionTables[] = {"collision_rows", "collision_rows_double"};
+
+// SQL of the keys of run ?N's rows in collision_rows, as in collision_keys().
+std::string run_keys(const std::string& run) {
+  return "row_key BETWEEN (" + run + " - 1) << 32 AND ((" + run + " - 1) << 32) + 4294967295";
+}
 
 }  // namespace
 
@@ -98,43 +107,64 @@ bool renumber_runs(Store& campaign) {
                      " SET run = -(SELECT new FROM temp.run_keys WHERE old = run)");
     campaign.execute("UPDATE main." + table + " SET run = -run");
   }
+  // collision_rows has no run column: its rows move with their key, from the old run's range.
+  std::vector<std::pair<std::int64_t, std::int64_t>> runs;  // (new, old), in the new order
+  {
+    Statement keys = campaign.prepare("SELECT new, old FROM temp.run_keys ORDER BY new");
+    while (keys.step()) runs.emplace_back(keys.column_int(0), keys.column_int(1));
+  }
   campaign.execute("DROP TABLE temp.run_keys");
-  // The collisions of each run keep their order (the engine's) and follow the runs' order.
-  Statement runs = campaign.prepare("SELECT run FROM main.runs ORDER BY run");
-  std::vector<std::int64_t> keys;
-  while (runs.step()) keys.push_back(runs.column_int(0));
-  runs = Statement();
-  // A run's rows are in one of the two tables (its collision precision); collision_ranges moves
-  // with them.
+  // The collisions of each run keep their order (the engine's) and follow the runs' order. A
+  // run's rows are in one of the two tables (its collision precision); collision_ranges moves
+  // with them. The new keys are negative until every run has moved.
   std::int64_t base = 1;
-  for (const std::int64_t run : keys) {
+  for (const auto& [run, old] : runs) {
     const std::string key = std::to_string(run);
     for (const char* table : kCollisionTables) {
-      campaign.execute("CREATE TEMP TABLE collision_ids AS SELECT collision_id AS old, " +
-                       std::to_string(base) +
-                       " - 1 + row_number() OVER (ORDER BY collision_id) AS new FROM main." +
-                       table + " WHERE run = " + key);
+      const bool keyed = std::string_view(table) == "collision_rows";
+      campaign.execute(
+          keyed ? "CREATE TEMP TABLE collision_ids AS SELECT row_key AS old, row_key & 4294967295 "
+                  "AS old_id, " +
+                      std::to_string(base) +
+                      " - 1 + row_number() OVER (ORDER BY row_key) AS new FROM main.collision_rows "
+                      "WHERE " +
+                      run_keys(std::to_string(old))
+                : "CREATE TEMP TABLE collision_ids AS SELECT collision_id AS old, collision_id AS "
+                  "old_id, " +
+                      std::to_string(base) +
+                      " - 1 + row_number() OVER (ORDER BY collision_id) AS new FROM "
+                      "main.collision_rows_double WHERE run = " +
+                      key);
       const std::int64_t count = campaign.count("SELECT 1 FROM temp.collision_ids");
       if (count > 0) {
+        if (base - 1 + count >= kCollisionIdLimit)
+          throw StoreError(campaign.path(),
+                           "numbers more than 2^32 collisions: it cannot be renumbered");
         campaign.execute("CREATE UNIQUE INDEX temp.collision_ids_old ON collision_ids (old)");
-        campaign.execute(std::string("UPDATE main.") + table +
-                         " SET collision_id = -(SELECT new FROM temp.collision_ids WHERE old = "
-                         "collision_id) WHERE run = " +
-                         key);
+        if (keyed)
+          campaign.execute("UPDATE main.collision_rows SET row_key = -(((" + key +
+                           " - 1) << 32) + (SELECT new FROM temp.collision_ids WHERE old = "
+                           "row_key)) WHERE " +
+                           run_keys(std::to_string(old)));
+        else
+          campaign.execute(
+              "UPDATE main.collision_rows_double SET collision_id = -(SELECT new FROM "
+              "temp.collision_ids WHERE old = collision_id) WHERE run = " +
+              key);
         campaign.execute(
             "UPDATE main.collision_ranges SET first_collision_id = first_collision_id + "
-            "(SELECT min(new) - min(old) FROM temp.collision_ids), last_collision_id = "
-            "last_collision_id + (SELECT min(new) - min(old) FROM temp.collision_ids) WHERE run "
-            "= " +
+            "(SELECT min(new) - min(old_id) FROM temp.collision_ids), last_collision_id = "
+            "last_collision_id + (SELECT min(new) - min(old_id) FROM temp.collision_ids) WHERE "
+            "run = " +
             key);
       }
       base += count;
       campaign.execute("DROP TABLE temp.collision_ids");
     }
   }
-  for (const char* table : kCollisionTables)
-    campaign.execute(std::string("UPDATE main.") + table +
-                     " SET collision_id = -collision_id WHERE collision_id < 0");
+  campaign.execute("UPDATE main.collision_rows SET row_key = -row_key WHERE row_key < 0");
+  campaign.execute(
+      "UPDATE main.collision_rows_double SET collision_id = -collision_id WHERE collision_id < 0");
   transaction.commit();
   return true;
 }
@@ -147,8 +177,8 @@ void remove_run(Store& campaign, const std::string& run_id) {
   key = Statement();
   for (const char* table : kRunTables)
     campaign.execute(std::string("DELETE FROM main.") + table + " WHERE run = " + run);
-  for (const char* table : kCollisionTables)
-    campaign.execute(std::string("DELETE FROM main.") + table + " WHERE run = " + run);
+  campaign.execute("DELETE FROM main.collision_rows WHERE " + run_keys(run));
+  campaign.execute("DELETE FROM main.collision_rows_double WHERE run = " + run);
   campaign.execute("DELETE FROM main.collision_ranges WHERE run = " + run);
   campaign.execute("DELETE FROM main.runs WHERE run = " + run);
 }
@@ -215,24 +245,34 @@ MergeReport merge_store(Store& campaign, const std::filesystem::path& run_file) 
     }
     // ?3: what turns the source's collision_id into the campaign's.
     std::vector<Statement> copy_collisions;
-    for (const char* table : kCollisionTables) {
-      const std::string columns = copied_columns(campaign, table);
-      copy_collisions.push_back(
-          campaign.prepare(std::string("INSERT INTO main.") + table + " (collision_id, run, " +
-                           columns + ") SELECT ?3 + collision_id, ?1, " + columns +
-                           " FROM source." + table + " WHERE run = ?2 ORDER BY collision_id"));
+    {
+      const std::string columns = copied_columns(campaign, "collision_rows");
+      copy_collisions.push_back(campaign.prepare(
+          "INSERT INTO main.collision_rows (row_key, " + columns +
+          ") SELECT ((?1 - 1) << 32) + ?3 + (row_key & 4294967295), " + columns +
+          " FROM source.collision_rows WHERE " + run_keys("?2") + " ORDER BY row_key"));
+      const std::string double_columns = copied_columns(campaign, "collision_rows_double");
+      copy_collisions.push_back(campaign.prepare(
+          "INSERT INTO main.collision_rows_double (collision_id, run, " + double_columns +
+          ") SELECT ?3 + collision_id, ?1, " + double_columns +
+          " FROM source.collision_rows_double WHERE run = ?2 ORDER BY collision_id"));
     }
     copy_collisions.push_back(campaign.prepare(
         "INSERT INTO main.collision_ranges SELECT ?1, collisions, ?3 + first_collision_id, "
         "?3 + last_collision_id, first_step_min, first_step_max FROM source.collision_ranges "
         "WHERE run = ?2"));
-    // The single rows are keyed (run, collision_id): their largest id is sought run by run, as
-    // a max over the whole table would read all of it for every run merged (quadratic: the
-    // fifth fast study's merge fell from 56 to 13 MB/s). The double rows' id is their rowid.
+    // The single rows' largest id is sought run by run, each a seek at the end of its key range
+    // (a scan of the whole table for every run merged was quadratic: the fifth fast study's
+    // merge fell from 56 to 13 MB/s). The double rows' id is their rowid.
     Statement last_id = campaign.prepare(
-        "SELECT max(coalesce((SELECT max((SELECT max(collision_id) FROM main.collision_rows c "
-        "WHERE c.run = r.run)) FROM main.runs r), 0), coalesce((SELECT max(collision_id) FROM "
+        "SELECT max(coalesce((SELECT max((SELECT max(row_key) FROM main.collision_rows c WHERE "
+        "c." +
+        run_keys("r.run") +
+        ") & 4294967295) FROM main.runs r), 0), coalesce((SELECT max(collision_id) FROM "
         "main.collision_rows_double), 0))");
+    Statement source_last_id = campaign.prepare(
+        "SELECT coalesce((SELECT last_collision_id FROM source.collision_ranges WHERE run = ?1), "
+        "0)");
     Statement first_id = campaign.prepare(
         "SELECT coalesce((SELECT first_collision_id FROM source.collision_ranges WHERE run = ?1), "
         "1)");
@@ -292,6 +332,15 @@ MergeReport merge_store(Store& campaign, const std::filesystem::path& run_file) 
       first_id.step();
       const std::int64_t offset = last - first_id.column_int(0) + 1;
       first_id.reset();
+      source_last_id.bind(1, source_run);
+      source_last_id.step();
+      const std::int64_t numbered = offset + source_last_id.column_int(0);
+      source_last_id.reset();
+      if (numbered >= kCollisionIdLimit)
+        throw StoreError(campaign.path(),
+                         "run " + run_id + " would number collision " + std::to_string(numbered) +
+                             ": a campaign database numbers fewer than 2^32 collisions; merge "
+                             "the rest into another file");
       for (Statement& copy : copy_collisions) {
         copy.bind(1, campaign_run).bind(2, source_run).bind(3, offset);
         copy.run();

@@ -174,8 +174,19 @@ void RunWriter::prepare_statements() {
   update_run_ = store_.prepare(kUpdateRun);
 }
 
-const char* RunWriter::collision_table() const {
-  return precision_ == CollisionPrecision::single ? "collision_rows" : "collision_rows_double";
+// The run's collisions numbered after `last_id`: by their key range in collision_rows.
+void RunWriter::delete_collisions_after(std::int64_t last_id) {
+  if (precision_ == CollisionPrecision::single) {
+    const CollisionIds keys = collision_keys(run(), {last_id + 1, kCollisionIdLimit - 1});
+    Statement remove = store_.prepare("DELETE FROM collision_rows WHERE row_key BETWEEN ?1 AND ?2");
+    remove.bind(1, keys.first).bind(2, keys.last);
+    remove.run();
+    return;
+  }
+  Statement remove =
+      store_.prepare("DELETE FROM collision_rows_double WHERE run = ?1 AND collision_id > ?2");
+  remove.bind(1, run()).bind(2, last_id);
+  remove.run();
 }
 
 std::optional<StoredCheckpoint> RunWriter::checkpoint() {
@@ -206,10 +217,7 @@ std::optional<StoredCheckpoint> read_checkpoint(Store& store, std::int64_t run) 
 
 void RunWriter::discard_after(const std::optional<StoredCheckpoint>& checkpoint) {
   Transaction transaction(store_);
-  Statement collisions = store_.prepare(std::string("DELETE FROM ") + collision_table() +
-                                        " WHERE run = ?1 AND collision_id > ?2");
-  collisions.bind(1, run()).bind(2, checkpoint ? checkpoint->last_collision_id : std::int64_t{0});
-  collisions.run();
+  delete_collisions_after(checkpoint ? checkpoint->last_collision_id : std::int64_t{0});
   Statement samples = store_.prepare("DELETE FROM samples WHERE run = ?1 AND step > ?2");
   samples.bind(1, run()).bind(2, checkpoint ? as_int(checkpoint->step, store_, "step") : -1);
   samples.run();
@@ -233,7 +241,13 @@ void RunWriter::bind_collision(Statement& s, int base, const engine::CollisionRe
     span_->first_step_max = std::max(span_->first_step_max, first_step);
   }
   if (precision_ == CollisionPrecision::single) {
-    // The key's second half, in engine order (a WITHOUT ROWID table numbers nothing itself).
+    // The key's low half, in engine order: (run - 1) << 32 | collision_id (collision_rows.hpp).
+    if (last_collision_id_ + 1 >= kCollisionIdLimit || c.interference >= 65536)
+      throw StoreError(store_.path(),
+                       "collision " + std::to_string(last_collision_id_ + 1) +
+                           " with n_int = " + std::to_string(c.interference) +
+                           " is beyond what record.collision_precision = \"single\" stores "
+                           "(2^32 collisions a run, n_int < 65536); use \"double\"");
     bind_collision_row(s, base, precision_, run(), c, first_step,
                        as_int(c.last_step - c.first_step + 1, store_, "contact_steps"),
                        ++last_collision_id_);
@@ -360,11 +374,10 @@ void RunWriter::commit_window_restart(RecordBuffer& buffer,
     // The records written since the last checkpoint are in the open transaction: they go with
     // the others.
     if (!open_) open_.emplace(store_);
-    for (const char* table : {collision_table(), "samples"}) {
-      Statement remove = store_.prepare(std::string("DELETE FROM ") + table + " WHERE run = ?1");
-      remove.bind(1, run());
-      remove.run();
-    }
+    delete_collisions_after(0);
+    Statement remove = store_.prepare("DELETE FROM samples WHERE run = ?1");
+    remove.bind(1, run());
+    remove.run();
     Statement warmup = store_.prepare("UPDATE runs SET warmup_steps = ?2 WHERE run = ?1");
     warmup.bind(1, run()).bind(2, as_int(warmup_steps, store_, "warmup_steps"));
     warmup.run();

@@ -62,10 +62,13 @@ TEST(AutoWarmup, ADriftingWindowBecomesWarmUpUntilOnePasses) {
 
   // Windows drifted, each became warm-up, and the one kept passes on σ_+, p and T_t.
   ASSERT_GE(result.windows_restarted, 1u);
-  // A notice per window that drifted, then the store's compacting (compact_store.hpp).
-  ASSERT_EQ(notices.size(), result.windows_restarted + 1);
-  EXPECT_NE(notices.front().find("so it becomes warm-up"), std::string::npos) << notices.front();
-  EXPECT_EQ(notices.back().rfind("compacted ", 0), 0u) << notices.back();
+  // A notice per window that drifted, and none else: the rows of the windows discarded freed
+  // pages the next window's rows filled, so the store had nothing to compact
+  // (compact_store.hpp).
+  ASSERT_EQ(notices.size(), result.windows_restarted);
+  for (const std::string& notice : notices)
+    EXPECT_NE(notice.find("so it becomes warm-up"), std::string::npos) << notice;
+  EXPECT_FALSE(result.compacted.has_value());
   EXPECT_EQ(result.warmup_steps, first + result.windows_restarted * window);
   EXPECT_LE(result.warmup_steps, spec.auto_warmup.max_warmup_steps);
   EXPECT_EQ(result.steps, result.warmup_steps + window);

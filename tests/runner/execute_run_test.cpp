@@ -235,10 +235,9 @@ TEST(ExecuteRun, RecordsAfterTheCheckpointAreDiscardedOnResume) {
   // Rows a writer might have left after its checkpoint: resuming must not keep them.
   test_support::raw_execute(
       file,
-      "INSERT INTO collision_rows (run, collision_id, i, j, first_step, contact_steps, pre_phi, "
-      "pre_xi_n, pre_xi_t, max_overlap, interference, complete) "
-      "SELECT 1, max(collision_id) + 1, 0, 1, 999999, 1, 0, 1065353216, 0, 1036831949, 0, 0 "
-      "FROM collision_rows;"
+      "INSERT INTO collision_rows (row_key, i, j, first_step, steps, pre_xi, angles, "
+      "friction_overlap) SELECT max(row_key) + 1, 0, 1, 999999, 32, 1065353216 << 32, 0, "
+      "1036831949 FROM collision_rows;"
       "INSERT INTO samples (run, step, time, strain, max_overlap) "
       "VALUES (1, 999999, 0, 0, 0);");
   EXPECT_EQ(execute_run(spec, file).outcome, RunOutcome::completed);

@@ -11,6 +11,7 @@ spinshear_test_suite(schema RUNS_BINARY
     cookbook_test.cpp
     crash_test.cpp
     columns_test.cpp
+    packed_rows_test.cpp
   LINK spinshear_schema spinshear_runner SQLite::SQLite3 fmt::fmt
   DEFINITIONS
     SPINSHEAR_SQL_DIR="${PROJECT_SOURCE_DIR}/schema/sql"

@@ -121,6 +121,13 @@ TEST(Merge, RenumberingKeysRunsAndCollisionsOfBothTablesInOrder) {
            "m.name");
   std::map<std::string, std::vector<std::string>> before;
   for (const std::string& table : tables) before[table] = rows_by_id(table);
+  // collision_rows has no run column: its rows by run_id through their key's run.
+  const std::string packed_rows =
+      "SELECT r.run_id, t.row_key & 4294967295, t.i, t.j, t.first_step, t.steps, t.pre_xi, "
+      "t.post_xi, t.angles, t.friction_overlap, t.spring_normal FROM collision_rows AS t JOIN runs "
+      "AS r ON (t.row_key >> 32) + 1 = r.run ORDER BY r.run_id, t.row_key";
+  const std::vector<std::string> packed_before = dump(campaign_file, packed_rows);
+  ASSERT_FALSE(packed_before.empty());
   const auto runs_before = dump(campaign_file, "SELECT * FROM runs ORDER BY run_id");
   const std::string double_id = specs[2].id();
   const std::string double_key_before =
@@ -136,16 +143,27 @@ TEST(Merge, RenumberingKeysRunsAndCollisionsOfBothTablesInOrder) {
   // Collision ids 1..M over both tables, in run order, each run's rows one block.
   EXPECT_EQ(scalar(campaign_file,
                    "SELECT count(*) FROM (SELECT collision_id, row_number() OVER (ORDER BY run, "
-                   "collision_id) AS k FROM (SELECT run, collision_id FROM collision_rows UNION "
-                   "ALL SELECT run, collision_id FROM collision_rows_double)) WHERE collision_id "
-                   "<> k"),
+                   "collision_id) AS k FROM (SELECT (row_key >> 32) + 1 AS run, row_key & "
+                   "4294967295 AS collision_id FROM collision_rows UNION ALL SELECT run, "
+                   "collision_id FROM collision_rows_double)) WHERE collision_id <> k"),
             "0");
   EXPECT_EQ(scalar(campaign_file,
                    "SELECT count(*) FROM collision_rows_double WHERE run <> " + double_key),
             "0");
-  EXPECT_EQ(scalar(campaign_file, "SELECT count(*) FROM collision_rows WHERE run = " + double_key),
+  EXPECT_EQ(scalar(campaign_file,
+                   "SELECT count(*) FROM collision_rows WHERE (row_key >> 32) + 1 = " + double_key),
             "0");
   for (const std::string& table : tables) EXPECT_EQ(rows_by_id(table), before[table]) << table;
+  // Renumbered, the packed rows are the same rows of the same runs, each run's ids from 1 + the
+  // collisions before it (so the ids, second column, change and the values do not).
+  auto values_of = [](std::vector<std::string> rows) {
+    for (std::string& row : rows) {
+      const auto first = row.find('|'), second = row.find('|', first + 1);
+      row.erase(first, second - first);
+    }
+    return rows;
+  };
+  EXPECT_EQ(values_of(dump(campaign_file, packed_rows)), values_of(packed_before));
   // The runs' rows are their rows before, the key aside.
   auto without_key = [](std::vector<std::string> rows) {
     for (auto& row : rows) row = row.substr(row.find('|'));

@@ -7,6 +7,8 @@
 #include <sqlite3.h>
 
 #include <algorithm>
+#include <cmath>
+#include <cstdint>
 #include <filesystem>
 #include <stdexcept>
 #include <string>
@@ -15,6 +17,7 @@
 #include "spinshear/engine/protocol.hpp"
 #include "spinshear/runner/execute_run.hpp"
 #include "spinshear/runner/run_row.hpp"
+#include "spinshear/schema/collision_rows.hpp"
 #include "spinshear/schema/merge.hpp"
 #include "spinshear/schema/run_spec.hpp"
 #include "spinshear/schema/store.hpp"
@@ -195,6 +198,65 @@ inline void raw_execute(const fs::path& file, const std::string& sql) {
   sqlite3_free(error);
   sqlite3_close(db);
   if (rc != SQLITE_OK) throw std::runtime_error("raw_execute " + sql + ": " + message);
+}
+
+/// Rewrites the default-precision collisions of `store` in the layout of schema versions 9 to 11
+/// (a WITHOUT ROWID table of float32 bits, one value a column), with version 9's views, so that a
+/// test makes an older store from a new one. The values are the packed rows' own; the angles'
+/// float32 roundings lie within 0.32 of a unit of their 24-bit grid, so that 0012 packs them
+/// back to the same integers.
+inline void write_version_11_collisions(schema::Store& store) {
+  struct Row {
+    std::int64_t run;
+    schema::StoredCollision c;
+  };
+  std::vector<Row> rows;
+  {
+    schema::Statement runs =
+        store.prepare("SELECT run FROM runs WHERE collision_precision = 'single' ORDER BY run");
+    while (runs.step()) {
+      const std::int64_t run = runs.column_int(0);
+      schema::CollisionCursor cursor(store, run);
+      schema::StoredCollision c;
+      while (cursor.next(c)) rows.push_back({run, c});
+    }
+  }
+  store.execute(
+      "DROP VIEW collisions_derived; DROP VIEW collisions; DROP TABLE collision_rows; "
+      "CREATE TABLE collision_rows (run INTEGER NOT NULL REFERENCES runs (run) ON DELETE CASCADE, "
+      "collision_id INTEGER NOT NULL, i INTEGER NOT NULL, j INTEGER NOT NULL, first_step INTEGER "
+      "NOT NULL, contact_steps INTEGER NOT NULL, pre_phi INTEGER NOT NULL, pre_xi_n INTEGER NOT "
+      "NULL, pre_xi_t INTEGER NOT NULL, post_phi INTEGER, post_xi_n INTEGER, post_xi_t INTEGER, "
+      "max_overlap INTEGER NOT NULL, interference INTEGER NOT NULL, complete INTEGER NOT NULL "
+      "CHECK (complete IN (0, 1)), friction_work INTEGER, normal_work INTEGER, spring_energy "
+      "INTEGER, PRIMARY KEY (run, collision_id)) WITHOUT ROWID");
+  schema::Statement insert = store.prepare(
+      "INSERT INTO collision_rows VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+  auto bits = [&](int index, double value) {
+    if (const auto b = schema::float32_bits(value))
+      insert.bind(index, std::int64_t{*b});
+    else
+      insert.bind_null(index);
+  };
+  for (const auto& [run, c] : rows) {
+    insert.bind(1, run).bind(2, c.collision_id).bind(3, c.i).bind(4, c.j);
+    insert.bind(5, c.first_step).bind(6, c.last_step - c.first_step + 1);
+    bits(7, std::atan2(c.pre.ky, c.pre.kx));
+    bits(8, c.pre.xi_n);
+    bits(9, c.pre.xi_t);
+    bits(10, c.complete ? std::atan2(c.post.ky, c.post.kx) : std::nan(""));
+    bits(11, c.post.xi_n);
+    bits(12, c.post.xi_t);
+    bits(13, c.max_overlap);
+    insert.bind(14, c.interference).bind(15, std::int64_t{c.complete});
+    bits(16, c.friction_work);
+    bits(17, c.normal_work);
+    bits(18, c.spring_energy);
+    insert.run();
+  }
+  // Version 9's views, from its migration.
+  const std::string views(schema::migrations().at(8).sql);
+  store.execute(views.substr(views.find("CREATE VIEW collisions AS")));
 }
 
 /// Every row of `table` with its run's run_id in place of the file's own keys, each value

@@ -42,7 +42,8 @@ struct ExecuteOptions {
   /// simulate, without a store, returns interrupted with the steps run and no summary.
   std::function<bool()> stop_requested;
   /// A run that completes compacts its store (schema/compact_store.hpp) when the store holds it
-  /// alone: the same rows in about a tenth less disk. Off only to compare the two files.
+  /// alone and a twentieth of its pages are free (as after a migration): the same rows in less
+  /// disk. Off only to compare the two files.
   bool compact_store = true;
 };
 

@@ -1,14 +1,15 @@
 #pragma once
 // The collisions as a store keeps them (docs/schema.md, `collisions`). A run stores its rows in
 // one of two tables, chosen by record.collision_precision:
-//   - `collision_rows` (single, the default): every real value as the bits of its float32
-//     rounding in a 4-byte INTEGER, the unit normal as its angle, the contact's length in steps
-//     instead of its last step, no impact angle (the view derives it): about 64 B a row;
+//   - `collision_rows` (single, the default; schema version 12): a rowid table keyed
+//     (run - 1) << 32 | collision_id, appended in key order so that its pages are full, with
+//     pairs of float32 bits in one 64-bit integer and the two normals as angles on a 24-bit grid:
+//     about 57 B a row;
 //   - `collision_rows_double` (double): every value a REAL, as the store kept them up to schema
 //     version 7 (whose `collisions` table it is, renamed): about 117 B a row.
 // The view `collisions` shows both in physical units. Programs read them through
-// CollisionCursor, which also reads the `collisions` table of a store of version 7 or older
-// opened read-only, as it is.
+// CollisionCursor, which also reads, as they are, the `collision_rows` of versions 8 to 11 and
+// the `collisions` table of version 7 or older, in a store opened read-only.
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -29,6 +30,34 @@ std::optional<CollisionPrecision> parse_collision_precision(std::string_view tex
 std::optional<std::int32_t> float32_bits(double value);
 /// The float32 whose bits `bits` are, as a double: exactly what the view `collisions` computes.
 double from_float32_bits(std::int64_t bits);
+
+/// Two float32 roundings in one integer of collision_rows: the bits of `high` (signed) times
+/// 2^32 plus those of `low` (unsigned). A value float32 cannot hold (NaN, infinite, beyond its
+/// range) is a quiet NaN's bits, which the view shows as NULL.
+std::int64_t float32_pair(double high, double low);
+/// The halves of such a pair, as doubles (NaN where the view has NULL).
+double float32_high(std::int64_t pair);
+double float32_low(std::int64_t pair);
+
+/// A normal's angle on collision_rows' grid of pi / 2^23 rad, rounded to the nearest point:
+/// within 1.9e-7 rad of `phi` (about float32's half-ulp at pi).
+inline constexpr double kAngleUnit = 3.7450702829239286e-07;  // pi / 2^23
+/// The column `angles`: the pre-collisional angle's units in [-2^23, 2^23) times 2^24 plus the
+/// post-collisional one's in [0, 2^24) (0 for an incomplete collision).
+std::int64_t angle_pair(double pre_phi, double post_phi, bool complete);
+double pre_angle(std::int64_t angles);   ///< in [-pi, pi)
+double post_angle(std::int64_t angles);  ///< in [0, 2 pi)
+
+/// The column `steps`: contact_steps * 32 + interference when interference < 32, otherwise
+/// -(contact_steps * 65536 + interference), so that both take two bytes in most rows.
+std::int64_t steps_column(std::int64_t contact_steps, std::int64_t interference);
+std::int64_t contact_steps_of(std::int64_t steps);
+std::int64_t interference_of(std::int64_t steps);
+
+/// The key of a collision in collision_rows: (run - 1) << 32 | collision_id, for run >= 1 and
+/// collision_id in [0, 2^32). Run 1, the only run of a run store, keys its rows by their ids.
+inline constexpr std::int64_t kCollisionIdLimit = std::int64_t{1} << 32;
+std::int64_t collision_key(std::int64_t run, std::int64_t collision_id);
 
 /// One collision as the view `collisions` shows it (NaN where the view has NULL).
 struct StoredCollision {
@@ -67,6 +96,8 @@ CollisionRange collision_range(Store& store, std::int64_t run);
 struct CollisionIds {
   std::int64_t first = 0, last = 0;
 };
+/// The keys in collision_rows of run `run`'s collision ids `ids` (by default all it may have).
+CollisionIds collision_keys(std::int64_t run, CollisionIds ids = {0, kCollisionIdLimit - 1});
 
 /// The collisions of one run in the order the engine closed them, decoded from whichever table
 /// holds them: all of them, or those whose collision_id lies in `ids` (a slice of the run, for
@@ -79,9 +110,9 @@ class CollisionCursor {
   bool next(StoredCollision& row);
 
  private:
-  enum class Layout { single, full, legacy };
+  enum class Layout { packed, single, full, legacy };
   Statement rows_;
-  Layout layout_ = Layout::single;
+  Layout layout_ = Layout::packed;
   CollisionFields fields_;
   bool energy_ = false;  ///< the store has the energy books (schema version 9)
 };

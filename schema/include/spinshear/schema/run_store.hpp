@@ -189,7 +189,7 @@ class RunWriter {
   void bind_collision(Statement& s, int base, const engine::CollisionRecord& c);
   void update_run(const Progress& progress, RunStatus status);
   void prepare_statements();
-  const char* collision_table() const;
+  void delete_collisions_after(std::int64_t last_id);
 
   Store& store_;
   StoredRun stored_;
