@@ -154,9 +154,9 @@ bool merges(const RunOptions& o, const runner::Campaign& campaign) {
 }
 
 // Without a merge the analysis reads the folder. What the merge would cost, for SQL across runs:
-// the complete stores' bytes again, and more, since a store is compacted and the merged pages
-// keep a tenth free (the sixth fast study's 14.6 GB of stores merged into 16.7 GB, as the bytes
-// of a collision row: planning::kMergedBytesPerCollision), in planning::merge_seconds.
+// the complete stores' bytes again, and a little more, since the merged rows' keys carry their
+// run (the seventh fast study's 12.6 GB of stores merged into 13.0 GB; as the bytes of a
+// collision row, planning::kMergedBytesPerCollision), in planning::merge_seconds.
 void print_not_merged(const RunOptions& o, const runner::Campaign& campaign,
                       const runner::CampaignDir& dir) {
   std::size_t stores = 0;

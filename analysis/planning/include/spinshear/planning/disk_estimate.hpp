@@ -13,12 +13,12 @@
 
 namespace spinshear::planning {
 
-/// Bytes of one row or state in a run's store (dbstat, pages included). The float32 rows of the
-/// sixth fast study (2.0e8, ν = 0.1–0.87; docs/schema.md): 67.9 B in a completed store, which is
-/// compacted (compact_store.hpp), 78.0 B in the merged database, whose appended pages keep a
-/// tenth free.
-inline constexpr double kBytesPerCollision = 68.0;         ///< collision_rows (float32), a store
-inline constexpr double kMergedBytesPerCollision = 78.0;   ///< the same rows, merged
+/// Bytes of one row or state in a run's store (dbstat, pages included). The float32 rows of
+/// schema version 12 (docs/schema.md), whose pages are full as written: 57.4 B in the seventh
+/// fast study's 120 stores (2.0e8 rows, ν = 0.1–0.87; 55.3–57.0 B in smaller stores), 59.6 B in
+/// its merged database, whose keys carry the run (up to three bytes more from run 2 on).
+inline constexpr double kBytesPerCollision = 57.0;         ///< collision_rows (float32), a store
+inline constexpr double kMergedBytesPerCollision = 60.0;   ///< the same rows, merged
 inline constexpr double kDoubleBytesPerCollision = 117.0;  ///< collision_rows_double
 inline constexpr double kIndexBytesPerCollision = 19.0;    ///< the double rows' index, merged
 inline constexpr double kBytesPerSample = 330.0;           ///< samples table (36 columns)
