@@ -48,8 +48,8 @@ TEST(PackedRows, AnglesLieOnTheGridWithinHalfAUnitAndWrapAtPi) {
 }
 
 TEST(PackedRows, PairsOfFloat32KeepEachHalfsBitsAndMarkNonNumbers) {
-  const std::vector<double> values = {0.0, -0.0, 1.0, -1.0, 0.1, -3.5e-7, 1e-40, -1e-40,
-                                      3.4e38, -2.5, 1e39, kNan, INFINITY};
+  const std::vector<double> values = {0.0,    -0.0,   1.0,  -1.0, 0.1,  -3.5e-7, 1e-40,
+                                      -1e-40, 3.4e38, -2.5, 1e39, kNan, INFINITY};
   for (const double high : values)
     for (const double low : values) {
       const std::int64_t pair = float32_pair(high, low);
@@ -91,8 +91,8 @@ TEST(PackedRows, TheViewShowsWhatTheCursorReadsToTheBit) {
   }
   ASSERT_EQ(runs, (std::vector<std::int64_t>{1, 2}));
   struct Case {
-    double pre_phi, pre_xi_n, pre_xi_t, post_phi, post_xi_n, post_xi_t, overlap, friction,
-        normal, spring;
+    double pre_phi, pre_xi_n, pre_xi_t, post_phi, post_xi_n, post_xi_t, overlap, friction, normal,
+        spring;
     bool complete;
     std::int64_t steps, interference;
   };
@@ -155,9 +155,9 @@ TEST(PackedRows, TheViewShowsWhatTheCursorReadsToTheBit) {
       EXPECT_EQ(row.interference, c.interference);
       EXPECT_EQ(view.column_int(15), row.complete ? 1 : 0);
       EXPECT_EQ(row.complete, c.complete);
-      const double values[] = {row.pre.kx,    row.pre.ky,        row.pre.xi_n,
-                               row.pre.xi_t,  row.post.kx,       row.post.ky,
-                               row.post.xi_n, row.post.xi_t,     row.max_overlap};
+      const double values[] = {row.pre.kx,    row.pre.ky,    row.pre.xi_n,
+                               row.pre.xi_t,  row.post.kx,   row.post.ky,
+                               row.post.xi_n, row.post.xi_t, row.max_overlap};
       for (int v = 0; v < 9; ++v) EXPECT_TRUE(same(view, 5 + v, values[v])) << "column " << 5 + v;
       EXPECT_TRUE(same(view, 16, row.friction_work));
       EXPECT_TRUE(same(view, 17, row.normal_work));
