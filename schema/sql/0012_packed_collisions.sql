@@ -70,6 +70,14 @@ ORDER BY run, collision_id;
 
 DROP TABLE collision_rows_v8;
 
+-- The key replaces version 8's foreign key: a run deleted takes its rows with it, as the
+-- cascade did.
+CREATE TRIGGER collision_rows_of_a_deleted_run AFTER DELETE ON runs
+BEGIN
+  DELETE FROM collision_rows
+  WHERE row_key BETWEEN (old.run - 1) << 32 AND ((old.run - 1) << 32) + 4294967295;
+END;
+
 -- The columns and units of version 9's view. A run's rows are found by their key range, through
 -- the join on runs: `WHERE run = ...` reads that run's rows and no other's.
 CREATE VIEW collisions AS

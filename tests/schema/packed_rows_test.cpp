@@ -196,6 +196,11 @@ TEST(PackedRows, TheViewShowsWhatTheCursorReadsToTheBit) {
       << steps;
   EXPECT_EQ(store.count("SELECT 1 FROM collisions WHERE run = 2"),
             static_cast<std::int64_t>(cases.size()));
+  // A run deleted takes its rows with it (the trigger that stands for version 8's cascade).
+  store.execute("DELETE FROM runs WHERE run = 1");
+  EXPECT_EQ(store.count("SELECT 1 FROM collision_rows"), static_cast<std::int64_t>(cases.size()));
+  EXPECT_EQ(store.count("SELECT 1 FROM collisions WHERE run = 2"),
+            static_cast<std::int64_t>(cases.size()));
 }
 
 }  // namespace

@@ -222,7 +222,8 @@ inline void write_version_11_collisions(schema::Store& store) {
     }
   }
   store.execute(
-      "DROP VIEW collisions_derived; DROP VIEW collisions; DROP TABLE collision_rows; "
+      "DROP TRIGGER collision_rows_of_a_deleted_run; DROP VIEW collisions_derived; DROP VIEW "
+      "collisions; DROP TABLE collision_rows; "
       "CREATE TABLE collision_rows (run INTEGER NOT NULL REFERENCES runs (run) ON DELETE CASCADE, "
       "collision_id INTEGER NOT NULL, i INTEGER NOT NULL, j INTEGER NOT NULL, first_step INTEGER "
       "NOT NULL, contact_steps INTEGER NOT NULL, pre_phi INTEGER NOT NULL, pre_xi_n INTEGER NOT "
