@@ -164,47 +164,48 @@ TEST(GrowingCampaigns, APrunedFolderThatMovedStillReadsCompleteAndRedoesNothing)
 void make_identity_version_1(const CampaignDir& dir, const Campaign& campaign) {
   for (const PlannedRun& run : campaign.runs) {
     const fs::path folder = dir.run_dir(run.spec.id());
-    raw_execute(
-        folder / "run.sqlite",
-        "UPDATE runs SET run_id = '" + run.spec.legacy_id() + "', canonical = '" +
-            run.spec.legacy_canonical() +
-            "'; DELETE FROM checkpoints; DROP TABLE run_segments; "
-            // version 11 undone: the collision sums go
-            "DROP TABLE collision_sums; DROP TABLE collision_angle_sums; "
-            "DROP TABLE collision_block_sums; DROP TABLE collision_block_interference; "
-            "DROP TABLE collision_roughness_cells; "
-            // version 10 undone: the checkpoint checksum goes
-            "ALTER TABLE checkpoints DROP COLUMN engine_state_crc32c; "
-            // version 8 undone: its compact collision rows go (this test reads none)
-            "DROP VIEW collision_roughness_by_angle; DROP VIEW collision_roughness_by_run; "
-            "DROP VIEW collisions_derived; DROP VIEW collisions; DROP TABLE collision_rows; "
-            "DROP TABLE collision_ranges; DROP TABLE roughness_by_angle; "
-            "DROP TABLE roughness_by_run; "
-            "ALTER TABLE collision_rows_double RENAME TO collisions; "
-            "ALTER TABLE runs DROP COLUMN collision_precision; "
-            "ALTER TABLE checkpoints DROP COLUMN final; "
-            "ALTER TABLE runs DROP COLUMN target_met; "
-            "ALTER TABLE runs DROP COLUMN target_error; "
-            "ALTER TABLE runs DROP COLUMN max_measure_steps; "
-            "ALTER TABLE runs DROP COLUMN cpu_seconds; "
-            "DROP VIEW run_stationarity; DROP TABLE contact_distribution; "
-            "ALTER TABLE summaries DROP COLUMN drift; "
-            "ALTER TABLE summaries DROP COLUMN drift_stderr; "
-            "ALTER TABLE summaries DROP COLUMN drift_z; "
-            "ALTER TABLE summaries DROP COLUMN stationary; "
-            "ALTER TABLE run_results DROP COLUMN g0_window; "
-            "ALTER TABLE run_results DROP COLUMN g0_peak_width; "
-            "ALTER TABLE runs DROP COLUMN warmup_auto; "
-            "ALTER TABLE runs DROP COLUMN max_warmup_steps; "
-            // version 9 undone (after 8, whose rename left its columns in collisions)
-            "DROP TABLE particles; "
-            "ALTER TABLE runs DROP COLUMN normal_law; "
-            "ALTER TABLE runs DROP COLUMN tangential_law; "
-            "ALTER TABLE runs DROP COLUMN tangential_stiffness; "
-            "ALTER TABLE runs DROP COLUMN size_distribution; "
-            "ALTER TABLE collisions DROP COLUMN friction_work; "
-            "ALTER TABLE collisions DROP COLUMN normal_work; "
-            "ALTER TABLE collisions DROP COLUMN spring_energy; PRAGMA user_version = 4;");
+    raw_execute(folder / "run.sqlite",
+                "UPDATE runs SET run_id = '" + run.spec.legacy_id() + "', canonical = '" +
+                    run.spec.legacy_canonical() +
+                    "'; DELETE FROM checkpoints; DROP TABLE run_segments; "
+                    // version 11 undone: the collision sums go
+                    "DROP TABLE collision_sums; DROP TABLE collision_angle_sums; "
+                    "DROP TABLE collision_block_sums; DROP TABLE collision_block_interference; "
+                    "DROP TABLE collision_roughness_cells; "
+                    // version 10 undone: the checkpoint checksum goes
+                    "ALTER TABLE checkpoints DROP COLUMN engine_state_crc32c; "
+                    // versions 12 and 8 undone: the compact collision rows and their trigger go
+                    // (this test reads none)
+                    "DROP VIEW collision_roughness_by_angle; DROP VIEW collision_roughness_by_run; "
+                    "DROP VIEW collisions_derived; DROP VIEW collisions; DROP TRIGGER "
+                    "collision_rows_of_a_deleted_run; DROP TABLE collision_rows; "
+                    "DROP TABLE collision_ranges; DROP TABLE roughness_by_angle; "
+                    "DROP TABLE roughness_by_run; "
+                    "ALTER TABLE collision_rows_double RENAME TO collisions; "
+                    "ALTER TABLE runs DROP COLUMN collision_precision; "
+                    "ALTER TABLE checkpoints DROP COLUMN final; "
+                    "ALTER TABLE runs DROP COLUMN target_met; "
+                    "ALTER TABLE runs DROP COLUMN target_error; "
+                    "ALTER TABLE runs DROP COLUMN max_measure_steps; "
+                    "ALTER TABLE runs DROP COLUMN cpu_seconds; "
+                    "DROP VIEW run_stationarity; DROP TABLE contact_distribution; "
+                    "ALTER TABLE summaries DROP COLUMN drift; "
+                    "ALTER TABLE summaries DROP COLUMN drift_stderr; "
+                    "ALTER TABLE summaries DROP COLUMN drift_z; "
+                    "ALTER TABLE summaries DROP COLUMN stationary; "
+                    "ALTER TABLE run_results DROP COLUMN g0_window; "
+                    "ALTER TABLE run_results DROP COLUMN g0_peak_width; "
+                    "ALTER TABLE runs DROP COLUMN warmup_auto; "
+                    "ALTER TABLE runs DROP COLUMN max_warmup_steps; "
+                    // version 9 undone (after 8, whose rename left its columns in collisions)
+                    "DROP TABLE particles; "
+                    "ALTER TABLE runs DROP COLUMN normal_law; "
+                    "ALTER TABLE runs DROP COLUMN tangential_law; "
+                    "ALTER TABLE runs DROP COLUMN tangential_stiffness; "
+                    "ALTER TABLE runs DROP COLUMN size_distribution; "
+                    "ALTER TABLE collisions DROP COLUMN friction_work; "
+                    "ALTER TABLE collisions DROP COLUMN normal_work; "
+                    "ALTER TABLE collisions DROP COLUMN spring_energy; PRAGMA user_version = 4;");
     test_support::write_text(folder / "spec.txt", run.spec.legacy_canonical());
     fs::rename(folder, dir.run_dir(run.spec.legacy_id()));
   }
