@@ -1,4 +1,4 @@
--- spinshear store, schema version 12: collision rows that fill their pages, at 58 B a row
+-- spinshear store, schema version 12: collision rows that fill their pages, about 57 B a row
 -- (docs/schema.md, `collisions`). Self-contained: it needs only the earlier versions.
 --
 -- collision_rows (record.collision_precision = "single", the default) becomes a rowid table keyed

@@ -12,10 +12,10 @@
 namespace spinshear::schema {
 
 /// Rows per INSERT statement: one statement of 64 rows costs SQLite less than 64 single-row
-/// statements (callgrind), and 64 x 20 parameters stay far below its limit.
+/// statements (callgrind), and 64 x 20 parameters (the double table's) stay far below its limit.
 inline constexpr std::size_t kCollisionsPerInsert = 64;
 
-/// The parameters of one row: 18 (single, with its collision_id) or 20 (double).
+/// The parameters of one row: 10 (single: the key and the packed columns) or 20 (double).
 int collision_columns(CollisionPrecision precision);
 /// INSERT INTO the precision's table of `rows` rows of parameters.
 std::string collision_insert_sql(CollisionPrecision precision, std::size_t rows);

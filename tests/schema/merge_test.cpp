@@ -184,7 +184,7 @@ TEST(Merge, RenumberingKeysRunsAndCollisionsOfBothTablesInOrder) {
 TEST(Merge, ACollisionStoredTwiceFailsTheMergeAndChangesNothing) {
   // The campaign's unique index of the double-precision rows proves that no collision was stored
   // twice (two processes writing the same run into one file would do that); the compact rows,
-  // keyed by (run, collision_id), have no such index (docs/schema.md, Indexes).
+  // keyed by (run - 1) << 32 | collision_id, have no such index (docs/schema.md, Indexes).
   TempDir dir;
   const auto file = dir / "run.sqlite";
   RunSpec spec = test_support::small_spec(0.6);
