@@ -10,9 +10,10 @@ For each binary it runs
 and then compares
   - the JSON summaries key by key, every key but the timing ones (wall_seconds,
     particle_steps_per_second) and schema_version, which a migration may raise;
-  - every run store of the demo, table by table, on the columns both stores have, every row
-    (sorted), except the runs table's bookkeeping (code version, host, clock times, wall and
-    CPU seconds, rates) and the checkpoints (their blobs are not science).
+  - every run store of the demo, table and view by table and view, on the columns both stores
+    have, every row (sorted), except the runs table's bookkeeping (code version, host, clock
+    times, wall and CPU seconds, rates), the checkpoints (their blobs are not science) and the
+    raw rows of samples and collisions, which their views show decoded.
 A column or key that only one side has is listed, not counted as a difference: a change may add
 observables. Exits 0 when everything both sides have is identical to the bit, 1 otherwise.
 """
@@ -38,7 +39,11 @@ BOOKKEEPING_COLUMNS = {
     "particle_steps_per_second",
     "cpu_seconds",
 }
-SKIPPED_TABLES = {"checkpoints", "snapshots"}
+# Checkpoints and snapshots are engine state, not results; the row tables of samples and
+# collisions are compared through their views, which show every stored value decoded (their raw
+# columns change with the schema version: one value, one difference).
+SKIPPED_TABLES = {"checkpoints", "snapshots", "sample_rows", "collision_rows",
+                  "collision_rows_double"}
 ROOT = pathlib.Path(__file__).resolve().parent.parent
 
 
@@ -64,7 +69,10 @@ def columns(db, table):
 
 
 def tables(db):
-    return {row[0] for row in db.execute("SELECT name FROM sqlite_master WHERE type = 'table'")}
+    """What one can SELECT from: the tables, and the views (samples is one from schema version
+    13 on, collisions from 8), so that a value a view derives is compared as the user sees it."""
+    return {row[0] for row in
+            db.execute("SELECT name FROM sqlite_master WHERE type IN ('table', 'view')")}
 
 
 def compare_json(old, new, report, where="json"):

@@ -94,6 +94,10 @@ double post_angle(std::int64_t angles) {
   return static_cast<double>(angles & (kAngleTurn - 1)) * std::numbers::pi / 8388608.0;
 }
 
+std::int64_t pair_column(std::int64_t i, std::int64_t j, std::int64_t particles) {
+  return i * particles + j;
+}
+
 std::int64_t steps_column(std::int64_t contact_steps, std::int64_t interference) {
   return interference < 32 ? contact_steps * 32 + interference
                            : -(contact_steps * 65536 + interference);
@@ -137,6 +141,17 @@ double nan() {
 // collision_rows as schema version 12 keeps it (a store opened read-only is not migrated).
 bool packed_rows(Store& store) {
   return store.has_column("collision_rows", "row_key");
+}
+
+// N of the run, which numbers its pairs of disks (pair_column).
+std::int64_t run_particles(Store& store, std::int64_t run) {
+  Statement s = store.prepare("SELECT N FROM runs WHERE run = ?");
+  s.bind(1, run);
+  if (!s.step() || s.column_int(0) < 1)
+    throw StoreError(store.path(), "run " + std::to_string(run) +
+                                       " has no disks to number its "
+                                       "collisions' pairs by");
+  return s.column_int(0);
 }
 
 double theta_of(double xi_n, double xi_t) {
@@ -217,9 +232,17 @@ CollisionCursor::CollisionCursor(Store& store, std::int64_t run, CollisionFields
                            energy + " FROM collision_rows_double";
   } else if (packed) {
     layout_ = Layout::packed;
-    sql = statistics ? "SELECT row_key, first_step, steps, pre_xi, post_xi FROM collision_rows"
-                     : "SELECT row_key, first_step, steps, pre_xi, post_xi, i, j, angles, "
-                       "friction_overlap, spring_normal FROM collision_rows";
+    sql = "SELECT row_key, first_step, steps, pre_xi, post_xi";
+    if (!statistics) {
+      // The disks i and j from version 13's pair (a version-12 store read as it is has both).
+      std::string disks = "i, j";
+      if (store.has_column("collision_rows", "pair")) {
+        const std::string n = std::to_string(run_particles(store, run));
+        disks = "pair / " + n + ", pair % " + n;
+      }
+      sql += ", " + disks + ", angles, friction_overlap, spring_normal";
+    }
+    sql += " FROM collision_rows";
   } else {
     layout_ = Layout::single;
     sql = statistics ? "SELECT collision_id, first_step, interference, complete, pre_xi_n, "
@@ -501,13 +524,13 @@ CollisionRange write_collision_aggregates(Store& store, std::int64_t run,
 }
 
 int collision_columns(CollisionPrecision precision) {
-  return precision == CollisionPrecision::single ? 10 : 20;
+  return precision == CollisionPrecision::single ? 9 : 20;
 }
 
 std::string collision_insert_sql(CollisionPrecision precision, std::size_t rows) {
   std::string sql =
       precision == CollisionPrecision::single
-          ? "INSERT INTO collision_rows (row_key, i, j, first_step, steps, pre_xi, post_xi, "
+          ? "INSERT INTO collision_rows (row_key, pair, first_step, steps, pre_xi, post_xi, "
             "angles, friction_overlap, spring_normal) VALUES "
           : "INSERT INTO collision_rows_double (run, i, j, first_step, last_step, pre_kx, pre_ky, "
             "pre_xi_n, pre_xi_t, post_kx, post_ky, post_xi_n, post_xi_t, max_overlap, "
@@ -522,24 +545,25 @@ std::string collision_insert_sql(CollisionPrecision precision, std::size_t rows)
 }
 
 void bind_collision_row(Statement& s, int base, CollisionPrecision precision, std::int64_t run,
-                        const engine::CollisionRecord& c, std::int64_t first_step,
-                        std::int64_t steps, std::int64_t collision_id) {
+                        std::int64_t particles, const engine::CollisionRecord& c,
+                        std::int64_t first_step, std::int64_t steps, std::int64_t collision_id) {
   if (precision == CollisionPrecision::single) {
-    // Schema version 12's packing (collision_rows.hpp): the key, pairs of float32 bits, the
-    // normals as angles on the 24-bit grid, theta left to the view.
+    // Schema version 13's packing (collision_rows.hpp): the key, the pair of disks as one
+    // integer, pairs of float32 bits, the normals as angles on the 24-bit grid, theta left to
+    // the view.
     s.bind(base + 1, collision_key(run, collision_id));
-    s.bind(base + 2, std::int64_t{c.i}).bind(base + 3, std::int64_t{c.j});
-    s.bind(base + 4, first_step).bind(base + 5, steps_column(steps, c.interference));
-    s.bind(base + 6, float32_pair(c.pre.xi_n, c.pre.xi_t));
+    s.bind(base + 2, pair_column(c.i, c.j, particles));
+    s.bind(base + 3, first_step).bind(base + 4, steps_column(steps, c.interference));
+    s.bind(base + 5, float32_pair(c.pre.xi_n, c.pre.xi_t));
     if (c.complete)
-      s.bind(base + 7, float32_pair(c.post.xi_n, c.post.xi_t));
+      s.bind(base + 6, float32_pair(c.post.xi_n, c.post.xi_t));
     else
-      s.bind_null(base + 7);
-    s.bind(base + 8, angle_pair(std::atan2(c.pre.ky, c.pre.kx),
+      s.bind_null(base + 6);
+    s.bind(base + 7, angle_pair(std::atan2(c.pre.ky, c.pre.kx),
                                 c.complete ? std::atan2(c.post.ky, c.post.kx) : 0.0, c.complete));
     // The energy books (physics.md §12): zeros, as without a spring at e = 1, take no room.
-    s.bind(base + 9, float32_pair(c.friction_work, c.max_overlap));
-    s.bind(base + 10, float32_pair(c.spring_energy, c.normal_work));
+    s.bind(base + 8, float32_pair(c.friction_work, c.max_overlap));
+    s.bind(base + 9, float32_pair(c.spring_energy, c.normal_work));
     return;
   }
   s.bind(base + 1, run).bind(base + 2, std::int64_t{c.i}).bind(base + 3, std::int64_t{c.j});

@@ -32,7 +32,7 @@ std::string copied_columns(Store& store, const std::string& table) {
 // complete run's final state (what it grows from) stays in its own store.
 constexpr const char* kRunTables[] = {"summaries",
                                       "run_results",
-                                      "samples",
+                                      "sample_rows",
                                       "pair_distribution",
                                       "profiles",
                                       "snapshots",

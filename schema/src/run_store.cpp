@@ -15,6 +15,27 @@ namespace spinshear::schema {
 
 using engine::Observable;
 
+bool derived_in_samples_view(Observable observable) {
+  switch (observable) {
+    case Observable::sigma_yx_kinetic:
+    case Observable::sigma_plus:
+    case Observable::sigma_minus:
+    case Observable::sigma_plus_kinetic:
+    case Observable::sigma_plus_contact:
+    case Observable::sigma_minus_kinetic:
+    case Observable::sigma_minus_contact:
+    case Observable::pressure:
+    case Observable::pressure_kinetic:
+    case Observable::pressure_contact:
+    case Observable::R:
+    case Observable::Phi:
+    case Observable::energy_balance_residual:
+      return true;
+    default:
+      return false;
+  }
+}
+
 std::size_t RecordBuffer::bytes() const {
   return collisions_.size() * sizeof(engine::CollisionRecord) +
          samples_.size() * sizeof(engine::Sample);
@@ -38,11 +59,13 @@ std::string sample_insert_sql() {
   std::string columns = "run, step, time, strain, max_overlap";
   std::string values = "?, ?, ?, ?, ?";
   for (std::size_t k = 0; k < engine::kObservableCount; ++k) {
+    const auto o = static_cast<Observable>(k);
+    if (derived_in_samples_view(o)) continue;
     columns += ", ";
-    columns += engine::name(static_cast<Observable>(k));
+    columns += engine::name(o);
     values += ", ?";
   }
-  return "INSERT INTO samples (" + columns + ") VALUES (" + values + ")";
+  return "INSERT INTO sample_rows (" + columns + ") VALUES (" + values + ")";
 }
 
 constexpr const char* kUpdateRun =
@@ -218,7 +241,7 @@ std::optional<StoredCheckpoint> read_checkpoint(Store& store, std::int64_t run) 
 void RunWriter::discard_after(const std::optional<StoredCheckpoint>& checkpoint) {
   Transaction transaction(store_);
   delete_collisions_after(checkpoint ? checkpoint->last_collision_id : std::int64_t{0});
-  Statement samples = store_.prepare("DELETE FROM samples WHERE run = ?1 AND step > ?2");
+  Statement samples = store_.prepare("DELETE FROM sample_rows WHERE run = ?1 AND step > ?2");
   samples.bind(1, run()).bind(2, checkpoint ? as_int(checkpoint->step, store_, "step") : -1);
   samples.run();
   transaction.commit();
@@ -234,6 +257,7 @@ void RunWriter::discard_after(const std::optional<StoredCheckpoint>& checkpoint)
 // One collision's parameters base + 1 ... of an INSERT (collision_insert.hpp).
 void RunWriter::bind_collision(Statement& s, int base, const engine::CollisionRecord& c) {
   const std::int64_t first_step = as_int(c.first_step, store_, "step");
+  const std::int64_t particles = as_int(particles_, store_, "N");
   if (span_) {
     if (span_->collisions == 0) span_->first_step_min = span_->first_step_max = first_step;
     ++span_->collisions;
@@ -248,11 +272,11 @@ void RunWriter::bind_collision(Statement& s, int base, const engine::CollisionRe
                            " with n_int = " + std::to_string(c.interference) +
                            " is beyond what record.collision_precision = \"single\" stores "
                            "(2^32 collisions a run, n_int < 65536); use \"double\"");
-    bind_collision_row(s, base, precision_, run(), c, first_step,
+    bind_collision_row(s, base, precision_, run(), particles, c, first_step,
                        as_int(c.last_step - c.first_step + 1, store_, "contact_steps"),
                        ++last_collision_id_);
   } else {
-    bind_collision_row(s, base, precision_, run(), c, first_step,
+    bind_collision_row(s, base, precision_, run(), particles, c, first_step,
                        as_int(c.last_step, store_, "step"), 0);
   }
 }
@@ -277,8 +301,9 @@ void RunWriter::append(const RecordBuffer& buffer) {
     Statement& s = insert_sample_;
     s.bind(1, run()).bind(2, as_int(sample.step, store_, "step"));
     s.bind(3, sample.time).bind(4, sample.strain).bind(5, sample.max_overlap);
+    int column = 5;
     for (std::size_t k = 0; k < engine::kObservableCount; ++k)
-      s.bind(static_cast<int>(6 + k), sample.values[k]);
+      if (!derived_in_samples_view(static_cast<Observable>(k))) s.bind(++column, sample.values[k]);
     s.run();
   }
   samples_ += buffer.samples().size();
@@ -375,7 +400,7 @@ void RunWriter::commit_window_restart(RecordBuffer& buffer,
     // the others.
     if (!open_) open_.emplace(store_);
     delete_collisions_after(0);
-    Statement remove = store_.prepare("DELETE FROM samples WHERE run = ?1");
+    Statement remove = store_.prepare("DELETE FROM sample_rows WHERE run = ?1");
     remove.bind(1, run());
     remove.run();
     Statement warmup = store_.prepare("UPDATE runs SET warmup_steps = ?2 WHERE run = ?1");

@@ -343,7 +343,7 @@ std::int64_t Store::count(std::string_view sql) {
 }
 
 bool Store::has_table(std::string_view table) {
-  Statement s(*this, "SELECT 1 FROM sqlite_schema WHERE type = 'table' AND name = ?");
+  Statement s(*this, "SELECT 1 FROM sqlite_schema WHERE type IN ('table', 'view') AND name = ?");
   s.bind(1, table);
   return s.step();
 }

@@ -78,7 +78,7 @@ void remove_sums(const fs::path& file) {
 // Makes `file` a store of schema version 10: without the tables of 0011.
 void make_version_10(const fs::path& file) {
   schema::Store store(file);
-  test_support::write_version_11_collisions(store);
+  test_support::write_version_11_layout(store);
   for (const char* table : schema::kCollisionSumTables)
     store.execute(std::string("DROP TABLE ") + table);
   store.execute("PRAGMA user_version = 10");

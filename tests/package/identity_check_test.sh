@@ -31,7 +31,7 @@ if [ "\$1" = run ]; then
 import math, sqlite3, sys
 db = sqlite3.connect(sys.argv[1])
 step, value = db.execute("SELECT step, psi6_local FROM samples ORDER BY step LIMIT 1").fetchone()
-db.execute("UPDATE samples SET psi6_local = ? WHERE step = ?", (math.nextafter(value, 2.0), step))
+db.execute("UPDATE sample_rows SET psi6_local = ? WHERE step = ?", (math.nextafter(value, 2.0), step))
 db.commit()
 PY
 fi

@@ -99,8 +99,8 @@ TEST(CompactStore, ACompletedRunWhosePagesAreFullLeavesItsStoreAsItIs) {
               test_support::dump(dir / "c.sqlite", rows));
 }
 
-// A store of the layout before version 12, migrated: the same collisions to the bit in the
-// view, and compacted to the size of a store written at version 12.
+// A store of the layout before version 12, migrated: the same collisions and samples to the bit
+// in the views, and compacted to the size of a store written today.
 TEST(CompactStore, AStoreMigratedFromTheOlderLayoutShowsTheSameRowsAndIsCompacted) {
   TempDir dir;
   const fs::path today = dir / "today.sqlite", older = dir / "older.sqlite";
@@ -109,7 +109,7 @@ TEST(CompactStore, AStoreMigratedFromTheOlderLayoutShowsTheSameRowsAndIsCompacte
   fs::copy_file(today, older);
   {
     Store store(older);
-    test_support::write_version_11_collisions(store);
+    test_support::write_version_11_layout(store);
     store.execute("PRAGMA user_version = 11");
   }
   ASSERT_EQ(scalar(older,
@@ -118,7 +118,7 @@ TEST(CompactStore, AStoreMigratedFromTheOlderLayoutShowsTheSameRowsAndIsCompacte
             "1");
   CompactOutcome outcome;
   {
-    Store store(older);  // migrated to version 12
+    Store store(older);  // migrated to versions 12 and 13
     outcome = compact_run_store(store);
   }
   ASSERT_TRUE(outcome.compacted.has_value()) << outcome.skipped;
@@ -127,6 +127,11 @@ TEST(CompactStore, AStoreMigratedFromTheOlderLayoutShowsTheSameRowsAndIsCompacte
   EXPECT_TRUE(test_support::dump(older, rows) == test_support::dump(today, rows));
   EXPECT_TRUE(test_support::dump(older, "SELECT * FROM collision_rows") ==
               test_support::dump(today, "SELECT * FROM collision_rows"));
+  // The samples, through version 13's derived columns: the same stored and shown values.
+  EXPECT_TRUE(test_support::dump(older, "SELECT * FROM sample_rows") ==
+              test_support::dump(today, "SELECT * FROM sample_rows"));
+  EXPECT_TRUE(test_support::dump(older, "SELECT * FROM samples ORDER BY step") ==
+              test_support::dump(today, "SELECT * FROM samples ORDER BY step"));
   EXPECT_LE(fs::file_size(older), fs::file_size(today) + 4096 * 8);
   EXPECT_LT(std::stoi(scalar(older, kUnusedPerMille)), 10);
 }

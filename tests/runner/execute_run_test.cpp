@@ -235,10 +235,10 @@ TEST(ExecuteRun, RecordsAfterTheCheckpointAreDiscardedOnResume) {
   // Rows a writer might have left after its checkpoint: resuming must not keep them.
   test_support::raw_execute(
       file,
-      "INSERT INTO collision_rows (row_key, i, j, first_step, steps, pre_xi, angles, "
-      "friction_overlap) SELECT max(row_key) + 1, 0, 1, 999999, 32, 1065353216 << 32, 0, "
+      "INSERT INTO collision_rows (row_key, pair, first_step, steps, pre_xi, angles, "
+      "friction_overlap) SELECT max(row_key) + 1, 1, 999999, 32, 1065353216 << 32, 0, "
       "1036831949 FROM collision_rows;"
-      "INSERT INTO samples (run, step, time, strain, max_overlap) "
+      "INSERT INTO sample_rows (run, step, time, strain, max_overlap) "
       "VALUES (1, 999999, 0, 0, 0);");
   EXPECT_EQ(execute_run(spec, file).outcome, RunOutcome::completed);
   EXPECT_EQ(test_support::results_of(file), test_support::results_of(reference));

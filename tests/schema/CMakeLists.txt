@@ -12,6 +12,7 @@ spinshear_test_suite(schema RUNS_BINARY
     crash_test.cpp
     columns_test.cpp
     packed_rows_test.cpp
+    derived_samples_test.cpp
   LINK spinshear_schema spinshear_runner SQLite::SQLite3 fmt::fmt
   DEFINITIONS
     SPINSHEAR_SQL_DIR="${PROJECT_SOURCE_DIR}/schema/sql"

@@ -200,7 +200,7 @@ TEST_F(Columns, TablesReadEveryValueColumnOfTheChosenRuns) {
   EXPECT_EQ(table.rows, 2u);
   EXPECT_EQ(rows_of(table, {"run_id", "nu", "seed", "tau_scaled"}),
             dump(campaign(), "SELECT run_id, nu, seed, tau_scaled FROM runs ORDER BY run"));
-  EXPECT_THROW(read_table(store, "collisions_derived", runs), std::invalid_argument);  // a view
+  EXPECT_THROW(read_table(store, "no_such_table", runs), std::invalid_argument);
   EXPECT_THROW(read_table(store, "runs; DROP TABLE runs", runs), std::invalid_argument);
 }
 

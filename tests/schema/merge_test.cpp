@@ -123,7 +123,7 @@ TEST(Merge, RenumberingKeysRunsAndCollisionsOfBothTablesInOrder) {
   for (const std::string& table : tables) before[table] = rows_by_id(table);
   // collision_rows has no run column: its rows by run_id through their key's run.
   const std::string packed_rows =
-      "SELECT r.run_id, t.row_key & 4294967295, t.i, t.j, t.first_step, t.steps, t.pre_xi, "
+      "SELECT r.run_id, t.row_key & 4294967295, t.pair, t.first_step, t.steps, t.pre_xi, "
       "t.post_xi, t.angles, t.friction_overlap, t.spring_normal FROM collision_rows AS t JOIN runs "
       "AS r ON (t.row_key >> 32) + 1 = r.run ORDER BY r.run_id, t.row_key";
   const std::vector<std::string> packed_before = dump(campaign_file, packed_rows);

@@ -1,5 +1,5 @@
-// The collision rows of schema version 12 (collision_rows.hpp, docs/schema.md): the packing of
-// the values into the columns, its stated rounding, and the view `collisions` decoding every
+// The collision rows of schema versions 12 and 13 (collision_rows.hpp, docs/schema.md): the packing
+// of the values into the columns, its stated rounding, and the view `collisions` decoding every
 // column as the programs' CollisionCursor does, to the bit, for the edge cases of each.
 #include <gtest/gtest.h>
 
@@ -104,23 +104,29 @@ TEST(PackedRows, TheViewShowsWhatTheCursorReadsToTheBit) {
       {2.0, kNan, 1.0, 2.1, 1.0, kNan, 3e-3, 1.0, 2.0, 3.0, true, 1, 0},
   };
   Statement insert = store.prepare(
-      "INSERT INTO collision_rows (row_key, i, j, first_step, steps, pre_xi, post_xi, angles, "
-      "friction_overlap, spring_normal) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+      "INSERT INTO collision_rows (row_key, pair, first_step, steps, pre_xi, post_xi, angles, "
+      "friction_overlap, spring_normal) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)");
+  // The pairs of disks (k, N - 1 - k): the first and the last of the numbering i * N + j.
+  Statement particles = store.prepare("SELECT N FROM runs WHERE run = 1");
+  ASSERT_TRUE(particles.step());
+  const std::int64_t n = particles.column_int(0);
+  ASSERT_GT(n, static_cast<std::int64_t>(2 * cases.size()));
+  auto disk_j = [n](std::size_t k) { return n - 1 - static_cast<std::int64_t>(k); };
   for (const std::int64_t run : runs)
     for (std::size_t k = 0; k < cases.size(); ++k) {
       const Case& c = cases[k];
       insert.bind(1, collision_key(run, static_cast<std::int64_t>(k) + 1));
-      insert.bind(2, std::int64_t{3}).bind(3, static_cast<std::int64_t>(10 + k));
-      insert.bind(4, std::int64_t{1000} * static_cast<std::int64_t>(k + 1));
-      insert.bind(5, steps_column(c.steps, c.interference));
-      insert.bind(6, float32_pair(c.pre_xi_n, c.pre_xi_t));
+      insert.bind(2, pair_column(static_cast<std::int64_t>(k), disk_j(k), n));
+      insert.bind(3, std::int64_t{1000} * static_cast<std::int64_t>(k + 1));
+      insert.bind(4, steps_column(c.steps, c.interference));
+      insert.bind(5, float32_pair(c.pre_xi_n, c.pre_xi_t));
       if (c.complete)
-        insert.bind(7, float32_pair(c.post_xi_n, c.post_xi_t));
+        insert.bind(6, float32_pair(c.post_xi_n, c.post_xi_t));
       else
-        insert.bind_null(7);
-      insert.bind(8, angle_pair(c.pre_phi, c.post_phi, c.complete));
-      insert.bind(9, float32_pair(c.friction, c.overlap));
-      insert.bind(10, float32_pair(c.spring, c.normal));
+        insert.bind_null(6);
+      insert.bind(7, angle_pair(c.pre_phi, c.post_phi, c.complete));
+      insert.bind(8, float32_pair(c.friction, c.overlap));
+      insert.bind(9, float32_pair(c.spring, c.normal));
       insert.run();
     }
 
@@ -148,6 +154,8 @@ TEST(PackedRows, TheViewShowsWhatTheCursorReadsToTheBit) {
       EXPECT_EQ(row.collision_id, static_cast<std::int64_t>(k) + 1);
       EXPECT_EQ(view.column_int(1), row.i);
       EXPECT_EQ(view.column_int(2), row.j);
+      EXPECT_EQ(row.i, static_cast<std::int64_t>(k));
+      EXPECT_EQ(row.j, disk_j(k));
       EXPECT_EQ(view.column_int(3), row.first_step);
       EXPECT_EQ(view.column_int(4), row.last_step);
       EXPECT_EQ(row.last_step - row.first_step + 1, c.steps);

@@ -52,12 +52,14 @@ TEST(Store, CreatesAVersionedWalStoreWithEveryTableAndView) {
   for (const auto& row : dump(file, "SELECT type || ' ' || name FROM sqlite_schema"))
     objects.insert(row);
   for (const char* table :
-       {"runs", "summaries", "run_results", "samples", "collision_rows", "collision_rows_double",
-        "collision_ranges", "roughness_by_angle", "roughness_by_run", "collision_sums",
-        "collision_angle_sums", "collision_block_sums", "collision_block_interference",
-        "collision_roughness_cells", "pair_distribution", "profiles", "checkpoints"})
+       {"runs", "summaries", "run_results", "sample_rows", "collision_rows",
+        "collision_rows_double", "collision_ranges", "roughness_by_angle", "roughness_by_run",
+        "collision_sums", "collision_angle_sums", "collision_block_sums",
+        "collision_block_interference", "collision_roughness_cells", "pair_distribution",
+        "profiles", "checkpoints"})
     EXPECT_TRUE(objects.contains(std::string("table ") + table)) << table;
-  for (const char* view : {"collisions", "collisions_derived", "summaries_bagnold", "runs_bagnold"})
+  for (const char* view :
+       {"samples", "collisions", "collisions_derived", "summaries_bagnold", "runs_bagnold"})
     EXPECT_TRUE(objects.contains(std::string("view ") + view)) << view;
   EXPECT_FALSE(objects.contains("index collisions_by_run")) << "built by merge_store";
   EXPECT_FALSE(objects.contains("index collisions_by_theta")) << "built by merge_store";

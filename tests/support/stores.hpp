@@ -201,11 +201,11 @@ inline void raw_execute(const fs::path& file, const std::string& sql) {
 }
 
 /// Rewrites the default-precision collisions of `store` in the layout of schema versions 9 to 11
-/// (a WITHOUT ROWID table of float32 bits, one value a column), with version 9's views, so that a
-/// test makes an older store from a new one. The values are the packed rows' own; the angles'
-/// float32 roundings lie within 0.32 of a unit of their 24-bit grid, so that 0012 packs them
-/// back to the same integers.
-inline void write_version_11_collisions(schema::Store& store) {
+/// (a WITHOUT ROWID table of float32 bits, one value a column), with version 9's views, and its
+/// samples as the table of versions 1 to 12 (every column stored), so that a test makes an older
+/// store from a new one. The values are the packed rows' own; the angles' float32 roundings lie
+/// within 0.32 of a unit of their 24-bit grid, so that 0012 packs them back to the same integers.
+inline void write_version_11_layout(schema::Store& store) {
   struct Row {
     std::int64_t run;
     schema::StoredCollision c;
@@ -258,6 +258,10 @@ inline void write_version_11_collisions(schema::Store& store) {
   // Version 9's views, from its migration.
   const std::string views(schema::migrations().at(8).sql);
   store.execute(views.substr(views.find("CREATE VIEW collisions AS")));
+  // Version 13 undone: the samples' derived columns stored again.
+  store.execute(
+      "CREATE TABLE samples_v12 AS SELECT * FROM samples; DROP VIEW samples; DROP TABLE "
+      "sample_rows; ALTER TABLE samples_v12 RENAME TO samples");
 }
 
 /// Every row of `table` with its run's run_id in place of the file's own keys, each value

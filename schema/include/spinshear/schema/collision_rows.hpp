@@ -1,14 +1,14 @@
 #pragma once
 // The collisions as a store keeps them (docs/schema.md, `collisions`). A run stores its rows in
 // one of two tables, chosen by record.collision_precision:
-//   - `collision_rows` (single, the default; schema version 12): a rowid table keyed
+//   - `collision_rows` (single, the default; schema versions 12 and 13): a rowid table keyed
 //     (run - 1) << 32 | collision_id, appended in key order so that its pages are full, with
-//     pairs of float32 bits in one 64-bit integer and the two normals as angles on a 24-bit grid:
-//     about 57 B a row;
+//     pairs of float32 bits in one 64-bit integer, the two normals as angles on a 24-bit grid
+//     and the two disks as one integer i * N + j: about 55 B a row;
 //   - `collision_rows_double` (double): every value a REAL, as the store kept them up to schema
 //     version 7 (whose `collisions` table it is, renamed): about 117 B a row.
 // The view `collisions` shows both in physical units. Programs read them through
-// CollisionCursor, which also reads, as they are, the `collision_rows` of versions 8 to 11 and
+// CollisionCursor, which also reads, as they are, the `collision_rows` of versions 8 to 12 and
 // the `collisions` table of version 7 or older, in a store opened read-only.
 #include <cstdint>
 #include <optional>
@@ -47,6 +47,10 @@ inline constexpr double kAngleUnit = 3.7450702829239286e-07;  // pi / 2^23
 std::int64_t angle_pair(double pre_phi, double post_phi, bool complete);
 double pre_angle(std::int64_t angles);   ///< in [-pi, pi)
 double post_angle(std::int64_t angles);  ///< in [0, 2 pi)
+
+/// The column `pair` (schema version 13): i * N + j for the disks i < j of a run of N disks, 3
+/// bytes where i and j took 4 (and a header byte more) up to N = 2896.
+std::int64_t pair_column(std::int64_t i, std::int64_t j, std::int64_t particles);
 
 /// The column `steps`: contact_steps * 32 + interference when interference < 32, otherwise
 /// -(contact_steps * 65536 + interference), so that both take two bytes in most rows.

@@ -18,6 +18,10 @@
 
 namespace spinshear::schema {
 
+/// Whether the view `samples` computes the observable from the stored ones (schema version 13):
+/// the engine's sums, halves and copies, which the table sample_rows does not keep.
+bool derived_in_samples_view(engine::Observable observable);
+
 /// The records of a run between two commits; the engine's collision sink.
 class RecordBuffer final : public engine::CollisionSink {
  public:

@@ -144,8 +144,9 @@ class Store {
   Statement prepare(std::string_view sql) { return Statement(*this, sql); }
   /// Number of rows `sql` (a SELECT) returns.
   std::int64_t count(std::string_view sql);
-  /// Whether the store has the table `table`, or the column `column` in it: a store opened
-  /// read-only is not migrated, so a reader asks before it reads what a migration added.
+  /// Whether the store has the table `table` (or a view of that name, as `samples` is from
+  /// schema version 13 on), or the column `column` in it: a store opened read-only is not
+  /// migrated, so a reader asks before it reads what a migration added.
   bool has_table(std::string_view table);
   bool has_column(std::string_view table, std::string_view column);
   /// Throws StoreError for SQLite result `code`, with `doing` ("cannot write collisions") and
