@@ -5,11 +5,13 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <limits>
 #include <numbers>
 #include <string>
 #include <vector>
 
+#include "spinshear/runner/execute_run.hpp"
 #include "spinshear/schema/collision_rows.hpp"
 #include "spinshear/schema/store.hpp"
 #include "support/stores.hpp"
@@ -209,6 +211,55 @@ TEST(PackedRows, TheViewShowsWhatTheCursorReadsToTheBit) {
   EXPECT_EQ(store.count("SELECT 1 FROM collision_rows"), static_cast<std::int64_t>(cases.size()));
   EXPECT_EQ(store.count("SELECT 1 FROM collisions WHERE run = 2"),
             static_cast<std::int64_t>(cases.size()));
+}
+
+// Every field of a run's collisions as the cursor reads them, doubles as hexadecimal text.
+std::vector<std::string> cursor_rows(Store& store) {
+  std::vector<std::string> rows;
+  CollisionCursor cursor(store, 1);
+  StoredCollision c;
+  while (cursor.next(c)) {
+    char text[1024];
+    std::snprintf(text, sizeof text,
+                  "%lld %lld %lld %lld %lld %lld %d %a %a %a %a %a %a %a %a %a %a %a %a %a",
+                  static_cast<long long>(c.collision_id), static_cast<long long>(c.i),
+                  static_cast<long long>(c.j), static_cast<long long>(c.first_step),
+                  static_cast<long long>(c.last_step), static_cast<long long>(c.interference),
+                  c.complete ? 1 : 0, c.pre.kx, c.pre.ky, c.pre.xi_n, c.pre.xi_t, c.post.kx,
+                  c.post.ky, c.post.xi_n, c.post.xi_t, c.max_overlap, c.theta, c.friction_work,
+                  c.normal_work, c.spring_energy);
+    rows.emplace_back(text);
+  }
+  return rows;
+}
+
+// A store of version 12 (i and j in columns of their own) opened read-only is not migrated: the
+// cursor reads its rows as they are, the same as version 13's.
+TEST(PackedRows, AVersion12StoreOpenedReadOnlyIsReadAsItIs) {
+  TempDir dir;
+  const auto file = dir / "run.sqlite";
+  runner::execute_run(test_support::small_spec(0.5), file);
+  std::vector<std::string> today;
+  {
+    Store store(file, {.read_only = true, .create = false});
+    today = cursor_rows(store);
+  }
+  ASSERT_GT(today.size(), 100u);
+  test_support::raw_execute(
+      file,
+      "DROP VIEW collisions_derived; DROP VIEW collisions; DROP TRIGGER "
+      "collision_rows_of_a_deleted_run; CREATE TABLE v12 (row_key INTEGER PRIMARY KEY, i INTEGER "
+      "NOT NULL, j INTEGER NOT NULL, first_step INTEGER NOT NULL, steps INTEGER NOT NULL, pre_xi "
+      "INTEGER NOT NULL, post_xi INTEGER, angles INTEGER NOT NULL, friction_overlap INTEGER NOT "
+      "NULL, spring_normal INTEGER); INSERT INTO v12 SELECT c.row_key, c.pair / r.N, c.pair % "
+      "r.N, c.first_step, c.steps, c.pre_xi, c.post_xi, c.angles, c.friction_overlap, "
+      "c.spring_normal FROM collision_rows AS c JOIN runs AS r ON r.run = (c.row_key >> 32) + 1; "
+      "DROP TABLE collision_rows; ALTER TABLE v12 RENAME TO collision_rows; PRAGMA user_version "
+      "= 12");
+  Store store(file, {.read_only = true, .create = false});
+  EXPECT_EQ(store.schema_version(), 12);
+  EXPECT_FALSE(store.has_column("collision_rows", "pair"));
+  EXPECT_TRUE(cursor_rows(store) == today);
 }
 
 }  // namespace
