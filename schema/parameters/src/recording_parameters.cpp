@@ -47,8 +47,8 @@ void add_recording_parameters(std::vector<Parameter>& r) {
     p.default_value = std::string("single");
     p.choices = {"single", "double"};
     p.help =
-        "precision of the stored collision rows: float32's (about 57 B a row in a run's store, "
-        "60 B merged) or double "
+        "precision of the stored collision rows: float32's (about 55 B a row in a run's store, "
+        "58 B merged) or double "
         "(about 117 B a row; docs/schema.md, collisions)";
     p.needs_store = true;
     p.identity_key = "collision_precision";

@@ -14,15 +14,15 @@
 namespace spinshear::planning {
 
 /// Bytes of one row or state in a run's store (dbstat, pages included). The float32 rows of
-/// schema version 13 (docs/schema.md), whose pages are full as written: 55.5 B in the largest
-/// store of the seventh fast study (1.6e7 rows at ν = 0.8; version 12 took 57.7 B there), about
-/// 2.5 B more in a merged database, whose keys carry the run (up to three bytes more from run 2
-/// on). A sample keeps 23 of its 36 columns (the view derives the others): 192 B.
+/// schema version 13 (docs/schema.md), whose pages are full as written: 55.4 B in the eighth
+/// fast study's 120 stores (2.0e8 rows, ν = 0.1–0.87; version 12 took 57.4 B), 57.9 B in its
+/// merged database, whose keys carry the run (up to three bytes more from run 2 on). A sample
+/// keeps 23 of its 36 columns (the view derives the others): 207 B over that study's 3.3e6.
 inline constexpr double kBytesPerCollision = 55.5;         ///< collision_rows (float32), a store
 inline constexpr double kMergedBytesPerCollision = 58.0;   ///< the same rows, merged
 inline constexpr double kDoubleBytesPerCollision = 117.0;  ///< collision_rows_double
 inline constexpr double kIndexBytesPerCollision = 19.0;    ///< the double rows' index, merged
-inline constexpr double kBytesPerSample = 192.0;           ///< sample_rows (23 columns)
+inline constexpr double kBytesPerSample = 207.0;           ///< sample_rows (23 columns)
 inline constexpr double kStateBytesPerDisk = 275.0;        ///< the final checkpoint
 inline constexpr double kFrameBytesPerDisk = 40.0;         ///< a snapshot frame (5 doubles)
 inline constexpr double kStoreBaseBytes = 160.0 * 1024.0;  ///< schema, summaries, g(r), profiles
