@@ -96,8 +96,8 @@ TEST(DerivedSamples, TheViewShowsTheEngineValuesOfDenseDisksWithADashpotAndASpri
 TEST(DerivedSamples, ARunsSamplesAreFoundByTheKey) {
   TempDir dir;
   Store store(dir / "s.sqlite");
-  Statement plan = store.prepare(
-      "EXPLAIN QUERY PLAN SELECT Phi FROM samples WHERE run = 1 AND step > 1000");
+  Statement plan =
+      store.prepare("EXPLAIN QUERY PLAN SELECT Phi FROM samples WHERE run = 1 AND step > 1000");
   std::string steps;
   while (plan.step()) steps += plan.column_text(3) + "\n";
   EXPECT_NE(steps.find("SEARCH s USING PRIMARY KEY (run=? AND step>?)"), std::string::npos)
