@@ -33,13 +33,17 @@ def load(files):
                 "warmup_steps * dt * gamma_dot, measure_steps * dt * gamma_dot, cpu_seconds "
                 "FROM runs WHERE status = 'complete'"):
             run, rid, nu, mu, gd, dt, box, rep, warm, window, cpu = row
-            if rid in runs:
+            # The same run in two files (a store and the merged database) counts once; the
+            # window is not part of a run's identity, so a longer window of the same run (a
+            # grown copy, or a store of its own) is another window of one trajectory.
+            key = (rid, round(window, 6))
+            if key in runs:
                 continue
             values = {}
             for o, m, e in con.execute(
                     "SELECT observable, mean, stderr FROM summaries WHERE run = ?", (run,)):
                 values[o] = (m, e)
-            runs[rid] = dict(db=db, run=run, nu=nu, mu=mu, gd=gd, dt=dt, box=box, rep=rep,
+            runs[key] = dict(db=db, run=run, nu=nu, mu=mu, gd=gd, dt=dt, box=box, rep=rep,
                              warm=round(warm, 6), window=round(window, 6), cpu=cpu,
                              values=values)
     return runs
@@ -79,6 +83,9 @@ def main(files):
                 vals = [r["values"][q][0] / r["gd"] ** k for r in reps if q in r["values"]]
                 errs = [r["values"][q][1] / abs(r["values"][q][0]) * 100 for r in reps
                         if q in r["values"]]
+                if not vals:  # not measured (g0 needs `record gr`)
+                    cells.append("—")
+                    continue
                 mean = statistics.fmean(vals)
                 spread = statistics.stdev(vals) / abs(mean) * 100 if len(vals) > 1 else math.nan
                 cells.append(f"{mean:.4g}, {spread:.1f}, {statistics.median(errs):.1f}")
@@ -142,7 +149,11 @@ def main(files):
                 continue
             cells = []
             for q, _ in QUANTITIES:
-                d = [(other[k]["values"][q][0] / base[k]["values"][q][0] - 1) * 100 for k in reps]
+                d = [(other[k]["values"][q][0] / base[k]["values"][q][0] - 1) * 100 for k in reps
+                     if q in other[k]["values"] and q in base[k]["values"]]
+                if not d:  # not measured on both sides
+                    cells.append("—")
+                    continue
                 se = statistics.stdev(d) / math.sqrt(len(d)) if len(d) > 1 else math.nan
                 cells.append(f"{statistics.fmean(d):+.1f} ± {se:.1f}")
             print(f"| ν = {nu:g}, μ = {mu:g} ({len(reps)} pairs) | {label} | " +

@@ -6,7 +6,8 @@ set(python_tests
   Stores:test_stores.py
   Simulate:test_simulate.py
   Campaign:test_campaign.py
-  Notebook:test_notebook.py)
+  Notebook:test_notebook.py
+  DenseAccuracy:test_dense_accuracy.py)
 foreach(entry ${python_tests})
   string(REPLACE ":" ";" parts ${entry})
   list(GET parts 0 suite)
