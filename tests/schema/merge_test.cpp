@@ -181,6 +181,41 @@ TEST(Merge, RenumberingKeysRunsAndCollisionsOfBothTablesInOrder) {
   EXPECT_FALSE(renumber_runs(campaign)) << "the keys are in order: nothing to renumber";
 }
 
+// A campaign database of the layout before versions 12 and 13 (two runs, so that the second's
+// keys carry their run) migrates to the same raw rows and the same views, to the bit.
+TEST(Merge, ACampaignDatabaseOfTheOlderLayoutMigratesToTheSameRowsAndViews) {
+  TempDir dir;
+  RunSpec a = test_support::small_spec(0.4), b = a;
+  b.scene.mu = 0.6;
+  execute_run(a, dir / "a.sqlite");
+  execute_run(b, dir / "b.sqlite");
+  const auto campaign_file = dir / "campaign.sqlite";
+  {
+    Store campaign(campaign_file);
+    ASSERT_EQ(merge_store(campaign, dir / "a.sqlite").merged, 1u);
+    ASSERT_EQ(merge_store(campaign, dir / "b.sqlite").merged, 1u);
+  }
+  const std::vector<std::string> queries = {
+      "SELECT * FROM collisions ORDER BY run, collision_id",
+      "SELECT * FROM collisions_derived ORDER BY run, collision_id",
+      "SELECT * FROM samples ORDER BY run, step", "SELECT * FROM collision_rows",
+      "SELECT * FROM sample_rows"};
+  std::vector<std::vector<std::string>> today;
+  for (const std::string& q : queries) today.push_back(dump(campaign_file, q));
+  ASSERT_GT(std::stoi(scalar(campaign_file, "SELECT count(*) FROM collisions WHERE run = 2")), 0);
+  {
+    Store campaign(campaign_file);
+    test_support::write_version_11_layout(campaign);
+    campaign.execute("PRAGMA user_version = 11");
+  }
+  EXPECT_EQ(scalar(campaign_file, "SELECT type FROM sqlite_schema WHERE name = 'samples'"),
+            "table");
+  { Store campaign(campaign_file); }  // migrated to versions 12 and 13
+  EXPECT_EQ(scalar(campaign_file, "PRAGMA user_version"), std::to_string(current_schema_version()));
+  for (std::size_t k = 0; k < queries.size(); ++k)
+    EXPECT_TRUE(dump(campaign_file, queries[k]) == today[k]) << queries[k];
+}
+
 TEST(Merge, ACollisionStoredTwiceFailsTheMergeAndChangesNothing) {
   // The campaign's unique index of the double-precision rows proves that no collision was stored
   // twice (two processes writing the same run into one file would do that); the compact rows,
