@@ -15,27 +15,6 @@ namespace spinshear::schema {
 
 using engine::Observable;
 
-bool derived_in_samples_view(Observable observable) {
-  switch (observable) {
-    case Observable::sigma_yx_kinetic:
-    case Observable::sigma_plus:
-    case Observable::sigma_minus:
-    case Observable::sigma_plus_kinetic:
-    case Observable::sigma_plus_contact:
-    case Observable::sigma_minus_kinetic:
-    case Observable::sigma_minus_contact:
-    case Observable::pressure:
-    case Observable::pressure_kinetic:
-    case Observable::pressure_contact:
-    case Observable::R:
-    case Observable::Phi:
-    case Observable::energy_balance_residual:
-      return true;
-    default:
-      return false;
-  }
-}
-
 std::size_t RecordBuffer::bytes() const {
   return collisions_.size() * sizeof(engine::CollisionRecord) +
          samples_.size() * sizeof(engine::Sample);
@@ -55,14 +34,27 @@ std::int64_t as_int(std::uint64_t value, const Store& store, const char* what) {
   return static_cast<std::int64_t>(value);
 }
 
-std::string sample_insert_sql() {
+// The observables that are columns of sample_rows: since schema version 13 the view `samples`
+// derives the engine's sums, halves and copies (0013_derived_columns.sql), so the table, not a
+// list here, says which are stored.
+std::vector<std::size_t> stored_observables(Store& store) {
+  Statement s = store.prepare("SELECT name FROM pragma_table_info('sample_rows')");
+  std::vector<std::string> columns;
+  while (s.step()) columns.push_back(s.column_text(0));
+  std::vector<std::size_t> stored;
+  for (std::size_t k = 0; k < engine::kObservableCount; ++k)
+    if (std::find(columns.begin(), columns.end(), engine::name(static_cast<Observable>(k))) !=
+        columns.end())
+      stored.push_back(k);
+  return stored;
+}
+
+std::string sample_insert_sql(const std::vector<std::size_t>& observables) {
   std::string columns = "run, step, time, strain, max_overlap";
   std::string values = "?, ?, ?, ?, ?";
-  for (std::size_t k = 0; k < engine::kObservableCount; ++k) {
-    const auto o = static_cast<Observable>(k);
-    if (derived_in_samples_view(o)) continue;
+  for (const std::size_t k : observables) {
     columns += ", ";
-    columns += engine::name(o);
+    columns += engine::name(static_cast<Observable>(k));
     values += ", ?";
   }
   return "INSERT INTO sample_rows (" + columns + ") VALUES (" + values + ")";
@@ -193,7 +185,9 @@ RunWriter::RunWriter(Store& store, const RunRow& row, const Session& session)
 void RunWriter::prepare_statements() {
   insert_collision_ = store_.prepare(collision_insert_sql(precision_, 1));
   insert_collisions_ = store_.prepare(collision_insert_sql(precision_, kCollisionsPerInsert));
-  insert_sample_ = store_.prepare(sample_insert_sql());
+  stored_observables_ = stored_observables(store_);
+  insert_sample_ = store_.prepare(sample_insert_sql(stored_observables_));
+  pair_base_ = as_int(particles_, store_, "N");
   update_run_ = store_.prepare(kUpdateRun);
 }
 
@@ -257,7 +251,6 @@ void RunWriter::discard_after(const std::optional<StoredCheckpoint>& checkpoint)
 // One collision's parameters base + 1 ... of an INSERT (collision_insert.hpp).
 void RunWriter::bind_collision(Statement& s, int base, const engine::CollisionRecord& c) {
   const std::int64_t first_step = as_int(c.first_step, store_, "step");
-  const std::int64_t particles = as_int(particles_, store_, "N");
   if (span_) {
     if (span_->collisions == 0) span_->first_step_min = span_->first_step_max = first_step;
     ++span_->collisions;
@@ -272,11 +265,11 @@ void RunWriter::bind_collision(Statement& s, int base, const engine::CollisionRe
                            " with n_int = " + std::to_string(c.interference) +
                            " is beyond what record.collision_precision = \"single\" stores "
                            "(2^32 collisions a run, n_int < 65536); use \"double\"");
-    bind_collision_row(s, base, precision_, run(), particles, c, first_step,
+    bind_collision_row(s, base, precision_, run(), pair_base_, c, first_step,
                        as_int(c.last_step - c.first_step + 1, store_, "contact_steps"),
                        ++last_collision_id_);
   } else {
-    bind_collision_row(s, base, precision_, run(), particles, c, first_step,
+    bind_collision_row(s, base, precision_, run(), pair_base_, c, first_step,
                        as_int(c.last_step, store_, "step"), 0);
   }
 }
@@ -302,8 +295,7 @@ void RunWriter::append(const RecordBuffer& buffer) {
     s.bind(1, run()).bind(2, as_int(sample.step, store_, "step"));
     s.bind(3, sample.time).bind(4, sample.strain).bind(5, sample.max_overlap);
     int column = 5;
-    for (std::size_t k = 0; k < engine::kObservableCount; ++k)
-      if (!derived_in_samples_view(static_cast<Observable>(k))) s.bind(++column, sample.values[k]);
+    for (const std::size_t k : stored_observables_) s.bind(++column, sample.values[k]);
     s.run();
   }
   samples_ += buffer.samples().size();

@@ -181,10 +181,9 @@ void make_identity_version_1(const CampaignDir& dir, const Campaign& campaign) {
                     "collision_rows_of_a_deleted_run; DROP TABLE collision_rows; "
                     "DROP TABLE collision_ranges; DROP TABLE roughness_by_angle; "
                     "DROP TABLE roughness_by_run; "
-                    "ALTER TABLE collision_rows_double RENAME TO collisions; "
+                    "ALTER TABLE collision_rows_double RENAME TO collisions; " +
                     // version 13 undone: every sample column stored
-                    "CREATE TABLE samples_v12 AS SELECT * FROM samples; DROP VIEW samples; "
-                    "DROP TABLE sample_rows; ALTER TABLE samples_v12 RENAME TO samples; "
+                    test_support::kStoreEverySampleColumn +
                     "ALTER TABLE runs DROP COLUMN collision_precision; "
                     "ALTER TABLE checkpoints DROP COLUMN final; "
                     "ALTER TABLE runs DROP COLUMN target_met; "

@@ -54,7 +54,6 @@ void expect_view_shows_the_engine_values(const RunSpec& spec) {
     columns += engine::name(static_cast<Observable>(k));
   }
   Statement view = store.prepare("SELECT " + columns + " FROM samples ORDER BY step");
-  std::size_t derived = 0;
   for (const engine::Sample& s : samples) {
     SCOPED_TRACE(s.step);
     ASSERT_TRUE(view.step());
@@ -68,8 +67,14 @@ void expect_view_shows_the_engine_values(const RunSpec& spec) {
     }
   }
   EXPECT_FALSE(view.step());
-  for (std::size_t k = 0; k < engine::kObservableCount; ++k)
-    derived += derived_in_samples_view(static_cast<Observable>(k)) ? 1 : 0;
+  // 13 observables are the view's alone: columns of samples and not of sample_rows.
+  std::size_t derived = 0;
+  for (std::size_t k = 0; k < engine::kObservableCount; ++k) {
+    Statement stored =
+        store.prepare("SELECT 1 FROM pragma_table_info('sample_rows') WHERE name = ?");
+    stored.bind(1, engine::name(static_cast<Observable>(k)));
+    derived += stored.step() ? 0 : 1;
+  }
   EXPECT_EQ(derived, 13u);
   // The table keeps the others and the key: 23 columns where version 12 had 36.
   EXPECT_EQ(store.count("SELECT 1 FROM pragma_table_info('sample_rows')"), 23);

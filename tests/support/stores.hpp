@@ -200,6 +200,11 @@ inline void raw_execute(const fs::path& file, const std::string& sql) {
   if (rc != SQLITE_OK) throw std::runtime_error("raw_execute " + sql + ": " + message);
 }
 
+/// SQL that undoes version 13's samples: every column stored again, in a table `samples`.
+inline constexpr const char* kStoreEverySampleColumn =
+    "CREATE TABLE samples_v12 AS SELECT * FROM samples; DROP VIEW samples; DROP TABLE "
+    "sample_rows; ALTER TABLE samples_v12 RENAME TO samples; ";
+
 /// Rewrites the default-precision collisions of `store` in the layout of schema versions 9 to 11
 /// (a WITHOUT ROWID table of float32 bits, one value a column), with version 9's views, and its
 /// samples as the table of versions 1 to 12 (every column stored), so that a test makes an older
@@ -259,9 +264,7 @@ inline void write_version_11_layout(schema::Store& store) {
   const std::string views(schema::migrations().at(8).sql);
   store.execute(views.substr(views.find("CREATE VIEW collisions AS")));
   // Version 13 undone: the samples' derived columns stored again.
-  store.execute(
-      "CREATE TABLE samples_v12 AS SELECT * FROM samples; DROP VIEW samples; DROP TABLE "
-      "sample_rows; ALTER TABLE samples_v12 RENAME TO samples");
+  store.execute(kStoreEverySampleColumn);
 }
 
 /// Every row of `table` with its run's run_id in place of the file's own keys, each value

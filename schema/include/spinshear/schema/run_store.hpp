@@ -18,10 +18,6 @@
 
 namespace spinshear::schema {
 
-/// Whether the view `samples` computes the observable from the stored ones (schema version 13):
-/// the engine's sums, halves and copies, which the table sample_rows does not keep.
-bool derived_in_samples_view(engine::Observable observable);
-
 /// The records of a run between two commits; the engine's collision sink.
 class RecordBuffer final : public engine::CollisionSink {
  public:
@@ -202,6 +198,9 @@ class RunWriter {
   std::uint64_t max_measure_steps_ = 0;
   CollisionPrecision precision_ = CollisionPrecision::single;
   Statement insert_collision_, insert_collisions_, insert_sample_, update_run_;
+  std::int64_t pair_base_ = 0;  ///< N, which numbers a collision's pair of disks
+  /// The observables sample_rows keeps, by index: the view `samples` derives the others.
+  std::vector<std::size_t> stored_observables_;
   std::optional<Transaction> open_;  ///< records written since the last commit
   std::int64_t last_collision_id_ = 0;
   std::uint64_t samples_ = 0;
