@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <stdexcept>
 
 #include "spinshear/engine/contact_law.hpp"
@@ -34,7 +35,6 @@ void CollisionTracker::start(CollisionSink* sink, const NeighbourList& list, con
   reset_contacts(p.size());
   slots_.clear();
   slot_pair_.clear();
-  slot_seen_.clear();
   free_slots_.clear();
   pair_slot_.assign(list.pair_count(), -1);
   // Pairs touching now began before tracking: follow them to their end without a record.
@@ -46,16 +46,18 @@ void CollisionTracker::start(CollisionSink* sink, const NeighbourList& list, con
     if (s.dx * s.dx + s.dy * s.dy < contact * contact) {
       const IdPair ids = id_pair(id, i, j);
       pair_slot_[k] = open_collision({ids.i, ids.j, step, {}, 0.0, 0, true, 0.0, 0.0},
-                                     static_cast<std::uint32_t>(k), step);
+                                     static_cast<std::uint32_t>(k));
       add_contact(ids.i, ids.j, pair_slot_[k]);
     }
   }
+  books_from_slots();
   update_interference();
 }
 
 void CollisionTracker::stop(std::uint64_t step, const double* history, std::size_t width,
                             std::size_t energy_slot) {
   if (sink_ == nullptr) return;
+  settle_books();
   for (std::size_t k = 0; k < pair_slot_.size(); ++k)
     if (pair_slot_[k] >= 0)
       close_collision(pair_slot_[k], {}, false, step,
@@ -67,8 +69,9 @@ void CollisionTracker::clear() {
   pair_slot_.clear();
   slots_.clear();
   slot_pair_.clear();
-  slot_seen_.clear();
   free_slots_.clear();
+  books_.clear();
+  was_touching_.clear();
   contact_partner_.clear();
   changed_particles_.clear();
   contact_count_.clear();
@@ -78,7 +81,8 @@ void CollisionTracker::clear() {
   sink_ = nullptr;
 }
 
-std::vector<std::pair<std::uint64_t, std::int32_t>> CollisionTracker::open_by_pair() const {
+std::vector<std::pair<std::uint64_t, std::int32_t>> CollisionTracker::open_by_pair() {
+  settle_books();
   std::vector<std::pair<std::uint64_t, std::int32_t>> open;
   for (std::size_t slot = 0; slot < slots_.size(); ++slot)
     if (slot_pair_[slot] != kNoPair)
@@ -106,21 +110,55 @@ void CollisionTracker::carry_over(const std::vector<std::pair<std::uint64_t, std
   // The list holds every pair closer than 2a + skin, so a touching pair cannot be dropped.
   if (carried != open.size())
     throw std::logic_error("neighbour-list rebuild lost an open collision");
+  books_from_slots();
+}
+
+void CollisionTracker::settle_books() {
+  for (std::size_t k = 0; k < pair_slot_.size(); ++k)
+    if (pair_slot_[k] >= 0) {
+      OpenCollision& c = slots_[static_cast<std::size_t>(pair_slot_[k])];
+      c.max_overlap = books_[k].max_overlap;
+      c.friction_work = books_[k].friction_work;
+      c.normal_work = books_[k].normal_work;
+    }
+}
+
+void CollisionTracker::books_from_slots() {
+  books_.assign(pair_slot_.size(), PairBooks{});
+  was_touching_.assign(pair_slot_.size(), 0);
+  for (std::size_t k = 0; k < pair_slot_.size(); ++k)
+    if (pair_slot_[k] >= 0) {
+      const OpenCollision& c = slots_[static_cast<std::size_t>(pair_slot_[k])];
+      books_[k] = {c.max_overlap, c.friction_work, c.normal_work};
+      was_touching_[k] = 1;
+    }
+}
+
+std::vector<OpenCollision> CollisionTracker::open_collisions() const {
+  std::vector<OpenCollision> open = slots_;
+  for (std::size_t k = 0; k < pair_slot_.size(); ++k)
+    if (pair_slot_[k] >= 0) {
+      OpenCollision& c = open[static_cast<std::size_t>(pair_slot_[k])];
+      c.max_overlap = books_[k].max_overlap;
+      c.friction_work = books_[k].friction_work;
+      c.normal_work = books_[k].normal_work;
+    }
+  return open;
 }
 
 void CollisionTracker::restore(CollisionSink* sink, std::vector<std::int32_t> pair_slot,
                                std::vector<OpenCollision> slots,
                                std::vector<std::int32_t> free_slots, const NeighbourList& list,
-                               const std::vector<std::uint32_t>& id, std::uint64_t step) {
+                               const std::vector<std::uint32_t>& id) {
   sink_ = sink;
   pair_slot_ = std::move(pair_slot);
   slots_ = std::move(slots);
   free_slots_ = std::move(free_slots);
   slot_pair_.assign(slots_.size(), kNoPair);
-  slot_seen_.assign(slots_.size(), step);
   for (std::size_t k = 0; k < pair_slot_.size(); ++k)
     if (pair_slot_[k] >= 0)
       slot_pair_[static_cast<std::size_t>(pair_slot_[k])] = static_cast<std::uint32_t>(k);
+  books_from_slots();
   if (sink_ != nullptr) {
     // The contacts are exactly the open collisions: rebuild them (n_int is order-free).
     reset_contacts(id.size());
@@ -134,8 +172,7 @@ void CollisionTracker::restore(CollisionSink* sink, std::vector<std::int32_t> pa
   }
 }
 
-std::int32_t CollisionTracker::open_collision(const OpenCollision& collision, std::uint32_t pair,
-                                              std::uint64_t step) {
+std::int32_t CollisionTracker::open_collision(const OpenCollision& collision, std::uint32_t pair) {
   std::int32_t slot;
   if (!free_slots_.empty()) {
     slot = free_slots_.back();
@@ -145,18 +182,17 @@ std::int32_t CollisionTracker::open_collision(const OpenCollision& collision, st
     slot = static_cast<std::int32_t>(slots_.size());
     slots_.push_back(collision);
     slot_pair_.push_back(kNoPair);
-    slot_seen_.push_back(0);
   }
   slot_pair_[static_cast<std::size_t>(slot)] = pair;
-  slot_seen_[static_cast<std::size_t>(slot)] = step;
   return slot;
 }
 
-void CollisionTracker::end_step(std::size_t count, const NeighbourList& list, const Particles& p,
+void CollisionTracker::end_step(std::size_t count, const std::uint8_t* touch_flags,
+                                const NeighbourList& list, const Particles& p,
                                 const std::vector<std::uint32_t>& id, const LeesEdwardsBox& box,
                                 std::uint64_t step, const ContactData& data) {
   touching_count_ = count;
-  const std::size_t events = find_events(count, step);
+  const std::size_t events = find_events(touch_flags);
   // In the order of the particle ids (lower first), so that the records of a step come in the
   // same order whatever the storage order of the particles.
   if (events > 1)
@@ -170,26 +206,32 @@ void CollisionTracker::end_step(std::size_t count, const NeighbourList& list, co
   update_interference();
 }
 
-// The collisions that begin or end at this step (§7), from the pairs the force
-// loop found touching: a touching pair without an open collision begins one; an open collision
-// whose pair was not touching has reached its first step with l = 0 again, and ends.
-std::size_t CollisionTracker::find_events(std::size_t touching_count, std::uint64_t step) {
-  events_.resize(pair_slot_.size());
-  std::size_t count = 0;
-  for (std::size_t k = 0; k < touching_count; ++k) {
-    const std::uint32_t pair = touching_pairs_[k];
-    const std::int32_t slot = pair_slot_[pair];
-    if (slot < 0) {
-      events_[count++] = pair;
-    } else {
-      slot_seen_[static_cast<std::size_t>(slot)] = step;
-      double& deepest = slots_[static_cast<std::size_t>(slot)].max_overlap;
-      deepest = std::max(deepest, touching_overlaps_[k]);
+// The collisions that begin or end at this step (§7): a pair that touches now and did not at
+// the last step begins one; a pair that touched and does not now has reached its first step
+// with l = 0 again, and its collision ends. Eight flags (0 or 1) a word: most words are equal.
+std::size_t CollisionTracker::find_events(const std::uint8_t* touch_flags) {
+  const std::size_t pairs = was_touching_.size();
+  events_.resize(pairs);
+  std::uint8_t* const was = was_touching_.data();
+  std::size_t count = 0, p = 0;
+  for (; p + 8 <= pairs; p += 8) {
+    std::uint64_t now, before;
+    std::memcpy(&now, touch_flags + p, sizeof now);
+    std::memcpy(&before, was + p, sizeof before);
+    std::uint64_t changed = now ^ before;
+    if (changed == 0) continue;
+    std::memcpy(was + p, &now, sizeof now);
+    while (changed != 0) {
+      events_[count++] =
+          static_cast<std::uint32_t>(p + static_cast<std::size_t>(__builtin_ctzll(changed)) / 8);
+      changed &= changed - 1;
     }
   }
-  for (std::size_t slot = 0; slot < slots_.size(); ++slot)
-    if (slot_pair_[slot] != kNoPair && slot_seen_[slot] != step)
-      events_[count++] = slot_pair_[slot];
+  for (; p < pairs; ++p)
+    if (touch_flags[p] != was[p]) {
+      events_[count++] = static_cast<std::uint32_t>(p);
+      was[p] = touch_flags[p];
+    }
   return count;
 }
 
@@ -243,7 +285,13 @@ void CollisionTracker::handle_events(std::size_t count, const NeighbourList& lis
       kinematics.ky = -kinematics.ky;
     }
     std::int32_t& slot = pair_slot_[pair];
+    PairBooks& books = books_[pair];
     if (slot >= 0) {
+      OpenCollision& open = slots_[static_cast<std::size_t>(slot)];
+      open.max_overlap = books.max_overlap;
+      open.friction_work = books.friction_work;
+      open.normal_work = books.normal_work;
+      books = PairBooks{};
       remove_contact(ids.i, ids.j);
       const double spring_energy =
           data.history != nullptr
@@ -252,8 +300,10 @@ void CollisionTracker::handle_events(std::size_t count, const NeighbourList& lis
       close_collision(slot, kinematics, true, step, spring_energy);
       slot = -1;
     } else {
-      slot = open_collision(
-          {ids.i, ids.j, step, kinematics, contact - distance, 0, false, 0.0, 0.0}, pair, step);
+      // The first overlap as recomputed here, not the loop's raise of the books.
+      books = PairBooks{contact - distance, 0.0, 0.0};
+      slot = open_collision({ids.i, ids.j, step, kinematics, books.max_overlap, 0, false, 0.0, 0.0},
+                            pair);
       add_contact(ids.i, ids.j, slot);
     }
   }
@@ -318,10 +368,9 @@ void CollisionTracker::update_interference() {
 std::size_t CollisionTracker::memory_bytes() const {
   auto bytes = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
   return bytes(pair_slot_) + bytes(slots_) + bytes(free_slots_) + bytes(slot_pair_) +
-         bytes(slot_seen_) + bytes(contact_count_) + bytes(contact_partner_) +
-         bytes(contact_slot_) + bytes(contacts_changed_) + bytes(changed_particles_) +
-         bytes(events_) + bytes(touching_pairs_) + bytes(touching_overlaps_) +
-         bytes(touching_contacts_);
+         bytes(contact_count_) + bytes(contact_partner_) + bytes(contact_slot_) +
+         bytes(contacts_changed_) + bytes(changed_particles_) + bytes(events_) +
+         bytes(touching_pairs_) + bytes(books_) + bytes(was_touching_) + bytes(touching_contacts_);
 }
 
 void CollisionTracker::reset_contacts(std::size_t n) {

@@ -13,6 +13,7 @@
 
 #include "size_policy.hpp"
 #include "spinshear/engine/box.hpp"
+#include "spinshear/engine/collision_tracker.hpp"
 #include "spinshear/engine/contact_law.hpp"
 #include "spinshear/engine/contact_sums.hpp"
 #include "spinshear/engine/neighbour_list.hpp"
@@ -68,18 +69,20 @@ struct PairContact {
   ContactForce force;
 };
 
-/// Collision tracking: notes the touching pairs, their overlaps and, when the law does work,
-/// their dissipative forces for each collision's own books: a few sequential stores for about
-/// one pair in a hundred at ν = 0.7.
+/// Collision tracking: notes the touching pairs and, when the law does work, their
+/// dissipative forces for each collision's own books, and raises the deepest overlap of the
+/// pair's collision in place (collision_tracker.hpp): a few stores, in ascending pair order,
+/// for about one pair in a hundred at ν = 0.7.
 template <bool Books>
 struct TrackingObserver {
   std::uint32_t* __restrict pairs;
-  double* __restrict overlaps;
+  PairBooks* __restrict books;
   DissipatingContact* __restrict contacts;
   std::size_t count = 0;
   void on_contact(const PairContact& c) {
     pairs[count] = c.pair;
-    overlaps[count] = c.geometry.overlap;
+    double& deepest = books[c.pair].max_overlap;
+    deepest = std::max(deepest, c.geometry.overlap);
     if constexpr (Books)
       contacts[count] = {
           c.i, c.j, c.geometry.kx, c.geometry.ky, c.image_dvx, c.force.friction, c.force.damping};

@@ -76,7 +76,7 @@ void Simulation::evaluate_forces() {
       forces::pair_arrays(particles_, view, Law::history_size > 0 ? history_.values() : nullptr);
   if constexpr (Tracking::active) tracker_.begin_step(list_.pair_count(), Law::dissipative);
   forces::TrackingObserver<Law::dissipative> tracking{
-      tracker_.touching_pairs(), tracker_.touching_overlaps(), tracker_.touching_contacts()};
+      tracker_.touching_pairs(), tracker_.pair_books(), tracker_.touching_contacts()};
   dissipating_.clear();
   forces::MeasuringObserver<Law, Sizes> measuring{params, view, {}, &dissipating_};
   std::size_t touching;
@@ -93,7 +93,8 @@ void Simulation::evaluate_forces() {
     touching = forces::accumulate<Law, Boundary, Sizes, Update>(params, particles_, arrays, list_,
                                                                 box_, delta, *scratch_);
   if constexpr (Tracking::active)
-    tracker_.end_step(tracking.count, list_, particles_, id_, box_, step_, tracked_data());
+    tracker_.end_step(tracking.count, scratch_->flags.data(), list_, particles_, id_, box_, step_,
+                      tracked_data());
   if constexpr (Law::history_size > 0 && Update) {
     // After the tracker, which reads the energy a closing collision's spring held.
     const double lost =
@@ -193,7 +194,7 @@ void Simulation::threaded_step() {
       forces::pair_arrays(particles_, view, Law::history_size > 0 ? history_.values() : nullptr);
   if constexpr (Tracking::active) tracker_.begin_step(pairs, Law::dissipative);
   std::uint32_t* const touching = Tracking::active ? tracker_.touching_pairs() : nullptr;
-  double* const overlaps = Tracking::active ? tracker_.touching_overlaps() : nullptr;
+  PairBooks* const pair_books = Tracking::active ? tracker_.pair_books() : nullptr;
   DissipatingContact* const contacts =
       Tracking::active && Law::dissipative ? tracker_.touching_contacts() : nullptr;
   t.tracked.assign(ranges, 0);
@@ -205,8 +206,7 @@ void Simulation::threaded_step() {
     team.barrier();
     const std::size_t first_pair = part.pair_begin[range];
     forces::TrackingObserver<Law::dissipative> tracking{
-        Tracking::active ? touching + first_pair : nullptr,
-        Tracking::active ? overlaps + first_pair : nullptr,
+        Tracking::active ? touching + first_pair : nullptr, pair_books,
         contacts != nullptr ? contacts + first_pair : nullptr};
     t.touching[range] = forces::accumulate_range<Law, Boundary, Sizes, Tracking::active>(
         params, particles_, arrays, list_, box_, delta, part, range, *scratch_, tracking);
@@ -223,12 +223,12 @@ void Simulation::threaded_step() {
     for (std::size_t range = 0; range < ranges; ++range) {
       const std::size_t begin = part.pair_begin[range], found = t.tracked[range];
       std::copy(touching + begin, touching + begin + found, touching + count);
-      std::copy(overlaps + begin, overlaps + begin + found, overlaps + count);
       if (contacts != nullptr)
         std::copy(contacts + begin, contacts + begin + found, contacts + count);
       count += found;
     }
-    tracker_.end_step(count, list_, particles_, id_, box_, step_, tracked_data());
+    tracker_.end_step(count, scratch_->flags.data(), list_, particles_, id_, box_, step_,
+                      tracked_data());
   }
   if constexpr (Law::history_size > 0)
     history_.end_step(scratch_->flags.data(), scratch_->touching.data(), part.pair_begin.data(),

@@ -387,7 +387,7 @@ void Simulation::restore_state(const EngineState& state, CollisionSink* sink) {
   partition_stale_ = true;
   by_id_stale_ = true;
   tracker_.restore(state.tracking ? sink : nullptr, state.pair_slot, state.open_collisions,
-                   state.free_slots, list_, id_, step_);
+                   state.free_slots, list_, id_);
   select_kernels();
 }
 

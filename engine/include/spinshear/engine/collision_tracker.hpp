@@ -2,9 +2,13 @@
 // Collision tracking of physics.md §7: which pairs begin and end a collision at each step,
 // their pre and post kinematics, deepest overlap and interference number n_int.
 //
-// The force loop only notes the pairs in contact and their overlaps (`touching`); after the
-// loop `end_step` looks the open collisions up in a loop of independent loads, so that no
-// cache miss stalls the force loop.
+// What changes at every step is kept by listed pair, so that nothing per step is looked up:
+// the force loop notes the pairs in contact and raises each one's deepest overlap in place
+// (`PairBooks`, pairs in ascending order), the work of the step is added in place after the
+// last kick, and the collisions that begin or end are the pairs whose touch flag (the pair
+// filter's, force_loop.hpp) differs from the last step's: a pass of 8 flags a word, without a
+// look-up per open collision. The rest of an open collision (its pair, first step, pre
+// kinematics, n_int) is kept by slot and touched only when it begins, ends or meets others.
 //
 // The particles may be stored in any order (the engine keeps them in cell order): `id` maps a
 // storage index to the particle's id, and collisions, contacts and records use ids only.
@@ -19,6 +23,12 @@
 #include "spinshear/engine/particles.hpp"
 
 namespace spinshear::engine {
+
+/// The books of an open collision that change at every step, kept by listed pair.
+struct PairBooks {
+  double max_overlap = 0;  ///< the deepest overlap so far
+  double friction_work = 0, normal_work = 0;
+};
 
 /// What the tracker needs of the disks and of the contacts' memory: the radii (nullptr: all
 /// a) and the history (nullptr: none) with its width and the slot of the spring's energy.
@@ -45,47 +55,53 @@ class CollisionTracker {
   /// `books`: the law does work).
   void begin_step(std::size_t pair_count, bool books) {
     touching_pairs_.resize(pair_count);
-    touching_overlaps_.resize(pair_count);
     if (books) touching_contacts_.resize(pair_count);
   }
   std::uint32_t* touching_pairs() { return touching_pairs_.data(); }
-  double* touching_overlaps() { return touching_overlaps_.data(); }
   DissipatingContact* touching_contacts() { return touching_contacts_.data(); }
+  /// The books of the collision open on each listed pair (zeros where none is): the force loop
+  /// raises the deepest overlap of each touching pair here.
+  PairBooks* pair_books() { return books_.data(); }
   using ContactData = TrackedContactData;
-  /// Opens and closes the collisions of this step from the `count` touching pairs noted.
-  void end_step(std::size_t count, const NeighbourList& list, const Particles& p,
-                const std::vector<std::uint32_t>& id, const LeesEdwardsBox& box, std::uint64_t step,
-                const ContactData& data = {});
+  /// Opens and closes the collisions of this step: `count` touching pairs were noted, and
+  /// `touch_flags` (one 0 or 1 per listed pair) says which pairs touch.
+  void end_step(std::size_t count, const std::uint8_t* touch_flags, const NeighbourList& list,
+                const Particles& p, const std::vector<std::uint32_t>& id, const LeesEdwardsBox& box,
+                std::uint64_t step, const ContactData& data = {});
   /// The touching pairs of the last end_step: the collision of the k-th takes the work its
   /// contact's friction and dashpot did in this step (after the step's last kick).
   std::size_t touching_count() const { return touching_count_; }
   void add_work(std::size_t k, double friction_work, double normal_work) {
-    OpenCollision& c = slots_[static_cast<std::size_t>(pair_slot_[touching_pairs_[k]])];
-    c.friction_work += friction_work;
-    c.normal_work += normal_work;
+    PairBooks& books = books_[touching_pairs_[k]];
+    books.friction_work += friction_work;
+    books.normal_work += normal_work;
   }
 
   /// Around a rebuild of the pair list: the open collisions by particle pair, then carried
   /// over to the new pair indices (keys: the particle ids, lower first).
-  std::vector<std::pair<std::uint64_t, std::int32_t>> open_by_pair() const;
+  std::vector<std::pair<std::uint64_t, std::int32_t>> open_by_pair();
   void carry_over(const std::vector<std::pair<std::uint64_t, std::int32_t>>& open,
                   const NeighbourList& list, const std::vector<std::uint32_t>& id);
 
   // Exact state (checkpoints).
   const std::vector<std::int32_t>& pair_slot() const { return pair_slot_; }
-  const std::vector<OpenCollision>& open_collisions() const { return slots_; }
+  /// The open collisions by slot, with their books.
+  std::vector<OpenCollision> open_collisions() const;
   const std::vector<std::int32_t>& free_slots() const { return free_slots_; }
   void restore(CollisionSink* sink, std::vector<std::int32_t> pair_slot,
                std::vector<OpenCollision> slots, std::vector<std::int32_t> free_slots,
-               const NeighbourList& list, const std::vector<std::uint32_t>& id, std::uint64_t step);
+               const NeighbourList& list, const std::vector<std::uint32_t>& id);
   void clear();
   /// Bytes held by the tracker's arrays.
   std::size_t memory_bytes() const;
 
  private:
-  std::int32_t open_collision(const OpenCollision& collision, std::uint32_t pair,
-                              std::uint64_t step);
-  std::size_t find_events(std::size_t touching_count, std::uint64_t step);
+  std::int32_t open_collision(const OpenCollision& collision, std::uint32_t pair);
+  std::size_t find_events(const std::uint8_t* touch_flags);
+  /// Writes the books of each open collision into its slot (before the slots are read).
+  void settle_books();
+  /// The books and touch flags by listed pair, from the slots and pair_slot_.
+  void books_from_slots();
   void handle_events(std::size_t count, const NeighbourList& list, const Particles& p,
                      const std::vector<std::uint32_t>& id, const LeesEdwardsBox& box,
                      std::uint64_t step, const ContactData& data);
@@ -103,8 +119,9 @@ class CollisionTracker {
   std::vector<OpenCollision> slots_;
   std::vector<std::int32_t> free_slots_;
   static constexpr std::uint32_t kNoPair = ~std::uint32_t{0};
-  std::vector<std::uint32_t> slot_pair_;  ///< pair index of each open slot; kNoPair when free
-  std::vector<std::uint64_t> slot_seen_;  ///< last step at which the slot's pair touched
+  std::vector<std::uint32_t> slot_pair_;    ///< pair index of each open slot; kNoPair when free
+  std::vector<PairBooks> books_;            ///< per listed pair: the open collision's books
+  std::vector<std::uint8_t> was_touching_;  ///< per listed pair: touched at the last step
   static constexpr std::uint32_t kMaxContacts = 16;
   std::vector<std::uint8_t> contact_count_;     ///< contacts of each particle
   std::vector<std::uint32_t> contact_partner_;  ///< kMaxContacts partners per particle
@@ -113,7 +130,6 @@ class CollisionTracker {
   std::vector<std::uint32_t> changed_particles_;
   std::vector<std::uint32_t> events_;                  ///< pairs whose collision begins or ends
   std::vector<std::uint32_t> touching_pairs_;          ///< pairs in contact at this step's forces
-  std::vector<double> touching_overlaps_;              ///< and their overlaps l
   std::vector<DissipatingContact> touching_contacts_;  ///< and their dissipative forces
   std::size_t touching_count_ = 0;
 };
