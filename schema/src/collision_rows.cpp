@@ -408,7 +408,8 @@ constexpr double kHalfPi = 1.5707963267948966;
 }  // namespace
 
 CollisionRange write_collision_aggregates(Store& store, std::int64_t run,
-                                          const std::optional<CollisionRange>& known) {
+                                          const std::optional<CollisionRange>& known,
+                                          const std::vector<WrittenCollision>* written) {
   for (const char* table : {"collision_ranges", "roughness_by_angle", "roughness_by_run"}) {
     Statement remove = store.prepare(std::string("DELETE FROM ") + table + " WHERE run = ?");
     remove.bind(1, run);
@@ -440,35 +441,10 @@ CollisionRange write_collision_aggregates(Store& store, std::int64_t run,
     }
   }
   RunCollisionsBuilder collision_sums(run, kStoredThetaBins, kStoredTimeBlocks, span);
-  // Then the one pass, decoding each row as CollisionCursor does, into every aggregate.
-  Statement rows = store.prepare(
-      packed ? "SELECT row_key, first_step, steps, pre_xi, post_xi FROM collision_rows" + where +
-                   " ORDER BY row_key"
-             : "SELECT collision_id, first_step, complete, pre_xi_n, pre_xi_t, post_xi_t, "
-               "interference FROM " +
-                   table + where + " ORDER BY collision_id");
-  bind_run(rows);
-  auto real = [&](int column) {
-    if (rows.is_null(column)) return nan();
-    return single ? from_float32_bits(rows.column_int(column)) : rows.column_double(column);
-  };
   CollisionRange range;
   std::array<RoughnessSums, kRoughnessBins> by_angle;
   RoughnessSums whole;
-  StoredCollision row;
-  while (rows.step()) {
-    if (packed) {
-      decode_packed(rows, false, row);
-    } else {
-      row.collision_id = rows.column_int(0);
-      row.first_step = rows.column_int(1);
-      row.complete = rows.column_int(2) != 0;
-      row.pre.xi_n = real(3);
-      row.pre.xi_t = real(4);
-      row.post.xi_t = real(5);
-      row.interference = rows.column_int(6);
-      row.theta = theta_of(row.pre.xi_n, row.pre.xi_t);
-    }
+  auto take = [&](const StoredCollision& row) {
     const std::int64_t id = row.collision_id, first_step = row.first_step;
     if (range.collisions == 0) {
       range.first_collision_id = id;
@@ -480,14 +456,57 @@ CollisionRange write_collision_aggregates(Store& store, std::int64_t run,
     range.first_step_max = std::max(range.first_step_max, first_step);
     collision_sums.add(row);
     const double pre_xi_t = row.pre.xi_t, post_xi_t = row.post.xi_t;
-    if (!row.complete || !(pre_xi_t != 0.0) || std::isnan(post_xi_t)) continue;
+    if (!row.complete || !(pre_xi_t != 0.0) || std::isnan(post_xi_t)) return;
     whole.add(pre_xi_t, post_xi_t);
-    if (std::isnan(row.theta)) continue;
+    if (std::isnan(row.theta)) return;
     const auto bin =
         std::min(static_cast<std::size_t>(row.theta * 30 / kHalfPi), kRoughnessBins - 1);
     by_angle[bin].add(pre_xi_t, post_xi_t);
+  };
+  // Then the one pass, decoding each row as CollisionCursor does, into every aggregate: from the
+  // rows the writer kept, or from the table.
+  StoredCollision row;
+  if (written != nullptr) {
+    std::int64_t id = 0;
+    for (const WrittenCollision& w : *written) {
+      row.collision_id = ++id;
+      row.first_step = w.first_step;
+      row.interference = w.interference;
+      row.pre.xi_n = w.pre_xi_n;
+      row.pre.xi_t = w.pre_xi_t;
+      row.complete = w.complete;
+      row.post.xi_t = w.post_xi_t;
+      row.theta = theta_of(row.pre.xi_n, row.pre.xi_t);
+      take(row);
+    }
+  } else {
+    Statement rows = store.prepare(
+        packed ? "SELECT row_key, first_step, steps, pre_xi, post_xi FROM collision_rows" + where +
+                     " ORDER BY row_key"
+               : "SELECT collision_id, first_step, complete, pre_xi_n, pre_xi_t, post_xi_t, "
+                 "interference FROM " +
+                     table + where + " ORDER BY collision_id");
+    bind_run(rows);
+    auto real = [&](int column) {
+      if (rows.is_null(column)) return nan();
+      return single ? from_float32_bits(rows.column_int(column)) : rows.column_double(column);
+    };
+    while (rows.step()) {
+      if (packed) {
+        decode_packed(rows, false, row);
+      } else {
+        row.collision_id = rows.column_int(0);
+        row.first_step = rows.column_int(1);
+        row.complete = rows.column_int(2) != 0;
+        row.pre.xi_n = real(3);
+        row.pre.xi_t = real(4);
+        row.post.xi_t = real(5);
+        row.interference = rows.column_int(6);
+        row.theta = theta_of(row.pre.xi_n, row.pre.xi_t);
+      }
+      take(row);
+    }
   }
-  rows = Statement();
   const bool same_span = range.collisions == span.collisions &&
                          (range.collisions == 0 || (range.first_step_min == span.first_step_min &&
                                                     range.first_step_max == span.first_step_max));
@@ -542,6 +561,19 @@ std::string collision_insert_sql(CollisionPrecision precision, std::size_t rows)
     sql += ")";
   }
   return sql;
+}
+
+WrittenCollision written_collision(const engine::CollisionRecord& c, std::int64_t first_step) {
+  WrittenCollision w;
+  w.first_step = first_step;
+  const std::int64_t pre = float32_pair(c.pre.xi_n, c.pre.xi_t);
+  w.pre_xi_n = static_cast<float>(float32_high(pre));
+  w.pre_xi_t = static_cast<float>(float32_low(pre));
+  w.complete = c.complete;
+  w.post_xi_t = c.complete ? static_cast<float>(float32_low(float32_pair(c.post.xi_n, c.post.xi_t)))
+                           : std::numeric_limits<float>::quiet_NaN();
+  w.interference = static_cast<std::uint16_t>(c.interference);
+  return w;
 }
 
 void bind_collision_row(Statement& s, int base, CollisionPrecision precision, std::int64_t run,

@@ -246,6 +246,14 @@ void RunWriter::discard_after(const std::optional<StoredCheckpoint>& checkpoint)
   // Rows before the checkpoint were written by another session: their span is not known here.
   span_ = committed_span_ =
       last_collision_id_ == 0 ? std::optional<CollisionRange>(CollisionRange{}) : std::nullopt;
+  forget_written(last_collision_id_ == 0 && precision_ == CollisionPrecision::single);
+}
+
+void RunWriter::forget_written(bool keep) {
+  written_.clear();
+  written_.shrink_to_fit();
+  committed_written_ = 0;
+  keep_written_ = keep;
 }
 
 // One collision's parameters base + 1 ... of an INSERT (collision_insert.hpp).
@@ -268,6 +276,12 @@ void RunWriter::bind_collision(Statement& s, int base, const engine::CollisionRe
     bind_collision_row(s, base, precision_, run(), pair_base_, c, first_step,
                        as_int(c.last_step - c.first_step + 1, store_, "contact_steps"),
                        ++last_collision_id_);
+    if (keep_written_) {
+      if (written_.size() < kWrittenLimit)
+        written_.push_back(written_collision(c, first_step));
+      else
+        forget_written(false);
+    }
   } else {
     bind_collision_row(s, base, precision_, run(), pair_base_, c, first_step,
                        as_int(c.last_step, store_, "step"), 0);
@@ -320,6 +334,7 @@ void RunWriter::abandon() noexcept {
   last_collision_id_ = committed_collision_id_;
   samples_ = committed_samples_;
   span_ = committed_span_;
+  if (keep_written_) written_.resize(committed_written_);
   pending_collisions_ = pending_samples_ = 0;
 }
 
@@ -377,6 +392,7 @@ void RunWriter::commit_checkpoint(const std::vector<std::uint8_t>& engine_state,
   committed_collision_id_ = last_collision_id_;
   committed_samples_ = samples_;
   committed_span_ = span_;
+  committed_written_ = written_.size();
   stored_.steps = progress.steps;
   collisions_written_ += pending_collisions_;
   samples_written_ += pending_samples_;
@@ -415,6 +431,7 @@ void RunWriter::commit_window_restart(RecordBuffer& buffer,
   }
   last_collision_id_ = committed_collision_id_ = 0;
   span_ = committed_span_ = CollisionRange{};
+  forget_written(precision_ == CollisionPrecision::single);
   samples_ = committed_samples_ = 0;
   pending_collisions_ = pending_samples_ = 0;
   stored_.warmup_steps = warmup_steps;
@@ -430,8 +447,11 @@ void RunWriter::commit_completion(RecordBuffer& buffer, const engine::Measuremen
   try {
     if (!open_) open_.emplace(store_);
     append(buffer);
-    // The per-run aggregates of the collisions (collision_rows.hpp), from the rows as stored.
-    const CollisionRange range = write_collision_aggregates(store_, run(), span_);
+    // The per-run aggregates of the collisions (collision_rows.hpp), from the rows as stored:
+    // those this writer kept when they are all of the run's, else read back.
+    const bool all_written = keep_written_ && span_ && written_.size() == span_->collisions;
+    const CollisionRange range =
+        write_collision_aggregates(store_, run(), span_, all_written ? &written_ : nullptr);
     Statement insert = store_.prepare(
         "INSERT OR REPLACE INTO summaries (run, observable, unit, mean, stderr, samples, blocks, "
         "block_length, correlation_time, converged, drift, drift_stderr, drift_z, stationary) "
@@ -552,6 +572,7 @@ void RunWriter::commit_completion(RecordBuffer& buffer, const engine::Measuremen
   committed_collision_id_ = last_collision_id_;
   committed_samples_ = samples_;
   committed_span_ = span_;
+  forget_written(false);  // summed: a run that grows reads its rows back
   collisions_written_ += pending_collisions_ + buffer.collisions().size();
   samples_written_ += pending_samples_ + buffer.samples().size();
   pending_collisions_ = pending_samples_ = 0;

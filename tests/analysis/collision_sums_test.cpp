@@ -146,6 +146,35 @@ TEST_F(CollisionSums, StoredAtCompletionEqualTheRowsBitForBit) {
   }
 }
 
+// A fresh run's completion sums the rows its writer kept as it bound them, without reading the
+// table back (RunWriter, WrittenCollision): every aggregate it stores is what the pass over the
+// table writes, to the bit.
+TEST_F(CollisionSums, TheCompletionSumsTheRowsItWroteAsTheTableHoldsThem) {
+  const std::vector<std::string> tables = {"collision_ranges",
+                                           "roughness_by_angle",
+                                           "roughness_by_run",
+                                           "collision_sums",
+                                           "collision_angle_sums",
+                                           "collision_block_sums",
+                                           "collision_block_interference",
+                                           "collision_roughness_cells"};
+  for (const fs::path& stored : *runs_) {
+    SCOPED_TRACE(stored.string());
+    const fs::path file = dir_->path() / ("read-back-" + stored.filename().string());
+    fs::copy_file(stored, file);
+    {
+      schema::Store store(file);
+      schema::write_collision_aggregates(store, only_run(store));
+    }
+    for (const std::string& table : tables) {
+      SCOPED_TRACE(table);
+      const std::vector<std::string> at_completion = test_support::table_rows(stored, table);
+      EXPECT_FALSE(at_completion.empty());
+      EXPECT_EQ(at_completion, test_support::table_rows(file, table));
+    }
+  }
+}
+
 // Given a span of first_step that is not the rows' (a writer that lost count), the completion
 // still stores the sums of the rows: it sums them again over their own span.
 TEST_F(CollisionSums, AWrongSpanStillStoresTheSumsOfTheRows) {

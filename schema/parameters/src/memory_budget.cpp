@@ -31,8 +31,11 @@ MemoryEstimate estimate_memory(const RunSpec& spec) {
   const engine::MeasurementOptions& m = spec.measurement;
   // The bins the engine allocates: g(r) up to at most L/3 (engine::Measurement).
   const double gr_bins = std::min(m.gr_range, scene.box / 3.0) / m.gr_bin_width;
-  return estimate_memory(scene.nu, scene.box, m.profile_bin_width, gr_bins,
-                         scene.sizes.mean_square_radius());
+  MemoryEstimate e = estimate_memory(scene.nu, scene.box, m.profile_bin_width, gr_bins,
+                                     scene.sizes.mean_square_radius());
+  if (spec.record.collisions && !spec.record.collisions_in_double)
+    e.bytes += kWrittenCollisionBytes;
+  return e;
 }
 
 double machine_memory_bytes() {

@@ -14,6 +14,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "spinshear/engine/collision.hpp"
 #include "spinshear/schema/store.hpp"
@@ -121,15 +122,31 @@ class CollisionCursor {
   bool energy_ = false;  ///< the store has the energy books (schema version 9)
 };
 
+/// What the per-run aggregates read of a collision_rows row, as the store decodes it (float32
+/// values; NaN where the view has NULL): what a run writer keeps of the rows it wrote, so that a
+/// run's completion sums them without reading them back (24 bytes a row).
+struct WrittenCollision {
+  std::int64_t first_step = 0;
+  float pre_xi_n = 0, pre_xi_t = 0, post_xi_t = 0;
+  std::uint16_t interference = 0;
+  bool complete = false;
+};
+static_assert(sizeof(WrittenCollision) == 24);
+/// A collision as collision_rows stores it (single precision), for the aggregates.
+WrittenCollision written_collision(const engine::CollisionRecord& c, std::int64_t first_step);
+
 /// Writes the run's row of collision_ranges, its rows of roughness_by_angle and
 /// roughness_by_run (the views collision_roughness_by_angle and _by_run; docs/schema.md) and its
 /// collision sums (collision_sums.hpp) from its collisions as stored, replacing any earlier ones,
 /// in one pass over them. The sums' time blocks divide the span of their first_step: `known`
 /// gives it (the count and first_step_min, _max; the run writer keeps it as it writes the rows),
 /// or, without it, a read of the first_step column comes first. A `known` that is not the rows'
-/// costs a second pass, never a wrong sum. Returns the range.
+/// costs a second pass, never a wrong sum. `written`, when given, holds every row of the run in
+/// collision_id order from 1 (single precision, as the writer bound them): the pass then reads
+/// them instead of the table, with the same values in the same order. Returns the range.
 CollisionRange write_collision_aggregates(Store& store, std::int64_t run,
-                                          const std::optional<CollisionRange>& known = {});
+                                          const std::optional<CollisionRange>& known = {},
+                                          const std::vector<WrittenCollision>* written = nullptr);
 
 /// Every collision of `run` with f(const StoredCollision&).
 template <class F>
