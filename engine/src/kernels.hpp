@@ -117,7 +117,7 @@ void Simulation::add_tracked_work() {
     double friction = 0.0, normal = 0.0;
     forces::contact_power<Law::friction, Law::NormalLaw::dissipative, Sizes>(
         contacts[k], particles_, view, friction, normal);
-    tracker_.add_work(k, friction * dt, normal * dt);
+    tracker_.add_work<Law::friction, Law::NormalLaw::dissipative>(k, friction * dt, normal * dt);
   }
 }
 

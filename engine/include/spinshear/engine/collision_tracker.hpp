@@ -71,10 +71,13 @@ class CollisionTracker {
   /// The touching pairs of the last end_step: the collision of the k-th takes the work its
   /// contact's friction and dashpot did in this step (after the step's last kick).
   std::size_t touching_count() const { return touching_count_; }
+  /// A law without friction (or without a dashpot) adds nothing to that book: +0.0 would leave
+  /// it as it is, so it is not added.
+  template <bool Friction, bool Damping>
   void add_work(std::size_t k, double friction_work, double normal_work) {
     PairBooks& books = books_[touching_pairs_[k]];
-    books.friction_work += friction_work;
-    books.normal_work += normal_work;
+    if constexpr (Friction) books.friction_work += friction_work;
+    if constexpr (Damping) books.normal_work += normal_work;
   }
 
   /// Around a rebuild of the pair list: the open collisions by particle pair, then carried
