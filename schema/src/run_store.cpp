@@ -320,6 +320,10 @@ void RunWriter::write_records(const RecordBuffer& buffer) {
   try {
     if (!open_) open_.emplace(store_);
     append(buffer);
+    // The batch's pages into the WAL now, on the writer thread while the engine steps, rather
+    // than all of the transaction's at the commit after the last step (still uncommitted: a
+    // rollback drops them).
+    sqlite3_db_cacheflush(store_.handle());
   } catch (const StoreError& e) {
     abandon();
     throw StoreError(store_.path(), "cannot write the records after the checkpoint at step " +
