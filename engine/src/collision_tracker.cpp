@@ -24,6 +24,12 @@ IdPair id_pair(const std::vector<std::uint32_t>& id, std::uint32_t first, std::u
   const std::uint32_t a = id[first], b = id[second];
   return a < b ? IdPair{a, b, false} : IdPair{b, a, true};
 }
+
+void settle(OpenCollision& c, const PairBooks& books) {
+  c.max_overlap = books.max_overlap;
+  c.friction_work = books.friction_work;
+  c.normal_work = books.normal_work;
+}
 }  // namespace
 
 void CollisionTracker::start(CollisionSink* sink, const NeighbourList& list, const Particles& p,
@@ -113,14 +119,14 @@ void CollisionTracker::carry_over(const std::vector<std::pair<std::uint64_t, std
   books_from_slots();
 }
 
-void CollisionTracker::settle_books() {
+// The books of the collision open on each listed pair, written into its slot of `slots`.
+void CollisionTracker::write_books(std::vector<OpenCollision>& slots) const {
   for (std::size_t k = 0; k < pair_slot_.size(); ++k)
-    if (pair_slot_[k] >= 0) {
-      OpenCollision& c = slots_[static_cast<std::size_t>(pair_slot_[k])];
-      c.max_overlap = books_[k].max_overlap;
-      c.friction_work = books_[k].friction_work;
-      c.normal_work = books_[k].normal_work;
-    }
+    if (pair_slot_[k] >= 0) settle(slots[static_cast<std::size_t>(pair_slot_[k])], books_[k]);
+}
+
+void CollisionTracker::settle_books() {
+  write_books(slots_);
 }
 
 void CollisionTracker::books_from_slots() {
@@ -136,13 +142,7 @@ void CollisionTracker::books_from_slots() {
 
 std::vector<OpenCollision> CollisionTracker::open_collisions() const {
   std::vector<OpenCollision> open = slots_;
-  for (std::size_t k = 0; k < pair_slot_.size(); ++k)
-    if (pair_slot_[k] >= 0) {
-      OpenCollision& c = open[static_cast<std::size_t>(pair_slot_[k])];
-      c.max_overlap = books_[k].max_overlap;
-      c.friction_work = books_[k].friction_work;
-      c.normal_work = books_[k].normal_work;
-    }
+  write_books(open);
   return open;
 }
 
@@ -287,10 +287,7 @@ void CollisionTracker::handle_events(std::size_t count, const NeighbourList& lis
     std::int32_t& slot = pair_slot_[pair];
     PairBooks& books = books_[pair];
     if (slot >= 0) {
-      OpenCollision& open = slots_[static_cast<std::size_t>(slot)];
-      open.max_overlap = books.max_overlap;
-      open.friction_work = books.friction_work;
-      open.normal_work = books.normal_work;
+      settle(slots_[static_cast<std::size_t>(slot)], books);
       books = PairBooks{};
       remove_contact(ids.i, ids.j);
       const double spring_energy =

@@ -103,6 +103,7 @@ class CollisionTracker {
   std::size_t find_events(const std::uint8_t* touch_flags);
   /// Writes the books of each open collision into its slot (before the slots are read).
   void settle_books();
+  void write_books(std::vector<OpenCollision>& slots) const;
   /// The books and touch flags by listed pair, from the slots and pair_slot_.
   void books_from_slots();
   void handle_events(std::size_t count, const NeighbourList& list, const Particles& p,
