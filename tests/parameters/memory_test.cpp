@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "spinshear/schema/parameters.hpp"
+#include "spinshear/schema/run_memory.hpp"
 #include "support/campaigns.hpp"
 #include "support/process.hpp"
 #include "support/temp_dir.hpp"
@@ -27,6 +28,18 @@ TEST(MemoryEstimate, GrowsWithTheDisksAndTheBoxAndTellsInfinityApart) {
   EXPECT_THROW(schema::parse_memory_size(""), engine::SceneError);
   EXPECT_THROW(schema::parse_memory_size("-1G"), engine::SceneError);
   EXPECT_THROW(schema::parse_memory_size("1Q"), engine::SceneError);
+}
+
+// A run that records its collisions in single precision keeps the rows its completion sums
+// (up to 24 MiB, schema::RunWriter); one in double precision, or without collisions, does not.
+TEST(MemoryEstimate, CountsTheRowsACompletionSums) {
+  schema::RunSpec spec;
+  const double without = schema::estimate_memory(spec).bytes;
+  spec.record.collisions = true;
+  EXPECT_EQ(schema::estimate_memory(spec).bytes - without, schema::kWrittenCollisionBytes);
+  EXPECT_EQ(schema::kWrittenCollisionBytes, 24.0 * (1 << 20));
+  spec.record.collisions_in_double = true;
+  EXPECT_EQ(schema::estimate_memory(spec).bytes, without);
 }
 
 TEST(MemoryEstimate, ALimitRefusesTheSceneNamingTheBoxNAndTheEstimate) {
