@@ -322,8 +322,9 @@ void RunWriter::write_records(const RecordBuffer& buffer) {
     append(buffer);
     // The batch's pages into the WAL now, on the writer thread while the engine steps, rather
     // than all of the transaction's at the commit after the last step (still uncommitted: a
-    // rollback drops them).
-    sqlite3_db_cacheflush(store_.handle());
+    // rollback drops them). Busy only skips the flush; anything else (a full disk) fails here.
+    if (const int rc = sqlite3_db_cacheflush(store_.handle()); rc != SQLITE_OK && rc != SQLITE_BUSY)
+      store_.fail(rc, "cannot write the pages of the records");
   } catch (const StoreError& e) {
     abandon();
     throw StoreError(store_.path(), "cannot write the records after the checkpoint at step " +
