@@ -63,7 +63,7 @@ void CollisionTracker::start(CollisionSink* sink, const NeighbourList& list, con
 void CollisionTracker::stop(std::uint64_t step, const double* history, std::size_t width,
                             std::size_t energy_slot) {
   if (sink_ == nullptr) return;
-  settle_books();
+  write_books(slots_);
   for (std::size_t k = 0; k < pair_slot_.size(); ++k)
     if (pair_slot_[k] >= 0)
       close_collision(pair_slot_[k], {}, false, step,
@@ -88,7 +88,7 @@ void CollisionTracker::clear() {
 }
 
 std::vector<std::pair<std::uint64_t, std::int32_t>> CollisionTracker::open_by_pair() {
-  settle_books();
+  write_books(slots_);
   std::vector<std::pair<std::uint64_t, std::int32_t>> open;
   for (std::size_t slot = 0; slot < slots_.size(); ++slot)
     if (slot_pair_[slot] != kNoPair)
@@ -123,10 +123,6 @@ void CollisionTracker::carry_over(const std::vector<std::pair<std::uint64_t, std
 void CollisionTracker::write_books(std::vector<OpenCollision>& slots) const {
   for (std::size_t k = 0; k < pair_slot_.size(); ++k)
     if (pair_slot_[k] >= 0) settle(slots[static_cast<std::size_t>(pair_slot_[k])], books_[k]);
-}
-
-void CollisionTracker::settle_books() {
-  write_books(slots_);
 }
 
 void CollisionTracker::books_from_slots() {

@@ -101,8 +101,7 @@ class CollisionTracker {
  private:
   std::int32_t open_collision(const OpenCollision& collision, std::uint32_t pair);
   std::size_t find_events(const std::uint8_t* touch_flags);
-  /// Writes the books of each open collision into its slot (before the slots are read).
-  void settle_books();
+  /// Writes the books of each open collision into its slot of `slots` (before slots are read).
   void write_books(std::vector<OpenCollision>& slots) const;
   /// The books and touch flags by listed pair, from the slots and pair_slot_.
   void books_from_slots();
