@@ -204,34 +204,24 @@ void CollisionTracker::end_step(std::size_t count, const std::uint8_t* touch_fla
 
 // The collisions that begin or end at this step (§7): a pair that touches now and did not at
 // the last step begins one; a pair that touched and does not now has reached its first step
-// with l = 0 again, and its collision ends. Eight flags (0 or 1) a word, and a block of 64
-// flags is skipped when none changed: at ν = 0.8 (917 disks) about two pairs a step change.
+// with l = 0 again, and its collision ends. Eight flags (0 or 1) a word: most words are equal.
 std::size_t CollisionTracker::find_events(const std::uint8_t* touch_flags) {
   const std::size_t pairs = was_touching_.size();
   events_.resize(pairs);
   std::uint8_t* const was = was_touching_.data();
-  constexpr std::size_t kWords = 8, kBlock = kWords * sizeof(std::uint64_t);
   std::size_t count = 0, p = 0;
-  for (; p + kBlock <= pairs; p += kBlock) {
-    std::uint64_t now[kWords], before[kWords], any = 0;
-    std::memcpy(now, touch_flags + p, sizeof now);
-    std::memcpy(before, was + p, sizeof before);
-    for (std::size_t w = 0; w < kWords; ++w) any |= now[w] ^ before[w];
-    if (any == 0) continue;
-    std::memcpy(was + p, now, sizeof now);
-    for (std::size_t w = 0; w < kWords; ++w)
-      for (std::uint64_t changed = now[w] ^ before[w]; changed != 0; changed &= changed - 1)
-        events_[count++] = static_cast<std::uint32_t>(
-            p + w * sizeof(std::uint64_t) + static_cast<std::size_t>(__builtin_ctzll(changed)) / 8);
-  }
-  for (; p + sizeof(std::uint64_t) <= pairs; p += sizeof(std::uint64_t)) {
+  for (; p + 8 <= pairs; p += 8) {
     std::uint64_t now, before;
     std::memcpy(&now, touch_flags + p, sizeof now);
     std::memcpy(&before, was + p, sizeof before);
+    std::uint64_t changed = now ^ before;
+    if (changed == 0) continue;
     std::memcpy(was + p, &now, sizeof now);
-    for (std::uint64_t changed = now ^ before; changed != 0; changed &= changed - 1)
+    while (changed != 0) {
       events_[count++] =
           static_cast<std::uint32_t>(p + static_cast<std::size_t>(__builtin_ctzll(changed)) / 8);
+      changed &= changed - 1;
+    }
   }
   for (; p < pairs; ++p)
     if (touch_flags[p] != was[p]) {
