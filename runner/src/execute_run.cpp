@@ -483,6 +483,7 @@ RunResult execute_run(const RunSpec& spec, const std::filesystem::path& path,
     writer.mark_failed(e.what());
     throw;
   }
+  queue.stop();  // its copy of the log ends before the store is compacted or closed
   finish_result(result, sim, first_step, start);
   result.warmup_steps = window.warmup;
   const Progress last = progress();

@@ -1,5 +1,7 @@
 #include "spinshear/schema/record_queue.hpp"
 
+#include <sqlite3.h>
+
 #include <utility>
 
 namespace spinshear::schema {
@@ -7,8 +9,47 @@ namespace spinshear::schema {
 RecordQueue::RecordQueue(RunWriter& writer, std::size_t batch, std::size_t max_batches)
     : writer_(writer),
       batch_(std::max<std::size_t>(1, batch)),
-      max_batches_(std::max<std::size_t>(1, max_batches)),
-      thread_([this] { run(); }) {}
+      max_batches_(std::max<std::size_t>(1, max_batches)) {
+  open_log_copier();
+  thread_ = std::thread([this] { run(); });
+}
+
+// A commit in WAL mode leaves its pages in the log; SQLite copies them into the store file at
+// the commit that passes 1000 pages, on the committing connection. Here the writer thread's
+// own connection copies them after each of its commits instead, as a passive checkpoint: it
+// never waits for the run's connection, which meanwhile writes on (at the end of a run, its
+// results). Without that connection, SQLite copies at the commits as before.
+void RecordQueue::open_log_copier() {
+  Store& store = writer_.store();
+  if (store.read_only()) return;
+  sqlite3* db = nullptr;
+  if (sqlite3_open_v2(store.path().c_str(), &db, SQLITE_OPEN_READWRITE | SQLITE_OPEN_NOMUTEX,
+                      nullptr) != SQLITE_OK ||
+      sqlite3_exec(db, "PRAGMA synchronous = NORMAL; PRAGMA schema_version", nullptr, nullptr,
+                   nullptr) != SQLITE_OK) {
+    sqlite3_close(db);
+    return;
+  }
+  Statement pages = store.prepare("PRAGMA wal_autocheckpoint");
+  autocheckpoint_pages_ = pages.step() ? static_cast<int>(pages.column_int(0)) : 0;
+  sqlite3_wal_autocheckpoint(store.handle(), 0);
+  log_copier_ = db;
+}
+
+void RecordQueue::copy_log() noexcept {
+  // What it cannot copy now (another checkpoint under way, a full disk) stays in the log for
+  // the next commit's copy or the close's: nothing is lost, and the next write reports a full
+  // disk as a write.
+  if (log_copier_ != nullptr)
+    sqlite3_wal_checkpoint_v2(log_copier_, nullptr, SQLITE_CHECKPOINT_PASSIVE, nullptr, nullptr);
+}
+
+void RecordQueue::close_log_copier() noexcept {
+  if (log_copier_ == nullptr) return;
+  sqlite3_close(log_copier_);
+  log_copier_ = nullptr;
+  sqlite3_wal_autocheckpoint(writer_.store().handle(), autocheckpoint_pages_);
+}
 
 RecordQueue::~RecordQueue() {
   stop();
@@ -81,6 +122,7 @@ void RecordQueue::stop() noexcept {
   }
   changed_.notify_all();
   if (thread_.joinable()) thread_.join();
+  close_log_copier();
 }
 
 // The writer thread: the jobs in order; after a failure it discards the rest (the transaction
@@ -98,11 +140,13 @@ void RecordQueue::run() {
       work = !failure_;
       busy_ = work;
     }
+    bool committed = false;
     if (work) {
       try {
         writer_.write_records(job.records);
         if (job.write) job.write(writer_.store());
         if (job.checkpoint) writer_.commit_checkpoint(job.engine_state, job.progress, job.status);
+        committed = job.checkpoint;
       } catch (...) {
         writer_.abandon();
         std::lock_guard lock(mutex_);
@@ -116,6 +160,8 @@ void RecordQueue::run() {
       if (spare_.size() < max_batches_) spare_.push_back(std::move(job.records));
     }
     changed_.notify_all();
+    // After the job is done: a drain returns, and the caller may write, while the log is copied.
+    if (committed) copy_log();
   }
 }
 

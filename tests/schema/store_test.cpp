@@ -4,6 +4,7 @@
 
 #include <grp.h>
 #include <gtest/gtest.h>
+#include <sqlite3.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -13,6 +14,7 @@
 #include "spinshear/engine/measurement.hpp"
 #include "spinshear/runner/execute_run.hpp"
 #include "spinshear/schema/merge.hpp"
+#include "spinshear/schema/record_queue.hpp"
 #include "spinshear/schema/run_store.hpp"
 #include "support/process.hpp"
 #include "support/stores.hpp"
@@ -304,6 +306,54 @@ TEST(StoreLock, ACompleteRunIsNeverMarkedFailed) {
   ASSERT_EQ(execute_run(spec, file).outcome, RunOutcome::completed);
   late.mark_failed("UNIQUE constraint failed: samples.run, samples.step");
   EXPECT_EQ(scalar(file, "SELECT status || '|' || coalesce(error, '') FROM runs"), "complete|");
+}
+
+// The record queue's thread copies the log into the store file after each checkpoint it
+// commits, through its own connection, so that the run's connection does not wait for that
+// copy at its next commit. Seen in the store file alone (a copy without its -wal): it holds
+// the checkpoint's rows once the queue stops, far below the 1000 pages after which SQLite's
+// own commit would have copied them; and the run's connection gets SQLite's copy back then.
+TEST(RecordQueue, ItsThreadCopiesTheLogOfEachCheckpointIntoTheStoreFile) {
+  TempDir dir;
+  const auto file = dir / "run.sqlite";
+  Store store(file);
+  RunWriter writer(store, run_row(test_support::small_spec()));
+  auto autocheckpoint = [&] {
+    Statement pages = store.prepare("PRAGMA wal_autocheckpoint");
+    return pages.step() ? pages.column_int(0) : -1;
+  };
+  const std::int64_t sqlite_default = autocheckpoint();
+  ASSERT_GT(sqlite_default, 0);
+  {
+    RecordQueue queue(writer, 16);
+    EXPECT_EQ(autocheckpoint(), 0) << "the run's connection still copies the log itself";
+    for (std::uint32_t k = 0; k < 100; ++k) {
+      engine::CollisionRecord r;
+      r.i = k;
+      r.j = k + 1;
+      r.first_step = 10 + k;
+      r.last_step = 20 + k;
+      r.pre = {1.0, 0.0, 1.0, 0.5};
+      r.post = {0.0, 1.0, -1.0, -0.2};
+      r.complete = true;
+      queue.on_collision(r);
+    }
+    queue.checkpoint({1, 2, 3}, {200, 1.0, 1}, RunStatus::running, true);
+    queue.stop();
+  }
+  EXPECT_EQ(autocheckpoint(), sqlite_default);
+  ASSERT_TRUE(std::filesystem::exists(dir / "run.sqlite-wal")) << "the store is still open";
+  const auto alone = dir / "alone.sqlite";
+  std::filesystem::copy_file(file, alone);
+  {
+    sqlite3* db = nullptr;
+    ASSERT_EQ(sqlite3_open_v2(alone.c_str(), &db, SQLITE_OPEN_READWRITE, nullptr), SQLITE_OK);
+    EXPECT_EQ(sqlite3_exec(db, "PRAGMA journal_mode = DELETE", nullptr, nullptr, nullptr),
+              SQLITE_OK);
+    sqlite3_close(db);
+  }
+  EXPECT_EQ(scalar(alone, "SELECT count(*) FROM collisions"), "100");
+  EXPECT_EQ(scalar(alone, "SELECT step FROM checkpoints"), "200");
 }
 
 TEST(Store, RefusesADeviceAsNotARegularFile) {

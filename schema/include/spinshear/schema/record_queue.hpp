@@ -6,7 +6,10 @@
 // transaction that the next checkpoint commits (RunWriter::write_records), so records and their
 // checkpoint still commit together and a killed run resumes from its last checkpoint exactly as
 // before; the queue is first in, first out, so the store's rows and their order are those of a
-// synchronous writer.
+// synchronous writer. After each commit the thread copies the write-ahead log into the store
+// file through a second connection of its own, so that neither the engine nor the run's
+// connection waits for that copy (the one after the last checkpoint goes on while the run
+// writes its results).
 #include <condition_variable>
 #include <cstdint>
 #include <deque>
@@ -48,7 +51,8 @@ class RecordQueue final : public engine::CollisionSink {
   /// The records not yet queued (after drain: those since the last checkpoint job).
   RecordBuffer& pending() { return current_; }
   /// Ends the writer thread, discarding what is still queued (a failed run's cleanup: the caller
-  /// then abandons the writer's open transaction). Called by the destructor.
+  /// then abandons the writer's open transaction), and waits for its copy of the log. Called
+  /// by the destructor.
   void stop() noexcept;
 
  private:
@@ -63,6 +67,9 @@ class RecordQueue final : public engine::CollisionSink {
   void push(Job job);
   void flush_batch();
   void run();
+  void open_log_copier();
+  void copy_log() noexcept;
+  void close_log_copier() noexcept;
 
   RunWriter& writer_;
   std::size_t batch_, max_batches_;
@@ -74,6 +81,8 @@ class RecordQueue final : public engine::CollisionSink {
   bool busy_ = false, stopping_ = false;
   std::exception_ptr failure_;
   std::vector<RecordBuffer> spare_;  ///< emptied batches, handed back to keep their memory
+  sqlite3* log_copier_ = nullptr;    ///< the thread's own connection, for the log's copy
+  int autocheckpoint_pages_ = 0;     ///< the run's connection's, while the thread copies instead
   std::thread thread_;
 };
 
