@@ -5,6 +5,10 @@
 #include <cstring>
 #include <stdexcept>
 
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
+
 #include "spinshear/engine/contact_law.hpp"
 
 namespace spinshear::engine {
@@ -204,26 +208,41 @@ void CollisionTracker::end_step(std::size_t count, const std::uint8_t* touch_fla
 
 // The collisions that begin or end at this step (§7): a pair that touches now and did not at
 // the last step begins one; a pair that touched and does not now has reached its first step
-// with l = 0 again, and its collision ends. Eight flags (0 or 1) a word: most words are equal.
+// with l = 0 again, and its collision ends. At ν = 0.8 (917 disks, about 11 000 listed pairs)
+// about two pairs a step change, so 64 flags are compared at a time (SSE2, every x86-64) and
+// only a block that differs is read a word of eight flags at a time.
 std::size_t CollisionTracker::find_events(const std::uint8_t* touch_flags) {
   const std::size_t pairs = was_touching_.size();
   events_.resize(pairs);
   std::uint8_t* const was = was_touching_.data();
   std::size_t count = 0, p = 0;
-  for (; p + 8 <= pairs; p += 8) {
-    std::uint64_t now, before;
-    std::memcpy(&now, touch_flags + p, sizeof now);
-    std::memcpy(&before, was + p, sizeof before);
-    std::uint64_t changed = now ^ before;
-    if (changed == 0) continue;
-    std::memcpy(was + p, &now, sizeof now);
-    while (changed != 0) {
-      events_[count++] =
-          static_cast<std::uint32_t>(p + static_cast<std::size_t>(__builtin_ctzll(changed)) / 8);
-      changed &= changed - 1;
+  auto scan_words = [&](std::size_t begin, std::size_t end) {
+    for (std::size_t w = begin; w < end; w += 8) {
+      std::uint64_t now, before;
+      std::memcpy(&now, touch_flags + w, sizeof now);
+      std::memcpy(&before, was + w, sizeof before);
+      std::uint64_t changed = now ^ before;
+      if (changed == 0) continue;
+      std::memcpy(was + w, &now, sizeof now);
+      for (; changed != 0; changed &= changed - 1)
+        events_[count++] =
+            static_cast<std::uint32_t>(w + static_cast<std::size_t>(__builtin_ctzll(changed)) / 8);
     }
+  };
+#if defined(__SSE2__)
+  auto load = [](const std::uint8_t* at) {
+    return _mm_loadu_si128(reinterpret_cast<const __m128i*>(at));
+  };
+  for (; p + 64 <= pairs; p += 64) {
+    __m128i same = _mm_cmpeq_epi8(load(touch_flags + p), load(was + p));
+    for (std::size_t b = 16; b < 64; b += 16)
+      same = _mm_and_si128(same, _mm_cmpeq_epi8(load(touch_flags + p + b), load(was + p + b)));
+    if (_mm_movemask_epi8(same) != 0xFFFF) scan_words(p, p + 64);
   }
-  for (; p < pairs; ++p)
+#endif
+  const std::size_t words_end = p + (pairs - p) / 8 * 8;
+  scan_words(p, words_end);
+  for (p = words_end; p < pairs; ++p)
     if (touch_flags[p] != was[p]) {
       events_[count++] = static_cast<std::uint32_t>(p);
       was[p] = touch_flags[p];
