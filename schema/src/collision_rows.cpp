@@ -407,13 +407,155 @@ constexpr double kHalfPi = 1.5707963267948966;
 
 }  // namespace
 
-CollisionRange write_collision_aggregates(Store& store, std::int64_t run,
-                                          const std::optional<CollisionRange>& known,
-                                          const std::vector<WrittenCollision>* written) {
+namespace {
+
+// roughness_by_angle's bin of ϑ (30 of 3°, as the views of 0002), −1 where ϑ is undefined.
+int roughness_bin(double theta) {
+  if (std::isnan(theta)) return -1;
+  return static_cast<int>(
+      std::min(static_cast<std::size_t>(theta * 30 / kHalfPi), kRoughnessBins - 1));
+}
+
+// The range and the roughness estimators of a run's rows, summed in collision_id order.
+struct RoughnessAggregates {
+  CollisionRange range;
+  std::array<RoughnessSums, kRoughnessBins> by_angle;
+  RoughnessSums whole;
+  void add(std::int64_t id, std::int64_t first_step, int angle_bin, bool complete, double pre_xi_t,
+           double post_xi_t) {
+    if (range.collisions == 0) {
+      range.first_collision_id = id;
+      range.first_step_min = range.first_step_max = first_step;
+    }
+    ++range.collisions;
+    range.last_collision_id = id;
+    range.first_step_min = std::min(range.first_step_min, first_step);
+    range.first_step_max = std::max(range.first_step_max, first_step);
+    if (!complete || !(pre_xi_t != 0.0) || std::isnan(post_xi_t)) return;
+    whole.add(pre_xi_t, post_xi_t);
+    if (angle_bin < 0) return;
+    by_angle[static_cast<std::size_t>(angle_bin)].add(pre_xi_t, post_xi_t);
+  }
+};
+
+void delete_aggregates(Store& store, std::int64_t run) {
   for (const char* table : {"collision_ranges", "roughness_by_angle", "roughness_by_run"}) {
     Statement remove = store.prepare(std::string("DELETE FROM ") + table + " WHERE run = ?");
     remove.bind(1, run);
     remove.run();
+  }
+}
+
+void write_range(Store& store, std::int64_t run, const CollisionRange& range) {
+  if (range.collisions == 0) return;
+  Statement insert = store.prepare("INSERT INTO collision_ranges VALUES (?, ?, ?, ?, ?, ?)");
+  insert.bind(1, run).bind(2, static_cast<std::int64_t>(range.collisions));
+  insert.bind(3, range.first_collision_id).bind(4, range.last_collision_id);
+  insert.bind(5, range.first_step_min).bind(6, range.first_step_max);
+  insert.run();
+}
+
+void write_roughness(Store& store, std::int64_t run, RoughnessAggregates& a) {
+  Statement angle = store.prepare("INSERT INTO roughness_by_angle VALUES (?, ?, ?, ?, ?, ?, ?, ?)");
+  for (std::size_t bin = 0; bin < kRoughnessBins; ++bin) {
+    RoughnessSums& sums = a.by_angle[bin];
+    if (sums.betas.empty()) continue;
+    const auto b = static_cast<double>(bin);
+    angle.bind(1, run).bind(2, static_cast<std::int64_t>(bin));
+    angle.bind(3, b * kHalfPi / 30).bind(4, (b + 1) * kHalfPi / 30);
+    angle.bind(5, static_cast<std::int64_t>(sums.betas.size())).bind(6, sums.mean());
+    angle.bind(7, sums.regression()).bind(8, sums.median());
+    angle.run();
+  }
+  if (!a.whole.betas.empty()) {
+    Statement insert = store.prepare("INSERT INTO roughness_by_run VALUES (?, ?, ?, ?, ?)");
+    insert.bind(1, run).bind(2, static_cast<std::int64_t>(a.whole.betas.size()));
+    insert.bind(3, a.whole.mean()).bind(4, a.whole.regression()).bind(5, a.whole.median());
+    insert.run();
+  }
+}
+
+}  // namespace
+
+struct RunningCollisionAggregates::State {
+  // A row as the aggregates read it: its float32 values, its bins of the sums (kStoredThetaBins)
+  // and of roughness_by_angle, −1 where ϑ is undefined.
+  struct Row {
+    std::int64_t first_step;
+    float pre_xi_t, post_xi_t;
+    std::uint16_t interference;
+    bool complete;
+    std::int8_t theta_bin, angle_bin;
+  };
+  static_assert(sizeof(Row) == kRowBytes);
+
+  explicit State(std::int64_t of_run)
+      : run(of_run), sums(of_run, kStoredThetaBins, kStoredTimeBlocks, CollisionRange{}) {}
+  void sum(const Row& row) {
+    sums.add_unblocked(row.theta_bin, row.complete, row.pre_xi_t, row.post_xi_t);
+    roughness.add(static_cast<std::int64_t>(rows.size()), row.first_step, row.angle_bin,
+                  row.complete, row.pre_xi_t, row.post_xi_t);
+  }
+
+  std::int64_t run;
+  RunCollisionsBuilder sums;  ///< without the block sums until the completion
+  RoughnessAggregates roughness;
+  std::vector<Row> rows;
+};
+
+RunningCollisionAggregates::RunningCollisionAggregates(std::int64_t run)
+    : state_(std::make_unique<State>(run)) {}
+RunningCollisionAggregates::~RunningCollisionAggregates() = default;
+RunningCollisionAggregates::RunningCollisionAggregates(RunningCollisionAggregates&&) noexcept =
+    default;
+RunningCollisionAggregates& RunningCollisionAggregates::operator=(
+    RunningCollisionAggregates&&) noexcept = default;
+
+void RunningCollisionAggregates::add(const engine::CollisionRecord& c, std::int64_t first_step) {
+  State& s = *state_;
+  // The values as collision_rows holds them, and ϑ of those, as the cursor decodes them.
+  const std::int64_t pre = float32_pair(c.pre.xi_n, c.pre.xi_t);
+  const double pre_xi_t = float32_low(pre);
+  const double post_xi_t = c.complete ? float32_low(float32_pair(c.post.xi_n, c.post.xi_t)) : nan();
+  const double theta = theta_of(float32_high(pre), pre_xi_t);
+  s.rows.push_back({first_step, static_cast<float>(pre_xi_t), static_cast<float>(post_xi_t),
+                    static_cast<std::uint16_t>(c.interference), c.complete,
+                    static_cast<std::int8_t>(s.sums.bin_of(theta)),
+                    static_cast<std::int8_t>(roughness_bin(theta))});
+  s.sum(s.rows.back());
+}
+
+std::size_t RunningCollisionAggregates::rows() const {
+  return state_->rows.size();
+}
+
+void RunningCollisionAggregates::truncate(std::size_t rows) {
+  if (rows >= state_->rows.size()) return;
+  std::vector<State::Row> kept = std::move(state_->rows);
+  kept.resize(rows);
+  state_ = std::make_unique<State>(state_->run);
+  state_->rows.reserve(kept.size());
+  for (const State::Row& row : kept) {
+    state_->rows.push_back(row);
+    state_->sum(row);
+  }
+}
+
+CollisionRange write_collision_aggregates(Store& store, std::int64_t run,
+                                          const std::optional<CollisionRange>& known,
+                                          RunningCollisionAggregates* running) {
+  delete_aggregates(store, run);
+  if (running != nullptr) {
+    // Summed as the rows were bound: only the block sums are left, over the rows' own span.
+    RunningCollisionAggregates::State& s = *running->state_;
+    s.sums.set_span(s.roughness.range);
+    for (const RunningCollisionAggregates::State::Row& r : s.rows)
+      s.sums.add_to_block(r.first_step, r.interference, r.theta_bin, r.complete, r.pre_xi_t,
+                          r.post_xi_t);
+    write_range(store, run, s.roughness.range);
+    write_collision_sums(store, run, s.sums.finish());
+    write_roughness(store, run, s.roughness);
+    return s.roughness.range;
   }
   const bool single = !run_stores_double(store, run);
   const std::string table = single ? "collision_rows" : "collision_rows_double";
@@ -441,104 +583,48 @@ CollisionRange write_collision_aggregates(Store& store, std::int64_t run,
     }
   }
   RunCollisionsBuilder collision_sums(run, kStoredThetaBins, kStoredTimeBlocks, span);
-  CollisionRange range;
-  std::array<RoughnessSums, kRoughnessBins> by_angle;
-  RoughnessSums whole;
-  auto take = [&](const StoredCollision& row) {
-    const std::int64_t id = row.collision_id, first_step = row.first_step;
-    if (range.collisions == 0) {
-      range.first_collision_id = id;
-      range.first_step_min = range.first_step_max = first_step;
-    }
-    ++range.collisions;
-    range.last_collision_id = id;
-    range.first_step_min = std::min(range.first_step_min, first_step);
-    range.first_step_max = std::max(range.first_step_max, first_step);
-    collision_sums.add(row);
-    const double pre_xi_t = row.pre.xi_t, post_xi_t = row.post.xi_t;
-    if (!row.complete || !(pre_xi_t != 0.0) || std::isnan(post_xi_t)) return;
-    whole.add(pre_xi_t, post_xi_t);
-    if (std::isnan(row.theta)) return;
-    const auto bin =
-        std::min(static_cast<std::size_t>(row.theta * 30 / kHalfPi), kRoughnessBins - 1);
-    by_angle[bin].add(pre_xi_t, post_xi_t);
-  };
-  // Then the one pass, decoding each row as CollisionCursor does, into every aggregate: from the
-  // rows the writer kept, or from the table.
+  RoughnessAggregates roughness;
+  // Then the one pass, decoding each row as CollisionCursor does, into every aggregate.
   StoredCollision row;
-  if (written != nullptr) {
-    std::int64_t id = 0;
-    for (const WrittenCollision& w : *written) {
-      row.collision_id = ++id;
-      row.first_step = w.first_step;
-      row.interference = w.interference;
-      row.pre.xi_n = w.pre_xi_n;
-      row.pre.xi_t = w.pre_xi_t;
-      row.complete = w.complete;
-      row.post.xi_t = w.post_xi_t;
+  Statement rows = store.prepare(
+      packed ? "SELECT row_key, first_step, steps, pre_xi, post_xi FROM collision_rows" + where +
+                   " ORDER BY row_key"
+             : "SELECT collision_id, first_step, complete, pre_xi_n, pre_xi_t, post_xi_t, "
+               "interference FROM " +
+                   table + where + " ORDER BY collision_id");
+  bind_run(rows);
+  auto real = [&](int column) {
+    if (rows.is_null(column)) return nan();
+    return single ? from_float32_bits(rows.column_int(column)) : rows.column_double(column);
+  };
+  while (rows.step()) {
+    if (packed) {
+      decode_packed(rows, false, row);
+    } else {
+      row.collision_id = rows.column_int(0);
+      row.first_step = rows.column_int(1);
+      row.complete = rows.column_int(2) != 0;
+      row.pre.xi_n = real(3);
+      row.pre.xi_t = real(4);
+      row.post.xi_t = real(5);
+      row.interference = rows.column_int(6);
       row.theta = theta_of(row.pre.xi_n, row.pre.xi_t);
-      take(row);
     }
-  } else {
-    Statement rows = store.prepare(
-        packed ? "SELECT row_key, first_step, steps, pre_xi, post_xi FROM collision_rows" + where +
-                     " ORDER BY row_key"
-               : "SELECT collision_id, first_step, complete, pre_xi_n, pre_xi_t, post_xi_t, "
-                 "interference FROM " +
-                     table + where + " ORDER BY collision_id");
-    bind_run(rows);
-    auto real = [&](int column) {
-      if (rows.is_null(column)) return nan();
-      return single ? from_float32_bits(rows.column_int(column)) : rows.column_double(column);
-    };
-    while (rows.step()) {
-      if (packed) {
-        decode_packed(rows, false, row);
-      } else {
-        row.collision_id = rows.column_int(0);
-        row.first_step = rows.column_int(1);
-        row.complete = rows.column_int(2) != 0;
-        row.pre.xi_n = real(3);
-        row.pre.xi_t = real(4);
-        row.post.xi_t = real(5);
-        row.interference = rows.column_int(6);
-        row.theta = theta_of(row.pre.xi_n, row.pre.xi_t);
-      }
-      take(row);
-    }
+    collision_sums.add(row);
+    roughness.add(row.collision_id, row.first_step, roughness_bin(row.theta), row.complete,
+                  row.pre.xi_t, row.post.xi_t);
   }
+  const CollisionRange& range = roughness.range;
   const bool same_span = range.collisions == span.collisions &&
                          (range.collisions == 0 || (range.first_step_min == span.first_step_min &&
                                                     range.first_step_max == span.first_step_max));
   RunCollisions stored = collision_sums.finish();
-  if (range.collisions > 0) {
-    Statement insert = store.prepare("INSERT INTO collision_ranges VALUES (?, ?, ?, ?, ?, ?)");
-    insert.bind(1, run).bind(2, static_cast<std::int64_t>(range.collisions));
-    insert.bind(3, range.first_collision_id).bind(4, range.last_collision_id);
-    insert.bind(5, range.first_step_min).bind(6, range.first_step_max);
-    insert.run();
-  }
+  write_range(store, run, range);
   // A span that was not the rows': the sums again, over the rows' own (from collision_ranges).
   write_collision_sums(
       store, run,
       same_span ? stored : sum_collision_rows(store, run, kStoredThetaBins, kStoredTimeBlocks));
-  Statement angle = store.prepare("INSERT INTO roughness_by_angle VALUES (?, ?, ?, ?, ?, ?, ?, ?)");
-  for (std::size_t bin = 0; bin < kRoughnessBins; ++bin) {
-    RoughnessSums& sums = by_angle[bin];
-    if (sums.betas.empty()) continue;
-    const auto b = static_cast<double>(bin);
-    angle.bind(1, run).bind(2, static_cast<std::int64_t>(bin));
-    angle.bind(3, b * kHalfPi / 30).bind(4, (b + 1) * kHalfPi / 30);
-    angle.bind(5, static_cast<std::int64_t>(sums.betas.size())).bind(6, sums.mean());
-    angle.bind(7, sums.regression()).bind(8, sums.median());
-    angle.run();
-  }
-  if (!whole.betas.empty()) {
-    Statement insert = store.prepare("INSERT INTO roughness_by_run VALUES (?, ?, ?, ?, ?)");
-    insert.bind(1, run).bind(2, static_cast<std::int64_t>(whole.betas.size()));
-    insert.bind(3, whole.mean()).bind(4, whole.regression()).bind(5, whole.median());
-    insert.run();
-  }
+  write_roughness(store, run, roughness);
   return range;
 }
 
@@ -561,19 +647,6 @@ std::string collision_insert_sql(CollisionPrecision precision, std::size_t rows)
     sql += ")";
   }
   return sql;
-}
-
-WrittenCollision written_collision(const engine::CollisionRecord& c, std::int64_t first_step) {
-  WrittenCollision w;
-  w.first_step = first_step;
-  const std::int64_t pre = float32_pair(c.pre.xi_n, c.pre.xi_t);
-  w.pre_xi_n = static_cast<float>(float32_high(pre));
-  w.pre_xi_t = static_cast<float>(float32_low(pre));
-  w.complete = c.complete;
-  w.post_xi_t = c.complete ? static_cast<float>(float32_low(float32_pair(c.post.xi_n, c.post.xi_t)))
-                           : std::numeric_limits<float>::quiet_NaN();
-  w.interference = static_cast<std::uint16_t>(c.interference);
-  return w;
 }
 
 void bind_collision_row(Statement& s, int base, CollisionPrecision precision, std::int64_t run,

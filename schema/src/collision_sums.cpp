@@ -53,43 +53,70 @@ RunCollisionsBuilder::RunCollisionsBuilder(std::int64_t run, std::size_t theta_b
   scale_ = static_cast<double>(theta_bins) / (0.5 * std::numbers::pi);
   last_bin_ = static_cast<std::int64_t>(theta_bins) - 1;
   blocks_ = static_cast<std::int64_t>(time_blocks);
+  set_span(range);
+}
+
+void RunCollisionsBuilder::set_span(const CollisionRange& range) {
   first_ = range.first_step_min;
   span_ = range.first_step_max - first_ + 1;
 }
 
-void RunCollisionsBuilder::add(const StoredCollision& row) {
-  ++c_.total;
-  const double theta = row.theta;
-  const bool complete = row.complete;
-  const double pre_xi_t = row.pre.xi_t, post_xi_t = row.post.xi_t;
-  if (!complete) ++c_.incomplete;
-  const std::int64_t block = std::min((row.first_step - first_) * blocks_ / span_, blocks_ - 1);
-  CollisionBlock& b = c_.blocks.at(static_cast<std::size_t>(block));
-  // n_int is small: counted in a flat array per block (maps at finish), larger ones in the map.
-  if (row.interference >= 0 && row.interference < kCountedInterference)
-    ++interference_counts_[static_cast<std::size_t>(block * kCountedInterference +
-                                                    row.interference)];
-  else
-    ++b.interference[row.interference];
-  if (std::isnan(theta)) {
-    ++c_.undefined_angle;
-    return;
-  }
+std::int64_t RunCollisionsBuilder::bin_of(double theta) const {
+  if (std::isnan(theta)) return -1;
   const std::int64_t bin = std::min(static_cast<std::int64_t>(theta * scale_), last_bin_);
   if (bin < 0)
     throw std::runtime_error("collisions: theta outside [0, pi/2] in run " + std::to_string(run_));
+  return bin;
+}
+
+namespace {
+// β defined: a complete collision with ξ_t ≠ 0 before and a post state.
+bool has_beta(bool complete, double pre_xi_t, double post_xi_t) {
+  return complete && !std::isnan(pre_xi_t) && pre_xi_t != 0.0 && !std::isnan(post_xi_t);
+}
+}  // namespace
+
+void RunCollisionsBuilder::add(const StoredCollision& row) {
+  const std::int64_t bin = bin_of(row.theta);
+  add_unblocked(bin, row.complete, row.pre.xi_t, row.post.xi_t);
+  add_to_block(row.first_step, row.interference, bin, row.complete, row.pre.xi_t, row.post.xi_t);
+}
+
+void RunCollisionsBuilder::add_unblocked(std::int64_t bin, bool complete, double pre_xi_t,
+                                         double post_xi_t) {
+  ++c_.total;
+  if (!complete) ++c_.incomplete;
+  if (bin < 0) {
+    ++c_.undefined_angle;
+    return;
+  }
   const auto ib = static_cast<std::size_t>(bin);
   ++c_.angle_bins[ib].angle_count;
-  BlockBinSums& sums = b.bins[ib];
+  if (!has_beta(complete, pre_xi_t, post_xi_t)) return;
+  const double beta = -post_xi_t / pre_xi_t;
+  betas_[ib].push_back(beta);
+  ++c_.roughness_histogram[ib][roughness_cell(beta)];
+}
+
+void RunCollisionsBuilder::add_to_block(std::int64_t first_step, std::int64_t interference,
+                                        std::int64_t bin, bool complete, double pre_xi_t,
+                                        double post_xi_t) {
+  const std::int64_t block = std::min((first_step - first_) * blocks_ / span_, blocks_ - 1);
+  CollisionBlock& b = c_.blocks.at(static_cast<std::size_t>(block));
+  // n_int is small: counted in a flat array per block (maps at finish), larger ones in the map.
+  if (interference >= 0 && interference < kCountedInterference)
+    ++interference_counts_[static_cast<std::size_t>(block * kCountedInterference + interference)];
+  else
+    ++b.interference[interference];
+  if (bin < 0) return;
+  BlockBinSums& sums = b.bins[static_cast<std::size_t>(bin)];
   ++sums.angle_count;
-  if (!complete || std::isnan(pre_xi_t) || pre_xi_t == 0.0 || std::isnan(post_xi_t)) return;
+  if (!has_beta(complete, pre_xi_t, post_xi_t)) return;
   const double beta = -post_xi_t / pre_xi_t;
   ++sums.roughness_count;
   sums.roughness_sum += beta;
   sums.slip_product += post_xi_t * pre_xi_t;
   sums.slip_squared += pre_xi_t * pre_xi_t;
-  betas_[ib].push_back(beta);
-  ++c_.roughness_histogram[ib][roughness_cell(beta)];
 }
 
 RunCollisions RunCollisionsBuilder::finish() {

@@ -250,10 +250,9 @@ void RunWriter::discard_after(const std::optional<StoredCheckpoint>& checkpoint)
 }
 
 void RunWriter::forget_written(bool keep) {
-  written_.clear();
-  written_.shrink_to_fit();
+  written_.reset();
+  if (keep) written_.emplace(run());
   committed_written_ = 0;
-  keep_written_ = keep;
 }
 
 // One collision's parameters base + 1 ... of an INSERT (collision_insert.hpp).
@@ -276,9 +275,9 @@ void RunWriter::bind_collision(Statement& s, int base, const engine::CollisionRe
     bind_collision_row(s, base, precision_, run(), pair_base_, c, first_step,
                        as_int(c.last_step - c.first_step + 1, store_, "contact_steps"),
                        ++last_collision_id_);
-    if (keep_written_) {
-      if (written_.size() < kWrittenLimit)
-        written_.push_back(written_collision(c, first_step));
+    if (written_) {
+      if (written_->rows() < kWrittenLimit)
+        written_->add(c, first_step);
       else
         forget_written(false);
     }
@@ -339,7 +338,7 @@ void RunWriter::abandon() noexcept {
   last_collision_id_ = committed_collision_id_;
   samples_ = committed_samples_;
   span_ = committed_span_;
-  if (keep_written_) written_.resize(committed_written_);
+  if (written_) written_->truncate(committed_written_);
   pending_collisions_ = pending_samples_ = 0;
 }
 
@@ -397,7 +396,7 @@ void RunWriter::commit_checkpoint(const std::vector<std::uint8_t>& engine_state,
   committed_collision_id_ = last_collision_id_;
   committed_samples_ = samples_;
   committed_span_ = span_;
-  committed_written_ = written_.size();
+  committed_written_ = written_ ? written_->rows() : 0;
   stored_.steps = progress.steps;
   collisions_written_ += pending_collisions_;
   samples_written_ += pending_samples_;
@@ -454,9 +453,9 @@ void RunWriter::commit_completion(RecordBuffer& buffer, const engine::Measuremen
     append(buffer);
     // The per-run aggregates of the collisions (collision_rows.hpp), from the rows as stored:
     // those this writer kept when they are all of the run's, else read back.
-    const bool all_written = keep_written_ && span_ && written_.size() == span_->collisions;
+    const bool all_written = written_ && span_ && written_->rows() == span_->collisions;
     const CollisionRange range =
-        write_collision_aggregates(store_, run(), span_, all_written ? &written_ : nullptr);
+        write_collision_aggregates(store_, run(), span_, all_written ? &*written_ : nullptr);
     Statement insert = store_.prepare(
         "INSERT OR REPLACE INTO summaries (run, observable, unit, mean, stderr, samples, blocks, "
         "block_length, correlation_time, converged, drift, drift_stderr, drift_z, stationary) "

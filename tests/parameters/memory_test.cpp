@@ -30,14 +30,14 @@ TEST(MemoryEstimate, GrowsWithTheDisksAndTheBoxAndTellsInfinityApart) {
   EXPECT_THROW(schema::parse_memory_size("1Q"), engine::SceneError);
 }
 
-// A run that records its collisions in single precision keeps the rows its completion sums
-// (up to 24 MiB, schema::RunWriter); one in double precision, or without collisions, does not.
+// A run that records its collisions in single precision sums them as it writes them (up to
+// 48 MiB, schema::RunWriter); one in double precision, or without collisions, does not.
 TEST(MemoryEstimate, CountsTheRowsACompletionSums) {
   schema::RunSpec spec;
   const double without = schema::estimate_memory(spec).bytes;
   spec.record.collisions = true;
-  EXPECT_EQ(schema::estimate_memory(spec).bytes - without, schema::kWrittenCollisionBytes);
-  EXPECT_EQ(schema::kWrittenCollisionBytes, 24.0 * (1 << 20));
+  EXPECT_NEAR(schema::estimate_memory(spec).bytes - without, schema::kWrittenCollisionBytes, 1.0);
+  EXPECT_EQ(schema::kWrittenCollisionBytes, 48.0 * (1 << 20));
   spec.record.collisions_in_double = true;
   EXPECT_EQ(schema::estimate_memory(spec).bytes, without);
 }

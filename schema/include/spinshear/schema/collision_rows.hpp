@@ -11,6 +11,7 @@
 // CollisionCursor, which also reads, as they are, the `collision_rows` of versions 8 to 12 and
 // the `collisions` table of version 7 or older, in a store opened read-only.
 #include <cstdint>
+#include <memory>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -122,18 +123,38 @@ class CollisionCursor {
   bool energy_ = false;  ///< the store has the energy books (schema version 9)
 };
 
-/// What the per-run aggregates read of a collision_rows row, as the store decodes it (float32
-/// values; NaN where the view has NULL): what a run writer keeps of the rows it wrote, so that a
-/// run's completion sums them without reading them back (24 bytes a row).
-struct WrittenCollision {
-  std::int64_t first_step = 0;
-  float pre_xi_n = 0, pre_xi_t = 0, post_xi_t = 0;
-  std::uint16_t interference = 0;
-  bool complete = false;
+/// The per-run aggregates of a fresh run's rows, summed by its writer as it binds them (single
+/// precision, the values collision_rows holds), so that the run's completion neither reads its
+/// rows back nor sums them after the last step: what does not depend on the time blocks (the
+/// counts, the β of each ϑ bin and their histogram, roughness_by_angle and roughness_by_run) is
+/// summed at once; the blocks divide the span of first_step the run ends with, so each row is
+/// kept for them (24 B: first_step, ξ_t before and after, n_int, completeness and its two bins)
+/// and the completion adds only those. The same arithmetic in the same order as the pass over
+/// the table (write_collision_aggregates), so both store the same bits.
+class RunningCollisionAggregates {
+ public:
+  explicit RunningCollisionAggregates(std::int64_t run);
+  ~RunningCollisionAggregates();
+  RunningCollisionAggregates(RunningCollisionAggregates&&) noexcept;
+  RunningCollisionAggregates& operator=(RunningCollisionAggregates&&) noexcept;
+
+  /// The next row in collision_id order (from 1), as bind_collision_row binds it.
+  void add(const engine::CollisionRecord& c, std::int64_t first_step);
+  std::size_t rows() const;
+  /// Back to the first `rows` rows (a rolled-back transaction): the sums are made again from
+  /// the rows kept.
+  void truncate(std::size_t rows);
+  /// Bytes a row keeps.
+  static constexpr std::size_t kRowBytes = 24;
+
+  struct State;
+
+ private:
+  friend CollisionRange write_collision_aggregates(Store&, std::int64_t,
+                                                   const std::optional<CollisionRange>&,
+                                                   RunningCollisionAggregates*);
+  std::unique_ptr<State> state_;
 };
-static_assert(sizeof(WrittenCollision) == 24);
-/// A collision as collision_rows stores it (single precision), for the aggregates.
-WrittenCollision written_collision(const engine::CollisionRecord& c, std::int64_t first_step);
 
 /// Writes the run's row of collision_ranges, its rows of roughness_by_angle and
 /// roughness_by_run (the views collision_roughness_by_angle and _by_run; docs/schema.md) and its
@@ -141,12 +162,12 @@ WrittenCollision written_collision(const engine::CollisionRecord& c, std::int64_
 /// in one pass over them. The sums' time blocks divide the span of their first_step: `known`
 /// gives it (the count and first_step_min, _max; the run writer keeps it as it writes the rows),
 /// or, without it, a read of the first_step column comes first. A `known` that is not the rows'
-/// costs a second pass, never a wrong sum. `written`, when given, holds every row of the run in
-/// collision_id order from 1 (single precision, as the writer bound them): the pass then reads
-/// them instead of the table, with the same values in the same order. Returns the range.
+/// costs a second pass, never a wrong sum. `running`, when given, has summed every row of the
+/// run (a fresh run's writer): the table is then not read, and `running` is used up. Returns
+/// the range.
 CollisionRange write_collision_aggregates(Store& store, std::int64_t run,
                                           const std::optional<CollisionRange>& known = {},
-                                          const std::vector<WrittenCollision>* written = nullptr);
+                                          RunningCollisionAggregates* running = nullptr);
 
 /// Every collision of `run` with f(const StoredCollision&).
 template <class F>

@@ -78,6 +78,18 @@ class RunCollisionsBuilder {
   void add(const StoredCollision& row);
   RunCollisions finish();
 
+  /// The same in two halves, for rows summed before the span of their first_step is known (a
+  /// run's writer, as it binds them), with the same arithmetic in the same order: the ϑ bin of
+  /// a row (−1 where ϑ is undefined; throws std::runtime_error below 0), ...
+  std::int64_t bin_of(double theta) const;
+  /// ... what does not depend on the time blocks, as the rows come, ...
+  void add_unblocked(std::int64_t bin, bool complete, double pre_xi_t, double post_xi_t);
+  /// ... and, once the span is set (the constructor's range is then ignored), each row's
+  /// block sums, in the same order.
+  void set_span(const CollisionRange& range);
+  void add_to_block(std::int64_t first_step, std::int64_t interference, std::int64_t bin,
+                    bool complete, double pre_xi_t, double post_xi_t);
+
  private:
   std::int64_t run_;
   double scale_;

@@ -209,14 +209,15 @@ class RunWriter {
   /// The count and first_step span of the run's rows while this writer wrote them all (from an
   /// empty table): its completion then needs no read of them. nullopt when rows came before.
   std::optional<CollisionRange> span_, committed_span_;
-  /// The rows written, as the aggregates read them (single precision, while every row of the run
-  /// is this writer's and they fit kWrittenLimit): the completion sums these instead of reading
-  /// the table back. `committed_written_` rows of them are committed.
-  std::vector<WrittenCollision> written_;
+  /// The aggregates of the rows written, summed as they are bound (single precision, while every
+  /// row of the run is this writer's and there are at most kWrittenLimit): the completion then
+  /// neither reads the table back nor sums it after the last step. `committed_written_` rows of
+  /// them are committed.
+  std::optional<RunningCollisionAggregates> written_;
   std::size_t committed_written_ = 0;
-  bool keep_written_ = false;
-  /// 2^20 rows, 24 MiB (schema::kWrittenCollisionBytes in the memory estimate): a larger run's
-  /// completion reads its rows back (0.5 s per million).
+  /// 2^20 rows, 48 MiB at most (24 B a row kept, and the β values of the sums; the memory
+  /// estimate's schema::kWrittenCollisionBytes): a larger run's completion reads its rows back
+  /// (0.5 s per million).
   static constexpr std::size_t kWrittenLimit = std::size_t{1} << 20;
   void forget_written(bool keep);
   std::uint64_t pending_collisions_ = 0, pending_samples_ = 0;  ///< written, not committed

@@ -30,9 +30,11 @@ inline constexpr double kBytesPerGrBin = 64.0;
 /// An imported data file is held as its bytes, its lines and their values while it is read.
 inline constexpr double kImportBytesPerFileByte = 4.0;
 inline constexpr double kBaseBytes = 32.0 * 1024 * 1024;
-/// A run that records its collisions in single precision keeps what its completion sums of
-/// them, 24 B a row, for up to 2^20 rows (schema::RunWriter): at most 24 MiB.
-inline constexpr double kWrittenCollisionBytes = 24.0 * 1024 * 1024;
+/// A run that records its collisions in single precision sums them as it writes them, for up
+/// to 2^20 rows (schema::RunWriter, RunningCollisionAggregates): 24 B a row kept for the time
+/// blocks and, for each defined β, its value three times (the ϑ bin's, roughness_by_angle's and
+/// the run's medians): at most 48 MiB.
+inline constexpr double kWrittenCollisionBytes = 48.0 * 1024 * 1024;
 /// The most bins a g(r) or a profile may have, whatever the memory (10^9: gigabytes).
 inline constexpr double kMaxBins = 1e9;
 /// `gr_bins` = gr_range / gr_bin_width (0: none).
