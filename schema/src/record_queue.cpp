@@ -15,10 +15,12 @@ RecordQueue::RecordQueue(RunWriter& writer, std::size_t batch, std::size_t max_b
 }
 
 // A commit in WAL mode leaves its pages in the log; SQLite copies them into the store file at
-// the commit that passes 1000 pages, on the committing connection. Here the writer thread's
-// own connection copies them after each of its commits instead, as a passive checkpoint: it
-// never waits for the run's connection, which meanwhile writes on (at the end of a run, its
-// results). Without that connection, SQLite copies at the commits as before.
+// the commit that leaves 1000 pages or more there, on the committing connection. Here the
+// writer thread's own connection copies them instead, after each of its commits that leaves as
+// many, as a passive checkpoint: it never waits for the run's connection, which meanwhile
+// writes on (at the end of a run, its results). A smaller log waits, as with SQLite's own copy,
+// for a later commit or the close: each copy syncs the log and the file. Without that
+// connection, SQLite copies at the commits as before.
 void RecordQueue::open_log_copier() {
   Store& store = writer_.store();
   if (store.read_only()) return;
@@ -32,7 +34,14 @@ void RecordQueue::open_log_copier() {
   }
   Statement pages = store.prepare("PRAGMA wal_autocheckpoint");
   autocheckpoint_pages_ = pages.step() ? static_cast<int>(pages.column_int(0)) : 0;
-  sqlite3_wal_autocheckpoint(store.handle(), 0);
+  // In place of SQLite's own hook (which is its autocheckpoint): the log's pages at each commit.
+  sqlite3_wal_hook(
+      store.handle(),
+      [](void* queue, sqlite3*, const char*, int in_log) {
+        static_cast<RecordQueue*>(queue)->log_pages_.store(in_log, std::memory_order_relaxed);
+        return SQLITE_OK;
+      },
+      this);
   log_copier_ = db;
 }
 
@@ -40,7 +49,8 @@ void RecordQueue::copy_log() noexcept {
   // What it cannot copy now (another checkpoint under way, a full disk) stays in the log for
   // the next commit's copy or the close's: nothing is lost, and the next write reports a full
   // disk as a write.
-  if (log_copier_ != nullptr)
+  if (log_copier_ != nullptr && autocheckpoint_pages_ > 0 &&
+      log_pages_.load(std::memory_order_relaxed) >= autocheckpoint_pages_)
     sqlite3_wal_checkpoint_v2(log_copier_, nullptr, SQLITE_CHECKPOINT_PASSIVE, nullptr, nullptr);
 }
 
@@ -48,6 +58,7 @@ void RecordQueue::close_log_copier() noexcept {
   if (log_copier_ == nullptr) return;
   sqlite3_close(log_copier_);
   log_copier_ = nullptr;
+  // Sets SQLite's own hook again.
   sqlite3_wal_autocheckpoint(writer_.store().handle(), autocheckpoint_pages_);
 }
 

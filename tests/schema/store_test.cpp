@@ -308,29 +308,27 @@ TEST(StoreLock, ACompleteRunIsNeverMarkedFailed) {
   EXPECT_EQ(scalar(file, "SELECT status || '|' || coalesce(error, '') FROM runs"), "complete|");
 }
 
-// The record queue's thread copies the log into the store file after each checkpoint it
-// commits, through its own connection, so that the run's connection does not wait for that
-// copy at its next commit. Seen in the store file alone (a copy without its -wal): it holds
-// the checkpoint's rows once the queue stops, far below the 1000 pages after which SQLite's
-// own commit would have copied them; and the run's connection gets SQLite's copy back then.
-TEST(RecordQueue, ItsThreadCopiesTheLogOfEachCheckpointIntoTheStoreFile) {
+// The record queue's thread copies the log into the store file, through its own connection,
+// after a checkpoint it commits leaves as many pages there as SQLite's own copy waits for
+// (here 20), so that the run's connection does not copy it at its next commit; a smaller log
+// waits for the close. Seen in the store file alone (a copy without its -wal) once the queue
+// stops: it holds the first checkpoint's 2000 rows and not the second's 10; and the run's
+// connection gets SQLite's copy back.
+TEST(RecordQueue, ItsThreadCopiesALargeLogIntoTheStoreFileAndLeavesASmallOne) {
   TempDir dir;
   const auto file = dir / "run.sqlite";
   Store store(file);
   RunWriter writer(store, run_row(test_support::small_spec()));
+  store.execute("PRAGMA wal_autocheckpoint = 20");
   auto autocheckpoint = [&] {
     Statement pages = store.prepare("PRAGMA wal_autocheckpoint");
     return pages.step() ? pages.column_int(0) : -1;
   };
-  const std::int64_t sqlite_default = autocheckpoint();
-  ASSERT_GT(sqlite_default, 0);
-  {
-    RecordQueue queue(writer, 16);
-    EXPECT_EQ(autocheckpoint(), 0) << "the run's connection still copies the log itself";
-    for (std::uint32_t k = 0; k < 100; ++k) {
+  auto add = [](RecordQueue& queue, std::uint32_t first, std::uint32_t count) {
+    for (std::uint32_t k = first; k < first + count; ++k) {
       engine::CollisionRecord r;
-      r.i = k;
-      r.j = k + 1;
+      r.i = k % 400;
+      r.j = r.i + 1;
       r.first_step = 10 + k;
       r.last_step = 20 + k;
       r.pre = {1.0, 0.0, 1.0, 0.5};
@@ -338,11 +336,19 @@ TEST(RecordQueue, ItsThreadCopiesTheLogOfEachCheckpointIntoTheStoreFile) {
       r.complete = true;
       queue.on_collision(r);
     }
-    queue.checkpoint({1, 2, 3}, {200, 1.0, 1}, RunStatus::running, true);
+  };
+  {
+    RecordQueue queue(writer, 64);
+    EXPECT_EQ(autocheckpoint(), 0) << "the run's connection still copies the log itself";
+    add(queue, 0, 2000);
+    queue.checkpoint({1, 2, 3}, {2200, 1.0, 1}, RunStatus::running, true);
+    add(queue, 2000, 10);
+    queue.checkpoint({1, 2, 3}, {2300, 1.0, 1}, RunStatus::running, true);
     queue.stop();
   }
-  EXPECT_EQ(autocheckpoint(), sqlite_default);
+  EXPECT_EQ(autocheckpoint(), 20);
   ASSERT_TRUE(std::filesystem::exists(dir / "run.sqlite-wal")) << "the store is still open";
+  EXPECT_EQ(scalar(file, "SELECT count(*) FROM collisions"), "2010");
   const auto alone = dir / "alone.sqlite";
   std::filesystem::copy_file(file, alone);
   {
@@ -352,8 +358,8 @@ TEST(RecordQueue, ItsThreadCopiesTheLogOfEachCheckpointIntoTheStoreFile) {
               SQLITE_OK);
     sqlite3_close(db);
   }
-  EXPECT_EQ(scalar(alone, "SELECT count(*) FROM collisions"), "100");
-  EXPECT_EQ(scalar(alone, "SELECT step FROM checkpoints"), "200");
+  EXPECT_EQ(scalar(alone, "SELECT count(*) FROM collisions"), "2000");
+  EXPECT_EQ(scalar(alone, "SELECT step FROM checkpoints"), "2200");
 }
 
 TEST(Store, RefusesADeviceAsNotARegularFile) {

@@ -10,6 +10,7 @@
 // file through a second connection of its own, so that neither the engine nor the run's
 // connection waits for that copy (the one after the last checkpoint goes on while the run
 // writes its results).
+#include <atomic>
 #include <condition_variable>
 #include <cstdint>
 #include <deque>
@@ -83,6 +84,7 @@ class RecordQueue final : public engine::CollisionSink {
   std::vector<RecordBuffer> spare_;  ///< emptied batches, handed back to keep their memory
   sqlite3* log_copier_ = nullptr;    ///< the thread's own connection, for the log's copy
   int autocheckpoint_pages_ = 0;     ///< the run's connection's, while the thread copies instead
+  std::atomic<int> log_pages_{0};    ///< in the log after the last commit (SQLite's WAL hook)
   std::thread thread_;
 };
 
