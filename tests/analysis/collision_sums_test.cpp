@@ -146,9 +146,9 @@ TEST_F(CollisionSums, StoredAtCompletionEqualTheRowsBitForBit) {
   }
 }
 
-// A fresh run's completion sums the rows its writer kept as it bound them, without reading the
-// table back (RunWriter, WrittenCollision): every aggregate it stores is what the pass over the
-// table writes, to the bit.
+// A fresh run's writer sums its rows as it binds them, and its completion stores those sums
+// without reading the table back (RunWriter, RunningCollisionAggregates): every aggregate it
+// stores is what the pass over the table writes, to the bit.
 TEST_F(CollisionSums, TheCompletionSumsTheRowsItWroteAsTheTableHoldsThem) {
   const std::vector<std::string> tables = {"collision_ranges",
                                            "roughness_by_angle",
