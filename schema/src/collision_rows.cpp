@@ -529,18 +529,6 @@ std::size_t RunningCollisionAggregates::rows() const {
   return state_->rows.size();
 }
 
-void RunningCollisionAggregates::truncate(std::size_t rows) {
-  if (rows >= state_->rows.size()) return;
-  std::vector<State::Row> kept = std::move(state_->rows);
-  kept.resize(rows);
-  state_ = std::make_unique<State>(state_->run);
-  state_->rows.reserve(kept.size());
-  for (const State::Row& row : kept) {
-    state_->rows.push_back(row);
-    state_->sum(row);
-  }
-}
-
 CollisionRange write_collision_aggregates(Store& store, std::int64_t run,
                                           const std::optional<CollisionRange>& known,
                                           RunningCollisionAggregates* running) {

@@ -24,6 +24,8 @@ RecordQueue::RecordQueue(RunWriter& writer, std::size_t batch, std::size_t max_b
 void RecordQueue::open_log_copier() {
   Store& store = writer_.store();
   if (store.read_only()) return;
+  Statement pages = store.prepare("PRAGMA wal_autocheckpoint");
+  autocheckpoint_pages_ = pages.step() ? static_cast<int>(pages.column_int(0)) : 0;
   sqlite3* db = nullptr;
   if (sqlite3_open_v2(store.path().c_str(), &db, SQLITE_OPEN_READWRITE | SQLITE_OPEN_NOMUTEX,
                       nullptr) != SQLITE_OK ||
@@ -32,8 +34,6 @@ void RecordQueue::open_log_copier() {
     sqlite3_close(db);
     return;
   }
-  Statement pages = store.prepare("PRAGMA wal_autocheckpoint");
-  autocheckpoint_pages_ = pages.step() ? static_cast<int>(pages.column_int(0)) : 0;
   // In place of SQLite's own hook (which is its autocheckpoint): the log's pages at each commit.
   sqlite3_wal_hook(
       store.handle(),

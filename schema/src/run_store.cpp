@@ -338,7 +338,9 @@ void RunWriter::abandon() noexcept {
   last_collision_id_ = committed_collision_id_;
   samples_ = committed_samples_;
   span_ = committed_span_;
-  if (written_) written_->truncate(committed_written_);
+  // The running sums cannot take rows back: a run that rolls back fails, and its rerun, which
+  // resumes from a checkpoint, reads its rows back.
+  if (written_ && written_->rows() != committed_written_) forget_written(false);
   pending_collisions_ = pending_samples_ = 0;
 }
 

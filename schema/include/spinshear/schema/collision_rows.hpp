@@ -141,9 +141,6 @@ class RunningCollisionAggregates {
   /// The next row in collision_id order (from 1), as bind_collision_row binds it.
   void add(const engine::CollisionRecord& c, std::int64_t first_step);
   std::size_t rows() const;
-  /// Back to the first `rows` rows (a rolled-back transaction): the sums are made again from
-  /// the rows kept.
-  void truncate(std::size_t rows);
   /// Bytes a row keeps.
   static constexpr std::size_t kRowBytes = 24;
 

@@ -6,10 +6,10 @@
 // transaction that the next checkpoint commits (RunWriter::write_records), so records and their
 // checkpoint still commit together and a killed run resumes from its last checkpoint exactly as
 // before; the queue is first in, first out, so the store's rows and their order are those of a
-// synchronous writer. After each commit the thread copies the write-ahead log into the store
-// file through a second connection of its own, so that neither the engine nor the run's
-// connection waits for that copy (the one after the last checkpoint goes on while the run
-// writes its results).
+// synchronous writer. After a checkpoint that leaves as many pages in the write-ahead log as
+// SQLite's own copy waits for, the thread copies the log into the store file through a second
+// connection of its own, so that neither the engine nor the run's connection waits for that
+// copy (the one after the last checkpoint goes on while the run writes its results).
 #include <atomic>
 #include <condition_variable>
 #include <cstdint>
