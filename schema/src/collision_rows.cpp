@@ -478,26 +478,20 @@ void write_roughness(Store& store, std::int64_t run, RoughnessAggregates& a) {
 }  // namespace
 
 struct RunningCollisionAggregates::State {
-  // A row as the aggregates read it: its float32 values, its bins of the sums (kStoredThetaBins)
-  // and of roughness_by_angle, −1 where ϑ is undefined.
+  // What the block sums read of a row: its float32 values and its ϑ bin of the sums
+  // (kStoredThetaBins), −1 where ϑ is undefined.
   struct Row {
     std::int64_t first_step;
     float pre_xi_t, post_xi_t;
     std::uint16_t interference;
     bool complete;
-    std::int8_t theta_bin, angle_bin;
+    std::int8_t theta_bin;
   };
   static_assert(sizeof(Row) == kRowBytes);
 
-  explicit State(std::int64_t of_run)
-      : run(of_run), sums(of_run, kStoredThetaBins, kStoredTimeBlocks, CollisionRange{}) {}
-  void sum(const Row& row) {
-    sums.add_unblocked(row.theta_bin, row.complete, row.pre_xi_t, row.post_xi_t);
-    roughness.add(static_cast<std::int64_t>(rows.size()), row.first_step, row.angle_bin,
-                  row.complete, row.pre_xi_t, row.post_xi_t);
-  }
+  explicit State(std::int64_t run)
+      : sums(run, kStoredThetaBins, kStoredTimeBlocks, CollisionRange{}) {}
 
-  std::int64_t run;
   RunCollisionsBuilder sums;  ///< without the block sums until the completion
   RoughnessAggregates roughness;
   std::vector<Row> rows;
@@ -518,11 +512,13 @@ void RunningCollisionAggregates::add(const engine::CollisionRecord& c, std::int6
   const double pre_xi_t = float32_low(pre);
   const double post_xi_t = c.complete ? float32_low(float32_pair(c.post.xi_n, c.post.xi_t)) : nan();
   const double theta = theta_of(float32_high(pre), pre_xi_t);
+  const std::int64_t bin = s.sums.bin_of(theta);
   s.rows.push_back({first_step, static_cast<float>(pre_xi_t), static_cast<float>(post_xi_t),
                     static_cast<std::uint16_t>(c.interference), c.complete,
-                    static_cast<std::int8_t>(s.sums.bin_of(theta)),
-                    static_cast<std::int8_t>(roughness_bin(theta))});
-  s.sum(s.rows.back());
+                    static_cast<std::int8_t>(bin)});
+  s.sums.add_unblocked(bin, c.complete, pre_xi_t, post_xi_t);
+  s.roughness.add(static_cast<std::int64_t>(s.rows.size()), first_step, roughness_bin(theta),
+                  c.complete, pre_xi_t, post_xi_t);
 }
 
 std::size_t RunningCollisionAggregates::rows() const {

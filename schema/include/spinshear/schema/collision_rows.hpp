@@ -128,7 +128,7 @@ class CollisionCursor {
 /// rows back nor sums them after the last step: what does not depend on the time blocks (the
 /// counts, the β of each ϑ bin and their histogram, roughness_by_angle and roughness_by_run) is
 /// summed at once; the blocks divide the span of first_step the run ends with, so each row is
-/// kept for them (24 B: first_step, ξ_t before and after, n_int, completeness and its two bins)
+/// kept for them (24 B: first_step, ξ_t before and after, n_int, completeness and its ϑ bin)
 /// and the completion adds only those. The same arithmetic in the same order as the pass over
 /// the table (write_collision_aggregates), so both store the same bits.
 class RunningCollisionAggregates {
