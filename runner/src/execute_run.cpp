@@ -473,10 +473,10 @@ RunResult execute_run(const RunSpec& spec, const std::filesystem::path& path,
     }
   } catch (const std::exception& e) {
     // What was checkpointed before the failure is committed (the writer works through its
-    // queue); the records after the last checkpoint are rolled back.
+    // queue); the records after the last checkpoint are deleted (abandon).
     try {
       queue.drain();
-    } catch (const std::exception&) {  // a failed write: its transaction is already rolled back
+    } catch (const std::exception&) {  // a failed write: the writer abandoned them already
     }
     queue.stop();
     writer.abandon();

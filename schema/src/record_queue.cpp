@@ -16,11 +16,11 @@ RecordQueue::RecordQueue(RunWriter& writer, std::size_t batch, std::size_t max_b
 
 // A commit in WAL mode leaves its pages in the log; SQLite copies them into the store file at
 // the commit that leaves 1000 pages or more there, on the committing connection. Here the
-// writer thread's own connection copies them instead, after each of its commits that leaves as
-// many, as a passive checkpoint: it never waits for the run's connection, which meanwhile
-// writes on (at the end of a run, its results). A smaller log waits, as with SQLite's own copy,
-// for a later commit or the close: each copy syncs the log and the file. Without that
-// connection, SQLite copies at the commits as before.
+// writer thread's own connection copies them instead, after each of its commits (a batch, a
+// checkpoint) that leaves as many, as a passive checkpoint: while the engine steps, and never
+// waiting for the run's connection, which writes on (at the end of a run, its results). A smaller
+// log waits, as with SQLite's own copy, for a later commit or the close: each copy syncs the log
+// and the file. Without that connection, SQLite copies at the commits as before.
 void RecordQueue::open_log_copier() {
   Store& store = writer_.store();
   if (store.read_only()) return;
@@ -45,12 +45,12 @@ void RecordQueue::open_log_copier() {
   log_copier_ = db;
 }
 
-void RecordQueue::copy_log() noexcept {
+void RecordQueue::copy_log(bool whole) noexcept {
   // What it cannot copy now (another checkpoint under way, a full disk) stays in the log for
   // the next commit's copy or the close's: nothing is lost, and the next write reports a full
   // disk as a write.
   if (log_copier_ != nullptr && autocheckpoint_pages_ > 0 &&
-      log_pages_.load(std::memory_order_relaxed) >= autocheckpoint_pages_)
+      log_pages_.load(std::memory_order_relaxed) >= (whole ? 1 : autocheckpoint_pages_))
     sqlite3_wal_checkpoint_v2(log_copier_, nullptr, SQLITE_CHECKPOINT_PASSIVE, nullptr, nullptr);
 }
 
@@ -99,6 +99,9 @@ void RecordQueue::checkpoint(std::vector<std::uint8_t> engine_state, const Progr
   job.engine_state = std::move(engine_state);
   job.progress = progress;
   job.status = status;
+  // The caller waits: it writes next (a run's results) or closes, so the whole log is copied
+  // now, beside what it writes, rather than on its own thread at the close.
+  job.whole_log = wait;
   push(std::move(job));
   since_checkpoint_ = 0;
   if (wait) drain();
@@ -136,8 +139,8 @@ void RecordQueue::stop() noexcept {
   close_log_copier();
 }
 
-// The writer thread: the jobs in order; after a failure it discards the rest (the transaction
-// of the records since the last checkpoint was rolled back) and the engine's thread throws.
+// The writer thread: the jobs in order; after a failure it discards the rest (the writer
+// abandoned the records since the last checkpoint) and the engine's thread throws.
 void RecordQueue::run() {
   for (;;) {
     Job job;
@@ -157,7 +160,7 @@ void RecordQueue::run() {
         writer_.write_records(job.records);
         if (job.write) job.write(writer_.store());
         if (job.checkpoint) writer_.commit_checkpoint(job.engine_state, job.progress, job.status);
-        committed = job.checkpoint;
+        committed = true;  // every job commits: its records, its write or its checkpoint
       } catch (...) {
         writer_.abandon();
         std::lock_guard lock(mutex_);
@@ -172,7 +175,7 @@ void RecordQueue::run() {
     }
     changed_.notify_all();
     // After the job is done: a drain returns, and the caller may write, while the log is copied.
-    if (committed) copy_log();
+    if (committed) copy_log(job.whole_log);
   }
 }
 

@@ -241,10 +241,11 @@ void RunWriter::discard_after(const std::optional<StoredCheckpoint>& checkpoint)
   transaction.commit();
   last_collision_id_ = checkpoint ? checkpoint->last_collision_id : 0;
   samples_ = checkpoint ? checkpoint->samples : 0;
-  committed_collision_id_ = last_collision_id_;
-  committed_samples_ = samples_;
+  checkpointed_collision_id_ = last_collision_id_;
+  checkpointed_samples_ = samples_;
+  batches_since_checkpoint_ = false;
   // Rows before the checkpoint were written by another session: their span is not known here.
-  span_ = committed_span_ =
+  span_ = checkpointed_span_ =
       last_collision_id_ == 0 ? std::optional<CollisionRange>(CollisionRange{}) : std::nullopt;
   forget_written(last_collision_id_ == 0 && precision_ == CollisionPrecision::single);
 }
@@ -252,7 +253,7 @@ void RunWriter::discard_after(const std::optional<StoredCheckpoint>& checkpoint)
 void RunWriter::forget_written(bool keep) {
   written_.reset();
   if (keep) written_.emplace(run());
-  committed_written_ = 0;
+  checkpointed_written_ = 0;
 }
 
 // One collision's parameters base + 1 ... of an INSERT (collision_insert.hpp).
@@ -319,11 +320,14 @@ void RunWriter::write_records(const RecordBuffer& buffer) {
   try {
     if (!open_) open_.emplace(store_);
     append(buffer);
-    // The batch's pages into the WAL now, on the writer thread while the engine steps, rather
-    // than all of the transaction's at the commit after the last step (still uncommitted: a
-    // rollback drops them). Busy only skips the flush; anything else (a full disk) fails here.
-    if (const int rc = sqlite3_db_cacheflush(store_.handle()); rc != SQLITE_OK && rc != SQLITE_BUSY)
-      store_.fail(rc, "cannot write the pages of the records");
+    // Each batch is committed on its own, on the writer thread while the engine steps. One
+    // transaction from checkpoint to checkpoint, its pages flushed to the log batch by batch,
+    // made SQLite rewrite every frame's checksum at the commit (read back, 10 MB at ν = 0.8)
+    // while the engine waited after its last step. A rerun deletes what came after the
+    // checkpoint it resumes from (discard_after), a failure here does (abandon).
+    open_->commit();
+    open_.reset();
+    batches_since_checkpoint_ = true;
   } catch (const StoreError& e) {
     abandon();
     throw StoreError(store_.path(), "cannot write the records after the checkpoint at step " +
@@ -335,12 +339,27 @@ void RunWriter::write_records(const RecordBuffer& buffer) {
 
 void RunWriter::abandon() noexcept {
   open_.reset();  // rolls back
-  last_collision_id_ = committed_collision_id_;
-  samples_ = committed_samples_;
-  span_ = committed_span_;
+  if (batches_since_checkpoint_) {
+    // Best effort (a full disk may refuse even a delete): a rerun deletes them anyway.
+    try {
+      Transaction transaction(store_);
+      delete_collisions_after(checkpointed_collision_id_);
+      Statement samples = store_.prepare(
+          "DELETE FROM sample_rows WHERE run = ?1 AND step > "
+          "coalesce((SELECT step FROM checkpoints WHERE run = ?1), -1)");
+      samples.bind(1, run());
+      samples.run();
+      transaction.commit();
+      batches_since_checkpoint_ = false;
+    } catch (const std::exception&) {
+    }
+  }
+  last_collision_id_ = checkpointed_collision_id_;
+  samples_ = checkpointed_samples_;
+  span_ = checkpointed_span_;
   // The running sums cannot take rows back: a run that rolls back fails, and its rerun, which
   // resumes from a checkpoint, reads its rows back.
-  if (written_ && written_->rows() != committed_written_) forget_written(false);
+  if (written_ && written_->rows() != checkpointed_written_) forget_written(false);
   pending_collisions_ = pending_samples_ = 0;
 }
 
@@ -395,10 +414,11 @@ void RunWriter::commit_checkpoint(const std::vector<std::uint8_t>& engine_state,
     throw StoreError(store_.path(), "cannot save the checkpoint at step " +
                                         std::to_string(progress.steps) + ": " + e.reason());
   }
-  committed_collision_id_ = last_collision_id_;
-  committed_samples_ = samples_;
-  committed_span_ = span_;
-  committed_written_ = written_ ? written_->rows() : 0;
+  checkpointed_collision_id_ = last_collision_id_;
+  checkpointed_samples_ = samples_;
+  checkpointed_span_ = span_;
+  checkpointed_written_ = written_ ? written_->rows() : 0;
+  batches_since_checkpoint_ = false;
   stored_.steps = progress.steps;
   collisions_written_ += pending_collisions_;
   samples_written_ += pending_samples_;
@@ -410,8 +430,7 @@ void RunWriter::commit_window_restart(RecordBuffer& buffer,
                                       const std::vector<std::uint8_t>& engine_state,
                                       const Progress& progress, std::uint64_t warmup_steps) {
   try {
-    // The records written since the last checkpoint are in the open transaction: they go with
-    // the others.
+    // The records written since the last checkpoint go with the others.
     if (!open_) open_.emplace(store_);
     delete_collisions_after(0);
     Statement remove = store_.prepare("DELETE FROM sample_rows WHERE run = ?1");
@@ -435,10 +454,11 @@ void RunWriter::commit_window_restart(RecordBuffer& buffer,
     throw StoreError(store_.path(), "cannot restart the window at step " +
                                         std::to_string(progress.steps) + ": " + e.reason());
   }
-  last_collision_id_ = committed_collision_id_ = 0;
-  span_ = committed_span_ = CollisionRange{};
+  last_collision_id_ = checkpointed_collision_id_ = 0;
+  span_ = checkpointed_span_ = CollisionRange{};
   forget_written(precision_ == CollisionPrecision::single);
-  samples_ = committed_samples_ = 0;
+  samples_ = checkpointed_samples_ = 0;
+  batches_since_checkpoint_ = false;
   pending_collisions_ = pending_samples_ = 0;
   stored_.warmup_steps = warmup_steps;
   stored_.steps = progress.steps;
@@ -575,9 +595,10 @@ void RunWriter::commit_completion(RecordBuffer& buffer, const engine::Measuremen
     abandon();
     throw StoreError(store_.path(), "cannot save the results of the finished run: " + e.reason());
   }
-  committed_collision_id_ = last_collision_id_;
-  committed_samples_ = samples_;
-  committed_span_ = span_;
+  checkpointed_collision_id_ = last_collision_id_;
+  checkpointed_samples_ = samples_;
+  checkpointed_span_ = span_;
+  batches_since_checkpoint_ = false;
   forget_written(false);  // summed: a run that grows reads its rows back
   collisions_written_ += pending_collisions_ + buffer.collisions().size();
   samples_written_ += pending_samples_ + buffer.samples().size();

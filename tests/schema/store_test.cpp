@@ -309,11 +309,12 @@ TEST(StoreLock, ACompleteRunIsNeverMarkedFailed) {
 }
 
 // The record queue's thread copies the log into the store file, through its own connection,
-// after a checkpoint it commits leaves as many pages there as SQLite's own copy waits for
-// (here 20), so that the run's connection does not copy it at its next commit; a smaller log
-// waits for the close. Seen in the store file alone (a copy without its -wal) once the queue
-// stops: it holds the first checkpoint's 2000 rows and not the second's 10; and the run's
-// connection gets SQLite's copy back.
+// after a batch or a checkpoint it commits leaves as many pages there as SQLite's own copy
+// waits for (here 20), so that the run's connection does not copy it at its next commit; a
+// smaller log waits for the close, or for a checkpoint that the caller waits for. Seen in the
+// store file alone (a copy without its -wal): it holds the first checkpoint's 2000 rows and
+// not the second's 10, then the third's too, which the caller waited for; and once the queue
+// stops, the run's connection gets SQLite's copy back.
 TEST(RecordQueue, ItsThreadCopiesALargeLogIntoTheStoreFileAndLeavesASmallOne) {
   TempDir dir;
   const auto file = dir / "run.sqlite";
@@ -337,29 +338,89 @@ TEST(RecordQueue, ItsThreadCopiesALargeLogIntoTheStoreFileAndLeavesASmallOne) {
       queue.on_collision(r);
     }
   };
+  // The store file as another process would find it without the log.
+  auto alone = [&, copies = 0]() mutable {
+    const auto copy = dir / ("alone" + std::to_string(++copies) + ".sqlite");
+    std::filesystem::copy_file(file, copy);
+    sqlite3* db = nullptr;
+    EXPECT_EQ(sqlite3_open_v2(copy.c_str(), &db, SQLITE_OPEN_READWRITE, nullptr), SQLITE_OK);
+    EXPECT_EQ(sqlite3_exec(db, "PRAGMA journal_mode = DELETE", nullptr, nullptr, nullptr),
+              SQLITE_OK);
+    sqlite3_close(db);
+    return scalar(copy, "SELECT count(*) || ' ' || (SELECT step FROM checkpoints) FROM collisions");
+  };
   {
     RecordQueue queue(writer, 64);
     EXPECT_EQ(autocheckpoint(), 0) << "the run's connection still copies the log itself";
     add(queue, 0, 2000);
-    queue.checkpoint({1, 2, 3}, {2200, 1.0, 1}, RunStatus::running, true);
+    queue.checkpoint({1, 2, 3}, {2200, 1.0, 1});
     add(queue, 2000, 10);
-    queue.checkpoint({1, 2, 3}, {2300, 1.0, 1}, RunStatus::running, true);
-    queue.stop();
+    queue.checkpoint({1, 2, 3}, {2300, 1.0, 1});
+    queue.drain();
+    EXPECT_EQ(alone(), "2000 2200");
+    add(queue, 2010, 5);
+    queue.checkpoint({1, 2, 3}, {2400, 1.0, 1}, RunStatus::running, true);
+    queue.stop();  // after the copy
+    EXPECT_EQ(alone(), "2015 2400");
   }
   EXPECT_EQ(autocheckpoint(), 20);
   ASSERT_TRUE(std::filesystem::exists(dir / "run.sqlite-wal")) << "the store is still open";
-  EXPECT_EQ(scalar(file, "SELECT count(*) FROM collisions"), "2010");
-  const auto alone = dir / "alone.sqlite";
-  std::filesystem::copy_file(file, alone);
+  EXPECT_EQ(scalar(file, "SELECT count(*) FROM collisions"), "2015");
+}
+
+// The record queue commits each batch as it comes (another connection sees it before the next
+// checkpoint), and a failure's abandon() deletes the batches and samples after the last
+// checkpoint, so that the store is at that checkpoint again; the run's next records take the
+// collision ids after it, as in a rerun that resumes from it.
+TEST(RecordQueue, CommitsEachBatchAndAFailureLeavesTheStoreAtItsLastCheckpoint) {
+  TempDir dir;
+  const auto file = dir / "run.sqlite";
+  Store store(file);
+  RunWriter writer(store, run_row(test_support::small_spec()));
+  std::uint64_t next_step = 10;
+  auto add = [&](RecordQueue& queue, std::uint32_t collisions, std::uint32_t samples) {
+    for (std::uint32_t k = 1; k <= samples; ++k) {
+      engine::Sample sample;
+      sample.step = next_step + k;
+      queue.add(sample);
+    }
+    for (std::uint32_t k = 1; k <= collisions; ++k) {
+      engine::CollisionRecord r;
+      r.i = k % 400;
+      r.j = r.i + 1;
+      r.first_step = next_step + k;
+      r.last_step = r.first_step + 10;
+      r.pre = {1.0, 0.0, 1.0, 0.5};
+      r.post = {0.0, 1.0, -1.0, -0.2};
+      r.complete = true;
+      queue.on_collision(r);
+    }
+    next_step += std::max(collisions, samples) + 20;
+  };
   {
-    sqlite3* db = nullptr;
-    ASSERT_EQ(sqlite3_open_v2(alone.c_str(), &db, SQLITE_OPEN_READWRITE, nullptr), SQLITE_OK);
-    EXPECT_EQ(sqlite3_exec(db, "PRAGMA journal_mode = DELETE", nullptr, nullptr, nullptr),
-              SQLITE_OK);
-    sqlite3_close(db);
+    RecordQueue queue(writer, 64);
+    add(queue, 100, 5);
+    queue.checkpoint({1, 2, 3}, {next_step, 1.0, 1}, RunStatus::running, true);
+    add(queue, 200, 7);
+    queue.drain();  // 192 of the 207 records in three batches; 15 collisions wait for more
+    EXPECT_EQ(scalar(file, "SELECT count(*) FROM collisions"), "285");
+    EXPECT_EQ(scalar(file, "SELECT count(*) FROM samples"), "12");
+    queue.stop();
   }
-  EXPECT_EQ(scalar(alone, "SELECT count(*) FROM collisions"), "2000");
-  EXPECT_EQ(scalar(alone, "SELECT step FROM checkpoints"), "2200");
+  writer.abandon();
+  EXPECT_EQ(scalar(file, "SELECT count(*) FROM collisions"), "100");
+  EXPECT_EQ(scalar(file, "SELECT count(*) FROM samples"), "5");
+  {
+    RecordQueue queue(writer, 64);
+    add(queue, 30, 2);
+    queue.checkpoint({4, 5, 6}, {next_step, 2.0, 2}, RunStatus::running, true);
+  }
+  EXPECT_EQ(scalar(file,
+                   "SELECT count(*) || ' ' || min(collision_id) || ' ' || "
+                   "max(collision_id) FROM collisions"),
+            "130 1 130");
+  EXPECT_EQ(scalar(file, "SELECT count(*) FROM samples"), "7");
+  EXPECT_EQ(scalar(file, "SELECT last_collision_id FROM checkpoints"), "130");
 }
 
 TEST(Store, RefusesADeviceAsNotARegularFile) {

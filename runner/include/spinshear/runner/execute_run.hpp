@@ -32,8 +32,8 @@ struct ExecuteOptions {
   std::uint64_t checkpoint_every_steps = 0;
   /// ... and at least every this many wall-clock seconds (0: never by wall clock).
   double checkpoint_seconds = 600.0;
-  /// ... and whenever this many records wait in memory, which bounds the memory a long
-  /// interval needs (each collision record is about 100 bytes).
+  /// ... and whenever this many records came since the last one, which bounds what a rerun
+  /// after a kill redoes.
   std::size_t max_buffered_records = std::size_t{1} << 18;
   schema::StoreOptions store;
   std::function<void(const RunProgress&)> on_progress;  ///< about every 1000 steps

@@ -35,8 +35,8 @@ class RecordQueue final : public engine::CollisionSink {
 
   void on_collision(const engine::CollisionRecord& record) override;
   void add(const engine::Sample& sample);
-  /// Records handed over since the last checkpoint (the runner checkpoints every 2^18, so that a
-  /// transaction stays bounded).
+  /// Records handed over since the last checkpoint (the runner checkpoints every 2^18, so that
+  /// what a rerun after a kill redoes stays bounded).
   std::size_t records_since_checkpoint() const { return since_checkpoint_; }
 
   /// Queues the checkpoint `engine_state` after the records before it; with `wait`, returns
@@ -52,8 +52,8 @@ class RecordQueue final : public engine::CollisionSink {
   /// The records not yet queued (after drain: those since the last checkpoint job).
   RecordBuffer& pending() { return current_; }
   /// Ends the writer thread, discarding what is still queued (a failed run's cleanup: the caller
-  /// then abandons the writer's open transaction), and waits for its copy of the log. Called
-  /// by the destructor.
+  /// then abandons what the writer wrote since the last checkpoint), and waits for its copy of the
+  /// log. Called by the destructor.
   void stop() noexcept;
 
  private:
@@ -63,13 +63,15 @@ class RecordQueue final : public engine::CollisionSink {
     std::vector<std::uint8_t> engine_state;
     Progress progress;
     RunStatus status = RunStatus::running;
+    bool whole_log = false;  ///< copy the log after it whatever its size
     std::function<void(Store&)> write;
   };
   void push(Job job);
   void flush_batch();
   void run();
   void open_log_copier();
-  void copy_log() noexcept;
+  /// A passive checkpoint of the log when it holds 1000 pages or more (`whole`: any page).
+  void copy_log(bool whole) noexcept;
   void close_log_copier() noexcept;
 
   RunWriter& writer_;

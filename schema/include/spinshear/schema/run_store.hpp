@@ -152,9 +152,10 @@ class RunWriter {
   /// transaction, then clears the buffer. `status` is running or interrupted.
   void commit_checkpoint(RecordBuffer& buffer, const std::vector<std::uint8_t>& engine_state,
                          const Progress& progress, RunStatus status = RunStatus::running);
-  /// The same in pieces, for a writer that takes records as they come (RecordQueue): the records
-  /// go into the transaction that the next checkpoint commits (it is opened when none is), and
-  /// abandon() rolls it back after a failure, so that the store stays at its last checkpoint.
+  /// The same in pieces, for a writer that takes records as they come (RecordQueue): each
+  /// buffer is committed at once, and abandon() deletes what came after the last checkpoint
+  /// after a failure, so that the store stays at that checkpoint (a rerun deletes it too, when
+  /// a kill left it: discard_after).
   void write_records(const RecordBuffer& buffer);
   void commit_checkpoint(const std::vector<std::uint8_t>& engine_state, const Progress& progress,
                          RunStatus status = RunStatus::running);
@@ -204,23 +205,24 @@ class RunWriter {
   std::optional<Transaction> open_;  ///< records written since the last commit
   std::int64_t last_collision_id_ = 0;
   std::uint64_t samples_ = 0;
-  std::int64_t committed_collision_id_ = 0;  ///< last_collision_id_ at the last commit
-  std::uint64_t committed_samples_ = 0;
+  std::int64_t checkpointed_collision_id_ = 0;  ///< last_collision_id_ at the last checkpoint
+  bool batches_since_checkpoint_ = false;       ///< write_records committed after it
+  std::uint64_t checkpointed_samples_ = 0;
   /// The count and first_step span of the run's rows while this writer wrote them all (from an
   /// empty table): its completion then needs no read of them. nullopt when rows came before.
-  std::optional<CollisionRange> span_, committed_span_;
+  std::optional<CollisionRange> span_, checkpointed_span_;
   /// The aggregates of the rows written, summed as they are bound (single precision, while every
   /// row of the run is this writer's and there are at most kWrittenLimit): the completion then
-  /// neither reads the table back nor sums it after the last step. `committed_written_` rows of
-  /// them are committed.
+  /// neither reads the table back nor sums it after the last step. `checkpointed_written_` rows of
+  /// them were written by the last checkpoint.
   std::optional<RunningCollisionAggregates> written_;
-  std::size_t committed_written_ = 0;
+  std::size_t checkpointed_written_ = 0;
   /// 2^20 rows, 48 MiB at most (24 B a row kept, and the β values of the sums; the memory
   /// estimate's schema::kWrittenCollisionBytes): a larger run's completion reads its rows back
   /// (0.5 s per million).
   static constexpr std::size_t kWrittenLimit = std::size_t{1} << 20;
   void forget_written(bool keep);
-  std::uint64_t pending_collisions_ = 0, pending_samples_ = 0;  ///< written, not committed
+  std::uint64_t pending_collisions_ = 0, pending_samples_ = 0;  ///< written since the checkpoint
   std::uint64_t collisions_written_ = 0, samples_written_ = 0, commits_ = 0;
 };
 
