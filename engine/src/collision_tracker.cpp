@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <stdexcept>
 
 #if defined(__SSE2__)
@@ -42,6 +43,7 @@ void CollisionTracker::start(CollisionSink* sink, const NeighbourList& list, con
   if (sink == nullptr) throw std::invalid_argument("start_tracking needs a collision sink");
   if (sink_ != nullptr) stop(step);
   sink_ = sink;
+  energy_books_ = sink->energy_books();
   reset_contacts(p.size());
   slots_.clear();
   slot_pair_.clear();
@@ -151,6 +153,7 @@ void CollisionTracker::restore(CollisionSink* sink, std::vector<std::int32_t> pa
                                std::vector<std::int32_t> free_slots, const NeighbourList& list,
                                const std::vector<std::uint32_t>& id) {
   sink_ = sink;
+  energy_books_ = sink == nullptr || sink->energy_books();
   pair_slot_ = std::move(pair_slot);
   slots_ = std::move(slots);
   free_slots_ = std::move(free_slots);
@@ -264,8 +267,10 @@ void CollisionTracker::close_collision(std::int32_t slot, const ContactKinematic
     record.max_overlap = c.max_overlap;
     record.interference = c.interference;
     record.complete = complete;
-    record.friction_work = c.friction_work;
-    record.normal_work = c.normal_work;
+    // Without the books, no pass added to them: not a zero of work but no value.
+    const double unbooked = std::numeric_limits<double>::quiet_NaN();
+    record.friction_work = energy_books_ ? c.friction_work : unbooked;
+    record.normal_work = energy_books_ ? c.normal_work : unbooked;
     record.spring_energy = spring_energy;
     sink_->on_collision(record);
   }

@@ -84,8 +84,9 @@ struct TrackingObserver {
     double& deepest = books[c.pair].max_overlap;
     deepest = std::max(deepest, c.geometry.overlap);
     if constexpr (Books)
-      contacts[count] = {
-          c.i, c.j, c.geometry.kx, c.geometry.ky, c.image_dvx, c.force.friction, c.force.damping};
+      if (contacts != nullptr)  // the sink keeps the energy books (CollisionSink::energy_books)
+        contacts[count] = {
+            c.i, c.j, c.geometry.kx, c.geometry.ky, c.image_dvx, c.force.friction, c.force.damping};
     ++count;
   }
 };

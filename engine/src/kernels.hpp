@@ -61,7 +61,8 @@ void Simulation::step_impl() {
   const sizes::View view = size_view();
   integrator::kick<Law::friction, Torque, Sizes>(options_.vector, particles_, 0.5 * box_.dt(),
                                                  scene_.tau, view, 0, n);
-  if constexpr (Tracking::active && Law::dissipative) add_tracked_work<Law, Sizes>();
+  if constexpr (Tracking::active && Law::dissipative)
+    if (tracker_.energy_books()) add_tracked_work<Law, Sizes>();
   if constexpr (Measure)
     forces::add_work<Law::friction, Law::NormalLaw::dissipative, Sizes>(dissipating_, particles_,
                                                                         view, sums_);
@@ -74,9 +75,11 @@ void Simulation::evaluate_forces() {
   const sizes::View view = size_view();
   const forces::PairArrays arrays =
       forces::pair_arrays(particles_, view, Law::history_size > 0 ? history_.values() : nullptr);
-  if constexpr (Tracking::active) tracker_.begin_step(list_.pair_count(), Law::dissipative);
+  const bool energy_books = Tracking::active && Law::dissipative && tracker_.energy_books();
+  if constexpr (Tracking::active) tracker_.begin_step(list_.pair_count(), energy_books);
   forces::TrackingObserver<Law::dissipative> tracking{
-      tracker_.touching_pairs(), tracker_.pair_books(), tracker_.touching_contacts()};
+      tracker_.touching_pairs(), tracker_.pair_books(),
+      energy_books ? tracker_.touching_contacts() : nullptr};
   dissipating_.clear();
   forces::MeasuringObserver<Law, Sizes> measuring{params, view, {}, &dissipating_};
   std::size_t touching;
@@ -192,11 +195,11 @@ void Simulation::threaded_step() {
   const sizes::View view = size_view();
   const forces::PairArrays arrays =
       forces::pair_arrays(particles_, view, Law::history_size > 0 ? history_.values() : nullptr);
-  if constexpr (Tracking::active) tracker_.begin_step(pairs, Law::dissipative);
+  const bool energy_books = Tracking::active && Law::dissipative && tracker_.energy_books();
+  if constexpr (Tracking::active) tracker_.begin_step(pairs, energy_books);
   std::uint32_t* const touching = Tracking::active ? tracker_.touching_pairs() : nullptr;
   PairBooks* const pair_books = Tracking::active ? tracker_.pair_books() : nullptr;
-  DissipatingContact* const contacts =
-      Tracking::active && Law::dissipative ? tracker_.touching_contacts() : nullptr;
+  DissipatingContact* const contacts = energy_books ? tracker_.touching_contacts() : nullptr;
   t.tracked.assign(ranges, 0);
   t.touching.assign(ranges, 0);
   scratch_->reserve(pairs);
@@ -239,7 +242,8 @@ void Simulation::threaded_step() {
                                                      tau, view, part.particle_begin[range],
                                                      part.particle_begin[range + 1]);
     });
-    if constexpr (Law::dissipative) add_tracked_work<Law, Sizes>();
+    if constexpr (Law::dissipative)
+      if (energy_books) add_tracked_work<Law, Sizes>();
   }
 }
 

@@ -205,5 +205,56 @@ TEST(EnergyBooks, EachCollisionsBooksAddUpToTheEnginesOverTheWindow) {
   }
 }
 
+// A sink that keeps no energy books (CollisionSink::energy_books) costs the engine neither the
+// force loop's notes nor the pass after the last kick, and changes nothing else: the same
+// collisions with every other field equal to the bit, NaN in place of the two works, and the
+// same disks to the bit after the window, on one thread and on the threaded path.
+TEST(EnergyBooks, ASinkWithoutThemGetsTheSameCollisionsAndTheSameDynamics) {
+  struct WithoutBooks : test_support::Recorder {
+    bool energy_books() const override { return false; }
+  };
+  for (const char* tangential : {"coulomb", "spring"})
+    for (unsigned threads : {1u, 2u}) {
+      SCOPED_TRACE(std::string(tangential) + ", threads " + std::to_string(threads));
+      Scene s;
+      s.nu = 0.5;
+      s.box = 24.0;
+      s.mu = 0.5;
+      s.restitution = 0.8;
+      s.tangential = tangential;
+      s.gamma_dot = 0.05;
+      s.sizes = size_distribution_from_string("bidisperse,ratio=1.4,fraction=0.5");
+      s.seed = 7;
+      NumericalOptions options;
+      options.threads = threads;
+      options.particles_per_thread = 1;  // the threaded path even in this small box
+      Simulation booked(s, options), unbooked(s, options);
+      test_support::Recorder with;
+      WithoutBooks without;
+      booked.start_tracking(&with);
+      unbooked.start_tracking(&without);
+      for (int k = 0; k < 3000; ++k) {
+        booked.advance_measured();
+        unbooked.advance_measured();
+      }
+      booked.stop_tracking();
+      unbooked.stop_tracking();
+      ASSERT_GT(with.records.size(), 100u);
+      ASSERT_EQ(with.records.size(), without.records.size());
+      double work = 0.0;
+      for (std::size_t k = 0; k < with.records.size(); ++k) {
+        CollisionRecord a = with.records[k], b = without.records[k];
+        EXPECT_TRUE(std::isnan(b.friction_work) && std::isnan(b.normal_work)) << k;
+        work += a.friction_work + a.normal_work;
+        a.friction_work = a.normal_work = b.friction_work = b.normal_work = 0.0;
+        ASSERT_TRUE(test_support::same_bits(&a, &b, sizeof a)) << "collision " << k;
+      }
+      EXPECT_GT(work, 0.0);
+      const Particles &p = booked.particles(), &q = unbooked.particles();
+      EXPECT_TRUE(test_support::same_bits(p.x, q.x) && test_support::same_bits(p.vx, q.vx) &&
+                  test_support::same_bits(p.omega, q.omega));
+    }
+}
+
 }  // namespace
 }  // namespace spinshear::engine

@@ -44,6 +44,11 @@ class CollisionSink {
  public:
   virtual ~CollisionSink() = default;
   virtual void on_collision(const CollisionRecord& record) = 0;
+  /// Whether the records carry their energy books. They cost a note of every touching pair in
+  /// the force loop and a pass over the open collisions after each step's last kick (physics.md
+  /// §12); a sink that answers false gets NaN in friction_work and normal_work, and the
+  /// dynamics are the same to the bit.
+  virtual bool energy_books() const { return true; }
 };
 
 }  // namespace spinshear::engine

@@ -42,6 +42,8 @@ class CollisionTracker {
  public:
   bool active() const { return sink_ != nullptr; }
   CollisionSink* sink() const { return sink_; }
+  /// The sink's CollisionSink::energy_books(), taken when tracking starts or is restored.
+  bool energy_books() const { return energy_books_; }
 
   /// Tracking from the next step on; pairs touching now are followed without a record.
   void start(CollisionSink* sink, const NeighbourList& list, const Particles& p,
@@ -117,6 +119,7 @@ class CollisionTracker {
   void reset_contacts(std::size_t particles);
 
   CollisionSink* sink_ = nullptr;
+  bool energy_books_ = true;
   // A slot per open collision, linked from the pair list.
   std::vector<std::int32_t> pair_slot_;
   std::vector<OpenCollision> slots_;
