@@ -109,18 +109,21 @@ RecordList add_record(schema::GivenValues& given, const std::string& list) {
   std::vector<std::string> items;
   for (const auto& p : schema::parameters())
     if (p.name.starts_with("record.")) items.push_back(p.name.substr(7));
+  // The flags of --record (record.collision_books has an option of its own).
+  auto listed = [](const schema::Parameter& p) {
+    return p.name.starts_with("record.") && p.type == schema::ParameterType::flag &&
+           p.option == "--record";
+  };
   for (const auto& p : schema::parameters())
-    if (p.name.starts_with("record.") && p.type == schema::ParameterType::flag)
-      given[p.name] = false;
+    if (listed(p)) given[p.name] = false;
   std::istringstream text(list);
   for (std::string item; std::getline(text, item, ',');) {
     const schema::Parameter* p = schema::find_parameter("record." + item);
     if (item == "all") {
       record.all = true;
       for (const auto& q : schema::parameters())
-        if (q.name.starts_with("record.") && q.type == schema::ParameterType::flag)
-          given[q.name] = true;
-    } else if (p != nullptr && p->type == schema::ParameterType::flag) {
+        if (listed(q)) given[q.name] = true;
+    } else if (p != nullptr && listed(*p)) {
       given[p->name] = true;
     } else if (p != nullptr) {
       record.listed.insert(p->name);
@@ -289,7 +292,8 @@ void add_simulate_command(CLI::App& app) {
       cmd->add_option("--record", options->record,
                       "what to compute and store beyond the summary: a comma-separated list of "
                       "collisions, samples, gr (g(r) and g0), snapshots (with --snapshot-every), "
-                      "or all or none; collisions, samples and snapshots need --db; default gr")
+                      "collision_precision and collision_books (with their options), or all or "
+                      "none; collisions, samples and snapshots need --db; default gr")
           ->check(non_empty);
   options->max_memory_option =
       cmd->add_option("--max-memory", options->max_memory,

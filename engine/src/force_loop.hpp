@@ -69,10 +69,10 @@ struct PairContact {
   ContactForce force;
 };
 
-/// Collision tracking: notes the touching pairs and, when the law does work, their
-/// dissipative forces for each collision's own books, and raises the deepest overlap of the
-/// pair's collision in place (collision_tracker.hpp): a few stores, in ascending pair order,
-/// for about one pair in a hundred at ν = 0.7.
+/// Collision tracking: notes the touching pairs and, when the collisions keep energy books
+/// (`Books`: the law does work and the sink wants them), their dissipative forces for them, and
+/// raises the deepest overlap of the pair's collision in place (collision_tracker.hpp): a few
+/// stores, in ascending pair order, for about one pair in a hundred at ν = 0.7.
 template <bool Books>
 struct TrackingObserver {
   std::uint32_t* __restrict pairs;
@@ -84,9 +84,8 @@ struct TrackingObserver {
     double& deepest = books[c.pair].max_overlap;
     deepest = std::max(deepest, c.geometry.overlap);
     if constexpr (Books)
-      if (contacts != nullptr)  // the sink keeps the energy books (CollisionSink::energy_books)
-        contacts[count] = {
-            c.i, c.j, c.geometry.kx, c.geometry.ky, c.image_dvx, c.force.friction, c.force.damping};
+      contacts[count] = {
+          c.i, c.j, c.geometry.kx, c.geometry.ky, c.image_dvx, c.force.friction, c.force.damping};
     ++count;
   }
 };
@@ -450,12 +449,12 @@ void evaluate_crossing(const typename Law::Params& law_params, const PairArrays&
 /// range's own pairs in list order. Notes touching pairs for tracking in ascending order;
 /// returns the range's count of touching pairs (its stretch of scratch.touching, which starts
 /// at the range's first pair) and sets `tracked` to the count noted for tracking.
-template <class Law, class Boundary, class Sizes, bool Track>
+template <class Law, class Boundary, class Sizes, bool Track, bool Books>
 std::size_t accumulate_range(const typename Law::Params& law_params, Particles& particles,
                              const PairArrays& arrays, const NeighbourList& list,
                              const LeesEdwardsBox& the_box, double delta, const PairPartition& part,
                              std::size_t range, PairScratch& scratch,
-                             [[maybe_unused]] TrackingObserver<Law::dissipative>& tracking) {
+                             [[maybe_unused]] TrackingObserver<Books>& tracking) {
   const LeesEdwardsBox box = the_box;
   const typename Law::Params params = law_params;
   const PairArrays a = arrays;

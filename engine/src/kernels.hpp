@@ -68,16 +68,20 @@ void Simulation::step_impl() {
                                                                         view, sums_);
 }
 
-template <class Law, class Boundary, class Tracking, class Sizes, bool Measure, bool Update>
+template <class Law, class Boundary, class Tracking, class Sizes, bool Measure, bool Update,
+          bool Books>
 void Simulation::evaluate_forces() {
+  constexpr bool energy_books = Tracking::active && Law::dissipative && Books;
+  if constexpr (energy_books)
+    if (!tracker_.energy_books())
+      return evaluate_forces<Law, Boundary, Tracking, Sizes, Measure, Update, false>();
   const typename Law::Params& params = law_params<Law>();
   const double delta = Boundary::sheared ? box_.offset(step_) : 0.0;
   const sizes::View view = size_view();
   const forces::PairArrays arrays =
       forces::pair_arrays(particles_, view, Law::history_size > 0 ? history_.values() : nullptr);
-  const bool energy_books = Tracking::active && Law::dissipative && tracker_.energy_books();
   if constexpr (Tracking::active) tracker_.begin_step(list_.pair_count(), energy_books);
-  forces::TrackingObserver<Law::dissipative> tracking{
+  forces::TrackingObserver<energy_books> tracking{
       tracker_.touching_pairs(), tracker_.pair_books(),
       energy_books ? tracker_.touching_contacts() : nullptr};
   dissipating_.clear();
@@ -151,8 +155,12 @@ double Simulation::potential_impl() const {
 // re-entries over the particle ranges of the pair partition, the pair loop over the same
 // ranges (force_loop.hpp), the list rebuild, the collision events and the contacts' memory in
 // order on one thread. Bitwise the serial step.
-template <class Law, class Torque, class Boundary, class Tracking, class Sizes>
+template <class Law, class Torque, class Boundary, class Tracking, class Sizes, bool Books>
 void Simulation::threaded_step() {
+  constexpr bool energy_books = Tracking::active && Law::dissipative && Books;
+  if constexpr (energy_books)
+    if (!tracker_.energy_books())
+      return threaded_step<Law, Torque, Boundary, Tracking, Sizes, false>();
   ThreadedForces& t = *threaded_;
   ThreadTeam& team = t.team;
   forces::PairPartition& part = t.partition;
@@ -195,7 +203,6 @@ void Simulation::threaded_step() {
   const sizes::View view = size_view();
   const forces::PairArrays arrays =
       forces::pair_arrays(particles_, view, Law::history_size > 0 ? history_.values() : nullptr);
-  const bool energy_books = Tracking::active && Law::dissipative && tracker_.energy_books();
   if constexpr (Tracking::active) tracker_.begin_step(pairs, energy_books);
   std::uint32_t* const touching = Tracking::active ? tracker_.touching_pairs() : nullptr;
   PairBooks* const pair_books = Tracking::active ? tracker_.pair_books() : nullptr;
@@ -208,11 +215,12 @@ void Simulation::threaded_step() {
                                                     range);
     team.barrier();
     const std::size_t first_pair = part.pair_begin[range];
-    forces::TrackingObserver<Law::dissipative> tracking{
+    forces::TrackingObserver<energy_books> tracking{
         Tracking::active ? touching + first_pair : nullptr, pair_books,
         contacts != nullptr ? contacts + first_pair : nullptr};
-    t.touching[range] = forces::accumulate_range<Law, Boundary, Sizes, Tracking::active>(
-        params, particles_, arrays, list_, box_, delta, part, range, *scratch_, tracking);
+    t.touching[range] =
+        forces::accumulate_range<Law, Boundary, Sizes, Tracking::active, energy_books>(
+            params, particles_, arrays, list_, box_, delta, part, range, *scratch_, tracking);
     t.tracked[range] = tracking.count;
     // Untracked, a range's forces are complete here: its particles take the last kick at once.
     if constexpr (!Tracking::active)
@@ -242,8 +250,7 @@ void Simulation::threaded_step() {
                                                      tau, view, part.particle_begin[range],
                                                      part.particle_begin[range + 1]);
     });
-    if constexpr (Law::dissipative)
-      if (energy_books) add_tracked_work<Law, Sizes>();
+    if constexpr (energy_books) add_tracked_work<Law, Sizes>();
   }
 }
 

@@ -151,9 +151,11 @@ void finish_result(RunResult& result, const engine::Simulation& sim, std::uint64
 // to write: the collisions still going reach the record queue made afterwards.
 struct ForwardedCollisions final : engine::CollisionSink {
   engine::CollisionSink* target = nullptr;
+  bool books = true;  ///< record.collision_books, which the engine asks when it restores
   void on_collision(const engine::CollisionRecord& record) override {
     target->on_collision(record);
   }
+  bool energy_books() const override { return books; }
 };
 
 // The run a store resumes, restored before the run's row or any of its records changes: its
@@ -286,6 +288,7 @@ RunResult execute_run(const RunSpec& spec, const std::filesystem::path& path,
   // its header): read through a connection of its own, and restored into the simulation the run
   // then goes on in.
   ForwardedCollisions collisions;
+  collisions.books = spec.record.collision_books;
   Resumed restored;
   bool resumed = false;
   if (std::error_code ec; std::filesystem::is_regular_file(path, ec)) {
@@ -380,6 +383,7 @@ RunResult execute_run(const RunSpec& spec, const std::filesystem::path& path,
   // From here on the store is written by the queue's thread, the records as they come and each
   // checkpoint after them; this thread touches the store only after draining the queue.
   RecordQueue queue(writer);
+  queue.set_energy_books(spec.record.collision_books);
   collisions.target = &queue;
   if (checkpoint) {
     result.resumed_from_step = checkpoint->step;

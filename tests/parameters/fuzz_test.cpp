@@ -536,10 +536,13 @@ TEST(Fuzz, EveryOptionOfEverySubcommandRefusesHostileValuesByName) {
       const auto r = run_in(arguments, scratch);
       ++cases;
       // A valid value that makes the work fail as work exits 1: a run that reaches an overlap
-      // limit, or a model written from the base campaign, which has no accuracy series to fit.
+      // limit, or a model written (or a cost reported) from the base campaign, which has no
+      // accuracy series to fit.
       const bool run_failed =
-          r.exit_code == 1 && (contains(r.err, "the run became unstable") ||
-                               contains(r.err, "no sheared state has a dt, a box and a window"));
+          r.exit_code == 1 &&
+          (contains(r.err, "the run became unstable") ||
+           contains(r.err, "no sheared state has a dt, a box and a window") ||
+           contains(r.err, "no state has two settings that differ in one knob"));
       EXPECT_EQ(r.signal, 0) << typed << ": killed by signal " << r.signal << "\n" << r.err;
       EXPECT_TRUE(r.exit_code == 0 || r.exit_code == 2 || run_failed)
           << typed << ": exit " << r.exit_code << "\n"

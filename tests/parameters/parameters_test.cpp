@@ -87,6 +87,23 @@ TEST(ParameterRegistry, ANewIdentityParameterIsLeftOutAtItsDefault) {
   }
 }
 
+// Left out, the collisions' energy books make another run (its store holds NULL works), but one
+// of the same state; with no collisions recorded there is nothing to leave out.
+TEST(ParameterRegistry, CollisionsWithoutTheirBooksAreAnotherRunOfTheSameState) {
+  const schema::GivenValues recorded{{"record.collisions", true}};
+  schema::GivenValues unbooked = recorded;
+  unbooked["record.collision_books"] = false;
+  const schema::ResolvedRun with = schema::resolve(recorded), without = schema::resolve(unbooked);
+  EXPECT_FALSE(contains(with.spec.canonical(), "collision_books")) << with.spec.canonical();
+  EXPECT_TRUE(contains(without.spec.canonical(), "collision_books=0\n"))
+      << without.spec.canonical();
+  EXPECT_NE(with.spec.id(), without.spec.id());
+  EXPECT_FALSE(without.spec.record.collision_books);
+  EXPECT_TRUE(find_parameter("record.collision_books")->state_neutral);
+  schema::GivenValues nothing_recorded{{"record.collision_books", false}};
+  EXPECT_EQ(schema::resolve(nothing_recorded).spec.id(), schema::resolve({}).spec.id());
+}
+
 TEST(ParameterRegistry, EveryEntryIsComplete) {
   std::set<std::string> names, options;
   for (const auto& p : parameters()) {

@@ -284,6 +284,23 @@ TEST(ExecuteRun, TheCollisionsOpenAtACheckpointAreStoredOnceAfterTheResume) {
   }
 }
 
+// Without the energy books the collisions open at a checkpoint are restored without them too
+// (the ForwardedCollisions sink declines them as the record queue does): the resumed store is
+// the uninterrupted one, and no collision has a work.
+TEST(ExecuteRun, ARunWithoutTheEnergyBooksResumesToTheUninterruptedStore) {
+  TempDir dir;
+  RunSpec spec = test_support::small_spec(1.0);
+  spec.record.collision_books = false;
+  const auto reference = dir / "reference.sqlite";
+  execute_run(spec, reference);
+  const auto file = dir / "resumed.sqlite";
+  ASSERT_EQ(test_support::execute_until_poll(spec, file, 400).outcome, RunOutcome::interrupted);
+  ASSERT_EQ(execute_run(spec, file).outcome, RunOutcome::completed);
+  EXPECT_EQ(test_support::results_of(file), test_support::results_of(reference));
+  EXPECT_GT(std::stoi(scalar(file, "SELECT count(*) FROM collisions")), 100);
+  EXPECT_EQ(scalar(file, "SELECT count(friction_work) + count(normal_work) FROM collisions"), "0");
+}
+
 TEST(ExecuteRun, RefusesAStoreOfAnotherRunAndNamesTheDifference) {
   TempDir dir;
   const auto file = dir / "run.sqlite";

@@ -168,6 +168,8 @@ void make_identity_version_1(const CampaignDir& dir, const Campaign& campaign) {
                 "UPDATE runs SET run_id = '" + run.spec.legacy_id() + "', canonical = '" +
                     run.spec.legacy_canonical() +
                     "'; DELETE FROM checkpoints; DROP TABLE run_segments; "
+                    // version 14 undone: the runs' collision_books
+                    "ALTER TABLE runs DROP COLUMN collision_books; "
                     // version 11 undone: the collision sums go
                     "DROP TABLE collision_sums; DROP TABLE collision_angle_sums; "
                     "DROP TABLE collision_block_sums; DROP TABLE collision_block_interference; "

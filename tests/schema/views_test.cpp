@@ -164,6 +164,46 @@ TEST(Views, WithoutShearTheBagnoldValuesAreNull) {
       std::stoi(scalar(file, "SELECT count(*) FROM summaries_bagnold WHERE mean IS NOT NULL")), 0);
 }
 
+// A run without the collisions' energy books (record.collision_books = false) stores, at either
+// precision, the rows of the run with them but NULL in friction_work and normal_work, the same
+// results, and says so in runs.collision_books.
+TEST(Views, ARunWithoutTheEnergyBooksStoresTheSameRowsWithNullWorks) {
+  for (const bool in_double : {false, true}) {
+    SCOPED_TRACE(in_double ? "double" : "single");
+    TempDir dir;
+    RunSpec spec = test_support::small_spec(0.4);
+    spec.record.collisions_in_double = in_double;
+    execute_run(spec, dir / "booked.sqlite");
+    spec.record.collision_books = false;
+    execute_run(spec, dir / "unbooked.sqlite");
+    const auto booked = test_support::results_of(dir / "booked.sqlite");
+    const auto unbooked = test_support::results_of(dir / "unbooked.sqlite");
+    ASSERT_EQ(booked.size(), unbooked.size());
+    bool in_collisions = false;
+    for (std::size_t k = 2; k < booked.size(); ++k) {  // after the runs row
+      if (booked[k].starts_with("-- "))
+        in_collisions = booked[k].find("FROM collisions") != std::string::npos;
+      if (!in_collisions) {
+        EXPECT_EQ(booked[k], unbooked[k]);
+      }
+    }
+    const std::string others =
+        "SELECT collision_id, i, j, first_step, last_step, interference, complete, pre_kx, "
+        "pre_ky, pre_xi_n, pre_xi_t, post_kx, post_ky, post_xi_n, post_xi_t, max_overlap, "
+        "theta, spring_energy FROM collisions ORDER BY collision_id";
+    const auto rows = dump(dir / "booked.sqlite", others);
+    ASSERT_GT(rows.size(), 100u);
+    EXPECT_EQ(rows, dump(dir / "unbooked.sqlite", others));
+    const std::string works =
+        "SELECT count(*), count(friction_work), count(normal_work) FROM collisions";
+    const std::string all = std::to_string(rows.size());
+    EXPECT_EQ(scalar(dir / "booked.sqlite", works), all + "|" + all + "|" + all);
+    EXPECT_EQ(scalar(dir / "unbooked.sqlite", works), all + "|0|0");
+    EXPECT_EQ(scalar(dir / "booked.sqlite", "SELECT collision_books FROM runs"), "1");
+    EXPECT_EQ(scalar(dir / "unbooked.sqlite", "SELECT collision_books FROM runs"), "0");
+  }
+}
+
 // The same run stored at both precisions: the same physics (summaries and the count of rows),
 // and each float32 value of the view within its documented rounding of the double (schema.md,
 // "How a collision is stored"): 2^-24 relative, the normals' components 2^-24 pi absolute. The

@@ -207,7 +207,8 @@ inline constexpr const char* kStoreEverySampleColumn =
 
 /// Rewrites the default-precision collisions of `store` in the layout of schema versions 9 to 11
 /// (a WITHOUT ROWID table of float32 bits, one value a column), with version 9's views, and its
-/// samples as the table of versions 1 to 12 (every column stored), so that a test makes an older
+/// samples as the table of versions 1 to 12 (every column stored), and without version 14's
+/// runs.collision_books, so that a test makes an older
 /// store from a new one. The values are the packed rows' own; the angles' float32 roundings lie
 /// within 0.32 of a unit of their 24-bit grid, so that 0012 packs them back to the same integers.
 inline void write_version_11_layout(schema::Store& store) {
@@ -227,6 +228,8 @@ inline void write_version_11_layout(schema::Store& store) {
     }
   }
   store.execute(
+      // version 14 undone: the runs' collision_books
+      "ALTER TABLE runs DROP COLUMN collision_books; "
       "DROP TRIGGER collision_rows_of_a_deleted_run; DROP VIEW collisions_derived; DROP VIEW "
       "collisions; DROP TABLE collision_rows; "
       "CREATE TABLE collision_rows (run INTEGER NOT NULL REFERENCES runs (run) ON DELETE CASCADE, "

@@ -68,6 +68,28 @@ void add_recording_parameters(std::vector<Parameter>& r) {
     };
     r.push_back(std::move(p));
   }
+  {  // added after runs were stored: in the identity only when the books are left out
+    Parameter p = flag_parameter(
+        "record.collision_books", true,
+        "book each collision's friction and dashpot work (friction_work, normal_work; physics.md "
+        "§12); false: those columns are NULL, and recording every collision costs the engine "
+        "about half as much (docs/schema.md, collisions)");
+    p.option = "--collision-books";
+    p.needs_store = true;
+    p.identity_key = "collision_books";
+    p.omit_at_default = true;
+    p.state_neutral = true;  // what is recorded: the dynamics are the same to the bit
+    p.identity_text = [](const RunSpec& s) -> std::optional<std::string> {
+      if (s.record.collision_books || !s.record.collisions) return std::nullopt;
+      return std::string("0");
+    };
+    p.column = "collision_books";
+    p.stored = [](const RunSpec& s) { return ParameterValue(s.record.collision_books); };
+    p.apply = [](ResolvedRun& run, const ParameterValue& v) {
+      run.spec.record.collision_books = flag(v);
+    };
+    r.push_back(std::move(p));
+  }
   {
     Parameter p = flag_parameter("record.gr", true, "compute and store g(r) (needed for g0)");
     // Recorded or not shows in gr_interval (0: no g(r)).

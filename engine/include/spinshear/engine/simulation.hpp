@@ -158,13 +158,16 @@ class Simulation {
   void install_kernels();
   template <class Law, class Torque, class Boundary, class Tracking, class Sizes, bool Measure>
   void step_impl();
-  template <class Law, class Boundary, class Tracking, class Sizes, bool Measure, bool Update>
+  // Books: the force loop notes what the collisions' energy books need; a tracked step whose
+  // sink declines them (CollisionSink::energy_books) runs the instantiation without.
+  template <class Law, class Boundary, class Tracking, class Sizes, bool Measure, bool Update,
+            bool Books = true>
   void evaluate_forces();
   template <class Law, class Sizes>
   void add_tracked_work();
   template <class Law, class Boundary, class Sizes>
   double potential_impl() const;
-  template <class Law, class Torque, class Boundary, class Tracking, class Sizes>
+  template <class Law, class Torque, class Boundary, class Tracking, class Sizes, bool Books = true>
   void threaded_step();
   void check_options() const;
   void start();

@@ -34,6 +34,9 @@ class RecordQueue final : public engine::CollisionSink {
   RecordQueue& operator=(const RecordQueue&) = delete;
 
   void on_collision(const engine::CollisionRecord& record) override;
+  /// record.collision_books: whether the records carry their energy books (before tracking).
+  void set_energy_books(bool books) { energy_books_ = books; }
+  bool energy_books() const override { return energy_books_; }
   void add(const engine::Sample& sample);
   /// Records handed over since the last checkpoint (the runner checkpoints every 2^18, so that
   /// what a rerun after a kill redoes stays bounded).
@@ -75,6 +78,7 @@ class RecordQueue final : public engine::CollisionSink {
   void close_log_copier() noexcept;
 
   RunWriter& writer_;
+  bool energy_books_ = true;
   std::size_t batch_, max_batches_;
   RecordBuffer current_;
   std::size_t since_checkpoint_ = 0;

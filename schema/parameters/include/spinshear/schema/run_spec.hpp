@@ -23,6 +23,9 @@ struct Recording {
   /// Collision rows in double precision (record.collision_precision = "double"); by default
   /// float32 precision, half the size (docs/schema.md, `collisions`).
   bool collisions_in_double = false;
+  /// Each collision's friction and dashpot work (record.collision_books, physics.md §12); without
+  /// them friction_work and normal_work are NULL and the engine skips what they cost.
+  bool collision_books = true;
 };
 
 /// A state to start from instead of placed disks (a packing made elsewhere): see
