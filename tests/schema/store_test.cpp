@@ -308,6 +308,19 @@ TEST(StoreLock, ACompleteRunIsNeverMarkedFailed) {
   EXPECT_EQ(scalar(file, "SELECT status || '|' || coalesce(error, '') FROM runs"), "complete|");
 }
 
+// A complete collision of pair (k mod 400, k mod 400 + 1) for the record queue's tests.
+engine::CollisionRecord queued_collision(std::uint32_t k, std::uint64_t first_step) {
+  engine::CollisionRecord r;
+  r.i = k % 400;
+  r.j = r.i + 1;
+  r.first_step = first_step;
+  r.last_step = first_step + 10;
+  r.pre = {1.0, 0.0, 1.0, 0.5};
+  r.post = {0.0, 1.0, -1.0, -0.2};
+  r.complete = true;
+  return r;
+}
+
 // The record queue's thread copies the log into the store file, through its own connection,
 // after a batch or a checkpoint it commits leaves as many pages there as SQLite's own copy
 // waits for (here 20), so that the run's connection does not copy it at its next commit; a
@@ -326,17 +339,8 @@ TEST(RecordQueue, ItsThreadCopiesALargeLogIntoTheStoreFileAndLeavesASmallOne) {
     return pages.step() ? pages.column_int(0) : -1;
   };
   auto add = [](RecordQueue& queue, std::uint32_t first, std::uint32_t count) {
-    for (std::uint32_t k = first; k < first + count; ++k) {
-      engine::CollisionRecord r;
-      r.i = k % 400;
-      r.j = r.i + 1;
-      r.first_step = 10 + k;
-      r.last_step = 20 + k;
-      r.pre = {1.0, 0.0, 1.0, 0.5};
-      r.post = {0.0, 1.0, -1.0, -0.2};
-      r.complete = true;
-      queue.on_collision(r);
-    }
+    for (std::uint32_t k = first; k < first + count; ++k)
+      queue.on_collision(queued_collision(k, 10 + k));
   };
   // The store file as another process would find it without the log.
   auto alone = [&, copies = 0]() mutable {
@@ -384,17 +388,8 @@ TEST(RecordQueue, CommitsEachBatchAndAFailureLeavesTheStoreAtItsLastCheckpoint) 
       sample.step = next_step + k;
       queue.add(sample);
     }
-    for (std::uint32_t k = 1; k <= collisions; ++k) {
-      engine::CollisionRecord r;
-      r.i = k % 400;
-      r.j = r.i + 1;
-      r.first_step = next_step + k;
-      r.last_step = r.first_step + 10;
-      r.pre = {1.0, 0.0, 1.0, 0.5};
-      r.post = {0.0, 1.0, -1.0, -0.2};
-      r.complete = true;
-      queue.on_collision(r);
-    }
+    for (std::uint32_t k = 1; k <= collisions; ++k)
+      queue.on_collision(queued_collision(k, next_step + k));
     next_step += std::max(collisions, samples) + 20;
   };
   {

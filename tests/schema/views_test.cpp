@@ -164,6 +164,22 @@ TEST(Views, WithoutShearTheBagnoldValuesAreNull) {
       std::stoi(scalar(file, "SELECT count(*) FROM summaries_bagnold WHERE mean IS NOT NULL")), 0);
 }
 
+// Everything of two stores of one state is the same but the runs row (whose identity names what
+// differs) and the collisions, which the caller compares.
+void expect_same_results_but_collisions(const std::filesystem::path& a,
+                                        const std::filesystem::path& b) {
+  const auto first = test_support::results_of(a), second = test_support::results_of(b);
+  ASSERT_EQ(first.size(), second.size());
+  bool in_collisions = false;
+  for (std::size_t k = 2; k < first.size(); ++k) {  // after the runs row
+    if (first[k].starts_with("-- "))
+      in_collisions = first[k].find("FROM collisions") != std::string::npos;
+    if (!in_collisions) {
+      EXPECT_EQ(first[k], second[k]);
+    }
+  }
+}
+
 // A run without the collisions' energy books (record.collision_books = false) stores, at either
 // precision, the rows of the run with them but NULL in friction_work and normal_work, the same
 // results, and says so in runs.collision_books.
@@ -176,17 +192,7 @@ TEST(Views, ARunWithoutTheEnergyBooksStoresTheSameRowsWithNullWorks) {
     execute_run(spec, dir / "booked.sqlite");
     spec.record.collision_books = false;
     execute_run(spec, dir / "unbooked.sqlite");
-    const auto booked = test_support::results_of(dir / "booked.sqlite");
-    const auto unbooked = test_support::results_of(dir / "unbooked.sqlite");
-    ASSERT_EQ(booked.size(), unbooked.size());
-    bool in_collisions = false;
-    for (std::size_t k = 2; k < booked.size(); ++k) {  // after the runs row
-      if (booked[k].starts_with("-- "))
-        in_collisions = booked[k].find("FROM collisions") != std::string::npos;
-      if (!in_collisions) {
-        EXPECT_EQ(booked[k], unbooked[k]);
-      }
-    }
+    expect_same_results_but_collisions(dir / "booked.sqlite", dir / "unbooked.sqlite");
     const std::string others =
         "SELECT collision_id, i, j, first_step, last_step, interference, complete, pre_kx, "
         "pre_ky, pre_xi_n, pre_xi_t, post_kx, post_ky, post_xi_n, post_xi_t, max_overlap, "
@@ -214,19 +220,7 @@ TEST(Views, CompactRowsAreTheDoubleRowsWithinFloat32Rounding) {
   execute_run(spec, dir / "single.sqlite");
   spec.record.collisions_in_double = true;
   execute_run(spec, dir / "double.sqlite");
-  // Everything but the runs row (whose identity names the precision) and the collisions (below)
-  // is the same.
-  const auto single_results = test_support::results_of(dir / "single.sqlite");
-  const auto double_results = test_support::results_of(dir / "double.sqlite");
-  ASSERT_EQ(single_results.size(), double_results.size());
-  bool in_collisions = false;
-  for (std::size_t k = 2; k < single_results.size(); ++k) {
-    if (single_results[k].starts_with("-- "))
-      in_collisions = single_results[k].find("FROM collisions") != std::string::npos;
-    if (!in_collisions) {
-      EXPECT_EQ(single_results[k], double_results[k]);
-    }
-  }
+  expect_same_results_but_collisions(dir / "single.sqlite", dir / "double.sqlite");
   EXPECT_EQ(scalar(dir / "single.sqlite", "SELECT collision_precision FROM runs"), "single");
   EXPECT_EQ(scalar(dir / "double.sqlite", "SELECT collision_precision FROM runs"), "double");
   EXPECT_EQ(scalar(dir / "double.sqlite", "SELECT count(*) FROM collision_rows"), "0");
