@@ -168,6 +168,17 @@ struct Resumed {
   std::optional<engine::Measurement> measurement;
 };
 
+// The run a store holds in place of the one asked for: the same run with its collisions' energy
+// books (RunSpec::booked), which serves a run without them; else the run asked for.
+RunSpec served_by(Store& store, const RunSpec& asked) {
+  const std::optional<RunSpec> twin = asked.booked();
+  if (!twin) return asked;
+  const std::vector<StoredRun> runs = stored_runs(store);
+  if (runs.size() == 1 && (runs[0].run_id == twin->id() || runs[0].run_id == twin->legacy_id()))
+    return *twin;
+  return asked;
+}
+
 // True when the run resumes: `resumed` then holds its checkpoint and the simulation restored
 // from it, in place (a restored simulation is never moved).
 bool restore_checked(Store& store, const RunSpec& spec, const std::filesystem::path& path,
@@ -276,9 +287,9 @@ RunResult simulate(const RunSpec& spec, const ExecuteOptions& options) {
   return result;
 }
 
-RunResult execute_run(const RunSpec& spec, const std::filesystem::path& path,
+RunResult execute_run(const RunSpec& asked, const std::filesystem::path& path,
                       const ExecuteOptions& options) {
-  validate(spec);  // before the file is touched
+  validate(asked);  // before the file is touched
   const auto start = Clock::now();
   const double cpu_start = process_cpu_seconds();
   auto notice = [&options](const std::string& text) {
@@ -287,19 +298,25 @@ RunResult execute_run(const RunSpec& spec, const std::filesystem::path& path,
   // The checkpoint proves intact before the store is opened for writing (which alone changes
   // its header): read through a connection of its own, and restored into the simulation the run
   // then goes on in.
-  ForwardedCollisions collisions;
-  collisions.books = spec.record.collision_books;
-  Resumed restored;
-  bool resumed = false;
+  std::optional<Store> reader;
   if (std::error_code ec; std::filesystem::is_regular_file(path, ec)) {
-    std::optional<Store> reader;
     try {
       reader.emplace(path, StoreOptions{.read_only = true, .create = false});
     } catch (const StoreError&) {
       // Not a store that can be read (empty, foreign, newer): opening it to write says why.
     }
-    if (reader) resumed = restore_checked(*reader, spec, path, collisions, restored);
   }
+  const RunSpec spec = reader ? served_by(*reader, asked) : asked;
+  if (spec.record.collision_books != asked.record.collision_books)
+    notice("run " + asked.id() + " in " + path.string() +
+           " is stored with its collisions' energy books (record.collision_books, on by default "
+           "before): it goes on with them, as run " +
+           spec.id());
+  ForwardedCollisions collisions;
+  collisions.books = spec.record.collision_books;
+  Resumed restored;
+  const bool resumed = reader && restore_checked(*reader, spec, path, collisions, restored);
+  reader.reset();
   Store store(path, options_for_run_store(path, options.store));  // an archive is read back
   if (resumed) {
     const std::vector<StoredRun> runs = stored_runs(store);

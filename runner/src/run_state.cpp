@@ -209,16 +209,36 @@ std::vector<std::string> adopt_stored_runs(const CampaignDir& dir, Campaign& cam
                                            bool retire) {
   std::vector<std::string> notices;
   std::set<std::string> planned;
+  for (const PlannedRun& run : campaign.runs) planned.insert(run.spec.id());
+  // A run without the collisions' books whose folder is missing is served by the store of the
+  // same run with them (made while they were on by default), unless the campaign plans that
+  // run as well.
+  std::size_t booked = 0;
+  for (PlannedRun& run : campaign.runs) {
+    const std::optional<schema::RunSpec> twin = run.spec.booked();
+    if (!twin || fs::exists(dir.run_dir(run.spec.id())) || planned.contains(twin->id())) continue;
+    if (fs::exists(dir.run_dir(twin->id())) || fs::exists(dir.run_dir(twin->legacy_id()))) {
+      run.spec = *twin;
+      ++booked;
+    }
+  }
+  if (booked > 0)
+    notices.push_back(std::to_string(booked) + (booked == 1 ? " run is" : " runs are") +
+                      " stored with the collisions' energy books (record.collision_books, on by "
+                      "default before): they go on with them");
+  planned.clear();
   for (PlannedRun& run : campaign.runs) {
     const std::string id = run.spec.id(), legacy = run.spec.legacy_id();
     if (!fs::exists(dir.run_dir(id)) && fs::exists(dir.run_dir(legacy))) run.stored_id = legacy;
     planned.insert(run.id());
   }
-  // Folders of version 1 that no planned run takes but whose physics one of them has.
+  // Folders of version 1 that no planned run takes but whose physics one of them has (with the
+  // books: those stores predate the choice).
   std::map<std::string, const PlannedRun*> by_physics;
   // (An adopted run is served by its folder: another older folder of it is no concern here.)
   for (const PlannedRun& run : campaign.runs)
-    if (run.stored_id.empty()) by_physics.emplace(run.spec.canonical(), &run);
+    if (run.stored_id.empty())
+      by_physics.emplace(run.spec.booked().value_or(run.spec).canonical(), &run);
   for (const std::string& id : dir.run_ids()) {
     if (planned.contains(id) || !fs::exists(dir.spec_file(id))) continue;
     std::string physics, window;
@@ -230,6 +250,9 @@ std::vector<std::string> adopt_stored_runs(const CampaignDir& dir, Campaign& cam
         physics += line + "\n";
     }
     if (window.empty()) continue;
+    // (Without the line of the books: a store of version 1 predates them, and has them.)
+    if (const auto at = physics.find("collision_books=0\n"); at != std::string::npos)
+      physics.erase(at, 18);
     const auto it = by_physics.find(physics);
     if (it == by_physics.end()) continue;
     std::string where = "the old folder is left as it is";

@@ -87,21 +87,27 @@ TEST(ParameterRegistry, ANewIdentityParameterIsLeftOutAtItsDefault) {
   }
 }
 
-// Left out, the collisions' energy books make another run (its store holds NULL works), but one
-// of the same state; with no collisions recorded there is nothing to leave out.
+// Left out (the default), the collisions' energy books make another run (its store holds NULL
+// works), but one of the same state; the run with them keeps the id it had while they were the
+// default, and is the run without them booked; with no collisions recorded there is nothing to
+// leave out.
 TEST(ParameterRegistry, CollisionsWithoutTheirBooksAreAnotherRunOfTheSameState) {
   const schema::GivenValues recorded{{"record.collisions", true}};
-  schema::GivenValues unbooked = recorded;
-  unbooked["record.collision_books"] = false;
-  const schema::ResolvedRun with = schema::resolve(recorded), without = schema::resolve(unbooked);
+  schema::GivenValues booked = recorded;
+  booked["record.collision_books"] = true;
+  const schema::ResolvedRun with = schema::resolve(booked), without = schema::resolve(recorded);
+  EXPECT_FALSE(without.spec.record.collision_books);
   EXPECT_FALSE(contains(with.spec.canonical(), "collision_books")) << with.spec.canonical();
   EXPECT_TRUE(contains(without.spec.canonical(), "collision_books=0\n"))
       << without.spec.canonical();
   EXPECT_NE(with.spec.id(), without.spec.id());
-  EXPECT_FALSE(without.spec.record.collision_books);
+  ASSERT_TRUE(without.spec.booked().has_value());
+  EXPECT_EQ(without.spec.booked()->id(), with.spec.id());
+  EXPECT_FALSE(with.spec.booked().has_value());
   EXPECT_TRUE(find_parameter("record.collision_books")->state_neutral);
-  schema::GivenValues nothing_recorded{{"record.collision_books", false}};
+  schema::GivenValues nothing_recorded{{"record.collision_books", true}};
   EXPECT_EQ(schema::resolve(nothing_recorded).spec.id(), schema::resolve({}).spec.id());
+  EXPECT_FALSE(schema::resolve({}).spec.booked().has_value());
 }
 
 TEST(ParameterRegistry, EveryEntryIsComplete) {

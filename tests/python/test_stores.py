@@ -42,8 +42,8 @@ class Stores(unittest.TestCase):
         for mu, precision in ((0.3, "single"), (0.8, "double")):
             store = cls.scratch / f"mu{mu}.sqlite"
             run_spinshear("simulate", "--quiet", *options(dict(SMALL, mu=mu)), "--record",
-                          "collisions,samples,gr,collision_precision", "--collision-precision",
-                          precision,
+                          "collisions,samples,gr,collision_precision,collision_books",
+                          "--collision-precision", precision, "--collision-books", "true",
                           "--db", store)
             cls.stores.append(store)
         cls.campaign = cls.scratch / "campaign.sqlite"

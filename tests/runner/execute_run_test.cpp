@@ -301,6 +301,38 @@ TEST(ExecuteRun, ARunWithoutTheEnergyBooksResumesToTheUninterruptedStore) {
   EXPECT_EQ(scalar(file, "SELECT count(friction_work) + count(normal_work) FROM collisions"), "0");
 }
 
+// A store of the run with the energy books (made while they were on by default) serves the run
+// asked for without them: interrupted, it resumes with them to the uninterrupted store with
+// them, keeps its id, and says so; complete, it is read back as it is.
+TEST(ExecuteRun, AStoreWithTheEnergyBooksServesTheRunWithoutThemAndGoesOnWithThem) {
+  TempDir dir;
+  RunSpec booked = test_support::small_spec(1.0);
+  RunSpec asked = booked;
+  asked.record.collision_books = false;
+  const auto reference = dir / "reference.sqlite";
+  execute_run(booked, reference);
+  const auto file = dir / "resumed.sqlite";
+  ASSERT_EQ(test_support::execute_until_poll(booked, file, 400).outcome, RunOutcome::interrupted);
+  std::vector<std::string> notices;
+  ExecuteOptions options;
+  options.on_notice = [&notices](const std::string& text) { notices.push_back(text); };
+  const RunResult resumed = execute_run(asked, file, options);
+  ASSERT_EQ(resumed.outcome, RunOutcome::completed);
+  EXPECT_EQ(resumed.run_id, booked.id());
+  ASSERT_FALSE(notices.empty());
+  EXPECT_NE(notices.front().find("stored with its collisions' energy books"), std::string::npos)
+      << notices.front();
+  EXPECT_EQ(test_support::results_of(file), test_support::results_of(reference));
+  const std::string works =
+      "SELECT count(*) = count(friction_work), collision_books FROM "
+      "collisions, runs";
+  EXPECT_EQ(scalar(file, works), "1|1");
+  EXPECT_EQ(dump(file, "SELECT * FROM collisions ORDER BY collision_id"),
+            dump(reference, "SELECT * FROM collisions ORDER BY collision_id"));
+  EXPECT_EQ(execute_run(asked, reference).outcome, RunOutcome::already_complete);
+  EXPECT_EQ(scalar(reference, works), "1|1");
+}
+
 TEST(ExecuteRun, RefusesAStoreOfAnotherRunAndNamesTheDifference) {
   TempDir dir;
   const auto file = dir / "run.sqlite";

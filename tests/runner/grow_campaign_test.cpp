@@ -265,6 +265,41 @@ TEST(LegacyCampaigns, AFolderOfIdentityVersion1IsCompleteAsItWasAndALongerWindow
             "0");
 }
 
+// A campaign run while the collisions' energy books were on by default (its file says so now)
+// is complete as it was when its file leaves them to the default: the same folders serve its
+// runs, run and status say why, and nothing is redone or merged twice.
+TEST(LegacyCampaigns, RunsStoredWithTheEnergyBooksServeTheSameCampaignWithoutThem) {
+  TempDir tmp;
+  const auto file = tmp.path() / "books.toml";
+  const std::string booked = campaign_text("books", 0.5, kGrid);
+  const std::string line = "record = { collisions = true, samples = true, gr = true }";
+  ASSERT_TRUE(contains(booked, line));
+  std::string with = booked;
+  with.replace(with.find(line), line.size(),
+               "record = { collisions = true, samples = true, gr = true, collision_books = true }");
+  test_support::write_text(file, with);
+  run_ok(file, tmp.path());
+  const CampaignDir dir(tmp.path() / "books.runs");
+  const std::vector<std::string> ids = dir.run_ids();
+  ASSERT_EQ(ids.size(), 2u);
+
+  test_support::write_text(file, booked);
+  const Campaign campaign = load_campaign(file);
+  for (const auto& run : campaign.runs) {
+    EXPECT_FALSE(run.spec.record.collision_books);
+    EXPECT_FALSE(fs::exists(dir.run_dir(run.spec.id())));
+  }
+  const auto status = spinshear("status " + file.string(), tmp.path());
+  EXPECT_TRUE(contains(status.out, "2 done")) << status.all();
+  EXPECT_TRUE(contains(status.out, "2 runs are stored with the collisions' energy books"))
+      << status.all();
+  const auto rerun = spinshear("run " + file.string(), tmp.path());
+  ASSERT_EQ(rerun.exit_code, 0) << rerun.all();
+  EXPECT_TRUE(contains(rerun.err, "all 2 runs are complete")) << rerun.all();
+  EXPECT_EQ(dir.run_ids(), ids);
+  EXPECT_EQ(scalar(dir.campaign_db(), "SELECT count(*), sum(collision_books) FROM runs"), "2|2");
+}
+
 TEST(TargetedCampaigns, StatusShowsARunningRunsErrorsAgainstItsTargets) {
   TempDir tmp;
   const CampaignDir dir(tmp.path() / "t.runs");

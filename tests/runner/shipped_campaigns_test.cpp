@@ -38,7 +38,10 @@ TEST(ShippedCampaigns, EveryFileParsesAndValidates) {
 }
 
 // Every scene parameter became a grid axis and a where key; the shipped campaigns' runs kept
-// their ids and their order (the ids as the build before that change listed them).
+// their ids and their order (the ids as the build before that change listed them). Since the
+// collisions' energy books are off by default, a run that records collisions has another id,
+// and the folder of the id it had, with the books, serves it (adopt_stored_runs): so the list
+// holds the ids of the runs with the books.
 TEST(ShippedCampaigns, RunsKeepTheirIdsAndOrder) {
   std::ifstream in(SPINSHEAR_CAMPAIGN_IDS);
   ASSERT_TRUE(in) << SPINSHEAR_CAMPAIGN_IDS;
@@ -55,7 +58,7 @@ TEST(ShippedCampaigns, RunsKeepTheirIdsAndOrder) {
     SCOPED_TRACE(file);
     const Campaign c = load_campaign(kCampaigns / file);
     std::vector<std::string> now;
-    for (const auto& run : c.runs) now.push_back(run.id());
+    for (const auto& run : c.runs) now.push_back(run.spec.booked().value_or(run.spec).id());
     EXPECT_EQ(now, ids);
   }
 }

@@ -189,6 +189,7 @@ TEST(Views, ARunWithoutTheEnergyBooksStoresTheSameRowsWithNullWorks) {
     TempDir dir;
     RunSpec spec = test_support::small_spec(0.4);
     spec.record.collisions_in_double = in_double;
+    spec.record.collision_books = true;
     execute_run(spec, dir / "booked.sqlite");
     spec.record.collision_books = false;
     execute_run(spec, dir / "unbooked.sqlite");

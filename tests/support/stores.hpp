@@ -55,10 +55,12 @@ inline schema::RunSpec small_run(double nu, double mu, double gamma_dot, std::ui
   return spec;
 }
 
-/// A small, fast, sheared frictional scene (N = 89) that collides a lot, recording everything.
+/// A small, fast, sheared frictional scene (N = 89) that collides a lot, recording everything
+/// (the collisions' energy books too).
 inline schema::RunSpec small_spec(double measure_strain = 1.0) {
   schema::RunSpec spec = small_run(0.7, 0.3, 1e-2, 11, measure_strain);
   spec.record = {true, true, true};
+  spec.record.collision_books = true;
   return spec;
 }
 

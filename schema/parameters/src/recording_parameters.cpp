@@ -68,12 +68,13 @@ void add_recording_parameters(std::vector<Parameter>& r) {
     };
     r.push_back(std::move(p));
   }
-  {  // added after runs were stored: in the identity only when the books are left out
+  {  // Added after runs were stored, on by default then: in the identity only when left out
+     // (those runs keep their ids, and serve the runs without the books, RunSpec::booked).
     Parameter p = flag_parameter(
-        "record.collision_books", true,
+        "record.collision_books", false,
         "book each collision's friction and dashpot work (friction_work, normal_work; physics.md "
-        "§12); false: those columns are NULL, and recording every collision costs the engine "
-        "about half as much (docs/schema.md, collisions)");
+        "§12), at about twice the engine's cost of recording every collision (docs/schema.md, "
+        "collisions); false: those columns are NULL");
     p.option = "--collision-books";
     p.needs_store = true;
     p.identity_key = "collision_books";

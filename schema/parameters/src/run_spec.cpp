@@ -31,6 +31,13 @@ std::string RunSpec::legacy_id() const {
   return identity_hash(legacy_canonical());
 }
 
+std::optional<RunSpec> RunSpec::booked() const {
+  if (!record.collisions || record.collision_books) return std::nullopt;
+  RunSpec twin = *this;
+  twin.record.collision_books = true;
+  return twin;
+}
+
 std::string identity_hash(const std::string& canonical) {
   std::uint64_t hash = 0xcbf29ce484222325ULL;
   for (unsigned char c : canonical) {

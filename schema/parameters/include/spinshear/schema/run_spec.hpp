@@ -5,6 +5,7 @@
 // (runner/run_row.hpp) and refuses a file that belongs to another run (architecture.md).
 #include <cstdint>
 #include <memory>
+#include <optional>
 #include <string>
 
 #include "spinshear/engine/measurement.hpp"
@@ -24,8 +25,9 @@ struct Recording {
   /// float32 precision, half the size (docs/schema.md, `collisions`).
   bool collisions_in_double = false;
   /// Each collision's friction and dashpot work (record.collision_books, physics.md §12); without
-  /// them friction_work and normal_work are NULL and the engine skips what they cost.
-  bool collision_books = true;
+  /// them (the default) friction_work and normal_work are NULL and the engine skips what they
+  /// cost: about half of what recording every collision costs (docs/schema.md, collisions).
+  bool collision_books = false;
 };
 
 /// A state to start from instead of placed disks (a packing made elsewhere): see
@@ -96,6 +98,10 @@ struct RunSpec {
   std::string legacy_canonical() const;
   /// The id those stores have: the hash of legacy_canonical().
   std::string legacy_id() const;
+  /// This run with its collisions' energy books, when it records collisions without them: the
+  /// run a spinshear made at the same settings while the books were on by default, whose store
+  /// serves this run (it holds everything this run would, and the books besides).
+  std::optional<RunSpec> booked() const;
 };
 
 /// 16 hex digits of a 64-bit FNV-1a hash of a canonical text.
