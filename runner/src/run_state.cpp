@@ -250,9 +250,6 @@ std::vector<std::string> adopt_stored_runs(const CampaignDir& dir, Campaign& cam
         physics += line + "\n";
     }
     if (window.empty()) continue;
-    // (Without the line of the books: a store of version 1 predates them, and has them.)
-    if (const auto at = physics.find("collision_books=0\n"); at != std::string::npos)
-      physics.erase(at, 18);
     const auto it = by_physics.find(physics);
     if (it == by_physics.end()) continue;
     std::string where = "the old folder is left as it is";

@@ -309,7 +309,8 @@ MergeReport merge_store(Store& campaign, const std::filesystem::path& run_file) 
           "SELECT run_id, canonical FROM main.runs WHERE canonical LIKE '%measure_steps=%'");
       std::vector<std::string> superseded;
       while (older.step())
-        if (older.column_text(1) != physics && without_window(older.column_text(1)) == physics)
+        if (older.column_text(1) != physics &&
+            without_window(older.column_text(1)) == with_books(physics))
           superseded.push_back(older.column_text(0));
       older = Statement();
       for (const std::string& id : superseded) {

@@ -53,6 +53,13 @@ std::string without_window(const std::string& canonical) {
   return text;
 }
 
+std::string with_books(const std::string& canonical) {
+  std::string text = canonical;
+  constexpr std::string_view line = "collision_books=0\n";
+  if (const std::size_t at = text.find(line); at != std::string::npos) text.erase(at, line.size());
+  return text;
+}
+
 Session this_session() {
   Session s;
   s.code_version = spinshear::code_version();

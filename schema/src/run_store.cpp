@@ -113,7 +113,7 @@ RunWriter::RunWriter(Store& store, const RunRow& row, const Session& session)
     const bool same_legacy = runs.size() == 1 && runs[0].run_id == row.legacy_run_id &&
                              runs[0].canonical == row.legacy_canonical;
     if (runs.size() == 1 && !same_legacy && runs[0].canonical != canonical &&
-        without_window(runs[0].canonical) == canonical)
+        without_window(runs[0].canonical) == with_books(canonical))
       throw StoreError(store_.path(),
                        "holds this run (" + runs[0].run_id +
                            ") made by an older spinshear over another window (" +

@@ -47,6 +47,20 @@ void run_ok(const fs::path& file, const fs::path& scratch, const std::string& mo
   ASSERT_EQ(r.exit_code, 0) << r.all();
 }
 
+// campaign_text's campaign with the collisions' energy books, as every run had them while they
+// were on by default (identity version 1 included).
+std::string booked_campaign_text(const std::string& name, double measure_strain) {
+  std::string text = campaign_text(name, measure_strain, kGrid);
+  const std::string line = "record = { collisions = true, samples = true, gr = true }";
+  const std::size_t at = text.find(line);
+  EXPECT_NE(at, std::string::npos) << text;
+  if (at != std::string::npos)
+    text.replace(
+        at, line.size(),
+        "record = { collisions = true, samples = true, gr = true, collision_books = true }");
+  return text;
+}
+
 TEST(GrowingCampaigns, ARaisedWindowGrowsTheRunsInTheirFoldersAndTheMergedDatabaseFollows) {
   TempDir tmp;
   const auto file = tmp.path() / "g.toml";
@@ -216,14 +230,21 @@ void make_identity_version_1(const CampaignDir& dir, const Campaign& campaign) {
   fs::remove(dir.campaign_db());
 }
 
+// The stores of version 1 had the collisions' energy books (they predate the choice): made so
+// here, and then asked for by the campaign at today's default, without them.
 TEST(LegacyCampaigns, AFolderOfIdentityVersion1IsCompleteAsItWasAndALongerWindowRedoesIt) {
   TempDir tmp;
   const auto file = tmp.path() / "old.toml";
-  test_support::write_text(file, campaign_text("old", 0.5, kGrid));
+  test_support::write_text(file, booked_campaign_text("old", 0.5));
   run_ok(file, tmp.path());
   const CampaignDir dir(tmp.path() / "old.runs");
   const Campaign campaign = load_campaign(file);
   make_identity_version_1(dir, campaign);
+  test_support::write_text(file, campaign_text("old", 0.5, kGrid));
+  for (const auto& run : load_campaign(file).runs) {
+    ASSERT_FALSE(run.spec.record.collision_books);
+    ASSERT_TRUE(fs::exists(dir.store(run.spec.legacy_id()))) << "version 1 had no books' line";
+  }
   std::vector<std::string> samples;
   for (const auto& run : campaign.runs)
     samples.push_back(
@@ -254,10 +275,12 @@ TEST(LegacyCampaigns, AFolderOfIdentityVersion1IsCompleteAsItWasAndALongerWindow
   EXPECT_TRUE(contains(longer.err, "made by an older spinshear without the final state"))
       << longer.all();
   EXPECT_TRUE(contains(longer.err, "is redone from the start over 100000 steps")) << longer.all();
-  for (const auto& run : campaign.runs) {
-    EXPECT_EQ(test_support::store_row(dir.store(run.spec.id())).status, "complete");
-    EXPECT_FALSE(fs::exists(dir.run_dir(run.spec.legacy_id())));
-    EXPECT_TRUE(fs::exists(dir.root() / "superseded" / run.spec.legacy_id() / "run.sqlite"));
+  const Campaign redone = load_campaign(file);
+  for (std::size_t k = 0; k < campaign.runs.size(); ++k) {
+    const std::string old_id = campaign.runs[k].spec.legacy_id();
+    EXPECT_EQ(test_support::store_row(dir.store(redone.runs[k].spec.id())).status, "complete");
+    EXPECT_FALSE(fs::exists(dir.run_dir(old_id)));
+    EXPECT_TRUE(fs::exists(dir.root() / "superseded" / old_id / "run.sqlite"));
   }
   EXPECT_EQ(scalar(dir.campaign_db(), "SELECT count(*), min(measure_steps) FROM runs"), "2|100000");
   EXPECT_EQ(scalar(dir.campaign_db(),
@@ -271,19 +294,13 @@ TEST(LegacyCampaigns, AFolderOfIdentityVersion1IsCompleteAsItWasAndALongerWindow
 TEST(LegacyCampaigns, RunsStoredWithTheEnergyBooksServeTheSameCampaignWithoutThem) {
   TempDir tmp;
   const auto file = tmp.path() / "books.toml";
-  const std::string booked = campaign_text("books", 0.5, kGrid);
-  const std::string line = "record = { collisions = true, samples = true, gr = true }";
-  ASSERT_TRUE(contains(booked, line));
-  std::string with = booked;
-  with.replace(with.find(line), line.size(),
-               "record = { collisions = true, samples = true, gr = true, collision_books = true }");
-  test_support::write_text(file, with);
+  test_support::write_text(file, booked_campaign_text("books", 0.5));
   run_ok(file, tmp.path());
   const CampaignDir dir(tmp.path() / "books.runs");
   const std::vector<std::string> ids = dir.run_ids();
   ASSERT_EQ(ids.size(), 2u);
 
-  test_support::write_text(file, booked);
+  test_support::write_text(file, campaign_text("books", 0.5, kGrid));
   const Campaign campaign = load_campaign(file);
   for (const auto& run : campaign.runs) {
     EXPECT_FALSE(run.spec.record.collision_books);

@@ -283,6 +283,8 @@ std::string canonical_text(const RunSpec& spec, bool legacy) {
     lines.emplace("measure_steps", std::to_string(spec.protocol.measure_steps));
   for (const auto& p : parameters()) {
     if (p.identity_key.empty()) continue;
+    // Version 1 predates the collisions' books, and its runs had them: their line is version 2's.
+    if (legacy && p.name == "record.collision_books") continue;
     std::optional<std::string> text = p.identity_text(spec);
     if (!text) continue;
     if (p.omit_at_default && std::holds_alternative<double>(p.default_value) &&

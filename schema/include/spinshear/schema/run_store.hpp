@@ -88,6 +88,10 @@ struct RunRow {
 /// A canonical text without its line measure_steps=N: identity version 1 as version 2 (the
 /// text of version 2 unchanged).
 std::string without_window(const std::string& canonical);
+/// A canonical text as the same run with its collisions' energy books has it: without the line
+/// collision_books=0. A store of identity version 1, which predates the choice, had the books,
+/// so it is the same run as a text of version 2 when without_window(v1) == with_books(v2).
+std::string with_books(const std::string& canonical);
 /// "mu (stored 0.3, now 0.5), box (...)": the keys in which two canonical texts differ (at most
 /// six), numbers as a user would type them; "its identity hash" when none does.
 std::string identity_differences(const std::string& stored, const std::string& now);
