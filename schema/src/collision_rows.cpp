@@ -138,6 +138,15 @@ double nan() {
   return std::numeric_limits<double>::quiet_NaN();
 }
 
+// Whether the run booked its collisions' energy work (runs.collision_books, schema version 14;
+// the runs before it did).
+bool run_books(Store& store, std::int64_t run) {
+  if (!store.has_column("runs", "collision_books")) return true;
+  Statement s = store.prepare("SELECT collision_books FROM runs WHERE run = ?");
+  s.bind(1, run);
+  return !s.step() || s.column_int(0) != 0;
+}
+
 // collision_rows as schema version 12 keeps it (a store opened read-only is not migrated).
 bool packed_rows(Store& store) {
   return store.has_column("collision_rows", "row_key");
@@ -232,6 +241,7 @@ CollisionCursor::CollisionCursor(Store& store, std::int64_t run, CollisionFields
                            energy + " FROM collision_rows_double";
   } else if (packed) {
     layout_ = Layout::packed;
+    books_ = run_books(store, run);
     sql = "SELECT row_key, first_step, steps, pre_xi, post_xi";
     if (!statistics) {
       // The disks i and j from version 13's pair (a version-12 store read as it is has both).
@@ -284,7 +294,7 @@ namespace {
 
 // One row of collision_rows (schema version 12), the columns of the cursor's SELECT: row_key,
 // first_step, steps, pre_xi, post_xi, then i, j, angles, friction_overlap, spring_normal.
-void decode_packed(Statement& s, bool all, StoredCollision& row) {
+void decode_packed(Statement& s, bool all, bool books, StoredCollision& row) {
   row.collision_id = s.column_int(0) & (kCollisionIdLimit - 1);
   row.first_step = s.column_int(1);
   const std::int64_t steps = s.column_int(2);
@@ -322,6 +332,7 @@ void decode_packed(Statement& s, bool all, StoredCollision& row) {
     row.spring_energy = float32_high(spring_normal);
     row.normal_work = float32_low(spring_normal);
   }
+  if (!books) row.friction_work = row.normal_work = nan();  // zeros in place of the books
 }
 
 }  // namespace
@@ -330,7 +341,7 @@ bool CollisionCursor::next(StoredCollision& row) {
   if (!rows_.step()) return false;
   Statement& s = rows_;
   if (layout_ == Layout::packed) {
-    decode_packed(s, fields_ == CollisionFields::all, row);
+    decode_packed(s, fields_ == CollisionFields::all, books_, row);
     return true;
   }
   row.collision_id = s.column_int(0);
@@ -583,7 +594,7 @@ CollisionRange write_collision_aggregates(Store& store, std::int64_t run,
   };
   while (rows.step()) {
     if (packed) {
-      decode_packed(rows, false, row);
+      decode_packed(rows, false, true, row);  // the statistics: no works
     } else {
       row.collision_id = rows.column_int(0);
       row.first_step = rows.column_int(1);
@@ -650,9 +661,11 @@ void bind_collision_row(Statement& s, int base, CollisionPrecision precision, st
       s.bind_null(base + 6);
     s.bind(base + 7, angle_pair(std::atan2(c.pre.ky, c.pre.kx),
                                 c.complete ? std::atan2(c.post.ky, c.post.kx) : 0.0, c.complete));
-    // The energy books (physics.md §12): zeros, as without a spring at e = 1, take no room.
-    s.bind(base + 8, float32_pair(c.friction_work, c.max_overlap));
-    s.bind(base + 9, float32_pair(c.spring_energy, c.normal_work));
+    // The energy books (physics.md §12): zeros, as without a spring at e = 1, take no room. A
+    // run without them (NaN works) stores zeros too: runs.collision_books says they are NULL.
+    auto booked = [](double work) { return std::isnan(work) ? 0.0 : work; };
+    s.bind(base + 8, float32_pair(booked(c.friction_work), c.max_overlap));
+    s.bind(base + 9, float32_pair(c.spring_energy, booked(c.normal_work)));
     return;
   }
   s.bind(base + 1, run).bind(base + 2, std::int64_t{c.i}).bind(base + 3, std::int64_t{c.j});

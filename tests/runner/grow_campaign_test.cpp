@@ -182,8 +182,6 @@ void make_identity_version_1(const CampaignDir& dir, const Campaign& campaign) {
                 "UPDATE runs SET run_id = '" + run.spec.legacy_id() + "', canonical = '" +
                     run.spec.legacy_canonical() +
                     "'; DELETE FROM checkpoints; DROP TABLE run_segments; "
-                    // version 14 undone: the runs' collision_books
-                    "ALTER TABLE runs DROP COLUMN collision_books; "
                     // version 11 undone: the collision sums go
                     "DROP TABLE collision_sums; DROP TABLE collision_angle_sums; "
                     "DROP TABLE collision_block_sums; DROP TABLE collision_block_interference; "
@@ -197,6 +195,8 @@ void make_identity_version_1(const CampaignDir& dir, const Campaign& campaign) {
                     "collision_rows_of_a_deleted_run; DROP TABLE collision_rows; "
                     "DROP TABLE collision_ranges; DROP TABLE roughness_by_angle; "
                     "DROP TABLE roughness_by_run; "
+                    // version 14 undone (after the views of version 15, which read it)
+                    "ALTER TABLE runs DROP COLUMN collision_books; "
                     "ALTER TABLE collision_rows_double RENAME TO collisions; " +
                     // version 13 undone: every sample column stored
                     test_support::kStoreEverySampleColumn +

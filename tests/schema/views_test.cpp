@@ -181,8 +181,9 @@ void expect_same_results_but_collisions(const std::filesystem::path& a,
 }
 
 // A run without the collisions' energy books (record.collision_books = false) stores, at either
-// precision, the rows of the run with them but NULL in friction_work and normal_work, the same
-// results, and says so in runs.collision_books.
+// precision, the rows of the run with them but NULL in friction_work and normal_work (NaN to the
+// C++ reader), the same results, in no more room (packed, its works are zeros, which take none),
+// and says so in runs.collision_books.
 TEST(Views, ARunWithoutTheEnergyBooksStoresTheSameRowsWithNullWorks) {
   for (const bool in_double : {false, true}) {
     SCOPED_TRACE(in_double ? "double" : "single");
@@ -208,6 +209,25 @@ TEST(Views, ARunWithoutTheEnergyBooksStoresTheSameRowsWithNullWorks) {
     EXPECT_EQ(scalar(dir / "unbooked.sqlite", works), all + "|0|0");
     EXPECT_EQ(scalar(dir / "booked.sqlite", "SELECT collision_books FROM runs"), "1");
     EXPECT_EQ(scalar(dir / "unbooked.sqlite", "SELECT collision_books FROM runs"), "0");
+    for (const bool booked : {true, false}) {
+      Store store(dir / (booked ? "booked.sqlite" : "unbooked.sqlite"),
+                  StoreOptions{.read_only = true, .create = false});
+      CollisionCursor cursor(store, 1);
+      StoredCollision c;
+      std::size_t read = 0, with_works = 0;
+      for (; cursor.next(c); ++read)
+        with_works += !std::isnan(c.friction_work) && !std::isnan(c.normal_work);
+      EXPECT_EQ(read, rows.size());
+      EXPECT_EQ(with_works, booked ? rows.size() : 0u) << (booked ? "booked" : "unbooked");
+    }
+    const std::string bytes = std::string("SELECT sum(payload) FROM dbstat WHERE name = '") +
+                              (in_double ? "collision_rows_double" : "collision_rows") + "'";
+    const long long with = std::stoll(scalar(dir / "booked.sqlite", bytes));
+    const long long without = std::stoll(scalar(dir / "unbooked.sqlite", bytes));
+    if (in_double)
+      EXPECT_LE(without, with);
+    else  // the friction work's half gone from each row (four bytes or more)
+      EXPECT_LE(without, with - 4 * static_cast<long long>(rows.size()));
   }
 }
 

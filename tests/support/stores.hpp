@@ -230,10 +230,10 @@ inline void write_version_11_layout(schema::Store& store) {
     }
   }
   store.execute(
-      // version 14 undone: the runs' collision_books
-      "ALTER TABLE runs DROP COLUMN collision_books; "
       "DROP TRIGGER collision_rows_of_a_deleted_run; DROP VIEW collisions_derived; DROP VIEW "
       "collisions; DROP TABLE collision_rows; "
+      // version 14 undone (after the views of version 15, which read it): runs.collision_books
+      "ALTER TABLE runs DROP COLUMN collision_books; "
       "CREATE TABLE collision_rows (run INTEGER NOT NULL REFERENCES runs (run) ON DELETE CASCADE, "
       "collision_id INTEGER NOT NULL, i INTEGER NOT NULL, j INTEGER NOT NULL, first_step INTEGER "
       "NOT NULL, contact_steps INTEGER NOT NULL, pre_phi INTEGER NOT NULL, pre_xi_n INTEGER NOT "

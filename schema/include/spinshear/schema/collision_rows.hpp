@@ -121,6 +121,7 @@ class CollisionCursor {
   Layout layout_ = Layout::packed;
   CollisionFields fields_;
   bool energy_ = false;  ///< the store has the energy books (schema version 9)
+  bool books_ = true;    ///< the run booked them (its packed rows hold zeros in their place else)
 };
 
 /// The per-run aggregates of a fresh run's rows, summed by its writer as it binds them (single
