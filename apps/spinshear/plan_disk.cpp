@@ -48,9 +48,9 @@ void print_disk_plan(std::ostream& out, const runner::Campaign& campaign,
     largest = std::max(largest, planning::estimate_disk(run, rates).run_store_bytes);
   out << fmt::format(
       "\ndisk: about {} in the run stores (the largest {}), {} more {} ({:.3g} collisions, "
-      "{:.3g} samples; {:.0f} B a collision in a store, {:.0f} B merged, {:.0f} B and {:.0f} B "
-      "with record.collision_precision = \"double\"; `merge --prune` removes the stores once "
-      "merged, "
+      "{:.3g} samples; {:.0f} B a collision in a store, {:.0f} B merged, {:.0f} B less without "
+      "the energy books, {:.0f} B and {:.0f} B with record.collision_precision = \"double\"; "
+      "`merge --prune` removes the stores once merged, "
       "and tables, fit, report, export and status read the folder without a merge)\n",
       schema::memory_text(total.run_store_bytes), schema::memory_text(largest),
       schema::memory_text(total.merged_bytes),
@@ -58,7 +58,8 @@ void print_disk_plan(std::ostream& out, const runner::Campaign& campaign,
                      : "if `spinshear merge DIR` merges them for SQL (merge = false: `run` does "
                        "not)",
       total.collisions, total.samples, planning::kBytesPerCollision,
-      planning::kMergedBytesPerCollision, planning::kDoubleBytesPerCollision,
+      planning::kMergedBytesPerCollision, planning::kUnbookedBytesSaved,
+      planning::kDoubleBytesPerCollision,
       planning::kDoubleBytesPerCollision + planning::kIndexBytesPerCollision);
   out << "  " << rates_text(campaign, rates) << "\n";
   if (rates != nullptr)

@@ -64,6 +64,27 @@ TEST(MergeEstimate, ACampaignsMergeIsItsRunsMergedBytesAtThePaceOfTheDatabaseItG
   EXPECT_DOUBLE_EQ(estimate_merge_seconds(runs, 5e9), merge_seconds(bytes, 2, 5e9));
 }
 
+// A run without the collisions' energy books (the default) stores each collision in four bytes
+// less; in double precision its works are NULL either way.
+TEST(DiskEstimate, ARunWithoutTheEnergyBooksTakesFourBytesLessACollision) {
+  const runner::Campaign c = test_support::parse(test_support::campaign_text(
+      "b", 2.0, "[grid]\nnu = [0.7]\nmu = [0.3]\ngamma_dot = [1e-2]\n"));
+  ASSERT_EQ(c.runs.size(), 1u);
+  runner::PlannedRun without = c.runs[0];
+  ASSERT_FALSE(without.spec.record.collision_books);
+  runner::PlannedRun with = without;
+  with.spec.record.collision_books = true;
+  const DiskEstimate a = estimate_disk(with), b = estimate_disk(without);
+  ASSERT_GT(a.collisions, 0.0);
+  EXPECT_DOUBLE_EQ(b.collisions, a.collisions);
+  EXPECT_NEAR(a.run_store_bytes - b.run_store_bytes, kUnbookedBytesSaved * a.collisions,
+              1e-9 * a.run_store_bytes);
+  EXPECT_NEAR(a.merged_bytes - b.merged_bytes, kUnbookedBytesSaved * a.collisions,
+              1e-9 * a.merged_bytes);
+  with.spec.record.collisions_in_double = without.spec.record.collisions_in_double = true;
+  EXPECT_DOUBLE_EQ(estimate_disk(with).run_store_bytes, estimate_disk(without).run_store_bytes);
+}
+
 // A state (ν, μ, e, γ̇, Δt, ...) is measured at its smallest and largest torque, and a run between
 // them gets the rate linear in τ̃; two restitutions are two states. Runs that record no
 // collisions are not measured.

@@ -44,8 +44,11 @@ DiskEstimate estimate_disk(const PlannedRun& run, const CollisionRates* rates) {
     e.frames += std::floor(static_cast<double>(spec.protocol.warmup_steps) + window) /
                 static_cast<double>(spec.snapshot_every);
   const bool full = spec.record.collisions_in_double;
-  const double rows = (full ? kDoubleBytesPerCollision : kBytesPerCollision) * e.collisions +
-                      kBytesPerSample * e.samples + kFrameBytesPerDisk * n * e.frames;
+  const double row =
+      full ? kDoubleBytesPerCollision
+           : kBytesPerCollision - (spec.record.collision_books ? 0.0 : kUnbookedBytesSaved);
+  const double rows =
+      row * e.collisions + kBytesPerSample * e.samples + kFrameBytesPerDisk * n * e.frames;
   e.run_store_bytes = kStoreBaseBytes + rows + kStateBytesPerDisk * n;
   e.merged_bytes =
       rows + (full ? kIndexBytesPerCollision : kMergedBytesPerCollision - kBytesPerCollision) *

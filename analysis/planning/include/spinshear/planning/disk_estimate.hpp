@@ -18,8 +18,12 @@ namespace spinshear::planning {
 /// fast study's 120 stores (2.0e8 rows, ν = 0.1–0.87; version 12 took 57.4 B), 57.9 B in its
 /// merged database, whose keys carry the run (up to three bytes more from run 2 on). A sample
 /// keeps 23 of its 36 columns (the view derives the others): 207 B over that study's 3.3e6.
-inline constexpr double kBytesPerCollision = 55.5;         ///< collision_rows (float32), a store
-inline constexpr double kMergedBytesPerCollision = 58.0;   ///< the same rows, merged
+inline constexpr double kBytesPerCollision = 55.5;        ///< collision_rows (float32), a store
+inline constexpr double kMergedBytesPerCollision = 58.0;  ///< the same rows, merged
+/// Less a row of a run without the energy books (record.collision_books = false, the default):
+/// the friction work's half of friction_overlap, 0 (schema version 15). 50.6 against 54.6 B at
+/// ν = 0.8, 49.3 against 53.3 B over the demo's runs (docs/schema.md).
+inline constexpr double kUnbookedBytesSaved = 4.0;
 inline constexpr double kDoubleBytesPerCollision = 117.0;  ///< collision_rows_double
 inline constexpr double kIndexBytesPerCollision = 19.0;    ///< the double rows' index, merged
 inline constexpr double kBytesPerSample = 207.0;           ///< sample_rows (23 columns)
