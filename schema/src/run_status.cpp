@@ -45,19 +45,26 @@ std::int64_t count_runs(Store& store, RunStatus status) {
   return s.column_int(0);
 }
 
-std::string without_window(const std::string& canonical) {
+namespace {
+
+// A canonical text without the line of one key.
+std::string without_key(const std::string& canonical, std::string_view key) {
   std::string text;
   std::istringstream lines(canonical);
   for (std::string line; std::getline(lines, line);)
-    if (!line.starts_with("measure_steps=")) text += line + "\n";
+    if (!(line.starts_with(key) && line.size() > key.size() && line[key.size()] == '='))
+      text += line + "\n";
   return text;
 }
 
+}  // namespace
+
+std::string without_window(const std::string& canonical) {
+  return without_key(canonical, "measure_steps");
+}
+
 std::string with_books(const std::string& canonical) {
-  std::string text = canonical;
-  constexpr std::string_view line = "collision_books=0\n";
-  if (const std::size_t at = text.find(line); at != std::string::npos) text.erase(at, line.size());
-  return text;
+  return without_key(canonical, "collision_books");
 }
 
 Session this_session() {
